@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.20)
+project(motionsim VERSION 0.1.0 DESCRIPTION "Alignment and similarity of human motions" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MOTIONSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MOTIONSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MOTIONSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MOTIONSIM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+message(STATUS "motionsim ${PROJECT_VERSION}: build type ${CMAKE_BUILD_TYPE}, tests ${MOTIONSIM_BUILD_TESTS}, "
+               "benchmarks ${MOTIONSIM_BUILD_BENCHMARKS}, sanitize ${MOTIONSIM_SANITIZE}, fuzz ${MOTIONSIM_FUZZ}")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(assimp 5.2 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(TBB REQUIRED)
+
+add_library(motionsim_warnings INTERFACE)
+target_compile_options(motionsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(MOTIONSIM_SANITIZE)
+  target_compile_options(motionsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                      -fno-sanitize-recover=undefined)
+  target_link_options(motionsim_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+include(cmake/sources.cmake)
+
+add_library(motionsim ${MOTIONSIM_SOURCES})
+add_library(motionsim::motionsim ALIAS motionsim)
+target_include_directories(motionsim
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_features(motionsim PUBLIC cxx_std_20)
+target_link_libraries(motionsim
+  PUBLIC Eigen3::Eigen
+  PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb $<BUILD_INTERFACE:motionsim_warnings>)
+set_target_properties(motionsim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_subdirectory(apps/motionsim)
+
+if(MOTIONSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+  add_subdirectory(examples)
+endif()
+if(MOTIONSIM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+if(MOTIONSIM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
+include(cmake/install.cmake)

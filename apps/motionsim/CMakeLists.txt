@@ -1,0 +1,15 @@
+add_executable(motionsim_cli
+  main.cpp
+  cli_common.cpp
+  progress.cpp
+  commands/info.cpp
+  commands/export.cpp
+  commands/compare.cpp
+  commands/bench.cpp
+  commands/align.cpp
+  commands/synth.cpp
+  commands/evaluate.cpp)
+set_target_properties(motionsim_cli PROPERTIES OUTPUT_NAME motionsim)
+target_include_directories(motionsim_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(motionsim_cli PRIVATE motionsim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb
+                                            motionsim_warnings)

@@ -1,0 +1,37 @@
+#pragma once
+// What every command shares: joint options, loading, JSON and number output.
+// No maths here: commands parse arguments, call the library and print.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "motionsim/core/motion.h"
+#include "motionsim/skeleton/joint_map.h"
+
+namespace motionsim::cli {
+
+// --joints and --joint-map, as every measuring command takes them.
+struct JointOptions {
+  std::string joints = "paper";
+  std::string joint_map_path;
+
+  JointSelection selection() const { return JointSelection{joints}; }
+  JointMapOverrides overrides() const;  // loads the CSV when given
+};
+void add_joint_options(CLI::App& command, JointOptions& options);
+
+// Prints JSON to stdout with full double precision.
+void print_json(const nlohmann::json& value);
+
+// A number for people: `digits` significant digits, no exponent for
+// ordinary magnitudes.
+std::string format_number(double value, int digits = 4);
+
+bool stderr_is_terminal();
+
+// The one-line error format of the CLI.
+void print_error(const std::string& message);
+
+}  // namespace motionsim::cli

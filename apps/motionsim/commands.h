@@ -1,0 +1,16 @@
+#pragma once
+// One function per command; each adds its subcommand to the app.
+
+#include <CLI/CLI.hpp>
+
+namespace motionsim::cli {
+
+void add_info_command(CLI::App& app);
+void add_export_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+void add_align_command(CLI::App& app);
+void add_synth_command(CLI::App& app);
+void add_evaluate_command(CLI::App& app);
+
+}  // namespace motionsim::cli

@@ -1,0 +1,49 @@
+// motionsim: measure alignment and similarity of human motions.
+//
+// Exit codes: 0 success, 1 usage error, 2 unreadable or invalid input,
+// 3 incompatible inputs, 4 output that cannot be written. Errors are one
+// line on stderr beginning "motionsim: error:".
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <new>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "motionsim/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"motionsim: alignment and similarity of human motions (Randall et al. 2023)", "motionsim"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "motionsim 0.1.0");
+  motionsim::cli::add_info_command(app);
+  motionsim::cli::add_export_command(app);
+  motionsim::cli::add_compare_command(app);
+  motionsim::cli::add_bench_command(app);
+  motionsim::cli::add_align_command(app);
+  motionsim::cli::add_synth_command(app);
+  motionsim::cli::add_evaluate_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    motionsim::cli::print_error(e.what() + std::string(" (see motionsim --help)"));
+    return static_cast<int>(motionsim::ErrorCode::kUsage);
+  } catch (const motionsim::Error& e) {
+    motionsim::cli::print_error(e.what());
+    return static_cast<int>(e.code());
+  } catch (const std::bad_alloc&) {
+    motionsim::cli::print_error("out of memory");
+    return static_cast<int>(motionsim::ErrorCode::kInvalidInput);
+  } catch (const std::exception& e) {
+    motionsim::cli::print_error(e.what());
+    return static_cast<int>(motionsim::ErrorCode::kInvalidInput);
+  }
+  return 0;
+}

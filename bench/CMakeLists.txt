@@ -1,0 +1,10 @@
+# Benchmarks: one program per module, added by each module's bench/<module>.cmake
+function(motionsim_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE motionsim benchmark::benchmark motionsim_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/bench)
+  target_compile_definitions(${name} PRIVATE MOTIONSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+foreach(module metrics warp)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${module}.cmake OPTIONAL)
+endforeach()

@@ -1,0 +1,1 @@
+# Examples: single-file programs, each also run as a test.

@@ -1,0 +1,74 @@
+#pragma once
+// An immutable joint hierarchy stored as parallel arrays, parents first.
+//
+// Built once by a loader (or the synthetic generator) from JointDesc values
+// and validated then; every Motion shares its Skeleton through a
+// shared_ptr<const Skeleton>.
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "motionsim/rotation/euler.h"
+
+namespace motionsim {
+
+// The animated channels a source file gives a joint, in the file's order.
+// Kept so that a BVH writer can reproduce the layout it read.
+enum class Channel : unsigned char { kXposition, kYposition, kZposition, kXrotation, kYrotation, kZrotation };
+
+struct JointDesc {
+  std::string name;
+  int parent = -1;  // index into the joint list, -1 for the root; must be < own index
+  // Translation from the parent in the parent's frame (BVH OFFSET, FBX default
+  // local translation), in the file's length unit.
+  Eigen::Vector3d rest_offset = Eigen::Vector3d::Zero();
+  EulerOrder euler_order = EulerOrder::kZXY;
+  // Fixed rotation applied before the animated one (FBX PreRotation);
+  // identity for BVH.
+  Eigen::Quaterniond pre_rotation = Eigen::Quaterniond::Identity();
+  // BVH "End Site" offset below this joint, if the file has one.
+  std::optional<Eigen::Vector3d> end_site;
+  std::vector<Channel> channels;
+};
+
+class Skeleton {
+ public:
+  // Validates (non-empty, exactly one root at index 0, parents before
+  // children, unique non-empty names, finite offsets) and throws
+  // Error(kInvalidInput) naming `source` otherwise.
+  explicit Skeleton(std::vector<JointDesc> joints, const std::string& source = {});
+
+  int joint_count() const { return static_cast<int>(names_.size()); }
+  std::span<const std::string> names() const { return names_; }
+  std::span<const int> parents() const { return parents_; }
+  std::span<const Eigen::Vector3d> rest_offsets() const { return rest_offsets_; }
+  std::span<const EulerOrder> euler_orders() const { return euler_orders_; }
+  std::span<const Eigen::Quaterniond> pre_rotations() const { return pre_rotations_; }
+  std::span<const std::optional<Eigen::Vector3d>> end_sites() const { return end_sites_; }
+  std::span<const Channel> channels(int joint) const { return channels_[joint]; }
+
+  const std::string& name(int joint) const { return names_[joint]; }
+  int parent(int joint) const { return parents_[joint]; }
+
+  // Exact name match; std::nullopt when absent.
+  std::optional<int> find(std::string_view name) const;
+
+  // The description this skeleton was built from (for builders that derive
+  // a new skeleton from an old one).
+  std::vector<JointDesc> descs() const;
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<int> parents_;
+  std::vector<Eigen::Vector3d> rest_offsets_;
+  std::vector<EulerOrder> euler_orders_;
+  std::vector<Eigen::Quaterniond> pre_rotations_;
+  std::vector<std::optional<Eigen::Vector3d>> end_sites_;
+  std::vector<std::vector<Channel>> channels_;
+};
+
+}  // namespace motionsim

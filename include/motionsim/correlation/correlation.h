@@ -1,0 +1,46 @@
+#pragma once
+// Pearson, Spearman and Kendall tau-b correlation of two equal-length series,
+// and the per-series scoring rule of section 4.5 of the paper.
+
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace motionsim {
+
+enum class CorrelationMethod : unsigned char { kPearson, kSpearman, kKendall };
+
+inline constexpr CorrelationMethod kAllCorrelationMethods[] = {
+    CorrelationMethod::kPearson, CorrelationMethod::kSpearman, CorrelationMethod::kKendall};
+
+// "pearson", "spearman", "kendall".
+std::string_view correlation_method_name(CorrelationMethod method);
+
+// A series pair whose range (max - min) is below this in both clips scores 1.
+inline constexpr double kFlatSeriesRange = 1e-5;
+
+// Scratch space reused across calls so the hot loop allocates at most once.
+struct CorrelationWorkspace {
+  std::vector<double> buffer_a, buffer_b;
+  std::vector<int> order, scratch;
+};
+
+// Plain coefficients. Return NaN when a series has zero variance.
+double pearson(std::span<const double> a, std::span<const double> b);
+// Pearson of average ranks (ties get the mean of the ranks they span).
+double spearman(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace);
+// Kendall tau-b with ties, O(n log n) (Knight 1966).
+double kendall_tau_b(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace);
+// The O(n^2) definition, for differential tests.
+double kendall_tau_b_naive(std::span<const double> a, std::span<const double> b);
+
+double correlate(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
+                 CorrelationWorkspace& workspace);
+
+// The score of one joint-axis series pair: 1 when both series are flat
+// (range < kFlatSeriesRange); 0 when only one is (correlation undefined, the
+// series do not move together); the coefficient otherwise.
+double series_score(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
+                    CorrelationWorkspace& workspace);
+
+}  // namespace motionsim

@@ -1,0 +1,42 @@
+#pragma once
+// Scoring one pair of equal-length clips with any of the 19 metrics.
+//
+// The scorer computes each intermediate (series per parameterisation,
+// root-relative positions) once and reuses it for every metric asked.
+
+#include <memory>
+#include <vector>
+
+#include "motionsim/core/motion.h"
+#include "motionsim/metrics/metric.h"
+#include "motionsim/skeleton/joint_map.h"
+
+namespace motionsim {
+
+struct MetricScore {
+  // Correlation: mean over all joint-axis series scores.
+  // Distance: total distance / (joints x frames) (velocity: x (frames - 1)).
+  double score = 0.0;
+  // Per joint of the pairing: correlation, mean over the joint's axes;
+  // distance, the joint's total over frames / frames (the evaluation
+  // normalises these per joint across a data set).
+  std::vector<double> per_joint;
+};
+
+class PairScorer {
+ public:
+  // Throws Error(kIncompatible) when frame counts differ or the pairing is empty.
+  // `a` and `b` must outlive the scorer.
+  PairScorer(const Motion& a, const Motion& b, JointPairing joints);
+  ~PairScorer();
+  PairScorer(PairScorer&&) noexcept;
+
+  MetricScore score(const Metric& metric);
+  int frame_count() const;
+
+ private:
+  struct Cache;
+  std::unique_ptr<Cache> cache_;
+};
+
+}  // namespace motionsim

@@ -1,0 +1,48 @@
+#pragma once
+// The five joint-rotation parameterisations of section 3.4 of the paper,
+// turned into per-axis time series for correlation.
+//
+// A series matrix has one row per frame and one column per joint-axis
+// series: column c is joint c / dims, axis c % dims. Eigen's default
+// column-major storage keeps each series contiguous.
+
+#include <Eigen/Core>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "motionsim/core/motion.h"
+
+namespace motionsim {
+
+enum class Parameterisation : unsigned char { kEuler, kQuaternion, kMatrix, kDisplacement, kLogmap };
+
+inline constexpr Parameterisation kAllParameterisations[] = {
+    Parameterisation::kEuler, Parameterisation::kQuaternion, Parameterisation::kMatrix,
+    Parameterisation::kDisplacement, Parameterisation::kLogmap};
+
+// "euler", "quaternion", "matrix", "displacement", "logmap".
+std::string_view parameterisation_name(Parameterisation p);
+// Values per joint: 3, 4, 9, 3, 3.
+int parameterisation_dims(Parameterisation p);
+// Axis labels used in CSV headers: {"x","y","z"}, {"w","x","y","z"},
+// {"m00",...,"m22"} (row-major), {"x","y","z"}, {"x","y","z"}.
+std::span<const std::string_view> parameterisation_axes(Parameterisation p);
+
+// Series of one clip. Quaternions (and the log map) are hemispherized within
+// the clip (each joint into the hemisphere of its mean rotation). Euler uses
+// the authored channel values and throws Error(kIncompatible) when the
+// motion has none.
+void extract_series(const Motion& motion, std::span<const int> joints, Parameterisation p,
+                    Eigen::MatrixXd& out_series);
+
+// Series of two clips for comparison: for quaternion and log map, every
+// quaternion of a joint in BOTH clips is put into the hemisphere of that
+// joint's mean rotation over the pair, so that no series flips between q and
+// -q. `joints_a[i]` is compared with `joints_b[i]`.
+void extract_pair_series(const Motion& a, std::span<const int> joints_a, const Motion& b,
+                         std::span<const int> joints_b, Parameterisation p, Eigen::MatrixXd& out_a,
+                         Eigen::MatrixXd& out_b);
+
+}  // namespace motionsim

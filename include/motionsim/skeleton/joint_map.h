@@ -1,0 +1,83 @@
+#pragma once
+// Resolving the paper's joints (root plus left/right shoulder, elbow, hip,
+// knee) on a rig, and selecting the joints a metric runs on.
+//
+// Built-in namings: Vicon/MotionBuilder and CMU (`Hips`, `RightArm`,
+// `RightForeArm`, `RightUpLeg`, `RightLeg`), Mixamo (the same names behind a
+// `mixamorig:` or similar `prefix:`), SMPL (`Pelvis`, `R_Shoulder`,
+// `R_Elbow`, `R_Hip`, `R_Knee`) and a few common variants. A user map is a
+// CSV file of `paper_joint,rig_joint` lines that overrides them.
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "motionsim/core/skeleton.h"
+
+namespace motionsim {
+
+enum class PaperJoint : int { kRoot, kLShoulder, kLElbow, kLHip, kLKnee, kRShoulder, kRElbow, kRHip, kRKnee };
+inline constexpr int kPaperJointCount = 9;
+
+// "root", "lshoulder", "lelbow", "lhip", "lknee", "rshoulder", "relbow", "rhip", "rknee".
+std::string_view paper_joint_name(PaperJoint joint);
+std::optional<PaperJoint> parse_paper_joint(std::string_view name);
+
+// paper joint name -> rig joint name, as read from a user's CSV map.
+using JointMapOverrides = std::map<std::string, std::string>;
+
+// Parses a CSV map file. Accepts an optional header line `paper_joint,rig_joint`,
+// blank lines and `#` comments. Throws Error(kInvalidInput) naming the file
+// and line on an unknown paper joint, a duplicate, or a malformed line.
+JointMapOverrides load_joint_map_csv(const std::string& path);
+JointMapOverrides parse_joint_map_csv(std::string_view text, const std::string& path_for_errors);
+
+// The paper's joints resolved to joint indices of one skeleton.
+struct JointMap {
+  std::array<int, kPaperJointCount> index{};
+  int root() const { return index[0]; }
+  int at(PaperJoint joint) const { return index[static_cast<int>(joint)]; }
+  // The eight measured joints in the paper's order (lshoulder .. rknee).
+  std::vector<int> measured() const;
+};
+
+// Throws Error(kIncompatible) listing the missing paper joints and the joints
+// the rig has, naming `source`.
+JointMap resolve_joint_map(const Skeleton& skeleton, const JointMapOverrides& overrides = {},
+                           const std::string& source = {});
+
+// Which joints to measure, as a user says it: "paper" (the eight), "all"
+// (every joint both rigs share by name, root excluded), or a comma list of
+// paper joint names or rig joint names.
+struct JointSelection {
+  std::string spec = "paper";
+};
+
+// Joint indices chosen in two rigs, matched one to one, plus each rig's root.
+struct JointPairing {
+  std::vector<std::string> names;  // a display name per matched joint
+  std::vector<int> a;
+  std::vector<int> b;
+  int root_a = 0;
+  int root_b = 0;
+  int size() const { return static_cast<int>(a.size()); }
+};
+
+// Throws Error(kIncompatible) when a requested joint is missing in either rig
+// and Error(kUsage) on an empty selection.
+JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
+                         const JointMapOverrides& overrides = {});
+
+// The same selection on one rig (for export and single-clip work).
+struct JointSubset {
+  std::vector<std::string> names;
+  std::vector<int> index;
+  int root = 0;
+};
+JointSubset select_joints(const Skeleton& skeleton, const JointSelection& selection,
+                          const JointMapOverrides& overrides = {}, const std::string& source = {});
+
+}  // namespace motionsim

@@ -1,0 +1,71 @@
+#include "motionsim/core/atomic_file.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "motionsim/core/error.h"
+
+namespace motionsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temporary_sibling(const fs::path& target) {
+  std::random_device device;
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  return dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                std::to_string(device()));
+}
+
+[[noreturn]] void throw_output(const std::string& path, const std::string& reason) {
+  throw Error(ErrorCode::kOutput, "cannot write output: " + reason, path);
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  const fs::path target(path);
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) throw_output(path, "it is a directory");
+  const fs::path temporary = temporary_sibling(target);
+  try {
+    {
+      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+      if (!out) throw_output(path, std::strerror(errno));
+      write(out);
+      out.flush();
+      if (!out) throw_output(path, "write failed");
+    }
+    fs::rename(temporary, target, ec);
+    if (ec) throw_output(path, ec.message());
+  } catch (...) {
+    fs::remove(temporary, ec);
+    throw;
+  }
+}
+
+void write_file_atomic(const std::string& path, std::string_view content) {
+  write_file_atomic(path, [&](std::ostream& out) { out.write(content.data(), static_cast<std::streamsize>(content.size())); });
+}
+
+void refuse_overwriting_inputs(const std::string& output, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  const fs::path out_path = fs::weakly_canonical(fs::absolute(output), ec);
+  for (const std::string& input : inputs) {
+    std::error_code input_ec;
+    const fs::path in_path = fs::weakly_canonical(fs::absolute(input), input_ec);
+    const bool same_name = !ec && !input_ec && out_path == in_path;
+    const bool same_file = fs::exists(output, input_ec) && fs::equivalent(output, input, input_ec);
+    if (same_name || same_file) {
+      throw Error(ErrorCode::kUsage, "refusing to overwrite input file " + input + " with an output");
+    }
+  }
+}
+
+}  // namespace motionsim

@@ -1,0 +1,67 @@
+#include "motionsim/core/skeleton.h"
+
+#include <unordered_set>
+
+#include "motionsim/core/error.h"
+
+namespace motionsim {
+
+Skeleton::Skeleton(std::vector<JointDesc> joints, const std::string& source) {
+  if (joints.empty()) throw_invalid_input(source, 0, "skeleton has no joints");
+  std::unordered_set<std::string> seen;
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const JointDesc& joint = joints[i];
+    if (joint.name.empty()) throw_invalid_input(source, 0, "joint " + std::to_string(i) + " has no name");
+    if (!seen.insert(joint.name).second) {
+      throw_invalid_input(source, 0, "joint name '" + joint.name + "' is used twice");
+    }
+    if (i == 0 && joint.parent != -1) throw_invalid_input(source, 0, "first joint must be the root");
+    if (i > 0 && (joint.parent < 0 || joint.parent >= static_cast<int>(i))) {
+      throw_invalid_input(source, 0, "joint '" + joint.name + "' has no valid parent (one root only)");
+    }
+    if (!joint.rest_offset.allFinite() || !joint.pre_rotation.coeffs().allFinite() ||
+        (joint.end_site && !joint.end_site->allFinite())) {
+      throw_invalid_input(source, 0, "joint '" + joint.name + "' has a non-finite offset or rotation");
+    }
+  }
+  const std::size_t n = joints.size();
+  names_.reserve(n);
+  parents_.reserve(n);
+  rest_offsets_.reserve(n);
+  euler_orders_.reserve(n);
+  pre_rotations_.reserve(n);
+  end_sites_.reserve(n);
+  channels_.reserve(n);
+  for (JointDesc& joint : joints) {
+    names_.push_back(std::move(joint.name));
+    parents_.push_back(joint.parent);
+    rest_offsets_.push_back(joint.rest_offset);
+    euler_orders_.push_back(joint.euler_order);
+    pre_rotations_.push_back(joint.pre_rotation.normalized());
+    end_sites_.push_back(joint.end_site);
+    channels_.push_back(std::move(joint.channels));
+  }
+}
+
+std::optional<int> Skeleton::find(std::string_view name) const {
+  for (int i = 0; i < joint_count(); ++i) {
+    if (names_[i] == name) return i;
+  }
+  return std::nullopt;
+}
+
+std::vector<JointDesc> Skeleton::descs() const {
+  std::vector<JointDesc> out(names_.size());
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    out[i].name = names_[i];
+    out[i].parent = parents_[i];
+    out[i].rest_offset = rest_offsets_[i];
+    out[i].euler_order = euler_orders_[i];
+    out[i].pre_rotation = pre_rotations_[i];
+    out[i].end_site = end_sites_[i];
+    out[i].channels = channels_[i];
+  }
+  return out;
+}
+
+}  // namespace motionsim

@@ -1,0 +1,34 @@
+#include "motionsim/io/load.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "motionsim/core/error.h"
+#include "motionsim/io/bvh.h"
+#include "motionsim/io/fbx.h"
+
+namespace motionsim {
+
+std::string_view motion_format_name(MotionFormat format) {
+  return format == MotionFormat::kBvh ? "bvh" : "fbx";
+}
+
+MotionFormat motion_format_of(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".bvh") return MotionFormat::kBvh;
+  if (extension == ".fbx") return MotionFormat::kFbx;
+  throw_invalid_input(path, 0, "unsupported file type '" + extension + "' (expected .bvh or .fbx)");
+}
+
+Motion load_motion(const std::string& path) {
+  const MotionFormat format = motion_format_of(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw_invalid_input(path, 0, "no such file");
+  if (std::filesystem::is_directory(path, ec)) throw_invalid_input(path, 0, "is a directory, not a motion file");
+  return format == MotionFormat::kBvh ? read_bvh_file(path) : read_fbx_file(path);
+}
+
+}  // namespace motionsim
