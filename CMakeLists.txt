@@ -24,7 +24,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB REQUIRED)
 
 add_library(motionsim_warnings INTERFACE)
-target_compile_options(motionsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+target_compile_options(motionsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  # GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string
+  # (GCC bug 105329, fixed in 13).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(MOTIONSIM_SANITIZE)
   target_compile_options(motionsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                       -fno-sanitize-recover=undefined)

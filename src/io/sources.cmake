@@ -1,4 +1,5 @@
 list(APPEND MOTIONSIM_SOURCES
   src/io/load.cpp
-  src/io/bvh_placeholder.cpp
+  src/io/bvh_reader.cpp
+  src/io/bvh_writer.cpp
   src/io/fbx_placeholder.cpp)

@@ -1,2 +1,3 @@
 list(APPEND MOTIONSIM_SOURCES
-  src/rotation/euler.cpp)
+  src/rotation/euler.cpp
+  src/rotation/parameterisation.cpp)

@@ -1,9 +1,22 @@
 #pragma once
 // Dynamic time warping (eqs. 6 and 7 of the paper) of an input clip onto a
-// target clip, and applying the resulting path.
+// target clip, and applying the resulting path. docs/dtw.md has the full
+// definition; in short:
+//  - C[i][j]: cost of input frame i against target frame j (DtwCost).
+//  - T[0][0] = C[0][0]; T[i][j] = C[i][j] + min(T[i-1][j-1], T[i-1][j], T[i][j-1])
+//    (cells outside the matrix or the band count as +infinity).
+//  - The path is backtracked from (m-1, n-1) to (0, 0), each step going to
+//    the predecessor with the smallest T; ties go to the diagonal first,
+//    then (i-1, j), then (i, j-1). The result is deterministic.
+//  - Band (optional, Sakoe-Chiba): cell (i, j) is kept when
+//    |j - i * (n-1) / (m-1)| <= w, w = ceil(band * max(m, n)); only the band
+//    is stored (one byte per cell: the predecessor chosen), so memory grows
+//    with the band area, not with m x n.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <ostream>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -35,14 +48,40 @@ struct DtwResult {
   double total_cost = 0.0;  // accumulated cost at (m-1, n-1)
   // For each target frame, the first input frame matched to it.
   std::vector<int> input_frame_of_target;
+  // Cells of the matrix that were computed and stored: m * n without a
+  // band, the band area with one. One byte each is kept for backtracking.
+  std::int64_t stored_cells = 0;
+  // The band's half-width in cells, -1 without a band.
+  int band_half_width = -1;
 };
 
 // `joints.a` indexes the input's skeleton, `joints.b` the target's.
 DtwResult dynamic_time_warp(const Motion& input, const Motion& target, const JointPairing& joints,
                             const DtwOptions& options = {});
 
+// The same recursion on a caller's cost matrix (rows: input frames, columns:
+// target frames); options.cost is ignored. Throws Error(kUsage) for an empty
+// or non-finite matrix, a bad band, or more cells than options.max_cells.
+DtwResult dtw_from_cost_matrix(const Eigen::MatrixXd& cost, const DtwOptions& options = {});
+
 // The aligned clip: target's frame count, frame j = input frame
-// input_frame_of_target[j], input's skeleton and frame rate of the target.
+// input_frame_of_target[j] (where several input frames match one target
+// frame, the first of them); every joint's rotation, translation (the root's
+// included) and Euler values are copied from that input frame. Input's
+// skeleton, frame rate of the target. Throws Error(kUsage) when the warp
+// refers to frames the input does not have.
 Motion apply_time_warp(const Motion& input, const DtwResult& warp, double target_fps);
+
+// The path as CSV: a header line `target_frame,input_frame`, then one line
+// per path cell in path order (which is sorted by target frame, then input
+// frame, because the path is monotone in both).
+void write_warp_path_csv(const DtwResult& warp, std::ostream& out);
+
+// Lock-step cost of two clips of equal length: the mean over frames of the
+// DTW cell cost C[f][f] divided by the joint count, i.e. for kAngular the
+// mean eq. 1 distance per joint and frame (0 = identical, 1 = opposite).
+// Throws Error(kIncompatible) when the frame counts differ.
+double mean_lockstep_cost(const Motion& a, const Motion& b, const JointPairing& joints,
+                          DtwCost cost = DtwCost::kAngular);
 
 }  // namespace motionsim

@@ -1,0 +1,50 @@
+# The two commands a newcomer needs (see README.md):
+#   make demo   install the Debian packages (root or sudo), build, run the
+#               evaluation on a generated default data set
+#   make test   build and run the whole test suite
+BUILD ?= build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+DEMO_DIR ?= $(BUILD)/demo
+DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libassimp-dev libcli11-dev nlohmann-json3-dev \
+                  libgtest-dev libbenchmark-dev libtbb-dev
+
+.PHONY: deps configure build demo test bench paper install clean
+
+# Installs only what is missing, so it needs root (or sudo) only the first time.
+deps:
+	@missing=$$(for p in $(DEBIAN_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "Installing Debian packages: $$missing"; \
+	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+# The main job on the built-in default: synthetic takes with known ground
+# truth, evaluated like the paper's data set.
+demo: build
+	$(BUILD)/motionsim synth --out $(DEMO_DIR)/takes
+	$(BUILD)/motionsim evaluate $(DEMO_DIR)/takes --report $(DEMO_DIR)/report
+	@echo "Report: $(DEMO_DIR)/report/report.html"
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+bench: build
+	$(BUILD)/bench/motionsim_metrics_bench
+	$(BUILD)/bench/motionsim_warp_bench
+
+# The paper's Table 1 and Tables 2-3 on its own data set (48 takes).
+paper: build
+	$(BUILD)/motionsim evaluate ../shared/data/bcu-mocap/fbx --report $(BUILD)/paper-report
+
+install: build
+	cmake --install $(BUILD)
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,71 @@
+#pragma once
+// The four data sets of motion pairs of section 4.2 of the paper, as indices
+// into the clips of each movement.
+//
+// A movement with takes t0, t1, t2 has nine clips: six aligned clips (each
+// ordered pair (input i, target j), input DTW-aligned onto target) followed by
+// its three takes. Clip indices within a movement:
+//   0: a(0->1)  1: a(0->2)  2: a(1->0)  3: a(1->2)  4: a(2->0)  5: a(2->1)
+//   6: t0       7: t1       8: t2
+// Listing the aligned clips first makes every Aligned and Non-aligned pair
+// appear in the Similar set with the same orientation (aligned clip first),
+// so each distinct pair is scored once.
+
+#include <array>
+#include <string_view>
+#include <vector>
+
+namespace motionsim {
+
+enum class PairSet : unsigned char { kAligned, kNonAligned, kSimilar, kDissimilar };
+inline constexpr std::array<PairSet, 4> kAllPairSets = {PairSet::kAligned, PairSet::kNonAligned, PairSet::kSimilar,
+                                                        PairSet::kDissimilar};
+// "aligned", "non-aligned", "similar", "dissimilar".
+std::string_view pair_set_name(PairSet set);
+
+inline constexpr int kTakesPerMovement = 3;
+inline constexpr int kAlignedPerMovement = 6;
+inline constexpr int kClipsPerMovement = kAlignedPerMovement + kTakesPerMovement;
+
+struct AlignedClipSpec {
+  int input_take;
+  int target_take;
+};
+// The ordered (input, target) take pair of aligned clip k in 0..5.
+AlignedClipSpec aligned_clip_spec(int k);
+inline constexpr int take_clip(int take) { return kAlignedPerMovement + take; }
+bool is_take_clip(int clip);
+
+struct ClipRef {
+  int movement = 0;
+  int clip = 0;  // 0..8 as above
+  friend bool operator==(const ClipRef&, const ClipRef&) = default;
+};
+
+// Ordered: when lengths differ, `a` is resampled (UTW) onto `b`'s length.
+struct ClipPair {
+  ClipRef a, b;
+  friend bool operator==(const ClipPair&, const ClipPair&) = default;
+};
+
+struct PairSets {
+  // All distinct pairs to score: every Similar pair, then every Dissimilar pair.
+  std::vector<ClipPair> pairs;
+  // Per data set, indices into `pairs`, in a fixed order.
+  std::array<std::vector<int>, 4> members;
+  const std::vector<int>& of(PairSet set) const { return members[static_cast<int>(set)]; }
+};
+
+// Aligned 6m, Non-aligned 9m, Similar 36m, Dissimilar 4 C(m, 2) pairs for m
+// movements. Aligned: (a(i->j), t_j). Non-aligned: (t_i, t_j) for i < j and
+// (a(i->j), t_k) with k neither i nor j. Similar: every unordered pair of the
+// nine clips, lower clip index first. Dissimilar: (t_i of movement p, t_j of
+// movement q) for p < q and i, j in {0, 1}.
+PairSets build_pair_sets(int movement_count);
+
+// The movement a pair of a set belongs to, for the bootstrap: both clips'
+// movements (equal except for Dissimilar pairs).
+inline int first_movement(const ClipPair& pair) { return pair.a.movement; }
+inline int second_movement(const ClipPair& pair) { return pair.b.movement; }
+
+}  // namespace motionsim

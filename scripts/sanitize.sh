@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Builds the whole project with AddressSanitizer + UndefinedBehaviorSanitizer
+# in build-asan and runs the test suite.
+#
+#   scripts/sanitize.sh [ctest arguments...]     e.g. scripts/sanitize.sh -R cli
+#
+# Exit status: ctest's (0 when every test passes under the sanitizers).
+set -euo pipefail
+
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=$root/build-asan
+jobs=${BUILD_JOBS:-2}
+
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIONSIM_SANITIZE=ON \
+  -DMOTIONSIM_BUILD_BENCHMARKS=OFF
+cmake --build "$build" -j"$jobs"
+
+# Leak checking stays on; a UB report fails the test (-fno-sanitize-recover is
+# set by MOTIONSIM_SANITIZE, print_stacktrace makes the report useful).
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+cd "$build"
+ctest --output-on-failure -j"$jobs" "$@"

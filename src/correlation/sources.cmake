@@ -1,0 +1,2 @@
+list(APPEND MOTIONSIM_SOURCES
+  src/correlation/correlation.cpp)

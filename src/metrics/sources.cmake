@@ -1,0 +1,4 @@
+list(APPEND MOTIONSIM_SOURCES
+  src/metrics/metric.cpp
+  src/metrics/pair_scorer.cpp
+  src/metrics/timing.cpp)

@@ -1,0 +1,218 @@
+#include "motionsim/rotation/parameterisation.h"
+
+#include <Eigen/Eigenvalues>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "motionsim/core/error.h"
+
+namespace motionsim {
+namespace {
+
+constexpr std::array<std::string_view, 3> kXyz = {"x", "y", "z"};
+constexpr std::array<std::string_view, 4> kWxyz = {"w", "x", "y", "z"};
+constexpr std::array<std::string_view, 9> kMatrixAxes = {"m00", "m01", "m02", "m10", "m11",
+                                                         "m12", "m20", "m21", "m22"};
+
+bool needs_hemisphere(Parameterisation p) {
+  return p == Parameterisation::kQuaternion || p == Parameterisation::kLogmap;
+}
+
+void check_joints(const Motion& motion, std::span<const int> joints, const char* which) {
+  for (int joint : joints) {
+    if (joint < 0 || joint >= motion.joint_count()) {
+      throw_usage(std::string("joint index ") + std::to_string(joint) + " out of range for " + which +
+                  " (" + std::to_string(motion.joint_count()) + " joints)");
+    }
+  }
+}
+
+void check_parameterisation(const Motion& motion, Parameterisation p, const char* which) {
+  if (p == Parameterisation::kEuler && !motion.has_euler()) {
+    throw_incompatible(std::string("Euler parameterisation needs authored Euler angles, which ") + which +
+                       " does not have");
+  }
+}
+
+// Adds sum_f q_f q_f^T over one joint's rotations to `scatter`. The sum does
+// not change when any q_f is replaced by -q_f, so the mean taken from it is
+// independent of the signs the clip happens to store.
+void accumulate_scatter(const Motion& motion, int joint, Eigen::Matrix4d& scatter) {
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    const Eigen::Vector4d q = motion.rotation(f, joint).coeffs();
+    scatter.noalias() += q * q.transpose();
+  }
+}
+
+// The mean rotation of Markley et al. (2007, "Averaging quaternions"): the
+// principal eigenvector of the scatter matrix, in Eigen's (x, y, z, w)
+// coefficient order. Its own sign is arbitrary, so it is fixed to w >= 0
+// (first non-zero of w, x, y, z positive): the representative whose angle is
+// at most 180 degrees, which keeps results independent of the solver.
+Eigen::Vector4d mean_axis(const Eigen::Matrix4d& scatter) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(scatter);
+  Eigen::Vector4d axis = solver.eigenvectors().col(3);  // eigenvalues ascend
+  for (int k : {3, 0, 1, 2}) {
+    if (axis[k] != 0.0) {
+      if (axis[k] < 0.0) axis = -axis;
+      break;
+    }
+  }
+  return axis;
+}
+
+// q put into the hemisphere of `axis` (unit, Eigen coefficient order) and normalized.
+Eigen::Quaterniond hemispherize(const Eigen::Quaterniond& q, const Eigen::Vector4d& axis) {
+  Eigen::Quaterniond out = q.normalized();
+  if (out.coeffs().dot(axis) < 0.0) out.coeffs() = -out.coeffs();
+  return out;
+}
+
+// Eq. 5 of the paper: ln q = q_vec / sinc(acos(w)) = axis * half_angle.
+// Written as q_vec * atan2(|q_vec|, w) / |q_vec|: atan2 stays accurate where
+// acos(w) loses half its digits (w -> 1), and the ratio tends to 1 smoothly
+// as |q_vec| -> 0. At exactly q_vec = 0 the limit 1 is used (for w = -1 the
+// axis is undefined and the result is 0).
+Eigen::Vector3d log_map(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d v = q.vec();
+  const double n = v.norm();
+  const double scale = n > 0.0 ? std::atan2(n, q.w()) / n : 1.0;
+  return v * scale;
+}
+
+// Writes one joint's `dims` columns starting at `column`, frames down the rows.
+void write_joint(const Motion& motion, int joint, Parameterisation p, const Eigen::Vector4d* axis,
+                 Eigen::MatrixXd& out, Eigen::Index column) {
+  const int frames = motion.frame_count();
+  switch (p) {
+    case Parameterisation::kEuler:
+      for (int f = 0; f < frames; ++f) {
+        const Eigen::Vector3d& e = motion.euler(f, joint).xyz_deg;
+        for (int k = 0; k < 3; ++k) out(f, column + k) = e[k];
+      }
+      return;
+    case Parameterisation::kQuaternion:
+      for (int f = 0; f < frames; ++f) {
+        const Eigen::Quaterniond q = hemispherize(motion.rotation(f, joint), *axis);
+        out(f, column + 0) = q.w();
+        out(f, column + 1) = q.x();
+        out(f, column + 2) = q.y();
+        out(f, column + 3) = q.z();
+      }
+      return;
+    case Parameterisation::kMatrix:
+      for (int f = 0; f < frames; ++f) {
+        const Eigen::Matrix3d m = motion.rotation(f, joint).normalized().toRotationMatrix();
+        for (int r = 0; r < 3; ++r) {
+          for (int c = 0; c < 3; ++c) out(f, column + 3 * r + c) = m(r, c);
+        }
+      }
+      return;
+    case Parameterisation::kDisplacement:
+      for (int f = 0; f < frames; ++f) {
+        // R * [0, 1, 0]: the direction the joint's local Y axis points in its parent's frame.
+        const Eigen::Vector3d d = motion.rotation(f, joint).normalized() * Eigen::Vector3d::UnitY();
+        for (int k = 0; k < 3; ++k) out(f, column + k) = d[k];
+      }
+      return;
+    case Parameterisation::kLogmap:
+      for (int f = 0; f < frames; ++f) {
+        const Eigen::Vector3d l = log_map(hemispherize(motion.rotation(f, joint), *axis));
+        for (int k = 0; k < 3; ++k) out(f, column + k) = l[k];
+      }
+      return;
+  }
+}
+
+void check_known(Parameterisation p) {
+  if (static_cast<unsigned>(p) > static_cast<unsigned>(Parameterisation::kLogmap)) {
+    throw_usage("unknown parameterisation " + std::to_string(static_cast<int>(p)));
+  }
+}
+
+}  // namespace
+
+std::string_view parameterisation_name(Parameterisation p) {
+  switch (p) {
+    case Parameterisation::kEuler: return "euler";
+    case Parameterisation::kQuaternion: return "quaternion";
+    case Parameterisation::kMatrix: return "matrix";
+    case Parameterisation::kDisplacement: return "displacement";
+    case Parameterisation::kLogmap: return "logmap";
+  }
+  return "unknown";
+}
+
+int parameterisation_dims(Parameterisation p) {
+  switch (p) {
+    case Parameterisation::kEuler: return 3;
+    case Parameterisation::kQuaternion: return 4;
+    case Parameterisation::kMatrix: return 9;
+    case Parameterisation::kDisplacement: return 3;
+    case Parameterisation::kLogmap: return 3;
+  }
+  return 0;
+}
+
+std::span<const std::string_view> parameterisation_axes(Parameterisation p) {
+  switch (p) {
+    case Parameterisation::kQuaternion: return kWxyz;
+    case Parameterisation::kMatrix: return kMatrixAxes;
+    case Parameterisation::kEuler:
+    case Parameterisation::kDisplacement:
+    case Parameterisation::kLogmap: return kXyz;
+  }
+  return {};
+}
+
+void extract_series(const Motion& motion, std::span<const int> joints, Parameterisation p,
+                    Eigen::MatrixXd& out_series) {
+  check_known(p);
+  check_joints(motion, joints, "the motion");
+  check_parameterisation(motion, p, "the motion");
+  const int dims = parameterisation_dims(p);
+  out_series.resize(motion.frame_count(), static_cast<Eigen::Index>(joints.size()) * dims);
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    Eigen::Vector4d axis = Eigen::Vector4d::Zero();
+    if (needs_hemisphere(p)) {
+      Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
+      accumulate_scatter(motion, joints[i], scatter);
+      axis = mean_axis(scatter);
+    }
+    write_joint(motion, joints[i], p, &axis, out_series, static_cast<Eigen::Index>(i) * dims);
+  }
+}
+
+void extract_pair_series(const Motion& a, std::span<const int> joints_a, const Motion& b,
+                         std::span<const int> joints_b, Parameterisation p, Eigen::MatrixXd& out_a,
+                         Eigen::MatrixXd& out_b) {
+  check_known(p);
+  if (joints_a.size() != joints_b.size()) {
+    throw_usage("joint lists of different lengths (" + std::to_string(joints_a.size()) + " and " +
+                std::to_string(joints_b.size()) + ")");
+  }
+  check_joints(a, joints_a, "the first motion");
+  check_joints(b, joints_b, "the second motion");
+  check_parameterisation(a, p, "the first motion");
+  check_parameterisation(b, p, "the second motion");
+  const int dims = parameterisation_dims(p);
+  const auto columns = static_cast<Eigen::Index>(joints_a.size()) * dims;
+  out_a.resize(a.frame_count(), columns);
+  out_b.resize(b.frame_count(), columns);
+  for (std::size_t i = 0; i < joints_a.size(); ++i) {
+    Eigen::Vector4d axis = Eigen::Vector4d::Zero();
+    if (needs_hemisphere(p)) {
+      // One mean over both clips, so a joint's quaternions in a and b share a hemisphere.
+      Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
+      accumulate_scatter(a, joints_a[i], scatter);
+      accumulate_scatter(b, joints_b[i], scatter);
+      axis = mean_axis(scatter);
+    }
+    const auto column = static_cast<Eigen::Index>(i) * dims;
+    write_joint(a, joints_a[i], p, &axis, out_a, column);
+    write_joint(b, joints_b[i], p, &axis, out_b, column);
+  }
+}
+
+}  // namespace motionsim

@@ -1,0 +1,1 @@
+motionsim_add_test(correlation correlation_test.cpp)

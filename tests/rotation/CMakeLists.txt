@@ -1,0 +1,1 @@
+motionsim_add_test(rotation euler_test.cpp parameterisation_test.cpp)

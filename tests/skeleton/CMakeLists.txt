@@ -1,0 +1,1 @@
+motionsim_add_test(skeleton forward_kinematics_test.cpp joint_map_test.cpp)
