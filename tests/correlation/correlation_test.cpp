@@ -1,0 +1,276 @@
+#include "motionsim/correlation/correlation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "motionsim/core/error.h"
+
+namespace motionsim {
+namespace {
+
+using Series = std::vector<double>;
+
+double rho_s(const Series& a, const Series& b) {
+  CorrelationWorkspace workspace;
+  return spearman(a, b, workspace);
+}
+
+double tau_b(const Series& a, const Series& b) {
+  CorrelationWorkspace workspace;
+  return kendall_tau_b(a, b, workspace);
+}
+
+double score(CorrelationMethod method, const Series& a, const Series& b) {
+  CorrelationWorkspace workspace;
+  return series_score(method, a, b, workspace);
+}
+
+// A wiggly, non-monotone signal standing in for the paper's Figure 1 curve.
+Series wiggle(int n) {
+  Series x(n);
+  for (int i = 0; i < n; ++i) x[i] = std::sin(0.05 * i) + 0.3 * std::sin(0.31 * i) + 0.001 * i;
+  return x;
+}
+
+TEST(CorrelationTest, MethodNames) {
+  EXPECT_EQ(correlation_method_name(CorrelationMethod::kPearson), "pearson");
+  EXPECT_EQ(correlation_method_name(CorrelationMethod::kSpearman), "spearman");
+  EXPECT_EQ(correlation_method_name(CorrelationMethod::kKendall), "kendall");
+}
+
+TEST(CorrelationTest, FiveNumbersByHand) {
+  const Series x = {1, 2, 3, 4, 5};
+  const Series y = {2, 1, 4, 3, 5};
+  // Both means are 3; deviations (-2,-1,0,1,2) and (-1,-2,1,0,2):
+  // sum dx dy = 2 + 2 + 0 + 0 + 4 = 8, sum dx^2 = sum dy^2 = 10, r = 0.8.
+  EXPECT_NEAR(pearson(x, y), 0.8, 1e-15);
+  // The values are their own ranks, so Spearman = Pearson = 0.8.
+  EXPECT_NEAR(rho_s(x, y), 0.8, 1e-15);
+  // Of the 10 pairs only (1,2) and (3,4) in y are out of order: (8 - 2) / 10.
+  EXPECT_NEAR(tau_b(x, y), 0.6, 1e-15);
+  EXPECT_NEAR(kendall_tau_b_naive(x, y), 0.6, 1e-15);
+}
+
+TEST(CorrelationTest, TiesByHand) {
+  const Series x = {1, 2, 2, 3};
+  const Series y = {1, 3, 2, 2};
+  // Pairs: (0,1) (0,2) (0,3) concordant; (1,3) discordant; (1,2) tied in x,
+  // (2,3) tied in y. n0 = 6, n1 = n2 = 1: tau_b = (3 - 1) / sqrt(5 * 5) = 0.4.
+  EXPECT_NEAR(tau_b(x, y), 0.4, 1e-15);
+  EXPECT_NEAR(kendall_tau_b_naive(x, y), 0.4, 1e-15);
+  // Average ranks x (1, 2.5, 2.5, 4), y (1, 4, 2.5, 2.5); deviations from 2.5
+  // (-1.5, 0, 0, 1.5) and (-1.5, 1.5, 0, 0): 2.25 / sqrt(4.5 * 4.5) = 0.5.
+  EXPECT_NEAR(rho_s(x, y), 0.5, 1e-15);
+}
+
+TEST(CorrelationTest, ScipyDocumentationExamples) {
+  // scipy.stats.kendalltau docs: x1 = [12, 2, 1, 12, 2], x2 = [1, 4, 7, 1, 0]
+  // gives -0.47140452079103173. By hand: C = 2 ((0,4), (3,4)), D = 6, x1 ties
+  // (0,3), (1,4), x2 tie (0,3): (2 - 6) / sqrt((10 - 2)(10 - 1)) = -4 / sqrt(72).
+  const Series x1 = {12, 2, 1, 12, 2};
+  const Series x2 = {1, 4, 7, 1, 0};
+  EXPECT_NEAR(tau_b(x1, x2), -4.0 / std::sqrt(72.0), 1e-15);
+  EXPECT_NEAR(tau_b(x1, x2), -0.47140452079103173, 1e-15);
+  EXPECT_NEAR(kendall_tau_b_naive(x1, x2), -4.0 / std::sqrt(72.0), 1e-15);
+
+  // scipy.stats.spearmanr docs: [1..5] vs [5, 6, 7, 8, 7] gives 0.8207826816681233.
+  // By hand: y ranks (1, 2, 3.5, 5, 3.5), deviations (-2, -1, .5, 2, .5):
+  // sum dx dy = 8, sum dy^2 = 9.5, rho = 8 / sqrt(10 * 9.5).
+  EXPECT_NEAR(rho_s({1, 2, 3, 4, 5}, {5, 6, 7, 8, 7}), 8.0 / std::sqrt(95.0), 1e-15);
+  EXPECT_NEAR(rho_s({1, 2, 3, 4, 5}, {5, 6, 7, 8, 7}), 0.8207826816681233, 1e-15);
+
+  // scipy.stats.pearsonr docs: [1..5] vs [10, 9, 2.5, 6, 4] gives -0.7426106572325057.
+  // By hand: mean y 6.3, dy (3.7, 2.7, -3.8, -0.3, -2.3): sum dx dy = -15,
+  // sum dy^2 = 40.8, r = -15 / sqrt(408).
+  EXPECT_NEAR(pearson(Series{1, 2, 3, 4, 5}, Series{10, 9, 2.5, 6, 4}), -15.0 / std::sqrt(408.0), 1e-15);
+  EXPECT_NEAR(pearson(Series{1, 2, 3, 4, 5}, Series{10, 9, 2.5, 6, 4}), -0.7426106572325057, 1e-15);
+}
+
+TEST(CorrelationTest, FastKendallEqualsTheDefinition) {
+  std::mt19937 rng(20230307);
+  std::uniform_int_distribution<int> length(2, 300);
+  std::uniform_int_distribution<int> level(0, 4);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  CorrelationWorkspace workspace;  // reused across sizes, as in the metric loop
+  for (int trial = 0; trial < 400; ++trial) {
+    const bool heavy_ties = trial % 2 == 0;  // 200 trials with 5 levels, 200 without ties
+    const int n = length(rng);
+    Series a(n);
+    Series b(n);
+    for (int i = 0; i < n; ++i) {
+      if (heavy_ties) {
+        a[i] = level(rng);
+        b[i] = 0.5 * level(rng) - 1.0;
+      } else {
+        a[i] = noise(rng);
+        b[i] = 0.4 * a[i] + noise(rng);  // correlated, so tau is not always near 0
+      }
+    }
+    const double fast = kendall_tau_b(a, b, workspace);
+    const double naive = kendall_tau_b_naive(a, b);
+    if (std::isnan(naive)) {
+      // Possible for tiny tie-heavy series where one is constant.
+      EXPECT_TRUE(std::isnan(fast)) << "trial " << trial;
+    } else {
+      EXPECT_NEAR(fast, naive, 1e-14) << "trial " << trial << " n " << n;
+    }
+  }
+}
+
+TEST(CorrelationTest, FastKendallOnLongSortedAndReversedRuns) {
+  // Longer than the merge sort's insertion runs: sorted gives +1, reversed -1,
+  // and a block swap gives a known count. [0..99] vs [50..99, 0..49]: the
+  // 50 * 50 cross pairs are discordant, the rest concordant: (2450 - 2500) / 4950.
+  Series x(100);
+  Series y(100);
+  Series reversed(100);
+  Series swapped(100);
+  for (int i = 0; i < 100; ++i) {
+    x[i] = i;
+    y[i] = 2 * i + 1;
+    reversed[i] = -i;
+    swapped[i] = (i + 50) % 100;
+  }
+  EXPECT_EQ(tau_b(x, y), 1.0);
+  EXPECT_EQ(tau_b(x, reversed), -1.0);
+  EXPECT_NEAR(tau_b(x, swapped), -50.0 / 4950.0, 1e-15);
+  EXPECT_NEAR(kendall_tau_b_naive(x, swapped), -50.0 / 4950.0, 1e-15);
+}
+
+TEST(CorrelationTest, OffsetAndPositiveScaleGiveOne) {
+  // Figure 1 of the paper: an offset or amplified copy correlates perfectly.
+  const Series x = wiggle(400);
+  Series offset = x;
+  Series scaled = x;
+  Series negated = x;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    offset[i] = x[i] + 7.5;
+    scaled[i] = 3.0 * x[i];
+    negated[i] = -2.0 * x[i] + 1.0;
+  }
+  const Series* copies[] = {&x, &offset, &scaled};
+  for (const Series* copy : copies) {
+    EXPECT_NEAR(pearson(x, *copy), 1.0, 1e-12);
+    EXPECT_NEAR(rho_s(x, *copy), 1.0, 1e-12);
+    EXPECT_NEAR(tau_b(x, *copy), 1.0, 1e-12);
+  }
+  EXPECT_NEAR(pearson(x, negated), -1.0, 1e-12);
+  EXPECT_NEAR(rho_s(x, negated), -1.0, 1e-12);
+  EXPECT_NEAR(tau_b(x, negated), -1.0, 1e-12);
+}
+
+TEST(CorrelationTest, MonotoneGammaKeepsRanksButNotLinearity) {
+  const Series x = wiggle(400);
+  const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+  const double min = *lo;
+  const double span = *hi - *lo;
+  Series gamma(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) gamma[i] = std::pow((x[i] - min) / span, 2.2);
+  // A strictly increasing transform preserves every order, hence every rank.
+  EXPECT_NEAR(rho_s(x, gamma), 1.0, 1e-12);
+  EXPECT_NEAR(tau_b(x, gamma), 1.0, 1e-12);
+  // But x^2.2 is not linear in x.
+  EXPECT_LT(pearson(x, gamma), 0.99);
+  EXPECT_GT(pearson(x, gamma), 0.8);
+}
+
+TEST(CorrelationTest, ZeroVarianceIsNaN) {
+  const Series flat = {2, 2, 2, 2};
+  const Series moving = {1, 2, 3, 4};
+  EXPECT_TRUE(std::isnan(pearson(flat, moving)));
+  EXPECT_TRUE(std::isnan(pearson(moving, flat)));
+  EXPECT_TRUE(std::isnan(rho_s(flat, moving)));
+  EXPECT_TRUE(std::isnan(tau_b(moving, flat)));
+  EXPECT_TRUE(std::isnan(kendall_tau_b_naive(flat, moving)));
+  // Too short to vary.
+  EXPECT_TRUE(std::isnan(pearson(Series{1}, Series{2})));
+  EXPECT_TRUE(std::isnan(tau_b({}, {})));
+}
+
+TEST(CorrelationTest, NaNSamplesGiveNaNWithoutCrashing) {
+  const Series with_nan = {1, NAN, 3, 4, 5};
+  const Series plain = {1, 2, 3, 4, 5};
+  for (CorrelationMethod method : kAllCorrelationMethods) {
+    CorrelationWorkspace workspace;
+    EXPECT_TRUE(std::isnan(correlate(method, with_nan, plain, workspace))) << correlation_method_name(method);
+    EXPECT_TRUE(std::isnan(series_score(method, plain, with_nan, workspace))) << correlation_method_name(method);
+  }
+}
+
+TEST(CorrelationTest, DifferentLengthsAreAUsageError) {
+  CorrelationWorkspace workspace;
+  const Series three = {1, 2, 3};
+  const Series four = {1, 2, 3, 4};
+  for (CorrelationMethod method : kAllCorrelationMethods) {
+    try {
+      correlate(method, three, four, workspace);
+      FAIL() << "expected Error";
+    } catch (const Error& error) {
+      EXPECT_EQ(error.code(), ErrorCode::kUsage);
+    }
+  }
+  EXPECT_THROW(kendall_tau_b_naive(three, four), Error);
+  EXPECT_THROW(series_score(CorrelationMethod::kKendall, {}, {}, workspace), Error);
+}
+
+TEST(CorrelationTest, CorrelateDispatches) {
+  const Series x = {1, 2, 3, 4, 5};
+  const Series y = {2, 1, 4, 3, 5};
+  CorrelationWorkspace workspace;
+  EXPECT_EQ(correlate(CorrelationMethod::kPearson, x, y, workspace), pearson(x, y));
+  EXPECT_EQ(correlate(CorrelationMethod::kSpearman, x, y, workspace), rho_s(x, y));
+  EXPECT_EQ(correlate(CorrelationMethod::kKendall, x, y, workspace), tau_b(x, y));
+}
+
+TEST(CorrelationTest, WorkspaceReuseAcrossSizesGivesTheSameAnswers) {
+  CorrelationWorkspace workspace;
+  const Series long_a = wiggle(500);
+  Series long_b = long_a;
+  for (std::size_t i = 0; i < long_b.size(); ++i) long_b[i] = std::cos(0.02 * i);
+  const Series x = {1, 2, 2, 3};
+  const Series y = {1, 3, 2, 2};
+  // Grow the workspace first, then use it on a shorter pair: stale data past
+  // the end must not leak in.
+  EXPECT_NEAR(kendall_tau_b(long_a, long_b, workspace), kendall_tau_b_naive(long_a, long_b), 1e-14);
+  EXPECT_NEAR(kendall_tau_b(x, y, workspace), 0.4, 1e-15);
+  EXPECT_NEAR(spearman(long_a, long_b, workspace), rho_s(long_a, long_b), 0.0);
+  EXPECT_NEAR(motionsim::spearman(x, y, workspace), 0.5, 1e-15);
+}
+
+TEST(SeriesScoreTest, FlatRules) {
+  // Range below 1e-5 in both: an unused axis, scored 1 even though the
+  // correlation itself is undefined or meaningless noise.
+  const Series still_a = {0.0, 3e-6, -2e-6, 1e-6};
+  const Series still_b = {5.0, 5.0, 5.0 + 9e-6, 5.0};
+  const Series moving = {0.0, 1.0, -1.0, 2.0};
+  for (CorrelationMethod method : kAllCorrelationMethods) {
+    EXPECT_EQ(score(method, still_a, still_b), 1.0);
+    // One flat, the other moving: no common movement, 0.
+    EXPECT_EQ(score(method, still_a, moving), 0.0);
+    EXPECT_EQ(score(method, moving, still_b), 0.0);
+  }
+  // Both moving: the coefficient itself (0.8, 0.8, 0.6 by hand above).
+  const Series x = {1, 2, 3, 4, 5};
+  const Series y = {2, 1, 4, 3, 5};
+  EXPECT_NEAR(score(CorrelationMethod::kPearson, x, y), 0.8, 1e-15);
+  EXPECT_NEAR(score(CorrelationMethod::kSpearman, x, y), 0.8, 1e-15);
+  EXPECT_NEAR(score(CorrelationMethod::kKendall, x, y), 0.6, 1e-15);
+}
+
+TEST(SeriesScoreTest, ThresholdIsOnTheRange) {
+  // Range exactly 2e-5 (above the threshold) moves; 0.5e-5 does not.
+  const Series small_move = {0.0, 2e-5, 1e-5};
+  const Series tiny_move = {0.0, 0.5e-5, 0.25e-5};
+  const Series other = {0.0, 1.0, 0.5};
+  // small_move and other have the same order: Kendall 1.
+  EXPECT_EQ(score(CorrelationMethod::kKendall, small_move, other), 1.0);
+  EXPECT_EQ(score(CorrelationMethod::kKendall, tiny_move, other), 0.0);
+  EXPECT_EQ(score(CorrelationMethod::kKendall, tiny_move, tiny_move), 1.0);
+}
+
+}  // namespace
+}  // namespace motionsim
