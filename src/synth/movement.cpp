@@ -1,0 +1,175 @@
+#include "motionsim/synth/movement.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string_view>
+
+#include "base_movements.h"
+#include "motionsim/core/error.h"
+#include "pose_builder.h"
+
+namespace motionsim {
+namespace {
+
+using detail::joint_index;
+
+enum Base : int { kWalk, kJog, kJump, kSquat, kKick, kWave, kReach, kTurn };
+
+// A movement: the lower body and root of `lower` with the upper body of
+// `upper`, performed `repeats` times within u in [0, 1], optionally mirrored.
+struct MovementSpec {
+  std::string_view name;
+  int lower;
+  int upper;
+  int repeats;
+  bool mirrored;
+};
+
+constexpr std::array<MovementSpec, kMaxSyntheticMovements> kMovements = {{
+    {"Walk", kWalk, kWalk, 1, false},
+    {"Jog", kJog, kJog, 1, false},
+    {"Jump", kJump, kJump, 1, false},
+    {"Squat", kSquat, kSquat, 1, false},
+    {"Kick", kKick, kKick, 1, false},
+    {"Wave", kWave, kWave, 1, false},
+    {"Reach", kReach, kReach, 1, false},
+    {"Turn", kTurn, kTurn, 1, false},
+    // Variants (docs/synth.md). Mirroring a symmetric movement (walk, jog,
+    // jump, squat) would only shift its phase, so those get other variants.
+    {"WalkWave", kWalk, kWave, 1, false},
+    {"JogFast", kJog, kJog, 2, false},
+    {"JumpTwice", kJump, kJump, 2, false},
+    {"SquatReach", kSquat, kReach, 1, false},
+    {"KickLeft", kKick, kKick, 1, true},
+    {"WaveLeft", kWave, kWave, 1, true},
+    {"ReachLeft", kReach, kReach, 1, true},
+    {"TurnRight", kTurn, kTurn, 1, true},
+    {"WalkFast", kWalk, kWalk, 2, false},
+    {"SquatFast", kSquat, kSquat, 2, false},
+    {"KickTwice", kKick, kKick, 2, false},
+    {"WaveTwice", kWave, kWave, 2, false},
+    {"ReachTwice", kReach, kReach, 2, false},
+    {"TurnFull", kTurn, kTurn, 2, false},
+    {"TurnWave", kTurn, kWave, 1, false},
+    {"WalkReach", kWalk, kReach, 1, false},
+    {"JogWave", kJog, kWave, 1, false},
+    {"SquatWave", kSquat, kWave, 1, false},
+    {"KickWave", kKick, kWave, 1, false},
+    {"TurnReach", kTurn, kReach, 1, false},
+    {"KickLeftTwice", kKick, kKick, 2, true},
+    {"WaveLeftTwice", kWave, kWave, 2, true},
+    {"WalkWaveLeft", kWalk, kWave, 1, true},
+    {"JumpReach", kJump, kReach, 1, false},
+}};
+
+SynthPose base_pose(int base, double u) {
+  switch (base) {
+    case kWalk: return detail::walk_pose(u);
+    case kJog: return detail::jog_pose(u);
+    case kJump: return detail::jump_pose(u);
+    case kSquat: return detail::squat_pose(u);
+    case kKick: return detail::kick_pose(u);
+    case kWave: return detail::wave_pose(u);
+    case kReach: return detail::reach_pose(u);
+    default: return detail::turn_pose(u);
+  }
+}
+
+bool is_upper_body(int joint) {
+  return joint >= joint_index(HumanJoint::kSpine) && joint <= joint_index(HumanJoint::kRightHand);
+}
+
+// Left <-> right and (x, y, z) -> (x, -y, -z), root x -> -x.
+SynthPose mirror(const SynthPose& pose) {
+  SynthPose out;
+  for (int j = 0; j < kHumanJointCount; ++j) {
+    int source = j;
+    if (j >= joint_index(HumanJoint::kLeftShoulder) && j <= joint_index(HumanJoint::kLeftHand)) source = j + 4;
+    if (j >= joint_index(HumanJoint::kRightShoulder) && j <= joint_index(HumanJoint::kRightHand)) source = j - 4;
+    if (j >= joint_index(HumanJoint::kLeftUpLeg) && j <= joint_index(HumanJoint::kLeftToeBase)) source = j + 4;
+    if (j >= joint_index(HumanJoint::kRightUpLeg)) source = j - 4;
+    const Eigen::Vector3d& a = pose.joint[source].xyz_deg;
+    out.joint[j].xyz_deg = Eigen::Vector3d(a.x(), -a.y(), -a.z());
+  }
+  out.root_cm = Eigen::Vector3d(-pose.root_cm.x(), pose.root_cm.y(), pose.root_cm.z());
+  return out;
+}
+
+SynthPose combined_pose(const MovementSpec& spec, double u) {
+  SynthPose pose = base_pose(spec.lower, u);
+  if (spec.upper != spec.lower) {
+    const SynthPose upper = base_pose(spec.upper, u);
+    for (int j = 0; j < kHumanJointCount; ++j) {
+      if (is_upper_body(j)) pose.joint[j] = upper.joint[j];
+    }
+  }
+  return pose;
+}
+
+}  // namespace
+
+std::string synthetic_movement_name(int movement) {
+  if (movement < 0 || movement >= kMaxSyntheticMovements) {
+    throw_usage("synthetic movement index " + std::to_string(movement) + " outside 0.." +
+                std::to_string(kMaxSyntheticMovements - 1));
+  }
+  return std::string(kMovements[movement].name);
+}
+
+SynthPose evaluate_synthetic_movement(int movement, double u) {
+  synthetic_movement_name(movement);  // range check
+  const MovementSpec& spec = kMovements[movement];
+  u = std::clamp(u, 0.0, 1.0);
+  // Repetition k of `repeats` plays the base at local time `local`; the root
+  // travel and heading of the completed repetitions accumulate, so a walk
+  // keeps walking and a turn keeps turning.
+  const double scaled = u * spec.repeats;
+  const int k = std::min(static_cast<int>(std::floor(scaled)), spec.repeats - 1);
+  const double local = scaled - k;
+  SynthPose pose = combined_pose(spec, local);
+  if (k > 0) {
+    const SynthPose start = base_pose(spec.lower, 0.0);
+    const SynthPose end = base_pose(spec.lower, 1.0);
+    const int hips = joint_index(HumanJoint::kHips);
+    pose.root_cm.x() += k * (end.root_cm.x() - start.root_cm.x());
+    pose.root_cm.z() += k * (end.root_cm.z() - start.root_cm.z());
+    pose.joint[hips].xyz_deg.y() += k * (end.joint[hips].xyz_deg.y() - start.joint[hips].xyz_deg.y());
+  }
+  return spec.mirrored ? mirror(pose) : pose;
+}
+
+double root_height_cm(const SynthPose& pose) {
+  // Forward kinematics of the two leg chains relative to the Hips, with the
+  // root's rotation, to find the lowest point of either foot (heel, ball or
+  // toe tip); the Hips then sit that high above the floor.
+  const std::shared_ptr<const Skeleton> skeleton = make_human_skeleton();
+  const auto rotation = [&](HumanJoint joint) {
+    const int j = joint_index(joint);
+    return euler_to_quaternion(pose.joint[j], skeleton->euler_orders()[j]);
+  };
+  const auto offset = [&](HumanJoint joint) { return skeleton->rest_offsets()[joint_index(joint)]; };
+  const Eigen::Vector3d kHeelInFoot(0, -6, -4);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const HumanJoint up_leg : {HumanJoint::kLeftUpLeg, HumanJoint::kRightUpLeg}) {
+    const auto joint = [&](int k) { return static_cast<HumanJoint>(joint_index(up_leg) + k); };
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.rotate(rotation(HumanJoint::kHips));
+    t.translate(offset(up_leg));
+    t.rotate(rotation(up_leg));
+    t.translate(offset(joint(1)));
+    t.rotate(rotation(joint(1)));
+    t.translate(offset(joint(2)));
+    t.rotate(rotation(joint(2)));
+    const Eigen::Vector3d heel = t * kHeelInFoot;
+    t.translate(offset(joint(3)));
+    const Eigen::Vector3d ball = t.translation();
+    t.rotate(rotation(joint(3)));
+    const Eigen::Vector3d toe = t * skeleton->end_sites()[joint_index(joint(3))].value();
+    lowest = std::min({lowest, heel.y(), ball.y(), toe.y()});
+  }
+  return -lowest + pose.root_cm.y();
+}
+
+}  // namespace motionsim

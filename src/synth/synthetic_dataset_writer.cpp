@@ -1,0 +1,134 @@
+// Writing the synthetic data set: BVH takes, ground-truth warp files and a
+// manifest. JSON goes through nlohmann::ordered_json, whose number output is
+// its own shortest round-trip formatting (no locale, no printf), so the
+// files are byte-identical for identical takes.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "motionsim/core/atomic_file.h"
+#include "motionsim/core/error.h"
+#include "motionsim/io/bvh.h"
+#include "motionsim/synth/synthetic_dataset.h"
+
+namespace motionsim {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+constexpr int kFormatVersion = 1;
+
+Json vector_json(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+Json variation_json(const SynthVariation& v) {
+  return Json{{"length_jitter", v.length_jitter},       {"time_warp", v.time_warp},
+              {"offset_deg", v.offset_deg},             {"root_offset_cm", v.root_offset_cm},
+              {"amplitude_jitter", v.amplitude_jitter}, {"gamma_max", v.gamma_max},
+              {"noise_min_deg", v.noise_min_deg},       {"noise_max_deg", v.noise_max_deg}};
+}
+
+Json options_json(const SynthOptions& o) {
+  return Json{{"movements", o.movements}, {"takes", o.takes},          {"frames", o.frames},
+              {"fps", o.fps},             {"seed", o.seed},            {"variation", variation_json(o.variation)}};
+}
+
+Json warp_json(const SynthTake& take, const SynthOptions& options) {
+  const SynthTakeParameters& p = take.parameters;
+  const Skeleton& skeleton = take.motion.skeleton();
+  Json offsets = Json::object();
+  for (int j = 0; j < skeleton.joint_count(); ++j) offsets[skeleton.name(j)] = vector_json(p.joint_offsets[j].xyz_deg);
+
+  const double canonical_last = options.frames - 1;
+  Json canonical_time = Json::array(), canonical_frame = Json::array(), canonical_seconds = Json::array();
+  for (const double u : take.canonical_time_of_frame) {
+    canonical_time.push_back(u);
+    canonical_frame.push_back(u * canonical_last);
+    canonical_seconds.push_back(u * canonical_last / options.fps);
+  }
+  return Json{
+      {"format", "motionsim-synth-warp"},
+      {"version", kFormatVersion},
+      {"movement", take.movement_name},
+      {"take", take.take},
+      {"bvh", take.file_stem() + ".bvh"},
+      {"fps", take.motion.fps()},
+      {"frame_count", take.motion.frame_count()},
+      {"canonical_frame_count", options.frames},
+      {"seed", options.seed},
+      {"parameters",
+       {{"take_seed", p.take_seed},
+        {"length_factor", p.length_factor},
+        {"time_warp",
+         {{"formula", "u = s + sum_k a_k sin(k pi s) / (k pi), s = frame / (frame_count - 1)"},
+          {"coefficients", p.time_warp_coefficients}}},
+        {"amplitude_scale", p.amplitude},
+        {"gamma", p.gamma},
+        {"gamma_applies_to", "each joint-axis angle curve normalised to its canonical range"},
+        {"noise_deg", p.noise_deg},
+        {"noise", "white Gaussian per frame and channel, standard deviation noise_deg (root: 0.5 cm per degree)"},
+        {"root_offset_cm", vector_json(p.root_offset_cm)},
+        {"joint_offsets_deg", offsets}}},
+      // Per take frame: its time in the movement's canonical timing.
+      {"canonical_time", canonical_time},
+      {"canonical_frame", canonical_frame},
+      {"canonical_seconds", canonical_seconds},
+  };
+}
+
+void prepare_folder(const std::string& out_dir) {
+  std::error_code ec;
+  const fs::path dir(out_dir);
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw Error(ErrorCode::kOutput, "cannot write output: not a folder", out_dir);
+    return;
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(ErrorCode::kOutput, "cannot create output folder: " + ec.message(), out_dir);
+}
+
+}  // namespace
+
+SynthDatasetSummary write_synthetic_dataset(const SynthOptions& options, const std::string& out_dir) {
+  if (out_dir.empty()) throw_usage("no output folder given");
+  validate_synth_options(options);
+  prepare_folder(out_dir);
+  const fs::path dir(out_dir);
+  SynthDatasetSummary summary;
+  summary.out_dir = out_dir;
+  Json manifest_takes = Json::array();
+  Json movements = Json::array();
+  for (int m = 0; m < options.movements; ++m) movements.push_back(synthetic_movement_name(m));
+  // One take at a time keeps memory flat for large requests.
+  for (int m = 0; m < options.movements; ++m) {
+    for (int t = 1; t <= options.takes; ++t) {
+      const SynthTake take = generate_synthetic_take(options, m, t);
+      SynthWrittenTake written;
+      written.movement_name = take.movement_name;
+      written.take = take.take;
+      written.bvh_path = (dir / (take.file_stem() + ".bvh")).string();
+      written.warp_path = (dir / (take.file_stem() + ".warp.json")).string();
+      written.frame_count = take.motion.frame_count();
+      write_bvh_file(take.motion, written.bvh_path);
+      write_file_atomic(written.warp_path, warp_json(take, options).dump(1) + "\n");
+      manifest_takes.push_back(Json{{"movement", take.movement_name},
+                                    {"take", take.take},
+                                    {"bvh", take.file_stem() + ".bvh"},
+                                    {"warp", take.file_stem() + ".warp.json"},
+                                    {"frame_count", take.motion.frame_count()},
+                                    {"fps", take.motion.fps()}});
+      summary.takes.push_back(std::move(written));
+    }
+  }
+  const Json manifest{{"format", "motionsim-synth-manifest"},
+                      {"version", kFormatVersion},
+                      {"generator", "motionsim synth"},
+                      {"skeleton", "motionsim human (21 joints, Vicon/CMU names, cm, Y up, ZXY)"},
+                      {"options", options_json(options)},
+                      {"movements", movements},
+                      {"takes", manifest_takes}};
+  summary.manifest_path = (dir / "manifest.json").string();
+  write_file_atomic(summary.manifest_path, manifest.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace motionsim

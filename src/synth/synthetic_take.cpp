@@ -1,0 +1,204 @@
+// Generating takes: drawing the per-take variation and applying it to the
+// canonical movement (formulas in include/motionsim/synth/synthetic_dataset.h).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "motionsim/core/error.h"
+#include "motionsim/synth/synthetic_dataset.h"
+#include "random.h"
+
+namespace motionsim {
+namespace {
+
+using detail::SynthRandom;
+
+constexpr int kWarpTerms = 3;
+constexpr std::array<double, kWarpTerms> kWarpBounds = {0.2, 0.1, 0.05};
+// Canonical curves are sampled this finely for their range and mean.
+constexpr int kStatSamples = 1025;
+// Below this range (degrees) a curve is taken as constant and gamma skipped.
+constexpr double kFlatRangeDeg = 1e-9;
+constexpr double kRootNoiseCmPerDeg = 0.5;
+
+// Range and mean of every joint-axis curve of one movement over u.
+struct CurveStats {
+  std::array<Eigen::Vector3d, kHumanJointCount> lo, hi, mean;
+};
+
+CurveStats curve_stats(int movement) {
+  CurveStats stats;
+  for (int j = 0; j < kHumanJointCount; ++j) {
+    stats.lo[j].setConstant(std::numeric_limits<double>::infinity());
+    stats.hi[j].setConstant(-std::numeric_limits<double>::infinity());
+    stats.mean[j].setZero();
+  }
+  for (int i = 0; i < kStatSamples; ++i) {
+    const SynthPose pose = evaluate_synthetic_movement(movement, static_cast<double>(i) / (kStatSamples - 1));
+    for (int j = 0; j < kHumanJointCount; ++j) {
+      stats.lo[j] = stats.lo[j].cwiseMin(pose.joint[j].xyz_deg);
+      stats.hi[j] = stats.hi[j].cwiseMax(pose.joint[j].xyz_deg);
+      stats.mean[j] += pose.joint[j].xyz_deg / kStatSamples;
+    }
+  }
+  return stats;
+}
+
+bool in_range(double value, double lo, double hi) { return value >= lo && value <= hi; }  // false for NaN
+
+void check_range(double value, double lo, double hi, const std::string& what) {
+  if (!in_range(value, lo, hi)) {
+    throw_usage(what + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                std::to_string(value));
+  }
+}
+
+std::uint64_t take_seed(std::uint64_t seed, int movement, int take) {
+  std::uint64_t h = detail::splitmix64(seed);
+  h = detail::splitmix64(h ^ static_cast<std::uint64_t>(movement));
+  return detail::splitmix64(h ^ static_cast<std::uint64_t>(take));
+}
+
+// c(s) of the header.
+double warp_time(const std::vector<double>& a, double s) {
+  double c = s;
+  for (int k = 1; k <= static_cast<int>(a.size()); ++k) {
+    c += a[k - 1] * std::sin(k * std::numbers::pi * s) / (k * std::numbers::pi);
+  }
+  return std::clamp(c, 0.0, 1.0);
+}
+
+// Gamma on the curve normalised to its canonical range. Odd extension below
+// 0, so values a sampling step outside the sampled range stay finite and the
+// map stays monotone.
+double apply_gamma(double x, double lo, double hi, double gamma) {
+  if (gamma == 1.0 || !(hi - lo > kFlatRangeDeg)) return x;
+  const double n = (x - lo) / (hi - lo);
+  const double g = n >= 0 ? std::pow(n, gamma) : -std::pow(-n, gamma);
+  return lo + (hi - lo) * g;
+}
+
+SynthTakeParameters draw_parameters(const SynthOptions& options, std::uint64_t seed, SynthRandom& random) {
+  const SynthVariation& v = options.variation;
+  SynthTakeParameters p;
+  p.take_seed = seed;
+  // The draw order is part of the data set's definition: keep it.
+  p.length_factor = random.uniform(1.0 - v.length_jitter, 1.0 + v.length_jitter);
+  for (int k = 0; k < kWarpTerms; ++k) {
+    const double bound = kWarpBounds[k] * v.time_warp;
+    p.time_warp_coefficients.push_back(random.uniform(-bound, bound));
+  }
+  p.amplitude = random.uniform(1.0 - v.amplitude_jitter, 1.0 + v.amplitude_jitter);
+  const double log_gamma = std::log(v.gamma_max);
+  p.gamma = std::exp(random.uniform(-log_gamma, log_gamma));
+  p.noise_deg = random.uniform(v.noise_min_deg, v.noise_max_deg);
+  p.root_offset_cm = Eigen::Vector3d(random.uniform(-v.root_offset_cm, v.root_offset_cm), 0.0,
+                                     random.uniform(-v.root_offset_cm, v.root_offset_cm));
+  p.joint_offsets.resize(kHumanJointCount);
+  for (EulerAngles& offset : p.joint_offsets) {
+    for (int axis = 0; axis < 3; ++axis) offset.xyz_deg[axis] = random.uniform(-v.offset_deg, v.offset_deg);
+  }
+  // An exactly-off transform stays exactly off (uniform(1, 1) is 1, exp(0) is 1).
+  return p;
+}
+
+SynthTake make_take(const SynthOptions& options, int movement, int take, const CurveStats& stats) {
+  const std::uint64_t seed = take_seed(options.seed, movement, take);
+  SynthRandom random(seed);
+  SynthTake out{movement, synthetic_movement_name(movement), take,
+                Motion(make_human_skeleton(), options.fps, 1, true), {}, draw_parameters(options, seed, random)};
+  const SynthTakeParameters& p = out.parameters;
+  const int frame_count = std::max(2, static_cast<int>(std::lround(options.frames * p.length_factor)));
+  out.motion = Motion(make_human_skeleton(), options.fps, frame_count, true);
+  out.canonical_time_of_frame.resize(frame_count);
+
+  const SynthPose start = evaluate_synthetic_movement(movement, 0.0);
+  for (int f = 0; f < frame_count; ++f) {
+    const double s = static_cast<double>(f) / (frame_count - 1);
+    const double u = f == frame_count - 1 ? 1.0 : warp_time(p.time_warp_coefficients, s);
+    out.canonical_time_of_frame[f] = u;
+    const SynthPose canonical = evaluate_synthetic_movement(movement, u);
+    SynthPose pose;
+    for (int j = 0; j < kHumanJointCount; ++j) {
+      Eigen::Vector3d& angles = pose.joint[j].xyz_deg;
+      for (int axis = 0; axis < 3; ++axis) {
+        double x = apply_gamma(canonical.joint[j].xyz_deg[axis], stats.lo[j][axis], stats.hi[j][axis], p.gamma);
+        if (p.amplitude != 1.0) x = stats.mean[j][axis] + p.amplitude * (x - stats.mean[j][axis]);
+        x += p.joint_offsets[j].xyz_deg[axis];
+        if (p.noise_deg > 0.0) x += p.noise_deg * random.normal();
+        angles[axis] = x;
+      }
+      out.motion.set_euler(f, j, pose.joint[j]);
+    }
+    Eigen::Vector3d root = start.root_cm + p.amplitude * (canonical.root_cm - start.root_cm) + p.root_offset_cm;
+    pose.root_cm.y() = p.amplitude * canonical.root_cm.y();  // flight height
+    root.y() = root_height_cm(pose);
+    if (p.noise_deg > 0.0) {
+      for (int axis = 0; axis < 3; ++axis) root[axis] += kRootNoiseCmPerDeg * p.noise_deg * random.normal();
+    }
+    out.motion.translation(f, 0) = root;
+  }
+  return out;
+}
+
+}  // namespace
+
+SynthVariation SynthVariation::none() {
+  SynthVariation v;
+  v.length_jitter = 0.0;
+  v.time_warp = 0.0;
+  v.offset_deg = 0.0;
+  v.root_offset_cm = 0.0;
+  v.amplitude_jitter = 0.0;
+  v.gamma_max = 1.0;
+  v.noise_min_deg = 0.0;
+  v.noise_max_deg = 0.0;
+  return v;
+}
+
+void validate_synth_options(const SynthOptions& o) {
+  if (o.movements < 1 || o.movements > kMaxSyntheticMovements) {
+    throw_usage("--movements must be 1.." + std::to_string(kMaxSyntheticMovements) + ", got " +
+                std::to_string(o.movements));
+  }
+  if (o.takes < 1 || o.takes > 99) throw_usage("--takes must be 1..99, got " + std::to_string(o.takes));
+  if (o.frames < 10 || o.frames > 100000) {
+    throw_usage("--frames must be 10..100000, got " + std::to_string(o.frames));
+  }
+  if (!(o.fps > 0.0 && o.fps <= 1000.0)) throw_usage("--fps must be in (0, 1000], got " + std::to_string(o.fps));
+  const SynthVariation& v = o.variation;
+  check_range(v.length_jitter, 0.0, 0.5, "length jitter");
+  check_range(v.time_warp, 0.0, 2.0, "time warp scale");  // sum of bounds 0.35 x 2 < 1 keeps c' > 0
+  check_range(v.offset_deg, 0.0, 45.0, "joint offset range (degrees)");
+  check_range(v.root_offset_cm, 0.0, 1000.0, "root offset range (cm)");
+  check_range(v.amplitude_jitter, 0.0, 0.5, "amplitude jitter");
+  check_range(v.gamma_max, 1.0, 4.0, "largest gamma");
+  check_range(v.noise_min_deg, 0.0, 10.0, "smallest noise (degrees)");
+  check_range(v.noise_max_deg, v.noise_min_deg, 10.0, "largest noise (degrees)");
+}
+
+std::string SynthTake::file_stem() const {
+  return movement_name + "_" + (take < 10 ? "0" : "") + std::to_string(take);
+}
+
+SynthTake generate_synthetic_take(const SynthOptions& options, int movement, int take) {
+  validate_synth_options(options);
+  if (movement < 0 || movement >= options.movements) throw_usage("movement index out of range");
+  if (take < 1 || take > options.takes) throw_usage("take number out of range");
+  return make_take(options, movement, take, curve_stats(movement));
+}
+
+std::vector<SynthTake> generate_synthetic_takes(const SynthOptions& options) {
+  validate_synth_options(options);
+  std::vector<SynthTake> takes;
+  takes.reserve(static_cast<std::size_t>(options.movements) * static_cast<std::size_t>(options.takes));
+  for (int m = 0; m < options.movements; ++m) {
+    const CurveStats stats = curve_stats(m);
+    for (int t = 1; t <= options.takes; ++t) takes.push_back(make_take(options, m, t, stats));
+  }
+  return takes;
+}
+
+}  // namespace motionsim
