@@ -4,6 +4,9 @@
 #
 #   scripts/sanitize.sh [ctest arguments...]     e.g. scripts/sanitize.sh -R cli
 #
+# SANITIZE_TARGETS="motionsim_cli motionsim_cli_tests" builds only those
+# targets (default: everything); BUILD_JOBS sets the build parallelism.
+#
 # Exit status: ctest's (0 when every test passes under the sanitizers).
 set -euo pipefail
 
@@ -13,7 +16,12 @@ jobs=${BUILD_JOBS:-2}
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIONSIM_SANITIZE=ON \
   -DMOTIONSIM_BUILD_BENCHMARKS=OFF
-cmake --build "$build" -j"$jobs"
+if [[ -n ${SANITIZE_TARGETS:-} ]]; then
+  # shellcheck disable=SC2086
+  cmake --build "$build" -j"$jobs" --target $SANITIZE_TARGETS
+else
+  cmake --build "$build" -j"$jobs"
+fi
 
 # Leak checking stays on; a UB report fails the test (-fno-sanitize-recover is
 # set by MOTIONSIM_SANITIZE, print_stacktrace makes the report useful).

@@ -1,4 +1,3 @@
-#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -9,10 +8,14 @@
 namespace motionsim {
 
 double angular_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  // |a . b| = cos(half the angle between the rotations); rounding can push it
-  // just above 1. std::min(x, 1) keeps a NaN (it returns x unless 1 < x).
-  const double cos_half_angle = std::min(std::abs(a.dot(b)), 1.0);
-  return std::numbers::inv_pi * 2.0 * std::acos(cos_half_angle);
+  // For unit quaternions |a . b| is the w of the relative rotation
+  // r = conj(a) * b, i.e. cos(half the angle), so eq. 1 is
+  // (2/pi) * atan2(|r.vec|, |r.w|). That form is used because acos is
+  // ill-conditioned near 1: rounding |q|^2 to 1 - 1e-16 would give a
+  // "self-distance" of 1e-8, where atan2 gives exactly 0 (r.vec of q vs q
+  // cancels exactly). It also tolerates quaternions that are not exactly unit.
+  const Eigen::Quaterniond relative = a.conjugate() * b;
+  return std::numbers::inv_pi * 2.0 * std::atan2(relative.vec().norm(), std::abs(relative.w()));
 }
 
 double angular_frame_distance(std::span<const Eigen::Quaterniond> a, std::span<const Eigen::Quaterniond> b) {

@@ -105,7 +105,17 @@ class Tokens {
   std::string_view rest_;
 };
 
-enum class NumberStatus { kOk, kNotANumber, kNotFinite };
+// Larger magnitudes are no motion data; refusing them keeps forward
+// kinematics and Euler unwrapping (differences of values) finite.
+constexpr double kMaxMagnitude = 1e12;
+
+// A frame line may be cheap text for a large allocation (joints without
+// channels take no bytes but a full sample each); refuse claims above this
+// many joint samples per byte of frame data, far above real files (about
+// one sample per 30 bytes).
+constexpr std::int64_t kMaxSamplesPerByte = 16;
+
+enum class NumberStatus { kOk, kNotANumber, kNotFinite, kTooLarge };
 
 NumberStatus parse_double(std::string_view token, double& out) {
   // from_chars rejects a leading '+', which some exporters write.
@@ -119,7 +129,8 @@ NumberStatus parse_double(std::string_view token, double& out) {
     const std::string copy(token);
     out = std::strtod(copy.c_str(), nullptr);
   }
-  return std::isfinite(out) ? NumberStatus::kOk : NumberStatus::kNotFinite;
+  if (!std::isfinite(out)) return NumberStatus::kNotFinite;
+  return std::abs(out) <= kMaxMagnitude ? NumberStatus::kOk : NumberStatus::kTooLarge;
 }
 
 class Parser {
@@ -146,14 +157,18 @@ class Parser {
 
   std::string joint_label(int joint) const { return "joint '" + joints_[joint].name + "'"; }
 
-  double number(std::string_view token, const std::string& what) const {
+  double number(std::string_view token, const char* what) const {
     double value = 0.0;
-    switch (parse_double(token, value)) {
-      case NumberStatus::kOk: return value;
-      case NumberStatus::kNotANumber: fail(what + ": " + quoted(token) + " is not a number");
-      case NumberStatus::kNotFinite: fail(what + ": value " + quoted(token) + " is not finite");
-    }
-    fail(what + ": bad number");
+    const NumberStatus status = parse_double(token, value);
+    if (status != NumberStatus::kOk) fail_number(status, token, what);
+    return value;
+  }
+
+  [[noreturn]] void fail_number(NumberStatus status, std::string_view token, const std::string& what) const {
+    const char* reason = status == NumberStatus::kNotFinite ? " is not finite"
+                         : status == NumberStatus::kTooLarge ? " is out of range (magnitude above 1e12)"
+                                                             : " is not a number";
+    fail(what + ": " + quoted(token) + reason);
   }
 
   void parse_hierarchy() {
@@ -178,7 +193,7 @@ class Parser {
     if (pending_ != Pending::kNone) {
       if (token != "{") {
         fail("expected '{' after " +
-             (pending_ == Pending::kEndSite ? std::string("End Site") : joint_label(joints_.size() - 1)) +
+             (pending_ == Pending::kEndSite ? std::string("End Site") : joint_label(static_cast<int>(joints_.size()) - 1)) +
              ", found " + quoted(token));
       }
       open_block();
@@ -223,6 +238,8 @@ class Parser {
       fail("unexpected '{' (a block must follow JOINT or End Site)");
     } else if (token == "ROOT") {
       fail("ROOT inside a joint (expected JOINT)");
+    } else if (token == "MOTION") {
+      fail("MOTION inside " + joint_label(top.joint) + " (missing '}')");
     } else {
       fail("unknown keyword " + quoted(token));
     }
@@ -238,6 +255,10 @@ class Parser {
       brace = true;
     }
     if (name.empty()) fail(std::string(keyword) + " without a name");
+    for (const char c : name) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (byte < 0x20 || byte == 0x7f) fail("joint name " + quoted(name) + " contains a control character");
+    }
     if (static_cast<int>(joints_.size()) >= detail::kBvhMaxJoints) {
       fail("more than " + std::to_string(detail::kBvhMaxJoints) + " joints");
     }
@@ -251,7 +272,8 @@ class Parser {
   }
 
   void open_block() {
-    if (static_cast<int>(stack_.size()) >= detail::kBvhMaxDepth) {
+    // An End Site cannot nest further, so it may sit one level below the limit.
+    if (pending_ == Pending::kJoint && static_cast<int>(stack_.size()) >= detail::kBvhMaxDepth) {
       fail("hierarchy nested deeper than " + std::to_string(detail::kBvhMaxDepth) + " levels");
     }
     Block block;
@@ -362,6 +384,7 @@ class Parser {
     if (!time_text) fail("expected 'Frame Time: <seconds>', found " + quoted(time_line));
     const double frame_time = number(*time_text, "Frame Time");
     if (!(frame_time > 0.0)) fail("Frame Time must be positive, found " + quoted(*time_text));
+    if (frame_time > 1e6) fail("Frame Time " + quoted(*time_text) + " is out of range (above 1e6 seconds)");
     const double fps = 1.0 / frame_time;
     if (!std::isfinite(fps)) fail("Frame Time " + quoted(*time_text) + " is too small");
 
@@ -375,6 +398,13 @@ class Parser {
                           "file announces " + std::to_string(frame_count) + " frames of " +
                               std::to_string(total_channels) + " values but only " + std::to_string(remaining) +
                               " bytes follow, too few to hold them");
+    }
+    const auto joint_count = static_cast<std::int64_t>(joints_.size());
+    if (frame_count * joint_count > kMaxSamplesPerByte * remaining + (std::int64_t{1} << 16)) {
+      throw_invalid_input(path_, frames_line_number,
+                          "file announces " + std::to_string(frame_count) + " frames of " +
+                              std::to_string(joint_count) + " joints, more than " + std::to_string(remaining) +
+                              " bytes of frame data can plausibly describe");
     }
 
     auto skeleton = std::make_shared<const Skeleton>(finish_joints(), path_);
@@ -414,7 +444,10 @@ class Parser {
     Tokens tokens(line);
     std::size_t count = 0;
     while (const auto token = tokens.next()) {
-      if (count < row.size()) row[count] = number(*token, "frame " + std::to_string(frame + 1));
+      if (count < row.size()) {
+        const NumberStatus status = parse_double(*token, row[count]);
+        if (status != NumberStatus::kOk) fail_number(status, *token, "frame " + std::to_string(frame + 1));
+      }
       ++count;
     }
     if (count != row.size()) {

@@ -156,7 +156,13 @@ std::vector<int> depth_first_order(const Skeleton& skeleton, std::vector<std::ve
 
 void check_name(const std::string& name) {
   for (const char c : name) {
-    if (static_cast<unsigned char>(c) < 0x20) refuse("joint name '" + name + "' contains a control character");
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f) {
+      // Shown with '?' for control bytes: the message must stay one line.
+      std::string shown;
+      for (const char d : name) shown += static_cast<unsigned char>(d) < 0x20 || d == 0x7f ? '?' : d;
+      refuse("joint name '" + shown + "' contains a control character");
+    }
   }
   if (name.front() == ' ' || name.back() == ' ' || name.back() == '{') {
     refuse("joint name '" + name + "' cannot be read back from BVH (leading/trailing blank or '{')");
@@ -243,8 +249,10 @@ void write_bvh(const Motion& motion, std::ostream& out) {
       const EulerAngles angles = sources[j].at(f);
       const Eigen::Vector3d& translation = motion.translation(f, j);
       EulerAngles written = angles;
-      for (int axis = 0; axis < 3; ++axis) {
-        if (f == 0) continue;  // the first frame is not unwrapped
+      // Fast path: the reader's unwrapping leaves the values as they are (it
+      // never touches the first frame).
+      const bool unchanged = f == 0 || unwrap_euler(angles, read_back[j]).xyz_deg == angles.xyz_deg;
+      for (int axis = 0; axis < 3 && !unchanged; ++axis) {
         const double wanted = angles.xyz_deg[axis];
         for (const double candidate : {wanted, wanted + 360.0, wanted - 360.0}) {
           EulerAngles probe = read_back[j];
@@ -258,7 +266,7 @@ void write_bvh(const Motion& motion, std::ostream& out) {
       }
       // The reader's value for this frame (wanted itself when no candidate
       // reproduces it: curves that are not unwrapped come back unwrapped).
-      read_back[j] = f == 0 ? written : unwrap_euler(written, read_back[j]);
+      read_back[j] = unchanged ? written : unwrap_euler(written, read_back[j]);
       for (const Channel channel : plans[j].layout) {
         const int axis = detail::channel_axis(channel);
         const double value = detail::is_position(channel) ? translation[axis] : written.xyz_deg[axis];
@@ -276,7 +284,12 @@ void write_bvh(const Motion& motion, std::ostream& out) {
 }
 
 void write_bvh_file(const Motion& motion, const std::string& path) {
-  write_file_atomic(path, [&motion](std::ostream& out) { write_bvh(motion, out); });
+  try {
+    write_file_atomic(path, [&motion](std::ostream& out) { write_bvh(motion, out); });
+  } catch (const Error& error) {
+    if (!error.path().empty()) throw;
+    throw Error(error.code(), error.message(), path);
+  }
 }
 
 }  // namespace motionsim

@@ -77,9 +77,9 @@ FbxDocument parse_binary_fbx(std::span<const std::uint8_t> bytes, const std::str
 // control bytes besides whitespace), balanced braces outside strings.
 void validate_ascii_fbx(std::span<const std::uint8_t> bytes, const std::string& path);
 
-// Reads the whole file (bounded by kMaxFbxFileBytes) and validates it as
-// binary or ASCII FBX. Throws Error(kInvalidInput) naming `path`.
-std::vector<std::uint8_t> read_and_validate_fbx(const std::string& path);
+// Reads the whole file, refusing files over kMaxFbxFileBytes before reading.
+// Throws Error(kInvalidInput) naming `path`.
+std::vector<std::uint8_t> read_fbx_bytes(const std::string& path);
 
 // Decodes a raw (encoding 0) numeric array into doubles; returns false for a
 // zlib-compressed array (the caller inflates those itself).

@@ -2,4 +2,6 @@ list(APPEND MOTIONSIM_SOURCES
   src/io/load.cpp
   src/io/bvh_reader.cpp
   src/io/bvh_writer.cpp
-  src/io/fbx_placeholder.cpp)
+  src/io/fbx_reader.cpp
+  src/io/fbx_model_facts.cpp
+  src/io/fbx_validate.cpp)

@@ -19,8 +19,11 @@
 namespace motionsim {
 
 // Eq. 1 for one joint: (2/pi) * acos(min(1, |a . b|)), in [0, 1] (0: same
-// rotation, 1: half a turn apart). `a` and `b` must be unit quaternions; q and
-// -q are the same rotation and give 0.
+// rotation, 1: half a turn apart), for unit quaternions `a` and `b`; q and -q
+// are the same rotation and give 0. Evaluated in the equivalent, well-
+// conditioned form (2/pi) * atan2(|v|, |w|) of r = conj(a) * b, so a rotation
+// is exactly 0 away from itself and the result does not depend on the
+// quaternions' lengths.
 double angular_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 
 // Per-frame costs for one frame pair (one entry per joint in each span, unit

@@ -63,9 +63,4 @@ struct PairSets {
 // movement q) for p < q and i, j in {0, 1}.
 PairSets build_pair_sets(int movement_count);
 
-// The movement a pair of a set belongs to, for the bootstrap: both clips'
-// movements (equal except for Dissimilar pairs).
-inline int first_movement(const ClipPair& pair) { return pair.a.movement; }
-inline int second_movement(const ClipPair& pair) { return pair.b.movement; }
-
 }  // namespace motionsim

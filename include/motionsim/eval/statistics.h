@@ -35,10 +35,11 @@ double overlap_probability_sorted(std::span<const double> values, std::span<cons
                                   std::span<const int> weights);
 
 // MAP test over the pooled scores of two sets. For each query score q, all
-// OTHER scores are ranked by |s - q|; the query's own extra copies (weight >
-// 1) come first (distance 0), then ties in distance go to the lower position
-// in the ascending sorted pool (so equal distances left of q before right,
-// and equal values in input order). With n = the number of other scores of
+// OTHER scores are ranked by |s - q|, walking outward from q's position in
+// the ascending pool: the query's own extra copies (weight > 1) come first
+// (distance 0); on equal distance a score below q's position comes before
+// one above it, and of equal scores on one side the one nearer q's position
+// in the pool comes first. With n = the number of other scores of
 // q's set, AP(q) = sum_{k=1..n} P_k rel_k / n (eq. 9: the sum stops at rank
 // n, so AP = 1 exactly when q's n nearest neighbours are all from its own
 // set), and MAP = mean AP over all Q scores (eq. 10). A set of a single score
