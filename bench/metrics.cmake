@@ -1,0 +1,1 @@
+motionsim_add_benchmark(motionsim_metrics_bench metrics_bench.cpp)

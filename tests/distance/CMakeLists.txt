@@ -1,0 +1,1 @@
+motionsim_add_test(distance distance_test.cpp)

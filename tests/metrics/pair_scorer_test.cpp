@@ -1,0 +1,175 @@
+#include "motionsim/metrics/pair_scorer.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <numeric>
+#include <optional>
+
+#include "metrics/synthetic_clip.h"
+#include "motionsim/core/error.h"
+
+namespace motionsim {
+namespace {
+
+using Eigen::AngleAxisd;
+using Eigen::Vector3d;
+
+JointPairing paper_pairing(const Motion& a, const Motion& b) {
+  return pair_joints(a.skeleton(), b.skeleton(), JointSelection{"paper"});
+}
+
+MetricScore score(const Motion& a, const Motion& b, const Metric& metric) {
+  PairScorer scorer(a, b, paper_pairing(a, b));
+  return scorer.score(metric);
+}
+
+std::optional<ErrorCode> construction_error(const Motion& a, const Motion& b, JointPairing joints) {
+  try {
+    PairScorer scorer(a, b, std::move(joints));
+  } catch (const Error& e) {
+    return e.code();
+  }
+  return std::nullopt;
+}
+
+TEST(PairScorer, SelfComparisonIsPerfectForAllNineteen) {
+  const Motion clip = testing::walking_clip(60);
+  PairScorer scorer(clip, clip, paper_pairing(clip, clip));
+  EXPECT_EQ(scorer.frame_count(), 60);
+  for (const Metric& metric : Metric::all()) {
+    const MetricScore s = scorer.score(metric);
+    ASSERT_EQ(s.per_joint.size(), 8u) << metric.name();
+    // Identity: a series correlates perfectly with itself; a clip is at
+    // distance 0 from itself (the point cloud fit of identical clouds is
+    // exactly the identity).
+    // Distances are exactly 0. Correlations are 1 to rounding: Spearman's
+    // Pearson-of-ranks can land one ulp below 1 (0.9999999999999999).
+    if (metric.is_distance()) {
+      EXPECT_EQ(s.score, 0.0) << metric.name();
+      for (double value : s.per_joint) EXPECT_EQ(value, 0.0) << metric.name();
+    } else {
+      EXPECT_NEAR(s.score, 1.0, 1e-14) << metric.name();
+      for (double value : s.per_joint) EXPECT_NEAR(value, 1.0, 1e-14) << metric.name();
+    }
+  }
+}
+
+TEST(PairScorer, ScoreIsTheMeanOfThePerJointValues) {
+  // Joints weigh equally: score = total / (joints x terms), per joint =
+  // joint total / terms, so the score is the mean of the per-joint values.
+  const Motion a = testing::walking_clip(50, 0.0);
+  const Motion b = testing::walking_clip(50, 1.3);
+  PairScorer scorer(a, b, paper_pairing(a, b));
+  for (const Metric& metric : Metric::all()) {
+    const MetricScore s = scorer.score(metric);
+    const double mean = std::accumulate(s.per_joint.begin(), s.per_joint.end(), 0.0) / s.per_joint.size();
+    EXPECT_NEAR(s.score, mean, 1e-12) << metric.name();
+    if (metric.is_distance()) {
+      EXPECT_GT(s.score, 0.0) << metric.name();
+    } else {
+      EXPECT_LT(s.score, 1.0) << metric.name();
+    }
+  }
+}
+
+TEST(PairScorer, AngularDistanceOfAQuarterTurnOnOneJoint) {
+  // Left elbow turned a further 90 deg about X at every frame: that joint is
+  // (2/pi) acos(cos 45 deg) = 0.5 away at each frame, the other 7 are 0.
+  const Motion a = testing::walking_clip(20);
+  Motion b = a.clone();
+  const int elbow = *a.skeleton().find("LeftForeArm");
+  const Eigen::Quaterniond quarter(AngleAxisd(std::numbers::pi / 2, Vector3d::UnitX()));
+  for (int f = 0; f < b.frame_count(); ++f) b.rotation(f, elbow) = b.rotation(f, elbow) * quarter;
+  const MetricScore s = score(a, b, Metric::distance(DistanceKind::kAngular));
+  const JointPairing pairing = paper_pairing(a, b);
+  for (int i = 0; i < pairing.size(); ++i) {
+    EXPECT_NEAR(s.per_joint[i], pairing.a[i] == elbow ? 0.5 : 0.0, 1e-12) << pairing.names[i];
+  }
+  EXPECT_NEAR(s.score, 0.5 / 8, 1e-12);
+}
+
+TEST(PairScorer, PositionDistanceOfATwoJointClipWithAKnownOffset) {
+  // Root plus one child. The child's offset differs by (0, 0, 3) between the
+  // clips, so its root-relative position t(H^-1 G) = offset differs by 3 at
+  // every frame whatever the root does.
+  const auto rig = [](double z) {
+    JointDesc root, child;
+    root.name = "root";
+    child.name = "child";
+    child.parent = 0;
+    child.rest_offset = Vector3d(10, 0, z);
+    return std::make_shared<const Skeleton>(std::vector<JointDesc>{root, child}, "two-joint");
+  };
+  Motion a(rig(0.0), 30.0, 5, false), b(rig(3.0), 30.0, 5, false);
+  for (int f = 0; f < 5; ++f) {
+    const Eigen::Quaterniond turn(AngleAxisd(0.3 * f, Vector3d(1, 1, 0).normalized()));
+    for (Motion* m : {&a, &b}) {
+      m->rotation(f, 0) = turn;
+      m->translation(f, 0) = Vector3d(f, 2.0 * f, 0);
+      m->rotation(f, 1) = Eigen::Quaterniond(AngleAxisd(0.2 * f, Vector3d::UnitZ()));
+    }
+  }
+  JointPairing pairing;
+  pairing.names = {"child"};
+  pairing.a = {1};
+  pairing.b = {1};
+  PairScorer scorer(a, b, pairing);
+  const MetricScore position = scorer.score(Metric::distance(DistanceKind::kPosition));
+  EXPECT_NEAR(position.score, 3.0, 1e-12);
+  EXPECT_NEAR(position.per_joint[0], 3.0, 1e-12);
+  // The offset is constant, so the velocities agree: 0.
+  EXPECT_NEAR(scorer.score(Metric::distance(DistanceKind::kVelocity)).score, 0.0, 1e-12);
+  // Same local rotations: angular distance 0.
+  EXPECT_EQ(scorer.score(Metric::distance(DistanceKind::kAngular)).score, 0.0);
+}
+
+TEST(PairScorer, VelocityIgnoresAConstantRootOffset) {
+  // Root translated by a constant: root-relative positions, hence their
+  // frame-to-frame changes, are unchanged.
+  const Motion a = testing::walking_clip(40);
+  const Motion b = testing::moved_clip(a, Eigen::Isometry3d(Eigen::Translation3d(25, 3, -60)));
+  EXPECT_NEAR(score(a, b, Metric::distance(DistanceKind::kVelocity)).score, 0.0, 1e-9);
+  EXPECT_NEAR(score(a, b, Metric::distance(DistanceKind::kPosition)).score, 0.0, 1e-9);
+}
+
+TEST(PairScorer, PointCloudRemovesATurnAboutYAndAGroundShift) {
+  // The whole clip turned 0.9 rad about the vertical and shifted in X/Z (on
+  // the root): the Kovar-Gleicher fit undoes it, and root-relative positions
+  // never saw it.
+  const Motion a = testing::walking_clip(40);
+  const Motion b = testing::moved_clip(
+      a, Eigen::Isometry3d(Eigen::Translation3d(-35, 0, 80) * AngleAxisd(0.9, Vector3d::UnitY())));
+  EXPECT_NEAR(score(a, b, Metric::distance(DistanceKind::kPointCloud)).score, 0.0, 1e-9);
+  EXPECT_NEAR(score(a, b, Metric::distance(DistanceKind::kPosition)).score, 0.0, 1e-9);
+}
+
+TEST(PairScorer, PointCloudKeepsATiltAboutX) {
+  // A turn about X is not a ground-plane move: the point cloud sees it, the
+  // root-relative position metric does not.
+  const Motion a = testing::walking_clip(40);
+  const Motion b = testing::moved_clip(a, Eigen::Isometry3d(AngleAxisd(0.5, Vector3d::UnitX())));
+  EXPECT_GT(score(a, b, Metric::distance(DistanceKind::kPointCloud)).score, 1.0);
+  EXPECT_NEAR(score(a, b, Metric::distance(DistanceKind::kPosition)).score, 0.0, 1e-9);
+}
+
+TEST(PairScorer, RefusesUnequalLengthsAndEmptyPairings) {
+  const Motion a = testing::walking_clip(30);
+  const Motion b = testing::walking_clip(31);
+  EXPECT_EQ(construction_error(a, b, paper_pairing(a, b)), ErrorCode::kIncompatible);
+  EXPECT_EQ(construction_error(a, a, JointPairing{}), ErrorCode::kIncompatible);
+  JointPairing out_of_range = paper_pairing(a, a);
+  out_of_range.b[0] = 99;
+  EXPECT_EQ(construction_error(a, a, out_of_range), ErrorCode::kIncompatible);
+  EXPECT_EQ(construction_error(a, a, paper_pairing(a, a)), std::nullopt);
+}
+
+TEST(PairScorer, VelocityNeedsTwoFrames) {
+  const Motion one = testing::walking_clip(1);
+  PairScorer scorer(one, one, paper_pairing(one, one));
+  EXPECT_EQ(scorer.score(Metric::distance(DistanceKind::kPosition)).score, 0.0);
+  EXPECT_THROW(scorer.score(Metric::distance(DistanceKind::kVelocity)), Error);
+}
+
+}  // namespace
+}  // namespace motionsim
