@@ -1,0 +1,1 @@
+motionsim_add_benchmark(motionsim_warp_bench warp_bench.cpp)

@@ -1,0 +1,40 @@
+#pragma once
+// Cell costs C[i][j] of input frame i against target frame j, laid out so a
+// row of the matrix is one vectorizable loop per joint.
+
+#include <vector>
+
+#include "motionsim/core/motion.h"
+#include "motionsim/skeleton/joint_map.h"
+#include "motionsim/warp/dynamic_time_warp.h"
+
+namespace motionsim::detail {
+
+class DtwCostTable {
+ public:
+  // Copies what the cost needs once: normalized quaternions (kAngular) or
+  // root-relative positions (kPosition) of the selected joints. Throws
+  // Error(kUsage) for an empty pairing or joint indices outside the rigs.
+  DtwCostTable(const Motion& input, const Motion& target, const JointPairing& joints, DtwCost cost);
+
+  int input_frames() const { return m_; }
+  int target_frames() const { return n_; }
+  int joint_count() const { return k_; }
+
+  // out[0 .. hi - lo] = C[row][lo .. hi].
+  void fill_row(int row, int lo, int hi, double* out) const;
+
+ private:
+  DtwCost cost_;
+  int m_ = 0;
+  int n_ = 0;
+  int k_ = 0;
+  int width_ = 0;  // doubles per joint: 4 (quaternion) or 3 (position)
+  // Input: frame-major, width_ * k_ doubles per frame.
+  std::vector<double> input_;
+  // Target: component-major, so consecutive target frames are contiguous:
+  // value c of joint q at frame j is target_[(q * width_ + c) * n_ + j].
+  std::vector<double> target_;
+};
+
+}  // namespace motionsim::detail

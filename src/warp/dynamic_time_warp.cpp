@@ -1,0 +1,67 @@
+#include "motionsim/warp/dynamic_time_warp.h"
+
+#include <limits>
+#include <string>
+
+#include "motionsim/core/error.h"
+#include "warp/dtw_band.h"
+#include "warp/dtw_cost.h"
+#include "warp/dtw_kernel.h"
+
+namespace motionsim {
+
+std::string_view dtw_cost_name(DtwCost cost) {
+  switch (cost) {
+    case DtwCost::kAngular:
+      return "angular";
+    case DtwCost::kPosition:
+      return "position";
+  }
+  return "angular";
+}
+
+std::optional<DtwCost> parse_dtw_cost(std::string_view name) {
+  if (name == "angular") return DtwCost::kAngular;
+  if (name == "position") return DtwCost::kPosition;
+  return std::nullopt;
+}
+
+DtwResult dynamic_time_warp(const Motion& input, const Motion& target, const JointPairing& joints,
+                            const DtwOptions& options) {
+  // The band (and the memory check) first: a refusal must not cost the
+  // time and memory of the cost tables.
+  const detail::DtwBand band =
+      detail::make_dtw_band(input.frame_count(), target.frame_count(), options.band, options.max_cells);
+  const detail::DtwCostTable table(input, target, joints, options.cost);
+  return detail::run_dtw(band, [&table](int row, int lo, int hi, double* out) { table.fill_row(row, lo, hi, out); });
+}
+
+DtwResult dtw_from_cost_matrix(const Eigen::MatrixXd& cost, const DtwOptions& options) {
+  if (cost.rows() < 1 || cost.cols() < 1) throw_usage("DTW cost matrix is empty");
+  if (cost.rows() > std::numeric_limits<int>::max() || cost.cols() > std::numeric_limits<int>::max()) {
+    throw_usage("DTW cost matrix is too large");
+  }
+  if (!cost.allFinite()) throw_usage("DTW cost matrix has a NaN or infinite entry");
+  const detail::DtwBand band = detail::make_dtw_band(static_cast<int>(cost.rows()), static_cast<int>(cost.cols()),
+                                                     options.band, options.max_cells);
+  return detail::run_dtw(band, [&cost](int row, int lo, int hi, double* out) {
+    for (int j = lo; j <= hi; ++j) out[j - lo] = cost(row, j);
+  });
+}
+
+double mean_lockstep_cost(const Motion& a, const Motion& b, const JointPairing& joints, DtwCost cost) {
+  if (a.frame_count() != b.frame_count()) {
+    throw_incompatible("lock-step cost needs clips of equal length, got " + std::to_string(a.frame_count()) +
+                       " and " + std::to_string(b.frame_count()) + " frames");
+  }
+  const detail::DtwCostTable table(a, b, joints, cost);
+  double total = 0.0;
+  double cell = 0.0;
+  for (int f = 0; f < a.frame_count(); ++f) {
+    table.fill_row(f, f, f, &cell);
+    total += cell;
+  }
+  return total / (static_cast<double>(a.frame_count()) * joints.size());
+}
+
+}  // namespace motionsim
