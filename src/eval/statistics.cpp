@@ -175,6 +175,10 @@ double mean_average_precision_sorted(std::span<const double> all_values, std::sp
   if (q_total == 0) return kNaN;
   const long long size = static_cast<long long>(values.size());
 
+  // 1/k for every rank: the walk below multiplies instead of dividing.
+  std::vector<double> inverse(static_cast<std::size_t>(q_total) + 1, 0.0);
+  for (long long k = 1; k <= q_total; ++k) inverse[k] = 1.0 / static_cast<double>(k);
+
   double ap_sum = 0.0;
   for (long long p = 0; p < size; ++p) {
     const int own_set = in_a[p];
@@ -187,8 +191,12 @@ double mean_average_precision_sorted(std::span<const double> all_values, std::sp
     auto take = [&](long long count, bool is_relevant) {
       const long long used = std::min(count, n - rank);
       if (is_relevant) {
-        for (long long t = 1; t <= used; ++t) {
-          precision_sum += static_cast<double>(relevant + t) / static_cast<double>(rank + t);
+        if (relevant == rank) {
+          precision_sum += static_cast<double>(used);  // no miss yet: every P_k is 1
+        } else {
+          for (long long t = 1; t <= used; ++t) {
+            precision_sum += static_cast<double>(relevant + t) * inverse[rank + t];
+          }
         }
         relevant += used;
       }
@@ -196,17 +204,18 @@ double mean_average_precision_sorted(std::span<const double> all_values, std::sp
     };
     take(weights[p] - 1, true);  // the query's own copies, distance 0
     long long left = p - 1, right = p + 1;
-    while (rank < n && (left >= 0 || right < size)) {
-      bool go_left;
-      if (left < 0) {
-        go_left = false;
-      } else if (right >= size) {
-        go_left = true;
-      } else {
-        go_left = (q - values[left]) <= (values[right] - q);  // tie: lower position first
-      }
-      const long long k = go_left ? left-- : right++;
+    while (rank < n && left >= 0 && right < size) {
+      // On equal distance the score below q goes first.
+      const long long k = (q - values[left]) <= (values[right] - q) ? left-- : right++;
       take(weights[k], in_a[k] == own_set);
+    }
+    while (rank < n && left >= 0) {
+      take(weights[left], in_a[left] == own_set);
+      --left;
+    }
+    while (rank < n && right < size) {
+      take(weights[right], in_a[right] == own_set);
+      ++right;
     }
     ap_sum += weights[p] * (precision_sum / static_cast<double>(n));
   }
