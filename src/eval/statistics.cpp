@@ -175,9 +175,17 @@ double mean_average_precision_sorted(std::span<const double> all_values, std::sp
   if (q_total == 0) return kNaN;
   const long long size = static_cast<long long>(values.size());
 
-  // 1/k for every rank: the walk below multiplies instead of dividing.
-  std::vector<double> inverse(static_cast<std::size_t>(q_total) + 1, 0.0);
-  for (long long k = 1; k <= q_total; ++k) inverse[k] = 1.0 / static_cast<double>(k);
+  // Harmonic numbers: a block of T relevant neighbours at ranks r+1..r+T
+  // after s hits contributes sum_t (s + t) / (r + t) = T - (r - s)(H[r+T] - H[r]).
+  std::vector<double> harmonic(static_cast<std::size_t>(q_total) + 1, 0.0);
+  for (long long k = 1; k <= q_total; ++k) harmonic[k] = harmonic[k - 1] + 1.0 / static_cast<double>(k);
+  // Prefix sums of weights, and the runs of consecutive scores of one set.
+  std::vector<long long> prefix(static_cast<std::size_t>(size) + 1, 0);
+  for (long long k = 0; k < size; ++k) prefix[k + 1] = prefix[k] + weights[k];
+  std::vector<long long> run_begin(static_cast<std::size_t>(size)), run_end(static_cast<std::size_t>(size));
+  for (long long k = 0; k < size; ++k) run_begin[k] = (k > 0 && in_a[k - 1] == in_a[k]) ? run_begin[k - 1] : k;
+  for (long long k = size; k-- > 0;) run_end[k] = (k + 1 < size && in_a[k + 1] == in_a[k]) ? run_end[k + 1] : k + 1;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
 
   double ap_sum = 0.0;
   for (long long p = 0; p < size; ++p) {
@@ -187,35 +195,89 @@ double mean_average_precision_sorted(std::span<const double> all_values, std::sp
     const double q = values[p];
     long long rank = 0, relevant = 0;
     double precision_sum = 0.0;
-    // A block of `count` neighbours at consecutive ranks, all relevant or not.
+    // `count` neighbours at consecutive ranks, all relevant or all not.
     auto take = [&](long long count, bool is_relevant) {
       const long long used = std::min(count, n - rank);
+      if (used <= 0) return;
       if (is_relevant) {
-        if (relevant == rank) {
-          precision_sum += static_cast<double>(used);  // no miss yet: every P_k is 1
-        } else {
-          for (long long t = 1; t <= used; ++t) {
-            precision_sum += static_cast<double>(relevant + t) * inverse[rank + t];
-          }
-        }
+        precision_sum += static_cast<double>(used) -
+                         static_cast<double>(rank - relevant) * (harmonic[rank + used] - harmonic[rank]);
         relevant += used;
       }
       rank += used;
     };
     take(weights[p] - 1, true);  // the query's own copies, distance 0
+    // Walk outward in blocks: on one side, the consecutive scores of one set
+    // that are nearer than the other side's next score (the score below q
+    // wins a tie). Galloping search keeps a block step O(log block).
     long long left = p - 1, right = p + 1;
-    while (rank < n && left >= 0 && right < size) {
-      // On equal distance the score below q goes first.
-      const long long k = (q - values[left]) <= (values[right] - q) ? left-- : right++;
-      take(weights[k], in_a[k] == own_set);
-    }
-    while (rank < n && left >= 0) {
-      take(weights[left], in_a[left] == own_set);
-      --left;
-    }
-    while (rank < n && right < size) {
-      take(weights[right], in_a[right] == own_set);
-      ++right;
+    while (rank < n && (left >= 0 || right < size)) {
+      if (left >= 0 && right < size && in_a[left] == in_a[right]) {
+        // Both sides continue with scores of one set: everything before the
+        // first score of the other set (in walk order) is one block, whatever
+        // the order between the sides.
+        const long long lb = run_begin[left], re = run_end[right];
+        const double dl_next = lb > 0 ? q - values[lb - 1] : kInf;
+        const double dr_next = re < size ? values[re] - q : kInf;
+        long long new_left = lb - 1, new_right = re;
+        if (dl_next <= dr_next) {
+          // The left side's next other-set score comes first: right scores
+          // strictly nearer than it precede it.
+          long long good = right - 1, step = 1;
+          while (good + step < re && values[good + step] - q < dl_next) {
+            good += step;
+            step *= 2;
+          }
+          for (step /= 2; step >= 1; step /= 2) {
+            if (good + step < re && values[good + step] - q < dl_next) good += step;
+          }
+          new_right = good + 1;
+        } else {
+          // The right side's comes first: left scores at most as far precede it.
+          long long good = left + 1, step = 1;
+          while (good - step >= lb && q - values[good - step] <= dr_next) {
+            good -= step;
+            step *= 2;
+          }
+          for (step /= 2; step >= 1; step /= 2) {
+            if (good - step >= lb && q - values[good - step] <= dr_next) good -= step;
+          }
+          new_left = good - 1;
+        }
+        take(prefix[left + 1] - prefix[new_left + 1] + prefix[new_right] - prefix[right], in_a[left] == own_set);
+        left = new_left;
+        right = new_right;
+        continue;
+      }
+      const double d_left = left >= 0 ? q - values[left] : kInf;
+      const double d_right = right < size ? values[right] - q : kInf;
+      if (d_left <= d_right) {
+        // Scores l in [run_begin, left] with q - values[l] <= d_right (monotone in l).
+        const long long floor = run_begin[left];
+        long long good = left, step = 1;
+        while (good - step >= floor && q - values[good - step] <= d_right) {
+          good -= step;
+          step *= 2;
+        }
+        for (step /= 2; step >= 1; step /= 2) {
+          if (good - step >= floor && q - values[good - step] <= d_right) good -= step;
+        }
+        take(prefix[left + 1] - prefix[good], in_a[left] == own_set);
+        left = good - 1;
+      } else {
+        // Scores r in [right, run_end) with values[r] - q < d_left.
+        const long long ceiling = run_end[right] - 1;
+        long long good = right, step = 1;
+        while (good + step <= ceiling && values[good + step] - q < d_left) {
+          good += step;
+          step *= 2;
+        }
+        for (step /= 2; step >= 1; step /= 2) {
+          if (good + step <= ceiling && values[good + step] - q < d_left) good += step;
+        }
+        take(prefix[good + 1] - prefix[right], in_a[right] == own_set);
+        right = good + 1;
+      }
     }
     ap_sum += weights[p] * (precision_sum / static_cast<double>(n));
   }

@@ -1,0 +1,56 @@
+#pragma once
+// The paper's tables from an evaluation: Table 1 (overlap and MAP of every
+// metric for alignment and similarity, with mean rows), Tables 2 and 3
+// (per-frame time of each metric), as Markdown and as one JSON document.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motionsim/eval/evaluation.h"
+
+namespace motionsim {
+
+// One row of Table 1: a metric, or the mean of several (per
+// parameterisation, per correlation method).
+struct Table1Row {
+  std::string label;      // "Euler Pearson", "Euler mean", "Kendall mean", "Angular distance"
+  std::string key;        // metric name, or "mean-euler", "mean-kendall"
+  bool is_mean = false;
+  // By Comparison; overlap and MAP with 95% bootstrap intervals. A mean
+  // row's interval is the percentile interval of the replicate means (all
+  // metrics are scored on the same resamples).
+  std::array<StatisticWithCi, 2> overlap;
+  std::array<StatisticWithCi, 2> map;
+};
+
+// Rows in the paper's order: per parameterisation its three correlation
+// metrics then their mean; then one mean per correlation method; then the
+// four distance metrics. Rows whose metrics were not evaluated are left out
+// (a mean row needs at least one of its metrics).
+std::vector<Table1Row> table1_rows(const EvaluationResult& result);
+
+// Markdown: columns alignment overlap, alignment MAP, similarity overlap,
+// similarity MAP, each "value [low, high]"; the best metric row of each
+// column in bold (lowest overlap, highest MAP).
+std::string table1_markdown(const EvaluationResult& result);
+
+// Tables 2 and 3: microseconds per frame measured in this run, with the
+// paper's values beside them. Empty string when timing was not measured.
+std::string timing_tables_markdown(const EvaluationResult& result);
+
+// The whole result as JSON text: pairs, metrics, means, normality, timing
+// (with the run's wall time; the only part that varies between identical
+// runs), warnings, settings.
+std::string evaluation_json(const EvaluationResult& result);
+
+// One CSV row per pair, metric and data set: set,a,b,metric,score,raw_score
+// (score as the tests used it, i.e. normalised for distances).
+std::string scores_csv(const EvaluationResult& result);
+
+// Display names: "Euler", "Displacement vector", ..., "Pearson", "Angular distance".
+std::string metric_label(const Metric& metric);
+std::string parameterisation_label(Parameterisation p);
+std::string method_label(CorrelationMethod method);
+
+}  // namespace motionsim

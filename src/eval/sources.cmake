@@ -1,0 +1,7 @@
+list(APPEND MOTIONSIM_SOURCES
+  src/eval/statistics.cpp
+  src/eval/takes.cpp
+  src/eval/pair_sets.cpp
+  src/eval/bootstrap.cpp
+  src/eval/duplicates.cpp
+  src/eval/evaluation.cpp)

@@ -1,0 +1,3 @@
+list(APPEND MOTIONSIM_SOURCES
+  src/report/table1.cpp
+  src/report/html_report.cpp)

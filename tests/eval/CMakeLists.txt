@@ -1,0 +1,9 @@
+motionsim_add_test(eval
+  statistics_test.cpp
+  pair_sets_test.cpp
+  takes_test.cpp
+  bootstrap_test.cpp
+  evaluate_cli_test.cpp)
+target_link_libraries(motionsim_eval_tests PRIVATE nlohmann_json::nlohmann_json)
+# The end-to-end tests run the CLI.
+add_dependencies(motionsim_eval_tests motionsim_cli)
