@@ -6,7 +6,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO_DIR ?= $(BUILD)/demo
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libassimp-dev libcli11-dev nlohmann-json3-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev
+                  libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev
 
 .PHONY: deps configure build demo test bench paper install clean
 

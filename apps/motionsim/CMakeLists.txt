@@ -9,7 +9,7 @@ add_executable(motionsim_cli
   commands/align.cpp
   commands/synth.cpp
   commands/evaluate.cpp)
-set_target_properties(motionsim_cli PROPERTIES OUTPUT_NAME motionsim)
+set_target_properties(motionsim_cli PROPERTIES OUTPUT_NAME motionsim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(motionsim_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(motionsim_cli PRIVATE motionsim CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb
                                             motionsim_warnings)

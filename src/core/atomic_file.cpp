@@ -55,13 +55,17 @@ void write_file_atomic(const std::string& path, std::string_view content) {
 }
 
 void refuse_overwriting_inputs(const std::string& output, const std::vector<std::string>& inputs) {
+  if (output.empty()) return;
   std::error_code ec;
-  const fs::path out_path = fs::weakly_canonical(fs::absolute(output), ec);
+  const fs::path out_path = fs::weakly_canonical(fs::absolute(output, ec), ec);
+  const bool out_resolved = !ec;
   for (const std::string& input : inputs) {
+    if (input.empty()) continue;
     std::error_code input_ec;
-    const fs::path in_path = fs::weakly_canonical(fs::absolute(input), input_ec);
-    const bool same_name = !ec && !input_ec && out_path == in_path;
-    const bool same_file = fs::exists(output, input_ec) && fs::equivalent(output, input, input_ec);
+    const fs::path in_path = fs::weakly_canonical(fs::absolute(input, input_ec), input_ec);
+    const bool same_name = out_resolved && !input_ec && out_path == in_path;
+    std::error_code exists_ec;
+    const bool same_file = fs::exists(output, exists_ec) && fs::equivalent(output, input, exists_ec) && !exists_ec;
     if (same_name || same_file) {
       throw Error(ErrorCode::kUsage, "refusing to overwrite input file " + input + " with an output");
     }

@@ -176,6 +176,12 @@ EvaluationResult evaluate_takes(const TakeGrouping& grouping, const EvaluationOp
       stage.advance();
     });
   }
+  // Every take must have the selected joints; check here so that the error
+  // names the take's file rather than a pair.
+  for (int t = 0; t < take_count; ++t) {
+    select_joints(takes[t]->skeleton(), options.joints, options.joint_overrides,
+                  result.movements[t / kTakesPerMovement].takes[t % kTakesPerMovement]);
+  }
   result.clip_names.resize(movement_count);
   for (int m = 0; m < movement_count; ++m) {
     std::array<std::string, kTakesPerMovement> names;

@@ -35,10 +35,14 @@ std::vector<std::string> collect_take_files(const std::vector<std::string>& path
     const fs::file_status status = fs::status(path, ec);
     if (ec || !fs::exists(status)) throw_invalid_input(path, 0, "no such file or folder");
     if (fs::is_directory(status)) {
+      const std::size_t before = files.size();
       for (const fs::directory_entry& entry : fs::directory_iterator(path, ec)) {
         if (entry.is_regular_file(ec) && is_motion_file(entry.path())) files.push_back(entry.path());
       }
       if (ec) throw_invalid_input(path, 0, "cannot list folder: " + ec.message());
+      // A folder named on the command line that holds no take is a mistake
+      // worth stopping for (a typo, or a file path that is really a folder).
+      if (files.size() == before) throw_invalid_input(path, 0, "folder holds no .bvh or .fbx takes");
     } else if (fs::is_regular_file(status)) {
       if (!is_motion_file(path)) throw_invalid_input(path, 0, "not a .bvh or .fbx file");
       files.emplace_back(path);

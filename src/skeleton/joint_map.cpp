@@ -222,7 +222,8 @@ JointSubset select_joints(const Skeleton& skeleton, const JointSelection& select
 }
 
 JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
-                         const JointMapOverrides& overrides) {
+                         const JointMapOverrides& overrides, const std::string& source_a,
+                         const std::string& source_b) {
   JointPairing out;
   const std::string spec = lowercase(trim(selection.spec));
   if (spec == "all") {
@@ -237,11 +238,11 @@ JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelect
       out.a.push_back(j);
       out.b.push_back(*other);
     }
-    if (out.a.empty()) throw_incompatible("the two rigs share no joint names");
+    if (out.a.empty()) throw_incompatible(source_a + " and " + source_b + " share no joint names");
     return out;
   }
-  const JointSubset in_a = select_joints(a, selection, overrides, "first clip");
-  const JointSubset in_b = select_joints(b, selection, overrides, "second clip");
+  const JointSubset in_a = select_joints(a, selection, overrides, source_a);
+  const JointSubset in_b = select_joints(b, selection, overrides, source_b);
   out.names = in_a.names;
   out.a = in_a.index;
   out.b = in_b.index;

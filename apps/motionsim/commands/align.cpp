@@ -47,7 +47,8 @@ void run_align(const AlignOptions& options) {
   const Motion input = load_motion(options.input);
   const Motion target = load_motion(options.target);
   const JointPairing joints =
-      pair_joints(input.skeleton(), target.skeleton(), options.joints.selection(), options.joints.overrides());
+      pair_joints(input.skeleton(), target.skeleton(), options.joints.selection(), options.joints.overrides(),
+                  options.input, options.target);
   DtwOptions dtw;
   dtw.cost = *cost;
   dtw.band = options.band;

@@ -64,7 +64,7 @@ void run_bench(const BenchOptions& options) {
   const Motion a = load_motion(options.path_a);
   const Motion b = load_motion(options.path_b);
   const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints.selection(),
-                                          options.joints.overrides());
+                                          options.joints.overrides(), options.path_a, options.path_b);
   std::optional<Motion> resampled;
   if (a.frame_count() != b.frame_count()) resampled = resample_uniform(a, b.frame_count());
   const Motion& a_used = resampled ? *resampled : a;

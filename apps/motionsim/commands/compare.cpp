@@ -152,7 +152,7 @@ void run_compare(const CompareOptions& options) {
   const Motion a = load_motion(options.path_a);
   const Motion b = load_motion(options.path_b);
   const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints.selection(),
-                                          options.joints.overrides());
+                                          options.joints.overrides(), options.path_a, options.path_b);
   const std::optional<Motion> a_warped = bring_to_length(a, b, joints, options, *utw);
   const Motion& a_used = a_warped ? *a_warped : a;
 

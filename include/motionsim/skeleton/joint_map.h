@@ -68,8 +68,10 @@ struct JointPairing {
 
 // Throws Error(kIncompatible) when a requested joint is missing in either rig
 // and Error(kUsage) on an empty selection.
+// `source_a` and `source_b` name the clips in error messages (their paths).
 JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
-                         const JointMapOverrides& overrides = {});
+                         const JointMapOverrides& overrides = {}, const std::string& source_a = "first clip",
+                         const std::string& source_b = "second clip");
 
 // The same selection on one rig (for export and single-clip work).
 struct JointSubset {
