@@ -16,7 +16,7 @@ namespace {
 // These two loops are the whole cost of DTW; they are built for AVX2 as well
 // as the baseline and picked at load time. Both versions do the same IEEE
 // operations (no FMA contraction in ISO C++ mode), so results are identical.
-__attribute__((target_clones("avx2", "default"))) void add_angular_row(
+__attribute__((target_clones("avx512f", "avx2", "default"))) void add_angular_row(
     const double* __restrict a, const double* __restrict b0, const double* __restrict b1,
     const double* __restrict b2, const double* __restrict b3, int count, double* __restrict out) {
   const double a0 = a[0];
@@ -33,7 +33,7 @@ __attribute__((target_clones("avx2", "default"))) void add_angular_row(
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) void add_position_row(
+__attribute__((target_clones("avx512f", "avx2", "default"))) void add_position_row(
     const double* __restrict a, const double* __restrict bx, const double* __restrict by,
     const double* __restrict bz, int count, double* __restrict out) {
   const double ax = a[0];

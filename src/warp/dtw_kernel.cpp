@@ -47,24 +47,33 @@ DtwResult run_dtw(const DtwBand& band, const DtwRowCost& row_cost) {
     // `cur` still holds row i-2: clear it where that row was stored.
     if (i >= 2) std::fill(cur.begin() + band.lo[i - 2] + 1, cur.begin() + band.hi[i - 2] + 2, kInf);
     double left = kInf;  // T[i][lo-1]: outside the band or the matrix
+    // Branch-free minimum with the documented tie order (diagonal, then up,
+    // then left): the comparisons are data-dependent and mispredict often
+    // as branches. Strict `<` keeps the earlier candidate on ties.
     for (int j = lo; j <= hi; ++j) {
-      double best = prev[j];      // T[i-1][j-1]
-      std::uint8_t choice = kDiagonal;
-      if (prev[j + 1] < best) {  // T[i-1][j]
-        best = prev[j + 1];
-        choice = kUp;
-      }
-      if (left < best) {  // T[i][j-1]
-        best = left;
-        choice = kLeft;
-      }
-      if (i == 0 && j == 0) {
-        best = 0.0;
-        choice = kStart;
-      }
+      const double diagonal = prev[j];  // T[i-1][j-1]
+      const double up = prev[j + 1];    // T[i-1][j]
+      const bool up_wins = up < diagonal;
+      double best = up_wins ? up : diagonal;
+      std::uint8_t choice = up_wins ? kUp : kDiagonal;
+      const bool left_wins = left < best;
+      best = left_wins ? left : best;
+      choice = left_wins ? kLeft : choice;
       left = cost[j - lo] + best;
       cur[j + 1] = left;
       row_step[j - lo] = choice;
+    }
+    if (i == 0) {
+      // T[0][0] = C[0][0]: the start has no predecessor.
+      cur[1] = cost[0];
+      row_step[0] = kStart;
+      // Recompute the rest of row 0 from the corrected start.
+      left = cur[1];
+      for (int j = 1; j <= hi; ++j) {
+        left += cost[j];
+        cur[j + 1] = left;
+        row_step[j] = kLeft;
+      }
     }
     std::swap(prev, cur);
   }
