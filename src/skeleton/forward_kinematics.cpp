@@ -41,47 +41,52 @@ void compute_global_positions(const Motion& motion, int frame, std::span<Eigen::
   for (int j = 0; j < motion.joint_count(); ++j) out_positions[j] = global[j].translation();
 }
 
+namespace {
+
+// Walks every frame, solving only the joints in `needed`, and hands the
+// frame's global transforms to `emit(frame, global)`.
+template <typename Emit>
+void walk_frames(const Motion& motion, const std::vector<char>& needed, Emit&& emit) {
+  const Skeleton& skeleton = motion.skeleton();
+  std::vector<Eigen::Isometry3d> global(static_cast<std::size_t>(skeleton.joint_count()));
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    for (int j = 0; j < skeleton.joint_count(); ++j) {
+      if (!needed[j]) continue;
+      const int parent = skeleton.parent(j);
+      const Eigen::Isometry3d local = local_transform(motion, f, j);
+      global[j] = parent < 0 ? local : global[parent] * local;
+    }
+    emit(f, global);
+  }
+}
+
+}  // namespace
+
 void compute_root_relative_positions(const Motion& motion, int root, std::span<const int> joints,
                                      std::span<Eigen::Vector3d> out_positions) {
-  const Skeleton& skeleton = motion.skeleton();
   const std::size_t k = joints.size();
   assert(out_positions.size() == k * static_cast<std::size_t>(motion.frame_count()));
   std::vector<int> targets(joints.begin(), joints.end());
   targets.push_back(root);
-  const std::vector<char> needed = needed_joints(skeleton, targets);
-  std::vector<Eigen::Isometry3d> global(static_cast<std::size_t>(skeleton.joint_count()));
-  for (int f = 0; f < motion.frame_count(); ++f) {
-    for (int j = 0; j < skeleton.joint_count(); ++j) {
-      if (!needed[j]) continue;
-      const int parent = skeleton.parent(j);
-      const Eigen::Isometry3d local = local_transform(motion, f, j);
-      global[j] = parent < 0 ? local : global[parent] * local;
-    }
-    const Eigen::Isometry3d root_inverse = global[root].inverse();
-    for (std::size_t i = 0; i < k; ++i) {
-      out_positions[static_cast<std::size_t>(f) * k + i] = root_inverse * global[joints[i]].translation();
-    }
-  }
+  walk_frames(motion, needed_joints(motion.skeleton(), targets),
+              [&](int f, const std::vector<Eigen::Isometry3d>& global) {
+                const Eigen::Isometry3d root_inverse = global[root].inverse();
+                for (std::size_t i = 0; i < k; ++i) {
+                  out_positions[static_cast<std::size_t>(f) * k + i] = root_inverse * global[joints[i]].translation();
+                }
+              });
 }
 
 void compute_global_joint_positions(const Motion& motion, std::span<const int> joints,
                                     std::span<Eigen::Vector3d> out_positions) {
-  const Skeleton& skeleton = motion.skeleton();
   const std::size_t k = joints.size();
   assert(out_positions.size() == k * static_cast<std::size_t>(motion.frame_count()));
-  const std::vector<char> needed = needed_joints(skeleton, joints);
-  std::vector<Eigen::Isometry3d> global(static_cast<std::size_t>(skeleton.joint_count()));
-  for (int f = 0; f < motion.frame_count(); ++f) {
-    for (int j = 0; j < skeleton.joint_count(); ++j) {
-      if (!needed[j]) continue;
-      const int parent = skeleton.parent(j);
-      const Eigen::Isometry3d local = local_transform(motion, f, j);
-      global[j] = parent < 0 ? local : global[parent] * local;
-    }
-    for (std::size_t i = 0; i < k; ++i) {
-      out_positions[static_cast<std::size_t>(f) * k + i] = global[joints[i]].translation();
-    }
-  }
+  walk_frames(motion, needed_joints(motion.skeleton(), joints),
+              [&](int f, const std::vector<Eigen::Isometry3d>& global) {
+                for (std::size_t i = 0; i < k; ++i) {
+                  out_positions[static_cast<std::size_t>(f) * k + i] = global[joints[i]].translation();
+                }
+              });
 }
 
 }  // namespace motionsim
