@@ -9,6 +9,7 @@
 #include "motionsim/core/atomic_file.h"
 #include "motionsim/core/error.h"
 #include "motionsim/report/table1.h"
+#include "report/number_format.h"
 
 namespace motionsim {
 
@@ -30,12 +31,7 @@ std::string escape(const std::string& text) {
   return out;
 }
 
-std::string fixed(double value, int digits = 3) {
-  if (!std::isfinite(value)) return "n/a";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
+std::string fixed(double value, int digits = 3) { return detail::format_fixed(value, digits); }
 
 // A short tick label for any magnitude.
 std::string tick(double value) {

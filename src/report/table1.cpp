@@ -1,4 +1,5 @@
 #include "motionsim/report/table1.h"
+#include "report/number_format.h"
 
 #include <cmath>
 #include <cstdio>
@@ -63,12 +64,7 @@ const MetricResult* find(const EvaluationResult& result, const Metric& metric) {
   return nullptr;
 }
 
-std::string fixed(double value, int digits = 3) {
-  if (!std::isfinite(value)) return "n/a";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
+std::string fixed(double value, int digits = 3) { return detail::format_fixed(value, digits); }
 
 std::string cell(const StatisticWithCi& s, bool best) {
   std::string text = best ? "**" + fixed(s.value) + "**" : fixed(s.value);
