@@ -4,11 +4,15 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <vector>
 
+#include "correlation/inversions.h"
+#include "correlation/sort_order.h"
 #include "motionsim/correlation/correlation.h"
 #include "motionsim/rotation/parameterisation.h"
 
@@ -54,6 +58,46 @@ void bench_kendall_random(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(kendall_tau_b(a, b, workspace));
 }
 BENCHMARK(bench_kendall_random);
+
+// The two steps behind the rank correlations, each with the alternative it
+// replaced: sorting one smooth series (quantised 16-bit keys vs the 64-bit
+// radix sort) and counting the inversions of a random permutation (bitset vs
+// merge sort).
+void bench_sort(benchmark::State& state, bool quantised) {
+  const std::vector<double> x = smooth_series(kSamples, 1);
+  const detail::ValueRange range = detail::value_range(x);
+  std::vector<int> order(kSamples);
+  std::vector<int> scratch(kSamples);
+  for (auto _ : state) {
+    if (quantised) {
+      detail::quantised_sort_order(x, range, order, scratch);
+    } else {
+      detail::radix_sort_order(x, order, scratch);
+    }
+    benchmark::DoNotOptimize(order.data());
+  }
+}
+BENCHMARK_CAPTURE(bench_sort, quantised, true);
+BENCHMARK_CAPTURE(bench_sort, radix, false);
+
+void bench_inversions(benchmark::State& state, bool bitset) {
+  std::vector<int> permutation(kSamples);
+  std::iota(permutation.begin(), permutation.end(), 0);
+  std::mt19937 rng(6);
+  std::shuffle(permutation.begin(), permutation.end(), rng);
+  std::vector<double> values(kSamples);
+  std::vector<double> scratch(kSamples);
+  for (auto _ : state) {
+    if (bitset) {
+      benchmark::DoNotOptimize(detail::count_permutation_inversions(permutation));
+    } else {
+      std::copy(permutation.begin(), permutation.end(), values.begin());
+      benchmark::DoNotOptimize(detail::merge_sort_count_inversions(values, scratch));
+    }
+  }
+}
+BENCHMARK_CAPTURE(bench_inversions, bitset, true);
+BENCHMARK_CAPTURE(bench_inversions, merge_sort, false);
 
 Motion random_walk_motion(unsigned seed) {
   std::vector<JointDesc> joints(kJoints);

@@ -1,14 +1,14 @@
 #include "motionsim/correlation/correlation.h"
 
 #include <algorithm>
-#include <array>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numeric>
+#include <optional>
 #include <string>
 
+#include "correlation/inversions.h"
+#include "correlation/sort_order.h"
 #include "motionsim/core/error.h"
 
 namespace motionsim {
@@ -38,200 +38,146 @@ std::span<T> take(std::vector<T>& storage, std::size_t n) {
 // n (n - 1) / 2 for a run of n equal values: the number of tied pairs.
 std::int64_t tied_pairs(std::int64_t run) { return run * (run - 1) / 2; }
 
-// Order-preserving map of a (non-NaN) double to an unsigned key: flip the
-// sign bit of positives, all bits of negatives. -0.0 sorts just before +0.0,
-// so runs of values equal under == stay contiguous.
-std::uint64_t sort_key(double value) {
-  const auto bits = std::bit_cast<std::uint64_t>(value);
-  const std::uint64_t mask = (bits >> 63) != 0 ? ~std::uint64_t{0} : std::uint64_t{1} << 63;
-  return bits ^ mask;
+// Spearman from the two sorted orders. Ranks are kept doubled and centred,
+// 2 * rank - (n + 1), which are integers, so the sums are exact (up to 2^53,
+// about 200,000 samples) and need no mean pass. A run of ties at sorted
+// positions [start, end) has the average rank (start + 1 + end) / 2.
+double spearman_of(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_a,
+                   const detail::ValueRange& range_b, CorrelationWorkspace& workspace) {
+  const std::size_t n = a.size();
+  const std::span<int> order = take(workspace.order, n);
+  const std::span<int> scratch = take(workspace.scratch, n);
+  const std::span<double> centred_a = take(workspace.buffer_a, n);
+  const double centre = static_cast<double>(n + 1);
+
+  double s_aa = 0.0;
+  if (!detail::sort_order(a, range_a, order, scratch)) {
+    // No ties: the sample at sorted position k has rank k + 1.
+    for (std::size_t k = 0; k < n; ++k) {
+      const double c = static_cast<double>(2 * k + 2) - centre;
+      s_aa += c * c;
+      centred_a[order[k]] = c;
+    }
+  } else {
+    for (std::size_t start = 0; start < n;) {
+      std::size_t end = start + 1;
+      while (end < n && a[order[end]] == a[order[start]]) ++end;
+      const double c = static_cast<double>(start + 1 + end) - centre;
+      s_aa += static_cast<double>(end - start) * c * c;
+      for (std::size_t k = start; k < end; ++k) centred_a[order[k]] = c;
+      start = end;
+    }
+  }
+
+  // b's ranks are used as they are found: no second rank array, no Pearson pass.
+  double s_bb = 0.0;
+  double s_ab = 0.0;
+  if (!detail::sort_order(b, range_b, order, scratch)) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const double c = static_cast<double>(2 * k + 2) - centre;
+      s_bb += c * c;
+      s_ab += c * centred_a[order[k]];
+    }
+  } else {
+    for (std::size_t start = 0; start < n;) {
+      std::size_t end = start + 1;
+      double sum_a = centred_a[order[start]];
+      while (end < n && b[order[end]] == b[order[start]]) sum_a += centred_a[order[end++]];
+      const double c = static_cast<double>(start + 1 + end) - centre;
+      s_bb += static_cast<double>(end - start) * c * c;
+      s_ab += c * sum_a;
+      start = end;
+    }
+  }
+  if (!(s_aa > 0.0) || !(s_bb > 0.0)) return kNaN;  // a series with no two different values
+  return std::clamp(s_ab / (std::sqrt(s_aa) * std::sqrt(s_bb)), -1.0, 1.0);
 }
 
-// Fills out_order with 0..n-1 sorted (stably) by `values`: an LSD radix sort
-// on the 8 bytes of sort_key(), skipping bytes every key shares. It has no
-// data-dependent branches, which matters: a comparison sort of a 1,000-sample
-// series is dominated by branch mispredictions (measured about 3x slower).
-// Keys are recomputed from `values` (in cache) rather than stored, so only
-// the two index arrays of the workspace are needed.
-void sort_indices(std::span<const double> values, std::span<int> out_order, std::span<int> scratch) {
-  const std::size_t n = values.size();
-  constexpr int kBytes = 8;
-  constexpr int kBuckets = 256;
-  std::array<std::array<std::uint32_t, kBuckets>, kBytes> histograms{};
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint64_t key = sort_key(values[i]);
-    for (int byte = 0; byte < kBytes; ++byte) ++histograms[byte][(key >> (8 * byte)) & 0xff];
-    out_order[i] = static_cast<int>(i);
-  }
-  int* src = out_order.data();
-  int* dst = scratch.data();
-  for (int byte = 0; byte < kBytes; ++byte) {
-    std::array<std::uint32_t, kBuckets>& offsets = histograms[byte];
-    const int shift = 8 * byte;
-    if (offsets[(sort_key(values[0]) >> shift) & 0xff] == n) continue;  // all keys share this byte
-    std::uint32_t sum = 0;
-    for (std::uint32_t& count : offsets) {
-      const std::uint32_t start = sum;
-      sum += count;
-      count = start;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const int index = src[i];
-      dst[offsets[(sort_key(values[index]) >> shift) & 0xff]++] = index;
-    }
-    std::swap(src, dst);
-  }
-  if (src != out_order.data()) std::copy(src, src + n, out_order.data());
-}
+// Knight (1966). Notation: n0 all pairs, n1 pairs tied in a, n2 pairs tied
+// in b, n3 pairs tied in both; swaps = discordant pairs left after sorting
+// by (a, b). concordant - discordant = n0 - n1 - n2 + n3 - 2 * swaps.
+double kendall_of(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_a,
+                  const detail::ValueRange& range_b, CorrelationWorkspace& workspace) {
+  const std::size_t n = a.size();
+  const std::span<int> orders = take(workspace.order, 2 * n);
+  const std::span<int> order_a = orders.first(n);
+  const std::span<int> scratch = take(workspace.scratch, n);
+  const bool ties_a = detail::sort_order(a, range_a, order_a, scratch);
 
-// Average ranks (1-based); a run of ties gets the mean of the ranks it spans.
-void average_ranks(std::span<const double> values, std::span<int> order, std::span<int> scratch,
-                   std::span<double> out_ranks) {
-  sort_indices(values, order, scratch);
-  const std::size_t n = values.size();
-  std::size_t start = 0;
-  while (start < n) {
+  // Sort by b within each run of equal a (runs are rare in captured motion).
+  std::int64_t n1 = 0;
+  std::int64_t n3 = 0;
+  for (std::size_t start = 0; ties_a && start < n;) {
     std::size_t end = start + 1;
-    while (end < n && values[order[end]] == values[order[start]]) ++end;
-    // Ranks start + 1 ... end, whose mean is (start + 1 + end) / 2.
-    const double rank = 0.5 * static_cast<double>(start + 1 + end);
-    for (std::size_t k = start; k < end; ++k) out_ranks[order[k]] = rank;
+    while (end < n && a[order_a[end]] == a[order_a[start]]) ++end;
+    if (end - start > 1) {
+      std::sort(order_a.begin() + static_cast<std::ptrdiff_t>(start),
+                order_a.begin() + static_cast<std::ptrdiff_t>(end), [b](int i, int j) { return b[i] < b[j]; });
+      n1 += tied_pairs(static_cast<std::int64_t>(end - start));
+      // Within an a-tie the b values are sorted, so joint ties are runs too.
+      for (std::size_t joint = start; joint < end;) {
+        std::size_t joint_end = joint + 1;
+        while (joint_end < end && b[order_a[joint_end]] == b[order_a[joint]]) ++joint_end;
+        n3 += tied_pairs(static_cast<std::int64_t>(joint_end - joint));
+        joint = joint_end;
+      }
+    }
     start = end;
   }
-}
 
-// Merges the sorted runs src[lo, mid) and src[mid, hi) into dst[lo, hi)
-// (stable: on ties the left element comes first) and returns the inversions
-// between them: each right element placed at `out` from index `j` has
-// exactly j - out left elements after it, all greater than it.
-//
-// Branch-free, and from both ends at once: the front produces the
-// (hi - lo) / 2 smallest elements, the back the rest, as two independent
-// dependency chains. On unrelated series the comparison outcome is a coin
-// flip, so a branching merge spends most of its time in mispredictions.
-std::int64_t merge_count_swaps(const double* src, double* dst, std::ptrdiff_t lo, std::ptrdiff_t mid,
-                               std::ptrdiff_t hi) {
-  if (mid >= hi || !(src[mid] < src[mid - 1])) {
-    // Already in order (common for correlated series): nothing crosses.
-    std::copy(src + lo, src + hi, dst + lo);
-    return 0;
-  }
+  // b in (a, b) order: its inversions are the discordant pairs.
+  const std::span<double> b_in_a_order = take(workspace.buffer_b, n);
+  for (std::size_t i = 0; i < n; ++i) b_in_a_order[i] = b[order_a[i]];
   std::int64_t swaps = 0;
-  std::ptrdiff_t i = lo;  // front cursors
-  std::ptrdiff_t j = mid;
-  std::ptrdiff_t out = lo;
-  std::ptrdiff_t ib = mid - 1;  // back cursors
-  std::ptrdiff_t jb = hi - 1;
-  std::ptrdiff_t outb = hi - 1;
-  if (hi - mid == mid - lo) {
-    // Equal runs of length L: each end takes exactly L steps, so before any
-    // step fewer than L elements of either run have been taken and no cursor
-    // can leave its run: no bounds checks. Selections are arithmetic so that
-    // the compiler emits no branches.
-    for (std::ptrdiff_t step = mid - lo; step > 0; --step) {
-      const double left = src[i];
-      const double right = src[j];
-      const std::ptrdiff_t take_right = right < left;
-      dst[out] = std::min(left, right);
-      swaps += (j - out) & -take_right;
-      j += take_right;
-      i += 1 - take_right;
-      ++out;
-      const double left_b = src[ib];
-      const double right_b = src[jb];
-      const std::ptrdiff_t take_left_b = left_b > right_b;  // ties: the right one goes last
-      dst[outb] = std::max(left_b, right_b);
-      swaps += (jb - outb) & (take_left_b - 1);
-      ib -= take_left_b;
-      jb -= 1 - take_left_b;
-      --outb;
+  std::int64_t n2 = 0;
+  if (n <= detail::kMaxBitsetInversionLength) {
+    // Replace the values by their ranks, equal values ranked by position so
+    // that ties are no inversions, and count the inversions of that
+    // permutation. b_in_a_order holds b's values, so it has b's range.
+    const std::span<int> order_b = orders.last(n);
+    const bool ties_b = detail::sort_order(b_in_a_order, range_b, order_b, scratch);
+    const std::span<int> rank = scratch;
+    if (!ties_b) {
+      for (std::size_t k = 0; k < n; ++k) rank[order_b[k]] = static_cast<int>(k);
     }
-    return swaps;
-  }
-  // The general case (the shorter last run of a level), with bounds checks.
-  const std::ptrdiff_t half = (hi - lo) / 2;
-  for (std::ptrdiff_t step = 0; step < half; ++step) {
-    {
-      const bool left_ok = i < mid;
-      const bool right_ok = j < hi;
-      const double left = src[left_ok ? i : lo];
-      const double right = src[right_ok ? j : lo];
-      const bool take_right = right_ok && (!left_ok || right < left);
-      dst[out] = take_right ? right : left;
-      swaps += take_right ? j - out : 0;
-      j += take_right ? 1 : 0;
-      i += take_right ? 0 : 1;
-      ++out;
-    }
-    {
-      const bool left_ok = ib >= lo;
-      const bool right_ok = jb >= mid;
-      const double left = src[left_ok ? ib : lo];
-      const double right = src[right_ok ? jb : lo];
-      // From the back, ties take the right element (it goes last).
-      const bool take_left = left_ok && (!right_ok || left > right);
-      dst[outb] = take_left ? left : right;
-      swaps += take_left ? 0 : jb - outb;
-      ib -= take_left ? 1 : 0;
-      jb -= take_left ? 0 : 1;
-      --outb;
-    }
-  }
-  if (out == outb) {
-    // Odd length: the one element left is the larger of the two front candidates.
-    const bool left_ok = i < mid && i <= ib;
-    const bool right_ok = j < hi && j <= jb;
-    const bool take_right = right_ok && (!left_ok || src[j] < src[i]);
-    dst[out] = take_right ? src[j] : src[i];
-    swaps += take_right ? j - out : 0;
-  }
-  return swaps;
-}
-
-// Sorts `values` ascending with a stable bottom-up merge sort and returns the
-// number of inversions (pairs i < j with values[i] > values[j]; equal values
-// are not inversions). `scratch` must have the same size.
-std::int64_t merge_sort_count_swaps(std::span<double> values, std::span<double> scratch) {
-  const auto n = static_cast<std::ptrdiff_t>(values.size());
-  std::int64_t swaps = 0;
-  // Runs of up to kRun elements by insertion sort: each shift is one inversion.
-  constexpr std::ptrdiff_t kRun = 8;
-  for (std::ptrdiff_t lo = 0; lo < n; lo += kRun) {
-    const std::ptrdiff_t hi = std::min(n, lo + kRun);
-    for (std::ptrdiff_t i = lo + 1; i < hi; ++i) {
-      const double v = values[i];
-      std::ptrdiff_t k = i;
-      while (k > lo && values[k - 1] > v) {
-        values[k] = values[k - 1];
-        --k;
+    for (std::size_t start = 0; ties_b && start < n;) {
+      std::size_t end = start + 1;
+      rank[order_b[start]] = static_cast<int>(start);
+      while (end < n && b_in_a_order[order_b[end]] == b_in_a_order[order_b[start]]) {
+        rank[order_b[end]] = static_cast<int>(end);
+        ++end;
       }
-      swaps += i - k;
-      values[k] = v;
+      n2 += tied_pairs(static_cast<std::int64_t>(end - start));
+      start = end;
+    }
+    swaps = detail::count_permutation_inversions(rank);
+  } else {
+    swaps = detail::merge_sort_count_inversions(b_in_a_order, take(workspace.buffer_a, n));
+    for (std::size_t start = 0; start < n;) {
+      std::size_t end = start + 1;
+      while (end < n && b_in_a_order[end] == b_in_a_order[start]) ++end;
+      n2 += tied_pairs(static_cast<std::int64_t>(end - start));
+      start = end;
     }
   }
-  double* src = values.data();
-  double* dst = scratch.data();
-  for (std::ptrdiff_t width = kRun; width < n; width *= 2) {
-    for (std::ptrdiff_t lo = 0; lo < n; lo += 2 * width) {
-      swaps += merge_count_swaps(src, dst, lo, std::min(n, lo + width), std::min(n, lo + 2 * width));
-    }
-    std::swap(src, dst);
-  }
-  if (src != values.data()) std::copy(src, src + n, values.data());
-  return swaps;
+
+  const std::int64_t n0 = tied_pairs(static_cast<std::int64_t>(n));
+  if (n0 == n1 || n0 == n2) return kNaN;  // a series with no two different values
+  const std::int64_t numerator = n0 - n1 - n2 + n3 - 2 * swaps;
+  const double denominator =
+      std::sqrt(static_cast<double>(n0 - n1)) * std::sqrt(static_cast<double>(n0 - n2));
+  return std::clamp(static_cast<double>(numerator) / denominator, -1.0, 1.0);
 }
 
-// max - min; NaN when the series holds a NaN or is empty.
-double series_range(std::span<const double> values) {
-  if (values.empty()) return kNaN;
-  double lo = values[0];
-  double hi = values[0];
-  for (double v : values) {
-    if (std::isnan(v)) return kNaN;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  return hi - lo;
+// The ranges of a pair of equal-length series of at least two samples, or
+// nothing when either holds a NaN (which has no rank).
+struct PairRanges {
+  detail::ValueRange a, b;
+};
+std::optional<PairRanges> ranges_of(std::span<const double> a, std::span<const double> b) {
+  PairRanges out{detail::value_range(a), detail::value_range(b)};
+  if (out.a.has_nan || out.b.has_nan) return std::nullopt;
+  return out;
 }
 
 }  // namespace
@@ -278,73 +224,16 @@ double pearson(std::span<const double> a, std::span<const double> b) {
 
 double spearman(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace) {
   check_same_length(a, b);
-  const std::size_t n = a.size();
-  // NaN has no rank (and would break the sort's ordering).
-  if (n < 2 || has_nan(a) || has_nan(b)) return kNaN;
-  const std::span<int> order = take(workspace.order, n);
-  const std::span<int> scratch = take(workspace.scratch, n);
-  const std::span<double> ranks_a = take(workspace.buffer_a, n);
-  const std::span<double> ranks_b = take(workspace.buffer_b, n);
-  average_ranks(a, order, scratch, ranks_a);
-  average_ranks(b, order, scratch, ranks_b);
-  return pearson(ranks_a, ranks_b);
+  if (a.size() < 2) return kNaN;
+  const std::optional<PairRanges> ranges = ranges_of(a, b);
+  return ranges ? spearman_of(a, b, ranges->a, ranges->b, workspace) : kNaN;
 }
 
 double kendall_tau_b(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace) {
   check_same_length(a, b);
-  const std::size_t n = a.size();
-  if (n < 2 || has_nan(a) || has_nan(b)) return kNaN;
-  // Knight (1966). Notation: n0 all pairs, n1 pairs tied in a, n2 pairs tied
-  // in b, n3 pairs tied in both; swaps = discordant pairs left after sorting
-  // by (a, b). concordant - discordant = n0 - n1 - n2 + n3 - 2 * swaps.
-  // Sort by a, then by b within each run of equal a (runs are rare in
-  // captured motion, so almost all of the work is the radix sort).
-  const std::span<int> order = take(workspace.order, n);
-  sort_indices(a, order, take(workspace.scratch, n));
-
-  std::int64_t n1 = 0;
-  std::int64_t n3 = 0;
-  std::size_t start = 0;
-  while (start < n) {
-    std::size_t end = start + 1;
-    while (end < n && a[order[end]] == a[order[start]]) ++end;
-    if (end - start > 1) {
-      std::sort(order.begin() + static_cast<std::ptrdiff_t>(start), order.begin() + static_cast<std::ptrdiff_t>(end),
-                [b](int i, int j) { return b[i] < b[j]; });
-    }
-    n1 += tied_pairs(static_cast<std::int64_t>(end - start));
-    // Within an a-tie the b values are sorted, so joint ties are runs too.
-    std::size_t joint = start;
-    while (joint < end) {
-      std::size_t joint_end = joint + 1;
-      while (joint_end < end && b[order[joint_end]] == b[order[joint]]) ++joint_end;
-      n3 += tied_pairs(static_cast<std::int64_t>(joint_end - joint));
-      joint = joint_end;
-    }
-    start = end;
-  }
-
-  // b in (a, b) order, merge-sorted on the values; each swap is a discordant pair.
-  const std::span<double> b_sorted = take(workspace.buffer_b, n);
-  const std::span<double> scratch = take(workspace.buffer_a, n);
-  for (std::size_t i = 0; i < n; ++i) b_sorted[i] = b[order[i]];
-  const std::int64_t swaps = merge_sort_count_swaps(b_sorted, scratch);
-
-  std::int64_t n2 = 0;
-  start = 0;
-  while (start < n) {
-    std::size_t end = start + 1;
-    while (end < n && b_sorted[end] == b_sorted[start]) ++end;
-    n2 += tied_pairs(static_cast<std::int64_t>(end - start));
-    start = end;
-  }
-
-  const std::int64_t n0 = tied_pairs(static_cast<std::int64_t>(n));
-  if (n0 == n1 || n0 == n2) return kNaN;  // a series with no two different values
-  const std::int64_t numerator = n0 - n1 - n2 + n3 - 2 * swaps;
-  const double denominator =
-      std::sqrt(static_cast<double>(n0 - n1)) * std::sqrt(static_cast<double>(n0 - n2));
-  return std::clamp(static_cast<double>(numerator) / denominator, -1.0, 1.0);
+  if (a.size() < 2) return kNaN;
+  const std::optional<PairRanges> ranges = ranges_of(a, b);
+  return ranges ? kendall_of(a, b, ranges->a, ranges->b, workspace) : kNaN;
 }
 
 double kendall_tau_b_naive(std::span<const double> a, std::span<const double> b) {
@@ -383,10 +272,14 @@ double series_score(CorrelationMethod method, std::span<const double> a, std::sp
                     CorrelationWorkspace& workspace) {
   check_same_length(a, b);
   if (a.empty()) throw_usage("cannot score empty series");
-  const double range_a = series_range(a);
-  const double range_b = series_range(b);
+  // One pass per series finds the range for the flat test, the NaN check and
+  // the bounds the sorts need.
+  const std::optional<PairRanges> ranges = ranges_of(a, b);
   // A NaN sample makes the score NaN rather than any plausible value.
-  if (std::isnan(range_a) || std::isnan(range_b)) return kNaN;
+  if (!ranges) return kNaN;
+  const double range_a = ranges->a.max - ranges->a.min;
+  const double range_b = ranges->b.max - ranges->b.min;
+  if (std::isnan(range_a) || std::isnan(range_b)) return kNaN;  // a series of equal infinities
   const bool flat_a = range_a < kFlatSeriesRange;
   const bool flat_b = range_b < kFlatSeriesRange;
   // Both flat: an axis neither clip uses (a joint with fewer degrees of
@@ -396,7 +289,13 @@ double series_score(CorrelationMethod method, std::span<const double> a, std::sp
   // moves along this axis while the other does not, so they do not move
   // together at all: 0, the score of unrelated series.
   if (flat_a || flat_b) return 0.0;
-  return correlate(method, a, b, workspace);
+  // (A single sample is flat, so both series have at least two here.)
+  switch (method) {
+    case CorrelationMethod::kPearson: return pearson(a, b);
+    case CorrelationMethod::kSpearman: return spearman_of(a, b, ranges->a, ranges->b, workspace);
+    case CorrelationMethod::kKendall: return kendall_of(a, b, ranges->a, ranges->b, workspace);
+  }
+  throw_usage("unknown correlation method " + std::to_string(static_cast<int>(method)));
 }
 
 }  // namespace motionsim

@@ -1,1 +1,1 @@
-motionsim_add_test(correlation correlation_test.cpp)
+motionsim_add_test(correlation correlation_test.cpp inversions_test.cpp sort_order_test.cpp)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -119,6 +120,108 @@ TEST(CorrelationTest, FastKendallEqualsTheDefinition) {
       EXPECT_NEAR(fast, naive, 1e-14) << "trial " << trial << " n " << n;
     }
   }
+}
+
+// Spearman from its definition, independently of any sort: the average rank
+// of x[i] is 1 + #{x[j] < x[i]} + (#{x[j] == x[i]} - 1) / 2, then Pearson.
+double spearman_by_definition(const Series& a, const Series& b) {
+  const auto ranks = [](const Series& x) {
+    Series out(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      double below = 0;
+      double equal = 0;
+      for (double v : x) {
+        below += v < x[i];
+        equal += v == x[i];
+      }
+      out[i] = 1.0 + below + (equal - 1.0) / 2.0;
+    }
+    return out;
+  };
+  return pearson(ranks(a), ranks(b));
+}
+
+TEST(CorrelationTest, SpearmanEqualsTheDefinition) {
+  std::mt19937 rng(20230308);
+  std::uniform_int_distribution<int> length(2, 400);
+  std::uniform_int_distribution<int> level(0, 4);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  CorrelationWorkspace workspace;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = length(rng);
+    Series a(n);
+    Series b(n);
+    for (int i = 0; i < n; ++i) {
+      switch (trial % 3) {
+        case 0:  // heavy ties in both
+          a[i] = level(rng);
+          b[i] = 0.5 * level(rng) - 1.0;
+          break;
+        case 1:  // ties in one only
+          a[i] = noise(rng);
+          b[i] = level(rng) + (a[i] > 0.0 ? 1 : 0);
+          break;
+        default:  // no ties, correlated
+          a[i] = noise(rng);
+          b[i] = 0.4 * a[i] + noise(rng);
+      }
+    }
+    const double fast = spearman(a, b, workspace);
+    const double reference = spearman_by_definition(a, b);
+    if (std::isnan(reference)) {
+      EXPECT_TRUE(std::isnan(fast)) << "trial " << trial;
+    } else {
+      EXPECT_NEAR(fast, reference, 1e-13) << "trial " << trial << " n " << n;
+    }
+    // series_score takes the same path once neither series is flat.
+    if (!std::isnan(reference)) {
+      EXPECT_EQ(series_score(CorrelationMethod::kSpearman, a, b, workspace), fast);
+    }
+  }
+}
+
+TEST(CorrelationTest, RankCorrelationsWithInfinitiesAndTinyRanges) {
+  // These take the exact-key radix sort instead of the quantised one.
+  const double inf = std::numeric_limits<double>::infinity();
+  const Series with_inf = {1.0, inf, -inf, 2.0, inf, 0.5};
+  const Series other = {3.0, 1.0, 2.0, 2.0, 5.0, 4.0};
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  const Series denormals = {tiny, 0.0, 3 * tiny, 2 * tiny, tiny, -tiny};
+  CorrelationWorkspace workspace;
+  EXPECT_NEAR(kendall_tau_b(with_inf, other, workspace), kendall_tau_b_naive(with_inf, other), 1e-15);
+  EXPECT_NEAR(spearman(with_inf, other, workspace), spearman_by_definition(with_inf, other), 1e-15);
+  EXPECT_NEAR(kendall_tau_b(denormals, other, workspace), kendall_tau_b_naive(denormals, other), 1e-15);
+  EXPECT_NEAR(spearman(denormals, other, workspace), spearman_by_definition(denormals, other), 1e-15);
+}
+
+TEST(CorrelationTest, LongSeriesTakeTheMergeAndRadixPaths) {
+  // Past 4,096 samples the discordant pairs come from the merge sort, past
+  // 65,536 the order from the exact-key radix sort. x = 0..n-1 against
+  // y = x rotated by n / 2: the (n / 2)^2 cross pairs are discordant, the
+  // rest concordant, so tau = (n0 - 2 (n / 2)^2) / n0 with n0 = n (n - 1) / 2.
+  CorrelationWorkspace workspace;
+  for (int n : {5000, 70000}) {
+    Series x(n);
+    Series y(n);
+    for (int i = 0; i < n; ++i) {
+      x[i] = 0.5 * i;
+      y[i] = (i + n / 2) % n;
+    }
+    const double n0 = 0.5 * n * (n - 1.0);
+    const double half = n / 2;
+    EXPECT_NEAR(tau_b(x, y), (n0 - 2 * half * half) / n0, 1e-12) << "n " << n;
+    EXPECT_NEAR(kendall_tau_b(x, y, workspace), (n0 - 2 * half * half) / n0, 1e-12) << "n " << n;
+  }
+  // With heavy ties, against the O(n^2) definition (5,000 samples: 12.5M pairs).
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> level(0, 9);
+  Series a(5000);
+  Series b(5000);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    a[i] = level(rng);
+    b[i] = level(rng) + 0.5 * a[i];
+  }
+  EXPECT_NEAR(kendall_tau_b(a, b, workspace), kendall_tau_b_naive(a, b), 1e-14);
 }
 
 TEST(CorrelationTest, FastKendallOnLongSortedAndReversedRuns) {
