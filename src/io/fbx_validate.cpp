@@ -1,5 +1,6 @@
 #include "io/fbx_validate.h"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <fstream>
@@ -225,8 +226,60 @@ bool is_binary_fbx(std::span<const std::uint8_t> bytes) {
   return bytes.size() >= kMagic.size() && std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) == 0;
 }
 
+namespace {
+
+// Assimp 5.2 as Debian builds it keeps its assertions: a Model property it
+// does not interpret and stores as a 64-bit integer (FBX type "KTime") hits
+// ai_assert(false) in FBXConverter::SetupNodeMetadata and aborts the whole
+// process (found by fuzzing). Such files are refused before Assimp sees them.
+constexpr std::string_view kAssimpAbortingType = "KTime";
+
+void reject_aborting_model_properties(const FbxDocument& doc, const std::string& path) {
+  const int objects = doc.child(-1, "Objects");
+  if (objects < 0) return;
+  for (int model : doc.records[objects].children) {
+    if (doc.records[model].name != "Model") continue;
+    const int properties = doc.child(model, "Properties70");
+    if (properties < 0) continue;
+    for (int p : doc.records[properties].children) {
+      const FbxRecord& record = doc.records[p];
+      if (record.name == "P" && record.properties.size() >= 2 && record.properties[1].text == kAssimpAbortingType) {
+        const std::string name = record.properties[0].text;
+        fail_at(path, record.offset,
+                "model property '" + name + "' of type KTime is not supported (the FBX importer, Assimp 5.2, aborts on it)");
+      }
+    }
+  }
+}
+
+// The quoted fields of an ASCII FBX line, in order.
+std::vector<std::string_view> quoted_fields(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t at = 0;
+  while ((at = line.find('"', at)) != std::string_view::npos) {
+    const std::size_t end = line.find('"', at + 1);
+    if (end == std::string_view::npos) break;
+    out.push_back(line.substr(at + 1, end - at - 1));
+    at = end + 1;
+  }
+  return out;
+}
+
+// The identifier before ':' at the start of a line ("Model" in
+// "\tModel: 100, ...").
+std::string_view leading_key(std::string_view line) {
+  std::size_t begin = 0;
+  while (begin < line.size() && (line[begin] == ' ' || line[begin] == '\t')) ++begin;
+  const std::size_t colon = line.find(':', begin);
+  return colon == std::string_view::npos ? std::string_view{} : line.substr(begin, colon - begin);
+}
+
+}  // namespace
+
 FbxDocument parse_binary_fbx(std::span<const std::uint8_t> bytes, const std::string& path) {
-  return BinaryWalker(bytes, path).run();
+  FbxDocument doc = BinaryWalker(bytes, path).run();
+  reject_aborting_model_properties(doc, path);
+  return doc;
 }
 
 void validate_ascii_fbx(std::span<const std::uint8_t> bytes, const std::string& path) {
@@ -236,9 +289,29 @@ void validate_ascii_fbx(std::span<const std::uint8_t> bytes, const std::string& 
   int depth = 0;
   bool in_string = false;
   bool in_comment = false;
-  for (const std::uint8_t c : bytes) {
+  // Names of the open blocks, to find properties of a Model (see
+  // reject_aborting_model_properties).
+  std::vector<std::string_view> blocks;
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  // Start of the current segment: text since the last brace or line end.
+  std::size_t segment_start = 0;
+  auto check_segment = [&](std::size_t segment_end) {
+    const std::string_view current = text.substr(segment_start, segment_end - segment_start);
+    if (leading_key(current) != "P") return;
+    if (std::find(blocks.begin(), blocks.end(), "Model") == blocks.end()) return;
+    const std::vector<std::string_view> fields = quoted_fields(current);
+    if (fields.size() >= 2 && fields[1] == kAssimpAbortingType) {
+      throw_invalid_input(path, line,
+                          "model property '" + std::string(fields[0]) +
+                              "' of type KTime is not supported (the FBX importer, Assimp 5.2, aborts on it)");
+    }
+  };
+  for (std::size_t index = 0; index < bytes.size(); ++index) {
+    const std::uint8_t c = bytes[index];
     if (c == '\n') {
+      if (!in_string) check_segment(index);
       ++line;
+      segment_start = index + 1;
       in_comment = false;
       continue;
     }
@@ -256,10 +329,17 @@ void validate_ascii_fbx(std::span<const std::uint8_t> bytes, const std::string& 
       in_string = true;
     } else if (c == '{') {
       if (++depth > kMaxFbxDepth) throw_invalid_input(path, line, "ASCII FBX blocks nested too deeply");
+      check_segment(index);
+      blocks.push_back(leading_key(text.substr(segment_start, index - segment_start)));
+      segment_start = index + 1;
     } else if (c == '}') {
       if (--depth < 0) throw_invalid_input(path, line, "unbalanced '}' in ASCII FBX");
+      check_segment(index);
+      blocks.pop_back();
+      segment_start = index + 1;
     }
   }
+  check_segment(bytes.size());
   if (depth != 0) throw_invalid_input(path, line, "ASCII FBX ends inside a block (missing '}')");
 }
 
