@@ -77,6 +77,8 @@ fi
 asan_options="abort_on_error=1:detect_leaks=1:symbolize=1"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-$asan_options}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Known leaks inside Assimp (a system library) are suppressed; see the file.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/fuzz/lsan.supp:print_suppressions=0}
 
 start=$(date +%s)
 total_runs=0
@@ -92,7 +94,7 @@ while :; do
   set +e
   "$build/fuzz/$target" "$corpus" "${seed_dirs[@]}" \
     -dict="$root/fuzz/$dict" -max_total_time="$left" -rss_limit_mb=2048 -timeout=5 \
-    -artifact_prefix="$crashes/" -print_final_stats=1 2>&1 | tee "$log" | grep -E '^(#[0-9]+.*(pulse|DONE|NEW)|==[0-9]+==ERROR|SUMMARY|stat::|artifact_prefix|Test unit written)' | grep -v ' NEW ' || true
+    -artifact_prefix="$crashes/" -print_final_stats=1 2>&1 | tee "$log" | grep -E '^(#[0-9]+.*(pulse|DONE|NEW)|==[0-9]+==ERROR|SUMMARY|stat::|artifact_prefix|Test unit written)' | grep -v -E '\sNEW\s' || true
   set -e
   runs=$(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}' | tail -n1)
   total_runs=$((total_runs + ${runs:-0}))

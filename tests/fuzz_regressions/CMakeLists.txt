@@ -1,0 +1,1 @@
+motionsim_add_test(fuzz_regressions fuzz_regressions_test.cpp)
