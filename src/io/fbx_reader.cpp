@@ -41,6 +41,7 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <functional>
@@ -50,6 +51,7 @@
 
 #include "io/fbx_model_facts.h"
 #include "io/fbx_validate.h"
+#include "io/isolated_load.h"
 #include "motionsim/core/error.h"
 #include "motionsim/io/fbx.h"
 
@@ -380,16 +382,12 @@ class SceneBaker {
 
 }  // namespace
 
-Motion read_fbx_file(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_fbx_bytes(path);
-  detail::FbxFileFacts facts;
-  if (detail::is_binary_fbx(bytes)) {
-    facts = detail::binary_fbx_facts(detail::parse_binary_fbx(bytes, path));
-  } else {
-    detail::validate_ascii_fbx(bytes, path);
-    facts = detail::ascii_fbx_facts(bytes);
-  }
+namespace {
 
+// The Assimp import and the baking of its scene, run in a child process by
+// read_fbx_file (see io/isolated_load.h for why).
+Motion import_with_assimp(const std::vector<std::uint8_t>& bytes, const detail::FbxFileFacts& facts,
+                          const std::string& path) {
   Assimp::Importer importer;
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_ANIMATIONS, true);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_MATERIALS, false);
@@ -422,6 +420,25 @@ Motion read_fbx_file(const std::string& path) {
   } catch (const std::exception& e) {
     throw_invalid_input(path, 0, std::string("cannot build a motion from the FBX file: ") + e.what());
   }
+}
+
+// Generous: the real takes import in well under a second, a 1 GiB file
+// (the size limit) in about a minute.
+constexpr std::chrono::milliseconds kImportTimeout{120'000};
+
+}  // namespace
+
+Motion read_fbx_file(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = detail::read_fbx_bytes(path);
+  detail::FbxFileFacts facts;
+  if (detail::is_binary_fbx(bytes)) {
+    facts = detail::binary_fbx_facts(detail::parse_binary_fbx(bytes, path));
+  } else {
+    detail::validate_ascii_fbx(bytes, path);
+    facts = detail::ascii_fbx_facts(bytes);
+  }
+  return detail::load_in_child_process(
+      path, [&] { return import_with_assimp(bytes, facts, path); }, kImportTimeout);
 }
 
 }  // namespace motionsim
