@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <numbers>
 #include <span>
 #include <string>
@@ -13,12 +15,26 @@
 namespace motionsim::detail {
 namespace {
 
-// These two loops are the whole cost of DTW; they are built for AVX2 as well
-// as the baseline and picked at load time. Both versions do the same IEEE
-// operations (no FMA contraction in ISO C++ mode), so results are identical.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void add_angular_row(
-    const double* __restrict a, const double* __restrict b0, const double* __restrict b1,
-    const double* __restrict b2, const double* __restrict b3, int count, double* __restrict out) {
+// How a joint's term reaches the output: the first joint stores it (0 + v is
+// v exactly, so no zeroing pass), the others add, and the last one of the
+// angular cost also applies eq. 1's scale, in the same order of operations
+// as summing first and scaling after.
+enum class Term { kStore, kAdd, kAddScale, kStoreScale };
+
+constexpr double kAngularScale = 2.0 / std::numbers::pi;  // eq. 1: (2 / pi) acos
+
+template <Term kTerm>
+inline void put_term(double* out, double value) {
+  if constexpr (kTerm == Term::kStore) *out = value;
+  if constexpr (kTerm == Term::kAdd) *out += value;
+  if constexpr (kTerm == Term::kAddScale) *out = (*out + value) * kAngularScale;
+  if constexpr (kTerm == Term::kStoreScale) *out = value * kAngularScale;
+}
+
+template <Term kTerm>
+inline void angular_terms(const double* __restrict a, const double* __restrict b0, const double* __restrict b1,
+                          const double* __restrict b2, const double* __restrict b3, int count,
+                          double* __restrict out) {
   const double a0 = a[0];
   const double a1 = a[1];
   const double a2 = a[2];
@@ -29,13 +45,13 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void add_angular_ro
     // (A NaN passes through, and the kernel reports it.)
     const double magnitude = std::fabs(dot);
     const double x = magnitude > 1.0 ? 1.0 : magnitude;
-    out[j] += fast_acos_unit(x);
+    put_term<kTerm>(out + j, fast_acos_unit(x));
   }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void add_position_row(
-    const double* __restrict a, const double* __restrict bx, const double* __restrict by,
-    const double* __restrict bz, int count, double* __restrict out) {
+template <Term kTerm>
+inline void position_terms(const double* __restrict a, const double* __restrict bx, const double* __restrict by,
+                           const double* __restrict bz, int count, double* __restrict out) {
   const double ax = a[0];
   const double ay = a[1];
   const double az = a[2];
@@ -43,7 +59,55 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void add_position_r
     const double dx = ax - bx[j];
     const double dy = ay - by[j];
     const double dz = az - bz[j];
-    out[j] += std::sqrt(dx * dx + dy * dy + dz * dz);
+    put_term<kTerm>(out + j, std::sqrt(dx * dx + dy * dy + dz * dz));
+  }
+}
+
+// Columns in chunks, so that a chunk of the target (all joints) and of the
+// output stays in L1 while every joint adds to it.
+constexpr int kChunk = 128;
+
+// A whole row per call: these loops are the whole cost of DTW, and are
+// built for AVX-512 and AVX2 as well as the baseline, picked at load time
+// (once per row, not per joint and chunk). `a`: the input frame's k
+// quaternions; `b`: the target, component-major with `stride` doubles per
+// component; columns lo .. lo + count - 1.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void angular_row(
+    const double* a, const double* b, std::size_t stride, int k, int lo, int count, double* out) {
+  for (int start = 0; start < count; start += kChunk) {
+    const int size = std::min(kChunk, count - start);
+    double* chunk = out + start;
+    auto column = [&](int q, int c) { return b + (static_cast<std::size_t>(q) * 4 + c) * stride + lo + start; };
+    for (int q = 0; q < k; ++q) {
+      const double* aq = a + 4 * q;
+      if (k == 1) {
+        angular_terms<Term::kStoreScale>(aq, column(q, 0), column(q, 1), column(q, 2), column(q, 3), size, chunk);
+      } else if (q == 0) {
+        angular_terms<Term::kStore>(aq, column(q, 0), column(q, 1), column(q, 2), column(q, 3), size, chunk);
+      } else if (q + 1 < k) {
+        angular_terms<Term::kAdd>(aq, column(q, 0), column(q, 1), column(q, 2), column(q, 3), size, chunk);
+      } else {
+        angular_terms<Term::kAddScale>(aq, column(q, 0), column(q, 1), column(q, 2), column(q, 3), size, chunk);
+      }
+    }
+  }
+}
+
+// Same for the position cost (three components per joint, no scale).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void position_row(
+    const double* a, const double* b, std::size_t stride, int k, int lo, int count, double* out) {
+  for (int start = 0; start < count; start += kChunk) {
+    const int size = std::min(kChunk, count - start);
+    double* chunk = out + start;
+    auto column = [&](int q, int c) { return b + (static_cast<std::size_t>(q) * 3 + c) * stride + lo + start; };
+    for (int q = 0; q < k; ++q) {
+      const double* aq = a + 3 * q;
+      if (q == 0) {
+        position_terms<Term::kStore>(aq, column(q, 0), column(q, 1), column(q, 2), size, chunk);
+      } else {
+        position_terms<Term::kAdd>(aq, column(q, 0), column(q, 1), column(q, 2), size, chunk);
+      }
+    }
   }
 }
 
@@ -69,9 +133,16 @@ DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const Join
   width_ = cost == DtwCost::kAngular ? 4 : 3;
   const std::size_t stride = static_cast<std::size_t>(width_) * k_;
   input_.resize(stride * m_);
-  target_.resize(stride * n_);
+  // Each component's row starts on a 64-byte boundary, so that vector loads
+  // of the same columns are aligned alike and split no more cache lines than
+  // they must.
+  target_stride_ = (static_cast<std::size_t>(n_) + kAlignDoubles - 1) / kAlignDoubles * kAlignDoubles;
+  target_storage_.assign(stride * target_stride_ + kAlignDoubles, 0.0);
+  const auto address = reinterpret_cast<std::uintptr_t>(target_storage_.data());
+  const std::size_t misalignment = address % (kAlignDoubles * sizeof(double));
+  target_ = target_storage_.data() + (misalignment == 0 ? 0 : (kAlignDoubles * sizeof(double) - misalignment) / sizeof(double));
   auto put_target = [this](int frame, int q, int c, double value) {
-    target_[(static_cast<std::size_t>(q) * width_ + c) * n_ + frame] = value;
+    target_[(static_cast<std::size_t>(q) * width_ + c) * target_stride_ + frame] = value;
   };
   if (cost == DtwCost::kAngular) {
     for (int f = 0; f < m_; ++f) {
@@ -105,30 +176,11 @@ DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const Join
 }
 
 void DtwCostTable::fill_row(int row, int lo, int hi, double* out) const {
-  // Columns in chunks, so that a chunk of the target (all joints) and of the
-  // output stays in L1 while every joint adds to it.
-  constexpr int kChunk = 64;
   const double* a = input_.data() + static_cast<std::size_t>(width_) * k_ * row;
-  auto column = [this](int q, int c, int j) {
-    return target_.data() + (static_cast<std::size_t>(q) * width_ + c) * n_ + j;
-  };
-  for (int start = lo; start <= hi; start += kChunk) {
-    const int count = std::min(kChunk, hi - start + 1);
-    double* chunk = out + (start - lo);
-    for (int j = 0; j < count; ++j) chunk[j] = 0.0;
-    if (cost_ == DtwCost::kAngular) {
-      for (int q = 0; q < k_; ++q) {
-        add_angular_row(a + 4 * q, column(q, 0, start), column(q, 1, start), column(q, 2, start),
-                        column(q, 3, start), count, chunk);
-      }
-      // Eq. 1: (2 / pi) acos |q_a . q_b|, summed over the joints.
-      constexpr double kScale = 2.0 / std::numbers::pi;
-      for (int j = 0; j < count; ++j) chunk[j] *= kScale;
-    } else {
-      for (int q = 0; q < k_; ++q) {
-        add_position_row(a + 3 * q, column(q, 0, start), column(q, 1, start), column(q, 2, start), count, chunk);
-      }
-    }
+  if (cost_ == DtwCost::kAngular) {
+    angular_row(a, target_, target_stride_, k_, lo, hi - lo + 1, out);
+  } else {
+    position_row(a, target_, target_stride_, k_, lo, hi - lo + 1, out);
   }
 }
 

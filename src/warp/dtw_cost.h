@@ -2,6 +2,7 @@
 // Cell costs C[i][j] of input frame i against target frame j, laid out so a
 // row of the matrix is one vectorizable loop per joint.
 
+#include <cstddef>
 #include <vector>
 
 #include "motionsim/core/motion.h"
@@ -16,6 +17,9 @@ class DtwCostTable {
   // root-relative positions (kPosition) of the selected joints. Throws
   // Error(kUsage) for an empty pairing or joint indices outside the rigs.
   DtwCostTable(const Motion& input, const Motion& target, const JointPairing& joints, DtwCost cost);
+  // target_ points into target_storage_.
+  DtwCostTable(const DtwCostTable&) = delete;
+  DtwCostTable& operator=(const DtwCostTable&) = delete;
 
   int input_frames() const { return m_; }
   int target_frames() const { return n_; }
@@ -33,8 +37,12 @@ class DtwCostTable {
   // Input: frame-major, width_ * k_ doubles per frame.
   std::vector<double> input_;
   // Target: component-major, so consecutive target frames are contiguous:
-  // value c of joint q at frame j is target_[(q * width_ + c) * n_ + j].
-  std::vector<double> target_;
+  // value c of joint q at frame j is target_[(q * width_ + c) * target_stride_
+  // + j], target_ pointing into target_storage_ at a 64-byte boundary.
+  static constexpr std::size_t kAlignDoubles = 8;
+  std::vector<double> target_storage_;
+  double* target_ = nullptr;
+  std::size_t target_stride_ = 0;  // n_ rounded up to kAlignDoubles
 };
 
 }  // namespace motionsim::detail
