@@ -14,7 +14,8 @@ function(motionsim_add_test module)
   add_executable(${target} ${ARGN})
   target_link_libraries(${target} PRIVATE motionsim_test_support)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # The module name is the CTest label, so a subset runs with `ctest -L`.
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS ${module})
 endfunction()
 
 foreach(module core io skeleton rotation correlation distance metrics warp eval synth report cli fuzz_regressions)
