@@ -165,16 +165,18 @@ EvaluationResult evaluate_takes(const TakeGrouping& grouping, const EvaluationOp
   const std::vector<Metric> metrics =
       options.metrics.empty() ? std::vector<Metric>(Metric::all().begin(), Metric::all().end()) : options.metrics;
 
-  // 1. Load every take (in parallel; each loader call is independent).
+  // 1. Load every take, one after the other on this thread: the FBX loader
+  // forks a child process for Assimp (io/fbx.h), which is only safe while no
+  // other thread of this process is working.
   const int take_count = movement_count * kTakesPerMovement;
   std::vector<std::unique_ptr<Motion>> takes(static_cast<std::size_t>(take_count));
   {
     Stage stage(progress, "loading takes", take_count, result);
-    tbb::parallel_for(0, take_count, [&](int t) {
+    for (int t = 0; t < take_count; ++t) {
       const std::string& path = result.movements[t / kTakesPerMovement].takes[t % kTakesPerMovement];
       takes[t] = std::make_unique<Motion>(load_motion(path));
       stage.advance();
-    });
+    }
   }
   // Every take must have the selected joints; check here so that the error
   // names the take's file rather than a pair.

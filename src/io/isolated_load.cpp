@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <exception>
+#include <mutex>
 #include <string_view>
 #include <vector>
 
@@ -195,6 +196,10 @@ bool read_all(int fd, std::vector<char>& out, std::chrono::steady_clock::time_po
 
 Motion load_in_child_process(const std::string& path, const std::function<Motion()>& load,
                              std::chrono::milliseconds timeout) {
+  // One child at a time: two loads forking at once would each copy the
+  // other's half-finished state into their child.
+  static std::mutex fork_mutex;
+  std::lock_guard lock(fork_mutex);
   int fds[2];
   if (::pipe(fds) != 0) throw_invalid_input(path, 0, std::string("cannot start the FBX import: ") + std::strerror(errno));
   const pid_t child = ::fork();

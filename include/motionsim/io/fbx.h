@@ -11,6 +11,12 @@
 
 namespace motionsim {
 
+// The Assimp import runs in a forked child process, so that a corrupted file
+// that makes Assimp abort or crash becomes an Error instead of ending the
+// caller's process. Calls are serialized by a process-wide lock. As with any
+// fork of a multithreaded process, do not call it while other threads of the
+// process are busy (allocating, holding locks): load files first, then start
+// parallel work, as `motionsim evaluate` does.
 Motion read_fbx_file(const std::string& path);
 
 }  // namespace motionsim
