@@ -519,3 +519,34 @@ TEST(BadInputFbx, RealTakeWithCorruptedBytesFailsCleanlyOrLoads) {
 
 }  // namespace
 }  // namespace motionsim::testing
+
+namespace motionsim::testing {
+namespace {
+
+// Every input the fuzzers ever crashed on, through the CLI: a clean failure
+// or a success, never a signal (an Assimp assertion aborts the process).
+TEST(BadInputFuzzRegressions, InfoOnEveryRegressionFileFailsCleanlyOrLoads) {
+  TempDir dir;
+  int replayed = 0;
+  for (const char* target : {"fuzz_bvh", "fuzz_fbx"}) {
+    const fs::path folder = source_dir() / "fuzz" / "regressions" / target;
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) continue;
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      const std::string name = entry.path().filename().string();
+      if (!entry.is_regular_file() || name[0] == '.') continue;
+      // The CLI picks the reader by extension.
+      const std::string extension = std::string(target) == "fuzz_bvh" ? ".bvh" : ".fbx";
+      const fs::path copy = dir.path() / (entry.path().stem().string() + extension);
+      fs::copy_file(entry.path(), copy, fs::copy_options::overwrite_existing);
+      SCOPED_TRACE(entry.path().string());
+      const CliResult result = cli::run_cli_limited("info " + quote(copy.string()));
+      if (result.exit_code != 0) expect_clean_failure(result, copy.filename().string(), 2);
+      ++replayed;
+    }
+  }
+  EXPECT_GT(replayed, 0) << "fuzz/regressions holds no files";
+}
+
+}  // namespace
+}  // namespace motionsim::testing
