@@ -89,9 +89,6 @@ inline std::string huge_frame_count_bvh(const std::string& frames_text) {
 // memory, so under ASan the address-space limit is replaced by ASan's
 // own cap on single allocations (an attempt beyond it aborts the run).
 inline CliResult run_cli_limited(const std::string& args) {
-  TempDir dir;
-  const std::string out_path = dir.file("stdout");
-  const std::string err_path = dir.file("stderr");
 #if defined(__SANITIZE_ADDRESS__)
   const std::string limits = "ulimit -t 30; export ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}max_allocation_size_mb=2000\"; ";
 #elif defined(__has_feature)
@@ -103,15 +100,7 @@ inline CliResult run_cli_limited(const std::string& args) {
 #else
   const std::string limits = "ulimit -v 2000000; ulimit -t 30; ";
 #endif
-  const std::string script = limits + "exec " + quote(cli_path().string()) + " " + args + " >" + quote(out_path) +
-                             " 2>" + quote(err_path) + " </dev/null";
-  const std::string command = "sh -c " + quote(script);
-  const int status = std::system(command.c_str());
-  CliResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  result.out = read_text_file(out_path);
-  result.err = read_text_file(err_path);
-  return result;
+  return run_cli_under(limits, args);
 }
 
 inline std::vector<std::string> split_lines(const std::string& text) {

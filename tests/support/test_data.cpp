@@ -73,18 +73,24 @@ void write_text_file(const fs::path& path, const std::string& text) {
   out << text;
 }
 
-CliResult run_cli(const std::string& args) {
+CliResult run_cli_under(const std::string& shell_prefix, const std::string& args) {
   TempDir dir;
   const std::string out_path = dir.file("stdout");
   const std::string err_path = dir.file("stderr");
-  const std::string command = "'" + cli_path().string() + "' " + args + " >'" + out_path + "' 2>'" +
-                              err_path + "' </dev/null";
-  const int status = std::system(command.c_str());
+  const std::string script = shell_prefix + "exec '" + cli_path().string() + "' " + args + " >'" + out_path +
+                             "' 2>'" + err_path + "' </dev/null";
+  // The script runs under sh -c so that a prefix (ulimit ...) applies to it only.
+  std::string quoted = "'";
+  for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted += "'";
+  const int status = std::system(("sh -c " + quoted).c_str());
   CliResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   result.out = read_text_file(out_path);
   result.err = read_text_file(err_path);
   return result;
 }
+
+CliResult run_cli(const std::string& args) { return run_cli_under("", args); }
 
 }  // namespace motionsim::testing

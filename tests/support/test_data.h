@@ -41,6 +41,9 @@ struct CliResult {
   std::string err;
 };
 CliResult run_cli(const std::string& args);
+// The same with shell commands run first in the CLI's shell (e.g. "ulimit -v
+// 2000000; "), applying to the CLI process only.
+CliResult run_cli_under(const std::string& shell_prefix, const std::string& args);
 
 std::string read_text_file(const std::filesystem::path& path);
 void write_text_file(const std::filesystem::path& path, const std::string& text);
