@@ -7,12 +7,16 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "motionsim/core/motion.h"
 #include "motionsim/warp/dynamic_time_warp.h"
 #include "motionsim/warp/uniform_time_warp.h"
+#include "warp/dtw_band.h"
+#include "warp/dtw_cost.h"
+#include "warp/dtw_kernel.h"
 
 namespace {
 
@@ -33,14 +37,16 @@ std::shared_ptr<const motionsim::Skeleton> paper_skeleton() {
   return std::make_shared<const motionsim::Skeleton>(std::move(descs), "bench");
 }
 
-// Smooth joint rotations; `phase` shifts the clip so two clips differ.
-Motion wavy(int frames, double phase) {
+// Smooth joint rotations; `phase` shifts the clip so two clips differ
+// (`speed` scales the frequencies: 1 for the clips compared below, others
+// for an unrelated clip).
+Motion wavy(int frames, double phase, double speed = 1.0) {
   Motion m(paper_skeleton(), 120.0, frames, false);
   for (int f = 0; f < frames; ++f) {
     const double s = static_cast<double>(f) / (frames - 1);
     for (int j = 1; j < 9; ++j) {
       const Eigen::Vector3d axis = Eigen::Vector3d(1.0 + j, 0.5 * j - 1.0, 2.0 - 0.3 * j).normalized();
-      const double angle = std::sin(6.0 * s + phase + j) + 0.5 * std::sin(17.0 * s * s + j);
+      const double angle = std::sin(speed * 6.0 * s + phase + j) + 0.5 * std::sin(speed * 17.0 * s * s + j);
       m.rotation(f, j) = Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
     }
   }
@@ -57,14 +63,24 @@ JointPairing paper_pairing() {
   return p;
 }
 
-void set_counters(benchmark::State& state, const motionsim::DtwResult& r) {
+// `computed`: the share of the band's cells the kernel actually computed
+// (below 1 when cells above the diagonal path's cost were pruned; a little
+// above 1 without pruning, from the skewed strips' ends).
+void set_counters(benchmark::State& state, const motionsim::DtwResult& r, const Motion& a, const Motion& b,
+                  const motionsim::DtwOptions& options, bool prune = true) {
   state.counters["cells/s"] =
       benchmark::Counter(static_cast<double>(r.stored_cells), benchmark::Counter::kIsIterationInvariantRate);
-  // What the run holds besides the inputs: one byte per stored cell for
+  // What the run holds besides the inputs: two bits per stored cell for
   // backtracking, plus O(n) rows.
-  state.counters["stored_MiB"] = static_cast<double>(r.stored_cells) / (1024.0 * 1024.0);
+  state.counters["stored_MiB"] = static_cast<double>(r.stored_bytes) / (1024.0 * 1024.0);
   state.counters["path_len"] = static_cast<double>(r.path.size());
   state.counters["total_cost"] = r.total_cost;
+  const motionsim::detail::DtwBand band =
+      motionsim::detail::make_dtw_band(a.frame_count(), b.frame_count(), options.band, options.max_cells);
+  const motionsim::detail::DtwCostTable table(a, b, paper_pairing(), options.cost);
+  motionsim::detail::DtwRunStats stats;
+  motionsim::detail::run_dtw(band, table, prune, &stats);
+  state.counters["computed"] = static_cast<double>(stats.cells_computed) / static_cast<double>(band.cells);
 }
 
 void BM_DtwAngular(benchmark::State& state) {
@@ -79,7 +95,7 @@ void BM_DtwAngular(benchmark::State& state) {
     r = motionsim::dynamic_time_warp(a, b, p, options);
     benchmark::DoNotOptimize(r.total_cost);
   }
-  set_counters(state, r);
+  set_counters(state, r, a, b, options);
 }
 BENCHMARK(BM_DtwAngular)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DtwAngular)->RangeMultiplier(2)->Range(500, 8000)->Unit(benchmark::kMillisecond);
@@ -95,9 +111,43 @@ void BM_DtwAngularSquare(benchmark::State& state) {
     r = motionsim::dynamic_time_warp(a, b, p);
     benchmark::DoNotOptimize(r.total_cost);
   }
-  set_counters(state, r);
+  set_counters(state, r, a, b, {});
 }
 BENCHMARK(BM_DtwAngularSquare)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The same DTW with pruning off: every cell computed, the kernel's cost
+// when the diagonal path's cost prunes nothing.
+void BM_DtwAngularSquareNoPruning(benchmark::State& state) {
+  const int frames = static_cast<int>(state.range(0));
+  const Motion a = wavy(frames, 0.0);
+  const Motion b = wavy(frames, 0.4);
+  const motionsim::detail::DtwBand band =
+      motionsim::detail::make_dtw_band(frames, frames, std::nullopt, motionsim::DtwOptions{}.max_cells);
+  motionsim::DtwResult r;
+  for (auto _ : state) {
+    const motionsim::detail::DtwCostTable table(a, b, paper_pairing(), motionsim::DtwCost::kAngular);
+    r = motionsim::detail::run_dtw(band, table, false);
+    benchmark::DoNotOptimize(r.total_cost);
+  }
+  set_counters(state, r, a, b, {}, false);
+}
+BENCHMARK(BM_DtwAngularSquareNoPruning)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// Two unrelated clips (different tempo and phase): the diagonal path is a
+// poor bound, so little is pruned.
+void BM_DtwAngularUnrelated(benchmark::State& state) {
+  const int frames = static_cast<int>(state.range(0));
+  const Motion a = wavy(frames, 0.0);
+  const Motion b = wavy(frames, 2.0, 1.7);
+  const JointPairing p = paper_pairing();
+  motionsim::DtwResult r;
+  for (auto _ : state) {
+    r = motionsim::dynamic_time_warp(a, b, p);
+    benchmark::DoNotOptimize(r.total_cost);
+  }
+  set_counters(state, r, a, b, {});
+}
+BENCHMARK(BM_DtwAngularUnrelated)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 void BM_DtwAngularBanded(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
@@ -111,7 +161,7 @@ void BM_DtwAngularBanded(benchmark::State& state) {
     r = motionsim::dynamic_time_warp(a, b, p, options);
     benchmark::DoNotOptimize(r.total_cost);
   }
-  set_counters(state, r);
+  set_counters(state, r, a, b, options);
 }
 BENCHMARK(BM_DtwAngularBanded)->RangeMultiplier(2)->Range(1000, 8000)->Unit(benchmark::kMillisecond);
 
@@ -127,7 +177,7 @@ void BM_DtwPosition(benchmark::State& state) {
     r = motionsim::dynamic_time_warp(a, b, p, options);
     benchmark::DoNotOptimize(r.total_cost);
   }
-  set_counters(state, r);
+  set_counters(state, r, a, b, options);
 }
 BENCHMARK(BM_DtwPosition)->Arg(1000)->Unit(benchmark::kMillisecond);
 

@@ -9,8 +9,9 @@
 namespace motionsim::detail {
 namespace {
 
-// What one stored cell costs: the predecessor chosen, for backtracking.
-constexpr double kBytesPerCell = 1.0;
+// What one stored cell costs: the predecessor chosen, for backtracking
+// (two bits: the outcomes of the two comparisons, see dtw_kernel.h).
+constexpr double kBytesPerCell = 0.25;
 
 std::int64_t floor_div(std::int64_t a, std::int64_t b) {  // b > 0
   return a >= 0 ? a / b : -((-a + b - 1) / b);

@@ -1,9 +1,15 @@
 #include "warp/dtw_cost.h"
 
+// The lane vectors below are only ever used inside always-inline helpers of
+// one ISA-specific function, so the ABI of passing them around does not
+// matter.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <span>
 #include <string>
@@ -12,104 +18,206 @@
 #include "motionsim/skeleton/forward_kinematics.h"
 #include "warp/fast_acos.h"
 
+
 namespace motionsim::detail {
 namespace {
 
-// How a joint's term reaches the output: the first joint stores it (0 + v is
-// v exactly, so no zeroing pass), the others add, and the last one of the
-// angular cost also applies eq. 1's scale, in the same order of operations
-// as summing first and scaling after.
-enum class Term { kStore, kAdd, kAddScale, kStoreScale };
+#if defined(__x86_64__) || defined(__i386__)
+#define MOTIONSIM_DTW_X86 1
+#endif
+#define MOTIONSIM_DTW_INLINE inline __attribute__((always_inline))
+
+// kDtwLanes doubles, and the mask type their comparisons give. GCC vector
+// extensions: the same source becomes one AVX-512 register, two AVX2
+// registers or four SSE2 registers per operation, depending on the function
+// it is inlined into.
+typedef double Lanes __attribute__((vector_size(kDtwLanes * sizeof(double))));
+typedef std::int64_t LaneMask __attribute__((vector_size(kDtwLanes * sizeof(double))));
 
 constexpr double kAngularScale = 2.0 / std::numbers::pi;  // eq. 1: (2 / pi) acos
 
-template <Term kTerm>
-inline void put_term(double* out, double value) {
-  if constexpr (kTerm == Term::kStore) *out = value;
-  if constexpr (kTerm == Term::kAdd) *out += value;
-  if constexpr (kTerm == Term::kAddScale) *out = (*out + value) * kAngularScale;
-  if constexpr (kTerm == Term::kStoreScale) *out = value * kAngularScale;
+MOTIONSIM_DTW_INLINE Lanes load_lanes(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+MOTIONSIM_DTW_INLINE void store_lanes(double* p, const Lanes& v) { std::memcpy(p, &v, sizeof v); }
+MOTIONSIM_DTW_INLINE Lanes lane_sqrt(const Lanes& v) {
+  Lanes r;
+  for (int l = 0; l < kDtwLanes; ++l) r[l] = __builtin_sqrt(v[l]);  // one vector square root
+  return r;
 }
 
-template <Term kTerm>
-inline void angular_terms(const double* __restrict a, const double* __restrict b0, const double* __restrict b1,
-                          const double* __restrict b2, const double* __restrict b3, int count,
-                          double* __restrict out) {
-  const double a0 = a[0];
-  const double a1 = a[1];
-  const double a2 = a[2];
-  const double a3 = a[3];
-  for (int j = 0; j < count; ++j) {
-    const double dot = a0 * b0[j] + a1 * b1[j] + a2 * b2[j] + a3 * b3[j];
-    // |q_a . q_b| of unit quaternions, clamped against rounding above 1.
-    // (A NaN passes through, and the kernel reports it.)
-    const double magnitude = std::fabs(dot);
-    const double x = magnitude > 1.0 ? 1.0 : magnitude;
-    put_term<kTerm>(out + j, fast_acos_unit(x));
-  }
+// |q_a . q_b| for unit quaternions, clamped against rounding above 1 (a NaN
+// passes through: min(1, NaN) is NaN).
+MOTIONSIM_DTW_INLINE Lanes abs_dot(const Lanes& a0, const Lanes& a1, const Lanes& a2, const Lanes& a3,
+                                   const Lanes& b0, const Lanes& b1, const Lanes& b2, const Lanes& b3) {
+  const Lanes dot = a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3;
+  const Lanes magnitude = (Lanes)((LaneMask)dot & 0x7fffffffffffffffLL);
+  return 1.0 < magnitude ? 1.0 + Lanes{} : magnitude;
 }
 
-template <Term kTerm>
-inline void position_terms(const double* __restrict a, const double* __restrict bx, const double* __restrict by,
-                           const double* __restrict bz, int count, double* __restrict out) {
-  const double ax = a[0];
-  const double ay = a[1];
-  const double az = a[2];
-  for (int j = 0; j < count; ++j) {
-    const double dx = ax - bx[j];
-    const double dy = ay - by[j];
-    const double dz = az - bz[j];
-    put_term<kTerm>(out + j, std::sqrt(dx * dx + dy * dy + dz * dz));
-  }
+// acos of fast_acos.h in two halves: the argument reduction (dependent on
+// x: z, T and T + O) and the polynomial. Splitting them into two loops keeps
+// each loop's dependency chains short, which is what limits the speed.
+MOTIONSIM_DTW_INLINE void acos_reduce(const Lanes& x, Lanes& z, Lanes& t, Lanes& offset) {
+  const LaneMask big = x > 0.5;
+  z = big ? 0.5 - 0.5 * x : x * x;
+  const Lanes s = lane_sqrt(z);
+  t = big ? s + s : -x;
+  offset = big ? t : kAcosPio2 - x;
+}
+MOTIONSIM_DTW_INLINE Lanes acos_finish(const Lanes& z, const Lanes& t, const Lanes& offset) {
+  return t * (z * asin_poly(z)) + offset;
 }
 
-// Columns in chunks, so that a chunk of the target (all joints) and of the
-// output stays in L1 while every joint adds to it.
-constexpr int kChunk = 128;
+// Accumulates one joint's term into the cell's sum: the first joint starts
+// it (0 + v is v exactly), the last one also applies eq. 1's scale, in the
+// same order of operations as summing first and scaling after.
+MOTIONSIM_DTW_INLINE Lanes add_term(const Lanes& sum, const Lanes& term, bool last, bool angular) {
+  const Lanes total = sum + term;
+  return last && angular ? total * kAngularScale : total;
+}
 
-// A whole row per call: these loops are the whole cost of DTW, and are
-// built for AVX-512 and AVX2 as well as the baseline, picked at load time
-// (once per row, not per joint and chunk). `a`: the input frame's k
-// quaternions; `b`: the target, component-major with `stride` doubles per
-// component; columns lo .. lo + count - 1.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void angular_row(
-    const double* a, const double* b, std::size_t stride, int k, int lo, int count, double* out) {
-  for (int start = 0; start < count; start += kChunk) {
-    const int size = std::min(kChunk, count - start);
-    double* chunk = out + start;
-    auto column = [&](int q, int c) { return b + (static_cast<std::size_t>(q) * 4 + c) * stride + lo + start; };
-    for (int q = 0; q < k; ++q) {
-      const double* aq = a + 4 * q;
-      if (k == 1) {
-        angular_terms<Term::kStoreScale>(aq, column(q, 0), column(q, 1), column(q, 2), column(q, 3), size, chunk);
-      } else if (q == 0) {
-        angular_terms<Term::kStore>(aq, column(q, 0), column(q, 1), column(q, 2), column(q, 3), size, chunk);
-      } else if (q + 1 < k) {
-        angular_terms<Term::kAdd>(aq, column(q, 0), column(q, 1), column(q, 2), column(q, 3), size, chunk);
-      } else {
-        angular_terms<Term::kAddScale>(aq, column(q, 0), column(q, 1), column(q, 2), column(q, 3), size, chunk);
-      }
+struct Tables {
+  const double* input;  // component-major, see DtwCostTable
+  std::size_t input_stride;
+  const double* target;  // component-major, reversed, padded
+  std::size_t target_stride;
+  int target_pad;
+  int n;
+  int k;
+};
+
+// The skewed strip for the angular cost: lane r at step s is input frame
+// row0 + r against target frame t0 + s - r, i.e. reversed target index
+// n - 1 - t0 - s + r, contiguous in r.
+MOTIONSIM_DTW_INLINE void angular_strip(const Tables& tb, int row0, int t0, int steps, double* out) {
+  alignas(64) double zs[kDtwLanes * kDtwStripChunk];
+  alignas(64) double ts[kDtwLanes * kDtwStripChunk];
+  alignas(64) double os[kDtwLanes * kDtwStripChunk];
+  const std::size_t bs = tb.target_stride;
+  for (int q = 0; q < tb.k; ++q) {
+    const double* in = tb.input + static_cast<std::size_t>(4 * q) * tb.input_stride + row0;
+    const Lanes a0 = load_lanes(in);
+    const Lanes a1 = load_lanes(in + tb.input_stride);
+    const Lanes a2 = load_lanes(in + 2 * tb.input_stride);
+    const Lanes a3 = load_lanes(in + 3 * tb.input_stride);
+    const double* tg = tb.target + static_cast<std::size_t>(4 * q) * bs + tb.target_pad + (tb.n - 1 - t0);
+    for (int s = 0; s < steps; ++s) {
+      const double* b = tg - s;
+      const Lanes x = abs_dot(a0, a1, a2, a3, load_lanes(b), load_lanes(b + bs), load_lanes(b + 2 * bs),
+                              load_lanes(b + 3 * bs));
+      Lanes z, t, offset;
+      acos_reduce(x, z, t, offset);
+      store_lanes(zs + kDtwLanes * s, z);
+      store_lanes(ts + kDtwLanes * s, t);
+      store_lanes(os + kDtwLanes * s, offset);
+    }
+    const bool first = q == 0;
+    const bool last = q + 1 == tb.k;
+    for (int s = 0; s < steps; ++s) {
+      const Lanes term =
+          acos_finish(load_lanes(zs + kDtwLanes * s), load_lanes(ts + kDtwLanes * s), load_lanes(os + kDtwLanes * s));
+      double* o = out + kDtwLanes * s;
+      store_lanes(o, add_term(first ? Lanes{} : load_lanes(o), term, last, true));
     }
   }
 }
 
-// Same for the position cost (three components per joint, no scale).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void position_row(
-    const double* a, const double* b, std::size_t stride, int k, int lo, int count, double* out) {
-  for (int start = 0; start < count; start += kChunk) {
-    const int size = std::min(kChunk, count - start);
-    double* chunk = out + start;
-    auto column = [&](int q, int c) { return b + (static_cast<std::size_t>(q) * 3 + c) * stride + lo + start; };
-    for (int q = 0; q < k; ++q) {
-      const double* aq = a + 3 * q;
-      if (q == 0) {
-        position_terms<Term::kStore>(aq, column(q, 0), column(q, 1), column(q, 2), size, chunk);
-      } else {
-        position_terms<Term::kAdd>(aq, column(q, 0), column(q, 1), column(q, 2), size, chunk);
-      }
+MOTIONSIM_DTW_INLINE Lanes position_term(const Lanes& ax, const Lanes& ay, const Lanes& az, const Lanes& bx,
+                                         const Lanes& by, const Lanes& bz) {
+  const Lanes dx = ax - bx;
+  const Lanes dy = ay - by;
+  const Lanes dz = az - bz;
+  return lane_sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+MOTIONSIM_DTW_INLINE void position_strip(const Tables& tb, int row0, int t0, int steps, double* out) {
+  const std::size_t bs = tb.target_stride;
+  for (int q = 0; q < tb.k; ++q) {
+    const double* in = tb.input + static_cast<std::size_t>(3 * q) * tb.input_stride + row0;
+    const Lanes ax = load_lanes(in);
+    const Lanes ay = load_lanes(in + tb.input_stride);
+    const Lanes az = load_lanes(in + 2 * tb.input_stride);
+    const double* tg = tb.target + static_cast<std::size_t>(3 * q) * bs + tb.target_pad + (tb.n - 1 - t0);
+    const bool first = q == 0;
+    const bool last = q + 1 == tb.k;
+    for (int s = 0; s < steps; ++s) {
+      const double* b = tg - s;
+      const Lanes term = position_term(ax, ay, az, load_lanes(b), load_lanes(b + bs), load_lanes(b + 2 * bs));
+      double* o = out + kDtwLanes * s;
+      store_lanes(o, add_term(first ? Lanes{} : load_lanes(o), term, last, false));
     }
   }
 }
+
+// Arbitrary cells, kDtwLanes at a time: the same lane arithmetic as the
+// strips, on lanes gathered from the tables.
+MOTIONSIM_DTW_INLINE void cells(const Tables& tb, bool angular, const int* rows, const int* cols, int count,
+                                double* out) {
+  const int width = angular ? 4 : 3;
+  for (int start = 0; start < count; start += kDtwLanes) {
+    int row[kDtwLanes];
+    int rev[kDtwLanes];
+    for (int l = 0; l < kDtwLanes; ++l) {
+      const int c = std::min(start + l, count - 1);
+      row[l] = rows[c];
+      rev[l] = tb.target_pad + (tb.n - 1 - cols[c]);
+    }
+    auto gather_input = [&](int q, int c, Lanes& v) {
+      const double* p = tb.input + static_cast<std::size_t>(width * q + c) * tb.input_stride;
+      for (int l = 0; l < kDtwLanes; ++l) v[l] = p[row[l]];
+    };
+    auto gather_target = [&](int q, int c, Lanes& v) {
+      const double* p = tb.target + static_cast<std::size_t>(width * q + c) * tb.target_stride;
+      for (int l = 0; l < kDtwLanes; ++l) v[l] = p[rev[l]];
+    };
+    Lanes sum{};
+    for (int q = 0; q < tb.k; ++q) {
+      Lanes a[4], b[4];
+      for (int c = 0; c < width; ++c) {
+        gather_input(q, c, a[c]);
+        gather_target(q, c, b[c]);
+      }
+      const bool last = q + 1 == tb.k;
+      if (angular) {
+        Lanes z, t, offset;
+        acos_reduce(abs_dot(a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]), z, t, offset);
+        sum = add_term(sum, acos_finish(z, t, offset), last, true);
+      } else {
+        sum = add_term(sum, position_term(a[0], a[1], a[2], b[0], b[1], b[2]), last, false);
+      }
+    }
+    for (int l = 0; l < kDtwLanes && start + l < count; ++l) out[start + l] = sum[l];
+  }
+}
+
+// One function per instruction set, each a full copy of the loops above.
+void strip_baseline(const Tables& tb, bool angular, int row0, int t0, int steps, double* out) {
+  angular ? angular_strip(tb, row0, t0, steps, out) : position_strip(tb, row0, t0, steps, out);
+}
+void cells_baseline(const Tables& tb, bool angular, const int* rows, const int* cols, int count, double* out) {
+  cells(tb, angular, rows, cols, count, out);
+}
+#ifdef MOTIONSIM_DTW_X86
+__attribute__((target("avx2,fma"))) void strip_avx2(const Tables& tb, bool angular, int row0, int t0, int steps,
+                                                     double* out) {
+  angular ? angular_strip(tb, row0, t0, steps, out) : position_strip(tb, row0, t0, steps, out);
+}
+__attribute__((target("avx2,fma"))) void cells_avx2(const Tables& tb, bool angular, const int* rows,
+                                                    const int* cols, int count, double* out) {
+  cells(tb, angular, rows, cols, count, out);
+}
+__attribute__((target("avx512f,fma"))) void strip_avx512(const Tables& tb, bool angular, int row0, int t0,
+                                                          int steps, double* out) {
+  angular ? angular_strip(tb, row0, t0, steps, out) : position_strip(tb, row0, t0, steps, out);
+}
+__attribute__((target("avx512f,fma"))) void cells_avx512(const Tables& tb, bool angular, const int* rows,
+                                                         const int* cols, int count, double* out) {
+  cells(tb, angular, rows, cols, count, out);
+}
+#endif
 
 void check_joints(const Motion& motion, std::span<const int> joints, int root, const char* which) {
   const int count = motion.joint_count();
@@ -123,37 +231,69 @@ void check_joints(const Motion& motion, std::span<const int> joints, int root, c
   }
 }
 
+[[noreturn]] void throw_not_finite(const char* what, const char* which, int frame, const Motion& motion, int joint) {
+  throw Error(ErrorCode::kInvalidInput, std::string("DTW: ") + what + " of joint '" + motion.skeleton().name(joint) +
+                                            "' is not finite in " + which + " frame " + std::to_string(frame));
+}
+
 }  // namespace
 
-DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const JointPairing& joints, DtwCost cost)
-    : cost_(cost), m_(input.frame_count()), n_(target.frame_count()), k_(joints.size()) {
+bool dtw_isa_available(DtwIsa isa) {
+  switch (isa) {
+    case DtwIsa::kBaseline:
+      return true;
+#ifdef MOTIONSIM_DTW_X86
+    case DtwIsa::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case DtwIsa::kAvx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma");
+#else
+    case DtwIsa::kAvx2:
+    case DtwIsa::kAvx512:
+      return false;
+#endif
+  }
+  return false;
+}
+
+DtwIsa best_dtw_isa() {
+  static const DtwIsa best = dtw_isa_available(DtwIsa::kAvx512) ? DtwIsa::kAvx512
+                             : dtw_isa_available(DtwIsa::kAvx2) ? DtwIsa::kAvx2
+                                                                : DtwIsa::kBaseline;
+  return best;
+}
+
+DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const JointPairing& joints, DtwCost cost,
+                           DtwIsa isa)
+    : cost_(cost), isa_(isa), m_(input.frame_count()), n_(target.frame_count()), k_(joints.size()) {
   if (k_ == 0 || joints.b.size() != joints.a.size()) throw_usage("DTW needs at least one pair of joints");
+  if (!dtw_isa_available(isa)) throw_usage("DTW: the requested instruction set is not available on this CPU");
   check_joints(input, joints.a, joints.root_a, "input");
   check_joints(target, joints.b, joints.root_b, "target");
   width_ = cost == DtwCost::kAngular ? 4 : 3;
-  const std::size_t stride = static_cast<std::size_t>(width_) * k_;
-  input_.resize(stride * m_);
-  // Each component's row starts on a 64-byte boundary, so that vector loads
-  // of the same columns are aligned alike and split no more cache lines than
-  // they must.
-  target_stride_ = (static_cast<std::size_t>(n_) + kAlignDoubles - 1) / kAlignDoubles * kAlignDoubles;
-  target_storage_.assign(stride * target_stride_ + kAlignDoubles, 0.0);
-  const auto address = reinterpret_cast<std::uintptr_t>(target_storage_.data());
-  const std::size_t misalignment = address % (kAlignDoubles * sizeof(double));
-  target_ = target_storage_.data() + (misalignment == 0 ? 0 : (kAlignDoubles * sizeof(double) - misalignment) / sizeof(double));
+  const std::size_t series = static_cast<std::size_t>(width_) * k_;
+  input_stride_ = static_cast<std::size_t>(m_) + kDtwLanes;
+  target_stride_ = static_cast<std::size_t>(n_) + 2 * kTargetPad;
+  input_.assign(series * input_stride_, 0.0);
+  target_.assign(series * target_stride_, 0.0);
+  auto put_input = [this](int frame, int q, int c, double value) {
+    input_[(static_cast<std::size_t>(q) * width_ + c) * input_stride_ + frame] = value;
+  };
   auto put_target = [this](int frame, int q, int c, double value) {
-    target_[(static_cast<std::size_t>(q) * width_ + c) * target_stride_ + frame] = value;
+    target_[(static_cast<std::size_t>(q) * width_ + c) * target_stride_ + kTargetPad + (n_ - 1 - frame)] = value;
   };
   if (cost == DtwCost::kAngular) {
     for (int f = 0; f < m_; ++f) {
       for (int q = 0; q < k_; ++q) {
         const Eigen::Vector4d v = input.rotation(f, joints.a[q]).normalized().coeffs();
-        for (int c = 0; c < 4; ++c) input_[stride * f + 4 * q + c] = v[c];
+        if (!v.allFinite()) throw_not_finite("the rotation", "input", f, input, joints.a[q]);
+        for (int c = 0; c < 4; ++c) put_input(f, q, c, v[c]);
       }
     }
     for (int f = 0; f < n_; ++f) {
       for (int q = 0; q < k_; ++q) {
         const Eigen::Vector4d v = target.rotation(f, joints.b[q]).normalized().coeffs();
+        if (!v.allFinite()) throw_not_finite("the rotation", "target", f, target, joints.b[q]);
         for (int c = 0; c < 4; ++c) put_target(f, q, c, v[c]);
       }
     }
@@ -163,25 +303,62 @@ DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const Join
   compute_root_relative_positions(input, joints.root_a, joints.a, positions);
   for (int f = 0; f < m_; ++f) {
     for (int q = 0; q < k_; ++q) {
-      for (int c = 0; c < 3; ++c) input_[stride * f + 3 * q + c] = positions[static_cast<std::size_t>(f) * k_ + q][c];
+      const Eigen::Vector3d& p = positions[static_cast<std::size_t>(f) * k_ + q];
+      if (!p.allFinite()) throw_not_finite("the root-relative position", "input", f, input, joints.a[q]);
+      for (int c = 0; c < 3; ++c) put_input(f, q, c, p[c]);
     }
   }
   positions.assign(static_cast<std::size_t>(n_) * k_, Eigen::Vector3d::Zero());
   compute_root_relative_positions(target, joints.root_b, joints.b, positions);
   for (int f = 0; f < n_; ++f) {
     for (int q = 0; q < k_; ++q) {
-      for (int c = 0; c < 3; ++c) put_target(f, q, c, positions[static_cast<std::size_t>(f) * k_ + q][c]);
+      const Eigen::Vector3d& p = positions[static_cast<std::size_t>(f) * k_ + q];
+      if (!p.allFinite()) throw_not_finite("the root-relative position", "target", f, target, joints.b[q]);
+      for (int c = 0; c < 3; ++c) put_target(f, q, c, p[c]);
     }
   }
 }
 
-void DtwCostTable::fill_row(int row, int lo, int hi, double* out) const {
-  const double* a = input_.data() + static_cast<std::size_t>(width_) * k_ * row;
-  if (cost_ == DtwCost::kAngular) {
-    angular_row(a, target_, target_stride_, k_, lo, hi - lo + 1, out);
-  } else {
-    position_row(a, target_, target_stride_, k_, lo, hi - lo + 1, out);
+void DtwCostTable::fill_strip(int row0, int t0, int steps, double* out) const {
+  const Tables tb{input_.data(), input_stride_, target_.data(), target_stride_, kTargetPad, n_, k_};
+  const bool angular = cost_ == DtwCost::kAngular;
+  switch (isa_) {
+#ifdef MOTIONSIM_DTW_X86
+    case DtwIsa::kAvx512:
+      strip_avx512(tb, angular, row0, t0, steps, out);
+      return;
+    case DtwIsa::kAvx2:
+      strip_avx2(tb, angular, row0, t0, steps, out);
+      return;
+#endif
+    default:
+      strip_baseline(tb, angular, row0, t0, steps, out);
   }
+}
+
+void DtwCostTable::fill_cells(const int* rows, const int* cols, int count, double* out) const {
+  const Tables tb{input_.data(), input_stride_, target_.data(), target_stride_, kTargetPad, n_, k_};
+  const bool angular = cost_ == DtwCost::kAngular;
+  switch (isa_) {
+#ifdef MOTIONSIM_DTW_X86
+    case DtwIsa::kAvx512:
+      cells_avx512(tb, angular, rows, cols, count, out);
+      return;
+    case DtwIsa::kAvx2:
+      cells_avx2(tb, angular, rows, cols, count, out);
+      return;
+#endif
+    default:
+      cells_baseline(tb, angular, rows, cols, count, out);
+  }
+}
+
+void DtwCostTable::fill_row(int row, int lo, int hi, double* out) const {
+  const int count = hi - lo + 1;
+  std::vector<int> rows(static_cast<std::size_t>(count), row);
+  std::vector<int> cols(static_cast<std::size_t>(count));
+  for (int c = 0; c < count; ++c) cols[c] = lo + c;
+  fill_cells(rows.data(), cols.data(), count, out);
 }
 
 }  // namespace motionsim::detail

@@ -9,6 +9,34 @@
 #include "warp/dtw_kernel.h"
 
 namespace motionsim {
+namespace {
+
+// A caller's cost matrix as the kernel's cost source.
+class MatrixCosts final : public detail::DtwCostSource {
+ public:
+  explicit MatrixCosts(const Eigen::MatrixXd& cost) : cost_(cost), nonnegative_(cost.minCoeff() >= 0.0) {}
+  void fill_strip(int row0, int t0, int steps, double* out) const override {
+    const int rows = static_cast<int>(cost_.rows());
+    const int cols = static_cast<int>(cost_.cols());
+    for (int s = 0; s < steps; ++s) {
+      for (int r = 0; r < detail::kDtwLanes; ++r) {
+        const int row = row0 + r;
+        const int col = t0 + s - r;
+        out[detail::kDtwLanes * s + r] = row < rows && col >= 0 && col < cols ? cost_(row, col) : 0.0;
+      }
+    }
+  }
+  void fill_cells(const int* rows, const int* cols, int count, double* out) const override {
+    for (int c = 0; c < count; ++c) out[c] = cost_(rows[c], cols[c]);
+  }
+  bool nonnegative() const override { return nonnegative_; }
+
+ private:
+  const Eigen::MatrixXd& cost_;
+  bool nonnegative_;
+};
+
+}  // namespace
 
 std::string_view dtw_cost_name(DtwCost cost) {
   switch (cost) {
@@ -33,7 +61,7 @@ DtwResult dynamic_time_warp(const Motion& input, const Motion& target, const Joi
   const detail::DtwBand band =
       detail::make_dtw_band(input.frame_count(), target.frame_count(), options.band, options.max_cells);
   const detail::DtwCostTable table(input, target, joints, options.cost);
-  return detail::run_dtw(band, [&table](int row, int lo, int hi, double* out) { table.fill_row(row, lo, hi, out); });
+  return detail::run_dtw(band, table);
 }
 
 DtwResult dtw_from_cost_matrix(const Eigen::MatrixXd& cost, const DtwOptions& options) {
@@ -44,9 +72,7 @@ DtwResult dtw_from_cost_matrix(const Eigen::MatrixXd& cost, const DtwOptions& op
   if (!cost.allFinite()) throw_usage("DTW cost matrix has a NaN or infinite entry");
   const detail::DtwBand band = detail::make_dtw_band(static_cast<int>(cost.rows()), static_cast<int>(cost.cols()),
                                                      options.band, options.max_cells);
-  return detail::run_dtw(band, [&cost](int row, int lo, int hi, double* out) {
-    for (int j = lo; j <= hi; ++j) out[j - lo] = cost(row, j);
-  });
+  return detail::run_dtw(band, MatrixCosts(cost));
 }
 
 double mean_lockstep_cost(const Motion& a, const Motion& b, const JointPairing& joints, DtwCost cost) {

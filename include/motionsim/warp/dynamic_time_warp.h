@@ -10,7 +10,7 @@
 //    then (i-1, j), then (i, j-1). The result is deterministic.
 //  - Band (optional, Sakoe-Chiba): cell (i, j) is kept when
 //    |j - i * (n-1) / (m-1)| <= w, w = ceil(band * max(m, n)); only the band
-//    is stored (one byte per cell: the predecessor chosen), so memory grows
+//    is stored (two bits per cell: the predecessor chosen), so memory grows
 //    with the band area, not with m x n.
 
 #include <Eigen/Core>
@@ -48,9 +48,12 @@ struct DtwResult {
   double total_cost = 0.0;  // accumulated cost at (m-1, n-1)
   // For each target frame, the first input frame matched to it.
   std::vector<int> input_frame_of_target;
-  // Cells of the matrix that were computed and stored: m * n without a
-  // band, the band area with one. One byte each is kept for backtracking.
+  // Cells of the matrix inside the band (m * n without a band): the ones
+  // whose predecessor choice is kept for backtracking, two bits each.
   std::int64_t stored_cells = 0;
+  // Bytes those choices take: a quarter of stored_cells plus a few bytes per
+  // row (docs/dtw.md, "Memory").
+  std::int64_t stored_bytes = 0;
   // The band's half-width in cells, -1 without a band.
   int band_half_width = -1;
 };
