@@ -3,4 +3,5 @@ list(APPEND MOTIONSIM_SOURCES
   src/synth/base_movements.cpp
   src/synth/movement.cpp
   src/synth/synthetic_take.cpp
-  src/synth/synthetic_dataset_writer.cpp)
+  src/synth/synthetic_dataset_writer.cpp
+  src/synth/synthetic_sequence.cpp)

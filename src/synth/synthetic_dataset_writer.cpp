@@ -2,6 +2,9 @@
 // manifest. JSON goes through nlohmann::ordered_json, whose number output is
 // its own shortest round-trip formatting (no locale, no printf), so the
 // files are byte-identical for identical takes.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -90,35 +93,41 @@ void prepare_folder(const std::string& out_dir) {
 
 SynthDatasetSummary write_synthetic_dataset(const SynthOptions& options, const std::string& out_dir) {
   if (out_dir.empty()) throw_usage("no output folder given");
-  validate_synth_options(options);
+  const SynthTakeGenerator generator(options);  // validates the options
   prepare_folder(out_dir);
   const fs::path dir(out_dir);
   SynthDatasetSummary summary;
   summary.out_dir = out_dir;
-  Json manifest_takes = Json::array();
   Json movements = Json::array();
   for (int m = 0; m < options.movements; ++m) movements.push_back(synthetic_movement_name(m));
-  // One take at a time keeps memory flat for large requests.
-  for (int m = 0; m < options.movements; ++m) {
-    for (int t = 1; t <= options.takes; ++t) {
-      const SynthTake take = generate_synthetic_take(options, m, t);
-      SynthWrittenTake written;
-      written.movement_name = take.movement_name;
-      written.take = take.take;
-      written.bvh_path = (dir / (take.file_stem() + ".bvh")).string();
-      written.warp_path = (dir / (take.file_stem() + ".warp.json")).string();
-      written.frame_count = take.motion.frame_count();
-      write_bvh_file(take.motion, written.bvh_path);
-      write_file_atomic(written.warp_path, warp_json(take, options).dump(1) + "\n");
-      manifest_takes.push_back(Json{{"movement", take.movement_name},
-                                    {"take", take.take},
-                                    {"bvh", take.file_stem() + ".bvh"},
-                                    {"warp", take.file_stem() + ".warp.json"},
-                                    {"frame_count", take.motion.frame_count()},
-                                    {"fps", take.motion.fps()}});
-      summary.takes.push_back(std::move(written));
+  // Takes are made and written in parallel, one at a time per thread (so
+  // memory stays flat for large requests), and listed in movement-major
+  // order whatever the threads did: the files do not depend on them.
+  const int count = options.movements * options.takes;
+  std::vector<SynthWrittenTake> written(static_cast<std::size_t>(count));
+  std::vector<Json> manifest_entries(static_cast<std::size_t>(count));
+  tbb::parallel_for(tbb::blocked_range<int>(0, count, 1), [&](const tbb::blocked_range<int>& range) {
+    for (int index = range.begin(); index != range.end(); ++index) {
+      const SynthTake take = generator.take(index / options.takes, index % options.takes + 1);
+      SynthWrittenTake& out = written[index];
+      out.movement_name = take.movement_name;
+      out.take = take.take;
+      out.bvh_path = (dir / (take.file_stem() + ".bvh")).string();
+      out.warp_path = (dir / (take.file_stem() + ".warp.json")).string();
+      out.frame_count = take.motion.frame_count();
+      write_bvh_file(take.motion, out.bvh_path);
+      write_file_atomic(out.warp_path, warp_json(take, options).dump(1) + "\n");
+      manifest_entries[index] = Json{{"movement", take.movement_name},
+                                     {"take", take.take},
+                                     {"bvh", take.file_stem() + ".bvh"},
+                                     {"warp", take.file_stem() + ".warp.json"},
+                                     {"frame_count", take.motion.frame_count()},
+                                     {"fps", take.motion.fps()}};
     }
-  }
+  });
+  Json manifest_takes = Json::array();
+  for (Json& entry : manifest_entries) manifest_takes.push_back(std::move(entry));
+  summary.takes = std::move(written);
   const Json manifest{{"format", "motionsim-synth-manifest"},
                       {"version", kFormatVersion},
                       {"generator", "motionsim synth"},

@@ -163,7 +163,9 @@ void validate_synth_options(const SynthOptions& o) {
     throw_usage("--movements must be 1.." + std::to_string(kMaxSyntheticMovements) + ", got " +
                 std::to_string(o.movements));
   }
-  if (o.takes < 1 || o.takes > 99) throw_usage("--takes must be 1..99, got " + std::to_string(o.takes));
+  if (o.takes < 1 || o.takes > kMaxSyntheticTakes) {
+    throw_usage("--takes must be 1.." + std::to_string(kMaxSyntheticTakes) + ", got " + std::to_string(o.takes));
+  }
   if (o.frames < 10 || o.frames > 100000) {
     throw_usage("--frames must be 10..100000, got " + std::to_string(o.frames));
   }
@@ -199,6 +201,30 @@ std::vector<SynthTake> generate_synthetic_takes(const SynthOptions& options) {
     for (int t = 1; t <= options.takes; ++t) takes.push_back(make_take(options, m, t, stats));
   }
   return takes;
+}
+
+// SynthTakeGenerator: the statistics of every movement once, then takes
+// made exactly as generate_synthetic_take makes them.
+struct SynthTakeGenerator::Impl {
+  SynthOptions options;
+  std::vector<CurveStats> stats;  // per movement
+};
+
+SynthTakeGenerator::SynthTakeGenerator(const SynthOptions& options) {
+  validate_synth_options(options);
+  auto impl = std::make_shared<Impl>();
+  impl->options = options;
+  impl->stats.resize(static_cast<std::size_t>(options.movements));
+  for (int m = 0; m < options.movements; ++m) impl->stats[m] = curve_stats(m);
+  impl_ = std::move(impl);
+}
+
+const SynthOptions& SynthTakeGenerator::options() const { return impl_->options; }
+
+SynthTake SynthTakeGenerator::take(int movement, int take) const {
+  if (movement < 0 || movement >= impl_->options.movements) throw_usage("movement index out of range");
+  if (take < 1) throw_usage("take number out of range");
+  return make_take(impl_->options, movement, take, impl_->stats[movement]);
 }
 
 }  // namespace motionsim

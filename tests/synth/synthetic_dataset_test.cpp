@@ -178,7 +178,7 @@ TEST(SyntheticDataset, BadOptionsAreUsageErrors) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<SynthOptions> bad;
   for (const int m : {0, 33}) bad.push_back(SynthOptions{}), bad.back().movements = m;
-  for (const int t : {0, 100}) bad.push_back(SynthOptions{}), bad.back().takes = t;
+  for (const int t : {0, kMaxSyntheticTakes + 1}) bad.push_back(SynthOptions{}), bad.back().takes = t;
   for (const int f : {9, 100001}) bad.push_back(SynthOptions{}), bad.back().frames = f;
   for (const double fps : {0.0, -1.0, 1000.5, nan}) bad.push_back(SynthOptions{}), bad.back().fps = fps;
   bad.push_back(SynthOptions{}), bad.back().variation.gamma_max = 0.5;
@@ -194,7 +194,7 @@ TEST(SyntheticDataset, BadOptionsAreUsageErrors) {
   }
   SynthOptions edge;
   edge.movements = 32;
-  edge.takes = 99;
+  edge.takes = kMaxSyntheticTakes;
   edge.frames = 10;
   edge.fps = 1000.0;
   EXPECT_NO_THROW(validate_synth_options(edge));

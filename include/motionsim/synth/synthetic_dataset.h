@@ -23,6 +23,7 @@
 // a take does not depend on how many movements or takes were asked for.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,9 +47,13 @@ struct SynthVariation {
   static SynthVariation none();  // every transform off: takes are the canonical movement
 };
 
+// Most takes per movement (so that 32 movements give well over 10,000
+// distinct takes for search benchmarks).
+inline constexpr int kMaxSyntheticTakes = 10000;
+
 struct SynthOptions {
   int movements = 8;        // 1..kMaxSyntheticMovements
-  int takes = 3;            // per movement, 1..99
+  int takes = 3;            // per movement, 1..kMaxSyntheticTakes
   int frames = 300;         // canonical length; each take's varies by length_jitter; 10..100000
   double fps = 120.0;       // (0, 1000]
   std::uint64_t seed = 1;
@@ -90,6 +95,24 @@ struct SynthTake {
 std::vector<SynthTake> generate_synthetic_takes(const SynthOptions& options);
 // One take alone (the same as the matching element of the above).
 SynthTake generate_synthetic_take(const SynthOptions& options, int movement, int take);
+
+// Many takes of the same options, in any order and from any threads: each
+// movement's canonical curve statistics (what gamma and amplitude are
+// relative to) are computed once, not per take. take(m, t) is
+// generate_synthetic_take(options, m, t); t may exceed options.takes (long
+// sequences use take numbers of their own, see synthetic_sequence.h).
+class SynthTakeGenerator {
+ public:
+  // Throws Error(kUsage) for bad options.
+  explicit SynthTakeGenerator(const SynthOptions& options);
+  const SynthOptions& options() const;
+  // 0 <= movement < options().movements, take >= 1.
+  SynthTake take(int movement, int take) const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+};
 
 struct SynthWrittenTake {
   std::string movement_name;
