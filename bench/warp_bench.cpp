@@ -16,6 +16,7 @@
 #include "motionsim/warp/uniform_time_warp.h"
 #include "warp/dtw_band.h"
 #include "warp/dtw_cost.h"
+#include "warp/dtw_guide.h"
 #include "warp/dtw_kernel.h"
 
 namespace {
@@ -64,8 +65,9 @@ JointPairing paper_pairing() {
 }
 
 // `computed`: the share of the band's cells the kernel actually computed
-// (below 1 when cells above the diagonal path's cost were pruned; a little
-// above 1 without pruning, from the skewed strips' ends).
+// (below 1 when cells above the bound -- the cost of the diagonal or of the
+// coarse guide path -- were pruned; a little above 1 without pruning, from
+// the skewed strips' ends), not counting the coarse DTW (1/16 of the cells).
 void set_counters(benchmark::State& state, const motionsim::DtwResult& r, const Motion& a, const Motion& b,
                   const motionsim::DtwOptions& options, bool prune = true) {
   state.counters["cells/s"] =
@@ -79,7 +81,9 @@ void set_counters(benchmark::State& state, const motionsim::DtwResult& r, const 
       motionsim::detail::make_dtw_band(a.frame_count(), b.frame_count(), options.band, options.max_cells);
   const motionsim::detail::DtwCostTable table(a, b, paper_pairing(), options.cost);
   motionsim::detail::DtwRunStats stats;
-  motionsim::detail::run_dtw(band, table, prune, &stats);
+  // As dynamic_time_warp runs it: with the coarse guide path.
+  motionsim::detail::run_dtw(band, table, prune, &stats,
+                             motionsim::detail::dtw_guide_path(a, b, paper_pairing(), options, band));
   state.counters["computed"] = static_cast<double>(stats.cells_computed) / static_cast<double>(band.cells);
 }
 

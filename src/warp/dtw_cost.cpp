@@ -26,6 +26,7 @@ namespace {
 #define MOTIONSIM_DTW_X86 1
 #endif
 #define MOTIONSIM_DTW_INLINE inline __attribute__((always_inline))
+#define MOTIONSIM_DTW_LAMBDA_INLINE __attribute__((always_inline))
 
 // kDtwLanes doubles, and the mask type their comparisons give. GCC vector
 // extensions: the same source becomes one AVX-512 register, two AVX2
@@ -91,36 +92,51 @@ struct Tables {
 
 // The skewed strip for the angular cost: lane r at step s is input frame
 // row0 + r against target frame t0 + s - r, i.e. reversed target index
-// n - 1 - t0 - s + r, contiguous in r.
+// n - 1 - t0 - s + r, contiguous in r. Joints go two at a time through the
+// reduction loop (two independent chains per step keep the core busier),
+// then one at a time, in order, through the polynomial and the sum.
 MOTIONSIM_DTW_INLINE void angular_strip(const Tables& tb, int row0, int t0, int steps, double* out) {
-  alignas(64) double zs[kDtwLanes * kDtwStripChunk];
-  alignas(64) double ts[kDtwLanes * kDtwStripChunk];
-  alignas(64) double os[kDtwLanes * kDtwStripChunk];
+  constexpr int kChunk = kDtwLanes * kDtwStripChunk;
+  alignas(64) double zs[2][kChunk];
+  alignas(64) double ts[2][kChunk];
+  alignas(64) double os[2][kChunk];
   const std::size_t bs = tb.target_stride;
-  for (int q = 0; q < tb.k; ++q) {
-    const double* in = tb.input + static_cast<std::size_t>(4 * q) * tb.input_stride + row0;
-    const Lanes a0 = load_lanes(in);
-    const Lanes a1 = load_lanes(in + tb.input_stride);
-    const Lanes a2 = load_lanes(in + 2 * tb.input_stride);
-    const Lanes a3 = load_lanes(in + 3 * tb.input_stride);
-    const double* tg = tb.target + static_cast<std::size_t>(4 * q) * bs + tb.target_pad + (tb.n - 1 - t0);
-    for (int s = 0; s < steps; ++s) {
-      const double* b = tg - s;
-      const Lanes x = abs_dot(a0, a1, a2, a3, load_lanes(b), load_lanes(b + bs), load_lanes(b + 2 * bs),
-                              load_lanes(b + 3 * bs));
+  for (int q0 = 0; q0 < tb.k; q0 += 2) {
+    const int pair = std::min(2, tb.k - q0);
+    Lanes a[2][4];
+    const double* tg[2];
+    for (int h = 0; h < pair; ++h) {
+      const double* in = tb.input + static_cast<std::size_t>(4 * (q0 + h)) * tb.input_stride + row0;
+      for (int c = 0; c < 4; ++c) a[h][c] = load_lanes(in + c * tb.input_stride);
+      tg[h] = tb.target + static_cast<std::size_t>(4 * (q0 + h)) * bs + tb.target_pad + (tb.n - 1 - t0);
+    }
+    auto reduce = [&](int h, int s) MOTIONSIM_DTW_LAMBDA_INLINE {
+      const double* b = tg[h] - s;
+      const Lanes x = abs_dot(a[h][0], a[h][1], a[h][2], a[h][3], load_lanes(b), load_lanes(b + bs),
+                              load_lanes(b + 2 * bs), load_lanes(b + 3 * bs));
       Lanes z, t, offset;
       acos_reduce(x, z, t, offset);
-      store_lanes(zs + kDtwLanes * s, z);
-      store_lanes(ts + kDtwLanes * s, t);
-      store_lanes(os + kDtwLanes * s, offset);
+      store_lanes(zs[h] + kDtwLanes * s, z);
+      store_lanes(ts[h] + kDtwLanes * s, t);
+      store_lanes(os[h] + kDtwLanes * s, offset);
+    };
+    if (pair == 2) {
+      for (int s = 0; s < steps; ++s) {
+        reduce(0, s);
+        reduce(1, s);
+      }
+    } else {
+      for (int s = 0; s < steps; ++s) reduce(0, s);
     }
-    const bool first = q == 0;
-    const bool last = q + 1 == tb.k;
-    for (int s = 0; s < steps; ++s) {
-      const Lanes term =
-          acos_finish(load_lanes(zs + kDtwLanes * s), load_lanes(ts + kDtwLanes * s), load_lanes(os + kDtwLanes * s));
-      double* o = out + kDtwLanes * s;
-      store_lanes(o, add_term(first ? Lanes{} : load_lanes(o), term, last, true));
+    for (int h = 0; h < pair; ++h) {
+      const bool first = q0 + h == 0;
+      const bool last = q0 + h + 1 == tb.k;
+      for (int s = 0; s < steps; ++s) {
+        const Lanes term = acos_finish(load_lanes(zs[h] + kDtwLanes * s), load_lanes(ts[h] + kDtwLanes * s),
+                                       load_lanes(os[h] + kDtwLanes * s));
+        double* o = out + kDtwLanes * s;
+        store_lanes(o, add_term(first ? Lanes{} : load_lanes(o), term, last, true));
+      }
     }
   }
 }
@@ -193,12 +209,47 @@ MOTIONSIM_DTW_INLINE void cells(const Tables& tb, bool angular, const int* rows,
   }
 }
 
+// Columns lo .. lo + count - 1 of one row, kDtwLanes at a time: the same
+// lane arithmetic once more, the input frame in every lane and eight target
+// frames (contiguous, reversed) across them.
+MOTIONSIM_DTW_INLINE void row_cells(const Tables& tb, bool angular, int row, int lo, int count, double* out) {
+  const int width = angular ? 4 : 3;
+  for (int start = 0; start < count; start += kDtwLanes) {
+    // Lane l holds column lo + start + 7 - l (the target is stored reversed).
+    const int first_rev = tb.target_pad + (tb.n - 1 - (lo + start + kDtwLanes - 1));
+    Lanes sum{};
+    for (int q = 0; q < tb.k; ++q) {
+      Lanes a[4] = {};
+      Lanes b[4] = {};
+      for (int c = 0; c < width; ++c) {
+        a[c] = Lanes{} + tb.input[static_cast<std::size_t>(width * q + c) * tb.input_stride + row];
+        b[c] = load_lanes(tb.target + static_cast<std::size_t>(width * q + c) * tb.target_stride + first_rev);
+      }
+      const bool last = q + 1 == tb.k;
+      if (angular) {
+        Lanes z, t, offset;
+        acos_reduce(abs_dot(a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]), z, t, offset);
+        sum = add_term(sum, acos_finish(z, t, offset), last, true);
+      } else {
+        sum = add_term(sum, position_term(a[0], a[1], a[2], b[0], b[1], b[2]), last, false);
+      }
+    }
+    for (int l = 0; l < kDtwLanes; ++l) {
+      const int k = start + kDtwLanes - 1 - l;
+      if (k < count) out[k] = sum[l];
+    }
+  }
+}
+
 // One function per instruction set, each a full copy of the loops above.
 void strip_baseline(const Tables& tb, bool angular, int row0, int t0, int steps, double* out) {
   angular ? angular_strip(tb, row0, t0, steps, out) : position_strip(tb, row0, t0, steps, out);
 }
 void cells_baseline(const Tables& tb, bool angular, const int* rows, const int* cols, int count, double* out) {
   cells(tb, angular, rows, cols, count, out);
+}
+void row_baseline(const Tables& tb, bool angular, int row, int lo, int count, double* out) {
+  row_cells(tb, angular, row, lo, count, out);
 }
 #ifdef MOTIONSIM_DTW_X86
 __attribute__((target("avx2,fma"))) void strip_avx2(const Tables& tb, bool angular, int row0, int t0, int steps,
@@ -208,6 +259,14 @@ __attribute__((target("avx2,fma"))) void strip_avx2(const Tables& tb, bool angul
 __attribute__((target("avx2,fma"))) void cells_avx2(const Tables& tb, bool angular, const int* rows,
                                                     const int* cols, int count, double* out) {
   cells(tb, angular, rows, cols, count, out);
+}
+__attribute__((target("avx2,fma"))) void row_avx2(const Tables& tb, bool angular, int row, int lo, int count,
+                                                   double* out) {
+  row_cells(tb, angular, row, lo, count, out);
+}
+__attribute__((target("avx512f,fma"))) void row_avx512(const Tables& tb, bool angular, int row, int lo, int count,
+                                                       double* out) {
+  row_cells(tb, angular, row, lo, count, out);
 }
 __attribute__((target("avx512f,fma"))) void strip_avx512(const Tables& tb, bool angular, int row0, int t0,
                                                           int steps, double* out) {
@@ -354,11 +413,21 @@ void DtwCostTable::fill_cells(const int* rows, const int* cols, int count, doubl
 }
 
 void DtwCostTable::fill_row(int row, int lo, int hi, double* out) const {
+  const Tables tb{input_.data(), input_stride_, target_.data(), target_stride_, kTargetPad, n_, k_};
+  const bool angular = cost_ == DtwCost::kAngular;
   const int count = hi - lo + 1;
-  std::vector<int> rows(static_cast<std::size_t>(count), row);
-  std::vector<int> cols(static_cast<std::size_t>(count));
-  for (int c = 0; c < count; ++c) cols[c] = lo + c;
-  fill_cells(rows.data(), cols.data(), count, out);
+  switch (isa_) {
+#ifdef MOTIONSIM_DTW_X86
+    case DtwIsa::kAvx512:
+      row_avx512(tb, angular, row, lo, count, out);
+      return;
+    case DtwIsa::kAvx2:
+      row_avx2(tb, angular, row, lo, count, out);
+      return;
+#endif
+    default:
+      row_baseline(tb, angular, row, lo, count, out);
+  }
 }
 
 }  // namespace motionsim::detail

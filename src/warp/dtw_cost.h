@@ -62,7 +62,8 @@ class DtwCostTable final : public DtwCostSource {
   void fill_cells(const int* rows, const int* cols, int count, double* out) const override;
   bool nonnegative() const override { return true; }
 
-  // out[0 .. hi - lo] = C[row][lo .. hi] (through fill_cells).
+  // out[0 .. hi - lo] = C[row][lo .. hi], bit for bit what fill_cells and
+  // fill_strip give for those cells.
   void fill_row(int row, int lo, int hi, double* out) const;
 
  private:

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -140,10 +141,23 @@ StripLayout strip_layout(const DtwBand& band) {
                                             " (a rotation or position is NaN or infinite)");
 }
 
-// The cost of the monotone path that follows the band's (rescaled) diagonal
-// as closely as it can, summed from (0, 0) in path order -- the same
-// additions the recursion makes along it, so T[m-1][n-1] <= this bound.
-// +infinity when a cost on it is not finite.
+// A path's cost summed from (0, 0) in path order -- the same additions the
+// recursion makes along it, so T[m-1][n-1] <= this bound. +infinity when a
+// cost on it is not finite.
+double path_cost(const std::vector<int>& rows, const std::vector<int>& cols, const DtwCostSource& costs) {
+  std::vector<double> c(rows.size());
+  costs.fill_cells(rows.data(), cols.data(), static_cast<int>(rows.size()), c.data());
+  double total = c[0];
+  for (std::size_t k = 1; k < c.size(); ++k) total = c[k] + total;
+  return std::isfinite(total) ? total : kInf;
+}
+
+bool in_band(const DtwBand& band, int r, int c) {
+  return r >= 0 && r < band.rows && c >= 0 && c < band.cols && c >= band.lo[r] && c <= band.hi[r];
+}
+
+// The monotone path that follows the band's (rescaled) diagonal as closely
+// as it can.
 double diagonal_path_cost(const DtwBand& band, const DtwCostSource& costs) {
   const std::int64_t m1 = band.rows - 1;
   const std::int64_t n1 = band.cols - 1;
@@ -155,7 +169,6 @@ double diagonal_path_cost(const DtwBand& band, const DtwCostSource& costs) {
   int j = 0;
   rows.push_back(0);
   cols.push_back(0);
-  auto in_band = [&](int r, int c) { return r < band.rows && c < band.cols && c >= band.lo[r] && c <= band.hi[r]; };
   auto off_line = [&](int r, int c) {
     const std::int64_t d = static_cast<std::int64_t>(c) * m1 - static_cast<std::int64_t>(r) * n1;
     return d < 0 ? -d : d;
@@ -164,7 +177,7 @@ double diagonal_path_cost(const DtwBand& band, const DtwCostSource& costs) {
     const int moves[3][2] = {{i + 1, j + 1}, {i + 1, j}, {i, j + 1}};
     int best = -1;
     for (int k = 0; k < 3; ++k) {
-      if (!in_band(moves[k][0], moves[k][1])) continue;
+      if (!in_band(band, moves[k][0], moves[k][1])) continue;
       if (best < 0 || off_line(moves[k][0], moves[k][1]) < off_line(moves[best][0], moves[best][1])) best = k;
     }
     assert(best >= 0);  // a connected band always has a next cell
@@ -174,11 +187,30 @@ double diagonal_path_cost(const DtwBand& band, const DtwCostSource& costs) {
     rows.push_back(i);
     cols.push_back(j);
   }
-  std::vector<double> c(rows.size());
-  costs.fill_cells(rows.data(), cols.data(), static_cast<int>(rows.size()), c.data());
-  double total = c[0];
-  for (std::size_t k = 1; k < c.size(); ++k) total = c[k] + total;
-  return std::isfinite(total) ? total : kInf;
+  return path_cost(rows, cols, costs);
+}
+
+// A caller's path, if it is a complete one inside the band.
+double guide_path_cost(const DtwBand& band, std::span<const std::pair<int, int>> guide, const DtwCostSource& costs) {
+  if (guide.empty() || guide.front() != std::pair{0, 0} || guide.back() != std::pair{band.rows - 1, band.cols - 1}) {
+    return kInf;
+  }
+  std::vector<int> rows;
+  std::vector<int> cols;
+  rows.reserve(guide.size());
+  cols.reserve(guide.size());
+  for (std::size_t k = 0; k < guide.size(); ++k) {
+    const auto [i, j] = guide[k];
+    if (!in_band(band, i, j)) return kInf;
+    if (k > 0) {
+      const int di = i - guide[k - 1].first;
+      const int dj = j - guide[k - 1].second;
+      if (di < 0 || dj < 0 || di > 1 || dj > 1 || di + dj == 0) return kInf;
+    }
+    rows.push_back(i);
+    cols.push_back(j);
+  }
+  return path_cost(rows, cols, costs);
 }
 
 // One run of the recursion, pruning above `ub` (+infinity: none). Returns
@@ -314,13 +346,20 @@ bool run_strips(const DtwBand& band, const DtwCostSource& costs, double ub, cons
 
 std::int64_t dtw_choice_bytes(const DtwBand& band) { return strip_layout(band).bytes; }
 
-DtwResult run_dtw(const DtwBand& band, const DtwCostSource& costs, bool prune, DtwRunStats* out_stats) {
+DtwResult run_dtw(const DtwBand& band, const DtwCostSource& costs, bool prune, DtwRunStats* out_stats,
+                  std::span<const std::pair<int, int>> guide) {
   const StripLayout layout = strip_layout(band);
   // Every choice read by the backtracking was written by the run; the rest
   // of the buffer is never read, so it is left uninitialized.
   std::unique_ptr<std::uint8_t[]> choices(new std::uint8_t[static_cast<std::size_t>(layout.bytes)]);
   DtwRunStats stats;
-  const double ub = prune && costs.nonnegative() ? diagonal_path_cost(band, costs) : kInf;
+  double ub = kInf;
+  if (prune && costs.nonnegative()) {
+    const double diagonal = diagonal_path_cost(band, costs);
+    const double guided = guide_path_cost(band, guide, costs);
+    ub = std::min(diagonal, guided);
+    stats.guided = guided < diagonal;
+  }
   stats.pruned = ub < kInf;
   double total = kInf;
   if (!run_strips(band, costs, ub, layout, choices.get(), total, stats)) {

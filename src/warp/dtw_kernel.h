@@ -17,13 +17,17 @@
 // so a cell whose T exceeds the cost UB of some complete path cannot be on
 // the best path, and replacing such T by +infinity changes no T <= UB and
 // no choice between them (PrunedDTW, Silva and Batista 2016). UB is the cost
-// of the path that follows the band's diagonal. A strip starts at the first
-// column where the row above has T <= UB and stops once all its lanes are
+// of the path that follows the band's diagonal, or of a guide path when that
+// is cheaper (dtw_guide.h: DTW at a quarter of the frame rate). A strip
+// starts at the first column where the row above has T <= UB and stops once
+// all its lanes are
 // above UB past that row's last such column; the cells skipped are never
 // computed. If the final T exceeded UB (impossible unless UB were wrong),
 // the DTW is run again without pruning.
 
 #include <cstdint>
+#include <span>
+#include <utility>
 
 #include "motionsim/warp/dynamic_time_warp.h"
 #include "warp/dtw_band.h"
@@ -34,13 +38,18 @@ namespace motionsim::detail {
 struct DtwRunStats {
   std::int64_t cells_computed = 0;  // lane-cells of the steps run, band or not
   bool pruned = false;              // pruning was used
+  bool guided = false;              // with the guide path's cost as the bound
   bool rerun = false;               // the fallback without pruning ran
 };
 
 // Throws Error(kInvalidInput) when a cost inside the band is not finite.
 // `prune` false: every band cell is computed (the tests compare both).
+// `guide`: another complete path (from (0, 0) to (m-1, n-1), monotone, one
+// cell per step, inside the band) whose cost may bound the best path more
+// tightly than the diagonal's (dtw_guide.h); ignored if it is not such a
+// path. The result does not depend on it, only the cells computed do.
 DtwResult run_dtw(const DtwBand& band, const DtwCostSource& costs, bool prune = true,
-                  DtwRunStats* out_stats = nullptr);
+                  DtwRunStats* out_stats = nullptr, std::span<const std::pair<int, int>> guide = {});
 
 // Bytes of predecessor storage run_dtw allocates for `band`: two bits per
 // cell of every strip's steps (slightly more than the band's cells, as a

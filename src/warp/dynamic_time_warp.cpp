@@ -6,6 +6,7 @@
 #include "motionsim/core/error.h"
 #include "warp/dtw_band.h"
 #include "warp/dtw_cost.h"
+#include "warp/dtw_guide.h"
 #include "warp/dtw_kernel.h"
 
 namespace motionsim {
@@ -61,7 +62,7 @@ DtwResult dynamic_time_warp(const Motion& input, const Motion& target, const Joi
   const detail::DtwBand band =
       detail::make_dtw_band(input.frame_count(), target.frame_count(), options.band, options.max_cells);
   const detail::DtwCostTable table(input, target, joints, options.cost);
-  return detail::run_dtw(band, table);
+  return detail::run_dtw(band, table, true, nullptr, detail::dtw_guide_path(input, target, joints, options, band));
 }
 
 DtwResult dtw_from_cost_matrix(const Eigen::MatrixXd& cost, const DtwOptions& options) {

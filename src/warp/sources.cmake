@@ -3,6 +3,7 @@ list(APPEND MOTIONSIM_SOURCES
   src/warp/dtw_band.cpp
   src/warp/dtw_kernel.cpp
   src/warp/dtw_cost.cpp
+  src/warp/dtw_guide.cpp
   src/warp/dynamic_time_warp.cpp
   src/warp/apply_time_warp.cpp)
 # The cost kernels and the DTW kernel's finiteness check are loops the

@@ -16,6 +16,7 @@
 #include "motionsim/core/error.h"
 #include "motionsim/skeleton/forward_kinematics.h"
 #include "warp/dtw_band.h"
+#include "warp/dtw_guide.h"
 #include "warp/dtw_kernel.h"
 #include "warp_test_motions.h"
 
@@ -31,7 +32,24 @@ const char* isa_name(DtwIsa isa) {
   return isa == DtwIsa::kAvx512 ? "avx512" : isa == DtwIsa::kAvx2 ? "avx2" : "baseline";
 }
 
-// The whole matrix through fill_cells.
+// The whole matrix through fill_cells, one call for all cells.
+Eigen::MatrixXd matrix_of_cells(const DtwCostTable& table) {
+  std::vector<int> rows;
+  std::vector<int> cols;
+  for (int i = 0; i < table.input_frames(); ++i) {
+    for (int j = 0; j < table.target_frames(); ++j) {
+      rows.push_back(i);
+      cols.push_back(j);
+    }
+  }
+  std::vector<double> out(rows.size());
+  table.fill_cells(rows.data(), cols.data(), static_cast<int>(rows.size()), out.data());
+  Eigen::MatrixXd c(table.input_frames(), table.target_frames());
+  for (std::size_t k = 0; k < rows.size(); ++k) c(rows[k], cols[k]) = out[k];
+  return c;
+}
+
+// The whole matrix through fill_row.
 Eigen::MatrixXd matrix_of(const DtwCostTable& table) {
   Eigen::MatrixXd c(table.input_frames(), table.target_frames());
   std::vector<double> row(static_cast<std::size_t>(c.cols()));
@@ -97,18 +115,27 @@ ClipPair clip_pair(int m, int n) {
   return {std::move(a), std::move(b), std::move(p)};
 }
 
-TEST(DtwCostTable, StripsAndCellsGiveTheSameBits) {
+TEST(DtwCostTable, StripsRowsAndCellsGiveTheSameBits) {
   // The kernel's pruning bound is summed from fill_cells while the
-  // recursion reads fill_strip: they must be the same numbers.
+  // recursion reads fill_strip: they must be the same numbers (and
+  // fill_row, which other modules use, too).
   const ClipPair clips = clip_pair(29, 45);
   for (DtwIsa isa : kAllIsas) {
     if (!dtw_isa_available(isa)) continue;
     for (DtwCost cost : {DtwCost::kAngular, DtwCost::kPosition}) {
       SCOPED_TRACE(std::string(isa_name(isa)) + " " + std::string(dtw_cost_name(cost)));
       const DtwCostTable table(clips.a, clips.b, clips.joints, cost, isa);
-      const Eigen::MatrixXd cells = matrix_of(table);
+      const Eigen::MatrixXd rows = matrix_of(table);
+      const Eigen::MatrixXd cells = matrix_of_cells(table);
       const Eigen::MatrixXd strips = matrix_of_strips(table);
-      for (Eigen::Index k = 0; k < cells.size(); ++k) ASSERT_EQ(cells.data()[k], strips.data()[k]) << k;
+      for (Eigen::Index k = 0; k < cells.size(); ++k) {
+        ASSERT_EQ(cells.data()[k], strips.data()[k]) << k;
+        ASSERT_EQ(rows.data()[k], strips.data()[k]) << k;
+      }
+      // A row from the middle.
+      std::vector<double> part(7);
+      table.fill_row(3, 20, 26, part.data());
+      for (int j = 0; j < 7; ++j) EXPECT_EQ(part[j], cells(3, 20 + j));
     }
   }
 }
@@ -216,9 +243,65 @@ TEST(DtwCostTable, DtwOfMotionsIsTheDefinitionOnTheTablesMatrix) {
         const DtwResult unpruned = run_dtw(band, table, false);
         EXPECT_EQ(unpruned.total_cost, expected.total_cost);
         EXPECT_EQ(unpruned.path, expected.path);
+        // With the coarse guide path's bound, as dynamic_time_warp runs it.
+        const std::vector<std::pair<int, int>> guide = dtw_guide_path(clips.a, clips.b, clips.joints, options, band);
+        DtwRunStats guided_stats;
+        const DtwResult guided = run_dtw(band, table, true, &guided_stats, guide);
+        EXPECT_EQ(guided.total_cost, expected.total_cost);
+        EXPECT_EQ(guided.path, expected.path);
+        EXPECT_FALSE(guided_stats.rerun);
+        EXPECT_LE(guided_stats.cells_computed, stats.cells_computed * 11 / 10);
       }
     }
   }
+}
+
+TEST(DtwGuide, ACoarsePathPrunesMoreThanTheDiagonal) {
+  // The target is the input played with a bend in time (slow, then fast),
+  // so the best path leaves the diagonal and the diagonal's cost is a loose
+  // bound; the coarse DTW's path is nearly the best one.
+  const Motion a = make_wavy_motion(400, 9);
+  Motion b = make_wavy_motion(450, 9);
+  for (int f = 0; f < 450; ++f) {
+    const double s = f / 449.0;
+    const double u = s * s * (3.0 - 2.0 * s);  // smoothstep: slow at both ends
+    for (int j = 0; j < 9; ++j) b.rotation(f, j) = testing::wavy_rotation(j, u);
+  }
+  const JointPairing p = pair_all(a.skeleton());
+  const DtwCostTable table(a, b, p, DtwCost::kAngular);
+  for (std::optional<double> fraction : {std::optional<double>{}, std::optional<double>{0.2}}) {
+    DtwOptions options;
+    options.band = fraction;
+    const DtwBand band = make_dtw_band(400, 450, fraction, options.max_cells);
+    const std::vector<std::pair<int, int>> guide = dtw_guide_path(a, b, p, options, band);
+    ASSERT_FALSE(guide.empty());
+    EXPECT_EQ(guide.front(), (std::pair{0, 0}));
+    EXPECT_EQ(guide.back(), (std::pair{399, 449}));
+    DtwRunStats diagonal_only;
+    DtwRunStats guided;
+    const DtwResult r1 = run_dtw(band, table, true, &diagonal_only);
+    const DtwResult r2 = run_dtw(band, table, true, &guided, guide);
+    EXPECT_EQ(r1.path, r2.path);
+    EXPECT_EQ(r1.total_cost, r2.total_cost);
+    EXPECT_TRUE(guided.guided);
+    EXPECT_LT(guided.cells_computed, diagonal_only.cells_computed * 9 / 10)
+        << guided.cells_computed << " vs " << diagonal_only.cells_computed;
+    // dynamic_time_warp gives the same.
+    const DtwResult public_result = dynamic_time_warp(a, b, p, options);
+    EXPECT_EQ(public_result.path, r1.path);
+    EXPECT_EQ(public_result.total_cost, r1.total_cost);
+  }
+  // A path that is not a complete one is ignored.
+  const DtwBand full = make_dtw_band(400, 450, std::nullopt, DtwOptions{}.max_cells);
+  const std::vector<std::pair<int, int>> broken = {{0, 0}, {2, 2}, {399, 449}};
+  DtwRunStats stats;
+  const DtwResult r = run_dtw(full, table, true, &stats, broken);
+  EXPECT_FALSE(stats.guided);
+  EXPECT_EQ(r.total_cost, run_dtw(full, table, false).total_cost);
+  // Short clips get no guide.
+  EXPECT_TRUE(dtw_guide_path(make_wavy_motion(40, 9), make_wavy_motion(50, 9), p, DtwOptions{},
+                             make_dtw_band(40, 50, std::nullopt, DtwOptions{}.max_cells))
+                  .empty());
 }
 
 TEST(DtwCostTable, RefusesNonFiniteInputNamingClipAndFrame) {
