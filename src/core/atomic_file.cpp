@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 
 #include "motionsim/core/error.h"
@@ -15,6 +16,8 @@ namespace motionsim {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr std::size_t kWriteBufferBytes = std::size_t{1} << 20;
 
 fs::path temporary_sibling(const fs::path& target) {
   std::random_device device;
@@ -36,7 +39,12 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
   const fs::path temporary = temporary_sibling(target);
   try {
     {
-      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+      // A large buffer: big outputs (long BVH takes, thousands of synthetic
+      // files) otherwise cost one system call per 8 KiB.
+      const std::unique_ptr<char[]> buffer(new char[kWriteBufferBytes]);
+      std::ofstream out;
+      out.rdbuf()->pubsetbuf(buffer.get(), static_cast<std::streamsize>(kWriteBufferBytes));
+      out.open(temporary, std::ios::binary | std::ios::trunc);
       if (!out) throw_output(path, std::strerror(errno));
       write(out);
       out.flush();
