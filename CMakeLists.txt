@@ -47,6 +47,7 @@ target_link_libraries(motionsim
   PUBLIC Eigen3::Eigen
   PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb $<BUILD_INTERFACE:motionsim_warnings>)
 set_target_properties(motionsim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+include(cmake/web_assets.cmake)  # the viewer page's files, compiled in
 
 add_subdirectory(apps/motionsim)
 

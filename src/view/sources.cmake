@@ -1,0 +1,3 @@
+list(APPEND MOTIONSIM_SOURCES
+  src/view/viewer_data.cpp
+  src/view/viewer_page.cpp)
