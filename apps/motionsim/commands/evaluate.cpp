@@ -15,6 +15,7 @@
 #include "motionsim/eval/evaluation.h"
 #include "motionsim/report/html_report.h"
 #include "motionsim/report/table1.h"
+#include "motionsim/report/viewer_pages.h"
 #include "progress.h"
 
 namespace motionsim::cli {
@@ -101,8 +102,10 @@ void run_evaluate(const EvaluateOptions& options) {
             << result.sets.of(PairSet::kDissimilar).size() << "; " << format_number(result.seconds, 3) << " s\n";
 
   if (!options.report_dir.empty()) {
-    write_report_dir(result, options.report_dir, options.paths);
-    std::cerr << "motionsim: wrote " << options.report_dir << "/{table1.md,table1.json,scores.csv,report.html}\n";
+    const std::vector<ViewerPageLink> viewers = write_viewer_pages(result, eval, options.report_dir, options.paths);
+    write_report_dir(result, options.report_dir, options.paths, viewers);
+    std::cerr << "motionsim: wrote " << options.report_dir << "/{table1.md,table1.json,scores.csv,report.html} and "
+              << viewers.size() << " viewer pages in " << options.report_dir << "/viewers/\n";
   }
   if (options.json) {
     std::cout << evaluation_json(result);
