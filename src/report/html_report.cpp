@@ -227,7 +227,7 @@ void normality_html(const EvaluationResult& result, std::ostringstream& out) {
 
 }  // namespace
 
-std::string html_report(const EvaluationResult& result) {
+std::string html_report(const EvaluationResult& result, const std::vector<ViewerPageLink>& viewer_pages) {
   std::ostringstream out;
   out << "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>motionsim evaluation</title><style>"
          "body{font-family:sans-serif;margin:24px;color:#222;max-width:1320px}"
@@ -263,6 +263,7 @@ std::string html_report(const EvaluationResult& result) {
   out << "<p class='note'>Overlap (eq. 8, Mann-Whitney U / (n<sub>a</sub> n<sub>b</sub>), folded to [0, 0.5]): lower "
          "is better. MAP (eqs. 9-10): higher is better. Colour from green (best metric) to red (worst) per column; "
          "best in bold; mean rows in italics. Distances are normalised per joint over the two sets compared.</p>";
+  out << viewer_pages_html(result, viewer_pages);
   out << "<h2>Tables 2 and 3: time per frame</h2>";
   timing_html(result, out);
   out << "<h2>Score distributions</h2><p class='note'>Each plot shows the share of each set's pairs per score bin "
@@ -290,7 +291,8 @@ std::string html_report(const EvaluationResult& result) {
   return out.str();
 }
 
-void write_report_dir(const EvaluationResult& result, const std::string& dir, const std::vector<std::string>& inputs) {
+void write_report_dir(const EvaluationResult& result, const std::string& dir, const std::vector<std::string>& inputs,
+                      const std::vector<ViewerPageLink>& viewer_pages) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path target = fs::weakly_canonical(fs::absolute(dir), ec);
@@ -313,7 +315,7 @@ void write_report_dir(const EvaluationResult& result, const std::string& dir, co
   write_file_atomic((base / "table1.md").string(), table1_markdown(result) + "\n" + timing_tables_markdown(result));
   write_file_atomic((base / "table1.json").string(), evaluation_json(result));
   write_file_atomic((base / "scores.csv").string(), scores_csv(result));
-  write_file_atomic((base / "report.html").string(), html_report(result));
+  write_file_atomic((base / "report.html").string(), html_report(result, viewer_pages));
 }
 
 }  // namespace motionsim

@@ -1,3 +1,4 @@
 list(APPEND MOTIONSIM_SOURCES
   src/report/table1.cpp
-  src/report/html_report.cpp)
+  src/report/html_report.cpp
+  src/report/viewer_pages.cpp)
