@@ -6,9 +6,13 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO_DIR ?= $(BUILD)/demo
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libassimp-dev libcli11-dev nlohmann-json3-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev
+                  libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev \
+                  nodejs chromium fonts-dejavu-core
+# The browser tests' npm packages (playwright-core, driving the system
+# chromium), installed from the committed lockfile.
+BROWSER_TEST_MODULES = tests/browser/node_modules/.package-lock.json
 
-.PHONY: deps configure build demo test bench paper install clean
+.PHONY: deps browser-deps configure build demo test bench paper install clean
 
 # Installs only what is missing, so it needs root (or sudo) only the first time.
 deps:
@@ -18,6 +22,18 @@ deps:
 	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi; \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
 	fi
+	@# Debian's nodejs comes without npm (other node builds bring their own).
+	@if ! command -v npm >/dev/null 2>&1; then \
+	  echo "Installing Debian package: npm"; \
+	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq npm; \
+	fi
+	@$(MAKE) --no-print-directory browser-deps
+
+# npm ci only when the lockfile changed since the last install.
+browser-deps: $(BROWSER_TEST_MODULES)
+$(BROWSER_TEST_MODULES): tests/browser/package.json tests/browser/package-lock.json
+	npm ci --prefix tests/browser --no-audit --no-fund
 
 configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release

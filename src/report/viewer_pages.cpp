@@ -235,13 +235,14 @@ std::string viewer_pages_html(const EvaluationResult& result, const std::vector<
     std::string why = link.kind == "best"    ? "most similar by " + link.metric
                       : link.kind == "worst" ? "least similar by " + link.metric
                                              : link.metric + " and " + link.second_metric + " disagree";
-    out << "<tr><td>" << escape(std::string(pair_set_name(link.set))) << "</td><td>" << escape(why) << "</td><td>"
-        << escape(result.clip_name(pair.a)) << "</td><td>" << escape(result.clip_name(pair.b)) << "</td><td>"
+    constexpr const char* kLeft = "<td style='text-align:left'>";
+    out << "<tr><td>" << escape(std::string(pair_set_name(link.set))) << "</td>" << kLeft << escape(why) << "</td>"
+        << kLeft << escape(result.clip_name(pair.a)) << "</td>" << kLeft << escape(result.clip_name(pair.b)) << "</td><td>"
         << escape(link.metric) << " " << detail::format_fixed(link.score, 3);
     if (!link.second_metric.empty()) {
       out << ", " << escape(link.second_metric) << " " << detail::format_fixed(link.second_score, 3);
     }
-    out << "</td><td><a href='" << escape(link.file) << "'>open</a></td></tr>";
+    out << "</td><td><a href='" << escape(link.file) << "'>open viewer</a></td></tr>";
   }
   out << "</tbody></table>";
   return out.str();

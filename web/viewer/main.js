@@ -101,6 +101,8 @@ function start() {
       grid: stage.grid, figureHeight: stage.height,
       jointColours: data.jointLabels.map((_, q) => jointColour(q)),
       labels: state.labels ? data.jointLabels : null,
+      // Overlaid, one set of labels is enough (B's: the timeline's clip).
+      labelled: state.layout === "overlay" ? ["B"] : ["A", "B"],
     });
     const alignment = data.alignments[state.warp];
     curvePlot.draw({ warp: state.warp, distance: alignment.distance, k, frames: b.frames, frame: state.frame, hidden, fps: b.fps });

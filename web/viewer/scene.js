@@ -61,7 +61,7 @@ function drawGizmo(ctx, camera, h) {
 // `clips`: [{clip, frame, offset, colour, tag}]; `jointColours`: one colour per
 // measured joint (its curve's colour), `labels`: names per measured joint or null.
 export function drawScene(ctx, camera, w, h, scene) {
-  const { clips, grid, figureHeight, jointColours, labels } = scene;
+  const { clips, grid, figureHeight, jointColours, labels, labelled } = scene;
   drawBackground(ctx, w, h);
   drawGrid(ctx, camera, w, h, grid);
   const f = h / 2 / Math.tan(camera.fovY / 2);
@@ -93,7 +93,7 @@ export function drawScene(ctx, camera, w, h, scene) {
       const measured = k !== undefined;
       const r = Math.max(measured ? 3.5 : 1.8, (f * figureHeight * (measured ? 0.02 : 0.009)) / s[2]);
       items.push({ depth: s[2] - 1e-6, kind: "joint", s, r, colour, fill: measured ? jointColours[k] : colour,
-                   measured, label: measured && labels ? labels[k] : null });
+                   measured, label: measured && labels && (!labelled || labelled.includes(item.tag)) ? labels[k] : null });
     });
     if (top) items.push({ depth: top[2], kind: "tag", s: top, colour, text: item.tag });
   }
