@@ -1,11 +1,11 @@
 #include "motionsim/rotation/parameterisation.h"
 
-#include <Eigen/Eigenvalues>
 #include <array>
 #include <cmath>
 #include <string>
 
 #include "motionsim/core/error.h"
+#include "rotation/quaternion_mean.h"
 
 namespace motionsim {
 namespace {
@@ -43,23 +43,6 @@ void accumulate_scatter(const Motion& motion, int joint, Eigen::Matrix4d& scatte
     const Eigen::Vector4d q = motion.rotation(f, joint).coeffs();
     scatter.noalias() += q * q.transpose();
   }
-}
-
-// The mean rotation of Markley et al. (2007, "Averaging quaternions"): the
-// principal eigenvector of the scatter matrix, in Eigen's (x, y, z, w)
-// coefficient order. Its own sign is arbitrary, so it is fixed to w >= 0
-// (first non-zero of w, x, y, z positive): the representative whose angle is
-// at most 180 degrees, which keeps results independent of the solver.
-Eigen::Vector4d mean_axis(const Eigen::Matrix4d& scatter) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(scatter);
-  Eigen::Vector4d axis = solver.eigenvectors().col(3);  // eigenvalues ascend
-  for (int k : {3, 0, 1, 2}) {
-    if (axis[k] != 0.0) {
-      if (axis[k] < 0.0) axis = -axis;
-      break;
-    }
-  }
-  return axis;
 }
 
 // q put into the hemisphere of `axis` (unit, Eigen coefficient order) and normalized.
@@ -178,7 +161,7 @@ void extract_series(const Motion& motion, std::span<const int> joints, Parameter
     if (needs_hemisphere(p)) {
       Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
       accumulate_scatter(motion, joints[i], scatter);
-      axis = mean_axis(scatter);
+      axis = detail::mean_rotation_axis(scatter);
     }
     write_joint(motion, joints[i], p, &axis, out_series, static_cast<Eigen::Index>(i) * dims);
   }
@@ -207,7 +190,7 @@ void extract_pair_series(const Motion& a, std::span<const int> joints_a, const M
       Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
       accumulate_scatter(a, joints_a[i], scatter);
       accumulate_scatter(b, joints_b[i], scatter);
-      axis = mean_axis(scatter);
+      axis = detail::mean_rotation_axis(scatter);
     }
     const auto column = static_cast<Eigen::Index>(i) * dims;
     write_joint(a, joints_a[i], p, &axis, out_a, column);

@@ -1,3 +1,4 @@
 list(APPEND MOTIONSIM_SOURCES
   src/rotation/euler.cpp
-  src/rotation/parameterisation.cpp)
+  src/rotation/parameterisation.cpp
+  src/rotation/quaternion_mean.cpp)

@@ -1,0 +1,2 @@
+list(APPEND MOTIONSIM_SOURCES
+  src/search/clip_features.cpp)

@@ -1,0 +1,1 @@
+motionsim_add_test(search clip_features_test.cpp)
