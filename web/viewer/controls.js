@@ -59,11 +59,19 @@ export function bindControls(viewer, elements) {
   buttons.camera.addEventListener("click", () => viewer.resetCamera());
   buttons.help.addEventListener("click", () => viewer.toggleHelp());
   for (const b of buttons.warps) b.addEventListener("click", () => viewer.setWarp(b.dataset.warp));
+  // A button clicked with the mouse gives the focus back, so Space keeps
+  // meaning play / pause instead of clicking that button again.
+  for (const b of document.querySelectorAll("button")) {
+    b.addEventListener("click", (event) => { if (event.detail > 0) b.blur(); });
+  }
   scrubber.addEventListener("input", () => viewer.setFrame(Number(scrubber.value)));
   speed.addEventListener("change", () => viewer.setSpeed(Number(speed.value)));
 
   window.addEventListener("keydown", (event) => {
     if (event.target instanceof HTMLSelectElement || event.ctrlKey || event.metaKey || event.altKey) return;
+    // The focused scrubber moves itself with these keys (and reports it as input).
+    if (event.target instanceof HTMLInputElement &&
+        ["ArrowLeft", "ArrowRight", "ArrowUp", "ArrowDown", "Home", "End", "PageUp", "PageDown"].includes(event.key)) return;
     const big = event.shiftKey ? 10 : 1;
     const speedIndex = SPEEDS.indexOf(state.speed);
     switch (event.key) {
