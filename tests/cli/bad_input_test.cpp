@@ -118,6 +118,8 @@ const CommandForm kCommandForms[] = {
     {"compare_second", "compare {good} {bad} --json"},
     {"align_input", "align {bad} {good} -o {out}"},
     {"align_target", "align {good} {bad} -o {out} --path {outdir}/path.csv"},
+    {"view_first", "view {bad} {good} -o {out}"},
+    {"view_second", "view {good} {bad} -o {out} --json"},
     // evaluate needs two movements of three takes: the bad file is the third
     // take of the second movement (Run_03 with the bad file's extension).
     {"evaluate", "evaluate {takes} {bad} --report {outdir}/report"},
