@@ -147,13 +147,100 @@ MetricResult test_metric(const Metric& metric, const PairSets& sets, std::span<c
   return result;
 }
 
+namespace {
+
+// Stages 5-7 of one UTW mode on the shared clips: scores, tests, timing.
+void score_and_test(EvaluationResult& result, UtwMode mode, const std::vector<Metric>& metrics,
+                    const std::vector<std::vector<int>>& counts, const EvaluationOptions& options,
+                    const std::function<const Motion&(const ClipRef&)>& clip,
+                    const std::vector<std::unique_ptr<Motion>>& takes, EvaluationProgress* progress) {
+  result.utw = mode;
+  const int movement_count = static_cast<int>(result.movements.size());
+  // 5. Every metric on every distinct pair, UTW first where lengths differ.
+  const std::size_t pair_count = result.sets.pairs.size();
+  const std::size_t metric_count = metrics.size();
+  std::vector<std::vector<double>> raw(metric_count, std::vector<double>(pair_count, 0.0));
+  std::vector<std::vector<std::vector<double>>> per_joint(metric_count);
+  for (std::size_t k = 0; k < metric_count; ++k) {
+    if (metrics[k].is_distance()) per_joint[k].resize(pair_count);
+  }
+  {
+    Stage stage(progress, "scoring pairs", static_cast<long>(pair_count), result);
+    tbb::parallel_for(std::size_t{0}, pair_count, [&](std::size_t p) {
+      const ClipPair& pair = result.sets.pairs[p];
+      const Motion& a = clip(pair.a);
+      const Motion& b = clip(pair.b);
+      std::optional<Motion> resampled;
+      if (a.frame_count() != b.frame_count()) resampled = resample_uniform(a, b.frame_count(), mode);
+      const Motion& a_used = resampled ? *resampled : a;
+      PairScorer scorer(a_used, b, pair_joints(a_used.skeleton(), b.skeleton(), options.joints, options.joint_overrides));
+      for (std::size_t k = 0; k < metric_count; ++k) {
+        MetricScore score = scorer.score(metrics[k]);
+        raw[k][p] = score.score;
+        if (metrics[k].is_distance()) per_joint[k][p] = std::move(score.per_joint);
+      }
+      stage.advance();
+    });
+  }
+
+  // 6. Tests, with the same bootstrap resamples for every metric (and every
+  // UTW mode).
+  result.metrics.resize(metric_count);
+  {
+    Stage stage(progress, options.bootstrap > 0 ? "testing (bootstrap)" : "testing", static_cast<long>(metric_count), result);
+    tbb::parallel_for(std::size_t{0}, metric_count, [&](std::size_t k) {
+      result.metrics[k] = test_metric(metrics[k], result.sets, raw[k], per_joint[k], counts);
+      stage.advance();
+    });
+  }
+
+  // 7. Per-frame timing (Tables 2 and 3) on the first take pairs, one at a
+  // time on this thread, after the parallel work so nothing competes.
+  if (options.measure_timing && options.timing_pairs > 0) {
+    Stage stage(progress, "timing metrics", options.timing_pairs, result);
+    std::vector<double> mean_total(metric_count, 0.0), min_total(metric_count, 0.0);
+    int frames = 0;
+    for (int i = 0; i < options.timing_pairs; ++i) {
+      const int m = i % movement_count;
+      const int other = (i / movement_count) % 2 + 1;  // t0 with t1, then t0 with t2
+      const Motion& b = *takes[m * kTakesPerMovement];
+      const Motion& a_full = *takes[m * kTakesPerMovement + other];
+      std::optional<Motion> resampled;
+      if (a_full.frame_count() != b.frame_count()) resampled = resample_uniform(a_full, b.frame_count(), mode);
+      const Motion& a = resampled ? *resampled : a_full;
+      const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
+      const std::vector<MetricTiming> timing = time_metrics(a, b, joints, metrics, options.timing_repeat);
+      for (std::size_t k = 0; k < metric_count; ++k) {
+        mean_total[k] += timing[k].mean_us_per_frame * b.frame_count();
+        min_total[k] += timing[k].min_us_per_frame * b.frame_count();
+      }
+      frames += b.frame_count();
+      stage.advance();
+    }
+    result.timing_frames = frames;
+    for (std::size_t k = 0; k < metric_count; ++k) {
+      result.timing.push_back({metrics[k], mean_total[k] / frames, min_total[k] / frames});
+    }
+  }
+}
+
+}  // namespace
+
 EvaluationResult evaluate_takes(const TakeGrouping& grouping, const EvaluationOptions& options,
                                 EvaluationProgress* progress) {
+  const UtwMode modes[] = {options.utw};
+  return std::move(evaluate_takes_each_utw(grouping, options, modes, progress).front());
+}
+
+std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& grouping, const EvaluationOptions& options,
+                                                      std::span<const UtwMode> modes, EvaluationProgress* progress) {
   const auto start = std::chrono::steady_clock::now();
+  if (modes.empty()) throw_usage("evaluate: no UTW mode given");
+  // `result` holds what every mode shares (takes, warnings, pair sets, the
+  // loading and DTW stages); each mode's result starts as a copy of it.
   EvaluationResult result;
   result.movements = grouping.movements;
   result.warnings = grouping.warnings;
-  result.utw = options.utw;
   result.bootstrap = options.bootstrap;
   result.seed = options.seed;
   const int movement_count = static_cast<int>(result.movements.size());
@@ -228,79 +315,26 @@ EvaluationResult evaluate_takes(const TakeGrouping& grouping, const EvaluationOp
     return *aligned[ref.movement * kAlignedPerMovement + ref.clip];
   };
 
-  // 4. Every metric on every distinct pair, UTW first where lengths differ.
+  // 4. The pair sets and the joints every pair is scored on.
   result.sets = build_pair_sets(movement_count);
-  const std::size_t pair_count = result.sets.pairs.size();
-  const std::size_t metric_count = metrics.size();
-  std::vector<std::vector<double>> raw(metric_count, std::vector<double>(pair_count, 0.0));
-  std::vector<std::vector<std::vector<double>>> per_joint(metric_count);
-  for (std::size_t k = 0; k < metric_count; ++k) {
-    if (metrics[k].is_distance()) per_joint[k].resize(pair_count);
-  }
   {
     const JointPairing first_joints = pair_joints(takes[0]->skeleton(), takes[0]->skeleton(), options.joints,
                                                   options.joint_overrides);
     result.joint_count = first_joints.size();
     result.joint_names = first_joints.names;
-    Stage stage(progress, "scoring pairs", static_cast<long>(pair_count), result);
-    tbb::parallel_for(std::size_t{0}, pair_count, [&](std::size_t p) {
-      const ClipPair& pair = result.sets.pairs[p];
-      const Motion& a = clip(pair.a);
-      const Motion& b = clip(pair.b);
-      std::optional<Motion> resampled;
-      if (a.frame_count() != b.frame_count()) resampled = resample_uniform(a, b.frame_count(), options.utw);
-      const Motion& a_used = resampled ? *resampled : a;
-      PairScorer scorer(a_used, b, pair_joints(a_used.skeleton(), b.skeleton(), options.joints, options.joint_overrides));
-      for (std::size_t k = 0; k < metric_count; ++k) {
-        MetricScore score = scorer.score(metrics[k]);
-        raw[k][p] = score.score;
-        if (metrics[k].is_distance()) per_joint[k][p] = std::move(score.per_joint);
-      }
-      stage.advance();
-    });
   }
-
-  // 5. Tests, with the same bootstrap resamples for every metric.
+  const double shared_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::vector<std::vector<int>> counts = draw_movement_counts(movement_count, options.bootstrap, options.seed);
-  result.metrics.resize(metric_count);
-  {
-    Stage stage(progress, options.bootstrap > 0 ? "testing (bootstrap)" : "testing", static_cast<long>(metric_count), result);
-    tbb::parallel_for(std::size_t{0}, metric_count, [&](std::size_t k) {
-      result.metrics[k] = test_metric(metrics[k], result.sets, raw[k], per_joint[k], counts);
-      stage.advance();
-    });
-  }
 
-  // 6. Per-frame timing (Tables 2 and 3) on the first take pairs, one at a
-  // time on this thread, after the parallel work so nothing competes.
-  if (options.measure_timing && options.timing_pairs > 0) {
-    Stage stage(progress, "timing metrics", options.timing_pairs, result);
-    std::vector<double> mean_total(metric_count, 0.0), min_total(metric_count, 0.0);
-    int frames = 0;
-    for (int i = 0; i < options.timing_pairs; ++i) {
-      const int m = i % movement_count;
-      const int other = (i / movement_count) % 2 + 1;  // t0 with t1, then t0 with t2
-      const Motion& b = *takes[m * kTakesPerMovement];
-      const Motion& a_full = *takes[m * kTakesPerMovement + other];
-      std::optional<Motion> resampled;
-      if (a_full.frame_count() != b.frame_count()) resampled = resample_uniform(a_full, b.frame_count(), options.utw);
-      const Motion& a = resampled ? *resampled : a_full;
-      const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
-      const std::vector<MetricTiming> timing = time_metrics(a, b, joints, metrics, options.timing_repeat);
-      for (std::size_t k = 0; k < metric_count; ++k) {
-        mean_total[k] += timing[k].mean_us_per_frame * b.frame_count();
-        min_total[k] += timing[k].min_us_per_frame * b.frame_count();
-      }
-      frames += b.frame_count();
-      stage.advance();
-    }
-    result.timing_frames = frames;
-    for (std::size_t k = 0; k < metric_count; ++k) {
-      result.timing.push_back({metrics[k], mean_total[k] / frames, min_total[k] / frames});
-    }
+  std::vector<EvaluationResult> results;
+  for (const UtwMode mode : modes) {
+    const auto mode_start = std::chrono::steady_clock::now();
+    results.push_back(result);
+    score_and_test(results.back(), mode, metrics, counts, options, clip, takes, progress);
+    results.back().seconds =
+        shared_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - mode_start).count();
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return results;
 }
 
 }  // namespace motionsim

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -124,6 +125,16 @@ struct EvaluationResult {
 // movements, and whatever loading or scoring throws.
 EvaluationResult evaluate_takes(const TakeGrouping& grouping, const EvaluationOptions& options,
                                 EvaluationProgress* progress = nullptr);
+
+// The same evaluation under each UTW mode of `modes`, in that order
+// (options.utw is ignored). The takes are loaded and DTW-aligned once; the
+// modes differ only in how unequal-length pairs are resampled before
+// scoring. Every mode uses the same bootstrap resamples, so its results are
+// those evaluate_takes gives with that mode (apart from timing). Each
+// result's `seconds` counts the shared stages once plus its own.
+std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& grouping, const EvaluationOptions& options,
+                                                      std::span<const UtwMode> modes,
+                                                      EvaluationProgress* progress = nullptr);
 
 // The statistics part alone, on already computed raw scores (for tests and
 // for re-running the tests on stored scores): `per_joint[pair][joint]` holds
