@@ -3,6 +3,7 @@ motionsim_add_test(eval
   pair_sets_test.cpp
   takes_test.cpp
   bootstrap_test.cpp
+  claims_test.cpp
   evaluate_cli_test.cpp)
 target_link_libraries(motionsim_eval_tests PRIVATE nlohmann_json::nlohmann_json)
 # The end-to-end tests run the CLI.
