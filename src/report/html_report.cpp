@@ -9,6 +9,8 @@
 #include "motionsim/core/atomic_file.h"
 #include "motionsim/core/error.h"
 #include "motionsim/report/table1.h"
+#include "report/axis_ticks.h"
+#include "report/claims_parts.h"
 #include "report/number_format.h"
 
 namespace motionsim {
@@ -17,28 +19,9 @@ namespace {
 
 constexpr const char* kColours[2] = {"#1f77b4", "#e6730f"};  // more similar set, other set
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string escape(const std::string& text) { return detail::html_escape(text); }
 
 std::string fixed(double value, int digits = 3) { return detail::format_fixed(value, digits); }
-
-// A short tick label for any magnitude.
-std::string tick(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.3g", value);
-  return buffer;
-}
 
 // Green (best) to red (worst) along a column, as the paper's Table 1.
 std::string grade(double value, double best, double worst) {
@@ -52,10 +35,13 @@ std::string grade(double value, double best, double worst) {
 }
 
 // Overlaid histograms of two score sets, each normalised to its own size so
-// sets of different sizes compare.
+// sets of different sizes compare. Both axes have round ticks (1-2-5 steps)
+// enclosing the data; the bins split each x tick interval evenly.
 std::string histogram_svg(const std::vector<double>& first, const std::vector<double>& second,
                           const std::string& first_name, const std::string& second_name, const std::string& title) {
-  constexpr int kWidth = 440, kHeight = 190, kLeft = 36, kRight = 10, kTop = 26, kBottom = 34, kBins = 30;
+  // The right margin leaves room for half of the last x label, the left one
+  // for the y labels ("100%"), so no label is clipped.
+  constexpr int kWidth = 440, kHeight = 190, kLeft = 40, kRight = 22, kTop = 26, kBottom = 34, kMinBins = 24;
   const int plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
   double lo = INFINITY, hi = -INFINITY;
   for (const auto* set : {&first, &second}) {
@@ -69,24 +55,24 @@ std::string histogram_svg(const std::vector<double>& first, const std::vector<do
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kWidth << "' height='" << kHeight << "' viewBox='0 0 "
       << kWidth << ' ' << kHeight << "' role='img'>";
-  svg << "<text x='" << kLeft << "' y='16' class='t'>" << escape(title) << "</text>";
+  svg << "<text x='6' y='16' class='t'>" << escape(title) << "</text>";
   if (!std::isfinite(lo)) {
     svg << "<text x='" << kLeft << "' y='" << kHeight / 2 << "'>no scores</text></svg>";
     return svg.str();
   }
-  if (hi == lo) {
-    lo -= 0.5;
-    hi += 0.5;
-  }
-  const double bin_width = (hi - lo) / kBins;
-  std::vector<double> fractions[2] = {std::vector<double>(kBins, 0.0), std::vector<double>(kBins, 0.0)};
+  const detail::AxisTicks x_ticks = detail::nice_ticks(lo, hi, 5);
+  const int intervals = static_cast<int>(x_ticks.values.size()) - 1;
+  const int bins = intervals * detail::bins_per_interval(intervals, kMinBins);
+  const double x_lo = x_ticks.low(), x_span = x_ticks.high() - x_ticks.low();
+  const double bin_width = x_span / bins;
+  std::vector<double> fractions[2] = {std::vector<double>(bins, 0.0), std::vector<double>(bins, 0.0)};
   const std::vector<double>* sets[2] = {&first, &second};
   double peak = 0.0;
   for (int s = 0; s < 2; ++s) {
     int finite = 0;
     for (double v : *sets[s]) {
       if (!std::isfinite(v)) continue;
-      const int bin = std::min(kBins - 1, static_cast<int>((v - lo) / bin_width));
+      const int bin = std::clamp(static_cast<int>(std::floor((v - x_lo) / bin_width)), 0, bins - 1);
       fractions[s][bin] += 1.0;
       ++finite;
     }
@@ -95,27 +81,34 @@ std::string histogram_svg(const std::vector<double>& first, const std::vector<do
       peak = std::max(peak, f);
     }
   }
-  if (peak <= 0.0) peak = 1.0;
-  // Axes.
+  // The y axis in percent of each set's pairs, up to a round value at or above the tallest bin.
+  const detail::AxisTicks y_ticks = detail::nice_ticks(0.0, std::max(peak, 0.01) * 100.0, 4);
+  const double y_top = y_ticks.high() / 100.0;
+  auto x_of = [&](double v) { return kLeft + plot_w * (v - x_lo) / x_span; };
+  auto y_of = [&](double fraction) { return kTop + plot_h - plot_h * fraction / y_top; };
+  // Axes and ticks.
   svg << "<line x1='" << kLeft << "' y1='" << kTop + plot_h << "' x2='" << kLeft + plot_w << "' y2='" << kTop + plot_h
       << "' class='ax'/>";
   svg << "<line x1='" << kLeft << "' y1='" << kTop << "' x2='" << kLeft << "' y2='" << kTop + plot_h << "' class='ax'/>";
-  for (int i = 0; i <= 4; ++i) {
-    const double x = kLeft + plot_w * i / 4.0;
+  for (double v : x_ticks.values) {
+    const double x = x_of(v);
     svg << "<line x1='" << x << "' y1='" << kTop + plot_h << "' x2='" << x << "' y2='" << kTop + plot_h + 4
         << "' class='ax'/><text x='" << x << "' y='" << kTop + plot_h + 16 << "' text-anchor='middle'>"
-        << tick(lo + (hi - lo) * i / 4.0) << "</text>";
+        << detail::tick_label(v, x_ticks.decimals) << "</text>";
   }
-  svg << "<text x='" << kLeft - 4 << "' y='" << kTop + 8 << "' text-anchor='end'>" << static_cast<int>(peak * 100 + 0.5)
-      << "%</text>";
-  svg << "<text x='" << kLeft - 4 << "' y='" << kTop + plot_h << "' text-anchor='end'>0</text>";
+  for (double v : y_ticks.values) {
+    const double y = y_of(v / 100.0);
+    svg << "<line x1='" << kLeft - 4 << "' y1='" << y << "' x2='" << kLeft << "' y2='" << y << "' class='ax'/>";
+    if (v > 0.0) svg << "<line x1='" << kLeft << "' y1='" << y << "' x2='" << kLeft + plot_w << "' y2='" << y << "' class='grid'/>";
+    svg << "<text x='" << kLeft - 6 << "' y='" << y + 4 << "' text-anchor='end'>" << detail::tick_label(v, y_ticks.decimals)
+        << "%</text>";
+  }
   for (int s = 0; s < 2; ++s) {
-    for (int b = 0; b < kBins; ++b) {
+    for (int b = 0; b < bins; ++b) {
       if (fractions[s][b] <= 0.0) continue;
-      const double h = plot_h * fractions[s][b] / peak;
-      svg << "<rect x='" << kLeft + plot_w * b / static_cast<double>(kBins) << "' y='" << kTop + plot_h - h
-          << "' width='" << plot_w / static_cast<double>(kBins) << "' height='" << h << "' fill='" << kColours[s]
-          << "' fill-opacity='0.55'/>";
+      const double top = y_of(fractions[s][b]);
+      svg << "<rect x='" << x_of(x_lo + b * bin_width) << "' y='" << top << "' width='" << plot_w / static_cast<double>(bins)
+          << "' height='" << kTop + plot_h - top << "' fill='" << kColours[s] << "' fill-opacity='0.55'/>";
     }
   }
   // Legend.
@@ -225,30 +218,111 @@ void normality_html(const EvaluationResult& result, std::ostringstream& out) {
   out << "</tbody></table>";
 }
 
+// Whether two runs gave every metric exactly the same scores.
+bool same_scores(const MetricResult& a, const MetricResult& b) { return a.scores == b.scores; }
+
+const MetricResult* find_metric(const EvaluationResult& run, const Metric& metric) {
+  for (const MetricResult& m : run.metrics) {
+    if (m.metric == metric) return &m;
+  }
+  return nullptr;
+}
+
+// Per metric, the histograms of the two comparisons; with several UTW modes,
+// one pair per mode where the modes' scores differ and one shared pair where
+// they do not.
+void distributions_html(std::span<const EvaluationResult> runs, std::ostringstream& out) {
+  for (const MetricResult& m : runs.front().metrics) {
+    std::vector<const EvaluationResult*> shown = {&runs.front()};
+    bool all_same = true;
+    for (std::size_t r = 1; r < runs.size(); ++r) {
+      const MetricResult* other = find_metric(runs[r], m.metric);
+      if (!other) continue;
+      if (!same_scores(m, *other)) {
+        all_same = false;
+        shown.push_back(&runs[r]);
+      }
+    }
+    out << "<div class='metric'><h3>" << escape(metric_label(m.metric)) << " <span class='ci'>(" << escape(m.metric.name());
+    if (runs.size() > 1) out << (all_same ? "; the same under every UTW mode" : "; differs between UTW modes");
+    out << ")</span></h3><div class='plots'>";
+    for (const EvaluationResult* run : shown) {
+      const MetricResult& rm = *find_metric(*run, m.metric);
+      for (Comparison c : {Comparison::kAlignment, Comparison::kSimilarity}) {
+        const auto [first, second] = comparison_sets(c);
+        const ComparisonResult& r = rm.of(c);
+        const std::string mode = runs.size() > 1 && !all_same ? std::string(utw_mode_name(run->utw)) + ", " : "";
+        const std::string title = mode + std::string(comparison_name(c)) + ": overlap " + fixed(r.overlap.value) +
+                                  ", MAP " + fixed(r.map.value) + (r.expected_direction ? "" : " (reversed)");
+        out << "<div class='plot'>"
+            << histogram_svg(rm.scores[static_cast<int>(first)], rm.scores[static_cast<int>(second)],
+                             std::string(pair_set_name(first)), std::string(pair_set_name(second)), title)
+            << "</div>";
+      }
+    }
+    out << "</div></div>";
+  }
+}
+
+std::string mode_heading(std::span<const EvaluationResult> runs, const EvaluationResult& run) {
+  return runs.size() > 1 ? "<h3>UTW " + std::string(utw_mode_name(run.utw)) + "</h3>" : std::string();
+}
+
+constexpr const char* kStyle =
+    "body{font-family:sans-serif;margin:24px;color:#222;max-width:1320px}"
+    "h1{font-size:22px}h2{font-size:18px;margin-top:28px;border-bottom:1px solid #ccc}h3{font-size:15px}"
+    "table{border-collapse:collapse;margin:8px 16px 8px 0;font-size:13px}"
+    "th,td{border:1px solid #bbb;padding:3px 7px;text-align:right}th{background:#eee}thead th:first-child{text-align:left}"
+    "td:first-child{text-align:left}tr.mean td{font-style:italic}caption{text-align:left;font-weight:bold;padding:4px}"
+    ".ci{color:#666;font-size:11px;margin-left:4px;white-space:nowrap}.note{color:#555;font-size:12px;max-width:1000px}"
+    ".row{display:flex;flex-wrap:wrap;align-items:flex-start}"
+    ".plot{border:1px solid #ddd;margin:4px;padding:2px}.plots{display:flex;flex-wrap:wrap}"
+    ".plot svg{display:block;max-width:100%;height:auto}"
+    ".metric{margin:6px 0}.metric h3{font-size:14px;margin:6px 0 2px}"
+    "svg text{font-family:sans-serif;font-size:11px;fill:#333}svg text.t{font-size:12px;font-weight:bold}"
+    "svg .ax{stroke:#555;stroke-width:1}svg .grid{stroke:#ddd;stroke-width:1}.warn{color:#8a4b00}"
+    // Claims: verdict colours, the comparison rows' cells by column verdict.
+    "table.claims tr.claim td{background:#f4f4f4;font-weight:bold}table.claims td.counts{font-weight:normal;"
+    "font-size:12px;color:#444}.v{font-weight:bold;white-space:nowrap;text-align:left}.v-holds{color:#1a7a1a}"
+    ".v-rev{color:#b3261e}.v-ns{color:#6b6b6b}.c-holds{background:#dcf2d6}.c-rev{background:#f8d7d3}"
+    "table.claims td .ci{display:block;margin-left:0}table.claims td.counts .ci{display:inline}"
+    // Narrow windows: the wide tables scroll instead of squeezing the page.
+    ".wide{overflow-x:auto;max-width:100%}"
+    // Print: A4-friendly, colours kept, tables and plots not split across pages.
+    "@media print{@page{size:A4;margin:12mm}body{margin:0;max-width:none;font-size:11px}"
+    "h2{break-after:avoid;margin-top:16px}h3{break-after:avoid}table{font-size:9.5px;margin:4px 0}"
+    "th,td{padding:1px 4px}.ci{font-size:8.5px}.wide{overflow:visible}table.claims{font-size:8.5px}"
+    "table.claims .ci{font-size:7.5px}table.claims.detail td:first-child{min-width:30mm}table.claims td.counts{font-size:8px}"
+    "tr,.metric,.plot,.row{break-inside:avoid}thead{display:table-header-group}"
+    "*{-webkit-print-color-adjust:exact;print-color-adjust:exact}"
+    ".plot{margin:2px;padding:1px}.plot svg{width:86mm}}";
+
 }  // namespace
 
-std::string html_report(const EvaluationResult& result) {
+std::string html_report(const EvaluationResult& result) { return html_report(std::span(&result, 1)); }
+
+std::string html_report(std::span<const EvaluationResult> runs) {
+  const EvaluationResult& result = runs.front();
   std::ostringstream out;
-  out << "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>motionsim evaluation</title><style>"
-         "body{font-family:sans-serif;margin:24px;color:#222;max-width:1320px}"
-         "h1{font-size:22px}h2{font-size:18px;margin-top:28px;border-bottom:1px solid #ccc}"
-         "table{border-collapse:collapse;margin:8px 16px 8px 0;font-size:13px}"
-         "th,td{border:1px solid #bbb;padding:3px 7px;text-align:right}th{background:#eee}"
-         "td:first-child{text-align:left}tr.mean td{font-style:italic}caption{text-align:left;font-weight:bold;padding:4px}"
-         ".ci{color:#666;font-size:11px;margin-left:4px}.note{color:#555;font-size:12px}"
-         ".row{display:flex;flex-wrap:wrap;align-items:flex-start}"
-         ".plot{border:1px solid #ddd;margin:4px;padding:2px}.plots{display:flex;flex-wrap:wrap}"
-         ".metric{margin:6px 0}.metric h3{font-size:14px;margin:6px 0 2px}"
-         "svg text{font-family:sans-serif;font-size:11px;fill:#333}svg text.t{font-size:12px;font-weight:bold}"
-         "svg .ax{stroke:#555;stroke-width:1}.warn{color:#8a4b00}"
-         "</style></head><body>";
+  out << "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+         "<meta name='viewport' content='width=device-width, initial-scale=1'><title>motionsim evaluation</title><style>"
+      << kStyle << "</style></head><body>";
   out << "<h1>motionsim evaluation (Randall et al. 2023, Table 1)</h1>";
   out << "<p>" << result.movements.size() << " movements of three takes; pairs: ";
   for (PairSet set : kAllPairSets) {
     out << escape(std::string(pair_set_name(set))) << " " << result.sets.of(set).size()
         << (set == PairSet::kDissimilar ? "" : ", ");
   }
-  out << ". UTW mode " << utw_mode_name(result.utw) << "; " << result.joint_count << " joints";
+  if (runs.size() == 1) {
+    out << ". UTW mode " << utw_mode_name(result.utw);
+  } else {
+    out << ". UTW modes";
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      out << (r == 0 ? " " : r + 1 == runs.size() ? " and " : ", ") << utw_mode_name(runs[r].utw);
+    }
+    out << " (Table 1 for each, the claims side by side)";
+  }
+  out << "; " << result.joint_count << " joints";
   if (result.bootstrap > 0) {
     out << "; 95% intervals from " << result.bootstrap << " bootstrap resamples of movements (seed " << result.seed << ")";
   }
@@ -259,31 +333,28 @@ std::string html_report(const EvaluationResult& result) {
     out << "</ul>";
   }
   out << "<h2>Table 1: overlap and MAP</h2>";
-  table1_html(result, out);
+  for (const EvaluationResult& run : runs) {
+    out << mode_heading(runs, run) << "<div class='wide'>";
+    table1_html(run, out);
+    out << "</div>";
+  }
   out << "<p class='note'>Overlap (eq. 8, Mann-Whitney U / (n<sub>a</sub> n<sub>b</sub>), folded to [0, 0.5]): lower "
          "is better. MAP (eqs. 9-10): higher is better. Colour from green (best metric) to red (worst) per column; "
          "best in bold; mean rows in italics. Distances are normalised per joint over the two sets compared.</p>";
+  out << "<h2 id='claims'>The paper's claims, tested</h2><div class='wide'>" << detail::claims_html(runs) << "</div>";
   out << "<h2>Tables 2 and 3: time per frame</h2>";
+  if (runs.size() > 1 && !result.timing.empty()) {
+    out << "<p class='note'>Measured in the UTW " << utw_mode_name(result.utw) << " run.</p>";
+  }
   timing_html(result, out);
   out << "<h2>Score distributions</h2><p class='note'>Each plot shows the share of each set's pairs per score bin "
          "(the two sets a metric must separate). Distances are the normalised scores the tests used.</p>";
-  for (const MetricResult& m : result.metrics) {
-    out << "<div class='metric'><h3>" << escape(metric_label(m.metric)) << " <span class='ci'>(" << escape(m.metric.name())
-        << ")</span></h3><div class='plots'>";
-    for (Comparison c : {Comparison::kAlignment, Comparison::kSimilarity}) {
-      const auto [first, second] = comparison_sets(c);
-      const ComparisonResult& r = m.of(c);
-      const std::string title = std::string(comparison_name(c)) + ": overlap " + fixed(r.overlap.value) + ", MAP " +
-                                fixed(r.map.value) + (r.expected_direction ? "" : " (reversed)");
-      out << "<div class='plot'>"
-          << histogram_svg(m.scores[static_cast<int>(first)], m.scores[static_cast<int>(second)],
-                           std::string(pair_set_name(first)), std::string(pair_set_name(second)), title)
-          << "</div>";
-    }
-    out << "</div></div>";
-  }
+  distributions_html(runs, out);
   out << "<h2>Normality of the score sets (alpha 0.05)</h2>";
-  normality_html(result, out);
+  for (const EvaluationResult& run : runs) {
+    out << mode_heading(runs, run);
+    normality_html(run, out);
+  }
   out << "<p class='note'>SW: Shapiro-Wilk (Royston 1995); skew: D'Agostino; kurt: Anscombe-Glynn. A failing test is "
          "why the overlap test is the non-parametric Mann-Whitney U.</p>";
   out << "</body></html>\n";
@@ -291,7 +362,13 @@ std::string html_report(const EvaluationResult& result) {
 }
 
 void write_report_dir(const EvaluationResult& result, const std::string& dir, const std::vector<std::string>& inputs) {
+  write_report_dir(std::span(&result, 1), dir, inputs);
+}
+
+void write_report_dir(std::span<const EvaluationResult> runs, const std::string& dir,
+                      const std::vector<std::string>& inputs) {
   namespace fs = std::filesystem;
+  const EvaluationResult& result = runs.front();
   std::error_code ec;
   const fs::path target = fs::weakly_canonical(fs::absolute(dir), ec);
   for (const std::string& input : inputs) {
@@ -307,13 +384,20 @@ void write_report_dir(const EvaluationResult& result, const std::string& dir, co
   const fs::path base(dir);
   std::vector<std::string> all_inputs = inputs;
   for (const Movement& m : result.movements) all_inputs.insert(all_inputs.end(), m.takes.begin(), m.takes.end());
-  for (const char* name : {"table1.md", "table1.json", "scores.csv", "report.html"}) {
-    refuse_overwriting_inputs((base / name).string(), all_inputs);
+  // One scores file, or one per UTW mode when there are several.
+  std::vector<std::pair<std::string, const EvaluationResult*>> score_files;
+  if (runs.size() == 1) {
+    score_files.emplace_back("scores.csv", &result);
+  } else {
+    for (const EvaluationResult& run : runs) score_files.emplace_back("scores-" + std::string(utw_mode_name(run.utw)) + ".csv", &run);
   }
-  write_file_atomic((base / "table1.md").string(), table1_markdown(result) + "\n" + timing_tables_markdown(result));
-  write_file_atomic((base / "table1.json").string(), evaluation_json(result));
-  write_file_atomic((base / "scores.csv").string(), scores_csv(result));
-  write_file_atomic((base / "report.html").string(), html_report(result));
+  std::vector<std::string> names = {"table1.md", "table1.json", "report.html"};
+  for (const auto& [name, run] : score_files) names.push_back(name);
+  for (const std::string& name : names) refuse_overwriting_inputs((base / name).string(), all_inputs);
+  write_file_atomic((base / "table1.md").string(), evaluation_markdown(runs));
+  write_file_atomic((base / "table1.json").string(), evaluation_json(runs));
+  for (const auto& [name, run] : score_files) write_file_atomic((base / name).string(), scores_csv(*run));
+  write_file_atomic((base / "report.html").string(), html_report(runs));
 }
 
 }  // namespace motionsim

@@ -1,4 +1,6 @@
 #include "motionsim/report/table1.h"
+#include "motionsim/report/claims_table.h"
+#include "report/claims_parts.h"
 #include "report/number_format.h"
 
 #include <cmath>
@@ -228,7 +230,23 @@ std::string timing_tables_markdown(const EvaluationResult& result) {
   return out.str();
 }
 
-std::string evaluation_json(const EvaluationResult& result) {
+std::string evaluation_markdown(std::span<const EvaluationResult> runs) {
+  std::ostringstream out;
+  for (const EvaluationResult& run : runs) {
+    out << "Table 1 (" << run.movements.size() << " movements, UTW " << utw_mode_name(run.utw) << ")\n\n"
+        << table1_markdown(run) << '\n' << claims_markdown(run) << '\n';
+  }
+  if (runs.size() > 1) out << claims_summary_markdown(runs) << '\n';
+  if (!runs.empty()) {
+    const std::string timing = timing_tables_markdown(runs.front());
+    if (!timing.empty()) out << timing;
+  }
+  return out.str();
+}
+
+namespace {
+
+nlohmann::json evaluation_document(const EvaluationResult& result) {
   nlohmann::json json;
   json["settings"] = {{"utw", std::string(utw_mode_name(result.utw))},
                       {"bootstrap", result.bootstrap},
@@ -280,6 +298,37 @@ std::string evaluation_json(const EvaluationResult& result) {
   }
   json["timing"] = timing;
   json["warnings"] = result.warnings;
+  json["claims"] = detail::claims_json(test_claims(result));
+  return json;
+}
+
+}  // namespace
+
+std::string evaluation_json(const EvaluationResult& result) { return evaluation_document(result).dump(2) + "\n"; }
+
+std::string evaluation_json(std::span<const EvaluationResult> runs) {
+  if (runs.size() == 1) return evaluation_json(runs.front());
+  nlohmann::json json;
+  json["utw_modes"] = nlohmann::json::array();
+  json["runs"] = nlohmann::json::array();
+  for (const EvaluationResult& run : runs) {
+    json["utw_modes"].push_back(std::string(utw_mode_name(run.utw)));
+    json["runs"].push_back(evaluation_document(run));
+  }
+  // Each claim's verdict per mode, for a side-by-side glance.
+  nlohmann::json by_mode = nlohmann::json::array();
+  std::vector<std::vector<ClaimResult>> tested;
+  for (const EvaluationResult& run : runs) tested.push_back(test_claims(run));
+  for (const ClaimResult& claim : tested.front()) {
+    nlohmann::json verdicts = nlohmann::json::object();
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      for (const ClaimResult& c : tested[r]) {
+        if (c.claim.key == claim.claim.key) verdicts[std::string(utw_mode_name(runs[r].utw))] = verdict_name(c.verdict);
+      }
+    }
+    by_mode.push_back({{"key", claim.claim.key}, {"statement", claim.claim.statement}, {"verdicts", verdicts}});
+  }
+  json["claims_by_mode"] = by_mode;
   return json.dump(2) + "\n";
 }
 

@@ -1,9 +1,10 @@
 // `motionsim evaluate PATH... [--group REGEX] [--metric NAME...]
-//  [--utw slerp|euler] [--bootstrap N] [--seed S] [--threads N] [--json]
+//  [--utw slerp|euler|both] [--bootstrap N] [--seed S] [--threads N] [--json]
 //  [--report DIR] [--no-timing]`: the paper's evaluation (Table 1, Tables 2
 // and 3) on folders or files of takes, three per movement.
 #include <tbb/global_control.h>
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -63,9 +64,15 @@ void run_evaluate(const EvaluateOptions& options) {
     if (!metric) throw_usage("--metric: unknown metric '" + name + "' (see motionsim evaluate --help)");
     eval.metrics.push_back(*metric);
   }
-  const std::optional<UtwMode> utw = parse_utw_mode(options.utw);
-  if (!utw) throw_usage("--utw must be slerp or euler, got '" + options.utw + "'");
-  eval.utw = *utw;
+  std::vector<UtwMode> modes;
+  if (options.utw == "both") {
+    modes = {UtwMode::kSlerp, UtwMode::kEuler};
+  } else {
+    const std::optional<UtwMode> utw = parse_utw_mode(options.utw);
+    if (!utw) throw_usage("--utw must be slerp, euler or both, got '" + options.utw + "'");
+    modes = {*utw};
+  }
+  eval.utw = modes.front();
   if (options.bootstrap < 0) throw_usage("--bootstrap must be 0 or more");
   if (options.band && !(*options.band > 0.0 && std::isfinite(*options.band))) {
     throw_usage("--band must be a positive fraction of the longer clip");
@@ -91,27 +98,24 @@ void run_evaluate(const EvaluateOptions& options) {
   for (const std::string& warning : grouping.warnings) std::cerr << "motionsim: warning: " << warning << '\n';
 
   BarProgress progress;
-  const EvaluationResult result = evaluate_takes(grouping, eval, &progress);
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<EvaluationResult> runs = evaluate_takes_each_utw(grouping, eval, modes, &progress);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const EvaluationResult& result = runs.front();
   for (std::size_t i = grouping.warnings.size(); i < result.warnings.size(); ++i) {
     std::cerr << "motionsim: warning: " << result.warnings[i] << '\n';
   }
   std::cerr << "motionsim: " << result.movements.size() << " movements; pairs: aligned "
             << result.sets.of(PairSet::kAligned).size() << ", non-aligned " << result.sets.of(PairSet::kNonAligned).size()
             << ", similar " << result.sets.of(PairSet::kSimilar).size() << ", dissimilar "
-            << result.sets.of(PairSet::kDissimilar).size() << "; " << format_number(result.seconds, 3) << " s\n";
+            << result.sets.of(PairSet::kDissimilar).size() << "; " << format_number(seconds, 3) << " s\n";
 
   if (!options.report_dir.empty()) {
-    write_report_dir(result, options.report_dir, options.paths);
-    std::cerr << "motionsim: wrote " << options.report_dir << "/{table1.md,table1.json,scores.csv,report.html}\n";
+    write_report_dir(runs, options.report_dir, options.paths);
+    std::cerr << "motionsim: wrote " << options.report_dir << "/{table1.md,table1.json,"
+              << (runs.size() == 1 ? "scores.csv" : "scores-slerp.csv,scores-euler.csv") << ",report.html}\n";
   }
-  if (options.json) {
-    std::cout << evaluation_json(result);
-  } else {
-    std::cout << "Table 1 (" << result.movements.size() << " movements, UTW " << utw_mode_name(result.utw) << ")\n\n"
-              << table1_markdown(result);
-    const std::string timing = timing_tables_markdown(result);
-    if (!timing.empty()) std::cout << '\n' << timing;
-  }
+  std::cout << (options.json ? evaluation_json(runs) : evaluation_markdown(runs));
 }
 
 }  // namespace
@@ -129,7 +133,9 @@ void add_evaluate_command(CLI::App& app) {
   command->add_option("--metric", options->metrics,
                       "Metrics to evaluate (default all 19): pearson-euler .. kendall-logmap, angular, position, "
                       "velocity, pointcloud");
-  command->add_option("--utw", options->utw, "Resampling of unequal-length pairs: slerp or euler")->capture_default_str();
+  command->add_option("--utw", options->utw,
+                      "Resampling of unequal-length pairs: slerp, euler, or both (each mode evaluated, claims side "
+                      "by side)")->capture_default_str();
   add_joint_options(*command, options->joints);
   command->add_option("--band", options->band, "Sakoe-Chiba band for the DTW alignments (fraction); none by default");
   command->add_option("--bootstrap", options->bootstrap, "Bootstrap resamples of movements for the 95% intervals (0: none)")

@@ -4,6 +4,7 @@
 // (per-frame time of each metric), as Markdown and as one JSON document.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -39,10 +40,21 @@ std::string table1_markdown(const EvaluationResult& result);
 // paper's values beside them. Empty string when timing was not measured.
 std::string timing_tables_markdown(const EvaluationResult& result);
 
+// The text report of `evaluate` (stdout, and table1.md of --report): per
+// run a heading "Table 1 (N movements, UTW mode)", Table 1 and the claims
+// (report/claims_table.h); with several runs then the claims' verdicts by
+// mode; last Tables 2-3 of the first run (when timing was measured).
+std::string evaluation_markdown(std::span<const EvaluationResult> runs);
+
 // The whole result as JSON text: pairs, metrics, means, normality, timing
 // (with the run's wall time; the only part that varies between identical
-// runs), warnings, settings.
+// runs), warnings, settings, claims (eval/claims.h).
 std::string evaluation_json(const EvaluationResult& result);
+// Several runs of one data set under different UTW modes (`--utw both`):
+// {"utw_modes": [...], "runs": [one document as above per mode],
+//  "claims_by_mode": [{key, statement, verdicts: {mode: verdict}}]}.
+// One run gives exactly evaluation_json(run).
+std::string evaluation_json(std::span<const EvaluationResult> runs);
 
 // One CSV row per pair, metric and data set: set,a,b,metric,score,raw_score
 // (score as the tests used it, i.e. normalised for distances).
