@@ -227,7 +227,8 @@ std::string viewer_pages_html(const EvaluationResult& result, const std::vector<
          "(written by <code>motionsim view</code>): per pair set, the pair the best metric of its comparison (lowest "
          "overlap) scores most and least similar, and the pair on which that metric and the best metric of the other "
          "kind disagree most (largest difference of rank within the set). Scores as the tests used them (distances "
-         "normalised per joint).</p>";
+         "normalised per joint), in the UTW "
+      << utw_mode_name(result.utw) << " run.</p>";
   out << "<table class='viewers'><thead><tr><th>Set</th><th>Why</th><th>A</th><th>B</th><th>Scores</th><th>Viewer</th>"
          "</tr></thead><tbody>";
   for (const ViewerPageLink& link : pages) {
