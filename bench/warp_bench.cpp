@@ -169,6 +169,22 @@ void BM_DtwAngularBanded(benchmark::State& state) {
 }
 BENCHMARK(BM_DtwAngularBanded)->RangeMultiplier(2)->Range(1000, 8000)->Unit(benchmark::kMillisecond);
 
+// The coarse guide path alone (every fourth frame: 1/16 of the cells), the
+// part of BM_DtwAngularSquare that pays for its tighter pruning bound.
+void BM_DtwGuidePath(benchmark::State& state) {
+  const int frames = static_cast<int>(state.range(0));
+  const Motion a = wavy(frames, 0.0);
+  const Motion b = wavy(frames, 0.4);
+  const motionsim::DtwOptions options;
+  const motionsim::detail::DtwBand band =
+      motionsim::detail::make_dtw_band(frames, frames, std::nullopt, options.max_cells);
+  for (auto _ : state) {
+    const auto guide = motionsim::detail::dtw_guide_path(a, b, paper_pairing(), options, band);
+    benchmark::DoNotOptimize(guide.data());
+  }
+}
+BENCHMARK(BM_DtwGuidePath)->Arg(1000)->Unit(benchmark::kMillisecond);
+
 void BM_DtwPosition(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const Motion a = wavy(frames, 0.0);

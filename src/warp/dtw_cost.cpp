@@ -149,21 +149,37 @@ MOTIONSIM_DTW_INLINE Lanes position_term(const Lanes& ax, const Lanes& ay, const
   return lane_sqrt(dx * dx + dy * dy + dz * dz);
 }
 
+// Two joints per pass over the steps (independent chains), summed in joint
+// order.
 MOTIONSIM_DTW_INLINE void position_strip(const Tables& tb, int row0, int t0, int steps, double* out) {
   const std::size_t bs = tb.target_stride;
-  for (int q = 0; q < tb.k; ++q) {
-    const double* in = tb.input + static_cast<std::size_t>(3 * q) * tb.input_stride + row0;
-    const Lanes ax = load_lanes(in);
-    const Lanes ay = load_lanes(in + tb.input_stride);
-    const Lanes az = load_lanes(in + 2 * tb.input_stride);
-    const double* tg = tb.target + static_cast<std::size_t>(3 * q) * bs + tb.target_pad + (tb.n - 1 - t0);
-    const bool first = q == 0;
-    const bool last = q + 1 == tb.k;
-    for (int s = 0; s < steps; ++s) {
-      const double* b = tg - s;
-      const Lanes term = position_term(ax, ay, az, load_lanes(b), load_lanes(b + bs), load_lanes(b + 2 * bs));
-      double* o = out + kDtwLanes * s;
-      store_lanes(o, add_term(first ? Lanes{} : load_lanes(o), term, last, false));
+  for (int q0 = 0; q0 < tb.k; q0 += 2) {
+    const int pair = std::min(2, tb.k - q0);
+    Lanes a[2][3] = {};
+    const double* tg[2] = {nullptr, nullptr};
+    for (int h = 0; h < pair; ++h) {
+      const double* in = tb.input + static_cast<std::size_t>(3 * (q0 + h)) * tb.input_stride + row0;
+      for (int c = 0; c < 3; ++c) a[h][c] = load_lanes(in + c * tb.input_stride);
+      tg[h] = tb.target + static_cast<std::size_t>(3 * (q0 + h)) * bs + tb.target_pad + (tb.n - 1 - t0);
+    }
+    const bool first = q0 == 0;
+    auto term = [&](int h, int s) MOTIONSIM_DTW_LAMBDA_INLINE {
+      const double* b = tg[h] - s;
+      return position_term(a[h][0], a[h][1], a[h][2], load_lanes(b), load_lanes(b + bs), load_lanes(b + 2 * bs));
+    };
+    if (pair == 2) {
+      const bool last = q0 + 2 == tb.k;
+      for (int s = 0; s < steps; ++s) {
+        double* o = out + kDtwLanes * s;
+        const Lanes t0_term = term(0, s);
+        const Lanes t1_term = term(1, s);
+        store_lanes(o, add_term(add_term(first ? Lanes{} : load_lanes(o), t0_term, false, false), t1_term, last, false));
+      }
+    } else {
+      for (int s = 0; s < steps; ++s) {
+        double* o = out + kDtwLanes * s;
+        store_lanes(o, add_term(first ? Lanes{} : load_lanes(o), term(0, s), true, false));
+      }
     }
   }
 }

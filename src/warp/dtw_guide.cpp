@@ -12,6 +12,11 @@ namespace {
 // Clips shorter than this (frames) are aligned without a guide: the
 // diagonal path bounds them well enough and the coarse run would not pay.
 constexpr int kMinFramesForGuide = 64;
+// Nor are bands narrower than this: every cell of a narrow band lies near
+// the diagonal, where T is low, so next to nothing is pruned whatever the
+// bound (a 0.1 band: 97% of its cells are computed with the guide, 100%
+// without), and the coarse run costs 1/16 of the cells.
+constexpr double kMinBandForGuide = 0.3;
 
 // Frame f of the coarse clip is frame source_frame(f) of the clip.
 int source_frame(int f, int frames) { return std::min(f * kDtwGuideStride, frames - 1); }
@@ -37,6 +42,7 @@ std::vector<std::pair<int, int>> dtw_guide_path(const Motion& input, const Motio
   const int m = input.frame_count();
   const int n = target.frame_count();
   if (m < kMinFramesForGuide || n < kMinFramesForGuide) return {};
+  if (options.band && *options.band < kMinBandForGuide) return {};
   const Motion coarse_input = coarse_clip(input);
   const Motion coarse_target = coarse_clip(target);
   DtwBand coarse_band;

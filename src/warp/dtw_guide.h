@@ -19,8 +19,9 @@ namespace motionsim::detail {
 inline constexpr int kDtwGuideStride = 4;
 
 // The guide path from (0, 0) to (m - 1, n - 1), monotone, one cell per step
-// and inside `band`; empty when the clips are too short for it to pay, or
-// when the coarse band does not connect or the path would leave the band.
+// and inside `band`; empty when it would not pay (clips under 64 frames, a
+// band narrower than 0.3), or when the coarse band does not connect or the
+// path would leave the band.
 std::vector<std::pair<int, int>> dtw_guide_path(const Motion& input, const Motion& target, const JointPairing& joints,
                                                 const DtwOptions& options, const DtwBand& band);
 

@@ -269,12 +269,13 @@ TEST(DtwGuide, ACoarsePathPrunesMoreThanTheDiagonal) {
   }
   const JointPairing p = pair_all(a.skeleton());
   const DtwCostTable table(a, b, p, DtwCost::kAngular);
-  for (std::optional<double> fraction : {std::optional<double>{}, std::optional<double>{0.2}}) {
+  for (std::optional<double> fraction : {std::optional<double>{}, std::optional<double>{0.4}}) {
     DtwOptions options;
     options.band = fraction;
     const DtwBand band = make_dtw_band(400, 450, fraction, options.max_cells);
     const std::vector<std::pair<int, int>> guide = dtw_guide_path(a, b, p, options, band);
     ASSERT_FALSE(guide.empty());
+    for (const auto& [i, j] : guide) ASSERT_TRUE(j >= band.lo[i] && j <= band.hi[i]);
     EXPECT_EQ(guide.front(), (std::pair{0, 0}));
     EXPECT_EQ(guide.back(), (std::pair{399, 449}));
     DtwRunStats diagonal_only;
@@ -298,7 +299,10 @@ TEST(DtwGuide, ACoarsePathPrunesMoreThanTheDiagonal) {
   const DtwResult r = run_dtw(full, table, true, &stats, broken);
   EXPECT_FALSE(stats.guided);
   EXPECT_EQ(r.total_cost, run_dtw(full, table, false).total_cost);
-  // Short clips get no guide.
+  // Narrow bands get no guide (nothing to prune inside them), short clips neither.
+  DtwOptions narrow;
+  narrow.band = 0.1;
+  EXPECT_TRUE(dtw_guide_path(a, b, p, narrow, make_dtw_band(400, 450, 0.1, narrow.max_cells)).empty());
   EXPECT_TRUE(dtw_guide_path(make_wavy_motion(40, 9), make_wavy_motion(50, 9), p, DtwOptions{},
                              make_dtw_band(40, 50, std::nullopt, DtwOptions{}.max_cells))
                   .empty());
