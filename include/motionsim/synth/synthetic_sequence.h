@@ -21,7 +21,7 @@
 //
 // Values are rounded to 1e-4 (degrees, cm), far below the noise, so that a
 // BVH line is about half as long as with all 17 digits: an hour of 21 joints
-// is about 230 MB.
+// is 218 MB.
 //
 // Determinism: a sequence depends on its options and its number only (not on
 // how many are written or on threads). The movement order comes from
