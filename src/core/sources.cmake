@@ -2,4 +2,5 @@ list(APPEND MOTIONSIM_SOURCES
   src/core/error.cpp
   src/core/skeleton.cpp
   src/core/motion.cpp
-  src/core/atomic_file.cpp)
+  src/core/atomic_file.cpp
+  src/core/motion_arrays.cpp)
