@@ -224,12 +224,18 @@ JointSubset select_joints(const Skeleton& skeleton, const JointSelection& select
 JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
                          const JointMapOverrides& overrides, const std::string& source_a,
                          const std::string& source_b) {
+  return pair_joints(a, b, selection, overrides, overrides, source_a, source_b);
+}
+
+JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
+                         const JointMapOverrides& overrides_a, const JointMapOverrides& overrides_b,
+                         const std::string& source_a, const std::string& source_b) {
   JointPairing out;
   const std::string spec = lowercase(trim(selection.spec));
   if (spec == "all") {
     // Every non-root joint of `a` that `b` has too, matched by name.
-    out.root_a = root_or_first(a, overrides);
-    out.root_b = root_or_first(b, overrides);
+    out.root_a = root_or_first(a, overrides_a);
+    out.root_b = root_or_first(b, overrides_b);
     for (int j = 0; j < a.joint_count(); ++j) {
       if (j == out.root_a) continue;
       const std::optional<int> other = find_rig_joint(b, a.name(j));
@@ -241,8 +247,8 @@ JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelect
     if (out.a.empty()) throw_incompatible(source_a + " and " + source_b + " share no joint names");
     return out;
   }
-  const JointSubset in_a = select_joints(a, selection, overrides, source_a);
-  const JointSubset in_b = select_joints(b, selection, overrides, source_b);
+  const JointSubset in_a = select_joints(a, selection, overrides_a, source_a);
+  const JointSubset in_b = select_joints(b, selection, overrides_b, source_b);
   out.names = in_a.names;
   out.a = in_a.index;
   out.b = in_b.index;

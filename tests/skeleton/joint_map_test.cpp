@@ -105,5 +105,42 @@ TEST(JointMap, PairsSelectionsAcrossRigs) {
   EXPECT_THROW(pair_joints(a, b, JointSelection{" "}), Error);
 }
 
+TEST(JointMap, PairsWithOneMapPerRig) {
+  // Rig a names its left shoulder UpperArm_L, rig b Arm_L; each map only
+  // knows its own rig, so one shared map could not pair them.
+  std::vector<std::string> names_a = kVicon;
+  std::vector<std::string> names_b = kVicon;
+  names_a[2] = "UpperArm_L";
+  names_b[2] = "Arm_L";
+  names_b[0] = "Pelvis_Root";
+  const Skeleton a = rig(names_a);
+  const Skeleton b = rig(names_b);
+  const JointMapOverrides map_a = {{"lshoulder", "UpperArm_L"}};
+  const JointMapOverrides map_b = {{"lshoulder", "Arm_L"}, {"root", "Pelvis_Root"}};
+  const JointPairing paper = pair_joints(a, b, JointSelection{"paper"}, map_a, map_b, "a.bvh", "b.bvh");
+  ASSERT_EQ(paper.size(), 8);
+  EXPECT_EQ(paper.names[0], "lshoulder");
+  EXPECT_EQ(a.name(paper.a[0]), "UpperArm_L");
+  EXPECT_EQ(b.name(paper.b[0]), "Arm_L");
+  EXPECT_EQ(b.name(paper.root_b), "Pelvis_Root");
+  // Each map applies to its own rig only: a's map on b finds no UpperArm_L
+  // there, and the error names b's file.
+  try {
+    pair_joints(a, b, JointSelection{"paper"}, map_a, map_a, "a.bvh", "b.bvh");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.path(), "b.bvh");
+  }
+  // The one-map form is the two-map form with the same map twice.
+  const JointPairing shared = pair_joints(a, a, JointSelection{"paper"}, map_a);
+  const JointPairing twice = pair_joints(a, a, JointSelection{"paper"}, map_a, map_a, "first clip", "second clip");
+  EXPECT_EQ(shared.a, twice.a);
+  EXPECT_EQ(shared.b, twice.b);
+  // The root of "all" comes from each rig's own map as well.
+  const JointPairing all = pair_joints(a, b, JointSelection{"all"}, map_a, map_b, "a.bvh", "b.bvh");
+  EXPECT_EQ(b.name(all.root_b), "Pelvis_Root");
+}
+
 }  // namespace
 }  // namespace motionsim

@@ -72,6 +72,11 @@ struct JointPairing {
 JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
                          const JointMapOverrides& overrides = {}, const std::string& source_a = "first clip",
                          const std::string& source_b = "second clip");
+// The same with one map per rig (clips from different rigs, each with its
+// own map): `overrides_a` resolves the paper joints on `a`, `overrides_b` on `b`.
+JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
+                         const JointMapOverrides& overrides_a, const JointMapOverrides& overrides_b,
+                         const std::string& source_a, const std::string& source_b);
 
 // The same selection on one rig (for export and single-clip work).
 struct JointSubset {
