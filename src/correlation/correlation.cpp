@@ -268,6 +268,20 @@ double correlate(CorrelationMethod method, std::span<const double> a, std::span<
   throw_usage("unknown correlation method " + std::to_string(static_cast<int>(method)));
 }
 
+void correlate_rows(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
+                    std::size_t columns, std::span<double> out) {
+  const std::size_t rows = out.size();
+  if (a.size() != rows * columns || b.size() != rows * columns) {
+    throw_usage("row-wise correlation of " + std::to_string(rows) + " rows of " + std::to_string(columns) +
+                " samples needs " + std::to_string(rows * columns) + " values in each array, got " +
+                std::to_string(a.size()) + " and " + std::to_string(b.size()));
+  }
+  CorrelationWorkspace workspace;
+  for (std::size_t r = 0; r < rows; ++r) {
+    out[r] = correlate(method, a.subspan(r * columns, columns), b.subspan(r * columns, columns), workspace);
+  }
+}
+
 double series_score(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
                     CorrelationWorkspace& workspace) {
   check_same_length(a, b);

@@ -344,6 +344,68 @@ TEST(CorrelationTest, WorkspaceReuseAcrossSizesGivesTheSameAnswers) {
   EXPECT_NEAR(motionsim::spearman(x, y, workspace), 0.5, 1e-15);
 }
 
+TEST(CorrelationTest, RowsAreTheRowByRowCoefficients) {
+  // Rows of four: (1 2 3 4 | 2 1 4 3): deviations (-1.5,-0.5,0.5,1.5) and
+  // (-0.5,-1.5,1.5,0.5), sum of products 3 over sqrt(5 * 5): Pearson 0.6, and
+  // Spearman the same (values are their ranks); Kendall: of 6 pairs, (0,1)
+  // and (2,3) discordant, (4 - 2) / 6. The tied pair of TiesByHand: Pearson
+  // by hand, deviations (-1,0,0,1) and (-1,1,0,0): 1 / sqrt(2 * 2) = 0.5;
+  // Spearman 0.5, Kendall 0.4. Then a row with a NaN and a constant row.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Series a = {1, 2, 3, 4, 1, 2, 2, 3, 1, nan, 3, 4, 7, 7, 7, 7};
+  const Series b = {2, 1, 4, 3, 1, 3, 2, 2, 4, 3, 2, 1, 1, 2, 3, 4};
+  const double first_row[3] = {0.6, 0.6, 2.0 / 6.0};
+  const double tied_row[3] = {0.5, 0.5, 0.4};
+  for (int m = 0; m < 3; ++m) {
+    const CorrelationMethod method = kAllCorrelationMethods[m];
+    std::vector<double> out(4, -5.0);
+    correlate_rows(method, a, b, 4, out);
+    EXPECT_NEAR(out[0], first_row[m], 1e-15) << m;
+    EXPECT_NEAR(out[1], tied_row[m], 1e-15) << m;
+    EXPECT_TRUE(std::isnan(out[2])) << m;
+    EXPECT_TRUE(std::isnan(out[3])) << m;
+  }
+  // Random rows of several lengths: equal to one call per row.
+  std::mt19937 rng(12);
+  std::uniform_int_distribution<int> level(0, 9);
+  for (std::size_t columns : {std::size_t{2}, std::size_t{37}, std::size_t{1000}}) {
+    const std::size_t rows = 24;
+    Series x(rows * columns), y(rows * columns);
+    for (double& v : x) v = level(rng);  // many ties
+    for (double& v : y) v = level(rng) + 0.5 * level(rng);
+    for (CorrelationMethod method : kAllCorrelationMethods) {
+      std::vector<double> out(rows);
+      correlate_rows(method, x, y, columns, out);
+      CorrelationWorkspace workspace;
+      for (std::size_t r = 0; r < rows; ++r) {
+        const std::span<const double> xr(x.data() + r * columns, columns), yr(y.data() + r * columns, columns);
+        const double one = correlate(method, xr, yr, workspace);
+        if (std::isnan(one)) {
+          EXPECT_TRUE(std::isnan(out[r]));
+        } else {
+          EXPECT_EQ(out[r], one) << columns << " " << r;
+        }
+      }
+    }
+  }
+}
+
+TEST(CorrelationTest, RowsOfWrongSizeAreAUsageError) {
+  const Series a(12, 1.0), b(10, 1.0);
+  std::vector<double> out(3);
+  for (CorrelationMethod method : kAllCorrelationMethods) {
+    try {
+      correlate_rows(method, a, b, 4, out);
+      FAIL();
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kUsage);
+      EXPECT_NE(std::string(e.what()).find("3 rows of 4 samples"), std::string::npos) << e.what();
+    }
+  }
+  std::vector<double> none;
+  correlate_rows(CorrelationMethod::kPearson, {}, {}, 7, none);  // zero rows: nothing to do
+}
+
 TEST(SeriesScoreTest, FlatRules) {
   // Range below 1e-5 in both: an unused axis, scored 1 even though the
   // correlation itself is undefined or meaningless noise.

@@ -37,6 +37,14 @@ double kendall_tau_b_naive(std::span<const double> a, std::span<const double> b)
 double correlate(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
                  CorrelationWorkspace& workspace);
 
+// Row by row: out[r] = correlate(method, row r of a, row r of b) for
+// out.size() rows of `columns` samples each, stored row-major (a[r * columns
+// + c]). A row holding a NaN gives NaN, as do rows of zero variance and rows
+// of fewer than two samples. Throws Error(kUsage) unless a and b both hold
+// out.size() * columns values. One workspace for all rows.
+void correlate_rows(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
+                    std::size_t columns, std::span<double> out);
+
 // The score of one joint-axis series pair: 1 when both series are flat
 // (range < kFlatSeriesRange); 0 when only one is (correlation undefined, the
 // series do not move together); the coefficient otherwise.
