@@ -49,18 +49,22 @@ DtwResult dtw_from_cost_matrix(const Eigen::MatrixXd& cost, const DtwOptions& op
   });
 }
 
-double mean_lockstep_cost(const Motion& a, const Motion& b, const JointPairing& joints, DtwCost cost) {
+std::vector<double> lockstep_frame_costs(const Motion& a, const Motion& b, const JointPairing& joints,
+                                         DtwCost cost) {
   if (a.frame_count() != b.frame_count()) {
     throw_incompatible("lock-step cost needs clips of equal length, got " + std::to_string(a.frame_count()) +
                        " and " + std::to_string(b.frame_count()) + " frames");
   }
   const detail::DtwCostTable table(a, b, joints, cost);
+  std::vector<double> costs(static_cast<std::size_t>(a.frame_count()));
+  for (int f = 0; f < a.frame_count(); ++f) table.fill_row(f, f, f, &costs[static_cast<std::size_t>(f)]);
+  return costs;
+}
+
+double mean_lockstep_cost(const Motion& a, const Motion& b, const JointPairing& joints, DtwCost cost) {
+  const std::vector<double> costs = lockstep_frame_costs(a, b, joints, cost);
   double total = 0.0;
-  double cell = 0.0;
-  for (int f = 0; f < a.frame_count(); ++f) {
-    table.fill_row(f, f, f, &cell);
-    total += cell;
-  }
+  for (double cell : costs) total += cell;
   return total / (static_cast<double>(a.frame_count()) * joints.size());
 }
 

@@ -233,5 +233,26 @@ TEST(DynamicTimeWarp, MeanLockstepCost) {
   EXPECT_THROW(mean_lockstep_cost(a, make_wavy_motion(5, 2), p), Error);
 }
 
+TEST(DynamicTimeWarp, LockstepFrameCostsArePerFrameEquationOne) {
+  // Joint1 of b turned by f * 30 degrees at frame f: eq. 1
+  // gives (2 / pi) * (f * pi / 6) / 2 = f / 6 for that joint, 0 for the root.
+  auto skeleton = testing::make_star_skeleton(2);
+  Motion a(skeleton, 30.0, 4, false);
+  Motion b(skeleton, 30.0, 4, false);
+  for (int f = 0; f < 4; ++f) {
+    a.rotation(f, 1) = Eigen::Quaterniond::Identity();
+    b.rotation(f, 1) = Eigen::Quaterniond(Eigen::AngleAxisd(f * std::numbers::pi / 6, Eigen::Vector3d::UnitY()));
+  }
+  const JointPairing p = pair_all(*skeleton);
+  const std::vector<double> costs = lockstep_frame_costs(a, b, p);
+  ASSERT_EQ(costs.size(), 4u);
+  for (int f = 0; f < 4; ++f) EXPECT_NEAR(costs[f], f / 6.0, 1e-12) << f;
+  // Their mean per joint is mean_lockstep_cost: (0 + 1 + 2 + 3) / 6 / 4 / 2.
+  EXPECT_NEAR(mean_lockstep_cost(a, b, p), 6.0 / 6.0 / 8.0, 1e-12);
+  // A clip against itself: 0 on every frame, exactly.
+  for (double cost : lockstep_frame_costs(b, b, p)) EXPECT_EQ(cost, 0.0);
+  EXPECT_THROW(lockstep_frame_costs(a, make_wavy_motion(5, 2), p), Error);
+}
+
 }  // namespace
 }  // namespace motionsim

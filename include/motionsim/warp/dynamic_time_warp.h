@@ -81,6 +81,11 @@ void write_warp_path_csv(const DtwResult& warp, std::ostream& out);
 // DTW cell cost C[f][f] divided by the joint count, i.e. for kAngular the
 // mean eq. 1 distance per joint and frame (0 = identical, 1 = opposite).
 // Throws Error(kIncompatible) when the frame counts differ.
+// The lock-step curve behind it: C[f][f] for every frame f (for kAngular,
+// eq. 1 summed over the selected joints), so 0 where the clips agree at that
+// frame. Throws Error(kIncompatible) when the frame counts differ.
+std::vector<double> lockstep_frame_costs(const Motion& a, const Motion& b, const JointPairing& joints,
+                                         DtwCost cost = DtwCost::kAngular);
 double mean_lockstep_cost(const Motion& a, const Motion& b, const JointPairing& joints,
                           DtwCost cost = DtwCost::kAngular);
 
