@@ -283,21 +283,29 @@ std::string evaluation_json(const EvaluationResult& result) {
   return json.dump(2) + "\n";
 }
 
-std::string scores_csv(const EvaluationResult& result) {
-  std::ostringstream out;
-  out.precision(17);
-  out << "set,a,b,metric,score,raw_score\n";
+std::vector<ScoreRecord> score_records(const EvaluationResult& result) {
+  std::vector<ScoreRecord> out;
   for (const MetricResult& m : result.metrics) {
+    const std::string metric = m.metric.name();
     for (PairSet set : kAllPairSets) {
       const std::vector<int>& members = result.sets.of(set);
       const std::vector<double>& scores = m.scores[static_cast<int>(set)];
       for (std::size_t i = 0; i < members.size(); ++i) {
         const ClipPair& pair = result.sets.pairs[members[i]];
-        out << pair_set_name(set) << ',' << csv_field(result.clip_name(pair.a)) << ','
-            << csv_field(result.clip_name(pair.b)) << ',' << m.metric.name() << ',' << scores[i] << ','
-            << m.raw[members[i]] << '\n';
+        out.push_back({set, result.clip_name(pair.a), result.clip_name(pair.b), metric, scores[i], m.raw[members[i]]});
       }
     }
+  }
+  return out;
+}
+
+std::string scores_csv(const EvaluationResult& result) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "set,a,b,metric,score,raw_score\n";
+  for (const ScoreRecord& record : score_records(result)) {
+    out << pair_set_name(record.set) << ',' << csv_field(record.a) << ',' << csv_field(record.b) << ','
+        << record.metric << ',' << record.score << ',' << record.raw_score << '\n';
   }
   return out.str();
 }

@@ -1,9 +1,10 @@
 // motionsim compare A B: score one pair of clips with any of the 19 metrics.
 //
-// The clips are brought to a common length first: by default A is resampled
-// to B's frame count (uniform time warping); --warp dtw aligns A to B by
-// dynamic time warping; --warp none refuses clips of different lengths.
-// Without --metric, all 19 metrics are reported.
+// The clips are brought to a common length first (compare_motions in
+// metrics/compare.h): by default A is resampled to B's frame count (uniform
+// time warping); --warp dtw aligns A to B by dynamic time warping; --warp
+// none refuses clips of different lengths. Without --metric, all 19 metrics
+// are reported.
 
 #include <algorithm>
 #include <iomanip>
@@ -18,15 +19,14 @@
 #include "commands.h"
 #include "motionsim/core/error.h"
 #include "motionsim/io/load.h"
+#include "motionsim/metrics/compare.h"
 #include "motionsim/metrics/metric.h"
-#include "motionsim/metrics/pair_scorer.h"
-#include "motionsim/warp/dynamic_time_warp.h"
 #include "motionsim/warp/uniform_time_warp.h"
 
 namespace motionsim::cli {
 namespace {
 
-struct CompareOptions {
+struct CompareFlags {
   std::string path_a, path_b;
   std::vector<std::string> metric_names;
   bool all = false;
@@ -36,55 +36,11 @@ struct CompareOptions {
   bool json = false;
 };
 
-std::string valid_metric_names() {
-  std::string out;
-  for (const Metric& metric : Metric::all()) {
-    if (!out.empty()) out += ", ";
-    out += metric.name();
-  }
-  return out;
-}
-
-// The metrics asked for, in Table 1 order, each once.
-std::vector<Metric> chosen_metrics(const CompareOptions& options) {
-  if (options.all || options.metric_names.empty()) return {Metric::all().begin(), Metric::all().end()};
-  std::vector<Metric> wanted;
-  for (const std::string& name : options.metric_names) {
-    const auto metric = Metric::parse(name);
-    if (!metric) throw_usage("unknown metric '" + name + "'; valid metrics: " + valid_metric_names());
-    wanted.push_back(*metric);
-  }
-  std::vector<Metric> out;
-  for (const Metric& metric : Metric::all()) {
-    if (std::find(wanted.begin(), wanted.end(), metric) != wanted.end()) out.push_back(metric);
-  }
-  return out;
-}
-
-// A resampled or warped copy of `a` with b's frame count, or nothing when a
-// is used as it is.
-std::optional<Motion> bring_to_length(const Motion& a, const Motion& b, const JointPairing& joints,
-                                      const CompareOptions& options, UtwMode utw) {
-  if (options.warp == "dtw") {
-    // DTW is applied whatever the lengths: it also fixes timing differences
-    // between clips of equal length.
-    const DtwResult warp = dynamic_time_warp(a, b, joints);
-    return apply_time_warp(a, warp, b.fps());
-  }
-  if (a.frame_count() == b.frame_count()) return std::nullopt;
-  if (options.warp == "none") {
-    throw_incompatible("the clips have different lengths (" + options.path_a + ": " +
-                       std::to_string(a.frame_count()) + " frames, " + options.path_b + ": " +
-                       std::to_string(b.frame_count()) + " frames); use --warp utw or --warp dtw");
-  }
-  return resample_uniform(a, b.frame_count(), utw);
-}
-
 std::string pad(const std::string& text, std::size_t width) {
   return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
 }
 
-void print_table(const CompareOptions& options, int frames, const JointPairing& joints,
+void print_table(const CompareFlags& options, int frames, const JointPairing& joints,
                  const std::vector<Metric>& metrics, const std::vector<MetricScore>& scores) {
   std::cout << "A: " << options.path_a << "\nB: " << options.path_b << "\n";
   std::cout << "frames: " << frames << "  warp: " << options.warp;
@@ -120,7 +76,7 @@ void print_table(const CompareOptions& options, int frames, const JointPairing& 
   if (!joint_columns) std::cout << "\n(" << joints.size() << " joints: per-joint values with --json)\n";
 }
 
-void print_json_scores(const CompareOptions& options, int frames, const JointPairing& joints,
+void print_json_scores(const CompareFlags& options, int frames, const JointPairing& joints,
                        const std::vector<Metric>& metrics, const std::vector<MetricScore>& scores) {
   nlohmann::json out;
   out["a"] = options.path_a;
@@ -143,35 +99,34 @@ void print_json_scores(const CompareOptions& options, int frames, const JointPai
   print_json(out);
 }
 
-void run_compare(const CompareOptions& options) {
+void run_compare(const CompareFlags& options) {
   // Flags are checked before any file is read.
-  const std::vector<Metric> metrics = chosen_metrics(options);
+  motionsim::CompareOptions compare;
+  compare.metrics = select_metrics(options.all ? std::vector<std::string>{} : options.metric_names);
+  const std::optional<WarpMode> warp = parse_warp_mode(options.warp);
+  if (!warp) throw_usage("unknown --warp mode '" + options.warp + "' (expected utw, none or dtw)");
+  compare.warp = *warp;
   const std::optional<UtwMode> utw = parse_utw_mode(options.utw);
   if (!utw) throw_usage("unknown --utw mode '" + options.utw + "' (expected slerp or euler)");
+  compare.utw = *utw;
+  compare.joints = options.joints.selection();
+  compare.joint_map_a = options.joints.overrides();
+  compare.joint_map_b = compare.joint_map_a;
 
   const Motion a = load_motion(options.path_a);
   const Motion b = load_motion(options.path_b);
-  const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints.selection(),
-                                          options.joints.overrides(), options.path_a, options.path_b);
-  const std::optional<Motion> a_warped = bring_to_length(a, b, joints, options, *utw);
-  const Motion& a_used = a_warped ? *a_warped : a;
-
-  PairScorer scorer(a_used, b, joints);
-  std::vector<MetricScore> scores;
-  scores.reserve(metrics.size());
-  for (const Metric& metric : metrics) scores.push_back(scorer.score(metric));
-
+  const CompareResult result = compare_motions(a, b, compare, options.path_a, options.path_b);
   if (options.json) {
-    print_json_scores(options, scorer.frame_count(), joints, metrics, scores);
+    print_json_scores(options, result.frames, result.joints, result.metrics, result.scores);
   } else {
-    print_table(options, scorer.frame_count(), joints, metrics, scores);
+    print_table(options, result.frames, result.joints, result.metrics, result.scores);
   }
 }
 
 }  // namespace
 
 void add_compare_command(CLI::App& app) {
-  auto options = std::make_shared<CompareOptions>();
+  auto options = std::make_shared<CompareFlags>();
   CLI::App* command = app.add_subcommand(
       "compare", "Score the similarity of two clips with the paper's metrics (all 19 unless --metric is given)");
   command->add_option("A", options->path_a, "Input clip (BVH or FBX); warped onto B")->required();

@@ -44,8 +44,19 @@ std::string timing_tables_markdown(const EvaluationResult& result);
 // runs), warnings, settings.
 std::string evaluation_json(const EvaluationResult& result);
 
-// One CSV row per pair, metric and data set: set,a,b,metric,score,raw_score
-// (score as the tests used it, i.e. normalised for distances).
+// One score of one pair in one data set, as the tests used it (normalised
+// for distances) beside the pair's raw score.
+struct ScoreRecord {
+  PairSet set = PairSet::kAligned;
+  std::string a, b;  // clip display names
+  std::string metric;
+  double score = 0.0;
+  double raw_score = 0.0;
+};
+// Per metric (in result order), per data set, per member pair.
+std::vector<ScoreRecord> score_records(const EvaluationResult& result);
+
+// score_records as CSV: set,a,b,metric,score,raw_score.
 std::string scores_csv(const EvaluationResult& result);
 
 // Display names: "Euler", "Displacement vector", ..., "Pearson", "Angular distance".

@@ -1,0 +1,1 @@
+motionsim_add_test(report table1_test.cpp)
