@@ -9,8 +9,12 @@ option(MOTIONSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MOTIONSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MOTIONSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOTIONSIM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(MOTIONSIM_BUILD_PYTHON AUTO CACHE STRING
+    "Build the Python package (ON, OFF, or AUTO: when pybind11 and a Python 3 with NumPy are found)")
+set_property(CACHE MOTIONSIM_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
 message(STATUS "motionsim ${PROJECT_VERSION}: build type ${CMAKE_BUILD_TYPE}, tests ${MOTIONSIM_BUILD_TESTS}, "
-               "benchmarks ${MOTIONSIM_BUILD_BENCHMARKS}, sanitize ${MOTIONSIM_SANITIZE}, fuzz ${MOTIONSIM_FUZZ}")
+               "benchmarks ${MOTIONSIM_BUILD_BENCHMARKS}, sanitize ${MOTIONSIM_SANITIZE}, fuzz ${MOTIONSIM_FUZZ}, "
+               "python ${MOTIONSIM_BUILD_PYTHON}")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -63,5 +67,6 @@ endif()
 if(MOTIONSIM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+include(cmake/python.cmake)
 
 include(cmake/install.cmake)

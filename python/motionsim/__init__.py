@@ -1,0 +1,78 @@
+"""motionsim: alignment and similarity of human motions, from NumPy.
+
+The C++ library of motionsim (Randall, Harvey and Williams, "Correlation as a
+measure for alignment and similarity of human motions", CAVW 2023), with the
+same results as the ``motionsim`` command line.
+
+Motions
+    load(path) -> Motion; Motion.from_arrays(...); save_bvh(motion, path);
+    Motion.rotations (frames, joints, 4) w x y z, .translations, .euler,
+    .global_positions(), .root_relative_positions().
+Scores
+    compare(a, b) -> dict, as ``motionsim compare --json``; METRICS.
+    pearson, spearman, kendall on 1-D arrays or row-wise on 2-D arrays.
+Time warping
+    align(input, target) -> (Motion, path); dtw(cost_matrix) -> DtwResult;
+    lockstep_costs(a, b); resample(motion, frames).
+The paper's evaluation
+    evaluate(paths) -> Evaluation (.table1, .scores, .to_json(), ...);
+    synth(out_dir) writes the built-in synthetic data set.
+Errors
+    Error, with UsageError, InvalidInputError, IncompatibleError (also
+    ValueError) and OutputError (also OSError); str(error) is the command
+    line's one-line message.
+
+Long calls release the GIL, so threads run them in parallel.
+"""
+
+from ._core import (
+    METRICS,
+    PAPER_JOINTS,
+    DtwResult,
+    Error,
+    Evaluation,
+    IncompatibleError,
+    InvalidInputError,
+    Motion,
+    OutputError,
+    UsageError,
+    __version__,
+    align,
+    compare,
+    dtw,
+    evaluate,
+    kendall,
+    load,
+    lockstep_costs,
+    pearson,
+    resample,
+    save_bvh,
+    spearman,
+    synth,
+)
+
+__all__ = [
+    "METRICS",
+    "PAPER_JOINTS",
+    "DtwResult",
+    "Error",
+    "Evaluation",
+    "IncompatibleError",
+    "InvalidInputError",
+    "Motion",
+    "OutputError",
+    "UsageError",
+    "__version__",
+    "align",
+    "compare",
+    "dtw",
+    "evaluate",
+    "kendall",
+    "load",
+    "lockstep_costs",
+    "pearson",
+    "resample",
+    "save_bvh",
+    "spearman",
+    "synth",
+]

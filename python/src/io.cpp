@@ -1,0 +1,81 @@
+// io: load and save_bvh (motionsim/io/load.h, bvh.h).
+
+#include "bindings.h"
+#include "motionsim/core/atomic_file.h"
+#include "motionsim/io/bvh.h"
+#include "motionsim/io/load.h"
+
+namespace motionsim::python {
+namespace {
+
+std::shared_ptr<PyMotion> load(py::handle path, py::handle take, py::handle joint_map) {
+  const std::string file = to_path(path);
+  if (!take.is_none()) {
+    throw_usage("take: this build reads the first take of a file only (load_motion has no take selection yet)");
+  }
+  JointMapOverrides map = to_joint_map(joint_map);
+  auto out = std::make_shared<PyMotion>();
+  {
+    py::gil_scoped_release release;
+    out->motion = std::make_shared<const Motion>(load_motion(file));
+  }
+  out->source = file;
+  out->from_file = true;
+  out->joint_map = std::move(map);
+  return out;
+}
+
+void save_bvh(const PyMotion& motion, py::handle path) {
+  const std::string file = to_path(path);
+  py::gil_scoped_release release;
+  if (motion.from_file) refuse_overwriting_inputs(file, {motion.source});
+  write_bvh_file(*motion.motion, file);
+}
+
+}  // namespace
+
+void bind_io(py::module_& module) {
+  module.def("load", &load, py::arg("path"), py::arg("take") = py::none(), py::arg("joint_map") = py::none(), R"doc(
+Load a motion file: BVH or FBX (binary or ASCII), chosen by extension.
+
+Parameters
+----------
+path : str or os.PathLike
+take : str or None
+    The animation take to read (FBX); None: the first.
+joint_map : mapping, str/os.PathLike or None
+    How the paper's joints are named on this rig, when the built-in names
+    (Vicon/MotionBuilder, CMU, Mixamo, SMPL) do not find them: a mapping of
+    paper joint -> rig joint name (keys root, lshoulder, lelbow, lhip, lknee,
+    rshoulder, relbow, rhip, rknee) or a CSV file of paper_joint,rig_joint
+    lines. compare and align use each motion's own map.
+
+Returns
+-------
+Motion
+
+Raises
+------
+InvalidInputError
+    The file is missing, unreadable, malformed, truncated or too large
+    (the message names the file, and the line for BVH).
+UsageError
+    An unknown paper joint in joint_map.
+)doc");
+  module.def("save_bvh", &save_bvh, py::arg("motion"), py::arg("path"), R"doc(
+Write a motion as BVH, atomically (a temporary file renamed into place).
+
+Each joint keeps the channel layout it was read with (6 channels on the root
+and 3 rotation channels in the joint's order for motions from arrays); values
+are written so that reading the file back reproduces them to 1e-9.
+
+Raises
+------
+UsageError
+    path is the file the motion was loaded from (inputs are never overwritten).
+OutputError
+    The file cannot be written.
+)doc");
+}
+
+}  // namespace motionsim::python
