@@ -1,14 +1,20 @@
 # The two commands a newcomer needs (see README.md):
 #   make demo   install the Debian packages (root or sudo), build, run the
 #               evaluation on a generated default data set
-#   make test   build and run the whole test suite
+#   make test   build and run the whole test suite (C++ and Python)
+# and, for Python users:
+#   make python build the Python package and install it (see README.md, Python)
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO_DIR ?= $(BUILD)/demo
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libassimp-dev libcli11-dev nlohmann-json3-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev
+                  libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev \
+                  python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest
+# The Python the package is built for and installed into: the active virtual
+# environment's, else Debian's (the one python3-numpy belongs to).
+PYTHON ?= $(if $(VIRTUAL_ENV),$(VIRTUAL_ENV)/bin/python3,/usr/bin/python3)
 
-.PHONY: deps configure build demo test bench paper install clean
+.PHONY: deps configure build demo test bench paper install python python-uninstall clean
 
 # Installs only what is missing, so it needs root (or sudo) only the first time.
 deps:
@@ -38,6 +44,8 @@ test: build
 bench: build
 	$(BUILD)/bench/motionsim_metrics_bench
 	$(BUILD)/bench/motionsim_warp_bench
+	@if [ -d $(BUILD)/python/motionsim ]; then \
+	  PYTHONPATH=$(BUILD)/python $(PYTHON) bench/python_bench.py --build $(BUILD); fi
 
 # The paper's Table 1 and Tables 2-3 on its own data set (48 takes).
 paper: build
@@ -45,6 +53,18 @@ paper: build
 
 install: build
 	cmake --install $(BUILD)
+
+# The Python package, built for $(PYTHON) and installed where it finds it
+# (python/install.py says where). An existing BUILD folder keeps its
+# build type; only the extension is (re)built.
+python: deps
+	cmake -S . -B $(BUILD) $(if $(wildcard $(BUILD)/CMakeCache.txt),,-DCMAKE_BUILD_TYPE=Release) \
+	  -DMOTIONSIM_BUILD_PYTHON=ON -DPython3_EXECUTABLE=$(PYTHON)
+	cmake --build $(BUILD) -j $(JOBS) --target motionsim_python
+	$(PYTHON) python/install.py $(BUILD)/python/motionsim
+
+python-uninstall:
+	$(PYTHON) python/install.py --uninstall
 
 clean:
 	rm -rf $(BUILD)

@@ -51,7 +51,8 @@ if(MOTIONSIM_BUILD_TESTS)
   endforeach()
   # The example, run as a test like the C++ examples.
   add_test(NAME example.python.align_and_score
-    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/align_and_score.py --no-plot)
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/align_and_score.py
+          --plot ${CMAKE_CURRENT_BINARY_DIR}/example_aligned_distance.png)
   set_tests_properties(example.python.align_and_score PROPERTIES LABELS python TIMEOUT 300
                        ENVIRONMENT "${MOTIONSIM_PYTHON_TEST_ENV}")
 endif()

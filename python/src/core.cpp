@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <type_traits>
 
@@ -60,7 +61,7 @@ void raise_error(const Error& e) {
   PyErr_SetObject(type, instance.ptr());
 }
 
-std::vector<EulerOrder> to_euler_orders(py::handle value, std::size_t joints, const std::string& source) {
+std::vector<EulerOrder> to_euler_orders(py::object value, std::size_t joints, const std::string& source) {
   if (value.is_none()) return {};
   const std::vector<std::string> names = to_strings(value, "euler_orders");
   std::vector<EulerOrder> out;
@@ -103,10 +104,10 @@ std::span<const double> span_of(const py::array_t<double, py::array::c_style>& a
   return {array.data(), static_cast<std::size_t>(array.size())};
 }
 
-std::shared_ptr<PyMotion> from_arrays(py::handle joint_names, py::handle parents, py::handle offsets,
-                                      py::handle rotations, py::handle root_positions, double fps,
-                                      py::handle euler_orders, py::handle translations, py::handle euler,
-                                      py::handle joint_map, const std::string& name) {
+std::shared_ptr<PyMotion> from_arrays(py::object joint_names, py::object parents, py::object offsets,
+                                      py::object rotations, py::object root_positions, double fps,
+                                      py::object euler_orders, py::object translations, py::object euler,
+                                      py::object joint_map, const std::string& name) {
   const ErrorCode bad = ErrorCode::kInvalidInput;
   MotionArrays arrays;
   if (py::isinstance<py::str>(joint_names)) {
@@ -323,9 +324,10 @@ indexing the property in a loop.
                              "The joint map given to load or from_arrays (paper joint -> rig joint name).")
       .def("__repr__",
            [](const PyMotion& m) {
-             return "<motionsim.Motion " + m.source + ": " + std::to_string(m.motion->frame_count()) + " frames, " +
-                    std::to_string(m.motion->joint_count()) + " joints, " +
-                    std::to_string(m.motion->fps()) + " fps>";
+             std::ostringstream out;
+             out << "<motionsim.Motion " << m.source << ": " << m.motion->frame_count() << " frames, "
+                 << m.motion->joint_count() << " joints, " << m.motion->fps() << " fps>";
+             return out.str();
            })
       .def_static("from_arrays", &from_arrays, py::arg("joint_names"), py::arg("parents"), py::arg("offsets"),
                   py::arg("rotations"), py::arg("root_positions"), py::arg("fps"), py::arg("euler_orders") = py::none(),

@@ -7,7 +7,7 @@
 namespace motionsim::python {
 namespace {
 
-py::object correlate(CorrelationMethod method, py::handle x, py::handle y) {
+py::object correlate(CorrelationMethod method, py::object x, py::object y) {
   const auto a = to_float_array(x, "x", {}, ErrorCode::kUsage);
   const auto b = to_float_array(y, "y", {}, ErrorCode::kUsage);
   if (a.ndim() != b.ndim() || a.ndim() < 1 || a.ndim() > 2 || !std::equal(a.shape(), a.shape() + a.ndim(), b.shape())) {
@@ -25,7 +25,7 @@ py::object correlate(CorrelationMethod method, py::handle x, py::handle y) {
     correlate_rows(method, sa, sb, columns, so);
   }
   if (a.ndim() == 1) return py::float_(so[0]);
-  return std::move(out);
+  return out;
 }
 
 constexpr const char* kCommon = R"doc(
@@ -51,18 +51,18 @@ UsageError
 
 void bind_correlation(py::module_& module) {
   module.def(
-      "pearson", [](py::handle x, py::handle y) { return correlate(CorrelationMethod::kPearson, x, y); },
+      "pearson", [](py::object x, py::object y) { return correlate(CorrelationMethod::kPearson, x, y); },
       py::arg("x"), py::arg("y"),
       (std::string("Pearson's correlation coefficient r (as scipy.stats.pearsonr's statistic).\n") + kCommon).c_str());
   module.def(
-      "spearman", [](py::handle x, py::handle y) { return correlate(CorrelationMethod::kSpearman, x, y); },
+      "spearman", [](py::object x, py::object y) { return correlate(CorrelationMethod::kSpearman, x, y); },
       py::arg("x"), py::arg("y"),
       (std::string("Spearman's rank correlation rho: Pearson of the average ranks, ties sharing the mean of their\n"
                    "ranks (as scipy.stats.spearmanr).\n") +
        kCommon)
           .c_str());
   module.def(
-      "kendall", [](py::handle x, py::handle y) { return correlate(CorrelationMethod::kKendall, x, y); },
+      "kendall", [](py::object x, py::object y) { return correlate(CorrelationMethod::kKendall, x, y); },
       py::arg("x"), py::arg("y"),
       (std::string("Kendall's tau-b, with ties, in O(n log n) (as scipy.stats.kendalltau(x, y, variant='b')).\n") +
        kCommon)

@@ -54,8 +54,8 @@ py::dict metric_result(const MetricResult& m) {
   return out;
 }
 
-std::shared_ptr<PyEvaluation> evaluate(py::handle paths, py::handle metrics, std::optional<std::string> group,
-                                       const std::string& utw, py::handle joints, py::handle joint_map,
+std::shared_ptr<PyEvaluation> evaluate(py::object paths, py::object metrics, std::optional<std::string> group,
+                                       const std::string& utw, py::object joints, py::object joint_map,
                                        std::optional<double> band, int bootstrap, std::uint64_t seed, int threads,
                                        bool timing) {
   EvaluationOptions options;

@@ -8,7 +8,7 @@
 namespace motionsim::python {
 namespace {
 
-std::shared_ptr<PyMotion> load(py::handle path, py::handle take, py::handle joint_map) {
+std::shared_ptr<PyMotion> load(py::object path, py::object take, py::object joint_map) {
   const std::string file = to_path(path);
   if (!take.is_none()) {
     throw_usage("take: this build reads the first take of a file only (load_motion has no take selection yet)");
@@ -25,7 +25,7 @@ std::shared_ptr<PyMotion> load(py::handle path, py::handle take, py::handle join
   return out;
 }
 
-void save_bvh(const PyMotion& motion, py::handle path) {
+void save_bvh(const PyMotion& motion, py::object path) {
   const std::string file = to_path(path);
   py::gil_scoped_release release;
   if (motion.from_file) refuse_overwriting_inputs(file, {motion.source});

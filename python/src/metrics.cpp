@@ -7,8 +7,8 @@ namespace motionsim::python {
 namespace {
 
 // The layout of `motionsim compare --json`.
-py::dict compare(const PyMotion& a, const PyMotion& b, py::handle metrics, const std::string& warp,
-                 const std::string& utw, py::handle joints) {
+py::dict compare(const PyMotion& a, const PyMotion& b, py::object metrics, const std::string& warp,
+                 const std::string& utw, py::object joints) {
   CompareOptions options;
   options.metrics = select_metrics(metrics.is_none() ? std::vector<std::string>{} : to_strings(metrics, "metrics"));
   const std::optional<WarpMode> warp_mode = parse_warp_mode(warp);

@@ -103,7 +103,7 @@ scores.csv has the same rows.
           "The self-contained HTML report page.")
       .def(
           "write_report",
-          [](const PyEvaluation& e, py::handle dir) {
+          [](const PyEvaluation& e, py::object dir) {
             const std::string path = to_path(dir);
             py::gil_scoped_release release;
             write_report_dir(*e.result, path, e.inputs);

@@ -8,7 +8,7 @@ namespace motionsim::python {
 void bind_synth(py::module_& module) {
   module.def(
       "synth",
-      [](py::handle out_dir, int movements, int takes, int frames, double fps, std::uint64_t seed) {
+      [](py::object out_dir, int movements, int takes, int frames, double fps, std::uint64_t seed) {
         SynthOptions options;
         options.movements = movements;
         options.takes = takes;

@@ -37,7 +37,7 @@ std::shared_ptr<PyMotion> wrap(Motion motion, std::string source, const JointMap
 }
 
 py::tuple align(const PyMotion& input, const PyMotion& target, std::optional<double> band, const std::string& cost,
-                py::handle joints) {
+                py::object joints) {
   DtwOptions options;
   options.cost = to_cost(cost);
   options.band = band;
@@ -55,7 +55,7 @@ py::tuple align(const PyMotion& input, const PyMotion& target, std::optional<dou
                         path_array(warp));
 }
 
-DtwResult dtw(py::handle cost_matrix, std::optional<double> band, std::int64_t max_cells) {
+DtwResult dtw(py::object cost_matrix, std::optional<double> band, std::int64_t max_cells) {
   const auto cost = to_float_array(cost_matrix, "cost_matrix", {}, ErrorCode::kUsage);
   if (cost.ndim() != 2) throw_usage("cost_matrix must be 2-D (input frames x target frames), got shape " + shape_string(cost));
   DtwOptions options;
@@ -69,7 +69,7 @@ DtwResult dtw(py::handle cost_matrix, std::optional<double> band, std::int64_t m
   return dtw_from_cost_matrix(matrix, options);
 }
 
-py::array lockstep_costs(const PyMotion& a, const PyMotion& b, const std::string& cost, py::handle joints) {
+py::array lockstep_costs(const PyMotion& a, const PyMotion& b, const std::string& cost, py::object joints) {
   const DtwCost kind = to_cost(cost);
   const JointSelection selection = to_joint_selection(joints);
   std::vector<double> costs;

@@ -249,7 +249,8 @@ TEST(DynamicTimeWarp, LockstepFrameCostsArePerFrameEquationOne) {
   for (int f = 0; f < 4; ++f) EXPECT_NEAR(costs[f], f / 6.0, 1e-12) << f;
   // Their mean per joint is mean_lockstep_cost: (0 + 1 + 2 + 3) / 6 / 4 / 2.
   EXPECT_NEAR(mean_lockstep_cost(a, b, p), 6.0 / 6.0 / 8.0, 1e-12);
-  // A clip against itself: 0 on every frame, exactly.
+  // A clip against itself: 0 on every frame (exactly for these rotations,
+  // whose |q . q| rounds to 1; in general acos near 1 leaves about 1e-8).
   for (double cost : lockstep_frame_costs(b, b, p)) EXPECT_EQ(cost, 0.0);
   EXPECT_THROW(lockstep_frame_costs(a, make_wavy_motion(5, 2), p), Error);
 }
