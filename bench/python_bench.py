@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """Speed of the Python package against C++, SciPy and a pure-Python reader.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--build build] [--repeat 7]
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--build build] [--repeat 7] [--callgrind]
 
 1. compare of two 1,000-frame clips (all 19 metrics, the paper's joints):
    motionsim.compare from Python against the same compare_motions call in
    C++ (build/bench/motionsim_compare_bench, Google Benchmark) on the same
-   two BVH files. Target: Python within 5% of C++.
+   two BVH files. Target: Python within 5% of C++. --callgrind also counts
+   the instructions of both calls, which, unlike times, do not depend on
+   what else the machine is running.
 2. kendall on a 24 x 1,000 array pair (row by row) against a loop over
    scipy.stats.kendalltau(variant="b") in the same run. Target: >= 20x faster.
 3. Loading a 1,000-frame BVH into NumPy (motionsim.load + .rotations,
@@ -16,7 +18,8 @@ Also: compare from a ThreadPoolExecutor(2), pairs per second against one
 thread (the GIL is released inside).
 
 CPU times (time.process_time, Google Benchmark's cpu_time), median of
---repeat runs; the machine may be shared, so run it several times.
+--repeat rounds in which the two sides of a comparison alternate (so other
+load hits both alike); the machine may be shared, so run it several times.
 """
 import argparse
 import json
@@ -34,15 +37,22 @@ from scipy import stats
 import motionsim
 
 
-def median_cpu_seconds(function, repeat, number):
-    """Median over `repeat` runs of the CPU time of one call (each run makes `number` calls)."""
-    runs = []
+def cpu_seconds(function, number):
+    """CPU time of one call, averaged over `number` calls."""
+    start = time.process_time()
+    for _ in range(number):
+        function()
+    return (time.process_time() - start) / number
+
+
+def interleaved_medians(repeat, *measures):
+    """Runs the measures in turn, `repeat` rounds, so that load from other
+    processes hits all of them alike; the median of each."""
+    runs = [[] for _ in measures]
     for _ in range(repeat):
-        start = time.process_time()
-        for _ in range(number):
-            function()
-        runs.append((time.process_time() - start) / number)
-    return statistics.median(runs)
+        for i, measure in enumerate(measures):
+            runs[i].append(measure())
+    return [statistics.median(r) for r in runs]
 
 
 def median_wall_seconds(function, repeat):
@@ -101,23 +111,53 @@ def make_clips(folder):
     return paths
 
 
-def cpp_compare_seconds(build, a, b, repeat):
+def cpp_compare_seconds(build, a, b):
+    """CPU time of one compare_motions call: Google Benchmark's cpu_time (ms)."""
     program = pathlib.Path(build) / "bench" / "motionsim_compare_bench"
     if not program.exists():
         sys.exit(f"{program} not found: cmake --build {build} --target motionsim_compare_bench")
-    out = subprocess.run([str(program), str(a), str(b), f"--benchmark_repetitions={repeat}",
-                          "--benchmark_format=json", "--benchmark_min_time=0.5"],
+    out = subprocess.run([str(program), str(a), str(b), "--benchmark_format=json", "--benchmark_min_time=0.5"],
                          check=True, capture_output=True, text=True).stdout
-    for run in json.loads(out)["benchmarks"]:
-        if run.get("aggregate_name") == "median":
-            return run["cpu_time"] / 1e3  # milliseconds
-    sys.exit("no median in the Google Benchmark output")
+    (run,) = json.loads(out)["benchmarks"]
+    assert run["time_unit"] == "ms"
+    return run["cpu_time"] / 1e3
+
+
+def callgrind_instructions(command, function, env=None):
+    """Instructions executed inside `function` (and what it calls), counted by callgrind."""
+    result = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
+                             f"--toggle-collect={function}", *map(str, command)],
+                            capture_output=True, text=True, env=env)
+    for line in result.stderr.splitlines():
+        if "Collected :" in line:
+            return int(line.split(":")[-1])
+    sys.exit(f"callgrind failed: {result.stderr[-2000:]}")
+
+
+def compare_instructions(build, a_path, b_path, calls=3):
+    """Instructions per compare: motionsim.compare from Python, counted over
+    pybind11's dispatcher (argument conversion, the call, the result dict),
+    minus the same script without the compares (its two loads), against
+    compare_motions in the C++ benchmark program (one iteration)."""
+    script = ("import sys, motionsim\n"
+              "a, b = motionsim.load(sys.argv[1]), motionsim.load(sys.argv[2])\n"
+              "for _ in range(int(sys.argv[3])): motionsim.compare(a, b)\n")
+    dispatcher = "pybind11::cpp_function::dispatcher*"
+    python = [sys.executable, "-c", script, a_path, b_path]
+    with_calls = callgrind_instructions(python + [calls], dispatcher)
+    without = callgrind_instructions(python + [0], dispatcher)
+    program = pathlib.Path(build) / "bench" / "motionsim_compare_bench"
+    cpp = callgrind_instructions([program, a_path, b_path, "--benchmark_min_time=0.000001"],
+                                 "motionsim::compare_motions*")
+    return (with_calls - without) / calls, cpp
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", default="build")
     parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--callgrind", action="store_true",
+                        help="also count compare's instructions under valgrind (repeatable on a busy machine; slow)")
     args = parser.parse_args()
     print(f"motionsim {motionsim.__version__} from {motionsim.__file__}\nPython {sys.version.split()[0]} "
           f"({sys.executable}), NumPy {np.__version__} ({np.__file__})\n")
@@ -128,10 +168,15 @@ def main():
         assert a.frame_count == b.frame_count == 1000
 
         # 1. compare from Python against C++.
-        python = median_cpu_seconds(lambda: motionsim.compare(a, b), args.repeat, 10)
-        cpp = cpp_compare_seconds(args.build, a_path, b_path, args.repeat)
+        python, cpp = interleaved_medians(args.repeat, lambda: cpu_seconds(lambda: motionsim.compare(a, b), 25),
+                                          lambda: cpp_compare_seconds(args.build, a_path, b_path))
         print(f"1. compare, two 1,000-frame clips, 19 metrics: Python {python * 1e3:.3f} ms, "
               f"C++ {cpp * 1e3:.3f} ms: Python / C++ = {python / cpp:.3f} (target <= 1.05)")
+
+        if args.callgrind:
+            python_ir, cpp_ir = compare_instructions(args.build, a_path, b_path)
+            print(f"   instructions per compare (callgrind): Python {python_ir:,.0f}, C++ {cpp_ir:,.0f}: "
+                  f"Python / C++ = {python_ir / cpp_ir:.4f}")
 
         # Two threads (wall time, the GIL released inside compare).
         pairs = [(a, b), (b, a)] * 4
@@ -145,9 +190,9 @@ def main():
         rng = np.random.default_rng(1)
         x = rng.standard_normal((24, 1000))
         y = 0.5 * x + rng.standard_normal((24, 1000))
-        ours = median_cpu_seconds(lambda: motionsim.kendall(x, y), args.repeat, 50)
-        scipy = median_cpu_seconds(lambda: [stats.kendalltau(x[r], y[r], variant="b") for r in range(24)],
-                                   args.repeat, 3)
+        ours, scipy = interleaved_medians(
+            args.repeat, lambda: cpu_seconds(lambda: motionsim.kendall(x, y), 100),
+            lambda: cpu_seconds(lambda: [stats.kendalltau(x[r], y[r], variant="b") for r in range(24)], 5))
         np.testing.assert_allclose(motionsim.kendall(x, y),
                                    [stats.kendalltau(x[r], y[r], variant="b")[0] for r in range(24)], atol=1e-12)
         print(f"2. kendall, 24 x 1,000: motionsim {ours * 1e3:.3f} ms, loop over scipy.stats.kendalltau "
@@ -158,8 +203,8 @@ def main():
             m = motionsim.load(a_path)
             return m.rotations, m.translations, m.euler
 
-        ours = median_cpu_seconds(load_into_numpy, args.repeat, 3)
-        pure = median_cpu_seconds(lambda: read_bvh_pure_python(a_path), args.repeat, 1)
+        ours, pure = interleaved_medians(args.repeat, lambda: cpu_seconds(load_into_numpy, 5),
+                                         lambda: cpu_seconds(lambda: read_bvh_pure_python(a_path), 2))
         values = read_bvh_pure_python(a_path)[4]
         assert values.shape == (1000, 6 + 3 * (a.joint_count - 1))
         print(f"3. load a 1,000-frame, {a.joint_count}-joint BVH into NumPy: motionsim {ours * 1e3:.2f} ms "

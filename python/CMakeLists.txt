@@ -42,7 +42,7 @@ if(MOTIONSIM_BUILD_TESTS)
     "MOTIONSIM_PYTHON=${Python3_EXECUTABLE}"
     "MOTIONSIM_CLI=$<TARGET_FILE:motionsim_cli>"
     "MOTIONSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  foreach(suite core io correlation compare warp eval synth errors threads stubs)
+  foreach(suite core io correlation compare warp eval synth errors threads stubs install)
     add_test(NAME python.${suite}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)

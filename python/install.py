@@ -158,7 +158,10 @@ def check(python, dest):
 
 
 def uninstall():
-    for folder in {destination(), pathlib.Path(site.getusersitepackages())}:
+    folders = [destination()]
+    if not in_virtualenv() and site.ENABLE_USER_SITE:
+        folders.append(pathlib.Path(site.getusersitepackages()))
+    for folder in folders:
         if (folder / PACKAGE / "__init__.py").exists():
             shutil.rmtree(folder / PACKAGE)
             print(f"removed {folder / PACKAGE}")

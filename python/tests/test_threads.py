@@ -30,3 +30,55 @@ def test_thread_pool_over_the_other_long_calls(synth_takes):
     serial = [work(k) for k in range(6)]
     with ThreadPoolExecutor(2) as pool:
         assert list(pool.map(work, range(6))) == serial
+
+
+def releases_the_gil(call):
+    """Whether another thread runs Python while `call` runs in a worker.
+
+    With the switch interval set very long, a thread keeps the GIL until it
+    gives it up itself. The main thread waits (in Thread.start) while the
+    worker runs `call` and then sets `finished`: if `call` gives up the GIL,
+    the main thread gets it back while the call is still running and sees
+    finished unset; if it holds the GIL throughout, the main thread only
+    runs again after `finished` was set. The check is deterministic in the
+    second case; in the first it needs the main thread to be scheduled within
+    the call's duration, so it is tried three times."""
+    import sys
+    import threading
+
+    for _ in range(3):
+        finished = []
+        worker = threading.Thread(target=lambda: (call(), finished.append(True)))
+        interval = sys.getswitchinterval()
+        sys.setswitchinterval(1000.0)
+        try:
+            worker.start()
+            seen_running = not finished
+        finally:
+            sys.setswitchinterval(interval)
+            worker.join()
+        if seen_running:
+            return True
+    return False
+
+
+def test_long_calls_release_the_gil(synth_takes, tmp_path):
+    import numpy as np
+
+    long_a = motionsim.resample(motionsim.load(synth_takes[0]), 3000)
+    long_b = motionsim.resample(motionsim.load(synth_takes[1]), 2800)
+    rng = np.random.default_rng(5)
+    x, y = rng.standard_normal((50, 20000)), rng.standard_normal((50, 20000))
+    cost = rng.random((2500, 2500))
+    calls = {
+        "compare": lambda: motionsim.compare(long_a, long_b, warp="dtw"),
+        "align": lambda: motionsim.align(long_a, long_b),
+        "dtw": lambda: motionsim.dtw(cost),
+        "kendall": lambda: motionsim.kendall(x, y),
+        "evaluate": lambda: motionsim.evaluate(synth_takes, bootstrap=200, timing=False),
+        "global_positions": lambda: [long_a.global_positions() for _ in range(5)],
+    }
+    for name, call in calls.items():
+        assert releases_the_gil(call), name
+    # The control: a long call that keeps the GIL (a C loop inside Python).
+    assert not releases_the_gil(lambda: sorted(range(3_000_000), reverse=True))
