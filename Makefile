@@ -9,12 +9,16 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO_DIR ?= $(BUILD)/demo
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libassimp-dev libcli11-dev nlohmann-json3-dev \
                   libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev \
+                  nodejs chromium fonts-dejavu-core \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest
+# The browser tests' npm packages (playwright-core, driving the system
+# chromium), installed from the committed lockfile.
+BROWSER_TEST_MODULES = tests/browser/node_modules/.package-lock.json
 # The Python the package is built for and installed into: the active virtual
 # environment's, else Debian's (the one python3-numpy belongs to).
 PYTHON ?= $(if $(VIRTUAL_ENV),$(VIRTUAL_ENV)/bin/python3,/usr/bin/python3)
 
-.PHONY: deps configure build demo test bench paper install python python-uninstall clean
+.PHONY: deps browser-deps configure build demo test bench paper install python python-uninstall clean
 
 # Installs only what is missing, so it needs root (or sudo) only the first time.
 deps:
@@ -24,6 +28,18 @@ deps:
 	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi; \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
 	fi
+	@# Debian's nodejs comes without npm (other node builds bring their own).
+	@if ! command -v npm >/dev/null 2>&1; then \
+	  echo "Installing Debian package: npm"; \
+	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq npm; \
+	fi
+	@$(MAKE) --no-print-directory browser-deps
+
+# npm ci only when the lockfile changed since the last install.
+browser-deps: $(BROWSER_TEST_MODULES)
+$(BROWSER_TEST_MODULES): tests/browser/package.json tests/browser/package-lock.json
+	npm ci --prefix tests/browser --no-audit --no-fund
 
 configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release

@@ -96,11 +96,11 @@ def test_records_make_a_data_frame(runs):
     records = evaluation.scores
     # What pandas.DataFrame(records) needs: a list of flat dicts with the
     # same keys and scalar values.
-    assert all(list(r) == ["set", "a", "b", "metric", "score", "raw_score"] for r in records)
+    assert all(list(r) == ["utw", "set", "a", "b", "metric", "score", "raw_score"] for r in records)
     assert all(isinstance(v, (str, float)) for r in records for v in r.values())
     pandas = pytest.importorskip("pandas", reason="pandas is optional")
     frame = pandas.DataFrame(records)
-    assert frame.shape == (len(records), 6)
+    assert frame.shape == (len(records), 7)
     assert pandas.DataFrame(evaluation.table1).shape[0] == len(evaluation.table1)
 
 
@@ -113,17 +113,60 @@ def test_results_do_not_depend_on_threads(synth_takes):
 
 def test_settings_movements_and_markdown(runs, synth_takes):
     evaluation, cli, _ = runs
-    assert evaluation.bootstrap == 40 and evaluation.seed == 3 and evaluation.utw == "slerp"
+    assert evaluation.bootstrap == 40 and evaluation.seed == 3 and evaluation.utw_modes == ["slerp"]
     assert [m["name"] for m in evaluation.movements] == ["Jog", "Walk"]
     assert evaluation.joint_names == cli["settings"]["joints"]
-    assert evaluation.timing == [] and evaluation.timing_markdown() == ""
-    assert "Angular distance" in evaluation.table1_markdown()
+    assert evaluation.timing == []
+    code, text, err = run_cli("evaluate", *synth_takes, *FLAGS)
+    assert code == 0, err
+    assert evaluation.markdown() == text  # the command line's text output
     assert "<svg" in evaluation.html()
+
+
+def test_claims_are_the_json_claims(runs):
+    evaluation, cli, _ = runs
+    claims = evaluation.claims
+    assert [c["key"] for c in claims] == [c["key"] for c in cli["claims"]]
+    for ours, theirs in zip(claims, cli["claims"]):
+        assert ours["utw"] == "slerp"
+        assert ours["verdict"] == theirs["verdict"] and ours["statement"] == theirs["statement"]
+        assert len(ours["comparisons"]) == len(theirs["comparisons"])
+        assert ours["holds"] + ours["not_separated"] + ours["reversed"] == len(ours["comparisons"])
+        assert ours["task"] == theirs["task"]
+        assert (ours["holds"], ours["not_separated"], ours["reversed"]) == \
+               (theirs["holds"], theirs["not_separated"], theirs["reversed"])
+        for a, b in zip(ours["comparisons"], theirs["comparisons"]):
+            assert (a["a"], a["b"], a["verdict"]) == (b["a"]["key"], b["b"]["key"], b["verdict"])
+            for ours_diff, theirs_diff in ((a["overlap"], b["overlap_diff"]), (a["map"], b["map_diff"])):
+                assert ours_diff["value"] == theirs_diff["value"]
+                assert [ours_diff["low"], ours_diff["high"]] == theirs_diff["ci"]
+                assert ours_diff["verdict"] == theirs_diff["verdict"]
+
+
+def test_both_utw_modes_equal_the_cli(synth_takes, tmp_path):
+    code, out, err = run_cli("evaluate", *synth_takes, "--json", "--utw", "both", "--report", tmp_path, *FLAGS)
+    assert code == 0, err
+    evaluation = motionsim.evaluate(synth_takes, utw="both", **OPTIONS)
+    assert evaluation.utw_modes == ["slerp", "euler"]
+    python, cli = json.loads(evaluation.to_json()), json.loads(out)
+    for document in (python, cli):
+        for run in document["runs"]:
+            run.pop("timing")
+    assert python == cli
+    for mode in ("slerp", "euler"):
+        with open(tmp_path / f"scores-{mode}.csv", newline="") as f:
+            rows = list(csv.DictReader(f))
+        records = [r for r in evaluation.scores if r["utw"] == mode]
+        assert [(r["set"], r["a"], r["b"], r["metric"], r["score"]) for r in records] == \
+               [(r["set"], r["a"], r["b"], r["metric"], float(r["score"])) for r in rows]
+    assert {r["utw"] for r in evaluation.table1} == {"slerp", "euler"}
+    assert {r["utw"] for r in evaluation.claims} == {"slerp", "euler"}
 
 
 def test_timing_tables(synth_takes):
     evaluation = motionsim.evaluate(synth_takes, metrics=["angular", "kendall-euler"], bootstrap=0)
     assert [t["metric"] for t in evaluation.timing] == ["kendall-euler", "angular"]
+    assert "Table 2" in evaluation.markdown() or "Table 3" in evaluation.markdown()
     assert all(t["mean_us_per_frame"] > 0 and t["paper_us_per_frame"] > 0 for t in evaluation.timing)
     assert math.isnan(evaluation.table1[0]["alignment_overlap_low"])  # no bootstrap, no interval
 
@@ -135,6 +178,14 @@ def test_write_report(runs, synth_takes, tmp_path):
         assert (tmp_path / "report" / name).is_file()
     with open(tmp_path / "report" / "scores.csv", newline="") as f:
         assert list(csv.DictReader(f)) == rows
+    # The same viewer pages as the command line's report, byte for byte.
+    code, _, err = run_cli("evaluate", *synth_takes, "--report", tmp_path / "cli", *FLAGS)
+    assert code == 0, err
+    pages = sorted(p.name for p in (tmp_path / "report" / "viewers").iterdir())
+    assert pages and pages == sorted(p.name for p in (tmp_path / "cli" / "viewers").iterdir())
+    for page in pages:
+        assert (tmp_path / "report" / "viewers" / page).read_bytes() == (tmp_path / "cli" / "viewers" / page).read_bytes()
+    assert (tmp_path / "report" / "table1.md").read_text() == (tmp_path / "cli" / "table1.md").read_text()
     folder = synth_takes[0].parent
     with pytest.raises(motionsim.UsageError, match="refusing"):
         motionsim.evaluate(folder, **OPTIONS).write_report(folder)
