@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Speed of the Python package against C++, SciPy and a pure-Python reader.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--build build] [--repeat 7] [--callgrind]
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--build build] [--repeat 15] [--callgrind]
 
 1. compare of two 1,000-frame clips (all 19 metrics, the paper's joints):
    motionsim.compare from Python against the same compare_motions call in
@@ -17,8 +17,8 @@
 Also: compare from a ThreadPoolExecutor(2), pairs per second against one
 thread (the GIL is released inside).
 
-CPU times (time.process_time, Google Benchmark's cpu_time), median of
---repeat rounds in which the two sides of a comparison alternate (so other
+CPU times (time.process_time, Google Benchmark's cpu_time), median (and
+fastest) of --repeat rounds in which the two sides of a comparison alternate (so other
 load hits both alike); the machine may be shared, so run it several times.
 """
 import argparse
@@ -45,14 +45,14 @@ def cpu_seconds(function, number):
     return (time.process_time() - start) / number
 
 
-def interleaved_medians(repeat, *measures):
+def interleaved(repeat, *measures):
     """Runs the measures in turn, `repeat` rounds, so that load from other
-    processes hits all of them alike; the median of each."""
+    processes hits all of them alike: (median, min) of each."""
     runs = [[] for _ in measures]
     for _ in range(repeat):
         for i, measure in enumerate(measures):
             runs[i].append(measure())
-    return [statistics.median(r) for r in runs]
+    return [(statistics.median(r), min(r)) for r in runs]
 
 
 def median_wall_seconds(function, repeat):
@@ -155,7 +155,7 @@ def compare_instructions(build, a_path, b_path, calls=3):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", default="build")
-    parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--repeat", type=int, default=15)
     parser.add_argument("--callgrind", action="store_true",
                         help="also count compare's instructions under valgrind (repeatable on a busy machine; slow)")
     args = parser.parse_args()
@@ -168,10 +168,12 @@ def main():
         assert a.frame_count == b.frame_count == 1000
 
         # 1. compare from Python against C++.
-        python, cpp = interleaved_medians(args.repeat, lambda: cpu_seconds(lambda: motionsim.compare(a, b), 25),
-                                          lambda: cpp_compare_seconds(args.build, a_path, b_path))
+        (python, python_min), (cpp, cpp_min) = interleaved(
+            args.repeat, lambda: cpu_seconds(lambda: motionsim.compare(a, b), 10),
+            lambda: cpp_compare_seconds(args.build, a_path, b_path))
         print(f"1. compare, two 1,000-frame clips, 19 metrics: Python {python * 1e3:.3f} ms, "
-              f"C++ {cpp * 1e3:.3f} ms: Python / C++ = {python / cpp:.3f} (target <= 1.05)")
+              f"C++ {cpp * 1e3:.3f} ms: Python / C++ = {python / cpp:.3f} (target <= 1.05); fastest rounds "
+              f"{python_min * 1e3:.3f} and {cpp_min * 1e3:.3f} ms: {python_min / cpp_min:.3f}")
 
         if args.callgrind:
             python_ir, cpp_ir = compare_instructions(args.build, a_path, b_path)
@@ -190,21 +192,22 @@ def main():
         rng = np.random.default_rng(1)
         x = rng.standard_normal((24, 1000))
         y = 0.5 * x + rng.standard_normal((24, 1000))
-        ours, scipy = interleaved_medians(
+        (ours, ours_min), (scipy, scipy_min) = interleaved(
             args.repeat, lambda: cpu_seconds(lambda: motionsim.kendall(x, y), 100),
             lambda: cpu_seconds(lambda: [stats.kendalltau(x[r], y[r], variant="b") for r in range(24)], 5))
         np.testing.assert_allclose(motionsim.kendall(x, y),
                                    [stats.kendalltau(x[r], y[r], variant="b")[0] for r in range(24)], atol=1e-12)
         print(f"2. kendall, 24 x 1,000: motionsim {ours * 1e3:.3f} ms, loop over scipy.stats.kendalltau "
-              f"{scipy * 1e3:.3f} ms: {scipy / ours:.1f}x faster (target >= 20x)")
+              f"{scipy * 1e3:.3f} ms: {scipy / ours:.1f}x faster (target >= 20x); fastest rounds "
+              f"{scipy_min / ours_min:.1f}x")
 
         # 3. BVH into NumPy.
         def load_into_numpy():
             m = motionsim.load(a_path)
             return m.rotations, m.translations, m.euler
 
-        ours, pure = interleaved_medians(args.repeat, lambda: cpu_seconds(load_into_numpy, 5),
-                                         lambda: cpu_seconds(lambda: read_bvh_pure_python(a_path), 2))
+        (ours, _), (pure, _) = interleaved(args.repeat, lambda: cpu_seconds(load_into_numpy, 5),
+                                           lambda: cpu_seconds(lambda: read_bvh_pure_python(a_path), 2))
         values = read_bvh_pure_python(a_path)[4]
         assert values.shape == (1000, 6 + 3 * (a.joint_count - 1))
         print(f"3. load a 1,000-frame, {a.joint_count}-joint BVH into NumPy: motionsim {ours * 1e3:.2f} ms "

@@ -41,8 +41,9 @@ Load a motion file: BVH or FBX (binary or ASCII), chosen by extension.
 Parameters
 ----------
 path : str or os.PathLike
-take : str or None
-    The animation take to read (FBX); None: the first.
+take : None
+    Reserved for choosing an FBX animation take; the loader of this build
+    reads the first take of a file, and any other value raises UsageError.
 joint_map : mapping, str/os.PathLike or None
     How the paper's joints are named on this rig, when the built-in names
     (Vicon/MotionBuilder, CMU, Mixamo, SMPL) do not find them: a mapping of
