@@ -19,10 +19,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 include(GNUInstallDirs)  # before any target names an install directory
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(assimp 5.2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(motionsim_warnings INTERFACE)
 target_compile_options(motionsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -45,7 +45,7 @@ target_include_directories(motionsim
 target_compile_features(motionsim PUBLIC cxx_std_20)
 target_link_libraries(motionsim
   PUBLIC Eigen3::Eigen
-  PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb $<BUILD_INTERFACE:motionsim_warnings>)
+  PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json TBB::tbb $<BUILD_INTERFACE:motionsim_warnings>)
 set_target_properties(motionsim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(apps/motionsim)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds one libFuzzer target with clang and runs it for a while.
 #
-#   scripts/fuzz.sh TARGET SECONDS      TARGET: fuzz_bvh | fuzz_joint_map | fuzz_fbx
+#   scripts/fuzz.sh TARGET SECONDS      TARGET: fuzz_bvh | fuzz_joint_map | fuzz_fbx | fuzz_fbx_ascii
 #
 # - Configures build-fuzz (clang, -DMOTIONSIM_FUZZ=ON, the library compiled
 #   with -fsanitize=fuzzer-no-link,address,undefined through CMAKE_CXX_FLAGS).
@@ -9,7 +9,9 @@
 #   never in the source tree), seeded from fuzz/corpus/TARGET. For fuzz_fbx a
 #   few of the real takes in ../shared/data/bcu-mocap/fbx are copied into a
 #   temporary seed folder for this run only (FUZZ_FBX_SEEDS, default 3, the
-#   smallest files); they are never copied into the project.
+#   smallest files); they are never copied into the project. For
+#   fuzz_fbx_ascii the same takes are converted to ASCII FBX
+#   (scripts/fbx_binary_to_ascii.py, arrays cut to 16 keys) into that folder.
 # - One process, one thread (libFuzzer's default in-process mode: -jobs/-workers
 #   would fork a child and hide its output in fuzz-N.log), -rss_limit_mb=2048,
 #   -timeout=5.
@@ -21,7 +23,7 @@
 set -euo pipefail
 
 if [[ $# -ne 2 ]]; then
-  echo "usage: $0 TARGET SECONDS   (TARGET: fuzz_bvh, fuzz_joint_map, fuzz_fbx)" >&2
+  echo "usage: $0 TARGET SECONDS   (TARGET: fuzz_bvh, fuzz_joint_map, fuzz_fbx, fuzz_fbx_ascii)" >&2
   exit 1
 fi
 target=$1
@@ -29,7 +31,7 @@ seconds=$2
 case "$target" in
   fuzz_bvh) dict=bvh.dict ;;
   fuzz_joint_map) dict=joint_map.dict ;;
-  fuzz_fbx) dict=fbx.dict ;;
+  fuzz_fbx | fuzz_fbx_ascii) dict=fbx.dict ;;
   *) echo "$0: unknown target '$target'" >&2; exit 1 ;;
 esac
 if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [[ "$seconds" -lt 1 ]]; then
@@ -62,22 +64,27 @@ seed_dirs=()
 tmp_seeds=
 cleanup() { [[ -n $tmp_seeds ]] && rm -rf "$tmp_seeds"; return 0; }
 trap cleanup EXIT
-if [[ $target == fuzz_fbx ]]; then
+if [[ $target == fuzz_fbx || $target == fuzz_fbx_ascii ]]; then
   data=$root/../shared/data/bcu-mocap/fbx
   if [[ -d $data ]]; then
     tmp_seeds=$(mktemp -d /tmp/motionsim-fbx-seeds-XXXXXX)
     # The smallest takes: every mutation rereads the whole input.
-    ls -S "$data"/*.fbx | tail -n "$fbx_seed_count" | while read -r f; do cp "$f" "$tmp_seeds"/; done
+    ls -S "$data"/*.fbx | tail -n "$fbx_seed_count" | while read -r f; do
+      if [[ $target == fuzz_fbx ]]; then
+        cp "$f" "$tmp_seeds"/
+      else
+        python3 "$root/scripts/fbx_binary_to_ascii.py" "$f" "$tmp_seeds/$(basename "$f" .fbx)_ascii.fbx" 16
+      fi
+    done
     seed_dirs+=("$tmp_seeds")
   else
-    echo "$0: $data not found; fuzzing fuzz_fbx from the hand-written seeds only" >&2
+    echo "$0: $data not found; fuzzing $target from the hand-written seeds only" >&2
   fi
 fi
 
 asan_options="abort_on_error=1:detect_leaks=1:symbolize=1"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-$asan_options}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-# Known leaks inside Assimp (a system library) are suppressed; see the file.
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/fuzz/lsan.supp:print_suppressions=0}
 
 start=$(date +%s)

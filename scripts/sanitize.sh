@@ -27,7 +27,7 @@ fi
 # set by MOTIONSIM_SANITIZE, print_stacktrace makes the report useful).
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-# Known leaks inside Assimp (a system library) are suppressed; see the file.
+# Known leaks inside Assimp (linked by one test only) are suppressed; see the file.
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/fuzz/lsan.supp:print_suppressions=0}
 cd "$build"
 ctest --output-on-failure -j"$jobs" "$@"

@@ -23,6 +23,10 @@ void add_joint_options(CLI::App& command, JointOptions& options) {
                      "CSV of paper_joint,rig_joint lines overriding the built-in joint names");
 }
 
+void add_take_option(CLI::App& command, std::string& take) {
+  command.add_option("--take", take, "FBX take (animation stack) to load, by name; default: the file's first");
+}
+
 void print_json(const nlohmann::json& value) {
   // nlohmann writes doubles with the shortest representation that reads back
   // exactly, which is full precision.

@@ -22,6 +22,9 @@ struct JointOptions {
 };
 void add_joint_options(CLI::App& command, JointOptions& options);
 
+// --take NAME (the FBX animation stack to load), as every loading command takes it.
+void add_take_option(CLI::App& command, std::string& take);
+
 // Prints JSON to stdout with full double precision.
 void print_json(const nlohmann::json& value);
 

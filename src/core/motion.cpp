@@ -27,10 +27,12 @@ Motion::Motion(std::shared_ptr<const Skeleton> skeleton, double fps, int frame_c
   const std::size_t samples = index(frame_count_, 0);
   rotations_.assign(samples, Eigen::Quaterniond::Identity());
   translations_.resize(samples);
+  std::vector<Eigen::Quaterniond> rest_rotation(static_cast<std::size_t>(joint_count_));
+  for (int j = 0; j < joint_count_; ++j) rest_rotation[j] = skeleton_->local_rotation(j, EulerAngles{});
   for (int f = 0; f < frame_count_; ++f) {
     for (int j = 0; j < joint_count_; ++j) {
       translations_[index(f, j)] = skeleton_->rest_offsets()[j];
-      rotations_[index(f, j)] = skeleton_->pre_rotations()[j];
+      rotations_[index(f, j)] = rest_rotation[j];
     }
   }
   if (has_euler) euler_.assign(samples, EulerAngles{});
@@ -39,19 +41,15 @@ Motion::Motion(std::shared_ptr<const Skeleton> skeleton, double fps, int frame_c
 void Motion::set_euler(int frame, int joint, const EulerAngles& angles) {
   assert(has_euler());
   euler_[index(frame, joint)] = angles;
-  rotations_[index(frame, joint)] =
-      skeleton_->pre_rotations()[joint] * euler_to_quaternion(angles, skeleton_->euler_orders()[joint]);
+  rotations_[index(frame, joint)] = skeleton_->local_rotation(joint, angles);
 }
 
 void Motion::derive_euler_from_rotations() {
   if (euler_.empty()) euler_.assign(rotations_.size(), EulerAngles{});
   for (int j = 0; j < joint_count_; ++j) {
-    const Eigen::Quaterniond pre_inverse = skeleton_->pre_rotations()[j].conjugate();
-    const EulerOrder order = skeleton_->euler_orders()[j];
     for (int f = 0; f < frame_count_; ++f) {
-      const Eigen::Quaterniond animated = pre_inverse * rotations_[index(f, j)];
       const EulerAngles* previous = f > 0 ? &euler_[index(f - 1, j)] : nullptr;
-      euler_[index(f, j)] = quaternion_to_euler(animated, order, previous);
+      euler_[index(f, j)] = skeleton_->animated_euler(j, rotations_[index(f, j)], previous);
     }
   }
 }

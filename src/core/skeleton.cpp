@@ -20,6 +20,8 @@ Skeleton::Skeleton(std::vector<JointDesc> joints, const std::string& source) {
       throw_invalid_input(source, 0, "joint '" + joint.name + "' has no valid parent (one root only)");
     }
     if (!joint.rest_offset.allFinite() || !joint.pre_rotation.coeffs().allFinite() ||
+        !joint.post_rotation.coeffs().allFinite() || !(joint.pre_rotation.norm() > 0.0) ||
+        !(joint.post_rotation.norm() > 0.0) ||
         (joint.end_site && !joint.end_site->allFinite())) {
       throw_invalid_input(source, 0, "joint '" + joint.name + "' has a non-finite offset or rotation");
     }
@@ -30,6 +32,7 @@ Skeleton::Skeleton(std::vector<JointDesc> joints, const std::string& source) {
   rest_offsets_.reserve(n);
   euler_orders_.reserve(n);
   pre_rotations_.reserve(n);
+  post_rotations_.reserve(n);
   end_sites_.reserve(n);
   channels_.reserve(n);
   for (JointDesc& joint : joints) {
@@ -38,6 +41,7 @@ Skeleton::Skeleton(std::vector<JointDesc> joints, const std::string& source) {
     rest_offsets_.push_back(joint.rest_offset);
     euler_orders_.push_back(joint.euler_order);
     pre_rotations_.push_back(joint.pre_rotation.normalized());
+    post_rotations_.push_back(joint.post_rotation.normalized());
     end_sites_.push_back(joint.end_site);
     channels_.push_back(std::move(joint.channels));
   }
@@ -50,6 +54,15 @@ std::optional<int> Skeleton::find(std::string_view name) const {
   return std::nullopt;
 }
 
+Eigen::Quaterniond Skeleton::local_rotation(int joint, const EulerAngles& angles) const {
+  return pre_rotations_[joint] * euler_to_quaternion(angles, euler_orders_[joint]) * post_rotations_[joint].conjugate();
+}
+
+EulerAngles Skeleton::animated_euler(int joint, const Eigen::Quaterniond& full, const EulerAngles* previous) const {
+  return quaternion_to_euler(pre_rotations_[joint].conjugate() * full * post_rotations_[joint], euler_orders_[joint],
+                             previous);
+}
+
 std::vector<JointDesc> Skeleton::descs() const {
   std::vector<JointDesc> out(names_.size());
   for (std::size_t i = 0; i < names_.size(); ++i) {
@@ -58,6 +71,7 @@ std::vector<JointDesc> Skeleton::descs() const {
     out[i].rest_offset = rest_offsets_[i];
     out[i].euler_order = euler_orders_[i];
     out[i].pre_rotation = pre_rotations_[i];
+    out[i].post_rotation = post_rotations_[i];
     out[i].end_site = end_sites_[i];
     out[i].channels = channels_[i];
   }

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -165,17 +166,25 @@ EvaluationResult evaluate_takes(const TakeGrouping& grouping, const EvaluationOp
   const std::vector<Metric> metrics =
       options.metrics.empty() ? std::vector<Metric>(Metric::all().begin(), Metric::all().end()) : options.metrics;
 
-  // 1. Load every take, one after the other on this thread: the FBX loader
-  // forks a child process for Assimp (io/fbx.h), which is only safe while no
-  // other thread of this process is working.
+  // 1. Load every take, in parallel. The error reported for bad files is the
+  // first file's in take order, whatever the threads' timing.
   const int take_count = movement_count * kTakesPerMovement;
   std::vector<std::unique_ptr<Motion>> takes(static_cast<std::size_t>(take_count));
   {
     Stage stage(progress, "loading takes", take_count, result);
-    for (int t = 0; t < take_count; ++t) {
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(take_count));
+    const LoadOptions load_options{options.take};
+    tbb::parallel_for(0, take_count, [&](int t) {
       const std::string& path = result.movements[t / kTakesPerMovement].takes[t % kTakesPerMovement];
-      takes[t] = std::make_unique<Motion>(load_motion(path));
+      try {
+        takes[t] = std::make_unique<Motion>(load_motion(path, load_options));
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
       stage.advance();
+    });
+    for (const std::exception_ptr& error : errors) {
+      if (error) std::rethrow_exception(error);
     }
   }
   // Every take must have the selected joints; check here so that the error

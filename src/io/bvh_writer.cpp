@@ -12,11 +12,12 @@
 //
 // Angles: the stored Euler values are written as they are when they describe
 // the rotation in the order the layout implies. BVH cannot express
-// pre-rotations, so for a joint with a non-identity pre-rotation (and for
+// pre- or post-rotations, so for a joint with either (and for
 // motions without Euler values, or a layout order that differs from the
 // joint's) the written angles are a decomposition of the full local
-// rotation, pre_rotation * animated, continuous along time; the file read
-// back then has identity pre-rotations and the same forward kinematics.
+// rotation, pre_rotation * animated * post_rotation^-1, continuous along
+// time; the file read back then has identity pre- and post-rotations and the
+// same forward kinematics. (FBX pivots are already in the translations.)
 //
 // Round trip: the reader unwraps Euler curves, and unwrapping is not
 // idempotent for steps of exactly 180 degrees (a -180 step becomes +180).
@@ -114,6 +115,7 @@ JointPlan plan_joint(const Motion& motion, int joint, bool authored) {
     }
   }
   plan.decompose = !motion.has_euler() || !is_identity(skeleton.pre_rotations()[joint]) ||
+                   !is_identity(skeleton.post_rotations()[joint]) ||
                    plan.order != skeleton.euler_orders()[joint];
 
   // Widen a layout that would drop values.

@@ -54,7 +54,7 @@ class BinaryWalker {
     std::vector<OpenRecord> open;
     while (true) {
       if (open.empty()) {
-        // Top level: records until a null record; the footer after it is ignored (as Assimp does).
+        // Top level: records until a null record; the footer after it is ignored.
         if (size - pos < record_header_) fail_at(path_, pos, "file ends before the closing null record");
         if (read_offset(pos) == 0) break;
         pos = read_record(pos, size, -1, open);
@@ -154,24 +154,26 @@ class BinaryWalker {
         next = value_at + 4 + length;
         break;
       }
-      case 'f':
-      case 'd':
-      case 'l':
-      case 'i':
-      case 'b': {
+      default: {
+        if (!is_array_type_code(property.type)) {
+          const auto code = static_cast<unsigned>(bytes_[at]);
+          fail_at(path_, at, "unknown property type code " + std::to_string(code));
+        }
         need(12);
         property.array_length = load<std::uint32_t>(bytes_, value_at);
         property.encoding = load<std::uint32_t>(bytes_, value_at + 4);
         property.stored_bytes = load<std::uint32_t>(bytes_, value_at + 8);
         property.data_offset = value_at + 12;
-        const std::int64_t element_bytes =
-            static_cast<std::int64_t>(property.array_length) * fbx_array_element_size(property.type);
+        // An array type this reader does not know (e.g. 'c', bytes): its
+        // element size is unknown, so its stored bytes are skipped unchecked.
+        const int element_size = fbx_array_element_size(property.type);
+        const std::int64_t element_bytes = static_cast<std::int64_t>(property.array_length) * element_size;
         if (property.stored_bytes > room - 12) {
           fail_at(path_, at, "array data length " + std::to_string(property.stored_bytes) + " runs past the property list");
         }
         if (element_bytes > kMaxFbxArrayBytes) fail_at(path_, at, "array of " + std::to_string(element_bytes) + " bytes exceeds 1 GiB");
         if (property.encoding == 0) {
-          if (element_bytes != property.stored_bytes) {
+          if (element_size > 0 && element_bytes != property.stored_bytes) {
             fail_at(path_, at, "raw array of " + std::to_string(property.array_length) + " elements stored in " +
                                    std::to_string(property.stored_bytes) + " bytes");
           }
@@ -185,10 +187,6 @@ class BinaryWalker {
         }
         next = property.data_offset + property.stored_bytes;
         break;
-      }
-      default: {
-        const auto code = static_cast<unsigned>(bytes_[at]);
-        fail_at(path_, at, "unknown property type code " + std::to_string(code));
       }
     }
     if (property.type != 'F' && property.type != 'D') property.real = static_cast<double>(property.integer);
@@ -217,7 +215,7 @@ int fbx_array_element_size(char type) {
   switch (type) {
     case 'f': case 'i': return 4;
     case 'd': case 'l': return 8;
-    case 'b': return 1;
+    case 'b': case 'c': return 1;
     default: return 0;
   }
 }
@@ -226,121 +224,8 @@ bool is_binary_fbx(std::span<const std::uint8_t> bytes) {
   return bytes.size() >= kMagic.size() && std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) == 0;
 }
 
-namespace {
-
-// Assimp 5.2 as Debian builds it keeps its assertions: a Model property it
-// does not interpret and stores as a 64-bit integer (FBX type "KTime") hits
-// ai_assert(false) in FBXConverter::SetupNodeMetadata and aborts the whole
-// process (found by fuzzing). Such files are refused before Assimp sees them.
-constexpr std::string_view kAssimpAbortingType = "KTime";
-
-void reject_aborting_model_properties(const FbxDocument& doc, const std::string& path) {
-  const int objects = doc.child(-1, "Objects");
-  if (objects < 0) return;
-  for (int model : doc.records[objects].children) {
-    if (doc.records[model].name != "Model") continue;
-    const int properties = doc.child(model, "Properties70");
-    if (properties < 0) continue;
-    for (int p : doc.records[properties].children) {
-      const FbxRecord& record = doc.records[p];
-      if (record.name == "P" && record.properties.size() >= 2 && record.properties[1].text == kAssimpAbortingType) {
-        const std::string name = record.properties[0].text;
-        fail_at(path, record.offset,
-                "model property '" + name + "' of type KTime is not supported (the FBX importer, Assimp 5.2, aborts on it)");
-      }
-    }
-  }
-}
-
-// The quoted fields of an ASCII FBX line, in order.
-std::vector<std::string_view> quoted_fields(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t at = 0;
-  while ((at = line.find('"', at)) != std::string_view::npos) {
-    const std::size_t end = line.find('"', at + 1);
-    if (end == std::string_view::npos) break;
-    out.push_back(line.substr(at + 1, end - at - 1));
-    at = end + 1;
-  }
-  return out;
-}
-
-// The identifier before ':' at the start of a line ("Model" in
-// "\tModel: 100, ...").
-std::string_view leading_key(std::string_view line) {
-  std::size_t begin = 0;
-  while (begin < line.size() && (line[begin] == ' ' || line[begin] == '\t')) ++begin;
-  const std::size_t colon = line.find(':', begin);
-  return colon == std::string_view::npos ? std::string_view{} : line.substr(begin, colon - begin);
-}
-
-}  // namespace
-
 FbxDocument parse_binary_fbx(std::span<const std::uint8_t> bytes, const std::string& path) {
-  FbxDocument doc = BinaryWalker(bytes, path).run();
-  reject_aborting_model_properties(doc, path);
-  return doc;
-}
-
-void validate_ascii_fbx(std::span<const std::uint8_t> bytes, const std::string& path) {
-  if (static_cast<std::int64_t>(bytes.size()) > kMaxFbxFileBytes) throw_invalid_input(path, 0, "FBX file larger than 1 GiB");
-  if (bytes.empty()) throw_invalid_input(path, 0, "empty FBX file");
-  int line = 1;
-  int depth = 0;
-  bool in_string = false;
-  bool in_comment = false;
-  // Names of the open blocks, to find properties of a Model (see
-  // reject_aborting_model_properties).
-  std::vector<std::string_view> blocks;
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  // Start of the current segment: text since the last brace or line end.
-  std::size_t segment_start = 0;
-  auto check_segment = [&](std::size_t segment_end) {
-    const std::string_view current = text.substr(segment_start, segment_end - segment_start);
-    if (leading_key(current) != "P") return;
-    if (std::find(blocks.begin(), blocks.end(), "Model") == blocks.end()) return;
-    const std::vector<std::string_view> fields = quoted_fields(current);
-    if (fields.size() >= 2 && fields[1] == kAssimpAbortingType) {
-      throw_invalid_input(path, line,
-                          "model property '" + std::string(fields[0]) +
-                              "' of type KTime is not supported (the FBX importer, Assimp 5.2, aborts on it)");
-    }
-  };
-  for (std::size_t index = 0; index < bytes.size(); ++index) {
-    const std::uint8_t c = bytes[index];
-    if (c == '\n') {
-      if (!in_string) check_segment(index);
-      ++line;
-      segment_start = index + 1;
-      in_comment = false;
-      continue;
-    }
-    if (c < 0x20 && c != '\t' && c != '\r') {
-      throw_invalid_input(path, line, "not an FBX file (neither the binary FBX header nor text)");
-    }
-    if (in_comment) continue;
-    if (in_string) {
-      in_string = c != '"';
-      continue;
-    }
-    if (c == ';') {
-      in_comment = true;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '{') {
-      if (++depth > kMaxFbxDepth) throw_invalid_input(path, line, "ASCII FBX blocks nested too deeply");
-      check_segment(index);
-      blocks.push_back(leading_key(text.substr(segment_start, index - segment_start)));
-      segment_start = index + 1;
-    } else if (c == '}') {
-      if (--depth < 0) throw_invalid_input(path, line, "unbalanced '}' in ASCII FBX");
-      check_segment(index);
-      blocks.pop_back();
-      segment_start = index + 1;
-    }
-  }
-  check_segment(bytes.size());
-  if (depth != 0) throw_invalid_input(path, line, "ASCII FBX ends inside a block (missing '}')");
+  return BinaryWalker(bytes, path).run();
 }
 
 std::vector<std::uint8_t> read_fbx_bytes(const std::string& path) {
@@ -368,7 +253,7 @@ void decode_array_elements(std::span<const std::uint8_t> element_bytes, char typ
       case 'd': out_values.push_back(load<double>(element_bytes, at)); break;
       case 'l': out_values.push_back(static_cast<double>(load<std::int64_t>(element_bytes, at))); break;
       case 'i': out_values.push_back(load<std::int32_t>(element_bytes, at)); break;
-      default: out_values.push_back(element_bytes[at]); break;
+      default: out_values.push_back(element_bytes[at]); break;  // 'b', 'c'
     }
   }
 }

@@ -1,15 +1,14 @@
 #pragma once
-// Structural validation of FBX files before they reach Assimp, plus a small
-// reader of the binary record tree.
+// The FBX record tree: the binary record walker (with its structural
+// validation) and the document both file kinds are read into.
 //
-// Assimp 5.2 trusts what a binary FBX claims (record end offsets, array
-// lengths, nesting) and can crash, hang or allocate without bound on a
-// corrupted file. validate_fbx_file() walks the whole record structure once,
-// iteratively and in O(file size), and throws Error(kInvalidInput) naming the
-// file and the byte offset of the first inconsistency. The same walk builds an
-// FbxDocument, which the loader uses for what Assimp does not expose (rotation
-// orders, node types, the take's time span) and the tests use as an
-// independent reading of the file.
+// parse_binary_fbx() walks the whole record structure of a binary FBX once,
+// iteratively and in O(file size), trusting nothing the file claims (record
+// end offsets, array lengths, nesting), and throws Error(kInvalidInput)
+// naming the file and the byte offset of the first inconsistency. The ASCII
+// parser (fbx_ascii.h) builds the same FbxDocument from text. The object
+// graph (fbx_scene.h) is read from the document; the tests' reference reader
+// uses the binary walk as its own starting point.
 
 #include <cstdint>
 #include <span>
@@ -19,10 +18,10 @@
 
 namespace motionsim::detail {
 
-// Limits a file must respect to be handed to Assimp.
+// Limits a file must respect to be read.
 inline constexpr std::int64_t kMaxFbxFileBytes = std::int64_t{1} << 30;
 inline constexpr std::int64_t kMaxFbxArrayBytes = std::int64_t{1} << 30;  // uncompressed
-inline constexpr int kMaxFbxDepth = 64;  // Assimp's parser recurses per level
+inline constexpr int kMaxFbxDepth = 64;  // nesting of records
 // deflate cannot expand by more than about 1032:1 (RFC 1951 worst case for a
 // stream of maximal-length matches); a larger claim is a corrupted length.
 inline constexpr std::int64_t kMaxDeflateRatio = 1032;
@@ -31,7 +30,7 @@ inline constexpr std::int64_t kMaxDeflateRatio = 1032;
 inline constexpr std::int64_t kFbxTicksPerSecond = 46186158000;
 
 struct FbxProperty {
-  char type = 0;  // FBX type code: Y C I F D L S R, arrays f d l i b
+  char type = 0;  // FBX type code: Y C I F D L S R, arrays f d l i b c (any lower-case letter)
   std::int64_t offset = 0;  // file offset of the type code
   // Scalars (Y C I L, and F D as integers truncated): integer value.
   std::int64_t integer = 0;
@@ -39,15 +38,20 @@ struct FbxProperty {
   double real = 0.0;
   // S and R: the raw bytes.
   std::string text;
-  // Arrays: element count, encoding (0 raw, 1 zlib), bytes in the file and
+  // Arrays: element count, encoding (0 raw, 1 zlib, kInlineArray: ASCII, the
+  // values in FbxDocument::inline_arrays[data_offset]), bytes in the file and
   // where they start.
   std::uint32_t array_length = 0;
   std::uint32_t encoding = 0;
   std::uint32_t stored_bytes = 0;
   std::int64_t data_offset = 0;
 
-  bool is_array() const { return type == 'f' || type == 'd' || type == 'l' || type == 'i' || type == 'b'; }
+  bool is_array() const { return type >= 'a' && type <= 'z'; }
 };
+
+inline constexpr std::uint32_t kInlineArray = 2;
+
+inline bool is_array_type_code(char type) { return type >= 'a' && type <= 'z'; }
 
 struct FbxRecord {
   std::string name;
@@ -58,6 +62,9 @@ struct FbxRecord {
 
 struct FbxDocument {
   std::uint32_t version = 0;
+  bool ascii = false;
+  // ASCII arrays, already parsed (binary arrays stay in the file's bytes).
+  std::vector<std::vector<double>> inline_arrays;
   std::vector<FbxRecord> records;
   std::vector<int> top_level;
 
@@ -73,10 +80,6 @@ bool is_binary_fbx(std::span<const std::uint8_t> bytes);
 // problem. Array payloads are checked for size only, not decoded.
 FbxDocument parse_binary_fbx(std::span<const std::uint8_t> bytes, const std::string& path);
 
-// Basic sanity of an ASCII FBX: bounded size, text only (no NUL or other
-// control bytes besides whitespace), balanced braces outside strings.
-void validate_ascii_fbx(std::span<const std::uint8_t> bytes, const std::string& path);
-
 // Reads the whole file, refusing files over kMaxFbxFileBytes before reading.
 // Throws Error(kInvalidInput) naming `path`.
 std::vector<std::uint8_t> read_fbx_bytes(const std::string& path);
@@ -91,7 +94,8 @@ bool decode_raw_array(std::span<const std::uint8_t> bytes, const FbxProperty& pr
 void decode_array_elements(std::span<const std::uint8_t> element_bytes, char type,
                            std::vector<double>& out_values);
 
-// Size in bytes of one element of an array type code (0 for non-arrays).
+// Size in bytes of one element of an array type code (0 for non-arrays and
+// for array types this reader does not know, whose bytes are skipped).
 int fbx_array_element_size(char type);
 
 }  // namespace motionsim::detail

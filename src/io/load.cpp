@@ -9,6 +9,15 @@
 #include "motionsim/io/fbx.h"
 
 namespace motionsim {
+namespace {
+
+void check_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw_invalid_input(path, 0, "no such file");
+  if (std::filesystem::is_directory(path, ec)) throw_invalid_input(path, 0, "is a directory, not a motion file");
+}
+
+}  // namespace
 
 std::string_view motion_format_name(MotionFormat format) {
   return format == MotionFormat::kBvh ? "bvh" : "fbx";
@@ -23,12 +32,23 @@ MotionFormat motion_format_of(const std::string& path) {
   throw_invalid_input(path, 0, "unsupported file type '" + extension + "' (expected .bvh or .fbx)");
 }
 
-Motion load_motion(const std::string& path) {
+Motion load_motion(const std::string& path) { return load_motion(path, LoadOptions{}); }
+
+Motion load_motion(const std::string& path, const LoadOptions& options) {
   const MotionFormat format = motion_format_of(path);
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw_invalid_input(path, 0, "no such file");
-  if (std::filesystem::is_directory(path, ec)) throw_invalid_input(path, 0, "is a directory, not a motion file");
-  return format == MotionFormat::kBvh ? read_bvh_file(path) : read_fbx_file(path);
+  check_file(path);
+  if (format == MotionFormat::kBvh) {
+    if (!options.take.empty()) throw_invalid_input(path, 0, "BVH files have no takes (--take '" + options.take + "')");
+    return read_bvh_file(path);
+  }
+  return read_fbx_file(path, FbxReadOptions{options.take});
+}
+
+std::vector<TakeInfo> list_takes(const std::string& path) {
+  const MotionFormat format = motion_format_of(path);
+  check_file(path);
+  if (format == MotionFormat::kBvh) return {};
+  return read_fbx_takes(path);
 }
 
 }  // namespace motionsim

@@ -51,8 +51,8 @@ std::optional<EulerOrder> euler_order_from_fbx(int fbx_rotation_order) {
   switch (fbx_rotation_order) {
     case 0: return EulerOrder::kZYX;  // eEulerXYZ
     case 1: return EulerOrder::kYZX;  // eEulerXZY
-    case 2: return EulerOrder::kZXY;  // eEulerYZX
-    case 3: return EulerOrder::kXZY;  // eEulerYXZ
+    case 2: return EulerOrder::kXZY;  // eEulerYZX: Y acts first, then Z, then X
+    case 3: return EulerOrder::kZXY;  // eEulerYXZ
     case 4: return EulerOrder::kYXZ;  // eEulerZXY
     case 5: return EulerOrder::kXYZ;  // eEulerZYX
     default: return std::nullopt;     // eSphericXYZ and anything else

@@ -148,9 +148,10 @@ TEST(FbxRead, PreRotationsAndRotationOrdersMatchTheRig) {
   }
   // Spine's PreRotation is (-10, 0, 0) degrees in the file: a -10 degree turn about X.
   EXPECT_TRUE(pre("Spine").isApprox(Eigen::Quaterniond(Eigen::AngleAxisd(-10.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX())), 1e-6));
-  // README: the forearms use FBX eEulerYZX (X*Z*Y, kZXY here), the other paper joints eEulerXYZ (kZYX).
-  EXPECT_EQ(order("RightForeArm"), EulerOrder::kZXY);
-  EXPECT_EQ(order("LeftForeArm"), EulerOrder::kZXY);
+  // README: the forearms use FBX eEulerYZX (Y acts first: Rx * Rz * Ry, kXZY here), the other paper
+  // joints eEulerXYZ (kZYX).
+  EXPECT_EQ(order("RightForeArm"), EulerOrder::kXZY);
+  EXPECT_EQ(order("LeftForeArm"), EulerOrder::kXZY);
   for (const char* name : {"Hips", "RightArm", "RightUpLeg", "RightLeg", "LeftArm", "LeftUpLeg", "LeftLeg"}) {
     EXPECT_EQ(order(name), EulerOrder::kZYX) << name;
   }
@@ -376,7 +377,7 @@ TEST(FbxRead, HandWrittenAsciiFileGivesTheHandComputedMotion) {
   EXPECT_DOUBLE_EQ(motion.fps(), 120.0);  // TimeMode 1
   // LocalTime spans keys 1 and 2: two frames; key 0 (Root X = 5) is before the span.
   ASSERT_EQ(motion.frame_count(), 2);
-  EXPECT_EQ(skeleton.euler_orders()[1], EulerOrder::kZXY);  // FBX eEulerYZX
+  EXPECT_EQ(skeleton.euler_orders()[1], EulerOrder::kXZY);  // FBX eEulerYZX
   EXPECT_TRUE(skeleton.pre_rotations()[1].isApprox(
       Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ())), 1e-6));
   // Rest offset of Root: Group's (100, 0, 0) plus Root's keyed (1, 2, 3) at frame 0.
@@ -395,17 +396,17 @@ TEST(FbxRead, HandWrittenAsciiFileGivesTheHandComputedMotion) {
       EXPECT_LE((positions[j] - expected[f][j]).norm(), 1e-4) << "frame " << f << " joint " << j;
     }
   }
-  // Authored Euler angles of Child recovered: X keyed 0 then 45.
-  EXPECT_LE((motion.euler(0, 1).xyz_deg - Eigen::Vector3d(0, 0, 0)).norm(), 1e-3);
-  EXPECT_LE((motion.euler(1, 1).xyz_deg - Eigen::Vector3d(45, 0, 0)).norm(), 1e-3);
+  // Authored Euler angles of Child, exactly: X keyed 0 then 45.
+  EXPECT_EQ(motion.euler(0, 1).xyz_deg, Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(motion.euler(1, 1).xyz_deg, Eigen::Vector3d(45, 0, 0));
 }
 
 // --- Independent check of positions and Euler curves -------------------------
 
 // Compares every joint's global position at every frame with forward
 // kinematics computed from the file's own properties and curves (fbx_reference),
-// frame i being FBX time LocalStart + i / 120 s. Also the derived Euler angles
-// of the paper joints against the authored Lcl Rotation curves.
+// frame i being FBX time LocalStart + i / 120 s, and every joint's Euler
+// channels with the authored Lcl Rotation values: equal, not close.
 void expect_matches_reference(const std::string& name) {
   SCOPED_TRACE(name);
   const Motion& motion = cached_motion(bcu_take(name));
@@ -414,46 +415,50 @@ void expect_matches_reference(const std::string& name) {
   const Skeleton& skeleton = motion.skeleton();
   std::vector<int> model(skeleton.joint_count());
   for (int j = 0; j < skeleton.joint_count(); ++j) model[j] = take.by_name.at(skeleton.name(j));
-  const std::set<std::string> paper = {"RightArm", "RightForeArm", "RightUpLeg", "RightLeg",
-                                       "LeftArm",  "LeftForeArm",  "LeftUpLeg",  "LeftLeg"};
   std::vector<Eigen::Vector3d> positions(skeleton.joint_count());
   double worst_position = 0.0;
-  double worst_euler = 0.0;
-  double worst_step = 0.0;
-  std::string worst_euler_at;
+  int euler_mismatches = 0;
   for (int f = 0; f < motion.frame_count(); ++f) {
     const std::int64_t time = take.local_start + f * kFbxTicksPerFrame120;
     compute_global_positions(motion, f, positions);
     for (int j = 0; j < skeleton.joint_count(); ++j) {
       worst_position = std::max(worst_position, (positions[j] - take.global(model[j], time).translation()).norm());
-      if (!paper.count(skeleton.name(j))) continue;
-      // (Hips is left out: its authored curve switches Euler branch, e.g. at the
-      // last frame of Walk_01, while the derived curve stays continuous.)
-      // Same angles up to whole turns (an authored -170 may read 190 here).
-      const Eigen::Vector3d gap = motion.euler(f, j).xyz_deg - take.rotation_deg(model[j], time);
-      for (int axis = 0; axis < 3; ++axis) {
-        const double error = std::abs(gap[axis] - 360.0 * std::round(gap[axis] / 360.0));
-        if (error > worst_euler) {
-          worst_euler = error;
-          worst_euler_at = skeleton.name(j) + " frame " + std::to_string(f);
-        }
-      }
-      if (f > 0) worst_step = std::max(worst_step, (motion.euler(f, j).xyz_deg - motion.euler(f - 1, j).xyz_deg).cwiseAbs().maxCoeff());
+      // Keys at every frame: the channel is the stored float, widened.
+      if (motion.euler(f, j).xyz_deg != take.rotation_deg(model[j], time)) ++euler_mismatches;
     }
   }
-  EXPECT_LE(worst_position, 0.02);  // cm, the acceptance tolerance
-  // Assimp stores float quaternions: the decomposition agrees to about 1e-3 degrees.
-  EXPECT_LE(worst_euler, 0.01);
-  EXPECT_LT(worst_step, 90.0);  // no 360-degree (or branch) jumps between frames
-  std::cout << name << ": max position error " << worst_position << " cm, max Euler error " << worst_euler
-            << " deg (" << worst_euler_at << "), max Euler step " << worst_step << " deg\n";
+  EXPECT_LE(worst_position, 1e-4);  // cm
+  EXPECT_EQ(euler_mismatches, 0);
 }
 
-TEST(FbxRead, PositionsAndEulerMatchAnIndependentFbxEvaluation) {
+TEST(FbxRead, PositionsAndEulerMatchAnIndependentFbxEvaluationOnAllTakes) {
   MOTIONSIM_REQUIRE_BCU_DATA();
-  expect_matches_reference("Walk_01.fbx");
-  expect_matches_reference("Twirls_02.fbx");
-  expect_matches_reference("3_Jumps_02_.fbx");
+  for (const fs::path& file : bcu_fbx_files()) expect_matches_reference(file.filename().string());
+}
+
+TEST(FbxRead, ElbowLockedAxesKeepTheirAuthoredRange) {
+  MOTIONSIM_REQUIRE_BCU_DATA();
+  // README: the elbows' third Euler channel is locked in the authored curves
+  // (about 1e-14 degrees, range below 1e-13); the knees' second and third are 0.
+  double worst_elbow = 0.0;
+  for (const fs::path& file : bcu_fbx_files()) {
+    const Motion& motion = cached_motion(file);
+    for (const char* elbow : {"RightForeArm", "LeftForeArm"}) {
+      const int j = *motion.skeleton().find(elbow);
+      // eEulerYZX: Y acts first, then Z, then X; the locked axis is the file's third one.
+      const fbxref::Take& take = cached_take(file);
+      const int m = take.by_name.at(elbow);
+      double lo = 1e300, hi = -1e300, ref_lo = 1e300, ref_hi = -1e300;
+      for (int f = 0; f < motion.frame_count(); ++f) {
+        const double z = motion.euler(f, j).xyz_deg.z();
+        const double ref = take.rotation_deg(m, take.local_start + f * kFbxTicksPerFrame120).z();
+        lo = std::min(lo, z), hi = std::max(hi, z), ref_lo = std::min(ref_lo, ref), ref_hi = std::max(ref_hi, ref);
+      }
+      EXPECT_EQ(hi - lo, ref_hi - ref_lo) << file.filename().string() << " " << elbow;
+      worst_elbow = std::max(worst_elbow, hi - lo);
+    }
+  }
+  EXPECT_LT(worst_elbow, 1e-12);
 }
 
 TEST(FbxRead, AnimatedTranslationIsUsedWhereItDiffersFromTheDefault) {
@@ -615,11 +620,11 @@ TEST(FbxValidate, StructurallyBrokenFilesAreRejectedWithTheirOffset) {
     fbx.record("A", int_property(1), 1);
     check("truncated.fbx", fbx.bytes(), "file ends before the closing null record");
   }
-  {  // a well-formed record tree without any scene: Assimp's reason is passed on
+  {  // a well-formed record tree without any scene
     BinaryFbxBuilder fbx;
     fbx.record("A", int_property(1), 1);
     fbx.null_record();
-    check("empty_scene.fbx", fbx.bytes(), "Assimp failed to read the FBX file");
+    check("empty_scene.fbx", fbx.bytes(), "no animation (no AnimationStack)");
   }
   // Neither binary header nor text.
   check("garbage.fbx", {'x', 0x00, 0x01, 0x02}, "not an FBX file");
@@ -628,6 +633,25 @@ TEST(FbxValidate, StructurallyBrokenFilesAreRejectedWithTheirOffset) {
     const std::string text = "; FBX 7.4.0 project file\nObjects:  {\n  Model: 1, \"Model::A\", \"Null\" {\n}\n";
     check("ascii.fbx", std::vector<std::uint8_t>(text.begin(), text.end()), "missing '}'");
   }
+}
+
+TEST(FbxValidate, ArraysOfUnknownElementTypesAreSkipped) {
+  // An array of element type 'c' (bytes) and one of a type no reader knows
+  // ('q'): well formed, so the record tree parses and keeps them.
+  BinaryFbxBuilder fbx;
+  std::vector<std::uint8_t> properties = array_property('c', 3, 0, 3);
+  const std::vector<std::uint8_t> unknown = array_property('q', 2, 0, 5);
+  properties.insert(properties.end(), unknown.begin(), unknown.end());
+  fbx.record("Blob", properties, 2);
+  fbx.record("Answer", int_property(42), 1);
+  fbx.null_record();
+  const detail::FbxDocument doc = detail::parse_binary_fbx(fbx.bytes(), "arrays.fbx");
+  ASSERT_EQ(doc.top_level.size(), 2u);
+  ASSERT_EQ(doc.records[0].properties.size(), 2u);
+  EXPECT_EQ(doc.records[0].properties[0].type, 'c');
+  EXPECT_EQ(doc.records[0].properties[0].array_length, 3u);
+  EXPECT_EQ(doc.records[0].properties[1].type, 'q');
+  EXPECT_EQ(doc.records[1].properties[0].integer, 42);
 }
 
 TEST(FbxValidate, MissingFileIsAnError) {

@@ -68,8 +68,9 @@ TEST(EulerOrderTest, FbxOrdersAreReversed) {
   // the FBX SDK enum runs XYZ, XZY, YZX, YXZ, ZXY, ZYX, SphericXYZ.
   EXPECT_EQ(euler_order_from_fbx(0), EulerOrder::kZYX);
   EXPECT_EQ(euler_order_from_fbx(1), EulerOrder::kYZX);
-  EXPECT_EQ(euler_order_from_fbx(2), EulerOrder::kZXY);
-  EXPECT_EQ(euler_order_from_fbx(3), EulerOrder::kXZY);
+  // eEulerYZX: Y acts first, then Z, then X: R = Rx Rz Ry (kXZY); eEulerYXZ: R = Rz Rx Ry.
+  EXPECT_EQ(euler_order_from_fbx(2), EulerOrder::kXZY);
+  EXPECT_EQ(euler_order_from_fbx(3), EulerOrder::kZXY);
   EXPECT_EQ(euler_order_from_fbx(4), EulerOrder::kYXZ);
   EXPECT_EQ(euler_order_from_fbx(5), EulerOrder::kXYZ);
   EXPECT_EQ(euler_order_from_fbx(6), std::nullopt);  // eSphericXYZ

@@ -20,6 +20,7 @@ namespace motionsim::cli {
 namespace {
 
 struct AlignOptions {
+  std::string take;
   std::string input;
   std::string target;
   std::string output;
@@ -44,8 +45,8 @@ void run_align(const AlignOptions& options) {
     refuse_overwriting_inputs(options.path, {options.output});
   }
 
-  const Motion input = load_motion(options.input);
-  const Motion target = load_motion(options.target);
+  const Motion input = load_motion(options.input, LoadOptions{options.take});
+  const Motion target = load_motion(options.target, LoadOptions{options.take});
   const JointPairing joints =
       pair_joints(input.skeleton(), target.skeleton(), options.joints.selection(), options.joints.overrides(),
                   options.input, options.target);
@@ -116,6 +117,7 @@ void add_align_command(CLI::App& app) {
   command->add_option("--cost", options->cost, "Frame cost: angular (eq. 1) or position (root-relative)")
       ->capture_default_str();
   add_joint_options(*command, options->joints);
+  add_take_option(*command, options->take);
   command->add_flag("--json", options->json, "Print the result as JSON");
   command->callback([options] { run_align(*options); });
 }

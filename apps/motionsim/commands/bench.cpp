@@ -24,6 +24,7 @@ namespace motionsim::cli {
 namespace {
 
 struct BenchOptions {
+  std::string take;
   std::string path_a, path_b;
   int repeat = 10;
   JointOptions joints;
@@ -61,8 +62,8 @@ void print_tables(const BenchOptions& options, int frames, const std::vector<Met
 
 void run_bench(const BenchOptions& options) {
   if (!(options.repeat >= 1)) throw_usage("--repeat must be at least 1");
-  const Motion a = load_motion(options.path_a);
-  const Motion b = load_motion(options.path_b);
+  const Motion a = load_motion(options.path_a, LoadOptions{options.take});
+  const Motion b = load_motion(options.path_b, LoadOptions{options.take});
   const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints.selection(),
                                           options.joints.overrides(), options.path_a, options.path_b);
   std::optional<Motion> resampled;
@@ -91,6 +92,7 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--repeat", options->repeat, "Timed repetitions per metric (after one warm-up)")
       ->capture_default_str();
   add_joint_options(*command, options->joints);
+  add_take_option(*command, options->take);
   command->add_flag("--json", options->json, "Print JSON: metric name -> microseconds per frame");
   command->callback([options] { run_bench(*options); });
 }

@@ -27,6 +27,7 @@ namespace motionsim::cli {
 namespace {
 
 struct CompareOptions {
+  std::string take;
   std::string path_a, path_b;
   std::vector<std::string> metric_names;
   bool all = false;
@@ -149,8 +150,8 @@ void run_compare(const CompareOptions& options) {
   const std::optional<UtwMode> utw = parse_utw_mode(options.utw);
   if (!utw) throw_usage("unknown --utw mode '" + options.utw + "' (expected slerp or euler)");
 
-  const Motion a = load_motion(options.path_a);
-  const Motion b = load_motion(options.path_b);
+  const Motion a = load_motion(options.path_a, LoadOptions{options.take});
+  const Motion b = load_motion(options.path_b, LoadOptions{options.take});
   const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints.selection(),
                                           options.joints.overrides(), options.path_a, options.path_b);
   const std::optional<Motion> a_warped = bring_to_length(a, b, joints, options, *utw);
@@ -187,6 +188,7 @@ void add_compare_command(CLI::App& app) {
       ->check(CLI::IsMember({"slerp", "euler"}))
       ->capture_default_str();
   add_joint_options(*command, options->joints);
+  add_take_option(*command, options->take);
   command->add_flag("--json", options->json, "Print JSON (full precision) instead of a table");
   command->callback([options] { run_compare(*options); });
 }

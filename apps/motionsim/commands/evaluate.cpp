@@ -34,6 +34,7 @@ struct EvaluateOptions {
   bool json = false;
   bool no_timing = false;
   std::string report_dir;
+  std::string take;
 };
 
 // A fresh progress bar per stage (drawn only on a terminal).
@@ -74,6 +75,7 @@ void run_evaluate(const EvaluateOptions& options) {
   eval.bootstrap = options.bootstrap;
   eval.seed = options.seed;
   eval.measure_timing = !options.no_timing;
+  eval.take = options.take;
   eval.joints = options.joints.selection();
   eval.joint_overrides = options.joints.overrides();
 
@@ -138,6 +140,7 @@ void add_evaluate_command(CLI::App& app) {
   command->add_option("--threads", options->threads, "Worker threads (0: all cores); results do not depend on it")
       ->capture_default_str();
   command->add_flag("--json", options->json, "Print the results as JSON");
+  add_take_option(*command, options->take);
   command->add_flag("--no-timing", options->no_timing, "Skip the per-frame timing of Tables 2 and 3");
   command->add_option("--report", options->report_dir,
                       "Write table1.md, table1.json, scores.csv and report.html into this folder");

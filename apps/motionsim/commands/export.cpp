@@ -17,6 +17,7 @@ namespace motionsim::cli {
 namespace {
 
 struct ExportOptions {
+  std::string take;
   std::string file;
   std::string param;
   std::string output;
@@ -99,7 +100,7 @@ void run_export(const ExportOptions& options) {
   }
   if (!options.output.empty()) refuse_overwriting_inputs(options.output, {options.file, options.joints.joint_map_path});
 
-  const Motion motion = load_motion(options.file);
+  const Motion motion = load_motion(options.file, LoadOptions{options.take});
   const JointSubset subset =
       select_joints(motion.skeleton(), options.joints.selection(), options.joints.overrides(), options.file);
   const Table table = rotation_param ? rotation_table(motion, subset, *rotation_param)
@@ -116,6 +117,7 @@ void run_export(const ExportOptions& options) {
 void add_export_command(CLI::App& app) {
   auto options = std::make_shared<ExportOptions>();
   CLI::App* command = app.add_subcommand("export", "Write per-frame joint data as CSV (one row per frame)");
+  add_take_option(*command, options->take);
   command->add_option("file", options->file, "BVH or FBX motion file")->required();
   command->add_option("--param", options->param, "What to export: " + std::string(kParams))->required();
   command->add_option("-o,--output", options->output, "Output CSV file (default: standard output)");

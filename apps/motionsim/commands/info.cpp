@@ -12,6 +12,7 @@ namespace motionsim::cli {
 namespace {
 
 struct InfoOptions {
+  std::string take;
   std::string file;
   std::string joint_map_path;
   bool json = false;
@@ -19,8 +20,9 @@ struct InfoOptions {
 
 void run_info(const InfoOptions& options) {
   const MotionFormat format = motion_format_of(options.file);
-  const Motion motion = load_motion(options.file);
+  const Motion motion = load_motion(options.file, LoadOptions{options.take});
   const Skeleton& skeleton = motion.skeleton();
+  const std::vector<TakeInfo> takes = list_takes(options.file);
   const JointMapOverrides overrides =
       options.joint_map_path.empty() ? JointMapOverrides{} : load_joint_map_csv(options.joint_map_path);
 
@@ -44,6 +46,11 @@ void run_info(const InfoOptions& options) {
     out["frames"] = motion.frame_count();
     out["duration_s"] = motion.duration_s();
     out["has_euler"] = motion.has_euler();
+    nlohmann::json take_list = nlohmann::json::array();
+    for (const TakeInfo& take : takes) {
+      take_list.push_back({{"name", take.name}, {"start_s", take.start_s}, {"stop_s", take.stop_s}, {"frames", take.frames}});
+    }
+    out["takes"] = take_list;
     nlohmann::json joints = nlohmann::json::array();
     for (int j = 0; j < skeleton.joint_count(); ++j) {
       const int parent = skeleton.parent(j);
@@ -64,6 +71,13 @@ void run_info(const InfoOptions& options) {
             << "  frames    " << motion.frame_count() << "\n"
             << "  duration  " << format_number(motion.duration_s()) << " s\n"
             << "  joints    " << skeleton.joint_count() << "\n";
+  if (!takes.empty()) {
+    std::cout << "  takes     " << takes.size() << "\n";
+    for (const TakeInfo& take : takes) {
+      std::cout << "    " << (take.name.empty() ? "(unnamed)" : take.name) << "  " << format_number(take.start_s) << " .. "
+                << format_number(take.stop_s) << " s, " << take.frames << " frames\n";
+    }
+  }
   for (int j = 0; j < skeleton.joint_count(); ++j) {
     int depth = 0;
     for (int p = skeleton.parent(j); p >= 0; p = skeleton.parent(p)) ++depth;
@@ -87,6 +101,7 @@ void add_info_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("info", "Show format, frame rate, frames, joints and the paper-joint mapping");
   command->add_option("file", options->file, "BVH or FBX motion file")->required();
   command->add_option("--joint-map", options->joint_map_path, "CSV of paper_joint,rig_joint lines");
+  add_take_option(*command, options->take);
   command->add_flag("--json", options->json, "Print JSON");
   command->callback([options] { run_info(*options); });
 }

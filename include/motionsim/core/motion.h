@@ -7,12 +7,15 @@
 //
 // Semantics of the per-frame values of joint j:
 //  - rotation(f, j): the joint's full local rotation relative to its parent,
-//    pre-rotation included (FBX: PreRotation * animated rotation).
+//    pre- and post-rotation included (FBX: PreRotation * animated rotation *
+//    PostRotation^-1).
 //  - translation(f, j): the joint's local translation relative to its parent
 //    (for the root: its position in the world). Joints without animated
 //    translation hold their rest offset.
-//  - euler(f, j): the authored Euler channel values (degrees), unwrapped
-//    along time; rotation = pre_rotation * euler_to_quaternion(euler, order).
+//  - euler(f, j): the authored Euler channel values (degrees);
+//    rotation = pre_rotation * euler_to_quaternion(euler, order) *
+//    post_rotation^-1 (Skeleton::local_rotation). BVH curves are unwrapped
+//    along time; FBX curves are the authored values as they are.
 //    Only present when has_euler().
 // The global transform of joint j is
 //   G_j = G_parent * Translation(translation(f, j)) * rotation(f, j).
@@ -80,8 +83,8 @@ class Motion {
   void set_euler(int frame, int joint, const EulerAngles& angles);
 
   // Recomputes every Euler value from the rotations (decomposition with the
-  // joint's order after removing its pre-rotation, unwrapped along time).
-  // Used by loaders whose source keeps only rotations (Assimp's FBX keys).
+  // joint's order after removing its pre- and post-rotation, unwrapped along
+  // time), for motions whose source keeps only rotations.
   void derive_euler_from_rotations();
 
   // Makes Euler curves continuous: each angle shifted by multiples of 360

@@ -30,6 +30,12 @@ struct JointDesc {
   // Fixed rotation applied before the animated one (FBX PreRotation);
   // identity for BVH.
   Eigen::Quaterniond pre_rotation = Eigen::Quaterniond::Identity();
+  // Fixed rotation whose inverse is applied after the animated one (FBX
+  // PostRotation): the full local rotation is
+  //   pre_rotation * animated * post_rotation^-1.
+  // Identity for BVH. (FBX rotation and scaling pivots and offsets have no
+  // field: a loader folds them into the per-frame translation.)
+  Eigen::Quaterniond post_rotation = Eigen::Quaterniond::Identity();
   // BVH "End Site" offset below this joint, if the file has one.
   std::optional<Eigen::Vector3d> end_site;
   std::vector<Channel> channels;
@@ -48,6 +54,13 @@ class Skeleton {
   std::span<const Eigen::Vector3d> rest_offsets() const { return rest_offsets_; }
   std::span<const EulerOrder> euler_orders() const { return euler_orders_; }
   std::span<const Eigen::Quaterniond> pre_rotations() const { return pre_rotations_; }
+  std::span<const Eigen::Quaterniond> post_rotations() const { return post_rotations_; }
+  // pre_rotation * euler_to_quaternion(angles, order) * post_rotation^-1 of
+  // `joint`: the full local rotation for authored Euler angles.
+  Eigen::Quaterniond local_rotation(int joint, const EulerAngles& angles) const;
+  // The Euler angles of the joint's animated rotation within a full local
+  // rotation (the inverse of local_rotation, branch nearest `previous`).
+  EulerAngles animated_euler(int joint, const Eigen::Quaterniond& full, const EulerAngles* previous = nullptr) const;
   std::span<const std::optional<Eigen::Vector3d>> end_sites() const { return end_sites_; }
   std::span<const Channel> channels(int joint) const { return channels_[joint]; }
 
@@ -67,6 +80,7 @@ class Skeleton {
   std::vector<Eigen::Vector3d> rest_offsets_;
   std::vector<EulerOrder> euler_orders_;
   std::vector<Eigen::Quaterniond> pre_rotations_;
+  std::vector<Eigen::Quaterniond> post_rotations_;
   std::vector<std::optional<Eigen::Vector3d>> end_sites_;
   std::vector<std::vector<Channel>> channels_;
 };

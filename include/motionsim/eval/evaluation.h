@@ -30,6 +30,7 @@ namespace motionsim {
 
 struct EvaluationOptions {
   std::vector<Metric> metrics;  // empty: all 19, in Table 1 order
+  std::string take;  // FBX take (animation stack) to load from every file; empty: each file's first
   UtwMode utw = UtwMode::kSlerp;
   JointSelection joints;
   JointMapOverrides joint_overrides;

@@ -1,22 +1,41 @@
 #pragma once
-// FBX reading through Assimp (binary and ASCII).
+// FBX reading (binary FBX 7.1-7.7 and ASCII FBX 7.x), by the project's own
+// reader: the record tree, the object graph, the authored animation curves
+// and the FBX node transform (see docs/fbx.md).
 //
-// Every joint is sampled at uniform frame times over the take's time span at
-// the file's frame rate. A joint's rotation is its complete local rotation
-// (pre-rotation included) and its translation the animated one.
+// A take (AnimationStack) is sampled at every frame of its declared span at
+// the file's frame rate. Euler channels are the authored Lcl Rotation curve
+// values (exact at keys, the curve's own interpolation between them); a
+// joint's rotation is its complete local rotation (pre-rotation, animated
+// rotation, inverse post-rotation) and its translation the animated one with
+// pivots, offsets and ancestors' scale applied. Positions are in
+// centimetres. Thread-safe: files may be read in parallel.
 
 #include <string>
+#include <vector>
 
 #include "motionsim/core/motion.h"
 
 namespace motionsim {
 
-// The Assimp import runs in a forked child process, so that a corrupted file
-// that makes Assimp abort or crash becomes an Error instead of ending the
-// caller's process. Calls are serialized by a process-wide lock. As with any
-// fork of a multithreaded process, do not call it while other threads of the
-// process are busy (allocating, holding locks): load files first, then start
-// parallel work, as `motionsim evaluate` does.
-Motion read_fbx_file(const std::string& path);
+struct FbxReadOptions {
+  // AnimationStack to read, by name; empty: the file's first.
+  std::string take;
+};
+
+// One take of a file: its name and declared span.
+struct TakeInfo {
+  std::string name;
+  double start_s = 0.0;
+  double stop_s = 0.0;
+  int frames = 0;  // at the file's frame rate, both ends included
+};
+
+// Throws Error(kInvalidInput) naming `path` for unreadable, corrupted or
+// unsupported files and for a take the file does not have.
+Motion read_fbx_file(const std::string& path, const FbxReadOptions& options = {});
+
+// The file's takes, in file order.
+std::vector<TakeInfo> read_fbx_takes(const std::string& path);
 
 }  // namespace motionsim

@@ -3,8 +3,10 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "motionsim/core/motion.h"
+#include "motionsim/io/fbx.h"
 
 namespace motionsim {
 
@@ -15,6 +17,17 @@ std::string_view motion_format_name(MotionFormat format);  // "bvh" / "fbx"
 // By extension (case-insensitive); throws Error(kInvalidInput) for others.
 MotionFormat motion_format_of(const std::string& path);
 
+struct LoadOptions {
+  // FBX: the take (AnimationStack) to load by name; empty: the first.
+  // BVH files have no takes: a non-empty name is an error.
+  std::string take;
+};
+
+// Thread-safe: several files may be loaded in parallel.
 Motion load_motion(const std::string& path);
+Motion load_motion(const std::string& path, const LoadOptions& options);
+
+// The takes of a file (FBX: its AnimationStacks; BVH: none).
+std::vector<TakeInfo> list_takes(const std::string& path);
 
 }  // namespace motionsim
