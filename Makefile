@@ -5,8 +5,10 @@
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO_DIR ?= $(BUILD)/demo
-DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libassimp-dev libcli11-dev nlohmann-json3-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev
+# libassimp-dev is for one test only (the comparison with the former Assimp
+# FBX path, tests/io/fbx_assimp_test.cpp); the library does not use it.
+DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev \
+                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev
 
 .PHONY: deps configure build demo test bench paper install clean
 

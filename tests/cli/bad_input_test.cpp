@@ -524,7 +524,7 @@ namespace motionsim::testing {
 namespace {
 
 // Every input the fuzzers ever crashed on, through the CLI: a clean failure
-// or a success, never a signal (an Assimp assertion aborts the process).
+// or a success, never a signal.
 TEST(BadInputFuzzRegressions, InfoOnEveryRegressionFileFailsCleanlyOrLoads) {
   TempDir dir;
   int replayed = 0;

@@ -54,6 +54,27 @@ TEST(Motion, SetEulerAppliesPreRotation) {
   EXPECT_TRUE(motion.rotation(1, 1).isApprox(expected, 1e-12));
 }
 
+TEST(Motion, PostRotationIsAppliedInverseAfterTheAnimatedRotation) {
+  // FBX: local rotation = PreRotation * R * PostRotation^-1. Pre: 0.5 rad
+  // about X; post: 90 degrees about Y; animated: 90 about Z.
+  std::vector<JointDesc> joints = two_joint_skeleton()->descs();
+  joints[1].post_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+  const auto skeleton = std::make_shared<const Skeleton>(std::move(joints));
+  Motion motion(skeleton, 30.0, 2, true);
+  // Rest: pre * post^-1.
+  const Eigen::Quaterniond pre(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
+  const Eigen::Quaterniond post_inverse(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(motion.rotation(0, 1).isApprox(pre * post_inverse, 1e-12));
+  motion.set_euler(1, 1, EulerAngles{Eigen::Vector3d(0, 0, 90)});
+  const Eigen::Quaterniond expected = pre * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())) * post_inverse;
+  EXPECT_TRUE(motion.rotation(1, 1).isApprox(expected, 1e-12));
+  // Decomposition removes both again.
+  Motion derived = motion.clone();
+  derived.derive_euler_from_rotations();
+  EXPECT_LE((derived.euler(1, 1).xyz_deg - Eigen::Vector3d(0, 0, 90)).norm(), 1e-9);
+  EXPECT_TRUE(skeleton->descs()[1].post_rotation.isApprox(skeleton->post_rotations()[1]));
+}
+
 TEST(Motion, DerivedEulerReproducesRotationsAndIsContinuous) {
   Motion motion(two_joint_skeleton(), 30.0, 40, true);
   // A Z curve sweeping from 0 to 390 degrees: decomposition alone would wrap.

@@ -109,5 +109,16 @@ TEST(FuzzRegressions, Fbx) {
   }
 }
 
+TEST(FuzzRegressions, FbxAscii) {
+  TempDir dir;
+  const std::vector<fs::path> files = replay_files("fuzz_fbx_ascii");
+  EXPECT_FALSE(files.empty());
+  for (const fs::path& file : files) {
+    const fs::path path = dir.path() / (file.filename().string() + ".fbx");
+    fs::copy_file(file, path, fs::copy_options::overwrite_existing);
+    expect_success_or_error(file, [&] { (void)read_fbx_file(path.string()); });
+  }
+}
+
 }  // namespace
 }  // namespace motionsim::testing

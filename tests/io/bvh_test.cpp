@@ -680,6 +680,26 @@ TEST(BvhWrite, PreRotationsAreBakedIntoTheAngles) {
   EXPECT_EQ(back.euler(3, leg).xyz_deg, motion.euler(3, 2).xyz_deg);
 }
 
+TEST(BvhWrite, PostRotationsAreBakedIntoTheAngles) {
+  // Arm: pre 90 about X and post -30 about Z (FBX PostRotation), neither
+  // expressible in BVH: the written angles are the full local rotation.
+  std::vector<JointDesc> joints = built_skeleton(rot(90, kX))->descs();
+  joints[1].post_rotation = rot(-30, kZ);
+  Motion motion(std::make_shared<const Skeleton>(std::move(joints)), 24.0, 4, true);
+  for (int f = 0; f < 4; ++f) {
+    for (int j = 0; j < 4; ++j) motion.set_euler(f, j, EulerAngles{Eigen::Vector3d(10.0 * f, -20.0 + j, 5.0 * j)});
+  }
+  const Motion back = parse_bvh(write_to_string(motion), "post.bvh");
+  const int arm = *back.skeleton().find("Arm");
+  expect_same_rotation(back.skeleton().post_rotations()[arm], Eigen::Quaterniond::Identity(), 1e-15);
+  for (int f = 0; f < 4; ++f) {
+    // Set above: pre * R * post^-1.
+    expect_same_rotation(back.rotation(f, arm), rot(90, kX) * euler_to_quaternion(motion.euler(f, 1), EulerOrder::kXZY) *
+                                                    rot(-30, kZ).conjugate(), 1e-9);
+  }
+  expect_same_forward_kinematics(motion, back, 1e-9);
+}
+
 TEST(BvhWrite, AuthoredLayoutIsWidenedRatherThanDroppingValues) {
   Motion motion = read_bvh_file(test_data("mixed_orders.bvh"));
   // LeftLeg has no Yrotation channel; give it a Y angle anyway.

@@ -102,6 +102,25 @@ TEST(UniformTimeWarp, EulerModeRebuildsRotationsFromLinearChannels) {
   EXPECT_TRUE(s.euler(1, 2).xyz_deg.isApprox(mid.xyz_deg, 1e-15));
 }
 
+TEST(UniformTimeWarp, EulerModeKeepsPostRotations) {
+  // A joint with an FBX post-rotation: the rebuilt rotation is
+  // pre * R(channels) * post^-1, with the post-rotation written out here.
+  std::vector<JointDesc> joints = testing::make_star_skeleton(3)->descs();
+  const Eigen::Quaterniond post(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()));
+  joints[1].post_rotation = post;
+  auto skeleton = std::make_shared<const Skeleton>(std::move(joints));
+  Motion m(skeleton, 30.0, 2, true);
+  for (int j = 0; j < 3; ++j) {
+    m.set_euler(0, j, EulerAngles{Eigen::Vector3d(0, 10, 20)});
+    m.set_euler(1, j, EulerAngles{Eigen::Vector3d(40, 30, 60)});
+  }
+  const Motion r = resample_uniform(m, 3, UtwMode::kEuler);
+  const EulerAngles mid{Eigen::Vector3d(20, 20, 40)};
+  const Eigen::Quaterniond expected =
+      skeleton->pre_rotations()[1] * euler_to_quaternion(mid, skeleton->euler_orders()[1]) * post.conjugate();
+  EXPECT_LT(r.rotation(1, 1).angularDistance(expected), 1e-12);
+}
+
 TEST(UniformTimeWarp, Errors) {
   const Motion m = make_wavy_motion(4, 2);
   try {
