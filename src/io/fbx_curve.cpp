@@ -80,6 +80,10 @@ double evaluate_fbx_curve(const FbxCurve& curve, std::int64_t time, std::size_t&
   }
   cursor = k;
   if (times[k] == time) return curve.values[k];
+  if (curve.segments.empty()) {  // attributes not loaded (or absent): linear
+    const double u = static_cast<double>(time - times[k]) / static_cast<double>(times[k + 1] - times[k]);
+    return curve.values[k] + (curve.values[k + 1] - curve.values[k]) * u;
+  }
   const FbxKeySegment& segment = curve.segments[k];
   switch (segment.interpolation) {
     case FbxKeySegment::Interpolation::kConstant:

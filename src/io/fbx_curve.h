@@ -24,7 +24,8 @@
 
 namespace motionsim::detail {
 
-// Value of `curve` at FBX time `time` (ticks). `cursor` (start at 0) speeds
+// Value of `curve` (loaded: load_fbx_curve, with its attributes wherever
+// `time` may fall between keys) at FBX time `time` (ticks). `cursor` (start at 0) speeds
 // up evaluation at increasing times; any value is valid.
 double evaluate_fbx_curve(const FbxCurve& curve, std::int64_t time, std::size_t& cursor);
 

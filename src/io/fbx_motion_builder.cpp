@@ -42,12 +42,14 @@ double file_fps(const FbxScene& scene, const std::string& path) {
 }
 
 // Key range of the curves a stack uses, when it declares no span.
-std::optional<std::pair<std::int64_t, std::int64_t>> key_range(const FbxScene& scene, const FbxStack& stack) {
+std::optional<std::pair<std::int64_t, std::int64_t>> key_range(FbxScene& scene, const FbxStack& stack,
+                                                               const std::string& path) {
   std::optional<std::pair<std::int64_t, std::int64_t>> out;
   for (int l : stack.layers) {
     for (const FbxBinding& binding : scene.layers[l].bindings) {
       for (int c : scene.curve_nodes[binding.curve_node].curves) {
         if (c < 0) continue;
+        load_fbx_curve(scene, c, false, path);
         const FbxCurve& curve = scene.curves[c];
         const std::int64_t lo = curve.times.front();
         const std::int64_t hi = curve.times.back();
@@ -58,10 +60,10 @@ std::optional<std::pair<std::int64_t, std::int64_t>> key_range(const FbxScene& s
   return out;
 }
 
-Timeline timeline(const FbxScene& scene, const FbxStack& stack, const std::string& path) {
+Timeline timeline(FbxScene& scene, const FbxStack& stack, const std::string& path) {
   Timeline t;
   t.fps = file_fps(scene, path);
-  const auto keys = key_range(scene, stack);
+  const auto keys = key_range(scene, stack, path);
   if (stack.has_span) {
     t.start = stack.start;
     t.stop = stack.stop;
@@ -121,7 +123,7 @@ struct ChannelSource {
 
 class Builder {
  public:
-  Builder(const FbxScene& scene, int stack, const std::string& path)
+  Builder(FbxScene& scene, int stack, const std::string& path)
       : scene_(scene), stack_(scene.stacks[stack]), path_(path) {}
 
   Motion run() {
@@ -132,6 +134,7 @@ class Builder {
     const int joint_count = static_cast<int>(joints_.size());
     orders_.resize(scene_.models.size(), EulerOrder::kZYX);
     for (int m : needed_) orders_[m] = order_of(scene_.models[m], path_);
+    load_curves(time);
 
     // Frame 0 gives the rest offsets and the chains that become pre-rotations.
     evaluate(time.time(0));
@@ -194,6 +197,36 @@ class Builder {
         sources_[binding.model][static_cast<int>(binding.channel)].push_back(source);
       }
     }
+  }
+
+  // Decodes the curves of the needed models; key attributes only for curves
+  // with a frame strictly between two keys (else every frame is a key value
+  // or an end value, and attributes cannot matter).
+  void load_curves(const Timeline& time) {
+    for (const int m : needed_) {
+      for (const auto& list : sources_[m]) {
+        for (const ChannelSource& source : list) {
+          for (const int c : source.node->curves) {
+            if (c < 0) continue;
+            load_fbx_curve(scene_, c, false, path_);
+            if (frame_between_keys(scene_.curves[c], time)) load_fbx_curve(scene_, c, true, path_);
+          }
+        }
+      }
+    }
+  }
+
+  static bool frame_between_keys(const FbxCurve& curve, const Timeline& time) {
+    std::size_t k = 0;
+    const std::vector<std::int64_t>& keys = curve.times;
+    for (int f = 0; f < time.frames; ++f) {
+      const std::int64_t t = time.time(f);
+      if (t <= keys.front()) continue;
+      if (t >= keys.back()) return false;  // frame times increase
+      while (k + 1 < keys.size() && keys[k + 1] <= t) ++k;
+      if (keys[k] != t) return true;
+    }
+    return false;
   }
 
   bool animated(int m) const {
@@ -342,7 +375,7 @@ class Builder {
     return unit * (parent.rotation.conjugate() * (node.origin - parent.origin));
   }
 
-  const FbxScene& scene_;
+  FbxScene& scene_;
   const FbxStack& stack_;
   const std::string& path_;
   std::vector<std::array<std::vector<ChannelSource>, 3>> sources_;
@@ -369,7 +402,7 @@ int find_fbx_stack(const FbxScene& scene, const std::string& take, const std::st
   throw_invalid_input(path, 0, "FBX file has no take named '" + take + "' (takes: " + names + ")");
 }
 
-std::vector<TakeInfo> fbx_takes(const FbxScene& scene, const std::string& path) {
+std::vector<TakeInfo> fbx_takes(FbxScene& scene, const std::string& path) {
   std::vector<TakeInfo> out;
   for (const FbxStack& stack : scene.stacks) {
     const Timeline t = timeline(scene, stack, path);
@@ -379,7 +412,7 @@ std::vector<TakeInfo> fbx_takes(const FbxScene& scene, const std::string& path) 
   return out;
 }
 
-Motion build_fbx_motion(const FbxScene& scene, int stack, const std::string& path) {
+Motion build_fbx_motion(FbxScene& scene, int stack, const std::string& path) {
   return Builder(scene, stack, path).run();
 }
 

@@ -52,8 +52,9 @@ namespace motionsim::detail {
 // Error(kInvalidInput) naming `path` when there is none.
 int find_fbx_stack(const FbxScene& scene, const std::string& take, const std::string& path);
 
-std::vector<TakeInfo> fbx_takes(const FbxScene& scene, const std::string& path);
+std::vector<TakeInfo> fbx_takes(FbxScene& scene, const std::string& path);
 
-Motion build_fbx_motion(const FbxScene& scene, int stack, const std::string& path);
+// Decodes the curves it needs (the scene is changed only that way).
+Motion build_fbx_motion(FbxScene& scene, int stack, const std::string& path);
 
 }  // namespace motionsim::detail

@@ -24,7 +24,7 @@ FbxScene read_fbx_scene_from_memory(std::span<const std::uint8_t> bytes, const s
 
 Motion read_fbx_memory(std::span<const std::uint8_t> bytes, const std::string& path, const FbxReadOptions& options) {
   try {
-    const FbxScene scene = read_fbx_scene_from_memory(bytes, path);
+    FbxScene scene = read_fbx_scene_from_memory(bytes, path);
     return build_fbx_motion(scene, find_fbx_stack(scene, options.take, path), path);
   } catch (const std::bad_alloc&) {
     throw_invalid_input(path, 0, "FBX file too large to read into memory");
@@ -40,7 +40,8 @@ Motion read_fbx_file(const std::string& path, const FbxReadOptions& options) {
 
 std::vector<TakeInfo> read_fbx_takes(const std::string& path) {
   const std::vector<std::uint8_t> bytes = detail::read_fbx_bytes(path);
-  return detail::fbx_takes(detail::read_fbx_scene_from_memory(bytes, path), path);
+  detail::FbxScene scene = detail::read_fbx_scene_from_memory(bytes, path);
+  return detail::fbx_takes(scene, path);
 }
 
 }  // namespace motionsim

@@ -85,12 +85,125 @@ std::string text_at(const FbxRecord& record, std::size_t i) {
   return p != nullptr && (p->type == 'S' || p->type == 'R') ? p->text : std::string();
 }
 
+const FbxProperty* array_of(const FbxDocument& doc_, int record, const char* name) {
+    const int child = doc_.child(record, name);
+    if (child < 0) return nullptr;
+    const FbxProperty* p = property_at(doc_.records[child], 0);
+    return p != nullptr && p->is_array() ? p : nullptr;
+  }
+
+[[noreturn]] void fail_curve(const std::string& path_, const FbxRecord& record, const std::string& reason) {
+    throw_invalid_input(path_, 0, "FBX AnimationCurve " + std::to_string(object_id(record)) + ": " + reason);
+  }
+
+struct CurveReader {
+  const FbxDocument& doc_;
+  std::span<const std::uint8_t> bytes_;
+  const std::string& path_;
+  std::vector<double>& scratch_;
+
+  const FbxProperty* array_of(int record, const char* name) const { return detail::array_of(doc_, record, name); }
+
+  void read_keys(int index, FbxCurve& curve) {
+    const FbxRecord& record = doc_.records[index];
+    const FbxProperty* times = array_of(index, "KeyTime");
+    const FbxProperty* values = array_of(index, "KeyValueFloat");
+    if (times == nullptr || values == nullptr) {
+      // A curve without keys holds its Default value.
+      const int def = doc_.child(index, "Default");
+      double value = 0.0;
+      if (def >= 0 && !doc_.records[def].properties.empty() && is_numeric(doc_.records[def].properties[0])) {
+        value = doc_.records[def].properties[0].real;
+      }
+      if (!std::isfinite(value)) fail_curve(path_, record, "non-finite default value");
+      curve.times = {0};
+      curve.values = {value};
+      curve.segments.resize(1);
+      curve.attributes_loaded = true;
+      return;
+    }
+    fbx_array_values(doc_, bytes_, *times, path_, scratch_);
+    curve.times.reserve(scratch_.size());
+    for (const double t : scratch_) {
+      if (!(std::abs(t) < 9.0e18)) fail_curve(path_, record, "key time out of range");
+      if (!curve.times.empty() && static_cast<std::int64_t>(t) < curve.times.back()) {
+        fail_curve(path_, record, "keys are not in time order");
+      }
+      curve.times.push_back(static_cast<std::int64_t>(t));
+    }
+    fbx_array_values(doc_, bytes_, *values, path_, curve.values);
+    if (curve.values.size() != curve.times.size()) {
+      fail_curve(path_, record, std::to_string(curve.times.size()) + " key times but " + std::to_string(curve.values.size()) +
+                             " key values");
+    }
+    if (curve.times.empty()) fail_curve(path_, record, "no keys");
+    for (const double v : curve.values) {
+      if (!std::isfinite(v)) fail_curve(path_, record, "non-finite key value");
+    }
+  }
+
+  void read_key_attributes(int index, FbxCurve& curve) {
+    const std::size_t keys = curve.times.size();
+    curve.segments.assign(keys, FbxKeySegment{});
+    const FbxProperty* flags_p = array_of(index, "KeyAttrFlags");
+    const FbxProperty* data_p = array_of(index, "KeyAttrDataFloat");
+    const FbxProperty* counts_p = array_of(index, "KeyAttrRefCount");
+    if (flags_p == nullptr) return;  // no attributes: linear
+    std::vector<double> flags;
+    std::vector<double> data;
+    std::vector<double> counts;
+    fbx_array_values(doc_, bytes_, *flags_p, path_, flags);
+    if (data_p != nullptr) fbx_array_values(doc_, bytes_, *data_p, path_, data);
+    if (counts_p != nullptr) fbx_array_values(doc_, bytes_, *counts_p, path_, counts);
+    std::size_t key = 0;
+    for (std::size_t a = 0; a < flags.size() && key < keys; ++a) {
+      FbxKeySegment segment;
+      const auto bits = static_cast<std::uint32_t>(static_cast<std::int64_t>(std::isfinite(flags[a]) ? flags[a] : 0.0));
+      if (bits & kInterpolationConstant) {
+        segment.interpolation = FbxKeySegment::Interpolation::kConstant;
+        segment.constant_next = (bits & kConstantNext) != 0;
+      } else if (bits & kInterpolationCubic) {
+        segment.interpolation = FbxKeySegment::Interpolation::kCubic;
+        segment.tcb = (bits & kTangentTcb) != 0;
+      } else if (bits & kInterpolationLinear) {
+        segment.interpolation = FbxKeySegment::Interpolation::kLinear;
+      }
+      if (4 * a + 3 < data.size()) {
+        const double right = data[4 * a];
+        const double next_left = data[4 * a + 1];
+        segment.right_slope = std::isfinite(right) ? right : 0.0;
+        segment.next_left_slope = std::isfinite(next_left) ? next_left : 0.0;
+        // Two 16-bit weights packed into the third value: the bits of a float
+        // in binary files, the same 32-bit integer written out in ASCII ones.
+        const double packed = data[4 * a + 2];
+        std::uint32_t weight_bits = 0;
+        if (doc_.ascii) {
+          weight_bits = std::isfinite(packed) && packed >= 0 && packed < 4294967296.0 ? static_cast<std::uint32_t>(packed) : 0;
+        } else {
+          weight_bits = std::bit_cast<std::uint32_t>(static_cast<float>(packed));
+        }
+        if (bits & kWeightedRight) segment.right_weight = std::min(1.0, (weight_bits & 0xFFFFu) / kWeightScale);
+        if (bits & kWeightedNextLeft) segment.next_left_weight = std::min(1.0, (weight_bits >> 16) / kWeightScale);
+      }
+      // How many consecutive keys share this attribute (1 when not given).
+      double count = a < counts.size() ? counts[a] : 1.0;
+      if (!(count >= 1.0)) count = 1.0;
+      const std::size_t n = count > static_cast<double>(keys) ? keys : static_cast<std::size_t>(count);
+      for (std::size_t i = 0; i < n && key < keys; ++i) curve.segments[key++] = segment;
+    }
+    // Keys past the last attribute keep the last one.
+    for (; key < keys && key > 0; ++key) curve.segments[key] = curve.segments[key - 1];
+  }
+
+};
+
 class SceneReader {
  public:
   SceneReader(const FbxDocument& doc, std::span<const std::uint8_t> bytes, const std::string& path)
       : doc_(doc), bytes_(bytes), path_(path) {}
 
   FbxScene run() {
+    scene_.bytes = bytes_;
     read_settings();
     const int objects = doc_.child(-1, "Objects");
     if (objects >= 0) {
@@ -148,7 +261,9 @@ class SceneReader {
       scene_.models.push_back(std::move(model));
     } else if (record.name == "AnimationCurve") {
       add(id, Kind::kCurve, static_cast<int>(scene_.curves.size()));
-      scene_.curves.push_back(read_curve(index));
+      FbxCurve curve;
+      curve.record = index;  // keys decoded on first use (load_fbx_curve)
+      scene_.curves.push_back(std::move(curve));
     } else if (record.name == "AnimationCurveNode") {
       FbxCurveNode node;
       for_each_p(doc_, index, [&](const std::string& name, const FbxRecord& r) {
@@ -190,110 +305,6 @@ class SceneReader {
   const ObjectRef* find(std::int64_t id) const {
     const auto it = ids_.find(id);
     return it == ids_.end() ? nullptr : &it->second;
-  }
-
-  const FbxProperty* array_of(int record, const char* name) const {
-    const int child = doc_.child(record, name);
-    if (child < 0) return nullptr;
-    const FbxProperty* p = property_at(doc_.records[child], 0);
-    return p != nullptr && p->is_array() ? p : nullptr;
-  }
-
-  [[noreturn]] void fail_curve(const FbxRecord& record, const std::string& reason) const {
-    throw_invalid_input(path_, 0, "FBX AnimationCurve " + std::to_string(object_id(record)) + ": " + reason);
-  }
-
-  FbxCurve read_curve(int index) {
-    const FbxRecord& record = doc_.records[index];
-    FbxCurve curve;
-    const FbxProperty* times = array_of(index, "KeyTime");
-    const FbxProperty* values = array_of(index, "KeyValueFloat");
-    if (times == nullptr || values == nullptr) {
-      // A curve without keys holds its Default value.
-      const int def = doc_.child(index, "Default");
-      double value = 0.0;
-      if (def >= 0 && !doc_.records[def].properties.empty() && is_numeric(doc_.records[def].properties[0])) {
-        value = doc_.records[def].properties[0].real;
-      }
-      if (!std::isfinite(value)) fail_curve(record, "non-finite default value");
-      curve.times = {0};
-      curve.values = {value};
-      curve.segments.resize(1);
-      return curve;
-    }
-    fbx_array_values(doc_, bytes_, *times, path_, scratch_);
-    curve.times.reserve(scratch_.size());
-    for (const double t : scratch_) {
-      if (!(std::abs(t) < 9.0e18)) fail_curve(record, "key time out of range");
-      if (!curve.times.empty() && static_cast<std::int64_t>(t) < curve.times.back()) {
-        fail_curve(record, "keys are not in time order");
-      }
-      curve.times.push_back(static_cast<std::int64_t>(t));
-    }
-    fbx_array_values(doc_, bytes_, *values, path_, curve.values);
-    if (curve.values.size() != curve.times.size()) {
-      fail_curve(record, std::to_string(curve.times.size()) + " key times but " + std::to_string(curve.values.size()) +
-                             " key values");
-    }
-    if (curve.times.empty()) fail_curve(record, "no keys");
-    for (const double v : curve.values) {
-      if (!std::isfinite(v)) fail_curve(record, "non-finite key value");
-    }
-    read_key_attributes(index, curve);
-    return curve;
-  }
-
-  void read_key_attributes(int index, FbxCurve& curve) {
-    const std::size_t keys = curve.times.size();
-    curve.segments.assign(keys, FbxKeySegment{});
-    const FbxProperty* flags_p = array_of(index, "KeyAttrFlags");
-    const FbxProperty* data_p = array_of(index, "KeyAttrDataFloat");
-    const FbxProperty* counts_p = array_of(index, "KeyAttrRefCount");
-    if (flags_p == nullptr) return;  // no attributes: linear
-    std::vector<double> flags;
-    std::vector<double> data;
-    std::vector<double> counts;
-    fbx_array_values(doc_, bytes_, *flags_p, path_, flags);
-    if (data_p != nullptr) fbx_array_values(doc_, bytes_, *data_p, path_, data);
-    if (counts_p != nullptr) fbx_array_values(doc_, bytes_, *counts_p, path_, counts);
-    std::size_t key = 0;
-    for (std::size_t a = 0; a < flags.size() && key < keys; ++a) {
-      FbxKeySegment segment;
-      const auto bits = static_cast<std::uint32_t>(static_cast<std::int64_t>(std::isfinite(flags[a]) ? flags[a] : 0.0));
-      if (bits & kInterpolationConstant) {
-        segment.interpolation = FbxKeySegment::Interpolation::kConstant;
-        segment.constant_next = (bits & kConstantNext) != 0;
-      } else if (bits & kInterpolationCubic) {
-        segment.interpolation = FbxKeySegment::Interpolation::kCubic;
-        segment.tcb = (bits & kTangentTcb) != 0;
-      } else if (bits & kInterpolationLinear) {
-        segment.interpolation = FbxKeySegment::Interpolation::kLinear;
-      }
-      if (4 * a + 3 < data.size()) {
-        const double right = data[4 * a];
-        const double next_left = data[4 * a + 1];
-        segment.right_slope = std::isfinite(right) ? right : 0.0;
-        segment.next_left_slope = std::isfinite(next_left) ? next_left : 0.0;
-        // Two 16-bit weights packed into the third value: the bits of a float
-        // in binary files, the same 32-bit integer written out in ASCII ones.
-        const double packed = data[4 * a + 2];
-        std::uint32_t weight_bits = 0;
-        if (doc_.ascii) {
-          weight_bits = std::isfinite(packed) && packed >= 0 && packed < 4294967296.0 ? static_cast<std::uint32_t>(packed) : 0;
-        } else {
-          weight_bits = std::bit_cast<std::uint32_t>(static_cast<float>(packed));
-        }
-        if (bits & kWeightedRight) segment.right_weight = std::min(1.0, (weight_bits & 0xFFFFu) / kWeightScale);
-        if (bits & kWeightedNextLeft) segment.next_left_weight = std::min(1.0, (weight_bits >> 16) / kWeightScale);
-      }
-      // How many consecutive keys share this attribute (1 when not given).
-      double count = a < counts.size() ? counts[a] : 1.0;
-      if (!(count >= 1.0)) count = 1.0;
-      const std::size_t n = count > static_cast<double>(keys) ? keys : static_cast<std::size_t>(count);
-      for (std::size_t i = 0; i < n && key < keys; ++i) curve.segments[key++] = segment;
-    }
-    // Keys past the last attribute keep the last one.
-    for (; key < keys && key > 0; ++key) curve.segments[key] = curve.segments[key - 1];
   }
 
   void read_connection(const FbxRecord& c) {
@@ -372,7 +383,6 @@ class SceneReader {
   std::unordered_map<std::int64_t, ObjectRef> ids_;
   std::unordered_map<int, int> node_layer_;  // curve node -> its (first) layer
   std::vector<FbxBinding> bindings_;
-  std::vector<double> scratch_;
 };
 
 }  // namespace
@@ -432,7 +442,9 @@ void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t>
   }
   // zlib: the validator bounded the claimed size (kMaxFbxArrayBytes and the
   // deflate ratio); inflate writes at most that much.
-  std::vector<std::uint8_t> inflated(static_cast<std::size_t>(property.array_length) * element_size);
+  // One buffer per thread, reused: no allocation per array.
+  static thread_local std::vector<std::uint8_t> inflated;
+  inflated.resize(static_cast<std::size_t>(property.array_length) * element_size);
   uLongf inflated_size = static_cast<uLongf>(inflated.size());
   const int status = uncompress(inflated.data(), &inflated_size, bytes.data() + property.data_offset,
                                 static_cast<uLong>(property.stored_bytes));
@@ -444,8 +456,24 @@ void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t>
   decode_array_elements(inflated, property.type, out_values);
 }
 
-FbxScene read_fbx_scene(const FbxDocument& document, std::span<const std::uint8_t> bytes, const std::string& path) {
-  return SceneReader(document, bytes, path).run();
+FbxScene read_fbx_scene(FbxDocument document, std::span<const std::uint8_t> bytes, const std::string& path) {
+  FbxScene scene = SceneReader(document, bytes, path).run();
+  scene.document = std::move(document);
+  return scene;
+}
+
+void load_fbx_curve(FbxScene& scene, int index, bool with_attributes, const std::string& path) {
+  FbxCurve& curve = scene.curves[static_cast<std::size_t>(index)];
+  if (curve.loaded && (curve.attributes_loaded || !with_attributes)) return;
+  CurveReader reader{scene.document, scene.bytes, path, scene.scratch};
+  if (!curve.loaded) {
+    reader.read_keys(curve.record, curve);
+    curve.loaded = true;
+  }
+  if (with_attributes && !curve.attributes_loaded) {
+    reader.read_key_attributes(curve.record, curve);
+    curve.attributes_loaded = true;
+  }
 }
 
 }  // namespace motionsim::detail

@@ -49,10 +49,16 @@ struct FbxKeySegment {
   double next_left_weight = 1.0 / 3.0;
 };
 
+// Decoded on first use (load_fbx_curve): a take reads only the curves of
+// the nodes it needs, and the key attributes only where a frame falls
+// between two keys.
 struct FbxCurve {
+  int record = -1;                  // in FbxScene::document
+  bool loaded = false;              // times and values
+  bool attributes_loaded = false;   // segments
   std::vector<std::int64_t> times;  // FBX ticks, non-decreasing
   std::vector<double> values;       // the stored floats, widened
-  std::vector<FbxKeySegment> segments;  // one per key
+  std::vector<FbxKeySegment> segments;  // one per key (empty until loaded: linear)
 };
 
 // A model's static transform properties (Properties70 or the FBX defaults).
@@ -113,6 +119,9 @@ struct FbxSettings {
 };
 
 struct FbxScene {
+  FbxDocument document;               // the record tree, for curves decoded later
+  std::span<const std::uint8_t> bytes;  // the binary file (must outlive the scene)
+  std::vector<double> scratch;        // decoding buffer
   FbxSettings settings;
   std::vector<FbxModel> models;
   std::vector<FbxCurve> curves;
@@ -122,8 +131,14 @@ struct FbxScene {
 };
 
 // Builds the graph. `bytes` is the binary file the document was walked
-// from (unused for ASCII). Throws Error(kInvalidInput) naming `path`.
-FbxScene read_fbx_scene(const FbxDocument& document, std::span<const std::uint8_t> bytes, const std::string& path);
+// from (unused for ASCII); it must outlive the scene, which keeps the
+// document. Throws Error(kInvalidInput) naming `path`.
+FbxScene read_fbx_scene(FbxDocument document, std::span<const std::uint8_t> bytes, const std::string& path);
+
+// Decodes curve `index` (keys; key attributes too when `with_attributes`)
+// unless done already. Throws Error(kInvalidInput) naming `path` for a
+// malformed curve.
+void load_fbx_curve(FbxScene& scene, int index, bool with_attributes, const std::string& path);
 
 // Frame rate of a GlobalSettings TimeMode (FBX FbxTime::EMode), using
 // `custom_frame_rate` for eCustom; 0 when the mode gives none (eDefaultMode,
