@@ -73,8 +73,9 @@ double evaluate_fbx_curve(const FbxCurve& curve, std::int64_t time, std::size_t&
   // k: the last key with times[k] <= time.
   std::size_t k = cursor < n ? cursor : 0;
   if (times[k] > time) k = 0;
-  if (k + 1 < n && times[k + 1] <= time) {
-    // Gallop forward for sequential calls, then bisect.
+  if (k + 1 < n && times[k + 1] <= time && (k + 2 >= n || times[k + 2] > time)) {
+    ++k;  // the next segment: the common case for increasing times
+  } else if (k + 1 < n && times[k + 1] <= time) {
     const auto it = std::upper_bound(times.begin() + static_cast<std::ptrdiff_t>(k), times.end(), time);
     k = static_cast<std::size_t>(it - times.begin()) - 1;
   }

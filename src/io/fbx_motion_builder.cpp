@@ -133,7 +133,13 @@ class Builder {
     check_motion_size(time.frames, static_cast<std::int64_t>(joints_.size()), path_);
     const int joint_count = static_cast<int>(joints_.size());
     orders_.resize(scene_.models.size(), EulerOrder::kZYX);
-    for (int m : needed_) orders_[m] = order_of(scene_.models[m], path_);
+    pre_.resize(scene_.models.size());
+    post_.resize(scene_.models.size());
+    for (int m : needed_) {
+      orders_[m] = order_of(scene_.models[m], path_);
+      pre_[m] = fbx_pre_rotation(scene_.models[m]);
+      post_[m] = fbx_post_rotation(scene_.models[m]);
+    }
     load_curves(time);
 
     // Frame 0 gives the rest offsets and the chains that become pre-rotations.
@@ -147,23 +153,40 @@ class Builder {
       desc.parent = joints_[j].parent;
       desc.euler_order = orders_[joints_[j].model];
       chain0_[j] = chain(j);
-      desc.pre_rotation = chain0_[j] * fbx_pre_rotation(model);
-      desc.post_rotation = fbx_post_rotation(model);
+      desc.pre_rotation = chain0_[j] * pre_[joints_[j].model];
+      desc.post_rotation = post_[joints_[j].model];
       desc.rest_offset = joint_translation(j);
       desc.channels = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
                        Channel::kXrotation, Channel::kYrotation, Channel::kZrotation};
     }
     auto skeleton = std::make_shared<const Skeleton>(std::move(descs), path_);
+    // A joint directly below its parent joint: its node's local rotation is
+    // then computed with the skeleton's own (normalized) pre- and
+    // post-rotation, so it equals Skeleton::local_rotation of the authored
+    // angles bit for bit and is used as it is.
+    std::vector<char> direct(joints_.size(), 0);
+    for (int j = 0; j < joint_count; ++j) {
+      const int m = joints_[j].model;
+      const int parent_joint_model = joints_[j].parent >= 0 ? joints_[joints_[j].parent].model : -1;
+      direct[j] = parent_joint_model >= 0 && scene_.models[m].parent == parent_joint_model;
+      if (direct[j]) {
+        pre_[m] = skeleton->pre_rotations()[j];
+        post_[m] = skeleton->post_rotations()[j];
+      }
+    }
     Motion motion(skeleton, time.fps, time.frames, true);
     std::vector<char> derived(joints_.size(), 0);
     for (int f = 0; f < time.frames; ++f) {
-      if (f > 0) evaluate(time.time(f));
+      evaluate(time.time(f));
       for (int j = 0; j < joint_count; ++j) {
         const int m = joints_[j].model;
         motion.translation(f, j) = joint_translation(j);
         const EulerAngles authored{rotation_deg_[m]};
         if (!derived[j] && chain(j).angularDistance(chain0_[j]) > kConstantChainTolerance_rad) derived[j] = 1;
-        if (!derived[j]) {
+        if (direct[j]) {
+          motion.euler(f, j) = authored;
+          motion.rotation(f, j) = local_[m].rotation;
+        } else if (!derived[j]) {
           motion.set_euler(f, j, authored);
         } else {
           motion.rotation(f, j) = (chain(j) * local_[m].rotation).normalized();
@@ -348,7 +371,7 @@ class Builder {
     for (const int m : needed_) {
       const FbxModel& model = scene_.models[m];
       rotation_deg_[m] = channel_value(m, FbxChannel::kRotation, time);
-      local_[m] = fbx_local_transform(model, orders_[m], channel_value(m, FbxChannel::kTranslation, time),
+      local_[m] = fbx_local_transform(model, orders_[m], pre_[m], post_[m], channel_value(m, FbxChannel::kTranslation, time),
                                       rotation_deg_[m], channel_value(m, FbxChannel::kScaling, time));
       const FbxGlobalTransform& parent = model.parent >= 0 ? global_[model.parent] : root_frame_;
       global_[m] = fbx_compose(parent, local_[m], model.inherit_type);
@@ -382,6 +405,7 @@ class Builder {
   std::vector<Joint> joints_;
   std::vector<int> needed_;
   std::vector<EulerOrder> orders_;
+  std::vector<Eigen::Quaterniond> pre_, post_;
   std::vector<FbxLocalTransform> local_;
   std::vector<FbxGlobalTransform> global_;
   std::vector<Eigen::Vector3d> rotation_deg_;

@@ -10,12 +10,12 @@ Eigen::Quaterniond fbx_post_rotation(const FbxModel& model) {
   return euler_to_quaternion(EulerAngles{model.post_rotation_deg}, EulerOrder::kZYX);
 }
 
-FbxLocalTransform fbx_local_transform(const FbxModel& model, EulerOrder order, const Eigen::Vector3d& translation,
+FbxLocalTransform fbx_local_transform(const FbxModel& model, EulerOrder order, const Eigen::Quaterniond& pre,
+                                      const Eigen::Quaterniond& post, const Eigen::Vector3d& translation,
                                       const Eigen::Vector3d& rotation_deg, const Eigen::Vector3d& scaling) {
   FbxLocalTransform out;
   // Same factors, same order as Skeleton::local_rotation.
-  out.rotation = fbx_pre_rotation(model) * euler_to_quaternion(EulerAngles{rotation_deg}, order) *
-                 fbx_post_rotation(model).conjugate();
+  out.rotation = pre * euler_to_quaternion(EulerAngles{rotation_deg}, order) * post.conjugate();
   out.scaling = scaling;
   out.translation = translation + model.rotation_offset + model.rotation_pivot;
   const Eigen::Vector3d inner =
