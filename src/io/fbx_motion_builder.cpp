@@ -156,8 +156,8 @@ class Builder {
       desc.pre_rotation = chain0_[j] * pre_[joints_[j].model];
       desc.post_rotation = post_[joints_[j].model];
       desc.rest_offset = joint_translation(j);
-      desc.channels = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
-                       Channel::kXrotation, Channel::kYrotation, Channel::kZrotation};
+      // No channel list: FBX has no BVH channel layout, so a BVH writer uses
+      // each joint's own rotation order and writes the authored angles.
     }
     auto skeleton = std::make_shared<const Skeleton>(std::move(descs), path_);
     // A joint directly below its parent joint: its node's local rotation is

@@ -15,10 +15,13 @@
 #include <numbers>
 #include <random>
 #include <set>
+#include <sstream>
+#include <algorithm>
 
 #include "fbx_reference.h"
 #include "io/fbx_validate.h"
 #include "motionsim/core/error.h"
+#include "motionsim/io/bvh.h"
 #include "motionsim/skeleton/forward_kinematics.h"
 #include "motionsim/skeleton/joint_map.h"
 #include "support/test_data.h"
@@ -459,6 +462,66 @@ TEST(FbxRead, ElbowLockedAxesKeepTheirAuthoredRange) {
     }
   }
   EXPECT_LT(worst_elbow, 1e-12);
+}
+
+TEST(FbxRead, ElbowLockedAxesSurviveABvhRoundTripAndTheEulerExport) {
+  MOTIONSIM_REQUIRE_BCU_DATA();
+  const Motion& motion = cached_motion(bcu_take("1_Punch_1_Kick_02.fbx"));
+  std::ostringstream text;
+  write_bvh(motion, text);
+  const Motion back = parse_bvh(text.str(), "roundtrip.bvh");
+  std::vector<Eigen::Vector3d> a(motion.joint_count()), b(back.joint_count());
+  double worst_position = 0.0;
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    compute_global_positions(motion, f, a);
+    compute_global_positions(back, f, b);
+    for (int j = 0; j < motion.joint_count(); ++j) {
+      worst_position = std::max(worst_position, (a[j] - b[*back.skeleton().find(motion.skeleton().name(j))]).norm());
+    }
+  }
+  EXPECT_LE(worst_position, 1e-9);  // cm: BVH bakes the pre-rotations, FK unchanged
+  for (const char* elbow : {"RightForeArm", "LeftForeArm"}) {
+    const int j = *motion.skeleton().find(elbow);
+    const int k = *back.skeleton().find(elbow);
+    double lo = 1e300, hi = -1e300;
+    for (int f = 0; f < back.frame_count(); ++f) {
+      // No pre-rotation on the elbows: the authored values are written as they are.
+      EXPECT_EQ(back.euler(f, k).xyz_deg, motion.euler(f, j).xyz_deg) << elbow << " frame " << f;
+      lo = std::min(lo, back.euler(f, k).xyz_deg.z());
+      hi = std::max(hi, back.euler(f, k).xyz_deg.z());
+    }
+    EXPECT_LT(hi - lo, 1e-12) << elbow;
+  }
+  // export --param euler writes the same channels (shortest round-trip text).
+  TempDir dir;
+  const std::string csv = dir.file("euler.csv");
+  const testing::CliResult result =
+      testing::run_cli("export " + bcu_take("1_Punch_1_Kick_02.fbx").string() + " --param euler --joints all -o " + csv);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  std::istringstream lines(testing::read_text_file(csv));
+  std::string header;
+  std::getline(lines, header);
+  std::vector<std::string> columns;
+  for (std::size_t at = 0, next; at <= header.size(); at = next + 1) {
+    next = header.find(',', at);
+    if (next == std::string::npos) next = header.size();
+    columns.push_back(header.substr(at, next - at));
+  }
+  const auto column = std::find(columns.begin(), columns.end(), "LeftForeArm:z");
+  ASSERT_NE(column, columns.end()) << header;
+  const auto index = static_cast<std::size_t>(column - columns.begin());
+  const int j = *motion.skeleton().find("LeftForeArm");
+  std::string line;
+  for (int f = 0; std::getline(lines, line); ++f) {
+    std::vector<std::string> cells;
+    for (std::size_t at = 0, next; at <= line.size(); at = next + 1) {
+      next = line.find(',', at);
+      if (next == std::string::npos) next = line.size();
+      cells.push_back(line.substr(at, next - at));
+    }
+    ASSERT_LT(index, cells.size());
+    EXPECT_EQ(std::stod(cells[index]), motion.euler(f, j).xyz_deg.z()) << "frame " << f;
+  }
 }
 
 TEST(FbxRead, AnimatedTranslationIsUsedWhereItDiffersFromTheDefault) {
