@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Writes a binary FBX 7.x file as ASCII FBX text (fuzz seeds only).
 
-    scripts/fbx_binary_to_ascii.py IN.fbx OUT.fbx [MAX_ARRAY]
+    scripts/fbx_binary_to_ascii.py IN.fbx OUT.fbx [MAX_ARRAY [compact]]
 
 Arrays are cut to MAX_ARRAY values (default 16; KeyAttrDataFloat to four
 times that), so that a real take becomes a small seed with the real
-structure: curve times and values stay the same length. Used by
+structure: curve times and values stay the same length. With "compact",
+Properties70 entries the reader does not use are left out as well. Used by
 scripts/fuzz.sh for fuzz_fbx_ascii; the output is never kept in the project.
 """
 import struct
@@ -16,6 +17,11 @@ import zlib
 def main():
     data = open(sys.argv[1], 'rb').read()
     limit = int(sys.argv[3]) if len(sys.argv) > 3 else 16
+    compact = len(sys.argv) > 4 and sys.argv[4] == 'compact'
+    used = {'Lcl Translation', 'Lcl Rotation', 'Lcl Scaling', 'PreRotation', 'PostRotation', 'RotationOffset',
+            'RotationPivot', 'ScalingOffset', 'ScalingPivot', 'RotationOrder', 'InheritType', 'TimeMode',
+            'CustomFrameRate', 'UnitScaleFactor', 'UpAxis', 'UpAxisSign', 'FrontAxis', 'FrontAxisSign', 'CoordAxis',
+            'CoordAxisSign', 'LocalStart', 'LocalStop', 'd|X', 'd|Y', 'd|Z', 'Weight', 'BlendMode', 'Mute'}
     if not data.startswith(b'Kaydara FBX Binary  \0'):
         sys.exit('not a binary FBX file')
     version = struct.unpack_from('<I', data, 23)[0]
@@ -64,6 +70,8 @@ def main():
                     # ASCII files write the packed weights as their integer bits.
                     values = [v if i % 4 != 2 else struct.unpack('<I', struct.pack('<f', v))[0] for i, v in enumerate(values)]
                 arrays.append(values[:keep])
+        if compact and name == 'P' and props and props[0].strip('"') not in used:
+            return '', end
         indent = '\t' * depth
         line = indent + name + ': ' + ', '.join(props)
         children = []

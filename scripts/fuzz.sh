@@ -11,7 +11,8 @@
 #   temporary seed folder for this run only (FUZZ_FBX_SEEDS, default 3, the
 #   smallest files); they are never copied into the project. For
 #   fuzz_fbx_ascii the same takes are converted to ASCII FBX
-#   (scripts/fbx_binary_to_ascii.py, arrays cut to 16 keys) into that folder.
+#   (scripts/fbx_binary_to_ascii.py, arrays cut to 3 keys, unused
+#   properties left out) into that folder.
 # - One process, one thread (libFuzzer's default in-process mode: -jobs/-workers
 #   would fork a child and hide its output in fuzz-N.log), -rss_limit_mb=2048,
 #   -timeout=5.
@@ -73,7 +74,7 @@ if [[ $target == fuzz_fbx || $target == fuzz_fbx_ascii ]]; then
       if [[ $target == fuzz_fbx ]]; then
         cp "$f" "$tmp_seeds"/
       else
-        python3 "$root/scripts/fbx_binary_to_ascii.py" "$f" "$tmp_seeds/$(basename "$f" .fbx)_ascii.fbx" 16
+        python3 "$root/scripts/fbx_binary_to_ascii.py" "$f" "$tmp_seeds/$(basename "$f" .fbx)_ascii.fbx" 3 compact
       fi
     done
     seed_dirs+=("$tmp_seeds")
