@@ -1,0 +1,85 @@
+#pragma once
+// Building a motion library index from BVH and FBX files, and adding files to
+// an existing one (`motionsim index build`, `motionsim index add`).
+//
+// Files are loaded and their features extracted in parallel (oneTBB; the
+// thread count is the caller's tbb::global_control), and written in the
+// order of collect_motion_files, so the index does not depend on the thread
+// count. A file that fails to load, or lacks a selected joint, is skipped
+// and reported by name; the others are indexed.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "motionsim/core/error.h"
+#include "motionsim/search/motion_index.h"
+#include "motionsim/skeleton/joint_map.h"
+
+namespace motionsim {
+
+// Expands files and folders into the motion files to index: a folder
+// contributes its .bvh and .fbx files (case-insensitive), and with
+// `recursive` those of its subfolders too. Sorted by path, duplicates (same
+// absolute, lexically normal path) removed. Throws Error(kInvalidInput) for a
+// path that does not exist, a named file that is not .bvh/.fbx, or a folder
+// holding no motion file.
+std::vector<std::string> collect_motion_files(const std::vector<std::string>& paths, bool recursive = false);
+
+// Told how far a build is; called from the calling thread only.
+class IndexProgress {
+ public:
+  virtual ~IndexProgress() = default;
+  virtual void begin(std::size_t total_files) = 0;
+  virtual void advance(std::size_t files) = 0;
+  virtual void end() = 0;
+};
+
+struct IndexBuildOptions {
+  JointSelection joints;           // --joints
+  JointMapOverrides joint_map;     // --joint-map
+  bool recursive = false;          // --recursive
+  IndexProgress* progress = nullptr;
+};
+
+struct SkippedFile {
+  std::string path;
+  ErrorCode code = ErrorCode::kInvalidInput;
+  std::string reason;  // the loader's one-line error
+};
+
+struct IndexBuildReport {
+  std::string output;
+  std::size_t files = 0;          // motion files considered
+  std::size_t clips_kept = 0;     // add: clips carried over from the library
+  std::size_t clips_added = 0;    // clips indexed from the files
+  std::size_t clip_count = 0;     // clips in the written index
+  std::vector<SkippedFile> skipped;     // files that could not be indexed
+  std::vector<std::string> duplicates;  // add: files already in the library, left as indexed
+  std::uint64_t bytes = 0;              // size of the written index
+  double seconds = 0.0;                 // wall time of the whole build
+};
+
+// Indexes `paths` (files and folders, see collect_motion_files) into
+// `output`, written atomically. Throws Error(kUsage) when `output` is one of
+// the inputs, and an Error when no file could be indexed (the code of the
+// first failure; nothing is written).
+IndexBuildReport build_index(const std::vector<std::string>& paths, const std::string& output,
+                             const IndexBuildOptions& options = {});
+
+struct IndexAppendOptions {
+  bool recursive = false;
+  IndexProgress* progress = nullptr;
+};
+
+// Writes `output` (which may be `library` itself: the new file is written
+// beside it and renamed over it, the old file is never modified) with the
+// clips of `library` followed by those of `paths`, indexed with the
+// library's joint selection and joint map. Files whose path is already in
+// the library are not re-indexed and are listed in `duplicates`. Every
+// clip's auxiliary arrays are recomputed by this build's search_summaries.
+IndexBuildReport append_to_index(const std::string& library, const std::vector<std::string>& paths,
+                                 const std::string& output, const IndexAppendOptions& options = {});
+
+}  // namespace motionsim

@@ -1,0 +1,117 @@
+#pragma once
+// Reading a motion library index (`.msidx`, docs/index-format.md): the
+// features of many clips in one file, opened by memory mapping.
+//
+// Opening checks the header (magic, byte order, format version, declared
+// size) and the checksums of the small sections (metadata, rigs, array
+// table, clip directory, strings, auxiliary directory, summaries), and
+// validates every directory entry against the file, so nothing a clip view
+// points to can lie outside the mapping. A clip's data (its features and its
+// per-clip auxiliary arrays) is verified against its own checksum on first
+// access, once: opening a library of 10,000 clips reads a few megabytes, not
+// the whole file, and a search that prunes a clip never reads its data.
+//
+// Every failure is an Error(kInvalidInput) whose path is the index file and
+// whose message is one line (for a bad clip: which clip).
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "motionsim/search/clip_features.h"
+#include "motionsim/skeleton/joint_map.h"
+
+namespace motionsim {
+
+// The format version this build writes and the newest it reads.
+inline constexpr std::uint32_t kIndexFormatVersion = 1;
+
+// What a library was built with, stored once per index.
+struct IndexMetadata {
+  std::uint32_t format_version = kIndexFormatVersion;  // of the file read; set by the writer
+  std::string joint_selection = "paper";  // the --joints spec (JointSelection::spec)
+  JointMapOverrides joint_map;            // the --joint-map overrides; empty: built-in names
+  std::vector<std::string> joint_labels;  // display name per selected joint, in order
+  std::string take;                       // --take name; empty: each file's first take
+  std::string created_by;                 // e.g. "motionsim 0.1.0"; set by the writer
+  std::string created_at;                 // UTC, ISO 8601; set by the writer
+  std::string summaries_version;          // search_summaries_version() of the writing build
+  // Metadata keys this build does not know, kept so that `index add` carries
+  // them over.
+  std::map<std::string, std::string> extra;
+
+  JointSelection selection() const { return JointSelection{joint_selection}; }
+};
+
+// Where an auxiliary array name is stored.
+struct IndexArrayInfo {
+  std::string name;
+  bool summary = false;     // in the summaries section (verified on open)
+  bool contiguous = false;  // summary held by every clip with the same width,
+                            // laid out clip after clip (MotionIndex::summary)
+  std::size_t width = 0;    // values per clip when contiguous, else 0
+};
+
+class MotionIndex {
+ public:
+  // Maps and checks `path`. Throws Error(kInvalidInput) naming `path` for a
+  // missing, empty, truncated, corrupted, foreign or future-version file.
+  static MotionIndex open(const std::string& path);
+
+  MotionIndex(MotionIndex&&) noexcept;
+  MotionIndex& operator=(MotionIndex&&) noexcept;
+  ~MotionIndex();
+
+  const std::string& path() const;
+  std::uint64_t file_size() const;
+  const IndexMetadata& metadata() const;
+  std::size_t clip_count() const;
+  int joint_count() const;  // selected joints, the same for every clip
+
+  // Clip `i` (< clip_count()), its spans pointing into the mapping and valid
+  // while this index lives. Verifies the clip's data checksum on the first
+  // access to this clip (thread-safe; later calls do not re-hash); throws
+  // Error(kInvalidInput) naming the file and the clip when it does not match.
+  ClipView clip(std::size_t i) const;
+
+  // The same view without verifying the clip's data: the directory fields
+  // (name, path, fps, frames, joints) are checked on open and safe to read;
+  // the feature spans are in bounds but their values are not yet verified.
+  // For engines that take all views at once: call verify_clip(i) before
+  // reading a clip's arrays.
+  ClipView clip_unverified(std::size_t i) const;
+  std::vector<ClipView> clips_unverified() const;
+
+  // Verifies clip i's data once (no-op when already verified). Throws as clip().
+  void verify_clip(std::size_t i) const;
+  // Verifies every clip (in parallel); throws for the lowest-numbered bad one.
+  void verify() const;
+
+  // Auxiliary arrays (search_summaries): the names the index holds, and
+  // clip i's array of that name, empty when clip i has none. An array kept
+  // beside the clip's features is verified with them (as clip(i)).
+  const std::vector<IndexArrayInfo>& arrays() const;
+  std::optional<std::size_t> array_id(std::string_view name) const;
+  std::span<const double> clip_array(std::size_t i, std::size_t array_id) const;
+  std::span<const double> clip_array(std::size_t i, std::string_view name) const;
+  // A contiguous summary: clip_count() * width values, clip i's at
+  // [i * width, (i + 1) * width). Empty when `name` is not contiguous.
+  std::span<const double> summary(std::string_view name) const;
+
+  // The clip whose stored source path equals `source_path` after making it
+  // absolute and lexically normal (as extract_clip_features stores it).
+  std::optional<std::size_t> find_source(const std::string& source_path) const;
+
+ private:
+  struct Impl;
+  explicit MotionIndex(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace motionsim
