@@ -46,6 +46,10 @@ target_compile_features(motionsim PUBLIC cxx_std_20)
 target_link_libraries(motionsim
   PUBLIC Eigen3::Eigen
   PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb $<BUILD_INTERFACE:motionsim_warnings>)
+# Only the file that records the version in what it writes gets it, so a
+# version bump does not rebuild the whole library.
+set_source_files_properties(src/search/index_writer.cpp PROPERTIES
+  COMPILE_DEFINITIONS MOTIONSIM_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(motionsim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(apps/motionsim)

@@ -27,13 +27,22 @@ namespace motionsim {
 // holding no motion file.
 std::vector<std::string> collect_motion_files(const std::vector<std::string>& paths, bool recursive = false);
 
-// Told how far a build is; called from the calling thread only.
+struct SkippedFile {
+  std::string path;
+  ErrorCode code = ErrorCode::kInvalidInput;
+  std::string error;  // the one-line error (Error::what(): names the file, and the line for text)
+};
+
+// Told how far a build is, and of each file skipped as it happens (so a
+// caller can report them even when the build then fails). Called from one
+// thread at a time, in file order.
 class IndexProgress {
  public:
   virtual ~IndexProgress() = default;
-  virtual void begin(std::size_t total_files) = 0;
-  virtual void advance(std::size_t files) = 0;
+  virtual void begin(std::size_t total) = 0;  // clips to copy + files to index
+  virtual void advance(std::size_t steps) = 0;
   virtual void end() = 0;
+  virtual void skipped(const SkippedFile& /*file*/) {}
 };
 
 struct IndexBuildOptions {
@@ -41,12 +50,6 @@ struct IndexBuildOptions {
   JointMapOverrides joint_map;     // --joint-map
   bool recursive = false;          // --recursive
   IndexProgress* progress = nullptr;
-};
-
-struct SkippedFile {
-  std::string path;
-  ErrorCode code = ErrorCode::kInvalidInput;
-  std::string reason;  // the loader's one-line error
 };
 
 struct IndexBuildReport {
