@@ -12,6 +12,13 @@
 
 namespace motionsim::cli {
 
+// Thrown by a command that did its work but must exit non-zero without an
+// error line (e.g. `index build` when some files were skipped: it has
+// already printed a warning per file and a summary). main returns `code`.
+struct ExitStatus {
+  int code;
+};
+
 // --joints and --joint-map, as every measuring command takes them.
 struct JointOptions {
   std::string joints = "paper";

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   motionsim::cli::add_align_command(app);
   motionsim::cli::add_synth_command(app);
   motionsim::cli::add_evaluate_command(app);
+  motionsim::cli::add_index_command(app);
 
   try {
     app.parse(argc, argv);
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     motionsim::cli::print_error(e.what() + std::string(" (see motionsim --help)"));
     return static_cast<int>(motionsim::ErrorCode::kUsage);
+  } catch (const motionsim::cli::ExitStatus& status) {
+    return status.code;
   } catch (const motionsim::Error& e) {
     motionsim::cli::print_error(e.what());
     return static_cast<int>(e.code());

@@ -220,6 +220,16 @@ IndexBuildReport append_to_index(const std::string& library, const std::vector<s
     }
   }
 
+  std::error_code same_ec;
+  if (files.empty() && fs::equivalent(output, library, same_ec)) {
+    // Nothing new: the library stays as it is (not rewritten).
+    report.clip_count = index.clip_count();
+    report.clips_kept = index.clip_count();
+    report.bytes = index.file_size();
+    report.seconds = seconds_since(start);
+    return report;
+  }
+
   const IndexMetadata& kept = index.metadata();
   IndexMetadata metadata;
   metadata.joint_selection = kept.joint_selection;
@@ -236,7 +246,8 @@ IndexBuildReport append_to_index(const std::string& library, const std::vector<s
   report.clips_kept = index.clip_count();
   index_files(writer, files, kept.selection(), kept.joint_map, options.progress, report);
   if (options.progress != nullptr) options.progress->end();
-  if (!files.empty() && report.clips_added == 0 && report.clips_kept == 0) throw_nothing_indexed(report);
+  // Files to add of which none could be: an error, and nothing is written.
+  if (!files.empty() && report.clips_added == 0) throw_nothing_indexed(report);
   report.clip_count = writer.clip_count();
   report.bytes = writer.commit();
   report.seconds = seconds_since(start);

@@ -121,6 +121,10 @@ const CommandForm kCommandForms[] = {
     // evaluate needs two movements of three takes: the bad file is the third
     // take of the second movement (Run_03 with the bad file's extension).
     {"evaluate", "evaluate {takes} {bad} --report {outdir}/report"},
+    // Nothing else to index: the build fails instead of skipping the file.
+    {"index_build", "index build {bad} -o {out}"},
+    // {lib}: a valid library of {good}; nothing new can be added.
+    {"index_add", "index add {lib} {bad} -o {out}"},
 };
 
 class BadInput : public ::testing::TestWithParam<std::tuple<int, int>> {};
@@ -152,6 +156,11 @@ TEST_P(BadInput, FailsCleanlyNamingTheFile) {
   }
 
   std::string args = form.args;
+  if (args.find("{lib}") != std::string::npos) {
+    const std::string library = inputs.file("lib.msidx");
+    ASSERT_EQ(run_cli("index build " + quote(good) + " -o " + quote(library)).exit_code, 0);
+    replace_all(args, "{lib}", quote(library));
+  }
   replace_all(args, "{bad}", quote(bad_path));
   replace_all(args, "{takes}", takes);
   replace_all(args, "{good2}", quote(good2));

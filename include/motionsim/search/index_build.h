@@ -82,6 +82,11 @@ struct IndexAppendOptions {
 // library's joint selection and joint map. Files whose path is already in
 // the library are not re-indexed and are listed in `duplicates`. Every
 // clip's auxiliary arrays are recomputed by this build's search_summaries.
+// When there is nothing new and `output` is `library`, the library is left
+// as it is. Throws, writing nothing, when there were files to add and none
+// could be (the code of the first failure), when the library cannot be read
+// or one of its clips is corrupted, and Error(kUsage) when `output` is one
+// of the motion files.
 IndexBuildReport append_to_index(const std::string& library, const std::vector<std::string>& paths,
                                  const std::string& output, const IndexAppendOptions& options = {});
 
