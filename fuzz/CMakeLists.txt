@@ -19,3 +19,6 @@ endfunction()
 motionsim_add_fuzzer(fuzz_bvh)
 motionsim_add_fuzzer(fuzz_joint_map)
 motionsim_add_fuzzer(fuzz_fbx)
+motionsim_add_fuzzer(fuzz_index)
+# The harness repairs checksums with the library's private format constants.
+target_include_directories(fuzz_index PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds one libFuzzer target with clang and runs it for a while.
 #
-#   scripts/fuzz.sh TARGET SECONDS      TARGET: fuzz_bvh | fuzz_joint_map | fuzz_fbx
+#   scripts/fuzz.sh TARGET SECONDS      TARGET: fuzz_bvh | fuzz_joint_map | fuzz_fbx | fuzz_index
 #
 # - Configures build-fuzz (clang, -DMOTIONSIM_FUZZ=ON, the library compiled
 #   with -fsanitize=fuzzer-no-link,address,undefined through CMAKE_CXX_FLAGS).
@@ -21,7 +21,7 @@
 set -euo pipefail
 
 if [[ $# -ne 2 ]]; then
-  echo "usage: $0 TARGET SECONDS   (TARGET: fuzz_bvh, fuzz_joint_map, fuzz_fbx)" >&2
+  echo "usage: $0 TARGET SECONDS   (TARGET: fuzz_bvh, fuzz_joint_map, fuzz_fbx, fuzz_index)" >&2
   exit 1
 fi
 target=$1
@@ -30,6 +30,7 @@ case "$target" in
   fuzz_bvh) dict=bvh.dict ;;
   fuzz_joint_map) dict=joint_map.dict ;;
   fuzz_fbx) dict=fbx.dict ;;
+  fuzz_index) dict=index.dict ;;
   *) echo "$0: unknown target '$target'" >&2; exit 1 ;;
 esac
 if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [[ "$seconds" -lt 1 ]]; then

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "motionsim/core/error.h"
+#include "fuzz_index_harness.h"
 #include "motionsim/io/bvh.h"
 #include "motionsim/io/fbx.h"
 #include "motionsim/skeleton/joint_map.h"
@@ -63,6 +64,7 @@ TEST(FuzzRegressions, SeedFoldersArePresent) {
   EXPECT_FALSE(replay_files("fuzz_bvh").empty());
   EXPECT_FALSE(replay_files("fuzz_joint_map").empty());
   EXPECT_FALSE(replay_files("fuzz_fbx").empty());
+  EXPECT_FALSE(replay_files("fuzz_index").empty());
 }
 
 TEST(FuzzRegressions, Bvh) {
@@ -106,6 +108,33 @@ TEST(FuzzRegressions, Fbx) {
       fs::copy_file(file, path, fs::copy_options::overwrite_existing);
     }
     expect_success_or_error(file, [&] { (void)read_fbx_file(path.string()); });
+  }
+}
+
+TEST(FuzzRegressions, Index) {
+  // As fuzz_index: each file as it is and with its checksums repaired.
+  TempDir dir;
+  const std::string path = dir.file("replay.msidx");
+  for (const fs::path& file : replay_files("fuzz_index")) {
+    std::string bytes = read_text_file(file);
+    expect_success_or_error(file, [&] {
+      write_text_file(path, bytes);
+      fuzzing::exercise_index(path);
+      fuzzing::repair_index_checksums(bytes);
+      fs::remove(path);
+      write_text_file(path, bytes);
+      fuzzing::exercise_index(path);
+    });
+    fs::remove(path);
+  }
+}
+
+TEST(FuzzRegressions, IndexSeedsAreValidIndexes) {
+  // The seeds are what the fuzzer mutates: they must be accepted whole.
+  for (const fs::path& file : replay_files("fuzz_index")) {
+    if (file.parent_path().parent_path().filename() != "corpus") continue;
+    SCOPED_TRACE(file.string());
+    EXPECT_NO_THROW(MotionIndex::open(file.string()).verify());
   }
 }
 
