@@ -55,6 +55,13 @@ std::string creation_time() {
   return text;
 }
 
+// The joint map as the META value: `paper_joint,rig_joint` lines.
+std::string joint_map_csv(const JointMapOverrides& map) {
+  std::string csv;
+  for (const auto& [paper, rig] : map) csv += paper + "," + rig + "\n";
+  return csv;
+}
+
 bool is_known_meta_key(std::string_view key) {
   return key == kMetaJointSelection || key == kMetaJointMap || key == kMetaTake || key == kMetaCreatedBy ||
          key == kMetaCreatedAt || key == kMetaSummariesVersion;
@@ -351,11 +358,7 @@ std::uint64_t IndexWriter::Impl::commit() {
   {
     std::vector<std::pair<std::string, std::string>> entries;
     entries.emplace_back(kMetaJointSelection, metadata.joint_selection);
-    if (!metadata.joint_map.empty()) {
-      std::string csv;
-      for (const auto& [paper, rig] : metadata.joint_map) csv += paper + "," + rig + "\n";
-      entries.emplace_back(kMetaJointMap, csv);
-    }
+    if (!metadata.joint_map.empty()) entries.emplace_back(kMetaJointMap, joint_map_csv(metadata.joint_map));
     if (!metadata.take.empty()) entries.emplace_back(kMetaTake, metadata.take);
     entries.emplace_back(kMetaCreatedBy, metadata.created_by);
     entries.emplace_back(kMetaCreatedAt, metadata.created_at);
@@ -464,6 +467,17 @@ IndexWriter::IndexWriter(std::string path, IndexMetadata metadata) : impl_(std::
   impl.metadata.created_at = creation_time();
   impl.metadata.summaries_version = std::string(search_summaries_version());
   if (impl.metadata.joint_selection.empty()) impl.metadata.joint_selection = "paper";
+  if (!impl.metadata.joint_map.empty()) {
+    // Stored as CSV (docs/index-format.md): refuse a map the reader would
+    // read back differently (a name with a comma or a line break, spaces at
+    // either end, an unknown paper joint).
+    bool round_trips = false;
+    try {
+      round_trips = parse_joint_map_csv(joint_map_csv(impl.metadata.joint_map), "joint map") == impl.metadata.joint_map;
+    } catch (const Error&) {
+    }
+    if (!round_trips) throw Error(ErrorCode::kUsage, "the joint map cannot be stored in an index (names must be CSV-safe)", impl.path);
+  }
 
   const fs::path target(impl.path);
   std::error_code ec;

@@ -147,5 +147,21 @@ TEST(IndexWriter, DeduplicatesRigsAndStrings) {
   EXPECT_NE(index.clip(0).rig_joint_names.data(), index.clip(1).rig_joint_names.data());
 }
 
+TEST(IndexWriter, RefusesAJointMapItCannotStore) {
+  TempDir dir;
+  for (const JointMapOverrides& map : {JointMapOverrides{{"lelbow", "Left,Elbow"}}, JointMapOverrides{{"lelbow", "a\nb"}},
+                                       JointMapOverrides{{"lelbow", " padded"}}, JointMapOverrides{{"elbow", "x"}}}) {
+    try {
+      IndexMetadata metadata;
+      metadata.joint_map = map;
+      IndexWriter writer(dir.file("lib.msidx"), metadata);
+      ADD_FAILURE() << "accepted " << map.begin()->second;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    }
+  }
+  EXPECT_TRUE(entries(dir.path()).empty());
+}
+
 }  // namespace
 }  // namespace motionsim::testing
