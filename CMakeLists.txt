@@ -51,6 +51,7 @@ target_link_libraries(motionsim
 set_source_files_properties(src/search/index_writer.cpp PROPERTIES
   COMPILE_DEFINITIONS MOTIONSIM_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(motionsim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+include(cmake/web_assets.cmake)  # the viewer page's files, compiled in
 
 add_subdirectory(apps/motionsim)
 

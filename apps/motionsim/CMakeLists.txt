@@ -9,6 +9,7 @@ add_executable(motionsim_cli
   commands/align.cpp
   commands/synth.cpp
   commands/evaluate.cpp
+  commands/view.cpp
   commands/index.cpp)
 set_target_properties(motionsim_cli PROPERTIES OUTPUT_NAME motionsim RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(motionsim_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
