@@ -9,8 +9,8 @@
 //
 // BM_IndexOpen/N and BM_IndexVerify/N: a library of N copies of one
 // 300-frame, 8-joint clip (distinct names and paths), written through
-// IndexWriter once per N to a temporary folder; counters: file bytes and
-// bytes per clip. N = 100,000 (a 19 GB file) only with
+// IndexWriter once per N to a temporary folder, with auxiliary arrays the
+// size of the search engine's; counters: file bytes and bytes per clip. N = 100,000 (a 19 GB file) only with
 // MOTIONSIM_INDEX_BENCH_100K=1.
 
 #include <benchmark/benchmark.h>
@@ -123,6 +123,17 @@ const std::string& library_of(std::int64_t clips) {
   if (found != written.end()) return found->second;
   const std::string path = (scratch().path() / ("lib-" + std::to_string(clips) + ".msidx")).string();
   const ClipFeatures& clip = bench_clip();
+  // Auxiliary arrays the size of the search engine's (search_summaries,
+  // "search.v1"): two whole-clip boxes as summaries (8 J + 6 J values) and
+  // two 16-frame segment box arrays beside the features (19 x 8 J, 19 x 6 J).
+  const std::size_t joints = static_cast<std::size_t>(clip.joint_count());
+  const std::size_t segments = static_cast<std::size_t>((clip.frame_count + 15) / 16);
+  const std::vector<NamedArray> arrays = {
+      {"bench.rot_box", std::vector<double>(8 * joints, 0.5), true},
+      {"bench.pos_box", std::vector<double>(6 * joints, 1.5), true},
+      {"bench.rot_seg", std::vector<double>(segments * 8 * joints, 0.25), false},
+      {"bench.pos_seg", std::vector<double>(segments * 6 * joints, 2.5), false},
+  };
   IndexWriter writer(path, {});
   std::string name;
   std::string source;
@@ -132,7 +143,7 @@ const std::string& library_of(std::int64_t clips) {
     ClipView view = clip.view();
     view.name = name;
     view.source_path = source;
-    writer.add(view);
+    writer.add(view, arrays);
   }
   writer.commit();
   return written.emplace(clips, path).first->second;

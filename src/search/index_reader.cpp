@@ -130,14 +130,35 @@ struct MotionIndex::Impl {
 
   const unsigned char* at(std::uint64_t offset) const { return mapping.data() + offset; }
 
+  // Maps the pages of [offset, offset + size) in one call before they are
+  // read: faulting a 200 kB clip block in page by page costs several times
+  // what hashing it does. Advisory: without MADV_POPULATE_READ (Linux < 5.14)
+  // the pages fault in as they are read.
+  void prefault(std::uint64_t offset, std::uint64_t size) const {
+#ifdef MADV_POPULATE_READ
+    const std::uint64_t page = static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
+    const std::uint64_t first = offset / page * page;
+    if (size == 0) return;
+    (void)::madvise(const_cast<unsigned char*>(mapping.data()) + first, static_cast<std::size_t>(offset + size - first),
+                    MADV_POPULATE_READ);
+#else
+    (void)offset;
+    (void)size;
+#endif
+  }
+
   [[noreturn]] void fail(const std::string& message) const { throw Error(ErrorCode::kInvalidInput, message, path); }
   [[noreturn]] void corrupted(const std::string& what) const { fail("corrupted motionsim index: " + what); }
 
-  std::string_view string_at(const unsigned char* ref, const std::string& what) const {
+  // `what` names the reference in the error ("a joint label", or with
+  // `clip`: "clip 7 name").
+  std::string_view string_at(const unsigned char* ref, const char* what,
+                             std::uint64_t clip = std::numeric_limits<std::uint64_t>::max()) const {
     const auto offset = load_le<std::uint32_t>(ref);
     const auto length = load_le<std::uint32_t>(ref + 4);
     if (!Range{0, strings.size}.contains(offset, length)) {
-      corrupted(what + " points outside the string table");
+      const std::string owner = clip == std::numeric_limits<std::uint64_t>::max() ? "" : "clip " + std::to_string(clip) + " ";
+      corrupted(owner + what + " points outside the string table");
     }
     return {reinterpret_cast<const char*>(at(strings.offset + offset)), length};
   }
@@ -401,9 +422,10 @@ void MotionIndex::Impl::read_clips(Range section) {
   for (std::uint64_t i = 0; i < clip_count; ++i) {
     const unsigned char* record = at(section.offset + i * kClipRecordSize);
     ClipEntry& clip = clips[static_cast<std::size_t>(i)];
-    const std::string which = "clip " + std::to_string(i);
-    clip.name = string_at(record + kClipName, which + " name");
-    clip.source_path = string_at(record + kClipSourcePath, which + " path");
+    // Messages are built only on failure: this loop runs once per clip on every open.
+    const auto which = [i] { return "clip " + std::to_string(i); };
+    clip.name = string_at(record + kClipName, "name", i);
+    clip.source_path = string_at(record + kClipSourcePath, "path", i);
     clip.fps = load_le<double>(record + kClipFps);
     clip.frame_count = load_le<std::uint32_t>(record + kClipFrameCount);
     clip.rig = load_le<std::uint32_t>(record + kClipRig);
@@ -411,21 +433,21 @@ void MotionIndex::Impl::read_clips(Range section) {
     clip.data_offset = load_le<std::uint64_t>(record + kClipDataOffset);
     clip.data_size = load_le<std::uint64_t>(record + kClipDataSize);
     clip.data_checksum = load_le<std::uint64_t>(record + kClipDataChecksum);
-    if (!(std::isfinite(clip.fps) && clip.fps > 0.0)) corrupted(which + " frame rate is not a positive number");
+    if (!(std::isfinite(clip.fps) && clip.fps > 0.0)) corrupted(which() + " frame rate is not a positive number");
     if (clip.frame_count == 0 || clip.frame_count > kMaxFrameCount) {
-      corrupted(which + " frame count " + std::to_string(clip.frame_count));
+      corrupted(which() + " frame count " + std::to_string(clip.frame_count));
     }
     const std::uint64_t samples = std::uint64_t{clip.frame_count} * joint_count;
-    if (samples > static_cast<std::uint64_t>(kMaxMotionSamples)) corrupted(which + " is too large (frames x joints)");
-    if (clip.rig >= rigs.size()) corrupted(which + " names rig " + std::to_string(clip.rig) + " of " + std::to_string(rigs.size()));
+    if (samples > static_cast<std::uint64_t>(kMaxMotionSamples)) corrupted(which() + " is too large (frames x joints)");
+    if (clip.rig >= rigs.size()) corrupted(which() + " names rig " + std::to_string(clip.rig) + " of " + std::to_string(rigs.size()));
     if ((flags & ~kClipHasEuler) != 0 || load_le<std::uint32_t>(record + kClipReserved) != 0) {
-      corrupted(which + " has unknown flags");
+      corrupted(which() + " has unknown flags");
     }
     clip.has_euler = (flags & kClipHasEuler) != 0;
-    if (clip.data_offset % kAlignment != 0) corrupted(which + " data is not 64-byte aligned");
-    if (!data.contains(clip.data_offset, clip.data_size)) corrupted(which + " data lies outside the clip data section");
+    if (clip.data_offset % kAlignment != 0) corrupted(which() + " data is not 64-byte aligned");
+    if (!data.contains(clip.data_offset, clip.data_size)) corrupted(which() + " data lies outside the clip data section");
     const ClipBlockLayout layout = clip_block_layout(samples, clip.has_euler);
-    if (clip.data_size < layout.end) corrupted(which + " data block is smaller than its features");
+    if (clip.data_size < layout.end) corrupted(which() + " data block is smaller than its features");
     clip.euler_offset = clip.data_offset + layout.euler_at;
     clip.positions_offset = clip.data_offset + layout.positions_at;
   }
@@ -445,22 +467,22 @@ void MotionIndex::Impl::check_aux() {
       const auto offset = load_le<std::uint64_t>(entry);
       const auto count = load_le<std::uint64_t>(entry + 8);
       const IndexArrayInfo& info = arrays[static_cast<std::size_t>(a)];
-      const std::string which = "clip " + std::to_string(i) + " array '" + info.name + "'";
+      const auto which = [&] { return "clip " + std::to_string(i) + " array '" + info.name + "'"; };
       if (count == 0) {
-        if (offset != 0) corrupted(which + " is empty but has an offset");
-        if (info.contiguous) corrupted(which + " is missing from a contiguous summary");
+        if (offset != 0) corrupted(which() + " is empty but has an offset");
+        if (info.contiguous) corrupted(which() + " is missing from a contiguous summary");
         continue;
       }
-      if (offset % sizeof(double) != 0) corrupted(which + " is not 8-byte aligned");
-      if (count > file_size / sizeof(double)) corrupted(which + " is larger than the file");
+      if (offset % sizeof(double) != 0) corrupted(which() + " is not 8-byte aligned");
+      if (count > file_size / sizeof(double)) corrupted(which() + " is larger than the file");
       const Range& home = info.summary ? summaries : Range{clip.data_offset, clip.data_size};
       if (!home.contains(offset, count * sizeof(double))) {
-        corrupted(which + " lies outside " + (info.summary ? "the summaries section" : "the clip's data"));
+        corrupted(which() + " lies outside " + (info.summary ? "the summaries section" : "the clip's data"));
       }
       if (info.contiguous) {
         if (i == 0) base[a] = offset;
         if (count != info.width || offset != base[a] + i * info.width * sizeof(double)) {
-          corrupted(which + " breaks the contiguous layout of its summary");
+          corrupted(which() + " breaks the contiguous layout of its summary");
         }
       }
     }
@@ -469,6 +491,7 @@ void MotionIndex::Impl::check_aux() {
 
 bool MotionIndex::Impl::clip_data_matches(std::size_t i) const {
   const ClipEntry& clip = clips[i];
+  prefault(clip.data_offset, clip.data_size);
   return xxhash64(at(clip.data_offset), static_cast<std::size_t>(clip.data_size)) == clip.data_checksum;
 }
 
