@@ -162,6 +162,27 @@ TEST(BuildIndex, DoesNotDependOnTheThreadCount) {
   EXPECT_EQ(read_text_file(folder.dir.file("one.msidx")), read_text_file(folder.dir.file("all.msidx")));
 }
 
+TEST(BuildIndex, IndexesRealFbxTakesExactly) {
+  MOTIONSIM_REQUIRE_BCU_DATA();
+  // Three takes (FBX through load_motion) plus a BVH file in one library.
+  std::vector<std::string> files;
+  for (const fs::path& take : bcu_fbx_files()) {
+    if (files.size() < 3) files.push_back(take.string());
+  }
+  ClipFolder folder;
+  files.push_back(folder.path("a/Walk_01.bvh"));
+  const std::string output = folder.dir.file("lib.msidx");
+  const IndexBuildReport report = build_index(files, output);
+  EXPECT_TRUE(report.skipped.empty());
+  const MotionIndex index = MotionIndex::open(output);
+  const std::vector<std::string> order = collect_motion_files(files);
+  ASSERT_EQ(index.clip_count(), 4u);
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    SCOPED_TRACE(order[i]);
+    expect_view_equals(index.clip(i), extract_clip_features(load_motion(order[i]), order[i]));
+  }
+}
+
 TEST(AppendToIndex, AddsNewFilesKeepsOldClipsAndReportsDuplicates) {
   ClipFolder folder;
   const std::string library = folder.dir.file("lib.msidx");
