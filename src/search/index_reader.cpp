@@ -183,7 +183,9 @@ void MotionIndex::Impl::open_file() {
   const fs::file_status status = fs::status(path, ec);
   if (ec || !fs::exists(status)) fail("no such file");
   if (fs::is_directory(status)) fail("is a directory, not a motionsim index");
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // Before opening: opening a FIFO would block until someone writes to it.
+  if (!fs::is_regular_file(status)) fail("not a regular file, not a motionsim index");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) fail(std::string("cannot open: ") + std::strerror(errno));
   struct stat info {};
   if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {

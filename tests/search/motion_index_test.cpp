@@ -311,6 +311,9 @@ TEST(MotionIndexRefusals, MissingEmptyDirectoryAndForeignFiles) {
   expect_refused(dir.file("zip.msidx"), "not a motionsim index");
   write_bytes(dir.file("short.msidx"), "\x89MS");
   expect_refused(dir.file("short.msidx"), "truncated");
+  ASSERT_EQ(::mkfifo(dir.file("fifo.msidx").c_str(), 0600), 0);
+  expect_refused(dir.file("fifo.msidx"), "not a regular file");  // and does not block
+  expect_refused("/dev/null", "not a regular file");
 }
 
 TEST(MotionIndexRefusals, RefusesAHeaderWithAValidChecksumButImpossibleSections) {

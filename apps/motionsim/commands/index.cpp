@@ -13,6 +13,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <array>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -250,11 +251,24 @@ void run_info(const InfoOptions& options) {
             << metadata.summaries_version << ")\n";
   if (options.verify) std::cout << "  verified   every clip's checksum matches\n";
   if (options.clips) {
-    std::cout << "\n  #  name  frames  fps  duration (s)  path\n";
+    // Aligned columns: index, name, frames, fps, duration, path.
+    std::vector<std::array<std::string, 6>> rows;
+    rows.push_back({"#", "name", "frames", "fps", "duration_s", "path"});
     for (std::size_t i = 0; i < clips.size(); ++i) {
       const ClipView& clip = clips[i];
-      std::cout << "  " << i << "  " << clip.name << "  " << clip.frame_count << "  " << format_number(clip.fps) << "  "
-                << format_number(clip_duration_s(clip)) << "  " << clip.source_path << "\n";
+      rows.push_back({std::to_string(i), std::string(clip.name), std::to_string(clip.frame_count), format_number(clip.fps),
+                      format_number(clip_duration_s(clip)), std::string(clip.source_path)});
+    }
+    std::array<std::size_t, 6> width{};
+    for (const auto& row : rows) {
+      for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+    }
+    std::cout << "\n";
+    for (const auto& row : rows) {
+      std::cout << "  " << std::string(width[0] - row[0].size(), ' ') << row[0];
+      std::cout << "  " << row[1] << std::string(width[1] - row[1].size(), ' ');
+      for (std::size_t c = 2; c < 5; ++c) std::cout << "  " << std::string(width[c] - row[c].size(), ' ') << row[c];
+      std::cout << "  " << row[5] << "\n";
     }
   }
 }
