@@ -1,2 +1,9 @@
 list(APPEND MOTIONSIM_SOURCES
-  src/search/clip_features.cpp)
+  src/search/clip_features.cpp
+  src/search/search_summaries.cpp
+  src/search/search_bounds.cpp
+  src/search/clip_search.cpp
+  src/search/clip_motion.cpp
+  src/search/subsequence_search.cpp)
+# The bound kernels call fast_acos in loops (see src/warp/sources.cmake).
+set_source_files_properties(src/search/search_bounds.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -184,4 +184,46 @@ void DtwCostTable::fill_row(int row, int lo, int hi, double* out) const {
   }
 }
 
+DtwTargetColumns::DtwTargetColumns(std::span<const double> values, int frames, int joints, DtwCost cost)
+    : cost_(cost), n_(frames), k_(joints), width_(cost == DtwCost::kAngular ? 4 : 3) {
+  if (k_ < 1 || n_ < 1) throw_usage("DTW needs at least one joint and one frame");
+  if (values.size() != static_cast<std::size_t>(n_) * k_ * width_) throw_usage("DTW feature array of the wrong size");
+  constexpr std::size_t kAlign = 8;
+  stride_ = (static_cast<std::size_t>(n_) + kAlign - 1) / kAlign * kAlign;
+  storage_.assign(static_cast<std::size_t>(width_) * k_ * stride_ + kAlign, 0.0);
+  const auto address = reinterpret_cast<std::uintptr_t>(storage_.data());
+  const std::size_t misalignment = address % (kAlign * sizeof(double));
+  target_ = storage_.data() + (misalignment == 0 ? 0 : (kAlign * sizeof(double) - misalignment) / sizeof(double));
+  std::vector<double> frame(static_cast<std::size_t>(width_) * k_);
+  for (int f = 0; f < n_; ++f) {
+    prepare_cost_input(values.data() + static_cast<std::size_t>(f) * width_ * k_, k_, cost_, frame.data());
+    for (int q = 0; q < k_; ++q) {
+      for (int c = 0; c < width_; ++c) {
+        target_[(static_cast<std::size_t>(q) * width_ + c) * stride_ + f] = frame[static_cast<std::size_t>(q) * width_ + c];
+      }
+    }
+  }
+}
+
+void DtwTargetColumns::fill_row(const double* prepared_input, int lo, int hi, double* out) const {
+  if (cost_ == DtwCost::kAngular) {
+    angular_row(prepared_input, target_, stride_, k_, lo, hi - lo + 1, out);
+  } else {
+    position_row(prepared_input, target_, stride_, k_, lo, hi - lo + 1, out);
+  }
+}
+
+void prepare_cost_input(const double* values, int joints, DtwCost cost, double* out) {
+  if (cost == DtwCost::kAngular) {
+    for (int q = 0; q < joints; ++q) {
+      const double* v = values + 4 * q;
+      // The same expression as DtwCostTable: Quaterniond::normalized().coeffs().
+      const Eigen::Vector4d c = Eigen::Quaterniond(v[0], v[1], v[2], v[3]).normalized().coeffs();
+      for (int i = 0; i < 4; ++i) out[4 * q + i] = c[i];
+    }
+    return;
+  }
+  for (int i = 0; i < 3 * joints; ++i) out[i] = values[i];
+}
+
 }  // namespace motionsim::detail

@@ -1,0 +1,645 @@
+// Clip mode: exact top-k of whole library clips under DTW, with the bound
+// cascade of docs/search.md, and the two-stage ranking.
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <string>
+
+#include "motionsim/core/error.h"
+#include "motionsim/distance/distance.h"
+#include "motionsim/metrics/pair_scorer.h"
+#include "motionsim/search/search.h"
+#include "search/search_bounds.h"
+#include "search/search_engine.h"
+#include "warp/dtw_kernel.h"
+
+namespace motionsim {
+namespace detail {
+
+PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
+    : cost(c),
+      frames(query.frame_count),
+      joints(query.joint_count),
+      width(cost_width(c)),
+      columns(c == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count, query.joint_count, c),
+      prepared(prepared_values(query, c)) {
+  for (int s = 0; s < segment_count(frames); ++s) {
+    const int first = s * kSegmentFrames;
+    const int last = std::min(frames, first + kSegmentFrames) - 1;
+    append_box(prepared.data(), first, last, joints, width, segment_boxes);
+    segment_sizes.push_back(last - first + 1);
+  }
+}
+
+std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, const char* name,
+                                     std::size_t expected_size) {
+  if (!arrays) return {};
+  const std::span<const double> values = arrays(clip, name);
+  if (values.size() != expected_size) return {};
+  return values;
+}
+
+std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays) {
+  const int width = cost_width(cost);
+  const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * width;
+  const std::span<const double> stored =
+      stored_array(arrays, index, cost == DtwCost::kAngular ? kRotBoxName : kPosBoxName, size);
+  if (!stored.empty()) return {stored.begin(), stored.end()};
+  std::vector<double> out;
+  const std::vector<double> prepared = prepared_values(clip, cost);
+  append_box(prepared.data(), 0, clip.frame_count - 1, clip.joint_count, width, out);
+  return out;
+}
+
+double clip_box_bound_total(const PreparedQuery& query, std::span<const double> box) {
+  const std::size_t per_joint = 2 * static_cast<std::size_t>(query.width);
+  const std::size_t per_segment = per_joint * query.joints;
+  double total = 0.0;
+  for (std::size_t s = 0; s < query.segment_sizes.size(); ++s) {
+    double segment = 0.0;
+    for (int q = 0; q < query.joints; ++q) {
+      segment += box_box_bound(query.segment_boxes.data() + per_segment * s + per_joint * q,
+                               box.data() + per_joint * q, query.cost);
+    }
+    total += segment * query.segment_sizes[s];
+  }
+  return total;
+}
+
+double aligned_distance(const ClipView& library_clip, const ClipView& query, std::span<const int> input_frame_of_target,
+                        DtwCost cost) {
+  const int n = query.frame_count;
+  const int joints = query.joint_count;
+  const auto samples = static_cast<std::size_t>(n) * joints;
+  if (cost == DtwCost::kAngular) {
+    // As PairScorer: Motion::rotation(f, j).normalized() of both clips.
+    std::vector<Eigen::Quaterniond> a(samples);
+    std::vector<Eigen::Quaterniond> b(samples);
+    for (int j = 0; j < n; ++j) {
+      const int i = input_frame_of_target[j];
+      for (int q = 0; q < joints; ++q) {
+        const double* r = &library_clip.rotations[(static_cast<std::size_t>(i) * joints + q) * 4];
+        const double* t = &query.rotations[(static_cast<std::size_t>(j) * joints + q) * 4];
+        a[static_cast<std::size_t>(j) * joints + q] = Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
+        b[static_cast<std::size_t>(j) * joints + q] = Eigen::Quaterniond(t[0], t[1], t[2], t[3]).normalized();
+      }
+    }
+    return angular_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
+  }
+  std::vector<Eigen::Vector3d> a(samples);
+  std::vector<Eigen::Vector3d> b(samples);
+  for (int j = 0; j < n; ++j) {
+    const int i = input_frame_of_target[j];
+    for (int q = 0; q < joints; ++q) {
+      const double* p = &library_clip.positions[(static_cast<std::size_t>(i) * joints + q) * 3];
+      const double* t = &query.positions[(static_cast<std::size_t>(j) * joints + q) * 3];
+      a[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(p[0], p[1], p[2]);
+      b[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(t[0], t[1], t[2]);
+    }
+  }
+  return position_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
+}
+
+void check_search_inputs(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options) {
+  if (options.k < 1) throw_usage("-k must be at least 1, got " + std::to_string(options.k));
+  if (options.shortlist < 0) throw_usage("--shortlist must be at least 1, got " + std::to_string(options.shortlist));
+  if (options.threads < 0) throw_usage("--threads must be at least 1, got " + std::to_string(options.threads));
+  if (options.band && !(*options.band > 0.0)) {
+    throw_usage("--band must be a positive fraction of the longer clip, got " + std::to_string(*options.band));
+  }
+  if (options.rerank && !options.rerank->is_correlation()) {
+    throw_usage("--rerank needs a correlation metric (e.g. kendall-displacement), got " + options.rerank->name());
+  }
+  if (options.mode == SearchMode::kSubsequence && options.band) {
+    throw_usage("--band applies to clip mode only, not to --subsequence");
+  }
+  if (options.mode == SearchMode::kSubsequence && options.rerank) {
+    throw_usage("--rerank applies to clip mode only, not to --subsequence");
+  }
+  if (query.frame_count < 1) throw_incompatible("the query " + std::string(query.source_path) + " has no frames");
+  if (query.joint_count < 1) throw_incompatible("the query has no joints to compare");
+  const std::size_t samples = static_cast<std::size_t>(query.frame_count) * query.joint_count;
+  if (query.rotations.size() != samples * 4 || query.positions.size() != samples * 3) {
+    throw_usage("the query's feature arrays do not match its frame and joint counts");
+  }
+  for (std::size_t c = 0; c < library.size(); ++c) {
+    const ClipView& clip = library[c];
+    if (clip.joint_count != query.joint_count) {
+      throw_incompatible("the query has " + std::to_string(query.joint_count) + " joints, library clip " +
+                         std::string(clip.name) + " has " + std::to_string(clip.joint_count));
+    }
+    for (int q = 0; q < query.joint_count; ++q) {
+      if (q < static_cast<int>(clip.joint_labels.size()) && q < static_cast<int>(query.joint_labels.size()) &&
+          clip.joint_labels[q] != query.joint_labels[q]) {
+        throw_incompatible("joint " + std::to_string(q + 1) + " of the query is " + query.joint_labels[q] +
+                           ", of library clip " + std::string(clip.name) + " " + clip.joint_labels[q]);
+      }
+    }
+    const std::size_t clip_samples = static_cast<std::size_t>(clip.frame_count) * clip.joint_count;
+    if (clip.frame_count < 1 || clip.rotations.size() != clip_samples * 4 ||
+        clip.positions.size() != clip_samples * 3) {
+      throw_usage("library clip " + std::string(clip.name) + " has feature arrays of the wrong size");
+    }
+  }
+}
+
+void run_in_arena(int threads, const std::function<void()>& body) {
+  // More threads than cores only oversubscribes (and makes TBB warn); the
+  // results do not depend on the count.
+  const int cores = tbb::info::default_concurrency();
+  tbb::task_arena arena(threads > 0 ? std::min(threads, cores) : tbb::task_arena::automatic);
+  arena.execute(body);
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Where the band lets each query frame meet the library clip, for one
+// library length: rows W(j) = [row_lo[j], row_hi[j]].
+struct BandGeometry {
+  bool usable = false;
+  DtwBand band;
+  std::vector<int> row_lo, row_hi;
+  // Library segments covering W(j), and groups of consecutive query frames
+  // with the same segment range.
+  std::vector<int> seg_lo, seg_hi;
+};
+
+BandGeometry make_geometry(int m, int n, std::optional<double> band) {
+  BandGeometry g;
+  try {
+    g.band = make_dtw_band(m, n, band, DtwOptions{}.max_cells);
+  } catch (const Error&) {
+    return g;  // no path inside the band, or too many cells: the clip is skipped
+  }
+  g.usable = true;
+  g.row_lo.assign(n, m);
+  g.row_hi.assign(n, -1);
+  for (int i = 0; i < m; ++i) {
+    for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
+      g.row_lo[j] = std::min(g.row_lo[j], i);
+      g.row_hi[j] = std::max(g.row_hi[j], i);
+    }
+  }
+  g.seg_lo.resize(n);
+  g.seg_hi.resize(n);
+  for (int j = 0; j < n; ++j) {
+    g.seg_lo[j] = g.row_lo[j] / kSegmentFrames;
+    g.seg_hi[j] = g.row_hi[j] / kSegmentFrames;
+  }
+  return g;
+}
+
+// Per-thread scratch, reused from candidate to candidate.
+struct Workspace {
+  std::vector<double> prepared, cells, column_min, column_bound, suffix, box, segments, envelope;
+  std::vector<int> deque_lo, deque_hi;
+};
+
+struct Ranked {
+  double distance;
+  int clip;
+};
+bool ranks_before(const Ranked& a, const Ranked& b) {
+  return a.distance < b.distance || (a.distance == b.distance && a.clip < b.clip);
+}
+
+// The best `capacity` (distance, clip) pairs seen, and the threshold they set.
+class TopK {
+ public:
+  explicit TopK(std::size_t capacity) : capacity_(capacity) {}
+  void offer(double distance, int clip) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Ranked entry{distance, clip};
+    if (entries_.size() == capacity_ && !ranks_before(entry, entries_.back())) return;
+    entries_.insert(std::upper_bound(entries_.begin(), entries_.end(), entry, ranks_before), entry);
+    if (entries_.size() > capacity_) entries_.pop_back();
+    if (entries_.size() == capacity_) threshold_.lower_to(entries_.back().distance);
+  }
+  // A candidate whose distance is certainly above this cannot enter.
+  double threshold() const { return threshold_.get(); }
+  std::vector<Ranked> sorted() const { return entries_; }
+
+ private:
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::vector<Ranked> entries_;
+  SharedThreshold threshold_;
+};
+
+enum Stage { kClipBox, kSegmentBox, kEnvelope, kColumnMinima, kStageCount };
+constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope", "column_minima"};
+
+class ClipEngine {
+ public:
+  ClipEngine(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
+             const ClipArrayAccessor& arrays)
+      : query_(query), library_(library), options_(options), arrays_(arrays), prepared_(query, options.by) {
+    for (const ClipView& clip : library) {
+      if (!geometry_.count(clip.frame_count)) {
+        geometry_.emplace(clip.frame_count, make_geometry(clip.frame_count, query.frame_count, options.band));
+      }
+    }
+    const int joints = query.joint_count;
+    scale_ = (1.0 - kRelativeSlack) / (static_cast<double>(joints) * query.frame_count);
+    cell_slack_ = options.by == DtwCost::kAngular ? joints * kAngularCellSlack : 0.0;
+  }
+
+  // The exact top `capacity` (distance order) over the candidates.
+  std::vector<Ranked> run(std::size_t capacity, SearchStats& stats) {
+    std::vector<int> candidates;
+    std::vector<bool> excluded(library_.size(), false);
+    for (int e : options_.exclude) {
+      if (e >= 0 && e < static_cast<int>(library_.size())) excluded[e] = true;
+    }
+    for (int c = 0; c < static_cast<int>(library_.size()); ++c) {
+      if (excluded[c]) continue;
+      if (!geometry_.at(library_[c].frame_count).usable) {
+        ++stats.skipped;
+        continue;
+      }
+      candidates.push_back(c);
+    }
+    stats.candidates = static_cast<std::int64_t>(candidates.size());
+    TopK top(capacity);
+    std::vector<double> first_bound(candidates.size(), 0.0);
+    std::atomic<std::int64_t> pruned[kStageCount] = {};
+    std::atomic<std::int64_t> computed{0};
+    tbb::enumerable_thread_specific<Workspace> workspaces;
+
+    run_in_arena(options_.threads, [&] {
+      if (options_.prune) {
+        tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
+          const int c = candidates[k];
+          first_bound[k] = clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_)) * scale_;
+        });
+      }
+      // Candidates in order of their first bound (ties: index), so that good
+      // matches set a tight threshold early.
+      std::vector<std::size_t> order(candidates.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 1), [&](const auto& range) {
+        Workspace& work = workspaces.local();
+        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+          const std::size_t k = order[r];
+          const int c = candidates[k];
+          if (options_.prune && first_bound[k] > top.threshold()) {
+            ++pruned[kClipBox];
+            continue;
+          }
+          Stage stage = kStageCount;
+          const double distance = evaluate(c, top, work, stage);
+          if (stage != kStageCount) {
+            ++pruned[stage];
+            continue;
+          }
+          ++computed;
+          top.offer(distance, c);
+        }
+      });
+    });
+    for (int s = 0; s < kStageCount; ++s) stats.pruned.push_back({kStageNames[s], pruned[s].load()});
+    stats.dtw_computed = computed.load();
+    return top.sorted();
+  }
+
+  // Every bound of the cascade for clip c, unabandoned, in distance units.
+  std::vector<double> bounds(int c) {
+    Workspace work;
+    const ClipView& clip = library_[c];
+    const BandGeometry& g = geometry_.at(clip.frame_count);
+    std::vector<double> out;
+    out.push_back(clip_box_bound_total(prepared_, clip_box(clip, c, options_.by, arrays_)) * scale_);
+    work.prepared = prepared_values(clip, options_.by);
+    work.column_bound.assign(query_.frame_count, 0.0);
+    segment_bound(c, g, work);
+    out.push_back(bound_of(work.column_bound));
+    envelope_bound(clip, g, work);
+    out.push_back(bound_of(work.column_bound));
+    fill_cells(c, g, work, nullptr, nullptr);
+    std::vector<double> column_min(query_.frame_count, kInf);
+    for (int i = 0; i < clip.frame_count; ++i) {
+      for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
+        column_min[j] = std::min(column_min[j], work.cells[g.band.offset[i] + (j - g.band.lo[i])]);
+      }
+    }
+    for (int j = 0; j < query_.frame_count; ++j) {
+      work.column_bound[j] = std::max(work.column_bound[j], column_min[j] - cell_slack_);
+    }
+    out.push_back(bound_of(work.column_bound));
+    return out;
+  }
+
+  // The first library frame matched to each query frame (full DTW of one clip).
+  std::vector<int> alignment(int c) {
+    Workspace work;
+    const BandGeometry& g = geometry_.at(library_[c].frame_count);
+    fill_cells(c, g, work, nullptr, nullptr);
+    return run_dtw_on_cells(g, work).input_frame_of_target;
+  }
+
+ private:
+  // The distance of clip c, or +inf with `out_stage` set to the bound that pruned it.
+  double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage) {
+    const ClipView& clip = library_[c];
+    const BandGeometry& g = geometry_.at(clip.frame_count);
+    const int n = query_.frame_count;
+    work.prepared = prepared_values(clip, options_.by);
+    if (options_.prune) {
+      work.column_bound.assign(n, 0.0);
+      segment_bound(c, g, work);
+      if (bound_of(work.column_bound) > top.threshold()) {
+        out_stage = kSegmentBox;
+        return kInf;
+      }
+      envelope_bound(clip, g, work);
+      if (bound_of(work.column_bound) > top.threshold()) {
+        out_stage = kEnvelope;
+        return kInf;
+      }
+      if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
+    } else {
+      fill_cells(c, g, work, nullptr, nullptr);
+    }
+    const DtwResult warp = run_dtw_on_cells(g, work);
+    return aligned_distance(clip, query_, warp.input_frame_of_target, options_.by);
+  }
+
+  double bound_of(const std::vector<double>& columns) const {
+    double total = 0.0;
+    for (double v : columns) total += v;
+    return total * scale_;
+  }
+
+  // Stage 2: library segment boxes over each query frame's window.
+  void segment_bound(int c, const BandGeometry& g, Workspace& work) {
+    const ClipView& clip = library_[c];
+    const int width = prepared_.width;
+    const int joints = prepared_.joints;
+    const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+    const std::size_t per_segment = per_joint * joints;
+    const int segments = segment_count(clip.frame_count);
+    std::span<const double> stored = stored_array(arrays_, c, options_.by == DtwCost::kAngular ? kRotSegName : kPosSegName,
+                                                  per_segment * segments);
+    if (stored.empty()) {
+      work.segments.clear();
+      for (int s = 0; s < segments; ++s) {
+        const int first = s * kSegmentFrames;
+        append_box(work.prepared.data(), first, std::min(clip.frame_count, first + kSegmentFrames) - 1, joints, width,
+                   work.segments);
+      }
+      stored = work.segments;
+    }
+    work.box.resize(per_segment);
+    int last_lo = -1;
+    int last_hi = -1;
+    for (int j = 0; j < query_.frame_count; ++j) {
+      if (g.seg_lo[j] != last_lo || g.seg_hi[j] != last_hi) {
+        last_lo = g.seg_lo[j];
+        last_hi = g.seg_hi[j];
+        merge_boxes(stored.data(), last_lo, last_hi, joints, width, work.box.data());
+      }
+      double sum = 0.0;
+      const double* value = prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
+      for (int q = 0; q < joints; ++q) {
+        sum += value_box_bound(value + static_cast<std::size_t>(q) * width, work.box.data() + per_joint * q,
+                               options_.by);
+      }
+      work.column_bound[j] = sum;
+    }
+    // Query frame 0 is always matched first to library frame 0 (the path
+    // starts at (0, 0)): its term is the cell itself.
+    double cell = 0.0;
+    prepared_.columns.fill_row(work.prepared.data(), 0, 0, &cell);
+    work.column_bound[0] = std::max(work.column_bound[0], cell - cell_slack_);
+  }
+
+  // Stage 3: the exact envelope of the library clip over each window,
+  // sliding min / max (monotone windows) per component.
+  void envelope_bound(const ClipView& clip, const BandGeometry& g, Workspace& work) {
+    const int width = prepared_.width;
+    const int joints = prepared_.joints;
+    const int n = query_.frame_count;
+    const int components = width * joints;
+    const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+    work.envelope.resize(static_cast<std::size_t>(n) * components * 2);
+    work.deque_lo.resize(clip.frame_count);
+    work.deque_hi.resize(clip.frame_count);
+    for (int comp = 0; comp < components; ++comp) {
+      const int q = comp / width;
+      const int ch = comp % width;
+      auto value = [&](int i) { return work.prepared[static_cast<std::size_t>(i) * components + comp]; };
+      int lo_head = 0, lo_tail = 0, hi_head = 0, hi_tail = 0;
+      int next = 0;  // next row to push
+      for (int j = 0; j < n; ++j) {
+        while (next <= g.row_hi[j]) {
+          const double v = value(next);
+          while (lo_tail > lo_head && value(work.deque_lo[lo_tail - 1]) >= v) --lo_tail;
+          work.deque_lo[lo_tail++] = next;
+          while (hi_tail > hi_head && value(work.deque_hi[hi_tail - 1]) <= v) --hi_tail;
+          work.deque_hi[hi_tail++] = next;
+          ++next;
+        }
+        while (work.deque_lo[lo_head] < g.row_lo[j]) ++lo_head;
+        while (work.deque_hi[hi_head] < g.row_lo[j]) ++hi_head;
+        double* box = work.envelope.data() + static_cast<std::size_t>(j) * components * 2 + per_joint * q;
+        box[ch] = value(work.deque_lo[lo_head]);
+        box[width + ch] = value(work.deque_hi[hi_head]);
+      }
+    }
+    for (int j = 0; j < n; ++j) {
+      double sum = 0.0;
+      const double* v = prepared_.prepared.data() + static_cast<std::size_t>(j) * components;
+      const double* boxes = work.envelope.data() + static_cast<std::size_t>(j) * components * 2;
+      for (int q = 0; q < joints; ++q) {
+        sum += value_box_bound(v + static_cast<std::size_t>(q) * width, boxes + per_joint * q, options_.by);
+      }
+      work.column_bound[j] = std::max(work.column_bound[j], sum);
+    }
+  }
+
+  // Stage 4 (with `top`): the band's costs row by row, each query frame's
+  // minimum over its window once final, abandoning when the minima so far
+  // plus the bounds of the columns still open exceed the threshold. Without
+  // `top`, just the costs. Returns false when abandoned.
+  bool fill_cells(int c, const BandGeometry& g, Workspace& work, TopK* top, Stage* out_stage) {
+    const ClipView& clip = library_[c];
+    const int n = query_.frame_count;
+    const int components = prepared_.width * prepared_.joints;
+    if (work.prepared.empty()) work.prepared = prepared_values(clip, options_.by);
+    work.cells.resize(static_cast<std::size_t>(g.band.cells));
+    if (top) {
+      work.column_min.assign(n, kInf);
+      work.suffix.assign(n + 1, 0.0);
+      for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    }
+    double closed = 0.0;  // sum of the final column terms so far
+    int next_column = 0;  // first column not yet final
+    for (int i = 0; i < clip.frame_count; ++i) {
+      double* row = work.cells.data() + g.band.offset[i];
+      prepared_.columns.fill_row(work.prepared.data() + static_cast<std::size_t>(i) * components, g.band.lo[i],
+                                 g.band.hi[i], row);
+      if (!top) continue;
+      for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
+        work.column_min[j] = std::min(work.column_min[j], row[j - g.band.lo[i]]);
+      }
+      const int before = next_column;
+      while (next_column < n && g.row_hi[next_column] <= i) {
+        closed += std::max(work.column_bound[next_column], work.column_min[next_column] - cell_slack_);
+        ++next_column;
+      }
+      if (next_column != before && (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+        *out_stage = kColumnMinima;
+        return false;
+      }
+    }
+    return true;
+  }
+
+  DtwResult run_dtw_on_cells(const BandGeometry& g, const Workspace& work) const {
+    return run_dtw(g.band, [&](int row, int lo, int hi, double* out) {
+      const double* src = work.cells.data() + g.band.offset[row] + (lo - g.band.lo[row]);
+      std::copy(src, src + (hi - lo + 1), out);
+    });
+  }
+
+  const ClipView& query_;
+  std::span<const ClipView> library_;
+  const SearchOptions& options_;
+  const ClipArrayAccessor& arrays_;
+  PreparedQuery prepared_;
+  std::map<int, BandGeometry> geometry_;
+  double scale_ = 0.0;
+  double cell_slack_ = 0.0;
+};
+
+JointPairing flat_pairing(const ClipView& clip) {
+  JointPairing pairing;
+  for (int q = 0; q < clip.joint_count; ++q) {
+    pairing.names.push_back(q < static_cast<int>(clip.joint_labels.size()) ? clip.joint_labels[q]
+                                                                           : "joint" + std::to_string(q));
+    pairing.a.push_back(q + 1);
+    pairing.b.push_back(q + 1);
+  }
+  return pairing;
+}
+
+void check_euler(const ClipView& clip, const Metric& metric) {
+  if (metric.parameterisation() == Parameterisation::kEuler && !clip.has_euler()) {
+    throw_incompatible(std::string(clip.source_path.empty() ? clip.name : clip.source_path) +
+                       ": --rerank " + metric.name() + " needs authored Euler angles, which this clip does not have");
+  }
+}
+
+double correlation_of(const ClipView& library_clip, std::span<const int> alignment, const Motion& query_motion,
+                      const ClipView& query, const Metric& metric) {
+  check_euler(library_clip, metric);
+  const Motion aligned = aligned_clip_motion(library_clip, alignment, query.fps);
+  PairScorer scorer(aligned, query_motion, flat_pairing(query));
+  return scorer.score(metric).score;
+}
+
+}  // namespace
+}  // namespace detail
+
+std::string_view search_mode_name(SearchMode mode) {
+  return mode == SearchMode::kSubsequence ? "subsequence" : "clip";
+}
+
+SearchResult search_library(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
+                            const ClipArrayAccessor& arrays) {
+  const auto start = std::chrono::steady_clock::now();
+  detail::check_search_inputs(query, library, options);
+  SearchResult result;
+  if (options.mode == SearchMode::kSubsequence) {
+    result = detail::search_subsequences(query, library, options, arrays);
+  } else {
+    if (options.rerank) detail::check_euler(query, *options.rerank);
+    const std::size_t capacity =
+        static_cast<std::size_t>(options.rerank ? (options.shortlist > 0 ? options.shortlist : 5 * options.k)
+                                                : options.k);
+    detail::ClipEngine engine(query, library, options, arrays);
+    const std::vector<detail::Ranked> ranked = engine.run(capacity, result.stats);
+    for (const detail::Ranked& r : ranked) {
+      result.matches.push_back({r.clip, 0, library[r.clip].frame_count - 1, r.distance, std::nullopt});
+    }
+    if (options.rerank) {
+      const Motion query_motion = clip_motion(query);
+      std::vector<double> scores(result.matches.size());
+      detail::run_in_arena(options.threads, [&] {
+        tbb::parallel_for(std::size_t{0}, result.matches.size(), [&](std::size_t r) {
+          const int c = result.matches[r].clip;
+          scores[r] = detail::correlation_of(library[c], engine.alignment(c), query_motion, query, *options.rerank);
+        });
+      });
+      for (std::size_t r = 0; r < scores.size(); ++r) result.matches[r].score = scores[r];
+      // Higher correlation first; NaN last; ties keep the distance order.
+      std::stable_sort(result.matches.begin(), result.matches.end(), [](const SearchMatch& a, const SearchMatch& b) {
+        const double x = *a.score;
+        const double y = *b.score;
+        if (std::isnan(y)) return !std::isnan(x);
+        return x > y;
+      });
+    }
+    if (result.matches.size() > static_cast<std::size_t>(options.k)) result.matches.resize(options.k);
+  }
+  result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+namespace detail {
+std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip, DtwCost by,
+                                     std::optional<double> band, const ClipArrayAccessor& arrays) {
+  SearchOptions options;
+  options.by = by;
+  options.band = band;
+  const ClipView clips[] = {library_clip};
+  ClipEngine engine(query, clips, options, arrays);
+  return engine.bounds(0);
+}
+}  // namespace detail
+
+double clip_distance(const ClipView& library_clip, const ClipView& query, DtwCost by, std::optional<double> band) {
+  const detail::DtwBand geometry =
+      detail::make_dtw_band(library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
+  const detail::DtwTargetColumns columns(by == DtwCost::kAngular ? query.rotations : query.positions,
+                                         query.frame_count, query.joint_count, by);
+  const std::vector<double> prepared = detail::prepared_values(library_clip, by);
+  const int components = columns.input_width();
+  const DtwResult warp = detail::run_dtw(geometry, [&](int row, int lo, int hi, double* out) {
+    columns.fill_row(prepared.data() + static_cast<std::size_t>(row) * components, lo, hi, out);
+  });
+  return detail::aligned_distance(library_clip, query, warp.input_frame_of_target, by);
+}
+
+double rerank_score(const ClipView& library_clip, const ClipView& query, const Metric& metric, DtwCost by,
+                    std::optional<double> band) {
+  if (!metric.is_correlation()) throw_usage("a rerank metric must be a correlation, got " + metric.name());
+  detail::check_euler(query, metric);
+  const detail::DtwBand geometry =
+      detail::make_dtw_band(library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
+  const detail::DtwTargetColumns columns(by == DtwCost::kAngular ? query.rotations : query.positions,
+                                         query.frame_count, query.joint_count, by);
+  const std::vector<double> prepared = detail::prepared_values(library_clip, by);
+  const int components = columns.input_width();
+  const DtwResult warp = detail::run_dtw(geometry, [&](int row, int lo, int hi, double* out) {
+    columns.fill_row(prepared.data() + static_cast<std::size_t>(row) * components, lo, hi, out);
+  });
+  const Motion query_motion = clip_motion(query);
+  return detail::correlation_of(library_clip, warp.input_frame_of_target, query_motion, query, metric);
+}
+
+}  // namespace motionsim

@@ -1,0 +1,52 @@
+#pragma once
+// Lower bounds of the search cascade (docs/search.md has the proofs), the
+// per-clip boxes they read, and their names.
+//
+// Boxes: per joint, the component-wise minimum then maximum of the values the
+// cost reads (prepare_cost_input): 2 * width doubles per joint, width 4
+// (normalized quaternion, Eigen order) or 3 (root-relative position).
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "motionsim/search/clip_features.h"
+#include "motionsim/warp/dynamic_time_warp.h"
+
+namespace motionsim::detail {
+
+inline constexpr int kSegmentFrames = 16;
+
+inline constexpr const char* kRotBoxName = "search.v1.rot_box";
+inline constexpr const char* kPosBoxName = "search.v1.pos_box";
+inline constexpr const char* kRotSegName = "search.v1.rot_seg";
+inline constexpr const char* kPosSegName = "search.v1.pos_seg";
+
+inline int cost_width(DtwCost cost) { return cost == DtwCost::kAngular ? 4 : 3; }
+inline int segment_count(int frames) { return (frames + kSegmentFrames - 1) / kSegmentFrames; }
+
+// The clip's values as the cost reads them: frames x joints x width.
+std::vector<double> prepared_values(const ClipView& clip, DtwCost cost);
+std::vector<double> prepared_values(std::span<const double> values, int frames, int joints, DtwCost cost);
+
+// Boxes of frames [first, last] of prepared values, appended to `out`.
+void append_box(const double* prepared, int first, int last, int joints, int width, std::vector<double>& out);
+// Box of consecutive segment boxes s0..s1 (stored segment-major, 2 * width * joints each) into out.
+void merge_boxes(const double* boxes, int s0, int s1, int joints, int width, double* out);
+
+// Slack of the angular bounds: the |dot| the true angle may hide behind
+// rounding (see docs/search.md, "Floating point").
+inline constexpr double kDotSlack = 1e-14;
+// What a computed fast_acos cell cost may exceed a true angle term by, per
+// joint, in eq. 1 units: (2 / pi) sqrt(2 kDotSlack) and the acos error.
+inline constexpr double kAngularCellSlack = 1e-7;
+// Final relative shrink of every bound (summation order of both sides).
+inline constexpr double kRelativeSlack = 1e-12;
+
+// Lower bound of one joint's term for a query value (prepared) against a box
+// (2 * width values: lo then hi), in the cost's units (eq. 1 for angular).
+double value_box_bound(const double* value, const double* box, DtwCost cost);
+// Lower bound of one joint's term for any value of box `a` against any of box `b`.
+double box_box_bound(const double* a, const double* b, DtwCost cost);
+
+}  // namespace motionsim::detail

@@ -1,0 +1,80 @@
+#pragma once
+// Shared pieces of the clip and subsequence engines.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "motionsim/search/search.h"
+#include "warp/dtw_band.h"
+#include "warp/dtw_cost.h"
+
+namespace motionsim::detail {
+
+// The query, laid out once for every candidate.
+struct PreparedQuery {
+  PreparedQuery(const ClipView& query, DtwCost cost);
+  DtwCost cost;
+  int frames = 0;
+  int joints = 0;
+  int width = 0;
+  DtwTargetColumns columns;     // the cost rows' target side
+  std::vector<double> prepared;  // frames x joints x width, as the cost reads them
+  // Boxes of the query's 16-frame segments, and each segment's frame count.
+  std::vector<double> segment_boxes;
+  std::vector<int> segment_sizes;
+};
+
+// A library clip's stored array `name` when it has the expected size, else
+// nothing (the caller computes it from the features).
+std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, const char* name,
+                                     std::size_t expected_size);
+
+// Whole-clip box of one library clip (2 * width * joints values).
+std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays);
+
+// First bound of both modes: sum over query segments s and joints q of
+// |s| * box_box_bound(query box of s, clip box), in cost units (not divided
+// by n J).
+double clip_box_bound_total(const PreparedQuery& query, std::span<const double> box);
+
+// The score terms of clip mode over already aligned frames: the lock-step
+// distance exactly as PairScorer computes it (angular_distance_total /
+// position_distance_total over normalized quaternions / positions).
+double aligned_distance(const ClipView& library_clip, const ClipView& query, std::span<const int> input_frame_of_target,
+                        DtwCost cost);
+
+// Checks shared by both modes (Error(kUsage) / Error(kIncompatible)).
+void check_search_inputs(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options);
+
+// Runs `body` in an arena of options.threads threads (0: default).
+void run_in_arena(int threads, const std::function<void()>& body);
+
+SearchResult search_subsequences(const ClipView& query, std::span<const ClipView> library,
+                                 const SearchOptions& options, const ClipArrayAccessor& arrays);
+
+// The cascade's bounds of one library clip (clip mode), in distance units and
+// cascade order: clip_box, segment_box, envelope, column_minima (each
+// including the ones before it where the engine does), without abandoning.
+// For the tests: each must be at most clip_distance.
+std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip, DtwCost by,
+                                     std::optional<double> band, const ClipArrayAccessor& arrays = {});
+
+// A double that only decreases, shared by threads.
+class SharedThreshold {
+ public:
+  double get() const { return value_.load(std::memory_order_relaxed); }
+  void lower_to(double v) {
+    double current = value_.load(std::memory_order_relaxed);
+    while (v < current && !value_.compare_exchange_weak(current, v, std::memory_order_relaxed)) {
+    }
+  }
+
+ private:
+  std::atomic<double> value_{std::numeric_limits<double>::infinity()};
+};
+
+}  // namespace motionsim::detail

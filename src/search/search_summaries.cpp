@@ -1,0 +1,40 @@
+#include "motionsim/search/search_summaries.h"
+
+#include <algorithm>
+
+#include "search/search_bounds.h"
+
+namespace motionsim {
+namespace {
+
+void add_boxes(const ClipView& clip, DtwCost cost, const char* box_name, const char* seg_name,
+               std::vector<NamedArray>& out) {
+  const int width = detail::cost_width(cost);
+  const std::vector<double> prepared = detail::prepared_values(clip, cost);
+  NamedArray whole{box_name, {}, true};
+  detail::append_box(prepared.data(), 0, clip.frame_count - 1, clip.joint_count, width, whole.values);
+  NamedArray segments{seg_name, {}, false};
+  for (int s = 0; s < detail::segment_count(clip.frame_count); ++s) {
+    const int first = s * detail::kSegmentFrames;
+    const int last = std::min(clip.frame_count, first + detail::kSegmentFrames) - 1;
+    detail::append_box(prepared.data(), first, last, clip.joint_count, width, segments.values);
+  }
+  out.push_back(std::move(whole));
+  out.push_back(std::move(segments));
+}
+
+}  // namespace
+
+std::vector<NamedArray> search_summaries(const ClipView& clip) {
+  std::vector<NamedArray> out;
+  if (clip.frame_count < 1 || clip.joint_count < 1) return out;
+  add_boxes(clip, DtwCost::kAngular, detail::kRotBoxName, detail::kRotSegName, out);
+  add_boxes(clip, DtwCost::kPosition, detail::kPosBoxName, detail::kPosSegName, out);
+  // Whole-clip boxes first (the summaries), then the segments.
+  std::stable_partition(out.begin(), out.end(), [](const NamedArray& a) { return a.summary; });
+  return out;
+}
+
+std::string_view search_summaries_version() { return "search.v1: rot/pos boxes, whole clip and 16-frame segments"; }
+
+}  // namespace motionsim

@@ -1,0 +1,321 @@
+// Subsequence mode: for every end frame of every library clip, the best
+// segment under subsequence DTW, then the k best matches that do not overlap
+// each other by more than half the query (docs/search.md).
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <mutex>
+#include <numeric>
+#include <string>
+
+#include "motionsim/core/error.h"
+#include "search/search_bounds.h"
+#include "search/search_engine.h"
+
+namespace motionsim::detail {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Library rows whose costs are computed together (in parallel) before the
+// recursion runs over them.
+constexpr int kBlockRows = 256;
+
+struct End {
+  double distance;
+  int start;
+  int end;
+};
+
+// One row of the subsequence recursion (docs/search.md): D[i][0] = C[i][0]
+// (a segment may start at any library frame), D[i][j] = C[i][j] +
+// min(D[i-1][j-1], D[i-1][j], D[i][j-1]), ties diagonal, then up, then left
+// (as docs/dtw.md), each cell carrying the start frame of its path. Columns
+// `count` .. n-1 of the row are left untouched (the caller's +inf).
+// With a finite `cutoff`, a cell whose value plus `remaining[j]` (a lower
+// bound of what the rest of the query still costs), times `scale`, exceeds
+// `cutoff` is set to +inf. Returns the last finite column (-1 if none).
+int recursion_row(int i, const double* cost, const double* prev, const int* prev_start, double* cur, int* cur_start,
+                  int count, const double* remaining, double scale, double cutoff) {
+  int last_finite = -1;
+  double left = cost[0];
+  int left_start = i;
+  if (cutoff < kInf && (left + remaining[0]) * scale > cutoff) left = kInf;
+  cur[0] = left;
+  cur_start[0] = left_start;
+  if (left < kInf) last_finite = 0;
+  for (int j = 1; j < count; ++j) {
+    double best = prev[j - 1];
+    int start = prev_start[j - 1];
+    if (prev[j] < best) {
+      best = prev[j];
+      start = prev_start[j];
+    }
+    if (left < best) {
+      best = left;
+      start = left_start;
+    }
+    double value = cost[j] + best;
+    if (cutoff < kInf && (value + remaining[j]) * scale > cutoff) value = kInf;
+    cur[j] = value;
+    cur_start[j] = start;
+    left = value;
+    left_start = start;
+    if (value < kInf) last_finite = j;
+  }
+  return last_finite;
+}
+
+// Greedy choice within one clip: ends by distance (ties: end frame), each
+// kept when it overlaps every kept one by at most `max_overlap` frames.
+std::vector<End> choose_matches(std::vector<End> ends, int k, int max_overlap) {
+  std::sort(ends.begin(), ends.end(), [](const End& a, const End& b) {
+    return a.distance < b.distance || (a.distance == b.distance && a.end < b.end);
+  });
+  std::vector<End> kept;
+  for (const End& e : ends) {
+    bool fits = true;
+    for (const End& other : kept) {
+      const int overlap = std::min(e.end, other.end) - std::max(e.start, other.start) + 1;
+      if (overlap > max_overlap) {
+        fits = false;
+        break;
+      }
+    }
+    if (fits) kept.push_back(e);
+    if (static_cast<int>(kept.size()) == k) break;
+  }
+  return kept;
+}
+
+class SubsequenceEngine {
+ public:
+  SubsequenceEngine(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
+                    const ClipArrayAccessor& arrays)
+      : query_(query), library_(library), options_(options), arrays_(arrays), prepared_(query, options.by) {
+    scale_ = 1.0 / (static_cast<double>(query.frame_count) * query.joint_count);
+    bound_scale_ = (1.0 - kRelativeSlack) * scale_;
+  }
+
+  SearchResult run() {
+    SearchResult result;
+    std::vector<bool> excluded(library_.size(), false);
+    for (int e : options_.exclude) {
+      if (e >= 0 && e < static_cast<int>(library_.size())) excluded[e] = true;
+    }
+    std::vector<int> candidates;
+    for (int c = 0; c < static_cast<int>(library_.size()); ++c) {
+      if (!excluded[c]) candidates.push_back(c);
+    }
+    result.stats.candidates = static_cast<std::int64_t>(candidates.size());
+    std::vector<double> first_bound(candidates.size(), 0.0);
+    std::atomic<std::int64_t> pruned{0};
+    std::atomic<std::int64_t> computed{0};
+    std::atomic<std::int64_t> cells{0};
+    std::atomic<std::int64_t> cells_skipped{0};
+    std::vector<std::vector<End>> kept(library_.size());
+
+    run_in_arena(options_.threads, [&] {
+      if (options_.prune) {
+        tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
+          const int c = candidates[k];
+          first_bound[k] = clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_)) * bound_scale_;
+        });
+      }
+      std::vector<std::size_t> order(candidates.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 1), [&](const auto& range) {
+        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+          const std::size_t k = order[r];
+          const int c = candidates[k];
+          const double cutoff = options_.prune ? threshold_.get() : kInf;
+          if (options_.prune && first_bound[k] > cutoff) {
+            ++pruned;
+            continue;
+          }
+          std::int64_t computed_cells = 0;
+          std::vector<End> ends = cutoff < kInf ? pruned_ends(c, cutoff, computed_cells) : all_ends(c);
+          if (cutoff == kInf) computed_cells = static_cast<std::int64_t>(library_[c].frame_count) * query_.frame_count;
+          cells += computed_cells;
+          cells_skipped += static_cast<std::int64_t>(library_[c].frame_count) * query_.frame_count - computed_cells;
+          ++computed;
+          kept[c] = choose_matches(std::move(ends), options_.k, query_.frame_count / 2);
+          publish(kept[c]);
+        }
+      });
+    });
+
+    std::vector<std::pair<int, End>> all;
+    for (int c = 0; c < static_cast<int>(kept.size()); ++c) {
+      for (const End& e : kept[c]) all.push_back({c, e});
+    }
+    std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
+      if (a.second.distance != b.second.distance) return a.second.distance < b.second.distance;
+      if (a.first != b.first) return a.first < b.first;
+      return a.second.end < b.second.end;
+    });
+    for (const auto& [c, e] : all) {
+      if (static_cast<int>(result.matches.size()) == options_.k) break;
+      result.matches.push_back({c, e.start, e.end, e.distance, std::nullopt});
+    }
+    result.stats.pruned.push_back({"clip_box", pruned.load()});
+    result.stats.dtw_computed = computed.load();
+    result.stats.cells = cells.load();
+    result.stats.cells_pruned = cells_skipped.load();
+    return result;
+  }
+
+ private:
+  // The threshold: the k-th best among the matches kept in finished clips.
+  // Each clip's kept matches are final (matches of different clips never
+  // conflict), so the final k-th best can only be lower.
+  void publish(const std::vector<End>& ends) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const End& e : ends) best_.push_back(e.distance);
+    std::sort(best_.begin(), best_.end());
+    if (static_cast<int>(best_.size()) > options_.k) best_.resize(options_.k);
+    if (static_cast<int>(best_.size()) == options_.k) threshold_.lower_to(best_.back());
+  }
+
+  // Every end of clip c, costs computed a block of rows at a time in parallel.
+  std::vector<End> all_ends(int c) {
+    const ClipView& clip = library_[c];
+    const int n = query_.frame_count;
+    const int width = prepared_.width;
+    const int joints = prepared_.joints;
+    const double* values = (options_.by == DtwCost::kAngular ? clip.rotations : clip.positions).data();
+    std::vector<double> block(static_cast<std::size_t>(kBlockRows) * n);
+    std::vector<double> prev(n, kInf), cur(n, kInf);
+    std::vector<int> prev_start(n, 0), cur_start(n, 0);
+    std::vector<End> ends;
+    ends.reserve(static_cast<std::size_t>(clip.frame_count));
+    for (int first = 0; first < clip.frame_count; first += kBlockRows) {
+      const int rows = std::min(kBlockRows, clip.frame_count - first);
+      tbb::parallel_for(tbb::blocked_range<int>(0, rows, 16), [&](const tbb::blocked_range<int>& range) {
+        std::vector<double> input(static_cast<std::size_t>(width) * joints);
+        for (int r = range.begin(); r != range.end(); ++r) {
+          prepare_cost_input(values + static_cast<std::size_t>(first + r) * joints * width, joints, options_.by,
+                             input.data());
+          prepared_.columns.fill_row(input.data(), 0, n - 1, block.data() + static_cast<std::size_t>(r) * n);
+        }
+      });
+      for (int r = 0; r < rows; ++r) {
+        const int i = first + r;
+        recursion_row(i, block.data() + static_cast<std::size_t>(r) * n, prev.data(), prev_start.data(), cur.data(),
+                      cur_start.data(), n, nullptr, 1.0, kInf);
+        ends.push_back({cur[n - 1] * scale_, cur_start[n - 1], i});
+        std::swap(prev, cur);
+        std::swap(prev_start, cur_start);
+      }
+    }
+    return ends;
+  }
+
+  // The ends of clip c whose distance can be at most `cutoff`, exactly; a
+  // row's costs are computed only as far as a path under the cutoff reaches.
+  std::vector<End> pruned_ends(int c, double cutoff, std::int64_t& out_cells) {
+    const ClipView& clip = library_[c];
+    const int n = query_.frame_count;
+    const int width = prepared_.width;
+    const int joints = prepared_.joints;
+    const double* values = (options_.by == DtwCost::kAngular ? clip.rotations : clip.positions).data();
+    // remaining[j]: a lower bound of the cost of query frames j+1 .. n-1,
+    // each of which some cell of the path still has to cover.
+    const std::vector<double> box = clip_box(clip, c, options_.by, arrays_);
+    std::vector<double> remaining(n, 0.0);
+    const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+    for (int j = n - 1; j > 0; --j) {
+      double column = 0.0;
+      const double* v = prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
+      for (int q = 0; q < joints; ++q) {
+        column += value_box_bound(v + static_cast<std::size_t>(q) * width, box.data() + per_joint * q, options_.by);
+      }
+      remaining[j - 1] = remaining[j] + column;
+    }
+    std::vector<double> costs(n), input(static_cast<std::size_t>(width) * joints);
+    std::vector<double> prev(n, kInf), cur(n, kInf);
+    std::vector<int> prev_start(n, 0), cur_start(n, 0);
+    int prev_last = -1;    // last finite column of the previous row
+    int prev_filled = -1;  // in each buffer, every column past its `filled` is +inf
+    int cur_filled = -1;
+    std::vector<End> ends;
+    out_cells = 0;
+    for (int i = 0; i < clip.frame_count; ++i) {
+      prepare_cost_input(values + static_cast<std::size_t>(i) * joints * width, joints, options_.by, input.data());
+      // Cells past prev_last + 1 can only be reached from the left.
+      const int reach = std::max(1, std::min(n, prev_last + 2));
+      prepared_.columns.fill_row(input.data(), 0, reach - 1, costs.data());
+      int last = recursion_row(i, costs.data(), prev.data(), prev_start.data(), cur.data(), cur_start.data(), reach,
+                               remaining.data(), bound_scale_, cutoff);
+      int count = reach;
+      // Extend along the row while its last cell is finite.
+      while (count < n && last == count - 1) {
+        const int more = std::min(n, count + 32);
+        prepared_.columns.fill_row(input.data(), count, more - 1, costs.data() + count);
+        double left = cur[count - 1];
+        int left_start = cur_start[count - 1];
+        for (int j = count; j < more; ++j) {
+          // The same cell as recursion_row (the previous row is +inf here).
+          double best = prev[j - 1];
+          int start = prev_start[j - 1];
+          if (prev[j] < best) {
+            best = prev[j];
+            start = prev_start[j];
+          }
+          if (left < best) {
+            best = left;
+            start = left_start;
+          }
+          double value = costs[j] + best;
+          if ((value + remaining[j]) * bound_scale_ > cutoff) value = kInf;
+          cur[j] = value;
+          cur_start[j] = start;
+          left = value;
+          left_start = start;
+          if (value < kInf) last = j;
+        }
+        count = more;
+      }
+      out_cells += count;
+      for (int j = count; j <= cur_filled; ++j) cur[j] = kInf;
+      cur_filled = count - 1;
+      if (last == n - 1) ends.push_back({cur[n - 1] * scale_, cur_start[n - 1], i});
+      std::swap(prev, cur);
+      std::swap(prev_start, cur_start);
+      std::swap(prev_filled, cur_filled);
+      prev_last = last;
+    }
+    return ends;
+  }
+
+  const ClipView& query_;
+  std::span<const ClipView> library_;
+  const SearchOptions& options_;
+  const ClipArrayAccessor& arrays_;
+  PreparedQuery prepared_;
+  double scale_ = 0.0;
+  double bound_scale_ = 0.0;
+  std::mutex mutex_;
+  std::vector<double> best_;
+  SharedThreshold threshold_;
+};
+
+}  // namespace
+
+SearchResult search_subsequences(const ClipView& query, std::span<const ClipView> library,
+                                 const SearchOptions& options, const ClipArrayAccessor& arrays) {
+  bool fits = false;
+  for (const ClipView& clip : library) fits = fits || clip.frame_count >= query.frame_count;
+  if (!library.empty() && !fits) {
+    throw_incompatible("the query (" + std::to_string(query.frame_count) +
+                       " frames) is longer than every library clip; subsequence search needs a clip at least "
+                       "as long as the query");
+  }
+  SubsequenceEngine engine(query, library, options, arrays);
+  return engine.run();
+}
+
+}  // namespace motionsim::detail
