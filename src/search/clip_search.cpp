@@ -39,6 +39,13 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
     append_box(prepared.data(), first, last, joints, width, segment_boxes);
     segment_sizes.push_back(last - first + 1);
   }
+  stride = (static_cast<std::size_t>(frames) + 7) / 8 * 8;
+  component_major.assign(stride * joints * width, 0.0);
+  for (int j = 0; j < frames; ++j) {
+    for (int v = 0; v < joints * width; ++v) {
+      component_major[static_cast<std::size_t>(v) * stride + j] = prepared[static_cast<std::size_t>(j) * joints * width + v];
+    }
+  }
 }
 
 std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, const char* name,
@@ -174,6 +181,8 @@ struct BandGeometry {
   // Library segments covering W(j), and groups of consecutive query frames
   // with the same segment range.
   std::vector<int> seg_lo, seg_hi;
+  // Library segments covering the windows of each query segment's frames.
+  std::vector<int> qseg_lo, qseg_hi;
 };
 
 BandGeometry make_geometry(int m, int n, std::optional<double> band) {
@@ -198,13 +207,24 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band) {
     g.seg_lo[j] = g.row_lo[j] / kSegmentFrames;
     g.seg_hi[j] = g.row_hi[j] / kSegmentFrames;
   }
+  for (int s = 0; s < segment_count(n); ++s) {
+    const int first = s * kSegmentFrames;
+    const int last = std::min(n, first + kSegmentFrames) - 1;
+    int lo = m;
+    int hi = 0;
+    for (int j = first; j <= last; ++j) {
+      lo = std::min(lo, g.seg_lo[j]);
+      hi = std::max(hi, g.seg_hi[j]);
+    }
+    g.qseg_lo.push_back(lo);
+    g.qseg_hi.push_back(hi);
+  }
   return g;
 }
 
 // Per-thread scratch, reused from candidate to candidate.
 struct Workspace {
-  std::vector<double> prepared, cells, column_min, column_bound, suffix, box, segments, envelope;
-  std::vector<int> deque_lo, deque_hi;
+  std::vector<double> prepared, cells, column_min, column_bound, suffix, box, segments, segments_first, joint_best, u;
 };
 
 struct Ranked {
@@ -238,8 +258,9 @@ class TopK {
   SharedThreshold threshold_;
 };
 
-enum Stage { kClipBox, kSegmentBox, kEnvelope, kColumnMinima, kStageCount };
-constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope", "column_minima"};
+enum Stage { kClipBox, kSegmentBox, kEnvelope, kJointMinima, kColumnMinima, kStageCount };
+constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope", "joint_minima",
+                                                  "column_minima"};
 
 class ClipEngine {
  public:
@@ -323,11 +344,13 @@ class ClipEngine {
     const BandGeometry& g = geometry_.at(clip.frame_count);
     std::vector<double> out;
     out.push_back(clip_box_bound_total(prepared_, clip_box(clip, c, options_.by, arrays_)) * scale_);
-    work.prepared = prepared_values(clip, options_.by);
+    out.push_back(segment_bound(c, g, work));
     work.column_bound.assign(query_.frame_count, 0.0);
-    segment_bound(c, g, work);
+    envelope_bound(c, g, work);
     out.push_back(bound_of(work.column_bound));
-    envelope_bound(clip, g, work);
+    work.prepared = prepared_values(clip, options_.by);
+    TopK never(1);
+    joint_minima(clip, g, work, &never);
     out.push_back(bound_of(work.column_bound));
     fill_cells(c, g, work, nullptr, nullptr);
     std::vector<double> column_min(query_.frame_count, kInf);
@@ -353,25 +376,29 @@ class ClipEngine {
 
  private:
   // The distance of clip c, or +inf with `out_stage` set to the bound that pruned it.
-  double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage) {
+  __attribute__((noinline)) double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage) {
     const ClipView& clip = library_[c];
     const BandGeometry& g = geometry_.at(clip.frame_count);
     const int n = query_.frame_count;
-    work.prepared = prepared_values(clip, options_.by);
     if (options_.prune) {
-      work.column_bound.assign(n, 0.0);
-      segment_bound(c, g, work);
-      if (bound_of(work.column_bound) > top.threshold()) {
+      if (segment_bound(c, g, work) > top.threshold()) {
         out_stage = kSegmentBox;
         return kInf;
       }
-      envelope_bound(clip, g, work);
+      work.column_bound.assign(n, 0.0);
+      envelope_bound(c, g, work);
       if (bound_of(work.column_bound) > top.threshold()) {
         out_stage = kEnvelope;
         return kInf;
       }
+      work.prepared = prepared_values(clip, options_.by);
+      if (!joint_minima(clip, g, work, &top)) {
+        out_stage = kJointMinima;
+        return kInf;
+      }
       if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
     } else {
+      work.prepared = prepared_values(clip, options_.by);
       fill_cells(c, g, work, nullptr, nullptr);
     }
     const DtwResult warp = run_dtw_on_cells(g, work);
@@ -384,98 +411,155 @@ class ClipEngine {
     return total * scale_;
   }
 
-  // Stage 2: library segment boxes over each query frame's window.
-  void segment_bound(int c, const BandGeometry& g, Workspace& work) {
-    const ClipView& clip = library_[c];
+  // Stage 2: per query segment (16 frames), its box against the library's
+  // segment boxes merged over the segment's whole warping window.
+  __attribute__((noinline)) double segment_bound(int c, const BandGeometry& g, Workspace& work) {
     const int width = prepared_.width;
     const int joints = prepared_.joints;
     const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
     const std::size_t per_segment = per_joint * joints;
-    const int segments = segment_count(clip.frame_count);
-    std::span<const double> stored = stored_array(arrays_, c, options_.by == DtwCost::kAngular ? kRotSegName : kPosSegName,
-                                                  per_segment * segments);
-    if (stored.empty()) {
-      work.segments.clear();
-      for (int s = 0; s < segments; ++s) {
-        const int first = s * kSegmentFrames;
-        append_box(work.prepared.data(), first, std::min(clip.frame_count, first + kSegmentFrames) - 1, joints, width,
-                   work.segments);
-      }
-      stored = work.segments;
-    }
+    const std::span<const double> stored = library_segments(c, work);
     work.box.resize(per_segment);
+    double total = 0.0;
+    for (std::size_t s = 0; s < prepared_.segment_sizes.size(); ++s) {
+      merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
+      double segment = 0.0;
+      for (int q = 0; q < joints; ++q) {
+        segment += box_box_bound(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
+                                 work.box.data() + per_joint * q, options_.by);
+      }
+      total += segment * prepared_.segment_sizes[s];
+    }
+    return total * scale_;
+  }
+
+  // Stage 3: per query frame, the envelope of the library clip over its
+  // warping window W(j), coarsened to the 16-frame segments W(j) touches;
+  // query frame 0 is always matched first to library frame 0 (the path starts
+  // at (0, 0)), so its term is that cell itself.
+  __attribute__((noinline)) void envelope_bound(int c, const BandGeometry& g, Workspace& work) {
+    const ClipView& clip = library_[c];
+    const int width = prepared_.width;
+    const int joints = prepared_.joints;
+    const int n = query_.frame_count;
+    const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+    const std::size_t per_segment = per_joint * joints;
+    const std::span<const double> stored = library_segments(c, work);
+    work.box.resize(per_segment);
+    const bool angular = options_.by == DtwCost::kAngular;
+    if (angular) work.u.resize(static_cast<std::size_t>(n) * joints);
     int last_lo = -1;
     int last_hi = -1;
-    for (int j = 0; j < query_.frame_count; ++j) {
+    for (int j = 0; j < n; ++j) {
       if (g.seg_lo[j] != last_lo || g.seg_hi[j] != last_hi) {
         last_lo = g.seg_lo[j];
         last_hi = g.seg_hi[j];
         merge_boxes(stored.data(), last_lo, last_hi, joints, width, work.box.data());
       }
-      double sum = 0.0;
       const double* value = prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
-      for (int q = 0; q < joints; ++q) {
-        sum += value_box_bound(value + static_cast<std::size_t>(q) * width, work.box.data() + per_joint * q,
-                               options_.by);
+      if (!angular) {
+        work.column_bound[j] = joints_box_bound(value, work.box.data(), joints, options_.by);
+        continue;
       }
-      work.column_bound[j] = sum;
+      for (int q = 0; q < joints; ++q) {
+        work.u[static_cast<std::size_t>(j) * joints + q] = dot_box_bound(value + 4 * q, work.box.data() + 8 * q);
+      }
     }
-    // Query frame 0 is always matched first to library frame 0 (the path
-    // starts at (0, 0)): its term is the cell itself.
+    if (angular) {
+      angle_bounds(work.u.data(), n * joints, work.u.data());
+      for (int j = 0; j < n; ++j) {
+        double sum = 0.0;
+        for (int q = 0; q < joints; ++q) sum += work.u[static_cast<std::size_t>(j) * joints + q];
+        work.column_bound[j] = sum;
+      }
+    }
+    std::vector<double>& first = work.segments_first;
+    first.resize(static_cast<std::size_t>(width) * joints);
+    const double* values = (angular ? clip.rotations : clip.positions).data();
+    prepare_cost_input(values, joints, options_.by, first.data());
     double cell = 0.0;
-    prepared_.columns.fill_row(work.prepared.data(), 0, 0, &cell);
+    prepared_.columns.fill_row(first.data(), 0, 0, &cell);
     work.column_bound[0] = std::max(work.column_bound[0], cell - cell_slack_);
   }
 
-  // Stage 3: the exact envelope of the library clip over each window,
-  // sliding min / max (monotone windows) per component.
-  void envelope_bound(const ClipView& clip, const BandGeometry& g, Workspace& work) {
+  // The clip's stored 16-frame segment boxes, or computed into the workspace.
+  std::span<const double> library_segments(int c, Workspace& work) {
+    const ClipView& clip = library_[c];
     const int width = prepared_.width;
     const int joints = prepared_.joints;
+    const std::size_t per_segment = 2 * static_cast<std::size_t>(width) * joints;
+    const int segments = segment_count(clip.frame_count);
+    std::span<const double> stored =
+        stored_array(arrays_, c, options_.by == DtwCost::kAngular ? kRotSegName : kPosSegName, per_segment * segments);
+    if (!stored.empty()) return stored;
+    const std::vector<double> prepared = prepared_values(clip, options_.by);
+    work.segments.clear();
+    for (int s = 0; s < segments; ++s) {
+      const int first = s * kSegmentFrames;
+      append_box(prepared.data(), first, std::min(clip.frame_count, first + kSegmentFrames) - 1, joints, width,
+                 work.segments);
+    }
+    return work.segments;
+  }
+
+  // Stage 4: per joint, the best match within each query frame's window
+  // (max |dot| or min squared distance over W(j), no acos per cell): each
+  // joint may take its best at a different library frame, so the sum over
+  // joints is a lower bound of the column minimum. Columns close as the rows
+  // pass them; abandons like stage 5.
+  __attribute__((noinline)) bool joint_minima(const ClipView& clip, const BandGeometry& g, Workspace& work, TopK* top) {
     const int n = query_.frame_count;
-    const int components = width * joints;
-    const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
-    work.envelope.resize(static_cast<std::size_t>(n) * components * 2);
-    work.deque_lo.resize(clip.frame_count);
-    work.deque_hi.resize(clip.frame_count);
-    for (int comp = 0; comp < components; ++comp) {
-      const int q = comp / width;
-      const int ch = comp % width;
-      auto value = [&](int i) { return work.prepared[static_cast<std::size_t>(i) * components + comp]; };
-      int lo_head = 0, lo_tail = 0, hi_head = 0, hi_tail = 0;
-      int next = 0;  // next row to push
-      for (int j = 0; j < n; ++j) {
-        while (next <= g.row_hi[j]) {
-          const double v = value(next);
-          while (lo_tail > lo_head && value(work.deque_lo[lo_tail - 1]) >= v) --lo_tail;
-          work.deque_lo[lo_tail++] = next;
-          while (hi_tail > hi_head && value(work.deque_hi[hi_tail - 1]) <= v) --hi_tail;
-          work.deque_hi[hi_tail++] = next;
-          ++next;
+    const int joints = prepared_.joints;
+    const int components = prepared_.width * joints;
+    const std::size_t stride = prepared_.stride;
+    const double start = options_.by == DtwCost::kAngular ? 0.0 : kInf;
+    work.joint_best.assign(stride * joints, start);
+    work.suffix.assign(n + 1, 0.0);
+    for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    double closed = 0.0;
+    int next_column = 0;  // first column not yet closed
+    int pending = 0;      // first closed column not yet bounded
+    const bool angular = options_.by == DtwCost::kAngular;
+    constexpr int kBatch = 16;  // columns bounded together (one vectorized acos pass)
+    work.u.resize(static_cast<std::size_t>(kBatch + 1) * joints);
+    for (int i = 0; i < clip.frame_count; ++i) {
+      joint_best_row(work.prepared.data() + static_cast<std::size_t>(i) * components, prepared_.component_major.data(),
+                     stride, joints, options_.by, g.band.lo[i], g.band.hi[i], work.joint_best.data());
+      while (next_column < n && g.row_hi[next_column] <= i) ++next_column;
+      const bool last_row = i + 1 == clip.frame_count;
+      if (next_column - pending < kBatch && !(last_row && next_column > pending)) continue;
+      while (pending < next_column) {
+        const int count = std::min(kBatch, next_column - pending);
+        for (int k = 0; k < count; ++k) {
+          for (int q = 0; q < joints; ++q) {
+            work.u[static_cast<std::size_t>(k) * joints + q] =
+                work.joint_best[static_cast<std::size_t>(q) * stride + pending + k];
+          }
         }
-        while (work.deque_lo[lo_head] < g.row_lo[j]) ++lo_head;
-        while (work.deque_hi[hi_head] < g.row_lo[j]) ++hi_head;
-        double* box = work.envelope.data() + static_cast<std::size_t>(j) * components * 2 + per_joint * q;
-        box[ch] = value(work.deque_lo[lo_head]);
-        box[width + ch] = value(work.deque_hi[hi_head]);
+        if (angular) {
+          angle_bounds(work.u.data(), count * joints, work.u.data());
+        } else {
+          for (int v = 0; v < count * joints; ++v) work.u[v] = std::sqrt(work.u[v]);
+        }
+        for (int k = 0; k < count; ++k) {
+          double t = 0.0;
+          for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
+          double& bound = work.column_bound[pending + k];
+          bound = std::max(bound, t);
+          closed += bound;
+        }
+        pending += count;
       }
+      if ((closed + work.suffix[next_column]) * scale_ > top->threshold()) return false;
     }
-    for (int j = 0; j < n; ++j) {
-      double sum = 0.0;
-      const double* v = prepared_.prepared.data() + static_cast<std::size_t>(j) * components;
-      const double* boxes = work.envelope.data() + static_cast<std::size_t>(j) * components * 2;
-      for (int q = 0; q < joints; ++q) {
-        sum += value_box_bound(v + static_cast<std::size_t>(q) * width, boxes + per_joint * q, options_.by);
-      }
-      work.column_bound[j] = std::max(work.column_bound[j], sum);
-    }
+    return true;
   }
 
   // Stage 4 (with `top`): the band's costs row by row, each query frame's
   // minimum over its window once final, abandoning when the minima so far
   // plus the bounds of the columns still open exceed the threshold. Without
   // `top`, just the costs. Returns false when abandoned.
-  bool fill_cells(int c, const BandGeometry& g, Workspace& work, TopK* top, Stage* out_stage) {
+  __attribute__((noinline)) bool fill_cells(int c, const BandGeometry& g, Workspace& work, TopK* top, Stage* out_stage) {
     const ClipView& clip = library_[c];
     const int n = query_.frame_count;
     const int components = prepared_.width * prepared_.joints;

@@ -75,6 +75,18 @@ void merge_boxes(const double* boxes, int s0, int s1, int joints, int width, dou
   }
 }
 
+double dot_box_bound(const double* value, const double* box) {
+  double high = 0.0;
+  double low = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    const double a = value[c] * box[c];
+    const double b = value[c] * box[4 + c];
+    high += std::max(a, b);
+    low += std::min(a, b);
+  }
+  return std::max(high, -low);
+}
+
 double value_box_bound(const double* value, const double* box, DtwCost cost) {
   if (cost == DtwCost::kAngular) {
     // For p in the box, p . q lies in [low, high]; |p . q| <= max(high, -low).
@@ -116,6 +128,96 @@ double box_box_bound(const double* a, const double* b, DtwCost cost) {
     sum += gap * gap;
   }
   return std::sqrt(sum);
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void angle_bounds(const double* u, int count,
+                                                                                double* out) {
+  for (int i = 0; i < count; ++i) {
+    const double x = u[i] + kDotSlack;
+    const double angle = kAngularScale * fast_acos_unit(x > 1.0 ? 1.0 : x) - 4e-15;
+    out[i] = angle > 0.0 ? angle : 0.0;
+  }
+}
+
+double joints_box_bound(const double* values, const double* boxes, int joints, DtwCost cost) {
+  if (cost == DtwCost::kPosition) {
+    double sum = 0.0;
+    for (int q = 0; q < joints; ++q) sum += value_box_bound(values + 3 * q, boxes + 6 * q, cost);
+    return sum;
+  }
+  constexpr int kMaxBatch = 64;
+  double u[kMaxBatch];
+  double a[kMaxBatch];
+  double sum = 0.0;
+  for (int first = 0; first < joints; first += kMaxBatch) {
+    const int count = std::min(kMaxBatch, joints - first);
+    for (int k = 0; k < count; ++k) {
+      const double* v = values + 4 * (first + k);
+      const double* box = boxes + 8 * (first + k);
+      double high = 0.0;
+      double low = 0.0;
+      for (int c = 0; c < 4; ++c) {
+        const double x = v[c] * box[c];
+        const double y = v[c] * box[4 + c];
+        high += std::max(x, y);
+        low += std::min(x, y);
+      }
+      u[k] = std::max(high, -low);
+    }
+    angle_bounds(u, count, a);
+    for (int k = 0; k < count; ++k) sum += a[k];
+  }
+  return sum;
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void joint_best_row(
+    const double* input, const double* columns, std::size_t stride, int joints, DtwCost cost, int lo, int hi,
+    double* best) {
+  if (cost == DtwCost::kAngular) {
+    for (int q = 0; q < joints; ++q) {
+      const double a0 = input[4 * q], a1 = input[4 * q + 1], a2 = input[4 * q + 2], a3 = input[4 * q + 3];
+      const double* b0 = columns + (static_cast<std::size_t>(q) * 4 + 0) * stride;
+      const double* b1 = columns + (static_cast<std::size_t>(q) * 4 + 1) * stride;
+      const double* b2 = columns + (static_cast<std::size_t>(q) * 4 + 2) * stride;
+      const double* b3 = columns + (static_cast<std::size_t>(q) * 4 + 3) * stride;
+      double* out = best + static_cast<std::size_t>(q) * stride;
+      for (int j = lo; j <= hi; ++j) {
+        const double dot = std::fabs(a0 * b0[j] + a1 * b1[j] + a2 * b2[j] + a3 * b3[j]);
+        out[j] = out[j] > dot ? out[j] : dot;
+      }
+    }
+    return;
+  }
+  for (int q = 0; q < joints; ++q) {
+    const double a0 = input[3 * q], a1 = input[3 * q + 1], a2 = input[3 * q + 2];
+    const double* b0 = columns + (static_cast<std::size_t>(q) * 3 + 0) * stride;
+    const double* b1 = columns + (static_cast<std::size_t>(q) * 3 + 1) * stride;
+    const double* b2 = columns + (static_cast<std::size_t>(q) * 3 + 2) * stride;
+    double* out = best + static_cast<std::size_t>(q) * stride;
+    for (int j = lo; j <= hi; ++j) {
+      const double dx = a0 - b0[j], dy = a1 - b1[j], dz = a2 - b2[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      out[j] = out[j] < d2 ? out[j] : d2;
+    }
+  }
+}
+
+double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost) {
+  constexpr int kMaxBatch = 64;
+  double u[kMaxBatch];
+  double a[kMaxBatch];
+  double sum = 0.0;
+  for (int first = 0; first < joints; first += kMaxBatch) {
+    const int count = std::min(kMaxBatch, joints - first);
+    for (int k = 0; k < count; ++k) u[k] = best[static_cast<std::size_t>(first + k) * stride];
+    if (cost == DtwCost::kAngular) {
+      angle_bounds(u, count, a);
+      for (int k = 0; k < count; ++k) sum += a[k];
+    } else {
+      for (int k = 0; k < count; ++k) sum += std::sqrt(u[k]);
+    }
+  }
+  return sum;
 }
 
 }  // namespace motionsim::detail

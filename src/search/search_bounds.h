@@ -49,4 +49,23 @@ double value_box_bound(const double* value, const double* box, DtwCost cost);
 // Lower bound of one joint's term for any value of box `a` against any of box `b`.
 double box_box_bound(const double* a, const double* b, DtwCost cost);
 
+// The |dot| bound u of value_box_bound (angular), before the angle.
+double dot_box_bound(const double* value, const double* box);
+
+// Sum over `joints` of value_box_bound(values + q * width, boxes + q * 2 * width).
+double joints_box_bound(const double* values, const double* boxes, int joints, DtwCost cost);
+
+// out[i] = the angular bound of |dot| <= u[i] (as value_box_bound), vectorized.
+void angle_bounds(const double* u, int count, double* out);
+
+// The per-joint stage: for one prepared library frame and query columns
+// lo..hi of the query laid out component-major (value c of joint q at frame
+// j at columns[(q * width + c) * stride + j]), best[q * stride + j] becomes
+// max(best, |dot|) (angular) or min(best, squared distance) (position).
+void joint_best_row(const double* input, const double* columns, std::size_t stride, int joints, DtwCost cost, int lo,
+                    int hi, double* best);
+
+// The bound of one column from its per-joint bests (`best` strided by `stride`).
+double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost);
+
 }  // namespace motionsim::detail

@@ -26,6 +26,10 @@ struct PreparedQuery {
   // Boxes of the query's 16-frame segments, and each segment's frame count.
   std::vector<double> segment_boxes;
   std::vector<int> segment_sizes;
+  // The prepared values component-major (value c of joint q at frame j at
+  // component_major[(q * width + c) * stride + j]), for the per-joint stage.
+  std::vector<double> component_major;
+  std::size_t stride = 0;
 };
 
 // A library clip's stored array `name` when it has the expected size, else
@@ -57,7 +61,7 @@ SearchResult search_subsequences(const ClipView& query, std::span<const ClipView
                                  const SearchOptions& options, const ClipArrayAccessor& arrays);
 
 // The cascade's bounds of one library clip (clip mode), in distance units and
-// cascade order: clip_box, segment_box, envelope, column_minima (each
+// cascade order: clip_box, segment_box, envelope, joint_minima, column_minima (each
 // including the ones before it where the engine does), without abandoning.
 // For the tests: each must be at most clip_distance.
 std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip, DtwCost by,

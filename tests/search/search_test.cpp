@@ -151,7 +151,7 @@ TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
         continue;  // no path inside this band
       }
       const std::vector<double> bounds = detail::clip_mode_bounds(query.view(), clip.view(), cost, band);
-      ASSERT_EQ(bounds.size(), 4u);
+      ASSERT_EQ(bounds.size(), 5u);
       for (std::size_t s = 0; s < bounds.size(); ++s) {
         ASSERT_LE(bounds[s], exact) << "trial " << trial << " bound " << s << " cost " << dtw_cost_name(cost);
         ASSERT_GE(bounds[s], 0.0);
@@ -159,6 +159,7 @@ TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
       // Each stage includes the one before it (not the clip box, a different relaxation).
       EXPECT_LE(bounds[1], bounds[2] + 1e-15);
       EXPECT_LE(bounds[2], bounds[3] + 1e-15);
+      EXPECT_LE(bounds[3], bounds[4] + 1e-15);
       ++cases;
     }
   }

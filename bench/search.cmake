@@ -1,0 +1,1 @@
+motionsim_add_benchmark(motionsim_search_bench search_bench.cpp)
