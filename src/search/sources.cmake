@@ -1,5 +1,9 @@
 list(APPEND MOTIONSIM_SOURCES
   src/search/clip_features.cpp
+  src/search/index_build.cpp
+  src/search/index_hash.cpp
+  src/search/index_reader.cpp
+  src/search/index_writer.cpp
   src/search/search_summaries.cpp
   src/search/search_bounds.cpp
   src/search/clip_search.cpp
