@@ -13,5 +13,6 @@ void add_align_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_index_command(CLI::App& app);
+void add_search_command(CLI::App& app);
 
 }  // namespace motionsim::cli

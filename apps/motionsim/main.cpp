@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   motionsim::cli::add_synth_command(app);
   motionsim::cli::add_evaluate_command(app);
   motionsim::cli::add_index_command(app);
+  motionsim::cli::add_search_command(app);
 
   try {
     app.parse(argc, argv);

@@ -265,8 +265,13 @@ constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "en
 class ClipEngine {
  public:
   ClipEngine(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
-             const ClipArrayAccessor& arrays)
-      : query_(query), library_(library), options_(options), arrays_(arrays), prepared_(query, options.by) {
+             const ClipArrayAccessor& arrays, const ClipVerifier& verify = {})
+      : query_(query),
+        library_(library),
+        options_(options),
+        arrays_(arrays),
+        verify_(verify),
+        prepared_(query, options.by) {
     for (const ClipView& clip : library) {
       if (!geometry_.count(clip.frame_count)) {
         geometry_.emplace(clip.frame_count, make_geometry(clip.frame_count, query.frame_count, options.band));
@@ -368,6 +373,7 @@ class ClipEngine {
 
   // The first library frame matched to each query frame (full DTW of one clip).
   std::vector<int> alignment(int c) {
+    if (verify_) verify_(c);
     Workspace work;
     const BandGeometry& g = geometry_.at(library_[c].frame_count);
     fill_cells(c, g, work, nullptr, nullptr);
@@ -380,6 +386,7 @@ class ClipEngine {
     const ClipView& clip = library_[c];
     const BandGeometry& g = geometry_.at(clip.frame_count);
     const int n = query_.frame_count;
+    if (verify_) verify_(c);
     if (options_.prune) {
       if (segment_bound(c, g, work) > top.threshold()) {
         out_stage = kSegmentBox;
@@ -604,6 +611,7 @@ class ClipEngine {
   std::span<const ClipView> library_;
   const SearchOptions& options_;
   const ClipArrayAccessor& arrays_;
+  const ClipVerifier& verify_;
   PreparedQuery prepared_;
   std::map<int, BandGeometry> geometry_;
   double scale_ = 0.0;
@@ -644,18 +652,18 @@ std::string_view search_mode_name(SearchMode mode) {
 }
 
 SearchResult search_library(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
-                            const ClipArrayAccessor& arrays) {
+                            const ClipArrayAccessor& arrays, const ClipVerifier& verify) {
   const auto start = std::chrono::steady_clock::now();
   detail::check_search_inputs(query, library, options);
   SearchResult result;
   if (options.mode == SearchMode::kSubsequence) {
-    result = detail::search_subsequences(query, library, options, arrays);
+    result = detail::search_subsequences(query, library, options, arrays, verify);
   } else {
     if (options.rerank) detail::check_euler(query, *options.rerank);
     const std::size_t capacity =
         static_cast<std::size_t>(options.rerank ? (options.shortlist > 0 ? options.shortlist : 5 * options.k)
                                                 : options.k);
-    detail::ClipEngine engine(query, library, options, arrays);
+    detail::ClipEngine engine(query, library, options, arrays, verify);
     const std::vector<detail::Ranked> ranked = engine.run(capacity, result.stats);
     for (const detail::Ranked& r : ranked) {
       result.matches.push_back({r.clip, 0, library[r.clip].frame_count - 1, r.distance, std::nullopt});

@@ -58,7 +58,8 @@ void check_search_inputs(const ClipView& query, std::span<const ClipView> librar
 void run_in_arena(int threads, const std::function<void()>& body);
 
 SearchResult search_subsequences(const ClipView& query, std::span<const ClipView> library,
-                                 const SearchOptions& options, const ClipArrayAccessor& arrays);
+                                 const SearchOptions& options, const ClipArrayAccessor& arrays,
+                                 const ClipVerifier& verify);
 
 // The cascade's bounds of one library clip (clip mode), in distance units and
 // cascade order: clip_box, segment_box, envelope, joint_minima, column_minima (each

@@ -92,8 +92,8 @@ std::vector<End> choose_matches(std::vector<End> ends, int k, int max_overlap) {
 class SubsequenceEngine {
  public:
   SubsequenceEngine(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
-                    const ClipArrayAccessor& arrays)
-      : query_(query), library_(library), options_(options), arrays_(arrays), prepared_(query, options.by) {
+                    const ClipArrayAccessor& arrays, const ClipVerifier& verify)
+      : query_(query), library_(library), options_(options), arrays_(arrays), verify_(verify), prepared_(query, options.by) {
     scale_ = 1.0 / (static_cast<double>(query.frame_count) * query.joint_count);
     bound_scale_ = (1.0 - kRelativeSlack) * scale_;
   }
@@ -136,6 +136,7 @@ class SubsequenceEngine {
             ++pruned;
             continue;
           }
+          if (verify_) verify_(c);
           std::int64_t computed_cells = 0;
           std::vector<End> ends = cutoff < kInf ? pruned_ends(c, cutoff, computed_cells) : all_ends(c);
           if (cutoff == kInf) computed_cells = static_cast<std::int64_t>(library_[c].frame_count) * query_.frame_count;
@@ -295,6 +296,7 @@ class SubsequenceEngine {
   std::span<const ClipView> library_;
   const SearchOptions& options_;
   const ClipArrayAccessor& arrays_;
+  const ClipVerifier& verify_;
   PreparedQuery prepared_;
   double scale_ = 0.0;
   double bound_scale_ = 0.0;
@@ -306,7 +308,8 @@ class SubsequenceEngine {
 }  // namespace
 
 SearchResult search_subsequences(const ClipView& query, std::span<const ClipView> library,
-                                 const SearchOptions& options, const ClipArrayAccessor& arrays) {
+                                 const SearchOptions& options, const ClipArrayAccessor& arrays,
+                                 const ClipVerifier& verify) {
   bool fits = false;
   for (const ClipView& clip : library) fits = fits || clip.frame_count >= query.frame_count;
   if (!library.empty() && !fits) {
@@ -314,7 +317,7 @@ SearchResult search_subsequences(const ClipView& query, std::span<const ClipView
                        " frames) is longer than every library clip; subsequence search needs a clip at least "
                        "as long as the query");
   }
-  SubsequenceEngine engine(query, library, options, arrays);
+  SubsequenceEngine engine(query, library, options, arrays, verify);
   return engine.run();
 }
 

@@ -95,6 +95,11 @@ struct SearchResult {
 // absent; search computes what is missing from the clip's features.
 using ClipArrayAccessor = std::function<std::span<const double>(int clip, std::string_view name)>;
 
+// Called (from any thread, at most once per clip and search) before a clip's
+// features or per-clip arrays are first read: an index verifies the clip's
+// checksum here (MotionIndex::verify_clip). Summaries are read without it.
+using ClipVerifier = std::function<void(int clip)>;
+
 // Throws Error(kUsage) for bad options (k < 1, band not positive, a rerank
 // metric that is not a correlation, band or rerank in subsequence mode),
 // Error(kIncompatible) when the query's joints differ from the library's (by
@@ -102,7 +107,7 @@ using ClipArrayAccessor = std::function<std::span<const double>(int clip, std::s
 // than every library clip, or when a rerank metric needs Euler angles that a
 // clip lacks.
 SearchResult search_library(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
-                            const ClipArrayAccessor& arrays = {});
+                            const ClipArrayAccessor& arrays = {}, const ClipVerifier& verify = {});
 
 // Clip mode's distance of one library clip (d above), computed plainly:
 // band, DTW over the whole cost matrix, the aligned frames, the distance.
