@@ -237,10 +237,15 @@ void BM_SubsequenceSearch(benchmark::State& state) {
   options.k = 10;
   const ClipView library[] = {long_take.view()};
   SearchResult result;
+  const double cpu0 = process_cpu_s();
   for (auto _ : state) {
     result = search_library(query.view(), library, options);
     benchmark::DoNotOptimize(result.matches.data());
   }
+  state.counters["process_cpu_s"] = (process_cpu_s() - cpu0) / state.iterations();
+  state.counters["search_s"] = result.stats.seconds;
+  state.counters["cells_pruned_fraction"] =
+      static_cast<double>(result.stats.cells_pruned) / (result.stats.cells + result.stats.cells_pruned);
   report(state, result);
 }
 BENCHMARK(BM_SubsequenceSearch)->Arg(72000)->Arg(432000)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -258,7 +263,14 @@ void BM_SubsequenceVsBruteForce(benchmark::State& state) {
   options.k = 10;
   bool identical = true;
   double pruned_s = 0.0, brute_s = 0.0;
+  // The whole 10-minute recording as one clip, too.
+  const ClipView whole[] = {long_take.view()};
   for (auto _ : state) {
+    options.prune = true;
+    const SearchResult pruned_whole = search_library(query.view(), whole, options);
+    options.prune = false;
+    const SearchResult brute_whole = search_library(query.view(), whole, options);
+    identical = identical && same(pruned_whole, brute_whole);
     options.prune = true;
     const SearchResult pruned = search_library(query.view(), library, options);
     options.prune = false;

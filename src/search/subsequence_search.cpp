@@ -138,12 +138,10 @@ class SubsequenceEngine {
           }
           if (verify_) verify_(c);
           std::int64_t computed_cells = 0;
-          std::vector<End> ends = cutoff < kInf ? pruned_ends(c, cutoff, computed_cells) : all_ends(c);
-          if (cutoff == kInf) computed_cells = static_cast<std::int64_t>(library_[c].frame_count) * query_.frame_count;
+          kept[c] = clip_matches(c, cutoff, computed_cells);
           cells += computed_cells;
           cells_skipped += static_cast<std::int64_t>(library_[c].frame_count) * query_.frame_count - computed_cells;
           ++computed;
-          kept[c] = choose_matches(std::move(ends), options_.k, query_.frame_count / 2);
           publish(kept[c]);
         }
       });
@@ -181,21 +179,74 @@ class SubsequenceEngine {
     if (static_cast<int>(best_.size()) == options_.k) threshold_.lower_to(best_.back());
   }
 
-  // Every end of clip c, costs computed a block of rows at a time in parallel.
-  std::vector<End> all_ends(int c) {
+  // The recursion's state between rows: the last row computed.
+  struct Rows {
+    explicit Rows(int n) : prev(n, kInf), cur(n, kInf), prev_start(n, 0), cur_start(n, 0) {}
+    std::vector<double> prev, cur;
+    std::vector<int> prev_start, cur_start;
+    int next = 0;          // next library frame
+    int prev_last = -1;    // last finite column of the previous row
+    int prev_filled = -1;  // in each buffer, every column past its `filled` is +inf
+    int cur_filled = -1;
+  };
+
+  // The kept matches of clip c (exact for every match with distance <= cutoff).
+  std::vector<End> clip_matches(int c, double cutoff, std::int64_t& out_cells) {
+    const ClipView& clip = library_[c];
+    const int n = query_.frame_count;
+    const int max_overlap = n / 2;
+    Rows rows(n);
+    std::vector<End> ends;
+    if (!options_.prune) {
+      exact_rows(c, rows, clip.frame_count, ends, out_cells);
+      return choose_matches(std::move(ends), options_.k, max_overlap);
+    }
+    // A long clip with no threshold yet: its first rows exactly (in
+    // parallel), whose kept matches give a threshold for the rest, checked
+    // afterwards (docs/search.md, "speculative threshold").
+    double speculative = kInf;
+    const int prefix = std::max(8 * kBlockRows, clip.frame_count / 16);
+    if (clip.frame_count > 2 * prefix) {
+      exact_rows(c, rows, prefix, ends, out_cells);
+      const std::vector<End> early = choose_matches(ends, options_.k, max_overlap);
+      if (static_cast<int>(early.size()) == options_.k) speculative = early.back().distance;
+    }
+    const double used = std::min(cutoff, speculative);
+    if (used == kInf) {
+      exact_rows(c, rows, clip.frame_count, ends, out_cells);
+    } else {
+      cutoff_rows(c, rows, used, ends, out_cells);
+    }
+    std::vector<End> kept = choose_matches(std::move(ends), options_.k, max_overlap);
+    // Exact for every match under `used`; valid when `used` is the shared
+    // threshold or k matches of this clip are under it.
+    int under = 0;
+    for (const End& e : kept) under += e.distance <= used ? 1 : 0;
+    if (used == cutoff || under == options_.k) return kept;
+    ++fallbacks_;
+    Rows again(n);
+    std::vector<End> all;
+    if (cutoff == kInf) {
+      exact_rows(c, again, clip.frame_count, all, out_cells);
+    } else {
+      cutoff_rows(c, again, cutoff, all, out_cells);
+    }
+    return choose_matches(std::move(all), options_.k, max_overlap);
+  }
+
+  // Rows rows.next .. last - 1 of clip c, costs computed a block of rows at
+  // a time in parallel, no cutoff.
+  void exact_rows(int c, Rows& rows, int last, std::vector<End>& ends, std::int64_t& out_cells) {
     const ClipView& clip = library_[c];
     const int n = query_.frame_count;
     const int width = prepared_.width;
     const int joints = prepared_.joints;
     const double* values = (options_.by == DtwCost::kAngular ? clip.rotations : clip.positions).data();
     std::vector<double> block(static_cast<std::size_t>(kBlockRows) * n);
-    std::vector<double> prev(n, kInf), cur(n, kInf);
-    std::vector<int> prev_start(n, 0), cur_start(n, 0);
-    std::vector<End> ends;
-    ends.reserve(static_cast<std::size_t>(clip.frame_count));
-    for (int first = 0; first < clip.frame_count; first += kBlockRows) {
-      const int rows = std::min(kBlockRows, clip.frame_count - first);
-      tbb::parallel_for(tbb::blocked_range<int>(0, rows, 16), [&](const tbb::blocked_range<int>& range) {
+    ends.reserve(ends.size() + static_cast<std::size_t>(last - rows.next));
+    for (int first = rows.next; first < last; first += kBlockRows) {
+      const int count = std::min(kBlockRows, last - first);
+      tbb::parallel_for(tbb::blocked_range<int>(0, count, 16), [&](const tbb::blocked_range<int>& range) {
         std::vector<double> input(static_cast<std::size_t>(width) * joints);
         for (int r = range.begin(); r != range.end(); ++r) {
           prepare_cost_input(values + static_cast<std::size_t>(first + r) * joints * width, joints, options_.by,
@@ -203,21 +254,26 @@ class SubsequenceEngine {
           prepared_.columns.fill_row(input.data(), 0, n - 1, block.data() + static_cast<std::size_t>(r) * n);
         }
       });
-      for (int r = 0; r < rows; ++r) {
+      for (int r = 0; r < count; ++r) {
         const int i = first + r;
-        recursion_row(i, block.data() + static_cast<std::size_t>(r) * n, prev.data(), prev_start.data(), cur.data(),
-                      cur_start.data(), n, nullptr, 1.0, kInf);
-        ends.push_back({cur[n - 1] * scale_, cur_start[n - 1], i});
-        std::swap(prev, cur);
-        std::swap(prev_start, cur_start);
+        recursion_row(i, block.data() + static_cast<std::size_t>(r) * n, rows.prev.data(), rows.prev_start.data(),
+                      rows.cur.data(), rows.cur_start.data(), n, nullptr, 1.0, kInf);
+        ends.push_back({rows.cur[n - 1] * scale_, rows.cur_start[n - 1], i});
+        std::swap(rows.prev, rows.cur);
+        std::swap(rows.prev_start, rows.cur_start);
       }
     }
-    return ends;
+    out_cells += static_cast<std::int64_t>(last - rows.next) * n;
+    rows.next = last;
+    rows.prev_last = n - 1;
+    rows.prev_filled = n - 1;
+    rows.cur_filled = n - 1;
   }
 
-  // The ends of clip c whose distance can be at most `cutoff`, exactly; a
-  // row's costs are computed only as far as a path under the cutoff reaches.
-  std::vector<End> pruned_ends(int c, double cutoff, std::int64_t& out_cells) {
+  // The remaining rows of clip c with the cutoff: a row's costs are computed
+  // only as far as a path under the cutoff reaches; ends whose distance can
+  // be at most `cutoff` are exact.
+  void cutoff_rows(int c, Rows& rows, double cutoff, std::vector<End>& ends, std::int64_t& out_cells) {
     const ClipView& clip = library_[c];
     const int n = query_.frame_count;
     const int width = prepared_.width;
@@ -237,34 +293,29 @@ class SubsequenceEngine {
       remaining[j - 1] = remaining[j] + column;
     }
     std::vector<double> costs(n), input(static_cast<std::size_t>(width) * joints);
-    std::vector<double> prev(n, kInf), cur(n, kInf);
-    std::vector<int> prev_start(n, 0), cur_start(n, 0);
-    int prev_last = -1;    // last finite column of the previous row
-    int prev_filled = -1;  // in each buffer, every column past its `filled` is +inf
-    int cur_filled = -1;
-    std::vector<End> ends;
-    out_cells = 0;
-    for (int i = 0; i < clip.frame_count; ++i) {
+    std::vector<double>& prev = rows.prev;
+    std::vector<double>& cur = rows.cur;
+    for (int i = rows.next; i < clip.frame_count; ++i) {
       prepare_cost_input(values + static_cast<std::size_t>(i) * joints * width, joints, options_.by, input.data());
       // Cells past prev_last + 1 can only be reached from the left.
-      const int reach = std::max(1, std::min(n, prev_last + 2));
+      const int reach = std::max(1, std::min(n, rows.prev_last + 2));
       prepared_.columns.fill_row(input.data(), 0, reach - 1, costs.data());
-      int last = recursion_row(i, costs.data(), prev.data(), prev_start.data(), cur.data(), cur_start.data(), reach,
-                               remaining.data(), bound_scale_, cutoff);
+      int last = recursion_row(i, costs.data(), prev.data(), rows.prev_start.data(), cur.data(), rows.cur_start.data(),
+                               reach, remaining.data(), bound_scale_, cutoff);
       int count = reach;
       // Extend along the row while its last cell is finite.
       while (count < n && last == count - 1) {
         const int more = std::min(n, count + 32);
         prepared_.columns.fill_row(input.data(), count, more - 1, costs.data() + count);
         double left = cur[count - 1];
-        int left_start = cur_start[count - 1];
+        int left_start = rows.cur_start[count - 1];
         for (int j = count; j < more; ++j) {
           // The same cell as recursion_row (the previous row is +inf here).
           double best = prev[j - 1];
-          int start = prev_start[j - 1];
+          int start = rows.prev_start[j - 1];
           if (prev[j] < best) {
             best = prev[j];
-            start = prev_start[j];
+            start = rows.prev_start[j];
           }
           if (left < best) {
             best = left;
@@ -273,7 +324,7 @@ class SubsequenceEngine {
           double value = costs[j] + best;
           if ((value + remaining[j]) * bound_scale_ > cutoff) value = kInf;
           cur[j] = value;
-          cur_start[j] = start;
+          rows.cur_start[j] = start;
           left = value;
           left_start = start;
           if (value < kInf) last = j;
@@ -281,15 +332,15 @@ class SubsequenceEngine {
         count = more;
       }
       out_cells += count;
-      for (int j = count; j <= cur_filled; ++j) cur[j] = kInf;
-      cur_filled = count - 1;
-      if (last == n - 1) ends.push_back({cur[n - 1] * scale_, cur_start[n - 1], i});
+      for (int j = count; j <= rows.cur_filled; ++j) cur[j] = kInf;
+      rows.cur_filled = count - 1;
+      if (last == n - 1) ends.push_back({cur[n - 1] * scale_, rows.cur_start[n - 1], i});
       std::swap(prev, cur);
-      std::swap(prev_start, cur_start);
-      std::swap(prev_filled, cur_filled);
-      prev_last = last;
+      std::swap(rows.prev_start, rows.cur_start);
+      std::swap(rows.prev_filled, rows.cur_filled);
+      rows.prev_last = last;
     }
-    return ends;
+    rows.next = clip.frame_count;
   }
 
   const ClipView& query_;
@@ -303,6 +354,7 @@ class SubsequenceEngine {
   std::mutex mutex_;
   std::vector<double> best_;
   SharedThreshold threshold_;
+  std::atomic<std::int64_t> fallbacks_{0};
 };
 
 }  // namespace

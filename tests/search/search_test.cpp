@@ -536,6 +536,62 @@ TEST(SubsequenceSearch, PrunedEqualsBruteForceOnALibraryOfTakes) {
   }
 }
 
+TEST(SubsequenceSearch, LongRecordingWithASpeculativeThresholdEqualsBruteForce) {
+  // Long enough for the engine to compute a prefix exactly and use its
+  // matches as a threshold for the rest (checked afterwards).
+  std::mt19937_64 rng(31);
+  ClipFeatures recording = random_clip(rng, 9000, 2, "recording", 0.05);
+  const ClipFeatures query = random_clip(rng, 24, 2, "q", 0.05);
+  // The query planted (perturbed) early and late in the recording.
+  for (int at : {300, 5000, 5100, 8500}) {
+    for (int f = 0; f < 24; ++f) {
+      for (int v = 0; v < 8; ++v) {
+        recording.rotations[static_cast<std::size_t>(at + f) * 8 + v] =
+            query.rotations[static_cast<std::size_t>(f) * 8 + v] * (1 + 1e-3 * (at % 7));
+      }
+      for (int v = 0; v < 6; ++v) {
+        recording.positions[static_cast<std::size_t>(at + f) * 6 + v] = query.positions[static_cast<std::size_t>(f) * 6 + v];
+      }
+    }
+  }
+  const ClipFeatures other = random_clip(rng, 500, 2, "other", 0.05);
+  const std::vector<ClipFeatures> clips = {other, recording};
+  const std::vector<ClipView> library = views(clips);
+  for (DtwCost cost : {DtwCost::kAngular, DtwCost::kPosition}) {
+    for (int k : {1, 3, 12}) {
+      SearchOptions options;
+      options.mode = SearchMode::kSubsequence;
+      options.k = k;
+      options.by = cost;
+      options.prune = false;
+      const SearchResult brute = search_library(query.view(), library, options);
+      options.prune = true;
+      for (int threads : {1, 2}) {
+        options.threads = threads;
+        const SearchResult pruned = search_library(query.view(), library, options);
+        ASSERT_EQ(pruned.matches.size(), brute.matches.size());
+        for (std::size_t r = 0; r < brute.matches.size(); ++r) {
+          EXPECT_EQ(pruned.matches[r].clip, brute.matches[r].clip) << k << " " << r;
+          EXPECT_EQ(pruned.matches[r].start_frame, brute.matches[r].start_frame) << k << " " << r;
+          EXPECT_EQ(pruned.matches[r].end_frame, brute.matches[r].end_frame) << k << " " << r;
+          EXPECT_EQ(pruned.matches[r].distance, brute.matches[r].distance) << k << " " << r;
+        }
+        EXPECT_GT(pruned.stats.cells_pruned, 0);
+      }
+      if (k >= 3) {
+        // The planted copies are found.
+        for (int r = 0; r < 3; ++r) {
+          const int start = brute.matches[r].start_frame;
+          const bool planted = std::abs(start - 300) <= 2 || std::abs(start - 5000) <= 2 ||
+                               std::abs(start - 5100) <= 2 || std::abs(start - 8500) <= 2;
+          EXPECT_TRUE(planted) << start;
+          EXPECT_EQ(brute.matches[r].clip, 1);
+        }
+      }
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------
 // Refusals.
 
