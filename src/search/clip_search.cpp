@@ -224,7 +224,8 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band) {
 
 // Per-thread scratch, reused from candidate to candidate.
 struct Workspace {
-  std::vector<double> prepared, cells, column_min, column_bound, suffix, box, segments, segments_first, joint_best, u;
+  std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box, segments, segments_first,
+      joint_best, u;
 };
 
 struct Ranked {
@@ -354,6 +355,7 @@ class ClipEngine {
     envelope_bound(c, g, work);
     out.push_back(bound_of(work.column_bound));
     work.prepared = prepared_values(clip, options_.by);
+    bound_values(clip, work);
     TopK never(1);
     joint_minima(clip, g, work, &never);
     out.push_back(bound_of(work.column_bound));
@@ -398,11 +400,12 @@ class ClipEngine {
         out_stage = kEnvelope;
         return kInf;
       }
-      work.prepared = prepared_values(clip, options_.by);
+      bound_values(clip, work);
       if (!joint_minima(clip, g, work, &top)) {
         out_stage = kJointMinima;
         return kInf;
       }
+      work.prepared = prepared_values(clip, options_.by);
       if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
     } else {
       work.prepared = prepared_values(clip, options_.by);
@@ -509,6 +512,17 @@ class ClipEngine {
     return work.segments;
   }
 
+  // The clip's values for the per-joint stage (fast normalization).
+  void bound_values(const ClipView& clip, Workspace& work) const {
+    const std::size_t samples = static_cast<std::size_t>(clip.frame_count) * clip.joint_count;
+    if (options_.by == DtwCost::kAngular) {
+      work.bound_values.resize(samples * 4);
+      normalize_for_bounds(clip.rotations.data(), samples, work.bound_values.data());
+    } else {
+      work.bound_values.assign(clip.positions.begin(), clip.positions.end());
+    }
+  }
+
   // Stage 4: per joint, the best match within each query frame's window
   // (max |dot| or min squared distance over W(j), no acos per cell): each
   // joint may take its best at a different library frame, so the sum over
@@ -530,8 +544,9 @@ class ClipEngine {
     constexpr int kBatch = 16;  // columns bounded together (one vectorized acos pass)
     work.u.resize(static_cast<std::size_t>(kBatch + 1) * joints);
     for (int i = 0; i < clip.frame_count; ++i) {
-      joint_best_row(work.prepared.data() + static_cast<std::size_t>(i) * components, prepared_.component_major.data(),
-                     stride, joints, options_.by, g.band.lo[i], g.band.hi[i], work.joint_best.data());
+      joint_best_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
+                     prepared_.component_major.data(), stride, joints, options_.by, g.band.lo[i], g.band.hi[i],
+                     work.joint_best.data());
       while (next_column < n && g.row_hi[next_column] <= i) ++next_column;
       const bool last_row = i + 1 == clip.frame_count;
       if (next_column - pending < kBatch && !(last_row && next_column > pending)) continue;
@@ -562,7 +577,7 @@ class ClipEngine {
     return true;
   }
 
-  // Stage 4 (with `top`): the band's costs row by row, each query frame's
+  // Stage 5 (with `top`): the band's costs row by row, each query frame's
   // minimum over its window once final, abandoning when the minima so far
   // plus the bounds of the columns still open exceed the threshold. Without
   // `top`, just the costs. Returns false when abandoned.

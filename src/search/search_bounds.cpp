@@ -139,6 +139,19 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void angle_bounds(c
   }
 }
 
+__attribute__((target_clones("avx512f", "avx2", "default"))) void normalize_for_bounds(const double* wxyz,
+                                                                                        std::size_t count,
+                                                                                        double* out) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const double w = wxyz[4 * k], x = wxyz[4 * k + 1], y = wxyz[4 * k + 2], z = wxyz[4 * k + 3];
+    const double inv = 1.0 / std::sqrt(w * w + x * x + y * y + z * z);
+    out[4 * k] = x * inv;
+    out[4 * k + 1] = y * inv;
+    out[4 * k + 2] = z * inv;
+    out[4 * k + 3] = w * inv;
+  }
+}
+
 double joints_box_bound(const double* values, const double* boxes, int joints, DtwCost cost) {
   if (cost == DtwCost::kPosition) {
     double sum = 0.0;

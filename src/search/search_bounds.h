@@ -52,6 +52,11 @@ double box_box_bound(const double* a, const double* b, DtwCost cost);
 // The |dot| bound u of value_box_bound (angular), before the angle.
 double dot_box_bound(const double* value, const double* box);
 
+// `count` quaternions (w, x, y, z) normalized into Eigen's (x, y, z, w)
+// order by a vectorized loop: within an ulp or two of prepare_cost_input,
+// enough for the bounds (kDotSlack), not for the cost rows.
+void normalize_for_bounds(const double* wxyz, std::size_t count, double* out);
+
 // Sum over `joints` of value_box_bound(values + q * width, boxes + q * 2 * width).
 double joints_box_bound(const double* values, const double* boxes, int joints, DtwCost cost);
 
