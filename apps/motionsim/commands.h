@@ -14,5 +14,6 @@ void add_synth_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_view_command(CLI::App& app);
 void add_index_command(CLI::App& app);
+void add_search_command(CLI::App& app);
 
 }  // namespace motionsim::cli

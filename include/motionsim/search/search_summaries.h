@@ -5,7 +5,15 @@
 // container format does not change when the engine's bounds do.
 //
 // Owned by the search engine (issue 11); the index only stores what this
-// returns. This first version returns no arrays.
+// returns. The arrays (docs/search.md, "Summaries"), all of the normalized
+// quaternions in Eigen's (x, y, z, w) order and of the root-relative
+// positions, exactly as the DTW cost reads them:
+//  - "search.v1.rot_box" (summary): per joint, the component-wise minimum
+//    (4 values) then maximum (4) over the whole clip: 8 J values;
+//  - "search.v1.pos_box" (summary): the same for positions: 6 J values;
+//  - "search.v1.rot_seg": the same boxes per segment of 16 frames (the last
+//    segment may be shorter): ceil(frames / 16) * 8 J values, segment-major;
+//  - "search.v1.pos_seg": ceil(frames / 16) * 6 J values.
 
 #include <string>
 #include <string_view>

@@ -1,0 +1,752 @@
+// Clip mode: exact top-k of whole library clips under DTW, with the bound
+// cascade of docs/search.md, and the two-stage ranking.
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <string>
+
+#include "motionsim/core/error.h"
+#include "motionsim/distance/distance.h"
+#include "motionsim/metrics/pair_scorer.h"
+#include "motionsim/search/search.h"
+#include "search/search_bounds.h"
+#include "search/search_engine.h"
+#include "warp/dtw_kernel.h"
+
+namespace motionsim {
+namespace detail {
+
+PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
+    : cost(c),
+      frames(query.frame_count),
+      joints(query.joint_count),
+      width(cost_width(c)),
+      columns(c == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count, query.joint_count, c),
+      prepared(prepared_values(query, c)) {
+  for (int s = 0; s < segment_count(frames); ++s) {
+    const int first = s * kSegmentFrames;
+    const int last = std::min(frames, first + kSegmentFrames) - 1;
+    append_box(prepared.data(), first, last, joints, width, segment_boxes);
+    segment_sizes.push_back(last - first + 1);
+  }
+  stride = (static_cast<std::size_t>(frames) + 7) / 8 * 8;
+  component_major.assign(stride * joints * width, 0.0);
+  for (int j = 0; j < frames; ++j) {
+    for (int v = 0; v < joints * width; ++v) {
+      component_major[static_cast<std::size_t>(v) * stride + j] = prepared[static_cast<std::size_t>(j) * joints * width + v];
+    }
+  }
+}
+
+std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, const char* name,
+                                     std::size_t expected_size) {
+  if (!arrays) return {};
+  const std::span<const double> values = arrays(clip, name);
+  if (values.size() != expected_size) return {};
+  return values;
+}
+
+std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays) {
+  const int width = cost_width(cost);
+  const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * width;
+  const std::span<const double> stored =
+      stored_array(arrays, index, cost == DtwCost::kAngular ? kRotBoxName : kPosBoxName, size);
+  if (!stored.empty()) return {stored.begin(), stored.end()};
+  std::vector<double> out;
+  const std::vector<double> prepared = prepared_values(clip, cost);
+  append_box(prepared.data(), 0, clip.frame_count - 1, clip.joint_count, width, out);
+  return out;
+}
+
+double clip_box_bound_total(const PreparedQuery& query, std::span<const double> box) {
+  const std::size_t per_joint = 2 * static_cast<std::size_t>(query.width);
+  const std::size_t per_segment = per_joint * query.joints;
+  double total = 0.0;
+  for (std::size_t s = 0; s < query.segment_sizes.size(); ++s) {
+    double segment = 0.0;
+    for (int q = 0; q < query.joints; ++q) {
+      segment += box_box_bound(query.segment_boxes.data() + per_segment * s + per_joint * q,
+                               box.data() + per_joint * q, query.cost);
+    }
+    total += segment * query.segment_sizes[s];
+  }
+  return total;
+}
+
+double aligned_distance(const ClipView& library_clip, const ClipView& query, std::span<const int> input_frame_of_target,
+                        DtwCost cost) {
+  const int n = query.frame_count;
+  const int joints = query.joint_count;
+  const auto samples = static_cast<std::size_t>(n) * joints;
+  if (cost == DtwCost::kAngular) {
+    // As PairScorer: Motion::rotation(f, j).normalized() of both clips.
+    std::vector<Eigen::Quaterniond> a(samples);
+    std::vector<Eigen::Quaterniond> b(samples);
+    for (int j = 0; j < n; ++j) {
+      const int i = input_frame_of_target[j];
+      for (int q = 0; q < joints; ++q) {
+        const double* r = &library_clip.rotations[(static_cast<std::size_t>(i) * joints + q) * 4];
+        const double* t = &query.rotations[(static_cast<std::size_t>(j) * joints + q) * 4];
+        a[static_cast<std::size_t>(j) * joints + q] = Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
+        b[static_cast<std::size_t>(j) * joints + q] = Eigen::Quaterniond(t[0], t[1], t[2], t[3]).normalized();
+      }
+    }
+    return angular_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
+  }
+  std::vector<Eigen::Vector3d> a(samples);
+  std::vector<Eigen::Vector3d> b(samples);
+  for (int j = 0; j < n; ++j) {
+    const int i = input_frame_of_target[j];
+    for (int q = 0; q < joints; ++q) {
+      const double* p = &library_clip.positions[(static_cast<std::size_t>(i) * joints + q) * 3];
+      const double* t = &query.positions[(static_cast<std::size_t>(j) * joints + q) * 3];
+      a[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(p[0], p[1], p[2]);
+      b[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(t[0], t[1], t[2]);
+    }
+  }
+  return position_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
+}
+
+void check_search_inputs(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options) {
+  if (options.k < 1) throw_usage("-k must be at least 1, got " + std::to_string(options.k));
+  if (options.shortlist < 0) throw_usage("--shortlist must be at least 1, got " + std::to_string(options.shortlist));
+  if (options.threads < 0) throw_usage("--threads must be at least 1, got " + std::to_string(options.threads));
+  if (options.band && !(*options.band > 0.0)) {
+    throw_usage("--band must be a positive fraction of the longer clip, got " + std::to_string(*options.band));
+  }
+  if (options.rerank && !options.rerank->is_correlation()) {
+    throw_usage("--rerank needs a correlation metric (e.g. kendall-displacement), got " + options.rerank->name());
+  }
+  if (options.mode == SearchMode::kSubsequence && options.band) {
+    throw_usage("--band applies to clip mode only, not to --subsequence");
+  }
+  if (options.mode == SearchMode::kSubsequence && options.rerank) {
+    throw_usage("--rerank applies to clip mode only, not to --subsequence");
+  }
+  if (query.frame_count < 1) throw_incompatible("the query " + std::string(query.source_path) + " has no frames");
+  if (query.joint_count < 1) throw_incompatible("the query has no joints to compare");
+  const std::size_t samples = static_cast<std::size_t>(query.frame_count) * query.joint_count;
+  if (query.rotations.size() != samples * 4 || query.positions.size() != samples * 3) {
+    throw_usage("the query's feature arrays do not match its frame and joint counts");
+  }
+  for (std::size_t c = 0; c < library.size(); ++c) {
+    const ClipView& clip = library[c];
+    if (clip.joint_count != query.joint_count) {
+      throw_incompatible("the query has " + std::to_string(query.joint_count) + " joints, library clip " +
+                         std::string(clip.name) + " has " + std::to_string(clip.joint_count));
+    }
+    for (int q = 0; q < query.joint_count; ++q) {
+      if (q < static_cast<int>(clip.joint_labels.size()) && q < static_cast<int>(query.joint_labels.size()) &&
+          clip.joint_labels[q] != query.joint_labels[q]) {
+        throw_incompatible("joint " + std::to_string(q + 1) + " of the query is " + query.joint_labels[q] +
+                           ", of library clip " + std::string(clip.name) + " " + clip.joint_labels[q]);
+      }
+    }
+    const std::size_t clip_samples = static_cast<std::size_t>(clip.frame_count) * clip.joint_count;
+    if (clip.frame_count < 1 || clip.rotations.size() != clip_samples * 4 ||
+        clip.positions.size() != clip_samples * 3) {
+      throw_usage("library clip " + std::string(clip.name) + " has feature arrays of the wrong size");
+    }
+  }
+}
+
+void run_in_arena(int threads, const std::function<void()>& body) {
+  // More threads than cores only oversubscribes (and makes TBB warn); the
+  // results do not depend on the count.
+  const int cores = tbb::info::default_concurrency();
+  tbb::task_arena arena(threads > 0 ? std::min(threads, cores) : tbb::task_arena::automatic);
+  arena.execute(body);
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Where the band lets each query frame meet the library clip, for one
+// library length: rows W(j) = [row_lo[j], row_hi[j]].
+struct BandGeometry {
+  bool usable = false;
+  DtwBand band;
+  std::vector<int> row_lo, row_hi;
+  // Library segments covering W(j), and groups of consecutive query frames
+  // with the same segment range.
+  std::vector<int> seg_lo, seg_hi;
+  // Library segments covering the windows of each query segment's frames.
+  std::vector<int> qseg_lo, qseg_hi;
+};
+
+BandGeometry make_geometry(int m, int n, std::optional<double> band) {
+  BandGeometry g;
+  try {
+    g.band = make_dtw_band(m, n, band, DtwOptions{}.max_cells);
+  } catch (const Error&) {
+    return g;  // no path inside the band, or too many cells: the clip is skipped
+  }
+  g.usable = true;
+  g.row_lo.assign(n, m);
+  g.row_hi.assign(n, -1);
+  for (int i = 0; i < m; ++i) {
+    for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
+      g.row_lo[j] = std::min(g.row_lo[j], i);
+      g.row_hi[j] = std::max(g.row_hi[j], i);
+    }
+  }
+  g.seg_lo.resize(n);
+  g.seg_hi.resize(n);
+  for (int j = 0; j < n; ++j) {
+    g.seg_lo[j] = g.row_lo[j] / kSegmentFrames;
+    g.seg_hi[j] = g.row_hi[j] / kSegmentFrames;
+  }
+  for (int s = 0; s < segment_count(n); ++s) {
+    const int first = s * kSegmentFrames;
+    const int last = std::min(n, first + kSegmentFrames) - 1;
+    int lo = m;
+    int hi = 0;
+    for (int j = first; j <= last; ++j) {
+      lo = std::min(lo, g.seg_lo[j]);
+      hi = std::max(hi, g.seg_hi[j]);
+    }
+    g.qseg_lo.push_back(lo);
+    g.qseg_hi.push_back(hi);
+  }
+  return g;
+}
+
+// Per-thread scratch, reused from candidate to candidate.
+struct Workspace {
+  std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box, segments, segments_first,
+      joint_best, u;
+};
+
+struct Ranked {
+  double distance;
+  int clip;
+};
+bool ranks_before(const Ranked& a, const Ranked& b) {
+  return a.distance < b.distance || (a.distance == b.distance && a.clip < b.clip);
+}
+
+// The best `capacity` (distance, clip) pairs seen, and the threshold they set.
+class TopK {
+ public:
+  explicit TopK(std::size_t capacity) : capacity_(capacity) {}
+  void offer(double distance, int clip) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Ranked entry{distance, clip};
+    if (entries_.size() == capacity_ && !ranks_before(entry, entries_.back())) return;
+    entries_.insert(std::upper_bound(entries_.begin(), entries_.end(), entry, ranks_before), entry);
+    if (entries_.size() > capacity_) entries_.pop_back();
+    if (entries_.size() == capacity_) threshold_.lower_to(entries_.back().distance);
+  }
+  // A candidate whose distance is certainly above this cannot enter.
+  double threshold() const { return threshold_.get(); }
+  std::vector<Ranked> sorted() const { return entries_; }
+
+ private:
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::vector<Ranked> entries_;
+  SharedThreshold threshold_;
+};
+
+enum Stage { kClipBox, kSegmentBox, kEnvelope, kJointMinima, kColumnMinima, kStageCount };
+constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope", "joint_minima",
+                                                  "column_minima"};
+
+class ClipEngine {
+ public:
+  ClipEngine(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
+             const ClipArrayAccessor& arrays, const ClipVerifier& verify = {})
+      : query_(query),
+        library_(library),
+        options_(options),
+        arrays_(arrays),
+        verify_(verify),
+        prepared_(query, options.by) {
+    for (const ClipView& clip : library) {
+      if (!geometry_.count(clip.frame_count)) {
+        geometry_.emplace(clip.frame_count, make_geometry(clip.frame_count, query.frame_count, options.band));
+      }
+    }
+    const int joints = query.joint_count;
+    scale_ = (1.0 - kRelativeSlack) / (static_cast<double>(joints) * query.frame_count);
+    cell_slack_ = options.by == DtwCost::kAngular ? joints * kAngularCellSlack : 0.0;
+  }
+
+  // The exact top `capacity` (distance order) over the candidates.
+  std::vector<Ranked> run(std::size_t capacity, SearchStats& stats) {
+    std::vector<int> candidates;
+    std::vector<bool> excluded(library_.size(), false);
+    for (int e : options_.exclude) {
+      if (e >= 0 && e < static_cast<int>(library_.size())) excluded[e] = true;
+    }
+    for (int c = 0; c < static_cast<int>(library_.size()); ++c) {
+      if (excluded[c]) continue;
+      if (!geometry_.at(library_[c].frame_count).usable) {
+        ++stats.skipped;
+        continue;
+      }
+      candidates.push_back(c);
+    }
+    stats.candidates = static_cast<std::int64_t>(candidates.size());
+    TopK top(capacity);
+    std::vector<double> first_bound(candidates.size(), 0.0);
+    std::atomic<std::int64_t> pruned[kStageCount] = {};
+    std::atomic<std::int64_t> computed{0};
+    tbb::enumerable_thread_specific<Workspace> workspaces;
+
+    run_in_arena(options_.threads, [&] {
+      if (options_.prune) {
+        tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
+          const int c = candidates[k];
+          first_bound[k] = clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_)) * scale_;
+        });
+      }
+      // Candidates in order of their first bound (ties: index), so that good
+      // matches set a tight threshold early.
+      std::vector<std::size_t> order(candidates.size());
+      std::iota(order.begin(), order.end(), std::size_t{0});
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 1), [&](const auto& range) {
+        Workspace& work = workspaces.local();
+        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+          const std::size_t k = order[r];
+          const int c = candidates[k];
+          if (options_.prune && first_bound[k] > top.threshold()) {
+            ++pruned[kClipBox];
+            continue;
+          }
+          Stage stage = kStageCount;
+          const double distance = evaluate(c, top, work, stage);
+          if (stage != kStageCount) {
+            ++pruned[stage];
+            continue;
+          }
+          ++computed;
+          top.offer(distance, c);
+        }
+      });
+    });
+    for (int s = 0; s < kStageCount; ++s) stats.pruned.push_back({kStageNames[s], pruned[s].load()});
+    stats.dtw_computed = computed.load();
+    return top.sorted();
+  }
+
+  // Every bound of the cascade for clip c, unabandoned, in distance units.
+  std::vector<double> bounds(int c) {
+    Workspace work;
+    const ClipView& clip = library_[c];
+    const BandGeometry& g = geometry_.at(clip.frame_count);
+    std::vector<double> out;
+    out.push_back(clip_box_bound_total(prepared_, clip_box(clip, c, options_.by, arrays_)) * scale_);
+    out.push_back(segment_bound(c, g, work));
+    work.column_bound.assign(query_.frame_count, 0.0);
+    envelope_bound(c, g, work);
+    out.push_back(bound_of(work.column_bound));
+    work.prepared = prepared_values(clip, options_.by);
+    bound_values(clip, work);
+    TopK never(1);
+    joint_minima(clip, g, work, &never);
+    out.push_back(bound_of(work.column_bound));
+    fill_cells(c, g, work, nullptr, nullptr);
+    std::vector<double> column_min(query_.frame_count, kInf);
+    for (int i = 0; i < clip.frame_count; ++i) {
+      for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
+        column_min[j] = std::min(column_min[j], work.cells[g.band.offset[i] + (j - g.band.lo[i])]);
+      }
+    }
+    for (int j = 0; j < query_.frame_count; ++j) {
+      work.column_bound[j] = std::max(work.column_bound[j], column_min[j] - cell_slack_);
+    }
+    out.push_back(bound_of(work.column_bound));
+    return out;
+  }
+
+  // The first library frame matched to each query frame (full DTW of one clip).
+  std::vector<int> alignment(int c) {
+    if (verify_) verify_(c);
+    Workspace work;
+    const BandGeometry& g = geometry_.at(library_[c].frame_count);
+    fill_cells(c, g, work, nullptr, nullptr);
+    return run_dtw_on_cells(g, work).input_frame_of_target;
+  }
+
+ private:
+  // The distance of clip c, or +inf with `out_stage` set to the bound that pruned it.
+  __attribute__((noinline)) double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage) {
+    const ClipView& clip = library_[c];
+    const BandGeometry& g = geometry_.at(clip.frame_count);
+    const int n = query_.frame_count;
+    if (verify_) verify_(c);
+    if (options_.prune) {
+      if (segment_bound(c, g, work) > top.threshold()) {
+        out_stage = kSegmentBox;
+        return kInf;
+      }
+      work.column_bound.assign(n, 0.0);
+      envelope_bound(c, g, work);
+      if (bound_of(work.column_bound) > top.threshold()) {
+        out_stage = kEnvelope;
+        return kInf;
+      }
+      bound_values(clip, work);
+      if (!joint_minima(clip, g, work, &top)) {
+        out_stage = kJointMinima;
+        return kInf;
+      }
+      work.prepared = prepared_values(clip, options_.by);
+      if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
+    } else {
+      work.prepared = prepared_values(clip, options_.by);
+      fill_cells(c, g, work, nullptr, nullptr);
+    }
+    const DtwResult warp = run_dtw_on_cells(g, work);
+    return aligned_distance(clip, query_, warp.input_frame_of_target, options_.by);
+  }
+
+  double bound_of(const std::vector<double>& columns) const {
+    double total = 0.0;
+    for (double v : columns) total += v;
+    return total * scale_;
+  }
+
+  // Stage 2: per query segment (16 frames), its box against the library's
+  // segment boxes merged over the segment's whole warping window.
+  __attribute__((noinline)) double segment_bound(int c, const BandGeometry& g, Workspace& work) {
+    const int width = prepared_.width;
+    const int joints = prepared_.joints;
+    const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+    const std::size_t per_segment = per_joint * joints;
+    const std::span<const double> stored = library_segments(c, work);
+    work.box.resize(per_segment);
+    double total = 0.0;
+    for (std::size_t s = 0; s < prepared_.segment_sizes.size(); ++s) {
+      merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
+      double segment = 0.0;
+      for (int q = 0; q < joints; ++q) {
+        segment += box_box_bound(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
+                                 work.box.data() + per_joint * q, options_.by);
+      }
+      total += segment * prepared_.segment_sizes[s];
+    }
+    return total * scale_;
+  }
+
+  // Stage 3: per query frame, the envelope of the library clip over its
+  // warping window W(j), coarsened to the 16-frame segments W(j) touches;
+  // query frame 0 is always matched first to library frame 0 (the path starts
+  // at (0, 0)), so its term is that cell itself.
+  __attribute__((noinline)) void envelope_bound(int c, const BandGeometry& g, Workspace& work) {
+    const ClipView& clip = library_[c];
+    const int width = prepared_.width;
+    const int joints = prepared_.joints;
+    const int n = query_.frame_count;
+    const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+    const std::size_t per_segment = per_joint * joints;
+    const std::span<const double> stored = library_segments(c, work);
+    work.box.resize(per_segment);
+    const bool angular = options_.by == DtwCost::kAngular;
+    if (angular) work.u.resize(static_cast<std::size_t>(n) * joints);
+    int last_lo = -1;
+    int last_hi = -1;
+    for (int j = 0; j < n; ++j) {
+      if (g.seg_lo[j] != last_lo || g.seg_hi[j] != last_hi) {
+        last_lo = g.seg_lo[j];
+        last_hi = g.seg_hi[j];
+        merge_boxes(stored.data(), last_lo, last_hi, joints, width, work.box.data());
+      }
+      const double* value = prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
+      if (!angular) {
+        work.column_bound[j] = joints_box_bound(value, work.box.data(), joints, options_.by);
+        continue;
+      }
+      for (int q = 0; q < joints; ++q) {
+        work.u[static_cast<std::size_t>(j) * joints + q] = dot_box_bound(value + 4 * q, work.box.data() + 8 * q);
+      }
+    }
+    if (angular) {
+      angle_bounds(work.u.data(), n * joints, work.u.data());
+      for (int j = 0; j < n; ++j) {
+        double sum = 0.0;
+        for (int q = 0; q < joints; ++q) sum += work.u[static_cast<std::size_t>(j) * joints + q];
+        work.column_bound[j] = sum;
+      }
+    }
+    std::vector<double>& first = work.segments_first;
+    first.resize(static_cast<std::size_t>(width) * joints);
+    const double* values = (angular ? clip.rotations : clip.positions).data();
+    prepare_cost_input(values, joints, options_.by, first.data());
+    double cell = 0.0;
+    prepared_.columns.fill_row(first.data(), 0, 0, &cell);
+    work.column_bound[0] = std::max(work.column_bound[0], cell - cell_slack_);
+  }
+
+  // The clip's stored 16-frame segment boxes, or computed into the workspace.
+  std::span<const double> library_segments(int c, Workspace& work) {
+    const ClipView& clip = library_[c];
+    const int width = prepared_.width;
+    const int joints = prepared_.joints;
+    const std::size_t per_segment = 2 * static_cast<std::size_t>(width) * joints;
+    const int segments = segment_count(clip.frame_count);
+    std::span<const double> stored =
+        stored_array(arrays_, c, options_.by == DtwCost::kAngular ? kRotSegName : kPosSegName, per_segment * segments);
+    if (!stored.empty()) return stored;
+    const std::vector<double> prepared = prepared_values(clip, options_.by);
+    work.segments.clear();
+    for (int s = 0; s < segments; ++s) {
+      const int first = s * kSegmentFrames;
+      append_box(prepared.data(), first, std::min(clip.frame_count, first + kSegmentFrames) - 1, joints, width,
+                 work.segments);
+    }
+    return work.segments;
+  }
+
+  // The clip's values for the per-joint stage (fast normalization).
+  void bound_values(const ClipView& clip, Workspace& work) const {
+    const std::size_t samples = static_cast<std::size_t>(clip.frame_count) * clip.joint_count;
+    if (options_.by == DtwCost::kAngular) {
+      work.bound_values.resize(samples * 4);
+      normalize_for_bounds(clip.rotations.data(), samples, work.bound_values.data());
+    } else {
+      work.bound_values.assign(clip.positions.begin(), clip.positions.end());
+    }
+  }
+
+  // Stage 4: per joint, the best match within each query frame's window
+  // (max |dot| or min squared distance over W(j), no acos per cell): each
+  // joint may take its best at a different library frame, so the sum over
+  // joints is a lower bound of the column minimum. Columns close as the rows
+  // pass them; abandons like stage 5.
+  __attribute__((noinline)) bool joint_minima(const ClipView& clip, const BandGeometry& g, Workspace& work, TopK* top) {
+    const int n = query_.frame_count;
+    const int joints = prepared_.joints;
+    const int components = prepared_.width * joints;
+    const std::size_t stride = prepared_.stride;
+    const double start = options_.by == DtwCost::kAngular ? 0.0 : kInf;
+    work.joint_best.assign(stride * joints, start);
+    work.suffix.assign(n + 1, 0.0);
+    for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    double closed = 0.0;
+    int next_column = 0;  // first column not yet closed
+    int pending = 0;      // first closed column not yet bounded
+    const bool angular = options_.by == DtwCost::kAngular;
+    constexpr int kBatch = 16;  // columns bounded together (one vectorized acos pass)
+    work.u.resize(static_cast<std::size_t>(kBatch + 1) * joints);
+    for (int i = 0; i < clip.frame_count; ++i) {
+      joint_best_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
+                     prepared_.component_major.data(), stride, joints, options_.by, g.band.lo[i], g.band.hi[i],
+                     work.joint_best.data());
+      while (next_column < n && g.row_hi[next_column] <= i) ++next_column;
+      const bool last_row = i + 1 == clip.frame_count;
+      if (next_column - pending < kBatch && !(last_row && next_column > pending)) continue;
+      while (pending < next_column) {
+        const int count = std::min(kBatch, next_column - pending);
+        for (int k = 0; k < count; ++k) {
+          for (int q = 0; q < joints; ++q) {
+            work.u[static_cast<std::size_t>(k) * joints + q] =
+                work.joint_best[static_cast<std::size_t>(q) * stride + pending + k];
+          }
+        }
+        if (angular) {
+          angle_bounds(work.u.data(), count * joints, work.u.data());
+        } else {
+          for (int v = 0; v < count * joints; ++v) work.u[v] = std::sqrt(work.u[v]);
+        }
+        for (int k = 0; k < count; ++k) {
+          double t = 0.0;
+          for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
+          double& bound = work.column_bound[pending + k];
+          bound = std::max(bound, t);
+          closed += bound;
+        }
+        pending += count;
+      }
+      if ((closed + work.suffix[next_column]) * scale_ > top->threshold()) return false;
+    }
+    return true;
+  }
+
+  // Stage 5 (with `top`): the band's costs row by row, each query frame's
+  // minimum over its window once final, abandoning when the minima so far
+  // plus the bounds of the columns still open exceed the threshold. Without
+  // `top`, just the costs. Returns false when abandoned.
+  __attribute__((noinline)) bool fill_cells(int c, const BandGeometry& g, Workspace& work, TopK* top, Stage* out_stage) {
+    const ClipView& clip = library_[c];
+    const int n = query_.frame_count;
+    const int components = prepared_.width * prepared_.joints;
+    if (work.prepared.empty()) work.prepared = prepared_values(clip, options_.by);
+    work.cells.resize(static_cast<std::size_t>(g.band.cells));
+    if (top) {
+      work.column_min.assign(n, kInf);
+      work.suffix.assign(n + 1, 0.0);
+      for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    }
+    double closed = 0.0;  // sum of the final column terms so far
+    int next_column = 0;  // first column not yet final
+    for (int i = 0; i < clip.frame_count; ++i) {
+      double* row = work.cells.data() + g.band.offset[i];
+      prepared_.columns.fill_row(work.prepared.data() + static_cast<std::size_t>(i) * components, g.band.lo[i],
+                                 g.band.hi[i], row);
+      if (!top) continue;
+      for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
+        work.column_min[j] = std::min(work.column_min[j], row[j - g.band.lo[i]]);
+      }
+      const int before = next_column;
+      while (next_column < n && g.row_hi[next_column] <= i) {
+        closed += std::max(work.column_bound[next_column], work.column_min[next_column] - cell_slack_);
+        ++next_column;
+      }
+      if (next_column != before && (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+        *out_stage = kColumnMinima;
+        return false;
+      }
+    }
+    return true;
+  }
+
+  DtwResult run_dtw_on_cells(const BandGeometry& g, const Workspace& work) const {
+    return run_dtw(g.band, [&](int row, int lo, int hi, double* out) {
+      const double* src = work.cells.data() + g.band.offset[row] + (lo - g.band.lo[row]);
+      std::copy(src, src + (hi - lo + 1), out);
+    });
+  }
+
+  const ClipView& query_;
+  std::span<const ClipView> library_;
+  const SearchOptions& options_;
+  const ClipArrayAccessor& arrays_;
+  const ClipVerifier& verify_;
+  PreparedQuery prepared_;
+  std::map<int, BandGeometry> geometry_;
+  double scale_ = 0.0;
+  double cell_slack_ = 0.0;
+};
+
+JointPairing flat_pairing(const ClipView& clip) {
+  JointPairing pairing;
+  for (int q = 0; q < clip.joint_count; ++q) {
+    pairing.names.push_back(q < static_cast<int>(clip.joint_labels.size()) ? clip.joint_labels[q]
+                                                                           : "joint" + std::to_string(q));
+    pairing.a.push_back(q + 1);
+    pairing.b.push_back(q + 1);
+  }
+  return pairing;
+}
+
+void check_euler(const ClipView& clip, const Metric& metric) {
+  if (metric.parameterisation() == Parameterisation::kEuler && !clip.has_euler()) {
+    throw_incompatible(std::string(clip.source_path.empty() ? clip.name : clip.source_path) +
+                       ": --rerank " + metric.name() + " needs authored Euler angles, which this clip does not have");
+  }
+}
+
+double correlation_of(const ClipView& library_clip, std::span<const int> alignment, const Motion& query_motion,
+                      const ClipView& query, const Metric& metric) {
+  check_euler(library_clip, metric);
+  const Motion aligned = aligned_clip_motion(library_clip, alignment, query.fps);
+  PairScorer scorer(aligned, query_motion, flat_pairing(query));
+  return scorer.score(metric).score;
+}
+
+}  // namespace
+}  // namespace detail
+
+std::string_view search_mode_name(SearchMode mode) {
+  return mode == SearchMode::kSubsequence ? "subsequence" : "clip";
+}
+
+SearchResult search_library(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
+                            const ClipArrayAccessor& arrays, const ClipVerifier& verify) {
+  const auto start = std::chrono::steady_clock::now();
+  detail::check_search_inputs(query, library, options);
+  SearchResult result;
+  if (options.mode == SearchMode::kSubsequence) {
+    result = detail::search_subsequences(query, library, options, arrays, verify);
+  } else {
+    if (options.rerank) detail::check_euler(query, *options.rerank);
+    const std::size_t capacity =
+        static_cast<std::size_t>(options.rerank ? (options.shortlist > 0 ? options.shortlist : 5 * options.k)
+                                                : options.k);
+    detail::ClipEngine engine(query, library, options, arrays, verify);
+    const std::vector<detail::Ranked> ranked = engine.run(capacity, result.stats);
+    for (const detail::Ranked& r : ranked) {
+      result.matches.push_back({r.clip, 0, library[r.clip].frame_count - 1, r.distance, std::nullopt});
+    }
+    if (options.rerank) {
+      const Motion query_motion = clip_motion(query);
+      std::vector<double> scores(result.matches.size());
+      detail::run_in_arena(options.threads, [&] {
+        tbb::parallel_for(std::size_t{0}, result.matches.size(), [&](std::size_t r) {
+          const int c = result.matches[r].clip;
+          scores[r] = detail::correlation_of(library[c], engine.alignment(c), query_motion, query, *options.rerank);
+        });
+      });
+      for (std::size_t r = 0; r < scores.size(); ++r) result.matches[r].score = scores[r];
+      // Higher correlation first; NaN last; ties keep the distance order.
+      std::stable_sort(result.matches.begin(), result.matches.end(), [](const SearchMatch& a, const SearchMatch& b) {
+        const double x = *a.score;
+        const double y = *b.score;
+        if (std::isnan(y)) return !std::isnan(x);
+        return x > y;
+      });
+    }
+    if (result.matches.size() > static_cast<std::size_t>(options.k)) result.matches.resize(options.k);
+  }
+  result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+namespace detail {
+std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip, DtwCost by,
+                                     std::optional<double> band, const ClipArrayAccessor& arrays) {
+  SearchOptions options;
+  options.by = by;
+  options.band = band;
+  const ClipView clips[] = {library_clip};
+  ClipEngine engine(query, clips, options, arrays);
+  return engine.bounds(0);
+}
+}  // namespace detail
+
+double clip_distance(const ClipView& library_clip, const ClipView& query, DtwCost by, std::optional<double> band) {
+  const detail::DtwBand geometry =
+      detail::make_dtw_band(library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
+  const detail::DtwTargetColumns columns(by == DtwCost::kAngular ? query.rotations : query.positions,
+                                         query.frame_count, query.joint_count, by);
+  const std::vector<double> prepared = detail::prepared_values(library_clip, by);
+  const int components = columns.input_width();
+  const DtwResult warp = detail::run_dtw(geometry, [&](int row, int lo, int hi, double* out) {
+    columns.fill_row(prepared.data() + static_cast<std::size_t>(row) * components, lo, hi, out);
+  });
+  return detail::aligned_distance(library_clip, query, warp.input_frame_of_target, by);
+}
+
+double rerank_score(const ClipView& library_clip, const ClipView& query, const Metric& metric, DtwCost by,
+                    std::optional<double> band) {
+  if (!metric.is_correlation()) throw_usage("a rerank metric must be a correlation, got " + metric.name());
+  detail::check_euler(query, metric);
+  const detail::DtwBand geometry =
+      detail::make_dtw_band(library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
+  const detail::DtwTargetColumns columns(by == DtwCost::kAngular ? query.rotations : query.positions,
+                                         query.frame_count, query.joint_count, by);
+  const std::vector<double> prepared = detail::prepared_values(library_clip, by);
+  const int components = columns.input_width();
+  const DtwResult warp = detail::run_dtw(geometry, [&](int row, int lo, int hi, double* out) {
+    columns.fill_row(prepared.data() + static_cast<std::size_t>(row) * components, lo, hi, out);
+  });
+  const Motion query_motion = clip_motion(query);
+  return detail::correlation_of(library_clip, warp.input_frame_of_target, query_motion, query, metric);
+}
+
+}  // namespace motionsim

@@ -1,0 +1,76 @@
+#pragma once
+// Lower bounds of the search cascade (docs/search.md has the proofs), the
+// per-clip boxes they read, and their names.
+//
+// Boxes: per joint, the component-wise minimum then maximum of the values the
+// cost reads (prepare_cost_input): 2 * width doubles per joint, width 4
+// (normalized quaternion, Eigen order) or 3 (root-relative position).
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "motionsim/search/clip_features.h"
+#include "motionsim/warp/dynamic_time_warp.h"
+
+namespace motionsim::detail {
+
+inline constexpr int kSegmentFrames = 16;
+
+inline constexpr const char* kRotBoxName = "search.v1.rot_box";
+inline constexpr const char* kPosBoxName = "search.v1.pos_box";
+inline constexpr const char* kRotSegName = "search.v1.rot_seg";
+inline constexpr const char* kPosSegName = "search.v1.pos_seg";
+
+inline int cost_width(DtwCost cost) { return cost == DtwCost::kAngular ? 4 : 3; }
+inline int segment_count(int frames) { return (frames + kSegmentFrames - 1) / kSegmentFrames; }
+
+// The clip's values as the cost reads them: frames x joints x width.
+std::vector<double> prepared_values(const ClipView& clip, DtwCost cost);
+std::vector<double> prepared_values(std::span<const double> values, int frames, int joints, DtwCost cost);
+
+// Boxes of frames [first, last] of prepared values, appended to `out`.
+void append_box(const double* prepared, int first, int last, int joints, int width, std::vector<double>& out);
+// Box of consecutive segment boxes s0..s1 (stored segment-major, 2 * width * joints each) into out.
+void merge_boxes(const double* boxes, int s0, int s1, int joints, int width, double* out);
+
+// Slack of the angular bounds: the |dot| the true angle may hide behind
+// rounding (see docs/search.md, "Floating point").
+inline constexpr double kDotSlack = 1e-14;
+// What a computed fast_acos cell cost may exceed a true angle term by, per
+// joint, in eq. 1 units: (2 / pi) sqrt(2 kDotSlack) and the acos error.
+inline constexpr double kAngularCellSlack = 1e-7;
+// Final relative shrink of every bound (summation order of both sides).
+inline constexpr double kRelativeSlack = 1e-12;
+
+// Lower bound of one joint's term for a query value (prepared) against a box
+// (2 * width values: lo then hi), in the cost's units (eq. 1 for angular).
+double value_box_bound(const double* value, const double* box, DtwCost cost);
+// Lower bound of one joint's term for any value of box `a` against any of box `b`.
+double box_box_bound(const double* a, const double* b, DtwCost cost);
+
+// The |dot| bound u of value_box_bound (angular), before the angle.
+double dot_box_bound(const double* value, const double* box);
+
+// `count` quaternions (w, x, y, z) normalized into Eigen's (x, y, z, w)
+// order by a vectorized loop: within an ulp or two of prepare_cost_input,
+// enough for the bounds (kDotSlack), not for the cost rows.
+void normalize_for_bounds(const double* wxyz, std::size_t count, double* out);
+
+// Sum over `joints` of value_box_bound(values + q * width, boxes + q * 2 * width).
+double joints_box_bound(const double* values, const double* boxes, int joints, DtwCost cost);
+
+// out[i] = the angular bound of |dot| <= u[i] (as value_box_bound), vectorized.
+void angle_bounds(const double* u, int count, double* out);
+
+// The per-joint stage: for one prepared library frame and query columns
+// lo..hi of the query laid out component-major (value c of joint q at frame
+// j at columns[(q * width + c) * stride + j]), best[q * stride + j] becomes
+// max(best, |dot|) (angular) or min(best, squared distance) (position).
+void joint_best_row(const double* input, const double* columns, std::size_t stride, int joints, DtwCost cost, int lo,
+                    int hi, double* best);
+
+// The bound of one column from its per-joint bests (`best` strided by `stride`).
+double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost);
+
+}  // namespace motionsim::detail
