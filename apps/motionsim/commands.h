@@ -12,5 +12,6 @@ void add_bench_command(CLI::App& app);
 void add_align_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
+void add_measure_command(CLI::App& app);
 
 }  // namespace motionsim::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   motionsim::cli::add_align_command(app);
   motionsim::cli::add_synth_command(app);
   motionsim::cli::add_evaluate_command(app);
+  motionsim::cli::add_measure_command(app);
 
   try {
     app.parse(argc, argv);

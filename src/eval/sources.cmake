@@ -4,4 +4,5 @@ list(APPEND MOTIONSIM_SOURCES
   src/eval/pair_sets.cpp
   src/eval/bootstrap.cpp
   src/eval/duplicates.cpp
-  src/eval/evaluation.cpp)
+  src/eval/evaluation.cpp
+  src/eval/variation.cpp)
