@@ -128,6 +128,7 @@ struct PairMeasure {
   std::vector<std::array<double, 3>> offset;     // per joint
   std::vector<std::array<double, 3>> amplitude;  // NaN where the series does not qualify
   std::vector<std::array<double, 3>> log_gamma;
+  std::vector<std::array<double, 3>> residual;
   double path_rms = 0.0, path_max = 0.0;
   double recovery = kNaN;
 };
@@ -155,11 +156,16 @@ PairMeasure measure_pair(const Motion& input, const Motion& target, const JointP
     out.recovery = static_cast<double>(close) / n_t;
   }
   for (int k = 0; k < joints.size(); ++k) {
-    std::array<double, 3> offset{}, amplitude{}, log_gamma{};
+    std::array<double, 3> offset{}, amplitude{}, log_gamma{}, residual{};
     for (int axis = 0; axis < 3; ++axis) {
       const std::vector<double> a = channel(aligned, joints.a[k], axis);
       const std::vector<double> t = channel(target, joints.b[k], axis);
       offset[axis] = mean_of(a) - mean_of(t);
+      residual[axis] = 0.0;
+      if (range_of(a) >= kFlatSeriesRange && range_of(t) >= kFlatSeriesRange) {
+        const double r = pearson(a, t);
+        residual[axis] = sd_of(t) * std::sqrt(std::max(0.0, 1.0 - r * r));
+      }
       amplitude[axis] = log_gamma[axis] = kNaN;
       if (range_of(a) >= options.min_range_deg && range_of(t) >= options.min_range_deg) {
         amplitude[axis] = std::log(sd_of(a) / sd_of(t));
@@ -169,6 +175,7 @@ PairMeasure measure_pair(const Motion& input, const Motion& target, const JointP
     out.offset.push_back(offset);
     out.amplitude.push_back(amplitude);
     out.log_gamma.push_back(log_gamma);
+    out.residual.push_back(residual);
   }
   return out;
 }
@@ -269,7 +276,7 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
     }
   }
 
-  std::vector<double> all_offset, all_amplitude, all_gamma, all_noise;
+  std::vector<double> all_offset, all_amplitude, all_gamma, all_noise, all_residual;
   for (int k = 0; k < joint_count; ++k) {
     JointVariation joint;
     joint.name = first.names[k];
@@ -277,7 +284,7 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
     joint.euler_order = std::string(euler_order_name(takes[0]->skeleton().euler_orders()[first.a[k]]));
     for (int axis = 0; axis < 3; ++axis) {
       AxisVariation& out = joint.axes[axis];
-      std::vector<double> range, take_noise, offset, amplitude, gamma;
+      std::vector<double> range, take_noise, offset, amplitude, gamma, residual;
       for (int t = 0; t < take_count; ++t) {
         range.push_back(ranges[t][k][axis]);
         if (ranges[t][k][axis] < kFlatSeriesRange) {
@@ -288,6 +295,7 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
       }
       for (const PairMeasure& p : pairs) {
         offset.push_back(p.offset[k][axis]);
+        residual.push_back(p.residual[k][axis]);
         if (!std::isnan(p.amplitude[k][axis])) amplitude.push_back(p.amplitude[k][axis]);
         if (!std::isnan(p.log_gamma[k][axis])) gamma.push_back(p.log_gamma[k][axis]);
       }
@@ -296,8 +304,10 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
       out.offset_rms_deg = rms_of(offset);
       out.amplitude_log_rms = rms_of(amplitude);
       out.gamma_log_rms = rms_of(gamma);
+      out.residual_rms_deg = rms_of(residual);
       if (out.locked_takes < take_count) {
         all_offset.insert(all_offset.end(), offset.begin(), offset.end());
+        all_residual.insert(all_residual.end(), residual.begin(), residual.end());
         all_noise.insert(all_noise.end(), take_noise.begin(), take_noise.end());
       }
       all_amplitude.insert(all_amplitude.end(), amplitude.begin(), amplitude.end());
@@ -312,6 +322,7 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
   report.offset_rms_deg = rms_of(all_offset);
   report.amplitude_log_rms = rms_of(all_amplitude);
   report.gamma_log_rms = rms_of(all_gamma);
+  report.residual_rms_deg = rms_of(all_residual);
   report.noise_deg = median_of(all_noise);
 
   // Timing per movement.
@@ -328,6 +339,15 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
     for (int t = 0; t < kTakes; ++t) log_lengths.push_back(std::log(static_cast<double>(timing.frames[t])) - mean_log);
     timing.length_ratio = static_cast<double>(*std::max_element(timing.frames.begin(), timing.frames.end())) /
                           *std::min_element(timing.frames.begin(), timing.frames.end());
+    std::vector<double> movement_residual;
+    for (int p = 0; p < kPairsPerMovement; ++p) {
+      for (const auto& joint : pairs[m * kPairsPerMovement + p].residual) {
+        for (const double r : joint) {
+          if (r > 0.0) movement_residual.push_back(r);
+        }
+      }
+    }
+    timing.residual_rms_deg = movement_residual.empty() ? 0.0 : rms_of(movement_residual);
     double recovery = 0.0;
     bool has_truth = true;
     for (int p = 0; p < kPairsPerMovement; ++p) {

@@ -10,6 +10,7 @@
 
 #include "curves.h"
 #include "pose_builder.h"
+#include "random.h"
 
 namespace motionsim::detail {
 namespace {
@@ -262,6 +263,64 @@ SynthPose turn_pose(double u) {
   set_pelvis(pose, 3, 180 * s, 0);
   pose.root_cm = Eigen::Vector3d(0, 0, 0);
   return pose;
+}
+
+namespace {
+
+// Half-range (degrees) of the secondary motion per joint axis, and the
+// constant it is centred on. Chosen so that the measured ranges of the
+// paper joints' free channels (`motionsim measure`, docs/synth.md) come near
+// those of the BCU takes.
+struct SecondaryAxis {
+  HumanJoint joint;  // left joint; the right one gets its own curve
+  int axis;
+  double half_range_deg;
+  double centre_deg;
+};
+
+constexpr SecondaryAxis kSecondary[] = {
+    {HumanJoint::kLeftArm, 0, 35.0, 0.0},       // shoulder twist
+    {HumanJoint::kLeftArm, 1, 12.0, 0.0},       // shoulder flexion (sign as authored)
+    {HumanJoint::kLeftArm, 2, 18.0, 0.0},       // shoulder abduction
+    {HumanJoint::kLeftForeArm, 0, 35.0, 20.0},  // elbow twist
+    {HumanJoint::kLeftForeArm, 1, 15.0, 0.0},   // elbow flexion
+    {HumanJoint::kLeftUpLeg, 0, 18.0, 0.0},     // hip flexion
+    {HumanJoint::kLeftUpLeg, 1, 14.0, 0.0},     // hip twist
+    {HumanJoint::kLeftUpLeg, 2, 14.0, 0.0},     // hip abduction
+    {HumanJoint::kLeftLeg, 0, 8.0, 10.0},       // knee flexion
+};
+
+// A smooth periodic curve in [-1, 1] with 1, 2 and 3 cycles over u, its
+// phases and weights fixed by `key`.
+double secondary_curve(std::uint64_t key, double u) {
+  constexpr double kWeights[] = {0.6, 0.28, 0.12};
+  double value = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    key = splitmix64(key);
+    const double phase = kTwoPi * static_cast<double>(key >> 11) * 0x1.0p-53;
+    value += kWeights[k] * std::sin(kTwoPi * (k + 1) * u + phase);
+  }
+  return value;
+}
+
+}  // namespace
+
+void add_secondary_motion(SynthPose& pose, int base, double u) {
+  for (const SecondaryAxis& s : kSecondary) {
+    for (const Side side : {Side::kLeft, Side::kRight}) {
+      int joint = joint_index(s.joint);
+      if (side == Side::kRight) joint += 4;  // right = left + 4 in the arm and the leg block
+      const std::uint64_t key = (static_cast<std::uint64_t>(base) << 16) ^ (static_cast<std::uint64_t>(joint) << 4) ^
+                                static_cast<std::uint64_t>(s.axis);
+      // Right-side values are written mirrored, like every sided angle.
+      const double sign = side == Side::kRight && s.axis != 0 ? -1.0 : 1.0;
+      // How much this movement uses the axis: 0.1 to 1.9 of the half-range,
+      // so that, as in the real takes, some axes of a movement are nearly
+      // still and others sweep widely.
+      const double use = 0.1 + 1.8 * static_cast<double>(splitmix64(~key) >> 11) * 0x1.0p-53;
+      pose.joint[joint].xyz_deg[s.axis] += sign * (s.centre_deg + use * s.half_range_deg * secondary_curve(key, u));
+    }
+  }
 }
 
 }  // namespace motionsim::detail

@@ -14,4 +14,11 @@ SynthPose wave_pose(double u);   // raise the right arm, wave the forearm, lower
 SynthPose reach_pose(double u);  // bend to reach forward-down with the right hand, then up on tiptoe
 SynthPose turn_pose(double u);   // turn 180 degrees to the left, stepping in place
 
+// Adds the secondary motion of base movement `base` at u: smooth periodic
+// curves on the axes of the shoulders, elbows and hips that the base curves
+// leave nearly still, so that, as in the BCU takes, every free axis of a
+// paper joint moves (docs/synth.md). Periodic in u, so repeated variants
+// stay continuous; applied before mirroring, so mirrored variants mirror it.
+void add_secondary_motion(SynthPose& pose, int base, double u);
+
 }  // namespace motionsim::detail

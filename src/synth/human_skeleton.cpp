@@ -16,6 +16,8 @@ static_assert(kHipDrop + kThigh + kShin + kAnkleHeight == kHumanStandingHipHeigh
 const std::vector<Channel> kRootChannels = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
                                             Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
 const std::vector<Channel> kRotationChannels = {Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
+// The elbows as on the BCU rig (FBX eEulerYZX): R = Rx(x) Rz(z) Ry(y), z locked.
+const std::vector<Channel> kElbowChannels = {Channel::kXrotation, Channel::kZrotation, Channel::kYrotation};
 
 JointDesc joint(std::string name, HumanJoint parent, Eigen::Vector3d offset) {
   JointDesc desc;
@@ -46,6 +48,8 @@ std::vector<JointDesc> human_joints() {
     joints.push_back(joint(prefix + "Shoulder", HumanJoint::kSpine1, {side * 3.0, 19, 0}));
     joints.push_back(joint(prefix + "Arm", static_cast<HumanJoint>(base), {side * kClavicle, 0, 0}));
     joints.push_back(joint(prefix + "ForeArm", static_cast<HumanJoint>(base + 1), {side * kUpperArm, 0, 0}));
+    joints.back().euler_order = EulerOrder::kXZY;
+    joints.back().channels = kElbowChannels;
     joints.push_back(joint(prefix + "Hand", static_cast<HumanJoint>(base + 2), {side * kForeArm, 0, 0}));
     joints.back().end_site = Eigen::Vector3d(side * kHand, 0, 0);
   }
@@ -62,6 +66,13 @@ std::vector<JointDesc> human_joints() {
 }
 
 }  // namespace
+
+bool is_locked_human_channel(int joint, int axis) {
+  const auto j = static_cast<HumanJoint>(joint);
+  if (j == HumanJoint::kLeftForeArm || j == HumanJoint::kRightForeArm) return axis == 2;
+  if (j == HumanJoint::kLeftLeg || j == HumanJoint::kRightLeg) return axis != 0;
+  return false;
+}
 
 std::shared_ptr<const Skeleton> make_human_skeleton() {
   static const std::shared_ptr<const Skeleton> skeleton =

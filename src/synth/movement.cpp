@@ -9,6 +9,7 @@
 #include "base_movements.h"
 #include "motionsim/core/error.h"
 #include "pose_builder.h"
+#include "random.h"
 
 namespace motionsim {
 namespace {
@@ -64,7 +65,7 @@ constexpr std::array<MovementSpec, kMaxSyntheticMovements> kMovements = {{
     {"JumpReach", kJump, kReach, 1, false},
 }};
 
-SynthPose base_pose(int base, double u) {
+SynthPose primary_pose(int base, double u) {
   switch (base) {
     case kWalk: return detail::walk_pose(u);
     case kJog: return detail::jog_pose(u);
@@ -75,6 +76,12 @@ SynthPose base_pose(int base, double u) {
     case kReach: return detail::reach_pose(u);
     default: return detail::turn_pose(u);
   }
+}
+
+SynthPose base_pose(int base, double u) {
+  SynthPose pose = primary_pose(base, u);
+  detail::add_secondary_motion(pose, base, u);
+  return pose;
 }
 
 bool is_upper_body(int joint) {
@@ -91,7 +98,7 @@ SynthPose mirror(const SynthPose& pose) {
     if (j >= joint_index(HumanJoint::kLeftUpLeg) && j <= joint_index(HumanJoint::kLeftToeBase)) source = j + 4;
     if (j >= joint_index(HumanJoint::kRightUpLeg)) source = j - 4;
     const Eigen::Vector3d& a = pose.joint[source].xyz_deg;
-    out.joint[j].xyz_deg = Eigen::Vector3d(a.x(), -a.y(), -a.z());
+    out.joint[j].xyz_deg = Eigen::Vector3d(a.x(), 0.0 - a.y(), 0.0 - a.z());  // +0 stays +0
   }
   out.root_cm = Eigen::Vector3d(-pose.root_cm.x(), pose.root_cm.y(), pose.root_cm.z());
   return out;
@@ -108,6 +115,28 @@ SynthPose combined_pose(const MovementSpec& spec, double u) {
   return pose;
 }
 
+// Each movement's own posture: a constant per paper-joint axis, U(-P, P)
+// (knee flexion U(0, P)), fixed by the movement index. The BCU movements
+// differ in posture (sitting, on all fours, standing), not only in how they
+// move, which is what distances see and correlations do not.
+constexpr double kPostureDeg = 15.0;
+
+void add_posture(SynthPose& pose, int movement) {
+  for (const HumanJoint joint : {HumanJoint::kLeftArm, HumanJoint::kLeftForeArm, HumanJoint::kLeftUpLeg, HumanJoint::kLeftLeg,
+                                 HumanJoint::kRightArm, HumanJoint::kRightForeArm, HumanJoint::kRightUpLeg, HumanJoint::kRightLeg}) {
+    const int j = joint_index(joint);
+    for (int axis = 0; axis < 3; ++axis) {
+      if (is_locked_human_channel(j, axis)) continue;
+      const std::uint64_t key = detail::splitmix64((static_cast<std::uint64_t>(movement) << 20) ^
+                                                   (static_cast<std::uint64_t>(j) << 4) ^ static_cast<std::uint64_t>(axis) ^
+                                                   0x5eedULL);
+      const double unit = static_cast<double>(key >> 11) * 0x1.0p-53;
+      const bool knee = joint == HumanJoint::kLeftLeg || joint == HumanJoint::kRightLeg;
+      pose.joint[j].xyz_deg[axis] += knee ? kPostureDeg * unit : kPostureDeg * (2.0 * unit - 1.0);
+    }
+  }
+}
+
 }  // namespace
 
 std::string synthetic_movement_name(int movement) {
@@ -116,6 +145,23 @@ std::string synthetic_movement_name(int movement) {
                 std::to_string(kMaxSyntheticMovements - 1));
   }
   return std::string(kMovements[movement].name);
+}
+
+SynthRepeatability synthetic_movement_repeatability(int movement) {
+  synthetic_movement_name(movement);  // range check
+  // Per base movement, from the per-movement DTW path deviation (median
+  // 0.031 of the length: factor 1) and linear-fit residual (mean 4.9
+  // degrees: factor 1) of the BCU takes (`motionsim measure`, docs/synth.md).
+  switch (kMovements[movement].lower) {
+    case kWalk: return {0.4, 0.4};   // Walk: path 0.011, residual 1.8
+    case kJog: return {0.6, 0.6};    // between Walk and the others
+    case kJump: return {2.0, 2.0};   // 3_Jumps: 0.069, 7.0 (path max 0.15); Long_Jump: 0.028, 7.8
+    case kSquat: return {1.0, 0.9};  // Highchair and Low_Chair movements: 0.029-0.038, 3.4-4.5
+    case kKick: return {0.9, 0.85};  // 1_Punch_1_Kick: 0.026, 4.1
+    case kWave: return {0.8, 1.1};   // Dance: 0.015, 5.4
+    case kReach: return {1.4, 0.7};  // One_Hand_Pickup, Two_Handed_Pickup: 0.039-0.044, 3.5-4.5
+    default: return {1.1, 1.55};     // Turn; Twirls: 0.034, 7.6
+  }
 }
 
 SynthPose evaluate_synthetic_movement(int movement, double u) {
@@ -137,7 +183,9 @@ SynthPose evaluate_synthetic_movement(int movement, double u) {
     pose.root_cm.z() += k * (end.root_cm.z() - start.root_cm.z());
     pose.joint[hips].xyz_deg.y() += k * (end.joint[hips].xyz_deg.y() - start.joint[hips].xyz_deg.y());
   }
-  return spec.mirrored ? mirror(pose) : pose;
+  if (spec.mirrored) pose = mirror(pose);
+  add_posture(pose, movement);
+  return pose;
 }
 
 double root_height_cm(const SynthPose& pose) {

@@ -23,8 +23,8 @@ inline void set_sided(SynthPose& pose, Side side, HumanJoint left_joint, double 
   int index = joint_index(left_joint);
   if (side == Side::kRight) {
     index += 4;  // in both the arm and the leg block, right = left + 4
-    y = -y;
-    z = -z;
+    y = 0.0 - y;  // 0.0 - 0.0 is +0.0: a locked channel stays +0
+    z = 0.0 - z;
   }
   pose.joint[index].xyz_deg = Eigen::Vector3d(x, y, z);
 }
@@ -53,17 +53,20 @@ struct ArmAngles {
   double shoulder_abduct = 8;  // arm out to the side (90: T-pose)
   double shoulder_twist = 0;   // about the upper arm; -90 turns the elbow's bend upwards when abducted
   double elbow_flex = 12;
+  double elbow_twist = 0;  // about the upper arm's axis, turning the bent forearm (positive: hand towards +Z for a T-pose)
   double wrist_flex = 0;
 };
 
 // With R = Rz(abduct - 90) Rx(twist) Ry(-flex) the left upper arm (rest
 // along +X) points along (sin(abd) cos(flex), -cos(abd) cos(flex), sin(flex)):
-// spherical coordinates about the hanging arm. The elbow bends about the
-// upper arm's local Y, towards the front for a hanging arm.
+// spherical coordinates about the hanging arm. The elbow is a hinge with
+// two axes, as on the BCU rig: R = Rx(twist) Ry(-flex) (order XZY, Z locked
+// at 0): it bends about the upper arm's local Y, towards the front for a
+// hanging arm, and the bent forearm turns about the upper arm's axis.
 inline void set_arm(SynthPose& pose, Side side, const ArmAngles& arm) {
   set_sided(pose, side, HumanJoint::kLeftShoulder, 0, 0, arm.clavicle_raise);
   set_sided(pose, side, HumanJoint::kLeftArm, arm.shoulder_twist, -arm.shoulder_flex, arm.shoulder_abduct - 90.0);
-  set_sided(pose, side, HumanJoint::kLeftForeArm, 0, -arm.elbow_flex, 0);
+  set_sided(pose, side, HumanJoint::kLeftForeArm, arm.elbow_twist, -arm.elbow_flex, 0);
   set_sided(pose, side, HumanJoint::kLeftHand, 0, 0, -arm.wrist_flex);
 }
 

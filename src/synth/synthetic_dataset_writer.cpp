@@ -24,7 +24,8 @@ Json variation_json(const SynthVariation& v) {
   return Json{{"length_jitter", v.length_jitter},       {"time_warp", v.time_warp},
               {"offset_deg", v.offset_deg},             {"root_offset_cm", v.root_offset_cm},
               {"amplitude_jitter", v.amplitude_jitter}, {"gamma_max", v.gamma_max},
-              {"noise_min_deg", v.noise_min_deg},       {"noise_max_deg", v.noise_max_deg}};
+              {"noise_min_deg", v.noise_min_deg},       {"noise_max_deg", v.noise_max_deg},
+              {"drift_deg", v.drift_deg}};
 }
 
 Json options_json(const SynthOptions& o) {
@@ -66,6 +67,8 @@ Json warp_json(const SynthTake& take, const SynthOptions& options) {
         {"gamma_applies_to", "each joint-axis angle curve normalised to its canonical range"},
         {"noise_deg", p.noise_deg},
         {"noise", "white Gaussian per frame and channel, standard deviation noise_deg (root: 0.5 cm per degree)"},
+        {"drift_deg", p.drift_deg},
+        {"drift", "per channel sum_k b_k sin(k pi u + phi_k), k = 1..4, b_k ~ N(0, drift_deg^2 / 2), u canonical time"},
         {"root_offset_cm", vector_json(p.root_offset_cm)},
         {"joint_offsets_deg", offsets}}},
       // Per take frame: its time in the movement's canonical timing.

@@ -22,6 +22,60 @@ constexpr int kStatSamples = 1025;
 // Below this range (degrees) a curve is taken as constant and gamma skipped.
 constexpr double kFlatRangeDeg = 1e-9;
 constexpr double kRootNoiseCmPerDeg = 0.5;
+// The drift of a channel: sum_k b_k sin(k pi u + phi_k), k = 1..kDriftTerms
+// (half a cycle to two cycles over the take).
+constexpr int kDriftTerms = 4;
+
+struct DriftTerm {
+  double amplitude_deg = 0.0;
+  double phase = 0.0;
+};
+using ChannelDrift = std::array<DriftTerm, kDriftTerms>;
+
+// The trunk (spine, neck, head, clavicles) of the BCU takes varies about a
+// quarter as much as the limbs (`motionsim measure --joints
+// Spine,Spine1,Spine2,Spine3,Neck,RightShoulder,LeftShoulder`: linear-fit
+// residual 0.1-1.9 degrees, offsets 0.1-1.4, against 3-7 and 1.4-7 for the
+// paper joints; docs/synth.md), so their offsets and drift are scaled down.
+constexpr double kTrunkVariation = 0.25;
+
+double variation_scale(int joint) {
+  switch (static_cast<HumanJoint>(joint)) {
+    case HumanJoint::kSpine:
+    case HumanJoint::kSpine1:
+    case HumanJoint::kNeck:
+    case HumanJoint::kHead:
+    case HumanJoint::kLeftShoulder:
+    case HumanJoint::kRightShoulder: return kTrunkVariation;
+    default: return 1.0;
+  }
+}
+
+// Per joint and axis; empty terms for locked channels and without drift.
+std::vector<std::array<ChannelDrift, 3>> draw_drift(double drift_deg, SynthRandom& random) {
+  std::vector<std::array<ChannelDrift, 3>> drift(kHumanJointCount);
+  if (!(drift_deg > 0.0)) return drift;
+  // b_k ~ N(0, 2 d^2 / K): the curve's mean square over u is then d^2 on average.
+  for (int j = 0; j < kHumanJointCount; ++j) {
+    const double scale = variation_scale(j) * drift_deg * std::sqrt(2.0 / kDriftTerms);
+    for (int axis = 0; axis < 3; ++axis) {
+      if (is_locked_human_channel(j, axis)) continue;
+      for (DriftTerm& term : drift[j][axis]) {
+        term.amplitude_deg = scale * random.normal();
+        term.phase = 2.0 * std::numbers::pi * random.uniform01();
+      }
+    }
+  }
+  return drift;
+}
+
+double drift_at(const ChannelDrift& drift, double u) {
+  double value = 0.0;
+  for (int k = 0; k < kDriftTerms; ++k) {
+    if (drift[k].amplitude_deg != 0.0) value += drift[k].amplitude_deg * std::sin((k + 1) * std::numbers::pi * u + drift[k].phase);
+  }
+  return value;
+}
 
 // Range and mean of every joint-axis curve of one movement over u.
 struct CurveStats {
@@ -80,14 +134,18 @@ double apply_gamma(double x, double lo, double hi, double gamma) {
   return lo + (hi - lo) * g;
 }
 
-SynthTakeParameters draw_parameters(const SynthOptions& options, std::uint64_t seed, SynthRandom& random) {
+SynthTakeParameters draw_parameters(const SynthOptions& options, int movement, std::uint64_t seed,
+                                    SynthRandom& random) {
   const SynthVariation& v = options.variation;
+  const SynthRepeatability repeatability = synthetic_movement_repeatability(movement);
+  // Capped at 2 so that c'(s) >= 1 - 2 (0.2 + 0.1 + 0.05) > 0.
+  const double warp_scale = std::min(2.0, v.time_warp * repeatability.time_warp);
   SynthTakeParameters p;
   p.take_seed = seed;
   // The draw order is part of the data set's definition: keep it.
   p.length_factor = random.uniform(1.0 - v.length_jitter, 1.0 + v.length_jitter);
   for (int k = 0; k < kWarpTerms; ++k) {
-    const double bound = kWarpBounds[k] * v.time_warp;
+    const double bound = kWarpBounds[k] * warp_scale;
     p.time_warp_coefficients.push_back(random.uniform(-bound, bound));
   }
   p.amplitude = random.uniform(1.0 - v.amplitude_jitter, 1.0 + v.amplitude_jitter);
@@ -96,9 +154,15 @@ SynthTakeParameters draw_parameters(const SynthOptions& options, std::uint64_t s
   p.noise_deg = random.uniform(v.noise_min_deg, v.noise_max_deg);
   p.root_offset_cm = Eigen::Vector3d(random.uniform(-v.root_offset_cm, v.root_offset_cm), 0.0,
                                      random.uniform(-v.root_offset_cm, v.root_offset_cm));
+  p.drift_deg = v.drift_deg * repeatability.drift;
   p.joint_offsets.resize(kHumanJointCount);
-  for (EulerAngles& offset : p.joint_offsets) {
-    for (int axis = 0; axis < 3; ++axis) offset.xyz_deg[axis] = random.uniform(-v.offset_deg, v.offset_deg);
+  for (int j = 0; j < kHumanJointCount; ++j) {
+    for (int axis = 0; axis < 3; ++axis) {
+      // Locked hinge channels get no offset (and no draw).
+      if (is_locked_human_channel(j, axis)) continue;
+      const double bound = variation_scale(j) * v.offset_deg;
+      p.joint_offsets[j].xyz_deg[axis] = random.uniform(-bound, bound);
+    }
   }
   // An exactly-off transform stays exactly off (uniform(1, 1) is 1, exp(0) is 1).
   return p;
@@ -108,8 +172,9 @@ SynthTake make_take(const SynthOptions& options, int movement, int take, const C
   const std::uint64_t seed = take_seed(options.seed, movement, take);
   SynthRandom random(seed);
   SynthTake out{movement, synthetic_movement_name(movement), take,
-                Motion(make_human_skeleton(), options.fps, 1, true), {}, draw_parameters(options, seed, random)};
+                Motion(make_human_skeleton(), options.fps, 1, true), {}, draw_parameters(options, movement, seed, random)};
   const SynthTakeParameters& p = out.parameters;
+  const std::vector<std::array<ChannelDrift, 3>> drift = draw_drift(p.drift_deg, random);
   const int frame_count = std::max(2, static_cast<int>(std::lround(options.frames * p.length_factor)));
   out.motion = Motion(make_human_skeleton(), options.fps, frame_count, true);
   out.canonical_time_of_frame.resize(frame_count);
@@ -124,8 +189,13 @@ SynthTake make_take(const SynthOptions& options, int movement, int take, const C
     for (int j = 0; j < kHumanJointCount; ++j) {
       Eigen::Vector3d& angles = pose.joint[j].xyz_deg;
       for (int axis = 0; axis < 3; ++axis) {
+        if (is_locked_human_channel(j, axis)) {
+          angles[axis] = canonical.joint[j].xyz_deg[axis];  // a hinge's locked channel: exactly as authored
+          continue;
+        }
         double x = apply_gamma(canonical.joint[j].xyz_deg[axis], stats.lo[j][axis], stats.hi[j][axis], p.gamma);
         if (p.amplitude != 1.0) x = stats.mean[j][axis] + p.amplitude * (x - stats.mean[j][axis]);
+        x += drift_at(drift[j][axis], u);
         x += p.joint_offsets[j].xyz_deg[axis];
         if (p.noise_deg > 0.0) x += p.noise_deg * random.normal();
         angles[axis] = x;
@@ -155,6 +225,7 @@ SynthVariation SynthVariation::none() {
   v.gamma_max = 1.0;
   v.noise_min_deg = 0.0;
   v.noise_max_deg = 0.0;
+  v.drift_deg = 0.0;
   return v;
 }
 
@@ -177,6 +248,7 @@ void validate_synth_options(const SynthOptions& o) {
   check_range(v.gamma_max, 1.0, 4.0, "largest gamma");
   check_range(v.noise_min_deg, 0.0, 10.0, "smallest noise (degrees)");
   check_range(v.noise_max_deg, v.noise_min_deg, 10.0, "largest noise (degrees)");
+  check_range(v.drift_deg, 0.0, 45.0, "drift (degrees)");
 }
 
 std::string SynthTake::file_stem() const {

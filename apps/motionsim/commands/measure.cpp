@@ -39,7 +39,8 @@ nlohmann::json to_json(const VariationReport& report) {
       axes[std::string(1, static_cast<char>('x' + axis))] = {
           {"range_deg", number_or_null(a.range_deg)},         {"locked_takes", a.locked_takes},
           {"offset_rms_deg", number_or_null(a.offset_rms_deg)}, {"amplitude_log_rms", number_or_null(a.amplitude_log_rms)},
-          {"gamma_log_rms", number_or_null(a.gamma_log_rms)},   {"noise_deg", number_or_null(a.noise_deg)}};
+          {"gamma_log_rms", number_or_null(a.gamma_log_rms)},   {"residual_rms_deg", number_or_null(a.residual_rms_deg)},
+          {"noise_deg", number_or_null(a.noise_deg)}};
     }
     joints.push_back({{"joint", joint.name},
                       {"rig_joint", joint.rig_joint},
@@ -53,7 +54,8 @@ nlohmann::json to_json(const VariationReport& report) {
                             {"frames", m.frames},
                             {"length_ratio", m.length_ratio},
                             {"path_rms_deviation", m.path_rms_deviation},
-                            {"path_max_deviation", m.path_max_deviation}};
+                            {"path_max_deviation", m.path_max_deviation},
+                            {"residual_rms_deg", m.residual_rms_deg}};
     entry["warp_recovery"] = m.warp_recovery ? nlohmann::json(*m.warp_recovery) : nlohmann::json(nullptr);
     movements.push_back(entry);
   }
@@ -64,6 +66,7 @@ nlohmann::json to_json(const VariationReport& report) {
            {{"offset_rms_deg", number_or_null(report.offset_rms_deg)},
             {"amplitude_log_rms", number_or_null(report.amplitude_log_rms)},
             {"gamma_log_rms", number_or_null(report.gamma_log_rms)},
+            {"residual_rms_deg", number_or_null(report.residual_rms_deg)},
             {"noise_deg", number_or_null(report.noise_deg)},
             {"length_log_sd", number_or_null(report.length_log_sd)},
             {"length_ratio_median", number_or_null(report.length_ratio_median)},
@@ -82,7 +85,7 @@ void print_text(const VariationReport& report) {
   std::cout << report.movements.size() << " movements, " << report.take_count
             << " takes; Euler channels as authored, aligned pairs by DTW\n\n";
   std::cout << "joint       rig joint       order axis     range  locked  offset RMS  ln amp RMS  ln gamma RMS"
-               "     noise\n";
+               "  residual     noise\n";
   for (const JointVariation& joint : report.joints) {
     for (int axis = 0; axis < 3; ++axis) {
       const AxisVariation& a = joint.axes[axis];
@@ -91,22 +94,23 @@ void print_text(const VariationReport& report) {
                 << std::right << std::setw(4) << static_cast<char>('x' + axis) << cell(a.range_deg, 10)
                 << std::setw(5) << a.locked_takes << '/' << std::left << std::setw(3) << report.take_count
                 << std::right << cell(a.offset_rms_deg, 11) << cell(a.amplitude_log_rms, 12)
-                << cell(a.gamma_log_rms, 14) << cell(a.noise_deg, 10) << '\n';
+                << cell(a.gamma_log_rms, 14) << cell(a.residual_rms_deg, 10) << cell(a.noise_deg, 10) << '\n';
     }
   }
   std::cout << "\nvariance share per joint:";
   for (const JointVariation& joint : report.joints) std::cout << "  " << joint.name << ' ' << format_number(joint.variance_share, 3);
-  std::cout << "\n\nmovement                   frames           length ratio  path RMS dev  path max dev  DTW recovery\n";
+  std::cout << "\n\nmovement                   frames           length ratio  path RMS dev  path max dev  residual  DTW recovery\n";
   for (const MovementTiming& m : report.movements) {
     std::ostringstream frames;
     frames << m.frames[0] << ' ' << m.frames[1] << ' ' << m.frames[2];
     std::cout << std::left << std::setw(27) << m.name << std::setw(17) << frames.str() << std::right
               << cell(m.length_ratio, 12) << cell(m.path_rms_deviation, 14) << cell(m.path_max_deviation, 14)
-              << cell(m.warp_recovery.value_or(std::nan("")), 14) << '\n';
+              << cell(m.residual_rms_deg, 10) << cell(m.warp_recovery.value_or(std::nan("")), 14) << '\n';
   }
   std::cout << "\nsummary: offset RMS " << format_number(report.offset_rms_deg) << " deg, ln amplitude RMS "
             << format_number(report.amplitude_log_rms) << ", ln gamma RMS " << format_number(report.gamma_log_rms)
-            << ", noise " << format_number(report.noise_deg) << " deg, ln length SD "
+            << ", residual RMS " << format_number(report.residual_rms_deg) << " deg, noise "
+            << format_number(report.noise_deg) << " deg, ln length SD "
             << format_number(report.length_log_sd) << ", length ratio median " << format_number(report.length_ratio_median)
             << ", path RMS deviation median " << format_number(report.path_rms_deviation);
   if (report.warp_recovery) std::cout << ", DTW recovery " << format_number(*report.warp_recovery);

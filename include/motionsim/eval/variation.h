@@ -15,6 +15,10 @@
 //               section on ln gamma in [-1.5, 1.5]); RMS of ln gamma;
 //    amplitude and gamma only on series whose range is at least
 //    min_range_deg in both clips (smaller ones are dominated by noise);
+//  - residual:  what the three transforms above cannot explain: the RMS
+//               residual of the least-squares line t ~ alpha + beta a,
+//               sd(t) sqrt(1 - r^2) with r the Pearson correlation of a and
+//               t (0 when either is flat); reported as the RMS over pairs;
 //  - noise:     per take and series, the residual of a centred quadratic
 //               Savitzky-Golay smoother over 11 frames, r = x - S x; for
 //               white noise of deviation s, r is normal with deviation
@@ -61,6 +65,7 @@ struct AxisVariation {
   double offset_rms_deg = 0.0;   // RMS over aligned pairs of mean(a) - mean(t)
   double amplitude_log_rms = 0.0;  // RMS of ln(sd(a) / sd(t)); NaN when no series qualifies
   double gamma_log_rms = 0.0;      // RMS of ln gamma; NaN when no series qualifies
+  double residual_rms_deg = 0.0;   // RMS over aligned pairs of the linear-fit residual
   double noise_deg = 0.0;        // median over takes; 0 for locked series
 };
 
@@ -78,6 +83,7 @@ struct MovementTiming {
   double length_ratio = 1.0;          // longest / shortest take
   double path_rms_deviation = 0.0;    // mean over the six pairs, fraction of the input length
   double path_max_deviation = 0.0;    // largest over the six pairs
+  double residual_rms_deg = 0.0;      // RMS of the linear-fit residual over pairs and moving series
   std::optional<double> warp_recovery;  // share of frames within the tolerance, mean over pairs
 };
 
@@ -89,6 +95,7 @@ struct VariationReport {
   double offset_rms_deg = 0.0;
   double amplitude_log_rms = 0.0;
   double gamma_log_rms = 0.0;
+  double residual_rms_deg = 0.0;
   double noise_deg = 0.0;             // median over takes and non-locked series
   double length_log_sd = 0.0;         // SD of ln(frames / movement mean frames)
   double length_ratio_median = 1.0;

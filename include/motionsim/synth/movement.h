@@ -33,6 +33,17 @@ struct SynthPose {
 // Throws Error(kUsage) unless 0 <= movement < kMaxSyntheticMovements.
 std::string synthetic_movement_name(int movement);
 
+// How repeatably a movement is performed: factors on the time-warp bounds
+// and on the drift of its takes (synthetic_dataset.h). The BCU takes differ
+// in this (docs/synth.md: a walk's takes are nearly identical, jumps and
+// twirls differ most); each base movement takes the factors of the real
+// movements most like it, variants those of their lower-body base.
+struct SynthRepeatability {
+  double time_warp = 1.0;
+  double drift = 1.0;
+};
+SynthRepeatability synthetic_movement_repeatability(int movement);
+
 // The canonical pose of `movement` at u (clamped to [0, 1]).
 SynthPose evaluate_synthetic_movement(int movement, double u);
 

@@ -35,13 +35,14 @@ namespace motionsim {
 // Setting a range to zero width (or noise to 0) switches that transform off.
 struct SynthVariation {
   double length_jitter = 0.15;      // frames x U(1 - j, 1 + j), rounded
-  double time_warp = 1.0;           // scales the bounds 0.2, 0.1, 0.05 of a_1, a_2, a_3
-  double offset_deg = 3.0;          // per joint-axis offset U(-o, o)
+  double time_warp = 1.4;           // scales the bounds 0.2, 0.1, 0.05 of a_1, a_2, a_3
+  double offset_deg = 2.7;          // per joint-axis offset U(-o, o)
   double root_offset_cm = 5.0;      // floor position offset U(-r, r) in x and z
-  double amplitude_jitter = 0.15;   // amplitude U(1 - a, 1 + a)
-  double gamma_max = 1.25;          // gamma = exp(U(-ln g, ln g)), so in [1/g, g]
-  double noise_min_deg = 0.1;       // noise standard deviation U(min, max), degrees
-  double noise_max_deg = 0.3;       // (the root position gets 0.5 cm per degree)
+  double amplitude_jitter = 0.10;   // amplitude U(1 - a, 1 + a)
+  double gamma_max = 1.2;           // gamma = exp(U(-ln g, ln g)), so in [1/g, g]
+  double noise_min_deg = 0.03;      // noise standard deviation U(min, max), degrees
+  double noise_max_deg = 0.12;      // (the root position gets 0.5 cm per degree)
+  double drift_deg = 5.0;           // RMS of each channel's smooth per-take drift, degrees
 
   static SynthVariation none();  // every transform off: takes are the canonical movement
 };
@@ -67,6 +68,7 @@ struct SynthTakeParameters {
   double amplitude = 1.0;
   double gamma = 1.0;
   double noise_deg = 0.0;
+  double drift_deg = 0.0;
   Eigen::Vector3d root_offset_cm = Eigen::Vector3d::Zero();
   std::vector<EulerAngles> joint_offsets;  // per joint of make_human_skeleton()
 };
