@@ -38,6 +38,7 @@ test: build
 bench: build
 	$(BUILD)/bench/motionsim_metrics_bench
 	$(BUILD)/bench/motionsim_warp_bench
+	$(BUILD)/bench/motionsim_synth_bench
 
 # The paper's Table 1 and Tables 2-3 on its own data set (48 takes).
 paper: build

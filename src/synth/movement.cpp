@@ -78,9 +78,12 @@ SynthPose primary_pose(int base, double u) {
   }
 }
 
+void add_posture(SynthPose& pose, int base);
+
 SynthPose base_pose(int base, double u) {
   SynthPose pose = primary_pose(base, u);
   detail::add_secondary_motion(pose, base, u);
+  add_posture(pose, base);
   return pose;
 }
 
@@ -115,19 +118,19 @@ SynthPose combined_pose(const MovementSpec& spec, double u) {
   return pose;
 }
 
-// Each movement's own posture: a constant per paper-joint axis, U(-P, P)
-// (knee flexion U(0, P)), fixed by the movement index. The BCU movements
+// Each base movement's own posture (its variants inherit it): a constant
+// per paper-joint axis, U(-P, P) (knee flexion U(0, P)), fixed by the base. The BCU movements
 // differ in posture (sitting, on all fours, standing), not only in how they
 // move, which is what distances see and correlations do not.
 constexpr double kPostureDeg = 15.0;
 
-void add_posture(SynthPose& pose, int movement) {
+void add_posture(SynthPose& pose, int base) {
   for (const HumanJoint joint : {HumanJoint::kLeftArm, HumanJoint::kLeftForeArm, HumanJoint::kLeftUpLeg, HumanJoint::kLeftLeg,
                                  HumanJoint::kRightArm, HumanJoint::kRightForeArm, HumanJoint::kRightUpLeg, HumanJoint::kRightLeg}) {
     const int j = joint_index(joint);
     for (int axis = 0; axis < 3; ++axis) {
       if (is_locked_human_channel(j, axis)) continue;
-      const std::uint64_t key = detail::splitmix64((static_cast<std::uint64_t>(movement) << 20) ^
+      const std::uint64_t key = detail::splitmix64((static_cast<std::uint64_t>(base) << 20) ^
                                                    (static_cast<std::uint64_t>(j) << 4) ^ static_cast<std::uint64_t>(axis) ^
                                                    0x5eedULL);
       const double unit = static_cast<double>(key >> 11) * 0x1.0p-53;
@@ -183,9 +186,7 @@ SynthPose evaluate_synthetic_movement(int movement, double u) {
     pose.root_cm.z() += k * (end.root_cm.z() - start.root_cm.z());
     pose.joint[hips].xyz_deg.y() += k * (end.joint[hips].xyz_deg.y() - start.joint[hips].xyz_deg.y());
   }
-  if (spec.mirrored) pose = mirror(pose);
-  add_posture(pose, movement);
-  return pose;
+  return spec.mirrored ? mirror(pose) : pose;
 }
 
 double root_height_cm(const SynthPose& pose) {

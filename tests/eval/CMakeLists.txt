@@ -3,7 +3,8 @@ motionsim_add_test(eval
   pair_sets_test.cpp
   takes_test.cpp
   bootstrap_test.cpp
-  evaluate_cli_test.cpp)
+  evaluate_cli_test.cpp
+  variation_test.cpp)
 target_link_libraries(motionsim_eval_tests PRIVATE nlohmann_json::nlohmann_json)
 # The end-to-end tests run the CLI.
 add_dependencies(motionsim_eval_tests motionsim_cli)

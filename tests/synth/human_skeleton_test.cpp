@@ -45,12 +45,15 @@ TEST(HumanSkeleton, ChannelsOrdersAndEndSites) {
   const std::vector<Channel> root = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
                                      Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
   const std::vector<Channel> rotation = {Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
+  // The elbows as on the BCU rig (FBX eEulerYZX): R = Rx Rz Ry.
+  const std::vector<Channel> elbow = {Channel::kXrotation, Channel::kZrotation, Channel::kYrotation};
   int end_sites = 0;
   for (int j = 0; j < skeleton->joint_count(); ++j) {
-    EXPECT_EQ(skeleton->euler_orders()[j], EulerOrder::kZXY) << skeleton->name(j);
+    const bool is_elbow = skeleton->name(j) == "LeftForeArm" || skeleton->name(j) == "RightForeArm";
+    EXPECT_EQ(skeleton->euler_orders()[j], is_elbow ? EulerOrder::kXZY : EulerOrder::kZXY) << skeleton->name(j);
     const auto channels = skeleton->channels(j);
     const std::vector<Channel> actual(channels.begin(), channels.end());
-    EXPECT_EQ(actual, j == 0 ? root : rotation) << skeleton->name(j);
+    EXPECT_EQ(actual, j == 0 ? root : is_elbow ? elbow : rotation) << skeleton->name(j);
     if (skeleton->end_sites()[j]) ++end_sites;
   }
   // Head, two hands, two toes.

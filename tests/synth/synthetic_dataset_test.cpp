@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -135,11 +136,15 @@ TEST(SyntheticDataset, GroundTruthIsStrictlyIncreasingFromZeroToOne) {
     EXPECT_EQ(c.front(), 0.0);
     EXPECT_EQ(c.back(), 1.0);
     for (std::size_t f = 1; f < c.size(); ++f) ASSERT_GT(c[f], c[f - 1]) << take.file_stem() << " " << f;
-    // The warp's slope c' stays within 1 +/- 0.35 (sum of the coefficient bounds).
+    // The warp's slope c' stays within 1 +/- 0.35 w (0.35: the sum of the
+    // coefficient bounds; w: the time-warp scale times the movement's
+    // repeatability factor, at most 2).
+    const double w =
+        std::min(2.0, options.variation.time_warp * synthetic_movement_repeatability(take.movement).time_warp);
     const double n = static_cast<double>(c.size() - 1);
     for (std::size_t f = 1; f < c.size(); ++f) {
-      ASSERT_GE((c[f] - c[f - 1]) * n, 0.65 - 1e-9);
-      ASSERT_LE((c[f] - c[f - 1]) * n, 1.35 + 1e-9);
+      ASSERT_GE((c[f] - c[f - 1]) * n, 1.0 - 0.35 * w - 1e-9);
+      ASSERT_LE((c[f] - c[f - 1]) * n, 1.0 + 0.35 * w + 1e-9);
     }
   }
 }
@@ -239,6 +244,80 @@ TEST(SyntheticDataset, TakesOfOneMovementAreNearerThanTakesOfAnother) {
     different /= different_count;
     EXPECT_LT(same * 2.0, different) << movements << " movements: same " << same << " different " << different;
   }
+}
+
+}  // namespace
+}  // namespace motionsim
+
+namespace motionsim {
+namespace {
+
+TEST(SyntheticDataset, HingeChannelsAreExactlyZeroInEveryTakeAndTheOthersMove) {
+  // Elbows: Z locked; knees: Y and Z locked (as on the BCU rig). Every
+  // transform is on by default, yet those channels stay exactly 0.
+  SynthOptions options;
+  options.movements = kMaxSyntheticMovements;
+  options.frames = 80;
+  for (const SynthTake& take : generate_synthetic_takes(options)) {
+    for (const HumanJoint joint : {HumanJoint::kLeftForeArm, HumanJoint::kRightForeArm, HumanJoint::kLeftLeg,
+                                   HumanJoint::kRightLeg}) {
+      const int j = static_cast<int>(joint);
+      for (int axis = 0; axis < 3; ++axis) {
+        double lo = 1e300, hi = -1e300;
+        for (int f = 0; f < take.motion.frame_count(); ++f) {
+          const double x = take.motion.euler(f, j).xyz_deg[axis];
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+        }
+        if (is_locked_human_channel(j, axis)) {
+          ASSERT_EQ(lo, 0.0) << take.file_stem() << " joint " << j << " axis " << axis;
+          ASSERT_EQ(hi, 0.0) << take.file_stem() << " joint " << j << " axis " << axis;
+          EXPECT_EQ(take.parameters.joint_offsets[j].xyz_deg[axis], 0.0);
+        } else {
+          EXPECT_GT(hi - lo, 1.0) << take.file_stem() << " joint " << j << " axis " << axis;
+        }
+      }
+    }
+  }
+}
+
+TEST(SyntheticDataset, DriftAloneIsSmoothAndOfTheRequestedSize) {
+  // Only drift on: take minus canonical pose at the same canonical time is
+  // the drift curve. Its RMS over frames is drift_deg x the movement's
+  // repeatability on average (x 0.25 on the trunk); being a sum of four
+  // low sines it changes by far less than a degree per frame.
+  SynthOptions options;
+  options.movements = kBaseMovementCount;
+  options.takes = 4;
+  options.variation = SynthVariation::none();
+  options.variation.drift_deg = 4.0;
+  double limb_sum = 0.0, trunk_sum = 0.0;
+  int limb_count = 0, trunk_count = 0;
+  for (const SynthTake& take : generate_synthetic_takes(options)) {
+    const double expected = 4.0 * synthetic_movement_repeatability(take.movement).drift;
+    EXPECT_DOUBLE_EQ(take.parameters.drift_deg, expected);
+    for (const auto& [joint, trunk] : {std::pair{HumanJoint::kLeftArm, false}, std::pair{HumanJoint::kRightUpLeg, false},
+                                       std::pair{HumanJoint::kSpine1, true}}) {
+      const int j = static_cast<int>(joint);
+      for (int axis = 0; axis < 3; ++axis) {
+        double square = 0.0, previous = 0.0, largest_step = 0.0;
+        for (int f = 0; f < take.motion.frame_count(); ++f) {
+          const SynthPose pose = evaluate_synthetic_movement(take.movement, take.canonical_time_of_frame[f]);
+          const double d = take.motion.euler(f, j).xyz_deg[axis] - pose.joint[j].xyz_deg[axis];
+          square += d * d;
+          if (f > 0) largest_step = std::max(largest_step, std::abs(d - previous));
+          previous = d;
+        }
+        EXPECT_LT(largest_step, 0.5) << take.file_stem();
+        const double rms_ratio = std::sqrt(square / take.motion.frame_count()) / expected;
+        (trunk ? trunk_sum : limb_sum) += rms_ratio;
+        ++(trunk ? trunk_count : limb_count);
+      }
+    }
+  }
+  // 8 movements x 4 takes x 6 limb channels: the mean ratio is near 1.
+  EXPECT_NEAR(limb_sum / limb_count, 1.0, 0.25);
+  EXPECT_NEAR(trunk_sum / trunk_count, 0.25, 0.08);
 }
 
 }  // namespace

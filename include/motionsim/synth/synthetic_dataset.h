@@ -11,9 +11,14 @@
 // >= 1 - sum |a_k| > 0). Each joint-axis curve x(u) of the movement, with
 // canonical range [lo, hi] and mean m over u, then becomes
 //   g(x) = lo + (hi - lo) ((x - lo) / (hi - lo))^gamma     (gamma on the normalised curve)
-//   x'   = m + amplitude (g(x) - m) + offset_j + noise
-// with per-take amplitude and gamma, per joint-axis offsets and white Gaussian
-// noise drawn per frame. The root's travel from its start is scaled by
+//   x'   = m + amplitude (g(x) - m) + drift_j(u) + offset_j + noise
+// with per-take amplitude and gamma, a smooth per-take drift
+// drift_j(u) = sum_k b_k sin(k pi u + phi_k), k = 1..4, per joint-axis
+// offsets and white Gaussian noise drawn per frame. Locked hinge channels
+// (is_locked_human_channel) stay exactly as authored (0). The time-warp
+// bounds and the drift are scaled per movement by
+// synthetic_movement_repeatability(), and the trunk's offsets and drift by
+// 0.25. The defaults are fitted to the BCU takes (docs/synth.md). The root's travel from its start is scaled by
 // amplitude, shifted by a floor offset, and its height recomputed from the
 // new leg angles so the feet stay on the floor. See docs/synth.md.
 //
@@ -35,14 +40,14 @@ namespace motionsim {
 // Setting a range to zero width (or noise to 0) switches that transform off.
 struct SynthVariation {
   double length_jitter = 0.15;      // frames x U(1 - j, 1 + j), rounded
-  double time_warp = 1.4;           // scales the bounds 0.2, 0.1, 0.05 of a_1, a_2, a_3
+  double time_warp = 1.5;           // scales the bounds 0.2, 0.1, 0.05 of a_1, a_2, a_3 (x repeatability, at most 2)
   double offset_deg = 2.7;          // per joint-axis offset U(-o, o)
   double root_offset_cm = 5.0;      // floor position offset U(-r, r) in x and z
-  double amplitude_jitter = 0.10;   // amplitude U(1 - a, 1 + a)
-  double gamma_max = 1.2;           // gamma = exp(U(-ln g, ln g)), so in [1/g, g]
+  double amplitude_jitter = 0.08;   // amplitude U(1 - a, 1 + a)
+  double gamma_max = 1.15;          // gamma = exp(U(-ln g, ln g)), so in [1/g, g]
   double noise_min_deg = 0.03;      // noise standard deviation U(min, max), degrees
   double noise_max_deg = 0.12;      // (the root position gets 0.5 cm per degree)
-  double drift_deg = 5.0;           // RMS of each channel's smooth per-take drift, degrees
+  double drift_deg = 4.5;           // RMS of each channel's smooth per-take drift, degrees
 
   static SynthVariation none();  // every transform off: takes are the canonical movement
 };

@@ -1,0 +1,1 @@
+motionsim_add_benchmark(motionsim_synth_bench synth_bench.cpp)
