@@ -285,7 +285,7 @@ TEST(SyntheticDataset, DriftAloneIsSmoothAndOfTheRequestedSize) {
   // Only drift on: take minus canonical pose at the same canonical time is
   // the drift curve. Its RMS over frames is drift_deg x the movement's
   // repeatability on average (x 0.25 on the trunk); being a sum of four
-  // low sines it changes by far less than a degree per frame.
+  // low sines it changes little from one frame to the next.
   SynthOptions options;
   options.movements = kBaseMovementCount;
   options.takes = 4;
@@ -308,7 +308,8 @@ TEST(SyntheticDataset, DriftAloneIsSmoothAndOfTheRequestedSize) {
           if (f > 0) largest_step = std::max(largest_step, std::abs(d - previous));
           previous = d;
         }
-        EXPECT_LT(largest_step, 0.5) << take.file_stem();
+        // White noise of that size would step by about 1.1 x expected.
+        EXPECT_LT(largest_step, 0.15 * expected) << take.file_stem();
         const double rms_ratio = std::sqrt(square / take.motion.frame_count()) / expected;
         (trunk ? trunk_sum : limb_sum) += rms_ratio;
         ++(trunk ? trunk_count : limb_count);
