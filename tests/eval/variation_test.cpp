@@ -69,11 +69,13 @@ TEST(MeasureVariation, IdenticalTakesDifferInNothingAndDtwRecoversEveryFrame) {
   EXPECT_NEAR(report.amplitude_log_rms, 0.0, 1e-5);
   EXPECT_NEAR(report.gamma_log_rms, 0.0, 1e-4);
   EXPECT_NEAR(report.residual_rms_deg, 0.0, 1e-4);
-  EXPECT_NEAR(report.noise_deg, 0.0, 1e-5);
+  // What the smoother leaves of the motion itself at 160 frames: the
+  // estimator's floor, far below real capture noise (0.07 degrees).
+  EXPECT_LT(report.noise_deg, 0.01);
   EXPECT_EQ(report.length_log_sd, 0.0);
   EXPECT_EQ(report.path_rms_deviation, 0.0);
   ASSERT_TRUE(report.warp_recovery.has_value());
-  EXPECT_EQ(*report.warp_recovery, 1.0);
+  EXPECT_DOUBLE_EQ(*report.warp_recovery, 1.0);
   for (const MovementTiming& m : report.movements) EXPECT_EQ(m.length_ratio, 1.0);
 }
 
@@ -95,14 +97,16 @@ TEST(MeasureVariation, FindsTheHingesLockedInEveryTake) {
 
 TEST(MeasureVariation, OffsetsAloneAreMeasuredAsOffsets) {
   // Offsets U(-o, o) per take and channel: the difference of two takes has
-  // variance 2 o^2 / 3; nothing else changes.
+  // variance 2 o^2 / 3. The shapes do not change, but DTW by pose now slips
+  // by a few frames where the motion is slow (offsets move the nearest pose),
+  // which leaves a little amplitude, gamma and residual.
   SynthVariation variation = SynthVariation::none();
   variation.offset_deg = 6.0;
   const VariationReport report = measure_synthetic(variation, 4);
   EXPECT_NEAR(report.offset_rms_deg, 6.0 * std::sqrt(2.0 / 3.0), 1.2);
-  EXPECT_NEAR(report.amplitude_log_rms, 0.0, 1e-4);
-  EXPECT_NEAR(report.gamma_log_rms, 0.0, 1e-3);
-  EXPECT_NEAR(report.residual_rms_deg, 0.0, 1e-3);
+  EXPECT_LT(report.amplitude_log_rms, 0.03);
+  EXPECT_LT(report.gamma_log_rms, 0.08);
+  EXPECT_LT(report.residual_rms_deg, 1.5);
 }
 
 TEST(MeasureVariation, NoiseAloneIsMeasuredAsNoise) {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "motionsim/correlation/correlation.h"
+#include "motionsim/eval/claims.h"
 #include "motionsim/eval/evaluation.h"
 #include "motionsim/eval/variation.h"
 #include "motionsim/synth/synthetic_dataset.h"
@@ -24,11 +25,11 @@ namespace {
 
 using testing::TempDir;
 
-// Point values only: the acceptance criteria are about the table's values,
-// which do not depend on the bootstrap.
-EvaluationResult evaluate_folder(const std::vector<std::string>& paths) {
+// Table values do not depend on the bootstrap; the claims' verdicts need it
+// (`motionsim evaluate`'s default of 1000 resamples for the default set).
+EvaluationResult evaluate_folder(const std::vector<std::string>& paths, int bootstrap) {
   EvaluationOptions options;
-  options.bootstrap = 0;
+  options.bootstrap = bootstrap;
   options.measure_timing = false;
   return evaluate_takes(group_takes(collect_take_files(paths)), options);
 }
@@ -88,8 +89,22 @@ class Calibration : public ::testing::Test {
     if (testing::bcu_fbx_dir().empty()) return;
     TempDir dir;
     write_synthetic_dataset(SynthOptions{}, dir.path().string());
-    synth_ = new Table(table_of(evaluate_folder({dir.path().string()})));
-    real_ = new Table(table_of(evaluate_folder({testing::bcu_fbx_dir().string()})));
+    const EvaluationResult synth = evaluate_folder({dir.path().string()}, EvaluationOptions{}.bootstrap);
+    synth_ = new Table(table_of(synth));
+    for (const ClaimResult& claim : test_claims(synth)) {
+      claims_[claim.claim.key] = claim.verdict;
+      std::cout << "claim on the default set: " << claim.claim.key << ": " << verdict_name(claim.verdict) << " ("
+                << claim.holds << " hold, " << claim.not_separated << " not separated, " << claim.reversed
+                << " reversed)\n";
+      for (const ComparisonTest& c : claim.comparisons) {
+        if (claim.claim.key == "rank-beats-pearson-means" || claim.claim.key == "kendall-best-correlation" ||
+            claim.claim.key == "correlation-beats-distance") {
+          std::cout << "    " << c.comparison.a.key << " vs " << c.comparison.b.key << ": " << verdict_name(c.verdict)
+                    << '\n';
+        }
+      }
+    }
+    real_ = new Table(table_of(evaluate_folder({testing::bcu_fbx_dir().string()}, 0)));
     print_tables(*synth_, *real_);
     for (int c = 0; c < 4; ++c) {
       static const char* const kColumns[] = {"alignment overlap", "alignment MAP", "similarity overlap", "similarity MAP"};
@@ -103,9 +118,11 @@ class Calibration : public ::testing::Test {
   }
   static Table* synth_;
   static Table* real_;
+  static std::map<std::string, Verdict> claims_;  // the default set's claim verdicts
 };
 Table* Calibration::synth_ = nullptr;
 Table* Calibration::real_ = nullptr;
+std::map<std::string, Verdict> Calibration::claims_;
 
 TEST_F(Calibration, AlignmentColumnsRankTheMetricsLikeTheRealTakes) {
   MOTIONSIM_REQUIRE_BCU_DATA();
@@ -152,6 +169,22 @@ TEST_F(Calibration, KendallBeatsPearsonForAlignmentOnTheDefaultSet) {
     const char* which = t == synth_ ? "synthetic" : "real";
     EXPECT_LT(kendall_overlap, pearson_overlap) << which;
     EXPECT_GT(kendall_map, pearson_map) << which;
+  }
+}
+
+TEST_F(Calibration, TheDefaultSetsClaimsShowThePapersAlignmentFindings) {
+  // The claims of eval/claims.h (paired bootstrap over the 8 movements, as
+  // `motionsim evaluate` prints them for the demo): "correlation beats
+  // distance for alignment" holds; the rank-correlation claims are not
+  // reversed (with 8 movements the Kendall-Pearson differences, +0.015 in
+  // overlap and MAP, are not separated from 0); velocity is separated as the
+  // worst similarity metric.
+  MOTIONSIM_REQUIRE_BCU_DATA();
+  EXPECT_EQ(claims_.at("correlation-beats-distance"), Verdict::kHolds);
+  EXPECT_EQ(claims_.at("velocity-worst-similarity"), Verdict::kHolds);
+  for (const char* key : {"rank-beats-pearson", "rank-beats-pearson-means", "kendall-best-correlation",
+                          "displacement-kendall-best", "velocity-worst-alignment"}) {
+    EXPECT_NE(claims_.at(key), Verdict::kReversed) << key;
   }
 }
 
