@@ -13,5 +13,6 @@ void add_align_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_measure_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 
 }  // namespace motionsim::cli

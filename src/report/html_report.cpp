@@ -299,9 +299,11 @@ constexpr const char* kStyle =
 
 }  // namespace
 
-std::string html_report(const EvaluationResult& result) { return html_report(std::span(&result, 1)); }
+std::string html_report(const EvaluationResult& result, const std::vector<ViewerPageLink>& viewer_pages) {
+  return html_report(std::span(&result, 1), viewer_pages);
+}
 
-std::string html_report(std::span<const EvaluationResult> runs) {
+std::string html_report(std::span<const EvaluationResult> runs, const std::vector<ViewerPageLink>& viewer_pages) {
   const EvaluationResult& result = runs.front();
   std::ostringstream out;
   out << "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
@@ -342,6 +344,7 @@ std::string html_report(std::span<const EvaluationResult> runs) {
          "is better. MAP (eqs. 9-10): higher is better. Colour from green (best metric) to red (worst) per column; "
          "best in bold; mean rows in italics. Distances are normalised per joint over the two sets compared.</p>";
   out << "<h2 id='claims'>The paper's claims, tested</h2><div class='wide'>" << detail::claims_html(runs) << "</div>";
+  out << viewer_pages_html(result, viewer_pages);
   out << "<h2>Tables 2 and 3: time per frame</h2>";
   if (runs.size() > 1 && !result.timing.empty()) {
     out << "<p class='note'>Measured in the UTW " << utw_mode_name(result.utw) << " run.</p>";
@@ -361,12 +364,13 @@ std::string html_report(std::span<const EvaluationResult> runs) {
   return out.str();
 }
 
-void write_report_dir(const EvaluationResult& result, const std::string& dir, const std::vector<std::string>& inputs) {
-  write_report_dir(std::span(&result, 1), dir, inputs);
+void write_report_dir(const EvaluationResult& result, const std::string& dir, const std::vector<std::string>& inputs,
+                      const std::vector<ViewerPageLink>& viewer_pages) {
+  write_report_dir(std::span(&result, 1), dir, inputs, viewer_pages);
 }
 
 void write_report_dir(std::span<const EvaluationResult> runs, const std::string& dir,
-                      const std::vector<std::string>& inputs) {
+                      const std::vector<std::string>& inputs, const std::vector<ViewerPageLink>& viewer_pages) {
   namespace fs = std::filesystem;
   const EvaluationResult& result = runs.front();
   std::error_code ec;
@@ -397,7 +401,7 @@ void write_report_dir(std::span<const EvaluationResult> runs, const std::string&
   write_file_atomic((base / "table1.md").string(), evaluation_markdown(runs));
   write_file_atomic((base / "table1.json").string(), evaluation_json(runs));
   for (const auto& [name, run] : score_files) write_file_atomic((base / name).string(), scores_csv(*run));
-  write_file_atomic((base / "report.html").string(), html_report(runs));
+  write_file_atomic((base / "report.html").string(), html_report(runs, viewer_pages));
 }
 
 }  // namespace motionsim

@@ -16,6 +16,7 @@
 #include "motionsim/eval/evaluation.h"
 #include "motionsim/report/html_report.h"
 #include "motionsim/report/table1.h"
+#include "motionsim/report/viewer_pages.h"
 #include "progress.h"
 
 namespace motionsim::cli {
@@ -113,9 +114,11 @@ void run_evaluate(const EvaluateOptions& options) {
             << result.sets.of(PairSet::kDissimilar).size() << "; " << format_number(seconds, 3) << " s\n";
 
   if (!options.report_dir.empty()) {
-    write_report_dir(runs, options.report_dir, options.paths);
+    const std::vector<ViewerPageLink> viewers = write_viewer_pages(result, eval, options.report_dir, options.paths);
+    write_report_dir(runs, options.report_dir, options.paths, viewers);
     std::cerr << "motionsim: wrote " << options.report_dir << "/{table1.md,table1.json,"
-              << (runs.size() == 1 ? "scores.csv" : "scores-slerp.csv,scores-euler.csv") << ",report.html}\n";
+              << (runs.size() == 1 ? "scores.csv" : "scores-slerp.csv,scores-euler.csv") << ",report.html} and "
+              << viewers.size() << " viewer pages in " << options.report_dir << "/viewers/\n";
   }
   std::cout << (options.json ? evaluation_json(runs) : evaluation_markdown(runs));
 }
