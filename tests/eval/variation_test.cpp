@@ -88,9 +88,13 @@ TEST(MeasureVariation, FindsTheHingesLockedInEveryTake) {
     for (int axis = 0; axis < 3; ++axis) {
       const bool locked = (elbow && axis == 2) || (knee && axis != 0);
       EXPECT_EQ(joint.axes[axis].locked_takes, locked ? 6 : 0) << joint.name << " axis " << axis;
-      if (locked) EXPECT_EQ(joint.axes[axis].range_deg, 0.0);
+      if (locked) {
+        EXPECT_EQ(joint.axes[axis].range_deg, 0.0);
+      }
     }
-    if (elbow) EXPECT_EQ(joint.euler_order, "XZY");
+    if (elbow) {
+      EXPECT_EQ(joint.euler_order, "XZY");
+    }
     EXPECT_GT(joint.variance_share, 0.0);
   }
 }
