@@ -7,8 +7,10 @@
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO_DIR ?= $(BUILD)/demo
-DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libassimp-dev libcli11-dev nlohmann-json3-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev \
+# libassimp-dev is for one test only (the comparison with the former Assimp
+# FBX path, tests/io/fbx_assimp_test.cpp); the library does not use it.
+DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev \
+                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev \
                   nodejs chromium fonts-dejavu-core \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest
 # The browser tests' npm packages (playwright-core, driving the system
@@ -60,6 +62,8 @@ test: build
 bench: build
 	$(BUILD)/bench/motionsim_metrics_bench
 	$(BUILD)/bench/motionsim_warp_bench
+	$(BUILD)/bench/motionsim_index_bench
+	$(BUILD)/bench/motionsim_synth_bench
 	@if [ -d $(BUILD)/python/motionsim ]; then \
 	  PYTHONPATH=$(BUILD)/python $(PYTHON) bench/python_bench.py --build $(BUILD); fi
 

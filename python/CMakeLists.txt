@@ -20,7 +20,7 @@ pybind11_add_module(motionsim_python MODULE NO_EXTRAS
   src/eval.cpp
   src/report.cpp
   src/synth.cpp)
-# Issue 11 adds src/index.cpp and src/search.cpp above.
+# Not bound yet: the search module (index and search, issue 11) gets src/search.cpp above.
 set_target_properties(motionsim_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${MOTIONSIM_PYTHON_PACKAGE_DIR})

@@ -5,7 +5,8 @@ measure for alignment and similarity of human motions", CAVW 2023), with the
 same results as the ``motionsim`` command line.
 
 Motions
-    load(path) -> Motion; Motion.from_arrays(...); save_bvh(motion, path);
+    load(path, take=None) -> Motion; list_takes(path); Motion.from_arrays(...);
+    save_bvh(motion, path);
     Motion.rotations (frames, joints, 4) w x y z, .translations, .euler,
     .global_positions(), .root_relative_positions().
 Scores
@@ -42,6 +43,7 @@ from ._core import (
     dtw,
     evaluate,
     kendall,
+    list_takes,
     load,
     lockstep_costs,
     pearson,
@@ -68,6 +70,7 @@ __all__ = [
     "dtw",
     "evaluate",
     "kendall",
+    "list_takes",
     "load",
     "lockstep_costs",
     "pearson",

@@ -92,7 +92,7 @@ py::dict claim_result(const EvaluationResult& run, const ClaimResult& c) {
 std::shared_ptr<PyEvaluation> evaluate(py::object paths, py::object metrics, std::optional<std::string> group,
                                        const std::string& utw, py::object joints, py::object joint_map,
                                        std::optional<double> band, int bootstrap, std::uint64_t seed, int threads,
-                                       bool timing) {
+                                       bool timing, std::optional<std::string> take) {
   EvaluationOptions options;
   if (!metrics.is_none()) options.metrics = select_metrics(to_strings(metrics, "metrics"));
   std::vector<UtwMode> modes;
@@ -110,6 +110,7 @@ std::shared_ptr<PyEvaluation> evaluate(py::object paths, py::object metrics, std
   options.bootstrap = bootstrap;
   options.seed = seed;
   options.measure_timing = timing;
+  options.take = take.value_or("");
   if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
   auto out = std::make_shared<PyEvaluation>();
   out->inputs = to_paths(paths);
@@ -207,7 +208,7 @@ claims tested) on a set of takes, for one UTW mode or each of two
   module.def("evaluate", &evaluate, py::arg("paths"), py::arg("metrics") = py::none(), py::arg("group") = py::none(),
         py::arg("utw") = "slerp", py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
         py::arg("band") = py::none(), py::arg("bootstrap") = 1000, py::arg("seed") = 1, py::arg("threads") = 0,
-        py::arg("timing") = true, R"doc(
+        py::arg("timing") = true, py::arg("take") = py::none(), R"doc(
 The paper's evaluation (Table 1, Tables 2-3) on takes recorded three per
 movement, as ``motionsim evaluate`` does: DTW-aligned clips, the Aligned,
 Non-aligned, Similar and Dissimilar pair sets, every metric on every pair,
@@ -237,6 +238,8 @@ threads : int
     Worker threads (0: all cores). Results do not depend on it.
 timing : bool
     Measure the per-frame time of each metric (Tables 2-3).
+take : str or None
+    The FBX take to load from every file; None: each file's first.
 
 Returns
 -------
@@ -248,8 +251,7 @@ Evaluation
 
 Notes
 -----
-Releases the GIL. Loads FBX takes in a child process: start it while no
-other thread of this process is busy in native code.
+Releases the GIL.
 )doc");
 }
 

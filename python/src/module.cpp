@@ -22,8 +22,9 @@ PYBIND11_MODULE(_core, m) {
   python::bind_eval(m);
   python::bind_report(m);
   python::bind_synth(m);
-  // The index and search modules (issue 11) get index.cpp and search.cpp
-  // here: python::bind_index(m); python::bind_search(m); declared in
-  // bindings.h, listed in python/CMakeLists.txt, re-exported by __init__.py
-  // and typed in _core.pyi.
+  // Not bound yet: the library index and search (include/motionsim/search,
+  // issue 11). Its binding file, search.cpp, is called here as
+  // python::bind_search(m); declared in bindings.h, listed in
+  // python/CMakeLists.txt, re-exported by __init__.py and typed in _core.pyi
+  // (python/tests/test_stubs.py checks the last two).
 }

@@ -117,9 +117,29 @@ def test_joint_map_from_dict_and_csv(tmp_path):
     assert str(info.value) == message and info.value.line == 2
 
 
-def test_take_selection():
-    with pytest.raises(motionsim.UsageError, match="take"):
-        motionsim.load(TEST_DATA / "mixed_orders.bvh", take="Take 001")
+def test_bvh_has_no_takes():
+    path = TEST_DATA / "mixed_orders.bvh"
+    assert motionsim.list_takes(path) == []
+    code, message = cli_error("info", path, "--take", "Take 001")
+    with pytest.raises(motionsim.Error) as info:
+        motionsim.load(path, take="Take 001")
+    assert str(info.value) == message and info.value.code == code
+    with pytest.raises(TypeError):
+        motionsim.load(path, take=1)
+
+
+def test_bcu_takes_by_name():
+    path = bcu_takes()[0]
+    takes = motionsim.list_takes(path)
+    assert takes == cli_json("info", path, "--json")["takes"]
+    first = motionsim.load(path)
+    named = motionsim.load(path, take=takes[0]["name"])
+    np.testing.assert_array_equal(named.rotations, first.rotations)
+    assert named.frame_count == takes[0]["frames"]
+    code, message = cli_error("info", path, "--take", "no such take")
+    with pytest.raises(motionsim.InvalidInputError) as info:
+        motionsim.load(path, take="no such take")
+    assert str(info.value) == message and info.value.code == code
 
 
 def test_bcu_take_loads_like_cli_info():

@@ -55,11 +55,12 @@ TEST(SynthDtw, RecoversTheGroundTruthWarpWhenOnlyTimingAndNoiseVary) {
 }
 
 TEST(SynthDtw, MostlyRecoversTheGroundTruthWarpWithFullVariation) {
-  // With offsets, amplitude and gamma the nearest pose in time is no longer
-  // the one at the same canonical instant (the paper's point about distance
-  // metrics), so DTW by pose drifts from the truth where a movement is slow
-  // (Reach's held bend is the worst). Measured mean fraction within 3 frames
-  // over the 16 pairs: 0.81 (seed 1), 0.84 (seed 2), 0.83 (seed 3).
+  // With offsets, amplitude, gamma and drift the nearest pose in time is no
+  // longer the one at the same canonical instant (the paper's point about
+  // distance metrics), so DTW by pose drifts from the truth where a
+  // movement is slow or its takes differ most (Jump, Turn). `motionsim
+  // measure` on the default set: 0.80 over all six ordered pairs per
+  // movement, from 0.62 (Jump) to 0.98 (Jog); docs/synth.md.
   const std::vector<double> fractions = fractions_within_3_frames(SynthOptions{});
   double mean = 0.0;
   for (const double f : fractions) mean += f / static_cast<double>(fractions.size());

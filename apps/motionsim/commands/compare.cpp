@@ -27,6 +27,7 @@ namespace motionsim::cli {
 namespace {
 
 struct CompareFlags {
+  std::string take;
   std::string path_a, path_b;
   std::vector<std::string> metric_names;
   bool all = false;
@@ -113,8 +114,8 @@ void run_compare(const CompareFlags& options) {
   compare.joint_map_a = options.joints.overrides();
   compare.joint_map_b = compare.joint_map_a;
 
-  const Motion a = load_motion(options.path_a);
-  const Motion b = load_motion(options.path_b);
+  const Motion a = load_motion(options.path_a, LoadOptions{options.take});
+  const Motion b = load_motion(options.path_b, LoadOptions{options.take});
   const CompareResult result = compare_motions(a, b, compare, options.path_a, options.path_b);
   if (options.json) {
     print_json_scores(options, result.frames, result.joints, result.metrics, result.scores);
@@ -142,6 +143,7 @@ void add_compare_command(CLI::App& app) {
       ->check(CLI::IsMember({"slerp", "euler"}))
       ->capture_default_str();
   add_joint_options(*command, options->joints);
+  add_take_option(*command, options->take);
   command->add_flag("--json", options->json, "Print JSON (full precision) instead of a table");
   command->callback([options] { run_compare(*options); });
 }
