@@ -1,6 +1,8 @@
 """compare from a thread pool: the same results as one call at a time."""
 from concurrent.futures import ThreadPoolExecutor
 
+import numpy as np
+
 import motionsim
 
 
@@ -24,12 +26,17 @@ def test_thread_pool_over_the_other_long_calls(synth_takes):
         aligned, path = motionsim.align(a, b)
         x = a.rotations.reshape(a.frame_count, -1).T
         y = motionsim.resample(b, a.frame_count).rotations.reshape(a.frame_count, -1).T
-        return (path.tolist(), aligned.rotations.tolist(), motionsim.kendall(x, y).tolist(),
-                a.global_positions().tolist(), motionsim.lockstep_costs(aligned, b).tolist())
+        # Kendall's tau of a row that is constant in both (a hinge's locked
+        # quaternion component) is NaN: compared with equal_nan, bit for bit.
+        return (path, aligned.rotations, motionsim.kendall(x, y), a.global_positions(),
+                motionsim.lockstep_costs(aligned, b))
 
     serial = [work(k) for k in range(6)]
     with ThreadPoolExecutor(2) as pool:
-        assert list(pool.map(work, range(6))) == serial
+        parallel = list(pool.map(work, range(6)))
+    for one, other in zip(serial, parallel):
+        for a, b in zip(one, other):
+            np.testing.assert_array_equal(a, b)
 
 
 def releases_the_gil(call):
