@@ -1,0 +1,105 @@
+// io: load and save_bvh (motionsim/io/load.h, bvh.h).
+
+#include "bindings.h"
+#include "motionsim/core/atomic_file.h"
+#include "motionsim/io/bvh.h"
+#include "motionsim/io/load.h"
+
+namespace motionsim::python {
+namespace {
+
+std::shared_ptr<PyMotion> load(py::object path, std::optional<std::string> take, py::object joint_map) {
+  const std::string file = to_path(path);
+  JointMapOverrides map = to_joint_map(joint_map);
+  auto out = std::make_shared<PyMotion>();
+  {
+    py::gil_scoped_release release;
+    out->motion = std::make_shared<const Motion>(load_motion(file, LoadOptions{take.value_or("")}));
+  }
+  out->source = file;
+  out->from_file = true;
+  out->joint_map = std::move(map);
+  return out;
+}
+
+void save_bvh(const PyMotion& motion, py::object path) {
+  const std::string file = to_path(path);
+  py::gil_scoped_release release;
+  if (motion.from_file) refuse_overwriting_inputs(file, {motion.source});
+  write_bvh_file(*motion.motion, file);
+}
+
+py::list list_takes_of(py::object path) {
+  const std::string file = to_path(path);
+  std::vector<TakeInfo> takes;
+  {
+    py::gil_scoped_release release;
+    takes = list_takes(file);
+  }
+  py::list out;
+  for (const TakeInfo& take : takes) {
+    py::dict d;
+    d["name"] = take.name;
+    d["start_s"] = take.start_s;
+    d["stop_s"] = take.stop_s;
+    d["frames"] = take.frames;
+    out.append(d);
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_io(py::module_& module) {
+  module.def("load", &load, py::arg("path"), py::arg("take") = py::none(), py::arg("joint_map") = py::none(), R"doc(
+Load a motion file: BVH or FBX (binary or ASCII), chosen by extension.
+
+Parameters
+----------
+path : str or os.PathLike
+take : str or None
+    The FBX take (animation stack) to read, by name (see list_takes);
+    None: the file's first. BVH files have no takes.
+joint_map : mapping, str/os.PathLike or None
+    How the paper's joints are named on this rig, when the built-in names
+    (Vicon/MotionBuilder, CMU, Mixamo, SMPL) do not find them: a mapping of
+    paper joint -> rig joint name (keys root, lshoulder, lelbow, lhip, lknee,
+    rshoulder, relbow, rhip, rknee) or a CSV file of paper_joint,rig_joint
+    lines. compare and align use each motion's own map.
+
+Returns
+-------
+Motion
+
+Raises
+------
+InvalidInputError
+    The file is missing, unreadable, malformed, truncated or too large, or
+    has no take of that name (the message names the file, and the line for
+    BVH).
+UsageError
+    An unknown paper joint in joint_map.
+)doc");
+  module.def("list_takes", &list_takes_of, py::arg("path"), R"doc(
+The takes (FBX animation stacks) of a motion file, in file order, as
+``motionsim info --json`` lists them: [{'name', 'start_s', 'stop_s',
+'frames'}, ...] (frames at the file's frame rate, both ends included). BVH
+files have none: [].
+)doc");
+  module.def("save_bvh", &save_bvh, py::arg("motion"), py::arg("path"), R"doc(
+Write a motion as BVH, atomically (a temporary file renamed into place).
+
+Each joint keeps the channel layout it was read with (6 channels on the root
+and 3 rotation channels in the joint's order for motions from arrays); values
+are written so that reading the file back reproduces them to 1e-9.
+
+Raises
+------
+UsageError
+    path is the file the motion was loaded from (inputs are never overwritten).
+OutputError
+    The file cannot be written.
+)doc");
+}
+
+}  // namespace motionsim::python
