@@ -9,8 +9,12 @@ option(MOTIONSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MOTIONSIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MOTIONSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOTIONSIM_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(MOTIONSIM_BUILD_PYTHON AUTO CACHE STRING
+    "Build the Python package (ON, OFF, or AUTO: when pybind11 and a Python 3 with NumPy are found)")
+set_property(CACHE MOTIONSIM_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
 message(STATUS "motionsim ${PROJECT_VERSION}: build type ${CMAKE_BUILD_TYPE}, tests ${MOTIONSIM_BUILD_TESTS}, "
-               "benchmarks ${MOTIONSIM_BUILD_BENCHMARKS}, sanitize ${MOTIONSIM_SANITIZE}, fuzz ${MOTIONSIM_FUZZ}")
+               "benchmarks ${MOTIONSIM_BUILD_BENCHMARKS}, sanitize ${MOTIONSIM_SANITIZE}, fuzz ${MOTIONSIM_FUZZ}, "
+               "python ${MOTIONSIM_BUILD_PYTHON}")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -19,10 +23,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 include(GNUInstallDirs)  # before any target names an install directory
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(assimp 5.2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(motionsim_warnings INTERFACE)
 target_compile_options(motionsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -45,7 +49,11 @@ target_include_directories(motionsim
 target_compile_features(motionsim PUBLIC cxx_std_20)
 target_link_libraries(motionsim
   PUBLIC Eigen3::Eigen
-  PRIVATE assimp::assimp nlohmann_json::nlohmann_json TBB::tbb $<BUILD_INTERFACE:motionsim_warnings>)
+  PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json TBB::tbb $<BUILD_INTERFACE:motionsim_warnings>)
+# Only the file that records the version in what it writes gets it, so a
+# version bump does not rebuild the whole library.
+set_source_files_properties(src/search/index_writer.cpp PROPERTIES
+  COMPILE_DEFINITIONS MOTIONSIM_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(motionsim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 include(cmake/web_assets.cmake)  # the viewer page's files, compiled in
 
@@ -64,5 +72,6 @@ endif()
 if(MOTIONSIM_FUZZ)
   add_subdirectory(fuzz)
 endif()
+include(cmake/python.cmake)
 
 include(cmake/install.cmake)

@@ -23,7 +23,10 @@ int main(int argc, char** argv) {
   motionsim::cli::add_align_command(app);
   motionsim::cli::add_synth_command(app);
   motionsim::cli::add_evaluate_command(app);
+  motionsim::cli::add_measure_command(app);
   motionsim::cli::add_view_command(app);
+  motionsim::cli::add_index_command(app);
+  motionsim::cli::add_search_command(app);
 
   try {
     app.parse(argc, argv);
@@ -36,6 +39,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     motionsim::cli::print_error(e.what() + std::string(" (see motionsim --help)"));
     return static_cast<int>(motionsim::ErrorCode::kUsage);
+  } catch (const motionsim::cli::ExitStatus& status) {
+    return status.code;
   } catch (const motionsim::Error& e) {
     motionsim::cli::print_error(e.what());
     return static_cast<int>(e.code());
