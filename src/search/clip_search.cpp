@@ -19,6 +19,7 @@
 #include "motionsim/distance/distance.h"
 #include "motionsim/metrics/pair_scorer.h"
 #include "motionsim/search/search.h"
+#include "search/band_cell_costs.h"
 #include "search/search_bounds.h"
 #include "search/search_engine.h"
 #include "warp/dtw_kernel.h"
@@ -616,10 +617,7 @@ class ClipEngine {
   }
 
   DtwResult run_dtw_on_cells(const BandGeometry& g, const Workspace& work) const {
-    return run_dtw(g.band, [&](int row, int lo, int hi, double* out) {
-      const double* src = work.cells.data() + g.band.offset[row] + (lo - g.band.lo[row]);
-      std::copy(src, src + (hi - lo + 1), out);
-    });
+    return run_dtw(g.band, BandCellCosts(g.band, work.cells.data()));
   }
 
   const ClipView& query_;
@@ -725,10 +723,8 @@ double clip_distance(const ClipView& library_clip, const ClipView& query, DtwCos
   const detail::DtwTargetColumns columns(by == DtwCost::kAngular ? query.rotations : query.positions,
                                          query.frame_count, query.joint_count, by);
   const std::vector<double> prepared = detail::prepared_values(library_clip, by);
-  const int components = columns.input_width();
-  const DtwResult warp = detail::run_dtw(geometry, [&](int row, int lo, int hi, double* out) {
-    columns.fill_row(prepared.data() + static_cast<std::size_t>(row) * components, lo, hi, out);
-  });
+  const std::vector<double> cells = detail::band_cells(geometry, columns, prepared);
+  const DtwResult warp = detail::run_dtw(geometry, detail::BandCellCosts(geometry, cells.data()));
   return detail::aligned_distance(library_clip, query, warp.input_frame_of_target, by);
 }
 
@@ -741,10 +737,8 @@ double rerank_score(const ClipView& library_clip, const ClipView& query, const M
   const detail::DtwTargetColumns columns(by == DtwCost::kAngular ? query.rotations : query.positions,
                                          query.frame_count, query.joint_count, by);
   const std::vector<double> prepared = detail::prepared_values(library_clip, by);
-  const int components = columns.input_width();
-  const DtwResult warp = detail::run_dtw(geometry, [&](int row, int lo, int hi, double* out) {
-    columns.fill_row(prepared.data() + static_cast<std::size_t>(row) * components, lo, hi, out);
-  });
+  const std::vector<double> cells = detail::band_cells(geometry, columns, prepared);
+  const DtwResult warp = detail::run_dtw(geometry, detail::BandCellCosts(geometry, cells.data()));
   const Motion query_motion = clip_motion(query);
   return detail::correlation_of(library_clip, warp.input_frame_of_target, query_motion, query, metric);
 }

@@ -348,7 +348,7 @@ DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const Join
   width_ = cost == DtwCost::kAngular ? 4 : 3;
   const std::size_t series = static_cast<std::size_t>(width_) * k_;
   input_stride_ = static_cast<std::size_t>(m_) + kDtwLanes;
-  target_stride_ = static_cast<std::size_t>(n_) + 2 * kTargetPad;
+  target_stride_ = static_cast<std::size_t>(n_) + 2 * DtwCostTable::kTargetPad;
   input_.assign(series * input_stride_, 0.0);
   target_.assign(series * target_stride_, 0.0);
   auto put_input = [this](int frame, int q, int c, double value) {
@@ -447,31 +447,41 @@ void DtwCostTable::fill_row(int row, int lo, int hi, double* out) const {
 }
 
 DtwTargetColumns::DtwTargetColumns(std::span<const double> values, int frames, int joints, DtwCost cost)
-    : cost_(cost), n_(frames), k_(joints), width_(cost == DtwCost::kAngular ? 4 : 3) {
+    : cost_(cost), isa_(best_dtw_isa()), n_(frames), k_(joints), width_(cost == DtwCost::kAngular ? 4 : 3) {
   if (k_ < 1 || n_ < 1) throw_usage("DTW needs at least one joint and one frame");
   if (values.size() != static_cast<std::size_t>(n_) * k_ * width_) throw_usage("DTW feature array of the wrong size");
-  constexpr std::size_t kAlign = 8;
-  stride_ = (static_cast<std::size_t>(n_) + kAlign - 1) / kAlign * kAlign;
-  storage_.assign(static_cast<std::size_t>(width_) * k_ * stride_ + kAlign, 0.0);
-  const auto address = reinterpret_cast<std::uintptr_t>(storage_.data());
-  const std::size_t misalignment = address % (kAlign * sizeof(double));
-  target_ = storage_.data() + (misalignment == 0 ? 0 : (kAlign * sizeof(double) - misalignment) / sizeof(double));
+  // The target laid out as DtwCostTable lays out its own (component-major,
+  // reversed, padded), so that the same row kernels read it.
+  stride_ = static_cast<std::size_t>(n_) + 2 * DtwCostTable::kTargetPad;
+  target_.assign(static_cast<std::size_t>(width_) * k_ * stride_, 0.0);
   std::vector<double> frame(static_cast<std::size_t>(width_) * k_);
   for (int f = 0; f < n_; ++f) {
     prepare_cost_input(values.data() + static_cast<std::size_t>(f) * width_ * k_, k_, cost_, frame.data());
     for (int q = 0; q < k_; ++q) {
       for (int c = 0; c < width_; ++c) {
-        target_[(static_cast<std::size_t>(q) * width_ + c) * stride_ + f] = frame[static_cast<std::size_t>(q) * width_ + c];
+        target_[(static_cast<std::size_t>(q) * width_ + c) * stride_ + DtwCostTable::kTargetPad + (n_ - 1 - f)] =
+            frame[static_cast<std::size_t>(q) * width_ + c];
       }
     }
   }
 }
 
 void DtwTargetColumns::fill_row(const double* prepared_input, int lo, int hi, double* out) const {
-  if (cost_ == DtwCost::kAngular) {
-    angular_row(prepared_input, target_, stride_, k_, lo, hi - lo + 1, out);
-  } else {
-    position_row(prepared_input, target_, stride_, k_, lo, hi - lo + 1, out);
+  // One prepared input frame is an input table of one frame: stride 1, row 0.
+  const Tables tb{prepared_input, 1, target_.data(), stride_, DtwCostTable::kTargetPad, n_, k_};
+  const bool angular = cost_ == DtwCost::kAngular;
+  const int count = hi - lo + 1;
+  switch (isa_) {
+#ifdef MOTIONSIM_DTW_X86
+    case DtwIsa::kAvx512:
+      row_avx512(tb, angular, 0, lo, count, out);
+      return;
+    case DtwIsa::kAvx2:
+      row_avx2(tb, angular, 0, lo, count, out);
+      return;
+#endif
+    default:
+      row_baseline(tb, angular, 0, lo, count, out);
   }
 }
 

@@ -82,8 +82,10 @@ class DtwCostTable final : public DtwCostSource {
   // Target, component-major and reversed: value c of joint q at target
   // frame j is target_[(q * width_ + c) * target_stride_ + kTargetPad +
   // (n - 1 - j)], so the frames of one skewed step (j = t, t-1, ..., t-7)
-  // are contiguous; kTargetPad zeros on both sides.
+  // are contiguous; kTargetPad zeros on both sides (DtwTargetColumns lays
+  // out its target the same way).
   static constexpr int kTargetPad = kDtwLanes;
+  friend class DtwTargetColumns;
   std::vector<double> target_;
   std::size_t target_stride_ = 0;
 };
@@ -111,11 +113,11 @@ class DtwTargetColumns {
 
  private:
   DtwCost cost_;
+  DtwIsa isa_;
   int n_ = 0;
   int k_ = 0;
   int width_ = 0;
-  std::vector<double> storage_;
-  double* target_ = nullptr;
+  std::vector<double> target_;
   std::size_t stride_ = 0;
 };
 

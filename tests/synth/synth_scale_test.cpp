@@ -52,15 +52,16 @@ std::uint64_t folder_hash(const fs::path& dir, int* out_files = nullptr) {
 
 TEST(SynthScale, DefaultSetIsByteForByteWhatItWas) {
   // The hash of `motionsim synth --out DIR` (no other flags) as written by
-  // the generator before the parallel writer and the take generator existed
-  // (main at 58d19aa, glibc). Recalibrating the default variation changes
-  // it on purpose: then update this number with the new set's hash.
+  // the sequential writer of the calibrated generator (main at 29a0ee1,
+  // glibc; `diff -r` against the parallel writer's set: identical).
+  // Recalibrating the default variation changes it on purpose: then update
+  // this number with the new set's hash.
   testing::TempDir dir;
   write_synthetic_dataset(SynthOptions{}, dir.path().string());
   int files = 0;
   const std::uint64_t hash = folder_hash(dir.path(), &files);
   EXPECT_EQ(files, 49);  // 8 movements x 3 takes x (BVH + warp) + manifest
-  EXPECT_EQ(hash, 0x2102222f329a4825ULL) << std::hex << hash;
+  EXPECT_EQ(hash, 0x8cd426b4681a02fcULL) << std::hex << hash;
 }
 
 TEST(SynthScale, FilesDoNotDependOnTheThreadCount) {
