@@ -106,7 +106,8 @@ class ClipCache {
     auto found = takes_.find(key);
     if (found != takes_.end()) return *found->second;
     const std::string& path = result_.movements[movement].takes[take_index];
-    return *takes_.emplace(key, std::make_unique<Motion>(load_motion(path))).first->second;
+    // The evaluation's take (AnimationStack), not each file's first.
+    return *takes_.emplace(key, std::make_unique<Motion>(load_motion(path, LoadOptions{options_.take}))).first->second;
   }
 
   const EvaluationResult& result_;
