@@ -1,55 +1,55 @@
 #include "motionsim/eval/duplicates.h"
 
-#include <cstring>
-#include <map>
+#include <cmath>
 
 namespace motionsim {
 
 namespace {
 
-// FNV-1a over raw bytes: fast, deterministic, and good enough to pick
-// candidates (equal hashes are confirmed exactly).
-void fnv1a(std::uint64_t& hash, const void* data, std::size_t size) {
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) {
-    hash ^= bytes[i];
-    hash *= 1099511628211ull;
-  }
-}
+// |x - y| <= tolerance, false for NaN.
+bool within(double x, double y, double tolerance) { return std::abs(x - y) <= tolerance; }
 
-}  // namespace
-
-std::uint64_t motion_data_hash(const Motion& motion) {
-  std::uint64_t hash = 14695981039346656037ull;
-  const int counts[2] = {motion.frame_count(), motion.joint_count()};
-  fnv1a(hash, counts, sizeof counts);
-  const auto rotations = motion.all_rotations();
-  const auto translations = motion.all_translations();
-  for (const Eigen::Quaterniond& q : rotations) fnv1a(hash, q.coeffs().data(), 4 * sizeof(double));
-  for (const Eigen::Vector3d& t : translations) fnv1a(hash, t.data(), 3 * sizeof(double));
-  return hash;
-}
-
-bool same_motion_data(const Motion& a, const Motion& b) {
-  if (a.frame_count() != b.frame_count() || a.joint_count() != b.joint_count()) return false;
-  const auto ra = a.all_rotations(), rb = b.all_rotations();
-  const auto ta = a.all_translations(), tb = b.all_translations();
-  for (std::size_t i = 0; i < ra.size(); ++i) {
-    if (std::memcmp(ra[i].coeffs().data(), rb[i].coeffs().data(), 4 * sizeof(double)) != 0) return false;
-  }
-  for (std::size_t i = 0; i < ta.size(); ++i) {
-    if (std::memcmp(ta[i].data(), tb[i].data(), 3 * sizeof(double)) != 0) return false;
+bool same_rotation(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, double tolerance) {
+  // The sign that brings b nearer to a (a dot product of NaN picks +1 and
+  // the comparison below fails).
+  const double sign = a.coeffs().dot(b.coeffs()) < 0.0 ? -1.0 : 1.0;
+  for (int k = 0; k < 4; ++k) {
+    if (!within(a.coeffs()[k], sign * b.coeffs()[k], tolerance)) return false;
   }
   return true;
 }
 
-std::vector<std::pair<int, int>> find_duplicate_motions(std::span<const Motion* const> motions) {
-  std::vector<std::uint64_t> hashes(motions.size());
-  for (std::size_t i = 0; i < motions.size(); ++i) hashes[i] = motion_data_hash(*motions[i]);
+}  // namespace
+
+bool same_motion_data(const Motion& a, const Motion& b, const DuplicateTolerance& tolerance) {
+  if (a.frame_count() != b.frame_count() || a.joint_count() != b.joint_count() || a.has_euler() != b.has_euler()) {
+    return false;
+  }
+  // Frame-major buffers of equal shape: element i is the same (frame, joint)
+  // in both. Most different takes fail on the first few elements.
+  const auto ra = a.all_rotations(), rb = b.all_rotations();
+  const auto ta = a.all_translations(), tb = b.all_translations();
+  const auto ea = a.all_euler(), eb = b.all_euler();
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    if (!same_rotation(ra[i], rb[i], tolerance.quaternion)) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (!within(ta[i][k], tb[i][k], tolerance.translation_cm)) return false;
+    }
+    if (!ea.empty()) {
+      for (int k = 0; k < 3; ++k) {
+        if (!within(ea[i].xyz_deg[k], eb[i].xyz_deg[k], tolerance.euler_deg)) return false;
+      }
+    }
+  }
+  return true;
+}
+
+std::vector<std::pair<int, int>> find_duplicate_motions(std::span<const Motion* const> motions,
+                                                        const DuplicateTolerance& tolerance) {
   std::vector<std::pair<int, int>> duplicates;
   for (std::size_t i = 0; i < motions.size(); ++i) {
     for (std::size_t j = i + 1; j < motions.size(); ++j) {
-      if (hashes[i] == hashes[j] && same_motion_data(*motions[i], *motions[j])) {
+      if (same_motion_data(*motions[i], *motions[j], tolerance)) {
         duplicates.emplace_back(static_cast<int>(i), static_cast<int>(j));
       }
     }

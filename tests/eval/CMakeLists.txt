@@ -4,6 +4,7 @@ motionsim_add_test(eval
   takes_test.cpp
   bootstrap_test.cpp
   claims_test.cpp
+  duplicates_test.cpp
   evaluate_cli_test.cpp
   variation_test.cpp
   measure_cli_test.cpp)
