@@ -34,11 +34,9 @@ typedef std::int8_t LaneBytes __attribute__((vector_size(kLanes)));
 
 #define MOTIONSIM_DTW_INLINE inline __attribute__((always_inline))
 
-MOTIONSIM_DTW_INLINE Lanes load_lanes(const double* p) {
-  Lanes v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
+// Through a reference, not a return value: clang refuses a vector return
+// in the clones without AVX-512 (-Wpsabi is an error there).
+MOTIONSIM_DTW_INLINE void load_lanes(Lanes& v, const double* p) { std::memcpy(&v, p, sizeof v); }
 MOTIONSIM_DTW_INLINE void store_lanes(double* p, const Lanes& v) { std::memcpy(p, &v, sizeof v); }
 
 // Bit r set when lane r of the mask is set.
@@ -71,8 +69,9 @@ struct StripState {
 __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate_steps(
     double* __restrict prev, const double* __restrict cost, int t0, int steps, double ub, int stop_after,
     StripState& state, std::uint8_t* __restrict choices) {
-  Lanes t_row = load_lanes(state.t);
-  Lanes up_before = load_lanes(state.up);
+  Lanes t_row, up_before;
+  load_lanes(t_row, state.t);
+  load_lanes(up_before, state.up);
   const Lanes bound = Lanes{} + ub;
   unsigned alive_before = state.alive_before;
   int s = 0;
@@ -91,7 +90,9 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate_step
     // dependent operations than the choice itself.
     const Lanes low = t_row < diagonal ? t_row : diagonal;
     const Lanes best = up < low ? up : low;
-    const Lanes next = load_lanes(cost + kLanes * s) + best;
+    Lanes row_cost;
+    load_lanes(row_cost, cost + kLanes * s);
+    const Lanes next = row_cost + best;
     prev[t - (kLanes - 1) + kPad] = next[kLanes - 1];
     choices[2 * s] = static_cast<std::uint8_t>(lane_bits(up_wins));
     choices[2 * s + 1] = static_cast<std::uint8_t>(lane_bits(left_wins));
