@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "correlation/inversions.h"
 #include "correlation/sort_order.h"
@@ -42,16 +43,18 @@ std::int64_t tied_pairs(std::int64_t run) { return run * (run - 1) / 2; }
 // 2 * rank - (n + 1), which are integers, so the sums are exact (up to 2^53,
 // about 200,000 samples) and need no mean pass. A run of ties at sorted
 // positions [start, end) has the average rank (start + 1 + end) / 2.
-double spearman_of(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_a,
-                   const detail::ValueRange& range_b, CorrelationWorkspace& workspace) {
+// Spearman from a's sorted order (and whether it may hold ties) and b's.
+// order_b may be the same storage as order_a when b's order is written
+// there after a's has been used: `sort_b` is called between the two passes.
+template <typename SortB>
+double spearman_from_orders(std::span<const double> a, std::span<const double> b, std::span<const int> order_a,
+                            bool ties_a, SortB&& sort_b, std::span<double> centred_a) {
   const std::size_t n = a.size();
-  const std::span<int> order = take(workspace.order, n);
-  const std::span<int> scratch = take(workspace.scratch, n);
-  const std::span<double> centred_a = take(workspace.buffer_a, n);
   const double centre = static_cast<double>(n + 1);
+  const std::span<const int> order = order_a;
 
   double s_aa = 0.0;
-  if (!detail::sort_order(a, range_a, order, scratch)) {
+  if (!ties_a) {
     // No ties: the sample at sorted position k has rank k + 1.
     for (std::size_t k = 0; k < n; ++k) {
       const double c = static_cast<double>(2 * k + 2) - centre;
@@ -72,17 +75,18 @@ double spearman_of(std::span<const double> a, std::span<const double> b, const d
   // b's ranks are used as they are found: no second rank array, no Pearson pass.
   double s_bb = 0.0;
   double s_ab = 0.0;
-  if (!detail::sort_order(b, range_b, order, scratch)) {
+  const auto [order_b, ties_b] = sort_b();
+  if (!ties_b) {
     for (std::size_t k = 0; k < n; ++k) {
       const double c = static_cast<double>(2 * k + 2) - centre;
       s_bb += c * c;
-      s_ab += c * centred_a[order[k]];
+      s_ab += c * centred_a[order_b[k]];
     }
   } else {
     for (std::size_t start = 0; start < n;) {
       std::size_t end = start + 1;
-      double sum_a = centred_a[order[start]];
-      while (end < n && b[order[end]] == b[order[start]]) sum_a += centred_a[order[end++]];
+      double sum_a = centred_a[order_b[start]];
+      while (end < n && b[order_b[end]] == b[order_b[start]]) sum_a += centred_a[order_b[end++]];
       const double c = static_cast<double>(start + 1 + end) - centre;
       s_bb += static_cast<double>(end - start) * c * c;
       s_ab += c * sum_a;
@@ -93,16 +97,35 @@ double spearman_of(std::span<const double> a, std::span<const double> b, const d
   return std::clamp(s_ab / (std::sqrt(s_aa) * std::sqrt(s_bb)), -1.0, 1.0);
 }
 
+double spearman_of(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_a,
+                   const detail::ValueRange& range_b, CorrelationWorkspace& workspace) {
+  const std::size_t n = a.size();
+  const std::span<int> order = take(workspace.order, n);
+  const std::span<int> scratch = take(workspace.scratch, n);
+  const std::span<double> centred_a = take(workspace.buffer_a, n);
+  const bool ties_a = detail::sort_order(a, range_a, order, scratch);
+  // b's order overwrites a's, which the first pass no longer needs.
+  return spearman_from_orders(a, b, order, ties_a, [&] {
+    const bool ties_b = detail::sort_order(b, range_b, order, scratch);
+    return std::pair<std::span<const int>, bool>(order, ties_b);
+  }, centred_a);
+}
+
 // Knight (1966). Notation: n0 all pairs, n1 pairs tied in a, n2 pairs tied
 // in b, n3 pairs tied in both; swaps = discordant pairs left after sorting
 // by (a, b). concordant - discordant = n0 - n1 - n2 + n3 - 2 * swaps.
-double kendall_of(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_a,
-                  const detail::ValueRange& range_b, CorrelationWorkspace& workspace) {
+//
+// order_a: a's sorted order (sort_order), reordered here within runs of
+// equal a. known_order_b: b's own sorted order, or empty to sort b in a's
+// order here; with it (and n within the bitset limit) b's ranks in a's order
+// are counted from it: the rank of b at a-position i is the number of b
+// values below it plus the number of equal ones at earlier a-positions,
+// which is the permutation the sort of b in a's order gives.
+double kendall_from_order_a(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_b,
+                            std::span<int> order_a, bool ties_a, std::span<const int> known_order_b,
+                            CorrelationWorkspace& workspace) {
   const std::size_t n = a.size();
-  const std::span<int> orders = take(workspace.order, 2 * n);
-  const std::span<int> order_a = orders.first(n);
   const std::span<int> scratch = take(workspace.scratch, n);
-  const bool ties_a = detail::sort_order(a, range_a, order_a, scratch);
 
   // Sort by b within each run of equal a (runs are rare in captured motion).
   std::int64_t n1 = 0;
@@ -130,11 +153,27 @@ double kendall_of(std::span<const double> a, std::span<const double> b, const de
   for (std::size_t i = 0; i < n; ++i) b_in_a_order[i] = b[order_a[i]];
   std::int64_t swaps = 0;
   std::int64_t n2 = 0;
-  if (n <= detail::kMaxBitsetInversionLength) {
+  if (n <= detail::kMaxBitsetInversionLength && !known_order_b.empty()) {
+    // First rank of each run of equal b (as an index into known_order_b),
+    // kept per sample of b, then handed out in a's order.
+    const std::span<int> next_rank = take(workspace.runs, n);
+    const std::span<int> run_of = scratch;  // sample of b -> first position of its run
+    for (std::size_t start = 0; start < n;) {
+      std::size_t end = start + 1;
+      while (end < n && b[known_order_b[end]] == b[known_order_b[start]]) ++end;
+      n2 += tied_pairs(static_cast<std::int64_t>(end - start));
+      for (std::size_t k = start; k < end; ++k) run_of[known_order_b[k]] = static_cast<int>(start);
+      next_rank[start] = static_cast<int>(start);
+      start = end;
+    }
+    const std::span<int> rank = take(workspace.ranks, n);
+    for (std::size_t i = 0; i < n; ++i) rank[i] = next_rank[run_of[order_a[i]]]++;
+    swaps = detail::count_permutation_inversions(rank);
+  } else if (n <= detail::kMaxBitsetInversionLength) {
     // Replace the values by their ranks, equal values ranked by position so
     // that ties are no inversions, and count the inversions of that
     // permutation. b_in_a_order holds b's values, so it has b's range.
-    const std::span<int> order_b = orders.last(n);
+    const std::span<int> order_b = take(workspace.order_b, n);
     const bool ties_b = detail::sort_order(b_in_a_order, range_b, order_b, scratch);
     const std::span<int> rank = scratch;
     if (!ties_b) {
@@ -167,6 +206,14 @@ double kendall_of(std::span<const double> a, std::span<const double> b, const de
   const double denominator =
       std::sqrt(static_cast<double>(n0 - n1)) * std::sqrt(static_cast<double>(n0 - n2));
   return std::clamp(static_cast<double>(numerator) / denominator, -1.0, 1.0);
+}
+
+double kendall_of(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_a,
+                  const detail::ValueRange& range_b, CorrelationWorkspace& workspace) {
+  const std::size_t n = a.size();
+  const std::span<int> order_a = take(workspace.order, n);
+  const bool ties_a = detail::sort_order(a, range_a, order_a, take(workspace.scratch, n));
+  return kendall_from_order_a(a, b, range_b, order_a, ties_a, {}, workspace);
 }
 
 // The ranges of a pair of equal-length series of at least two samples, or
@@ -310,6 +357,34 @@ double series_score(CorrelationMethod method, std::span<const double> a, std::sp
     case CorrelationMethod::kKendall: return kendall_of(a, b, ranges->a, ranges->b, workspace);
   }
   throw_usage("unknown correlation method " + std::to_string(static_cast<int>(method)));
+}
+
+RankScores rank_series_scores(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace) {
+  check_same_length(a, b);
+  if (a.empty()) throw_usage("cannot score empty series");
+  // The same early results as series_score, which depend on the ranges only.
+  const std::optional<PairRanges> ranges = ranges_of(a, b);
+  if (!ranges) return {kNaN, kNaN};
+  const double range_a = ranges->a.max - ranges->a.min;
+  const double range_b = ranges->b.max - ranges->b.min;
+  if (std::isnan(range_a) || std::isnan(range_b)) return {kNaN, kNaN};
+  const bool flat_a = range_a < kFlatSeriesRange;
+  const bool flat_b = range_b < kFlatSeriesRange;
+  if (flat_a && flat_b) return {1.0, 1.0};
+  if (flat_a || flat_b) return {0.0, 0.0};
+  const std::size_t n = a.size();
+  const std::span<int> order_a = take(workspace.order, n);
+  const std::span<int> order_b = take(workspace.order_b, n);
+  const bool ties_a = detail::sort_order(a, ranges->a, order_a, take(workspace.scratch, n));
+  bool ties_b = false;
+  RankScores out;
+  // Spearman first: Kendall reorders a's order within its ties.
+  out.spearman = spearman_from_orders(a, b, order_a, ties_a, [&] {
+    ties_b = detail::sort_order(b, ranges->b, order_b, take(workspace.scratch, n));
+    return std::pair<std::span<const int>, bool>(order_b, ties_b);
+  }, take(workspace.buffer_a, n));
+  out.kendall = kendall_from_order_a(a, b, ranges->b, order_a, ties_a, order_b, workspace);
+  return out;
 }
 
 }  // namespace motionsim

@@ -51,6 +51,9 @@ struct PairScorer::Cache {
   // Each intermediate is computed on first use and kept for every metric
   // that needs it (the three methods share one parameterisation's series).
   std::array<std::optional<SeriesPair>, 5> series;
+  // Spearman and Kendall of every column, computed together on the first
+  // request for either (they share the range checks and sorts).
+  std::array<std::vector<RankScores>, 5> rank_scores;
   std::vector<Eigen::Quaterniond> rotations_a, rotations_b;
   std::vector<Eigen::Vector3d> relative_a, relative_b;
   std::vector<Eigen::Vector3d> global_a, global_b;
@@ -98,9 +101,24 @@ struct PairScorer::Cache {
     const auto rows = static_cast<std::size_t>(pair.a.rows());
     MetricScore out;
     out.per_joint.assign(static_cast<std::size_t>(joints.size()), 0.0);
+    const std::vector<RankScores>* ranked = nullptr;
+    if (method != CorrelationMethod::kPearson) {
+      std::vector<RankScores>& slot = rank_scores[static_cast<std::size_t>(p)];
+      if (slot.empty()) {
+        slot.resize(static_cast<std::size_t>(pair.a.cols()));
+        for (Eigen::Index c = 0; c < pair.a.cols(); ++c) {
+          slot[static_cast<std::size_t>(c)] =
+              rank_series_scores({pair.a.col(c).data(), rows}, {pair.b.col(c).data(), rows}, workspace);
+        }
+      }
+      ranked = &slot;
+    }
     double total = 0.0;
     for (Eigen::Index c = 0; c < pair.a.cols(); ++c) {
-      const double s = series_score(method, {pair.a.col(c).data(), rows}, {pair.b.col(c).data(), rows}, workspace);
+      const RankScores* r = ranked ? &(*ranked)[static_cast<std::size_t>(c)] : nullptr;
+      const double s = !r ? series_score(method, {pair.a.col(c).data(), rows}, {pair.b.col(c).data(), rows}, workspace)
+                       : method == CorrelationMethod::kSpearman ? r->spearman
+                                                                : r->kendall;
       total += s;
       out.per_joint[static_cast<std::size_t>(c / dims)] += s / dims;
     }

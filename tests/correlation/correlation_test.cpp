@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <string>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -435,6 +438,45 @@ TEST(SeriesScoreTest, ThresholdIsOnTheRange) {
   EXPECT_EQ(score(CorrelationMethod::kKendall, small_move, other), 1.0);
   EXPECT_EQ(score(CorrelationMethod::kKendall, tiny_move, other), 0.0);
   EXPECT_EQ(score(CorrelationMethod::kKendall, tiny_move, tiny_move), 1.0);
+}
+
+
+TEST(SeriesScoreTest, RankScoresTogetherEqualEachAloneBitForBit) {
+  // Ties in a, in b and in both, signed zeros, flat and one-sided flat
+  // series, NaN, infinities (the radix sort), and lengths on both sides of
+  // the bitset inversion limit (4096) and of 65536 (the quantised sort).
+  std::mt19937 rng(20261215);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::uniform_int_distribution<int> level(-2, 2);
+  CorrelationWorkspace together, alone;  // reused across sizes
+  auto check = [&](const Series& a, const Series& b, const std::string& what) {
+    const RankScores r = rank_series_scores(a, b, together);
+    const double spearman_alone = series_score(CorrelationMethod::kSpearman, a, b, alone);
+    const double kendall_alone = series_score(CorrelationMethod::kKendall, a, b, alone);
+    // Bitwise (NaN equal to NaN).
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.spearman), std::bit_cast<std::uint64_t>(spearman_alone)) << what;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.kendall), std::bit_cast<std::uint64_t>(kendall_alone)) << what;
+  };
+  const int lengths[] = {2, 3, 17, 300, 1000, 4096, 4097, 5000, 70000};
+  for (int n : lengths) {
+    for (int kind = 0; kind < 6; ++kind) {
+      Series a(n), b(n);
+      for (int i = 0; i < n; ++i) {
+        switch (kind) {
+          case 0: a[i] = noise(rng); b[i] = 0.5 * a[i] + noise(rng); break;  // no ties
+          case 1: a[i] = level(rng); b[i] = noise(rng); break;                // ties in a
+          case 2: a[i] = noise(rng); b[i] = 0.25 * level(rng); break;         // ties in b
+          case 3: a[i] = level(rng); b[i] = level(rng) == 0 ? -0.0 : 0.0 + level(rng); break;  // both, signed zeros
+          case 4: a[i] = std::sin(0.01 * i); b[i] = 1e-7 * i / n; break;     // b flat
+          case 5: a[i] = noise(rng); b[i] = i % 7 == 0 ? std::numeric_limits<double>::infinity() : noise(rng); break;
+        }
+      }
+      check(a, b, "n " + std::to_string(n) + " kind " + std::to_string(kind));
+      check(b, a, "swapped, n " + std::to_string(n) + " kind " + std::to_string(kind));
+    }
+  }
+  check({1.0, std::numeric_limits<double>::quiet_NaN(), 2.0}, {1.0, 2.0, 3.0}, "NaN");
+  check({0.0, 3e-6, 1e-6}, {5.0, 5.0, 5.0}, "both flat");
 }
 
 }  // namespace

@@ -23,6 +23,7 @@ inline constexpr double kFlatSeriesRange = 1e-5;
 struct CorrelationWorkspace {
   std::vector<double> buffer_a, buffer_b;
   std::vector<int> order, scratch;
+  std::vector<int> order_b, ranks, runs;  // Kendall: b's order, b's ranks in a's order, run starts
 };
 
 // Plain coefficients. Return NaN when a series has zero variance.
@@ -50,5 +51,16 @@ void correlate_rows(CorrelationMethod method, std::span<const double> a, std::sp
 // series do not move together); the coefficient otherwise.
 double series_score(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
                     CorrelationWorkspace& workspace);
+
+// series_score of Spearman and of Kendall on one series pair at once, equal
+// to the two calls bit for bit: each series is range-checked and sorted
+// once, and Kendall's ranks of b in a's order come from b's own order
+// (counting, no second sort of b).
+struct RankScores {
+  double spearman = 0.0;
+  double kendall = 0.0;
+};
+RankScores rank_series_scores(std::span<const double> a, std::span<const double> b,
+                              CorrelationWorkspace& workspace);
 
 }  // namespace motionsim
