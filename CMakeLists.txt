@@ -54,6 +54,21 @@ target_link_libraries(motionsim
 # version bump does not rebuild the whole library.
 set_source_files_properties(src/search/index_writer.cpp PROPERTIES
   COMPILE_DEFINITIONS MOTIONSIM_VERSION_STRING="${PROJECT_VERSION}")
+# libdeflate (Debian libdeflate-dev) inflates the FBX reader's compressed
+# arrays about twice as fast as zlib; without it the reader uses zlib.
+find_path(MOTIONSIM_LIBDEFLATE_INCLUDE_DIR libdeflate.h)
+find_library(MOTIONSIM_LIBDEFLATE_LIBRARY deflate)
+if(MOTIONSIM_LIBDEFLATE_INCLUDE_DIR AND MOTIONSIM_LIBDEFLATE_LIBRARY)
+  message(STATUS "motionsim: FBX arrays inflated with libdeflate (${MOTIONSIM_LIBDEFLATE_LIBRARY})")
+  set_source_files_properties(src/io/fbx_scene.cpp PROPERTIES COMPILE_DEFINITIONS MOTIONSIM_HAVE_LIBDEFLATE=1)
+  if(NOT MOTIONSIM_LIBDEFLATE_INCLUDE_DIR IN_LIST CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES)
+    # (a -I of a system folder would break libstdc++'s #include_next)
+    set_property(SOURCE src/io/fbx_scene.cpp APPEND PROPERTY INCLUDE_DIRECTORIES "${MOTIONSIM_LIBDEFLATE_INCLUDE_DIR}")
+  endif()
+  target_link_libraries(motionsim PRIVATE "${MOTIONSIM_LIBDEFLATE_LIBRARY}")
+else()
+  message(STATUS "motionsim: libdeflate not found, FBX arrays inflated with zlib")
+endif()
 set_target_properties(motionsim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 include(cmake/web_assets.cmake)  # the viewer page's files, compiled in
 

@@ -9,7 +9,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO_DIR ?= $(BUILD)/demo
 # libassimp-dev is for one test only (the comparison with the former Assimp
 # FBX path, tests/io/fbx_assimp_test.cpp); the library does not use it.
-DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev \
+DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libdeflate-dev \
                   libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev \
                   nodejs chromium fonts-dejavu-core \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest

@@ -1,10 +1,15 @@
 #include "io/fbx_scene.h"
 
+#if MOTIONSIM_HAVE_LIBDEFLATE
+#include <libdeflate.h>
+#else
 #include <zlib.h>
+#endif
 
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <unordered_map>
 
 #include "motionsim/core/error.h"
@@ -445,10 +450,25 @@ void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t>
   // One buffer per thread, reused: no allocation per array.
   static thread_local std::vector<std::uint8_t> inflated;
   inflated.resize(static_cast<std::size_t>(property.array_length) * element_size);
+#if MOTIONSIM_HAVE_LIBDEFLATE
+  // libdeflate inflates a whole zlib stream in one call, about twice as fast
+  // as zlib, and checks the Adler-32 as zlib does. One decompressor per thread.
+  struct Decompressor {
+    libdeflate_decompressor* d = libdeflate_alloc_decompressor();
+    ~Decompressor() { libdeflate_free_decompressor(d); }
+  };
+  static thread_local Decompressor decompressor;
+  if (!decompressor.d) throw std::bad_alloc();
+  std::size_t inflated_size = 0;
+  const bool ok = libdeflate_zlib_decompress(decompressor.d, bytes.data() + property.data_offset,
+                                             static_cast<std::size_t>(property.stored_bytes), inflated.data(),
+                                             inflated.size(), &inflated_size) == LIBDEFLATE_SUCCESS;
+#else
   uLongf inflated_size = static_cast<uLongf>(inflated.size());
-  const int status = uncompress(inflated.data(), &inflated_size, bytes.data() + property.data_offset,
-                                static_cast<uLong>(property.stored_bytes));
-  if (status != Z_OK || inflated_size != inflated.size()) {
+  const bool ok = uncompress(inflated.data(), &inflated_size, bytes.data() + property.data_offset,
+                             static_cast<uLong>(property.stored_bytes)) == Z_OK;
+#endif
+  if (!ok || inflated_size != inflated.size()) {
     throw_invalid_input(path, 0, "corrupted binary FBX at byte " + std::to_string(property.offset) +
                                      ": compressed array does not inflate to its " +
                                      std::to_string(property.array_length) + " elements");
