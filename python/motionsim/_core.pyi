@@ -168,5 +168,5 @@ def evaluate(
     take: Optional[str] = None,
 ) -> Evaluation: ...
 def synth(
-    out_dir: _StrPath, movements: int = 8, takes: int = 3, frames: int = 300, fps: float = 120.0, seed: int = 1
+    out_dir: _StrPath, movements: int = 9, takes: int = 3, frames: int = 300, fps: float = 120.0, seed: int = 1
 ) -> dict[str, Any]: ...

@@ -19,19 +19,29 @@ using detail::joint_index;
 enum Base : int { kWalk, kJog, kJump, kSquat, kKick, kWave, kReach, kTurn };
 
 // A movement: the lower body and root of `lower` with the upper body of
-// `upper`, performed `repeats` times within u in [0, 1], optionally mirrored.
+// `upper`, performed `repeats` times within u in [0, 1], optionally mirrored,
+// optionally in a lower stance: hips and knees bent by `stance_deg` more
+// (hip flexion, knee flexion) throughout, the same curves otherwise, as the
+// BCU's Highchair_Movement and Low_Chair_Movements are the same seated
+// movement at two seat heights (docs/synth.md).
 struct MovementSpec {
   std::string_view name;
   int lower;
   int upper;
   int repeats;
   bool mirrored;
+  double stance_hip_deg = 0.0;
+  double stance_knee_deg = 0.0;
 };
 
 constexpr std::array<MovementSpec, kMaxSyntheticMovements> kMovements = {{
     {"Walk", kWalk, kWalk, 1, false},
     {"Jog", kJog, kJog, 1, false},
-    {"Jump", kJump, kJump, 1, false},
+    // Three jumps in a row, as the BCU's 3_Jumps: a repeated movement whose
+    // takes differ in timing by up to half a jump (path deviation 0.069,
+    // largest 0.15) correlates poorly between takes unless aligned, while
+    // its poses stay close (docs/synth.md, "Similarity").
+    {"ThreeJumps", kJump, kJump, 3, false},
     {"Squat", kSquat, kSquat, 1, false},
     {"Kick", kKick, kKick, 1, false},
     {"Wave", kWave, kWave, 1, false},
@@ -39,7 +49,10 @@ constexpr std::array<MovementSpec, kMaxSyntheticMovements> kMovements = {{
     {"Turn", kTurn, kTurn, 1, false},
     // Variants (docs/synth.md). Mirroring a symmetric movement (walk, jog,
     // jump, squat) would only shift its phase, so those get other variants.
-    {"WalkWave", kWalk, kWave, 1, false},
+    // Wave in a lower stance (hips and knees bent 25 and 35 degrees more): a
+    // movement of its own that shares Wave's curves and timing, as
+    // Low_Chair_Movements shares Highchair_Movement's; in the default set.
+    {"WaveLow", kWave, kWave, 1, false, 25.0, 35.0},
     {"JogFast", kJog, kJog, 2, false},
     {"JumpTwice", kJump, kJump, 2, false},
     {"SquatReach", kSquat, kReach, 1, false},
@@ -115,14 +128,27 @@ SynthPose combined_pose(const MovementSpec& spec, double u) {
       if (is_upper_body(j)) pose.joint[j] = upper.joint[j];
     }
   }
+  if (spec.stance_hip_deg != 0.0 || spec.stance_knee_deg != 0.0) {
+    // As set_leg writes them: hip flexion is -X, knee flexion +X, and the
+    // ankle takes up the shank's extra tilt (knee - hip) so the foot stays flat.
+    for (const int side : {0, 4}) {
+      pose.joint[joint_index(HumanJoint::kLeftUpLeg) + side].xyz_deg.x() -= spec.stance_hip_deg;
+      pose.joint[joint_index(HumanJoint::kLeftLeg) + side].xyz_deg.x() += spec.stance_knee_deg;
+      pose.joint[joint_index(HumanJoint::kLeftFoot) + side].xyz_deg.x() -= spec.stance_knee_deg - spec.stance_hip_deg;
+    }
+  }
   return pose;
 }
 
 // Each base movement's own posture (its variants inherit it): a constant
-// per paper-joint axis, U(-P, P) (knee flexion U(0, P)), fixed by the base. The BCU movements
-// differ in posture (sitting, on all fours, standing), not only in how they
-// move, which is what distances see and correlations do not.
+// per paper-joint axis, U(-P, P) (knee flexion U(0, P)), fixed by the base,
+// and one per axis of the two spine joints, U(-T, T). The BCU movements
+// differ in posture (sitting, on all fours, standing, bent over), not only in
+// how they move, which is what distances see and correlations do not; the
+// trunk's posture is what moves the shoulders and elbows in root-relative
+// positions (docs/synth.md, "Similarity").
 constexpr double kPostureDeg = 15.0;
+constexpr double kTrunkPostureDeg = 10.0;
 
 void add_posture(SynthPose& pose, int base) {
   for (const HumanJoint joint : {HumanJoint::kLeftArm, HumanJoint::kLeftForeArm, HumanJoint::kLeftUpLeg, HumanJoint::kLeftLeg,
@@ -136,6 +162,16 @@ void add_posture(SynthPose& pose, int base) {
       const double unit = static_cast<double>(key >> 11) * 0x1.0p-53;
       const bool knee = joint == HumanJoint::kLeftLeg || joint == HumanJoint::kRightLeg;
       pose.joint[j].xyz_deg[axis] += knee ? kPostureDeg * unit : kPostureDeg * (2.0 * unit - 1.0);
+    }
+  }
+  for (const HumanJoint joint : {HumanJoint::kSpine, HumanJoint::kSpine1}) {
+    const int j = joint_index(joint);
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::uint64_t key = detail::splitmix64((static_cast<std::uint64_t>(base) << 20) ^
+                                                   (static_cast<std::uint64_t>(j) << 4) ^ static_cast<std::uint64_t>(axis) ^
+                                                   0x7a0bULL);
+      const double unit = static_cast<double>(key >> 11) * 0x1.0p-53;
+      pose.joint[j].xyz_deg[axis] += kTrunkPostureDeg * (2.0 * unit - 1.0);
     }
   }
 }
@@ -158,7 +194,10 @@ SynthRepeatability synthetic_movement_repeatability(int movement) {
   switch (kMovements[movement].lower) {
     case kWalk: return {0.4, 0.4};   // Walk: path 0.011, residual 1.8
     case kJog: return {0.6, 0.6};    // between Walk and the others
-    case kJump: return {2.0, 2.0};   // 3_Jumps: 0.069, 7.0 (path max 0.15); Long_Jump: 0.028, 7.8
+    // 3_Jumps: path 0.069 (max 0.15), residual 7.2; ThreeJumps with these
+    // factors: path 0.074 (max 0.18), residual 6.8, and its aligned pairs
+    // correlate as 3_Jumps' do (Kendall on displacement 0.70-0.75, real 0.68-0.75)
+    case kJump: return {2.0, 1.2};
     case kSquat: return {1.0, 0.9};  // Highchair and Low_Chair movements: 0.029-0.038, 3.4-4.5
     case kKick: return {0.9, 0.85};  // 1_Punch_1_Kick: 0.026, 4.1
     case kWave: return {0.8, 1.1};   // Dance: 0.015, 5.4

@@ -188,14 +188,12 @@ TEST_F(Calibration, TheDefaultSetsClaimsShowThePapersAlignmentFindings) {
   }
 }
 
-// Not met by the default set (issue 15 asks for it; docs/synth.md says why):
-// on the 8 synthetic movements every correlation metric separates Similar
-// from Dissimilar almost perfectly (overlap <= 0.001), so angular and
-// position (0.001, 0.010) are not the two best, whereas on the real takes
-// the correlations' overlap of 0.02 comes from one movement whose takes do
-// not correlate (3_Jumps) and from related movements (the chair movements).
-// Run it with --gtest_also_run_disabled_tests.
-TEST_F(Calibration, DISABLED_AngularAndPositionAreTheTwoBestSimilarityMetricsOnBoth) {
+// The distances beat the correlations for similarity (issue 15; docs/synth.md,
+// "Similarity"): on the real takes because of one movement whose takes do not
+// correlate unless aligned (3_Jumps) and related movements that share a
+// timing shape in another posture (Highchair_Movement, Low_Chair_Movements);
+// the default set has both (ThreeJumps, Wave and WaveLow).
+TEST_F(Calibration, AngularAndPositionAreTheTwoBestSimilarityMetricsOnBoth) {
   MOTIONSIM_REQUIRE_BCU_DATA();
   for (const Table* t : {synth_, real_}) {
     const std::vector<std::string> order = ranking(*t, 2);

@@ -13,7 +13,7 @@ namespace {
 constexpr int kHips = static_cast<int>(HumanJoint::kHips);
 
 TEST(SyntheticMovement, BaseNamesAndUniqueVariantNames) {
-  const std::vector<std::string> base = {"Walk", "Jog", "Jump", "Squat", "Kick", "Wave", "Reach", "Turn"};
+  const std::vector<std::string> base = {"Walk", "Jog", "ThreeJumps", "Squat", "Kick", "Wave", "Reach", "Turn"};
   for (int m = 0; m < kBaseMovementCount; ++m) EXPECT_EQ(synthetic_movement_name(m), base[m]);
   std::set<std::string> names;
   for (int m = 0; m < kMaxSyntheticMovements; ++m) names.insert(synthetic_movement_name(m));
@@ -71,15 +71,21 @@ TEST(SyntheticMovement, MovementsActuallyMove) {
   }
 }
 
-TEST(SyntheticMovement, RootTravelOfWalkTurnAndJump) {
+TEST(SyntheticMovement, RootTravelOfWalkTurnAndThreeJumps) {
   // Walk: 2 cycles of 130 cm; the speed ripple -2 sin(2p) vanishes at whole cycles.
   EXPECT_NEAR(evaluate_synthetic_movement(0, 1.0).root_cm.z() - evaluate_synthetic_movement(0, 0.0).root_cm.z(),
               260.0, 1e-9);
   // Jog: 3 cycles of 240 cm.
   EXPECT_NEAR(evaluate_synthetic_movement(1, 1.0).root_cm.z(), 720.0, 1e-9);
-  // Jump: the flight parabola peaks at 45 cm at u = 0.54, zero on the ground.
-  EXPECT_NEAR(evaluate_synthetic_movement(2, 0.54).root_cm.y(), 45.0, 1e-9);
-  EXPECT_EQ(evaluate_synthetic_movement(2, 0.2).root_cm.y(), 0.0);
+  // ThreeJumps: the jump three times in a row; each flight parabola peaks at
+  // 45 cm at local time 0.54 (u = (k + 0.54) / 3), zero on the ground, and
+  // the 40 cm forward travel of each jump accumulates.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(evaluate_synthetic_movement(2, (k + 0.54) / 3).root_cm.y(), 45.0, 1e-9) << k;
+    EXPECT_EQ(evaluate_synthetic_movement(2, (k + 0.2) / 3).root_cm.y(), 0.0) << k;
+  }
+  EXPECT_NEAR(evaluate_synthetic_movement(2, 1.0).root_cm.z() - evaluate_synthetic_movement(2, 0.0).root_cm.z(), 120.0,
+              1e-9);
   // Turn: the pelvis yaws a half turn to the left (smoothstep ends at u = 0.92).
   EXPECT_NEAR(evaluate_synthetic_movement(7, 1.0).joint[kHips].xyz_deg.y(), 180.0, 1e-9);
   EXPECT_NEAR(evaluate_synthetic_movement(7, 0.0).joint[kHips].xyz_deg.y(), 0.0, 1e-9);
@@ -116,16 +122,42 @@ TEST(SyntheticMovement, MirroredVariantSwapsSidesAndNegatesYZ) {
 }
 
 TEST(SyntheticMovement, CombinedVariantTakesLowerAndUpperBody) {
-  // WalkWave (8): legs and root of Walk, arms and spine of Wave.
-  const SynthPose combo = evaluate_synthetic_movement(8, 0.5);
-  const SynthPose walk = evaluate_synthetic_movement(0, 0.5);
-  const SynthPose wave = evaluate_synthetic_movement(5, 0.5);
-  EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kLeftLeg)].xyz_deg, walk.joint[static_cast<int>(HumanJoint::kLeftLeg)].xyz_deg);
-  EXPECT_EQ(combo.joint[kHips].xyz_deg, walk.joint[kHips].xyz_deg);
-  EXPECT_EQ(combo.root_cm, walk.root_cm);
+  // SquatReach (11): legs and root of Squat, arms and spine of Reach.
+  const SynthPose combo = evaluate_synthetic_movement(11, 0.5);
+  const SynthPose squat = evaluate_synthetic_movement(3, 0.5);
+  const SynthPose reach = evaluate_synthetic_movement(6, 0.5);
+  EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kLeftLeg)].xyz_deg, squat.joint[static_cast<int>(HumanJoint::kLeftLeg)].xyz_deg);
+  EXPECT_EQ(combo.joint[kHips].xyz_deg, squat.joint[kHips].xyz_deg);
+  EXPECT_EQ(combo.root_cm, squat.root_cm);
   EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kRightForeArm)].xyz_deg,
-            wave.joint[static_cast<int>(HumanJoint::kRightForeArm)].xyz_deg);
-  EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kSpine1)].xyz_deg, wave.joint[static_cast<int>(HumanJoint::kSpine1)].xyz_deg);
+            reach.joint[static_cast<int>(HumanJoint::kRightForeArm)].xyz_deg);
+  EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kSpine1)].xyz_deg, reach.joint[static_cast<int>(HumanJoint::kSpine1)].xyz_deg);
+}
+
+TEST(SyntheticMovement, WaveLowIsWaveInALowerStance) {
+  // WaveLow (8): every curve of Wave, with the hips flexed 25 degrees more
+  // (-X), the knees 35 more (+X) and the ankles dorsiflexed the difference,
+  // 10 degrees (-X), so the feet stay flat; the Hips sit lower.
+  EXPECT_EQ(synthetic_movement_name(8), "WaveLow");
+  for (const double u : {0.0, 0.3, 0.77, 1.0}) {
+    const SynthPose wave = evaluate_synthetic_movement(5, u);
+    const SynthPose low = evaluate_synthetic_movement(8, u);
+    for (int j = 0; j < kHumanJointCount; ++j) {
+      Eigen::Vector3d expected = wave.joint[j].xyz_deg;
+      switch (static_cast<HumanJoint>(j)) {
+        case HumanJoint::kLeftUpLeg:
+        case HumanJoint::kRightUpLeg: expected.x() -= 25.0; break;
+        case HumanJoint::kLeftLeg:
+        case HumanJoint::kRightLeg: expected.x() += 35.0; break;
+        case HumanJoint::kLeftFoot:
+        case HumanJoint::kRightFoot: expected.x() -= 10.0; break;
+        default: break;
+      }
+      EXPECT_NEAR((low.joint[j].xyz_deg - expected).norm(), 0.0, 1e-12) << j << " at " << u;
+    }
+    EXPECT_EQ(low.root_cm, wave.root_cm);
+    EXPECT_LT(root_height_cm(low), root_height_cm(wave) - 5.0) << u;
+  }
 }
 
 TEST(SyntheticMovement, RootHeightOfTheRestPoseIsTheLegLength) {

@@ -51,17 +51,19 @@ std::uint64_t folder_hash(const fs::path& dir, int* out_files = nullptr) {
 }
 
 TEST(SynthScale, DefaultSetIsByteForByteWhatItWas) {
-  // The hash of `motionsim synth --out DIR` (no other flags) as written by
-  // the sequential writer of the calibrated generator (main at 29a0ee1,
-  // glibc; `diff -r` against the parallel writer's set: identical).
-  // Recalibrating the default variation changes it on purpose: then update
-  // this number with the new set's hash.
+  // The hash of `motionsim synth --out DIR` (no other flags), glibc. Changed
+  // on purpose by the similarity calibration (branch synth2: ThreeJumps,
+  // WaveLow in the default set of 9, per-movement trunk posture, ThreeJumps'
+  // drift; docs/synth.md "Similarity"); the previous value, 0x8cd426b4681a02fc,
+  // was the calibrated generator's of main at 29a0ee1. Recalibrating the
+  // default variation changes it on purpose: then update this number with the
+  // new set's hash.
   testing::TempDir dir;
   write_synthetic_dataset(SynthOptions{}, dir.path().string());
   int files = 0;
   const std::uint64_t hash = folder_hash(dir.path(), &files);
-  EXPECT_EQ(files, 49);  // 8 movements x 3 takes x (BVH + warp) + manifest
-  EXPECT_EQ(hash, 0x8cd426b4681a02fcULL) << std::hex << hash;
+  EXPECT_EQ(files, 55);  // 9 movements x 3 takes x (BVH + warp) + manifest
+  EXPECT_EQ(hash, 0x32cb679892a0ef61ULL) << std::hex << hash;
 }
 
 TEST(SynthScale, FilesDoNotDependOnTheThreadCount) {

@@ -26,13 +26,16 @@ void expect_same_motion(const Motion& a, const Motion& b) {
   }
 }
 
-TEST(SyntheticDataset, DefaultSetIsEightMovementsTimesThreeTakesInOrder) {
+TEST(SyntheticDataset, DefaultSetIsNineMovementsTimesThreeTakesInOrder) {
+  // The eight base movements and WaveLow (docs/synth.md).
   const std::vector<SynthTake> takes = generate_synthetic_takes(SynthOptions{});
-  ASSERT_EQ(takes.size(), 24u);
+  ASSERT_EQ(takes.size(), 27u);
   EXPECT_EQ(takes[0].file_stem(), "Walk_01");
   EXPECT_EQ(takes[2].file_stem(), "Walk_03");
   EXPECT_EQ(takes[3].file_stem(), "Jog_01");
+  EXPECT_EQ(takes[6].file_stem(), "ThreeJumps_01");
   EXPECT_EQ(takes[23].file_stem(), "Turn_03");
+  EXPECT_EQ(takes[26].file_stem(), "WaveLow_03");
   for (const SynthTake& take : takes) {
     EXPECT_EQ(take.motion.fps(), 120.0);
     // 300 frames x U(0.85, 1.15), rounded.

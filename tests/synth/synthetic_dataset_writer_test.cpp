@@ -39,7 +39,8 @@ TEST(SyntheticDatasetWriter, WritesTakesWarpsAndManifest) {
   const SynthDatasetSummary summary = write_synthetic_dataset(options, dir.path().string());
   const std::set<std::string> expected = {"Walk_01.bvh", "Walk_01.warp.json", "Walk_02.bvh", "Walk_02.warp.json",
                                           "Jog_01.bvh",  "Jog_01.warp.json",  "Jog_02.bvh",  "Jog_02.warp.json",
-                                          "Jump_01.bvh", "Jump_01.warp.json", "Jump_02.bvh", "Jump_02.warp.json",
+                                          "ThreeJumps_01.bvh", "ThreeJumps_01.warp.json", "ThreeJumps_02.bvh",
+                                          "ThreeJumps_02.warp.json",
                                           "manifest.json"};
   EXPECT_EQ(file_names(dir.path()), expected);
   ASSERT_EQ(summary.takes.size(), 6u);
@@ -49,7 +50,7 @@ TEST(SyntheticDatasetWriter, WritesTakesWarpsAndManifest) {
   EXPECT_EQ(manifest["options"]["seed"], 1);
   ASSERT_EQ(manifest["takes"].size(), 6u);
   EXPECT_EQ(manifest["takes"][0]["bvh"], "Walk_01.bvh");
-  EXPECT_EQ(manifest["movements"], nlohmann::json({"Walk", "Jog", "Jump"}));
+  EXPECT_EQ(manifest["movements"], nlohmann::json({"Walk", "Jog", "ThreeJumps"}));
 
   const std::vector<SynthTake> takes = generate_synthetic_takes(options);
   for (std::size_t i = 0; i < takes.size(); ++i) {

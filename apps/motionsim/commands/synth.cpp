@@ -129,7 +129,7 @@ void add_synth_command(CLI::App& app) {
       "synth", "Write the synthetic data set: takes of standard movements with ground-truth time warps");
   command->add_option("--out", options->out_dir, "Output folder (created if missing; only generated names are overwritten)")
       ->required();
-  command->add_option("--movements", options->synth.movements, "Number of movements, 1..32 (8 base + variants)")
+  command->add_option("--movements", options->synth.movements, "Number of movements, 1..32 (8 base + variants; default: the 8 base and WaveLow)")
       ->capture_default_str();
   CLI::Option* takes = command->add_option("--takes", options->synth.takes, "Takes per movement, 1..10000")
                            ->capture_default_str();

@@ -58,7 +58,7 @@ struct SynthVariation {
 inline constexpr int kMaxSyntheticTakes = 10000;
 
 struct SynthOptions {
-  int movements = 8;        // 1..kMaxSyntheticMovements
+  int movements = 9;        // 1..kMaxSyntheticMovements
   int takes = 3;            // per movement, 1..kMaxSyntheticTakes
   int frames = 300;         // canonical length; each take's varies by length_jitter; 10..100000
   double fps = 120.0;       // (0, 1000]
