@@ -58,9 +58,9 @@ TEST(SynthDtw, MostlyRecoversTheGroundTruthWarpWithFullVariation) {
   // With offsets, amplitude, gamma and drift the nearest pose in time is no
   // longer the one at the same canonical instant (the paper's point about
   // distance metrics), so DTW by pose drifts from the truth where a
-  // movement is slow or its takes differ most (Jump, Turn). `motionsim
-  // measure` on the default set: 0.80 over all six ordered pairs per
-  // movement, from 0.62 (Jump) to 0.98 (Jog); docs/synth.md.
+  // movement is slow or its takes differ most (Turn, Squat). `motionsim
+  // measure` on the default set: 0.83 over all six ordered pairs per
+  // movement, from 0.67 (Turn) to 0.98 (Jog); docs/synth.md.
   const std::vector<double> fractions = fractions_within_3_frames(SynthOptions{});
   double mean = 0.0;
   for (const double f : fractions) mean += f / static_cast<double>(fractions.size());
