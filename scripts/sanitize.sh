@@ -5,7 +5,9 @@
 #   scripts/sanitize.sh [ctest arguments...]     e.g. scripts/sanitize.sh -R cli
 #
 # SANITIZE_TARGETS="motionsim_cli motionsim_cli_tests" builds only those
-# targets (default: everything); BUILD_JOBS sets the build parallelism.
+# targets (default: everything); BUILD_JOBS sets the build parallelism;
+# SANITIZE_OPT="-O1 -g1" compiles faster than the default -O2 -g (CI uses it:
+# the sanitizers see the same code paths, reports keep file and line).
 #
 # Exit status: ctest's (0 when every test passes under the sanitizers).
 set -euo pipefail
@@ -15,7 +17,7 @@ build=$root/build-asan
 jobs=${BUILD_JOBS:-2}
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIONSIM_SANITIZE=ON \
-  -DMOTIONSIM_BUILD_BENCHMARKS=OFF
+  -DMOTIONSIM_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="${SANITIZE_OPT:--O2 -g} -DNDEBUG"
 if [[ -n ${SANITIZE_TARGETS:-} ]]; then
   # shellcheck disable=SC2086
   cmake --build "$build" -j"$jobs" --target $SANITIZE_TARGETS
