@@ -52,7 +52,7 @@ Parameters
 ----------
 out_dir : path
 movements : int, 1..32
-takes : int, takes per movement, 1..99
+takes : int, takes per movement, 1..10000
 frames : int, canonical frames per take (each take varies by +-15%), 10..100000
 fps : float, (0, 1000]
 seed : int

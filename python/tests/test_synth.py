@@ -30,7 +30,7 @@ def test_synth_files_equal_the_cli(tmp_path):
 
 @pytest.mark.parametrize("options, flags", [
     (dict(movements=0), ["--movements", "0"]),
-    (dict(takes=100), ["--takes", "100"]),
+    (dict(takes=10001), ["--takes", "10001"]),
     (dict(frames=5), ["--frames", "5"]),
     (dict(fps=-1.0), ["--fps", "-1"]),
 ])

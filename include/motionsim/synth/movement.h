@@ -2,11 +2,13 @@
 // The synthetic movements: smooth whole-body joint-angle trajectories over
 // canonical time u in [0, 1].
 //
-// Movements 0-7 are the base set: Walk, Jog, Jump, Squat, Kick, Wave, Reach,
-// Turn. Movements 8-31 are variants built from them (see docs/synth.md):
-// performed twice in the same time ("WalkFast", "JumpTwice"), mirrored to the
-// other side ("KickLeft"), or the lower body and root of one movement with
-// the upper body of another ("WalkWave"). Each name is unique.
+// Movements 0-7 are the base set: Walk, Jog, ThreeJumps (the jump three
+// times in a row), Squat, Kick, Wave, Reach, Turn. Movements 8-31 are
+// variants built from them (see docs/synth.md): in a lower stance
+// ("WaveLow", 8, in the default set of 9), performed twice in the same time
+// ("WalkFast", "JumpTwice"), mirrored to the other side ("KickLeft"), or the
+// lower body and root of one movement with the upper body of another
+// ("SquatReach"). Each name is unique.
 
 #include <Eigen/Core>
 #include <array>
