@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "motionsim/core/error.h"
-#include "motionsim/warp/dynamic_time_warp.h"
 
 namespace motionsim {
 namespace {
@@ -25,7 +24,7 @@ std::optional<Motion> bring_to_length(const Motion& a, const Motion& b, const Jo
   if (options.warp == WarpMode::kDtw) {
     // DTW is applied whatever the lengths: it also fixes timing differences
     // between clips of equal length.
-    const DtwResult warp = dynamic_time_warp(a, b, joints);
+    const DtwResult warp = dynamic_time_warp(a, b, joints, options.dtw);
     return apply_time_warp(a, warp, b.fps());
   }
   if (a.frame_count() == b.frame_count()) return std::nullopt;

@@ -2,4 +2,5 @@ list(APPEND MOTIONSIM_SOURCES
   src/metrics/metric.cpp
   src/metrics/pair_scorer.cpp
   src/metrics/timing.cpp
-  src/metrics/compare.cpp)
+  src/metrics/compare.cpp
+  src/metrics/pairwise.cpp)

@@ -104,6 +104,25 @@ TEST(Compare, DtwAlignsTheFirstClipOntoTheSecond) {
   }
 }
 
+TEST(Compare, DtwUsesTheOptionsBand) {
+  const Motion a = testing::walking_clip(45);
+  const Motion b = testing::walking_clip(60, 0.9);
+  CompareOptions options;
+  options.warp = WarpMode::kDtw;
+  options.dtw.band = 0.05;
+  const CompareResult result = compare_motions(a, b, options);
+  const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), JointSelection{"paper"});
+  DtwOptions banded;
+  banded.band = 0.05;
+  const DtwResult warp = dynamic_time_warp(a, b, joints, banded);
+  EXPECT_GT(warp.band_half_width, 0);
+  const Motion aligned = apply_time_warp(a, warp, b.fps());
+  const std::vector<Metric> all(Metric::all().begin(), Metric::all().end());
+  expect_same_scores(result, score_directly(aligned, b, all));
+  // A band this narrow forces another path than the unconstrained one.
+  EXPECT_NE(dynamic_time_warp(a, b, joints).path, warp.path);
+}
+
 TEST(Compare, NoWarpRefusesDifferentLengthsNamingBothClips) {
   const Motion a = testing::walking_clip(30);
   const Motion b = testing::walking_clip(31);

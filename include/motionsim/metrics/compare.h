@@ -13,6 +13,7 @@
 #include "motionsim/metrics/metric.h"
 #include "motionsim/metrics/pair_scorer.h"
 #include "motionsim/skeleton/joint_map.h"
+#include "motionsim/warp/dynamic_time_warp.h"
 #include "motionsim/warp/uniform_time_warp.h"
 
 namespace motionsim {
@@ -34,6 +35,9 @@ struct CompareOptions {
   std::vector<Metric> metrics;  // in the order to report; empty: all 19
   WarpMode warp = WarpMode::kUtw;
   UtwMode utw = UtwMode::kSlerp;
+  // Cost, band and memory limit of the alignment under kDtw (none by
+  // default: the whole cost matrix, as `motionsim compare` aligns).
+  DtwOptions dtw;
   JointSelection joints;
   // Joint maps of the two rigs (see pair_joints).
   JointMapOverrides joint_map_a;
