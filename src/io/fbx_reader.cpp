@@ -428,8 +428,13 @@ constexpr std::chrono::milliseconds kImportTimeout{120'000};
 
 }  // namespace
 
-Motion read_fbx_file(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = detail::read_fbx_bytes(path);
+Motion read_fbx_file(const std::string& path) { return parse_fbx(detail::read_fbx_bytes(path), path); }
+
+Motion parse_fbx(std::span<const std::uint8_t> file_bytes, const std::string& path) {
+  if (file_bytes.size() > static_cast<std::size_t>(detail::kMaxFbxFileBytes)) {
+    throw_invalid_input(path, 0, "FBX file larger than 1 GiB");
+  }
+  const std::vector<std::uint8_t> bytes(file_bytes.begin(), file_bytes.end());
   detail::FbxFileFacts facts;
   if (detail::is_binary_fbx(bytes)) {
     facts = detail::binary_fbx_facts(detail::parse_binary_fbx(bytes, path));

@@ -31,4 +31,12 @@ Motion load_motion(const std::string& path) {
   return format == MotionFormat::kBvh ? read_bvh_file(path) : read_fbx_file(path);
 }
 
+Motion load_motion_from_bytes(std::span<const std::uint8_t> bytes, const std::string& name) {
+  const MotionFormat format = motion_format_of(name);
+  if (format == MotionFormat::kBvh) {
+    return parse_bvh(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), name);
+  }
+  return parse_fbx(bytes, name);
+}
+
 }  // namespace motionsim

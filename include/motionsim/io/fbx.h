@@ -5,6 +5,8 @@
 // the file's frame rate. A joint's rotation is its complete local rotation
 // (pre-rotation included) and its translation the animated one.
 
+#include <cstdint>
+#include <span>
 #include <string>
 
 #include "motionsim/core/motion.h"
@@ -18,5 +20,7 @@ namespace motionsim {
 // process are busy (allocating, holding locks): load files first, then start
 // parallel work, as `motionsim evaluate` does.
 Motion read_fbx_file(const std::string& path);
+// The same from a file's bytes in memory; `path_for_errors` names it in messages.
+Motion parse_fbx(std::span<const std::uint8_t> bytes, const std::string& path_for_errors);
 
 }  // namespace motionsim

@@ -1,6 +1,8 @@
 #pragma once
 // Loading a motion file of any supported format, chosen by extension.
 
+#include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -16,5 +18,10 @@ std::string_view motion_format_name(MotionFormat format);  // "bvh" / "fbx"
 MotionFormat motion_format_of(const std::string& path);
 
 Motion load_motion(const std::string& path);
+
+// The same from the bytes of a file held in memory (a file shipped to where
+// it cannot be read, e.g. a cluster worker): the format by the extension of
+// `name`, which names the file in error messages as `path` does above.
+Motion load_motion_from_bytes(std::span<const std::uint8_t> bytes, const std::string& name);
 
 }  // namespace motionsim
