@@ -43,16 +43,22 @@ bool same_motion_data(const Motion& a, const Motion& b) {
   return true;
 }
 
+std::vector<std::pair<int, int>> equal_hash_pairs(std::span<const std::uint64_t> hashes) {
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < hashes.size(); ++i) {
+    for (std::size_t j = i + 1; j < hashes.size(); ++j) {
+      if (hashes[i] == hashes[j]) pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+    }
+  }
+  return pairs;
+}
+
 std::vector<std::pair<int, int>> find_duplicate_motions(std::span<const Motion* const> motions) {
   std::vector<std::uint64_t> hashes(motions.size());
   for (std::size_t i = 0; i < motions.size(); ++i) hashes[i] = motion_data_hash(*motions[i]);
   std::vector<std::pair<int, int>> duplicates;
-  for (std::size_t i = 0; i < motions.size(); ++i) {
-    for (std::size_t j = i + 1; j < motions.size(); ++j) {
-      if (hashes[i] == hashes[j] && same_motion_data(*motions[i], *motions[j])) {
-        duplicates.emplace_back(static_cast<int>(i), static_cast<int>(j));
-      }
-    }
+  for (const auto& [i, j] : equal_hash_pairs(hashes)) {
+    if (same_motion_data(*motions[i], *motions[j])) duplicates.emplace_back(i, j);
   }
   return duplicates;
 }

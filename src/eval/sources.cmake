@@ -5,4 +5,5 @@ list(APPEND MOTIONSIM_SOURCES
   src/eval/bootstrap.cpp
   src/eval/duplicates.cpp
   src/eval/evaluation.cpp
+  src/eval/evaluation_steps.cpp
   src/eval/claims.cpp)

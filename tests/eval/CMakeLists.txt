@@ -4,7 +4,8 @@ motionsim_add_test(eval
   takes_test.cpp
   bootstrap_test.cpp
   claims_test.cpp
-  evaluate_cli_test.cpp)
+  evaluate_cli_test.cpp
+  evaluation_steps_test.cpp)
 target_link_libraries(motionsim_eval_tests PRIVATE nlohmann_json::nlohmann_json)
 # The end-to-end tests run the CLI.
 add_dependencies(motionsim_eval_tests motionsim_cli)

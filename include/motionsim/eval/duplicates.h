@@ -20,6 +20,11 @@ std::uint64_t motion_data_hash(const Motion& motion);
 // buffers (bitwise: a copy compares equal, a re-export usually does not).
 bool same_motion_data(const Motion& a, const Motion& b);
 
+// Index pairs (i < j) of equal hashes, in index order: the candidates that
+// find_duplicate_motions confirms with same_motion_data (for motions hashed
+// in different places, e.g. by the workers of a distributed evaluation).
+std::vector<std::pair<int, int>> equal_hash_pairs(std::span<const std::uint64_t> hashes);
+
 // Index pairs (i < j) of motions with identical data, in index order.
 // Hashes first, exact comparison only on equal hashes.
 std::vector<std::pair<int, int>> find_duplicate_motions(std::span<const Motion* const> motions);

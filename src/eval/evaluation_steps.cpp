@@ -1,0 +1,262 @@
+#include "motionsim/eval/evaluation_steps.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cassert>
+#include <filesystem>
+#include <optional>
+
+#include "eval/evaluation_stage.h"
+#include "motionsim/core/error.h"
+#include "motionsim/metrics/pair_scorer.h"
+
+namespace motionsim {
+namespace {
+
+std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+}  // namespace
+
+const std::string& EvaluationPlan::take_path(int take) const {
+  return movements[take / kTakesPerMovement].takes[take % kTakesPerMovement];
+}
+
+int EvaluationPlan::take_of(const ClipRef& clip) {
+  return clip.movement * kTakesPerMovement + (clip.clip - kAlignedPerMovement);
+}
+
+EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOptions& options) {
+  EvaluationPlan plan;
+  plan.movements = grouping.movements;
+  plan.warnings = grouping.warnings;
+  const int movement_count = static_cast<int>(plan.movements.size());
+  if (movement_count < 2) {
+    throw_incompatible("evaluate needs at least two movements of three takes each; found " +
+                       std::to_string(movement_count));
+  }
+  if (options.bootstrap < 0) throw_usage("--bootstrap must be 0 or more");
+  for (const Movement& movement : plan.movements) {
+    if (movement.takes.size() != kTakesPerMovement) {
+      throw_usage("movement " + movement.name + " has " + std::to_string(movement.takes.size()) +
+                  " takes; an evaluation takes exactly three per movement");
+    }
+  }
+  plan.metrics =
+      options.metrics.empty() ? std::vector<Metric>(Metric::all().begin(), Metric::all().end()) : options.metrics;
+  plan.sets = build_pair_sets(movement_count);
+  plan.clip_names.resize(movement_count);
+  for (int m = 0; m < movement_count; ++m) {
+    std::array<std::string, kTakesPerMovement> names;
+    for (int t = 0; t < kTakesPerMovement; ++t) names[t] = stem(plan.movements[m].takes[t]);
+    for (int t = 0; t < kTakesPerMovement; ++t) plan.clip_names[m][take_clip(t)] = names[t];
+    for (int k = 0; k < kAlignedPerMovement; ++k) {
+      const AlignedClipSpec spec = aligned_clip_spec(k);
+      plan.clip_names[m][k] = names[spec.input_take] + "->" + names[spec.target_take];
+    }
+  }
+  return plan;
+}
+
+std::vector<std::string> check_take(const Motion& take, const EvaluationOptions& options, const std::string& path) {
+  select_joints(take.skeleton(), options.joints, options.joint_overrides, path);
+  return pair_joints(take.skeleton(), take.skeleton(), options.joints, options.joint_overrides).names;
+}
+
+std::vector<std::string> duplicate_take_warnings(const EvaluationPlan& plan,
+                                                 std::span<const std::pair<int, int>> duplicate_takes) {
+  std::vector<std::string> warnings;
+  for (const auto& [i, j] : duplicate_takes) {
+    warnings.push_back("takes " + stem(plan.take_path(i)) + " and " + stem(plan.take_path(j)) +
+                       " hold identical motion data: their pairs score as identical");
+  }
+  return warnings;
+}
+
+std::vector<int> takes_of_pairs(const EvaluationPlan& plan, std::span<const int> pairs) {
+  std::vector<int> takes;
+  for (int p : pairs) {
+    const ClipPair& pair = plan.sets.pairs.at(static_cast<std::size_t>(p));
+    for (const ClipRef& ref : {pair.a, pair.b}) {
+      if (is_take_clip(ref.clip)) {
+        takes.push_back(EvaluationPlan::take_of(ref));
+      } else {
+        const AlignedClipSpec spec = aligned_clip_spec(ref.clip);
+        takes.push_back(ref.movement * kTakesPerMovement + spec.input_take);
+        takes.push_back(ref.movement * kTakesPerMovement + spec.target_take);
+      }
+    }
+  }
+  std::sort(takes.begin(), takes.end());
+  takes.erase(std::unique(takes.begin(), takes.end()), takes.end());
+  return takes;
+}
+
+EvaluationClips::EvaluationClips(const EvaluationPlan& plan, const EvaluationOptions& options, TakeSource takes)
+    : plan_(plan),
+      options_(options),
+      takes_(std::move(takes)),
+      aligned_(plan.movements.size() * kAlignedPerMovement) {}
+
+std::vector<int> EvaluationClips::aligned_clips_of(std::span<const int> pairs) const {
+  std::vector<int> out;
+  for (int p : pairs) {
+    const ClipPair& pair = plan_.sets.pairs.at(static_cast<std::size_t>(p));
+    for (const ClipRef& ref : {pair.a, pair.b}) {
+      if (!is_take_clip(ref.clip)) out.push_back(ref.movement * kAlignedPerMovement + ref.clip);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+void EvaluationClips::align(std::span<const int> aligned, const std::function<void()>& advance) {
+  std::vector<int> missing;
+  for (int index : aligned) {
+    if (index < 0 || index >= static_cast<int>(aligned_.size())) {
+      throw_usage("aligned clip " + std::to_string(index) + " out of range");
+    }
+    if (!aligned_[index]) missing.push_back(index);
+  }
+  tbb::parallel_for(std::size_t{0}, missing.size(), [&](std::size_t i) {
+    const int index = missing[i];
+    const int m = index / kAlignedPerMovement;
+    const AlignedClipSpec spec = aligned_clip_spec(index % kAlignedPerMovement);
+    const Motion& input = takes_(m * kTakesPerMovement + spec.input_take);
+    const Motion& target = takes_(m * kTakesPerMovement + spec.target_take);
+    const JointPairing joints =
+        pair_joints(input.skeleton(), target.skeleton(), options_.joints, options_.joint_overrides);
+    const DtwResult warp = dynamic_time_warp(input, target, joints, options_.dtw);
+    aligned_[index] = std::make_unique<Motion>(apply_time_warp(input, warp, target.fps()));
+    if (advance) advance();
+  });
+}
+
+const Motion& EvaluationClips::clip(const ClipRef& ref) const {
+  if (is_take_clip(ref.clip)) return takes_(EvaluationPlan::take_of(ref));
+  const std::unique_ptr<Motion>& aligned = aligned_[ref.movement * kAlignedPerMovement + ref.clip];
+  assert(aligned && "EvaluationClips::align must compute an aligned clip before it is used");
+  return *aligned;
+}
+
+PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOptions& options, UtwMode mode,
+                                  std::span<const int> pairs, const EvaluationClips& clips,
+                                  const std::function<void()>& advance) {
+  const std::size_t count = pairs.size();
+  const std::size_t metric_count = plan.metrics.size();
+  for (int p : pairs) {
+    if (p < 0 || static_cast<std::size_t>(p) >= plan.sets.pairs.size()) {
+      throw_usage("pair " + std::to_string(p) + " out of range (" + std::to_string(plan.sets.pairs.size()) + " pairs)");
+    }
+  }
+  PairScores out;
+  out.raw.assign(metric_count, std::vector<double>(count, 0.0));
+  out.per_joint.resize(metric_count);
+  for (std::size_t k = 0; k < metric_count; ++k) {
+    if (plan.metrics[k].is_distance()) out.per_joint[k].resize(count);
+  }
+  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
+    const ClipPair& pair = plan.sets.pairs[pairs[i]];
+    const Motion& a = clips.clip(pair.a);
+    const Motion& b = clips.clip(pair.b);
+    std::optional<Motion> resampled;
+    if (a.frame_count() != b.frame_count()) resampled = resample_uniform(a, b.frame_count(), mode);
+    const Motion& a_used = resampled ? *resampled : a;
+    PairScorer scorer(a_used, b, pair_joints(a_used.skeleton(), b.skeleton(), options.joints, options.joint_overrides));
+    for (std::size_t k = 0; k < metric_count; ++k) {
+      MetricScore score = scorer.score(plan.metrics[k]);
+      out.raw[k][i] = score.score;
+      if (plan.metrics[k].is_distance()) out.per_joint[k][i] = std::move(score.per_joint);
+    }
+    if (advance) advance();
+  });
+  return out;
+}
+
+EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationOptions& options, UtwMode mode,
+                                   const PairScores& scores, const std::vector<std::string>& joint_names,
+                                   EvaluationProgress* progress) {
+  const std::size_t pair_count = plan.sets.pairs.size();
+  const std::size_t metric_count = plan.metrics.size();
+  bool matches = scores.raw.size() == metric_count && scores.per_joint.size() == metric_count;
+  for (std::size_t k = 0; matches && k < metric_count; ++k) {
+    matches = scores.raw[k].size() == pair_count &&
+              scores.per_joint[k].size() == (plan.metrics[k].is_distance() ? pair_count : 0);
+  }
+  if (!matches) {
+    throw_usage("finish_evaluation: the scores do not cover the plan's " + std::to_string(metric_count) +
+                " metrics x " + std::to_string(pair_count) + " pairs");
+  }
+  EvaluationResult result;
+  result.movements = plan.movements;
+  result.sets = plan.sets;
+  result.clip_names = plan.clip_names;
+  result.warnings = plan.warnings;
+  result.utw = mode;
+  result.bootstrap = options.bootstrap;
+  result.seed = options.seed;
+  result.joint_names = joint_names;
+  result.joint_count = static_cast<int>(joint_names.size());
+
+  // The same bootstrap resamples for every metric (and every UTW mode).
+  const std::vector<std::vector<int>> counts =
+      draw_movement_counts(static_cast<int>(plan.movements.size()), options.bootstrap, options.seed);
+  result.metrics.resize(metric_count);
+  detail::EvaluationStage stage(progress, options.bootstrap > 0 ? "testing (bootstrap)" : "testing",
+                                static_cast<long>(metric_count), result.stage_seconds);
+  tbb::parallel_for(std::size_t{0}, metric_count, [&](std::size_t k) {
+    result.metrics[k] = test_metric(plan.metrics[k], plan.sets, scores.raw[k], scores.per_joint[k], counts);
+    stage.advance();
+  });
+  return result;
+}
+
+std::vector<int> timing_takes(const EvaluationPlan& plan, const EvaluationOptions& options) {
+  std::vector<int> takes;
+  if (!options.measure_timing) return takes;
+  const int movement_count = static_cast<int>(plan.movements.size());
+  for (int i = 0; i < options.timing_pairs; ++i) {
+    const int m = i % movement_count;
+    const int other = (i / movement_count) % 2 + 1;  // t0 with t1, then t0 with t2
+    takes.push_back(m * kTakesPerMovement);
+    takes.push_back(m * kTakesPerMovement + other);
+  }
+  std::sort(takes.begin(), takes.end());
+  takes.erase(std::unique(takes.begin(), takes.end()), takes.end());
+  return takes;
+}
+
+void time_evaluation_metrics(EvaluationResult& result, const EvaluationPlan& plan, const EvaluationOptions& options,
+                             const TakeSource& takes, EvaluationProgress* progress) {
+  if (!options.measure_timing || options.timing_pairs <= 0) return;
+  const int movement_count = static_cast<int>(plan.movements.size());
+  const std::size_t metric_count = plan.metrics.size();
+  detail::EvaluationStage stage(progress, "timing metrics", options.timing_pairs, result.stage_seconds);
+  std::vector<double> mean_total(metric_count, 0.0), min_total(metric_count, 0.0);
+  int frames = 0;
+  for (int i = 0; i < options.timing_pairs; ++i) {
+    const int m = i % movement_count;
+    const int other = (i / movement_count) % 2 + 1;  // t0 with t1, then t0 with t2
+    const Motion& b = takes(m * kTakesPerMovement);
+    const Motion& a_full = takes(m * kTakesPerMovement + other);
+    std::optional<Motion> resampled;
+    if (a_full.frame_count() != b.frame_count()) resampled = resample_uniform(a_full, b.frame_count(), result.utw);
+    const Motion& a = resampled ? *resampled : a_full;
+    const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
+    const std::vector<MetricTiming> timing = time_metrics(a, b, joints, plan.metrics, options.timing_repeat);
+    for (std::size_t k = 0; k < metric_count; ++k) {
+      mean_total[k] += timing[k].mean_us_per_frame * b.frame_count();
+      min_total[k] += timing[k].min_us_per_frame * b.frame_count();
+    }
+    frames += b.frame_count();
+    stage.advance();
+  }
+  result.timing_frames = frames;
+  result.timing.clear();
+  for (std::size_t k = 0; k < metric_count; ++k) {
+    result.timing.push_back({plan.metrics[k], mean_total[k] / frames, min_total[k] / frames});
+  }
+}
+
+}  // namespace motionsim
