@@ -5,11 +5,15 @@ measure for alignment and similarity of human motions", CAVW 2023), with the
 same results as the ``motionsim`` command line.
 
 Motions
-    load(path) -> Motion; Motion.from_arrays(...); save_bvh(motion, path);
+    load(path) -> Motion; load_bytes(data, name); Motion.from_arrays(...);
+    save_bvh(motion, path);
     Motion.rotations (frames, joints, 4) w x y z, .translations, .euler,
     .global_positions(), .root_relative_positions().
 Scores
     compare(a, b) -> dict, as ``motionsim compare --json``; METRICS.
+    score_pairs(motions, pairs) and pairwise(motions, metric): many pairs
+    at once (a similarity matrix); motionsim.distributed runs them on a
+    Dask cluster.
     pearson, spearman, kendall on 1-D arrays or row-wise on 2-D arrays.
 Time warping
     align(input, target) -> (Motion, path); dtw(cost_matrix) -> DtwResult;
@@ -43,10 +47,13 @@ from ._core import (
     evaluate,
     kendall,
     load,
+    load_bytes,
     lockstep_costs,
+    pairwise,
     pearson,
     resample,
     save_bvh,
+    score_pairs,
     spearman,
     synth,
 )
@@ -69,10 +76,13 @@ __all__ = [
     "evaluate",
     "kendall",
     "load",
+    "load_bytes",
     "lockstep_costs",
+    "pairwise",
     "pearson",
     "resample",
     "save_bvh",
+    "score_pairs",
     "spearman",
     "synth",
 ]

@@ -118,6 +118,7 @@ class Evaluation:
     def write_report(self, dir: _StrPath) -> None: ...
 
 def load(path: _StrPath, take: Optional[str] = None, joint_map: _JointMap = None) -> Motion: ...
+def load_bytes(data: bytes, name: str, take: Optional[str] = None, joint_map: _JointMap = None) -> Motion: ...
 def save_bvh(motion: Motion, path: _StrPath) -> None: ...
 def compare(
     a: Motion,
@@ -126,7 +127,29 @@ def compare(
     warp: Literal["utw", "none", "dtw"] = "utw",
     utw: Literal["slerp", "euler"] = "slerp",
     joints: _Joints = None,
+    band: Optional[float] = None,
 ) -> dict[str, Any]: ...
+def score_pairs(
+    motions: Sequence[Motion],
+    pairs: npt.ArrayLike,
+    metrics: _Metrics = None,
+    warp: Literal["utw", "none", "dtw"] = "dtw",
+    utw: Literal["slerp", "euler"] = "slerp",
+    joints: _Joints = None,
+    band: Optional[float] = None,
+    threads: int = 0,
+) -> _F64: ...
+def pairwise(
+    motions: Sequence[Motion],
+    metric: str = "angular",
+    queries: Optional[Sequence[Motion]] = None,
+    warp: Literal["utw", "none", "dtw"] = "dtw",
+    utw: Literal["slerp", "euler"] = "slerp",
+    joints: _Joints = None,
+    band: Optional[float] = None,
+    symmetric: bool = True,
+    threads: int = 0,
+) -> _F64: ...
 def align(
     input: Motion,
     target: Motion,

@@ -2,10 +2,18 @@
 
 #include <tbb/global_control.h>
 
+#include <chrono>
+#include <cmath>
+
 #include "bindings.h"
 #include "eval_result.h"
+#include "motionsim/eval/duplicates.h"
+#include "motionsim/eval/evaluation_steps.h"
 #include "motionsim/eval/takes.h"
 #include "motionsim/metrics/compare.h"
+#include "motionsim/report/html_report.h"
+#include "motionsim/report/table1.h"
+#include "motionsim/report/viewer_pages.h"
 
 namespace motionsim::python {
 namespace {
@@ -80,6 +88,333 @@ std::shared_ptr<PyEvaluation> evaluate(py::object paths, py::object metrics, std
     out->result = std::make_shared<const EvaluationResult>(evaluate_takes(grouping, options));
   }
   return out;
+}
+
+// ---- The evaluation in steps (motionsim/eval/evaluation_steps.h), private:
+// motionsim.distributed runs them on the workers of a cluster.
+
+// The options and plan of one evaluation, under one or more UTW modes.
+struct PyEvaluationSetup {
+  EvaluationOptions options;
+  std::vector<UtwMode> modes;
+  EvaluationPlan plan;
+};
+
+std::shared_ptr<PyEvaluationSetup> make_setup(py::object movements, std::vector<std::string> warnings,
+                                              py::object metrics, const std::string& utw, py::object joints,
+                                              py::object joint_map, std::optional<double> band, int bootstrap,
+                                              std::uint64_t seed, bool timing) {
+  auto setup = std::make_shared<PyEvaluationSetup>();
+  EvaluationOptions& options = setup->options;
+  if (!metrics.is_none()) options.metrics = select_metrics(to_strings(metrics, "metrics"));
+  if (utw == "both") {
+    setup->modes = {UtwMode::kSlerp, UtwMode::kEuler};
+  } else {
+    const std::optional<UtwMode> mode = parse_utw_mode(utw);
+    if (!mode) throw_usage("unknown utw mode '" + utw + "' (expected slerp, euler or both)");
+    setup->modes = {*mode};
+  }
+  options.utw = setup->modes.front();
+  options.joints = to_joint_selection(joints);
+  options.joint_overrides = to_joint_map(joint_map);
+  if (band && !(*band > 0.0 && std::isfinite(*band))) throw_usage("band must be a positive fraction of the longer clip");
+  options.dtw.band = band;
+  options.bootstrap = bootstrap;
+  options.seed = seed;
+  options.measure_timing = timing;
+  TakeGrouping grouping;
+  grouping.warnings = std::move(warnings);
+  for (py::handle item : movements) {
+    const py::tuple movement(py::reinterpret_borrow<py::object>(item));
+    if (movement.size() != 2) throw py::type_error("movements must be (name, [take, take, take]) pairs");
+    grouping.movements.push_back({movement[0].cast<std::string>(), to_paths(movement[1])});
+  }
+  setup->plan = plan_evaluation(grouping, options);
+  return setup;
+}
+
+std::vector<int> to_pair_list(py::handle pairs, std::size_t pair_count) {
+  const auto array = to_int_array(pairs, "pairs", {}, ErrorCode::kUsage);
+  if (array.ndim() != 1) throw_usage("pairs must be 1-D, got shape " + shape_string(array));
+  std::vector<int> out(array.data(), array.data() + array.size());
+  for (int p : out) {
+    if (p < 0 || static_cast<std::size_t>(p) >= pair_count) throw_usage("pair " + std::to_string(p) + " out of range");
+  }
+  return out;
+}
+
+// take number -> Motion, from a dict; the shared_ptrs keep them alive
+// without the GIL.
+std::vector<std::shared_ptr<const Motion>> to_takes(const PyEvaluationSetup& setup, py::dict takes) {
+  std::vector<std::shared_ptr<const Motion>> out(static_cast<std::size_t>(setup.plan.take_count()));
+  for (auto [key, value] : takes) {
+    const int take = key.cast<int>();
+    if (take < 0 || take >= setup.plan.take_count()) throw_usage("take " + std::to_string(take) + " out of range");
+    out[take] = value.cast<const PyMotion&>().motion;
+  }
+  return out;
+}
+
+TakeSource take_source(const std::vector<std::shared_ptr<const Motion>>& takes) {
+  return [&takes](int take) -> const Motion& {
+    if (!takes[take]) throw_usage("take " + std::to_string(take) + " was not given");
+    return *takes[take];
+  };
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Scores of a batch under every mode: {"modes": [{"raw": (metrics, n),
+// "per_joint": [None | (n, joints)] per metric}], "align_seconds", "score_seconds"}.
+py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object pairs, int threads) {
+  const std::vector<int> batch = to_pair_list(pairs, setup.plan.sets.pairs.size());
+  const auto held = to_takes(setup, takes);
+  if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
+  std::vector<PairScores> scores;
+  double align_seconds = 0.0, score_seconds = 0.0;
+  {
+    py::gil_scoped_release release;
+    std::optional<tbb::global_control> limit;
+    if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    EvaluationClips clips(setup.plan, setup.options, take_source(held));
+    auto start = std::chrono::steady_clock::now();
+    clips.align(clips.aligned_clips_of(batch));
+    align_seconds = seconds_since(start);
+    start = std::chrono::steady_clock::now();
+    for (UtwMode mode : setup.modes) scores.push_back(score_evaluation_pairs(setup.plan, setup.options, mode, batch, clips));
+    score_seconds = seconds_since(start);
+  }
+  py::list modes;
+  for (const PairScores& s : scores) {
+    const auto metrics = static_cast<py::ssize_t>(s.raw.size());
+    const auto n = static_cast<py::ssize_t>(batch.size());
+    py::array_t<double> raw({metrics, n});
+    for (py::ssize_t k = 0; k < metrics; ++k) std::copy(s.raw[k].begin(), s.raw[k].end(), raw.mutable_data(k, 0));
+    py::list per_joint;
+    for (py::ssize_t k = 0; k < metrics; ++k) {
+      if (s.per_joint[k].empty()) {
+        per_joint.append(py::none());
+        continue;
+      }
+      const auto joints = static_cast<py::ssize_t>(s.per_joint[k].front().size());
+      py::array_t<double> values({n, joints});
+      for (py::ssize_t i = 0; i < n; ++i) {
+        if (static_cast<py::ssize_t>(s.per_joint[k][i].size()) != joints) throw_usage("per-joint sizes differ");
+        std::copy(s.per_joint[k][i].begin(), s.per_joint[k][i].end(), values.mutable_data(i, 0));
+      }
+      per_joint.append(values);
+    }
+    py::dict d;
+    d["raw"] = raw;
+    d["per_joint"] = per_joint;
+    modes.append(d);
+  }
+  py::dict out;
+  out["modes"] = modes;
+  out["align_seconds"] = align_seconds;
+  out["score_seconds"] = score_seconds;
+  return out;
+}
+
+// Tables 2-3 under one mode: {"metrics": [(name, mean_us, min_us)], "frames", "seconds"}.
+py::dict time_batch(const PyEvaluationSetup& setup, py::dict takes, const std::string& mode) {
+  const std::optional<UtwMode> utw = parse_utw_mode(mode);
+  if (!utw) throw_usage("unknown utw mode '" + mode + "'");
+  const auto held = to_takes(setup, takes);
+  EvaluationResult result;
+  result.utw = *utw;
+  {
+    py::gil_scoped_release release;
+    time_evaluation_metrics(result, setup.plan, setup.options, take_source(held));
+  }
+  py::list metrics;
+  for (const MetricTiming& t : result.timing) {
+    metrics.append(py::make_tuple(t.metric.name(), t.mean_us_per_frame, t.min_us_per_frame));
+  }
+  py::dict out;
+  out["metrics"] = metrics;
+  out["frames"] = result.timing_frames;
+  out["seconds"] = result.stage_seconds.empty() ? 0.0 : result.stage_seconds.front().second;
+  return out;
+}
+
+std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::string& mode, py::object raw,
+                                     py::list per_joint, std::vector<std::string> joint_names,
+                                     std::vector<std::string> warnings,
+                                     std::vector<std::pair<std::string, double>> stage_seconds, double seconds,
+                                     py::object timing, py::object inputs) {
+  const std::optional<UtwMode> utw = parse_utw_mode(mode);
+  if (!utw) throw_usage("unknown utw mode '" + mode + "'");
+  const std::size_t pair_count = setup.plan.sets.pairs.size();
+  const std::size_t metric_count = setup.plan.metrics.size();
+  const auto raw_array = to_float_array(raw, "raw", {}, ErrorCode::kUsage);
+  if (raw_array.ndim() != 2 || static_cast<std::size_t>(raw_array.shape(0)) != metric_count ||
+      static_cast<std::size_t>(raw_array.shape(1)) != pair_count) {
+    throw_usage("raw must have shape (" + std::to_string(metric_count) + ", " + std::to_string(pair_count) +
+                "), got " + shape_string(raw_array));
+  }
+  if (per_joint.size() != metric_count) throw_usage("per_joint needs one entry per metric");
+  PairScores scores;
+  scores.raw.resize(metric_count);
+  scores.per_joint.resize(metric_count);
+  for (std::size_t k = 0; k < metric_count; ++k) {
+    scores.raw[k].assign(raw_array.data(k, 0), raw_array.data(k, 0) + pair_count);
+    if (per_joint[k].is_none()) continue;
+    const auto values = to_float_array(per_joint[k], "per_joint", {}, ErrorCode::kUsage);
+    if (values.ndim() != 2 || static_cast<std::size_t>(values.shape(0)) != pair_count) {
+      throw_usage("per_joint entries must have shape (pairs, joints), got " + shape_string(values));
+    }
+    const auto joints = static_cast<std::size_t>(values.shape(1));
+    scores.per_joint[k].resize(pair_count);
+    for (std::size_t p = 0; p < pair_count; ++p) scores.per_joint[k][p].assign(values.data(p, 0), values.data(p, 0) + joints);
+  }
+  std::vector<MetricTiming> metric_timing;
+  int timing_frames = 0;
+  std::optional<double> timing_seconds;
+  if (!timing.is_none()) {
+    const py::dict t = timing.cast<py::dict>();
+    for (py::handle item : t["metrics"]) {
+      const py::tuple row = py::reinterpret_borrow<py::tuple>(item);
+      const std::optional<Metric> metric = Metric::parse(row[0].cast<std::string>());
+      if (!metric) throw_usage("timing: unknown metric");
+      metric_timing.push_back({*metric, row[1].cast<double>(), row[2].cast<double>()});
+    }
+    timing_frames = t["frames"].cast<int>();
+    timing_seconds = t["seconds"].cast<double>();
+  }
+  auto out = std::make_shared<PyEvaluation>();
+  out->inputs = to_paths(inputs);
+  {
+    py::gil_scoped_release release;
+    EvaluationResult result = finish_evaluation(setup.plan, setup.options, *utw, scores, joint_names);
+    result.warnings = std::move(warnings);
+    stage_seconds.insert(stage_seconds.end(), result.stage_seconds.begin(), result.stage_seconds.end());
+    if (timing_seconds) stage_seconds.emplace_back("timing metrics", *timing_seconds);
+    result.stage_seconds = std::move(stage_seconds);
+    result.timing = std::move(metric_timing);
+    result.timing_frames = timing_frames;
+    result.seconds = seconds;
+    out->result = std::make_shared<const EvaluationResult>(std::move(result));
+  }
+  return out;
+}
+
+py::array pair_table(const PyEvaluationSetup& setup) {
+  const auto& pairs = setup.plan.sets.pairs;
+  py::array_t<int> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{4}});
+  int* data = out.mutable_data();
+  for (const ClipPair& pair : pairs) {
+    *data++ = pair.a.movement;
+    *data++ = pair.a.clip;
+    *data++ = pair.b.movement;
+    *data++ = pair.b.clip;
+  }
+  return make_readonly(out);
+}
+
+std::vector<EvaluationResult> to_runs(py::handle evaluations) {
+  std::vector<EvaluationResult> runs;
+  for (py::handle item : evaluations) runs.push_back(*item.cast<const PyEvaluation&>().result);
+  if (runs.empty()) throw_usage("no evaluation given");
+  return runs;
+}
+
+// The report folder of `motionsim evaluate --report DIR`: viewer pages of
+// the first run (their takes are loaded here), then the tables and pages.
+std::vector<std::string> write_runs_report(const PyEvaluationSetup& setup, py::object evaluations, py::object dir,
+                                           py::object inputs) {
+  const std::vector<EvaluationResult> runs = to_runs(evaluations);
+  const std::string path = to_path(dir);
+  const std::vector<std::string> input_paths = to_paths(inputs);
+  std::vector<std::string> files;
+  py::gil_scoped_release release;
+  const std::vector<ViewerPageLink> viewers = write_viewer_pages(runs.front(), setup.options, path, input_paths);
+  write_report_dir(runs, path, input_paths, viewers);
+  for (const ViewerPageLink& viewer : viewers) files.push_back(viewer.file);
+  return files;
+}
+
+void bind_evaluation_steps(py::module_& module) {
+  py::class_<PyEvaluationSetup, std::shared_ptr<PyEvaluationSetup>>(module, "_EvaluationSetup", R"doc(
+The options and plan of one evaluation (motionsim/eval/evaluation_steps.h),
+for running its steps apart: score batches of pairs anywhere, then finish.
+Private: motionsim.distributed uses it.
+)doc")
+      .def(py::init(&make_setup), py::arg("movements"), py::arg("warnings"), py::arg("metrics") = py::none(),
+           py::arg("utw") = "slerp", py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
+           py::arg("band") = py::none(), py::arg("bootstrap") = 1000, py::arg("seed") = 1, py::arg("timing") = true)
+      .def_property_readonly("pair_count", [](const PyEvaluationSetup& s) { return s.plan.sets.pairs.size(); })
+      .def_property_readonly("take_count", [](const PyEvaluationSetup& s) { return s.plan.take_count(); })
+      .def_property_readonly("movement_names", [](const PyEvaluationSetup& s) {
+        std::vector<std::string> out;
+        for (const Movement& m : s.plan.movements) out.push_back(m.name);
+        return out;
+      })
+      .def_property_readonly("modes", [](const PyEvaluationSetup& s) {
+        std::vector<std::string> out;
+        for (UtwMode mode : s.modes) out.emplace_back(utw_mode_name(mode));
+        return out;
+      })
+      .def_property_readonly("metric_names", [](const PyEvaluationSetup& s) {
+        std::vector<std::string> out;
+        for (const Metric& m : s.plan.metrics) out.push_back(m.name());
+        return out;
+      })
+      .def_property_readonly("timing_takes", [](const PyEvaluationSetup& s) { return timing_takes(s.plan, s.options); })
+      .def("take_path", [](const PyEvaluationSetup& s, int take) {
+        if (take < 0 || take >= s.plan.take_count()) throw_usage("take out of range");
+        return s.plan.take_path(take);
+      })
+      .def("pairs", &pair_table, "(pairs, 4) int array: movement and clip of a, movement and clip of b.")
+      .def("takes_of", [](const PyEvaluationSetup& s, py::object pairs) {
+        return takes_of_pairs(s.plan, to_pair_list(pairs, s.plan.sets.pairs.size()));
+      })
+      .def("check_take", [](const PyEvaluationSetup& s, const PyMotion& take, int number) {
+        if (number < 0 || number >= s.plan.take_count()) throw_usage("take out of range");
+        return check_take(*take.motion, s.options, s.plan.take_path(number));
+      })
+      .def("duplicate_warnings", [](const PyEvaluationSetup& s, std::vector<std::pair<int, int>> pairs) {
+        return duplicate_take_warnings(s.plan, pairs);
+      })
+      .def("score", &score_batch, py::arg("takes"), py::arg("pairs"), py::arg("threads") = 1)
+      .def("time_metrics", &time_batch, py::arg("takes"), py::arg("mode"))
+      .def("write_report", &write_runs_report, py::arg("evaluations"), py::arg("dir"), py::arg("inputs"))
+      .def("finish", &finish, py::arg("mode"), py::arg("raw"), py::arg("per_joint"), py::arg("joint_names"),
+           py::arg("warnings"), py::arg("stage_seconds"), py::arg("seconds"), py::arg("timing"), py::arg("inputs"));
+
+  module.def("_group_takes", [](py::object paths, std::optional<std::string> group) {
+    const std::vector<std::string> inputs = to_paths(paths);
+    TakeGrouping grouping;
+    {
+      py::gil_scoped_release release;
+      grouping = group_takes(collect_take_files(inputs), group);
+    }
+    py::list movements;
+    for (const Movement& m : grouping.movements) movements.append(py::make_tuple(m.name, m.takes));
+    return py::make_tuple(movements, grouping.warnings);
+  }, py::arg("paths"), py::arg("group") = py::none(), "The takes of an evaluation grouped by movement: (movements, warnings).");
+  module.def("_collect_take_files", [](py::object paths) {
+    const std::vector<std::string> inputs = to_paths(paths);
+    py::gil_scoped_release release;
+    return collect_take_files(inputs);
+  }, py::arg("paths"), "The motion files of files and folders, as evaluate collects them.");
+  module.def("_group_take_files", [](std::vector<std::string> files, std::optional<std::string> group) {
+    const TakeGrouping grouping = group_takes(files, group);
+    py::list movements;
+    for (const Movement& m : grouping.movements) movements.append(py::make_tuple(m.name, m.takes));
+    return py::make_tuple(movements, grouping.warnings);
+  }, py::arg("files"), py::arg("group") = py::none(), "Files (sorted) grouped by movement: (movements, warnings).");
+  module.def("_runs_json", [](py::object evaluations) { return evaluation_json(to_runs(evaluations)); },
+             py::arg("evaluations"), "evaluation_json of one or more runs (motionsim evaluate --json).");
+  module.def("_runs_markdown", [](py::object evaluations) { return evaluation_markdown(to_runs(evaluations)); },
+             py::arg("evaluations"), "evaluation_markdown of one or more runs (motionsim evaluate's text).");
+  module.def("_motion_data_hash", [](const PyMotion& m) { return motion_data_hash(*m.motion); }, py::arg("motion"));
+  module.def("_same_motion_data", [](const PyMotion& a, const PyMotion& b) { return same_motion_data(*a.motion, *b.motion); },
+             py::arg("a"), py::arg("b"));
+  module.def("_equal_hash_pairs", [](std::vector<std::uint64_t> hashes) { return equal_hash_pairs(hashes); },
+             py::arg("hashes"));
 }
 
 }  // namespace
@@ -178,6 +513,7 @@ Notes
 Releases the GIL. Loads FBX takes in a child process: start it while no
 other thread of this process is busy in native code.
 )doc");
+  bind_evaluation_steps(module);
 }
 
 }  // namespace motionsim::python

@@ -1,4 +1,4 @@
-// io: load and save_bvh (motionsim/io/load.h, bvh.h).
+// io: load, load_bytes and save_bvh (motionsim/io/load.h, bvh.h).
 
 #include "bindings.h"
 #include "motionsim/core/atomic_file.h"
@@ -21,6 +21,23 @@ std::shared_ptr<PyMotion> load(py::object path, py::object take, py::object join
   }
   out->source = file;
   out->from_file = true;
+  out->joint_map = std::move(map);
+  return out;
+}
+
+std::shared_ptr<PyMotion> load_bytes(py::bytes data, const std::string& name, py::object take, py::object joint_map) {
+  if (!take.is_none()) {
+    throw_usage("take: this build reads the first take of a file only (load_motion has no take selection yet)");
+  }
+  JointMapOverrides map = to_joint_map(joint_map);
+  const std::string_view view(data);  // the bytes object stays alive (and immutable) during the call
+  auto out = std::make_shared<PyMotion>();
+  {
+    py::gil_scoped_release release;
+    const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(view.data()), view.size());
+    out->motion = std::make_shared<const Motion>(load_motion_from_bytes(bytes, name));
+  }
+  out->source = name;
   out->joint_map = std::move(map);
   return out;
 }
@@ -61,6 +78,33 @@ InvalidInputError
     (the message names the file, and the line for BVH).
 UsageError
     An unknown paper joint in joint_map.
+)doc");
+  module.def("load_bytes", &load_bytes, py::arg("data"), py::arg("name"), py::arg("take") = py::none(),
+             py::arg("joint_map") = py::none(), R"doc(
+Load a motion from the bytes of a BVH or FBX file held in memory (a file
+read elsewhere, e.g. shipped to a cluster worker that cannot reach it).
+
+Parameters
+----------
+data : bytes
+    The whole file.
+name : str
+    The file's name or path: its extension (.bvh, .fbx) gives the format,
+    and it names the file in error messages and as Motion.source, as the
+    path does for load.
+take, joint_map
+    As for load.
+
+Returns
+-------
+Motion
+    The motion load(name) gives for a file holding these bytes.
+
+Raises
+------
+InvalidInputError
+    Malformed, truncated or oversized data, or an unknown extension (the
+    message names ``name``, and the line for BVH).
 )doc");
   module.def("save_bvh", &save_bvh, py::arg("motion"), py::arg("path"), R"doc(
 Write a motion as BVH, atomically (a temporary file renamed into place).

@@ -68,6 +68,9 @@ Returns
   std::vector<std::string> paper;
   for (int i = 0; i < kPaperJointCount; ++i) paper.emplace_back(paper_joint_name(static_cast<PaperJoint>(i)));
   module.attr("PAPER_JOINTS") = py::tuple(py::cast(paper));
+  module.def("_parse_joint_map", [](const std::string& text, const std::string& path) {
+    return parse_joint_map_csv(text, path);
+  }, py::arg("text"), py::arg("path"), "A joint map CSV's text parsed (errors name `path` and the line).");
 }
 
 }  // namespace motionsim::python
