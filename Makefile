@@ -10,6 +10,7 @@ DEMO_DIR ?= $(BUILD)/demo
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libassimp-dev libcli11-dev nlohmann-json3-dev \
                   libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest \
+                  python3-distributed python3-dask \
                   nodejs chromium fonts-dejavu-core
 # The Python the package is built for and installed into: the active virtual
 # environment's, else Debian's (the one python3-numpy belongs to).

@@ -27,7 +27,10 @@ set_target_properties(motionsim_python PROPERTIES
 target_compile_definitions(motionsim_python PRIVATE MOTIONSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(motionsim_python PRIVATE motionsim TBB::tbb motionsim_warnings)
 
-set(MOTIONSIM_PYTHON_FILES __init__.py _core.pyi py.typed)
+set(MOTIONSIM_PYTHON_FILES __init__.py _core.pyi py.typed
+  distributed/__init__.py distributed/__main__.py distributed/_cli.py distributed/_clips.py
+  distributed/_cluster.py distributed/_evaluate.py distributed/_pairwise.py distributed/_run.py
+  distributed/_sources.py distributed/_errors.py)
 foreach(file ${MOTIONSIM_PYTHON_FILES})
   configure_file(motionsim/${file} ${MOTIONSIM_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()
@@ -42,7 +45,7 @@ if(MOTIONSIM_BUILD_TESTS)
     "MOTIONSIM_PYTHON=${Python3_EXECUTABLE}"
     "MOTIONSIM_CLI=$<TARGET_FILE:motionsim_cli>"
     "MOTIONSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  foreach(suite core io correlation compare warp eval synth errors threads stubs)
+  foreach(suite core io correlation compare pairwise warp eval synth errors threads stubs distributed distributed_faults)
     add_test(NAME python.${suite}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)

@@ -1,0 +1,59 @@
+"""motionsim.distributed: similarity matrices and the paper's evaluation on a
+Dask cluster, with the single-process results bit for bit.
+
+    from motionsim import distributed
+    result = distributed.pairwise("library/", "angular", band=0.1)   # LocalCluster on this machine
+    result.matrix, result.clips
+
+    from distributed import Client
+    with Client("tcp://scheduler:8786") as client:                  # an existing cluster
+        evaluation = distributed.evaluate("takes/", client=client)
+        print(evaluation.to_json())                                 # as `motionsim evaluate --json`
+
+Functions
+    pairwise(paths, metric, warp="dtw", client=None, ...) -> PairwiseResult
+        all pairs of a library, or a block of queries x library;
+    evaluate(paths, client=None, ...) -> motionsim.Evaluation
+        exactly motionsim.evaluate's result (Tables 2-3, being measured, vary).
+
+``client=None`` starts a LocalCluster of worker processes on 127.0.0.1 (one
+per core, no dashboard) for the call and shuts it down after; otherwise the
+given ``distributed.Client`` is used (a LocalCluster, ``dask-scheduler`` /
+``dask-worker`` processes, dask-kubernetes, dask-jobqueue ...).
+
+How the work is split: tasks of about ``batch_size`` pairs (pairwise: tiles
+of sqrt(batch_size) x sqrt(batch_size) clips) or one movement (evaluate),
+each run by the C++ core with the GIL released. Every number is computed by
+the library; results are written by pair index, so they depend neither on
+the worker count nor on the task size.
+
+Where workers get the clips (``ship``): by path (the same path on every
+worker: a shared or network filesystem), by URL (``s3://``, ``gs://``,
+``http://``: read by the workers through fsspec, with the filesystem's
+package installed on them), or as bytes read by the client and shipped
+through the scheduler ("auto": paths that every worker can see go as paths,
+the others as bytes).
+
+Faults: a worker that dies costs only its unfinished tasks, which the
+scheduler re-runs elsewhere; results already collected are kept. A file that
+fails to load is reported by name (``.failed``; for evaluate its movement is
+left out with a warning) and the rest of the work completes.
+
+The same from a shell: ``python3 -m motionsim.distributed pairwise|evaluate
+... [--scheduler ADDRESS] [--workers N]`` (see docs/distributed.md).
+"""
+from ._cluster import start_local_cluster
+from ._evaluate import RunReport, evaluate
+from ._pairwise import Failure, PairwiseResult, pairwise
+from ._run import RunStats, TaskRecord
+
+__all__ = [
+    "Failure",
+    "PairwiseResult",
+    "RunReport",
+    "RunStats",
+    "TaskRecord",
+    "evaluate",
+    "pairwise",
+    "start_local_cluster",
+]

@@ -1,0 +1,265 @@
+"""python3 -m motionsim.distributed: the distributed runs from a shell, with
+the motionsim command line's conventions: readable output (4 significant
+digits) or exact JSON with --json, progress on stderr when it is a terminal,
+one-line errors "motionsim.distributed: error: <file>:<line>: <reason>", and
+the exit codes 0 ok, 1 usage, 2 invalid input, 3 incompatible inputs,
+4 output not writable. Inputs that fail while the rest completes are
+reported as warnings, the output is still printed, and the exit code is the
+failure's (2 or 3)."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+
+import motionsim
+from motionsim import _core
+
+from . import _errors
+
+PROGRAM = "motionsim.distributed"
+
+
+class UsageExit(Exception):
+    pass
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with the CLI's usage errors: one line, exit code 1."""
+
+    def error(self, message):
+        raise UsageExit(message)
+
+
+def _cluster_options(parser):
+    group = parser.add_argument_group("cluster")
+    group.add_argument("--scheduler", metavar="ADDRESS",
+                       help="address of a running Dask scheduler (tcp://host:8786); default: start local workers")
+    group.add_argument("--workers", type=int, metavar="N",
+                       help="local worker processes to start (default: one per core)")
+    group.add_argument("--ship", choices=["auto", "path", "bytes"], default="auto",
+                       help="how workers get the files: their paths (shared filesystem, URLs), their bytes from "
+                            "this process, or auto (paths where every worker sees them) [auto]")
+    group.add_argument("--threads", type=int, default=1, metavar="N",
+                       help="threads of the C++ core inside each task (0: all cores) [1]")
+
+
+def _joint_options(parser):
+    parser.add_argument("--joints", default="paper",
+                        help="paper (the paper's eight), all, or a comma list of joint names [paper]")
+    parser.add_argument("--joint-map", metavar="FILE", help="CSV of paper_joint,rig_joint lines for other rigs")
+
+
+def _band(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid band '{text}'") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError("must be a positive fraction of the longer clip")
+    return value
+
+
+def build_parser():
+    parser = Parser(prog=f"python3 -m {PROGRAM}",
+                    description="motionsim on a Dask cluster: similarity matrices and the paper's evaluation.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+
+    pw = commands.add_parser("pairwise", help="the similarity matrix of a library (or queries x library)")
+    pw.add_argument("paths", nargs="+", help="BVH/FBX files, folders of them, or URLs (the library)")
+    pw.add_argument("--metric", default="angular", help="one metric (see motionsim compare --help) [angular]")
+    pw.add_argument("--warp", choices=["dtw", "utw", "none"], default="dtw",
+                    help="how each column clip is brought onto its row clip [dtw]")
+    pw.add_argument("--utw", choices=["slerp", "euler"], default="slerp", help="uniform resampling mode [slerp]")
+    pw.add_argument("--band", type=_band, metavar="F", help="Sakoe-Chiba band of the DTW (fraction); none by default")
+    _joint_options(pw)
+    pw.add_argument("--queries", nargs="+", metavar="PATH", help="rows: these clips against the library")
+    pw.add_argument("--full", action="store_true",
+                    help="compute every ordered pair (default: each unordered pair once, mirrored)")
+    pw.add_argument("--batch-size", type=int, default=1024, metavar="N", help="pairs per task [1024]")
+    pw.add_argument("--json", action="store_true", help="print exact JSON")
+    pw.add_argument("-o", "--output", metavar="FILE", help="write the JSON document to FILE (atomically)")
+    _cluster_options(pw)
+
+    ev = commands.add_parser("evaluate", help="the paper's evaluation (Table 1, Tables 2-3), as motionsim evaluate")
+    ev.add_argument("paths", nargs="+", help="BVH/FBX files and folders of them (folders: not recursive)")
+    ev.add_argument("--metric", action="append", dest="metrics", metavar="NAME",
+                    help="metrics to evaluate (default all 19); repeat for several")
+    ev.add_argument("--group", metavar="REGEX", help="regex on the file name giving the movement")
+    ev.add_argument("--utw", choices=["slerp", "euler", "both"], default="slerp",
+                    help="resampling of unequal-length pairs [slerp]")
+    _joint_options(ev)
+    ev.add_argument("--band", type=_band, metavar="F", help="Sakoe-Chiba band for the DTW alignments (fraction)")
+    ev.add_argument("--bootstrap", type=int, default=1000, metavar="N", help="bootstrap resamples (0: none) [1000]")
+    ev.add_argument("--seed", type=int, default=1, metavar="S", help="seed of the bootstrap [1]")
+    ev.add_argument("--no-timing", action="store_true", help="skip the per-frame timing of Tables 2 and 3")
+    ev.add_argument("--report", metavar="DIR", help="write table1.md, table1.json, scores.csv and report.html here")
+    ev.add_argument("--json", action="store_true", help="print the results as JSON (as motionsim evaluate --json)")
+    ev.add_argument("--movements-per-task", type=int, default=1, metavar="N",
+                    help="movements aligned and scored per task [1]")
+    _cluster_options(ev)
+    return parser
+
+
+def warn(message):
+    print(f"{PROGRAM}: warning: {message}", file=sys.stderr)
+
+
+def check_output(path, inputs):
+    """Refuses, before a run, an output that is one of the inputs or whose
+    folder does not exist."""
+    target = os.path.abspath(path)
+    for item in inputs:
+        item = os.fspath(item)
+        if "://" not in item and os.path.exists(item) and os.path.exists(target) and os.path.samefile(item, target):
+            raise _errors.usage(f"refusing to overwrite input {item}")
+    if not os.path.isdir(os.path.dirname(target)):
+        raise _errors.output(f"{path}: cannot write: no such folder {os.path.dirname(target)}")
+
+
+def write_atomic(path, text, inputs):
+    """Writes `text` to `path` through a temporary file in the same folder,
+    refusing to overwrite one of `inputs`."""
+    check_output(path, inputs)
+    target = os.path.abspath(path)
+    folder = os.path.dirname(target)
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=".motionsim-", dir=folder)
+    except OSError as error:
+        raise _errors.output(f"{path}: cannot write: {error.strerror or error}") from None
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as stream:
+            stream.write(text)
+        os.replace(temporary, target)
+    except OSError as error:
+        try:
+            os.unlink(temporary)
+        except OSError:
+            pass
+        raise _errors.output(f"{path}: cannot write: {error.strerror or error}") from None
+
+
+def pairwise_json(document):
+    """The document with one matrix row per line (exact: Python's shortest
+    round-trip float repr)."""
+    lines = ["{"]
+    keys = list(document)
+    for i, key in enumerate(keys):
+        end = "," if i + 1 < len(keys) else ""
+        if key == "matrix":
+            rows = document[key]
+            lines.append('  "matrix": [' + ("" if rows else "]" + end))
+            for r, row in enumerate(rows):
+                lines.append("    " + json.dumps(row) + ("," if r + 1 < len(rows) else ""))
+            if rows:
+                lines.append("  ]" + end)
+        else:
+            lines.append(f"  {json.dumps(key)}: {json.dumps(document[key])}{end}")
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def pairwise_text(result):
+    """The matrix for people: 4 significant digits, names as row and column heads."""
+    def cell(value):
+        return "-" if math.isnan(value) else f"{value:.4g}"
+
+    rows = result.rows
+    cells = [[cell(v) for v in row] for row in result.matrix.tolist()]
+    width = max([len(n) for n in result.clips] + [len(c) for row in cells for c in row] + [1])
+    head = max([len(n) for n in rows] + [1])
+    kind = "queries x library" if result.queries is not None else (
+        "each pair once, mirrored" if result.symmetric else "every ordered pair")
+    out = [f"{result.metric}: {len(rows)} x {len(result.clips)} ({kind}); entry = column clip brought onto row clip",
+           " " * head + "  " + "  ".join(n.rjust(width) for n in result.clips)]
+    for name, row in zip(rows, cells):
+        out.append(name.ljust(head) + "  " + "  ".join(c.rjust(width) for c in row))
+    return "\n".join(out) + "\n"
+
+
+def run_pairwise(args):
+    from . import pairwise  # noqa: PLC0415
+
+    if args.metric not in motionsim.METRICS:
+        raise _errors.usage(f"--metric: unknown metric '{args.metric}'; valid metrics: "
+                                   f"{', '.join(motionsim.METRICS)}")
+    if args.output:
+        check_output(args.output, list(args.paths) + list(args.queries or []))
+    result = pairwise(args.paths, args.metric, args.warp, queries=args.queries, utw=args.utw, band=args.band,
+                      joints=args.joints, joint_map=args.joint_map, symmetric=not args.full,
+                      batch_size=args.batch_size, ship=args.ship, scheduler=args.scheduler, workers=args.workers,
+                      threads_per_task=args.threads)
+    for failure in result.failed:
+        warn(failure.message)
+    stats = result.stats
+    print(f"{PROGRAM}: {stats.units} pairs in {stats.tasks} tasks on {stats.workers} worker threads; "
+          f"{stats.wall_seconds:.4g} s", file=sys.stderr)
+    document = pairwise_json(result.to_json_dict())
+    if args.output:
+        write_atomic(args.output, document, list(args.paths) + list(args.queries or []))
+        print(f"{PROGRAM}: wrote {args.output}", file=sys.stderr)
+    sys.stdout.write(document if args.json else pairwise_text(result))
+    return result.failed[0].code if result.failed else 0
+
+
+def run_evaluate(args):
+    from . import RunReport, evaluate  # noqa: PLC0415
+
+    if args.report:
+        for path in args.paths:
+            if os.path.exists(path) and os.path.exists(args.report) and os.path.samefile(path, args.report):
+                raise _errors.usage(f"--report: refusing to write the report into input {path}")
+    if args.bootstrap < 0:
+        raise _errors.usage("--bootstrap must be 0 or more")
+    if args.movements_per_task < 1:
+        raise _errors.usage("--movements-per-task must be 1 or more")
+    report = RunReport()
+    result = evaluate(args.paths, metrics=args.metrics, group=args.group, utw=args.utw, joints=args.joints,
+                      joint_map=args.joint_map, band=args.band, bootstrap=args.bootstrap, seed=args.seed,
+                      timing=not args.no_timing, movements_per_task=args.movements_per_task, ship=args.ship,
+                      scheduler=args.scheduler, workers=args.workers, threads_per_task=args.threads, report=report,
+                      report_dir=args.report)
+    runs = result if isinstance(result, list) else [result]
+    first = runs[0]
+    for message in first.warnings:
+        warn(message)
+    sizes = json.loads(first.to_json())["pairs"]
+    print(f"{PROGRAM}: {len(first.movements)} movements; pairs: aligned {sizes.get('aligned', 0)}, "
+          f"non-aligned {sizes.get('non-aligned', 0)}, similar {sizes.get('similar', 0)}, dissimilar "
+          f"{sizes.get('dissimilar', 0)}; {first.seconds:.4g} s ({report.stats.tasks} tasks on "
+          f"{report.stats.workers} worker threads)", file=sys.stderr)
+    if args.report:
+        pages = report.viewer_pages
+        files = "scores.csv" if len(runs) == 1 else "scores-slerp.csv,scores-euler.csv"
+        print(f"{PROGRAM}: wrote {args.report}/{{table1.md,table1.json,{files},report.html}} and {len(pages)} "
+              f"viewer pages in {args.report}/viewers/", file=sys.stderr)
+    sys.stdout.write(_core._runs_json(runs) if args.json else _core._runs_markdown(runs))
+    return report.failed[0].code if report.failed else 0
+
+
+def main(argv=None):
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.workers is not None and args.workers < 1:
+            raise _errors.usage("--workers must be 1 or more")
+        if args.threads < 0:
+            raise _errors.usage("--threads must be 0 (all cores) or more")
+        return run_pairwise(args) if args.command == "pairwise" else run_evaluate(args)
+    except UsageExit as error:
+        print(f"{PROGRAM}: error: {error}", file=sys.stderr)
+        return 1
+    except motionsim.Error as error:
+        print(f"{PROGRAM}: error: {error}", file=sys.stderr)
+        return error.code
+    except KeyboardInterrupt:
+        print(f"{PROGRAM}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as error:  # noqa: BLE001 - a cluster failure (e.g. a task whose workers kept dying)
+        name = type(error).__name__
+        print(f"{PROGRAM}: error: the cluster could not finish the run ({name}: {error})".replace("\n", " "),
+              file=sys.stderr)
+        return 2

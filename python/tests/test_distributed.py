@@ -1,0 +1,285 @@
+"""motionsim.distributed on a LocalCluster of worker processes on 127.0.0.1
+(no dashboard), shut down by the fixtures: bit-for-bit the single-process
+results for 1 and 2 workers and several task sizes, files that fail to load
+reported by name while the rest completes, and the command line against
+`motionsim evaluate --json` key by key. Every wait is bounded (TIMEOUT)."""
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import motionsim
+from conftest import TEST_DATA, cli_path
+from motionsim import distributed
+
+TIMEOUT = 180  # seconds, for any one distributed call or command
+
+
+@pytest.fixture(scope="module")
+def shared_client(request):
+    cluster, client = distributed.start_local_cluster(2)
+    request.addfinalizer(cluster.close)
+    request.addfinalizer(client.close)
+    return client
+
+
+@pytest.fixture(scope="module", params=[1, 2], ids=["1-worker", "2-workers"])
+def client(request, shared_client):
+    if request.param == 2:
+        return shared_client
+    cluster, one = distributed.start_local_cluster(1)
+    request.addfinalizer(cluster.close)
+    request.addfinalizer(one.close)
+    return one
+
+
+@pytest.fixture(scope="module")
+def library(tmp_path_factory):
+    """Twelve synthetic clips (4 takes of 3 movements) of different lengths."""
+    out = tmp_path_factory.mktemp("library")
+    summary = motionsim.synth(out, movements=3, takes=4, frames=40, seed=21)
+    return sorted(pathlib.Path(t["bvh"]) for t in summary["takes"])
+
+
+@pytest.fixture(scope="module")
+def takes(tmp_path_factory):
+    """An evaluation's takes: 3 movements of 3 takes."""
+    out = tmp_path_factory.mktemp("takes")
+    motionsim.synth(out, movements=3, takes=3, frames=40, seed=5)
+    return out
+
+
+def loaded(paths):
+    return [motionsim.load(p) for p in paths]
+
+
+@pytest.mark.parametrize("batch_size", [1, 10, 100000])
+@pytest.mark.parametrize("symmetric", [True, False], ids=["symmetric", "full"])
+def test_pairwise_is_the_single_process_matrix(client, library, batch_size, symmetric):
+    expected = motionsim.pairwise(loaded(library), "angular", band=0.2, symmetric=symmetric)
+    result = distributed.pairwise([str(p) for p in library], "angular", client=client, band=0.2, symmetric=symmetric,
+                                  batch_size=batch_size, timeout=TIMEOUT)
+    assert result.matrix.tobytes() == expected.tobytes()  # bit for bit, no NaN
+    assert result.clips == [p.stem for p in library] and result.failed == []
+    n = len(library)
+    assert result.stats.units == (n * (n + 1) // 2 if symmetric else n * n)
+    # One entry against compare itself: clip 3 brought onto clip 0.
+    a, b = motionsim.load(library[3]), motionsim.load(library[0])
+    assert result.matrix[0, 3] == motionsim.compare(a, b, metrics="angular", warp="dtw", band=0.2)["scores"]["angular"]
+
+
+def test_pairwise_folder_block_and_other_metrics(client, library):
+    folder = library[0].parent
+    motions = loaded(library)
+    result = distributed.pairwise(folder, "kendall-displacement", warp="utw", client=client, queries=library[:2],
+                                  batch_size=7, timeout=TIMEOUT)
+    expected = motionsim.pairwise(motions, "kendall-displacement", warp="utw", queries=motions[:2])
+    assert result.matrix.tobytes() == expected.tobytes()
+    assert result.queries == [library[0].stem, library[1].stem] and result.matrix.shape == (2, len(library))
+    document = result.to_json_dict()
+    assert document["clips"] == result.clips and document["metric"] == "kendall-displacement"
+    assert document["matrix"] == expected.tolist()
+
+
+@pytest.mark.parametrize("ship", ["bytes", "url"])
+def test_pairwise_clips_shipped_as_bytes_or_read_by_url(client, library, ship):
+    expected = motionsim.pairwise(loaded(library[:5]), "position")
+    if ship == "url":
+        result = distributed.pairwise([p.as_uri() for p in library[:5]], "position", client=client, timeout=TIMEOUT)
+    else:
+        result = distributed.pairwise(library[:5], "position", client=client, ship="bytes", timeout=TIMEOUT)
+    assert result.matrix.tobytes() == expected.tobytes()
+
+
+def test_pairwise_failed_files_are_named_and_the_rest_completes(client, library, tmp_path):
+    broken = TEST_DATA / "broken_truncated.bvh"
+    two_bone = TEST_DATA / "two_bone_zxy.bvh"  # lacks the paper's joints
+    missing = tmp_path / "missing.bvh"
+    paths = [library[0], broken, library[1], two_bone, library[2], missing]
+    result = distributed.pairwise(paths, "angular", client=client, batch_size=4, timeout=TIMEOUT)
+    failed = {f.path: f for f in result.failed}
+    assert sorted(failed) == sorted(str(p) for p in [broken, two_bone, missing])
+    assert failed[str(broken)].code == 2 and failed[str(broken)].message.startswith(f"{broken}:")
+    assert failed[str(two_bone)].code == 3 and str(two_bone) in failed[str(two_bone)].message
+    assert failed[str(missing)].code == 2 and str(missing) in failed[str(missing)].message
+    good = [0, 2, 4]
+    bad = [1, 3, 5]
+    assert np.isnan(result.matrix[bad]).all() and np.isnan(result.matrix[:, bad]).all()
+    expected = motionsim.pairwise(loaded([library[0], library[1], library[2]]), "angular")
+    assert result.matrix[np.ix_(good, good)].tobytes() == expected.tobytes()
+
+
+def without_timing(document):
+    """An evaluation JSON without the values that measure wall time
+    (timing.seconds, the stage times and the per-frame times); their keys
+    are kept, so the key sets are compared too."""
+    runs = document["runs"] if "runs" in document else [document]
+    for run in runs:
+        timing = run["timing"]
+        timing["seconds"] = None
+        timing["stages"] = {stage: None for stage in timing["stages"]}
+        for values in timing["metrics"].values():
+            values["us_per_frame"] = values["min_us_per_frame"] = None
+    return document
+
+
+@pytest.mark.parametrize("movements_per_task, dissimilar_batch", [(1, 256), (2, 4), (3, 1)])
+def test_evaluate_is_the_single_process_evaluation(client, takes, movements_per_task, dissimilar_batch):
+    expected = motionsim.evaluate(takes, bootstrap=60, seed=3, band=0.4)
+    report = distributed.RunReport()
+    result = distributed.evaluate(takes, client=client, bootstrap=60, seed=3, band=0.4,
+                                  movements_per_task=movements_per_task, dissimilar_batch=dissimilar_batch,
+                                  report=report, timeout=TIMEOUT)
+    assert isinstance(result, motionsim.Evaluation)
+    assert without_timing(json.loads(result.to_json())) == without_timing(json.loads(expected.to_json()))
+    assert result.scores == expected.scores  # every raw and normalised score, exactly
+    assert report.failed == [] and report.stats.tasks >= 1
+    assert json.loads(result.to_json())["timing"]["frames_timed"] == json.loads(expected.to_json())["timing"][
+        "frames_timed"]
+
+
+def test_evaluate_leaves_out_a_movement_with_a_broken_take_and_reports_duplicates(shared_client, takes, tmp_path):
+    folder = tmp_path / "takes"
+    shutil.copytree(takes, folder)
+    good = motionsim.evaluate(folder, bootstrap=30, timing=False)
+    # A fourth movement whose second take is broken, and a take duplicated
+    # under another movement's name (identical motion data).
+    names = sorted(p.name for p in folder.glob("*.bvh"))
+    shutil.copy(folder / names[0], folder / "Zigzag_01.bvh")
+    shutil.copy(TEST_DATA / "broken_missing_brace.bvh", folder / "Zigzag_02.bvh")
+    shutil.copy(folder / names[1], folder / "Zigzag_03.bvh")
+    report = distributed.RunReport()
+    result = distributed.evaluate(folder, client=shared_client, bootstrap=30, timing=False, report=report,
+                                  timeout=TIMEOUT)
+    broken = str(folder / "Zigzag_02.bvh")
+    assert [f.path for f in report.failed] == [broken] and report.failed[0].code == 2
+    assert result.warnings[-1].startswith(broken + ":") and result.warnings[-1].endswith("(movement Zigzag left out)")
+    expected, got = json.loads(good.to_json()), json.loads(result.to_json())
+    assert got.pop("warnings")[:-1] == expected.pop("warnings")
+    assert without_timing(got) == without_timing(expected)
+
+    # Without the broken take, the duplicates are warned about as motionsim.evaluate warns.
+    shutil.copy(folder / names[2], folder / "Zigzag_02.bvh")
+    single = motionsim.evaluate(folder, bootstrap=30, timing=False)
+    spread = distributed.evaluate(folder, client=shared_client, bootstrap=30, timing=False, movements_per_task=2,
+                                  timeout=TIMEOUT)
+    assert any("identical motion data" in w for w in single.warnings)
+    assert spread.warnings == single.warnings
+    assert without_timing(json.loads(spread.to_json())) == without_timing(json.loads(single.to_json()))
+
+
+def test_evaluate_refusals(shared_client, takes, tmp_path):
+    with pytest.raises(motionsim.UsageError):
+        distributed.evaluate(takes, client=shared_client, utw="linear")
+    with pytest.raises(motionsim.InvalidInputError, match="missing-folder"):
+        distributed.evaluate(tmp_path / "missing-folder", client=shared_client)
+    one = tmp_path / "one"
+    one.mkdir()
+    for path in sorted(takes.glob("*.bvh"))[:3]:
+        shutil.copy(path, one / path.name)
+    with pytest.raises(motionsim.IncompatibleError, match="at least two movements"):
+        distributed.evaluate(one, client=shared_client)
+
+
+# ---- The command line ------------------------------------------------------
+
+def run_distributed(*args):
+    """python3 -m motionsim.distributed ...: (exit code, stdout, stderr)."""
+    result = subprocess.run([sys.executable, "-m", "motionsim.distributed", *map(str, args)], capture_output=True,
+                            text=True, timeout=TIMEOUT, env=os.environ.copy())
+    return result.returncode, result.stdout, result.stderr
+
+
+def address(client):
+    return client.scheduler.address
+
+
+@pytest.mark.parametrize("utw", ["slerp", "both"])
+def test_cli_evaluate_json_is_motionsim_evaluate_json(shared_client, takes, utw):
+    common = ["--json", "--bootstrap", "40", "--seed", "9", "--utw", utw, "--metric", "kendall-displacement",
+              "--metric", "angular", "--metric", "pearson-euler"]
+    single = subprocess.run([cli_path(), "evaluate", takes, *common], capture_output=True, text=True, timeout=TIMEOUT)
+    assert single.returncode == 0, single.stderr
+    code, out, err = run_distributed("evaluate", takes, *common, "--scheduler", address(shared_client))
+    assert code == 0, err
+    expected, got = json.loads(single.stdout), json.loads(out)
+    # Key by key, value by value; only the wall-time measurements differ.
+    assert without_timing(got) == without_timing(expected)
+    assert "motionsim.distributed: 3 movements; pairs: aligned 18, non-aligned 27, similar 108, dissimilar 12" in err
+
+
+def test_cli_evaluate_text_and_report(shared_client, takes, tmp_path):
+    code, out, err = run_distributed("evaluate", takes, "--bootstrap", "20", "--no-timing", "--report",
+                                     tmp_path / "report", "--scheduler", address(shared_client))
+    assert code == 0, err
+    single = subprocess.run([cli_path(), "evaluate", takes, "--bootstrap", "20", "--no-timing"], capture_output=True,
+                            text=True, timeout=TIMEOUT)
+    assert out == single.stdout  # the same Table 1 text (no timing tables)
+    assert sorted(p.name for p in (tmp_path / "report").iterdir()) == [
+        "report.html", "scores.csv", "table1.json", "table1.md", "viewers"]
+    assert f"wrote {tmp_path / 'report'}/" in err
+
+
+def test_cli_pairwise_json_text_and_output_file(shared_client, library, tmp_path):
+    paths = [str(p) for p in library[:4]]
+    code, out, err = run_distributed("pairwise", *paths, "--metric", "angular", "--band", "0.2", "--json",
+                                     "-o", tmp_path / "m.json", "--batch-size", "3", "--scheduler",
+                                     address(shared_client))
+    assert code == 0, err
+    document = json.loads(out)
+    expected = motionsim.pairwise(loaded(paths), "angular", band=0.2)
+    assert document["clips"] == [p.stem for p in library[:4]] and document["metric"] == "angular"
+    assert document["matrix"] == expected.tolist()
+    assert json.loads((tmp_path / "m.json").read_text()) == document
+    code, text, err = run_distributed("pairwise", *paths, "--band", "0.2", "--scheduler", address(shared_client))
+    assert code == 0, err
+    lines = text.splitlines()
+    assert lines[0].startswith("angular: 4 x 4")
+    assert lines[2].split()[0] == library[0].stem
+    assert lines[2].split()[2] == f"{expected[0, 1]:.4g}"
+
+
+def test_cli_pairwise_on_local_workers_with_a_bad_file(library):
+    code, out, err = run_distributed("pairwise", library[0], library[1], TEST_DATA / "broken_channel_count.bvh",
+                                     "--workers", "1", "--json")
+    assert code == 2
+    document = json.loads(out)
+    assert document["matrix"][2] == [None, None, None] and document["matrix"][0][1] is not None
+    warnings = [line for line in err.splitlines() if line.startswith("motionsim.distributed: warning: ")]
+    assert len(warnings) == 1 and str(TEST_DATA / "broken_channel_count.bvh") in warnings[0]
+
+
+@pytest.mark.parametrize("args, code, message", [
+    (["pairwise"], 1, "the following arguments are required"),
+    (["pairwise", "x.bvh", "--metric", "cosine"], 1, "unknown metric 'cosine'"),
+    (["pairwise", "x.bvh", "--band", "0"], 1, "--band"),
+    (["frobnicate"], 1, "invalid choice"),
+    (["evaluate", "missing-folder"], 2, "missing-folder"),
+    (["pairwise", "x.bvh", "--scheduler", "tcp://127.0.0.1:1", "--workers", "2"], 1, "--scheduler"),
+])
+def test_cli_errors_are_one_line_with_the_documented_code(args, code, message):
+    exit_code, out, err = run_distributed(*args)
+    lines = err.strip().splitlines()
+    assert exit_code == code, err
+    assert len(lines) == 1 and lines[0].startswith("motionsim.distributed: error: ") and message in lines[0], err
+    assert out == ""
+
+
+def test_cli_incompatible_and_unwritable_output(shared_client, takes, library, tmp_path):
+    one = tmp_path / "one"
+    one.mkdir()
+    for path in sorted(takes.glob("*.bvh"))[:3]:
+        shutil.copy(path, one / path.name)
+    code, _, err = run_distributed("evaluate", one, "--scheduler", address(shared_client))
+    assert code == 3 and "at least two movements" in err
+    code, _, err = run_distributed("pairwise", library[0], library[1], "-o", tmp_path / "no" / "such" / "m.json",
+                                   "--scheduler", address(shared_client))
+    assert code == 4 and err.strip().splitlines()[-1].startswith("motionsim.distributed: error: ")
+    code, _, err = run_distributed("pairwise", library[0], library[1], "-o", library[0], "--scheduler",
+                                   address(shared_client))
+    assert code == 1 and "refusing to overwrite input" in err
