@@ -80,7 +80,10 @@ def copy_package(source, target_dir):
         for item in sorted(source.iterdir()):
             if item.name == "__pycache__":
                 continue
-            shutil.copy2(item, staging / item.name)
+            if item.is_dir():  # subpackages (motionsim.distributed)
+                shutil.copytree(item, staging / item.name, ignore=shutil.ignore_patterns("__pycache__"))
+            else:
+                shutil.copy2(item, staging / item.name)
         final = target_dir / PACKAGE
         old = None
         if final.exists():
