@@ -9,12 +9,13 @@ import pathlib
 import shutil
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
 
 import motionsim
-from conftest import TEST_DATA, cli_path
+from conftest import TEST_DATA, bcu_takes, cli_path
 from motionsim import distributed
 
 TIMEOUT = 180  # seconds, for any one distributed call or command
@@ -173,6 +174,18 @@ def test_evaluate_leaves_out_a_movement_with_a_broken_take_and_reports_duplicate
     assert without_timing(json.loads(spread.to_json())) == without_timing(json.loads(single.to_json()))
 
 
+def test_evaluate_on_the_papers_fbx_takes(shared_client):
+    # The first four movements of the BCU takes (All_Fours holds the set's
+    # duplicated pair of takes), loaded from FBX on the workers.
+    movements, _ = motionsim._core._group_takes([str(p) for p in bcu_takes()])
+    paths = [take for _, takes in movements[:4] for take in takes]
+    options = dict(metrics=["kendall-displacement", "angular"], bootstrap=50, timing=False)
+    expected = motionsim.evaluate(paths, **options)
+    result = distributed.evaluate(paths, client=shared_client, timeout=TIMEOUT, **options)
+    assert without_timing(json.loads(result.to_json())) == without_timing(json.loads(expected.to_json()))
+    assert result.warnings == expected.warnings
+
+
 def test_evaluate_refusals(shared_client, takes, tmp_path):
     with pytest.raises(motionsim.UsageError):
         distributed.evaluate(takes, client=shared_client, utw="linear")
@@ -252,6 +265,41 @@ def test_cli_pairwise_on_local_workers_with_a_bad_file(library):
     assert document["matrix"][2] == [None, None, None] and document["matrix"][0][1] is not None
     warnings = [line for line in err.splitlines() if line.startswith("motionsim.distributed: warning: ")]
     assert len(warnings) == 1 and str(TEST_DATA / "broken_channel_count.bvh") in warnings[0]
+
+
+def test_cli_on_dask_scheduler_and_dask_worker_processes(library, tmp_path):
+    """The same command on a cluster started by hand, as on several machines:
+    Debian's dask-scheduler and dask-worker, on 127.0.0.1, no dashboards."""
+    scheduler_file = tmp_path / "scheduler.json"
+    common = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=os.environ.copy())
+    scheduler = subprocess.Popen(["dask-scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                  "--dashboard-address", "127.0.0.1:0", "--scheduler-file", str(scheduler_file)],
+                                 **common)
+    worker = None
+    try:
+        deadline = time.monotonic() + TIMEOUT
+        while not scheduler_file.exists() or not scheduler_file.read_text().strip():
+            assert time.monotonic() < deadline and scheduler.poll() is None, "dask-scheduler did not start"
+            time.sleep(0.1)
+        address = json.loads(scheduler_file.read_text())["address"]
+        worker = subprocess.Popen(["dask-worker", "--scheduler-file", str(scheduler_file), "--host", "127.0.0.1",
+                                   "--nthreads", "1", "--nworkers", "2", "--no-dashboard"], **common)
+        paths = [str(p) for p in library[:5]]
+        code, out, err = run_distributed("pairwise", *paths, "--band", "0.3", "--json", "--scheduler", address)
+        assert code == 0, err
+        expected = motionsim.pairwise(loaded(paths), "angular", band=0.3)
+        assert json.loads(out)["matrix"] == expected.tolist()
+    finally:
+        for process in (worker, scheduler):
+            if process is not None:
+                process.terminate()
+        for process in (worker, scheduler):
+            if process is not None:
+                try:
+                    process.wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+                    process.wait(timeout=30)
 
 
 @pytest.mark.parametrize("args, code, message", [

@@ -44,8 +44,8 @@ The same from a shell: ``python3 -m motionsim.distributed pairwise|evaluate
 """
 from ._cluster import start_local_cluster
 from ._evaluate import RunReport, evaluate
-from ._pairwise import Failure, PairwiseResult, pairwise
-from ._run import RunStats, TaskRecord
+from ._pairwise import PairwiseResult, pairwise
+from ._run import Failure, RunStats, TaskRecord
 
 __all__ = [
     "Failure",

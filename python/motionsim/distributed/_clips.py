@@ -16,7 +16,9 @@ A clip travels to a task as a small *source* tuple, never as a Motion:
 
 Loaded clips are cached per worker process (least recently used first out,
 bounded by MOTIONSIM_DISTRIBUTED_CACHE_MB, default 1024), so a clip used by
-many tasks of one run is read and parsed once per worker.
+many tasks of one run is read and parsed once per worker: a path by its
+modification time and size, shipped bytes by their hash, a URL by itself (an
+object is taken not to change while it is cached).
 """
 from __future__ import annotations
 
@@ -148,9 +150,14 @@ def load_clip(source, joint_map=None):
                     CACHE.put(key, motion)
             return motion
         if kind == "url":
+            # An object is taken not to change while it is in the cache.
             url = source[1]
-            data = read_bytes(url)
-            return motionsim.load_bytes(data, url, joint_map=joint_map)
+            key = ("url", url, _joint_map_key(joint_map))
+            motion = CACHE.get(key)
+            if motion is None:
+                motion = motionsim.load_bytes(read_bytes(url), url, joint_map=joint_map)
+                CACHE.put(key, motion)
+            return motion
         if kind == "bytes":
             name, data = source[1], source[2]
             key = ("bytes", name, hashlib.blake2b(data, digest_size=16).digest(), _joint_map_key(joint_map))

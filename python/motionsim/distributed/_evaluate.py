@@ -224,7 +224,7 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
     pair_count = setup.pair_count
 
     with connected(client, scheduler, workers) as active:
-        sources, _ = _sources.ship(active, take_paths, ship)
+        sources = _sources.ship(active, take_paths, ship)
         token = uuid.uuid4().hex
         [args_future] = active.scatter([args], broadcast=True, hash=False)
         raw = [np.full((metric_count, pair_count), np.nan) for _ in modes]
@@ -265,7 +265,7 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
         if failed:
             for take in sorted(failed):
                 code, message = failed[take]
-                report.failed.append(_failure(take_paths[take], code, message))
+                report.failed.append(_run.Failure(take_paths[take], code, message))
             dropped = sorted({t // 3 for t in failed})
             kept = [m for m in range(len(movements)) if m not in dropped]
             extra = [f"{failed[t][1]} (movement {movements[t // 3][0]} left out)" for t in sorted(failed)]
@@ -319,9 +319,3 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
 
 def _pair_check(pair, a_source, b_source):
     return (tuple(pair), _same_takes(a_source, b_source))
-
-
-def _failure(path, code, message):
-    from ._pairwise import Failure  # noqa: PLC0415
-
-    return Failure(path, code, message)

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 
 import numpy as np
 
@@ -12,16 +13,6 @@ from motionsim import _core
 from . import _clips, _errors, _run, _sources
 
 DEFAULT_BATCH_PAIRS = 1024
-
-
-@dataclasses.dataclass
-class Failure:
-    """An input that could not be used: its path, the library's error code
-    (2: unreadable or invalid, 3: incompatible, e.g. a missing joint) and
-    its one-line message."""
-    path: str
-    code: int
-    message: str
 
 
 @dataclasses.dataclass
@@ -161,8 +152,7 @@ def pairwise(paths_or_index, metric="angular", warp="dtw", client=None, *, queri
     """
     from ._cluster import connected  # noqa: PLC0415
 
-    metric_name = motionsim.METRICS[motionsim.METRICS.index(metric)] if metric in motionsim.METRICS else None
-    if metric_name is None:
+    if metric not in motionsim.METRICS:
         raise _errors.usage(f"unknown metric '{metric}'; valid metrics: {', '.join(motionsim.METRICS)}")
     if warp not in ("dtw", "utw", "none"):
         raise _errors.usage(f"unknown warp '{warp}' (expected utw, none or dtw)")
@@ -177,10 +167,13 @@ def pairwise(paths_or_index, metric="angular", warp="dtw", client=None, *, queri
         raise _errors.usage("threads_per_task must be 0 (all cores) or more")
     if ship not in ("auto", "path", "bytes"):
         raise _errors.usage(f"unknown ship mode '{ship}' (expected auto, path or bytes)")
+    if isinstance(paths_or_index, (str, os.PathLike)) and os.fspath(paths_or_index).endswith(".msidx"):
+        raise _errors.usage(f"{os.fspath(paths_or_index)}: a library index (.msidx) needs the search module of "
+                            "issue 11, which this build does not have; give the clips' files or folders")
     library = _sources.collect(paths_or_index)
     query_paths = None if queries is None else _sources.collect(queries)
     all_paths = library + (query_paths or [])
-    spec = {"metric": metric_name, "warp": warp, "utw": utw, "band": band, "joints": joints,
+    spec = {"metric": metric, "warp": warp, "utw": utw, "band": band, "joints": joints,
             "joint_map": _sources.portable_joint_map(joint_map), "threads": threads_per_task}
     side = max(1, math.isqrt(batch_size))
     n = len(library)
@@ -189,17 +182,18 @@ def pairwise(paths_or_index, metric="angular", warp="dtw", client=None, *, queri
     square = query_paths is None and symmetric
 
     with connected(client, scheduler, workers) as active:
-        sources, _ = _sources.ship(active, all_paths, ship)
+        sources = _sources.ship(active, all_paths, ship)
         tiles = {}
 
         def tasks():
             for number, (r_ids, c_ids) in enumerate(_tiles(rows, n, square, side)):
-                row_clip = [offset + r for r in r_ids]
-                clip_ids = sorted(set(row_clip) | set(c_ids))
-                local = {c: i for i, c in enumerate(clip_ids)}
-                pairs = [(local[c], local[offset + r]) for r in r_ids for c in c_ids if not square or c >= r]
-                tiles[number] = (np.array([r for r in r_ids for c in c_ids if not square or c >= r], dtype=np.int64),
-                                 np.array([c for r in r_ids for c in c_ids if not square or c >= r], dtype=np.int64))
+                cells = [(r, c) for r in r_ids for c in c_ids if not square or c >= r]
+                clip_ids = sorted({offset + r for r in r_ids} | set(c_ids))
+                local = {clip: i for i, clip in enumerate(clip_ids)}
+                # Each pair: the column clip brought onto the row clip.
+                pairs = [(local[c], local[offset + r]) for r, c in cells]
+                tiles[number] = (np.array([r for r, _ in cells], dtype=np.int64),
+                                 np.array([c for _, c in cells], dtype=np.int64))
                 yield (f"pairs-{number}", _score_tile,
                        (spec, number, [sources[c] for c in clip_ids], clip_ids, pairs), len(pairs))
 
@@ -213,12 +207,12 @@ def pairwise(paths_or_index, metric="angular", warp="dtw", client=None, *, queri
             if square:
                 matrix[c_index, r_index] = value["scores"]
             for clip, code, message in value["failed"]:
-                failed.setdefault(clip, Failure(all_paths[clip], code, message))
+                failed.setdefault(clip, _run.Failure(all_paths[clip], code, message))
 
         stats = _run.run_tasks(active, tasks(), on_result, label="pairs", total_units=total, progress=progress,
                                timeout=timeout)
     names = [_clips.clip_name(p) for p in library]
-    return PairwiseResult(matrix=matrix, clips=names, paths=library, metric=metric_name,
+    return PairwiseResult(matrix=matrix, clips=names, paths=library, metric=metric,
                           queries=None if query_paths is None else [_clips.clip_name(p) for p in query_paths],
                           query_paths=query_paths, symmetric=square, failed=[failed[c] for c in sorted(failed)],
                           stats=stats)

@@ -25,6 +25,16 @@ TRACE_ENV = "MOTIONSIM_DISTRIBUTED_TRACE"
 
 
 @dataclasses.dataclass
+class Failure:
+    """An input that could not be used: its path, the library's error code
+    (2: unreadable or invalid, 3: incompatible, e.g. a missing joint) and
+    its one-line message."""
+    path: str
+    code: int
+    message: str
+
+
+@dataclasses.dataclass
 class TaskRecord:
     """One task as it was delivered: which worker process computed the result
     the client kept, and how long the task took there."""
@@ -149,7 +159,10 @@ def run_tasks(client, tasks, on_result, *, label, total_units, progress=None, ti
             remaining = None if deadline is None else deadline - time.monotonic()
             if remaining is not None and remaining <= 0:
                 raise TimeoutError(f"{label}: not finished after {timeout} s")
-            done, _ = wait(list(in_flight), timeout=remaining, return_when="FIRST_COMPLETED")
+            try:
+                done, _ = wait(list(in_flight), timeout=remaining, return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                raise TimeoutError(f"{label}: not finished after {timeout} s") from None
             for future in done:
                 units = in_flight.pop(future)
                 delivered = future.result()

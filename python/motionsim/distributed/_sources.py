@@ -64,14 +64,13 @@ def _missing(paths):
 
 
 def ship(client, paths, mode):
-    """One source tuple per path (see _clips), and {} (kept for callers that
-    merge client-side failures). "path": workers read it; "bytes": read here
+    """One source tuple per path (see _clips). "path": workers read it; "bytes": read here
     and scattered to the cluster; "auto": paths every worker can stat go as
     paths, the rest as bytes when this process can read them (else as
     paths, so that the worker's load reports the error)."""
     sources = [_clips.local_source(p) for p in paths]
     if mode == "path":
-        return sources, {}
+        return sources
     local = [i for i, p in enumerate(paths) if not _is_url(p)]
     if mode == "auto":
         unseen = set()
@@ -93,4 +92,4 @@ def ship(client, paths, mode):
         futures = client.scatter(data, hash=False)
         for i, future in zip(readable, futures):
             sources[i] = ("bytes", paths[i], future)
-    return sources, {}
+    return sources
