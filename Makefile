@@ -7,8 +7,10 @@
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO_DIR ?= $(BUILD)/demo
-DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libassimp-dev libcli11-dev nlohmann-json3-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev zlib1g-dev \
+# libassimp-dev is for one test only (the comparison with the former Assimp
+# FBX path, tests/io/fbx_assimp_test.cpp); the library does not use it.
+DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev \
+                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest \
                   python3-distributed python3-dask \
                   nodejs chromium fonts-dejavu-core
@@ -63,6 +65,8 @@ bench: build
 	$(BUILD)/bench/motionsim_warp_bench
 	@if [ -d $(BUILD)/python/motionsim ]; then \
 	  PYTHONPATH=$(BUILD)/python $(PYTHON) bench/python_bench.py --build $(BUILD); fi
+	$(BUILD)/bench/motionsim_index_bench
+	$(BUILD)/bench/motionsim_synth_bench
 
 # The paper's Table 1 and Tables 2-3 on its own data set (48 takes).
 paper: build

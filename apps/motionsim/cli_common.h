@@ -12,6 +12,13 @@
 
 namespace motionsim::cli {
 
+// Thrown by a command that did its work but must exit non-zero without an
+// error line (e.g. `index build` when some files were skipped: it has
+// already printed a warning per file and a summary). main returns `code`.
+struct ExitStatus {
+  int code;
+};
+
 // --joints and --joint-map, as every measuring command takes them.
 struct JointOptions {
   std::string joints = "paper";
@@ -21,6 +28,9 @@ struct JointOptions {
   JointMapOverrides overrides() const;  // loads the CSV when given
 };
 void add_joint_options(CLI::App& command, JointOptions& options);
+
+// --take NAME (the FBX animation stack to load), as every loading command takes it.
+void add_take_option(CLI::App& command, std::string& take);
 
 // Prints JSON to stdout with full double precision.
 void print_json(const nlohmann::json& value);

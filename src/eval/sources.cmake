@@ -6,4 +6,5 @@ list(APPEND MOTIONSIM_SOURCES
   src/eval/duplicates.cpp
   src/eval/evaluation.cpp
   src/eval/evaluation_steps.cpp
-  src/eval/claims.cpp)
+  src/eval/claims.cpp
+  src/eval/variation.cpp)

@@ -27,6 +27,7 @@ struct ViewOptions {
   std::optional<double> band;
   JointOptions joints;
   bool json = false;
+  std::string take;
 };
 
 void run_view(const ViewOptions& options) {
@@ -41,8 +42,8 @@ void run_view(const ViewOptions& options) {
   if (!options.joints.joint_map_path.empty()) inputs.push_back(options.joints.joint_map_path);
   refuse_overwriting_inputs(options.output, inputs);
 
-  const Motion a = load_motion(options.path_a);
-  const Motion b = load_motion(options.path_b);
+  const Motion a = load_motion(options.path_a, LoadOptions{options.take});
+  const Motion b = load_motion(options.path_b, LoadOptions{options.take});
   const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints.selection(),
                                           options.joints.overrides(), options.path_a, options.path_b);
   ViewerOptions viewer;
@@ -106,6 +107,7 @@ void add_view_command(CLI::App& app) {
                       "Sakoe-Chiba band of the DTW path, as a fraction of the longer clip (default: none)");
   add_joint_options(*command, options->joints);
   command->add_flag("--json", options->json, "Print a JSON summary (page size, frames, scores shown first)");
+  add_take_option(*command, options->take);
   command->callback([options] { run_view(*options); });
 }
 

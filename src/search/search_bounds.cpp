@@ -1,0 +1,236 @@
+#include "search/search_bounds.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "motionsim/core/error.h"
+#include "warp/dtw_cost.h"
+#include "warp/fast_acos.h"
+
+namespace motionsim::detail {
+namespace {
+
+constexpr double kAngularScale = 2.0 / std::numbers::pi;
+
+// (2/pi) acos(min(1, u + slack)), lowered by the acos error: never above the
+// angle of any pair whose |dot| is at most u (docs/search.md).
+double angle_bound(double u) {
+  const double x = std::min(1.0, u + kDotSlack);
+  const double angle = kAngularScale * fast_acos_unit(x) - 4e-15;
+  return angle > 0.0 ? angle : 0.0;
+}
+
+}  // namespace
+
+std::vector<double> prepared_values(std::span<const double> values, int frames, int joints, DtwCost cost) {
+  const int width = cost_width(cost);
+  std::vector<double> out(static_cast<std::size_t>(frames) * joints * width);
+  for (int f = 0; f < frames; ++f) {
+    prepare_cost_input(values.data() + static_cast<std::size_t>(f) * joints * width, joints, cost,
+                       out.data() + static_cast<std::size_t>(f) * joints * width);
+  }
+  return out;
+}
+
+std::vector<double> prepared_values(const ClipView& clip, DtwCost cost) {
+  return prepared_values(cost == DtwCost::kAngular ? clip.rotations : clip.positions, clip.frame_count,
+                         clip.joint_count, cost);
+}
+
+void append_box(const double* prepared, int first, int last, int joints, int width, std::vector<double>& out) {
+  const std::size_t base = out.size();
+  out.resize(base + static_cast<std::size_t>(joints) * 2 * width);
+  double* box = out.data() + base;
+  for (int q = 0; q < joints; ++q) {
+    double* lo = box + static_cast<std::size_t>(q) * 2 * width;
+    double* hi = lo + width;
+    for (int c = 0; c < width; ++c) {
+      lo[c] = std::numeric_limits<double>::infinity();
+      hi[c] = -std::numeric_limits<double>::infinity();
+    }
+    for (int f = first; f <= last; ++f) {
+      const double* v = prepared + (static_cast<std::size_t>(f) * joints + q) * width;
+      for (int c = 0; c < width; ++c) {
+        lo[c] = std::min(lo[c], v[c]);
+        hi[c] = std::max(hi[c], v[c]);
+      }
+    }
+  }
+}
+
+void merge_boxes(const double* boxes, int s0, int s1, int joints, int width, double* out) {
+  const std::size_t per = static_cast<std::size_t>(joints) * 2 * width;
+  std::copy(boxes + per * s0, boxes + per * (s0 + 1), out);
+  for (int s = s0 + 1; s <= s1; ++s) {
+    const double* b = boxes + per * s;
+    for (int q = 0; q < joints; ++q) {
+      const std::size_t o = static_cast<std::size_t>(q) * 2 * width;
+      for (int c = 0; c < width; ++c) {
+        out[o + c] = std::min(out[o + c], b[o + c]);
+        out[o + width + c] = std::max(out[o + width + c], b[o + width + c]);
+      }
+    }
+  }
+}
+
+double dot_box_bound(const double* value, const double* box) {
+  double high = 0.0;
+  double low = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    const double a = value[c] * box[c];
+    const double b = value[c] * box[4 + c];
+    high += std::max(a, b);
+    low += std::min(a, b);
+  }
+  return std::max(high, -low);
+}
+
+double value_box_bound(const double* value, const double* box, DtwCost cost) {
+  if (cost == DtwCost::kAngular) {
+    // For p in the box, p . q lies in [low, high]; |p . q| <= max(high, -low).
+    double high = 0.0;
+    double low = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      const double a = value[c] * box[c];
+      const double b = value[c] * box[4 + c];
+      high += std::max(a, b);
+      low += std::min(a, b);
+    }
+    return angle_bound(std::max(high, -low));
+  }
+  double sum = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const double gap = std::max({0.0, box[c] - value[c], value[c] - box[3 + c]});
+    sum += gap * gap;
+  }
+  return std::sqrt(sum);
+}
+
+double box_box_bound(const double* a, const double* b, DtwCost cost) {
+  if (cost == DtwCost::kAngular) {
+    double high = 0.0;
+    double low = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      const double p0 = a[c] * b[c];
+      const double p1 = a[c] * b[4 + c];
+      const double p2 = a[4 + c] * b[c];
+      const double p3 = a[4 + c] * b[4 + c];
+      high += std::max({p0, p1, p2, p3});
+      low += std::min({p0, p1, p2, p3});
+    }
+    return angle_bound(std::max(high, -low));
+  }
+  double sum = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const double gap = std::max({0.0, a[c] - b[3 + c], b[c] - a[3 + c]});
+    sum += gap * gap;
+  }
+  return std::sqrt(sum);
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void angle_bounds(const double* u, int count,
+                                                                                double* out) {
+  for (int i = 0; i < count; ++i) {
+    const double x = u[i] + kDotSlack;
+    const double angle = kAngularScale * fast_acos_unit(x > 1.0 ? 1.0 : x) - 4e-15;
+    out[i] = angle > 0.0 ? angle : 0.0;
+  }
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void normalize_for_bounds(const double* wxyz,
+                                                                                        std::size_t count,
+                                                                                        double* out) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const double w = wxyz[4 * k], x = wxyz[4 * k + 1], y = wxyz[4 * k + 2], z = wxyz[4 * k + 3];
+    const double inv = 1.0 / std::sqrt(w * w + x * x + y * y + z * z);
+    out[4 * k] = x * inv;
+    out[4 * k + 1] = y * inv;
+    out[4 * k + 2] = z * inv;
+    out[4 * k + 3] = w * inv;
+  }
+}
+
+double joints_box_bound(const double* values, const double* boxes, int joints, DtwCost cost) {
+  if (cost == DtwCost::kPosition) {
+    double sum = 0.0;
+    for (int q = 0; q < joints; ++q) sum += value_box_bound(values + 3 * q, boxes + 6 * q, cost);
+    return sum;
+  }
+  constexpr int kMaxBatch = 64;
+  double u[kMaxBatch];
+  double a[kMaxBatch];
+  double sum = 0.0;
+  for (int first = 0; first < joints; first += kMaxBatch) {
+    const int count = std::min(kMaxBatch, joints - first);
+    for (int k = 0; k < count; ++k) {
+      const double* v = values + 4 * (first + k);
+      const double* box = boxes + 8 * (first + k);
+      double high = 0.0;
+      double low = 0.0;
+      for (int c = 0; c < 4; ++c) {
+        const double x = v[c] * box[c];
+        const double y = v[c] * box[4 + c];
+        high += std::max(x, y);
+        low += std::min(x, y);
+      }
+      u[k] = std::max(high, -low);
+    }
+    angle_bounds(u, count, a);
+    for (int k = 0; k < count; ++k) sum += a[k];
+  }
+  return sum;
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void joint_best_row(
+    const double* input, const double* columns, std::size_t stride, int joints, DtwCost cost, int lo, int hi,
+    double* best) {
+  if (cost == DtwCost::kAngular) {
+    for (int q = 0; q < joints; ++q) {
+      const double a0 = input[4 * q], a1 = input[4 * q + 1], a2 = input[4 * q + 2], a3 = input[4 * q + 3];
+      const double* b0 = columns + (static_cast<std::size_t>(q) * 4 + 0) * stride;
+      const double* b1 = columns + (static_cast<std::size_t>(q) * 4 + 1) * stride;
+      const double* b2 = columns + (static_cast<std::size_t>(q) * 4 + 2) * stride;
+      const double* b3 = columns + (static_cast<std::size_t>(q) * 4 + 3) * stride;
+      double* out = best + static_cast<std::size_t>(q) * stride;
+      for (int j = lo; j <= hi; ++j) {
+        const double dot = std::fabs(a0 * b0[j] + a1 * b1[j] + a2 * b2[j] + a3 * b3[j]);
+        out[j] = out[j] > dot ? out[j] : dot;
+      }
+    }
+    return;
+  }
+  for (int q = 0; q < joints; ++q) {
+    const double a0 = input[3 * q], a1 = input[3 * q + 1], a2 = input[3 * q + 2];
+    const double* b0 = columns + (static_cast<std::size_t>(q) * 3 + 0) * stride;
+    const double* b1 = columns + (static_cast<std::size_t>(q) * 3 + 1) * stride;
+    const double* b2 = columns + (static_cast<std::size_t>(q) * 3 + 2) * stride;
+    double* out = best + static_cast<std::size_t>(q) * stride;
+    for (int j = lo; j <= hi; ++j) {
+      const double dx = a0 - b0[j], dy = a1 - b1[j], dz = a2 - b2[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      out[j] = out[j] < d2 ? out[j] : d2;
+    }
+  }
+}
+
+double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost) {
+  constexpr int kMaxBatch = 64;
+  double u[kMaxBatch];
+  double a[kMaxBatch];
+  double sum = 0.0;
+  for (int first = 0; first < joints; first += kMaxBatch) {
+    const int count = std::min(kMaxBatch, joints - first);
+    for (int k = 0; k < count; ++k) u[k] = best[static_cast<std::size_t>(first + k) * stride];
+    if (cost == DtwCost::kAngular) {
+      angle_bounds(u, count, a);
+      for (int k = 0; k < count; ++k) sum += a[k];
+    } else {
+      for (int k = 0; k < count; ++k) sum += std::sqrt(u[k]);
+    }
+  }
+  return sum;
+}
+
+}  // namespace motionsim::detail
