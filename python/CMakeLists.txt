@@ -19,8 +19,8 @@ pybind11_add_module(motionsim_python MODULE NO_EXTRAS
   src/warp.cpp
   src/eval.cpp
   src/report.cpp
-  src/synth.cpp)
-# Issue 11 adds src/index.cpp and src/search.cpp above.
+  src/synth.cpp
+  src/search.cpp)
 set_target_properties(motionsim_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${MOTIONSIM_PYTHON_PACKAGE_DIR})
@@ -30,7 +30,7 @@ target_link_libraries(motionsim_python PRIVATE motionsim TBB::tbb motionsim_warn
 set(MOTIONSIM_PYTHON_FILES __init__.py _core.pyi py.typed
   distributed/__init__.py distributed/__main__.py distributed/_cli.py distributed/_clips.py
   distributed/_cluster.py distributed/_evaluate.py distributed/_pairwise.py distributed/_run.py
-  distributed/_sources.py distributed/_errors.py)
+  distributed/_sources.py distributed/_errors.py distributed/_search.py)
 foreach(file ${MOTIONSIM_PYTHON_FILES})
   configure_file(motionsim/${file} ${MOTIONSIM_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()

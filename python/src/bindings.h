@@ -80,5 +80,6 @@ void bind_warp(py::module_& module);
 void bind_eval(py::module_& module);
 void bind_report(py::module_& module);
 void bind_synth(py::module_& module);
+void bind_search(py::module_& module);
 
 }  // namespace motionsim::python

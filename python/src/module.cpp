@@ -22,8 +22,7 @@ PYBIND11_MODULE(_core, m) {
   python::bind_eval(m);
   python::bind_report(m);
   python::bind_synth(m);
-  // The index and search modules (issue 11) get index.cpp and search.cpp
-  // here: python::bind_index(m); python::bind_search(m); declared in
-  // bindings.h, listed in python/CMakeLists.txt, re-exported by __init__.py
-  // and typed in _core.pyi.
+  // The search module (issue 11: the library index and search), private
+  // pieces for motionsim.distributed so far.
+  python::bind_search(m);
 }

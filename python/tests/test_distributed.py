@@ -331,3 +331,138 @@ def test_cli_incompatible_and_unwritable_output(shared_client, takes, library, t
     code, _, err = run_distributed("pairwise", library[0], library[1], "-o", library[0], "--scheduler",
                                    address(shared_client))
     assert code == 1 and "refusing to overwrite input" in err
+
+
+# ---- Library index and search ------------------------------------------------
+
+def cli_json_of(*args):
+    result = subprocess.run([cli_path(), *map(str, args)], capture_output=True, text=True, timeout=TIMEOUT)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+@pytest.fixture(scope="module")
+def search_library(tmp_path_factory):
+    """20 synthetic clips indexed by `motionsim index build`, and a short query."""
+    out = tmp_path_factory.mktemp("search")
+    motionsim.synth(out / "clips", movements=4, takes=5, frames=60, seed=13)
+    index = out / "library.msidx"
+    cli_json_of("index", "build", out / "clips", "-o", index, "--json")
+    clips = sorted((out / "clips").glob("*.bvh"))
+    short = out / "short_query.bvh"
+    motionsim.save_bvh(motionsim.resample(motionsim.load(clips[5]), 24), short)
+    return {"folder": out / "clips", "index": index, "clips": clips, "short": short}
+
+
+def without_search_stats(document):
+    document = dict(document)
+    stats = document.pop("stats")
+    return document, stats["candidates"]
+
+
+def index_info(path):
+    info = cli_json_of("index", "info", path, "--json", "--verify")
+    for key in ("index", "created_at"):
+        info.pop(key)
+    return info
+
+
+def test_build_index_writes_what_motionsim_index_build_writes(shared_client, search_library, tmp_path):
+    folder = tmp_path / "clips"
+    shutil.copytree(search_library["folder"], folder)
+    shutil.copy(TEST_DATA / "broken_truncated.bvh", folder / "m_broken.bvh")
+    single = subprocess.run([cli_path(), "index", "build", folder, "-o", tmp_path / "single.msidx", "--json"],
+                            capture_output=True, text=True, timeout=TIMEOUT)
+    assert single.returncode == 2  # one file skipped
+    report = distributed.build_index(folder, tmp_path / "spread.msidx", client=shared_client, files_per_task=3,
+                                     timeout=TIMEOUT)
+    expected = json.loads(single.stdout)
+    assert [(f.path, f.code, f.message) for f in report.skipped] == [
+        (s["path"], s["code"], s["error"]) for s in expected["skipped"]]
+    assert report.clips_added == expected["clips_added"] == 20 and report.bytes == expected["bytes"]
+    assert index_info(tmp_path / "spread.msidx") == index_info(tmp_path / "single.msidx")
+    # The clips' data too: the same search results from either file.
+    for query in search_library["clips"][:2]:
+        a = cli_json_of("search", query, "--index", tmp_path / "single.msidx", "--json", "-k", "20")
+        b = cli_json_of("search", query, "--index", tmp_path / "spread.msidx", "--json", "-k", "20")
+        assert a["results"] == b["results"]
+
+
+@pytest.mark.parametrize("shard_size", [1, 7, 1000])
+@pytest.mark.parametrize("flags, options", [
+    ([], {}),
+    (["--band", "0.1", "-k", "4"], {"band": 0.1, "k": 4}),
+    (["--rerank", "kendall-displacement", "-k", "3"], {"rerank": "kendall-displacement", "k": 3}),
+    (["--rerank", "pearson-quaternion", "--shortlist", "6", "--by", "position"],
+     {"rerank": "pearson-quaternion", "shortlist": 6, "by": "position"}),
+    (["--include-self", "-k", "25"], {"exclude_self": False, "k": 25}),
+], ids=["clip", "band", "rerank", "rerank-position", "include-self"])
+def test_search_is_motionsim_search(shared_client, search_library, flags, options, shard_size):
+    queries = [search_library["clips"][0], search_library["clips"][11], search_library["short"]]
+    got = distributed.search(queries, search_library["index"], client=shared_client, shard_size=shard_size,
+                             timeout=TIMEOUT, **options)
+    for query, document in zip(queries, got):
+        expected = cli_json_of("search", query, "--index", search_library["index"], "--json", *flags)
+        assert without_search_stats(document) == without_search_stats(expected)
+        assert sorted(document["stats"]) == sorted(expected["stats"])
+
+
+@pytest.mark.parametrize("shard_size", [3, 1000])
+def test_subsequence_search_is_motionsim_search(shared_client, search_library, shard_size):
+    queries = [search_library["short"]]
+    got = distributed.search(queries, search_library["index"], client=shared_client, k=5, subsequence=True,
+                             shard_size=shard_size, timeout=TIMEOUT)
+    expected = cli_json_of("search", queries[0], "--index", search_library["index"], "--json", "-k", "5",
+                           "--subsequence")
+    assert without_search_stats(got[0]) == without_search_stats(expected)
+
+
+def test_search_reports_a_bad_query_by_name_and_searches_the_rest(shared_client, search_library):
+    broken = TEST_DATA / "broken_missing_brace.bvh"
+    two_bone = TEST_DATA / "two_bone_zxy.bvh"
+    report = distributed.RunReport()
+    got = distributed.search([broken, search_library["clips"][3], two_bone], search_library["index"],
+                             client=shared_client, k=3, timeout=TIMEOUT, report=report)
+    assert got[0]["error"].startswith(f"{broken}:") and got[0]["code"] == 2
+    assert got[2]["code"] == 3 and str(two_bone) in got[2]["error"]
+    expected = cli_json_of("search", search_library["clips"][3], "--index", search_library["index"], "--json",
+                           "-k", "3")
+    assert without_search_stats(got[1]) == without_search_stats(expected)
+    assert [f.path for f in report.failed] == [str(broken), str(two_bone)]
+    with pytest.raises(motionsim.UsageError, match="--rerank needs a correlation"):
+        distributed.search([broken], search_library["index"], client=shared_client, rerank="angular")
+
+
+@pytest.mark.parametrize("metric", ["angular", "kendall-displacement"])
+def test_pairwise_over_an_index(shared_client, search_library, metric):
+    index = motionsim._core._SearchIndex(str(search_library["index"]))
+    n = index.clip_count
+    pairs = np.array([(c, r) for r in range(n) for c in range(n)])
+    expected = index.pair_scores(pairs, metric, 0.2).reshape(n, n)
+    full = distributed.pairwise(search_library["index"], metric, client=shared_client, band=0.2, symmetric=False,
+                                batch_size=30, timeout=TIMEOUT)
+    assert full.matrix.tobytes() == expected.tobytes() and full.clips == index.clip_names
+    mirrored = distributed.pairwise(search_library["index"], metric, client=shared_client, band=0.2, timeout=TIMEOUT)
+    upper = np.triu_indices(n)
+    assert mirrored.matrix[upper].tobytes() == expected[upper].tobytes()
+    assert np.array_equal(mirrored.matrix, mirrored.matrix.T)
+
+
+def test_cli_search_and_index(shared_client, search_library, tmp_path):
+    code, out, err = run_distributed("index", search_library["folder"], "-o", tmp_path / "lib.msidx", "--json",
+                                     "--scheduler", address(shared_client))
+    assert code == 0, err
+    assert json.loads(out)["clips"] == 20
+    queries = [search_library["clips"][2], search_library["clips"][9]]
+    code, out, err = run_distributed("search", *queries, "--index", tmp_path / "lib.msidx", "-k", "4", "--json",
+                                     "--scheduler", address(shared_client))
+    assert code == 0, err
+    documents = json.loads(out)
+    assert len(documents) == 2
+    for query, document in zip(queries, documents):
+        expected = cli_json_of("search", query, "--index", tmp_path / "lib.msidx", "-k", "4", "--json")
+        assert without_search_stats(document) == without_search_stats(expected)
+    code, text, err = run_distributed("search", queries[0], "--index", tmp_path / "lib.msidx", "-k", "2",
+                                      "--scheduler", address(shared_client))
+    assert code == 0, err
+    assert text.splitlines()[0] == f"query: {queries[0]}" and "rank  clip" in text

@@ -38,17 +38,65 @@ std::string absolute_normal(const std::string& path) {
   return absolute.lexically_normal().string();
 }
 
-// One file's outcome, produced in parallel, consumed in file order.
-struct Loaded {
-  std::optional<ClipFeatures> features;
-  std::vector<NamedArray> arrays;
-  std::optional<SkippedFile> failure;
-};
+IndexedFile load_one(const std::string& path, const JointSelection& selection, const JointMapOverrides& overrides) {
+  return index_file(path, selection, overrides);
+}
 
-Loaded load_one(const std::string& path, const JointSelection& selection, const JointMapOverrides& overrides) {
-  Loaded out;
+// The FBX loader forks a sandbox child per file, which is only safe while no
+// other thread of the process is busy (io/fbx.h): FBX files are loaded on
+// this thread before the parallel stage starts.
+bool must_load_serially(const std::string& path) { return motion_format_of(path) == MotionFormat::kFbx; }
+
+// Loads `files` and adds them to `writer` in order; skipped files go to
+// `report` and `progress`.
+void index_files(IndexWriter& writer, const std::vector<std::string>& files, const JointSelection& selection,
+                 const JointMapOverrides& overrides, IndexProgress* progress, IndexBuildReport& report) {
+  std::vector<std::optional<IndexedFile>> preloaded(files.size());
+  for (std::size_t f = 0; f < files.size(); ++f) {
+    if (must_load_serially(files[f])) preloaded[f] = load_one(files[f], selection, overrides);
+  }
+
+  const auto consume = [&](IndexedFile& loaded) { add_indexed_file(writer, loaded, report, progress); };
+
+  std::size_t next = 0;
+  const auto tokens = static_cast<std::size_t>(std::max(2, 2 * tbb::this_task_arena::max_concurrency()));
+  tbb::parallel_pipeline(
+      tokens,
+      tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
+                                          [&](tbb::flow_control& control) -> std::size_t {
+                                            if (next == files.size()) {
+                                              control.stop();
+                                              return 0;
+                                            }
+                                            return next++;
+                                          }) &
+          tbb::make_filter<std::size_t, std::pair<std::size_t, IndexedFile>>(
+              tbb::filter_mode::parallel,
+              [&](std::size_t f) {
+                if (preloaded[f]) return std::pair<std::size_t, IndexedFile>(f, std::move(*preloaded[f]));
+                return std::pair<std::size_t, IndexedFile>(f, load_one(files[f], selection, overrides));
+              }) &
+          tbb::make_filter<std::pair<std::size_t, IndexedFile>, void>(
+              tbb::filter_mode::serial_in_order, [&](std::pair<std::size_t, IndexedFile> item) { consume(item.second); }));
+}
+
+[[noreturn]] void throw_nothing_indexed(const IndexBuildReport& report) {
+  const SkippedFile& first = report.skipped.front();
+  throw Error(first.code,
+              "no clip could be indexed: all " + std::to_string(report.skipped.size()) + " files were skipped (first: " +
+                  first.error + ")");
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+IndexedFile index_motion(const Motion& motion, const std::string& path, const JointSelection& selection,
+                         const JointMapOverrides& overrides) {
+  IndexedFile out;
   try {
-    const Motion motion = load_motion(path);
     out.features = extract_clip_features(motion, path, selection, overrides);
     out.arrays = search_summaries(out.features->view());
   } catch (const Error& e) {
@@ -64,73 +112,43 @@ Loaded load_one(const std::string& path, const JointSelection& selection, const 
   return out;
 }
 
-// The FBX loader forks a sandbox child per file, which is only safe while no
-// other thread of the process is busy (io/fbx.h): FBX files are loaded on
-// this thread before the parallel stage starts.
-bool must_load_serially(const std::string& path) { return motion_format_of(path) == MotionFormat::kFbx; }
-
-// Loads `files` and adds them to `writer` in order; skipped files go to
-// `report` and `progress`.
-void index_files(IndexWriter& writer, const std::vector<std::string>& files, const JointSelection& selection,
-                 const JointMapOverrides& overrides, IndexProgress* progress, IndexBuildReport& report) {
-  std::vector<std::optional<Loaded>> preloaded(files.size());
-  for (std::size_t f = 0; f < files.size(); ++f) {
-    if (must_load_serially(files[f])) preloaded[f] = load_one(files[f], selection, overrides);
+IndexedFile index_file(const std::string& path, const JointSelection& selection, const JointMapOverrides& overrides) {
+  try {
+    return index_motion(load_motion(path), path, selection, overrides);
+  } catch (const Error& e) {
+    return {std::nullopt, {}, SkippedFile{path, e.code(), e.what()}};
+  } catch (const std::bad_alloc&) {
+    return {std::nullopt, {}, SkippedFile{path, ErrorCode::kInvalidInput, path + ": out of memory while loading"}};
+  } catch (const std::exception& e) {
+    return {std::nullopt, {}, SkippedFile{path, ErrorCode::kInvalidInput, path + ": " + e.what()}};
   }
+}
 
-  const auto consume = [&](Loaded& loaded) {
-    if (!loaded.failure) {
-      try {
-        writer.add(loaded.features->view(), loaded.arrays);
-        ++report.clips_added;
-      } catch (const Error& e) {
-        // A clip that cannot join this library (other joints, bad sizes);
-        // write errors end the build.
-        if (e.code() != ErrorCode::kIncompatible && e.code() != ErrorCode::kInvalidInput) throw;
-        loaded.failure = SkippedFile{std::string(loaded.features->source_path), e.code(), e.what()};
-      }
+void add_indexed_file(IndexWriter& writer, IndexedFile& loaded, IndexBuildReport& report, IndexProgress* progress) {
+  if (!loaded.failure) {
+    try {
+      writer.add(loaded.features->view(), loaded.arrays);
+      ++report.clips_added;
+    } catch (const Error& e) {
+      // A clip that cannot join this library (other joints, bad sizes);
+      // write errors end the build.
+      if (e.code() != ErrorCode::kIncompatible && e.code() != ErrorCode::kInvalidInput) throw;
+      loaded.failure = SkippedFile{std::string(loaded.features->source_path), e.code(), e.what()};
     }
-    if (loaded.failure) {
-      if (progress != nullptr) progress->skipped(*loaded.failure);
-      report.skipped.push_back(std::move(*loaded.failure));
-    }
-    if (progress != nullptr) progress->advance(1);
-  };
-
-  std::size_t next = 0;
-  const auto tokens = static_cast<std::size_t>(std::max(2, 2 * tbb::this_task_arena::max_concurrency()));
-  tbb::parallel_pipeline(
-      tokens,
-      tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
-                                          [&](tbb::flow_control& control) -> std::size_t {
-                                            if (next == files.size()) {
-                                              control.stop();
-                                              return 0;
-                                            }
-                                            return next++;
-                                          }) &
-          tbb::make_filter<std::size_t, std::pair<std::size_t, Loaded>>(
-              tbb::filter_mode::parallel,
-              [&](std::size_t f) {
-                if (preloaded[f]) return std::pair<std::size_t, Loaded>(f, std::move(*preloaded[f]));
-                return std::pair<std::size_t, Loaded>(f, load_one(files[f], selection, overrides));
-              }) &
-          tbb::make_filter<std::pair<std::size_t, Loaded>, void>(
-              tbb::filter_mode::serial_in_order, [&](std::pair<std::size_t, Loaded> item) { consume(item.second); }));
+  }
+  if (loaded.failure) {
+    if (progress != nullptr) progress->skipped(*loaded.failure);
+    report.skipped.push_back(std::move(*loaded.failure));
+  }
+  if (progress != nullptr) progress->advance(1);
 }
 
-[[noreturn]] void throw_nothing_indexed(const IndexBuildReport& report) {
-  const SkippedFile& first = report.skipped.front();
-  throw Error(first.code,
-              "no clip could be indexed: all " + std::to_string(report.skipped.size()) + " files were skipped (first: " +
-                  first.error + ")");
+IndexMetadata index_metadata(const IndexBuildOptions& options) {
+  IndexMetadata metadata;
+  metadata.joint_selection = options.joints.spec;
+  metadata.joint_map = options.joint_map;
+  return metadata;
 }
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
 
 std::vector<std::string> collect_motion_files(const std::vector<std::string>& paths, bool recursive) {
   std::vector<std::pair<std::string, std::string>> files;  // (absolute normal, as spelled)
@@ -187,10 +205,7 @@ IndexBuildReport build_index(const std::vector<std::string>& paths, const std::s
   IndexBuildReport report;
   report.output = output;
   report.files = files.size();
-  IndexMetadata metadata;
-  metadata.joint_selection = options.joints.spec;
-  metadata.joint_map = options.joint_map;
-  IndexWriter writer(output, std::move(metadata));
+  IndexWriter writer(output, index_metadata(options));
   if (options.progress != nullptr) options.progress->begin(files.size());
   index_files(writer, files, options.joints, options.joint_map, options.progress, report);
   if (options.progress != nullptr) options.progress->end();

@@ -8,6 +8,7 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/search_bounds.cpp
   src/search/clip_search.cpp
   src/search/clip_motion.cpp
-  src/search/subsequence_search.cpp)
+  src/search/subsequence_search.cpp
+  src/search/search_shards.cpp)
 # The bound kernels call fast_acos in loops (see src/warp/sources.cmake).
 set_source_files_properties(src/search/search_bounds.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

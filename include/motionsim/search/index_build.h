@@ -10,11 +10,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "motionsim/core/error.h"
+#include "motionsim/search/index_writer.h"
 #include "motionsim/search/motion_index.h"
+#include "motionsim/search/search_summaries.h"
 #include "motionsim/skeleton/joint_map.h"
 
 namespace motionsim {
@@ -70,6 +73,30 @@ struct IndexBuildReport {
 // first failure; nothing is written).
 IndexBuildReport build_index(const std::vector<std::string>& paths, const std::string& output,
                              const IndexBuildOptions& options = {});
+
+// The steps of build_index, for loading the files elsewhere
+// (motionsim.distributed loads them on cluster workers): build_index is
+// collect_motion_files, index_file for each file (anywhere, in any order),
+// then add_indexed_file for each in collect order, then IndexWriter::commit.
+struct IndexedFile {
+  std::optional<ClipFeatures> features;  // with the arrays to store, when the file could be indexed
+  std::vector<NamedArray> arrays;
+  std::optional<SkippedFile> failure;    // otherwise why not (never thrown)
+};
+
+// Loads `path` and extracts its features and search summaries.
+IndexedFile index_file(const std::string& path, const JointSelection& joints, const JointMapOverrides& joint_map);
+// The same for a motion already loaded from `path` (its source path).
+IndexedFile index_motion(const Motion& motion, const std::string& path, const JointSelection& joints,
+                         const JointMapOverrides& joint_map);
+// Appends the file's clip to `writer`, or records it in report.skipped (also
+// a clip the writer refuses: other joints than the library's, bad sizes),
+// counting it in report.clips_added, as build_index does. Throws what the
+// writer throws for a failed write.
+void add_indexed_file(IndexWriter& writer, IndexedFile& file, IndexBuildReport& report,
+                      IndexProgress* progress = nullptr);
+// The metadata build_index starts an index with.
+IndexMetadata index_metadata(const IndexBuildOptions& options);
 
 struct IndexAppendOptions {
   bool recursive = false;

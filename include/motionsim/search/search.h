@@ -109,6 +109,39 @@ using ClipVerifier = std::function<void(int clip)>;
 SearchResult search_library(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
                             const ClipArrayAccessor& arrays = {}, const ClipVerifier& verify = {});
 
+// Sharded search: the library cut into contiguous shards [begin, end), each
+// searched on its own (motionsim.distributed runs them on cluster workers)
+// and the shards' results merged into exactly search_library's result.
+//
+// search_library_shard checks the query against the whole `library` as
+// search_library does (and, in subsequence mode, that some clip of the whole
+// library is at least as long as the query), then searches clips [begin,
+// end) only. Its matches name clips of the whole library. In clip mode with
+// a rerank metric it returns the shard's whole distance shortlist (the
+// `shortlist` best, with their scores) in distance order; otherwise its
+// first k in search order. `options.exclude`, `arrays` and `verify` use
+// whole-library indices.
+SearchResult search_library_shard(const ClipView& query, std::span<const ClipView> library, std::size_t begin,
+                                  std::size_t end, const SearchOptions& options, const ClipArrayAccessor& arrays = {},
+                                  const ClipVerifier& verify = {});
+
+// The whole library's result from the results of shards that cover it, in
+// any order: clip mode, the best k (with a rerank metric: the best
+// `shortlist`, then ordered by score as search_library orders them, and cut
+// to k) by (distance, clip); subsequence mode, the first k by (distance,
+// clip, end frame). The stats are summed (pruned per bound); `seconds` is
+// left 0 for the caller's wall time.
+SearchResult merge_search_shards(std::span<const SearchResult> shards, const SearchOptions& options);
+
+// Scores of pairs of index clips, each as clip mode scores a library clip
+// against a query: pair (a, b) is clip a aligned onto clip b by DTW (cost
+// `by`, optional band), then `metric`: the distance `by` (angular or
+// position, clip_distance) or a correlation metric (rerank_score). In
+// parallel; throws Error(kUsage) for another metric, a band that cannot
+// connect two clips' ends, or an index out of range.
+std::vector<double> index_pair_scores(std::span<const ClipView> clips, std::span<const std::pair<int, int>> pairs,
+                                      const Metric& metric, std::optional<double> band = std::nullopt);
+
 // Clip mode's distance of one library clip (d above), computed plainly:
 // band, DTW over the whole cost matrix, the aligned frames, the distance.
 // Throws Error(kUsage) when the band cannot connect the clips' ends.

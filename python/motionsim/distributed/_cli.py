@@ -65,7 +65,8 @@ def _band(text):
 
 def build_parser():
     parser = Parser(prog=f"python3 -m {PROGRAM}",
-                    description="motionsim on a Dask cluster: similarity matrices and the paper's evaluation.")
+                    description="motionsim on a Dask cluster: similarity matrices, the paper's evaluation, "
+                                "library indexes and search.")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     pw = commands.add_parser("pairwise", help="the similarity matrix of a library (or queries x library)")
@@ -101,6 +102,30 @@ def build_parser():
     ev.add_argument("--movements-per-task", type=int, default=1, metavar="N",
                     help="movements aligned and scored per task [1]")
     _cluster_options(ev)
+
+    se = commands.add_parser("search", help="many queries against a library index, as motionsim search")
+    se.add_argument("queries", nargs="+", metavar="QUERY", help="query clips (BVH or FBX)")
+    se.add_argument("--index", required=True, help="library index (.msidx, from motionsim index build)")
+    se.add_argument("-k", type=int, default=10, help="number of results [10]")
+    se.add_argument("--by", default="angular", help="DTW cost and distance: angular or position [angular]")
+    se.add_argument("--band", type=_band, metavar="F", help="Sakoe-Chiba band (clip mode)")
+    se.add_argument("--rerank", metavar="METRIC", help="order the shortlist by this correlation metric")
+    se.add_argument("--shortlist", type=int, metavar="N", help="shortlist size for --rerank (default 5 x k)")
+    se.add_argument("--subsequence", action="store_true", help="find segments of library clips matching the query")
+    se.add_argument("--exclude-self", action="store_true", help="leave out the query's own clip (the default)")
+    se.add_argument("--include-self", action="store_true", help="keep the query's own clip among the candidates")
+    se.add_argument("--shard-size", type=int, metavar="N", help="index clips per task (default: about 4 per thread)")
+    se.add_argument("--json", action="store_true", help="print a list of motionsim search --json documents")
+    _cluster_options(se)
+
+    ix = commands.add_parser("index", help="build a library index on the cluster, as motionsim index build")
+    ix.add_argument("paths", nargs="+", help="BVH/FBX files and folders of them")
+    ix.add_argument("-o", "--output", required=True, metavar="LIBRARY.msidx", help="the index to write")
+    _joint_options(ix)
+    ix.add_argument("--recursive", action="store_true", help="read subfolders too")
+    ix.add_argument("--files-per-task", type=int, default=16, metavar="N", help="files loaded per task [16]")
+    ix.add_argument("--json", action="store_true", help="print the build report as JSON")
+    _cluster_options(ix)
     return parser
 
 
@@ -240,6 +265,79 @@ def run_evaluate(args):
     return report.failed[0].code if report.failed else 0
 
 
+def search_text(document):
+    """One query's results for people, as motionsim search prints them."""
+    if "error" in document:
+        return f"query: {document['query']}\nerror: {document['error']}\n"
+    lines = [f"query: {document['query']}", f"index: {document['index']}"]
+    head = f"mode: {document['mode']}  by: {document['by']}"
+    if document["band"] is not None:
+        head += f"  band: {document['band']:.4g}"
+    if document["rerank"] is not None:
+        head += f"  rerank: {document['rerank']} over the best {document['shortlist']}"
+    if document["excluded"] is not None:
+        head += f"  (the query itself, {document['excluded']}, excluded)"
+    lines += [head, ""]
+    scored = document["rerank"] is not None
+    lines.append("rank  " + "clip".ljust(28) + "distance".ljust(12) + ("score".ljust(12) if scored else "") +
+                 "frames".ljust(18) + "seconds".ljust(20) + "path")
+    for r in document["results"]:
+        lines.append(str(r["rank"]).ljust(6) + r["clip"].ljust(28) + f"{r['distance']:.4g}".ljust(12) +
+                     (f"{r['score']:.4g}".ljust(12) if scored else "") +
+                     f"{r['start_frame']}-{r['end_frame']}".ljust(18) +
+                     f"{r['start_s']:.3f}-{r['end_s']:.3f}".ljust(20) + r["path"])
+    if not document["results"]:
+        lines.append("(no matches)")
+    stats = document["stats"]
+    pruned = ", ".join(f"{bound} {count}" for bound, count in stats["pruned"].items())
+    lines.append(f"\n{stats['candidates']} candidates, {stats['dtw_computed']} fully computed, "
+                 f"{sum(stats['pruned'].values())} pruned ({pruned})")
+    return "\n".join(lines) + "\n"
+
+
+def run_search(args):
+    from . import RunReport, search  # noqa: PLC0415
+
+    if args.exclude_self and args.include_self:
+        raise _errors.usage("--exclude-self and --include-self contradict each other")
+    report = RunReport()
+    documents = search(args.queries, args.index, k=args.k, by=args.by, band=args.band, rerank=args.rerank,
+                       shortlist=args.shortlist, subsequence=args.subsequence, exclude_self=not args.include_self,
+                       shard_size=args.shard_size, ship=args.ship, scheduler=args.scheduler, workers=args.workers,
+                       threads_per_task=args.threads, report=report)
+    for failure in report.failed:
+        warn(failure.message)
+    print(f"{PROGRAM}: {len(documents)} queries in {report.stats.tasks} tasks on {report.stats.workers} worker "
+          f"threads; {report.stats.wall_seconds:.4g} s", file=sys.stderr)
+    if args.json:
+        sys.stdout.write(json.dumps(documents, indent=2) + "\n")
+    else:
+        sys.stdout.write("\n".join(search_text(d) for d in documents))
+    return report.failed[0].code if report.failed else 0
+
+
+def run_index(args):
+    from . import build_index  # noqa: PLC0415
+
+    result = build_index(args.paths, args.output, joints=args.joints, joint_map=args.joint_map,
+                         recursive=args.recursive, files_per_task=args.files_per_task, ship=args.ship,
+                         scheduler=args.scheduler, workers=args.workers)
+    for failure in result.skipped:
+        warn(f"skipped {failure.message}")
+    print(f"{PROGRAM}: indexed {result.clips_added} of {result.files} files into {result.output} "
+          f"({result.clip_count} clips, {result.bytes} bytes) in {result.seconds:.4g} s", file=sys.stderr)
+    if result.skipped:
+        warn(f"{len(result.skipped)} of {result.files} files skipped (see above); the index holds the others")
+    if args.json:
+        # motionsim index build --json's document.
+        document = {"index": result.output, "files": result.files, "clips": result.clip_count,
+                    "clips_added": result.clips_added, "clips_kept": 0,
+                    "skipped": [{"path": f.path, "code": f.code, "error": f.message} for f in result.skipped],
+                    "duplicates": [], "bytes": result.bytes, "seconds": result.seconds}
+        sys.stdout.write(json.dumps(document, indent=2) + "\n")
+    return 2 if result.skipped else 0  # as motionsim index build
+
+
 def main(argv=None):
     parser = build_parser()
     try:
@@ -248,7 +346,8 @@ def main(argv=None):
             raise _errors.usage("--workers must be 1 or more")
         if args.threads < 0:
             raise _errors.usage("--threads must be 0 (all cores) or more")
-        return run_pairwise(args) if args.command == "pairwise" else run_evaluate(args)
+        runners = {"pairwise": run_pairwise, "evaluate": run_evaluate, "search": run_search, "index": run_index}
+        return runners[args.command](args)
     except UsageExit as error:
         print(f"{PROGRAM}: error: {error}", file=sys.stderr)
         return 1

@@ -15,7 +15,6 @@ first two takes of the movements it pairs.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 import os
 import threading
@@ -31,15 +30,6 @@ from . import _clips, _errors, _run, _sources
 
 _SETUPS = {}
 _SETUPS_LOCK = threading.Lock()
-
-
-@dataclasses.dataclass
-class RunReport:
-    """Filled by evaluate (``report=RunReport()``): the takes that could not
-    be used (Failure per file) and what the run did (RunStats)."""
-    failed: list = dataclasses.field(default_factory=list)
-    stats: _run.RunStats = dataclasses.field(default_factory=_run.RunStats)
-    viewer_pages: list = dataclasses.field(default_factory=list)  # with report_dir: the pages written
 
 
 def _setup(token, args):
@@ -205,7 +195,7 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
     from ._cluster import connected  # noqa: PLC0415
 
     wall_start = time.perf_counter()
-    report = report if report is not None else RunReport()
+    report = report if report is not None else _run.RunReport()
     if movements_per_task < 1 or dissimilar_batch < 1:
         raise _errors.usage("movements_per_task and dissimilar_batch must be 1 or more")
     if threads_per_task < 0:

@@ -100,10 +100,15 @@ def pairwise(paths_or_index, metric="angular", warp="dtw", client=None, *, queri
 
     Parameters
     ----------
-    paths_or_index : path, folder, URL or a sequence of them
+    paths_or_index : path, folder, URL, a sequence of them, or an index
         The library: BVH/FBX files, folders of them (not recursive; sorted by
         file name as ``motionsim evaluate`` sorts takes), or object-store
-        URLs (``s3://...``, read by the workers through fsspec).
+        URLs (``s3://...``, read by the workers through fsspec). Or a
+        library index (``.msidx``): its clips, each pair scored as library
+        search scores a clip against a query (metric angular or position,
+        the DTW cost and distance, or a correlation metric as --rerank
+        computes it; warp "dtw"; the same as the index's pair_scores in one
+        process).
     metric : str
         One metric name (motionsim.METRICS).
     warp : {"dtw", "utw", "none"}
@@ -168,8 +173,9 @@ def pairwise(paths_or_index, metric="angular", warp="dtw", client=None, *, queri
     if ship not in ("auto", "path", "bytes"):
         raise _errors.usage(f"unknown ship mode '{ship}' (expected auto, path or bytes)")
     if isinstance(paths_or_index, (str, os.PathLike)) and os.fspath(paths_or_index).endswith(".msidx"):
-        raise _errors.usage(f"{os.fspath(paths_or_index)}: a library index (.msidx) needs the search module of "
-                            "issue 11, which this build does not have; give the clips' files or folders")
+        return _index_pairwise(os.fspath(paths_or_index), metric, warp, client, queries=queries, band=band,
+                               symmetric=symmetric, batch_size=batch_size, ship=ship, scheduler=scheduler,
+                               workers=workers, progress=progress, timeout=timeout, threads_per_task=threads_per_task)
     library = _sources.collect(paths_or_index)
     query_paths = None if queries is None else _sources.collect(queries)
     all_paths = library + (query_paths or [])
@@ -216,3 +222,46 @@ def pairwise(paths_or_index, metric="angular", warp="dtw", client=None, *, queri
                           queries=None if query_paths is None else [_clips.clip_name(p) for p in query_paths],
                           query_paths=query_paths, symmetric=square, failed=[failed[c] for c in sorted(failed)],
                           stats=stats)
+
+
+def _index_pairwise(index, metric, warp, client, *, queries, band, symmetric, batch_size, ship, scheduler, workers,
+                    progress, timeout, threads_per_task):
+    """pairwise over the clips of a library index."""
+    from . import _search  # noqa: PLC0415
+    from ._cluster import connected  # noqa: PLC0415
+
+    if queries is not None:
+        raise _errors.usage("queries x library blocks take files, not an index")
+    if warp != "dtw":
+        raise _errors.usage("the clips of an index are compared by DTW (warp='dtw')")
+    if metric not in ("angular", "position") and motionsim.METRICS.index(metric) >= 15:
+        raise _errors.usage(f"index clips are scored by angular or position distance or a correlation metric, "
+                            f"not {metric}")
+    side = max(1, math.isqrt(batch_size))
+    with connected(client, scheduler, workers) as active:
+        source = _search._index_source(active, index, ship)
+        info = _search._info(active, source)
+        n = len(info["names"])
+        matrix = np.full((n, n), np.nan)
+        tiles = {}
+
+        def tasks():
+            for number, (r_ids, c_ids) in enumerate(_tiles(n, n, symmetric, side)):
+                cells = [(r, c) for r in r_ids for c in c_ids if not symmetric or c >= r]
+                tiles[number] = (np.array([r for r, _ in cells], dtype=np.int64),
+                                 np.array([c for _, c in cells], dtype=np.int64))
+                pairs = np.array([(c, r) for r, c in cells], dtype=np.int64)  # column clip onto row clip
+                yield (f"index-pairs-{number}", _search._pair_scores,
+                       (source, number, pairs, metric, band, threads_per_task), len(cells))
+
+        def on_result(value):
+            r_index, c_index = tiles.pop(value["tile"])
+            matrix[r_index, c_index] = value["scores"]
+            if symmetric:
+                matrix[c_index, r_index] = value["scores"]
+
+        total = n * (n + 1) // 2 if symmetric else n * n
+        stats = _run.run_tasks(active, tasks(), on_result, label="pairs", total_units=total, progress=progress,
+                               timeout=timeout)
+    return PairwiseResult(matrix=matrix, clips=list(info["names"]), paths=list(info["paths"]), metric=metric,
+                          queries=None, query_paths=None, symmetric=symmetric, failed=[], stats=stats)

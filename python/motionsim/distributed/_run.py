@@ -63,6 +63,15 @@ class RunStats:
         self.records.extend(other.records)
 
 
+@dataclasses.dataclass
+class RunReport:
+    """Filled by evaluate and search (``report=RunReport()``): the inputs that
+    could not be used (Failure per file) and what the run did (RunStats)."""
+    failed: list = dataclasses.field(default_factory=list)
+    stats: RunStats = dataclasses.field(default_factory=RunStats)
+    viewer_pages: list = dataclasses.field(default_factory=list)  # evaluate with report_dir: the pages written
+
+
 def _trace(line):
     folder = os.environ.get(TRACE_ENV)
     if not folder:

@@ -1,0 +1,376 @@
+// search: library indexes and search (motionsim/search/motion_index.h,
+// index_build.h, index_writer.h, search.h), the pieces motionsim.distributed
+// runs on cluster workers: index a file, write an index in file order, search
+// a shard of an index, merge the shards' results, score pairs of index clips.
+// Private for now (a leading underscore): the public Python API of issue 11
+// is still to be designed.
+
+#include <tbb/global_control.h>
+
+#include <filesystem>
+
+#include "bindings.h"
+#include "motionsim/search/index_build.h"
+#include "motionsim/search/index_writer.h"
+#include "motionsim/search/motion_index.h"
+#include "motionsim/search/search.h"
+
+namespace motionsim::python {
+namespace {
+
+std::optional<tbb::global_control> limit_threads(int threads) {
+  if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
+  std::optional<tbb::global_control> limit;
+  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  return limit;
+}
+
+template <typename T>
+py::array_t<T> array_of(const std::vector<T>& values) {
+  py::array_t<T> out(static_cast<py::ssize_t>(values.size()));
+  std::copy(values.begin(), values.end(), out.mutable_data());
+  return out;
+}
+
+std::vector<double> doubles_of(py::handle value) {
+  const auto array = to_float_array(value, "features", {}, ErrorCode::kUsage);
+  return {array.data(), array.data() + array.size()};
+}
+
+// ---- Indexing a file: features and arrays as a plain dict (picklable).
+
+py::dict indexed_dict(const IndexedFile& file) {
+  py::dict out;
+  if (file.failure) {
+    out["failure"] = py::make_tuple(file.failure->path, static_cast<int>(file.failure->code), file.failure->error);
+    return out;
+  }
+  const ClipFeatures& f = *file.features;
+  py::dict features;
+  features["name"] = f.name;
+  features["source_path"] = f.source_path;
+  features["fps"] = f.fps;
+  features["frame_count"] = f.frame_count;
+  features["joint_labels"] = f.joint_labels;
+  features["rig_joint_names"] = f.rig_joint_names;
+  std::vector<int> orders;
+  for (EulerOrder order : f.euler_orders) orders.push_back(static_cast<int>(order));
+  features["euler_orders"] = orders;
+  features["rotations"] = array_of(f.rotations);
+  features["euler_deg"] = array_of(f.euler_deg);
+  features["positions"] = array_of(f.positions);
+  py::list arrays;
+  for (const NamedArray& a : file.arrays) arrays.append(py::make_tuple(a.name, array_of(a.values), a.summary));
+  out["features"] = features;
+  out["arrays"] = arrays;
+  return out;
+}
+
+IndexedFile indexed_from_dict(py::dict value) {
+  IndexedFile file;
+  if (value.contains("failure")) {
+    const py::tuple failure = value["failure"].cast<py::tuple>();
+    file.failure = SkippedFile{failure[0].cast<std::string>(), static_cast<ErrorCode>(failure[1].cast<int>()),
+                               failure[2].cast<std::string>()};
+    return file;
+  }
+  const py::dict f = value["features"].cast<py::dict>();
+  ClipFeatures features;
+  features.name = f["name"].cast<std::string>();
+  features.source_path = f["source_path"].cast<std::string>();
+  features.fps = f["fps"].cast<double>();
+  features.frame_count = f["frame_count"].cast<int>();
+  features.joint_labels = f["joint_labels"].cast<std::vector<std::string>>();
+  features.rig_joint_names = f["rig_joint_names"].cast<std::vector<std::string>>();
+  for (int order : f["euler_orders"].cast<std::vector<int>>()) features.euler_orders.push_back(static_cast<EulerOrder>(order));
+  features.rotations = doubles_of(f["rotations"]);
+  features.euler_deg = doubles_of(f["euler_deg"]);
+  features.positions = doubles_of(f["positions"]);
+  file.features = std::move(features);
+  for (py::handle item : value["arrays"]) {
+    const py::tuple a = py::reinterpret_borrow<py::tuple>(item);
+    file.arrays.push_back({a[0].cast<std::string>(), doubles_of(a[1]), a[2].cast<bool>()});
+  }
+  return file;
+}
+
+py::dict index_motion_binding(const PyMotion& motion, const std::string& path, py::object joints, py::object joint_map) {
+  const JointSelection selection = to_joint_selection(joints);
+  const JointMapOverrides map = to_joint_map(joint_map);
+  IndexedFile file;
+  {
+    py::gil_scoped_release release;
+    file = index_motion(*motion.motion, path, selection, map);
+  }
+  return indexed_dict(file);
+}
+
+// ---- Writing an index in file order.
+
+struct PyIndexWriter {
+  std::unique_ptr<IndexWriter> writer;
+  IndexBuildReport report;
+};
+
+std::shared_ptr<PyIndexWriter> make_writer(const std::string& path, py::object joints, py::object joint_map,
+                                           std::vector<std::string> inputs) {
+  refuse_overwriting_inputs(path, inputs);
+  IndexBuildOptions options;
+  options.joints = to_joint_selection(joints);
+  options.joint_map = to_joint_map(joint_map);
+  auto out = std::make_shared<PyIndexWriter>();
+  out->report.output = path;
+  out->report.files = inputs.size();
+  out->writer = std::make_unique<IndexWriter>(path, index_metadata(options));
+  return out;
+}
+
+py::dict report_dict(const IndexBuildReport& report) {
+  py::dict out;
+  out["output"] = report.output;
+  out["files"] = report.files;
+  out["clips_added"] = report.clips_added;
+  out["clip_count"] = report.clip_count;
+  out["bytes"] = report.bytes;
+  py::list skipped;
+  for (const SkippedFile& s : report.skipped) skipped.append(py::make_tuple(s.path, static_cast<int>(s.code), s.error));
+  out["skipped"] = skipped;
+  return out;
+}
+
+// ---- An index opened for search.
+
+struct PyIndex {
+  std::shared_ptr<const MotionIndex> index;
+  std::vector<ClipView> clips;
+};
+
+struct PyQuery {
+  ClipFeatures features;
+  std::string path;
+};
+
+std::shared_ptr<PyIndex> open_index(const std::string& path) {
+  auto out = std::make_shared<PyIndex>();
+  py::gil_scoped_release release;
+  out->index = std::make_shared<const MotionIndex>(MotionIndex::open(path));
+  out->clips = out->index->clips_unverified();
+  return out;
+}
+
+// The query's features as `motionsim search` extracts them, refused as it
+// refuses them when its joints are not the index's.
+std::shared_ptr<PyQuery> make_query(const PyIndex& index, const PyMotion& motion, const std::string& path) {
+  auto out = std::make_shared<PyQuery>();
+  out->path = path;
+  const IndexMetadata& metadata = index.index->metadata();
+  py::gil_scoped_release release;
+  out->features = extract_clip_features(*motion.motion, path, metadata.selection(), metadata.joint_map);
+  if (out->features.joint_count() != index.index->joint_count() || out->features.joint_labels != metadata.joint_labels) {
+    throw_incompatible(path + ": its joints (" + std::to_string(out->features.joint_count()) +
+                       ") are not the index's (" + std::to_string(index.index->joint_count()) + ", selection '" +
+                       metadata.joint_selection + "')");
+  }
+  return out;
+}
+
+SearchOptions search_options(int k, const std::string& by, std::optional<double> band, std::optional<std::string> rerank,
+                             int shortlist, bool subsequence, std::vector<int> exclude, bool prune, int threads) {
+  SearchOptions options;
+  options.mode = subsequence ? SearchMode::kSubsequence : SearchMode::kClip;
+  options.k = k;
+  const std::optional<DtwCost> cost = parse_dtw_cost(by);
+  if (!cost) throw_usage("unknown by '" + by + "' (expected angular or position)");
+  options.by = *cost;
+  options.band = band;
+  if (rerank) {
+    const std::optional<Metric> metric = Metric::parse(*rerank);
+    if (!metric || !metric->is_correlation()) {
+      throw_usage("rerank needs a correlation metric name (pearson-euler ... kendall-logmap), got '" + *rerank + "'");
+    }
+    options.rerank = *metric;
+  }
+  options.shortlist = shortlist;
+  options.exclude = std::move(exclude);
+  options.prune = prune;
+  options.threads = threads;
+  return options;
+}
+
+py::dict result_dict(const SearchResult& result) {
+  py::list matches;
+  for (const SearchMatch& m : result.matches) {
+    matches.append(py::make_tuple(m.clip, m.start_frame, m.end_frame, m.distance,
+                                  m.score ? py::object(py::float_(*m.score)) : py::object(py::none())));
+  }
+  py::dict stats;
+  stats["candidates"] = result.stats.candidates;
+  py::list pruned;
+  for (const PrunedCount& p : result.stats.pruned) pruned.append(py::make_tuple(p.bound, p.count));
+  stats["pruned"] = pruned;
+  stats["dtw_computed"] = result.stats.dtw_computed;
+  stats["skipped"] = result.stats.skipped;
+  stats["cells"] = result.stats.cells;
+  stats["cells_pruned"] = result.stats.cells_pruned;
+  stats["seconds"] = result.stats.seconds;
+  py::dict out;
+  out["matches"] = matches;
+  out["stats"] = stats;
+  return out;
+}
+
+SearchResult result_from_dict(py::dict value) {
+  SearchResult result;
+  for (py::handle item : value["matches"]) {
+    const py::tuple m = py::reinterpret_borrow<py::tuple>(item);
+    SearchMatch match{m[0].cast<int>(), m[1].cast<int>(), m[2].cast<int>(), m[3].cast<double>(), std::nullopt};
+    if (!m[4].is_none()) match.score = m[4].cast<double>();
+    result.matches.push_back(match);
+  }
+  const py::dict stats = value["stats"].cast<py::dict>();
+  result.stats.candidates = stats["candidates"].cast<std::int64_t>();
+  for (py::handle item : stats["pruned"]) {
+    const py::tuple p = py::reinterpret_borrow<py::tuple>(item);
+    result.stats.pruned.push_back({p[0].cast<std::string>(), p[1].cast<std::int64_t>()});
+  }
+  result.stats.dtw_computed = stats["dtw_computed"].cast<std::int64_t>();
+  result.stats.skipped = stats["skipped"].cast<std::int64_t>();
+  result.stats.cells = stats["cells"].cast<std::int64_t>();
+  result.stats.cells_pruned = stats["cells_pruned"].cast<std::int64_t>();
+  result.stats.seconds = stats["seconds"].cast<double>();
+  return result;
+}
+
+py::dict search_shard(const PyIndex& index, const PyQuery& query, std::size_t begin, std::size_t end, int k,
+                      const std::string& by, std::optional<double> band, std::optional<std::string> rerank,
+                      int shortlist, bool subsequence, std::vector<int> exclude, bool prune, int threads) {
+  const SearchOptions options = search_options(k, by, band, rerank, shortlist, subsequence, std::move(exclude), prune,
+                                               threads);
+  SearchResult result;
+  {
+    py::gil_scoped_release release;
+    const MotionIndex& mi = *index.index;
+    // The engine's arrays by their ids, looked up once (as `motionsim search` does).
+    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg", "search.v1.pos_seg"};
+    std::optional<std::size_t> ids[4];
+    for (int i = 0; i < 4; ++i) ids[i] = mi.array_id(names[i]);
+    const ClipArrayAccessor arrays = [&](int clip, std::string_view name) -> std::span<const double> {
+      for (int i = 0; i < 4; ++i) {
+        if (name == names[i]) return ids[i] ? mi.clip_array(static_cast<std::size_t>(clip), *ids[i]) : std::span<const double>();
+      }
+      return {};
+    };
+    const ClipVerifier verify = [&](int clip) { mi.verify_clip(static_cast<std::size_t>(clip)); };
+    result = search_library_shard(query.features.view(), index.clips, begin, end, options, arrays, verify);
+  }
+  return result_dict(result);
+}
+
+py::dict merge_shards(py::list shards, int k, const std::string& by, std::optional<double> band,
+                      std::optional<std::string> rerank, int shortlist, bool subsequence) {
+  const SearchOptions options = search_options(k, by, band, rerank, shortlist, subsequence, {}, true, 0);
+  std::vector<SearchResult> results;
+  for (py::handle shard : shards) results.push_back(result_from_dict(shard.cast<py::dict>()));
+  return result_dict(merge_search_shards(results, options));
+}
+
+py::array index_pair_scores_binding(const PyIndex& index, py::object pairs, const std::string& metric,
+                                    std::optional<double> band, int threads) {
+  const std::optional<Metric> parsed = Metric::parse(metric);
+  if (!parsed) throw_usage("unknown metric '" + metric + "'");
+  const auto table = to_int_array(pairs, "pairs", {}, ErrorCode::kUsage);
+  if (!(table.ndim() == 2 && table.shape(1) == 2) && table.size() != 0) {
+    throw_usage("pairs must have shape (n, 2), got " + shape_string(table));
+  }
+  std::vector<std::pair<int, int>> list(table.ndim() == 2 ? static_cast<std::size_t>(table.shape(0)) : 0);
+  for (std::size_t p = 0; p < list.size(); ++p) list[p] = {table.at(p, 0), table.at(p, 1)};
+  std::vector<double> scores;
+  {
+    py::gil_scoped_release release;
+    const auto limit = limit_threads(threads);
+    for (const auto& [a, b] : list) {
+      for (int c : {a, b}) {
+        if (c >= 0 && c < static_cast<int>(index.clips.size())) index.index->verify_clip(static_cast<std::size_t>(c));
+      }
+    }
+    scores = index_pair_scores(index.clips, list, *parsed, band);
+  }
+  return array_of(scores);
+}
+
+}  // namespace
+
+void bind_search(py::module_& module) {
+  module.def("_index_motion", &index_motion_binding, py::arg("motion"), py::arg("path"), py::arg("joints") = py::none(),
+             py::arg("joint_map") = py::none(),
+             "index_motion: a loaded file's features and search arrays ({'features', 'arrays'} or {'failure'}).");
+  module.def("_collect_motion_files", [](std::vector<std::string> paths, bool recursive) {
+    py::gil_scoped_release release;
+    return collect_motion_files(paths, recursive);
+  }, py::arg("paths"), py::arg("recursive") = false, "collect_motion_files, as motionsim index build collects files.");
+  module.def("_absolute_normal", [](const std::string& path) {
+    std::error_code ec;
+    std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+    if (ec) absolute = path;
+    return absolute.lexically_normal().string();
+  }, py::arg("path"), "The path made absolute (here) and lexically normal, as an index stores source paths.");
+
+  py::class_<PyIndexWriter, std::shared_ptr<PyIndexWriter>>(module, "_IndexWriter",
+                                                             "An index written clip by clip, in file order.")
+      .def(py::init(&make_writer), py::arg("path"), py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
+           py::arg("inputs") = std::vector<std::string>{})
+      .def("add", [](PyIndexWriter& w, py::dict file) {
+        IndexedFile indexed = indexed_from_dict(file);
+        py::gil_scoped_release release;
+        add_indexed_file(*w.writer, indexed, w.report);
+      }, py::arg("file"))
+      .def("commit", [](PyIndexWriter& w) {
+        {
+          py::gil_scoped_release release;
+          w.report.clip_count = w.writer->clip_count();
+          if (w.report.clips_added == 0 && !w.report.skipped.empty()) {
+            const SkippedFile& first = w.report.skipped.front();
+            throw Error(first.code, "no clip could be indexed: all " + std::to_string(w.report.skipped.size()) +
+                                        " files were skipped (first: " + first.error + ")");
+          }
+          w.report.bytes = w.writer->commit();
+        }
+        return report_dict(w.report);
+      });
+
+  py::class_<PyQuery, std::shared_ptr<PyQuery>>(module, "_SearchQuery", "A query's features for one index.");
+  py::class_<PyIndex, std::shared_ptr<PyIndex>>(module, "_SearchIndex", "A library index opened for search.")
+      .def(py::init(&open_index), py::arg("path"))
+      .def_property_readonly("clip_count", [](const PyIndex& i) { return i.clips.size(); })
+      .def_property_readonly("clip_names", [](const PyIndex& i) {
+        std::vector<std::string> out;
+        for (const ClipView& c : i.clips) out.emplace_back(c.name);
+        return out;
+      })
+      .def_property_readonly("clip_paths", [](const PyIndex& i) {
+        std::vector<std::string> out;
+        for (const ClipView& c : i.clips) out.emplace_back(c.source_path);
+        return out;
+      })
+      .def_property_readonly("clip_fps", [](const PyIndex& i) {
+        std::vector<double> out;
+        for (const ClipView& c : i.clips) out.push_back(c.fps);
+        return out;
+      })
+      .def("find_source", [](const PyIndex& i, const std::string& path) -> py::object {
+        const std::optional<std::size_t> found = i.index->find_source(path);
+        return found ? py::object(py::int_(*found)) : py::object(py::none());
+      }, py::arg("path"))
+      .def("query", &make_query, py::arg("motion"), py::arg("path"))
+      .def("search_shard", &search_shard, py::arg("query"), py::arg("begin"), py::arg("end"), py::arg("k") = 10,
+           py::arg("by") = "angular", py::arg("band") = py::none(), py::arg("rerank") = py::none(),
+           py::arg("shortlist") = 0, py::arg("subsequence") = false, py::arg("exclude") = std::vector<int>{},
+           py::arg("prune") = true, py::arg("threads") = 1)
+      .def("pair_scores", &index_pair_scores_binding, py::arg("pairs"), py::arg("metric") = "angular",
+           py::arg("band") = py::none(), py::arg("threads") = 0);
+  module.def("_merge_search", &merge_shards, py::arg("shards"), py::arg("k") = 10, py::arg("by") = "angular",
+             py::arg("band") = py::none(), py::arg("rerank") = py::none(), py::arg("shortlist") = 0,
+             py::arg("subsequence") = false, "merge_search_shards of shard results.");
+}
+
+}  // namespace motionsim::python
