@@ -11,15 +11,15 @@ DEMO_DIR ?= $(BUILD)/demo
 # FBX path, tests/io/fbx_assimp_test.cpp); the library does not use it.
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev \
                   libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev \
+                  nodejs chromium fonts-dejavu-core \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest \
-                  python3-distributed python3-dask \
-                  nodejs chromium fonts-dejavu-core
-# The Python the package is built for and installed into: the active virtual
-# environment's, else Debian's (the one python3-numpy belongs to).
-PYTHON ?= $(if $(VIRTUAL_ENV),$(VIRTUAL_ENV)/bin/python3,/usr/bin/python3)
+                  python3-distributed python3-dask
 # The browser tests' npm packages (playwright-core, driving the system
 # chromium), installed from the committed lockfile.
 BROWSER_TEST_MODULES = tests/browser/node_modules/.package-lock.json
+# The Python the package is built for and installed into: the active virtual
+# environment's, else Debian's (the one python3-numpy belongs to).
+PYTHON ?= $(if $(VIRTUAL_ENV),$(VIRTUAL_ENV)/bin/python3,/usr/bin/python3)
 
 .PHONY: deps browser-deps configure build demo test bench paper install python python-uninstall clean
 
@@ -63,10 +63,10 @@ test: build
 bench: build
 	$(BUILD)/bench/motionsim_metrics_bench
 	$(BUILD)/bench/motionsim_warp_bench
-	@if [ -d $(BUILD)/python/motionsim ]; then \
-	  PYTHONPATH=$(BUILD)/python $(PYTHON) bench/python_bench.py --build $(BUILD); fi
 	$(BUILD)/bench/motionsim_index_bench
 	$(BUILD)/bench/motionsim_synth_bench
+	@if [ -d $(BUILD)/python/motionsim ]; then \
+	  PYTHONPATH=$(BUILD)/python $(PYTHON) bench/python_bench.py --build $(BUILD); fi
 
 # The paper's Table 1 and Tables 2-3 on its own data set (48 takes).
 paper: build

@@ -5,7 +5,8 @@ measure for alignment and similarity of human motions", CAVW 2023), with the
 same results as the ``motionsim`` command line.
 
 Motions
-    load(path) -> Motion; load_bytes(data, name); Motion.from_arrays(...);
+    load(path, take=None) -> Motion; list_takes(path); load_bytes(data, name);
+    Motion.from_arrays(...);
     save_bvh(motion, path);
     Motion.rotations (frames, joints, 4) w x y z, .translations, .euler,
     .global_positions(), .root_relative_positions().
@@ -21,6 +22,10 @@ Time warping
 The paper's evaluation
     evaluate(paths) -> Evaluation (.table1, .scores, .to_json(), ...);
     synth(out_dir) writes the built-in synthetic data set.
+Library index and search
+    build_index(paths, out), add_to_index(index, paths), index_info(index):
+    as ``motionsim index build|add|info --json``; search(query, index, k=10,
+    ...) -> dict, as ``motionsim search --json``.
 Errors
     Error, with UsageError, InvalidInputError, IncompatibleError (also
     ValueError) and OutputError (also OSError); str(error) is the command
@@ -41,11 +46,15 @@ from ._core import (
     OutputError,
     UsageError,
     __version__,
+    add_to_index,
     align,
+    build_index,
     compare,
     dtw,
     evaluate,
+    index_info,
     kendall,
+    list_takes,
     load,
     load_bytes,
     lockstep_costs,
@@ -54,6 +63,7 @@ from ._core import (
     resample,
     save_bvh,
     score_pairs,
+    search,
     spearman,
     synth,
 )
@@ -70,11 +80,15 @@ __all__ = [
     "OutputError",
     "UsageError",
     "__version__",
+    "add_to_index",
     "align",
+    "build_index",
     "compare",
     "dtw",
     "evaluate",
+    "index_info",
     "kendall",
+    "list_takes",
     "load",
     "load_bytes",
     "lockstep_costs",
@@ -83,6 +97,7 @@ __all__ = [
     "resample",
     "save_bvh",
     "score_pairs",
+    "search",
     "spearman",
     "synth",
 ]

@@ -11,8 +11,12 @@
 namespace motionsim::python {
 
 struct PyEvaluation {
-  std::shared_ptr<const EvaluationResult> result;
-  std::vector<std::string> inputs;  // the paths given, for the report's refusal to overwrite them
+  // One run per UTW mode asked for (utw="both": slerp, then euler), as
+  // evaluate_takes_each_utw returns them.
+  std::shared_ptr<const std::vector<EvaluationResult>> runs;
+  EvaluationOptions options;        // what the run was asked (the report's viewer pages redo some of it)
+  std::vector<std::string> inputs;  // the paths given, which the report refuses to overwrite
+  const EvaluationResult& first() const { return runs->front(); }
 };
 
 }  // namespace motionsim::python

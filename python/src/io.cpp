@@ -1,4 +1,4 @@
-// io: load, load_bytes and save_bvh (motionsim/io/load.h, bvh.h).
+// io: load, load_bytes, list_takes and save_bvh (motionsim/io/load.h, bvh.h).
 
 #include "bindings.h"
 #include "motionsim/core/atomic_file.h"
@@ -8,16 +8,13 @@
 namespace motionsim::python {
 namespace {
 
-std::shared_ptr<PyMotion> load(py::object path, py::object take, py::object joint_map) {
+std::shared_ptr<PyMotion> load(py::object path, std::optional<std::string> take, py::object joint_map) {
   const std::string file = to_path(path);
-  if (!take.is_none()) {
-    throw_usage("take: this build reads the first take of a file only (load_motion has no take selection yet)");
-  }
   JointMapOverrides map = to_joint_map(joint_map);
   auto out = std::make_shared<PyMotion>();
   {
     py::gil_scoped_release release;
-    out->motion = std::make_shared<const Motion>(load_motion(file));
+    out->motion = std::make_shared<const Motion>(load_motion(file, LoadOptions{take.value_or("")}));
   }
   out->source = file;
   out->from_file = true;
@@ -49,6 +46,25 @@ void save_bvh(const PyMotion& motion, py::object path) {
   write_bvh_file(*motion.motion, file);
 }
 
+py::list list_takes_of(py::object path) {
+  const std::string file = to_path(path);
+  std::vector<TakeInfo> takes;
+  {
+    py::gil_scoped_release release;
+    takes = list_takes(file);
+  }
+  py::list out;
+  for (const TakeInfo& take : takes) {
+    py::dict d;
+    d["name"] = take.name;
+    d["start_s"] = take.start_s;
+    d["stop_s"] = take.stop_s;
+    d["frames"] = take.frames;
+    out.append(d);
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_io(py::module_& module) {
@@ -59,7 +75,8 @@ Parameters
 ----------
 path : str or os.PathLike
 take : str or None
-    The animation take to read (FBX); None: the first.
+    The FBX take (animation stack) to read, by name (see list_takes);
+    None: the file's first. BVH files have no takes.
 joint_map : mapping, str/os.PathLike or None
     How the paper's joints are named on this rig, when the built-in names
     (Vicon/MotionBuilder, CMU, Mixamo, SMPL) do not find them: a mapping of
@@ -74,8 +91,9 @@ Motion
 Raises
 ------
 InvalidInputError
-    The file is missing, unreadable, malformed, truncated or too large
-    (the message names the file, and the line for BVH).
+    The file is missing, unreadable, malformed, truncated or too large, or
+    has no take of that name (the message names the file, and the line for
+    BVH).
 UsageError
     An unknown paper joint in joint_map.
 )doc");
@@ -105,6 +123,12 @@ Raises
 InvalidInputError
     Malformed, truncated or oversized data, or an unknown extension (the
     message names ``name``, and the line for BVH).
+)doc");
+  module.def("list_takes", &list_takes_of, py::arg("path"), R"doc(
+The takes (FBX animation stacks) of a motion file, in file order, as
+``motionsim info --json`` lists them: [{'name', 'start_s', 'stop_s',
+'frames'}, ...] (frames at the file's frame rate, both ends included). BVH
+files have none: [].
 )doc");
   module.def("save_bvh", &save_bvh, py::arg("motion"), py::arg("path"), R"doc(
 Write a motion as BVH, atomically (a temporary file renamed into place).

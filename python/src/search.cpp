@@ -1,15 +1,19 @@
 // search: library indexes and search (motionsim/search/motion_index.h,
-// index_build.h, index_writer.h, search.h), the pieces motionsim.distributed
-// runs on cluster workers: index a file, write an index in file order, search
-// a shard of an index, merge the shards' results, score pairs of index clips.
-// Private for now (a leading underscore): the public Python API of issue 11
-// is still to be designed.
+// index_build.h, index_writer.h, search.h). Public: build_index,
+// add_to_index, index_info and search, with the numbers and documents of
+// `motionsim index build|add|info --json` and `motionsim search --json`.
+// Private (a leading underscore): the pieces motionsim.distributed runs on
+// cluster workers: index a file, write an index in file order, search a shard
+// of an index, merge the shards' results, score pairs of index clips.
 
 #include <tbb/global_control.h>
 
 #include <filesystem>
+#include <set>
 
 #include "bindings.h"
+#include "motionsim/core/atomic_file.h"
+#include "motionsim/io/load.h"
 #include "motionsim/search/index_build.h"
 #include "motionsim/search/index_writer.h"
 #include "motionsim/search/motion_index.h"
@@ -298,9 +302,388 @@ py::array index_pair_scores_binding(const PyIndex& index, py::object pairs, cons
   return array_of(scores);
 }
 
+
+// ---- The public API: what the index and search commands print as JSON.
+
+py::dict build_report_dict(const IndexBuildReport& report) {
+  py::list skipped;
+  for (const SkippedFile& s : report.skipped) {
+    py::dict file;
+    file["path"] = s.path;
+    file["code"] = static_cast<int>(s.code);
+    file["error"] = s.error;
+    skipped.append(file);
+  }
+  py::dict out;
+  out["index"] = report.output;
+  out["files"] = report.files;
+  out["clips"] = report.clip_count;
+  out["clips_added"] = report.clips_added;
+  out["clips_kept"] = report.clips_kept;
+  out["skipped"] = skipped;
+  out["duplicates"] = report.duplicates;
+  out["bytes"] = report.bytes;
+  out["seconds"] = report.seconds;
+  return out;
+}
+
+py::dict build_index_binding(py::object paths, py::object out, py::object joints, py::object joint_map,
+                             bool recursive, int threads) {
+  IndexBuildOptions options;
+  options.joints = to_joint_selection(joints);
+  options.joint_map = to_joint_map(joint_map);
+  options.recursive = recursive;
+  const std::vector<std::string> inputs = to_paths(paths);
+  const std::string output = to_path(out);
+  IndexBuildReport report;
+  {
+    py::gil_scoped_release release;
+    const auto limit = limit_threads(threads);
+    report = build_index(inputs, output, options);
+  }
+  return build_report_dict(report);
+}
+
+py::dict add_to_index_binding(py::object index, py::object paths, py::object out, bool recursive, int threads) {
+  const std::string library = to_path(index);
+  const std::vector<std::string> inputs = to_paths(paths);
+  const std::string output = out.is_none() ? library : to_path(out);
+  IndexAppendOptions options;
+  options.recursive = recursive;
+  IndexBuildReport report;
+  {
+    py::gil_scoped_release release;
+    const auto limit = limit_threads(threads);
+    report = append_to_index(library, inputs, output, options);
+  }
+  return build_report_dict(report);
+}
+
+double clip_duration_s(const ClipView& clip) { return clip.frame_count > 1 ? (clip.frame_count - 1) / clip.fps : 0.0; }
+
+py::dict index_info_binding(py::object index_path, bool verify) {
+  const std::string path = to_path(index_path);
+  std::optional<MotionIndex> opened;
+  {
+    py::gil_scoped_release release;
+    opened.emplace(MotionIndex::open(path));
+    if (verify) opened->verify();
+  }
+  const MotionIndex& index = *opened;
+  const IndexMetadata& metadata = index.metadata();
+  const std::vector<ClipView> clips = index.clips_unverified();
+  long long frames = 0;
+  double duration = 0.0;
+  std::set<const std::string*> rigs;
+  py::list listing;
+  for (const ClipView& clip : clips) {
+    frames += clip.frame_count;
+    duration += clip_duration_s(clip);
+    rigs.insert(clip.rig_joint_names.data());
+    py::dict entry;
+    entry["name"] = std::string(clip.name);
+    entry["path"] = std::string(clip.source_path);
+    entry["frames"] = clip.frame_count;
+    entry["fps"] = clip.fps;
+    entry["duration_s"] = clip_duration_s(clip);
+    entry["has_euler"] = clip.has_euler();
+    entry["rig_joints"] = std::vector<std::string>(clip.rig_joint_names.begin(), clip.rig_joint_names.end());
+    listing.append(entry);
+  }
+  py::dict map;
+  for (const auto& [paper, rig] : metadata.joint_map) map[py::str(paper)] = rig;
+  py::list arrays;
+  for (const IndexArrayInfo& array : index.arrays()) {
+    py::dict entry;
+    entry["name"] = array.name;
+    entry["summary"] = array.summary;
+    entry["contiguous"] = array.contiguous;
+    entry["width"] = array.width;
+    arrays.append(entry);
+  }
+  py::dict out;
+  out["index"] = path;
+  out["format_version"] = metadata.format_version;
+  out["created_by"] = metadata.created_by;
+  out["created_at"] = metadata.created_at;
+  out["bytes"] = index.file_size();
+  out["clip_count"] = clips.size();
+  out["frames"] = frames;
+  out["duration_s"] = duration;
+  out["joint_count"] = index.joint_count();
+  out["joints"] = metadata.joint_labels;
+  out["joint_selection"] = metadata.joint_selection;
+  out["joint_map"] = map;
+  out["take"] = metadata.take.empty() ? py::object(py::none()) : py::object(py::str(metadata.take));
+  out["rig_count"] = rigs.size();
+  out["summaries_version"] = metadata.summaries_version;
+  out["arrays"] = arrays;
+  out["clips"] = listing;
+  if (verify) out["verified"] = true;
+  return out;
+}
+
+// `motionsim search QUERY --index INDEX --json`'s document.
+py::dict search_binding(py::object query, py::object index_path, int k, const std::string& by,
+                        std::optional<double> band, std::optional<std::string> rerank, std::optional<int> shortlist,
+                        bool subsequence, std::optional<bool> exclude_self, int threads) {
+  // Every argument checked before a file is read, with the command line's messages.
+  if (k < 1) throw_usage("-k must be at least 1, got " + std::to_string(k));
+  if (band && !(*band > 0.0)) throw_usage("band must be a positive fraction of the longer clip, got " + std::to_string(*band));
+  if (shortlist) {
+    if (*shortlist < 1) throw_usage("shortlist must be at least 1, got " + std::to_string(*shortlist));
+    if (!rerank) throw_usage("shortlist needs rerank");
+  }
+  if (threads < 0) throw_usage("threads must be 0 (all cores) or more, got " + std::to_string(threads));
+  SearchOptions options = search_options(k, by, band, rerank, shortlist.value_or(0), subsequence, {}, true, threads);
+  if (subsequence && band) throw_usage("band applies to clip mode only, not to subsequence");
+  if (subsequence && rerank) throw_usage("rerank applies to clip mode only, not to subsequence");
+  const std::string index_name = to_path(index_path);
+  std::shared_ptr<const Motion> held;
+  std::string query_name;
+  if (py::isinstance<PyMotion>(query)) {
+    const PyMotion& motion = query.cast<const PyMotion&>();
+    held = motion.motion;
+    query_name = motion.source;
+  } else {
+    query_name = to_path(query);
+  }
+  std::optional<MotionIndex> opened;
+  SearchResult result;
+  std::optional<std::size_t> self;
+  {
+    py::gil_scoped_release release;
+    opened.emplace(MotionIndex::open(index_name));
+    const MotionIndex& index = *opened;
+    const IndexMetadata& metadata = index.metadata();
+    if (!held) held = std::make_shared<const Motion>(load_motion(query_name));
+    const ClipFeatures features = extract_clip_features(*held, query_name, metadata.selection(), metadata.joint_map);
+    if (features.joint_count() != index.joint_count() || features.joint_labels != metadata.joint_labels) {
+      throw_incompatible(query_name + ": its joints (" + std::to_string(features.joint_count()) +
+                         ") are not the index's (" + std::to_string(index.joint_count()) + ", selection '" +
+                         metadata.joint_selection + "')");
+    }
+    if (exclude_self.value_or(true)) self = index.find_source(query_name);
+    if (self) options.exclude.push_back(static_cast<int>(*self));
+    const std::vector<ClipView> library = index.clips_unverified();
+    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg", "search.v1.pos_seg"};
+    std::optional<std::size_t> ids[4];
+    for (int i = 0; i < 4; ++i) ids[i] = index.array_id(names[i]);
+    const ClipArrayAccessor arrays = [&](int clip, std::string_view name) -> std::span<const double> {
+      for (int i = 0; i < 4; ++i) {
+        if (name == names[i]) return ids[i] ? index.clip_array(static_cast<std::size_t>(clip), *ids[i]) : std::span<const double>();
+      }
+      return {};
+    };
+    const ClipVerifier verify = [&](int clip) { index.verify_clip(static_cast<std::size_t>(clip)); };
+    result = search_library(features.view(), library, options, arrays, verify);
+  }
+  const MotionIndex& index = *opened;
+  py::dict out;
+  out["query"] = query_name;
+  out["index"] = index_name;
+  out["mode"] = std::string(search_mode_name(options.mode));
+  out["by"] = std::string(dtw_cost_name(options.by));
+  out["k"] = options.k;
+  out["band"] = options.band ? py::object(py::float_(*options.band)) : py::object(py::none());
+  out["rerank"] = options.rerank ? py::object(py::str(options.rerank->name())) : py::object(py::none());
+  if (options.rerank) out["shortlist"] = options.shortlist > 0 ? options.shortlist : 5 * options.k;
+  out["excluded"] = self ? py::object(py::str(std::string(index.clip_unverified(*self).name))) : py::object(py::none());
+  py::list results;
+  int rank = 0;
+  for (const SearchMatch& m : result.matches) {
+    const ClipView clip = index.clip_unverified(static_cast<std::size_t>(m.clip));
+    py::dict r;
+    r["rank"] = ++rank;
+    r["clip"] = std::string(clip.name);
+    r["path"] = std::string(clip.source_path);
+    r["distance"] = m.distance;
+    r["score"] = m.score ? py::object(py::float_(*m.score)) : py::object(py::none());
+    r["start_frame"] = m.start_frame;
+    r["end_frame"] = m.end_frame;
+    r["start_s"] = m.start_frame / clip.fps;
+    r["end_s"] = m.end_frame / clip.fps;
+    r["index_clip"] = m.clip;
+    results.append(r);
+  }
+  out["results"] = results;
+  py::dict stats;
+  stats["candidates"] = result.stats.candidates;
+  py::dict pruned;
+  for (const PrunedCount& p : result.stats.pruned) pruned[py::str(p.bound)] = p.count;
+  stats["pruned"] = pruned;
+  stats["dtw_computed"] = result.stats.dtw_computed;
+  stats["seconds"] = result.stats.seconds;
+  stats["skipped"] = result.stats.skipped;
+  if (options.mode == SearchMode::kSubsequence) {
+    stats["cells"] = result.stats.cells;
+    stats["cells_pruned"] = result.stats.cells_pruned;
+  }
+  out["stats"] = stats;
+  return out;
+}
+
 }  // namespace
 
 void bind_search(py::module_& module) {
+  module.def("build_index", &build_index_binding, py::arg("paths"), py::arg("out"), py::arg("joints") = py::none(),
+             py::arg("joint_map") = py::none(), py::arg("recursive") = false, py::arg("threads") = 0, R"doc(
+Build a library index (.msidx, docs/index-format.md) of BVH/FBX files, as
+``motionsim index build PATH... -o OUT`` does.
+
+Parameters
+----------
+paths : path or sequence of paths
+    Motion files and folders of them (``recursive`` for subfolders).
+out : path
+    The index to write (atomically; never one of the inputs).
+joints, joint_map
+    The joints stored, as for load and compare (default: the paper's 8).
+threads : int
+    0: all cores; results do not depend on it.
+
+Returns
+-------
+dict
+    The report ``motionsim index build --json`` prints: {'index', 'files',
+    'clips', 'clips_added', 'clips_kept', 'skipped': [{'path', 'code',
+    'error'}], 'duplicates', 'bytes', 'seconds'}. Files that cannot be
+    indexed are skipped and listed (the command line then exits with 2).
+
+Raises
+------
+InvalidInputError, IncompatibleError
+    No file could be indexed (the first file's reason), nothing written.
+UsageError
+    No motion files given, or ``out`` is one of them.
+OutputError
+    ``out`` cannot be written.
+
+Notes
+-----
+Releases the GIL.
+)doc");
+  module.def("add_to_index", &add_to_index_binding, py::arg("index"), py::arg("paths"), py::arg("out") = py::none(),
+             py::arg("recursive") = false, py::arg("threads") = 0, R"doc(
+Add clips to a library index, as ``motionsim index add INDEX PATH... [-o OUT]``:
+the index's clips followed by those of ``paths``, indexed with the index's
+joint selection and map. Files already in the index are left as indexed
+(listed in 'duplicates').
+
+Parameters
+----------
+index : path
+    The library index; rewritten in place (a new file renamed over it) when
+    ``out`` is None.
+paths : path or sequence of paths
+    Motion files and folders of them.
+out : path or None
+    Write the result here instead.
+recursive, threads
+    As for build_index.
+
+Returns
+-------
+dict
+    The report of build_index (``motionsim index add --json``).
+
+Raises
+------
+InvalidInputError
+    The index cannot be read or is corrupted, or no new file could be
+    indexed (nothing is written).
+IncompatibleError, UsageError, OutputError
+    As for build_index.
+
+Notes
+-----
+Releases the GIL.
+)doc");
+  module.def("index_info", &index_info_binding, py::arg("index"), py::arg("verify") = false, R"doc(
+What a library index holds, as ``motionsim index info INDEX --json``.
+
+Parameters
+----------
+index : path
+verify : bool
+    Check every clip's checksum too (reads the whole file).
+
+Returns
+-------
+dict
+    {'index', 'format_version', 'created_by', 'created_at', 'bytes',
+    'clip_count', 'frames', 'duration_s', 'joint_count', 'joints',
+    'joint_selection', 'joint_map', 'take', 'rig_count',
+    'summaries_version', 'arrays', 'clips': [{'name', 'path', 'frames',
+    'fps', 'duration_s', 'has_euler', 'rig_joints'}]} (and 'verified').
+
+Raises
+------
+InvalidInputError
+    Not an index, truncated, or (verify) a clip's checksum differs.
+
+Notes
+-----
+Releases the GIL.
+)doc");
+  module.def("search", &search_binding, py::arg("query"), py::arg("index"), py::arg("k") = 10,
+             py::arg("by") = "angular", py::arg("band") = py::none(), py::arg("rerank") = py::none(),
+             py::arg("shortlist") = py::none(), py::arg("subsequence") = false, py::arg("exclude_self") = py::none(),
+             py::arg("threads") = 0, R"doc(
+The library clips (or, with subsequence, segments of them) nearest to a
+query under DTW, as ``motionsim search QUERY --index INDEX --json``
+(definitions: docs/search.md).
+
+Parameters
+----------
+query : path or Motion
+    The query clip: a BVH/FBX file, or a loaded Motion (named by its
+    source).
+index : path
+    The library index (.msidx, from build_index or ``motionsim index build``).
+k : int
+    Number of results.
+by : {'angular', 'position'}
+    DTW cost and distance.
+band : float or None
+    Sakoe-Chiba band, a fraction of the longer clip (clip mode).
+rerank : str or None
+    Order the distance stage's shortlist by this correlation metric
+    (e.g. 'kendall-displacement'), the paper's two-stage ranking.
+shortlist : int or None
+    Shortlist size for rerank (default 5 x k).
+subsequence : bool
+    Find segments of library clips matching the whole query.
+exclude_self : bool or None
+    Leave out the query's own clip when its path is in the index (None,
+    the default, and True; the command line's default); False keeps it
+    (--include-self).
+threads : int
+    0: all cores; results do not depend on it.
+
+Returns
+-------
+dict
+    {'query', 'index', 'mode', 'by', 'k', 'band', 'rerank', ('shortlist'),
+    'excluded', 'results': [{'rank', 'clip', 'path', 'distance', 'score',
+    'start_frame', 'end_frame', 'start_s', 'end_s', 'index_clip'}],
+    'stats': {'candidates', 'pruned', 'dtw_computed', 'seconds',
+    'skipped', ('cells', 'cells_pruned')}}.
+
+Raises
+------
+UsageError
+    A bad argument (checked before any file is read).
+InvalidInputError
+    The query or the index cannot be read.
+IncompatibleError
+    The query lacks the index's joints, or (subsequence) is longer than
+    every library clip.
+
+Notes
+-----
+Releases the GIL.
+)doc");
   module.def("_index_motion", &index_motion_binding, py::arg("motion"), py::arg("path"), py::arg("joints") = py::none(),
              py::arg("joint_map") = py::none(),
              "index_motion: a loaded file's features and search arrays ({'features', 'arrays'} or {'failure'}).");

@@ -247,7 +247,7 @@ def run_evaluate(args):
                       timing=not args.no_timing, movements_per_task=args.movements_per_task, ship=args.ship,
                       scheduler=args.scheduler, workers=args.workers, threads_per_task=args.threads, report=report,
                       report_dir=args.report)
-    runs = result if isinstance(result, list) else [result]
+    runs = [result]
     first = runs[0]
     for message in first.warnings:
         warn(message)

@@ -184,7 +184,8 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
 
     Returns
     -------
-    motionsim.Evaluation, or a list of them (one per mode) for utw="both"
+    motionsim.Evaluation (for utw="both" one holding both runs, as
+    motionsim.evaluate returns it)
 
     A take that fails to load (or lacks a selected joint) is reported by
     name: its movement is left out, with a warning in the Evaluation, and
@@ -304,7 +305,7 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
                          timings[m], inputs) for m, mode in enumerate(modes)]
     if report_dir is not None:
         report.viewer_pages = final.write_report(runs, report_dir, inputs)
-    return runs if utw == "both" else runs[0]
+    return _core._join_runs(runs) if len(runs) > 1 else runs[0]
 
 
 def _pair_check(pair, a_source, b_source):
