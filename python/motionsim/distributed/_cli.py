@@ -251,7 +251,8 @@ def run_evaluate(args):
     first = runs[0]
     for message in first.warnings:
         warn(message)
-    sizes = json.loads(first.to_json())["pairs"]
+    document = json.loads(first.to_json())
+    sizes = (document["runs"][0] if "runs" in document else document)["pairs"]
     print(f"{PROGRAM}: {len(first.movements)} movements; pairs: aligned {sizes.get('aligned', 0)}, "
           f"non-aligned {sizes.get('non-aligned', 0)}, similar {sizes.get('similar', 0)}, dissimilar "
           f"{sizes.get('dissimilar', 0)}; {first.seconds:.4g} s ({report.stats.tasks} tasks on "
