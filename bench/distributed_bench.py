@@ -18,6 +18,7 @@ measurement; CPU times are less disturbed by other load than wall times.
 """
 import argparse
 import json
+import math
 import os
 import pathlib
 import resource
@@ -94,13 +95,45 @@ def pairwise_run(client, paths, queries=None, batch_size=1024):
             "threads": stats.workers, "load": [load_before, load_average()], "failed": len(result.failed)}
 
 
+def projection(summary, batch_pairs=1024):
+    """Projected wall time of all pairs (each unordered pair once) of 2,500
+    and 11,000 clips on 8, 64 and 512 workers, from the measured single-thread
+    CPU time per pair and the measured scheduler cost per task:
+
+        wall = max(pairs * cpu_per_pair / workers, tasks * scheduler_per_task)
+               + one task's time (the last wave)
+
+    assuming clips like the benchmark's (300 frames; a pair's DTW cost grows
+    with the product of the two lengths), one single-threaded worker per
+    core, the data read once per worker (the clip cache), and a scheduler
+    whose cost per task does not grow with the worker count."""
+    cpu_s = summary["pair_cpu_ms_median"] / 1e3
+    per_task_s = summary["1_workers"]["noop_ms_per_task_median"] / 1e3
+    out = {}
+    for clips in (2500, 11000):
+        pairs = clips * (clips + 1) // 2
+        tasks = math.ceil(pairs / batch_pairs)
+        for workers in (8, 64, 512):
+            compute = pairs * cpu_s / workers
+            scheduling = tasks * per_task_s
+            wall = max(compute, scheduling) + batch_pairs * cpu_s
+            out[f"{clips}_clips_{workers}_workers"] = {
+                "pairs": pairs, "tasks": tasks, "compute_s": compute, "scheduler_s": scheduling, "wall_s": wall,
+                "bound": "compute" if compute >= scheduling else "scheduler"}
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", default="build/bench-data/library-1000")
     parser.add_argument("--out", default="build/bench-distributed.json")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--skip-full", action="store_true", help="only the 50-row blocks")
+    parser.add_argument("--project", metavar="RESULTS.json", help="only print the projection of earlier results")
     args = parser.parse_args()
+    if args.project:
+        print(json.dumps(projection(json.loads(pathlib.Path(args.project).read_text())["summary"]), indent=2))
+        return
     paths = library(args.data)
     out = {"machine": {"cores": os.cpu_count(), "load_at_start": load_average()},
            "pair_cost": [single_process_pair_cost(paths) for _ in range(args.repeats)]}
@@ -136,6 +169,7 @@ def main():
             summary[key]["all_pairs_wall_s"] = out[key]["all_pairs"]["wall_s"]
     summary["pair_cpu_ms_median"] = statistics.median(p["cpu_ms_per_pair"] for p in out["pair_cost"])
     out["summary"] = summary
+    out["projection"] = projection(summary)
     out["machine"]["load_at_end"] = load_average()
     pathlib.Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     pathlib.Path(args.out).write_text(json.dumps(out, indent=2) + "\n")

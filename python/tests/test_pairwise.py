@@ -36,14 +36,18 @@ def test_load_bytes_errors_are_loads(path):
 
 
 def test_compare_band_is_align_with_the_band(library):
-    a, b = library[0], library[4]
-    # A band of 3% (3 frames): narrower than the unconstrained path strays.
-    banded = motionsim.compare(a, b, warp="dtw", band=0.03)
-    aligned, _ = motionsim.align(a, b, band=0.03)
-    assert banded["scores"] == motionsim.compare(aligned, b, warp="none")["scores"]
-    assert banded["scores"] != motionsim.compare(a, b, warp="dtw")["scores"]
+    # A band of 3% (3 frames) is narrower than some unconstrained paths stray:
+    # every pair is align-with-the-band then scored, and some pair differs
+    # from its unconstrained score.
+    changed = 0
+    for a, b in [(library[i], library[j]) for i in range(len(library)) for j in range(len(library)) if i != j]:
+        banded = motionsim.compare(a, b, warp="dtw", band=0.03)
+        aligned, _ = motionsim.align(a, b, band=0.03)
+        assert banded["scores"] == motionsim.compare(aligned, b, warp="none")["scores"]
+        changed += banded["scores"] != motionsim.compare(a, b, warp="dtw")["scores"]
+    assert changed > 0
     with pytest.raises(motionsim.UsageError):
-        motionsim.compare(a, b, warp="dtw", band=0.0)
+        motionsim.compare(library[0], library[4], warp="dtw", band=0.0)
 
 
 def test_score_pairs_is_compare_for_every_metric(library):
