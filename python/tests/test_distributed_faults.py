@@ -43,24 +43,21 @@ def traced_cluster(tmp_path, monkeypatch, request):
     return client, trace
 
 
-def test_a_killed_worker_costs_only_its_unfinished_tasks(traced_cluster, tmp_path):
-    client, trace = traced_cluster
-    summary = motionsim.synth(tmp_path / "library", movements=5, takes=8, frames=150, seed=8)
-    library = sorted(str(t["bvh"]) for t in summary["takes"])
-    expected = motionsim.pairwise([motionsim.load(p) for p in library], "angular", band=0.5)
-
+def kill_one_worker_mid_task(client, trace, run):
+    """Runs run() in a thread and SIGKILLs one of the two worker processes
+    while it runs a task, once it has delivered two. Returns (the run's
+    result, the victim's pid, the key of the task in flight)."""
     pids = client.run(os.getpid)
     victim = sorted(pids.values())[0]
     outcome = {}
 
-    def run():
+    def target():
         try:
-            outcome["result"] = distributed.pairwise(library, "angular", client=client, band=0.5, batch_size=25,
-                                                     timeout=TIMEOUT, progress=False)
+            outcome["result"] = run()
         except BaseException as error:  # noqa: BLE001 - reported by the test thread
             outcome["error"] = error
 
-    runner = threading.Thread(target=run, daemon=True)
+    runner = threading.Thread(target=target, daemon=True)
     runner.start()
     # Wait until the victim has delivered work and is running another task.
     deadline = time.monotonic() + TIMEOUT
@@ -78,19 +75,17 @@ def test_a_killed_worker_costs_only_its_unfinished_tasks(traced_cluster, tmp_pat
     runner.join(TIMEOUT)
     assert not runner.is_alive(), "the run did not finish after the kill"
     assert "error" not in outcome, outcome.get("error")
-    result = outcome["result"]
+    return outcome["result"], victim, in_flight
 
-    # The same numbers as one process computes.
-    assert result.matrix.tobytes() == expected.tobytes()
-    assert result.failed == []
 
-    # Which tasks ran where: every task delivered once; a task ran twice
-    # only when the victim started it and another process delivered it.
+def check_only_unfinished_tasks_reran(trace, victim, in_flight, stats):
+    """Every task delivered once; a task ran twice only when the victim
+    started it and another process delivered it."""
     events = read_trace(trace)
     starts = collections.Counter(key for log in events.values() for event, key in log if event == "start")
     started_on_victim = {key for event, key in events[victim] if event == "start"}
-    delivered_by = {record.key: record.pid for record in result.stats.records}
-    assert len(delivered_by) == len(result.stats.records) == result.stats.tasks
+    delivered_by = {record.key: record.pid for record in stats.records}
+    assert len(delivered_by) == len(stats.records) == stats.tasks
     assert set(starts) == set(delivered_by)
     reran = {key for key, count in starts.items() if count > 1}
     assert in_flight in reran, "the task in flight on the killed worker was not re-run"
@@ -101,4 +96,37 @@ def test_a_killed_worker_costs_only_its_unfinished_tasks(traced_cluster, tmp_pat
     assert len(by_victim) >= 1 and all(starts[key] == 1 for key in by_victim)
     # At most the task in flight and results finished but not yet collected
     # at the moment of the kill: a small part of the run.
-    assert len(reran) <= 3 < result.stats.tasks
+    assert len(reran) <= 3 < stats.tasks
+
+
+def test_a_killed_worker_costs_only_its_unfinished_tasks(traced_cluster, tmp_path):
+    client, trace = traced_cluster
+    summary = motionsim.synth(tmp_path / "library", movements=5, takes=8, frames=150, seed=8)
+    library = sorted(str(t["bvh"]) for t in summary["takes"])
+    expected = motionsim.pairwise([motionsim.load(p) for p in library], "angular", band=0.5)
+    result, victim, in_flight = kill_one_worker_mid_task(
+        client, trace, lambda: distributed.pairwise(library, "angular", client=client, band=0.5, batch_size=25,
+                                                    timeout=TIMEOUT, progress=False))
+    # The same numbers as one process computes.
+    assert result.matrix.tobytes() == expected.tobytes()
+    assert result.failed == []
+    check_only_unfinished_tasks_reran(trace, victim, in_flight, result.stats)
+
+
+def test_a_killed_worker_mid_search(traced_cluster, tmp_path):
+    client, trace = traced_cluster
+    motionsim.synth(tmp_path / "clips", movements=3, takes=4, frames=600, seed=8)
+    index = tmp_path / "library.msidx"
+    motionsim.build_index(tmp_path / "clips", index)
+    queries = sorted(str(p) for p in (tmp_path / "clips").glob("*.bvh"))[:3]
+    options = dict(k=5, rerank="kendall-displacement", shortlist=12)
+    expected = [motionsim.search(q, index, threads=1, **options) for q in queries]
+    report = distributed.RunReport()
+    # Shards of two 600-frame clips: tasks of tens of milliseconds.
+    result, victim, in_flight = kill_one_worker_mid_task(
+        client, trace, lambda: distributed.search(queries, index, client=client, shard_size=2, timeout=TIMEOUT,
+                                                  progress=False, report=report, **options))
+    for got, want in zip(result, expected):
+        assert got["results"] == want["results"] and got["excluded"] == want["excluded"]
+    assert report.failed == []
+    check_only_unfinished_tasks_reran(trace, victim, in_flight, report.stats)

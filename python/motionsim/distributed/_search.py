@@ -241,10 +241,11 @@ def _index_source(client, index, ship):
 
 
 def _info(client, source):
+    """The index's clip names, paths and rates, read on a worker: (info, stats)."""
     collected = []
-    _run.run_tasks(client, [("index-info", _index_info, (source,), 1)], collected.append, label="index",
-                   total_units=1, progress=False)
-    return collected[0]
+    stats = _run.run_tasks(client, [("index-info", _index_info, (source,), 1)], collected.append, label="index",
+                           total_units=1, progress=False)
+    return collected[0], stats
 
 
 def search(queries, index, client=None, *, k=10, by="angular", band=None, rerank=None, shortlist=None,
@@ -298,7 +299,7 @@ def search(queries, index, client=None, *, k=10, by="angular", band=None, rerank
     options = dict(k=k, by=by, band=band, rerank=rerank, shortlist=shortlist or 0, subsequence=subsequence)
     with connected(client, scheduler, workers) as active:
         source = _index_source(active, index_path, ship)
-        info = _info(active, source)
+        info, info_stats = _info(active, source)
         count = len(info["names"])
         if shard_size is None:
             shard_size = max(64, math.ceil(count / (4 * total_threads(active))))
@@ -338,6 +339,7 @@ def search(queries, index, client=None, *, k=10, by="angular", band=None, rerank
         documents.append(_document(query, index_path, options, merged, info, selves.get(q),
                                    sum(p["stats"]["seconds"] for p in parts[q])))
     if report is not None:
+        report.stats.merge(info_stats)
         report.stats.merge(stats)
         report.failed.extend(_run.Failure(queries[q], *failures[q]) for q in sorted(failures))
     return documents
