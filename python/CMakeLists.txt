@@ -49,7 +49,11 @@ if(MOTIONSIM_BUILD_TESTS)
     add_test(NAME python.${suite}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)
-    set_tests_properties(python.${suite} PROPERTIES LABELS python TIMEOUT 600
+    set(labels python)
+    if(suite MATCHES "^distributed")
+      list(APPEND labels dask)  # motionsim.distributed on LocalClusters: ctest -L dask
+    endif()
+    set_tests_properties(python.${suite} PROPERTIES LABELS "${labels}" TIMEOUT 600
                          ENVIRONMENT "${MOTIONSIM_PYTHON_TEST_ENV}")
   endforeach()
   # The example, run as a test like the C++ examples.
