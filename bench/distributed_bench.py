@@ -8,7 +8,7 @@
   unordered pair once: 500,500 pairs, DTW + angular, band 0.1) with 1 and 2
   workers: wall time, pairs per second, the workers' CPU time, and the part
   of the wall time the tasks did not account for (overhead per task);
-- repeats of a 50-row block (50 x 1,000 pairs) for medians.
+- repeats of a block of rows (default 50 x 1,000 pairs) for medians.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/distributed_bench.py --out build/bench-distributed.json
         [--data DIR] [--repeats 3] [--skip-full]
@@ -128,7 +128,9 @@ def main():
     parser.add_argument("--data", default="build/bench-data/library-1000")
     parser.add_argument("--out", default="build/bench-distributed.json")
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--skip-full", action="store_true", help="only the 50-row blocks")
+    parser.add_argument("--skip-full", action="store_true", help="only the blocks of rows")
+    parser.add_argument("--block-rows", type=int, default=50, help="rows of the block runs [50]")
+    parser.add_argument("--noop-tasks", type=int, default=2000, help="no-op tasks per overhead run [2000]")
     parser.add_argument("--project", metavar="RESULTS.json", help="only print the projection of earlier results")
     args = parser.parse_args()
     if args.project:
@@ -147,8 +149,10 @@ def main():
             warm = time.perf_counter() - start
             key = f"{workers}_workers"
             out[key] = {"warm_up_s": warm,
-                        "noop": [scheduler_overhead(client) for _ in range(args.repeats)],
-                        "block_50_rows": [pairwise_run(client, paths, queries=paths[:50]) for _ in range(args.repeats)]}
+                        "noop": [scheduler_overhead(client, args.noop_tasks) for _ in range(args.repeats)],
+                        "block_rows": args.block_rows,
+                        "blocks": [pairwise_run(client, paths, queries=paths[:args.block_rows])
+                                   for _ in range(args.repeats)]}
             if not args.skip_full:
                 out[key]["all_pairs"] = pairwise_run(client, paths)
             print(json.dumps({key: out[key]}), file=sys.stderr)
@@ -157,7 +161,7 @@ def main():
             cluster.close()
     summary = {}
     for key in ("1_workers", "2_workers"):
-        blocks = out[key]["block_50_rows"]
+        blocks = out[key]["blocks"]
         summary[key] = {
             "block_pairs_per_s_median": statistics.median(b["pairs_per_s"] for b in blocks),
             "block_pairs_per_cpu_s_median": statistics.median(b["pairs_per_cpu_s"] for b in blocks),

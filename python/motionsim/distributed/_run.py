@@ -83,8 +83,37 @@ def _trace(line):
         os.close(fd)
 
 
+# glibc's mallopt parameters (malloc.h).
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+_MALLOC_TUNED = []
+
+
+def tune_malloc():
+    """Once per worker process: undoes what Dask's nanny's
+    MALLOC_TRIM_THRESHOLD_=65536 (distributed.nanny.pre-spawn-environ) does
+    to the C++ core. Setting that variable turns off glibc's dynamic mmap
+    threshold, so every DTW buffer above 128 KiB is mmap'ed, page-faulted
+    and unmapped again: a pair (300 frames, band 0.1) cost 3.4 ms of CPU
+    time in a worker against 0.4 ms in a plain process. Large blocks are
+    kept on the heap (mmap threshold 32 MiB, glibc's maximum) and the heap
+    is trimmed only above 64 MiB free, as glibc's dynamic threshold would
+    have it. Not glibc (no mallopt): nothing to do."""
+    if _MALLOC_TUNED:
+        return
+    _MALLOC_TUNED.append(True)
+    try:
+        import ctypes  # noqa: PLC0415
+
+        libc = ctypes.CDLL(None)
+        libc.mallopt(_M_MMAP_THRESHOLD, 32 * 2**20)
+        libc.mallopt(_M_TRIM_THRESHOLD, 64 * 2**20)
+    except (OSError, AttributeError):
+        pass
+
+
 def execute(function, key, *args):
     """Runs one task on a worker: the function's value with where and how long."""
+    tune_malloc()
     pid = os.getpid()
     _trace(f"start {key} {pid}")
     start = time.perf_counter()
