@@ -108,18 +108,19 @@ def projection(summary, batch_pairs=1024):
     core, the data read once per worker (the clip cache), and a scheduler
     whose cost per task does not grow with the worker count."""
     cpu_s = summary["pair_cpu_ms_median"] / 1e3
-    per_task_s = summary["1_workers"]["noop_ms_per_task_median"] / 1e3
-    out = {}
-    for clips in (2500, 11000):
-        pairs = clips * (clips + 1) // 2
-        tasks = math.ceil(pairs / batch_pairs)
-        for workers in (8, 64, 512):
-            compute = pairs * cpu_s / workers
-            scheduling = tasks * per_task_s
-            wall = max(compute, scheduling) + batch_pairs * cpu_s
-            out[f"{clips}_clips_{workers}_workers"] = {
-                "pairs": pairs, "tasks": tasks, "compute_s": compute, "scheduler_s": scheduling, "wall_s": wall,
-                "bound": "compute" if compute >= scheduling else "scheduler"}
+    per_task_s = max(summary[k]["noop_ms_per_task_median"] for k in ("1_workers", "2_workers")) / 1e3
+    out = {"cpu_ms_per_pair": cpu_s * 1e3, "scheduler_ms_per_task": per_task_s * 1e3}
+    for batch in (batch_pairs, 16 * batch_pairs):
+        for clips in (2500, 11000):
+            pairs = clips * (clips + 1) // 2
+            tasks = math.ceil(pairs / batch)
+            for workers in (8, 64, 512):
+                compute = pairs * cpu_s / workers
+                scheduling = tasks * per_task_s
+                wall = max(compute, scheduling) + batch * cpu_s
+                out[f"batch_{batch}_{clips}_clips_{workers}_workers"] = {
+                    "pairs": pairs, "tasks": tasks, "compute_s": compute, "scheduler_s": scheduling, "wall_s": wall,
+                    "bound": "compute" if compute >= scheduling else "scheduler"}
     return out
 
 
