@@ -240,7 +240,7 @@ def _index_pairwise(index, metric, warp, client, *, queries, band, symmetric, ba
     side = max(1, math.isqrt(batch_size))
     with connected(client, scheduler, workers) as active:
         source = _search._index_source(active, index, ship)
-        info = _search._info(active, source)
+        info, _ = _search._info(active, source)
         n = len(info["names"])
         matrix = np.full((n, n), np.nan)
         tiles = {}
