@@ -32,7 +32,9 @@ void expect_same_matches(const SearchResult& got, const SearchResult& expected, 
     EXPECT_EQ(a.end_frame, b.end_frame) << what << " rank " << i;
     EXPECT_EQ(a.distance, b.distance) << what << " rank " << i;  // bit for bit
     EXPECT_EQ(a.score.has_value(), b.score.has_value()) << what << " rank " << i;
-    if (a.score && b.score && !std::isnan(*b.score)) EXPECT_EQ(*a.score, *b.score) << what << " rank " << i;
+    if (a.score && b.score && !std::isnan(*b.score)) {
+      EXPECT_EQ(*a.score, *b.score) << what << " rank " << i;
+    }
   }
 }
 
@@ -94,7 +96,9 @@ TEST(SearchShards, RerankMergesTheShortlistThenOrdersByScore) {
     const SearchResult shard = search_library_shard(query, library, 0, 10, options);
     for (std::size_t i = 0; i < shard.matches.size(); ++i) {
       EXPECT_TRUE(shard.matches[i].score.has_value());
-      if (i > 0) EXPECT_LE(shard.matches[i - 1].distance, shard.matches[i].distance);
+      if (i > 0) {
+        EXPECT_LE(shard.matches[i - 1].distance, shard.matches[i].distance);
+      }
     }
   }
 }
