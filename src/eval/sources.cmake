@@ -5,5 +5,6 @@ list(APPEND MOTIONSIM_SOURCES
   src/eval/bootstrap.cpp
   src/eval/duplicates.cpp
   src/eval/evaluation.cpp
+  src/eval/evaluation_steps.cpp
   src/eval/claims.cpp
   src/eval/variation.cpp)

@@ -51,4 +51,13 @@ std::vector<TakeInfo> list_takes(const std::string& path) {
   return read_fbx_takes(path);
 }
 
+Motion load_motion_from_bytes(std::span<const std::uint8_t> bytes, const std::string& name, const LoadOptions& options) {
+  const MotionFormat format = motion_format_of(name);
+  if (format == MotionFormat::kBvh) {
+    if (!options.take.empty()) throw_invalid_input(name, 0, "BVH files have no takes (--take '" + options.take + "')");
+    return parse_bvh(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), name);
+  }
+  return parse_fbx(bytes, name, FbxReadOptions{options.take});
+}
+
 }  // namespace motionsim

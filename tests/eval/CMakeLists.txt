@@ -5,6 +5,7 @@ motionsim_add_test(eval
   bootstrap_test.cpp
   claims_test.cpp
   evaluate_cli_test.cpp
+  evaluation_steps_test.cpp
   variation_test.cpp
   measure_cli_test.cpp)
 target_link_libraries(motionsim_eval_tests PRIVATE nlohmann_json::nlohmann_json)
