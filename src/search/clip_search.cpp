@@ -72,13 +72,12 @@ std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, cons
 double clip_box_bound_total(const PreparedQuery& query, std::span<const double> box) {
   const std::size_t per_joint = 2 * static_cast<std::size_t>(query.width);
   const std::size_t per_segment = per_joint * query.joints;
+  thread_local std::vector<double> scratch;
+  scratch.resize(static_cast<std::size_t>(query.joints));
   double total = 0.0;
   for (std::size_t s = 0; s < query.segment_sizes.size(); ++s) {
-    double segment = 0.0;
-    for (int q = 0; q < query.joints; ++q) {
-      segment += box_box_bound(query.segment_boxes.data() + per_segment * s + per_joint * q,
-                               box.data() + per_joint * q, query.cost);
-    }
+    const double segment = box_pairs_bound(query.segment_boxes.data() + per_segment * s, per_joint, box.data(),
+                                           per_joint, query.joints, query.cost, scratch.data());
     total += segment * query.segment_sizes[s];
   }
   return total;
@@ -431,14 +430,12 @@ class ClipEngine {
     const std::size_t per_segment = per_joint * joints;
     const std::span<const double> stored = library_segments(c, work);
     work.box.resize(per_segment);
+    if (work.u.size() < static_cast<std::size_t>(joints)) work.u.resize(static_cast<std::size_t>(joints));
     double total = 0.0;
     for (std::size_t s = 0; s < prepared_.segment_sizes.size(); ++s) {
       merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
-      double segment = 0.0;
-      for (int q = 0; q < joints; ++q) {
-        segment += box_box_bound(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
-                                 work.box.data() + per_joint * q, options_.by);
-      }
+      const double segment = box_pairs_bound(prepared_.segment_boxes.data() + per_segment * s, per_joint,
+                                             work.box.data(), per_joint, joints, options_.by, work.u.data());
       total += segment * prepared_.segment_sizes[s];
     }
     return total * scale_;

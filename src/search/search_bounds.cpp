@@ -60,7 +60,32 @@ void append_box(const double* prepared, int first, int last, int joints, int wid
   }
 }
 
+namespace {
+
+// merge_boxes with the width known at compile time, so that each joint's lo
+// and hi halves are one vector min and one vector max.
+template <int W>
+void merge_boxes_fixed(const double* boxes, int s0, int s1, int joints, double* out) {
+  const std::size_t per = static_cast<std::size_t>(joints) * 2 * W;
+  std::copy(boxes + per * s0, boxes + per * (s0 + 1), out);
+  for (int s = s0 + 1; s <= s1; ++s) {
+    const double* b = boxes + per * s;
+    for (int q = 0; q < joints; ++q) {
+      double* o = out + static_cast<std::size_t>(q) * 2 * W;
+      const double* x = b + static_cast<std::size_t>(q) * 2 * W;
+      for (int c = 0; c < W; ++c) {
+        o[c] = o[c] < x[c] ? o[c] : x[c];
+        o[W + c] = o[W + c] > x[W + c] ? o[W + c] : x[W + c];
+      }
+    }
+  }
+}
+
+}  // namespace
+
 void merge_boxes(const double* boxes, int s0, int s1, int joints, int width, double* out) {
+  if (width == 4) return merge_boxes_fixed<4>(boxes, s0, s1, joints, out);
+  if (width == 3) return merge_boxes_fixed<3>(boxes, s0, s1, joints, out);
   const std::size_t per = static_cast<std::size_t>(joints) * 2 * width;
   std::copy(boxes + per * s0, boxes + per * (s0 + 1), out);
   for (int s = s0 + 1; s <= s1; ++s) {
@@ -109,25 +134,27 @@ double value_box_bound(const double* value, const double* box, DtwCost cost) {
 }
 
 double box_box_bound(const double* a, const double* b, DtwCost cost) {
-  if (cost == DtwCost::kAngular) {
-    double high = 0.0;
-    double low = 0.0;
-    for (int c = 0; c < 4; ++c) {
-      const double p0 = a[c] * b[c];
-      const double p1 = a[c] * b[4 + c];
-      const double p2 = a[4 + c] * b[c];
-      const double p3 = a[4 + c] * b[4 + c];
-      high += std::max({p0, p1, p2, p3});
-      low += std::min({p0, p1, p2, p3});
-    }
-    return angle_bound(std::max(high, -low));
-  }
+  if (cost == DtwCost::kAngular) return angle_bound(box_box_dot(a, b));
   double sum = 0.0;
   for (int c = 0; c < 3; ++c) {
     const double gap = std::max({0.0, a[c] - b[3 + c], b[c] - a[3 + c]});
     sum += gap * gap;
   }
   return std::sqrt(sum);
+}
+
+double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std::size_t b_step, int count,
+                       DtwCost cost, double* scratch) {
+  if (cost != DtwCost::kAngular) {
+    double sum = 0.0;
+    for (int k = 0; k < count; ++k) sum += box_box_bound(a + a_step * k, b + b_step * k, cost);
+    return sum;
+  }
+  for (int k = 0; k < count; ++k) scratch[k] = box_box_dot(a + a_step * k, b + b_step * k);
+  angle_bounds(scratch, count, scratch);
+  double sum = 0.0;
+  for (int k = 0; k < count; ++k) sum += scratch[k];
+  return sum;
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void angle_bounds(const double* u, int count,

@@ -49,6 +49,32 @@ double value_box_bound(const double* value, const double* box, DtwCost cost);
 // Lower bound of one joint's term for any value of box `a` against any of box `b`.
 double box_box_bound(const double* a, const double* b, DtwCost cost);
 
+// The |dot| bound u of box_box_bound (angular), before the angle: for every
+// p in box a and r in box b (lo[4] then hi[4] each), |p.r| <= u.
+inline double box_box_dot(const double* a, const double* b) {
+  double high = 0.0;
+  double low = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    const double p0 = a[c] * b[c];
+    const double p1 = a[c] * b[4 + c];
+    const double p2 = a[4 + c] * b[c];
+    const double p3 = a[4 + c] * b[4 + c];
+    const double x = p0 > p1 ? p0 : p1;
+    const double y = p2 > p3 ? p2 : p3;
+    const double v = p0 < p1 ? p0 : p1;
+    const double w = p2 < p3 ? p2 : p3;
+    high += x > y ? x : y;
+    low += v < w ? v : w;
+  }
+  return high > -low ? high : -low;
+}
+
+// Sum over k < count of box_box_bound(a + k a_step, b + k b_step, cost),
+// the angles in one vectorized pass (angle_bounds); `scratch` holds count
+// doubles.
+double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std::size_t b_step, int count,
+                       DtwCost cost, double* scratch);
+
 // The |dot| bound u of value_box_bound (angular), before the angle.
 double dot_box_bound(const double* value, const double* box);
 
