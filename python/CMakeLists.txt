@@ -19,15 +19,18 @@ pybind11_add_module(motionsim_python MODULE NO_EXTRAS
   src/warp.cpp
   src/eval.cpp
   src/report.cpp
-  src/synth.cpp)
-# Not bound yet: the search module (index and search, issue 11) gets src/search.cpp above.
+  src/synth.cpp
+  src/search.cpp)
 set_target_properties(motionsim_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${MOTIONSIM_PYTHON_PACKAGE_DIR})
 target_compile_definitions(motionsim_python PRIVATE MOTIONSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(motionsim_python PRIVATE motionsim TBB::tbb motionsim_warnings)
 
-set(MOTIONSIM_PYTHON_FILES __init__.py _core.pyi py.typed)
+set(MOTIONSIM_PYTHON_FILES __init__.py _core.pyi py.typed
+  distributed/__init__.py distributed/__main__.py distributed/_cli.py distributed/_clips.py
+  distributed/_cluster.py distributed/_evaluate.py distributed/_pairwise.py distributed/_run.py
+  distributed/_sources.py distributed/_errors.py distributed/_search.py)
 foreach(file ${MOTIONSIM_PYTHON_FILES})
   configure_file(motionsim/${file} ${MOTIONSIM_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()
@@ -42,11 +45,15 @@ if(MOTIONSIM_BUILD_TESTS)
     "MOTIONSIM_PYTHON=${Python3_EXECUTABLE}"
     "MOTIONSIM_CLI=$<TARGET_FILE:motionsim_cli>"
     "MOTIONSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  foreach(suite core io correlation compare warp eval synth errors threads stubs install)
+  foreach(suite core io correlation compare pairwise warp eval synth errors threads stubs install search distributed distributed_faults)
     add_test(NAME python.${suite}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)
-    set_tests_properties(python.${suite} PROPERTIES LABELS python TIMEOUT 600
+    set(labels python)
+    if(suite MATCHES "^distributed")
+      list(APPEND labels dask)  # motionsim.distributed on LocalClusters: ctest -L dask
+    endif()
+    set_tests_properties(python.${suite} PROPERTIES LABELS "${labels}" TIMEOUT 600
                          ENVIRONMENT "${MOTIONSIM_PYTHON_TEST_ENV}")
   endforeach()
   # The example, run as a test like the C++ examples.

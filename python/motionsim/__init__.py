@@ -5,12 +5,16 @@ measure for alignment and similarity of human motions", CAVW 2023), with the
 same results as the ``motionsim`` command line.
 
 Motions
-    load(path, take=None) -> Motion; list_takes(path); Motion.from_arrays(...);
+    load(path, take=None) -> Motion; list_takes(path); load_bytes(data, name);
+    Motion.from_arrays(...);
     save_bvh(motion, path);
     Motion.rotations (frames, joints, 4) w x y z, .translations, .euler,
     .global_positions(), .root_relative_positions().
 Scores
     compare(a, b) -> dict, as ``motionsim compare --json``; METRICS.
+    score_pairs(motions, pairs) and pairwise(motions, metric): many pairs
+    at once (a similarity matrix); motionsim.distributed runs them on a
+    Dask cluster.
     pearson, spearman, kendall on 1-D arrays or row-wise on 2-D arrays.
 Time warping
     align(input, target) -> (Motion, path); dtw(cost_matrix) -> DtwResult;
@@ -18,6 +22,10 @@ Time warping
 The paper's evaluation
     evaluate(paths) -> Evaluation (.table1, .scores, .to_json(), ...);
     synth(out_dir) writes the built-in synthetic data set.
+Library index and search
+    build_index(paths, out), add_to_index(index, paths), index_info(index):
+    as ``motionsim index build|add|info --json``; search(query, index, k=10,
+    ...) -> dict, as ``motionsim search --json``.
 Errors
     Error, with UsageError, InvalidInputError, IncompatibleError (also
     ValueError) and OutputError (also OSError); str(error) is the command
@@ -38,17 +46,24 @@ from ._core import (
     OutputError,
     UsageError,
     __version__,
+    add_to_index,
     align,
+    build_index,
     compare,
     dtw,
     evaluate,
+    index_info,
     kendall,
     list_takes,
     load,
+    load_bytes,
     lockstep_costs,
+    pairwise,
     pearson,
     resample,
     save_bvh,
+    score_pairs,
+    search,
     spearman,
     synth,
 )
@@ -65,17 +80,24 @@ __all__ = [
     "OutputError",
     "UsageError",
     "__version__",
+    "add_to_index",
     "align",
+    "build_index",
     "compare",
     "dtw",
     "evaluate",
+    "index_info",
     "kendall",
     "list_takes",
     "load",
+    "load_bytes",
     "lockstep_costs",
+    "pairwise",
     "pearson",
     "resample",
     "save_bvh",
+    "score_pairs",
+    "search",
     "spearman",
     "synth",
 ]

@@ -119,6 +119,7 @@ class Evaluation:
     def write_report(self, dir: _StrPath) -> None: ...
 
 def load(path: _StrPath, take: Optional[str] = None, joint_map: _JointMap = None) -> Motion: ...
+def load_bytes(data: bytes, name: str, take: Optional[str] = None, joint_map: _JointMap = None) -> Motion: ...
 def list_takes(path: _StrPath) -> list[dict[str, Any]]: ...
 def save_bvh(motion: Motion, path: _StrPath) -> None: ...
 def compare(
@@ -128,7 +129,29 @@ def compare(
     warp: Literal["utw", "none", "dtw"] = "utw",
     utw: Literal["slerp", "euler"] = "slerp",
     joints: _Joints = None,
+    band: Optional[float] = None,
 ) -> dict[str, Any]: ...
+def score_pairs(
+    motions: Sequence[Motion],
+    pairs: npt.ArrayLike,
+    metrics: _Metrics = None,
+    warp: Literal["utw", "none", "dtw"] = "dtw",
+    utw: Literal["slerp", "euler"] = "slerp",
+    joints: _Joints = None,
+    band: Optional[float] = None,
+    threads: int = 0,
+) -> _F64: ...
+def pairwise(
+    motions: Sequence[Motion],
+    metric: str = "angular",
+    queries: Optional[Sequence[Motion]] = None,
+    warp: Literal["utw", "none", "dtw"] = "dtw",
+    utw: Literal["slerp", "euler"] = "slerp",
+    joints: _Joints = None,
+    band: Optional[float] = None,
+    symmetric: bool = True,
+    threads: int = 0,
+) -> _F64: ...
 def align(
     input: Motion,
     target: Motion,
@@ -169,4 +192,32 @@ def evaluate(
 ) -> Evaluation: ...
 def synth(
     out_dir: _StrPath, movements: int = 9, takes: int = 3, frames: int = 300, fps: float = 120.0, seed: int = 1
+) -> dict[str, Any]: ...
+def build_index(
+    paths: Union[_StrPath, Sequence[_StrPath]],
+    out: _StrPath,
+    joints: _Joints = None,
+    joint_map: _JointMap = None,
+    recursive: bool = False,
+    threads: int = 0,
+) -> dict[str, Any]: ...
+def add_to_index(
+    index: _StrPath,
+    paths: Union[_StrPath, Sequence[_StrPath]],
+    out: Optional[_StrPath] = None,
+    recursive: bool = False,
+    threads: int = 0,
+) -> dict[str, Any]: ...
+def index_info(index: _StrPath, verify: bool = False) -> dict[str, Any]: ...
+def search(
+    query: Union[_StrPath, Motion],
+    index: _StrPath,
+    k: int = 10,
+    by: Literal["angular", "position"] = "angular",
+    band: Optional[float] = None,
+    rerank: Optional[str] = None,
+    shortlist: Optional[int] = None,
+    subsequence: bool = False,
+    exclude_self: Optional[bool] = None,
+    threads: int = 0,
 ) -> dict[str, Any]: ...

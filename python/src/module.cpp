@@ -22,9 +22,7 @@ PYBIND11_MODULE(_core, m) {
   python::bind_eval(m);
   python::bind_report(m);
   python::bind_synth(m);
-  // Not bound yet: the library index and search (include/motionsim/search,
-  // issue 11). Its binding file, search.cpp, is called here as
-  // python::bind_search(m); declared in bindings.h, listed in
-  // python/CMakeLists.txt, re-exported by __init__.py and typed in _core.pyi
-  // (python/tests/test_stubs.py checks the last two).
+  // The search module (issue 11: the library index and search), private
+  // pieces for motionsim.distributed so far.
+  python::bind_search(m);
 }

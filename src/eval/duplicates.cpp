@@ -1,6 +1,7 @@
 #include "motionsim/eval/duplicates.h"
 
 #include <cmath>
+#include <cstdint>
 
 namespace motionsim {
 
@@ -19,7 +20,33 @@ bool same_rotation(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b, dou
   return true;
 }
 
+// FNV-1a over raw bytes.
+void fnv1a(std::uint64_t& hash, const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) {
+    hash ^= bytes[i];
+    hash *= 1099511628211ull;
+  }
+}
+
 }  // namespace
+
+std::uint64_t motion_data_hash(const Motion& motion) {
+  std::uint64_t hash = 14695981039346656037ull;
+  const int key[3] = {motion.frame_count(), motion.joint_count(), motion.has_euler() ? 1 : 0};
+  fnv1a(hash, key, sizeof key);
+  return hash;
+}
+
+std::vector<std::pair<int, int>> equal_hash_pairs(std::span<const std::uint64_t> hashes) {
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < hashes.size(); ++i) {
+    for (std::size_t j = i + 1; j < hashes.size(); ++j) {
+      if (hashes[i] == hashes[j]) pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+    }
+  }
+  return pairs;
+}
 
 bool same_motion_data(const Motion& a, const Motion& b, const DuplicateTolerance& tolerance) {
   if (a.frame_count() != b.frame_count() || a.joint_count() != b.joint_count() || a.has_euler() != b.has_euler()) {
@@ -46,13 +73,11 @@ bool same_motion_data(const Motion& a, const Motion& b, const DuplicateTolerance
 
 std::vector<std::pair<int, int>> find_duplicate_motions(std::span<const Motion* const> motions,
                                                         const DuplicateTolerance& tolerance) {
+  std::vector<std::uint64_t> hashes(motions.size());
+  for (std::size_t i = 0; i < motions.size(); ++i) hashes[i] = motion_data_hash(*motions[i]);
   std::vector<std::pair<int, int>> duplicates;
-  for (std::size_t i = 0; i < motions.size(); ++i) {
-    for (std::size_t j = i + 1; j < motions.size(); ++j) {
-      if (same_motion_data(*motions[i], *motions[j], tolerance)) {
-        duplicates.emplace_back(static_cast<int>(i), static_cast<int>(j));
-      }
-    }
+  for (const auto& [i, j] : equal_hash_pairs(hashes)) {
+    if (same_motion_data(*motions[i], *motions[j], tolerance)) duplicates.emplace_back(i, j);
   }
   return duplicates;
 }

@@ -44,4 +44,11 @@ std::vector<TakeInfo> read_fbx_takes(const std::string& path) {
   return detail::fbx_takes(scene, path);
 }
 
+Motion parse_fbx(std::span<const std::uint8_t> bytes, const std::string& path, const FbxReadOptions& options) {
+  if (bytes.size() > static_cast<std::size_t>(detail::kMaxFbxFileBytes)) {
+    throw_invalid_input(path, 0, "FBX file larger than 1 GiB");
+  }
+  return detail::read_fbx_memory(bytes, path, options);
+}
+
 }  // namespace motionsim

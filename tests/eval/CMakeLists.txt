@@ -6,6 +6,7 @@ motionsim_add_test(eval
   claims_test.cpp
   duplicates_test.cpp
   evaluate_cli_test.cpp
+  evaluation_steps_test.cpp
   variation_test.cpp
   measure_cli_test.cpp)
 target_link_libraries(motionsim_eval_tests PRIVATE nlohmann_json::nlohmann_json)

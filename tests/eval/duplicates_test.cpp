@@ -118,6 +118,16 @@ TEST(SameMotionData, NaNAndShapesDiffer) {
   EXPECT_FALSE(same_motion_data(a, no_euler));
 }
 
+TEST(MotionDataHash, EqualForMotionsWithinToleranceDifferentForOtherShapes) {
+  const Motion a = wavy_motion();
+  Motion noisy = a.clone();
+  noisy.euler(4, 1).xyz_deg.z() = 1e-15;
+  noisy.rotation(7, 1).coeffs() = -noisy.rotation(7, 1).coeffs();
+  EXPECT_EQ(motion_data_hash(a), motion_data_hash(noisy));
+  EXPECT_NE(motion_data_hash(a), motion_data_hash(Motion(a.skeleton_ptr(), 120.0, 19, true)));
+  EXPECT_NE(motion_data_hash(a), motion_data_hash(Motion(a.skeleton_ptr(), 120.0, 20, false)));
+}
+
 TEST(FindDuplicateMotions, PairsInIndexOrder) {
   const Motion a = wavy_motion();
   Motion b = a.clone();

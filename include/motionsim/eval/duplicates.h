@@ -15,6 +15,7 @@
 // noise is about 0.01 cm), so two different takes never meet them on every
 // channel of every frame.
 
+#include <cstdint>
 #include <span>
 #include <utility>
 #include <vector>
@@ -38,8 +39,19 @@ struct DuplicateTolerance {
 // every frame within `tolerance` (absolute). A NaN never compares equal.
 bool same_motion_data(const Motion& a, const Motion& b, const DuplicateTolerance& tolerance = {});
 
+// A candidate key: equal for any two motions same_motion_data can accept (a
+// hash of the frame count, joint count and Euler presence; the channels
+// cannot be hashed under a tolerance). Motions with different keys are never
+// duplicates.
+std::uint64_t motion_data_hash(const Motion& motion);
+
+// Index pairs (i < j) of equal hashes, in index order: the candidates that
+// find_duplicate_motions confirms with same_motion_data (for motions hashed
+// in different places, e.g. by the workers of a distributed evaluation).
+std::vector<std::pair<int, int>> equal_hash_pairs(std::span<const std::uint64_t> hashes);
+
 // Index pairs (i < j) of motions with the same data (same_motion_data), in
-// index order. Only motions of equal frame and joint counts are compared.
+// index order. Only motions of equal keys (motion_data_hash) are compared.
 std::vector<std::pair<int, int>> find_duplicate_motions(std::span<const Motion* const> motions,
                                                         const DuplicateTolerance& tolerance = {});
 

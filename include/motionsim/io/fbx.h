@@ -11,6 +11,8 @@
 // pivots, offsets and ancestors' scale applied. Positions are in
 // centimetres. Thread-safe: files may be read in parallel.
 
+#include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,5 +39,8 @@ Motion read_fbx_file(const std::string& path, const FbxReadOptions& options = {}
 
 // The file's takes, in file order.
 std::vector<TakeInfo> read_fbx_takes(const std::string& path);
+// The same from a file's bytes in memory; `path_for_errors` names it in messages.
+Motion parse_fbx(std::span<const std::uint8_t> bytes, const std::string& path_for_errors,
+                 const FbxReadOptions& options = {});
 
 }  // namespace motionsim

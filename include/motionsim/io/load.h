@@ -1,6 +1,8 @@
 #pragma once
 // Loading a motion file of any supported format, chosen by extension.
 
+#include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,5 +31,11 @@ Motion load_motion(const std::string& path, const LoadOptions& options);
 
 // The takes of a file (FBX: its AnimationStacks; BVH: none).
 std::vector<TakeInfo> list_takes(const std::string& path);
+
+// The same from the bytes of a file held in memory (a file shipped to where
+// it cannot be read, e.g. a cluster worker): the format by the extension of
+// `name`, which names the file in error messages as `path` does above.
+Motion load_motion_from_bytes(std::span<const std::uint8_t> bytes, const std::string& name,
+                              const LoadOptions& options = {});
 
 }  // namespace motionsim
