@@ -80,4 +80,11 @@ void refuse_overwriting_inputs(const std::string& output, const std::vector<std:
   }
 }
 
+void ensure_output_folder(const std::string& dir, std::string_view not_a_folder, std::string_view folder_name) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw Error(ErrorCode::kOutput, std::string(not_a_folder), dir);
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(ErrorCode::kOutput, "cannot create " + std::string(folder_name) + ": " + ec.message(), dir);
+}
+
 }  // namespace motionsim

@@ -380,11 +380,7 @@ void write_report_dir(std::span<const EvaluationResult> runs, const std::string&
     const fs::path in = fs::weakly_canonical(fs::absolute(input), input_ec);
     if (!ec && !input_ec && in == target) throw_usage("--report: refusing to write the report into input " + input);
   }
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw Error(ErrorCode::kOutput, "--report: not a folder", dir);
-  }
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(ErrorCode::kOutput, "cannot create report folder: " + ec.message(), dir);
+  ensure_output_folder(dir, "--report: not a folder", "report folder");
   const fs::path base(dir);
   std::vector<std::string> all_inputs = inputs;
   for (const Movement& m : result.movements) all_inputs.insert(all_inputs.end(), m.takes.begin(), m.takes.end());

@@ -192,12 +192,7 @@ std::vector<ViewerPageLink> write_viewer_pages(const EvaluationResult& result, c
   std::vector<ViewerPageLink> links = choose_viewer_pairs(result);
   if (links.empty()) return links;
   const fs::path folder = fs::path(dir) / "viewers";
-  std::error_code ec;
-  if (fs::exists(folder, ec) && !fs::is_directory(folder, ec)) {
-    throw Error(ErrorCode::kOutput, "--report: not a folder", folder.string());
-  }
-  fs::create_directories(folder, ec);
-  if (ec) throw Error(ErrorCode::kOutput, "cannot create the viewer pages' folder: " + ec.message(), folder.string());
+  ensure_output_folder(folder.string(), "--report: not a folder", "the viewer pages' folder");
   std::vector<std::string> all_inputs = inputs;
   for (const Movement& m : result.movements) all_inputs.insert(all_inputs.end(), m.takes.begin(), m.takes.end());
   for (const ViewerPageLink& link : links) refuse_overwriting_inputs((fs::path(dir) / link.file).string(), all_inputs);

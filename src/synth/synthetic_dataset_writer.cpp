@@ -81,23 +81,12 @@ Json warp_json(const SynthTake& take, const SynthOptions& options) {
   };
 }
 
-void prepare_folder(const std::string& out_dir) {
-  std::error_code ec;
-  const fs::path dir(out_dir);
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw Error(ErrorCode::kOutput, "cannot write output: not a folder", out_dir);
-    return;
-  }
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(ErrorCode::kOutput, "cannot create output folder: " + ec.message(), out_dir);
-}
-
 }  // namespace
 
 SynthDatasetSummary write_synthetic_dataset(const SynthOptions& options, const std::string& out_dir) {
   if (out_dir.empty()) throw_usage("no output folder given");
   const SynthTakeGenerator generator(options);  // validates the options
-  prepare_folder(out_dir);
+  ensure_output_folder(out_dir, "cannot write output: not a folder", "output folder");
   const fs::path dir(out_dir);
   SynthDatasetSummary summary;
   summary.out_dir = out_dir;

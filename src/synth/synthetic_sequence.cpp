@@ -352,17 +352,6 @@ Json segments_json(const SynthSequence& sequence, const SynthSequenceOptions& op
               {"transitions", transitions}};
 }
 
-void prepare_folder(const std::string& out_dir) {
-  std::error_code ec;
-  const fs::path dir(out_dir);
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw Error(ErrorCode::kOutput, "cannot write output: not a folder", out_dir);
-    return;
-  }
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(ErrorCode::kOutput, "cannot create output folder: " + ec.message(), out_dir);
-}
-
 int transition_frames(const SynthSequenceOptions& options) {
   return static_cast<int>(std::lround(options.transition_s * options.takes.fps));
 }
@@ -411,7 +400,7 @@ SynthSequenceSummary write_synthetic_sequences(const SynthSequenceOptions& optio
   if (count < 1 || count > kMaxSyntheticSequences) {
     throw_usage("--sequences must be 1.." + std::to_string(kMaxSyntheticSequences) + ", got " + std::to_string(count));
   }
-  prepare_folder(out_dir);
+  ensure_output_folder(out_dir, "cannot write output: not a folder", "output folder");
   const fs::path dir(out_dir);
   const BvhLayout layout = bvh_layout(options.takes.fps, options.frames);
   SynthSequenceSummary summary;

@@ -20,4 +20,10 @@ void write_file_atomic(const std::string& path, std::string_view content);
 // (compared after resolving the paths).
 void refuse_overwriting_inputs(const std::string& output, const std::vector<std::string>& inputs);
 
+// Creates the output folder `dir` (and its parents) unless it exists.
+// Throws Error(kOutput) naming `dir`: with `not_a_folder` as the message when
+// `dir` exists but is not a folder, "cannot create <folder_name>: <reason>"
+// when it cannot be created.
+void ensure_output_folder(const std::string& dir, std::string_view not_a_folder, std::string_view folder_name);
+
 }  // namespace motionsim
