@@ -2,6 +2,7 @@ add_executable(motionsim_cli
   main.cpp
   cli_common.cpp
   progress.cpp
+  malloc_tuning.cpp
   commands/info.cpp
   commands/export.cpp
   commands/compare.cpp

@@ -10,9 +10,11 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "malloc_tuning.h"
 #include "motionsim/core/error.h"
 
 int main(int argc, char** argv) {
+  motionsim::cli::keep_freed_memory_for_reuse();
   CLI::App app{"motionsim: alignment and similarity of human motions (Randall et al. 2023)", "motionsim"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "motionsim 0.1.0");
