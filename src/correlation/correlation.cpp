@@ -227,6 +227,49 @@ std::optional<PairRanges> ranges_of(std::span<const double> a, std::span<const d
   return out;
 }
 
+// The results of the scoring rule that the ranges decide: NaN for a series
+// holding a NaN (no rank, no plausible value) or of equal infinities, 1 when
+// both series are flat (an axis neither clip uses: a joint with fewer
+// degrees of freedom; the clips agree on it, and the paper scores it 1), 0
+// when only one is (the correlation is undefined, but one clip moves along
+// this axis while the other does not, so they do not move together at all:
+// the score of unrelated series). Nothing when the coefficient decides.
+std::optional<double> score_from_ranges(const detail::ValueRange& a, const detail::ValueRange& b) {
+  if (a.has_nan || b.has_nan) return kNaN;
+  const double range_a = a.max - a.min;
+  const double range_b = b.max - b.min;
+  if (std::isnan(range_a) || std::isnan(range_b)) return kNaN;
+  const bool flat_a = range_a < kFlatSeriesRange;
+  const bool flat_b = range_b < kFlatSeriesRange;
+  if (flat_a && flat_b) return 1.0;
+  if (flat_a || flat_b) return 0.0;
+  return std::nullopt;  // (a single sample is flat, so both series have at least two here)
+}
+
+// Spearman and Kendall from both sorted orders. order_a is reordered (Kendall
+// sorts it within its ties), so callers pass a copy they own.
+RankScores rank_scores_from_orders(std::span<const double> a, std::span<const double> b,
+                                   const detail::ValueRange& range_b, std::span<int> order_a, bool ties_a,
+                                   std::span<const int> order_b, bool ties_b, CorrelationWorkspace& workspace) {
+  RankScores out;
+  // Spearman first: Kendall reorders a's order within its ties.
+  out.spearman = spearman_from_orders(a, b, order_a, ties_a, [&] {
+    return std::pair<std::span<const int>, bool>(order_b, ties_b);
+  }, take(workspace.buffer_a, a.size()));
+  out.kendall = kendall_from_order_a(a, b, range_b, order_a, ties_a, order_b, workspace);
+  return out;
+}
+
+detail::ValueRange range_of(const RankedSeries& series) { return {series.min, series.max, series.has_nan}; }
+
+void check_ranked(std::span<const double> values, const RankedSeries& ranked, bool needs_order) {
+  if (!ranked.order.empty() && ranked.order.size() != values.size()) {
+    throw_usage("a ranked series of " + std::to_string(ranked.order.size()) + " samples given for a series of " +
+                std::to_string(values.size()));
+  }
+  if (needs_order && ranked.order.empty()) throw_usage("a rank correlation needs the series' order (rank_series)");
+}
+
 }  // namespace
 
 std::string_view correlation_method_name(CorrelationMethod method) {
@@ -335,26 +378,13 @@ double series_score(CorrelationMethod method, std::span<const double> a, std::sp
   if (a.empty()) throw_usage("cannot score empty series");
   // One pass per series finds the range for the flat test, the NaN check and
   // the bounds the sorts need.
-  const std::optional<PairRanges> ranges = ranges_of(a, b);
-  // A NaN sample makes the score NaN rather than any plausible value.
-  if (!ranges) return kNaN;
-  const double range_a = ranges->a.max - ranges->a.min;
-  const double range_b = ranges->b.max - ranges->b.min;
-  if (std::isnan(range_a) || std::isnan(range_b)) return kNaN;  // a series of equal infinities
-  const bool flat_a = range_a < kFlatSeriesRange;
-  const bool flat_b = range_b < kFlatSeriesRange;
-  // Both flat: an axis neither clip uses (a joint with fewer degrees of
-  // freedom); the clips agree on it, and the paper scores it 1.
-  if (flat_a && flat_b) return 1.0;
-  // Only one flat: the correlation is undefined (zero variance), but one clip
-  // moves along this axis while the other does not, so they do not move
-  // together at all: 0, the score of unrelated series.
-  if (flat_a || flat_b) return 0.0;
-  // (A single sample is flat, so both series have at least two here.)
+  const detail::ValueRange range_a = detail::value_range(a);
+  const detail::ValueRange range_b = detail::value_range(b);
+  if (const std::optional<double> early = score_from_ranges(range_a, range_b)) return *early;
   switch (method) {
     case CorrelationMethod::kPearson: return pearson(a, b);
-    case CorrelationMethod::kSpearman: return spearman_of(a, b, ranges->a, ranges->b, workspace);
-    case CorrelationMethod::kKendall: return kendall_of(a, b, ranges->a, ranges->b, workspace);
+    case CorrelationMethod::kSpearman: return spearman_of(a, b, range_a, range_b, workspace);
+    case CorrelationMethod::kKendall: return kendall_of(a, b, range_a, range_b, workspace);
   }
   throw_usage("unknown correlation method " + std::to_string(static_cast<int>(method)));
 }
@@ -362,29 +392,59 @@ double series_score(CorrelationMethod method, std::span<const double> a, std::sp
 RankScores rank_series_scores(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace) {
   check_same_length(a, b);
   if (a.empty()) throw_usage("cannot score empty series");
-  // The same early results as series_score, which depend on the ranges only.
-  const std::optional<PairRanges> ranges = ranges_of(a, b);
-  if (!ranges) return {kNaN, kNaN};
-  const double range_a = ranges->a.max - ranges->a.min;
-  const double range_b = ranges->b.max - ranges->b.min;
-  if (std::isnan(range_a) || std::isnan(range_b)) return {kNaN, kNaN};
-  const bool flat_a = range_a < kFlatSeriesRange;
-  const bool flat_b = range_b < kFlatSeriesRange;
-  if (flat_a && flat_b) return {1.0, 1.0};
-  if (flat_a || flat_b) return {0.0, 0.0};
+  const detail::ValueRange range_a = detail::value_range(a);
+  const detail::ValueRange range_b = detail::value_range(b);
+  if (const std::optional<double> early = score_from_ranges(range_a, range_b)) return {*early, *early};
   const std::size_t n = a.size();
   const std::span<int> order_a = take(workspace.order, n);
   const std::span<int> order_b = take(workspace.order_b, n);
-  const bool ties_a = detail::sort_order(a, ranges->a, order_a, take(workspace.scratch, n));
-  bool ties_b = false;
-  RankScores out;
-  // Spearman first: Kendall reorders a's order within its ties.
-  out.spearman = spearman_from_orders(a, b, order_a, ties_a, [&] {
-    ties_b = detail::sort_order(b, ranges->b, order_b, take(workspace.scratch, n));
-    return std::pair<std::span<const int>, bool>(order_b, ties_b);
-  }, take(workspace.buffer_a, n));
-  out.kendall = kendall_from_order_a(a, b, ranges->b, order_a, ties_a, order_b, workspace);
+  const bool ties_a = detail::sort_order(a, range_a, order_a, take(workspace.scratch, n));
+  const bool ties_b = detail::sort_order(b, range_b, order_b, take(workspace.scratch, n));
+  return rank_scores_from_orders(a, b, range_b, order_a, ties_a, order_b, ties_b, workspace);
+}
+
+RankedSeries rank_series(std::span<const double> values, bool with_order) {
+  if (values.empty()) throw_usage("cannot rank an empty series");
+  const detail::ValueRange range = detail::value_range(values);
+  RankedSeries out{range.min, range.max, range.has_nan, false, {}};
+  // The orders series_score would sort: only of a NaN-free series that is not flat.
+  const double spread = range.max - range.min;
+  if (with_order && !range.has_nan && !std::isnan(spread) && !(spread < kFlatSeriesRange)) {
+    out.order.resize(values.size());
+    std::vector<int> scratch(values.size());
+    out.may_have_ties = detail::sort_order(values, range, out.order, scratch);
+  }
   return out;
+}
+
+double series_score(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
+                    const RankedSeries& ranked_a, const RankedSeries& ranked_b, CorrelationWorkspace& workspace) {
+  check_same_length(a, b);
+  if (a.empty()) throw_usage("cannot score empty series");
+  const bool needs_order = method != CorrelationMethod::kPearson;
+  check_ranked(a, ranked_a, false);
+  check_ranked(b, ranked_b, false);
+  if (const std::optional<double> early = score_from_ranges(range_of(ranked_a), range_of(ranked_b))) return *early;
+  if (!needs_order) return pearson(a, b);
+  const RankScores both = rank_series_scores(a, b, ranked_a, ranked_b, workspace);
+  return method == CorrelationMethod::kSpearman ? both.spearman : both.kendall;
+}
+
+RankScores rank_series_scores(std::span<const double> a, std::span<const double> b, const RankedSeries& ranked_a,
+                              const RankedSeries& ranked_b, CorrelationWorkspace& workspace) {
+  check_same_length(a, b);
+  if (a.empty()) throw_usage("cannot score empty series");
+  check_ranked(a, ranked_a, false);
+  check_ranked(b, ranked_b, false);
+  if (const std::optional<double> early = score_from_ranges(range_of(ranked_a), range_of(ranked_b))) {
+    return {*early, *early};
+  }
+  check_ranked(a, ranked_a, true);
+  check_ranked(b, ranked_b, true);
+  const std::span<int> order_a = take(workspace.order, a.size());
+  std::copy(ranked_a.order.begin(), ranked_a.order.end(), order_a.begin());
+  return rank_scores_from_orders(a, b, range_of(ranked_b), order_a, ranked_a.may_have_ties, ranked_b.order,
+                                 ranked_b.may_have_ties, workspace);
 }
 
 }  // namespace motionsim

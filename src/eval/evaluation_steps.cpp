@@ -10,6 +10,7 @@
 #include "eval/evaluation_stage.h"
 #include "motionsim/core/error.h"
 #include "motionsim/metrics/pair_scorer.h"
+#include "motionsim/metrics/scoring_clip.h"
 
 namespace motionsim {
 namespace {
@@ -156,6 +157,36 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
   for (std::size_t k = 0; k < metric_count; ++k) {
     if (plan.metrics[k].is_distance()) out.per_joint[k].resize(count);
   }
+  // A clip scored as it is (every b, and an a of b's length) is in up to
+  // 54 pairs: its own series, ranks and positions are computed once, in a
+  // ScoringClip, rather than once per pair. Resampled clips are per pair.
+  const auto slot_of = [](const ClipRef& ref) { return ref.movement * kClipsPerMovement + ref.clip; };
+  std::vector<std::unique_ptr<ScoringClip>> shared(plan.movements.size() * kClipsPerMovement);
+  std::vector<ClipRef> to_share;
+  std::vector<char> wanted(shared.size(), 0);
+  for (int p : pairs) {
+    const ClipPair& pair = plan.sets.pairs[p];
+    const bool same_length = clips.clip(pair.a).frame_count() == clips.clip(pair.b).frame_count();
+    const auto want = [&](const ClipRef& ref) {
+      if (wanted[slot_of(ref)]) return;
+      wanted[slot_of(ref)] = 1;
+      to_share.push_back(ref);
+    };
+    if (same_length) want(pair.a);
+    want(pair.b);
+  }
+  tbb::parallel_for(std::size_t{0}, to_share.size(), [&](std::size_t i) {
+    const Motion& motion = clips.clip(to_share[i]);
+    JointPairing own = pair_joints(motion.skeleton(), motion.skeleton(), options.joints, options.joint_overrides);
+    shared[slot_of(to_share[i])] = std::make_unique<ScoringClip>(motion, std::move(own.a), own.root_a, plan.metrics);
+  });
+  // A ScoringClip serves a pair when the pairing picked the same joints for that clip.
+  const auto usable = [](const ScoringClip* clip, const Motion& motion, const std::vector<int>& joints, int root) {
+    return clip && &clip->motion() == &motion && clip->root() == root &&
+                   std::equal(joints.begin(), joints.end(), clip->joints().begin(), clip->joints().end())
+               ? clip
+               : nullptr;
+  };
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
     const ClipPair& pair = plan.sets.pairs[pairs[i]];
     const Motion& a = clips.clip(pair.a);
@@ -163,7 +194,10 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
     std::optional<Motion> resampled;
     if (a.frame_count() != b.frame_count()) resampled = resample_uniform(a, b.frame_count(), mode);
     const Motion& a_used = resampled ? *resampled : a;
-    PairScorer scorer(a_used, b, pair_joints(a_used.skeleton(), b.skeleton(), options.joints, options.joint_overrides));
+    JointPairing joints = pair_joints(a_used.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
+    const ScoringClip* shared_a = usable(shared[slot_of(pair.a)].get(), a_used, joints.a, joints.root_a);
+    const ScoringClip* shared_b = usable(shared[slot_of(pair.b)].get(), b, joints.b, joints.root_b);
+    PairScorer scorer(a_used, b, std::move(joints), shared_a, shared_b);
     for (std::size_t k = 0; k < metric_count; ++k) {
       MetricScore score = scorer.score(plan.metrics[k]);
       out.raw[k][i] = score.score;

@@ -25,104 +25,218 @@ void check_joint_indices(const std::vector<int>& joints, int root, const Motion&
   }
 }
 
-// Unit quaternions of `joints`, frame-major.
-std::vector<Eigen::Quaterniond> gather_rotations(const Motion& motion, const std::vector<int>& joints) {
-  std::vector<Eigen::Quaterniond> out;
-  out.reserve(static_cast<std::size_t>(motion.frame_count()) * joints.size());
-  for (int f = 0; f < motion.frame_count(); ++f) {
-    for (int j : joints) out.push_back(motion.rotation(f, j).normalized());
+void check_shared(const ScoringClip* shared, const Motion& motion, const std::vector<int>& joints, int root,
+                  const char* which) {
+  if (!shared) return;
+  if (&shared->motion() != &motion || root != shared->root() ||
+      !std::equal(joints.begin(), joints.end(), shared->joints().begin(), shared->joints().end())) {
+    throw_usage(std::string("the ScoringClip of clip ") + which + " is not of that clip and its joints");
   }
-  return out;
 }
 
-struct SeriesPair {
-  Eigen::MatrixXd a, b;
+bool needs_hemisphere(Parameterisation p) {
+  return p == Parameterisation::kQuaternion || p == Parameterisation::kLogmap;
+}
+
+// One clip's series of one parameterisation as this pair uses them: the
+// ScoringClip's own (when it has them and every joint keeps its hemisphere),
+// or computed here, whole or only for the joints whose hemisphere differs.
+struct SideSeries {
+  const Eigen::MatrixXd* series = nullptr;
+  Eigen::MatrixXd owned;
+  // Per column, the ScoringClip's ranks when they fit this pair's series.
+  std::vector<const RankedSeries*> shared_ranked;
+  bool shared_orders = false;
 };
+
+// The rank_series of column c for the pair: the shared one, or computed into `storage`.
+const RankedSeries& ranked_column(const SideSeries& side, Eigen::Index c, bool with_order, RankedSeries& storage) {
+  const RankedSeries* shared = side.shared_ranked.empty() ? nullptr : side.shared_ranked[static_cast<std::size_t>(c)];
+  if (shared && (!with_order || side.shared_orders)) return *shared;
+  storage = rank_series({side.series->col(c).data(), static_cast<std::size_t>(side.series->rows())}, with_order);
+  return storage;
+}
 
 }  // namespace
 
 struct PairScorer::Cache {
-  Cache(const Motion& clip_a, const Motion& clip_b, JointPairing pairing)
-      : a(clip_a), b(clip_b), joints(std::move(pairing)) {}
+  Cache(const Motion& clip_a, const Motion& clip_b, JointPairing pairing, const ScoringClip* a_shared,
+        const ScoringClip* b_shared)
+      : a(clip_a), b(clip_b), joints(std::move(pairing)), shared_a(a_shared), shared_b(b_shared) {}
 
   const Motion& a;
   const Motion& b;
   JointPairing joints;
+  const ScoringClip* shared_a;
+  const ScoringClip* shared_b;
   // Each intermediate is computed on first use and kept for every metric
   // that needs it (the three methods share one parameterisation's series).
-  std::array<std::optional<SeriesPair>, 5> series;
+  std::array<std::optional<std::array<SideSeries, 2>>, 5> series;
   // Spearman and Kendall of every column, computed together on the first
   // request for either (they share the range checks and sorts).
   std::array<std::vector<RankScores>, 5> rank_scores;
   std::vector<Eigen::Quaterniond> rotations_a, rotations_b;
   std::vector<Eigen::Vector3d> relative_a, relative_b;
   std::vector<Eigen::Vector3d> global_a, global_b;
+  bool have_rotations = false, have_relative = false, have_global = false;
   CorrelationWorkspace workspace;
+
+  bool uses_shared() const { return shared_a || shared_b; }
 
   std::size_t samples() const {
     return static_cast<std::size_t>(a.frame_count()) * static_cast<std::size_t>(joints.size());
   }
 
-  const SeriesPair& series_of(Parameterisation p) {
-    std::optional<SeriesPair>& slot = series[static_cast<std::size_t>(p)];
-    if (!slot) {
-      SeriesPair pair;
-      extract_pair_series(a, joints.a, b, joints.b, p, pair.a, pair.b);
-      slot = std::move(pair);
+  // Side `clip` of the pair for parameterisation p, from its ScoringClip
+  // where that gives this pair's values, or computed with the pair's axes.
+  static void fill_side(SideSeries& side, const Motion& clip, const std::vector<int>& clip_joints,
+                        const ScoringClip* shared, Parameterisation p, std::span<const Eigen::Vector4d> pair_axes) {
+    const int dims = parameterisation_dims(p);
+    const Eigen::MatrixXd* own = shared ? shared->series(p) : nullptr;
+    if (!own) {
+      side.owned.resize(clip.frame_count(), static_cast<Eigen::Index>(clip_joints.size()) * dims);
+      for (std::size_t i = 0; i < clip_joints.size(); ++i) {
+        const Eigen::Vector4d axis = pair_axes.empty() ? Eigen::Vector4d::Zero() : pair_axes[i];
+        write_joint_series(clip, clip_joints[i], p, axis, side.owned, static_cast<Eigen::Index>(i) * dims);
+      }
+      side.series = &side.owned;
+      return;
     }
+    const std::vector<RankedSeries>& ranked = *shared->ranked(p);
+    side.shared_ranked.assign(ranked.size(), nullptr);
+    side.shared_orders = shared->has_orders(p);
+    side.series = own;
+    for (std::size_t i = 0; i < clip_joints.size(); ++i) {
+      const bool kept = pair_axes.empty() || same_hemisphere(clip, clip_joints[i], shared->own_hemisphere_axes()[i],
+                                                             pair_axes[i]);
+      if (!kept) {
+        // This joint's frames split differently between the hemispheres:
+        // its columns are written again for the pair, and ranked again.
+        if (side.series != &side.owned) {
+          side.owned = *own;
+          side.series = &side.owned;
+        }
+        write_joint_series(clip, clip_joints[i], p, pair_axes[i], side.owned, static_cast<Eigen::Index>(i) * dims);
+        continue;
+      }
+      for (int k = 0; k < dims; ++k) {
+        const std::size_t c = i * static_cast<std::size_t>(dims) + static_cast<std::size_t>(k);
+        side.shared_ranked[c] = &ranked[c];
+      }
+    }
+  }
+
+  const std::array<SideSeries, 2>& series_of(Parameterisation p) {
+    std::optional<std::array<SideSeries, 2>>& slot = series[static_cast<std::size_t>(p)];
+    if (slot) return *slot;
+    slot.emplace();
+    if (!uses_shared()) {
+      // Both clips computed here: extract_pair_series.
+      extract_pair_series(a, joints.a, b, joints.b, p, (*slot)[0].owned, (*slot)[1].owned);
+      (*slot)[0].series = &(*slot)[0].owned;
+      (*slot)[1].series = &(*slot)[1].owned;
+      return *slot;
+    }
+    const std::vector<Eigen::Vector4d> pair_axes =
+        needs_hemisphere(p) ? pair_hemisphere_axes(a, joints.a, b, joints.b) : std::vector<Eigen::Vector4d>{};
+    fill_side((*slot)[0], a, joints.a, shared_a, p, pair_axes);
+    fill_side((*slot)[1], b, joints.b, shared_b, p, pair_axes);
     return *slot;
   }
 
   void ensure_rotations() {
-    if (!rotations_a.empty()) return;
-    rotations_a = gather_rotations(a, joints.a);
-    rotations_b = gather_rotations(b, joints.b);
+    if (have_rotations) return;
+    have_rotations = true;
+    if (!shared_a || shared_a->rotations().empty()) rotations_a = gather_unit_rotations(a, joints.a);
+    if (!shared_b || shared_b->rotations().empty()) rotations_b = gather_unit_rotations(b, joints.b);
+  }
+  const std::vector<Eigen::Quaterniond>& rotations(int side) const {
+    const ScoringClip* shared = side == 0 ? shared_a : shared_b;
+    const std::vector<Eigen::Quaterniond>& own = side == 0 ? rotations_a : rotations_b;
+    return own.empty() && shared ? shared->rotations() : own;
   }
 
   void ensure_relative_positions() {
-    if (!relative_a.empty()) return;
-    relative_a.resize(samples());
-    relative_b.resize(samples());
-    compute_root_relative_positions(a, joints.root_a, joints.a, relative_a);
-    compute_root_relative_positions(b, joints.root_b, joints.b, relative_b);
+    if (have_relative) return;
+    have_relative = true;
+    if (!shared_a || shared_a->relative_positions().empty()) {
+      relative_a.resize(samples());
+      compute_root_relative_positions(a, joints.root_a, joints.a, relative_a);
+    }
+    if (!shared_b || shared_b->relative_positions().empty()) {
+      relative_b.resize(samples());
+      compute_root_relative_positions(b, joints.root_b, joints.b, relative_b);
+    }
+  }
+  const std::vector<Eigen::Vector3d>& relative_positions(int side) const {
+    const ScoringClip* shared = side == 0 ? shared_a : shared_b;
+    const std::vector<Eigen::Vector3d>& own = side == 0 ? relative_a : relative_b;
+    return own.empty() && shared ? shared->relative_positions() : own;
   }
 
   void ensure_global_positions() {
-    if (!global_a.empty()) return;
-    global_a.resize(samples());
-    global_b.resize(samples());
-    compute_global_joint_positions(a, joints.a, global_a);
-    compute_global_joint_positions(b, joints.b, global_b);
+    if (have_global) return;
+    have_global = true;
+    if (!shared_a || shared_a->global_positions().empty()) {
+      global_a.resize(samples());
+      compute_global_joint_positions(a, joints.a, global_a);
+    }
+    if (!shared_b || shared_b->global_positions().empty()) {
+      global_b.resize(samples());
+      compute_global_joint_positions(b, joints.b, global_b);
+    }
+  }
+  const std::vector<Eigen::Vector3d>& global_positions(int side) const {
+    const ScoringClip* shared = side == 0 ? shared_a : shared_b;
+    const std::vector<Eigen::Vector3d>& own = side == 0 ? global_a : global_b;
+    return own.empty() && shared ? shared->global_positions() : own;
+  }
+
+  // Spearman and Kendall of column c.
+  RankScores rank_column(const std::array<SideSeries, 2>& pair, Eigen::Index c, std::size_t rows) {
+    const std::span<const double> col_a{pair[0].series->col(c).data(), rows};
+    const std::span<const double> col_b{pair[1].series->col(c).data(), rows};
+    if (!uses_shared()) return rank_series_scores(col_a, col_b, workspace);
+    RankedSeries storage_a, storage_b;
+    return rank_series_scores(col_a, col_b, ranked_column(pair[0], c, true, storage_a),
+                              ranked_column(pair[1], c, true, storage_b), workspace);
+  }
+
+  double pearson_column(const std::array<SideSeries, 2>& pair, Eigen::Index c, std::size_t rows) {
+    const std::span<const double> col_a{pair[0].series->col(c).data(), rows};
+    const std::span<const double> col_b{pair[1].series->col(c).data(), rows};
+    if (!uses_shared()) return series_score(CorrelationMethod::kPearson, col_a, col_b, workspace);
+    RankedSeries storage_a, storage_b;
+    return series_score(CorrelationMethod::kPearson, col_a, col_b, ranked_column(pair[0], c, false, storage_a),
+                        ranked_column(pair[1], c, false, storage_b), workspace);
   }
 
   MetricScore correlation_score(CorrelationMethod method, Parameterisation p) {
-    const SeriesPair& pair = series_of(p);
+    const std::array<SideSeries, 2>& pair = series_of(p);
     const int dims = parameterisation_dims(p);
-    const auto rows = static_cast<std::size_t>(pair.a.rows());
+    const Eigen::Index columns = pair[0].series->cols();
+    const auto rows = static_cast<std::size_t>(pair[0].series->rows());
     MetricScore out;
     out.per_joint.assign(static_cast<std::size_t>(joints.size()), 0.0);
     const std::vector<RankScores>* ranked = nullptr;
     if (method != CorrelationMethod::kPearson) {
       std::vector<RankScores>& slot = rank_scores[static_cast<std::size_t>(p)];
       if (slot.empty()) {
-        slot.resize(static_cast<std::size_t>(pair.a.cols()));
-        for (Eigen::Index c = 0; c < pair.a.cols(); ++c) {
-          slot[static_cast<std::size_t>(c)] =
-              rank_series_scores({pair.a.col(c).data(), rows}, {pair.b.col(c).data(), rows}, workspace);
-        }
+        slot.resize(static_cast<std::size_t>(columns));
+        for (Eigen::Index c = 0; c < columns; ++c) slot[static_cast<std::size_t>(c)] = rank_column(pair, c, rows);
       }
       ranked = &slot;
     }
     double total = 0.0;
-    for (Eigen::Index c = 0; c < pair.a.cols(); ++c) {
+    for (Eigen::Index c = 0; c < columns; ++c) {
       const RankScores* r = ranked ? &(*ranked)[static_cast<std::size_t>(c)] : nullptr;
-      const double s = !r ? series_score(method, {pair.a.col(c).data(), rows}, {pair.b.col(c).data(), rows}, workspace)
+      const double s = !r ? pearson_column(pair, c, rows)
                        : method == CorrelationMethod::kSpearman ? r->spearman
                                                                 : r->kendall;
       total += s;
       out.per_joint[static_cast<std::size_t>(c / dims)] += s / dims;
     }
-    out.score = total / static_cast<double>(pair.a.cols());
+    out.score = total / static_cast<double>(columns);
     return out;
   }
 
@@ -135,21 +249,21 @@ struct PairScorer::Cache {
     switch (kind) {
       case DistanceKind::kAngular:
         ensure_rotations();
-        total = angular_distance_total(rotations_a, rotations_b, m, out.per_joint);
+        total = angular_distance_total(rotations(0), rotations(1), m, out.per_joint);
         break;
       case DistanceKind::kPosition:
         ensure_relative_positions();
-        total = position_distance_total(relative_a, relative_b, m, out.per_joint);
+        total = position_distance_total(relative_positions(0), relative_positions(1), m, out.per_joint);
         break;
       case DistanceKind::kVelocity:
         if (a.frame_count() < 2) throw_incompatible("the velocity distance needs clips of at least 2 frames");
         ensure_relative_positions();
-        total = velocity_distance_total(relative_a, relative_b, m, out.per_joint);
+        total = velocity_distance_total(relative_positions(0), relative_positions(1), m, out.per_joint);
         terms = a.frame_count() - 1;
         break;
       case DistanceKind::kPointCloud:
         ensure_global_positions();
-        total = point_cloud_distance_total(global_a, global_b, m, out.per_joint);
+        total = point_cloud_distance_total(global_positions(0), global_positions(1), m, out.per_joint);
         break;
     }
     out.score = total / (static_cast<double>(m) * terms);
@@ -158,7 +272,11 @@ struct PairScorer::Cache {
   }
 };
 
-PairScorer::PairScorer(const Motion& a, const Motion& b, JointPairing joints) {
+PairScorer::PairScorer(const Motion& a, const Motion& b, JointPairing joints)
+    : PairScorer(a, b, std::move(joints), nullptr, nullptr) {}
+
+PairScorer::PairScorer(const Motion& a, const Motion& b, JointPairing joints, const ScoringClip* shared_a,
+                       const ScoringClip* shared_b) {
   if (a.frame_count() != b.frame_count()) {
     throw_incompatible("the clips have different lengths (" + std::to_string(a.frame_count()) + " and " +
                        std::to_string(b.frame_count()) + " frames); warp one onto the other first");
@@ -169,7 +287,9 @@ PairScorer::PairScorer(const Motion& a, const Motion& b, JointPairing joints) {
   }
   check_joint_indices(joints.a, joints.root_a, a, "A");
   check_joint_indices(joints.b, joints.root_b, b, "B");
-  cache_ = std::make_unique<Cache>(a, b, std::move(joints));
+  check_shared(shared_a, a, joints.a, joints.root_a, "A");
+  check_shared(shared_b, b, joints.b, joints.root_b, "B");
+  cache_ = std::make_unique<Cache>(a, b, std::move(joints), shared_a, shared_b);
 }
 
 PairScorer::~PairScorer() = default;

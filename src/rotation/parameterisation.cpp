@@ -45,10 +45,15 @@ void accumulate_scatter(const Motion& motion, int joint, Eigen::Matrix4d& scatte
   }
 }
 
-// q put into the hemisphere of `axis` (unit, Eigen coefficient order) and normalized.
+// Whether normalized q leaves the hemisphere of `axis` (unit, Eigen coefficient order).
+bool outside_hemisphere(const Eigen::Quaterniond& normalized, const Eigen::Vector4d& axis) {
+  return normalized.coeffs().dot(axis) < 0.0;
+}
+
+// q put into the hemisphere of `axis` and normalized.
 Eigen::Quaterniond hemispherize(const Eigen::Quaterniond& q, const Eigen::Vector4d& axis) {
   Eigen::Quaterniond out = q.normalized();
-  if (out.coeffs().dot(axis) < 0.0) out.coeffs() = -out.coeffs();
+  if (outside_hemisphere(out, axis)) out.coeffs() = -out.coeffs();
   return out;
 }
 
@@ -149,6 +154,61 @@ std::span<const std::string_view> parameterisation_axes(Parameterisation p) {
   return {};
 }
 
+std::vector<Eigen::Vector4d> hemisphere_axes(const Motion& motion, std::span<const int> joints) {
+  check_joints(motion, joints, "the motion");
+  std::vector<Eigen::Vector4d> axes;
+  axes.reserve(joints.size());
+  for (int joint : joints) {
+    Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
+    accumulate_scatter(motion, joint, scatter);
+    axes.push_back(detail::mean_rotation_axis(scatter));
+  }
+  return axes;
+}
+
+std::vector<Eigen::Vector4d> pair_hemisphere_axes(const Motion& a, std::span<const int> joints_a, const Motion& b,
+                                                  std::span<const int> joints_b) {
+  if (joints_a.size() != joints_b.size()) {
+    throw_usage("joint lists of different lengths (" + std::to_string(joints_a.size()) + " and " +
+                std::to_string(joints_b.size()) + ")");
+  }
+  check_joints(a, joints_a, "the first motion");
+  check_joints(b, joints_b, "the second motion");
+  std::vector<Eigen::Vector4d> axes;
+  axes.reserve(joints_a.size());
+  for (std::size_t i = 0; i < joints_a.size(); ++i) {
+    // One mean over both clips, so a joint's quaternions in a and b share a hemisphere.
+    Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
+    accumulate_scatter(a, joints_a[i], scatter);
+    accumulate_scatter(b, joints_b[i], scatter);
+    axes.push_back(detail::mean_rotation_axis(scatter));
+  }
+  return axes;
+}
+
+void write_joint_series(const Motion& motion, int joint, Parameterisation p, const Eigen::Vector4d& axis,
+                        Eigen::MatrixXd& out, Eigen::Index column) {
+  check_known(p);
+  check_joints(motion, std::span<const int>(&joint, 1), "the motion");
+  check_parameterisation(motion, p, "the motion");
+  if (out.rows() != motion.frame_count() || column < 0 || column + parameterisation_dims(p) > out.cols()) {
+    throw_usage("series matrix of " + std::to_string(out.rows()) + " x " + std::to_string(out.cols()) +
+                " cannot hold " + std::to_string(parameterisation_dims(p)) + " columns from " +
+                std::to_string(column) + " for " + std::to_string(motion.frame_count()) + " frames");
+  }
+  write_joint(motion, joint, p, &axis, out, column);
+}
+
+bool same_hemisphere(const Motion& motion, int joint, const Eigen::Vector4d& axis1, const Eigen::Vector4d& axis2) {
+  check_joints(motion, std::span<const int>(&joint, 1), "the motion");
+  if (axis1 == axis2) return true;
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    const Eigen::Quaterniond q = motion.rotation(f, joint).normalized();
+    if (outside_hemisphere(q, axis1) != outside_hemisphere(q, axis2)) return false;
+  }
+  return true;
+}
+
 void extract_series(const Motion& motion, std::span<const int> joints, Parameterisation p,
                     Eigen::MatrixXd& out_series) {
   check_known(p);
@@ -156,14 +216,10 @@ void extract_series(const Motion& motion, std::span<const int> joints, Parameter
   check_parameterisation(motion, p, "the motion");
   const int dims = parameterisation_dims(p);
   out_series.resize(motion.frame_count(), static_cast<Eigen::Index>(joints.size()) * dims);
+  const std::vector<Eigen::Vector4d> axes =
+      needs_hemisphere(p) ? hemisphere_axes(motion, joints) : std::vector<Eigen::Vector4d>(joints.size(), Eigen::Vector4d::Zero());
   for (std::size_t i = 0; i < joints.size(); ++i) {
-    Eigen::Vector4d axis = Eigen::Vector4d::Zero();
-    if (needs_hemisphere(p)) {
-      Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
-      accumulate_scatter(motion, joints[i], scatter);
-      axis = detail::mean_rotation_axis(scatter);
-    }
-    write_joint(motion, joints[i], p, &axis, out_series, static_cast<Eigen::Index>(i) * dims);
+    write_joint(motion, joints[i], p, &axes[i], out_series, static_cast<Eigen::Index>(i) * dims);
   }
 }
 
@@ -183,18 +239,12 @@ void extract_pair_series(const Motion& a, std::span<const int> joints_a, const M
   const auto columns = static_cast<Eigen::Index>(joints_a.size()) * dims;
   out_a.resize(a.frame_count(), columns);
   out_b.resize(b.frame_count(), columns);
+  const std::vector<Eigen::Vector4d> axes = needs_hemisphere(p) ? pair_hemisphere_axes(a, joints_a, b, joints_b)
+                                                                : std::vector<Eigen::Vector4d>(joints_a.size(), Eigen::Vector4d::Zero());
   for (std::size_t i = 0; i < joints_a.size(); ++i) {
-    Eigen::Vector4d axis = Eigen::Vector4d::Zero();
-    if (needs_hemisphere(p)) {
-      // One mean over both clips, so a joint's quaternions in a and b share a hemisphere.
-      Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
-      accumulate_scatter(a, joints_a[i], scatter);
-      accumulate_scatter(b, joints_b[i], scatter);
-      axis = detail::mean_rotation_axis(scatter);
-    }
     const auto column = static_cast<Eigen::Index>(i) * dims;
-    write_joint(a, joints_a[i], p, &axis, out_a, column);
-    write_joint(b, joints_b[i], p, &axis, out_b, column);
+    write_joint(a, joints_a[i], p, &axes[i], out_a, column);
+    write_joint(b, joints_b[i], p, &axes[i], out_b, column);
   }
 }
 

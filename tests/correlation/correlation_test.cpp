@@ -8,6 +8,7 @@
 #include <string>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -477,6 +478,83 @@ TEST(SeriesScoreTest, RankScoresTogetherEqualEachAloneBitForBit) {
   }
   check({1.0, std::numeric_limits<double>::quiet_NaN(), 2.0}, {1.0, 2.0, 3.0}, "NaN");
   check({0.0, 3e-6, 1e-6}, {5.0, 5.0, 5.0}, "both flat");
+}
+
+TEST(SeriesScoreTest, RankedSeriesGiveTheSameScoresBitForBit) {
+  // The same cases as above, each series ranked once (rank_series) and
+  // scored from its range and order: every method, bit for bit.
+  std::mt19937 rng(20261216);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::uniform_int_distribution<int> level(-2, 2);
+  CorrelationWorkspace ranked_workspace, plain;
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  auto check = [&](const Series& a, const Series& b, const std::string& what) {
+    const RankedSeries ra = rank_series(a, true), rb = rank_series(b, true);
+    const RankedSeries range_a = rank_series(a, false), range_b = rank_series(b, false);
+    EXPECT_TRUE(range_a.order.empty()) << what;
+    for (CorrelationMethod method : kAllCorrelationMethods) {
+      EXPECT_EQ(bits(series_score(method, a, b, ra, rb, ranked_workspace)), bits(series_score(method, a, b, plain)))
+          << what << " " << correlation_method_name(method);
+    }
+    EXPECT_EQ(bits(series_score(CorrelationMethod::kPearson, a, b, range_a, range_b, ranked_workspace)),
+              bits(series_score(CorrelationMethod::kPearson, a, b, plain)))
+        << what;
+    const RankScores together = rank_series_scores(a, b, ra, rb, ranked_workspace);
+    const RankScores reference = rank_series_scores(a, b, plain);
+    EXPECT_EQ(bits(together.spearman), bits(reference.spearman)) << what;
+    EXPECT_EQ(bits(together.kendall), bits(reference.kendall)) << what;
+    // The order is the one series_score sorts by: by value, equal samples
+    // in index order (the radix sort puts -0.0 just before +0.0).
+    for (std::size_t k = 1; k < ra.order.size(); ++k) {
+      const double x = a[ra.order[k - 1]], y = a[ra.order[k]];
+      ASSERT_FALSE(y < x) << what;
+      if (bits(x) == bits(y)) {
+        ASSERT_LT(ra.order[k - 1], ra.order[k]) << what;
+      }
+    }
+  };
+  for (int n : {2, 3, 17, 300, 1000, 4097, 70000}) {
+    for (int kind = 0; kind < 6; ++kind) {
+      Series a(n), b(n);
+      for (int i = 0; i < n; ++i) {
+        switch (kind) {
+          case 0: a[i] = noise(rng); b[i] = 0.5 * a[i] + noise(rng); break;
+          case 1: a[i] = level(rng); b[i] = noise(rng); break;
+          case 2: a[i] = noise(rng); b[i] = 0.25 * level(rng); break;
+          case 3: a[i] = level(rng); b[i] = level(rng) == 0 ? -0.0 : 0.0 + level(rng); break;
+          case 4: a[i] = std::sin(0.01 * i); b[i] = 1e-7 * i / n; break;
+          case 5: a[i] = noise(rng); b[i] = i % 7 == 0 ? std::numeric_limits<double>::infinity() : noise(rng); break;
+        }
+      }
+      check(a, b, "n " + std::to_string(n) + " kind " + std::to_string(kind));
+      check(b, a, "swapped, n " + std::to_string(n) + " kind " + std::to_string(kind));
+    }
+  }
+  check({1.0, std::numeric_limits<double>::quiet_NaN(), 2.0}, {1.0, 2.0, 3.0}, "NaN");
+  check({0.0, 3e-6, 1e-6}, {5.0, 5.0, 5.0}, "both flat");
+  check({7.0}, {7.0}, "one sample");
+}
+
+TEST(SeriesScoreTest, RankedSeriesThatDoNotFitAreAUsageError) {
+  CorrelationWorkspace workspace;
+  const Series a = wiggle(50), b = wiggle(50), shorter = wiggle(40);
+  const RankedSeries ra = rank_series(a, true), rb = rank_series(b, true);
+  const RankedSeries without_order = rank_series(b, false);
+  const auto code = [](auto&& call) -> std::optional<ErrorCode> {
+    try {
+      call();
+    } catch (const Error& e) {
+      return e.code();
+    }
+    return std::nullopt;
+  };
+  EXPECT_EQ(code([&] { series_score(CorrelationMethod::kKendall, a, b, ra, without_order, workspace); }),
+            ErrorCode::kUsage);
+  EXPECT_EQ(code([&] { rank_series_scores(a, b, ra, rank_series(shorter, true), workspace); }), ErrorCode::kUsage);
+  EXPECT_EQ(code([&] { rank_series(Series{}, true); }), ErrorCode::kUsage);
+  // Pearson needs no order.
+  EXPECT_EQ(code([&] { series_score(CorrelationMethod::kPearson, a, b, ra, without_order, workspace); }),
+            std::nullopt);
 }
 
 }  // namespace

@@ -63,4 +63,28 @@ struct RankScores {
 RankScores rank_series_scores(std::span<const double> a, std::span<const double> b,
                               CorrelationWorkspace& workspace);
 
+// What the scoring rule needs from one series that does not depend on the
+// series it is compared with: its range (the flat test) and, for Spearman
+// and Kendall, its sorted order. A clip scored in many pairs ranks each of
+// its series once (see metrics/scoring_clip.h).
+struct RankedSeries {
+  double min = 0.0;
+  double max = 0.0;
+  bool has_nan = false;
+  bool may_have_ties = false;  // false: no two samples are equal
+  std::vector<int> order;      // sample indices by (value, index); empty when not computed
+};
+// The range always; the order when `with_order` and a rank score can need
+// it (not for a flat series or one holding a NaN, which no rank score sorts).
+RankedSeries rank_series(std::span<const double> values, bool with_order);
+
+// series_score and rank_series_scores with each series' RankedSeries given
+// (rank_series of that very series): equal to them bit for bit, without
+// their range passes and sorts. Throws Error(kUsage) when an order a rank
+// score needs was not computed or a RankedSeries does not fit its series.
+double series_score(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
+                    const RankedSeries& ranked_a, const RankedSeries& ranked_b, CorrelationWorkspace& workspace);
+RankScores rank_series_scores(std::span<const double> a, std::span<const double> b, const RankedSeries& ranked_a,
+                              const RankedSeries& ranked_b, CorrelationWorkspace& workspace);
+
 }  // namespace motionsim

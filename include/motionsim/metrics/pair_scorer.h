@@ -9,6 +9,7 @@
 
 #include "motionsim/core/motion.h"
 #include "motionsim/metrics/metric.h"
+#include "motionsim/metrics/scoring_clip.h"
 #include "motionsim/skeleton/joint_map.h"
 
 namespace motionsim {
@@ -28,6 +29,12 @@ class PairScorer {
   // Throws Error(kIncompatible) when frame counts differ or the pairing is empty.
   // `a` and `b` must outlive the scorer.
   PairScorer(const Motion& a, const Motion& b, JointPairing joints);
+  // The same scores, reading a clip's own intermediates from its ScoringClip
+  // instead of computing them (either may be null). A ScoringClip must be of
+  // that very Motion (same object) and of the pairing's joints and root of
+  // its side (Error(kUsage) otherwise), and must outlive the scorer.
+  PairScorer(const Motion& a, const Motion& b, JointPairing joints, const ScoringClip* shared_a,
+             const ScoringClip* shared_b);
   ~PairScorer();
   PairScorer(PairScorer&&) noexcept;
 

@@ -45,4 +45,24 @@ void extract_pair_series(const Motion& a, std::span<const int> joints_a, const M
                          std::span<const int> joints_b, Parameterisation p, Eigen::MatrixXd& out_a,
                          Eigen::MatrixXd& out_b);
 
+// The pieces of extract_series / extract_pair_series, for callers that keep
+// one clip's series and reuse them across pairs (metrics/scoring_clip.h).
+//
+// Per joint, the unit axis (Eigen coefficient order x, y, z, w) of the
+// hemisphere the quaternion and log-map series are put in: the mean rotation
+// of `motion`'s frames (extract_series), or of a's frames then b's
+// (extract_pair_series).
+std::vector<Eigen::Vector4d> hemisphere_axes(const Motion& motion, std::span<const int> joints);
+std::vector<Eigen::Vector4d> pair_hemisphere_axes(const Motion& a, std::span<const int> joints_a, const Motion& b,
+                                                  std::span<const int> joints_b);
+// One joint's parameterisation_dims(p) columns from `column` on, every frame
+// down the rows, the quaternions in the hemisphere of `axis` (ignored by the
+// other parameterisations). `out` must already have the rows and columns.
+void write_joint_series(const Motion& motion, int joint, Parameterisation p, const Eigen::Vector4d& axis,
+                        Eigen::MatrixXd& out, Eigen::Index column);
+// True when every frame's rotation of `joint` lands in the same hemisphere
+// under both axes, so that its quaternion and log-map series are the same
+// under either, bit for bit.
+bool same_hemisphere(const Motion& motion, int joint, const Eigen::Vector4d& axis1, const Eigen::Vector4d& axis2);
+
 }  // namespace motionsim
