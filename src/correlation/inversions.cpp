@@ -137,6 +137,13 @@ std::int64_t merge_sort_count_inversions(std::span<double> values, std::span<dou
 // once (one vector add over a short array per value), so the loop has no
 // data-dependent branches and no long dependency chain, unlike a merge sort,
 // whose comparisons on unrelated series are coin flips.
+//
+// Built three ways, picked at load time for the CPU: without POPCNT the
+// popcount is a libgcc call per value (a quarter of Kendall's time), and
+// AVX2 adds the 16-bit counters sixteen at a time.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target_clones("arch=haswell", "popcnt", "default")))
+#endif
 std::int64_t count_permutation_inversions(std::span<const int> permutation) {
   const std::size_t n = permutation.size();
   assert(n <= kMaxBitsetInversionLength);
