@@ -3,4 +3,5 @@ list(APPEND MOTIONSIM_SOURCES
   src/core/skeleton.cpp
   src/core/motion.cpp
   src/core/atomic_file.cpp
-  src/core/motion_arrays.cpp)
+  src/core/motion_arrays.cpp
+  src/core/motion_subset.cpp)

@@ -12,6 +12,7 @@
 
 #include "motionsim/core/error.h"
 #include "eval/evaluation_stage.h"
+#include "motionsim/core/motion_subset.h"
 #include "motionsim/eval/duplicates.h"
 #include "motionsim/eval/evaluation_steps.h"
 #include "motionsim/io/load.h"
@@ -179,8 +180,27 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
     }
   }
 
+  // Warps and metrics read only the measured joints and their chains: the
+  // takes cut down to those (about half of a typical rig) give the same
+  // numbers with half the copying in every warp and resampling. ("all"
+  // pairs joints by name across rigs, so its joints depend on the pair.)
+  std::vector<std::unique_ptr<Motion>> measured(static_cast<std::size_t>(take_count));
+  const bool every_joint = selects_every_joint(options.joints);
+  if (!every_joint) {
+    tbb::parallel_for(0, take_count, [&](int t) {
+      const JointSubset subset = select_joints(takes[t]->skeleton(), options.joints, options.joint_overrides,
+                                               plan.take_path(t));
+      std::vector<int> needed = subset.index;
+      needed.push_back(subset.root);
+      measured[t] = std::make_unique<Motion>(keep_joint_chains(*takes[t], needed));
+    });
+  }
+  const auto measured_take = [&](int take) -> const Motion& {
+    return every_joint ? *takes[take] : *measured[take];
+  };
+
   // 3. DTW: each take aligned onto each other take of its movement.
-  EvaluationClips clips(plan, options, [&takes](int take) -> const Motion& { return *takes[take]; });
+  EvaluationClips clips(plan, options, measured_take);
   {
     std::vector<int> aligned(plan.movements.size() * kAlignedPerMovement);
     for (std::size_t i = 0; i < aligned.size(); ++i) aligned[i] = static_cast<int>(i);

@@ -227,12 +227,13 @@ JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelect
   return pair_joints(a, b, selection, overrides, overrides, source_a, source_b);
 }
 
+bool selects_every_joint(const JointSelection& selection) { return lowercase(trim(selection.spec)) == "all"; }
+
 JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
                          const JointMapOverrides& overrides_a, const JointMapOverrides& overrides_b,
                          const std::string& source_a, const std::string& source_b) {
   JointPairing out;
-  const std::string spec = lowercase(trim(selection.spec));
-  if (spec == "all") {
+  if (selects_every_joint(selection)) {
     // Every non-root joint of `a` that `b` has too, matched by name.
     out.root_a = root_or_first(a, overrides_a);
     out.root_b = root_or_first(b, overrides_b);

@@ -78,6 +78,11 @@ JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelect
                          const JointMapOverrides& overrides_a, const JointMapOverrides& overrides_b,
                          const std::string& source_a, const std::string& source_b);
 
+// Whether `selection` is "all" (any case, spaces around ignored): every
+// joint two rigs share by name, so the joints of a clip depend on the clip
+// it is paired with.
+bool selects_every_joint(const JointSelection& selection);
+
 // The same selection on one rig (for export and single-clip work).
 struct JointSubset {
   std::vector<std::string> names;
