@@ -403,6 +403,19 @@ TEST_F(OverwriteInput, EvaluateReportOntoAnInputFileIsRefused) {
   expect_inputs_untouched();
 }
 
+TEST(EvaluateReport, OntoAFileIsRefusedBeforeTheEvaluationRuns) {
+  // A report folder that is a file: one error line naming it and exit 4,
+  // and no evaluation first (its summary line would be on stderr too).
+  TempDir dir;
+  const std::string takes = dir.file("takes");
+  ASSERT_EQ(run_cli("synth --out " + quote(takes) + " --movements 2 --takes 3 --frames 40").exit_code, 0);
+  const std::string not_a_folder = dir.file("report.txt");
+  write_text_file(not_a_folder, "keep me\n");
+  const CliResult result = run_cli("evaluate " + quote(takes) + " --bootstrap 10 --report " + quote(not_a_folder));
+  expect_clean_failure(result, "report.txt", 4);
+  EXPECT_EQ(read_text_file(not_a_folder), "keep me\n");
+}
+
 // ---- synth: no input files, so its bad input is its flags and its output ----------
 
 struct SynthCase {

@@ -97,6 +97,10 @@ void run_evaluate(const EvaluateOptions& options) {
         throw_usage("--report: refusing to write the report into input " + path);
       }
     }
+    std::error_code ec;
+    if (std::filesystem::exists(options.report_dir, ec) && !std::filesystem::is_directory(options.report_dir, ec)) {
+      throw Error(ErrorCode::kOutput, "--report: not a folder", options.report_dir);
+    }
   }
   for (const std::string& warning : grouping.warnings) std::cerr << "motionsim: warning: " << warning << '\n';
 
