@@ -9,6 +9,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "eval/map_walk.h"
 #include "motionsim/eval/statistics.h"
 
 namespace motionsim {
@@ -66,14 +67,19 @@ BootstrapReplicates bootstrap_statistics(const BootstrapPool& pool, const std::v
   BootstrapReplicates result;
   result.overlap.resize(counts.size());
   result.map.resize(counts.size());
+  if (counts.empty()) return result;
+  // The pool's walk blocks, once for all replicates: each replicate's MAP is
+  // then mean_average_precision_sorted's, bit for bit, in a fraction of its time.
+  const detail::MapWalkPlan map_plan(pool.values, pool.in_a);
   // Each replicate writes only its own slot: the result does not depend on
   // the thread count or scheduling.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, counts.size()), [&](const tbb::blocked_range<std::size_t>& range) {
     std::vector<int> weights;
+    detail::MapWorkspace workspace;
     for (std::size_t r = range.begin(); r != range.end(); ++r) {
       replicate_weights(pool, counts[r], weights);
       result.overlap[r] = overlap_probability_sorted(pool.values, pool.in_a, weights);
-      result.map[r] = mean_average_precision_sorted(pool.values, pool.in_a, weights);
+      result.map[r] = map_plan.mean_average_precision(weights, workspace);
     }
   });
   return result;

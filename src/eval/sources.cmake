@@ -3,6 +3,7 @@ list(APPEND MOTIONSIM_SOURCES
   src/eval/takes.cpp
   src/eval/pair_sets.cpp
   src/eval/bootstrap.cpp
+  src/eval/map_walk.cpp
   src/eval/duplicates.cpp
   src/eval/evaluation.cpp
   src/eval/evaluation_steps.cpp

@@ -1,0 +1,218 @@
+#include "eval/map_walk.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "motionsim/eval/statistics.h"
+
+namespace motionsim::detail {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::uint8_t> in_a,
+                         std::size_t max_boundaries)
+    : values_(values.begin(), values.end()), in_a_(in_a.begin(), in_a.end()) {
+  const auto size = static_cast<std::int64_t>(values_.size());
+  // Cursors are stored as int32; non-finite scores make distances NaN, where
+  // the walk's comparisons stop meaning an order: leave those to the plain walk.
+  planned_ = size < std::numeric_limits<std::int32_t>::max() &&
+             std::all_of(values_.begin(), values_.end(), [](double v) { return std::isfinite(v); });
+  if (!planned_) return;
+  run_begin_.resize(values_.size());
+  run_end_.resize(values_.size());
+  for (std::int64_t k = 0; k < size; ++k) {
+    run_begin_[k] = (k > 0 && in_a_[k - 1] == in_a_[k]) ? run_begin_[k - 1] : static_cast<std::int32_t>(k);
+  }
+  for (std::int64_t k = size; k-- > 0;) {
+    run_end_[k] = (k + 1 < size && in_a_[k + 1] == in_a_[k]) ? run_end_[k + 1] : static_cast<std::int32_t>(k + 1);
+  }
+  const std::size_t per_query = std::max<std::size_t>(1, max_boundaries / std::max<std::size_t>(1, values_.size()));
+  offset_.assign(values_.size() + 1, 0);
+  first_set_.assign(values_.size(), 0);
+  complete_.assign(values_.size(), 0);
+  for (std::int64_t p = 0; p < size; ++p) {
+    offset_[p] = boundaries_.size();
+    std::int64_t left = p - 1, right = p + 1;
+    int last_set = -1;
+    std::size_t stored = 0;
+    while (left >= 0 || right < size) {
+      std::int64_t new_left = left, new_right = right;
+      const int set = advance(p, new_left, new_right);
+      if (set == last_set) {
+        // Two full-pool blocks of one set in a row: one block (the walk
+        // merges them whatever the weights), so the stored sets alternate.
+        boundaries_.back() = {static_cast<std::int32_t>(new_left + 1), static_cast<std::int32_t>(new_right)};
+      } else {
+        if (stored == per_query) break;  // the rest on the fly
+        if (stored == 0) first_set_[p] = static_cast<std::uint8_t>(set);
+        boundaries_.push_back({static_cast<std::int32_t>(new_left + 1), static_cast<std::int32_t>(new_right)});
+        ++stored;
+        last_set = set;
+      }
+      left = new_left;
+      right = new_right;
+    }
+    complete_[p] = !(left >= 0 || right < size);
+  }
+  offset_[values_.size()] = boundaries_.size();
+  boundaries_.shrink_to_fit();
+}
+
+std::size_t MapWalkPlan::truncated_queries() const {
+  if (!planned_) return 0;
+  return static_cast<std::size_t>(std::count(complete_.begin(), complete_.end(), std::uint8_t{0}));
+}
+
+int MapWalkPlan::advance(std::int64_t p, std::int64_t& left, std::int64_t& right) const {
+  // The block step of mean_average_precision_sorted's walk, on the full pool
+  // (same comparisons on the same expressions, so the same order).
+  const auto size = static_cast<std::int64_t>(values_.size());
+  const double q = values_[p];
+  if (left >= 0 && right < size && in_a_[left] == in_a_[right]) {
+    // Both sides continue with one set: the block runs to the first score
+    // of the other set in walk order.
+    const int set = in_a_[left];
+    const std::int64_t lb = run_begin_[left], re = run_end_[right];
+    const double dl_next = lb > 0 ? q - values_[lb - 1] : kInf;
+    const double dr_next = re < size ? values_[re] - q : kInf;
+    std::int64_t new_left = lb - 1, new_right = re;
+    if (dl_next <= dr_next) {
+      std::int64_t good = right - 1, step = 1;
+      while (good + step < re && values_[good + step] - q < dl_next) {
+        good += step;
+        step *= 2;
+      }
+      for (step /= 2; step >= 1; step /= 2) {
+        if (good + step < re && values_[good + step] - q < dl_next) good += step;
+      }
+      new_right = good + 1;
+    } else {
+      std::int64_t good = left + 1, step = 1;
+      while (good - step >= lb && q - values_[good - step] <= dr_next) {
+        good -= step;
+        step *= 2;
+      }
+      for (step /= 2; step >= 1; step /= 2) {
+        if (good - step >= lb && q - values_[good - step] <= dr_next) good -= step;
+      }
+      new_left = good - 1;
+    }
+    left = new_left;
+    right = new_right;
+    return set;
+  }
+  const double d_left = left >= 0 ? q - values_[left] : kInf;
+  const double d_right = right < size ? values_[right] - q : kInf;
+  if (d_left <= d_right) {
+    const int set = in_a_[left];
+    const std::int64_t floor = run_begin_[left];
+    std::int64_t good = left, step = 1;
+    while (good - step >= floor && q - values_[good - step] <= d_right) {
+      good -= step;
+      step *= 2;
+    }
+    for (step /= 2; step >= 1; step /= 2) {
+      if (good - step >= floor && q - values_[good - step] <= d_right) good -= step;
+    }
+    left = good - 1;
+    return set;
+  }
+  const int set = in_a_[right];
+  const std::int64_t ceiling = run_end_[right] - 1;
+  std::int64_t good = right, step = 1;
+  while (good + step <= ceiling && values_[good + step] - q < d_left) {
+    good += step;
+    step *= 2;
+  }
+  for (step /= 2; step >= 1; step /= 2) {
+    if (good + step <= ceiling && values_[good + step] - q < d_left) good += step;
+  }
+  right = good + 1;
+  return set;
+}
+
+double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWorkspace& workspace) const {
+  if (!planned_) return mean_average_precision_sorted(values_, in_a_, weights);
+  const auto size = static_cast<std::int64_t>(values_.size());
+  std::vector<long long>& prefix = workspace.prefix;
+  prefix.resize(values_.size() + 1);
+  prefix[0] = 0;
+  long long set_total[2] = {0, 0};
+  for (std::int64_t k = 0; k < size; ++k) {
+    const long long w = weights[k] > 0 ? weights[k] : 0;  // the plain walk drops weights <= 0
+    prefix[k + 1] = prefix[k] + w;
+    set_total[in_a_[k] ? 1 : 0] += w;
+  }
+  const long long q_total = set_total[0] + set_total[1];
+  if (q_total == 0) return std::numeric_limits<double>::quiet_NaN();
+  // The same recurrence as the plain walk, so the same doubles; a longer
+  // table has the same prefix.
+  std::vector<double>& harmonic = workspace.harmonic;
+  if (harmonic.empty()) harmonic.push_back(0.0);
+  for (auto k = static_cast<long long>(harmonic.size()); k <= q_total; ++k) {
+    harmonic.push_back(harmonic[k - 1] + 1.0 / static_cast<double>(k));
+  }
+
+  double ap_sum = 0.0;
+  for (std::int64_t p = 0; p < size; ++p) {
+    if (weights[p] <= 0) continue;
+    const int own_set = in_a_[p];
+    const long long n = set_total[own_set] - 1;
+    if (n <= 0) continue;  // AP 0
+    long long rank = 0, relevant = 0;
+    double precision_sum = 0.0;
+    // The plain walk's arithmetic for one block, unchanged.
+    auto take = [&](long long count, bool is_relevant) {
+      const long long used = std::min(count, n - rank);
+      if (used <= 0) return;
+      if (is_relevant) {
+        precision_sum += static_cast<double>(used) -
+                         static_cast<double>(rank - relevant) * (harmonic[rank + used] - harmonic[rank]);
+        relevant += used;
+      }
+      rank += used;
+    };
+    take(weights[p] - 1, true);  // the query's own copies, distance 0
+    // The present neighbours in walk order, one plain-walk block at a time:
+    // `pending` gathers the weight of consecutive full-pool blocks of one set
+    // (skipping weight-0 blocks) until a block of the other set shows up. A
+    // pending weight that reaches rank n is handed over at once: take stops
+    // at rank n whatever follows.
+    int pending_set = 2;
+    long long pending = 0;
+    bool done = rank >= n;
+    long long walked = prefix[p + 1] - prefix[p];
+    auto visit = [&](long long now_walked, int set) {
+      const long long block = now_walked - walked;
+      walked = now_walked;
+      if (block == 0) return;
+      if (set == pending_set) {
+        pending += block;
+      } else {
+        if (pending > 0) take(pending, pending_set == own_set);
+        pending_set = set;
+        pending = block;
+      }
+      if (pending >= n - rank) done = true;
+    };
+    const Boundary* b = boundaries_.data() + offset_[p];
+    const Boundary* const end = boundaries_.data() + offset_[p + 1];
+    for (int set = first_set_[p]; !done && b != end; ++b, set ^= 1) visit(prefix[b->right] - prefix[b->left_end], set);
+    if (!done && !complete_[p]) {
+      // Past the stored blocks: find the next ones on the fly.
+      std::int64_t left = end[-1].left_end - 1, right = end[-1].right;
+      while (!done && (left >= 0 || right < size)) {
+        const int set = advance(p, left, right);
+        visit(prefix[right] - prefix[left + 1], set);
+      }
+    }
+    if (pending > 0) take(pending, pending_set == own_set);
+    ap_sum += weights[p] * (precision_sum / static_cast<double>(n));
+  }
+  return ap_sum / static_cast<double>(q_total);
+}
+
+}  // namespace motionsim::detail
