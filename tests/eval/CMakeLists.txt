@@ -3,6 +3,7 @@ motionsim_add_test(eval
   pair_sets_test.cpp
   takes_test.cpp
   bootstrap_test.cpp
+  map_walk_test.cpp
   claims_test.cpp
   duplicates_test.cpp
   evaluate_cli_test.cpp
