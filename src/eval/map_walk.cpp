@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "motionsim/eval/statistics.h"
 
 namespace motionsim::detail {
@@ -30,35 +33,42 @@ MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::ui
     run_end_[k] = (k + 1 < size && in_a_[k + 1] == in_a_[k]) ? run_end_[k + 1] : static_cast<std::int32_t>(k + 1);
   }
   const std::size_t per_query = std::max<std::size_t>(1, max_boundaries / std::max<std::size_t>(1, values_.size()));
-  offset_.assign(values_.size() + 1, 0);
   first_set_.assign(values_.size(), 0);
   complete_.assign(values_.size(), 0);
-  for (std::int64_t p = 0; p < size; ++p) {
-    offset_[p] = boundaries_.size();
-    std::int64_t left = p - 1, right = p + 1;
-    int last_set = -1;
-    std::size_t stored = 0;
-    while (left >= 0 || right < size) {
-      std::int64_t new_left = left, new_right = right;
-      const int set = advance(p, new_left, new_right);
-      if (set == last_set) {
-        // Two full-pool blocks of one set in a row: one block (the walk
-        // merges them whatever the weights), so the stored sets alternate.
-        boundaries_.back() = {static_cast<std::int32_t>(new_left + 1), static_cast<std::int32_t>(new_right)};
-      } else {
-        if (stored == per_query) break;  // the rest on the fly
-        if (stored == 0) first_set_[p] = static_cast<std::uint8_t>(set);
-        boundaries_.push_back({static_cast<std::int32_t>(new_left + 1), static_cast<std::int32_t>(new_right)});
-        ++stored;
-        last_set = set;
+  // Each query's blocks on their own (in parallel), then laid end to end.
+  std::vector<std::vector<Boundary>> lists(values_.size());
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, size), [&](const tbb::blocked_range<std::int64_t>& range) {
+    for (std::int64_t p = range.begin(); p != range.end(); ++p) {
+      std::vector<Boundary>& list = lists[p];
+      std::int64_t left = p - 1, right = p + 1;
+      int last_set = -1;
+      while (left >= 0 || right < size) {
+        std::int64_t new_left = left, new_right = right;
+        const int set = advance(p, new_left, new_right);
+        const Boundary boundary{static_cast<std::int32_t>(new_left + 1), static_cast<std::int32_t>(new_right)};
+        if (set == last_set) {
+          // Two full-pool blocks of one set in a row: one block (the walk
+          // merges them whatever the weights), so the stored sets alternate.
+          list.back() = boundary;
+        } else {
+          if (list.size() == per_query) break;  // the rest on the fly
+          if (list.empty()) first_set_[p] = static_cast<std::uint8_t>(set);
+          list.push_back(boundary);
+          last_set = set;
+        }
+        left = new_left;
+        right = new_right;
       }
-      left = new_left;
-      right = new_right;
+      complete_[p] = !(left >= 0 || right < size);
     }
-    complete_[p] = !(left >= 0 || right < size);
+  });
+  offset_.assign(values_.size() + 1, 0);
+  for (std::size_t p = 0; p < lists.size(); ++p) {
+    offset_[p + 1] = offset_[p] + lists[p].size();
+    max_blocks_ = std::max(max_blocks_, lists[p].size());
   }
-  offset_[values_.size()] = boundaries_.size();
-  boundaries_.shrink_to_fit();
+  boundaries_.reserve(offset_.back());
+  for (const auto& list : lists) boundaries_.insert(boundaries_.end(), list.begin(), list.end());
 }
 
 std::size_t MapWalkPlan::truncated_queries() const {
@@ -134,6 +144,63 @@ int MapWalkPlan::advance(std::int64_t p, std::int64_t& left, std::int64_t& right
   return set;
 }
 
+double MapWalkPlan::complete_walk(std::int64_t p, long long n, long long copies, double precision_sum,
+                                  std::span<const long long> prefix, std::span<const double> harmonic,
+                                  MapWorkspace& workspace) const {
+  // Phase 1, without data-dependent branches: walk the stored blocks (own
+  // and other set alternate) up to rank n, and at each block of the other
+  // set note the own and other weight walked before it, keeping the note
+  // only when the block is present. Between two kept notes lies exactly one
+  // plain-walk block of q's set (possibly of weight 0: none).
+  long long* const note_other = workspace.note_other.data();
+  long long* const note_own = workspace.note_own.data();
+  const Boundary* b = boundaries_.data() + offset_[p];
+  const Boundary* const end = boundaries_.data() + offset_[p + 1];
+  long long walked = prefix[p + 1] - prefix[p];
+  long long own = copies, other = 0;  // rank = own + other while below n
+  std::size_t notes = 0;
+  auto other_block = [&] {
+    const long long now = prefix[b->right] - prefix[b->left_end];
+    ++b;
+    const long long block = now - walked;
+    walked = now;
+    note_other[notes] = other;
+    note_own[notes] = own;
+    notes += block != 0 ? 1 : 0;
+    other += block;
+    return own + other < n;
+  };
+  bool going = true;
+  if (first_set_[p] != in_a_[p] && b != end) going = other_block();
+  while (going && b != end) {
+    const long long now = prefix[b->right] - prefix[b->left_end];
+    ++b;
+    own += now - walked;
+    walked = now;
+    if (own + other >= n || b == end) break;
+    going = other_block();
+  }
+  // Phase 2: the plain walk's take arithmetic on each own-set block, in
+  // order. Only the last one can reach rank n (each noted one ends below
+  // it). A block of weight 0 adds 0.0 - other * 0.0 = +0.0, which leaves the
+  // (positive) sum unchanged, as the plain walk skipping it does.
+  long long own_before = copies;
+  for (std::size_t k = 0; k < notes; ++k) {
+    const long long rank = note_other[k] + own_before;
+    const long long used = note_own[k] - own_before;
+    precision_sum += static_cast<double>(used) -
+                     static_cast<double>(note_other[k]) * (harmonic[rank + used] - harmonic[rank]);
+    own_before = note_own[k];
+  }
+  const long long rank = other + own_before;
+  const long long used = std::min(own - own_before, n - rank);
+  if (used > 0) {
+    precision_sum += static_cast<double>(used) -
+                     static_cast<double>(other) * (harmonic[rank + used] - harmonic[rank]);
+  }
+  return precision_sum;
+}
+
 double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWorkspace& workspace) const {
   if (!planned_) return mean_average_precision_sorted(values_, in_a_, weights);
   const auto size = static_cast<std::int64_t>(values_.size());
@@ -156,6 +223,9 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
     harmonic.push_back(harmonic[k - 1] + 1.0 / static_cast<double>(k));
   }
 
+  workspace.note_other.resize(max_blocks_ / 2 + 1);
+  workspace.note_own.resize(max_blocks_ / 2 + 1);
+
   double ap_sum = 0.0;
   for (std::int64_t p = 0; p < size; ++p) {
     if (weights[p] <= 0) continue;
@@ -176,40 +246,42 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
       rank += used;
     };
     take(weights[p] - 1, true);  // the query's own copies, distance 0
-    // The present neighbours in walk order, one plain-walk block at a time:
-    // `pending` gathers the weight of consecutive full-pool blocks of one set
-    // (skipping weight-0 blocks) until a block of the other set shows up. A
-    // pending weight that reaches rank n is handed over at once: take stops
-    // at rank n whatever follows.
-    int pending_set = 2;
-    long long pending = 0;
-    bool done = rank >= n;
-    long long walked = prefix[p + 1] - prefix[p];
-    auto visit = [&](long long now_walked, int set) {
-      const long long block = now_walked - walked;
-      walked = now_walked;
-      if (block == 0) return;
-      if (set == pending_set) {
-        pending += block;
-      } else {
-        if (pending > 0) take(pending, pending_set == own_set);
-        pending_set = set;
-        pending = block;
-      }
-      if (pending >= n - rank) done = true;
-    };
-    const Boundary* b = boundaries_.data() + offset_[p];
-    const Boundary* const end = boundaries_.data() + offset_[p + 1];
-    for (int set = first_set_[p]; !done && b != end; ++b, set ^= 1) visit(prefix[b->right] - prefix[b->left_end], set);
-    if (!done && !complete_[p]) {
+    if (rank < n && complete_[p]) {
+      precision_sum = complete_walk(p, n, relevant, precision_sum, prefix, harmonic, workspace);
+    } else if (rank < n) {
+      // The present neighbours in walk order, one plain-walk block at a
+      // time: `pending` gathers the weight of consecutive full-pool blocks of
+      // one set (skipping weight-0 blocks) until a block of the other set
+      // shows up. A pending weight that reaches rank n is handed over at
+      // once: take stops at rank n whatever follows.
+      int pending_set = 2;
+      long long pending = 0;
+      bool done = false;
+      long long walked = prefix[p + 1] - prefix[p];
+      auto visit = [&](long long now_walked, int set) {
+        const long long block = now_walked - walked;
+        walked = now_walked;
+        if (block == 0) return;
+        if (set == pending_set) {
+          pending += block;
+        } else {
+          if (pending > 0) take(pending, pending_set == own_set);
+          pending_set = set;
+          pending = block;
+        }
+        if (pending >= n - rank) done = true;
+      };
+      const Boundary* b = boundaries_.data() + offset_[p];
+      const Boundary* const end = boundaries_.data() + offset_[p + 1];
+      for (int set = first_set_[p]; !done && b != end; ++b, set ^= 1) visit(prefix[b->right] - prefix[b->left_end], set);
       // Past the stored blocks: find the next ones on the fly.
       std::int64_t left = end[-1].left_end - 1, right = end[-1].right;
       while (!done && (left >= 0 || right < size)) {
         const int set = advance(p, left, right);
         visit(prefix[right] - prefix[left + 1], set);
       }
+      if (pending > 0) take(pending, pending_set == own_set);
     }
-    if (pending > 0) take(pending, pending_set == own_set);
     ap_sum += weights[p] * (precision_sum / static_cast<double>(n));
   }
   return ap_sum / static_cast<double>(q_total);

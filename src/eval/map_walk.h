@@ -33,6 +33,7 @@ namespace motionsim::detail {
 struct MapWorkspace {
   std::vector<long long> prefix;  // prefix sums of the weights
   std::vector<double> harmonic;   // harmonic[k] = 1 + 1/2 + ... + 1/k, the same recurrence as the walk's
+  std::vector<long long> note_other, note_own;  // one query's walk, see complete_walk
 };
 
 class MapWalkPlan {
@@ -68,6 +69,12 @@ class MapWalkPlan {
   // mean_average_precision_sorted finds it; returns the block's set.
   int advance(std::int64_t p, std::int64_t& left, std::int64_t& right) const;
 
+  // The precision sum of query p from its stored blocks when they cover its
+  // whole walk; `copies` (< n) own copies already taken.
+  double complete_walk(std::int64_t p, long long n, long long copies, double precision_sum,
+                       std::span<const long long> prefix, std::span<const double> harmonic,
+                       MapWorkspace& workspace) const;
+
   std::vector<double> values_;
   std::vector<std::uint8_t> in_a_;
   std::vector<std::int32_t> run_begin_, run_end_;  // runs of consecutive scores of one set
@@ -75,6 +82,7 @@ class MapWalkPlan {
   std::vector<std::size_t> offset_;
   std::vector<std::uint8_t> first_set_;  // set of query p's first block; the blocks alternate
   std::vector<std::uint8_t> complete_;   // query p's stored blocks reach the end of its walk
+  std::size_t max_blocks_ = 0;           // the longest stored block list
   bool planned_ = false;
 };
 
