@@ -18,8 +18,9 @@
 // Memory is bounded: at most `max_boundaries` cursors (8 bytes each) are
 // stored over all queries (at most max_boundaries / size per query); a query
 // whose walk goes past its stored blocks continues with the full-pool block
-// search, on the fly. Pools with a non-finite score are not planned: the
-// plan then calls mean_average_precision_sorted itself.
+// search, on the fly. Pools with a non-finite score or more than 65535
+// scores are not planned: the plan then calls mean_average_precision_sorted
+// itself.
 
 #include <cstddef>
 #include <cstdint>
@@ -59,10 +60,11 @@ class MapWalkPlan {
   // The walk's cursor after a block: the scores walked so far on the left
   // start at `left_end` (the next left score is left_end - 1), on the right
   // they end before `right`. Walked weight = prefix[right] - prefix[left_end]
-  // (the query itself included).
+  // (the query itself included). 16 bits keep the lists of a 1056-score
+  // pool in a core's L2 cache; larger pools (> 65535) use the plain walk.
   struct Boundary {
-    std::int32_t left_end;
-    std::int32_t right;
+    std::uint16_t left_end;
+    std::uint16_t right;
   };
 
   // One full-pool block of query p from cursor (left, right), as the walk of
