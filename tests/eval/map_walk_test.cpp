@@ -135,6 +135,21 @@ TEST(MapWalkPlan, NonFiniteScoresAreLeftToThePlainWalk) {
   EXPECT_FALSE(MapWalkPlan(values, in_a).planned());
 }
 
+TEST(MapWalkPlan, PoolsBeyondSixteenBitCursorsUseThePlainWalk) {
+  // 70000 scores (one long run of A, a few B at the top): not planned, and
+  // still the plain walk's answer.
+  std::vector<double> values(70000);
+  std::vector<std::uint8_t> in_a(values.size(), 1);
+  for (std::size_t k = 0; k < values.size(); ++k) values[k] = static_cast<double>(k / 3);
+  for (std::size_t k = values.size() - 5; k < values.size(); ++k) in_a[k] = 0;
+  const MapWalkPlan plan(values, in_a);
+  EXPECT_FALSE(plan.planned());
+  MapWorkspace workspace;
+  const std::vector<int> ones(values.size(), 1);
+  EXPECT_EQ(bits(plan.mean_average_precision(ones, workspace)),
+            bits(mean_average_precision_sorted(values, in_a, ones)));
+}
+
 // The evaluation's shape: 16 movements; a "similar" set of 36 pairs within
 // each movement (weight c_i) and a "dissimilar" set of 30 pairs across
 // movements per movement (weight c_i c_j), overlapping score ranges.
