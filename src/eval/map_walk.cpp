@@ -34,7 +34,6 @@ MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::ui
     run_end_[k] = (k + 1 < size && in_a_[k + 1] == in_a_[k]) ? run_end_[k + 1] : static_cast<std::int32_t>(k + 1);
   }
   const std::size_t per_query = std::max<std::size_t>(1, max_boundaries / std::max<std::size_t>(1, values_.size()));
-  first_set_.assign(values_.size(), 0);
   complete_.assign(values_.size(), 0);
   // Each query's blocks on their own (in parallel), then laid end to end.
   std::vector<std::vector<Boundary>> lists(values_.size());
@@ -42,6 +41,8 @@ MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::ui
     for (std::int64_t p = range.begin(); p != range.end(); ++p) {
       std::vector<Boundary>& list = lists[p];
       std::int64_t left = p - 1, right = p + 1;
+      // The lists start with a block of the query's set: a weight-0 one (the
+      // cursor not moved) when the walk starts with the other set.
       int last_set = -1;
       while (left >= 0 || right < size) {
         std::int64_t new_left = left, new_right = right;
@@ -52,8 +53,10 @@ MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::ui
           // merges them whatever the weights), so the stored sets alternate.
           list.back() = boundary;
         } else {
-          if (list.size() == per_query) break;  // the rest on the fly
-          if (list.empty()) first_set_[p] = static_cast<std::uint8_t>(set);
+          if (list.empty() && set != in_a_[p]) {
+            list.push_back({static_cast<std::uint16_t>(p), static_cast<std::uint16_t>(p + 1)});
+          }
+          if (list.size() >= per_query) break;  // the rest on the fly
           list.push_back(boundary);
           last_set = set;
         }
@@ -149,7 +152,7 @@ double MapWalkPlan::complete_walk(std::int64_t p, long long n, long long copies,
                                   std::span<const long long> prefix, std::span<const double> harmonic,
                                   MapWorkspace& workspace) const {
   // Phase 1, without data-dependent branches: walk the stored blocks (own
-  // and other set alternate) up to rank n, and at each block of the other
+  // set first, then alternating) up to rank n, and at each block of the other
   // set note the own and other weight walked before it, keeping the note
   // only when the block is present. Between two kept notes lies exactly one
   // plain-walk block of q's set (possibly of weight 0: none).
@@ -171,15 +174,12 @@ double MapWalkPlan::complete_walk(std::int64_t p, long long n, long long copies,
     other += block;
     return own + other < n;
   };
-  bool going = true;
-  if (first_set_[p] != in_a_[p] && b != end) going = other_block();
-  while (going && b != end) {
+  while (b != end) {
     const long long now = prefix[b->right] - prefix[b->left_end];
     ++b;
     own += now - walked;
     walked = now;
-    if (own + other >= n || b == end) break;
-    going = other_block();
+    if (own + other >= n || b == end || !other_block()) break;
   }
   // Phase 2: the plain walk's take arithmetic on each own-set block, in
   // order. Only the last one can reach rank n (each noted one ends below
@@ -208,11 +208,16 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
   std::vector<long long>& prefix = workspace.prefix;
   prefix.resize(values_.size() + 1);
   prefix[0] = 0;
+  std::vector<std::int32_t>& present = workspace.present;
+  present.resize(values_.size());
+  std::size_t present_count = 0;
   long long set_total[2] = {0, 0};
   for (std::int64_t k = 0; k < size; ++k) {
     const long long w = weights[k] > 0 ? weights[k] : 0;  // the plain walk drops weights <= 0
     prefix[k + 1] = prefix[k] + w;
     set_total[in_a_[k] ? 1 : 0] += w;
+    present[present_count] = static_cast<std::int32_t>(k);
+    present_count += w > 0 ? 1 : 0;
   }
   const long long q_total = set_total[0] + set_total[1];
   if (q_total == 0) return std::numeric_limits<double>::quiet_NaN();
@@ -228,8 +233,8 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
   workspace.note_own.resize(max_blocks_ / 2 + 1);
 
   double ap_sum = 0.0;
-  for (std::int64_t p = 0; p < size; ++p) {
-    if (weights[p] <= 0) continue;
+  for (std::size_t i = 0; i < present_count; ++i) {
+    const std::int64_t p = present[i];
     const int own_set = in_a_[p];
     const long long n = set_total[own_set] - 1;
     if (n <= 0) continue;  // AP 0
@@ -274,7 +279,7 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
       };
       const Boundary* b = boundaries_.data() + offset_[p];
       const Boundary* const end = boundaries_.data() + offset_[p + 1];
-      for (int set = first_set_[p]; !done && b != end; ++b, set ^= 1) visit(prefix[b->right] - prefix[b->left_end], set);
+      for (int set = own_set; !done && b != end; ++b, set ^= 1) visit(prefix[b->right] - prefix[b->left_end], set);
       // Past the stored blocks: find the next ones on the fly.
       std::int64_t left = end[-1].left_end - 1, right = end[-1].right;
       while (!done && (left >= 0 || right < size)) {

@@ -35,6 +35,7 @@ struct MapWorkspace {
   std::vector<long long> prefix;  // prefix sums of the weights
   std::vector<double> harmonic;   // harmonic[k] = 1 + 1/2 + ... + 1/k, the same recurrence as the walk's
   std::vector<long long> note_other, note_own;  // one query's walk, see complete_walk
+  std::vector<std::int32_t> present;            // the scores of weight > 0
 };
 
 class MapWalkPlan {
@@ -80,9 +81,10 @@ class MapWalkPlan {
   std::vector<double> values_;
   std::vector<std::uint8_t> in_a_;
   std::vector<std::int32_t> run_begin_, run_end_;  // runs of consecutive scores of one set
-  std::vector<Boundary> boundaries_;               // query p's are [offset_[p], offset_[p + 1])
+  // Query p's are [offset_[p], offset_[p + 1]): the first of p's set, then
+  // alternating.
+  std::vector<Boundary> boundaries_;
   std::vector<std::size_t> offset_;
-  std::vector<std::uint8_t> first_set_;  // set of query p's first block; the blocks alternate
   std::vector<std::uint8_t> complete_;   // query p's stored blocks reach the end of its walk
   std::size_t max_blocks_ = 0;           // the longest stored block list
   bool planned_ = false;
