@@ -12,10 +12,11 @@
 // pool with the weight-0 blocks removed and neighbouring blocks of one set
 // merged. MapWalkPlan records, once, each query's full-pool blocks as the
 // walk's (left, right) cursor after each block; a weighting then costs one
-// prefix sum of the weights and O(1) per block (two prefix-sum lookups), no
-// filtering, no search, no allocation once the workspace has grown.
+// prefix sum of the weights and O(1) per block (two prefix-sum lookups, no
+// data-dependent branch), no filtering, no search, no allocation once the
+// workspace has grown.
 //
-// Memory is bounded: at most `max_boundaries` cursors (8 bytes each) are
+// Memory is bounded: at most `max_boundaries` cursors (4 bytes each) are
 // stored over all queries (at most max_boundaries / size per query); a query
 // whose walk goes past its stored blocks continues with the full-pool block
 // search, on the fly. Pools with a non-finite score or more than 65535
@@ -40,7 +41,7 @@ struct MapWorkspace {
 
 class MapWalkPlan {
  public:
-  static constexpr std::size_t kDefaultMaxBoundaries = 2'000'000;  // 16 MB
+  static constexpr std::size_t kDefaultMaxBoundaries = 2'000'000;  // 8 MB
 
   // `values` ascending, `in_a` 0 or 1 per score (as mean_average_precision_sorted).
   MapWalkPlan(std::span<const double> values, std::span<const std::uint8_t> in_a,
