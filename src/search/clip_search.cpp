@@ -359,6 +359,11 @@ class ClipEngine {
     TopK never(1);
     joint_minima(clip, g, work, &never);
     out.push_back(bound_of(work.column_bound));
+    if (options_.by == DtwCost::kAngular) {
+      cell_bound_minima(clip, g, work, nullptr);
+      out.push_back(bound_of(work.column_bound));
+      return out;
+    }
     fill_cells(c, g, work, nullptr, nullptr);
     std::vector<double> column_min(query_.frame_count, kInf);
     for (int i = 0; i < clip.frame_count; ++i) {
@@ -405,8 +410,19 @@ class ClipEngine {
         out_stage = kJointMinima;
         return kInf;
       }
-      work.prepared = prepared_values(clip, options_.by);
-      if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
+      if (options_.by == DtwCost::kAngular) {
+        // The column minima of a lower bound of the cells (no acos, no exact
+        // square root); the exact rows only for the clips that pass.
+        if (!cell_bound_minima(clip, g, work, &top)) {
+          out_stage = kColumnMinima;
+          return kInf;
+        }
+        work.prepared = prepared_values(clip, options_.by);
+        fill_cells(c, g, work, nullptr, nullptr);
+      } else {
+        work.prepared = prepared_values(clip, options_.by);
+        if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
+      }
     } else {
       work.prepared = prepared_values(clip, options_.by);
       fill_cells(c, g, work, nullptr, nullptr);
@@ -571,6 +587,37 @@ class ClipEngine {
         pending += count;
       }
       if ((closed + work.suffix[next_column]) * scale_ > top->threshold()) return false;
+    }
+    return true;
+  }
+
+  // Stage 5, angular: per query frame, the minimum over its window of
+  // angular_cell_bound_row's lower bound of the cell's score terms, closing
+  // columns and abandoning (with `top`) as fill_cells does.
+  __attribute__((noinline)) bool cell_bound_minima(const ClipView& clip, const BandGeometry& g, Workspace& work,
+                                                   TopK* top) {
+    const int n = query_.frame_count;
+    const int joints = prepared_.joints;
+    const std::size_t components = static_cast<std::size_t>(prepared_.width) * joints;
+    work.column_min.assign(n, kInf);
+    work.suffix.assign(n + 1, 0.0);
+    for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    double closed = 0.0;
+    int next_column = 0;
+    for (int i = 0; i < clip.frame_count; ++i) {
+      angular_cell_bound_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
+                             prepared_.component_major.data(), prepared_.stride, joints, g.band.lo[i], g.band.hi[i],
+                             work.column_min.data());
+      const int before = next_column;
+      while (next_column < n && g.row_hi[next_column] <= i) {
+        double& bound = work.column_bound[next_column];
+        bound = std::max(bound, work.column_min[next_column]);
+        closed += bound;
+        ++next_column;
+      }
+      if (top && next_column != before && (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+        return false;
+      }
     }
     return true;
   }

@@ -5,6 +5,10 @@
 #include <limits>
 #include <numbers>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "motionsim/core/error.h"
 #include "warp/dtw_cost.h"
 #include "warp/fast_acos.h"
@@ -240,6 +244,97 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void joint_best_row
       out[j] = out[j] < d2 ? out[j] : d2;
     }
   }
+}
+
+namespace {
+
+constexpr double kCellBoundScale = (4.0 / std::numbers::pi) * (1.0 - kCellBoundShrink);
+
+// The portable row: exact square roots (the compiler vectorizes the loop
+// over columns for each build of target_clones).
+__attribute__((target_clones("avx2", "default"))) void angular_cell_bound_row_generic(
+    const double* input, const double* columns, std::size_t stride, int joints, int lo, int hi, double* column_min,
+    double* sum) {
+  const int count = hi - lo + 1;
+  for (int k = 0; k < count; ++k) sum[k] = 0.0;
+  for (int q = 0; q < joints; ++q) {
+    const double a0 = input[4 * q], a1 = input[4 * q + 1], a2 = input[4 * q + 2], a3 = input[4 * q + 3];
+    const double* b0 = columns + (static_cast<std::size_t>(q) * 4 + 0) * stride + lo;
+    const double* b1 = columns + (static_cast<std::size_t>(q) * 4 + 1) * stride + lo;
+    const double* b2 = columns + (static_cast<std::size_t>(q) * 4 + 2) * stride + lo;
+    const double* b3 = columns + (static_cast<std::size_t>(q) * 4 + 3) * stride + lo;
+    for (int k = 0; k < count; ++k) {
+      const double x = std::fabs(a0 * b0[k] + a1 * b1[k] + a2 * b2[k] + a3 * b3[k]) + kDotSlack;
+      const double z = 0.5 - 0.5 * (x < 1.0 ? x : 1.0);
+      sum[k] += std::sqrt(z) * (1.0 + z * (1.0 / 6.0 + z * (3.0 / 40.0)));
+    }
+  }
+  for (int k = 0; k < count; ++k) {
+    const double v = sum[k] * kCellBoundScale;
+    column_min[lo + k] = column_min[lo + k] < v ? column_min[lo + k] : v;
+  }
+}
+
+#if defined(__x86_64__)
+// AVX-512: eight columns at a time, sqrt(z) as z * rsqrt14(z) (relative
+// error below 2^-14 = 6.1e-5, inside kCellBoundShrink); z = 0 gives 0 (the
+// estimate is taken of max(z, 1e-300), finite).
+__attribute__((target("avx512f"))) void angular_cell_bound_row_avx512(const double* input, const double* columns,
+                                                                       std::size_t stride, int joints, int lo, int hi,
+                                                                       double* column_min) {
+  const int count = hi - lo + 1;
+  const __m512d one = _mm512_set1_pd(1.0);
+  const __m512d half = _mm512_set1_pd(0.5);
+  const __m512d slack = _mm512_set1_pd(kDotSlack);
+  const __m512d tiny = _mm512_set1_pd(1e-300);
+  const __m512d c1 = _mm512_set1_pd(1.0 / 6.0);
+  const __m512d c2 = _mm512_set1_pd(3.0 / 40.0);
+  const __m512d scale = _mm512_set1_pd(kCellBoundScale);
+  const __m512i abs_mask = _mm512_set1_epi64(0x7fffffffffffffffLL);
+  // The maskz_ forms with every lane set: the plain ones pass an undefined
+  // vector that GCC 12 warns about.
+  const __mmask8 all = 0xff;
+  for (int k = 0; k < count; k += 8) {
+    const __mmask8 mask = count - k >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << (count - k)) - 1);
+    __m512d sum = _mm512_setzero_pd();
+    for (int q = 0; q < joints; ++q) {
+      const double* b = columns + static_cast<std::size_t>(q) * 4 * stride + lo + k;
+      __m512d dot = _mm512_mul_pd(_mm512_set1_pd(input[4 * q]), _mm512_maskz_loadu_pd(mask, b));
+      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 1]), _mm512_maskz_loadu_pd(mask, b + stride), dot);
+      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 2]), _mm512_maskz_loadu_pd(mask, b + 2 * stride), dot);
+      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 3]), _mm512_maskz_loadu_pd(mask, b + 3 * stride), dot);
+      const __m512d x = _mm512_maskz_min_pd(
+          all, _mm512_add_pd(_mm512_castsi512_pd(_mm512_and_si512(_mm512_castpd_si512(dot), abs_mask)), slack), one);
+      const __m512d z = _mm512_fnmadd_pd(half, x, half);
+      const __m512d s = _mm512_mul_pd(z, _mm512_maskz_rsqrt14_pd(all, _mm512_maskz_max_pd(all, z, tiny)));
+      const __m512d p = _mm512_fmadd_pd(z, _mm512_fmadd_pd(z, c2, c1), one);
+      sum = _mm512_fmadd_pd(s, p, sum);
+    }
+    const __m512d v = _mm512_mul_pd(sum, scale);
+    const __m512d old = _mm512_maskz_loadu_pd(mask, column_min + lo + k);
+    _mm512_mask_storeu_pd(column_min + lo + k, mask, _mm512_maskz_min_pd(all, old, v));
+  }
+}
+#endif
+
+}  // namespace
+
+double angle_lower_bound(double abs_dot) {
+  const double x = std::min(1.0, abs_dot + kDotSlack);
+  const double z = 0.5 - 0.5 * x;
+  return std::sqrt(z) * (1.0 + z * (1.0 / 6.0 + z * (3.0 / 40.0))) * kCellBoundScale;
+}
+
+void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride, int joints, int lo,
+                            int hi, double* column_min) {
+  if (hi < lo) return;
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) return angular_cell_bound_row_avx512(input, columns, stride, joints, lo, hi, column_min);
+#endif
+  thread_local std::vector<double> sum;
+  sum.resize(static_cast<std::size_t>(hi - lo + 1));
+  angular_cell_bound_row_generic(input, columns, stride, joints, lo, hi, column_min, sum.data());
 }
 
 double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost) {

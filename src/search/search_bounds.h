@@ -96,6 +96,24 @@ void angle_bounds(const double* u, int count, double* out);
 void joint_best_row(const double* input, const double* columns, std::size_t stride, int joints, DtwCost cost, int lo,
                     int hi, double* best);
 
+// The column-minima stage (angular): a lower bound of one joint's score term
+// from the computed |dot| of its two quaternions (normalize_for_bounds
+// values), without acos or a correctly rounded square root:
+// (2/pi) acos(x) = (4/pi) asin(sqrt(z)), z = (1 - x) / 2, and asin(s) >=
+// s + s^3/6 + 3 s^5/40 (its Taylor series has no negative term), at
+// x = min(1, |dot| + kDotSlack), shrunk by kCellBoundShrink (docs/search.md).
+inline constexpr double kCellBoundShrink = 1e-4;
+double angle_lower_bound(double abs_dot);
+
+// For one library frame (normalize_for_bounds values, 4 per joint) and the
+// query columns lo..hi laid out component-major (as joint_best_row reads
+// them): column_min[j] = min(column_min[j], sum_q angle_lower_bound(|p_q .
+// r_q(j)|)), up to the rounding kCellBoundShrink covers (the AVX-512 build
+// takes the square root as z times the 14-bit reciprocal square root
+// estimate, relative error below 2^-14).
+void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride, int joints, int lo,
+                            int hi, double* column_min);
+
 // The bound of one column from its per-joint bests (`best` strided by `stride`).
 double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost);
 

@@ -125,6 +125,78 @@ TEST(SearchBounds, ValueAndBoxBoundsNeverExceedTheTerm) {
   EXPECT_EQ(checked, 24000);
 }
 
+// The column-minima stage's cell bound: at most the score's term of every
+// pair (the row kernel as the engine runs it, and the scalar form), and
+// tight (within the shrink and the dropped series terms).
+TEST(SearchBounds, CellBoundNeverExceedsTheTermAndIsTight) {
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int joints = 1 + trial % 9;
+    const int frames = 1 + trial % 37;  // query columns, including partial vectors of 8
+    // Library frame: one random quaternion per joint, not exactly unit.
+    std::vector<Eigen::Quaterniond> lib(joints);
+    for (auto& q : lib) q = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng));
+    std::vector<double> wxyz, input(4 * joints);
+    for (const auto& q : lib) wxyz.insert(wxyz.end(), {q.w(), q.x(), q.y(), q.z()});
+    detail::normalize_for_bounds(wxyz.data(), joints, input.data());
+    // Query frames: copies (distance 0), near copies, sign flips, anything.
+    std::vector<Eigen::Quaterniond> query(static_cast<std::size_t>(frames) * joints);
+    for (int j = 0; j < frames; ++j) {
+      for (int q = 0; q < joints; ++q) {
+        const Eigen::Quaterniond& p = lib[q];
+        const double spread = (j + q) % 4 == 0 ? 0.0 : (j + q) % 4 == 1 ? 1e-7 : (j + q) % 4 == 2 ? 0.05 : 1.0;
+        Eigen::Quaterniond r(p.w() + spread * normal(rng), p.x() + spread * normal(rng), p.y() + spread * normal(rng),
+                             p.z() + spread * normal(rng));
+        if ((j + trial) % 2) r.coeffs() *= -1.0;
+        query[static_cast<std::size_t>(j) * joints + q] = r;
+      }
+    }
+    std::vector<double> qwxyz;
+    for (const auto& r : query) qwxyz.insert(qwxyz.end(), {r.w(), r.x(), r.y(), r.z()});
+    ClipView view;
+    view.frame_count = frames;
+    view.joint_count = joints;
+    std::vector<double> positions(static_cast<std::size_t>(frames) * joints * 3, 0.0);
+    view.rotations = qwxyz;
+    view.positions = positions;
+    const detail::PreparedQuery prepared(view, DtwCost::kAngular);
+    const int lo = trial % 3 == 0 ? 0 : std::min(frames - 1, trial % 5);
+    const int hi = frames - 1 - (trial % 2 == 0 ? 0 : std::min(frames - 1 - lo, trial % 4));
+    std::vector<double> column_min(frames, kInf);
+    detail::angular_cell_bound_row(input.data(), prepared.component_major.data(), prepared.stride, joints, lo, hi,
+                                   column_min.data());
+    for (int j = 0; j < frames; ++j) {
+      if (j < lo || j > hi) {
+        ASSERT_EQ(column_min[j], kInf) << trial << " column " << j << " outside lo..hi was written";
+        continue;
+      }
+      double exact = 0.0;
+      double scalar = 0.0;
+      for (int q = 0; q < joints; ++q) {
+        const Eigen::Quaterniond a = lib[q].normalized();
+        const Eigen::Quaterniond b = query[static_cast<std::size_t>(j) * joints + q].normalized();
+        const double term = angular_distance(a, b);  // the score's term
+        exact += term;
+        const double* v = input.data() + 4 * q;
+        const double* r = prepared.prepared.data() + (static_cast<std::size_t>(j) * joints + q) * 4;
+        const double bound = detail::angle_lower_bound(std::fabs(v[0] * r[0] + v[1] * r[1] + v[2] * r[2] + v[3] * r[3]));
+        ASSERT_LE(bound, term) << trial << " " << j << " " << q;
+        // Tight: the shrink, the series' dropped terms (at most 1.1% of the
+        // angle, at 180 degrees), and the dot's slack near 0.
+        ASSERT_GE(bound, term * (1 - 1.2e-2) - 1e-6) << trial << " " << j << " " << q;
+        scalar += bound;
+      }
+      ASSERT_LE(column_min[j], exact) << trial << " column " << j;
+      ASSERT_GE(column_min[j], scalar * (1 - 2e-4) - 1e-6 * joints) << trial << " column " << j;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 3000);
+}
+
 TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
   std::mt19937_64 rng(5);
   std::uniform_int_distribution<int> length(2, 70);
