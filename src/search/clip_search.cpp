@@ -47,6 +47,16 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
       component_major[static_cast<std::size_t>(v) * stride + j] = prepared[static_cast<std::size_t>(j) * joints * width + v];
     }
   }
+  if (c == DtwCost::kAngular) {
+    stride_f = (static_cast<std::size_t>(frames) + kJointBlock - 1) / kJointBlock * kJointBlock;
+    component_major_f.assign(stride_f * joints * width, 0.0f);
+    for (int v = 0; v < joints * width; ++v) {
+      for (int j = 0; j < frames; ++j) {
+        component_major_f[static_cast<std::size_t>(v) * stride_f + j] =
+            static_cast<float>(component_major[static_cast<std::size_t>(v) * stride + j]);
+      }
+    }
+  }
 }
 
 std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, const char* name,
@@ -225,7 +235,8 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band) {
 // Per-thread scratch, reused from candidate to candidate.
 struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box, segments, segments_first,
-      joint_best, u;
+      joint_best, u, block_best;
+  std::vector<float> bound_values_f;
 };
 
 struct Ranked {
@@ -318,9 +329,17 @@ class ClipEngine {
       std::iota(order.begin(), order.end(), std::size_t{0});
       std::stable_sort(order.begin(), order.end(),
                        [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 1), [&](const auto& range) {
+      // Every thread takes the next candidate of that order from one shared
+      // counter, so that the best-ranked candidates (which set the
+      // threshold) all come first; a split range would start the second
+      // thread halfway down the order, with a loose threshold.
+      std::atomic<std::size_t> next{0};
+      const int workers = tbb::this_task_arena::max_concurrency();
+      tbb::parallel_for(0, workers, [&](int) {
         Workspace& work = workspaces.local();
-        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+        for (;;) {
+          const std::size_t r = next.fetch_add(1, std::memory_order_relaxed);
+          if (r >= order.size()) break;
           const std::size_t k = order[r];
           const int c = candidates[k];
           if (options_.prune && first_bound[k] > top.threshold()) {
@@ -543,6 +562,7 @@ class ClipEngine {
   // joints is a lower bound of the column minimum. Columns close as the rows
   // pass them; abandons like stage 5.
   __attribute__((noinline)) bool joint_minima(const ClipView& clip, const BandGeometry& g, Workspace& work, TopK* top) {
+    if (options_.by == DtwCost::kAngular) return joint_minima_angular(clip, g, work, top);
     const int n = query_.frame_count;
     const int joints = prepared_.joints;
     const int components = prepared_.width * joints;
@@ -587,6 +607,46 @@ class ClipEngine {
         pending += count;
       }
       if ((closed + work.suffix[next_column]) * scale_ > top->threshold()) return false;
+    }
+    return true;
+  }
+
+  // Stage 4, angular: the per-joint maxima of |dot| in single precision
+  // (joint_best_block), a block of kJointBlock query columns at a time, each
+  // raised by kFloatDotSlack before its angle; abandons after each block.
+  __attribute__((noinline)) bool joint_minima_angular(const ClipView& /*clip*/, const BandGeometry& g, Workspace& work,
+                                                      TopK* top) {
+    const int n = query_.frame_count;
+    const int joints = prepared_.joints;
+    work.bound_values_f.resize(work.bound_values.size());
+    for (std::size_t k = 0; k < work.bound_values.size(); ++k) {
+      work.bound_values_f[k] = static_cast<float>(work.bound_values[k]);
+    }
+    work.suffix.assign(n + 1, 0.0);
+    for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
+    work.u.resize(static_cast<std::size_t>(joints) * kJointBlock);
+    double closed = 0.0;
+    for (int j0 = 0; j0 < n; j0 += kJointBlock) {
+      const int count = std::min(kJointBlock, n - j0);
+      joint_best_block(work.bound_values_f.data(), joints, prepared_.component_major_f.data(), prepared_.stride_f, j0,
+                       count, g.row_lo[j0], g.row_hi[j0 + count - 1], g.band.lo.data(), g.band.hi.data(),
+                       work.block_best.data());
+      for (int k = 0; k < count; ++k) {
+        for (int q = 0; q < joints; ++q) {
+          work.u[static_cast<std::size_t>(k) * joints + q] =
+              work.block_best[static_cast<std::size_t>(q) * kJointBlock + k] + kFloatDotSlack;
+        }
+      }
+      angle_bounds(work.u.data(), count * joints, work.u.data());
+      for (int k = 0; k < count; ++k) {
+        double t = 0.0;
+        for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
+        double& bound = work.column_bound[j0 + k];
+        bound = std::max(bound, t);
+        closed += bound;
+      }
+      if (top && (closed + work.suffix[j0 + count]) * scale_ > top->threshold()) return false;
     }
     return true;
   }

@@ -317,7 +317,76 @@ __attribute__((target("avx512f"))) void angular_cell_bound_row_avx512(const doub
 }
 #endif
 
+// Lanes of the block that row i's band covers.
+inline unsigned block_mask(int j0, int count, int lo, int hi) {
+  const int first = std::max(0, lo - j0);
+  const int last = std::min(count - 1, hi - j0);
+  if (last < first) return 0;
+  return ((2u << last) - 1u) & ~((1u << first) - 1u);
+}
+
+void joint_best_block_generic(const float* input, int joints, const float* columns, std::size_t stride, int j0,
+                              int count, int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
+  for (int q = 0; q < joints; ++q) {
+    for (int l = 0; l < count; ++l) {
+      const int j = j0 + l;
+      float b = 0.0f;
+      for (int i = r0; i <= r1; ++i) {
+        if (j < band_lo[i] || j > band_hi[i]) continue;
+        const float* p = input + (static_cast<std::size_t>(i) * joints + q) * 4;
+        const float* r = columns + static_cast<std::size_t>(q) * 4 * stride + j;
+        const float dot = std::fabs(p[0] * r[0] + p[1] * r[stride] + p[2] * r[2 * stride] + p[3] * r[3 * stride]);
+        b = b > dot ? b : dot;
+      }
+      best[q * kJointBlock + l] = b;
+    }
+  }
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx512f"))) void joint_best_block_avx512(const float* input, int joints, const float* columns,
+                                                                  std::size_t stride, int j0, int count, int r0,
+                                                                  int r1, const int* band_lo, const int* band_hi,
+                                                                  double* best) {
+  thread_local std::vector<__mmask16> masks;
+  masks.resize(static_cast<std::size_t>(r1 - r0 + 1));
+  for (int i = r0; i <= r1; ++i) masks[i - r0] = static_cast<__mmask16>(block_mask(j0, count, band_lo[i], band_hi[i]));
+  const __mmask16 valid = static_cast<__mmask16>(block_mask(j0, count, j0, j0 + count - 1));
+  const __m512i abs_mask = _mm512_set1_epi32(0x7fffffff);
+  for (int q = 0; q < joints; ++q) {
+    const float* r = columns + static_cast<std::size_t>(q) * 4 * stride + j0;
+    const __m512 b0 = _mm512_maskz_loadu_ps(valid, r);
+    const __m512 b1 = _mm512_maskz_loadu_ps(valid, r + stride);
+    const __m512 b2 = _mm512_maskz_loadu_ps(valid, r + 2 * stride);
+    const __m512 b3 = _mm512_maskz_loadu_ps(valid, r + 3 * stride);
+    __m512 acc = _mm512_setzero_ps();
+    const float* p = input + (static_cast<std::size_t>(r0) * joints + q) * 4;
+    const std::size_t step = static_cast<std::size_t>(joints) * 4;
+    for (int i = r0; i <= r1; ++i, p += step) {
+      __m512 dot = _mm512_mul_ps(_mm512_set1_ps(p[0]), b0);
+      dot = _mm512_fmadd_ps(_mm512_set1_ps(p[1]), b1, dot);
+      dot = _mm512_fmadd_ps(_mm512_set1_ps(p[2]), b2, dot);
+      dot = _mm512_fmadd_ps(_mm512_set1_ps(p[3]), b3, dot);
+      const __m512 a = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(dot), abs_mask));
+      acc = _mm512_mask_max_ps(acc, masks[i - r0], acc, a);
+    }
+    alignas(64) float lanes[kJointBlock];
+    _mm512_store_ps(lanes, acc);
+    for (int l = 0; l < kJointBlock; ++l) best[q * kJointBlock + l] = lanes[l];
+  }
+}
+#endif
+
 }  // namespace
+
+void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
+                      int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) return joint_best_block_avx512(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi, best);
+#endif
+  joint_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi, best);
+}
 
 double angle_lower_bound(double abs_dot) {
   const double x = std::min(1.0, abs_dot + kDotSlack);

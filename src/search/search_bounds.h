@@ -114,6 +114,20 @@ double angle_lower_bound(double abs_dot);
 void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride, int joints, int lo,
                             int hi, double* column_min);
 
+// The per-joint stage (angular) in single precision, over a block of up to
+// kJointBlock consecutive query columns j0 .. j0 + count - 1: for each joint
+// q and column j of the block, best[q * kJointBlock + (j - j0)] = the
+// largest computed |p_q(i) . r_q(j)| over the rows i in [r0, r1] whose band
+// [band_lo[i], band_hi[i]] contains j. `input`: the clip's
+// normalize_for_bounds values as float (frame-major, 4 per joint);
+// `columns`: the query's as float, component-major with row stride
+// `stride`. The computed value is within kFloatDotSlack of the exact dot of
+// the double values (docs/search.md).
+inline constexpr int kJointBlock = 16;
+inline constexpr double kFloatDotSlack = 1e-6;
+void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
+                      int r0, int r1, const int* band_lo, const int* band_hi, double* best);
+
 // The bound of one column from its per-joint bests (`best` strided by `stride`).
 double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost);
 

@@ -30,6 +30,10 @@ struct PreparedQuery {
   // component_major[(q * width + c) * stride + j]), for the per-joint stage.
   std::vector<double> component_major;
   std::size_t stride = 0;
+  // The same as float (angular only), row stride stride_f, for the
+  // single-precision per-joint stage.
+  std::vector<float> component_major_f;
+  std::size_t stride_f = 0;
 };
 
 // A library clip's stored array `name` when it has the expected size, else
