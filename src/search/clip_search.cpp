@@ -79,10 +79,40 @@ std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, cons
   return out;
 }
 
+std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays,
+                                 std::vector<double>& scratch) {
+  const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * cost_width(cost);
+  const std::span<const double> stored =
+      stored_array(arrays, index, cost == DtwCost::kAngular ? kRotBoxName : kPosBoxName, size);
+  if (!stored.empty()) return stored;
+  scratch = clip_box(clip, index, cost, arrays);
+  return scratch;
+}
+
 double clip_box_bound_total(const PreparedQuery& query, std::span<const double> box) {
   const std::size_t per_joint = 2 * static_cast<std::size_t>(query.width);
   const std::size_t per_segment = per_joint * query.joints;
   thread_local std::vector<double> scratch;
+  if (query.cost == DtwCost::kAngular) {
+    // Every segment's and joint's |dot| bound, then their angles in one pass.
+    const std::size_t segments = query.segment_sizes.size();
+    const std::size_t joints = static_cast<std::size_t>(query.joints);
+    scratch.resize(segments * joints);
+    for (std::size_t s = 0; s < segments; ++s) {
+      for (std::size_t q = 0; q < joints; ++q) {
+        scratch[s * joints + q] = box_box_dot(query.segment_boxes.data() + per_segment * s + per_joint * q,
+                                              box.data() + per_joint * q);
+      }
+    }
+    angle_bounds(scratch.data(), static_cast<int>(segments * joints), scratch.data());
+    double total = 0.0;
+    for (std::size_t s = 0; s < segments; ++s) {
+      double segment = 0.0;
+      for (std::size_t q = 0; q < joints; ++q) segment += scratch[s * joints + q];
+      total += segment * query.segment_sizes[s];
+    }
+    return total;
+  }
   scratch.resize(static_cast<std::size_t>(query.joints));
   double total = 0.0;
   for (std::size_t s = 0; s < query.segment_sizes.size(); ++s) {
@@ -320,7 +350,9 @@ class ClipEngine {
       if (options_.prune) {
         tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
           const int c = candidates[k];
-          first_bound[k] = clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_)) * scale_;
+          thread_local std::vector<double> scratch;
+          first_bound[k] =
+              clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_, scratch)) * scale_;
         });
       }
       // Candidates in order of their first bound (ties: index), so that good
@@ -467,7 +499,26 @@ class ClipEngine {
     work.box.resize(per_segment);
     if (work.u.size() < static_cast<std::size_t>(joints)) work.u.resize(static_cast<std::size_t>(joints));
     double total = 0.0;
-    for (std::size_t s = 0; s < prepared_.segment_sizes.size(); ++s) {
+    const std::size_t segments = prepared_.segment_sizes.size();
+    if (options_.by == DtwCost::kAngular) {
+      // Every segment's and joint's |dot| bound, then their angles in one pass.
+      work.u.resize(segments * joints);
+      for (std::size_t s = 0; s < segments; ++s) {
+        merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
+        for (int q = 0; q < joints; ++q) {
+          work.u[s * joints + q] = box_box_dot(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
+                                               work.box.data() + per_joint * q);
+        }
+      }
+      angle_bounds(work.u.data(), static_cast<int>(segments * joints), work.u.data());
+      for (std::size_t s = 0; s < segments; ++s) {
+        double segment = 0.0;
+        for (int q = 0; q < joints; ++q) segment += work.u[s * joints + q];
+        total += segment * prepared_.segment_sizes[s];
+      }
+      return total * scale_;
+    }
+    for (std::size_t s = 0; s < segments; ++s) {
       merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
       const double segment = box_pairs_bound(prepared_.segment_boxes.data() + per_segment * s, per_joint,
                                              work.box.data(), per_joint, joints, options_.by, work.u.data());

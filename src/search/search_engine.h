@@ -43,6 +43,9 @@ std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, 
 
 // Whole-clip box of one library clip (2 * width * joints values).
 std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays);
+// The same without a copy when the index stores it (else computed into `scratch`).
+std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays,
+                                 std::vector<double>& scratch);
 
 // First bound of both modes: sum over query segments s and joints q of
 // |s| * box_box_bound(query box of s, clip box), in cost units (not divided
