@@ -388,6 +388,11 @@ void joint_best_block(const float* input, int joints, const float* columns, std:
   joint_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi, best);
 }
 
+void joint_best_block_portable(const float* input, int joints, const float* columns, std::size_t stride, int j0,
+                               int count, int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
+  joint_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi, best);
+}
+
 double angle_lower_bound(double abs_dot) {
   const double x = std::min(1.0, abs_dot + kDotSlack);
   const double z = 0.5 - 0.5 * x;

@@ -127,6 +127,9 @@ inline constexpr int kJointBlock = 16;
 inline constexpr double kFloatDotSlack = 1e-6;
 void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
                       int r0, int r1, const int* band_lo, const int* band_hi, double* best);
+// The portable build of joint_best_block (what runs without AVX-512), for the tests.
+void joint_best_block_portable(const float* input, int joints, const float* columns, std::size_t stride, int j0,
+                               int count, int r0, int r1, const int* band_lo, const int* band_hi, double* best);
 
 // The bound of one column from its per-joint bests (`best` strided by `stride`).
 double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost);

@@ -15,6 +15,7 @@
 #include "search/search_bounds.h"
 #include "search/search_engine.h"
 #include "search_test_support.h"
+#include "warp/dtw_band.h"
 #include "warp/dtw_cost.h"
 
 namespace motionsim {
@@ -195,6 +196,87 @@ TEST(SearchBounds, CellBoundNeverExceedsTheTermAndIsTight) {
     }
   }
   EXPECT_GT(checked, 3000);
+}
+
+// The single-precision per-joint stage: each block maximum is within
+// kFloatDotSlack of the double maximum over the band's rows, for the build
+// that runs here and the portable one.
+TEST(SearchBounds, FloatJointBestIsWithinItsSlack) {
+  std::mt19937_64 rng(29);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int joints = 1 + trial % 8;
+    const int m = 5 + trial % 50;
+    const int n = 3 + (trial * 7) % 60;
+    const std::optional<double> band = trial % 3 == 0 ? std::nullopt : std::optional<double>(0.1 + 0.1 * (trial % 3));
+    detail::DtwBand geometry;
+    try {
+      geometry = detail::make_dtw_band(m, n, band, DtwOptions{}.max_cells);
+    } catch (const Error&) {
+      continue;
+    }
+    // Library frames near the query's (|dot| near 1) or anywhere.
+    std::vector<double> qwxyz, lwxyz;
+    for (int k = 0; k < n * joints; ++k) {
+      for (int c = 0; c < 4; ++c) qwxyz.push_back(normal(rng));
+    }
+    for (int i = 0; i < m; ++i) {
+      for (int q = 0; q < joints; ++q) {
+        const std::size_t src = (static_cast<std::size_t>(std::min(i, n - 1)) * joints + q) * 4;
+        const double spread = (i + q) % 3 == 0 ? 0.0 : (i + q) % 3 == 1 ? 1e-6 : 1.0;
+        for (int c = 0; c < 4; ++c) lwxyz.push_back((spread == 1.0 ? 0.0 : qwxyz[src + c]) + spread * normal(rng));
+      }
+    }
+    std::vector<double> library(lwxyz.size()), query(qwxyz.size());
+    detail::normalize_for_bounds(lwxyz.data(), lwxyz.size() / 4, library.data());
+    detail::normalize_for_bounds(qwxyz.data(), qwxyz.size() / 4, query.data());
+    ClipView view;
+    view.frame_count = n;
+    view.joint_count = joints;
+    std::vector<double> positions(static_cast<std::size_t>(n) * joints * 3, 0.0);
+    view.rotations = qwxyz;
+    view.positions = positions;
+    const detail::PreparedQuery prepared(view, DtwCost::kAngular);
+    std::vector<float> library_f(library.begin(), library.end());
+    std::vector<int> row_lo(n, m), row_hi(n, -1);
+    for (int i = 0; i < m; ++i) {
+      for (int j = geometry.lo[i]; j <= geometry.hi[i]; ++j) {
+        row_lo[j] = std::min(row_lo[j], i);
+        row_hi[j] = std::max(row_hi[j], i);
+      }
+    }
+    std::vector<double> fast(static_cast<std::size_t>(joints) * detail::kJointBlock);
+    std::vector<double> portable(fast.size());
+    for (int j0 = 0; j0 < n; j0 += detail::kJointBlock) {
+      const int count = std::min(detail::kJointBlock, n - j0);
+      const int r0 = row_lo[j0];
+      const int r1 = row_hi[j0 + count - 1];
+      detail::joint_best_block(library_f.data(), joints, prepared.component_major_f.data(), prepared.stride_f, j0,
+                               count, r0, r1, geometry.lo.data(), geometry.hi.data(), fast.data());
+      detail::joint_best_block_portable(library_f.data(), joints, prepared.component_major_f.data(),
+                                        prepared.stride_f, j0, count, r0, r1, geometry.lo.data(), geometry.hi.data(),
+                                        portable.data());
+      for (int l = 0; l < count; ++l) {
+        const int j = j0 + l;
+        for (int q = 0; q < joints; ++q) {
+          double exact = 0.0;  // the double maximum over the band's rows of column j
+          for (int i = row_lo[j]; i <= row_hi[j]; ++i) {
+            const double* p = library.data() + (static_cast<std::size_t>(i) * joints + q) * 4;
+            const double* r = prepared.prepared.data() + (static_cast<std::size_t>(j) * joints + q) * 4;
+            exact = std::max(exact, std::fabs(p[0] * r[0] + p[1] * r[1] + p[2] * r[2] + p[3] * r[3]));
+          }
+          const std::size_t at = static_cast<std::size_t>(q) * detail::kJointBlock + l;
+          ASSERT_LE(exact, fast[at] + detail::kFloatDotSlack) << trial << " " << j << " " << q;
+          ASSERT_LE(exact, portable[at] + detail::kFloatDotSlack) << trial << " " << j << " " << q;
+          ASSERT_GE(exact, fast[at] - detail::kFloatDotSlack) << trial << " " << j << " " << q;
+          ASSERT_GE(exact, portable[at] - detail::kFloatDotSlack) << trial << " " << j << " " << q;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 5000);
 }
 
 TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
