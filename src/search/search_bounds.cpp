@@ -406,6 +406,12 @@ void angular_cell_bound_row(const double* input, const double* columns, std::siz
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   if (avx512) return angular_cell_bound_row_avx512(input, columns, stride, joints, lo, hi, column_min);
 #endif
+  angular_cell_bound_row_portable(input, columns, stride, joints, lo, hi, column_min);
+}
+
+void angular_cell_bound_row_portable(const double* input, const double* columns, std::size_t stride, int joints,
+                                     int lo, int hi, double* column_min) {
+  if (hi < lo) return;
   thread_local std::vector<double> sum;
   sum.resize(static_cast<std::size_t>(hi - lo + 1));
   angular_cell_bound_row_generic(input, columns, stride, joints, lo, hi, column_min, sum.data());

@@ -113,6 +113,10 @@ double angle_lower_bound(double abs_dot);
 // estimate, relative error below 2^-14).
 void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride, int joints, int lo,
                             int hi, double* column_min);
+// The portable build of angular_cell_bound_row (exact square roots; what
+// runs without AVX-512), for the tests.
+void angular_cell_bound_row_portable(const double* input, const double* columns, std::size_t stride, int joints,
+                                     int lo, int hi, double* column_min);
 
 // The per-joint stage (angular) in single precision, over a block of up to
 // kJointBlock consecutive query columns j0 .. j0 + count - 1: for each joint

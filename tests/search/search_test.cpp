@@ -166,12 +166,15 @@ TEST(SearchBounds, CellBoundNeverExceedsTheTermAndIsTight) {
     const detail::PreparedQuery prepared(view, DtwCost::kAngular);
     const int lo = trial % 3 == 0 ? 0 : std::min(frames - 1, trial % 5);
     const int hi = frames - 1 - (trial % 2 == 0 ? 0 : std::min(frames - 1 - lo, trial % 4));
-    std::vector<double> column_min(frames, kInf);
+    std::vector<double> column_min(frames, kInf), portable(frames, kInf);
     detail::angular_cell_bound_row(input.data(), prepared.component_major.data(), prepared.stride, joints, lo, hi,
                                    column_min.data());
+    detail::angular_cell_bound_row_portable(input.data(), prepared.component_major.data(), prepared.stride, joints,
+                                            lo, hi, portable.data());
     for (int j = 0; j < frames; ++j) {
       if (j < lo || j > hi) {
         ASSERT_EQ(column_min[j], kInf) << trial << " column " << j << " outside lo..hi was written";
+        ASSERT_EQ(portable[j], kInf) << trial << " column " << j << " outside lo..hi was written";
         continue;
       }
       double exact = 0.0;
@@ -191,7 +194,9 @@ TEST(SearchBounds, CellBoundNeverExceedsTheTermAndIsTight) {
         scalar += bound;
       }
       ASSERT_LE(column_min[j], exact) << trial << " column " << j;
+      ASSERT_LE(portable[j], exact) << trial << " column " << j;
       ASSERT_GE(column_min[j], scalar * (1 - 2e-4) - 1e-6 * joints) << trial << " column " << j;
+      ASSERT_GE(portable[j], scalar * (1 - 2e-4) - 1e-6 * joints) << trial << " column " << j;
       ++checked;
     }
   }
