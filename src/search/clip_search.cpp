@@ -47,6 +47,16 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
       component_major[static_cast<std::size_t>(v) * stride + j] = prepared[static_cast<std::size_t>(j) * joints * width + v];
     }
   }
+  if (c == DtwCost::kAngular) {
+    stride_f = (static_cast<std::size_t>(frames) + kJointBlock - 1) / kJointBlock * kJointBlock;
+    component_major_f.assign(stride_f * joints * width, 0.0f);
+    for (int v = 0; v < joints * width; ++v) {
+      for (int j = 0; j < frames; ++j) {
+        component_major_f[static_cast<std::size_t>(v) * stride_f + j] =
+            static_cast<float>(component_major[static_cast<std::size_t>(v) * stride + j]);
+      }
+    }
+  }
 }
 
 std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, const char* name,
@@ -69,10 +79,40 @@ std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, cons
   return out;
 }
 
+std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays,
+                                 std::vector<double>& scratch) {
+  const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * cost_width(cost);
+  const std::span<const double> stored =
+      stored_array(arrays, index, cost == DtwCost::kAngular ? kRotBoxName : kPosBoxName, size);
+  if (!stored.empty()) return stored;
+  scratch = clip_box(clip, index, cost, arrays);
+  return scratch;
+}
+
 double clip_box_bound_total(const PreparedQuery& query, std::span<const double> box) {
   const std::size_t per_joint = 2 * static_cast<std::size_t>(query.width);
   const std::size_t per_segment = per_joint * query.joints;
   thread_local std::vector<double> scratch;
+  if (query.cost == DtwCost::kAngular) {
+    // Every segment's and joint's |dot| bound, then their angles in one pass.
+    const std::size_t segments = query.segment_sizes.size();
+    const std::size_t joints = static_cast<std::size_t>(query.joints);
+    scratch.resize(segments * joints);
+    for (std::size_t s = 0; s < segments; ++s) {
+      for (std::size_t q = 0; q < joints; ++q) {
+        scratch[s * joints + q] = box_box_dot(query.segment_boxes.data() + per_segment * s + per_joint * q,
+                                              box.data() + per_joint * q);
+      }
+    }
+    angle_bounds(scratch.data(), static_cast<int>(segments * joints), scratch.data());
+    double total = 0.0;
+    for (std::size_t s = 0; s < segments; ++s) {
+      double segment = 0.0;
+      for (std::size_t q = 0; q < joints; ++q) segment += scratch[s * joints + q];
+      total += segment * query.segment_sizes[s];
+    }
+    return total;
+  }
   scratch.resize(static_cast<std::size_t>(query.joints));
   double total = 0.0;
   for (std::size_t s = 0; s < query.segment_sizes.size(); ++s) {
@@ -225,7 +265,8 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band) {
 // Per-thread scratch, reused from candidate to candidate.
 struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box, segments, segments_first,
-      joint_best, u;
+      joint_best, u, block_best;
+  std::vector<float> bound_values_f;
 };
 
 struct Ranked {
@@ -309,7 +350,9 @@ class ClipEngine {
       if (options_.prune) {
         tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
           const int c = candidates[k];
-          first_bound[k] = clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_)) * scale_;
+          thread_local std::vector<double> scratch;
+          first_bound[k] =
+              clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_, scratch)) * scale_;
         });
       }
       // Candidates in order of their first bound (ties: index), so that good
@@ -318,9 +361,17 @@ class ClipEngine {
       std::iota(order.begin(), order.end(), std::size_t{0});
       std::stable_sort(order.begin(), order.end(),
                        [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 1), [&](const auto& range) {
+      // Every thread takes the next candidate of that order from one shared
+      // counter, so that the best-ranked candidates (which set the
+      // threshold) all come first; a split range would start the second
+      // thread halfway down the order, with a loose threshold.
+      std::atomic<std::size_t> next{0};
+      const int workers = tbb::this_task_arena::max_concurrency();
+      tbb::parallel_for(0, workers, [&](int) {
         Workspace& work = workspaces.local();
-        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+        for (;;) {
+          const std::size_t r = next.fetch_add(1, std::memory_order_relaxed);
+          if (r >= order.size()) break;
           const std::size_t k = order[r];
           const int c = candidates[k];
           if (options_.prune && first_bound[k] > top.threshold()) {
@@ -359,6 +410,11 @@ class ClipEngine {
     TopK never(1);
     joint_minima(clip, g, work, &never);
     out.push_back(bound_of(work.column_bound));
+    if (options_.by == DtwCost::kAngular) {
+      cell_bound_minima(clip, g, work, nullptr);
+      out.push_back(bound_of(work.column_bound));
+      return out;
+    }
     fill_cells(c, g, work, nullptr, nullptr);
     std::vector<double> column_min(query_.frame_count, kInf);
     for (int i = 0; i < clip.frame_count; ++i) {
@@ -405,8 +461,19 @@ class ClipEngine {
         out_stage = kJointMinima;
         return kInf;
       }
-      work.prepared = prepared_values(clip, options_.by);
-      if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
+      if (options_.by == DtwCost::kAngular) {
+        // The column minima of a lower bound of the cells (no acos, no exact
+        // square root); the exact rows only for the clips that pass.
+        if (!cell_bound_minima(clip, g, work, &top)) {
+          out_stage = kColumnMinima;
+          return kInf;
+        }
+        work.prepared = prepared_values(clip, options_.by);
+        fill_cells(c, g, work, nullptr, nullptr);
+      } else {
+        work.prepared = prepared_values(clip, options_.by);
+        if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
+      }
     } else {
       work.prepared = prepared_values(clip, options_.by);
       fill_cells(c, g, work, nullptr, nullptr);
@@ -432,7 +499,26 @@ class ClipEngine {
     work.box.resize(per_segment);
     if (work.u.size() < static_cast<std::size_t>(joints)) work.u.resize(static_cast<std::size_t>(joints));
     double total = 0.0;
-    for (std::size_t s = 0; s < prepared_.segment_sizes.size(); ++s) {
+    const std::size_t segments = prepared_.segment_sizes.size();
+    if (options_.by == DtwCost::kAngular) {
+      // Every segment's and joint's |dot| bound, then their angles in one pass.
+      work.u.resize(segments * joints);
+      for (std::size_t s = 0; s < segments; ++s) {
+        merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
+        for (int q = 0; q < joints; ++q) {
+          work.u[s * joints + q] = box_box_dot(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
+                                               work.box.data() + per_joint * q);
+        }
+      }
+      angle_bounds(work.u.data(), static_cast<int>(segments * joints), work.u.data());
+      for (std::size_t s = 0; s < segments; ++s) {
+        double segment = 0.0;
+        for (int q = 0; q < joints; ++q) segment += work.u[s * joints + q];
+        total += segment * prepared_.segment_sizes[s];
+      }
+      return total * scale_;
+    }
+    for (std::size_t s = 0; s < segments; ++s) {
       merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
       const double segment = box_pairs_bound(prepared_.segment_boxes.data() + per_segment * s, per_joint,
                                              work.box.data(), per_joint, joints, options_.by, work.u.data());
@@ -527,6 +613,7 @@ class ClipEngine {
   // joints is a lower bound of the column minimum. Columns close as the rows
   // pass them; abandons like stage 5.
   __attribute__((noinline)) bool joint_minima(const ClipView& clip, const BandGeometry& g, Workspace& work, TopK* top) {
+    if (options_.by == DtwCost::kAngular) return joint_minima_angular(clip, g, work, top);
     const int n = query_.frame_count;
     const int joints = prepared_.joints;
     const int components = prepared_.width * joints;
@@ -571,6 +658,77 @@ class ClipEngine {
         pending += count;
       }
       if ((closed + work.suffix[next_column]) * scale_ > top->threshold()) return false;
+    }
+    return true;
+  }
+
+  // Stage 4, angular: the per-joint maxima of |dot| in single precision
+  // (joint_best_block), a block of kJointBlock query columns at a time, each
+  // raised by kFloatDotSlack before its angle; abandons after each block.
+  __attribute__((noinline)) bool joint_minima_angular(const ClipView& /*clip*/, const BandGeometry& g, Workspace& work,
+                                                      TopK* top) {
+    const int n = query_.frame_count;
+    const int joints = prepared_.joints;
+    work.bound_values_f.resize(work.bound_values.size());
+    for (std::size_t k = 0; k < work.bound_values.size(); ++k) {
+      work.bound_values_f[k] = static_cast<float>(work.bound_values[k]);
+    }
+    work.suffix.assign(n + 1, 0.0);
+    for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
+    work.u.resize(static_cast<std::size_t>(joints) * kJointBlock);
+    double closed = 0.0;
+    for (int j0 = 0; j0 < n; j0 += kJointBlock) {
+      const int count = std::min(kJointBlock, n - j0);
+      joint_best_block(work.bound_values_f.data(), joints, prepared_.component_major_f.data(), prepared_.stride_f, j0,
+                       count, g.row_lo[j0], g.row_hi[j0 + count - 1], g.band.lo.data(), g.band.hi.data(),
+                       work.block_best.data());
+      for (int k = 0; k < count; ++k) {
+        for (int q = 0; q < joints; ++q) {
+          work.u[static_cast<std::size_t>(k) * joints + q] =
+              work.block_best[static_cast<std::size_t>(q) * kJointBlock + k] + kFloatDotSlack;
+        }
+      }
+      angle_bounds(work.u.data(), count * joints, work.u.data());
+      for (int k = 0; k < count; ++k) {
+        double t = 0.0;
+        for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
+        double& bound = work.column_bound[j0 + k];
+        bound = std::max(bound, t);
+        closed += bound;
+      }
+      if (top && (closed + work.suffix[j0 + count]) * scale_ > top->threshold()) return false;
+    }
+    return true;
+  }
+
+  // Stage 5, angular: per query frame, the minimum over its window of
+  // angular_cell_bound_row's lower bound of the cell's score terms, closing
+  // columns and abandoning (with `top`) as fill_cells does.
+  __attribute__((noinline)) bool cell_bound_minima(const ClipView& clip, const BandGeometry& g, Workspace& work,
+                                                   TopK* top) {
+    const int n = query_.frame_count;
+    const int joints = prepared_.joints;
+    const std::size_t components = static_cast<std::size_t>(prepared_.width) * joints;
+    work.column_min.assign(n, kInf);
+    work.suffix.assign(n + 1, 0.0);
+    for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    double closed = 0.0;
+    int next_column = 0;
+    for (int i = 0; i < clip.frame_count; ++i) {
+      angular_cell_bound_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
+                             prepared_.component_major.data(), prepared_.stride, joints, g.band.lo[i], g.band.hi[i],
+                             work.column_min.data());
+      const int before = next_column;
+      while (next_column < n && g.row_hi[next_column] <= i) {
+        double& bound = work.column_bound[next_column];
+        bound = std::max(bound, work.column_min[next_column]);
+        closed += bound;
+        ++next_column;
+      }
+      if (top && next_column != before && (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+        return false;
+      }
     }
     return true;
   }

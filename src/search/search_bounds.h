@@ -96,6 +96,45 @@ void angle_bounds(const double* u, int count, double* out);
 void joint_best_row(const double* input, const double* columns, std::size_t stride, int joints, DtwCost cost, int lo,
                     int hi, double* best);
 
+// The column-minima stage (angular): a lower bound of one joint's score term
+// from the computed |dot| of its two quaternions (normalize_for_bounds
+// values), without acos or a correctly rounded square root:
+// (2/pi) acos(x) = (4/pi) asin(sqrt(z)), z = (1 - x) / 2, and asin(s) >=
+// s + s^3/6 + 3 s^5/40 (its Taylor series has no negative term), at
+// x = min(1, |dot| + kDotSlack), shrunk by kCellBoundShrink (docs/search.md).
+inline constexpr double kCellBoundShrink = 1e-4;
+double angle_lower_bound(double abs_dot);
+
+// For one library frame (normalize_for_bounds values, 4 per joint) and the
+// query columns lo..hi laid out component-major (as joint_best_row reads
+// them): column_min[j] = min(column_min[j], sum_q angle_lower_bound(|p_q .
+// r_q(j)|)), up to the rounding kCellBoundShrink covers (the AVX-512 build
+// takes the square root as z times the 14-bit reciprocal square root
+// estimate, relative error below 2^-14).
+void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride, int joints, int lo,
+                            int hi, double* column_min);
+// The portable build of angular_cell_bound_row (exact square roots; what
+// runs without AVX-512), for the tests.
+void angular_cell_bound_row_portable(const double* input, const double* columns, std::size_t stride, int joints,
+                                     int lo, int hi, double* column_min);
+
+// The per-joint stage (angular) in single precision, over a block of up to
+// kJointBlock consecutive query columns j0 .. j0 + count - 1: for each joint
+// q and column j of the block, best[q * kJointBlock + (j - j0)] = the
+// largest computed |p_q(i) . r_q(j)| over the rows i in [r0, r1] whose band
+// [band_lo[i], band_hi[i]] contains j. `input`: the clip's
+// normalize_for_bounds values as float (frame-major, 4 per joint);
+// `columns`: the query's as float, component-major with row stride
+// `stride`. The computed value is within kFloatDotSlack of the exact dot of
+// the double values (docs/search.md).
+inline constexpr int kJointBlock = 16;
+inline constexpr double kFloatDotSlack = 1e-6;
+void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
+                      int r0, int r1, const int* band_lo, const int* band_hi, double* best);
+// The portable build of joint_best_block (what runs without AVX-512), for the tests.
+void joint_best_block_portable(const float* input, int joints, const float* columns, std::size_t stride, int j0,
+                               int count, int r0, int r1, const int* band_lo, const int* band_hi, double* best);
+
 // The bound of one column from its per-joint bests (`best` strided by `stride`).
 double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost);
 

@@ -30,6 +30,10 @@ struct PreparedQuery {
   // component_major[(q * width + c) * stride + j]), for the per-joint stage.
   std::vector<double> component_major;
   std::size_t stride = 0;
+  // The same as float (angular only), row stride stride_f, for the
+  // single-precision per-joint stage.
+  std::vector<float> component_major_f;
+  std::size_t stride_f = 0;
 };
 
 // A library clip's stored array `name` when it has the expected size, else
@@ -39,6 +43,9 @@ std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, 
 
 // Whole-clip box of one library clip (2 * width * joints values).
 std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays);
+// The same without a copy when the index stores it (else computed into `scratch`).
+std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays,
+                                 std::vector<double>& scratch);
 
 // First bound of both modes: sum over query segments s and joints q of
 // |s| * box_box_bound(query box of s, clip box), in cost units (not divided

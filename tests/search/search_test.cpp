@@ -15,6 +15,7 @@
 #include "search/search_bounds.h"
 #include "search/search_engine.h"
 #include "search_test_support.h"
+#include "warp/dtw_band.h"
 #include "warp/dtw_cost.h"
 
 namespace motionsim {
@@ -123,6 +124,164 @@ TEST(SearchBounds, ValueAndBoxBoundsNeverExceedTheTerm) {
     }
   }
   EXPECT_EQ(checked, 24000);
+}
+
+// The column-minima stage's cell bound: at most the score's term of every
+// pair (the row kernel as the engine runs it, and the scalar form), and
+// tight (within the shrink and the dropped series terms).
+TEST(SearchBounds, CellBoundNeverExceedsTheTermAndIsTight) {
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int joints = 1 + trial % 9;
+    const int frames = 1 + trial % 37;  // query columns, including partial vectors of 8
+    // Library frame: one random quaternion per joint, not exactly unit.
+    std::vector<Eigen::Quaterniond> lib(joints);
+    for (auto& q : lib) q = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng));
+    std::vector<double> wxyz, input(4 * joints);
+    for (const auto& q : lib) wxyz.insert(wxyz.end(), {q.w(), q.x(), q.y(), q.z()});
+    detail::normalize_for_bounds(wxyz.data(), joints, input.data());
+    // Query frames: copies (distance 0), near copies, sign flips, anything.
+    std::vector<Eigen::Quaterniond> query(static_cast<std::size_t>(frames) * joints);
+    for (int j = 0; j < frames; ++j) {
+      for (int q = 0; q < joints; ++q) {
+        const Eigen::Quaterniond& p = lib[q];
+        const double spread = (j + q) % 4 == 0 ? 0.0 : (j + q) % 4 == 1 ? 1e-7 : (j + q) % 4 == 2 ? 0.05 : 1.0;
+        Eigen::Quaterniond r(p.w() + spread * normal(rng), p.x() + spread * normal(rng), p.y() + spread * normal(rng),
+                             p.z() + spread * normal(rng));
+        if ((j + trial) % 2) r.coeffs() *= -1.0;
+        query[static_cast<std::size_t>(j) * joints + q] = r;
+      }
+    }
+    std::vector<double> qwxyz;
+    for (const auto& r : query) qwxyz.insert(qwxyz.end(), {r.w(), r.x(), r.y(), r.z()});
+    ClipView view;
+    view.frame_count = frames;
+    view.joint_count = joints;
+    std::vector<double> positions(static_cast<std::size_t>(frames) * joints * 3, 0.0);
+    view.rotations = qwxyz;
+    view.positions = positions;
+    const detail::PreparedQuery prepared(view, DtwCost::kAngular);
+    const int lo = trial % 3 == 0 ? 0 : std::min(frames - 1, trial % 5);
+    const int hi = frames - 1 - (trial % 2 == 0 ? 0 : std::min(frames - 1 - lo, trial % 4));
+    std::vector<double> column_min(frames, kInf), portable(frames, kInf);
+    detail::angular_cell_bound_row(input.data(), prepared.component_major.data(), prepared.stride, joints, lo, hi,
+                                   column_min.data());
+    detail::angular_cell_bound_row_portable(input.data(), prepared.component_major.data(), prepared.stride, joints,
+                                            lo, hi, portable.data());
+    for (int j = 0; j < frames; ++j) {
+      if (j < lo || j > hi) {
+        ASSERT_EQ(column_min[j], kInf) << trial << " column " << j << " outside lo..hi was written";
+        ASSERT_EQ(portable[j], kInf) << trial << " column " << j << " outside lo..hi was written";
+        continue;
+      }
+      double exact = 0.0;
+      double scalar = 0.0;
+      for (int q = 0; q < joints; ++q) {
+        const Eigen::Quaterniond a = lib[q].normalized();
+        const Eigen::Quaterniond b = query[static_cast<std::size_t>(j) * joints + q].normalized();
+        const double term = angular_distance(a, b);  // the score's term
+        exact += term;
+        const double* v = input.data() + 4 * q;
+        const double* r = prepared.prepared.data() + (static_cast<std::size_t>(j) * joints + q) * 4;
+        const double bound = detail::angle_lower_bound(std::fabs(v[0] * r[0] + v[1] * r[1] + v[2] * r[2] + v[3] * r[3]));
+        ASSERT_LE(bound, term) << trial << " " << j << " " << q;
+        // Tight: the shrink, the series' dropped terms (at most 1.1% of the
+        // angle, at 180 degrees), and the dot's slack near 0.
+        ASSERT_GE(bound, term * (1 - 1.2e-2) - 1e-6) << trial << " " << j << " " << q;
+        scalar += bound;
+      }
+      ASSERT_LE(column_min[j], exact) << trial << " column " << j;
+      ASSERT_LE(portable[j], exact) << trial << " column " << j;
+      ASSERT_GE(column_min[j], scalar * (1 - 2e-4) - 1e-6 * joints) << trial << " column " << j;
+      ASSERT_GE(portable[j], scalar * (1 - 2e-4) - 1e-6 * joints) << trial << " column " << j;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 3000);
+}
+
+// The single-precision per-joint stage: each block maximum is within
+// kFloatDotSlack of the double maximum over the band's rows, for the build
+// that runs here and the portable one.
+TEST(SearchBounds, FloatJointBestIsWithinItsSlack) {
+  std::mt19937_64 rng(29);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int joints = 1 + trial % 8;
+    const int m = 5 + trial % 50;
+    const int n = 3 + (trial * 7) % 60;
+    const std::optional<double> band = trial % 3 == 0 ? std::nullopt : std::optional<double>(0.1 + 0.1 * (trial % 3));
+    detail::DtwBand geometry;
+    try {
+      geometry = detail::make_dtw_band(m, n, band, DtwOptions{}.max_cells);
+    } catch (const Error&) {
+      continue;
+    }
+    // Library frames near the query's (|dot| near 1) or anywhere.
+    std::vector<double> qwxyz, lwxyz;
+    for (int k = 0; k < n * joints; ++k) {
+      for (int c = 0; c < 4; ++c) qwxyz.push_back(normal(rng));
+    }
+    for (int i = 0; i < m; ++i) {
+      for (int q = 0; q < joints; ++q) {
+        const std::size_t src = (static_cast<std::size_t>(std::min(i, n - 1)) * joints + q) * 4;
+        const double spread = (i + q) % 3 == 0 ? 0.0 : (i + q) % 3 == 1 ? 1e-6 : 1.0;
+        for (int c = 0; c < 4; ++c) lwxyz.push_back((spread == 1.0 ? 0.0 : qwxyz[src + c]) + spread * normal(rng));
+      }
+    }
+    std::vector<double> library(lwxyz.size()), query(qwxyz.size());
+    detail::normalize_for_bounds(lwxyz.data(), lwxyz.size() / 4, library.data());
+    detail::normalize_for_bounds(qwxyz.data(), qwxyz.size() / 4, query.data());
+    ClipView view;
+    view.frame_count = n;
+    view.joint_count = joints;
+    std::vector<double> positions(static_cast<std::size_t>(n) * joints * 3, 0.0);
+    view.rotations = qwxyz;
+    view.positions = positions;
+    const detail::PreparedQuery prepared(view, DtwCost::kAngular);
+    std::vector<float> library_f(library.begin(), library.end());
+    std::vector<int> row_lo(n, m), row_hi(n, -1);
+    for (int i = 0; i < m; ++i) {
+      for (int j = geometry.lo[i]; j <= geometry.hi[i]; ++j) {
+        row_lo[j] = std::min(row_lo[j], i);
+        row_hi[j] = std::max(row_hi[j], i);
+      }
+    }
+    std::vector<double> fast(static_cast<std::size_t>(joints) * detail::kJointBlock);
+    std::vector<double> portable(fast.size());
+    for (int j0 = 0; j0 < n; j0 += detail::kJointBlock) {
+      const int count = std::min(detail::kJointBlock, n - j0);
+      const int r0 = row_lo[j0];
+      const int r1 = row_hi[j0 + count - 1];
+      detail::joint_best_block(library_f.data(), joints, prepared.component_major_f.data(), prepared.stride_f, j0,
+                               count, r0, r1, geometry.lo.data(), geometry.hi.data(), fast.data());
+      detail::joint_best_block_portable(library_f.data(), joints, prepared.component_major_f.data(),
+                                        prepared.stride_f, j0, count, r0, r1, geometry.lo.data(), geometry.hi.data(),
+                                        portable.data());
+      for (int l = 0; l < count; ++l) {
+        const int j = j0 + l;
+        for (int q = 0; q < joints; ++q) {
+          double exact = 0.0;  // the double maximum over the band's rows of column j
+          for (int i = row_lo[j]; i <= row_hi[j]; ++i) {
+            const double* p = library.data() + (static_cast<std::size_t>(i) * joints + q) * 4;
+            const double* r = prepared.prepared.data() + (static_cast<std::size_t>(j) * joints + q) * 4;
+            exact = std::max(exact, std::fabs(p[0] * r[0] + p[1] * r[1] + p[2] * r[2] + p[3] * r[3]));
+          }
+          const std::size_t at = static_cast<std::size_t>(q) * detail::kJointBlock + l;
+          ASSERT_LE(exact, fast[at] + detail::kFloatDotSlack) << trial << " " << j << " " << q;
+          ASSERT_LE(exact, portable[at] + detail::kFloatDotSlack) << trial << " " << j << " " << q;
+          ASSERT_GE(exact, fast[at] - detail::kFloatDotSlack) << trial << " " << j << " " << q;
+          ASSERT_GE(exact, portable[at] - detail::kFloatDotSlack) << trial << " " << j << " " << q;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 5000);
 }
 
 TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
