@@ -7,13 +7,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "eval/map_walk_step.h"
 #include "motionsim/eval/statistics.h"
 
 namespace motionsim::detail {
-
-namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-}  // namespace
 
 MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::uint8_t> in_a,
                          std::size_t max_boundaries)
@@ -81,71 +78,8 @@ std::size_t MapWalkPlan::truncated_queries() const {
 }
 
 int MapWalkPlan::advance(std::int64_t p, std::int64_t& left, std::int64_t& right) const {
-  // The block step of mean_average_precision_sorted's walk, on the full pool
-  // (same comparisons on the same expressions, so the same order).
-  const auto size = static_cast<std::int64_t>(values_.size());
-  const double q = values_[p];
-  if (left >= 0 && right < size && in_a_[left] == in_a_[right]) {
-    // Both sides continue with one set: the block runs to the first score
-    // of the other set in walk order.
-    const int set = in_a_[left];
-    const std::int64_t lb = run_begin_[left], re = run_end_[right];
-    const double dl_next = lb > 0 ? q - values_[lb - 1] : kInf;
-    const double dr_next = re < size ? values_[re] - q : kInf;
-    std::int64_t new_left = lb - 1, new_right = re;
-    if (dl_next <= dr_next) {
-      std::int64_t good = right - 1, step = 1;
-      while (good + step < re && values_[good + step] - q < dl_next) {
-        good += step;
-        step *= 2;
-      }
-      for (step /= 2; step >= 1; step /= 2) {
-        if (good + step < re && values_[good + step] - q < dl_next) good += step;
-      }
-      new_right = good + 1;
-    } else {
-      std::int64_t good = left + 1, step = 1;
-      while (good - step >= lb && q - values_[good - step] <= dr_next) {
-        good -= step;
-        step *= 2;
-      }
-      for (step /= 2; step >= 1; step /= 2) {
-        if (good - step >= lb && q - values_[good - step] <= dr_next) good -= step;
-      }
-      new_left = good - 1;
-    }
-    left = new_left;
-    right = new_right;
-    return set;
-  }
-  const double d_left = left >= 0 ? q - values_[left] : kInf;
-  const double d_right = right < size ? values_[right] - q : kInf;
-  if (d_left <= d_right) {
-    const int set = in_a_[left];
-    const std::int64_t floor = run_begin_[left];
-    std::int64_t good = left, step = 1;
-    while (good - step >= floor && q - values_[good - step] <= d_right) {
-      good -= step;
-      step *= 2;
-    }
-    for (step /= 2; step >= 1; step /= 2) {
-      if (good - step >= floor && q - values_[good - step] <= d_right) good -= step;
-    }
-    left = good - 1;
-    return set;
-  }
-  const int set = in_a_[right];
-  const std::int64_t ceiling = run_end_[right] - 1;
-  std::int64_t good = right, step = 1;
-  while (good + step <= ceiling && values_[good + step] - q < d_left) {
-    good += step;
-    step *= 2;
-  }
-  for (step /= 2; step >= 1; step /= 2) {
-    if (good + step <= ceiling && values_[good + step] - q < d_left) good += step;
-  }
-  right = good + 1;
-  return set;
+  // The block step of mean_average_precision_sorted's walk, on the full pool.
+  return next_walk_block<std::int32_t>(values_, in_a_, run_begin_, run_end_, p, left, right);
 }
 
 double MapWalkPlan::complete_walk(std::int64_t p, long long n, long long copies, double precision_sum,
@@ -238,23 +172,11 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
     const int own_set = in_a_[p];
     const long long n = set_total[own_set] - 1;
     if (n <= 0) continue;  // AP 0
-    long long rank = 0, relevant = 0;
-    double precision_sum = 0.0;
-    // The plain walk's arithmetic for one block, unchanged.
-    auto take = [&](long long count, bool is_relevant) {
-      const long long used = std::min(count, n - rank);
-      if (used <= 0) return;
-      if (is_relevant) {
-        precision_sum += static_cast<double>(used) -
-                         static_cast<double>(rank - relevant) * (harmonic[rank + used] - harmonic[rank]);
-        relevant += used;
-      }
-      rank += used;
-    };
-    take(weights[p] - 1, true);  // the query's own copies, distance 0
-    if (rank < n && complete_[p]) {
-      precision_sum = complete_walk(p, n, relevant, precision_sum, prefix, harmonic, workspace);
-    } else if (rank < n) {
+    PrecisionSum precision{n, harmonic};
+    precision.take(weights[p] - 1, true);  // the query's own copies, distance 0
+    if (precision.rank < n && complete_[p]) {
+      precision.sum = complete_walk(p, n, precision.relevant, precision.sum, prefix, harmonic, workspace);
+    } else if (precision.rank < n) {
       // The present neighbours in walk order, one plain-walk block at a
       // time: `pending` gathers the weight of consecutive full-pool blocks of
       // one set (skipping weight-0 blocks) until a block of the other set
@@ -271,11 +193,11 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
         if (set == pending_set) {
           pending += block;
         } else {
-          if (pending > 0) take(pending, pending_set == own_set);
+          if (pending > 0) precision.take(pending, pending_set == own_set);
           pending_set = set;
           pending = block;
         }
-        if (pending >= n - rank) done = true;
+        if (pending >= n - precision.rank) done = true;
       };
       const Boundary* b = boundaries_.data() + offset_[p];
       const Boundary* const end = boundaries_.data() + offset_[p + 1];
@@ -286,9 +208,9 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
         const int set = advance(p, left, right);
         visit(prefix[right] - prefix[left + 1], set);
       }
-      if (pending > 0) take(pending, pending_set == own_set);
+      if (pending > 0) precision.take(pending, pending_set == own_set);
     }
-    ap_sum += weights[p] * (precision_sum / static_cast<double>(n));
+    ap_sum += weights[p] * (precision.sum / static_cast<double>(n));
   }
   return ap_sum / static_cast<double>(q_total);
 }

@@ -1,5 +1,7 @@
 #include "motionsim/eval/statistics.h"
 
+#include "eval/map_walk_step.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -175,8 +177,7 @@ double mean_average_precision_sorted(std::span<const double> all_values, std::sp
   if (q_total == 0) return kNaN;
   const long long size = static_cast<long long>(values.size());
 
-  // Harmonic numbers: a block of T relevant neighbours at ranks r+1..r+T
-  // after s hits contributes sum_t (s + t) / (r + t) = T - (r - s)(H[r+T] - H[r]).
+  // Harmonic numbers for PrecisionSum.
   std::vector<double> harmonic(static_cast<std::size_t>(q_total) + 1, 0.0);
   for (long long k = 1; k <= q_total; ++k) harmonic[k] = harmonic[k - 1] + 1.0 / static_cast<double>(k);
   // Prefix sums of weights, and the runs of consecutive scores of one set.
@@ -185,101 +186,22 @@ double mean_average_precision_sorted(std::span<const double> all_values, std::sp
   std::vector<long long> run_begin(static_cast<std::size_t>(size)), run_end(static_cast<std::size_t>(size));
   for (long long k = 0; k < size; ++k) run_begin[k] = (k > 0 && in_a[k - 1] == in_a[k]) ? run_begin[k - 1] : k;
   for (long long k = size; k-- > 0;) run_end[k] = (k + 1 < size && in_a[k + 1] == in_a[k]) ? run_end[k + 1] : k + 1;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
 
   double ap_sum = 0.0;
   for (long long p = 0; p < size; ++p) {
     const int own_set = in_a[p];
     const long long n = set_total[own_set] - 1;  // other scores of q's set
     if (n <= 0) continue;                        // AP 0
-    const double q = values[p];
-    long long rank = 0, relevant = 0;
-    double precision_sum = 0.0;
-    // `count` neighbours at consecutive ranks, all relevant or all not.
-    auto take = [&](long long count, bool is_relevant) {
-      const long long used = std::min(count, n - rank);
-      if (used <= 0) return;
-      if (is_relevant) {
-        precision_sum += static_cast<double>(used) -
-                         static_cast<double>(rank - relevant) * (harmonic[rank + used] - harmonic[rank]);
-        relevant += used;
-      }
-      rank += used;
-    };
-    take(weights[p] - 1, true);  // the query's own copies, distance 0
-    // Walk outward in blocks: on one side, the consecutive scores of one set
-    // that are nearer than the other side's next score (the score below q
-    // wins a tie). Galloping search keeps a block step O(log block).
-    long long left = p - 1, right = p + 1;
-    while (rank < n && (left >= 0 || right < size)) {
-      if (left >= 0 && right < size && in_a[left] == in_a[right]) {
-        // Both sides continue with scores of one set: everything before the
-        // first score of the other set (in walk order) is one block, whatever
-        // the order between the sides.
-        const long long lb = run_begin[left], re = run_end[right];
-        const double dl_next = lb > 0 ? q - values[lb - 1] : kInf;
-        const double dr_next = re < size ? values[re] - q : kInf;
-        long long new_left = lb - 1, new_right = re;
-        if (dl_next <= dr_next) {
-          // The left side's next other-set score comes first: right scores
-          // strictly nearer than it precede it.
-          long long good = right - 1, step = 1;
-          while (good + step < re && values[good + step] - q < dl_next) {
-            good += step;
-            step *= 2;
-          }
-          for (step /= 2; step >= 1; step /= 2) {
-            if (good + step < re && values[good + step] - q < dl_next) good += step;
-          }
-          new_right = good + 1;
-        } else {
-          // The right side's comes first: left scores at most as far precede it.
-          long long good = left + 1, step = 1;
-          while (good - step >= lb && q - values[good - step] <= dr_next) {
-            good -= step;
-            step *= 2;
-          }
-          for (step /= 2; step >= 1; step /= 2) {
-            if (good - step >= lb && q - values[good - step] <= dr_next) good -= step;
-          }
-          new_left = good - 1;
-        }
-        take(prefix[left + 1] - prefix[new_left + 1] + prefix[new_right] - prefix[right], in_a[left] == own_set);
-        left = new_left;
-        right = new_right;
-        continue;
-      }
-      const double d_left = left >= 0 ? q - values[left] : kInf;
-      const double d_right = right < size ? values[right] - q : kInf;
-      if (d_left <= d_right) {
-        // Scores l in [run_begin, left] with q - values[l] <= d_right (monotone in l).
-        const long long floor = run_begin[left];
-        long long good = left, step = 1;
-        while (good - step >= floor && q - values[good - step] <= d_right) {
-          good -= step;
-          step *= 2;
-        }
-        for (step /= 2; step >= 1; step /= 2) {
-          if (good - step >= floor && q - values[good - step] <= d_right) good -= step;
-        }
-        take(prefix[left + 1] - prefix[good], in_a[left] == own_set);
-        left = good - 1;
-      } else {
-        // Scores r in [right, run_end) with values[r] - q < d_left.
-        const long long ceiling = run_end[right] - 1;
-        long long good = right, step = 1;
-        while (good + step <= ceiling && values[good + step] - q < d_left) {
-          good += step;
-          step *= 2;
-        }
-        for (step /= 2; step >= 1; step /= 2) {
-          if (good + step <= ceiling && values[good + step] - q < d_left) good += step;
-        }
-        take(prefix[good + 1] - prefix[right], in_a[right] == own_set);
-        right = good + 1;
-      }
+    detail::PrecisionSum precision{n, harmonic};
+    precision.take(weights[p] - 1, true);  // the query's own copies, distance 0
+    // Walk outward block by block (detail::next_walk_block).
+    std::int64_t left = p - 1, right = p + 1;
+    while (precision.rank < n && (left >= 0 || right < size)) {
+      const std::int64_t old_left = left, old_right = right;
+      const int set = detail::next_walk_block<long long>(values, in_a, run_begin, run_end, p, left, right);
+      precision.take(prefix[old_left + 1] - prefix[left + 1] + prefix[right] - prefix[old_right], set == own_set);
     }
-    ap_sum += weights[p] * (precision_sum / static_cast<double>(n));
+    ap_sum += weights[p] * (precision.sum / static_cast<double>(n));
   }
   return ap_sum / static_cast<double>(q_total);
 }
