@@ -182,10 +182,7 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
   });
   // A ScoringClip serves a pair when the pairing picked the same joints for that clip.
   const auto usable = [](const ScoringClip* clip, const Motion& motion, const std::vector<int>& joints, int root) {
-    return clip && &clip->motion() == &motion && clip->root() == root &&
-                   std::equal(joints.begin(), joints.end(), clip->joints().begin(), clip->joints().end())
-               ? clip
-               : nullptr;
+    return clip && clip->describes(motion, joints, root) ? clip : nullptr;
   };
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
     const ClipPair& pair = plan.sets.pairs[pairs[i]];

@@ -27,15 +27,9 @@ void check_joint_indices(const std::vector<int>& joints, int root, const Motion&
 
 void check_shared(const ScoringClip* shared, const Motion& motion, const std::vector<int>& joints, int root,
                   const char* which) {
-  if (!shared) return;
-  if (&shared->motion() != &motion || root != shared->root() ||
-      !std::equal(joints.begin(), joints.end(), shared->joints().begin(), shared->joints().end())) {
+  if (shared && !shared->describes(motion, joints, root)) {
     throw_usage(std::string("the ScoringClip of clip ") + which + " is not of that clip and its joints");
   }
-}
-
-bool needs_hemisphere(Parameterisation p) {
-  return p == Parameterisation::kQuaternion || p == Parameterisation::kLogmap;
 }
 
 // One clip's series of one parameterisation as this pair uses them: the
@@ -79,7 +73,27 @@ struct PairScorer::Cache {
   std::vector<Eigen::Vector3d> relative_a, relative_b;
   std::vector<Eigen::Vector3d> global_a, global_b;
   bool have_rotations = false, have_relative = false, have_global = false;
+  // The pair's hemisphere axes (quaternion and log map share them) and, per
+  // side with a ScoringClip, whether each joint keeps its own hemisphere.
+  std::vector<Eigen::Vector4d> pair_axes;
+  std::array<std::vector<char>, 2> keeps_own_hemisphere;
   CorrelationWorkspace workspace;
+
+  void ensure_pair_axes() {
+    if (!pair_axes.empty()) return;
+    pair_axes = pair_hemisphere_axes(a, joints.a, b, joints.b);
+    const ScoringClip* shared[2] = {shared_a, shared_b};
+    const Motion* clips[2] = {&a, &b};
+    const std::vector<int>* clip_joints[2] = {&joints.a, &joints.b};
+    for (int side = 0; side < 2; ++side) {
+      if (!shared[side] || shared[side]->own_hemisphere_axes().empty()) continue;
+      std::vector<char>& keeps = keeps_own_hemisphere[static_cast<std::size_t>(side)];
+      for (std::size_t i = 0; i < pair_axes.size(); ++i) {
+        keeps.push_back(same_hemisphere(*clips[side], (*clip_joints[side])[i],
+                                        shared[side]->own_hemisphere_axes()[i], pair_axes[i]));
+      }
+    }
+  }
 
   bool uses_shared() const { return shared_a || shared_b; }
 
@@ -88,9 +102,12 @@ struct PairScorer::Cache {
   }
 
   // Side `clip` of the pair for parameterisation p, from its ScoringClip
-  // where that gives this pair's values, or computed with the pair's axes.
+  // where that gives this pair's values, or computed with the pair's axes
+  // (empty for a parameterisation without hemispheres; `keeps[i]`: joint i's
+  // frames stay in the ScoringClip's own hemisphere).
   static void fill_side(SideSeries& side, const Motion& clip, const std::vector<int>& clip_joints,
-                        const ScoringClip* shared, Parameterisation p, std::span<const Eigen::Vector4d> pair_axes) {
+                        const ScoringClip* shared, Parameterisation p, std::span<const Eigen::Vector4d> pair_axes,
+                        std::span<const char> keeps) {
     const int dims = parameterisation_dims(p);
     const Eigen::MatrixXd* own = shared ? shared->series(p) : nullptr;
     if (!own) {
@@ -107,9 +124,7 @@ struct PairScorer::Cache {
     side.shared_orders = shared->has_orders(p);
     side.series = own;
     for (std::size_t i = 0; i < clip_joints.size(); ++i) {
-      const bool kept = pair_axes.empty() || same_hemisphere(clip, clip_joints[i], shared->own_hemisphere_axes()[i],
-                                                             pair_axes[i]);
-      if (!kept) {
+      if (!pair_axes.empty() && !keeps[i]) {
         // This joint's frames split differently between the hemispheres:
         // its columns are written again for the pair, and ranked again.
         if (side.series != &side.owned) {
@@ -137,10 +152,13 @@ struct PairScorer::Cache {
       (*slot)[1].series = &(*slot)[1].owned;
       return *slot;
     }
-    const std::vector<Eigen::Vector4d> pair_axes =
-        needs_hemisphere(p) ? pair_hemisphere_axes(a, joints.a, b, joints.b) : std::vector<Eigen::Vector4d>{};
-    fill_side((*slot)[0], a, joints.a, shared_a, p, pair_axes);
-    fill_side((*slot)[1], b, joints.b, shared_b, p, pair_axes);
+    std::span<const Eigen::Vector4d> axes;
+    if (needs_hemisphere(p)) {
+      ensure_pair_axes();
+      axes = pair_axes;
+    }
+    fill_side((*slot)[0], a, joints.a, shared_a, p, axes, keeps_own_hemisphere[0]);
+    fill_side((*slot)[1], b, joints.b, shared_b, p, axes, keeps_own_hemisphere[1]);
     return *slot;
   }
 

@@ -1,5 +1,6 @@
 #include "motionsim/metrics/scoring_clip.h"
 
+#include <algorithm>
 #include <string>
 
 #include "motionsim/core/error.h"
@@ -71,6 +72,10 @@ ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root
     global_.resize(samples);
     compute_global_joint_positions(motion, joints_, global_);
   }
+}
+
+bool ScoringClip::describes(const Motion& motion, std::span<const int> joints, int root) const {
+  return &motion == motion_ && root == root_ && std::equal(joints.begin(), joints.end(), joints_.begin(), joints_.end());
 }
 
 const Eigen::MatrixXd* ScoringClip::series(Parameterisation p) const {

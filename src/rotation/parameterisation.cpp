@@ -15,10 +15,6 @@ constexpr std::array<std::string_view, 4> kWxyz = {"w", "x", "y", "z"};
 constexpr std::array<std::string_view, 9> kMatrixAxes = {"m00", "m01", "m02", "m10", "m11",
                                                          "m12", "m20", "m21", "m22"};
 
-bool needs_hemisphere(Parameterisation p) {
-  return p == Parameterisation::kQuaternion || p == Parameterisation::kLogmap;
-}
-
 void check_joints(const Motion& motion, std::span<const int> joints, const char* which) {
   for (int joint : joints) {
     if (joint < 0 || joint >= motion.joint_count()) {
@@ -130,6 +126,10 @@ std::string_view parameterisation_name(Parameterisation p) {
     case Parameterisation::kLogmap: return "logmap";
   }
   return "unknown";
+}
+
+bool needs_hemisphere(Parameterisation p) {
+  return p == Parameterisation::kQuaternion || p == Parameterisation::kLogmap;
 }
 
 int parameterisation_dims(Parameterisation p) {

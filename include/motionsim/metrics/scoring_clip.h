@@ -37,6 +37,9 @@ class ScoringClip {
   const Motion& motion() const { return *motion_; }
   std::span<const int> joints() const { return joints_; }
   int root() const { return root_; }
+  // Whether this is the ScoringClip of that very Motion (same object) with
+  // these joints and root: the condition for a pair to read it.
+  bool describes(const Motion& motion, std::span<const int> joints, int root) const;
 
   // extract_series of p (quaternion and log map in each joint's own
   // hemisphere), and rank_series of each of its columns, with orders when a

@@ -26,6 +26,9 @@ inline constexpr Parameterisation kAllParameterisations[] = {
 std::string_view parameterisation_name(Parameterisation p);
 // Values per joint: 3, 4, 9, 3, 3.
 int parameterisation_dims(Parameterisation p);
+// Quaternion and log map: their series depend on a hemisphere (q and -q are
+// one rotation), chosen per joint from the clip's (or the pair's) mean.
+bool needs_hemisphere(Parameterisation p);
 // Axis labels used in CSV headers: {"x","y","z"}, {"w","x","y","z"},
 // {"m00",...,"m22"} (row-major), {"x","y","z"}, {"x","y","z"}.
 std::span<const std::string_view> parameterisation_axes(Parameterisation p);
