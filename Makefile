@@ -10,7 +10,7 @@ DEMO_DIR ?= $(BUILD)/demo
 # libassimp-dev is for one test only (the comparison with the former Assimp
 # FBX path, tests/io/fbx_assimp_test.cpp); the library does not use it.
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libdeflate-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev \
+                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev clang-format \
                   nodejs chromium fonts-dejavu-core \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest \
                   python3-distributed python3-dask
@@ -21,7 +21,8 @@ BROWSER_TEST_MODULES = tests/browser/node_modules/.package-lock.json
 # environment's, else Debian's (the one python3-numpy belongs to).
 PYTHON ?= $(if $(VIRTUAL_ENV),$(VIRTUAL_ENV)/bin/python3,/usr/bin/python3)
 
-.PHONY: deps browser-deps configure build demo test bench paper install python python-uninstall clean
+.PHONY: deps browser-deps configure build demo test bench paper install python python-uninstall clean \
+        format format-check
 
 # Installs only what is missing, so it needs root (or sudo) only the first time.
 deps:
@@ -89,3 +90,12 @@ python-uninstall:
 
 clean:
 	rm -rf $(BUILD)
+
+# Every C++ source under version control, formatted by .clang-format (Debian's
+# clang-format 14); .ci/run fails on any file that `make format` would change.
+FORMAT_SOURCES = $(shell git ls-files '*.cpp' '*.h')
+format:
+	clang-format -i $(FORMAT_SOURCES)
+
+format-check:
+	@clang-format --dry-run -Werror $(FORMAT_SOURCES) && echo "clang-format: $(words $(FORMAT_SOURCES)) files formatted"

@@ -40,8 +40,9 @@ int main(int argc, char** argv) {
       state.counters["frames"] = b.frame_count();
       // Page faults per call: fresh pages the allocations touch (the same
       // memory behaviour is expected from the Python call).
-      state.counters["minor_faults"] = benchmark::Counter(static_cast<double>(after.ru_minflt - before.ru_minflt),
-                                                          benchmark::Counter::kAvgIterations);
+      state.counters["minor_faults"] =
+          benchmark::Counter(static_cast<double>(after.ru_minflt - before.ru_minflt),
+                             benchmark::Counter::kAvgIterations);
     })->Unit(benchmark::kMillisecond);
     benchmark::RunSpecifiedBenchmarks();
   } catch (const motionsim::Error& e) {

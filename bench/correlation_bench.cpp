@@ -31,7 +31,8 @@ std::vector<double> smooth_series(int n, unsigned seed) {
   const double p0 = phase(rng);
   const double p1 = phase(rng);
   std::vector<double> x(n);
-  for (int i = 0; i < n; ++i) x[i] = std::sin(0.013 * i + p0) + 0.4 * std::sin(0.051 * i + p1) + noise(rng);
+  for (int i = 0; i < n; ++i)
+    x[i] = std::sin(0.013 * i + p0) + 0.4 * std::sin(0.051 * i + p1) + noise(rng);
   return x;
 }
 
@@ -154,8 +155,10 @@ void bench_fifteen_metrics(benchmark::State& state) {
       extract_pair_series(a, joints, b, joints, p, out_a, out_b);
       for (CorrelationMethod method : kAllCorrelationMethods) {
         for (Eigen::Index c = 0; c < out_a.cols(); ++c) {
-          const std::span<const double> sa(out_a.col(c).data(), static_cast<std::size_t>(out_a.rows()));
-          const std::span<const double> sb(out_b.col(c).data(), static_cast<std::size_t>(out_b.rows()));
+          const std::span<const double> sa(out_a.col(c).data(),
+                                           static_cast<std::size_t>(out_a.rows()));
+          const std::span<const double> sb(out_b.col(c).data(),
+                                           static_cast<std::size_t>(out_b.rows()));
           total += series_score(method, sa, sb, workspace);
         }
       }
@@ -186,10 +189,14 @@ void bench_scores(benchmark::State& state, Parameterisation p, CorrelationMethod
     benchmark::DoNotOptimize(total);
   }
 }
-BENCHMARK_CAPTURE(bench_scores, euler_kendall, Parameterisation::kEuler, CorrelationMethod::kKendall);
-BENCHMARK_CAPTURE(bench_scores, matrix_kendall, Parameterisation::kMatrix, CorrelationMethod::kKendall);
-BENCHMARK_CAPTURE(bench_scores, matrix_spearman, Parameterisation::kMatrix, CorrelationMethod::kSpearman);
-BENCHMARK_CAPTURE(bench_scores, matrix_pearson, Parameterisation::kMatrix, CorrelationMethod::kPearson);
+BENCHMARK_CAPTURE(bench_scores, euler_kendall, Parameterisation::kEuler,
+                  CorrelationMethod::kKendall);
+BENCHMARK_CAPTURE(bench_scores, matrix_kendall, Parameterisation::kMatrix,
+                  CorrelationMethod::kKendall);
+BENCHMARK_CAPTURE(bench_scores, matrix_spearman, Parameterisation::kMatrix,
+                  CorrelationMethod::kSpearman);
+BENCHMARK_CAPTURE(bench_scores, matrix_pearson, Parameterisation::kMatrix,
+                  CorrelationMethod::kPearson);
 
 }  // namespace
 }  // namespace motionsim

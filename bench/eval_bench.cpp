@@ -13,13 +13,12 @@
 // Arg: 0 = the sets overlap much (MAP about 0.6), 1 = they are well apart.
 
 #include <benchmark/benchmark.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <random>
 #include <utility>
 #include <vector>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "eval/map_walk.h"
 #include "motionsim/eval/bootstrap.h"
@@ -68,22 +67,29 @@ void BM_BootstrapStatisticsPlain(benchmark::State& state) {
     BootstrapReplicates result;
     result.overlap.resize(counts.size());
     result.map.resize(counts.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, counts.size()), [&](const tbb::blocked_range<std::size_t>& range) {
-      std::vector<int> weights;
-      for (std::size_t r = range.begin(); r != range.end(); ++r) {
-        replicate_weights(pool, counts[r], weights);
-        result.overlap[r] = overlap_probability_sorted(pool.values, pool.in_a, weights);
-        result.map[r] = mean_average_precision_sorted(pool.values, pool.in_a, weights);
-      }
-    });
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, counts.size()),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          std::vector<int> weights;
+          for (std::size_t r = range.begin(); r != range.end(); ++r) {
+            replicate_weights(pool, counts[r], weights);
+            result.overlap[r] = overlap_probability_sorted(pool.values, pool.in_a, weights);
+            result.map[r] = mean_average_precision_sorted(pool.values, pool.in_a, weights);
+          }
+        });
     benchmark::DoNotOptimize(result);
   }
 }
-BENCHMARK(BM_BootstrapStatisticsPlain)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BootstrapStatisticsPlain)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 std::vector<std::vector<int>> all_weights(const BootstrapPool& pool) {
   std::vector<std::vector<int>> weights(resamples().size());
-  for (std::size_t r = 0; r < weights.size(); ++r) replicate_weights(pool, resamples()[r], weights[r]);
+  for (std::size_t r = 0; r < weights.size(); ++r)
+    replicate_weights(pool, resamples()[r], weights[r]);
   return weights;
 }
 

@@ -10,8 +10,8 @@
 // BM_IndexOpen/N and BM_IndexVerify/N: a library of N copies of one
 // 300-frame, 8-joint clip (distinct names and paths), written through
 // IndexWriter once per N to a temporary folder, with auxiliary arrays the
-// size of the search engine's; counters: file bytes and bytes per clip. N = 100,000 (a 19 GB file) only with
-// MOTIONSIM_INDEX_BENCH_100K=1.
+// size of the search engine's; counters: file bytes and bytes per clip. N = 100,000 (a 19 GB file)
+// only with MOTIONSIM_INDEX_BENCH_100K=1.
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -62,7 +62,8 @@ ScratchDir& scratch() {
 }
 
 std::string bvh_folder() {
-  if (const char* dir = std::getenv("MOTIONSIM_INDEX_BENCH_DIR"); dir != nullptr && *dir != '\0') return dir;
+  if (const char* dir = std::getenv("MOTIONSIM_INDEX_BENCH_DIR"); dir != nullptr && *dir != '\0')
+    return dir;
   static const std::string generated = [] {
     SynthOptions options;
     options.movements = 8;
@@ -78,7 +79,8 @@ std::string bvh_folder() {
 void BM_IndexBuild(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   std::optional<tbb::global_control> limit;
-  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  if (threads > 0)
+    limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   const std::string folder = bvh_folder();
   const std::string output = (scratch().path() / "build.msidx").string();
   IndexBuildOptions options;
@@ -121,7 +123,8 @@ const std::string& library_of(std::int64_t clips) {
   static std::map<std::int64_t, std::string> written;
   auto found = written.find(clips);
   if (found != written.end()) return found->second;
-  const std::string path = (scratch().path() / ("lib-" + std::to_string(clips) + ".msidx")).string();
+  const std::string path =
+      (scratch().path() / ("lib-" + std::to_string(clips) + ".msidx")).string();
   const ClipFeatures& clip = bench_clip();
   // Auxiliary arrays the size of the search engine's (search_summaries,
   // "search.v1"): two whole-clip boxes as summaries (8 J + 6 J values) and
@@ -168,7 +171,8 @@ void BM_IndexOpen(benchmark::State& state) {
     benchmark::DoNotOptimize(index.clip_count());
   }
   state.counters["file_MB"] = static_cast<double>(bytes) / 1e6;
-  state.counters["bytes_per_clip"] = static_cast<double>(bytes) / static_cast<double>(state.range(0));
+  state.counters["bytes_per_clip"] =
+      static_cast<double>(bytes) / static_cast<double>(state.range(0));
 }
 BENCHMARK(BM_IndexOpen)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
@@ -207,7 +211,8 @@ BENCHMARK(BM_IndexVerifyAll)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecon
 // zlib's crc32 for comparison.
 std::vector<unsigned char> clip_sized_bytes() {
   std::vector<unsigned char> bytes(192000);
-  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<unsigned char>(i * 2654435761u >> 13);
+  for (std::size_t i = 0; i < bytes.size(); ++i)
+    bytes[i] = static_cast<unsigned char>(i * 2654435761u >> 13);
   return bytes;
 }
 
@@ -221,7 +226,8 @@ BENCHMARK(BM_ChecksumXxh64)->Unit(benchmark::kMicrosecond);
 #if MOTIONSIM_BENCH_HAS_ZLIB
 void BM_ChecksumCrc32(benchmark::State& state) {
   const std::vector<unsigned char> bytes = clip_sized_bytes();
-  for (auto _ : state) benchmark::DoNotOptimize(crc32(0L, bytes.data(), static_cast<uInt>(bytes.size())));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(crc32(0L, bytes.data(), static_cast<uInt>(bytes.size())));
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
 }
 BENCHMARK(BM_ChecksumCrc32)->Unit(benchmark::kMicrosecond);

@@ -25,7 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::vector<std::string> take_files() {
-  const fs::path dir = fs::path(MOTIONSIM_SOURCE_DIR).parent_path() / "shared" / "data" / "bcu-mocap" / "fbx";
+  const fs::path dir =
+      fs::path(MOTIONSIM_SOURCE_DIR).parent_path() / "shared" / "data" / "bcu-mocap" / "fbx";
   std::vector<std::string> out;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
@@ -48,8 +49,9 @@ void load_one(benchmark::State& state, const std::string& path) {
 void load_all_parallel(benchmark::State& state, const std::vector<std::string>& files) {
   for (auto _ : state) {
     std::vector<int> frames(files.size());
-    tbb::parallel_for(std::size_t{0}, files.size(),
-                      [&](std::size_t i) { frames[i] = motionsim::load_motion(files[i]).frame_count(); });
+    tbb::parallel_for(std::size_t{0}, files.size(), [&](std::size_t i) {
+      frames[i] = motionsim::load_motion(files[i]).frame_count();
+    });
     benchmark::DoNotOptimize(frames.data());
   }
   state.counters["takes"] = static_cast<double>(files.size());
@@ -59,15 +61,17 @@ void load_all_parallel(benchmark::State& state, const std::vector<std::string>& 
 
 int main(int argc, char** argv) {
   const std::vector<std::string> files = take_files();
-  if (files.empty()) std::fprintf(stderr, "io_bench: ../shared/data/bcu-mocap/fbx not found; nothing to measure\n");
+  if (files.empty())
+    std::fprintf(stderr, "io_bench: ../shared/data/bcu-mocap/fbx not found; nothing to measure\n");
   for (const std::string& file : files) {
     benchmark::RegisterBenchmark(("BM_LoadFbxTake/" + fs::path(file).filename().string()).c_str(),
                                  [file](benchmark::State& state) { load_one(state, file); })
         ->Unit(benchmark::kMillisecond);
   }
   if (!files.empty()) {
-    benchmark::RegisterBenchmark("BM_LoadAllTakesParallel",
-                                 [files](benchmark::State& state) { load_all_parallel(state, files); })
+    benchmark::RegisterBenchmark(
+        "BM_LoadAllTakesParallel",
+        [files](benchmark::State& state) { load_all_parallel(state, files); })
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }

@@ -40,11 +40,12 @@ std::shared_ptr<const Skeleton> synthetic_rig() {
     return desc;
   };
   return std::make_shared<const Skeleton>(
-      std::vector<JointDesc>{joint("Hips", -1, {0, 90, 0}), joint("LeftUpLeg", 0, {9.6, -5, 0}),
-                             joint("LeftLeg", 1, {0, -42, 0}), joint("RightUpLeg", 0, {-9.6, -5, 0}),
-                             joint("RightLeg", 3, {0, -42, 0}), joint("Spine", 0, {0, 20, 0}),
-                             joint("LeftArm", 5, {17, 25, 0}), joint("LeftForeArm", 6, {27, 0, 0}),
-                             joint("RightArm", 5, {-17, 25, 0}), joint("RightForeArm", 8, {-27, 0, 0})},
+      std::vector<JointDesc>{
+          joint("Hips", -1, {0, 90, 0}), joint("LeftUpLeg", 0, {9.6, -5, 0}),
+          joint("LeftLeg", 1, {0, -42, 0}), joint("RightUpLeg", 0, {-9.6, -5, 0}),
+          joint("RightLeg", 3, {0, -42, 0}), joint("Spine", 0, {0, 20, 0}),
+          joint("LeftArm", 5, {17, 25, 0}), joint("LeftForeArm", 6, {27, 0, 0}),
+          joint("RightArm", 5, {-17, 25, 0}), joint("RightForeArm", 8, {-27, 0, 0})},
       "synthetic");
 }
 
@@ -54,11 +55,13 @@ Motion synthetic_clip(int frames, double phase) {
     const double t = f / 120.0;
     for (int j = 0; j < motion.joint_count(); ++j) {
       EulerAngles angles;
-      angles.xyz_deg = Eigen::Vector3d(30 * std::sin(6.0 * t + phase + j), 10 * std::sin(8.0 * t + 2 * j),
-                                       8 * std::cos(5.0 * t + phase - j));
+      angles.xyz_deg =
+          Eigen::Vector3d(30 * std::sin(6.0 * t + phase + j), 10 * std::sin(8.0 * t + 2 * j),
+                          8 * std::cos(5.0 * t + phase - j));
       motion.set_euler(f, j, angles);
     }
-    motion.translation(f, 0) = Eigen::Vector3d(3 * std::sin(2 * t), 90 + 2 * std::sin(9 * t), 140 * t);
+    motion.translation(f, 0) =
+        Eigen::Vector3d(3 * std::sin(2 * t), 90 + 2 * std::sin(9 * t), 140 * t);
   }
   return motion;
 }
@@ -77,19 +80,22 @@ Pair make_pair(Motion a, Motion b, std::string source) {
 // Walk_01 and Walk_02 brought to a common length (or to `frames` when > 0),
 // or a synthetic pair when they cannot be loaded.
 Pair load_pair(int frames) {
-  const std::filesystem::path dir =
-      std::filesystem::path(MOTIONSIM_SOURCE_DIR).parent_path() / "shared" / "data" / "bcu-mocap" / "fbx";
+  const std::filesystem::path dir = std::filesystem::path(MOTIONSIM_SOURCE_DIR).parent_path() /
+                                    "shared" / "data" / "bcu-mocap" / "fbx";
   try {
     Motion a = load_motion((dir / "Walk_01.fbx").string());
     Motion b = load_motion((dir / "Walk_02.fbx").string());
     const int n = frames > 0 ? frames : b.frame_count();
     Motion a_n = resample_uniform(a, n);
     Motion b_n = b.frame_count() == n ? std::move(b) : resample_uniform(b, n);
-    return make_pair(std::move(a_n), std::move(b_n), "Walk_01 (UTW) vs Walk_02, " + std::to_string(n) + " frames");
+    return make_pair(std::move(a_n), std::move(b_n),
+                     "Walk_01 (UTW) vs Walk_02, " + std::to_string(n) + " frames");
   } catch (const Error& e) {
     const int n = frames > 0 ? frames : 1000;
-    std::fprintf(stderr, "metrics_bench: real data unavailable (%s); using a synthetic pair\n", e.what());
-    return make_pair(synthetic_clip(n, 0.0), synthetic_clip(n, 0.8), "synthetic pair, " + std::to_string(n) + " frames");
+    std::fprintf(stderr, "metrics_bench: real data unavailable (%s); using a synthetic pair\n",
+                 e.what());
+    return make_pair(synthetic_clip(n, 0.0), synthetic_clip(n, 0.8),
+                     "synthetic pair, " + std::to_string(n) + " frames");
   }
 }
 
@@ -120,7 +126,8 @@ void BM_Metric(benchmark::State& state, Metric metric) {
     benchmark::DoNotOptimize(scorer.score(metric).score);
   }
   const double elapsed_us = thread_cpu_us() - start_us;
-  state.counters["us_per_frame"] = elapsed_us / (static_cast<double>(state.iterations()) * pair.b.frame_count());
+  state.counters["us_per_frame"] =
+      elapsed_us / (static_cast<double>(state.iterations()) * pair.b.frame_count());
   state.counters["paper_us_per_frame"] = paper_us_per_frame(metric);
 }
 
@@ -139,7 +146,8 @@ int register_benchmarks() {
     benchmark::RegisterBenchmark(("BM_Metric/" + metric.name()).c_str(), BM_Metric, metric)
         ->Unit(benchmark::kMicrosecond);
   }
-  benchmark::RegisterBenchmark("BM_AllMetrics/1000_frames", BM_AllMetrics)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_AllMetrics/1000_frames", BM_AllMetrics)
+      ->Unit(benchmark::kMillisecond);
   return 0;
 }
 

@@ -39,7 +39,8 @@ void append_takes(ClipFeatures& pool, int count, int frames, std::uint64_t first
   for (int t = 0; t < count; ++t) {
     options.seed = first_seed + static_cast<std::uint64_t>(t / (options.movements * options.takes));
     const int within = t % (options.movements * options.takes);
-    const SynthTake take = generate_synthetic_take(options, within % options.movements, 1 + within / options.movements);
+    const SynthTake take = generate_synthetic_take(options, within % options.movements,
+                                                   1 + within / options.movements);
     const ClipFeatures f = extract_clip_features(take.motion, "/bench/take.bvh");
     if (pool.rig_joint_names.empty()) {
       pool = f;
@@ -98,7 +99,8 @@ const Library& library_of(int count) {
     lib.views.push_back(window(lib.pool, c * stride, kFrames, lib.names[c]));
     std::vector<NamedArray> arrays = search_summaries(lib.views.back());
     // Keep what the angular search reads.
-    std::erase_if(arrays, [](const NamedArray& a) { return a.name.find("rot_") == std::string::npos; });
+    std::erase_if(arrays,
+                  [](const NamedArray& a) { return a.name.find("rot_") == std::string::npos; });
     lib.arrays.push_back(std::move(arrays));
   }
   return lib;
@@ -120,7 +122,8 @@ bool same(const SearchResult& a, const SearchResult& b) {
   if (a.matches.size() != b.matches.size()) return false;
   for (std::size_t r = 0; r < a.matches.size(); ++r) {
     if (a.matches[r].clip != b.matches[r].clip || a.matches[r].distance != b.matches[r].distance ||
-        a.matches[r].start_frame != b.matches[r].start_frame || a.matches[r].end_frame != b.matches[r].end_frame) {
+        a.matches[r].start_frame != b.matches[r].start_frame ||
+        a.matches[r].end_frame != b.matches[r].end_frame) {
       return false;
     }
   }
@@ -137,12 +140,14 @@ double peak_rss_mib() {
 double process_cpu_s() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
 void report(benchmark::State& state, const SearchResult& result) {
   state.counters["dtw_computed"] = static_cast<double>(result.stats.dtw_computed);
-  for (const PrunedCount& p : result.stats.pruned) state.counters["pruned_" + p.bound] = static_cast<double>(p.count);
+  for (const PrunedCount& p : result.stats.pruned)
+    state.counters["pruned_" + p.bound] = static_cast<double>(p.count);
   state.counters["peak_rss_MiB"] = peak_rss_mib();
 }
 
@@ -201,7 +206,11 @@ void BM_ClipSearchVsBruteForce(benchmark::State& state) {
   state.counters["speedup"] = brute_s / pruned_s;
   state.counters["identical"] = identical ? 1 : 0;
 }
-BENCHMARK(BM_ClipSearchVsBruteForce)->Arg(10000)->Iterations(3)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_ClipSearchVsBruteForce)
+    ->Arg(10000)
+    ->Iterations(3)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 // A long recording: takes of every movement one after another.
 ClipFeatures recording(int frames) {
@@ -221,8 +230,10 @@ ClipFeatures cut(const ClipFeatures& clip, int first, int frames) {
   out.positions.clear();
   const std::size_t joints = static_cast<std::size_t>(clip.joint_count());
   out.frame_count = frames;
-  out.rotations.assign(clip.rotations.begin() + joints * 4 * first, clip.rotations.begin() + joints * 4 * (first + frames));
-  out.positions.assign(clip.positions.begin() + joints * 3 * first, clip.positions.begin() + joints * 3 * (first + frames));
+  out.rotations.assign(clip.rotations.begin() + joints * 4 * first,
+                       clip.rotations.begin() + joints * 4 * (first + frames));
+  out.positions.assign(clip.positions.begin() + joints * 3 * first,
+                       clip.positions.begin() + joints * 3 * (first + frames));
   out.euler_deg.clear();
   return out;
 }
@@ -244,18 +255,23 @@ void BM_SubsequenceSearch(benchmark::State& state) {
   }
   state.counters["process_cpu_s"] = (process_cpu_s() - cpu0) / state.iterations();
   state.counters["search_s"] = result.stats.seconds;
-  state.counters["cells_pruned_fraction"] =
-      static_cast<double>(result.stats.cells_pruned) / (result.stats.cells + result.stats.cells_pruned);
+  state.counters["cells_pruned_fraction"] = static_cast<double>(result.stats.cells_pruned) /
+                                            (result.stats.cells + result.stats.cells_pruned);
   report(state, result);
 }
-BENCHMARK(BM_SubsequenceSearch)->Arg(72000)->Arg(432000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SubsequenceSearch)
+    ->Arg(72000)
+    ->Arg(432000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_SubsequenceVsBruteForce(benchmark::State& state) {
   const ClipFeatures long_take = recording(static_cast<int>(state.range(0)));
   const ClipFeatures query = cut(query_of(300), 30, 240);
   // The recording cut into 1-minute clips: a library where the threshold prunes.
   std::vector<ClipFeatures> minutes;
-  for (int first = 0; first + 7200 <= long_take.frame_count; first += 7200) minutes.push_back(cut(long_take, first, 7200));
+  for (int first = 0; first + 7200 <= long_take.frame_count; first += 7200)
+    minutes.push_back(cut(long_take, first, 7200));
   std::vector<ClipView> library;
   for (const ClipFeatures& m : minutes) library.push_back(m.view());
   SearchOptions options;
@@ -278,14 +294,18 @@ void BM_SubsequenceVsBruteForce(benchmark::State& state) {
     pruned_s += pruned.stats.seconds;
     brute_s += brute.stats.seconds;
     identical = identical && same(pruned, brute);
-    state.counters["cells_pruned_fraction"] =
-        static_cast<double>(pruned.stats.cells_pruned) / (pruned.stats.cells + pruned.stats.cells_pruned);
+    state.counters["cells_pruned_fraction"] = static_cast<double>(pruned.stats.cells_pruned) /
+                                              (pruned.stats.cells + pruned.stats.cells_pruned);
   }
   state.counters["pruned_s"] = pruned_s / state.iterations();
   state.counters["brute_s"] = brute_s / state.iterations();
   state.counters["identical"] = identical ? 1 : 0;
 }
-BENCHMARK(BM_SubsequenceVsBruteForce)->Arg(72000)->Iterations(2)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_SubsequenceVsBruteForce)
+    ->Arg(72000)
+    ->Iterations(2)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
 

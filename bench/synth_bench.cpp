@@ -4,11 +4,11 @@
 // Target (issue 15): under 5 s on 2 cores, under 15 MB on disk. Counters:
 // bytes written, and the share of the time in each of the two steps.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "motionsim/eval/evaluation.h"
 #include "motionsim/synth/synthetic_dataset.h"
@@ -27,7 +27,8 @@ std::uintmax_t folder_bytes(const fs::path& dir) {
 }
 
 void BM_DefaultSetWriteAndEvaluate(benchmark::State& state) {
-  const fs::path dir = fs::temp_directory_path() / ("motionsim_synth_bench_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("motionsim_synth_bench_" + std::to_string(::getpid()));
   std::uintmax_t bytes = 0;
   double write_seconds = 0.0, evaluate_seconds = 0.0;
   for (auto _ : state) {
@@ -35,7 +36,8 @@ void BM_DefaultSetWriteAndEvaluate(benchmark::State& state) {
     const auto t0 = std::chrono::steady_clock::now();
     write_synthetic_dataset(SynthOptions{}, dir.string());
     const auto t1 = std::chrono::steady_clock::now();
-    const EvaluationResult result = evaluate_takes(group_takes(collect_take_files({dir.string()})), EvaluationOptions{});
+    const EvaluationResult result =
+        evaluate_takes(group_takes(collect_take_files({dir.string()})), EvaluationOptions{});
     const auto t2 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(result.metrics.data());
     bytes = folder_bytes(dir);
@@ -45,7 +47,8 @@ void BM_DefaultSetWriteAndEvaluate(benchmark::State& state) {
   fs::remove_all(dir);
   state.counters["bytes_on_disk"] = static_cast<double>(bytes);
   state.counters["write_s"] = benchmark::Counter(write_seconds, benchmark::Counter::kAvgIterations);
-  state.counters["evaluate_s"] = benchmark::Counter(evaluate_seconds, benchmark::Counter::kAvgIterations);
+  state.counters["evaluate_s"] =
+      benchmark::Counter(evaluate_seconds, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_DefaultSetWriteAndEvaluate)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 

@@ -28,8 +28,8 @@ using motionsim::Motion;
 // Root plus the paper's eight measured joints, hanging off the root.
 std::shared_ptr<const motionsim::Skeleton> paper_skeleton() {
   std::vector<JointDesc> descs(9);
-  const char* names[] = {"Hips",      "LeftArm",      "LeftForeArm", "LeftUpLeg", "LeftLeg",
-                         "RightArm",  "RightForeArm", "RightUpLeg",  "RightLeg"};
+  const char* names[] = {"Hips",     "LeftArm",      "LeftForeArm", "LeftUpLeg", "LeftLeg",
+                         "RightArm", "RightForeArm", "RightUpLeg",  "RightLeg"};
   for (int j = 0; j < 9; ++j) {
     descs[j].name = names[j];
     descs[j].parent = j == 0 ? -1 : 0;
@@ -46,8 +46,10 @@ Motion wavy(int frames, double phase, double speed = 1.0) {
   for (int f = 0; f < frames; ++f) {
     const double s = static_cast<double>(f) / (frames - 1);
     for (int j = 1; j < 9; ++j) {
-      const Eigen::Vector3d axis = Eigen::Vector3d(1.0 + j, 0.5 * j - 1.0, 2.0 - 0.3 * j).normalized();
-      const double angle = std::sin(speed * 6.0 * s + phase + j) + 0.5 * std::sin(speed * 17.0 * s * s + j);
+      const Eigen::Vector3d axis =
+          Eigen::Vector3d(1.0 + j, 0.5 * j - 1.0, 2.0 - 0.3 * j).normalized();
+      const double angle =
+          std::sin(speed * 6.0 * s + phase + j) + 0.5 * std::sin(speed * 17.0 * s * s + j);
       m.rotation(f, j) = Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
     }
   }
@@ -68,23 +70,25 @@ JointPairing paper_pairing() {
 // (below 1 when cells above the bound -- the cost of the diagonal or of the
 // coarse guide path -- were pruned; a little above 1 without pruning, from
 // the skewed strips' ends), not counting the coarse DTW (1/16 of the cells).
-void set_counters(benchmark::State& state, const motionsim::DtwResult& r, const Motion& a, const Motion& b,
-                  const motionsim::DtwOptions& options, bool prune = true) {
-  state.counters["cells/s"] =
-      benchmark::Counter(static_cast<double>(r.stored_cells), benchmark::Counter::kIsIterationInvariantRate);
+void set_counters(benchmark::State& state, const motionsim::DtwResult& r, const Motion& a,
+                  const Motion& b, const motionsim::DtwOptions& options, bool prune = true) {
+  state.counters["cells/s"] = benchmark::Counter(static_cast<double>(r.stored_cells),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
   // What the run holds besides the inputs: two bits per stored cell for
   // backtracking, plus O(n) rows.
   state.counters["stored_MiB"] = static_cast<double>(r.stored_bytes) / (1024.0 * 1024.0);
   state.counters["path_len"] = static_cast<double>(r.path.size());
   state.counters["total_cost"] = r.total_cost;
-  const motionsim::detail::DtwBand band =
-      motionsim::detail::make_dtw_band(a.frame_count(), b.frame_count(), options.band, options.max_cells);
+  const motionsim::detail::DtwBand band = motionsim::detail::make_dtw_band(
+      a.frame_count(), b.frame_count(), options.band, options.max_cells);
   const motionsim::detail::DtwCostTable table(a, b, paper_pairing(), options.cost);
   motionsim::detail::DtwRunStats stats;
   // As dynamic_time_warp runs it: with the coarse guide path.
-  motionsim::detail::run_dtw(band, table, prune, &stats,
-                             motionsim::detail::dtw_guide_path(a, b, paper_pairing(), options, band));
-  state.counters["computed"] = static_cast<double>(stats.cells_computed) / static_cast<double>(band.cells);
+  motionsim::detail::run_dtw(
+      band, table, prune, &stats,
+      motionsim::detail::dtw_guide_path(a, b, paper_pairing(), options, band));
+  state.counters["computed"] =
+      static_cast<double>(stats.cells_computed) / static_cast<double>(band.cells);
 }
 
 void BM_DtwAngular(benchmark::State& state) {
@@ -125,11 +129,12 @@ void BM_DtwAngularSquareNoPruning(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   const Motion a = wavy(frames, 0.0);
   const Motion b = wavy(frames, 0.4);
-  const motionsim::detail::DtwBand band =
-      motionsim::detail::make_dtw_band(frames, frames, std::nullopt, motionsim::DtwOptions{}.max_cells);
+  const motionsim::detail::DtwBand band = motionsim::detail::make_dtw_band(
+      frames, frames, std::nullopt, motionsim::DtwOptions{}.max_cells);
   motionsim::DtwResult r;
   for (auto _ : state) {
-    const motionsim::detail::DtwCostTable table(a, b, paper_pairing(), motionsim::DtwCost::kAngular);
+    const motionsim::detail::DtwCostTable table(a, b, paper_pairing(),
+                                                motionsim::DtwCost::kAngular);
     r = motionsim::detail::run_dtw(band, table, false);
     benchmark::DoNotOptimize(r.total_cost);
   }
@@ -167,7 +172,10 @@ void BM_DtwAngularBanded(benchmark::State& state) {
   }
   set_counters(state, r, a, b, options);
 }
-BENCHMARK(BM_DtwAngularBanded)->RangeMultiplier(2)->Range(1000, 8000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DtwAngularBanded)
+    ->RangeMultiplier(2)
+    ->Range(1000, 8000)
+    ->Unit(benchmark::kMillisecond);
 
 // The coarse guide path alone (every fourth frame: 1/16 of the cells), the
 // part of BM_DtwAngularSquare that pays for its tighter pruning bound.

@@ -15,8 +15,8 @@
 namespace {
 
 std::shared_ptr<const motionsim::Skeleton> make_rig() {
-  const char* names[] = {"Hips",      "LeftArm",  "LeftForeArm",  "LeftUpLeg",  "LeftLeg",
-                         "RightArm", "RightForeArm", "RightUpLeg", "RightLeg"};
+  const char* names[] = {"Hips",     "LeftArm",      "LeftForeArm", "LeftUpLeg", "LeftLeg",
+                         "RightArm", "RightForeArm", "RightUpLeg",  "RightLeg"};
   std::vector<motionsim::JointDesc> joints(9);
   for (int i = 0; i < 9; ++i) {
     joints[i].name = names[i];
@@ -34,8 +34,8 @@ motionsim::Motion swing(const std::shared_ptr<const motionsim::Skeleton>& rig, d
     const double u = std::pow(f / double(frames - 1), gamma);
     for (int j = 1; j < 9; ++j) {
       motionsim::EulerAngles angles;
-      angles.xyz_deg = Eigen::Vector3d(offset_deg + amplitude * 40.0 * std::sin(2 * M_PI * u + j), 5.0 * j,
-                                       amplitude * 10.0 * std::cos(2 * M_PI * u));
+      angles.xyz_deg = Eigen::Vector3d(offset_deg + amplitude * 40.0 * std::sin(2 * M_PI * u + j),
+                                       5.0 * j, amplitude * 10.0 * std::cos(2 * M_PI * u));
       motion.set_euler(f, j, angles);
     }
   }
@@ -54,6 +54,7 @@ int main() {
   std::printf("kendall-euler %.4f  angular %.4f\n", tau, angular);
   motionsim::PairScorer self(a, a, motionsim::pair_joints(a.skeleton(), a.skeleton(), {"paper"}));
   const bool ok = self.score(*motionsim::Metric::parse("kendall-euler")).score == 1.0 &&
-                  self.score(*motionsim::Metric::parse("angular")).score == 0.0 && tau > 0.5 && angular > 0.0;
+                  self.score(*motionsim::Metric::parse("angular")).score == 0.0 && tau > 0.5 &&
+                  angular > 0.0;
   return ok ? 0 : 1;
 }

@@ -16,7 +16,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const motionsim::Motion motion = motionsim::detail::read_fbx_memory(std::span(data, size), "fuzz.fbx", {});
+    const motionsim::Motion motion =
+        motionsim::detail::read_fbx_memory(std::span(data, size), "fuzz.fbx", {});
     (void)motion;
   } catch (const motionsim::Error&) {
     // Expected for bad input.

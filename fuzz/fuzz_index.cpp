@@ -31,7 +31,8 @@ void exercise_bytes(const std::string& bytes) {
   if (::ftruncate(fd, 0) != 0) motionsim::fuzzing::index_fuzz_failure("ftruncate failed");
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t written = ::pwrite(fd, bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
+    const ssize_t written =
+        ::pwrite(fd, bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
     if (written <= 0) motionsim::fuzzing::index_fuzz_failure("pwrite failed");
     done += static_cast<std::size_t>(written);
   }

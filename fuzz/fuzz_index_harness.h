@@ -29,12 +29,18 @@ inline void repair_index_checksums(std::string& bytes) {
   const std::uint64_t size = bytes.size();
   if (size < kHeaderSize) return;
   const auto sections = load_le<std::uint32_t>(p + kHeaderSectionCount);
-  if (sections == 0 || sections > kMaxSections || kHeaderSize + std::uint64_t{sections} * kSectionEntrySize > size) return;
-  const auto inside = [&](std::uint64_t offset, std::uint64_t length) { return offset <= size && length <= size - offset; };
+  if (sections == 0 || sections > kMaxSections ||
+      kHeaderSize + std::uint64_t{sections} * kSectionEntrySize > size)
+    return;
+  const auto inside = [&](std::uint64_t offset, std::uint64_t length) {
+    return offset <= size && length <= size - offset;
+  };
   // Clip blocks first: the clip directory holds their checksums.
   for (std::uint32_t s = 0; s < sections; ++s) {
     unsigned char* entry = p + kHeaderSize + s * kSectionEntrySize;
-    if (load_le<std::uint32_t>(entry + kSectionKind) != static_cast<std::uint32_t>(SectionKind::kClips)) continue;
+    if (load_le<std::uint32_t>(entry + kSectionKind) !=
+        static_cast<std::uint32_t>(SectionKind::kClips))
+      continue;
     const auto offset = load_le<std::uint64_t>(entry + kSectionOffset);
     const auto length = load_le<std::uint64_t>(entry + kSectionSize);
     if (!inside(offset, length)) continue;
@@ -51,14 +57,16 @@ inline void repair_index_checksums(std::string& bytes) {
     unsigned char* entry = p + kHeaderSize + s * kSectionEntrySize;
     const auto offset = load_le<std::uint64_t>(entry + kSectionOffset);
     const auto length = load_le<std::uint64_t>(entry + kSectionSize);
-    if (load_le<std::uint32_t>(entry + kSectionKind) == static_cast<std::uint32_t>(SectionKind::kData)) {
+    if (load_le<std::uint32_t>(entry + kSectionKind) ==
+        static_cast<std::uint32_t>(SectionKind::kData)) {
       store_le<std::uint64_t>(entry + kSectionChecksum, 0);
     } else if (inside(offset, length)) {
       store_le<std::uint64_t>(entry + kSectionChecksum, xxhash64(p + offset, length));
     }
   }
   store_le<std::uint64_t>(p + kHeaderChecksum, 0);
-  store_le<std::uint64_t>(p + kHeaderChecksum, xxhash64(p, kHeaderSize + std::uint64_t{sections} * kSectionEntrySize));
+  store_le<std::uint64_t>(p + kHeaderChecksum,
+                          xxhash64(p, kHeaderSize + std::uint64_t{sections} * kSectionEntrySize));
 }
 
 [[noreturn]] inline void index_fuzz_failure(const char* what) {
@@ -74,12 +82,14 @@ inline void exercise_index(const std::string& path) {
   try {
     const MotionIndex index = MotionIndex::open(path);
     double sum = 0.0;
-    std::size_t length = index.metadata().joint_selection.size() + index.metadata().created_by.size();
+    std::size_t length =
+        index.metadata().joint_selection.size() + index.metadata().created_by.size();
     for (const std::string& label : index.metadata().joint_labels) length += label.size();
     for (std::size_t i = 0; i < index.clip_count(); ++i) {
       const ClipView unverified = index.clip_unverified(i);
       length += unverified.name.size() + unverified.source_path.size();
-      if (unverified.joint_count != index.joint_count()) index_fuzz_failure("clip joint count differs from the index's");
+      if (unverified.joint_count != index.joint_count())
+        index_fuzz_failure("clip joint count differs from the index's");
       if (unverified.rig_joint_names.size() != static_cast<std::size_t>(index.joint_count())) {
         index_fuzz_failure("rig joint names do not match the joint count");
       }
@@ -103,7 +113,8 @@ inline void exercise_index(const std::string& path) {
     }
     for (const IndexArrayInfo& array : index.arrays()) {
       const std::span<const double> summary = index.summary(array.name);
-      if (array.contiguous && summary.size() != array.width * index.clip_count()) index_fuzz_failure("summary size");
+      if (array.contiguous && summary.size() != array.width * index.clip_count())
+        index_fuzz_failure("summary size");
       for (double v : summary) sum += v;
     }
     try {

@@ -17,14 +17,16 @@ JointMapOverrides JointOptions::overrides() const {
 void add_joint_options(CLI::App& command, JointOptions& options) {
   command
       .add_option("--joints", options.joints,
-                  "Joints to measure: 'paper' (the eight), 'all', or a comma list of paper or rig joint names")
+                  "Joints to measure: 'paper' (the eight), 'all', or a comma list of paper or rig "
+                  "joint names")
       ->capture_default_str();
   command.add_option("--joint-map", options.joint_map_path,
                      "CSV of paper_joint,rig_joint lines overriding the built-in joint names");
 }
 
 void add_take_option(CLI::App& command, std::string& take) {
-  command.add_option("--take", take, "FBX take (animation stack) to load, by name; default: the file's first");
+  command.add_option("--take", take,
+                     "FBX take (animation stack) to load, by name; default: the file's first");
 }
 
 void print_json(const nlohmann::json& value) {

@@ -15,7 +15,8 @@
 
 int main(int argc, char** argv) {
   motionsim::cli::keep_freed_memory_for_reuse();
-  CLI::App app{"motionsim: alignment and similarity of human motions (Randall et al. 2023)", "motionsim"};
+  CLI::App app{"motionsim: alignment and similarity of human motions (Randall et al. 2023)",
+               "motionsim"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "motionsim 0.1.0");
   motionsim::cli::add_info_command(app);

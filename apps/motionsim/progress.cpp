@@ -28,7 +28,8 @@ void ProgressBar::advance(long steps) {
 
 void ProgressBar::draw(long done) {
   constexpr int kWidth = 30;
-  const double fraction = static_cast<double>(done > total_ ? total_ : done) / static_cast<double>(total_);
+  const double fraction =
+      static_cast<double>(done > total_ ? total_ : done) / static_cast<double>(total_);
   const int filled = static_cast<int>(fraction * kWidth);
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.append(static_cast<std::size_t>(kWidth - filled), '.');

@@ -33,7 +33,8 @@ struct PyMotion {
 // A read-only NumPy array over memory owned by `keep_alive` (a shared_ptr
 // copied into a capsule that is the array's base).
 template <typename T, typename Owner>
-py::array readonly_view(const T* data, std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides,
+py::array readonly_view(const T* data, std::vector<py::ssize_t> shape,
+                        std::vector<py::ssize_t> strides,
                         const std::shared_ptr<Owner>& keep_alive) {
   auto* holder = new std::shared_ptr<const void>(keep_alive);
   py::capsule base(holder, [](void* p) { delete static_cast<std::shared_ptr<const void>*>(p); });
@@ -51,8 +52,8 @@ py::array make_readonly(py::array array);
 py::array_t<double, py::array::c_style> to_float_array(py::handle value, const std::string& what,
                                                        const std::string& source, ErrorCode code);
 // The same for integers (parent indices).
-py::array_t<int, py::array::c_style> to_int_array(py::handle value, const std::string& what, const std::string& source,
-                                                  ErrorCode code);
+py::array_t<int, py::array::c_style> to_int_array(py::handle value, const std::string& what,
+                                                  const std::string& source, ErrorCode code);
 
 // "(3, 4, 2)" for messages.
 std::string shape_string(const py::array& array);

@@ -47,8 +47,8 @@ py::array_t<double, py::array::c_style> to_float_array(py::handle value, const s
   return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(array);
 }
 
-py::array_t<int, py::array::c_style> to_int_array(py::handle value, const std::string& what, const std::string& source,
-                                                  ErrorCode code) {
+py::array_t<int, py::array::c_style> to_int_array(py::handle value, const std::string& what,
+                                                  const std::string& source, ErrorCode code) {
   py::array array;
   try {
     array = as_numpy(value);
@@ -57,14 +57,16 @@ py::array_t<int, py::array::c_style> to_int_array(py::handle value, const std::s
   }
   const char kind = array.dtype().kind();
   if (kind != 'i' && kind != 'u') {
-    fail(code, source, what + " must hold integers, got dtype " + py::str(array.dtype()).cast<std::string>());
+    fail(code, source,
+         what + " must hold integers, got dtype " + py::str(array.dtype()).cast<std::string>());
   }
   // Values beyond int are refused rather than wrapped.
   py::module_ numpy = py::module_::import("numpy");
   if (array.size() > 0) {
     const long long low = numpy.attr("min")(array).cast<long long>();
     const long long high = numpy.attr("max")(array).cast<long long>();
-    if (low < -2147483648LL || high > 2147483647LL) fail(code, source, what + " holds values out of range");
+    if (low < -2147483648LL || high > 2147483647LL)
+      fail(code, source, what + " holds values out of range");
   }
   return py::array_t<int, py::array::c_style | py::array::forcecast>::ensure(array);
 }
@@ -78,13 +80,15 @@ std::string to_path(py::handle path) {
     throw py::type_error("expected a path (str or os.PathLike), got " +
                          py::str(py::type::of(path)).cast<std::string>());
   }
-  if (!py::isinstance<py::str>(text)) throw py::type_error("paths must be str or os.PathLike of str, not bytes");
+  if (!py::isinstance<py::str>(text))
+    throw py::type_error("paths must be str or os.PathLike of str, not bytes");
   return text.cast<std::string>();
 }
 
 std::vector<std::string> to_paths(py::handle paths) {
   if (py::isinstance<py::str>(paths) || py::hasattr(paths, "__fspath__")) return {to_path(paths)};
-  if (!py::isinstance<py::iterable>(paths)) throw py::type_error("expected a path or a sequence of paths");
+  if (!py::isinstance<py::iterable>(paths))
+    throw py::type_error("expected a path or a sequence of paths");
   std::vector<std::string> out;
   for (py::handle item : paths) out.push_back(to_path(item));
   return out;
@@ -92,11 +96,13 @@ std::vector<std::string> to_paths(py::handle paths) {
 
 std::vector<std::string> to_strings(py::handle value, const std::string& what) {
   if (py::isinstance<py::str>(value)) return {value.cast<std::string>()};
-  if (!py::isinstance<py::iterable>(value)) throw py::type_error(what + " must be a string or a sequence of strings");
+  if (!py::isinstance<py::iterable>(value))
+    throw py::type_error(what + " must be a string or a sequence of strings");
   std::vector<std::string> out;
   for (py::handle item : value) {
     if (!py::isinstance<py::str>(item)) {
-      throw py::type_error(what + " must be a string or a sequence of strings, got an item of type " +
+      throw py::type_error(what +
+                           " must be a string or a sequence of strings, got an item of type " +
                            py::str(py::type::of(item)).cast<std::string>());
     }
     out.push_back(item.cast<std::string>());
@@ -112,7 +118,8 @@ JointMapOverrides to_joint_map(py::handle value) {
     return load_joint_map_csv(path);
   }
   if (!py::isinstance<py::dict>(value) && !py::hasattr(value, "items")) {
-    throw py::type_error("joint_map must be None, a CSV file path or a mapping of paper joint to rig joint names");
+    throw py::type_error(
+        "joint_map must be None, a CSV file path or a mapping of paper joint to rig joint names");
   }
   JointMapOverrides out;
   for (py::handle item : value.attr("items")()) {
@@ -138,7 +145,8 @@ JointSelection to_joint_selection(py::handle value) {
   if (py::isinstance<py::str>(value)) return JointSelection{value.cast<std::string>()};
   std::string spec;
   for (const std::string& name : to_strings(value, "joints")) {
-    if (name.find(',') != std::string::npos) throw_usage("joints: a joint name cannot hold a comma: '" + name + "'");
+    if (name.find(',') != std::string::npos)
+      throw_usage("joints: a joint name cannot hold a comma: '" + name + "'");
     spec += (spec.empty() ? "" : ",") + name;
   }
   if (spec.empty()) throw_usage("joints: empty joint selection");

@@ -15,7 +15,8 @@
 namespace motionsim::python {
 namespace {
 
-static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double), "Vector3d buffers are viewed as (n, 3) doubles");
+static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double),
+              "Vector3d buffers are viewed as (n, 3) doubles");
 static_assert(sizeof(EulerAngles) == 3 * sizeof(double) && std::is_standard_layout_v<EulerAngles>,
               "EulerAngles buffers are viewed as (n, 3) doubles");
 
@@ -33,7 +34,8 @@ PyObject* new_error_class(py::module_& module, const char* name, const char* doc
   const std::string qualified = std::string("motionsim.") + name;
   PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases.ptr(), nullptr);
   if (type == nullptr) throw py::error_already_set();
-  module.add_object(name, py::handle(type));  // the module holds a reference too; ours is never released
+  module.add_object(name,
+                    py::handle(type));  // the module holds a reference too; ours is never released
   return type;
 }
 
@@ -48,10 +50,18 @@ std::string one_line(std::string text) {
 void raise_error(const Error& e) {
   PyObject* type = error_classes.base;
   switch (e.code()) {
-    case ErrorCode::kUsage: type = error_classes.usage; break;
-    case ErrorCode::kInvalidInput: type = error_classes.invalid_input; break;
-    case ErrorCode::kIncompatible: type = error_classes.incompatible; break;
-    case ErrorCode::kOutput: type = error_classes.output; break;
+    case ErrorCode::kUsage:
+      type = error_classes.usage;
+      break;
+    case ErrorCode::kInvalidInput:
+      type = error_classes.invalid_input;
+      break;
+    case ErrorCode::kIncompatible:
+      type = error_classes.incompatible;
+      break;
+    case ErrorCode::kOutput:
+      type = error_classes.output;
+      break;
   }
   py::object instance = py::reinterpret_borrow<py::object>(type)(one_line(e.what()));
   instance.attr("code") = static_cast<int>(e.code());
@@ -61,7 +71,8 @@ void raise_error(const Error& e) {
   PyErr_SetObject(type, instance.ptr());
 }
 
-std::vector<EulerOrder> to_euler_orders(py::object value, std::size_t joints, const std::string& source) {
+std::vector<EulerOrder> to_euler_orders(py::object value, std::size_t joints,
+                                        const std::string& source) {
   if (value.is_none()) return {};
   const std::vector<std::string> names = to_strings(value, "euler_orders");
   std::vector<EulerOrder> out;
@@ -69,7 +80,8 @@ std::vector<EulerOrder> to_euler_orders(py::object value, std::size_t joints, co
     const std::optional<EulerOrder> order = parse_euler_order(name);
     if (!order) {
       throw Error(ErrorCode::kInvalidInput,
-                  "euler_orders: unknown rotation order '" + name + "' (expected XYZ, XZY, YXZ, YZX, ZXY or ZYX)",
+                  "euler_orders: unknown rotation order '" + name +
+                      "' (expected XYZ, XZY, YXZ, YZX, ZXY or ZYX)",
                   source);
     }
     out.push_back(*order);
@@ -90,24 +102,28 @@ void check_shape(const py::array& array, const std::string& what, const std::str
   if (!ok) {
     std::string want = "(";
     for (std::size_t i = 0; i < expected.size(); ++i) {
-      want += (i ? ", " : "") + (expected[i] < 0 ? std::string("frames") : std::to_string(expected[i]));
+      want +=
+          (i ? ", " : "") + (expected[i] < 0 ? std::string("frames") : std::to_string(expected[i]));
     }
     throw Error(ErrorCode::kInvalidInput,
-                what + " must have shape " + layout + " = " + want + (expected.size() == 1 ? ",)" : ")") + ", got " +
-                    shape_string(array),
+                what + " must have shape " + layout + " = " + want +
+                    (expected.size() == 1 ? ",)" : ")") + ", got " + shape_string(array),
                 source);
   }
-  for (std::size_t i = 0; i < expected.size(); ++i) expected[i] = array.shape(static_cast<py::ssize_t>(i));
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    expected[i] = array.shape(static_cast<py::ssize_t>(i));
 }
 
 std::span<const double> span_of(const py::array_t<double, py::array::c_style>& array) {
   return {array.data(), static_cast<std::size_t>(array.size())};
 }
 
-std::shared_ptr<PyMotion> from_arrays(py::object joint_names, py::object parents, py::object offsets,
-                                      py::object rotations, py::object root_positions, double fps,
-                                      py::object euler_orders, py::object translations, py::object euler,
-                                      py::object joint_map, const std::string& name) {
+std::shared_ptr<PyMotion> from_arrays(py::object joint_names, py::object parents,
+                                      py::object offsets, py::object rotations,
+                                      py::object root_positions, double fps,
+                                      py::object euler_orders, py::object translations,
+                                      py::object euler, py::object joint_map,
+                                      const std::string& name) {
   const ErrorCode bad = ErrorCode::kInvalidInput;
   MotionArrays arrays;
   if (py::isinstance<py::str>(joint_names)) {
@@ -131,12 +147,14 @@ std::shared_ptr<PyMotion> from_arrays(py::object joint_names, py::object parents
   shape = {-1, joints, 4};
   check_shape(rotation_array, "rotations", "(frames, joints, 4), w x y z" + per_joint, shape, name);
   const py::ssize_t frames = shape[0];
-  arrays.frame_count = static_cast<int>(std::min<py::ssize_t>(frames, std::numeric_limits<int>::max()));
+  arrays.frame_count =
+      static_cast<int>(std::min<py::ssize_t>(frames, std::numeric_limits<int>::max()));
   arrays.rotations_wxyz = span_of(rotation_array);
 
   py::array_t<double, py::array::c_style> position_array, translation_array, euler_array;
   if (root_positions.is_none() == translations.is_none()) {
-    throw Error(bad, "give either root_positions (frames, 3) or translations= (frames, joints, 3)", name);
+    throw Error(bad, "give either root_positions (frames, 3) or translations= (frames, joints, 3)",
+                name);
   }
   if (!root_positions.is_none()) {
     position_array = to_float_array(root_positions, "root_positions", name, bad);
@@ -194,7 +212,8 @@ void bind_errors(py::module_& module) {
       "Base class of motionsim's errors.\n\n"
       "str(error) is the one-line message the command line prints after 'motionsim: error: '.\n\n"
       "Attributes\n----------\n"
-      "code : int\n    The command line's exit code (1 usage, 2 invalid input, 3 incompatible inputs, 4 output).\n"
+      "code : int\n    The command line's exit code (1 usage, 2 invalid input, 3 incompatible "
+      "inputs, 4 output).\n"
       "path : str or None\n    The file (or source) at fault, when there is one.\n"
       "line : int or None\n    The 1-based line, for text formats.\n"
       "reason : str\n    The message without path and line.",
@@ -203,19 +222,21 @@ void bind_errors(py::module_& module) {
   error_classes.usage = new_error_class(
       module, "UsageError", "A parameter the caller got wrong (exit code 1). Also a ValueError.",
       py::make_tuple(base, value_error));
-  error_classes.invalid_input = new_error_class(
-      module, "InvalidInputError",
-      "A file that cannot be read or does not parse, or arrays that do not make a motion (exit code 2). "
-      "Also a ValueError.",
-      py::make_tuple(base, value_error));
-  error_classes.incompatible = new_error_class(
-      module, "IncompatibleError",
-      "Inputs that are each valid but cannot be used together, e.g. a rig without a paper joint (exit code 3). "
-      "Also a ValueError.",
-      py::make_tuple(base, value_error));
-  error_classes.output = new_error_class(module, "OutputError",
-                                         "An output file that cannot be written (exit code 4). Also an OSError.",
-                                         py::make_tuple(base, os_error));
+  error_classes.invalid_input = new_error_class(module, "InvalidInputError",
+                                                "A file that cannot be read or does not parse, or "
+                                                "arrays that do not make a motion (exit code 2). "
+                                                "Also a ValueError.",
+                                                py::make_tuple(base, value_error));
+  error_classes.incompatible =
+      new_error_class(module, "IncompatibleError",
+                      "Inputs that are each valid but cannot be used together, e.g. a rig without "
+                      "a paper joint (exit code 3). "
+                      "Also a ValueError.",
+                      py::make_tuple(base, value_error));
+  error_classes.output =
+      new_error_class(module, "OutputError",
+                      "An output file that cannot be written (exit code 4). Also an OSError.",
+                      py::make_tuple(base, os_error));
   py::register_exception_translator([](std::exception_ptr pointer) {
     try {
       if (pointer) std::rethrow_exception(pointer);
@@ -250,18 +271,26 @@ indexing the property in a loop.
 - ``parents`` (joints,), copy: parent index, -1 for the root (joint 0).
 )doc");
   motion_class
-      .def_property_readonly("source", [](const PyMotion& m) { return m.source; },
-                             "The file the motion was loaded from, or the name given to from_arrays; errors name it.")
       .def_property_readonly(
-          "path", [](const PyMotion& m) { return m.from_file ? py::object(py::str(m.source)) : py::object(py::none()); },
+          "source", [](const PyMotion& m) { return m.source; },
+          "The file the motion was loaded from, or the name given to from_arrays; errors name it.")
+      .def_property_readonly(
+          "path",
+          [](const PyMotion& m) {
+            return m.from_file ? py::object(py::str(m.source)) : py::object(py::none());
+          },
           "The file the motion was loaded from, or None.")
-      .def_property_readonly("fps", [](const PyMotion& m) { return m.motion->fps(); }, "Frames per second.")
-      .def_property_readonly("frame_count", [](const PyMotion& m) { return m.motion->frame_count(); },
-                             "Number of frames.")
-      .def_property_readonly("joint_count", [](const PyMotion& m) { return m.motion->joint_count(); },
-                             "Number of joints.")
-      .def_property_readonly("duration", [](const PyMotion& m) { return m.motion->duration_s(); },
-                             "(frame_count - 1) / fps, in seconds.")
+      .def_property_readonly(
+          "fps", [](const PyMotion& m) { return m.motion->fps(); }, "Frames per second.")
+      .def_property_readonly(
+          "frame_count", [](const PyMotion& m) { return m.motion->frame_count(); },
+          "Number of frames.")
+      .def_property_readonly(
+          "joint_count", [](const PyMotion& m) { return m.motion->joint_count(); },
+          "Number of joints.")
+      .def_property_readonly(
+          "duration", [](const PyMotion& m) { return m.motion->duration_s(); },
+          "(frame_count - 1) / fps, in seconds.")
       .def_property_readonly(
           "joint_names",
           [](const PyMotion& m) {
@@ -273,19 +302,22 @@ indexing the property in a loop.
           "parents",
           [](const PyMotion& m) {
             const auto parents = m.motion->skeleton().parents();
-            return make_readonly(py::array_t<int>(static_cast<py::ssize_t>(parents.size()), parents.data()));
+            return make_readonly(
+                py::array_t<int>(static_cast<py::ssize_t>(parents.size()), parents.data()));
           },
           "(joints,) int array, copy: each joint's parent index, -1 for the root.")
       .def_property_readonly(
           "offsets",
           [](const PyMotion& m) {
             const Skeleton& skeleton = m.motion->skeleton();
-            return readonly_view(reinterpret_cast<const double*>(skeleton.rest_offsets().data()),
-                                 {skeleton.joint_count(), 3},
-                                 {static_cast<py::ssize_t>(sizeof(Eigen::Vector3d)), py::ssize_t{sizeof(double)}},
-                                 m.motion);
+            return readonly_view(
+                reinterpret_cast<const double*>(skeleton.rest_offsets().data()),
+                {skeleton.joint_count(), 3},
+                {static_cast<py::ssize_t>(sizeof(Eigen::Vector3d)), py::ssize_t{sizeof(double)}},
+                m.motion);
           },
-          "(joints, 3) float64, view: rest offset of each joint from its parent, in the file's unit.")
+          "(joints, 3) float64, view: rest offset of each joint from its parent, in the file's "
+          "unit.")
       .def_property_readonly(
           "rotations", [](const PyMotion& m) { return rotations_wxyz(*m.motion); },
           "(frames, joints, 4) float64, copy: local rotations as unit quaternions w, x, y, z.")
@@ -296,7 +328,8 @@ indexing the property in a loop.
             const py::ssize_t row = sizeof(Eigen::Vector3d);
             return readonly_view(reinterpret_cast<const double*>(motion.all_translations().data()),
                                  {motion.frame_count(), motion.joint_count(), 3},
-                                 {row * motion.joint_count(), row, py::ssize_t{sizeof(double)}}, m.motion);
+                                 {row * motion.joint_count(), row, py::ssize_t{sizeof(double)}},
+                                 m.motion);
           },
           "(frames, joints, 3) float64, view: local translations (the root's: its position).")
       .def_property_readonly(
@@ -307,31 +340,38 @@ indexing the property in a loop.
             const py::ssize_t row = sizeof(EulerAngles);
             return readonly_view(reinterpret_cast<const double*>(motion.all_euler().data()),
                                  {motion.frame_count(), motion.joint_count(), 3},
-                                 {row * motion.joint_count(), row, py::ssize_t{sizeof(double)}}, m.motion);
+                                 {row * motion.joint_count(), row, py::ssize_t{sizeof(double)}},
+                                 m.motion);
           },
-          "(frames, joints, 3) float64, view: Euler channels in degrees about x, y, z, unwrapped along time\n"
+          "(frames, joints, 3) float64, view: Euler channels in degrees about x, y, z, unwrapped "
+          "along time\n"
           "(None for a motion without Euler channels). The order of each joint is euler_orders[j].")
       .def_property_readonly(
           "euler_orders",
           [](const PyMotion& m) {
             std::vector<std::string> out;
-            for (EulerOrder order : m.motion->skeleton().euler_orders()) out.emplace_back(euler_order_name(order));
+            for (EulerOrder order : m.motion->skeleton().euler_orders())
+              out.emplace_back(euler_order_name(order));
             return out;
           },
-          "Rotation order of each joint, named by the order of multiplication: 'ZXY' means R = Rz Rx Ry\n"
+          "Rotation order of each joint, named by the order of multiplication: 'ZXY' means R = Rz "
+          "Rx Ry\n"
           "(which is also the order of BVH's channels).")
-      .def_property_readonly("joint_map", [](const PyMotion& m) { return m.joint_map; },
-                             "The joint map given to load or from_arrays (paper joint -> rig joint name).")
+      .def_property_readonly(
+          "joint_map", [](const PyMotion& m) { return m.joint_map; },
+          "The joint map given to load or from_arrays (paper joint -> rig joint name).")
       .def("__repr__",
            [](const PyMotion& m) {
              std::ostringstream out;
-             out << "<motionsim.Motion " << m.source << ": " << m.motion->frame_count() << " frames, "
-                 << m.motion->joint_count() << " joints, " << m.motion->fps() << " fps>";
+             out << "<motionsim.Motion " << m.source << ": " << m.motion->frame_count()
+                 << " frames, " << m.motion->joint_count() << " joints, " << m.motion->fps()
+                 << " fps>";
              return out.str();
            })
-      .def_static("from_arrays", &from_arrays, py::arg("joint_names"), py::arg("parents"), py::arg("offsets"),
-                  py::arg("rotations"), py::arg("root_positions"), py::arg("fps"), py::arg("euler_orders") = py::none(),
-                  py::kw_only(), py::arg("translations") = py::none(), py::arg("euler") = py::none(),
+      .def_static("from_arrays", &from_arrays, py::arg("joint_names"), py::arg("parents"),
+                  py::arg("offsets"), py::arg("rotations"), py::arg("root_positions"),
+                  py::arg("fps"), py::arg("euler_orders") = py::none(), py::kw_only(),
+                  py::arg("translations") = py::none(), py::arg("euler") = py::none(),
                   py::arg("joint_map") = py::none(), py::arg("name") = "Motion.from_arrays",
                   R"doc(
 A motion from arrays: any NumPy pipeline's output (SMPL/AMASS axis-angle

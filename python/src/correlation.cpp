@@ -1,8 +1,9 @@
 // correlation: pearson, spearman, kendall on NumPy arrays
 // (motionsim/correlation/correlation.h).
 
-#include "bindings.h"
 #include "motionsim/correlation/correlation.h"
+
+#include "bindings.h"
 
 namespace motionsim::python {
 namespace {
@@ -10,9 +11,10 @@ namespace {
 py::object correlate(CorrelationMethod method, py::object x, py::object y) {
   const auto a = to_float_array(x, "x", {}, ErrorCode::kUsage);
   const auto b = to_float_array(y, "y", {}, ErrorCode::kUsage);
-  if (a.ndim() != b.ndim() || a.ndim() < 1 || a.ndim() > 2 || !std::equal(a.shape(), a.shape() + a.ndim(), b.shape())) {
-    throw_usage("x and y must be 1-D or 2-D arrays of the same shape, got " + shape_string(a) + " and " +
-                shape_string(b));
+  if (a.ndim() != b.ndim() || a.ndim() < 1 || a.ndim() > 2 ||
+      !std::equal(a.shape(), a.shape() + a.ndim(), b.shape())) {
+    throw_usage("x and y must be 1-D or 2-D arrays of the same shape, got " + shape_string(a) +
+                " and " + shape_string(b));
   }
   const std::size_t rows = a.ndim() == 1 ? 1 : static_cast<std::size_t>(a.shape(0));
   const std::size_t columns = static_cast<std::size_t>(a.shape(a.ndim() - 1));
@@ -51,20 +53,27 @@ UsageError
 
 void bind_correlation(py::module_& module) {
   module.def(
-      "pearson", [](py::object x, py::object y) { return correlate(CorrelationMethod::kPearson, x, y); },
+      "pearson",
+      [](py::object x, py::object y) { return correlate(CorrelationMethod::kPearson, x, y); },
       py::arg("x"), py::arg("y"),
-      (std::string("Pearson's correlation coefficient r (as scipy.stats.pearsonr's statistic).\n") + kCommon).c_str());
+      (std::string("Pearson's correlation coefficient r (as scipy.stats.pearsonr's statistic).\n") +
+       kCommon)
+          .c_str());
   module.def(
-      "spearman", [](py::object x, py::object y) { return correlate(CorrelationMethod::kSpearman, x, y); },
+      "spearman",
+      [](py::object x, py::object y) { return correlate(CorrelationMethod::kSpearman, x, y); },
       py::arg("x"), py::arg("y"),
-      (std::string("Spearman's rank correlation rho: Pearson of the average ranks, ties sharing the mean of their\n"
+      (std::string("Spearman's rank correlation rho: Pearson of the average ranks, ties sharing "
+                   "the mean of their\n"
                    "ranks (as scipy.stats.spearmanr).\n") +
        kCommon)
           .c_str());
   module.def(
-      "kendall", [](py::object x, py::object y) { return correlate(CorrelationMethod::kKendall, x, y); },
+      "kendall",
+      [](py::object x, py::object y) { return correlate(CorrelationMethod::kKendall, x, y); },
       py::arg("x"), py::arg("y"),
-      (std::string("Kendall's tau-b, with ties, in O(n log n) (as scipy.stats.kendalltau(x, y, variant='b')).\n") +
+      (std::string("Kendall's tau-b, with ties, in O(n log n) (as scipy.stats.kendalltau(x, y, "
+                   "variant='b')).\n") +
        kCommon)
           .c_str());
 }

@@ -97,10 +97,12 @@ py::dict claim_result(const EvaluationResult& run, const ClaimResult& c) {
   return out;
 }
 
-std::shared_ptr<PyEvaluation> evaluate(py::object paths, py::object metrics, std::optional<std::string> group,
-                                       const std::string& utw, py::object joints, py::object joint_map,
-                                       std::optional<double> band, int bootstrap, std::uint64_t seed, int threads,
-                                       bool timing, std::optional<std::string> take) {
+std::shared_ptr<PyEvaluation> evaluate(py::object paths, py::object metrics,
+                                       std::optional<std::string> group, const std::string& utw,
+                                       py::object joints, py::object joint_map,
+                                       std::optional<double> band, int bootstrap,
+                                       std::uint64_t seed, int threads, bool timing,
+                                       std::optional<std::string> take) {
   EvaluationOptions options;
   if (!metrics.is_none()) options.metrics = select_metrics(to_strings(metrics, "metrics"));
   std::vector<UtwMode> modes;
@@ -125,9 +127,12 @@ std::shared_ptr<PyEvaluation> evaluate(py::object paths, py::object metrics, std
   {
     py::gil_scoped_release release;
     std::optional<tbb::global_control> limit;
-    if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    if (threads > 0)
+      limit.emplace(tbb::global_control::max_allowed_parallelism,
+                    static_cast<std::size_t>(threads));
     const TakeGrouping grouping = group_takes(collect_take_files(out->inputs), group);
-    out->runs = std::make_shared<const std::vector<EvaluationResult>>(evaluate_takes_each_utw(grouping, options, modes));
+    out->runs = std::make_shared<const std::vector<EvaluationResult>>(
+        evaluate_takes_each_utw(grouping, options, modes));
   }
   out->options = std::move(options);
   return out;
@@ -143,10 +148,11 @@ struct PyEvaluationSetup {
   EvaluationPlan plan;
 };
 
-std::shared_ptr<PyEvaluationSetup> make_setup(py::object movements, std::vector<std::string> warnings,
-                                              py::object metrics, const std::string& utw, py::object joints,
-                                              py::object joint_map, std::optional<double> band, int bootstrap,
-                                              std::uint64_t seed, bool timing) {
+std::shared_ptr<PyEvaluationSetup> make_setup(py::object movements,
+                                              std::vector<std::string> warnings, py::object metrics,
+                                              const std::string& utw, py::object joints,
+                                              py::object joint_map, std::optional<double> band,
+                                              int bootstrap, std::uint64_t seed, bool timing) {
   auto setup = std::make_shared<PyEvaluationSetup>();
   EvaluationOptions& options = setup->options;
   if (!metrics.is_none()) options.metrics = select_metrics(to_strings(metrics, "metrics"));
@@ -160,7 +166,8 @@ std::shared_ptr<PyEvaluationSetup> make_setup(py::object movements, std::vector<
   options.utw = setup->modes.front();
   options.joints = to_joint_selection(joints);
   options.joint_overrides = to_joint_map(joint_map);
-  if (band && !(*band > 0.0 && std::isfinite(*band))) throw_usage("band must be a positive fraction of the longer clip");
+  if (band && !(*band > 0.0 && std::isfinite(*band)))
+    throw_usage("band must be a positive fraction of the longer clip");
   options.dtw.band = band;
   options.bootstrap = bootstrap;
   options.seed = seed;
@@ -169,7 +176,8 @@ std::shared_ptr<PyEvaluationSetup> make_setup(py::object movements, std::vector<
   grouping.warnings = std::move(warnings);
   for (py::handle item : movements) {
     const py::tuple movement(py::reinterpret_borrow<py::object>(item));
-    if (movement.size() != 2) throw py::type_error("movements must be (name, [take, take, take]) pairs");
+    if (movement.size() != 2)
+      throw py::type_error("movements must be (name, [take, take, take]) pairs");
     grouping.movements.push_back({movement[0].cast<std::string>(), to_paths(movement[1])});
   }
   setup->plan = plan_evaluation(grouping, options);
@@ -181,18 +189,21 @@ std::vector<int> to_pair_list(py::handle pairs, std::size_t pair_count) {
   if (array.ndim() != 1) throw_usage("pairs must be 1-D, got shape " + shape_string(array));
   std::vector<int> out(array.data(), array.data() + array.size());
   for (int p : out) {
-    if (p < 0 || static_cast<std::size_t>(p) >= pair_count) throw_usage("pair " + std::to_string(p) + " out of range");
+    if (p < 0 || static_cast<std::size_t>(p) >= pair_count)
+      throw_usage("pair " + std::to_string(p) + " out of range");
   }
   return out;
 }
 
 // take number -> Motion, from a dict; the shared_ptrs keep them alive
 // without the GIL.
-std::vector<std::shared_ptr<const Motion>> to_takes(const PyEvaluationSetup& setup, py::dict takes) {
+std::vector<std::shared_ptr<const Motion>> to_takes(const PyEvaluationSetup& setup,
+                                                    py::dict takes) {
   std::vector<std::shared_ptr<const Motion>> out(static_cast<std::size_t>(setup.plan.take_count()));
   for (auto [key, value] : takes) {
     const int take = key.cast<int>();
-    if (take < 0 || take >= setup.plan.take_count()) throw_usage("take " + std::to_string(take) + " out of range");
+    if (take < 0 || take >= setup.plan.take_count())
+      throw_usage("take " + std::to_string(take) + " out of range");
     out[take] = value.cast<const PyMotion&>().motion;
   }
   return out;
@@ -211,7 +222,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // Scores of a batch under every mode: {"modes": [{"raw": (metrics, n),
 // "per_joint": [None | (n, joints)] per metric}], "align_seconds", "score_seconds"}.
-py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object pairs, int threads) {
+py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object pairs,
+                     int threads) {
   const std::vector<int> batch = to_pair_list(pairs, setup.plan.sets.pairs.size());
   const auto held = to_takes(setup, takes);
   if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
@@ -220,13 +232,16 @@ py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object 
   {
     py::gil_scoped_release release;
     std::optional<tbb::global_control> limit;
-    if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    if (threads > 0)
+      limit.emplace(tbb::global_control::max_allowed_parallelism,
+                    static_cast<std::size_t>(threads));
     EvaluationClips clips(setup.plan, setup.options, take_source(held));
     auto start = std::chrono::steady_clock::now();
     clips.align(clips.aligned_clips_of(batch));
     align_seconds = seconds_since(start);
     start = std::chrono::steady_clock::now();
-    for (UtwMode mode : setup.modes) scores.push_back(score_evaluation_pairs(setup.plan, setup.options, mode, batch, clips));
+    for (UtwMode mode : setup.modes)
+      scores.push_back(score_evaluation_pairs(setup.plan, setup.options, mode, batch, clips));
     score_seconds = seconds_since(start);
   }
   py::list modes;
@@ -234,7 +249,8 @@ py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object 
     const auto metrics = static_cast<py::ssize_t>(s.raw.size());
     const auto n = static_cast<py::ssize_t>(batch.size());
     py::array_t<double> raw({metrics, n});
-    for (py::ssize_t k = 0; k < metrics; ++k) std::copy(s.raw[k].begin(), s.raw[k].end(), raw.mutable_data(k, 0));
+    for (py::ssize_t k = 0; k < metrics; ++k)
+      std::copy(s.raw[k].begin(), s.raw[k].end(), raw.mutable_data(k, 0));
     py::list per_joint;
     for (py::ssize_t k = 0; k < metrics; ++k) {
       if (s.per_joint[k].empty()) {
@@ -244,7 +260,8 @@ py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object 
       const auto joints = static_cast<py::ssize_t>(s.per_joint[k].front().size());
       py::array_t<double> values({n, joints});
       for (py::ssize_t i = 0; i < n; ++i) {
-        if (static_cast<py::ssize_t>(s.per_joint[k][i].size()) != joints) throw_usage("per-joint sizes differ");
+        if (static_cast<py::ssize_t>(s.per_joint[k][i].size()) != joints)
+          throw_usage("per-joint sizes differ");
         std::copy(s.per_joint[k][i].begin(), s.per_joint[k][i].end(), values.mutable_data(i, 0));
       }
       per_joint.append(values);
@@ -283,11 +300,12 @@ py::dict time_batch(const PyEvaluationSetup& setup, py::dict takes, const std::s
   return out;
 }
 
-std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::string& mode, py::object raw,
-                                     py::list per_joint, std::vector<std::string> joint_names,
+std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::string& mode,
+                                     py::object raw, py::list per_joint,
+                                     std::vector<std::string> joint_names,
                                      std::vector<std::string> warnings,
-                                     std::vector<std::pair<std::string, double>> stage_seconds, double seconds,
-                                     py::object timing, py::object inputs) {
+                                     std::vector<std::pair<std::string, double>> stage_seconds,
+                                     double seconds, py::object timing, py::object inputs) {
   const std::optional<UtwMode> utw = parse_utw_mode(mode);
   if (!utw) throw_usage("unknown utw mode '" + mode + "'");
   const std::size_t pair_count = setup.plan.sets.pairs.size();
@@ -295,8 +313,8 @@ std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::
   const auto raw_array = to_float_array(raw, "raw", {}, ErrorCode::kUsage);
   if (raw_array.ndim() != 2 || static_cast<std::size_t>(raw_array.shape(0)) != metric_count ||
       static_cast<std::size_t>(raw_array.shape(1)) != pair_count) {
-    throw_usage("raw must have shape (" + std::to_string(metric_count) + ", " + std::to_string(pair_count) +
-                "), got " + shape_string(raw_array));
+    throw_usage("raw must have shape (" + std::to_string(metric_count) + ", " +
+                std::to_string(pair_count) + "), got " + shape_string(raw_array));
   }
   if (per_joint.size() != metric_count) throw_usage("per_joint needs one entry per metric");
   PairScores scores;
@@ -311,7 +329,8 @@ std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::
     }
     const auto joints = static_cast<std::size_t>(values.shape(1));
     scores.per_joint[k].resize(pair_count);
-    for (std::size_t p = 0; p < pair_count; ++p) scores.per_joint[k][p].assign(values.data(p, 0), values.data(p, 0) + joints);
+    for (std::size_t p = 0; p < pair_count; ++p)
+      scores.per_joint[k][p].assign(values.data(p, 0), values.data(p, 0) + joints);
   }
   std::vector<MetricTiming> metric_timing;
   int timing_frames = 0;
@@ -331,15 +350,18 @@ std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::
   out->inputs = to_paths(inputs);
   {
     py::gil_scoped_release release;
-    EvaluationResult result = finish_evaluation(setup.plan, setup.options, *utw, scores, joint_names);
+    EvaluationResult result =
+        finish_evaluation(setup.plan, setup.options, *utw, scores, joint_names);
     result.warnings = std::move(warnings);
-    stage_seconds.insert(stage_seconds.end(), result.stage_seconds.begin(), result.stage_seconds.end());
+    stage_seconds.insert(stage_seconds.end(), result.stage_seconds.begin(),
+                         result.stage_seconds.end());
     if (timing_seconds) stage_seconds.emplace_back("timing metrics", *timing_seconds);
     result.stage_seconds = std::move(stage_seconds);
     result.timing = std::move(metric_timing);
     result.timing_frames = timing_frames;
     result.seconds = seconds;
-    out->runs = std::make_shared<const std::vector<EvaluationResult>>(std::vector<EvaluationResult>{std::move(result)});
+    out->runs = std::make_shared<const std::vector<EvaluationResult>>(
+        std::vector<EvaluationResult>{std::move(result)});
   }
   out->options = setup.options;
   out->options.utw = *utw;
@@ -371,106 +393,152 @@ std::vector<EvaluationResult> to_runs(py::handle evaluations) {
 
 // The report folder of `motionsim evaluate --report DIR`: viewer pages of
 // the first run (their takes are loaded here), then the tables and pages.
-std::vector<std::string> write_runs_report(const PyEvaluationSetup& setup, py::object evaluations, py::object dir,
-                                           py::object inputs) {
+std::vector<std::string> write_runs_report(const PyEvaluationSetup& setup, py::object evaluations,
+                                           py::object dir, py::object inputs) {
   const std::vector<EvaluationResult> runs = to_runs(evaluations);
   const std::string path = to_path(dir);
   const std::vector<std::string> input_paths = to_paths(inputs);
   std::vector<std::string> files;
   py::gil_scoped_release release;
-  const std::vector<ViewerPageLink> viewers = write_viewer_pages(runs.front(), setup.options, path, input_paths);
+  const std::vector<ViewerPageLink> viewers =
+      write_viewer_pages(runs.front(), setup.options, path, input_paths);
   write_report_dir(runs, path, input_paths, viewers);
   for (const ViewerPageLink& viewer : viewers) files.push_back(viewer.file);
   return files;
 }
 
 void bind_evaluation_steps(py::module_& module) {
-  py::class_<PyEvaluationSetup, std::shared_ptr<PyEvaluationSetup>>(module, "_EvaluationSetup", R"doc(
+  py::class_<PyEvaluationSetup, std::shared_ptr<PyEvaluationSetup>>(module, "_EvaluationSetup",
+                                                                    R"doc(
 The options and plan of one evaluation (motionsim/eval/evaluation_steps.h),
 for running its steps apart: score batches of pairs anywhere, then finish.
 Private: motionsim.distributed uses it.
 )doc")
-      .def(py::init(&make_setup), py::arg("movements"), py::arg("warnings"), py::arg("metrics") = py::none(),
-           py::arg("utw") = "slerp", py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
-           py::arg("band") = py::none(), py::arg("bootstrap") = 1000, py::arg("seed") = 1, py::arg("timing") = true)
-      .def_property_readonly("pair_count", [](const PyEvaluationSetup& s) { return s.plan.sets.pairs.size(); })
-      .def_property_readonly("take_count", [](const PyEvaluationSetup& s) { return s.plan.take_count(); })
-      .def_property_readonly("movement_names", [](const PyEvaluationSetup& s) {
-        std::vector<std::string> out;
-        for (const Movement& m : s.plan.movements) out.push_back(m.name);
-        return out;
-      })
-      .def_property_readonly("modes", [](const PyEvaluationSetup& s) {
-        std::vector<std::string> out;
-        for (UtwMode mode : s.modes) out.emplace_back(utw_mode_name(mode));
-        return out;
-      })
-      .def_property_readonly("metric_names", [](const PyEvaluationSetup& s) {
-        std::vector<std::string> out;
-        for (const Metric& m : s.plan.metrics) out.push_back(m.name());
-        return out;
-      })
-      .def_property_readonly("timing_takes", [](const PyEvaluationSetup& s) { return timing_takes(s.plan, s.options); })
-      .def("take_path", [](const PyEvaluationSetup& s, int take) {
-        if (take < 0 || take >= s.plan.take_count()) throw_usage("take out of range");
-        return s.plan.take_path(take);
-      })
-      .def("pairs", &pair_table, "(pairs, 4) int array: movement and clip of a, movement and clip of b.")
-      .def("takes_of", [](const PyEvaluationSetup& s, py::object pairs) {
-        return takes_of_pairs(s.plan, to_pair_list(pairs, s.plan.sets.pairs.size()));
-      })
-      .def("check_take", [](const PyEvaluationSetup& s, const PyMotion& take, int number) {
-        if (number < 0 || number >= s.plan.take_count()) throw_usage("take out of range");
-        return check_take(*take.motion, s.options, s.plan.take_path(number));
-      })
-      .def("duplicate_warnings", [](const PyEvaluationSetup& s, std::vector<std::pair<int, int>> pairs) {
-        return duplicate_take_warnings(s.plan, pairs);
-      })
+      .def(py::init(&make_setup), py::arg("movements"), py::arg("warnings"),
+           py::arg("metrics") = py::none(), py::arg("utw") = "slerp",
+           py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
+           py::arg("band") = py::none(), py::arg("bootstrap") = 1000, py::arg("seed") = 1,
+           py::arg("timing") = true)
+      .def_property_readonly("pair_count",
+                             [](const PyEvaluationSetup& s) { return s.plan.sets.pairs.size(); })
+      .def_property_readonly("take_count",
+                             [](const PyEvaluationSetup& s) { return s.plan.take_count(); })
+      .def_property_readonly("movement_names",
+                             [](const PyEvaluationSetup& s) {
+                               std::vector<std::string> out;
+                               for (const Movement& m : s.plan.movements) out.push_back(m.name);
+                               return out;
+                             })
+      .def_property_readonly("modes",
+                             [](const PyEvaluationSetup& s) {
+                               std::vector<std::string> out;
+                               for (UtwMode mode : s.modes) out.emplace_back(utw_mode_name(mode));
+                               return out;
+                             })
+      .def_property_readonly("metric_names",
+                             [](const PyEvaluationSetup& s) {
+                               std::vector<std::string> out;
+                               for (const Metric& m : s.plan.metrics) out.push_back(m.name());
+                               return out;
+                             })
+      .def_property_readonly(
+          "timing_takes",
+          [](const PyEvaluationSetup& s) { return timing_takes(s.plan, s.options); })
+      .def("take_path",
+           [](const PyEvaluationSetup& s, int take) {
+             if (take < 0 || take >= s.plan.take_count()) throw_usage("take out of range");
+             return s.plan.take_path(take);
+           })
+      .def("pairs", &pair_table,
+           "(pairs, 4) int array: movement and clip of a, movement and clip of b.")
+      .def("takes_of",
+           [](const PyEvaluationSetup& s, py::object pairs) {
+             return takes_of_pairs(s.plan, to_pair_list(pairs, s.plan.sets.pairs.size()));
+           })
+      .def("check_take",
+           [](const PyEvaluationSetup& s, const PyMotion& take, int number) {
+             if (number < 0 || number >= s.plan.take_count()) throw_usage("take out of range");
+             return check_take(*take.motion, s.options, s.plan.take_path(number));
+           })
+      .def("duplicate_warnings",
+           [](const PyEvaluationSetup& s, std::vector<std::pair<int, int>> pairs) {
+             return duplicate_take_warnings(s.plan, pairs);
+           })
       .def("score", &score_batch, py::arg("takes"), py::arg("pairs"), py::arg("threads") = 1)
       .def("time_metrics", &time_batch, py::arg("takes"), py::arg("mode"))
-      .def("write_report", &write_runs_report, py::arg("evaluations"), py::arg("dir"), py::arg("inputs"))
-      .def("finish", &finish, py::arg("mode"), py::arg("raw"), py::arg("per_joint"), py::arg("joint_names"),
-           py::arg("warnings"), py::arg("stage_seconds"), py::arg("seconds"), py::arg("timing"), py::arg("inputs"));
+      .def("write_report", &write_runs_report, py::arg("evaluations"), py::arg("dir"),
+           py::arg("inputs"))
+      .def("finish", &finish, py::arg("mode"), py::arg("raw"), py::arg("per_joint"),
+           py::arg("joint_names"), py::arg("warnings"), py::arg("stage_seconds"),
+           py::arg("seconds"), py::arg("timing"), py::arg("inputs"));
 
-  module.def("_group_takes", [](py::object paths, std::optional<std::string> group) {
-    const std::vector<std::string> inputs = to_paths(paths);
-    TakeGrouping grouping;
-    {
-      py::gil_scoped_release release;
-      grouping = group_takes(collect_take_files(inputs), group);
-    }
-    py::list movements;
-    for (const Movement& m : grouping.movements) movements.append(py::make_tuple(m.name, m.takes));
-    return py::make_tuple(movements, grouping.warnings);
-  }, py::arg("paths"), py::arg("group") = py::none(), "The takes of an evaluation grouped by movement: (movements, warnings).");
-  module.def("_collect_take_files", [](py::object paths) {
-    const std::vector<std::string> inputs = to_paths(paths);
-    py::gil_scoped_release release;
-    return collect_take_files(inputs);
-  }, py::arg("paths"), "The motion files of files and folders, as evaluate collects them.");
-  module.def("_group_take_files", [](std::vector<std::string> files, std::optional<std::string> group) {
-    const TakeGrouping grouping = group_takes(files, group);
-    py::list movements;
-    for (const Movement& m : grouping.movements) movements.append(py::make_tuple(m.name, m.takes));
-    return py::make_tuple(movements, grouping.warnings);
-  }, py::arg("files"), py::arg("group") = py::none(), "Files (sorted) grouped by movement: (movements, warnings).");
-  module.def("_join_runs", [](py::object evaluations) {
-    auto out = std::make_shared<PyEvaluation>();
-    out->runs = std::make_shared<const std::vector<EvaluationResult>>(to_runs(evaluations));
-    const PyEvaluation& first = py::reinterpret_borrow<py::sequence>(evaluations)[0].cast<const PyEvaluation&>();
-    out->options = first.options;
-    out->inputs = first.inputs;
-    return out;
-  }, py::arg("evaluations"), "One Evaluation of the runs of several (utw='both': slerp, then euler).");
-  module.def("_runs_json", [](py::object evaluations) { return evaluation_json(to_runs(evaluations)); },
-             py::arg("evaluations"), "evaluation_json of one or more runs (motionsim evaluate --json).");
-  module.def("_runs_markdown", [](py::object evaluations) { return evaluation_markdown(to_runs(evaluations)); },
-             py::arg("evaluations"), "evaluation_markdown of one or more runs (motionsim evaluate's text).");
-  module.def("_motion_data_hash", [](const PyMotion& m) { return motion_data_hash(*m.motion); }, py::arg("motion"));
-  module.def("_same_motion_data", [](const PyMotion& a, const PyMotion& b) { return same_motion_data(*a.motion, *b.motion); },
-             py::arg("a"), py::arg("b"));
-  module.def("_equal_hash_pairs", [](std::vector<std::uint64_t> hashes) { return equal_hash_pairs(hashes); },
-             py::arg("hashes"));
+  module.def(
+      "_group_takes",
+      [](py::object paths, std::optional<std::string> group) {
+        const std::vector<std::string> inputs = to_paths(paths);
+        TakeGrouping grouping;
+        {
+          py::gil_scoped_release release;
+          grouping = group_takes(collect_take_files(inputs), group);
+        }
+        py::list movements;
+        for (const Movement& m : grouping.movements)
+          movements.append(py::make_tuple(m.name, m.takes));
+        return py::make_tuple(movements, grouping.warnings);
+      },
+      py::arg("paths"), py::arg("group") = py::none(),
+      "The takes of an evaluation grouped by movement: (movements, warnings).");
+  module.def(
+      "_collect_take_files",
+      [](py::object paths) {
+        const std::vector<std::string> inputs = to_paths(paths);
+        py::gil_scoped_release release;
+        return collect_take_files(inputs);
+      },
+      py::arg("paths"), "The motion files of files and folders, as evaluate collects them.");
+  module.def(
+      "_group_take_files",
+      [](std::vector<std::string> files, std::optional<std::string> group) {
+        const TakeGrouping grouping = group_takes(files, group);
+        py::list movements;
+        for (const Movement& m : grouping.movements)
+          movements.append(py::make_tuple(m.name, m.takes));
+        return py::make_tuple(movements, grouping.warnings);
+      },
+      py::arg("files"), py::arg("group") = py::none(),
+      "Files (sorted) grouped by movement: (movements, warnings).");
+  module.def(
+      "_join_runs",
+      [](py::object evaluations) {
+        auto out = std::make_shared<PyEvaluation>();
+        out->runs = std::make_shared<const std::vector<EvaluationResult>>(to_runs(evaluations));
+        const PyEvaluation& first =
+            py::reinterpret_borrow<py::sequence>(evaluations)[0].cast<const PyEvaluation&>();
+        out->options = first.options;
+        out->inputs = first.inputs;
+        return out;
+      },
+      py::arg("evaluations"),
+      "One Evaluation of the runs of several (utw='both': slerp, then euler).");
+  module.def(
+      "_runs_json", [](py::object evaluations) { return evaluation_json(to_runs(evaluations)); },
+      py::arg("evaluations"), "evaluation_json of one or more runs (motionsim evaluate --json).");
+  module.def(
+      "_runs_markdown",
+      [](py::object evaluations) { return evaluation_markdown(to_runs(evaluations)); },
+      py::arg("evaluations"),
+      "evaluation_markdown of one or more runs (motionsim evaluate's text).");
+  module.def(
+      "_motion_data_hash", [](const PyMotion& m) { return motion_data_hash(*m.motion); },
+      py::arg("motion"));
+  module.def(
+      "_same_motion_data",
+      [](const PyMotion& a, const PyMotion& b) { return same_motion_data(*a.motion, *b.motion); },
+      py::arg("a"), py::arg("b"));
+  module.def(
+      "_equal_hash_pairs",
+      [](std::vector<std::uint64_t> hashes) { return equal_hash_pairs(hashes); },
+      py::arg("hashes"));
 }
 
 }  // namespace
@@ -495,10 +563,12 @@ claims tested) on a set of takes, for one UTW mode or each of two
             return out;
           },
           "The movements evaluated: [{'name': str, 'takes': [path, path, path]}, ...].")
-      .def_property_readonly("warnings", [](const PyEvaluation& e) { return e.first().warnings; },
-                             "Takes left out and other warnings, as the command line prints them.")
-      .def_property_readonly("joint_names", [](const PyEvaluation& e) { return e.first().joint_names; },
-                             "The joints measured.")
+      .def_property_readonly(
+          "warnings", [](const PyEvaluation& e) { return e.first().warnings; },
+          "Takes left out and other warnings, as the command line prints them.")
+      .def_property_readonly(
+          "joint_names", [](const PyEvaluation& e) { return e.first().joint_names; },
+          "The joints measured.")
       .def_property_readonly(
           "metrics",
           [](const PyEvaluation& e) {
@@ -516,9 +586,11 @@ claims tested) on a set of takes, for one UTW mode or each of two
             }
             return out;
           },
-          "Per UTW mode and metric: {'utw', 'metric', 'alignment': {'overlap': {'value', 'low', 'high'},\n"
+          "Per UTW mode and metric: {'utw', 'metric', 'alignment': {'overlap': {'value', 'low', "
+          "'high'},\n"
           "'map': {...}, 'mean_first', 'mean_second', 'expected_direction'}, 'similarity': {...},\n"
-          "'normality': {set: {'shapiro_wilk' | 'skew' | 'kurtosis': {'valid', 'statistic', 'p_value'}}}}.\n"
+          "'normality': {set: {'shapiro_wilk' | 'skew' | 'kurtosis': {'valid', 'statistic', "
+          "'p_value'}}}}.\n"
           "low and high bound the 95% bootstrap interval (NaN with bootstrap=0).")
       .def_property_readonly(
           "claims",
@@ -529,13 +601,18 @@ claims tested) on a set of takes, for one UTW mode or each of two
             }
             return out;
           },
-          "The paper's conclusions tested by a paired bootstrap over movements (eval/claims.h), per UTW\n"
-          "mode and claim: {'utw', 'key', 'statement', 'task', 'verdict' ('holds', 'not separated',\n"
+          "The paper's conclusions tested by a paired bootstrap over movements (eval/claims.h), "
+          "per UTW\n"
+          "mode and claim: {'utw', 'key', 'statement', 'task', 'verdict' ('holds', 'not "
+          "separated',\n"
           "'reversed', 'untested'), 'holds', 'not_separated', 'reversed' (comparison counts),\n"
-          "'comparisons': [{'a', 'b', 'verdict', 'overlap': {'value', 'low', 'high', 'verdict'}, 'map': {...}}]}.")
-      .def_property_readonly("bootstrap", [](const PyEvaluation& e) { return e.first().bootstrap; },
-                             "Bootstrap replicates drawn.")
-      .def_property_readonly("seed", [](const PyEvaluation& e) { return e.first().seed; }, "Bootstrap seed.")
+          "'comparisons': [{'a', 'b', 'verdict', 'overlap': {'value', 'low', 'high', 'verdict'}, "
+          "'map': {...}}]}.")
+      .def_property_readonly(
+          "bootstrap", [](const PyEvaluation& e) { return e.first().bootstrap; },
+          "Bootstrap replicates drawn.")
+      .def_property_readonly(
+          "seed", [](const PyEvaluation& e) { return e.first().seed; }, "Bootstrap seed.")
       .def_property_readonly(
           "utw_modes",
           [](const PyEvaluation& e) {
@@ -543,20 +620,23 @@ claims tested) on a set of takes, for one UTW mode or each of two
             for (const EvaluationResult& run : *e.runs) out.emplace_back(utw_mode_name(run.utw));
             return out;
           },
-          "The resampling modes of unequal-length pairs evaluated, one run each: ['slerp'], ['euler'] or\n"
+          "The resampling modes of unequal-length pairs evaluated, one run each: ['slerp'], "
+          "['euler'] or\n"
           "['slerp', 'euler'] (utw='both').")
-      .def_property_readonly("seconds", [](const PyEvaluation& e) { return e.first().seconds; },
-                             "Wall time of the run.")
+      .def_property_readonly(
+          "seconds", [](const PyEvaluation& e) { return e.first().seconds; },
+          "Wall time of the run.")
       .def("__repr__", [](const PyEvaluation& e) {
-        return "<motionsim.Evaluation: " + std::to_string(e.first().movements.size()) + " movements, " +
-               std::to_string(e.first().metrics.size()) + " metrics, " + std::to_string(e.runs->size()) +
-               " UTW mode(s)>";
+        return "<motionsim.Evaluation: " + std::to_string(e.first().movements.size()) +
+               " movements, " + std::to_string(e.first().metrics.size()) + " metrics, " +
+               std::to_string(e.runs->size()) + " UTW mode(s)>";
       });
 
-  module.def("evaluate", &evaluate, py::arg("paths"), py::arg("metrics") = py::none(), py::arg("group") = py::none(),
-        py::arg("utw") = "slerp", py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
-        py::arg("band") = py::none(), py::arg("bootstrap") = 1000, py::arg("seed") = 1, py::arg("threads") = 0,
-        py::arg("timing") = true, py::arg("take") = py::none(), R"doc(
+  module.def("evaluate", &evaluate, py::arg("paths"), py::arg("metrics") = py::none(),
+             py::arg("group") = py::none(), py::arg("utw") = "slerp",
+             py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
+             py::arg("band") = py::none(), py::arg("bootstrap") = 1000, py::arg("seed") = 1,
+             py::arg("threads") = 0, py::arg("timing") = true, py::arg("take") = py::none(), R"doc(
 The paper's evaluation (Table 1, Tables 2-3) on takes recorded three per
 movement, as ``motionsim evaluate`` does: DTW-aligned clips, the Aligned,
 Non-aligned, Similar and Dissimilar pair sets, every metric on every pair,

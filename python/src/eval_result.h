@@ -14,7 +14,7 @@ struct PyEvaluation {
   // One run per UTW mode asked for (utw="both": slerp, then euler), as
   // evaluate_takes_each_utw returns them.
   std::shared_ptr<const std::vector<EvaluationResult>> runs;
-  EvaluationOptions options;        // what the run was asked (the report's viewer pages redo some of it)
+  EvaluationOptions options;  // what the run was asked (the report's viewer pages redo some of it)
   std::vector<std::string> inputs;  // the paths given, which the report refuses to overwrite
   const EvaluationResult& first() const { return runs->front(); }
 };

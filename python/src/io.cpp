@@ -8,7 +8,8 @@
 namespace motionsim::python {
 namespace {
 
-std::shared_ptr<PyMotion> load(py::object path, std::optional<std::string> take, py::object joint_map) {
+std::shared_ptr<PyMotion> load(py::object path, std::optional<std::string> take,
+                               py::object joint_map) {
   const std::string file = to_path(path);
   JointMapOverrides map = to_joint_map(joint_map);
   auto out = std::make_shared<PyMotion>();
@@ -22,16 +23,21 @@ std::shared_ptr<PyMotion> load(py::object path, std::optional<std::string> take,
   return out;
 }
 
-std::shared_ptr<PyMotion> load_bytes(py::bytes data, const std::string& name, py::object take, py::object joint_map) {
+std::shared_ptr<PyMotion> load_bytes(py::bytes data, const std::string& name, py::object take,
+                                     py::object joint_map) {
   if (!take.is_none()) {
-    throw_usage("take: this build reads the first take of a file only (load_motion has no take selection yet)");
+    throw_usage(
+        "take: this build reads the first take of a file only (load_motion has no take selection "
+        "yet)");
   }
   JointMapOverrides map = to_joint_map(joint_map);
-  const std::string_view view(data);  // the bytes object stays alive (and immutable) during the call
+  const std::string_view view(
+      data);  // the bytes object stays alive (and immutable) during the call
   auto out = std::make_shared<PyMotion>();
   {
     py::gil_scoped_release release;
-    const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(view.data()), view.size());
+    const std::span<const std::uint8_t> bytes(reinterpret_cast<const std::uint8_t*>(view.data()),
+                                              view.size());
     out->motion = std::make_shared<const Motion>(load_motion_from_bytes(bytes, name));
   }
   out->source = name;
@@ -68,7 +74,8 @@ py::list list_takes_of(py::object path) {
 }  // namespace
 
 void bind_io(py::module_& module) {
-  module.def("load", &load, py::arg("path"), py::arg("take") = py::none(), py::arg("joint_map") = py::none(), R"doc(
+  module.def("load", &load, py::arg("path"), py::arg("take") = py::none(),
+             py::arg("joint_map") = py::none(), R"doc(
 Load a motion file: BVH or FBX (binary or ASCII), chosen by extension.
 
 Parameters
@@ -97,8 +104,8 @@ InvalidInputError
 UsageError
     An unknown paper joint in joint_map.
 )doc");
-  module.def("load_bytes", &load_bytes, py::arg("data"), py::arg("name"), py::arg("take") = py::none(),
-             py::arg("joint_map") = py::none(), R"doc(
+  module.def("load_bytes", &load_bytes, py::arg("data"), py::arg("name"),
+             py::arg("take") = py::none(), py::arg("joint_map") = py::none(), R"doc(
 Load a motion from the bytes of a BVH or FBX file held in memory (a file
 read elsewhere, e.g. shipped to a cluster worker that cannot reach it).
 

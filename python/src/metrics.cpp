@@ -15,17 +15,20 @@ namespace {
 
 // The options compare, score_pairs and pairwise share, checked as the CLI
 // checks them.
-CompareOptions compare_options(const py::object& metrics, const std::string& warp, const std::string& utw,
-                               const py::object& joints, std::optional<double> band) {
+CompareOptions compare_options(const py::object& metrics, const std::string& warp,
+                               const std::string& utw, const py::object& joints,
+                               std::optional<double> band) {
   CompareOptions options;
-  options.metrics = select_metrics(metrics.is_none() ? std::vector<std::string>{} : to_strings(metrics, "metrics"));
+  options.metrics = select_metrics(metrics.is_none() ? std::vector<std::string>{}
+                                                     : to_strings(metrics, "metrics"));
   const std::optional<WarpMode> warp_mode = parse_warp_mode(warp);
   if (!warp_mode) throw_usage("unknown warp '" + warp + "' (expected utw, none or dtw)");
   options.warp = *warp_mode;
   const std::optional<UtwMode> utw_mode = parse_utw_mode(utw);
   if (!utw_mode) throw_usage("unknown utw mode '" + utw + "' (expected slerp or euler)");
   options.utw = *utw_mode;
-  if (band && !(*band > 0.0 && std::isfinite(*band))) throw_usage("band must be a positive fraction of the longer clip");
+  if (band && !(*band > 0.0 && std::isfinite(*band)))
+    throw_usage("band must be a positive fraction of the longer clip");
   options.dtw.band = band;
   options.joints = to_joint_selection(joints);
   return options;
@@ -66,7 +69,8 @@ py::dict compare(const PyMotion& a, const PyMotion& b, py::object metrics, const
 }
 
 std::vector<PairwiseClip> pairwise_clips(py::handle motions, const std::string& what) {
-  if (!py::isinstance<py::sequence>(motions)) throw py::type_error(what + " must be a sequence of Motion");
+  if (!py::isinstance<py::sequence>(motions))
+    throw py::type_error(what + " must be a sequence of Motion");
   std::vector<PairwiseClip> clips;
   for (py::handle item : motions) {
     if (!py::isinstance<PyMotion>(item)) {
@@ -89,12 +93,14 @@ std::vector<std::shared_ptr<const Motion>> hold(py::handle motions) {
 std::optional<tbb::global_control> thread_limit(int threads) {
   if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
   std::optional<tbb::global_control> limit;
-  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  if (threads > 0)
+    limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   return limit;
 }
 
-py::array score_pairs(py::object motions, py::object pairs, py::object metrics, const std::string& warp,
-                      const std::string& utw, py::object joints, std::optional<double> band, int threads) {
+py::array score_pairs(py::object motions, py::object pairs, py::object metrics,
+                      const std::string& warp, const std::string& utw, py::object joints,
+                      std::optional<double> band, int threads) {
   const CompareOptions options = compare_options(metrics, warp, utw, joints, band);
   const std::vector<PairwiseClip> clips = pairwise_clips(motions, "motions");
   const auto held = hold(motions);
@@ -111,13 +117,15 @@ py::array score_pairs(py::object motions, py::object pairs, py::object metrics, 
     scores = score_clip_pairs(clips, list, options);
   }
   const std::size_t metric_count = options.metrics.size();
-  py::array_t<double> out({static_cast<py::ssize_t>(list.size()), static_cast<py::ssize_t>(metric_count)});
+  py::array_t<double> out(
+      {static_cast<py::ssize_t>(list.size()), static_cast<py::ssize_t>(metric_count)});
   std::copy(scores.begin(), scores.end(), out.mutable_data());
   return out;
 }
 
-py::array pairwise(py::object motions, const std::string& metric, py::object queries, const std::string& warp,
-                   const std::string& utw, py::object joints, std::optional<double> band, bool symmetric, int threads) {
+py::array pairwise(py::object motions, const std::string& metric, py::object queries,
+                   const std::string& warp, const std::string& utw, py::object joints,
+                   std::optional<double> band, bool symmetric, int threads) {
   const CompareOptions options = compare_options(py::str(metric), warp, utw, joints, band);
   const std::vector<PairwiseClip> library = pairwise_clips(motions, "motions");
   const auto held = hold(motions);
@@ -131,9 +139,11 @@ py::array pairwise(py::object motions, const std::string& metric, py::object que
   {
     py::gil_scoped_release release;
     const auto limit = thread_limit(threads);
-    values = queries.is_none() ? pairwise_matrix(library, options, symmetric) : pairwise_block(query_clips, library, options);
+    values = queries.is_none() ? pairwise_matrix(library, options, symmetric)
+                               : pairwise_block(query_clips, library, options);
   }
-  const auto rows = static_cast<py::ssize_t>(queries.is_none() ? library.size() : query_clips.size());
+  const auto rows =
+      static_cast<py::ssize_t>(queries.is_none() ? library.size() : query_clips.size());
   py::array_t<double> out({rows, static_cast<py::ssize_t>(library.size())});
   std::copy(values.begin(), values.end(), out.mutable_data());
   return out;
@@ -151,8 +161,9 @@ void bind_metrics(py::module_& module) {
   std::vector<std::string> names;
   for (const Metric& metric : Metric::all()) names.push_back(metric.name());
   module.attr("METRICS") = py::tuple(py::cast(names));
-  module.def("compare", &compare, py::arg("a"), py::arg("b"), py::arg("metrics") = py::none(), py::arg("warp") = "utw",
-        py::arg("utw") = "slerp", py::arg("joints") = py::none(), py::arg("band") = py::none(), R"doc(
+  module.def("compare", &compare, py::arg("a"), py::arg("b"), py::arg("metrics") = py::none(),
+             py::arg("warp") = "utw", py::arg("utw") = "slerp", py::arg("joints") = py::none(),
+             py::arg("band") = py::none(), R"doc(
 Score the similarity of two motions with the paper's metrics, as
 ``motionsim compare A B --json`` does (the same numbers, the same layout).
 
@@ -199,9 +210,10 @@ Notes
 Releases the GIL: calls from several threads run in parallel.
 )doc");
 
-  module.def("score_pairs", &score_pairs, py::arg("motions"), py::arg("pairs"), py::arg("metrics") = py::none(),
-             py::arg("warp") = "dtw", py::arg("utw") = "slerp", py::arg("joints") = py::none(),
-             py::arg("band") = py::none(), py::arg("threads") = 0, R"doc(
+  module.def("score_pairs", &score_pairs, py::arg("motions"), py::arg("pairs"),
+             py::arg("metrics") = py::none(), py::arg("warp") = "dtw", py::arg("utw") = "slerp",
+             py::arg("joints") = py::none(), py::arg("band") = py::none(), py::arg("threads") = 0,
+             R"doc(
 Score many pairs of motions, each exactly as compare scores it: the batch
 step of a similarity matrix (motionsim.distributed sends such batches to the
 workers of a cluster).
@@ -235,9 +247,10 @@ Notes
 -----
 Releases the GIL.
 )doc");
-  module.def("pairwise", &pairwise, py::arg("motions"), py::arg("metric") = "angular", py::arg("queries") = py::none(),
-             py::arg("warp") = "dtw", py::arg("utw") = "slerp", py::arg("joints") = py::none(),
-             py::arg("band") = py::none(), py::arg("symmetric") = true, py::arg("threads") = 0, R"doc(
+  module.def("pairwise", &pairwise, py::arg("motions"), py::arg("metric") = "angular",
+             py::arg("queries") = py::none(), py::arg("warp") = "dtw", py::arg("utw") = "slerp",
+             py::arg("joints") = py::none(), py::arg("band") = py::none(),
+             py::arg("symmetric") = true, py::arg("threads") = 0, R"doc(
 The similarity matrix of a library of motions under one metric, in this
 process (motionsim.distributed.pairwise computes the same on a cluster).
 
@@ -271,7 +284,8 @@ Notes
 -----
 Releases the GIL.
 )doc");
-  module.def("_check_pairwise_clip", &check_pairwise_motion, py::arg("motion"), py::arg("joints") = py::none(),
+  module.def("_check_pairwise_clip", &check_pairwise_motion, py::arg("motion"),
+             py::arg("joints") = py::none(),
              "Raises IncompatibleError naming the motion when it lacks a selected joint.");
 }
 

@@ -76,7 +76,8 @@ py::list timing(const PyEvaluation& e) {
 }  // namespace
 
 void bind_report(py::module_& module) {
-  auto evaluation = py::reinterpret_borrow<py::class_<PyEvaluation, std::shared_ptr<PyEvaluation>>>(module.attr("Evaluation"));
+  auto evaluation = py::reinterpret_borrow<py::class_<PyEvaluation, std::shared_ptr<PyEvaluation>>>(
+      module.attr("Evaluation"));
   evaluation
       .def_property_readonly("table1", &table1, R"doc(
 Table 1 as records, per UTW mode one per row in the paper's order (metrics,
@@ -94,9 +95,10 @@ and pair: {'utw', 'set': 'aligned' | 'non-aligned' | 'similar' | 'dissimilar', '
 'raw_score'}. ``pandas.DataFrame(e.scores)`` accepts it; the command line's
 scores.csv has the same rows.
 )doc")
-      .def_property_readonly("timing", &timing,
-                             "Tables 2-3 (of the first UTW mode): per metric {'metric', 'mean_us_per_frame',\n"
-                             "'min_us_per_frame', 'paper_us_per_frame'} (empty when timing=False).")
+      .def_property_readonly(
+          "timing", &timing,
+          "Tables 2-3 (of the first UTW mode): per metric {'metric', 'mean_us_per_frame',\n"
+          "'min_us_per_frame', 'paper_us_per_frame'} (empty when timing=False).")
       .def(
           "to_json", [](const PyEvaluation& e) { return evaluation_json(*e.runs); },
           "The whole result as JSON text: what ``motionsim evaluate --json`` prints.")
@@ -111,7 +113,8 @@ scores.csv has the same rows.
           [](const PyEvaluation& e, py::object dir) {
             const std::string path = to_path(dir);
             py::gil_scoped_release release;
-            const std::vector<ViewerPageLink> viewers = write_viewer_pages(e.first(), e.options, path, e.inputs);
+            const std::vector<ViewerPageLink> viewers =
+                write_viewer_pages(e.first(), e.options, path, e.inputs);
             write_report_dir(*e.runs, path, e.inputs, viewers);
           },
           py::arg("dir"), R"doc(

@@ -6,6 +6,8 @@
 // cluster workers: index a file, write an index in file order, search a shard
 // of an index, merge the shards' results, score pairs of index clips.
 
+#include "motionsim/search/search.h"
+
 #include <tbb/global_control.h>
 
 #include <filesystem>
@@ -17,7 +19,6 @@
 #include "motionsim/search/index_build.h"
 #include "motionsim/search/index_writer.h"
 #include "motionsim/search/motion_index.h"
-#include "motionsim/search/search.h"
 
 namespace motionsim::python {
 namespace {
@@ -25,7 +26,8 @@ namespace {
 std::optional<tbb::global_control> limit_threads(int threads) {
   if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
   std::optional<tbb::global_control> limit;
-  if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  if (threads > 0)
+    limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   return limit;
 }
 
@@ -46,7 +48,8 @@ std::vector<double> doubles_of(py::handle value) {
 py::dict indexed_dict(const IndexedFile& file) {
   py::dict out;
   if (file.failure) {
-    out["failure"] = py::make_tuple(file.failure->path, static_cast<int>(file.failure->code), file.failure->error);
+    out["failure"] = py::make_tuple(file.failure->path, static_cast<int>(file.failure->code),
+                                    file.failure->error);
     return out;
   }
   const ClipFeatures& f = *file.features;
@@ -64,7 +67,8 @@ py::dict indexed_dict(const IndexedFile& file) {
   features["euler_deg"] = array_of(f.euler_deg);
   features["positions"] = array_of(f.positions);
   py::list arrays;
-  for (const NamedArray& a : file.arrays) arrays.append(py::make_tuple(a.name, array_of(a.values), a.summary));
+  for (const NamedArray& a : file.arrays)
+    arrays.append(py::make_tuple(a.name, array_of(a.values), a.summary));
   out["features"] = features;
   out["arrays"] = arrays;
   return out;
@@ -74,8 +78,9 @@ IndexedFile indexed_from_dict(py::dict value) {
   IndexedFile file;
   if (value.contains("failure")) {
     const py::tuple failure = value["failure"].cast<py::tuple>();
-    file.failure = SkippedFile{failure[0].cast<std::string>(), static_cast<ErrorCode>(failure[1].cast<int>()),
-                               failure[2].cast<std::string>()};
+    file.failure =
+        SkippedFile{failure[0].cast<std::string>(), static_cast<ErrorCode>(failure[1].cast<int>()),
+                    failure[2].cast<std::string>()};
     return file;
   }
   const py::dict f = value["features"].cast<py::dict>();
@@ -86,7 +91,8 @@ IndexedFile indexed_from_dict(py::dict value) {
   features.frame_count = f["frame_count"].cast<int>();
   features.joint_labels = f["joint_labels"].cast<std::vector<std::string>>();
   features.rig_joint_names = f["rig_joint_names"].cast<std::vector<std::string>>();
-  for (int order : f["euler_orders"].cast<std::vector<int>>()) features.euler_orders.push_back(static_cast<EulerOrder>(order));
+  for (int order : f["euler_orders"].cast<std::vector<int>>())
+    features.euler_orders.push_back(static_cast<EulerOrder>(order));
   features.rotations = doubles_of(f["rotations"]);
   features.euler_deg = doubles_of(f["euler_deg"]);
   features.positions = doubles_of(f["positions"]);
@@ -98,7 +104,8 @@ IndexedFile indexed_from_dict(py::dict value) {
   return file;
 }
 
-py::dict index_motion_binding(const PyMotion& motion, const std::string& path, py::object joints, py::object joint_map) {
+py::dict index_motion_binding(const PyMotion& motion, const std::string& path, py::object joints,
+                              py::object joint_map) {
   const JointSelection selection = to_joint_selection(joints);
   const JointMapOverrides map = to_joint_map(joint_map);
   IndexedFile file;
@@ -116,8 +123,8 @@ struct PyIndexWriter {
   IndexBuildReport report;
 };
 
-std::shared_ptr<PyIndexWriter> make_writer(const std::string& path, py::object joints, py::object joint_map,
-                                           std::vector<std::string> inputs) {
+std::shared_ptr<PyIndexWriter> make_writer(const std::string& path, py::object joints,
+                                           py::object joint_map, std::vector<std::string> inputs) {
   refuse_overwriting_inputs(path, inputs);
   IndexBuildOptions options;
   options.joints = to_joint_selection(joints);
@@ -137,7 +144,8 @@ py::dict report_dict(const IndexBuildReport& report) {
   out["clip_count"] = report.clip_count;
   out["bytes"] = report.bytes;
   py::list skipped;
-  for (const SkippedFile& s : report.skipped) skipped.append(py::make_tuple(s.path, static_cast<int>(s.code), s.error));
+  for (const SkippedFile& s : report.skipped)
+    skipped.append(py::make_tuple(s.path, static_cast<int>(s.code), s.error));
   out["skipped"] = skipped;
   return out;
 }
@@ -164,22 +172,26 @@ std::shared_ptr<PyIndex> open_index(const std::string& path) {
 
 // The query's features as `motionsim search` extracts them, refused as it
 // refuses them when its joints are not the index's.
-std::shared_ptr<PyQuery> make_query(const PyIndex& index, const PyMotion& motion, const std::string& path) {
+std::shared_ptr<PyQuery> make_query(const PyIndex& index, const PyMotion& motion,
+                                    const std::string& path) {
   auto out = std::make_shared<PyQuery>();
   out->path = path;
   const IndexMetadata& metadata = index.index->metadata();
   py::gil_scoped_release release;
-  out->features = extract_clip_features(*motion.motion, path, metadata.selection(), metadata.joint_map);
-  if (out->features.joint_count() != index.index->joint_count() || out->features.joint_labels != metadata.joint_labels) {
+  out->features =
+      extract_clip_features(*motion.motion, path, metadata.selection(), metadata.joint_map);
+  if (out->features.joint_count() != index.index->joint_count() ||
+      out->features.joint_labels != metadata.joint_labels) {
     throw_incompatible(path + ": its joints (" + std::to_string(out->features.joint_count()) +
-                       ") are not the index's (" + std::to_string(index.index->joint_count()) + ", selection '" +
-                       metadata.joint_selection + "')");
+                       ") are not the index's (" + std::to_string(index.index->joint_count()) +
+                       ", selection '" + metadata.joint_selection + "')");
   }
   return out;
 }
 
-SearchOptions search_options(int k, const std::string& by, std::optional<double> band, std::optional<std::string> rerank,
-                             int shortlist, bool subsequence, std::vector<int> exclude, bool prune, int threads) {
+SearchOptions search_options(int k, const std::string& by, std::optional<double> band,
+                             std::optional<std::string> rerank, int shortlist, bool subsequence,
+                             std::vector<int> exclude, bool prune, int threads) {
   SearchOptions options;
   options.mode = subsequence ? SearchMode::kSubsequence : SearchMode::kClip;
   options.k = k;
@@ -190,7 +202,9 @@ SearchOptions search_options(int k, const std::string& by, std::optional<double>
   if (rerank) {
     const std::optional<Metric> metric = Metric::parse(*rerank);
     if (!metric || !metric->is_correlation()) {
-      throw_usage("rerank needs a correlation metric name (pearson-euler ... kendall-logmap), got '" + *rerank + "'");
+      throw_usage(
+          "rerank needs a correlation metric name (pearson-euler ... kendall-logmap), got '" +
+          *rerank + "'");
     }
     options.rerank = *metric;
   }
@@ -204,8 +218,9 @@ SearchOptions search_options(int k, const std::string& by, std::optional<double>
 py::dict result_dict(const SearchResult& result) {
   py::list matches;
   for (const SearchMatch& m : result.matches) {
-    matches.append(py::make_tuple(m.clip, m.start_frame, m.end_frame, m.distance,
-                                  m.score ? py::object(py::float_(*m.score)) : py::object(py::none())));
+    matches.append(
+        py::make_tuple(m.clip, m.start_frame, m.end_frame, m.distance,
+                       m.score ? py::object(py::float_(*m.score)) : py::object(py::none())));
   }
   py::dict stats;
   stats["candidates"] = result.stats.candidates;
@@ -227,7 +242,8 @@ SearchResult result_from_dict(py::dict value) {
   SearchResult result;
   for (py::handle item : value["matches"]) {
     const py::tuple m = py::reinterpret_borrow<py::tuple>(item);
-    SearchMatch match{m[0].cast<int>(), m[1].cast<int>(), m[2].cast<int>(), m[3].cast<double>(), std::nullopt};
+    SearchMatch match{m[0].cast<int>(), m[1].cast<int>(), m[2].cast<int>(), m[3].cast<double>(),
+                      std::nullopt};
     if (!m[4].is_none()) match.score = m[4].cast<double>();
     result.matches.push_back(match);
   }
@@ -245,48 +261,57 @@ SearchResult result_from_dict(py::dict value) {
   return result;
 }
 
-py::dict search_shard(const PyIndex& index, const PyQuery& query, std::size_t begin, std::size_t end, int k,
-                      const std::string& by, std::optional<double> band, std::optional<std::string> rerank,
-                      int shortlist, bool subsequence, std::vector<int> exclude, bool prune, int threads) {
-  const SearchOptions options = search_options(k, by, band, rerank, shortlist, subsequence, std::move(exclude), prune,
-                                               threads);
+py::dict search_shard(const PyIndex& index, const PyQuery& query, std::size_t begin,
+                      std::size_t end, int k, const std::string& by, std::optional<double> band,
+                      std::optional<std::string> rerank, int shortlist, bool subsequence,
+                      std::vector<int> exclude, bool prune, int threads) {
+  const SearchOptions options = search_options(k, by, band, rerank, shortlist, subsequence,
+                                               std::move(exclude), prune, threads);
   SearchResult result;
   {
     py::gil_scoped_release release;
     const MotionIndex& mi = *index.index;
     // The engine's arrays by their ids, looked up once (as `motionsim search` does).
-    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg", "search.v1.pos_seg"};
+    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg",
+                           "search.v1.pos_seg"};
     std::optional<std::size_t> ids[4];
     for (int i = 0; i < 4; ++i) ids[i] = mi.array_id(names[i]);
-    const ClipArrayAccessor arrays = [&](int clip, std::string_view name) -> std::span<const double> {
+    const ClipArrayAccessor arrays = [&](int clip,
+                                         std::string_view name) -> std::span<const double> {
       for (int i = 0; i < 4; ++i) {
-        if (name == names[i]) return ids[i] ? mi.clip_array(static_cast<std::size_t>(clip), *ids[i]) : std::span<const double>();
+        if (name == names[i])
+          return ids[i] ? mi.clip_array(static_cast<std::size_t>(clip), *ids[i])
+                        : std::span<const double>();
       }
       return {};
     };
     const ClipVerifier verify = [&](int clip) { mi.verify_clip(static_cast<std::size_t>(clip)); };
-    result = search_library_shard(query.features.view(), index.clips, begin, end, options, arrays, verify);
+    result = search_library_shard(query.features.view(), index.clips, begin, end, options, arrays,
+                                  verify);
   }
   return result_dict(result);
 }
 
 py::dict merge_shards(py::list shards, int k, const std::string& by, std::optional<double> band,
                       std::optional<std::string> rerank, int shortlist, bool subsequence) {
-  const SearchOptions options = search_options(k, by, band, rerank, shortlist, subsequence, {}, true, 0);
+  const SearchOptions options =
+      search_options(k, by, band, rerank, shortlist, subsequence, {}, true, 0);
   std::vector<SearchResult> results;
   for (py::handle shard : shards) results.push_back(result_from_dict(shard.cast<py::dict>()));
   return result_dict(merge_search_shards(results, options));
 }
 
-py::array index_pair_scores_binding(const PyIndex& index, py::object pairs, const std::string& metric,
-                                    std::optional<double> band, int threads) {
+py::array index_pair_scores_binding(const PyIndex& index, py::object pairs,
+                                    const std::string& metric, std::optional<double> band,
+                                    int threads) {
   const std::optional<Metric> parsed = Metric::parse(metric);
   if (!parsed) throw_usage("unknown metric '" + metric + "'");
   const auto table = to_int_array(pairs, "pairs", {}, ErrorCode::kUsage);
   if (!(table.ndim() == 2 && table.shape(1) == 2) && table.size() != 0) {
     throw_usage("pairs must have shape (n, 2), got " + shape_string(table));
   }
-  std::vector<std::pair<int, int>> list(table.ndim() == 2 ? static_cast<std::size_t>(table.shape(0)) : 0);
+  std::vector<std::pair<int, int>> list(table.ndim() == 2 ? static_cast<std::size_t>(table.shape(0))
+                                                          : 0);
   for (std::size_t p = 0; p < list.size(); ++p) list[p] = {table.at(p, 0), table.at(p, 1)};
   std::vector<double> scores;
   {
@@ -294,14 +319,14 @@ py::array index_pair_scores_binding(const PyIndex& index, py::object pairs, cons
     const auto limit = limit_threads(threads);
     for (const auto& [a, b] : list) {
       for (int c : {a, b}) {
-        if (c >= 0 && c < static_cast<int>(index.clips.size())) index.index->verify_clip(static_cast<std::size_t>(c));
+        if (c >= 0 && c < static_cast<int>(index.clips.size()))
+          index.index->verify_clip(static_cast<std::size_t>(c));
       }
     }
     scores = index_pair_scores(index.clips, list, *parsed, band);
   }
   return array_of(scores);
 }
-
 
 // ---- The public API: what the index and search commands print as JSON.
 
@@ -327,8 +352,8 @@ py::dict build_report_dict(const IndexBuildReport& report) {
   return out;
 }
 
-py::dict build_index_binding(py::object paths, py::object out, py::object joints, py::object joint_map,
-                             bool recursive, int threads) {
+py::dict build_index_binding(py::object paths, py::object out, py::object joints,
+                             py::object joint_map, bool recursive, int threads) {
   IndexBuildOptions options;
   options.joints = to_joint_selection(joints);
   options.joint_map = to_joint_map(joint_map);
@@ -344,7 +369,8 @@ py::dict build_index_binding(py::object paths, py::object out, py::object joints
   return build_report_dict(report);
 }
 
-py::dict add_to_index_binding(py::object index, py::object paths, py::object out, bool recursive, int threads) {
+py::dict add_to_index_binding(py::object index, py::object paths, py::object out, bool recursive,
+                              int threads) {
   const std::string library = to_path(index);
   const std::vector<std::string> inputs = to_paths(paths);
   const std::string output = out.is_none() ? library : to_path(out);
@@ -359,7 +385,9 @@ py::dict add_to_index_binding(py::object index, py::object paths, py::object out
   return build_report_dict(report);
 }
 
-double clip_duration_s(const ClipView& clip) { return clip.frame_count > 1 ? (clip.frame_count - 1) / clip.fps : 0.0; }
+double clip_duration_s(const ClipView& clip) {
+  return clip.frame_count > 1 ? (clip.frame_count - 1) / clip.fps : 0.0;
+}
 
 py::dict index_info_binding(py::object index_path, bool verify) {
   const std::string path = to_path(index_path);
@@ -387,7 +415,8 @@ py::dict index_info_binding(py::object index_path, bool verify) {
     entry["fps"] = clip.fps;
     entry["duration_s"] = clip_duration_s(clip);
     entry["has_euler"] = clip.has_euler();
-    entry["rig_joints"] = std::vector<std::string>(clip.rig_joint_names.begin(), clip.rig_joint_names.end());
+    entry["rig_joints"] =
+        std::vector<std::string>(clip.rig_joint_names.begin(), clip.rig_joint_names.end());
     listing.append(entry);
   }
   py::dict map;
@@ -425,17 +454,23 @@ py::dict index_info_binding(py::object index_path, bool verify) {
 
 // `motionsim search QUERY --index INDEX --json`'s document.
 py::dict search_binding(py::object query, py::object index_path, int k, const std::string& by,
-                        std::optional<double> band, std::optional<std::string> rerank, std::optional<int> shortlist,
-                        bool subsequence, std::optional<bool> exclude_self, int threads) {
+                        std::optional<double> band, std::optional<std::string> rerank,
+                        std::optional<int> shortlist, bool subsequence,
+                        std::optional<bool> exclude_self, int threads) {
   // Every argument checked before a file is read, with the command line's messages.
   if (k < 1) throw_usage("-k must be at least 1, got " + std::to_string(k));
-  if (band && !(*band > 0.0)) throw_usage("band must be a positive fraction of the longer clip, got " + std::to_string(*band));
+  if (band && !(*band > 0.0))
+    throw_usage("band must be a positive fraction of the longer clip, got " +
+                std::to_string(*band));
   if (shortlist) {
-    if (*shortlist < 1) throw_usage("shortlist must be at least 1, got " + std::to_string(*shortlist));
+    if (*shortlist < 1)
+      throw_usage("shortlist must be at least 1, got " + std::to_string(*shortlist));
     if (!rerank) throw_usage("shortlist needs rerank");
   }
-  if (threads < 0) throw_usage("threads must be 0 (all cores) or more, got " + std::to_string(threads));
-  SearchOptions options = search_options(k, by, band, rerank, shortlist.value_or(0), subsequence, {}, true, threads);
+  if (threads < 0)
+    throw_usage("threads must be 0 (all cores) or more, got " + std::to_string(threads));
+  SearchOptions options =
+      search_options(k, by, band, rerank, shortlist.value_or(0), subsequence, {}, true, threads);
   if (subsequence && band) throw_usage("band applies to clip mode only, not to subsequence");
   if (subsequence && rerank) throw_usage("rerank applies to clip mode only, not to subsequence");
   const std::string index_name = to_path(index_path);
@@ -457,25 +492,33 @@ py::dict search_binding(py::object query, py::object index_path, int k, const st
     const MotionIndex& index = *opened;
     const IndexMetadata& metadata = index.metadata();
     if (!held) held = std::make_shared<const Motion>(load_motion(query_name));
-    const ClipFeatures features = extract_clip_features(*held, query_name, metadata.selection(), metadata.joint_map);
-    if (features.joint_count() != index.joint_count() || features.joint_labels != metadata.joint_labels) {
+    const ClipFeatures features =
+        extract_clip_features(*held, query_name, metadata.selection(), metadata.joint_map);
+    if (features.joint_count() != index.joint_count() ||
+        features.joint_labels != metadata.joint_labels) {
       throw_incompatible(query_name + ": its joints (" + std::to_string(features.joint_count()) +
-                         ") are not the index's (" + std::to_string(index.joint_count()) + ", selection '" +
-                         metadata.joint_selection + "')");
+                         ") are not the index's (" + std::to_string(index.joint_count()) +
+                         ", selection '" + metadata.joint_selection + "')");
     }
     if (exclude_self.value_or(true)) self = index.find_source(query_name);
     if (self) options.exclude.push_back(static_cast<int>(*self));
     const std::vector<ClipView> library = index.clips_unverified();
-    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg", "search.v1.pos_seg"};
+    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg",
+                           "search.v1.pos_seg"};
     std::optional<std::size_t> ids[4];
     for (int i = 0; i < 4; ++i) ids[i] = index.array_id(names[i]);
-    const ClipArrayAccessor arrays = [&](int clip, std::string_view name) -> std::span<const double> {
+    const ClipArrayAccessor arrays = [&](int clip,
+                                         std::string_view name) -> std::span<const double> {
       for (int i = 0; i < 4; ++i) {
-        if (name == names[i]) return ids[i] ? index.clip_array(static_cast<std::size_t>(clip), *ids[i]) : std::span<const double>();
+        if (name == names[i])
+          return ids[i] ? index.clip_array(static_cast<std::size_t>(clip), *ids[i])
+                        : std::span<const double>();
       }
       return {};
     };
-    const ClipVerifier verify = [&](int clip) { index.verify_clip(static_cast<std::size_t>(clip)); };
+    const ClipVerifier verify = [&](int clip) {
+      index.verify_clip(static_cast<std::size_t>(clip));
+    };
     result = search_library(features.view(), library, options, arrays, verify);
   }
   const MotionIndex& index = *opened;
@@ -486,9 +529,11 @@ py::dict search_binding(py::object query, py::object index_path, int k, const st
   out["by"] = std::string(dtw_cost_name(options.by));
   out["k"] = options.k;
   out["band"] = options.band ? py::object(py::float_(*options.band)) : py::object(py::none());
-  out["rerank"] = options.rerank ? py::object(py::str(options.rerank->name())) : py::object(py::none());
+  out["rerank"] =
+      options.rerank ? py::object(py::str(options.rerank->name())) : py::object(py::none());
   if (options.rerank) out["shortlist"] = options.shortlist > 0 ? options.shortlist : 5 * options.k;
-  out["excluded"] = self ? py::object(py::str(std::string(index.clip_unverified(*self).name))) : py::object(py::none());
+  out["excluded"] = self ? py::object(py::str(std::string(index.clip_unverified(*self).name)))
+                         : py::object(py::none());
   py::list results;
   int rank = 0;
   for (const SearchMatch& m : result.matches) {
@@ -526,8 +571,9 @@ py::dict search_binding(py::object query, py::object index_path, int k, const st
 }  // namespace
 
 void bind_search(py::module_& module) {
-  module.def("build_index", &build_index_binding, py::arg("paths"), py::arg("out"), py::arg("joints") = py::none(),
-             py::arg("joint_map") = py::none(), py::arg("recursive") = false, py::arg("threads") = 0, R"doc(
+  module.def("build_index", &build_index_binding, py::arg("paths"), py::arg("out"),
+             py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
+             py::arg("recursive") = false, py::arg("threads") = 0, R"doc(
 Build a library index (.msidx, docs/index-format.md) of BVH/FBX files, as
 ``motionsim index build PATH... -o OUT`` does.
 
@@ -563,8 +609,9 @@ Notes
 -----
 Releases the GIL.
 )doc");
-  module.def("add_to_index", &add_to_index_binding, py::arg("index"), py::arg("paths"), py::arg("out") = py::none(),
-             py::arg("recursive") = false, py::arg("threads") = 0, R"doc(
+  module.def("add_to_index", &add_to_index_binding, py::arg("index"), py::arg("paths"),
+             py::arg("out") = py::none(), py::arg("recursive") = false, py::arg("threads") = 0,
+             R"doc(
 Add clips to a library index, as ``motionsim index add INDEX PATH... [-o OUT]``:
 the index's clips followed by those of ``paths``, indexed with the index's
 joint selection and map. Files already in the index are left as indexed
@@ -627,8 +674,9 @@ Notes
 Releases the GIL.
 )doc");
   module.def("search", &search_binding, py::arg("query"), py::arg("index"), py::arg("k") = 10,
-             py::arg("by") = "angular", py::arg("band") = py::none(), py::arg("rerank") = py::none(),
-             py::arg("shortlist") = py::none(), py::arg("subsequence") = false, py::arg("exclude_self") = py::none(),
+             py::arg("by") = "angular", py::arg("band") = py::none(),
+             py::arg("rerank") = py::none(), py::arg("shortlist") = py::none(),
+             py::arg("subsequence") = false, py::arg("exclude_self") = py::none(),
              py::arg("threads") = 0, R"doc(
 The library clips (or, with subsequence, segments of them) nearest to a
 query under DTW, as ``motionsim search QUERY --index INDEX --json``
@@ -684,36 +732,49 @@ Notes
 -----
 Releases the GIL.
 )doc");
-  module.def("_index_motion", &index_motion_binding, py::arg("motion"), py::arg("path"), py::arg("joints") = py::none(),
-             py::arg("joint_map") = py::none(),
-             "index_motion: a loaded file's features and search arrays ({'features', 'arrays'} or {'failure'}).");
-  module.def("_collect_motion_files", [](std::vector<std::string> paths, bool recursive) {
-    py::gil_scoped_release release;
-    return collect_motion_files(paths, recursive);
-  }, py::arg("paths"), py::arg("recursive") = false, "collect_motion_files, as motionsim index build collects files.");
-  module.def("_absolute_normal", [](const std::string& path) {
-    std::error_code ec;
-    std::filesystem::path absolute = std::filesystem::absolute(path, ec);
-    if (ec) absolute = path;
-    return absolute.lexically_normal().string();
-  }, py::arg("path"), "The path made absolute (here) and lexically normal, as an index stores source paths.");
-
-  py::class_<PyIndexWriter, std::shared_ptr<PyIndexWriter>>(module, "_IndexWriter",
-                                                             "An index written clip by clip, in file order.")
-      .def(py::init(&make_writer), py::arg("path"), py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
-           py::arg("inputs") = std::vector<std::string>{})
-      .def("add", [](PyIndexWriter& w, py::dict file) {
-        IndexedFile indexed = indexed_from_dict(file);
+  module.def("_index_motion", &index_motion_binding, py::arg("motion"), py::arg("path"),
+             py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
+             "index_motion: a loaded file's features and search arrays ({'features', 'arrays'} or "
+             "{'failure'}).");
+  module.def(
+      "_collect_motion_files",
+      [](std::vector<std::string> paths, bool recursive) {
         py::gil_scoped_release release;
-        add_indexed_file(*w.writer, indexed, w.report);
-      }, py::arg("file"))
+        return collect_motion_files(paths, recursive);
+      },
+      py::arg("paths"), py::arg("recursive") = false,
+      "collect_motion_files, as motionsim index build collects files.");
+  module.def(
+      "_absolute_normal",
+      [](const std::string& path) {
+        std::error_code ec;
+        std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+        if (ec) absolute = path;
+        return absolute.lexically_normal().string();
+      },
+      py::arg("path"),
+      "The path made absolute (here) and lexically normal, as an index stores source paths.");
+
+  py::class_<PyIndexWriter, std::shared_ptr<PyIndexWriter>>(
+      module, "_IndexWriter", "An index written clip by clip, in file order.")
+      .def(py::init(&make_writer), py::arg("path"), py::arg("joints") = py::none(),
+           py::arg("joint_map") = py::none(), py::arg("inputs") = std::vector<std::string>{})
+      .def(
+          "add",
+          [](PyIndexWriter& w, py::dict file) {
+            IndexedFile indexed = indexed_from_dict(file);
+            py::gil_scoped_release release;
+            add_indexed_file(*w.writer, indexed, w.report);
+          },
+          py::arg("file"))
       .def("commit", [](PyIndexWriter& w) {
         {
           py::gil_scoped_release release;
           w.report.clip_count = w.writer->clip_count();
           if (w.report.clips_added == 0 && !w.report.skipped.empty()) {
             const SkippedFile& first = w.report.skipped.front();
-            throw Error(first.code, "no clip could be indexed: all " + std::to_string(w.report.skipped.size()) +
+            throw Error(first.code, "no clip could be indexed: all " +
+                                        std::to_string(w.report.skipped.size()) +
                                         " files were skipped (first: " + first.error + ")");
           }
           w.report.bytes = w.writer->commit();
@@ -721,38 +782,47 @@ Releases the GIL.
         return report_dict(w.report);
       });
 
-  py::class_<PyQuery, std::shared_ptr<PyQuery>>(module, "_SearchQuery", "A query's features for one index.");
-  py::class_<PyIndex, std::shared_ptr<PyIndex>>(module, "_SearchIndex", "A library index opened for search.")
+  py::class_<PyQuery, std::shared_ptr<PyQuery>>(module, "_SearchQuery",
+                                                "A query's features for one index.");
+  py::class_<PyIndex, std::shared_ptr<PyIndex>>(module, "_SearchIndex",
+                                                "A library index opened for search.")
       .def(py::init(&open_index), py::arg("path"))
       .def_property_readonly("clip_count", [](const PyIndex& i) { return i.clips.size(); })
-      .def_property_readonly("clip_names", [](const PyIndex& i) {
-        std::vector<std::string> out;
-        for (const ClipView& c : i.clips) out.emplace_back(c.name);
-        return out;
-      })
-      .def_property_readonly("clip_paths", [](const PyIndex& i) {
-        std::vector<std::string> out;
-        for (const ClipView& c : i.clips) out.emplace_back(c.source_path);
-        return out;
-      })
-      .def_property_readonly("clip_fps", [](const PyIndex& i) {
-        std::vector<double> out;
-        for (const ClipView& c : i.clips) out.push_back(c.fps);
-        return out;
-      })
-      .def("find_source", [](const PyIndex& i, const std::string& path) -> py::object {
-        const std::optional<std::size_t> found = i.index->find_source(path);
-        return found ? py::object(py::int_(*found)) : py::object(py::none());
-      }, py::arg("path"))
+      .def_property_readonly("clip_names",
+                             [](const PyIndex& i) {
+                               std::vector<std::string> out;
+                               for (const ClipView& c : i.clips) out.emplace_back(c.name);
+                               return out;
+                             })
+      .def_property_readonly("clip_paths",
+                             [](const PyIndex& i) {
+                               std::vector<std::string> out;
+                               for (const ClipView& c : i.clips) out.emplace_back(c.source_path);
+                               return out;
+                             })
+      .def_property_readonly("clip_fps",
+                             [](const PyIndex& i) {
+                               std::vector<double> out;
+                               for (const ClipView& c : i.clips) out.push_back(c.fps);
+                               return out;
+                             })
+      .def(
+          "find_source",
+          [](const PyIndex& i, const std::string& path) -> py::object {
+            const std::optional<std::size_t> found = i.index->find_source(path);
+            return found ? py::object(py::int_(*found)) : py::object(py::none());
+          },
+          py::arg("path"))
       .def("query", &make_query, py::arg("motion"), py::arg("path"))
-      .def("search_shard", &search_shard, py::arg("query"), py::arg("begin"), py::arg("end"), py::arg("k") = 10,
-           py::arg("by") = "angular", py::arg("band") = py::none(), py::arg("rerank") = py::none(),
-           py::arg("shortlist") = 0, py::arg("subsequence") = false, py::arg("exclude") = std::vector<int>{},
-           py::arg("prune") = true, py::arg("threads") = 1)
-      .def("pair_scores", &index_pair_scores_binding, py::arg("pairs"), py::arg("metric") = "angular",
-           py::arg("band") = py::none(), py::arg("threads") = 0);
-  module.def("_merge_search", &merge_shards, py::arg("shards"), py::arg("k") = 10, py::arg("by") = "angular",
-             py::arg("band") = py::none(), py::arg("rerank") = py::none(), py::arg("shortlist") = 0,
+      .def("search_shard", &search_shard, py::arg("query"), py::arg("begin"), py::arg("end"),
+           py::arg("k") = 10, py::arg("by") = "angular", py::arg("band") = py::none(),
+           py::arg("rerank") = py::none(), py::arg("shortlist") = 0, py::arg("subsequence") = false,
+           py::arg("exclude") = std::vector<int>{}, py::arg("prune") = true, py::arg("threads") = 1)
+      .def("pair_scores", &index_pair_scores_binding, py::arg("pairs"),
+           py::arg("metric") = "angular", py::arg("band") = py::none(), py::arg("threads") = 0);
+  module.def("_merge_search", &merge_shards, py::arg("shards"), py::arg("k") = 10,
+             py::arg("by") = "angular", py::arg("band") = py::none(),
+             py::arg("rerank") = py::none(), py::arg("shortlist") = 0,
              py::arg("subsequence") = false, "merge_search_shards of shard results.");
 }
 

@@ -30,11 +30,13 @@ py::array positions(const Motion& motion, Compute compute) {
 }  // namespace
 
 void bind_skeleton(py::module_& module) {
-  auto motion_class = py::reinterpret_borrow<py::class_<PyMotion, std::shared_ptr<PyMotion>>>(module.attr("Motion"));
+  auto motion_class = py::reinterpret_borrow<py::class_<PyMotion, std::shared_ptr<PyMotion>>>(
+      module.attr("Motion"));
   motion_class.def(
       "global_positions",
       [](const PyMotion& self) {
-        return positions(*self.motion, [](const Motion& mo, std::span<const int> joints, std::span<Eigen::Vector3d> out) {
+        return positions(*self.motion, [](const Motion& mo, std::span<const int> joints,
+                                          std::span<Eigen::Vector3d> out) {
           compute_global_joint_positions(mo, joints, out);
         });
       },
@@ -48,7 +50,9 @@ Returns
   motion_class.def(
       "root_relative_positions",
       [](const PyMotion& self) {
-        const int root = select_joints(self.motion->skeleton(), JointSelection{"all"}, self.joint_map, self.source).root;
+        const int root = select_joints(self.motion->skeleton(), JointSelection{"all"},
+                                       self.joint_map, self.source)
+                             .root;
         return positions(*self.motion, [root](const Motion& mo, std::span<const int> joints,
                                               std::span<Eigen::Vector3d> out) {
           compute_root_relative_positions(mo, root, joints, out);
@@ -66,11 +70,16 @@ Returns
 (frames, joints, 3) float64 ndarray, new (read-only).
 )doc");
   std::vector<std::string> paper;
-  for (int i = 0; i < kPaperJointCount; ++i) paper.emplace_back(paper_joint_name(static_cast<PaperJoint>(i)));
+  for (int i = 0; i < kPaperJointCount; ++i)
+    paper.emplace_back(paper_joint_name(static_cast<PaperJoint>(i)));
   module.attr("PAPER_JOINTS") = py::tuple(py::cast(paper));
-  module.def("_parse_joint_map", [](const std::string& text, const std::string& path) {
-    return parse_joint_map_csv(text, path);
-  }, py::arg("text"), py::arg("path"), "A joint map CSV's text parsed (errors name `path` and the line).");
+  module.def(
+      "_parse_joint_map",
+      [](const std::string& text, const std::string& path) {
+        return parse_joint_map_csv(text, path);
+      },
+      py::arg("text"), py::arg("path"),
+      "A joint map CSV's text parsed (errors name `path` and the line).");
 }
 
 }  // namespace motionsim::python

@@ -38,8 +38,8 @@ void bind_synth(py::module_& module) {
         out["takes"] = list;
         return out;
       },
-      py::arg("out_dir"), py::arg("movements") = SynthOptions{}.movements, py::arg("takes") = 3, py::arg("frames") = 300,
-      py::arg("fps") = 120.0, py::arg("seed") = 1, R"doc(
+      py::arg("out_dir"), py::arg("movements") = SynthOptions{}.movements, py::arg("takes") = 3,
+      py::arg("frames") = 300, py::arg("fps") = 120.0, py::arg("seed") = 1, R"doc(
 Write the built-in synthetic data set, as ``motionsim synth``: several takes
 of each synthetic movement, varied as repeated performances vary, with each
 take's exact time map to the movement's canonical timing as ground truth.

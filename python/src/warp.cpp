@@ -36,8 +36,8 @@ std::shared_ptr<PyMotion> wrap(Motion motion, std::string source, const JointMap
   return out;
 }
 
-py::tuple align(const PyMotion& input, const PyMotion& target, std::optional<double> band, const std::string& cost,
-                py::object joints) {
+py::tuple align(const PyMotion& input, const PyMotion& target, std::optional<double> band,
+                const std::string& cost, py::object joints) {
   DtwOptions options;
   options.cost = to_cost(cost);
   options.band = band;
@@ -46,43 +46,49 @@ py::tuple align(const PyMotion& input, const PyMotion& target, std::optional<dou
   DtwResult warp;
   {
     py::gil_scoped_release release;
-    const JointPairing pairing = pair_joints(input.motion->skeleton(), target.motion->skeleton(), selection,
-                                             input.joint_map, target.joint_map, input.source, target.source);
+    const JointPairing pairing =
+        pair_joints(input.motion->skeleton(), target.motion->skeleton(), selection, input.joint_map,
+                    target.joint_map, input.source, target.source);
     warp = dynamic_time_warp(*input.motion, *target.motion, pairing, options);
     aligned.emplace(apply_time_warp(*input.motion, warp, target.motion->fps()));
   }
-  return py::make_tuple(wrap(std::move(*aligned), input.source + "->" + target.source, input.joint_map),
-                        path_array(warp));
+  return py::make_tuple(
+      wrap(std::move(*aligned), input.source + "->" + target.source, input.joint_map),
+      path_array(warp));
 }
 
 DtwResult dtw(py::object cost_matrix, std::optional<double> band, std::int64_t max_cells) {
   const auto cost = to_float_array(cost_matrix, "cost_matrix", {}, ErrorCode::kUsage);
-  if (cost.ndim() != 2) throw_usage("cost_matrix must be 2-D (input frames x target frames), got shape " + shape_string(cost));
+  if (cost.ndim() != 2)
+    throw_usage("cost_matrix must be 2-D (input frames x target frames), got shape " +
+                shape_string(cost));
   DtwOptions options;
   options.band = band;
   options.max_cells = max_cells;
   const Eigen::Index rows = cost.shape(0), columns = cost.shape(1);
-  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> view(cost.data(), rows,
-                                                                                                     columns);
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+      view(cost.data(), rows, columns);
   py::gil_scoped_release release;
   const Eigen::MatrixXd matrix = view;  // the library takes a column-major matrix
   return dtw_from_cost_matrix(matrix, options);
 }
 
-py::array lockstep_costs(const PyMotion& a, const PyMotion& b, const std::string& cost, py::object joints) {
+py::array lockstep_costs(const PyMotion& a, const PyMotion& b, const std::string& cost,
+                         py::object joints) {
   const DtwCost kind = to_cost(cost);
   const JointSelection selection = to_joint_selection(joints);
   std::vector<double> costs;
   {
     py::gil_scoped_release release;
-    const JointPairing pairing = pair_joints(a.motion->skeleton(), b.motion->skeleton(), selection, a.joint_map,
-                                             b.joint_map, a.source, b.source);
+    const JointPairing pairing = pair_joints(a.motion->skeleton(), b.motion->skeleton(), selection,
+                                             a.joint_map, b.joint_map, a.source, b.source);
     costs = lockstep_frame_costs(*a.motion, *b.motion, pairing, kind);
   }
   return make_readonly(py::array_t<double>(static_cast<py::ssize_t>(costs.size()), costs.data()));
 }
 
-std::shared_ptr<PyMotion> resample(const PyMotion& motion, int frame_count, const std::string& utw) {
+std::shared_ptr<PyMotion> resample(const PyMotion& motion, int frame_count,
+                                   const std::string& utw) {
   const std::optional<UtwMode> mode = parse_utw_mode(utw);
   if (!mode) throw_usage("unknown utw mode '" + utw + "' (expected slerp or euler)");
   std::optional<Motion> out;
@@ -96,30 +102,36 @@ std::shared_ptr<PyMotion> resample(const PyMotion& motion, int frame_count, cons
 }  // namespace
 
 void bind_warp(py::module_& module) {
-  py::class_<DtwResult>(module, "DtwResult", "The result of motionsim.dtw: the warping path and its cost.")
-      .def_property_readonly("path", &path_array,
-                             "(k, 2) int64: the path cells (row = input frame, column = target frame) from (0, 0) "
-                             "to (m-1, n-1).")
+  py::class_<DtwResult>(module, "DtwResult",
+                        "The result of motionsim.dtw: the warping path and its cost.")
+      .def_property_readonly(
+          "path", &path_array,
+          "(k, 2) int64: the path cells (row = input frame, column = target frame) from (0, 0) "
+          "to (m-1, n-1).")
       .def_readonly("total_cost", &DtwResult::total_cost, "Accumulated cost T[m-1][n-1].")
       .def_property_readonly(
           "input_frame_of_target",
           [](const DtwResult& r) {
-            return make_readonly(py::array_t<int>(static_cast<py::ssize_t>(r.input_frame_of_target.size()),
-                                                  r.input_frame_of_target.data()));
+            return make_readonly(
+                py::array_t<int>(static_cast<py::ssize_t>(r.input_frame_of_target.size()),
+                                 r.input_frame_of_target.data()));
           },
           "(n,) int: for each target frame (column), the first input frame (row) matched to it.")
-      .def_readonly("stored_cells", &DtwResult::stored_cells, "Cells computed and stored (m * n without a band).")
+      .def_readonly("stored_cells", &DtwResult::stored_cells,
+                    "Cells computed and stored (m * n without a band).")
       .def_property_readonly(
           "band_half_width",
-          [](const DtwResult& r) { return r.band_half_width >= 0 ? py::object(py::int_(r.band_half_width)) : py::none(); },
+          [](const DtwResult& r) {
+            return r.band_half_width >= 0 ? py::object(py::int_(r.band_half_width)) : py::none();
+          },
           "The band's half-width in cells, or None without a band.")
       .def("__repr__", [](const DtwResult& r) {
-        return "<motionsim.DtwResult: " + std::to_string(r.path.size()) + " path cells, total cost " +
-               std::to_string(r.total_cost) + ">";
+        return "<motionsim.DtwResult: " + std::to_string(r.path.size()) +
+               " path cells, total cost " + std::to_string(r.total_cost) + ">";
       });
 
   module.def("align", &align, py::arg("input"), py::arg("target"), py::arg("band") = py::none(),
-        py::arg("cost") = "angular", py::arg("joints") = py::none(), R"doc(
+             py::arg("cost") = "angular", py::arg("joints") = py::none(), R"doc(
 Align ``input`` to ``target`` in time by dynamic time warping (section 4.3
 of the paper), as ``motionsim align`` does.
 
@@ -154,7 +166,7 @@ IncompatibleError
     A joint missing on a rig.
 )doc");
   module.def("dtw", &dtw, py::arg("cost_matrix"), py::arg("band") = py::none(),
-        py::arg("max_cells") = std::int64_t{1} << 28, R"doc(
+             py::arg("max_cells") = std::int64_t{1} << 28, R"doc(
 Dynamic time warping on any cost matrix, with motionsim's recursion, tie
 rule and band (see align).
 
@@ -173,8 +185,8 @@ DtwResult
     .path (k, 2), .total_cost, .input_frame_of_target, .stored_cells,
     .band_half_width.
 )doc");
-  module.def("lockstep_costs", &lockstep_costs, py::arg("a"), py::arg("b"), py::arg("cost") = "angular",
-        py::arg("joints") = py::none(), R"doc(
+  module.def("lockstep_costs", &lockstep_costs, py::arg("a"), py::arg("b"),
+             py::arg("cost") = "angular", py::arg("joints") = py::none(), R"doc(
 The per-frame cost of two motions of equal length, frame f against frame f:
 the DTW cell cost C[f][f] (cost="angular": eq. 1, (2/pi) acos|q_a . q_b|,
 summed over the joints; 0 where the clips agree).
@@ -189,7 +201,8 @@ Raises
 IncompatibleError
     The frame counts differ, or a joint is missing on a rig.
 )doc");
-  module.def("resample", &resample, py::arg("motion"), py::arg("frame_count"), py::arg("utw") = "slerp", R"doc(
+  module.def("resample", &resample, py::arg("motion"), py::arg("frame_count"),
+             py::arg("utw") = "slerp", R"doc(
 Uniform time warping: the motion resampled to ``frame_count`` frames.
 
 Frame i samples the input at time i (n_in - 1) / (n_out - 1) (first and last

@@ -59,7 +59,9 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
 }
 
 void write_file_atomic(const std::string& path, std::string_view content) {
-  write_file_atomic(path, [&](std::ostream& out) { out.write(content.data(), static_cast<std::streamsize>(content.size())); });
+  write_file_atomic(path, [&](std::ostream& out) {
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  });
 }
 
 void refuse_overwriting_inputs(const std::string& output, const std::vector<std::string>& inputs) {
@@ -73,18 +75,24 @@ void refuse_overwriting_inputs(const std::string& output, const std::vector<std:
     const fs::path in_path = fs::weakly_canonical(fs::absolute(input, input_ec), input_ec);
     const bool same_name = out_resolved && !input_ec && out_path == in_path;
     std::error_code exists_ec;
-    const bool same_file = fs::exists(output, exists_ec) && fs::equivalent(output, input, exists_ec) && !exists_ec;
+    const bool same_file =
+        fs::exists(output, exists_ec) && fs::equivalent(output, input, exists_ec) && !exists_ec;
     if (same_name || same_file) {
-      throw Error(ErrorCode::kUsage, "refusing to overwrite input file " + input + " with an output");
+      throw Error(ErrorCode::kUsage,
+                  "refusing to overwrite input file " + input + " with an output");
     }
   }
 }
 
-void ensure_output_folder(const std::string& dir, std::string_view not_a_folder, std::string_view folder_name) {
+void ensure_output_folder(const std::string& dir, std::string_view not_a_folder,
+                          std::string_view folder_name) {
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw Error(ErrorCode::kOutput, std::string(not_a_folder), dir);
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw Error(ErrorCode::kOutput, std::string(not_a_folder), dir);
   fs::create_directories(dir, ec);
-  if (ec) throw Error(ErrorCode::kOutput, "cannot create " + std::string(folder_name) + ": " + ec.message(), dir);
+  if (ec)
+    throw Error(ErrorCode::kOutput,
+                "cannot create " + std::string(folder_name) + ": " + ec.message(), dir);
 }
 
 }  // namespace motionsim

@@ -7,7 +7,8 @@
 
 namespace motionsim {
 
-void check_motion_size(std::int64_t frame_count, std::int64_t joint_count, const std::string& path) {
+void check_motion_size(std::int64_t frame_count, std::int64_t joint_count,
+                       const std::string& path) {
   if (frame_count <= 0) throw_invalid_input(path, 0, "motion has no frames");
   if (joint_count <= 0) throw_invalid_input(path, 0, "motion has no joints");
   if (frame_count > kMaxMotionSamples / joint_count) {
@@ -18,17 +19,20 @@ void check_motion_size(std::int64_t frame_count, std::int64_t joint_count, const
   }
 }
 
-Motion::Motion(std::shared_ptr<const Skeleton> skeleton, double fps, int frame_count, bool has_euler)
+Motion::Motion(std::shared_ptr<const Skeleton> skeleton, double fps, int frame_count,
+               bool has_euler)
     : skeleton_(std::move(skeleton)), fps_(fps), frame_count_(frame_count) {
   assert(skeleton_ != nullptr);
   joint_count_ = skeleton_->joint_count();
   check_motion_size(frame_count_, joint_count_, {});
-  if (!(fps > 0.0) || !std::isfinite(fps)) throw_invalid_input({}, 0, "frame rate must be positive");
+  if (!(fps > 0.0) || !std::isfinite(fps))
+    throw_invalid_input({}, 0, "frame rate must be positive");
   const std::size_t samples = index(frame_count_, 0);
   rotations_.assign(samples, Eigen::Quaterniond::Identity());
   translations_.resize(samples);
   std::vector<Eigen::Quaterniond> rest_rotation(static_cast<std::size_t>(joint_count_));
-  for (int j = 0; j < joint_count_; ++j) rest_rotation[j] = skeleton_->local_rotation(j, EulerAngles{});
+  for (int j = 0; j < joint_count_; ++j)
+    rest_rotation[j] = skeleton_->local_rotation(j, EulerAngles{});
   for (int f = 0; f < frame_count_; ++f) {
     for (int j = 0; j < joint_count_; ++j) {
       translations_[index(f, j)] = skeleton_->rest_offsets()[j];

@@ -14,17 +14,23 @@ struct Checker {
   const MotionArrays& arrays;
   const std::string& source;
 
-  [[noreturn]] void fail(const std::string& message) const { throw_invalid_input(source, 0, message); }
-
-  std::string joint_label(int joint) const { return std::to_string(joint) + " '" + arrays.joint_names[joint] + "'"; }
-  std::string element(const char* array, int frame, int joint) const {
-    return std::string(array) + " at frame " + std::to_string(frame) + ", joint " + joint_label(joint);
+  [[noreturn]] void fail(const std::string& message) const {
+    throw_invalid_input(source, 0, message);
   }
 
-  void check_size(const char* array, std::size_t size, std::size_t expected, const std::string& shape) const {
+  std::string joint_label(int joint) const {
+    return std::to_string(joint) + " '" + arrays.joint_names[joint] + "'";
+  }
+  std::string element(const char* array, int frame, int joint) const {
+    return std::string(array) + " at frame " + std::to_string(frame) + ", joint " +
+           joint_label(joint);
+  }
+
+  void check_size(const char* array, std::size_t size, std::size_t expected,
+                  const std::string& shape) const {
     if (size != expected) {
-      fail(std::string(array) + " must hold " + shape + " = " + std::to_string(expected) + " values, got " +
-           std::to_string(size));
+      fail(std::string(array) + " must hold " + shape + " = " + std::to_string(expected) +
+           " values, got " + std::to_string(size));
     }
   }
 
@@ -34,8 +40,8 @@ struct Checker {
     for (int j = 0; j < n; ++j) {
       const int p = arrays.parents[j];
       if (p < -1 || p >= n) {
-        fail("parent of joint " + joint_label(j) + " is " + std::to_string(p) + ", not -1 or a joint index below " +
-             std::to_string(n));
+        fail("parent of joint " + joint_label(j) + " is " + std::to_string(p) +
+             ", not -1 or a joint index below " + std::to_string(n));
       }
     }
     for (int j = 0; j < n; ++j) {
@@ -49,15 +55,18 @@ struct Checker {
       if (at >= 0) {
         // `at` is on the cycle: list it once round.
         std::string cycle = joint_label(at);
-        for (int k = arrays.parents[at]; k != at; k = arrays.parents[k]) cycle += " -> " + joint_label(k);
+        for (int k = arrays.parents[at]; k != at; k = arrays.parents[k])
+          cycle += " -> " + joint_label(k);
         fail("parents form a cycle: " + cycle + " -> " + joint_label(at));
       }
     }
-    if (arrays.parents[0] != -1) fail("joint 0 must be the root (parent -1), its parent is " +
-                                      std::to_string(arrays.parents[0]));
+    if (arrays.parents[0] != -1)
+      fail("joint 0 must be the root (parent -1), its parent is " +
+           std::to_string(arrays.parents[0]));
     for (int j = 1; j < n; ++j) {
       const int p = arrays.parents[j];
-      if (p == -1) fail("joints 0 and " + joint_label(j) + " both have no parent: a motion has one root");
+      if (p == -1)
+        fail("joints 0 and " + joint_label(j) + " both have no parent: a motion has one root");
       if (p > j) {
         fail("joint " + joint_label(j) + " is listed before its parent " + joint_label(p) +
              ": list parents before their children");
@@ -103,7 +112,8 @@ Motion motion_from_arrays(const MotionArrays& arrays, const std::string& source)
   if (joints == 0) check.fail("a motion needs at least one joint");
   check.check_size("parents", arrays.parents.size(), joints, "one per joint");
   check.check_size("offsets", arrays.offsets.size(), 3 * joints, "joints x 3");
-  if (!arrays.euler_orders.empty()) check.check_size("euler_orders", arrays.euler_orders.size(), joints, "one per joint");
+  if (!arrays.euler_orders.empty())
+    check.check_size("euler_orders", arrays.euler_orders.size(), joints, "one per joint");
   check_motion_size(arrays.frame_count, static_cast<std::int64_t>(joints), source);
   if (!(arrays.fps > 0.0) || !std::isfinite(arrays.fps)) {
     check.fail("fps must be positive and finite, got " + std::to_string(arrays.fps));
@@ -112,14 +122,18 @@ Motion motion_from_arrays(const MotionArrays& arrays, const std::string& source)
   const std::size_t samples = frames * joints;
   check.check_size("rotations", arrays.rotations_wxyz.size(), 4 * samples, "frames x joints x 4");
   if (arrays.root_positions.empty() == arrays.translations.empty()) {
-    check.fail("give either root_positions (frames x 3) or translations (frames x joints x 3), not both or neither");
+    check.fail(
+        "give either root_positions (frames x 3) or translations (frames x joints x 3), not both "
+        "or neither");
   }
   if (!arrays.root_positions.empty()) {
     check.check_size("root_positions", arrays.root_positions.size(), 3 * frames, "frames x 3");
   } else {
-    check.check_size("translations", arrays.translations.size(), 3 * samples, "frames x joints x 3");
+    check.check_size("translations", arrays.translations.size(), 3 * samples,
+                     "frames x joints x 3");
   }
-  if (!arrays.euler_deg.empty()) check.check_size("euler", arrays.euler_deg.size(), 3 * samples, "frames x joints x 3");
+  if (!arrays.euler_deg.empty())
+    check.check_size("euler", arrays.euler_deg.size(), 3 * samples, "frames x joints x 3");
   check.check_hierarchy();
 
   std::vector<JointDesc> descs(joints);
@@ -149,9 +163,11 @@ Motion motion_from_arrays(const MotionArrays& arrays, const std::string& source)
                    ": quaternions must be unit (normalise them first)");
       }
       motion.rotation(f, j) = q;
-      if (!arrays.translations.empty()) motion.translation(f, j) = vector_at(arrays.translations, sample);
+      if (!arrays.translations.empty())
+        motion.translation(f, j) = vector_at(arrays.translations, sample);
     }
-    if (!arrays.root_positions.empty()) motion.translation(f, 0) = vector_at(arrays.root_positions, f);
+    if (!arrays.root_positions.empty())
+      motion.translation(f, 0) = vector_at(arrays.root_positions, f);
   }
   if (arrays.euler_deg.empty()) {
     motion.derive_euler_from_rotations();
@@ -166,7 +182,8 @@ Motion motion_from_arrays(const MotionArrays& arrays, const std::string& source)
       const double angle = angle_between(motion.rotation(f, j), euler_to_quaternion(angles, order));
       if (!(angle <= kEulerRotationTolerance)) {
         check.fail(check.element("euler", f, j) + " gives a rotation " + std::to_string(angle) +
-                   " rad away from the one in rotations (order " + std::string(euler_order_name(order)) + ")");
+                   " rad away from the one in rotations (order " +
+                   std::string(euler_order_name(order)) + ")");
       }
       motion.euler(f, j) = angles;  // kept as given: authored channels, not a round trip
     }

@@ -7,14 +7,16 @@
 
 namespace motionsim {
 
-Motion keep_joint_chains(const Motion& motion, std::span<const int> joints, std::vector<int>* out_old_index) {
+Motion keep_joint_chains(const Motion& motion, std::span<const int> joints,
+                         std::vector<int>* out_old_index) {
   const Skeleton& skeleton = motion.skeleton();
   const int count = skeleton.joint_count();
   std::vector<char> keep(static_cast<std::size_t>(count), 0);
   keep[0] = 1;  // the root
   for (int joint : joints) {
     if (joint < 0 || joint >= count) {
-      throw_usage("joint index " + std::to_string(joint) + " out of range (" + std::to_string(count) + " joints)");
+      throw_usage("joint index " + std::to_string(joint) + " out of range (" +
+                  std::to_string(count) + " joints)");
     }
     for (int j = joint; j >= 0 && !keep[j]; j = skeleton.parent(j)) keep[j] = 1;
   }
@@ -31,7 +33,8 @@ Motion keep_joint_chains(const Motion& motion, std::span<const int> joints, std:
     desc.parent = desc.parent < 0 ? -1 : new_index[desc.parent];
     kept.push_back(std::move(desc));
   }
-  Motion out(std::make_shared<const Skeleton>(std::move(kept)), motion.fps(), motion.frame_count(), motion.has_euler());
+  Motion out(std::make_shared<const Skeleton>(std::move(kept)), motion.fps(), motion.frame_count(),
+             motion.has_euler());
   for (int f = 0; f < motion.frame_count(); ++f) {
     for (std::size_t k = 0; k < old_index.size(); ++k) {
       const int j = old_index[k];

@@ -11,19 +11,22 @@ Skeleton::Skeleton(std::vector<JointDesc> joints, const std::string& source) {
   std::unordered_set<std::string> seen;
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const JointDesc& joint = joints[i];
-    if (joint.name.empty()) throw_invalid_input(source, 0, "joint " + std::to_string(i) + " has no name");
+    if (joint.name.empty())
+      throw_invalid_input(source, 0, "joint " + std::to_string(i) + " has no name");
     if (!seen.insert(joint.name).second) {
       throw_invalid_input(source, 0, "joint name '" + joint.name + "' is used twice");
     }
-    if (i == 0 && joint.parent != -1) throw_invalid_input(source, 0, "first joint must be the root");
+    if (i == 0 && joint.parent != -1)
+      throw_invalid_input(source, 0, "first joint must be the root");
     if (i > 0 && (joint.parent < 0 || joint.parent >= static_cast<int>(i))) {
-      throw_invalid_input(source, 0, "joint '" + joint.name + "' has no valid parent (one root only)");
+      throw_invalid_input(source, 0,
+                          "joint '" + joint.name + "' has no valid parent (one root only)");
     }
     if (!joint.rest_offset.allFinite() || !joint.pre_rotation.coeffs().allFinite() ||
         !joint.post_rotation.coeffs().allFinite() || !(joint.pre_rotation.norm() > 0.0) ||
-        !(joint.post_rotation.norm() > 0.0) ||
-        (joint.end_site && !joint.end_site->allFinite())) {
-      throw_invalid_input(source, 0, "joint '" + joint.name + "' has a non-finite offset or rotation");
+        !(joint.post_rotation.norm() > 0.0) || (joint.end_site && !joint.end_site->allFinite())) {
+      throw_invalid_input(source, 0,
+                          "joint '" + joint.name + "' has a non-finite offset or rotation");
     }
   }
   const std::size_t n = joints.size();
@@ -55,12 +58,14 @@ std::optional<int> Skeleton::find(std::string_view name) const {
 }
 
 Eigen::Quaterniond Skeleton::local_rotation(int joint, const EulerAngles& angles) const {
-  return pre_rotations_[joint] * euler_to_quaternion(angles, euler_orders_[joint]) * post_rotations_[joint].conjugate();
+  return pre_rotations_[joint] * euler_to_quaternion(angles, euler_orders_[joint]) *
+         post_rotations_[joint].conjugate();
 }
 
-EulerAngles Skeleton::animated_euler(int joint, const Eigen::Quaterniond& full, const EulerAngles* previous) const {
-  return quaternion_to_euler(pre_rotations_[joint].conjugate() * full * post_rotations_[joint], euler_orders_[joint],
-                             previous);
+EulerAngles Skeleton::animated_euler(int joint, const Eigen::Quaterniond& full,
+                                     const EulerAngles* previous) const {
+  return quaternion_to_euler(pre_rotations_[joint].conjugate() * full * post_rotations_[joint],
+                             euler_orders_[joint], previous);
 }
 
 std::vector<JointDesc> Skeleton::descs() const {

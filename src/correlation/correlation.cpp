@@ -19,8 +19,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void check_same_length(std::span<const double> a, std::span<const double> b) {
   if (a.size() != b.size()) {
-    throw_usage("correlation of series of different lengths (" + std::to_string(a.size()) + " and " +
-                std::to_string(b.size()) + " samples)");
+    throw_usage("correlation of series of different lengths (" + std::to_string(a.size()) +
+                " and " + std::to_string(b.size()) + " samples)");
   }
 }
 
@@ -47,8 +47,9 @@ std::int64_t tied_pairs(std::int64_t run) { return run * (run - 1) / 2; }
 // order_b may be the same storage as order_a when b's order is written
 // there after a's has been used: `sort_b` is called between the two passes.
 template <typename SortB>
-double spearman_from_orders(std::span<const double> a, std::span<const double> b, std::span<const int> order_a,
-                            bool ties_a, SortB&& sort_b, std::span<double> centred_a) {
+double spearman_from_orders(std::span<const double> a, std::span<const double> b,
+                            std::span<const int> order_a, bool ties_a, SortB&& sort_b,
+                            std::span<double> centred_a) {
   const std::size_t n = a.size();
   const double centre = static_cast<double>(n + 1);
   const std::span<const int> order = order_a;
@@ -97,18 +98,22 @@ double spearman_from_orders(std::span<const double> a, std::span<const double> b
   return std::clamp(s_ab / (std::sqrt(s_aa) * std::sqrt(s_bb)), -1.0, 1.0);
 }
 
-double spearman_of(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_a,
-                   const detail::ValueRange& range_b, CorrelationWorkspace& workspace) {
+double spearman_of(std::span<const double> a, std::span<const double> b,
+                   const detail::ValueRange& range_a, const detail::ValueRange& range_b,
+                   CorrelationWorkspace& workspace) {
   const std::size_t n = a.size();
   const std::span<int> order = take(workspace.order, n);
   const std::span<int> scratch = take(workspace.scratch, n);
   const std::span<double> centred_a = take(workspace.buffer_a, n);
   const bool ties_a = detail::sort_order(a, range_a, order, scratch);
   // b's order overwrites a's, which the first pass no longer needs.
-  return spearman_from_orders(a, b, order, ties_a, [&] {
-    const bool ties_b = detail::sort_order(b, range_b, order, scratch);
-    return std::pair<std::span<const int>, bool>(order, ties_b);
-  }, centred_a);
+  return spearman_from_orders(
+      a, b, order, ties_a,
+      [&] {
+        const bool ties_b = detail::sort_order(b, range_b, order, scratch);
+        return std::pair<std::span<const int>, bool>(order, ties_b);
+      },
+      centred_a);
 }
 
 // Knight (1966). Notation: n0 all pairs, n1 pairs tied in a, n2 pairs tied
@@ -121,9 +126,9 @@ double spearman_of(std::span<const double> a, std::span<const double> b, const d
 // are counted from it: the rank of b at a-position i is the number of b
 // values below it plus the number of equal ones at earlier a-positions,
 // which is the permutation the sort of b in a's order gives.
-double kendall_from_order_a(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_b,
-                            std::span<int> order_a, bool ties_a, std::span<const int> known_order_b,
-                            CorrelationWorkspace& workspace) {
+double kendall_from_order_a(std::span<const double> a, std::span<const double> b,
+                            const detail::ValueRange& range_b, std::span<int> order_a, bool ties_a,
+                            std::span<const int> known_order_b, CorrelationWorkspace& workspace) {
   const std::size_t n = a.size();
   const std::span<int> scratch = take(workspace.scratch, n);
 
@@ -135,7 +140,8 @@ double kendall_from_order_a(std::span<const double> a, std::span<const double> b
     while (end < n && a[order_a[end]] == a[order_a[start]]) ++end;
     if (end - start > 1) {
       std::sort(order_a.begin() + static_cast<std::ptrdiff_t>(start),
-                order_a.begin() + static_cast<std::ptrdiff_t>(end), [b](int i, int j) { return b[i] < b[j]; });
+                order_a.begin() + static_cast<std::ptrdiff_t>(end),
+                [b](int i, int j) { return b[i] < b[j]; });
       n1 += tied_pairs(static_cast<std::int64_t>(end - start));
       // Within an a-tie the b values are sorted, so joint ties are runs too.
       for (std::size_t joint = start; joint < end;) {
@@ -208,8 +214,9 @@ double kendall_from_order_a(std::span<const double> a, std::span<const double> b
   return std::clamp(static_cast<double>(numerator) / denominator, -1.0, 1.0);
 }
 
-double kendall_of(std::span<const double> a, std::span<const double> b, const detail::ValueRange& range_a,
-                  const detail::ValueRange& range_b, CorrelationWorkspace& workspace) {
+double kendall_of(std::span<const double> a, std::span<const double> b,
+                  const detail::ValueRange& range_a, const detail::ValueRange& range_b,
+                  CorrelationWorkspace& workspace) {
   const std::size_t n = a.size();
   const std::span<int> order_a = take(workspace.order, n);
   const bool ties_a = detail::sort_order(a, range_a, order_a, take(workspace.scratch, n));
@@ -249,34 +256,41 @@ std::optional<double> score_from_ranges(const detail::ValueRange& a, const detai
 // Spearman and Kendall from both sorted orders. order_a is reordered (Kendall
 // sorts it within its ties), so callers pass a copy they own.
 RankScores rank_scores_from_orders(std::span<const double> a, std::span<const double> b,
-                                   const detail::ValueRange& range_b, std::span<int> order_a, bool ties_a,
-                                   std::span<const int> order_b, bool ties_b, CorrelationWorkspace& workspace) {
+                                   const detail::ValueRange& range_b, std::span<int> order_a,
+                                   bool ties_a, std::span<const int> order_b, bool ties_b,
+                                   CorrelationWorkspace& workspace) {
   RankScores out;
   // Spearman first: Kendall reorders a's order within its ties.
-  out.spearman = spearman_from_orders(a, b, order_a, ties_a, [&] {
-    return std::pair<std::span<const int>, bool>(order_b, ties_b);
-  }, take(workspace.buffer_a, a.size()));
+  out.spearman = spearman_from_orders(
+      a, b, order_a, ties_a, [&] { return std::pair<std::span<const int>, bool>(order_b, ties_b); },
+      take(workspace.buffer_a, a.size()));
   out.kendall = kendall_from_order_a(a, b, range_b, order_a, ties_a, order_b, workspace);
   return out;
 }
 
-detail::ValueRange range_of(const RankedSeries& series) { return {series.min, series.max, series.has_nan}; }
+detail::ValueRange range_of(const RankedSeries& series) {
+  return {series.min, series.max, series.has_nan};
+}
 
 void check_ranked(std::span<const double> values, const RankedSeries& ranked, bool needs_order) {
   if (!ranked.order.empty() && ranked.order.size() != values.size()) {
-    throw_usage("a ranked series of " + std::to_string(ranked.order.size()) + " samples given for a series of " +
-                std::to_string(values.size()));
+    throw_usage("a ranked series of " + std::to_string(ranked.order.size()) +
+                " samples given for a series of " + std::to_string(values.size()));
   }
-  if (needs_order && ranked.order.empty()) throw_usage("a rank correlation needs the series' order (rank_series)");
+  if (needs_order && ranked.order.empty())
+    throw_usage("a rank correlation needs the series' order (rank_series)");
 }
 
 }  // namespace
 
 std::string_view correlation_method_name(CorrelationMethod method) {
   switch (method) {
-    case CorrelationMethod::kPearson: return "pearson";
-    case CorrelationMethod::kSpearman: return "spearman";
-    case CorrelationMethod::kKendall: return "kendall";
+    case CorrelationMethod::kPearson:
+      return "pearson";
+    case CorrelationMethod::kSpearman:
+      return "spearman";
+    case CorrelationMethod::kKendall:
+      return "kendall";
   }
   return "unknown";
 }
@@ -312,14 +326,16 @@ double pearson(std::span<const double> a, std::span<const double> b) {
   return std::clamp(r, -1.0, 1.0);
 }
 
-double spearman(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace) {
+double spearman(std::span<const double> a, std::span<const double> b,
+                CorrelationWorkspace& workspace) {
   check_same_length(a, b);
   if (a.size() < 2) return kNaN;
   const std::optional<PairRanges> ranges = ranges_of(a, b);
   return ranges ? spearman_of(a, b, ranges->a, ranges->b, workspace) : kNaN;
 }
 
-double kendall_tau_b(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace) {
+double kendall_tau_b(std::span<const double> a, std::span<const double> b,
+                     CorrelationWorkspace& workspace) {
   check_same_length(a, b);
   if (a.size() < 2) return kNaN;
   const std::optional<PairRanges> ranges = ranges_of(a, b);
@@ -351,9 +367,12 @@ double kendall_tau_b_naive(std::span<const double> a, std::span<const double> b)
 double correlate(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
                  CorrelationWorkspace& workspace) {
   switch (method) {
-    case CorrelationMethod::kPearson: return pearson(a, b);
-    case CorrelationMethod::kSpearman: return spearman(a, b, workspace);
-    case CorrelationMethod::kKendall: return kendall_tau_b(a, b, workspace);
+    case CorrelationMethod::kPearson:
+      return pearson(a, b);
+    case CorrelationMethod::kSpearman:
+      return spearman(a, b, workspace);
+    case CorrelationMethod::kKendall:
+      return kendall_tau_b(a, b, workspace);
   }
   throw_usage("unknown correlation method " + std::to_string(static_cast<int>(method)));
 }
@@ -362,13 +381,15 @@ void correlate_rows(CorrelationMethod method, std::span<const double> a, std::sp
                     std::size_t columns, std::span<double> out) {
   const std::size_t rows = out.size();
   if (a.size() != rows * columns || b.size() != rows * columns) {
-    throw_usage("row-wise correlation of " + std::to_string(rows) + " rows of " + std::to_string(columns) +
-                " samples needs " + std::to_string(rows * columns) + " values in each array, got " +
-                std::to_string(a.size()) + " and " + std::to_string(b.size()));
+    throw_usage("row-wise correlation of " + std::to_string(rows) + " rows of " +
+                std::to_string(columns) + " samples needs " + std::to_string(rows * columns) +
+                " values in each array, got " + std::to_string(a.size()) + " and " +
+                std::to_string(b.size()));
   }
   CorrelationWorkspace workspace;
   for (std::size_t r = 0; r < rows; ++r) {
-    out[r] = correlate(method, a.subspan(r * columns, columns), b.subspan(r * columns, columns), workspace);
+    out[r] = correlate(method, a.subspan(r * columns, columns), b.subspan(r * columns, columns),
+                       workspace);
   }
 }
 
@@ -382,19 +403,24 @@ double series_score(CorrelationMethod method, std::span<const double> a, std::sp
   const detail::ValueRange range_b = detail::value_range(b);
   if (const std::optional<double> early = score_from_ranges(range_a, range_b)) return *early;
   switch (method) {
-    case CorrelationMethod::kPearson: return pearson(a, b);
-    case CorrelationMethod::kSpearman: return spearman_of(a, b, range_a, range_b, workspace);
-    case CorrelationMethod::kKendall: return kendall_of(a, b, range_a, range_b, workspace);
+    case CorrelationMethod::kPearson:
+      return pearson(a, b);
+    case CorrelationMethod::kSpearman:
+      return spearman_of(a, b, range_a, range_b, workspace);
+    case CorrelationMethod::kKendall:
+      return kendall_of(a, b, range_a, range_b, workspace);
   }
   throw_usage("unknown correlation method " + std::to_string(static_cast<int>(method)));
 }
 
-RankScores rank_series_scores(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace) {
+RankScores rank_series_scores(std::span<const double> a, std::span<const double> b,
+                              CorrelationWorkspace& workspace) {
   check_same_length(a, b);
   if (a.empty()) throw_usage("cannot score empty series");
   const detail::ValueRange range_a = detail::value_range(a);
   const detail::ValueRange range_b = detail::value_range(b);
-  if (const std::optional<double> early = score_from_ranges(range_a, range_b)) return {*early, *early};
+  if (const std::optional<double> early = score_from_ranges(range_a, range_b))
+    return {*early, *early};
   const std::size_t n = a.size();
   const std::span<int> order_a = take(workspace.order, n);
   const std::span<int> order_b = take(workspace.order_b, n);
@@ -418,33 +444,37 @@ RankedSeries rank_series(std::span<const double> values, bool with_order) {
 }
 
 double series_score(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
-                    const RankedSeries& ranked_a, const RankedSeries& ranked_b, CorrelationWorkspace& workspace) {
+                    const RankedSeries& ranked_a, const RankedSeries& ranked_b,
+                    CorrelationWorkspace& workspace) {
   check_same_length(a, b);
   if (a.empty()) throw_usage("cannot score empty series");
   const bool needs_order = method != CorrelationMethod::kPearson;
   check_ranked(a, ranked_a, false);
   check_ranked(b, ranked_b, false);
-  if (const std::optional<double> early = score_from_ranges(range_of(ranked_a), range_of(ranked_b))) return *early;
+  if (const std::optional<double> early = score_from_ranges(range_of(ranked_a), range_of(ranked_b)))
+    return *early;
   if (!needs_order) return pearson(a, b);
   const RankScores both = rank_series_scores(a, b, ranked_a, ranked_b, workspace);
   return method == CorrelationMethod::kSpearman ? both.spearman : both.kendall;
 }
 
-RankScores rank_series_scores(std::span<const double> a, std::span<const double> b, const RankedSeries& ranked_a,
-                              const RankedSeries& ranked_b, CorrelationWorkspace& workspace) {
+RankScores rank_series_scores(std::span<const double> a, std::span<const double> b,
+                              const RankedSeries& ranked_a, const RankedSeries& ranked_b,
+                              CorrelationWorkspace& workspace) {
   check_same_length(a, b);
   if (a.empty()) throw_usage("cannot score empty series");
   check_ranked(a, ranked_a, false);
   check_ranked(b, ranked_b, false);
-  if (const std::optional<double> early = score_from_ranges(range_of(ranked_a), range_of(ranked_b))) {
+  if (const std::optional<double> early =
+          score_from_ranges(range_of(ranked_a), range_of(ranked_b))) {
     return {*early, *early};
   }
   check_ranked(a, ranked_a, true);
   check_ranked(b, ranked_b, true);
   const std::span<int> order_a = take(workspace.order, a.size());
   std::copy(ranked_a.order.begin(), ranked_a.order.end(), order_a.begin());
-  return rank_scores_from_orders(a, b, range_of(ranked_b), order_a, ranked_a.may_have_ties, ranked_b.order,
-                                 ranked_b.may_have_ties, workspace);
+  return rank_scores_from_orders(a, b, range_of(ranked_b), order_a, ranked_a.may_have_ties,
+                                 ranked_b.order, ranked_b.may_have_ties, workspace);
 }
 
 }  // namespace motionsim

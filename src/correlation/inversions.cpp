@@ -17,8 +17,8 @@ namespace {
 // (hi - lo) / 2 smallest elements, the back the rest, as two independent
 // dependency chains. On unrelated series the comparison outcome is a coin
 // flip, so a branching merge spends most of its time in mispredictions.
-std::int64_t merge_count_swaps(const double* src, double* dst, std::ptrdiff_t lo, std::ptrdiff_t mid,
-                               std::ptrdiff_t hi) {
+std::int64_t merge_count_swaps(const double* src, double* dst, std::ptrdiff_t lo,
+                               std::ptrdiff_t mid, std::ptrdiff_t hi) {
   if (mid >= hi || !(src[mid] < src[mid - 1])) {
     // Already in order (common for correlated series): nothing crosses.
     std::copy(src + lo, src + hi, dst + lo);
@@ -122,7 +122,8 @@ std::int64_t merge_sort_count_inversions(std::span<double> values, std::span<dou
   double* dst = scratch.data();
   for (std::ptrdiff_t width = kRun; width < n; width *= 2) {
     for (std::ptrdiff_t lo = 0; lo < n; lo += 2 * width) {
-      swaps += merge_count_swaps(src, dst, lo, std::min(n, lo + width), std::min(n, lo + 2 * width));
+      swaps +=
+          merge_count_swaps(src, dst, lo, std::min(n, lo + width), std::min(n, lo + 2 * width));
     }
     std::swap(src, dst);
   }
@@ -144,7 +145,8 @@ std::int64_t merge_sort_count_inversions(std::span<double> values, std::span<dou
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 __attribute__((target_clones("arch=haswell", "popcnt", "default")))
 #endif
-std::int64_t count_permutation_inversions(std::span<const int> permutation) {
+std::int64_t
+count_permutation_inversions(std::span<const int> permutation) {
   const std::size_t n = permutation.size();
   assert(n <= kMaxBitsetInversionLength);
   constexpr std::size_t kWords = kMaxBitsetInversionLength / 64;
@@ -175,7 +177,8 @@ std::int64_t count_permutation_inversions(std::span<const int> permutation) {
     const std::uint16_t* step = kStep.data() + (kCounters - 1 - word);
     for (std::size_t block = 0; block < counters; block += kLaneBlock) {
       for (std::size_t lane = 0; lane < kLaneBlock; ++lane) {
-        seen_from[block + lane] = static_cast<std::uint16_t>(seen_from[block + lane] + step[block + lane]);
+        seen_from[block + lane] =
+            static_cast<std::uint16_t>(seen_from[block + lane] + step[block + lane]);
       }
     }
   }

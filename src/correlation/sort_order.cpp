@@ -10,7 +10,8 @@
 namespace motionsim::detail {
 namespace {
 
-static_assert(sizeof(int) == sizeof(std::uint32_t), "sort items are 32-bit and stored in int spans");
+static_assert(sizeof(int) == sizeof(std::uint32_t),
+              "sort items are 32-bit and stored in int spans");
 
 constexpr int kBuckets = 256;
 using Histogram = std::array<std::uint32_t, kBuckets>;
@@ -82,12 +83,14 @@ ValueRange value_range(std::span<const double> values) {
 bool quantised_sort_applies(std::size_t n, const ValueRange& range) {
   const double span = range.max - range.min;
   // The scale 65535 / span must be finite too (a span of a few denormals is not).
-  return n <= kMaxQuantisedSortLength && std::isfinite(span) && span > 0.0 && std::isfinite(65535.0 / span);
+  return n <= kMaxQuantisedSortLength && std::isfinite(span) && span > 0.0 &&
+         std::isfinite(65535.0 / span);
 }
 
 bool sort_order(std::span<const double> values, const ValueRange& range, std::span<int> out_order,
                 std::span<int> scratch) {
-  if (quantised_sort_applies(values.size(), range)) return quantised_sort_order(values, range, out_order, scratch);
+  if (quantised_sort_applies(values.size(), range))
+    return quantised_sort_order(values, range, out_order, scratch);
   radix_sort_order(values, out_order, scratch);
   return true;
 }
@@ -101,8 +104,8 @@ bool sort_order(std::span<const double> values, const ValueRange& range, std::sp
 // value. Compared with a radix sort on the full 64-bit pattern of the
 // doubles, this is two passes instead of up to eight and reads no values
 // while scattering.
-bool quantised_sort_order(std::span<const double> values, const ValueRange& range, std::span<int> out_order,
-                          std::span<int> scratch) {
+bool quantised_sort_order(std::span<const double> values, const ValueRange& range,
+                          std::span<int> out_order, std::span<int> scratch) {
   const std::size_t n = values.size();
   constexpr std::uint32_t kMaxKey = 0xffff;
   const double lo = range.min;
@@ -161,7 +164,8 @@ bool quantised_sort_order(std::span<const double> values, const ValueRange& rang
 // A stable LSD radix sort on the 8 bytes of sort_key(), skipping bytes every
 // key shares. Used where the quantised sort does not apply (more than 65536
 // samples, infinities, a constant series).
-void radix_sort_order(std::span<const double> values, std::span<int> out_order, std::span<int> scratch) {
+void radix_sort_order(std::span<const double> values, std::span<int> out_order,
+                      std::span<int> scratch) {
   const std::size_t n = values.size();
   if (n == 0) return;
   constexpr int kBytes = 8;

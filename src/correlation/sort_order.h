@@ -33,8 +33,9 @@ bool quantised_sort_applies(std::size_t n, const ValueRange& range);
 
 // The two sorts behind sort_order(), exposed for differential tests. The
 // quantised one returns exactly whether two values are equal.
-bool quantised_sort_order(std::span<const double> values, const ValueRange& range, std::span<int> out_order,
-                          std::span<int> scratch);
-void radix_sort_order(std::span<const double> values, std::span<int> out_order, std::span<int> scratch);
+bool quantised_sort_order(std::span<const double> values, const ValueRange& range,
+                          std::span<int> out_order, std::span<int> scratch);
+void radix_sort_order(std::span<const double> values, std::span<int> out_order,
+                      std::span<int> scratch);
 
 }  // namespace motionsim::detail

@@ -18,15 +18,17 @@ double angular_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b
   return std::numbers::inv_pi * 2.0 * std::atan2(relative.vec().norm(), std::abs(relative.w()));
 }
 
-double angular_frame_distance(std::span<const Eigen::Quaterniond> a, std::span<const Eigen::Quaterniond> b) {
+double angular_frame_distance(std::span<const Eigen::Quaterniond> a,
+                              std::span<const Eigen::Quaterniond> b) {
   assert(a.size() == b.size());
   double total = 0.0;
   for (std::size_t j = 0; j < a.size(); ++j) total += angular_distance(a[j], b[j]);
   return total;
 }
 
-double angular_distance_total(std::span<const Eigen::Quaterniond> a, std::span<const Eigen::Quaterniond> b,
-                              int joint_count, std::span<double> out_joint_totals) {
+double angular_distance_total(std::span<const Eigen::Quaterniond> a,
+                              std::span<const Eigen::Quaterniond> b, int joint_count,
+                              std::span<double> out_joint_totals) {
   const int frames = detail::checked_frame_count(a.size(), b.size(), joint_count, out_joint_totals,
                                                  "angular distance");
   const auto joints = static_cast<std::size_t>(joint_count);

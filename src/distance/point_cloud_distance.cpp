@@ -31,7 +31,8 @@ struct FitSums {
     const double inv = 1.0 / count;
     const double xbar = ax * inv, zbar = az * inv, xbar_b = bx * inv, zbar_b = bz * inv;
     GroundPlaneTransform out;
-    out.theta_rad = std::atan2(cross * inv - (xbar * zbar_b - xbar_b * zbar), dot * inv - (xbar * xbar_b + zbar * zbar_b));
+    out.theta_rad = std::atan2(cross * inv - (xbar * zbar_b - xbar_b * zbar),
+                               dot * inv - (xbar * xbar_b + zbar * zbar_b));
     const double c = std::cos(out.theta_rad), s = std::sin(out.theta_rad);
     out.x0 = xbar - xbar_b * c - zbar_b * s;
     out.z0 = zbar + xbar_b * s - zbar_b * c;
@@ -50,7 +51,8 @@ Eigen::Isometry3d GroundPlaneTransform::isometry() const {
   return out;
 }
 
-GroundPlaneTransform fit_ground_plane(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b) {
+GroundPlaneTransform fit_ground_plane(std::span<const Eigen::Vector3d> a,
+                                      std::span<const Eigen::Vector3d> b) {
   if (a.empty() || a.size() != b.size()) {
     throw_incompatible("ground-plane fit: point clouds of " + std::to_string(a.size()) + " and " +
                        std::to_string(b.size()) + " points");
@@ -60,13 +62,15 @@ GroundPlaneTransform fit_ground_plane(std::span<const Eigen::Vector3d> a, std::s
   return sums.solve();
 }
 
-double point_cloud_distance_total(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b,
-                                  int joint_count, std::span<double> out_joint_totals, int half_window) {
+double point_cloud_distance_total(std::span<const Eigen::Vector3d> a,
+                                  std::span<const Eigen::Vector3d> b, int joint_count,
+                                  std::span<double> out_joint_totals, int half_window) {
   const int frames = detail::checked_frame_count(a.size(), b.size(), joint_count, out_joint_totals,
                                                  "point cloud distance");
   // The bound keeps f + half_window far from int overflow.
   if (!(half_window >= 0 && half_window <= (1 << 20))) {
-    throw_usage("point cloud distance: window half-width " + std::to_string(half_window) + " outside [0, 2^20]");
+    throw_usage("point cloud distance: window half-width " + std::to_string(half_window) +
+                " outside [0, 2^20]");
   }
   const auto joints = static_cast<std::size_t>(joint_count);
   double total = 0.0;

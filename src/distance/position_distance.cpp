@@ -5,15 +5,17 @@
 
 namespace motionsim {
 
-double position_frame_distance(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b) {
+double position_frame_distance(std::span<const Eigen::Vector3d> a,
+                               std::span<const Eigen::Vector3d> b) {
   assert(a.size() == b.size());
   double total = 0.0;
   for (std::size_t j = 0; j < a.size(); ++j) total += (a[j] - b[j]).norm();
   return total;
 }
 
-double position_distance_total(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b,
-                               int joint_count, std::span<double> out_joint_totals) {
+double position_distance_total(std::span<const Eigen::Vector3d> a,
+                               std::span<const Eigen::Vector3d> b, int joint_count,
+                               std::span<double> out_joint_totals) {
   const int frames = detail::checked_frame_count(a.size(), b.size(), joint_count, out_joint_totals,
                                                  "position distance");
   const auto joints = static_cast<std::size_t>(joint_count);

@@ -3,8 +3,9 @@
 
 namespace motionsim {
 
-double velocity_distance_total(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b,
-                               int joint_count, std::span<double> out_joint_totals) {
+double velocity_distance_total(std::span<const Eigen::Vector3d> a,
+                               std::span<const Eigen::Vector3d> b, int joint_count,
+                               std::span<double> out_joint_totals) {
   const int frames = detail::checked_frame_count(a.size(), b.size(), joint_count, out_joint_totals,
                                                  "velocity distance");
   const auto joints = static_cast<std::size_t>(joint_count);

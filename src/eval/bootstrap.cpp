@@ -1,13 +1,13 @@
 #include "motionsim/eval/bootstrap.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <random>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "eval/map_walk.h"
 #include "motionsim/eval/statistics.h"
@@ -20,7 +20,8 @@ namespace {
 // the implementation-defined std::uniform_int_distribution.
 int uniform_below(std::mt19937_64& rng, int bound) {
   const std::uint64_t n = static_cast<std::uint64_t>(bound);
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
   std::uint64_t r = rng();
   while (r >= limit) r = rng();
   return static_cast<int>(r % n);
@@ -28,19 +29,23 @@ int uniform_below(std::mt19937_64& rng, int bound) {
 
 }  // namespace
 
-std::vector<std::vector<int>> draw_movement_counts(int movement_count, int replicates, std::uint64_t seed) {
+std::vector<std::vector<int>> draw_movement_counts(int movement_count, int replicates,
+                                                   std::uint64_t seed) {
   std::vector<std::vector<int>> counts(static_cast<std::size_t>(std::max(replicates, 0)));
   if (movement_count <= 0) return counts;
   std::mt19937_64 rng(seed);
   for (auto& replicate : counts) {
     replicate.assign(static_cast<std::size_t>(movement_count), 0);
-    for (int draw = 0; draw < movement_count; ++draw) ++replicate[uniform_below(rng, movement_count)];
+    for (int draw = 0; draw < movement_count; ++draw)
+      ++replicate[uniform_below(rng, movement_count)];
   }
   return counts;
 }
 
-BootstrapPool make_bootstrap_pool(std::span<const double> a, std::span<const std::pair<int, int>> a_movements,
-                                  std::span<const double> b, std::span<const std::pair<int, int>> b_movements) {
+BootstrapPool make_bootstrap_pool(std::span<const double> a,
+                                  std::span<const std::pair<int, int>> a_movements,
+                                  std::span<const double> b,
+                                  std::span<const std::pair<int, int>> b_movements) {
   const SortedPool sorted = sort_pool(a, b);
   BootstrapPool pool;
   pool.values = sorted.values;
@@ -55,7 +60,8 @@ BootstrapPool make_bootstrap_pool(std::span<const double> a, std::span<const std
   return pool;
 }
 
-void replicate_weights(const BootstrapPool& pool, std::span<const int> counts, std::vector<int>& out_weights) {
+void replicate_weights(const BootstrapPool& pool, std::span<const int> counts,
+                       std::vector<int>& out_weights) {
   out_weights.resize(pool.values.size());
   for (std::size_t k = 0; k < pool.values.size(); ++k) {
     const int ma = pool.movement_a[k], mb = pool.movement_b[k];
@@ -63,7 +69,8 @@ void replicate_weights(const BootstrapPool& pool, std::span<const int> counts, s
   }
 }
 
-BootstrapReplicates bootstrap_statistics(const BootstrapPool& pool, const std::vector<std::vector<int>>& counts) {
+BootstrapReplicates bootstrap_statistics(const BootstrapPool& pool,
+                                         const std::vector<std::vector<int>>& counts) {
   BootstrapReplicates result;
   result.overlap.resize(counts.size());
   result.map.resize(counts.size());
@@ -73,15 +80,17 @@ BootstrapReplicates bootstrap_statistics(const BootstrapPool& pool, const std::v
   const detail::MapWalkPlan map_plan(pool.values, pool.in_a);
   // Each replicate writes only its own slot: the result does not depend on
   // the thread count or scheduling.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, counts.size()), [&](const tbb::blocked_range<std::size_t>& range) {
-    std::vector<int> weights;
-    detail::MapWorkspace workspace;
-    for (std::size_t r = range.begin(); r != range.end(); ++r) {
-      replicate_weights(pool, counts[r], weights);
-      result.overlap[r] = overlap_probability_sorted(pool.values, pool.in_a, weights);
-      result.map[r] = map_plan.mean_average_precision(weights, workspace);
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, counts.size()),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      std::vector<int> weights;
+                      detail::MapWorkspace workspace;
+                      for (std::size_t r = range.begin(); r != range.end(); ++r) {
+                        replicate_weights(pool, counts[r], weights);
+                        result.overlap[r] =
+                            overlap_probability_sorted(pool.values, pool.in_a, weights);
+                        result.map[r] = map_plan.mean_average_precision(weights, workspace);
+                      }
+                    });
   return result;
 }
 

@@ -49,7 +49,8 @@ std::vector<std::pair<int, int>> equal_hash_pairs(std::span<const std::uint64_t>
 }
 
 bool same_motion_data(const Motion& a, const Motion& b, const DuplicateTolerance& tolerance) {
-  if (a.frame_count() != b.frame_count() || a.joint_count() != b.joint_count() || a.has_euler() != b.has_euler()) {
+  if (a.frame_count() != b.frame_count() || a.joint_count() != b.joint_count() ||
+      a.has_euler() != b.has_euler()) {
     return false;
   }
   // Frame-major buffers of equal shape: element i is the same (frame, joint)

@@ -4,14 +4,14 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
-#include <exception>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <memory>
 
-#include "motionsim/core/error.h"
 #include "eval/evaluation_stage.h"
+#include "motionsim/core/error.h"
 #include "motionsim/core/motion_subset.h"
 #include "motionsim/eval/duplicates.h"
 #include "motionsim/eval/evaluation_steps.h"
@@ -130,8 +130,10 @@ EvaluationResult evaluate_takes(const TakeGrouping& grouping, const EvaluationOp
   return std::move(evaluate_takes_each_utw(grouping, options, modes, progress).front());
 }
 
-std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& grouping, const EvaluationOptions& options,
-                                                      std::span<const UtwMode> modes, EvaluationProgress* progress) {
+std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& grouping,
+                                                      const EvaluationOptions& options,
+                                                      std::span<const UtwMode> modes,
+                                                      EvaluationProgress* progress) {
   const auto start = std::chrono::steady_clock::now();
   if (modes.empty()) throw_usage("evaluate: no UTW mode given");
   // The steps of evaluation_steps.h, in one process. What every mode shares
@@ -150,7 +152,8 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(take_count));
     const LoadOptions load_options{options.take};
     tbb::parallel_for(0, take_count, [&](int t) {
-      const std::string& path = result.movements[t / kTakesPerMovement].takes[t % kTakesPerMovement];
+      const std::string& path =
+          result.movements[t / kTakesPerMovement].takes[t % kTakesPerMovement];
       try {
         takes[t] = std::make_unique<Motion>(load_motion(path, load_options));
       } catch (...) {
@@ -188,8 +191,8 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
   const bool every_joint = selects_every_joint(options.joints);
   if (!every_joint) {
     tbb::parallel_for(0, take_count, [&](int t) {
-      const JointSubset subset = select_joints(takes[t]->skeleton(), options.joints, options.joint_overrides,
-                                               plan.take_path(t));
+      const JointSubset subset = select_joints(takes[t]->skeleton(), options.joints,
+                                               options.joint_overrides, plan.take_path(t));
       std::vector<int> needed = subset.index;
       needed.push_back(subset.root);
       measured[t] = std::make_unique<Motion>(keep_joint_chains(*takes[t], needed));
@@ -204,12 +207,14 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
   {
     std::vector<int> aligned(plan.movements.size() * kAlignedPerMovement);
     for (std::size_t i = 0; i < aligned.size(); ++i) aligned[i] = static_cast<int>(i);
-    detail::EvaluationStage stage(progress, "aligning (DTW)", static_cast<long>(aligned.size()), shared_stages);
+    detail::EvaluationStage stage(progress, "aligning (DTW)", static_cast<long>(aligned.size()),
+                                  shared_stages);
     clips.align(aligned, [&stage] { stage.advance(); });
   }
   std::vector<int> all_pairs(plan.sets.pairs.size());
   for (std::size_t p = 0; p < all_pairs.size(); ++p) all_pairs[p] = static_cast<int>(p);
-  const double shared_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double shared_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::vector<EvaluationResult> results;
   for (const UtwMode mode : modes) {
@@ -218,8 +223,10 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
     std::vector<std::pair<std::string, double>> stages = shared_stages;
     PairScores scores;
     {
-      detail::EvaluationStage stage(progress, "scoring pairs", static_cast<long>(all_pairs.size()), stages);
-      scores = score_evaluation_pairs(plan, options, mode, all_pairs, clips, [&stage] { stage.advance(); });
+      detail::EvaluationStage stage(progress, "scoring pairs", static_cast<long>(all_pairs.size()),
+                                    stages);
+      scores = score_evaluation_pairs(plan, options, mode, all_pairs, clips,
+                                      [&stage] { stage.advance(); });
     }
     // 5. Tests, with the same bootstrap resamples for every metric (and
     // every UTW mode).
@@ -229,9 +236,11 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
     run.stage_seconds = std::move(stages);
     // 6. Per-frame timing (Tables 2 and 3) on the first take pairs, one at
     // a time on this thread, after the parallel work so nothing competes.
-    time_evaluation_metrics(run, plan, options, [&takes](int take) -> const Motion& { return *takes[take]; }, progress);
+    time_evaluation_metrics(
+        run, plan, options, [&takes](int take) -> const Motion& { return *takes[take]; }, progress);
     run.seconds =
-        shared_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - mode_start).count();
+        shared_seconds +
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - mode_start).count();
     results.push_back(std::move(run));
   }
   return results;

@@ -16,12 +16,16 @@ class EvaluationStage {
  public:
   EvaluationStage(EvaluationProgress* progress, std::string_view name, long total,
                   std::vector<std::pair<std::string, double>>& record)
-      : progress_(progress), name_(name), record_(record), start_(std::chrono::steady_clock::now()) {
+      : progress_(progress),
+        name_(name),
+        record_(record),
+        start_(std::chrono::steady_clock::now()) {
     if (progress_) progress_->begin(name, total);
   }
   ~EvaluationStage() {
     if (progress_) progress_->end();
-    record_.emplace_back(name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    record_.emplace_back(
+        name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
   }
   EvaluationStage(const EvaluationStage&) = delete;
   EvaluationStage& operator=(const EvaluationStage&) = delete;

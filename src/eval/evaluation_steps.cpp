@@ -43,8 +43,9 @@ EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOpt
                   " takes; an evaluation takes exactly three per movement");
     }
   }
-  plan.metrics =
-      options.metrics.empty() ? std::vector<Metric>(Metric::all().begin(), Metric::all().end()) : options.metrics;
+  plan.metrics = options.metrics.empty()
+                     ? std::vector<Metric>(Metric::all().begin(), Metric::all().end())
+                     : options.metrics;
   plan.sets = build_pair_sets(movement_count);
   plan.clip_names.resize(movement_count);
   for (int m = 0; m < movement_count; ++m) {
@@ -59,13 +60,15 @@ EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOpt
   return plan;
 }
 
-std::vector<std::string> check_take(const Motion& take, const EvaluationOptions& options, const std::string& path) {
+std::vector<std::string> check_take(const Motion& take, const EvaluationOptions& options,
+                                    const std::string& path) {
   select_joints(take.skeleton(), options.joints, options.joint_overrides, path);
-  return pair_joints(take.skeleton(), take.skeleton(), options.joints, options.joint_overrides).names;
+  return pair_joints(take.skeleton(), take.skeleton(), options.joints, options.joint_overrides)
+      .names;
 }
 
-std::vector<std::string> duplicate_take_warnings(const EvaluationPlan& plan,
-                                                 std::span<const std::pair<int, int>> duplicate_takes) {
+std::vector<std::string> duplicate_take_warnings(
+    const EvaluationPlan& plan, std::span<const std::pair<int, int>> duplicate_takes) {
   std::vector<std::string> warnings;
   for (const auto& [i, j] : duplicate_takes) {
     warnings.push_back("takes " + stem(plan.take_path(i)) + " and " + stem(plan.take_path(j)) +
@@ -93,7 +96,8 @@ std::vector<int> takes_of_pairs(const EvaluationPlan& plan, std::span<const int>
   return takes;
 }
 
-EvaluationClips::EvaluationClips(const EvaluationPlan& plan, const EvaluationOptions& options, TakeSource takes)
+EvaluationClips::EvaluationClips(const EvaluationPlan& plan, const EvaluationOptions& options,
+                                 TakeSource takes)
     : plan_(plan),
       options_(options),
       takes_(std::move(takes)),
@@ -141,14 +145,16 @@ const Motion& EvaluationClips::clip(const ClipRef& ref) const {
   return *aligned;
 }
 
-PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOptions& options, UtwMode mode,
-                                  std::span<const int> pairs, const EvaluationClips& clips,
+PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOptions& options,
+                                  UtwMode mode, std::span<const int> pairs,
+                                  const EvaluationClips& clips,
                                   const std::function<void()>& advance) {
   const std::size_t count = pairs.size();
   const std::size_t metric_count = plan.metrics.size();
   for (int p : pairs) {
     if (p < 0 || static_cast<std::size_t>(p) >= plan.sets.pairs.size()) {
-      throw_usage("pair " + std::to_string(p) + " out of range (" + std::to_string(plan.sets.pairs.size()) + " pairs)");
+      throw_usage("pair " + std::to_string(p) + " out of range (" +
+                  std::to_string(plan.sets.pairs.size()) + " pairs)");
     }
   }
   PairScores out;
@@ -160,7 +166,9 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
   // A clip scored as it is (every b, and an a of b's length) is in up to
   // 54 pairs: its own series, ranks and positions are computed once, in a
   // ScoringClip, rather than once per pair. Resampled clips are per pair.
-  const auto slot_of = [](const ClipRef& ref) { return ref.movement * kClipsPerMovement + ref.clip; };
+  const auto slot_of = [](const ClipRef& ref) {
+    return ref.movement * kClipsPerMovement + ref.clip;
+  };
   std::vector<std::unique_ptr<ScoringClip>> shared(plan.movements.size() * kClipsPerMovement);
   std::vector<ClipRef> to_share;
   std::vector<char> wanted(shared.size(), 0);
@@ -177,11 +185,14 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
   }
   tbb::parallel_for(std::size_t{0}, to_share.size(), [&](std::size_t i) {
     const Motion& motion = clips.clip(to_share[i]);
-    JointPairing own = pair_joints(motion.skeleton(), motion.skeleton(), options.joints, options.joint_overrides);
-    shared[slot_of(to_share[i])] = std::make_unique<ScoringClip>(motion, std::move(own.a), own.root_a, plan.metrics);
+    JointPairing own =
+        pair_joints(motion.skeleton(), motion.skeleton(), options.joints, options.joint_overrides);
+    shared[slot_of(to_share[i])] =
+        std::make_unique<ScoringClip>(motion, std::move(own.a), own.root_a, plan.metrics);
   });
   // A ScoringClip serves a pair when the pairing picked the same joints for that clip.
-  const auto usable = [](const ScoringClip* clip, const Motion& motion, const std::vector<int>& joints, int root) {
+  const auto usable = [](const ScoringClip* clip, const Motion& motion,
+                         const std::vector<int>& joints, int root) {
     return clip && clip->describes(motion, joints, root) ? clip : nullptr;
   };
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
@@ -191,8 +202,10 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
     std::optional<Motion> resampled;
     if (a.frame_count() != b.frame_count()) resampled = resample_uniform(a, b.frame_count(), mode);
     const Motion& a_used = resampled ? *resampled : a;
-    JointPairing joints = pair_joints(a_used.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
-    const ScoringClip* shared_a = usable(shared[slot_of(pair.a)].get(), a_used, joints.a, joints.root_a);
+    JointPairing joints =
+        pair_joints(a_used.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
+    const ScoringClip* shared_a =
+        usable(shared[slot_of(pair.a)].get(), a_used, joints.a, joints.root_a);
     const ScoringClip* shared_b = usable(shared[slot_of(pair.b)].get(), b, joints.b, joints.root_b);
     PairScorer scorer(a_used, b, std::move(joints), shared_a, shared_b);
     for (std::size_t k = 0; k < metric_count; ++k) {
@@ -205,8 +218,9 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
   return out;
 }
 
-EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationOptions& options, UtwMode mode,
-                                   const PairScores& scores, const std::vector<std::string>& joint_names,
+EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationOptions& options,
+                                   UtwMode mode, const PairScores& scores,
+                                   const std::vector<std::string>& joint_names,
                                    EvaluationProgress* progress) {
   const std::size_t pair_count = plan.sets.pairs.size();
   const std::size_t metric_count = plan.metrics.size();
@@ -216,8 +230,9 @@ EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationO
               scores.per_joint[k].size() == (plan.metrics[k].is_distance() ? pair_count : 0);
   }
   if (!matches) {
-    throw_usage("finish_evaluation: the scores do not cover the plan's " + std::to_string(metric_count) +
-                " metrics x " + std::to_string(pair_count) + " pairs");
+    throw_usage("finish_evaluation: the scores do not cover the plan's " +
+                std::to_string(metric_count) + " metrics x " + std::to_string(pair_count) +
+                " pairs");
   }
   EvaluationResult result;
   result.movements = plan.movements;
@@ -231,13 +246,14 @@ EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationO
   result.joint_count = static_cast<int>(joint_names.size());
 
   // The same bootstrap resamples for every metric (and every UTW mode).
-  const std::vector<std::vector<int>> counts =
-      draw_movement_counts(static_cast<int>(plan.movements.size()), options.bootstrap, options.seed);
+  const std::vector<std::vector<int>> counts = draw_movement_counts(
+      static_cast<int>(plan.movements.size()), options.bootstrap, options.seed);
   result.metrics.resize(metric_count);
   detail::EvaluationStage stage(progress, options.bootstrap > 0 ? "testing (bootstrap)" : "testing",
                                 static_cast<long>(metric_count), result.stage_seconds);
   tbb::parallel_for(std::size_t{0}, metric_count, [&](std::size_t k) {
-    result.metrics[k] = test_metric(plan.metrics[k], plan.sets, scores.raw[k], scores.per_joint[k], counts);
+    result.metrics[k] =
+        test_metric(plan.metrics[k], plan.sets, scores.raw[k], scores.per_joint[k], counts);
     stage.advance();
   });
   return result;
@@ -258,12 +274,14 @@ std::vector<int> timing_takes(const EvaluationPlan& plan, const EvaluationOption
   return takes;
 }
 
-void time_evaluation_metrics(EvaluationResult& result, const EvaluationPlan& plan, const EvaluationOptions& options,
-                             const TakeSource& takes, EvaluationProgress* progress) {
+void time_evaluation_metrics(EvaluationResult& result, const EvaluationPlan& plan,
+                             const EvaluationOptions& options, const TakeSource& takes,
+                             EvaluationProgress* progress) {
   if (!options.measure_timing || options.timing_pairs <= 0) return;
   const int movement_count = static_cast<int>(plan.movements.size());
   const std::size_t metric_count = plan.metrics.size();
-  detail::EvaluationStage stage(progress, "timing metrics", options.timing_pairs, result.stage_seconds);
+  detail::EvaluationStage stage(progress, "timing metrics", options.timing_pairs,
+                                result.stage_seconds);
   std::vector<double> mean_total(metric_count, 0.0), min_total(metric_count, 0.0);
   int frames = 0;
   for (int i = 0; i < options.timing_pairs; ++i) {
@@ -272,10 +290,13 @@ void time_evaluation_metrics(EvaluationResult& result, const EvaluationPlan& pla
     const Motion& b = takes(m * kTakesPerMovement);
     const Motion& a_full = takes(m * kTakesPerMovement + other);
     std::optional<Motion> resampled;
-    if (a_full.frame_count() != b.frame_count()) resampled = resample_uniform(a_full, b.frame_count(), result.utw);
+    if (a_full.frame_count() != b.frame_count())
+      resampled = resample_uniform(a_full, b.frame_count(), result.utw);
     const Motion& a = resampled ? *resampled : a_full;
-    const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
-    const std::vector<MetricTiming> timing = time_metrics(a, b, joints, plan.metrics, options.timing_repeat);
+    const JointPairing joints =
+        pair_joints(a.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
+    const std::vector<MetricTiming> timing =
+        time_metrics(a, b, joints, plan.metrics, options.timing_repeat);
     for (std::size_t k = 0; k < metric_count; ++k) {
       mean_total[k] += timing[k].mean_us_per_frame * b.frame_count();
       min_total[k] += timing[k].min_us_per_frame * b.frame_count();

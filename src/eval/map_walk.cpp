@@ -1,11 +1,11 @@
 #include "eval/map_walk.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "eval/map_walk_step.h"
 #include "motionsim/eval/statistics.h"
@@ -25,44 +25,50 @@ MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::ui
   run_begin_.resize(values_.size());
   run_end_.resize(values_.size());
   for (std::int64_t k = 0; k < size; ++k) {
-    run_begin_[k] = (k > 0 && in_a_[k - 1] == in_a_[k]) ? run_begin_[k - 1] : static_cast<std::int32_t>(k);
+    run_begin_[k] =
+        (k > 0 && in_a_[k - 1] == in_a_[k]) ? run_begin_[k - 1] : static_cast<std::int32_t>(k);
   }
   for (std::int64_t k = size; k-- > 0;) {
-    run_end_[k] = (k + 1 < size && in_a_[k + 1] == in_a_[k]) ? run_end_[k + 1] : static_cast<std::int32_t>(k + 1);
+    run_end_[k] = (k + 1 < size && in_a_[k + 1] == in_a_[k]) ? run_end_[k + 1]
+                                                             : static_cast<std::int32_t>(k + 1);
   }
-  const std::size_t per_query = std::max<std::size_t>(1, max_boundaries / std::max<std::size_t>(1, values_.size()));
+  const std::size_t per_query =
+      std::max<std::size_t>(1, max_boundaries / std::max<std::size_t>(1, values_.size()));
   complete_.assign(values_.size(), 0);
   // Each query's blocks on their own (in parallel), then laid end to end.
   std::vector<std::vector<Boundary>> lists(values_.size());
-  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, size), [&](const tbb::blocked_range<std::int64_t>& range) {
-    for (std::int64_t p = range.begin(); p != range.end(); ++p) {
-      std::vector<Boundary>& list = lists[p];
-      std::int64_t left = p - 1, right = p + 1;
-      // The lists start with a block of the query's set: a weight-0 one (the
-      // cursor not moved) when the walk starts with the other set.
-      int last_set = -1;
-      while (left >= 0 || right < size) {
-        std::int64_t new_left = left, new_right = right;
-        const int set = advance(p, new_left, new_right);
-        const Boundary boundary{static_cast<std::uint16_t>(new_left + 1), static_cast<std::uint16_t>(new_right)};
-        if (set == last_set) {
-          // Two full-pool blocks of one set in a row: one block (the walk
-          // merges them whatever the weights), so the stored sets alternate.
-          list.back() = boundary;
-        } else {
-          if (list.empty() && set != in_a_[p]) {
-            list.push_back({static_cast<std::uint16_t>(p), static_cast<std::uint16_t>(p + 1)});
+  tbb::parallel_for(
+      tbb::blocked_range<std::int64_t>(0, size),
+      [&](const tbb::blocked_range<std::int64_t>& range) {
+        for (std::int64_t p = range.begin(); p != range.end(); ++p) {
+          std::vector<Boundary>& list = lists[p];
+          std::int64_t left = p - 1, right = p + 1;
+          // The lists start with a block of the query's set: a weight-0 one (the
+          // cursor not moved) when the walk starts with the other set.
+          int last_set = -1;
+          while (left >= 0 || right < size) {
+            std::int64_t new_left = left, new_right = right;
+            const int set = advance(p, new_left, new_right);
+            const Boundary boundary{static_cast<std::uint16_t>(new_left + 1),
+                                    static_cast<std::uint16_t>(new_right)};
+            if (set == last_set) {
+              // Two full-pool blocks of one set in a row: one block (the walk
+              // merges them whatever the weights), so the stored sets alternate.
+              list.back() = boundary;
+            } else {
+              if (list.empty() && set != in_a_[p]) {
+                list.push_back({static_cast<std::uint16_t>(p), static_cast<std::uint16_t>(p + 1)});
+              }
+              if (list.size() >= per_query) break;  // the rest on the fly
+              list.push_back(boundary);
+              last_set = set;
+            }
+            left = new_left;
+            right = new_right;
           }
-          if (list.size() >= per_query) break;  // the rest on the fly
-          list.push_back(boundary);
-          last_set = set;
+          complete_[p] = !(left >= 0 || right < size);
         }
-        left = new_left;
-        right = new_right;
-      }
-      complete_[p] = !(left >= 0 || right < size);
-    }
-  });
+      });
   offset_.assign(values_.size() + 1, 0);
   for (std::size_t p = 0; p < lists.size(); ++p) {
     offset_[p + 1] = offset_[p] + lists[p].size();
@@ -82,9 +88,9 @@ int MapWalkPlan::advance(std::int64_t p, std::int64_t& left, std::int64_t& right
   return next_walk_block<std::int32_t>(values_, in_a_, run_begin_, run_end_, p, left, right);
 }
 
-double MapWalkPlan::complete_walk(std::int64_t p, long long n, long long copies, double precision_sum,
-                                  std::span<const long long> prefix, std::span<const double> harmonic,
-                                  MapWorkspace& workspace) const {
+double MapWalkPlan::complete_walk(std::int64_t p, long long n, long long copies,
+                                  double precision_sum, std::span<const long long> prefix,
+                                  std::span<const double> harmonic, MapWorkspace& workspace) const {
   // Phase 1, without data-dependent branches: walk the stored blocks (own
   // set first, then alternating) up to rank n, and at each block of the other
   // set note the own and other weight walked before it, keeping the note
@@ -136,7 +142,8 @@ double MapWalkPlan::complete_walk(std::int64_t p, long long n, long long copies,
   return precision_sum;
 }
 
-double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWorkspace& workspace) const {
+double MapWalkPlan::mean_average_precision(std::span<const int> weights,
+                                           MapWorkspace& workspace) const {
   if (!planned_) return mean_average_precision_sorted(values_, in_a_, weights);
   const auto size = static_cast<std::int64_t>(values_.size());
   std::vector<long long>& prefix = workspace.prefix;
@@ -175,7 +182,8 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
     PrecisionSum precision{n, harmonic};
     precision.take(weights[p] - 1, true);  // the query's own copies, distance 0
     if (precision.rank < n && complete_[p]) {
-      precision.sum = complete_walk(p, n, precision.relevant, precision.sum, prefix, harmonic, workspace);
+      precision.sum =
+          complete_walk(p, n, precision.relevant, precision.sum, prefix, harmonic, workspace);
     } else if (precision.rank < n) {
       // The present neighbours in walk order, one plain-walk block at a
       // time: `pending` gathers the weight of consecutive full-pool blocks of
@@ -201,7 +209,8 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights, MapWork
       };
       const Boundary* b = boundaries_.data() + offset_[p];
       const Boundary* const end = boundaries_.data() + offset_[p + 1];
-      for (int set = own_set; !done && b != end; ++b, set ^= 1) visit(prefix[b->right] - prefix[b->left_end], set);
+      for (int set = own_set; !done && b != end; ++b, set ^= 1)
+        visit(prefix[b->right] - prefix[b->left_end], set);
       // Past the stored blocks: find the next ones on the fly.
       std::int64_t left = end[-1].left_end - 1, right = end[-1].right;
       while (!done && (left >= 0 || right < size)) {

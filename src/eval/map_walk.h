@@ -34,7 +34,8 @@ namespace motionsim::detail {
 // largest pool and weight total seen and is then reused.
 struct MapWorkspace {
   std::vector<long long> prefix;  // prefix sums of the weights
-  std::vector<double> harmonic;   // harmonic[k] = 1 + 1/2 + ... + 1/k, the same recurrence as the walk's
+  std::vector<double>
+      harmonic;  // harmonic[k] = 1 + 1/2 + ... + 1/k, the same recurrence as the walk's
   std::vector<long long> note_other, note_own;  // one query's walk, see complete_walk
   std::vector<std::int32_t> present;            // the scores of weight > 0
 };
@@ -86,8 +87,8 @@ class MapWalkPlan {
   // alternating.
   std::vector<Boundary> boundaries_;
   std::vector<std::size_t> offset_;
-  std::vector<std::uint8_t> complete_;   // query p's stored blocks reach the end of its walk
-  std::size_t max_blocks_ = 0;           // the longest stored block list
+  std::vector<std::uint8_t> complete_;  // query p's stored blocks reach the end of its walk
+  std::size_t max_blocks_ = 0;          // the longest stored block list
   bool planned_ = false;
 };
 

@@ -19,8 +19,8 @@ namespace motionsim::detail {
 // of the run of equal-set scores holding k.
 template <typename RunIndex>
 int next_walk_block(std::span<const double> values, std::span<const std::uint8_t> in_a,
-                    std::span<const RunIndex> run_begin, std::span<const RunIndex> run_end, std::int64_t p,
-                    std::int64_t& left, std::int64_t& right) {
+                    std::span<const RunIndex> run_begin, std::span<const RunIndex> run_end,
+                    std::int64_t p, std::int64_t& left, std::int64_t& right) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const auto size = static_cast<std::int64_t>(values.size());
   const double q = values[p];
@@ -99,7 +99,7 @@ int next_walk_block(std::span<const double> values, std::span<const std::uint8_t
 // r+1..r+T after s hits contribute sum_t (s + t) / (r + t)
 // = T - (r - s)(H[r+T] - H[r]).
 struct PrecisionSum {
-  long long n;                      // ranks counted: the other scores of q's set
+  long long n;                       // ranks counted: the other scores of q's set
   std::span<const double> harmonic;  // H[0..n] at least
   long long rank = 0;
   long long relevant = 0;
@@ -109,7 +109,8 @@ struct PrecisionSum {
     const long long used = count < n - rank ? count : n - rank;
     if (used <= 0) return;
     if (is_relevant) {
-      sum += static_cast<double>(used) - static_cast<double>(rank - relevant) * (harmonic[rank + used] - harmonic[rank]);
+      sum += static_cast<double>(used) -
+             static_cast<double>(rank - relevant) * (harmonic[rank + used] - harmonic[rank]);
       relevant += used;
     }
     rank += used;

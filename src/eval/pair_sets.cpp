@@ -6,16 +6,21 @@ namespace motionsim {
 
 namespace {
 
-constexpr AlignedClipSpec kAlignedSpecs[kAlignedPerMovement] = {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}};
+constexpr AlignedClipSpec kAlignedSpecs[kAlignedPerMovement] = {{0, 1}, {0, 2}, {1, 0},
+                                                                {1, 2}, {2, 0}, {2, 1}};
 
 }  // namespace
 
 std::string_view pair_set_name(PairSet set) {
   switch (set) {
-    case PairSet::kAligned: return "aligned";
-    case PairSet::kNonAligned: return "non-aligned";
-    case PairSet::kSimilar: return "similar";
-    case PairSet::kDissimilar: return "dissimilar";
+    case PairSet::kAligned:
+      return "aligned";
+    case PairSet::kNonAligned:
+      return "non-aligned";
+    case PairSet::kSimilar:
+      return "similar";
+    case PairSet::kDissimilar:
+      return "dissimilar";
   }
   return "?";
 }
@@ -51,7 +56,8 @@ PairSets build_pair_sets(int movement_count) {
     // Non-aligned: the three take pairs, then each aligned clip with the
     // take that was neither its input nor its target (3 + 6).
     for (int i = 0; i < kTakesPerMovement; ++i) {
-      for (int j = i + 1; j < kTakesPerMovement; ++j) non_aligned.push_back(index_of[take_clip(i)][take_clip(j)]);
+      for (int j = i + 1; j < kTakesPerMovement; ++j)
+        non_aligned.push_back(index_of[take_clip(i)][take_clip(j)]);
     }
     for (int k = 0; k < kAlignedPerMovement; ++k) {
       const int other = 3 - kAlignedSpecs[k].input_take - kAlignedSpecs[k].target_take;

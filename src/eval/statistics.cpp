@@ -1,11 +1,11 @@
 #include "motionsim/eval/statistics.h"
 
-#include "eval/map_walk_step.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+
+#include "eval/map_walk_step.h"
 
 namespace motionsim {
 
@@ -58,14 +58,17 @@ double normal_quantile(double p) {
   if (!(p > 0.0 && p < 1.0)) return kNaN;
   // Acklam's rational approximation (relative error < 1.15e-9), then one
   // Halley step on erfc, which brings it to full double precision.
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-                                 1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
-  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                                 6.680131188771972e+01, -1.328068155288572e+01};
-  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                                 -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
-  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
-                                 3.754408661907416e+00};
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                 -2.759285104469687e+02, 1.383577518672690e+02,
+                                 -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                 -1.556989798598866e+02, 6.680131188771972e+01,
+                                 -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                 -2.400758277161838e+00, -2.549732539343734e+00,
+                                 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                 2.445134137142996e+00, 3.754408661907416e+00};
   constexpr double kLow = 0.02425;
   double x = 0.0;
   if (p < kLow) {
@@ -108,7 +111,9 @@ SortedPool sort_pool(std::span<const double> a, std::span<const double> b) {
   const std::size_t total = a.size() + b.size();
   std::vector<int> order(total);
   std::iota(order.begin(), order.end(), 0);
-  auto value = [&](int i) { return static_cast<std::size_t>(i) < a.size() ? a[i] : b[i - a.size()]; };
+  auto value = [&](int i) {
+    return static_cast<std::size_t>(i) < a.size() ? a[i] : b[i - a.size()];
+  };
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return value(x) < value(y); });
   SortedPool pool;
   pool.values.resize(total);
@@ -123,7 +128,8 @@ SortedPool sort_pool(std::span<const double> a, std::span<const double> b) {
   return pool;
 }
 
-double overlap_probability_sorted(std::span<const double> values, std::span<const std::uint8_t> in_a,
+double overlap_probability_sorted(std::span<const double> values,
+                                  std::span<const std::uint8_t> in_a,
                                   std::span<const int> weights) {
   double total_a = 0.0, total_b = 0.0, u = 0.0, b_below = 0.0;
   std::size_t k = 0;
@@ -156,7 +162,8 @@ double overlap_probability(std::span<const double> a, std::span<const double> b)
   return overlap_probability_sorted(pool.values, pool.in_a, ones);
 }
 
-double mean_average_precision_sorted(std::span<const double> all_values, std::span<const std::uint8_t> all_in_a,
+double mean_average_precision_sorted(std::span<const double> all_values,
+                                     std::span<const std::uint8_t> all_in_a,
                                      std::span<const int> all_weights) {
   // Drop weight-0 scores once so the walks below only see present ones.
   std::vector<double> values;
@@ -179,13 +186,17 @@ double mean_average_precision_sorted(std::span<const double> all_values, std::sp
 
   // Harmonic numbers for PrecisionSum.
   std::vector<double> harmonic(static_cast<std::size_t>(q_total) + 1, 0.0);
-  for (long long k = 1; k <= q_total; ++k) harmonic[k] = harmonic[k - 1] + 1.0 / static_cast<double>(k);
+  for (long long k = 1; k <= q_total; ++k)
+    harmonic[k] = harmonic[k - 1] + 1.0 / static_cast<double>(k);
   // Prefix sums of weights, and the runs of consecutive scores of one set.
   std::vector<long long> prefix(static_cast<std::size_t>(size) + 1, 0);
   for (long long k = 0; k < size; ++k) prefix[k + 1] = prefix[k] + weights[k];
-  std::vector<long long> run_begin(static_cast<std::size_t>(size)), run_end(static_cast<std::size_t>(size));
-  for (long long k = 0; k < size; ++k) run_begin[k] = (k > 0 && in_a[k - 1] == in_a[k]) ? run_begin[k - 1] : k;
-  for (long long k = size; k-- > 0;) run_end[k] = (k + 1 < size && in_a[k + 1] == in_a[k]) ? run_end[k + 1] : k + 1;
+  std::vector<long long> run_begin(static_cast<std::size_t>(size)),
+      run_end(static_cast<std::size_t>(size));
+  for (long long k = 0; k < size; ++k)
+    run_begin[k] = (k > 0 && in_a[k - 1] == in_a[k]) ? run_begin[k - 1] : k;
+  for (long long k = size; k-- > 0;)
+    run_end[k] = (k + 1 < size && in_a[k + 1] == in_a[k]) ? run_end[k + 1] : k + 1;
 
   double ap_sum = 0.0;
   for (long long p = 0; p < size; ++p) {
@@ -198,8 +209,10 @@ double mean_average_precision_sorted(std::span<const double> all_values, std::sp
     std::int64_t left = p - 1, right = p + 1;
     while (precision.rank < n && (left >= 0 || right < size)) {
       const std::int64_t old_left = left, old_right = right;
-      const int set = detail::next_walk_block<long long>(values, in_a, run_begin, run_end, p, left, right);
-      precision.take(prefix[old_left + 1] - prefix[left + 1] + prefix[right] - prefix[old_right], set == own_set);
+      const int set =
+          detail::next_walk_block<long long>(values, in_a, run_begin, run_end, p, left, right);
+      precision.take(prefix[old_left + 1] - prefix[left + 1] + prefix[right] - prefix[old_right],
+                     set == own_set);
     }
     ap_sum += weights[p] * (precision.sum / static_cast<double>(n));
   }
@@ -241,7 +254,8 @@ NormalityResult shapiro_wilk(std::span<const double> sample) {
     if (n > 5) {
       first_plain = 2;
       const double a2 = -m[1] / ssumm2 + poly(c2, rsn);
-      fac = std::sqrt((summ2 - 2.0 * m[0] * m[0] - 2.0 * m[1] * m[1]) / (1.0 - 2.0 * a1 * a1 - 2.0 * a2 * a2));
+      fac = std::sqrt((summ2 - 2.0 * m[0] * m[0] - 2.0 * m[1] * m[1]) /
+                      (1.0 - 2.0 * a1 * a1 - 2.0 * a2 * a2));
       a[1] = a2;
     } else {
       fac = std::sqrt((summ2 - 2.0 * m[0] * m[0]) / (1.0 - 2.0 * a1 * a1));
@@ -312,11 +326,14 @@ NormalityResult dagostino_kurtosis(std::span<const double> sample) {
   const Moments m = central_moments(sample);
   const double b2 = m.m4 / (m.m2 * m.m2);
   const double expected = 3.0 * (n - 1.0) / (n + 1.0);
-  const double variance = 24.0 * n * (n - 2.0) * (n - 3.0) / ((n + 1.0) * (n + 1.0) * (n + 3.0) * (n + 5.0));
+  const double variance =
+      24.0 * n * (n - 2.0) * (n - 3.0) / ((n + 1.0) * (n + 1.0) * (n + 3.0) * (n + 5.0));
   const double x = (b2 - expected) / std::sqrt(variance);
   const double sqrt_beta1 = 6.0 * (n * n - 5.0 * n + 2.0) / ((n + 7.0) * (n + 9.0)) *
                             std::sqrt(6.0 * (n + 3.0) * (n + 5.0) / (n * (n - 2.0) * (n - 3.0)));
-  const double big_a = 6.0 + 8.0 / sqrt_beta1 * (2.0 / sqrt_beta1 + std::sqrt(1.0 + 4.0 / (sqrt_beta1 * sqrt_beta1)));
+  const double big_a =
+      6.0 +
+      8.0 / sqrt_beta1 * (2.0 / sqrt_beta1 + std::sqrt(1.0 + 4.0 / (sqrt_beta1 * sqrt_beta1)));
   const double term1 = 1.0 - 2.0 / (9.0 * big_a);
   const double denom = 1.0 + x * std::sqrt(2.0 / (big_a - 4.0));
   if (denom == 0.0) return invalid_result();

@@ -15,7 +15,8 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string lower(std::string text) {
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return text;
 }
 
@@ -37,12 +38,14 @@ std::vector<std::string> collect_take_files(const std::vector<std::string>& path
     if (fs::is_directory(status)) {
       const std::size_t before = files.size();
       for (const fs::directory_entry& entry : fs::directory_iterator(path, ec)) {
-        if (entry.is_regular_file(ec) && is_motion_file(entry.path())) files.push_back(entry.path());
+        if (entry.is_regular_file(ec) && is_motion_file(entry.path()))
+          files.push_back(entry.path());
       }
       if (ec) throw_invalid_input(path, 0, "cannot list folder: " + ec.message());
       // A folder named on the command line that holds no take is a mistake
       // worth stopping for (a typo, or a file path that is really a folder).
-      if (files.size() == before) throw_invalid_input(path, 0, "folder holds no .bvh or .fbx takes");
+      if (files.size() == before)
+        throw_invalid_input(path, 0, "folder holds no .bvh or .fbx takes");
     } else if (fs::is_regular_file(status)) {
       if (!is_motion_file(path)) throw_invalid_input(path, 0, "not a .bvh or .fbx file");
       files.emplace_back(path);
@@ -68,7 +71,8 @@ std::string movement_of(std::string_view path) {
   std::size_t end = stem.size();
   if (end > 0 && stem[end - 1] == '_') --end;
   std::size_t digits_begin = end;
-  while (digits_begin > 0 && std::isdigit(static_cast<unsigned char>(stem[digits_begin - 1]))) --digits_begin;
+  while (digits_begin > 0 && std::isdigit(static_cast<unsigned char>(stem[digits_begin - 1])))
+    --digits_begin;
   if (digits_begin == end) return stem;  // no take number
   std::size_t cut = digits_begin;
   if (cut > 0 && stem[cut - 1] == '_') --cut;
@@ -86,16 +90,19 @@ std::string movement_of(std::string_view path, const std::string& group_regex) {
   const std::string stem = stem_of(path);
   std::smatch match;
   if (!std::regex_search(stem, match, pattern)) {
-    throw_invalid_input(std::string(path), 0, "file name does not match --group '" + group_regex + "'");
+    throw_invalid_input(std::string(path), 0,
+                        "file name does not match --group '" + group_regex + "'");
   }
   const std::string movement = match.size() > 1 ? match[1].str() : match[0].str();
   if (movement.empty()) {
-    throw_invalid_input(std::string(path), 0, "--group '" + group_regex + "' matched an empty movement name");
+    throw_invalid_input(std::string(path), 0,
+                        "--group '" + group_regex + "' matched an empty movement name");
   }
   return movement;
 }
 
-TakeGrouping group_takes(const std::vector<std::string>& files, const std::optional<std::string>& group_regex) {
+TakeGrouping group_takes(const std::vector<std::string>& files,
+                         const std::optional<std::string>& group_regex) {
   std::vector<std::string> order;
   std::map<std::string, std::vector<std::string>> by_movement;
   for (const std::string& file : files) {
@@ -115,7 +122,8 @@ TakeGrouping group_takes(const std::vector<std::string>& files, const std::optio
     }
     if (count > 3) {
       std::string left_out;
-      for (std::size_t i = 3; i < count; ++i) left_out += (i > 3 ? ", " : "") + fs::path(takes[i]).filename().string();
+      for (std::size_t i = 3; i < count; ++i)
+        left_out += (i > 3 ? ", " : "") + fs::path(takes[i]).filename().string();
       grouping.warnings.push_back("movement '" + name + "' has " + std::to_string(count) +
                                   " takes: using the first three, leaving out " + left_out);
     }

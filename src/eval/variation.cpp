@@ -23,7 +23,8 @@ namespace {
 
 constexpr int kTakes = 3;
 constexpr int kPairsPerMovement = 6;
-constexpr std::array<std::pair<int, int>, kPairsPerMovement> kPairs = {{{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}}};
+constexpr std::array<std::pair<int, int>, kPairsPerMovement> kPairs = {
+    {{0, 1}, {0, 2}, {1, 0}, {1, 2}, {2, 0}, {2, 1}}};
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Quadratic Savitzky-Golay over 2m + 1 = 11 frames: w_k = (267 - 15 k^2) / 1287.
@@ -32,7 +33,9 @@ constexpr double kSgDenominator = 1287.0;
 constexpr double kSgCentreWeight = 267.0 / kSgDenominator;
 constexpr double kNormalMadScale = 0.6744897501960817;  // median |N(0, 1)|
 
-double mean_of(const std::vector<double>& x) { return std::accumulate(x.begin(), x.end(), 0.0) / x.size(); }
+double mean_of(const std::vector<double>& x) {
+  return std::accumulate(x.begin(), x.end(), 0.0) / x.size();
+}
 
 double sd_of(const std::vector<double>& x) {
   const double m = mean_of(x);
@@ -98,19 +101,23 @@ double frame_at(const std::vector<double>& canonical, double u) {
 
 // The take's ground-truth canonical times from `<stem>.warp.json`, when that
 // file exists and holds one strictly increasing value per frame.
-std::optional<std::vector<double>> read_ground_truth(const std::string& take_path, int frame_count) {
+std::optional<std::vector<double>> read_ground_truth(const std::string& take_path,
+                                                     int frame_count) {
   std::filesystem::path path(take_path);
   path.replace_extension(".warp.json");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
   std::ifstream in(path);
   const nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
-  if (json.is_discarded() || !json.contains("canonical_time") || !json["canonical_time"].is_array()) {
-    throw_invalid_input(path.string(), 0, "not a motionsim ground-truth file (no canonical_time array)");
+  if (json.is_discarded() || !json.contains("canonical_time") ||
+      !json["canonical_time"].is_array()) {
+    throw_invalid_input(path.string(), 0,
+                        "not a motionsim ground-truth file (no canonical_time array)");
   }
   std::vector<double> times;
   for (const auto& value : json["canonical_time"]) {
-    if (!value.is_number()) throw_invalid_input(path.string(), 0, "canonical_time holds a non-number");
+    if (!value.is_number())
+      throw_invalid_input(path.string(), 0, "canonical_time holds a non-number");
     times.push_back(value.get<double>());
   }
   if (static_cast<int>(times.size()) != frame_count) {
@@ -118,7 +125,8 @@ std::optional<std::vector<double>> read_ground_truth(const std::string& take_pat
                        " values but the take has " + std::to_string(frame_count) + " frames");
   }
   for (std::size_t i = 1; i < times.size(); ++i) {
-    if (!(times[i] > times[i - 1])) throw_invalid_input(path.string(), 0, "canonical_time is not strictly increasing");
+    if (!(times[i] > times[i - 1]))
+      throw_invalid_input(path.string(), 0, "canonical_time is not strictly increasing");
   }
   return times;
 }
@@ -151,7 +159,8 @@ PairMeasure measure_pair(const Motion& input, const Motion& target, const JointP
     int close = 0;
     for (int j = 0; j < n_t; ++j) {
       const double truth = frame_at(*truth_input, (*truth_target)[j]);
-      if (std::abs(warp.input_frame_of_target[j] - truth) <= options.recovery_tolerance_frames) ++close;
+      if (std::abs(warp.input_frame_of_target[j] - truth) <= options.recovery_tolerance_frames)
+        ++close;
     }
     out.recovery = static_cast<double>(close) / n_t;
   }
@@ -224,7 +233,8 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
   VariationReport report;
   report.warnings = grouping.warnings;
   const int movement_count = static_cast<int>(grouping.movements.size());
-  if (movement_count < 1) throw_incompatible("measuring variation needs at least one movement of three takes");
+  if (movement_count < 1)
+    throw_incompatible("measuring variation needs at least one movement of three takes");
   const int take_count = movement_count * kTakes;
   report.take_count = take_count;
 
@@ -234,12 +244,13 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
   for (int t = 0; t < take_count; ++t) {
     const std::string& path = grouping.movements[t / kTakes].takes[t % kTakes];
     takes[t] = std::make_unique<Motion>(load_motion(path));
-    if (!takes[t]->has_euler()) throw_incompatible(path + ": the take has no Euler channels to measure");
+    if (!takes[t]->has_euler())
+      throw_incompatible(path + ": the take has no Euler channels to measure");
     select_joints(takes[t]->skeleton(), options.joints, options.joint_overrides, path);
     truth[t] = read_ground_truth(path, takes[t]->frame_count());
   }
-  const JointPairing first =
-      pair_joints(takes[0]->skeleton(), takes[0]->skeleton(), options.joints, options.joint_overrides);
+  const JointPairing first = pair_joints(takes[0]->skeleton(), takes[0]->skeleton(), options.joints,
+                                         options.joint_overrides);
   const int joint_count = first.size();
 
   // Aligned pairs, in parallel.
@@ -253,14 +264,16 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
         pair_joints(input.skeleton(), target.skeleton(), options.joints, options.joint_overrides);
     const auto& ti = truth[m * kTakes + i];
     const auto& tj = truth[m * kTakes + j];
-    pairs[index] = measure_pair(input, target, joints, options, ti ? &*ti : nullptr, tj ? &*tj : nullptr);
+    pairs[index] =
+        measure_pair(input, target, joints, options, ti ? &*ti : nullptr, tj ? &*tj : nullptr);
   });
 
   // Per take: ranges, locks, noise, variance shares.
   std::vector<std::vector<std::array<double, 3>>> ranges(take_count), noise(take_count);
   std::vector<std::vector<double>> variance(take_count);
   for (int t = 0; t < take_count; ++t) {
-    const JointSubset subset = select_joints(takes[t]->skeleton(), options.joints, options.joint_overrides);
+    const JointSubset subset =
+        select_joints(takes[t]->skeleton(), options.joints, options.joint_overrides);
     for (int k = 0; k < joint_count; ++k) {
       std::array<double, 3> r{}, s{};
       double v = 0.0;
@@ -281,7 +294,8 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
     JointVariation joint;
     joint.name = first.names[k];
     joint.rig_joint = takes[0]->skeleton().names()[first.a[k]];
-    joint.euler_order = std::string(euler_order_name(takes[0]->skeleton().euler_orders()[first.a[k]]));
+    joint.euler_order =
+        std::string(euler_order_name(takes[0]->skeleton().euler_orders()[first.a[k]]));
     for (int axis = 0; axis < 3; ++axis) {
       AxisVariation& out = joint.axes[axis];
       std::vector<double> range, take_noise, offset, amplitude, gamma, residual;
@@ -336,9 +350,11 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
       timing.frames[t] = takes[m * kTakes + t]->frame_count();
       mean_log += std::log(static_cast<double>(timing.frames[t])) / kTakes;
     }
-    for (int t = 0; t < kTakes; ++t) log_lengths.push_back(std::log(static_cast<double>(timing.frames[t])) - mean_log);
-    timing.length_ratio = static_cast<double>(*std::max_element(timing.frames.begin(), timing.frames.end())) /
-                          *std::min_element(timing.frames.begin(), timing.frames.end());
+    for (int t = 0; t < kTakes; ++t)
+      log_lengths.push_back(std::log(static_cast<double>(timing.frames[t])) - mean_log);
+    timing.length_ratio =
+        static_cast<double>(*std::max_element(timing.frames.begin(), timing.frames.end())) /
+        *std::min_element(timing.frames.begin(), timing.frames.end());
     std::vector<double> movement_residual;
     for (int p = 0; p < kPairsPerMovement; ++p) {
       for (const auto& joint : pairs[m * kPairsPerMovement + p].residual) {
@@ -366,8 +382,9 @@ VariationReport measure_variation(const TakeGrouping& grouping, const VariationO
     path_rms.push_back(timing.path_rms_deviation);
     report.movements.push_back(timing);
   }
-  report.length_log_sd = rms_of(log_lengths) * std::sqrt(static_cast<double>(log_lengths.size()) /
-                                                         std::max<std::size_t>(1, log_lengths.size() - movement_count));
+  report.length_log_sd = rms_of(log_lengths) *
+                         std::sqrt(static_cast<double>(log_lengths.size()) /
+                                   std::max<std::size_t>(1, log_lengths.size() - movement_count));
   report.length_ratio_median = median_of(ratios);
   report.path_rms_deviation = median_of(path_rms);
   if (all_truth) report.warp_recovery = mean_of(recoveries);

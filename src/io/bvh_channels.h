@@ -30,14 +30,17 @@ inline int channel_axis(Channel channel) { return static_cast<int>(channel) % 3;
 inline Channel position_channel(int axis) { return static_cast<Channel>(axis); }
 inline Channel rotation_channel(int axis) { return static_cast<Channel>(3 + axis); }
 
-inline char ascii_lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+inline char ascii_lower(char c) {
+  return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
+}
 
 // Case-insensitive, since some exporters write XROTATION.
 inline std::optional<Channel> parse_bvh_channel(std::string_view name) {
   for (int i = 0; i < 6; ++i) {
     const std::string_view expected = kBvhChannelNames[i];
     bool same = name.size() == expected.size();
-    for (std::size_t c = 0; c < name.size() && same; ++c) same = ascii_lower(name[c]) == ascii_lower(expected[c]);
+    for (std::size_t c = 0; c < name.size() && same; ++c)
+      same = ascii_lower(name[c]) == ascii_lower(expected[c]);
     if (same) return static_cast<Channel>(i);
   }
   return std::nullopt;

@@ -61,7 +61,8 @@ class LineReader {
     const char* begin = text_.data() + pos_;
     const std::size_t left = text_.size() - pos_;
     const void* newline = std::memchr(begin, '\n', left);
-    std::size_t length = newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - begin) : left;
+    std::size_t length =
+        newline ? static_cast<std::size_t>(static_cast<const char*>(newline) - begin) : left;
     pos_ += length + (newline ? 1 : 0);
     if (length > 0 && begin[length - 1] == '\r') --length;
     ++line_;
@@ -119,7 +120,8 @@ enum class NumberStatus { kOk, kNotANumber, kNotFinite, kTooLarge };
 
 NumberStatus parse_double(std::string_view token, double& out) {
   // from_chars rejects a leading '+', which some exporters write.
-  if (token.size() > 1 && token[0] == '+' && token[1] != '-' && token[1] != '+') token.remove_prefix(1);
+  if (token.size() > 1 && token[0] == '+' && token[1] != '-' && token[1] != '+')
+    token.remove_prefix(1);
   const char* end = token.data() + token.size();
   const auto [ptr, ec] = std::from_chars(token.data(), end, out);
   if (ec == std::errc::invalid_argument || ptr != end) return NumberStatus::kNotANumber;
@@ -138,7 +140,8 @@ class Parser {
   Parser(std::string_view text, const std::string& path) : text_(text), path_(path), lines_(text) {}
 
   Motion run() {
-    if (text_.size() >= 3 && text_.substr(0, 3) == "\xEF\xBB\xBF") lines_ = LineReader(text_.substr(3));
+    if (text_.size() >= 3 && text_.substr(0, 3) == "\xEF\xBB\xBF")
+      lines_ = LineReader(text_.substr(3));
     parse_hierarchy();
     return parse_motion();
   }
@@ -153,7 +156,9 @@ class Parser {
   };
   enum class Pending { kNone, kJoint, kEndSite };
 
-  [[noreturn]] void fail(const std::string& message) const { throw_invalid_input(path_, lines_.line(), message); }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw_invalid_input(path_, lines_.line(), message);
+  }
 
   std::string joint_label(int joint) const { return "joint '" + joints_[joint].name + "'"; }
 
@@ -164,10 +169,12 @@ class Parser {
     return value;
   }
 
-  [[noreturn]] void fail_number(NumberStatus status, std::string_view token, const std::string& what) const {
+  [[noreturn]] void fail_number(NumberStatus status, std::string_view token,
+                                const std::string& what) const {
     const char* reason = status == NumberStatus::kNotFinite ? " is not finite"
-                         : status == NumberStatus::kTooLarge ? " is out of range (magnitude above 1e12)"
-                                                             : " is not a number";
+                         : status == NumberStatus::kTooLarge
+                             ? " is out of range (magnitude above 1e12)"
+                             : " is not a number";
     fail(what + ": " + quoted(token) + reason);
   }
 
@@ -193,7 +200,8 @@ class Parser {
     if (pending_ != Pending::kNone) {
       if (token != "{") {
         fail("expected '{' after " +
-             (pending_ == Pending::kEndSite ? std::string("End Site") : joint_label(static_cast<int>(joints_.size()) - 1)) +
+             (pending_ == Pending::kEndSite ? std::string("End Site")
+                                            : joint_label(static_cast<int>(joints_.size()) - 1)) +
              ", found " + quoted(token));
       }
       open_block();
@@ -231,7 +239,8 @@ class Parser {
       parse_channels(top, tokens);
     } else if (token == "}") {
       if (!top.has_offset) {
-        fail((top.end_site ? "End Site of " : std::string()) + joint_label(top.joint) + " has no OFFSET");
+        fail((top.end_site ? "End Site of " : std::string()) + joint_label(top.joint) +
+             " has no OFFSET");
       }
       stack_.pop_back();
     } else if (token == "{") {
@@ -257,12 +266,14 @@ class Parser {
     if (name.empty()) fail(std::string(keyword) + " without a name");
     for (const char c : name) {
       const auto byte = static_cast<unsigned char>(c);
-      if (byte < 0x20 || byte == 0x7f) fail("joint name " + quoted(name) + " contains a control character");
+      if (byte < 0x20 || byte == 0x7f)
+        fail("joint name " + quoted(name) + " contains a control character");
     }
     if (static_cast<int>(joints_.size()) >= detail::kBvhMaxJoints) {
       fail("more than " + std::to_string(detail::kBvhMaxJoints) + " joints");
     }
-    if (!names_.insert(std::string(name)).second) fail("joint name " + quoted(name) + " is used twice");
+    if (!names_.insert(std::string(name)).second)
+      fail("joint name " + quoted(name) + " is used twice");
     JointDesc joint;
     joint.name = std::string(name);
     joint.parent = parent;
@@ -315,7 +326,9 @@ class Parser {
     bool seen[6] = {false, false, false, false, false, false};
     for (int i = 0; i < count; ++i) {
       const auto name = tokens.next();
-      if (!name) fail("CHANNELS announces " + std::to_string(count) + " channels but lists " + std::to_string(i));
+      if (!name)
+        fail("CHANNELS announces " + std::to_string(count) + " channels but lists " +
+             std::to_string(i));
       const auto channel = detail::parse_bvh_channel(*name);
       if (!channel) fail("unknown channel " + quoted(*name));
       if (seen[static_cast<int>(*channel)]) fail("channel " + quoted(*name) + " listed twice");
@@ -323,7 +336,8 @@ class Parser {
       channels.push_back(*channel);
     }
     if (const auto extra = tokens.next()) {
-      fail("CHANNELS announces " + std::to_string(count) + " channels but lists more: " + quoted(*extra));
+      fail("CHANNELS announces " + std::to_string(count) +
+           " channels but lists more: " + quoted(*extra));
     }
     top.has_channels = true;
   }
@@ -339,7 +353,8 @@ class Parser {
 
   // Matches "<words>:" at the start of `line` (words separated by blanks,
   // optional blanks before the colon) and returns what follows.
-  static std::optional<std::string_view> after_label(std::string_view line, std::initializer_list<std::string_view> words) {
+  static std::optional<std::string_view> after_label(
+      std::string_view line, std::initializer_list<std::string_view> words) {
     bool first = true;
     for (const std::string_view word : words) {
       if (!first) {
@@ -357,8 +372,10 @@ class Parser {
 
   Motion parse_motion() {
     int total_channels = 0;
-    for (const JointDesc& joint : joints_) total_channels += static_cast<int>(joint.channels.size());
-    if (total_channels == 0) fail("the hierarchy declares no channels, so frames cannot hold any values");
+    for (const JointDesc& joint : joints_)
+      total_channels += static_cast<int>(joint.channels.size());
+    if (total_channels == 0)
+      fail("the hierarchy declares no channels, so frames cannot hold any values");
 
     const std::string_view frames_line = next_nonblank("'Frames:'");
     const auto frames_text = after_label(frames_line, {"Frames"});
@@ -367,8 +384,10 @@ class Parser {
     {
       const char* end = frames_text->data() + frames_text->size();
       const auto [ptr, ec] = std::from_chars(frames_text->data(), end, frame_count);
-      if (ec == std::errc::result_out_of_range) fail("frame count " + quoted(*frames_text) + " is out of range");
-      if (ec != std::errc() || ptr != end) fail("frame count " + quoted(*frames_text) + " is not an integer");
+      if (ec == std::errc::result_out_of_range)
+        fail("frame count " + quoted(*frames_text) + " is out of range");
+      if (ec != std::errc() || ptr != end)
+        fail("frame count " + quoted(*frames_text) + " is not an integer");
     }
     if (frame_count == 0) fail("the file has zero frames");
     if (frame_count < 0) fail("frame count must be positive, found " + std::to_string(frame_count));
@@ -384,7 +403,8 @@ class Parser {
     if (!time_text) fail("expected 'Frame Time: <seconds>', found " + quoted(time_line));
     const double frame_time = number(*time_text, "Frame Time");
     if (!(frame_time > 0.0)) fail("Frame Time must be positive, found " + quoted(*time_text));
-    if (frame_time > 1e6) fail("Frame Time " + quoted(*time_text) + " is out of range (above 1e6 seconds)");
+    if (frame_time > 1e6)
+      fail("Frame Time " + quoted(*time_text) + " is out of range (above 1e6 seconds)");
     const double fps = 1.0 / frame_time;
     if (!std::isfinite(fps)) fail("Frame Time " + quoted(*time_text) + " is too small");
 
@@ -396,14 +416,15 @@ class Parser {
     if (frame_count > (remaining + 1) / bytes_per_frame) {
       throw_invalid_input(path_, frames_line_number,
                           "file announces " + std::to_string(frame_count) + " frames of " +
-                              std::to_string(total_channels) + " values but only " + std::to_string(remaining) +
-                              " bytes follow, too few to hold them");
+                              std::to_string(total_channels) + " values but only " +
+                              std::to_string(remaining) + " bytes follow, too few to hold them");
     }
     const auto joint_count = static_cast<std::int64_t>(joints_.size());
     if (frame_count * joint_count > kMaxSamplesPerByte * remaining + (std::int64_t{1} << 16)) {
       throw_invalid_input(path_, frames_line_number,
                           "file announces " + std::to_string(frame_count) + " frames of " +
-                              std::to_string(joint_count) + " joints, more than " + std::to_string(remaining) +
+                              std::to_string(joint_count) + " joints, more than " +
+                              std::to_string(remaining) +
                               " bytes of frame data can plausibly describe");
     }
 
@@ -415,7 +436,8 @@ class Parser {
   }
 
   std::vector<JointDesc> finish_joints() {
-    for (JointDesc& joint : joints_) joint.euler_order = detail::euler_order_from_channels(joint.channels);
+    for (JointDesc& joint : joints_)
+      joint.euler_order = detail::euler_order_from_channels(joint.channels);
     return joints_;
   }
 
@@ -427,8 +449,8 @@ class Parser {
     while (lines_.next(line)) {
       if (trim(line).empty()) continue;
       if (frame == frame_count) {
-        fail("more frame lines than the " + std::to_string(frame_count) + " announced by 'Frames:' on line " +
-             std::to_string(frames_line_number));
+        fail("more frame lines than the " + std::to_string(frame_count) +
+             " announced by 'Frames:' on line " + std::to_string(frames_line_number));
       }
       parse_row(line, row, frame);
       apply_row(motion, frame, row);
@@ -446,13 +468,14 @@ class Parser {
     while (const auto token = tokens.next()) {
       if (count < row.size()) {
         const NumberStatus status = parse_double(*token, row[count]);
-        if (status != NumberStatus::kOk) fail_number(status, *token, "frame " + std::to_string(frame + 1));
+        if (status != NumberStatus::kOk)
+          fail_number(status, *token, "frame " + std::to_string(frame + 1));
       }
       ++count;
     }
     if (count != row.size()) {
-      fail("frame " + std::to_string(frame + 1) + " has " + std::to_string(count) + " values, expected " +
-           std::to_string(row.size()) + " (one per channel)");
+      fail("frame " + std::to_string(frame + 1) + " has " + std::to_string(count) +
+           " values, expected " + std::to_string(row.size()) + " (one per channel)");
     }
   }
 
@@ -504,13 +527,15 @@ Motion read_bvh_file(const std::string& path) {
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) throw_invalid_input(path, 0, "cannot open: " + ec.message());
   if (size > kMaxFileBytes) {
-    throw_invalid_input(path, 0, "file of " + std::to_string(size) + " bytes is larger than the 2 GiB limit");
+    throw_invalid_input(
+        path, 0, "file of " + std::to_string(size) + " bytes is larger than the 2 GiB limit");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw_invalid_input(path, 0, std::string("cannot open: ") + std::strerror(errno));
   std::string text(static_cast<std::size_t>(size), '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
-  if (in.gcount() != static_cast<std::streamsize>(size)) throw_invalid_input(path, 0, "read failed");
+  if (in.gcount() != static_cast<std::streamsize>(size))
+    throw_invalid_input(path, 0, "read failed");
   return parse_bvh(text, path);
 }
 

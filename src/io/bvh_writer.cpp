@@ -45,7 +45,9 @@ namespace {
 
 constexpr double kAngleTolerance_deg = 1e-7;
 
-bool is_identity(const Eigen::Quaterniond& q) { return q.angularDistance(Eigen::Quaterniond::Identity()) < 1e-12; }
+bool is_identity(const Eigen::Quaterniond& q) {
+  return q.angularDistance(Eigen::Quaterniond::Identity()) < 1e-12;
+}
 
 // Shortest text that parses back to exactly the same double.
 void append_number(std::string& out, double value) {
@@ -54,7 +56,9 @@ void append_number(std::string& out, double value) {
   out.append(buffer.data(), ptr);
 }
 
-[[noreturn]] void refuse(const std::string& message) { throw Error(ErrorCode::kOutput, "cannot write BVH: " + message); }
+[[noreturn]] void refuse(const std::string& message) {
+  throw Error(ErrorCode::kOutput, "cannot write BVH: " + message);
+}
 
 // What one joint contributes to each frame line.
 struct JointPlan {
@@ -72,7 +76,8 @@ class AngleSource {
 
   EulerAngles at(int frame) {
     if (!plan_.decompose) return motion_.euler(frame, joint_);
-    previous_ = quaternion_to_euler(motion_.rotation(frame, joint_), plan_.order, frame > 0 ? &previous_ : nullptr);
+    previous_ = quaternion_to_euler(motion_.rotation(frame, joint_), plan_.order,
+                                    frame > 0 ? &previous_ : nullptr);
     return previous_;
   }
 
@@ -93,7 +98,9 @@ bool has_authored_layout(const Skeleton& skeleton) {
 bool translation_animated(const Motion& motion, int joint) {
   const Eigen::Vector3d& rest = motion.skeleton().rest_offsets()[joint];
   for (int f = 0; f < motion.frame_count(); ++f) {
-    if ((motion.translation(f, joint) - rest).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, rest.norm())) return true;
+    if ((motion.translation(f, joint) - rest).cwiseAbs().maxCoeff() >
+        1e-9 * std::max(1.0, rest.norm()))
+      return true;
   }
   return false;
 }
@@ -128,7 +135,8 @@ JointPlan plan_joint(const Motion& motion, int joint, bool authored) {
     const EulerAngles value = angles.at(f);
     const Eigen::Vector3d& translation = motion.translation(f, joint);
     for (int axis = 0; axis < 3; ++axis) {
-      if (std::abs(translation[axis] - rest[axis]) > 1e-9 * std::max(1.0, std::abs(rest[axis]))) needed[axis] = true;
+      if (std::abs(translation[axis] - rest[axis]) > 1e-9 * std::max(1.0, std::abs(rest[axis])))
+        needed[axis] = true;
       if (std::abs(value.xyz_deg[axis]) > kAngleTolerance_deg) needed[3 + axis] = true;
     }
   }
@@ -139,7 +147,8 @@ JointPlan plan_joint(const Motion& motion, int joint, bool authored) {
 }
 
 // Depth-first (pre-order) joint order with each joint's children in index order.
-std::vector<int> depth_first_order(const Skeleton& skeleton, std::vector<std::vector<int>>& out_children) {
+std::vector<int> depth_first_order(const Skeleton& skeleton,
+                                   std::vector<std::vector<int>>& out_children) {
   const int n = skeleton.joint_count();
   out_children.assign(static_cast<std::size_t>(n), {});
   for (int j = 1; j < n; ++j) out_children[skeleton.parent(j)].push_back(j);
@@ -162,12 +171,14 @@ void check_name(const std::string& name) {
     if (byte < 0x20 || byte == 0x7f) {
       // Shown with '?' for control bytes: the message must stay one line.
       std::string shown;
-      for (const char d : name) shown += static_cast<unsigned char>(d) < 0x20 || d == 0x7f ? '?' : d;
+      for (const char d : name)
+        shown += static_cast<unsigned char>(d) < 0x20 || d == 0x7f ? '?' : d;
       refuse("joint name '" + shown + "' contains a control character");
     }
   }
   if (name.front() == ' ' || name.back() == ' ' || name.back() == '{') {
-    refuse("joint name '" + name + "' cannot be read back from BVH (leading/trailing blank or '{')");
+    refuse("joint name '" + name +
+           "' cannot be read back from BVH (leading/trailing blank or '{')");
   }
 }
 
@@ -188,7 +199,8 @@ void write_hierarchy(const Motion& motion, const std::vector<JointPlan>& plans, 
   auto open = [&](int joint) {
     const std::string indent(stack.size(), '\t');
     check_name(skeleton.name(joint));
-    text += indent + (joint == 0 ? "ROOT " : "JOINT ") + skeleton.name(joint) + "\n" + indent + "{\n";
+    text +=
+        indent + (joint == 0 ? "ROOT " : "JOINT ") + skeleton.name(joint) + "\n" + indent + "{\n";
     text += indent + "\tOFFSET";
     append_vector(text, skeleton.rest_offsets()[joint]);
     text += "\n" + indent + "\tCHANNELS " + std::to_string(plans[joint].layout.size());
@@ -271,9 +283,11 @@ void write_bvh(const Motion& motion, std::ostream& out) {
       read_back[j] = unchanged ? written : unwrap_euler(written, read_back[j]);
       for (const Channel channel : plans[j].layout) {
         const int axis = detail::channel_axis(channel);
-        const double value = detail::is_position(channel) ? translation[axis] : written.xyz_deg[axis];
+        const double value =
+            detail::is_position(channel) ? translation[axis] : written.xyz_deg[axis];
         if (!std::isfinite(value)) {
-          refuse("non-finite value for joint '" + skeleton.name(j) + "' at frame " + std::to_string(f));
+          refuse("non-finite value for joint '" + skeleton.name(j) + "' at frame " +
+                 std::to_string(f));
         }
         if (!line.empty()) line += ' ';
         append_number(line, value);

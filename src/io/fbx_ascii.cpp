@@ -11,8 +11,8 @@ namespace motionsim::detail {
 namespace {
 
 bool is_name_char(char c) {
-  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '|' ||
-         c == '-' || c == '.';
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '|' || c == '-' || c == '.';
 }
 
 bool starts_number(char c) { return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.'; }
@@ -23,7 +23,8 @@ class AsciiParser {
       : text_(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path_(path) {}
 
   FbxDocument run() {
-    if (static_cast<std::int64_t>(text_.size()) > kMaxFbxFileBytes) fail("FBX file larger than 1 GiB");
+    if (static_cast<std::int64_t>(text_.size()) > kMaxFbxFileBytes)
+      fail("FBX file larger than 1 GiB");
     if (text_.empty()) throw_invalid_input(path_, 0, "empty FBX file");
     doc_.ascii = true;
     for (const char c : text_) check_char(c);
@@ -39,7 +40,8 @@ class AsciiParser {
       }
       const int index = read_record(open.empty() ? -1 : open.back());
       if (has_block_) {
-        if (open.size() >= static_cast<std::size_t>(kMaxFbxDepth)) fail("ASCII FBX blocks nested too deeply");
+        if (open.size() >= static_cast<std::size_t>(kMaxFbxDepth))
+          fail("ASCII FBX blocks nested too deeply");
         open.push_back(index);
       }
     }
@@ -49,7 +51,9 @@ class AsciiParser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& reason) const { throw_invalid_input(path_, line_, reason); }
+  [[noreturn]] void fail(const std::string& reason) const {
+    throw_invalid_input(path_, line_, reason);
+  }
 
   void check_char(char c) const {
     const auto u = static_cast<unsigned char>(c);
@@ -91,7 +95,8 @@ class AsciiParser {
     record.offset = static_cast<std::int64_t>(at_);
     const std::string_view name = read_name();
     if (name.empty()) fail(std::string("expected a record name, found '") + text_[at_] + "'");
-    if (at_ >= text_.size() || text_[at_] != ':') fail("expected ':' after '" + std::string(name) + "'");
+    if (at_ >= text_.size() || text_[at_] != ':')
+      fail("expected ':' after '" + std::string(name) + "'");
     ++at_;
     record.name.assign(name);
     has_block_ = false;
@@ -109,7 +114,8 @@ class AsciiParser {
         ++at_;
         skip_space(true);
       } else if (!first) {
-        fail(std::string("expected ',' between properties of '") + record.name + "', found '" + c + "'");
+        fail(std::string("expected ',' between properties of '") + record.name + "', found '" + c +
+             "'");
       }
       first = false;
       read_property(record);
@@ -148,7 +154,8 @@ class AsciiParser {
       property.type = 'S';
       property.text.assign(read_name());
     } else {
-      fail(std::string("unexpected character '") + c + "' in the properties of '" + record.name + "'");
+      fail(std::string("unexpected character '") + c + "' in the properties of '" + record.name +
+           "'");
     }
     record.properties.push_back(std::move(property));
   }
@@ -187,7 +194,9 @@ class AsciiParser {
     }
     const auto [ptr, ec] = std::from_chars(first, last, out_real);
     if (ec != std::errc() || ptr != last) return false;
-    out_integer = std::isfinite(out_real) && std::abs(out_real) < 9.2e18 ? static_cast<std::int64_t>(out_real) : 0;
+    out_integer = std::isfinite(out_real) && std::abs(out_real) < 9.2e18
+                      ? static_cast<std::int64_t>(out_real)
+                      : 0;
     at_ = end;
     return true;
   }
@@ -212,7 +221,8 @@ class AsciiParser {
       fail("malformed array length in '" + record.name + "'");
     }
     skip_space(true);
-    if (at_ >= text_.size() || text_[at_] != '{') fail("expected '{' after the array length of '" + record.name + "'");
+    if (at_ >= text_.size() || text_[at_] != '{')
+      fail("expected '{' after the array length of '" + record.name + "'");
     ++at_;
     skip_space(true);
     std::vector<double> values;
@@ -227,7 +237,8 @@ class AsciiParser {
         double real = 0.0;
         std::int64_t integer = 0;
         bool value_is_integer = false;
-        if (!parse_number(real, integer, value_is_integer)) fail("malformed number in the array of '" + record.name + "'");
+        if (!parse_number(real, integer, value_is_integer))
+          fail("malformed number in the array of '" + record.name + "'");
         values.push_back(real);
         skip_space(true);
         if (at_ < text_.size() && text_[at_] == ',') {
@@ -238,11 +249,12 @@ class AsciiParser {
         }
       }
     }
-    if (at_ >= text_.size()) fail("ASCII FBX ends inside the array of '" + record.name + "' (missing '}')");
+    if (at_ >= text_.size())
+      fail("ASCII FBX ends inside the array of '" + record.name + "' (missing '}')");
     ++at_;  // '}'
     if (static_cast<std::int64_t>(values.size()) != declared) {
-      fail("array of '" + record.name + "' declares " + std::to_string(declared) + " values but holds " +
-           std::to_string(values.size()));
+      fail("array of '" + record.name + "' declares " + std::to_string(declared) +
+           " values but holds " + std::to_string(values.size()));
     }
     property.type = 'd';
     property.encoding = kInlineArray;
@@ -258,7 +270,9 @@ class AsciiParser {
     const std::int64_t value = doc_.records[version].properties[0].integer;
     doc_.version = value > 0 && value < 100000 ? static_cast<std::uint32_t>(value) : 0;
     if (value < 7000 || value >= 8000) {
-      throw_invalid_input(path_, 0, "ASCII FBX version " + std::to_string(value) + " is not supported (expected 7.x)");
+      throw_invalid_input(
+          path_, 0,
+          "ASCII FBX version " + std::to_string(value) + " is not supported (expected 7.x)");
     }
   }
 

@@ -8,7 +8,9 @@
 namespace motionsim::detail {
 namespace {
 
-double seconds(std::int64_t ticks) { return static_cast<double>(ticks) / static_cast<double>(kFbxTicksPerSecond); }
+double seconds(std::int64_t ticks) {
+  return static_cast<double>(ticks) / static_cast<double>(kFbxTicksPerSecond);
+}
 
 // Catmull-Rom slope (value per second) at key k.
 double catmull_rom_slope(const FbxCurve& curve, std::size_t k) {
@@ -42,7 +44,8 @@ double cubic(const FbxCurve& curve, std::size_t k, std::int64_t time) {
   const double x2 = 1.0 - w1;
   const double y1 = v0 + s0 * w0 * d;
   const double y2 = v1 - s1 * w1 * d;
-  const double x = static_cast<double>(time - curve.times[k]) / static_cast<double>(curve.times[k + 1] - curve.times[k]);
+  const double x = static_cast<double>(time - curve.times[k]) /
+                   static_cast<double>(curve.times[k + 1] - curve.times[k]);
   double u = x;
   if (std::abs(w0 - 1.0 / 3.0) > 1e-12 || std::abs(w1 - 1.0 / 3.0) > 1e-12) {
     // Solve bezier(0, x1, x2, 1, u) = x. With weights in [0, 1] the time
@@ -76,13 +79,15 @@ double evaluate_fbx_curve(const FbxCurve& curve, std::int64_t time, std::size_t&
   if (k + 1 < n && times[k + 1] <= time && (k + 2 >= n || times[k + 2] > time)) {
     ++k;  // the next segment: the common case for increasing times
   } else if (k + 1 < n && times[k + 1] <= time) {
-    const auto it = std::upper_bound(times.begin() + static_cast<std::ptrdiff_t>(k), times.end(), time);
+    const auto it =
+        std::upper_bound(times.begin() + static_cast<std::ptrdiff_t>(k), times.end(), time);
     k = static_cast<std::size_t>(it - times.begin()) - 1;
   }
   cursor = k;
   if (times[k] == time) return curve.values[k];
   if (curve.segments.empty()) {  // attributes not loaded (or absent): linear
-    const double u = static_cast<double>(time - times[k]) / static_cast<double>(times[k + 1] - times[k]);
+    const double u =
+        static_cast<double>(time - times[k]) / static_cast<double>(times[k + 1] - times[k]);
     return curve.values[k] + (curve.values[k + 1] - curve.values[k]) * u;
   }
   const FbxKeySegment& segment = curve.segments[k];
@@ -90,7 +95,8 @@ double evaluate_fbx_curve(const FbxCurve& curve, std::int64_t time, std::size_t&
     case FbxKeySegment::Interpolation::kConstant:
       return segment.constant_next ? curve.values[k + 1] : curve.values[k];
     case FbxKeySegment::Interpolation::kLinear: {
-      const double u = static_cast<double>(time - times[k]) / static_cast<double>(times[k + 1] - times[k]);
+      const double u =
+          static_cast<double>(time - times[k]) / static_cast<double>(times[k + 1] - times[k]);
       return curve.values[k] + (curve.values[k + 1] - curve.values[k]) * u;
     }
     case FbxKeySegment::Interpolation::kCubic:

@@ -28,21 +28,24 @@ struct Timeline {
 
   std::int64_t time(int frame) const {
     if (ticks_per_frame > 0) return start + ticks_per_frame * frame;
-    return start + std::llround(static_cast<double>(frame) * static_cast<double>(kFbxTicksPerSecond) / fps);
+    return start +
+           std::llround(static_cast<double>(frame) * static_cast<double>(kFbxTicksPerSecond) / fps);
   }
 };
 
 double file_fps(const FbxScene& scene, const std::string& path) {
   const double fps = fbx_time_mode_fps(scene.settings.time_mode, scene.settings.custom_frame_rate);
   if (!(fps > 0.0) || !std::isfinite(fps) || fps > 1e6) {
-    throw_invalid_input(path, 0, "FBX file declares no usable frame rate (GlobalSettings TimeMode " +
-                                     std::to_string(scene.settings.time_mode) + ")");
+    throw_invalid_input(path, 0,
+                        "FBX file declares no usable frame rate (GlobalSettings TimeMode " +
+                            std::to_string(scene.settings.time_mode) + ")");
   }
   return fps;
 }
 
 // Key range of the curves a stack uses, when it declares no span.
-std::optional<std::pair<std::int64_t, std::int64_t>> key_range(FbxScene& scene, const FbxStack& stack,
+std::optional<std::pair<std::int64_t, std::int64_t>> key_range(FbxScene& scene,
+                                                               const FbxStack& stack,
                                                                const std::string& path) {
   std::optional<std::pair<std::int64_t, std::int64_t>> out;
   for (int l : stack.layers) {
@@ -53,7 +56,8 @@ std::optional<std::pair<std::int64_t, std::int64_t>> key_range(FbxScene& scene, 
         const FbxCurve& curve = scene.curves[c];
         const std::int64_t lo = curve.times.front();
         const std::int64_t hi = curve.times.back();
-        out = out ? std::pair{std::min(out->first, lo), std::max(out->second, hi)} : std::pair{lo, hi};
+        out = out ? std::pair{std::min(out->first, lo), std::max(out->second, hi)}
+                  : std::pair{lo, hi};
       }
     }
   }
@@ -71,17 +75,19 @@ Timeline timeline(FbxScene& scene, const FbxStack& stack, const std::string& pat
     t.start = keys->first;
     t.stop = keys->second;
   }
-  const double span_frames =
-      (static_cast<double>(t.stop) - static_cast<double>(t.start)) * t.fps / static_cast<double>(kFbxTicksPerSecond);
+  const double span_frames = (static_cast<double>(t.stop) - static_cast<double>(t.start)) * t.fps /
+                             static_cast<double>(kFbxTicksPerSecond);
   if (!(span_frames >= 0.0) || !(span_frames < 1e9)) {
     throw_invalid_input(path, 0, "FBX take '" + stack.name + "' has an invalid time span");
   }
-  const double last_key_s = keys ? static_cast<double>(keys->second) / static_cast<double>(kFbxTicksPerSecond) : 0.0;
+  const double last_key_s =
+      keys ? static_cast<double>(keys->second) / static_cast<double>(kFbxTicksPerSecond) : 0.0;
   const double stop_s = static_cast<double>(t.stop) / static_cast<double>(kFbxTicksPerSecond);
   if (stop_s > std::max(last_key_s, 0.0) + kMaxSpanBeyondKeys_s) {
-    throw_invalid_input(path, 0, "FBX take '" + stack.name + "' span of " +
-                                     std::to_string(static_cast<std::int64_t>(span_frames) + 1) +
-                                     " frames extends far beyond its last key");
+    throw_invalid_input(path, 0,
+                        "FBX take '" + stack.name + "' span of " +
+                            std::to_string(static_cast<std::int64_t>(span_frames) + 1) +
+                            " frames extends far beyond its last key");
   }
   t.frames = static_cast<int>(std::floor(span_frames + 1e-6)) + 1;
   const double tpf = static_cast<double>(kFbxTicksPerSecond) / t.fps;
@@ -96,7 +102,8 @@ Eigen::Quaterniond axis_conversion(const FbxSettings& s) {
   const int signs[3] = {s.coord_sign, s.up_sign, s.front_sign};
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
   for (int row = 0; row < 3; ++row) {
-    if (axes[row] < 0 || axes[row] > 2 || (signs[row] != 1 && signs[row] != -1)) return Eigen::Quaterniond::Identity();
+    if (axes[row] < 0 || axes[row] > 2 || (signs[row] != 1 && signs[row] != -1))
+      return Eigen::Quaterniond::Identity();
     m(row, axes[row]) = signs[row];
   }
   if (std::abs(m.determinant() - 1.0) > 1e-9) return Eigen::Quaterniond::Identity();
@@ -106,8 +113,9 @@ Eigen::Quaterniond axis_conversion(const FbxSettings& s) {
 EulerOrder order_of(const FbxModel& model, const std::string& path) {
   const std::optional<EulerOrder> order = euler_order_from_fbx(model.rotation_order);
   if (!order) {
-    throw_invalid_input(path, 0, "node '" + model.name + "' uses an unsupported rotation order (FBX enum " +
-                                     std::to_string(model.rotation_order) + ")");
+    throw_invalid_input(path, 0,
+                        "node '" + model.name + "' uses an unsupported rotation order (FBX enum " +
+                            std::to_string(model.rotation_order) + ")");
   }
   return *order;
 }
@@ -182,7 +190,8 @@ class Builder {
         const int m = joints_[j].model;
         motion.translation(f, j) = joint_translation(j);
         const EulerAngles authored{rotation_deg_[m]};
-        if (!derived[j] && chain(j).angularDistance(chain0_[j]) > kConstantChainTolerance_rad) derived[j] = 1;
+        if (!derived[j] && chain(j).angularDistance(chain0_[j]) > kConstantChainTolerance_rad)
+          derived[j] = 1;
         if (direct[j]) {
           motion.euler(f, j) = authored;
           motion.rotation(f, j) = local_[m].rotation;
@@ -190,7 +199,8 @@ class Builder {
           motion.set_euler(f, j, authored);
         } else {
           motion.rotation(f, j) = (chain(j) * local_[m].rotation).normalized();
-          motion.euler(f, j) = skeleton->animated_euler(j, motion.rotation(f, j), f > 0 ? &motion.euler(f - 1, j) : nullptr);
+          motion.euler(f, j) = skeleton->animated_euler(j, motion.rotation(f, j),
+                                                        f > 0 ? &motion.euler(f - 1, j) : nullptr);
         }
       }
     }
@@ -214,7 +224,8 @@ class Builder {
       for (const FbxBinding& binding : layer.bindings) {
         ChannelSource source;
         source.node = &scene_.curve_nodes[binding.curve_node];
-        source.weight = std::isfinite(layer.weight) ? std::clamp(layer.weight / 100.0, 0.0, 1.0) : 1.0;
+        source.weight =
+            std::isfinite(layer.weight) ? std::clamp(layer.weight / 100.0, 0.0, 1.0) : 1.0;
         source.blend_mode = layer.blend_mode;
         source.base = base;
         sources_[binding.model][static_cast<int>(binding.channel)].push_back(source);
@@ -264,7 +275,8 @@ class Builder {
     std::vector<char> candidate(n, 0);
     for (std::size_t m = 0; m < n; ++m) {
       const FbxModel& model = scene_.models[m];
-      candidate[m] = model.type != "Null" && (animated(static_cast<int>(m)) || model.type == "LimbNode");
+      candidate[m] =
+          model.type != "Null" && (animated(static_cast<int>(m)) || model.type == "LimbNode");
     }
     // Depth-first from the scene root, children in connection order
     // (iterative: a deep hierarchy must not exhaust the stack). Models in a
@@ -285,17 +297,20 @@ class Builder {
       int parent_for_children = visit.parent_candidate;
       if (candidate[visit.model]) {
         if (candidate_model.size() >= static_cast<std::size_t>(kMaxJoints)) {
-          throw_invalid_input(path_, 0, "FBX file has more than " + std::to_string(kMaxJoints) + " skeleton nodes");
+          throw_invalid_input(
+              path_, 0, "FBX file has more than " + std::to_string(kMaxJoints) + " skeleton nodes");
         }
         candidate_model.push_back(visit.model);
         candidate_parent.push_back(visit.parent_candidate);
         parent_for_children = static_cast<int>(candidate_model.size()) - 1;
       }
       const std::vector<int>& children = scene_.models[visit.model].children;
-      for (std::size_t c = children.size(); c-- > 0;) stack.push_back({children[c], parent_for_children});
+      for (std::size_t c = children.size(); c-- > 0;)
+        stack.push_back({children[c], parent_for_children});
     }
     if (candidate_model.empty()) {
-      throw_invalid_input(path_, 0, "FBX file has no skeleton (no animated node other than null nodes)");
+      throw_invalid_input(path_, 0,
+                          "FBX file has no skeleton (no animated node other than null nodes)");
     }
     std::vector<int> subtree(candidate_model.size(), 1);
     for (std::size_t i = candidate_model.size(); i-- > 0;) {
@@ -303,14 +318,17 @@ class Builder {
     }
     int root = -1;
     for (std::size_t i = 0; i < candidate_model.size(); ++i) {
-      if (candidate_parent[i] < 0 && (root < 0 || subtree[i] > subtree[root])) root = static_cast<int>(i);
+      if (candidate_parent[i] < 0 && (root < 0 || subtree[i] > subtree[root]))
+        root = static_cast<int>(i);
     }
     std::vector<int> new_index(candidate_model.size(), -1);
     for (std::size_t i = 0; i < candidate_model.size(); ++i) {
-      const bool keep = static_cast<int>(i) == root || (candidate_parent[i] >= 0 && new_index[candidate_parent[i]] >= 0);
+      const bool keep = static_cast<int>(i) == root ||
+                        (candidate_parent[i] >= 0 && new_index[candidate_parent[i]] >= 0);
       if (!keep) continue;
       new_index[i] = static_cast<int>(joints_.size());
-      joints_.push_back({candidate_model[i], candidate_parent[i] >= 0 ? new_index[candidate_parent[i]] : -1});
+      joints_.push_back(
+          {candidate_model[i], candidate_parent[i] >= 0 ? new_index[candidate_parent[i]] : -1});
     }
     // The models whose transforms are needed: the joints and their
     // ancestors, parents first.
@@ -350,7 +368,8 @@ class Builder {
       Eigen::Vector3d layer;
       for (int a = 0; a < 3; ++a) {
         const int c = source.node->curves[a];
-        layer[a] = c >= 0 ? evaluate_fbx_curve(scene_.curves[c], time, source.cursors[a]) : source.node->defaults[a];
+        layer[a] = c >= 0 ? evaluate_fbx_curve(scene_.curves[c], time, source.cursors[a])
+                          : source.node->defaults[a];
       }
       if (source.base) {
         value = layer;
@@ -371,8 +390,9 @@ class Builder {
     for (const int m : needed_) {
       const FbxModel& model = scene_.models[m];
       rotation_deg_[m] = channel_value(m, FbxChannel::kRotation, time);
-      local_[m] = fbx_local_transform(model, orders_[m], pre_[m], post_[m], channel_value(m, FbxChannel::kTranslation, time),
-                                      rotation_deg_[m], channel_value(m, FbxChannel::kScaling, time));
+      local_[m] = fbx_local_transform(
+          model, orders_[m], pre_[m], post_[m], channel_value(m, FbxChannel::kTranslation, time),
+          rotation_deg_[m], channel_value(m, FbxChannel::kScaling, time));
       const FbxGlobalTransform& parent = model.parent >= 0 ? global_[model.parent] : root_frame_;
       global_[m] = fbx_compose(parent, local_[m], model.inherit_type);
     }
@@ -384,8 +404,10 @@ class Builder {
     const int m = joints_[j].model;
     const int parent_model = scene_.models[m].parent;
     const int parent_joint_model = joints_[j].parent >= 0 ? joints_[joints_[j].parent].model : -1;
-    if (parent_model == parent_joint_model && parent_model >= 0) return Eigen::Quaterniond::Identity();
-    const Eigen::Quaterniond above = parent_model >= 0 ? global_[parent_model].rotation : root_frame_.rotation;
+    if (parent_model == parent_joint_model && parent_model >= 0)
+      return Eigen::Quaterniond::Identity();
+    const Eigen::Quaterniond above =
+        parent_model >= 0 ? global_[parent_model].rotation : root_frame_.rotation;
     if (parent_joint_model < 0) return above.normalized();
     return (global_[parent_joint_model].rotation.conjugate() * above).normalized();
   }
@@ -416,7 +438,8 @@ class Builder {
 }  // namespace
 
 int find_fbx_stack(const FbxScene& scene, const std::string& take, const std::string& path) {
-  if (scene.stacks.empty()) throw_invalid_input(path, 0, "FBX file has no animation (no AnimationStack)");
+  if (scene.stacks.empty())
+    throw_invalid_input(path, 0, "FBX file has no animation (no AnimationStack)");
   if (take.empty()) return 0;
   std::string names;
   for (std::size_t s = 0; s < scene.stacks.size(); ++s) {
@@ -431,7 +454,8 @@ std::vector<TakeInfo> fbx_takes(FbxScene& scene, const std::string& path) {
   for (const FbxStack& stack : scene.stacks) {
     const Timeline t = timeline(scene, stack, path);
     const double ticks = static_cast<double>(kFbxTicksPerSecond);
-    out.push_back({stack.name, static_cast<double>(t.start) / ticks, static_cast<double>(t.stop) / ticks, t.frames});
+    out.push_back({stack.name, static_cast<double>(t.start) / ticks,
+                   static_cast<double>(t.stop) / ticks, t.frames});
   }
   return out;
 }

@@ -22,7 +22,8 @@ FbxScene read_fbx_scene_from_memory(std::span<const std::uint8_t> bytes, const s
   return read_fbx_scene(parse_ascii_fbx(bytes, path), bytes, path);
 }
 
-Motion read_fbx_memory(std::span<const std::uint8_t> bytes, const std::string& path, const FbxReadOptions& options) {
+Motion read_fbx_memory(std::span<const std::uint8_t> bytes, const std::string& path,
+                       const FbxReadOptions& options) {
   try {
     FbxScene scene = read_fbx_scene_from_memory(bytes, path);
     return build_fbx_motion(scene, find_fbx_stack(scene, options.take, path), path);
@@ -44,7 +45,8 @@ std::vector<TakeInfo> read_fbx_takes(const std::string& path) {
   return detail::fbx_takes(scene, path);
 }
 
-Motion parse_fbx(std::span<const std::uint8_t> bytes, const std::string& path, const FbxReadOptions& options) {
+Motion parse_fbx(std::span<const std::uint8_t> bytes, const std::string& path,
+                 const FbxReadOptions& options) {
   if (bytes.size() > static_cast<std::size_t>(detail::kMaxFbxFileBytes)) {
     throw_invalid_input(path, 0, "FBX file larger than 1 GiB");
   }

@@ -14,6 +14,7 @@ namespace motionsim::detail {
 // Binary when `bytes` starts with the binary FBX magic, ASCII otherwise.
 FbxScene read_fbx_scene_from_memory(std::span<const std::uint8_t> bytes, const std::string& path);
 
-Motion read_fbx_memory(std::span<const std::uint8_t> bytes, const std::string& path, const FbxReadOptions& options);
+Motion read_fbx_memory(std::span<const std::uint8_t> bytes, const std::string& path,
+                       const FbxReadOptions& options);
 
 }  // namespace motionsim::detail

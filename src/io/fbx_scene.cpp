@@ -49,7 +49,8 @@ void for_each_p(const FbxDocument& doc, int record, Visit&& visit) {
 }
 
 bool is_numeric(const FbxProperty& p) {
-  return p.type == 'Y' || p.type == 'C' || p.type == 'I' || p.type == 'L' || p.type == 'F' || p.type == 'D';
+  return p.type == 'Y' || p.type == 'C' || p.type == 'I' || p.type == 'L' || p.type == 'F' ||
+         p.type == 'D';
 }
 
 // Value i of a P record (after its four name/type/label/flags strings).
@@ -91,15 +92,17 @@ std::string text_at(const FbxRecord& record, std::size_t i) {
 }
 
 const FbxProperty* array_of(const FbxDocument& doc_, int record, const char* name) {
-    const int child = doc_.child(record, name);
-    if (child < 0) return nullptr;
-    const FbxProperty* p = property_at(doc_.records[child], 0);
-    return p != nullptr && p->is_array() ? p : nullptr;
-  }
+  const int child = doc_.child(record, name);
+  if (child < 0) return nullptr;
+  const FbxProperty* p = property_at(doc_.records[child], 0);
+  return p != nullptr && p->is_array() ? p : nullptr;
+}
 
-[[noreturn]] void fail_curve(const std::string& path_, const FbxRecord& record, const std::string& reason) {
-    throw_invalid_input(path_, 0, "FBX AnimationCurve " + std::to_string(object_id(record)) + ": " + reason);
-  }
+[[noreturn]] void fail_curve(const std::string& path_, const FbxRecord& record,
+                             const std::string& reason) {
+  throw_invalid_input(path_, 0,
+                      "FBX AnimationCurve " + std::to_string(object_id(record)) + ": " + reason);
+}
 
 struct CurveReader {
   const FbxDocument& doc_;
@@ -107,7 +110,9 @@ struct CurveReader {
   const std::string& path_;
   std::vector<double>& scratch_;
 
-  const FbxProperty* array_of(int record, const char* name) const { return detail::array_of(doc_, record, name); }
+  const FbxProperty* array_of(int record, const char* name) const {
+    return detail::array_of(doc_, record, name);
+  }
 
   void read_keys(int index, FbxCurve& curve) {
     const FbxRecord& record = doc_.records[index];
@@ -117,7 +122,8 @@ struct CurveReader {
       // A curve without keys holds its Default value.
       const int def = doc_.child(index, "Default");
       double value = 0.0;
-      if (def >= 0 && !doc_.records[def].properties.empty() && is_numeric(doc_.records[def].properties[0])) {
+      if (def >= 0 && !doc_.records[def].properties.empty() &&
+          is_numeric(doc_.records[def].properties[0])) {
         value = doc_.records[def].properties[0].real;
       }
       if (!std::isfinite(value)) fail_curve(path_, record, "non-finite default value");
@@ -138,8 +144,9 @@ struct CurveReader {
     }
     fbx_array_values(doc_, bytes_, *values, path_, curve.values);
     if (curve.values.size() != curve.times.size()) {
-      fail_curve(path_, record, std::to_string(curve.times.size()) + " key times but " + std::to_string(curve.values.size()) +
-                             " key values");
+      fail_curve(path_, record,
+                 std::to_string(curve.times.size()) + " key times but " +
+                     std::to_string(curve.values.size()) + " key values");
     }
     if (curve.times.empty()) fail_curve(path_, record, "no keys");
     for (const double v : curve.values) {
@@ -163,7 +170,8 @@ struct CurveReader {
     std::size_t key = 0;
     for (std::size_t a = 0; a < flags.size() && key < keys; ++a) {
       FbxKeySegment segment;
-      const auto bits = static_cast<std::uint32_t>(static_cast<std::int64_t>(std::isfinite(flags[a]) ? flags[a] : 0.0));
+      const auto bits = static_cast<std::uint32_t>(
+          static_cast<std::int64_t>(std::isfinite(flags[a]) ? flags[a] : 0.0));
       if (bits & kInterpolationConstant) {
         segment.interpolation = FbxKeySegment::Interpolation::kConstant;
         segment.constant_next = (bits & kConstantNext) != 0;
@@ -183,23 +191,27 @@ struct CurveReader {
         const double packed = data[4 * a + 2];
         std::uint32_t weight_bits = 0;
         if (doc_.ascii) {
-          weight_bits = std::isfinite(packed) && packed >= 0 && packed < 4294967296.0 ? static_cast<std::uint32_t>(packed) : 0;
+          weight_bits = std::isfinite(packed) && packed >= 0 && packed < 4294967296.0
+                            ? static_cast<std::uint32_t>(packed)
+                            : 0;
         } else {
           weight_bits = std::bit_cast<std::uint32_t>(static_cast<float>(packed));
         }
-        if (bits & kWeightedRight) segment.right_weight = std::min(1.0, (weight_bits & 0xFFFFu) / kWeightScale);
-        if (bits & kWeightedNextLeft) segment.next_left_weight = std::min(1.0, (weight_bits >> 16) / kWeightScale);
+        if (bits & kWeightedRight)
+          segment.right_weight = std::min(1.0, (weight_bits & 0xFFFFu) / kWeightScale);
+        if (bits & kWeightedNextLeft)
+          segment.next_left_weight = std::min(1.0, (weight_bits >> 16) / kWeightScale);
       }
       // How many consecutive keys share this attribute (1 when not given).
       double count = a < counts.size() ? counts[a] : 1.0;
       if (!(count >= 1.0)) count = 1.0;
-      const std::size_t n = count > static_cast<double>(keys) ? keys : static_cast<std::size_t>(count);
+      const std::size_t n =
+          count > static_cast<double>(keys) ? keys : static_cast<std::size_t>(count);
       for (std::size_t i = 0; i < n && key < keys; ++i) curve.segments[key++] = segment;
     }
     // Keys past the last attribute keep the last one.
     for (; key < keys && key > 0; ++key) curve.segments[key] = curve.segments[key - 1];
   }
-
 };
 
 class SceneReader {
@@ -250,17 +262,28 @@ class SceneReader {
       model.name = fbx_object_name(text_at(record, 1));
       model.type = text_at(record, 2);
       for_each_p(doc_, index, [&](const std::string& name, const FbxRecord& r) {
-        if (name == "Lcl Translation") p_vector(r, model.translation);
-        else if (name == "Lcl Rotation") p_vector(r, model.rotation_deg);
-        else if (name == "Lcl Scaling") p_vector(r, model.scaling);
-        else if (name == "PreRotation") p_vector(r, model.pre_rotation_deg);
-        else if (name == "PostRotation") p_vector(r, model.post_rotation_deg);
-        else if (name == "RotationOffset") p_vector(r, model.rotation_offset);
-        else if (name == "RotationPivot") p_vector(r, model.rotation_pivot);
-        else if (name == "ScalingOffset") p_vector(r, model.scaling_offset);
-        else if (name == "ScalingPivot") p_vector(r, model.scaling_pivot);
-        else if (name == "RotationOrder") p_int(r, model.rotation_order);
-        else if (name == "InheritType") p_int(r, model.inherit_type);
+        if (name == "Lcl Translation")
+          p_vector(r, model.translation);
+        else if (name == "Lcl Rotation")
+          p_vector(r, model.rotation_deg);
+        else if (name == "Lcl Scaling")
+          p_vector(r, model.scaling);
+        else if (name == "PreRotation")
+          p_vector(r, model.pre_rotation_deg);
+        else if (name == "PostRotation")
+          p_vector(r, model.post_rotation_deg);
+        else if (name == "RotationOffset")
+          p_vector(r, model.rotation_offset);
+        else if (name == "RotationPivot")
+          p_vector(r, model.rotation_pivot);
+        else if (name == "ScalingOffset")
+          p_vector(r, model.scaling_offset);
+        else if (name == "ScalingPivot")
+          p_vector(r, model.scaling_pivot);
+        else if (name == "RotationOrder")
+          p_int(r, model.rotation_order);
+        else if (name == "InheritType")
+          p_int(r, model.inherit_type);
       });
       add(id, Kind::kModel, static_cast<int>(scene_.models.size()));
       scene_.models.push_back(std::move(model));
@@ -273,7 +296,8 @@ class SceneReader {
       FbxCurveNode node;
       for_each_p(doc_, index, [&](const std::string& name, const FbxRecord& r) {
         double v = 0.0;
-        if (name.size() == 3 && name[0] == 'd' && name[1] == '|' && name[2] >= 'X' && name[2] <= 'Z' && p_number(r, 0, v)) {
+        if (name.size() == 3 && name[0] == 'd' && name[1] == '|' && name[2] >= 'X' &&
+            name[2] <= 'Z' && p_number(r, 0, v)) {
           node.defaults[static_cast<std::size_t>(name[2] - 'X')] = v;
         }
       });
@@ -316,7 +340,9 @@ class SceneReader {
     const std::string kind = text_at(c, 0);
     const FbxProperty* child_p = property_at(c, 1);
     const FbxProperty* parent_p = property_at(c, 2);
-    if (child_p == nullptr || parent_p == nullptr || !is_numeric(*child_p) || !is_numeric(*parent_p)) return;
+    if (child_p == nullptr || parent_p == nullptr || !is_numeric(*child_p) ||
+        !is_numeric(*parent_p))
+      return;
     const ObjectRef* child = find(child_p->integer);
     if (child == nullptr) return;
     const ObjectRef* parent = find(parent_p->integer);
@@ -336,8 +362,10 @@ class SceneReader {
     } else if (kind == "OP" && parent != nullptr) {
       const std::string target = text_at(c, 3);
       if (child->kind == Kind::kCurve && parent->kind == Kind::kCurveNode) {
-        if (target.size() == 3 && target[0] == 'd' && target[1] == '|' && target[2] >= 'X' && target[2] <= 'Z') {
-          scene_.curve_nodes[parent->index].curves[static_cast<std::size_t>(target[2] - 'X')] = child->index;
+        if (target.size() == 3 && target[0] == 'd' && target[1] == '|' && target[2] >= 'X' &&
+            target[2] <= 'Z') {
+          scene_.curve_nodes[parent->index].curves[static_cast<std::size_t>(target[2] - 'X')] =
+              child->index;
         }
       } else if (child->kind == Kind::kCurveNode && parent->kind == Kind::kModel) {
         FbxBinding binding{parent->index, FbxChannel::kRotation, child->index};
@@ -402,32 +430,53 @@ std::string fbx_object_name(const std::string& raw) {
 
 double fbx_time_mode_fps(int time_mode, double custom_frame_rate) {
   switch (time_mode) {
-    case 1: return 120.0;
-    case 2: return 100.0;
-    case 3: return 60.0;
-    case 4: return 50.0;
-    case 5: return 48.0;
-    case 6: return 30.0;
-    case 7: return 30.0;  // eFrames30Drop
-    case 8: return 30000.0 / 1001.0;  // eNTSCDropFrame
-    case 9: return 30000.0 / 1001.0;  // eNTSCFullFrame
-    case 10: return 25.0;  // ePAL
-    case 11: return 24.0;
-    case 12: return 1000.0;
-    case 13: return 24000.0 / 1001.0;  // eFilmFullFrame
-    case 14: return std::isfinite(custom_frame_rate) && custom_frame_rate > 0.0 ? custom_frame_rate : 0.0;
-    case 15: return 96.0;
-    case 16: return 72.0;
-    case 17: return 60000.0 / 1001.0;  // eFrames59dot94
-    case 18: return 120000.0 / 1001.0;  // eFrames119dot88
-    default: return 0.0;
+    case 1:
+      return 120.0;
+    case 2:
+      return 100.0;
+    case 3:
+      return 60.0;
+    case 4:
+      return 50.0;
+    case 5:
+      return 48.0;
+    case 6:
+      return 30.0;
+    case 7:
+      return 30.0;  // eFrames30Drop
+    case 8:
+      return 30000.0 / 1001.0;  // eNTSCDropFrame
+    case 9:
+      return 30000.0 / 1001.0;  // eNTSCFullFrame
+    case 10:
+      return 25.0;  // ePAL
+    case 11:
+      return 24.0;
+    case 12:
+      return 1000.0;
+    case 13:
+      return 24000.0 / 1001.0;  // eFilmFullFrame
+    case 14:
+      return std::isfinite(custom_frame_rate) && custom_frame_rate > 0.0 ? custom_frame_rate : 0.0;
+    case 15:
+      return 96.0;
+    case 16:
+      return 72.0;
+    case 17:
+      return 60000.0 / 1001.0;  // eFrames59dot94
+    case 18:
+      return 120000.0 / 1001.0;  // eFrames119dot88
+    default:
+      return 0.0;
   }
 }
 
-void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t> bytes, const FbxProperty& property,
-                      const std::string& path, std::vector<double>& out_values) {
+void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t> bytes,
+                      const FbxProperty& property, const std::string& path,
+                      std::vector<double>& out_values) {
   if (property.encoding == kInlineArray) {
-    if (property.data_offset < 0 || property.data_offset >= static_cast<std::int64_t>(document.inline_arrays.size())) {
+    if (property.data_offset < 0 ||
+        property.data_offset >= static_cast<std::int64_t>(document.inline_arrays.size())) {
       throw_invalid_input(path, 0, "FBX array reference out of range");
     }
     out_values = document.inline_arrays[static_cast<std::size_t>(property.data_offset)];
@@ -435,7 +484,9 @@ void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t>
   }
   const int element_size = fbx_array_element_size(property.type);
   if (element_size == 0) {
-    throw_invalid_input(path, 0, std::string("FBX array of element type '") + property.type + "' where numbers are expected");
+    throw_invalid_input(path, 0,
+                        std::string("FBX array of element type '") + property.type +
+                            "' where numbers are expected");
   }
   if (property.encoding == 0) {
     decode_raw_array(bytes, property, out_values);
@@ -460,23 +511,26 @@ void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t>
   static thread_local Decompressor decompressor;
   if (!decompressor.d) throw std::bad_alloc();
   std::size_t inflated_size = 0;
-  const bool ok = libdeflate_zlib_decompress(decompressor.d, bytes.data() + property.data_offset,
-                                             static_cast<std::size_t>(property.stored_bytes), inflated.data(),
-                                             inflated.size(), &inflated_size) == LIBDEFLATE_SUCCESS;
+  const bool ok =
+      libdeflate_zlib_decompress(decompressor.d, bytes.data() + property.data_offset,
+                                 static_cast<std::size_t>(property.stored_bytes), inflated.data(),
+                                 inflated.size(), &inflated_size) == LIBDEFLATE_SUCCESS;
 #else
   uLongf inflated_size = static_cast<uLongf>(inflated.size());
   const bool ok = uncompress(inflated.data(), &inflated_size, bytes.data() + property.data_offset,
                              static_cast<uLong>(property.stored_bytes)) == Z_OK;
 #endif
   if (!ok || inflated_size != inflated.size()) {
-    throw_invalid_input(path, 0, "corrupted binary FBX at byte " + std::to_string(property.offset) +
-                                     ": compressed array does not inflate to its " +
-                                     std::to_string(property.array_length) + " elements");
+    throw_invalid_input(path, 0,
+                        "corrupted binary FBX at byte " + std::to_string(property.offset) +
+                            ": compressed array does not inflate to its " +
+                            std::to_string(property.array_length) + " elements");
   }
   decode_array_elements(inflated, property.type, out_values);
 }
 
-FbxScene read_fbx_scene(FbxDocument document, std::span<const std::uint8_t> bytes, const std::string& path) {
+FbxScene read_fbx_scene(FbxDocument document, std::span<const std::uint8_t> bytes,
+                        const std::string& path) {
   FbxScene scene = SceneReader(document, bytes, path).run();
   scene.document = std::move(document);
   return scene;

@@ -25,13 +25,12 @@
 // the validator accepted (zlib output is never larger than claimed); key
 // counts are bounded by the file.
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "io/fbx_validate.h"
 
@@ -41,11 +40,11 @@ struct FbxKeySegment {
   // Interpolation from this key to the next (FbxAnimCurveDef).
   enum class Interpolation : unsigned char { kConstant, kLinear, kCubic };
   Interpolation interpolation = Interpolation::kLinear;
-  bool constant_next = false;  // constant: hold the next key's value
-  bool tcb = false;            // cubic with TCB tangents (slopes computed, not stored)
-  double right_slope = 0.0;      // value units per second, leaving this key
-  double next_left_slope = 0.0;  // value units per second, arriving at the next key
-  double right_weight = 1.0 / 3.0;      // fraction of the segment's duration
+  bool constant_next = false;       // constant: hold the next key's value
+  bool tcb = false;                 // cubic with TCB tangents (slopes computed, not stored)
+  double right_slope = 0.0;         // value units per second, leaving this key
+  double next_left_slope = 0.0;     // value units per second, arriving at the next key
+  double right_weight = 1.0 / 3.0;  // fraction of the segment's duration
   double next_left_weight = 1.0 / 3.0;
 };
 
@@ -53,11 +52,11 @@ struct FbxKeySegment {
 // the nodes it needs, and the key attributes only where a frame falls
 // between two keys.
 struct FbxCurve {
-  int record = -1;                  // in FbxScene::document
-  bool loaded = false;              // times and values
-  bool attributes_loaded = false;   // segments
-  std::vector<std::int64_t> times;  // FBX ticks, non-decreasing
-  std::vector<double> values;       // the stored floats, widened
+  int record = -1;                      // in FbxScene::document
+  bool loaded = false;                  // times and values
+  bool attributes_loaded = false;       // segments
+  std::vector<std::int64_t> times;      // FBX ticks, non-decreasing
+  std::vector<double> values;           // the stored floats, widened
   std::vector<FbxKeySegment> segments;  // one per key (empty until loaded: linear)
 };
 
@@ -65,12 +64,12 @@ struct FbxCurve {
 struct FbxModel {
   std::int64_t id = 0;
   std::string name;
-  std::string type;  // class: "LimbNode", "Null", "Mesh", "Root", ...
-  int parent = -1;   // model index, -1 under the scene root
+  std::string type;           // class: "LimbNode", "Null", "Mesh", "Root", ...
+  int parent = -1;            // model index, -1 under the scene root
   std::vector<int> children;  // model indices, in connection order
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  // Lcl Translation
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();   // Lcl Translation
   Eigen::Vector3d rotation_deg = Eigen::Vector3d::Zero();  // Lcl Rotation
-  Eigen::Vector3d scaling = Eigen::Vector3d::Ones();      // Lcl Scaling
+  Eigen::Vector3d scaling = Eigen::Vector3d::Ones();       // Lcl Scaling
   Eigen::Vector3d pre_rotation_deg = Eigen::Vector3d::Zero();
   Eigen::Vector3d post_rotation_deg = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_offset = Eigen::Vector3d::Zero();
@@ -119,9 +118,9 @@ struct FbxSettings {
 };
 
 struct FbxScene {
-  FbxDocument document;               // the record tree, for curves decoded later
+  FbxDocument document;                 // the record tree, for curves decoded later
   std::span<const std::uint8_t> bytes;  // the binary file (must outlive the scene)
-  std::vector<double> scratch;        // decoding buffer
+  std::vector<double> scratch;          // decoding buffer
   FbxSettings settings;
   std::vector<FbxModel> models;
   std::vector<FbxCurve> curves;
@@ -133,7 +132,8 @@ struct FbxScene {
 // Builds the graph. `bytes` is the binary file the document was walked
 // from (unused for ASCII); it must outlive the scene, which keeps the
 // document. Throws Error(kInvalidInput) naming `path`.
-FbxScene read_fbx_scene(FbxDocument document, std::span<const std::uint8_t> bytes, const std::string& path);
+FbxScene read_fbx_scene(FbxDocument document, std::span<const std::uint8_t> bytes,
+                        const std::string& path);
 
 // Decodes curve `index` (keys; key attributes too when `with_attributes`)
 // unless done already. Throws Error(kInvalidInput) naming `path` for a
@@ -147,8 +147,9 @@ double fbx_time_mode_fps(int time_mode, double custom_frame_rate);
 
 // Decodes any numeric array property (raw, zlib or ASCII inline) to doubles.
 // Throws Error(kInvalidInput) naming `path` when it cannot.
-void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t> bytes, const FbxProperty& property,
-                      const std::string& path, std::vector<double>& out_values);
+void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t> bytes,
+                      const FbxProperty& property, const std::string& path,
+                      std::vector<double>& out_values);
 
 // The object name in a Model/AnimStack name property: "Hips\0\1Model"
 // (binary) or "Model::Hips" (ASCII) -> "Hips".

@@ -44,10 +44,13 @@ Eigen::Quaterniond fbx_post_rotation(const FbxModel& model);
 
 // `order` is the model's rotation order converted (euler_order_from_fbx),
 // `pre` / `post` its fbx_pre_rotation / fbx_post_rotation.
-FbxLocalTransform fbx_local_transform(const FbxModel& model, EulerOrder order, const Eigen::Quaterniond& pre,
-                                      const Eigen::Quaterniond& post, const Eigen::Vector3d& translation,
-                                      const Eigen::Vector3d& rotation_deg, const Eigen::Vector3d& scaling);
+FbxLocalTransform fbx_local_transform(const FbxModel& model, EulerOrder order,
+                                      const Eigen::Quaterniond& pre, const Eigen::Quaterniond& post,
+                                      const Eigen::Vector3d& translation,
+                                      const Eigen::Vector3d& rotation_deg,
+                                      const Eigen::Vector3d& scaling);
 
-FbxGlobalTransform fbx_compose(const FbxGlobalTransform& parent, const FbxLocalTransform& local, int inherit_type);
+FbxGlobalTransform fbx_compose(const FbxGlobalTransform& parent, const FbxLocalTransform& local,
+                               int inherit_type);
 
 }  // namespace motionsim::detail

@@ -18,7 +18,8 @@ constexpr std::uint32_t kMaxVersion = 7700;
 constexpr std::uint32_t kFirstWideVersion = 7500;  // 64-bit record offsets from here on
 
 [[noreturn]] void fail_at(const std::string& path, std::int64_t offset, const std::string& reason) {
-  throw_invalid_input(path, 0, "corrupted binary FBX at byte " + std::to_string(offset) + ": " + reason);
+  throw_invalid_input(path, 0,
+                      "corrupted binary FBX at byte " + std::to_string(offset) + ": " + reason);
 }
 
 template <typename T>
@@ -37,15 +38,19 @@ struct OpenRecord {
 
 class BinaryWalker {
  public:
-  BinaryWalker(std::span<const std::uint8_t> bytes, const std::string& path) : bytes_(bytes), path_(path) {}
+  BinaryWalker(std::span<const std::uint8_t> bytes, const std::string& path)
+      : bytes_(bytes), path_(path) {}
 
   FbxDocument run() {
     const auto size = static_cast<std::int64_t>(bytes_.size());
     if (size > kMaxFbxFileBytes) fail_at(path_, 0, "file larger than 1 GiB");
-    if (size < kHeaderBytes || !is_binary_fbx(bytes_)) fail_at(path_, 0, "missing 'Kaydara FBX Binary' header");
+    if (size < kHeaderBytes || !is_binary_fbx(bytes_))
+      fail_at(path_, 0, "missing 'Kaydara FBX Binary' header");
     doc_.version = load<std::uint32_t>(bytes_, 23);
     if (doc_.version < kMinVersion || doc_.version > kMaxVersion) {
-      fail_at(path_, 23, "unsupported FBX version " + std::to_string(doc_.version) + " (expected 7100 to 7700)");
+      fail_at(
+          path_, 23,
+          "unsupported FBX version " + std::to_string(doc_.version) + " (expected 7100 to 7700)");
     }
     wide_ = doc_.version >= kFirstWideVersion;
     record_header_ = wide_ ? 25 : 13;
@@ -55,7 +60,8 @@ class BinaryWalker {
     while (true) {
       if (open.empty()) {
         // Top level: records until a null record; the footer after it is ignored.
-        if (size - pos < record_header_) fail_at(path_, pos, "file ends before the closing null record");
+        if (size - pos < record_header_)
+          fail_at(path_, pos, "file ends before the closing null record");
         if (read_offset(pos) == 0) break;
         pos = read_record(pos, size, -1, open);
         continue;
@@ -82,7 +88,8 @@ class BinaryWalker {
   }
 
   // Reads the record at `pos` that must end by `limit`; returns where reading continues.
-  std::int64_t read_record(std::int64_t pos, std::int64_t limit, int parent, std::vector<OpenRecord>& open) {
+  std::int64_t read_record(std::int64_t pos, std::int64_t limit, int parent,
+                           std::vector<OpenRecord>& open) {
     const int field = wide_ ? 8 : 4;
     const std::uint64_t end = read_offset(pos);
     const std::uint64_t property_count = read_offset(pos + field);
@@ -90,29 +97,36 @@ class BinaryWalker {
     const std::uint8_t name_length = bytes_[pos + 3 * field];
     const std::int64_t name_at = pos + record_header_;
     if (end > static_cast<std::uint64_t>(limit)) {
-      fail_at(path_, pos, "record end offset " + std::to_string(end) + " beyond its enclosing block (ends at " +
-                              std::to_string(limit) + ")");
+      fail_at(path_, pos,
+              "record end offset " + std::to_string(end) + " beyond its enclosing block (ends at " +
+                  std::to_string(limit) + ")");
     }
     const auto end_at = static_cast<std::int64_t>(end);
     if (name_length > end_at - name_at) fail_at(path_, pos, "record name runs past the record end");
     const std::int64_t properties_at = name_at + name_length;
     if (property_bytes > static_cast<std::uint64_t>(end_at - properties_at)) {
-      fail_at(path_, pos, "property list length " + std::to_string(property_bytes) + " runs past the record end");
+      fail_at(
+          path_, pos,
+          "property list length " + std::to_string(property_bytes) + " runs past the record end");
     }
     const std::int64_t properties_end = properties_at + static_cast<std::int64_t>(property_bytes);
     // Every property takes at least two bytes, so this bounds the loop below.
     if (property_count > property_bytes / 2 + 1) {
-      fail_at(path_, pos, "property count " + std::to_string(property_count) + " exceeds the property list");
+      fail_at(path_, pos,
+              "property count " + std::to_string(property_count) + " exceeds the property list");
     }
-    if (open.size() >= static_cast<std::size_t>(kMaxFbxDepth)) fail_at(path_, pos, "records nested too deeply");
+    if (open.size() >= static_cast<std::size_t>(kMaxFbxDepth))
+      fail_at(path_, pos, "records nested too deeply");
 
     FbxRecord record;
     record.name.assign(reinterpret_cast<const char*>(bytes_.data() + name_at), name_length);
     record.offset = pos;
     record.properties.reserve(static_cast<std::size_t>(property_count));
     std::int64_t at = properties_at;
-    for (std::uint64_t i = 0; i < property_count; ++i) at = read_property(at, properties_end, record);
-    if (at != properties_end) fail_at(path_, at, "property list length does not match its properties");
+    for (std::uint64_t i = 0; i < property_count; ++i)
+      at = read_property(at, properties_end, record);
+    if (at != properties_end)
+      fail_at(path_, at, "property list length does not match its properties");
 
     const int index = static_cast<int>(doc_.records.size());
     doc_.records.push_back(std::move(record));
@@ -122,7 +136,8 @@ class BinaryWalker {
       doc_.records[parent].children.push_back(index);
     }
     if (end_at == properties_end) return end_at;
-    if (end_at - properties_end < record_header_) fail_at(path_, properties_end, "nested block without room for its null record");
+    if (end_at - properties_end < record_header_)
+      fail_at(path_, properties_end, "nested block without room for its null record");
     open.push_back({index, end_at - record_header_, end_at});
     return properties_end;
   }
@@ -135,21 +150,49 @@ class BinaryWalker {
     const std::int64_t value_at = at + 1;
     const std::int64_t room = end - value_at;
     auto need = [&](std::int64_t n) {
-      if (room < n) fail_at(path_, at, std::string("property '") + property.type + "' runs past the property list");
+      if (room < n)
+        fail_at(path_, at,
+                std::string("property '") + property.type + "' runs past the property list");
     };
     std::int64_t next = 0;
     switch (property.type) {
-      case 'Y': need(2); property.integer = load<std::int16_t>(bytes_, value_at); next = value_at + 2; break;
-      case 'C': need(1); property.integer = bytes_[value_at]; next = value_at + 1; break;
-      case 'I': need(4); property.integer = load<std::int32_t>(bytes_, value_at); next = value_at + 4; break;
-      case 'L': need(8); property.integer = load<std::int64_t>(bytes_, value_at); next = value_at + 8; break;
-      case 'F': need(4); property.real = load<float>(bytes_, value_at); next = value_at + 4; break;
-      case 'D': need(8); property.real = load<double>(bytes_, value_at); next = value_at + 8; break;
+      case 'Y':
+        need(2);
+        property.integer = load<std::int16_t>(bytes_, value_at);
+        next = value_at + 2;
+        break;
+      case 'C':
+        need(1);
+        property.integer = bytes_[value_at];
+        next = value_at + 1;
+        break;
+      case 'I':
+        need(4);
+        property.integer = load<std::int32_t>(bytes_, value_at);
+        next = value_at + 4;
+        break;
+      case 'L':
+        need(8);
+        property.integer = load<std::int64_t>(bytes_, value_at);
+        next = value_at + 8;
+        break;
+      case 'F':
+        need(4);
+        property.real = load<float>(bytes_, value_at);
+        next = value_at + 4;
+        break;
+      case 'D':
+        need(8);
+        property.real = load<double>(bytes_, value_at);
+        next = value_at + 8;
+        break;
       case 'S':
       case 'R': {
         need(4);
         const std::uint32_t length = load<std::uint32_t>(bytes_, value_at);
-        if (length > room - 4) fail_at(path_, at, "string length " + std::to_string(length) + " runs past the property list");
+        if (length > room - 4)
+          fail_at(path_, at,
+                  "string length " + std::to_string(length) + " runs past the property list");
         property.text.assign(reinterpret_cast<const char*>(bytes_.data() + value_at + 4), length);
         next = value_at + 4 + length;
         break;
@@ -167,20 +210,26 @@ class BinaryWalker {
         // An array type this reader does not know (e.g. 'c', bytes): its
         // element size is unknown, so its stored bytes are skipped unchecked.
         const int element_size = fbx_array_element_size(property.type);
-        const std::int64_t element_bytes = static_cast<std::int64_t>(property.array_length) * element_size;
+        const std::int64_t element_bytes =
+            static_cast<std::int64_t>(property.array_length) * element_size;
         if (property.stored_bytes > room - 12) {
-          fail_at(path_, at, "array data length " + std::to_string(property.stored_bytes) + " runs past the property list");
+          fail_at(path_, at,
+                  "array data length " + std::to_string(property.stored_bytes) +
+                      " runs past the property list");
         }
-        if (element_bytes > kMaxFbxArrayBytes) fail_at(path_, at, "array of " + std::to_string(element_bytes) + " bytes exceeds 1 GiB");
+        if (element_bytes > kMaxFbxArrayBytes)
+          fail_at(path_, at, "array of " + std::to_string(element_bytes) + " bytes exceeds 1 GiB");
         if (property.encoding == 0) {
           if (element_size > 0 && element_bytes != property.stored_bytes) {
-            fail_at(path_, at, "raw array of " + std::to_string(property.array_length) + " elements stored in " +
-                                   std::to_string(property.stored_bytes) + " bytes");
+            fail_at(path_, at,
+                    "raw array of " + std::to_string(property.array_length) +
+                        " elements stored in " + std::to_string(property.stored_bytes) + " bytes");
           }
         } else if (property.encoding == 1) {
           if (element_bytes > kMaxDeflateRatio * property.stored_bytes + 64) {
-            fail_at(path_, at, "compressed array claims " + std::to_string(element_bytes) + " bytes from " +
-                                   std::to_string(property.stored_bytes) + " stored bytes");
+            fail_at(path_, at,
+                    "compressed array claims " + std::to_string(element_bytes) + " bytes from " +
+                        std::to_string(property.stored_bytes) + " stored bytes");
           }
         } else {
           fail_at(path_, at, "unknown array encoding " + std::to_string(property.encoding));
@@ -189,7 +238,8 @@ class BinaryWalker {
         break;
       }
     }
-    if (property.type != 'F' && property.type != 'D') property.real = static_cast<double>(property.integer);
+    if (property.type != 'F' && property.type != 'D')
+      property.real = static_cast<double>(property.integer);
     record.properties.push_back(std::move(property));
     return next;
   }
@@ -213,15 +263,23 @@ int FbxDocument::child(int parent, std::string_view name) const {
 
 int fbx_array_element_size(char type) {
   switch (type) {
-    case 'f': case 'i': return 4;
-    case 'd': case 'l': return 8;
-    case 'b': case 'c': return 1;
-    default: return 0;
+    case 'f':
+    case 'i':
+      return 4;
+    case 'd':
+    case 'l':
+      return 8;
+    case 'b':
+    case 'c':
+      return 1;
+    default:
+      return 0;
   }
 }
 
 bool is_binary_fbx(std::span<const std::uint8_t> bytes) {
-  return bytes.size() >= kMagic.size() && std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) == 0;
+  return bytes.size() >= kMagic.size() &&
+         std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) == 0;
 }
 
 FbxDocument parse_binary_fbx(std::span<const std::uint8_t> bytes, const std::string& path) {
@@ -236,11 +294,13 @@ std::vector<std::uint8_t> read_fbx_bytes(const std::string& path) {
   if (size > kMaxFbxFileBytes) throw_invalid_input(path, 0, "FBX file larger than 1 GiB");
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) throw_invalid_input(path, 0, "cannot read file");
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), size))
+    throw_invalid_input(path, 0, "cannot read file");
   return bytes;
 }
 
-void decode_array_elements(std::span<const std::uint8_t> element_bytes, char type, std::vector<double>& out_values) {
+void decode_array_elements(std::span<const std::uint8_t> element_bytes, char type,
+                           std::vector<double>& out_values) {
   const int size = fbx_array_element_size(type);
   out_values.clear();
   if (size == 0) return;
@@ -249,19 +309,31 @@ void decode_array_elements(std::span<const std::uint8_t> element_bytes, char typ
   for (std::size_t i = 0; i < count; ++i) {
     const auto at = static_cast<std::int64_t>(i) * size;
     switch (type) {
-      case 'f': out_values.push_back(load<float>(element_bytes, at)); break;
-      case 'd': out_values.push_back(load<double>(element_bytes, at)); break;
-      case 'l': out_values.push_back(static_cast<double>(load<std::int64_t>(element_bytes, at))); break;
-      case 'i': out_values.push_back(load<std::int32_t>(element_bytes, at)); break;
-      default: out_values.push_back(element_bytes[at]); break;  // 'b', 'c'
+      case 'f':
+        out_values.push_back(load<float>(element_bytes, at));
+        break;
+      case 'd':
+        out_values.push_back(load<double>(element_bytes, at));
+        break;
+      case 'l':
+        out_values.push_back(static_cast<double>(load<std::int64_t>(element_bytes, at)));
+        break;
+      case 'i':
+        out_values.push_back(load<std::int32_t>(element_bytes, at));
+        break;
+      default:
+        out_values.push_back(element_bytes[at]);
+        break;  // 'b', 'c'
     }
   }
 }
 
-bool decode_raw_array(std::span<const std::uint8_t> bytes, const FbxProperty& property, std::vector<double>& out_values) {
+bool decode_raw_array(std::span<const std::uint8_t> bytes, const FbxProperty& property,
+                      std::vector<double>& out_values) {
   if (!property.is_array() || property.encoding != 0) return false;
-  decode_array_elements(bytes.subspan(static_cast<std::size_t>(property.data_offset), property.stored_bytes),
-                        property.type, out_values);
+  decode_array_elements(
+      bytes.subspan(static_cast<std::size_t>(property.data_offset), property.stored_bytes),
+      property.type, out_values);
   return true;
 }
 

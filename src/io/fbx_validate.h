@@ -21,7 +21,7 @@ namespace motionsim::detail {
 // Limits a file must respect to be read.
 inline constexpr std::int64_t kMaxFbxFileBytes = std::int64_t{1} << 30;
 inline constexpr std::int64_t kMaxFbxArrayBytes = std::int64_t{1} << 30;  // uncompressed
-inline constexpr int kMaxFbxDepth = 64;  // nesting of records
+inline constexpr int kMaxFbxDepth = 64;                                   // nesting of records
 // deflate cannot expand by more than about 1032:1 (RFC 1951 worst case for a
 // stream of maximal-length matches); a larger claim is a corrupted length.
 inline constexpr std::int64_t kMaxDeflateRatio = 1032;

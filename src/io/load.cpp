@@ -14,7 +14,8 @@ namespace {
 void check_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw_invalid_input(path, 0, "no such file");
-  if (std::filesystem::is_directory(path, ec)) throw_invalid_input(path, 0, "is a directory, not a motion file");
+  if (std::filesystem::is_directory(path, ec))
+    throw_invalid_input(path, 0, "is a directory, not a motion file");
 }
 
 }  // namespace
@@ -38,7 +39,8 @@ Motion load_motion(const std::string& path, const LoadOptions& options) {
   const MotionFormat format = motion_format_of(path);
   check_file(path);
   if (format == MotionFormat::kBvh) {
-    if (!options.take.empty()) throw_invalid_input(path, 0, "BVH files have no takes (--take '" + options.take + "')");
+    if (!options.take.empty())
+      throw_invalid_input(path, 0, "BVH files have no takes (--take '" + options.take + "')");
     return read_bvh_file(path);
   }
   return read_fbx_file(path, FbxReadOptions{options.take});
@@ -51,11 +53,14 @@ std::vector<TakeInfo> list_takes(const std::string& path) {
   return read_fbx_takes(path);
 }
 
-Motion load_motion_from_bytes(std::span<const std::uint8_t> bytes, const std::string& name, const LoadOptions& options) {
+Motion load_motion_from_bytes(std::span<const std::uint8_t> bytes, const std::string& name,
+                              const LoadOptions& options) {
   const MotionFormat format = motion_format_of(name);
   if (format == MotionFormat::kBvh) {
-    if (!options.take.empty()) throw_invalid_input(name, 0, "BVH files have no takes (--take '" + options.take + "')");
-    return parse_bvh(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), name);
+    if (!options.take.empty())
+      throw_invalid_input(name, 0, "BVH files have no takes (--take '" + options.take + "')");
+    return parse_bvh(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                     name);
   }
   return parse_fbx(bytes, name, FbxReadOptions{options.take});
 }

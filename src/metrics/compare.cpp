@@ -29,9 +29,9 @@ std::optional<Motion> bring_to_length(const Motion& a, const Motion& b, const Jo
   }
   if (a.frame_count() == b.frame_count()) return std::nullopt;
   if (options.warp == WarpMode::kNone) {
-    throw_incompatible("the clips have different lengths (" + source_a + ": " + std::to_string(a.frame_count()) +
-                       " frames, " + source_b + ": " + std::to_string(b.frame_count()) +
-                       " frames); warp them with utw or dtw");
+    throw_incompatible("the clips have different lengths (" + source_a + ": " +
+                       std::to_string(a.frame_count()) + " frames, " + source_b + ": " +
+                       std::to_string(b.frame_count()) + " frames); warp them with utw or dtw");
   }
   return resample_uniform(a, b.frame_count(), options.utw);
 }
@@ -40,9 +40,12 @@ std::optional<Motion> bring_to_length(const Motion& a, const Motion& b, const Jo
 
 std::string_view warp_mode_name(WarpMode mode) {
   switch (mode) {
-    case WarpMode::kUtw: return "utw";
-    case WarpMode::kNone: return "none";
-    case WarpMode::kDtw: return "dtw";
+    case WarpMode::kUtw:
+      return "utw";
+    case WarpMode::kNone:
+      return "none";
+    case WarpMode::kDtw:
+      return "dtw";
   }
   return "unknown";
 }
@@ -59,7 +62,8 @@ std::vector<Metric> select_metrics(std::span<const std::string> names) {
   std::vector<Metric> wanted;
   for (const std::string& name : names) {
     const std::optional<Metric> metric = Metric::parse(name);
-    if (!metric) throw_usage("unknown metric '" + name + "'; valid metrics: " + valid_metric_names());
+    if (!metric)
+      throw_usage("unknown metric '" + name + "'; valid metrics: " + valid_metric_names());
     wanted.push_back(*metric);
   }
   std::vector<Metric> out;
@@ -72,11 +76,13 @@ std::vector<Metric> select_metrics(std::span<const std::string> names) {
 CompareResult compare_motions(const Motion& a, const Motion& b, const CompareOptions& options,
                               const std::string& source_a, const std::string& source_b) {
   CompareResult result;
-  result.metrics = options.metrics.empty() ? std::vector<Metric>(Metric::all().begin(), Metric::all().end())
-                                           : options.metrics;
-  result.joints = pair_joints(a.skeleton(), b.skeleton(), options.joints, options.joint_map_a, options.joint_map_b,
-                              source_a, source_b);
-  const std::optional<Motion> a_warped = bring_to_length(a, b, result.joints, options, source_a, source_b);
+  result.metrics = options.metrics.empty()
+                       ? std::vector<Metric>(Metric::all().begin(), Metric::all().end())
+                       : options.metrics;
+  result.joints = pair_joints(a.skeleton(), b.skeleton(), options.joints, options.joint_map_a,
+                              options.joint_map_b, source_a, source_b);
+  const std::optional<Motion> a_warped =
+      bring_to_length(a, b, result.joints, options, source_a, source_b);
   PairScorer scorer(a_warped ? *a_warped : a, b, result.joints);
   result.frames = scorer.frame_count();
   result.scores.reserve(result.metrics.size());

@@ -10,8 +10,10 @@ namespace {
 // parameterisation_name so that naming a metric needs nothing else linked;
 // the metrics tests check that both spellings agree.
 constexpr std::array<std::string_view, 3> kMethodNames = {"pearson", "spearman", "kendall"};
-constexpr std::array<std::string_view, 5> kParamNames = {"euler", "quaternion", "matrix", "displacement", "logmap"};
-constexpr std::array<std::string_view, 4> kDistanceNames = {"angular", "position", "velocity", "pointcloud"};
+constexpr std::array<std::string_view, 5> kParamNames = {"euler", "quaternion", "matrix",
+                                                         "displacement", "logmap"};
+constexpr std::array<std::string_view, 4> kDistanceNames = {"angular", "position", "velocity",
+                                                            "pointcloud"};
 
 std::vector<Metric> make_all() {
   std::vector<Metric> out;
@@ -19,8 +21,8 @@ std::vector<Metric> make_all() {
   for (Parameterisation p : kAllParameterisations) {
     for (CorrelationMethod m : kAllCorrelationMethods) out.push_back(Metric::correlation(m, p));
   }
-  for (DistanceKind kind : {DistanceKind::kAngular, DistanceKind::kPosition, DistanceKind::kVelocity,
-                            DistanceKind::kPointCloud}) {
+  for (DistanceKind kind : {DistanceKind::kAngular, DistanceKind::kPosition,
+                            DistanceKind::kVelocity, DistanceKind::kPointCloud}) {
     out.push_back(Metric::distance(kind));
   }
   return out;

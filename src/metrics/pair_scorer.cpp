@@ -14,21 +14,24 @@
 namespace motionsim {
 namespace {
 
-void check_joint_indices(const std::vector<int>& joints, int root, const Motion& motion, const char* which) {
+void check_joint_indices(const std::vector<int>& joints, int root, const Motion& motion,
+                         const char* which) {
   const auto in_range = [&](int j) { return j >= 0 && j < motion.joint_count(); };
-  if (!in_range(root)) throw_incompatible(std::string("clip ") + which + ": root joint index out of range");
+  if (!in_range(root))
+    throw_incompatible(std::string("clip ") + which + ": root joint index out of range");
   for (int j : joints) {
     if (!in_range(j)) {
-      throw_incompatible(std::string("clip ") + which + ": joint index " + std::to_string(j) + " out of range (" +
-                         std::to_string(motion.joint_count()) + " joints)");
+      throw_incompatible(std::string("clip ") + which + ": joint index " + std::to_string(j) +
+                         " out of range (" + std::to_string(motion.joint_count()) + " joints)");
     }
   }
 }
 
-void check_shared(const ScoringClip* shared, const Motion& motion, const std::vector<int>& joints, int root,
-                  const char* which) {
+void check_shared(const ScoringClip* shared, const Motion& motion, const std::vector<int>& joints,
+                  int root, const char* which) {
   if (shared && !shared->describes(motion, joints, root)) {
-    throw_usage(std::string("the ScoringClip of clip ") + which + " is not of that clip and its joints");
+    throw_usage(std::string("the ScoringClip of clip ") + which +
+                " is not of that clip and its joints");
   }
 }
 
@@ -44,18 +47,21 @@ struct SideSeries {
 };
 
 // The rank_series of column c for the pair: the shared one, or computed into `storage`.
-const RankedSeries& ranked_column(const SideSeries& side, Eigen::Index c, bool with_order, RankedSeries& storage) {
-  const RankedSeries* shared = side.shared_ranked.empty() ? nullptr : side.shared_ranked[static_cast<std::size_t>(c)];
+const RankedSeries& ranked_column(const SideSeries& side, Eigen::Index c, bool with_order,
+                                  RankedSeries& storage) {
+  const RankedSeries* shared =
+      side.shared_ranked.empty() ? nullptr : side.shared_ranked[static_cast<std::size_t>(c)];
   if (shared && (!with_order || side.shared_orders)) return *shared;
-  storage = rank_series({side.series->col(c).data(), static_cast<std::size_t>(side.series->rows())}, with_order);
+  storage = rank_series({side.series->col(c).data(), static_cast<std::size_t>(side.series->rows())},
+                        with_order);
   return storage;
 }
 
 }  // namespace
 
 struct PairScorer::Cache {
-  Cache(const Motion& clip_a, const Motion& clip_b, JointPairing pairing, const ScoringClip* a_shared,
-        const ScoringClip* b_shared)
+  Cache(const Motion& clip_a, const Motion& clip_b, JointPairing pairing,
+        const ScoringClip* a_shared, const ScoringClip* b_shared)
       : a(clip_a), b(clip_b), joints(std::move(pairing)), shared_a(a_shared), shared_b(b_shared) {}
 
   const Motion& a;
@@ -106,15 +112,16 @@ struct PairScorer::Cache {
   // (empty for a parameterisation without hemispheres; `keeps[i]`: joint i's
   // frames stay in the ScoringClip's own hemisphere).
   static void fill_side(SideSeries& side, const Motion& clip, const std::vector<int>& clip_joints,
-                        const ScoringClip* shared, Parameterisation p, std::span<const Eigen::Vector4d> pair_axes,
-                        std::span<const char> keeps) {
+                        const ScoringClip* shared, Parameterisation p,
+                        std::span<const Eigen::Vector4d> pair_axes, std::span<const char> keeps) {
     const int dims = parameterisation_dims(p);
     const Eigen::MatrixXd* own = shared ? shared->series(p) : nullptr;
     if (!own) {
       side.owned.resize(clip.frame_count(), static_cast<Eigen::Index>(clip_joints.size()) * dims);
       for (std::size_t i = 0; i < clip_joints.size(); ++i) {
         const Eigen::Vector4d axis = pair_axes.empty() ? Eigen::Vector4d::Zero() : pair_axes[i];
-        write_joint_series(clip, clip_joints[i], p, axis, side.owned, static_cast<Eigen::Index>(i) * dims);
+        write_joint_series(clip, clip_joints[i], p, axis, side.owned,
+                           static_cast<Eigen::Index>(i) * dims);
       }
       side.series = &side.owned;
       return;
@@ -131,7 +138,8 @@ struct PairScorer::Cache {
           side.owned = *own;
           side.series = &side.owned;
         }
-        write_joint_series(clip, clip_joints[i], p, pair_axes[i], side.owned, static_cast<Eigen::Index>(i) * dims);
+        write_joint_series(clip, clip_joints[i], p, pair_axes[i], side.owned,
+                           static_cast<Eigen::Index>(i) * dims);
         continue;
       }
       for (int k = 0; k < dims; ++k) {
@@ -165,8 +173,10 @@ struct PairScorer::Cache {
   void ensure_rotations() {
     if (have_rotations) return;
     have_rotations = true;
-    if (!shared_a || shared_a->rotations().empty()) rotations_a = gather_unit_rotations(a, joints.a);
-    if (!shared_b || shared_b->rotations().empty()) rotations_b = gather_unit_rotations(b, joints.b);
+    if (!shared_a || shared_a->rotations().empty())
+      rotations_a = gather_unit_rotations(a, joints.a);
+    if (!shared_b || shared_b->rotations().empty())
+      rotations_b = gather_unit_rotations(b, joints.b);
   }
   const std::vector<Eigen::Quaterniond>& rotations(int side) const {
     const ScoringClip* shared = side == 0 ? shared_a : shared_b;
@@ -225,7 +235,8 @@ struct PairScorer::Cache {
     const std::span<const double> col_b{pair[1].series->col(c).data(), rows};
     if (!uses_shared()) return series_score(CorrelationMethod::kPearson, col_a, col_b, workspace);
     RankedSeries storage_a, storage_b;
-    return series_score(CorrelationMethod::kPearson, col_a, col_b, ranked_column(pair[0], c, false, storage_a),
+    return series_score(CorrelationMethod::kPearson, col_a, col_b,
+                        ranked_column(pair[0], c, false, storage_a),
                         ranked_column(pair[1], c, false, storage_b), workspace);
   }
 
@@ -241,14 +252,15 @@ struct PairScorer::Cache {
       std::vector<RankScores>& slot = rank_scores[static_cast<std::size_t>(p)];
       if (slot.empty()) {
         slot.resize(static_cast<std::size_t>(columns));
-        for (Eigen::Index c = 0; c < columns; ++c) slot[static_cast<std::size_t>(c)] = rank_column(pair, c, rows);
+        for (Eigen::Index c = 0; c < columns; ++c)
+          slot[static_cast<std::size_t>(c)] = rank_column(pair, c, rows);
       }
       ranked = &slot;
     }
     double total = 0.0;
     for (Eigen::Index c = 0; c < columns; ++c) {
       const RankScores* r = ranked ? &(*ranked)[static_cast<std::size_t>(c)] : nullptr;
-      const double s = !r ? pearson_column(pair, c, rows)
+      const double s = !r                                       ? pearson_column(pair, c, rows)
                        : method == CorrelationMethod::kSpearman ? r->spearman
                                                                 : r->kendall;
       total += s;
@@ -271,17 +283,21 @@ struct PairScorer::Cache {
         break;
       case DistanceKind::kPosition:
         ensure_relative_positions();
-        total = position_distance_total(relative_positions(0), relative_positions(1), m, out.per_joint);
+        total =
+            position_distance_total(relative_positions(0), relative_positions(1), m, out.per_joint);
         break;
       case DistanceKind::kVelocity:
-        if (a.frame_count() < 2) throw_incompatible("the velocity distance needs clips of at least 2 frames");
+        if (a.frame_count() < 2)
+          throw_incompatible("the velocity distance needs clips of at least 2 frames");
         ensure_relative_positions();
-        total = velocity_distance_total(relative_positions(0), relative_positions(1), m, out.per_joint);
+        total =
+            velocity_distance_total(relative_positions(0), relative_positions(1), m, out.per_joint);
         terms = a.frame_count() - 1;
         break;
       case DistanceKind::kPointCloud:
         ensure_global_positions();
-        total = point_cloud_distance_total(global_positions(0), global_positions(1), m, out.per_joint);
+        total =
+            point_cloud_distance_total(global_positions(0), global_positions(1), m, out.per_joint);
         break;
     }
     out.score = total / (static_cast<double>(m) * terms);
@@ -293,11 +309,12 @@ struct PairScorer::Cache {
 PairScorer::PairScorer(const Motion& a, const Motion& b, JointPairing joints)
     : PairScorer(a, b, std::move(joints), nullptr, nullptr) {}
 
-PairScorer::PairScorer(const Motion& a, const Motion& b, JointPairing joints, const ScoringClip* shared_a,
-                       const ScoringClip* shared_b) {
+PairScorer::PairScorer(const Motion& a, const Motion& b, JointPairing joints,
+                       const ScoringClip* shared_a, const ScoringClip* shared_b) {
   if (a.frame_count() != b.frame_count()) {
-    throw_incompatible("the clips have different lengths (" + std::to_string(a.frame_count()) + " and " +
-                       std::to_string(b.frame_count()) + " frames); warp one onto the other first");
+    throw_incompatible("the clips have different lengths (" + std::to_string(a.frame_count()) +
+                       " and " + std::to_string(b.frame_count()) +
+                       " frames); warp one onto the other first");
   }
   if (a.frame_count() < 1) throw_incompatible("the clips have no frames");
   if (joints.a.empty() || joints.a.size() != joints.b.size()) {

@@ -15,7 +15,8 @@ std::size_t metric_count(const CompareOptions& options) {
 
 void require_one_metric(const CompareOptions& options) {
   if (options.metrics.size() != 1) {
-    throw_usage("a pairwise matrix takes exactly one metric, got " + std::to_string(options.metrics.size()));
+    throw_usage("a pairwise matrix takes exactly one metric, got " +
+                std::to_string(options.metrics.size()));
   }
 }
 
@@ -25,13 +26,14 @@ void check_pairwise_clip(const PairwiseClip& clip, const CompareOptions& options
   select_joints(clip.motion->skeleton(), options.joints, clip.joint_map, clip.source);
 }
 
-std::vector<double> score_clip_pairs(std::span<const PairwiseClip> clips, std::span<const ClipPairIndex> pairs,
+std::vector<double> score_clip_pairs(std::span<const PairwiseClip> clips,
+                                     std::span<const ClipPairIndex> pairs,
                                      const CompareOptions& options) {
   const auto count = static_cast<int>(clips.size());
   for (const ClipPairIndex& pair : pairs) {
     if (pair.a < 0 || pair.a >= count || pair.b < 0 || pair.b >= count) {
-      throw_usage("pair (" + std::to_string(pair.a) + ", " + std::to_string(pair.b) + ") refers to a clip out of range (" +
-                  std::to_string(count) + " clips)");
+      throw_usage("pair (" + std::to_string(pair.a) + ", " + std::to_string(pair.b) +
+                  ") refers to a clip out of range (" + std::to_string(count) + " clips)");
     }
   }
   const std::size_t metrics = metric_count(options);
@@ -44,7 +46,8 @@ std::vector<double> score_clip_pairs(std::span<const PairwiseClip> clips, std::s
       CompareOptions pair_options = options;
       pair_options.joint_map_a = a.joint_map;
       pair_options.joint_map_b = b.joint_map;
-      const CompareResult result = compare_motions(*a.motion, *b.motion, pair_options, a.source, b.source);
+      const CompareResult result =
+          compare_motions(*a.motion, *b.motion, pair_options, a.source, b.source);
       for (std::size_t k = 0; k < metrics; ++k) scores[p * metrics + k] = result.scores[k].score;
     } catch (...) {
       errors[p] = std::current_exception();
@@ -67,8 +70,8 @@ std::vector<ClipPairIndex> matrix_pairs(int n, bool symmetric) {
   return pairs;
 }
 
-std::vector<double> pairwise_matrix(std::span<const PairwiseClip> clips, const CompareOptions& options,
-                                    bool symmetric) {
+std::vector<double> pairwise_matrix(std::span<const PairwiseClip> clips,
+                                    const CompareOptions& options, bool symmetric) {
   require_one_metric(options);
   const auto n = static_cast<int>(clips.size());
   const std::vector<ClipPairIndex> pairs = matrix_pairs(n, symmetric);
@@ -83,7 +86,8 @@ std::vector<double> pairwise_matrix(std::span<const PairwiseClip> clips, const C
   return matrix;
 }
 
-std::vector<double> pairwise_block(std::span<const PairwiseClip> queries, std::span<const PairwiseClip> library,
+std::vector<double> pairwise_block(std::span<const PairwiseClip> queries,
+                                   std::span<const PairwiseClip> library,
                                    const CompareOptions& options) {
   require_one_metric(options);
   std::vector<PairwiseClip> clips(library.begin(), library.end());

@@ -8,7 +8,8 @@
 
 namespace motionsim {
 
-std::vector<Eigen::Quaterniond> gather_unit_rotations(const Motion& motion, std::span<const int> joints) {
+std::vector<Eigen::Quaterniond> gather_unit_rotations(const Motion& motion,
+                                                      std::span<const int> joints) {
   std::vector<Eigen::Quaterniond> out;
   out.reserve(static_cast<std::size_t>(motion.frame_count()) * joints.size());
   for (int f = 0; f < motion.frame_count(); ++f) {
@@ -17,7 +18,8 @@ std::vector<Eigen::Quaterniond> gather_unit_rotations(const Motion& motion, std:
   return out;
 }
 
-ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root, std::span<const Metric> metrics)
+ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root,
+                         std::span<const Metric> metrics)
     : motion_(&motion), joints_(std::move(joints)), root_(root) {
   const auto in_range = [&](int j) { return j >= 0 && j < motion.joint_count(); };
   if (!in_range(root_)) throw_incompatible("root joint index out of range");
@@ -32,17 +34,25 @@ ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root
   for (const Metric& metric : metrics) {
     if (metric.is_correlation()) {
       has_series_[index(metric.parameterisation())] = true;
-      if (metric.method() != CorrelationMethod::kPearson) wants_orders[index(metric.parameterisation())] = true;
+      if (metric.method() != CorrelationMethod::kPearson)
+        wants_orders[index(metric.parameterisation())] = true;
       continue;
     }
     switch (metric.distance_kind()) {
-      case DistanceKind::kAngular: angular = true; break;
+      case DistanceKind::kAngular:
+        angular = true;
+        break;
       case DistanceKind::kPosition:
-      case DistanceKind::kVelocity: relative = true; break;
-      case DistanceKind::kPointCloud: global = true; break;
+      case DistanceKind::kVelocity:
+        relative = true;
+        break;
+      case DistanceKind::kPointCloud:
+        global = true;
+        break;
     }
   }
-  if (has_series_[index(Parameterisation::kQuaternion)] || has_series_[index(Parameterisation::kLogmap)]) {
+  if (has_series_[index(Parameterisation::kQuaternion)] ||
+      has_series_[index(Parameterisation::kLogmap)]) {
     own_axes_ = hemisphere_axes(motion, joints_);
   }
   for (Parameterisation p : kAllParameterisations) {
@@ -53,7 +63,8 @@ ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root
     series_[k].resize(motion.frame_count(), static_cast<Eigen::Index>(joints_.size()) * dims);
     for (std::size_t i = 0; i < joints_.size(); ++i) {
       const Eigen::Vector4d axis = own_axes_.empty() ? Eigen::Vector4d::Zero() : own_axes_[i];
-      write_joint_series(motion, joints_[i], p, axis, series_[k], static_cast<Eigen::Index>(i) * dims);
+      write_joint_series(motion, joints_[i], p, axis, series_[k],
+                         static_cast<Eigen::Index>(i) * dims);
     }
     const auto rows = static_cast<std::size_t>(series_[k].rows());
     ranked_[k].reserve(static_cast<std::size_t>(series_[k].cols()));
@@ -75,7 +86,8 @@ ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root
 }
 
 bool ScoringClip::describes(const Motion& motion, std::span<const int> joints, int root) const {
-  return &motion == motion_ && root == root_ && std::equal(joints.begin(), joints.end(), joints_.begin(), joints_.end());
+  return &motion == motion_ && root == root_ &&
+         std::equal(joints.begin(), joints.end(), joints_.begin(), joints_.end());
 }
 
 const Eigen::MatrixXd* ScoringClip::series(Parameterisation p) const {

@@ -13,7 +13,8 @@ namespace {
 // Keeps the compiler from discarding a score it can see is unused.
 volatile double g_sink = 0.0;
 
-double time_once_us(const Motion& a, const Motion& b, const JointPairing& joints, const Metric& metric) {
+double time_once_us(const Motion& a, const Motion& b, const JointPairing& joints,
+                    const Metric& metric) {
   const auto start = std::chrono::steady_clock::now();
   PairScorer scorer(a, b, joints);
   g_sink = scorer.score(metric).score;
@@ -25,7 +26,8 @@ double time_once_us(const Motion& a, const Motion& b, const JointPairing& joints
 
 std::vector<MetricTiming> time_metrics(const Motion& a, const Motion& b, const JointPairing& joints,
                                        std::span<const Metric> metrics, int repeat) {
-  if (!(repeat >= 1)) throw_usage("the repeat count must be at least 1, got " + std::to_string(repeat));
+  if (!(repeat >= 1))
+    throw_usage("the repeat count must be at least 1, got " + std::to_string(repeat));
   // Checks the pair once, before any timing.
   const PairScorer check(a, b, joints);
   const double frames = check.frame_count();
@@ -60,7 +62,8 @@ double paper_us_per_frame(const Metric& metric) {
       {720, 740, 716},
       {1463, 1559, 1490},
   }};
-  return kTable2[static_cast<std::size_t>(metric.parameterisation())][static_cast<std::size_t>(metric.method())];
+  return kTable2[static_cast<std::size_t>(metric.parameterisation())]
+                [static_cast<std::size_t>(metric.method())];
 }
 
 }  // namespace motionsim

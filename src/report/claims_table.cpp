@@ -33,8 +33,9 @@ std::string difference_text(const PairedDifference& d) {
 }
 
 std::string counts_text(const ClaimResult& claim) {
-  return std::to_string(claim.holds) + " of " + std::to_string(claim.comparisons.size()) + " hold, " +
-         std::to_string(claim.not_separated) + " not separated, " + std::to_string(claim.reversed) + " reversed";
+  return std::to_string(claim.holds) + " of " + std::to_string(claim.comparisons.size()) +
+         " hold, " + std::to_string(claim.not_separated) + " not separated, " +
+         std::to_string(claim.reversed) + " reversed";
 }
 
 std::string comparison_text(const ClaimComparison& c) {
@@ -42,9 +43,11 @@ std::string comparison_text(const ClaimComparison& c) {
 }
 
 std::string settings_text(const EvaluationResult& result) {
-  std::string text = "UTW " + std::string(utw_mode_name(result.utw)) + "; paired bootstrap over movements";
+  std::string text =
+      "UTW " + std::string(utw_mode_name(result.utw)) + "; paired bootstrap over movements";
   if (result.bootstrap > 0) {
-    text += ", " + std::to_string(result.bootstrap) + " resamples, seed " + std::to_string(result.seed);
+    text +=
+        ", " + std::to_string(result.bootstrap) + " resamples, seed " + std::to_string(result.seed);
   } else {
     text += " off (--bootstrap 0): no intervals, no verdicts";
   }
@@ -52,10 +55,14 @@ std::string settings_text(const EvaluationResult& result) {
 }
 
 constexpr const char* kRule =
-    "Overlap diff = overlap(B) - overlap(A) and MAP diff = MAP(A) - MAP(B), so a positive value favours A (the "
-    "claim) in both columns (+0.000: positive but below 0.0005; 0.000: exactly 0); [low, high]: 95% percentile "
-    "interval of the per-resample differences, A and B on the same resamples. A comparison holds when both intervals lie above 0, is reversed when both lie below 0, and is "
-    "not separated otherwise; a claim holds when all its comparisons hold and is reversed when any is reversed.";
+    "Overlap diff = overlap(B) - overlap(A) and MAP diff = MAP(A) - MAP(B), so a positive value "
+    "favours A (the "
+    "claim) in both columns (+0.000: positive but below 0.0005; 0.000: exactly 0); [low, high]: "
+    "95% percentile "
+    "interval of the per-resample differences, A and B on the same resamples. A comparison holds "
+    "when both intervals lie above 0, is reversed when both lie below 0, and is "
+    "not separated otherwise; a claim holds when all its comparisons hold and is reversed when any "
+    "is reversed.";
 
 const ClaimResult* find_claim(std::span<const ClaimResult> claims, const std::string& key) {
   for (const ClaimResult& c : claims) {
@@ -74,10 +81,14 @@ const ComparisonTest* find_comparison(const ClaimResult* claim, const ClaimCompa
 
 std::string verdict_class(Verdict v) {
   switch (v) {
-    case Verdict::kHolds: return "holds";
-    case Verdict::kReversed: return "rev";
-    case Verdict::kNotSeparated: return "ns";
-    case Verdict::kUntested: return "untested";
+    case Verdict::kHolds:
+      return "holds";
+    case Verdict::kReversed:
+      return "rev";
+    case Verdict::kNotSeparated:
+      return "ns";
+    case Verdict::kUntested:
+      return "untested";
   }
   return "";
 }
@@ -90,7 +101,8 @@ std::string difference_html(const PairedDifference& d) {
 }
 
 std::string verdict_html(Verdict v, const std::string& tag = "td") {
-  return "<" + tag + " class='v v-" + verdict_class(v) + "'>" + std::string(verdict_name(v)) + "</" + tag + ">";
+  return "<" + tag + " class='v v-" + verdict_class(v) + "'>" + std::string(verdict_name(v)) +
+         "</" + tag + ">";
 }
 
 }  // namespace
@@ -108,10 +120,12 @@ std::string claims_markdown(const EvaluationResult& result) {
     out << "No claim can be tested with the metrics evaluated.\n";
     return out.str();
   }
-  out << "| Claim; comparison A vs B | Overlap diff [95%] | MAP diff [95%] | Verdict |\n|---|---|---|---|\n";
+  out << "| Claim; comparison A vs B | Overlap diff [95%] | MAP diff [95%] | Verdict "
+         "|\n|---|---|---|---|\n";
   int number = 0;
   for (const ClaimResult& claim : claims) {
-    out << "| **" << ++number << ". " << claim.claim.statement << "** | | | **" << verdict_name(claim.verdict) << "** (" << counts_text(claim) << ") |\n";
+    out << "| **" << ++number << ". " << claim.claim.statement << "** | | | **"
+        << verdict_name(claim.verdict) << "** (" << counts_text(claim) << ") |\n";
     for (const ComparisonTest& t : claim.comparisons) {
       out << "| " << comparison_text(t.comparison) << " | " << difference_text(t.overlap) << " | "
           << difference_text(t.map) << " | " << verdict_name(t.verdict) << " |\n";
@@ -133,15 +147,16 @@ std::string claims_summary_markdown(std::span<const EvaluationResult> runs) {
   out << "|\n";
   int number = 0;
   for (const ClaimResult& claim : tested.front()) {
-    out << "| " << ++number << ". " << claim.claim.statement << " | " << comparison_name(claim.claim.task);
+    out << "| " << ++number << ". " << claim.claim.statement << " | "
+        << comparison_name(claim.claim.task);
     for (const auto& run_claims : tested) {
       const ClaimResult* c = find_claim(run_claims, claim.claim.key);
       if (!c) {
         out << " | -";
         continue;
       }
-      out << " | " << verdict_name(c->verdict) << " (" << c->holds << "/" << c->comparisons.size() << " hold, "
-          << c->reversed << " reversed)";
+      out << " | " << verdict_name(c->verdict) << " (" << c->holds << "/" << c->comparisons.size()
+          << " hold, " << c->reversed << " reversed)";
     }
     out << " |\n";
   }
@@ -154,18 +169,29 @@ std::string html_escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
 }
 
 nlohmann::json claims_json(std::span<const ClaimResult> claims) {
-  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
   auto difference = [&](const PairedDifference& d) {
     return nlohmann::json{{"value", number(d.value)},
                           {"ci", {number(d.ci.low), number(d.ci.high)}},
@@ -213,7 +239,8 @@ std::string claims_html(std::span<const EvaluationResult> runs) {
   int number = 0;
   for (const ClaimResult& claim : tested.front()) {
     out << "<tr><td><a href='#claim-" << claim.claim.key << "'>" << ++number << ". "
-        << html_escape(claim.claim.statement) << "</a></td><td>" << comparison_name(claim.claim.task) << "</td>";
+        << html_escape(claim.claim.statement) << "</a></td><td>"
+        << comparison_name(claim.claim.task) << "</td>";
     for (const auto& run_claims : tested) {
       const ClaimResult* c = find_claim(run_claims, claim.claim.key);
       if (!c) {
@@ -231,44 +258,55 @@ std::string claims_html(std::span<const EvaluationResult> runs) {
 
   // Detail: every comparison, the modes side by side.
   out << "<table class='claims detail'><thead><tr><th rowspan='2'>Comparison (A vs B)</th>";
-  for (const EvaluationResult& run : runs) out << "<th colspan='3'>UTW " << utw_mode_name(run.utw) << "</th>";
+  for (const EvaluationResult& run : runs)
+    out << "<th colspan='3'>UTW " << utw_mode_name(run.utw) << "</th>";
   out << "</tr><tr>";
-  for (int r = 0; r < modes; ++r) out << "<th>&Delta; overlap</th><th>&Delta; MAP</th><th>Verdict</th>";
+  for (int r = 0; r < modes; ++r)
+    out << "<th>&Delta; overlap</th><th>&Delta; MAP</th><th>Verdict</th>";
   out << "</tr></thead><tbody>";
   number = 0;
   for (const ClaimResult& claim : tested.front()) {
     out << "<tr class='claim' id='claim-" << claim.claim.key << "'><td>" << ++number << ". "
-        << html_escape(claim.claim.statement) << " <span class='ci'>(" << comparison_name(claim.claim.task)
-        << ")</span></td>";
+        << html_escape(claim.claim.statement) << " <span class='ci'>("
+        << comparison_name(claim.claim.task) << ")</span></td>";
     for (const auto& run_claims : tested) {
       const ClaimResult* c = find_claim(run_claims, claim.claim.key);
       if (!c) {
         out << "<td colspan='3'>&ndash;</td>";
         continue;
       }
-      out << "<td colspan='2' class='counts'>" << counts_text(*c) << "</td>" << verdict_html(c->verdict);
+      out << "<td colspan='2' class='counts'>" << counts_text(*c) << "</td>"
+          << verdict_html(c->verdict);
     }
     out << "</tr>";
     for (const ComparisonTest& t : claim.comparisons) {
       out << "<tr><td>" << html_escape(comparison_text(t.comparison)) << "</td>";
       for (const auto& run_claims : tested) {
-        const ComparisonTest* other = find_comparison(find_claim(run_claims, claim.claim.key), t.comparison);
+        const ComparisonTest* other =
+            find_comparison(find_claim(run_claims, claim.claim.key), t.comparison);
         if (!other) {
           out << "<td colspan='3'>&ndash;</td>";
           continue;
         }
-        out << difference_html(other->overlap) << difference_html(other->map) << verdict_html(other->verdict);
+        out << difference_html(other->overlap) << difference_html(other->map)
+            << verdict_html(other->verdict);
       }
       out << "</tr>";
     }
   }
   out << "</tbody></table>";
-  out << "<p class='note'>&Delta; overlap = overlap(B) &minus; overlap(A) and &Delta; MAP = MAP(A) &minus; MAP(B): "
-         "positive favours A, the claim, in both columns (+0.000: positive but below 0.0005; 0.000: exactly 0). Brackets: 95% percentile interval of the per-resample "
-         "differences, A and B evaluated on the same bootstrap resamples of movements (those of Table 1). A "
-         "comparison <b>holds</b> when both intervals lie above 0 (green cells), is <b>reversed</b> when both lie "
-         "below 0 (red), and is <b>not separated</b> otherwise; a claim holds when all its comparisons hold and is "
-         "reversed when any is reversed. Each interval is a marginal 95% interval: no correction for the number of "
+  out << "<p class='note'>&Delta; overlap = overlap(B) &minus; overlap(A) and &Delta; MAP = MAP(A) "
+         "&minus; MAP(B): "
+         "positive favours A, the claim, in both columns (+0.000: positive but below 0.0005; "
+         "0.000: exactly 0). Brackets: 95% percentile interval of the per-resample "
+         "differences, A and B evaluated on the same bootstrap resamples of movements (those of "
+         "Table 1). A "
+         "comparison <b>holds</b> when both intervals lie above 0 (green cells), is "
+         "<b>reversed</b> when both lie "
+         "below 0 (red), and is <b>not separated</b> otherwise; a claim holds when all its "
+         "comparisons hold and is "
+         "reversed when any is reversed. Each interval is a marginal 95% interval: no correction "
+         "for the number of "
          "comparisons.</p>";
   return out.str();
 }

@@ -1,13 +1,14 @@
 #include "motionsim/report/table1.h"
-#include "motionsim/report/claims_table.h"
-#include "report/claims_parts.h"
-#include "report/number_format.h"
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "motionsim/report/claims_table.h"
+#include "report/claims_parts.h"
+#include "report/number_format.h"
 
 namespace motionsim {
 
@@ -18,19 +19,22 @@ constexpr Comparison kComparisons[] = {Comparison::kAlignment, Comparison::kSimi
 
 // Mean of several metrics' values, and the interval of the mean over the
 // shared bootstrap replicates.
-StatisticWithCi mean_statistic(const std::vector<const MetricResult*>& members, Comparison c, bool is_map) {
+StatisticWithCi mean_statistic(const std::vector<const MetricResult*>& members, Comparison c,
+                               bool is_map) {
   StatisticWithCi out;
   double sum = 0.0;
   for (const MetricResult* m : members) sum += is_map ? m->of(c).map.value : m->of(c).overlap.value;
   out.value = sum / static_cast<double>(members.size());
-  const auto& first = is_map ? members[0]->of(c).map_replicates : members[0]->of(c).overlap_replicates;
+  const auto& first =
+      is_map ? members[0]->of(c).map_replicates : members[0]->of(c).overlap_replicates;
   std::vector<double> replicate_means(first.size(), 0.0);
   for (const MetricResult* m : members) {
     const auto& reps = is_map ? m->of(c).map_replicates : m->of(c).overlap_replicates;
     for (std::size_t r = 0; r < replicate_means.size(); ++r) replicate_means[r] += reps[r];
   }
   for (double& v : replicate_means) v /= static_cast<double>(members.size());
-  out.ci = replicate_means.empty() ? ConfidenceInterval{kNaN, kNaN} : percentile_interval(replicate_means);
+  out.ci = replicate_means.empty() ? ConfidenceInterval{kNaN, kNaN}
+                                   : percentile_interval(replicate_means);
   return out;
 }
 
@@ -47,7 +51,8 @@ Table1Row metric_row(const MetricResult& m) {
   return row;
 }
 
-Table1Row mean_row(const std::string& label, const std::string& key, const std::vector<const MetricResult*>& members) {
+Table1Row mean_row(const std::string& label, const std::string& key,
+                   const std::vector<const MetricResult*>& members) {
   Table1Row row;
   row.label = label;
   row.key = key;
@@ -74,7 +79,9 @@ std::string cell(const StatisticWithCi& s, bool best) {
   return text;
 }
 
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 nlohmann::json statistic_json(const StatisticWithCi& overlap, const StatisticWithCi& map) {
   return {{"overlap", number(overlap.value)},
@@ -84,7 +91,10 @@ nlohmann::json statistic_json(const StatisticWithCi& overlap, const StatisticWit
 }
 
 nlohmann::json normality_json(const NormalityResult& r) {
-  return {{"statistic", number(r.statistic)}, {"p", number(r.p_value)}, {"valid", r.valid}, {"passes", r.passes()}};
+  return {{"statistic", number(r.statistic)},
+          {"p", number(r.p_value)},
+          {"valid", r.valid},
+          {"passes", r.passes()}};
 }
 
 std::string csv_field(const std::string& text) {
@@ -98,20 +108,28 @@ std::string csv_field(const std::string& text) {
 
 std::string parameterisation_label(Parameterisation p) {
   switch (p) {
-    case Parameterisation::kEuler: return "Euler";
-    case Parameterisation::kQuaternion: return "Quaternion";
-    case Parameterisation::kMatrix: return "Matrix";
-    case Parameterisation::kDisplacement: return "Displacement vector";
-    case Parameterisation::kLogmap: return "Logarithmic map";
+    case Parameterisation::kEuler:
+      return "Euler";
+    case Parameterisation::kQuaternion:
+      return "Quaternion";
+    case Parameterisation::kMatrix:
+      return "Matrix";
+    case Parameterisation::kDisplacement:
+      return "Displacement vector";
+    case Parameterisation::kLogmap:
+      return "Logarithmic map";
   }
   return "?";
 }
 
 std::string method_label(CorrelationMethod m) {
   switch (m) {
-    case CorrelationMethod::kPearson: return "Pearson";
-    case CorrelationMethod::kSpearman: return "Spearman";
-    case CorrelationMethod::kKendall: return "Kendall";
+    case CorrelationMethod::kPearson:
+      return "Pearson";
+    case CorrelationMethod::kSpearman:
+      return "Spearman";
+    case CorrelationMethod::kKendall:
+      return "Kendall";
   }
   return "?";
 }
@@ -121,10 +139,14 @@ std::string metric_label(const Metric& metric) {
     return parameterisation_label(metric.parameterisation()) + " " + method_label(metric.method());
   }
   switch (metric.distance_kind()) {
-    case DistanceKind::kAngular: return "Angular distance";
-    case DistanceKind::kPosition: return "Positional distance";
-    case DistanceKind::kVelocity: return "Positional velocity";
-    case DistanceKind::kPointCloud: return "Point cloud";
+    case DistanceKind::kAngular:
+      return "Angular distance";
+    case DistanceKind::kPosition:
+      return "Positional distance";
+    case DistanceKind::kVelocity:
+      return "Positional velocity";
+    case DistanceKind::kPointCloud:
+      return "Point cloud";
   }
   return "?";
 }
@@ -147,16 +169,18 @@ std::vector<Table1Row> table1_rows(const EvaluationResult& result) {
   for (CorrelationMethod method : kAllCorrelationMethods) {
     std::vector<const MetricResult*> members;
     for (Parameterisation p : kAllParameterisations) {
-      if (const MetricResult* m = find(result, Metric::correlation(method, p))) members.push_back(m);
+      if (const MetricResult* m = find(result, Metric::correlation(method, p)))
+        members.push_back(m);
     }
     if (!members.empty()) {
-      rows.push_back(mean_row(method_label(method) + " mean", "mean-" + std::string(correlation_method_name(method)),
-                              members));
+      rows.push_back(mean_row(method_label(method) + " mean",
+                              "mean-" + std::string(correlation_method_name(method)), members));
     }
   }
-  for (DistanceKind kind : {DistanceKind::kAngular, DistanceKind::kPosition, DistanceKind::kVelocity,
-                            DistanceKind::kPointCloud}) {
-    if (const MetricResult* m = find(result, Metric::distance(kind))) rows.push_back(metric_row(*m));
+  for (DistanceKind kind : {DistanceKind::kAngular, DistanceKind::kPosition,
+                            DistanceKind::kVelocity, DistanceKind::kPointCloud}) {
+    if (const MetricResult* m = find(result, Metric::distance(kind)))
+      rows.push_back(metric_row(*m));
   }
   return rows;
 }
@@ -169,7 +193,8 @@ std::string table1_markdown(const EvaluationResult& result) {
     if (rows[i].is_mean) continue;
     for (int c = 0; c < 2; ++c) {
       const double overlap = rows[i].overlap[c].value, map = rows[i].map[c].value;
-      if (std::isfinite(overlap) && (best[2 * c] < 0 || overlap < rows[best[2 * c]].overlap[c].value)) {
+      if (std::isfinite(overlap) &&
+          (best[2 * c] < 0 || overlap < rows[best[2 * c]].overlap[c].value)) {
         best[2 * c] = static_cast<int>(i);
       }
       if (std::isfinite(map) && (best[2 * c + 1] < 0 || map > rows[best[2 * c + 1]].map[c].value)) {
@@ -191,7 +216,8 @@ std::string table1_markdown(const EvaluationResult& result) {
   }
   out << "\nOverlap: lower is better; MAP: higher is better; best metric of each column in bold; "
       << "[low, high]: 95% bootstrap interval over movements";
-  if (result.bootstrap > 0) out << " (" << result.bootstrap << " resamples, seed " << result.seed << ")";
+  if (result.bootstrap > 0)
+    out << " (" << result.bootstrap << " resamples, seed " << result.seed << ")";
   out << ".\n";
   return out.str();
 }
@@ -209,7 +235,8 @@ std::string timing_tables_markdown(const EvaluationResult& result) {
     return fixed(t->mean_us_per_frame, 2) + " (paper " + fixed(paper_us_per_frame(metric), 0) + ")";
   };
   std::ostringstream out;
-  out << "Table 2: microseconds per frame, correlation metrics (this run; paper's value in brackets)\n\n"
+  out << "Table 2: microseconds per frame, correlation metrics (this run; paper's value in "
+         "brackets)\n\n"
       << "| Rotation parameter | Pearson | Spearman | Kendall |\n|---|---|---|---|\n";
   for (Parameterisation p : kAllParameterisations) {
     out << "| " << parameterisation_label(p);
@@ -219,22 +246,27 @@ std::string timing_tables_markdown(const EvaluationResult& result) {
     }
     out << " |\n";
   }
-  out << "\nTable 3: microseconds per frame, distance metrics\n\n| Distance metric | Time |\n|---|---|\n";
-  for (DistanceKind kind : {DistanceKind::kAngular, DistanceKind::kPosition, DistanceKind::kVelocity,
-                            DistanceKind::kPointCloud}) {
+  out << "\nTable 3: microseconds per frame, distance metrics\n\n| Distance metric | Time "
+         "|\n|---|---|\n";
+  for (DistanceKind kind : {DistanceKind::kAngular, DistanceKind::kPosition,
+                            DistanceKind::kVelocity, DistanceKind::kPointCloud}) {
     const Metric metric = Metric::distance(kind);
-    out << "| " << metric_label(metric) << " | " << time_cell(find_timing(metric), metric) << " |\n";
+    out << "| " << metric_label(metric) << " | " << time_cell(find_timing(metric), metric)
+        << " |\n";
   }
   out << "\nMean over " << result.timing_frames
-      << " frames of take pairs, one thread, a fresh scorer per metric (parameterisation included).\n";
+      << " frames of take pairs, one thread, a fresh scorer per metric (parameterisation "
+         "included).\n";
   return out.str();
 }
 
 std::string evaluation_markdown(std::span<const EvaluationResult> runs) {
   std::ostringstream out;
   for (const EvaluationResult& run : runs) {
-    out << "Table 1 (" << run.movements.size() << " movements, UTW " << utw_mode_name(run.utw) << ")\n\n"
-        << table1_markdown(run) << '\n' << claims_markdown(run) << '\n';
+    out << "Table 1 (" << run.movements.size() << " movements, UTW " << utw_mode_name(run.utw)
+        << ")\n\n"
+        << table1_markdown(run) << '\n'
+        << claims_markdown(run) << '\n';
   }
   if (runs.size() > 1) out << claims_summary_markdown(runs) << '\n';
   if (!runs.empty()) {
@@ -253,10 +285,12 @@ nlohmann::json evaluation_document(const EvaluationResult& result) {
                       {"seed", result.seed},
                       {"joints", result.joint_names}};
   nlohmann::json movements = nlohmann::json::array();
-  for (const Movement& m : result.movements) movements.push_back({{"name", m.name}, {"takes", m.takes}});
+  for (const Movement& m : result.movements)
+    movements.push_back({{"name", m.name}, {"takes", m.takes}});
   json["movements"] = movements;
   json["pairs"] = nlohmann::json::object();
-  for (PairSet set : kAllPairSets) json["pairs"][std::string(pair_set_name(set))] = result.sets.of(set).size();
+  for (PairSet set : kAllPairSets)
+    json["pairs"][std::string(pair_set_name(set))] = result.sets.of(set).size();
   json["metrics"] = nlohmann::json::object();
   json["normality"] = nlohmann::json::object();
   for (const MetricResult& m : result.metrics) {
@@ -273,10 +307,11 @@ nlohmann::json evaluation_document(const EvaluationResult& result) {
     nlohmann::json normality;
     for (PairSet set : kAllPairSets) {
       const NormalityOfSet& n = m.normality[static_cast<int>(set)];
-      normality[std::string(pair_set_name(set))] = {{"n", m.scores[static_cast<int>(set)].size()},
-                                                    {"shapiro_wilk", normality_json(n.shapiro_wilk)},
-                                                    {"dagostino_skew", normality_json(n.skew)},
-                                                    {"dagostino_kurtosis", normality_json(n.kurtosis)}};
+      normality[std::string(pair_set_name(set))] = {
+          {"n", m.scores[static_cast<int>(set)].size()},
+          {"shapiro_wilk", normality_json(n.shapiro_wilk)},
+          {"dagostino_skew", normality_json(n.skew)},
+          {"dagostino_kurtosis", normality_json(n.kurtosis)}};
     }
     json["normality"][m.metric.name()] = normality;
   }
@@ -304,7 +339,9 @@ nlohmann::json evaluation_document(const EvaluationResult& result) {
 
 }  // namespace
 
-std::string evaluation_json(const EvaluationResult& result) { return evaluation_document(result).dump(2) + "\n"; }
+std::string evaluation_json(const EvaluationResult& result) {
+  return evaluation_document(result).dump(2) + "\n";
+}
 
 std::string evaluation_json(std::span<const EvaluationResult> runs) {
   if (runs.size() == 1) return evaluation_json(runs.front());
@@ -323,10 +360,12 @@ std::string evaluation_json(std::span<const EvaluationResult> runs) {
     nlohmann::json verdicts = nlohmann::json::object();
     for (std::size_t r = 0; r < runs.size(); ++r) {
       for (const ClaimResult& c : tested[r]) {
-        if (c.claim.key == claim.claim.key) verdicts[std::string(utw_mode_name(runs[r].utw))] = verdict_name(c.verdict);
+        if (c.claim.key == claim.claim.key)
+          verdicts[std::string(utw_mode_name(runs[r].utw))] = verdict_name(c.verdict);
       }
     }
-    by_mode.push_back({{"key", claim.claim.key}, {"statement", claim.claim.statement}, {"verdicts", verdicts}});
+    by_mode.push_back(
+        {{"key", claim.claim.key}, {"statement", claim.claim.statement}, {"verdicts", verdicts}});
   }
   json["claims_by_mode"] = by_mode;
   return json.dump(2) + "\n";
@@ -341,7 +380,8 @@ std::vector<ScoreRecord> score_records(const EvaluationResult& result) {
       const std::vector<double>& scores = m.scores[static_cast<int>(set)];
       for (std::size_t i = 0; i < members.size(); ++i) {
         const ClipPair& pair = result.sets.pairs[members[i]];
-        out.push_back({set, result.clip_name(pair.a), result.clip_name(pair.b), metric, scores[i], m.raw[members[i]]});
+        out.push_back({set, result.clip_name(pair.a), result.clip_name(pair.b), metric, scores[i],
+                       m.raw[members[i]]});
       }
     }
   }
@@ -353,8 +393,8 @@ std::string scores_csv(const EvaluationResult& result) {
   out.precision(17);
   out << "set,a,b,metric,score,raw_score\n";
   for (const ScoreRecord& record : score_records(result)) {
-    out << pair_set_name(record.set) << ',' << csv_field(record.a) << ',' << csv_field(record.b) << ','
-        << record.metric << ',' << record.score << ',' << record.raw_score << '\n';
+    out << pair_set_name(record.set) << ',' << csv_field(record.a) << ',' << csv_field(record.b)
+        << ',' << record.metric << ',' << record.score << ',' << record.raw_score << '\n';
   }
   return out.str();
 }

@@ -22,7 +22,8 @@ namespace motionsim {
 namespace {
 
 Comparison comparison_of(PairSet set) {
-  return set == PairSet::kAligned || set == PairSet::kNonAligned ? Comparison::kAlignment : Comparison::kSimilarity;
+  return set == PairSet::kAligned || set == PairSet::kNonAligned ? Comparison::kAlignment
+                                                                 : Comparison::kSimilarity;
 }
 
 // Metric indices (into result.metrics) by Table 1 merit for a comparison:
@@ -36,12 +37,15 @@ std::vector<std::size_t> metrics_by_merit(const EvaluationResult& result, Compar
     const double map = std::isfinite(r.map.value) ? r.map.value : -INFINITY;
     return std::make_pair(overlap, -map);
   };
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return key(x) < key(y); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return key(x) < key(y); });
   return order;
 }
 
 // Similarity oriented so that higher is more similar.
-double similarity(const Metric& metric, double score) { return metric.higher_is_more_similar() ? score : -score; }
+double similarity(const Metric& metric, double score) {
+  return metric.higher_is_more_similar() ? score : -score;
+}
 
 // Rank fraction of each value among `values`: 0 for the least, 1 for the
 // most similar; ties share their mean rank. NaN values rank lowest.
@@ -50,13 +54,15 @@ std::vector<double> rank_fractions(const std::vector<double>& values) {
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
   auto value = [&](std::size_t i) { return std::isfinite(values[i]) ? values[i] : -INFINITY; };
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return value(x) < value(y); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return value(x) < value(y); });
   std::vector<double> out(n, 0.0);
   for (std::size_t i = 0; i < n;) {
     std::size_t j = i;
     while (j + 1 < n && value(order[j + 1]) == value(order[i])) ++j;
     const double rank = (static_cast<double>(i) + static_cast<double>(j)) / 2.0;
-    for (std::size_t t = i; t <= j; ++t) out[order[t]] = n > 1 ? rank / static_cast<double>(n - 1) : 0.0;
+    for (std::size_t t = i; t <= j; ++t)
+      out[order[t]] = n > 1 ? rank / static_cast<double>(n - 1) : 0.0;
     i = j + 1;
   }
   return out;
@@ -70,12 +76,23 @@ std::string escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -85,7 +102,8 @@ std::string escape(const std::string& text) {
 // clips by the same DTW as evaluate_takes.
 class ClipCache {
  public:
-  ClipCache(const EvaluationResult& result, const EvaluationOptions& options) : result_(result), options_(options) {}
+  ClipCache(const EvaluationResult& result, const EvaluationOptions& options)
+      : result_(result), options_(options) {}
 
   const Motion& clip(const ClipRef& ref) {
     if (is_take_clip(ref.clip)) return take(ref.movement, ref.clip - kAlignedPerMovement);
@@ -95,9 +113,12 @@ class ClipCache {
     const AlignedClipSpec spec = aligned_clip_spec(ref.clip);
     const Motion& input = take(ref.movement, spec.input_take);
     const Motion& target = take(ref.movement, spec.target_take);
-    const JointPairing joints = pair_joints(input.skeleton(), target.skeleton(), options_.joints, options_.joint_overrides);
+    const JointPairing joints =
+        pair_joints(input.skeleton(), target.skeleton(), options_.joints, options_.joint_overrides);
     const DtwResult warp = dynamic_time_warp(input, target, joints, options_.dtw);
-    return *aligned_.emplace(key, std::make_unique<Motion>(apply_time_warp(input, warp, target.fps()))).first->second;
+    return *aligned_
+                .emplace(key, std::make_unique<Motion>(apply_time_warp(input, warp, target.fps())))
+                .first->second;
   }
 
  private:
@@ -107,7 +128,10 @@ class ClipCache {
     if (found != takes_.end()) return *found->second;
     const std::string& path = result_.movements[movement].takes[take_index];
     // The evaluation's take (AnimationStack), not each file's first.
-    return *takes_.emplace(key, std::make_unique<Motion>(load_motion(path, LoadOptions{options_.take}))).first->second;
+    return *takes_
+                .emplace(key,
+                         std::make_unique<Motion>(load_motion(path, LoadOptions{options_.take})))
+                .first->second;
   }
 
   const EvaluationResult& result_;
@@ -186,58 +210,74 @@ std::vector<ViewerPageLink> choose_viewer_pairs(const EvaluationResult& result) 
   return links;
 }
 
-std::vector<ViewerPageLink> write_viewer_pages(const EvaluationResult& result, const EvaluationOptions& options,
-                                               const std::string& dir, const std::vector<std::string>& inputs) {
+std::vector<ViewerPageLink> write_viewer_pages(const EvaluationResult& result,
+                                               const EvaluationOptions& options,
+                                               const std::string& dir,
+                                               const std::vector<std::string>& inputs) {
   namespace fs = std::filesystem;
   std::vector<ViewerPageLink> links = choose_viewer_pairs(result);
   if (links.empty()) return links;
   const fs::path folder = fs::path(dir) / "viewers";
   ensure_output_folder(folder.string(), "--report: not a folder", "the viewer pages' folder");
   std::vector<std::string> all_inputs = inputs;
-  for (const Movement& m : result.movements) all_inputs.insert(all_inputs.end(), m.takes.begin(), m.takes.end());
-  for (const ViewerPageLink& link : links) refuse_overwriting_inputs((fs::path(dir) / link.file).string(), all_inputs);
+  for (const Movement& m : result.movements)
+    all_inputs.insert(all_inputs.end(), m.takes.begin(), m.takes.end());
+  for (const ViewerPageLink& link : links)
+    refuse_overwriting_inputs((fs::path(dir) / link.file).string(), all_inputs);
 
   ClipCache clips(result, options);
   for (const ViewerPageLink& link : links) {
     const ClipPair& pair = result.sets.pairs[link.pair];
     const Motion& a = clips.clip(pair.a);
     const Motion& b = clips.clip(pair.b);
-    const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
+    const JointPairing joints =
+        pair_joints(a.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
     ViewerOptions viewer;
     // As the evaluation scored the pair: UTW where the lengths differ.
     viewer.initial = a.frame_count() == b.frame_count() ? ViewWarp::kNone : ViewWarp::kUtw;
     viewer.utw = options.utw;
     viewer.dtw = options.dtw;
-    const ViewerData data = build_viewer_data(a, b, joints, viewer, result.clip_name(pair.a), result.clip_name(pair.b));
-    const std::string title = std::string(pair_set_name(link.set)) + " pair (" + link.kind + "): " +
-                              result.clip_name(pair.a) + " vs " + result.clip_name(pair.b);
+    const ViewerData data =
+        build_viewer_data(a, b, joints, viewer, result.clip_name(pair.a), result.clip_name(pair.b));
+    const std::string title = std::string(pair_set_name(link.set)) + " pair (" + link.kind +
+                              "): " + result.clip_name(pair.a) + " vs " + result.clip_name(pair.b);
     write_file_atomic((fs::path(dir) / link.file).string(), viewer_html(data, title));
   }
   return links;
 }
 
-std::string viewer_pages_html(const EvaluationResult& result, const std::vector<ViewerPageLink>& pages) {
+std::string viewer_pages_html(const EvaluationResult& result,
+                              const std::vector<ViewerPageLink>& pages) {
   if (pages.empty()) return {};
   std::ostringstream out;
-  out << "<h2 id='viewers'>Pairs to watch</h2><p class='note'>Each link opens a self-contained 3-D viewer of the pair "
-         "(written by <code>motionsim view</code>): per pair set, the pair the best metric of its comparison (lowest "
-         "overlap) scores most and least similar, and the pair on which that metric and the best metric of the other "
-         "kind disagree most (largest difference of rank within the set). Scores as the tests used them (distances "
+  out << "<h2 id='viewers'>Pairs to watch</h2><p class='note'>Each link opens a self-contained 3-D "
+         "viewer of the pair "
+         "(written by <code>motionsim view</code>): per pair set, the pair the best metric of its "
+         "comparison (lowest "
+         "overlap) scores most and least similar, and the pair on which that metric and the best "
+         "metric of the other "
+         "kind disagree most (largest difference of rank within the set). Scores as the tests used "
+         "them (distances "
          "normalised per joint), in the UTW "
       << utw_mode_name(result.utw) << " run.</p>";
-  out << "<table class='viewers'><thead><tr><th>Set</th><th>Why</th><th>A</th><th>B</th><th>Scores</th><th>Viewer</th>"
+  out << "<table "
+         "class='viewers'><thead><tr><th>Set</th><th>Why</th><th>A</th><th>B</th><th>Scores</"
+         "th><th>Viewer</th>"
          "</tr></thead><tbody>";
   for (const ViewerPageLink& link : pages) {
     const ClipPair& pair = result.sets.pairs[link.pair];
-    std::string why = link.kind == "best"    ? "most similar by " + link.metric
-                      : link.kind == "worst" ? "least similar by " + link.metric
-                                             : link.metric + " and " + link.second_metric + " disagree";
+    std::string why = link.kind == "best" ? "most similar by " + link.metric
+                      : link.kind == "worst"
+                          ? "least similar by " + link.metric
+                          : link.metric + " and " + link.second_metric + " disagree";
     constexpr const char* kLeft = "<td style='text-align:left'>";
-    out << "<tr><td>" << escape(std::string(pair_set_name(link.set))) << "</td>" << kLeft << escape(why) << "</td>"
-        << kLeft << escape(result.clip_name(pair.a)) << "</td>" << kLeft << escape(result.clip_name(pair.b)) << "</td><td>"
-        << escape(link.metric) << " " << detail::format_fixed(link.score, 3);
+    out << "<tr><td>" << escape(std::string(pair_set_name(link.set))) << "</td>" << kLeft
+        << escape(why) << "</td>" << kLeft << escape(result.clip_name(pair.a)) << "</td>" << kLeft
+        << escape(result.clip_name(pair.b)) << "</td><td>" << escape(link.metric) << " "
+        << detail::format_fixed(link.score, 3);
     if (!link.second_metric.empty()) {
-      out << ", " << escape(link.second_metric) << " " << detail::format_fixed(link.second_score, 3);
+      out << ", " << escape(link.second_metric) << " "
+          << detail::format_fixed(link.second_score, 3);
     }
     out << "</td><td><a href='" << escape(link.file) << "'>open viewer</a></td></tr>";
   }

@@ -49,13 +49,20 @@ int euler_axis(EulerOrder order, int position) { return kAxes[static_cast<int>(o
 std::optional<EulerOrder> euler_order_from_fbx(int fbx_rotation_order) {
   // FBX lists the axes in the order they act; the product reverses them.
   switch (fbx_rotation_order) {
-    case 0: return EulerOrder::kZYX;  // eEulerXYZ
-    case 1: return EulerOrder::kYZX;  // eEulerXZY
-    case 2: return EulerOrder::kXZY;  // eEulerYZX: Y acts first, then Z, then X
-    case 3: return EulerOrder::kZXY;  // eEulerYXZ
-    case 4: return EulerOrder::kYXZ;  // eEulerZXY
-    case 5: return EulerOrder::kXYZ;  // eEulerZYX
-    default: return std::nullopt;     // eSphericXYZ and anything else
+    case 0:
+      return EulerOrder::kZYX;  // eEulerXYZ
+    case 1:
+      return EulerOrder::kYZX;  // eEulerXZY
+    case 2:
+      return EulerOrder::kXZY;  // eEulerYZX: Y acts first, then Z, then X
+    case 3:
+      return EulerOrder::kZXY;  // eEulerYXZ
+    case 4:
+      return EulerOrder::kYXZ;  // eEulerZXY
+    case 5:
+      return EulerOrder::kXYZ;  // eEulerZYX
+    default:
+      return std::nullopt;  // eSphericXYZ and anything else
   }
 }
 
@@ -83,11 +90,12 @@ EulerAngles quaternion_to_euler(const Eigen::Quaterniond& q, EulerOrder order,
   const int a1 = euler_axis(order, 1);
   const int a2 = euler_axis(order, 2);
   // Eigen's eulerAngles(a0, a1, a2) returns (u, v, w) with R = R_a0(u) R_a1(v) R_a2(w).
-  const Eigen::Vector3d uvw = q.normalized().toRotationMatrix().eulerAngles(a0, a1, a2) * kDegPerRad;
+  const Eigen::Vector3d uvw =
+      q.normalized().toRotationMatrix().eulerAngles(a0, a1, a2) * kDegPerRad;
 
   // The other branch of a Tait-Bryan decomposition: (u + 180, 180 - v, w + 180).
-  const Eigen::Vector3d branch[2] = {uvw,
-                                     Eigen::Vector3d(uvw[0] + 180.0, 180.0 - uvw[1], uvw[2] + 180.0)};
+  const Eigen::Vector3d branch[2] = {
+      uvw, Eigen::Vector3d(uvw[0] + 180.0, 180.0 - uvw[1], uvw[2] + 180.0)};
   EulerAngles best;
   double best_gap = INFINITY;
   for (const Eigen::Vector3d& candidate : branch) {
@@ -97,7 +105,8 @@ EulerAngles quaternion_to_euler(const Eigen::Quaterniond& q, EulerOrder order,
     angles.xyz_deg[a2] = candidate[2];
     if (previous == nullptr) {
       // Without a reference, prefer the branch whose middle angle lies in [-90, 90].
-      for (int axis = 0; axis < 3; ++axis) angles.xyz_deg[axis] = wrap_near(angles.xyz_deg[axis], 0.0);
+      for (int axis = 0; axis < 3; ++axis)
+        angles.xyz_deg[axis] = wrap_near(angles.xyz_deg[axis], 0.0);
       if (std::abs(angles.xyz_deg[a1]) <= 90.0 + 1e-9) return angles;
       best = angles;
       continue;

@@ -18,16 +18,16 @@ constexpr std::array<std::string_view, 9> kMatrixAxes = {"m00", "m01", "m02", "m
 void check_joints(const Motion& motion, std::span<const int> joints, const char* which) {
   for (int joint : joints) {
     if (joint < 0 || joint >= motion.joint_count()) {
-      throw_usage(std::string("joint index ") + std::to_string(joint) + " out of range for " + which +
-                  " (" + std::to_string(motion.joint_count()) + " joints)");
+      throw_usage(std::string("joint index ") + std::to_string(joint) + " out of range for " +
+                  which + " (" + std::to_string(motion.joint_count()) + " joints)");
     }
   }
 }
 
 void check_parameterisation(const Motion& motion, Parameterisation p, const char* which) {
   if (p == Parameterisation::kEuler && !motion.has_euler()) {
-    throw_incompatible(std::string("Euler parameterisation needs authored Euler angles, which ") + which +
-                       " does not have");
+    throw_incompatible(std::string("Euler parameterisation needs authored Euler angles, which ") +
+                       which + " does not have");
   }
 }
 
@@ -119,11 +119,16 @@ void check_known(Parameterisation p) {
 
 std::string_view parameterisation_name(Parameterisation p) {
   switch (p) {
-    case Parameterisation::kEuler: return "euler";
-    case Parameterisation::kQuaternion: return "quaternion";
-    case Parameterisation::kMatrix: return "matrix";
-    case Parameterisation::kDisplacement: return "displacement";
-    case Parameterisation::kLogmap: return "logmap";
+    case Parameterisation::kEuler:
+      return "euler";
+    case Parameterisation::kQuaternion:
+      return "quaternion";
+    case Parameterisation::kMatrix:
+      return "matrix";
+    case Parameterisation::kDisplacement:
+      return "displacement";
+    case Parameterisation::kLogmap:
+      return "logmap";
   }
   return "unknown";
 }
@@ -134,22 +139,30 @@ bool needs_hemisphere(Parameterisation p) {
 
 int parameterisation_dims(Parameterisation p) {
   switch (p) {
-    case Parameterisation::kEuler: return 3;
-    case Parameterisation::kQuaternion: return 4;
-    case Parameterisation::kMatrix: return 9;
-    case Parameterisation::kDisplacement: return 3;
-    case Parameterisation::kLogmap: return 3;
+    case Parameterisation::kEuler:
+      return 3;
+    case Parameterisation::kQuaternion:
+      return 4;
+    case Parameterisation::kMatrix:
+      return 9;
+    case Parameterisation::kDisplacement:
+      return 3;
+    case Parameterisation::kLogmap:
+      return 3;
   }
   return 0;
 }
 
 std::span<const std::string_view> parameterisation_axes(Parameterisation p) {
   switch (p) {
-    case Parameterisation::kQuaternion: return kWxyz;
-    case Parameterisation::kMatrix: return kMatrixAxes;
+    case Parameterisation::kQuaternion:
+      return kWxyz;
+    case Parameterisation::kMatrix:
+      return kMatrixAxes;
     case Parameterisation::kEuler:
     case Parameterisation::kDisplacement:
-    case Parameterisation::kLogmap: return kXyz;
+    case Parameterisation::kLogmap:
+      return kXyz;
   }
   return {};
 }
@@ -166,8 +179,8 @@ std::vector<Eigen::Vector4d> hemisphere_axes(const Motion& motion, std::span<con
   return axes;
 }
 
-std::vector<Eigen::Vector4d> pair_hemisphere_axes(const Motion& a, std::span<const int> joints_a, const Motion& b,
-                                                  std::span<const int> joints_b) {
+std::vector<Eigen::Vector4d> pair_hemisphere_axes(const Motion& a, std::span<const int> joints_a,
+                                                  const Motion& b, std::span<const int> joints_b) {
   if (joints_a.size() != joints_b.size()) {
     throw_usage("joint lists of different lengths (" + std::to_string(joints_a.size()) + " and " +
                 std::to_string(joints_b.size()) + ")");
@@ -186,20 +199,23 @@ std::vector<Eigen::Vector4d> pair_hemisphere_axes(const Motion& a, std::span<con
   return axes;
 }
 
-void write_joint_series(const Motion& motion, int joint, Parameterisation p, const Eigen::Vector4d& axis,
-                        Eigen::MatrixXd& out, Eigen::Index column) {
+void write_joint_series(const Motion& motion, int joint, Parameterisation p,
+                        const Eigen::Vector4d& axis, Eigen::MatrixXd& out, Eigen::Index column) {
   check_known(p);
   check_joints(motion, std::span<const int>(&joint, 1), "the motion");
   check_parameterisation(motion, p, "the motion");
-  if (out.rows() != motion.frame_count() || column < 0 || column + parameterisation_dims(p) > out.cols()) {
-    throw_usage("series matrix of " + std::to_string(out.rows()) + " x " + std::to_string(out.cols()) +
-                " cannot hold " + std::to_string(parameterisation_dims(p)) + " columns from " +
-                std::to_string(column) + " for " + std::to_string(motion.frame_count()) + " frames");
+  if (out.rows() != motion.frame_count() || column < 0 ||
+      column + parameterisation_dims(p) > out.cols()) {
+    throw_usage(
+        "series matrix of " + std::to_string(out.rows()) + " x " + std::to_string(out.cols()) +
+        " cannot hold " + std::to_string(parameterisation_dims(p)) + " columns from " +
+        std::to_string(column) + " for " + std::to_string(motion.frame_count()) + " frames");
   }
   write_joint(motion, joint, p, &axis, out, column);
 }
 
-bool same_hemisphere(const Motion& motion, int joint, const Eigen::Vector4d& axis1, const Eigen::Vector4d& axis2) {
+bool same_hemisphere(const Motion& motion, int joint, const Eigen::Vector4d& axis1,
+                     const Eigen::Vector4d& axis2) {
   check_joints(motion, std::span<const int>(&joint, 1), "the motion");
   if (axis1 == axis2) return true;
   for (int f = 0; f < motion.frame_count(); ++f) {
@@ -217,7 +233,8 @@ void extract_series(const Motion& motion, std::span<const int> joints, Parameter
   const int dims = parameterisation_dims(p);
   out_series.resize(motion.frame_count(), static_cast<Eigen::Index>(joints.size()) * dims);
   const std::vector<Eigen::Vector4d> axes =
-      needs_hemisphere(p) ? hemisphere_axes(motion, joints) : std::vector<Eigen::Vector4d>(joints.size(), Eigen::Vector4d::Zero());
+      needs_hemisphere(p) ? hemisphere_axes(motion, joints)
+                          : std::vector<Eigen::Vector4d>(joints.size(), Eigen::Vector4d::Zero());
   for (std::size_t i = 0; i < joints.size(); ++i) {
     write_joint(motion, joints[i], p, &axes[i], out_series, static_cast<Eigen::Index>(i) * dims);
   }
@@ -239,8 +256,9 @@ void extract_pair_series(const Motion& a, std::span<const int> joints_a, const M
   const auto columns = static_cast<Eigen::Index>(joints_a.size()) * dims;
   out_a.resize(a.frame_count(), columns);
   out_b.resize(b.frame_count(), columns);
-  const std::vector<Eigen::Vector4d> axes = needs_hemisphere(p) ? pair_hemisphere_axes(a, joints_a, b, joints_b)
-                                                                : std::vector<Eigen::Vector4d>(joints_a.size(), Eigen::Vector4d::Zero());
+  const std::vector<Eigen::Vector4d> axes =
+      needs_hemisphere(p) ? pair_hemisphere_axes(a, joints_a, b, joints_b)
+                          : std::vector<Eigen::Vector4d>(joints_a.size(), Eigen::Vector4d::Zero());
   for (std::size_t i = 0; i < joints_a.size(); ++i) {
     const auto column = static_cast<Eigen::Index>(i) * dims;
     write_joint(a, joints_a[i], p, &axes[i], out_a, column);

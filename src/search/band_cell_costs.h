@@ -47,7 +47,8 @@ inline std::vector<double> band_cells(const DtwBand& band, const DtwTargetColumn
   const std::size_t width = static_cast<std::size_t>(columns.input_width());
   for (int i = 0; i < band.rows; ++i) {
     const std::size_t row = static_cast<std::size_t>(i);
-    columns.fill_row(prepared.data() + row * width, band.lo[row], band.hi[row], cells.data() + band.offset[row]);
+    columns.fill_row(prepared.data() + row * width, band.lo[row], band.hi[row],
+                     cells.data() + band.offset[row]);
   }
   return cells;
 }

@@ -50,7 +50,8 @@ ClipView ClipFeatures::view() const {
 }
 
 ClipFeatures extract_clip_features(const Motion& motion, const std::string& source_path,
-                                   const JointSelection& selection, const JointMapOverrides& overrides) {
+                                   const JointSelection& selection,
+                                   const JointMapOverrides& overrides) {
   const JointSubset subset = select_joints(motion.skeleton(), selection, overrides, source_path);
   const Skeleton& skeleton = motion.skeleton();
   const int frames = motion.frame_count();

@@ -17,9 +17,10 @@ std::shared_ptr<const Skeleton> flat_rig(const ClipView& clip) {
   joints[0].name = "search_root";
   for (int q = 0; q < clip.joint_count; ++q) {
     JointDesc joint;
-    joint.name = q < static_cast<int>(clip.rig_joint_names.size()) && !clip.rig_joint_names[q].empty()
-                     ? clip.rig_joint_names[q]
-                     : "joint" + std::to_string(q);
+    joint.name =
+        q < static_cast<int>(clip.rig_joint_names.size()) && !clip.rig_joint_names[q].empty()
+            ? clip.rig_joint_names[q]
+            : "joint" + std::to_string(q);
     if (joint.name == joints[0].name) joint.name += "_";
     joint.parent = 0;
     if (q < static_cast<int>(clip.euler_orders.size())) joint.euler_order = clip.euler_orders[q];
@@ -49,11 +50,14 @@ Motion clip_motion(const ClipView& clip) {
   return motion;
 }
 
-Motion aligned_clip_motion(const ClipView& library_clip, std::span<const int> input_frame_of_target, double fps) {
-  Motion motion(flat_rig(library_clip), fps, static_cast<int>(input_frame_of_target.size()), library_clip.has_euler());
+Motion aligned_clip_motion(const ClipView& library_clip, std::span<const int> input_frame_of_target,
+                           double fps) {
+  Motion motion(flat_rig(library_clip), fps, static_cast<int>(input_frame_of_target.size()),
+                library_clip.has_euler());
   for (std::size_t j = 0; j < input_frame_of_target.size(); ++j) {
     const int i = input_frame_of_target[j];
-    if (i < 0 || i >= library_clip.frame_count) throw_usage("alignment refers to a frame the clip does not have");
+    if (i < 0 || i >= library_clip.frame_count)
+      throw_usage("alignment refers to a frame the clip does not have");
     copy_frame(library_clip, i, motion, static_cast<int>(j));
   }
   return motion;

@@ -32,7 +32,8 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
       frames(query.frame_count),
       joints(query.joint_count),
       width(cost_width(c)),
-      columns(c == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count, query.joint_count, c),
+      columns(c == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count,
+              query.joint_count, c),
       prepared(prepared_values(query, c)) {
   for (int s = 0; s < segment_count(frames); ++s) {
     const int first = s * kSegmentFrames;
@@ -44,7 +45,8 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
   component_major.assign(stride * joints * width, 0.0);
   for (int j = 0; j < frames; ++j) {
     for (int v = 0; v < joints * width; ++v) {
-      component_major[static_cast<std::size_t>(v) * stride + j] = prepared[static_cast<std::size_t>(j) * joints * width + v];
+      component_major[static_cast<std::size_t>(v) * stride + j] =
+          prepared[static_cast<std::size_t>(j) * joints * width + v];
     }
   }
   if (c == DtwCost::kAngular) {
@@ -67,7 +69,8 @@ std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, 
   return values;
 }
 
-std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays) {
+std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost,
+                             const ClipArrayAccessor& arrays) {
   const int width = cost_width(cost);
   const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * width;
   const std::span<const double> stored =
@@ -79,8 +82,8 @@ std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, cons
   return out;
 }
 
-std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays,
-                                 std::vector<double>& scratch) {
+std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost,
+                                 const ClipArrayAccessor& arrays, std::vector<double>& scratch) {
   const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * cost_width(cost);
   const std::span<const double> stored =
       stored_array(arrays, index, cost == DtwCost::kAngular ? kRotBoxName : kPosBoxName, size);
@@ -100,8 +103,9 @@ double clip_box_bound_total(const PreparedQuery& query, std::span<const double> 
     scratch.resize(segments * joints);
     for (std::size_t s = 0; s < segments; ++s) {
       for (std::size_t q = 0; q < joints; ++q) {
-        scratch[s * joints + q] = box_box_dot(query.segment_boxes.data() + per_segment * s + per_joint * q,
-                                              box.data() + per_joint * q);
+        scratch[s * joints + q] =
+            box_box_dot(query.segment_boxes.data() + per_segment * s + per_joint * q,
+                        box.data() + per_joint * q);
       }
     }
     angle_bounds(scratch.data(), static_cast<int>(segments * joints), scratch.data());
@@ -116,15 +120,16 @@ double clip_box_bound_total(const PreparedQuery& query, std::span<const double> 
   scratch.resize(static_cast<std::size_t>(query.joints));
   double total = 0.0;
   for (std::size_t s = 0; s < query.segment_sizes.size(); ++s) {
-    const double segment = box_pairs_bound(query.segment_boxes.data() + per_segment * s, per_joint, box.data(),
-                                           per_joint, query.joints, query.cost, scratch.data());
+    const double segment =
+        box_pairs_bound(query.segment_boxes.data() + per_segment * s, per_joint, box.data(),
+                        per_joint, query.joints, query.cost, scratch.data());
     total += segment * query.segment_sizes[s];
   }
   return total;
 }
 
-double aligned_distance(const ClipView& library_clip, const ClipView& query, std::span<const int> input_frame_of_target,
-                        DtwCost cost) {
+double aligned_distance(const ClipView& library_clip, const ClipView& query,
+                        std::span<const int> input_frame_of_target, DtwCost cost) {
   const int n = query.frame_count;
   const int joints = query.joint_count;
   const auto samples = static_cast<std::size_t>(n) * joints;
@@ -137,8 +142,10 @@ double aligned_distance(const ClipView& library_clip, const ClipView& query, std
       for (int q = 0; q < joints; ++q) {
         const double* r = &library_clip.rotations[(static_cast<std::size_t>(i) * joints + q) * 4];
         const double* t = &query.rotations[(static_cast<std::size_t>(j) * joints + q) * 4];
-        a[static_cast<std::size_t>(j) * joints + q] = Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
-        b[static_cast<std::size_t>(j) * joints + q] = Eigen::Quaterniond(t[0], t[1], t[2], t[3]).normalized();
+        a[static_cast<std::size_t>(j) * joints + q] =
+            Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
+        b[static_cast<std::size_t>(j) * joints + q] =
+            Eigen::Quaterniond(t[0], t[1], t[2], t[3]).normalized();
       }
     }
     return angular_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
@@ -157,15 +164,20 @@ double aligned_distance(const ClipView& library_clip, const ClipView& query, std
   return position_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
 }
 
-void check_search_inputs(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options) {
+void check_search_inputs(const ClipView& query, std::span<const ClipView> library,
+                         const SearchOptions& options) {
   if (options.k < 1) throw_usage("-k must be at least 1, got " + std::to_string(options.k));
-  if (options.shortlist < 0) throw_usage("--shortlist must be at least 1, got " + std::to_string(options.shortlist));
-  if (options.threads < 0) throw_usage("--threads must be at least 1, got " + std::to_string(options.threads));
+  if (options.shortlist < 0)
+    throw_usage("--shortlist must be at least 1, got " + std::to_string(options.shortlist));
+  if (options.threads < 0)
+    throw_usage("--threads must be at least 1, got " + std::to_string(options.threads));
   if (options.band && !(*options.band > 0.0)) {
-    throw_usage("--band must be a positive fraction of the longer clip, got " + std::to_string(*options.band));
+    throw_usage("--band must be a positive fraction of the longer clip, got " +
+                std::to_string(*options.band));
   }
   if (options.rerank && !options.rerank->is_correlation()) {
-    throw_usage("--rerank needs a correlation metric (e.g. kendall-displacement), got " + options.rerank->name());
+    throw_usage("--rerank needs a correlation metric (e.g. kendall-displacement), got " +
+                options.rerank->name());
   }
   if (options.mode == SearchMode::kSubsequence && options.band) {
     throw_usage("--band applies to clip mode only, not to --subsequence");
@@ -173,7 +185,8 @@ void check_search_inputs(const ClipView& query, std::span<const ClipView> librar
   if (options.mode == SearchMode::kSubsequence && options.rerank) {
     throw_usage("--rerank applies to clip mode only, not to --subsequence");
   }
-  if (query.frame_count < 1) throw_incompatible("the query " + std::string(query.source_path) + " has no frames");
+  if (query.frame_count < 1)
+    throw_incompatible("the query " + std::string(query.source_path) + " has no frames");
   if (query.joint_count < 1) throw_incompatible("the query has no joints to compare");
   const std::size_t samples = static_cast<std::size_t>(query.frame_count) * query.joint_count;
   if (query.rotations.size() != samples * 4 || query.positions.size() != samples * 3) {
@@ -182,20 +195,24 @@ void check_search_inputs(const ClipView& query, std::span<const ClipView> librar
   for (std::size_t c = 0; c < library.size(); ++c) {
     const ClipView& clip = library[c];
     if (clip.joint_count != query.joint_count) {
-      throw_incompatible("the query has " + std::to_string(query.joint_count) + " joints, library clip " +
-                         std::string(clip.name) + " has " + std::to_string(clip.joint_count));
+      throw_incompatible("the query has " + std::to_string(query.joint_count) +
+                         " joints, library clip " + std::string(clip.name) + " has " +
+                         std::to_string(clip.joint_count));
     }
     for (int q = 0; q < query.joint_count; ++q) {
-      if (q < static_cast<int>(clip.joint_labels.size()) && q < static_cast<int>(query.joint_labels.size()) &&
+      if (q < static_cast<int>(clip.joint_labels.size()) &&
+          q < static_cast<int>(query.joint_labels.size()) &&
           clip.joint_labels[q] != query.joint_labels[q]) {
-        throw_incompatible("joint " + std::to_string(q + 1) + " of the query is " + query.joint_labels[q] +
-                           ", of library clip " + std::string(clip.name) + " " + clip.joint_labels[q]);
+        throw_incompatible("joint " + std::to_string(q + 1) + " of the query is " +
+                           query.joint_labels[q] + ", of library clip " + std::string(clip.name) +
+                           " " + clip.joint_labels[q]);
       }
     }
     const std::size_t clip_samples = static_cast<std::size_t>(clip.frame_count) * clip.joint_count;
     if (clip.frame_count < 1 || clip.rotations.size() != clip_samples * 4 ||
         clip.positions.size() != clip_samples * 3) {
-      throw_usage("library clip " + std::string(clip.name) + " has feature arrays of the wrong size");
+      throw_usage("library clip " + std::string(clip.name) +
+                  " has feature arrays of the wrong size");
     }
   }
 }
@@ -264,8 +281,8 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band) {
 
 // Per-thread scratch, reused from candidate to candidate.
 struct Workspace {
-  std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box, segments, segments_first,
-      joint_best, u, block_best;
+  std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
+      segments, segments_first, joint_best, u, block_best;
   std::vector<float> bound_values_f;
 };
 
@@ -301,8 +318,8 @@ class TopK {
 };
 
 enum Stage { kClipBox, kSegmentBox, kEnvelope, kJointMinima, kColumnMinima, kStageCount };
-constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope", "joint_minima",
-                                                  "column_minima"};
+constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope",
+                                                  "joint_minima", "column_minima"};
 
 class ClipEngine {
  public:
@@ -316,7 +333,8 @@ class ClipEngine {
         prepared_(query, options.by) {
     for (const ClipView& clip : library) {
       if (!geometry_.count(clip.frame_count)) {
-        geometry_.emplace(clip.frame_count, make_geometry(clip.frame_count, query.frame_count, options.band));
+        geometry_.emplace(clip.frame_count,
+                          make_geometry(clip.frame_count, query.frame_count, options.band));
       }
     }
     const int joints = query.joint_count;
@@ -351,16 +369,18 @@ class ClipEngine {
         tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
           const int c = candidates[k];
           thread_local std::vector<double> scratch;
-          first_bound[k] =
-              clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_, scratch)) * scale_;
+          first_bound[k] = clip_box_bound_total(
+                               prepared_, clip_box(library_[c], c, options_.by, arrays_, scratch)) *
+                           scale_;
         });
       }
       // Candidates in order of their first bound (ties: index), so that good
       // matches set a tight threshold early.
       std::vector<std::size_t> order(candidates.size());
       std::iota(order.begin(), order.end(), std::size_t{0});
-      std::stable_sort(order.begin(), order.end(),
-                       [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return first_bound[a] < first_bound[b];
+      });
       // Every thread takes the next candidate of that order from one shared
       // counter, so that the best-ranked candidates (which set the
       // threshold) all come first; a split range would start the second
@@ -389,7 +409,8 @@ class ClipEngine {
         }
       });
     });
-    for (int s = 0; s < kStageCount; ++s) stats.pruned.push_back({kStageNames[s], pruned[s].load()});
+    for (int s = 0; s < kStageCount; ++s)
+      stats.pruned.push_back({kStageNames[s], pruned[s].load()});
     stats.dtw_computed = computed.load();
     return top.sorted();
   }
@@ -400,7 +421,8 @@ class ClipEngine {
     const ClipView& clip = library_[c];
     const BandGeometry& g = geometry_.at(clip.frame_count);
     std::vector<double> out;
-    out.push_back(clip_box_bound_total(prepared_, clip_box(clip, c, options_.by, arrays_)) * scale_);
+    out.push_back(clip_box_bound_total(prepared_, clip_box(clip, c, options_.by, arrays_)) *
+                  scale_);
     out.push_back(segment_bound(c, g, work));
     work.column_bound.assign(query_.frame_count, 0.0);
     envelope_bound(c, g, work);
@@ -497,7 +519,8 @@ class ClipEngine {
     const std::size_t per_segment = per_joint * joints;
     const std::span<const double> stored = library_segments(c, work);
     work.box.resize(per_segment);
-    if (work.u.size() < static_cast<std::size_t>(joints)) work.u.resize(static_cast<std::size_t>(joints));
+    if (work.u.size() < static_cast<std::size_t>(joints))
+      work.u.resize(static_cast<std::size_t>(joints));
     double total = 0.0;
     const std::size_t segments = prepared_.segment_sizes.size();
     if (options_.by == DtwCost::kAngular) {
@@ -506,8 +529,9 @@ class ClipEngine {
       for (std::size_t s = 0; s < segments; ++s) {
         merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
         for (int q = 0; q < joints; ++q) {
-          work.u[s * joints + q] = box_box_dot(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
-                                               work.box.data() + per_joint * q);
+          work.u[s * joints + q] =
+              box_box_dot(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
+                          work.box.data() + per_joint * q);
         }
       }
       angle_bounds(work.u.data(), static_cast<int>(segments * joints), work.u.data());
@@ -520,8 +544,9 @@ class ClipEngine {
     }
     for (std::size_t s = 0; s < segments; ++s) {
       merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
-      const double segment = box_pairs_bound(prepared_.segment_boxes.data() + per_segment * s, per_joint,
-                                             work.box.data(), per_joint, joints, options_.by, work.u.data());
+      const double segment =
+          box_pairs_bound(prepared_.segment_boxes.data() + per_segment * s, per_joint,
+                          work.box.data(), per_joint, joints, options_.by, work.u.data());
       total += segment * prepared_.segment_sizes[s];
     }
     return total * scale_;
@@ -550,13 +575,15 @@ class ClipEngine {
         last_hi = g.seg_hi[j];
         merge_boxes(stored.data(), last_lo, last_hi, joints, width, work.box.data());
       }
-      const double* value = prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
+      const double* value =
+          prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
       if (!angular) {
         work.column_bound[j] = joints_box_bound(value, work.box.data(), joints, options_.by);
         continue;
       }
       for (int q = 0; q < joints; ++q) {
-        work.u[static_cast<std::size_t>(j) * joints + q] = dot_box_bound(value + 4 * q, work.box.data() + 8 * q);
+        work.u[static_cast<std::size_t>(j) * joints + q] =
+            dot_box_bound(value + 4 * q, work.box.data() + 8 * q);
       }
     }
     if (angular) {
@@ -584,14 +611,15 @@ class ClipEngine {
     const std::size_t per_segment = 2 * static_cast<std::size_t>(width) * joints;
     const int segments = segment_count(clip.frame_count);
     std::span<const double> stored =
-        stored_array(arrays_, c, options_.by == DtwCost::kAngular ? kRotSegName : kPosSegName, per_segment * segments);
+        stored_array(arrays_, c, options_.by == DtwCost::kAngular ? kRotSegName : kPosSegName,
+                     per_segment * segments);
     if (!stored.empty()) return stored;
     const std::vector<double> prepared = prepared_values(clip, options_.by);
     work.segments.clear();
     for (int s = 0; s < segments; ++s) {
       const int first = s * kSegmentFrames;
-      append_box(prepared.data(), first, std::min(clip.frame_count, first + kSegmentFrames) - 1, joints, width,
-                 work.segments);
+      append_box(prepared.data(), first, std::min(clip.frame_count, first + kSegmentFrames) - 1,
+                 joints, width, work.segments);
     }
     return work.segments;
   }
@@ -612,7 +640,8 @@ class ClipEngine {
   // joint may take its best at a different library frame, so the sum over
   // joints is a lower bound of the column minimum. Columns close as the rows
   // pass them; abandons like stage 5.
-  __attribute__((noinline)) bool joint_minima(const ClipView& clip, const BandGeometry& g, Workspace& work, TopK* top) {
+  __attribute__((noinline)) bool joint_minima(const ClipView& clip, const BandGeometry& g,
+                                              Workspace& work, TopK* top) {
     if (options_.by == DtwCost::kAngular) return joint_minima_angular(clip, g, work, top);
     const int n = query_.frame_count;
     const int joints = prepared_.joints;
@@ -630,8 +659,8 @@ class ClipEngine {
     work.u.resize(static_cast<std::size_t>(kBatch + 1) * joints);
     for (int i = 0; i < clip.frame_count; ++i) {
       joint_best_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
-                     prepared_.component_major.data(), stride, joints, options_.by, g.band.lo[i], g.band.hi[i],
-                     work.joint_best.data());
+                     prepared_.component_major.data(), stride, joints, options_.by, g.band.lo[i],
+                     g.band.hi[i], work.joint_best.data());
       while (next_column < n && g.row_hi[next_column] <= i) ++next_column;
       const bool last_row = i + 1 == clip.frame_count;
       if (next_column - pending < kBatch && !(last_row && next_column > pending)) continue;
@@ -665,7 +694,8 @@ class ClipEngine {
   // Stage 4, angular: the per-joint maxima of |dot| in single precision
   // (joint_best_block), a block of kJointBlock query columns at a time, each
   // raised by kFloatDotSlack before its angle; abandons after each block.
-  __attribute__((noinline)) bool joint_minima_angular(const ClipView& /*clip*/, const BandGeometry& g, Workspace& work,
+  __attribute__((noinline)) bool joint_minima_angular(const ClipView& /*clip*/,
+                                                      const BandGeometry& g, Workspace& work,
                                                       TopK* top) {
     const int n = query_.frame_count;
     const int joints = prepared_.joints;
@@ -680,9 +710,9 @@ class ClipEngine {
     double closed = 0.0;
     for (int j0 = 0; j0 < n; j0 += kJointBlock) {
       const int count = std::min(kJointBlock, n - j0);
-      joint_best_block(work.bound_values_f.data(), joints, prepared_.component_major_f.data(), prepared_.stride_f, j0,
-                       count, g.row_lo[j0], g.row_hi[j0 + count - 1], g.band.lo.data(), g.band.hi.data(),
-                       work.block_best.data());
+      joint_best_block(work.bound_values_f.data(), joints, prepared_.component_major_f.data(),
+                       prepared_.stride_f, j0, count, g.row_lo[j0], g.row_hi[j0 + count - 1],
+                       g.band.lo.data(), g.band.hi.data(), work.block_best.data());
       for (int k = 0; k < count; ++k) {
         for (int q = 0; q < joints; ++q) {
           work.u[static_cast<std::size_t>(k) * joints + q] =
@@ -705,8 +735,8 @@ class ClipEngine {
   // Stage 5, angular: per query frame, the minimum over its window of
   // angular_cell_bound_row's lower bound of the cell's score terms, closing
   // columns and abandoning (with `top`) as fill_cells does.
-  __attribute__((noinline)) bool cell_bound_minima(const ClipView& clip, const BandGeometry& g, Workspace& work,
-                                                   TopK* top) {
+  __attribute__((noinline)) bool cell_bound_minima(const ClipView& clip, const BandGeometry& g,
+                                                   Workspace& work, TopK* top) {
     const int n = query_.frame_count;
     const int joints = prepared_.joints;
     const std::size_t components = static_cast<std::size_t>(prepared_.width) * joints;
@@ -717,8 +747,8 @@ class ClipEngine {
     int next_column = 0;
     for (int i = 0; i < clip.frame_count; ++i) {
       angular_cell_bound_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
-                             prepared_.component_major.data(), prepared_.stride, joints, g.band.lo[i], g.band.hi[i],
-                             work.column_min.data());
+                             prepared_.component_major.data(), prepared_.stride, joints,
+                             g.band.lo[i], g.band.hi[i], work.column_min.data());
       const int before = next_column;
       while (next_column < n && g.row_hi[next_column] <= i) {
         double& bound = work.column_bound[next_column];
@@ -726,7 +756,8 @@ class ClipEngine {
         closed += bound;
         ++next_column;
       }
-      if (top && next_column != before && (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+      if (top && next_column != before &&
+          (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
         return false;
       }
     }
@@ -737,7 +768,8 @@ class ClipEngine {
   // minimum over its window once final, abandoning when the minima so far
   // plus the bounds of the columns still open exceed the threshold. Without
   // `top`, just the costs. Returns false when abandoned.
-  __attribute__((noinline)) bool fill_cells(int c, const BandGeometry& g, Workspace& work, TopK* top, Stage* out_stage) {
+  __attribute__((noinline)) bool fill_cells(int c, const BandGeometry& g, Workspace& work,
+                                            TopK* top, Stage* out_stage) {
     const ClipView& clip = library_[c];
     const int n = query_.frame_count;
     const int components = prepared_.width * prepared_.joints;
@@ -752,18 +784,20 @@ class ClipEngine {
     int next_column = 0;  // first column not yet final
     for (int i = 0; i < clip.frame_count; ++i) {
       double* row = work.cells.data() + g.band.offset[i];
-      prepared_.columns.fill_row(work.prepared.data() + static_cast<std::size_t>(i) * components, g.band.lo[i],
-                                 g.band.hi[i], row);
+      prepared_.columns.fill_row(work.prepared.data() + static_cast<std::size_t>(i) * components,
+                                 g.band.lo[i], g.band.hi[i], row);
       if (!top) continue;
       for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
         work.column_min[j] = std::min(work.column_min[j], row[j - g.band.lo[i]]);
       }
       const int before = next_column;
       while (next_column < n && g.row_hi[next_column] <= i) {
-        closed += std::max(work.column_bound[next_column], work.column_min[next_column] - cell_slack_);
+        closed +=
+            std::max(work.column_bound[next_column], work.column_min[next_column] - cell_slack_);
         ++next_column;
       }
-      if (next_column != before && (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+      if (next_column != before &&
+          (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
         *out_stage = kColumnMinima;
         return false;
       }
@@ -789,8 +823,9 @@ class ClipEngine {
 JointPairing flat_pairing(const ClipView& clip) {
   JointPairing pairing;
   for (int q = 0; q < clip.joint_count; ++q) {
-    pairing.names.push_back(q < static_cast<int>(clip.joint_labels.size()) ? clip.joint_labels[q]
-                                                                           : "joint" + std::to_string(q));
+    pairing.names.push_back(q < static_cast<int>(clip.joint_labels.size())
+                                ? clip.joint_labels[q]
+                                : "joint" + std::to_string(q));
     pairing.a.push_back(q + 1);
     pairing.b.push_back(q + 1);
   }
@@ -800,12 +835,13 @@ JointPairing flat_pairing(const ClipView& clip) {
 void check_euler(const ClipView& clip, const Metric& metric) {
   if (metric.parameterisation() == Parameterisation::kEuler && !clip.has_euler()) {
     throw_incompatible(std::string(clip.source_path.empty() ? clip.name : clip.source_path) +
-                       ": --rerank " + metric.name() + " needs authored Euler angles, which this clip does not have");
+                       ": --rerank " + metric.name() +
+                       " needs authored Euler angles, which this clip does not have");
   }
 }
 
-double correlation_of(const ClipView& library_clip, std::span<const int> alignment, const Motion& query_motion,
-                      const ClipView& query, const Metric& metric) {
+double correlation_of(const ClipView& library_clip, std::span<const int> alignment,
+                      const Motion& query_motion, const ClipView& query, const Metric& metric) {
   check_euler(library_clip, metric);
   const Motion aligned = aligned_clip_motion(library_clip, alignment, query.fps);
   PairScorer scorer(aligned, query_motion, flat_pairing(query));
@@ -819,8 +855,9 @@ std::string_view search_mode_name(SearchMode mode) {
   return mode == SearchMode::kSubsequence ? "subsequence" : "clip";
 }
 
-SearchResult search_library(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
-                            const ClipArrayAccessor& arrays, const ClipVerifier& verify) {
+SearchResult search_library(const ClipView& query, std::span<const ClipView> library,
+                            const SearchOptions& options, const ClipArrayAccessor& arrays,
+                            const ClipVerifier& verify) {
   const auto start = std::chrono::steady_clock::now();
   detail::check_search_inputs(query, library, options);
   SearchResult result;
@@ -828,13 +865,13 @@ SearchResult search_library(const ClipView& query, std::span<const ClipView> lib
     result = detail::search_subsequences(query, library, options, arrays, verify);
   } else {
     if (options.rerank) detail::check_euler(query, *options.rerank);
-    const std::size_t capacity =
-        static_cast<std::size_t>(options.rerank ? (options.shortlist > 0 ? options.shortlist : 5 * options.k)
-                                                : options.k);
+    const std::size_t capacity = static_cast<std::size_t>(
+        options.rerank ? (options.shortlist > 0 ? options.shortlist : 5 * options.k) : options.k);
     detail::ClipEngine engine(query, library, options, arrays, verify);
     const std::vector<detail::Ranked> ranked = engine.run(capacity, result.stats);
     for (const detail::Ranked& r : ranked) {
-      result.matches.push_back({r.clip, 0, library[r.clip].frame_count - 1, r.distance, std::nullopt});
+      result.matches.push_back(
+          {r.clip, 0, library[r.clip].frame_count - 1, r.distance, std::nullopt});
     }
     if (options.rerank) {
       const Motion query_motion = clip_motion(query);
@@ -842,27 +879,32 @@ SearchResult search_library(const ClipView& query, std::span<const ClipView> lib
       detail::run_in_arena(options.threads, [&] {
         tbb::parallel_for(std::size_t{0}, result.matches.size(), [&](std::size_t r) {
           const int c = result.matches[r].clip;
-          scores[r] = detail::correlation_of(library[c], engine.alignment(c), query_motion, query, *options.rerank);
+          scores[r] = detail::correlation_of(library[c], engine.alignment(c), query_motion, query,
+                                             *options.rerank);
         });
       });
       for (std::size_t r = 0; r < scores.size(); ++r) result.matches[r].score = scores[r];
       // Higher correlation first; NaN last; ties keep the distance order.
-      std::stable_sort(result.matches.begin(), result.matches.end(), [](const SearchMatch& a, const SearchMatch& b) {
-        const double x = *a.score;
-        const double y = *b.score;
-        if (std::isnan(y)) return !std::isnan(x);
-        return x > y;
-      });
+      std::stable_sort(result.matches.begin(), result.matches.end(),
+                       [](const SearchMatch& a, const SearchMatch& b) {
+                         const double x = *a.score;
+                         const double y = *b.score;
+                         if (std::isnan(y)) return !std::isnan(x);
+                         return x > y;
+                       });
     }
-    if (result.matches.size() > static_cast<std::size_t>(options.k)) result.matches.resize(options.k);
+    if (result.matches.size() > static_cast<std::size_t>(options.k))
+      result.matches.resize(options.k);
   }
-  result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
 namespace detail {
-std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip, DtwCost by,
-                                     std::optional<double> band, const ClipArrayAccessor& arrays) {
+std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip,
+                                     DtwCost by, std::optional<double> band,
+                                     const ClipArrayAccessor& arrays) {
   SearchOptions options;
   options.by = by;
   options.band = band;
@@ -872,30 +914,35 @@ std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& libr
 }
 }  // namespace detail
 
-double clip_distance(const ClipView& library_clip, const ClipView& query, DtwCost by, std::optional<double> band) {
-  const detail::DtwBand geometry =
-      detail::make_dtw_band(library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
-  const detail::DtwTargetColumns columns(by == DtwCost::kAngular ? query.rotations : query.positions,
-                                         query.frame_count, query.joint_count, by);
+double clip_distance(const ClipView& library_clip, const ClipView& query, DtwCost by,
+                     std::optional<double> band) {
+  const detail::DtwBand geometry = detail::make_dtw_band(
+      library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
+  const detail::DtwTargetColumns columns(
+      by == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count,
+      query.joint_count, by);
   const std::vector<double> prepared = detail::prepared_values(library_clip, by);
   const std::vector<double> cells = detail::band_cells(geometry, columns, prepared);
   const DtwResult warp = detail::run_dtw(geometry, detail::BandCellCosts(geometry, cells.data()));
   return detail::aligned_distance(library_clip, query, warp.input_frame_of_target, by);
 }
 
-double rerank_score(const ClipView& library_clip, const ClipView& query, const Metric& metric, DtwCost by,
-                    std::optional<double> band) {
-  if (!metric.is_correlation()) throw_usage("a rerank metric must be a correlation, got " + metric.name());
+double rerank_score(const ClipView& library_clip, const ClipView& query, const Metric& metric,
+                    DtwCost by, std::optional<double> band) {
+  if (!metric.is_correlation())
+    throw_usage("a rerank metric must be a correlation, got " + metric.name());
   detail::check_euler(query, metric);
-  const detail::DtwBand geometry =
-      detail::make_dtw_band(library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
-  const detail::DtwTargetColumns columns(by == DtwCost::kAngular ? query.rotations : query.positions,
-                                         query.frame_count, query.joint_count, by);
+  const detail::DtwBand geometry = detail::make_dtw_band(
+      library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
+  const detail::DtwTargetColumns columns(
+      by == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count,
+      query.joint_count, by);
   const std::vector<double> prepared = detail::prepared_values(library_clip, by);
   const std::vector<double> cells = detail::band_cells(geometry, columns, prepared);
   const DtwResult warp = detail::run_dtw(geometry, detail::BandCellCosts(geometry, cells.data()));
   const Motion query_motion = clip_motion(query);
-  return detail::correlation_of(library_clip, warp.input_frame_of_target, query_motion, query, metric);
+  return detail::correlation_of(library_clip, warp.input_frame_of_target, query_motion, query,
+                                metric);
 }
 
 }  // namespace motionsim

@@ -27,7 +27,8 @@ namespace {
 
 bool is_motion_file(const fs::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".bvh" || ext == ".fbx";
 }
 
@@ -38,53 +39,61 @@ std::string absolute_normal(const std::string& path) {
   return absolute.lexically_normal().string();
 }
 
-IndexedFile load_one(const std::string& path, const JointSelection& selection, const JointMapOverrides& overrides) {
+IndexedFile load_one(const std::string& path, const JointSelection& selection,
+                     const JointMapOverrides& overrides) {
   return index_file(path, selection, overrides);
 }
 
 // The FBX loader forks a sandbox child per file, which is only safe while no
 // other thread of the process is busy (io/fbx.h): FBX files are loaded on
 // this thread before the parallel stage starts.
-bool must_load_serially(const std::string& path) { return motion_format_of(path) == MotionFormat::kFbx; }
+bool must_load_serially(const std::string& path) {
+  return motion_format_of(path) == MotionFormat::kFbx;
+}
 
 // Loads `files` and adds them to `writer` in order; skipped files go to
 // `report` and `progress`.
-void index_files(IndexWriter& writer, const std::vector<std::string>& files, const JointSelection& selection,
-                 const JointMapOverrides& overrides, IndexProgress* progress, IndexBuildReport& report) {
+void index_files(IndexWriter& writer, const std::vector<std::string>& files,
+                 const JointSelection& selection, const JointMapOverrides& overrides,
+                 IndexProgress* progress, IndexBuildReport& report) {
   std::vector<std::optional<IndexedFile>> preloaded(files.size());
   for (std::size_t f = 0; f < files.size(); ++f) {
     if (must_load_serially(files[f])) preloaded[f] = load_one(files[f], selection, overrides);
   }
 
-  const auto consume = [&](IndexedFile& loaded) { add_indexed_file(writer, loaded, report, progress); };
+  const auto consume = [&](IndexedFile& loaded) {
+    add_indexed_file(writer, loaded, report, progress);
+  };
 
   std::size_t next = 0;
-  const auto tokens = static_cast<std::size_t>(std::max(2, 2 * tbb::this_task_arena::max_concurrency()));
+  const auto tokens =
+      static_cast<std::size_t>(std::max(2, 2 * tbb::this_task_arena::max_concurrency()));
   tbb::parallel_pipeline(
-      tokens,
-      tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
-                                          [&](tbb::flow_control& control) -> std::size_t {
-                                            if (next == files.size()) {
-                                              control.stop();
-                                              return 0;
-                                            }
-                                            return next++;
-                                          }) &
-          tbb::make_filter<std::size_t, std::pair<std::size_t, IndexedFile>>(
-              tbb::filter_mode::parallel,
-              [&](std::size_t f) {
-                if (preloaded[f]) return std::pair<std::size_t, IndexedFile>(f, std::move(*preloaded[f]));
-                return std::pair<std::size_t, IndexedFile>(f, load_one(files[f], selection, overrides));
-              }) &
-          tbb::make_filter<std::pair<std::size_t, IndexedFile>, void>(
-              tbb::filter_mode::serial_in_order, [&](std::pair<std::size_t, IndexedFile> item) { consume(item.second); }));
+      tokens, tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
+                                                  [&](tbb::flow_control& control) -> std::size_t {
+                                                    if (next == files.size()) {
+                                                      control.stop();
+                                                      return 0;
+                                                    }
+                                                    return next++;
+                                                  }) &
+                  tbb::make_filter<std::size_t, std::pair<std::size_t, IndexedFile>>(
+                      tbb::filter_mode::parallel,
+                      [&](std::size_t f) {
+                        if (preloaded[f])
+                          return std::pair<std::size_t, IndexedFile>(f, std::move(*preloaded[f]));
+                        return std::pair<std::size_t, IndexedFile>(
+                            f, load_one(files[f], selection, overrides));
+                      }) &
+                  tbb::make_filter<std::pair<std::size_t, IndexedFile>, void>(
+                      tbb::filter_mode::serial_in_order,
+                      [&](std::pair<std::size_t, IndexedFile> item) { consume(item.second); }));
 }
 
 [[noreturn]] void throw_nothing_indexed(const IndexBuildReport& report) {
   const SkippedFile& first = report.skipped.front();
-  throw Error(first.code,
-              "no clip could be indexed: all " + std::to_string(report.skipped.size()) + " files were skipped (first: " +
-                  first.error + ")");
+  throw Error(first.code, "no clip could be indexed: all " + std::to_string(report.skipped.size()) +
+                              " files were skipped (first: " + first.error + ")");
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -93,8 +102,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-IndexedFile index_motion(const Motion& motion, const std::string& path, const JointSelection& selection,
-                         const JointMapOverrides& overrides) {
+IndexedFile index_motion(const Motion& motion, const std::string& path,
+                         const JointSelection& selection, const JointMapOverrides& overrides) {
   IndexedFile out;
   try {
     out.features = extract_clip_features(motion, path, selection, overrides);
@@ -104,7 +113,8 @@ IndexedFile index_motion(const Motion& motion, const std::string& path, const Jo
     out.failure = SkippedFile{path, e.code(), e.what()};
   } catch (const std::bad_alloc&) {
     out.features.reset();
-    out.failure = SkippedFile{path, ErrorCode::kInvalidInput, path + ": out of memory while loading"};
+    out.failure =
+        SkippedFile{path, ErrorCode::kInvalidInput, path + ": out of memory while loading"};
   } catch (const std::exception& e) {
     out.features.reset();
     out.failure = SkippedFile{path, ErrorCode::kInvalidInput, path + ": " + e.what()};
@@ -112,19 +122,23 @@ IndexedFile index_motion(const Motion& motion, const std::string& path, const Jo
   return out;
 }
 
-IndexedFile index_file(const std::string& path, const JointSelection& selection, const JointMapOverrides& overrides) {
+IndexedFile index_file(const std::string& path, const JointSelection& selection,
+                       const JointMapOverrides& overrides) {
   try {
     return index_motion(load_motion(path), path, selection, overrides);
   } catch (const Error& e) {
     return {std::nullopt, {}, SkippedFile{path, e.code(), e.what()}};
   } catch (const std::bad_alloc&) {
-    return {std::nullopt, {}, SkippedFile{path, ErrorCode::kInvalidInput, path + ": out of memory while loading"}};
+    return {std::nullopt,
+            {},
+            SkippedFile{path, ErrorCode::kInvalidInput, path + ": out of memory while loading"}};
   } catch (const std::exception& e) {
     return {std::nullopt, {}, SkippedFile{path, ErrorCode::kInvalidInput, path + ": " + e.what()}};
   }
 }
 
-void add_indexed_file(IndexWriter& writer, IndexedFile& loaded, IndexBuildReport& report, IndexProgress* progress) {
+void add_indexed_file(IndexWriter& writer, IndexedFile& loaded, IndexBuildReport& report,
+                      IndexProgress* progress) {
   if (!loaded.failure) {
     try {
       writer.add(loaded.features->view(), loaded.arrays);
@@ -150,7 +164,8 @@ IndexMetadata index_metadata(const IndexBuildOptions& options) {
   return metadata;
 }
 
-std::vector<std::string> collect_motion_files(const std::vector<std::string>& paths, bool recursive) {
+std::vector<std::string> collect_motion_files(const std::vector<std::string>& paths,
+                                              bool recursive) {
   std::vector<std::pair<std::string, std::string>> files;  // (absolute normal, as spelled)
   for (const std::string& path : paths) {
     std::error_code ec;
@@ -167,17 +182,23 @@ std::vector<std::string> collect_motion_files(const std::vector<std::string>& pa
         }
       };
       if (recursive) {
-        for (fs::recursive_directory_iterator it(path, fs::directory_options::skip_permission_denied, ec), end;
+        for (fs::recursive_directory_iterator
+                 it(path, fs::directory_options::skip_permission_denied, ec),
+             end;
              !ec && it != end; it.increment(ec)) {
           visit(*it);
         }
       } else {
-        for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec)) visit(*it);
+        for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec))
+          visit(*it);
       }
       if (ec) throw_invalid_input(path, 0, "cannot list folder: " + ec.message());
       if (files.size() == before) {
-        throw_invalid_input(path, 0, std::string("folder holds no .bvh or .fbx files") +
-                                         (!recursive && has_subfolders ? " (its subfolders are read with --recursive)" : ""));
+        throw_invalid_input(
+            path, 0,
+            std::string("folder holds no .bvh or .fbx files") +
+                (!recursive && has_subfolders ? " (its subfolders are read with --recursive)"
+                                              : ""));
       }
     } else if (fs::is_regular_file(status)) {
       if (!is_motion_file(path)) throw_invalid_input(path, 0, "not a .bvh or .fbx file");
@@ -187,8 +208,10 @@ std::vector<std::string> collect_motion_files(const std::vector<std::string>& pa
     }
   }
   // By path; of two spellings of one file, the first given is kept.
-  std::stable_sort(files.begin(), files.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  files.erase(std::unique(files.begin(), files.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+  std::stable_sort(files.begin(), files.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  files.erase(std::unique(files.begin(), files.end(),
+                          [](const auto& a, const auto& b) { return a.first == b.first; }),
               files.end());
   std::vector<std::string> result;
   result.reserve(files.size());

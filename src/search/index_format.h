@@ -133,7 +133,8 @@ constexpr ClipBlockLayout clip_block_layout(std::uint64_t samples, bool has_eule
 
 // Little-endian loads and stores at a byte position (the reader refuses
 // big-endian hosts, so these are plain copies).
-static_assert(std::endian::native == std::endian::little || std::endian::native == std::endian::big);
+static_assert(std::endian::native == std::endian::little ||
+              std::endian::native == std::endian::big);
 inline constexpr bool kHostIsLittleEndian = std::endian::native == std::endian::little;
 
 template <typename T>

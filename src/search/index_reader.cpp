@@ -44,14 +44,22 @@ std::string hex64(std::uint64_t value) {
 
 std::string section_name(std::uint32_t kind) {
   switch (static_cast<SectionKind>(kind)) {
-    case SectionKind::kMeta: return "metadata";
-    case SectionKind::kRigs: return "rigs";
-    case SectionKind::kArrays: return "array table";
-    case SectionKind::kClips: return "clip directory";
-    case SectionKind::kStrings: return "strings";
-    case SectionKind::kAux: return "auxiliary directory";
-    case SectionKind::kSummaries: return "summaries";
-    case SectionKind::kData: return "clip data";
+    case SectionKind::kMeta:
+      return "metadata";
+    case SectionKind::kRigs:
+      return "rigs";
+    case SectionKind::kArrays:
+      return "array table";
+    case SectionKind::kClips:
+      return "clip directory";
+    case SectionKind::kStrings:
+      return "strings";
+    case SectionKind::kAux:
+      return "auxiliary directory";
+    case SectionKind::kSummaries:
+      return "summaries";
+    case SectionKind::kData:
+      return "clip data";
   }
   return "section kind " + std::to_string(kind);
 }
@@ -139,16 +147,20 @@ struct MotionIndex::Impl {
     const std::uint64_t page = static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
     const std::uint64_t first = offset / page * page;
     if (size == 0) return;
-    (void)::madvise(const_cast<unsigned char*>(mapping.data()) + first, static_cast<std::size_t>(offset + size - first),
-                    MADV_POPULATE_READ);
+    (void)::madvise(const_cast<unsigned char*>(mapping.data()) + first,
+                    static_cast<std::size_t>(offset + size - first), MADV_POPULATE_READ);
 #else
     (void)offset;
     (void)size;
 #endif
   }
 
-  [[noreturn]] void fail(const std::string& message) const { throw Error(ErrorCode::kInvalidInput, message, path); }
-  [[noreturn]] void corrupted(const std::string& what) const { fail("corrupted motionsim index: " + what); }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw Error(ErrorCode::kInvalidInput, message, path);
+  }
+  [[noreturn]] void corrupted(const std::string& what) const {
+    fail("corrupted motionsim index: " + what);
+  }
 
   // `what` names the reference in the error ("a joint label", or with
   // `clip`: "clip 7 name").
@@ -157,7 +169,9 @@ struct MotionIndex::Impl {
     const auto offset = load_le<std::uint32_t>(ref);
     const auto length = load_le<std::uint32_t>(ref + 4);
     if (!Range{0, strings.size}.contains(offset, length)) {
-      const std::string owner = clip == std::numeric_limits<std::uint64_t>::max() ? "" : "clip " + std::to_string(clip) + " ";
+      const std::string owner = clip == std::numeric_limits<std::uint64_t>::max()
+                                    ? ""
+                                    : "clip " + std::to_string(clip) + " ";
       corrupted(owner + what + " points outside the string table");
     }
     return {reinterpret_cast<const char*>(at(strings.offset + offset)), length};
@@ -208,35 +222,41 @@ void MotionIndex::Impl::open_file() {
 
 void MotionIndex::Impl::check_header_and_sections() {
   if constexpr (!kHostIsLittleEndian) {
-    fail("this build runs on a big-endian machine; motionsim indexes are little-endian and read by mapping");
+    fail(
+        "this build runs on a big-endian machine; motionsim indexes are little-endian and read by "
+        "mapping");
   }
   const unsigned char* bytes = mapping.data();
   const std::size_t magic_seen = std::min<std::uint64_t>(file_size, sizeof kIndexMagic);
-  if (std::memcmp(bytes, kIndexMagic, magic_seen) != 0) fail("not a motionsim index (no .msidx signature)");
+  if (std::memcmp(bytes, kIndexMagic, magic_seen) != 0)
+    fail("not a motionsim index (no .msidx signature)");
   if (file_size < kHeaderSize) {
-    fail("truncated motionsim index: " + std::to_string(file_size) + " bytes, the header alone needs " +
-         std::to_string(kHeaderSize));
+    fail("truncated motionsim index: " + std::to_string(file_size) +
+         " bytes, the header alone needs " + std::to_string(kHeaderSize));
   }
   const auto byte_order = load_le<std::uint32_t>(bytes + kHeaderByteOrder);
   if (byte_order == 0x04030201u) {
     fail("motionsim index in big-endian byte order; this build reads little-endian indexes only");
   }
-  if (byte_order != kByteOrderMark) corrupted("byte-order mark is " + hex64(byte_order) + ", not 0x01020304");
+  if (byte_order != kByteOrderMark)
+    corrupted("byte-order mark is " + hex64(byte_order) + ", not 0x01020304");
   const auto version = load_le<std::uint32_t>(bytes + kHeaderVersion);
   if (version > kIndexFormatVersion) {
-    fail("motionsim index format version " + std::to_string(version) + "; this build reads version " +
-         std::to_string(kIndexFormatVersion) + " (a newer motionsim wrote it)");
+    fail("motionsim index format version " + std::to_string(version) +
+         "; this build reads version " + std::to_string(kIndexFormatVersion) +
+         " (a newer motionsim wrote it)");
   }
   if (version == 0) corrupted("format version 0");
   metadata.format_version = version;
   const auto declared_size = load_le<std::uint64_t>(bytes + kHeaderFileSize);
   const auto truncated = [&] {
-    fail("truncated motionsim index: " + std::to_string(file_size) + " bytes of the " + std::to_string(declared_size) +
-         " its header declares");
+    fail("truncated motionsim index: " + std::to_string(file_size) + " bytes of the " +
+         std::to_string(declared_size) + " its header declares");
   };
   const auto header_size = load_le<std::uint32_t>(bytes + kHeaderHeaderSize);
   const auto section_count = load_le<std::uint32_t>(bytes + kHeaderSectionCount);
-  if (header_size != kHeaderSize) corrupted("header size " + std::to_string(header_size) + ", expected 64");
+  if (header_size != kHeaderSize)
+    corrupted("header size " + std::to_string(header_size) + ", expected 64");
   if (section_count == 0 || section_count > kMaxSections) {
     corrupted("section count " + std::to_string(section_count) + " (1 to 64 allowed)");
   }
@@ -251,18 +271,22 @@ void MotionIndex::Impl::check_header_and_sections() {
     std::vector<unsigned char> preamble(bytes, bytes + table_end);
     std::memset(preamble.data() + kHeaderChecksum, 0, 8);
     const std::uint64_t expected = load_le<std::uint64_t>(bytes + kHeaderChecksum);
-    if (xxhash64(preamble.data(), preamble.size()) != expected) corrupted("header checksum mismatch");
+    if (xxhash64(preamble.data(), preamble.size()) != expected)
+      corrupted("header checksum mismatch");
   }
   if (declared_size > file_size) truncated();
   if (declared_size < file_size) {
-    corrupted(std::to_string(file_size) + " bytes, but its header declares " + std::to_string(declared_size));
+    corrupted(std::to_string(file_size) + " bytes, but its header declares " +
+              std::to_string(declared_size));
   }
-  if (load_le<std::uint32_t>(bytes + kHeaderFlags) != 0 || load_le<std::uint64_t>(bytes + kHeaderReserved) != 0) {
+  if (load_le<std::uint32_t>(bytes + kHeaderFlags) != 0 ||
+      load_le<std::uint64_t>(bytes + kHeaderReserved) != 0) {
     corrupted("reserved header fields are not zero");
   }
   clip_count = load_le<std::uint64_t>(bytes + kHeaderClipCount);
   joint_count = load_le<std::uint32_t>(bytes + kHeaderJointCount);
-  if (joint_count == 0 || joint_count > kMaxJointCount) corrupted("joint count " + std::to_string(joint_count));
+  if (joint_count == 0 || joint_count > kMaxJointCount)
+    corrupted("joint count " + std::to_string(joint_count));
 
   Range known[kKnownSectionKinds + 1];
   bool seen[kKnownSectionKinds + 1] = {};
@@ -270,11 +294,13 @@ void MotionIndex::Impl::check_header_and_sections() {
   for (std::uint32_t s = 0; s < section_count; ++s) {
     const unsigned char* entry = bytes + kHeaderSize + std::size_t{s} * kSectionEntrySize;
     const auto kind = load_le<std::uint32_t>(entry + kSectionKind);
-    const Range range{load_le<std::uint64_t>(entry + kSectionOffset), load_le<std::uint64_t>(entry + kSectionSize)};
+    const Range range{load_le<std::uint64_t>(entry + kSectionOffset),
+                      load_le<std::uint64_t>(entry + kSectionSize)};
     const auto checksum = load_le<std::uint64_t>(entry + kSectionChecksum);
     const std::string name = section_name(kind);
     if (kind == 0) corrupted("section kind 0");
-    if (load_le<std::uint32_t>(entry + kSectionFlags) != 0) corrupted(name + " section has non-zero flags");
+    if (load_le<std::uint32_t>(entry + kSectionFlags) != 0)
+      corrupted(name + " section has non-zero flags");
     if (range.offset % kAlignment != 0) corrupted(name + " section is not 64-byte aligned");
     if (range.offset < table_end || !Range{0, file_size}.contains(range.offset, range.size)) {
       corrupted(name + " section lies outside the file");
@@ -292,14 +318,16 @@ void MotionIndex::Impl::check_header_and_sections() {
       corrupted(name + " section checksum mismatch");
     }
   }
-  std::sort(all.begin(), all.end(), [](const Range& a, const Range& b) { return a.offset < b.offset; });
+  std::sort(all.begin(), all.end(),
+            [](const Range& a, const Range& b) { return a.offset < b.offset; });
   // Sections must not overlap, and the bytes between them (alignment
   // padding) must be zero: then every byte of the file is covered by a
   // checksum or by this check.
   std::uint64_t covered_to = table_end;
   const auto check_gap = [&](std::uint64_t from, std::uint64_t to) {
     for (std::uint64_t b = from; b < to; ++b) {
-      if (bytes[b] != 0) corrupted("non-zero byte at offset " + std::to_string(b) + " between sections");
+      if (bytes[b] != 0)
+        corrupted("non-zero byte at offset " + std::to_string(b) + " between sections");
     }
   };
   for (const Range& range : all) {
@@ -327,15 +355,18 @@ void MotionIndex::Impl::read_metadata(Range section) {
   if (section.size < 8) corrupted("metadata section too short");
   const unsigned char* p = at(section.offset);
   const auto count = load_le<std::uint64_t>(p);
-  if (count > (section.size - 8) / (2 * kStringRefSize)) corrupted("metadata entry count exceeds its section");
-  if (section.size != 8 + count * 2 * kStringRefSize) corrupted("metadata section size does not match its entries");
+  if (count > (section.size - 8) / (2 * kStringRefSize))
+    corrupted("metadata entry count exceeds its section");
+  if (section.size != 8 + count * 2 * kStringRefSize)
+    corrupted("metadata section size does not match its entries");
   std::unordered_set<std::string_view> keys;
   bool has_selection = false;
   for (std::uint64_t e = 0; e < count; ++e) {
     const unsigned char* entry = p + 8 + e * 2 * kStringRefSize;
     const std::string_view key = string_at(entry, "a metadata key");
     const std::string_view value = string_at(entry + kStringRefSize, "a metadata value");
-    if (!keys.insert(key).second) corrupted("metadata key '" + std::string(key) + "' appears twice");
+    if (!keys.insert(key).second)
+      corrupted("metadata key '" + std::string(key) + "' appears twice");
     if (key == kMetaJointSelection) {
       metadata.joint_selection = value;
       has_selection = !value.empty();
@@ -362,15 +393,18 @@ void MotionIndex::Impl::read_metadata(Range section) {
 
 void MotionIndex::Impl::read_rigs(Range section) {
   const std::uint64_t labels_bytes = std::uint64_t{joint_count} * kStringRefSize;
-  if (section.size < labels_bytes + 8) corrupted("rigs section too short for " + std::to_string(joint_count) + " joints");
+  if (section.size < labels_bytes + 8)
+    corrupted("rigs section too short for " + std::to_string(joint_count) + " joints");
   const unsigned char* p = at(section.offset);
   for (std::uint32_t j = 0; j < joint_count; ++j) {
-    metadata.joint_labels.emplace_back(string_at(p + std::size_t{j} * kStringRefSize, "a joint label"));
+    metadata.joint_labels.emplace_back(
+        string_at(p + std::size_t{j} * kStringRefSize, "a joint label"));
   }
   const auto rig_count = load_le<std::uint64_t>(p + labels_bytes);
   const std::uint64_t record = labels_bytes + align_up(joint_count, 8);
   const std::uint64_t room = section.size - labels_bytes - 8;
-  if (rig_count > room / record || room != rig_count * record) corrupted("rigs section size does not match its rigs");
+  if (rig_count > room / record || room != rig_count * record)
+    corrupted("rigs section size does not match its rigs");
   rigs.resize(static_cast<std::size_t>(rig_count));
   for (std::uint64_t r = 0; r < rig_count; ++r) {
     const unsigned char* rig = p + labels_bytes + 8 + r * record;
@@ -380,7 +414,8 @@ void MotionIndex::Impl::read_rigs(Range section) {
     for (std::uint32_t j = 0; j < joint_count; ++j) {
       out.names.emplace_back(string_at(rig + std::size_t{j} * kStringRefSize, "a rig joint name"));
       const std::uint8_t code = rig[labels_bytes + j];
-      if (code >= kEulerOrderCodes) corrupted("rig " + std::to_string(r) + " has Euler order code " + std::to_string(code));
+      if (code >= kEulerOrderCodes)
+        corrupted("rig " + std::to_string(r) + " has Euler order code " + std::to_string(code));
       out.orders.push_back(static_cast<EulerOrder>(code));
     }
   }
@@ -390,7 +425,8 @@ void MotionIndex::Impl::read_arrays(Range section) {
   if (section.size < 8) corrupted("array table too short");
   const unsigned char* p = at(section.offset);
   const auto count = load_le<std::uint64_t>(p);
-  if (count > (section.size - 8) / kArrayRecordSize || section.size != 8 + count * kArrayRecordSize) {
+  if (count > (section.size - 8) / kArrayRecordSize ||
+      section.size != 8 + count * kArrayRecordSize) {
     corrupted("array table size does not match its entries");
   }
   std::unordered_set<std::string_view> names;
@@ -399,18 +435,23 @@ void MotionIndex::Impl::read_arrays(Range section) {
     const std::string_view name = string_at(record + kArrayName, "an array name");
     const auto flags = load_le<std::uint32_t>(record + kArrayFlags);
     const auto width = load_le<std::uint64_t>(record + kArrayWidth);
-    if (name.empty() || name.size() > kMaxArrayNameBytes) corrupted("array name of " + std::to_string(name.size()) + " bytes");
+    if (name.empty() || name.size() > kMaxArrayNameBytes)
+      corrupted("array name of " + std::to_string(name.size()) + " bytes");
     if (!names.insert(name).second) corrupted("array '" + std::string(name) + "' listed twice");
-    if ((flags & ~(kArraySummary | kArrayContiguous)) != 0 || load_le<std::uint32_t>(record + kArrayReserved) != 0) {
+    if ((flags & ~(kArraySummary | kArrayContiguous)) != 0 ||
+        load_le<std::uint32_t>(record + kArrayReserved) != 0) {
       corrupted("array '" + std::string(name) + "' has unknown flags");
     }
     IndexArrayInfo info;
     info.name = name;
     info.summary = (flags & kArraySummary) != 0;
     info.contiguous = (flags & kArrayContiguous) != 0;
-    if (info.contiguous && !info.summary) corrupted("array '" + info.name + "' is contiguous but not a summary");
-    if (info.contiguous != (width != 0)) corrupted("array '" + info.name + "' has a width that does not match its flags");
-    if (width > summaries.size / sizeof(double)) corrupted("array '" + info.name + "' is wider than the summaries");
+    if (info.contiguous && !info.summary)
+      corrupted("array '" + info.name + "' is contiguous but not a summary");
+    if (info.contiguous != (width != 0))
+      corrupted("array '" + info.name + "' has a width that does not match its flags");
+    if (width > summaries.size / sizeof(double))
+      corrupted("array '" + info.name + "' is wider than the summaries");
     info.width = static_cast<std::size_t>(width);
     arrays.push_back(std::move(info));
   }
@@ -435,21 +476,27 @@ void MotionIndex::Impl::read_clips(Range section) {
     clip.data_offset = load_le<std::uint64_t>(record + kClipDataOffset);
     clip.data_size = load_le<std::uint64_t>(record + kClipDataSize);
     clip.data_checksum = load_le<std::uint64_t>(record + kClipDataChecksum);
-    if (!(std::isfinite(clip.fps) && clip.fps > 0.0)) corrupted(which() + " frame rate is not a positive number");
+    if (!(std::isfinite(clip.fps) && clip.fps > 0.0))
+      corrupted(which() + " frame rate is not a positive number");
     if (clip.frame_count == 0 || clip.frame_count > kMaxFrameCount) {
       corrupted(which() + " frame count " + std::to_string(clip.frame_count));
     }
     const std::uint64_t samples = std::uint64_t{clip.frame_count} * joint_count;
-    if (samples > static_cast<std::uint64_t>(kMaxMotionSamples)) corrupted(which() + " is too large (frames x joints)");
-    if (clip.rig >= rigs.size()) corrupted(which() + " names rig " + std::to_string(clip.rig) + " of " + std::to_string(rigs.size()));
+    if (samples > static_cast<std::uint64_t>(kMaxMotionSamples))
+      corrupted(which() + " is too large (frames x joints)");
+    if (clip.rig >= rigs.size())
+      corrupted(which() + " names rig " + std::to_string(clip.rig) + " of " +
+                std::to_string(rigs.size()));
     if ((flags & ~kClipHasEuler) != 0 || load_le<std::uint32_t>(record + kClipReserved) != 0) {
       corrupted(which() + " has unknown flags");
     }
     clip.has_euler = (flags & kClipHasEuler) != 0;
     if (clip.data_offset % kAlignment != 0) corrupted(which() + " data is not 64-byte aligned");
-    if (!data.contains(clip.data_offset, clip.data_size)) corrupted(which() + " data lies outside the clip data section");
+    if (!data.contains(clip.data_offset, clip.data_size))
+      corrupted(which() + " data lies outside the clip data section");
     const ClipBlockLayout layout = clip_block_layout(samples, clip.has_euler);
-    if (clip.data_size < layout.end) corrupted(which() + " data block is smaller than its features");
+    if (clip.data_size < layout.end)
+      corrupted(which() + " data block is smaller than its features");
     clip.euler_offset = clip.data_offset + layout.euler_at;
     clip.positions_offset = clip.data_offset + layout.positions_at;
   }
@@ -460,7 +507,8 @@ void MotionIndex::Impl::check_aux() {
   if (array_count != 0 && clip_count > aux.size / (array_count * kAuxEntrySize)) {
     corrupted("auxiliary directory smaller than clips x arrays");
   }
-  if (aux.size != clip_count * array_count * kAuxEntrySize) corrupted("auxiliary directory size does not match clips x arrays");
+  if (aux.size != clip_count * array_count * kAuxEntrySize)
+    corrupted("auxiliary directory size does not match clips x arrays");
   std::vector<std::uint64_t> base(arrays.size(), 0);
   for (std::uint64_t i = 0; i < clip_count; ++i) {
     const ClipEntry& clip = clips[static_cast<std::size_t>(i)];
@@ -479,7 +527,8 @@ void MotionIndex::Impl::check_aux() {
       if (count > file_size / sizeof(double)) corrupted(which() + " is larger than the file");
       const Range& home = info.summary ? summaries : Range{clip.data_offset, clip.data_size};
       if (!home.contains(offset, count * sizeof(double))) {
-        corrupted(which() + " lies outside " + (info.summary ? "the summaries section" : "the clip's data"));
+        corrupted(which() + " lies outside " +
+                  (info.summary ? "the summaries section" : "the clip's data"));
       }
       if (info.contiguous) {
         if (i == 0) base[a] = offset;
@@ -494,7 +543,8 @@ void MotionIndex::Impl::check_aux() {
 bool MotionIndex::Impl::clip_data_matches(std::size_t i) const {
   const ClipEntry& clip = clips[i];
   prefault(clip.data_offset, clip.data_size);
-  return xxhash64(at(clip.data_offset), static_cast<std::size_t>(clip.data_size)) == clip.data_checksum;
+  return xxhash64(at(clip.data_offset), static_cast<std::size_t>(clip.data_size)) ==
+         clip.data_checksum;
 }
 
 void MotionIndex::Impl::verify_clip(std::size_t i) const {
@@ -521,7 +571,8 @@ MotionIndex MotionIndex::open(const std::string& path) {
   impl->open_file();
   impl->check_header_and_sections();
   impl->clip_state = std::make_unique<std::atomic<std::uint8_t>[]>(impl->clips.size());
-  for (std::size_t i = 0; i < impl->clips.size(); ++i) impl->clip_state[i].store(0, std::memory_order_relaxed);
+  for (std::size_t i = 0; i < impl->clips.size(); ++i)
+    impl->clip_state[i].store(0, std::memory_order_relaxed);
   return MotionIndex(std::move(impl));
 }
 
@@ -536,7 +587,9 @@ ClipView MotionIndex::clip_unverified(std::size_t i) const {
   const ClipEntry& clip = impl.clips.at(i);
   const Rig& rig = impl.rigs[clip.rig];
   const std::size_t samples = std::size_t{clip.frame_count} * impl.joint_count;
-  auto doubles = [&](std::uint64_t offset) { return reinterpret_cast<const double*>(impl.at(offset)); };
+  auto doubles = [&](std::uint64_t offset) {
+    return reinterpret_cast<const double*>(impl.at(offset));
+  };
   ClipView view;
   view.name = clip.name;
   view.source_path = clip.source_path;
@@ -602,7 +655,8 @@ std::span<const double> MotionIndex::clip_array(std::size_t i, std::size_t array
   const Impl& impl = *impl_;
   (void)impl.clips.at(i);
   const IndexArrayInfo& info = impl.arrays.at(array_id);
-  const unsigned char* entry = impl.at(impl.aux.offset + (i * impl.arrays.size() + array_id) * kAuxEntrySize);
+  const unsigned char* entry =
+      impl.at(impl.aux.offset + (i * impl.arrays.size() + array_id) * kAuxEntrySize);
   const auto offset = load_le<std::uint64_t>(entry);
   const auto count = load_le<std::uint64_t>(entry + 8);
   if (count == 0) return {};
@@ -629,7 +683,8 @@ std::span<const double> MotionIndex::summary(std::string_view name) const {
 std::optional<std::size_t> MotionIndex::find_source(const std::string& source_path) const {
   std::call_once(impl_->sources_once, [this] {
     impl_->sources.reserve(impl_->clips.size());
-    for (std::size_t i = 0; i < impl_->clips.size(); ++i) impl_->sources.emplace(impl_->clips[i].source_path, i);
+    for (std::size_t i = 0; i < impl_->clips.size(); ++i)
+      impl_->sources.emplace(impl_->clips[i].source_path, i);
   });
   std::error_code ec;
   std::filesystem::path absolute = std::filesystem::absolute(source_path, ec);

@@ -7,6 +7,8 @@
 // blocks as clips are added, then summaries, auxiliary directory, metadata,
 // rigs, array table, clip directory and strings.
 
+#include "motionsim/search/index_writer.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -21,7 +23,6 @@
 
 #include "motionsim/core/error.h"
 #include "motionsim/core/motion.h"
-#include "motionsim/search/index_writer.h"
 #include "search/index_format.h"
 #include "search/index_hash.h"
 
@@ -63,8 +64,8 @@ std::string joint_map_csv(const JointMapOverrides& map) {
 }
 
 bool is_known_meta_key(std::string_view key) {
-  return key == kMetaJointSelection || key == kMetaJointMap || key == kMetaTake || key == kMetaCreatedBy ||
-         key == kMetaCreatedAt || key == kMetaSummariesVersion;
+  return key == kMetaJointSelection || key == kMetaJointMap || key == kMetaTake ||
+         key == kMetaCreatedBy || key == kMetaCreatedAt || key == kMetaSummariesVersion;
 }
 
 // Interned strings of the STRINGS section.
@@ -73,7 +74,8 @@ class StringTable {
   // Returns the 8-byte reference (offset, length).
   std::pair<std::uint32_t, std::uint32_t> add(std::string_view text, const std::string& path) {
     if (text.size() > 0xffffffffULL || bytes_.size() + text.size() > 0xffffffffULL) {
-      throw Error(ErrorCode::kOutput, "cannot write output: the string table would exceed 4 GiB", path);
+      throw Error(ErrorCode::kOutput, "cannot write output: the string table would exceed 4 GiB",
+                  path);
     }
     const auto found = offsets_.find(std::string(text));
     if (found != offsets_.end()) return {found->second, static_cast<std::uint32_t>(text.size())};
@@ -89,7 +91,8 @@ class StringTable {
   std::unordered_map<std::string, std::uint32_t> offsets_;
 };
 
-void put_ref(std::vector<unsigned char>& out, std::size_t at, std::pair<std::uint32_t, std::uint32_t> ref) {
+void put_ref(std::vector<unsigned char>& out, std::size_t at,
+             std::pair<std::uint32_t, std::uint32_t> ref) {
   store_le<std::uint32_t>(out.data() + at, ref.first);
   store_le<std::uint32_t>(out.data() + at + 4, ref.second);
 }
@@ -163,7 +166,9 @@ struct IndexWriter::Impl {
 
   void pad_to(std::uint64_t offset) {
     static const unsigned char zeros[kAlignment] = {};
-    while (position < offset) write_all(zeros, static_cast<std::size_t>(std::min<std::uint64_t>(offset - position, kAlignment)));
+    while (position < offset)
+      write_all(zeros,
+                static_cast<std::size_t>(std::min<std::uint64_t>(offset - position, kAlignment)));
   }
 
   // Writes one small section at the next aligned position; returns its table entry values.
@@ -208,38 +213,51 @@ struct IndexWriter::Impl {
 
 void IndexWriter::Impl::validate(const ClipView& clip, std::span<const NamedArray> named) const {
   const std::string source(clip.source_path);
-  const auto invalid = [&](const std::string& why) { throw Error(ErrorCode::kInvalidInput, why, source); };
+  const auto invalid = [&](const std::string& why) {
+    throw Error(ErrorCode::kInvalidInput, why, source);
+  };
   const std::size_t joints = static_cast<std::size_t>(std::max(clip.joint_count, 0));
-  if (clip.joint_count <= 0 || joints > kMaxJointCount) invalid("cannot index a clip of " + std::to_string(clip.joint_count) + " joints");
-  if (clip.joint_labels.size() != joints || clip.rig_joint_names.size() != joints || clip.euler_orders.size() != joints) {
+  if (clip.joint_count <= 0 || joints > kMaxJointCount)
+    invalid("cannot index a clip of " + std::to_string(clip.joint_count) + " joints");
+  if (clip.joint_labels.size() != joints || clip.rig_joint_names.size() != joints ||
+      clip.euler_orders.size() != joints) {
     invalid("joint labels, rig joint names and Euler orders do not match the joint count");
   }
   const std::vector<std::string>& labels = metadata.joint_labels;
-  if (!labels.empty() && !std::equal(labels.begin(), labels.end(), clip.joint_labels.begin(), clip.joint_labels.end())) {
+  if (!labels.empty() && !std::equal(labels.begin(), labels.end(), clip.joint_labels.begin(),
+                                     clip.joint_labels.end())) {
     std::string have, want;
     for (const std::string& label : clip.joint_labels) have += (have.empty() ? "" : ",") + label;
     for (const std::string& label : labels) want += (want.empty() ? "" : ",") + label;
-    throw Error(ErrorCode::kIncompatible, "its joints (" + have + ") differ from the library's (" + want + ")", source);
+    throw Error(ErrorCode::kIncompatible,
+                "its joints (" + have + ") differ from the library's (" + want + ")", source);
   }
   if (clip.frame_count <= 0) invalid("cannot index a clip without frames");
-  if (static_cast<std::int64_t>(clip.frame_count) * clip.joint_count > kMaxMotionSamples) invalid("clip too large to index");
-  if (!(std::isfinite(clip.fps) && clip.fps > 0.0)) invalid("cannot index a clip whose frame rate is not positive");
+  if (static_cast<std::int64_t>(clip.frame_count) * clip.joint_count > kMaxMotionSamples)
+    invalid("clip too large to index");
+  if (!(std::isfinite(clip.fps) && clip.fps > 0.0))
+    invalid("cannot index a clip whose frame rate is not positive");
   const std::size_t samples = static_cast<std::size_t>(clip.frame_count) * joints;
   if (clip.rotations.size() != samples * 4 || clip.positions.size() != samples * 3 ||
       (!clip.euler_deg.empty() && clip.euler_deg.size() != samples * 3)) {
-    invalid("feature arrays do not match " + std::to_string(clip.frame_count) + " frames x " + std::to_string(joints) + " joints");
+    invalid("feature arrays do not match " + std::to_string(clip.frame_count) + " frames x " +
+            std::to_string(joints) + " joints");
   }
   for (std::size_t a = 0; a < named.size(); ++a) {
     const std::string& name = named[a].name;
     if (name.empty() || name.size() > kMaxArrayNameBytes) {
-      throw Error(ErrorCode::kUsage, "auxiliary array names must have 1 to 255 bytes, got '" + name + "'", source);
+      throw Error(ErrorCode::kUsage,
+                  "auxiliary array names must have 1 to 255 bytes, got '" + name + "'", source);
     }
     for (std::size_t b = 0; b < a; ++b) {
-      if (named[b].name == name) throw Error(ErrorCode::kUsage, "auxiliary array '" + name + "' given twice", source);
+      if (named[b].name == name)
+        throw Error(ErrorCode::kUsage, "auxiliary array '" + name + "' given twice", source);
     }
     const auto found = array_ids.find(name);
     if (found != array_ids.end() && arrays[found->second].summary != named[a].summary) {
-      throw Error(ErrorCode::kUsage, "auxiliary array '" + name + "' is a summary for some clips and not for others", source);
+      throw Error(ErrorCode::kUsage,
+                  "auxiliary array '" + name + "' is a summary for some clips and not for others",
+                  source);
     }
   }
 }
@@ -247,9 +265,11 @@ void IndexWriter::Impl::validate(const ClipView& clip, std::span<const NamedArra
 void IndexWriter::Impl::add(const ClipView& clip, std::span<const NamedArray> named) {
   if (finished || fd < 0) throw std::logic_error("IndexWriter::add after commit");
   validate(clip, named);
-  if (metadata.joint_labels.empty()) metadata.joint_labels.assign(clip.joint_labels.begin(), clip.joint_labels.end());
+  if (metadata.joint_labels.empty())
+    metadata.joint_labels.assign(clip.joint_labels.begin(), clip.joint_labels.end());
 
-  const std::size_t samples = static_cast<std::size_t>(clip.frame_count) * static_cast<std::size_t>(clip.joint_count);
+  const std::size_t samples =
+      static_cast<std::size_t>(clip.frame_count) * static_cast<std::size_t>(clip.joint_count);
   const bool has_euler = !clip.euler_deg.empty();
   const ClipBlockLayout layout = clip_block_layout(samples, has_euler);
 
@@ -265,7 +285,8 @@ void IndexWriter::Impl::add(const ClipView& clip, std::span<const NamedArray> na
   size = align_up(size);
   block.assign(static_cast<std::size_t>(size), 0);
   std::memcpy(block.data(), clip.rotations.data(), layout.rotations_bytes);
-  if (has_euler) std::memcpy(block.data() + layout.euler_at, clip.euler_deg.data(), layout.euler_bytes);
+  if (has_euler)
+    std::memcpy(block.data() + layout.euler_at, clip.euler_deg.data(), layout.euler_bytes);
   std::memcpy(block.data() + layout.positions_at, clip.positions.data(), layout.positions_bytes);
   for (const auto& [a, at] : placed) {
     std::memcpy(block.data() + at, named[a].values.data(), named[a].values.size() * sizeof(double));
@@ -299,7 +320,8 @@ void IndexWriter::Impl::add(const ClipView& clip, std::span<const NamedArray> na
     } else if (!named[a].values.empty()) {
       state.clip_entries.resize(clip_index + 1, {0, 0});
       for (const auto& [placed_index, at] : placed) {
-        if (placed_index == a) state.clip_entries[clip_index] = {record.data_offset + at, named[a].values.size()};
+        if (placed_index == a)
+          state.clip_entries[clip_index] = {record.data_offset + at, named[a].values.size()};
       }
     }
   }
@@ -308,7 +330,8 @@ void IndexWriter::Impl::add(const ClipView& clip, std::span<const NamedArray> na
 
 std::uint64_t IndexWriter::Impl::commit() {
   if (finished || fd < 0) throw std::logic_error("IndexWriter::commit twice");
-  if (metadata.joint_labels.empty()) output_error("an index needs its joint labels (no clip was added)");
+  if (metadata.joint_labels.empty())
+    output_error("an index needs its joint labels (no clip was added)");
   const std::uint64_t clip_count = clips.size();
   const std::uint64_t array_count = arrays.size();
   const auto joints = static_cast<std::uint32_t>(metadata.joint_labels.size());
@@ -335,7 +358,8 @@ std::uint64_t IndexWriter::Impl::commit() {
       state.summary_values.resize(static_cast<std::size_t>(clip_count));
       const std::size_t width = state.summary_values.empty() ? 0 : state.summary_values[0].size();
       bool contiguous = width > 0;
-      for (const std::vector<double>& values : state.summary_values) contiguous = contiguous && values.size() == width;
+      for (const std::vector<double>& values : state.summary_values)
+        contiguous = contiguous && values.size() == width;
       array_flags[a] = kArraySummary | (contiguous ? kArrayContiguous : 0);
       array_widths[a] = contiguous ? width : 0;
       summary_bytes.resize(static_cast<std::size_t>(align_up(summary_bytes.size())), 0);
@@ -350,15 +374,18 @@ std::uint64_t IndexWriter::Impl::commit() {
       }
       std::vector<std::vector<double>>().swap(state.summary_values);
     }
-    sections.push_back(write_section(SectionKind::kSummaries, summary_bytes.data(), summary_bytes.size()));
+    sections.push_back(
+        write_section(SectionKind::kSummaries, summary_bytes.data(), summary_bytes.size()));
   }
-  sections.push_back(write_section(SectionKind::kAux, aux_entries.data(), aux_entries.size() * sizeof(std::uint64_t)));
+  sections.push_back(write_section(SectionKind::kAux, aux_entries.data(),
+                                   aux_entries.size() * sizeof(std::uint64_t)));
 
   // Metadata: known keys first, then the extra ones, sorted.
   {
     std::vector<std::pair<std::string, std::string>> entries;
     entries.emplace_back(kMetaJointSelection, metadata.joint_selection);
-    if (!metadata.joint_map.empty()) entries.emplace_back(kMetaJointMap, joint_map_csv(metadata.joint_map));
+    if (!metadata.joint_map.empty())
+      entries.emplace_back(kMetaJointMap, joint_map_csv(metadata.joint_map));
     if (!metadata.take.empty()) entries.emplace_back(kMetaTake, metadata.take);
     entries.emplace_back(kMetaCreatedBy, metadata.created_by);
     entries.emplace_back(kMetaCreatedAt, metadata.created_at);
@@ -370,16 +397,20 @@ std::uint64_t IndexWriter::Impl::commit() {
     store_le<std::uint64_t>(bytes.data(), entries.size());
     for (std::size_t e = 0; e < entries.size(); ++e) {
       put_ref(bytes, 8 + e * 2 * kStringRefSize, strings.add(entries[e].first, path));
-      put_ref(bytes, 8 + e * 2 * kStringRefSize + kStringRefSize, strings.add(entries[e].second, path));
+      put_ref(bytes, 8 + e * 2 * kStringRefSize + kStringRefSize,
+              strings.add(entries[e].second, path));
     }
     sections.push_back(write_section(SectionKind::kMeta, bytes.data(), bytes.size()));
   }
   // Rigs: the joint labels, then each distinct rig.
   {
     std::vector<unsigned char> bytes(std::size_t{joints} * kStringRefSize + 8, 0);
-    for (std::uint32_t j = 0; j < joints; ++j) put_ref(bytes, j * kStringRefSize, strings.add(metadata.joint_labels[j], path));
-    store_le<std::uint64_t>(bytes.data() + std::size_t{joints} * kStringRefSize, rig_records.size());
-    for (const std::vector<unsigned char>& record : rig_records) bytes.insert(bytes.end(), record.begin(), record.end());
+    for (std::uint32_t j = 0; j < joints; ++j)
+      put_ref(bytes, j * kStringRefSize, strings.add(metadata.joint_labels[j], path));
+    store_le<std::uint64_t>(bytes.data() + std::size_t{joints} * kStringRefSize,
+                            rig_records.size());
+    for (const std::vector<unsigned char>& record : rig_records)
+      bytes.insert(bytes.end(), record.begin(), record.end());
     sections.push_back(write_section(SectionKind::kRigs, bytes.data(), bytes.size()));
   }
   {
@@ -414,7 +445,8 @@ std::uint64_t IndexWriter::Impl::commit() {
     }
     sections.push_back(write_section(SectionKind::kClips, bytes.data(), bytes.size()));
   }
-  sections.push_back(write_section(SectionKind::kStrings, strings.bytes().data(), strings.bytes().size()));
+  sections.push_back(
+      write_section(SectionKind::kStrings, strings.bytes().data(), strings.bytes().size()));
   const std::uint64_t file_size = position;
 
   // The header and section table, written last at offset 0.
@@ -423,7 +455,8 @@ std::uint64_t IndexWriter::Impl::commit() {
   store_le<std::uint32_t>(preamble.data() + kHeaderByteOrder, kByteOrderMark);
   store_le<std::uint32_t>(preamble.data() + kHeaderVersion, kIndexFormatVersion);
   store_le<std::uint32_t>(preamble.data() + kHeaderHeaderSize, kHeaderSize);
-  store_le<std::uint32_t>(preamble.data() + kHeaderSectionCount, static_cast<std::uint32_t>(sections.size()));
+  store_le<std::uint32_t>(preamble.data() + kHeaderSectionCount,
+                          static_cast<std::uint32_t>(sections.size()));
   store_le<std::uint64_t>(preamble.data() + kHeaderFileSize, file_size);
   store_le<std::uint64_t>(preamble.data() + kHeaderClipCount, clip_count);
   store_le<std::uint32_t>(preamble.data() + kHeaderJointCount, joints);
@@ -434,10 +467,12 @@ std::uint64_t IndexWriter::Impl::commit() {
     store_le<std::uint64_t>(entry + kSectionSize, sections[s].size);
     store_le<std::uint64_t>(entry + kSectionChecksum, sections[s].checksum);
   }
-  store_le<std::uint64_t>(preamble.data() + kHeaderChecksum, xxhash64(preamble.data(), preamble.size()));
+  store_le<std::uint64_t>(preamble.data() + kHeaderChecksum,
+                          xxhash64(preamble.data(), preamble.size()));
   std::size_t done = 0;
   while (done < preamble.size()) {
-    const ssize_t written = ::pwrite(fd, preamble.data() + done, preamble.size() - done, static_cast<off_t>(done));
+    const ssize_t written =
+        ::pwrite(fd, preamble.data() + done, preamble.size() - done, static_cast<off_t>(done));
     if (written < 0) {
       if (errno == EINTR) continue;
       output_error(std::strerror(errno));
@@ -458,7 +493,8 @@ std::uint64_t IndexWriter::Impl::commit() {
 
 // ---- IndexWriter ----------------------------------------------------------------
 
-IndexWriter::IndexWriter(std::string path, IndexMetadata metadata) : impl_(std::make_unique<Impl>()) {
+IndexWriter::IndexWriter(std::string path, IndexMetadata metadata)
+    : impl_(std::make_unique<Impl>()) {
   Impl& impl = *impl_;
   impl.path = std::move(path);
   impl.metadata = std::move(metadata);
@@ -473,10 +509,13 @@ IndexWriter::IndexWriter(std::string path, IndexMetadata metadata) : impl_(std::
     // either end, an unknown paper joint).
     bool round_trips = false;
     try {
-      round_trips = parse_joint_map_csv(joint_map_csv(impl.metadata.joint_map), "joint map") == impl.metadata.joint_map;
+      round_trips = parse_joint_map_csv(joint_map_csv(impl.metadata.joint_map), "joint map") ==
+                    impl.metadata.joint_map;
     } catch (const Error&) {
     }
-    if (!round_trips) throw Error(ErrorCode::kUsage, "the joint map cannot be stored in an index (names must be CSV-safe)", impl.path);
+    if (!round_trips)
+      throw Error(ErrorCode::kUsage,
+                  "the joint map cannot be stored in an index (names must be CSV-safe)", impl.path);
   }
 
   const fs::path target(impl.path);
@@ -484,8 +523,8 @@ IndexWriter::IndexWriter(std::string path, IndexMetadata metadata) : impl_(std::
   if (fs::is_directory(target, ec)) impl.output_error("it is a directory");
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::random_device device;
-  impl.temporary = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                          std::to_string(device()));
+  impl.temporary = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                          "-" + std::to_string(device()));
   impl.fd = ::open(impl.temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (impl.fd < 0) {
     const std::string reason = std::strerror(errno);
@@ -504,7 +543,9 @@ void IndexWriter::add(const ClipView& clip) {
   impl_->add(clip, arrays);
 }
 
-void IndexWriter::add(const ClipView& clip, std::span<const NamedArray> arrays) { impl_->add(clip, arrays); }
+void IndexWriter::add(const ClipView& clip, std::span<const NamedArray> arrays) {
+  impl_->add(clip, arrays);
+}
 
 std::size_t IndexWriter::clip_count() const { return impl_->clips.size(); }
 const IndexMetadata& IndexWriter::metadata() const { return impl_->metadata; }

@@ -28,7 +28,8 @@ double angle_bound(double u) {
 
 }  // namespace
 
-std::vector<double> prepared_values(std::span<const double> values, int frames, int joints, DtwCost cost) {
+std::vector<double> prepared_values(std::span<const double> values, int frames, int joints,
+                                    DtwCost cost) {
   const int width = cost_width(cost);
   std::vector<double> out(static_cast<std::size_t>(frames) * joints * width);
   for (int f = 0; f < frames; ++f) {
@@ -39,11 +40,12 @@ std::vector<double> prepared_values(std::span<const double> values, int frames, 
 }
 
 std::vector<double> prepared_values(const ClipView& clip, DtwCost cost) {
-  return prepared_values(cost == DtwCost::kAngular ? clip.rotations : clip.positions, clip.frame_count,
-                         clip.joint_count, cost);
+  return prepared_values(cost == DtwCost::kAngular ? clip.rotations : clip.positions,
+                         clip.frame_count, clip.joint_count, cost);
 }
 
-void append_box(const double* prepared, int first, int last, int joints, int width, std::vector<double>& out) {
+void append_box(const double* prepared, int first, int last, int joints, int width,
+                std::vector<double>& out) {
   const std::size_t base = out.size();
   out.resize(base + static_cast<std::size_t>(joints) * 2 * width);
   double* box = out.data() + base;
@@ -147,8 +149,8 @@ double box_box_bound(const double* a, const double* b, DtwCost cost) {
   return std::sqrt(sum);
 }
 
-double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std::size_t b_step, int count,
-                       DtwCost cost, double* scratch) {
+double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std::size_t b_step,
+                       int count, DtwCost cost, double* scratch) {
   if (cost != DtwCost::kAngular) {
     double sum = 0.0;
     for (int k = 0; k < count; ++k) sum += box_box_bound(a + a_step * k, b + b_step * k, cost);
@@ -161,8 +163,9 @@ double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std
   return sum;
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void angle_bounds(const double* u, int count,
-                                                                                double* out) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) void angle_bounds(const double* u,
+                                                                               int count,
+                                                                               double* out) {
   for (int i = 0; i < count; ++i) {
     const double x = u[i] + kDotSlack;
     const double angle = kAngularScale * fast_acos_unit(x > 1.0 ? 1.0 : x) - 4e-15;
@@ -170,9 +173,8 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void angle_bounds(c
   }
 }
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void normalize_for_bounds(const double* wxyz,
-                                                                                        std::size_t count,
-                                                                                        double* out) {
+__attribute__((target_clones("avx512f", "avx2", "default"))) void normalize_for_bounds(
+    const double* wxyz, std::size_t count, double* out) {
   for (std::size_t k = 0; k < count; ++k) {
     const double w = wxyz[4 * k], x = wxyz[4 * k + 1], y = wxyz[4 * k + 2], z = wxyz[4 * k + 3];
     const double inv = 1.0 / std::sqrt(w * w + x * x + y * y + z * z);
@@ -215,11 +217,12 @@ double joints_box_bound(const double* values, const double* boxes, int joints, D
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void joint_best_row(
-    const double* input, const double* columns, std::size_t stride, int joints, DtwCost cost, int lo, int hi,
-    double* best) {
+    const double* input, const double* columns, std::size_t stride, int joints, DtwCost cost,
+    int lo, int hi, double* best) {
   if (cost == DtwCost::kAngular) {
     for (int q = 0; q < joints; ++q) {
-      const double a0 = input[4 * q], a1 = input[4 * q + 1], a2 = input[4 * q + 2], a3 = input[4 * q + 3];
+      const double a0 = input[4 * q], a1 = input[4 * q + 1], a2 = input[4 * q + 2],
+                   a3 = input[4 * q + 3];
       const double* b0 = columns + (static_cast<std::size_t>(q) * 4 + 0) * stride;
       const double* b1 = columns + (static_cast<std::size_t>(q) * 4 + 1) * stride;
       const double* b2 = columns + (static_cast<std::size_t>(q) * 4 + 2) * stride;
@@ -253,12 +256,13 @@ constexpr double kCellBoundScale = (4.0 / std::numbers::pi) * (1.0 - kCellBoundS
 // The portable row: exact square roots (the compiler vectorizes the loop
 // over columns for each build of target_clones).
 __attribute__((target_clones("avx2", "default"))) void angular_cell_bound_row_generic(
-    const double* input, const double* columns, std::size_t stride, int joints, int lo, int hi, double* column_min,
-    double* sum) {
+    const double* input, const double* columns, std::size_t stride, int joints, int lo, int hi,
+    double* column_min, double* sum) {
   const int count = hi - lo + 1;
   for (int k = 0; k < count; ++k) sum[k] = 0.0;
   for (int q = 0; q < joints; ++q) {
-    const double a0 = input[4 * q], a1 = input[4 * q + 1], a2 = input[4 * q + 2], a3 = input[4 * q + 3];
+    const double a0 = input[4 * q], a1 = input[4 * q + 1], a2 = input[4 * q + 2],
+                 a3 = input[4 * q + 3];
     const double* b0 = columns + (static_cast<std::size_t>(q) * 4 + 0) * stride + lo;
     const double* b1 = columns + (static_cast<std::size_t>(q) * 4 + 1) * stride + lo;
     const double* b2 = columns + (static_cast<std::size_t>(q) * 4 + 2) * stride + lo;
@@ -279,9 +283,11 @@ __attribute__((target_clones("avx2", "default"))) void angular_cell_bound_row_ge
 // AVX-512: eight columns at a time, sqrt(z) as z * rsqrt14(z) (relative
 // error below 2^-14 = 6.1e-5, inside kCellBoundShrink); z = 0 gives 0 (the
 // estimate is taken of max(z, 1e-300), finite).
-__attribute__((target("avx512f"))) void angular_cell_bound_row_avx512(const double* input, const double* columns,
-                                                                       std::size_t stride, int joints, int lo, int hi,
-                                                                       double* column_min) {
+__attribute__((target("avx512f"))) void angular_cell_bound_row_avx512(const double* input,
+                                                                      const double* columns,
+                                                                      std::size_t stride,
+                                                                      int joints, int lo, int hi,
+                                                                      double* column_min) {
   const int count = hi - lo + 1;
   const __m512d one = _mm512_set1_pd(1.0);
   const __m512d half = _mm512_set1_pd(0.5);
@@ -295,18 +301,26 @@ __attribute__((target("avx512f"))) void angular_cell_bound_row_avx512(const doub
   // vector that GCC 12 warns about.
   const __mmask8 all = 0xff;
   for (int k = 0; k < count; k += 8) {
-    const __mmask8 mask = count - k >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << (count - k)) - 1);
+    const __mmask8 mask = count - k >= 8 ? static_cast<__mmask8>(0xff)
+                                         : static_cast<__mmask8>((1u << (count - k)) - 1);
     __m512d sum = _mm512_setzero_pd();
     for (int q = 0; q < joints; ++q) {
       const double* b = columns + static_cast<std::size_t>(q) * 4 * stride + lo + k;
       __m512d dot = _mm512_mul_pd(_mm512_set1_pd(input[4 * q]), _mm512_maskz_loadu_pd(mask, b));
-      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 1]), _mm512_maskz_loadu_pd(mask, b + stride), dot);
-      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 2]), _mm512_maskz_loadu_pd(mask, b + 2 * stride), dot);
-      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 3]), _mm512_maskz_loadu_pd(mask, b + 3 * stride), dot);
+      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 1]),
+                            _mm512_maskz_loadu_pd(mask, b + stride), dot);
+      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 2]),
+                            _mm512_maskz_loadu_pd(mask, b + 2 * stride), dot);
+      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 3]),
+                            _mm512_maskz_loadu_pd(mask, b + 3 * stride), dot);
       const __m512d x = _mm512_maskz_min_pd(
-          all, _mm512_add_pd(_mm512_castsi512_pd(_mm512_and_si512(_mm512_castpd_si512(dot), abs_mask)), slack), one);
+          all,
+          _mm512_add_pd(_mm512_castsi512_pd(_mm512_and_si512(_mm512_castpd_si512(dot), abs_mask)),
+                        slack),
+          one);
       const __m512d z = _mm512_fnmadd_pd(half, x, half);
-      const __m512d s = _mm512_mul_pd(z, _mm512_maskz_rsqrt14_pd(all, _mm512_maskz_max_pd(all, z, tiny)));
+      const __m512d s =
+          _mm512_mul_pd(z, _mm512_maskz_rsqrt14_pd(all, _mm512_maskz_max_pd(all, z, tiny)));
       const __m512d p = _mm512_fmadd_pd(z, _mm512_fmadd_pd(z, c2, c1), one);
       sum = _mm512_fmadd_pd(s, p, sum);
     }
@@ -325,8 +339,9 @@ inline unsigned block_mask(int j0, int count, int lo, int hi) {
   return ((2u << last) - 1u) & ~((1u << first) - 1u);
 }
 
-void joint_best_block_generic(const float* input, int joints, const float* columns, std::size_t stride, int j0,
-                              int count, int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
+void joint_best_block_generic(const float* input, int joints, const float* columns,
+                              std::size_t stride, int j0, int count, int r0, int r1,
+                              const int* band_lo, const int* band_hi, double* best) {
   for (int q = 0; q < joints; ++q) {
     for (int l = 0; l < count; ++l) {
       const int j = j0 + l;
@@ -335,7 +350,8 @@ void joint_best_block_generic(const float* input, int joints, const float* colum
         if (j < band_lo[i] || j > band_hi[i]) continue;
         const float* p = input + (static_cast<std::size_t>(i) * joints + q) * 4;
         const float* r = columns + static_cast<std::size_t>(q) * 4 * stride + j;
-        const float dot = std::fabs(p[0] * r[0] + p[1] * r[stride] + p[2] * r[2 * stride] + p[3] * r[3 * stride]);
+        const float dot =
+            std::fabs(p[0] * r[0] + p[1] * r[stride] + p[2] * r[2 * stride] + p[3] * r[3 * stride]);
         b = b > dot ? b : dot;
       }
       best[q * kJointBlock + l] = b;
@@ -344,13 +360,13 @@ void joint_best_block_generic(const float* input, int joints, const float* colum
 }
 
 #if defined(__x86_64__)
-__attribute__((target("avx512f"))) void joint_best_block_avx512(const float* input, int joints, const float* columns,
-                                                                  std::size_t stride, int j0, int count, int r0,
-                                                                  int r1, const int* band_lo, const int* band_hi,
-                                                                  double* best) {
+__attribute__((target("avx512f"))) void joint_best_block_avx512(
+    const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
+    int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
   thread_local std::vector<__mmask16> masks;
   masks.resize(static_cast<std::size_t>(r1 - r0 + 1));
-  for (int i = r0; i <= r1; ++i) masks[i - r0] = static_cast<__mmask16>(block_mask(j0, count, band_lo[i], band_hi[i]));
+  for (int i = r0; i <= r1; ++i)
+    masks[i - r0] = static_cast<__mmask16>(block_mask(j0, count, band_lo[i], band_hi[i]));
   const __mmask16 valid = static_cast<__mmask16>(block_mask(j0, count, j0, j0 + count - 1));
   const __m512i abs_mask = _mm512_set1_epi32(0x7fffffff);
   for (int q = 0; q < joints; ++q) {
@@ -379,18 +395,24 @@ __attribute__((target("avx512f"))) void joint_best_block_avx512(const float* inp
 
 }  // namespace
 
-void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
-                      int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
+void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride,
+                      int j0, int count, int r0, int r1, const int* band_lo, const int* band_hi,
+                      double* best) {
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512) return joint_best_block_avx512(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi, best);
+  if (avx512)
+    return joint_best_block_avx512(input, joints, columns, stride, j0, count, r0, r1, band_lo,
+                                   band_hi, best);
 #endif
-  joint_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi, best);
+  joint_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi,
+                           best);
 }
 
-void joint_best_block_portable(const float* input, int joints, const float* columns, std::size_t stride, int j0,
-                               int count, int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
-  joint_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi, best);
+void joint_best_block_portable(const float* input, int joints, const float* columns,
+                               std::size_t stride, int j0, int count, int r0, int r1,
+                               const int* band_lo, const int* band_hi, double* best) {
+  joint_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi,
+                           best);
 }
 
 double angle_lower_bound(double abs_dot) {
@@ -399,18 +421,19 @@ double angle_lower_bound(double abs_dot) {
   return std::sqrt(z) * (1.0 + z * (1.0 / 6.0 + z * (3.0 / 40.0))) * kCellBoundScale;
 }
 
-void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride, int joints, int lo,
-                            int hi, double* column_min) {
+void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride,
+                            int joints, int lo, int hi, double* column_min) {
   if (hi < lo) return;
 #if defined(__x86_64__)
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512) return angular_cell_bound_row_avx512(input, columns, stride, joints, lo, hi, column_min);
+  if (avx512)
+    return angular_cell_bound_row_avx512(input, columns, stride, joints, lo, hi, column_min);
 #endif
   angular_cell_bound_row_portable(input, columns, stride, joints, lo, hi, column_min);
 }
 
-void angular_cell_bound_row_portable(const double* input, const double* columns, std::size_t stride, int joints,
-                                     int lo, int hi, double* column_min) {
+void angular_cell_bound_row_portable(const double* input, const double* columns, std::size_t stride,
+                                     int joints, int lo, int hi, double* column_min) {
   if (hi < lo) return;
   thread_local std::vector<double> sum;
   sum.resize(static_cast<std::size_t>(hi - lo + 1));

@@ -27,10 +27,12 @@ inline int segment_count(int frames) { return (frames + kSegmentFrames - 1) / kS
 
 // The clip's values as the cost reads them: frames x joints x width.
 std::vector<double> prepared_values(const ClipView& clip, DtwCost cost);
-std::vector<double> prepared_values(std::span<const double> values, int frames, int joints, DtwCost cost);
+std::vector<double> prepared_values(std::span<const double> values, int frames, int joints,
+                                    DtwCost cost);
 
 // Boxes of frames [first, last] of prepared values, appended to `out`.
-void append_box(const double* prepared, int first, int last, int joints, int width, std::vector<double>& out);
+void append_box(const double* prepared, int first, int last, int joints, int width,
+                std::vector<double>& out);
 // Box of consecutive segment boxes s0..s1 (stored segment-major, 2 * width * joints each) into out.
 void merge_boxes(const double* boxes, int s0, int s1, int joints, int width, double* out);
 
@@ -72,8 +74,8 @@ inline double box_box_dot(const double* a, const double* b) {
 // Sum over k < count of box_box_bound(a + k a_step, b + k b_step, cost),
 // the angles in one vectorized pass (angle_bounds); `scratch` holds count
 // doubles.
-double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std::size_t b_step, int count,
-                       DtwCost cost, double* scratch);
+double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std::size_t b_step,
+                       int count, DtwCost cost, double* scratch);
 
 // The |dot| bound u of value_box_bound (angular), before the angle.
 double dot_box_bound(const double* value, const double* box);
@@ -93,8 +95,8 @@ void angle_bounds(const double* u, int count, double* out);
 // lo..hi of the query laid out component-major (value c of joint q at frame
 // j at columns[(q * width + c) * stride + j]), best[q * stride + j] becomes
 // max(best, |dot|) (angular) or min(best, squared distance) (position).
-void joint_best_row(const double* input, const double* columns, std::size_t stride, int joints, DtwCost cost, int lo,
-                    int hi, double* best);
+void joint_best_row(const double* input, const double* columns, std::size_t stride, int joints,
+                    DtwCost cost, int lo, int hi, double* best);
 
 // The column-minima stage (angular): a lower bound of one joint's score term
 // from the computed |dot| of its two quaternions (normalize_for_bounds
@@ -111,12 +113,12 @@ double angle_lower_bound(double abs_dot);
 // r_q(j)|)), up to the rounding kCellBoundShrink covers (the AVX-512 build
 // takes the square root as z times the 14-bit reciprocal square root
 // estimate, relative error below 2^-14).
-void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride, int joints, int lo,
-                            int hi, double* column_min);
+void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride,
+                            int joints, int lo, int hi, double* column_min);
 // The portable build of angular_cell_bound_row (exact square roots; what
 // runs without AVX-512), for the tests.
-void angular_cell_bound_row_portable(const double* input, const double* columns, std::size_t stride, int joints,
-                                     int lo, int hi, double* column_min);
+void angular_cell_bound_row_portable(const double* input, const double* columns, std::size_t stride,
+                                     int joints, int lo, int hi, double* column_min);
 
 // The per-joint stage (angular) in single precision, over a block of up to
 // kJointBlock consecutive query columns j0 .. j0 + count - 1: for each joint
@@ -129,11 +131,13 @@ void angular_cell_bound_row_portable(const double* input, const double* columns,
 // the double values (docs/search.md).
 inline constexpr int kJointBlock = 16;
 inline constexpr double kFloatDotSlack = 1e-6;
-void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
-                      int r0, int r1, const int* band_lo, const int* band_hi, double* best);
+void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride,
+                      int j0, int count, int r0, int r1, const int* band_lo, const int* band_hi,
+                      double* best);
 // The portable build of joint_best_block (what runs without AVX-512), for the tests.
-void joint_best_block_portable(const float* input, int joints, const float* columns, std::size_t stride, int j0,
-                               int count, int r0, int r1, const int* band_lo, const int* band_hi, double* best);
+void joint_best_block_portable(const float* input, int joints, const float* columns,
+                               std::size_t stride, int j0, int count, int r0, int r1,
+                               const int* band_lo, const int* band_hi, double* best);
 
 // The bound of one column from its per-joint bests (`best` strided by `stride`).
 double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost);

@@ -21,7 +21,7 @@ struct PreparedQuery {
   int frames = 0;
   int joints = 0;
   int width = 0;
-  DtwTargetColumns columns;     // the cost rows' target side
+  DtwTargetColumns columns;      // the cost rows' target side
   std::vector<double> prepared;  // frames x joints x width, as the cost reads them
   // Boxes of the query's 16-frame segments, and each segment's frame count.
   std::vector<double> segment_boxes;
@@ -42,10 +42,11 @@ std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, 
                                      std::size_t expected_size);
 
 // Whole-clip box of one library clip (2 * width * joints values).
-std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays);
+std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost,
+                             const ClipArrayAccessor& arrays);
 // The same without a copy when the index stores it (else computed into `scratch`).
-std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost, const ClipArrayAccessor& arrays,
-                                 std::vector<double>& scratch);
+std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost,
+                                 const ClipArrayAccessor& arrays, std::vector<double>& scratch);
 
 // First bound of both modes: sum over query segments s and joints q of
 // |s| * box_box_bound(query box of s, clip box), in cost units (not divided
@@ -55,11 +56,12 @@ double clip_box_bound_total(const PreparedQuery& query, std::span<const double> 
 // The score terms of clip mode over already aligned frames: the lock-step
 // distance exactly as PairScorer computes it (angular_distance_total /
 // position_distance_total over normalized quaternions / positions).
-double aligned_distance(const ClipView& library_clip, const ClipView& query, std::span<const int> input_frame_of_target,
-                        DtwCost cost);
+double aligned_distance(const ClipView& library_clip, const ClipView& query,
+                        std::span<const int> input_frame_of_target, DtwCost cost);
 
 // Checks shared by both modes (Error(kUsage) / Error(kIncompatible)).
-void check_search_inputs(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options);
+void check_search_inputs(const ClipView& query, std::span<const ClipView> library,
+                         const SearchOptions& options);
 
 // Runs `body` in an arena of options.threads threads (0: default).
 void run_in_arena(int threads, const std::function<void()>& body);
@@ -72,8 +74,9 @@ SearchResult search_subsequences(const ClipView& query, std::span<const ClipView
 // cascade order: clip_box, segment_box, envelope, joint_minima, column_minima (each
 // including the ones before it where the engine does), without abandoning.
 // For the tests: each must be at most clip_distance.
-std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip, DtwCost by,
-                                     std::optional<double> band, const ClipArrayAccessor& arrays = {});
+std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip,
+                                     DtwCost by, std::optional<double> band,
+                                     const ClipArrayAccessor& arrays = {});
 
 // A double that only decreases, shared by threads.
 class SharedThreshold {

@@ -54,13 +54,13 @@ void sort_by_score(std::vector<SearchMatch>& matches) {
 
 }  // namespace
 
-SearchResult search_library_shard(const ClipView& query, std::span<const ClipView> library, std::size_t begin,
-                                  std::size_t end, const SearchOptions& options, const ClipArrayAccessor& arrays,
-                                  const ClipVerifier& verify) {
+SearchResult search_library_shard(const ClipView& query, std::span<const ClipView> library,
+                                  std::size_t begin, std::size_t end, const SearchOptions& options,
+                                  const ClipArrayAccessor& arrays, const ClipVerifier& verify) {
   const auto start = std::chrono::steady_clock::now();
   if (begin > end || end > library.size()) {
-    throw_usage("shard [" + std::to_string(begin) + ", " + std::to_string(end) + ") is not within the library's " +
-                std::to_string(library.size()) + " clips");
+    throw_usage("shard [" + std::to_string(begin) + ", " + std::to_string(end) +
+                ") is not within the library's " + std::to_string(library.size()) + " clips");
   }
   detail::check_search_inputs(query, library, options);
   const std::span<const ClipView> shard = library.subspan(begin, end - begin);
@@ -76,7 +76,8 @@ SearchResult search_library_shard(const ClipView& query, std::span<const ClipVie
     local.shortlist = local.k;
   }
   ClipArrayAccessor shard_arrays;
-  if (arrays) shard_arrays = [&](int clip, std::string_view name) { return arrays(clip + offset, name); };
+  if (arrays)
+    shard_arrays = [&](int clip, std::string_view name) { return arrays(clip + offset, name); };
   ClipVerifier shard_verify;
   if (verify) shard_verify = [&](int clip) { verify(clip + offset); };
 
@@ -95,18 +96,21 @@ SearchResult search_library_shard(const ClipView& query, std::span<const ClipVie
       for (int e : local.exclude) excluded[e] = true;
       result.stats.candidates = std::count(excluded.begin(), excluded.end(), false);
       result.stats.pruned.push_back({"clip_box", 0});
-      result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      result.stats.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return result;
     }
   }
   result = search_library(query, shard, local, shard_arrays, shard_verify);
   for (SearchMatch& match : result.matches) match.clip += offset;
   if (rerank) std::sort(result.matches.begin(), result.matches.end(), distance_order);
-  result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.stats.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
-SearchResult merge_search_shards(std::span<const SearchResult> shards, const SearchOptions& options) {
+SearchResult merge_search_shards(std::span<const SearchResult> shards,
+                                 const SearchOptions& options) {
   SearchResult out;
   std::vector<std::string> bound_order;
   std::map<std::string, std::int64_t> pruned;
@@ -130,7 +134,8 @@ SearchResult merge_search_shards(std::span<const SearchResult> shards, const Sea
   } else {
     std::sort(out.matches.begin(), out.matches.end(), distance_order);
     if (options.rerank) {
-      if (out.matches.size() > rerank_capacity(options)) out.matches.resize(rerank_capacity(options));
+      if (out.matches.size() > rerank_capacity(options))
+        out.matches.resize(rerank_capacity(options));
       for (const SearchMatch& match : out.matches) {
         if (!match.score) throw_usage("merge_search_shards: a reranked shard match has no score");
       }
@@ -141,19 +146,21 @@ SearchResult merge_search_shards(std::span<const SearchResult> shards, const Sea
   return out;
 }
 
-std::vector<double> index_pair_scores(std::span<const ClipView> clips, std::span<const std::pair<int, int>> pairs,
+std::vector<double> index_pair_scores(std::span<const ClipView> clips,
+                                      std::span<const std::pair<int, int>> pairs,
                                       const Metric& metric, std::optional<double> band) {
   const bool angular = metric == Metric::distance(DistanceKind::kAngular);
   const bool position = metric == Metric::distance(DistanceKind::kPosition);
   if (!angular && !position && !metric.is_correlation()) {
-    throw_usage("index clips are scored by angular or position distance or a correlation metric, not " +
-                metric.name());
+    throw_usage(
+        "index clips are scored by angular or position distance or a correlation metric, not " +
+        metric.name());
   }
   const auto count = static_cast<int>(clips.size());
   for (const auto& [a, b] : pairs) {
     if (a < 0 || a >= count || b < 0 || b >= count) {
-      throw_usage("pair (" + std::to_string(a) + ", " + std::to_string(b) + ") refers to a clip out of range (" +
-                  std::to_string(count) + " clips)");
+      throw_usage("pair (" + std::to_string(a) + ", " + std::to_string(b) +
+                  ") refers to a clip out of range (" + std::to_string(count) + " clips)");
     }
   }
   std::vector<double> scores(pairs.size(), 0.0);
@@ -162,8 +169,9 @@ std::vector<double> index_pair_scores(std::span<const ClipView> clips, std::span
     const ClipView& a = clips[pairs[p].first];
     const ClipView& b = clips[pairs[p].second];
     try {
-      scores[p] = metric.is_correlation() ? rerank_score(a, b, metric, DtwCost::kAngular, band)
-                                          : clip_distance(a, b, angular ? DtwCost::kAngular : DtwCost::kPosition, band);
+      scores[p] = metric.is_correlation()
+                      ? rerank_score(a, b, metric, DtwCost::kAngular, band)
+                      : clip_distance(a, b, angular ? DtwCost::kAngular : DtwCost::kPosition, band);
     } catch (...) {
       errors[p] = std::current_exception();
     }

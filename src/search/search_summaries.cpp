@@ -12,7 +12,8 @@ void add_boxes(const ClipView& clip, DtwCost cost, const char* box_name, const c
   const int width = detail::cost_width(cost);
   const std::vector<double> prepared = detail::prepared_values(clip, cost);
   NamedArray whole{box_name, {}, true};
-  detail::append_box(prepared.data(), 0, clip.frame_count - 1, clip.joint_count, width, whole.values);
+  detail::append_box(prepared.data(), 0, clip.frame_count - 1, clip.joint_count, width,
+                     whole.values);
   NamedArray segments{seg_name, {}, false};
   for (int s = 0; s < detail::segment_count(clip.frame_count); ++s) {
     const int first = s * detail::kSegmentFrames;
@@ -35,6 +36,8 @@ std::vector<NamedArray> search_summaries(const ClipView& clip) {
   return out;
 }
 
-std::string_view search_summaries_version() { return "search.v1: rot/pos boxes, whole clip and 16-frame segments"; }
+std::string_view search_summaries_version() {
+  return "search.v1: rot/pos boxes, whole clip and 16-frame segments";
+}
 
 }  // namespace motionsim

@@ -36,8 +36,8 @@ struct End {
 // With a finite `cutoff`, a cell whose value plus `remaining[j]` (a lower
 // bound of what the rest of the query still costs), times `scale`, exceeds
 // `cutoff` is set to +inf. Returns the last finite column (-1 if none).
-int recursion_row(int i, const double* cost, const double* prev, const int* prev_start, double* cur, int* cur_start,
-                  int count, const double* remaining, double scale, double cutoff) {
+int recursion_row(int i, const double* cost, const double* prev, const int* prev_start, double* cur,
+                  int* cur_start, int count, const double* remaining, double scale, double cutoff) {
   int last_finite = -1;
   double left = cost[0];
   int left_start = i;
@@ -91,9 +91,15 @@ std::vector<End> choose_matches(std::vector<End> ends, int k, int max_overlap) {
 
 class SubsequenceEngine {
  public:
-  SubsequenceEngine(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
-                    const ClipArrayAccessor& arrays, const ClipVerifier& verify)
-      : query_(query), library_(library), options_(options), arrays_(arrays), verify_(verify), prepared_(query, options.by) {
+  SubsequenceEngine(const ClipView& query, std::span<const ClipView> library,
+                    const SearchOptions& options, const ClipArrayAccessor& arrays,
+                    const ClipVerifier& verify)
+      : query_(query),
+        library_(library),
+        options_(options),
+        arrays_(arrays),
+        verify_(verify),
+        prepared_(query, options.by) {
     scale_ = 1.0 / (static_cast<double>(query.frame_count) * query.joint_count);
     bound_scale_ = (1.0 - kRelativeSlack) * scale_;
   }
@@ -120,31 +126,37 @@ class SubsequenceEngine {
       if (options_.prune) {
         tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
           const int c = candidates[k];
-          first_bound[k] = clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_)) * bound_scale_;
+          first_bound[k] =
+              clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_)) *
+              bound_scale_;
         });
       }
       std::vector<std::size_t> order(candidates.size());
       std::iota(order.begin(), order.end(), std::size_t{0});
-      std::stable_sort(order.begin(), order.end(),
-                       [&](std::size_t a, std::size_t b) { return first_bound[a] < first_bound[b]; });
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 1), [&](const auto& range) {
-        for (std::size_t r = range.begin(); r != range.end(); ++r) {
-          const std::size_t k = order[r];
-          const int c = candidates[k];
-          const double cutoff = options_.prune ? threshold_.get() : kInf;
-          if (options_.prune && first_bound[k] > cutoff) {
-            ++pruned;
-            continue;
-          }
-          if (verify_) verify_(c);
-          std::int64_t computed_cells = 0;
-          kept[c] = clip_matches(c, cutoff, computed_cells);
-          cells += computed_cells;
-          cells_skipped += static_cast<std::int64_t>(library_[c].frame_count) * query_.frame_count - computed_cells;
-          ++computed;
-          publish(kept[c]);
-        }
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return first_bound[a] < first_bound[b];
       });
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, order.size(), 1), [&](const auto& range) {
+            for (std::size_t r = range.begin(); r != range.end(); ++r) {
+              const std::size_t k = order[r];
+              const int c = candidates[k];
+              const double cutoff = options_.prune ? threshold_.get() : kInf;
+              if (options_.prune && first_bound[k] > cutoff) {
+                ++pruned;
+                continue;
+              }
+              if (verify_) verify_(c);
+              std::int64_t computed_cells = 0;
+              kept[c] = clip_matches(c, cutoff, computed_cells);
+              cells += computed_cells;
+              cells_skipped +=
+                  static_cast<std::int64_t>(library_[c].frame_count) * query_.frame_count -
+                  computed_cells;
+              ++computed;
+              publish(kept[c]);
+            }
+          });
     });
 
     std::vector<std::pair<int, End>> all;
@@ -241,23 +253,27 @@ class SubsequenceEngine {
     const int n = query_.frame_count;
     const int width = prepared_.width;
     const int joints = prepared_.joints;
-    const double* values = (options_.by == DtwCost::kAngular ? clip.rotations : clip.positions).data();
+    const double* values =
+        (options_.by == DtwCost::kAngular ? clip.rotations : clip.positions).data();
     std::vector<double> block(static_cast<std::size_t>(kBlockRows) * n);
     ends.reserve(ends.size() + static_cast<std::size_t>(last - rows.next));
     for (int first = rows.next; first < last; first += kBlockRows) {
       const int count = std::min(kBlockRows, last - first);
-      tbb::parallel_for(tbb::blocked_range<int>(0, count, 16), [&](const tbb::blocked_range<int>& range) {
-        std::vector<double> input(static_cast<std::size_t>(width) * joints);
-        for (int r = range.begin(); r != range.end(); ++r) {
-          prepare_cost_input(values + static_cast<std::size_t>(first + r) * joints * width, joints, options_.by,
-                             input.data());
-          prepared_.columns.fill_row(input.data(), 0, n - 1, block.data() + static_cast<std::size_t>(r) * n);
-        }
-      });
+      tbb::parallel_for(
+          tbb::blocked_range<int>(0, count, 16), [&](const tbb::blocked_range<int>& range) {
+            std::vector<double> input(static_cast<std::size_t>(width) * joints);
+            for (int r = range.begin(); r != range.end(); ++r) {
+              prepare_cost_input(values + static_cast<std::size_t>(first + r) * joints * width,
+                                 joints, options_.by, input.data());
+              prepared_.columns.fill_row(input.data(), 0, n - 1,
+                                         block.data() + static_cast<std::size_t>(r) * n);
+            }
+          });
       for (int r = 0; r < count; ++r) {
         const int i = first + r;
-        recursion_row(i, block.data() + static_cast<std::size_t>(r) * n, rows.prev.data(), rows.prev_start.data(),
-                      rows.cur.data(), rows.cur_start.data(), n, nullptr, 1.0, kInf);
+        recursion_row(i, block.data() + static_cast<std::size_t>(r) * n, rows.prev.data(),
+                      rows.prev_start.data(), rows.cur.data(), rows.cur_start.data(), n, nullptr,
+                      1.0, kInf);
         ends.push_back({rows.cur[n - 1] * scale_, rows.cur_start[n - 1], i});
         std::swap(rows.prev, rows.cur);
         std::swap(rows.prev_start, rows.cur_start);
@@ -273,12 +289,14 @@ class SubsequenceEngine {
   // The remaining rows of clip c with the cutoff: a row's costs are computed
   // only as far as a path under the cutoff reaches; ends whose distance can
   // be at most `cutoff` are exact.
-  void cutoff_rows(int c, Rows& rows, double cutoff, std::vector<End>& ends, std::int64_t& out_cells) {
+  void cutoff_rows(int c, Rows& rows, double cutoff, std::vector<End>& ends,
+                   std::int64_t& out_cells) {
     const ClipView& clip = library_[c];
     const int n = query_.frame_count;
     const int width = prepared_.width;
     const int joints = prepared_.joints;
-    const double* values = (options_.by == DtwCost::kAngular ? clip.rotations : clip.positions).data();
+    const double* values =
+        (options_.by == DtwCost::kAngular ? clip.rotations : clip.positions).data();
     // remaining[j]: a lower bound of the cost of query frames j+1 .. n-1,
     // each of which some cell of the path still has to cover.
     const std::vector<double> box = clip_box(clip, c, options_.by, arrays_);
@@ -288,7 +306,8 @@ class SubsequenceEngine {
       double column = 0.0;
       const double* v = prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
       for (int q = 0; q < joints; ++q) {
-        column += value_box_bound(v + static_cast<std::size_t>(q) * width, box.data() + per_joint * q, options_.by);
+        column += value_box_bound(v + static_cast<std::size_t>(q) * width,
+                                  box.data() + per_joint * q, options_.by);
       }
       remaining[j - 1] = remaining[j] + column;
     }
@@ -296,12 +315,14 @@ class SubsequenceEngine {
     std::vector<double>& prev = rows.prev;
     std::vector<double>& cur = rows.cur;
     for (int i = rows.next; i < clip.frame_count; ++i) {
-      prepare_cost_input(values + static_cast<std::size_t>(i) * joints * width, joints, options_.by, input.data());
+      prepare_cost_input(values + static_cast<std::size_t>(i) * joints * width, joints, options_.by,
+                         input.data());
       // Cells past prev_last + 1 can only be reached from the left.
       const int reach = std::max(1, std::min(n, rows.prev_last + 2));
       prepared_.columns.fill_row(input.data(), 0, reach - 1, costs.data());
-      int last = recursion_row(i, costs.data(), prev.data(), rows.prev_start.data(), cur.data(), rows.cur_start.data(),
-                               reach, remaining.data(), bound_scale_, cutoff);
+      int last =
+          recursion_row(i, costs.data(), prev.data(), rows.prev_start.data(), cur.data(),
+                        rows.cur_start.data(), reach, remaining.data(), bound_scale_, cutoff);
       int count = reach;
       // Extend along the row while its last cell is finite.
       while (count < n && last == count - 1) {
@@ -365,9 +386,10 @@ SearchResult search_subsequences(const ClipView& query, std::span<const ClipView
   bool fits = false;
   for (const ClipView& clip : library) fits = fits || clip.frame_count >= query.frame_count;
   if (!library.empty() && !fits) {
-    throw_incompatible("the query (" + std::to_string(query.frame_count) +
-                       " frames) is longer than every library clip; subsequence search needs a clip at least "
-                       "as long as the query");
+    throw_incompatible(
+        "the query (" + std::to_string(query.frame_count) +
+        " frames) is longer than every library clip; subsequence search needs a clip at least "
+        "as long as the query");
   }
   SubsequenceEngine engine(query, library, options, arrays, verify);
   return engine.run();

@@ -25,7 +25,8 @@ std::vector<char> needed_joints(const Skeleton& skeleton, std::span<const int> t
 
 }  // namespace
 
-void compute_global_transforms(const Motion& motion, int frame, std::span<Eigen::Isometry3d> out_global) {
+void compute_global_transforms(const Motion& motion, int frame,
+                               std::span<Eigen::Isometry3d> out_global) {
   const Skeleton& skeleton = motion.skeleton();
   assert(out_global.size() == static_cast<std::size_t>(skeleton.joint_count()));
   for (int j = 0; j < skeleton.joint_count(); ++j) {
@@ -35,7 +36,8 @@ void compute_global_transforms(const Motion& motion, int frame, std::span<Eigen:
   }
 }
 
-void compute_global_positions(const Motion& motion, int frame, std::span<Eigen::Vector3d> out_positions) {
+void compute_global_positions(const Motion& motion, int frame,
+                              std::span<Eigen::Vector3d> out_positions) {
   std::vector<Eigen::Isometry3d> global(static_cast<std::size_t>(motion.joint_count()));
   compute_global_transforms(motion, frame, global);
   for (int j = 0; j < motion.joint_count(); ++j) out_positions[j] = global[j].translation();
@@ -72,7 +74,8 @@ void compute_root_relative_positions(const Motion& motion, int root, std::span<c
               [&](int f, const std::vector<Eigen::Isometry3d>& global) {
                 const Eigen::Isometry3d root_inverse = global[root].inverse();
                 for (std::size_t i = 0; i < k; ++i) {
-                  out_positions[static_cast<std::size_t>(f) * k + i] = root_inverse * global[joints[i]].translation();
+                  out_positions[static_cast<std::size_t>(f) * k + i] =
+                      root_inverse * global[joints[i]].translation();
                 }
               });
 }
@@ -84,7 +87,8 @@ void compute_global_joint_positions(const Motion& motion, std::span<const int> j
   walk_frames(motion, needed_joints(motion.skeleton(), joints),
               [&](int f, const std::vector<Eigen::Isometry3d>& global) {
                 for (std::size_t i = 0; i < k; ++i) {
-                  out_positions[static_cast<std::size_t>(f) * k + i] = global[joints[i]].translation();
+                  out_positions[static_cast<std::size_t>(f) * k + i] =
+                      global[joints[i]].translation();
                 }
               });
 }

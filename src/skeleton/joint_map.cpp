@@ -20,19 +20,24 @@ constexpr std::array<std::string_view, kPaperJointCount> kPaperNames = {
 // a shoulder candidate; SMPL's "L_Shoulder" is the real shoulder.
 const std::array<std::vector<std::string_view>, kPaperJointCount> kCandidates = {{
     {"hips", "pelvis", "hip", "root"},
-    {"leftarm", "l_shoulder", "leftupperarm", "upperarm_l", "lshldr", "left_shoulder", "l_upperarm"},
+    {"leftarm", "l_shoulder", "leftupperarm", "upperarm_l", "lshldr", "left_shoulder",
+     "l_upperarm"},
     {"leftforearm", "l_elbow", "leftlowerarm", "lowerarm_l", "lforearm", "left_elbow", "l_forearm"},
     {"leftupleg", "l_hip", "leftupperleg", "leftthigh", "thigh_l", "lthigh", "left_hip", "l_thigh"},
     {"leftleg", "l_knee", "leftlowerleg", "leftshin", "calf_l", "lshin", "left_knee", "l_calf"},
-    {"rightarm", "r_shoulder", "rightupperarm", "upperarm_r", "rshldr", "right_shoulder", "r_upperarm"},
-    {"rightforearm", "r_elbow", "rightlowerarm", "lowerarm_r", "rforearm", "right_elbow", "r_forearm"},
-    {"rightupleg", "r_hip", "rightupperleg", "rightthigh", "thigh_r", "rthigh", "right_hip", "r_thigh"},
+    {"rightarm", "r_shoulder", "rightupperarm", "upperarm_r", "rshldr", "right_shoulder",
+     "r_upperarm"},
+    {"rightforearm", "r_elbow", "rightlowerarm", "lowerarm_r", "rforearm", "right_elbow",
+     "r_forearm"},
+    {"rightupleg", "r_hip", "rightupperleg", "rightthigh", "thigh_r", "rthigh", "right_hip",
+     "r_thigh"},
     {"rightleg", "r_knee", "rightlowerleg", "rightshin", "calf_r", "rshin", "right_knee", "r_calf"},
 }};
 
 std::string lowercase(std::string_view text) {
   std::string out(text);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return out;
 }
 
@@ -63,7 +68,8 @@ std::optional<int> find_rig_joint(const Skeleton& skeleton, std::string_view nam
   return std::nullopt;
 }
 
-std::optional<int> resolve_one(const Skeleton& skeleton, int paper, const JointMapOverrides& overrides) {
+std::optional<int> resolve_one(const Skeleton& skeleton, int paper,
+                               const JointMapOverrides& overrides) {
   const auto override_it = overrides.find(std::string(kPaperNames[paper]));
   if (override_it != overrides.end()) return find_rig_joint(skeleton, override_it->second);
   for (std::string_view candidate : kCandidates[paper]) {
@@ -113,7 +119,9 @@ std::optional<PaperJoint> parse_paper_joint(std::string_view name) {
   return std::nullopt;
 }
 
-std::vector<int> JointMap::measured() const { return std::vector<int>(index.begin() + 1, index.end()); }
+std::vector<int> JointMap::measured() const {
+  return std::vector<int>(index.begin() + 1, index.end());
+}
 
 JointMapOverrides parse_joint_map_csv(std::string_view text, const std::string& path) {
   JointMapOverrides out;
@@ -128,17 +136,20 @@ JointMapOverrides parse_joint_map_csv(std::string_view text, const std::string& 
     if (line.empty() || line[0] == '#') continue;
     const std::size_t comma = line.find(',');
     if (comma == std::string::npos || line.find(',', comma + 1) != std::string::npos) {
-      throw_invalid_input(path, line_number, "expected 'paper_joint,rig_joint', got '" + line + "'");
+      throw_invalid_input(path, line_number,
+                          "expected 'paper_joint,rig_joint', got '" + line + "'");
     }
     const std::string paper = lowercase(trim(line.substr(0, comma)));
     const std::string rig = trim(line.substr(comma + 1));
     if (line_number == 1 && paper == "paper_joint") continue;  // header
     if (!parse_paper_joint(paper)) {
-      throw_invalid_input(path, line_number,
-                          "unknown paper joint '" + paper +
-                              "' (expected root, lshoulder, lelbow, lhip, lknee, rshoulder, relbow, rhip, rknee)");
+      throw_invalid_input(
+          path, line_number,
+          "unknown paper joint '" + paper +
+              "' (expected root, lshoulder, lelbow, lhip, lknee, rshoulder, relbow, rhip, rknee)");
     }
-    if (rig.empty()) throw_invalid_input(path, line_number, "empty rig joint name for '" + paper + "'");
+    if (rig.empty())
+      throw_invalid_input(path, line_number, "empty rig joint name for '" + paper + "'");
     if (!out.emplace(paper, rig).second) {
       throw_invalid_input(path, line_number, "paper joint '" + paper + "' is mapped twice");
     }
@@ -153,11 +164,13 @@ JointMapOverrides load_joint_map_csv(const std::string& path) {
   buffer << in.rdbuf();
   const std::string text = buffer.str();
   if (text.size() > (1u << 20)) throw_invalid_input(path, 0, "joint map file is larger than 1 MiB");
-  if (text.find('\0') != std::string::npos) throw_invalid_input(path, 0, "joint map file is not text");
+  if (text.find('\0') != std::string::npos)
+    throw_invalid_input(path, 0, "joint map file is not text");
   return parse_joint_map_csv(text, path);
 }
 
-JointMap resolve_joint_map(const Skeleton& skeleton, const JointMapOverrides& overrides, const std::string& source) {
+JointMap resolve_joint_map(const Skeleton& skeleton, const JointMapOverrides& overrides,
+                           const std::string& source) {
   JointMap map;
   std::string missing;
   for (int i = 0; i < kPaperJointCount; ++i) {
@@ -173,7 +186,8 @@ JointMap resolve_joint_map(const Skeleton& skeleton, const JointMapOverrides& ov
   }
   if (!missing.empty()) {
     throw Error(ErrorCode::kIncompatible,
-                "cannot find paper joint(s) " + missing + " on this rig; it has: " + list_joint_names(skeleton) +
+                "cannot find paper joint(s) " + missing +
+                    " on this rig; it has: " + list_joint_names(skeleton) +
                     " (use --joint-map FILE with paper_joint,rig_joint lines)",
                 source);
   }
@@ -212,7 +226,8 @@ JointSubset select_joints(const Skeleton& skeleton, const JointSelection& select
     }
     if (!joint) {
       throw Error(ErrorCode::kIncompatible,
-                  "no joint '" + item + "' on this rig; it has: " + list_joint_names(skeleton), source);
+                  "no joint '" + item + "' on this rig; it has: " + list_joint_names(skeleton),
+                  source);
     }
     out.names.push_back(item);
     out.index.push_back(*joint);
@@ -227,7 +242,9 @@ JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelect
   return pair_joints(a, b, selection, overrides, overrides, source_a, source_b);
 }
 
-bool selects_every_joint(const JointSelection& selection) { return lowercase(trim(selection.spec)) == "all"; }
+bool selects_every_joint(const JointSelection& selection) {
+  return lowercase(trim(selection.spec)) == "all";
+}
 
 JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
                          const JointMapOverrides& overrides_a, const JointMapOverrides& overrides_b,

@@ -27,7 +27,8 @@ LegAngles gait_leg(double phase, double run) {
   leg.hip_flex = 7.5 + 4.5 * run + (17.5 + 12.5 * run) * std::sin(phase);
   leg.knee_flex = 5 + 15 * run + (55 + 20 * run) * bump(phase + 0.3 + 0.1 * run, 3.0 - 0.5 * run) +
                   (12 + 3 * run) * bump(phase - pi / 2 - 0.6, 4.0);
-  leg.ankle_dorsi = 10 * bump(phase - pi + 0.3 * run, 2.0) - (15 + 5 * run) * bump(phase + pi / 2 + 0.2, 6.0);
+  leg.ankle_dorsi =
+      10 * bump(phase - pi + 0.3 * run, 2.0) - (15 + 5 * run) * bump(phase + pi / 2 + 0.2, 6.0);
   leg.toe_extend = 20 * bump(phase + pi / 2 + 0.35, 6.0);
   return leg;
 }
@@ -54,7 +55,8 @@ SynthPose gait_pose(double u, double cycles, double run, double stride_cm) {
   trunk.head_turn = -3 * std::sin(p);
   trunk.head_flex = 3 + 2 * run;
   set_trunk(pose, trunk);
-  set_pelvis(pose, 3 + 5 * run + 1.5 * std::cos(2 * p), -(5 + 1 * run) * std::sin(p), 2 * std::cos(p));
+  set_pelvis(pose, 3 + 5 * run + 1.5 * std::cos(2 * p), -(5 + 1 * run) * std::sin(p),
+             2 * std::cos(p));
   // Forward speed dips slightly at each double support.
   pose.root_cm = Eigen::Vector3d(2 * std::sin(p), run * 5 * bump(2 * p + 1.0, 4.0),
                                  stride_cm * cycles * u - 2 * std::sin(2 * p) / (1 + run));
@@ -69,31 +71,85 @@ SynthPose jog_pose(double u) { return gait_pose(u, 3, 1, 240); }
 SynthPose jump_pose(double u) {
   SynthPose pose;
   LegAngles leg;
-  leg.hip_flex = keyframes({{0, 3}, {0.12, 10}, {0.3, 65}, {0.4, 5}, {0.46, -5}, {0.55, 25}, {0.64, 10},
-                            {0.72, 50}, {0.85, 15}, {1, 3}}, u);
-  leg.knee_flex = keyframes({{0, 3}, {0.12, 15}, {0.3, 95}, {0.4, 10}, {0.46, 5}, {0.55, 45}, {0.64, 10},
-                             {0.72, 75}, {0.85, 20}, {1, 3}}, u);
-  leg.ankle_dorsi = keyframes({{0, 0}, {0.12, 5}, {0.3, 28}, {0.4, -30}, {0.46, -35}, {0.55, -10},
-                               {0.64, -20}, {0.72, 25}, {0.85, 8}, {1, 0}}, u);
+  leg.hip_flex = keyframes({{0, 3},
+                            {0.12, 10},
+                            {0.3, 65},
+                            {0.4, 5},
+                            {0.46, -5},
+                            {0.55, 25},
+                            {0.64, 10},
+                            {0.72, 50},
+                            {0.85, 15},
+                            {1, 3}},
+                           u);
+  leg.knee_flex = keyframes({{0, 3},
+                             {0.12, 15},
+                             {0.3, 95},
+                             {0.4, 10},
+                             {0.46, 5},
+                             {0.55, 45},
+                             {0.64, 10},
+                             {0.72, 75},
+                             {0.85, 20},
+                             {1, 3}},
+                            u);
+  leg.ankle_dorsi = keyframes({{0, 0},
+                               {0.12, 5},
+                               {0.3, 28},
+                               {0.4, -30},
+                               {0.46, -35},
+                               {0.55, -10},
+                               {0.64, -20},
+                               {0.72, 25},
+                               {0.85, 8},
+                               {1, 0}},
+                              u);
   leg.toe_extend = 25 * window(0.36, 0.42, 0.04, u);
   leg.hip_abduct = 4;
   set_leg(pose, Side::kLeft, leg);
   set_leg(pose, Side::kRight, leg);
   ArmAngles arm;
-  arm.shoulder_flex = keyframes({{0, 5}, {0.12, 0}, {0.3, -45}, {0.4, 150}, {0.46, 165}, {0.55, 120},
-                                 {0.64, 60}, {0.72, 30}, {0.85, 10}, {1, 5}}, u);
-  arm.elbow_flex = keyframes({{0, 15}, {0.3, 20}, {0.4, 10}, {0.55, 30}, {0.72, 40}, {0.85, 20}, {1, 15}}, u);
+  arm.shoulder_flex = keyframes({{0, 5},
+                                 {0.12, 0},
+                                 {0.3, -45},
+                                 {0.4, 150},
+                                 {0.46, 165},
+                                 {0.55, 120},
+                                 {0.64, 60},
+                                 {0.72, 30},
+                                 {0.85, 10},
+                                 {1, 5}},
+                                u);
+  arm.elbow_flex =
+      keyframes({{0, 15}, {0.3, 20}, {0.4, 10}, {0.55, 30}, {0.72, 40}, {0.85, 20}, {1, 15}}, u);
   arm.shoulder_abduct = 10 + 10 * window(0.38, 0.6, 0.1, u);
   set_arm(pose, Side::kLeft, arm);
   set_arm(pose, Side::kRight, arm);
   TrunkAngles trunk;
-  trunk.flex = keyframes({{0, 2}, {0.12, 5}, {0.3, 25}, {0.4, -5}, {0.46, -8}, {0.55, 5}, {0.72, 20},
-                          {0.85, 5}, {1, 2}}, u) +
+  trunk.flex = keyframes({{0, 2},
+                          {0.12, 5},
+                          {0.3, 25},
+                          {0.4, -5},
+                          {0.46, -8},
+                          {0.55, 5},
+                          {0.72, 20},
+                          {0.85, 5},
+                          {1, 2}},
+                         u) +
                0.5 * breathing(u);
   trunk.head_flex = keyframes({{0, 3}, {0.3, -10}, {0.46, -15}, {0.72, 10}, {1, 3}}, u);
   set_trunk(pose, trunk);
-  const double pitch = keyframes({{0, 2}, {0.12, 5}, {0.3, 30}, {0.4, 5}, {0.46, 0}, {0.55, 8}, {0.64, 5},
-                                  {0.72, 25}, {0.85, 8}, {1, 2}}, u);
+  const double pitch = keyframes({{0, 2},
+                                  {0.12, 5},
+                                  {0.3, 30},
+                                  {0.4, 5},
+                                  {0.46, 0},
+                                  {0.55, 8},
+                                  {0.64, 5},
+                                  {0.72, 25},
+                                  {0.85, 8},
+                                  {1, 2}},
+                                 u);
   set_pelvis(pose, pitch, 0, 0);
   // Ballistic flight: a parabola from take-off to landing.
   const double t = (u - 0.54) / 0.11;
@@ -132,16 +188,19 @@ SynthPose squat_pose(double u) {
 SynthPose kick_pose(double u) {
   SynthPose pose;
   LegAngles kick;
-  kick.hip_flex = keyframes({{0, 3}, {0.15, 15}, {0.3, 75}, {0.42, 85}, {0.52, 80}, {0.65, 55}, {0.8, 15},
-                             {1, 3}}, u);
-  kick.knee_flex = keyframes({{0, 3}, {0.15, 30}, {0.3, 110}, {0.42, 15}, {0.52, 25}, {0.65, 100}, {0.8, 20},
-                              {1, 3}}, u);
-  kick.ankle_dorsi = keyframes({{0, 0}, {0.15, -10}, {0.3, -25}, {0.42, -40}, {0.52, -30}, {0.65, -15},
-                                {0.8, 0}, {1, 0}}, u);
+  kick.hip_flex = keyframes(
+      {{0, 3}, {0.15, 15}, {0.3, 75}, {0.42, 85}, {0.52, 80}, {0.65, 55}, {0.8, 15}, {1, 3}}, u);
+  kick.knee_flex = keyframes(
+      {{0, 3}, {0.15, 30}, {0.3, 110}, {0.42, 15}, {0.52, 25}, {0.65, 100}, {0.8, 20}, {1, 3}}, u);
+  kick.ankle_dorsi = keyframes(
+      {{0, 0}, {0.15, -10}, {0.3, -25}, {0.42, -40}, {0.52, -30}, {0.65, -15}, {0.8, 0}, {1, 0}},
+      u);
   set_leg(pose, Side::kRight, kick);
   LegAngles support;
-  support.hip_flex = keyframes({{0, 3}, {0.15, 8}, {0.3, 12}, {0.42, 10}, {0.65, 10}, {0.8, 6}, {1, 3}}, u);
-  support.knee_flex = keyframes({{0, 3}, {0.15, 12}, {0.3, 18}, {0.42, 15}, {0.65, 16}, {0.8, 10}, {1, 3}}, u);
+  support.hip_flex =
+      keyframes({{0, 3}, {0.15, 8}, {0.3, 12}, {0.42, 10}, {0.65, 10}, {0.8, 6}, {1, 3}}, u);
+  support.knee_flex =
+      keyframes({{0, 3}, {0.15, 12}, {0.3, 18}, {0.42, 15}, {0.65, 16}, {0.8, 10}, {1, 3}}, u);
   support.ankle_dorsi = 8 * window(0.2, 0.7, 0.1, u);
   set_leg(pose, Side::kLeft, support);
   const double guard = window(0.12, 0.82, 0.12, u);
@@ -154,12 +213,15 @@ SynthPose kick_pose(double u) {
     set_arm(pose, side, arm);
   }
   TrunkAngles trunk;
-  trunk.flex = keyframes({{0, 2}, {0.15, 0}, {0.3, -5}, {0.42, -12}, {0.52, -10}, {0.65, -3}, {0.8, 1}, {1, 2}}, u) +
-               0.5 * breathing(u);
+  trunk.flex =
+      keyframes(
+          {{0, 2}, {0.15, 0}, {0.3, -5}, {0.42, -12}, {0.52, -10}, {0.65, -3}, {0.8, 1}, {1, 2}},
+          u) +
+      0.5 * breathing(u);
   trunk.twist = 10 * extension;
   set_trunk(pose, trunk);
-  const double pitch = keyframes({{0, 2}, {0.15, -2}, {0.3, -8}, {0.42, -15}, {0.52, -12}, {0.65, -5}, {0.8, 0},
-                                  {1, 2}}, u);
+  const double pitch = keyframes(
+      {{0, 2}, {0.15, -2}, {0.3, -8}, {0.42, -15}, {0.52, -12}, {0.65, -5}, {0.8, 0}, {1, 2}}, u);
   set_pelvis(pose, pitch, -8 * extension, 3 * guard);
   // Weight onto the left leg, then the kicking foot lands a step ahead.
   pose.root_cm = Eigen::Vector3d(4 * guard, 0, 15 * smoothstep(0.62, 0.92, u));
@@ -204,34 +266,44 @@ SynthPose wave_pose(double u) {
 
 SynthPose reach_pose(double u) {
   SynthPose pose;
-  const double pitch = keyframes({{0, 2}, {0.25, 35}, {0.4, 40}, {0.55, 10}, {0.72, 0}, {0.85, 0}, {1, 2}}, u);
+  const double pitch =
+      keyframes({{0, 2}, {0.25, 35}, {0.4, 40}, {0.55, 10}, {0.72, 0}, {0.85, 0}, {1, 2}}, u);
   set_pelvis(pose, pitch, 0, 0);
   LegAngles leg;
   leg.hip_flex = pitch + 1;  // thighs stay about vertical while the body bends
-  leg.knee_flex = keyframes({{0, 3}, {0.25, 12}, {0.4, 15}, {0.55, 5}, {0.72, 2}, {0.85, 2}, {1, 3}}, u);
-  leg.ankle_dorsi = keyframes({{0, 0}, {0.25, 8}, {0.4, 10}, {0.55, 0}, {0.72, -22}, {0.85, -5}, {1, 0}}, u);
+  leg.knee_flex =
+      keyframes({{0, 3}, {0.25, 12}, {0.4, 15}, {0.55, 5}, {0.72, 2}, {0.85, 2}, {1, 3}}, u);
+  leg.ankle_dorsi =
+      keyframes({{0, 0}, {0.25, 8}, {0.4, 10}, {0.55, 0}, {0.72, -22}, {0.85, -5}, {1, 0}}, u);
   leg.toe_extend = 30 * window(0.64, 0.8, 0.07, u);
   set_leg(pose, Side::kLeft, leg);
   set_leg(pose, Side::kRight, leg);
   ArmAngles right;
-  right.shoulder_flex = keyframes({{0, 5}, {0.25, 95}, {0.4, 110}, {0.55, 140}, {0.72, 170}, {0.85, 120}, {1, 5}}, u);
-  right.shoulder_abduct = keyframes({{0, 8}, {0.25, 10}, {0.4, 12}, {0.55, 15}, {0.72, 15}, {0.85, 12}, {1, 8}}, u);
-  right.elbow_flex = keyframes({{0, 15}, {0.25, 5}, {0.4, 5}, {0.55, 10}, {0.72, 5}, {0.85, 40}, {1, 15}}, u);
+  right.shoulder_flex =
+      keyframes({{0, 5}, {0.25, 95}, {0.4, 110}, {0.55, 140}, {0.72, 170}, {0.85, 120}, {1, 5}}, u);
+  right.shoulder_abduct =
+      keyframes({{0, 8}, {0.25, 10}, {0.4, 12}, {0.55, 15}, {0.72, 15}, {0.85, 12}, {1, 8}}, u);
+  right.elbow_flex =
+      keyframes({{0, 15}, {0.25, 5}, {0.4, 5}, {0.55, 10}, {0.72, 5}, {0.85, 40}, {1, 15}}, u);
   right.clavicle_raise = 12 * window(0.55, 0.8, 0.1, u);
   set_arm(pose, Side::kRight, right);
   ArmAngles left;
-  left.shoulder_flex = keyframes({{0, 5}, {0.25, 20}, {0.4, 25}, {0.55, 15}, {0.72, 10}, {0.85, 8}, {1, 5}}, u);
+  left.shoulder_flex =
+      keyframes({{0, 5}, {0.25, 20}, {0.4, 25}, {0.55, 15}, {0.72, 10}, {0.85, 8}, {1, 5}}, u);
   left.shoulder_abduct = 8 + 12 * window(0.2, 0.5, 0.1, u);
   left.elbow_flex = keyframes({{0, 15}, {0.25, 30}, {0.4, 30}, {0.55, 20}, {0.72, 15}, {1, 15}}, u);
   set_arm(pose, Side::kLeft, left);
   TrunkAngles trunk;
-  trunk.flex = keyframes({{0, 2}, {0.25, 20}, {0.4, 25}, {0.55, 5}, {0.72, -5}, {0.85, -3}, {1, 2}}, u) +
-               0.5 * breathing(u);
+  trunk.flex =
+      keyframes({{0, 2}, {0.25, 20}, {0.4, 25}, {0.55, 5}, {0.72, -5}, {0.85, -3}, {1, 2}}, u) +
+      0.5 * breathing(u);
   trunk.twist = keyframes({{0, 0}, {0.25, 10}, {0.4, 12}, {0.55, 5}, {0.72, 0}, {1, 0}}, u);
-  trunk.head_flex = keyframes({{0, 3}, {0.25, 10}, {0.4, 5}, {0.55, -10}, {0.72, -25}, {0.85, -5}, {1, 3}}, u);
+  trunk.head_flex =
+      keyframes({{0, 3}, {0.25, 10}, {0.4, 5}, {0.55, -10}, {0.72, -25}, {0.85, -5}, {1, 3}}, u);
   set_trunk(pose, trunk);
   // The hips move back to balance the forward bend.
-  pose.root_cm = Eigen::Vector3d(0, 0, keyframes({{0, 0}, {0.25, -5}, {0.4, -6}, {0.55, -2}, {0.72, 0}, {1, 0}}, u));
+  pose.root_cm = Eigen::Vector3d(
+      0, 0, keyframes({{0, 0}, {0.25, -5}, {0.4, -6}, {0.55, -2}, {0.72, 0}, {1, 0}}, u));
   return pose;
 }
 
@@ -310,7 +382,8 @@ void add_secondary_motion(SynthPose& pose, int base, double u) {
     for (const Side side : {Side::kLeft, Side::kRight}) {
       int joint = joint_index(s.joint);
       if (side == Side::kRight) joint += 4;  // right = left + 4 in the arm and the leg block
-      const std::uint64_t key = (static_cast<std::uint64_t>(base) << 16) ^ (static_cast<std::uint64_t>(joint) << 4) ^
+      const std::uint64_t key = (static_cast<std::uint64_t>(base) << 16) ^
+                                (static_cast<std::uint64_t>(joint) << 4) ^
                                 static_cast<std::uint64_t>(s.axis);
       // Right-side values are written mirrored, like every sided angle.
       const double sign = side == Side::kRight && s.axis != 0 ? -1.0 : 1.0;
@@ -318,7 +391,8 @@ void add_secondary_motion(SynthPose& pose, int base, double u) {
       // so that, as in the real takes, some axes of a movement are nearly
       // still and others sweep widely.
       const double use = 0.1 + 1.8 * static_cast<double>(splitmix64(~key) >> 11) * 0x1.0p-53;
-      pose.joint[joint].xyz_deg[s.axis] += sign * (s.centre_deg + use * s.half_range_deg * secondary_curve(key, u));
+      pose.joint[joint].xyz_deg[s.axis] +=
+          sign * (s.centre_deg + use * s.half_range_deg * secondary_curve(key, u));
     }
   }
 }

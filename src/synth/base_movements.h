@@ -11,8 +11,9 @@ SynthPose jump_pose(double u);   // crouch, arm swing, 45 cm jump forward, land,
 SynthPose squat_pose(double u);  // two deep squats with the arms raised forward
 SynthPose kick_pose(double u);   // right front kick (chamber, extend, re-chamber), step forward
 SynthPose wave_pose(double u);   // raise the right arm, wave the forearm, lower it
-SynthPose reach_pose(double u);  // bend to reach forward-down with the right hand, then up on tiptoe
-SynthPose turn_pose(double u);   // turn 180 degrees to the left, stepping in place
+SynthPose reach_pose(
+    double u);                  // bend to reach forward-down with the right hand, then up on tiptoe
+SynthPose turn_pose(double u);  // turn 180 degrees to the left, stepping in place
 
 // Adds the secondary motion of base movement `base` at u: smooth periodic
 // curves on the axes of the shoulders, elbows and hips that the base curves

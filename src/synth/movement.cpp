@@ -80,14 +80,22 @@ constexpr std::array<MovementSpec, kMaxSyntheticMovements> kMovements = {{
 
 SynthPose primary_pose(int base, double u) {
   switch (base) {
-    case kWalk: return detail::walk_pose(u);
-    case kJog: return detail::jog_pose(u);
-    case kJump: return detail::jump_pose(u);
-    case kSquat: return detail::squat_pose(u);
-    case kKick: return detail::kick_pose(u);
-    case kWave: return detail::wave_pose(u);
-    case kReach: return detail::reach_pose(u);
-    default: return detail::turn_pose(u);
+    case kWalk:
+      return detail::walk_pose(u);
+    case kJog:
+      return detail::jog_pose(u);
+    case kJump:
+      return detail::jump_pose(u);
+    case kSquat:
+      return detail::squat_pose(u);
+    case kKick:
+      return detail::kick_pose(u);
+    case kWave:
+      return detail::wave_pose(u);
+    case kReach:
+      return detail::reach_pose(u);
+    default:
+      return detail::turn_pose(u);
   }
 }
 
@@ -109,9 +117,12 @@ SynthPose mirror(const SynthPose& pose) {
   SynthPose out;
   for (int j = 0; j < kHumanJointCount; ++j) {
     int source = j;
-    if (j >= joint_index(HumanJoint::kLeftShoulder) && j <= joint_index(HumanJoint::kLeftHand)) source = j + 4;
-    if (j >= joint_index(HumanJoint::kRightShoulder) && j <= joint_index(HumanJoint::kRightHand)) source = j - 4;
-    if (j >= joint_index(HumanJoint::kLeftUpLeg) && j <= joint_index(HumanJoint::kLeftToeBase)) source = j + 4;
+    if (j >= joint_index(HumanJoint::kLeftShoulder) && j <= joint_index(HumanJoint::kLeftHand))
+      source = j + 4;
+    if (j >= joint_index(HumanJoint::kRightShoulder) && j <= joint_index(HumanJoint::kRightHand))
+      source = j - 4;
+    if (j >= joint_index(HumanJoint::kLeftUpLeg) && j <= joint_index(HumanJoint::kLeftToeBase))
+      source = j + 4;
     if (j >= joint_index(HumanJoint::kRightUpLeg)) source = j - 4;
     const Eigen::Vector3d& a = pose.joint[source].xyz_deg;
     out.joint[j].xyz_deg = Eigen::Vector3d(a.x(), 0.0 - a.y(), 0.0 - a.z());  // +0 stays +0
@@ -134,7 +145,8 @@ SynthPose combined_pose(const MovementSpec& spec, double u) {
     for (const int side : {0, 4}) {
       pose.joint[joint_index(HumanJoint::kLeftUpLeg) + side].xyz_deg.x() -= spec.stance_hip_deg;
       pose.joint[joint_index(HumanJoint::kLeftLeg) + side].xyz_deg.x() += spec.stance_knee_deg;
-      pose.joint[joint_index(HumanJoint::kLeftFoot) + side].xyz_deg.x() -= spec.stance_knee_deg - spec.stance_hip_deg;
+      pose.joint[joint_index(HumanJoint::kLeftFoot) + side].xyz_deg.x() -=
+          spec.stance_knee_deg - spec.stance_hip_deg;
     }
   }
   return pose;
@@ -151,14 +163,16 @@ constexpr double kPostureDeg = 15.0;
 constexpr double kTrunkPostureDeg = 10.0;
 
 void add_posture(SynthPose& pose, int base) {
-  for (const HumanJoint joint : {HumanJoint::kLeftArm, HumanJoint::kLeftForeArm, HumanJoint::kLeftUpLeg, HumanJoint::kLeftLeg,
-                                 HumanJoint::kRightArm, HumanJoint::kRightForeArm, HumanJoint::kRightUpLeg, HumanJoint::kRightLeg}) {
+  for (const HumanJoint joint :
+       {HumanJoint::kLeftArm, HumanJoint::kLeftForeArm, HumanJoint::kLeftUpLeg,
+        HumanJoint::kLeftLeg, HumanJoint::kRightArm, HumanJoint::kRightForeArm,
+        HumanJoint::kRightUpLeg, HumanJoint::kRightLeg}) {
     const int j = joint_index(joint);
     for (int axis = 0; axis < 3; ++axis) {
       if (is_locked_human_channel(j, axis)) continue;
       const std::uint64_t key = detail::splitmix64((static_cast<std::uint64_t>(base) << 20) ^
-                                                   (static_cast<std::uint64_t>(j) << 4) ^ static_cast<std::uint64_t>(axis) ^
-                                                   0x5eedULL);
+                                                   (static_cast<std::uint64_t>(j) << 4) ^
+                                                   static_cast<std::uint64_t>(axis) ^ 0x5eedULL);
       const double unit = static_cast<double>(key >> 11) * 0x1.0p-53;
       const bool knee = joint == HumanJoint::kLeftLeg || joint == HumanJoint::kRightLeg;
       pose.joint[j].xyz_deg[axis] += knee ? kPostureDeg * unit : kPostureDeg * (2.0 * unit - 1.0);
@@ -168,8 +182,8 @@ void add_posture(SynthPose& pose, int base) {
     const int j = joint_index(joint);
     for (int axis = 0; axis < 3; ++axis) {
       const std::uint64_t key = detail::splitmix64((static_cast<std::uint64_t>(base) << 20) ^
-                                                   (static_cast<std::uint64_t>(j) << 4) ^ static_cast<std::uint64_t>(axis) ^
-                                                   0x7a0bULL);
+                                                   (static_cast<std::uint64_t>(j) << 4) ^
+                                                   static_cast<std::uint64_t>(axis) ^ 0x7a0bULL);
       const double unit = static_cast<double>(key >> 11) * 0x1.0p-53;
       pose.joint[j].xyz_deg[axis] += kTrunkPostureDeg * (2.0 * unit - 1.0);
     }
@@ -192,17 +206,25 @@ SynthRepeatability synthetic_movement_repeatability(int movement) {
   // 0.031 of the length: factor 1) and linear-fit residual (mean 4.9
   // degrees: factor 1) of the BCU takes (`motionsim measure`, docs/synth.md).
   switch (kMovements[movement].lower) {
-    case kWalk: return {0.4, 0.4};   // Walk: path 0.011, residual 1.8
-    case kJog: return {0.6, 0.6};    // between Walk and the others
+    case kWalk:
+      return {0.4, 0.4};  // Walk: path 0.011, residual 1.8
+    case kJog:
+      return {0.6, 0.6};  // between Walk and the others
     // 3_Jumps: path 0.069 (max 0.15), residual 7.2; ThreeJumps with these
     // factors: path 0.074 (max 0.18), residual 6.8, and its aligned pairs
     // correlate as 3_Jumps' do (Kendall on displacement 0.70-0.75, real 0.68-0.75)
-    case kJump: return {2.0, 1.2};
-    case kSquat: return {1.0, 0.9};  // Highchair and Low_Chair movements: 0.029-0.038, 3.4-4.5
-    case kKick: return {0.9, 0.85};  // 1_Punch_1_Kick: 0.026, 4.1
-    case kWave: return {0.8, 1.1};   // Dance: 0.015, 5.4
-    case kReach: return {1.4, 0.7};  // One_Hand_Pickup, Two_Handed_Pickup: 0.039-0.044, 3.5-4.5
-    default: return {1.1, 1.55};     // Turn; Twirls: 0.034, 7.6
+    case kJump:
+      return {2.0, 1.2};
+    case kSquat:
+      return {1.0, 0.9};  // Highchair and Low_Chair movements: 0.029-0.038, 3.4-4.5
+    case kKick:
+      return {0.9, 0.85};  // 1_Punch_1_Kick: 0.026, 4.1
+    case kWave:
+      return {0.8, 1.1};  // Dance: 0.015, 5.4
+    case kReach:
+      return {1.4, 0.7};  // One_Hand_Pickup, Two_Handed_Pickup: 0.039-0.044, 3.5-4.5
+    default:
+      return {1.1, 1.55};  // Turn; Twirls: 0.034, 7.6
   }
 }
 
@@ -223,7 +245,8 @@ SynthPose evaluate_synthetic_movement(int movement, double u) {
     const int hips = joint_index(HumanJoint::kHips);
     pose.root_cm.x() += k * (end.root_cm.x() - start.root_cm.x());
     pose.root_cm.z() += k * (end.root_cm.z() - start.root_cm.z());
-    pose.joint[hips].xyz_deg.y() += k * (end.joint[hips].xyz_deg.y() - start.joint[hips].xyz_deg.y());
+    pose.joint[hips].xyz_deg.y() +=
+        k * (end.joint[hips].xyz_deg.y() - start.joint[hips].xyz_deg.y());
   }
   return spec.mirrored ? mirror(pose) : pose;
 }
@@ -237,7 +260,9 @@ double root_height_cm(const SynthPose& pose) {
     const int j = joint_index(joint);
     return euler_to_quaternion(pose.joint[j], skeleton->euler_orders()[j]);
   };
-  const auto offset = [&](HumanJoint joint) { return skeleton->rest_offsets()[joint_index(joint)]; };
+  const auto offset = [&](HumanJoint joint) {
+    return skeleton->rest_offsets()[joint_index(joint)];
+  };
   const Eigen::Vector3d kHeelInFoot(0, -6, -4);
   double lowest = std::numeric_limits<double>::infinity();
   for (const HumanJoint up_leg : {HumanJoint::kLeftUpLeg, HumanJoint::kRightUpLeg}) {

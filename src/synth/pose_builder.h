@@ -19,10 +19,11 @@ inline void set_joint(SynthPose& pose, HumanJoint joint, double x, double y, dou
 }
 
 // `left_joint` names the left joint; for Side::kRight its mirror is set.
-inline void set_sided(SynthPose& pose, Side side, HumanJoint left_joint, double x, double y, double z) {
+inline void set_sided(SynthPose& pose, Side side, HumanJoint left_joint, double x, double y,
+                      double z) {
   int index = joint_index(left_joint);
   if (side == Side::kRight) {
-    index += 4;  // in both the arm and the leg block, right = left + 4
+    index += 4;   // in both the arm and the leg block, right = left + 4
     y = 0.0 - y;  // 0.0 - 0.0 is +0.0: a locked channel stays +0
     z = 0.0 - z;
   }
@@ -30,9 +31,9 @@ inline void set_sided(SynthPose& pose, Side side, HumanJoint left_joint, double 
 }
 
 struct LegAngles {
-  double hip_flex = 3;     // thigh forward
-  double hip_abduct = 0;   // thigh outward
-  double hip_twist = 0;    // toes outward
+  double hip_flex = 3;    // thigh forward
+  double hip_abduct = 0;  // thigh outward
+  double hip_twist = 0;   // toes outward
   double knee_flex = 3;
   double ankle_dorsi = 0;  // toes up; negative points the foot
   double toe_extend = 0;   // toes bent up
@@ -51,9 +52,11 @@ struct ArmAngles {
   double clavicle_raise = 0;
   double shoulder_flex = 3;    // arm forward (180: overhead through the front)
   double shoulder_abduct = 8;  // arm out to the side (90: T-pose)
-  double shoulder_twist = 0;   // about the upper arm; -90 turns the elbow's bend upwards when abducted
+  double shoulder_twist =
+      0;  // about the upper arm; -90 turns the elbow's bend upwards when abducted
   double elbow_flex = 12;
-  double elbow_twist = 0;  // about the upper arm's axis, turning the bent forearm (positive: hand towards +Z for a T-pose)
+  double elbow_twist = 0;  // about the upper arm's axis, turning the bent forearm (positive: hand
+                           // towards +Z for a T-pose)
   double wrist_flex = 0;
 };
 
@@ -65,7 +68,8 @@ struct ArmAngles {
 // hanging arm, and the bent forearm turns about the upper arm's axis.
 inline void set_arm(SynthPose& pose, Side side, const ArmAngles& arm) {
   set_sided(pose, side, HumanJoint::kLeftShoulder, 0, 0, arm.clavicle_raise);
-  set_sided(pose, side, HumanJoint::kLeftArm, arm.shoulder_twist, -arm.shoulder_flex, arm.shoulder_abduct - 90.0);
+  set_sided(pose, side, HumanJoint::kLeftArm, arm.shoulder_twist, -arm.shoulder_flex,
+            arm.shoulder_abduct - 90.0);
   set_sided(pose, side, HumanJoint::kLeftForeArm, arm.elbow_twist, -arm.elbow_flex, 0);
   set_sided(pose, side, HumanJoint::kLeftHand, 0, 0, -arm.wrist_flex);
 }
@@ -83,8 +87,10 @@ struct TrunkAngles {
 inline void set_trunk(SynthPose& pose, const TrunkAngles& trunk) {
   set_joint(pose, HumanJoint::kSpine, 0.5 * trunk.flex, 0.5 * trunk.twist, -0.5 * trunk.lateral);
   set_joint(pose, HumanJoint::kSpine1, 0.5 * trunk.flex, 0.5 * trunk.twist, -0.5 * trunk.lateral);
-  set_joint(pose, HumanJoint::kNeck, trunk.neck_flex, 0.4 * trunk.head_turn, -0.4 * trunk.head_tilt);
-  set_joint(pose, HumanJoint::kHead, trunk.head_flex, 0.6 * trunk.head_turn, -0.6 * trunk.head_tilt);
+  set_joint(pose, HumanJoint::kNeck, trunk.neck_flex, 0.4 * trunk.head_turn,
+            -0.4 * trunk.head_tilt);
+  set_joint(pose, HumanJoint::kHead, trunk.head_flex, 0.6 * trunk.head_turn,
+            -0.6 * trunk.head_tilt);
 }
 
 // Pelvis orientation: pitch forward, yaw to the left, roll towards the left

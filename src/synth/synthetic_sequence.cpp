@@ -31,8 +31,8 @@ using detail::SynthRandom;
 
 constexpr int kFormatVersion = 1;
 constexpr double kValuesPerUnit = 1e4;  // values are rounded to 1 / kValuesPerUnit (degrees, cm)
-constexpr int kVelocityFrames = 8;      // a performance's end velocities: mean over this many frames
-constexpr int kBatchPerformances = 32;  // performances made together (in parallel)
+constexpr int kVelocityFrames = 8;  // a performance's end velocities: mean over this many frames
+constexpr int kBatchPerformances = 32;      // performances made together (in parallel)
 constexpr double kRootNoiseCmPerDeg = 0.5;  // as in the takes
 constexpr int kHips = static_cast<int>(HumanJoint::kHips);
 // Streams of random numbers of a sequence, kept apart by these tags.
@@ -76,7 +76,8 @@ Frame operator*(double s, const Frame& a) {
 // heading turns the body to its left, +Z towards +X, as the Hips' yaw does).
 Eigen::Vector3d turn(const Eigen::Vector3d& v, double heading_deg) {
   const double a = heading_deg * std::numbers::pi / 180.0;
-  return Eigen::Vector3d(std::cos(a) * v.x() + std::sin(a) * v.z(), v.y(), -std::sin(a) * v.x() + std::cos(a) * v.z());
+  return Eigen::Vector3d(std::cos(a) * v.x() + std::sin(a) * v.z(), v.y(),
+                         -std::sin(a) * v.x() + std::cos(a) * v.z());
 }
 
 // A performance placed in the sequence: its Hips' yaw shifted by `heading`,
@@ -120,7 +121,8 @@ class SequenceBuilder {
           return o;
         }()),
         order_(sequence_seed(options.takes.seed, kOrderTag, static_cast<std::uint64_t>(index))),
-        transition_frames_(static_cast<int>(std::lround(options.transition_s * options.takes.fps))) {}
+        transition_frames_(
+            static_cast<int>(std::lround(options.transition_s * options.takes.fps))) {}
 
   // Appends the next frames (those of one batch of performances and the
   // transitions before them) to `out`; false once the sequence is complete.
@@ -132,14 +134,17 @@ class SequenceBuilder {
       const double u = order_.uniform01();
       m = previous_movement_ < 0 || count == 1
               ? std::min(count - 1, static_cast<int>(u * count))
-              : (previous_movement_ + 1 + std::min(count - 2, static_cast<int>(u * (count - 1)))) % count;
+              : (previous_movement_ + 1 + std::min(count - 2, static_cast<int>(u * (count - 1)))) %
+                    count;
       previous_movement_ = m;
     }
     std::vector<std::optional<SynthTake>> takes(static_cast<std::size_t>(kBatchPerformances));
     const int first_take = performances_ + 1;
-    tbb::parallel_for(tbb::blocked_range<int>(0, kBatchPerformances, 1), [&](const tbb::blocked_range<int>& r) {
-      for (int k = r.begin(); k != r.end(); ++k) takes[k].emplace(generator_.take(movements[k], first_take + k));
-    });
+    tbb::parallel_for(tbb::blocked_range<int>(0, kBatchPerformances, 1),
+                      [&](const tbb::blocked_range<int>& r) {
+                        for (int k = r.begin(); k != r.end(); ++k)
+                          takes[k].emplace(generator_.take(movements[k], first_take + k));
+                      });
     for (const std::optional<SynthTake>& take : takes) {
       if (!append(*take, out)) return false;
     }
@@ -152,7 +157,8 @@ class SequenceBuilder {
   void emit(const Frame& frame, std::vector<Frame>& out) {
     Frame rounded;
     for (int j = 0; j < kHumanJointCount; ++j) {
-      for (int axis = 0; axis < 3; ++axis) rounded.euler_deg[j][axis] = round_value(frame.euler_deg[j][axis]);
+      for (int axis = 0; axis < 3; ++axis)
+        rounded.euler_deg[j][axis] = round_value(frame.euler_deg[j][axis]);
     }
     for (int axis = 0; axis < 3; ++axis) rounded.root_cm[axis] = round_value(frame.root_cm[axis]);
     // A BVH reader unwraps steps of 180 degrees or more; the curves here are
@@ -160,8 +166,9 @@ class SequenceBuilder {
     if (done_ > 0) {
       for (int j = 0; j < kHumanJointCount; ++j) {
         if ((rounded.euler_deg[j] - last_written_.euler_deg[j]).cwiseAbs().maxCoeff() >= 180.0) {
-          throw Error(ErrorCode::kOutput, "synthetic sequence: an Euler curve jumps by 180 degrees at frame " +
-                                              std::to_string(done_));
+          throw Error(ErrorCode::kOutput,
+                      "synthetic sequence: an Euler curve jumps by 180 degrees at frame " +
+                          std::to_string(done_));
         }
       }
     }
@@ -180,17 +187,20 @@ class SequenceBuilder {
     } else {
       // Continue the heading the previous performance ended with, and cover
       // in the transition the distance its end and this start speeds imply.
-      placement.heading_deg = previous_.heading_deg + previous_last_yaw_ - motion.euler(0, kHips).xyz_deg.y();
+      placement.heading_deg =
+          previous_.heading_deg + previous_last_yaw_ - motion.euler(0, kHips).xyz_deg.y();
       const Frame start_velocity = end_velocity(motion, placement, false);
       const double span = transition_frames_ + 1.0;
-      Eigen::Vector3d start = last_.root_cm + 0.5 * span * (last_velocity_.root_cm + start_velocity.root_cm);
+      Eigen::Vector3d start =
+          last_.root_cm + 0.5 * span * (last_velocity_.root_cm + start_velocity.root_cm);
       start.y() = 0.0;
       placement.start_cm = start;
       const Frame first = placed_frame(motion, 0, placement);
       // Cubic Hermite from (last, velocity) to (first, velocity) over span
       // frame steps, plus white noise like the performances'.
-      SynthRandom noise(sequence_seed(options_.takes.seed, kNoiseTag,
-                                      (static_cast<std::uint64_t>(index_) << 32) | static_cast<std::uint64_t>(performances_)));
+      SynthRandom noise(sequence_seed(
+          options_.takes.seed, kNoiseTag,
+          (static_cast<std::uint64_t>(index_) << 32) | static_cast<std::uint64_t>(performances_)));
       const double sigma = 0.5 * (previous_noise_deg_ + take.parameters.noise_deg);
       for (int i = 1; i <= transition_frames_; ++i) {
         if (done_ == options_.frames) return false;
@@ -203,7 +213,8 @@ class SequenceBuilder {
           for (int j = 0; j < kHumanJointCount; ++j) {
             for (int axis = 0; axis < 3; ++axis) frame.euler_deg[j][axis] += sigma * noise.normal();
           }
-          for (int axis = 0; axis < 3; ++axis) frame.root_cm[axis] += kRootNoiseCmPerDeg * sigma * noise.normal();
+          for (int axis = 0; axis < 3; ++axis)
+            frame.root_cm[axis] += kRootNoiseCmPerDeg * sigma * noise.normal();
         }
         emit(frame, out);
       }
@@ -219,7 +230,8 @@ class SequenceBuilder {
     for (; f < n && done_ < options_.frames; ++f) emit(placed_frame(motion, f, placement), out);
     segment.last_frame = done_ - 1;
     segment.complete = f == n;
-    segment.canonical_time_of_frame.assign(take.canonical_time_of_frame.begin(), take.canonical_time_of_frame.begin() + f);
+    segment.canonical_time_of_frame.assign(take.canonical_time_of_frame.begin(),
+                                           take.canonical_time_of_frame.begin() + f);
     segments_.push_back(std::move(segment));
     ++performances_;
     previous_ = placement;
@@ -270,7 +282,8 @@ BvhLayout bvh_layout(double fps, int frames) {
   layout.header = one.substr(0, motion);
   std::array<char, 32> buffer;
   const auto [end, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), 1.0 / fps);
-  layout.header += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: " + std::string(buffer.data(), end) + "\n";
+  layout.header += "MOTION\nFrames: " + std::to_string(frames) +
+                   "\nFrame Time: " + std::string(buffer.data(), end) + "\n";
   std::istringstream lines(layout.header);
   std::string line;
   int joint = -1;
@@ -288,7 +301,8 @@ BvhLayout bvh_layout(double fps, int frames) {
       for (int c = 0; c < count; ++c) {
         std::string channel;
         words >> channel;
-        layout.values.push_back({joint, channel[0] - 'X', channel.find("position") != std::string::npos});
+        layout.values.push_back(
+            {joint, channel[0] - 'X', channel.find("position") != std::string::npos});
       }
     }
   }
@@ -300,7 +314,8 @@ void append_frames(const BvhLayout& layout, const Frame* frames, int count, std:
   for (int f = 0; f < count; ++f) {
     bool first = true;
     for (const BvhLayout::Value& v : layout.values) {
-      const double value = v.position ? frames[f].root_cm[v.axis] : frames[f].euler_deg[v.joint][v.axis];
+      const double value =
+          v.position ? frames[f].root_cm[v.axis] : frames[f].euler_deg[v.joint][v.axis];
       if (!first) text += ' ';
       first = false;
       const auto [end, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
@@ -310,15 +325,16 @@ void append_frames(const BvhLayout& layout, const Frame* frames, int count, std:
   }
 }
 
-Json segments_json(const SynthSequence& sequence, const SynthSequenceOptions& options, int frame_count,
-                   int transition_frames) {
+Json segments_json(const SynthSequence& sequence, const SynthSequenceOptions& options,
+                   int frame_count, int transition_frames) {
   const double fps = options.takes.fps;
   Json segments = Json::array();
   Json transitions = Json::array();
   int previous_last = -1;
   for (const SynthSegment& s : sequence.segments) {
     if (s.first_frame > previous_last + 1) {
-      transitions.push_back(Json{{"first_frame", previous_last + 1}, {"last_frame", s.first_frame - 1}});
+      transitions.push_back(
+          Json{{"first_frame", previous_last + 1}, {"last_frame", s.first_frame - 1}});
     }
     previous_last = s.last_frame;
     segments.push_back(Json{{"movement", s.movement_name},
@@ -332,7 +348,8 @@ Json segments_json(const SynthSequence& sequence, const SynthSequenceOptions& op
                             {"canonical_time", s.canonical_time_of_frame}});
   }
   if (previous_last + 1 < frame_count) {
-    transitions.push_back(Json{{"first_frame", previous_last + 1}, {"last_frame", frame_count - 1}});
+    transitions.push_back(
+        Json{{"first_frame", previous_last + 1}, {"last_frame", frame_count - 1}});
   }
   return Json{{"format", "motionsim-synth-sequence"},
               {"version", kFormatVersion},
@@ -361,21 +378,26 @@ int transition_frames(const SynthSequenceOptions& options) {
 void validate_synth_sequence_options(const SynthSequenceOptions& options) {
   validate_synth_options(options.takes);
   if (options.frames < 10 || options.frames > kMaxSyntheticSequenceFrames) {
-    throw_usage("--sequence must be 10.." + std::to_string(kMaxSyntheticSequenceFrames) + " frames, got " +
-                std::to_string(options.frames));
+    throw_usage("--sequence must be 10.." + std::to_string(kMaxSyntheticSequenceFrames) +
+                " frames, got " + std::to_string(options.frames));
   }
   if (!(options.transition_s >= 0.0 && options.transition_s <= 10.0)) {
-    throw_usage("--transition must be in [0, 10] seconds, got " + std::to_string(options.transition_s));
+    throw_usage("--transition must be in [0, 10] seconds, got " +
+                std::to_string(options.transition_s));
   }
 }
 
-std::string SynthSequence::file_stem() const { return "Sequence_" + std::string(index < 10 ? "0" : "") + std::to_string(index); }
+std::string SynthSequence::file_stem() const {
+  return "Sequence_" + std::string(index < 10 ? "0" : "") + std::to_string(index);
+}
 
 SynthSequence generate_synthetic_sequence(const SynthSequenceOptions& options, int index) {
   validate_synth_sequence_options(options);
   if (index < 1 || index > kMaxSyntheticSequences) throw_usage("sequence number out of range");
-  SynthSequence sequence{index, takes_seed(options, index),
-                         Motion(make_human_skeleton(), options.takes.fps, options.frames, true), {}};
+  SynthSequence sequence{index,
+                         takes_seed(options, index),
+                         Motion(make_human_skeleton(), options.takes.fps, options.frames, true),
+                         {}};
   SequenceBuilder builder(options, index);
   std::vector<Frame> frames;
   int f = 0;
@@ -384,7 +406,8 @@ SynthSequence generate_synthetic_sequence(const SynthSequenceOptions& options, i
     frames.clear();
     more = builder.next(frames);
     for (const Frame& frame : frames) {
-      for (int j = 0; j < kHumanJointCount; ++j) sequence.motion.set_euler(f, j, EulerAngles{frame.euler_deg[j]});
+      for (int j = 0; j < kHumanJointCount; ++j)
+        sequence.motion.set_euler(f, j, EulerAngles{frame.euler_deg[j]});
       sequence.motion.translation(f, 0) = frame.root_cm;
       ++f;
     }
@@ -398,7 +421,8 @@ SynthSequenceSummary write_synthetic_sequences(const SynthSequenceOptions& optio
   if (out_dir.empty()) throw_usage("no output folder given");
   validate_synth_sequence_options(options);
   if (count < 1 || count > kMaxSyntheticSequences) {
-    throw_usage("--sequences must be 1.." + std::to_string(kMaxSyntheticSequences) + ", got " + std::to_string(count));
+    throw_usage("--sequences must be 1.." + std::to_string(kMaxSyntheticSequences) + ", got " +
+                std::to_string(count));
   }
   ensure_output_folder(out_dir, "cannot write output: not a folder", "output folder");
   const fs::path dir(out_dir);
@@ -407,7 +431,9 @@ SynthSequenceSummary write_synthetic_sequences(const SynthSequenceOptions& optio
   summary.out_dir = out_dir;
   Json listed = Json::array();
   for (int index = 1; index <= count; ++index) {
-    SynthSequence sequence{index, takes_seed(options, index), Motion(make_human_skeleton(), options.takes.fps, 1, true),
+    SynthSequence sequence{index,
+                           takes_seed(options, index),
+                           Motion(make_human_skeleton(), options.takes.fps, 1, true),
                            {}};
     SequenceBuilder builder(options, index);
     SynthWrittenSequence written;
@@ -427,21 +453,25 @@ SynthSequenceSummary write_synthetic_sequences(const SynthSequenceOptions& optio
         const int n = static_cast<int>(frames.size());
         const int pieces = (n + kFramesPerText - 1) / kFramesPerText;
         texts.assign(static_cast<std::size_t>(pieces), {});
-        tbb::parallel_for(tbb::blocked_range<int>(0, pieces, 1), [&](const tbb::blocked_range<int>& r) {
-          for (int p = r.begin(); p != r.end(); ++p) {
-            const int first = p * kFramesPerText;
-            append_frames(layout, frames.data() + first, std::min(kFramesPerText, n - first), texts[p]);
-          }
-        });
-        for (const std::string& text : texts) out.write(text.data(), static_cast<std::streamsize>(text.size()));
+        tbb::parallel_for(tbb::blocked_range<int>(0, pieces, 1),
+                          [&](const tbb::blocked_range<int>& r) {
+                            for (int p = r.begin(); p != r.end(); ++p) {
+                              const int first = p * kFramesPerText;
+                              append_frames(layout, frames.data() + first,
+                                            std::min(kFramesPerText, n - first), texts[p]);
+                            }
+                          });
+        for (const std::string& text : texts)
+          out.write(text.data(), static_cast<std::streamsize>(text.size()));
         frame_count += n;
       }
     });
     sequence.segments = std::move(builder.segments());
     written.frame_count = frame_count;
     written.segment_count = static_cast<int>(sequence.segments.size());
-    write_file_atomic(written.segments_path,
-                      segments_json(sequence, options, frame_count, transition_frames(options)).dump(1) + "\n");
+    write_file_atomic(
+        written.segments_path,
+        segments_json(sequence, options, frame_count, transition_frames(options)).dump(1) + "\n");
     listed.push_back(Json{{"sequence", index},
                           {"bvh", sequence.file_stem() + ".bvh"},
                           {"segments", sequence.file_stem() + ".segments.json"},

@@ -46,8 +46,10 @@ double variation_scale(int joint) {
     case HumanJoint::kNeck:
     case HumanJoint::kHead:
     case HumanJoint::kLeftShoulder:
-    case HumanJoint::kRightShoulder: return kTrunkVariation;
-    default: return 1.0;
+    case HumanJoint::kRightShoulder:
+      return kTrunkVariation;
+    default:
+      return 1.0;
   }
 }
 
@@ -72,7 +74,8 @@ std::vector<std::array<ChannelDrift, 3>> draw_drift(double drift_deg, SynthRando
 double drift_at(const ChannelDrift& drift, double u) {
   double value = 0.0;
   for (int k = 0; k < kDriftTerms; ++k) {
-    if (drift[k].amplitude_deg != 0.0) value += drift[k].amplitude_deg * std::sin((k + 1) * std::numbers::pi * u + drift[k].phase);
+    if (drift[k].amplitude_deg != 0.0)
+      value += drift[k].amplitude_deg * std::sin((k + 1) * std::numbers::pi * u + drift[k].phase);
   }
   return value;
 }
@@ -90,7 +93,8 @@ CurveStats curve_stats(int movement) {
     stats.mean[j].setZero();
   }
   for (int i = 0; i < kStatSamples; ++i) {
-    const SynthPose pose = evaluate_synthetic_movement(movement, static_cast<double>(i) / (kStatSamples - 1));
+    const SynthPose pose =
+        evaluate_synthetic_movement(movement, static_cast<double>(i) / (kStatSamples - 1));
     for (int j = 0; j < kHumanJointCount; ++j) {
       stats.lo[j] = stats.lo[j].cwiseMin(pose.joint[j].xyz_deg);
       stats.hi[j] = stats.hi[j].cwiseMax(pose.joint[j].xyz_deg);
@@ -100,12 +104,14 @@ CurveStats curve_stats(int movement) {
   return stats;
 }
 
-bool in_range(double value, double lo, double hi) { return value >= lo && value <= hi; }  // false for NaN
+bool in_range(double value, double lo, double hi) {
+  return value >= lo && value <= hi;
+}  // false for NaN
 
 void check_range(double value, double lo, double hi, const std::string& what) {
   if (!in_range(value, lo, hi)) {
-    throw_usage(what + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                std::to_string(value));
+    throw_usage(what + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                "], got " + std::to_string(value));
   }
 }
 
@@ -171,11 +177,13 @@ SynthTakeParameters draw_parameters(const SynthOptions& options, int movement, s
 SynthTake make_take(const SynthOptions& options, int movement, int take, const CurveStats& stats) {
   const std::uint64_t seed = take_seed(options.seed, movement, take);
   SynthRandom random(seed);
-  SynthTake out{movement, synthetic_movement_name(movement), take,
-                Motion(make_human_skeleton(), options.fps, 1, true), {}, draw_parameters(options, movement, seed, random)};
+  SynthTake out{movement, synthetic_movement_name(movement),
+                take,     Motion(make_human_skeleton(), options.fps, 1, true),
+                {},       draw_parameters(options, movement, seed, random)};
   const SynthTakeParameters& p = out.parameters;
   const std::vector<std::array<ChannelDrift, 3>> drift = draw_drift(p.drift_deg, random);
-  const int frame_count = std::max(2, static_cast<int>(std::lround(options.frames * p.length_factor)));
+  const int frame_count =
+      std::max(2, static_cast<int>(std::lround(options.frames * p.length_factor)));
   out.motion = Motion(make_human_skeleton(), options.fps, frame_count, true);
   out.canonical_time_of_frame.resize(frame_count);
 
@@ -190,10 +198,12 @@ SynthTake make_take(const SynthOptions& options, int movement, int take, const C
       Eigen::Vector3d& angles = pose.joint[j].xyz_deg;
       for (int axis = 0; axis < 3; ++axis) {
         if (is_locked_human_channel(j, axis)) {
-          angles[axis] = canonical.joint[j].xyz_deg[axis];  // a hinge's locked channel: exactly as authored
+          angles[axis] =
+              canonical.joint[j].xyz_deg[axis];  // a hinge's locked channel: exactly as authored
           continue;
         }
-        double x = apply_gamma(canonical.joint[j].xyz_deg[axis], stats.lo[j][axis], stats.hi[j][axis], p.gamma);
+        double x = apply_gamma(canonical.joint[j].xyz_deg[axis], stats.lo[j][axis],
+                               stats.hi[j][axis], p.gamma);
         if (p.amplitude != 1.0) x = stats.mean[j][axis] + p.amplitude * (x - stats.mean[j][axis]);
         x += drift_at(drift[j][axis], u);
         x += p.joint_offsets[j].xyz_deg[axis];
@@ -202,11 +212,13 @@ SynthTake make_take(const SynthOptions& options, int movement, int take, const C
       }
       out.motion.set_euler(f, j, pose.joint[j]);
     }
-    Eigen::Vector3d root = start.root_cm + p.amplitude * (canonical.root_cm - start.root_cm) + p.root_offset_cm;
+    Eigen::Vector3d root =
+        start.root_cm + p.amplitude * (canonical.root_cm - start.root_cm) + p.root_offset_cm;
     pose.root_cm.y() = p.amplitude * canonical.root_cm.y();  // flight height
     root.y() = root_height_cm(pose);
     if (p.noise_deg > 0.0) {
-      for (int axis = 0; axis < 3; ++axis) root[axis] += kRootNoiseCmPerDeg * p.noise_deg * random.normal();
+      for (int axis = 0; axis < 3; ++axis)
+        root[axis] += kRootNoiseCmPerDeg * p.noise_deg * random.normal();
     }
     out.motion.translation(f, 0) = root;
   }
@@ -235,12 +247,14 @@ void validate_synth_options(const SynthOptions& o) {
                 std::to_string(o.movements));
   }
   if (o.takes < 1 || o.takes > kMaxSyntheticTakes) {
-    throw_usage("--takes must be 1.." + std::to_string(kMaxSyntheticTakes) + ", got " + std::to_string(o.takes));
+    throw_usage("--takes must be 1.." + std::to_string(kMaxSyntheticTakes) + ", got " +
+                std::to_string(o.takes));
   }
   if (o.frames < 10 || o.frames > 100000) {
     throw_usage("--frames must be 10..100000, got " + std::to_string(o.frames));
   }
-  if (!(o.fps > 0.0 && o.fps <= 1000.0)) throw_usage("--fps must be in (0, 1000], got " + std::to_string(o.fps));
+  if (!(o.fps > 0.0 && o.fps <= 1000.0))
+    throw_usage("--fps must be in (0, 1000], got " + std::to_string(o.fps));
   const SynthVariation& v = o.variation;
   check_range(v.length_jitter, 0.0, 0.5, "length jitter");
   check_range(v.time_warp, 0.0, 2.0, "time warp scale");  // sum of bounds 0.35 x 2 < 1 keeps c' > 0
@@ -267,7 +281,8 @@ SynthTake generate_synthetic_take(const SynthOptions& options, int movement, int
 std::vector<SynthTake> generate_synthetic_takes(const SynthOptions& options) {
   validate_synth_options(options);
   std::vector<SynthTake> takes;
-  takes.reserve(static_cast<std::size_t>(options.movements) * static_cast<std::size_t>(options.takes));
+  takes.reserve(static_cast<std::size_t>(options.movements) *
+                static_cast<std::size_t>(options.takes));
   for (int m = 0; m < options.movements; ++m) {
     const CurveStats stats = curve_stats(m);
     for (int t = 1; t <= options.takes; ++t) takes.push_back(make_take(options, m, t, stats));
@@ -294,7 +309,8 @@ SynthTakeGenerator::SynthTakeGenerator(const SynthOptions& options) {
 const SynthOptions& SynthTakeGenerator::options() const { return impl_->options; }
 
 SynthTake SynthTakeGenerator::take(int movement, int take) const {
-  if (movement < 0 || movement >= impl_->options.movements) throw_usage("movement index out of range");
+  if (movement < 0 || movement >= impl_->options.movements)
+    throw_usage("movement index out of range");
   if (take < 1) throw_usage("take number out of range");
   return make_take(impl_->options, movement, take, impl_->stats[movement]);
 }

@@ -16,7 +16,8 @@ namespace {
 
 constexpr std::string_view kWarpNames[kViewWarpCount] = {"dtw", "utw", "none"};
 
-ViewerClip make_clip(const Motion& motion, std::string name, const std::vector<int>& measured, int root) {
+ViewerClip make_clip(const Motion& motion, std::string name, const std::vector<int>& measured,
+                     int root) {
   ViewerClip clip;
   clip.name = std::move(name);
   clip.fps = motion.fps();
@@ -27,7 +28,8 @@ ViewerClip make_clip(const Motion& motion, std::string name, const std::vector<i
   clip.parents.assign(skeleton.parents().begin(), skeleton.parents().end());
   clip.measured = measured;
   clip.root = root;
-  clip.positions.resize(static_cast<std::size_t>(motion.frame_count()) * static_cast<std::size_t>(joints) * 3);
+  clip.positions.resize(static_cast<std::size_t>(motion.frame_count()) *
+                        static_cast<std::size_t>(joints) * 3);
   std::vector<Eigen::Vector3d> frame(static_cast<std::size_t>(joints));
   float* out = clip.positions.data();
   for (int f = 0; f < motion.frame_count(); ++f) {
@@ -75,7 +77,8 @@ std::optional<ViewWarp> parse_view_warp(std::string_view name) {
 }
 
 std::vector<int> uniform_frame_map(int input_frames, int target_frames) {
-  if (input_frames < 1 || target_frames < 1) throw_usage("a frame map needs at least one frame in each clip");
+  if (input_frames < 1 || target_frames < 1)
+    throw_usage("a frame map needs at least one frame in each clip");
   std::vector<int> map(static_cast<std::size_t>(target_frames), 0);
   if (target_frames == 1) return map;
   // Nearest of j (m - 1) / (n - 1), rounded half up, in exact integer
@@ -89,20 +92,23 @@ std::vector<int> uniform_frame_map(int input_frames, int target_frames) {
 }
 
 std::vector<int> lockstep_frame_map(int input_frames, int target_frames) {
-  if (input_frames < 1 || target_frames < 1) throw_usage("a frame map needs at least one frame in each clip");
+  if (input_frames < 1 || target_frames < 1)
+    throw_usage("a frame map needs at least one frame in each clip");
   std::vector<int> map(static_cast<std::size_t>(target_frames));
   for (int j = 0; j < target_frames; ++j) map[j] = std::min(j, input_frames - 1);
   return map;
 }
 
-CostImage downsampled_cost_matrix(const Motion& input, const Motion& target, const JointPairing& joints,
-                                  DtwCost cost, int max_rows, int max_cols) {
+CostImage downsampled_cost_matrix(const Motion& input, const Motion& target,
+                                  const JointPairing& joints, DtwCost cost, int max_rows,
+                                  int max_cols) {
   if (max_rows < 1 || max_cols < 1) throw_usage("a cost image needs at least one cell per side");
   const detail::DtwCostTable table(input, target, joints, cost);
   CostImage image;
   image.input_frames = table.input_frames();
   image.target_frames = table.target_frames();
-  if (image.input_frames < 1 || image.target_frames < 1) throw_usage("a cost image needs frames in both clips");
+  if (image.input_frames < 1 || image.target_frames < 1)
+    throw_usage("a cost image needs frames in both clips");
   image.rows = std::min(image.input_frames, max_rows);
   image.cols = std::min(image.target_frames, max_cols);
   const int m = image.input_frames, n = image.target_frames;
@@ -144,13 +150,14 @@ CostImage downsampled_cost_matrix(const Motion& input, const Motion& target, con
   return image;
 }
 
-ViewerData build_viewer_data(const Motion& a, const Motion& b, const JointPairing& joints, const ViewerOptions& options,
-                             std::string name_a, std::string name_b) {
+ViewerData build_viewer_data(const Motion& a, const Motion& b, const JointPairing& joints,
+                             const ViewerOptions& options, std::string name_a, std::string name_b) {
   ViewerData data;
   data.initial = options.initial;
   data.utw = options.utw;
-  data.metrics = options.metrics.empty() ? std::vector<Metric>(Metric::all().begin(), Metric::all().end())
-                                         : options.metrics;
+  data.metrics = options.metrics.empty()
+                     ? std::vector<Metric>(Metric::all().begin(), Metric::all().end())
+                     : options.metrics;
   data.joint_labels = joints.names;
   data.a = make_clip(a, std::move(name_a), joints.a, joints.root_a);
   data.b = make_clip(b, std::move(name_b), joints.b, joints.root_b);
@@ -158,7 +165,8 @@ ViewerData build_viewer_data(const Motion& a, const Motion& b, const JointPairin
   const DtwResult warp = dynamic_time_warp(a, b, joints, options.dtw);
   data.dtw_path = warp.path;
   data.dtw_total_cost = warp.total_cost;
-  data.cost = downsampled_cost_matrix(a, b, joints, options.dtw.cost, options.max_image_size, options.max_image_size);
+  data.cost = downsampled_cost_matrix(a, b, joints, options.dtw.cost, options.max_image_size,
+                                      options.max_image_size);
 
   const int m = a.frame_count(), n = b.frame_count();
   data.alignments.resize(kViewWarpCount);
@@ -172,10 +180,12 @@ ViewerData build_viewer_data(const Motion& a, const Motion& b, const JointPairin
         break;
       case ViewWarp::kUtw:
         alignment.input_frame_of_target = uniform_frame_map(m, n);
-        alignment.scores = m == n ? score_all(a, b, joints, data.metrics)
-                                  : score_all(resample_uniform(a, n, options.utw), b, joints, data.metrics);
+        alignment.scores =
+            m == n ? score_all(a, b, joints, data.metrics)
+                   : score_all(resample_uniform(a, n, options.utw), b, joints, data.metrics);
         if (m != n) {
-          alignment.note = "scores on A resampled by UTW (" + std::string(utw_mode_name(options.utw)) +
+          alignment.note = "scores on A resampled by UTW (" +
+                           std::string(utw_mode_name(options.utw)) +
                            "); the view shows A's nearest frame";
         }
         break;
@@ -184,8 +194,8 @@ ViewerData build_viewer_data(const Motion& a, const Motion& b, const JointPairin
         if (m == n) {
           alignment.scores = score_all(a, b, joints, data.metrics);
         } else {
-          alignment.note = "no scores in lock-step: the clips differ in length (" + std::to_string(m) + " and " +
-                           std::to_string(n) + " frames)";
+          alignment.note = "no scores in lock-step: the clips differ in length (" +
+                           std::to_string(m) + " and " + std::to_string(n) + " frames)";
         }
         break;
     }

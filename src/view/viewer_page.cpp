@@ -38,17 +38,15 @@ std::string le_bytes(const std::vector<T>& values) {
 }
 
 std::string b64_f32(const std::vector<float>& values) { return base64_encode(le_bytes(values)); }
-std::string b64_i32(const std::vector<std::int32_t>& values) { return base64_encode(le_bytes(values)); }
+std::string b64_i32(const std::vector<std::int32_t>& values) {
+  return base64_encode(le_bytes(values));
+}
 
 nlohmann::json clip_json(const ViewerClip& clip) {
-  return {{"name", clip.name},
-          {"fps", clip.fps},
-          {"frames", clip.frame_count},
-          {"joints", clip.joint_names},
-          {"parents", clip.parents},
-          {"measured", clip.measured},
-          {"root", clip.root},
-          {"positions", b64_f32(clip.positions)}};
+  return {{"name", clip.name},          {"fps", clip.fps},
+          {"frames", clip.frame_count}, {"joints", clip.joint_names},
+          {"parents", clip.parents},    {"measured", clip.measured},
+          {"root", clip.root},          {"positions", b64_f32(clip.positions)}};
 }
 
 // Cost image cells as bytes, 0 at the image's minimum and 255 at its maximum.
@@ -57,7 +55,8 @@ std::string cost_bytes(const CostImage& image) {
   const double range = image.max - image.min;
   for (std::size_t i = 0; i < image.values.size(); ++i) {
     const double t = range > 0.0 ? (image.values[i] - image.min) / range : 0.0;
-    bytes[i] = static_cast<char>(static_cast<unsigned char>(std::clamp(std::lround(t * 255.0), 0L, 255L)));
+    bytes[i] =
+        static_cast<char>(static_cast<unsigned char>(std::clamp(std::lround(t * 255.0), 0L, 255L)));
   }
   return bytes;
 }
@@ -82,11 +81,20 @@ std::string html_escape(std::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -94,11 +102,13 @@ std::string html_escape(std::string_view text) {
 
 // Substitutes each placeholder, found once in the template itself, so a
 // value (a file name in the title, say) is never searched for placeholders.
-std::string fill_template(std::string_view text, std::vector<std::pair<std::string_view, std::string_view>> fills) {
+std::string fill_template(std::string_view text,
+                          std::vector<std::pair<std::string_view, std::string_view>> fills) {
   std::vector<std::pair<std::size_t, std::size_t>> order;  // position in text, index in fills
   for (std::size_t k = 0; k < fills.size(); ++k) {
     const std::size_t at = text.find(fills[k].first);
-    if (at == std::string_view::npos) throw std::logic_error("viewer.html lacks " + std::string(fills[k].first));
+    if (at == std::string_view::npos)
+      throw std::logic_error("viewer.html lacks " + std::string(fills[k].first));
     order.emplace_back(at, k);
   }
   std::sort(order.begin(), order.end());
@@ -119,7 +129,8 @@ std::string import_map() {
   nlohmann::json imports = nlohmann::json::object();
   for (const detail::WebAsset& asset : detail::web_assets()) {
     if (!asset.name.ends_with(".js") || asset.name == "main.js") continue;
-    imports["motionsim/" + std::string(asset.name)] = "data:text/javascript;base64," + base64_encode(asset.content);
+    imports["motionsim/" + std::string(asset.name)] =
+        "data:text/javascript;base64," + base64_encode(asset.content);
   }
   return script_safe(nlohmann::json{{"imports", imports}}.dump());
 }
@@ -127,7 +138,8 @@ std::string import_map() {
 }  // namespace
 
 std::string base64_encode(std::string_view bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((bytes.size() + 2) / 3 * 4);
   std::size_t i = 0;
@@ -166,14 +178,18 @@ std::string viewer_data_json(const ViewerData& data) {
   out["metrics"] = metrics;
   nlohmann::json alignments = nlohmann::json::object();
   for (const ViewerAlignment& alignment : data.alignments) {
-    const std::vector<std::int32_t> map(alignment.input_frame_of_target.begin(), alignment.input_frame_of_target.end());
+    const std::vector<std::int32_t> map(alignment.input_frame_of_target.begin(),
+                                        alignment.input_frame_of_target.end());
     nlohmann::json scores = nullptr;
     if (!alignment.scores.empty()) {
       scores = nlohmann::json::array();
-      for (double s : alignment.scores) scores.push_back(std::isfinite(s) ? nlohmann::json(s) : nlohmann::json(nullptr));
+      for (double s : alignment.scores)
+        scores.push_back(std::isfinite(s) ? nlohmann::json(s) : nlohmann::json(nullptr));
     }
     alignments[std::string(view_warp_name(alignment.warp))] = {
-        {"map", b64_i32(map)}, {"distance", b64_f32(alignment.joint_distance)}, {"scores", scores},
+        {"map", b64_i32(map)},
+        {"distance", b64_f32(alignment.joint_distance)},
+        {"scores", scores},
         {"note", alignment.note}};
   }
   out["alignments"] = alignments;
@@ -195,17 +211,20 @@ std::string viewer_data_json(const ViewerData& data) {
 }
 
 std::string viewer_html(const ViewerData& data, std::string_view title) {
-  const std::string page_title = title.empty() ? data.a.name + " vs " + data.b.name : std::string(title);
+  const std::string page_title =
+      title.empty() ? data.a.name + " vs " + data.b.name : std::string(title);
   const std::string_view main = detail::web_asset("main.js");
-  if (main.find("</script") != std::string_view::npos) throw std::logic_error("main.js contains </script");
+  if (main.find("</script") != std::string_view::npos)
+    throw std::logic_error("main.js contains </script");
   const std::string escaped_title = html_escape(page_title);
   const std::string map = import_map();
   const std::string json = script_safe(viewer_data_json(data));
-  std::string html = fill_template(detail::web_asset("viewer.html"), {{"{{TITLE}}", escaped_title},
-                                                                     {"/*{{STYLE}}*/", detail::web_asset("viewer.css")},
-                                                                     {"{{IMPORT_MAP}}", map},
-                                                                     {"{{DATA}}", json},
-                                                                     {"/*{{MAIN}}*/", main}});
+  std::string html = fill_template(detail::web_asset("viewer.html"),
+                                   {{"{{TITLE}}", escaped_title},
+                                    {"/*{{STYLE}}*/", detail::web_asset("viewer.css")},
+                                    {"{{IMPORT_MAP}}", map},
+                                    {"{{DATA}}", json},
+                                    {"/*{{MAIN}}*/", main}});
   return html;
 }
 

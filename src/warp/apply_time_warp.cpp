@@ -10,12 +10,13 @@ namespace motionsim {
 Motion apply_time_warp(const Motion& input, const DtwResult& warp, double target_fps) {
   const auto& source = warp.input_frame_of_target;
   if (source.empty()) throw_usage("time warp has no target frames");
-  if (source.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) throw_usage("time warp is too long");
+  if (source.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw_usage("time warp is too long");
   for (std::size_t j = 0; j < source.size(); ++j) {
     if (source[j] < 0 || source[j] >= input.frame_count()) {
       throw_usage("time warp maps target frame " + std::to_string(j) + " to input frame " +
-                  std::to_string(source[j]) + ", but the input has " + std::to_string(input.frame_count()) +
-                  " frames");
+                  std::to_string(source[j]) + ", but the input has " +
+                  std::to_string(input.frame_count()) + " frames");
     }
   }
   const int frames = static_cast<int>(source.size());
@@ -34,7 +35,8 @@ Motion apply_time_warp(const Motion& input, const DtwResult& warp, double target
 
 void write_warp_path_csv(const DtwResult& warp, std::ostream& out) {
   out << "target_frame,input_frame\n";
-  for (const auto& [input_frame, target_frame] : warp.path) out << target_frame << ',' << input_frame << '\n';
+  for (const auto& [input_frame, target_frame] : warp.path)
+    out << target_frame << ',' << input_frame << '\n';
 }
 
 }  // namespace motionsim

@@ -60,13 +60,16 @@ std::int64_t minimal_connecting_width(int rows, int cols) {
 std::string suggest_fraction(double fraction, bool round_up) {
   if (!(fraction > 0.0)) return "0";
   const double scale = std::pow(10.0, 1 - static_cast<int>(std::floor(std::log10(fraction))));
-  const double rounded = (round_up ? std::ceil(fraction * scale) : std::floor(fraction * scale)) / scale;
+  const double rounded =
+      (round_up ? std::ceil(fraction * scale) : std::floor(fraction * scale)) / scale;
   char text[32];
   std::snprintf(text, sizeof text, "%.2g", rounded);
   return text;
 }
 
-std::string dims(int rows, int cols) { return std::to_string(rows) + " x " + std::to_string(cols) + " frames"; }
+std::string dims(int rows, int cols) {
+  return std::to_string(rows) + " x " + std::to_string(cols) + " frames";
+}
 
 }  // namespace
 
@@ -91,7 +94,8 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
   std::int64_t w = longer;  // covers everything
   if (band) {
     if (!(*band > 0.0) || std::isnan(*band)) {
-      throw_usage("the DTW band must be a positive fraction of the longer clip, got " + std::to_string(*band));
+      throw_usage("the DTW band must be a positive fraction of the longer clip, got " +
+                  std::to_string(*band));
     }
     const double cells = std::ceil(*band * static_cast<double>(longer));
     w = cells >= static_cast<double>(longer) ? longer : static_cast<std::int64_t>(cells);
@@ -101,8 +105,9 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
   if (!whole && band && !band_connects(rows, cols, w)) {
     const std::int64_t need = minimal_connecting_width(rows, cols);
     throw_usage("DTW band " + suggest_fraction(*band, false) + " (half-width " + std::to_string(w) +
-                " frames) is too narrow to connect the first and last frames of clips of " + dims(rows, cols) +
-                "; use --band " + suggest_fraction(static_cast<double>(need) / longer, true) + " or wider");
+                " frames) is too narrow to connect the first and last frames of clips of " +
+                dims(rows, cols) + "; use --band " +
+                suggest_fraction(static_cast<double>(need) / longer, true) + " or wider");
   }
   out.lo.resize(static_cast<std::size_t>(rows));
   out.hi.resize(static_cast<std::size_t>(rows));
@@ -124,17 +129,18 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
     // The widest band whose area fits: about rows * (2w + 1) cells.
     const double fit_w = (static_cast<double>(max_cells) / rows - 1.0) / 2.0;
     const double fit = fit_w / longer;
-    const bool fit_connects = fit_w >= 1.0 && band_connects(rows, cols, static_cast<std::int64_t>(fit_w));
+    const bool fit_connects =
+        fit_w >= 1.0 && band_connects(rows, cols, static_cast<std::int64_t>(fit_w));
     std::string advice = fit_connects ? "--band " + suggest_fraction(fit, false) + " or narrower"
                                       : "shorter clips (no band connecting their ends fits)";
     if (band) {
-      throw_usage("DTW of " + dims(rows, cols) + " with band " + suggest_fraction(*band, false) + " needs " + need +
-                  " (" + std::to_string(total) + " cells, over the limit of " + std::to_string(max_cells) +
-                  "); use " + advice);
+      throw_usage("DTW of " + dims(rows, cols) + " with band " + suggest_fraction(*band, false) +
+                  " needs " + need + " (" + std::to_string(total) + " cells, over the limit of " +
+                  std::to_string(max_cells) + "); use " + advice);
     }
-    throw_usage("DTW of " + dims(rows, cols) + " without a band needs " + need + " (" + std::to_string(total) +
-                " cells, over the limit of " + std::to_string(max_cells) + "); use " + advice +
-                " to store only a band around the diagonal");
+    throw_usage("DTW of " + dims(rows, cols) + " without a band needs " + need + " (" +
+                std::to_string(total) + " cells, over the limit of " + std::to_string(max_cells) +
+                "); use " + advice + " to store only a band around the diagonal");
   }
   return out;
 }

@@ -18,7 +18,6 @@
 #include "motionsim/skeleton/forward_kinematics.h"
 #include "warp/fast_acos.h"
 
-
 namespace motionsim::detail {
 namespace {
 
@@ -51,8 +50,9 @@ MOTIONSIM_DTW_INLINE Lanes lane_sqrt(const Lanes& v) {
 
 // |q_a . q_b| for unit quaternions, clamped against rounding above 1 (a NaN
 // passes through: min(1, NaN) is NaN).
-MOTIONSIM_DTW_INLINE Lanes abs_dot(const Lanes& a0, const Lanes& a1, const Lanes& a2, const Lanes& a3,
-                                   const Lanes& b0, const Lanes& b1, const Lanes& b2, const Lanes& b3) {
+MOTIONSIM_DTW_INLINE Lanes abs_dot(const Lanes& a0, const Lanes& a1, const Lanes& a2,
+                                   const Lanes& a3, const Lanes& b0, const Lanes& b1,
+                                   const Lanes& b2, const Lanes& b3) {
   const Lanes dot = a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3;
   const Lanes magnitude = (Lanes)((LaneMask)dot & 0x7fffffffffffffffLL);
   return 1.0 < magnitude ? 1.0 + Lanes{} : magnitude;
@@ -95,7 +95,8 @@ struct Tables {
 // n - 1 - t0 - s + r, contiguous in r. Joints go two at a time through the
 // reduction loop (two independent chains per step keep the core busier),
 // then one at a time, in order, through the polynomial and the sum.
-MOTIONSIM_DTW_INLINE void angular_strip(const Tables& tb, int row0, int t0, int steps, double* out) {
+MOTIONSIM_DTW_INLINE void angular_strip(const Tables& tb, int row0, int t0, int steps,
+                                        double* out) {
   constexpr int kChunk = kDtwLanes * kDtwStripChunk;
   alignas(64) double zs[2][kChunk];
   alignas(64) double ts[2][kChunk];
@@ -108,7 +109,8 @@ MOTIONSIM_DTW_INLINE void angular_strip(const Tables& tb, int row0, int t0, int 
     for (int h = 0; h < pair; ++h) {
       const double* in = tb.input + static_cast<std::size_t>(4 * (q0 + h)) * tb.input_stride + row0;
       for (int c = 0; c < 4; ++c) a[h][c] = load_lanes(in + c * tb.input_stride);
-      tg[h] = tb.target + static_cast<std::size_t>(4 * (q0 + h)) * bs + tb.target_pad + (tb.n - 1 - t0);
+      tg[h] =
+          tb.target + static_cast<std::size_t>(4 * (q0 + h)) * bs + tb.target_pad + (tb.n - 1 - t0);
     }
     auto reduce = [&](int h, int s) MOTIONSIM_DTW_LAMBDA_INLINE {
       const double* b = tg[h] - s;
@@ -132,8 +134,9 @@ MOTIONSIM_DTW_INLINE void angular_strip(const Tables& tb, int row0, int t0, int 
       const bool first = q0 + h == 0;
       const bool last = q0 + h + 1 == tb.k;
       for (int s = 0; s < steps; ++s) {
-        const Lanes term = acos_finish(load_lanes(zs[h] + kDtwLanes * s), load_lanes(ts[h] + kDtwLanes * s),
-                                       load_lanes(os[h] + kDtwLanes * s));
+        const Lanes term =
+            acos_finish(load_lanes(zs[h] + kDtwLanes * s), load_lanes(ts[h] + kDtwLanes * s),
+                        load_lanes(os[h] + kDtwLanes * s));
         double* o = out + kDtwLanes * s;
         store_lanes(o, add_term(first ? Lanes{} : load_lanes(o), term, last, true));
       }
@@ -141,8 +144,8 @@ MOTIONSIM_DTW_INLINE void angular_strip(const Tables& tb, int row0, int t0, int 
   }
 }
 
-MOTIONSIM_DTW_INLINE Lanes position_term(const Lanes& ax, const Lanes& ay, const Lanes& az, const Lanes& bx,
-                                         const Lanes& by, const Lanes& bz) {
+MOTIONSIM_DTW_INLINE Lanes position_term(const Lanes& ax, const Lanes& ay, const Lanes& az,
+                                         const Lanes& bx, const Lanes& by, const Lanes& bz) {
   const Lanes dx = ax - bx;
   const Lanes dy = ay - by;
   const Lanes dz = az - bz;
@@ -151,7 +154,8 @@ MOTIONSIM_DTW_INLINE Lanes position_term(const Lanes& ax, const Lanes& ay, const
 
 // Two joints per pass over the steps (independent chains), summed in joint
 // order.
-MOTIONSIM_DTW_INLINE void position_strip(const Tables& tb, int row0, int t0, int steps, double* out) {
+MOTIONSIM_DTW_INLINE void position_strip(const Tables& tb, int row0, int t0, int steps,
+                                         double* out) {
   const std::size_t bs = tb.target_stride;
   for (int q0 = 0; q0 < tb.k; q0 += 2) {
     const int pair = std::min(2, tb.k - q0);
@@ -160,12 +164,14 @@ MOTIONSIM_DTW_INLINE void position_strip(const Tables& tb, int row0, int t0, int
     for (int h = 0; h < pair; ++h) {
       const double* in = tb.input + static_cast<std::size_t>(3 * (q0 + h)) * tb.input_stride + row0;
       for (int c = 0; c < 3; ++c) a[h][c] = load_lanes(in + c * tb.input_stride);
-      tg[h] = tb.target + static_cast<std::size_t>(3 * (q0 + h)) * bs + tb.target_pad + (tb.n - 1 - t0);
+      tg[h] =
+          tb.target + static_cast<std::size_t>(3 * (q0 + h)) * bs + tb.target_pad + (tb.n - 1 - t0);
     }
     const bool first = q0 == 0;
     auto term = [&](int h, int s) MOTIONSIM_DTW_LAMBDA_INLINE {
       const double* b = tg[h] - s;
-      return position_term(a[h][0], a[h][1], a[h][2], load_lanes(b), load_lanes(b + bs), load_lanes(b + 2 * bs));
+      return position_term(a[h][0], a[h][1], a[h][2], load_lanes(b), load_lanes(b + bs),
+                           load_lanes(b + 2 * bs));
     };
     if (pair == 2) {
       const bool last = q0 + 2 == tb.k;
@@ -173,7 +179,8 @@ MOTIONSIM_DTW_INLINE void position_strip(const Tables& tb, int row0, int t0, int
         double* o = out + kDtwLanes * s;
         const Lanes t0_term = term(0, s);
         const Lanes t1_term = term(1, s);
-        store_lanes(o, add_term(add_term(first ? Lanes{} : load_lanes(o), t0_term, false, false), t1_term, last, false));
+        store_lanes(o, add_term(add_term(first ? Lanes{} : load_lanes(o), t0_term, false, false),
+                                t1_term, last, false));
       }
     } else {
       for (int s = 0; s < steps; ++s) {
@@ -186,8 +193,8 @@ MOTIONSIM_DTW_INLINE void position_strip(const Tables& tb, int row0, int t0, int
 
 // Arbitrary cells, kDtwLanes at a time: the same lane arithmetic as the
 // strips, on lanes gathered from the tables.
-MOTIONSIM_DTW_INLINE void cells(const Tables& tb, bool angular, const int* rows, const int* cols, int count,
-                                double* out) {
+MOTIONSIM_DTW_INLINE void cells(const Tables& tb, bool angular, const int* rows, const int* cols,
+                                int count, double* out) {
   const int width = angular ? 4 : 3;
   for (int start = 0; start < count; start += kDtwLanes) {
     int row[kDtwLanes];
@@ -228,7 +235,8 @@ MOTIONSIM_DTW_INLINE void cells(const Tables& tb, bool angular, const int* rows,
 // Columns lo .. lo + count - 1 of one row, kDtwLanes at a time: the same
 // lane arithmetic once more, the input frame in every lane and eight target
 // frames (contiguous, reversed) across them.
-MOTIONSIM_DTW_INLINE void row_cells(const Tables& tb, bool angular, int row, int lo, int count, double* out) {
+MOTIONSIM_DTW_INLINE void row_cells(const Tables& tb, bool angular, int row, int lo, int count,
+                                    double* out) {
   const int width = angular ? 4 : 3;
   for (int start = 0; start < count; start += kDtwLanes) {
     // Lane l holds column lo + start + 7 - l (the target is stored reversed).
@@ -239,7 +247,8 @@ MOTIONSIM_DTW_INLINE void row_cells(const Tables& tb, bool angular, int row, int
       Lanes b[4] = {};
       for (int c = 0; c < width; ++c) {
         a[c] = Lanes{} + tb.input[static_cast<std::size_t>(width * q + c) * tb.input_stride + row];
-        b[c] = load_lanes(tb.target + static_cast<std::size_t>(width * q + c) * tb.target_stride + first_rev);
+        b[c] = load_lanes(tb.target + static_cast<std::size_t>(width * q + c) * tb.target_stride +
+                          first_rev);
       }
       const bool last = q + 1 == tb.k;
       if (angular) {
@@ -261,35 +270,37 @@ MOTIONSIM_DTW_INLINE void row_cells(const Tables& tb, bool angular, int row, int
 void strip_baseline(const Tables& tb, bool angular, int row0, int t0, int steps, double* out) {
   angular ? angular_strip(tb, row0, t0, steps, out) : position_strip(tb, row0, t0, steps, out);
 }
-void cells_baseline(const Tables& tb, bool angular, const int* rows, const int* cols, int count, double* out) {
+void cells_baseline(const Tables& tb, bool angular, const int* rows, const int* cols, int count,
+                    double* out) {
   cells(tb, angular, rows, cols, count, out);
 }
 void row_baseline(const Tables& tb, bool angular, int row, int lo, int count, double* out) {
   row_cells(tb, angular, row, lo, count, out);
 }
 #ifdef MOTIONSIM_DTW_X86
-__attribute__((target("avx2,fma"))) void strip_avx2(const Tables& tb, bool angular, int row0, int t0, int steps,
-                                                     double* out) {
+__attribute__((target("avx2,fma"))) void strip_avx2(const Tables& tb, bool angular, int row0,
+                                                    int t0, int steps, double* out) {
   angular ? angular_strip(tb, row0, t0, steps, out) : position_strip(tb, row0, t0, steps, out);
 }
 __attribute__((target("avx2,fma"))) void cells_avx2(const Tables& tb, bool angular, const int* rows,
                                                     const int* cols, int count, double* out) {
   cells(tb, angular, rows, cols, count, out);
 }
-__attribute__((target("avx2,fma"))) void row_avx2(const Tables& tb, bool angular, int row, int lo, int count,
-                                                   double* out) {
+__attribute__((target("avx2,fma"))) void row_avx2(const Tables& tb, bool angular, int row, int lo,
+                                                  int count, double* out) {
   row_cells(tb, angular, row, lo, count, out);
 }
-__attribute__((target("avx512f,fma"))) void row_avx512(const Tables& tb, bool angular, int row, int lo, int count,
-                                                       double* out) {
+__attribute__((target("avx512f,fma"))) void row_avx512(const Tables& tb, bool angular, int row,
+                                                       int lo, int count, double* out) {
   row_cells(tb, angular, row, lo, count, out);
 }
-__attribute__((target("avx512f,fma"))) void strip_avx512(const Tables& tb, bool angular, int row0, int t0,
-                                                          int steps, double* out) {
+__attribute__((target("avx512f,fma"))) void strip_avx512(const Tables& tb, bool angular, int row0,
+                                                         int t0, int steps, double* out) {
   angular ? angular_strip(tb, row0, t0, steps, out) : position_strip(tb, row0, t0, steps, out);
 }
-__attribute__((target("avx512f,fma"))) void cells_avx512(const Tables& tb, bool angular, const int* rows,
-                                                         const int* cols, int count, double* out) {
+__attribute__((target("avx512f,fma"))) void cells_avx512(const Tables& tb, bool angular,
+                                                         const int* rows, const int* cols,
+                                                         int count, double* out) {
   cells(tb, angular, rows, cols, count, out);
 }
 #endif
@@ -297,18 +308,21 @@ __attribute__((target("avx512f,fma"))) void cells_avx512(const Tables& tb, bool 
 void check_joints(const Motion& motion, std::span<const int> joints, int root, const char* which) {
   const int count = motion.joint_count();
   auto bad = [count](int j) { return j < 0 || j >= count; };
-  if (bad(root)) throw_usage(std::string("DTW root joint index out of range for the ") + which + " clip");
+  if (bad(root))
+    throw_usage(std::string("DTW root joint index out of range for the ") + which + " clip");
   for (int j : joints) {
     if (bad(j)) {
-      throw_usage(std::string("DTW joint index ") + std::to_string(j) + " out of range for the " + which +
-                  " clip (" + std::to_string(count) + " joints)");
+      throw_usage(std::string("DTW joint index ") + std::to_string(j) + " out of range for the " +
+                  which + " clip (" + std::to_string(count) + " joints)");
     }
   }
 }
 
-[[noreturn]] void throw_not_finite(const char* what, const char* which, int frame, const Motion& motion, int joint) {
-  throw Error(ErrorCode::kInvalidInput, std::string("DTW: ") + what + " of joint '" + motion.skeleton().name(joint) +
-                                            "' is not finite in " + which + " frame " + std::to_string(frame));
+[[noreturn]] void throw_not_finite(const char* what, const char* which, int frame,
+                                   const Motion& motion, int joint) {
+  throw Error(ErrorCode::kInvalidInput, std::string("DTW: ") + what + " of joint '" +
+                                            motion.skeleton().name(joint) + "' is not finite in " +
+                                            which + " frame " + std::to_string(frame));
 }
 
 }  // namespace
@@ -338,11 +352,13 @@ DtwIsa best_dtw_isa() {
   return best;
 }
 
-DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const JointPairing& joints, DtwCost cost,
-                           DtwIsa isa)
+DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const JointPairing& joints,
+                           DtwCost cost, DtwIsa isa)
     : cost_(cost), isa_(isa), m_(input.frame_count()), n_(target.frame_count()), k_(joints.size()) {
-  if (k_ == 0 || joints.b.size() != joints.a.size()) throw_usage("DTW needs at least one pair of joints");
-  if (!dtw_isa_available(isa)) throw_usage("DTW: the requested instruction set is not available on this CPU");
+  if (k_ == 0 || joints.b.size() != joints.a.size())
+    throw_usage("DTW needs at least one pair of joints");
+  if (!dtw_isa_available(isa))
+    throw_usage("DTW: the requested instruction set is not available on this CPU");
   check_joints(input, joints.a, joints.root_a, "input");
   check_joints(target, joints.b, joints.root_b, "target");
   width_ = cost == DtwCost::kAngular ? 4 : 3;
@@ -355,7 +371,8 @@ DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const Join
     input_[(static_cast<std::size_t>(q) * width_ + c) * input_stride_ + frame] = value;
   };
   auto put_target = [this](int frame, int q, int c, double value) {
-    target_[(static_cast<std::size_t>(q) * width_ + c) * target_stride_ + kTargetPad + (n_ - 1 - frame)] = value;
+    target_[(static_cast<std::size_t>(q) * width_ + c) * target_stride_ + kTargetPad +
+            (n_ - 1 - frame)] = value;
   };
   if (cost == DtwCost::kAngular) {
     for (int f = 0; f < m_; ++f) {
@@ -379,7 +396,8 @@ DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const Join
   for (int f = 0; f < m_; ++f) {
     for (int q = 0; q < k_; ++q) {
       const Eigen::Vector3d& p = positions[static_cast<std::size_t>(f) * k_ + q];
-      if (!p.allFinite()) throw_not_finite("the root-relative position", "input", f, input, joints.a[q]);
+      if (!p.allFinite())
+        throw_not_finite("the root-relative position", "input", f, input, joints.a[q]);
       for (int c = 0; c < 3; ++c) put_input(f, q, c, p[c]);
     }
   }
@@ -388,7 +406,8 @@ DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const Join
   for (int f = 0; f < n_; ++f) {
     for (int q = 0; q < k_; ++q) {
       const Eigen::Vector3d& p = positions[static_cast<std::size_t>(f) * k_ + q];
-      if (!p.allFinite()) throw_not_finite("the root-relative position", "target", f, target, joints.b[q]);
+      if (!p.allFinite())
+        throw_not_finite("the root-relative position", "target", f, target, joints.b[q]);
       for (int c = 0; c < 3; ++c) put_target(f, q, c, p[c]);
     }
   }
@@ -446,21 +465,28 @@ void DtwCostTable::fill_row(int row, int lo, int hi, double* out) const {
   }
 }
 
-DtwTargetColumns::DtwTargetColumns(std::span<const double> values, int frames, int joints, DtwCost cost)
-    : cost_(cost), isa_(best_dtw_isa()), n_(frames), k_(joints), width_(cost == DtwCost::kAngular ? 4 : 3) {
+DtwTargetColumns::DtwTargetColumns(std::span<const double> values, int frames, int joints,
+                                   DtwCost cost)
+    : cost_(cost),
+      isa_(best_dtw_isa()),
+      n_(frames),
+      k_(joints),
+      width_(cost == DtwCost::kAngular ? 4 : 3) {
   if (k_ < 1 || n_ < 1) throw_usage("DTW needs at least one joint and one frame");
-  if (values.size() != static_cast<std::size_t>(n_) * k_ * width_) throw_usage("DTW feature array of the wrong size");
+  if (values.size() != static_cast<std::size_t>(n_) * k_ * width_)
+    throw_usage("DTW feature array of the wrong size");
   // The target laid out as DtwCostTable lays out its own (component-major,
   // reversed, padded), so that the same row kernels read it.
   stride_ = static_cast<std::size_t>(n_) + 2 * DtwCostTable::kTargetPad;
   target_.assign(static_cast<std::size_t>(width_) * k_ * stride_, 0.0);
   std::vector<double> frame(static_cast<std::size_t>(width_) * k_);
   for (int f = 0; f < n_; ++f) {
-    prepare_cost_input(values.data() + static_cast<std::size_t>(f) * width_ * k_, k_, cost_, frame.data());
+    prepare_cost_input(values.data() + static_cast<std::size_t>(f) * width_ * k_, k_, cost_,
+                       frame.data());
     for (int q = 0; q < k_; ++q) {
       for (int c = 0; c < width_; ++c) {
-        target_[(static_cast<std::size_t>(q) * width_ + c) * stride_ + DtwCostTable::kTargetPad + (n_ - 1 - f)] =
-            frame[static_cast<std::size_t>(q) * width_ + c];
+        target_[(static_cast<std::size_t>(q) * width_ + c) * stride_ + DtwCostTable::kTargetPad +
+                (n_ - 1 - f)] = frame[static_cast<std::size_t>(q) * width_ + c];
       }
     }
   }

@@ -37,7 +37,8 @@ Motion coarse_clip(const Motion& motion) {
 
 }  // namespace
 
-std::vector<std::pair<int, int>> dtw_guide_path(const Motion& input, const Motion& target, const JointPairing& joints,
+std::vector<std::pair<int, int>> dtw_guide_path(const Motion& input, const Motion& target,
+                                                const JointPairing& joints,
                                                 const DtwOptions& options, const DtwBand& band) {
   const int m = input.frame_count();
   const int n = target.frame_count();
@@ -47,7 +48,8 @@ std::vector<std::pair<int, int>> dtw_guide_path(const Motion& input, const Motio
   const Motion coarse_target = coarse_clip(target);
   DtwBand coarse_band;
   try {
-    coarse_band = make_dtw_band(coarse_input.frame_count(), coarse_target.frame_count(), options.band, options.max_cells);
+    coarse_band = make_dtw_band(coarse_input.frame_count(), coarse_target.frame_count(),
+                                options.band, options.max_cells);
   } catch (const Error&) {
     return {};  // a band too narrow at a quarter of the frames: no guide
   }

@@ -22,7 +22,8 @@ inline constexpr int kDtwGuideStride = 4;
 // and inside `band`; empty when it would not pay (clips under 64 frames, a
 // band narrower than 0.3), or when the coarse band does not connect or the
 // path would leave the band.
-std::vector<std::pair<int, int>> dtw_guide_path(const Motion& input, const Motion& target, const JointPairing& joints,
+std::vector<std::pair<int, int>> dtw_guide_path(const Motion& input, const Motion& target,
+                                                const JointPairing& joints,
                                                 const DtwOptions& options, const DtwBand& band);
 
 }  // namespace motionsim::detail

@@ -67,8 +67,8 @@ struct StripState {
 // 0) at which every lane's T is above ub -- a step's cells depend on the two
 // steps before it -- and returns the steps run.
 __attribute__((target_clones("avx512f", "avx2", "default"))) int accumulate_steps(
-    double* __restrict prev, const double* __restrict cost, int t0, int steps, double ub, int stop_after,
-    StripState& state, std::uint8_t* __restrict choices) {
+    double* __restrict prev, const double* __restrict cost, int t0, int steps, double ub,
+    int stop_after, StripState& state, std::uint8_t* __restrict choices) {
   Lanes t_row, up_before;
   load_lanes(t_row, state.t);
   load_lanes(up_before, state.up);
@@ -138,14 +138,16 @@ StripLayout strip_layout(const DtwBand& band) {
 }
 
 [[noreturn]] void throw_not_finite(int row) {
-  throw Error(ErrorCode::kInvalidInput, "DTW cost is not finite for input frame " + std::to_string(row) +
+  throw Error(ErrorCode::kInvalidInput, "DTW cost is not finite for input frame " +
+                                            std::to_string(row) +
                                             " (a rotation or position is NaN or infinite)");
 }
 
 // A path's cost summed from (0, 0) in path order -- the same additions the
 // recursion makes along it, so T[m-1][n-1] <= this bound. +infinity when a
 // cost on it is not finite.
-double path_cost(const std::vector<int>& rows, const std::vector<int>& cols, const DtwCostSource& costs) {
+double path_cost(const std::vector<int>& rows, const std::vector<int>& cols,
+                 const DtwCostSource& costs) {
   std::vector<double> c(rows.size());
   costs.fill_cells(rows.data(), cols.data(), static_cast<int>(rows.size()), c.data());
   double total = c[0];
@@ -179,7 +181,8 @@ double diagonal_path_cost(const DtwBand& band, const DtwCostSource& costs) {
     int best = -1;
     for (int k = 0; k < 3; ++k) {
       if (!in_band(band, moves[k][0], moves[k][1])) continue;
-      if (best < 0 || off_line(moves[k][0], moves[k][1]) < off_line(moves[best][0], moves[best][1])) best = k;
+      if (best < 0 || off_line(moves[k][0], moves[k][1]) < off_line(moves[best][0], moves[best][1]))
+        best = k;
     }
     assert(best >= 0);  // a connected band always has a next cell
     if (best < 0) return kInf;
@@ -192,8 +195,10 @@ double diagonal_path_cost(const DtwBand& band, const DtwCostSource& costs) {
 }
 
 // A caller's path, if it is a complete one inside the band.
-double guide_path_cost(const DtwBand& band, std::span<const std::pair<int, int>> guide, const DtwCostSource& costs) {
-  if (guide.empty() || guide.front() != std::pair{0, 0} || guide.back() != std::pair{band.rows - 1, band.cols - 1}) {
+double guide_path_cost(const DtwBand& band, std::span<const std::pair<int, int>> guide,
+                       const DtwCostSource& costs) {
+  if (guide.empty() || guide.front() != std::pair{0, 0} ||
+      guide.back() != std::pair{band.rows - 1, band.cols - 1}) {
     return kInf;
   }
   std::vector<int> rows;
@@ -217,8 +222,9 @@ double guide_path_cost(const DtwBand& band, std::span<const std::pair<int, int>>
 // One run of the recursion, pruning above `ub` (+infinity: none). Returns
 // false when pruning lost the corner (T[m-1][n-1] > ub), which a correct ub
 // never does.
-bool run_strips(const DtwBand& band, const DtwCostSource& costs, double ub, const StripLayout& layout,
-                std::uint8_t* choices, double& out_total, DtwRunStats& stats) {
+bool run_strips(const DtwBand& band, const DtwCostSource& costs, double ub,
+                const StripLayout& layout, std::uint8_t* choices, double& out_total,
+                DtwRunStats& stats) {
   const int m = band.rows;
   const int n = band.cols;
   const bool pruning = ub < kInf;
@@ -276,9 +282,10 @@ bool run_strips(const DtwBand& band, const DtwCostSource& costs, double ub, cons
       // must be finite (c * 0 is 0 for finite c, NaN otherwise). One probe
       // per lane, so the loop over whole steps vectorizes.
       double probe[kLanes] = {};
-      const int whole_from = static_cast<int>(std::clamp<std::int64_t>(std::int64_t{full_lo} - t, 0, steps));
-      const int whole_to =
-          static_cast<int>(std::clamp<std::int64_t>(std::int64_t{full_hi} - t + 1, whole_from, steps));
+      const int whole_from =
+          static_cast<int>(std::clamp<std::int64_t>(std::int64_t{full_lo} - t, 0, steps));
+      const int whole_to = static_cast<int>(
+          std::clamp<std::int64_t>(std::int64_t{full_hi} - t + 1, whole_from, steps));
       for (int k = whole_from; k < whole_to; ++k) {
         for (int r = 0; r < kLanes; ++r) probe[r] += cost[kLanes * k + r] * 0.0;
       }
@@ -301,12 +308,14 @@ bool run_strips(const DtwBand& band, const DtwCostSource& costs, double ub, cons
         for (int k = 0; k < steps; ++k) {
           for (int r = 0; r < kLanes; ++r) {
             const int col = t + k - r;
-            if (col >= lo[r] && col <= hi[r] && !std::isfinite(cost[kLanes * k + r])) throw_not_finite(i + r);
+            if (col >= lo[r] && col <= hi[r] && !std::isfinite(cost[kLanes * k + r]))
+              throw_not_finite(i + r);
           }
         }
       }
-      const int done = accumulate_steps(prev.data(), cost, t, steps, ub, stop_after, state,
-                                        strip_choices + 2 * static_cast<std::int64_t>(t - first_step));
+      const int done =
+          accumulate_steps(prev.data(), cost, t, steps, ub, stop_after, state,
+                           strip_choices + 2 * static_cast<std::int64_t>(t - first_step));
       stats.cells_computed += static_cast<std::int64_t>(done) * kLanes;
       last_run = t + done - 1;
       if (done < steps) {
@@ -347,8 +356,8 @@ bool run_strips(const DtwBand& band, const DtwCostSource& costs, double ub, cons
 
 std::int64_t dtw_choice_bytes(const DtwBand& band) { return strip_layout(band).bytes; }
 
-DtwResult run_dtw(const DtwBand& band, const DtwCostSource& costs, bool prune, DtwRunStats* out_stats,
-                  std::span<const std::pair<int, int>> guide) {
+DtwResult run_dtw(const DtwBand& band, const DtwCostSource& costs, bool prune,
+                  DtwRunStats* out_stats, std::span<const std::pair<int, int>> guide) {
   const StripLayout layout = strip_layout(band);
   // Every choice read by the backtracking was written by the run; the rest
   // of the buffer is never read, so it is left uninitialized.
@@ -382,10 +391,11 @@ DtwResult run_dtw(const DtwBand& band, const DtwCostSource& costs, bool prune, D
     assert(j >= band.lo[i] && j <= band.hi[i]);
     const int s = i / kLanes;
     const int r = i % kLanes;
-    const std::int64_t at = layout.offset[s] + 2 * static_cast<std::int64_t>(j + r - layout.first_step[s]);
+    const std::int64_t at =
+        layout.offset[s] + 2 * static_cast<std::int64_t>(j + r - layout.first_step[s]);
     const bool left = (choices[at + 1] >> r) & 1;
     const bool up = (choices[at] >> r) & 1;
-    if (!left) --i;  // diagonal or up
+    if (!left) --i;        // diagonal or up
     if (left || !up) --j;  // diagonal or left
     result.path.emplace_back(i, j);
   }

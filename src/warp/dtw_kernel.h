@@ -49,7 +49,8 @@ struct DtwRunStats {
 // tightly than the diagonal's (dtw_guide.h); ignored if it is not such a
 // path. The result does not depend on it, only the cells computed do.
 DtwResult run_dtw(const DtwBand& band, const DtwCostSource& costs, bool prune = true,
-                  DtwRunStats* out_stats = nullptr, std::span<const std::pair<int, int>> guide = {});
+                  DtwRunStats* out_stats = nullptr,
+                  std::span<const std::pair<int, int>> guide = {});
 
 // Bytes of predecessor storage run_dtw allocates for `band`: two bits per
 // cell of every strip's steps (slightly more than the band's cells, as a

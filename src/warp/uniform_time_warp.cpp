@@ -10,7 +10,9 @@ namespace {
 
 // a + t (b - a): exactly a at t = 0 and wherever a == b (a constant channel
 // stays bit-identical).
-Eigen::Vector3d lerp(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double t) { return a + t * (b - a); }
+Eigen::Vector3d lerp(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double t) {
+  return a + t * (b - a);
+}
 
 }  // namespace
 
@@ -23,15 +25,17 @@ std::optional<UtwMode> parse_utw_mode(std::string_view name) {
 }
 
 Motion resample_uniform(const Motion& motion, int frame_count, UtwMode mode) {
-  if (frame_count < 1) throw_usage("resampling needs at least one frame, got " + std::to_string(frame_count));
+  if (frame_count < 1)
+    throw_usage("resampling needs at least one frame, got " + std::to_string(frame_count));
   if (mode == UtwMode::kEuler && !motion.has_euler()) {
     throw_incompatible("Euler resampling needs authored Euler channels, and this motion has none");
   }
   const int n_in = motion.frame_count();
   // Keep the duration: (n_out - 1) / fps_out = (n_in - 1) / fps_in.
-  const double fps = (n_in > 1 && frame_count > 1)
-                         ? motion.fps() * static_cast<double>(frame_count - 1) / static_cast<double>(n_in - 1)
-                         : motion.fps();
+  const double fps =
+      (n_in > 1 && frame_count > 1)
+          ? motion.fps() * static_cast<double>(frame_count - 1) / static_cast<double>(n_in - 1)
+          : motion.fps();
   Motion out(motion.skeleton_ptr(), fps, frame_count, motion.has_euler());
   const int joints = motion.joint_count();
   const std::int64_t den = frame_count > 1 ? frame_count - 1 : 1;

@@ -47,7 +47,8 @@ TEST(AlignCommand, WritesTheAlignedClipAndThePath) {
   EXPECT_GE(length, 45);
   EXPECT_LE(length, 30 + 45 - 1);
   // DTW can only do better than uniform stretching against the target.
-  EXPECT_LE(json["mean_angular_after"].get<double>(), json["mean_angular_before"].get<double>() + 1e-12);
+  EXPECT_LE(json["mean_angular_after"].get<double>(),
+            json["mean_angular_before"].get<double>() + 1e-12);
 
   const Motion aligned = read_bvh_file(files.output);
   EXPECT_EQ(aligned.frame_count(), 45);
@@ -72,8 +73,8 @@ TEST(AlignCommand, SelfAlignmentIsTheDiagonal) {
 
 TEST(AlignCommand, HumanOutput) {
   AlignFiles files(20, 30);
-  const CliResult r =
-      run_cli("align " + quote(files.input) + " " + quote(files.target) + " -o " + quote(files.output));
+  const CliResult r = run_cli("align " + quote(files.input) + " " + quote(files.target) + " -o " +
+                              quote(files.output));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("path length"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("total cost"), std::string::npos) << r.out;
@@ -83,11 +84,12 @@ TEST(AlignCommand, HumanOutput) {
 TEST(AlignCommand, NeverOverwritesAnInput) {
   AlignFiles files(10, 12);
   const std::string before = read_text_file(files.target);
-  CliResult r = run_cli("align " + quote(files.input) + " " + quote(files.target) + " -o " + quote(files.target));
+  CliResult r = run_cli("align " + quote(files.input) + " " + quote(files.target) + " -o " +
+                        quote(files.target));
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("motionsim: error:"), std::string::npos);
-  r = run_cli("align " + quote(files.input) + " " + quote(files.target) + " -o " + quote(files.output) +
-              " --path " + quote(files.input));
+  r = run_cli("align " + quote(files.input) + " " + quote(files.target) + " -o " +
+              quote(files.output) + " --path " + quote(files.input));
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(read_text_file(files.target), before);
   EXPECT_FALSE(std::filesystem::exists(files.output));
@@ -95,7 +97,8 @@ TEST(AlignCommand, NeverOverwritesAnInput) {
 
 TEST(AlignCommand, UsageErrors) {
   AlignFiles files(10, 12);
-  const std::string base = "align " + quote(files.input) + " " + quote(files.target) + " -o " + quote(files.output);
+  const std::string base =
+      "align " + quote(files.input) + " " + quote(files.target) + " -o " + quote(files.output);
   for (const std::string flags : {" --band 0", " --band -1", " --band nan", " --cost euclid"}) {
     const CliResult r = run_cli(base + flags);
     EXPECT_EQ(r.exit_code, 1) << flags << ": " << r.err;
@@ -104,8 +107,8 @@ TEST(AlignCommand, UsageErrors) {
   // Missing -o.
   EXPECT_EQ(run_cli("align " + quote(files.input) + " " + quote(files.target)).exit_code, 1);
   // A missing input file is invalid input (2), and nothing is written.
-  const CliResult missing = run_cli("align " + quote(files.dir.file("nope.bvh")) + " " + quote(files.target) +
-                                    " -o " + quote(files.output));
+  const CliResult missing = run_cli("align " + quote(files.dir.file("nope.bvh")) + " " +
+                                    quote(files.target) + " -o " + quote(files.output));
   EXPECT_EQ(missing.exit_code, 2) << missing.err;
   EXPECT_FALSE(std::filesystem::exists(files.output));
 }

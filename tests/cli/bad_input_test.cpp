@@ -38,7 +38,8 @@ std::string binary_garbage(std::size_t size, std::uint32_t seed) {
 }
 
 void replace_all(std::string& text, const std::string& from, const std::string& to) {
-  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size())) {
     text.replace(at, from.size(), to);
   }
 }
@@ -145,11 +146,13 @@ TEST_P(BadInput, FailsCleanlyNamingTheFile) {
   if (evaluate) {
     const char* names[] = {"Walk_01.bvh", "Walk_02.bvh", "Walk_03.bvh", "Run_01.bvh", "Run_02.bvh"};
     for (int i = 0; i < 5; ++i) {
-      write_text_file(inputs.file(names[i]), cli::paper_rig_bvh(16 + i, "LeftForeArm", i < 3 ? 0.1 * i : 1.0 + 0.1 * i));
+      write_text_file(inputs.file(names[i]),
+                      cli::paper_rig_bvh(16 + i, "LeftForeArm", i < 3 ? 0.1 * i : 1.0 + 0.1 * i));
       takes += (i > 0 ? " " : "") + quote(inputs.file(names[i]));
     }
   }
-  const std::string bad_name = evaluate ? "Run_03" + fs::path(bad.name).extension().string() : bad.name;
+  const std::string bad_name =
+      evaluate ? "Run_03" + fs::path(bad.name).extension().string() : bad.name;
   const std::string bad_path = inputs.file(bad_name);
   if (bad.make != nullptr) {
     write_text_file(bad_path, bad.make());
@@ -187,10 +190,11 @@ std::string bad_input_name(const ::testing::TestParamInfo<std::tuple<int, int>>&
   return name;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllCommands, BadInput,
-                         ::testing::Combine(::testing::Range(0, static_cast<int>(std::size(kBadFiles))),
-                                            ::testing::Range(0, static_cast<int>(std::size(kCommandForms)))),
-                         bad_input_name);
+INSTANTIATE_TEST_SUITE_P(
+    AllCommands, BadInput,
+    ::testing::Combine(::testing::Range(0, static_cast<int>(std::size(kBadFiles))),
+                       ::testing::Range(0, static_cast<int>(std::size(kCommandForms)))),
+    bad_input_name);
 
 // ---- absurd declared sizes: refused before allocating ---------------------------
 
@@ -237,8 +241,8 @@ TEST_P(HugeDeclaration, IsRefusedWithinMemoryAndCpuLimits) {
   write_text_file(good, cli::paper_rig_bvh(16));
   const std::string bad = inputs.file(std::string(huge.name) + ".bvh");
   write_text_file(bad, huge.make());
-  const char* forms[] = {"info {bad}", "export {bad} --param position -o {out}", "compare {good} {bad}",
-                         "align {bad} {good} -o {out}"};
+  const char* forms[] = {"info {bad}", "export {bad} --param position -o {out}",
+                         "compare {good} {bad}", "align {bad} {good} -o {out}"};
   std::string args = forms[std::get<1>(GetParam())];
   replace_all(args, "{bad}", quote(bad));
   replace_all(args, "{good}", quote(good));
@@ -254,10 +258,11 @@ std::string huge_name(const ::testing::TestParamInfo<std::tuple<int, int>>& para
          std::to_string(std::get<1>(param_info.param));
 }
 
-INSTANTIATE_TEST_SUITE_P(Loaders, HugeDeclaration,
-                         ::testing::Combine(::testing::Range(0, static_cast<int>(std::size(kHugeCases))),
-                                            ::testing::Range(0, 4)),
-                         huge_name);
+INSTANTIATE_TEST_SUITE_P(
+    Loaders, HugeDeclaration,
+    ::testing::Combine(::testing::Range(0, static_cast<int>(std::size(kHugeCases))),
+                       ::testing::Range(0, 4)),
+    huge_name);
 
 // A hierarchy nested 100,000 deep: a recursive parser would overflow its
 // stack. Accepting it is allowed, crashing is not.
@@ -265,7 +270,8 @@ TEST(BadInputDeep, DeeplyNestedHierarchyDoesNotCrash) {
   TempDir dir;
   const std::string deep = dir.file("deep.bvh");
   constexpr int kDepth = 100000;
-  std::string text = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
+  std::string text =
+      "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n";
   for (int i = 1; i < kDepth; ++i) text += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 1 0\n";
   text += "End Site\n{\nOFFSET 0 1 0\n}\n";
   for (int i = 1; i < kDepth; ++i) text += "}\n";
@@ -299,7 +305,8 @@ class Mismatched : public ::testing::Test {
 };
 
 TEST_F(Mismatched, AlignWithARigLackingAPaperJointIsIncompatible) {
-  const CliResult result = run_cli("align " + quote(full_) + " " + quote(lacking_) + " -o " + quote(out_));
+  const CliResult result =
+      run_cli("align " + quote(full_) + " " + quote(lacking_) + " -o " + quote(out_));
   expect_clean_failure(result, "Walk_03.bvh", 3);
   EXPECT_TRUE(dir_entries(outputs_.path()).empty());
 }
@@ -317,7 +324,8 @@ TEST_F(Mismatched, EvaluateWithARigLackingAPaperJointIsIncompatible) {
 }
 
 TEST_F(Mismatched, ExportOfExplicitJointsMissingOnTheRigIsIncompatible) {
-  const CliResult result = run_cli("export " + quote(full_) + " --param euler --joints NoSuchJoint -o " + quote(out_));
+  const CliResult result =
+      run_cli("export " + quote(full_) + " --param euler --joints NoSuchJoint -o " + quote(out_));
   expect_clean_failure(result, "NoSuchJoint", 3);
   EXPECT_TRUE(dir_entries(outputs_.path()).empty());
 }
@@ -328,7 +336,8 @@ TEST_F(Mismatched, CompareWithAClipWithoutFramesFails) {
 }
 
 TEST_F(Mismatched, AlignToAClipWithoutFramesFails) {
-  const CliResult result = run_cli("align " + quote(full_) + " " + quote(no_frames_) + " -o " + quote(out_));
+  const CliResult result =
+      run_cli("align " + quote(full_) + " " + quote(no_frames_) + " -o " + quote(out_));
   expect_clean_failure(result, "no_frames.bvh");
   EXPECT_TRUE(dir_entries(outputs_.path()).empty());
 }
@@ -336,7 +345,8 @@ TEST_F(Mismatched, AlignToAClipWithoutFramesFails) {
 TEST_F(Mismatched, BrokenJointMapIsInvalidInputNamingFileAndLine) {
   const std::string map = inputs_.file("map.csv");
   write_text_file(map, "paper_joint,rig_joint\nlelbow,LeftForeArm\nelbow,LeftForeArm\n");
-  const CliResult result = run_cli("compare " + quote(full_) + " " + quote(full2_) + " --joint-map " + quote(map));
+  const CliResult result =
+      run_cli("compare " + quote(full_) + " " + quote(full2_) + " --joint-map " + quote(map));
   expect_clean_failure(result, map + ":3:", 2);
 }
 
@@ -364,34 +374,38 @@ class OverwriteInput : public ::testing::Test {
 };
 
 TEST_F(OverwriteInput, ExportOntoItsInputIsRefused) {
-  const CliResult result = run_cli("export " + quote(input_) + " --param euler -o " + quote(input_));
+  const CliResult result =
+      run_cli("export " + quote(input_) + " --param euler -o " + quote(input_));
   expect_clean_failure(result, "Walk_01.bvh");
   expect_inputs_untouched();
 }
 
 TEST_F(OverwriteInput, ExportOntoItsInputSpelledDifferentlyIsRefused) {
   const std::string other_spelling = (dir_.path() / "." / "Walk_01.bvh").string();
-  const CliResult result = run_cli("export " + quote(input_) + " --param euler -o " + quote(other_spelling));
+  const CliResult result =
+      run_cli("export " + quote(input_) + " --param euler -o " + quote(other_spelling));
   expect_clean_failure(result, "Walk_01.bvh");
   expect_inputs_untouched();
 }
 
 TEST_F(OverwriteInput, AlignOntoItsInputIsRefused) {
-  const CliResult result = run_cli("align " + quote(input_) + " " + quote(target_) + " -o " + quote(input_));
+  const CliResult result =
+      run_cli("align " + quote(input_) + " " + quote(target_) + " -o " + quote(input_));
   expect_clean_failure(result, "Walk_01.bvh");
   expect_inputs_untouched();
 }
 
 TEST_F(OverwriteInput, AlignOntoItsTargetIsRefused) {
-  const CliResult result = run_cli("align " + quote(input_) + " " + quote(target_) + " -o " + quote(target_));
+  const CliResult result =
+      run_cli("align " + quote(input_) + " " + quote(target_) + " -o " + quote(target_));
   expect_clean_failure(result, "Walk_02.bvh");
   expect_inputs_untouched();
 }
 
 TEST_F(OverwriteInput, AlignPathOntoAnInputIsRefused) {
   const std::string out = dir_.file("aligned.bvh");
-  const CliResult result =
-      run_cli("align " + quote(input_) + " " + quote(target_) + " -o " + quote(out) + " --path " + quote(target_));
+  const CliResult result = run_cli("align " + quote(input_) + " " + quote(target_) + " -o " +
+                                   quote(out) + " --path " + quote(target_));
   expect_clean_failure(result, "Walk_02.bvh");
   expect_inputs_untouched();
 }
@@ -408,10 +422,12 @@ TEST(EvaluateReport, OntoAFileIsRefusedBeforeTheEvaluationRuns) {
   // and no evaluation first (its summary line would be on stderr too).
   TempDir dir;
   const std::string takes = dir.file("takes");
-  ASSERT_EQ(run_cli("synth --out " + quote(takes) + " --movements 2 --takes 3 --frames 40").exit_code, 0);
+  ASSERT_EQ(
+      run_cli("synth --out " + quote(takes) + " --movements 2 --takes 3 --frames 40").exit_code, 0);
   const std::string not_a_folder = dir.file("report.txt");
   write_text_file(not_a_folder, "keep me\n");
-  const CliResult result = run_cli("evaluate " + quote(takes) + " --bootstrap 10 --report " + quote(not_a_folder));
+  const CliResult result =
+      run_cli("evaluate " + quote(takes) + " --bootstrap 10 --report " + quote(not_a_folder));
   expect_clean_failure(result, "report.txt", 4);
   EXPECT_EQ(read_text_file(not_a_folder), "keep me\n");
 }
@@ -446,13 +462,16 @@ TEST_P(SynthBadFlags, AreRefusedBeforeWriting) {
   SCOPED_TRACE(std::string("synth --out DIR ") + c.flags);
   const CliResult result = cli::run_cli_limited("synth --out " + quote(out) + " " + c.flags);
   expect_clean_failure(result, c.must_name);
-  EXPECT_FALSE(fs::exists(out)) << "synth created its output folder although its flags were refused";
+  EXPECT_FALSE(fs::exists(out))
+      << "synth created its output folder although its flags were refused";
 }
 
-std::string synth_name(const ::testing::TestParamInfo<int>& param_info) { return kSynthCases[param_info.param].label; }
+std::string synth_name(const ::testing::TestParamInfo<int>& param_info) {
+  return kSynthCases[param_info.param].label;
+}
 
-INSTANTIATE_TEST_SUITE_P(Flags, SynthBadFlags, ::testing::Range(0, static_cast<int>(std::size(kSynthCases))),
-                         synth_name);
+INSTANTIATE_TEST_SUITE_P(Flags, SynthBadFlags,
+                         ::testing::Range(0, static_cast<int>(std::size(kSynthCases))), synth_name);
 
 TEST(SynthBadOutput, MissingOutIsAUsageError) {
   const CliResult result = run_cli("synth --frames 30");
@@ -463,7 +482,8 @@ TEST(SynthBadOutput, OutOntoARegularFileIsAnOutputError) {
   TempDir dir;
   const std::string file = dir.file("taken");
   write_text_file(file, "keep me\n");
-  const CliResult result = run_cli("synth --out " + quote(file) + " --movements 1 --takes 1 --frames 30");
+  const CliResult result =
+      run_cli("synth --out " + quote(file) + " --movements 1 --takes 1 --frames 30");
   expect_clean_failure(result, "taken", 4);
   EXPECT_EQ(read_text_file(file), "keep me\n");
 }

@@ -42,14 +42,16 @@ TEST(CompareCommand, SelfComparisonOfABvhIsPerfectForAllNineteen) {
   TempDir dir;
   const std::string clip = dir.file("clip.bvh");
   write_text_file(clip, paper_rig_bvh(40));
-  const nlohmann::json json = parse_json(run_cli("compare " + quote(clip) + " " + quote(clip) + " --json"));
+  const nlohmann::json json =
+      parse_json(run_cli("compare " + quote(clip) + " " + quote(clip) + " --json"));
   EXPECT_EQ(json["a"], clip);
   EXPECT_EQ(json["b"], clip);
   EXPECT_EQ(json["frames"], 40);
   EXPECT_EQ(json["warp"], "utw");
   EXPECT_EQ(json["utw"], "slerp");
   // The paper's eight joints, in its order.
-  const nlohmann::json joints = {"lshoulder", "lelbow", "lhip", "lknee", "rshoulder", "relbow", "rhip", "rknee"};
+  const nlohmann::json joints = {"lshoulder", "lelbow", "lhip", "lknee",
+                                 "rshoulder", "relbow", "rhip", "rknee"};
   EXPECT_EQ(json["joints"], joints);
   expect_perfect_self_scores(json);
 }
@@ -57,7 +59,8 @@ TEST(CompareCommand, SelfComparisonOfABvhIsPerfectForAllNineteen) {
 TEST(CompareCommand, SelfComparisonOfAnFbxTakeIsPerfect) {
   MOTIONSIM_REQUIRE_BCU_DATA();
   const std::string take = (bcu_fbx_dir() / "Walk_01.fbx").string();
-  expect_perfect_self_scores(parse_json(run_cli("compare " + quote(take) + " " + quote(take) + " --json")));
+  expect_perfect_self_scores(
+      parse_json(run_cli("compare " + quote(take) + " " + quote(take) + " --json")));
 }
 
 TEST(CompareCommand, ChosenMetricsOnlyAndAReadableTable) {
@@ -65,8 +68,9 @@ TEST(CompareCommand, ChosenMetricsOnlyAndAReadableTable) {
   const std::string a = dir.file("a.bvh"), b = dir.file("b.bvh");
   write_text_file(a, paper_rig_bvh(30));
   write_text_file(b, paper_rig_bvh(30, "LeftForeArm", 0.5));
-  const nlohmann::json json = parse_json(run_cli("compare " + quote(a) + " " + quote(b) +
-                                                 " --metric angular --metric kendall-displacement --json"));
+  const nlohmann::json json =
+      parse_json(run_cli("compare " + quote(a) + " " + quote(b) +
+                         " --metric angular --metric kendall-displacement --json"));
   ASSERT_EQ(json["scores"].size(), 2u);
   // Different clips: a positive distance and a correlation below 1.
   EXPECT_GT(json["scores"]["angular"].get<double>(), 0.0);
@@ -85,10 +89,11 @@ TEST(CompareCommand, UnequalLengthsAreResampledByDefault) {
   write_text_file(a, paper_rig_bvh(45));
   write_text_file(b, paper_rig_bvh(30));
   // UTW resamples A onto B's 30 frames.
-  const nlohmann::json utw = parse_json(run_cli("compare " + quote(a) + " " + quote(b) + " --json --metric angular"));
+  const nlohmann::json utw =
+      parse_json(run_cli("compare " + quote(a) + " " + quote(b) + " --json --metric angular"));
   EXPECT_EQ(utw["frames"], 30);
-  const nlohmann::json dtw =
-      parse_json(run_cli("compare " + quote(a) + " " + quote(b) + " --warp dtw --json --metric angular"));
+  const nlohmann::json dtw = parse_json(
+      run_cli("compare " + quote(a) + " " + quote(b) + " --warp dtw --json --metric angular"));
   EXPECT_EQ(dtw["frames"], 30);
   EXPECT_EQ(dtw["warp"], "dtw");
 }
@@ -108,7 +113,8 @@ TEST(CompareCommand, UnknownMetricIsAUsageErrorListingTheValidNames) {
   TempDir dir;
   const std::string clip = dir.file("clip.bvh");
   write_text_file(clip, paper_rig_bvh(10));
-  const CliResult result = run_cli("compare " + quote(clip) + " " + quote(clip) + " --metric cosine");
+  const CliResult result =
+      run_cli("compare " + quote(clip) + " " + quote(clip) + " --metric cosine");
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_NE(result.err.find("cosine"), std::string::npos) << result.err;
   EXPECT_NE(result.err.find("kendall-logmap"), std::string::npos) << result.err;
@@ -127,9 +133,11 @@ TEST(BenchCommand, JsonHasOneTimePerMetric) {
   TempDir dir;
   const std::string clip = dir.file("clip.bvh");
   write_text_file(clip, paper_rig_bvh(20));
-  const nlohmann::json json = parse_json(run_cli("bench " + quote(clip) + " " + quote(clip) + " --json --repeat 1"));
+  const nlohmann::json json =
+      parse_json(run_cli("bench " + quote(clip) + " " + quote(clip) + " --json --repeat 1"));
   ASSERT_EQ(json.size(), 19u);
-  for (const Metric& metric : Metric::all()) EXPECT_TRUE(json[metric.name()].is_number()) << metric.name();
+  for (const Metric& metric : Metric::all())
+    EXPECT_TRUE(json[metric.name()].is_number()) << metric.name();
   EXPECT_EQ(run_cli("bench " + quote(clip) + " " + quote(clip) + " --repeat 0").exit_code, 1);
 }
 

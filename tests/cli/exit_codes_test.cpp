@@ -108,7 +108,8 @@ TEST(ExitCodes, BrokenBvhMotionValueIsInvalidInputNamingFileAndLine) {
   // The last data line: replace its first value by a word. Its line number
   // is the count of newlines before it plus one.
   const std::size_t last_line_start = text.rfind('\n', text.size() - 2) + 1;
-  const int line = static_cast<int>(std::count(text.begin(), text.begin() + last_line_start, '\n')) + 1;
+  const int line =
+      static_cast<int>(std::count(text.begin(), text.begin() + last_line_start, '\n')) + 1;
   const std::size_t first_space = text.find(' ', last_line_start);
   text.replace(last_line_start, first_space - last_line_start, "twelve");
   write_text_file(broken, text);
@@ -126,7 +127,8 @@ TEST(ExitCodes, CompareWithARigLackingAPaperJointIsIncompatible) {
   write_text_file(lacking, cli::paper_rig_bvh(12, "LeftHand"));
   const CliResult result = run_cli("compare " + quote(full) + " " + quote(lacking));
   expect_clean_failure(result, "no_left_elbow.bvh", 3);
-  EXPECT_NE(result.err.find("lelbow"), std::string::npos) << "must say which paper joint is missing: " << result.err;
+  EXPECT_NE(result.err.find("lelbow"), std::string::npos)
+      << "must say which paper joint is missing: " << result.err;
 }
 
 // ---- 4: output that cannot be written --------------------------------------

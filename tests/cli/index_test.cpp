@@ -3,11 +3,11 @@
 // nothing on stdout, no output file left behind).
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "bad_input_support.h"
@@ -33,7 +33,8 @@ class IndexCli : public ::testing::Test {
   std::string out(const std::string& name = "lib.msidx") const { return outputs_.file(name); }
   // Builds a library of the three takes; returns its path.
   std::string build_library() {
-    const CliResult result = run_cli("index build " + quote(inputs_.path().string()) + " -o " + quote(out()));
+    const CliResult result =
+        run_cli("index build " + quote(inputs_.path().string()) + " -o " + quote(out()));
     EXPECT_EQ(result.exit_code, 0) << result.err;
     return out();
   }
@@ -42,7 +43,8 @@ class IndexCli : public ::testing::Test {
 };
 
 TEST_F(IndexCli, BuildWritesTheIndexAndSaysSo) {
-  const CliResult result = run_cli("index build " + quote(inputs_.path().string()) + " -o " + quote(out()));
+  const CliResult result =
+      run_cli("index build " + quote(inputs_.path().string()) + " -o " + quote(out()));
   EXPECT_EQ(result.exit_code, 0) << result.err;
   EXPECT_NE(result.out.find("wrote " + out() + ": 3 clips"), std::string::npos) << result.out;
   EXPECT_TRUE(result.err.empty()) << result.err;
@@ -50,7 +52,8 @@ TEST_F(IndexCli, BuildWritesTheIndexAndSaysSo) {
 }
 
 TEST_F(IndexCli, BuildJson) {
-  const CliResult result = run_cli("index build " + quote(take(1)) + " " + quote(take(2)) + " -o " + quote(out()) + " --json");
+  const CliResult result = run_cli("index build " + quote(take(1)) + " " + quote(take(2)) + " -o " +
+                                   quote(out()) + " --json");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const nlohmann::json json = nlohmann::json::parse(result.out);
   EXPECT_EQ(json["index"], out());
@@ -64,13 +67,17 @@ TEST_F(IndexCli, BuildJson) {
 TEST_F(IndexCli, SkippedFilesAreNamedTheIndexIsWrittenAndTheExitCodeIs2) {
   write_text_file(inputs_.file("Broken_01.bvh"), "HIERARCHY\nROOT Hips\n");
   write_text_file(inputs_.file("NoElbow_01.bvh"), cli::paper_rig_bvh(10, "LeftHand"));
-  const CliResult result = run_cli("index build " + quote(inputs_.path().string()) + " -o " + quote(out()) + " --json");
+  const CliResult result =
+      run_cli("index build " + quote(inputs_.path().string()) + " -o " + quote(out()) + " --json");
   EXPECT_EQ(result.exit_code, 2) << result.err;
   const std::vector<std::string> lines = cli::split_lines(result.err);
   ASSERT_EQ(lines.size(), 3u) << result.err;
-  EXPECT_EQ(lines[0].rfind("motionsim: warning: skipped " + inputs_.file("Broken_01.bvh"), 0), 0u) << lines[0];
-  EXPECT_EQ(lines[1].rfind("motionsim: warning: skipped " + inputs_.file("NoElbow_01.bvh"), 0), 0u) << lines[1];
-  EXPECT_EQ(lines[2], "motionsim: warning: 2 of 5 files skipped (see above); the index holds the others");
+  EXPECT_EQ(lines[0].rfind("motionsim: warning: skipped " + inputs_.file("Broken_01.bvh"), 0), 0u)
+      << lines[0];
+  EXPECT_EQ(lines[1].rfind("motionsim: warning: skipped " + inputs_.file("NoElbow_01.bvh"), 0), 0u)
+      << lines[1];
+  EXPECT_EQ(lines[2],
+            "motionsim: warning: 2 of 5 files skipped (see above); the index holds the others");
   const nlohmann::json json = nlohmann::json::parse(result.out);
   EXPECT_EQ(json["clips"], 3);
   ASSERT_EQ(json["skipped"].size(), 2u);
@@ -86,8 +93,10 @@ TEST_F(IndexCli, InfoDescribesTheLibrary) {
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("clips      3"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("frames     42 (13 to 15 per clip)"), std::string::npos) << text.out;
-  EXPECT_NE(text.out.find("joints     8: lshoulder, lelbow, lhip, lknee, rshoulder, relbow, rhip, rknee"),
-            std::string::npos) << text.out;
+  EXPECT_NE(
+      text.out.find("joints     8: lshoulder, lelbow, lhip, lknee, rshoulder, relbow, rhip, rknee"),
+      std::string::npos)
+      << text.out;
   EXPECT_NE(text.out.find(take(2)), std::string::npos) << text.out;
 
   const CliResult result = run_cli("index info " + quote(library) + " --json --verify");
@@ -113,12 +122,15 @@ TEST_F(IndexCli, InfoDescribesTheLibrary) {
 TEST_F(IndexCli, AddAppendsInPlaceAndReportsDuplicates) {
   const std::string library = build_library();
   write_text_file(inputs_.file("Run_01.bvh"), cli::paper_rig_bvh(20, "LeftForeArm", 2.0));
-  const CliResult result = run_cli("index add " + quote(library) + " " + quote(inputs_.path().string()));
+  const CliResult result =
+      run_cli("index add " + quote(library) + " " + quote(inputs_.path().string()));
   EXPECT_EQ(result.exit_code, 0) << result.err;
   EXPECT_NE(result.out.find("4 clips (3 kept, 1 added)"), std::string::npos) << result.out;
-  EXPECT_NE(result.err.find("3 of the files are already in the library"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("3 of the files are already in the library"), std::string::npos)
+      << result.err;
   EXPECT_EQ(dir_entries(outputs_.path()), std::vector<std::string>{"lib.msidx"});
-  const nlohmann::json json = nlohmann::json::parse(run_cli("index info --json " + quote(library)).out);
+  const nlohmann::json json =
+      nlohmann::json::parse(run_cli("index info --json " + quote(library)).out);
   EXPECT_EQ(json["clip_count"], 4);
   EXPECT_EQ(json["clips"][3]["name"], "Run_01");  // the library's clips first, then the new ones
 }
@@ -127,11 +139,14 @@ TEST_F(IndexCli, AddWithOutputLeavesTheLibraryAlone) {
   const std::string library = build_library();
   const std::string before = read_text_file(library);
   write_text_file(inputs_.file("Run_01.bvh"), cli::paper_rig_bvh(20, "LeftForeArm", 2.0));
-  const CliResult result = run_cli("index add " + quote(library) + " " + quote(inputs_.file("Run_01.bvh")) + " -o " +
-                                   quote(out("more.msidx")));
+  const CliResult result =
+      run_cli("index add " + quote(library) + " " + quote(inputs_.file("Run_01.bvh")) + " -o " +
+              quote(out("more.msidx")));
   EXPECT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(read_text_file(library), before);
-  EXPECT_EQ(nlohmann::json::parse(run_cli("index info --json " + quote(out("more.msidx"))).out)["clip_count"], 4);
+  EXPECT_EQ(nlohmann::json::parse(
+                run_cli("index info --json " + quote(out("more.msidx"))).out)["clip_count"],
+            4);
 }
 
 TEST_F(IndexCli, AddWithNothingNewLeavesTheLibraryUntouched) {
@@ -146,11 +161,15 @@ TEST_F(IndexCli, AddSkipsSomeFilesWithExitCode2) {
   const std::string library = build_library();
   write_text_file(inputs_.file("Run_01.bvh"), cli::paper_rig_bvh(20, "LeftForeArm", 2.0));
   write_text_file(inputs_.file("Run_02.bvh"), "garbage");
-  const CliResult result = run_cli("index add " + quote(library) + " " + quote(inputs_.file("Run_01.bvh")) + " " +
-                                   quote(inputs_.file("Run_02.bvh")));
+  const CliResult result =
+      run_cli("index add " + quote(library) + " " + quote(inputs_.file("Run_01.bvh")) + " " +
+              quote(inputs_.file("Run_02.bvh")));
   EXPECT_EQ(result.exit_code, 2) << result.err;
-  EXPECT_NE(result.err.find("motionsim: warning: skipped " + inputs_.file("Run_02.bvh")), std::string::npos) << result.err;
-  EXPECT_EQ(nlohmann::json::parse(run_cli("index info --json " + quote(library)).out)["clip_count"], 4);
+  EXPECT_NE(result.err.find("motionsim: warning: skipped " + inputs_.file("Run_02.bvh")),
+            std::string::npos)
+      << result.err;
+  EXPECT_EQ(nlohmann::json::parse(run_cli("index info --json " + quote(library)).out)["clip_count"],
+            4);
 }
 
 // ---- refusals ----------------------------------------------------------------
@@ -169,15 +188,24 @@ TEST_F(IndexCli, BuildRefusals) {
   };
   const Case cases[] = {
       {"index build " + quote(inputs_.file("bad.bvh")) + " -o " + quote(out()), "bad.bvh", 2},
-      {"index build " + quote(inputs_.file("missing.bvh")) + " -o " + quote(out()), "missing.bvh", 2},
-      {"index build " + quote(inputs_.file("empty_folder")) + " -o " + quote(out()), "empty_folder", 2},
+      {"index build " + quote(inputs_.file("missing.bvh")) + " -o " + quote(out()), "missing.bvh",
+       2},
+      {"index build " + quote(inputs_.file("empty_folder")) + " -o " + quote(out()), "empty_folder",
+       2},
       {"index build " + quote(inputs_.file("nested")) + " -o " + quote(out()), "--recursive", 2},
       {"index build " + quote(inputs_.file("map.csv")) + " -o " + quote(out()), "map.csv", 2},
-      {"index build " + folder + " -o " + quote(out()) + " --joint-map " + quote(inputs_.file("map.csv")), "map.csv", 2},
-      {"index build " + folder + " -o " + quote(out()) + " --joint-map " + quote(inputs_.file("nope.csv")), "nope.csv", 2},
-      {"index build " + folder + " -o " + quote(out()) + " --joints lshoulder,nosuchjoint", "nosuchjoint", 3},
-      {"index build " + folder + " -o " + quote(outputs_.file("no/such/dir/lib.msidx")), "no/such/dir/lib.msidx", 4},
-      {"index build " + folder + " -o " + quote(outputs_.path().string()), outputs_.path().string(), 4},
+      {"index build " + folder + " -o " + quote(out()) + " --joint-map " +
+           quote(inputs_.file("map.csv")),
+       "map.csv", 2},
+      {"index build " + folder + " -o " + quote(out()) + " --joint-map " +
+           quote(inputs_.file("nope.csv")),
+       "nope.csv", 2},
+      {"index build " + folder + " -o " + quote(out()) + " --joints lshoulder,nosuchjoint",
+       "nosuchjoint", 3},
+      {"index build " + folder + " -o " + quote(outputs_.file("no/such/dir/lib.msidx")),
+       "no/such/dir/lib.msidx", 4},
+      {"index build " + folder + " -o " + quote(outputs_.path().string()), outputs_.path().string(),
+       4},
       {"index build " + quote(take(1)) + " -o " + quote(take(1)), "Walk_01.bvh", 1},
       {"index build " + folder + " -o " + quote(out()) + " --threads -1", "--threads", 1},
       {"index build " + folder, "--output", 1},
@@ -210,15 +238,39 @@ const BadLibrary kBadLibraries[] = {
     {"empty.msidx", [](const std::string&) { return std::string(); }, "empty file"},
     {"cut_in_header.msidx", [](const std::string& v) { return v.substr(0, 40); }, "truncated"},
     {"cut_in_table.msidx", [](const std::string& v) { return v.substr(0, 100); }, "truncated"},
-    {"cut_in_data.msidx", [](const std::string& v) { return v.substr(0, v.size() / 2); }, "truncated"},
-    {"cut_at_end.msidx", [](const std::string& v) { return v.substr(0, v.size() - 1); }, "truncated"},
-    {"flipped_header.msidx", [](const std::string& v) { std::string b = v; b[33] ^= 4; return b; }, "header checksum"},
-    {"flipped_tail.msidx", [](const std::string& v) { std::string b = v; b[b.size() - 3] ^= 1; return b; }, "checksum"},
-    {"flipped_clip.msidx", [](const std::string& v) { std::string b = v; b[500] ^= 1; return b; }, "clip 0 'Walk_01'"},
-    {"future.msidx", [](const std::string& v) { return set_u32(v, 12, 7); }, "format version 7; this build reads version 1"},
-    {"big_endian.msidx", [](const std::string& v) { return set_u32(v, 8, 0x04030201); }, "big-endian"},
-    {"foreign.msidx", [](const std::string&) { return cli::paper_rig_bvh(3); }, "not a motionsim index"},
-    {"zeros.msidx", [](const std::string& v) { return std::string(v.size(), '\0'); }, "not a motionsim index"},
+    {"cut_in_data.msidx", [](const std::string& v) { return v.substr(0, v.size() / 2); },
+     "truncated"},
+    {"cut_at_end.msidx", [](const std::string& v) { return v.substr(0, v.size() - 1); },
+     "truncated"},
+    {"flipped_header.msidx",
+     [](const std::string& v) {
+       std::string b = v;
+       b[33] ^= 4;
+       return b;
+     },
+     "header checksum"},
+    {"flipped_tail.msidx",
+     [](const std::string& v) {
+       std::string b = v;
+       b[b.size() - 3] ^= 1;
+       return b;
+     },
+     "checksum"},
+    {"flipped_clip.msidx",
+     [](const std::string& v) {
+       std::string b = v;
+       b[500] ^= 1;
+       return b;
+     },
+     "clip 0 'Walk_01'"},
+    {"future.msidx", [](const std::string& v) { return set_u32(v, 12, 7); },
+     "format version 7; this build reads version 1"},
+    {"big_endian.msidx", [](const std::string& v) { return set_u32(v, 8, 0x04030201); },
+     "big-endian"},
+    {"foreign.msidx", [](const std::string&) { return cli::paper_rig_bvh(3); },
+     "not a motionsim index"},
+    {"zeros.msidx", [](const std::string& v) { return std::string(v.size(), '\0'); },
+     "not a motionsim index"},
     {"folder.msidx", nullptr, "is a directory"},
     {"missing.msidx", nullptr, "no such file"},
 };
@@ -232,18 +284,22 @@ TEST_P(BadLibraryCli, EveryCommandRefusesItNamingTheFile) {
   write_text_file(inputs.file("Walk_01.bvh"), cli::paper_rig_bvh(16));
   write_text_file(inputs.file("Walk_02.bvh"), cli::paper_rig_bvh(17, "LeftForeArm", 0.5));
   const std::string valid = inputs.file("valid.msidx");
-  ASSERT_EQ(run_cli("index build " + quote(inputs.file("Walk_01.bvh")) + " -o " + quote(valid)).exit_code, 0);
+  ASSERT_EQ(
+      run_cli("index build " + quote(inputs.file("Walk_01.bvh")) + " -o " + quote(valid)).exit_code,
+      0);
   const std::string path = inputs.file(bad.name);
   if (bad.make != nullptr) {
     write_text_file(path, bad.make(read_text_file(valid)));
   } else if (std::string(bad.name) == "folder.msidx") {
     fs::create_directory(path);
   }
-  const std::string before = fs::exists(path) && fs::is_regular_file(path) ? read_text_file(path) : "";
+  const std::string before =
+      fs::exists(path) && fs::is_regular_file(path) ? read_text_file(path) : "";
   const std::string forms[] = {
       "index info " + quote(path) + " --verify",
       "index info " + quote(path) + " --json --verify",
-      "index add " + quote(path) + " " + quote(inputs.file("Walk_02.bvh")) + " -o " + quote(outputs.file("out.msidx")),
+      "index add " + quote(path) + " " + quote(inputs.file("Walk_02.bvh")) + " -o " +
+          quote(outputs.file("out.msidx")),
       "index add " + quote(path) + " " + quote(inputs.file("Walk_02.bvh")),
   };
   for (const std::string& args : forms) {
@@ -266,7 +322,8 @@ std::string bad_library_name(const ::testing::TestParamInfo<int>& info) {
   return name;
 }
 
-INSTANTIATE_TEST_SUITE_P(AllKinds, BadLibraryCli, ::testing::Range(0, static_cast<int>(std::size(kBadLibraries))),
+INSTANTIATE_TEST_SUITE_P(AllKinds, BadLibraryCli,
+                         ::testing::Range(0, static_cast<int>(std::size(kBadLibraries))),
                          bad_library_name);
 
 TEST_F(IndexCli, InfoWithoutVerifyOpensALibraryWithACorruptedClip) {
@@ -283,8 +340,9 @@ TEST_F(IndexCli, InfoWithoutVerifyOpensALibraryWithACorruptedClip) {
 
 TEST_F(IndexCli, AddRefusesAnOutputThatIsAnInput) {
   const std::string library = build_library();
-  expect_clean_failure(run_cli("index add " + quote(library) + " " + quote(take(1)) + " -o " + quote(take(1))),
-                       "Walk_01.bvh", 1);
+  expect_clean_failure(
+      run_cli("index add " + quote(library) + " " + quote(take(1)) + " -o " + quote(take(1))),
+      "Walk_01.bvh", 1);
   EXPECT_EQ(read_text_file(take(1)), cli::paper_rig_bvh(13, "LeftForeArm", 0.3));
 }
 
@@ -292,7 +350,9 @@ TEST_F(IndexCli, AddRefusesWhenNoNewFileCanBeAdded) {
   const std::string library = build_library();
   const std::string before = read_text_file(library);
   write_text_file(inputs_.file("Bad_01.bvh"), "garbage");
-  expect_clean_failure(run_cli("index add " + quote(library) + " " + quote(inputs_.file("Bad_01.bvh"))), "Bad_01.bvh", 2);
+  expect_clean_failure(
+      run_cli("index add " + quote(library) + " " + quote(inputs_.file("Bad_01.bvh"))),
+      "Bad_01.bvh", 2);
   EXPECT_EQ(read_text_file(library), before);
   EXPECT_EQ(dir_entries(outputs_.path()), std::vector<std::string>{"lib.msidx"});
 }

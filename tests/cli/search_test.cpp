@@ -27,14 +27,14 @@ class SearchCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    const CliResult synth =
-        run_cli("synth --out " + sh(dir_->path() / "takes") + " --movements 4 --takes 3 --frames 80");
+    const CliResult synth = run_cli("synth --out " + sh(dir_->path() / "takes") +
+                                    " --movements 4 --takes 3 --frames 80");
     ASSERT_EQ(synth.exit_code, 0) << synth.err;
     const CliResult build =
         run_cli("index build " + sh(dir_->path() / "takes") + " -o " + sh(index_path()));
     ASSERT_EQ(build.exit_code, 0) << build.err;
-    const CliResult longer =
-        run_cli("synth --out " + sh(dir_->path() / "long") + " --movements 1 --takes 1 --frames 400");
+    const CliResult longer = run_cli("synth --out " + sh(dir_->path() / "long") +
+                                     " --movements 1 --takes 1 --frames 400");
     ASSERT_EQ(longer.exit_code, 0) << longer.err;
   }
   static void TearDownTestSuite() {
@@ -42,7 +42,9 @@ class SearchCli : public ::testing::Test {
     dir_ = nullptr;
   }
   static std::filesystem::path index_path() { return dir_->path() / "lib.msidx"; }
-  static std::filesystem::path take(const std::string& stem) { return dir_->path() / "takes" / (stem + ".bvh"); }
+  static std::filesystem::path take(const std::string& stem) {
+    return dir_->path() / "takes" / (stem + ".bvh");
+  }
   static std::vector<std::filesystem::path> takes() {
     std::vector<std::filesystem::path> out;
     for (const auto& entry : std::filesystem::directory_iterator(dir_->path() / "takes")) {
@@ -68,13 +70,15 @@ TEST_F(SearchCli, DistancesAreWhatCompareReportsAndTheQueryIsExcluded) {
   EXPECT_EQ(out["by"], "angular");
   EXPECT_EQ(out["k"], 5);
   ASSERT_EQ(out["results"].size(), 5u);
-  for (const char* key : {"candidates", "pruned", "dtw_computed", "seconds"}) EXPECT_TRUE(out["stats"].contains(key));
+  for (const char* key : {"candidates", "pruned", "dtw_computed", "seconds"})
+    EXPECT_TRUE(out["stats"].contains(key));
   EXPECT_EQ(out["stats"]["candidates"], 11);  // 12 takes less the query itself
   int rank = 0;
   double previous = -1.0;
   for (const nlohmann::json& r : out["results"]) {
     EXPECT_EQ(r["rank"], ++rank);
-    for (const char* key : {"clip", "path", "distance", "score", "start_frame", "end_frame", "start_s", "end_s"}) {
+    for (const char* key :
+         {"clip", "path", "distance", "score", "start_frame", "end_frame", "start_s", "end_s"}) {
       EXPECT_TRUE(r.contains(key)) << key;
     }
     EXPECT_TRUE(r["score"].is_null());
@@ -85,14 +89,16 @@ TEST_F(SearchCli, DistancesAreWhatCompareReportsAndTheQueryIsExcluded) {
     EXPECT_GE(r["distance"].get<double>(), previous);
     previous = r["distance"].get<double>();
     // The distance is compare's, bit for bit (JSON prints doubles exactly).
-    const nlohmann::json compare = parse(run_cli("compare " + sh(r["path"].get<std::string>()) + " " +
-                                                 sh(query) + " --warp dtw --metric angular --json"));
+    const nlohmann::json compare =
+        parse(run_cli("compare " + sh(r["path"].get<std::string>()) + " " + sh(query) +
+                      " --warp dtw --metric angular --json"));
     EXPECT_EQ(r["distance"].get<double>(), compare["scores"]["angular"].get<double>()) << r["clip"];
   }
   // The nearest takes are the query's movement's other two.
   const std::string movement = query.stem().string().substr(0, query.stem().string().rfind('_'));
   for (int r = 0; r < 2; ++r) {
-    EXPECT_EQ(out["results"][r]["clip"].get<std::string>().rfind(movement, 0), 0u) << out["results"][r]["clip"];
+    EXPECT_EQ(out["results"][r]["clip"].get<std::string>().rfind(movement, 0), 0u)
+        << out["results"][r]["clip"];
   }
   // --include-self: the query first, at distance 0.
   const nlohmann::json with_self = parse(run_cli(search(query, "-k 1 --include-self --json")));
@@ -103,9 +109,10 @@ TEST_F(SearchCli, DistancesAreWhatCompareReportsAndTheQueryIsExcluded) {
 TEST_F(SearchCli, BruteForceAndThreadCountsGiveTheSameResults) {
   const std::filesystem::path query = takes()[4];
   for (const std::string by : {"angular", "position"}) {
-    const nlohmann::json pruned = parse(run_cli(search(query, "-k 6 --band 0.2 --by " + by + " --json")));
-    const nlohmann::json brute =
-        parse(run_cli(search(query, "-k 6 --band 0.2 --by " + by + " --brute-force --threads 1 --json")));
+    const nlohmann::json pruned =
+        parse(run_cli(search(query, "-k 6 --band 0.2 --by " + by + " --json")));
+    const nlohmann::json brute = parse(
+        run_cli(search(query, "-k 6 --band 0.2 --by " + by + " --brute-force --threads 1 --json")));
     EXPECT_EQ(pruned["results"], brute["results"]) << by;
     EXPECT_EQ(brute["stats"]["dtw_computed"], brute["stats"]["candidates"]);
   }
@@ -113,7 +120,8 @@ TEST_F(SearchCli, BruteForceAndThreadCountsGiveTheSameResults) {
 
 TEST_F(SearchCli, RerankScoresAreWhatCompareReports) {
   const std::filesystem::path query = takes()[3];
-  const nlohmann::json out = parse(run_cli(search(query, "-k 3 --rerank kendall-displacement --shortlist 6 --json")));
+  const nlohmann::json out =
+      parse(run_cli(search(query, "-k 3 --rerank kendall-displacement --shortlist 6 --json")));
   ASSERT_EQ(out["results"].size(), 3u);
   EXPECT_EQ(out["rerank"], "kendall-displacement");
   double previous = 2.0;
@@ -130,7 +138,8 @@ TEST_F(SearchCli, RerankScoresAreWhatCompareReports) {
 
 TEST_F(SearchCli, SubsequenceFindsSegmentsAndTheTableIsReadable) {
   const std::filesystem::path query = takes()[7];
-  const nlohmann::json out = parse(run_cli(search(query, "--subsequence -k 3 --include-self --json")));
+  const nlohmann::json out =
+      parse(run_cli(search(query, "--subsequence -k 3 --include-self --json")));
   EXPECT_EQ(out["mode"], "subsequence");
   ASSERT_EQ(out["results"].size(), 3u);
   const nlohmann::json& best = out["results"][0];
@@ -158,10 +167,12 @@ TEST_F(SearchCli, RefusalsAreOneLineErrorsWithDocumentedCodes) {
   const std::filesystem::path query = takes()[0];
   const std::string index = sh(index_path());
   const std::filesystem::path garbage = dir_->path() / "garbage.msidx";
-  write_text_file(garbage, "not an index at all, just some text that is long enough to look like a header\n");
+  write_text_file(
+      garbage, "not an index at all, just some text that is long enough to look like a header\n");
   const std::filesystem::path long_query = dir_->path() / "long" / "Walk_01.bvh";
   const Refusal refusals[] = {
-      {"search " + sh(query) + " --index " + sh(dir_->path() / "missing.msidx"), 2, "missing.msidx"},
+      {"search " + sh(query) + " --index " + sh(dir_->path() / "missing.msidx"), 2,
+       "missing.msidx"},
       {"search " + sh(query) + " --index " + sh(garbage), 2, "garbage.msidx"},
       {"search " + sh(dir_->path() / "nope.bvh") + " --index " + index, 2, "nope.bvh"},
       {"search " + sh(test_data("two_bone_zxy.bvh")) + " --index " + index, 3, "two_bone_zxy.bvh"},
@@ -182,9 +193,11 @@ TEST_F(SearchCli, RefusalsAreOneLineErrorsWithDocumentedCodes) {
   for (const Refusal& r : refusals) {
     const CliResult result = run_cli(r.flags);
     EXPECT_EQ(result.exit_code, r.code) << r.flags << "\n" << result.err;
-    EXPECT_NE(result.err.find("motionsim: error: "), std::string::npos) << r.flags << "\n" << result.err;
+    EXPECT_NE(result.err.find("motionsim: error: "), std::string::npos) << r.flags << "\n"
+                                                                        << result.err;
     EXPECT_NE(result.err.find(r.message), std::string::npos) << r.flags << "\n" << result.err;
-    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << r.flags << "\n" << result.err;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << r.flags << "\n"
+                                                                         << result.err;
     EXPECT_TRUE(result.out.empty()) << r.flags;
   }
 }
@@ -199,11 +212,13 @@ TEST(SearchCliRealData, DistancesOnBcuTakesAreWhatCompareReports) {
   const std::string index = dir.file("bcu.msidx");
   const CliResult build = run_cli("index build" + paths + " -o '" + index + "'");
   ASSERT_EQ(build.exit_code, 0) << build.err;
-  const nlohmann::json out = parse(run_cli("search " + sh(files[1]) + " --index '" + index + "' -k 3 --json"));
+  const nlohmann::json out =
+      parse(run_cli("search " + sh(files[1]) + " --index '" + index + "' -k 3 --json"));
   ASSERT_EQ(out["results"].size(), 3u);
   for (const nlohmann::json& r : out["results"]) {
-    const nlohmann::json compare = parse(run_cli("compare " + sh(r["path"].get<std::string>()) + " " +
-                                                 sh(files[1]) + " --warp dtw --metric angular --json"));
+    const nlohmann::json compare =
+        parse(run_cli("compare " + sh(r["path"].get<std::string>()) + " " + sh(files[1]) +
+                      " --warp dtw --metric angular --json"));
     EXPECT_EQ(r["distance"].get<double>(), compare["scores"]["angular"].get<double>()) << r["clip"];
   }
 }

@@ -30,7 +30,8 @@ struct ViewFiles {
 
 TEST(ViewCommand, WritesOnePageAndASummary) {
   ViewFiles files(30, 45);
-  const CliResult r = run_cli("view " + quote(files.a) + " " + quote(files.b) + " -o " + quote(files.page) + " --json");
+  const CliResult r = run_cli("view " + quote(files.a) + " " + quote(files.b) + " -o " +
+                              quote(files.page) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json json = nlohmann::json::parse(r.out);
   EXPECT_EQ(json["frames_a"], 30);
@@ -44,17 +45,19 @@ TEST(ViewCommand, WritesOnePageAndASummary) {
   EXPECT_NE(html.find("\"format\":\"motionsim-viewer\""), std::string::npos);
   // Only the page itself was written beside the inputs.
   int files_in_dir = 0;
-  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(files.dir.path())) ++files_in_dir;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(files.dir.path()))
+    ++files_in_dir;
   EXPECT_EQ(files_in_dir, 3);
 }
 
 TEST(ViewCommand, LockStepOfUnequalLengthsHasNoScores) {
   ViewFiles files(30, 45);
-  const CliResult r =
-      run_cli("view " + quote(files.a) + " " + quote(files.b) + " -o " + quote(files.page) + " --warp none --json");
+  const CliResult r = run_cli("view " + quote(files.a) + " " + quote(files.b) + " -o " +
+                              quote(files.page) + " --warp none --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::parse(r.out)["scores"].is_null());
-  const CliResult text = run_cli("view " + quote(files.a) + " " + quote(files.b) + " -o " + quote(files.page) + " --warp none");
+  const CliResult text = run_cli("view " + quote(files.a) + " " + quote(files.b) + " -o " +
+                                 quote(files.page) + " --warp none");
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("differ in length"), std::string::npos) << text.out;
 }
@@ -68,18 +71,21 @@ TEST(ViewCommand, Errors) {
   const CliResult overwrite = run_cli("view " + pair + " -o " + quote(files.b));
   EXPECT_EQ(overwrite.exit_code, 1);
   EXPECT_NE(overwrite.err.find("motionsim: error:"), std::string::npos);
-  EXPECT_EQ(read_text_file(files.b), paper_rig_bvh(20, "LeftForeArm", 0.5)) << "the input was left alone";
+  EXPECT_EQ(read_text_file(files.b), paper_rig_bvh(20, "LeftForeArm", 0.5))
+      << "the input was left alone";
   EXPECT_EQ(run_cli("view " + pair + " -o " + quote(files.page) + " --band 0").exit_code, 1);
   // Invalid input: a missing file, named.
-  const CliResult missing = run_cli("view " + quote(files.dir.file("nope.bvh")) + " " + quote(files.b) + " -o " +
-                                    quote(files.page));
+  const CliResult missing = run_cli("view " + quote(files.dir.file("nope.bvh")) + " " +
+                                    quote(files.b) + " -o " + quote(files.page));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("nope.bvh"), std::string::npos);
   EXPECT_EQ(cli::split_lines(missing.err).size(), 1u);
   // Incompatible: a joint the rig lacks.
-  EXPECT_EQ(run_cli("view " + pair + " -o " + quote(files.page) + " --joints NoSuchJoint").exit_code, 3);
+  EXPECT_EQ(
+      run_cli("view " + pair + " -o " + quote(files.page) + " --joints NoSuchJoint").exit_code, 3);
   // Output: a folder that does not exist; nothing is left behind.
-  const CliResult unwritable = run_cli("view " + pair + " -o " + quote(files.dir.file("no/such/dir/view.html")));
+  const CliResult unwritable =
+      run_cli("view " + pair + " -o " + quote(files.dir.file("no/such/dir/view.html")));
   EXPECT_EQ(unwritable.exit_code, 4);
   EXPECT_FALSE(std::filesystem::exists(files.page));
 }

@@ -13,7 +13,8 @@ TEST(Error, FormatsPathLineAndMessage) {
 }
 
 TEST(Error, OmitsMissingLineAndPath) {
-  EXPECT_STREQ(Error(ErrorCode::kInvalidInput, "truncated", "take.fbx").what(), "take.fbx: truncated");
+  EXPECT_STREQ(Error(ErrorCode::kInvalidInput, "truncated", "take.fbx").what(),
+               "take.fbx: truncated");
   EXPECT_STREQ(Error(ErrorCode::kUsage, "no metric").what(), "no metric");
 }
 

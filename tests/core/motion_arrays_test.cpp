@@ -108,7 +108,8 @@ TEST(MotionFromArrays, WithoutEulerTheChannelsAreDerivedFromTheRotations) {
   ASSERT_TRUE(rebuilt.has_euler());
   for (int f = 0; f < rebuilt.frame_count(); ++f) {
     for (int j = 0; j < rebuilt.joint_count(); ++j) {
-      const Eigen::Quaterniond q = euler_to_quaternion(rebuilt.euler(f, j), rebuilt.skeleton().euler_orders()[j]);
+      const Eigen::Quaterniond q =
+          euler_to_quaternion(rebuilt.euler(f, j), rebuilt.skeleton().euler_orders()[j]);
       EXPECT_NEAR(std::abs(q.dot(loaded.rotation(f, j))), 1.0, 1e-12) << f << "," << j;
     }
   }
@@ -125,7 +126,8 @@ TEST(MotionFromArrays, DefaultOrderIsZxy) {
   MotionArrays arrays = buffers.arrays();
   arrays.euler_orders = {};
   const Motion rebuilt = motion_from_arrays(arrays);
-  for (int j = 0; j < rebuilt.joint_count(); ++j) EXPECT_EQ(rebuilt.skeleton().euler_orders()[j], EulerOrder::kZXY);
+  for (int j = 0; j < rebuilt.joint_count(); ++j)
+    EXPECT_EQ(rebuilt.skeleton().euler_orders()[j], EulerOrder::kZXY);
 }
 
 // One broken input per case: what to break and a phrase the message must hold.
@@ -157,8 +159,10 @@ TEST_P(MotionFromArraysRefuses, WithAnErrorNamingTheSourceAndTheElement) {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const BadCase kBadCases[] = {
     {"NoJoints", [](MotionArrays& a, auto&) { a.joint_names.clear(); }, "at least one joint"},
-    {"ParentCount", [](MotionArrays& a, auto&) { a.parents.pop_back(); }, "parents must hold one per joint"},
-    {"OffsetSize", [](MotionArrays& a, auto&) { a.offsets = a.offsets.first(6); }, "offsets must hold joints x 3"},
+    {"ParentCount", [](MotionArrays& a, auto&) { a.parents.pop_back(); },
+     "parents must hold one per joint"},
+    {"OffsetSize", [](MotionArrays& a, auto&) { a.offsets = a.offsets.first(6); },
+     "offsets must hold joints x 3"},
     {"RotationSize", [](MotionArrays& a, auto&) { a.rotations_wxyz = a.rotations_wxyz.first(8); },
      "rotations must hold frames x joints x 4 = 48"},
     {"NoFrames", [](MotionArrays& a, auto&) { a.frame_count = 0; }, "no frames"},
@@ -168,16 +172,19 @@ const BadCase kBadCases[] = {
        a.root_positions = s;
      },
      "not both or neither"},
-    {"NeitherTranslation", [](MotionArrays& a, auto&) { a.translations = {}; }, "not both or neither"},
+    {"NeitherTranslation", [](MotionArrays& a, auto&) { a.translations = {}; },
+     "not both or neither"},
     {"ZeroFps", [](MotionArrays& a, auto&) { a.fps = 0.0; }, "fps must be positive"},
     {"NaNFps", [](MotionArrays& a, auto&) { a.fps = kNaN; }, "fps must be positive"},
-    {"ParentOutOfRange", [](MotionArrays& a, auto&) { a.parents[2] = 7; }, "parent of joint 2 'Head' is 7"},
+    {"ParentOutOfRange", [](MotionArrays& a, auto&) { a.parents[2] = 7; },
+     "parent of joint 2 'Head' is 7"},
     {"Cycle",
      [](MotionArrays& a, auto&) {
        a.parents[1] = 2;  // Spine <-> Head
      },
      "parents form a cycle: "},
-    {"SelfParent", [](MotionArrays& a, auto&) { a.parents[3] = 3; }, "cycle: 3 'LeftLeg' -> 3 'LeftLeg'"},
+    {"SelfParent", [](MotionArrays& a, auto&) { a.parents[3] = 3; },
+     "cycle: 3 'LeftLeg' -> 3 'LeftLeg'"},
     {"RootNotFirst",
      [](MotionArrays& a, auto&) {
        a.parents[0] = 1;
@@ -235,12 +242,16 @@ const BadCase kBadCases[] = {
        a.euler_deg = s;
      },
      "euler at frame 0, joint 1 'Spine' gives a rotation 0.01745"},
-    {"EulerSize", [](MotionArrays& a, auto&) { a.euler_deg = a.euler_deg.first(3); }, "euler must hold"},
-    {"OrderCount", [](MotionArrays& a, auto&) { a.euler_orders.pop_back(); }, "euler_orders must hold"},
+    {"EulerSize", [](MotionArrays& a, auto&) { a.euler_deg = a.euler_deg.first(3); },
+     "euler must hold"},
+    {"OrderCount", [](MotionArrays& a, auto&) { a.euler_orders.pop_back(); },
+     "euler_orders must hold"},
 };
 
 INSTANTIATE_TEST_SUITE_P(BadInput, MotionFromArraysRefuses, ::testing::ValuesIn(kBadCases),
-                         [](const ::testing::TestParamInfo<BadCase>& case_info) { return std::string(case_info.param.name); });
+                         [](const ::testing::TestParamInfo<BadCase>& case_info) {
+                           return std::string(case_info.param.name);
+                         });
 
 }  // namespace
 }  // namespace motionsim

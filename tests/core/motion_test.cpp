@@ -50,7 +50,8 @@ TEST(Motion, SetEulerAppliesPreRotation) {
   angles.xyz_deg = Eigen::Vector3d(0, 0, 90);
   motion.set_euler(1, 1, angles);
   const Eigen::Quaterniond expected =
-      motion.skeleton().pre_rotations()[1] * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+      motion.skeleton().pre_rotations()[1] *
+      Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
   EXPECT_TRUE(motion.rotation(1, 1).isApprox(expected, 1e-12));
 }
 
@@ -58,7 +59,8 @@ TEST(Motion, PostRotationIsAppliedInverseAfterTheAnimatedRotation) {
   // FBX: local rotation = PreRotation * R * PostRotation^-1. Pre: 0.5 rad
   // about X; post: 90 degrees about Y; animated: 90 about Z.
   std::vector<JointDesc> joints = two_joint_skeleton()->descs();
-  joints[1].post_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+  joints[1].post_rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
   const auto skeleton = std::make_shared<const Skeleton>(std::move(joints));
   Motion motion(skeleton, 30.0, 2, true);
   // Rest: pre * post^-1.
@@ -66,7 +68,9 @@ TEST(Motion, PostRotationIsAppliedInverseAfterTheAnimatedRotation) {
   const Eigen::Quaterniond post_inverse(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()));
   EXPECT_TRUE(motion.rotation(0, 1).isApprox(pre * post_inverse, 1e-12));
   motion.set_euler(1, 1, EulerAngles{Eigen::Vector3d(0, 0, 90)});
-  const Eigen::Quaterniond expected = pre * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())) * post_inverse;
+  const Eigen::Quaterniond expected =
+      pre * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ())) *
+      post_inverse;
   EXPECT_TRUE(motion.rotation(1, 1).isApprox(expected, 1e-12));
   // Decomposition removes both again.
   Motion derived = motion.clone();
@@ -86,8 +90,9 @@ TEST(Motion, DerivedEulerReproducesRotationsAndIsContinuous) {
   Motion derived = motion.clone();
   derived.derive_euler_from_rotations();
   for (int f = 0; f < 40; ++f) {
-    const Eigen::Quaterniond rebuilt = motion.skeleton().pre_rotations()[1] *
-                                       euler_to_quaternion(derived.euler(f, 1), motion.skeleton().euler_orders()[1]);
+    const Eigen::Quaterniond rebuilt =
+        motion.skeleton().pre_rotations()[1] *
+        euler_to_quaternion(derived.euler(f, 1), motion.skeleton().euler_orders()[1]);
     EXPECT_NEAR(std::abs(rebuilt.dot(motion.rotation(f, 1))), 1.0, 1e-12);
     EXPECT_NEAR(derived.euler(f, 1).xyz_deg.z(), f * 10.0, 1e-9) << "frame " << f;
   }

@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
-#include <string>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "motionsim/core/error.h"
@@ -91,7 +91,8 @@ TEST(CorrelationTest, ScipyDocumentationExamples) {
   // scipy.stats.pearsonr docs: [1..5] vs [10, 9, 2.5, 6, 4] gives -0.7426106572325057.
   // By hand: mean y 6.3, dy (3.7, 2.7, -3.8, -0.3, -2.3): sum dx dy = -15,
   // sum dy^2 = 40.8, r = -15 / sqrt(408).
-  EXPECT_NEAR(pearson(Series{1, 2, 3, 4, 5}, Series{10, 9, 2.5, 6, 4}), -15.0 / std::sqrt(408.0), 1e-15);
+  EXPECT_NEAR(pearson(Series{1, 2, 3, 4, 5}, Series{10, 9, 2.5, 6, 4}), -15.0 / std::sqrt(408.0),
+              1e-15);
   EXPECT_NEAR(pearson(Series{1, 2, 3, 4, 5}, Series{10, 9, 2.5, 6, 4}), -0.7426106572325057, 1e-15);
 }
 
@@ -192,10 +193,13 @@ TEST(CorrelationTest, RankCorrelationsWithInfinitiesAndTinyRanges) {
   const double tiny = std::numeric_limits<double>::denorm_min();
   const Series denormals = {tiny, 0.0, 3 * tiny, 2 * tiny, tiny, -tiny};
   CorrelationWorkspace workspace;
-  EXPECT_NEAR(kendall_tau_b(with_inf, other, workspace), kendall_tau_b_naive(with_inf, other), 1e-15);
+  EXPECT_NEAR(kendall_tau_b(with_inf, other, workspace), kendall_tau_b_naive(with_inf, other),
+              1e-15);
   EXPECT_NEAR(spearman(with_inf, other, workspace), spearman_by_definition(with_inf, other), 1e-15);
-  EXPECT_NEAR(kendall_tau_b(denormals, other, workspace), kendall_tau_b_naive(denormals, other), 1e-15);
-  EXPECT_NEAR(spearman(denormals, other, workspace), spearman_by_definition(denormals, other), 1e-15);
+  EXPECT_NEAR(kendall_tau_b(denormals, other, workspace), kendall_tau_b_naive(denormals, other),
+              1e-15);
+  EXPECT_NEAR(spearman(denormals, other, workspace), spearman_by_definition(denormals, other),
+              1e-15);
 }
 
 TEST(CorrelationTest, LongSeriesTakeTheMergeAndRadixPaths) {
@@ -303,8 +307,10 @@ TEST(CorrelationTest, NaNSamplesGiveNaNWithoutCrashing) {
   const Series plain = {1, 2, 3, 4, 5};
   for (CorrelationMethod method : kAllCorrelationMethods) {
     CorrelationWorkspace workspace;
-    EXPECT_TRUE(std::isnan(correlate(method, with_nan, plain, workspace))) << correlation_method_name(method);
-    EXPECT_TRUE(std::isnan(series_score(method, plain, with_nan, workspace))) << correlation_method_name(method);
+    EXPECT_TRUE(std::isnan(correlate(method, with_nan, plain, workspace)))
+        << correlation_method_name(method);
+    EXPECT_TRUE(std::isnan(series_score(method, plain, with_nan, workspace)))
+        << correlation_method_name(method);
   }
 }
 
@@ -382,7 +388,8 @@ TEST(CorrelationTest, RowsAreTheRowByRowCoefficients) {
       correlate_rows(method, x, y, columns, out);
       CorrelationWorkspace workspace;
       for (std::size_t r = 0; r < rows; ++r) {
-        const std::span<const double> xr(x.data() + r * columns, columns), yr(y.data() + r * columns, columns);
+        const std::span<const double> xr(x.data() + r * columns, columns),
+            yr(y.data() + r * columns, columns);
         const double one = correlate(method, xr, yr, workspace);
         if (std::isnan(one)) {
           EXPECT_TRUE(std::isnan(out[r]));
@@ -441,7 +448,6 @@ TEST(SeriesScoreTest, ThresholdIsOnTheRange) {
   EXPECT_EQ(score(CorrelationMethod::kKendall, tiny_move, tiny_move), 1.0);
 }
 
-
 TEST(SeriesScoreTest, RankScoresTogetherEqualEachAloneBitForBit) {
   // Ties in a, in b and in both, signed zeros, flat and one-sided flat
   // series, NaN, infinities (the radix sort), and lengths on both sides of
@@ -455,8 +461,11 @@ TEST(SeriesScoreTest, RankScoresTogetherEqualEachAloneBitForBit) {
     const double spearman_alone = series_score(CorrelationMethod::kSpearman, a, b, alone);
     const double kendall_alone = series_score(CorrelationMethod::kKendall, a, b, alone);
     // Bitwise (NaN equal to NaN).
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.spearman), std::bit_cast<std::uint64_t>(spearman_alone)) << what;
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.kendall), std::bit_cast<std::uint64_t>(kendall_alone)) << what;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.spearman),
+              std::bit_cast<std::uint64_t>(spearman_alone))
+        << what;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.kendall), std::bit_cast<std::uint64_t>(kendall_alone))
+        << what;
   };
   const int lengths[] = {2, 3, 17, 300, 1000, 4096, 4097, 5000, 70000};
   for (int n : lengths) {
@@ -464,12 +473,30 @@ TEST(SeriesScoreTest, RankScoresTogetherEqualEachAloneBitForBit) {
       Series a(n), b(n);
       for (int i = 0; i < n; ++i) {
         switch (kind) {
-          case 0: a[i] = noise(rng); b[i] = 0.5 * a[i] + noise(rng); break;  // no ties
-          case 1: a[i] = level(rng); b[i] = noise(rng); break;                // ties in a
-          case 2: a[i] = noise(rng); b[i] = 0.25 * level(rng); break;         // ties in b
-          case 3: a[i] = level(rng); b[i] = level(rng) == 0 ? -0.0 : 0.0 + level(rng); break;  // both, signed zeros
-          case 4: a[i] = std::sin(0.01 * i); b[i] = 1e-7 * i / n; break;     // b flat
-          case 5: a[i] = noise(rng); b[i] = i % 7 == 0 ? std::numeric_limits<double>::infinity() : noise(rng); break;
+          case 0:
+            a[i] = noise(rng);
+            b[i] = 0.5 * a[i] + noise(rng);
+            break;  // no ties
+          case 1:
+            a[i] = level(rng);
+            b[i] = noise(rng);
+            break;  // ties in a
+          case 2:
+            a[i] = noise(rng);
+            b[i] = 0.25 * level(rng);
+            break;  // ties in b
+          case 3:
+            a[i] = level(rng);
+            b[i] = level(rng) == 0 ? -0.0 : 0.0 + level(rng);
+            break;  // both, signed zeros
+          case 4:
+            a[i] = std::sin(0.01 * i);
+            b[i] = 1e-7 * i / n;
+            break;  // b flat
+          case 5:
+            a[i] = noise(rng);
+            b[i] = i % 7 == 0 ? std::numeric_limits<double>::infinity() : noise(rng);
+            break;
         }
       }
       check(a, b, "n " + std::to_string(n) + " kind " + std::to_string(kind));
@@ -493,11 +520,13 @@ TEST(SeriesScoreTest, RankedSeriesGiveTheSameScoresBitForBit) {
     const RankedSeries range_a = rank_series(a, false), range_b = rank_series(b, false);
     EXPECT_TRUE(range_a.order.empty()) << what;
     for (CorrelationMethod method : kAllCorrelationMethods) {
-      EXPECT_EQ(bits(series_score(method, a, b, ra, rb, ranked_workspace)), bits(series_score(method, a, b, plain)))
+      EXPECT_EQ(bits(series_score(method, a, b, ra, rb, ranked_workspace)),
+                bits(series_score(method, a, b, plain)))
           << what << " " << correlation_method_name(method);
     }
-    EXPECT_EQ(bits(series_score(CorrelationMethod::kPearson, a, b, range_a, range_b, ranked_workspace)),
-              bits(series_score(CorrelationMethod::kPearson, a, b, plain)))
+    EXPECT_EQ(
+        bits(series_score(CorrelationMethod::kPearson, a, b, range_a, range_b, ranked_workspace)),
+        bits(series_score(CorrelationMethod::kPearson, a, b, plain)))
         << what;
     const RankScores together = rank_series_scores(a, b, ra, rb, ranked_workspace);
     const RankScores reference = rank_series_scores(a, b, plain);
@@ -518,12 +547,30 @@ TEST(SeriesScoreTest, RankedSeriesGiveTheSameScoresBitForBit) {
       Series a(n), b(n);
       for (int i = 0; i < n; ++i) {
         switch (kind) {
-          case 0: a[i] = noise(rng); b[i] = 0.5 * a[i] + noise(rng); break;
-          case 1: a[i] = level(rng); b[i] = noise(rng); break;
-          case 2: a[i] = noise(rng); b[i] = 0.25 * level(rng); break;
-          case 3: a[i] = level(rng); b[i] = level(rng) == 0 ? -0.0 : 0.0 + level(rng); break;
-          case 4: a[i] = std::sin(0.01 * i); b[i] = 1e-7 * i / n; break;
-          case 5: a[i] = noise(rng); b[i] = i % 7 == 0 ? std::numeric_limits<double>::infinity() : noise(rng); break;
+          case 0:
+            a[i] = noise(rng);
+            b[i] = 0.5 * a[i] + noise(rng);
+            break;
+          case 1:
+            a[i] = level(rng);
+            b[i] = noise(rng);
+            break;
+          case 2:
+            a[i] = noise(rng);
+            b[i] = 0.25 * level(rng);
+            break;
+          case 3:
+            a[i] = level(rng);
+            b[i] = level(rng) == 0 ? -0.0 : 0.0 + level(rng);
+            break;
+          case 4:
+            a[i] = std::sin(0.01 * i);
+            b[i] = 1e-7 * i / n;
+            break;
+          case 5:
+            a[i] = noise(rng);
+            b[i] = i % 7 == 0 ? std::numeric_limits<double>::infinity() : noise(rng);
+            break;
         }
       }
       check(a, b, "n " + std::to_string(n) + " kind " + std::to_string(kind));
@@ -548,13 +595,16 @@ TEST(SeriesScoreTest, RankedSeriesThatDoNotFitAreAUsageError) {
     }
     return std::nullopt;
   };
-  EXPECT_EQ(code([&] { series_score(CorrelationMethod::kKendall, a, b, ra, without_order, workspace); }),
+  EXPECT_EQ(
+      code([&] { series_score(CorrelationMethod::kKendall, a, b, ra, without_order, workspace); }),
+      ErrorCode::kUsage);
+  EXPECT_EQ(code([&] { rank_series_scores(a, b, ra, rank_series(shorter, true), workspace); }),
             ErrorCode::kUsage);
-  EXPECT_EQ(code([&] { rank_series_scores(a, b, ra, rank_series(shorter, true), workspace); }), ErrorCode::kUsage);
   EXPECT_EQ(code([&] { rank_series(Series{}, true); }), ErrorCode::kUsage);
   // Pearson needs no order.
-  EXPECT_EQ(code([&] { series_score(CorrelationMethod::kPearson, a, b, ra, without_order, workspace); }),
-            std::nullopt);
+  EXPECT_EQ(
+      code([&] { series_score(CorrelationMethod::kPearson, a, b, ra, without_order, workspace); }),
+      std::nullopt);
 }
 
 }  // namespace

@@ -41,18 +41,21 @@ TEST(InversionsTest, ByHand) {
 
 TEST(InversionsTest, RandomPermutationsAcrossWordBoundaries) {
   std::mt19937 rng(3);
-  std::vector<int> lengths = {1, 2, 63, 64, 65, 127, 128, 129, 637, 1000, 1023, 1024, 1025, 4095, 4096};
+  std::vector<int> lengths = {1,   2,    63,   64,   65,   127,  128, 129,
+                              637, 1000, 1023, 1024, 1025, 4095, 4096};
   std::uniform_int_distribution<int> any_length(1, 4096);
   for (int extra = 0; extra < 40; ++extra) lengths.push_back(any_length(rng));
   for (int n : lengths) {
     std::vector<int> permutation(static_cast<std::size_t>(n));
     std::iota(permutation.begin(), permutation.end(), 0);
     std::shuffle(permutation.begin(), permutation.end(), rng);
-    EXPECT_EQ(count_permutation_inversions(permutation), brute_force_inversions(permutation)) << "n " << n;
+    EXPECT_EQ(count_permutation_inversions(permutation), brute_force_inversions(permutation))
+        << "n " << n;
     // Nearly sorted: a few adjacent swaps.
     std::sort(permutation.begin(), permutation.end());
     for (int k = 0; k + 1 < n; k += 7) std::swap(permutation[k], permutation[k + 1]);
-    EXPECT_EQ(count_permutation_inversions(permutation), brute_force_inversions(permutation)) << "n " << n;
+    EXPECT_EQ(count_permutation_inversions(permutation), brute_force_inversions(permutation))
+        << "n " << n;
   }
 }
 

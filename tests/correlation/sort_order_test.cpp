@@ -46,7 +46,8 @@ void expect_sorted_like_stable_sort(const Series& values, const char* what) {
   radix_sort_order(values, order, scratch);
   // The radix sort puts -0.0 before +0.0; the oracle treats them as equal.
   // Compare the values in sorted order, and the indices where no signed zeros are.
-  const bool signed_zeros = std::any_of(values.begin(), values.end(), [](double v) { return v == 0.0; });
+  const bool signed_zeros =
+      std::any_of(values.begin(), values.end(), [](double v) { return v == 0.0; });
   if (!signed_zeros) {
     EXPECT_EQ(order, expected) << what << ": radix, n " << values.size();
   }
@@ -108,9 +109,15 @@ TEST(SortOrderTest, RandomSeriesWithAndWithoutTies) {
     Series x(n);
     for (int i = 0; i < n; ++i) {
       switch (trial % 3) {
-        case 0: x[i] = 0.25 * level(rng) - 0.5; break;                    // heavy ties
-        case 1: x[i] = noise(rng); break;                                 // no ties
-        default: x[i] = std::round(noise(rng) * 100.0) / 100.0; break;  // some ties
+        case 0:
+          x[i] = 0.25 * level(rng) - 0.5;
+          break;  // heavy ties
+        case 1:
+          x[i] = noise(rng);
+          break;  // no ties
+        default:
+          x[i] = std::round(noise(rng) * 100.0) / 100.0;
+          break;  // some ties
       }
     }
     expect_sorted_like_stable_sort(x, "random");

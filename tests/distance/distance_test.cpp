@@ -19,7 +19,9 @@ using Eigen::AngleAxisd;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
 
-Quaterniond about(const Vector3d& axis, double angle_rad) { return Quaterniond(AngleAxisd(angle_rad, axis)); }
+Quaterniond about(const Vector3d& axis, double angle_rad) {
+  return Quaterniond(AngleAxisd(angle_rad, axis));
+}
 
 // Global positions of every joint of a clip, frame-major.
 std::vector<Vector3d> global_positions(const Motion& motion) {
@@ -33,7 +35,8 @@ std::vector<Vector3d> global_positions(const Motion& motion) {
 TEST(AngularDistance, QuarterAndHalfTurnsAboutX) {
   const Quaterniond identity = Quaterniond::Identity();
   // 90 degrees: |q.r| = cos(45 deg), (2/pi) * acos(cos(pi/4)) = (2/pi)(pi/4) = 0.5.
-  EXPECT_NEAR(angular_distance(identity, about(Vector3d::UnitX(), std::numbers::pi / 2)), 0.5, 1e-15);
+  EXPECT_NEAR(angular_distance(identity, about(Vector3d::UnitX(), std::numbers::pi / 2)), 0.5,
+              1e-15);
   // 180 degrees: |q.r| = cos(90 deg) = 0, (2/pi) * (pi/2) = 1.
   EXPECT_NEAR(angular_distance(identity, about(Vector3d::UnitX(), std::numbers::pi)), 1.0, 1e-15);
   // Same rotation: 0 exactly.
@@ -69,7 +72,8 @@ TEST(AngularDistance, TotalsPerJointAndPerFrame) {
   EXPECT_NEAR(per_joint[0], 1.0, 1e-14);
   EXPECT_NEAR(per_joint[1], 1.0, 1e-14);
   // The per-frame kernel (DTW's cost) gives the inner sum: frame 1 = 0.5 + 1.
-  EXPECT_NEAR(angular_frame_distance(std::span(a).subspan(2, 2), std::span(b).subspan(2, 2)), 1.5, 1e-14);
+  EXPECT_NEAR(angular_frame_distance(std::span(a).subspan(2, 2), std::span(b).subspan(2, 2)), 1.5,
+              1e-14);
 }
 
 TEST(PositionDistance, KnownOffsets) {
@@ -81,7 +85,8 @@ TEST(PositionDistance, KnownOffsets) {
   EXPECT_DOUBLE_EQ(position_distance_total(a, b, 2, per_joint), 12.0);
   EXPECT_DOUBLE_EQ(per_joint[0], 10.0);
   EXPECT_DOUBLE_EQ(per_joint[1], 2.0);
-  EXPECT_DOUBLE_EQ(position_frame_distance(std::span(a).subspan(2, 2), std::span(b).subspan(2, 2)), 7.0);
+  EXPECT_DOUBLE_EQ(position_frame_distance(std::span(a).subspan(2, 2), std::span(b).subspan(2, 2)),
+                   7.0);
 }
 
 TEST(VelocityDistance, ConstantOffsetIsZeroAndConstantSpeedIsCounted) {
@@ -105,7 +110,8 @@ TEST(GroundPlaneFit, RecoversAKnownRotationAndTranslation) {
   // a = T b with T = rotation of 0.7 rad about Y, then (2, 0, -3): the fit
   // must return exactly that T (up to rounding).
   const std::vector<Vector3d> b = {{1, 0, 0}, {0, 2, 1}, {-1, 1, 3}, {2, 5, -2}, {0.5, -1, 0.25}};
-  const Eigen::Isometry3d truth = Eigen::Translation3d(2, 0, -3) * AngleAxisd(0.7, Vector3d::UnitY());
+  const Eigen::Isometry3d truth =
+      Eigen::Translation3d(2, 0, -3) * AngleAxisd(0.7, Vector3d::UnitY());
   std::vector<Vector3d> a;
   for (const Vector3d& p : b) a.push_back(truth * p);
   const GroundPlaneTransform fit = fit_ground_plane(a, b);
@@ -127,7 +133,8 @@ TEST(GroundPlaneFit, IdenticalCloudsGiveTheIdentity) {
 
 TEST(PointCloudDistance, RigidGroundPlaneMotionIsRemoved) {
   const Motion clip = testing::walking_clip(40);
-  const Eigen::Isometry3d move = Eigen::Translation3d(50, 0, -20) * AngleAxisd(1.1, Vector3d::UnitY());
+  const Eigen::Isometry3d move =
+      Eigen::Translation3d(50, 0, -20) * AngleAxisd(1.1, Vector3d::UnitY());
   const std::vector<Vector3d> a = global_positions(clip);
   const std::vector<Vector3d> b = global_positions(testing::moved_clip(clip, move));
   // Every window of b is the same rigid ground-plane move of a's window,
@@ -201,10 +208,13 @@ TEST(Distances, MismatchedArraysAreIncompatible) {
   EXPECT_EQ(code_of([&] { position_distance_total(three, four, 1); }), ErrorCode::kIncompatible);
   // 3 samples are not whole frames of 2 joints.
   EXPECT_EQ(code_of([&] { velocity_distance_total(three, three, 2); }), ErrorCode::kIncompatible);
-  EXPECT_EQ(code_of([&] { point_cloud_distance_total(three, three, 0); }), ErrorCode::kIncompatible);
+  EXPECT_EQ(code_of([&] { point_cloud_distance_total(three, three, 0); }),
+            ErrorCode::kIncompatible);
   std::vector<double> wrong_size(2);
-  EXPECT_EQ(code_of([&] { position_distance_total(three, three, 1, wrong_size); }), ErrorCode::kIncompatible);
-  EXPECT_EQ(code_of([&] { point_cloud_distance_total(three, three, 1, {}, -1); }), ErrorCode::kUsage);
+  EXPECT_EQ(code_of([&] { position_distance_total(three, three, 1, wrong_size); }),
+            ErrorCode::kIncompatible);
+  EXPECT_EQ(code_of([&] { point_cloud_distance_total(three, three, 1, {}, -1); }),
+            ErrorCode::kUsage);
 }
 
 }  // namespace

@@ -68,7 +68,8 @@ TEST(Bootstrap, SameSeedSameIntervals) {
   // Equal element by element (NaN where a replicate left a set empty).
   ASSERT_EQ(r1.overlap.size(), r2.overlap.size());
   for (std::size_t i = 0; i < r1.overlap.size(); ++i) {
-    EXPECT_TRUE(r1.overlap[i] == r2.overlap[i] || (std::isnan(r1.overlap[i]) && std::isnan(r2.overlap[i])));
+    EXPECT_TRUE(r1.overlap[i] == r2.overlap[i] ||
+                (std::isnan(r1.overlap[i]) && std::isnan(r2.overlap[i])));
     EXPECT_EQ(r1.map[i], r2.map[i]);
   }
   const ConfidenceInterval ci = percentile_interval(r1.overlap);

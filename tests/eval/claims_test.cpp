@@ -50,8 +50,8 @@ const Metric kB = Metric::correlation(CorrelationMethod::kSpearman, Parameterisa
 
 // An evaluation of two metrics on six movements, with `replicates`
 // bootstrap resamples of seed `seed`.
-EvaluationResult two_metrics(const std::vector<double>& raw_a, const std::vector<double>& raw_b, int replicates = 400,
-                             std::uint64_t seed = 1) {
+EvaluationResult two_metrics(const std::vector<double>& raw_a, const std::vector<double>& raw_b,
+                             int replicates = 400, std::uint64_t seed = 1) {
   EvaluationResult result;
   result.sets = build_pair_sets(kMovements);
   result.movements.resize(kMovements);
@@ -64,11 +64,13 @@ EvaluationResult two_metrics(const std::vector<double>& raw_a, const std::vector
 }
 
 std::vector<double> all_movements(const PairSets& sets, Pattern pattern) {
-  return raw_scores(sets, [=](int) { return pattern; }, [](int m) { return m; });
+  return raw_scores(
+      sets, [=](int) { return pattern; }, [](int m) { return m; });
 }
 
 Claim a_beats_b(const Metric& a, const Metric& b) {
-  return {"test", "A beats B", Comparison::kAlignment, {{{a.name(), "", {a}}, {b.name(), "", {b}}}}};
+  return {
+      "test", "A beats B", Comparison::kAlignment, {{{a.name(), "", {a}}, {b.name(), "", {b}}}}};
 }
 
 ComparisonTest only_comparison(const EvaluationResult& result, const Claim& claim) {
@@ -108,7 +110,8 @@ TEST(Claims, PairedDifferenceUsesTheSameResamples) {
   EXPECT_DOUBLE_EQ(d.ci.high, 0.5);
   EXPECT_EQ(d.verdict, Verdict::kHolds);
   EXPECT_LT(percentile_interval(b).high, percentile_interval(a).high);
-  EXPECT_GT(percentile_interval(b).high, percentile_interval(a).low);  // the separate intervals overlap
+  EXPECT_GT(percentile_interval(b).high,
+            percentile_interval(a).low);  // the separate intervals overlap
 
   // Differences 3, -1, 1, 5, 0 sorted: -1 0 1 3 5; the 2.5th and 97.5th
   // percentiles by linear interpolation: -1 + 0.1 * 1 = -0.9 and 3 + 0.9 * 2 = 4.8.
@@ -128,7 +131,8 @@ TEST(Claims, PairedDifferenceUsesTheSameResamples) {
 
 TEST(Claims, ClearWinHoldsAndItsMirrorIsReversed) {
   const PairSets sets = build_pair_sets(kMovements);
-  const EvaluationResult result = two_metrics(all_movements(sets, Pattern::kPerfect), all_movements(sets, Pattern::kMixed));
+  const EvaluationResult result =
+      two_metrics(all_movements(sets, Pattern::kPerfect), all_movements(sets, Pattern::kMixed));
   const ComparisonResult& a = result.metrics[0].of(Comparison::kAlignment);
   const ComparisonResult& b = result.metrics[1].of(Comparison::kAlignment);
   // A separates the sets perfectly: overlap 0 and MAP 1 (every score's n
@@ -156,10 +160,12 @@ TEST(Claims, MirroredMetricsTie) {
   // same values: the same score sets, so the same overlap and MAP, and a
   // difference whose resampling distribution is symmetric about 0.
   const PairSets sets = build_pair_sets(kMovements);
-  const auto a = raw_scores(sets, [](int m) { return m < 3 ? Pattern::kPerfect : Pattern::kMixed; },
-                            [](int m) { return m; });
-  const auto b = raw_scores(sets, [](int m) { return m >= 3 ? Pattern::kPerfect : Pattern::kMixed; },
-                            [](int m) { return (m + 3) % kMovements; });
+  const auto a = raw_scores(
+      sets, [](int m) { return m < 3 ? Pattern::kPerfect : Pattern::kMixed; },
+      [](int m) { return m; });
+  const auto b = raw_scores(
+      sets, [](int m) { return m >= 3 ? Pattern::kPerfect : Pattern::kMixed; },
+      [](int m) { return (m + 3) % kMovements; });
   const EvaluationResult result = two_metrics(a, b);
   const ComparisonTest tie = only_comparison(result, a_beats_b(kA, kB));
   EXPECT_EQ(tie.overlap.value, 0.0);
@@ -173,10 +179,12 @@ TEST(Claims, MirroredMetricsTie) {
 
 TEST(Claims, AMetricAgainstItselfIsExactlyZero) {
   const PairSets sets = build_pair_sets(kMovements);
-  const auto mixed = raw_scores(sets, [](int m) { return m % 2 ? Pattern::kPerfect : Pattern::kMixed; },
-                                [](int m) { return m; });
+  const auto mixed = raw_scores(
+      sets, [](int m) { return m % 2 ? Pattern::kPerfect : Pattern::kMixed; },
+      [](int m) { return m; });
   const EvaluationResult result = two_metrics(mixed, mixed);
-  for (const Claim& claim : {a_beats_b(kA, kA), a_beats_b(kA, kB)}) {  // itself, and an identical copy
+  for (const Claim& claim :
+       {a_beats_b(kA, kA), a_beats_b(kA, kB)}) {  // itself, and an identical copy
     const ComparisonTest same = only_comparison(result, claim);
     EXPECT_EQ(same.overlap.value, 0.0);
     EXPECT_EQ(same.overlap.ci.low, 0.0);
@@ -192,7 +200,8 @@ TEST(Claims, AMetricAgainstItselfIsExactlyZero) {
 
 TEST(Claims, ClaimVerdictFromItsComparisons) {
   const PairSets sets = build_pair_sets(kMovements);
-  const EvaluationResult result = two_metrics(all_movements(sets, Pattern::kPerfect), all_movements(sets, Pattern::kMixed));
+  const EvaluationResult result =
+      two_metrics(all_movements(sets, Pattern::kPerfect), all_movements(sets, Pattern::kMixed));
   const ClaimSide a{kA.name(), "", {kA}}, b{kB.name(), "", {kB}};
   const Claim holds_and_tie{"t1", "", Comparison::kAlignment, {{a, b}, {a, a}}};
   const Claim holds_and_reversed{"t2", "", Comparison::kAlignment, {{a, b}, {b, a}}};
@@ -238,8 +247,10 @@ EvaluationResult fifteen_correlations(int replicates, std::uint64_t seed) {
   for (const Metric& metric : Metric::all()) {
     if (!metric.is_correlation()) continue;
     const int shift = index++;
-    const auto raw = raw_scores(result.sets, [=](int m) { return (m + shift) % 3 == 0 ? Pattern::kMixed : Pattern::kPerfect; },
-                                [=](int m) { return (m * 7 + shift) % 11; });
+    const auto raw = raw_scores(
+        result.sets,
+        [=](int m) { return (m + shift) % 3 == 0 ? Pattern::kMixed : Pattern::kPerfect; },
+        [=](int m) { return (m * 7 + shift) % 11; });
     result.metrics.push_back(test_metric(metric, result.sets, raw, {}, counts));
   }
   return result;
@@ -269,7 +280,8 @@ TEST(Claims, MeanSidesMatchTable1MeanRows) {
 
 TEST(Claims, DeterministicForASeedWhateverTheThreads) {
   auto run = [](int threads, std::uint64_t seed) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                              static_cast<std::size_t>(threads));
     return test_claims(fifteen_correlations(200, seed));
   };
   const std::vector<ClaimResult> one = run(1, 3), two = run(2, 3), other_seed = run(2, 4);
@@ -280,7 +292,8 @@ TEST(Claims, DeterministicForASeedWhateverTheThreads) {
     ASSERT_EQ(one[c].comparisons.size(), two[c].comparisons.size());
     EXPECT_EQ(one[c].verdict, two[c].verdict);
     for (std::size_t k = 0; k < one[c].comparisons.size(); ++k) {
-      const ComparisonTest &x = one[c].comparisons[k], &y = two[c].comparisons[k], &z = other_seed[c].comparisons[k];
+      const ComparisonTest &x = one[c].comparisons[k], &y = two[c].comparisons[k],
+                           &z = other_seed[c].comparisons[k];
       EXPECT_EQ(x.overlap.ci.low, y.overlap.ci.low);
       EXPECT_EQ(x.overlap.ci.high, y.overlap.ci.high);
       EXPECT_EQ(x.map.ci.low, y.map.ci.low);
@@ -295,19 +308,23 @@ TEST(Claims, DeterministicForASeedWhateverTheThreads) {
 TEST(Claims, PaperClaimsAreTheConclusionsStated) {
   const std::vector<Claim> claims = paper_claims();
   const std::vector<std::pair<std::string, std::size_t>> expected = {
-      {"rank-beats-pearson", 10},         {"rank-beats-pearson-means", 2},   {"kendall-best-correlation", 2},
-      {"displacement-kendall-best", 18},  {"correlation-beats-distance", 1}, {"angular-beats-correlations", 15},
-      {"position-beats-correlations", 15}, {"velocity-worst-alignment", 18}, {"velocity-worst-similarity", 18}};
+      {"rank-beats-pearson", 10},          {"rank-beats-pearson-means", 2},
+      {"kendall-best-correlation", 2},     {"displacement-kendall-best", 18},
+      {"correlation-beats-distance", 1},   {"angular-beats-correlations", 15},
+      {"position-beats-correlations", 15}, {"velocity-worst-alignment", 18},
+      {"velocity-worst-similarity", 18}};
   ASSERT_EQ(claims.size(), expected.size());
   for (std::size_t i = 0; i < claims.size(); ++i) {
     EXPECT_EQ(claims[i].key, expected[i].first);
     EXPECT_EQ(claims[i].comparisons.size(), expected[i].second) << claims[i].key;
     EXPECT_FALSE(claims[i].statement.empty());
-    for (const ClaimComparison& c : claims[i].comparisons) EXPECT_NE(c.a.key, c.b.key) << claims[i].key;
+    for (const ClaimComparison& c : claims[i].comparisons)
+      EXPECT_NE(c.a.key, c.b.key) << claims[i].key;
   }
   const bool similarity[] = {false, false, false, false, false, true, true, false, true};
   for (std::size_t i = 0; i < claims.size(); ++i) {
-    EXPECT_EQ(claims[i].task, similarity[i] ? Comparison::kSimilarity : Comparison::kAlignment) << claims[i].key;
+    EXPECT_EQ(claims[i].task, similarity[i] ? Comparison::kSimilarity : Comparison::kAlignment)
+        << claims[i].key;
   }
   // Velocity is B (the side expected to lose) in all of its comparisons.
   for (const ClaimComparison& c : claims[8].comparisons) EXPECT_EQ(c.b.key, "velocity");

@@ -34,7 +34,8 @@ Motion wavy_motion() {
   for (int f = 0; f < motion.frame_count(); ++f) {
     for (int j = 0; j < motion.joint_count(); ++j) {
       EulerAngles e;
-      e.xyz_deg = Eigen::Vector3d(30.0 * std::sin(0.1 * f + j), 20.0 * std::cos(0.07 * f * (j + 1)), 0.0);
+      e.xyz_deg =
+          Eigen::Vector3d(30.0 * std::sin(0.1 * f + j), 20.0 * std::cos(0.07 * f * (j + 1)), 0.0);
       motion.set_euler(f, j, e);
     }
     motion.translation(f, 0) = Eigen::Vector3d(0.5 * f, 90.0 + std::sin(0.2 * f), -0.25 * f);
@@ -76,8 +77,10 @@ TEST(SameMotionData, EachChannelAgainstItsTolerance) {
   };
   const Case cases[] = {
       {"euler", [](Motion& m, double d) { m.euler(10, 2).xyz_deg.y() += d; }, tolerance.euler_deg},
-      {"quaternion", [](Motion& m, double d) { m.rotation(11, 1).coeffs().x() += d; }, tolerance.quaternion},
-      {"translation", [](Motion& m, double d) { m.translation(12, 0).z() += d; }, tolerance.translation_cm},
+      {"quaternion", [](Motion& m, double d) { m.rotation(11, 1).coeffs().x() += d; },
+       tolerance.quaternion},
+      {"translation", [](Motion& m, double d) { m.translation(12, 0).z() += d; },
+       tolerance.translation_cm},
   };
   for (const Case& c : cases) {
     for (double sign : {1.0, -1.0}) {

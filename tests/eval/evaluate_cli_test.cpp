@@ -13,7 +13,8 @@ namespace {
 std::string six_takes() {
   const auto files = testing::bcu_fbx_files();
   std::string args;
-  for (int i = 0; i < 6 && i < static_cast<int>(files.size()); ++i) args += " '" + files[i].string() + "'";
+  for (int i = 0; i < 6 && i < static_cast<int>(files.size()); ++i)
+    args += " '" + files[i].string() + "'";
   return args;
 }
 
@@ -25,7 +26,9 @@ nlohmann::json without_timing(const std::string& text) {
 
 TEST(EvaluateCli, TwoMovementsCountsAndThreadIndependence) {
   MOTIONSIM_REQUIRE_BCU_DATA();
-  const std::string common = "evaluate" + six_takes() + " --metric kendall-displacement angular --bootstrap 50 --json --no-timing";
+  const std::string common =
+      "evaluate" + six_takes() +
+      " --metric kendall-displacement angular --bootstrap 50 --json --no-timing";
   const testing::CliResult one = testing::run_cli(common + " --threads 1");
   const testing::CliResult two = testing::run_cli(common + " --threads 2");
   ASSERT_EQ(one.exit_code, 0) << one.err;
@@ -57,8 +60,9 @@ TEST(EvaluateCli, ReportFolderAndRefusals) {
   MOTIONSIM_REQUIRE_BCU_DATA();
   testing::TempDir dir;
   const std::string report = dir.file("report");
-  const testing::CliResult run =
-      testing::run_cli("evaluate" + six_takes() + " --metric pearson-euler --bootstrap 0 --no-timing --report '" + report + "'");
+  const testing::CliResult run = testing::run_cli(
+      "evaluate" + six_takes() + " --metric pearson-euler --bootstrap 0 --no-timing --report '" +
+      report + "'");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   for (const char* name : {"table1.md", "table1.json", "scores.csv", "report.html"}) {
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(report) / name)) << name;
@@ -66,19 +70,22 @@ TEST(EvaluateCli, ReportFolderAndRefusals) {
   const std::string html = testing::read_text_file(std::filesystem::path(report) / "report.html");
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_EQ(html.find("<script"), std::string::npos);  // self-contained, no scripts
-  EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // only the SVG namespace
+  EXPECT_EQ(html.find("http://"),
+            html.find("http://www.w3.org/2000/svg"));  // only the SVG namespace
   // 12 + 18 + 72 + 4 rows plus the header.
   const std::string csv = testing::read_text_file(std::filesystem::path(report) / "scores.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 107);
   // A report folder that is an input is refused.
   const std::string data = testing::bcu_fbx_dir().string();
-  const testing::CliResult refused = testing::run_cli("evaluate '" + data + "' --report '" + data + "'");
+  const testing::CliResult refused =
+      testing::run_cli("evaluate '" + data + "' --report '" + data + "'");
   EXPECT_EQ(refused.exit_code, 1) << refused.err;
   EXPECT_NE(refused.err.find("refusing"), std::string::npos);
   // Too few movements.
   const auto files = testing::bcu_fbx_files();
-  const testing::CliResult one_movement = testing::run_cli("evaluate '" + files[0].string() + "' '" +
-                                                           files[1].string() + "' '" + files[2].string() + "'");
+  const testing::CliResult one_movement =
+      testing::run_cli("evaluate '" + files[0].string() + "' '" + files[1].string() + "' '" +
+                       files[2].string() + "'");
   EXPECT_EQ(one_movement.exit_code, 3) << one_movement.err;
 }
 

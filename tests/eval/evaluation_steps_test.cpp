@@ -1,10 +1,10 @@
 #include "motionsim/eval/evaluation_steps.h"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -105,7 +105,8 @@ TEST_F(EvaluationSteps, BatchesScoredApartFinishAsTheWholeEvaluation) {
   }
   std::vector<const Motion*> pointers;
   for (const Motion& take : takes) pointers.push_back(&take);
-  const std::vector<std::string> duplicates = duplicate_take_warnings(plan, find_duplicate_motions(pointers));
+  const std::vector<std::string> duplicates =
+      duplicate_take_warnings(plan, find_duplicate_motions(pointers));
   EXPECT_TRUE(duplicates.empty());
 
   // Pairs in batches of 7, from the last pair backwards; each batch on its
@@ -123,7 +124,8 @@ TEST_F(EvaluationSteps, BatchesScoredApartFinishAsTheWholeEvaluation) {
       std::vector<int> batch;
       for (int p = std::max(0, end - 7); p < end; ++p) batch.push_back(p);
       std::reverse(batch.begin(), batch.end());
-      EvaluationClips clips(plan, opts, [&takes](int take) -> const Motion& { return takes[take]; });
+      EvaluationClips clips(plan, opts,
+                            [&takes](int take) -> const Motion& { return takes[take]; });
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
       clips.align(clips.aligned_clips_of(batch));
       const PairScores part = score_evaluation_pairs(plan, opts, mode, batch, clips);
@@ -139,7 +141,8 @@ TEST_F(EvaluationSteps, BatchesScoredApartFinishAsTheWholeEvaluation) {
     ASSERT_EQ(result.metrics.size(), whole[m].metrics.size());
     for (std::size_t k = 0; k < result.metrics.size(); ++k) {
       EXPECT_EQ(result.metrics[k].raw, whole[m].metrics[k].raw) << result.metrics[k].metric.name();
-      EXPECT_EQ(result.metrics[k].scores, whole[m].metrics[k].scores) << result.metrics[k].metric.name();
+      EXPECT_EQ(result.metrics[k].scores, whole[m].metrics[k].scores)
+          << result.metrics[k].metric.name();
     }
   }
 }
@@ -154,7 +157,8 @@ TEST_F(EvaluationSteps, AlignedClipsOfPairsAndTheirRefusals) {
   // dissimilar pairs (the last 12) are takes only.
   const int first[] = {0};
   EXPECT_EQ(clips.aligned_clips_of(first), (std::vector<int>{0, 1}));
-  std::vector<int> dissimilar(plan.sets.of(PairSet::kDissimilar).begin(), plan.sets.of(PairSet::kDissimilar).end());
+  std::vector<int> dissimilar(plan.sets.of(PairSet::kDissimilar).begin(),
+                              plan.sets.of(PairSet::kDissimilar).end());
   EXPECT_TRUE(clips.aligned_clips_of(dissimilar).empty());
   // Movement 0's pair 0 needs takes 0, 1 (aligned clip 0: 0 onto 1) and 2
   // (aligned clip 1: 0 onto 2); dissimilar pairs use takes 0 and 1 of each movement.
@@ -162,9 +166,9 @@ TEST_F(EvaluationSteps, AlignedClipsOfPairsAndTheirRefusals) {
   EXPECT_EQ(takes_of_pairs(plan, dissimilar), (std::vector<int>{0, 1, 3, 4, 6, 7}));
   const PairScores scores = score_evaluation_pairs(plan, opts, UtwMode::kSlerp, dissimilar, clips);
   EXPECT_EQ(scores.raw[0].size(), 12u);
-  EXPECT_TRUE(scores.per_joint[0].empty());              // pearson-euler: a correlation
-  EXPECT_EQ(scores.per_joint[15].size(), 12u);           // angular: per joint
-  EXPECT_EQ(scores.per_joint[15][0].size(), 8u);         // the paper's eight joints
+  EXPECT_TRUE(scores.per_joint[0].empty());       // pearson-euler: a correlation
+  EXPECT_EQ(scores.per_joint[15].size(), 12u);    // angular: per joint
+  EXPECT_EQ(scores.per_joint[15][0].size(), 8u);  // the paper's eight joints
   const int out_of_range[] = {static_cast<int>(plan.sets.pairs.size())};
   EXPECT_THROW(score_evaluation_pairs(plan, opts, UtwMode::kSlerp, out_of_range, clips), Error);
   const int bad_clip[] = {-1};
@@ -185,8 +189,10 @@ TEST(EvaluationStepsUnits, DuplicateWarningsNameTheTakes) {
   plan.movements = {{"Walk", {"d/Walk_01.bvh", "d/Walk_02.bvh", "d/Walk_03.bvh"}},
                     {"Run", {"d/Run_1.fbx", "d/Run_2.fbx", "d/Run_3.fbx"}}};
   const std::pair<int, int> duplicates[] = {{1, 5}};
-  EXPECT_EQ(duplicate_take_warnings(plan, duplicates),
-            std::vector<std::string>{"takes Walk_02 and Run_3 hold identical motion data: their pairs score as identical"});
+  EXPECT_EQ(
+      duplicate_take_warnings(plan, duplicates),
+      std::vector<std::string>{
+          "takes Walk_02 and Run_3 hold identical motion data: their pairs score as identical"});
 }
 
 TEST(EvaluationStepsUnits, CheckTakeNamesTheFile) {

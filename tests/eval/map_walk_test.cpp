@@ -40,17 +40,20 @@ Pool random_pool(std::mt19937_64& rng, int size, int levels, double share_a) {
 }
 
 // Weights 0..max_weight, each 0 with probability `zero_share`.
-std::vector<int> random_weights(std::mt19937_64& rng, std::size_t size, double zero_share, int max_weight) {
+std::vector<int> random_weights(std::mt19937_64& rng, std::size_t size, double zero_share,
+                                int max_weight) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<int> weights(size);
-  for (auto& w : weights) w = unit(rng) < zero_share ? 0 : 1 + static_cast<int>(unit(rng) * max_weight);
+  for (auto& w : weights)
+    w = unit(rng) < zero_share ? 0 : 1 + static_cast<int>(unit(rng) * max_weight);
   return weights;
 }
 
 // The plan (default cap, and a tiny cap that sends most walks on the fly)
 // against the plain walk on one weighting.
-void expect_plan_equals_plain(const Pool& pool, std::span<const int> weights, const MapWalkPlan& plan,
-                              const MapWalkPlan& capped, MapWorkspace& workspace) {
+void expect_plan_equals_plain(const Pool& pool, std::span<const int> weights,
+                              const MapWalkPlan& plan, const MapWalkPlan& capped,
+                              MapWorkspace& workspace) {
   const double plain = mean_average_precision_sorted(pool.values, pool.in_a, weights);
   EXPECT_EQ(bits(plan.mean_average_precision(weights, workspace)), bits(plain)) << plain;
   EXPECT_EQ(bits(capped.mean_average_precision(weights, workspace)), bits(plain)) << plain;
@@ -77,9 +80,12 @@ TEST(MapWalkPlan, EqualsThePlainWalkOnRandomPools) {
           const std::vector<int> ones(pool.values.size(), 1);
           expect_plan_equals_plain(pool, ones, plan, capped, workspace);
           // Many zeros, small multiplicities (the query's own copies too).
-          expect_plan_equals_plain(pool, random_weights(rng, pool.values.size(), 0.6, 3), plan, capped, workspace);
-          expect_plan_equals_plain(pool, random_weights(rng, pool.values.size(), 0.2, 9), plan, capped, workspace);
-          expect_plan_equals_plain(pool, random_weights(rng, pool.values.size(), 0.95, 2), plan, capped, workspace);
+          expect_plan_equals_plain(pool, random_weights(rng, pool.values.size(), 0.6, 3), plan,
+                                   capped, workspace);
+          expect_plan_equals_plain(pool, random_weights(rng, pool.values.size(), 0.2, 9), plan,
+                                   capped, workspace);
+          expect_plan_equals_plain(pool, random_weights(rng, pool.values.size(), 0.95, 2), plan,
+                                   capped, workspace);
           // A whole set removed (the other one, or everything, left).
           for (int removed = 0; removed < 2; ++removed) {
             std::vector<int> weights = random_weights(rng, pool.values.size(), 0.3, 4);
@@ -114,10 +120,13 @@ TEST(MapWalkPlan, HandAnswersThroughThePlan) {
     const std::vector<std::uint8_t> in_a = {1, 1, 0, 1, 0, 0};
     const MapWalkPlan plan(values, in_a);
     const std::vector<int> weights = {1, 1, 1, 2, 1, 1};
-    EXPECT_NEAR(plan.mean_average_precision(weights, workspace),
-                mean_average_precision(std::vector<double>{1, 2, 4, 4}, std::vector<double>{3, 5, 6}), 1e-14);
+    EXPECT_NEAR(
+        plan.mean_average_precision(weights, workspace),
+        mean_average_precision(std::vector<double>{1, 2, 4, 4}, std::vector<double>{3, 5, 6}),
+        1e-14);
     // Every weight 0 (or negative, which the plain walk drops too): NaN.
-    EXPECT_TRUE(std::isnan(plan.mean_average_precision(std::vector<int>{0, 0, 0, 0, 0, 0}, workspace)));
+    EXPECT_TRUE(
+        std::isnan(plan.mean_average_precision(std::vector<int>{0, 0, 0, 0, 0, 0}, workspace)));
     const std::vector<int> negative = {1, -2, 1, 0, 3, -1};
     EXPECT_EQ(bits(plan.mean_average_precision(negative, workspace)),
               bits(mean_average_precision_sorted(values, in_a, negative)));
@@ -217,13 +226,16 @@ TEST(MapWalkPlan, BootstrapStatisticsUnchanged) {
     std::vector<int> weights;
     for (std::size_t r = 0; r < counts.size(); ++r) {
       replicate_weights(pool, counts[r], weights);
-      EXPECT_EQ(bits(replicates.map[r]), bits(mean_average_precision_sorted(pool.values, pool.in_a, weights)));
-      EXPECT_EQ(bits(replicates.overlap[r]), bits(overlap_probability_sorted(pool.values, pool.in_a, weights)));
+      EXPECT_EQ(bits(replicates.map[r]),
+                bits(mean_average_precision_sorted(pool.values, pool.in_a, weights)));
+      EXPECT_EQ(bits(replicates.overlap[r]),
+                bits(overlap_probability_sorted(pool.values, pool.in_a, weights)));
     }
   }
   // No replicates: empty results.
-  const BootstrapPool pool = make_bootstrap_pool(std::vector<double>{1.0}, std::vector<std::pair<int, int>>{{0, 0}},
-                                                 std::vector<double>{}, std::vector<std::pair<int, int>>{});
+  const BootstrapPool pool =
+      make_bootstrap_pool(std::vector<double>{1.0}, std::vector<std::pair<int, int>>{{0, 0}},
+                          std::vector<double>{}, std::vector<std::pair<int, int>>{});
   const BootstrapReplicates none = bootstrap_statistics(pool, {});
   EXPECT_TRUE(none.map.empty());
   EXPECT_TRUE(none.overlap.empty());

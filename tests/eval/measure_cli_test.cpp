@@ -17,7 +17,9 @@ std::string quote(const std::string& s) { return "'" + s + "'"; }
 
 TEST(MeasureCli, SyntheticSetJsonAndText) {
   TempDir dir;
-  ASSERT_EQ(run_cli("synth --out " + quote(dir.file("takes")) + " --movements 2 --frames 100").exit_code, 0);
+  ASSERT_EQ(
+      run_cli("synth --out " + quote(dir.file("takes")) + " --movements 2 --frames 100").exit_code,
+      0);
   const testing::CliResult json_run = run_cli("measure " + quote(dir.file("takes")) + " --json");
   ASSERT_EQ(json_run.exit_code, 0) << json_run.err;
   const nlohmann::json json = nlohmann::json::parse(json_run.out);
@@ -48,7 +50,10 @@ TEST(MeasureCli, SyntheticSetJsonAndText) {
 TEST(MeasureCli, ExitCodes) {
   TempDir dir;
   EXPECT_EQ(run_cli("measure " + quote(dir.file("missing"))).exit_code, 2);
-  ASSERT_EQ(run_cli("synth --out " + quote(dir.file("takes")) + " --movements 1 --takes 2 --frames 40").exit_code, 0);
+  ASSERT_EQ(
+      run_cli("synth --out " + quote(dir.file("takes")) + " --movements 1 --takes 2 --frames 40")
+          .exit_code,
+      0);
   // One movement of two takes: nothing to measure.
   const testing::CliResult too_few = run_cli("measure " + quote(dir.file("takes")));
   EXPECT_EQ(too_few.exit_code, 3) << too_few.err;

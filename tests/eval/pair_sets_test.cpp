@@ -63,7 +63,8 @@ TEST(PairSets, MembersHaveTheRightShape) {
     const ClipPair& pair = sets.pairs[index];
     EXPECT_EQ(pair.a.movement, pair.b.movement);
     EXPECT_LT(pair.a.clip, pair.b.clip);
-    EXPECT_TRUE(seen.insert({{pair.a.movement, pair.a.clip}, {pair.b.movement, pair.b.clip}}).second);
+    EXPECT_TRUE(
+        seen.insert({{pair.a.movement, pair.a.clip}, {pair.b.movement, pair.b.clip}}).second);
   }
   // Aligned and Non-aligned pairs are Similar pairs (scored once).
   const std::set<int> similar(sets.of(PairSet::kSimilar).begin(), sets.of(PairSet::kSimilar).end());

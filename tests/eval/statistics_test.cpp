@@ -102,12 +102,14 @@ TEST(Map, TieBreakByPosition) {
   // A = {0, 2}, B = {1, 3}: query 2 (A): 1 (B) and 3 (B) both at d1, then 0
   // (A, d2) at rank 3 > n = 1: AP 0. Query 1 (B): 0 (A) and 2 (A) at d1 -> 0.
   // Query 0 (A): 1 (B) first -> 0. Query 3 (B): 2 (A) first -> 0. MAP 0.
-  EXPECT_DOUBLE_EQ(mean_average_precision(std::vector<double>{0, 2}, std::vector<double>{1, 3}), 0.0);
+  EXPECT_DOUBLE_EQ(mean_average_precision(std::vector<double>{0, 2}, std::vector<double>{1, 3}),
+                   0.0);
   // Equal values: A = {5, 5}, B = {5}. Pool order (stable): A5, A5, B5.
   // Query pos 0 (A): neighbours at distance 0: only right side -> pos 1 (A)
   // first: AP 1. Query pos 1 (A): left pos 0 (A) before right pos 2 (B):
   // AP 1. Query B: n = 0: AP 0. MAP = 2/3.
-  EXPECT_NEAR(mean_average_precision(std::vector<double>{5, 5}, std::vector<double>{5}), 2.0 / 3.0, 1e-14);
+  EXPECT_NEAR(mean_average_precision(std::vector<double>{5, 5}, std::vector<double>{5}), 2.0 / 3.0,
+              1e-14);
 }
 
 TEST(Map, WeightsActAsCopies) {
@@ -118,12 +120,14 @@ TEST(Map, WeightsActAsCopies) {
   const std::vector<std::uint8_t> in_a = {1, 1, 0, 1, 0, 0};
   const std::vector<int> weights = {1, 1, 1, 2, 1, 1};
   const double weighted = mean_average_precision_sorted(values, in_a, weights);
-  const double copies = mean_average_precision(std::vector<double>{1, 2, 4, 4}, std::vector<double>{3, 5, 6});
+  const double copies =
+      mean_average_precision(std::vector<double>{1, 2, 4, 4}, std::vector<double>{3, 5, 6});
   EXPECT_NEAR(weighted, copies, 1e-14);
   // Weight 0 removes a score.
   const std::vector<int> drop_last = {1, 1, 1, 1, 1, 0};
   EXPECT_NEAR(mean_average_precision_sorted(values, in_a, drop_last),
-              mean_average_precision(std::vector<double>{1, 2, 4}, std::vector<double>{3, 5}), 1e-14);
+              mean_average_precision(std::vector<double>{1, 2, 4}, std::vector<double>{3, 5}),
+              1e-14);
 }
 
 TEST(Map, AgreesWithSortingEveryNeighbourList) {
@@ -131,7 +135,10 @@ TEST(Map, AgreesWithSortingEveryNeighbourList) {
   // (distance, pool position) for a pseudo-random pool with ties.
   std::vector<double> a, b;
   unsigned state = 12345;
-  auto next = [&] { state = state * 1103515245u + 12345u; return static_cast<double>((state >> 16) % 20); };
+  auto next = [&] {
+    state = state * 1103515245u + 12345u;
+    return static_cast<double>((state >> 16) % 20);
+  };
   for (int i = 0; i < 25; ++i) a.push_back(next());
   for (int i = 0; i < 30; ++i) b.push_back(next() + 5);
   const SortedPool pool = sort_pool(a, b);
@@ -139,11 +146,13 @@ TEST(Map, AgreesWithSortingEveryNeighbourList) {
   double ap_sum = 0.0;
   for (int p = 0; p < q_total; ++p) {
     std::vector<int> others;
-    for (int k = 0; k < q_total; ++k) if (k != p) others.push_back(k);
+    for (int k = 0; k < q_total; ++k)
+      if (k != p) others.push_back(k);
     // Documented order: distance, then scores below the query's position
     // before those above, then nearer in the pool first.
     std::sort(others.begin(), others.end(), [&](int x, int y) {
-      const double dx = std::abs(pool.values[x] - pool.values[p]), dy = std::abs(pool.values[y] - pool.values[p]);
+      const double dx = std::abs(pool.values[x] - pool.values[p]),
+                   dy = std::abs(pool.values[y] - pool.values[p]);
       if (dx != dy) return dx < dy;
       if ((x < p) != (y < p)) return x < p;
       return std::abs(x - p) < std::abs(y - p);
@@ -163,7 +172,10 @@ TEST(Map, RandomWeightsAgreeWithExplicitCopies) {
   // Differential test of the weighted block walk: weights w against a pool
   // listing each score w times (values with ties, weights 0..3).
   unsigned state = 777;
-  auto next = [&] { state = state * 1103515245u + 12345u; return (state >> 16) % 1000u; };
+  auto next = [&] {
+    state = state * 1103515245u + 12345u;
+    return (state >> 16) % 1000u;
+  };
   for (int round = 0; round < 20; ++round) {
     std::vector<double> a, b;
     for (int i = 0; i < 15; ++i) a.push_back(static_cast<double>(2 * (next() % 8)));
@@ -173,7 +185,8 @@ TEST(Map, RandomWeightsAgreeWithExplicitCopies) {
     std::vector<double> copies_a, copies_b;
     for (std::size_t k = 0; k < weights.size(); ++k) {
       weights[k] = static_cast<int>(next() % 4);
-      for (int c = 0; c < weights[k]; ++c) (pool.in_a[k] ? copies_a : copies_b).push_back(pool.values[k]);
+      for (int c = 0; c < weights[k]; ++c)
+        (pool.in_a[k] ? copies_a : copies_b).push_back(pool.values[k]);
     }
     EXPECT_NEAR(mean_average_precision_sorted(pool.values, pool.in_a, weights),
                 mean_average_precision(copies_a, copies_b), 1e-12)
@@ -207,7 +220,8 @@ TEST(ShapiroWilk, MatchesPublishedImplementation) {
   EXPECT_NEAR(r.p_value, 0.55137699842453, 1e-4);
   EXPECT_TRUE(r.passes());
   // A skewed sample of 12 fails at alpha 0.05.
-  const std::vector<double> skewed = {0.1, 0.2, 0.2, 0.5, 0.9, 1.4, 2.5, 4.1, 7.7, 12.0, 20.3, 33.1};
+  const std::vector<double> skewed = {0.1, 0.2, 0.2, 0.5,  0.9,  1.4,
+                                      2.5, 4.1, 7.7, 12.0, 20.3, 33.1};
   r = shapiro_wilk(skewed);
   EXPECT_NEAR(r.statistic, 0.7226152420043945, 2e-6);
   EXPECT_NEAR(r.p_value, 0.0014039539964869618, 1e-5);

@@ -34,9 +34,9 @@ TEST(MovementOf, GroupRegexOverrides) {
 }
 
 TEST(GroupTakes, SkipsShortAndTrimsLongMovements) {
-  const std::vector<std::string> files = {"a/Jump_01.bvh", "a/Jump_02.bvh", "a/Run_01.bvh", "a/Run_02.bvh",
-                                          "a/Run_03.bvh",  "a/Run_04.bvh",  "a/Sit_1.bvh",  "a/Sit_2.bvh",
-                                          "a/Sit_3.bvh"};
+  const std::vector<std::string> files = {"a/Jump_01.bvh", "a/Jump_02.bvh", "a/Run_01.bvh",
+                                          "a/Run_02.bvh",  "a/Run_03.bvh",  "a/Run_04.bvh",
+                                          "a/Sit_1.bvh",   "a/Sit_2.bvh",   "a/Sit_3.bvh"};
   const TakeGrouping grouping = group_takes(files);
   ASSERT_EQ(grouping.movements.size(), 2u);
   EXPECT_EQ(grouping.movements[0].name, "Run");

@@ -44,7 +44,7 @@ TEST(FitGamma, RecoversTheExponentOfAPowerMap) {
   std::vector<double> a, t;
   for (int i = 0; i <= 300; ++i) {
     const double x = 0.5 - 0.5 * std::cos(i / 300.0 * 6.283185307179586);  // 0..1..0
-    a.push_back(5.0 + 30.0 * x);                                            // any offset and scale
+    a.push_back(5.0 + 30.0 * x);                                           // any offset and scale
     t.push_back(-2.0 + 12.0 * std::pow(x, 1.4));
   }
   EXPECT_NEAR(fit_gamma(a, t), 1.4, 1e-6);

@@ -14,8 +14,8 @@
 #include <typeinfo>
 #include <vector>
 
-#include "motionsim/core/error.h"
 #include "fuzz_index_harness.h"
+#include "motionsim/core/error.h"
 #include "motionsim/io/bvh.h"
 #include "motionsim/io/fbx.h"
 #include "motionsim/skeleton/joint_map.h"
@@ -34,7 +34,8 @@ std::vector<fs::path> replay_files(const std::string& target) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) continue;
     for (const auto& entry : fs::directory_iterator(dir)) {
-      if (entry.is_regular_file() && entry.path().filename().string()[0] != '.') files.push_back(entry.path());
+      if (entry.is_regular_file() && entry.path().filename().string()[0] != '.')
+        files.push_back(entry.path());
     }
   }
   std::sort(files.begin(), files.end());

@@ -1,11 +1,11 @@
 #include "assimp_reference.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/scene.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <stdexcept>
 #include <string_view>
 
@@ -21,7 +21,8 @@ bool is_helper(const aiNode* node) {
 
 Eigen::Affine3d to_affine(const aiMatrix4x4& m) {
   Eigen::Matrix4d matrix;
-  matrix << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2, m.d3, m.d4;
+  matrix << m.a1, m.a2, m.a3, m.a4, m.b1, m.b2, m.b3, m.b4, m.c1, m.c2, m.c3, m.c4, m.d1, m.d2,
+      m.d3, m.d4;
   return Eigen::Affine3d(matrix);
 }
 
@@ -46,11 +47,14 @@ Eigen::Affine3d sample(const aiNodeAnim& channel, double t) {
   const Bracket r = bracket(channel.mRotationKeys, channel.mNumRotationKeys, t);
   const Bracket s = bracket(channel.mScalingKeys, channel.mNumScalingKeys, t);
   auto vec = [](const aiVector3D& v) { return Eigen::Vector3d(v.x, v.y, v.z); };
-  auto quat = [](const aiQuaternion& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized(); };
+  auto quat = [](const aiQuaternion& q) {
+    return Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized();
+  };
   const Eigen::Vector3d position = (1.0 - p.weight) * vec(channel.mPositionKeys[p.lo].mValue) +
                                    p.weight * vec(channel.mPositionKeys[p.hi].mValue);
   const Eigen::Quaterniond rotation =
-      quat(channel.mRotationKeys[r.lo].mValue).slerp(r.weight, quat(channel.mRotationKeys[r.hi].mValue));
+      quat(channel.mRotationKeys[r.lo].mValue)
+          .slerp(r.weight, quat(channel.mRotationKeys[r.hi].mValue));
   const Eigen::Vector3d scaling = (1.0 - s.weight) * vec(channel.mScalingKeys[s.lo].mValue) +
                                   s.weight * vec(channel.mScalingKeys[s.hi].mValue);
   Eigen::Affine3d out = Eigen::Affine3d::Identity();
@@ -74,7 +78,8 @@ Take load_take(const std::string& path, int frame_count) {
   }
   const aiAnimation& animation = *scene->mAnimations[0];
   std::map<std::string, const aiNodeAnim*> channels;
-  for (unsigned c = 0; c < animation.mNumChannels; ++c) channels[animation.mChannels[c]->mNodeName.C_Str()] = animation.mChannels[c];
+  for (unsigned c = 0; c < animation.mNumChannels; ++c)
+    channels[animation.mChannels[c]->mNodeName.C_Str()] = animation.mChannels[c];
 
   Take take;
   take.frame_count = frame_count;
@@ -84,14 +89,17 @@ Take load_take(const std::string& path, int frame_count) {
     std::vector<const aiNode*> path;
   };
   std::vector<Entry> stack;
-  for (unsigned c = 0; c < scene->mRootNode->mNumChildren; ++c) stack.push_back({scene->mRootNode->mChildren[c], {}});
+  for (unsigned c = 0; c < scene->mRootNode->mNumChildren; ++c)
+    stack.push_back({scene->mRootNode->mChildren[c], {}});
   std::vector<Entry> animated;
   while (!stack.empty()) {
     Entry entry = std::move(stack.back());
     stack.pop_back();
     entry.path.push_back(entry.node);
-    if (!is_helper(entry.node) && channels.count(entry.node->mName.C_Str())) animated.push_back(entry);
-    for (unsigned c = 0; c < entry.node->mNumChildren; ++c) stack.push_back({entry.node->mChildren[c], entry.path});
+    if (!is_helper(entry.node) && channels.count(entry.node->mName.C_Str()))
+      animated.push_back(entry);
+    for (unsigned c = 0; c < entry.node->mNumChildren; ++c)
+      stack.push_back({entry.node->mChildren[c], entry.path});
   }
   for (const Entry& entry : animated) {
     std::vector<Eigen::Vector3d>& out = take.positions[entry.node->mName.C_Str()];
@@ -105,14 +113,16 @@ Take load_take(const std::string& path, int frame_count) {
         const aiNode* node = entry.path[i];
         if (is_helper(node)) continue;
         bool helpers_animated = false;
-        for (std::size_t h = group_begin; h < i; ++h) helpers_animated |= channels.count(entry.path[h]->mName.C_Str()) > 0;
+        for (std::size_t h = group_begin; h < i; ++h)
+          helpers_animated |= channels.count(entry.path[h]->mName.C_Str()) > 0;
         const auto own = channels.find(node->mName.C_Str());
         if (own != channels.end() && !helpers_animated) {
           global = global * sample(*own->second, t);
         } else {
           for (std::size_t h = group_begin; h <= i; ++h) {
             const auto it = channels.find(entry.path[h]->mName.C_Str());
-            global = global * (it != channels.end() ? sample(*it->second, t) : to_affine(entry.path[h]->mTransformation));
+            global = global * (it != channels.end() ? sample(*it->second, t)
+                                                    : to_affine(entry.path[h]->mTransformation));
           }
         }
         group_begin = i + 1;

@@ -41,12 +41,14 @@ std::string write_to_string(const Motion& motion) {
   return out.str();
 }
 
-void expect_vector_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected, double tolerance) {
-  EXPECT_LT((actual - expected).norm(), tolerance) << "actual " << actual.transpose() << ", expected "
-                                                   << expected.transpose();
+void expect_vector_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected,
+                        double tolerance) {
+  EXPECT_LT((actual - expected).norm(), tolerance)
+      << "actual " << actual.transpose() << ", expected " << expected.transpose();
 }
 
-void expect_same_rotation(const Eigen::Quaterniond& actual, const Eigen::Quaterniond& expected, double tolerance) {
+void expect_same_rotation(const Eigen::Quaterniond& actual, const Eigen::Quaterniond& expected,
+                          double tolerance) {
   EXPECT_LT(actual.angularDistance(expected), tolerance)
       << "actual " << actual.coeffs().transpose() << ", expected " << expected.coeffs().transpose();
 }
@@ -63,7 +65,8 @@ void expect_parse_error(const std::string& text, int line, const std::string& re
     EXPECT_EQ(error.line(), line) << error.what();
     EXPECT_NE(error.message().find(reason), std::string::npos) << "message: " << error.what();
     if (line > 0) {
-      EXPECT_EQ(std::string(error.what()).rfind("case.bvh:" + std::to_string(line) + ": ", 0), 0u) << error.what();
+      EXPECT_EQ(std::string(error.what()).rfind("case.bvh:" + std::to_string(line) + ": ", 0), 0u)
+          << error.what();
     }
   }
 }
@@ -71,13 +74,13 @@ void expect_parse_error(const std::string& text, int line, const std::string& re
 // A one-joint hierarchy (lines 1-7, ending with MOTION); `motion_part`
 // starts on line 8.
 std::string one_joint(const std::string& motion_part) {
-  return "HIERARCHY\n"                                  // 1
-         "ROOT Hips\n"                                  // 2
-         "{\n"                                          // 3
-         "\tOFFSET 0 0 0\n"                             // 4
+  return "HIERARCHY\n"                                   // 1
+         "ROOT Hips\n"                                   // 2
+         "{\n"                                           // 3
+         "\tOFFSET 0 0 0\n"                              // 4
          "\tCHANNELS 3 Zrotation Xrotation Yrotation\n"  // 5
-         "}\n"                                          // 6
-         "MOTION\n" +                                   // 7
+         "}\n"                                           // 6
+         "MOTION\n" +                                    // 7
          motion_part;
 }
 
@@ -97,9 +100,11 @@ TEST(BvhRead, TwoBoneSkeletonAndFrameRate) {
   EXPECT_FALSE(skeleton.end_sites()[1].has_value());
   ASSERT_TRUE(skeleton.end_sites()[2].has_value());
   EXPECT_EQ(*skeleton.end_sites()[2], Eigen::Vector3d(0.5, 0, 0));
-  const std::vector<Channel> root_channels = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
-                                              Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
-  EXPECT_EQ(std::vector<Channel>(skeleton.channels(0).begin(), skeleton.channels(0).end()), root_channels);
+  const std::vector<Channel> root_channels = {Channel::kXposition, Channel::kYposition,
+                                              Channel::kZposition, Channel::kZrotation,
+                                              Channel::kXrotation, Channel::kYrotation};
+  EXPECT_EQ(std::vector<Channel>(skeleton.channels(0).begin(), skeleton.channels(0).end()),
+            root_channels);
   for (int j = 0; j < 3; ++j) EXPECT_EQ(skeleton.euler_orders()[j], EulerOrder::kZXY);
   EXPECT_EQ(motion.frame_count(), 2);
   // Frame Time 0.04 s -> 25 fps.
@@ -196,7 +201,8 @@ TEST(BvhRead, RootWithoutChannelsAndJointWithSixChannels) {
       "90 7 0 8 0 9\n";
   const Motion motion = parse_bvh(text, "zero.bvh");
   EXPECT_TRUE(motion.skeleton().channels(0).empty());
-  EXPECT_EQ(motion.skeleton().euler_orders()[0], EulerOrder::kXYZ);  // no rotation channel: X, Y, Z appended
+  EXPECT_EQ(motion.skeleton().euler_orders()[0],
+            EulerOrder::kXYZ);  // no rotation channel: X, Y, Z appended
   EXPECT_EQ(motion.translation(0, 0), Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(motion.translation(0, 1), Eigen::Vector3d(7, 8, 9));
   EXPECT_EQ(motion.skeleton().euler_orders()[1], EulerOrder::kZYX);
@@ -223,7 +229,8 @@ TEST(BvhRead, RootWithPositionsOnlyAndMissingPositionAxes) {
 
 TEST(BvhRead, CrlfTabsExponentsAndLooseLayout) {
   const std::string plain =
-      "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation "
+      "Xrotation Yrotation\n"
       "JOINT Left Arm\n{\nOFFSET 1 0 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n}\n}\n"
       "MOTION\nFrames: 2\nFrame Time: 0.01\n"
       "15 -0.25 1000 30 0 0 0.001 0 0\n"
@@ -234,7 +241,8 @@ TEST(BvhRead, CrlfTabsExponentsAndLooseLayout) {
   const std::string loose =
       "\xEF\xBB\xBFHIERARCHY\r\nROOT Hips {\r\n\tOFFSET\t0\t0\t0\r\n"
       "\tCHANNELS 6 xposition YPOSITION Zposition Zrotation Xrotation Yrotation\r\n"
-      "\tJOINT Left Arm\r\n\t{\r\n\t\tOFFSET 1e0 0 0\r\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\r\n\t}\r\n}\r\n"
+      "\tJOINT Left Arm\r\n\t{\r\n\t\tOFFSET 1e0 0 0\r\n\t\tCHANNELS 3 Zrotation Xrotation "
+      "Yrotation\r\n\t}\r\n}\r\n"
       "MOTION\r\n\r\nFrames :\t2\r\nFrame   Time:\t1E-2\r\n"
       "1.5e1\t-2.5E-1 1e+3 +3e1 0 0 1e-3 0 0  \r\n"
       "\r\n"
@@ -257,7 +265,8 @@ TEST(BvhRead, CrlfTabsExponentsAndLooseLayout) {
 }
 
 TEST(BvhRead, TinyUnderflowingValueIsZeroNotAnError) {
-  const Motion motion = parse_bvh(one_joint("Frames: 1\nFrame Time: 0.5\n1e-400 0 0\n"), "tiny.bvh");
+  const Motion motion =
+      parse_bvh(one_joint("Frames: 1\nFrame Time: 0.5\n1e-400 0 0\n"), "tiny.bvh");
   EXPECT_EQ(motion.euler(0, 0).xyz_deg.z(), 0.0);
 }
 
@@ -266,7 +275,10 @@ TEST(BvhRead, TinyUnderflowingValueIsZeroNotAnError) {
 TEST(BvhMalformed, EmptyAndBinaryFiles) {
   expect_parse_error("", 0, "empty");
   expect_parse_error(" \n\r\n\t\n", 0, "empty");
-  const std::string binary("\x7f" "ELF\x02\x01\x01\x00\x00\x00\xff\xfe", 12);
+  const std::string binary(
+      "\x7f"
+      "ELF\x02\x01\x01\x00\x00\x00\xff\xfe",
+      12);
   expect_parse_error(binary, 1, "not a BVH file");
   expect_parse_error("HIERARCHY\nJOINT Hips\n", 2, "expected ROOT");
 }
@@ -277,10 +289,12 @@ TEST(BvhMalformed, Braces) {
       "HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\nJOINT A\n{\nOFFSET 0 0 0\n}\n"
       "MOTION\nFrames: 1\nFrame Time: 1\n0\n",
       10, "MOTION inside joint 'Hips' (missing '}')");
-  expect_parse_error("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\n", 4, "file ends inside joint 'Hips' (missing '}')");
+  expect_parse_error("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\n", 4,
+                     "file ends inside joint 'Hips' (missing '}')");
   expect_parse_error("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\n}\n}\nMOTION\n", 6, "expected MOTION");
   expect_parse_error("HIERARCHY\nROOT Hips\n{\n{\n", 4, "unexpected '{'");
-  expect_parse_error("HIERARCHY\nROOT Hips\n{\nEnd Site\nOFFSET 0 0 0\n", 5, "expected '{' after End Site");
+  expect_parse_error("HIERARCHY\nROOT Hips\n{\nEnd Site\nOFFSET 0 0 0\n", 5,
+                     "expected '{' after End Site");
 }
 
 TEST(BvhMalformed, BrokenFilesOnDisk) {
@@ -319,20 +333,29 @@ TEST(BvhMalformed, KeywordsOffsetsAndChannels) {
   expect_parse_error(head + "OFFSET 0 0 0\nOFFSET 0 0 0\n", 5, "a second OFFSET");
   expect_parse_error(head + "CHANNELS 7 Xrotation\n", 4, "CHANNELS count must be 0 to 6");
   expect_parse_error(head + "CHANNELS three\n", 4, "CHANNELS count must be 0 to 6");
-  expect_parse_error(head + "CHANNELS 3 Xrotation Yrotation\n", 4, "announces 3 channels but lists 2");
+  expect_parse_error(head + "CHANNELS 3 Xrotation Yrotation\n", 4,
+                     "announces 3 channels but lists 2");
   expect_parse_error(head + "CHANNELS 1 Xrotation Yrotation\n", 4, "but lists more");
   expect_parse_error(head + "CHANNELS 2 Xrotation Wrotation\n", 4, "unknown channel 'Wrotation'");
   expect_parse_error(head + "CHANNELS 2 Xrotation xrotation\n", 4, "listed twice");
   expect_parse_error(head + "CHANNELS 0\n}\n", 5, "joint 'Hips' has no OFFSET");
-  expect_parse_error(head + "OFFSET 0 0 0\nEnd Site\n{\nCHANNELS 1 Xrotation\n", 7, "End Site cannot have CHANNELS");
-  expect_parse_error(head + "OFFSET 0 0 0\nEnd Site\n{\nJOINT A\n", 7, "End Site cannot contain a JOINT");
-  expect_parse_error(head + "OFFSET 0 0 0\nEnd Site\n{\nOFFSET 0 0 0\n}\nEnd Site\n", 9, "second End Site");
+  expect_parse_error(head + "OFFSET 0 0 0\nEnd Site\n{\nCHANNELS 1 Xrotation\n", 7,
+                     "End Site cannot have CHANNELS");
+  expect_parse_error(head + "OFFSET 0 0 0\nEnd Site\n{\nJOINT A\n", 7,
+                     "End Site cannot contain a JOINT");
+  expect_parse_error(head + "OFFSET 0 0 0\nEnd Site\n{\nOFFSET 0 0 0\n}\nEnd Site\n", 9,
+                     "second End Site");
   expect_parse_error(head + "OFFSET 0 0 0\nJOINT\n", 5, "JOINT without a name");
   expect_parse_error(head + "OFFSET 0 0 0\nJOINT Hips\n", 5, "'Hips' is used twice");
-  expect_parse_error(head + "OFFSET 0 0 0\nJOINT A\x01" "B\n", 5, "'A?B' contains a control character");
+  expect_parse_error(head +
+                         "OFFSET 0 0 0\nJOINT A\x01"
+                         "B\n",
+                     5, "'A?B' contains a control character");
   expect_parse_error(head + "OFFSET 0 0 0\nROOT Other\n", 5, "ROOT inside a joint");
-  expect_parse_error(head + "OFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nROOT Other\n", 7, "a second ROOT");
-  expect_parse_error(head + "OFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 1\n\n", 6, "declares no channels");
+  expect_parse_error(head + "OFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nROOT Other\n", 7,
+                     "a second ROOT");
+  expect_parse_error(head + "OFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 1\n\n", 6,
+                     "declares no channels");
 }
 
 TEST(BvhMalformed, MotionHeader) {
@@ -344,7 +367,8 @@ TEST(BvhMalformed, MotionHeader) {
   expect_parse_error(one_joint("Frames: -3\nFrame Time: 0.5\n"), 8, "must be positive");
   expect_parse_error(one_joint("Frames: 2.5\nFrame Time: 0.5\n"), 8, "not an integer");
   expect_parse_error(one_joint("Frames: 99999999999999999999999\n"), 8, "out of range");
-  expect_parse_error(one_joint("Frames: 2\nFrameTime: 0.5\n"), 9, "expected 'Frame Time: <seconds>'");
+  expect_parse_error(one_joint("Frames: 2\nFrameTime: 0.5\n"), 9,
+                     "expected 'Frame Time: <seconds>'");
   expect_parse_error(one_joint("Frames: 2\nFrame Time: 0\n"), 9, "Frame Time must be positive");
   expect_parse_error(one_joint("Frames: 2\nFrame Time: -0.5\n"), 9, "Frame Time must be positive");
   expect_parse_error(one_joint("Frames: 2\nFrame Time: nan\n"), 9, "not finite");
@@ -354,9 +378,11 @@ TEST(BvhMalformed, MotionHeader) {
 
 TEST(BvhMalformed, AbsurdCountsRefusedBeforeAllocation) {
   // 10^12 frames x 1 joint is over kMaxMotionSamples.
-  expect_parse_error(one_joint("Frames: 1000000000000\nFrame Time: 0.5\n0 0 0\n"), 8, "exceeds the limit");
+  expect_parse_error(one_joint("Frames: 1000000000000\nFrame Time: 0.5\n0 0 0\n"), 8,
+                     "exceeds the limit");
   // 10^6 frames of 3 values need at least 6 bytes each; 6 bytes follow.
-  expect_parse_error(one_joint("Frames: 1000000\nFrame Time: 0.5\n0 0 0\n"), 8, "too few to hold them");
+  expect_parse_error(one_joint("Frames: 1000000\nFrame Time: 0.5\n0 0 0\n"), 8,
+                     "too few to hold them");
 }
 
 TEST(BvhMalformed, CheapFrameLinesForManyJointsAreRefused) {
@@ -377,8 +403,10 @@ TEST(BvhMalformed, FrameLines) {
   // Lines 8-9; frames from line 10. Each case holds enough bytes for two
   // frames, so that the size check before allocation does not answer first.
   const std::string header = "Frames: 2\nFrame Time: 0.5\n";
-  expect_parse_error(one_joint(header + "1 2 3\n4.0 5.0\n"), 11, "frame 2 has 2 values, expected 3");
-  expect_parse_error(one_joint(header + "1 2 3 4\n1 2 3\n"), 10, "frame 1 has 4 values, expected 3");
+  expect_parse_error(one_joint(header + "1 2 3\n4.0 5.0\n"), 11,
+                     "frame 2 has 2 values, expected 3");
+  expect_parse_error(one_joint(header + "1 2 3 4\n1 2 3\n"), 10,
+                     "frame 1 has 4 values, expected 3");
   expect_parse_error(one_joint(header + "1 abc 3\n1 2 3\n"), 10, "frame 1: 'abc' is not a number");
   expect_parse_error(one_joint(header + "1 2,5 3\n1 2 3\n"), 10, "'2,5' is not a number");
   expect_parse_error(one_joint(header + "1 2 3\n1 nan 3\n"), 11, "frame 2: 'nan' is not finite");
@@ -388,7 +416,8 @@ TEST(BvhMalformed, FrameLines) {
   // Long enough to pass the size check, short of one line.
   expect_parse_error(one_joint(header + "1.00 2.00 3.00\n"), 10,
                      "file ends after 1 of the 2 frames announced by 'Frames:' on line 8");
-  expect_parse_error(one_joint(header + "1 2 3\n4 5 6\n7 8 9\n"), 12, "more frame lines than the 2 announced");
+  expect_parse_error(one_joint(header + "1 2 3\n4 5 6\n7 8 9\n"), 12,
+                     "more frame lines than the 2 announced");
 }
 
 TEST(BvhMalformed, TooManyJoints) {
@@ -448,7 +477,8 @@ TEST(BvhReadFile, MissingDirectoryAndOversizedFiles) {
     ADD_FAILURE() << "no error";
   } catch (const Error& error) {
     EXPECT_EQ(error.code(), ErrorCode::kInvalidInput);
-    EXPECT_NE(error.message().find("larger than the 2 GiB limit"), std::string::npos) << error.what();
+    EXPECT_NE(error.message().find("larger than the 2 GiB limit"), std::string::npos)
+        << error.what();
   }
 }
 
@@ -508,7 +538,8 @@ TEST(BvhRoundTrip, ThroughFilesAtomically) {
   expect_same_values(first, second, 1e-6);
   // Only the output is left in the folder (no temporary file).
   int files = 0;
-  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++files;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    ++files;
   EXPECT_EQ(files, 1);
 }
 
@@ -527,7 +558,8 @@ TEST(BvhRoundTrip, UnwrappedCurvesWithExactHalfTurnStepsSurvive) {
     EXPECT_NEAR(std::remainder(z - raw_z[f], 360.0), 0.0, 1e-9) << "frame " << f;
     if (f > 0) {
       for (int axis = 0; axis < 3; ++axis) {
-        EXPECT_LE(std::abs(first.euler(f, 0).xyz_deg[axis] - first.euler(f - 1, 0).xyz_deg[axis]), 180.0 + 1e-9);
+        EXPECT_LE(std::abs(first.euler(f, 0).xyz_deg[axis] - first.euler(f - 1, 0).xyz_deg[axis]),
+                  180.0 + 1e-9);
       }
     }
   }
@@ -542,7 +574,8 @@ TEST(BvhRoundTrip, UnwrappedCurvesWithExactHalfTurnStepsSurvive) {
 // R = Rz(30) Rx(45) Ry(60) with the closed-form inverses:
 //   XYZ, R = Rx(a) Ry(b) Rz(c): b = asin(R02), a = atan2(-R12, R22), c = atan2(-R01, R00)
 //   ZYX, R = Rz(a) Ry(b) Rx(c): b = -asin(R20), a = atan2(R10, R00), c = atan2(R21, R22)
-std::string chain_text(const std::string& rotation_channels, const Eigen::Vector3d& angles_in_channel_order) {
+std::string chain_text(const std::string& rotation_channels,
+                       const Eigen::Vector3d& angles_in_channel_order) {
   std::ostringstream frame;
   frame.precision(17);
   frame << "0.5 -1 2";
@@ -550,8 +583,8 @@ std::string chain_text(const std::string& rotation_channels, const Eigen::Vector
     for (int i = 0; i < 3; ++i) frame << ' ' << angles_in_channel_order[i];
   }
   frame << " 0 0 0";
-  return "HIERARCHY\nROOT Root\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition " + rotation_channels +
-         "\n JOINT Mid\n {\n  OFFSET 0 2 0\n  CHANNELS 3 " + rotation_channels +
+  return "HIERARCHY\nROOT Root\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition " +
+         rotation_channels + "\n JOINT Mid\n {\n  OFFSET 0 2 0\n  CHANNELS 3 " + rotation_channels +
          "\n  JOINT Tip\n  {\n   OFFSET 1 0 0\n   CHANNELS 3 " + rotation_channels +
          "\n   End Site\n   {\n    OFFSET 1 0 0\n   }\n  }\n }\n}\n"
          "MOTION\nFrames: 1\nFrame Time: 0.0333333333333\n" +
@@ -564,7 +597,8 @@ TEST(BvhForwardKinematics, SamePoseInThreeChannelOrders) {
                             deg(std::atan2(-r(0, 1), r(0, 0))));  // a, b, c for X, Y, Z
   const Eigen::Vector3d zyx(deg(std::atan2(r(1, 0), r(0, 0))), deg(-std::asin(r(2, 0))),
                             deg(std::atan2(r(2, 1), r(2, 2))));  // a, b, c for Z, Y, X
-  const Motion zxy_motion = parse_bvh(chain_text("Zrotation Xrotation Yrotation", {30, 45, 60}), "zxy.bvh");
+  const Motion zxy_motion =
+      parse_bvh(chain_text("Zrotation Xrotation Yrotation", {30, 45, 60}), "zxy.bvh");
   const Motion xyz_motion = parse_bvh(chain_text("Xrotation Yrotation Zrotation", xyz), "xyz.bvh");
   const Motion zyx_motion = parse_bvh(chain_text("Zrotation Yrotation Xrotation", zyx), "zyx.bvh");
   EXPECT_EQ(xyz_motion.skeleton().euler_orders()[1], EulerOrder::kXYZ);
@@ -609,7 +643,8 @@ void pose(Motion& motion) {
   for (int f = 0; f < motion.frame_count(); ++f) {
     for (int j = 0; j < motion.joint_count(); ++j) {
       const double t = 0.3 * f + 0.7 * j;
-      const Eigen::Quaterniond animated = rot(40 * std::sin(t), kX) * rot(25 * f - 60, kY) * rot(15 + 10 * j, kZ);
+      const Eigen::Quaterniond animated =
+          rot(40 * std::sin(t), kX) * rot(25 * f - 60, kY) * rot(15 + 10 * j, kZ);
       motion.rotation(f, j) = motion.skeleton().pre_rotations()[j] * animated;
     }
     motion.translation(f, 0) = Eigen::Vector3d(0.1 * f, 1 + 0.01 * f, -0.2 * f);
@@ -665,7 +700,8 @@ TEST(BvhWrite, PreRotationsAreBakedIntoTheAngles) {
   // Arm has a 90 degree pre-rotation about X, which BVH cannot express.
   Motion motion(built_skeleton(rot(90, kX)), 24.0, 4, true);
   for (int f = 0; f < 4; ++f) {
-    for (int j = 0; j < 4; ++j) motion.set_euler(f, j, EulerAngles{Eigen::Vector3d(10.0 * f, -20.0 + j, 5.0 * j)});
+    for (int j = 0; j < 4; ++j)
+      motion.set_euler(f, j, EulerAngles{Eigen::Vector3d(10.0 * f, -20.0 + j, 5.0 * j)});
   }
   const Motion back = parse_bvh(write_to_string(motion), "baked.bvh");
   const int arm = *back.skeleton().find("Arm");
@@ -687,15 +723,19 @@ TEST(BvhWrite, PostRotationsAreBakedIntoTheAngles) {
   joints[1].post_rotation = rot(-30, kZ);
   Motion motion(std::make_shared<const Skeleton>(std::move(joints)), 24.0, 4, true);
   for (int f = 0; f < 4; ++f) {
-    for (int j = 0; j < 4; ++j) motion.set_euler(f, j, EulerAngles{Eigen::Vector3d(10.0 * f, -20.0 + j, 5.0 * j)});
+    for (int j = 0; j < 4; ++j)
+      motion.set_euler(f, j, EulerAngles{Eigen::Vector3d(10.0 * f, -20.0 + j, 5.0 * j)});
   }
   const Motion back = parse_bvh(write_to_string(motion), "post.bvh");
   const int arm = *back.skeleton().find("Arm");
-  expect_same_rotation(back.skeleton().post_rotations()[arm], Eigen::Quaterniond::Identity(), 1e-15);
+  expect_same_rotation(back.skeleton().post_rotations()[arm], Eigen::Quaterniond::Identity(),
+                       1e-15);
   for (int f = 0; f < 4; ++f) {
     // Set above: pre * R * post^-1.
-    expect_same_rotation(back.rotation(f, arm), rot(90, kX) * euler_to_quaternion(motion.euler(f, 1), EulerOrder::kXZY) *
-                                                    rot(-30, kZ).conjugate(), 1e-9);
+    expect_same_rotation(back.rotation(f, arm),
+                         rot(90, kX) * euler_to_quaternion(motion.euler(f, 1), EulerOrder::kXZY) *
+                             rot(-30, kZ).conjugate(),
+                         1e-9);
   }
   expect_same_forward_kinematics(motion, back, 1e-9);
 }
@@ -707,8 +747,10 @@ TEST(BvhWrite, AuthoredLayoutIsWidenedRatherThanDroppingValues) {
   motion.set_euler(1, leg, EulerAngles{Eigen::Vector3d(1, 2, 3)});
   const Motion back = parse_bvh(write_to_string(motion), "widened.bvh");
   // Yrotation appended after Z X: the implied order stays ZXY.
-  const std::vector<Channel> expected = {Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
-  EXPECT_EQ(std::vector<Channel>(back.skeleton().channels(leg).begin(), back.skeleton().channels(leg).end()),
+  const std::vector<Channel> expected = {Channel::kZrotation, Channel::kXrotation,
+                                         Channel::kYrotation};
+  EXPECT_EQ(std::vector<Channel>(back.skeleton().channels(leg).begin(),
+                                 back.skeleton().channels(leg).end()),
             expected);
   EXPECT_EQ(back.skeleton().euler_orders()[leg], EulerOrder::kZXY);
   EXPECT_EQ(back.euler(1, leg).xyz_deg, Eigen::Vector3d(1, 2, 3));
@@ -725,7 +767,8 @@ TEST(BvhWrite, NonFiniteValueIsAnOutputErrorAndLeavesNoFile) {
   } catch (const Error& error) {
     EXPECT_EQ(error.code(), ErrorCode::kOutput);
     EXPECT_EQ(error.path(), path);
-    EXPECT_NE(error.message().find("non-finite value for joint 'Root' at frame 1"), std::string::npos)
+    EXPECT_NE(error.message().find("non-finite value for joint 'Root' at frame 1"),
+              std::string::npos)
         << error.what();
   }
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));

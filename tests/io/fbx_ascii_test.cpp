@@ -38,15 +38,19 @@ class AsciiFbx {
   double custom_frame_rate = -1.0;
   double unit_scale = 1.0;
 
-  // Properties: "P: ..." lines without the "P: " (e.g. "\"PreRotation\", \"Vector3D\", \"Vector\", \"\",0,0,90").
-  void model(int id, const std::string& name, const std::string& type, int parent, const std::vector<std::string>& props) {
-    objects_ << "\tModel: " << id << ", \"Model::" << name << "\", \"" << type << "\" {\n\t\tVersion: 232\n\t\tProperties70:  {\n";
+  // Properties: "P: ..." lines without the "P: " (e.g. "\"PreRotation\", \"Vector3D\", \"Vector\",
+  // \"\",0,0,90").
+  void model(int id, const std::string& name, const std::string& type, int parent,
+             const std::vector<std::string>& props) {
+    objects_ << "\tModel: " << id << ", \"Model::" << name << "\", \"" << type
+             << "\" {\n\t\tVersion: 232\n\t\tProperties70:  {\n";
     for (const std::string& p : props) objects_ << "\t\t\tP: " << p << "\n";
     objects_ << "\t\t}\n\t}\n";
     connections_ << "\tC: \"OO\"," << id << "," << parent << "\n";
   }
   void stack(int id, const std::string& name, std::int64_t start, std::int64_t stop, int layer_id) {
-    objects_ << "\tAnimationStack: " << id << ", \"AnimStack::" << name << "\", \"\" {\n\t\tProperties70:  {\n"
+    objects_ << "\tAnimationStack: " << id << ", \"AnimStack::" << name
+             << "\", \"\" {\n\t\tProperties70:  {\n"
              << "\t\t\tP: \"LocalStart\", \"KTime\", \"Time\", \"\"," << start << "\n"
              << "\t\t\tP: \"LocalStop\", \"KTime\", \"Time\", \"\"," << stop << "\n\t\t}\n\t}\n"
              << "\tAnimationLayer: " << layer_id << ", \"AnimLayer::Base\", \"\" {\n\t}\n";
@@ -54,17 +58,20 @@ class AsciiFbx {
   }
   // A curve node on `property` ("Lcl Rotation", ...) of `model` in `layer`.
   void curve_node(int id, int layer, int model, const std::string& property, Vec defaults) {
-    objects_ << "\tAnimationCurveNode: " << id << ", \"AnimCurveNode::X\", \"\" {\n\t\tProperties70:  {\n"
+    objects_ << "\tAnimationCurveNode: " << id
+             << ", \"AnimCurveNode::X\", \"\" {\n\t\tProperties70:  {\n"
              << "\t\t\tP: \"d|X\", \"Number\", \"\", \"A\"," << defaults.x << "\n"
              << "\t\t\tP: \"d|Y\", \"Number\", \"\", \"A\"," << defaults.y << "\n"
              << "\t\t\tP: \"d|Z\", \"Number\", \"\", \"A\"," << defaults.z << "\n\t\t}\n\t}\n";
-    connections_ << "\tC: \"OO\"," << id << "," << layer << "\n\tC: \"OP\"," << id << "," << model << ", \"" << property
-                 << "\"\n";
+    connections_ << "\tC: \"OO\"," << id << "," << layer << "\n\tC: \"OP\"," << id << "," << model
+                 << ", \"" << property << "\"\n";
   }
   // Keys with one attribute per key: flags, then four data values each.
-  void curve(int id, int node, char axis, const std::vector<std::int64_t>& times, const std::vector<double>& values,
-             const std::vector<std::uint32_t>& flags = {}, const std::vector<double>& data = {}) {
-    objects_ << "\tAnimationCurve: " << id << ", \"AnimCurve::\", \"\" {\n\t\tDefault: 0\n\t\tKeyVer: 4009\n";
+  void curve(int id, int node, char axis, const std::vector<std::int64_t>& times,
+             const std::vector<double>& values, const std::vector<std::uint32_t>& flags = {},
+             const std::vector<double>& data = {}) {
+    objects_ << "\tAnimationCurve: " << id
+             << ", \"AnimCurve::\", \"\" {\n\t\tDefault: 0\n\t\tKeyVer: 4009\n";
     array("KeyTime", times);
     array("KeyValueFloat", values);
     if (!flags.empty()) {
@@ -78,12 +85,16 @@ class AsciiFbx {
   std::string text() const {
     std::ostringstream out;
     out.precision(17);
-    out << "; FBX 7.4.0 project file\nFBXHeaderExtension:  {\n\tFBXHeaderVersion: 1003\n\tFBXVersion: 7400\n}\n"
+    out << "; FBX 7.4.0 project file\nFBXHeaderExtension:  {\n\tFBXHeaderVersion: "
+           "1003\n\tFBXVersion: 7400\n}\n"
         << "GlobalSettings:  {\n\tVersion: 1000\n\tProperties70:  {\n"
         << "\t\tP: \"UnitScaleFactor\", \"double\", \"Number\", \"\"," << unit_scale << "\n"
         << "\t\tP: \"TimeMode\", \"enum\", \"\", \"\"," << time_mode << "\n"
-        << "\t\tP: \"CustomFrameRate\", \"double\", \"Number\", \"\"," << custom_frame_rate << "\n\t}\n}\n"
-        << "Objects:  {\n" << objects_.str() << "}\nConnections:  {\n" << connections_.str() << "}\n";
+        << "\t\tP: \"CustomFrameRate\", \"double\", \"Number\", \"\"," << custom_frame_rate
+        << "\n\t}\n}\n"
+        << "Objects:  {\n"
+        << objects_.str() << "}\nConnections:  {\n"
+        << connections_.str() << "}\n";
     return out.str();
   }
   std::string write(TempDir& dir, const std::string& name) const {
@@ -130,8 +141,10 @@ Eigen::Matrix3d axis_rotation(int axis, double deg) {
   return Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
 }
 Eigen::Matrix3d fbx_rotation(Vec a, int fbx_order) {
-  const Eigen::Matrix3d x = axis_rotation(0, a.x), y = axis_rotation(1, a.y), z = axis_rotation(2, a.z);
-  const Eigen::Matrix3d by_order[6] = {z * y * x, y * z * x, x * z * y, z * x * y, y * x * z, x * y * z};
+  const Eigen::Matrix3d x = axis_rotation(0, a.x), y = axis_rotation(1, a.y),
+                        z = axis_rotation(2, a.z);
+  const Eigen::Matrix3d by_order[6] = {z * y * x, y * z * x, x * z * y,
+                                       z * x * y, y * x * z, x * y * z};
   return by_order[fbx_order];
 }
 Eigen::Matrix4d translation4(Vec v) {
@@ -159,17 +172,19 @@ TEST(FbxAsciiRead, PivotsOffsetsPrePostRotationAndScaleFollowTheFbxTransform) {
   // every transform property > Tip at (1, 2, 3) below Arm.
   const Vec root_t{5, -3, 2}, root_r{10, 20, 30}, root_s{2, 1.5, 0.5};
   const Vec arm_t{1, 4, -2}, arm_r{-35, 50, 15}, arm_s{1.25, 0.75, 2.0};
-  const Vec roff{0.5, -1, 2}, rpiv{1, 2, 3}, soff{-0.25, 0.5, 1}, spiv{2, -1, 0.5}, pre{15, -25, 40}, post{-10, 30, 5};
+  const Vec roff{0.5, -1, 2}, rpiv{1, 2, 3}, soff{-0.25, 0.5, 1}, spiv{2, -1, 0.5},
+      pre{15, -25, 40}, post{-10, 30, 5};
   const Vec tip_t{1, 2, 3};
   AsciiFbx fbx;
   fbx.model(1, "Root", "LimbNode", 0,
-            {lcl_prop("Lcl Translation", root_t), lcl_prop("Lcl Rotation", root_r), lcl_prop("Lcl Scaling", root_s),
-             enum_prop("RotationOrder", 4)});
+            {lcl_prop("Lcl Translation", root_t), lcl_prop("Lcl Rotation", root_r),
+             lcl_prop("Lcl Scaling", root_s), enum_prop("RotationOrder", 4)});
   fbx.model(2, "Arm", "LimbNode", 1,
-            {lcl_prop("Lcl Translation", arm_t), lcl_prop("Lcl Rotation", arm_r), lcl_prop("Lcl Scaling", arm_s),
-             vec_prop("RotationOffset", roff), vec_prop("RotationPivot", rpiv), vec_prop("ScalingOffset", soff),
-             vec_prop("ScalingPivot", spiv), vec_prop("PreRotation", pre), vec_prop("PostRotation", post),
-             enum_prop("RotationOrder", 2)});
+            {lcl_prop("Lcl Translation", arm_t), lcl_prop("Lcl Rotation", arm_r),
+             lcl_prop("Lcl Scaling", arm_s), vec_prop("RotationOffset", roff),
+             vec_prop("RotationPivot", rpiv), vec_prop("ScalingOffset", soff),
+             vec_prop("ScalingPivot", spiv), vec_prop("PreRotation", pre),
+             vec_prop("PostRotation", post), enum_prop("RotationOrder", 2)});
   fbx.model(3, "Tip", "LimbNode", 2, {lcl_prop("Lcl Translation", tip_t)});
   fbx.stack(100, "Take", 0, kTicks120, 101);
   TempDir dir;
@@ -177,13 +192,15 @@ TEST(FbxAsciiRead, PivotsOffsetsPrePostRotationAndScaleFollowTheFbxTransform) {
   ASSERT_EQ(motion.joint_count(), 3);
   ASSERT_EQ(motion.frame_count(), 2);
 
-  // FBX SDK: L = T Roff Rp Rpre R Rpost^-1 Rp^-1 Soff Sp S Sp^-1; global = parent global * L (InheritType RrSs).
+  // FBX SDK: L = T Roff Rp Rpre R Rpost^-1 Rp^-1 Soff Sp S Sp^-1; global = parent global * L
+  // (InheritType RrSs).
   const Eigen::Matrix4d root = translation4(root_t) * linear4(fbx_rotation(root_r, 4)) *
                                linear4(Eigen::Vector3d(root_s.x, root_s.y, root_s.z).asDiagonal());
   const Eigen::Matrix4d arm_local =
-      translation4(arm_t) * translation4(roff) * translation4(rpiv) * linear4(fbx_rotation(pre, 0)) *
-      linear4(fbx_rotation(arm_r, 2)) * linear4(fbx_rotation(post, 0).transpose()) * inverse_translation4(rpiv) *
-      translation4(soff) * translation4(spiv) * linear4(Eigen::Vector3d(arm_s.x, arm_s.y, arm_s.z).asDiagonal()) *
+      translation4(arm_t) * translation4(roff) * translation4(rpiv) *
+      linear4(fbx_rotation(pre, 0)) * linear4(fbx_rotation(arm_r, 2)) *
+      linear4(fbx_rotation(post, 0).transpose()) * inverse_translation4(rpiv) * translation4(soff) *
+      translation4(spiv) * linear4(Eigen::Vector3d(arm_s.x, arm_s.y, arm_s.z).asDiagonal()) *
       inverse_translation4(spiv);
   const Eigen::Matrix4d arm = root * arm_local;
   const Eigen::Matrix4d tip = arm * translation4(tip_t);
@@ -196,7 +213,8 @@ TEST(FbxAsciiRead, PivotsOffsetsPrePostRotationAndScaleFollowTheFbxTransform) {
   // PreRotation * R * PostRotation^-1.
   const int arm_joint = *motion.skeleton().find("Arm");
   EXPECT_EQ(motion.euler(0, arm_joint).xyz_deg, Eigen::Vector3d(arm_r.x, arm_r.y, arm_r.z));
-  const Eigen::Matrix3d expected_rotation = fbx_rotation(pre, 0) * fbx_rotation(arm_r, 2) * fbx_rotation(post, 0).transpose();
+  const Eigen::Matrix3d expected_rotation =
+      fbx_rotation(pre, 0) * fbx_rotation(arm_r, 2) * fbx_rotation(post, 0).transpose();
   EXPECT_LE((motion.rotation(0, arm_joint).toRotationMatrix() - expected_rotation).norm(), 1e-12);
 }
 
@@ -208,7 +226,8 @@ TEST(FbxAsciiRead, EveryRotationOrderRotatesAsFbxSays) {
     const int id = 10 + order;
     fbx.model(id, "Joint" + std::to_string(order), "LimbNode", 1,
               {lcl_prop("Lcl Rotation", angles), enum_prop("RotationOrder", order)});
-    fbx.model(20 + order, "End" + std::to_string(order), "LimbNode", id, {lcl_prop("Lcl Translation", {0, 10, 2})});
+    fbx.model(20 + order, "End" + std::to_string(order), "LimbNode", id,
+              {lcl_prop("Lcl Translation", {0, 10, 2})});
   }
   fbx.stack(100, "Take", 0, 0, 101);
   TempDir dir;
@@ -230,7 +249,8 @@ constexpr std::uint32_t kWeightedRight = 0x01000000, kWeightedNextLeft = 0x02000
 
 // One joint whose X rotation is keyed at frames 0 and 4 (value 10 then 50),
 // sampled at frames 0..4; the attribute of key 0 decides the segment.
-Motion keyed_segment(TempDir& dir, const std::string& name, std::uint32_t flags, std::vector<double> data) {
+Motion keyed_segment(TempDir& dir, const std::string& name, std::uint32_t flags,
+                     std::vector<double> data) {
   AsciiFbx fbx;
   fbx.model(1, "Root", "LimbNode", 0, {});
   fbx.stack(100, "Take", 0, 4 * kTicks120, 101);
@@ -273,8 +293,10 @@ TEST(FbxAsciiRead, CubicSegmentIsTheHermiteOfItsSlopes) {
   const double w = 4999.0 / 9999.0;
   const std::uint32_t packed = 4999u | (4999u << 16);
   const Motion weighted =
-      keyed_segment(dir, "weighted.fbx", kCubic | kWeightedRight | kWeightedNextLeft, {s0, s1, static_cast<double>(packed), 0});
-  EXPECT_NEAR(x_at(weighted, 2), (10 + 3 * (10 + s0 * w * d) + 3 * (50 - s1 * w * d) + 50) / 8.0, 1e-9);
+      keyed_segment(dir, "weighted.fbx", kCubic | kWeightedRight | kWeightedNextLeft,
+                    {s0, s1, static_cast<double>(packed), 0});
+  EXPECT_NEAR(x_at(weighted, 2), (10 + 3 * (10 + s0 * w * d) + 3 * (50 - s1 * w * d) + 50) / 8.0,
+              1e-9);
   EXPECT_EQ(x_at(weighted, 0), 10.0);
   EXPECT_EQ(x_at(weighted, 4), 50.0);
 }
@@ -294,7 +316,10 @@ TEST(FbxAsciiRead, A270DegreeTurnBetweenTwoKeysTurns270Degrees) {
   EXPECT_EQ(motion.euler(1, 0).xyz_deg.z(), 135.0);
   EXPECT_EQ(motion.euler(2, 0).xyz_deg.z(), 270.0);
   // End = Rz(135) (10, 0, 0) = 10 (cos 135, sin 135, 0).
-  EXPECT_LE((position_of(motion, 1, "End") - 10.0 * Eigen::Vector3d(-std::sqrt(0.5), std::sqrt(0.5), 0)).norm(), 1e-12);
+  EXPECT_LE(
+      (position_of(motion, 1, "End") - 10.0 * Eigen::Vector3d(-std::sqrt(0.5), std::sqrt(0.5), 0))
+          .norm(),
+      1e-12);
 }
 
 // --- Takes, frame rate, units -------------------------------------------------------
@@ -336,7 +361,9 @@ TEST(FbxAsciiRead, TwoTakesAreListedAndEachLoadsByName) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("no take named 'Swim' (takes: 'Walk', 'Run')"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no take named 'Swim' (takes: 'Walk', 'Run')"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -364,10 +391,13 @@ TEST(FbxAsciiRead, BlenderArmatureScaleAndRotationMoveTheBones) {
   // about X; bones are in metres below it. Hips at (0, 0, 1) m, Spine 0.2 m
   // above Hips along the bone's Y.
   AsciiFbx fbx;
-  fbx.model(1, "Armature", "Null", 0, {lcl_prop("Lcl Rotation", {-90, 0, 0}), lcl_prop("Lcl Scaling", {100, 100, 100}),
-                                        enum_prop("InheritType", 1)});
-  fbx.model(2, "Hips", "LimbNode", 1, {lcl_prop("Lcl Translation", {0, 0, 1}), enum_prop("InheritType", 1)});
-  fbx.model(3, "Spine", "LimbNode", 2, {lcl_prop("Lcl Translation", {0, 0.2, 0}), enum_prop("InheritType", 1)});
+  fbx.model(1, "Armature", "Null", 0,
+            {lcl_prop("Lcl Rotation", {-90, 0, 0}), lcl_prop("Lcl Scaling", {100, 100, 100}),
+             enum_prop("InheritType", 1)});
+  fbx.model(2, "Hips", "LimbNode", 1,
+            {lcl_prop("Lcl Translation", {0, 0, 1}), enum_prop("InheritType", 1)});
+  fbx.model(3, "Spine", "LimbNode", 2,
+            {lcl_prop("Lcl Translation", {0, 0.2, 0}), enum_prop("InheritType", 1)});
   fbx.stack(100, "Take", 0, 0, 101);
   TempDir dir;
   const Motion motion = read_fbx_file(fbx.write(dir, "blender.fbx"));
@@ -382,7 +412,9 @@ TEST(FbxAsciiRead, BlenderArmatureScaleAndRotationMoveTheBones) {
 TEST(FbxAsciiRead, MalformedTextIsOneLineErrorWithItsLine) {
   TempDir dir;
   const std::string path = dir.file("bad.fbx");
-  testing::write_text_file(path, "FBXHeaderExtension:  {\n\tFBXVersion: 7400\n}\nObjects:  {\n\tModel: 1, \"Model::A\" \"x\"\n}\n");
+  testing::write_text_file(path,
+                           "FBXHeaderExtension:  {\n\tFBXVersion: 7400\n}\nObjects:  {\n\tModel: "
+                           "1, \"Model::A\" \"x\"\n}\n");
   try {
     read_fbx_file(path);
     ADD_FAILURE() << "no error";
@@ -398,7 +430,8 @@ TEST(FbxAsciiRead, MalformedTextIsOneLineErrorWithItsLine) {
     read_fbx_file(path);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("declares 3 values but holds 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("declares 3 values but holds 2"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -18,8 +18,10 @@ namespace {
 
 TEST(FbxAgainstAssimp, GlobalPositionsAgreeOnEveryFrameOfAllTakes) {
 #if !MOTIONSIM_HAVE_ASSIMP
-  if (testing::running_under_ci()) FAIL() << "Assimp (libassimp-dev) was not found at configure time";
-  GTEST_SKIP() << "Assimp (libassimp-dev) not found at configure time: comparison with the former Assimp path skipped";
+  if (testing::running_under_ci())
+    FAIL() << "Assimp (libassimp-dev) was not found at configure time";
+  GTEST_SKIP() << "Assimp (libassimp-dev) not found at configure time: comparison with the former "
+                  "Assimp path skipped";
 #else
   MOTIONSIM_REQUIRE_BCU_DATA();
   const auto files = testing::bcu_fbx_files();
@@ -28,7 +30,8 @@ TEST(FbxAgainstAssimp, GlobalPositionsAgreeOnEveryFrameOfAllTakes) {
   for (const auto& file : files) {
     SCOPED_TRACE(file.filename().string());
     const Motion motion = read_fbx_file(file.string());
-    const testing::assimpref::Take take = testing::assimpref::load_take(file.string(), motion.frame_count());
+    const testing::assimpref::Take take =
+        testing::assimpref::load_take(file.string(), motion.frame_count());
     std::vector<Eigen::Vector3d> positions(motion.joint_count());
     double file_worst = 0.0;
     for (int f = 0; f < motion.frame_count(); ++f) {
@@ -42,7 +45,8 @@ TEST(FbxAgainstAssimp, GlobalPositionsAgreeOnEveryFrameOfAllTakes) {
     EXPECT_LE(file_worst, 1e-4);  // cm
     worst = std::max(worst, file_worst);
   }
-  std::cout << "largest position difference to the Assimp path over the 48 takes: " << worst << " cm\n";
+  std::cout << "largest position difference to the Assimp path over the 48 takes: " << worst
+            << " cm\n";
 #endif
 }
 

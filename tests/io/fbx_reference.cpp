@@ -18,7 +18,8 @@ using detail::FbxDocument;
 using detail::FbxProperty;
 using detail::FbxRecord;
 
-std::vector<double> array_values(const std::vector<std::uint8_t>& bytes, const FbxProperty& property) {
+std::vector<double> array_values(const std::vector<std::uint8_t>& bytes,
+                                 const FbxProperty& property) {
   std::vector<double> values;
   if (property.encoding == 0) {
     detail::decode_raw_array(bytes, property, values);
@@ -27,7 +28,8 @@ std::vector<double> array_values(const std::vector<std::uint8_t>& bytes, const F
   std::vector<std::uint8_t> inflated(static_cast<std::size_t>(property.array_length) *
                                      detail::fbx_array_element_size(property.type));
   uLongf inflated_size = static_cast<uLongf>(inflated.size());
-  if (uncompress(inflated.data(), &inflated_size, bytes.data() + property.data_offset, property.stored_bytes) != Z_OK ||
+  if (uncompress(inflated.data(), &inflated_size, bytes.data() + property.data_offset,
+                 property.stored_bytes) != Z_OK ||
       inflated_size != inflated.size()) {
     throw std::runtime_error("cannot inflate array");
   }
@@ -35,10 +37,13 @@ std::vector<double> array_values(const std::vector<std::uint8_t>& bytes, const F
   return values;
 }
 
-std::string object_name(const std::string& raw) { return raw.substr(0, raw.find(std::string("\0\1", 2))); }
+std::string object_name(const std::string& raw) {
+  return raw.substr(0, raw.find(std::string("\0\1", 2)));
+}
 
 Eigen::Matrix3d axis_matrix(int axis, double angle_deg) {
-  return Eigen::AngleAxisd(angle_deg * std::numbers::pi / 180.0, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+  return Eigen::AngleAxisd(angle_deg * std::numbers::pi / 180.0, Eigen::Vector3d::Unit(axis))
+      .toRotationMatrix();
 }
 
 }  // namespace
@@ -48,7 +53,8 @@ double Curve::at(std::int64_t time) const {
   if (it == times.end()) return values.back();
   const auto i = static_cast<std::size_t>(it - times.begin());
   if (*it == time || i == 0) return values[i];
-  const double w = static_cast<double>(time - times[i - 1]) / static_cast<double>(times[i] - times[i - 1]);
+  const double w =
+      static_cast<double>(time - times[i - 1]) / static_cast<double>(times[i] - times[i - 1]);
   return (1.0 - w) * values[i - 1] + w * values[i];
 }
 
@@ -58,13 +64,20 @@ Eigen::Matrix3d fbx_euler_matrix(const Eigen::Vector3d& a, int fbx_order) {
   const Eigen::Matrix3d y = axis_matrix(1, a.y());
   const Eigen::Matrix3d z = axis_matrix(2, a.z());
   switch (fbx_order) {
-    case 0: return z * y * x;  // eEulerXYZ
-    case 1: return y * z * x;  // eEulerXZY
-    case 2: return x * z * y;  // eEulerYZX
-    case 3: return z * x * y;  // eEulerYXZ
-    case 4: return y * x * z;  // eEulerZXY
-    case 5: return x * y * z;  // eEulerZYX
-    default: throw std::runtime_error("unsupported rotation order");
+    case 0:
+      return z * y * x;  // eEulerXYZ
+    case 1:
+      return y * z * x;  // eEulerXZY
+    case 2:
+      return x * z * y;  // eEulerYZX
+    case 3:
+      return z * x * y;  // eEulerYXZ
+    case 4:
+      return y * x * z;  // eEulerZXY
+    case 5:
+      return x * y * z;  // eEulerZYX
+    default:
+      throw std::runtime_error("unsupported rotation order");
   }
 }
 
@@ -105,14 +118,16 @@ bool Take::has_pivots() const {
 
 Take load_take(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
   const FbxDocument doc = detail::parse_binary_fbx(bytes, path);
   Take take;
 
   const int settings = doc.child(doc.child(-1, "GlobalSettings"), "Properties70");
   for (int p : doc.records.at(settings).children) {
     const FbxRecord& r = doc.records[p];
-    if (r.properties.size() >= 5 && r.properties[0].text == "TimeMode") take.time_mode = static_cast<int>(r.properties[4].integer);
+    if (r.properties.size() >= 5 && r.properties[0].text == "TimeMode")
+      take.time_mode = static_cast<int>(r.properties[4].integer);
   }
   const int local_time = doc.child(doc.child(doc.child(-1, "Takes"), "Take"), "LocalTime");
   take.local_start = doc.records.at(local_time).properties.at(0).integer;
@@ -134,13 +149,18 @@ Take load_take(const std::string& path) {
       for (int p : doc.records.at(doc.child(index, "Properties70")).children) {
         const FbxRecord& r = doc.records[p];
         const std::string& key = r.properties.at(0).text;
-        auto vec = [&] { return Eigen::Vector3d(r.properties.at(4).real, r.properties.at(5).real, r.properties.at(6).real); };
+        auto vec = [&] {
+          return Eigen::Vector3d(r.properties.at(4).real, r.properties.at(5).real,
+                                 r.properties.at(6).real);
+        };
         if (key == "Lcl Translation") model.lcl_translation = vec();
         if (key == "Lcl Rotation") model.lcl_rotation_deg = vec();
         if (key == "PreRotation") model.pre_rotation_deg = vec();
-        if (key == "RotationOrder") model.rotation_order = static_cast<int>(r.properties.at(4).integer);
-        if ((key == "PostRotation" || key == "RotationOffset" || key == "RotationPivot" || key == "ScalingOffset" ||
-             key == "ScalingPivot" || key == "GeometricTranslation" || key == "GeometricRotation") &&
+        if (key == "RotationOrder")
+          model.rotation_order = static_cast<int>(r.properties.at(4).integer);
+        if ((key == "PostRotation" || key == "RotationOffset" || key == "RotationPivot" ||
+             key == "ScalingOffset" || key == "ScalingPivot" || key == "GeometricTranslation" ||
+             key == "GeometricRotation") &&
             vec().norm() != 0.0) {
           model.pivots = true;
         }
@@ -149,9 +169,12 @@ Take load_take(const std::string& path) {
       take.by_name[model.name] = static_cast<int>(take.models.size());
       take.models.push_back(model);
     } else if (object.name == "AnimationCurve") {
-      std::vector<double> times = array_values(bytes, doc.records.at(doc.child(index, "KeyTime")).properties.at(0));
-      std::vector<double> values = array_values(bytes, doc.records.at(doc.child(index, "KeyValueFloat")).properties.at(0));
-      if (times.size() != values.size() || times.empty()) throw std::runtime_error("curve key counts differ");
+      std::vector<double> times =
+          array_values(bytes, doc.records.at(doc.child(index, "KeyTime")).properties.at(0));
+      std::vector<double> values =
+          array_values(bytes, doc.records.at(doc.child(index, "KeyValueFloat")).properties.at(0));
+      if (times.size() != values.size() || times.empty())
+        throw std::runtime_error("curve key counts differ");
       std::vector<std::int64_t> ticks(times.begin(), times.end());  // exact: below 2^53
       curve_of_id[id] = static_cast<int>(raw_curves.size());
       raw_curves.emplace_back(std::move(ticks), std::move(values));
@@ -163,7 +186,8 @@ Take load_take(const std::string& path) {
   for (std::size_t i = 0; i < raw_curves.size(); ++i) {
     take.curves[i].times = std::move(raw_curves[i].first);
     take.curves[i].values = std::move(raw_curves[i].second);
-    take.key_count_max = std::max(take.key_count_max, static_cast<int>(take.curves[i].times.size()));
+    take.key_count_max =
+        std::max(take.key_count_max, static_cast<int>(take.curves[i].times.size()));
   }
 
   // Connections: model -> parent model; curve -> curve node (axis); curve node -> model property.

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -16,7 +17,6 @@
 #include <random>
 #include <set>
 #include <sstream>
-#include <algorithm>
 
 #include "fbx_reference.h"
 #include "io/fbx_validate.h"
@@ -30,9 +30,9 @@ namespace motionsim {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::TempDir;
 using testing::bcu_fbx_dir;
 using testing::bcu_fbx_files;
+using testing::TempDir;
 namespace fbxref = testing::fbxref;
 
 // FBX time of one frame at 120 fps (46,186,158,000 ticks per second / 120).
@@ -62,7 +62,8 @@ std::vector<std::uint8_t> read_bytes(const fs::path& path) {
 
 void write_bytes(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
 }
 
 // --- The 48 real takes -------------------------------------------------------
@@ -136,8 +137,8 @@ TEST(FbxRead, PreRotationsAndRotationOrdersMatchTheRig) {
   const Skeleton& skeleton = cached_motion(bcu_take("Walk_01.fbx")).skeleton();
   auto pre = [&](const char* name) { return skeleton.pre_rotations()[*skeleton.find(name)]; };
   auto order = [&](const char* name) { return skeleton.euler_orders()[*skeleton.find(name)]; };
-  const char* paper[] = {"Hips", "RightArm", "RightForeArm", "RightUpLeg", "RightLeg",
-                         "LeftArm", "LeftForeArm", "LeftUpLeg", "LeftLeg"};
+  const char* paper[] = {"Hips",    "RightArm",    "RightForeArm", "RightUpLeg", "RightLeg",
+                         "LeftArm", "LeftForeArm", "LeftUpLeg",    "LeftLeg"};
   for (const char* name : paper) {
     SCOPED_TRACE(name);
     // README: the paper joints have no pre-rotation.
@@ -145,23 +146,29 @@ TEST(FbxRead, PreRotationsAndRotationOrdersMatchTheRig) {
   }
   // README: spine, neck, head and clavicle nodes carry pre-rotations (Spine3
   // has none in the file: its PreRotation property is absent).
-  for (const char* name : {"Spine", "Spine1", "Spine2", "Neck", "Neck1", "Head", "RightShoulder", "LeftShoulder"}) {
+  for (const char* name :
+       {"Spine", "Spine1", "Spine2", "Neck", "Neck1", "Head", "RightShoulder", "LeftShoulder"}) {
     SCOPED_TRACE(name);
     EXPECT_GT(pre(name).angularDistance(Eigen::Quaterniond::Identity()), 0.05);
   }
   // Spine's PreRotation is (-10, 0, 0) degrees in the file: a -10 degree turn about X.
-  EXPECT_TRUE(pre("Spine").isApprox(Eigen::Quaterniond(Eigen::AngleAxisd(-10.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX())), 1e-6));
+  EXPECT_TRUE(
+      pre("Spine").isApprox(Eigen::Quaterniond(Eigen::AngleAxisd(-10.0 * std::numbers::pi / 180.0,
+                                                                 Eigen::Vector3d::UnitX())),
+                            1e-6));
   // README: the forearms use FBX eEulerYZX (Y acts first: Rx * Rz * Ry, kXZY here), the other paper
   // joints eEulerXYZ (kZYX).
   EXPECT_EQ(order("RightForeArm"), EulerOrder::kXZY);
   EXPECT_EQ(order("LeftForeArm"), EulerOrder::kXZY);
-  for (const char* name : {"Hips", "RightArm", "RightUpLeg", "RightLeg", "LeftArm", "LeftUpLeg", "LeftLeg"}) {
+  for (const char* name :
+       {"Hips", "RightArm", "RightUpLeg", "RightLeg", "LeftArm", "LeftUpLeg", "LeftLeg"}) {
     EXPECT_EQ(order(name), EulerOrder::kZYX) << name;
   }
   // Every joint's order against the file's own RotationOrder property.
   const fbxref::Take& take = cached_take(bcu_take("Walk_01.fbx"));
   for (int j = 0; j < skeleton.joint_count(); ++j) {
-    EXPECT_EQ(skeleton.euler_orders()[j], euler_order_from_fbx(take.models[take.by_name.at(skeleton.name(j))].rotation_order))
+    EXPECT_EQ(skeleton.euler_orders()[j],
+              euler_order_from_fbx(take.models[take.by_name.at(skeleton.name(j))].rotation_order))
         << skeleton.name(j);
   }
 }
@@ -180,7 +187,8 @@ TEST(FbxRead, HipJointOffsetIsOneOfTheTwoCalibrations) {
     EXPECT_TRUE(is_narrow || is_wide);
     narrow += is_narrow;
     wide += is_wide;
-    // A take's movement is its name without the trailing _NN (README); 3_Jumps_02_ has an extra '_'.
+    // A take's movement is its name without the trailing _NN (README); 3_Jumps_02_ has an extra
+    // '_'.
     std::string movement = file.stem().string();
     if (movement.back() == '_') movement.pop_back();
     movement = movement.substr(0, movement.rfind('_'));
@@ -388,7 +396,8 @@ TEST(FbxRead, HandWrittenAsciiFileGivesTheHandComputedMotion) {
 
   // By hand: Child = Root + (0, 10, 0); Tip = Child + Rz(90) * Rx(x) * (0, 10, 0):
   // frame 0 (x = 0): Rz(90) (0, 10, 0) = (-10, 0, 0);
-  // frame 1 (x = 45): Rx(45) (0, 10, 0) = (0, 5 sqrt 2, 5 sqrt 2), then Rz(90) gives (-5 sqrt 2, 0, 5 sqrt 2).
+  // frame 1 (x = 45): Rx(45) (0, 10, 0) = (0, 5 sqrt 2, 5 sqrt 2), then Rz(90) gives (-5 sqrt 2, 0,
+  // 5 sqrt 2).
   const double h = 5.0 * std::sqrt(2.0);
   const Eigen::Vector3d expected[2][3] = {{{101, 2, 3}, {101, 12, 3}, {91, 12, 3}},
                                           {{107, 2, 3}, {107, 12, 3}, {107 - h, 12, 3 + h}}};
@@ -425,7 +434,8 @@ void expect_matches_reference(const std::string& name) {
     const std::int64_t time = take.local_start + f * kFbxTicksPerFrame120;
     compute_global_positions(motion, f, positions);
     for (int j = 0; j < skeleton.joint_count(); ++j) {
-      worst_position = std::max(worst_position, (positions[j] - take.global(model[j], time).translation()).norm());
+      worst_position = std::max(worst_position,
+                                (positions[j] - take.global(model[j], time).translation()).norm());
       // Keys at every frame: the channel is the stored float, widened.
       if (motion.euler(f, j).xyz_deg != take.rotation_deg(model[j], time)) ++euler_mismatches;
     }
@@ -455,7 +465,8 @@ TEST(FbxRead, ElbowLockedAxesKeepTheirAuthoredRange) {
       for (int f = 0; f < motion.frame_count(); ++f) {
         const double z = motion.euler(f, j).xyz_deg.z();
         const double ref = take.rotation_deg(m, take.local_start + f * kFbxTicksPerFrame120).z();
-        lo = std::min(lo, z), hi = std::max(hi, z), ref_lo = std::min(ref_lo, ref), ref_hi = std::max(ref_hi, ref);
+        lo = std::min(lo, z), hi = std::max(hi, z), ref_lo = std::min(ref_lo, ref),
+        ref_hi = std::max(ref_hi, ref);
       }
       EXPECT_EQ(hi - lo, ref_hi - ref_lo) << file.filename().string() << " " << elbow;
       worst_elbow = std::max(worst_elbow, hi - lo);
@@ -476,7 +487,8 @@ TEST(FbxRead, ElbowLockedAxesSurviveABvhRoundTripAndTheEulerExport) {
     compute_global_positions(motion, f, a);
     compute_global_positions(back, f, b);
     for (int j = 0; j < motion.joint_count(); ++j) {
-      worst_position = std::max(worst_position, (a[j] - b[*back.skeleton().find(motion.skeleton().name(j))]).norm());
+      worst_position = std::max(
+          worst_position, (a[j] - b[*back.skeleton().find(motion.skeleton().name(j))]).norm());
     }
   }
   EXPECT_LE(worst_position, 1e-9);  // cm: BVH bakes the pre-rotations, FK unchanged
@@ -496,7 +508,8 @@ TEST(FbxRead, ElbowLockedAxesSurviveABvhRoundTripAndTheEulerExport) {
   TempDir dir;
   const std::string csv = dir.file("euler.csv");
   const testing::CliResult result =
-      testing::run_cli("export " + bcu_take("1_Punch_1_Kick_02.fbx").string() + " --param euler --joints all -o " + csv);
+      testing::run_cli("export " + bcu_take("1_Punch_1_Kick_02.fbx").string() +
+                       " --param euler --joints all -o " + csv);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   std::istringstream lines(testing::read_text_file(csv));
   std::string header;
@@ -535,7 +548,9 @@ TEST(FbxRead, AnimatedTranslationIsUsedWhereItDiffersFromTheDefault) {
     double gap = 0.0;
     for (std::size_t m = 0; m < take.models.size(); ++m) {
       if (take.models[m].name == "Hips") continue;  // the root moves
-      gap = std::max(gap, (take.translation(static_cast<int>(m), take.local_start) - take.models[m].lcl_translation).norm());
+      gap = std::max(gap, (take.translation(static_cast<int>(m), take.local_start) -
+                           take.models[m].lcl_translation)
+                              .norm());
     }
     if (gap > 1e-3) {
       ++differing;
@@ -578,7 +593,8 @@ class BinaryFbxBuilder {
     bytes_.insert(bytes_.end(), p, p + sizeof(T));
   }
   // A record named `name` with the given raw property bytes and no children.
-  void record(const std::string& name, const std::vector<std::uint8_t>& properties, std::uint32_t property_count) {
+  void record(const std::string& name, const std::vector<std::uint8_t>& properties,
+              std::uint32_t property_count) {
     const std::uint64_t end = bytes_.size() + 25 + name.size() + properties.size();
     put<std::uint64_t>(end);
     put<std::uint64_t>(property_count);
@@ -601,7 +617,8 @@ std::vector<std::uint8_t> int_property(std::int32_t value) {
   return out;
 }
 
-std::vector<std::uint8_t> array_property(char type, std::uint32_t length, std::uint32_t encoding, std::uint32_t stored) {
+std::vector<std::uint8_t> array_property(char type, std::uint32_t length, std::uint32_t encoding,
+                                         std::uint32_t stored) {
   std::vector<std::uint8_t> out = {static_cast<std::uint8_t>(type)};
   for (std::uint32_t v : {length, encoding, stored}) {
     out.resize(out.size() + 4);
@@ -626,7 +643,8 @@ TEST(FbxValidate, WellFormedRecordTreeParses) {
 
 TEST(FbxValidate, StructurallyBrokenFilesAreRejectedWithTheirOffset) {
   TempDir dir;
-  auto check = [&](const std::string& name, std::vector<std::uint8_t> bytes, const std::string& fragment) {
+  auto check = [&](const std::string& name, std::vector<std::uint8_t> bytes,
+                   const std::string& fragment) {
     const std::string path = dir.file(name);
     write_bytes(path, bytes);
     expect_rejected(path, fragment);
@@ -693,7 +711,8 @@ TEST(FbxValidate, StructurallyBrokenFilesAreRejectedWithTheirOffset) {
   check("garbage.fbx", {'x', 0x00, 0x01, 0x02}, "not an FBX file");
   check("empty.fbx", {}, "empty FBX file");
   {  // ASCII with unbalanced braces
-    const std::string text = "; FBX 7.4.0 project file\nObjects:  {\n  Model: 1, \"Model::A\", \"Null\" {\n}\n";
+    const std::string text =
+        "; FBX 7.4.0 project file\nObjects:  {\n  Model: 1, \"Model::A\", \"Null\" {\n}\n";
     check("ascii.fbx", std::vector<std::uint8_t>(text.begin(), text.end()), "missing '}'");
   }
 }
@@ -724,7 +743,8 @@ TEST(FbxValidate, MissingFileIsAnError) {
 
 // Loads `bytes` from a temporary file: it must succeed or throw motionsim::Error.
 // Returns true when it loaded.
-bool loads_or_throws_error(const TempDir& dir, const std::vector<std::uint8_t>& bytes, const std::string& label) {
+bool loads_or_throws_error(const TempDir& dir, const std::vector<std::uint8_t>& bytes,
+                           const std::string& label) {
   const std::string path = dir.file("variant.fbx");
   write_bytes(path, bytes);
   try {
@@ -751,7 +771,8 @@ TEST(FbxValidate, TruncatedAndByteFlippedTakeLoadsOrThrowsError) {
   int loaded = 0;
   for (int k = 1; k <= 10; ++k) {
     const std::size_t length = original.size() * k / 11;
-    const std::vector<std::uint8_t> truncated(original.begin(), original.begin() + static_cast<std::ptrdiff_t>(length));
+    const std::vector<std::uint8_t> truncated(
+        original.begin(), original.begin() + static_cast<std::ptrdiff_t>(length));
     // A truncated binary FBX lacks its closing records: always rejected.
     EXPECT_FALSE(loads_or_throws_error(dir, truncated, "truncated at " + std::to_string(length)));
   }
@@ -772,7 +793,8 @@ TEST(FbxValidate, TruncatedAndByteFlippedTakeLoadsOrThrowsError) {
 // A crash or hang shows up as the process's exit status. Skipped otherwise.
 TEST(FbxCorruptionProbe, LoadFileFromEnvironment) {
   const char* path = std::getenv("MOTIONSIM_FBX_PROBE");
-  if (path == nullptr) GTEST_SKIP() << "set MOTIONSIM_FBX_PROBE=<file> (used by scripts/fbx_corruption.sh)";
+  if (path == nullptr)
+    GTEST_SKIP() << "set MOTIONSIM_FBX_PROBE=<file> (used by scripts/fbx_corruption.sh)";
   const auto start = std::chrono::steady_clock::now();
   std::string outcome = "ok";
   try {
@@ -784,7 +806,8 @@ TEST(FbxCorruptionProbe, LoadFileFromEnvironment) {
     outcome = "other";
     ADD_FAILURE() << "non-motionsim exception: " << e.what();
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "PROBE " << outcome << " " << seconds << "\n";
 }
 

@@ -60,7 +60,8 @@ TEST(LoadFromBytes, BvhBytesGiveTheFilesMotion) {
 }
 
 TEST(LoadFromBytes, BrokenBytesGiveTheFilesMessage) {
-  for (const char* name : {"broken_channel_count.bvh", "broken_missing_brace.bvh", "broken_truncated.bvh"}) {
+  for (const char* name :
+       {"broken_channel_count.bvh", "broken_missing_brace.bvh", "broken_truncated.bvh"}) {
     const std::string path = testing::test_data(name);
     const std::string from_file = error_of([&] { load_motion(path); });
     EXPECT_EQ(error_of([&] { load_motion_from_bytes(file_bytes(path), path); }), from_file);
@@ -68,10 +69,14 @@ TEST(LoadFromBytes, BrokenBytesGiveTheFilesMessage) {
   }
   // The name decides the format and names the file.
   const std::vector<std::uint8_t> bvh = file_bytes(testing::test_data("two_bone_zxy.bvh"));
-  EXPECT_NE(error_of([&] { load_motion_from_bytes(bvh, "take.txt"); }).find("take.txt"), std::string::npos);
-  EXPECT_NE(error_of([&] { load_motion_from_bytes(bvh, "s3://bucket/take.fbx"); }).find("s3://bucket/take.fbx"),
+  EXPECT_NE(error_of([&] { load_motion_from_bytes(bvh, "take.txt"); }).find("take.txt"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { load_motion_from_bytes({}, "empty.bvh"); }).find("empty.bvh"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              load_motion_from_bytes(bvh, "s3://bucket/take.fbx");
+            }).find("s3://bucket/take.fbx"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { load_motion_from_bytes({}, "empty.bvh"); }).find("empty.bvh"),
+            std::string::npos);
 }
 
 TEST(LoadFromBytes, FbxBytesGiveTheFilesMotion) {

@@ -12,7 +12,8 @@
 namespace motionsim {
 namespace {
 
-std::vector<MetricScore> score_directly(const Motion& a, const Motion& b, const std::vector<Metric>& metrics) {
+std::vector<MetricScore> score_directly(const Motion& a, const Motion& b,
+                                        const std::vector<Metric>& metrics) {
   PairScorer scorer(a, b, pair_joints(a.skeleton(), b.skeleton(), JointSelection{"paper"}));
   std::vector<MetricScore> out;
   for (const Metric& metric : metrics) out.push_back(scorer.score(metric));
@@ -38,7 +39,8 @@ TEST(Compare, WarpModeNames) {
 
 TEST(Compare, SelectMetricsKeepsTableOneOrderOnce) {
   EXPECT_EQ(select_metrics({}).size(), 19u);
-  const std::vector<std::string> names = {"pointcloud", "kendall-euler", "pearson-euler", "pointcloud"};
+  const std::vector<std::string> names = {"pointcloud", "kendall-euler", "pearson-euler",
+                                          "pointcloud"};
   const std::vector<Metric> metrics = select_metrics(names);
   ASSERT_EQ(metrics.size(), 3u);
   EXPECT_EQ(metrics[0].name(), "pearson-euler");
@@ -74,7 +76,8 @@ TEST(Compare, EqualLengthsAreScoredAsTheyAre) {
 TEST(Compare, UnequalLengthsAreResampledOntoTheSecondClip) {
   const Motion a = testing::walking_clip(41);
   const Motion b = testing::walking_clip(60, 0.2);
-  const std::vector<Metric> metrics = select_metrics(std::vector<std::string>{"kendall-euler", "angular"});
+  const std::vector<Metric> metrics =
+      select_metrics(std::vector<std::string>{"kendall-euler", "angular"});
   for (UtwMode utw : {UtwMode::kSlerp, UtwMode::kEuler}) {
     CompareOptions options;
     options.metrics = metrics;
@@ -134,7 +137,9 @@ TEST(Compare, NoWarpRefusesDifferentLengthsNamingBothClips) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
     const std::string what = e.what();
-    EXPECT_NE(what.find("different lengths (a.bvh: 30 frames, b.bvh: 31 frames)"), std::string::npos) << what;
+    EXPECT_NE(what.find("different lengths (a.bvh: 30 frames, b.bvh: 31 frames)"),
+              std::string::npos)
+        << what;
   }
 }
 
@@ -145,7 +150,8 @@ TEST(Compare, EachClipUsesItsOwnJointMap) {
   for (JointDesc& desc : descs) {
     if (desc.name == "RightLeg") desc.name = "Knee_R";
   }
-  Motion b(std::make_shared<const Skeleton>(std::move(descs)), a.fps(), a.frame_count(), a.has_euler());
+  Motion b(std::make_shared<const Skeleton>(std::move(descs)), a.fps(), a.frame_count(),
+           a.has_euler());
   for (int f = 0; f < a.frame_count(); ++f) {
     for (int j = 0; j < a.joint_count(); ++j) {
       b.rotation(f, j) = a.rotation(f, j);

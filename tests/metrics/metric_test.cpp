@@ -13,12 +13,25 @@ TEST(Metric, NineteenInTableOneOrder) {
   ASSERT_EQ(all.size(), 19u);
   // Table 1 of the paper: parameterisations outer, methods inner, then the
   // four distances.
-  const char* expected[] = {
-      "pearson-euler",        "spearman-euler",        "kendall-euler",        "pearson-quaternion",
-      "spearman-quaternion",  "kendall-quaternion",    "pearson-matrix",       "spearman-matrix",
-      "kendall-matrix",       "pearson-displacement",  "spearman-displacement", "kendall-displacement",
-      "pearson-logmap",       "spearman-logmap",       "kendall-logmap",       "angular",
-      "position",             "velocity",              "pointcloud"};
+  const char* expected[] = {"pearson-euler",
+                            "spearman-euler",
+                            "kendall-euler",
+                            "pearson-quaternion",
+                            "spearman-quaternion",
+                            "kendall-quaternion",
+                            "pearson-matrix",
+                            "spearman-matrix",
+                            "kendall-matrix",
+                            "pearson-displacement",
+                            "spearman-displacement",
+                            "kendall-displacement",
+                            "pearson-logmap",
+                            "spearman-logmap",
+                            "kendall-logmap",
+                            "angular",
+                            "position",
+                            "velocity",
+                            "pointcloud"};
   for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i].name(), expected[i]) << i;
   for (std::size_t i = 0; i < 15; ++i) EXPECT_TRUE(all[i].is_correlation()) << i;
   for (std::size_t i = 15; i < 19; ++i) EXPECT_TRUE(all[i].is_distance()) << i;
@@ -43,7 +56,8 @@ TEST(Metric, UnknownNamesDoNotParse) {
 }
 
 TEST(Metric, FieldsAndDirection) {
-  const Metric kendall = Metric::correlation(CorrelationMethod::kKendall, Parameterisation::kDisplacement);
+  const Metric kendall =
+      Metric::correlation(CorrelationMethod::kKendall, Parameterisation::kDisplacement);
   EXPECT_EQ(kendall.method(), CorrelationMethod::kKendall);
   EXPECT_EQ(kendall.parameterisation(), Parameterisation::kDisplacement);
   EXPECT_TRUE(kendall.higher_is_more_similar());

@@ -63,7 +63,8 @@ TEST(PairScorer, ScoreIsTheMeanOfThePerJointValues) {
   PairScorer scorer(a, b, paper_pairing(a, b));
   for (const Metric& metric : Metric::all()) {
     const MetricScore s = scorer.score(metric);
-    const double mean = std::accumulate(s.per_joint.begin(), s.per_joint.end(), 0.0) / s.per_joint.size();
+    const double mean =
+        std::accumulate(s.per_joint.begin(), s.per_joint.end(), 0.0) / s.per_joint.size();
     EXPECT_NEAR(s.score, mean, 1e-12) << metric.name();
     if (metric.is_distance()) {
       EXPECT_GT(s.score, 0.0) << metric.name();

@@ -24,11 +24,13 @@ std::vector<Motion> library() {
 
 std::vector<PairwiseClip> views(const std::vector<Motion>& motions) {
   std::vector<PairwiseClip> out;
-  for (std::size_t i = 0; i < motions.size(); ++i) out.push_back({&motions[i], "clip" + std::to_string(i) + ".bvh", {}});
+  for (std::size_t i = 0; i < motions.size(); ++i)
+    out.push_back({&motions[i], "clip" + std::to_string(i) + ".bvh", {}});
   return out;
 }
 
-CompareOptions dtw_options(std::vector<std::string> metrics, std::optional<double> band = std::nullopt) {
+CompareOptions dtw_options(std::vector<std::string> metrics,
+                           std::optional<double> band = std::nullopt) {
   CompareOptions options;
   options.metrics = select_metrics(metrics);
   options.warp = WarpMode::kDtw;
@@ -58,7 +60,8 @@ TEST(Pairwise, EveryPairIsScoredAsCompareScoresIt) {
   const std::vector<double> scores = score_clip_pairs(clips, pairs, options);
   ASSERT_EQ(scores.size(), pairs.size() * 3);
   for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const CompareResult expected = compare_motions(motions[pairs[p].a], motions[pairs[p].b], options);
+    const CompareResult expected =
+        compare_motions(motions[pairs[p].a], motions[pairs[p].b], options);
     for (std::size_t k = 0; k < 3; ++k) {
       EXPECT_EQ(scores[p * 3 + k], expected.scores[k].score) << "pair " << p << " metric " << k;
     }
@@ -104,7 +107,8 @@ TEST(Pairwise, SymmetricMatrixMirrorsTheUpperTriangle) {
     EXPECT_EQ(matrix[i * 4 + i], 0.0);  // each clip against itself
     for (int j = 0; j < 4; ++j) {
       // Row i plays the query: column clip j brought onto row clip i.
-      EXPECT_EQ(full[i * 4 + j], compare_motions(motions[j], motions[i], options).scores[0].score) << i << "," << j;
+      EXPECT_EQ(full[i * 4 + j], compare_motions(motions[j], motions[i], options).scores[0].score)
+          << i << "," << j;
       const int row = std::min(i, j), column = std::max(i, j);
       EXPECT_EQ(matrix[i * 4 + j], full[row * 4 + column]) << i << "," << j;
     }
@@ -144,7 +148,8 @@ TEST(Pairwise, RefusalsNameTheClip) {
     if (desc.name == "RightLeg") desc.name = "Knee_R";
   }
   const Motion& source = motions[2];
-  Motion renamed(std::make_shared<const Skeleton>(std::move(descs)), source.fps(), source.frame_count(), true);
+  Motion renamed(std::make_shared<const Skeleton>(std::move(descs)), source.fps(),
+                 source.frame_count(), true);
   for (int f = 0; f < source.frame_count(); ++f) {
     for (int j = 0; j < source.joint_count(); ++j) {
       renamed.rotation(f, j) = source.rotation(f, j);

@@ -28,8 +28,8 @@ std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
 // Every metric of PairScorer with the ScoringClips equals the plain
 // PairScorer's, score and per-joint values, bit for bit.
-void expect_same_scores(const Motion& a, const Motion& b, const ScoringClip* shared_a, const ScoringClip* shared_b,
-                        const std::string& what) {
+void expect_same_scores(const Motion& a, const Motion& b, const ScoringClip* shared_a,
+                        const ScoringClip* shared_b, const std::string& what) {
   PairScorer plain(a, b, paper_pairing(a, b));
   PairScorer with_shared(a, b, paper_pairing(a, b), shared_a, shared_b);
   for (const Metric& metric : Metric::all()) {
@@ -38,7 +38,8 @@ void expect_same_scores(const Motion& a, const Motion& b, const ScoringClip* sha
     EXPECT_EQ(bits(got.score), bits(expected.score)) << what << " " << metric.name();
     ASSERT_EQ(got.per_joint.size(), expected.per_joint.size()) << what << " " << metric.name();
     for (std::size_t j = 0; j < got.per_joint.size(); ++j) {
-      EXPECT_EQ(bits(got.per_joint[j]), bits(expected.per_joint[j])) << what << " " << metric.name() << " joint " << j;
+      EXPECT_EQ(bits(got.per_joint[j]), bits(expected.per_joint[j]))
+          << what << " " << metric.name() << " joint " << j;
     }
   }
 }
@@ -50,7 +51,8 @@ Motion sweeping_clip(int frames, double from, double to, double phase) {
   const int arm = *motion.skeleton().find("LeftArm");
   for (int f = 0; f < frames; ++f) {
     EulerAngles angles;
-    angles.xyz_deg = Eigen::Vector3d(from + (to - from) * f / (frames - 1), 5.0 * std::sin(0.1 * f), 0.0);
+    angles.xyz_deg =
+        Eigen::Vector3d(from + (to - from) * f / (frames - 1), 5.0 * std::sin(0.1 * f), 0.0);
     motion.set_euler(f, arm, angles);
   }
   return motion;
@@ -139,7 +141,8 @@ TEST(ScoringClip, OfAnotherClipOrOtherJointsIsAUsageError) {
   const Motion a_copy = a.clone();
   const ScoringClip of_copy = shared_clip(a_copy);
   const JointPairing own = paper_pairing(a, a);
-  const ScoringClip fewer_joints(a, std::vector<int>(own.a.begin(), own.a.begin() + 4), own.root_a, Metric::all());
+  const ScoringClip fewer_joints(a, std::vector<int>(own.a.begin(), own.a.begin() + 4), own.root_a,
+                                 Metric::all());
   const auto code = [&](const ScoringClip* shared) -> std::optional<ErrorCode> {
     try {
       PairScorer scorer(a, b, paper_pairing(a, b), shared, nullptr);

@@ -23,11 +23,11 @@ inline std::shared_ptr<const Skeleton> paper_rig() {
     return desc;
   };
   std::vector<JointDesc> joints = {
-      joint("Hips", -1, {0, 90, 0}),
-      joint("LeftUpLeg", 0, {9.6, -5, 0}),      joint("LeftLeg", 1, {0, -42, 0}),
-      joint("RightUpLeg", 0, {-9.6, -5, 0}),    joint("RightLeg", 3, {0, -42, 0}),
-      joint("LeftArm", 0, {17, 45, 0}),         joint("LeftForeArm", 5, {27, 0, 0}),
-      joint("RightArm", 0, {-17, 45, 0}),       joint("RightForeArm", 7, {-27, 0, 0}),
+      joint("Hips", -1, {0, 90, 0}),         joint("LeftUpLeg", 0, {9.6, -5, 0}),
+      joint("LeftLeg", 1, {0, -42, 0}),      joint("RightUpLeg", 0, {-9.6, -5, 0}),
+      joint("RightLeg", 3, {0, -42, 0}),     joint("LeftArm", 0, {17, 45, 0}),
+      joint("LeftForeArm", 5, {27, 0, 0}),   joint("RightArm", 0, {-17, 45, 0}),
+      joint("RightForeArm", 7, {-27, 0, 0}),
   };
   return std::make_shared<const Skeleton>(std::move(joints), "synthetic");
 }
@@ -42,12 +42,13 @@ inline Motion walking_clip(int frames, double phase = 0.0) {
     for (int j = 0; j < motion.joint_count(); ++j) {
       const double w = 2.0 * M_PI * (0.9 + 0.1 * j);
       EulerAngles angles;
-      angles.xyz_deg = Eigen::Vector3d(30.0 * std::sin(w * t + phase + j), 12.0 * std::sin(1.3 * w * t + 2 * j),
-                                       8.0 * std::cos(0.7 * w * t + phase - j));
+      angles.xyz_deg =
+          Eigen::Vector3d(30.0 * std::sin(w * t + phase + j), 12.0 * std::sin(1.3 * w * t + 2 * j),
+                          8.0 * std::cos(0.7 * w * t + phase - j));
       motion.set_euler(f, j, angles);
     }
-    motion.translation(f, 0) = Eigen::Vector3d(3.0 * std::sin(2.0 * t + phase), 90.0 + 2.0 * std::sin(9.0 * t),
-                                               140.0 * t);
+    motion.translation(f, 0) =
+        Eigen::Vector3d(3.0 * std::sin(2.0 * t + phase), 90.0 + 2.0 * std::sin(9.0 * t), 140.0 * t);
   }
   return motion;
 }

@@ -20,7 +20,8 @@ TEST(Timing, PaperTablesTwoAndThree) {
 TEST(Timing, OneEntryPerMetricInOrder) {
   // Structure only: no claim about speed in a unit test.
   const Motion clip = testing::walking_clip(20);
-  const JointPairing joints = pair_joints(clip.skeleton(), clip.skeleton(), JointSelection{"paper"});
+  const JointPairing joints =
+      pair_joints(clip.skeleton(), clip.skeleton(), JointSelection{"paper"});
   const auto metrics = Metric::all().subspan(15);  // the four distances
   const std::vector<MetricTiming> timings = time_metrics(clip, clip, joints, metrics, 1);
   ASSERT_EQ(timings.size(), 4u);

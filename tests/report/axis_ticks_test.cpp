@@ -19,7 +19,8 @@ void expect_ticks(double lo, double hi, const std::vector<double>& expected, dou
   const AxisTicks t = nice_ticks(lo, hi);
   EXPECT_DOUBLE_EQ(t.step, step) << lo << ".." << hi;
   ASSERT_EQ(t.values.size(), expected.size()) << lo << ".." << hi;
-  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(t.values[i], expected[i], 1e-12) << lo << ".." << hi;
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    EXPECT_NEAR(t.values[i], expected[i], 1e-12) << lo << ".." << hi;
 }
 
 TEST(AxisTicks, HandPickedRanges) {
@@ -50,7 +51,8 @@ TEST(AxisTicks, NonFiniteOrReversedGiveNothing) {
 bool is_round_step(double step) {
   const double exponent = std::floor(std::log10(step) + 1e-9);
   const double mantissa = step / std::pow(10.0, exponent);
-  return std::abs(mantissa - 1.0) < 1e-9 || std::abs(mantissa - 2.0) < 1e-9 || std::abs(mantissa - 5.0) < 1e-9;
+  return std::abs(mantissa - 1.0) < 1e-9 || std::abs(mantissa - 2.0) < 1e-9 ||
+         std::abs(mantissa - 5.0) < 1e-9;
 }
 
 // The next finer round step: 5 -> 2, 2 -> 1, 1 -> 0.5.
@@ -89,7 +91,8 @@ TEST(AxisTicks, RandomRangesGetRoundCoveringTicks) {
       const double k = t.values[i] / t.step;
       EXPECT_NEAR(k, std::round(k), 1e-6);
       if (i > 0) {
-        EXPECT_NEAR(t.values[i] - t.values[i - 1], t.step, 1e-9 * t.step + 1e-12 * std::abs(t.values[i]));
+        EXPECT_NEAR(t.values[i] - t.values[i - 1], t.step,
+                    1e-9 * t.step + 1e-12 * std::abs(t.values[i]));
       }
       const std::string label = tick_label(t.values[i], t.decimals);
       EXPECT_NEAR(std::strtod(label.c_str(), nullptr), t.values[i], 1e-6 * t.step) << label;

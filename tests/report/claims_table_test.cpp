@@ -11,7 +11,8 @@
 namespace motionsim {
 namespace {
 
-const Metric kKendall = Metric::correlation(CorrelationMethod::kKendall, Parameterisation::kDisplacement);
+const Metric kKendall =
+    Metric::correlation(CorrelationMethod::kKendall, Parameterisation::kDisplacement);
 const Metric kVelocity = Metric::distance(DistanceKind::kVelocity);
 
 // Two movements; kendall-displacement separates Aligned (1.0) from
@@ -22,7 +23,8 @@ EvaluationResult hand_built(int replicates) {
   result.movements.resize(2);
   result.bootstrap = replicates;
   result.seed = 9;
-  std::vector<double> separating(result.sets.pairs.size(), 0.5), constant(result.sets.pairs.size(), 1.0);
+  std::vector<double> separating(result.sets.pairs.size(), 0.5),
+      constant(result.sets.pairs.size(), 1.0);
   for (int member : result.sets.of(PairSet::kAligned)) separating[member] = 1.0;
   for (int member : result.sets.of(PairSet::kNonAligned)) separating[member] = 0.0;
   const auto counts = draw_movement_counts(2, replicates, 9);
@@ -36,20 +38,25 @@ TEST(ClaimsTable, MarkdownRowsOfTheTestableClaims) {
   const std::string md = claims_markdown(result);
   // Only these two metrics: "displacement+Kendall is best" and "velocity is
   // the worst" (alignment, similarity) each keep their one comparison.
-  EXPECT_NE(md.find("Claims tested (UTW slerp; paired bootstrap over movements, 200 resamples, seed 9)"),
+  EXPECT_NE(
+      md.find("Claims tested (UTW slerp; paired bootstrap over movements, 200 resamples, seed 9)"),
+      std::string::npos);
+  EXPECT_NE(md.find("| **1. Displacement vector + Kendall is the best alignment metric** |"),
             std::string::npos);
-  EXPECT_NE(md.find("| **1. Displacement vector + Kendall is the best alignment metric** |"), std::string::npos);
-  EXPECT_NE(md.find("| **2. Positional velocity is the worst alignment metric** |"), std::string::npos);
-  EXPECT_NE(md.find("| **3. Positional velocity is the worst similarity metric** |"), std::string::npos);
+  EXPECT_NE(md.find("| **2. Positional velocity is the worst alignment metric** |"),
+            std::string::npos);
+  EXPECT_NE(md.find("| **3. Positional velocity is the worst similarity metric** |"),
+            std::string::npos);
   EXPECT_EQ(md.find("| **4."), std::string::npos);
   // Perfect separation (overlap 0, MAP 1) against complete overlap (0.5 and
   // the MAP of one tied block): +0.500 in overlap in every resample.
   const double map_b = result.metrics[1].of(Comparison::kAlignment).map.value;
   char map_diff[32];
   std::snprintf(map_diff, sizeof map_diff, "%+.3f", 1.0 - map_b);
-  EXPECT_NE(md.find("| Displacement vector Kendall vs Positional velocity | +0.500 [+0.500, +0.500] | " +
-                    std::string(map_diff)),
-            std::string::npos)
+  EXPECT_NE(
+      md.find("| Displacement vector Kendall vs Positional velocity | +0.500 [+0.500, +0.500] | " +
+              std::string(map_diff)),
+      std::string::npos)
       << md;
   EXPECT_NE(md.find("| holds |"), std::string::npos);
 }
@@ -81,7 +88,8 @@ TEST(ClaimsTable, JsonAndSummary) {
   const std::vector<EvaluationResult> runs = {result, euler};
   const std::string summary = claims_summary_markdown(runs);
   EXPECT_NE(summary.find("| Claim | Task | UTW slerp | UTW euler |"), std::string::npos);
-  EXPECT_NE(summary.find("| 1. Displacement vector + Kendall is the best alignment metric | alignment | holds (1/1 hold, "
+  EXPECT_NE(summary.find("| 1. Displacement vector + Kendall is the best alignment metric | "
+                         "alignment | holds (1/1 hold, "
                          "0 reversed) | holds (1/1 hold, 0 reversed) |"),
             std::string::npos)
       << summary;

@@ -20,12 +20,12 @@ class ReportCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new testing::TempDir;
-    const testing::CliResult synth =
-        testing::run_cli("synth --out '" + dir_->file("takes") + "' --movements 4 --frames 80 --seed 3");
+    const testing::CliResult synth = testing::run_cli("synth --out '" + dir_->file("takes") +
+                                                      "' --movements 4 --frames 80 --seed 3");
     ASSERT_EQ(synth.exit_code, 0) << synth.err;
-    evaluate_ = new testing::CliResult(testing::run_cli("evaluate '" + dir_->file("takes") +
-                                                        "' --utw both --bootstrap 100 --no-timing --report '" +
-                                                        dir_->file("report") + "'"));
+    evaluate_ = new testing::CliResult(testing::run_cli(
+        "evaluate '" + dir_->file("takes") + "' --utw both --bootstrap 100 --no-timing --report '" +
+        dir_->file("report") + "'"));
   }
   static void TearDownTestSuite() {
     delete evaluate_;
@@ -41,10 +41,11 @@ testing::CliResult* ReportCli::evaluate_ = nullptr;
 TEST_F(ReportCli, TextShowsTable1AndClaimsForBothModes) {
   ASSERT_EQ(evaluate_->exit_code, 0) << evaluate_->err;
   const std::string& out = evaluate_->out;
-  for (const char* text : {"Table 1 (4 movements, UTW slerp)", "Table 1 (4 movements, UTW euler)",
-                           "Claims tested (UTW slerp; paired bootstrap over movements, 100 resamples, seed 1)",
-                           "Claims tested (UTW euler", "Claims by UTW mode", "| UTW slerp | UTW euler |",
-                           "Displacement vector Kendall vs Angular distance", "Kendall mean vs Pearson mean"}) {
+  for (const char* text :
+       {"Table 1 (4 movements, UTW slerp)", "Table 1 (4 movements, UTW euler)",
+        "Claims tested (UTW slerp; paired bootstrap over movements, 100 resamples, seed 1)",
+        "Claims tested (UTW euler", "Claims by UTW mode", "| UTW slerp | UTW euler |",
+        "Displacement vector Kendall vs Angular distance", "Kendall mean vs Pearson mean"}) {
     EXPECT_NE(out.find(text), std::string::npos) << text;
   }
   // table1.md is the same text.
@@ -62,11 +63,13 @@ TEST_F(ReportCli, JsonHoldsBothRunsAndTheirClaims) {
     EXPECT_EQ(run["settings"]["utw"], r == 0 ? "slerp" : "euler");
     ASSERT_EQ(run["claims"].size(), 9u);
     for (const nlohmann::json& claim : run["claims"]) {
-      EXPECT_NE(std::find(verdicts.begin(), verdicts.end(), claim["verdict"].get<std::string>()), verdicts.end());
+      EXPECT_NE(std::find(verdicts.begin(), verdicts.end(), claim["verdict"].get<std::string>()),
+                verdicts.end());
       int holds = 0, reversed = 0;
       for (const nlohmann::json& c : claim["comparisons"]) {
         for (const char* column : {"overlap_diff", "map_diff"}) {
-          const double value = c[column]["value"], low = c[column]["ci"][0], high = c[column]["ci"][1];
+          const double value = c[column]["value"], low = c[column]["ci"][0],
+                       high = c[column]["ci"][1];
           EXPECT_LE(low, high);
           const std::string v = c[column]["verdict"];
           EXPECT_EQ(v, low > 0 ? "holds" : high < 0 ? "reversed" : "not separated");
@@ -87,7 +90,8 @@ TEST_F(ReportCli, JsonHoldsBothRunsAndTheirClaims) {
     }
   }
   ASSERT_EQ(json["claims_by_mode"].size(), 9u);
-  EXPECT_EQ(json["claims_by_mode"][0]["verdicts"]["euler"], json["runs"][1]["claims"][0]["verdict"]);
+  EXPECT_EQ(json["claims_by_mode"][0]["verdicts"]["euler"],
+            json["runs"][1]["claims"][0]["verdict"]);
   // One scores file per mode.
   EXPECT_TRUE(fs::exists(report("scores-slerp.csv")));
   EXPECT_TRUE(fs::exists(report("scores-euler.csv")));
@@ -100,7 +104,8 @@ TEST_F(ReportCli, PageShowsTheClaimsSideBySide) {
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_NE(html.find("id='claims'"), std::string::npos);
   EXPECT_NE(html.find("id='claim-displacement-kendall-best'"), std::string::npos);
-  EXPECT_NE(html.find("<th colspan='3'>UTW slerp</th><th colspan='3'>UTW euler</th>"), std::string::npos);
+  EXPECT_NE(html.find("<th colspan='3'>UTW slerp</th><th colspan='3'>UTW euler</th>"),
+            std::string::npos);
   EXPECT_NE(html.find("@media print"), std::string::npos);
 }
 
@@ -114,7 +119,8 @@ nlohmann::json without_timing(nlohmann::json json) {
 
 TEST_F(ReportCli, BothModesAreTheSeparateRunsWhateverTheThreads) {
   ASSERT_EQ(evaluate_->exit_code, 0) << evaluate_->err;
-  const std::string common = "evaluate '" + dir_->file("takes") + "' --bootstrap 100 --no-timing --json";
+  const std::string common =
+      "evaluate '" + dir_->file("takes") + "' --bootstrap 100 --no-timing --json";
   const testing::CliResult euler = testing::run_cli(common + " --utw euler --threads 2");
   const testing::CliResult both = testing::run_cli(common + " --utw both --threads 1");
   ASSERT_EQ(euler.exit_code, 0) << euler.err;
@@ -123,7 +129,8 @@ TEST_F(ReportCli, BothModesAreTheSeparateRunsWhateverTheThreads) {
   // The euler half of --utw both is the --utw euler run, claims included.
   EXPECT_EQ(both_json["runs"][1], without_timing(nlohmann::json::parse(euler.out)));
   // One thread (here) and all cores (the report run) give the same document.
-  EXPECT_EQ(both_json, without_timing(nlohmann::json::parse(testing::read_text_file(report("table1.json")))));
+  EXPECT_EQ(both_json,
+            without_timing(nlohmann::json::parse(testing::read_text_file(report("table1.json")))));
 }
 
 // Every histogram's x tick labels: evenly spaced multiples of a 1-2-5 step,
@@ -131,11 +138,13 @@ TEST_F(ReportCli, BothModesAreTheSeparateRunsWhateverTheThreads) {
 TEST_F(ReportCli, HistogramTicksAreRoundAndInside) {
   ASSERT_EQ(evaluate_->exit_code, 0) << evaluate_->err;
   const std::string html = testing::read_text_file(report("report.html"));
-  const std::regex tick_re("<text x='([-0-9.e]+)' y='[-0-9.e]+' text-anchor='middle'>([^<]*)</text>");
+  const std::regex tick_re(
+      "<text x='([-0-9.e]+)' y='[-0-9.e]+' text-anchor='middle'>([^<]*)</text>");
   const std::regex y_tick_re("text-anchor='end'>([^<]*)%</text>");
   int plots = 0;
   // Split by hand: std::regex recurses per character and would overflow on a whole page.
-  for (std::size_t start = html.find("<svg "); start != std::string::npos; start = html.find("<svg ", start + 1)) {
+  for (std::size_t start = html.find("<svg "); start != std::string::npos;
+       start = html.find("<svg ", start + 1)) {
     const std::size_t end = html.find("</svg>", start);
     ASSERT_NE(end, std::string::npos);
     const std::string body = html.substr(start, end - start);
@@ -143,7 +152,8 @@ TEST_F(ReportCli, HistogramTicksAreRoundAndInside) {
     ASSERT_NE(width_at, std::string::npos);
     const double width = std::stod(body.substr(width_at + 7));
     std::vector<double> values;
-    for (auto t = std::sregex_iterator(body.begin(), body.end(), tick_re); t != std::sregex_iterator(); ++t) {
+    for (auto t = std::sregex_iterator(body.begin(), body.end(), tick_re);
+         t != std::sregex_iterator(); ++t) {
       const std::string label = (*t)[2];
       const double x = std::stod((*t)[1]);
       // About 6.5 px per character at 11 px: half the label right of x.
@@ -160,7 +170,8 @@ TEST_F(ReportCli, HistogramTicksAreRoundAndInside) {
     const double step = values[1] - values[0];
     const double exponent = std::floor(std::log10(step) + 1e-9);
     const double mantissa = step / std::pow(10.0, exponent);
-    EXPECT_TRUE(std::abs(mantissa - 1) < 1e-6 || std::abs(mantissa - 2) < 1e-6 || std::abs(mantissa - 5) < 1e-6)
+    EXPECT_TRUE(std::abs(mantissa - 1) < 1e-6 || std::abs(mantissa - 2) < 1e-6 ||
+                std::abs(mantissa - 5) < 1e-6)
         << step;
     for (std::size_t i = 0; i < values.size(); ++i) {
       EXPECT_NEAR(values[i], values[0] + step * static_cast<double>(i), 1e-9 + 1e-6 * step);
@@ -168,7 +179,8 @@ TEST_F(ReportCli, HistogramTicksAreRoundAndInside) {
     }
     // The y axis: whole percentages from 0 in round steps.
     std::vector<double> percents;
-    for (auto t = std::sregex_iterator(body.begin(), body.end(), y_tick_re); t != std::sregex_iterator(); ++t) {
+    for (auto t = std::sregex_iterator(body.begin(), body.end(), y_tick_re);
+         t != std::sregex_iterator(); ++t) {
       percents.push_back(std::stod((*t)[1]));
     }
     ASSERT_GE(percents.size(), 2u);

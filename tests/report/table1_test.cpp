@@ -13,19 +13,23 @@ namespace {
 EvaluationResult labelled_result() {
   EvaluationResult result;
   result.sets = build_pair_sets(2);
-  result.movements = {{"Walk", {"Walk_01", "Walk_02", "Walk_03"}}, {"Run", {"Run_01", "Run_02", "Run_03"}}};
+  result.movements = {{"Walk", {"Walk_01", "Walk_02", "Walk_03"}},
+                      {"Run", {"Run_01", "Run_02", "Run_03"}}};
   for (int m = 0; m < 2; ++m) {
     std::array<std::string, kClipsPerMovement> names;
-    for (int c = 0; c < kClipsPerMovement; ++c) names[c] = result.movements[m].name + "#" + std::to_string(c);
+    for (int c = 0; c < kClipsPerMovement; ++c)
+      names[c] = result.movements[m].name + "#" + std::to_string(c);
     result.clip_names.push_back(names);
   }
   MetricResult metric;
   metric.metric = *Metric::parse("kendall-euler");
   for (PairSet set : kAllPairSets) {
     const int s = static_cast<int>(set);
-    for (std::size_t i = 0; i < result.sets.of(set).size(); ++i) metric.scores[s].push_back(100.0 * s + i);
+    for (std::size_t i = 0; i < result.sets.of(set).size(); ++i)
+      metric.scores[s].push_back(100.0 * s + i);
   }
-  for (std::size_t p = 0; p < result.sets.pairs.size(); ++p) metric.raw.push_back(-static_cast<double>(p));
+  for (std::size_t p = 0; p < result.sets.pairs.size(); ++p)
+    metric.raw.push_back(-static_cast<double>(p));
   result.metrics.push_back(metric);
   return result;
 }
@@ -62,8 +66,8 @@ TEST(ScoreRecords, AreTheRowsOfTheCsv) {
     ASSERT_TRUE(std::getline(csv, line));
     std::ostringstream expected;
     expected.precision(17);
-    expected << pair_set_name(r.set) << ',' << r.a << ',' << r.b << ',' << r.metric << ',' << r.score << ','
-             << r.raw_score;
+    expected << pair_set_name(r.set) << ',' << r.a << ',' << r.b << ',' << r.metric << ','
+             << r.score << ',' << r.raw_score;
     EXPECT_EQ(line, expected.str());
   }
   EXPECT_FALSE(std::getline(csv, line));

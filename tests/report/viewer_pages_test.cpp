@@ -38,10 +38,10 @@ EvaluationResult hand_made_result() {
   // with the member index. Angular distance: best for similarity (0.05),
   // distances rising with the index too, i.e. the reverse order of
   // similarity. Pearson-Euler: worst everywhere.
-  result.metrics.push_back(metric_with(*Metric::parse("kendall-displacement"), 0.1, 0.3, result.sets,
-                                       [](PairSet, int i) { return 0.01 * i; }));
-  result.metrics.push_back(metric_with(Metric::distance(DistanceKind::kAngular), 0.2, 0.05, result.sets,
-                                       [](PairSet, int i) { return 1.0 + i; }));
+  result.metrics.push_back(metric_with(*Metric::parse("kendall-displacement"), 0.1, 0.3,
+                                       result.sets, [](PairSet, int i) { return 0.01 * i; }));
+  result.metrics.push_back(metric_with(Metric::distance(DistanceKind::kAngular), 0.2, 0.05,
+                                       result.sets, [](PairSet, int i) { return 1.0 + i; }));
   result.metrics.push_back(metric_with(*Metric::parse("pearson-euler"), 0.4, 0.4, result.sets,
                                        [](PairSet, int i) { return -0.01 * i; }));
   return result;
@@ -56,14 +56,18 @@ std::string two_take_chain_fbx(int frames, double phase) {
   std::ostringstream objects, connections;
   objects.precision(17);
   auto model = [&](int id, const char* name, int parent, double y) {
-    objects << "\tModel: " << id << ", \"Model::" << name << "\", \"LimbNode\" {\n\t\tProperties70:  {\n"
-            << "\t\t\tP: \"Lcl Translation\", \"Lcl Translation\", \"\", \"A\",0," << y << ",0\n\t\t}\n\t}\n";
+    objects << "\tModel: " << id << ", \"Model::" << name
+            << "\", \"LimbNode\" {\n\t\tProperties70:  {\n"
+            << "\t\t\tP: \"Lcl Translation\", \"Lcl Translation\", \"\", \"A\",0," << y
+            << ",0\n\t\t}\n\t}\n";
     connections << "\tC: \"OO\"," << id << "," << parent << "\n";
   };
   auto stack = [&](int id, const char* name, int stop_frame) {
-    objects << "\tAnimationStack: " << id << ", \"AnimStack::" << name << "\", \"\" {\n\t\tProperties70:  {\n"
+    objects << "\tAnimationStack: " << id << ", \"AnimStack::" << name
+            << "\", \"\" {\n\t\tProperties70:  {\n"
             << "\t\t\tP: \"LocalStart\", \"KTime\", \"Time\", \"\",0\n"
-            << "\t\t\tP: \"LocalStop\", \"KTime\", \"Time\", \"\"," << stop_frame * kTicks120 << "\n\t\t}\n\t}\n"
+            << "\t\t\tP: \"LocalStop\", \"KTime\", \"Time\", \"\"," << stop_frame * kTicks120
+            << "\n\t\t}\n\t}\n"
             << "\tAnimationLayer: " << id + 1 << ", \"AnimLayer::Base\", \"\" {\n\t}\n";
     connections << "\tC: \"OO\"," << id + 1 << "," << id << "\n";
   };
@@ -73,10 +77,12 @@ std::string two_take_chain_fbx(int frames, double phase) {
                 << ", \"Lcl Rotation\"\n";
   };
   auto curve = [&](int id, int node, char axis, double frequency) {
-    objects << "\tAnimationCurve: " << id << ", \"AnimCurve::\", \"\" {\n\t\tKeyTime: *" << frames << " {\n\t\t\ta: ";
+    objects << "\tAnimationCurve: " << id << ", \"AnimCurve::\", \"\" {\n\t\tKeyTime: *" << frames
+            << " {\n\t\t\ta: ";
     for (int f = 0; f < frames; ++f) objects << (f ? "," : "") << f * kTicks120;
     objects << "\n\t\t}\n\t\tKeyValueFloat: *" << frames << " {\n\t\t\ta: ";
-    for (int f = 0; f < frames; ++f) objects << (f ? "," : "") << 40.0 * std::sin(frequency * f / 120.0 + phase);
+    for (int f = 0; f < frames; ++f)
+      objects << (f ? "," : "") << 40.0 * std::sin(frequency * f / 120.0 + phase);
     objects << "\n\t\t}\n\t}\n";
     connections << "\tC: \"OP\"," << id << "," << node << ", \"d|" << axis << "\"\n";
   };
@@ -91,8 +97,10 @@ std::string two_take_chain_fbx(int frames, double phase) {
   rotation_node(210, 111, 3);
   curve(310, 210, 'X', 5.0);
   curve(311, 210, 'Z', 11.0);
-  return "; FBX 7.4.0 project file\nGlobalSettings:  {\n\tProperties70:  {\n\t\tP: \"TimeMode\", \"enum\", \"\", \"\",1\n"
-         "\t}\n}\nObjects:  {\n" + objects.str() + "}\nConnections:  {\n" + connections.str() + "}\n";
+  return "; FBX 7.4.0 project file\nGlobalSettings:  {\n\tProperties70:  {\n\t\tP: \"TimeMode\", "
+         "\"enum\", \"\", \"\",1\n"
+         "\t}\n}\nObjects:  {\n" +
+         objects.str() + "}\nConnections:  {\n" + connections.str() + "}\n";
 }
 
 TEST(ChooseViewerPairs, BestWorstAndDisagreePerSet) {
@@ -151,21 +159,25 @@ TEST(ChooseViewerPairs, NoMetricsNoPages) {
 
 TEST(EvaluateReport, WritesAndLinksViewerPages) {
   TempDir dir;
-  const CliResult synth = run_cli("synth --out '" + dir.file("takes") + "' --movements 2 --frames 40 --seed 3");
+  const CliResult synth =
+      run_cli("synth --out '" + dir.file("takes") + "' --movements 2 --frames 40 --seed 3");
   ASSERT_EQ(synth.exit_code, 0) << synth.err;
   const std::string report = dir.file("report");
-  const CliResult r = run_cli("evaluate '" + dir.file("takes") + "' --report '" + report + "' --bootstrap 0 --no-timing");
+  const CliResult r = run_cli("evaluate '" + dir.file("takes") + "' --report '" + report +
+                              "' --bootstrap 0 --no-timing");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("viewer pages"), std::string::npos);
   const std::string html = read_text_file(std::filesystem::path(report) / "report.html");
   const std::regex link("href='(viewers/[a-z-]+\\.html)'");
   std::set<std::string> linked;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), link); it != std::sregex_iterator();
+       ++it) {
     linked.insert((*it)[1]);
   }
   EXPECT_EQ(linked.size(), 12u);  // three per pair set
   std::set<std::string> written;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(report) / "viewers")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(report) / "viewers")) {
     written.insert("viewers/" + entry.path().filename().string());
     const std::string page = read_text_file(entry.path());
     EXPECT_NE(page.find("\"format\":\"motionsim-viewer\""), std::string::npos) << entry.path();
@@ -182,22 +194,25 @@ TEST(EvaluateReport, ViewerPagesShowTheChosenTake) {
   std::filesystem::create_directories(takes);
   for (int m = 0; m < 2; ++m) {
     for (int t = 0; t < 3; ++t) {
-      const std::string name = std::string(m == 0 ? "Wave" : "Nod") + "_0" + std::to_string(t + 1) + ".fbx";
+      const std::string name =
+          std::string(m == 0 ? "Wave" : "Nod") + "_0" + std::to_string(t + 1) + ".fbx";
       write_text_file((std::filesystem::path(takes) / name).string(),
                       two_take_chain_fbx(40 + 5 * (3 * m + t), 0.7 * t + 2.0 * m));
     }
   }
   const std::string report = dir.file("report");
-  const CliResult r = run_cli("evaluate '" + takes + "' --take Act --joints all --report '" + report +
-                              "' --bootstrap 0 --no-timing");
+  const CliResult r = run_cli("evaluate '" + takes + "' --take Act --joints all --report '" +
+                              report + "' --bootstrap 0 --no-timing");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::set<int> act_lengths = {40, 45, 50, 55, 60, 65};
   const std::regex frames("\"frames\":([0-9]+)");
   int pages = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(report) / "viewers")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::filesystem::path(report) / "viewers")) {
     const std::string page = read_text_file(entry.path());
     int clips = 0;
-    for (auto it = std::sregex_iterator(page.begin(), page.end(), frames); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), frames);
+         it != std::sregex_iterator(); ++it) {
       EXPECT_EQ(act_lengths.count(std::stoi((*it)[1])), 1u) << entry.path() << ": " << (*it)[0];
       ++clips;
     }

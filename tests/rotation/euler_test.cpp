@@ -27,13 +27,16 @@ Eigen::Quaterniond angle_axis_product(const EulerAngles& angles, EulerOrder orde
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   for (char letter : name) {
     const int axis = letter - 'X';
-    q = q * Eigen::Quaterniond(Eigen::AngleAxisd(angles.xyz_deg[axis] * kPi / 180.0, Eigen::Vector3d::Unit(axis)));
+    q = q * Eigen::Quaterniond(
+                Eigen::AngleAxisd(angles.xyz_deg[axis] * kPi / 180.0, Eigen::Vector3d::Unit(axis)));
   }
   return q;
 }
 
 // The two quaternions' rotations differ by this angle (radians); q and -q are 0 apart.
-double rotation_gap(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) { return a.angularDistance(b); }
+double rotation_gap(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return a.angularDistance(b);
+}
 
 // The round trip of the brief: Euler -> quaternion -> matrix -> quaternion -> Euler.
 EulerAngles round_trip(const EulerAngles& angles, EulerOrder order) {
@@ -78,15 +81,19 @@ TEST(EulerOrderTest, FbxOrdersAreReversed) {
 }
 
 TEST(EulerToQuaternionTest, QuarterTurnsAboutEachAxis) {
-  // A rotation by t about unit axis u is (cos(t/2), sin(t/2) u); t = 90 gives cos 45 = sin 45 = sqrt(1/2).
+  // A rotation by t about unit axis u is (cos(t/2), sin(t/2) u); t = 90 gives cos 45 = sin 45 =
+  // sqrt(1/2).
   const double h = std::sqrt(0.5);
   for (EulerOrder order : kOrders) {
     const Eigen::Quaterniond qx = euler_to_quaternion(deg(90, 0, 0), order);
     const Eigen::Quaterniond qy = euler_to_quaternion(deg(0, 90, 0), order);
     const Eigen::Quaterniond qz = euler_to_quaternion(deg(0, 0, 90), order);
-    EXPECT_TRUE(qx.coeffs().isApprox(Eigen::Vector4d(h, 0, 0, h), 1e-15)) << euler_order_name(order);  // x,y,z,w
-    EXPECT_TRUE(qy.coeffs().isApprox(Eigen::Vector4d(0, h, 0, h), 1e-15)) << euler_order_name(order);
-    EXPECT_TRUE(qz.coeffs().isApprox(Eigen::Vector4d(0, 0, h, h), 1e-15)) << euler_order_name(order);
+    EXPECT_TRUE(qx.coeffs().isApprox(Eigen::Vector4d(h, 0, 0, h), 1e-15))
+        << euler_order_name(order);  // x,y,z,w
+    EXPECT_TRUE(qy.coeffs().isApprox(Eigen::Vector4d(0, h, 0, h), 1e-15))
+        << euler_order_name(order);
+    EXPECT_TRUE(qz.coeffs().isApprox(Eigen::Vector4d(0, 0, h, h), 1e-15))
+        << euler_order_name(order);
   }
   // 180 about Y: (cos 90, 0, sin 90, 0) = (0, 0, 1, 0) in (w, x, y, z).
   const Eigen::Quaterniond half = euler_to_quaternion(deg(0, 180, 0), EulerOrder::kZXY);
@@ -104,14 +111,16 @@ TEST(EulerToQuaternionTest, ZxyIsRzRxRy) {
 
   // By hand, with x = 90 and z = 90 in ZXY, Y (= 0) acts first, then X, then Z:
   // Rx(90) takes (0,0,1) to (0,-1,0); Rz(90) takes (0,-1,0) to (1,0,0).
-  const Eigen::Vector3d moved = euler_to_quaternion(deg(90, 0, 90), EulerOrder::kZXY) * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d moved =
+      euler_to_quaternion(deg(90, 0, 90), EulerOrder::kZXY) * Eigen::Vector3d::UnitZ();
   EXPECT_TRUE(moved.isApprox(Eigen::Vector3d::UnitX(), 1e-15)) << moved.transpose();
 }
 
 TEST(EulerToQuaternionTest, EveryOrderMatchesTheAngleAxisProductOfItsName) {
   const EulerAngles angles = deg(-20, 35, 110);
   for (EulerOrder order : kOrders) {
-    EXPECT_LT(rotation_gap(euler_to_quaternion(angles, order), angle_axis_product(angles, order)), 1e-14)
+    EXPECT_LT(rotation_gap(euler_to_quaternion(angles, order), angle_axis_product(angles, order)),
+              1e-14)
         << euler_order_name(order);
   }
   // The orders really differ: ZXY and XYZ of the same angles are different rotations.
@@ -134,7 +143,8 @@ TEST(QuaternionToEulerTest, RandomRoundTripsInEveryOrder) {
       // others in [-180, 180]) is exactly the angles we started from.
       const EulerAngles back = round_trip(angles, order);
       EXPECT_TRUE(back.xyz_deg.isApprox(angles.xyz_deg, 1e-10))
-          << euler_order_name(order) << ": " << angles.xyz_deg.transpose() << " -> " << back.xyz_deg.transpose();
+          << euler_order_name(order) << ": " << angles.xyz_deg.transpose() << " -> "
+          << back.xyz_deg.transpose();
     }
   }
 }
@@ -150,7 +160,8 @@ TEST(QuaternionToEulerTest, NearGimbalLockInEveryOrder) {
       // cos(89.9 deg) = 1.7e-3 amplifies rounding by ~600: still far below 1e-6 degrees.
       EXPECT_TRUE((back.xyz_deg - angles.xyz_deg).cwiseAbs().maxCoeff() < 1e-6)
           << euler_order_name(order) << ": " << back.xyz_deg.transpose();
-      EXPECT_LT(rotation_gap(euler_to_quaternion(back, order), euler_to_quaternion(angles, order)), 1e-12);
+      EXPECT_LT(rotation_gap(euler_to_quaternion(back, order), euler_to_quaternion(angles, order)),
+                1e-12);
     }
   }
 }
@@ -167,7 +178,8 @@ TEST(QuaternionToEulerTest, AtGimbalLockTheRotationSurvives) {
       // The outer angles are not unique at gimbal lock (only their sum or
       // difference is), so compare rotations, not angles.
       EXPECT_LT(rotation_gap(euler_to_quaternion(back, order), q), 1e-7) << euler_order_name(order);
-      EXPECT_NEAR(std::abs(back.xyz_deg[euler_axis(order, 1)]), 90.0, 1e-5) << euler_order_name(order);
+      EXPECT_NEAR(std::abs(back.xyz_deg[euler_axis(order, 1)]), 90.0, 1e-5)
+          << euler_order_name(order);
     }
   }
 }
@@ -203,8 +215,8 @@ TEST(QuaternionToEulerTest, PreviousKeepsAnOuterAngleCurveThrough180Unwrapped) {
     }
   }
   // The plain decomposition does wrap, which is what makes `previous` necessary.
-  const EulerAngles wrapped = quaternion_to_euler(euler_to_quaternion(deg(10, 20, 190), EulerOrder::kZXY),
-                                                  EulerOrder::kZXY);
+  const EulerAngles wrapped = quaternion_to_euler(
+      euler_to_quaternion(deg(10, 20, 190), EulerOrder::kZXY), EulerOrder::kZXY);
   EXPECT_NEAR(wrapped.xyz_deg.z(), -170.0, 1e-10);
 }
 
@@ -220,8 +232,8 @@ TEST(QuaternionToEulerTest, PreviousFollowsTheMiddleAngleOverGimbalLock) {
       angles.xyz_deg[euler_axis(order, 0)] = 30.0;
       angles.xyz_deg[euler_axis(order, 1)] = mid;
       angles.xyz_deg[euler_axis(order, 2)] = -40.0;
-      const EulerAngles back =
-          quaternion_to_euler(euler_to_quaternion(angles, order), order, first ? nullptr : &previous);
+      const EulerAngles back = quaternion_to_euler(euler_to_quaternion(angles, order), order,
+                                                   first ? nullptr : &previous);
       EXPECT_TRUE((back.xyz_deg - angles.xyz_deg).cwiseAbs().maxCoeff() < 1e-6)
           << euler_order_name(order) << " mid " << mid << ": " << back.xyz_deg.transpose();
       previous = back;

@@ -39,7 +39,8 @@ Eigen::Quaterniond about_z(double angle_deg) {
 // Motion whose joint 1 holds the given rotations (no Euler channels).
 Motion motion_with_rotations(const std::vector<Eigen::Quaterniond>& rotations) {
   Motion motion(two_joint_skeleton(), 30.0, static_cast<int>(rotations.size()), false);
-  for (std::size_t f = 0; f < rotations.size(); ++f) motion.rotation(static_cast<int>(f), 1) = rotations[f];
+  for (std::size_t f = 0; f < rotations.size(); ++f)
+    motion.rotation(static_cast<int>(f), 1) = rotations[f];
   return motion;
 }
 
@@ -106,8 +107,9 @@ TEST(ParameterisationTest, EulerWithoutAuthoredAnglesIsIncompatible) {
   }
   Eigen::MatrixXd out_b;
   const Motion with_euler = one_pose(deg(0, 0, 0));
-  EXPECT_THROW(extract_pair_series(with_euler, joints, motion, joints, Parameterisation::kEuler, out, out_b),
-               Error);
+  EXPECT_THROW(
+      extract_pair_series(with_euler, joints, motion, joints, Parameterisation::kEuler, out, out_b),
+      Error);
 }
 
 TEST(ParameterisationTest, BadJointListsThrow) {
@@ -120,7 +122,8 @@ TEST(ParameterisationTest, BadJointListsThrow) {
   EXPECT_THROW(extract_series(motion, negative, Parameterisation::kQuaternion, out), Error);
   const int one[] = {1};
   const int two[] = {0, 1};
-  EXPECT_THROW(extract_pair_series(motion, one, motion, two, Parameterisation::kMatrix, out, out_b), Error);
+  EXPECT_THROW(extract_pair_series(motion, one, motion, two, Parameterisation::kMatrix, out, out_b),
+               Error);
 }
 
 TEST(ParameterisationTest, QuaternionOfAQuarterTurnAboutX) {
@@ -140,17 +143,21 @@ TEST(ParameterisationTest, MatrixIsRowMajor) {
 
 TEST(ParameterisationTest, DisplacementOfKnownRotations) {
   // Rz(90) turns +Y to -X; Rx(90) turns +Y to +Z; identity leaves it.
-  EXPECT_LT((series_row(one_pose(deg(0, 0, 90)), Parameterisation::kDisplacement) - Eigen::RowVector3d(-1, 0, 0))
+  EXPECT_LT((series_row(one_pose(deg(0, 0, 90)), Parameterisation::kDisplacement) -
+             Eigen::RowVector3d(-1, 0, 0))
                 .cwiseAbs()
                 .maxCoeff(),
             1e-15);
-  EXPECT_LT((series_row(one_pose(deg(90, 0, 0)), Parameterisation::kDisplacement) - Eigen::RowVector3d(0, 0, 1))
+  EXPECT_LT((series_row(one_pose(deg(90, 0, 0)), Parameterisation::kDisplacement) -
+             Eigen::RowVector3d(0, 0, 1))
                 .cwiseAbs()
                 .maxCoeff(),
             1e-15);
-  EXPECT_EQ(series_row(one_pose(deg(0, 0, 0)), Parameterisation::kDisplacement), Eigen::RowVector3d(0, 1, 0));
+  EXPECT_EQ(series_row(one_pose(deg(0, 0, 0)), Parameterisation::kDisplacement),
+            Eigen::RowVector3d(0, 1, 0));
   // A rotation about Y (roll about the bone) leaves the displacement unchanged.
-  EXPECT_LT((series_row(one_pose(deg(0, 77, 0)), Parameterisation::kDisplacement) - Eigen::RowVector3d(0, 1, 0))
+  EXPECT_LT((series_row(one_pose(deg(0, 77, 0)), Parameterisation::kDisplacement) -
+             Eigen::RowVector3d(0, 1, 0))
                 .cwiseAbs()
                 .maxCoeff(),
             1e-15);
@@ -162,7 +169,9 @@ TEST(ParameterisationTest, SeriesIncludeThePreRotation) {
   const Eigen::Quaterniond pre(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()));
   Motion motion(two_joint_skeleton(pre), 30.0, 1, true);
   motion.set_euler(0, 1, deg(0, 0, 0));
-  EXPECT_LT((series_row(motion, Parameterisation::kDisplacement) - Eigen::RowVector3d(0, 0, 1)).cwiseAbs().maxCoeff(),
+  EXPECT_LT((series_row(motion, Parameterisation::kDisplacement) - Eigen::RowVector3d(0, 0, 1))
+                .cwiseAbs()
+                .maxCoeff(),
             1e-15);
   // The Euler series stays the authored (zero) values.
   EXPECT_EQ(series_row(motion, Parameterisation::kEuler), Eigen::RowVector3d(0, 0, 0));
@@ -170,16 +179,19 @@ TEST(ParameterisationTest, SeriesIncludeThePreRotation) {
 
 TEST(ParameterisationTest, LogMapOfKnownRotations) {
   // ln q = axis * angle / 2: 90 about Z -> (0, 0, pi/4); 120 about X -> (pi/3, 0, 0).
-  EXPECT_LT((series_row(one_pose(deg(0, 0, 90)), Parameterisation::kLogmap) - Eigen::RowVector3d(0, 0, kPi / 4))
+  EXPECT_LT((series_row(one_pose(deg(0, 0, 90)), Parameterisation::kLogmap) -
+             Eigen::RowVector3d(0, 0, kPi / 4))
                 .cwiseAbs()
                 .maxCoeff(),
             1e-15);
-  EXPECT_LT((series_row(one_pose(deg(120, 0, 0)), Parameterisation::kLogmap) - Eigen::RowVector3d(kPi / 3, 0, 0))
+  EXPECT_LT((series_row(one_pose(deg(120, 0, 0)), Parameterisation::kLogmap) -
+             Eigen::RowVector3d(kPi / 3, 0, 0))
                 .cwiseAbs()
                 .maxCoeff(),
             1e-15);
   // Identity: w = 1 exactly, sinc(0) = 1, log = 0.
-  EXPECT_EQ(series_row(one_pose(deg(0, 0, 0)), Parameterisation::kLogmap), Eigen::RowVector3d(0, 0, 0));
+  EXPECT_EQ(series_row(one_pose(deg(0, 0, 0)), Parameterisation::kLogmap),
+            Eigen::RowVector3d(0, 0, 0));
 }
 
 TEST(ParameterisationTest, LogMapIsAccurateForTinyAngles) {
@@ -210,7 +222,8 @@ TEST(ParameterisationTest, ColumnsAreJointMajorForEveryParameterisation) {
       Eigen::MatrixXd single;
       extract_series(motion, one, p, single);
       // Hemispherization is per joint, so each joint's block is its own extraction.
-      EXPECT_EQ(all.middleCols(j * dims, dims), single) << parameterisation_name(p) << " joint " << j;
+      EXPECT_EQ(all.middleCols(j * dims, dims), single)
+          << parameterisation_name(p) << " joint " << j;
     }
   }
 }
@@ -249,7 +262,8 @@ TEST(HemispherizationTest, AlternatingSignsComeOutSmooth) {
         } else {
           EXPECT_NEAR((*out)(f, 2), half, 1e-15);
         }
-        // Smooth: neighbours differ by at most one step (sin of 1.5 degrees, or 1.5 degrees for the log).
+        // Smooth: neighbours differ by at most one step (sin of 1.5 degrees, or 1.5 degrees for the
+        // log).
         if (f > 0) {
           EXPECT_LT(((*out).row(f) - (*out).row(f - 1)).cwiseAbs().maxCoeff(), 0.027)
               << parameterisation_name(p) << " frame " << f;

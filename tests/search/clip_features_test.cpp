@@ -68,7 +68,8 @@ TEST(ClipFeatures, PutsEachJointInTheHemisphereOfItsMean) {
 
 TEST(ClipFeatures, SelectsOtherJointsAndRefusesMissingOnesNamingTheFile) {
   const Motion motion = testing::walking_clip(10);
-  const ClipFeatures two = extract_clip_features(motion, "two.bvh", JointSelection{"lknee,RightForeArm"});
+  const ClipFeatures two =
+      extract_clip_features(motion, "two.bvh", JointSelection{"lknee,RightForeArm"});
   ASSERT_EQ(two.joint_count(), 2);
   EXPECT_EQ(two.rig_joint_names[0], "LeftLeg");
   EXPECT_EQ(two.rig_joint_names[1], "RightForeArm");

@@ -56,13 +56,16 @@ struct RecordingProgress : IndexProgress {
 TEST(CollectMotionFiles, FoldersRecursionAndDuplicates) {
   ClipFolder folder;
   const std::vector<std::string> top = collect_motion_files({folder.path("a"), folder.path("b")});
-  EXPECT_EQ(top, (std::vector<std::string>{folder.path("a/Walk_01.bvh"), folder.path("a/Walk_02.bvh"),
-                                           folder.path("a/Walk_03.bvh"), folder.path("b/Run_01.bvh")}));
-  const std::vector<std::string> all =
-      collect_motion_files({folder.root.string(), folder.path("a/Walk_02.bvh"), folder.path("a/../a/Walk_02.bvh")}, true);
-  EXPECT_EQ(all, (std::vector<std::string>{folder.path("a/Walk_01.bvh"), folder.path("a/Walk_02.bvh"),
-                                           folder.path("a/Walk_03.bvh"), folder.path("b/Run_01.bvh"),
-                                           folder.path("b/deeper/Hop_01.bvh")}));
+  EXPECT_EQ(top,
+            (std::vector<std::string>{folder.path("a/Walk_01.bvh"), folder.path("a/Walk_02.bvh"),
+                                      folder.path("a/Walk_03.bvh"), folder.path("b/Run_01.bvh")}));
+  const std::vector<std::string> all = collect_motion_files(
+      {folder.root.string(), folder.path("a/Walk_02.bvh"), folder.path("a/../a/Walk_02.bvh")},
+      true);
+  EXPECT_EQ(all,
+            (std::vector<std::string>{folder.path("a/Walk_01.bvh"), folder.path("a/Walk_02.bvh"),
+                                      folder.path("a/Walk_03.bvh"), folder.path("b/Run_01.bvh"),
+                                      folder.path("b/deeper/Hop_01.bvh")}));
   try {
     (void)collect_motion_files({folder.root.string()});
     ADD_FAILURE() << "a folder of folders was accepted without --recursive";
@@ -122,10 +125,12 @@ TEST(BuildIndex, SkipsBadFilesByNameAndIndexesTheRest) {
   ASSERT_EQ(report.skipped.size(), 2u);
   EXPECT_EQ(report.skipped[0].path, folder.path("a/Broken_01.bvh"));
   EXPECT_EQ(report.skipped[0].code, ErrorCode::kInvalidInput);
-  EXPECT_NE(report.skipped[0].error.find("Broken_01.bvh"), std::string::npos) << report.skipped[0].error;
+  EXPECT_NE(report.skipped[0].error.find("Broken_01.bvh"), std::string::npos)
+      << report.skipped[0].error;
   EXPECT_EQ(report.skipped[1].path, folder.path("a/NoElbow_01.bvh"));
   EXPECT_EQ(report.skipped[1].code, ErrorCode::kIncompatible);
-  EXPECT_EQ(progress.skipped_paths, (std::vector<std::string>{report.skipped[0].path, report.skipped[1].path}));
+  EXPECT_EQ(progress.skipped_paths,
+            (std::vector<std::string>{report.skipped[0].path, report.skipped[1].path}));
   EXPECT_EQ(MotionIndex::open(output).clip_count(), 3u);
 }
 
@@ -140,26 +145,31 @@ TEST(BuildIndex, NothingIndexableWritesNothing) {
     EXPECT_NE(std::string(e.what()).find("bad.bvh"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(dir.file("lib.msidx")));
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);  // no temporary left
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()),
+            1);  // no temporary left
 }
 
 TEST(BuildIndex, RefusesToWriteOverAnInput) {
   ClipFolder folder;
-  EXPECT_THROW((void)build_index({folder.path("a/Walk_01.bvh")}, folder.path("a/Walk_01.bvh")), Error);
+  EXPECT_THROW((void)build_index({folder.path("a/Walk_01.bvh")}, folder.path("a/Walk_01.bvh")),
+               Error);
   EXPECT_NO_THROW((void)load_motion(folder.path("a/Walk_01.bvh")));
 }
 
 TEST(BuildIndex, DoesNotDependOnTheThreadCount) {
   ClipFolder folder;
-  for (int n = 4; n <= 12; ++n) folder.write("a/Walk_" + std::to_string(n) + ".bvh", 15 + n, 0.1 * n);
+  for (int n = 4; n <= 12; ++n)
+    folder.write("a/Walk_" + std::to_string(n) + ".bvh", 15 + n, 0.1 * n);
   ::setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    (void)build_index({folder.root.string()}, folder.dir.file("one.msidx"), {{}, {}, true, nullptr});
+    (void)build_index({folder.root.string()}, folder.dir.file("one.msidx"),
+                      {{}, {}, true, nullptr});
   }
   (void)build_index({folder.root.string()}, folder.dir.file("all.msidx"), {{}, {}, true, nullptr});
   ::unsetenv("SOURCE_DATE_EPOCH");
-  EXPECT_EQ(read_text_file(folder.dir.file("one.msidx")), read_text_file(folder.dir.file("all.msidx")));
+  EXPECT_EQ(read_text_file(folder.dir.file("one.msidx")),
+            read_text_file(folder.dir.file("all.msidx")));
 }
 
 TEST(BuildIndex, IndexesRealFbxTakesExactly) {
@@ -190,7 +200,8 @@ TEST(AppendToIndex, AddsNewFilesKeepsOldClipsAndReportsDuplicates) {
   const std::string before = read_text_file(library);
   const std::string output = folder.dir.file("more.msidx");
 
-  const IndexBuildReport report = append_to_index(library, {folder.path("a/Walk_02.bvh"), folder.path("b")}, output);
+  const IndexBuildReport report =
+      append_to_index(library, {folder.path("a/Walk_02.bvh"), folder.path("b")}, output);
   EXPECT_EQ(report.clips_kept, 3u);
   EXPECT_EQ(report.clips_added, 1u);
   EXPECT_EQ(report.clip_count, 4u);
@@ -222,7 +233,8 @@ TEST(AppendToIndex, InPlaceReplacesTheFileAtomically) {
   EXPECT_EQ(MotionIndex::open(library).clip_count(), 4u);
   EXPECT_EQ(held.clip_count(), 3u);
   EXPECT_NO_THROW(held.verify());  // the old file was never modified
-  EXPECT_EQ(std::distance(fs::directory_iterator(folder.dir.path()), fs::directory_iterator()), 2);  // clips/, lib.msidx
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder.dir.path()), fs::directory_iterator()),
+            2);  // clips/, lib.msidx
 }
 
 TEST(AppendToIndex, UsesTheLibrarysJointSelection) {

@@ -41,7 +41,8 @@ TEST(IndexHash, AgreesWithTheSystemLibraryWhenPresent) {
   // Differential check against libxxhash.so.0 (Debian package libxxhash0,
   // present on most systems but not a dependency of the project).
   void* library = ::dlopen("libxxhash.so.0", RTLD_NOW | RTLD_LOCAL);
-  if (library == nullptr) GTEST_SKIP() << "libxxhash.so.0 not installed; the known values above still apply";
+  if (library == nullptr)
+    GTEST_SKIP() << "libxxhash.so.0 not installed; the known values above still apply";
   using Xxh64 = unsigned long long (*)(const void*, std::size_t, unsigned long long);
   const auto reference = reinterpret_cast<Xxh64>(::dlsym(library, "XXH64"));
   ASSERT_NE(reference, nullptr);
@@ -50,7 +51,8 @@ TEST(IndexHash, AgreesWithTheSystemLibraryWhenPresent) {
   for (unsigned char& b : bytes) b = static_cast<unsigned char>(random());
   for (std::size_t size = 0; size <= 300; ++size) {
     for (std::size_t shift : {0, 1, 3, 7}) {
-      ASSERT_EQ(xxhash64(bytes.data() + shift, size), reference(bytes.data() + shift, size, 0)) << size << " " << shift;
+      ASSERT_EQ(xxhash64(bytes.data() + shift, size), reference(bytes.data() + shift, size, 0))
+          << size << " " << shift;
     }
   }
   EXPECT_EQ(xxhash64(bytes.data(), bytes.size(), 42), reference(bytes.data(), bytes.size(), 42));

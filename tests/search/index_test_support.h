@@ -36,7 +36,9 @@ inline ClipFeatures other_rig_features(int frames, const std::string& path) {
 // subnormals, large and small magnitudes.
 inline std::vector<double> awkward_values(std::size_t count, double seed) {
   std::vector<double> values(count);
-  for (std::size_t k = 0; k < count; ++k) values[k] = std::sin(seed + 0.37 * static_cast<double>(k)) * std::pow(10.0, static_cast<double>(k % 7) - 3.0);
+  for (std::size_t k = 0; k < count; ++k)
+    values[k] = std::sin(seed + 0.37 * static_cast<double>(k)) *
+                std::pow(10.0, static_cast<double>(k % 7) - 3.0);
   if (count > 0) values[0] = -0.0;
   if (count > 1) values[1] = 4.9e-324;
   return values;
@@ -49,14 +51,20 @@ inline std::vector<double> awkward_values(std::size_t count, double seed) {
 inline std::vector<NamedArray> test_arrays(const ClipFeatures& clip, int clip_number) {
   std::vector<NamedArray> arrays;
   arrays.push_back({"extremes", awkward_values(6, clip_number), true});
-  arrays.push_back({"first_last", awkward_values(static_cast<std::size_t>(2 + clip_number), 10.0 + clip_number), true});
-  arrays.push_back({"envelope", awkward_values(static_cast<std::size_t>(clip.frame_count) * 2, 20.0 + clip_number), false});
-  if (clip_number % 2 == 0) arrays.push_back({"rare", awkward_values(5, 30.0 + clip_number), false});
+  arrays.push_back({"first_last",
+                    awkward_values(static_cast<std::size_t>(2 + clip_number), 10.0 + clip_number),
+                    true});
+  arrays.push_back(
+      {"envelope",
+       awkward_values(static_cast<std::size_t>(clip.frame_count) * 2, 20.0 + clip_number), false});
+  if (clip_number % 2 == 0)
+    arrays.push_back({"rare", awkward_values(5, 30.0 + clip_number), false});
   return arrays;
 }
 
 inline bool same_bits(std::span<const double> a, std::span<const double> b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 // Zero tolerance: every double compared bit for bit.
@@ -66,10 +74,12 @@ inline void expect_view_equals(const ClipView& view, const ClipFeatures& clip) {
   EXPECT_EQ(std::memcmp(&view.fps, &clip.fps, sizeof(double)), 0);
   EXPECT_EQ(view.frame_count, clip.frame_count);
   EXPECT_EQ(view.joint_count, clip.joint_count());
-  EXPECT_TRUE(std::equal(view.joint_labels.begin(), view.joint_labels.end(), clip.joint_labels.begin(), clip.joint_labels.end()));
-  EXPECT_TRUE(std::equal(view.rig_joint_names.begin(), view.rig_joint_names.end(), clip.rig_joint_names.begin(),
-                         clip.rig_joint_names.end()));
-  EXPECT_TRUE(std::equal(view.euler_orders.begin(), view.euler_orders.end(), clip.euler_orders.begin(), clip.euler_orders.end()));
+  EXPECT_TRUE(std::equal(view.joint_labels.begin(), view.joint_labels.end(),
+                         clip.joint_labels.begin(), clip.joint_labels.end()));
+  EXPECT_TRUE(std::equal(view.rig_joint_names.begin(), view.rig_joint_names.end(),
+                         clip.rig_joint_names.begin(), clip.rig_joint_names.end()));
+  EXPECT_TRUE(std::equal(view.euler_orders.begin(), view.euler_orders.end(),
+                         clip.euler_orders.begin(), clip.euler_orders.end()));
   EXPECT_TRUE(same_bits(view.rotations, clip.rotations));
   EXPECT_TRUE(same_bits(view.euler_deg, clip.euler_deg));
   EXPECT_TRUE(same_bits(view.positions, clip.positions));
@@ -106,7 +116,8 @@ inline IndexMetadata small_library_metadata() {
 inline void write_small_library(const std::string& path, const SmallLibrary& library,
                                 IndexMetadata metadata = small_library_metadata()) {
   IndexWriter writer(path, std::move(metadata));
-  for (std::size_t i = 0; i < library.clips.size(); ++i) writer.add(library.clips[i].view(), library.arrays[i]);
+  for (std::size_t i = 0; i < library.clips.size(); ++i)
+    writer.add(library.clips[i].view(), library.arrays[i]);
   writer.commit();
 }
 

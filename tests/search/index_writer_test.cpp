@@ -18,12 +18,14 @@ namespace fs = std::filesystem;
 
 std::vector<std::string> entries(const fs::path& dir) {
   std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+  for (const auto& entry : fs::directory_iterator(dir))
+    names.push_back(entry.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }
 
-ErrorCode add_error(IndexWriter& writer, const ClipView& clip, std::span<const NamedArray> arrays = {}) {
+ErrorCode add_error(IndexWriter& writer, const ClipView& clip,
+                    std::span<const NamedArray> arrays = {}) {
   try {
     writer.add(clip, arrays);
   } catch (const Error& e) {
@@ -149,8 +151,9 @@ TEST(IndexWriter, DeduplicatesRigsAndStrings) {
 
 TEST(IndexWriter, RefusesAJointMapItCannotStore) {
   TempDir dir;
-  for (const JointMapOverrides& map : {JointMapOverrides{{"lelbow", "Left,Elbow"}}, JointMapOverrides{{"lelbow", "a\nb"}},
-                                       JointMapOverrides{{"lelbow", " padded"}}, JointMapOverrides{{"elbow", "x"}}}) {
+  for (const JointMapOverrides& map :
+       {JointMapOverrides{{"lelbow", "Left,Elbow"}}, JointMapOverrides{{"lelbow", "a\nb"}},
+        JointMapOverrides{{"lelbow", " padded"}}, JointMapOverrides{{"elbow", "x"}}}) {
     try {
       IndexMetadata metadata;
       metadata.joint_map = map;

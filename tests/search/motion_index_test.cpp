@@ -53,7 +53,8 @@ void expect_refused(const std::string& path, const std::string& must_contain, bo
   EXPECT_EQ(e.code(), ErrorCode::kInvalidInput) << e.what();
   EXPECT_EQ(e.path(), path) << e.what();
   EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-  EXPECT_NE(std::string(e.what()).find(must_contain), std::string::npos) << "expected '" << must_contain << "' in: " << e.what();
+  EXPECT_NE(std::string(e.what()).find(must_contain), std::string::npos)
+      << "expected '" << must_contain << "' in: " << e.what();
 }
 
 class MotionIndexTest : public ::testing::Test {
@@ -184,9 +185,11 @@ std::uint64_t clip_data_offset(const std::string& bytes, std::size_t clip) {
   const auto sections = detail::load_le<std::uint32_t>(p + detail::kHeaderSectionCount);
   for (std::uint32_t s = 0; s < sections; ++s) {
     const unsigned char* entry = p + detail::kHeaderSize + s * detail::kSectionEntrySize;
-    if (detail::load_le<std::uint32_t>(entry) == static_cast<std::uint32_t>(detail::SectionKind::kClips)) {
+    if (detail::load_le<std::uint32_t>(entry) ==
+        static_cast<std::uint32_t>(detail::SectionKind::kClips)) {
       const auto offset = detail::load_le<std::uint64_t>(entry + detail::kSectionOffset);
-      return detail::load_le<std::uint64_t>(p + offset + clip * detail::kClipRecordSize + detail::kClipDataOffset);
+      return detail::load_le<std::uint64_t>(p + offset + clip * detail::kClipRecordSize +
+                                            detail::kClipDataOffset);
     }
   }
   ADD_FAILURE() << "no clip directory";

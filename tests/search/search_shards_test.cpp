@@ -22,7 +22,8 @@ namespace {
 using testing::random_clip;
 using testing::views;
 
-void expect_same_matches(const SearchResult& got, const SearchResult& expected, const std::string& what) {
+void expect_same_matches(const SearchResult& got, const SearchResult& expected,
+                         const std::string& what) {
   ASSERT_EQ(got.matches.size(), expected.matches.size()) << what;
   for (std::size_t i = 0; i < got.matches.size(); ++i) {
     const SearchMatch& a = got.matches[i];
@@ -40,8 +41,8 @@ void expect_same_matches(const SearchResult& got, const SearchResult& expected, 
 
 // Splits [0, n) at the given cut points, searches each shard (in reverse
 // order, as a cluster may deliver them) and merges.
-SearchResult sharded(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
-                     std::vector<std::size_t> cuts) {
+SearchResult sharded(const ClipView& query, std::span<const ClipView> library,
+                     const SearchOptions& options, std::vector<std::size_t> cuts) {
   cuts.insert(cuts.begin(), 0);
   cuts.push_back(library.size());
   std::vector<SearchResult> shards;
@@ -65,7 +66,8 @@ TEST(SearchShards, ClipModeMergesToTheWholeLibrarysTopK) {
       const SearchResult whole = search_library(query, library, options);
       for (const auto& cuts : splits) {
         const SearchResult merged = sharded(query, library, options, cuts);
-        expect_same_matches(merged, whole, "k " + std::to_string(k) + " shards " + std::to_string(cuts.size() + 1));
+        expect_same_matches(
+            merged, whole, "k " + std::to_string(k) + " shards " + std::to_string(cuts.size() + 1));
         EXPECT_EQ(merged.stats.candidates, whole.stats.candidates);
         EXPECT_EQ(merged.stats.skipped, whole.stats.skipped);
         ASSERT_EQ(merged.stats.pruned.size(), whole.stats.pruned.size());
@@ -89,8 +91,9 @@ TEST(SearchShards, RerankMergesTheShortlistThenOrdersByScore) {
     const SearchResult whole = search_library(query, library, options);
     ASSERT_EQ(whole.matches.size(), 3u);
     for (const auto& cuts : std::vector<std::vector<std::size_t>>{{}, {5}, {2, 9, 11, 17}}) {
-      expect_same_matches(sharded(query, library, options, cuts), whole,
-                          "shortlist " + std::to_string(shortlist) + " shards " + std::to_string(cuts.size() + 1));
+      expect_same_matches(
+          sharded(query, library, options, cuts), whole,
+          "shortlist " + std::to_string(shortlist) + " shards " + std::to_string(cuts.size() + 1));
     }
     // A shard alone: its shortlist, all scored, in distance order.
     const SearchResult shard = search_library_shard(query, library, 0, 10, options);
@@ -106,7 +109,8 @@ TEST(SearchShards, RerankMergesTheShortlistThenOrdersByScore) {
 TEST(SearchShards, SubsequenceMergesKeptMatchesAcrossShards) {
   std::mt19937_64 rng(3);
   std::vector<ClipFeatures> clips;
-  for (int c = 0; c < 9; ++c) clips.push_back(random_clip(rng, c == 4 ? 8 : 40 + 9 * c, 3, "r" + std::to_string(c)));
+  for (int c = 0; c < 9; ++c)
+    clips.push_back(random_clip(rng, c == 4 ? 8 : 40 + 9 * c, 3, "r" + std::to_string(c)));
   const std::vector<ClipView> library = views(clips);
   const ClipFeatures query = random_clip(rng, 12, 3, "q");
   for (int k : {1, 4, 12}) {
@@ -118,7 +122,8 @@ TEST(SearchShards, SubsequenceMergesKeptMatchesAcrossShards) {
     // Shard {4} holds only the 8-frame clip, shorter than the query.
     for (const auto& cuts : std::vector<std::vector<std::size_t>>{{}, {3}, {4, 5}, {1, 2, 6, 8}}) {
       const SearchResult merged = sharded(query.view(), library, options, cuts);
-      expect_same_matches(merged, whole, "k " + std::to_string(k) + " shards " + std::to_string(cuts.size() + 1));
+      expect_same_matches(merged, whole,
+                          "k " + std::to_string(k) + " shards " + std::to_string(cuts.size() + 1));
       EXPECT_EQ(merged.stats.candidates, whole.stats.candidates);
     }
   }
@@ -141,7 +146,8 @@ TEST(SearchShards, IndexPairScoresAreClipDistanceAndRerankScore) {
   const testing::SynthLibrary lib = testing::synth_library(2, 2, 50);
   const std::vector<ClipView> clips = views(lib.features);
   const std::vector<std::pair<int, int>> pairs = {{0, 1}, {1, 0}, {2, 3}, {3, 3}};
-  const std::vector<double> angular = index_pair_scores(clips, pairs, *Metric::parse("angular"), 0.2);
+  const std::vector<double> angular =
+      index_pair_scores(clips, pairs, *Metric::parse("angular"), 0.2);
   const std::vector<double> position = index_pair_scores(clips, pairs, *Metric::parse("position"));
   const Metric kendall = *Metric::parse("kendall-quaternion");
   const std::vector<double> correlation = index_pair_scores(clips, pairs, kendall, 0.2);
@@ -167,11 +173,13 @@ TEST(IndexBuildSteps, StepsWriteTheIndexBuildIndexWrites) {
   write_synthetic_dataset(synth, (dir.path() / "takes").string());
   testing::write_text_file(dir.path() / "takes" / "zz_broken.bvh", "HIERARCHY\nROOT Hips\n{\n");
   IndexBuildOptions options;
-  const IndexBuildReport whole = build_index({(dir.path() / "takes").string()}, dir.file("whole.msidx"), options);
+  const IndexBuildReport whole =
+      build_index({(dir.path() / "takes").string()}, dir.file("whole.msidx"), options);
 
   const std::vector<std::string> files = collect_motion_files({(dir.path() / "takes").string()});
   std::vector<IndexedFile> indexed;
-  for (auto it = files.rbegin(); it != files.rend(); ++it) indexed.push_back(index_file(*it, options.joints, {}));
+  for (auto it = files.rbegin(); it != files.rend(); ++it)
+    indexed.push_back(index_file(*it, options.joints, {}));
   std::reverse(indexed.begin(), indexed.end());
   IndexWriter writer(dir.file("steps.msidx"), index_metadata(options));
   IndexBuildReport report;
@@ -189,8 +197,10 @@ TEST(IndexBuildSteps, StepsWriteTheIndexBuildIndexWrites) {
   for (std::size_t c = 0; c < a.clip_count(); ++c) {
     const ClipView x = a.clip(c), y = b.clip(c);
     EXPECT_EQ(x.source_path, y.source_path);
-    EXPECT_TRUE(std::equal(x.rotations.begin(), x.rotations.end(), y.rotations.begin(), y.rotations.end()));
-    EXPECT_TRUE(std::equal(x.positions.begin(), x.positions.end(), y.positions.begin(), y.positions.end()));
+    EXPECT_TRUE(
+        std::equal(x.rotations.begin(), x.rotations.end(), y.rotations.begin(), y.rotations.end()));
+    EXPECT_TRUE(
+        std::equal(x.positions.begin(), x.positions.end(), y.positions.begin(), y.positions.end()));
     for (const IndexArrayInfo& info : a.arrays()) {
       const auto u = a.clip_array(c, info.name), v = b.clip_array(c, info.name);
       EXPECT_TRUE(std::equal(u.begin(), u.end(), v.begin(), v.end())) << info.name;

@@ -38,14 +38,14 @@ TEST(SearchCost, TargetColumnsGiveTheCostTablesRows) {
     const detail::DtwCostTable table(a, b, pairing, cost);
     const ClipView va = lib.features[0].view();
     const ClipView vb = lib.features[1].view();
-    const detail::DtwTargetColumns columns(cost == DtwCost::kAngular ? vb.rotations : vb.positions, vb.frame_count,
-                                           vb.joint_count, cost);
+    const detail::DtwTargetColumns columns(cost == DtwCost::kAngular ? vb.rotations : vb.positions,
+                                           vb.frame_count, vb.joint_count, cost);
     const std::vector<double> prepared = detail::prepared_values(va, cost);
     std::vector<double> expected(b.frame_count()), actual(b.frame_count());
     for (int i = 0; i < a.frame_count(); ++i) {
       table.fill_row(i, 0, b.frame_count() - 1, expected.data());
-      columns.fill_row(prepared.data() + static_cast<std::size_t>(i) * columns.input_width(), 0, b.frame_count() - 1,
-                       actual.data());
+      columns.fill_row(prepared.data() + static_cast<std::size_t>(i) * columns.input_width(), 0,
+                       b.frame_count() - 1, actual.data());
       for (int j = 0; j < b.frame_count(); ++j) ASSERT_EQ(actual[j], expected[j]) << i << "," << j;
     }
   }
@@ -62,7 +62,8 @@ TEST(SearchBounds, ValueAndBoxBoundsNeverExceedTheTerm) {
   int checked = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     // A cloud of nearby quaternions (one hemisphere) and positions.
-    const Eigen::Quaterniond centre = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
+    const Eigen::Quaterniond centre =
+        Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
     const double spread = trial % 4 == 0 ? 1e-9 : 0.5 * unit(rng);
     std::vector<Eigen::Quaterniond> cloud;
     for (int p = 0; p < 6; ++p) {
@@ -82,8 +83,10 @@ TEST(SearchBounds, ValueAndBoxBoundsNeverExceedTheTerm) {
     std::vector<double> box;
     detail::append_box(prepared.data(), 0, 5, 1, 4, box);
     // The query: near the cloud, or anywhere, or exactly a cloud member (distance 0).
-    Eigen::Quaterniond query = trial % 3 == 0 ? cloud[trial % 6]
-                                              : Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
+    Eigen::Quaterniond query =
+        trial % 3 == 0
+            ? cloud[trial % 6]
+            : Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
     if (trial % 2 == 0) query.coeffs() *= -1.0;
     const double qwxyz[4] = {query.w(), query.x(), query.y(), query.z()};
     double qprep[4];
@@ -93,7 +96,8 @@ TEST(SearchBounds, ValueAndBoxBoundsNeverExceedTheTerm) {
     const double value_bound = detail::value_box_bound(qprep, box.data(), DtwCost::kAngular);
     const double box_bound = detail::box_box_bound(qbox.data(), box.data(), DtwCost::kAngular);
     EXPECT_LE(box_bound, value_bound + 1e-15);
-    const detail::DtwTargetColumns columns(std::span<const double>(qwxyz, 4), 1, 1, DtwCost::kAngular);
+    const detail::DtwTargetColumns columns(std::span<const double>(qwxyz, 4), 1, 1,
+                                           DtwCost::kAngular);
     for (int p = 0; p < 6; ++p) {
       const double exact = angular_distance(cloud[p], query);  // the score's term
       double cell = 0.0;                                       // the DTW cost's term
@@ -112,12 +116,13 @@ TEST(SearchBounds, ValueAndBoxBoundsNeverExceedTheTerm) {
     }
     std::vector<double> pbox;
     detail::append_box(points.data(), 0, 5, 1, 3, pbox);
-    const double x[3] = {points[3 * (trial % 6)] + (trial % 5 == 0 ? 0.0 : 5 * normal(rng)), 10 * normal(rng),
-                         10 * normal(rng)};
+    const double x[3] = {points[3 * (trial % 6)] + (trial % 5 == 0 ? 0.0 : 5 * normal(rng)),
+                         10 * normal(rng), 10 * normal(rng)};
     std::vector<double> xbox;
     detail::append_box(x, 0, 0, 1, 3, xbox);
     const double pos_bound = detail::value_box_bound(x, pbox.data(), DtwCost::kPosition);
-    EXPECT_LE(detail::box_box_bound(xbox.data(), pbox.data(), DtwCost::kPosition), pos_bound + 1e-12);
+    EXPECT_LE(detail::box_box_bound(xbox.data(), pbox.data(), DtwCost::kPosition),
+              pos_bound + 1e-12);
     for (int p = 0; p < 6; ++p) {
       const Eigen::Vector3d a(points[3 * p], points[3 * p + 1], points[3 * p + 2]);
       ASSERT_LE(pos_bound, (a - Eigen::Vector3d(x[0], x[1], x[2])).norm() * (1 + 1e-15)) << trial;
@@ -148,9 +153,12 @@ TEST(SearchBounds, CellBoundNeverExceedsTheTermAndIsTight) {
     for (int j = 0; j < frames; ++j) {
       for (int q = 0; q < joints; ++q) {
         const Eigen::Quaterniond& p = lib[q];
-        const double spread = (j + q) % 4 == 0 ? 0.0 : (j + q) % 4 == 1 ? 1e-7 : (j + q) % 4 == 2 ? 0.05 : 1.0;
-        Eigen::Quaterniond r(p.w() + spread * normal(rng), p.x() + spread * normal(rng), p.y() + spread * normal(rng),
-                             p.z() + spread * normal(rng));
+        const double spread = (j + q) % 4 == 0   ? 0.0
+                              : (j + q) % 4 == 1 ? 1e-7
+                              : (j + q) % 4 == 2 ? 0.05
+                                                 : 1.0;
+        Eigen::Quaterniond r(p.w() + spread * normal(rng), p.x() + spread * normal(rng),
+                             p.y() + spread * normal(rng), p.z() + spread * normal(rng));
         if ((j + trial) % 2) r.coeffs() *= -1.0;
         query[static_cast<std::size_t>(j) * joints + q] = r;
       }
@@ -167,10 +175,10 @@ TEST(SearchBounds, CellBoundNeverExceedsTheTermAndIsTight) {
     const int lo = trial % 3 == 0 ? 0 : std::min(frames - 1, trial % 5);
     const int hi = frames - 1 - (trial % 2 == 0 ? 0 : std::min(frames - 1 - lo, trial % 4));
     std::vector<double> column_min(frames, kInf), portable(frames, kInf);
-    detail::angular_cell_bound_row(input.data(), prepared.component_major.data(), prepared.stride, joints, lo, hi,
-                                   column_min.data());
-    detail::angular_cell_bound_row_portable(input.data(), prepared.component_major.data(), prepared.stride, joints,
-                                            lo, hi, portable.data());
+    detail::angular_cell_bound_row(input.data(), prepared.component_major.data(), prepared.stride,
+                                   joints, lo, hi, column_min.data());
+    detail::angular_cell_bound_row_portable(input.data(), prepared.component_major.data(),
+                                            prepared.stride, joints, lo, hi, portable.data());
     for (int j = 0; j < frames; ++j) {
       if (j < lo || j > hi) {
         ASSERT_EQ(column_min[j], kInf) << trial << " column " << j << " outside lo..hi was written";
@@ -186,7 +194,8 @@ TEST(SearchBounds, CellBoundNeverExceedsTheTermAndIsTight) {
         exact += term;
         const double* v = input.data() + 4 * q;
         const double* r = prepared.prepared.data() + (static_cast<std::size_t>(j) * joints + q) * 4;
-        const double bound = detail::angle_lower_bound(std::fabs(v[0] * r[0] + v[1] * r[1] + v[2] * r[2] + v[3] * r[3]));
+        const double bound = detail::angle_lower_bound(
+            std::fabs(v[0] * r[0] + v[1] * r[1] + v[2] * r[2] + v[3] * r[3]));
         ASSERT_LE(bound, term) << trial << " " << j << " " << q;
         // Tight: the shrink, the series' dropped terms (at most 1.1% of the
         // angle, at 180 degrees), and the dot's slack near 0.
@@ -214,7 +223,8 @@ TEST(SearchBounds, FloatJointBestIsWithinItsSlack) {
     const int joints = 1 + trial % 8;
     const int m = 5 + trial % 50;
     const int n = 3 + (trial * 7) % 60;
-    const std::optional<double> band = trial % 3 == 0 ? std::nullopt : std::optional<double>(0.1 + 0.1 * (trial % 3));
+    const std::optional<double> band =
+        trial % 3 == 0 ? std::nullopt : std::optional<double>(0.1 + 0.1 * (trial % 3));
     detail::DtwBand geometry;
     try {
       geometry = detail::make_dtw_band(m, n, band, DtwOptions{}.max_cells);
@@ -230,7 +240,8 @@ TEST(SearchBounds, FloatJointBestIsWithinItsSlack) {
       for (int q = 0; q < joints; ++q) {
         const std::size_t src = (static_cast<std::size_t>(std::min(i, n - 1)) * joints + q) * 4;
         const double spread = (i + q) % 3 == 0 ? 0.0 : (i + q) % 3 == 1 ? 1e-6 : 1.0;
-        for (int c = 0; c < 4; ++c) lwxyz.push_back((spread == 1.0 ? 0.0 : qwxyz[src + c]) + spread * normal(rng));
+        for (int c = 0; c < 4; ++c)
+          lwxyz.push_back((spread == 1.0 ? 0.0 : qwxyz[src + c]) + spread * normal(rng));
       }
     }
     std::vector<double> library(lwxyz.size()), query(qwxyz.size());
@@ -257,19 +268,22 @@ TEST(SearchBounds, FloatJointBestIsWithinItsSlack) {
       const int count = std::min(detail::kJointBlock, n - j0);
       const int r0 = row_lo[j0];
       const int r1 = row_hi[j0 + count - 1];
-      detail::joint_best_block(library_f.data(), joints, prepared.component_major_f.data(), prepared.stride_f, j0,
-                               count, r0, r1, geometry.lo.data(), geometry.hi.data(), fast.data());
+      detail::joint_best_block(library_f.data(), joints, prepared.component_major_f.data(),
+                               prepared.stride_f, j0, count, r0, r1, geometry.lo.data(),
+                               geometry.hi.data(), fast.data());
       detail::joint_best_block_portable(library_f.data(), joints, prepared.component_major_f.data(),
-                                        prepared.stride_f, j0, count, r0, r1, geometry.lo.data(), geometry.hi.data(),
-                                        portable.data());
+                                        prepared.stride_f, j0, count, r0, r1, geometry.lo.data(),
+                                        geometry.hi.data(), portable.data());
       for (int l = 0; l < count; ++l) {
         const int j = j0 + l;
         for (int q = 0; q < joints; ++q) {
           double exact = 0.0;  // the double maximum over the band's rows of column j
           for (int i = row_lo[j]; i <= row_hi[j]; ++i) {
             const double* p = library.data() + (static_cast<std::size_t>(i) * joints + q) * 4;
-            const double* r = prepared.prepared.data() + (static_cast<std::size_t>(j) * joints + q) * 4;
-            exact = std::max(exact, std::fabs(p[0] * r[0] + p[1] * r[1] + p[2] * r[2] + p[3] * r[3]));
+            const double* r =
+                prepared.prepared.data() + (static_cast<std::size_t>(j) * joints + q) * 4;
+            exact =
+                std::max(exact, std::fabs(p[0] * r[0] + p[1] * r[1] + p[2] * r[2] + p[3] * r[3]));
           }
           const std::size_t at = static_cast<std::size_t>(q) * detail::kJointBlock + l;
           ASSERT_LE(exact, fast[at] + detail::kFloatDotSlack) << trial << " " << j << " " << q;
@@ -293,7 +307,8 @@ TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
     const double step = trial % 7 == 0 ? 0.005 : 0.1;
     ClipFeatures query = random_clip(rng, length(rng), joints, "q", step);
     // Half the time the library clip is a perturbed copy of the query: small distances.
-    ClipFeatures clip = random_clip(rng, trial % 2 ? query.frame_count : length(rng), joints, "c", step);
+    ClipFeatures clip =
+        random_clip(rng, trial % 2 ? query.frame_count : length(rng), joints, "c", step);
     if (trial % 2 == 1) {
       clip = query;
       std::normal_distribution<double> noise(0.0, trial % 4 == 1 ? 0.0 : 1e-3);
@@ -309,10 +324,12 @@ TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
       } catch (const Error&) {
         continue;  // no path inside this band
       }
-      const std::vector<double> bounds = detail::clip_mode_bounds(query.view(), clip.view(), cost, band);
+      const std::vector<double> bounds =
+          detail::clip_mode_bounds(query.view(), clip.view(), cost, band);
       ASSERT_EQ(bounds.size(), 5u);
       for (std::size_t s = 0; s < bounds.size(); ++s) {
-        ASSERT_LE(bounds[s], exact) << "trial " << trial << " bound " << s << " cost " << dtw_cost_name(cost);
+        ASSERT_LE(bounds[s], exact)
+            << "trial " << trial << " bound " << s << " cost " << dtw_cost_name(cost);
         ASSERT_GE(bounds[s], 0.0);
       }
       // Each stage includes the one before it (not the clip box, a different relaxation).
@@ -339,7 +356,8 @@ TEST(SearchBounds, StoredSummariesAreTheComputedOnes) {
   EXPECT_EQ(arrays[3].values.size(), 3u * 3 * 6);
   // Searching with the stored arrays or without them: the same result.
   std::vector<ClipFeatures> library;
-  for (int c = 0; c < 12; ++c) library.push_back(random_clip(rng, 30 + c, 3, "c" + std::to_string(c)));
+  for (int c = 0; c < 12; ++c)
+    library.push_back(random_clip(rng, 30 + c, 3, "c" + std::to_string(c)));
   std::vector<std::vector<NamedArray>> stored;
   for (const ClipFeatures& c : library) stored.push_back(search_summaries(c.view()));
   const ClipArrayAccessor accessor = [&](int c, std::string_view name) -> std::span<const double> {
@@ -378,20 +396,26 @@ TEST(ClipSearch, DistanceIsWhatCompareComputes) {
         DtwOptions dtw;
         dtw.cost = cost;
         dtw.band = band;
-        const Motion aligned = apply_time_warp(clip, dynamic_time_warp(clip, query, pairing, dtw), query.fps());
+        const Motion aligned =
+            apply_time_warp(clip, dynamic_time_warp(clip, query, pairing, dtw), query.fps());
         PairScorer scorer(aligned, query, pairing);
         const double expected =
-            scorer.score(Metric::distance(cost == DtwCost::kAngular ? DistanceKind::kAngular : DistanceKind::kPosition))
+            scorer
+                .score(Metric::distance(cost == DtwCost::kAngular ? DistanceKind::kAngular
+                                                                  : DistanceKind::kPosition))
                 .score;
-        EXPECT_EQ(clip_distance(lib.features[c].view(), lib.features[0].view(), cost, band), expected) << c;
+        EXPECT_EQ(clip_distance(lib.features[c].view(), lib.features[0].view(), cost, band),
+                  expected)
+            << c;
       }
     }
   }
 }
 
 // The brute force in the test's own words: every clip's distance, sorted.
-std::vector<std::pair<double, int>> reference_ranking(const std::vector<ClipView>& lib, const ClipView& query,
-                                                      DtwCost cost, std::optional<double> band,
+std::vector<std::pair<double, int>> reference_ranking(const std::vector<ClipView>& lib,
+                                                      const ClipView& query, DtwCost cost,
+                                                      std::optional<double> band,
                                                       const std::vector<int>& exclude = {}) {
   std::vector<std::pair<double, int>> out;
   for (int c = 0; c < static_cast<int>(lib.size()); ++c) {
@@ -409,7 +433,8 @@ TEST(ClipSearch, TopKIsTheBruteForcesForEveryKBandCostAndThreadCount) {
   std::mt19937_64 rng(17);
   std::vector<ClipFeatures> library;
   std::uniform_int_distribution<int> length(20, 60);
-  for (int c = 0; c < 60; ++c) library.push_back(random_clip(rng, length(rng), 4, "c" + std::to_string(c)));
+  for (int c = 0; c < 60; ++c)
+    library.push_back(random_clip(rng, length(rng), 4, "c" + std::to_string(c)));
   // Near-duplicates of one clip, and one exact duplicate (a tie: index order).
   for (int d = 0; d < 5; ++d) {
     ClipFeatures copy = library[7];
@@ -424,7 +449,8 @@ TEST(ClipSearch, TopKIsTheBruteForcesForEveryKBandCostAndThreadCount) {
   const ClipView query = query_clip.view();
   int checked = 0;
   for (DtwCost cost : {DtwCost::kAngular, DtwCost::kPosition}) {
-    for (std::optional<double> band : {std::optional<double>{}, std::optional<double>{0.1}, std::optional<double>{0.3}}) {
+    for (std::optional<double> band :
+         {std::optional<double>{}, std::optional<double>{0.1}, std::optional<double>{0.3}}) {
       const auto expected = reference_ranking(lib, query, cost, band);
       for (int k : {1, 3, 10, 100}) {
         SearchOptions options;
@@ -452,7 +478,8 @@ TEST(ClipSearch, TopKIsTheBruteForcesForEveryKBandCostAndThreadCount) {
           std::int64_t total = pruned.stats.dtw_computed;
           for (const PrunedCount& p : pruned.stats.pruned) total += p.count;
           EXPECT_EQ(total, pruned.stats.candidates);
-          EXPECT_EQ(pruned.stats.candidates + pruned.stats.skipped, static_cast<std::int64_t>(lib.size()));
+          EXPECT_EQ(pruned.stats.candidates + pruned.stats.skipped,
+                    static_cast<std::int64_t>(lib.size()));
           ++checked;
         }
         EXPECT_EQ(brute.stats.dtw_computed, brute.stats.candidates);
@@ -514,9 +541,11 @@ TEST(Rerank, ScoreIsWhatCompareComputesAndOrdersTheShortlist) {
     for (int c : {1, 4, 9}) {
       const Motion& clip = lib.takes[c].motion;
       const JointPairing pairing = pair_joints(clip.skeleton(), query.skeleton(), {});
-      const Motion aligned = apply_time_warp(clip, dynamic_time_warp(clip, query, pairing), query.fps());
+      const Motion aligned =
+          apply_time_warp(clip, dynamic_time_warp(clip, query, pairing), query.fps());
       PairScorer scorer(aligned, query, pairing);
-      EXPECT_EQ(rerank_score(library[c], library[0], metric, DtwCost::kAngular), scorer.score(metric).score)
+      EXPECT_EQ(rerank_score(library[c], library[0], metric, DtwCost::kAngular),
+                scorer.score(metric).score)
           << metric.name() << " clip " << c;
     }
   }
@@ -534,15 +563,17 @@ TEST(Rerank, ScoreIsWhatCompareComputesAndOrdersTheShortlist) {
   const SearchResult shortlist = search_library(library[0], library, distance_only);
   std::vector<std::pair<double, int>> by_score;
   for (const SearchMatch& m : shortlist.matches) {
-    by_score.push_back({-rerank_score(library[m.clip], library[0], metrics[0], DtwCost::kAngular), m.clip});
+    by_score.push_back(
+        {-rerank_score(library[m.clip], library[0], metrics[0], DtwCost::kAngular), m.clip});
   }
   std::stable_sort(by_score.begin(), by_score.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (int r = 0; r < 4; ++r) {
     EXPECT_EQ(result.matches[r].clip, by_score[r].second);
     EXPECT_EQ(*result.matches[r].score, -by_score[r].first);
-    const auto it = std::find_if(shortlist.matches.begin(), shortlist.matches.end(),
-                                 [&](const SearchMatch& m) { return m.clip == result.matches[r].clip; });
+    const auto it =
+        std::find_if(shortlist.matches.begin(), shortlist.matches.end(),
+                     [&](const SearchMatch& m) { return m.clip == result.matches[r].clip; });
     EXPECT_EQ(result.matches[r].distance, it->distance);
   }
 }
@@ -557,10 +588,11 @@ struct RefMatch {
 
 // Brute force in the test's own words: every segment [a, b] of every clip
 // through dtw_from_cost_matrix, the best a per b, then the greedy choice.
-std::vector<RefMatch> reference_subsequences(const std::vector<ClipView>& lib, const ClipView& query, DtwCost cost,
-                                             int k) {
-  const detail::DtwTargetColumns columns(cost == DtwCost::kAngular ? query.rotations : query.positions,
-                                         query.frame_count, query.joint_count, cost);
+std::vector<RefMatch> reference_subsequences(const std::vector<ClipView>& lib,
+                                             const ClipView& query, DtwCost cost, int k) {
+  const detail::DtwTargetColumns columns(
+      cost == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count,
+      query.joint_count, cost);
   const int n = query.frame_count;
   std::vector<RefMatch> candidates;
   for (int c = 0; c < static_cast<int>(lib.size()); ++c) {
@@ -569,7 +601,8 @@ std::vector<RefMatch> reference_subsequences(const std::vector<ClipView>& lib, c
     Eigen::MatrixXd full(m, n);
     std::vector<double> row(n);
     for (int i = 0; i < m; ++i) {
-      columns.fill_row(prepared.data() + static_cast<std::size_t>(i) * columns.input_width(), 0, n - 1, row.data());
+      columns.fill_row(prepared.data() + static_cast<std::size_t>(i) * columns.input_width(), 0,
+                       n - 1, row.data());
       for (int j = 0; j < n; ++j) full(i, j) = row[j];
     }
     for (int b = 0; b < m; ++b) {
@@ -591,7 +624,8 @@ std::vector<RefMatch> reference_subsequences(const std::vector<ClipView>& lib, c
   for (const RefMatch& m : candidates) {
     bool fits = true;
     for (const RefMatch& o : kept) {
-      if (o.clip == m.clip && std::min(o.end, m.end) - std::max(o.start, m.start) + 1 > n / 2) fits = false;
+      if (o.clip == m.clip && std::min(o.end, m.end) - std::max(o.start, m.start) + 1 > n / 2)
+        fits = false;
     }
     if (fits) kept.push_back(m);
     if (static_cast<int>(kept.size()) == k) break;
@@ -605,7 +639,8 @@ TEST(SubsequenceSearch, MatchesTheBruteForceOverEverySegment) {
   for (int trial = 0; trial < 6; ++trial) {
     const int joints = 1 + trial % 3;
     std::vector<ClipFeatures> library;
-    for (int c = 0; c < 3; ++c) library.push_back(random_clip(rng, 25 + 7 * c, joints, "r" + std::to_string(c)));
+    for (int c = 0; c < 3; ++c)
+      library.push_back(random_clip(rng, 25 + 7 * c, joints, "r" + std::to_string(c)));
     // Plant the query (perturbed, and time-stretched by repeating frames) in clip 1.
     ClipFeatures query = random_clip(rng, 9 + trial, joints, "q");
     for (int f = 0; f < query.frame_count; ++f) {
@@ -632,7 +667,8 @@ TEST(SubsequenceSearch, MatchesTheBruteForceOverEverySegment) {
               EXPECT_EQ(result.matches[r].clip, expected[r].clip) << trial << " rank " << r;
               EXPECT_EQ(result.matches[r].start_frame, expected[r].start) << trial << " rank " << r;
               EXPECT_EQ(result.matches[r].end_frame, expected[r].end) << trial << " rank " << r;
-              EXPECT_NEAR(result.matches[r].distance, expected[r].distance, 1e-12 * (1 + expected[r].distance));
+              EXPECT_NEAR(result.matches[r].distance, expected[r].distance,
+                          1e-12 * (1 + expected[r].distance));
             }
             ++compared;
           }
@@ -652,7 +688,8 @@ TEST(SubsequenceSearch, PrunedEqualsBruteForceOnALibraryOfTakes) {
   const int frames = 50;
   auto cut = [&](std::vector<double>& values, int width) {
     const std::size_t per = static_cast<std::size_t>(query.joint_count()) * width;
-    values = std::vector<double>(values.begin() + per * first, values.begin() + per * (first + frames));
+    values =
+        std::vector<double>(values.begin() + per * first, values.begin() + per * (first + frames));
   };
   cut(query.rotations, 4);
   cut(query.euler_deg, 3);
@@ -688,7 +725,8 @@ TEST(SubsequenceSearch, PrunedEqualsBruteForceOnALibraryOfTakes) {
       for (std::size_t b = 0; b < a; ++b) {
         if (brute.matches[a].clip != brute.matches[b].clip) continue;
         const int overlap = std::min(brute.matches[a].end_frame, brute.matches[b].end_frame) -
-                            std::max(brute.matches[a].start_frame, brute.matches[b].start_frame) + 1;
+                            std::max(brute.matches[a].start_frame, brute.matches[b].start_frame) +
+                            1;
         EXPECT_LE(overlap, frames / 2);
       }
     }
@@ -709,7 +747,8 @@ TEST(SubsequenceSearch, LongRecordingWithASpeculativeThresholdEqualsBruteForce) 
             query.rotations[static_cast<std::size_t>(f) * 8 + v] * (1 + 1e-3 * (at % 7));
       }
       for (int v = 0; v < 6; ++v) {
-        recording.positions[static_cast<std::size_t>(at + f) * 6 + v] = query.positions[static_cast<std::size_t>(f) * 6 + v];
+        recording.positions[static_cast<std::size_t>(at + f) * 6 + v] =
+            query.positions[static_cast<std::size_t>(f) * 6 + v];
       }
     }
   }

@@ -15,7 +15,8 @@ namespace motionsim::testing {
 
 inline const std::vector<std::string>& random_labels(int joints) {
   static std::vector<std::string> labels;
-  while (static_cast<int>(labels.size()) < joints) labels.push_back("j" + std::to_string(labels.size()));
+  while (static_cast<int>(labels.size()) < joints)
+    labels.push_back("j" + std::to_string(labels.size()));
   return labels;
 }
 
@@ -23,8 +24,8 @@ inline const std::vector<std::string>& random_labels(int joints) {
 // the sphere around a random rest pose (its hemisphere fixed the way
 // extract_clip_features fixes it), positions a random walk. `step` sets
 // how fast it moves.
-inline ClipFeatures random_clip(std::mt19937_64& rng, int frames, int joints, const std::string& name,
-                                double step = 0.08) {
+inline ClipFeatures random_clip(std::mt19937_64& rng, int frames, int joints,
+                                const std::string& name, double step = 0.08) {
   std::normal_distribution<double> normal(0.0, 1.0);
   ClipFeatures clip;
   clip.name = name;
@@ -40,12 +41,15 @@ inline ClipFeatures random_clip(std::mt19937_64& rng, int frames, int joints, co
   clip.euler_deg.resize(static_cast<std::size_t>(frames) * joints * 3);
   clip.positions.resize(static_cast<std::size_t>(frames) * joints * 3);
   for (int q = 0; q < joints; ++q) {
-    Eigen::Quaterniond rot = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
+    Eigen::Quaterniond rot =
+        Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
     const Eigen::Quaterniond rest = rot;
     Eigen::Vector3d position(normal(rng), normal(rng), normal(rng));
     for (int f = 0; f < frames; ++f) {
       const Eigen::Vector3d axis(normal(rng), normal(rng), normal(rng));
-      rot = (rot * Eigen::Quaterniond(Eigen::AngleAxisd(step * std::abs(normal(rng)), axis.normalized()))).normalized();
+      rot = (rot *
+             Eigen::Quaterniond(Eigen::AngleAxisd(step * std::abs(normal(rng)), axis.normalized())))
+                .normalized();
       // Not exactly unit, as loaded data is not.
       const double scale = 1.0 + 1e-9 * normal(rng);
       const double sign = rot.coeffs().dot(rest.coeffs()) < 0 ? -1.0 : 1.0;
@@ -85,7 +89,8 @@ inline SynthLibrary synth_library(int movements, int takes, int frames, std::uin
   SynthLibrary out;
   out.takes = generate_synthetic_takes(options);
   for (const SynthTake& take : out.takes) {
-    out.features.push_back(extract_clip_features(take.motion, "/synth/" + take.file_stem() + ".bvh"));
+    out.features.push_back(
+        extract_clip_features(take.motion, "/synth/" + take.file_stem() + ".bvh"));
   }
   return out;
 }

@@ -60,7 +60,8 @@ TEST(ForwardKinematics, RootRelativePositionsUndoTheRootTransform) {
   EXPECT_TRUE(relative[0].isApprox(relative[2], 1e-12));
   EXPECT_TRUE(relative[1].isApprox(relative[3], 1e-12));
   // Hand relative to root: elbow at (0,10,0) then 5 along Rx(30)*Y = (0, cos30, sin30).
-  EXPECT_TRUE(relative[1].isApprox(Eigen::Vector3d(0, 10 + 5 * std::cos(M_PI / 6), 5 * std::sin(M_PI / 6)), 1e-12));
+  EXPECT_TRUE(relative[1].isApprox(
+      Eigen::Vector3d(0, 10 + 5 * std::cos(M_PI / 6), 5 * std::sin(M_PI / 6)), 1e-12));
 }
 
 TEST(ForwardKinematics, SubsetPositionsMatchFullSolve) {

@@ -16,15 +16,16 @@ Skeleton rig(const std::vector<std::string>& names) {
   return Skeleton(std::move(joints));
 }
 
-const std::vector<std::string> kVicon = {"Hips",      "LeftShoulder", "LeftArm",  "LeftForeArm", "LeftUpLeg",
-                                         "LeftLeg",   "RightShoulder", "RightArm", "RightForeArm", "RightUpLeg",
-                                         "RightLeg"};
+const std::vector<std::string> kVicon = {
+    "Hips",          "LeftShoulder", "LeftArm",      "LeftForeArm", "LeftUpLeg", "LeftLeg",
+    "RightShoulder", "RightArm",     "RightForeArm", "RightUpLeg",  "RightLeg"};
 
 TEST(JointMap, ResolvesViconNamingAndSkipsTheClavicle) {
   const Skeleton skeleton = rig(kVicon);
   const JointMap map = resolve_joint_map(skeleton);
   EXPECT_EQ(skeleton.name(map.root()), "Hips");
-  EXPECT_EQ(skeleton.name(map.at(PaperJoint::kLShoulder)), "LeftArm");  // not LeftShoulder (clavicle)
+  EXPECT_EQ(skeleton.name(map.at(PaperJoint::kLShoulder)),
+            "LeftArm");  // not LeftShoulder (clavicle)
   EXPECT_EQ(skeleton.name(map.at(PaperJoint::kRElbow)), "RightForeArm");
   EXPECT_EQ(skeleton.name(map.at(PaperJoint::kRHip)), "RightUpLeg");
   EXPECT_EQ(skeleton.name(map.at(PaperJoint::kLKnee)), "LeftLeg");
@@ -40,8 +41,8 @@ TEST(JointMap, ResolvesMixamoPrefixes) {
 }
 
 TEST(JointMap, ResolvesSmplNaming) {
-  const Skeleton skeleton = rig({"Pelvis", "L_Hip", "R_Hip", "L_Knee", "R_Knee", "L_Collar", "L_Shoulder",
-                                 "R_Shoulder", "L_Elbow", "R_Elbow"});
+  const Skeleton skeleton = rig({"Pelvis", "L_Hip", "R_Hip", "L_Knee", "R_Knee", "L_Collar",
+                                 "L_Shoulder", "R_Shoulder", "L_Elbow", "R_Elbow"});
   const JointMap map = resolve_joint_map(skeleton);
   EXPECT_EQ(skeleton.name(map.root()), "Pelvis");
   EXPECT_EQ(skeleton.name(map.at(PaperJoint::kLShoulder)), "L_Shoulder");
@@ -63,8 +64,8 @@ TEST(JointMap, MissingJointListsWhatTheRigHas) {
 }
 
 TEST(JointMap, CsvOverridesBuiltInNames) {
-  const JointMapOverrides overrides =
-      parse_joint_map_csv("paper_joint,rig_joint\n# comment\n\nlshoulder, UpperArm_L\r\nroot,Body\n", "map.csv");
+  const JointMapOverrides overrides = parse_joint_map_csv(
+      "paper_joint,rig_joint\n# comment\n\nlshoulder, UpperArm_L\r\nroot,Body\n", "map.csv");
   EXPECT_EQ(overrides.at("lshoulder"), "UpperArm_L");
   std::vector<std::string> names = kVicon;
   names[0] = "Body";
@@ -117,7 +118,8 @@ TEST(JointMap, PairsWithOneMapPerRig) {
   const Skeleton b = rig(names_b);
   const JointMapOverrides map_a = {{"lshoulder", "UpperArm_L"}};
   const JointMapOverrides map_b = {{"lshoulder", "Arm_L"}, {"root", "Pelvis_Root"}};
-  const JointPairing paper = pair_joints(a, b, JointSelection{"paper"}, map_a, map_b, "a.bvh", "b.bvh");
+  const JointPairing paper =
+      pair_joints(a, b, JointSelection{"paper"}, map_a, map_b, "a.bvh", "b.bvh");
   ASSERT_EQ(paper.size(), 8);
   EXPECT_EQ(paper.names[0], "lshoulder");
   EXPECT_EQ(a.name(paper.a[0]), "UpperArm_L");
@@ -134,7 +136,8 @@ TEST(JointMap, PairsWithOneMapPerRig) {
   }
   // The one-map form is the two-map form with the same map twice.
   const JointPairing shared = pair_joints(a, a, JointSelection{"paper"}, map_a);
-  const JointPairing twice = pair_joints(a, a, JointSelection{"paper"}, map_a, map_a, "first clip", "second clip");
+  const JointPairing twice =
+      pair_joints(a, a, JointSelection{"paper"}, map_a, map_a, "first clip", "second clip");
   EXPECT_EQ(shared.a, twice.a);
   EXPECT_EQ(shared.b, twice.b);
   // The root of "all" comes from each rig's own map as well.

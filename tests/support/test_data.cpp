@@ -77,8 +77,8 @@ CliResult run_cli_under(const std::string& shell_prefix, const std::string& args
   TempDir dir;
   const std::string out_path = dir.file("stdout");
   const std::string err_path = dir.file("stderr");
-  const std::string script = shell_prefix + "exec '" + cli_path().string() + "' " + args + " >'" + out_path +
-                             "' 2>'" + err_path + "' </dev/null";
+  const std::string script = shell_prefix + "exec '" + cli_path().string() + "' " + args + " >'" +
+                             out_path + "' 2>'" + err_path + "' </dev/null";
   // The script runs under sh -c so that a prefix (ulimit ...) applies to it only.
   std::string quoted = "'";
   for (char c : script) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);

@@ -9,9 +9,9 @@
 namespace motionsim::testing {
 
 std::filesystem::path source_dir();
-std::filesystem::path test_data_dir();  // tests/data
+std::filesystem::path test_data_dir();           // tests/data
 std::string test_data(const std::string& name);  // tests/data/<name>
-std::filesystem::path cli_path();  // the built motionsim executable
+std::filesystem::path cli_path();                // the built motionsim executable
 
 // The folder of the real FBX takes, or empty when it is absent. Use
 // MOTIONSIM_REQUIRE_BCU_DATA() at the top of a test that needs it.
@@ -52,12 +52,12 @@ void write_text_file(const std::filesystem::path& path, const std::string& text)
 
 // Skips the test (outside CI) or fails it (under CI=true) when the real data
 // set is absent.
-#define MOTIONSIM_REQUIRE_BCU_DATA()                                                        \
-  do {                                                                                      \
-    if (::motionsim::testing::bcu_fbx_dir().empty()) {                                      \
-      if (::motionsim::testing::running_under_ci()) {                                       \
-        FAIL() << "CI=true but ../shared/data/bcu-mocap/fbx is missing";                    \
-      }                                                                                     \
+#define MOTIONSIM_REQUIRE_BCU_DATA()                                                         \
+  do {                                                                                       \
+    if (::motionsim::testing::bcu_fbx_dir().empty()) {                                       \
+      if (::motionsim::testing::running_under_ci()) {                                        \
+        FAIL() << "CI=true but ../shared/data/bcu-mocap/fbx is missing";                     \
+      }                                                                                      \
       GTEST_SKIP() << "../shared/data/bcu-mocap/fbx not found next to the project: skipped"; \
-    }                                                                                       \
+    }                                                                                        \
   } while (0)

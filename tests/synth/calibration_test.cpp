@@ -36,7 +36,8 @@ EvaluationResult evaluate_folder(const std::vector<std::string>& paths, int boot
 
 struct Table {
   std::vector<std::string> names;
-  std::map<std::string, std::array<double, 4>> cells;  // alignment overlap, MAP, similarity overlap, MAP
+  std::map<std::string, std::array<double, 4>>
+      cells;  // alignment overlap, MAP, similarity overlap, MAP
 };
 
 Table table_of(const EvaluationResult& result) {
@@ -66,17 +67,20 @@ std::vector<std::string> ranking(const Table& t, int column) {
   std::vector<std::string> names = t.names;
   const bool lower_better = column % 2 == 0;
   std::stable_sort(names.begin(), names.end(), [&](const std::string& p, const std::string& q) {
-    return lower_better ? t.cells.at(p)[column] < t.cells.at(q)[column] : t.cells.at(p)[column] > t.cells.at(q)[column];
+    return lower_better ? t.cells.at(p)[column] < t.cells.at(q)[column]
+                        : t.cells.at(p)[column] > t.cells.at(q)[column];
   });
   return names;
 }
 
 void print_tables(const Table& synth, const Table& real) {
-  std::cout << std::fixed << std::setprecision(3) << "metric                  align overlap   align MAP     sim overlap     sim MAP\n"
+  std::cout << std::fixed << std::setprecision(3)
+            << "metric                  align overlap   align MAP     sim overlap     sim MAP\n"
             << "                        synth  real    synth  real   synth  real     synth  real\n";
   for (const std::string& name : synth.names) {
     std::cout << std::left << std::setw(22) << name << std::right;
-    for (int c = 0; c < 4; ++c) std::cout << "  " << synth.cells.at(name)[c] << ' ' << real.cells.at(name)[c];
+    for (int c = 0; c < 4; ++c)
+      std::cout << "  " << synth.cells.at(name)[c] << ' ' << real.cells.at(name)[c];
     std::cout << '\n';
   }
 }
@@ -89,26 +93,30 @@ class Calibration : public ::testing::Test {
     if (testing::bcu_fbx_dir().empty()) return;
     TempDir dir;
     write_synthetic_dataset(SynthOptions{}, dir.path().string());
-    const EvaluationResult synth = evaluate_folder({dir.path().string()}, EvaluationOptions{}.bootstrap);
+    const EvaluationResult synth =
+        evaluate_folder({dir.path().string()}, EvaluationOptions{}.bootstrap);
     synth_ = new Table(table_of(synth));
     for (const ClaimResult& claim : test_claims(synth)) {
       claims_[claim.claim.key] = claim.verdict;
-      std::cout << "claim on the default set: " << claim.claim.key << ": " << verdict_name(claim.verdict) << " ("
-                << claim.holds << " hold, " << claim.not_separated << " not separated, " << claim.reversed
-                << " reversed)\n";
+      std::cout << "claim on the default set: " << claim.claim.key << ": "
+                << verdict_name(claim.verdict) << " (" << claim.holds << " hold, "
+                << claim.not_separated << " not separated, " << claim.reversed << " reversed)\n";
       for (const ComparisonTest& c : claim.comparisons) {
-        if (claim.claim.key == "rank-beats-pearson-means" || claim.claim.key == "kendall-best-correlation" ||
+        if (claim.claim.key == "rank-beats-pearson-means" ||
+            claim.claim.key == "kendall-best-correlation" ||
             claim.claim.key == "correlation-beats-distance") {
-          std::cout << "    " << c.comparison.a.key << " vs " << c.comparison.b.key << ": " << verdict_name(c.verdict)
-                    << '\n';
+          std::cout << "    " << c.comparison.a.key << " vs " << c.comparison.b.key << ": "
+                    << verdict_name(c.verdict) << '\n';
         }
       }
     }
     real_ = new Table(table_of(evaluate_folder({testing::bcu_fbx_dir().string()}, 0)));
     print_tables(*synth_, *real_);
     for (int c = 0; c < 4; ++c) {
-      static const char* const kColumns[] = {"alignment overlap", "alignment MAP", "similarity overlap", "similarity MAP"};
-      std::cout << "Spearman over the 19 metrics, " << kColumns[c] << ": " << column_spearman(*synth_, *real_, c) << '\n';
+      static const char* const kColumns[] = {"alignment overlap", "alignment MAP",
+                                             "similarity overlap", "similarity MAP"};
+      std::cout << "Spearman over the 19 metrics, " << kColumns[c] << ": "
+                << column_spearman(*synth_, *real_, c) << '\n';
     }
   }
   static void TearDownTestSuite() {
@@ -133,8 +141,10 @@ TEST_F(Calibration, AlignmentColumnsRankTheMetricsLikeTheRealTakes) {
 TEST_F(Calibration, VelocityIsTheWorstSimilarityMetricOnBoth) {
   MOTIONSIM_REQUIRE_BCU_DATA();
   for (const Table* t : {synth_, real_}) {
-    EXPECT_EQ(ranking(*t, 2).back(), "velocity") << (t == synth_ ? "synthetic" : "real") << " similarity overlap";
-    EXPECT_EQ(ranking(*t, 3).back(), "velocity") << (t == synth_ ? "synthetic" : "real") << " similarity MAP";
+    EXPECT_EQ(ranking(*t, 2).back(), "velocity")
+        << (t == synth_ ? "synthetic" : "real") << " similarity overlap";
+    EXPECT_EQ(ranking(*t, 3).back(), "velocity")
+        << (t == synth_ ? "synthetic" : "real") << " similarity MAP";
   }
 }
 
@@ -145,7 +155,8 @@ TEST_F(Calibration, CorrelationBeatsDistanceForAlignmentOnTheDefaultSet) {
   for (const int column : {0, 1}) {
     const std::vector<std::string> order = ranking(*synth_, column);
     const Metric best = *Metric::parse(order.front());
-    EXPECT_TRUE(best.is_correlation()) << "best alignment metric (column " << column << "): " << order.front();
+    EXPECT_TRUE(best.is_correlation())
+        << "best alignment metric (column " << column << "): " << order.front();
   }
 }
 
@@ -182,8 +193,9 @@ TEST_F(Calibration, TheDefaultSetsClaimsShowThePapersAlignmentFindings) {
   MOTIONSIM_REQUIRE_BCU_DATA();
   EXPECT_EQ(claims_.at("correlation-beats-distance"), Verdict::kHolds);
   EXPECT_EQ(claims_.at("velocity-worst-similarity"), Verdict::kHolds);
-  for (const char* key : {"rank-beats-pearson", "rank-beats-pearson-means", "kendall-best-correlation",
-                          "displacement-kendall-best", "velocity-worst-alignment"}) {
+  for (const char* key :
+       {"rank-beats-pearson", "rank-beats-pearson-means", "kendall-best-correlation",
+        "displacement-kendall-best", "velocity-worst-alignment"}) {
     EXPECT_NE(claims_.at(key), Verdict::kReversed) << key;
   }
 }
@@ -200,7 +212,8 @@ TEST_F(Calibration, AngularAndPositionAreTheTwoBestSimilarityMetricsOnBoth) {
     const std::vector<std::string> best_two(order.begin(), order.begin() + 2);
     EXPECT_TRUE((best_two == std::vector<std::string>{"angular", "position"} ||
                  best_two == std::vector<std::string>{"position", "angular"}))
-        << (t == synth_ ? "synthetic" : "real") << " similarity overlap: best two " << best_two[0] << ", " << best_two[1];
+        << (t == synth_ ? "synthetic" : "real") << " similarity overlap: best two " << best_two[0]
+        << ", " << best_two[1];
   }
 }
 

@@ -15,14 +15,17 @@ TEST(HumanSkeleton, HasTheTwentyOneViconNamedJointsInEnumOrder) {
   const auto skeleton = make_human_skeleton();
   // The list of the brief (issue 6), in the order of HumanJoint.
   const std::vector<std::string> expected = {
-      "Hips",         "Spine",         "Spine1",       "Neck",      "Head",        "LeftShoulder", "LeftArm",
-      "LeftForeArm",  "LeftHand",      "RightShoulder", "RightArm", "RightForeArm", "RightHand",   "LeftUpLeg",
-      "LeftLeg",      "LeftFoot",      "LeftToeBase",  "RightUpLeg", "RightLeg",   "RightFoot",    "RightToeBase"};
+      "Hips",      "Spine",       "Spine1",      "Neck",          "Head",        "LeftShoulder",
+      "LeftArm",   "LeftForeArm", "LeftHand",    "RightShoulder", "RightArm",    "RightForeArm",
+      "RightHand", "LeftUpLeg",   "LeftLeg",     "LeftFoot",      "LeftToeBase", "RightUpLeg",
+      "RightLeg",  "RightFoot",   "RightToeBase"};
   ASSERT_EQ(skeleton->joint_count(), kHumanJointCount);
   for (int j = 0; j < kHumanJointCount; ++j) EXPECT_EQ(skeleton->name(j), expected[j]) << j;
   EXPECT_EQ(skeleton->find("RightForeArm").value(), static_cast<int>(HumanJoint::kRightForeArm));
-  EXPECT_EQ(skeleton->parent(static_cast<int>(HumanJoint::kRightArm)), static_cast<int>(HumanJoint::kRightShoulder));
-  EXPECT_EQ(skeleton->parent(static_cast<int>(HumanJoint::kLeftUpLeg)), static_cast<int>(HumanJoint::kHips));
+  EXPECT_EQ(skeleton->parent(static_cast<int>(HumanJoint::kRightArm)),
+            static_cast<int>(HumanJoint::kRightShoulder));
+  EXPECT_EQ(skeleton->parent(static_cast<int>(HumanJoint::kLeftUpLeg)),
+            static_cast<int>(HumanJoint::kHips));
 }
 
 TEST(HumanSkeleton, DefaultJointMapFindsAllNinePaperJoints) {
@@ -44,13 +47,16 @@ TEST(HumanSkeleton, ChannelsOrdersAndEndSites) {
   const auto skeleton = make_human_skeleton();
   const std::vector<Channel> root = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
                                      Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
-  const std::vector<Channel> rotation = {Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
+  const std::vector<Channel> rotation = {Channel::kZrotation, Channel::kXrotation,
+                                         Channel::kYrotation};
   // The elbows as on the BCU rig (FBX eEulerYZX): R = Rx Rz Ry.
-  const std::vector<Channel> elbow = {Channel::kXrotation, Channel::kZrotation, Channel::kYrotation};
+  const std::vector<Channel> elbow = {Channel::kXrotation, Channel::kZrotation,
+                                      Channel::kYrotation};
   int end_sites = 0;
   for (int j = 0; j < skeleton->joint_count(); ++j) {
     const bool is_elbow = skeleton->name(j) == "LeftForeArm" || skeleton->name(j) == "RightForeArm";
-    EXPECT_EQ(skeleton->euler_orders()[j], is_elbow ? EulerOrder::kXZY : EulerOrder::kZXY) << skeleton->name(j);
+    EXPECT_EQ(skeleton->euler_orders()[j], is_elbow ? EulerOrder::kXZY : EulerOrder::kZXY)
+        << skeleton->name(j);
     const auto channels = skeleton->channels(j);
     const std::vector<Channel> actual(channels.begin(), channels.end());
     EXPECT_EQ(actual, j == 0 ? root : is_elbow ? elbow : rotation) << skeleton->name(j);

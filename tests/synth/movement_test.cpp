@@ -13,7 +13,8 @@ namespace {
 constexpr int kHips = static_cast<int>(HumanJoint::kHips);
 
 TEST(SyntheticMovement, BaseNamesAndUniqueVariantNames) {
-  const std::vector<std::string> base = {"Walk", "Jog", "ThreeJumps", "Squat", "Kick", "Wave", "Reach", "Turn"};
+  const std::vector<std::string> base = {"Walk", "Jog",  "ThreeJumps", "Squat",
+                                         "Kick", "Wave", "Reach",      "Turn"};
   for (int m = 0; m < kBaseMovementCount; ++m) EXPECT_EQ(synthetic_movement_name(m), base[m]);
   std::set<std::string> names;
   for (int m = 0; m < kMaxSyntheticMovements; ++m) names.insert(synthetic_movement_name(m));
@@ -43,9 +44,11 @@ TEST(SyntheticMovement, EveryMovementIsContinuousAndFinite) {
       const SynthPose pose = evaluate_synthetic_movement(m, static_cast<double>(i) / kSteps);
       for (int j = 0; j < kHumanJointCount; ++j) {
         ASSERT_TRUE(pose.joint[j].xyz_deg.allFinite());
-        largest = std::max(largest, (pose.joint[j].xyz_deg - previous.joint[j].xyz_deg).cwiseAbs().maxCoeff());
+        largest = std::max(
+            largest, (pose.joint[j].xyz_deg - previous.joint[j].xyz_deg).cwiseAbs().maxCoeff());
       }
-      EXPECT_LT((pose.root_cm - previous.root_cm).norm(), 5.0) << synthetic_movement_name(m) << " at " << i;
+      EXPECT_LT((pose.root_cm - previous.root_cm).norm(), 5.0)
+          << synthetic_movement_name(m) << " at " << i;
       previous = pose;
     }
     EXPECT_LT(largest, 8.0) << synthetic_movement_name(m);
@@ -73,7 +76,8 @@ TEST(SyntheticMovement, MovementsActuallyMove) {
 
 TEST(SyntheticMovement, RootTravelOfWalkTurnAndThreeJumps) {
   // Walk: 2 cycles of 130 cm; the speed ripple -2 sin(2p) vanishes at whole cycles.
-  EXPECT_NEAR(evaluate_synthetic_movement(0, 1.0).root_cm.z() - evaluate_synthetic_movement(0, 0.0).root_cm.z(),
+  EXPECT_NEAR(evaluate_synthetic_movement(0, 1.0).root_cm.z() -
+                  evaluate_synthetic_movement(0, 0.0).root_cm.z(),
               260.0, 1e-9);
   // Jog: 3 cycles of 240 cm.
   EXPECT_NEAR(evaluate_synthetic_movement(1, 1.0).root_cm.z(), 720.0, 1e-9);
@@ -84,8 +88,9 @@ TEST(SyntheticMovement, RootTravelOfWalkTurnAndThreeJumps) {
     EXPECT_NEAR(evaluate_synthetic_movement(2, (k + 0.54) / 3).root_cm.y(), 45.0, 1e-9) << k;
     EXPECT_EQ(evaluate_synthetic_movement(2, (k + 0.2) / 3).root_cm.y(), 0.0) << k;
   }
-  EXPECT_NEAR(evaluate_synthetic_movement(2, 1.0).root_cm.z() - evaluate_synthetic_movement(2, 0.0).root_cm.z(), 120.0,
-              1e-9);
+  EXPECT_NEAR(evaluate_synthetic_movement(2, 1.0).root_cm.z() -
+                  evaluate_synthetic_movement(2, 0.0).root_cm.z(),
+              120.0, 1e-9);
   // Turn: the pelvis yaws a half turn to the left (smoothstep ends at u = 0.92).
   EXPECT_NEAR(evaluate_synthetic_movement(7, 1.0).joint[kHips].xyz_deg.y(), 180.0, 1e-9);
   EXPECT_NEAR(evaluate_synthetic_movement(7, 0.0).joint[kHips].xyz_deg.y(), 0.0, 1e-9);
@@ -110,7 +115,7 @@ TEST(SyntheticMovement, MirroredVariantSwapsSidesAndNegatesYZ) {
     const SynthPose kick = evaluate_synthetic_movement(4, u);
     const SynthPose left = evaluate_synthetic_movement(12, u);
     for (const auto& [l, r] : {std::pair{HumanJoint::kLeftUpLeg, HumanJoint::kRightUpLeg},
-                              std::pair{HumanJoint::kLeftArm, HumanJoint::kRightArm}}) {
+                               std::pair{HumanJoint::kLeftArm, HumanJoint::kRightArm}}) {
       const Eigen::Vector3d a = kick.joint[static_cast<int>(r)].xyz_deg;
       const Eigen::Vector3d b = left.joint[static_cast<int>(l)].xyz_deg;
       EXPECT_DOUBLE_EQ(b.x(), a.x());
@@ -126,12 +131,14 @@ TEST(SyntheticMovement, CombinedVariantTakesLowerAndUpperBody) {
   const SynthPose combo = evaluate_synthetic_movement(11, 0.5);
   const SynthPose squat = evaluate_synthetic_movement(3, 0.5);
   const SynthPose reach = evaluate_synthetic_movement(6, 0.5);
-  EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kLeftLeg)].xyz_deg, squat.joint[static_cast<int>(HumanJoint::kLeftLeg)].xyz_deg);
+  EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kLeftLeg)].xyz_deg,
+            squat.joint[static_cast<int>(HumanJoint::kLeftLeg)].xyz_deg);
   EXPECT_EQ(combo.joint[kHips].xyz_deg, squat.joint[kHips].xyz_deg);
   EXPECT_EQ(combo.root_cm, squat.root_cm);
   EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kRightForeArm)].xyz_deg,
             reach.joint[static_cast<int>(HumanJoint::kRightForeArm)].xyz_deg);
-  EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kSpine1)].xyz_deg, reach.joint[static_cast<int>(HumanJoint::kSpine1)].xyz_deg);
+  EXPECT_EQ(combo.joint[static_cast<int>(HumanJoint::kSpine1)].xyz_deg,
+            reach.joint[static_cast<int>(HumanJoint::kSpine1)].xyz_deg);
 }
 
 TEST(SyntheticMovement, WaveLowIsWaveInALowerStance) {
@@ -146,12 +153,19 @@ TEST(SyntheticMovement, WaveLowIsWaveInALowerStance) {
       Eigen::Vector3d expected = wave.joint[j].xyz_deg;
       switch (static_cast<HumanJoint>(j)) {
         case HumanJoint::kLeftUpLeg:
-        case HumanJoint::kRightUpLeg: expected.x() -= 25.0; break;
+        case HumanJoint::kRightUpLeg:
+          expected.x() -= 25.0;
+          break;
         case HumanJoint::kLeftLeg:
-        case HumanJoint::kRightLeg: expected.x() += 35.0; break;
+        case HumanJoint::kRightLeg:
+          expected.x() += 35.0;
+          break;
         case HumanJoint::kLeftFoot:
-        case HumanJoint::kRightFoot: expected.x() -= 10.0; break;
-        default: break;
+        case HumanJoint::kRightFoot:
+          expected.x() -= 10.0;
+          break;
+        default:
+          break;
       }
       EXPECT_NEAR((low.joint[j].xyz_deg - expected).norm(), 0.0, 1e-12) << j << " at " << u;
     }
@@ -174,8 +188,8 @@ TEST(SyntheticMovement, RootHeightDropsInTheSquat) {
   // 3 + 42 + 6 = 51 cm above the floor (the thigh no longer adds height).
   SynthPose pose;
   for (const HumanJoint up : {HumanJoint::kLeftUpLeg, HumanJoint::kRightUpLeg}) {
-    pose.joint[static_cast<int>(up)].xyz_deg.x() = -90;      // hip flexed 90
-    pose.joint[static_cast<int>(up) + 1].xyz_deg.x() = 90;   // knee flexed 90
+    pose.joint[static_cast<int>(up)].xyz_deg.x() = -90;     // hip flexed 90
+    pose.joint[static_cast<int>(up) + 1].xyz_deg.x() = 90;  // knee flexed 90
   }
   EXPECT_NEAR(root_height_cm(pose), 51.0, 1e-9);
 }

@@ -50,7 +50,8 @@ TEST(SynthDtw, RecoversTheGroundTruthWarpWhenOnlyTimingAndNoiseVary) {
   options.variation.noise_max_deg = defaults.noise_max_deg;
   const std::vector<double> fractions = fractions_within_3_frames(options);
   for (std::size_t i = 0; i < fractions.size(); ++i) {
-    EXPECT_GE(fractions[i], 0.9) << synthetic_movement_name(static_cast<int>(i / 2)) << " pair " << i % 2;
+    EXPECT_GE(fractions[i], 0.9) << synthetic_movement_name(static_cast<int>(i / 2)) << " pair "
+                                 << i % 2;
   }
 }
 

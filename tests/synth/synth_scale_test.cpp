@@ -2,9 +2,8 @@
 // files do not depend on the thread count, the take generator equals
 // generate_synthetic_take, 32 movements x 313 takes are 10,016 distinct
 // takes, and exact-length takes differ from the others only in length.
-#include <tbb/global_control.h>
-
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -23,7 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // FNV-1a, 64 bits.
-std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t hash = 0xcbf29ce484222325ULL) {
+std::uint64_t fnv1a(const void* data, std::size_t size,
+                    std::uint64_t hash = 0xcbf29ce484222325ULL) {
   const auto* bytes = static_cast<const unsigned char*>(data);
   for (std::size_t i = 0; i < size; ++i) {
     hash ^= bytes[i];
@@ -35,7 +35,8 @@ std::uint64_t fnv1a(const void* data, std::size_t size, std::uint64_t hash = 0xc
 // Every file of a folder, sorted by name: name, NUL, content, NUL.
 std::uint64_t folder_hash(const fs::path& dir, int* out_files = nullptr) {
   std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+  for (const auto& entry : fs::directory_iterator(dir))
+    names.push_back(entry.path().filename().string());
   std::sort(names.begin(), names.end());
   std::uint64_t hash = 0xcbf29ce484222325ULL;
   const char nul = '\0';
@@ -97,7 +98,8 @@ TEST(SynthScale, GeneratorMakesTheSameTakesAsOneByOne) {
   options.takes = 400;
   options.frames = 50;
   const SynthTakeGenerator generator(options);
-  for (const auto& [m, t] : {std::pair{0, 1}, std::pair{7, 3}, std::pair{31, 400}, std::pair{12, 257}}) {
+  for (const auto& [m, t] :
+       {std::pair{0, 1}, std::pair{7, 3}, std::pair{31, 400}, std::pair{12, 257}}) {
     expect_same_take(generator.take(m, t), generate_synthetic_take(options, m, t));
   }
   // A take is the same whatever --takes says.

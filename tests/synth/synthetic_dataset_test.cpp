@@ -77,7 +77,8 @@ TEST(SyntheticDataset, GroundTruthTimeMapIsTheOneTheTakeWasSampledAt) {
     bool warped = false;
     for (int f = 0; f < take.motion.frame_count(); ++f) {
       const double u = take.canonical_time_of_frame[f];
-      warped = warped || std::abs(u - static_cast<double>(f) / (take.motion.frame_count() - 1)) > 1e-3;
+      warped =
+          warped || std::abs(u - static_cast<double>(f) / (take.motion.frame_count() - 1)) > 1e-3;
       const SynthPose pose = evaluate_synthetic_movement(take.movement, u);
       for (int j = 0; j < kHumanJointCount; ++j) {
         ASSERT_NEAR((take.motion.euler(f, j).xyz_deg - pose.joint[j].xyz_deg).norm(), 0.0, 1e-9);
@@ -95,11 +96,13 @@ TEST(SyntheticDataset, OffsetsAreTheRecordedOnes) {
   for (const SynthTake& take : generate_synthetic_takes(options)) {
     ASSERT_EQ(take.parameters.joint_offsets.size(), static_cast<std::size_t>(kHumanJointCount));
     for (int f = 0; f < take.motion.frame_count(); f += 7) {
-      const SynthPose pose = evaluate_synthetic_movement(take.movement, take.canonical_time_of_frame[f]);
+      const SynthPose pose =
+          evaluate_synthetic_movement(take.movement, take.canonical_time_of_frame[f]);
       for (int j = 0; j < kHumanJointCount; ++j) {
         const Eigen::Vector3d offset = take.parameters.joint_offsets[j].xyz_deg;
         EXPECT_LE(offset.cwiseAbs().maxCoeff(), 3.0);
-        ASSERT_NEAR((take.motion.euler(f, j).xyz_deg - pose.joint[j].xyz_deg - offset).norm(), 0.0, 1e-9);
+        ASSERT_NEAR((take.motion.euler(f, j).xyz_deg - pose.joint[j].xyz_deg - offset).norm(), 0.0,
+                    1e-9);
       }
     }
   }
@@ -116,14 +119,18 @@ TEST(SyntheticDataset, GammaKeepsTheOrderOfEveryCurve) {
     EXPECT_GE(take.parameters.gamma, 0.8 - 1e-12);
     EXPECT_LE(take.parameters.gamma, 1.25 + 1e-12);
     for (int f = 1; f < take.motion.frame_count(); ++f) {
-      const SynthPose a = evaluate_synthetic_movement(take.movement, take.canonical_time_of_frame[f - 1]);
-      const SynthPose b = evaluate_synthetic_movement(take.movement, take.canonical_time_of_frame[f]);
+      const SynthPose a =
+          evaluate_synthetic_movement(take.movement, take.canonical_time_of_frame[f - 1]);
+      const SynthPose b =
+          evaluate_synthetic_movement(take.movement, take.canonical_time_of_frame[f]);
       for (int j = 0; j < kHumanJointCount; ++j) {
         for (int axis = 0; axis < 3; ++axis) {
           const double canonical_step = b.joint[j].xyz_deg[axis] - a.joint[j].xyz_deg[axis];
-          const double take_step = take.motion.euler(f, j).xyz_deg[axis] - take.motion.euler(f - 1, j).xyz_deg[axis];
+          const double take_step =
+              take.motion.euler(f, j).xyz_deg[axis] - take.motion.euler(f - 1, j).xyz_deg[axis];
           if (std::abs(canonical_step) > 1e-6) {
-            ASSERT_GT(canonical_step * take_step, 0.0) << take.file_stem() << " frame " << f << " joint " << j;
+            ASSERT_GT(canonical_step * take_step, 0.0)
+                << take.file_stem() << " frame " << f << " joint " << j;
           }
         }
       }
@@ -138,12 +145,13 @@ TEST(SyntheticDataset, GroundTruthIsStrictlyIncreasingFromZeroToOne) {
     const std::vector<double>& c = take.canonical_time_of_frame;
     EXPECT_EQ(c.front(), 0.0);
     EXPECT_EQ(c.back(), 1.0);
-    for (std::size_t f = 1; f < c.size(); ++f) ASSERT_GT(c[f], c[f - 1]) << take.file_stem() << " " << f;
+    for (std::size_t f = 1; f < c.size(); ++f)
+      ASSERT_GT(c[f], c[f - 1]) << take.file_stem() << " " << f;
     // The warp's slope c' stays within 1 +/- 0.35 w (0.35: the sum of the
     // coefficient bounds; w: the time-warp scale times the movement's
     // repeatability factor, at most 2).
-    const double w =
-        std::min(2.0, options.variation.time_warp * synthetic_movement_repeatability(take.movement).time_warp);
+    const double w = std::min(2.0, options.variation.time_warp *
+                                       synthetic_movement_repeatability(take.movement).time_warp);
     const double n = static_cast<double>(c.size() - 1);
     for (std::size_t f = 1; f < c.size(); ++f) {
       ASSERT_GE((c[f] - c[f - 1]) * n, 1.0 - 0.35 * w - 1e-9);
@@ -186,16 +194,18 @@ TEST(SyntheticDataset, BadOptionsAreUsageErrors) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<SynthOptions> bad;
   for (const int m : {0, 33}) bad.push_back(SynthOptions{}), bad.back().movements = m;
-  for (const int t : {0, kMaxSyntheticTakes + 1}) bad.push_back(SynthOptions{}), bad.back().takes = t;
+  for (const int t : {0, kMaxSyntheticTakes + 1})
+    bad.push_back(SynthOptions{}), bad.back().takes = t;
   for (const int f : {9, 100001}) bad.push_back(SynthOptions{}), bad.back().frames = f;
-  for (const double fps : {0.0, -1.0, 1000.5, nan}) bad.push_back(SynthOptions{}), bad.back().fps = fps;
+  for (const double fps : {0.0, -1.0, 1000.5, nan})
+    bad.push_back(SynthOptions{}), bad.back().fps = fps;
   bad.push_back(SynthOptions{}), bad.back().variation.gamma_max = 0.5;
   bad.push_back(SynthOptions{}), bad.back().variation.noise_max_deg = nan;
   for (const SynthOptions& options : bad) {
     try {
       validate_synth_options(options);
-      ADD_FAILURE() << "accepted movements " << options.movements << " takes " << options.takes << " frames "
-                    << options.frames << " fps " << options.fps;
+      ADD_FAILURE() << "accepted movements " << options.movements << " takes " << options.takes
+                    << " frames " << options.frames << " fps " << options.fps;
     } catch (const Error& e) {
       EXPECT_EQ(e.code(), ErrorCode::kUsage);
     }
@@ -245,7 +255,8 @@ TEST(SyntheticDataset, TakesOfOneMovementAreNearerThanTakesOfAnother) {
     EXPECT_GE(nearest_right, static_cast<int>(std::ceil(0.9 * static_cast<double>(n))));
     same /= same_count;
     different /= different_count;
-    EXPECT_LT(same * 2.0, different) << movements << " movements: same " << same << " different " << different;
+    EXPECT_LT(same * 2.0, different)
+        << movements << " movements: same " << same << " different " << different;
   }
 }
 
@@ -262,8 +273,8 @@ TEST(SyntheticDataset, HingeChannelsAreExactlyZeroInEveryTakeAndTheOthersMove) {
   options.movements = kMaxSyntheticMovements;
   options.frames = 80;
   for (const SynthTake& take : generate_synthetic_takes(options)) {
-    for (const HumanJoint joint : {HumanJoint::kLeftForeArm, HumanJoint::kRightForeArm, HumanJoint::kLeftLeg,
-                                   HumanJoint::kRightLeg}) {
+    for (const HumanJoint joint : {HumanJoint::kLeftForeArm, HumanJoint::kRightForeArm,
+                                   HumanJoint::kLeftLeg, HumanJoint::kRightLeg}) {
       const int j = static_cast<int>(joint);
       for (int axis = 0; axis < 3; ++axis) {
         double lo = 1e300, hi = -1e300;
@@ -299,13 +310,15 @@ TEST(SyntheticDataset, DriftAloneIsSmoothAndOfTheRequestedSize) {
   for (const SynthTake& take : generate_synthetic_takes(options)) {
     const double expected = 4.0 * synthetic_movement_repeatability(take.movement).drift;
     EXPECT_DOUBLE_EQ(take.parameters.drift_deg, expected);
-    for (const auto& [joint, trunk] : {std::pair{HumanJoint::kLeftArm, false}, std::pair{HumanJoint::kRightUpLeg, false},
-                                       std::pair{HumanJoint::kSpine1, true}}) {
+    for (const auto& [joint, trunk] :
+         {std::pair{HumanJoint::kLeftArm, false}, std::pair{HumanJoint::kRightUpLeg, false},
+          std::pair{HumanJoint::kSpine1, true}}) {
       const int j = static_cast<int>(joint);
       for (int axis = 0; axis < 3; ++axis) {
         double square = 0.0, previous = 0.0, largest_step = 0.0;
         for (int f = 0; f < take.motion.frame_count(); ++f) {
-          const SynthPose pose = evaluate_synthetic_movement(take.movement, take.canonical_time_of_frame[f]);
+          const SynthPose pose =
+              evaluate_synthetic_movement(take.movement, take.canonical_time_of_frame[f]);
           const double d = take.motion.euler(f, j).xyz_deg[axis] - pose.joint[j].xyz_deg[axis];
           square += d * d;
           if (f > 0) largest_step = std::max(largest_step, std::abs(d - previous));

@@ -29,7 +29,8 @@ SynthOptions small_options() {
 
 std::set<std::string> file_names(const fs::path& dir) {
   std::set<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.insert(entry.path().filename().string());
+  for (const auto& entry : fs::directory_iterator(dir))
+    names.insert(entry.path().filename().string());
   return names;
 }
 
@@ -37,15 +38,18 @@ TEST(SyntheticDatasetWriter, WritesTakesWarpsAndManifest) {
   TempDir dir;
   const SynthOptions options = small_options();
   const SynthDatasetSummary summary = write_synthetic_dataset(options, dir.path().string());
-  const std::set<std::string> expected = {"Walk_01.bvh", "Walk_01.warp.json", "Walk_02.bvh", "Walk_02.warp.json",
-                                          "Jog_01.bvh",  "Jog_01.warp.json",  "Jog_02.bvh",  "Jog_02.warp.json",
-                                          "ThreeJumps_01.bvh", "ThreeJumps_01.warp.json", "ThreeJumps_02.bvh",
-                                          "ThreeJumps_02.warp.json",
+  const std::set<std::string> expected = {"Walk_01.bvh",       "Walk_01.warp.json",
+                                          "Walk_02.bvh",       "Walk_02.warp.json",
+                                          "Jog_01.bvh",        "Jog_01.warp.json",
+                                          "Jog_02.bvh",        "Jog_02.warp.json",
+                                          "ThreeJumps_01.bvh", "ThreeJumps_01.warp.json",
+                                          "ThreeJumps_02.bvh", "ThreeJumps_02.warp.json",
                                           "manifest.json"};
   EXPECT_EQ(file_names(dir.path()), expected);
   ASSERT_EQ(summary.takes.size(), 6u);
 
-  const nlohmann::json manifest = nlohmann::json::parse(read_text_file(dir.path() / "manifest.json"));
+  const nlohmann::json manifest =
+      nlohmann::json::parse(read_text_file(dir.path() / "manifest.json"));
   EXPECT_EQ(manifest["format"], "motionsim-synth-manifest");
   EXPECT_EQ(manifest["options"]["seed"], 1);
   ASSERT_EQ(manifest["takes"].size(), 6u);
@@ -63,12 +67,14 @@ TEST(SyntheticDatasetWriter, WritesTakesWarpsAndManifest) {
     // The writer promises values that read back to 1e-9.
     for (int f = 0; f < loaded.frame_count(); f += 5) {
       for (int j = 0; j < kHumanJointCount; ++j) {
-        ASSERT_NEAR((loaded.euler(f, j).xyz_deg - take.motion.euler(f, j).xyz_deg).norm(), 0.0, 1e-6);
+        ASSERT_NEAR((loaded.euler(f, j).xyz_deg - take.motion.euler(f, j).xyz_deg).norm(), 0.0,
+                    1e-6);
       }
       ASSERT_NEAR((loaded.translation(f, 0) - take.motion.translation(f, 0)).norm(), 0.0, 1e-6);
     }
 
-    const nlohmann::json warp = nlohmann::json::parse(read_text_file(dir.path() / (take.file_stem() + ".warp.json")));
+    const nlohmann::json warp =
+        nlohmann::json::parse(read_text_file(dir.path() / (take.file_stem() + ".warp.json")));
     EXPECT_EQ(warp["frame_count"], take.motion.frame_count());
     EXPECT_EQ(warp["canonical_frame_count"], 60);
     const std::vector<double> u = warp["canonical_time"];
@@ -80,7 +86,8 @@ TEST(SyntheticDatasetWriter, WritesTakesWarpsAndManifest) {
     EXPECT_EQ(frames.back(), 59.0);  // canonical frames 0..frames-1
     EXPECT_DOUBLE_EQ(seconds.back(), 59.0 / 60.0);
     EXPECT_EQ(warp["parameters"]["gamma"], take.parameters.gamma);
-    EXPECT_EQ(warp["parameters"]["joint_offsets_deg"].size(), static_cast<std::size_t>(kHumanJointCount));
+    EXPECT_EQ(warp["parameters"]["joint_offsets_deg"].size(),
+              static_cast<std::size_t>(kHumanJointCount));
   }
 }
 
@@ -114,7 +121,8 @@ TEST(SyntheticDatasetWriter, CreatesTheFolderAndLeavesOtherFilesAlone) {
   write_synthetic_dataset(options, out.string());
   EXPECT_EQ(read_text_file(out / "notes.txt"), "mine");
   EXPECT_NE(read_text_file(out / "Walk_01.warp.json"), "stale");
-  EXPECT_EQ(file_names(out), (std::set<std::string>{"Walk_01.bvh", "Walk_01.warp.json", "manifest.json", "notes.txt"}));
+  EXPECT_EQ(file_names(out), (std::set<std::string>{"Walk_01.bvh", "Walk_01.warp.json",
+                                                    "manifest.json", "notes.txt"}));
 }
 
 TEST(SyntheticDatasetWriter, AFileInPlaceOfTheFolderIsAnOutputError) {

@@ -4,13 +4,12 @@
 // BVH writer.
 #include "motionsim/synth/synthetic_sequence.h"
 
+#include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include <gtest/gtest.h>
-
 #include <cmath>
-#include <iostream>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "motionsim/core/error.h"
@@ -65,23 +64,28 @@ TEST(SyntheticSequence, SegmentsAreTheTakesTheySayTheyAre) {
     ASSERT_EQ(static_cast<int>(s.canonical_time_of_frame.size()), frames);
     // Every joint but the root's yaw as the take has it (rounded to 1e-4);
     // the yaw shifted by one constant (the heading it continues).
-    const double heading = sequence.motion.euler(s.first_frame, kHips).xyz_deg.y() - take.motion.euler(0, kHips).xyz_deg.y();
+    const double heading = sequence.motion.euler(s.first_frame, kHips).xyz_deg.y() -
+                           take.motion.euler(0, kHips).xyz_deg.y();
     for (int f = 0; f < frames; ++f) {
       ASSERT_EQ(s.canonical_time_of_frame[f], take.canonical_time_of_frame[f]);
       for (int j = 0; j < kHumanJointCount; ++j) {
         for (int axis = 0; axis < 3; ++axis) {
-          const double expected = j == kHips && axis == 1 ? take.motion.euler(f, j).xyz_deg[axis] + heading
-                                                          : take.motion.euler(f, j).xyz_deg[axis];
-          ASSERT_NEAR(sequence.motion.euler(s.first_frame + f, j).xyz_deg[axis], rounded(expected), 2e-4)
+          const double expected = j == kHips && axis == 1
+                                      ? take.motion.euler(f, j).xyz_deg[axis] + heading
+                                      : take.motion.euler(f, j).xyz_deg[axis];
+          ASSERT_NEAR(sequence.motion.euler(s.first_frame + f, j).xyz_deg[axis], rounded(expected),
+                      2e-4)
               << "frame " << f << " joint " << j << " axis " << axis;
         }
       }
       // The height is the take's; the path on the floor the take's, turned
       // by the heading (distances kept).
-      ASSERT_NEAR(sequence.motion.translation(s.first_frame + f, 0).y(), rounded(take.motion.translation(f, 0).y()), 1e-4);
+      ASSERT_NEAR(sequence.motion.translation(s.first_frame + f, 0).y(),
+                  rounded(take.motion.translation(f, 0).y()), 1e-4);
       const Eigen::Vector3d path = sequence.motion.translation(s.first_frame + f, 0) -
                                    sequence.motion.translation(s.first_frame, 0);
-      const Eigen::Vector3d take_path = take.motion.translation(f, 0) - take.motion.translation(0, 0);
+      const Eigen::Vector3d take_path =
+          take.motion.translation(f, 0) - take.motion.translation(0, 0);
       ASSERT_NEAR(std::hypot(path.x(), path.z()), std::hypot(take_path.x(), take_path.z()), 3e-4);
     }
     expected_first = s.last_frame + 1 + 15;
@@ -107,14 +111,15 @@ TEST(SyntheticSequence, TransitionsAreSmooth) {
   for (int f = 1; f < m.frame_count(); ++f) {
     double step = 0.0;
     for (int j = 0; j < kHumanJointCount; ++j) {
-      step = std::max(step, (m.euler(f, j).xyz_deg - m.euler(f - 1, j).xyz_deg).cwiseAbs().maxCoeff());
+      step =
+          std::max(step, (m.euler(f, j).xyz_deg - m.euler(f - 1, j).xyz_deg).cwiseAbs().maxCoeff());
     }
     step = std::max(step, (m.translation(f, 0) - m.translation(f - 1, 0)).cwiseAbs().maxCoeff());
     double& largest = in_segment[f] && in_segment[f - 1] ? largest_inside : largest_join;
     largest = std::max(largest, step);
   }
-  std::cout << "largest step per frame: inside performances " << largest_inside << ", in transitions "
-            << largest_join << "\n";
+  std::cout << "largest step per frame: inside performances " << largest_inside
+            << ", in transitions " << largest_join << "\n";
   // The joins move no faster than the performances themselves do.
   EXPECT_GT(largest_join, 0.0);
   EXPECT_LE(largest_join, largest_inside);
@@ -154,7 +159,8 @@ TEST(SyntheticSequence, StreamedBvhIsWhatTheBvhWriterWrites) {
   EXPECT_EQ(summary.sequences[0].frame_count, 3500);
   const SynthSequence sequence = generate_synthetic_sequence(options, 1);
   write_bvh_file(sequence.motion, dir.file("written.bvh"));
-  EXPECT_EQ(testing::read_text_file(dir.path() / "Sequence_01.bvh"), testing::read_text_file(dir.path() / "written.bvh"));
+  EXPECT_EQ(testing::read_text_file(dir.path() / "Sequence_01.bvh"),
+            testing::read_text_file(dir.path() / "written.bvh"));
   // And it reads back as generated.
   const Motion loaded = read_bvh_file(dir.file("Sequence_01.bvh"));
   ASSERT_EQ(loaded.frame_count(), 3500);
@@ -165,7 +171,8 @@ TEST(SyntheticSequence, StreamedBvhIsWhatTheBvhWriterWrites) {
     ASSERT_EQ(loaded.translation(f, 0), sequence.motion.translation(f, 0));
   }
   // The ground truth file lists the same segments.
-  const nlohmann::json truth = nlohmann::json::parse(testing::read_text_file(dir.path() / "Sequence_01.segments.json"));
+  const nlohmann::json truth =
+      nlohmann::json::parse(testing::read_text_file(dir.path() / "Sequence_01.segments.json"));
   EXPECT_EQ(truth["frame_count"], 3500);
   EXPECT_EQ(truth["takes_seed"], sequence.takes_seed);
   ASSERT_EQ(truth["segments"].size(), sequence.segments.size());
@@ -173,14 +180,18 @@ TEST(SyntheticSequence, StreamedBvhIsWhatTheBvhWriterWrites) {
     EXPECT_EQ(truth["segments"][k]["movement"], sequence.segments[k].movement_name);
     EXPECT_EQ(truth["segments"][k]["first_frame"], sequence.segments[k].first_frame);
     EXPECT_EQ(truth["segments"][k]["last_frame"], sequence.segments[k].last_frame);
-    EXPECT_EQ(truth["segments"][k]["canonical_time"].size(), sequence.segments[k].canonical_time_of_frame.size());
+    EXPECT_EQ(truth["segments"][k]["canonical_time"].size(),
+              sequence.segments[k].canonical_time_of_frame.size());
   }
   // Segments and transitions tile the frames.
   int covered = 0;
-  for (const auto& s : truth["segments"]) covered += s["last_frame"].get<int>() - s["first_frame"].get<int>() + 1;
-  for (const auto& t : truth["transitions"]) covered += t["last_frame"].get<int>() - t["first_frame"].get<int>() + 1;
+  for (const auto& s : truth["segments"])
+    covered += s["last_frame"].get<int>() - s["first_frame"].get<int>() + 1;
+  for (const auto& t : truth["transitions"])
+    covered += t["last_frame"].get<int>() - t["first_frame"].get<int>() + 1;
   EXPECT_EQ(covered, 3500);
-  const nlohmann::json manifest = nlohmann::json::parse(testing::read_text_file(dir.path() / "sequences.json"));
+  const nlohmann::json manifest =
+      nlohmann::json::parse(testing::read_text_file(dir.path() / "sequences.json"));
   EXPECT_EQ(manifest["sequences"][0]["bvh"], "Sequence_01.bvh");
 }
 
@@ -208,7 +219,8 @@ TEST(SyntheticSequence, RefusesBadOptions) {
   options = small_options();
   testing::TempDir dir;
   EXPECT_THROW(write_synthetic_sequences(options, 0, dir.path().string()), Error);
-  EXPECT_THROW(write_synthetic_sequences(options, kMaxSyntheticSequences + 1, dir.path().string()), Error);
+  EXPECT_THROW(write_synthetic_sequences(options, kMaxSyntheticSequences + 1, dir.path().string()),
+               Error);
   EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 

@@ -45,7 +45,8 @@ TEST(FrameMaps, UniformIsTheNearestFrameRoundingHalfUp) {
       for (int j = 0; j < n; ++j) {
         // Exact: t = j (m - 1) / (n - 1); halves up means map[j] - t in
         // (-1/2, 1/2], i.e. -(n - 1) < 2 (map[j] (n - 1) - j (m - 1)) <= n - 1.
-        const long long twice = 2LL * (static_cast<long long>(map[j]) * (n - 1) - static_cast<long long>(j) * (m - 1));
+        const long long twice =
+            2LL * (static_cast<long long>(map[j]) * (n - 1) - static_cast<long long>(j) * (m - 1));
         EXPECT_GT(twice, -(n - 1)) << m << " " << n << " " << j;
         EXPECT_LE(twice, n - 1) << m << " " << n << " " << j;
       }
@@ -73,7 +74,8 @@ TEST(ViewWarpNames, RoundTrip) {
 double brute_cost(const Motion& a, const Motion& b, const JointPairing& joints, int i, int j) {
   double sum = 0.0;
   for (int q = 0; q < joints.size(); ++q) {
-    sum += angular_distance(a.rotation(i, joints.a[q]).normalized(), b.rotation(j, joints.b[q]).normalized());
+    sum += angular_distance(a.rotation(i, joints.a[q]).normalized(),
+                            b.rotation(j, joints.b[q]).normalized());
   }
   return sum;
 }
@@ -89,7 +91,8 @@ TEST(DownsampledCostMatrix, FullSizeIsTheCostMatrix) {
   for (int i = 0; i < 13; ++i) {
     for (int j = 0; j < 17; ++j) {
       const double expected = brute_cost(a, b, joints, i, j);
-      EXPECT_NEAR(image.values[static_cast<std::size_t>(i) * 17 + j], expected, 1e-6 * (1.0 + expected));
+      EXPECT_NEAR(image.values[static_cast<std::size_t>(i) * 17 + j], expected,
+                  1e-6 * (1.0 + expected));
       lo = std::min(lo, expected);
       hi = std::max(hi, expected);
     }
@@ -118,7 +121,8 @@ TEST(DownsampledCostMatrix, CellsAreBlockMeans) {
           ++count;
         }
       }
-      EXPECT_NEAR(image.values[static_cast<std::size_t>(r) * 2 + c], sum / count, 1e-6) << r << " " << c;
+      EXPECT_NEAR(image.values[static_cast<std::size_t>(r) * 2 + c], sum / count, 1e-6)
+          << r << " " << c;
     }
   }
   EXPECT_THROW(downsampled_cost_matrix(a, b, joints, DtwCost::kAngular, 0, 2), Error);
@@ -156,9 +160,11 @@ TEST(BuildViewerData, PositionsMapsDistancesAndScores) {
     ASSERT_EQ(alignment.joint_distance.size(), static_cast<std::size_t>(30 * joints.size()));
     for (int j = 0; j < 30; ++j) {
       for (int q = 0; q < joints.size(); ++q) {
-        const double d = angular_distance(a.rotation(alignment.input_frame_of_target[j], joints.a[q]).normalized(),
-                                          b.rotation(j, joints.b[q]).normalized());
-        EXPECT_FLOAT_EQ(alignment.joint_distance[static_cast<std::size_t>(j) * joints.size() + q], static_cast<float>(d));
+        const double d = angular_distance(
+            a.rotation(alignment.input_frame_of_target[j], joints.a[q]).normalized(),
+            b.rotation(j, joints.b[q]).normalized());
+        EXPECT_FLOAT_EQ(alignment.joint_distance[static_cast<std::size_t>(j) * joints.size() + q],
+                        static_cast<float>(d));
       }
     }
   }
@@ -171,8 +177,10 @@ TEST(BuildViewerData, PositionsMapsDistancesAndScores) {
   // The UTW angular score is that of the resampled clip.
   const Motion resampled = resample_uniform(a, 30);
   PairScorer scorer(resampled, b, joints);
-  const auto angular_index = static_cast<std::size_t>(
-      std::find(data.metrics.begin(), data.metrics.end(), Metric::distance(DistanceKind::kAngular)) - data.metrics.begin());
+  const auto angular_index =
+      static_cast<std::size_t>(std::find(data.metrics.begin(), data.metrics.end(),
+                                         Metric::distance(DistanceKind::kAngular)) -
+                               data.metrics.begin());
   EXPECT_DOUBLE_EQ(data.alignment(ViewWarp::kUtw).scores[angular_index],
                    scorer.score(Metric::distance(DistanceKind::kAngular)).score);
 }
@@ -190,11 +198,13 @@ TEST(BuildViewerData, AClipAgainstItselfIsIdentical) {
     ASSERT_EQ(alignment.scores.size(), 19u);
     for (std::size_t i = 0; i < data.metrics.size(); ++i) {
       // Correlations of a clip with itself are 1, distances 0.
-      EXPECT_NEAR(alignment.scores[i], data.metrics[i].is_correlation() ? 1.0 : 0.0, 1e-9) << data.metrics[i].name();
+      EXPECT_NEAR(alignment.scores[i], data.metrics[i].is_correlation() ? 1.0 : 0.0, 1e-9)
+          << data.metrics[i].name();
     }
   }
   // The diagonal of the cost image is 0 (each frame against itself).
-  for (int i = 0; i < 25; ++i) EXPECT_NEAR(data.cost.values[static_cast<std::size_t>(i) * 25 + i], 0.0, 1e-7);
+  for (int i = 0; i < 25; ++i)
+    EXPECT_NEAR(data.cost.values[static_cast<std::size_t>(i) * 25 + i], 0.0, 1e-7);
 }
 
 }  // namespace

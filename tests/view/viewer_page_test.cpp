@@ -34,7 +34,8 @@ TEST(Base64, Rfc4648Vectors) {
 }
 
 std::string base64_decode(const std::string& text) {
-  static const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static const std::string alphabet =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   unsigned value = 0;
   int bits = 0;
@@ -53,7 +54,8 @@ std::string base64_decode(const std::string& text) {
 std::vector<float> floats_of(const std::string& text) {
   const std::string bytes = base64_decode(text);
   std::vector<float> out(bytes.size() / 4);
-  std::memcpy(out.data(), bytes.data(), out.size() * 4);  // the test host is little-endian like the page's format
+  std::memcpy(out.data(), bytes.data(),
+              out.size() * 4);  // the test host is little-endian like the page's format
   return out;
 }
 
@@ -79,8 +81,10 @@ TEST(ViewerDataJson, DecodesToTheComputedValues) {
   EXPECT_EQ(floats_of(json["a"]["positions"]), data.a.positions);
   EXPECT_EQ(floats_of(json["b"]["positions"]), data.b.positions);
   const std::vector<std::int32_t> map = ints_of(json["alignments"]["dtw"]["map"]);
-  EXPECT_EQ(std::vector<int>(map.begin(), map.end()), data.alignment(ViewWarp::kDtw).input_frame_of_target);
-  EXPECT_EQ(floats_of(json["alignments"]["utw"]["distance"]), data.alignment(ViewWarp::kUtw).joint_distance);
+  EXPECT_EQ(std::vector<int>(map.begin(), map.end()),
+            data.alignment(ViewWarp::kDtw).input_frame_of_target);
+  EXPECT_EQ(floats_of(json["alignments"]["utw"]["distance"]),
+            data.alignment(ViewWarp::kUtw).joint_distance);
   EXPECT_TRUE(json["alignments"]["none"]["scores"].is_null());  // unequal lengths
   EXPECT_EQ(json["alignments"]["dtw"]["scores"].size(), 19u);
   const std::vector<std::int32_t> path = ints_of(json["dtw"]["path"]);
@@ -104,24 +108,31 @@ TEST(ViewerHtml, SelfContained) {
   EXPECT_EQ(html.find("{{"), std::string::npos) << "a placeholder was left in the page";
   // Nothing is loaded from elsewhere: no src/href attributes, no URLs but data: ones.
   EXPECT_FALSE(std::regex_search(html, std::regex(R"((src|href)\s*=)", std::regex::icase)));
-  EXPECT_FALSE(std::regex_search(html, std::regex(R"(https?://|//[a-z0-9.-]+\.[a-z]{2,}/)", std::regex::icase)));
+  EXPECT_FALSE(std::regex_search(
+      html, std::regex(R"(https?://|//[a-z0-9.-]+\.[a-z]{2,}/)", std::regex::icase)));
   EXPECT_EQ(html.find("@import"), std::string::npos);
   // The import map holds every module but main.js, which is inline.
-  for (const char* module : {"decode.js", "pose.js", "camera.js", "scene.js", "plots.js", "controls.js"}) {
-    EXPECT_NE(html.find(std::string("\"motionsim/") + module + "\":\"data:text/javascript;base64,"), std::string::npos)
+  for (const char* module :
+       {"decode.js", "pose.js", "camera.js", "scene.js", "plots.js", "controls.js"}) {
+    EXPECT_NE(html.find(std::string("\"motionsim/") + module + "\":\"data:text/javascript;base64,"),
+              std::string::npos)
         << module;
   }
   EXPECT_NE(html.find("window.motionsimViewer"), std::string::npos);
 }
 
 TEST(ViewerHtml, NamesCannotCloseTheScriptOrInjectMarkup) {
-  const std::string html = viewer_html(sample_data("</script><b>x</b>.bvh", "{{DATA}} /*{{MAIN}}*/.bvh"));
+  const std::string html =
+      viewer_html(sample_data("</script><b>x</b>.bvh", "{{DATA}} /*{{MAIN}}*/.bvh"));
   // Three script elements (import map, data, main), so three closing tags.
   std::size_t count = 0;
-  for (std::size_t at = html.find("</script"); at != std::string::npos; at = html.find("</script", at + 1)) ++count;
+  for (std::size_t at = html.find("</script"); at != std::string::npos;
+       at = html.find("</script", at + 1))
+    ++count;
   EXPECT_EQ(count, 3u);
   EXPECT_EQ(html.find("<b>x</b>"), std::string::npos);
-  EXPECT_NE(html.find("&lt;/script&gt;&lt;b&gt;x&lt;/b&gt;.bvh vs {{DATA}} /*{{MAIN}}*/.bvh"), std::string::npos);
+  EXPECT_NE(html.find("&lt;/script&gt;&lt;b&gt;x&lt;/b&gt;.bvh vs {{DATA}} /*{{MAIN}}*/.bvh"),
+            std::string::npos);
   // The data block still parses, with the names intact.
   const std::size_t begin = html.find("<script type=\"application/json\" id=\"motionsim-data\">");
   ASSERT_NE(begin, std::string::npos);

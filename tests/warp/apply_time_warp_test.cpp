@@ -21,8 +21,10 @@ TEST(ApplyTimeWarp, CopiesTheMatchedInputFrames) {
   EXPECT_EQ(out.skeleton_ptr(), input.skeleton_ptr());
   for (int f = 0; f < 6; ++f) {
     for (int j = 0; j < 4; ++j) {
-      EXPECT_EQ(out.rotation(f, j).coeffs(), input.rotation(warp.input_frame_of_target[f], j).coeffs());
-      EXPECT_EQ(out.translation(f, j), input.translation(warp.input_frame_of_target[f], j));  // root included
+      EXPECT_EQ(out.rotation(f, j).coeffs(),
+                input.rotation(warp.input_frame_of_target[f], j).coeffs());
+      EXPECT_EQ(out.translation(f, j),
+                input.translation(warp.input_frame_of_target[f], j));  // root included
     }
   }
 }

@@ -89,7 +89,8 @@ Eigen::MatrixXd angular_by_definition(const Motion& a, const Motion& b, const Jo
     for (int j = 0; j < c.cols(); ++j) {
       double sum = 0.0;
       for (int k = 0; k < p.size(); ++k) {
-        const double dot = a.rotation(i, p.a[k]).normalized().dot(b.rotation(j, p.b[k]).normalized());
+        const double dot =
+            a.rotation(i, p.a[k]).normalized().dot(b.rotation(j, p.b[k]).normalized());
         sum += std::acos(std::min(1.0, std::abs(dot)));
       }
       c(i, j) = 2.0 / std::numbers::pi * sum;
@@ -148,7 +149,8 @@ TEST(DtwCostTable, AngularCostIsEquationOneOnEveryBuild) {
   for (DtwIsa isa : kAllIsas) {
     if (!dtw_isa_available(isa)) continue;
     SCOPED_TRACE(isa_name(isa));
-    const Eigen::MatrixXd c = matrix_of(DtwCostTable(clips.a, clips.b, clips.joints, DtwCost::kAngular, isa));
+    const Eigen::MatrixXd c =
+        matrix_of(DtwCostTable(clips.a, clips.b, clips.joints, DtwCost::kAngular, isa));
     EXPECT_LT((c - expected).cwiseAbs().maxCoeff(), 1e-7);
   }
 }
@@ -182,7 +184,8 @@ TEST(DtwCostTable, AcosOfExactDotsIsWithinOneUlpOfTheLibrary) {
     for (int f = 0; f < count; ++f) {
       // Normalizing b may move x by an ulp; compare against its own dot.
       const double dot = b.rotation(f, 1).normalized().w();
-      worst = std::max(worst, std::abs(c[f] - 2.0 / std::numbers::pi * std::acos(std::min(1.0, dot))));
+      worst =
+          std::max(worst, std::abs(c[f] - 2.0 / std::numbers::pi * std::acos(std::min(1.0, dot))));
     }
     EXPECT_LT(worst, 1e-15);
   }
@@ -194,8 +197,10 @@ TEST(DtwCostTable, Avx2AndAvx512GiveIdenticalCosts) {
   }
   const ClipPair clips = clip_pair(40, 33);
   for (DtwCost cost : {DtwCost::kAngular, DtwCost::kPosition}) {
-    const Eigen::MatrixXd avx2 = matrix_of(DtwCostTable(clips.a, clips.b, clips.joints, cost, DtwIsa::kAvx2));
-    const Eigen::MatrixXd avx512 = matrix_of(DtwCostTable(clips.a, clips.b, clips.joints, cost, DtwIsa::kAvx512));
+    const Eigen::MatrixXd avx2 =
+        matrix_of(DtwCostTable(clips.a, clips.b, clips.joints, cost, DtwIsa::kAvx2));
+    const Eigen::MatrixXd avx512 =
+        matrix_of(DtwCostTable(clips.a, clips.b, clips.joints, cost, DtwIsa::kAvx512));
     for (Eigen::Index k = 0; k < avx2.size(); ++k) ASSERT_EQ(avx2.data()[k], avx512.data()[k]) << k;
   }
 }
@@ -208,7 +213,8 @@ TEST(DtwCostTable, PositionCostIsTheDistanceOfRootRelativePositions) {
   compute_root_relative_positions(clips.b, 0, clips.joints.b, pb);
   for (DtwIsa isa : kAllIsas) {
     if (!dtw_isa_available(isa)) continue;
-    const Eigen::MatrixXd c = matrix_of(DtwCostTable(clips.a, clips.b, clips.joints, DtwCost::kPosition, isa));
+    const Eigen::MatrixXd c =
+        matrix_of(DtwCostTable(clips.a, clips.b, clips.joints, DtwCost::kPosition, isa));
     for (int i = 0; i < 17; ++i) {
       for (int j = 0; j < 26; ++j) {
         double sum = 0.0;
@@ -228,7 +234,8 @@ TEST(DtwCostTable, DtwOfMotionsIsTheDefinitionOnTheTablesMatrix) {
     for (DtwIsa isa : kAllIsas) {
       if (!dtw_isa_available(isa)) continue;
       for (std::optional<double> fraction : {std::optional<double>{}, std::optional<double>{0.2}}) {
-        SCOPED_TRACE(::testing::Message() << m << " x " << n << " " << isa_name(isa) << (fraction ? " band" : ""));
+        SCOPED_TRACE(::testing::Message()
+                     << m << " x " << n << " " << isa_name(isa) << (fraction ? " band" : ""));
         const DtwCostTable table(clips.a, clips.b, clips.joints, DtwCost::kAngular, isa);
         const DtwBand band = make_dtw_band(m, n, fraction, DtwOptions{}.max_cells);
         DtwRunStats stats;
@@ -244,7 +251,8 @@ TEST(DtwCostTable, DtwOfMotionsIsTheDefinitionOnTheTablesMatrix) {
         EXPECT_EQ(unpruned.total_cost, expected.total_cost);
         EXPECT_EQ(unpruned.path, expected.path);
         // With the coarse guide path's bound, as dynamic_time_warp runs it.
-        const std::vector<std::pair<int, int>> guide = dtw_guide_path(clips.a, clips.b, clips.joints, options, band);
+        const std::vector<std::pair<int, int>> guide =
+            dtw_guide_path(clips.a, clips.b, clips.joints, options, band);
         DtwRunStats guided_stats;
         const DtwResult guided = run_dtw(band, table, true, &guided_stats, guide);
         EXPECT_EQ(guided.total_cost, expected.total_cost);
@@ -302,7 +310,8 @@ TEST(DtwGuide, ACoarsePathPrunesMoreThanTheDiagonal) {
   // Narrow bands get no guide (nothing to prune inside them), short clips neither.
   DtwOptions narrow;
   narrow.band = 0.1;
-  EXPECT_TRUE(dtw_guide_path(a, b, p, narrow, make_dtw_band(400, 450, 0.1, narrow.max_cells)).empty());
+  EXPECT_TRUE(
+      dtw_guide_path(a, b, p, narrow, make_dtw_band(400, 450, 0.1, narrow.max_cells)).empty());
   EXPECT_TRUE(dtw_guide_path(make_wavy_motion(40, 9), make_wavy_motion(50, 9), p, DtwOptions{},
                              make_dtw_band(40, 50, std::nullopt, DtwOptions{}.max_cells))
                   .empty());
@@ -318,7 +327,9 @@ TEST(DtwCostTable, RefusesNonFiniteInputNamingClipAndFrame) {
     FAIL() << "expected an error";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("'Joint2' is not finite in target frame 4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'Joint2' is not finite in target frame 4"),
+              std::string::npos)
+        << e.what();
   }
   // (In the star rig no position depends on a rotation: the leaves' own
   // rotations move nothing below them, and the root's cancels out.)

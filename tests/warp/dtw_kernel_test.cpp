@@ -48,7 +48,8 @@ double reference_dtw(const Eigen::MatrixXd& c) {
 // Checks the boundary and step conditions and returns the path's cost.
 double checked_path_cost(const Path& path, const Eigen::MatrixXd& c) {
   EXPECT_EQ(path.front(), std::make_pair(0, 0));
-  EXPECT_EQ(path.back(), std::make_pair(static_cast<int>(c.rows()) - 1, static_cast<int>(c.cols()) - 1));
+  EXPECT_EQ(path.back(),
+            std::make_pair(static_cast<int>(c.rows()) - 1, static_cast<int>(c.cols()) - 1));
   double sum = c(path[0].first, path[0].second);
   for (std::size_t k = 1; k < path.size(); ++k) {
     const int di = path[k].first - path[k - 1].first;
@@ -148,7 +149,8 @@ std::int64_t band_area(int m, int n, int w) {
   std::int64_t count = 0;
   for (int i = 0; i < m; ++i) {
     for (int j = 0; j < n; ++j) {
-      const std::int64_t lhs = std::abs(static_cast<std::int64_t>(j) * (m - 1) - static_cast<std::int64_t>(i) * (n - 1));
+      const std::int64_t lhs =
+          std::abs(static_cast<std::int64_t>(j) * (m - 1) - static_cast<std::int64_t>(i) * (n - 1));
       if (lhs <= static_cast<std::int64_t>(w) * (m - 1)) ++count;
     }
   }
@@ -164,12 +166,14 @@ TEST(DtwKernel, BandedStaysInTheBandAndStoresOnlyIt) {
     DtwOptions options;
     options.band = 0.1;
     const DtwResult r = dtw_from_cost_matrix(c, options);
-    const int w = static_cast<int>(std::ceil(0.1 * std::max(m, n)));  // definition of the half-width
+    const int w =
+        static_cast<int>(std::ceil(0.1 * std::max(m, n)));  // definition of the half-width
     EXPECT_EQ(r.band_half_width, w);
     EXPECT_EQ(r.stored_cells, band_area(m, n, w));
     EXPECT_LT(r.stored_cells, static_cast<std::int64_t>(m) * n);
     for (const auto& [i, j] : r.path) {
-      EXPECT_LE(std::abs(static_cast<double>(j) - static_cast<double>(i) * (n - 1) / (m - 1)), w + 1e-9);
+      EXPECT_LE(std::abs(static_cast<double>(j) - static_cast<double>(i) * (n - 1) / (m - 1)),
+                w + 1e-9);
     }
     checked_path_cost(r.path, c);
     // A band can only remove paths.

@@ -57,7 +57,9 @@ Reference reference_dtw(const Eigen::MatrixXd& c, const detail::DtwBand& band) {
         continue;
       }
       const int choice = best_predecessor(i, j);
-      const double best = choice == 0 ? at(i - 1, j - 1) : choice == 1 ? at(i - 1, j) : at(i, j - 1);
+      const double best = choice == 0   ? at(i - 1, j - 1)
+                          : choice == 1 ? at(i - 1, j)
+                                        : at(i, j - 1);
       t(i, j) = c(i, j) + best;
     }
   }
@@ -89,7 +91,8 @@ class TestMatrix final : public detail::DtwCostSource {
         const int col = t0 + s - r;
         const bool inside = row < c_.rows() && col >= 0 && col < c_.cols();
         // Outside the matrix: garbage the kernel must ignore.
-        out[detail::kDtwLanes * s + r] = inside ? c_(row, col) : std::numeric_limits<double>::quiet_NaN();
+        out[detail::kDtwLanes * s + r] =
+            inside ? c_(row, col) : std::numeric_limits<double>::quiet_NaN();
       }
     }
   }
@@ -103,8 +106,8 @@ class TestMatrix final : public detail::DtwCostSource {
 };
 
 detail::DtwBand make_band(const Eigen::MatrixXd& c, std::optional<double> band_fraction) {
-  return detail::make_dtw_band(static_cast<int>(c.rows()), static_cast<int>(c.cols()), band_fraction,
-                               DtwOptions{}.max_cells);
+  return detail::make_dtw_band(static_cast<int>(c.rows()), static_cast<int>(c.cols()),
+                               band_fraction, DtwOptions{}.max_cells);
 }
 
 // Kernel with and without pruning against the definition: same additions
@@ -204,7 +207,8 @@ TEST(DtwStripKernel, PruningSkipsMostCellsAndKeepsTheResult) {
     detail::run_dtw(band, TestMatrix(c), true, &pruned);
     detail::run_dtw(band, TestMatrix(c), false, &full);
     EXPECT_TRUE(pruned.pruned);
-    EXPECT_LT(pruned.cells_computed, full.cells_computed / 2) << pruned.cells_computed << " of " << full.cells_computed;
+    EXPECT_LT(pruned.cells_computed, full.cells_computed / 2)
+        << pruned.cells_computed << " of " << full.cells_computed;
     EXPECT_GE(full.cells_computed, static_cast<std::int64_t>(m) * n);
   }
 }
@@ -231,7 +235,8 @@ TEST(DtwStripKernel, NegativeCostsTurnPruningOff) {
 }
 
 TEST(DtwStripKernel, ChoicesTakeTwoBitsPerCell) {
-  const detail::DtwBand full = detail::make_dtw_band(1000, 1000, std::nullopt, DtwOptions{}.max_cells);
+  const detail::DtwBand full =
+      detail::make_dtw_band(1000, 1000, std::nullopt, DtwOptions{}.max_cells);
   // 125 strips of 1,007 steps, two bytes each.
   EXPECT_EQ(detail::dtw_choice_bytes(full), 125 * 1007 * 2);
   Eigen::MatrixXd c = Eigen::MatrixXd::Ones(16, 16);

@@ -32,7 +32,8 @@ TEST(DynamicTimeWarp, CellCostIsEquationOne) {
   Motion a(skeleton, 30.0, 1, false);
   Motion b(skeleton, 30.0, 1, false);
   a.rotation(0, 1) = Eigen::Quaterniond::Identity();
-  b.rotation(0, 1) = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
+  b.rotation(0, 1) =
+      Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
   JointPairing p;
   p.names = {"Joint1"};
   p.a = {1};
@@ -58,7 +59,8 @@ TEST(DynamicTimeWarp, MatchesTheKernelOnTheSameCostMatrix) {
     for (int j = 0; j < 52; ++j) {
       double sum = 0.0;
       for (int k = 0; k < p.size(); ++k) {
-        const double dot = a.rotation(i, p.a[k]).normalized().dot(b.rotation(j, p.b[k]).normalized());
+        const double dot =
+            a.rotation(i, p.a[k]).normalized().dot(b.rotation(j, p.b[k]).normalized());
         sum += 2.0 / std::numbers::pi * std::acos(std::min(1.0, std::abs(dot)));
       }
       c(i, j) = sum;
@@ -95,14 +97,17 @@ struct Stretched {
   std::vector<double> base_time;
 };
 
-Stretched stretch(const Motion& base, const std::vector<int>& knots, const std::vector<int>& lengths) {
+Stretched stretch(const Motion& base, const std::vector<int>& knots,
+                  const std::vector<int>& lengths) {
   std::vector<Motion> pieces;
   std::vector<double> times;
   int total = 0;
   for (std::size_t p = 0; p + 1 < knots.size(); ++p) {
     pieces.push_back(resample_uniform(testing::slice(base, knots[p], knots[p + 1]), lengths[p]));
-    for (int r = p == 0 ? 0 : 1; r < lengths[p]; ++r) {  // a piece's first frame repeats the previous last
-      times.push_back(knots[p] + static_cast<double>(r) * (knots[p + 1] - knots[p]) / (lengths[p] - 1));
+    for (int r = p == 0 ? 0 : 1; r < lengths[p];
+         ++r) {  // a piece's first frame repeats the previous last
+      times.push_back(knots[p] +
+                      static_cast<double>(r) * (knots[p + 1] - knots[p]) / (lengths[p] - 1));
     }
     total += p == 0 ? lengths[p] : lengths[p] - 1;
   }
@@ -149,7 +154,8 @@ TEST(DynamicTimeWarp, PositionCostUsesRootRelativePositions) {
   Motion b = a.clone();
   for (int f = 0; f < 40; ++f) {
     b.translation(f, 0) += Eigen::Vector3d(500, -20, 7);
-    b.rotation(f, 0) = Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitY())) * b.rotation(f, 0);
+    b.rotation(f, 0) =
+        Eigen::Quaterniond(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitY())) * b.rotation(f, 0);
   }
   JointPairing p = pair_all(a.skeleton());
   DtwOptions options;
@@ -226,7 +232,8 @@ TEST(DynamicTimeWarp, MeanLockstepCost) {
   Motion b(skeleton, 30.0, 4, false);
   for (int f = 0; f < 4; ++f) {
     a.rotation(f, 1) = Eigen::Quaterniond::Identity();  // replaces the rig's pre-rotation
-    b.rotation(f, 1) = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()));
+    b.rotation(f, 1) =
+        Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()));
   }
   JointPairing p = pair_all(*skeleton);  // root (cost 0) and Joint1 (cost 0.5): mean 0.25
   EXPECT_NEAR(mean_lockstep_cost(a, b, p), 0.25, 1e-12);
@@ -241,7 +248,8 @@ TEST(DynamicTimeWarp, LockstepFrameCostsArePerFrameEquationOne) {
   Motion b(skeleton, 30.0, 4, false);
   for (int f = 0; f < 4; ++f) {
     a.rotation(f, 1) = Eigen::Quaterniond::Identity();
-    b.rotation(f, 1) = Eigen::Quaterniond(Eigen::AngleAxisd(f * std::numbers::pi / 6, Eigen::Vector3d::UnitY()));
+    b.rotation(f, 1) =
+        Eigen::Quaterniond(Eigen::AngleAxisd(f * std::numbers::pi / 6, Eigen::Vector3d::UnitY()));
   }
   const JointPairing p = pair_all(*skeleton);
   const std::vector<double> costs = lockstep_frame_costs(a, b, p);

@@ -70,7 +70,8 @@ TEST(UniformTimeWarp, SlerpMidpointsAreHalfwayRotations) {
     const Eigen::Quaterniond expected(Eigen::AngleAxisd(mid, Eigen::Vector3d::UnitZ()));
     EXPECT_LT(r.rotation(2 * f + 1, 1).angularDistance(expected), 1e-12) << "frame " << f;
     // Translations linearly: halfway between (f, 2f) and (f+1, 2f+2).
-    EXPECT_TRUE(r.translation(2 * f + 1, 0).isApprox(Eigen::Vector3d(f + 0.5, 2.0 * f + 1.0, 0), 1e-15));
+    EXPECT_TRUE(
+        r.translation(2 * f + 1, 0).isApprox(Eigen::Vector3d(f + 0.5, 2.0 * f + 1.0, 0), 1e-15));
   }
 }
 
@@ -116,8 +117,9 @@ TEST(UniformTimeWarp, EulerModeKeepsPostRotations) {
   }
   const Motion r = resample_uniform(m, 3, UtwMode::kEuler);
   const EulerAngles mid{Eigen::Vector3d(20, 20, 40)};
-  const Eigen::Quaterniond expected =
-      skeleton->pre_rotations()[1] * euler_to_quaternion(mid, skeleton->euler_orders()[1]) * post.conjugate();
+  const Eigen::Quaterniond expected = skeleton->pre_rotations()[1] *
+                                      euler_to_quaternion(mid, skeleton->euler_orders()[1]) *
+                                      post.conjugate();
   EXPECT_LT(r.rotation(1, 1).angularDistance(expected), 1e-12);
 }
 

@@ -16,7 +16,8 @@ std::shared_ptr<const Skeleton> make_star_skeleton(int joints) {
     d.parent = j == 0 ? -1 : 0;
     d.rest_offset = j == 0 ? Eigen::Vector3d(0, 90, 0) : Eigen::Vector3d(10.0 * j, 5.0, -2.0 * j);
     d.euler_order = kOrders[j % 6];
-    if (j == 1) d.pre_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()));
+    if (j == 1)
+      d.pre_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()));
     descs.push_back(d);
   }
   return std::make_shared<const Skeleton>(std::move(descs), "test");
@@ -33,9 +34,11 @@ JointPairing pair_all(const Skeleton& skeleton) {
 }
 
 Eigen::Quaterniond wavy_rotation(int joint, double s) {
-  const Eigen::Vector3d axis = Eigen::Vector3d(1.0 + joint, 0.5 * joint - 1.0, 2.0 - 0.3 * joint).normalized();
+  const Eigen::Vector3d axis =
+      Eigen::Vector3d(1.0 + joint, 0.5 * joint - 1.0, 2.0 - 0.3 * joint).normalized();
   // Incommensurate frequencies: no pose repeats within s in [0, 1].
-  const double angle = 1.1 * std::sin(5.3 * s + 0.7 * joint) + 0.6 * std::sin(11.9 * s * s + joint) + 0.4 * s;
+  const double angle =
+      1.1 * std::sin(5.3 * s + 0.7 * joint) + 0.6 * std::sin(11.9 * s * s + joint) + 0.4 * s;
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis));
 }
 

@@ -6,6 +6,8 @@
 // none refuses clips of different lengths. Without --metric, all 19 metrics
 // are reported.
 
+#include "motionsim/metrics/compare.h"
+
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
@@ -19,7 +21,6 @@
 #include "commands.h"
 #include "motionsim/core/error.h"
 #include "motionsim/io/load.h"
-#include "motionsim/metrics/compare.h"
 #include "motionsim/metrics/metric.h"
 #include "motionsim/warp/uniform_time_warp.h"
 
@@ -74,7 +75,8 @@ void print_table(const CompareFlags& options, int frames, const JointPairing& jo
     }
     std::cout << row.str() << "\n";
   }
-  if (!joint_columns) std::cout << "\n(" << joints.size() << " joints: per-joint values with --json)\n";
+  if (!joint_columns)
+    std::cout << "\n(" << joints.size() << " joints: per-joint values with --json)\n";
 }
 
 void print_json_scores(const CompareFlags& options, int frames, const JointPairing& joints,
@@ -128,13 +130,15 @@ void run_compare(const CompareFlags& options) {
 
 void add_compare_command(CLI::App& app) {
   auto options = std::make_shared<CompareFlags>();
-  CLI::App* command = app.add_subcommand(
-      "compare", "Score the similarity of two clips with the paper's metrics (all 19 unless --metric is given)");
+  CLI::App* command = app.add_subcommand("compare",
+                                         "Score the similarity of two clips with the paper's "
+                                         "metrics (all 19 unless --metric is given)");
   command->add_option("A", options->path_a, "Input clip (BVH or FBX); warped onto B")->required();
   command->add_option("B", options->path_b, "Target clip (BVH or FBX)")->required();
-  command->add_option("--metric", options->metric_names,
-                      "Metric to report (repeatable): pearson-euler ... kendall-logmap, angular, position, "
-                      "velocity, pointcloud. Default: all 19");
+  command->add_option(
+      "--metric", options->metric_names,
+      "Metric to report (repeatable): pearson-euler ... kendall-logmap, angular, position, "
+      "velocity, pointcloud. Default: all 19");
   command->add_flag("--all", options->all, "Report all 19 metrics");
   command->add_option("--warp", options->warp, "How to bring A to B's length: utw, none or dtw")
       ->check(CLI::IsMember({"utw", "none", "dtw"}))

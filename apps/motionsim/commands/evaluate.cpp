@@ -58,12 +58,14 @@ void run_evaluate(const EvaluateOptions& options) {
   std::optional<tbb::global_control> thread_limit;
   if (options.threads < 0) throw_usage("--threads must be 0 (all cores) or more");
   if (options.threads > 0) {
-    thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(options.threads));
+    thread_limit.emplace(tbb::global_control::max_allowed_parallelism,
+                         static_cast<std::size_t>(options.threads));
   }
   EvaluationOptions eval;
   for (const std::string& name : options.metrics) {
     const std::optional<Metric> metric = Metric::parse(name);
-    if (!metric) throw_usage("--metric: unknown metric '" + name + "' (see motionsim evaluate --help)");
+    if (!metric)
+      throw_usage("--metric: unknown metric '" + name + "' (see motionsim evaluate --help)");
     eval.metrics.push_back(*metric);
   }
   std::vector<UtwMode> modes;
@@ -98,31 +100,39 @@ void run_evaluate(const EvaluateOptions& options) {
       }
     }
     std::error_code ec;
-    if (std::filesystem::exists(options.report_dir, ec) && !std::filesystem::is_directory(options.report_dir, ec)) {
+    if (std::filesystem::exists(options.report_dir, ec) &&
+        !std::filesystem::is_directory(options.report_dir, ec)) {
       throw Error(ErrorCode::kOutput, "--report: not a folder", options.report_dir);
     }
   }
-  for (const std::string& warning : grouping.warnings) std::cerr << "motionsim: warning: " << warning << '\n';
+  for (const std::string& warning : grouping.warnings)
+    std::cerr << "motionsim: warning: " << warning << '\n';
 
   BarProgress progress;
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<EvaluationResult> runs = evaluate_takes_each_utw(grouping, eval, modes, &progress);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::vector<EvaluationResult> runs =
+      evaluate_takes_each_utw(grouping, eval, modes, &progress);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const EvaluationResult& result = runs.front();
   for (std::size_t i = grouping.warnings.size(); i < result.warnings.size(); ++i) {
     std::cerr << "motionsim: warning: " << result.warnings[i] << '\n';
   }
   std::cerr << "motionsim: " << result.movements.size() << " movements; pairs: aligned "
-            << result.sets.of(PairSet::kAligned).size() << ", non-aligned " << result.sets.of(PairSet::kNonAligned).size()
-            << ", similar " << result.sets.of(PairSet::kSimilar).size() << ", dissimilar "
-            << result.sets.of(PairSet::kDissimilar).size() << "; " << format_number(seconds, 3) << " s\n";
+            << result.sets.of(PairSet::kAligned).size() << ", non-aligned "
+            << result.sets.of(PairSet::kNonAligned).size() << ", similar "
+            << result.sets.of(PairSet::kSimilar).size() << ", dissimilar "
+            << result.sets.of(PairSet::kDissimilar).size() << "; " << format_number(seconds, 3)
+            << " s\n";
 
   if (!options.report_dir.empty()) {
-    const std::vector<ViewerPageLink> viewers = write_viewer_pages(result, eval, options.report_dir, options.paths);
+    const std::vector<ViewerPageLink> viewers =
+        write_viewer_pages(result, eval, options.report_dir, options.paths);
     write_report_dir(runs, options.report_dir, options.paths, viewers);
     std::cerr << "motionsim: wrote " << options.report_dir << "/{table1.md,table1.json,"
-              << (runs.size() == 1 ? "scores.csv" : "scores-slerp.csv,scores-euler.csv") << ",report.html} and "
-              << viewers.size() << " viewer pages in " << options.report_dir << "/viewers/\n";
+              << (runs.size() == 1 ? "scores.csv" : "scores-slerp.csv,scores-euler.csv")
+              << ",report.html} and " << viewers.size() << " viewer pages in " << options.report_dir
+              << "/viewers/\n";
   }
   std::cout << (options.json ? evaluation_json(runs) : evaluation_markdown(runs));
 }
@@ -134,27 +144,40 @@ void add_evaluate_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "evaluate",
       "Reproduce the paper's evaluation (Table 1, Tables 2-3) on takes grouped three per movement");
-  command->add_option("paths", options->paths, "BVH/FBX files and folders of them (folders: not recursive)")
+  command
+      ->add_option("paths", options->paths,
+                   "BVH/FBX files and folders of them (folders: not recursive)")
       ->required();
-  command->add_option("--group", options->group,
-                      "Regex on the file name (no extension) giving the movement: first capture group or whole "
-                      "match (default: the name without its trailing take number)");
-  command->add_option("--metric", options->metrics,
-                      "Metrics to evaluate (default all 19): pearson-euler .. kendall-logmap, angular, position, "
-                      "velocity, pointcloud");
-  command->add_option("--utw", options->utw,
-                      "Resampling of unequal-length pairs: slerp, euler, or both (each mode evaluated, claims side "
-                      "by side)")->capture_default_str();
+  command->add_option(
+      "--group", options->group,
+      "Regex on the file name (no extension) giving the movement: first capture group or whole "
+      "match (default: the name without its trailing take number)");
+  command->add_option(
+      "--metric", options->metrics,
+      "Metrics to evaluate (default all 19): pearson-euler .. kendall-logmap, angular, position, "
+      "velocity, pointcloud");
+  command
+      ->add_option("--utw", options->utw,
+                   "Resampling of unequal-length pairs: slerp, euler, or both (each mode "
+                   "evaluated, claims side "
+                   "by side)")
+      ->capture_default_str();
   add_joint_options(*command, options->joints);
-  command->add_option("--band", options->band, "Sakoe-Chiba band for the DTW alignments (fraction); none by default");
-  command->add_option("--bootstrap", options->bootstrap, "Bootstrap resamples of movements for the 95% intervals (0: none)")
+  command->add_option("--band", options->band,
+                      "Sakoe-Chiba band for the DTW alignments (fraction); none by default");
+  command
+      ->add_option("--bootstrap", options->bootstrap,
+                   "Bootstrap resamples of movements for the 95% intervals (0: none)")
       ->capture_default_str();
   command->add_option("--seed", options->seed, "Seed of the bootstrap")->capture_default_str();
-  command->add_option("--threads", options->threads, "Worker threads (0: all cores); results do not depend on it")
+  command
+      ->add_option("--threads", options->threads,
+                   "Worker threads (0: all cores); results do not depend on it")
       ->capture_default_str();
   command->add_flag("--json", options->json, "Print the results as JSON");
   add_take_option(*command, options->take);
-  command->add_flag("--no-timing", options->no_timing, "Skip the per-frame timing of Tables 2 and 3");
+  command->add_flag("--no-timing", options->no_timing,
+                    "Skip the per-frame timing of Tables 2 and 3");
   command->add_option("--report", options->report_dir,
                       "Write table1.md, table1.json, scores.csv and report.html into this folder");
   command->callback([options] { run_evaluate(*options); });

@@ -24,7 +24,8 @@ struct ExportOptions {
   JointOptions joints;
 };
 
-constexpr std::string_view kParams = "euler, quaternion, matrix, displacement, logmap, position, global-position";
+constexpr std::string_view kParams =
+    "euler, quaternion, matrix, displacement, logmap, position, global-position";
 
 // Shortest text that reads back to the same double.
 void append_number(std::string& line, double value) {
@@ -50,7 +51,8 @@ Table position_table(const Motion& motion, const JointSubset& subset, bool globa
   Table table;
   table.values.resize(motion.frame_count(), static_cast<Eigen::Index>(3 * k));
   for (std::size_t i = 0; i < k; ++i) {
-    for (const char* axis : {"x", "y", "z"}) table.header.push_back(motion.skeleton().name(subset.index[i]) + ":" + axis);
+    for (const char* axis : {"x", "y", "z"})
+      table.header.push_back(motion.skeleton().name(subset.index[i]) + ":" + axis);
   }
   for (int f = 0; f < motion.frame_count(); ++f) {
     for (std::size_t i = 0; i < k; ++i) {
@@ -96,15 +98,18 @@ void run_export(const ExportOptions& options) {
   }
   const bool is_position = options.param == "position" || options.param == "global-position";
   if (!rotation_param && !is_position) {
-    throw_usage("unknown --param '" + options.param + "' (expected one of " + std::string(kParams) + ")");
+    throw_usage("unknown --param '" + options.param + "' (expected one of " + std::string(kParams) +
+                ")");
   }
-  if (!options.output.empty()) refuse_overwriting_inputs(options.output, {options.file, options.joints.joint_map_path});
+  if (!options.output.empty())
+    refuse_overwriting_inputs(options.output, {options.file, options.joints.joint_map_path});
 
   const Motion motion = load_motion(options.file, LoadOptions{options.take});
-  const JointSubset subset =
-      select_joints(motion.skeleton(), options.joints.selection(), options.joints.overrides(), options.file);
-  const Table table = rotation_param ? rotation_table(motion, subset, *rotation_param)
-                                     : position_table(motion, subset, options.param == "global-position");
+  const JointSubset subset = select_joints(motion.skeleton(), options.joints.selection(),
+                                           options.joints.overrides(), options.file);
+  const Table table = rotation_param
+                          ? rotation_table(motion, subset, *rotation_param)
+                          : position_table(motion, subset, options.param == "global-position");
   if (options.output.empty()) {
     write_csv(table, std::cout);
   } else {
@@ -116,10 +121,12 @@ void run_export(const ExportOptions& options) {
 
 void add_export_command(CLI::App& app) {
   auto options = std::make_shared<ExportOptions>();
-  CLI::App* command = app.add_subcommand("export", "Write per-frame joint data as CSV (one row per frame)");
+  CLI::App* command =
+      app.add_subcommand("export", "Write per-frame joint data as CSV (one row per frame)");
   add_take_option(*command, options->take);
   command->add_option("file", options->file, "BVH or FBX motion file")->required();
-  command->add_option("--param", options->param, "What to export: " + std::string(kParams))->required();
+  command->add_option("--param", options->param, "What to export: " + std::string(kParams))
+      ->required();
   command->add_option("-o,--output", options->output, "Output CSV file (default: standard output)");
   add_joint_options(*command, options->joints);
   command->callback([options] { run_export(*options); });

@@ -23,15 +23,17 @@ void run_info(const InfoOptions& options) {
   const Motion motion = load_motion(options.file, LoadOptions{options.take});
   const Skeleton& skeleton = motion.skeleton();
   const std::vector<TakeInfo> takes = list_takes(options.file);
-  const JointMapOverrides overrides =
-      options.joint_map_path.empty() ? JointMapOverrides{} : load_joint_map_csv(options.joint_map_path);
+  const JointMapOverrides overrides = options.joint_map_path.empty()
+                                          ? JointMapOverrides{}
+                                          : load_joint_map_csv(options.joint_map_path);
 
   nlohmann::json mapped = nlohmann::json::object();
   std::string mapping_problem;
   try {
     const JointMap map = resolve_joint_map(skeleton, overrides, options.file);
     for (int i = 0; i < kPaperJointCount; ++i) {
-      mapped[std::string(paper_joint_name(static_cast<PaperJoint>(i)))] = skeleton.name(map.index[i]);
+      mapped[std::string(paper_joint_name(static_cast<PaperJoint>(i)))] =
+          skeleton.name(map.index[i]);
     }
   } catch (const Error& e) {
     if (e.code() != ErrorCode::kIncompatible) throw;
@@ -48,15 +50,19 @@ void run_info(const InfoOptions& options) {
     out["has_euler"] = motion.has_euler();
     nlohmann::json take_list = nlohmann::json::array();
     for (const TakeInfo& take : takes) {
-      take_list.push_back({{"name", take.name}, {"start_s", take.start_s}, {"stop_s", take.stop_s}, {"frames", take.frames}});
+      take_list.push_back({{"name", take.name},
+                           {"start_s", take.start_s},
+                           {"stop_s", take.stop_s},
+                           {"frames", take.frames}});
     }
     out["takes"] = take_list;
     nlohmann::json joints = nlohmann::json::array();
     for (int j = 0; j < skeleton.joint_count(); ++j) {
       const int parent = skeleton.parent(j);
-      joints.push_back({{"name", skeleton.name(j)},
-                        {"parent", parent < 0 ? nlohmann::json(nullptr) : nlohmann::json(skeleton.name(parent))},
-                        {"euler_order", std::string(euler_order_name(skeleton.euler_orders()[j]))}});
+      joints.push_back(
+          {{"name", skeleton.name(j)},
+           {"parent", parent < 0 ? nlohmann::json(nullptr) : nlohmann::json(skeleton.name(parent))},
+           {"euler_order", std::string(euler_order_name(skeleton.euler_orders()[j]))}});
     }
     out["joints"] = joints;
     out["mapped"] = mapped;
@@ -74,20 +80,22 @@ void run_info(const InfoOptions& options) {
   if (!takes.empty()) {
     std::cout << "  takes     " << takes.size() << "\n";
     for (const TakeInfo& take : takes) {
-      std::cout << "    " << (take.name.empty() ? "(unnamed)" : take.name) << "  " << format_number(take.start_s) << " .. "
-                << format_number(take.stop_s) << " s, " << take.frames << " frames\n";
+      std::cout << "    " << (take.name.empty() ? "(unnamed)" : take.name) << "  "
+                << format_number(take.start_s) << " .. " << format_number(take.stop_s) << " s, "
+                << take.frames << " frames\n";
     }
   }
   for (int j = 0; j < skeleton.joint_count(); ++j) {
     int depth = 0;
     for (int p = skeleton.parent(j); p >= 0; p = skeleton.parent(p)) ++depth;
-    std::cout << "    " << std::string(static_cast<std::size_t>(depth) * 2, ' ') << skeleton.name(j) << "  ("
-              << euler_order_name(skeleton.euler_orders()[j]) << ")\n";
+    std::cout << "    " << std::string(static_cast<std::size_t>(depth) * 2, ' ') << skeleton.name(j)
+              << "  (" << euler_order_name(skeleton.euler_orders()[j]) << ")\n";
   }
   if (mapping_problem.empty()) {
     std::cout << "  paper joints\n";
     for (const auto& [paper, rig] : mapped.items()) {
-      std::cout << "    " << paper << std::string(11 - paper.size(), ' ') << rig.get<std::string>() << "\n";
+      std::cout << "    " << paper << std::string(11 - paper.size(), ' ') << rig.get<std::string>()
+                << "\n";
     }
   } else {
     std::cout << "  paper joints: not all found: " << mapping_problem << "\n";
@@ -98,7 +106,8 @@ void run_info(const InfoOptions& options) {
 
 void add_info_command(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
-  CLI::App* command = app.add_subcommand("info", "Show format, frame rate, frames, joints and the paper-joint mapping");
+  CLI::App* command = app.add_subcommand(
+      "info", "Show format, frame rate, frames, joints and the paper-joint mapping");
   command->add_option("file", options->file, "BVH or FBX motion file")->required();
   command->add_option("--joint-map", options->joint_map_path, "CSV of paper_joint,rig_joint lines");
   add_take_option(*command, options->take);

@@ -59,10 +59,12 @@ void run_takes(const SynthCommandOptions& options) {
                 {"takes", takes}});
     return;
   }
-  std::cout << "wrote " << summary.takes.size() << " takes (" << synth.movements << " movements x " << synth.takes
-            << ") at " << format_number(synth.fps) << " fps, seed " << synth.seed << ", to " << summary.out_dir << '\n';
+  std::cout << "wrote " << summary.takes.size() << " takes (" << synth.movements << " movements x "
+            << synth.takes << ") at " << format_number(synth.fps) << " fps, seed " << synth.seed
+            << ", to " << summary.out_dir << '\n';
   for (const SynthWrittenTake& take : summary.takes) {
-    std::cout << "  " << take.bvh_path << "  " << take.frame_count << " frames  (+ " << take.warp_path << ")\n";
+    std::cout << "  " << take.bvh_path << "  " << take.frame_count << " frames  (+ "
+              << take.warp_path << ")\n";
   }
   std::cout << "  " << summary.manifest_path << '\n';
 }
@@ -72,7 +74,8 @@ void run_sequences(const SynthCommandOptions& options) {
   sequence.takes = options.synth;
   sequence.frames = options.sequence_frames;
   sequence.transition_s = options.transition_s;
-  const SynthSequenceSummary summary = write_synthetic_sequences(sequence, options.sequences, options.out_dir);
+  const SynthSequenceSummary summary =
+      write_synthetic_sequences(sequence, options.sequences, options.out_dir);
   if (options.json) {
     nlohmann::json sequences = nlohmann::json::array();
     for (const SynthWrittenSequence& s : summary.sequences) {
@@ -92,10 +95,12 @@ void run_sequences(const SynthCommandOptions& options) {
                 {"sequences", sequences}});
     return;
   }
-  std::cout << "wrote " << summary.sequences.size() << " sequence" << (summary.sequences.size() == 1 ? "" : "s")
-            << " of " << sequence.frames << " frames (" << sequence.takes.movements << " movements, "
-            << format_number(sequence.transition_s) << " s transitions) at " << format_number(sequence.takes.fps)
-            << " fps, seed " << sequence.takes.seed << ", to " << summary.out_dir << '\n';
+  std::cout << "wrote " << summary.sequences.size() << " sequence"
+            << (summary.sequences.size() == 1 ? "" : "s") << " of " << sequence.frames
+            << " frames (" << sequence.takes.movements << " movements, "
+            << format_number(sequence.transition_s) << " s transitions) at "
+            << format_number(sequence.takes.fps) << " fps, seed " << sequence.takes.seed << ", to "
+            << summary.out_dir << '\n';
   for (const SynthWrittenSequence& s : summary.sequences) {
     std::cout << "  " << s.bvh_path << "  " << s.frame_count << " frames, " << s.segment_count
               << " movements  (+ " << s.segments_path << ")\n";
@@ -107,11 +112,14 @@ void run_synth(const SynthCommandOptions& options) {
   if (options.threads < 0) throw_usage("--threads must be 0 (all cores) or more");
   std::optional<tbb::global_control> thread_limit;
   if (options.threads > 0) {
-    thread_limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(options.threads));
+    thread_limit.emplace(tbb::global_control::max_allowed_parallelism,
+                         static_cast<std::size_t>(options.threads));
   }
   if (options.sequence_given) {
-    if (options.takes_given) throw_usage("--takes does not apply to --sequence (a sequence draws its own performances)");
-    if (options.exact_length) throw_usage("--exact-length does not apply to --sequence (use --sequence FRAMES)");
+    if (options.takes_given)
+      throw_usage("--takes does not apply to --sequence (a sequence draws its own performances)");
+    if (options.exact_length)
+      throw_usage("--exact-length does not apply to --sequence (use --sequence FRAMES)");
     run_sequences(options);
     return;
   }
@@ -126,28 +134,46 @@ void run_synth(const SynthCommandOptions& options) {
 void add_synth_command(CLI::App& app) {
   auto options = std::make_shared<SynthCommandOptions>();
   CLI::App* command = app.add_subcommand(
-      "synth", "Write the synthetic data set: takes of standard movements with ground-truth time warps");
-  command->add_option("--out", options->out_dir, "Output folder (created if missing; only generated names are overwritten)")
+      "synth",
+      "Write the synthetic data set: takes of standard movements with ground-truth time warps");
+  command
+      ->add_option("--out", options->out_dir,
+                   "Output folder (created if missing; only generated names are overwritten)")
       ->required();
-  command->add_option("--movements", options->synth.movements, "Number of movements, 1..32 (8 base + variants; default: the 8 base and WaveLow)")
+  command
+      ->add_option(
+          "--movements", options->synth.movements,
+          "Number of movements, 1..32 (8 base + variants; default: the 8 base and WaveLow)")
       ->capture_default_str();
-  CLI::Option* takes = command->add_option("--takes", options->synth.takes, "Takes per movement, 1..10000")
-                           ->capture_default_str();
-  command->add_option("--frames", options->synth.frames, "Canonical frames per take (each take varies +/-15%), 10..100000")
+  CLI::Option* takes =
+      command->add_option("--takes", options->synth.takes, "Takes per movement, 1..10000")
+          ->capture_default_str();
+  command
+      ->add_option("--frames", options->synth.frames,
+                   "Canonical frames per take (each take varies +/-15%), 10..100000")
       ->capture_default_str();
   command->add_option("--fps", options->synth.fps, "Frame rate, (0, 1000]")->capture_default_str();
-  command->add_option("--seed", options->synth.seed, "Random seed; the same seed gives identical files")
+  command
+      ->add_option("--seed", options->synth.seed,
+                   "Random seed; the same seed gives identical files")
       ->capture_default_str();
-  command->add_flag("--exact-length", options->exact_length, "Every take exactly --frames frames long (fixed-length clips)");
-  CLI::Option* sequence = command->add_option("--sequence", options->sequence_frames,
-                      "Instead of takes, write long takes of this many frames made of movements in a row, "
-                      "10..3000000 (an hour at 120 fps: 432000)");
+  command->add_flag("--exact-length", options->exact_length,
+                    "Every take exactly --frames frames long (fixed-length clips)");
+  CLI::Option* sequence = command->add_option(
+      "--sequence", options->sequence_frames,
+      "Instead of takes, write long takes of this many frames made of movements in a row, "
+      "10..3000000 (an hour at 120 fps: 432000)");
   CLI::Option* sequences =
-      command->add_option("--sequences", options->sequences, "With --sequence: how many, 1..99")->capture_default_str();
-  CLI::Option* transition = command->add_option("--transition", options->transition_s,
-                                                "With --sequence: seconds between two movements, [0, 10]")
-                                ->capture_default_str();
-  command->add_option("--threads", options->threads, "Worker threads (0: all cores); the files do not depend on it")
+      command->add_option("--sequences", options->sequences, "With --sequence: how many, 1..99")
+          ->capture_default_str();
+  CLI::Option* transition =
+      command
+          ->add_option("--transition", options->transition_s,
+                       "With --sequence: seconds between two movements, [0, 10]")
+          ->capture_default_str();
+  command
+      ->add_option("--threads", options->threads,
+                   "Worker threads (0: all cores); the files do not depend on it")
       ->capture_default_str();
   command->add_flag("--json", options->json, "Print a JSON summary instead of text");
   command->callback([options, sequence, takes, sequences, transition] {

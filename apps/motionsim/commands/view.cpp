@@ -36,7 +36,8 @@ void run_view(const ViewOptions& options) {
   const std::optional<UtwMode> utw = parse_utw_mode(options.utw);
   if (!utw) throw_usage("unknown --utw mode '" + options.utw + "' (expected slerp or euler)");
   if (options.band && !(*options.band > 0.0 && std::isfinite(*options.band))) {
-    throw_usage("--band must be a positive fraction of the longer clip, got " + std::to_string(*options.band));
+    throw_usage("--band must be a positive fraction of the longer clip, got " +
+                std::to_string(*options.band));
   }
   std::vector<std::string> inputs = {options.path_a, options.path_b};
   if (!options.joints.joint_map_path.empty()) inputs.push_back(options.joints.joint_map_path);
@@ -44,14 +45,16 @@ void run_view(const ViewOptions& options) {
 
   const Motion a = load_motion(options.path_a, LoadOptions{options.take});
   const Motion b = load_motion(options.path_b, LoadOptions{options.take});
-  const JointPairing joints = pair_joints(a.skeleton(), b.skeleton(), options.joints.selection(),
-                                          options.joints.overrides(), options.path_a, options.path_b);
+  const JointPairing joints =
+      pair_joints(a.skeleton(), b.skeleton(), options.joints.selection(),
+                  options.joints.overrides(), options.path_a, options.path_b);
   ViewerOptions viewer;
   viewer.initial = *warp;
   viewer.utw = *utw;
   viewer.dtw.band = options.band;
-  const ViewerData data = build_viewer_data(a, b, joints, viewer, std::filesystem::path(options.path_a).filename().string(),
-                                            std::filesystem::path(options.path_b).filename().string());
+  const ViewerData data = build_viewer_data(
+      a, b, joints, viewer, std::filesystem::path(options.path_a).filename().string(),
+      std::filesystem::path(options.path_b).filename().string());
   const std::string html = viewer_html(data);
   write_file_atomic(options.output, html);
 
@@ -73,16 +76,18 @@ void run_view(const ViewOptions& options) {
     nlohmann::json scores = nullptr;
     if (!shown.scores.empty()) {
       scores = nlohmann::json::object();
-      for (std::size_t i = 0; i < data.metrics.size(); ++i) scores[data.metrics[i].name()] = shown.scores[i];
+      for (std::size_t i = 0; i < data.metrics.size(); ++i)
+        scores[data.metrics[i].name()] = shown.scores[i];
     }
     out["scores"] = scores;
     print_json(out);
     return;
   }
-  std::cout << "wrote " << options.output << " (" << format_number(static_cast<double>(html.size()) / 1e6, 3)
-            << " MB): A " << options.path_a << " (" << a.frame_count() << " frames) vs B " << options.path_b << " ("
-            << b.frame_count() << " frames, " << format_number(b.fps()) << " fps), " << joints.size()
-            << " joints, shown by " << options.warp << "\n";
+  std::cout << "wrote " << options.output << " ("
+            << format_number(static_cast<double>(html.size()) / 1e6, 3) << " MB): A "
+            << options.path_a << " (" << a.frame_count() << " frames) vs B " << options.path_b
+            << " (" << b.frame_count() << " frames, " << format_number(b.fps()) << " fps), "
+            << joints.size() << " joints, shown by " << options.warp << "\n";
   if (!shown.note.empty()) std::cout << "  note: " << shown.note << "\n";
 }
 
@@ -90,23 +95,30 @@ void run_view(const ViewOptions& options) {
 
 void add_view_command(CLI::App& app) {
   auto options = std::make_shared<ViewOptions>();
-  CLI::App* command = app.add_subcommand(
-      "view", "Write one self-contained HTML page showing A and B in 3-D, aligned, with distances and scores");
-  command->add_option("A", options->path_a, "Input clip (BVH or FBX), shown aligned onto B")->required();
-  command->add_option("B", options->path_b, "Target clip (BVH or FBX): the page's timeline")->required();
+  CLI::App* command = app.add_subcommand("view",
+                                         "Write one self-contained HTML page showing A and B in "
+                                         "3-D, aligned, with distances and scores");
+  command->add_option("A", options->path_a, "Input clip (BVH or FBX), shown aligned onto B")
+      ->required();
+  command->add_option("B", options->path_b, "Target clip (BVH or FBX): the page's timeline")
+      ->required();
   command->add_option("-o,--output", options->output, "The HTML page to write")->required();
-  command->add_option("--warp", options->warp,
-                      "Alignment shown first (the page switches between all three): dtw (the DTW path), utw "
-                      "(uniform stretch) or none (lock-step)")
+  command
+      ->add_option(
+          "--warp", options->warp,
+          "Alignment shown first (the page switches between all three): dtw (the DTW path), utw "
+          "(uniform stretch) or none (lock-step)")
       ->check(CLI::IsMember({"dtw", "utw", "none"}))
       ->capture_default_str();
   command->add_option("--utw", options->utw, "Resampling behind the UTW scores: slerp or euler")
       ->check(CLI::IsMember({"slerp", "euler"}))
       ->capture_default_str();
-  command->add_option("--band", options->band,
-                      "Sakoe-Chiba band of the DTW path, as a fraction of the longer clip (default: none)");
+  command->add_option(
+      "--band", options->band,
+      "Sakoe-Chiba band of the DTW path, as a fraction of the longer clip (default: none)");
   add_joint_options(*command, options->joints);
-  command->add_flag("--json", options->json, "Print a JSON summary (page size, frames, scores shown first)");
+  command->add_flag("--json", options->json,
+                    "Print a JSON summary (page size, frames, scores shown first)");
   add_take_option(*command, options->take);
   command->callback([options] { run_view(*options); });
 }

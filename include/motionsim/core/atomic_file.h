@@ -24,6 +24,7 @@ void refuse_overwriting_inputs(const std::string& output, const std::vector<std:
 // Throws Error(kOutput) naming `dir`: with `not_a_folder` as the message when
 // `dir` exists but is not a folder, "cannot create <folder_name>: <reason>"
 // when it cannot be created.
-void ensure_output_folder(const std::string& dir, std::string_view not_a_folder, std::string_view folder_name);
+void ensure_output_folder(const std::string& dir, std::string_view not_a_folder,
+                          std::string_view folder_name);
 
 }  // namespace motionsim

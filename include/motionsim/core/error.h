@@ -38,7 +38,8 @@ class Error : public std::runtime_error {
 };
 
 // Shorthands for the common cases.
-[[noreturn]] void throw_invalid_input(const std::string& path, int line, const std::string& message);
+[[noreturn]] void throw_invalid_input(const std::string& path, int line,
+                                      const std::string& message);
 [[noreturn]] void throw_usage(const std::string& message);
 [[noreturn]] void throw_incompatible(const std::string& message);
 

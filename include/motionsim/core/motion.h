@@ -59,9 +59,13 @@ class Motion {
   double duration_s() const { return frame_count_ > 1 ? (frame_count_ - 1) / fps_ : 0.0; }
   bool has_euler() const { return !euler_.empty(); }
 
-  const Eigen::Quaterniond& rotation(int frame, int joint) const { return rotations_[index(frame, joint)]; }
+  const Eigen::Quaterniond& rotation(int frame, int joint) const {
+    return rotations_[index(frame, joint)];
+  }
   Eigen::Quaterniond& rotation(int frame, int joint) { return rotations_[index(frame, joint)]; }
-  const Eigen::Vector3d& translation(int frame, int joint) const { return translations_[index(frame, joint)]; }
+  const Eigen::Vector3d& translation(int frame, int joint) const {
+    return translations_[index(frame, joint)];
+  }
   Eigen::Vector3d& translation(int frame, int joint) { return translations_[index(frame, joint)]; }
   const EulerAngles& euler(int frame, int joint) const { return euler_[index(frame, joint)]; }
   EulerAngles& euler(int frame, int joint) { return euler_[index(frame, joint)]; }

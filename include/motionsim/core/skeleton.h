@@ -18,7 +18,14 @@ namespace motionsim {
 
 // The animated channels a source file gives a joint, in the file's order.
 // Kept so that a BVH writer can reproduce the layout it read.
-enum class Channel : unsigned char { kXposition, kYposition, kZposition, kXrotation, kYrotation, kZrotation };
+enum class Channel : unsigned char {
+  kXposition,
+  kYposition,
+  kZposition,
+  kXrotation,
+  kYrotation,
+  kZrotation
+};
 
 struct JointDesc {
   std::string name;
@@ -60,7 +67,8 @@ class Skeleton {
   Eigen::Quaterniond local_rotation(int joint, const EulerAngles& angles) const;
   // The Euler angles of the joint's animated rotation within a full local
   // rotation (the inverse of local_rotation, branch nearest `previous`).
-  EulerAngles animated_euler(int joint, const Eigen::Quaterniond& full, const EulerAngles* previous = nullptr) const;
+  EulerAngles animated_euler(int joint, const Eigen::Quaterniond& full,
+                             const EulerAngles* previous = nullptr) const;
   std::span<const std::optional<Eigen::Vector3d>> end_sites() const { return end_sites_; }
   std::span<const Channel> channels(int joint) const { return channels_[joint]; }
 

@@ -29,9 +29,11 @@ struct CorrelationWorkspace {
 // Plain coefficients. Return NaN when a series has zero variance.
 double pearson(std::span<const double> a, std::span<const double> b);
 // Pearson of average ranks (ties get the mean of the ranks they span).
-double spearman(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace);
+double spearman(std::span<const double> a, std::span<const double> b,
+                CorrelationWorkspace& workspace);
 // Kendall tau-b with ties, O(n log n) (Knight 1966).
-double kendall_tau_b(std::span<const double> a, std::span<const double> b, CorrelationWorkspace& workspace);
+double kendall_tau_b(std::span<const double> a, std::span<const double> b,
+                     CorrelationWorkspace& workspace);
 // The O(n^2) definition, for differential tests.
 double kendall_tau_b_naive(std::span<const double> a, std::span<const double> b);
 
@@ -83,8 +85,10 @@ RankedSeries rank_series(std::span<const double> values, bool with_order);
 // their range passes and sorts. Throws Error(kUsage) when an order a rank
 // score needs was not computed or a RankedSeries does not fit its series.
 double series_score(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
-                    const RankedSeries& ranked_a, const RankedSeries& ranked_b, CorrelationWorkspace& workspace);
-RankScores rank_series_scores(std::span<const double> a, std::span<const double> b, const RankedSeries& ranked_a,
-                              const RankedSeries& ranked_b, CorrelationWorkspace& workspace);
+                    const RankedSeries& ranked_a, const RankedSeries& ranked_b,
+                    CorrelationWorkspace& workspace);
+RankScores rank_series_scores(std::span<const double> a, std::span<const double> b,
+                              const RankedSeries& ranked_a, const RankedSeries& ranked_b,
+                              CorrelationWorkspace& workspace);
 
 }  // namespace motionsim

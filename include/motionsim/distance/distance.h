@@ -29,23 +29,28 @@ double angular_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b
 // Per-frame costs for one frame pair (one entry per joint in each span, unit
 // quaternions / root-relative positions): the inner sums of eqs. 1 and 2.
 // These are DTW's cost-matrix entries. Sizes are a precondition (asserted).
-double angular_frame_distance(std::span<const Eigen::Quaterniond> a, std::span<const Eigen::Quaterniond> b);
-double position_frame_distance(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b);
+double angular_frame_distance(std::span<const Eigen::Quaterniond> a,
+                              std::span<const Eigen::Quaterniond> b);
+double position_frame_distance(std::span<const Eigen::Vector3d> a,
+                               std::span<const Eigen::Vector3d> b);
 
 // Eq. 1 summed over all frames and joints (unit quaternions).
-double angular_distance_total(std::span<const Eigen::Quaterniond> a, std::span<const Eigen::Quaterniond> b,
-                              int joint_count, std::span<double> out_joint_totals = {});
+double angular_distance_total(std::span<const Eigen::Quaterniond> a,
+                              std::span<const Eigen::Quaterniond> b, int joint_count,
+                              std::span<double> out_joint_totals = {});
 
 // Eq. 2: sum of |p_a - p_b| over frames and joints, for root-relative
 // positions t(H^-1 G_j) (compute_root_relative_positions).
-double position_distance_total(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b,
-                               int joint_count, std::span<double> out_joint_totals = {});
+double position_distance_total(std::span<const Eigen::Vector3d> a,
+                               std::span<const Eigen::Vector3d> b, int joint_count,
+                               std::span<double> out_joint_totals = {});
 
 // Eq. 3: sum over frames f = 1 .. n-1 and joints of |d_a - d_b| where
 // d = p(f) - p(f - 1) of root-relative positions: frames - 1 terms per joint
 // (0 for a single frame).
-double velocity_distance_total(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b,
-                               int joint_count, std::span<double> out_joint_totals = {});
+double velocity_distance_total(std::span<const Eigen::Vector3d> a,
+                               std::span<const Eigen::Vector3d> b, int joint_count,
+                               std::span<double> out_joint_totals = {});
 
 // The rigid ground-plane transform of Kovar and Gleicher (2002): a rotation
 // by theta about the vertical Y axis followed by a translation (x0, 0, z0).
@@ -64,7 +69,8 @@ struct GroundPlaneTransform {
 //   x0 = xbar - x'bar cos(theta) - z'bar sin(theta)
 //   z0 = zbar + x'bar sin(theta) - z'bar cos(theta)
 // with (x, z) from `a`, (x', z') from `b`. Spans of equal, non-zero size.
-GroundPlaneTransform fit_ground_plane(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b);
+GroundPlaneTransform fit_ground_plane(std::span<const Eigen::Vector3d> a,
+                                      std::span<const Eigen::Vector3d> b);
 
 // Frames each side of the sampled frame in a point cloud: the paper's window
 // of seven (section 4.3).
@@ -78,8 +84,9 @@ inline constexpr int kPointCloudHalfWindow = 3;
 // frame's distance is the plain sum of the unsquared point distances
 // |p_a - T p_b| over the cloud (alpha_p = 1). A joint's share is the sum over
 // its 2w + 1 points. `half_window` must be >= 0.
-double point_cloud_distance_total(std::span<const Eigen::Vector3d> a, std::span<const Eigen::Vector3d> b,
-                                  int joint_count, std::span<double> out_joint_totals = {},
+double point_cloud_distance_total(std::span<const Eigen::Vector3d> a,
+                                  std::span<const Eigen::Vector3d> b, int joint_count,
+                                  std::span<double> out_joint_totals = {},
                                   int half_window = kPointCloudHalfWindow);
 
 }  // namespace motionsim

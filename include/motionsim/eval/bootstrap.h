@@ -17,28 +17,33 @@ namespace motionsim {
 // counts[r][i]: how often replicate r drew movement i. Deterministic for a
 // seed on every platform (mt19937_64 and rejection sampling, no
 // implementation-defined distributions).
-std::vector<std::vector<int>> draw_movement_counts(int movement_count, int replicates, std::uint64_t seed);
+std::vector<std::vector<int>> draw_movement_counts(int movement_count, int replicates,
+                                                   std::uint64_t seed);
 
 // The pooled scores of the two sets of one comparison, sorted once.
 struct BootstrapPool {
-  std::vector<double> values;        // ascending
-  std::vector<std::uint8_t> in_a;    // 1 for the first set
-  std::vector<int> movement_a;       // movements of each score's pair
-  std::vector<int> movement_b;       // (equal for within-movement pairs)
+  std::vector<double> values;      // ascending
+  std::vector<std::uint8_t> in_a;  // 1 for the first set
+  std::vector<int> movement_a;     // movements of each score's pair
+  std::vector<int> movement_b;     // (equal for within-movement pairs)
 };
 // `a_movements[i]` / `b_movements[i]` give the two movements of score i of
 // each set (the same twice for pairs within one movement).
-BootstrapPool make_bootstrap_pool(std::span<const double> a, std::span<const std::pair<int, int>> a_movements,
-                                  std::span<const double> b, std::span<const std::pair<int, int>> b_movements);
+BootstrapPool make_bootstrap_pool(std::span<const double> a,
+                                  std::span<const std::pair<int, int>> a_movements,
+                                  std::span<const double> b,
+                                  std::span<const std::pair<int, int>> b_movements);
 
 // Weight of each pooled score under one replicate's movement counts.
-void replicate_weights(const BootstrapPool& pool, std::span<const int> counts, std::vector<int>& out_weights);
+void replicate_weights(const BootstrapPool& pool, std::span<const int> counts,
+                       std::vector<int>& out_weights);
 
 struct BootstrapReplicates {
   std::vector<double> overlap;  // one value per replicate (NaN when a set came out empty)
   std::vector<double> map;
 };
-BootstrapReplicates bootstrap_statistics(const BootstrapPool& pool, const std::vector<std::vector<int>>& counts);
+BootstrapReplicates bootstrap_statistics(const BootstrapPool& pool,
+                                         const std::vector<std::vector<int>>& counts);
 
 struct ConfidenceInterval {
   double low = 0.0;

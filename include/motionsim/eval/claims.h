@@ -41,8 +41,8 @@ namespace motionsim {
 // One side of a comparison: a metric, or the mean of several metrics'
 // statistics (per replicate too, as Table 1's mean rows).
 struct ClaimSide {
-  std::string key;    // metric name, or "mean-kendall", "mean-correlation", ...
-  std::string label;  // for display: "Kendall mean"; empty for a single metric
+  std::string key;              // metric name, or "mean-kendall", "mean-correlation", ...
+  std::string label;            // for display: "Kendall mean"; empty for a single metric
   std::vector<Metric> metrics;  // one, or the members of the mean
   bool is_mean() const { return !label.empty(); }
 };
@@ -99,8 +99,8 @@ struct PairedDifference {
 // value = a_value - b_value, replicate r = a_replicates[r] - b_replicates[r]
 // (NaN replicates, where a resample left a set empty, are skipped). The
 // replicate vectors must have the same length (the same resamples).
-PairedDifference paired_difference(double a_value, std::span<const double> a_replicates, double b_value,
-                                   std::span<const double> b_replicates);
+PairedDifference paired_difference(double a_value, std::span<const double> a_replicates,
+                                   double b_value, std::span<const double> b_replicates);
 
 // A side's statistic (overlap or MAP) for a task: the metric's value, or the
 // mean of its metrics' values, with per-replicate values likewise. Returns
@@ -109,8 +109,8 @@ struct SideStatistic {
   double value = 0.0;
   std::vector<double> replicates;
 };
-bool side_statistic(const EvaluationResult& result, const ClaimSide& side, Comparison task, bool is_map,
-                    SideStatistic& out);
+bool side_statistic(const EvaluationResult& result, const ClaimSide& side, Comparison task,
+                    bool is_map, SideStatistic& out);
 
 struct ComparisonTest {
   ClaimComparison comparison;

@@ -118,7 +118,9 @@ struct EvaluationResult {
   // Wall time of each stage (loading, aligning, scoring, testing, timing).
   std::vector<std::pair<std::string, double>> stage_seconds;
 
-  const std::string& clip_name(const ClipRef& clip) const { return clip_names[clip.movement][clip.clip]; }
+  const std::string& clip_name(const ClipRef& clip) const {
+    return clip_names[clip.movement][clip.clip];
+  }
 };
 
 // Groups the takes (see takes.h), loads them, checks for duplicates, aligns,
@@ -133,7 +135,8 @@ EvaluationResult evaluate_takes(const TakeGrouping& grouping, const EvaluationOp
 // scoring. Every mode uses the same bootstrap resamples, so its results are
 // those evaluate_takes gives with that mode (apart from timing). Each
 // result's `seconds` counts the shared stages once plus its own.
-std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& grouping, const EvaluationOptions& options,
+std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& grouping,
+                                                      const EvaluationOptions& options,
                                                       std::span<const UtwMode> modes,
                                                       EvaluationProgress* progress = nullptr);
 

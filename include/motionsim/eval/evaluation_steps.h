@@ -53,12 +53,13 @@ EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOpt
 // Checks that a loaded take has every selected joint (Error(kIncompatible)
 // naming `path` otherwise) and returns the display names of the joints
 // measured on it (those of take 0 are the evaluation's joint_names).
-std::vector<std::string> check_take(const Motion& take, const EvaluationOptions& options, const std::string& path);
+std::vector<std::string> check_take(const Motion& take, const EvaluationOptions& options,
+                                    const std::string& path);
 
 // One warning per pair of takes (take numbers, i < j) holding identical
 // motion data (eval/duplicates.h), in the words evaluate_takes uses.
-std::vector<std::string> duplicate_take_warnings(const EvaluationPlan& plan,
-                                                 std::span<const std::pair<int, int>> duplicate_takes);
+std::vector<std::string> duplicate_take_warnings(
+    const EvaluationPlan& plan, std::span<const std::pair<int, int>> duplicate_takes);
 
 // The takes that the pairs `pairs` (indices into plan.sets.pairs) use,
 // directly or through their aligned clips, in increasing order: what a
@@ -97,16 +98,18 @@ class EvaluationClips {
 // Raw scores of a batch of pairs (PairScorer's score and per-joint values,
 // before the per-joint normalisation of the tests).
 struct PairScores {
-  std::vector<std::vector<double>> raw;                     // [metric][i], i-th pair of the batch
-  std::vector<std::vector<std::vector<double>>> per_joint;  // [metric][i][joint]; empty for correlations
+  std::vector<std::vector<double>> raw;  // [metric][i], i-th pair of the batch
+  std::vector<std::vector<std::vector<double>>>
+      per_joint;  // [metric][i][joint]; empty for correlations
 };
 
 // Every metric of the plan on the pairs `pairs` (indices into
 // plan.sets.pairs, any subset, any order), under UTW mode `mode` for
 // unequal lengths. The clips must hold the aligned clips the pairs use.
 // Runs the pairs in parallel; `advance` is called once per pair.
-PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOptions& options, UtwMode mode,
-                                  std::span<const int> pairs, const EvaluationClips& clips,
+PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOptions& options,
+                                  UtwMode mode, std::span<const int> pairs,
+                                  const EvaluationClips& clips,
                                   const std::function<void()>& advance = {});
 
 // The tests of every metric (overlap, MAP, bootstrap intervals, normality)
@@ -114,8 +117,9 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
 // result but for what the other steps measure: warnings beyond the plan's,
 // joint_names and joint_count (set here from `joint_names`), timing, and
 // the seconds. Throws Error(kUsage) when the scores do not match the plan.
-EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationOptions& options, UtwMode mode,
-                                   const PairScores& scores, const std::vector<std::string>& joint_names,
+EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationOptions& options,
+                                   UtwMode mode, const PairScores& scores,
+                                   const std::vector<std::string>& joint_names,
                                    EvaluationProgress* progress = nullptr);
 
 // The takes the per-frame timing uses (none when timing is off).
@@ -125,7 +129,8 @@ std::vector<int> timing_takes(const EvaluationPlan& plan, const EvaluationOption
 // pairs (take 0 of a movement with its take 1, then with its take 2),
 // single-threaded on the calling thread; sets result.timing and
 // result.timing_frames. Does nothing when timing is off.
-void time_evaluation_metrics(EvaluationResult& result, const EvaluationPlan& plan, const EvaluationOptions& options,
-                             const TakeSource& takes, EvaluationProgress* progress = nullptr);
+void time_evaluation_metrics(EvaluationResult& result, const EvaluationPlan& plan,
+                             const EvaluationOptions& options, const TakeSource& takes,
+                             EvaluationProgress* progress = nullptr);
 
 }  // namespace motionsim

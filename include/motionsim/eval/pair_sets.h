@@ -18,8 +18,8 @@
 namespace motionsim {
 
 enum class PairSet : unsigned char { kAligned, kNonAligned, kSimilar, kDissimilar };
-inline constexpr std::array<PairSet, 4> kAllPairSets = {PairSet::kAligned, PairSet::kNonAligned, PairSet::kSimilar,
-                                                        PairSet::kDissimilar};
+inline constexpr std::array<PairSet, 4> kAllPairSets = {PairSet::kAligned, PairSet::kNonAligned,
+                                                        PairSet::kSimilar, PairSet::kDissimilar};
 // "aligned", "non-aligned", "similar", "dissimilar".
 std::string_view pair_set_name(PairSet set);
 

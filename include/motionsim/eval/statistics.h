@@ -31,8 +31,8 @@ double normal_quantile(double p);
 double overlap_probability(std::span<const double> a, std::span<const double> b);
 // Scores pooled and sorted: `values` ascending, `in_a` the set of each,
 // `weights` their multiplicities. Linear time.
-double overlap_probability_sorted(std::span<const double> values, std::span<const std::uint8_t> in_a,
-                                  std::span<const int> weights);
+double overlap_probability_sorted(std::span<const double> values,
+                                  std::span<const std::uint8_t> in_a, std::span<const int> weights);
 
 // MAP test over the pooled scores of two sets. For each query score q, all
 // OTHER scores are ranked by |s - q|, walking outward from q's position in
@@ -46,7 +46,8 @@ double overlap_probability_sorted(std::span<const double> values, std::span<cons
 // has n = 0 and AP 0. O(Q^2) time, O(Q) memory. NaN when both sets are empty.
 double mean_average_precision(std::span<const double> a, std::span<const double> b);
 // As above on a pool sorted ascending (ties in input order), with weights.
-double mean_average_precision_sorted(std::span<const double> values, std::span<const std::uint8_t> in_a,
+double mean_average_precision_sorted(std::span<const double> values,
+                                     std::span<const std::uint8_t> in_a,
                                      std::span<const int> weights);
 
 // Sorts a pooled copy of a and b ascending, stable (a's scores before b's on

@@ -40,6 +40,7 @@ struct TakeGrouping {
 // Groups files (already sorted) by movement. Movements with fewer than three
 // takes are skipped with a warning; of more than three, the first three are
 // kept, with a warning naming those left out.
-TakeGrouping group_takes(const std::vector<std::string>& files, const std::optional<std::string>& group_regex = {});
+TakeGrouping group_takes(const std::vector<std::string>& files,
+                         const std::optional<std::string>& group_regex = {});
 
 }  // namespace motionsim

@@ -60,19 +60,19 @@ struct VariationOptions {
 
 // One Euler channel (x, y or z) of one joint, pooled over all movements.
 struct AxisVariation {
-  double range_deg = 0.0;        // median over takes of max - min
-  int locked_takes = 0;          // takes with range < kFlatSeriesRange
-  double offset_rms_deg = 0.0;   // RMS over aligned pairs of mean(a) - mean(t)
+  double range_deg = 0.0;          // median over takes of max - min
+  int locked_takes = 0;            // takes with range < kFlatSeriesRange
+  double offset_rms_deg = 0.0;     // RMS over aligned pairs of mean(a) - mean(t)
   double amplitude_log_rms = 0.0;  // RMS of ln(sd(a) / sd(t)); NaN when no series qualifies
   double gamma_log_rms = 0.0;      // RMS of ln gamma; NaN when no series qualifies
   double residual_rms_deg = 0.0;   // RMS over aligned pairs of the linear-fit residual
-  double noise_deg = 0.0;        // median over takes; 0 for locked series
+  double noise_deg = 0.0;          // median over takes; 0 for locked series
 };
 
 struct JointVariation {
-  std::string name;             // the selection's display name (e.g. "relbow")
-  std::string rig_joint;        // the joint in the first take's rig
-  std::string euler_order;      // of the first take, e.g. "ZXY"
+  std::string name;                   // the selection's display name (e.g. "relbow")
+  std::string rig_joint;              // the joint in the first take's rig
+  std::string euler_order;            // of the first take, e.g. "ZXY"
   std::array<AxisVariation, 3> axes;  // x, y, z
   double variance_share = 0.0;
 };
@@ -80,10 +80,10 @@ struct JointVariation {
 struct MovementTiming {
   std::string name;
   std::array<int, 3> frames{};
-  double length_ratio = 1.0;          // longest / shortest take
-  double path_rms_deviation = 0.0;    // mean over the six pairs, fraction of the input length
-  double path_max_deviation = 0.0;    // largest over the six pairs
-  double residual_rms_deg = 0.0;      // RMS of the linear-fit residual over pairs and moving series
+  double length_ratio = 1.0;        // longest / shortest take
+  double path_rms_deviation = 0.0;  // mean over the six pairs, fraction of the input length
+  double path_max_deviation = 0.0;  // largest over the six pairs
+  double residual_rms_deg = 0.0;    // RMS of the linear-fit residual over pairs and moving series
   std::optional<double> warp_recovery;  // share of frames within the tolerance, mean over pairs
 };
 
@@ -96,10 +96,10 @@ struct VariationReport {
   double amplitude_log_rms = 0.0;
   double gamma_log_rms = 0.0;
   double residual_rms_deg = 0.0;
-  double noise_deg = 0.0;             // median over takes and non-locked series
-  double length_log_sd = 0.0;         // SD of ln(frames / movement mean frames)
+  double noise_deg = 0.0;      // median over takes and non-locked series
+  double length_log_sd = 0.0;  // SD of ln(frames / movement mean frames)
   double length_ratio_median = 1.0;
-  double path_rms_deviation = 0.0;    // median over movements
+  double path_rms_deviation = 0.0;      // median over movements
   std::optional<double> warp_recovery;  // mean over movements, when every take has ground truth
   std::vector<std::string> warnings;
 };
@@ -107,7 +107,8 @@ struct VariationReport {
 // Loads the takes (one after the other on the calling thread), aligns and
 // measures them. Throws Error(kIncompatible) without a usable movement, and
 // whatever loading throws.
-VariationReport measure_variation(const TakeGrouping& grouping, const VariationOptions& options = {});
+VariationReport measure_variation(const TakeGrouping& grouping,
+                                  const VariationOptions& options = {});
 
 // The noise estimate above for one series (degrees); 0 for fewer than 11 samples.
 double smoothing_residual_noise(const std::vector<double>& series);

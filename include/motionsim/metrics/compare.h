@@ -45,8 +45,8 @@ struct CompareOptions {
 };
 
 struct CompareResult {
-  int frames = 0;        // frames scored (b's frame count)
-  JointPairing joints;   // the joints measured, a's and b's indices
+  int frames = 0;       // frames scored (b's frame count)
+  JointPairing joints;  // the joints measured, a's and b's indices
   std::vector<Metric> metrics;
   std::vector<MetricScore> scores;  // one per metric
 };
@@ -55,6 +55,7 @@ struct CompareResult {
 // Throws what pair_joints, the warps and PairScorer throw: Error(kIncompatible)
 // for joints missing on a rig or, under kNone, clips of different lengths.
 CompareResult compare_motions(const Motion& a, const Motion& b, const CompareOptions& options,
-                              const std::string& source_a = "first clip", const std::string& source_b = "second clip");
+                              const std::string& source_a = "first clip",
+                              const std::string& source_b = "second clip");
 
 }  // namespace motionsim

@@ -19,7 +19,9 @@ enum class DistanceKind : unsigned char { kAngular, kPosition, kVelocity, kPoint
 
 class Metric {
  public:
-  static Metric correlation(CorrelationMethod method, Parameterisation p) { return Metric(false, method, p, {}); }
+  static Metric correlation(CorrelationMethod method, Parameterisation p) {
+    return Metric(false, method, p, {});
+  }
   static Metric distance(DistanceKind kind) { return Metric(true, {}, {}, kind); }
   static std::optional<Metric> parse(std::string_view name);
   // All 19 in the paper's Table 1 order: parameterisations outer, methods

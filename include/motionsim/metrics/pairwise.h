@@ -44,7 +44,8 @@ void check_pairwise_clip(const PairwiseClip& clip, const CompareOptions& options
 // oneTBB (the caller's tbb::global_control limits the threads). Throws
 // Error(kUsage) for a clip index out of range, and otherwise what
 // compare_motions throws, for the first failing pair in pair order.
-std::vector<double> score_clip_pairs(std::span<const PairwiseClip> clips, std::span<const ClipPairIndex> pairs,
+std::vector<double> score_clip_pairs(std::span<const PairwiseClip> clips,
+                                     std::span<const ClipPairIndex> pairs,
                                      const CompareOptions& options);
 
 // The pairs of an n x n matrix in row-major order, as {a = column, b = row}:
@@ -57,12 +58,13 @@ std::vector<ClipPairIndex> matrix_pairs(int n, bool symmetric);
 // row-major: entry (i, j) = compare_motions(clips[j], clips[i]). With
 // `symmetric`, the entries above the diagonal are computed and mirrored
 // below it (entry (j, i) = entry (i, j) for j > i).
-std::vector<double> pairwise_matrix(std::span<const PairwiseClip> clips, const CompareOptions& options,
-                                    bool symmetric = true);
+std::vector<double> pairwise_matrix(std::span<const PairwiseClip> clips,
+                                    const CompareOptions& options, bool symmetric = true);
 
 // The queries x library block of one metric, row-major: entry (q, l) =
 // compare_motions(library[l], queries[q]).
-std::vector<double> pairwise_block(std::span<const PairwiseClip> queries, std::span<const PairwiseClip> library,
+std::vector<double> pairwise_block(std::span<const PairwiseClip> queries,
+                                   std::span<const PairwiseClip> library,
                                    const CompareOptions& options);
 
 }  // namespace motionsim

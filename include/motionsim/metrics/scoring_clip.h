@@ -32,7 +32,8 @@ class ScoringClip {
   // construction it is only read, so one ScoringClip may serve many threads.
   // Throws what extract_series throws (no authored Euler angles for an
   // Euler metric) and Error(kIncompatible) for joints out of range.
-  ScoringClip(const Motion& motion, std::vector<int> joints, int root, std::span<const Metric> metrics);
+  ScoringClip(const Motion& motion, std::vector<int> joints, int root,
+              std::span<const Metric> metrics);
 
   const Motion& motion() const { return *motion_; }
   std::span<const int> joints() const { return joints_; }
@@ -75,6 +76,7 @@ class ScoringClip {
 };
 
 // Unit quaternions of `joints`, frame-major: what the angular distance compares.
-std::vector<Eigen::Quaterniond> gather_unit_rotations(const Motion& motion, std::span<const int> joints);
+std::vector<Eigen::Quaterniond> gather_unit_rotations(const Motion& motion,
+                                                      std::span<const int> joints);
 
 }  // namespace motionsim

@@ -12,7 +12,8 @@
 namespace motionsim {
 
 // `viewer_pages` (write_viewer_pages) are linked in a section of their own.
-std::string html_report(const EvaluationResult& result, const std::vector<ViewerPageLink>& viewer_pages = {});
+std::string html_report(const EvaluationResult& result,
+                        const std::vector<ViewerPageLink>& viewer_pages = {});
 // Several runs of one data set under different UTW modes (`--utw both`):
 // Table 1 and the normality tests per mode, the claims side by side, the
 // timing of the first run, and score histograms per mode only for the
@@ -26,9 +27,11 @@ std::string html_report(std::span<const EvaluationResult> runs,
 // per UTW mode, and there is no scores.csv. Throws Error(kUsage) when `dir`
 // is one of `inputs` or an input file, and Error(kOutput) when it cannot be
 // written.
-void write_report_dir(const EvaluationResult& result, const std::string& dir, const std::vector<std::string>& inputs,
+void write_report_dir(const EvaluationResult& result, const std::string& dir,
+                      const std::vector<std::string>& inputs,
                       const std::vector<ViewerPageLink>& viewer_pages = {});
 void write_report_dir(std::span<const EvaluationResult> runs, const std::string& dir,
-                      const std::vector<std::string>& inputs, const std::vector<ViewerPageLink>& viewer_pages = {});
+                      const std::vector<std::string>& inputs,
+                      const std::vector<ViewerPageLink>& viewer_pages = {});
 
 }  // namespace motionsim

@@ -15,8 +15,8 @@ namespace motionsim {
 // One row of Table 1: a metric, or the mean of several (per
 // parameterisation, per correlation method).
 struct Table1Row {
-  std::string label;      // "Euler Pearson", "Euler mean", "Kendall mean", "Angular distance"
-  std::string key;        // metric name, or "mean-euler", "mean-kendall"
+  std::string label;  // "Euler Pearson", "Euler mean", "Kendall mean", "Angular distance"
+  std::string key;    // metric name, or "mean-euler", "mean-kendall"
   bool is_mean = false;
   // By Comparison; overlap and MAP with 95% bootstrap intervals. A mean
   // row's interval is the percentile interval of the replicate means (all

@@ -24,9 +24,9 @@ namespace motionsim {
 
 struct ViewerPageLink {
   PairSet set = PairSet::kAligned;
-  std::string kind;   // "best", "worst", "disagree"
-  int pair = 0;       // index into EvaluationResult::sets.pairs
-  int member = 0;     // index into the set's members (and MetricResult::scores)
+  std::string kind;  // "best", "worst", "disagree"
+  int pair = 0;      // index into EvaluationResult::sets.pairs
+  int member = 0;    // index into the set's members (and MetricResult::scores)
   // The metrics behind the choice and the pair's scores by them (as the
   // tests used them: distances normalised); `second_*` only for "disagree".
   std::string metric;
@@ -44,11 +44,14 @@ std::vector<ViewerPageLink> choose_viewer_pairs(const EvaluationResult& result);
 // (aligned clips by DTW) and writes one page per pair into `dir`/viewers/,
 // atomically. Throws Error(kOutput) when the folder cannot be written and
 // Error(kUsage) when a page would overwrite one of `inputs` or the takes.
-std::vector<ViewerPageLink> write_viewer_pages(const EvaluationResult& result, const EvaluationOptions& options,
-                                               const std::string& dir, const std::vector<std::string>& inputs);
+std::vector<ViewerPageLink> write_viewer_pages(const EvaluationResult& result,
+                                               const EvaluationOptions& options,
+                                               const std::string& dir,
+                                               const std::vector<std::string>& inputs);
 
 // The report's section: a table of the pages with why each was chosen.
 // Empty string for no pages.
-std::string viewer_pages_html(const EvaluationResult& result, const std::vector<ViewerPageLink>& pages);
+std::string viewer_pages_html(const EvaluationResult& result,
+                              const std::vector<ViewerPageLink>& pages);
 
 }  // namespace motionsim

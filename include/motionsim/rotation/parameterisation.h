@@ -16,7 +16,13 @@
 
 namespace motionsim {
 
-enum class Parameterisation : unsigned char { kEuler, kQuaternion, kMatrix, kDisplacement, kLogmap };
+enum class Parameterisation : unsigned char {
+  kEuler,
+  kQuaternion,
+  kMatrix,
+  kDisplacement,
+  kLogmap
+};
 
 inline constexpr Parameterisation kAllParameterisations[] = {
     Parameterisation::kEuler, Parameterisation::kQuaternion, Parameterisation::kMatrix,
@@ -56,16 +62,17 @@ void extract_pair_series(const Motion& a, std::span<const int> joints_a, const M
 // of `motion`'s frames (extract_series), or of a's frames then b's
 // (extract_pair_series).
 std::vector<Eigen::Vector4d> hemisphere_axes(const Motion& motion, std::span<const int> joints);
-std::vector<Eigen::Vector4d> pair_hemisphere_axes(const Motion& a, std::span<const int> joints_a, const Motion& b,
-                                                  std::span<const int> joints_b);
+std::vector<Eigen::Vector4d> pair_hemisphere_axes(const Motion& a, std::span<const int> joints_a,
+                                                  const Motion& b, std::span<const int> joints_b);
 // One joint's parameterisation_dims(p) columns from `column` on, every frame
 // down the rows, the quaternions in the hemisphere of `axis` (ignored by the
 // other parameterisations). `out` must already have the rows and columns.
-void write_joint_series(const Motion& motion, int joint, Parameterisation p, const Eigen::Vector4d& axis,
-                        Eigen::MatrixXd& out, Eigen::Index column);
+void write_joint_series(const Motion& motion, int joint, Parameterisation p,
+                        const Eigen::Vector4d& axis, Eigen::MatrixXd& out, Eigen::Index column);
 // True when every frame's rotation of `joint` lands in the same hemisphere
 // under both axes, so that its quaternion and log-map series are the same
 // under either, bit for bit.
-bool same_hemisphere(const Motion& motion, int joint, const Eigen::Vector4d& axis1, const Eigen::Vector4d& axis2);
+bool same_hemisphere(const Motion& motion, int joint, const Eigen::Vector4d& axis1,
+                     const Eigen::Vector4d& axis2);
 
 }  // namespace motionsim

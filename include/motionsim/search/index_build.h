@@ -28,7 +28,8 @@ namespace motionsim {
 // absolute, lexically normal path) removed. Throws Error(kInvalidInput) for a
 // path that does not exist, a named file that is not .bvh/.fbx, or a folder
 // holding no motion file.
-std::vector<std::string> collect_motion_files(const std::vector<std::string>& paths, bool recursive = false);
+std::vector<std::string> collect_motion_files(const std::vector<std::string>& paths,
+                                              bool recursive = false);
 
 struct SkippedFile {
   std::string path;
@@ -49,18 +50,18 @@ class IndexProgress {
 };
 
 struct IndexBuildOptions {
-  JointSelection joints;           // --joints
-  JointMapOverrides joint_map;     // --joint-map
-  bool recursive = false;          // --recursive
+  JointSelection joints;        // --joints
+  JointMapOverrides joint_map;  // --joint-map
+  bool recursive = false;       // --recursive
   IndexProgress* progress = nullptr;
 };
 
 struct IndexBuildReport {
   std::string output;
-  std::size_t files = 0;          // motion files considered
-  std::size_t clips_kept = 0;     // add: clips carried over from the library
-  std::size_t clips_added = 0;    // clips indexed from the files
-  std::size_t clip_count = 0;     // clips in the written index
+  std::size_t files = 0;                // motion files considered
+  std::size_t clips_kept = 0;           // add: clips carried over from the library
+  std::size_t clips_added = 0;          // clips indexed from the files
+  std::size_t clip_count = 0;           // clips in the written index
   std::vector<SkippedFile> skipped;     // files that could not be indexed
   std::vector<std::string> duplicates;  // add: files already in the library, left as indexed
   std::uint64_t bytes = 0;              // size of the written index
@@ -81,14 +82,15 @@ IndexBuildReport build_index(const std::vector<std::string>& paths, const std::s
 struct IndexedFile {
   std::optional<ClipFeatures> features;  // with the arrays to store, when the file could be indexed
   std::vector<NamedArray> arrays;
-  std::optional<SkippedFile> failure;    // otherwise why not (never thrown)
+  std::optional<SkippedFile> failure;  // otherwise why not (never thrown)
 };
 
 // Loads `path` and extracts its features and search summaries.
-IndexedFile index_file(const std::string& path, const JointSelection& joints, const JointMapOverrides& joint_map);
+IndexedFile index_file(const std::string& path, const JointSelection& joints,
+                       const JointMapOverrides& joint_map);
 // The same for a motion already loaded from `path` (its source path).
-IndexedFile index_motion(const Motion& motion, const std::string& path, const JointSelection& joints,
-                         const JointMapOverrides& joint_map);
+IndexedFile index_motion(const Motion& motion, const std::string& path,
+                         const JointSelection& joints, const JointMapOverrides& joint_map);
 // Appends the file's clip to `writer`, or records it in report.skipped (also
 // a clip the writer refuses: other joints than the library's, bad sizes),
 // counting it in report.clips_added, as build_index does. Throws what the

@@ -35,7 +35,7 @@ inline constexpr std::uint32_t kIndexFormatVersion = 1;
 // What a library was built with, stored once per index.
 struct IndexMetadata {
   std::uint32_t format_version = kIndexFormatVersion;  // of the file read; set by the writer
-  std::string joint_selection = "paper";  // the --joints spec (JointSelection::spec)
+  std::string joint_selection = "paper";               // the --joints spec (JointSelection::spec)
   JointMapOverrides joint_map;            // the --joint-map overrides; empty: built-in names
   std::vector<std::string> joint_labels;  // display name per selected joint, in order
   std::string take;                       // --take name; empty: each file's first take

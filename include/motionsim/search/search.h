@@ -50,14 +50,14 @@ std::string_view search_mode_name(SearchMode mode);
 
 struct SearchOptions {
   SearchMode mode = SearchMode::kClip;
-  int k = 10;                              // >= 1
-  DtwCost by = DtwCost::kAngular;          // DTW cost and distance metric
-  std::optional<double> band;              // Sakoe-Chiba band (clip mode only), as in docs/dtw.md
-  std::optional<Metric> rerank;            // a correlation metric: two-stage ranking (clip mode only)
-  int shortlist = 0;                       // distance-stage candidates for rerank; 0: 5 * k
-  std::vector<int> exclude;                // library indices never reported (e.g. the query itself)
-  int threads = 0;                         // 0: all cores
-  bool prune = true;                       // false: the brute-force scan (every candidate fully computed)
+  int k = 10;                      // >= 1
+  DtwCost by = DtwCost::kAngular;  // DTW cost and distance metric
+  std::optional<double> band;      // Sakoe-Chiba band (clip mode only), as in docs/dtw.md
+  std::optional<Metric> rerank;    // a correlation metric: two-stage ranking (clip mode only)
+  int shortlist = 0;               // distance-stage candidates for rerank; 0: 5 * k
+  std::vector<int> exclude;        // library indices never reported (e.g. the query itself)
+  int threads = 0;                 // 0: all cores
+  bool prune = true;               // false: the brute-force scan (every candidate fully computed)
 };
 
 struct SearchMatch {
@@ -75,15 +75,15 @@ struct PrunedCount {
 };
 
 struct SearchStats {
-  std::int64_t candidates = 0;     // library clips considered (excluded clips not counted)
+  std::int64_t candidates = 0;      // library clips considered (excluded clips not counted)
   std::vector<PrunedCount> pruned;  // every bound of the mode's cascade, zero counts included
-  std::int64_t dtw_computed = 0;   // candidates whose full DTW was run
-  std::int64_t skipped = 0;        // clips no DTW path can reach (band too narrow for their length)
+  std::int64_t dtw_computed = 0;    // candidates whose full DTW was run
+  std::int64_t skipped = 0;  // clips no DTW path can reach (band too narrow for their length)
   // Subsequence mode: cells of the recursion computed, and skipped because
   // no path through them can stay under the threshold.
   std::int64_t cells = 0;
   std::int64_t cells_pruned = 0;
-  double seconds = 0.0;            // wall time of the search
+  double seconds = 0.0;  // wall time of the search
 };
 
 struct SearchResult {
@@ -106,8 +106,9 @@ using ClipVerifier = std::function<void(int clip)>;
 // rig joint name and count) or, in subsequence mode, when the query is longer
 // than every library clip, or when a rerank metric needs Euler angles that a
 // clip lacks.
-SearchResult search_library(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
-                            const ClipArrayAccessor& arrays = {}, const ClipVerifier& verify = {});
+SearchResult search_library(const ClipView& query, std::span<const ClipView> library,
+                            const SearchOptions& options, const ClipArrayAccessor& arrays = {},
+                            const ClipVerifier& verify = {});
 
 // Sharded search: the library cut into contiguous shards [begin, end), each
 // searched on its own (motionsim.distributed runs them on cluster workers)
@@ -121,8 +122,9 @@ SearchResult search_library(const ClipView& query, std::span<const ClipView> lib
 // `shortlist` best, with their scores) in distance order; otherwise its
 // first k in search order. `options.exclude`, `arrays` and `verify` use
 // whole-library indices.
-SearchResult search_library_shard(const ClipView& query, std::span<const ClipView> library, std::size_t begin,
-                                  std::size_t end, const SearchOptions& options, const ClipArrayAccessor& arrays = {},
+SearchResult search_library_shard(const ClipView& query, std::span<const ClipView> library,
+                                  std::size_t begin, std::size_t end, const SearchOptions& options,
+                                  const ClipArrayAccessor& arrays = {},
                                   const ClipVerifier& verify = {});
 
 // The whole library's result from the results of shards that cover it, in
@@ -131,7 +133,8 @@ SearchResult search_library_shard(const ClipView& query, std::span<const ClipVie
 // to k) by (distance, clip); subsequence mode, the first k by (distance,
 // clip, end frame). The stats are summed (pruned per bound); `seconds` is
 // left 0 for the caller's wall time.
-SearchResult merge_search_shards(std::span<const SearchResult> shards, const SearchOptions& options);
+SearchResult merge_search_shards(std::span<const SearchResult> shards,
+                                 const SearchOptions& options);
 
 // Scores of pairs of index clips, each as clip mode scores a library clip
 // against a query: pair (a, b) is clip a aligned onto clip b by DTW (cost
@@ -139,8 +142,10 @@ SearchResult merge_search_shards(std::span<const SearchResult> shards, const Sea
 // position, clip_distance) or a correlation metric (rerank_score). In
 // parallel; throws Error(kUsage) for another metric, a band that cannot
 // connect two clips' ends, or an index out of range.
-std::vector<double> index_pair_scores(std::span<const ClipView> clips, std::span<const std::pair<int, int>> pairs,
-                                      const Metric& metric, std::optional<double> band = std::nullopt);
+std::vector<double> index_pair_scores(std::span<const ClipView> clips,
+                                      std::span<const std::pair<int, int>> pairs,
+                                      const Metric& metric,
+                                      std::optional<double> band = std::nullopt);
 
 // Clip mode's distance of one library clip (d above), computed plainly:
 // band, DTW over the whole cost matrix, the aligned frames, the distance.
@@ -154,12 +159,13 @@ double clip_distance(const ClipView& library_clip, const ClipView& query, DtwCos
 // scores the loaded takes (every rotation-based metric; the positions in a
 // feature array are not those of a rig). Used for the rerank stage.
 Motion clip_motion(const ClipView& clip);
-Motion aligned_clip_motion(const ClipView& library_clip, std::span<const int> input_frame_of_target, double fps);
+Motion aligned_clip_motion(const ClipView& library_clip, std::span<const int> input_frame_of_target,
+                           double fps);
 
 // The rerank score of one library clip: correlation `metric` between the
 // aligned clip and the query. Throws Error(kIncompatible) when the metric
 // needs Euler angles a clip lacks.
-double rerank_score(const ClipView& library_clip, const ClipView& query, const Metric& metric, DtwCost by,
-                    std::optional<double> band = std::nullopt);
+double rerank_score(const ClipView& library_clip, const ClipView& query, const Metric& metric,
+                    DtwCost by, std::optional<double> band = std::nullopt);
 
 }  // namespace motionsim

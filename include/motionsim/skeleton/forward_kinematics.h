@@ -10,10 +10,12 @@ namespace motionsim {
 
 // Global transforms of every joint at one frame. `out_global` has
 // joint_count() entries.
-void compute_global_transforms(const Motion& motion, int frame, std::span<Eigen::Isometry3d> out_global);
+void compute_global_transforms(const Motion& motion, int frame,
+                               std::span<Eigen::Isometry3d> out_global);
 
 // Global positions of every joint at one frame.
-void compute_global_positions(const Motion& motion, int frame, std::span<Eigen::Vector3d> out_positions);
+void compute_global_positions(const Motion& motion, int frame,
+                              std::span<Eigen::Vector3d> out_positions);
 
 // Positions of `joints` relative to `root` for every frame (eq. 2 of the
 // paper: the translation of H^-1 * G_j, with H the root's global transform).

@@ -19,7 +19,17 @@
 
 namespace motionsim {
 
-enum class PaperJoint : int { kRoot, kLShoulder, kLElbow, kLHip, kLKnee, kRShoulder, kRElbow, kRHip, kRKnee };
+enum class PaperJoint : int {
+  kRoot,
+  kLShoulder,
+  kLElbow,
+  kLHip,
+  kLKnee,
+  kRShoulder,
+  kRElbow,
+  kRHip,
+  kRKnee
+};
 inline constexpr int kPaperJointCount = 9;
 
 // "root", "lshoulder", "lelbow", "lhip", "lknee", "rshoulder", "relbow", "rhip", "rknee".
@@ -70,7 +80,8 @@ struct JointPairing {
 // and Error(kUsage) on an empty selection.
 // `source_a` and `source_b` name the clips in error messages (their paths).
 JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
-                         const JointMapOverrides& overrides = {}, const std::string& source_a = "first clip",
+                         const JointMapOverrides& overrides = {},
+                         const std::string& source_a = "first clip",
                          const std::string& source_b = "second clip");
 // The same with one map per rig (clips from different rigs, each with its
 // own map): `overrides_a` resolves the paper joints on `a`, `overrides_b` on `b`.

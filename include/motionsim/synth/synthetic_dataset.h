@@ -18,9 +18,9 @@
 // (is_locked_human_channel) stay exactly as authored (0). The time-warp
 // bounds and the drift are scaled per movement by
 // synthetic_movement_repeatability(), and the trunk's offsets and drift by
-// 0.25. The defaults are fitted to the BCU takes (docs/synth.md). The root's travel from its start is scaled by
-// amplitude, shifted by a floor offset, and its height recomputed from the
-// new leg angles so the feet stay on the floor. See docs/synth.md.
+// 0.25. The defaults are fitted to the BCU takes (docs/synth.md). The root's travel from its start
+// is scaled by amplitude, shifted by a floor offset, and its height recomputed from the new leg
+// angles so the feet stay on the floor. See docs/synth.md.
 //
 // Everything is drawn from std::mt19937_64 (specified exactly by the C++
 // standard) through motionsim's own uniform and normal transforms, seeded per
@@ -40,15 +40,16 @@ namespace motionsim {
 // Ranges the per-take variation is drawn from (uniformly unless stated).
 // Setting a range to zero width (or noise to 0) switches that transform off.
 struct SynthVariation {
-  double length_jitter = 0.15;      // frames x U(1 - j, 1 + j), rounded
-  double time_warp = 1.5;           // scales the bounds 0.2, 0.1, 0.05 of a_1, a_2, a_3 (x repeatability, at most 2)
-  double offset_deg = 2.7;          // per joint-axis offset U(-o, o)
-  double root_offset_cm = 5.0;      // floor position offset U(-r, r) in x and z
-  double amplitude_jitter = 0.08;   // amplitude U(1 - a, 1 + a)
-  double gamma_max = 1.15;          // gamma = exp(U(-ln g, ln g)), so in [1/g, g]
-  double noise_min_deg = 0.03;      // noise standard deviation U(min, max), degrees
-  double noise_max_deg = 0.12;      // (the root position gets 0.5 cm per degree)
-  double drift_deg = 4.5;           // RMS of each channel's smooth per-take drift, degrees
+  double length_jitter = 0.15;  // frames x U(1 - j, 1 + j), rounded
+  double time_warp =
+      1.5;  // scales the bounds 0.2, 0.1, 0.05 of a_1, a_2, a_3 (x repeatability, at most 2)
+  double offset_deg = 2.7;         // per joint-axis offset U(-o, o)
+  double root_offset_cm = 5.0;     // floor position offset U(-r, r) in x and z
+  double amplitude_jitter = 0.08;  // amplitude U(1 - a, 1 + a)
+  double gamma_max = 1.15;         // gamma = exp(U(-ln g, ln g)), so in [1/g, g]
+  double noise_min_deg = 0.03;     // noise standard deviation U(min, max), degrees
+  double noise_max_deg = 0.12;     // (the root position gets 0.5 cm per degree)
+  double drift_deg = 4.5;          // RMS of each channel's smooth per-take drift, degrees
 
   static SynthVariation none();  // every transform off: takes are the canonical movement
 };
@@ -58,10 +59,10 @@ struct SynthVariation {
 inline constexpr int kMaxSyntheticTakes = 10000;
 
 struct SynthOptions {
-  int movements = 9;        // 1..kMaxSyntheticMovements
-  int takes = 3;            // per movement, 1..kMaxSyntheticTakes
-  int frames = 300;         // canonical length; each take's varies by length_jitter; 10..100000
-  double fps = 120.0;       // (0, 1000]
+  int movements = 9;   // 1..kMaxSyntheticMovements
+  int takes = 3;       // per movement, 1..kMaxSyntheticTakes
+  int frames = 300;    // canonical length; each take's varies by length_jitter; 10..100000
+  double fps = 120.0;  // (0, 1000]
   std::uint64_t seed = 1;
   SynthVariation variation;
 };
@@ -140,6 +141,7 @@ struct SynthDatasetSummary {
 // these names are (over)written; nothing else in the folder is touched or
 // removed. Every file is written atomically. Throws Error(kUsage) for bad
 // options and Error(kOutput) when the folder cannot be created or written.
-SynthDatasetSummary write_synthetic_dataset(const SynthOptions& options, const std::string& out_dir);
+SynthDatasetSummary write_synthetic_dataset(const SynthOptions& options,
+                                            const std::string& out_dir);
 
 }  // namespace motionsim

@@ -37,7 +37,8 @@
 
 namespace motionsim {
 
-inline constexpr int kMaxSyntheticSequenceFrames = 3'000'000;  // the BVH reader takes 3.19 million of 21 joints
+inline constexpr int kMaxSyntheticSequenceFrames =
+    3'000'000;  // the BVH reader takes 3.19 million of 21 joints
 inline constexpr int kMaxSyntheticSequences = 99;
 
 struct SynthSequenceOptions {

@@ -57,12 +57,13 @@ struct CostImage {
   double max = 0.0;
 };
 // Throws Error(kUsage) for max_rows or max_cols < 1 and what DtwCost throws.
-CostImage downsampled_cost_matrix(const Motion& input, const Motion& target, const JointPairing& joints,
-                                  DtwCost cost, int max_rows, int max_cols);
+CostImage downsampled_cost_matrix(const Motion& input, const Motion& target,
+                                  const JointPairing& joints, DtwCost cost, int max_rows,
+                                  int max_cols);
 
 // One clip as the page draws it.
 struct ViewerClip {
-  std::string name;                      // display name (the file name)
+  std::string name;  // display name (the file name)
   double fps = 0.0;
   int frame_count = 0;
   std::vector<std::string> joint_names;  // every joint of the rig
@@ -92,15 +93,17 @@ struct ViewerAlignment {
 
 struct ViewerData {
   ViewerClip a, b;
-  std::vector<std::string> joint_labels;      // one per measured joint (JointPairing names)
-  std::vector<ViewerAlignment> alignments;    // dtw, utw, none (ViewWarp order)
-  ViewWarp initial = ViewWarp::kDtw;          // shown first
+  std::vector<std::string> joint_labels;    // one per measured joint (JointPairing names)
+  std::vector<ViewerAlignment> alignments;  // dtw, utw, none (ViewWarp order)
+  ViewWarp initial = ViewWarp::kDtw;        // shown first
   UtwMode utw = UtwMode::kSlerp;
   std::vector<Metric> metrics;                // all 19 unless asked otherwise
   CostImage cost;                             // angular cost, downsampled
   std::vector<std::pair<int, int>> dtw_path;  // (input frame, target frame), full resolution
   double dtw_total_cost = 0.0;
-  const ViewerAlignment& alignment(ViewWarp warp) const { return alignments[static_cast<int>(warp)]; }
+  const ViewerAlignment& alignment(ViewWarp warp) const {
+    return alignments[static_cast<int>(warp)];
+  }
 };
 
 struct ViewerOptions {
@@ -115,7 +118,7 @@ struct ViewerOptions {
 // are the display names. Throws what DTW and scoring throw (e.g. a clip too
 // long for DTW without a band); Error(kIncompatible) for UtwMode::kEuler on
 // a clip without Euler channels.
-ViewerData build_viewer_data(const Motion& a, const Motion& b, const JointPairing& joints, const ViewerOptions& options,
-                             std::string name_a, std::string name_b);
+ViewerData build_viewer_data(const Motion& a, const Motion& b, const JointPairing& joints,
+                             const ViewerOptions& options, std::string name_a, std::string name_b);
 
 }  // namespace motionsim

@@ -87,7 +87,8 @@ void write_warp_path_csv(const DtwResult& warp, std::ostream& out);
 // The lock-step curve behind it: C[f][f] for every frame f (for kAngular,
 // eq. 1 summed over the selected joints), so 0 where the clips agree at that
 // frame. Throws Error(kIncompatible) when the frame counts differ.
-std::vector<double> lockstep_frame_costs(const Motion& a, const Motion& b, const JointPairing& joints,
+std::vector<double> lockstep_frame_costs(const Motion& a, const Motion& b,
+                                         const JointPairing& joints,
                                          DtwCost cost = DtwCost::kAngular);
 double mean_lockstep_cost(const Motion& a, const Motion& b, const JointPairing& joints,
                           DtwCost cost = DtwCost::kAngular);
