@@ -19,6 +19,7 @@ endfunction()
 
 motionsim_add_fuzzer(fuzz_bvh)
 motionsim_add_fuzzer(fuzz_joint_map)
+motionsim_add_fuzzer(fuzz_joint_resolver)
 motionsim_add_fuzzer(fuzz_fbx)
 motionsim_add_fuzzer(fuzz_fbx_ascii)
 motionsim_add_fuzzer(fuzz_index)

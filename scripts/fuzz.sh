@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds one libFuzzer target with clang and runs it for a while.
 #
-#   scripts/fuzz.sh TARGET SECONDS      TARGET: fuzz_bvh | fuzz_joint_map | fuzz_fbx | fuzz_fbx_ascii | fuzz_index
+#   scripts/fuzz.sh TARGET SECONDS      TARGET: fuzz_bvh | fuzz_joint_map | fuzz_joint_resolver | fuzz_fbx | fuzz_fbx_ascii | fuzz_index
 #
 # - Configures build-fuzz (clang, -DMOTIONSIM_FUZZ=ON, the library compiled
 #   with -fsanitize=fuzzer-no-link,address,undefined through CMAKE_CXX_FLAGS).
@@ -24,13 +24,13 @@
 set -euo pipefail
 
 if [[ $# -ne 2 ]]; then
-  echo "usage: $0 TARGET SECONDS   (TARGET: fuzz_bvh, fuzz_joint_map, fuzz_fbx, fuzz_fbx_ascii, fuzz_index)" >&2
+  echo "usage: $0 TARGET SECONDS   (TARGET: fuzz_bvh, fuzz_joint_map, fuzz_joint_resolver, fuzz_fbx, fuzz_fbx_ascii, fuzz_index)" >&2
   exit 1
 fi
 target=$1
 seconds=$2
 case "$target" in
-  fuzz_bvh) dict=bvh.dict ;;
+  fuzz_bvh | fuzz_joint_resolver) dict=bvh.dict ;;
   fuzz_joint_map) dict=joint_map.dict ;;
   fuzz_fbx | fuzz_fbx_ascii) dict=fbx.dict ;;
   fuzz_index) dict=index.dict ;;

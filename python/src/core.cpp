@@ -11,6 +11,7 @@
 #include "bindings.h"
 #include "motionsim/core/error.h"
 #include "motionsim/core/motion_arrays.h"
+#include "motionsim/skeleton/posed_frames.h"
 
 namespace motionsim::python {
 namespace {
@@ -180,7 +181,9 @@ std::shared_ptr<PyMotion> from_arrays(py::object joint_names, py::object parents
   auto out = std::make_shared<PyMotion>();
   {
     py::gil_scoped_release release;
-    out->motion = std::make_shared<const Motion>(motion_from_arrays(arrays, name));
+    Motion motion = motion_from_arrays(arrays, name);
+    attach_posed_frames(motion);  // the joint resolver's topology rule, as a loaded file has
+    out->motion = std::make_shared<const Motion>(std::move(motion));
   }
   out->source = name;
   out->joint_map = std::move(map);

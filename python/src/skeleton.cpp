@@ -69,6 +69,40 @@ Returns
 -------
 (frames, joints, 3) float64 ndarray, new (read-only).
 )doc");
+  motion_class.def(
+      "joint_resolution",
+      [](const PyMotion& self) {
+        const JointResolution resolution = resolve_joints(*self.motion, self.joint_map);
+        const Skeleton& skeleton = self.motion->skeleton();
+        py::dict joints;
+        for (int i = 0; i < kPaperJointCount; ++i) {
+          const ResolvedJoint& joint = resolution.joints[i];
+          py::dict entry;
+          entry["joint"] = joint.index >= 0 ? py::object(py::str(skeleton.name(joint.index)))
+                                            : py::object(py::none());
+          entry["rule"] = std::string(joint_rule_name(joint.rule));
+          entry["detail"] = joint.detail;
+          joints[py::str(std::string(paper_joint_name(static_cast<PaperJoint>(i))))] = entry;
+        }
+        py::dict out;
+        out["joints"] = joints;
+        out["warnings"] = py::cast(resolution.warnings);
+        out["problem"] = resolution.complete() ? py::object(py::none())
+                                               : py::object(py::str(resolution.problem));
+        return out;
+      },
+      R"doc(
+How the paper's joints resolve on this motion's rig, as `motionsim info`
+shows it: the motion's joint_map first, then joint names (naming
+conventions), then the rig's topology and posed frames.
+
+Returns
+-------
+dict with "joints" ({paper joint: {"joint": rig joint name or None,
+"rule": "joint map" | "name" | "topology" | "missing", "detail": str}}),
+"warnings" (list of str: where names and topology disagree) and "problem"
+(None, or why the rig cannot be read, with the joint map lines to write).
+)doc");
   std::vector<std::string> paper;
   for (int i = 0; i < kPaperJointCount; ++i)
     paper.emplace_back(paper_joint_name(static_cast<PaperJoint>(i)));

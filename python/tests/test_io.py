@@ -150,3 +150,31 @@ def test_bcu_take_loads_like_cli_info():
     assert m.joint_names == [j["name"] for j in info["joints"]]
     q = m.rotations
     np.testing.assert_allclose(np.linalg.norm(q, axis=2), 1.0, atol=1e-12)
+
+
+def _numbered_copy(path, out):
+    """The BVH file with every joint renamed joint_00, joint_01, ... in hierarchy order."""
+    lines, n = [], 0
+    for line in pathlib.Path(path).read_text().splitlines():
+        words = line.split()
+        if len(words) == 2 and words[0] in ("ROOT", "JOINT"):
+            line = line[: line.index(words[0])] + f"{words[0]} joint_{n:02d}"
+            n += 1
+        lines.append(line)
+    out.write_text("\n".join(lines) + "\n")
+    return out
+
+
+def test_joint_resolution_is_the_cli_info_one(synth_takes, tmp_path):
+    """load() resolves joints as the command line does: by name, and by topology on a numbered rig."""
+    for path in (synth_takes[0], _numbered_copy(synth_takes[0], tmp_path / "numbered.bvh")):
+        info = cli_json("info", path, "--json")
+        resolution = motionsim.load(path).joint_resolution()
+        assert resolution["problem"] is None
+        assert resolution["warnings"] == info["resolution_warnings"]
+        assert resolution["joints"] == info["resolution"]
+    numbered = motionsim.load(tmp_path / "numbered.bvh").joint_resolution()
+    assert {j["rule"] for j in numbered["joints"].values()} == {"topology"}
+    mapped = motionsim.load(tmp_path / "numbered.bvh", joint_map={"lknee": "joint_03"})
+    assert mapped.joint_resolution()["joints"]["lknee"] == {
+        "joint": "joint_03", "rule": "joint map", "detail": "joint_03"}

@@ -1,5 +1,6 @@
 #include "motionsim/core/motion.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -40,6 +41,16 @@ Motion::Motion(std::shared_ptr<const Skeleton> skeleton, double fps, int frame_c
     }
   }
   if (has_euler) euler_.assign(samples, EulerAngles{});
+}
+
+void Motion::replace_skeleton(std::shared_ptr<const Skeleton> skeleton) {
+  const bool same =
+      skeleton && skeleton->joint_count() == skeleton_->joint_count() &&
+      std::equal(skeleton->names().begin(), skeleton->names().end(), skeleton_->names().begin()) &&
+      std::equal(skeleton->parents().begin(), skeleton->parents().end(),
+                 skeleton_->parents().begin());
+  if (!same) throw_usage("replace_skeleton: not the motion's rig");
+  skeleton_ = std::move(skeleton);
 }
 
 void Motion::set_euler(int frame, int joint, const EulerAngles& angles) {

@@ -33,7 +33,26 @@ Motion keep_joint_chains(const Motion& motion, std::span<const int> joints,
     desc.parent = desc.parent < 0 ? -1 : new_index[desc.parent];
     kept.push_back(std::move(desc));
   }
-  Motion out(std::make_shared<const Skeleton>(std::move(kept)), motion.fps(), motion.frame_count(),
+  // The posed frames and the topology rule's joints (what the joint
+  // resolver reads) of the kept joints: the cut-down rig resolves as the
+  // whole one did.
+  Skeleton cut(std::move(kept), {});
+  const int posed_frames = skeleton.posed_frame_count();
+  if (posed_frames > 0) {
+    std::vector<Eigen::Vector3d> posed;
+    posed.reserve(static_cast<std::size_t>(posed_frames) * old_index.size());
+    for (int k = 0; k < posed_frames; ++k) {
+      for (const int j : old_index)
+        posed.push_back(skeleton.posed_positions()[static_cast<std::size_t>(k) * count + j]);
+    }
+    std::optional<TopologyJoints> topology;
+    if (const TopologyJoints* whole = skeleton.topology_joints()) {
+      topology = *whole;
+      for (int& j : topology->index) j = j < 0 ? -1 : new_index[j];
+    }
+    cut = cut.with_posed_positions(std::move(posed), std::move(topology));
+  }
+  Motion out(std::make_shared<const Skeleton>(std::move(cut)), motion.fps(), motion.frame_count(),
              motion.has_euler());
   for (int f = 0; f < motion.frame_count(); ++f) {
     for (std::size_t k = 0; k < old_index.size(); ++k) {

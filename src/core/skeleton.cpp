@@ -50,6 +50,24 @@ Skeleton::Skeleton(std::vector<JointDesc> joints, const std::string& source) {
   }
 }
 
+Skeleton Skeleton::with_posed_positions(std::vector<Eigen::Vector3d> positions,
+                                        std::optional<TopologyJoints> topology) const {
+  if (positions.size() % names_.size() != 0)
+    throw_invalid_input({}, 0, "posed positions are not a whole number of frames");
+  for (const Eigen::Vector3d& p : positions) {
+    if (!p.allFinite()) throw_invalid_input({}, 0, "posed positions are not finite");
+  }
+  if (topology) {
+    for (int j : topology->index) {
+      if (j < -1 || j >= joint_count()) throw_invalid_input({}, 0, "topology joint out of range");
+    }
+  }
+  Skeleton out = *this;
+  out.posed_positions_ = std::move(positions);
+  out.topology_ = std::move(topology);
+  return out;
+}
+
 std::optional<int> Skeleton::find(std::string_view name) const {
   for (int i = 0; i < joint_count(); ++i) {
     if (names_[i] == name) return i;

@@ -22,6 +22,7 @@
 #include "io/bvh_channels.h"
 #include "motionsim/core/error.h"
 #include "motionsim/io/bvh.h"
+#include "motionsim/skeleton/posed_frames.h"
 
 namespace motionsim {
 namespace {
@@ -432,6 +433,7 @@ class Parser {
     Motion motion(skeleton, fps, static_cast<int>(frame_count), true);
     read_frames(motion, total_channels, frames_line_number);
     motion.unwrap_euler_curves();
+    attach_posed_frames(motion);  // for the joint resolver's topology rule
     return motion;
   }
 

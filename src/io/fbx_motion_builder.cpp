@@ -8,6 +8,7 @@
 #include "io/fbx_curve.h"
 #include "io/fbx_transform.h"
 #include "motionsim/core/error.h"
+#include "motionsim/skeleton/posed_frames.h"
 
 namespace motionsim::detail {
 namespace {
@@ -204,6 +205,7 @@ class Builder {
         }
       }
     }
+    attach_posed_frames(motion);  // for the joint resolver's topology rule
     return motion;
   }
 
@@ -272,11 +274,20 @@ class Builder {
 
   void find_joints() {
     const std::size_t n = scene_.models.size();
+    // Skeleton nodes: LimbNodes and animated nodes other than nulls (a
+    // rig's animated nulls are helpers: references, markers). A file with
+    // none is a hierarchy of animated nulls or plain models (hand-keyed
+    // files, exporters that write no LimbNode): those are its skeleton.
     std::vector<char> candidate(n, 0);
+    bool any = false;
     for (std::size_t m = 0; m < n; ++m) {
       const FbxModel& model = scene_.models[m];
       candidate[m] =
           model.type != "Null" && (animated(static_cast<int>(m)) || model.type == "LimbNode");
+      any = any || candidate[m];
+    }
+    if (!any) {
+      for (std::size_t m = 0; m < n; ++m) candidate[m] = animated(static_cast<int>(m));
     }
     // Depth-first from the scene root, children in connection order
     // (iterative: a deep hierarchy must not exhaust the stack). Models in a
@@ -309,8 +320,7 @@ class Builder {
         stack.push_back({children[c], parent_for_children});
     }
     if (candidate_model.empty()) {
-      throw_invalid_input(path_, 0,
-                          "FBX file has no skeleton (no animated node other than null nodes)");
+      throw_invalid_input(path_, 0, "FBX file has no skeleton (no LimbNode and no animated node)");
     }
     std::vector<int> subtree(candidate_model.size(), 1);
     for (std::size_t i = candidate_model.size(); i-- > 0;) {

@@ -7,32 +7,13 @@
 #include <sstream>
 
 #include "motionsim/core/error.h"
+#include "skeleton/joint_resolver.h"
 
 namespace motionsim {
 namespace {
 
 constexpr std::array<std::string_view, kPaperJointCount> kPaperNames = {
     "root", "lshoulder", "lelbow", "lhip", "lknee", "rshoulder", "relbow", "rhip", "rknee"};
-
-// Built-in rig namings, compared after normalize(): Vicon/MotionBuilder/CMU
-// and Mixamo first, then SMPL, Unreal, Daz/Poser and lowercase variants.
-// Note "LeftShoulder" is the clavicle on Vicon and Mixamo rigs, so it is not
-// a shoulder candidate; SMPL's "L_Shoulder" is the real shoulder.
-const std::array<std::vector<std::string_view>, kPaperJointCount> kCandidates = {{
-    {"hips", "pelvis", "hip", "root"},
-    {"leftarm", "l_shoulder", "leftupperarm", "upperarm_l", "lshldr", "left_shoulder",
-     "l_upperarm"},
-    {"leftforearm", "l_elbow", "leftlowerarm", "lowerarm_l", "lforearm", "left_elbow", "l_forearm"},
-    {"leftupleg", "l_hip", "leftupperleg", "leftthigh", "thigh_l", "lthigh", "left_hip", "l_thigh"},
-    {"leftleg", "l_knee", "leftlowerleg", "leftshin", "calf_l", "lshin", "left_knee", "l_calf"},
-    {"rightarm", "r_shoulder", "rightupperarm", "upperarm_r", "rshldr", "right_shoulder",
-     "r_upperarm"},
-    {"rightforearm", "r_elbow", "rightlowerarm", "lowerarm_r", "rforearm", "right_elbow",
-     "r_forearm"},
-    {"rightupleg", "r_hip", "rightupperleg", "rightthigh", "thigh_r", "rthigh", "right_hip",
-     "r_thigh"},
-    {"rightleg", "r_knee", "rightlowerleg", "rightshin", "calf_r", "rshin", "right_knee", "r_calf"},
-}};
 
 std::string lowercase(std::string_view text) {
   std::string out(text);
@@ -58,37 +39,6 @@ std::string trim(std::string_view text) {
   return std::string(text.substr(begin, end - begin));
 }
 
-// Exact name first, then the normalized name.
-std::optional<int> find_rig_joint(const Skeleton& skeleton, std::string_view name) {
-  if (auto exact = skeleton.find(name)) return exact;
-  const std::string wanted = normalize(name);
-  for (int j = 0; j < skeleton.joint_count(); ++j) {
-    if (normalize(skeleton.name(j)) == wanted) return j;
-  }
-  return std::nullopt;
-}
-
-std::optional<int> resolve_one(const Skeleton& skeleton, int paper,
-                               const JointMapOverrides& overrides) {
-  const auto override_it = overrides.find(std::string(kPaperNames[paper]));
-  if (override_it != overrides.end()) return find_rig_joint(skeleton, override_it->second);
-  for (std::string_view candidate : kCandidates[paper]) {
-    for (int j = 0; j < skeleton.joint_count(); ++j) {
-      if (normalize(skeleton.name(j)) == candidate) return j;
-    }
-  }
-  return std::nullopt;
-}
-
-std::string list_joint_names(const Skeleton& skeleton) {
-  std::string out;
-  for (int j = 0; j < skeleton.joint_count(); ++j) {
-    if (j > 0) out += ", ";
-    out += skeleton.name(j);
-  }
-  return out;
-}
-
 std::vector<std::string> split_list(std::string_view spec) {
   std::vector<std::string> out;
   std::size_t start = 0;
@@ -104,10 +54,37 @@ std::vector<std::string> split_list(std::string_view spec) {
 }
 
 int root_or_first(const Skeleton& skeleton, const JointMapOverrides& overrides) {
-  return resolve_one(skeleton, 0, overrides).value_or(0);
+  const int root = resolve_joints(skeleton, overrides).joints[0].index;
+  return root >= 0 ? root : 0;
 }
 
 }  // namespace
+
+namespace detail {
+
+// Exact name first, then the normalized name.
+std::optional<int> find_rig_joint(const Skeleton& skeleton, std::string_view name) {
+  if (auto exact = skeleton.find(name)) return exact;
+  const std::string wanted = normalize(name);
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    if (normalize(skeleton.name(j)) == wanted) return j;
+  }
+  return std::nullopt;
+}
+
+std::string list_joint_names(const Skeleton& skeleton) {
+  std::string out;
+  for (int j = 0; j < skeleton.joint_count(); ++j) {
+    if (j > 0) out += ", ";
+    out += skeleton.name(j);
+  }
+  return out;
+}
+
+}  // namespace detail
+
+using detail::find_rig_joint;
+using detail::list_joint_names;
 
 std::string_view paper_joint_name(PaperJoint joint) { return kPaperNames[static_cast<int>(joint)]; }
 
@@ -171,27 +148,7 @@ JointMapOverrides load_joint_map_csv(const std::string& path) {
 
 JointMap resolve_joint_map(const Skeleton& skeleton, const JointMapOverrides& overrides,
                            const std::string& source) {
-  JointMap map;
-  std::string missing;
-  for (int i = 0; i < kPaperJointCount; ++i) {
-    const std::optional<int> joint = resolve_one(skeleton, i, overrides);
-    if (!joint) {
-      if (!missing.empty()) missing += ", ";
-      missing += kPaperNames[i];
-      const auto override_it = overrides.find(std::string(kPaperNames[i]));
-      if (override_it != overrides.end()) missing += " (mapped to '" + override_it->second + "')";
-      continue;
-    }
-    map.index[i] = *joint;
-  }
-  if (!missing.empty()) {
-    throw Error(ErrorCode::kIncompatible,
-                "cannot find paper joint(s) " + missing +
-                    " on this rig; it has: " + list_joint_names(skeleton) +
-                    " (use --joint-map FILE with paper_joint,rig_joint lines)",
-                source);
-  }
-  return map;
+  return resolve_joints(skeleton, overrides).map(source);
 }
 
 JointSubset select_joints(const Skeleton& skeleton, const JointSelection& selection,
@@ -208,7 +165,8 @@ JointSubset select_joints(const Skeleton& skeleton, const JointSelection& select
     }
     return out;
   }
-  out.root = root_or_first(skeleton, overrides);
+  const JointResolution resolution = resolve_joints(skeleton, overrides);
+  out.root = std::max(resolution.joints[0].index, 0);
   if (spec == "all") {
     for (int j = 0; j < skeleton.joint_count(); ++j) {
       if (j == out.root) continue;
@@ -220,7 +178,9 @@ JointSubset select_joints(const Skeleton& skeleton, const JointSelection& select
   for (const std::string& item : split_list(selection.spec)) {
     std::optional<int> joint;
     if (auto paper = parse_paper_joint(item)) {
-      joint = resolve_one(skeleton, static_cast<int>(*paper), overrides);
+      const int found = resolution.joints[static_cast<int>(*paper)].index;
+      if (found < 0) resolution.map(source);  // throws, saying what is missing and why
+      joint = found;
     } else {
       joint = find_rig_joint(skeleton, item);
     }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "fuzz_index_harness.h"
+#include "fuzz_joint_resolver_harness.h"
 #include "motionsim/core/error.h"
 #include "motionsim/io/bvh.h"
 #include "motionsim/io/fbx.h"
@@ -64,6 +65,7 @@ TEST(FuzzRegressions, SeedFoldersArePresent) {
   // part of the project.
   EXPECT_FALSE(replay_files("fuzz_bvh").empty());
   EXPECT_FALSE(replay_files("fuzz_joint_map").empty());
+  EXPECT_FALSE(replay_files("fuzz_joint_resolver").empty());
   EXPECT_FALSE(replay_files("fuzz_fbx").empty());
   EXPECT_FALSE(replay_files("fuzz_index").empty());
 }
@@ -80,6 +82,15 @@ TEST(FuzzRegressions, Bvh) {
       const Motion again = parse_bvh(written.str(), file.string() + " (rewritten)");
       EXPECT_EQ(again.joint_count(), motion.joint_count());
       EXPECT_EQ(again.frame_count(), motion.frame_count());
+    });
+  }
+}
+
+TEST(FuzzRegressions, JointResolver) {
+  for (const fs::path& file : replay_files("fuzz_joint_resolver")) {
+    const std::string bytes = read_text_file(file);
+    expect_success_or_error(file, [&] {
+      fuzzing::check_joint_resolution(bytes, [](const char* what) { ADD_FAILURE() << what; });
     });
   }
 }

@@ -322,6 +322,83 @@ TEST(FbxAsciiRead, A270DegreeTurnBetweenTwoKeysTurns270Degrees) {
       1e-12);
 }
 
+// --- Skeletons of animated nulls ------------------------------------------------
+
+// A hierarchy of animated Null nodes and no LimbNode (hand-keyed files and
+// exporters that write none, as the public Assimp test file
+// 2013_BINARY_anims_with_full_rotations_between_keys.fbx): Root turns a full
+// turn about Z in four frames, Mid (10 cm along Root's X) a full turn back
+// about X, End sits 5 cm along Mid's Y.
+AsciiFbx animated_nulls(const std::string& type) {
+  AsciiFbx fbx;
+  fbx.model(1, "Root", type, 0, {});
+  fbx.model(2, "Mid", type, 1, {lcl_prop("Lcl Translation", {10, 0, 0})});
+  fbx.model(3, "End", type, 2, {lcl_prop("Lcl Translation", {0, 5, 0})});
+  fbx.stack(100, "Take", 0, 4 * kTicks120, 101);
+  fbx.curve_node(200, 101, 1, "Lcl Rotation", {});
+  fbx.curve(300, 200, 'Z', {0, 4 * kTicks120}, {0, 360}, {kLinear}, {0, 0, 0, 0});
+  fbx.curve_node(210, 101, 2, "Lcl Rotation", {});
+  fbx.curve(310, 210, 'X', {0, 4 * kTicks120}, {0, -360}, {kLinear}, {0, 0, 0, 0});
+  fbx.curve_node(220, 101, 3, "Lcl Translation", {0, 5, 0});
+  fbx.curve(320, 220, 'Y', {0, 4 * kTicks120}, {5, 5}, {kLinear}, {0, 0, 0, 0});
+  return fbx;
+}
+
+TEST(FbxAsciiRead, AHierarchyOfAnimatedNullsIsASkeletonWithTheFullTurnsBetweenKeys) {
+  for (const std::string type : {"Null", ""}) {
+    SCOPED_TRACE("node type '" + type + "'");
+    TempDir dir;
+    const Motion motion = read_fbx_file(animated_nulls(type).write(dir, "nulls.fbx"));
+    ASSERT_EQ(motion.joint_count(), 3);
+    ASSERT_EQ(motion.frame_count(), 5);
+    EXPECT_EQ(motion.skeleton().name(0), "Root");
+    EXPECT_EQ(motion.skeleton().parent(2), 1);
+    for (int f = 0; f < 5; ++f) {
+      // The authored values, 90 degrees a frame (never the short way round).
+      EXPECT_EQ(motion.euler(f, 0).xyz_deg.z(), 90.0 * f);
+      EXPECT_EQ(motion.euler(f, 1).xyz_deg.x(), -90.0 * f);
+      // End = Rz(t) ((10, 0, 0) + Rx(-t) (0, 5, 0)), t = 90 f degrees:
+      // Rx(-t) (0, 5, 0) = (0, 5 cos t, -5 sin t).
+      const double t = 90.0 * f * kDeg;
+      const Eigen::Vector3d in_root(10, 5 * std::cos(t), -5 * std::sin(t));
+      const Eigen::Vector3d expected(std::cos(t) * in_root.x() - std::sin(t) * in_root.y(),
+                                     std::sin(t) * in_root.x() + std::cos(t) * in_root.y(),
+                                     in_root.z());
+      EXPECT_LE((position_of(motion, f, "End") - expected).norm(), 1e-12) << f;
+    }
+  }
+}
+
+TEST(FbxAsciiRead, NullsBesideALimbNodeSkeletonStayHelpers) {
+  // The rule for files with LimbNodes is unchanged: an animated Null next to
+  // them (a reference, a marker) is not a joint.
+  AsciiFbx fbx = animated_nulls("LimbNode");
+  fbx.model(4, "Marker", "Null", 0, {});
+  fbx.curve_node(230, 101, 4, "Lcl Translation", {});
+  fbx.curve(330, 230, 'X', {0, 4 * kTicks120}, {0, 8}, {kLinear}, {0, 0, 0, 0});
+  TempDir dir;
+  const Motion motion = read_fbx_file(fbx.write(dir, "limbs.fbx"));
+  EXPECT_EQ(motion.joint_count(), 3);
+  EXPECT_FALSE(motion.skeleton().find("Marker"));
+}
+
+TEST(FbxAsciiRead, AFileWithNoAnimatedTransformIsStillRefused) {
+  AsciiFbx fbx;
+  fbx.model(1, "Root", "Null", 0, {});
+  fbx.model(2, "Child", "Null", 1, {lcl_prop("Lcl Translation", {10, 0, 0})});
+  fbx.stack(100, "Take", 0, 4 * kTicks120, 101);
+  TempDir dir;
+  const std::string path = fbx.write(dir, "still.fbx");
+  try {
+    read_fbx_file(path);
+    FAIL() << "expected a refusal";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_NE(std::string(e.what()).find("still.fbx"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("no LimbNode and no animated node"), std::string::npos);
+  }
+}
+
 // --- Takes, frame rate, units -------------------------------------------------------
 
 AsciiFbx two_takes() {

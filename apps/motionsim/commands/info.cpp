@@ -27,19 +27,20 @@ void run_info(const InfoOptions& options) {
                                           ? JointMapOverrides{}
                                           : load_joint_map_csv(options.joint_map_path);
 
+  // Which joint each rule found, and why the rig cannot be read when it cannot.
+  const JointResolution resolution = resolve_joints(skeleton, overrides);
   nlohmann::json mapped = nlohmann::json::object();
-  std::string mapping_problem;
-  try {
-    const JointMap map = resolve_joint_map(skeleton, overrides, options.file);
-    for (int i = 0; i < kPaperJointCount; ++i) {
-      mapped[std::string(paper_joint_name(static_cast<PaperJoint>(i)))] =
-          skeleton.name(map.index[i]);
-    }
-  } catch (const Error& e) {
-    if (e.code() != ErrorCode::kIncompatible) throw;
-    mapping_problem = e.message();
+  nlohmann::json resolved = nlohmann::json::object();
+  for (int i = 0; i < kPaperJointCount; ++i) {
+    const std::string paper(paper_joint_name(static_cast<PaperJoint>(i)));
+    const ResolvedJoint& joint = resolution.joints[i];
+    if (joint.index >= 0 && resolution.complete()) mapped[paper] = skeleton.name(joint.index);
+    resolved[paper] = {{"joint", joint.index >= 0 ? nlohmann::json(skeleton.name(joint.index))
+                                                  : nlohmann::json(nullptr)},
+                       {"rule", std::string(joint_rule_name(joint.rule))},
+                       {"detail", joint.detail}};
   }
-
+  const std::string& mapping_problem = resolution.problem;
   if (options.json) {
     nlohmann::json out;
     out["file"] = options.file;
@@ -66,6 +67,8 @@ void run_info(const InfoOptions& options) {
     }
     out["joints"] = joints;
     out["mapped"] = mapped;
+    out["resolution"] = resolved;
+    out["resolution_warnings"] = resolution.warnings;
     if (!mapping_problem.empty()) out["mapping_error"] = mapping_problem;
     print_json(out);
     return;
@@ -93,12 +96,25 @@ void run_info(const InfoOptions& options) {
   }
   if (mapping_problem.empty()) {
     std::cout << "  paper joints\n";
-    for (const auto& [paper, rig] : mapped.items()) {
-      std::cout << "    " << paper << std::string(11 - paper.size(), ' ') << rig.get<std::string>()
-                << "\n";
+    for (int i = 0; i < kPaperJointCount; ++i) {
+      const std::string paper(paper_joint_name(static_cast<PaperJoint>(i)));
+      const ResolvedJoint& joint = resolution.joints[i];
+      const std::string& rig = skeleton.name(joint.index);
+      std::cout << "    " << paper << std::string(11 - paper.size(), ' ') << rig
+                << std::string(rig.size() < 16 ? 16 - rig.size() : 1, ' ')
+                << joint_rule_name(joint.rule)
+                << (joint.detail.empty() ? std::string() : " (" + joint.detail + ")") << "\n";
     }
   } else {
     std::cout << "  paper joints: not all found: " << mapping_problem << "\n";
+  }
+  if (!resolution.warnings.empty()) {
+    // Grouped: the count and the first three (all of them in --json).
+    std::cerr << "motionsim: warning: " << options.file << ": names and topology disagree on "
+              << resolution.warnings.size() << " paper joint(s): ";
+    for (std::size_t w = 0; w < resolution.warnings.size() && w < 3; ++w)
+      std::cerr << (w ? "; " : "") << resolution.warnings[w];
+    std::cerr << (resolution.warnings.size() > 3 ? "; ..." : "") << "\n";
   }
 }
 

@@ -97,6 +97,12 @@ class Motion {
 
   void set_fps(double fps) { fps_ = fps; }
 
+  // Replaces the skeleton by `skeleton`, the same rig (joint names and
+  // parents) carrying more (Skeleton::with_posed_positions); other motions
+  // sharing the old skeleton are unaffected. Throws Error(kUsage) for
+  // another rig.
+  void replace_skeleton(std::shared_ptr<const Skeleton> skeleton);
+
  private:
   Motion(const Motion&) = default;
   std::size_t index(int frame, int joint) const {

@@ -48,6 +48,17 @@ struct JointDesc {
   std::vector<Channel> channels;
 };
 
+// The paper joints (root, lshoulder, lelbow, lhip, lknee, rshoulder, relbow,
+// rhip, rknee) as the joint resolver's topology rule found them on a posed
+// clip (see skeleton/joint_map.h), kept with the skeleton so that a
+// skeleton cut down to some joints (keep_joint_chains) still knows them.
+struct TopologyJoints {
+  std::vector<int> index;  // one per paper joint, -1 where not found
+  std::string problem;     // why not all were found; empty when all were
+  std::string found;       // what was found, for messages
+  bool complete() const { return problem.empty(); }
+};
+
 class Skeleton {
  public:
   // Validates (non-empty, exactly one root at index 0, parents before
@@ -82,6 +93,24 @@ class Skeleton {
   // a new skeleton from an old one).
   std::vector<JointDesc> descs() const;
 
+  // Global joint positions of a few frames of the clip this skeleton was
+  // loaded with, frame-major (frame k, joint j at k * joint_count() + j):
+  // what the joint resolver's topology rule reads (rest offsets alone do not
+  // say which way is up or left on every rig). Empty for a skeleton built
+  // without a clip. Loaders attach them (skeleton/posed_frames.h).
+  std::span<const Eigen::Vector3d> posed_positions() const { return posed_positions_; }
+  int posed_frame_count() const {
+    return names_.empty() ? 0 : static_cast<int>(posed_positions_.size() / names_.size());
+  }
+  // What the topology rule found on those frames, computed once by the
+  // loader (skeleton/joint_map.h reads it); nullptr when not computed.
+  const TopologyJoints* topology_joints() const { return topology_ ? &*topology_ : nullptr; }
+  // A copy carrying `positions` (a whole number of frames, finite; throws
+  // Error(kInvalidInput) otherwise) and, optionally, the topology rule's
+  // result on them (joint indices in range or -1).
+  Skeleton with_posed_positions(std::vector<Eigen::Vector3d> positions,
+                                std::optional<TopologyJoints> topology = std::nullopt) const;
+
  private:
   std::vector<std::string> names_;
   std::vector<int> parents_;
@@ -91,6 +120,8 @@ class Skeleton {
   std::vector<Eigen::Quaterniond> post_rotations_;
   std::vector<std::optional<Eigen::Vector3d>> end_sites_;
   std::vector<std::vector<Channel>> channels_;
+  std::vector<Eigen::Vector3d> posed_positions_;
+  std::optional<TopologyJoints> topology_;
 };
 
 }  // namespace motionsim

@@ -2,11 +2,24 @@
 // Resolving the paper's joints (root plus left/right shoulder, elbow, hip,
 // knee) on a rig, and selecting the joints a metric runs on.
 //
-// Built-in namings: Vicon/MotionBuilder and CMU (`Hips`, `RightArm`,
-// `RightForeArm`, `RightUpLeg`, `RightLeg`), Mixamo (the same names behind a
-// `mixamorig:` or similar `prefix:`), SMPL (`Pelvis`, `R_Shoulder`,
-// `R_Elbow`, `R_Hip`, `R_Knee`) and a few common variants. A user map is a
-// CSV file of `paper_joint,rig_joint` lines that overrides them.
+// Three rules, in this order, each joint recording the one that found it:
+//  1. the user's joint map (a CSV of `paper_joint,rig_joint` lines), which
+//     overrides the others joint by joint;
+//  2. names, understood by joint_names.h: Vicon/MotionBuilder/CMU, Mixamo,
+//     Rokoko, SMPL/SMPL-X, Unreal (UE4/UE5 mannequin), Unity Humanoid,
+//     Blender Rigify (DEF-/ORG-), 3ds Max Biped, Daz/Poser, Bandai and the
+//     BCU rig; the root is the `Hips`/`Pelvis` joint above both hips, else
+//     the hips' nearest common ancestor;
+//  3. topology, for the joints names leave unfound, from the hierarchy and
+//     the posed frames a loader attaches to the skeleton
+//     (Skeleton::posed_positions): the pelvis, the two legs (the chains
+//     reaching lowest), the two arms (mirrored chains above the pelvis), the
+//     hip/knee and shoulder/elbow by chain position, left and right from the
+//     facing direction of the feet.
+// Where names and topology both find a joint and disagree, the names win
+// and the resolution carries a warning. A rig neither rule reads fully (a
+// quadruped, a missing limb) is refused with what was found and the joint
+// map lines to write.
 
 #include <array>
 #include <map>
@@ -15,6 +28,7 @@
 #include <string_view>
 #include <vector>
 
+#include "motionsim/core/motion.h"
 #include "motionsim/core/skeleton.h"
 
 namespace motionsim {
@@ -54,8 +68,41 @@ struct JointMap {
   std::vector<int> measured() const;
 };
 
-// Throws Error(kIncompatible) listing the missing paper joints and the joints
-// the rig has, naming `source`.
+// Which rule found a paper joint.
+enum class JointRule { kMissing, kJointMap, kName, kTopology };
+std::string_view joint_rule_name(JointRule rule);  // "missing", "joint map", "name", "topology"
+
+struct ResolvedJoint {
+  int index = -1;  // -1 when not found
+  JointRule rule = JointRule::kMissing;
+  // name: the word matched and the conventions using it ("upperarm: Unity
+  // Humanoid, Unreal, ..."); topology: the chain position read
+  // ("leg chain, proximal joint"); joint map: the CSV's joint name.
+  std::string detail;
+};
+
+struct JointResolution {
+  std::array<ResolvedJoint, kPaperJointCount> joints;  // in PaperJoint order
+  std::vector<std::string> warnings;                   // e.g. names and topology disagree
+  // Empty when every paper joint was found; otherwise one line: the joints
+  // missing, what each rule found, the rig's joints and the joint map lines
+  // to write.
+  std::string problem;
+  bool complete() const { return problem.empty(); }
+  // The indices; throws Error(kIncompatible) with `problem` naming `source`
+  // when incomplete.
+  JointMap map(const std::string& source = {}) const;
+};
+
+// Never throws for a rig it cannot read: the result says what is missing.
+JointResolution resolve_joints(const Skeleton& skeleton, const JointMapOverrides& overrides = {});
+// The same for a motion whose skeleton carries no posed frames (one built
+// in memory): they are sampled from the motion first.
+JointResolution resolve_joints(const Motion& motion, const JointMapOverrides& overrides = {});
+
+// resolve_joints(...).map(source): throws Error(kIncompatible) listing the
+// missing paper joints, what was found and the joints the rig has, naming
+// `source`.
 JointMap resolve_joint_map(const Skeleton& skeleton, const JointMapOverrides& overrides = {},
                            const std::string& source = {});
 

@@ -1,0 +1,1 @@
+motionsim_add_benchmark(motionsim_skeleton_bench joint_resolver_bench.cpp)
