@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "motionsim/core/error.h"
@@ -16,11 +17,30 @@ namespace {
 
 constexpr std::string_view kWarpNames[kViewWarpCount] = {"dtw", "utw", "none"};
 
+// A joint's local transform counts as unchanged when it stays within
+// rounding of the file's numbers of frame 0's: translation within 1e-9 of
+// the offset's length (plus 1e-9 of the file's unit), rotation within 1e-9
+// rad. Bandai's joint_Root is exactly zero in every frame.
+constexpr double kStill = 1e-9;
+
+bool moves(const Motion& motion, int joint) {
+  const Eigen::Vector3d t0 = motion.translation(0, joint);
+  const Eigen::Quaterniond q0 = motion.rotation(0, joint).normalized();
+  const double reach = kStill * (1.0 + t0.norm());
+  for (int f = 1; f < motion.frame_count(); ++f) {
+    // Written so that NaN counts as moving (the joint stays drawn).
+    if (!((motion.translation(f, joint) - t0).norm() <= reach)) return true;
+    if (!(q0.angularDistance(motion.rotation(f, joint).normalized()) <= kStill)) return true;
+  }
+  return false;
+}
+
 ViewerClip make_clip(const Motion& motion, std::string name, const std::vector<int>& measured,
                      int root) {
   ViewerClip clip;
   clip.name = std::move(name);
   clip.fps = motion.fps();
+  clip.fps_label = frame_rate_label(motion.fps());
   clip.frame_count = motion.frame_count();
   const Skeleton& skeleton = motion.skeleton();
   const int joints = skeleton.joint_count();
@@ -28,6 +48,7 @@ ViewerClip make_clip(const Motion& motion, std::string name, const std::vector<i
   clip.parents.assign(skeleton.parents().begin(), skeleton.parents().end());
   clip.measured = measured;
   clip.root = root;
+  clip.static_roots = static_roots(motion, measured);
   clip.positions.resize(static_cast<std::size_t>(motion.frame_count()) *
                         static_cast<std::size_t>(joints) * 3);
   std::vector<Eigen::Vector3d> frame(static_cast<std::size_t>(joints));
@@ -36,6 +57,20 @@ ViewerClip make_clip(const Motion& motion, std::string name, const std::vector<i
     compute_global_positions(motion, f, frame);
     for (const Eigen::Vector3d& p : frame) {
       for (int c = 0; c < 3; ++c) *out++ = static_cast<float>(p[c]);
+    }
+  }
+  std::vector<char> drawn(static_cast<std::size_t>(joints), 1);
+  for (int j : clip.static_roots) drawn[j] = 0;
+  clip.bounds_min.fill(std::numeric_limits<float>::infinity());
+  clip.bounds_max.fill(-std::numeric_limits<float>::infinity());
+  const float* p = clip.positions.data();
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    for (int j = 0; j < joints; ++j, p += 3) {
+      if (!drawn[j]) continue;
+      for (int c = 0; c < 3; ++c) {
+        clip.bounds_min[c] = std::min(clip.bounds_min[c], p[c]);
+        clip.bounds_max[c] = std::max(clip.bounds_max[c], p[c]);
+      }
     }
   }
   return clip;
@@ -66,6 +101,34 @@ std::vector<double> score_all(const Motion& a, const Motion& b, const JointPairi
 }
 
 }  // namespace
+
+std::string frame_rate_label(double fps) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f", fps);
+  std::string label = text;
+  if (label.find('.') != std::string::npos) {
+    while (label.back() == '0') label.pop_back();
+    if (label.back() == '.') label.pop_back();
+  }
+  return label;
+}
+
+std::vector<int> static_roots(const Motion& motion, std::span<const int> measured) {
+  const Skeleton& skeleton = motion.skeleton();
+  const std::span<const int> parents = skeleton.parents();
+  std::vector<int> out;
+  for (int root = 0; root < skeleton.joint_count(); ++root) {
+    if (parents[root] != -1) continue;
+    if (std::find(measured.begin(), measured.end(), root) != measured.end()) continue;
+    if (moves(motion, root)) continue;
+    bool child_moves = false;
+    for (int child = root + 1; child < skeleton.joint_count() && !child_moves; ++child) {
+      child_moves = parents[child] == root && moves(motion, child);
+    }
+    if (child_moves) out.push_back(root);
+  }
+  return out;
+}
 
 std::string_view view_warp_name(ViewWarp warp) { return kWarpNames[static_cast<int>(warp)]; }
 

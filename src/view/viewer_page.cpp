@@ -43,10 +43,17 @@ std::string b64_i32(const std::vector<std::int32_t>& values) {
 }
 
 nlohmann::json clip_json(const ViewerClip& clip) {
-  return {{"name", clip.name},          {"fps", clip.fps},
-          {"frames", clip.frame_count}, {"joints", clip.joint_names},
-          {"parents", clip.parents},    {"measured", clip.measured},
-          {"root", clip.root},          {"positions", b64_f32(clip.positions)}};
+  return {{"name", clip.name},
+          {"fps", clip.fps},
+          {"fpsLabel", clip.fps_label},
+          {"frames", clip.frame_count},
+          {"joints", clip.joint_names},
+          {"parents", clip.parents},
+          {"measured", clip.measured},
+          {"root", clip.root},
+          {"staticRoots", clip.static_roots},
+          {"bounds", {{"min", clip.bounds_min}, {"max", clip.bounds_max}}},
+          {"positions", b64_f32(clip.positions)}};
 }
 
 // Cost image cells as bytes, 0 at the image's minimum and 255 at its maximum.

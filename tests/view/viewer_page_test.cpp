@@ -80,6 +80,14 @@ TEST(ViewerDataJson, DecodesToTheComputedValues) {
   EXPECT_EQ(json["b"]["joints"].size(), 3u);
   EXPECT_EQ(floats_of(json["a"]["positions"]), data.a.positions);
   EXPECT_EQ(floats_of(json["b"]["positions"]), data.b.positions);
+  // The exact rate and the rounded one shown; no static root in this rig.
+  EXPECT_EQ(json["a"]["fps"].get<double>(), data.a.fps);
+  EXPECT_EQ(json["a"]["fpsLabel"], frame_rate_label(data.a.fps));
+  EXPECT_TRUE(json["a"]["staticRoots"].empty());
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(json["b"]["bounds"]["min"][c].get<float>(), data.b.bounds_min[c]);
+    EXPECT_EQ(json["b"]["bounds"]["max"][c].get<float>(), data.b.bounds_max[c]);
+  }
   const std::vector<std::int32_t> map = ints_of(json["alignments"]["dtw"]["map"]);
   EXPECT_EQ(std::vector<int>(map.begin(), map.end()),
             data.alignment(ViewWarp::kDtw).input_frame_of_target);

@@ -16,14 +16,53 @@ export class OrbitCamera {
     this.update();
   }
 
-  // Looks at the centre of `box` from far enough to see all of it.
-  frame(box) {
+  // Frames `box` (both clips over the whole take) from a three-quarter view
+  // (`yaw`, slightly above): from the nearest distance at which every one
+  // of `points` (each(callback) calls back with [x, y, z]; default: the
+  // box's corners) projects inside `fill` of a canvas `aspect` (width /
+  // height) wide, with the target moved so that they are centred. So the
+  // motion fills the view along its tighter side, whatever the canvas's shape.
+  frame(box, { aspect = 1, yaw = 0.6, fill = 0.9, points = null } = {}) {
     const size = Math.max(box.max[0] - box.min[0], box.max[1] - box.min[1], box.max[2] - box.min[2], 1e-6);
+    const each = points || ((callback) => {
+      for (let i = 0; i < 8; ++i) callback([0, 1, 2].map((c) => ((i >> c) & 1 ? box.max[c] : box.min[c])));
+    });
     this.target = [(box.min[0] + box.max[0]) / 2, (box.min[1] + box.max[1]) / 2, (box.min[2] + box.max[2]) / 2];
-    this.distance = (0.45 * size) / Math.tan(this.fovY / 2);
     this.near = size * 1e-3;
-    this.yaw = 0.6;
+    this.yaw = yaw;
     this.pitch = 0.22;
+    this.distance = 1;
+    this.update();  // the view's axes depend on yaw and pitch only
+    const ty = Math.tan(this.fovY / 2) * fill, tx = ty * Math.max(aspect, 1e-3);
+    // A point at (x, y) across the view and z along it from the target
+    // projects inside when |x| <= tx (D + z) and |y| <= ty (D + z), for the
+    // eye at distance D: D >= |x| / tx - z and D >= |y| / ty - z.
+    const fit = () => {
+      let distance = 0;
+      each((p) => {
+        const d = sub(p, this.target);
+        const x = dot(d, this.right), y = dot(d, this.up), z = dot(d, this.forward);
+        distance = Math.max(distance, Math.abs(x) / tx - z, Math.abs(y) / ty - z, this.near * 10 - z);
+      });
+      return distance;
+    };
+    for (let pass = 0; pass < 2; ++pass) {
+      // Centre the projections: move the target in the view plane by the
+      // middle of their extent (exact at the target's depth), then refit.
+      const distance = fit();
+      const lo = [Infinity, Infinity], hi = [-Infinity, -Infinity];
+      each((p) => {
+        const d = sub(p, this.target);
+        const depth = distance + dot(d, this.forward);
+        const u = dot(d, this.right) / depth, v = dot(d, this.up) / depth;
+        lo[0] = Math.min(lo[0], u); hi[0] = Math.max(hi[0], u);
+        lo[1] = Math.min(lo[1], v); hi[1] = Math.max(hi[1], v);
+      });
+      if (!(lo[0] <= hi[0])) break;  // no points
+      const du = ((lo[0] + hi[0]) / 2) * distance, dv = ((lo[1] + hi[1]) / 2) * distance;
+      for (let c = 0; c < 3; ++c) this.target[c] += du * this.right[c] + dv * this.up[c];
+    }
+    this.distance = fit();
     this.update();
   }
 

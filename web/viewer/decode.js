@@ -36,8 +36,9 @@ function decodeClip(raw, label) {
                     raw.frames * joints * 3);
   }
   return {
-    label, name: raw.name, fps: raw.fps, frames: raw.frames, joints: raw.joints, parents: raw.parents,
-    measured: raw.measured, root: raw.root, positions,
+    label, name: raw.name, fps: raw.fps, fpsLabel: raw.fpsLabel, frames: raw.frames, joints: raw.joints,
+    parents: raw.parents, measured: raw.measured, root: raw.root, positions,
+    staticRoots: new Set(raw.staticRoots), bounds: raw.bounds,
   };
 }
 

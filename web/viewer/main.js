@@ -1,7 +1,7 @@
 // The viewer: decodes the page's data, keeps the state (inspectable as
 // window.motionsimViewer.state) and redraws the stage and panels from it.
 import { decodeViewerData } from "motionsim/decode.js";
-import { clipBounds, jointPosition, placement } from "motionsim/pose.js";
+import { drawn, jointPosition, placement } from "motionsim/pose.js";
 import { OrbitCamera } from "motionsim/camera.js";
 import { CLIP_COLOURS, drawScene, gridStep } from "motionsim/scene.js";
 import { CostPlot, CurvePlot, formatScore, jointColour, renderScores } from "motionsim/plots.js";
@@ -48,7 +48,7 @@ function start() {
     state.offsets = { A: place.a, B: place.b };
     const box = { min: [Infinity, Infinity, Infinity], max: [-Infinity, -Infinity, -Infinity] };
     for (const [clip, off] of [[a, place.a], [b, place.b]]) {
-      const cb = clipBounds(clip);
+      const cb = clip.bounds;  // the drawn joints over the whole take (the library's)
       for (let c = 0; c < 3; ++c) {
         box.min[c] = Math.min(box.min[c], cb.min[c] + off[c]);
         box.max[c] = Math.max(box.max[c], cb.max[c] + off[c]);
@@ -58,9 +58,34 @@ function start() {
     const step = gridStep(size * 1.6);
     const pad = size * 0.35;
     stage = {
-      box, height: place.height,
+      box, height: place.height, travel: place.travel,
       grid: { floor: place.floor, step, min: [box.min[0] - pad, box.min[2] - pad], max: [box.max[0] + pad, box.max[2] + pad] },
     };
+  }
+
+  // Both clips' bounds over the whole take, fitted to the stage's shape,
+  // seen three-quarter from the side of the main travel (a walk along Z
+  // runs across the screen, not into it).
+  function frameCamera() {
+    camera.frame(stage.box, {
+      aspect: canvas.clientWidth / Math.max(1, canvas.clientHeight),
+      yaw: stage.travel === 2 ? 0.6 + Math.PI / 2 : 0.6,
+      points: stagePoints,
+    });
+  }
+
+  // Every drawn joint of both clips at every frame, where the stage puts it.
+  function stagePoints(callback) {
+    for (const [clip, offset] of [[a, state.offsets.A], [b, state.offsets.B]]) {
+      const n = clip.joints.length, p = clip.positions;
+      for (let f = 0; f < clip.frames; ++f) {
+        for (let j = 0; j < n; ++j) {
+          if (!drawn(clip, j)) continue;
+          const i = (f * n + j) * 3;
+          callback([p[i] + offset[0], p[i + 1] + offset[1], p[i + 2] + offset[2]]);
+        }
+      }
+    }
   }
 
   function updateJoints() {
@@ -105,7 +130,7 @@ function start() {
       labelled: state.layout === "overlay" ? ["B"] : ["A", "B"],
     });
     const alignment = data.alignments[state.warp];
-    curvePlot.draw({ warp: state.warp, distance: alignment.distance, k, frames: b.frames, frame: state.frame, hidden, fps: b.fps });
+    curvePlot.draw({ warp: state.warp, distance: alignment.distance, k, frames: b.frames, frame: state.frame, hidden, fpsLabel: b.fpsLabel });
     costPlot.draw({ warp: state.warp, map: alignment.map, frame: state.frame });
     state.renders += 1;
   }
@@ -155,7 +180,7 @@ function start() {
     $("btn-layout").textContent = state.layout === "side" ? "Side by side" : "Overlaid";
     $("btn-layout").classList.toggle("on", state.layout === "overlay");
     layoutStage();
-    camera.frame(stage.box);
+    frameCamera();
     updateReadouts();
     render();
   }
@@ -165,6 +190,7 @@ function start() {
 
   const viewer = {
     state, data, camera, curvePlot, costPlot,
+    get stage() { return stage; },  // box (both clips placed, whole take), floor grid, travel axis
     setFrame: (f) => setFrame(f),
     step: (n) => setFrame(state.frame + n),
     setWarp, setLayout, play, pause,
@@ -176,7 +202,7 @@ function start() {
     },
     toggleLabels: () => { state.labels = !state.labels; $("btn-labels").classList.toggle("on", state.labels); render(); },
     toggleHelp: () => { $("help").hidden = !$("help").hidden; },
-    resetCamera: () => { camera.frame(stage.box); render(); },
+    resetCamera: () => { frameCamera(); render(); },
     render: (now) => render(now === true),
   };
   window.motionsimViewer = viewer;
@@ -184,8 +210,9 @@ function start() {
   // Static parts of the page.
   $("name-a").textContent = a.name;
   $("name-b").textContent = b.name;
-  $("info-a").textContent = a.frames + " frames, " + a.fps + " fps";
-  $("info-b").textContent = b.frames + " frames, " + b.fps + " fps";
+  // Rounded rates ("30 fps"): the exact ones are in data.a.fps / data.b.fps.
+  $("info-a").textContent = a.frames + " frames, " + a.fpsLabel + " fps";
+  $("info-b").textContent = b.frames + " frames, " + b.fpsLabel + " fps";
   $("frames-a").textContent = a.frames - 1;
   $("frames-b").textContent = b.frames - 1;
   $("scrubber").max = b.frames - 1;
@@ -214,7 +241,7 @@ function start() {
     },
   });
   layoutStage();
-  camera.frame(stage.box);
+  frameCamera();
   setWarp(state.warp);
   const prepared = performance.now();
   render(true);

@@ -75,7 +75,7 @@ export class CurvePlot {
     ctx.scale(dpr, dpr);
     const { left, right, top, bottom } = this.margin;
     const pw = w - left - right, ph = h - top - bottom;
-    const { distance, k, frames, hidden, fps } = view;
+    const { distance, k, frames, hidden, fpsLabel } = view;
     let peak = 0;
     for (let i = 0; i < distance.length; ++i) if (!hidden.has(i % k) && distance[i] > peak) peak = distance[i];
     const yTicks = niceTicks(0, peak > 0 ? peak : 1, 4);
@@ -105,7 +105,7 @@ export class CurvePlot {
       ctx.fillText(tickLabel(f), X(f), top + ph + 15);
     }
     ctx.fillStyle = "#8d939b";
-    ctx.fillText("frame of B (" + fps + " fps)", left + pw / 2, h - 3);
+    ctx.fillText("frame of B (" + fpsLabel + " fps)", left + pw / 2, h - 3);
     ctx.lineJoin = "round";
     for (let q = 0; q < k; ++q) {
       if (hidden.has(q)) continue;

@@ -1,7 +1,7 @@
 // Drawing the 3-D stage on a 2-D canvas: floor grid, both skeletons (bones
 // and joints sorted back to front), their floor shadows, and an axis gizmo.
 
-import { bones, jointPosition } from "motionsim/pose.js";
+import { bones, drawn, jointPosition } from "motionsim/pose.js";
 
 export const CLIP_COLOURS = { A: "#4ea1ff", B: "#ff9a3c" };
 
@@ -87,7 +87,7 @@ export function drawScene(ctx, camera, w, h, scene) {
     let top = null;
     world.forEach((p, j) => {
       const s = screen[j];
-      if (!s) return;
+      if (!s || !drawn(clip, j)) return;
       if (!top || s[1] < top[1]) top = s;
       const k = measuredIndex.get(j);
       const measured = k !== undefined;

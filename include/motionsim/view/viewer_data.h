@@ -9,7 +9,9 @@
 // the page's timeline is B's, and frame j of B is shown with frame
 // input_frame_of_target[j] of A.
 
+#include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -61,10 +63,26 @@ CostImage downsampled_cost_matrix(const Motion& input, const Motion& target,
                                   const JointPairing& joints, DtwCost cost, int max_rows,
                                   int max_cols);
 
+// The frame rate as people read it: rounded to two decimals, trailing zeros
+// (and a trailing point) dropped. A BVH frame time of 0.0333333 s is
+// 30.00003 fps, shown "30"; 29.97 stays "29.97", 23.976 is "23.98". The
+// exact rate stays in ViewerClip::fps (and the page's data).
+std::string frame_rate_label(double fps);
+
+// The roots the page does not draw: a root joint (parent -1) whose local
+// translation and rotation are the same in every frame while a child's
+// change, such as the Bandai Namco rig's joint_Root (all channels zero, at
+// the origin) above its Hips, which carries the motion. Drawn, such a root's
+// bone is a long line from the floor origin to the hips, and its point
+// stretches the stage's bounds to the origin. Decided from the data, not
+// from names; a joint in `measured` is always drawn. Ascending.
+std::vector<int> static_roots(const Motion& motion, std::span<const int> measured);
+
 // One clip as the page draws it.
 struct ViewerClip {
   std::string name;  // display name (the file name)
   double fps = 0.0;
+  std::string fps_label;  // frame_rate_label(fps)
   int frame_count = 0;
   std::vector<std::string> joint_names;  // every joint of the rig
   std::vector<int> parents;              // -1 for the root
@@ -74,6 +92,12 @@ struct ViewerClip {
   // The measured joints (JointPairing order) as indices into joint_names.
   std::vector<int> measured;
   int root = 0;
+  // Joints not drawn, with their bones (static_roots).
+  std::vector<int> static_roots;
+  // Bounds of the drawn joints' positions over every frame, what the page's
+  // camera frames on load and on reset.
+  std::array<float, 3> bounds_min{};
+  std::array<float, 3> bounds_max{};
 };
 
 struct ViewerAlignment {
