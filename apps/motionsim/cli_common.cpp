@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -35,19 +36,19 @@ void print_json(const nlohmann::json& value) {
   std::cout << value.dump(2) << '\n';
 }
 
-std::string format_number(double value, int digits) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  std::ostringstream out;
-  const double magnitude = std::abs(value);
-  if (magnitude != 0.0 && (magnitude < 1e-4 || magnitude >= 1e7)) {
-    out.precision(digits - 1);
-    out << std::scientific << value;
-  } else {
-    out.precision(digits);
-    out << value;
+void refuse_problems(const std::vector<RequestProblem>& problems,
+                     const std::vector<std::pair<std::string, std::string>>& flags) {
+  std::vector<RequestProblem> worded;
+  for (const RequestProblem& problem : problems) {
+    std::string flag = "--" + problem.field;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    for (const auto& [field, name] : flags) {
+      if (field == problem.field) flag = name;
+    }
+    worded.push_back(
+        {problem.field, flag.empty() ? problem.message : flag + ": " + problem.message});
   }
-  return out.str();
+  throw_if_invalid(worded);
 }
 
 bool stderr_is_terminal() { return isatty(fileno(stderr)) != 0; }

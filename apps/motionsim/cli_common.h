@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "motionsim/core/motion.h"
+#include "motionsim/jobs/number_text.h"
+#include "motionsim/jobs/request.h"
 #include "motionsim/skeleton/joint_map.h"
 
 namespace motionsim::cli {
@@ -35,9 +37,16 @@ void add_take_option(CLI::App& command, std::string& take);
 // Prints JSON to stdout with full double precision.
 void print_json(const nlohmann::json& value);
 
-// A number for people: `digits` significant digits, no exponent for
-// ordinary magnitudes.
-std::string format_number(double value, int digits = 4);
+// A number for people (the library's, so every front end prints the same).
+using ::motionsim::format_number;
+
+// Refuses a request the library found problems with (Error(kUsage), exit
+// 1): each problem prefixed by the flag of its field ("--band: band must
+// ..."): "--" and the field with '-' for '_', or `flags`' entry for it
+// (an empty entry: the message as it is, for modules that already name the
+// flag).
+void refuse_problems(const std::vector<RequestProblem>& problems,
+                     const std::vector<std::pair<std::string, std::string>>& flags = {});
 
 bool stderr_is_terminal();
 

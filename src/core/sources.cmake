@@ -4,4 +4,5 @@ list(APPEND MOTIONSIM_SOURCES
   src/core/motion.cpp
   src/core/atomic_file.cpp
   src/core/motion_arrays.cpp
-  src/core/motion_subset.cpp)
+  src/core/motion_subset.cpp
+  src/core/thread_limit.cpp)

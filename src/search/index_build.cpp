@@ -232,11 +232,15 @@ IndexBuildReport build_index(const std::vector<std::string>& paths, const std::s
   if (options.progress != nullptr) options.progress->begin(files.size());
   index_files(writer, files, options.joints, options.joint_map, options.progress, report);
   if (options.progress != nullptr) options.progress->end();
-  if (report.clips_added == 0) throw_nothing_indexed(report);
-  report.clip_count = writer.clip_count();
-  report.bytes = writer.commit();
+  commit_index(writer, report);
   report.seconds = seconds_since(start);
   return report;
+}
+
+void commit_index(IndexWriter& writer, IndexBuildReport& report) {
+  if (report.clips_added == 0 && !report.skipped.empty()) throw_nothing_indexed(report);
+  report.clip_count = writer.clip_count();
+  report.bytes = writer.commit();
 }
 
 IndexBuildReport append_to_index(const std::string& library, const std::vector<std::string>& paths,

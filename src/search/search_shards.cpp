@@ -28,7 +28,7 @@ namespace motionsim {
 namespace {
 
 std::size_t rerank_capacity(const SearchOptions& options) {
-  return static_cast<std::size_t>(options.shortlist > 0 ? options.shortlist : 5 * options.k);
+  return static_cast<std::size_t>(shortlist_size(options));
 }
 
 bool distance_order(const SearchMatch& a, const SearchMatch& b) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "support/test_data.h"
@@ -157,6 +158,82 @@ TEST_F(SearchCli, SubsequenceFindsSegmentsAndTheTableIsReadable) {
   EXPECT_NE(table.out.find("candidates"), std::string::npos);
 }
 
+// The JSON documents of a run, one per line.
+std::vector<nlohmann::json> parse_lines(const CliResult& result) {
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  std::vector<nlohmann::json> out;
+  std::istringstream lines(result.out);
+  for (std::string line; std::getline(lines, line);) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+// A document without its wall time, the one field that differs between runs.
+nlohmann::json without_seconds(nlohmann::json document) {
+  document["stats"].erase("seconds");
+  return document;
+}
+
+// Several queries in one process: one document per query per line, each
+// the document of that query searched alone (on one thread the pruning
+// counts are fixed too), and per-query seconds of that query's search.
+TEST_F(SearchCli, ManyQueriesGiveOneDocumentPerLineEachAsSearchedAlone) {
+  const std::vector<std::filesystem::path> all = takes();
+  const std::string flags = " --index " + sh(index_path()) + " -k 4 --band 0.2 --threads 1 --json";
+  const std::vector<nlohmann::json> two =
+      parse_lines(run_cli("search " + sh(all[1]) + " " + sh(all[5]) + flags));
+  ASSERT_EQ(two.size(), 2u);
+  for (std::size_t q = 0; q < 2; ++q) {
+    const std::filesystem::path query = all[q == 0 ? 1 : 5];
+    const nlohmann::json alone = parse(run_cli("search " + sh(query) + flags));
+    EXPECT_EQ(without_seconds(two[q]), without_seconds(alone)) << query;
+    EXPECT_EQ(two[q]["query"], query.string());
+    EXPECT_GT(two[q]["stats"]["seconds"].get<double>(), 0.0);
+  }
+  // A folder: its motion files in path order, each a line.
+  const std::vector<nlohmann::json> folder =
+      parse_lines(run_cli("search " + sh(dir_->path() / "takes") + flags));
+  ASSERT_EQ(folder.size(), all.size());
+  for (std::size_t q = 0; q < all.size(); ++q) {
+    EXPECT_EQ(folder[q]["query"], all[q].string());
+    EXPECT_EQ(folder[q]["excluded"], all[q].stem().string());
+  }
+  EXPECT_EQ(without_seconds(folder[5]), without_seconds(two[1]));
+  // The table: one block per query.
+  const CliResult table =
+      run_cli("search " + sh(all[1]) + " " + sh(all[5]) + " --index " + sh(index_path()) + " -k 2");
+  EXPECT_EQ(table.exit_code, 0) << table.err;
+  std::size_t blocks = 0;
+  for (std::size_t at = table.out.find(" candidates, "); at != std::string::npos;
+       at = table.out.find(" candidates, ", at + 1))
+    ++blocks;
+  EXPECT_EQ(blocks, 2u);
+  EXPECT_NE(table.out.find("query: " + all[1].string()), std::string::npos);
+  EXPECT_NE(table.out.find("query: " + all[5].string()), std::string::npos);
+}
+
+// --queries-from-index: every clip against the rest (a k-NN graph), each
+// line the document of searching that clip's file, and the graph the brute
+// force's.
+TEST_F(SearchCli, QueriesFromIndexIsTheKnnGraphOfTheLibrary) {
+  const std::vector<std::filesystem::path> all = takes();
+  const std::string flags = " --index " + sh(index_path()) + " -k 3 --threads 1 --json";
+  const std::vector<nlohmann::json> graph =
+      parse_lines(run_cli("search --queries-from-index" + flags));
+  const std::vector<nlohmann::json> brute =
+      parse_lines(run_cli("search --queries-from-index --brute-force" + flags));
+  ASSERT_EQ(graph.size(), all.size());
+  ASSERT_EQ(brute.size(), all.size());
+  for (std::size_t q = 0; q < all.size(); ++q) {
+    // The index stores absolute paths; the takes' paths here are absolute too.
+    EXPECT_EQ(graph[q]["query"], all[q].string());
+    EXPECT_EQ(graph[q]["excluded"], all[q].stem().string());
+    EXPECT_EQ(graph[q]["stats"]["candidates"], 11);
+    EXPECT_EQ(graph[q]["results"], brute[q]["results"]) << q;
+    const nlohmann::json alone = parse(run_cli("search " + sh(all[q]) + flags));
+    EXPECT_EQ(graph[q]["results"], alone["results"]) << all[q];
+  }
+}
+
 struct Refusal {
   std::string flags;
   int code;
@@ -188,6 +265,9 @@ TEST_F(SearchCli, RefusalsAreOneLineErrorsWithDocumentedCodes) {
       {search(query, "--subsequence --rerank kendall-euler"), 1, "--rerank"},
       {search(query, "--exclude-self --include-self"), 1, "contradict"},
       {search(query, "--threads -1"), 1, "--threads"},
+      {search(query, "-k 0 --band 0"), 1, "-k: k must be at least 1, got 0; --band: band must"},
+      {"search --index " + index, 1, "no query given"},
+      {search(query, "--queries-from-index"), 1, "exclude each other"},
       {search(long_query, "--subsequence"), 3, "longer than every library clip"},
   };
   for (const Refusal& r : refusals) {

@@ -5,128 +5,34 @@
 // takes made of many movements in a row instead (BVH, ground-truth segments,
 // sequences.json).
 
-#include <tbb/global_control.h>
-
 #include <iostream>
-#include <optional>
 
 #include "cli_common.h"
 #include "commands.h"
 #include "motionsim/core/error.h"
-#include "motionsim/synth/synthetic_dataset.h"
-#include "motionsim/synth/synthetic_sequence.h"
+#include "motionsim/jobs/synth_job.h"
 
 namespace motionsim::cli {
 namespace {
 
 struct SynthCommandOptions {
-  std::string out_dir;
-  SynthOptions synth;
-  bool exact_length = false;
-  int sequence_frames = 0;  // with --sequence: sequences of this many frames instead of takes
+  SynthRequest request;
+  // The flags that fit only one mode, read into the request when given.
+  int takes = SynthOptions{}.takes;
+  int sequence_frames = SynthSequenceOptions{}.frames;
   int sequences = 1;
-  double transition_s = 0.5;
-  int threads = 0;
+  double transition_s = SynthSequenceOptions{}.transition_s;
   bool json = false;
-  // Given on the command line (for flags that only fit one of the two modes).
-  bool sequence_given = false;
-  bool takes_given = false;
-  bool sequences_given = false;
-  bool transition_given = false;
 };
 
-void run_takes(const SynthCommandOptions& options) {
-  SynthOptions synth = options.synth;
-  // Every take exactly --frames long: the length factor is still drawn (so
-  // everything else about a take is as without the flag) but is 1.
-  if (options.exact_length) synth.variation.length_jitter = 0.0;
-  const SynthDatasetSummary summary = write_synthetic_dataset(synth, options.out_dir);
-  if (options.json) {
-    nlohmann::json takes = nlohmann::json::array();
-    for (const SynthWrittenTake& take : summary.takes) {
-      takes.push_back({{"movement", take.movement_name},
-                       {"take", take.take},
-                       {"bvh", take.bvh_path},
-                       {"warp", take.warp_path},
-                       {"frames", take.frame_count}});
-    }
-    print_json({{"out_dir", summary.out_dir},
-                {"manifest", summary.manifest_path},
-                {"movements", synth.movements},
-                {"takes_per_movement", synth.takes},
-                {"fps", synth.fps},
-                {"seed", synth.seed},
-                {"takes", takes}});
-    return;
-  }
-  std::cout << "wrote " << summary.takes.size() << " takes (" << synth.movements << " movements x "
-            << synth.takes << ") at " << format_number(synth.fps) << " fps, seed " << synth.seed
-            << ", to " << summary.out_dir << '\n';
-  for (const SynthWrittenTake& take : summary.takes) {
-    std::cout << "  " << take.bvh_path << "  " << take.frame_count << " frames  (+ "
-              << take.warp_path << ")\n";
-  }
-  std::cout << "  " << summary.manifest_path << '\n';
-}
-
-void run_sequences(const SynthCommandOptions& options) {
-  SynthSequenceOptions sequence;
-  sequence.takes = options.synth;
-  sequence.frames = options.sequence_frames;
-  sequence.transition_s = options.transition_s;
-  const SynthSequenceSummary summary =
-      write_synthetic_sequences(sequence, options.sequences, options.out_dir);
-  if (options.json) {
-    nlohmann::json sequences = nlohmann::json::array();
-    for (const SynthWrittenSequence& s : summary.sequences) {
-      sequences.push_back({{"sequence", s.index},
-                           {"bvh", s.bvh_path},
-                           {"segments", s.segments_path},
-                           {"frames", s.frame_count},
-                           {"segment_count", s.segment_count}});
-    }
-    print_json({{"out_dir", summary.out_dir},
-                {"manifest", summary.manifest_path},
-                {"movements", sequence.takes.movements},
-                {"fps", sequence.takes.fps},
-                {"seed", sequence.takes.seed},
-                {"sequence_frames", sequence.frames},
-                {"transition_s", sequence.transition_s},
-                {"sequences", sequences}});
-    return;
-  }
-  std::cout << "wrote " << summary.sequences.size() << " sequence"
-            << (summary.sequences.size() == 1 ? "" : "s") << " of " << sequence.frames
-            << " frames (" << sequence.takes.movements << " movements, "
-            << format_number(sequence.transition_s) << " s transitions) at "
-            << format_number(sequence.takes.fps) << " fps, seed " << sequence.takes.seed << ", to "
-            << summary.out_dir << '\n';
-  for (const SynthWrittenSequence& s : summary.sequences) {
-    std::cout << "  " << s.bvh_path << "  " << s.frame_count << " frames, " << s.segment_count
-              << " movements  (+ " << s.segments_path << ")\n";
-  }
-  std::cout << "  " << summary.manifest_path << '\n';
-}
-
-void run_synth(const SynthCommandOptions& options) {
-  if (options.threads < 0) throw_usage("--threads must be 0 (all cores) or more");
-  std::optional<tbb::global_control> thread_limit;
-  if (options.threads > 0) {
-    thread_limit.emplace(tbb::global_control::max_allowed_parallelism,
-                         static_cast<std::size_t>(options.threads));
-  }
-  if (options.sequence_given) {
-    if (options.takes_given)
-      throw_usage("--takes does not apply to --sequence (a sequence draws its own performances)");
-    if (options.exact_length)
-      throw_usage("--exact-length does not apply to --sequence (use --sequence FRAMES)");
-    run_sequences(options);
-    return;
-  }
-  if (options.sequences_given) throw_usage("--sequences needs --sequence FRAMES");
-  if (options.transition_given) throw_usage("--transition needs --sequence FRAMES");
-  validate_synth_options(options.synth);
-  run_takes(options);
+void run_synth_command(SynthCommandOptions& options) {
+  // The synth module's own checks already name their flags.
+  refuse_problems(options.request.validate(), {{"sequence_frames", ""},
+                                               {"transition_s", "--transition"},
+                                               {"out_dir", "--out"},
+                                               {"synth", ""}});
+  const SynthReport report = run_synth(options.request);
+  std::cout << (options.json ? synth_report_json(report) + "\n" : synth_report_text(report));
 }
 
 }  // namespace
@@ -137,27 +43,28 @@ void add_synth_command(CLI::App& app) {
       "synth",
       "Write the synthetic data set: takes of standard movements with ground-truth time warps");
   command
-      ->add_option("--out", options->out_dir,
+      ->add_option("--out", options->request.out_dir,
                    "Output folder (created if missing; only generated names are overwritten)")
       ->required();
   command
       ->add_option(
-          "--movements", options->synth.movements,
+          "--movements", options->request.synth.movements,
           "Number of movements, 1..32 (8 base + variants; default: the 8 base and WaveLow)")
       ->capture_default_str();
   CLI::Option* takes =
-      command->add_option("--takes", options->synth.takes, "Takes per movement, 1..10000")
+      command->add_option("--takes", options->takes, "Takes per movement, 1..10000")
           ->capture_default_str();
   command
-      ->add_option("--frames", options->synth.frames,
+      ->add_option("--frames", options->request.synth.frames,
                    "Canonical frames per take (each take varies +/-15%), 10..100000")
       ->capture_default_str();
-  command->add_option("--fps", options->synth.fps, "Frame rate, (0, 1000]")->capture_default_str();
+  command->add_option("--fps", options->request.synth.fps, "Frame rate, (0, 1000]")
+      ->capture_default_str();
   command
-      ->add_option("--seed", options->synth.seed,
+      ->add_option("--seed", options->request.synth.seed,
                    "Random seed; the same seed gives identical files")
       ->capture_default_str();
-  command->add_flag("--exact-length", options->exact_length,
+  command->add_flag("--exact-length", options->request.exact_length,
                     "Every take exactly --frames frames long (fixed-length clips)");
   CLI::Option* sequence = command->add_option(
       "--sequence", options->sequence_frames,
@@ -172,16 +79,17 @@ void add_synth_command(CLI::App& app) {
                        "With --sequence: seconds between two movements, [0, 10]")
           ->capture_default_str();
   command
-      ->add_option("--threads", options->threads,
+      ->add_option("--threads", options->request.threads,
                    "Worker threads (0: all cores); the files do not depend on it")
       ->capture_default_str();
   command->add_flag("--json", options->json, "Print a JSON summary instead of text");
   command->callback([options, sequence, takes, sequences, transition] {
-    options->sequence_given = sequence->count() > 0;
-    options->takes_given = takes->count() > 0;
-    options->sequences_given = sequences->count() > 0;
-    options->transition_given = transition->count() > 0;
-    run_synth(*options);
+    SynthRequest& request = options->request;
+    if (takes->count() > 0) request.takes = options->takes;
+    if (sequence->count() > 0) request.sequence_frames = options->sequence_frames;
+    if (sequences->count() > 0) request.sequences = options->sequences;
+    if (transition->count() > 0) request.transition_s = options->transition_s;
+    run_synth_command(*options);
   });
 }
 

@@ -78,7 +78,7 @@ IndexBuildReport build_index(const std::vector<std::string>& paths, const std::s
 // The steps of build_index, for loading the files elsewhere
 // (motionsim.distributed loads them on cluster workers): build_index is
 // collect_motion_files, index_file for each file (anywhere, in any order),
-// then add_indexed_file for each in collect order, then IndexWriter::commit.
+// then add_indexed_file for each in collect order, then commit_index.
 struct IndexedFile {
   std::optional<ClipFeatures> features;  // with the arrays to store, when the file could be indexed
   std::vector<NamedArray> arrays;
@@ -97,6 +97,10 @@ IndexedFile index_motion(const Motion& motion, const std::string& path,
 // writer throws for a failed write.
 void add_indexed_file(IndexWriter& writer, IndexedFile& file, IndexBuildReport& report,
                       IndexProgress* progress = nullptr);
+// The last step: throws (writing nothing) when files were given and none
+// could be indexed (the code of the first failure), else commits `writer`,
+// setting report.clip_count and report.bytes.
+void commit_index(IndexWriter& writer, IndexBuildReport& report);
 // The metadata build_index starts an index with.
 IndexMetadata index_metadata(const IndexBuildOptions& options);
 

@@ -60,6 +60,12 @@ struct SearchOptions {
   bool prune = true;               // false: the brute-force scan (every candidate fully computed)
 };
 
+// The distance-stage shortlist of a rerank: `shortlist`, or 5 x k when it
+// is 0 (the one place this default is defined).
+inline int shortlist_size(const SearchOptions& options) {
+  return options.shortlist > 0 ? options.shortlist : 5 * options.k;
+}
+
 struct SearchMatch {
   int clip = 0;         // index into the library
   int start_frame = 0;  // library clip frames, 0-based, inclusive; the whole clip in clip mode
