@@ -13,7 +13,7 @@ DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev z
                   libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev clang-format \
                   nodejs chromium fonts-dejavu-core \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest \
-                  python3-distributed python3-dask
+                  python3-distributed python3-dask python3-pandas
 # The browser tests' npm packages (playwright-core, driving the system
 # chromium), installed from the committed lockfile.
 BROWSER_TEST_MODULES = tests/browser/node_modules/.package-lock.json

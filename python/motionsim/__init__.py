@@ -24,8 +24,10 @@ The paper's evaluation
     synth(out_dir) writes the built-in synthetic data set.
 Library index and search
     build_index(paths, out), add_to_index(index, paths), index_info(index):
-    as ``motionsim index build|add|info --json``; search(query, index, k=10,
-    ...) -> dict, as ``motionsim search --json``.
+    as ``motionsim index build|add|info --json``. Index(path) opened once
+    (a context manager): len(), .clips, .search(query, k=10, ...) ->
+    SearchResults of SearchHit (.to_dict() as ``motionsim search --json``,
+    .to_frame() with pandas); search(query, index, ...) -> dict in one call.
 Errors
     Error, with UsageError, InvalidInputError, IncompatibleError (also
     ValueError) and OutputError (also OSError); str(error) is the command
@@ -41,9 +43,13 @@ from ._core import (
     Error,
     Evaluation,
     IncompatibleError,
+    Index,
+    IndexClip,
     InvalidInputError,
     Motion,
     OutputError,
+    SearchHit,
+    SearchResults,
     UsageError,
     __version__,
     add_to_index,
@@ -75,9 +81,13 @@ __all__ = [
     "Error",
     "Evaluation",
     "IncompatibleError",
+    "Index",
+    "IndexClip",
     "InvalidInputError",
     "Motion",
     "OutputError",
+    "SearchHit",
+    "SearchResults",
     "UsageError",
     "__version__",
     "add_to_index",

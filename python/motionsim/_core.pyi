@@ -221,3 +221,55 @@ def search(
     exclude_self: Optional[bool] = None,
     threads: int = 0,
 ) -> dict[str, Any]: ...
+
+class SearchHit:
+    rank: int
+    clip: str
+    path: str
+    distance: float
+    score: Optional[float]
+    start_frame: int
+    end_frame: int
+    start_s: float
+    end_s: float
+    index_clip: int
+    def to_dict(self) -> dict[str, Any]: ...
+
+class SearchResults(Sequence[SearchHit]):
+    query: str
+    excluded: Optional[str]
+    stats: dict[str, Any]
+    def __len__(self) -> int: ...
+    def __getitem__(self, index: int) -> SearchHit: ...  # type: ignore[override]
+    def to_dict(self) -> dict[str, Any]: ...
+    def to_json(self) -> str: ...
+    def to_text(self) -> str: ...
+    def to_frame(self) -> Any: ...
+
+class IndexClip:
+    name: str
+    path: str
+    frames: int
+    fps: float
+
+class Index:
+    closed: bool
+    path: str
+    clips: list[IndexClip]
+    def __init__(self, path: _StrPath) -> None: ...
+    def close(self) -> None: ...
+    def __enter__(self) -> Index: ...
+    def __exit__(self, *args: Any) -> None: ...
+    def __len__(self) -> int: ...
+    def search(
+        self,
+        query: Union[_StrPath, Motion],
+        k: int = 10,
+        by: Literal["angular", "position"] = "angular",
+        band: Optional[float] = None,
+        rerank: Optional[str] = None,
+        shortlist: Optional[int] = None,
+        subsequence: bool = False,
+        exclude_self: bool = True,
+        threads: int = 0,
+    ) -> SearchResults: ...

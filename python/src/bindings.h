@@ -55,6 +55,9 @@ py::array_t<double, py::array::c_style> to_float_array(py::handle value, const s
 py::array_t<int, py::array::c_style> to_int_array(py::handle value, const std::string& what,
                                                   const std::string& source, ErrorCode code);
 
+// A JSON document the library wrote, as Python values (json.loads).
+py::object json_value(const std::string& text);
+
 // "(3, 4, 2)" for messages.
 std::string shape_string(const py::array& array);
 

@@ -21,6 +21,10 @@ py::array make_readonly(py::array array) {
   return array;
 }
 
+py::object json_value(const std::string& text) {
+  return py::module_::import("json").attr("loads")(text);
+}
+
 std::string shape_string(const py::array& array) {
   std::string out = "(";
   for (py::ssize_t i = 0; i < array.ndim(); ++i) {

@@ -1,71 +1,61 @@
 // metrics: compare, score_pairs, pairwise and the metric names
 // (motionsim/metrics/compare.h, pairwise.h, metric.h).
 
-#include <tbb/global_control.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "bindings.h"
-#include "motionsim/metrics/compare.h"
+#include "motionsim/core/thread_limit.h"
+#include "motionsim/jobs/compare_job.h"
 #include "motionsim/metrics/pairwise.h"
 
 namespace motionsim::python {
 namespace {
 
-// The options compare, score_pairs and pairwise share, checked as the CLI
-// checks them.
+// The request compare, score_pairs and pairwise share (checked by the library).
+CompareRequest compare_request(const py::object& metrics, const std::string& warp,
+                               const std::string& utw, const py::object& joints,
+                               std::optional<double> band) {
+  CompareRequest request;
+  if (!metrics.is_none()) request.metrics = to_strings(metrics, "metrics");
+  request.warp = warp;
+  request.utw = utw;
+  request.band = band;
+  request.joints = to_joint_selection(joints);
+  return request;
+}
+
 CompareOptions compare_options(const py::object& metrics, const std::string& warp,
                                const std::string& utw, const py::object& joints,
                                std::optional<double> band) {
-  CompareOptions options;
-  options.metrics = select_metrics(metrics.is_none() ? std::vector<std::string>{}
-                                                     : to_strings(metrics, "metrics"));
-  const std::optional<WarpMode> warp_mode = parse_warp_mode(warp);
-  if (!warp_mode) throw_usage("unknown warp '" + warp + "' (expected utw, none or dtw)");
-  options.warp = *warp_mode;
-  const std::optional<UtwMode> utw_mode = parse_utw_mode(utw);
-  if (!utw_mode) throw_usage("unknown utw mode '" + utw + "' (expected slerp or euler)");
-  options.utw = *utw_mode;
-  if (band && !(*band > 0.0 && std::isfinite(*band)))
-    throw_usage("band must be a positive fraction of the longer clip");
-  options.dtw.band = band;
-  options.joints = to_joint_selection(joints);
-  return options;
+  return compare_request(metrics, warp, utw, joints, band).options();
 }
 
-// The layout of `motionsim compare --json`.
+// `motionsim compare --json`'s document.
 py::dict compare(const PyMotion& a, const PyMotion& b, py::object metrics, const std::string& warp,
                  const std::string& utw, py::object joints, std::optional<double> band) {
-  CompareOptions options = compare_options(metrics, warp, utw, joints, band);
-  options.joint_map_a = a.joint_map;
-  options.joint_map_b = b.joint_map;
-
-  CompareResult result;
+  const CompareRequest request = compare_request(metrics, warp, utw, joints, band);
+  std::optional<CompareReport> report;
   {
     py::gil_scoped_release release;
-    result = compare_motions(*a.motion, *b.motion, options, a.source, b.source);
+    report.emplace(
+        run_compare(*a.motion, *b.motion, request, a.source, b.source, a.joint_map, b.joint_map));
   }
-  py::dict out;
-  out["a"] = a.source;
-  out["b"] = b.source;
-  out["frames"] = result.frames;
-  out["warp"] = warp;
-  out["utw"] = utw;
-  out["joints"] = result.joints.names;
+  // The library's document, its metrics and joints in the order measured
+  // (Table 1 order, the pairing's order) rather than by name.
+  const py::dict document = json_value(compare_report_json(*report)).cast<py::dict>();
   py::dict scores, per_joint;
-  for (std::size_t i = 0; i < result.metrics.size(); ++i) {
-    const std::string name = result.metrics[i].name();
-    scores[py::str(name)] = result.scores[i].score;
-    py::dict joint_values;
-    for (int j = 0; j < result.joints.size(); ++j) {
-      joint_values[py::str(result.joints.names[j])] = result.scores[i].per_joint[j];
-    }
-    per_joint[py::str(name)] = joint_values;
+  for (const Metric& metric : report->result.metrics) {
+    const py::str name(metric.name());
+    scores[name] = document["scores"][name];
+    py::dict joints;
+    for (const std::string& joint : report->result.joints.names)
+      joints[py::str(joint)] = document["per_joint"][name][py::str(joint)];
+    per_joint[name] = joints;
   }
-  out["scores"] = scores;
-  out["per_joint"] = per_joint;
-  return out;
+  document["scores"] = scores;
+  document["per_joint"] = per_joint;
+  return document;
 }
 
 std::vector<PairwiseClip> pairwise_clips(py::handle motions, const std::string& what) {
@@ -90,14 +80,6 @@ std::vector<std::shared_ptr<const Motion>> hold(py::handle motions) {
   return out;
 }
 
-std::optional<tbb::global_control> thread_limit(int threads) {
-  if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
-  std::optional<tbb::global_control> limit;
-  if (threads > 0)
-    limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-  return limit;
-}
-
 py::array score_pairs(py::object motions, py::object pairs, py::object metrics,
                       const std::string& warp, const std::string& utw, py::object joints,
                       std::optional<double> band, int threads) {
@@ -113,7 +95,7 @@ py::array score_pairs(py::object motions, py::object pairs, py::object metrics,
   std::vector<double> scores;
   {
     py::gil_scoped_release release;
-    const auto limit = thread_limit(threads);
+    const ThreadLimit limit(threads);
     scores = score_clip_pairs(clips, list, options);
   }
   const std::size_t metric_count = options.metrics.size();
@@ -138,7 +120,7 @@ py::array pairwise(py::object motions, const std::string& metric, py::object que
   std::vector<double> values;
   {
     py::gil_scoped_release release;
-    const auto limit = thread_limit(threads);
+    const ThreadLimit limit(threads);
     values = queries.is_none() ? pairwise_matrix(library, options, symmetric)
                                : pairwise_block(query_clips, library, options);
   }
@@ -161,9 +143,10 @@ void bind_metrics(py::module_& module) {
   std::vector<std::string> names;
   for (const Metric& metric : Metric::all()) names.push_back(metric.name());
   module.attr("METRICS") = py::tuple(py::cast(names));
+  const CompareRequest defaults;
   module.def("compare", &compare, py::arg("a"), py::arg("b"), py::arg("metrics") = py::none(),
-             py::arg("warp") = "utw", py::arg("utw") = "slerp", py::arg("joints") = py::none(),
-             py::arg("band") = py::none(), R"doc(
+             py::arg("warp") = defaults.warp, py::arg("utw") = defaults.utw,
+             py::arg("joints") = py::none(), py::arg("band") = py::none(), R"doc(
 Score the similarity of two motions with the paper's metrics, as
 ``motionsim compare A B --json`` does (the same numbers, the same layout).
 
@@ -211,8 +194,9 @@ Releases the GIL: calls from several threads run in parallel.
 )doc");
 
   module.def("score_pairs", &score_pairs, py::arg("motions"), py::arg("pairs"),
-             py::arg("metrics") = py::none(), py::arg("warp") = "dtw", py::arg("utw") = "slerp",
-             py::arg("joints") = py::none(), py::arg("band") = py::none(), py::arg("threads") = 0,
+             py::arg("metrics") = py::none(), py::arg("warp") = "dtw",
+             py::arg("utw") = defaults.utw, py::arg("joints") = py::none(),
+             py::arg("band") = py::none(), py::arg("threads") = 0,
              R"doc(
 Score many pairs of motions, each exactly as compare scores it: the batch
 step of a similarity matrix (motionsim.distributed sends such batches to the
@@ -248,9 +232,10 @@ Notes
 Releases the GIL.
 )doc");
   module.def("pairwise", &pairwise, py::arg("motions"), py::arg("metric") = "angular",
-             py::arg("queries") = py::none(), py::arg("warp") = "dtw", py::arg("utw") = "slerp",
-             py::arg("joints") = py::none(), py::arg("band") = py::none(),
-             py::arg("symmetric") = true, py::arg("threads") = 0, R"doc(
+             py::arg("queries") = py::none(), py::arg("warp") = "dtw",
+             py::arg("utw") = defaults.utw, py::arg("joints") = py::none(),
+             py::arg("band") = py::none(), py::arg("symmetric") = true, py::arg("threads") = 0,
+             R"doc(
 The similarity matrix of a library of motions under one metric, in this
 process (motionsim.distributed.pairwise computes the same on a cluster).
 

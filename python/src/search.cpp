@@ -1,35 +1,26 @@
-// search: library indexes and search (motionsim/search/motion_index.h,
-// index_build.h, index_writer.h, search.h). Public: build_index,
-// add_to_index, index_info and search, with the numbers and documents of
-// `motionsim index build|add|info --json` and `motionsim search --json`.
-// Private (a leading underscore): the pieces motionsim.distributed runs on
-// cluster workers: index a file, write an index in file order, search a shard
-// of an index, merge the shards' results, score pairs of index clips.
-
-#include "motionsim/search/search.h"
-
-#include <tbb/global_control.h>
+// search: library indexes and search (motionsim/jobs/index_jobs.h and
+// search_job.h). Public: motionsim.Index (an index opened once), search,
+// build_index, add_to_index and index_info, whose documents are the
+// library's own (`motionsim index build|add|info --json`, `motionsim search
+// --json`). Private (a leading underscore): what motionsim.distributed runs
+// on cluster workers and on its client: index a file, write an index in
+// file order, check a search request, search a shard, merge shards and make
+// a query's document. Every check, default and document is the library's.
 
 #include <filesystem>
-#include <set>
 
 #include "bindings.h"
 #include "motionsim/core/atomic_file.h"
+#include "motionsim/core/thread_limit.h"
 #include "motionsim/io/load.h"
-#include "motionsim/search/index_build.h"
+#include "motionsim/jobs/index_jobs.h"
+#include "motionsim/jobs/search_job.h"
 #include "motionsim/search/index_writer.h"
-#include "motionsim/search/motion_index.h"
 
 namespace motionsim::python {
 namespace {
 
-std::optional<tbb::global_control> limit_threads(int threads) {
-  if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
-  std::optional<tbb::global_control> limit;
-  if (threads > 0)
-    limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-  return limit;
-}
+const SearchRequest kSearchDefaults;
 
 template <typename T>
 py::array_t<T> array_of(const std::vector<T>& values) {
@@ -116,7 +107,7 @@ py::dict index_motion_binding(const PyMotion& motion, const std::string& path, p
   return indexed_dict(file);
 }
 
-// ---- Writing an index in file order.
+// ---- Writing an index in file order (the distributed build's client).
 
 struct PyIndexWriter {
   std::unique_ptr<IndexWriter> writer;
@@ -136,83 +127,37 @@ std::shared_ptr<PyIndexWriter> make_writer(const std::string& path, py::object j
   return out;
 }
 
-py::dict report_dict(const IndexBuildReport& report) {
-  py::dict out;
-  out["output"] = report.output;
-  out["files"] = report.files;
-  out["clips_added"] = report.clips_added;
-  out["clip_count"] = report.clip_count;
-  out["bytes"] = report.bytes;
-  py::list skipped;
-  for (const SkippedFile& s : report.skipped)
-    skipped.append(py::make_tuple(s.path, static_cast<int>(s.code), s.error));
-  out["skipped"] = skipped;
-  return out;
-}
+// ---- Search requests and results as Python passes them.
 
-// ---- An index opened for search.
-
-struct PyIndex {
-  std::shared_ptr<const MotionIndex> index;
-  std::vector<ClipView> clips;
-};
-
-struct PyQuery {
-  ClipFeatures features;
-  std::string path;
-};
-
-std::shared_ptr<PyIndex> open_index(const std::string& path) {
-  auto out = std::make_shared<PyIndex>();
-  py::gil_scoped_release release;
-  out->index = std::make_shared<const MotionIndex>(MotionIndex::open(path));
-  out->clips = out->index->clips_unverified();
-  return out;
-}
-
-// The query's features as `motionsim search` extracts them, refused as it
-// refuses them when its joints are not the index's.
-std::shared_ptr<PyQuery> make_query(const PyIndex& index, const PyMotion& motion,
-                                    const std::string& path) {
-  auto out = std::make_shared<PyQuery>();
-  out->path = path;
-  const IndexMetadata& metadata = index.index->metadata();
-  py::gil_scoped_release release;
-  out->features =
-      extract_clip_features(*motion.motion, path, metadata.selection(), metadata.joint_map);
-  if (out->features.joint_count() != index.index->joint_count() ||
-      out->features.joint_labels != metadata.joint_labels) {
-    throw_incompatible(path + ": its joints (" + std::to_string(out->features.joint_count()) +
-                       ") are not the index's (" + std::to_string(index.index->joint_count()) +
-                       ", selection '" + metadata.joint_selection + "')");
-  }
-  return out;
-}
-
-SearchOptions search_options(int k, const std::string& by, std::optional<double> band,
-                             std::optional<std::string> rerank, int shortlist, bool subsequence,
-                             std::vector<int> exclude, bool prune, int threads) {
-  SearchOptions options;
-  options.mode = subsequence ? SearchMode::kSubsequence : SearchMode::kClip;
-  options.k = k;
-  const std::optional<DtwCost> cost = parse_dtw_cost(by);
-  if (!cost) throw_usage("unknown by '" + by + "' (expected angular or position)");
-  options.by = *cost;
-  options.band = band;
-  if (rerank) {
-    const std::optional<Metric> metric = Metric::parse(*rerank);
-    if (!metric || !metric->is_correlation()) {
-      throw_usage(
-          "rerank needs a correlation metric name (pearson-euler ... kendall-logmap), got '" +
-          *rerank + "'");
+// A search request from keyword arguments (the names of SearchRequest's
+// fields); an unknown name is refused.
+SearchRequest search_request(const py::dict& options) {
+  SearchRequest request;
+  for (const auto& [key, value] : options) {
+    const std::string name = py::str(key);
+    if (name == "k") {
+      request.k = value.cast<int>();
+    } else if (name == "by") {
+      request.by = value.cast<std::string>();
+    } else if (name == "band") {
+      request.band = value.cast<std::optional<double>>();
+    } else if (name == "rerank") {
+      request.rerank = value.cast<std::optional<std::string>>();
+    } else if (name == "shortlist") {
+      request.shortlist = value.cast<std::optional<int>>();
+    } else if (name == "subsequence") {
+      request.subsequence = value.cast<bool>();
+    } else if (name == "exclude_self") {
+      request.exclude_self = value.is_none() || value.cast<bool>();
+    } else if (name == "threads") {
+      request.threads = value.cast<int>();
+    } else if (name == "brute_force") {
+      request.brute_force = value.cast<bool>();
+    } else {
+      throw_usage("unknown search option '" + name + "'");
     }
-    options.rerank = *metric;
   }
-  options.shortlist = shortlist;
-  options.exclude = std::move(exclude);
-  options.prune = prune;
-  options.threads = threads;
-  return options;
+  return request;
 }
 
 py::dict result_dict(const SearchResult& result) {
@@ -261,316 +206,162 @@ SearchResult result_from_dict(py::dict value) {
   return result;
 }
 
-py::dict search_shard(const PyIndex& index, const PyQuery& query, std::size_t begin,
-                      std::size_t end, int k, const std::string& by, std::optional<double> band,
-                      std::optional<std::string> rerank, int shortlist, bool subsequence,
-                      std::vector<int> exclude, bool prune, int threads) {
-  const SearchOptions options = search_options(k, by, band, rerank, shortlist, subsequence,
-                                               std::move(exclude), prune, threads);
-  SearchResult result;
-  {
-    py::gil_scoped_release release;
-    const MotionIndex& mi = *index.index;
-    // The engine's arrays by their ids, looked up once (as `motionsim search` does).
-    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg",
-                           "search.v1.pos_seg"};
-    std::optional<std::size_t> ids[4];
-    for (int i = 0; i < 4; ++i) ids[i] = mi.array_id(names[i]);
-    const ClipArrayAccessor arrays = [&](int clip,
-                                         std::string_view name) -> std::span<const double> {
-      for (int i = 0; i < 4; ++i) {
-        if (name == names[i])
-          return ids[i] ? mi.clip_array(static_cast<std::size_t>(clip), *ids[i])
-                        : std::span<const double>();
-      }
-      return {};
-    };
-    const ClipVerifier verify = [&](int clip) { mi.verify_clip(static_cast<std::size_t>(clip)); };
-    result = search_library_shard(query.features.view(), index.clips, begin, end, options, arrays,
-                                  verify);
-  }
-  return result_dict(result);
-}
+// ---- motionsim.Index
 
-py::dict merge_shards(py::list shards, int k, const std::string& by, std::optional<double> band,
-                      std::optional<std::string> rerank, int shortlist, bool subsequence) {
-  const SearchOptions options =
-      search_options(k, by, band, rerank, shortlist, subsequence, {}, true, 0);
-  std::vector<SearchResult> results;
-  for (py::handle shard : shards) results.push_back(result_from_dict(shard.cast<py::dict>()));
-  return result_dict(merge_search_shards(results, options));
-}
+struct PyIndex {
+  std::shared_ptr<const SearchIndex> index;  // null once closed
 
-py::array index_pair_scores_binding(const PyIndex& index, py::object pairs,
-                                    const std::string& metric, std::optional<double> band,
-                                    int threads) {
-  const std::optional<Metric> parsed = Metric::parse(metric);
-  if (!parsed) throw_usage("unknown metric '" + metric + "'");
-  const auto table = to_int_array(pairs, "pairs", {}, ErrorCode::kUsage);
-  if (!(table.ndim() == 2 && table.shape(1) == 2) && table.size() != 0) {
-    throw_usage("pairs must have shape (n, 2), got " + shape_string(table));
+  std::shared_ptr<const SearchIndex> open() const {
+    if (!index) throw_usage("the index is closed");
+    return index;
   }
-  std::vector<std::pair<int, int>> list(table.ndim() == 2 ? static_cast<std::size_t>(table.shape(0))
-                                                          : 0);
-  for (std::size_t p = 0; p < list.size(); ++p) list[p] = {table.at(p, 0), table.at(p, 1)};
-  std::vector<double> scores;
-  {
-    py::gil_scoped_release release;
-    const auto limit = limit_threads(threads);
-    for (const auto& [a, b] : list) {
-      for (int c : {a, b}) {
-        if (c >= 0 && c < static_cast<int>(index.clips.size()))
-          index.index->verify_clip(static_cast<std::size_t>(c));
-      }
-    }
-    scores = index_pair_scores(index.clips, list, *parsed, band);
-  }
-  return array_of(scores);
-}
+};
 
-// ---- The public API: what the index and search commands print as JSON.
+struct PyQuery {
+  SearchQuery query;
+};
 
-py::dict build_report_dict(const IndexBuildReport& report) {
-  py::list skipped;
-  for (const SkippedFile& s : report.skipped) {
-    py::dict file;
-    file["path"] = s.path;
-    file["code"] = static_cast<int>(s.code);
-    file["error"] = s.error;
-    skipped.append(file);
-  }
-  py::dict out;
-  out["index"] = report.output;
-  out["files"] = report.files;
-  out["clips"] = report.clip_count;
-  out["clips_added"] = report.clips_added;
-  out["clips_kept"] = report.clips_kept;
-  out["skipped"] = skipped;
-  out["duplicates"] = report.duplicates;
-  out["bytes"] = report.bytes;
-  out["seconds"] = report.seconds;
-  return out;
-}
+// One query's answer: a sequence of SearchHit with the report around it.
+struct PySearchResults {
+  SearchReport report;
+};
 
-py::dict build_index_binding(py::object paths, py::object out, py::object joints,
-                             py::object joint_map, bool recursive, int threads) {
-  IndexBuildOptions options;
-  options.joints = to_joint_selection(joints);
-  options.joint_map = to_joint_map(joint_map);
-  options.recursive = recursive;
-  const std::vector<std::string> inputs = to_paths(paths);
-  const std::string output = to_path(out);
-  IndexBuildReport report;
-  {
-    py::gil_scoped_release release;
-    const auto limit = limit_threads(threads);
-    report = build_index(inputs, output, options);
-  }
-  return build_report_dict(report);
-}
+// A clip of an index as Index.clips lists it.
+struct IndexClip {
+  std::string name;
+  std::string path;
+  int frames;
+  double fps;
+};
 
-py::dict add_to_index_binding(py::object index, py::object paths, py::object out, bool recursive,
-                              int threads) {
-  const std::string library = to_path(index);
-  const std::vector<std::string> inputs = to_paths(paths);
-  const std::string output = out.is_none() ? library : to_path(out);
-  IndexAppendOptions options;
-  options.recursive = recursive;
-  IndexBuildReport report;
-  {
-    py::gil_scoped_release release;
-    const auto limit = limit_threads(threads);
-    report = append_to_index(library, inputs, output, options);
-  }
-  return build_report_dict(report);
-}
-
-double clip_duration_s(const ClipView& clip) {
-  return clip.frame_count > 1 ? (clip.frame_count - 1) / clip.fps : 0.0;
-}
-
-py::dict index_info_binding(py::object index_path, bool verify) {
-  const std::string path = to_path(index_path);
-  std::optional<MotionIndex> opened;
-  {
-    py::gil_scoped_release release;
-    opened.emplace(MotionIndex::open(path));
-    if (verify) opened->verify();
-  }
-  const MotionIndex& index = *opened;
-  const IndexMetadata& metadata = index.metadata();
-  const std::vector<ClipView> clips = index.clips_unverified();
-  long long frames = 0;
-  double duration = 0.0;
-  std::set<const std::string*> rigs;
-  py::list listing;
-  for (const ClipView& clip : clips) {
-    frames += clip.frame_count;
-    duration += clip_duration_s(clip);
-    rigs.insert(clip.rig_joint_names.data());
-    py::dict entry;
-    entry["name"] = std::string(clip.name);
-    entry["path"] = std::string(clip.source_path);
-    entry["frames"] = clip.frame_count;
-    entry["fps"] = clip.fps;
-    entry["duration_s"] = clip_duration_s(clip);
-    entry["has_euler"] = clip.has_euler();
-    entry["rig_joints"] =
-        std::vector<std::string>(clip.rig_joint_names.begin(), clip.rig_joint_names.end());
-    listing.append(entry);
-  }
-  py::dict map;
-  for (const auto& [paper, rig] : metadata.joint_map) map[py::str(paper)] = rig;
-  py::list arrays;
-  for (const IndexArrayInfo& array : index.arrays()) {
-    py::dict entry;
-    entry["name"] = array.name;
-    entry["summary"] = array.summary;
-    entry["contiguous"] = array.contiguous;
-    entry["width"] = array.width;
-    arrays.append(entry);
-  }
-  py::dict out;
-  out["index"] = path;
-  out["format_version"] = metadata.format_version;
-  out["created_by"] = metadata.created_by;
-  out["created_at"] = metadata.created_at;
-  out["bytes"] = index.file_size();
-  out["clip_count"] = clips.size();
-  out["frames"] = frames;
-  out["duration_s"] = duration;
-  out["joint_count"] = index.joint_count();
-  out["joints"] = metadata.joint_labels;
-  out["joint_selection"] = metadata.joint_selection;
-  out["joint_map"] = map;
-  out["take"] = metadata.take.empty() ? py::object(py::none()) : py::object(py::str(metadata.take));
-  out["rig_count"] = rigs.size();
-  out["summaries_version"] = metadata.summaries_version;
-  out["arrays"] = arrays;
-  out["clips"] = listing;
-  if (verify) out["verified"] = true;
-  return out;
-}
-
-// `motionsim search QUERY --index INDEX --json`'s document.
-py::dict search_binding(py::object query, py::object index_path, int k, const std::string& by,
-                        std::optional<double> band, std::optional<std::string> rerank,
-                        std::optional<int> shortlist, bool subsequence,
-                        std::optional<bool> exclude_self, int threads) {
-  // Every argument checked before a file is read, with the command line's messages.
-  if (k < 1) throw_usage("-k must be at least 1, got " + std::to_string(k));
-  if (band && !(*band > 0.0))
-    throw_usage("band must be a positive fraction of the longer clip, got " +
-                std::to_string(*band));
-  if (shortlist) {
-    if (*shortlist < 1)
-      throw_usage("shortlist must be at least 1, got " + std::to_string(*shortlist));
-    if (!rerank) throw_usage("shortlist needs rerank");
-  }
-  if (threads < 0)
-    throw_usage("threads must be 0 (all cores) or more, got " + std::to_string(threads));
-  SearchOptions options =
-      search_options(k, by, band, rerank, shortlist.value_or(0), subsequence, {}, true, threads);
-  if (subsequence && band) throw_usage("band applies to clip mode only, not to subsequence");
-  if (subsequence && rerank) throw_usage("rerank applies to clip mode only, not to subsequence");
-  const std::string index_name = to_path(index_path);
-  std::shared_ptr<const Motion> held;
-  std::string query_name;
+// The query of Index.search: a Motion, a path, or the name of a clip of the
+// index (a str that names no file but a clip).
+SearchQuery make_query(const SearchIndex& index, py::handle query) {
   if (py::isinstance<PyMotion>(query)) {
     const PyMotion& motion = query.cast<const PyMotion&>();
-    held = motion.motion;
-    query_name = motion.source;
-  } else {
-    query_name = to_path(query);
+    const std::shared_ptr<const Motion> held = motion.motion;
+    py::gil_scoped_release release;
+    return index.query(*held, motion.source);
   }
-  std::optional<MotionIndex> opened;
-  SearchResult result;
-  std::optional<std::size_t> self;
+  const bool text = py::isinstance<py::str>(query);
+  const std::string path = to_path(query);
+  py::gil_scoped_release release;
+  std::error_code ec;
+  if (text && !std::filesystem::exists(path, ec)) {
+    for (const ClipView& clip : index.clips()) {
+      if (clip.name == path) return index.query_clip(index.clip_named(path));
+    }
+  }
+  return index.query_file(path);
+}
+
+std::shared_ptr<PySearchResults> index_search(const PyIndex& self, py::handle query,
+                                              const SearchRequest& request) {
+  const SearchOptions options = request.options();  // checked before any file is read
+  const std::shared_ptr<const SearchIndex> index = self.open();
+  const SearchQuery prepared = make_query(*index, query);
+  auto out = std::make_shared<PySearchResults>();
+  py::gil_scoped_release release;
+  out->report = index->search(prepared, options, request.exclude_self);
+  return out;
+}
+
+SearchRequest request_of(int k, const std::string& by, std::optional<double> band,
+                         std::optional<std::string> rerank, std::optional<int> shortlist,
+                         bool subsequence, std::optional<bool> exclude_self, int threads) {
+  SearchRequest request;
+  request.k = k;
+  request.by = by;
+  request.band = band;
+  request.rerank = std::move(rerank);
+  request.shortlist = shortlist;
+  request.subsequence = subsequence;
+  request.exclude_self = exclude_self.value_or(true);
+  request.threads = threads;
+  return request;
+}
+
+py::dict hit_dict(const SearchHit& hit) {
+  py::dict out;
+  out["rank"] = hit.rank;
+  out["clip"] = hit.clip;
+  out["path"] = hit.path;
+  out["distance"] = hit.distance;
+  out["score"] = hit.score ? py::object(py::float_(*hit.score)) : py::object(py::none());
+  out["start_frame"] = hit.start_frame;
+  out["end_frame"] = hit.end_frame;
+  out["start_s"] = hit.start_s;
+  out["end_s"] = hit.end_s;
+  out["index_clip"] = hit.index_clip;
+  return out;
+}
+
+py::object to_frame(const PySearchResults& results) {
+  py::module_ pandas;
+  try {
+    pandas = py::module_::import("pandas");
+  } catch (const py::error_already_set&) {
+    throw py::import_error("to_frame() needs pandas (apt install python3-pandas)");
+  }
+  py::list rows;
+  for (const SearchHit& hit : results.report.results) rows.append(hit_dict(hit));
+  const py::list columns =
+      py::cast(std::vector<std::string>{"rank", "clip", "path", "distance", "score", "start_frame",
+                                        "end_frame", "start_s", "end_s", "index_clip"});
+  return pandas.attr("DataFrame")(rows, py::arg("columns") = columns);
+}
+
+// ---- The index jobs.
+
+py::object build_index_binding(py::object paths, py::object out, py::object joints,
+                               py::object joint_map, bool recursive, int threads) {
+  IndexBuildRequest request;
+  request.paths = to_paths(paths);
+  request.output = to_path(out);
+  request.joints = to_joint_selection(joints);
+  request.joint_map = to_joint_map(joint_map);
+  request.recursive = recursive;
+  request.threads = threads;
+  std::string document;
   {
     py::gil_scoped_release release;
-    opened.emplace(MotionIndex::open(index_name));
-    const MotionIndex& index = *opened;
-    const IndexMetadata& metadata = index.metadata();
-    if (!held) held = std::make_shared<const Motion>(load_motion(query_name));
-    const ClipFeatures features =
-        extract_clip_features(*held, query_name, metadata.selection(), metadata.joint_map);
-    if (features.joint_count() != index.joint_count() ||
-        features.joint_labels != metadata.joint_labels) {
-      throw_incompatible(query_name + ": its joints (" + std::to_string(features.joint_count()) +
-                         ") are not the index's (" + std::to_string(index.joint_count()) +
-                         ", selection '" + metadata.joint_selection + "')");
-    }
-    if (exclude_self.value_or(true)) self = index.find_source(query_name);
-    if (self) options.exclude.push_back(static_cast<int>(*self));
-    const std::vector<ClipView> library = index.clips_unverified();
-    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg",
-                           "search.v1.pos_seg"};
-    std::optional<std::size_t> ids[4];
-    for (int i = 0; i < 4; ++i) ids[i] = index.array_id(names[i]);
-    const ClipArrayAccessor arrays = [&](int clip,
-                                         std::string_view name) -> std::span<const double> {
-      for (int i = 0; i < 4; ++i) {
-        if (name == names[i])
-          return ids[i] ? index.clip_array(static_cast<std::size_t>(clip), *ids[i])
-                        : std::span<const double>();
-      }
-      return {};
-    };
-    const ClipVerifier verify = [&](int clip) {
-      index.verify_clip(static_cast<std::size_t>(clip));
-    };
-    result = search_library(features.view(), library, options, arrays, verify);
+    document = index_build_report_json(run_index_build(request));
   }
-  const MotionIndex& index = *opened;
-  py::dict out;
-  out["query"] = query_name;
-  out["index"] = index_name;
-  out["mode"] = std::string(search_mode_name(options.mode));
-  out["by"] = std::string(dtw_cost_name(options.by));
-  out["k"] = options.k;
-  out["band"] = options.band ? py::object(py::float_(*options.band)) : py::object(py::none());
-  out["rerank"] =
-      options.rerank ? py::object(py::str(options.rerank->name())) : py::object(py::none());
-  if (options.rerank) out["shortlist"] = options.shortlist > 0 ? options.shortlist : 5 * options.k;
-  out["excluded"] = self ? py::object(py::str(std::string(index.clip_unverified(*self).name)))
-                         : py::object(py::none());
-  py::list results;
-  int rank = 0;
-  for (const SearchMatch& m : result.matches) {
-    const ClipView clip = index.clip_unverified(static_cast<std::size_t>(m.clip));
-    py::dict r;
-    r["rank"] = ++rank;
-    r["clip"] = std::string(clip.name);
-    r["path"] = std::string(clip.source_path);
-    r["distance"] = m.distance;
-    r["score"] = m.score ? py::object(py::float_(*m.score)) : py::object(py::none());
-    r["start_frame"] = m.start_frame;
-    r["end_frame"] = m.end_frame;
-    r["start_s"] = m.start_frame / clip.fps;
-    r["end_s"] = m.end_frame / clip.fps;
-    r["index_clip"] = m.clip;
-    results.append(r);
+  return json_value(document);
+}
+
+py::object add_to_index_binding(py::object index, py::object paths, py::object out, bool recursive,
+                                int threads) {
+  IndexAddRequest request;
+  request.library = to_path(index);
+  request.paths = to_paths(paths);
+  if (!out.is_none()) request.output = to_path(out);
+  request.recursive = recursive;
+  request.threads = threads;
+  std::string document;
+  {
+    py::gil_scoped_release release;
+    document = index_build_report_json(run_index_add(request));
   }
-  out["results"] = results;
-  py::dict stats;
-  stats["candidates"] = result.stats.candidates;
-  py::dict pruned;
-  for (const PrunedCount& p : result.stats.pruned) pruned[py::str(p.bound)] = p.count;
-  stats["pruned"] = pruned;
-  stats["dtw_computed"] = result.stats.dtw_computed;
-  stats["seconds"] = result.stats.seconds;
-  stats["skipped"] = result.stats.skipped;
-  if (options.mode == SearchMode::kSubsequence) {
-    stats["cells"] = result.stats.cells;
-    stats["cells_pruned"] = result.stats.cells_pruned;
+  return json_value(document);
+}
+
+py::object index_info_binding(py::object index, bool verify) {
+  IndexInfoRequest request;
+  request.index = to_path(index);
+  request.verify = verify;
+  std::string document;
+  {
+    py::gil_scoped_release release;
+    document = index_info_json(run_index_info(request));
   }
-  out["stats"] = stats;
-  return out;
+  return json_value(document);
 }
 
 }  // namespace
 
 void bind_search(py::module_& module) {
+  const SearchRequest& d = kSearchDefaults;
   module.def("build_index", &build_index_binding, py::arg("paths"), py::arg("out"),
              py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
              py::arg("recursive") = false, py::arg("threads") = 0, R"doc(
@@ -673,22 +464,149 @@ Notes
 -----
 Releases the GIL.
 )doc");
-  module.def("search", &search_binding, py::arg("query"), py::arg("index"), py::arg("k") = 10,
-             py::arg("by") = "angular", py::arg("band") = py::none(),
-             py::arg("rerank") = py::none(), py::arg("shortlist") = py::none(),
-             py::arg("subsequence") = false, py::arg("exclude_self") = py::none(),
-             py::arg("threads") = 0, R"doc(
-The library clips (or, with subsequence, segments of them) nearest to a
-query under DTW, as ``motionsim search QUERY --index INDEX --json``
+
+  py::class_<SearchHit>(module, "SearchHit",
+                        "One search result, with the fields of ``motionsim search --json``.")
+      .def_readonly("rank", &SearchHit::rank, "1-based rank")
+      .def_readonly("clip", &SearchHit::clip, "the clip's name")
+      .def_readonly("path", &SearchHit::path, "the clip's source path")
+      .def_readonly("distance", &SearchHit::distance,
+                    "the DTW distance to the query (clip mode: d of docs/search.md)")
+      .def_readonly("score", &SearchHit::score, "the rerank metric's score, or None")
+      .def_readonly("start_frame", &SearchHit::start_frame,
+                    "first frame of the match in the clip (0 in clip mode)")
+      .def_readonly("end_frame", &SearchHit::end_frame,
+                    "last frame of the match in the clip, inclusive")
+      .def_readonly("start_s", &SearchHit::start_s,
+                    "start_frame in seconds (the clip's frame rate)")
+      .def_readonly("end_s", &SearchHit::end_s, "end_frame in seconds (the clip's frame rate)")
+      .def_readonly("index_clip", &SearchHit::index_clip, "the clip's position in the index")
+      .def("to_dict", &hit_dict, "The result as a dict (a row of the JSON document).")
+      .def("__repr__", [](const SearchHit& h) {
+        return "SearchHit(rank=" + std::to_string(h.rank) + ", clip='" + h.clip +
+               "', distance=" + py::repr(py::float_(h.distance)).cast<std::string>() + ")";
+      });
+
+  py::class_<PySearchResults, std::shared_ptr<PySearchResults>>(
+      module, "SearchResults",
+      "One query's results, best first: a sequence of SearchHit, with the query, the stats and "
+      "the document of ``motionsim search --json``.")
+      .def("__len__", [](const PySearchResults& r) { return r.report.results.size(); })
+      .def("__getitem__",
+           [](const PySearchResults& r, py::ssize_t i) {
+             const auto n = static_cast<py::ssize_t>(r.report.results.size());
+             if (i < 0) i += n;
+             if (i < 0 || i >= n) throw py::index_error("search result index out of range");
+             return r.report.results[static_cast<std::size_t>(i)];
+           })
+      .def(
+          "__iter__",
+          [](const PySearchResults& r) {
+            return py::make_iterator(r.report.results.begin(), r.report.results.end());
+          },
+          py::keep_alive<0, 1>())
+      .def_property_readonly(
+          "query", [](const PySearchResults& r) { return r.report.query; },
+          "The query as named (its path, a Motion's source, or a clip's stored path).")
+      .def_property_readonly(
+          "excluded",
+          [](const PySearchResults& r) -> py::object {
+            if (!r.report.excluded) return py::none();
+            return py::str(r.report.excluded_name);
+          },
+          "The name of the query's own clip, left out, or None.")
+      .def_property_readonly(
+          "stats",
+          [](const PySearchResults& r) {
+            return py::object(json_value(search_report_json(r.report, -1))["stats"]);
+          },
+          "{'candidates', 'pruned', 'dtw_computed', 'seconds' (this query's search), 'skipped', "
+          "('cells', 'cells_pruned')}")
+      .def(
+          "to_dict",
+          [](const PySearchResults& r) { return json_value(search_report_json(r.report, -1)); },
+          "The document of ``motionsim search --json``.")
+      .def(
+          "to_json", [](const PySearchResults& r) { return search_report_json(r.report, 2); },
+          "The document of ``motionsim search --json`` as text, exactly as the command prints it.")
+      .def(
+          "to_text", [](const PySearchResults& r) { return search_report_text(r.report); },
+          "The table ``motionsim search`` prints.")
+      .def("__str__", [](const PySearchResults& r) { return search_report_text(r.report); })
+      .def("to_frame", &to_frame,
+           "The results as a pandas DataFrame, one row per result (needs pandas).")
+      .def("__repr__", [](const PySearchResults& r) {
+        return "<SearchResults of " + r.report.query + ": " +
+               std::to_string(r.report.results.size()) + " results>";
+      });
+
+  py::class_<IndexClip>(module, "IndexClip", "A clip of an index: name, path, frames, fps.")
+      .def_readonly("name", &IndexClip::name, "the clip's name (its file name without extension)")
+      .def_readonly("path", &IndexClip::path, "the clip's source path (absolute)")
+      .def_readonly("frames", &IndexClip::frames, "the clip's frame count")
+      .def_readonly("fps", &IndexClip::fps, "the clip's frame rate")
+      .def("__repr__", [](const IndexClip& c) {
+        return "IndexClip('" + c.name + "', frames=" + std::to_string(c.frames) + ")";
+      });
+
+  py::class_<PyQuery, std::shared_ptr<PyQuery>>(module, "_SearchQuery",
+                                                "A query prepared for one index.");
+  py::class_<PyIndex, std::shared_ptr<PyIndex>>(module, "Index", R"doc(
+A library index (.msidx) opened once for many searches, as ``motionsim
+search QUERY... --index PATH`` opens it: a context manager (``with
+motionsim.Index(path) as index:``), ``close()``, ``len()``, ``.clips``, and
+``.search(query, ...)``. Searches release the GIL, and one Index may be
+searched from several threads at once.
+)doc")
+      .def(py::init([](py::object path) {
+             const std::string name = to_path(path);
+             auto out = std::make_shared<PyIndex>();
+             py::gil_scoped_release release;
+             out->index = std::make_shared<const SearchIndex>(name);
+             return out;
+           }),
+           py::arg("path"))
+      .def(
+          "close", [](PyIndex& self) { self.index.reset(); }, "Releases the mapping.")
+      .def("__enter__", [](std::shared_ptr<PyIndex> self) { return self; })
+      .def("__exit__", [](PyIndex& self, py::args) { self.index.reset(); })
+      .def_property_readonly(
+          "closed", [](const PyIndex& self) { return !self.index; }, "Whether close() was called.")
+      .def_property_readonly(
+          "path", [](const PyIndex& self) { return self.open()->path(); }, "The index file.")
+      .def("__len__", [](const PyIndex& self) { return self.open()->size(); })
+      .def_property_readonly(
+          "clips",
+          [](const PyIndex& self) {
+            std::vector<IndexClip> out;
+            for (const ClipView& c : self.open()->clips())
+              out.push_back(
+                  {std::string(c.name), std::string(c.source_path), c.frame_count, c.fps});
+            return out;
+          },
+          "The clips in index order (name, path, frames, fps).")
+      .def(
+          "search",
+          [](const PyIndex& self, py::object query, int k, const std::string& by,
+             std::optional<double> band, std::optional<std::string> rerank,
+             std::optional<int> shortlist, bool subsequence, bool exclude_self, int threads) {
+            return index_search(self, query,
+                                request_of(k, by, band, std::move(rerank), shortlist, subsequence,
+                                           exclude_self, threads));
+          },
+          py::arg("query"), py::arg("k") = d.k, py::arg("by") = d.by, py::arg("band") = d.band,
+          py::arg("rerank") = d.rerank, py::arg("shortlist") = d.shortlist,
+          py::arg("subsequence") = d.subsequence, py::arg("exclude_self") = d.exclude_self,
+          py::arg("threads") = d.threads, R"doc(
+The index clips (or, with subsequence, segments of them) nearest to a query
+under DTW, as ``motionsim search QUERY --index PATH`` finds them
 (definitions: docs/search.md).
 
 Parameters
 ----------
-query : path or Motion
-    The query clip: a BVH/FBX file, or a loaded Motion (named by its
-    source).
-index : path
-    The library index (.msidx, from build_index or ``motionsim index build``).
+query : path, Motion or str
+    A BVH/FBX file, a loaded Motion (named by its source), or the name of
+    a clip of this index (a str that names no file).
 k : int
     Number of results.
 by : {'angular', 'position'}
@@ -701,13 +619,138 @@ rerank : str or None
 shortlist : int or None
     Shortlist size for rerank (default 5 x k).
 subsequence : bool
-    Find segments of library clips matching the whole query.
+    Find segments of index clips matching the whole query.
+exclude_self : bool
+    Leave out the query's own clip (its path, or the clip named).
+threads : int
+    0: all cores; results do not depend on it.
+
+Returns
+-------
+SearchResults
+    A sequence of SearchHit (rank, clip, path, distance, score,
+    start_frame, end_frame, start_s, end_s, index_clip), best first, with
+    ``.stats``, ``.to_dict()`` (the document of ``motionsim search
+    --json``), ``.to_json()`` and ``.to_frame()`` (pandas).
+
+Raises
+------
+UsageError
+    A bad argument (every problem named, before any file is read), or a
+    closed index.
+InvalidInputError
+    The query cannot be read, or an index clip is corrupted.
+IncompatibleError
+    The query lacks the index's joints, or (subsequence) is longer than
+    every index clip.
+
+Notes
+-----
+Releases the GIL; safe to call from several threads at once.
+)doc")
+      // The distributed search's steps (workers and client).
+      .def(
+          "_find_source",
+          [](const PyIndex& self, const std::string& path) -> py::object {
+            const std::optional<std::size_t> found = self.open()->index().find_source(path);
+            return found ? py::object(py::int_(*found)) : py::object(py::none());
+          },
+          py::arg("path"))
+      .def(
+          "_query",
+          [](const PyIndex& self, const PyMotion& motion, const std::string& name) {
+            const std::shared_ptr<const SearchIndex> index = self.open();
+            auto out = std::make_shared<PyQuery>();
+            py::gil_scoped_release release;
+            out->query = index->query(*motion.motion, name);
+            return out;
+          },
+          py::arg("motion"), py::arg("name"))
+      .def(
+          "_search_shard",
+          [](const PyIndex& self, const PyQuery& query, std::size_t begin, std::size_t end,
+             py::dict options) {
+            const SearchRequest request = search_request(options);
+            SearchOptions engine = request.options();
+            const std::shared_ptr<const SearchIndex> index = self.open();
+            std::optional<std::size_t> own;
+            if (request.exclude_self && query.query.own_clip) own = query.query.own_clip;
+            if (own) engine.exclude.push_back(static_cast<int>(*own));
+            SearchResult result;
+            {
+              py::gil_scoped_release release;
+              const ClipView view = query.query.features ? query.query.features->view()
+                                                         : index->clips()[*query.query.index_clip];
+              result = index->search_shard(view, begin, end, engine);
+            }
+            py::dict out = result_dict(result);
+            out["self"] = own ? py::object(py::int_(*own)) : py::object(py::none());
+            return out;
+          },
+          py::arg("query"), py::arg("begin"), py::arg("end"), py::arg("options"))
+      .def(
+          "_pair_scores",
+          [](const PyIndex& self, py::object pairs, const std::string& metric,
+             std::optional<double> band, int threads) {
+            const std::optional<Metric> parsed = Metric::parse(metric);
+            if (!parsed) throw_usage("unknown metric '" + metric + "'");
+            const auto table = to_int_array(pairs, "pairs", {}, ErrorCode::kUsage);
+            if (!(table.ndim() == 2 && table.shape(1) == 2) && table.size() != 0)
+              throw_usage("pairs must have shape (n, 2), got " + shape_string(table));
+            std::vector<std::pair<int, int>> list(
+                table.ndim() == 2 ? static_cast<std::size_t>(table.shape(0)) : 0);
+            for (std::size_t p = 0; p < list.size(); ++p)
+              list[p] = {table.at(p, 0), table.at(p, 1)};
+            const std::shared_ptr<const SearchIndex> index = self.open();
+            std::vector<double> scores;
+            {
+              py::gil_scoped_release release;
+              const ThreadLimit limit(threads);
+              scores = index->pair_scores(list, *parsed, band);
+            }
+            return array_of(scores);
+          },
+          py::arg("pairs"), py::arg("metric") = "angular", py::arg("band") = py::none(),
+          py::arg("threads") = 0);
+
+  module.def(
+      "search",
+      [](py::object query, py::object index_path, int k, const std::string& by,
+         std::optional<double> band, std::optional<std::string> rerank,
+         std::optional<int> shortlist, bool subsequence, std::optional<bool> exclude_self,
+         int threads) {
+        const SearchRequest request = request_of(k, by, band, std::move(rerank), shortlist,
+                                                 subsequence, exclude_self, threads);
+        throw_if_invalid(request.validate());  // before any file is read
+        PyIndex index;
+        const std::string path = to_path(index_path);
+        {
+          py::gil_scoped_release release;
+          index.index = std::make_shared<const SearchIndex>(path);
+        }
+        const std::shared_ptr<PySearchResults> results = index_search(index, query, request);
+        return json_value(search_report_json(results->report, -1));
+      },
+      py::arg("query"), py::arg("index"), py::arg("k") = d.k, py::arg("by") = d.by,
+      py::arg("band") = d.band, py::arg("rerank") = d.rerank, py::arg("shortlist") = d.shortlist,
+      py::arg("subsequence") = d.subsequence, py::arg("exclude_self") = py::none(),
+      py::arg("threads") = d.threads, R"doc(
+One query against a library index, as ``motionsim search QUERY --index
+INDEX --json``: ``Index(index).search(query, ...).to_dict()`` in one call
+(opening the index each time; keep an Index open for many queries).
+
+Parameters
+----------
+query : path, Motion or str
+    As for Index.search.
+index : path
+    The library index (.msidx, from build_index or ``motionsim index build``).
+k, by, band, rerank, shortlist, subsequence, threads
+    As for Index.search.
 exclude_self : bool or None
     Leave out the query's own clip when its path is in the index (None,
     the default, and True; the command line's default); False keeps it
     (--include-self).
-threads : int
-    0: all cores; results do not depend on it.
 
 Returns
 -------
@@ -732,6 +775,39 @@ Notes
 -----
 Releases the GIL.
 )doc");
+
+  module.def(
+      "_check_search",
+      [](py::kwargs options) { throw_if_invalid(search_request(options).validate()); },
+      "Refuses (UsageError, every problem named) a search request given as keyword arguments.");
+  module.def(
+      "_merge_search",
+      [](py::list shards, py::dict options) {
+        const SearchOptions engine = search_request(options).options();
+        std::vector<SearchResult> results;
+        for (py::handle shard : shards) results.push_back(result_from_dict(shard.cast<py::dict>()));
+        return result_dict(merge_search_shards(results, engine));
+      },
+      py::arg("shards"), py::arg("options"), "merge_search_shards of shard results.");
+  module.def(
+      "_search_results",
+      [](const std::string& query, const std::string& index, py::dict options, py::dict merged,
+         std::optional<std::size_t> excluded, const std::vector<std::string>& names,
+         const std::vector<std::string>& paths, const std::vector<double>& fps, double seconds) {
+        SearchResult result = result_from_dict(merged);
+        result.stats.seconds = seconds;
+        auto out = std::make_shared<PySearchResults>();
+        out->report =
+            make_search_report(query, index, names.size(), search_request(options).options(),
+                               excluded, result, [&](std::size_t clip) {
+                                 return ClipLabel{names.at(clip), paths.at(clip), fps.at(clip)};
+                               });
+        return out;
+      },
+      py::arg("query"), py::arg("index"), py::arg("options"), py::arg("merged"),
+      py::arg("excluded"), py::arg("names"), py::arg("paths"), py::arg("fps"), py::arg("seconds"),
+      "The SearchResults of merged shard results (stats.seconds: `seconds`).");
+
   module.def("_index_motion", &index_motion_binding, py::arg("motion"), py::arg("path"),
              py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
              "index_motion: a loaded file's features and search arrays ({'features', 'arrays'} or "
@@ -767,63 +843,18 @@ Releases the GIL.
             add_indexed_file(*w.writer, indexed, w.report);
           },
           py::arg("file"))
-      .def("commit", [](PyIndexWriter& w) {
-        {
-          py::gil_scoped_release release;
-          w.report.clip_count = w.writer->clip_count();
-          if (w.report.clips_added == 0 && !w.report.skipped.empty()) {
-            const SkippedFile& first = w.report.skipped.front();
-            throw Error(first.code, "no clip could be indexed: all " +
-                                        std::to_string(w.report.skipped.size()) +
-                                        " files were skipped (first: " + first.error + ")");
-          }
-          w.report.bytes = w.writer->commit();
-        }
-        return report_dict(w.report);
-      });
-
-  py::class_<PyQuery, std::shared_ptr<PyQuery>>(module, "_SearchQuery",
-                                                "A query's features for one index.");
-  py::class_<PyIndex, std::shared_ptr<PyIndex>>(module, "_SearchIndex",
-                                                "A library index opened for search.")
-      .def(py::init(&open_index), py::arg("path"))
-      .def_property_readonly("clip_count", [](const PyIndex& i) { return i.clips.size(); })
-      .def_property_readonly("clip_names",
-                             [](const PyIndex& i) {
-                               std::vector<std::string> out;
-                               for (const ClipView& c : i.clips) out.emplace_back(c.name);
-                               return out;
-                             })
-      .def_property_readonly("clip_paths",
-                             [](const PyIndex& i) {
-                               std::vector<std::string> out;
-                               for (const ClipView& c : i.clips) out.emplace_back(c.source_path);
-                               return out;
-                             })
-      .def_property_readonly("clip_fps",
-                             [](const PyIndex& i) {
-                               std::vector<double> out;
-                               for (const ClipView& c : i.clips) out.push_back(c.fps);
-                               return out;
-                             })
       .def(
-          "find_source",
-          [](const PyIndex& i, const std::string& path) -> py::object {
-            const std::optional<std::size_t> found = i.index->find_source(path);
-            return found ? py::object(py::int_(*found)) : py::object(py::none());
+          "commit",
+          [](PyIndexWriter& w, double seconds) {
+            {
+              py::gil_scoped_release release;
+              commit_index(*w.writer, w.report);
+            }
+            w.report.seconds = seconds;
+            return json_value(index_build_report_json(w.report));
           },
-          py::arg("path"))
-      .def("query", &make_query, py::arg("motion"), py::arg("path"))
-      .def("search_shard", &search_shard, py::arg("query"), py::arg("begin"), py::arg("end"),
-           py::arg("k") = 10, py::arg("by") = "angular", py::arg("band") = py::none(),
-           py::arg("rerank") = py::none(), py::arg("shortlist") = 0, py::arg("subsequence") = false,
-           py::arg("exclude") = std::vector<int>{}, py::arg("prune") = true, py::arg("threads") = 1)
-      .def("pair_scores", &index_pair_scores_binding, py::arg("pairs"),
-           py::arg("metric") = "angular", py::arg("band") = py::none(), py::arg("threads") = 0);
-  module.def("_merge_search", &merge_shards, py::arg("shards"), py::arg("k") = 10,
-             py::arg("by") = "angular", py::arg("band") = py::none(),
-             py::arg("rerank") = py::none(), py::arg("shortlist") = 0,
-             py::arg("subsequence") = false, "merge_search_shards of shard results.");
+          py::arg("seconds") = 0.0,
+          "Writes the index; the document of motionsim index build --json.");
 }
 
 }  // namespace motionsim::python

@@ -1,7 +1,7 @@
 // synth: the built-in synthetic data set (motionsim/synth/synthetic_dataset.h).
 
 #include "bindings.h"
-#include "motionsim/synth/synthetic_dataset.h"
+#include "motionsim/jobs/synth_job.h"
 
 namespace motionsim::python {
 
@@ -9,37 +9,27 @@ void bind_synth(py::module_& module) {
   module.def(
       "synth",
       [](py::object out_dir, int movements, int takes, int frames, double fps, std::uint64_t seed) {
-        SynthOptions options;
-        options.movements = movements;
-        options.takes = takes;
-        options.frames = frames;
-        options.fps = fps;
-        options.seed = seed;
-        const std::string dir = to_path(out_dir);
-        SynthDatasetSummary summary;
+        SynthRequest request;
+        request.out_dir = to_path(out_dir);
+        request.synth.movements = movements;
+        request.takes = takes;
+        request.synth.frames = frames;
+        request.synth.fps = fps;
+        request.synth.seed = seed;
+        SynthReport report;
         {
           py::gil_scoped_release release;
-          validate_synth_options(options);
-          summary = write_synthetic_dataset(options, dir);
+          report = run_synth(request);
         }
+        // The document of motionsim synth --json, less the options echoed back.
+        const py::dict document = json_value(synth_report_json(report)).cast<py::dict>();
         py::dict out;
-        out["out_dir"] = summary.out_dir;
-        out["manifest"] = summary.manifest_path;
-        py::list list;
-        for (const SynthWrittenTake& take : summary.takes) {
-          py::dict d;
-          d["movement"] = take.movement_name;
-          d["take"] = take.take;
-          d["bvh"] = take.bvh_path;
-          d["warp"] = take.warp_path;
-          d["frames"] = take.frame_count;
-          list.append(d);
-        }
-        out["takes"] = list;
+        for (const char* key : {"out_dir", "manifest", "takes"}) out[key] = document[key];
         return out;
       },
-      py::arg("out_dir"), py::arg("movements") = SynthOptions{}.movements, py::arg("takes") = 3,
-      py::arg("frames") = 300, py::arg("fps") = 120.0, py::arg("seed") = 1, R"doc(
+      py::arg("out_dir"), py::arg("movements") = SynthOptions{}.movements,
+      py::arg("takes") = SynthOptions{}.takes, py::arg("frames") = SynthOptions{}.frames,
+      py::arg("fps") = SynthOptions{}.fps, py::arg("seed") = SynthOptions{}.seed, R"doc(
 Write the built-in synthetic data set, as ``motionsim synth``: several takes
 of each synthetic movement, varied as repeated performances vary, with each
 take's exact time map to the movement's canonical timing as ground truth.

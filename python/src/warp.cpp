@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "bindings.h"
+#include "motionsim/jobs/align_job.h"
 #include "motionsim/warp/dynamic_time_warp.h"
 #include "motionsim/warp/uniform_time_warp.h"
 
@@ -38,23 +39,19 @@ std::shared_ptr<PyMotion> wrap(Motion motion, std::string source, const JointMap
 
 py::tuple align(const PyMotion& input, const PyMotion& target, std::optional<double> band,
                 const std::string& cost, py::object joints) {
-  DtwOptions options;
-  options.cost = to_cost(cost);
-  options.band = band;
-  const JointSelection selection = to_joint_selection(joints);
-  std::optional<Motion> aligned;
-  DtwResult warp;
+  AlignRequest request;
+  request.cost = cost;
+  request.band = band;
+  request.joints = to_joint_selection(joints);
+  std::optional<AlignResult> result;
   {
     py::gil_scoped_release release;
-    const JointPairing pairing =
-        pair_joints(input.motion->skeleton(), target.motion->skeleton(), selection, input.joint_map,
-                    target.joint_map, input.source, target.source);
-    warp = dynamic_time_warp(*input.motion, *target.motion, pairing, options);
-    aligned.emplace(apply_time_warp(*input.motion, warp, target.motion->fps()));
+    result.emplace(run_align(*input.motion, *target.motion, request, input.source, target.source,
+                             input.joint_map, target.joint_map));
   }
   return py::make_tuple(
-      wrap(std::move(*aligned), input.source + "->" + target.source, input.joint_map),
-      path_array(warp));
+      wrap(std::move(result->aligned), input.source + "->" + target.source, input.joint_map),
+      path_array(result->warp));
 }
 
 DtwResult dtw(py::object cost_matrix, std::optional<double> band, std::int64_t max_cells) {
@@ -131,7 +128,7 @@ void bind_warp(py::module_& module) {
       });
 
   module.def("align", &align, py::arg("input"), py::arg("target"), py::arg("band") = py::none(),
-             py::arg("cost") = "angular", py::arg("joints") = py::none(), R"doc(
+             py::arg("cost") = AlignRequest{}.cost, py::arg("joints") = py::none(), R"doc(
 Align ``input`` to ``target`` in time by dynamic time warping (section 4.3
 of the paper), as ``motionsim align`` does.
 

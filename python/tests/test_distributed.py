@@ -429,19 +429,19 @@ def test_search_reports_a_bad_query_by_name_and_searches_the_rest(shared_client,
                            "-k", "3")
     assert without_search_stats(got[1]) == without_search_stats(expected)
     assert [f.path for f in report.failed] == [str(broken), str(two_bone)]
-    with pytest.raises(motionsim.UsageError, match="--rerank needs a correlation"):
+    with pytest.raises(motionsim.UsageError, match="rerank needs a correlation"):
         distributed.search([broken], search_library["index"], client=shared_client, rerank="angular")
 
 
 @pytest.mark.parametrize("metric", ["angular", "kendall-displacement"])
 def test_pairwise_over_an_index(shared_client, search_library, metric):
-    index = motionsim._core._SearchIndex(str(search_library["index"]))
-    n = index.clip_count
+    index = motionsim.Index(search_library["index"])
+    n = len(index)
     pairs = np.array([(c, r) for r in range(n) for c in range(n)])
-    expected = index.pair_scores(pairs, metric, 0.2).reshape(n, n)
+    expected = index._pair_scores(pairs, metric, 0.2).reshape(n, n)
     full = distributed.pairwise(search_library["index"], metric, client=shared_client, band=0.2, symmetric=False,
                                 batch_size=30, timeout=TIMEOUT)
-    assert full.matrix.tobytes() == expected.tobytes() and full.clips == index.clip_names
+    assert full.matrix.tobytes() == expected.tobytes() and full.clips == [c.name for c in index.clips]
     mirrored = distributed.pairwise(search_library["index"], metric, client=shared_client, band=0.2, timeout=TIMEOUT)
     upper = np.triu_indices(n)
     assert mirrored.matrix[upper].tobytes() == expected[upper].tobytes()

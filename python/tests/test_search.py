@@ -137,7 +137,7 @@ def test_search_of_a_loaded_motion(clips, index):
 
 
 def test_search_errors_are_the_command_lines(clips, index, tmp_path):
-    with pytest.raises(motionsim.UsageError, match="-k must be at least 1, got 0"):
+    with pytest.raises(motionsim.UsageError, match="k must be at least 1, got 0"):
         motionsim.search(clips["files"][0], index, k=0)
     with pytest.raises(motionsim.UsageError, match="needs a correlation metric name"):
         motionsim.search(clips["files"][0], index, rerank="angular")

@@ -13,12 +13,7 @@ std::vector<RequestProblem> AlignRequest::validate() const {
   std::vector<RequestProblem> problems;
   if (!parse_dtw_cost(cost))
     problems.push_back({"cost", "unknown cost '" + cost + "' (expected angular or position)"});
-  if (band && !(*band > 0.0 && std::isfinite(*band))) {
-    std::ostringstream value;
-    value << *band;
-    problems.push_back(
-        {"band", "band must be a positive fraction of the longer clip, got " + value.str()});
-  }
+  check_band(band, problems);
   return problems;
 }
 

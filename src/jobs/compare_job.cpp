@@ -26,14 +26,8 @@ std::vector<RequestProblem> CompareRequest::validate() const {
   }
   if (!parse_warp_mode(warp))
     problems.push_back({"warp", "unknown warp '" + warp + "' (expected utw, none or dtw)"});
-  if (!parse_utw_mode(utw))
-    problems.push_back({"utw", "unknown utw mode '" + utw + "' (expected slerp or euler)"});
-  if (band && !(*band > 0.0 && std::isfinite(*band))) {
-    std::ostringstream value;
-    value << *band;
-    problems.push_back(
-        {"band", "band must be a positive fraction of the longer clip, got " + value.str()});
-  }
+  check_utw(utw, problems);
+  check_band(band, problems);
   return problems;
 }
 

@@ -15,13 +15,6 @@
 namespace motionsim {
 namespace {
 
-void check_threads(int threads, std::vector<RequestProblem>& problems) {
-  if (threads < 0) {
-    problems.push_back(
-        {"threads", "threads must be 0 (all cores) or more, got " + std::to_string(threads)});
-  }
-}
-
 std::string joined(const std::vector<std::string>& items, const std::string& separator = ", ") {
   std::string out;
   for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;

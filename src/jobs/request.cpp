@@ -1,6 +1,10 @@
 #include "motionsim/jobs/request.h"
 
+#include <cmath>
+#include <sstream>
+
 #include "motionsim/core/error.h"
+#include "motionsim/warp/uniform_time_warp.h"
 
 namespace motionsim {
 
@@ -10,6 +14,27 @@ void throw_if_invalid(std::span<const RequestProblem> problems) {
   for (const RequestProblem& problem : problems)
     message += (message.empty() ? "" : "; ") + problem.message;
   throw Error(ErrorCode::kUsage, message);
+}
+
+void check_band(const std::optional<double>& band, std::vector<RequestProblem>& problems) {
+  if (band && !(*band > 0.0 && std::isfinite(*band))) {
+    std::ostringstream value;
+    value << *band;
+    problems.push_back(
+        {"band", "band must be a positive fraction of the longer clip, got " + value.str()});
+  }
+}
+
+void check_utw(const std::string& utw, std::vector<RequestProblem>& problems) {
+  if (!parse_utw_mode(utw))
+    problems.push_back({"utw", "unknown utw mode '" + utw + "' (expected slerp or euler)"});
+}
+
+void check_threads(int threads, std::vector<RequestProblem>& problems) {
+  if (threads < 0) {
+    problems.push_back(
+        {"threads", "threads must be 0 (all cores) or more, got " + std::to_string(threads)});
+  }
 }
 
 }  // namespace motionsim

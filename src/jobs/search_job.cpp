@@ -15,12 +15,6 @@
 namespace motionsim {
 namespace {
 
-std::string number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 // The arrays the engine asks an index for (search_summaries.h).
 constexpr const char* kEngineArrays[] = {"search.v1.rot_box", "search.v1.pos_box",
                                          "search.v1.rot_seg", "search.v1.pos_seg"};
@@ -32,10 +26,7 @@ std::vector<RequestProblem> SearchRequest::validate() const {
   if (k < 1) problems.push_back({"k", "k must be at least 1, got " + std::to_string(k)});
   if (!parse_dtw_cost(by))
     problems.push_back({"by", "unknown by '" + by + "' (expected angular or position)"});
-  if (band && !(*band > 0.0)) {
-    problems.push_back(
-        {"band", "band must be a positive fraction of the longer clip, got " + number(*band)});
-  }
+  check_band(band, problems);
   if (rerank) {
     const std::optional<Metric> metric = Metric::parse(*rerank);
     if (!metric || !metric->is_correlation()) {
@@ -56,10 +47,7 @@ std::vector<RequestProblem> SearchRequest::validate() const {
     problems.push_back({"band", "band applies to clip mode only, not to subsequence"});
   if (subsequence && rerank)
     problems.push_back({"rerank", "rerank applies to clip mode only, not to subsequence"});
-  if (threads < 0) {
-    problems.push_back(
-        {"threads", "threads must be 0 (all cores) or more, got " + std::to_string(threads)});
-  }
+  check_threads(threads, problems);
   return problems;
 }
 

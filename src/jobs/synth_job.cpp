@@ -60,10 +60,7 @@ std::vector<RequestProblem> SynthRequest::validate() const {
       problems.push_back({"synth", e.message()});
     }
   }
-  if (threads < 0) {
-    problems.push_back(
-        {"threads", "threads must be 0 (all cores) or more, got " + std::to_string(threads)});
-  }
+  check_threads(threads, problems);
   return problems;
 }
 

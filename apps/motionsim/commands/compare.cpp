@@ -33,7 +33,8 @@ void run_compare_command(CompareFlags& options) {
   CompareRequest& request = options.request;
   if (options.all) request.metrics.clear();
   request.joints = options.joints.selection();
-  refuse_problems(request.validate(), {{"metrics", "--metric"}});
+  // The metric names are the message's own (as Python words it).
+  refuse_problems(request.validate(), {{"metrics", ""}});
   const JointMapOverrides joint_map = options.joints.overrides();
   const Motion a = load_motion(options.path_a, LoadOptions{options.take});
   const Motion b = load_motion(options.path_b, LoadOptions{options.take});

@@ -9,6 +9,7 @@
 // then runs the job; the run validates again and throws Error(kUsage)
 // listing every problem, so a library caller meets the same checks.
 
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -23,5 +24,14 @@ struct RequestProblem {
 // Throws Error(kUsage) whose message is every problem's message joined by
 // "; " (nothing when there is none).
 void throw_if_invalid(std::span<const RequestProblem> problems);
+
+// The checks several requests share, each adding its problem (if any) to
+// `problems` under the field name the requests use.
+// band: a Sakoe-Chiba band, a positive finite fraction of the longer clip.
+void check_band(const std::optional<double>& band, std::vector<RequestProblem>& problems);
+// utw: a uniform time warping mode, slerp or euler.
+void check_utw(const std::string& utw, std::vector<RequestProblem>& problems);
+// threads: 0 (all cores) or more.
+void check_threads(int threads, std::vector<RequestProblem>& problems);
 
 }  // namespace motionsim

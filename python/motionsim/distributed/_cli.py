@@ -266,34 +266,11 @@ def run_evaluate(args):
     return report.failed[0].code if report.failed else 0
 
 
-def search_text(document):
+def search_text(result):
     """One query's results for people, as motionsim search prints them."""
-    if "error" in document:
-        return f"query: {document['query']}\nerror: {document['error']}\n"
-    lines = [f"query: {document['query']}", f"index: {document['index']}"]
-    head = f"mode: {document['mode']}  by: {document['by']}"
-    if document["band"] is not None:
-        head += f"  band: {document['band']:.4g}"
-    if document["rerank"] is not None:
-        head += f"  rerank: {document['rerank']} over the best {document['shortlist']}"
-    if document["excluded"] is not None:
-        head += f"  (the query itself, {document['excluded']}, excluded)"
-    lines += [head, ""]
-    scored = document["rerank"] is not None
-    lines.append("rank  " + "clip".ljust(28) + "distance".ljust(12) + ("score".ljust(12) if scored else "") +
-                 "frames".ljust(18) + "seconds".ljust(20) + "path")
-    for r in document["results"]:
-        lines.append(str(r["rank"]).ljust(6) + r["clip"].ljust(28) + f"{r['distance']:.4g}".ljust(12) +
-                     (f"{r['score']:.4g}".ljust(12) if scored else "") +
-                     f"{r['start_frame']}-{r['end_frame']}".ljust(18) +
-                     f"{r['start_s']:.3f}-{r['end_s']:.3f}".ljust(20) + r["path"])
-    if not document["results"]:
-        lines.append("(no matches)")
-    stats = document["stats"]
-    pruned = ", ".join(f"{bound} {count}" for bound, count in stats["pruned"].items())
-    lines.append(f"\n{stats['candidates']} candidates, {stats['dtw_computed']} fully computed, "
-                 f"{sum(stats['pruned'].values())} pruned ({pruned})")
-    return "\n".join(lines) + "\n"
+    if isinstance(result, dict):
+        return f"query: {result['query']}\nerror: {result['error']}\n"
+    return result.to_text()
 
 
 def run_search(args):
@@ -305,13 +282,13 @@ def run_search(args):
     documents = search(args.queries, args.index, k=args.k, by=args.by, band=args.band, rerank=args.rerank,
                        shortlist=args.shortlist, subsequence=args.subsequence, exclude_self=not args.include_self,
                        shard_size=args.shard_size, ship=args.ship, scheduler=args.scheduler, workers=args.workers,
-                       threads_per_task=args.threads, report=report)
+                       threads_per_task=args.threads, report=report, _as_results=True)
     for failure in report.failed:
         warn(failure.message)
     print(f"{PROGRAM}: {len(documents)} queries in {report.stats.tasks} tasks on {report.stats.workers} worker "
           f"threads; {report.stats.wall_seconds:.4g} s", file=sys.stderr)
     if args.json:
-        sys.stdout.write(json.dumps(documents, indent=2) + "\n")
+        sys.stdout.write(json.dumps([d if isinstance(d, dict) else d.to_dict() for d in documents], indent=2) + "\n")
     else:
         sys.stdout.write("\n".join(search_text(d) for d in documents))
     return report.failed[0].code if report.failed else 0
@@ -330,12 +307,7 @@ def run_index(args):
     if result.skipped:
         warn(f"{len(result.skipped)} of {result.files} files skipped (see above); the index holds the others")
     if args.json:
-        # motionsim index build --json's document.
-        document = {"index": result.output, "files": result.files, "clips": result.clip_count,
-                    "clips_added": result.clips_added, "clips_kept": 0,
-                    "skipped": [{"path": f.path, "code": f.code, "error": f.message} for f in result.skipped],
-                    "duplicates": [], "bytes": result.bytes, "seconds": result.seconds}
-        sys.stdout.write(json.dumps(document, indent=2) + "\n")
+        sys.stdout.write(json.dumps(result.document, indent=2) + "\n")
     return 2 if result.skipped else 0  # as motionsim index build
 
 

@@ -43,6 +43,7 @@ class IndexBuildReport:
     skipped: list      # Failure per file that could not be indexed (reported by name)
     seconds: float
     stats: _run.RunStats
+    document: dict     # the document of motionsim index build --json
 
 
 # ---- On the workers ---------------------------------------------------------
@@ -86,19 +87,20 @@ def _open_index(source):
                     with os.fdopen(handle, "wb") as stream:
                         stream.write(data)
                     os.replace(temporary, path)
-            index = _core._SearchIndex(path)
+            index = _core.Index(path)
             if len(_INDEXES) >= 4:
                 _INDEXES.pop(next(iter(_INDEXES)))
             _INDEXES[key] = index
         return index
 
 
-def _query(index_key, index, source, path):
+def _query(index_key, index, source, absolute):
     key = (index_key, source[0], source[1], len(source) > 2 and hashlib.blake2b(source[2]).hexdigest())
     with _INDEXES_LOCK:
         query = _QUERIES.get(key)
     if query is None:
-        query = index.query(_clips.load_clip(source), path)
+        # Named by its absolute path, so that its own clip is found whatever the worker's folder.
+        query = index._query(_clips.load_clip(source), absolute)
         with _INDEXES_LOCK:
             if len(_QUERIES) >= 64:
                 _QUERIES.pop(next(iter(_QUERIES)))
@@ -106,33 +108,27 @@ def _query(index_key, index, source, path):
     return query
 
 
-def _search_shard(number, index_source, query_source, query_path, query_absolute, begin, end, options,
-                  exclude_self):
+def _search_shard(number, index_source, query_source, query_absolute, begin, end, options):
     """Searches clips [begin, end) of the index for one query."""
     index = _open_index(index_source)
     try:
-        query = _query(index_source[:2], index, query_source, query_path)
+        query = _query(index_source[:2], index, query_source, query_absolute)
+        result = index._search_shard(query, begin, end, options)
     except _clips.LoadFailure as failure:
         return {"query": number, "failure": (failure.code, failure.message)}
     except motionsim.Error as error:
         return {"query": number, "failure": (error.code, str(error))}
-    own = index.find_source(query_absolute) if exclude_self else None
-    exclude = [] if own is None else [own]
-    try:
-        result = index.search_shard(query, begin, end, exclude=exclude, **options)
-    except motionsim.Error as error:
-        return {"query": number, "failure": (error.code, str(error))}
-    return {"query": number, "result": result, "self": own}
+    return {"query": number, "result": result, "self": result.pop("self")}
 
 
 def _index_info(index_source):
-    index = _open_index(index_source)
-    return {"names": index.clip_names, "paths": index.clip_paths, "fps": index.clip_fps}
+    clips = _open_index(index_source).clips
+    return {"names": [c.name for c in clips], "paths": [c.path for c in clips], "fps": [c.fps for c in clips]}
 
 
 def _pair_scores(index_source, tile, pairs, metric, band, threads):
     index = _open_index(index_source)
-    return {"tile": tile, "scores": index.pair_scores(pairs, metric, band, threads)}
+    return {"tile": tile, "scores": index._pair_scores(pairs, metric, band, threads)}
 
 
 # ---- On the client ----------------------------------------------------------
@@ -198,33 +194,12 @@ def build_index(paths, out, client=None, *, joints=None, joint_map=None, recursi
 
         stats = _run.run_tasks(active, tasks(), on_result, label="files", total_units=len(files), progress=progress,
                                timeout=timeout)
-    report = writer.commit()
-    return IndexBuildReport(output=report["output"], files=report["files"], clips_added=report["clips_added"],
-                            clip_count=report["clip_count"], bytes=report["bytes"],
-                            skipped=[_run.Failure(p, c, m) for p, c, m in report["skipped"]],
-                            seconds=time.perf_counter() - start, stats=stats)
-
-
-def check_search_options(k, by, band, rerank, shortlist, subsequence):
-    """The checks of ``motionsim search``'s flags, before any work."""
-    if k < 1:
-        raise _errors.usage(f"-k must be at least 1, got {k}")
-    if by not in ("angular", "position"):
-        raise _errors.usage(f"unknown --by '{by}' (expected angular or position)")
-    if band is not None and not (band > 0):
-        raise _errors.usage(f"--band must be a positive fraction of the longer clip, got {band}")
-    if rerank is not None and (rerank not in motionsim.METRICS or motionsim.METRICS.index(rerank) >= 15):
-        raise _errors.usage(f"--rerank needs a correlation metric name (pearson-euler ... kendall-logmap), "
-                            f"got '{rerank}'")
-    if shortlist is not None:
-        if shortlist < 1:
-            raise _errors.usage(f"--shortlist must be at least 1, got {shortlist}")
-        if rerank is None:
-            raise _errors.usage("--shortlist needs --rerank")
-    if subsequence and band is not None:
-        raise _errors.usage("--band applies to clip mode only, not to --subsequence")
-    if subsequence and rerank is not None:
-        raise _errors.usage("--rerank applies to clip mode only, not to --subsequence")
+    document = writer.commit()  # motionsim index build --json's document
+    document["seconds"] = time.perf_counter() - start  # the whole build's wall time, this side's to know
+    return IndexBuildReport(output=document["index"], files=document["files"], clips_added=document["clips_added"],
+                            clip_count=document["clips"], bytes=document["bytes"],
+                            skipped=[_run.Failure(f["path"], f["code"], f["error"]) for f in document["skipped"]],
+                            seconds=document["seconds"], stats=stats, document=document)
 
 
 def _index_source(client, index, ship):
@@ -250,7 +225,7 @@ def _info(client, source):
 
 def search(queries, index, client=None, *, k=10, by="angular", band=None, rerank=None, shortlist=None,
            subsequence=False, exclude_self=True, shard_size=None, ship="auto", scheduler=None, workers=None,
-           progress=None, timeout=None, threads_per_task=1, report=None):
+           progress=None, timeout=None, threads_per_task=1, report=None, _as_results=False):
     """Many queries against a library index at once, on a Dask cluster: for
     each query exactly the results ``motionsim search QUERY --index INDEX
     --json`` gives (same clips, order, distances, scores).
@@ -289,14 +264,15 @@ def search(queries, index, client=None, *, k=10, by="angular", band=None, rerank
     """
     from ._cluster import connected, total_threads  # noqa: PLC0415
 
-    check_search_options(k, by, band, rerank, shortlist, subsequence)
+    options = dict(k=k, by=by, band=band, rerank=rerank, shortlist=shortlist, subsequence=subsequence,
+                   exclude_self=exclude_self)
+    _core._check_search(**options)  # the library's checks, before any work
     if isinstance(queries, (str, os.PathLike)):
         queries = [queries]
     queries = [os.fspath(q) for q in queries]
     if not queries:
         raise _errors.usage("no query given")
     index_path = os.fspath(index)
-    options = dict(k=k, by=by, band=band, rerank=rerank, shortlist=shortlist or 0, subsequence=subsequence)
     with connected(client, scheduler, workers) as active:
         source = _index_source(active, index_path, ship)
         info, info_stats = _info(active, source)
@@ -310,14 +286,13 @@ def search(queries, index, client=None, *, k=10, by="angular", band=None, rerank
         absolute = [q if "://" in q else _core._absolute_normal(q) for q in queries]
         parts = {q: [] for q in range(len(queries))}
         failures, selves = {}, {}
-        shard_options = dict(options, prune=True, threads=threads_per_task)
+        shard_options = dict(options, threads=threads_per_task)
 
         def tasks():
             for q in range(len(queries)):
                 for s, (begin, end) in enumerate(shards):
                     yield (f"search-{q}-{s}", _search_shard,
-                           (q, source, query_sources[q], queries[q], absolute[q], begin, end, shard_options,
-                            exclude_self), 1)
+                           (q, source, query_sources[q], absolute[q], begin, end, shard_options), 1)
 
         def on_result(value):
             q = value["query"]
@@ -335,35 +310,12 @@ def search(queries, index, client=None, *, k=10, by="angular", band=None, rerank
             code, message = failures[q]
             documents.append({"query": query, "error": message, "code": code})
             continue
-        merged = _core._merge_search(parts[q], **options)
-        documents.append(_document(query, index_path, options, merged, info, selves.get(q),
-                                   sum(p["stats"]["seconds"] for p in parts[q])))
+        merged = _core._merge_search(parts[q], options)
+        results = _core._search_results(query, index_path, options, merged, selves.get(q), info["names"],
+                                        info["paths"], info["fps"], sum(p["stats"]["seconds"] for p in parts[q]))
+        documents.append(results if _as_results else results.to_dict())
     if report is not None:
         report.stats.merge(info_stats)
         report.stats.merge(stats)
         report.failed.extend(_run.Failure(queries[q], *failures[q]) for q in sorted(failures))
     return documents
-
-
-def _document(query, index_path, options, merged, info, own, seconds):
-    """motionsim search --json's document for one query."""
-    k, rerank = options["k"], options["rerank"]
-    out = {"query": query, "index": index_path, "mode": "subsequence" if options["subsequence"] else "clip",
-           "by": options["by"], "k": k, "band": options["band"], "rerank": rerank}
-    if rerank is not None:
-        out["shortlist"] = options["shortlist"] or 5 * k
-    out["excluded"] = None if own is None else info["names"][own]
-    results = []
-    for rank, (clip, start, end, distance, score) in enumerate(merged["matches"], 1):
-        fps = info["fps"][clip]
-        results.append({"rank": rank, "clip": info["names"][clip], "path": info["paths"][clip], "distance": distance,
-                        "score": score, "start_frame": start, "end_frame": end, "start_s": start / fps,
-                        "end_s": end / fps, "index_clip": clip})
-    out["results"] = results
-    stats = merged["stats"]
-    out["stats"] = {"candidates": stats["candidates"], "pruned": {b: c for b, c in stats["pruned"]},
-                    "dtw_computed": stats["dtw_computed"], "seconds": seconds, "skipped": stats["skipped"]}
-    if options["subsequence"]:
-        out["stats"]["cells"] = stats["cells"]
-        out["stats"]["cells_pruned"] = stats["cells_pruned"]
-    return out
