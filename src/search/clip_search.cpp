@@ -364,6 +364,7 @@ class ClipEngine {
     std::atomic<std::int64_t> computed{0};
     tbb::enumerable_thread_specific<Workspace> workspaces;
 
+    std::vector<double> order_key(candidates.size(), 0.0);
     run_in_arena(options_.threads, [&] {
       if (options_.prune) {
         tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
@@ -372,15 +373,16 @@ class ClipEngine {
           first_bound[k] = clip_box_bound_total(
                                prepared_, clip_box(library_[c], c, options_.by, arrays_, scratch)) *
                            scale_;
+          order_key[k] = ordering_key(c, workspaces.local());
         });
       }
-      // Candidates in order of their first bound (ties: index), so that good
-      // matches set a tight threshold early.
+      // Candidates in order of a cheap estimate of their distance (ties:
+      // index), so that good matches set a tight threshold early. Not a
+      // bound: any order gives the same result, a good one fewer DTWs.
       std::vector<std::size_t> order(candidates.size());
       std::iota(order.begin(), order.end(), std::size_t{0});
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return first_bound[a] < first_bound[b];
-      });
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::size_t a, std::size_t b) { return order_key[a] < order_key[b]; });
       // Every thread takes the next candidate of that order from one shared
       // counter, so that the best-ranked candidates (which set the
       // threshold) all come first; a split range would start the second
@@ -413,6 +415,59 @@ class ClipEngine {
       stats.pruned.push_back({kStageNames[s], pruned[s].load()});
     stats.dtw_computed = computed.load();
     return top.sorted();
+  }
+
+  // The order in which candidates are met: the lock-step distance between
+  // the centres of the query's segment boxes and those of the library
+  // clip's segments at the same relative time (1 - |dot| of the normalized
+  // centres per joint, or the centres' distance), weighted by segment size.
+  // The box bounds are near zero for real captures (a box of quaternion
+  // components over half a second of motion holds almost every direction a
+  // query frame points to), so their order is close to arbitrary there; the
+  // centres follow the motion. Reads only the segment boxes.
+  double ordering_key(int c, Workspace& work) {
+    const int width = prepared_.width;
+    const int joints = prepared_.joints;
+    const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+    const std::size_t per_segment = per_joint * joints;
+    const std::span<const double> stored = library_segments(c, work);
+    const auto library_segments_n = static_cast<std::ptrdiff_t>(stored.size() / per_segment);
+    const std::size_t query_segments = prepared_.segment_sizes.size();
+    const bool angular = options_.by == DtwCost::kAngular;
+    double key = 0.0;
+    for (std::size_t s = 0; s < query_segments; ++s) {
+      const auto t = std::min<std::ptrdiff_t>(
+          library_segments_n - 1,
+          static_cast<std::ptrdiff_t>((2 * s + 1) * library_segments_n / (2 * query_segments)));
+      const double* a = prepared_.segment_boxes.data() + per_segment * s;
+      const double* b = stored.data() + per_segment * static_cast<std::size_t>(t);
+      double segment = 0.0;
+      for (int q = 0; q < joints; ++q) {
+        const double* qa = a + per_joint * q;
+        const double* qb = b + per_joint * q;
+        if (angular) {
+          double dot = 0.0, na = 0.0, nb = 0.0;
+          for (int v = 0; v < 4; ++v) {
+            const double x = qa[v] + qa[4 + v];
+            const double y = qb[v] + qb[4 + v];
+            dot += x * y;
+            na += x * x;
+            nb += y * y;
+          }
+          const double norm = std::sqrt(na * nb);
+          segment += norm > 0.0 ? 1.0 - std::abs(dot) / norm : 1.0;
+        } else {
+          double sq = 0.0;
+          for (int v = 0; v < 3; ++v) {
+            const double x = 0.5 * (qa[v] + qa[3 + v] - qb[v] - qb[3 + v]);
+            sq += x * x;
+          }
+          segment += std::sqrt(sq);
+        }
+      }
+      key += segment * prepared_.segment_sizes[s];
+    }
+    return key;
   }
 
   // Every bound of the cascade for clip c, unabandoned, in distance units.
