@@ -66,6 +66,7 @@ struct Args {
   int vary = 0;
   int class_field = -1;
   std::string write_index;
+  bool pruned_only = false;  // for profiling: no brute force, no comparison
 };
 
 [[noreturn]] void usage(const std::string& why) {
@@ -101,6 +102,8 @@ Args parse(int argc, char** argv) {
       a.gaps = true;
     } else if (s == "--vary") {
       a.vary = std::stoi(value());
+    } else if (s == "--pruned-only") {
+      a.pruned_only = true;
     } else if (s == "--write-index") {
       a.write_index = value();
     } else if (s == "--class-field") {
@@ -330,6 +333,7 @@ int main(int argc, char** argv) try {
       pruned = search_library(views[q], views, options, arrays);
       rec.pruned_cpu = std::min(rec.pruned_cpu, process_cpu_s() - cpu);
       rec.pruned_s = std::min(rec.pruned_s, pruned.stats.seconds);
+      if (args.pruned_only) continue;
       options.prune = false;
       cpu = process_cpu_s();
       brute = search_library(views[q], views, options, arrays);
@@ -337,7 +341,7 @@ int main(int argc, char** argv) try {
       rec.brute_s = std::min(rec.brute_s, brute.stats.seconds);
     }
     rec.stats = pruned.stats;
-    rec.identical = same(pruned, brute);
+    rec.identical = args.pruned_only || same(pruned, brute);
     if (!rec.identical) {
       all_identical = false;
       std::printf("DIFFERENT RESULTS for query %s\n", std::string(views[q].name).c_str());

@@ -250,13 +250,19 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band) {
     return g;  // no path inside the band, or too many cells: the clip is skipped
   }
   g.usable = true;
+  // The band's row ends never decrease and every column is in some row (the
+  // band connects (0, 0) to (m-1, n-1)), so column j's rows are an interval:
+  // from the first row whose hi reaches j to the last row whose lo is at
+  // most j. Two pointers, O(m + n) instead of a pass over every cell.
   g.row_lo.assign(n, m);
   g.row_hi.assign(n, -1);
-  for (int i = 0; i < m; ++i) {
-    for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
-      g.row_lo[j] = std::min(g.row_lo[j], i);
-      g.row_hi[j] = std::max(g.row_hi[j], i);
-    }
+  int first_row = 0;
+  int last_row = 0;
+  for (int j = 0; j < n; ++j) {
+    while (first_row < m && g.band.hi[first_row] < j) ++first_row;
+    while (last_row + 1 < m && g.band.lo[last_row + 1] <= j) ++last_row;
+    g.row_lo[j] = first_row;
+    g.row_hi[j] = last_row;
   }
   g.seg_lo.resize(n);
   g.seg_hi.resize(n);
@@ -331,12 +337,18 @@ class ClipEngine {
         arrays_(arrays),
         verify_(verify),
         prepared_(query, options.by) {
-    for (const ClipView& clip : library) {
-      if (!geometry_.count(clip.frame_count)) {
-        geometry_.emplace(clip.frame_count,
-                          make_geometry(clip.frame_count, query.frame_count, options.band));
-      }
-    }
+    // One band geometry per distinct library length (real libraries have
+    // hundreds), built in parallel in the caller's arena.
+    std::vector<int> lengths;
+    for (const ClipView& clip : library) lengths.push_back(clip.frame_count);
+    std::sort(lengths.begin(), lengths.end());
+    lengths.erase(std::unique(lengths.begin(), lengths.end()), lengths.end());
+    std::vector<BandGeometry> built(lengths.size());
+    tbb::parallel_for(std::size_t{0}, lengths.size(), [&](std::size_t l) {
+      built[l] = make_geometry(lengths[l], query.frame_count, options.band);
+    });
+    for (std::size_t l = 0; l < lengths.size(); ++l)
+      geometry_.emplace(lengths[l], std::move(built[l]));
     const int joints = query.joint_count;
     scale_ = (1.0 - kRelativeSlack) / (static_cast<double>(joints) * query.frame_count);
     cell_slack_ = options.by == DtwCost::kAngular ? joints * kAngularCellSlack : 0.0;
@@ -479,8 +491,7 @@ class ClipEngine {
     out.push_back(clip_box_bound_total(prepared_, clip_box(clip, c, options_.by, arrays_)) *
                   scale_);
     out.push_back(segment_bound(c, g, work));
-    work.column_bound.assign(query_.frame_count, 0.0);
-    envelope_bound(c, g, work);
+    envelope_bound(c, g, work, nullptr);
     out.push_back(bound_of(work.column_bound));
     work.prepared = prepared_values(clip, options_.by);
     bound_values(clip, work);
@@ -520,16 +531,13 @@ class ClipEngine {
   __attribute__((noinline)) double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage) {
     const ClipView& clip = library_[c];
     const BandGeometry& g = geometry_.at(clip.frame_count);
-    const int n = query_.frame_count;
     if (verify_) verify_(c);
     if (options_.prune) {
       if (segment_bound(c, g, work) > top.threshold()) {
         out_stage = kSegmentBox;
         return kInf;
       }
-      work.column_bound.assign(n, 0.0);
-      envelope_bound(c, g, work);
-      if (bound_of(work.column_bound) > top.threshold()) {
+      if (!envelope_bound(c, g, work, &top)) {
         out_stage = kEnvelope;
         return kInf;
       }
@@ -573,6 +581,7 @@ class ClipEngine {
     const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
     const std::size_t per_segment = per_joint * joints;
     const std::span<const double> stored = library_segments(c, work);
+    work.column_bound.assign(query_.frame_count, 0.0);
     work.box.resize(per_segment);
     if (work.u.size() < static_cast<std::size_t>(joints))
       work.u.resize(static_cast<std::size_t>(joints));
@@ -593,6 +602,7 @@ class ClipEngine {
       for (std::size_t s = 0; s < segments; ++s) {
         double segment = 0.0;
         for (int q = 0; q < joints; ++q) segment += work.u[s * joints + q];
+        set_segment_columns(s, segment, work);
         total += segment * prepared_.segment_sizes[s];
       }
       return total * scale_;
@@ -602,16 +612,30 @@ class ClipEngine {
       const double segment =
           box_pairs_bound(prepared_.segment_boxes.data() + per_segment * s, per_joint,
                           work.box.data(), per_joint, joints, options_.by, work.u.data());
+      set_segment_columns(s, segment, work);
       total += segment * prepared_.segment_sizes[s];
     }
     return total * scale_;
   }
 
+  // Stage 2's term of segment s is a bound of each of its columns' terms.
+  void set_segment_columns(std::size_t s, double value, Workspace& work) const {
+    const int first = static_cast<int>(s) * kSegmentFrames;
+    const int last = std::min(query_.frame_count, first + kSegmentFrames);
+    for (int j = first; j < last; ++j) work.column_bound[j] = value;
+  }
+
   // Stage 3: per query frame, the envelope of the library clip over its
   // warping window W(j), coarsened to the 16-frame segments W(j) touches;
   // query frame 0 is always matched first to library frame 0 (the path starts
-  // at (0, 0)), so its term is that cell itself.
-  __attribute__((noinline)) void envelope_bound(int c, const BandGeometry& g, Workspace& work) {
+  // at (0, 0)), so its term is that cell itself. Each column keeps the
+  // larger of this and stage 2's term. With `top`, the columns are bounded a
+  // block at a time and the clip abandoned as soon as the closed columns
+  // plus stage 2's terms of the others exceed the threshold (most clips a
+  // search meets are far, and leave after a block or two). Returns false
+  // when abandoned.
+  __attribute__((noinline)) bool envelope_bound(int c, const BandGeometry& g, Workspace& work,
+                                                TopK* top) {
     const ClipView& clip = library_[c];
     const int width = prepared_.width;
     const int joints = prepared_.joints;
@@ -621,41 +645,56 @@ class ClipEngine {
     const std::span<const double> stored = library_segments(c, work);
     work.box.resize(per_segment);
     const bool angular = options_.by == DtwCost::kAngular;
-    if (angular) work.u.resize(static_cast<std::size_t>(n) * joints);
-    int last_lo = -1;
-    int last_hi = -1;
-    for (int j = 0; j < n; ++j) {
-      if (g.seg_lo[j] != last_lo || g.seg_hi[j] != last_hi) {
-        last_lo = g.seg_lo[j];
-        last_hi = g.seg_hi[j];
-        merge_boxes(stored.data(), last_lo, last_hi, joints, width, work.box.data());
-      }
-      const double* value =
-          prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
-      if (!angular) {
-        work.column_bound[j] = joints_box_bound(value, work.box.data(), joints, options_.by);
-        continue;
-      }
-      for (int q = 0; q < joints; ++q) {
-        work.u[static_cast<std::size_t>(j) * joints + q] =
-            dot_box_bound(value + 4 * q, work.box.data() + 8 * q);
-      }
-    }
-    if (angular) {
-      angle_bounds(work.u.data(), n * joints, work.u.data());
-      for (int j = 0; j < n; ++j) {
-        double sum = 0.0;
-        for (int q = 0; q < joints; ++q) sum += work.u[static_cast<std::size_t>(j) * joints + q];
-        work.column_bound[j] = sum;
-      }
-    }
+    constexpr int kBlock = 32;
+    if (angular) work.u.resize(static_cast<std::size_t>(kBlock) * joints);
+    // Column 0's exact cell first.
     std::vector<double>& first = work.segments_first;
     first.resize(static_cast<std::size_t>(width) * joints);
     const double* values = (angular ? clip.rotations : clip.positions).data();
     prepare_cost_input(values, joints, options_.by, first.data());
     double cell = 0.0;
     prepared_.columns.fill_row(first.data(), 0, 0, &cell);
-    work.column_bound[0] = std::max(work.column_bound[0], cell - cell_slack_);
+    const double cell0 = cell - cell_slack_;
+    work.suffix.assign(n + 1, 0.0);
+    for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    double closed = 0.0;
+    int last_lo = -1;
+    int last_hi = -1;
+    for (int j0 = 0; j0 < n; j0 += kBlock) {
+      const int count = std::min(kBlock, n - j0);
+      for (int k = 0; k < count; ++k) {
+        const int j = j0 + k;
+        if (g.seg_lo[j] != last_lo || g.seg_hi[j] != last_hi) {
+          last_lo = g.seg_lo[j];
+          last_hi = g.seg_hi[j];
+          merge_boxes(stored.data(), last_lo, last_hi, joints, width, work.box.data());
+        }
+        const double* value =
+            prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
+        if (!angular) {
+          double& bound = work.column_bound[j];
+          bound = std::max(bound, joints_box_bound(value, work.box.data(), joints, options_.by));
+          continue;
+        }
+        for (int q = 0; q < joints; ++q) {
+          work.u[static_cast<std::size_t>(k) * joints + q] =
+              dot_box_bound(value + 4 * q, work.box.data() + 8 * q);
+        }
+      }
+      if (angular) {
+        angle_bounds(work.u.data(), count * joints, work.u.data());
+        for (int k = 0; k < count; ++k) {
+          double sum = 0.0;
+          for (int q = 0; q < joints; ++q) sum += work.u[static_cast<std::size_t>(k) * joints + q];
+          double& bound = work.column_bound[j0 + k];
+          bound = std::max(bound, sum);
+        }
+      }
+      if (j0 == 0) work.column_bound[0] = std::max(work.column_bound[0], cell0);
+      for (int k = 0; k < count; ++k) closed += work.column_bound[j0 + k];
+      if (top && (closed + work.suffix[j0 + count]) * scale_ > top->threshold()) return false;
+    }
+    return true;
   }
 
   // The clip's stored 16-frame segment boxes, or computed into the workspace.
@@ -922,8 +961,11 @@ SearchResult search_library(const ClipView& query, std::span<const ClipView> lib
     if (options.rerank) detail::check_euler(query, *options.rerank);
     const std::size_t capacity = static_cast<std::size_t>(
         options.rerank ? (options.shortlist > 0 ? options.shortlist : 5 * options.k) : options.k);
-    detail::ClipEngine engine(query, library, options, arrays, verify);
-    const std::vector<detail::Ranked> ranked = engine.run(capacity, result.stats);
+    std::optional<detail::ClipEngine> engine;
+    std::vector<detail::Ranked> ranked;
+    detail::run_in_arena(options.threads,
+                         [&] { engine.emplace(query, library, options, arrays, verify); });
+    ranked = engine->run(capacity, result.stats);
     for (const detail::Ranked& r : ranked) {
       result.matches.push_back(
           {r.clip, 0, library[r.clip].frame_count - 1, r.distance, std::nullopt});
@@ -934,7 +976,7 @@ SearchResult search_library(const ClipView& query, std::span<const ClipView> lib
       detail::run_in_arena(options.threads, [&] {
         tbb::parallel_for(std::size_t{0}, result.matches.size(), [&](std::size_t r) {
           const int c = result.matches[r].clip;
-          scores[r] = detail::correlation_of(library[c], engine.alignment(c), query_motion, query,
+          scores[r] = detail::correlation_of(library[c], engine->alignment(c), query_motion, query,
                                              *options.rerank);
         });
       });
