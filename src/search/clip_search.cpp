@@ -323,6 +323,35 @@ class TopK {
   SharedThreshold threshold_;
 };
 
+// Whether stage 3 pays, decided by the data. On real captures the box
+// bounds are a few percent of the distance (a box of quaternion components
+// over a warping window of half a second or more holds nearly every
+// direction), so the envelope stage costs a pass over every query frame and
+// prunes what stage 4 prunes more cheaply (it abandons after a block);
+// on libraries of very different movements it is tight. The first kProbes
+// candidates met (the nearest by the ordering key) compute it whole, and
+// once kProbes of them have their distance, stage 3 stays on only when its
+// bound averaged at least kEnvelopeWorth of the distance. Any subset of
+// valid bounds gives the same result: this only decides speed.
+inline constexpr std::size_t kProbes = 8;
+inline constexpr double kEnvelopeWorth = 0.25;
+class EnvelopeProbe {
+ public:
+  bool use_envelope() const { return use_.load(std::memory_order_relaxed); }
+  void record(double bound, double distance) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (seen_ >= kProbes) return;
+    ratio_sum_ += distance > 0.0 ? std::min(1.0, bound / distance) : 1.0;
+    if (++seen_ == kProbes) use_.store(ratio_sum_ / kProbes >= kEnvelopeWorth);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::size_t seen_ = 0;
+  double ratio_sum_ = 0.0;
+  std::atomic<bool> use_{true};
+};
+
 enum Stage { kClipBox, kSegmentBox, kEnvelope, kJointMinima, kColumnMinima, kStageCount };
 constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope",
                                                   "joint_minima", "column_minima"};
@@ -413,7 +442,7 @@ class ClipEngine {
             continue;
           }
           Stage stage = kStageCount;
-          const double distance = evaluate(c, top, work, stage);
+          const double distance = evaluate(c, top, work, stage, r < kProbes);
           if (stage != kStageCount) {
             ++pruned[stage];
             continue;
@@ -528,16 +557,27 @@ class ClipEngine {
 
  private:
   // The distance of clip c, or +inf with `out_stage` set to the bound that pruned it.
-  __attribute__((noinline)) double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage) {
+  // `probe`: one of the first candidates met; its envelope bound is
+  // computed whole and compared with its distance (see EnvelopeProbe).
+  __attribute__((noinline)) double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
+                                            bool probe = false) {
     const ClipView& clip = library_[c];
     const BandGeometry& g = geometry_.at(clip.frame_count);
     if (verify_) verify_(c);
+    double envelope = -1.0;
     if (options_.prune) {
       if (segment_bound(c, g, work) > top.threshold()) {
         out_stage = kSegmentBox;
         return kInf;
       }
-      if (!envelope_bound(c, g, work, &top)) {
+      if (probe) {
+        envelope_bound(c, g, work, nullptr);
+        envelope = bound_of(work.column_bound);
+        if (envelope > top.threshold()) {
+          out_stage = kEnvelope;
+          return kInf;
+        }
+      } else if (probe_.use_envelope() && !envelope_bound(c, g, work, &top)) {
         out_stage = kEnvelope;
         return kInf;
       }
@@ -564,7 +604,9 @@ class ClipEngine {
       fill_cells(c, g, work, nullptr, nullptr);
     }
     const DtwResult warp = run_dtw_on_cells(g, work);
-    return aligned_distance(clip, query_, warp.input_frame_of_target, options_.by);
+    const double distance = aligned_distance(clip, query_, warp.input_frame_of_target, options_.by);
+    if (probe && envelope >= 0.0) probe_.record(envelope, distance);
+    return distance;
   }
 
   double bound_of(const std::vector<double>& columns) const {
@@ -912,6 +954,7 @@ class ClipEngine {
   std::map<int, BandGeometry> geometry_;
   double scale_ = 0.0;
   double cell_slack_ = 0.0;
+  EnvelopeProbe probe_;
 };
 
 JointPairing flat_pairing(const ClipView& clip) {
