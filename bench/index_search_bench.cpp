@@ -136,19 +136,14 @@ struct OwnedLibrary {
   std::vector<ClipFeatures> clips;
   std::vector<std::vector<NamedArray>> arrays;
   std::vector<ClipView> views;
+  std::vector<ClipSummaries> summaries;
   void finish() {
     views.clear();
     for (const ClipFeatures& f : clips) views.push_back(f.view());
     arrays.clear();
     for (const ClipView& v : views) arrays.push_back(search_summaries(v));
-  }
-  ClipArrayAccessor accessor() const {
-    return [this](int c, std::string_view name) -> std::span<const double> {
-      for (const NamedArray& a : arrays[c]) {
-        if (a.name == name) return a.values;
-      }
-      return {};
-    };
+    summaries.clear();
+    for (const std::vector<NamedArray>& a : arrays) summaries.push_back(clip_summaries(a));
   }
 };
 
@@ -264,7 +259,7 @@ int main(int argc, char** argv) try {
   // The library searched: the index's views (with its stored arrays), or
   // the varied library in memory.
   std::vector<ClipView> views = index.clips_unverified();
-  ClipArrayAccessor arrays;
+  std::optional<SearchLibrary> library;
   OwnedLibrary lib;
   if (args.vary > 0) {
     std::mt19937_64 rng(20261221);
@@ -275,6 +270,7 @@ int main(int argc, char** argv) try {
     }
     lib.finish();
     views = lib.views;
+    library.emplace(lib.views, lib.summaries);
     if (!args.write_index.empty()) {
       // The varied library as an index file (for whole-process timings).
       IndexMetadata metadata = index.metadata();
@@ -286,11 +282,8 @@ int main(int argc, char** argv) try {
                   static_cast<unsigned long long>(bytes));
       if (args.per_class == 0) return 0;
     }
-    arrays = lib.accessor();
   } else {
-    arrays = [&](int clip, std::string_view name) -> std::span<const double> {
-      return index.clip_array(static_cast<std::size_t>(clip), name);
-    };
+    library.emplace(index);
   }
 
   // Queries: per class, `per_class` clips spread evenly over the class's
@@ -330,13 +323,13 @@ int main(int argc, char** argv) try {
     for (int r = 0; r < args.repeat; ++r) {
       options.prune = true;
       double cpu = process_cpu_s();
-      pruned = search_library(views[q], views, options, arrays);
+      pruned = search_library(views[q], *library, options);
       rec.pruned_cpu = std::min(rec.pruned_cpu, process_cpu_s() - cpu);
       rec.pruned_s = std::min(rec.pruned_s, pruned.stats.seconds);
       if (args.pruned_only) continue;
       options.prune = false;
       cpu = process_cpu_s();
-      brute = search_library(views[q], views, options, arrays);
+      brute = search_library(views[q], *library, options);
       rec.brute_cpu = std::min(rec.brute_cpu, process_cpu_s() - cpu);
       rec.brute_s = std::min(rec.brute_s, brute.stats.seconds);
     }
@@ -366,9 +359,8 @@ int main(int argc, char** argv) try {
         if (d[c] <= 1.5 * kth) ++rec.within15;
         if (d[c] <= 2.0 * kth) ++rec.within2;
         if (d[c] <= kth || d[c] > 2.0 * kth) continue;
-        const std::vector<double> b = detail::clip_mode_bounds(
-            views[q], views[c], args.by, args.band,
-            [&](int, std::string_view name) { return arrays(static_cast<int>(c), name); });
+        const std::vector<double> b =
+            detail::clip_mode_bounds(views[q], views[c], args.by, args.band, library->summaries(c));
         if (rec.ratio_sum.empty()) rec.ratio_sum.assign(b.size(), 0.0);
         for (std::size_t s = 0; s < b.size(); ++s) rec.ratio_sum[s] += b[s] / d[c];
         ++rec.near;

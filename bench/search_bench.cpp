@@ -60,14 +60,8 @@ struct Library {
   std::vector<std::string> names;
   std::vector<ClipView> views;
   std::vector<std::vector<NamedArray>> arrays;
-  ClipArrayAccessor accessor() const {
-    return [this](int c, std::string_view name) -> std::span<const double> {
-      for (const NamedArray& a : arrays[c]) {
-        if (a.name == name) return a.values;
-      }
-      return {};
-    };
-  }
+  std::vector<ClipSummaries> summaries;
+  SearchLibrary searched() const { return SearchLibrary(views, summaries); }
 };
 
 ClipView window(const ClipFeatures& pool, int first, int frames, std::string_view name) {
@@ -103,6 +97,8 @@ const Library& library_of(int count) {
                   [](const NamedArray& a) { return a.name.find("rot_") == std::string::npos; });
     lib.arrays.push_back(std::move(arrays));
   }
+  for (const std::vector<NamedArray>& arrays : lib.arrays)
+    lib.summaries.push_back(clip_summaries(arrays));
   return lib;
 }
 
@@ -161,7 +157,7 @@ void BM_ClipSearch(benchmark::State& state) {
   SearchResult result;
   const double cpu0 = process_cpu_s();
   for (auto _ : state) {
-    result = search_library(query.view(), lib.views, options, lib.accessor());
+    result = search_library(query.view(), lib.searched(), options);
     benchmark::DoNotOptimize(result.matches.data());
   }
   state.counters["process_cpu_s"] = (process_cpu_s() - cpu0) / state.iterations();
@@ -188,11 +184,11 @@ void BM_ClipSearchVsBruteForce(benchmark::State& state) {
   for (auto _ : state) {
     options.prune = true;
     double cpu = process_cpu_s();
-    const SearchResult pruned = search_library(query.view(), lib.views, options, lib.accessor());
+    const SearchResult pruned = search_library(query.view(), lib.searched(), options);
     pruned_cpu += process_cpu_s() - cpu;
     options.prune = false;
     cpu = process_cpu_s();
-    const SearchResult brute = search_library(query.view(), lib.views, options, lib.accessor());
+    const SearchResult brute = search_library(query.view(), lib.searched(), options);
     brute_cpu += process_cpu_s() - cpu;
     pruned_s += pruned.stats.seconds;
     brute_s += brute.stats.seconds;

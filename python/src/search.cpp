@@ -270,24 +270,8 @@ py::dict search_shard(const PyIndex& index, const PyQuery& query, std::size_t be
   SearchResult result;
   {
     py::gil_scoped_release release;
-    const MotionIndex& mi = *index.index;
-    // The engine's arrays by their ids, looked up once (as `motionsim search` does).
-    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg",
-                           "search.v1.pos_seg"};
-    std::optional<std::size_t> ids[4];
-    for (int i = 0; i < 4; ++i) ids[i] = mi.array_id(names[i]);
-    const ClipArrayAccessor arrays = [&](int clip,
-                                         std::string_view name) -> std::span<const double> {
-      for (int i = 0; i < 4; ++i) {
-        if (name == names[i])
-          return ids[i] ? mi.clip_array(static_cast<std::size_t>(clip), *ids[i])
-                        : std::span<const double>();
-      }
-      return {};
-    };
-    const ClipVerifier verify = [&](int clip) { mi.verify_clip(static_cast<std::size_t>(clip)); };
-    result = search_library_shard(query.features.view(), index.clips, begin, end, options, arrays,
-                                  verify);
+    result = search_library_shard(query.features.view(), SearchLibrary(*index.index), begin, end,
+                                  options);
   }
   return result_dict(result);
 }
@@ -502,24 +486,7 @@ py::dict search_binding(py::object query, py::object index_path, int k, const st
     }
     if (exclude_self.value_or(true)) self = index.find_source(query_name);
     if (self) options.exclude.push_back(static_cast<int>(*self));
-    const std::vector<ClipView> library = index.clips_unverified();
-    const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg",
-                           "search.v1.pos_seg"};
-    std::optional<std::size_t> ids[4];
-    for (int i = 0; i < 4; ++i) ids[i] = index.array_id(names[i]);
-    const ClipArrayAccessor arrays = [&](int clip,
-                                         std::string_view name) -> std::span<const double> {
-      for (int i = 0; i < 4; ++i) {
-        if (name == names[i])
-          return ids[i] ? index.clip_array(static_cast<std::size_t>(clip), *ids[i])
-                        : std::span<const double>();
-      }
-      return {};
-    };
-    const ClipVerifier verify = [&](int clip) {
-      index.verify_clip(static_cast<std::size_t>(clip));
-    };
-    result = search_library(features.view(), library, options, arrays, verify);
+    result = search_library(features.view(), SearchLibrary(index), options);
   }
   const MotionIndex& index = *opened;
   py::dict out;

@@ -61,20 +61,11 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
   }
 }
 
-std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, const char* name,
-                                     std::size_t expected_size) {
-  if (!arrays) return {};
-  const std::span<const double> values = arrays(clip, name);
-  if (values.size() != expected_size) return {};
-  return values;
-}
-
-std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost,
-                             const ClipArrayAccessor& arrays) {
+std::vector<double> clip_box(const ClipView& clip, const ClipSummaries& summaries, DtwCost cost) {
   const int width = cost_width(cost);
   const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * width;
   const std::span<const double> stored =
-      stored_array(arrays, index, cost == DtwCost::kAngular ? kRotBoxName : kPosBoxName, size);
+      stored_summary(cost == DtwCost::kAngular ? summaries.rot_box : summaries.pos_box, size);
   if (!stored.empty()) return {stored.begin(), stored.end()};
   std::vector<double> out;
   const std::vector<double> prepared = prepared_values(clip, cost);
@@ -82,13 +73,13 @@ std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost,
   return out;
 }
 
-std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost,
-                                 const ClipArrayAccessor& arrays, std::vector<double>& scratch) {
+std::span<const double> clip_box(const ClipView& clip, const ClipSummaries& summaries, DtwCost cost,
+                                 std::vector<double>& scratch) {
   const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * cost_width(cost);
   const std::span<const double> stored =
-      stored_array(arrays, index, cost == DtwCost::kAngular ? kRotBoxName : kPosBoxName, size);
+      stored_summary(cost == DtwCost::kAngular ? summaries.rot_box : summaries.pos_box, size);
   if (!stored.empty()) return stored;
-  scratch = clip_box(clip, index, cost, arrays);
+  scratch = clip_box(clip, summaries, cost);
   return scratch;
 }
 
@@ -358,18 +349,12 @@ constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "en
 
 class ClipEngine {
  public:
-  ClipEngine(const ClipView& query, std::span<const ClipView> library, const SearchOptions& options,
-             const ClipArrayAccessor& arrays, const ClipVerifier& verify = {})
-      : query_(query),
-        library_(library),
-        options_(options),
-        arrays_(arrays),
-        verify_(verify),
-        prepared_(query, options.by) {
+  ClipEngine(const ClipView& query, const SearchLibrary& library, const SearchOptions& options)
+      : query_(query), library_(library), options_(options), prepared_(query, options.by) {
     // One band geometry per distinct library length (real libraries have
     // hundreds), built in parallel in the caller's arena.
     std::vector<int> lengths;
-    for (const ClipView& clip : library) lengths.push_back(clip.frame_count);
+    for (const ClipView& clip : library.clips()) lengths.push_back(clip.frame_count);
     std::sort(lengths.begin(), lengths.end());
     lengths.erase(std::unique(lengths.begin(), lengths.end()), lengths.end());
     std::vector<BandGeometry> built(lengths.size());
@@ -392,7 +377,7 @@ class ClipEngine {
     }
     for (int c = 0; c < static_cast<int>(library_.size()); ++c) {
       if (excluded[c]) continue;
-      if (!geometry_.at(library_[c].frame_count).usable) {
+      if (!geometry_.at(library_.clip(c).frame_count).usable) {
         ++stats.skipped;
         continue;
       }
@@ -411,9 +396,10 @@ class ClipEngine {
         tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
           const int c = candidates[k];
           thread_local std::vector<double> scratch;
-          first_bound[k] = clip_box_bound_total(
-                               prepared_, clip_box(library_[c], c, options_.by, arrays_, scratch)) *
-                           scale_;
+          first_bound[k] =
+              clip_box_bound_total(prepared_, clip_box(library_.clip(c), library_.summaries(c),
+                                                       options_.by, scratch)) *
+              scale_;
           order_key[k] = ordering_key(c, workspaces.local());
         });
       }
@@ -514,11 +500,12 @@ class ClipEngine {
   // Every bound of the cascade for clip c, unabandoned, in distance units.
   std::vector<double> bounds(int c) {
     Workspace work;
-    const ClipView& clip = library_[c];
+    const ClipView& clip = library_.clip(c);
     const BandGeometry& g = geometry_.at(clip.frame_count);
     std::vector<double> out;
-    out.push_back(clip_box_bound_total(prepared_, clip_box(clip, c, options_.by, arrays_)) *
-                  scale_);
+    out.push_back(
+        clip_box_bound_total(prepared_, clip_box(clip, library_.summaries(c), options_.by)) *
+        scale_);
     out.push_back(segment_bound(c, g, work));
     envelope_bound(c, g, work, nullptr);
     out.push_back(bound_of(work.column_bound));
@@ -548,9 +535,9 @@ class ClipEngine {
 
   // The first library frame matched to each query frame (full DTW of one clip).
   std::vector<int> alignment(int c) {
-    if (verify_) verify_(c);
+    library_.features(c);  // verified before its data is read
     Workspace work;
-    const BandGeometry& g = geometry_.at(library_[c].frame_count);
+    const BandGeometry& g = geometry_.at(library_.clip(c).frame_count);
     fill_cells(c, g, work, nullptr, nullptr);
     return run_dtw_on_cells(g, work).input_frame_of_target;
   }
@@ -561,9 +548,9 @@ class ClipEngine {
   // computed whole and compared with its distance (see EnvelopeProbe).
   __attribute__((noinline)) double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
                                             bool probe = false) {
-    const ClipView& clip = library_[c];
+    const ClipView& clip = library_.clip(c);
     const BandGeometry& g = geometry_.at(clip.frame_count);
-    if (verify_) verify_(c);
+    library_.features(c);  // verified before its data is read
     double envelope = -1.0;
     if (options_.prune) {
       if (segment_bound(c, g, work) > top.threshold()) {
@@ -678,7 +665,7 @@ class ClipEngine {
   // when abandoned.
   __attribute__((noinline)) bool envelope_bound(int c, const BandGeometry& g, Workspace& work,
                                                 TopK* top) {
-    const ClipView& clip = library_[c];
+    const ClipView& clip = library_.clip(c);
     const int width = prepared_.width;
     const int joints = prepared_.joints;
     const int n = query_.frame_count;
@@ -741,14 +728,15 @@ class ClipEngine {
 
   // The clip's stored 16-frame segment boxes, or computed into the workspace.
   std::span<const double> library_segments(int c, Workspace& work) {
-    const ClipView& clip = library_[c];
+    const ClipView& clip = library_.clip(c);
     const int width = prepared_.width;
     const int joints = prepared_.joints;
     const std::size_t per_segment = 2 * static_cast<std::size_t>(width) * joints;
     const int segments = segment_count(clip.frame_count);
     std::span<const double> stored =
-        stored_array(arrays_, c, options_.by == DtwCost::kAngular ? kRotSegName : kPosSegName,
-                     per_segment * segments);
+        stored_summary(options_.by == DtwCost::kAngular ? library_.summaries(c).rot_seg
+                                                        : library_.summaries(c).pos_seg,
+                       per_segment * segments);
     if (!stored.empty()) return stored;
     const std::vector<double> prepared = prepared_values(clip, options_.by);
     work.segments.clear();
@@ -906,7 +894,7 @@ class ClipEngine {
   // `top`, just the costs. Returns false when abandoned.
   __attribute__((noinline)) bool fill_cells(int c, const BandGeometry& g, Workspace& work,
                                             TopK* top, Stage* out_stage) {
-    const ClipView& clip = library_[c];
+    const ClipView& clip = library_.clip(c);
     const int n = query_.frame_count;
     const int components = prepared_.width * prepared_.joints;
     if (work.prepared.empty()) work.prepared = prepared_values(clip, options_.by);
@@ -946,10 +934,8 @@ class ClipEngine {
   }
 
   const ClipView& query_;
-  std::span<const ClipView> library_;
+  const SearchLibrary& library_;
   const SearchOptions& options_;
-  const ClipArrayAccessor& arrays_;
-  const ClipVerifier& verify_;
   PreparedQuery prepared_;
   std::map<int, BandGeometry> geometry_;
   double scale_ = 0.0;
@@ -993,25 +979,28 @@ std::string_view search_mode_name(SearchMode mode) {
 }
 
 SearchResult search_library(const ClipView& query, std::span<const ClipView> library,
-                            const SearchOptions& options, const ClipArrayAccessor& arrays,
-                            const ClipVerifier& verify) {
+                            const SearchOptions& options) {
+  return search_library(query, SearchLibrary(library), options);
+}
+
+SearchResult search_library(const ClipView& query, const SearchLibrary& library,
+                            const SearchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  detail::check_search_inputs(query, library, options);
+  detail::check_search_inputs(query, library.clips(), options);
   SearchResult result;
   if (options.mode == SearchMode::kSubsequence) {
-    result = detail::search_subsequences(query, library, options, arrays, verify);
+    result = detail::search_subsequences(query, library, options);
   } else {
     if (options.rerank) detail::check_euler(query, *options.rerank);
     const std::size_t capacity = static_cast<std::size_t>(
         options.rerank ? (options.shortlist > 0 ? options.shortlist : 5 * options.k) : options.k);
     std::optional<detail::ClipEngine> engine;
     std::vector<detail::Ranked> ranked;
-    detail::run_in_arena(options.threads,
-                         [&] { engine.emplace(query, library, options, arrays, verify); });
+    detail::run_in_arena(options.threads, [&] { engine.emplace(query, library, options); });
     ranked = engine->run(capacity, result.stats);
     for (const detail::Ranked& r : ranked) {
       result.matches.push_back(
-          {r.clip, 0, library[r.clip].frame_count - 1, r.distance, std::nullopt});
+          {r.clip, 0, library.clip(r.clip).frame_count - 1, r.distance, std::nullopt});
     }
     if (options.rerank) {
       const Motion query_motion = clip_motion(query);
@@ -1019,8 +1008,8 @@ SearchResult search_library(const ClipView& query, std::span<const ClipView> lib
       detail::run_in_arena(options.threads, [&] {
         tbb::parallel_for(std::size_t{0}, result.matches.size(), [&](std::size_t r) {
           const int c = result.matches[r].clip;
-          scores[r] = detail::correlation_of(library[c], engine->alignment(c), query_motion, query,
-                                             *options.rerank);
+          scores[r] = detail::correlation_of(library.features(c), engine->alignment(c),
+                                             query_motion, query, *options.rerank);
         });
       });
       for (std::size_t r = 0; r < scores.size(); ++r) result.matches[r].score = scores[r];
@@ -1044,12 +1033,14 @@ SearchResult search_library(const ClipView& query, std::span<const ClipView> lib
 namespace detail {
 std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip,
                                      DtwCost by, std::optional<double> band,
-                                     const ClipArrayAccessor& arrays) {
+                                     const ClipSummaries& summaries) {
   SearchOptions options;
   options.by = by;
   options.band = band;
   const ClipView clips[] = {library_clip};
-  ClipEngine engine(query, clips, options, arrays);
+  const ClipSummaries stored[] = {summaries};
+  const SearchLibrary library(clips, stored);
+  ClipEngine engine(query, library, options);
   return engine.bounds(0);
 }
 }  // namespace detail

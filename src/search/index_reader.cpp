@@ -652,15 +652,21 @@ std::optional<std::size_t> MotionIndex::array_id(std::string_view name) const {
 }
 
 std::span<const double> MotionIndex::clip_array(std::size_t i, std::size_t array_id) const {
+  const std::span<const double> values = clip_array_unverified(i, array_id);
+  if (!values.empty() && !impl_->arrays[array_id].summary) impl_->verify_clip(i);
+  return values;
+}
+
+std::span<const double> MotionIndex::clip_array_unverified(std::size_t i,
+                                                           std::size_t array_id) const {
   const Impl& impl = *impl_;
   (void)impl.clips.at(i);
-  const IndexArrayInfo& info = impl.arrays.at(array_id);
+  (void)impl.arrays.at(array_id);
   const unsigned char* entry =
       impl.at(impl.aux.offset + (i * impl.arrays.size() + array_id) * kAuxEntrySize);
   const auto offset = load_le<std::uint64_t>(entry);
   const auto count = load_le<std::uint64_t>(entry + 8);
   if (count == 0) return {};
-  if (!info.summary) impl.verify_clip(i);
   return {reinterpret_cast<const double*>(impl.at(offset)), static_cast<std::size_t>(count)};
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "motionsim/search/search.h"
+#include "motionsim/search/search_library.h"
 #include "warp/dtw_band.h"
 #include "warp/dtw_cost.h"
 
@@ -36,17 +37,19 @@ struct PreparedQuery {
   std::size_t stride_f = 0;
 };
 
-// A library clip's stored array `name` when it has the expected size, else
-// nothing (the caller computes it from the features).
-std::span<const double> stored_array(const ClipArrayAccessor& arrays, int clip, const char* name,
-                                     std::size_t expected_size);
+// A stored summary when it has the expected size, else nothing (the caller
+// computes it from the features).
+inline std::span<const double> stored_summary(std::span<const double> values,
+                                              std::size_t expected_size) {
+  return values.size() == expected_size ? values : std::span<const double>();
+}
 
-// Whole-clip box of one library clip (2 * width * joints values).
-std::vector<double> clip_box(const ClipView& clip, int index, DtwCost cost,
-                             const ClipArrayAccessor& arrays);
-// The same without a copy when the index stores it (else computed into `scratch`).
-std::span<const double> clip_box(const ClipView& clip, int index, DtwCost cost,
-                                 const ClipArrayAccessor& arrays, std::vector<double>& scratch);
+// Whole-clip box of one library clip (2 * width * joints values), from its
+// summaries when they hold it, else computed from the clip's features.
+std::vector<double> clip_box(const ClipView& clip, const ClipSummaries& summaries, DtwCost cost);
+// The same without a copy when stored (else computed into `scratch`).
+std::span<const double> clip_box(const ClipView& clip, const ClipSummaries& summaries, DtwCost cost,
+                                 std::vector<double>& scratch);
 
 // First bound of both modes: sum over query segments s and joints q of
 // |s| * box_box_bound(query box of s, clip box), in cost units (not divided
@@ -66,9 +69,8 @@ void check_search_inputs(const ClipView& query, std::span<const ClipView> librar
 // Runs `body` in an arena of options.threads threads (0: default).
 void run_in_arena(int threads, const std::function<void()>& body);
 
-SearchResult search_subsequences(const ClipView& query, std::span<const ClipView> library,
-                                 const SearchOptions& options, const ClipArrayAccessor& arrays,
-                                 const ClipVerifier& verify);
+SearchResult search_subsequences(const ClipView& query, const SearchLibrary& library,
+                                 const SearchOptions& options);
 
 // The cascade's bounds of one library clip (clip mode), in distance units and
 // cascade order: clip_box, segment_box, envelope, joint_minima, column_minima (each
@@ -76,7 +78,7 @@ SearchResult search_subsequences(const ClipView& query, std::span<const ClipView
 // For the tests: each must be at most clip_distance.
 std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip,
                                      DtwCost by, std::optional<double> band,
-                                     const ClipArrayAccessor& arrays = {});
+                                     const ClipSummaries& summaries = {});
 
 // A double that only decreases, shared by threads.
 class SharedThreshold {

@@ -54,16 +54,18 @@ void sort_by_score(std::vector<SearchMatch>& matches) {
 
 }  // namespace
 
-SearchResult search_library_shard(const ClipView& query, std::span<const ClipView> library,
-                                  std::size_t begin, std::size_t end, const SearchOptions& options,
-                                  const ClipArrayAccessor& arrays, const ClipVerifier& verify) {
+SearchResult search_library_shard(const ClipView& query, const SearchLibrary& whole,
+                                  std::size_t begin, std::size_t end,
+                                  const SearchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  const std::span<const ClipView> library = whole.clips();
   if (begin > end || end > library.size()) {
     throw_usage("shard [" + std::to_string(begin) + ", " + std::to_string(end) +
                 ") is not within the library's " + std::to_string(library.size()) + " clips");
   }
   detail::check_search_inputs(query, library, options);
-  const std::span<const ClipView> shard = library.subspan(begin, end - begin);
+  const SearchLibrary shard_library = whole.slice(begin, end);
+  const std::span<const ClipView> shard = shard_library.clips();
   const auto offset = static_cast<int>(begin);
   SearchOptions local = options;
   local.exclude.clear();
@@ -75,11 +77,6 @@ SearchResult search_library_shard(const ClipView& query, std::span<const ClipVie
     local.k = static_cast<int>(rerank_capacity(options));
     local.shortlist = local.k;
   }
-  ClipArrayAccessor shard_arrays;
-  if (arrays)
-    shard_arrays = [&](int clip, std::string_view name) { return arrays(clip + offset, name); };
-  ClipVerifier shard_verify;
-  if (verify) shard_verify = [&](int clip) { verify(clip + offset); };
 
   SearchResult result;
   if (options.mode == SearchMode::kSubsequence) {
@@ -87,7 +84,7 @@ SearchResult search_library_shard(const ClipView& query, std::span<const ClipVie
     if (!library.empty() && std::none_of(library.begin(), library.end(), fits)) {
       // The whole library's refusal, with search_library's words (it is
       // raised before any work is done).
-      return detail::search_subsequences(query, library, options, {}, {});
+      return detail::search_subsequences(query, SearchLibrary(library), options);
     }
     if (std::none_of(shard.begin(), shard.end(), fits)) {
       // No segment of this shard can hold the query: every clip is a
@@ -101,7 +98,7 @@ SearchResult search_library_shard(const ClipView& query, std::span<const ClipVie
       return result;
     }
   }
-  result = search_library(query, shard, local, shard_arrays, shard_verify);
+  result = search_library(query, shard_library, local);
   for (SearchMatch& match : result.matches) match.clip += offset;
   if (rerank) std::sort(result.matches.begin(), result.matches.end(), distance_order);
   result.stats.seconds =

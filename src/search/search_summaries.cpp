@@ -14,7 +14,10 @@ void add_boxes(const ClipView& clip, DtwCost cost, const char* box_name, const c
   NamedArray whole{box_name, {}, true};
   detail::append_box(prepared.data(), 0, clip.frame_count - 1, clip.joint_count, width,
                      whole.values);
-  NamedArray segments{seg_name, {}, false};
+  // The segment boxes are summaries too: stored in the summaries section,
+  // checked once when the index is opened, so that a search reading them for
+  // every candidate (ordering, stage 2) does not verify every clip's data.
+  NamedArray segments{seg_name, {}, true};
   for (int s = 0; s < detail::segment_count(clip.frame_count); ++s) {
     const int first = s * detail::kSegmentFrames;
     const int last = std::min(clip.frame_count, first + detail::kSegmentFrames) - 1;
@@ -31,8 +34,19 @@ std::vector<NamedArray> search_summaries(const ClipView& clip) {
   if (clip.frame_count < 1 || clip.joint_count < 1) return out;
   add_boxes(clip, DtwCost::kAngular, detail::kRotBoxName, detail::kRotSegName, out);
   add_boxes(clip, DtwCost::kPosition, detail::kPosBoxName, detail::kPosSegName, out);
-  // Whole-clip boxes first (the summaries), then the segments.
-  std::stable_partition(out.begin(), out.end(), [](const NamedArray& a) { return a.summary; });
+  // Whole-clip boxes first, then the segments.
+  std::swap(out[1], out[2]);
+  return out;
+}
+
+ClipSummaries clip_summaries(std::span<const NamedArray> arrays) {
+  ClipSummaries out;
+  for (const NamedArray& a : arrays) {
+    if (a.name == detail::kRotBoxName) out.rot_box = a.values;
+    if (a.name == detail::kPosBoxName) out.pos_box = a.values;
+    if (a.name == detail::kRotSegName) out.rot_seg = a.values;
+    if (a.name == detail::kPosSegName) out.pos_seg = a.values;
+  }
   return out;
 }
 

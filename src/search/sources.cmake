@@ -4,6 +4,7 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/index_hash.cpp
   src/search/index_reader.cpp
   src/search/index_writer.cpp
+  src/search/search_library.cpp
   src/search/search_summaries.cpp
   src/search/search_bounds.cpp
   src/search/clip_search.cpp

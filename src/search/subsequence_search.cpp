@@ -91,15 +91,9 @@ std::vector<End> choose_matches(std::vector<End> ends, int k, int max_overlap) {
 
 class SubsequenceEngine {
  public:
-  SubsequenceEngine(const ClipView& query, std::span<const ClipView> library,
-                    const SearchOptions& options, const ClipArrayAccessor& arrays,
-                    const ClipVerifier& verify)
-      : query_(query),
-        library_(library),
-        options_(options),
-        arrays_(arrays),
-        verify_(verify),
-        prepared_(query, options.by) {
+  SubsequenceEngine(const ClipView& query, const SearchLibrary& library,
+                    const SearchOptions& options)
+      : query_(query), library_(library), options_(options), prepared_(query, options.by) {
     scale_ = 1.0 / (static_cast<double>(query.frame_count) * query.joint_count);
     bound_scale_ = (1.0 - kRelativeSlack) * scale_;
   }
@@ -127,7 +121,8 @@ class SubsequenceEngine {
         tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
           const int c = candidates[k];
           first_bound[k] =
-              clip_box_bound_total(prepared_, clip_box(library_[c], c, options_.by, arrays_)) *
+              clip_box_bound_total(prepared_,
+                                   clip_box(library_.clip(c), library_.summaries(c), options_.by)) *
               bound_scale_;
         });
       }
@@ -146,12 +141,12 @@ class SubsequenceEngine {
                 ++pruned;
                 continue;
               }
-              if (verify_) verify_(c);
+              library_.features(c);  // verified before its data is read
               std::int64_t computed_cells = 0;
               kept[c] = clip_matches(c, cutoff, computed_cells);
               cells += computed_cells;
               cells_skipped +=
-                  static_cast<std::int64_t>(library_[c].frame_count) * query_.frame_count -
+                  static_cast<std::int64_t>(library_.clip(c).frame_count) * query_.frame_count -
                   computed_cells;
               ++computed;
               publish(kept[c]);
@@ -204,7 +199,7 @@ class SubsequenceEngine {
 
   // The kept matches of clip c (exact for every match with distance <= cutoff).
   std::vector<End> clip_matches(int c, double cutoff, std::int64_t& out_cells) {
-    const ClipView& clip = library_[c];
+    const ClipView& clip = library_.clip(c);
     const int n = query_.frame_count;
     const int max_overlap = n / 2;
     Rows rows(n);
@@ -249,7 +244,7 @@ class SubsequenceEngine {
   // Rows rows.next .. last - 1 of clip c, costs computed a block of rows at
   // a time in parallel, no cutoff.
   void exact_rows(int c, Rows& rows, int last, std::vector<End>& ends, std::int64_t& out_cells) {
-    const ClipView& clip = library_[c];
+    const ClipView& clip = library_.clip(c);
     const int n = query_.frame_count;
     const int width = prepared_.width;
     const int joints = prepared_.joints;
@@ -291,7 +286,7 @@ class SubsequenceEngine {
   // be at most `cutoff` are exact.
   void cutoff_rows(int c, Rows& rows, double cutoff, std::vector<End>& ends,
                    std::int64_t& out_cells) {
-    const ClipView& clip = library_[c];
+    const ClipView& clip = library_.clip(c);
     const int n = query_.frame_count;
     const int width = prepared_.width;
     const int joints = prepared_.joints;
@@ -299,7 +294,7 @@ class SubsequenceEngine {
         (options_.by == DtwCost::kAngular ? clip.rotations : clip.positions).data();
     // remaining[j]: a lower bound of the cost of query frames j+1 .. n-1,
     // each of which some cell of the path still has to cover.
-    const std::vector<double> box = clip_box(clip, c, options_.by, arrays_);
+    const std::vector<double> box = clip_box(clip, library_.summaries(c), options_.by);
     std::vector<double> remaining(n, 0.0);
     const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
     for (int j = n - 1; j > 0; --j) {
@@ -365,10 +360,8 @@ class SubsequenceEngine {
   }
 
   const ClipView& query_;
-  std::span<const ClipView> library_;
+  const SearchLibrary& library_;
   const SearchOptions& options_;
-  const ClipArrayAccessor& arrays_;
-  const ClipVerifier& verify_;
   PreparedQuery prepared_;
   double scale_ = 0.0;
   double bound_scale_ = 0.0;
@@ -380,18 +373,17 @@ class SubsequenceEngine {
 
 }  // namespace
 
-SearchResult search_subsequences(const ClipView& query, std::span<const ClipView> library,
-                                 const SearchOptions& options, const ClipArrayAccessor& arrays,
-                                 const ClipVerifier& verify) {
+SearchResult search_subsequences(const ClipView& query, const SearchLibrary& library,
+                                 const SearchOptions& options) {
   bool fits = false;
-  for (const ClipView& clip : library) fits = fits || clip.frame_count >= query.frame_count;
+  for (const ClipView& clip : library.clips()) fits = fits || clip.frame_count >= query.frame_count;
   if (!library.empty() && !fits) {
     throw_incompatible(
         "the query (" + std::to_string(query.frame_count) +
         " frames) is longer than every library clip; subsequence search needs a clip at least "
         "as long as the query");
   }
-  SubsequenceEngine engine(query, library, options, arrays, verify);
+  SubsequenceEngine engine(query, library, options);
   return engine.run();
 }
 

@@ -47,7 +47,8 @@ SearchResult sharded(const ClipView& query, std::span<const ClipView> library,
   cuts.push_back(library.size());
   std::vector<SearchResult> shards;
   for (std::size_t s = cuts.size() - 1; s > 0; --s) {
-    shards.push_back(search_library_shard(query, library, cuts[s - 1], cuts[s], options));
+    shards.push_back(
+        search_library_shard(query, SearchLibrary(library), cuts[s - 1], cuts[s], options));
   }
   return merge_search_shards(shards, options);
 }
@@ -96,7 +97,7 @@ TEST(SearchShards, RerankMergesTheShortlistThenOrdersByScore) {
           "shortlist " + std::to_string(shortlist) + " shards " + std::to_string(cuts.size() + 1));
     }
     // A shard alone: its shortlist, all scored, in distance order.
-    const SearchResult shard = search_library_shard(query, library, 0, 10, options);
+    const SearchResult shard = search_library_shard(query, SearchLibrary(library), 0, 10, options);
     for (std::size_t i = 0; i < shard.matches.size(); ++i) {
       EXPECT_TRUE(shard.matches[i].score.has_value());
       if (i > 0) {
@@ -132,14 +133,14 @@ TEST(SearchShards, SubsequenceMergesKeptMatchesAcrossShards) {
   SearchOptions options;
   options.mode = SearchMode::kSubsequence;
   try {
-    search_library_shard(longest.view(), library, 0, 1, options);
+    search_library_shard(longest.view(), SearchLibrary(library), 0, 1, options);
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
     EXPECT_NE(std::string(e.what()).find("longer than every library clip"), std::string::npos);
   }
-  EXPECT_THROW(search_library_shard(query.view(), library, 5, 10, options), Error);
-  EXPECT_THROW(search_library_shard(query.view(), library, 6, 5, options), Error);
+  EXPECT_THROW(search_library_shard(query.view(), SearchLibrary(library), 5, 10, options), Error);
+  EXPECT_THROW(search_library_shard(query.view(), SearchLibrary(library), 6, 5, options), Error);
 }
 
 TEST(SearchShards, IndexPairScoresAreClipDistanceAndRerankScore) {

@@ -349,7 +349,8 @@ TEST(SearchBounds, StoredSummariesAreTheComputedOnes) {
   ASSERT_EQ(arrays.size(), 4u);
   EXPECT_TRUE(arrays[0].summary);
   EXPECT_TRUE(arrays[1].summary);
-  EXPECT_FALSE(arrays[2].summary);
+  EXPECT_TRUE(arrays[2].summary);  // segment boxes too: checked on open, not per clip
+  EXPECT_TRUE(arrays[3].summary);
   EXPECT_EQ(arrays[0].values.size(), 3u * 8);
   EXPECT_EQ(arrays[1].values.size(), 3u * 6);
   EXPECT_EQ(arrays[2].values.size(), 3u * 3 * 8);  // ceil(37 / 16) = 3 segments
@@ -360,18 +361,16 @@ TEST(SearchBounds, StoredSummariesAreTheComputedOnes) {
     library.push_back(random_clip(rng, 30 + c, 3, "c" + std::to_string(c)));
   std::vector<std::vector<NamedArray>> stored;
   for (const ClipFeatures& c : library) stored.push_back(search_summaries(c.view()));
-  const ClipArrayAccessor accessor = [&](int c, std::string_view name) -> std::span<const double> {
-    for (const NamedArray& a : stored[c]) {
-      if (a.name == name) return a.values;
-    }
-    return {};
-  };
+  std::vector<ClipSummaries> summaries;
+  for (const std::vector<NamedArray>& clip_arrays : stored)
+    summaries.push_back(clip_summaries(clip_arrays));
   const std::vector<ClipView> lib = views(library);
+  const SearchLibrary with_summaries(lib, summaries);
   for (DtwCost cost : {DtwCost::kAngular, DtwCost::kPosition}) {
     SearchOptions options;
     options.k = 4;
     options.by = cost;
-    const SearchResult with = search_library(library[5].view(), lib, options, accessor);
+    const SearchResult with = search_library(library[5].view(), with_summaries, options);
     const SearchResult without = search_library(library[5].view(), lib, options);
     ASSERT_EQ(with.matches.size(), without.matches.size());
     for (std::size_t r = 0; r < with.matches.size(); ++r) {

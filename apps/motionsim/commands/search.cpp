@@ -201,23 +201,7 @@ void run_search(const SearchCommandOptions& cli) {
   if (!cli.include_self) self = index.find_source(cli.query);
   if (self) options.exclude.push_back(static_cast<int>(*self));
 
-  const std::vector<ClipView> library = index.clips_unverified();
-  // The engine's arrays by their ids, looked up once.
-  const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg",
-                         "search.v1.pos_seg"};
-  std::optional<std::size_t> ids[4];
-  for (int i = 0; i < 4; ++i) ids[i] = index.array_id(names[i]);
-  const ClipArrayAccessor arrays = [&](int clip, std::string_view name) -> std::span<const double> {
-    for (int i = 0; i < 4; ++i) {
-      if (name == names[i]) {
-        return ids[i] ? index.clip_array(static_cast<std::size_t>(clip), *ids[i])
-                      : std::span<const double>();
-      }
-    }
-    return {};
-  };
-  const ClipVerifier verify = [&](int clip) { index.verify_clip(static_cast<std::size_t>(clip)); };
-  const SearchResult result = search_library(query.view(), library, options, arrays, verify);
+  const SearchResult result = search_library(query.view(), SearchLibrary(index), options);
   if (cli.json) {
     print_json_result(cli, options, index, result, self);
   } else {

@@ -100,6 +100,10 @@ class MotionIndex {
   std::optional<std::size_t> array_id(std::string_view name) const;
   std::span<const double> clip_array(std::size_t i, std::size_t array_id) const;
   std::span<const double> clip_array(std::size_t i, std::string_view name) const;
+  // The same span without verifying clip i's data (in bounds, values not yet
+  // checked when the array is kept beside the features): SearchLibrary
+  // verifies before it reads.
+  std::span<const double> clip_array_unverified(std::size_t i, std::size_t array_id) const;
   // A contiguous summary: clip_count() * width values, clip i's at
   // [i * width, (i + 1) * width). Empty when `name` is not contiguous.
   std::span<const double> summary(std::string_view name) const;

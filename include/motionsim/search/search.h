@@ -41,6 +41,7 @@
 
 #include "motionsim/metrics/metric.h"
 #include "motionsim/search/clip_features.h"
+#include "motionsim/search/search_library.h"
 #include "motionsim/warp/dynamic_time_warp.h"
 
 namespace motionsim {
@@ -91,24 +92,18 @@ struct SearchResult {
   SearchStats stats;
 };
 
-// Per-clip auxiliary arrays by name (an index's stored summaries), empty when
-// absent; search computes what is missing from the clip's features.
-using ClipArrayAccessor = std::function<std::span<const double>(int clip, std::string_view name)>;
-
-// Called (from any thread, at most once per clip and search) before a clip's
-// features or per-clip arrays are first read: an index verifies the clip's
-// checksum here (MotionIndex::verify_clip). Summaries are read without it.
-using ClipVerifier = std::function<void(int clip)>;
-
 // Throws Error(kUsage) for bad options (k < 1, band not positive, a rerank
 // metric that is not a correlation, band or rerank in subsequence mode),
 // Error(kIncompatible) when the query's joints differ from the library's (by
 // rig joint name and count) or, in subsequence mode, when the query is longer
 // than every library clip, or when a rerank metric needs Euler angles that a
-// clip lacks.
+// clip lacks. The library's clips, summaries and data checks come from
+// `library` (search_library.h: clips in memory, or an open index).
+SearchResult search_library(const ClipView& query, const SearchLibrary& library,
+                            const SearchOptions& options);
+// Clips in memory without stored summaries.
 SearchResult search_library(const ClipView& query, std::span<const ClipView> library,
-                            const SearchOptions& options, const ClipArrayAccessor& arrays = {},
-                            const ClipVerifier& verify = {});
+                            const SearchOptions& options);
 
 // Sharded search: the library cut into contiguous shards [begin, end), each
 // searched on its own (motionsim.distributed runs them on cluster workers)
@@ -120,12 +115,9 @@ SearchResult search_library(const ClipView& query, std::span<const ClipView> lib
 // end) only. Its matches name clips of the whole library. In clip mode with
 // a rerank metric it returns the shard's whole distance shortlist (the
 // `shortlist` best, with their scores) in distance order; otherwise its
-// first k in search order. `options.exclude`, `arrays` and `verify` use
-// whole-library indices.
-SearchResult search_library_shard(const ClipView& query, std::span<const ClipView> library,
-                                  std::size_t begin, std::size_t end, const SearchOptions& options,
-                                  const ClipArrayAccessor& arrays = {},
-                                  const ClipVerifier& verify = {});
+// first k in search order. `options.exclude` uses whole-library indices.
+SearchResult search_library_shard(const ClipView& query, const SearchLibrary& library,
+                                  std::size_t begin, std::size_t end, const SearchOptions& options);
 
 // The whole library's result from the results of shards that cover it, in
 // any order: clip mode, the best k (with a rerank metric: the best

@@ -11,15 +11,17 @@
 //  - "search.v1.rot_box" (summary): per joint, the component-wise minimum
 //    (4 values) then maximum (4) over the whole clip: 8 J values;
 //  - "search.v1.pos_box" (summary): the same for positions: 6 J values;
-//  - "search.v1.rot_seg": the same boxes per segment of 16 frames (the last
-//    segment may be shorter): ceil(frames / 16) * 8 J values, segment-major;
-//  - "search.v1.pos_seg": ceil(frames / 16) * 6 J values.
+//  - "search.v1.rot_seg" (summary): the same boxes per segment of 16 frames
+//    (the last segment may be shorter): ceil(frames / 16) * 8 J values,
+//    segment-major;
+//  - "search.v1.pos_seg" (summary): ceil(frames / 16) * 6 J values.
 
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "motionsim/search/clip_features.h"
+#include "motionsim/search/search_library.h"
 
 namespace motionsim {
 
@@ -39,6 +41,11 @@ struct NamedArray {
 // The arrays to store for `clip`. Deterministic: the same clip always gives
 // the same arrays (names, order, values).
 std::vector<NamedArray> search_summaries(const ClipView& clip);
+
+// The search's typed view of such arrays (by their names; spans into
+// `arrays`, which must outlive it): what a SearchLibrary of clips in memory
+// is given.
+ClipSummaries clip_summaries(std::span<const NamedArray> arrays);
 
 // Names what search_summaries computes; stored in every index so that an
 // engine can tell whether an index's arrays are the ones it expects (an index

@@ -1,0 +1,67 @@
+#pragma once
+// What a search reads of its library, typed: each clip's view (ClipView:
+// quaternions, positions, Euler angles) and the summaries an index stores for
+// it (boxes, segment boxes), and the one place where a clip's feature data is
+// checked before it is first read. Replaces lookups of arrays by name and
+// verifier callbacks: the engines ask for `summaries(i)` and `features(i)`.
+
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "motionsim/search/clip_features.h"
+
+namespace motionsim {
+
+class MotionIndex;
+
+// The search summaries of one clip (search_summaries, docs/search.md
+// "Summaries"); an empty span means absent: the engine computes it from the
+// clip's features.
+struct ClipSummaries {
+  std::span<const double> rot_box;  // whole-clip box of the normalized quaternions, 8 J values
+  std::span<const double> pos_box;  // whole-clip box of the positions, 6 J values
+  std::span<const double> rot_seg;  // per-segment boxes, segment-major, 8 J values each
+  std::span<const double> pos_seg;  // per-segment boxes, 6 J values each
+};
+
+class SearchLibrary {
+ public:
+  // Clips in memory (their features trusted), with optional summaries (one
+  // per clip, or none). The spans must outlive the library.
+  SearchLibrary(std::span<const ClipView> clips, std::span<const ClipSummaries> summaries = {});
+  // The clips of an open index, its stored summaries by array id (looked up
+  // once), each clip's data verified against its checksum the first time
+  // features(i) (or, for an index that keeps segment boxes beside the clip
+  // data, summaries(i)) is asked for it. `index` must outlive the library.
+  explicit SearchLibrary(const MotionIndex& index);
+
+  std::size_t size() const { return clips_.size(); }
+  bool empty() const { return clips_.empty(); }
+  // Every clip's view: the directory fields (name, path, fps, frames,
+  // joints) are safe to read; an index's feature values are not verified.
+  std::span<const ClipView> clips() const { return clips_; }
+  const ClipView& clip(std::size_t i) const { return clips_[i]; }
+  // Clip i's summaries (all empty when the library has none).
+  const ClipSummaries& summaries(std::size_t i) const;
+  // Clip i with its feature data checked; throws Error(kInvalidInput) naming
+  // the index and the clip when its checksum does not match.
+  const ClipView& features(std::size_t i) const;
+
+  // Clips [begin, end) as a library of their own (clip 0 is clip `begin`).
+  SearchLibrary slice(std::size_t begin, std::size_t end) const;
+
+ private:
+  SearchLibrary() = default;
+  void verify(std::size_t i) const;
+
+  std::shared_ptr<const void> owned_;  // an index's views and summaries
+  std::span<const ClipView> clips_;
+  std::span<const ClipSummaries> summaries_;
+  const MotionIndex* index_ = nullptr;
+  std::size_t offset_ = 0;              // index clip number of clip 0
+  bool summaries_need_verify_ = false;  // segment boxes stored in the clip data
+};
+
+}  // namespace motionsim

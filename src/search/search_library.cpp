@@ -1,0 +1,87 @@
+// The typed library view of search (search_library.h).
+
+#include "motionsim/search/search_library.h"
+
+#include <optional>
+#include <string>
+
+#include "motionsim/core/error.h"
+#include "motionsim/search/motion_index.h"
+#include "search/search_bounds.h"
+
+namespace motionsim {
+namespace {
+
+const ClipSummaries kNoSummaries{};
+
+struct IndexViews {
+  std::vector<ClipView> clips;
+  std::vector<ClipSummaries> summaries;
+};
+
+}  // namespace
+
+SearchLibrary::SearchLibrary(std::span<const ClipView> clips,
+                             std::span<const ClipSummaries> summaries)
+    : clips_(clips), summaries_(summaries) {
+  if (!summaries.empty() && summaries.size() != clips.size()) {
+    throw_usage("a search library needs one summaries entry per clip, got " +
+                std::to_string(summaries.size()) + " for " + std::to_string(clips.size()));
+  }
+}
+
+SearchLibrary::SearchLibrary(const MotionIndex& index) : index_(&index) {
+  auto views = std::make_shared<IndexViews>();
+  views->clips = index.clips_unverified();
+  const char* names[] = {detail::kRotBoxName, detail::kPosBoxName, detail::kRotSegName,
+                         detail::kPosSegName};
+  std::optional<std::size_t> ids[4];
+  for (int a = 0; a < 4; ++a) {
+    ids[a] = index.array_id(names[a]);
+    // Arrays kept beside a clip's features are verified with them.
+    if (ids[a] && !index.arrays()[*ids[a]].summary) summaries_need_verify_ = true;
+  }
+  views->summaries.resize(views->clips.size());
+  for (std::size_t i = 0; i < views->clips.size(); ++i) {
+    ClipSummaries& s = views->summaries[i];
+    std::span<const double>* fields[] = {&s.rot_box, &s.pos_box, &s.rot_seg, &s.pos_seg};
+    for (int a = 0; a < 4; ++a) {
+      if (ids[a]) *fields[a] = index.clip_array_unverified(i, *ids[a]);
+    }
+  }
+  clips_ = views->clips;
+  summaries_ = views->summaries;
+  owned_ = std::move(views);
+}
+
+const ClipSummaries& SearchLibrary::summaries(std::size_t i) const {
+  if (summaries_.empty()) return kNoSummaries;
+  if (summaries_need_verify_) verify(i);
+  return summaries_[i];
+}
+
+const ClipView& SearchLibrary::features(std::size_t i) const {
+  verify(i);
+  return clips_[i];
+}
+
+void SearchLibrary::verify(std::size_t i) const {
+  if (index_) index_->verify_clip(offset_ + i);
+}
+
+SearchLibrary SearchLibrary::slice(std::size_t begin, std::size_t end) const {
+  if (begin > end || end > size()) {
+    throw_usage("shard [" + std::to_string(begin) + ", " + std::to_string(end) +
+                ") is not within the library's " + std::to_string(size()) + " clips");
+  }
+  SearchLibrary out;
+  out.owned_ = owned_;
+  out.clips_ = clips_.subspan(begin, end - begin);
+  if (!summaries_.empty()) out.summaries_ = summaries_.subspan(begin, end - begin);
+  out.index_ = index_;
+  out.offset_ = offset_ + begin;
+  out.summaries_need_verify_ = summaries_need_verify_;
+  return out;
+}
+
+}  // namespace motionsim
