@@ -8,6 +8,11 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/search_summaries.cpp
   src/search/search_bounds.cpp
   src/search/clip_search.cpp
+  src/search/clip_engine.cpp
+  src/search/clip_stages.cpp
+  src/search/prepared_query.cpp
+  src/search/rerank.cpp
+  src/search/search_inputs.cpp
   src/search/clip_motion.cpp
   src/search/subsequence_search.cpp
   src/search/search_shards.cpp)

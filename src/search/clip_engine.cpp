@@ -1,0 +1,299 @@
+// Clip mode's engine: candidates, their order, the cascade run per candidate.
+
+#include "search/clip_engine.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "motionsim/core/error.h"
+#include "search/band_cell_costs.h"
+#include "search/search_bounds.h"
+#include "warp/dtw_kernel.h"
+
+namespace motionsim::detail::clip_mode {
+
+BandGeometry make_geometry(int m, int n, std::optional<double> band) {
+  BandGeometry g;
+  try {
+    g.band = make_dtw_band(m, n, band, DtwOptions{}.max_cells);
+  } catch (const Error&) {
+    return g;  // no path inside the band, or too many cells: the clip is skipped
+  }
+  g.usable = true;
+  // The band's row ends never decrease and every column is in some row (the
+  // band connects (0, 0) to (m-1, n-1)), so column j's rows are an interval:
+  // from the first row whose hi reaches j to the last row whose lo is at
+  // most j. Two pointers, O(m + n) instead of a pass over every cell.
+  g.row_lo.assign(n, m);
+  g.row_hi.assign(n, -1);
+  int first_row = 0;
+  int last_row = 0;
+  for (int j = 0; j < n; ++j) {
+    while (first_row < m && g.band.hi[first_row] < j) ++first_row;
+    while (last_row + 1 < m && g.band.lo[last_row + 1] <= j) ++last_row;
+    g.row_lo[j] = first_row;
+    g.row_hi[j] = last_row;
+  }
+  g.seg_lo.resize(n);
+  g.seg_hi.resize(n);
+  for (int j = 0; j < n; ++j) {
+    g.seg_lo[j] = g.row_lo[j] / kSegmentFrames;
+    g.seg_hi[j] = g.row_hi[j] / kSegmentFrames;
+  }
+  for (int s = 0; s < segment_count(n); ++s) {
+    const int first = s * kSegmentFrames;
+    const int last = std::min(n, first + kSegmentFrames) - 1;
+    int lo = m;
+    int hi = 0;
+    for (int j = first; j <= last; ++j) {
+      lo = std::min(lo, g.seg_lo[j]);
+      hi = std::max(hi, g.seg_hi[j]);
+    }
+    g.qseg_lo.push_back(lo);
+    g.qseg_hi.push_back(hi);
+  }
+  return g;
+}
+
+ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
+                       const SearchOptions& options)
+    : query_(query), library_(library), options_(options), prepared_(query, options.by) {
+  // One band geometry per distinct library length (real libraries have
+  // hundreds), built in parallel in the caller's arena.
+  std::vector<int> lengths;
+  for (const ClipView& clip : library.clips()) lengths.push_back(clip.frame_count);
+  std::sort(lengths.begin(), lengths.end());
+  lengths.erase(std::unique(lengths.begin(), lengths.end()), lengths.end());
+  std::vector<BandGeometry> built(lengths.size());
+  tbb::parallel_for(std::size_t{0}, lengths.size(), [&](std::size_t l) {
+    built[l] = make_geometry(lengths[l], query.frame_count, options.band);
+  });
+  for (std::size_t l = 0; l < lengths.size(); ++l)
+    geometry_.emplace(lengths[l], std::move(built[l]));
+  const int joints = query.joint_count;
+  scale_ = (1.0 - kRelativeSlack) / (static_cast<double>(joints) * query.frame_count);
+  cell_slack_ = options.by == DtwCost::kAngular ? joints * kAngularCellSlack : 0.0;
+}
+
+std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
+  std::vector<int> candidates;
+  std::vector<bool> excluded(library_.size(), false);
+  for (int e : options_.exclude) {
+    if (e >= 0 && e < static_cast<int>(library_.size())) excluded[e] = true;
+  }
+  for (int c = 0; c < static_cast<int>(library_.size()); ++c) {
+    if (excluded[c]) continue;
+    if (!geometry_.at(library_.clip(c).frame_count).usable) {
+      ++stats.skipped;
+      continue;
+    }
+    candidates.push_back(c);
+  }
+  stats.candidates = static_cast<std::int64_t>(candidates.size());
+  TopK top(capacity);
+  std::vector<double> first_bound(candidates.size(), 0.0);
+  std::atomic<std::int64_t> pruned[kStageCount] = {};
+  std::atomic<std::int64_t> computed{0};
+  tbb::enumerable_thread_specific<Workspace> workspaces;
+
+  std::vector<double> order_key(candidates.size(), 0.0);
+  run_in_arena(options_.threads, [&] {
+    if (options_.prune) {
+      tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
+        const int c = candidates[k];
+        thread_local std::vector<double> scratch;
+        first_bound[k] =
+            clip_box_bound_total(prepared_, clip_box(library_.clip(c), library_.summaries(c),
+                                                     options_.by, scratch)) *
+            scale_;
+        order_key[k] = ordering_key(c, workspaces.local());
+      });
+    }
+    // Candidates in order of a cheap estimate of their distance (ties:
+    // index), so that good matches set a tight threshold early. Not a
+    // bound: any order gives the same result, a good one fewer DTWs.
+    std::vector<std::size_t> order(candidates.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return order_key[a] < order_key[b]; });
+    // Every thread takes the next candidate of that order from one shared
+    // counter, so that the best-ranked candidates (which set the
+    // threshold) all come first; a split range would start the second
+    // thread halfway down the order, with a loose threshold.
+    std::atomic<std::size_t> next{0};
+    const int workers = tbb::this_task_arena::max_concurrency();
+    tbb::parallel_for(0, workers, [&](int) {
+      Workspace& work = workspaces.local();
+      for (;;) {
+        const std::size_t r = next.fetch_add(1, std::memory_order_relaxed);
+        if (r >= order.size()) break;
+        const std::size_t k = order[r];
+        const int c = candidates[k];
+        if (options_.prune && first_bound[k] > top.threshold()) {
+          ++pruned[kClipBox];
+          continue;
+        }
+        Stage stage = kStageCount;
+        const double distance = evaluate(c, top, work, stage, r < kProbes);
+        if (stage != kStageCount) {
+          ++pruned[stage];
+          continue;
+        }
+        ++computed;
+        top.offer(distance, c);
+      }
+    });
+  });
+  for (int s = 0; s < kStageCount; ++s) stats.pruned.push_back({kStageNames[s], pruned[s].load()});
+  stats.dtw_computed = computed.load();
+  return top.sorted();
+}
+
+double ClipEngine::ordering_key(int c, Workspace& work) {
+  const int width = prepared_.width;
+  const int joints = prepared_.joints;
+  const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+  const std::size_t per_segment = per_joint * joints;
+  const std::span<const double> stored = library_segments(c, work);
+  const auto library_segments_n = static_cast<std::ptrdiff_t>(stored.size() / per_segment);
+  const std::size_t query_segments = prepared_.segment_sizes.size();
+  const bool angular = options_.by == DtwCost::kAngular;
+  double key = 0.0;
+  for (std::size_t s = 0; s < query_segments; ++s) {
+    const auto t = std::min<std::ptrdiff_t>(
+        library_segments_n - 1,
+        static_cast<std::ptrdiff_t>((2 * s + 1) * library_segments_n / (2 * query_segments)));
+    const double* a = prepared_.segment_boxes.data() + per_segment * s;
+    const double* b = stored.data() + per_segment * static_cast<std::size_t>(t);
+    double segment = 0.0;
+    for (int q = 0; q < joints; ++q) {
+      const double* qa = a + per_joint * q;
+      const double* qb = b + per_joint * q;
+      if (angular) {
+        double dot = 0.0, na = 0.0, nb = 0.0;
+        for (int v = 0; v < 4; ++v) {
+          const double x = qa[v] + qa[4 + v];
+          const double y = qb[v] + qb[4 + v];
+          dot += x * y;
+          na += x * x;
+          nb += y * y;
+        }
+        const double norm = std::sqrt(na * nb);
+        segment += norm > 0.0 ? 1.0 - std::abs(dot) / norm : 1.0;
+      } else {
+        double sq = 0.0;
+        for (int v = 0; v < 3; ++v) {
+          const double x = 0.5 * (qa[v] + qa[3 + v] - qb[v] - qb[3 + v]);
+          sq += x * x;
+        }
+        segment += std::sqrt(sq);
+      }
+    }
+    key += segment * prepared_.segment_sizes[s];
+  }
+  return key;
+}
+
+std::vector<double> ClipEngine::bounds(int c) {
+  Workspace work;
+  const ClipView& clip = library_.clip(c);
+  const BandGeometry& g = geometry_.at(clip.frame_count);
+  std::vector<double> out;
+  out.push_back(
+      clip_box_bound_total(prepared_, clip_box(clip, library_.summaries(c), options_.by)) * scale_);
+  out.push_back(segment_bound(c, g, work));
+  envelope_bound(c, g, work, nullptr);
+  out.push_back(bound_of(work.column_bound));
+  work.prepared = prepared_values(clip, options_.by);
+  bound_values(clip, work);
+  TopK never(1);
+  joint_minima(clip, g, work, &never);
+  out.push_back(bound_of(work.column_bound));
+  if (options_.by == DtwCost::kAngular) {
+    cell_bound_minima(clip, g, work, nullptr);
+    out.push_back(bound_of(work.column_bound));
+    return out;
+  }
+  fill_cells(c, g, work, nullptr, nullptr);
+  std::vector<double> column_min(query_.frame_count, kInf);
+  for (int i = 0; i < clip.frame_count; ++i) {
+    for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
+      column_min[j] = std::min(column_min[j], work.cells[g.band.offset[i] + (j - g.band.lo[i])]);
+    }
+  }
+  for (int j = 0; j < query_.frame_count; ++j) {
+    work.column_bound[j] = std::max(work.column_bound[j], column_min[j] - cell_slack_);
+  }
+  out.push_back(bound_of(work.column_bound));
+  return out;
+}
+
+std::vector<int> ClipEngine::alignment(int c) {
+  library_.features(c);  // verified before its data is read
+  Workspace work;
+  const BandGeometry& g = geometry_.at(library_.clip(c).frame_count);
+  fill_cells(c, g, work, nullptr, nullptr);
+  return run_dtw_on_cells(g, work).input_frame_of_target;
+}
+
+double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage, bool probe) {
+  const ClipView& clip = library_.clip(c);
+  const BandGeometry& g = geometry_.at(clip.frame_count);
+  library_.features(c);  // verified before its data is read
+  double envelope = -1.0;
+  if (options_.prune) {
+    if (segment_bound(c, g, work) > top.threshold()) {
+      out_stage = kSegmentBox;
+      return kInf;
+    }
+    if (probe) {
+      envelope_bound(c, g, work, nullptr);
+      envelope = bound_of(work.column_bound);
+      if (envelope > top.threshold()) {
+        out_stage = kEnvelope;
+        return kInf;
+      }
+    } else if (probe_.use_envelope() && !envelope_bound(c, g, work, &top)) {
+      out_stage = kEnvelope;
+      return kInf;
+    }
+    bound_values(clip, work);
+    if (!joint_minima(clip, g, work, &top)) {
+      out_stage = kJointMinima;
+      return kInf;
+    }
+    if (options_.by == DtwCost::kAngular) {
+      // The column minima of a lower bound of the cells (no acos, no exact
+      // square root); the exact rows only for the clips that pass.
+      if (!cell_bound_minima(clip, g, work, &top)) {
+        out_stage = kColumnMinima;
+        return kInf;
+      }
+      work.prepared = prepared_values(clip, options_.by);
+      fill_cells(c, g, work, nullptr, nullptr);
+    } else {
+      work.prepared = prepared_values(clip, options_.by);
+      if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
+    }
+  } else {
+    work.prepared = prepared_values(clip, options_.by);
+    fill_cells(c, g, work, nullptr, nullptr);
+  }
+  const DtwResult warp = run_dtw_on_cells(g, work);
+  const double distance = aligned_distance(clip, query_, warp.input_frame_of_target, options_.by);
+  if (probe && envelope >= 0.0) probe_.record(envelope, distance);
+  return distance;
+}
+
+double ClipEngine::bound_of(const std::vector<double>& columns) const {
+  double total = 0.0;
+  for (double v : columns) total += v;
+  return total * scale_;
+}
+
+}  // namespace motionsim::detail::clip_mode

@@ -1,0 +1,208 @@
+#pragma once
+// Clip mode's engine (docs/search.md, "Clip mode"): the bound cascade over
+// the candidates, in the order of a cheap estimate of their distance, with
+// a threshold shared by the threads. clip_engine.cpp runs it, clip_stages.cpp
+// holds the stages.
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "motionsim/search/search.h"
+#include "motionsim/search/search_library.h"
+#include "search/search_engine.h"
+#include "warp/dtw_band.h"
+
+namespace motionsim::detail::clip_mode {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Where the band lets each query frame meet the library clip, for one
+// library length: rows W(j) = [row_lo[j], row_hi[j]].
+struct BandGeometry {
+  bool usable = false;
+  DtwBand band;
+  std::vector<int> row_lo, row_hi;
+  // Library segments covering W(j), and groups of consecutive query frames
+  // with the same segment range.
+  std::vector<int> seg_lo, seg_hi;
+  // Library segments covering the windows of each query segment's frames.
+  std::vector<int> qseg_lo, qseg_hi;
+};
+
+// The geometry of a library clip of m frames against a query of n frames
+// (usable = false when no path fits the band).
+BandGeometry make_geometry(int m, int n, std::optional<double> band);
+
+// Per-thread scratch, reused from candidate to candidate.
+struct Workspace {
+  std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
+      segments, segments_first, joint_best, u, block_best;
+  std::vector<float> bound_values_f;
+};
+
+struct Ranked {
+  double distance;
+  int clip;
+};
+inline bool ranks_before(const Ranked& a, const Ranked& b) {
+  return a.distance < b.distance || (a.distance == b.distance && a.clip < b.clip);
+}
+
+// The best `capacity` (distance, clip) pairs seen, and the threshold they set.
+class TopK {
+ public:
+  explicit TopK(std::size_t capacity) : capacity_(capacity) {}
+  void offer(double distance, int clip) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Ranked entry{distance, clip};
+    if (entries_.size() == capacity_ && !ranks_before(entry, entries_.back())) return;
+    entries_.insert(std::upper_bound(entries_.begin(), entries_.end(), entry, ranks_before), entry);
+    if (entries_.size() > capacity_) entries_.pop_back();
+    if (entries_.size() == capacity_) threshold_.lower_to(entries_.back().distance);
+  }
+  // A candidate whose distance is certainly above this cannot enter.
+  double threshold() const { return threshold_.get(); }
+  std::vector<Ranked> sorted() const { return entries_; }
+
+ private:
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::vector<Ranked> entries_;
+  SharedThreshold threshold_;
+};
+
+// Whether stage 3 pays, decided by the data. On real captures the box
+// bounds are a few percent of the distance (a box of quaternion components
+// over a warping window of half a second or more holds nearly every
+// direction), so the envelope stage costs a pass over every query frame and
+// prunes what stage 4 prunes more cheaply (it abandons after a block);
+// on libraries of very different movements it is tight. The first kProbes
+// candidates met (the nearest by the ordering key) compute it whole, and
+// once kProbes of them have their distance, stage 3 stays on only when its
+// bound averaged at least kEnvelopeWorth of the distance. Any subset of
+// valid bounds gives the same result: this only decides speed.
+inline constexpr std::size_t kProbes = 8;
+inline constexpr double kEnvelopeWorth = 0.25;
+class EnvelopeProbe {
+ public:
+  bool use_envelope() const { return use_.load(std::memory_order_relaxed); }
+  void record(double bound, double distance) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (seen_ >= kProbes) return;
+    ratio_sum_ += distance > 0.0 ? std::min(1.0, bound / distance) : 1.0;
+    if (++seen_ == kProbes) use_.store(ratio_sum_ / kProbes >= kEnvelopeWorth);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::size_t seen_ = 0;
+  double ratio_sum_ = 0.0;
+  std::atomic<bool> use_{true};
+};
+
+enum Stage { kClipBox, kSegmentBox, kEnvelope, kJointMinima, kColumnMinima, kStageCount };
+inline constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope",
+                                                         "joint_minima", "column_minima"};
+
+class ClipEngine {
+ public:
+  ClipEngine(const ClipView& query, const SearchLibrary& library, const SearchOptions& options);
+
+  // The exact top `capacity` (distance order) over the candidates.
+  std::vector<Ranked> run(std::size_t capacity, SearchStats& stats);
+
+  // The order in which candidates are met: the lock-step distance between
+  // the centres of the query's segment boxes and those of the library
+  // clip's segments at the same relative time (1 - |dot| of the normalized
+  // centres per joint, or the centres' distance), weighted by segment size.
+  // The box bounds are near zero for real captures (a box of quaternion
+  // components over half a second of motion holds almost every direction a
+  // query frame points to), so their order is close to arbitrary there; the
+  // centres follow the motion. Reads only the segment boxes.
+  double ordering_key(int c, Workspace& work);
+
+  // Every bound of the cascade for clip c, unabandoned, in distance units.
+  std::vector<double> bounds(int c);
+
+  // The first library frame matched to each query frame (full DTW of one clip).
+  std::vector<int> alignment(int c);
+
+ private:
+  // The distance of clip c, or +inf with `out_stage` set to the bound that pruned it.
+  // `probe`: one of the first candidates met; its envelope bound is
+  // computed whole and compared with its distance (see EnvelopeProbe).
+  __attribute__((noinline)) double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
+                                            bool probe = false);
+
+  double bound_of(const std::vector<double>& columns) const;
+
+  // Stage 2: per query segment (16 frames), its box against the library's
+  // segment boxes merged over the segment's whole warping window.
+  __attribute__((noinline)) double segment_bound(int c, const BandGeometry& g, Workspace& work);
+
+  // Stage 2's term of segment s is a bound of each of its columns' terms.
+  void set_segment_columns(std::size_t s, double value, Workspace& work) const;
+
+  // Stage 3: per query frame, the envelope of the library clip over its
+  // warping window W(j), coarsened to the 16-frame segments W(j) touches;
+  // query frame 0 is always matched first to library frame 0 (the path starts
+  // at (0, 0)), so its term is that cell itself. Each column keeps the
+  // larger of this and stage 2's term. With `top`, the columns are bounded a
+  // block at a time and the clip abandoned as soon as the closed columns
+  // plus stage 2's terms of the others exceed the threshold (most clips a
+  // search meets are far, and leave after a block or two). Returns false
+  // when abandoned.
+  __attribute__((noinline)) bool envelope_bound(int c, const BandGeometry& g, Workspace& work,
+                                                TopK* top);
+
+  // The clip's stored 16-frame segment boxes, or computed into the workspace.
+  std::span<const double> library_segments(int c, Workspace& work);
+
+  // The clip's values for the per-joint stage (fast normalization).
+  void bound_values(const ClipView& clip, Workspace& work) const;
+
+  // Stage 4: per joint, the best match within each query frame's window
+  // (max |dot| or min squared distance over W(j), no acos per cell): each
+  // joint may take its best at a different library frame, so the sum over
+  // joints is a lower bound of the column minimum. Columns close as the rows
+  // pass them; abandons like stage 5.
+  __attribute__((noinline)) bool joint_minima(const ClipView& clip, const BandGeometry& g,
+                                              Workspace& work, TopK* top);
+
+  // Stage 4, angular: the per-joint maxima of |dot| in single precision
+  // (joint_best_block), a block of kJointBlock query columns at a time, each
+  // raised by kFloatDotSlack before its angle; abandons after each block.
+  __attribute__((noinline)) bool joint_minima_angular(const ClipView& /*clip*/,
+                                                      const BandGeometry& g, Workspace& work,
+                                                      TopK* top);
+
+  // Stage 5, angular: per query frame, the minimum over its window of
+  // angular_cell_bound_row's lower bound of the cell's score terms, closing
+  // columns and abandoning (with `top`) as fill_cells does.
+  __attribute__((noinline)) bool cell_bound_minima(const ClipView& clip, const BandGeometry& g,
+                                                   Workspace& work, TopK* top);
+
+  // Stage 5 (with `top`): the band's costs row by row, each query frame's
+  // minimum over its window once final, abandoning when the minima so far
+  // plus the bounds of the columns still open exceed the threshold. Without
+  // `top`, just the costs. Returns false when abandoned.
+  __attribute__((noinline)) bool fill_cells(int c, const BandGeometry& g, Workspace& work,
+                                            TopK* top, Stage* out_stage);
+
+  DtwResult run_dtw_on_cells(const BandGeometry& g, const Workspace& work) const;
+
+  const ClipView& query_;
+  const SearchLibrary& library_;
+  const SearchOptions& options_;
+  PreparedQuery prepared_;
+  std::map<int, BandGeometry> geometry_;
+  double scale_ = 0.0;
+  double cell_slack_ = 0.0;
+  EnvelopeProbe probe_;
+};
+
+}  // namespace motionsim::detail::clip_mode

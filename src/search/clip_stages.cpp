@@ -1,0 +1,319 @@
+// The stages of clip mode's cascade (docs/search.md, "Clip mode: the lower
+// bounds"), each on one candidate.
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "motionsim/core/error.h"
+#include "search/band_cell_costs.h"
+#include "search/clip_engine.h"
+#include "search/search_bounds.h"
+#include "warp/dtw_kernel.h"
+
+namespace motionsim::detail::clip_mode {
+
+double ClipEngine::segment_bound(int c, const BandGeometry& g, Workspace& work) {
+  const int width = prepared_.width;
+  const int joints = prepared_.joints;
+  const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+  const std::size_t per_segment = per_joint * joints;
+  const std::span<const double> stored = library_segments(c, work);
+  work.column_bound.assign(query_.frame_count, 0.0);
+  work.box.resize(per_segment);
+  if (work.u.size() < static_cast<std::size_t>(joints))
+    work.u.resize(static_cast<std::size_t>(joints));
+  double total = 0.0;
+  const std::size_t segments = prepared_.segment_sizes.size();
+  if (options_.by == DtwCost::kAngular) {
+    // Every segment's and joint's |dot| bound, then their angles in one pass.
+    work.u.resize(segments * joints);
+    for (std::size_t s = 0; s < segments; ++s) {
+      merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
+      for (int q = 0; q < joints; ++q) {
+        work.u[s * joints + q] =
+            box_box_dot(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
+                        work.box.data() + per_joint * q);
+      }
+    }
+    angle_bounds(work.u.data(), static_cast<int>(segments * joints), work.u.data());
+    for (std::size_t s = 0; s < segments; ++s) {
+      double segment = 0.0;
+      for (int q = 0; q < joints; ++q) segment += work.u[s * joints + q];
+      set_segment_columns(s, segment, work);
+      total += segment * prepared_.segment_sizes[s];
+    }
+    return total * scale_;
+  }
+  for (std::size_t s = 0; s < segments; ++s) {
+    merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
+    const double segment =
+        box_pairs_bound(prepared_.segment_boxes.data() + per_segment * s, per_joint,
+                        work.box.data(), per_joint, joints, options_.by, work.u.data());
+    set_segment_columns(s, segment, work);
+    total += segment * prepared_.segment_sizes[s];
+  }
+  return total * scale_;
+}
+
+void ClipEngine::set_segment_columns(std::size_t s, double value, Workspace& work) const {
+  const int first = static_cast<int>(s) * kSegmentFrames;
+  const int last = std::min(query_.frame_count, first + kSegmentFrames);
+  for (int j = first; j < last; ++j) work.column_bound[j] = value;
+}
+
+bool ClipEngine::envelope_bound(int c, const BandGeometry& g, Workspace& work, TopK* top) {
+  const ClipView& clip = library_.clip(c);
+  const int width = prepared_.width;
+  const int joints = prepared_.joints;
+  const int n = query_.frame_count;
+  const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+  const std::size_t per_segment = per_joint * joints;
+  const std::span<const double> stored = library_segments(c, work);
+  work.box.resize(per_segment);
+  const bool angular = options_.by == DtwCost::kAngular;
+  constexpr int kBlock = 32;
+  if (angular) work.u.resize(static_cast<std::size_t>(kBlock) * joints);
+  // Column 0's exact cell first.
+  std::vector<double>& first = work.segments_first;
+  first.resize(static_cast<std::size_t>(width) * joints);
+  const double* values = (angular ? clip.rotations : clip.positions).data();
+  prepare_cost_input(values, joints, options_.by, first.data());
+  double cell = 0.0;
+  prepared_.columns.fill_row(first.data(), 0, 0, &cell);
+  const double cell0 = cell - cell_slack_;
+  work.suffix.assign(n + 1, 0.0);
+  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  double closed = 0.0;
+  int last_lo = -1;
+  int last_hi = -1;
+  for (int j0 = 0; j0 < n; j0 += kBlock) {
+    const int count = std::min(kBlock, n - j0);
+    for (int k = 0; k < count; ++k) {
+      const int j = j0 + k;
+      if (g.seg_lo[j] != last_lo || g.seg_hi[j] != last_hi) {
+        last_lo = g.seg_lo[j];
+        last_hi = g.seg_hi[j];
+        merge_boxes(stored.data(), last_lo, last_hi, joints, width, work.box.data());
+      }
+      const double* value =
+          prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
+      if (!angular) {
+        double& bound = work.column_bound[j];
+        bound = std::max(bound, joints_box_bound(value, work.box.data(), joints, options_.by));
+        continue;
+      }
+      for (int q = 0; q < joints; ++q) {
+        work.u[static_cast<std::size_t>(k) * joints + q] =
+            dot_box_bound(value + 4 * q, work.box.data() + 8 * q);
+      }
+    }
+    if (angular) {
+      angle_bounds(work.u.data(), count * joints, work.u.data());
+      for (int k = 0; k < count; ++k) {
+        double sum = 0.0;
+        for (int q = 0; q < joints; ++q) sum += work.u[static_cast<std::size_t>(k) * joints + q];
+        double& bound = work.column_bound[j0 + k];
+        bound = std::max(bound, sum);
+      }
+    }
+    if (j0 == 0) work.column_bound[0] = std::max(work.column_bound[0], cell0);
+    for (int k = 0; k < count; ++k) closed += work.column_bound[j0 + k];
+    if (top && (closed + work.suffix[j0 + count]) * scale_ > top->threshold()) return false;
+  }
+  return true;
+}
+
+std::span<const double> ClipEngine::library_segments(int c, Workspace& work) {
+  const ClipView& clip = library_.clip(c);
+  const int width = prepared_.width;
+  const int joints = prepared_.joints;
+  const std::size_t per_segment = 2 * static_cast<std::size_t>(width) * joints;
+  const int segments = segment_count(clip.frame_count);
+  std::span<const double> stored =
+      stored_summary(options_.by == DtwCost::kAngular ? library_.summaries(c).rot_seg
+                                                      : library_.summaries(c).pos_seg,
+                     per_segment * segments);
+  if (!stored.empty()) return stored;
+  const std::vector<double> prepared = prepared_values(clip, options_.by);
+  work.segments.clear();
+  for (int s = 0; s < segments; ++s) {
+    const int first = s * kSegmentFrames;
+    append_box(prepared.data(), first, std::min(clip.frame_count, first + kSegmentFrames) - 1,
+               joints, width, work.segments);
+  }
+  return work.segments;
+}
+
+void ClipEngine::bound_values(const ClipView& clip, Workspace& work) const {
+  const std::size_t samples = static_cast<std::size_t>(clip.frame_count) * clip.joint_count;
+  if (options_.by == DtwCost::kAngular) {
+    work.bound_values.resize(samples * 4);
+    normalize_for_bounds(clip.rotations.data(), samples, work.bound_values.data());
+  } else {
+    work.bound_values.assign(clip.positions.begin(), clip.positions.end());
+  }
+}
+
+bool ClipEngine::joint_minima(const ClipView& clip, const BandGeometry& g, Workspace& work,
+                              TopK* top) {
+  if (options_.by == DtwCost::kAngular) return joint_minima_angular(clip, g, work, top);
+  const int n = query_.frame_count;
+  const int joints = prepared_.joints;
+  const int components = prepared_.width * joints;
+  const std::size_t stride = prepared_.stride;
+  const double start = options_.by == DtwCost::kAngular ? 0.0 : kInf;
+  work.joint_best.assign(stride * joints, start);
+  work.suffix.assign(n + 1, 0.0);
+  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  double closed = 0.0;
+  int next_column = 0;  // first column not yet closed
+  int pending = 0;      // first closed column not yet bounded
+  const bool angular = options_.by == DtwCost::kAngular;
+  constexpr int kBatch = 16;  // columns bounded together (one vectorized acos pass)
+  work.u.resize(static_cast<std::size_t>(kBatch + 1) * joints);
+  for (int i = 0; i < clip.frame_count; ++i) {
+    joint_best_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
+                   prepared_.component_major.data(), stride, joints, options_.by, g.band.lo[i],
+                   g.band.hi[i], work.joint_best.data());
+    while (next_column < n && g.row_hi[next_column] <= i) ++next_column;
+    const bool last_row = i + 1 == clip.frame_count;
+    if (next_column - pending < kBatch && !(last_row && next_column > pending)) continue;
+    while (pending < next_column) {
+      const int count = std::min(kBatch, next_column - pending);
+      for (int k = 0; k < count; ++k) {
+        for (int q = 0; q < joints; ++q) {
+          work.u[static_cast<std::size_t>(k) * joints + q] =
+              work.joint_best[static_cast<std::size_t>(q) * stride + pending + k];
+        }
+      }
+      if (angular) {
+        angle_bounds(work.u.data(), count * joints, work.u.data());
+      } else {
+        for (int v = 0; v < count * joints; ++v) work.u[v] = std::sqrt(work.u[v]);
+      }
+      for (int k = 0; k < count; ++k) {
+        double t = 0.0;
+        for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
+        double& bound = work.column_bound[pending + k];
+        bound = std::max(bound, t);
+        closed += bound;
+      }
+      pending += count;
+    }
+    if ((closed + work.suffix[next_column]) * scale_ > top->threshold()) return false;
+  }
+  return true;
+}
+
+bool ClipEngine::joint_minima_angular(const ClipView& /*clip*/, const BandGeometry& g,
+                                      Workspace& work, TopK* top) {
+  const int n = query_.frame_count;
+  const int joints = prepared_.joints;
+  work.bound_values_f.resize(work.bound_values.size());
+  for (std::size_t k = 0; k < work.bound_values.size(); ++k) {
+    work.bound_values_f[k] = static_cast<float>(work.bound_values[k]);
+  }
+  work.suffix.assign(n + 1, 0.0);
+  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
+  work.u.resize(static_cast<std::size_t>(joints) * kJointBlock);
+  double closed = 0.0;
+  for (int j0 = 0; j0 < n; j0 += kJointBlock) {
+    const int count = std::min(kJointBlock, n - j0);
+    joint_best_block(work.bound_values_f.data(), joints, prepared_.component_major_f.data(),
+                     prepared_.stride_f, j0, count, g.row_lo[j0], g.row_hi[j0 + count - 1],
+                     g.band.lo.data(), g.band.hi.data(), work.block_best.data());
+    for (int k = 0; k < count; ++k) {
+      for (int q = 0; q < joints; ++q) {
+        work.u[static_cast<std::size_t>(k) * joints + q] =
+            work.block_best[static_cast<std::size_t>(q) * kJointBlock + k] + kFloatDotSlack;
+      }
+    }
+    angle_bounds(work.u.data(), count * joints, work.u.data());
+    for (int k = 0; k < count; ++k) {
+      double t = 0.0;
+      for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
+      double& bound = work.column_bound[j0 + k];
+      bound = std::max(bound, t);
+      closed += bound;
+    }
+    if (top && (closed + work.suffix[j0 + count]) * scale_ > top->threshold()) return false;
+  }
+  return true;
+}
+
+bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, Workspace& work,
+                                   TopK* top) {
+  const int n = query_.frame_count;
+  const int joints = prepared_.joints;
+  const std::size_t components = static_cast<std::size_t>(prepared_.width) * joints;
+  work.column_min.assign(n, kInf);
+  work.suffix.assign(n + 1, 0.0);
+  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  double closed = 0.0;
+  int next_column = 0;
+  for (int i = 0; i < clip.frame_count; ++i) {
+    angular_cell_bound_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
+                           prepared_.component_major.data(), prepared_.stride, joints, g.band.lo[i],
+                           g.band.hi[i], work.column_min.data());
+    const int before = next_column;
+    while (next_column < n && g.row_hi[next_column] <= i) {
+      double& bound = work.column_bound[next_column];
+      bound = std::max(bound, work.column_min[next_column]);
+      closed += bound;
+      ++next_column;
+    }
+    if (top && next_column != before &&
+        (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK* top,
+                            Stage* out_stage) {
+  const ClipView& clip = library_.clip(c);
+  const int n = query_.frame_count;
+  const int components = prepared_.width * prepared_.joints;
+  if (work.prepared.empty()) work.prepared = prepared_values(clip, options_.by);
+  work.cells.resize(static_cast<std::size_t>(g.band.cells));
+  if (top) {
+    work.column_min.assign(n, kInf);
+    work.suffix.assign(n + 1, 0.0);
+    for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  }
+  double closed = 0.0;  // sum of the final column terms so far
+  int next_column = 0;  // first column not yet final
+  for (int i = 0; i < clip.frame_count; ++i) {
+    double* row = work.cells.data() + g.band.offset[i];
+    prepared_.columns.fill_row(work.prepared.data() + static_cast<std::size_t>(i) * components,
+                               g.band.lo[i], g.band.hi[i], row);
+    if (!top) continue;
+    for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
+      work.column_min[j] = std::min(work.column_min[j], row[j - g.band.lo[i]]);
+    }
+    const int before = next_column;
+    while (next_column < n && g.row_hi[next_column] <= i) {
+      closed +=
+          std::max(work.column_bound[next_column], work.column_min[next_column] - cell_slack_);
+      ++next_column;
+    }
+    if (next_column != before && (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+      *out_stage = kColumnMinima;
+      return false;
+    }
+  }
+  return true;
+}
+
+DtwResult ClipEngine::run_dtw_on_cells(const BandGeometry& g, const Workspace& work) const {
+  return run_dtw(g.band, BandCellCosts(g.band, work.cells.data()));
+}
+
+}  // namespace motionsim::detail::clip_mode

@@ -1,0 +1,141 @@
+// The query laid out once for every candidate, the whole-clip boxes, the
+// first bound of both modes, and the aligned distance both modes score.
+
+#include <algorithm>
+#include <cmath>
+
+#include "motionsim/distance/distance.h"
+#include "search/search_bounds.h"
+#include "search/search_engine.h"
+
+namespace motionsim::detail {
+
+PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
+    : cost(c),
+      frames(query.frame_count),
+      joints(query.joint_count),
+      width(cost_width(c)),
+      columns(c == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count,
+              query.joint_count, c),
+      prepared(prepared_values(query, c)) {
+  for (int s = 0; s < segment_count(frames); ++s) {
+    const int first = s * kSegmentFrames;
+    const int last = std::min(frames, first + kSegmentFrames) - 1;
+    append_box(prepared.data(), first, last, joints, width, segment_boxes);
+    segment_sizes.push_back(last - first + 1);
+  }
+  stride = (static_cast<std::size_t>(frames) + 7) / 8 * 8;
+  component_major.assign(stride * joints * width, 0.0);
+  for (int j = 0; j < frames; ++j) {
+    for (int v = 0; v < joints * width; ++v) {
+      component_major[static_cast<std::size_t>(v) * stride + j] =
+          prepared[static_cast<std::size_t>(j) * joints * width + v];
+    }
+  }
+  if (c == DtwCost::kAngular) {
+    stride_f = (static_cast<std::size_t>(frames) + kJointBlock - 1) / kJointBlock * kJointBlock;
+    component_major_f.assign(stride_f * joints * width, 0.0f);
+    for (int v = 0; v < joints * width; ++v) {
+      for (int j = 0; j < frames; ++j) {
+        component_major_f[static_cast<std::size_t>(v) * stride_f + j] =
+            static_cast<float>(component_major[static_cast<std::size_t>(v) * stride + j]);
+      }
+    }
+  }
+}
+
+std::vector<double> clip_box(const ClipView& clip, const ClipSummaries& summaries, DtwCost cost) {
+  const int width = cost_width(cost);
+  const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * width;
+  const std::span<const double> stored =
+      stored_summary(cost == DtwCost::kAngular ? summaries.rot_box : summaries.pos_box, size);
+  if (!stored.empty()) return {stored.begin(), stored.end()};
+  std::vector<double> out;
+  const std::vector<double> prepared = prepared_values(clip, cost);
+  append_box(prepared.data(), 0, clip.frame_count - 1, clip.joint_count, width, out);
+  return out;
+}
+
+std::span<const double> clip_box(const ClipView& clip, const ClipSummaries& summaries, DtwCost cost,
+                                 std::vector<double>& scratch) {
+  const std::size_t size = static_cast<std::size_t>(clip.joint_count) * 2 * cost_width(cost);
+  const std::span<const double> stored =
+      stored_summary(cost == DtwCost::kAngular ? summaries.rot_box : summaries.pos_box, size);
+  if (!stored.empty()) return stored;
+  scratch = clip_box(clip, summaries, cost);
+  return scratch;
+}
+
+double clip_box_bound_total(const PreparedQuery& query, std::span<const double> box) {
+  const std::size_t per_joint = 2 * static_cast<std::size_t>(query.width);
+  const std::size_t per_segment = per_joint * query.joints;
+  thread_local std::vector<double> scratch;
+  if (query.cost == DtwCost::kAngular) {
+    // Every segment's and joint's |dot| bound, then their angles in one pass.
+    const std::size_t segments = query.segment_sizes.size();
+    const std::size_t joints = static_cast<std::size_t>(query.joints);
+    scratch.resize(segments * joints);
+    for (std::size_t s = 0; s < segments; ++s) {
+      for (std::size_t q = 0; q < joints; ++q) {
+        scratch[s * joints + q] =
+            box_box_dot(query.segment_boxes.data() + per_segment * s + per_joint * q,
+                        box.data() + per_joint * q);
+      }
+    }
+    angle_bounds(scratch.data(), static_cast<int>(segments * joints), scratch.data());
+    double total = 0.0;
+    for (std::size_t s = 0; s < segments; ++s) {
+      double segment = 0.0;
+      for (std::size_t q = 0; q < joints; ++q) segment += scratch[s * joints + q];
+      total += segment * query.segment_sizes[s];
+    }
+    return total;
+  }
+  scratch.resize(static_cast<std::size_t>(query.joints));
+  double total = 0.0;
+  for (std::size_t s = 0; s < query.segment_sizes.size(); ++s) {
+    const double segment =
+        box_pairs_bound(query.segment_boxes.data() + per_segment * s, per_joint, box.data(),
+                        per_joint, query.joints, query.cost, scratch.data());
+    total += segment * query.segment_sizes[s];
+  }
+  return total;
+}
+
+double aligned_distance(const ClipView& library_clip, const ClipView& query,
+                        std::span<const int> input_frame_of_target, DtwCost cost) {
+  const int n = query.frame_count;
+  const int joints = query.joint_count;
+  const auto samples = static_cast<std::size_t>(n) * joints;
+  if (cost == DtwCost::kAngular) {
+    // As PairScorer: Motion::rotation(f, j).normalized() of both clips.
+    std::vector<Eigen::Quaterniond> a(samples);
+    std::vector<Eigen::Quaterniond> b(samples);
+    for (int j = 0; j < n; ++j) {
+      const int i = input_frame_of_target[j];
+      for (int q = 0; q < joints; ++q) {
+        const double* r = &library_clip.rotations[(static_cast<std::size_t>(i) * joints + q) * 4];
+        const double* t = &query.rotations[(static_cast<std::size_t>(j) * joints + q) * 4];
+        a[static_cast<std::size_t>(j) * joints + q] =
+            Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
+        b[static_cast<std::size_t>(j) * joints + q] =
+            Eigen::Quaterniond(t[0], t[1], t[2], t[3]).normalized();
+      }
+    }
+    return angular_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
+  }
+  std::vector<Eigen::Vector3d> a(samples);
+  std::vector<Eigen::Vector3d> b(samples);
+  for (int j = 0; j < n; ++j) {
+    const int i = input_frame_of_target[j];
+    for (int q = 0; q < joints; ++q) {
+      const double* p = &library_clip.positions[(static_cast<std::size_t>(i) * joints + q) * 3];
+      const double* t = &query.positions[(static_cast<std::size_t>(j) * joints + q) * 3];
+      a[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(p[0], p[1], p[2]);
+      b[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(t[0], t[1], t[2]);
+    }
+  }
+  return position_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
+}
+
+}  // namespace motionsim::detail
