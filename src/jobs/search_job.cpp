@@ -1,6 +1,6 @@
 // The search job's request checks, and the one place where an opened index
-// is wired into the engine: its per-clip arrays by name and its clips'
-// first-use checksums (search_library's ClipArrayAccessor and ClipVerifier).
+// is wired into the engine (SearchLibrary: its summaries and its clips'
+// first-use checksums).
 
 #include "motionsim/jobs/search_job.h"
 
@@ -13,14 +13,6 @@
 #include "motionsim/search/index_build.h"
 
 namespace motionsim {
-namespace {
-
-// The arrays the engine asks an index for (search_summaries.h).
-constexpr const char* kEngineArrays[] = {"search.v1.rot_box", "search.v1.pos_box",
-                                         "search.v1.rot_seg", "search.v1.pos_seg"};
-
-}  // namespace
-
 std::vector<RequestProblem> SearchRequest::validate() const {
   std::vector<RequestProblem> problems;
   if (k < 1) problems.push_back({"k", "k must be at least 1, got " + std::to_string(k)});
@@ -70,7 +62,7 @@ SearchOptions SearchRequest::options() const {
 SearchIndex::SearchIndex(const std::string& path)
     : path_(path), index_(std::make_shared<const MotionIndex>(MotionIndex::open(path))) {
   clips_ = index_->clips_unverified();
-  for (const char* name : kEngineArrays) arrays_.emplace_back(name, index_->array_id(name));
+  library_ = std::make_shared<const SearchLibrary>(*index_);
 }
 
 SearchQuery SearchIndex::query(const Motion& motion, const std::string& source) const {
@@ -130,20 +122,8 @@ ClipView SearchIndex::view(const SearchQuery& query) const {
 
 SearchResult SearchIndex::search_shard(const ClipView& query, std::size_t begin, std::size_t end,
                                        const SearchOptions& options) const {
-  const MotionIndex& index = *index_;
-  const ClipArrayAccessor arrays = [&](int clip, std::string_view name) {
-    for (const auto& [array, id] : arrays_) {
-      if (name == array) {
-        return id ? index.clip_array(static_cast<std::size_t>(clip), *id)
-                  : std::span<const double>();
-      }
-    }
-    return std::span<const double>();
-  };
-  const ClipVerifier verify = [&](int clip) { index.verify_clip(static_cast<std::size_t>(clip)); };
-  if (begin == 0 && end == clips_.size())
-    return search_library(query, clips_, options, arrays, verify);
-  return search_library_shard(query, clips_, begin, end, options, arrays, verify);
+  if (begin == 0 && end == clips_.size()) return search_library(query, *library_, options);
+  return search_library_shard(query, *library_, begin, end, options);
 }
 
 SearchReport SearchIndex::search(const SearchQuery& query, const SearchOptions& given,

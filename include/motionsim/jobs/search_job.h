@@ -26,6 +26,7 @@
 #include "motionsim/search/clip_features.h"
 #include "motionsim/search/motion_index.h"
 #include "motionsim/search/search.h"
+#include "motionsim/search/search_library.h"
 
 namespace motionsim {
 
@@ -140,8 +141,9 @@ class SearchIndex {
   std::string path_;
   std::shared_ptr<const MotionIndex> index_;
   std::vector<ClipView> clips_;
-  // The engine's per-clip arrays by their ids in this index, looked up once.
-  std::vector<std::pair<std::string, std::optional<std::size_t>>> arrays_;
+  // The engine's typed view of the index (its summaries looked up once,
+  // each clip verified on first use), built once.
+  std::shared_ptr<const SearchLibrary> library_;
 };
 
 // `motionsim search`'s whole run: every query (files; folders give their
