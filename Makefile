@@ -21,8 +21,8 @@ BROWSER_TEST_MODULES = tests/browser/node_modules/.package-lock.json
 # environment's, else Debian's (the one python3-numpy belongs to).
 PYTHON ?= $(if $(VIRTUAL_ENV),$(VIRTUAL_ENV)/bin/python3,/usr/bin/python3)
 
-.PHONY: deps browser-deps configure build demo test bench paper install python python-uninstall clean \
-        format format-check
+.PHONY: deps browser-deps configure build demo test bench paper bandai install python \
+        python-uninstall clean format format-check
 
 # Installs only what is missing, so it needs root (or sudo) only the first time.
 deps:
@@ -72,6 +72,25 @@ bench: build
 # The paper's Table 1 and Tables 2-3 on its own data set (48 takes).
 paper: build
 	$(BUILD)/motionsim evaluate ../shared/data/bcu-mocap/fbx --report $(BUILD)/paper-report
+
+# Table 1 and the claims on a second studio's captures: the Bandai Namco
+# Research Motion dataset subset (CC BY-NC 4.0, ../shared/data/bandai-namco),
+# every take, labelled from a manifest made from its file names (written
+# into $(BUILD)/bandai, never into the data folder); movement = content_style,
+# then movement = content (styles mixed). docs/evaluation.md shows the
+# results. BANDAI_JOINT_MAP=FILE adds --joint-map FILE for the rig.
+BANDAI ?= ../shared/data/bandai-namco/dataset-2
+BANDAI_OUT ?= $(BUILD)/bandai
+BANDAI_JOINT_MAP ?=
+bandai: build
+	mkdir -p $(BANDAI_OUT)
+	python3 scripts/bandai_labels.py $(BANDAI) $(BANDAI_OUT)/labels.csv
+	for column in content_style content; do \
+	  $(BUILD)/motionsim evaluate $(BANDAI) --labels $(BANDAI_OUT)/labels.csv --label-column $$column \
+	    $(if $(BANDAI_JOINT_MAP),--joint-map $(BANDAI_JOINT_MAP)) \
+	    --report $(BANDAI_OUT)/$$column > $(BANDAI_OUT)/$$column.md || exit 1; \
+	done
+	@echo "Reports: $(BANDAI_OUT)/content_style/report.html, $(BANDAI_OUT)/content/report.html"
 
 install: build
 	cmake --install $(BUILD)

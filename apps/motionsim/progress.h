@@ -1,6 +1,6 @@
 #pragma once
-// A progress bar on stderr, drawn only when stderr is a terminal. Safe to
-// advance from several threads.
+// A progress bar on stderr with an estimate of the time left, drawn only
+// when stderr is a terminal. Safe to advance from several threads.
 
 #include <atomic>
 #include <chrono>
@@ -8,6 +8,10 @@
 #include <string>
 
 namespace motionsim::cli {
+
+// The time part of a bar: "3m05s left" extrapolated from the rate so far,
+// the elapsed time once done, "" before there is anything to go on.
+std::string progress_time_left(long done, long total, double elapsed_seconds);
 
 class ProgressBar {
  public:
@@ -22,6 +26,7 @@ class ProgressBar {
   bool enabled_;
   std::atomic<long> done_{0};
   std::mutex draw_mutex_;
+  std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
 };
 

@@ -189,6 +189,10 @@ def evaluate(
     threads: int = 0,
     timing: bool = True,
     take: Optional[str] = None,
+    labels: Optional[_StrPath] = None,
+    label_column: str = "movement",
+    ignore_unlabelled: bool = False,
+    max_takes: int = 0,
 ) -> Evaluation: ...
 def synth(
     out_dir: _StrPath, movements: int = 9, takes: int = 3, frames: int = 300, fps: float = 120.0, seed: int = 1

@@ -9,6 +9,7 @@
 #include "eval_result.h"
 #include "motionsim/eval/claims.h"
 #include "motionsim/eval/duplicates.h"
+#include "motionsim/eval/evaluate_request.h"
 #include "motionsim/eval/evaluation_steps.h"
 #include "motionsim/eval/takes.h"
 #include "motionsim/metrics/compare.h"
@@ -18,6 +19,23 @@
 
 namespace motionsim::python {
 namespace {
+
+py::list warnings_to_python(const std::vector<EvaluationWarning>& warnings) {
+  py::list out;
+  for (const EvaluationWarning& w : warnings)
+    out.append(py::make_tuple(w.kind, w.singular, w.plural, w.names));
+  return out;
+}
+
+std::vector<EvaluationWarning> warnings_from_python(py::handle list) {
+  std::vector<EvaluationWarning> out;
+  for (py::handle item : list) {
+    const auto t =
+        item.cast<std::tuple<std::string, std::string, std::string, std::vector<std::string>>>();
+    out.push_back({std::get<0>(t), std::get<2>(t), std::get<1>(t), std::get<3>(t)});
+  }
+  return out;
+}
 
 py::dict statistic(const StatisticWithCi& s) {
   py::dict out;
@@ -97,44 +115,62 @@ py::dict claim_result(const EvaluationResult& run, const ClaimResult& c) {
   return out;
 }
 
-std::shared_ptr<PyEvaluation> evaluate(py::object paths, py::object metrics,
-                                       std::optional<std::string> group, const std::string& utw,
-                                       py::object joints, py::object joint_map,
-                                       std::optional<double> band, int bootstrap,
-                                       std::uint64_t seed, int threads, bool timing,
-                                       std::optional<std::string> take) {
-  EvaluationOptions options;
+// The request's options from Python's arguments (utw: "slerp", "euler" or
+// "both"). Checks are the request's (EvaluateRequest::validate).
+EvaluateRequest to_request(py::object metrics, const std::string& utw, py::object joints,
+                           py::object joint_map, std::optional<double> band, int bootstrap,
+                           std::uint64_t seed, bool timing) {
+  EvaluateRequest request;
+  EvaluationOptions& options = request.options;
   if (!metrics.is_none()) options.metrics = select_metrics(to_strings(metrics, "metrics"));
-  std::vector<UtwMode> modes;
-  if (utw == "both") {
-    modes = {UtwMode::kSlerp, UtwMode::kEuler};
-  } else {
-    const std::optional<UtwMode> mode = parse_utw_mode(utw);
-    if (!mode) throw_usage("unknown utw mode '" + utw + "' (expected slerp, euler or both)");
-    modes = {*mode};
-  }
-  options.utw = modes.front();
+  const std::optional<std::vector<UtwMode>> modes = parse_utw_modes(utw);
+  if (!modes) throw_usage("utw: unknown mode '" + utw + "' (expected slerp, euler or both)");
+  request.utw_modes = *modes;
+  options.utw = modes->front();
   options.joints = to_joint_selection(joints);
   options.joint_overrides = to_joint_map(joint_map);
   options.dtw.band = band;
   options.bootstrap = bootstrap;
   options.seed = seed;
   options.measure_timing = timing;
-  options.take = take.value_or("");
+  return request;
+}
+
+void fill_selection(TakeSelection& selection, std::optional<std::string> group,
+                    std::optional<std::string> labels, const std::string& label_column,
+                    bool ignore_unlabelled, int max_takes) {
+  selection.group = std::move(group);
+  selection.labels = labels.value_or("");
+  selection.label_column = label_column;
+  selection.ignore_unlabelled = ignore_unlabelled;
+  selection.max_takes = max_takes;
+}
+
+std::shared_ptr<PyEvaluation> evaluate(
+    py::object paths, py::object metrics, std::optional<std::string> group, const std::string& utw,
+    py::object joints, py::object joint_map, std::optional<double> band, int bootstrap,
+    std::uint64_t seed, int threads, bool timing, std::optional<std::string> take,
+    std::optional<std::string> labels, const std::string& label_column, bool ignore_unlabelled,
+    int max_takes) {
+  EvaluateRequest request =
+      to_request(metrics, utw, joints, joint_map, band, bootstrap, seed, timing);
+  request.options.take = take.value_or("");
+  request.takes.paths = to_paths(paths);
+  fill_selection(request.takes, std::move(group), std::move(labels), label_column,
+                 ignore_unlabelled, max_takes);
   if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
+  check_request(request);
   auto out = std::make_shared<PyEvaluation>();
-  out->inputs = to_paths(paths);
+  out->inputs = request.takes.paths;
   {
     py::gil_scoped_release release;
     std::optional<tbb::global_control> limit;
     if (threads > 0)
       limit.emplace(tbb::global_control::max_allowed_parallelism,
                     static_cast<std::size_t>(threads));
-    const TakeGrouping grouping = group_takes(collect_take_files(out->inputs), group);
-    out->runs = std::make_shared<const std::vector<EvaluationResult>>(
-        evaluate_takes_each_utw(grouping, options, modes));
+    out->runs = std::make_shared<const std::vector<EvaluationResult>>(run_evaluation(request));
   }
-  out->options = std::move(options);
+  out->options = std::move(request.options);
   return out;
 }
 
@@ -148,39 +184,62 @@ struct PyEvaluationSetup {
   EvaluationPlan plan;
 };
 
-std::shared_ptr<PyEvaluationSetup> make_setup(py::object movements,
-                                              std::vector<std::string> warnings, py::object metrics,
+// A TakeGrouping as plain Python data (picklable, sent to the workers):
+// {"movements": [(name, [take...], [(file, reason)...])], "skipped_movements":
+// [...], "warnings": [(kind, singular, plural, [name...])]}.
+py::dict grouping_to_python(const TakeGrouping& grouping) {
+  const auto movements = [](const std::vector<Movement>& list) {
+    py::list out;
+    for (const Movement& m : list) {
+      py::list skipped;
+      for (const SkippedTake& t : m.skipped) skipped.append(py::make_tuple(t.file, t.reason));
+      out.append(py::make_tuple(m.name, m.takes, skipped));
+    }
+    return out;
+  };
+  py::dict out;
+  out["movements"] = movements(grouping.movements);
+  out["skipped_movements"] = movements(grouping.skipped_movements);
+  out["warnings"] = warnings_to_python(grouping.warnings);
+  return out;
+}
+
+TakeGrouping grouping_from_python(py::dict data) {
+  const auto movements = [](py::handle list) {
+    std::vector<Movement> out;
+    for (py::handle item : list) {
+      const py::tuple movement(py::reinterpret_borrow<py::object>(item));
+      if (movement.size() != 3)
+        throw py::type_error("movements must be (name, [take...], [(file, reason)...]) tuples");
+      Movement m{movement[0].cast<std::string>(), to_paths(movement[1]), {}};
+      for (py::handle skipped : movement[2]) {
+        const auto pair = skipped.cast<std::pair<std::string, std::string>>();
+        m.skipped.push_back({pair.first, pair.second});
+      }
+      out.push_back(std::move(m));
+    }
+    return out;
+  };
+  TakeGrouping grouping;
+  grouping.movements = movements(data["movements"]);
+  grouping.skipped_movements = movements(data["skipped_movements"]);
+  grouping.warnings = warnings_from_python(data["warnings"]);
+  return grouping;
+}
+
+std::shared_ptr<PyEvaluationSetup> make_setup(py::dict grouping, py::object metrics,
                                               const std::string& utw, py::object joints,
                                               py::object joint_map, std::optional<double> band,
                                               int bootstrap, std::uint64_t seed, bool timing) {
   auto setup = std::make_shared<PyEvaluationSetup>();
-  EvaluationOptions& options = setup->options;
-  if (!metrics.is_none()) options.metrics = select_metrics(to_strings(metrics, "metrics"));
-  if (utw == "both") {
-    setup->modes = {UtwMode::kSlerp, UtwMode::kEuler};
-  } else {
-    const std::optional<UtwMode> mode = parse_utw_mode(utw);
-    if (!mode) throw_usage("unknown utw mode '" + utw + "' (expected slerp, euler or both)");
-    setup->modes = {*mode};
-  }
-  options.utw = setup->modes.front();
-  options.joints = to_joint_selection(joints);
-  options.joint_overrides = to_joint_map(joint_map);
-  if (band && !(*band > 0.0 && std::isfinite(*band)))
-    throw_usage("band must be a positive fraction of the longer clip");
-  options.dtw.band = band;
-  options.bootstrap = bootstrap;
-  options.seed = seed;
-  options.measure_timing = timing;
-  TakeGrouping grouping;
-  grouping.warnings = std::move(warnings);
-  for (py::handle item : movements) {
-    const py::tuple movement(py::reinterpret_borrow<py::object>(item));
-    if (movement.size() != 2)
-      throw py::type_error("movements must be (name, [take, take, take]) pairs");
-    grouping.movements.push_back({movement[0].cast<std::string>(), to_paths(movement[1])});
-  }
-  setup->plan = plan_evaluation(grouping, options);
+  EvaluateRequest request =
+      to_request(metrics, utw, joints, joint_map, band, bootstrap, seed, timing);
+  request.takes.paths = {
+      "(grouped)"};  // the takes come grouped; the rest of the request is checked
+  check_request(request);
+  setup->options = std::move(request.options);
+  setup->modes = std::move(request.utw_modes);
+  setup->plan = plan_evaluation(grouping_from_python(grouping), setup->options);
   return setup;
 }
 
@@ -235,7 +294,15 @@ py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object 
     if (threads > 0)
       limit.emplace(tbb::global_control::max_allowed_parallelism,
                     static_cast<std::size_t>(threads));
-    EvaluationClips clips(setup.plan, setup.options, take_source(held));
+    // The takes as evaluate_takes scores them (measured_take).
+    std::vector<std::shared_ptr<const Motion>> measured(held.size());
+    for (std::size_t t = 0; t < held.size(); ++t) {
+      if (!held[t]) continue;
+      std::optional<Motion> cut =
+          measured_take(*held[t], setup.options, setup.plan.take_path(static_cast<int>(t)));
+      measured[t] = cut ? std::make_shared<const Motion>(std::move(*cut)) : held[t];
+    }
+    EvaluationClips clips(setup.plan, setup.options, take_source(measured));
     auto start = std::chrono::steady_clock::now();
     clips.align(clips.aligned_clips_of(batch));
     align_seconds = seconds_since(start);
@@ -302,8 +369,7 @@ py::dict time_batch(const PyEvaluationSetup& setup, py::dict takes, const std::s
 
 std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::string& mode,
                                      py::object raw, py::list per_joint,
-                                     std::vector<std::string> joint_names,
-                                     std::vector<std::string> warnings,
+                                     std::vector<std::string> joint_names, py::object warnings,
                                      std::vector<std::pair<std::string, double>> stage_seconds,
                                      double seconds, py::object timing, py::object inputs) {
   const std::optional<UtwMode> utw = parse_utw_mode(mode);
@@ -346,13 +412,15 @@ std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::
     timing_frames = t["frames"].cast<int>();
     timing_seconds = t["seconds"].cast<double>();
   }
+  std::vector<EvaluationWarning> warning_details = warnings_from_python(warnings);
   auto out = std::make_shared<PyEvaluation>();
   out->inputs = to_paths(inputs);
   {
     py::gil_scoped_release release;
     EvaluationResult result =
         finish_evaluation(setup.plan, setup.options, *utw, scores, joint_names);
-    result.warnings = std::move(warnings);
+    result.warning_details = std::move(warning_details);
+    result.warnings = warning_lines(result.warning_details);
     stage_seconds.insert(stage_seconds.end(), result.stage_seconds.begin(),
                          result.stage_seconds.end());
     if (timing_seconds) stage_seconds.emplace_back("timing metrics", *timing_seconds);
@@ -373,9 +441,9 @@ py::array pair_table(const PyEvaluationSetup& setup) {
   py::array_t<int> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{4}});
   int* data = out.mutable_data();
   for (const ClipPair& pair : pairs) {
-    *data++ = pair.a.movement;
+    *data++ = pair.a.triplet;
     *data++ = pair.a.clip;
-    *data++ = pair.b.movement;
+    *data++ = pair.b.triplet;
     *data++ = pair.b.clip;
   }
   return make_readonly(out);
@@ -414,11 +482,11 @@ The options and plan of one evaluation (motionsim/eval/evaluation_steps.h),
 for running its steps apart: score batches of pairs anywhere, then finish.
 Private: motionsim.distributed uses it.
 )doc")
-      .def(py::init(&make_setup), py::arg("movements"), py::arg("warnings"),
-           py::arg("metrics") = py::none(), py::arg("utw") = "slerp",
-           py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
-           py::arg("band") = py::none(), py::arg("bootstrap") = 1000, py::arg("seed") = 1,
-           py::arg("timing") = true)
+      .def(py::init(&make_setup), py::arg("grouping"), py::arg("metrics") = py::none(),
+           py::arg("utw") = "slerp", py::arg("joints") = py::none(),
+           py::arg("joint_map") = py::none(), py::arg("band") = py::none(),
+           py::arg("bootstrap") = EvaluationOptions{}.bootstrap,
+           py::arg("seed") = EvaluationOptions{}.seed, py::arg("timing") = true)
       .def_property_readonly("pair_count",
                              [](const PyEvaluationSetup& s) { return s.plan.sets.pairs.size(); })
       .def_property_readonly("take_count",
@@ -429,6 +497,21 @@ Private: motionsim.distributed uses it.
                                for (const Movement& m : s.plan.movements) out.push_back(m.name);
                                return out;
                              })
+      .def_property_readonly("triplet_count",
+                             [](const PyEvaluationSetup& s) { return s.plan.triplets.size(); })
+      .def(
+          "triplet_takes",
+          [](const PyEvaluationSetup& s) {
+            py::array_t<int> out(
+                {static_cast<py::ssize_t>(s.plan.triplets.size()), py::ssize_t{4}});
+            int* data = out.mutable_data();
+            for (const TakeTriplet& t : s.plan.triplets) {
+              *data++ = t.movement;
+              for (int take : t.takes) *data++ = take;
+            }
+            return make_readonly(out);
+          },
+          "(triplets, 4) int array: movement, then the three take numbers.")
       .def_property_readonly("modes",
                              [](const PyEvaluationSetup& s) {
                                std::vector<std::string> out;
@@ -450,7 +533,7 @@ Private: motionsim.distributed uses it.
              return s.plan.take_path(take);
            })
       .def("pairs", &pair_table,
-           "(pairs, 4) int array: movement and clip of a, movement and clip of b.")
+           "(pairs, 4) int array: triplet and clip of a, triplet and clip of b.")
       .def("takes_of",
            [](const PyEvaluationSetup& s, py::object pairs) {
              return takes_of_pairs(s.plan, to_pair_list(pairs, s.plan.sets.pairs.size()));
@@ -462,7 +545,7 @@ Private: motionsim.distributed uses it.
            })
       .def("duplicate_warnings",
            [](const PyEvaluationSetup& s, std::vector<std::pair<int, int>> pairs) {
-             return duplicate_take_warnings(s.plan, pairs);
+             return warnings_to_python(duplicate_take_warnings(s.plan, pairs));
            })
       .def("score", &score_batch, py::arg("takes"), py::arg("pairs"), py::arg("threads") = 1)
       .def("time_metrics", &time_batch, py::arg("takes"), py::arg("mode"))
@@ -473,21 +556,28 @@ Private: motionsim.distributed uses it.
            py::arg("seconds"), py::arg("timing"), py::arg("inputs"));
 
   module.def(
-      "_group_takes",
-      [](py::object paths, std::optional<std::string> group) {
-        const std::vector<std::string> inputs = to_paths(paths);
+      "_group_take_files",
+      [](std::vector<std::string> files, std::optional<std::string> group,
+         std::optional<std::string> labels, const std::string& label_column, bool ignore_unlabelled,
+         int max_takes, std::uint64_t seed) {
+        TakeSelection selection;
+        selection.paths = files;
+        fill_selection(selection, std::move(group), std::move(labels), label_column,
+                       ignore_unlabelled, max_takes);
+        const std::vector<std::string> problems = selection.validate();
+        if (!problems.empty()) throw_usage(problems.front());
         TakeGrouping grouping;
         {
           py::gil_scoped_release release;
-          grouping = group_takes(collect_take_files(inputs), group);
+          grouping = group_selected_files(selection, files, seed);
         }
-        py::list movements;
-        for (const Movement& m : grouping.movements)
-          movements.append(py::make_tuple(m.name, m.takes));
-        return py::make_tuple(movements, grouping.warnings);
+        return grouping_to_python(grouping);
       },
-      py::arg("paths"), py::arg("group") = py::none(),
-      "The takes of an evaluation grouped by movement: (movements, warnings).");
+      py::arg("files"), py::arg("group") = py::none(), py::arg("labels") = py::none(),
+      py::arg("label_column") = TakeSelection{}.label_column, py::arg("ignore_unlabelled") = false,
+      py::arg("max_takes") = 0, py::arg("seed") = EvaluationOptions{}.seed,
+      "Files (sorted as evaluate sorts them) grouped into movements, as evaluate groups them: "
+      "{'movements', 'skipped_movements', 'warnings'}.");
   module.def(
       "_collect_take_files",
       [](py::object paths) {
@@ -497,16 +587,18 @@ Private: motionsim.distributed uses it.
       },
       py::arg("paths"), "The motion files of files and folders, as evaluate collects them.");
   module.def(
-      "_group_take_files",
-      [](std::vector<std::string> files, std::optional<std::string> group) {
-        const TakeGrouping grouping = group_takes(files, group);
-        py::list movements;
-        for (const Movement& m : grouping.movements)
-          movements.append(py::make_tuple(m.name, m.takes));
-        return py::make_tuple(movements, grouping.warnings);
+      "_evaluate_defaults",
+      [] {
+        const EvaluateRequest request;
+        py::dict out;
+        out["bootstrap"] = request.options.bootstrap;
+        out["seed"] = request.options.seed;
+        out["utw"] = std::string(utw_mode_name(request.utw_modes.front()));
+        out["label_column"] = request.takes.label_column;
+        out["max_takes"] = request.takes.max_takes;
+        return out;
       },
-      py::arg("files"), py::arg("group") = py::none(),
-      "Files (sorted) grouped by movement: (movements, warnings).");
+      "The evaluate request's defaults (motionsim/eval/evaluate_request.h), for front ends.");
   module.def(
       "_join_runs",
       [](py::object evaluations) {
@@ -562,10 +654,12 @@ claims tested) on a set of takes, for one UTW mode or each of two
             }
             return out;
           },
-          "The movements evaluated: [{'name': str, 'takes': [path, path, path]}, ...].")
+          "The movements evaluated: [{'name': str, 'takes': [path, ...]}, ...], takes in design "
+          "order.")
       .def_property_readonly(
           "warnings", [](const PyEvaluation& e) { return e.first().warnings; },
-          "Takes left out and other warnings, as the command line prints them.")
+          "Takes left out and other warnings, one line per kind, as the command line prints "
+          "them (every name: to_json()['warning_details']).")
       .def_property_readonly(
           "joint_names", [](const PyEvaluation& e) { return e.first().joint_names; },
           "The joints measured.")
@@ -635,10 +729,14 @@ claims tested) on a set of takes, for one UTW mode or each of two
   module.def("evaluate", &evaluate, py::arg("paths"), py::arg("metrics") = py::none(),
              py::arg("group") = py::none(), py::arg("utw") = "slerp",
              py::arg("joints") = py::none(), py::arg("joint_map") = py::none(),
-             py::arg("band") = py::none(), py::arg("bootstrap") = 1000, py::arg("seed") = 1,
-             py::arg("threads") = 0, py::arg("timing") = true, py::arg("take") = py::none(), R"doc(
-The paper's evaluation (Table 1, Tables 2-3) on takes recorded three per
-movement, as ``motionsim evaluate`` does: DTW-aligned clips, the Aligned,
+             py::arg("band") = py::none(), py::arg("bootstrap") = EvaluationOptions{}.bootstrap,
+             py::arg("seed") = EvaluationOptions{}.seed, py::arg("threads") = 0,
+             py::arg("timing") = true, py::arg("take") = py::none(), py::arg("labels") = py::none(),
+             py::arg("label_column") = TakeSelection{}.label_column,
+             py::arg("ignore_unlabelled") = false, py::arg("max_takes") = 0, R"doc(
+The paper's evaluation (Table 1, Tables 2-3) on a library of takes, three or
+more per movement, as ``motionsim evaluate`` does: each movement's takes in
+triplets (docs/evaluation.md, "Libraries"), DTW-aligned clips, the Aligned,
 Non-aligned, Similar and Dissimilar pair sets, every metric on every pair,
 the overlap (Mann-Whitney) and MAP tests with bootstrap intervals.
 
@@ -662,12 +760,22 @@ band : float or None
 bootstrap : int
     Resamples of movements for the 95% intervals (0: none).
 seed : int
+    Seed of the bootstrap and of the take design.
 threads : int
     Worker threads (0: all cores). Results do not depend on it.
 timing : bool
     Measure the per-frame time of each metric (Tables 2-3).
 take : str or None
     The FBX take to load from every file; None: each file's first.
+labels : path or None
+    A CSV manifest (header row; a ``file`` column: a path relative to the
+    manifest or a file name; a label column) giving each take's movement.
+label_column : str
+    The manifest's column naming the movement.
+ignore_unlabelled : bool
+    Manifest mismatches as warnings (unlisted inputs are left out).
+max_takes : int
+    Takes kept per movement, a seeded choice (0: every take).
 
 Returns
 -------

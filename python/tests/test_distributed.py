@@ -129,12 +129,12 @@ def without_timing(document):
     return document
 
 
-@pytest.mark.parametrize("movements_per_task, dissimilar_batch", [(1, 256), (2, 4), (3, 1)])
-def test_evaluate_is_the_single_process_evaluation(client, takes, movements_per_task, dissimilar_batch):
+@pytest.mark.parametrize("triplets_per_task, dissimilar_batch", [(1, 256), (2, 4), (3, 1)])
+def test_evaluate_is_the_single_process_evaluation(client, takes, triplets_per_task, dissimilar_batch):
     expected = motionsim.evaluate(takes, bootstrap=60, seed=3, band=0.4)
     report = distributed.RunReport()
     result = distributed.evaluate(takes, client=client, bootstrap=60, seed=3, band=0.4,
-                                  movements_per_task=movements_per_task, dissimilar_batch=dissimilar_batch,
+                                  triplets_per_task=triplets_per_task, dissimilar_batch=dissimilar_batch,
                                   report=report, timeout=TIMEOUT)
     assert isinstance(result, motionsim.Evaluation)
     assert without_timing(json.loads(result.to_json())) == without_timing(json.loads(expected.to_json()))
@@ -144,41 +144,72 @@ def test_evaluate_is_the_single_process_evaluation(client, takes, movements_per_
         "frames_timed"]
 
 
-def test_evaluate_leaves_out_a_movement_with_a_broken_take_and_reports_duplicates(shared_client, takes, tmp_path):
+def test_evaluate_stops_on_a_broken_take_as_one_machine_and_reports_duplicates(shared_client, takes, tmp_path):
     folder = tmp_path / "takes"
     shutil.copytree(takes, folder)
-    good = motionsim.evaluate(folder, bootstrap=30, timing=False)
     # A fourth movement whose second take is broken, and a take duplicated
     # under another movement's name (identical motion data).
     names = sorted(p.name for p in folder.glob("*.bvh"))
     shutil.copy(folder / names[0], folder / "Zigzag_01.bvh")
     shutil.copy(TEST_DATA / "broken_missing_brace.bvh", folder / "Zigzag_02.bvh")
     shutil.copy(folder / names[1], folder / "Zigzag_03.bvh")
-    report = distributed.RunReport()
-    result = distributed.evaluate(folder, client=shared_client, bootstrap=30, timing=False, report=report,
-                                  timeout=TIMEOUT)
     broken = str(folder / "Zigzag_02.bvh")
+    # The same failure policy as one machine: the run stops with the take's error.
+    with pytest.raises(motionsim.InvalidInputError) as single_error:
+        motionsim.evaluate(folder, bootstrap=30, timing=False)
+    report = distributed.RunReport()
+    with pytest.raises(motionsim.InvalidInputError) as spread_error:
+        distributed.evaluate(folder, client=shared_client, bootstrap=30, timing=False, report=report,
+                             timeout=TIMEOUT)
+    assert str(spread_error.value) == str(single_error.value) and broken in str(spread_error.value)
     assert [f.path for f in report.failed] == [broken] and report.failed[0].code == 2
-    assert result.warnings[-1].startswith(broken + ":") and result.warnings[-1].endswith("(movement Zigzag left out)")
-    expected, got = json.loads(good.to_json()), json.loads(result.to_json())
-    assert got.pop("warnings")[:-1] == expected.pop("warnings")
-    assert without_timing(got) == without_timing(expected)
 
     # Without the broken take, the duplicates are warned about as motionsim.evaluate warns.
     shutil.copy(folder / names[2], folder / "Zigzag_02.bvh")
     single = motionsim.evaluate(folder, bootstrap=30, timing=False)
-    spread = distributed.evaluate(folder, client=shared_client, bootstrap=30, timing=False, movements_per_task=2,
+    spread = distributed.evaluate(folder, client=shared_client, bootstrap=30, timing=False, triplets_per_task=2,
                                   timeout=TIMEOUT)
     assert any("identical motion data" in w for w in single.warnings)
     assert spread.warnings == single.warnings
     assert without_timing(json.loads(spread.to_json())) == without_timing(json.loads(single.to_json()))
 
 
+def test_evaluate_manifest_uneven_movements_joints_all_and_band_as_one_machine(shared_client, tmp_path):
+    """A manifest-labelled library of uneven movements (4, 5 and 7 takes:
+    several triplets each, the seeded design), every joint, a band: the Dask
+    path runs the library's plan and gives one machine's numbers."""
+    folder = tmp_path / "lib"
+    motionsim.synth(folder, movements=3, takes=7, frames=40, seed=4)
+    files = sorted(p.name for p in folder.glob("*.bvh"))
+    keep = {0: 4, 1: 5, 2: 7}  # takes kept per movement, by movement order in the names
+    by_movement = {}
+    for name in files:
+        by_movement.setdefault(name.rsplit("_", 1)[0], []).append(name)
+    rows = []
+    for m, (movement, names) in enumerate(sorted(by_movement.items())):
+        rows += [(name, f"label-{movement}") for name in names[:keep[m]]]
+    manifest = tmp_path / "labels.csv"
+    manifest.write_text("file,label\n" + "".join(f"lib/{n},{label}\n" for n, label in rows))
+    options = dict(labels=manifest, label_column="label", ignore_unlabelled=True, joints="all", band=0.3,
+                   bootstrap=40, seed=9, timing=False)
+    expected = motionsim.evaluate(folder, **options)
+    document = json.loads(expected.to_json())
+    assert [m["takes_used"] for m in document["library"]["movements"]] == [4, 5, 7]
+    assert document["library"]["triplets"] == 2 + 2 + 3
+    assert document["warning_details"][0]["kind"] == "unlisted-input"
+    assert document["warning_details"][0]["count"] == 21 - 16
+    result = distributed.evaluate(folder, client=shared_client, timeout=TIMEOUT, triplets_per_task=2,
+                                  dissimilar_batch=8, **options)
+    assert without_timing(json.loads(result.to_json())) == without_timing(document)
+    assert result.scores == expected.scores
+    assert result.warnings == expected.warnings
+
+
 def test_evaluate_on_the_papers_fbx_takes(shared_client):
     # The first four movements of the BCU takes (All_Fours holds the set's
     # duplicated pair of takes), loaded from FBX on the workers.
-    movements, _ = motionsim._core._group_takes([str(p) for p in bcu_takes()])
-    paths = [take for _, takes in movements[:4] for take in takes]
+    grouping = motionsim._core._group_take_files([str(p) for p in bcu_takes()])
+    paths = [take for _, takes, _ in grouping["movements"][:4] for take in takes]
     options = dict(metrics=["kendall-displacement", "angular"], bootstrap=50, timing=False)
     expected = motionsim.evaluate(paths, **options)
     result = distributed.evaluate(paths, client=shared_client, timeout=TIMEOUT, **options)

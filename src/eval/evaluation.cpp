@@ -30,6 +30,23 @@ NormalityOfSet normality_of(std::span<const double> scores) {
 
 }  // namespace
 
+std::vector<std::string> EvaluationOptions::validate() const {
+  std::vector<std::string> problems;
+  if (bootstrap < 0)
+    problems.push_back("bootstrap: must be 0 or more, got " + std::to_string(bootstrap));
+  if (dtw.band && !(*dtw.band > 0.0 && std::isfinite(*dtw.band)))
+    problems.push_back("dtw.band: must be a positive fraction of the longer clip");
+  if (timing_pairs < 0) problems.push_back("timing_pairs: must be 0 or more");
+  if (timing_repeat < 1) problems.push_back("timing_repeat: must be 1 or more");
+  for (std::size_t i = 0; i < metrics.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (metrics[i] == metrics[j])
+        problems.push_back("metrics: " + metrics[i].name() + " given twice");
+    }
+  }
+  return problems;
+}
+
 std::string_view comparison_name(Comparison comparison) {
   return comparison == Comparison::kAlignment ? "alignment" : "similarity";
 }
@@ -107,7 +124,8 @@ MetricResult test_metric(const Metric& metric, const PairSets& sets, std::span<c
         std::vector<std::pair<int, int>> movements;
         movements.reserve(set_members.size());
         for (int member : set_members) {
-          movements.emplace_back(sets.pairs[member].a.movement, sets.pairs[member].b.movement);
+          movements.emplace_back(sets.movement_of(sets.pairs[member].a),
+                                 sets.movement_of(sets.pairs[member].b));
         }
         return movements;
       };
@@ -152,8 +170,7 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(take_count));
     const LoadOptions load_options{options.take};
     tbb::parallel_for(0, take_count, [&](int t) {
-      const std::string& path =
-          result.movements[t / kTakesPerMovement].takes[t % kTakesPerMovement];
+      const std::string& path = plan.take_path(t);
       try {
         takes[t] = std::make_unique<Motion>(load_motion(path, load_options));
       } catch (...) {
@@ -174,38 +191,32 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
   }
 
   // 2. Duplicated takes (identical motion data) bias the sets: say so.
-  std::vector<std::string> warnings = plan.warnings;
+  std::vector<EvaluationWarning> warnings = plan.warnings;
   {
     std::vector<const Motion*> pointers;
     for (const auto& take : takes) pointers.push_back(take.get());
-    for (std::string& warning : duplicate_take_warnings(plan, find_duplicate_motions(pointers))) {
+    for (EvaluationWarning& warning :
+         duplicate_take_warnings(plan, find_duplicate_motions(pointers))) {
       warnings.push_back(std::move(warning));
     }
   }
 
-  // Warps and metrics read only the measured joints and their chains: the
-  // takes cut down to those (about half of a typical rig) give the same
-  // numbers with half the copying in every warp and resampling. ("all"
-  // pairs joints by name across rigs, so its joints depend on the pair.)
+  // Warps and metrics read only the measured joints and their chains.
   std::vector<std::unique_ptr<Motion>> measured(static_cast<std::size_t>(take_count));
   const bool every_joint = selects_every_joint(options.joints);
   if (!every_joint) {
     tbb::parallel_for(0, take_count, [&](int t) {
-      const JointSubset subset = select_joints(takes[t]->skeleton(), options.joints,
-                                               options.joint_overrides, plan.take_path(t));
-      std::vector<int> needed = subset.index;
-      needed.push_back(subset.root);
-      measured[t] = std::make_unique<Motion>(keep_joint_chains(*takes[t], needed));
+      measured[t] = std::make_unique<Motion>(*measured_take(*takes[t], options, plan.take_path(t)));
     });
   }
-  const auto measured_take = [&](int take) -> const Motion& {
+  const auto measured_take_of = [&](int take) -> const Motion& {
     return every_joint ? *takes[take] : *measured[take];
   };
 
   // 3. DTW: each take aligned onto each other take of its movement.
-  EvaluationClips clips(plan, options, measured_take);
+  EvaluationClips clips(plan, options, measured_take_of);
   {
-    std::vector<int> aligned(plan.movements.size() * kAlignedPerMovement);
+    std::vector<int> aligned(plan.triplets.size() * kAlignedPerTriplet);
     for (std::size_t i = 0; i < aligned.size(); ++i) aligned[i] = static_cast<int>(i);
     detail::EvaluationStage stage(progress, "aligning (DTW)", static_cast<long>(aligned.size()),
                                   shared_stages);
@@ -231,7 +242,8 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
     // 5. Tests, with the same bootstrap resamples for every metric (and
     // every UTW mode).
     EvaluationResult run = finish_evaluation(plan, options, mode, scores, joint_names, progress);
-    run.warnings = warnings;
+    run.warning_details = warnings;
+    run.warnings = warning_lines(warnings);
     stages.insert(stages.end(), run.stage_seconds.begin(), run.stage_seconds.end());
     run.stage_seconds = std::move(stages);
     // 6. Per-frame timing (Tables 2 and 3) on the first take pairs, one at

@@ -9,6 +9,7 @@
 
 #include "eval/evaluation_stage.h"
 #include "motionsim/core/error.h"
+#include "motionsim/core/motion_subset.h"
 #include "motionsim/metrics/pair_scorer.h"
 #include "motionsim/metrics/scoring_clip.h"
 
@@ -17,44 +18,72 @@ namespace {
 
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
-}  // namespace
-
-const std::string& EvaluationPlan::take_path(int take) const {
-  return movements[take / kTakesPerMovement].takes[take % kTakesPerMovement];
+// Timed pair i: take 0 of a movement's first triplet with its take 1, then
+// with its take 2, movement after movement. Returns (b, a): a is resampled
+// onto b.
+std::pair<int, int> timing_pair(const EvaluationPlan& plan, int i) {
+  const int movement_count = static_cast<int>(plan.movements.size());
+  const int m = i % movement_count;
+  const int other = (i / movement_count) % 2 + 1;  // t0 with t1, then t0 with t2
+  std::size_t first = 0;
+  while (plan.triplets[first].movement != m) ++first;
+  const TakeTriplet& triplet = plan.triplets[first];
+  return {triplet.takes[0], triplet.takes[other]};
 }
 
-int EvaluationPlan::take_of(const ClipRef& clip) {
-  return clip.movement * kTakesPerMovement + (clip.clip - kAlignedPerMovement);
+}  // namespace
+
+std::pair<int, int> EvaluationPlan::aligned_takes(const ClipRef& clip) const {
+  const AlignedClipSpec spec = aligned_clip_spec(clip.clip);
+  const TakeTriplet& triplet = triplets[clip.triplet];
+  return {triplet.takes[spec.input_take], triplet.takes[spec.target_take]};
 }
 
 EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOptions& options) {
+  const std::vector<std::string> problems = options.validate();
+  if (!problems.empty()) {
+    std::string message;
+    for (const std::string& p : problems) message += (message.empty() ? "" : "; ") + p;
+    throw_usage(message);
+  }
   EvaluationPlan plan;
   plan.movements = grouping.movements;
+  plan.skipped_movements = grouping.skipped_movements;
   plan.warnings = grouping.warnings;
   const int movement_count = static_cast<int>(plan.movements.size());
   if (movement_count < 2) {
-    throw_incompatible("evaluate needs at least two movements of three takes each; found " +
+    throw_incompatible("evaluate needs at least two movements of three takes or more; found " +
                        std::to_string(movement_count));
-  }
-  if (options.bootstrap < 0) throw_usage("--bootstrap must be 0 or more");
-  for (const Movement& movement : plan.movements) {
-    if (movement.takes.size() != kTakesPerMovement) {
-      throw_usage("movement " + movement.name + " has " + std::to_string(movement.takes.size()) +
-                  " takes; an evaluation takes exactly three per movement");
-    }
   }
   plan.metrics = options.metrics.empty()
                      ? std::vector<Metric>(Metric::all().begin(), Metric::all().end())
                      : options.metrics;
-  plan.sets = build_pair_sets(movement_count);
-  plan.clip_names.resize(movement_count);
+  std::vector<int> triplet_movement;
   for (int m = 0; m < movement_count; ++m) {
-    std::array<std::string, kTakesPerMovement> names;
-    for (int t = 0; t < kTakesPerMovement; ++t) names[t] = stem(plan.movements[m].takes[t]);
-    for (int t = 0; t < kTakesPerMovement; ++t) plan.clip_names[m][take_clip(t)] = names[t];
-    for (int k = 0; k < kAlignedPerMovement; ++k) {
+    const Movement& movement = plan.movements[m];
+    if (movement.takes.size() < kTakesPerTriplet) {
+      throw_usage("movement " + movement.name + " has " + std::to_string(movement.takes.size()) +
+                  " takes; an evaluation needs at least three per movement");
+    }
+    const int first = plan.take_count();
+    plan.take_paths.insert(plan.take_paths.end(), movement.takes.begin(), movement.takes.end());
+    for (const auto& local : movement_triplets(static_cast<int>(movement.takes.size()))) {
+      TakeTriplet triplet{m, {}};
+      for (int t = 0; t < kTakesPerTriplet; ++t) triplet.takes[t] = first + local[t];
+      plan.triplets.push_back(triplet);
+      triplet_movement.push_back(m);
+    }
+  }
+  plan.sets = build_pair_sets(triplet_movement);
+  plan.clip_names.resize(plan.triplets.size());
+  for (std::size_t i = 0; i < plan.triplets.size(); ++i) {
+    std::array<std::string, kTakesPerTriplet> names;
+    for (int t = 0; t < kTakesPerTriplet; ++t)
+      names[t] = stem(plan.take_path(plan.triplets[i].takes[t]));
+    for (int t = 0; t < kTakesPerTriplet; ++t) plan.clip_names[i][take_clip(t)] = names[t];
+    for (int k = 0; k < kAlignedPerTriplet; ++k) {
       const AlignedClipSpec spec = aligned_clip_spec(k);
-      plan.clip_names[m][k] = names[spec.input_take] + "->" + names[spec.target_take];
+      plan.clip_names[i][k] = names[spec.input_take] + "->" + names[spec.target_take];
     }
   }
   return plan;
@@ -67,12 +96,24 @@ std::vector<std::string> check_take(const Motion& take, const EvaluationOptions&
       .names;
 }
 
-std::vector<std::string> duplicate_take_warnings(
+std::optional<Motion> measured_take(const Motion& take, const EvaluationOptions& options,
+                                    const std::string& path) {
+  if (selects_every_joint(options.joints)) return std::nullopt;
+  const JointSubset subset =
+      select_joints(take.skeleton(), options.joints, options.joint_overrides, path);
+  std::vector<int> needed = subset.index;
+  needed.push_back(subset.root);
+  return keep_joint_chains(take, needed);
+}
+
+std::vector<EvaluationWarning> duplicate_take_warnings(
     const EvaluationPlan& plan, std::span<const std::pair<int, int>> duplicate_takes) {
-  std::vector<std::string> warnings;
+  std::vector<EvaluationWarning> warnings;
   for (const auto& [i, j] : duplicate_takes) {
-    warnings.push_back("takes " + stem(plan.take_path(i)) + " and " + stem(plan.take_path(j)) +
-                       " hold identical motion data: their pairs score as identical");
+    add_warning(warnings, "duplicate-takes",
+                "takes {} hold identical motion data: their pairs score as identical",
+                "pairs of takes hold identical motion data (their pairs score as identical)",
+                stem(plan.take_path(i)) + " and " + stem(plan.take_path(j)));
   }
   return warnings;
 }
@@ -83,11 +124,11 @@ std::vector<int> takes_of_pairs(const EvaluationPlan& plan, std::span<const int>
     const ClipPair& pair = plan.sets.pairs.at(static_cast<std::size_t>(p));
     for (const ClipRef& ref : {pair.a, pair.b}) {
       if (is_take_clip(ref.clip)) {
-        takes.push_back(EvaluationPlan::take_of(ref));
+        takes.push_back(plan.take_of(ref));
       } else {
-        const AlignedClipSpec spec = aligned_clip_spec(ref.clip);
-        takes.push_back(ref.movement * kTakesPerMovement + spec.input_take);
-        takes.push_back(ref.movement * kTakesPerMovement + spec.target_take);
+        const auto [input, target] = plan.aligned_takes(ref);
+        takes.push_back(input);
+        takes.push_back(target);
       }
     }
   }
@@ -101,14 +142,14 @@ EvaluationClips::EvaluationClips(const EvaluationPlan& plan, const EvaluationOpt
     : plan_(plan),
       options_(options),
       takes_(std::move(takes)),
-      aligned_(plan.movements.size() * kAlignedPerMovement) {}
+      aligned_(plan.triplets.size() * kAlignedPerTriplet) {}
 
 std::vector<int> EvaluationClips::aligned_clips_of(std::span<const int> pairs) const {
   std::vector<int> out;
   for (int p : pairs) {
     const ClipPair& pair = plan_.sets.pairs.at(static_cast<std::size_t>(p));
     for (const ClipRef& ref : {pair.a, pair.b}) {
-      if (!is_take_clip(ref.clip)) out.push_back(ref.movement * kAlignedPerMovement + ref.clip);
+      if (!is_take_clip(ref.clip)) out.push_back(ref.triplet * kAlignedPerTriplet + ref.clip);
     }
   }
   std::sort(out.begin(), out.end());
@@ -126,10 +167,10 @@ void EvaluationClips::align(std::span<const int> aligned, const std::function<vo
   }
   tbb::parallel_for(std::size_t{0}, missing.size(), [&](std::size_t i) {
     const int index = missing[i];
-    const int m = index / kAlignedPerMovement;
-    const AlignedClipSpec spec = aligned_clip_spec(index % kAlignedPerMovement);
-    const Motion& input = takes_(m * kTakesPerMovement + spec.input_take);
-    const Motion& target = takes_(m * kTakesPerMovement + spec.target_take);
+    const auto [input_take, target_take] =
+        plan_.aligned_takes({index / kAlignedPerTriplet, index % kAlignedPerTriplet});
+    const Motion& input = takes_(input_take);
+    const Motion& target = takes_(target_take);
     const JointPairing joints =
         pair_joints(input.skeleton(), target.skeleton(), options_.joints, options_.joint_overrides);
     const DtwResult warp = dynamic_time_warp(input, target, joints, options_.dtw);
@@ -139,8 +180,8 @@ void EvaluationClips::align(std::span<const int> aligned, const std::function<vo
 }
 
 const Motion& EvaluationClips::clip(const ClipRef& ref) const {
-  if (is_take_clip(ref.clip)) return takes_(EvaluationPlan::take_of(ref));
-  const std::unique_ptr<Motion>& aligned = aligned_[ref.movement * kAlignedPerMovement + ref.clip];
+  if (is_take_clip(ref.clip)) return takes_(plan_.take_of(ref));
+  const std::unique_ptr<Motion>& aligned = aligned_[ref.triplet * kAlignedPerTriplet + ref.clip];
   assert(aligned && "EvaluationClips::align must compute an aligned clip before it is used");
   return *aligned;
 }
@@ -166,10 +207,8 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
   // A clip scored as it is (every b, and an a of b's length) is in up to
   // 54 pairs: its own series, ranks and positions are computed once, in a
   // ScoringClip, rather than once per pair. Resampled clips are per pair.
-  const auto slot_of = [](const ClipRef& ref) {
-    return ref.movement * kClipsPerMovement + ref.clip;
-  };
-  std::vector<std::unique_ptr<ScoringClip>> shared(plan.movements.size() * kClipsPerMovement);
+  const auto slot_of = [](const ClipRef& ref) { return ref.triplet * kClipsPerTriplet + ref.clip; };
+  std::vector<std::unique_ptr<ScoringClip>> shared(plan.triplets.size() * kClipsPerTriplet);
   std::vector<ClipRef> to_share;
   std::vector<char> wanted(shared.size(), 0);
   for (int p : pairs) {
@@ -236,9 +275,13 @@ EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationO
   }
   EvaluationResult result;
   result.movements = plan.movements;
+  result.skipped_movements = plan.skipped_movements;
+  result.take_paths = plan.take_paths;
+  result.triplets = plan.triplets;
   result.sets = plan.sets;
   result.clip_names = plan.clip_names;
-  result.warnings = plan.warnings;
+  result.warning_details = plan.warnings;
+  result.warnings = warning_lines(plan.warnings);
   result.utw = mode;
   result.bootstrap = options.bootstrap;
   result.seed = options.seed;
@@ -262,12 +305,10 @@ EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationO
 std::vector<int> timing_takes(const EvaluationPlan& plan, const EvaluationOptions& options) {
   std::vector<int> takes;
   if (!options.measure_timing) return takes;
-  const int movement_count = static_cast<int>(plan.movements.size());
   for (int i = 0; i < options.timing_pairs; ++i) {
-    const int m = i % movement_count;
-    const int other = (i / movement_count) % 2 + 1;  // t0 with t1, then t0 with t2
-    takes.push_back(m * kTakesPerMovement);
-    takes.push_back(m * kTakesPerMovement + other);
+    const auto [b, a] = timing_pair(plan, i);
+    takes.push_back(b);
+    takes.push_back(a);
   }
   std::sort(takes.begin(), takes.end());
   takes.erase(std::unique(takes.begin(), takes.end()), takes.end());
@@ -278,17 +319,15 @@ void time_evaluation_metrics(EvaluationResult& result, const EvaluationPlan& pla
                              const EvaluationOptions& options, const TakeSource& takes,
                              EvaluationProgress* progress) {
   if (!options.measure_timing || options.timing_pairs <= 0) return;
-  const int movement_count = static_cast<int>(plan.movements.size());
   const std::size_t metric_count = plan.metrics.size();
   detail::EvaluationStage stage(progress, "timing metrics", options.timing_pairs,
                                 result.stage_seconds);
   std::vector<double> mean_total(metric_count, 0.0), min_total(metric_count, 0.0);
   int frames = 0;
   for (int i = 0; i < options.timing_pairs; ++i) {
-    const int m = i % movement_count;
-    const int other = (i / movement_count) % 2 + 1;  // t0 with t1, then t0 with t2
-    const Motion& b = takes(m * kTakesPerMovement);
-    const Motion& a_full = takes(m * kTakesPerMovement + other);
+    const auto [b_take, a_take] = timing_pair(plan, i);
+    const Motion& b = takes(b_take);
+    const Motion& a_full = takes(a_take);
     std::optional<Motion> resampled;
     if (a_full.frame_count() != b.frame_count())
       resampled = resample_uniform(a_full, b.frame_count(), result.utw);

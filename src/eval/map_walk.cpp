@@ -16,10 +16,10 @@ MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::ui
                          std::size_t max_boundaries)
     : values_(values.begin(), values.end()), in_a_(in_a.begin(), in_a.end()) {
   const auto size = static_cast<std::int64_t>(values_.size());
-  // Cursors are stored in 16 bits; non-finite scores make distances NaN,
+  // Cursors are stored in 32 bits; non-finite scores make distances NaN,
   // where the walk's comparisons stop meaning an order: leave those to the
   // plain walk.
-  planned_ = size <= std::numeric_limits<std::uint16_t>::max() &&
+  planned_ = size < std::numeric_limits<std::int32_t>::max() &&
              std::all_of(values_.begin(), values_.end(), [](double v) { return std::isfinite(v); });
   if (!planned_) return;
   run_begin_.resize(values_.size());
@@ -49,15 +49,15 @@ MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::ui
           while (left >= 0 || right < size) {
             std::int64_t new_left = left, new_right = right;
             const int set = advance(p, new_left, new_right);
-            const Boundary boundary{static_cast<std::uint16_t>(new_left + 1),
-                                    static_cast<std::uint16_t>(new_right)};
+            const Boundary boundary{static_cast<std::uint32_t>(new_left + 1),
+                                    static_cast<std::uint32_t>(new_right)};
             if (set == last_set) {
               // Two full-pool blocks of one set in a row: one block (the walk
               // merges them whatever the weights), so the stored sets alternate.
               list.back() = boundary;
             } else {
               if (list.empty() && set != in_a_[p]) {
-                list.push_back({static_cast<std::uint16_t>(p), static_cast<std::uint16_t>(p + 1)});
+                list.push_back({static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(p + 1)});
               }
               if (list.size() >= per_query) break;  // the rest on the fly
               list.push_back(boundary);

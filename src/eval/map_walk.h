@@ -16,12 +16,13 @@
 // data-dependent branch), no filtering, no search, no allocation once the
 // workspace has grown.
 //
-// Memory is bounded: at most `max_boundaries` cursors (4 bytes each) are
+// Memory is bounded: at most `max_boundaries` cursors (8 bytes each) are
 // stored over all queries (at most max_boundaries / size per query); a query
 // whose walk goes past its stored blocks continues with the full-pool block
-// search, on the fly. Pools with a non-finite score or more than 65535
-// scores are not planned: the plan then calls mean_average_precision_sorted
-// itself.
+// search, on the fly. The default budget (256 MB) holds every block of the
+// pools of a library of thousands of takes, so their bootstraps do not fall
+// off a cliff onto the on-the-fly search. Pools with a non-finite score are
+// not planned: the plan then calls mean_average_precision_sorted itself.
 
 #include <cstddef>
 #include <cstdint>
@@ -42,7 +43,7 @@ struct MapWorkspace {
 
 class MapWalkPlan {
  public:
-  static constexpr std::size_t kDefaultMaxBoundaries = 2'000'000;  // 8 MB
+  static constexpr std::size_t kDefaultMaxBoundaries = 32'000'000;  // 256 MB
 
   // `values` ascending, `in_a` 0 or 1 per score (as mean_average_precision_sorted).
   MapWalkPlan(std::span<const double> values, std::span<const std::uint8_t> in_a,
@@ -63,11 +64,10 @@ class MapWalkPlan {
   // The walk's cursor after a block: the scores walked so far on the left
   // start at `left_end` (the next left score is left_end - 1), on the right
   // they end before `right`. Walked weight = prefix[right] - prefix[left_end]
-  // (the query itself included). 16 bits keep the lists of a 1056-score
-  // pool in a core's L2 cache; larger pools (> 65535) use the plain walk.
+  // (the query itself included).
   struct Boundary {
-    std::uint16_t left_end;
-    std::uint16_t right;
+    std::uint32_t left_end;
+    std::uint32_t right;
   };
 
   // One full-pool block of query p from cursor (left, right), as the walk of

@@ -1,6 +1,9 @@
 list(APPEND MOTIONSIM_SOURCES
   src/eval/statistics.cpp
   src/eval/takes.cpp
+  src/eval/labels.cpp
+  src/eval/warnings.cpp
+  src/eval/evaluate_request.cpp
   src/eval/pair_sets.cpp
   src/eval/bootstrap.cpp
   src/eval/map_walk.cpp

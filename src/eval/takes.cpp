@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <limits>
 #include <map>
+#include <random>
 #include <regex>
 
 #include "motionsim/core/error.h"
@@ -85,51 +87,124 @@ std::string movement_of(std::string_view path, const std::string& group_regex) {
   try {
     pattern = std::regex(group_regex, std::regex::ECMAScript);
   } catch (const std::regex_error& e) {
-    throw_usage("--group: invalid regular expression '" + group_regex + "': " + e.what());
+    throw_usage("group: invalid regular expression '" + group_regex + "': " + e.what());
   }
   const std::string stem = stem_of(path);
   std::smatch match;
   if (!std::regex_search(stem, match, pattern)) {
     throw_invalid_input(std::string(path), 0,
-                        "file name does not match --group '" + group_regex + "'");
+                        "file name does not match group '" + group_regex + "'");
   }
   const std::string movement = match.size() > 1 ? match[1].str() : match[0].str();
   if (movement.empty()) {
     throw_invalid_input(std::string(path), 0,
-                        "--group '" + group_regex + "' matched an empty movement name");
+                        "group '" + group_regex + "' matched an empty movement name");
   }
   return movement;
 }
 
-TakeGrouping group_takes(const std::vector<std::string>& files,
-                         const std::optional<std::string>& group_regex) {
+namespace {
+
+// FNV-1a of a movement's name: each movement's shuffle has its own stream,
+// so adding or removing one movement does not change another's design.
+std::uint64_t name_hash(std::string_view name) {
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const unsigned char c : name) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+// Uniform integer in [0, bound) without the implementation-defined
+// std::uniform_int_distribution (the same on every platform).
+std::size_t uniform_below(std::mt19937_64& rng, std::size_t bound) {
+  const std::uint64_t n = bound;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % n;
+  std::uint64_t r = rng();
+  while (r >= limit) r = rng();
+  return static_cast<std::size_t>(r % n);
+}
+
+std::string file_name(const std::string& path) { return fs::path(path).filename().string(); }
+
+}  // namespace
+
+std::vector<std::array<int, kTakesPerTriplet>> movement_triplets(int take_count) {
+  std::vector<std::array<int, kTakesPerTriplet>> triplets;
+  if (take_count < kTakesPerTriplet) return triplets;
+  const int full = take_count / kTakesPerTriplet;
+  for (int i = 0; i < full; ++i) triplets.push_back({3 * i, 3 * i + 1, 3 * i + 2});
+  const int rest = take_count % kTakesPerTriplet;
+  if (rest == 2) {
+    // The two left over with the first take of the first triplet: no take
+    // pair repeats.
+    triplets.push_back({3 * full, 3 * full + 1, 0});
+  } else if (rest == 1) {
+    // The one left over with the first takes of the first two triplets (no
+    // pair repeats); with four takes there is one triplet to borrow from, and
+    // its pair (0, 1) is met twice.
+    triplets.push_back({3 * full, 0, full >= 2 ? 3 : 1});
+  }
+  return triplets;
+}
+
+TakeGrouping group_named_takes(const std::vector<std::pair<std::string, std::string>>& takes,
+                               const TakeDesign& design) {
+  if (design.max_takes != 0 && design.max_takes < kTakesPerTriplet)
+    throw_usage("max_takes must be 0 (every take) or at least 3, got " +
+                std::to_string(design.max_takes));
   std::vector<std::string> order;
   std::map<std::string, std::vector<std::string>> by_movement;
-  for (const std::string& file : files) {
-    const std::string movement = group_regex ? movement_of(file, *group_regex) : movement_of(file);
+  for (const auto& [file, movement] : takes) {
     auto [it, inserted] = by_movement.try_emplace(movement);
     if (inserted) order.push_back(movement);
     it->second.push_back(file);
   }
   TakeGrouping grouping;
   for (const std::string& name : order) {
-    const std::vector<std::string>& takes = by_movement[name];
-    const auto count = takes.size();
-    if (count < 3) {
-      grouping.warnings.push_back("movement '" + name + "' has " + std::to_string(count) +
-                                  (count == 1 ? " take" : " takes") + ", needs three: skipped");
+    std::vector<std::string> files = by_movement[name];
+    const auto count = files.size();
+    if (count < kTakesPerTriplet) {
+      add_warning(grouping.warnings, "short-movement",
+                  "movement has fewer than three takes: skipped",
+                  "movements have fewer than three takes: skipped",
+                  name + " (" + std::to_string(count) + (count == 1 ? " take)" : " takes)"));
+      Movement skipped{name, {}, {}};
+      for (const std::string& file : files)
+        skipped.skipped.push_back({file, "movement has fewer than three takes"});
+      grouping.skipped_movements.push_back(std::move(skipped));
       continue;
     }
-    if (count > 3) {
-      std::string left_out;
-      for (std::size_t i = 3; i < count; ++i)
-        left_out += (i > 3 ? ", " : "") + fs::path(takes[i]).filename().string();
-      grouping.warnings.push_back("movement '" + name + "' has " + std::to_string(count) +
-                                  " takes: using the first three, leaving out " + left_out);
+    Movement movement{name, {}, {}};
+    if (count > kTakesPerTriplet) {
+      // The seeded design order: a Fisher-Yates shuffle of the name order.
+      std::mt19937_64 rng(design.seed ^ name_hash(name));
+      for (std::size_t i = count - 1; i > 0; --i)
+        std::swap(files[i], files[uniform_below(rng, i + 1)]);
     }
-    grouping.movements.push_back({name, {takes.begin(), takes.begin() + 3}});
+    const std::size_t kept =
+        design.max_takes > 0 ? std::min<std::size_t>(count, design.max_takes) : count;
+    for (std::size_t i = kept; i < count; ++i) {
+      movement.skipped.push_back({files[i], "beyond max_takes (seeded choice)"});
+      add_warning(grouping.warnings, "max-takes", "take left out by max_takes (seeded choice)",
+                  "takes left out by max_takes (seeded choice)", file_name(files[i]));
+    }
+    files.resize(kept);
+    movement.takes = std::move(files);
+    grouping.movements.push_back(std::move(movement));
   }
   return grouping;
+}
+
+TakeGrouping group_takes(const std::vector<std::string>& files,
+                         const std::optional<std::string>& group_regex, const TakeDesign& design) {
+  std::vector<std::pair<std::string, std::string>> named;
+  named.reserve(files.size());
+  for (const std::string& file : files)
+    named.emplace_back(file, group_regex ? movement_of(file, *group_regex) : movement_of(file));
+  return group_named_takes(named, design);
 }
 
 }  // namespace motionsim

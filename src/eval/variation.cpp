@@ -231,7 +231,7 @@ double fit_gamma(const std::vector<double>& a, const std::vector<double>& t) {
 
 VariationReport measure_variation(const TakeGrouping& grouping, const VariationOptions& options) {
   VariationReport report;
-  report.warnings = grouping.warnings;
+  report.warnings = warning_lines(grouping.warnings);
   const int movement_count = static_cast<int>(grouping.movements.size());
   if (movement_count < 1)
     throw_incompatible("measuring variation needs at least one movement of three takes");

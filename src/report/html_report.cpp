@@ -325,6 +325,8 @@ constexpr const char* kStyle =
     "table.claims td .ci{display:block;margin-left:0}table.claims td.counts .ci{display:inline}"
     // Narrow windows: the wide tables scroll instead of squeezing the page.
     ".wide{overflow-x:auto;max-width:100%}"
+    ".tall{max-height:24em;overflow-y:auto}"
+    "details.library{margin:.5em 0}details.library summary{cursor:pointer}"
     // Print: A4-friendly, colours kept, tables and plots not split across pages.
     "@media print{@page{size:A4;margin:12mm}body{margin:0;max-width:none;font-size:11px}"
     "h2{break-after:avoid;margin-top:16px}h3{break-after:avoid}table{font-size:9.5px;margin:4px 0}"
@@ -334,6 +336,35 @@ constexpr const char* kStyle =
     "tr,.metric,.plot,.row{break-inside:avoid}thead{display:table-header-group}"
     "*{-webkit-print-color-adjust:exact;print-color-adjust:exact}"
     ".plot{margin:2px;padding:1px}.plot svg{width:86mm}}";
+
+}  // namespace
+
+namespace {
+
+// The takes behind the pairs, one row per movement, folded: a library of 70
+// movements keeps the page's top readable, and the box scrolls.
+void library_html(const EvaluationResult& result, std::ostringstream& out) {
+  std::vector<int> triplets(result.movements.size(), 0);
+  for (const TakeTriplet& triplet : result.triplets) ++triplets[triplet.movement];
+  std::size_t skipped = 0;
+  for (const Movement& m : result.movements) skipped += m.skipped.size();
+  for (const Movement& m : result.skipped_movements) skipped += m.skipped.size();
+  out << "<details class='library'><summary>Takes: " << result.take_paths.size() << " used in "
+      << result.triplets.size() << " triplets of " << result.movements.size() << " movements, "
+      << skipped << " skipped</summary><div class='wide tall'><table><thead><tr><th>Movement</th>"
+      << "<th>Takes used</th><th>Triplets</th><th>Skipped</th></tr></thead><tbody>";
+  const auto row = [&](const Movement& m, int count) {
+    out << "<tr><td>" << escape(m.name) << "</td><td>" << m.takes.size() << "</td><td>" << count
+        << "</td><td>";
+    if (!m.skipped.empty()) {
+      out << m.skipped.size() << " (" << escape(m.skipped.front().reason) << ")";
+    }
+    out << "</td></tr>";
+  };
+  for (std::size_t m = 0; m < result.movements.size(); ++m) row(result.movements[m], triplets[m]);
+  for (const Movement& m : result.skipped_movements) row(m, 0);
+  out << "</tbody></table></div></details>";
+}
 
 }  // namespace
 
@@ -351,7 +382,8 @@ std::string html_report(std::span<const EvaluationResult> runs,
          "evaluation</title><style>"
       << kStyle << "</style></head><body>";
   out << "<h1>motionsim evaluation (Randall et al. 2023, Table 1)</h1>";
-  out << "<p>" << result.movements.size() << " movements of three takes; pairs: ";
+  out << "<p>" << result.movements.size() << " movements, " << result.take_paths.size()
+      << " takes in " << result.triplets.size() << " triplets; pairs: ";
   for (PairSet set : kAllPairSets) {
     out << escape(std::string(pair_set_name(set))) << " " << result.sets.of(set).size()
         << (set == PairSet::kDissimilar ? "" : ", ");
@@ -376,6 +408,7 @@ std::string html_report(std::span<const EvaluationResult> runs,
     for (const std::string& w : result.warnings) out << "<li>" << escape(w) << "</li>";
     out << "</ul>";
   }
+  library_html(result, out);
   out << "<h2>Table 1: overlap and MAP</h2>";
   for (const EvaluationResult& run : runs) {
     out << mode_heading(runs, run) << "<div class='wide'>";
@@ -435,8 +468,7 @@ void write_report_dir(std::span<const EvaluationResult> runs, const std::string&
   ensure_output_folder(dir, "--report: not a folder", "report folder");
   const fs::path base(dir);
   std::vector<std::string> all_inputs = inputs;
-  for (const Movement& m : result.movements)
-    all_inputs.insert(all_inputs.end(), m.takes.begin(), m.takes.end());
+  all_inputs.insert(all_inputs.end(), result.take_paths.begin(), result.take_paths.end());
   // One scores file, or one per UTW mode when there are several.
   std::vector<std::pair<std::string, const EvaluationResult*>> score_files;
   if (runs.size() == 1) {

@@ -288,6 +288,35 @@ nlohmann::json evaluation_document(const EvaluationResult& result) {
   for (const Movement& m : result.movements)
     movements.push_back({{"name", m.name}, {"takes", m.takes}});
   json["movements"] = movements;
+  // The design behind the pairs: per movement the takes used (in triplets)
+  // and those skipped, with why.
+  nlohmann::json library;
+  library["takes_used"] = result.take_paths.size();
+  library["triplets"] = result.triplets.size();
+  const auto skipped_json = [](const Movement& m) {
+    nlohmann::json skipped = nlohmann::json::array();
+    for (const SkippedTake& take : m.skipped)
+      skipped.push_back({{"file", take.file}, {"reason", take.reason}});
+    return skipped;
+  };
+  nlohmann::json per_movement = nlohmann::json::array();
+  std::vector<int> triplets_of(result.movements.size(), 0);
+  for (const TakeTriplet& triplet : result.triplets) ++triplets_of[triplet.movement];
+  for (std::size_t m = 0; m < result.movements.size(); ++m) {
+    const Movement& movement = result.movements[m];
+    per_movement.push_back({{"name", movement.name},
+                            {"takes_used", movement.takes.size()},
+                            {"triplets", triplets_of[m]},
+                            {"skipped", skipped_json(movement)}});
+  }
+  for (const Movement& movement : result.skipped_movements) {
+    per_movement.push_back({{"name", movement.name},
+                            {"takes_used", 0},
+                            {"triplets", 0},
+                            {"skipped", skipped_json(movement)}});
+  }
+  library["movements"] = per_movement;
+  json["library"] = library;
   json["pairs"] = nlohmann::json::object();
   for (PairSet set : kAllPairSets)
     json["pairs"][std::string(pair_set_name(set))] = result.sets.of(set).size();
@@ -333,6 +362,10 @@ nlohmann::json evaluation_document(const EvaluationResult& result) {
   }
   json["timing"] = timing;
   json["warnings"] = result.warnings;
+  nlohmann::json details = nlohmann::json::array();
+  for (const EvaluationWarning& w : result.warning_details)
+    details.push_back({{"kind", w.kind}, {"count", w.names.size()}, {"names", w.names}});
+  json["warning_details"] = details;
   json["claims"] = detail::claims_json(test_claims(result));
   return json;
 }

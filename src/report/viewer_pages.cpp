@@ -106,13 +106,14 @@ class ClipCache {
       : result_(result), options_(options) {}
 
   const Motion& clip(const ClipRef& ref) {
-    if (is_take_clip(ref.clip)) return take(ref.movement, ref.clip - kAlignedPerMovement);
-    const int key = ref.movement * kClipsPerMovement + ref.clip;
+    const TakeTriplet& triplet = result_.triplets[ref.triplet];
+    if (is_take_clip(ref.clip)) return take(triplet.takes[ref.clip - kAlignedPerTriplet]);
+    const int key = ref.triplet * kClipsPerTriplet + ref.clip;
     auto found = aligned_.find(key);
     if (found != aligned_.end()) return *found->second;
     const AlignedClipSpec spec = aligned_clip_spec(ref.clip);
-    const Motion& input = take(ref.movement, spec.input_take);
-    const Motion& target = take(ref.movement, spec.target_take);
+    const Motion& input = take(triplet.takes[spec.input_take]);
+    const Motion& target = take(triplet.takes[spec.target_take]);
     const JointPairing joints =
         pair_joints(input.skeleton(), target.skeleton(), options_.joints, options_.joint_overrides);
     const DtwResult warp = dynamic_time_warp(input, target, joints, options_.dtw);
@@ -122,11 +123,10 @@ class ClipCache {
   }
 
  private:
-  const Motion& take(int movement, int take_index) {
-    const int key = movement * kTakesPerMovement + take_index;
+  const Motion& take(int key) {
     auto found = takes_.find(key);
     if (found != takes_.end()) return *found->second;
-    const std::string& path = result_.movements[movement].takes[take_index];
+    const std::string& path = result_.take_paths[key];
     // The evaluation's take (AnimationStack), not each file's first.
     return *takes_
                 .emplace(key,
@@ -220,8 +220,7 @@ std::vector<ViewerPageLink> write_viewer_pages(const EvaluationResult& result,
   const fs::path folder = fs::path(dir) / "viewers";
   ensure_output_folder(folder.string(), "--report: not a folder", "the viewer pages' folder");
   std::vector<std::string> all_inputs = inputs;
-  for (const Movement& m : result.movements)
-    all_inputs.insert(all_inputs.end(), m.takes.begin(), m.takes.end());
+  all_inputs.insert(all_inputs.end(), result.take_paths.begin(), result.take_paths.end());
   for (const ViewerPageLink& link : links)
     refuse_overwriting_inputs((fs::path(dir) / link.file).string(), all_inputs);
 

@@ -2,11 +2,13 @@ motionsim_add_test(eval
   statistics_test.cpp
   pair_sets_test.cpp
   takes_test.cpp
+  labels_test.cpp
   bootstrap_test.cpp
   map_walk_test.cpp
   claims_test.cpp
   duplicates_test.cpp
   evaluate_cli_test.cpp
+  evaluate_library_cli_test.cpp
   evaluation_steps_test.cpp
   variation_test.cpp
   measure_cli_test.cpp)

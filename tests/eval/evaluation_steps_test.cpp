@@ -59,7 +59,9 @@ TEST_F(EvaluationSteps, PlanNumbersTakesAndNamesClips) {
   ASSERT_EQ(plan.movements.size(), 3u);
   EXPECT_EQ(plan.take_count(), 9);
   EXPECT_EQ(plan.take_path(4), plan.movements[1].takes[1]);
-  EXPECT_EQ(EvaluationPlan::take_of({2, take_clip(1)}), 7);
+  EXPECT_EQ(plan.take_of({2, take_clip(1)}), 7);
+  EXPECT_EQ(plan.triplets.size(), 3u);  // one per movement of three takes
+  EXPECT_EQ(plan.aligned_takes({1, 0}), (std::pair<int, int>{3, 4}));  // a(0->1) of movement 1
   EXPECT_EQ(plan.metrics.size(), 19u);
   // 36 similar pairs per movement and 4 dissimilar per pair of movements.
   EXPECT_EQ(plan.sets.pairs.size(), 3u * 36 + 4 * 3);
@@ -105,7 +107,7 @@ TEST_F(EvaluationSteps, BatchesScoredApartFinishAsTheWholeEvaluation) {
   }
   std::vector<const Motion*> pointers;
   for (const Motion& take : takes) pointers.push_back(&take);
-  const std::vector<std::string> duplicates =
+  const std::vector<EvaluationWarning> duplicates =
       duplicate_take_warnings(plan, find_duplicate_motions(pointers));
   EXPECT_TRUE(duplicates.empty());
 
@@ -186,13 +188,22 @@ TEST(EvaluationStepsUnits, EqualHashPairsInIndexOrder) {
 
 TEST(EvaluationStepsUnits, DuplicateWarningsNameTheTakes) {
   EvaluationPlan plan;
-  plan.movements = {{"Walk", {"d/Walk_01.bvh", "d/Walk_02.bvh", "d/Walk_03.bvh"}},
-                    {"Run", {"d/Run_1.fbx", "d/Run_2.fbx", "d/Run_3.fbx"}}};
-  const std::pair<int, int> duplicates[] = {{1, 5}};
-  EXPECT_EQ(
-      duplicate_take_warnings(plan, duplicates),
-      std::vector<std::string>{
-          "takes Walk_02 and Run_3 hold identical motion data: their pairs score as identical"});
+  plan.take_paths = {"d/Walk_01.bvh", "d/Walk_02.bvh", "d/Walk_03.bvh",
+                     "d/Run_1.fbx",   "d/Run_2.fbx",   "d/Run_3.fbx"};
+  const std::pair<int, int> duplicates[] = {{1, 5}, {0, 3}};
+  const std::vector<EvaluationWarning> warnings = duplicate_take_warnings(plan, duplicates);
+  ASSERT_EQ(warnings.size(), 1u);  // one kind, grouped
+  EXPECT_EQ(warnings[0].kind, "duplicate-takes");
+  EXPECT_EQ(warnings[0].names,
+            (std::vector<std::string>{"Walk_02 and Run_3", "Walk_01 and Run_1"}));
+  EXPECT_EQ(warnings[0].line(),
+            "2 pairs of takes hold identical motion data (their pairs score as identical): "
+            "Walk_02 and Run_3, Walk_01 and Run_1");
+  // One pair: the line of one warning per pair, as before grouping.
+  const std::pair<int, int> one[] = {{1, 5}};
+  EXPECT_EQ(duplicate_take_warnings(plan, one)[0].line(),
+            "takes Walk_02 and Run_3 hold identical motion data: their pairs score as identical");
+  EXPECT_TRUE(duplicate_take_warnings(plan, {}).empty());
 }
 
 TEST(EvaluationStepsUnits, CheckTakeNamesTheFile) {

@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <set>
 #include <utility>
+#include <vector>
+
+#include "motionsim/eval/takes.h"
 
 namespace motionsim {
 namespace {
@@ -38,14 +43,14 @@ TEST(PairSets, MembersHaveTheRightShape) {
     const ClipPair& pair = sets.pairs[index];
     ASSERT_FALSE(is_take_clip(pair.a.clip));
     ASSERT_TRUE(is_take_clip(pair.b.clip));
-    EXPECT_EQ(pair.a.movement, pair.b.movement);
+    EXPECT_EQ(pair.a.triplet, pair.b.triplet);
     // Aligned clip with its own target.
     EXPECT_EQ(take_clip(aligned_clip_spec(pair.a.clip).target_take), pair.b.clip);
   }
   int take_pairs = 0;
   for (int index : sets.of(PairSet::kNonAligned)) {
     const ClipPair& pair = sets.pairs[index];
-    EXPECT_EQ(pair.a.movement, pair.b.movement);
+    EXPECT_EQ(pair.a.triplet, pair.b.triplet);
     ASSERT_TRUE(is_take_clip(pair.b.clip));
     if (is_take_clip(pair.a.clip)) {
       ++take_pairs;
@@ -61,10 +66,9 @@ TEST(PairSets, MembersHaveTheRightShape) {
   std::set<std::pair<std::pair<int, int>, std::pair<int, int>>> seen;
   for (int index : sets.of(PairSet::kSimilar)) {
     const ClipPair& pair = sets.pairs[index];
-    EXPECT_EQ(pair.a.movement, pair.b.movement);
+    EXPECT_EQ(pair.a.triplet, pair.b.triplet);
     EXPECT_LT(pair.a.clip, pair.b.clip);
-    EXPECT_TRUE(
-        seen.insert({{pair.a.movement, pair.a.clip}, {pair.b.movement, pair.b.clip}}).second);
+    EXPECT_TRUE(seen.insert({{pair.a.triplet, pair.a.clip}, {pair.b.triplet, pair.b.clip}}).second);
   }
   // Aligned and Non-aligned pairs are Similar pairs (scored once).
   const std::set<int> similar(sets.of(PairSet::kSimilar).begin(), sets.of(PairSet::kSimilar).end());
@@ -76,7 +80,7 @@ TEST(PairSets, MembersHaveTheRightShape) {
   // Dissimilar: first two takes of two different movements.
   for (int index : sets.of(PairSet::kDissimilar)) {
     const ClipPair& pair = sets.pairs[index];
-    EXPECT_LT(pair.a.movement, pair.b.movement);
+    EXPECT_LT(pair.a.triplet, pair.b.triplet);
     EXPECT_TRUE(pair.a.clip == take_clip(0) || pair.a.clip == take_clip(1));
     EXPECT_TRUE(pair.b.clip == take_clip(0) || pair.b.clip == take_clip(1));
   }
@@ -84,12 +88,128 @@ TEST(PairSets, MembersHaveTheRightShape) {
 
 TEST(PairSets, AlignedClipSpecsAreTheSixOrderedPairs) {
   std::set<std::pair<int, int>> specs;
-  for (int k = 0; k < kAlignedPerMovement; ++k) {
+  for (int k = 0; k < kAlignedPerTriplet; ++k) {
     const AlignedClipSpec spec = aligned_clip_spec(k);
     EXPECT_NE(spec.input_take, spec.target_take);
     specs.insert({spec.input_take, spec.target_take});
   }
   EXPECT_EQ(specs.size(), 6u);
+}
+
+// The triplets of movements of `takes` takes each, as plan_evaluation lays
+// them out: movement by movement, movement_triplets of each.
+std::vector<int> triplet_movements(const std::vector<int>& takes) {
+  std::vector<int> out;
+  for (std::size_t m = 0; m < takes.size(); ++m) {
+    for (std::size_t t = 0; t < movement_triplets(takes[m]).size(); ++t)
+      out.push_back(static_cast<int>(m));
+  }
+  return out;
+}
+
+TEST(MovementTriplets, EveryTakeInATripletAndNoPairTwiceFromSeven) {
+  EXPECT_TRUE(movement_triplets(2).empty());
+  using T = std::array<int, 3>;
+  EXPECT_EQ(movement_triplets(3), (std::vector<T>{{0, 1, 2}}));
+  EXPECT_EQ(movement_triplets(4), (std::vector<T>{{0, 1, 2}, {3, 0, 1}}));
+  EXPECT_EQ(movement_triplets(5), (std::vector<T>{{0, 1, 2}, {3, 4, 0}}));
+  EXPECT_EQ(movement_triplets(7), (std::vector<T>{{0, 1, 2}, {3, 4, 5}, {6, 0, 3}}));
+  for (int n : {3, 4, 5, 6, 7, 8, 9, 10, 11, 79}) {
+    const auto triplets = movement_triplets(n);
+    EXPECT_EQ(triplets.size(), static_cast<std::size_t>((n + 2) / 3)) << n;
+    std::set<int> used;
+    std::set<std::pair<int, int>> take_pairs;
+    int repeated = 0;
+    for (const auto& t : triplets) {
+      EXPECT_TRUE(t[0] != t[1] && t[0] != t[2] && t[1] != t[2]) << n;
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_GE(t[i], 0);
+        ASSERT_LT(t[i], n);
+        used.insert(t[i]);
+        for (int j = i + 1; j < 3; ++j)
+          repeated +=
+              take_pairs.insert({std::min(t[i], t[j]), std::max(t[i], t[j])}).second ? 0 : 1;
+      }
+    }
+    EXPECT_EQ(used.size(), static_cast<std::size_t>(n)) << n;  // every take used
+    EXPECT_EQ(repeated, n == 4 ? 1 : 0) << n;                  // only four takes repeat one pair
+  }
+}
+
+class UnevenPairSets : public ::testing::TestWithParam<std::vector<int>> {};
+
+TEST_P(UnevenPairSets, CountsAndInvariants) {
+  const std::vector<int> takes = GetParam();
+  const std::vector<int> movement_of = triplet_movements(takes);
+  const PairSets sets = build_pair_sets(movement_of);
+  const auto k = static_cast<std::size_t>(movement_of.size());
+  EXPECT_EQ(sets.triplet_movement, movement_of);
+  EXPECT_EQ(sets.of(PairSet::kAligned).size(), 6 * k);
+  EXPECT_EQ(sets.of(PairSet::kNonAligned).size(), 9 * k);
+  EXPECT_EQ(sets.of(PairSet::kSimilar).size(), 36 * k);
+  // Dissimilar: 4 max(k_p, k_q) per pair of movements, brute force.
+  std::vector<std::size_t> per_movement(takes.size());
+  for (int m : movement_of) ++per_movement[m];
+  std::size_t expected = 0;
+  for (std::size_t p = 0; p < takes.size(); ++p)
+    for (std::size_t q = p + 1; q < takes.size(); ++q)
+      expected += 4 * std::max(per_movement[p], per_movement[q]);
+  EXPECT_EQ(sets.of(PairSet::kDissimilar).size(), expected);
+  EXPECT_EQ(sets.pairs.size(), 36 * k + expected);
+  // Within-triplet sets never cross triplets; Dissimilar pairs always cross
+  // movements, a's movement before b's, first two takes of each triplet.
+  for (PairSet set : {PairSet::kAligned, PairSet::kNonAligned, PairSet::kSimilar}) {
+    for (int index : sets.of(set))
+      EXPECT_EQ(sets.pairs[index].a.triplet, sets.pairs[index].b.triplet);
+  }
+  std::map<std::pair<int, int>, std::set<int>> met;  // (triplet, other movement) -> meetings
+  std::set<std::pair<std::pair<int, int>, std::pair<int, int>>> distinct;
+  for (int index : sets.of(PairSet::kDissimilar)) {
+    const ClipPair& pair = sets.pairs[index];
+    EXPECT_LT(sets.movement_of(pair.a), sets.movement_of(pair.b));
+    EXPECT_TRUE(pair.a.clip == take_clip(0) || pair.a.clip == take_clip(1));
+    EXPECT_TRUE(pair.b.clip == take_clip(0) || pair.b.clip == take_clip(1));
+    met[{pair.a.triplet, sets.movement_of(pair.b)}].insert(pair.b.triplet);
+    met[{pair.b.triplet, sets.movement_of(pair.a)}].insert(pair.a.triplet);
+    distinct.insert({{pair.a.triplet, pair.a.clip}, {pair.b.triplet, pair.b.clip}});
+  }
+  // Every triplet meets every other movement.
+  for (std::size_t t = 0; t < k; ++t) {
+    for (std::size_t m = 0; m < takes.size(); ++m) {
+      if (static_cast<int>(m) != movement_of[t])
+        EXPECT_TRUE(met.count({static_cast<int>(t), static_cast<int>(m)})) << t << " " << m;
+    }
+  }
+  // No Dissimilar pair twice: meetings of a pair of movements differ in at
+  // least one triplet.
+  EXPECT_EQ(distinct.size(), sets.of(PairSet::kDissimilar).size());
+}
+
+INSTANTIATE_TEST_SUITE_P(TakeCounts, UnevenPairSets,
+                         ::testing::Values(std::vector<int>{4, 3}, std::vector<int>{5, 7, 3},
+                                           std::vector<int>{79, 4, 5, 7},
+                                           std::vector<int>{3, 3, 3}));
+
+TEST(UnevenPairSets, ThreeTakesEachIsThePapersDesign) {
+  // One triplet per movement gives exactly build_pair_sets(m), pair for pair.
+  const PairSets paper = build_pair_sets(16);
+  const PairSets design = build_pair_sets(triplet_movements(std::vector<int>(16, 3)));
+  EXPECT_EQ(design.pairs, paper.pairs);
+  EXPECT_EQ(design.members, paper.members);
+  EXPECT_EQ(design.of(PairSet::kAligned).size(), 96u);
+  EXPECT_EQ(design.of(PairSet::kNonAligned).size(), 144u);
+  EXPECT_EQ(design.of(PairSet::kSimilar).size(), 576u);
+  EXPECT_EQ(design.of(PairSet::kDissimilar).size(), 480u);
+}
+
+TEST(UnevenPairSets, LinearInTakesForFixedMovements) {
+  // Ten movements: pairs per take stay bounded as the takes grow 10-fold.
+  const auto pairs_for = [](int takes_each) {
+    return build_pair_sets(triplet_movements(std::vector<int>(10, takes_each))).pairs.size();
+  };
+  const double small = static_cast<double>(pairs_for(30)) / (30 * 10);
+  const double large = static_cast<double>(pairs_for(300)) / (300 * 10);
+  EXPECT_NEAR(large, small, 1e-9);  // 10 triplets -> 100: exactly 10x the pairs
 }
 
 }  // namespace

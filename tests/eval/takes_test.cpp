@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "motionsim/core/error.h"
 #include "support/test_data.h"
 
@@ -33,19 +35,73 @@ TEST(MovementOf, GroupRegexOverrides) {
   }
 }
 
-TEST(GroupTakes, SkipsShortAndTrimsLongMovements) {
+TEST(GroupTakes, SkipsShortAndUsesEveryTakeOfLongMovements) {
   const std::vector<std::string> files = {"a/Jump_01.bvh", "a/Jump_02.bvh", "a/Run_01.bvh",
                                           "a/Run_02.bvh",  "a/Run_03.bvh",  "a/Run_04.bvh",
                                           "a/Sit_1.bvh",   "a/Sit_2.bvh",   "a/Sit_3.bvh"};
   const TakeGrouping grouping = group_takes(files);
   ASSERT_EQ(grouping.movements.size(), 2u);
   EXPECT_EQ(grouping.movements[0].name, "Run");
-  EXPECT_EQ(grouping.movements[0].takes,
-            (std::vector<std::string>{"a/Run_01.bvh", "a/Run_02.bvh", "a/Run_03.bvh"}));
+  // Every take, in a seeded order (a permutation of the four).
+  std::vector<std::string> run = grouping.movements[0].takes;
+  std::sort(run.begin(), run.end());
+  EXPECT_EQ(run, (std::vector<std::string>{"a/Run_01.bvh", "a/Run_02.bvh", "a/Run_03.bvh",
+                                           "a/Run_04.bvh"}));
+  EXPECT_TRUE(grouping.movements[0].skipped.empty());
+  // Exactly three: name order, the paper's.
   EXPECT_EQ(grouping.movements[1].name, "Sit");
-  ASSERT_EQ(grouping.warnings.size(), 2u);
-  EXPECT_NE(grouping.warnings[0].find("'Jump' has 2 takes"), std::string::npos);
-  EXPECT_NE(grouping.warnings[1].find("leaving out Run_04.bvh"), std::string::npos);
+  EXPECT_EQ(grouping.movements[1].takes,
+            (std::vector<std::string>{"a/Sit_1.bvh", "a/Sit_2.bvh", "a/Sit_3.bvh"}));
+  ASSERT_EQ(grouping.skipped_movements.size(), 1u);
+  EXPECT_EQ(grouping.skipped_movements[0].name, "Jump");
+  ASSERT_EQ(grouping.skipped_movements[0].skipped.size(), 2u);
+  EXPECT_EQ(grouping.skipped_movements[0].skipped[0].reason, "movement has fewer than three takes");
+  ASSERT_EQ(grouping.warnings.size(), 1u);
+  EXPECT_EQ(grouping.warnings[0].kind, "short-movement");
+  EXPECT_EQ(grouping.warnings[0].line(),
+            "1 movement has fewer than three takes: skipped: Jump (2 takes)");
+}
+
+TEST(GroupTakes, DesignIsSeededAndMaxTakesKeepsASeededChoice) {
+  std::vector<std::string> files;
+  for (int i = 1; i <= 20; ++i) files.push_back("d/Walk_" + std::to_string(100 + i) + ".bvh");
+  for (int i = 1; i <= 3; ++i) files.push_back("d/Zed_" + std::to_string(i) + ".bvh");
+  const TakeGrouping one = group_takes(files, {}, {0, 1});
+  const TakeGrouping again = group_takes(files, {}, {0, 1});
+  const TakeGrouping other = group_takes(files, {}, {0, 2});
+  EXPECT_EQ(one.movements[0].takes, again.movements[0].takes);  // deterministic
+  EXPECT_NE(one.movements[0].takes, other.movements[0].takes);  // the seed matters
+  const std::vector<std::string> name_order(files.begin(), files.begin() + 20);
+  EXPECT_NE(one.movements[0].takes, name_order);  // not name order
+  EXPECT_EQ(one.movements[1].takes, (std::vector<std::string>(files.begin() + 20, files.end())));
+
+  const TakeGrouping capped = group_takes(files, {}, {5, 1});
+  ASSERT_EQ(capped.movements[0].takes.size(), 5u);
+  // The kept five are the design order's first five; the other 15 skipped.
+  EXPECT_EQ(capped.movements[0].takes,
+            (std::vector<std::string>(one.movements[0].takes.begin(),
+                                      one.movements[0].takes.begin() + 5)));
+  ASSERT_EQ(capped.movements[0].skipped.size(), 15u);
+  EXPECT_EQ(capped.movements[0].skipped[0].reason, "beyond max_takes (seeded choice)");
+  ASSERT_EQ(capped.warnings.size(), 1u);
+  EXPECT_EQ(capped.warnings[0].names.size(), 15u);
+  EXPECT_NE(capped.warnings[0].line().find("15 takes left out by max_takes"), std::string::npos);
+  EXPECT_NE(capped.warnings[0].line().find(" and 12 more"), std::string::npos);
+  // A movement of three is untouched by max_takes 3 and over.
+  EXPECT_EQ(capped.movements[1].takes, one.movements[1].takes);
+  EXPECT_THROW(group_takes(files, {}, {2, 1}), Error);
+  EXPECT_THROW(group_takes(files, {}, {-1, 1}), Error);
+}
+
+TEST(EvaluationWarningLine, CountAndFirstThreeNames) {
+  EvaluationWarning w{"k", "things went wrong", "thing went wrong", {"a", "b", "c", "d", "e"}};
+  EXPECT_EQ(w.line(), "5 things went wrong: a, b, c and 2 more");
+  w.names = {"a", "b", "c"};
+  EXPECT_EQ(w.line(), "3 things went wrong: a, b, c");
+  w.names = {"a"};
+  EXPECT_EQ(w.line(), "1 thing went wrong: a");
+  w.singular = "the {} went wrong";
+  EXPECT_EQ(w.line(), "the a went wrong");
 }
 
 TEST(CollectTakeFiles, ScansFoldersSortedByName) {

@@ -139,8 +139,8 @@ void run_measure(const MeasureOptions& options) {
   variation.joints = options.joints.selection();
   variation.joint_overrides = options.joints.overrides();
   const TakeGrouping grouping = group_takes(collect_take_files(options.paths), options.group);
-  for (const std::string& warning : grouping.warnings)
-    std::cerr << "motionsim: warning: " << warning << '\n';
+  for (const EvaluationWarning& warning : grouping.warnings)
+    std::cerr << "motionsim: warning: " << warning.line() << '\n';
   const VariationReport report = measure_variation(grouping, variation);
   if (options.json) {
     print_json(to_json(report));

@@ -21,6 +21,7 @@
 #include "motionsim/eval/pair_sets.h"
 #include "motionsim/eval/statistics.h"
 #include "motionsim/eval/takes.h"
+#include "motionsim/eval/warnings.h"
 #include "motionsim/metrics/metric.h"
 #include "motionsim/metrics/timing.h"
 #include "motionsim/skeleton/joint_map.h"
@@ -43,6 +44,10 @@ struct EvaluationOptions {
   bool measure_timing = true;
   int timing_pairs = 4;
   int timing_repeat = 3;
+
+  // Every problem of these options, in their own terms (field names and
+  // values); empty when they are valid.
+  std::vector<std::string> validate() const;
 };
 
 // Stage reports for a progress display: begin(stage, total) then advance().
@@ -99,15 +104,27 @@ struct MetricResult {
   const ComparisonResult& of(Comparison c) const { return comparisons[static_cast<int>(c)]; }
 };
 
+// Three takes of one movement: the paper's unit (pair_sets.h). `takes` are
+// take numbers: takes are numbered movement by movement, each movement's in
+// design order (Movement::takes).
+struct TakeTriplet {
+  int movement = 0;
+  std::array<int, kTakesPerTriplet> takes{};
+};
+
 struct EvaluationResult {
   std::vector<Movement> movements;
+  std::vector<Movement> skipped_movements;  // fewer than three takes
+  std::vector<std::string> take_paths;      // by take number
+  std::vector<TakeTriplet> triplets;
   PairSets sets;
-  // Display name per clip: [movement][clip] ("Walk_01", "Walk_01->Walk_02").
-  std::vector<std::array<std::string, kClipsPerMovement>> clip_names;
+  // Display name per clip: [triplet][clip] ("Walk_01", "Walk_01->Walk_02").
+  std::vector<std::array<std::string, kClipsPerTriplet>> clip_names;
   std::vector<MetricResult> metrics;
-  std::vector<MetricTiming> timing;  // empty when not measured
-  int timing_frames = 0;             // frames per pair timed, summed
-  std::vector<std::string> warnings;
+  std::vector<MetricTiming> timing;                // empty when not measured
+  int timing_frames = 0;                           // frames per pair timed, summed
+  std::vector<std::string> warnings;               // one line per kind (EvaluationWarning::line)
+  std::vector<EvaluationWarning> warning_details;  // the same, every name
   // Echo of the settings that shaped the numbers.
   UtwMode utw = UtwMode::kSlerp;
   int bootstrap = 0;
@@ -119,7 +136,7 @@ struct EvaluationResult {
   std::vector<std::pair<std::string, double>> stage_seconds;
 
   const std::string& clip_name(const ClipRef& clip) const {
-    return clip_names[clip.movement][clip.clip];
+    return clip_names[clip.triplet][clip.clip];
   }
 };
 

@@ -7,6 +7,7 @@
 //
 //   1. plan_evaluation           movements, metrics, pair sets, clip names (reads no file)
 //   2. load_motion, check_take   every take, with the selected joints
+//      measured_take             cut down to the measured joints
 //   3. duplicate_take_warnings   takes that hold identical motion data
 //   4. EvaluationClips           the six DTW-aligned clips of each movement
 //   5. score_evaluation_pairs    every metric on any subset of the pairs
@@ -21,6 +22,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -33,21 +35,32 @@ namespace motionsim {
 
 struct EvaluationPlan {
   std::vector<Movement> movements;
-  std::vector<std::string> warnings;  // the grouping's
-  std::vector<Metric> metrics;        // options.metrics, or all 19 in Table 1 order
+  std::vector<Movement> skipped_movements;  // the grouping's
+  std::vector<EvaluationWarning> warnings;  // the grouping's
+  std::vector<Metric> metrics;              // options.metrics, or all 19 in Table 1 order
+  // Takes are numbered movement by movement, each movement's in design
+  // order; with three takes per movement, take = movement * 3 + t.
+  std::vector<std::string> take_paths;
+  std::vector<TakeTriplet> triplets;  // each movement's movement_triplets, movement by movement
   PairSets sets;
-  // Display name per clip: [movement][clip] ("Walk_01", "Walk_01->Walk_02").
-  std::vector<std::array<std::string, kClipsPerMovement>> clip_names;
+  // Display name per clip: [triplet][clip] ("Walk_01", "Walk_01->Walk_02").
+  std::vector<std::array<std::string, kClipsPerTriplet>> clip_names;
 
-  // Takes are numbered movement by movement: take = movement * 3 + t.
-  int take_count() const { return static_cast<int>(movements.size()) * kTakesPerMovement; }
-  const std::string& take_path(int take) const;
+  int take_count() const { return static_cast<int>(take_paths.size()); }
+  const std::string& take_path(int take) const {
+    return take_paths.at(static_cast<std::size_t>(take));
+  }
   // The take behind a take clip (ClipRef::clip 6..8).
-  static int take_of(const ClipRef& clip);
+  int take_of(const ClipRef& clip) const {
+    return triplets[clip.triplet].takes[clip.clip - kAlignedPerTriplet];
+  }
+  // The input and target takes of an aligned clip (ClipRef::clip 0..5).
+  std::pair<int, int> aligned_takes(const ClipRef& clip) const;
 };
 
-// Checks the options and the grouping: Error(kUsage) for a negative
-// bootstrap, Error(kIncompatible) with fewer than two movements.
+// Checks the options (EvaluationOptions::validate) and the grouping:
+// Error(kUsage) for invalid options, Error(kIncompatible) with fewer than two
+// movements.
 EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOptions& options);
 
 // Checks that a loaded take has every selected joint (Error(kIncompatible)
@@ -56,9 +69,18 @@ EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOpt
 std::vector<std::string> check_take(const Motion& take, const EvaluationOptions& options,
                                     const std::string& path);
 
-// One warning per pair of takes (take numbers, i < j) holding identical
-// motion data (eval/duplicates.h), in the words evaluate_takes uses.
-std::vector<std::string> duplicate_take_warnings(
+// The take as the warps and metrics read it: cut down to the measured
+// joints and their chains (the same numbers with half the copying of a
+// typical rig); nullopt when every joint is selected: the take itself is
+// used ("all" pairs joints by name across rigs, so its joints depend on the
+// pair). Both evaluate_takes and the Dask path score these.
+std::optional<Motion> measured_take(const Motion& take, const EvaluationOptions& options,
+                                    const std::string& path);
+
+// The warning of the pairs of takes (take numbers, i < j) holding identical
+// motion data (eval/duplicates.h), in the words evaluate_takes uses; none
+// when there are none.
+std::vector<EvaluationWarning> duplicate_take_warnings(
     const EvaluationPlan& plan, std::span<const std::pair<int, int>> duplicate_takes);
 
 // The takes that the pairs `pairs` (indices into plan.sets.pairs) use,
@@ -71,15 +93,15 @@ std::vector<int> takes_of_pairs(const EvaluationPlan& plan, std::span<const int>
 using TakeSource = std::function<const Motion&(int take)>;
 
 // The clips of an evaluation's pairs: take clips are the takes themselves;
-// aligned clip k of movement m is take spec.input_take DTW-aligned onto take
-// spec.target_take (aligned_clip_spec(k)), computed by align().
+// aligned clip k of a triplet is its take spec.input_take DTW-aligned onto
+// its take spec.target_take (aligned_clip_spec(k)), computed by align().
 class EvaluationClips {
  public:
   EvaluationClips(const EvaluationPlan& plan, const EvaluationOptions& options, TakeSource takes);
   EvaluationClips(const EvaluationClips&) = delete;
   EvaluationClips& operator=(const EvaluationClips&) = delete;
 
-  // Aligned clips (numbered movement * 6 + k) that `pairs` (indices into
+  // Aligned clips (numbered triplet * 6 + k) that `pairs` (indices into
   // plan.sets.pairs) use, in increasing order.
   std::vector<int> aligned_clips_of(std::span<const int> pairs) const;
   // Computes the aligned clips `aligned` (as numbered above) that are not
@@ -126,7 +148,8 @@ EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationO
 std::vector<int> timing_takes(const EvaluationPlan& plan, const EvaluationOptions& options);
 
 // Tables 2 and 3: each metric timed on the first options.timing_pairs take
-// pairs (take 0 of a movement with its take 1, then with its take 2),
+// pairs (take 0 of a movement's first triplet with its take 1, then with its
+// take 2, movement after movement),
 // single-threaded on the calling thread; sets result.timing and
 // result.timing_frames. Does nothing when timing is off.
 void time_evaluation_metrics(EvaluationResult& result, const EvaluationPlan& plan,

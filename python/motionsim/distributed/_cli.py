@@ -89,18 +89,29 @@ def build_parser():
     ev.add_argument("paths", nargs="+", help="BVH/FBX files and folders of them (folders: not recursive)")
     ev.add_argument("--metric", action="append", dest="metrics", metavar="NAME",
                     help="metrics to evaluate (default all 19); repeat for several")
+    defaults = _core._evaluate_defaults()  # the library's request defaults, not copies
     ev.add_argument("--group", metavar="REGEX", help="regex on the file name giving the movement")
-    ev.add_argument("--utw", choices=["slerp", "euler", "both"], default="slerp",
-                    help="resampling of unequal-length pairs [slerp]")
+    ev.add_argument("--labels", metavar="FILE.csv",
+                    help="CSV manifest: a header row, a 'file' column and a label column giving the movement")
+    ev.add_argument("--label-column", default=defaults["label_column"], metavar="NAME",
+                    help=f"the manifest's column naming the movement [{defaults['label_column']}]")
+    ev.add_argument("--ignore-unlabelled", action="store_true",
+                    help="manifest mismatches as warnings (unlisted inputs are left out)")
+    ev.add_argument("--max-takes", type=int, default=defaults["max_takes"], metavar="N",
+                    help="takes kept per movement, a seeded choice (0: every take) [0]")
+    ev.add_argument("--utw", choices=["slerp", "euler", "both"], default=defaults["utw"],
+                    help=f"resampling of unequal-length pairs [{defaults['utw']}]")
     _joint_options(ev)
     ev.add_argument("--band", type=_band, metavar="F", help="Sakoe-Chiba band for the DTW alignments (fraction)")
-    ev.add_argument("--bootstrap", type=int, default=1000, metavar="N", help="bootstrap resamples (0: none) [1000]")
-    ev.add_argument("--seed", type=int, default=1, metavar="S", help="seed of the bootstrap [1]")
+    ev.add_argument("--bootstrap", type=int, default=defaults["bootstrap"], metavar="N",
+                    help=f"bootstrap resamples (0: none) [{defaults['bootstrap']}]")
+    ev.add_argument("--seed", type=int, default=defaults["seed"], metavar="S",
+                    help=f"seed of the bootstrap and of the take design [{defaults['seed']}]")
     ev.add_argument("--no-timing", action="store_true", help="skip the per-frame timing of Tables 2 and 3")
     ev.add_argument("--report", metavar="DIR", help="write table1.md, table1.json, scores.csv and report.html here")
     ev.add_argument("--json", action="store_true", help="print the results as JSON (as motionsim evaluate --json)")
-    ev.add_argument("--movements-per-task", type=int, default=1, metavar="N",
-                    help="movements aligned and scored per task [1]")
+    ev.add_argument("--triplets-per-task", type=int, default=1, metavar="N",
+                    help="triplets (three takes of a movement) aligned and scored per task [1]")
     _cluster_options(ev)
 
     se = commands.add_parser("search", help="many queries against a library index, as motionsim search")
@@ -237,14 +248,14 @@ def run_evaluate(args):
         for path in args.paths:
             if os.path.exists(path) and os.path.exists(args.report) and os.path.samefile(path, args.report):
                 raise _errors.usage(f"--report: refusing to write the report into input {path}")
-    if args.bootstrap < 0:
-        raise _errors.usage("--bootstrap must be 0 or more")
-    if args.movements_per_task < 1:
-        raise _errors.usage("--movements-per-task must be 1 or more")
+    if args.triplets_per_task < 1:
+        raise _errors.usage("--triplets-per-task must be 1 or more")
     report = RunReport()
-    result = evaluate(args.paths, metrics=args.metrics, group=args.group, utw=args.utw, joints=args.joints,
+    result = evaluate(args.paths, metrics=args.metrics, group=args.group, labels=args.labels,
+                      label_column=args.label_column, ignore_unlabelled=args.ignore_unlabelled,
+                      max_takes=args.max_takes, utw=args.utw, joints=args.joints,
                       joint_map=args.joint_map, band=args.band, bootstrap=args.bootstrap, seed=args.seed,
-                      timing=not args.no_timing, movements_per_task=args.movements_per_task, ship=args.ship,
+                      timing=not args.no_timing, triplets_per_task=args.triplets_per_task, ship=args.ship,
                       scheduler=args.scheduler, workers=args.workers, threads_per_task=args.threads, report=report,
                       report_dir=args.report)
     runs = [result]

@@ -7,11 +7,18 @@ single-process evaluate runs them: plan (here), load and check takes, align
 once, from every pair's scores). Each number is the C++ core's; batches only
 move them.
 
-Batches: one task per movement (`movements_per_task`) loads its three takes,
+The plan is the library's (plan_evaluation): the takes grouped into
+movements and triplets as motionsim evaluate groups them (file names, a
+--group regex or a labels manifest; the seeded design of movements with more
+than three takes), the pair sets, the joint trimming (measured_take) and the
+failure policy: a take that does not load or lacks a selected joint stops the
+run with that take's error (the first in take order), as on one machine.
+
+Batches: one task per triplet (`triplets_per_task`) loads its three takes,
 aligns its six clips and scores its 36 Similar pairs (the Aligned and
 Non-aligned pairs are among them); the Dissimilar pairs (takes of two
-movements) go in tasks of about `dissimilar_batch` pairs, each loading the
-first two takes of the movements it pairs.
+triplets) go in tasks of about `dissimilar_batch` pairs, each loading the
+first two takes of the triplets it pairs.
 """
 from __future__ import annotations
 
@@ -51,10 +58,11 @@ def _load_takes(setup, take_sources):
             motion = _clips.load_clip(source)
             names[take] = setup.check_take(motion, take)
         except _clips.LoadFailure as failure:
-            failed.append((take, failure.code, failure.message))
+            failed.append((take, failure.code, failure.message, True))
             continue
         except motionsim.Error as error:
-            failed.append((take, error.code, str(error)))
+            # Loaded, but a selected joint is missing (check_take).
+            failed.append((take, error.code, str(error), False))
             continue
         takes[take] = motion
         hashes[take] = _core._motion_data_hash(motion)
@@ -87,35 +95,35 @@ def _time_metrics(token, args, take_sources, mode):
     setup = _setup(token, args)
     takes, failed, _, _ = _load_takes(setup, take_sources)
     if failed:
-        _, code, message = failed[0]
+        _, code, message, _ = failed[0]
         raise _errors.from_code(code, message)
     return setup.time_metrics(takes, mode)
 
 
-def _group(paths, group):
-    """Movements and warnings, as motionsim evaluate groups its takes: the
-    takes are listed here (folders must be visible to this process; URLs
-    are grouped by their file names)."""
+def _group(paths, selection, seed):
+    """The takes grouped as motionsim evaluate groups them (the library's
+    group_selected_files): folders are listed here (they must be visible to
+    this process); URLs are grouped by their file names."""
     if isinstance(paths, (str, os.PathLike)):
         paths = [paths]
     paths = [os.fspath(p) for p in paths]
+    local = [p for p in paths if "://" not in p]
     urls = [p for p in paths if "://" in p]
-    if not urls:
-        return _core._group_takes(paths, group)
-    files = (_core._collect_take_files([p for p in paths if "://" not in p]) if len(urls) < len(paths) else []) + urls
-    files = sorted(set(files), key=lambda f: (f.rstrip("/").rsplit("/", 1)[-1], f))
-    return _core._group_take_files(files, group)
+    files = _core._collect_take_files(local) if local else []
+    if urls:
+        files = sorted(set(files + urls), key=lambda f: (f.rstrip("/").rsplit("/", 1)[-1], f))
+    return _core._group_take_files(files, seed=seed, **selection)
 
 
-def _batches(setup, movements_per_task, dissimilar_batch):
-    """Pair batches: Similar pairs of `movements_per_task` movements at a
-    time, then Dissimilar pairs in blocks of movement pairs."""
+def _batches(setup, triplets_per_task, dissimilar_batch):
+    """Pair batches: Similar pairs of `triplets_per_task` triplets at a
+    time, then Dissimilar pairs in blocks of triplet pairs."""
     table = setup.pairs()
     same = table[:, 0] == table[:, 2]
-    count = len(setup.movement_names)
+    count = setup.triplet_count
     similar = np.flatnonzero(same)
-    for first in range(0, count, movements_per_task):
-        chosen = similar[(table[similar, 0] >= first) & (table[similar, 0] < first + movements_per_task)]
+    for first in range(0, count, triplets_per_task):
+        chosen = similar[(table[similar, 0] >= first) & (table[similar, 0] < first + triplets_per_task)]
         if len(chosen):
             yield chosen
     dissimilar = np.flatnonzero(~same)
@@ -128,29 +136,14 @@ def _batches(setup, movements_per_task, dissimilar_batch):
                 yield chosen
 
 
-def _renumbered(old_setup, new_setup, kept_movements):
-    """Index in the old plan's pairs of each pair of the new plan (movements
-    `kept_movements` of the old plan, renumbered 0, 1, ...)."""
-    old = old_setup.pairs().astype(np.int64)
-    new = new_setup.pairs().astype(np.int64)
-    old_of_new = np.asarray(kept_movements, dtype=np.int64)
-    m = len(old_setup.movement_names)
-
-    def key(ma, ca, mb, cb):
-        return ((ma * 9 + ca) * m + mb) * 9 + cb
-
-    old_keys = key(old[:, 0], old[:, 1], old[:, 2], old[:, 3])
-    order = np.argsort(old_keys)
-    new_keys = key(old_of_new[new[:, 0]], new[:, 1], old_of_new[new[:, 2]], new[:, 3])
-    found = order[np.searchsorted(old_keys[order], new_keys)]
-    assert np.array_equal(old_keys[found], new_keys)
-    return found
+_DEFAULTS = _core._evaluate_defaults()
 
 
-def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joints=None, joint_map=None, band=None,
-             bootstrap=1000, seed=1, timing=True, movements_per_task=1, dissimilar_batch=256, ship="auto",
-             scheduler=None, workers=None, progress=None, timeout=None, threads_per_task=1, report=None,
-             report_dir=None):
+def evaluate(paths, client=None, *, metrics=None, group=None, labels=None, label_column=_DEFAULTS["label_column"],
+             ignore_unlabelled=False, max_takes=_DEFAULTS["max_takes"], utw=_DEFAULTS["utw"], joints=None,
+             joint_map=None, band=None, bootstrap=_DEFAULTS["bootstrap"], seed=_DEFAULTS["seed"], timing=True,
+             triplets_per_task=1, dissimilar_batch=256, ship="auto", scheduler=None, workers=None, progress=None,
+             timeout=None, threads_per_task=1, report=None, report_dir=None):
     """The paper's evaluation (Table 1, Tables 2-3) as motionsim.evaluate
     computes it, with the DTW alignments and the pair scores computed on a
     Dask cluster: the same Evaluation, number for number (Tables 2-3 are
@@ -159,17 +152,18 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
     Parameters
     ----------
     paths : path, folder, URL or a sequence of them
-        Takes recorded three per movement. Folders are listed here, on the
+        Takes, three or more per movement. Folders are listed here, on the
         client; the workers read the files by path or URL, or get their
         bytes (``ship``).
     client : distributed.Client or None
         None starts a LocalCluster (``workers`` processes) for the run.
-    metrics, group, utw, joints, joint_map, band, bootstrap, seed, timing
+    metrics, group, labels, label_column, ignore_unlabelled, max_takes, utw, joints, joint_map, band, bootstrap,
+    seed, timing
         As for motionsim.evaluate; ``utw="both"`` evaluates the slerp and
         euler resampling side by side (as ``motionsim evaluate --utw both``)
         and returns one Evaluation per mode.
-    movements_per_task : int
-        Movements whose takes one task loads, aligns and scores (default 1:
+    triplets_per_task : int
+        Triplets whose takes one task loads, aligns and scores (default 1:
         3 takes, 6 DTW alignments, 36 pairs).
     dissimilar_batch : int
         Dissimilar pairs per task, about (default 256).
@@ -187,25 +181,26 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
     motionsim.Evaluation (for utw="both" one holding both runs, as
     motionsim.evaluate returns it)
 
-    A take that fails to load (or lacks a selected joint) is reported by
-    name: its movement is left out, with a warning in the Evaluation, and
-    the rest is evaluated (the result is then the evaluation of the
-    remaining movements). Fewer than two movements left raise
-    IncompatibleError, as motionsim.evaluate does.
+    A take that fails to load (or lacks a selected joint) stops the run, as
+    motionsim.evaluate does: it is listed in ``report.failed`` and the
+    error of the first such take (in take order; load errors before joint
+    errors, as on one machine) is raised.
     """
     from ._cluster import connected  # noqa: PLC0415
 
     wall_start = time.perf_counter()
     report = report if report is not None else _run.RunReport()
-    if movements_per_task < 1 or dissimilar_batch < 1:
-        raise _errors.usage("movements_per_task and dissimilar_batch must be 1 or more")
+    if triplets_per_task < 1 or dissimilar_batch < 1:
+        raise _errors.usage("triplets_per_task and dissimilar_batch must be 1 or more")
     if threads_per_task < 0:
         raise _errors.usage("threads_per_task must be 0 (all cores) or more")
     if ship not in ("auto", "path", "bytes"):
         raise _errors.usage(f"unknown ship mode '{ship}' (expected auto, path or bytes)")
-    movements, warnings = _group(paths, group)
+    selection = dict(group=group, labels=None if labels is None else os.fspath(labels), label_column=label_column,
+                     ignore_unlabelled=ignore_unlabelled, max_takes=max_takes)
+    grouping = _group(paths, selection, seed)
     inputs = [os.fspath(p) for p in ([paths] if isinstance(paths, (str, os.PathLike)) else paths)]
-    args = dict(movements=movements, warnings=warnings, metrics=metrics, utw=utw, joints=joints,
+    args = dict(grouping=grouping, metrics=metrics, utw=utw, joints=joints,
                 joint_map=_sources.portable_joint_map(joint_map), band=band, bootstrap=bootstrap, seed=seed,
                 timing=timing)
     setup = _core._EvaluationSetup(**args)  # checks the options and the movement count here, before any work
@@ -224,14 +219,14 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
         seconds = {"loading takes": 0.0, "aligning (DTW)": 0.0, "scoring pairs": 0.0}
 
         def tasks():
-            for number, batch in enumerate(_batches(setup, movements_per_task, dissimilar_batch)):
+            for number, batch in enumerate(_batches(setup, triplets_per_task, dissimilar_batch)):
                 take_sources = {t: sources[t] for t in setup.takes_of(batch)}
                 yield (f"evaluate-{number}", _score_batch,
                        (token, args_future, take_sources, batch, threads_per_task), len(batch))
 
         def on_result(value):
-            for take, code, message in value["failed"]:
-                failed.setdefault(take, (code, message))
+            for take, code, message, loading in value["failed"]:
+                failed.setdefault(take, (code, message, loading))
             hashes.update(value["hashes"])
             joint_names.update(value["joint_names"])
             seconds["loading takes"] += value["load_seconds"]
@@ -250,47 +245,36 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
         report.stats.merge(_run.run_tasks(active, tasks(), on_result, label="pairs", total_units=pair_count,
                                           progress=progress, timeout=timeout))
 
-        # Takes that failed: their movements are left out, by name.
-        final, final_args, final_raw, final_joints = setup, args, raw, per_joint
-        take_of_final = list(range(setup.take_count))
+        # Takes that failed stop the run, as on one machine: every one is
+        # reported, the first (load errors before joint errors) raised.
         if failed:
             for take in sorted(failed):
-                code, message = failed[take]
+                code, message, _ = failed[take]
                 report.failed.append(_run.Failure(take_paths[take], code, message))
-            dropped = sorted({t // 3 for t in failed})
-            kept = [m for m in range(len(movements)) if m not in dropped]
-            extra = [f"{failed[t][1]} (movement {movements[t // 3][0]} left out)" for t in sorted(failed)]
-            final_args = dict(args, movements=[movements[m] for m in kept], warnings=list(warnings) + extra)
-            final = _core._EvaluationSetup(**final_args)
-            index = _renumbered(setup, final, kept)
-            final_raw = [r[:, index] for r in raw]
-            final_joints = [[None if v is None else v[index] for v in mode] for mode in per_joint]
-            take_of_final = [m * 3 + t for m in kept for t in range(3)]
-            token = uuid.uuid4().hex
-            [args_future] = active.scatter([final_args], broadcast=True, hash=False)
+            first = min(failed, key=lambda t: (not failed[t][2], t))
+            code, message, _ = failed[first]
+            raise _errors.from_code(code, message)
 
         # Duplicated takes: equal hashes, confirmed by comparing the data.
-        final_hashes = [hashes[t] for t in take_of_final]
-        candidates = _core._equal_hash_pairs(final_hashes)
+        candidates = _core._equal_hash_pairs([hashes[t] for t in range(setup.take_count)])
         confirmed = []
         if candidates:
             checks = {}
 
             def duplicate_tasks():
                 for i, j in candidates:
-                    yield (f"duplicate-{i}-{j}", _pair_check, ((i, j), sources[take_of_final[i]],
-                                                              sources[take_of_final[j]]), 1)
+                    yield (f"duplicate-{i}-{j}", _pair_check, ((i, j), sources[i], sources[j]), 1)
 
             report.stats.merge(_run.run_tasks(active, duplicate_tasks(), lambda v: checks.update([v]),
                                               label="duplicates", total_units=len(candidates), progress=progress,
                                               timeout=timeout))
             confirmed = [pair for pair in candidates if checks[tuple(pair)]]
-        all_warnings = list(final_args["warnings"]) + final.duplicate_warnings(confirmed)
+        all_warnings = list(grouping["warnings"]) + setup.duplicate_warnings(confirmed)
 
         # Tables 2-3, measured on one worker once the scoring is done.
         timings = [None] * len(modes)
         if timing:
-            needed = {t: sources[take_of_final[t]] for t in final.timing_takes}
+            needed = {t: sources[t] for t in setup.timing_takes}
             for m, mode in enumerate(modes):
                 collected = []
                 report.stats.merge(_run.run_tasks(
@@ -300,11 +284,10 @@ def evaluate(paths, client=None, *, metrics=None, group=None, utw="slerp", joint
 
     wall = time.perf_counter() - wall_start
     stages = [(name, value) for name, value in seconds.items()]
-    first_take_joints = joint_names[take_of_final[0]]
-    runs = [final.finish(mode, final_raw[m], final_joints[m], first_take_joints, all_warnings, stages, wall,
-                         timings[m], inputs) for m, mode in enumerate(modes)]
+    runs = [setup.finish(mode, raw[m], per_joint[m], joint_names[0], all_warnings, stages, wall, timings[m], inputs)
+            for m, mode in enumerate(modes)]
     if report_dir is not None:
-        report.viewer_pages = final.write_report(runs, report_dir, inputs)
+        report.viewer_pages = setup.write_report(runs, report_dir, inputs)
     return _core._join_runs(runs) if len(runs) > 1 else runs[0]
 
 
