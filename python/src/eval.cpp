@@ -156,8 +156,9 @@ std::shared_ptr<PyEvaluation> evaluate(
       to_request(metrics, utw, joints, joint_map, band, bootstrap, seed, timing);
   request.options.take = take.value_or("");
   request.takes.paths = to_paths(paths);
-  fill_selection(request.takes, std::move(group), std::move(labels), label_column,
-                 ignore_unlabelled, max_takes);
+  fill_selection(request.takes, std::move(group),
+                 labels.is_none() ? std::nullopt : std::optional<std::string>(to_path(labels)),
+                 label_column, ignore_unlabelled, max_takes);
   if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
   check_request(request);
   auto out = std::make_shared<PyEvaluation>();

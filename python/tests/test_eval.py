@@ -104,6 +104,28 @@ def test_records_make_a_data_frame(runs):
     assert pandas.DataFrame(evaluation.table1).shape[0] == len(evaluation.table1)
 
 
+def test_manifest_labels_and_every_take(synth_takes, tmp_path):
+    """Labels from a manifest (one movement's takes relabelled into the
+    other's: one movement of six takes, two triplets) equal the CLI's."""
+    manifest = tmp_path / "labels.csv"
+    rows = [(p.name, "All") for p in synth_takes] + [("unused.bvh", "All")]
+    manifest.write_text("file,movement\n" + "".join(f"{f},{m}\n" for f, m in rows))
+    with pytest.raises(motionsim.InvalidInputError, match="matches no input: unused.bvh"):
+        motionsim.evaluate(synth_takes, labels=manifest, **OPTIONS)
+    # One movement is too few; relabel into two movements of 4 and 2 takes: the second is skipped.
+    manifest.write_text("file,movement\n" + "".join(f"{p.name},{'A' if i < 4 else 'B'}\n"
+                                                     for i, p in enumerate(synth_takes)))
+    with pytest.raises(motionsim.IncompatibleError, match="at least two movements"):
+        motionsim.evaluate(synth_takes, labels=manifest, **OPTIONS)
+    manifest.write_text("file,movement\n" + "".join(f"{p.name},{'A' if i < 3 else 'B'}\n"
+                                                     for i, p in enumerate(synth_takes)))
+    evaluation = motionsim.evaluate(synth_takes, labels=manifest, **OPTIONS)
+    assert [m["name"] for m in evaluation.movements] == ["A", "B"]
+    code, out, err = run_cli("evaluate", *synth_takes, "--labels", manifest, "--json", *FLAGS)
+    assert code == 0, err
+    assert without_timing(evaluation.to_json()) == without_timing(out)
+
+
 def test_results_do_not_depend_on_threads(synth_takes):
     one = motionsim.evaluate(synth_takes, threads=1, **OPTIONS)
     two = motionsim.evaluate(synth_takes, threads=2, **OPTIONS)
@@ -191,8 +213,16 @@ def test_write_report(runs, synth_takes, tmp_path):
         motionsim.evaluate(folder, **OPTIONS).write_report(folder)
 
 
-def test_errors_are_the_cli_messages(synth_takes):
+def test_errors_are_the_cli_messages(synth_takes, tmp_path):
+    manifest = tmp_path / "labels.csv"
+    manifest.write_text("file,movement\n" + "".join(f"{p.name},M\n" for p in synth_takes[:3]))
     cases = [
+        (dict(paths=synth_takes, labels=str(manifest)), ["--labels", str(manifest)], motionsim.InvalidInputError),
+        (dict(paths=synth_takes, labels=str(manifest), label_column="content"),
+         ["--labels", str(manifest), "--label-column", "content"], motionsim.InvalidInputError),
+        (dict(paths=synth_takes, labels=str(manifest), group="(.*)"),
+         ["--labels", str(manifest), "--group", "(.*)"], motionsim.UsageError),
+        (dict(paths=synth_takes, max_takes=2), ["--max-takes", "2"], motionsim.UsageError),
         (dict(paths=synth_takes[:3]), [], motionsim.IncompatibleError),  # one movement
         (dict(paths=synth_takes, bootstrap=-1), ["--bootstrap", "-1"], motionsim.UsageError),
         (dict(paths=[synth_takes[0].parent / "missing.bvh"]), [], motionsim.InvalidInputError),

@@ -207,53 +207,76 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
   // A clip scored as it is (every b, and an a of b's length) is in up to
   // 54 pairs: its own series, ranks and positions are computed once, in a
   // ScoringClip, rather than once per pair. Resampled clips are per pair.
+  // The pairs within one triplet are scored a chunk of triplets at a time,
+  // then the pairs across triplets (which use only each triplet's first two
+  // takes): only one chunk's ScoringClips are held at once, so memory stays
+  // that of a few dozen triplets however large the library. Shared or not,
+  // a pair's scores are the same bit for bit.
+  constexpr int kTripletsPerChunk = 32;
+  const int triplet_chunks =
+      (static_cast<int>(plan.triplets.size()) + kTripletsPerChunk - 1) / kTripletsPerChunk;
+  std::vector<std::vector<std::size_t>> chunks(static_cast<std::size_t>(triplet_chunks) + 1);
+  for (std::size_t i = 0; i < count; ++i) {
+    const ClipPair& pair = plan.sets.pairs[pairs[i]];
+    chunks[pair.a.triplet == pair.b.triplet ? pair.a.triplet / kTripletsPerChunk : triplet_chunks]
+        .push_back(i);
+  }
   const auto slot_of = [](const ClipRef& ref) { return ref.triplet * kClipsPerTriplet + ref.clip; };
   std::vector<std::unique_ptr<ScoringClip>> shared(plan.triplets.size() * kClipsPerTriplet);
-  std::vector<ClipRef> to_share;
   std::vector<char> wanted(shared.size(), 0);
-  for (int p : pairs) {
-    const ClipPair& pair = plan.sets.pairs[p];
-    const bool same_length = clips.clip(pair.a).frame_count() == clips.clip(pair.b).frame_count();
-    const auto want = [&](const ClipRef& ref) {
-      if (wanted[slot_of(ref)]) return;
-      wanted[slot_of(ref)] = 1;
-      to_share.push_back(ref);
-    };
-    if (same_length) want(pair.a);
-    want(pair.b);
-  }
-  tbb::parallel_for(std::size_t{0}, to_share.size(), [&](std::size_t i) {
-    const Motion& motion = clips.clip(to_share[i]);
-    JointPairing own =
-        pair_joints(motion.skeleton(), motion.skeleton(), options.joints, options.joint_overrides);
-    shared[slot_of(to_share[i])] =
-        std::make_unique<ScoringClip>(motion, std::move(own.a), own.root_a, plan.metrics);
-  });
   // A ScoringClip serves a pair when the pairing picked the same joints for that clip.
   const auto usable = [](const ScoringClip* clip, const Motion& motion,
                          const std::vector<int>& joints, int root) {
     return clip && clip->describes(motion, joints, root) ? clip : nullptr;
   };
-  tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
-    const ClipPair& pair = plan.sets.pairs[pairs[i]];
-    const Motion& a = clips.clip(pair.a);
-    const Motion& b = clips.clip(pair.b);
-    std::optional<Motion> resampled;
-    if (a.frame_count() != b.frame_count()) resampled = resample_uniform(a, b.frame_count(), mode);
-    const Motion& a_used = resampled ? *resampled : a;
-    JointPairing joints =
-        pair_joints(a_used.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
-    const ScoringClip* shared_a =
-        usable(shared[slot_of(pair.a)].get(), a_used, joints.a, joints.root_a);
-    const ScoringClip* shared_b = usable(shared[slot_of(pair.b)].get(), b, joints.b, joints.root_b);
-    PairScorer scorer(a_used, b, std::move(joints), shared_a, shared_b);
-    for (std::size_t k = 0; k < metric_count; ++k) {
-      MetricScore score = scorer.score(plan.metrics[k]);
-      out.raw[k][i] = score.score;
-      if (plan.metrics[k].is_distance()) out.per_joint[k][i] = std::move(score.per_joint);
+  for (const std::vector<std::size_t>& chunk : chunks) {
+    std::vector<ClipRef> to_share;
+    for (std::size_t i : chunk) {
+      const ClipPair& pair = plan.sets.pairs[pairs[i]];
+      const bool same_length = clips.clip(pair.a).frame_count() == clips.clip(pair.b).frame_count();
+      const auto want = [&](const ClipRef& ref) {
+        if (wanted[slot_of(ref)]) return;
+        wanted[slot_of(ref)] = 1;
+        to_share.push_back(ref);
+      };
+      if (same_length) want(pair.a);
+      want(pair.b);
     }
-    if (advance) advance();
-  });
+    tbb::parallel_for(std::size_t{0}, to_share.size(), [&](std::size_t i) {
+      const Motion& motion = clips.clip(to_share[i]);
+      JointPairing own = pair_joints(motion.skeleton(), motion.skeleton(), options.joints,
+                                     options.joint_overrides);
+      shared[slot_of(to_share[i])] =
+          std::make_unique<ScoringClip>(motion, std::move(own.a), own.root_a, plan.metrics);
+    });
+    tbb::parallel_for(std::size_t{0}, chunk.size(), [&](std::size_t c) {
+      const std::size_t i = chunk[c];
+      const ClipPair& pair = plan.sets.pairs[pairs[i]];
+      const Motion& a = clips.clip(pair.a);
+      const Motion& b = clips.clip(pair.b);
+      std::optional<Motion> resampled;
+      if (a.frame_count() != b.frame_count())
+        resampled = resample_uniform(a, b.frame_count(), mode);
+      const Motion& a_used = resampled ? *resampled : a;
+      JointPairing joints =
+          pair_joints(a_used.skeleton(), b.skeleton(), options.joints, options.joint_overrides);
+      const ScoringClip* shared_a =
+          usable(shared[slot_of(pair.a)].get(), a_used, joints.a, joints.root_a);
+      const ScoringClip* shared_b =
+          usable(shared[slot_of(pair.b)].get(), b, joints.b, joints.root_b);
+      PairScorer scorer(a_used, b, std::move(joints), shared_a, shared_b);
+      for (std::size_t k = 0; k < metric_count; ++k) {
+        MetricScore score = scorer.score(plan.metrics[k]);
+        out.raw[k][i] = score.score;
+        if (plan.metrics[k].is_distance()) out.per_joint[k][i] = std::move(score.per_joint);
+      }
+      if (advance) advance();
+    });
+    for (const ClipRef& ref : to_share) {
+      shared[slot_of(ref)].reset();
+      wanted[slot_of(ref)] = 0;
+    }
+  }
   return out;
 }
 

@@ -35,47 +35,67 @@ MapWalkPlan::MapWalkPlan(std::span<const double> values, std::span<const std::ui
   const std::size_t per_query =
       std::max<std::size_t>(1, max_boundaries / std::max<std::size_t>(1, values_.size()));
   complete_.assign(values_.size(), 0);
-  // Each query's blocks on their own (in parallel), then laid end to end.
-  std::vector<std::vector<Boundary>> lists(values_.size());
-  tbb::parallel_for(
-      tbb::blocked_range<std::int64_t>(0, size),
-      [&](const tbb::blocked_range<std::int64_t>& range) {
-        for (std::int64_t p = range.begin(); p != range.end(); ++p) {
-          std::vector<Boundary>& list = lists[p];
-          std::int64_t left = p - 1, right = p + 1;
-          // The lists start with a block of the query's set: a weight-0 one (the
-          // cursor not moved) when the walk starts with the other set.
-          int last_set = -1;
-          while (left >= 0 || right < size) {
-            std::int64_t new_left = left, new_right = right;
-            const int set = advance(p, new_left, new_right);
-            const Boundary boundary{static_cast<std::uint32_t>(new_left + 1),
-                                    static_cast<std::uint32_t>(new_right)};
-            if (set == last_set) {
-              // Two full-pool blocks of one set in a row: one block (the walk
-              // merges them whatever the weights), so the stored sets alternate.
-              list.back() = boundary;
-            } else {
-              if (list.empty() && set != in_a_[p]) {
-                list.push_back({static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(p + 1)});
-              }
-              if (list.size() >= per_query) break;  // the rest on the fly
-              list.push_back(boundary);
-              last_set = set;
-            }
-            left = new_left;
-            right = new_right;
-          }
-          complete_[p] = !(left >= 0 || right < size);
+  // Query p's stored blocks, each handed to `emit` (a Boundary); returns
+  // their count. Run twice: to count (so every list is laid out in place,
+  // with no second copy of the plan in memory), then to fill.
+  const auto walk = [&](std::int64_t p, auto&& emit) {
+    std::size_t count = 0;
+    Boundary last{};
+    std::int64_t left = p - 1, right = p + 1;
+    // The lists start with a block of the query's set: a weight-0 one (the
+    // cursor not moved) when the walk starts with the other set.
+    int last_set = -1;
+    bool stopped = false;
+    while (left >= 0 || right < size) {
+      std::int64_t new_left = left, new_right = right;
+      const int set = advance(p, new_left, new_right);
+      const Boundary boundary{static_cast<std::uint32_t>(new_left + 1),
+                              static_cast<std::uint32_t>(new_right)};
+      if (set == last_set) {
+        // Two full-pool blocks of one set in a row: one block (the walk
+        // merges them whatever the weights), so the stored sets alternate.
+        last = boundary;
+      } else {
+        if (count > 0) emit(count - 1, last);
+        if (count == 0 && set != in_a_[p]) {
+          last = {static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(p + 1)};
+          ++count;
+          emit(count - 1, last);
         }
-      });
+        if (count >= per_query) {  // the rest on the fly
+          stopped = true;
+          break;
+        }
+        last = boundary;
+        ++count;
+        last_set = set;
+      }
+      left = new_left;
+      right = new_right;
+    }
+    if (count > 0 && !stopped) emit(count - 1, last);
+    complete_[p] = !(left >= 0 || right < size);
+    return count;
+  };
+  std::vector<std::size_t> counts(values_.size());
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, size),
+                    [&](const tbb::blocked_range<std::int64_t>& range) {
+                      for (std::int64_t p = range.begin(); p != range.end(); ++p)
+                        counts[p] = walk(p, [](std::size_t, const Boundary&) {});
+                    });
   offset_.assign(values_.size() + 1, 0);
-  for (std::size_t p = 0; p < lists.size(); ++p) {
-    offset_[p + 1] = offset_[p] + lists[p].size();
-    max_blocks_ = std::max(max_blocks_, lists[p].size());
+  for (std::size_t p = 0; p < counts.size(); ++p) {
+    offset_[p + 1] = offset_[p] + counts[p];
+    max_blocks_ = std::max(max_blocks_, counts[p]);
   }
-  boundaries_.reserve(offset_.back());
-  for (const auto& list : lists) boundaries_.insert(boundaries_.end(), list.begin(), list.end());
+  boundaries_.resize(offset_.back());
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, size),
+                    [&](const tbb::blocked_range<std::int64_t>& range) {
+                      for (std::int64_t p = range.begin(); p != range.end(); ++p) {
+                        Boundary* const out = boundaries_.data() + offset_[p];
+                        walk(p, [out](std::size_t i, const Boundary& b) { out[i] = b; });
+                      }
+                    });
 }
 
 std::size_t MapWalkPlan::truncated_queries() const {
@@ -212,7 +232,7 @@ double MapWalkPlan::mean_average_precision(std::span<const int> weights,
       for (int set = own_set; !done && b != end; ++b, set ^= 1)
         visit(prefix[b->right] - prefix[b->left_end], set);
       // Past the stored blocks: find the next ones on the fly.
-      std::int64_t left = end[-1].left_end - 1, right = end[-1].right;
+      std::int64_t left = static_cast<std::int64_t>(end[-1].left_end) - 1, right = end[-1].right;
       while (!done && (left >= 0 || right < size)) {
         const int set = advance(p, left, right);
         visit(prefix[right] - prefix[left + 1], set);

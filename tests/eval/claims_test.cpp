@@ -38,7 +38,7 @@ std::vector<double> raw_scores(const PairSets& sets, const std::function<Pattern
   for (PairSet set : {PairSet::kAligned, PairSet::kNonAligned}) {
     std::vector<int> seen(kMovements, 0);
     for (int member : sets.of(set)) {
-      const int m = sets.pairs[member].a.movement;
+      const int m = sets.movement_of(sets.pairs[member].a);
       raw[member] = pattern_score(pattern_of(m), set == PairSet::kAligned, slot_of(m), seen[m]++);
     }
   }

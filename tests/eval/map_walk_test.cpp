@@ -144,19 +144,29 @@ TEST(MapWalkPlan, NonFiniteScoresAreLeftToThePlainWalk) {
   EXPECT_FALSE(MapWalkPlan(values, in_a).planned());
 }
 
-TEST(MapWalkPlan, PoolsBeyondSixteenBitCursorsUseThePlainWalk) {
-  // 70000 scores (one long run of A, a few B at the top): not planned, and
-  // still the plain walk's answer.
+TEST(MapWalkPlan, PoolsBeyondSixteenBitCursorsArePlannedToo) {
+  // 70000 scores (one long run of A, a few B at the top, ties of three):
+  // past 16-bit cursors, a library's pool; planned, with and without a cap
+  // small enough that every query continues on the fly (from cursor 0 on
+  // the left too), and still the plain walk's answer under weights.
   std::vector<double> values(70000);
   std::vector<std::uint8_t> in_a(values.size(), 1);
   for (std::size_t k = 0; k < values.size(); ++k) values[k] = static_cast<double>(k / 3);
   for (std::size_t k = values.size() - 5; k < values.size(); ++k) in_a[k] = 0;
+  for (std::size_t k = 0; k < 7; ++k) in_a[k * 9000 + 1] = 0;
   const MapWalkPlan plan(values, in_a);
-  EXPECT_FALSE(plan.planned());
+  const MapWalkPlan capped(values, in_a, values.size());  // one block per query
+  EXPECT_TRUE(plan.planned());
+  EXPECT_EQ(plan.truncated_queries(), 0u);
+  EXPECT_GT(capped.truncated_queries(), 0u);
   MapWorkspace workspace;
-  const std::vector<int> ones(values.size(), 1);
-  EXPECT_EQ(bits(plan.mean_average_precision(ones, workspace)),
-            bits(mean_average_precision_sorted(values, in_a, ones)));
+  std::vector<int> weights(values.size(), 1);
+  for (std::size_t k = 0; k < weights.size(); k += 7) weights[k] = (k / 7) % 3;  // 0, 1 or 2
+  for (const std::vector<int>& w : {std::vector<int>(values.size(), 1), weights}) {
+    const double plain = mean_average_precision_sorted(values, in_a, w);
+    EXPECT_EQ(bits(plan.mean_average_precision(w, workspace)), bits(plain));
+    EXPECT_EQ(bits(capped.mean_average_precision(w, workspace)), bits(plain));
+  }
 }
 
 // The evaluation's shape: 16 movements; a "similar" set of 36 pairs within

@@ -176,8 +176,8 @@ TEST_P(UnevenPairSets, CountsAndInvariants) {
   // Every triplet meets every other movement.
   for (std::size_t t = 0; t < k; ++t) {
     for (std::size_t m = 0; m < takes.size(); ++m) {
-      if (static_cast<int>(m) != movement_of[t])
-        EXPECT_TRUE(met.count({static_cast<int>(t), static_cast<int>(m)})) << t << " " << m;
+      if (static_cast<int>(m) == movement_of[t]) continue;
+      EXPECT_TRUE(met.count({static_cast<int>(t), static_cast<int>(m)})) << t << " " << m;
     }
   }
   // No Dissimilar pair twice: meetings of a pair of movements differ in at

@@ -13,11 +13,11 @@ namespace {
 EvaluationResult labelled_result() {
   EvaluationResult result;
   result.sets = build_pair_sets(2);
-  result.movements = {{"Walk", {"Walk_01", "Walk_02", "Walk_03"}},
-                      {"Run", {"Run_01", "Run_02", "Run_03"}}};
+  result.movements = {{"Walk", {"Walk_01", "Walk_02", "Walk_03"}, {}},
+                      {"Run", {"Run_01", "Run_02", "Run_03"}, {}}};
   for (int m = 0; m < 2; ++m) {
-    std::array<std::string, kClipsPerMovement> names;
-    for (int c = 0; c < kClipsPerMovement; ++c)
+    std::array<std::string, kClipsPerTriplet> names;
+    for (int c = 0; c < kClipsPerTriplet; ++c)
       names[c] = result.movements[m].name + "#" + std::to_string(c);
     result.clip_names.push_back(names);
   }
