@@ -27,6 +27,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(httplib 0.11 REQUIRED)  # cmake/Findhttplib.cmake: Debian's libcpp-httplib-dev
 
 add_library(motionsim_warnings INTERFACE)
 target_compile_options(motionsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

@@ -10,7 +10,7 @@ DEMO_DIR ?= $(BUILD)/demo
 # libassimp-dev is for one test only (the comparison with the former Assimp
 # FBX path, tests/io/fbx_assimp_test.cpp); the library does not use it.
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libdeflate-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev clang-format \
+                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev libcpp-httplib-dev clang-format \
                   nodejs chromium fonts-dejavu-core \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest \
                   python3-distributed python3-dask

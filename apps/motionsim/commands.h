@@ -16,5 +16,6 @@ void add_measure_command(CLI::App& app);
 void add_view_command(CLI::App& app);
 void add_index_command(CLI::App& app);
 void add_search_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
 
 }  // namespace motionsim::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   motionsim::cli::add_view_command(app);
   motionsim::cli::add_index_command(app);
   motionsim::cli::add_search_command(app);
+  motionsim::cli::add_serve_command(app);
 
   try {
     app.parse(argc, argv);

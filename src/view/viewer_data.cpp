@@ -16,8 +16,10 @@ namespace {
 
 constexpr std::string_view kWarpNames[kViewWarpCount] = {"dtw", "utw", "none"};
 
-ViewerClip make_clip(const Motion& motion, std::string name, const std::vector<int>& measured,
-                     int root) {
+}  // namespace
+
+ViewerClip make_viewer_clip(const Motion& motion, std::string name,
+                            const std::vector<int>& measured, int root) {
   ViewerClip clip;
   clip.name = std::move(name);
   clip.fps = motion.fps();
@@ -40,6 +42,8 @@ ViewerClip make_clip(const Motion& motion, std::string name, const std::vector<i
   }
   return clip;
 }
+
+namespace {
 
 // Eq. 1 per measured joint between a's frame map[j] and b's frame j.
 std::vector<float> joint_distances(const Motion& a, const Motion& b, const JointPairing& joints,
@@ -159,8 +163,8 @@ ViewerData build_viewer_data(const Motion& a, const Motion& b, const JointPairin
                      ? std::vector<Metric>(Metric::all().begin(), Metric::all().end())
                      : options.metrics;
   data.joint_labels = joints.names;
-  data.a = make_clip(a, std::move(name_a), joints.a, joints.root_a);
-  data.b = make_clip(b, std::move(name_b), joints.b, joints.root_b);
+  data.a = make_viewer_clip(a, std::move(name_a), joints.a, joints.root_a);
+  data.b = make_viewer_clip(b, std::move(name_b), joints.b, joints.root_b);
 
   const DtwResult warp = dynamic_time_warp(a, b, joints, options.dtw);
   data.dtw_path = warp.path;

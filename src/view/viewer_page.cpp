@@ -164,6 +164,8 @@ std::string base64_encode(std::string_view bytes) {
   return out;
 }
 
+std::string viewer_clip_json(const ViewerClip& clip) { return clip_json(clip).dump(); }
+
 std::string viewer_data_json(const ViewerData& data) {
   nlohmann::json out;
   out["format"] = "motionsim-viewer";

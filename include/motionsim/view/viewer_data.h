@@ -76,6 +76,11 @@ struct ViewerClip {
   int root = 0;
 };
 
+// One clip as the page draws it: `measured` and `root` index its skeleton
+// (a JointPairing's side). Also what `motionsim serve` sends for a clip.
+ViewerClip make_viewer_clip(const Motion& motion, std::string name,
+                            const std::vector<int>& measured, int root);
+
 struct ViewerAlignment {
   ViewWarp warp = ViewWarp::kDtw;
   // One entry per frame of B: the frame of A shown with it.

@@ -19,6 +19,10 @@ namespace motionsim {
 // arrays of numbers as base64 of little-endian Float32 / Int32 / Uint8.
 std::string viewer_data_json(const ViewerData& data);
 
+// One clip of that block ("a" or "b"), on its own (`motionsim serve`'s
+// GET /api/clips/{id}/motion).
+std::string viewer_clip_json(const ViewerClip& clip);
+
 // The whole page. `title` defaults to "A vs B".
 std::string viewer_html(const ViewerData& data, std::string_view title = {});
 

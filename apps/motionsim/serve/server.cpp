@@ -1,0 +1,118 @@
+#include "serve/server.h"
+
+#include "serve/http.h"
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "motionsim/core/error.h"
+#include "serve/connection_guard.h"
+#include "serve/http_error.h"
+#include "serve/routes.h"
+#include "serve/served_library.h"
+#include "serve/stop_signals.h"
+#include "serve/work_gate.h"
+
+namespace motionsim::cli::serve {
+namespace {
+
+// Every API response says which connection it answered while its handler
+// runs (ConnectionGuard), and carries the headers every response should.
+void add_common_handling(httplib::Server& server, const ServeOptions& options) {
+  httplib::Headers headers = {{"X-Content-Type-Options", "nosniff"},
+                              {"Referrer-Policy", "no-referrer"}};
+  if (!options.cors_origin.empty()) {
+    headers.emplace("Access-Control-Allow-Origin", options.cors_origin);
+    headers.emplace("Vary", "Origin");
+  }
+  server.set_default_headers(headers);
+  if (!options.cors_origin.empty()) {
+    server.Options(R"(/api/.*)", [](const httplib::Request&, httplib::Response& res) {
+      res.set_header("Access-Control-Allow-Methods", "GET, POST, OPTIONS");
+      res.set_header("Access-Control-Allow-Headers", "Content-Type");
+      res.status = 204;
+    });
+  }
+  // httplib's own refusals (no route 404, body too large 413, bad request
+  // 400, ...) come with an empty body: give them the API's JSON.
+  server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const int status = res.status;
+    const char* message = status == 404   ? "no such route (see docs/serve.md)"
+                          : status == 413 ? "the request body is larger than this server accepts"
+                          : status == 405 ? "method not allowed"
+                                          : "bad request";
+    write_error(res, status, message);
+  });
+  server.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
+        try {
+          std::rethrow_exception(error);
+        } catch (...) {
+          answer_current_exception(res, {});
+        }
+      });
+}
+
+}  // namespace
+
+void run_server(const ServeOptions& options) {
+  check_serve_options(options);
+  const auto started = std::chrono::steady_clock::now();
+  // Before any thread exists, so every thread inherits the blocked signals.
+  std::unique_ptr<httplib::Server> server = std::make_unique<httplib::Server>();
+  StopSignals signals([&server](int signal_number) {
+    std::cerr << "motionsim serve: " << (signal_number == SIGINT ? "interrupted" : "terminated")
+              << ", finishing the requests in flight\n";
+    server->stop();
+  });
+
+  const ServedLibrary library(options.index);
+  if (!is_loopback_host(options.host)) {
+    std::cerr << "motionsim serve: warning: listening on " << options.host
+              << ", not loopback: anyone who can reach it can read the library and run "
+                 "searches (there is no authentication)\n";
+  }
+  WorkGate gate(static_cast<std::size_t>(options.searches),
+                static_cast<std::size_t>(options.queue));
+
+  const std::size_t workers = static_cast<std::size_t>(options.workers);
+  server->new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
+  const time_t timeout = options.request_timeout_s;
+  server->set_read_timeout(std::min<time_t>(timeout, 5), 0);
+  server->set_write_timeout(std::min<time_t>(timeout, 5), 0);
+  server->set_keep_alive_timeout(std::min<time_t>(timeout, 5));
+  server->set_keep_alive_max_count(100);
+  server->set_payload_max_length(static_cast<std::size_t>(options.max_upload_mb) << 20);
+  add_common_handling(*server, options);
+
+  const int port = options.port == 0 ? server->bind_to_any_port(options.host)
+                                     : (server->bind_to_port(options.host, options.port)
+                                            ? options.port
+                                            : -1);
+  if (port < 0) {
+    throw Error(ErrorCode::kUsage, "cannot listen on " + options.host + ":" +
+                                       std::to_string(options.port) +
+                                       " (in use, or not an address of this machine)");
+  }
+  ConnectionGuard guard(port, std::chrono::seconds(options.request_timeout_s));
+  ServeContext context{options, library, gate, guard};
+  add_clip_routes(*server, context);
+  add_search_routes(*server, context);
+  add_view_routes(*server, context);
+  add_page_routes(*server, context);
+
+  const bool v6 = options.host.find(':') != std::string::npos;
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::cout << "motionsim serve: http://" << (v6 ? "[" : "") << options.host << (v6 ? "]" : "")
+            << ":" << port << "/ (" << library.size() << " clips, ready in "
+            << static_cast<int>(seconds * 1000) << " ms; Ctrl-C stops)" << std::endl;
+  server->listen_after_bind();
+  std::cerr << "motionsim serve: stopped (" << guard.cut() << " slow connections cut, "
+            << gate.refused() << " requests refused as busy)\n";
+}
+
+}  // namespace motionsim::cli::serve
