@@ -100,6 +100,11 @@ struct ViewerClip {
   std::array<float, 3> bounds_max{};
 };
 
+// One clip as the page draws it: `measured` and `root` index its skeleton
+// (a JointPairing's side). Also what `motionsim serve` sends for a clip.
+ViewerClip make_viewer_clip(const Motion& motion, std::string name,
+                            const std::vector<int>& measured, int root);
+
 struct ViewerAlignment {
   ViewWarp warp = ViewWarp::kDtw;
   // One entry per frame of B: the frame of A shown with it.
