@@ -43,17 +43,17 @@ include(cmake/sources.cmake)
 
 add_library(motionsim ${MOTIONSIM_SOURCES})
 add_library(motionsim::motionsim ALIAS motionsim)
+# The version header (motionsim/version.h), generated from project(VERSION)
+# into the build tree's include/ and installed beside the other headers.
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/motionsim/version.h @ONLY)
 target_include_directories(motionsim
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_features(motionsim PUBLIC cxx_std_20)
 target_link_libraries(motionsim
   PUBLIC Eigen3::Eigen
   PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json TBB::tbb $<BUILD_INTERFACE:motionsim_warnings>)
-# Only the file that records the version in what it writes gets it, so a
-# version bump does not rebuild the whole library.
-set_source_files_properties(src/search/index_writer.cpp PROPERTIES
-  COMPILE_DEFINITIONS MOTIONSIM_VERSION_STRING="${PROJECT_VERSION}")
 # libdeflate (Debian libdeflate-dev) inflates the FBX reader's compressed
 # arrays about twice as fast as zlib; without it the reader uses zlib.
 find_path(MOTIONSIM_LIBDEFLATE_INCLUDE_DIR libdeflate.h)

@@ -24,7 +24,6 @@ pybind11_add_module(motionsim_python MODULE NO_EXTRAS
 set_target_properties(motionsim_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${MOTIONSIM_PYTHON_PACKAGE_DIR})
-target_compile_definitions(motionsim_python PRIVATE MOTIONSIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(motionsim_python PRIVATE motionsim TBB::tbb motionsim_warnings)
 
 set(MOTIONSIM_PYTHON_FILES __init__.py _core.pyi py.typed
@@ -45,7 +44,7 @@ if(MOTIONSIM_BUILD_TESTS)
     "MOTIONSIM_PYTHON=${Python3_EXECUTABLE}"
     "MOTIONSIM_CLI=$<TARGET_FILE:motionsim_cli>"
     "MOTIONSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  foreach(suite core io correlation compare pairwise warp eval synth errors threads stubs install search distributed distributed_faults)
+  foreach(suite core io correlation compare pairwise warp eval synth errors threads stubs install search version distributed distributed_faults)
     add_test(NAME python.${suite}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)

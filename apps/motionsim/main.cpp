@@ -7,18 +7,20 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <new>
+#include <string>
 
 #include "cli_common.h"
 #include "commands.h"
 #include "malloc_tuning.h"
 #include "motionsim/core/error.h"
+#include "motionsim/version.h"
 
 int main(int argc, char** argv) {
   motionsim::cli::keep_freed_memory_for_reuse();
   CLI::App app{"motionsim: alignment and similarity of human motions (Randall et al. 2023)",
                "motionsim"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "motionsim 0.1.0");
+  app.set_version_flag("--version", "motionsim " + std::string(motionsim::kVersion));
   motionsim::cli::add_info_command(app);
   motionsim::cli::add_export_command(app);
   motionsim::cli::add_compare_command(app);

@@ -2,15 +2,12 @@
 // module. motionsim/__init__.py re-exports it; motionsim/_core.pyi types it.
 
 #include "bindings.h"
-
-#ifndef MOTIONSIM_VERSION
-#error "MOTIONSIM_VERSION must be defined by the build"
-#endif
+#include "motionsim/version.h"
 
 PYBIND11_MODULE(_core, m) {
   namespace python = motionsim::python;
   m.doc() = "motionsim's C++ library: see help(motionsim).";
-  m.attr("__version__") = MOTIONSIM_VERSION;
+  m.attr("__version__") = std::string(motionsim::kVersion);
   // Classes first: later files add methods to them.
   python::bind_errors(m);
   python::bind_core(m);

@@ -23,12 +23,9 @@
 
 #include "motionsim/core/error.h"
 #include "motionsim/core/motion.h"
+#include "motionsim/version.h"
 #include "search/index_format.h"
 #include "search/index_hash.h"
-
-#ifndef MOTIONSIM_VERSION_STRING
-#define MOTIONSIM_VERSION_STRING "unknown"
-#endif
 
 namespace motionsim {
 
@@ -499,7 +496,7 @@ IndexWriter::IndexWriter(std::string path, IndexMetadata metadata)
   impl.path = std::move(path);
   impl.metadata = std::move(metadata);
   impl.metadata.format_version = kIndexFormatVersion;
-  impl.metadata.created_by = std::string("motionsim ") + MOTIONSIM_VERSION_STRING;
+  impl.metadata.created_by = "motionsim " + std::string(kVersion);
   impl.metadata.created_at = creation_time();
   impl.metadata.summaries_version = std::string(search_summaries_version());
   if (impl.metadata.joint_selection.empty()) impl.metadata.joint_selection = "paper";
