@@ -10,7 +10,7 @@ DEMO_DIR ?= $(BUILD)/demo
 # libassimp-dev is for one test only (the comparison with the former Assimp
 # FBX path, tests/io/fbx_assimp_test.cpp); the library does not use it.
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libdeflate-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev clang-format \
+                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev clang-format clang-tidy \
                   nodejs chromium fonts-dejavu-core \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest \
                   python3-distributed python3-dask
@@ -22,7 +22,7 @@ BROWSER_TEST_MODULES = tests/browser/node_modules/.package-lock.json
 PYTHON ?= $(if $(VIRTUAL_ENV),$(VIRTUAL_ENV)/bin/python3,/usr/bin/python3)
 
 .PHONY: deps browser-deps configure build demo test bench paper install python python-uninstall clean \
-        format format-check
+        format format-check tidy
 
 # Installs only what is missing, so it needs root (or sudo) only the first time.
 deps:
@@ -99,3 +99,16 @@ format:
 
 format-check:
 	@clang-format --dry-run -Werror $(FORMAT_SOURCES) && echo "clang-format: $(words $(FORMAT_SOURCES)) files formatted"
+
+# clang-tidy (Debian's clang-tidy 14, run-clang-tidy) over the library's
+# sources (src/), with the checks in .clang-tidy (which says what is left
+# out and why), reading the build's compile_commands.json (the top
+# CMakeLists.txt sets CMAKE_EXPORT_COMPILE_COMMANDS). Fails on any finding.
+# A make target, not a CI step: it parses every source with Eigen and the
+# standard library again, about 14 s of CPU per file: some 17 CPU-minutes
+# for the 75 sources, about 9 minutes on a 2-core machine (CPU time
+# measured on the shared 2-core machine), on top of every CI run's build
+# and tests. Run it before sending a change to src/. (The compile database
+# holds GCC-only warning flags, hence -Wno-unknown-warning-option.)
+tidy: configure
+	run-clang-tidy -p $(BUILD) -quiet -j $(JOBS) -extra-arg=-Wno-unknown-warning-option '$(CURDIR)/src/.*\.cpp$$'

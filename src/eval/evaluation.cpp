@@ -177,6 +177,7 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
   std::vector<std::string> warnings = plan.warnings;
   {
     std::vector<const Motion*> pointers;
+    pointers.reserve(takes.size());
     for (const auto& take : takes) pointers.push_back(take.get());
     for (std::string& warning : duplicate_take_warnings(plan, find_duplicate_motions(pointers))) {
       warnings.push_back(std::move(warning));

@@ -66,7 +66,7 @@ std::vector<std::string> collect_take_files(const std::vector<std::string>& path
 }
 
 std::string movement_of(std::string_view path) {
-  const std::string stem = stem_of(path);
+  std::string stem = stem_of(path);  // not const: returned as is (moved)
   // Strip a trailing `_?\d+_?` by hand (clearer than a regex and no backtracking).
   std::size_t end = stem.size();
   if (end > 0 && stem[end - 1] == '_') --end;
@@ -93,7 +93,7 @@ std::string movement_of(std::string_view path, const std::string& group_regex) {
     throw_invalid_input(std::string(path), 0,
                         "file name does not match --group '" + group_regex + "'");
   }
-  const std::string movement = match.size() > 1 ? match[1].str() : match[0].str();
+  std::string movement = match.size() > 1 ? match[1].str() : match[0].str();
   if (movement.empty()) {
     throw_invalid_input(std::string(path), 0,
                         "--group '" + group_regex + "' matched an empty movement name");
@@ -122,8 +122,10 @@ TakeGrouping group_takes(const std::vector<std::string>& files,
     }
     if (count > 3) {
       std::string left_out;
-      for (std::size_t i = 3; i < count; ++i)
-        left_out += (i > 3 ? ", " : "") + fs::path(takes[i]).filename().string();
+      for (std::size_t i = 3; i < count; ++i) {
+        if (i > 3) left_out += ", ";
+        left_out += fs::path(takes[i]).filename().string();
+      }
       grouping.warnings.push_back("movement '" + name + "' has " + std::to_string(count) +
                                   " takes: using the first three, leaving out " + left_out);
     }

@@ -22,7 +22,7 @@ const std::vector<Channel> kRotationChannels = {Channel::kZrotation, Channel::kX
 const std::vector<Channel> kElbowChannels = {Channel::kXrotation, Channel::kZrotation,
                                              Channel::kYrotation};
 
-JointDesc joint(std::string name, HumanJoint parent, Eigen::Vector3d offset) {
+JointDesc joint(std::string name, HumanJoint parent, const Eigen::Vector3d& offset) {
   JointDesc desc;
   desc.name = std::move(name);
   desc.parent = static_cast<int>(parent);
