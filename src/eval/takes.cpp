@@ -122,10 +122,8 @@ TakeGrouping group_takes(const std::vector<std::string>& files,
     }
     if (count > 3) {
       std::string left_out;
-      for (std::size_t i = 3; i < count; ++i) {
-        if (i > 3) left_out += ", ";
-        left_out += fs::path(takes[i]).filename().string();
-      }
+      for (std::size_t i = 3; i < count; ++i)
+        left_out += (i > 3 ? ", " : "") + fs::path(takes[i]).filename().string();
       grouping.warnings.push_back("movement '" + name + "' has " + std::to_string(count) +
                                   " takes: using the first three, leaving out " + left_out);
     }
