@@ -24,7 +24,7 @@ constexpr std::string_view kWarpNames[kViewWarpCount] = {"dtw", "utw", "none"};
 constexpr double kStill = 1e-9;
 
 bool moves(const Motion& motion, int joint) {
-  const Eigen::Vector3d t0 = motion.translation(0, joint);
+  const Eigen::Vector3d& t0 = motion.translation(0, joint);
   const Eigen::Quaterniond q0 = motion.rotation(0, joint).normalized();
   const double reach = kStill * (1.0 + t0.norm());
   for (int f = 1; f < motion.frame_count(); ++f) {
