@@ -105,10 +105,11 @@ format-check:
 # out and why), reading the build's compile_commands.json (the top
 # CMakeLists.txt sets CMAKE_EXPORT_COMPILE_COMMANDS). Fails on any finding.
 # A make target, not a CI step: it parses every source with Eigen and the
-# standard library again, about 14 s of CPU per file: some 17 CPU-minutes
-# for the 75 sources, about 9 minutes on a 2-core machine (CPU time
-# measured on the shared 2-core machine), on top of every CI run's build
-# and tests. Run it before sending a change to src/. (The compile database
-# holds GCC-only warning flags, hence -Wno-unknown-warning-option.)
+# standard library again: 514 s of CPU for the 75 sources (about 7 s each),
+# so about 4.5 minutes on 2 idle cores, and it took 40 minutes on the shared
+# 2-core machine at a load average of 15-20 (/usr/bin/time on the command
+# below), on top of every CI run's build and tests. Run it before sending a
+# change to src/. (The compile database holds GCC-only warning flags, hence
+# -Wno-unknown-warning-option.)
 tidy: configure
 	run-clang-tidy -p $(BUILD) -quiet -j $(JOBS) -extra-arg=-Wno-unknown-warning-option '$(CURDIR)/src/.*\.cpp$$'
