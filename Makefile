@@ -10,7 +10,7 @@ DEMO_DIR ?= $(BUILD)/demo
 # libassimp-dev is for one test only (the comparison with the former Assimp
 # FBX path, tests/io/fbx_assimp_test.cpp); the library does not use it.
 DEBIAN_PACKAGES = cmake g++ make libeigen3-dev libcli11-dev nlohmann-json3-dev zlib1g-dev libdeflate-dev \
-                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev libcpp-httplib-dev clang-format \
+                  libgtest-dev libbenchmark-dev libtbb-dev libassimp-dev libcpp-httplib-dev clang-format clang-tidy \
                   nodejs chromium fonts-dejavu-core \
                   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-scipy python3-pytest \
                   python3-distributed python3-dask python3-pandas
@@ -22,7 +22,7 @@ BROWSER_TEST_MODULES = tests/browser/node_modules/.package-lock.json
 PYTHON ?= $(if $(VIRTUAL_ENV),$(VIRTUAL_ENV)/bin/python3,/usr/bin/python3)
 
 .PHONY: deps browser-deps configure build demo test bench paper bandai install python \
-        python-uninstall clean format format-check
+        python-uninstall clean format format-check tidy
 
 # Installs only what is missing, so it needs root (or sudo) only the first time.
 deps:
@@ -118,3 +118,17 @@ format:
 
 format-check:
 	@clang-format --dry-run -Werror $(FORMAT_SOURCES) && echo "clang-format: $(words $(FORMAT_SOURCES)) files formatted"
+
+# clang-tidy (Debian's clang-tidy 14, run-clang-tidy) over the library's
+# sources (src/), with the checks in .clang-tidy (which says what is left
+# out and why), reading the build's compile_commands.json (the top
+# CMakeLists.txt sets CMAKE_EXPORT_COMPILE_COMMANDS). Fails on any finding.
+# A make target, not a CI step: it parses every source with Eigen and the
+# standard library again: 514 s of CPU for the 75 sources (about 7 s each),
+# so about 4.5 minutes on 2 idle cores, and it took 40 minutes on the shared
+# 2-core machine at a load average of 15-20 (/usr/bin/time on the command
+# below), on top of every CI run's build and tests. Run it before sending a
+# change to src/. (The compile database holds GCC-only warning flags, hence
+# -Wno-unknown-warning-option.)
+tidy: configure
+	run-clang-tidy -p $(BUILD) -quiet -j $(JOBS) -extra-arg=-Wno-unknown-warning-option '$(CURDIR)/src/.*\.cpp$$'

@@ -194,6 +194,7 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
   std::vector<EvaluationWarning> warnings = plan.warnings;
   {
     std::vector<const Motion*> pointers;
+    pointers.reserve(takes.size());
     for (const auto& take : takes) pointers.push_back(take.get());
     for (EvaluationWarning& warning :
          duplicate_take_warnings(plan, find_duplicate_motions(pointers))) {
