@@ -130,6 +130,7 @@ struct MotionIndex::Impl {
   Range aux;
   std::vector<Rig> rigs;
   std::vector<IndexArrayInfo> arrays;
+  std::vector<IndexSectionInfo> sections;
   std::vector<ClipEntry> clips;
   // 0: not verified yet, 1: verified, 2: checksum mismatch.
   std::unique_ptr<std::atomic<std::uint8_t>[]> clip_state;
@@ -311,6 +312,8 @@ void MotionIndex::Impl::check_header_and_sections() {
       known[kind] = range;
     }
     all.push_back(range);
+    sections.push_back(
+        {name, range.offset, range.size, static_cast<SectionKind>(kind) != SectionKind::kData});
     if (static_cast<SectionKind>(kind) == SectionKind::kData) {
       // Clip blocks carry their own checksums (verified on first access).
       if (checksum != 0) corrupted("clip data section checksum field is not zero");
@@ -643,6 +646,8 @@ void MotionIndex::verify() const {
 }
 
 const std::vector<IndexArrayInfo>& MotionIndex::arrays() const { return impl_->arrays; }
+
+const std::vector<IndexSectionInfo>& MotionIndex::sections() const { return impl_->sections; }
 
 std::optional<std::size_t> MotionIndex::array_id(std::string_view name) const {
   for (std::size_t a = 0; a < impl_->arrays.size(); ++a) {

@@ -13,6 +13,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <array>
 #include <iostream>
 #include <memory>
@@ -170,6 +171,28 @@ double clip_duration_s(const ClipView& clip) {
   return clip.frame_count > 1 ? (clip.frame_count - 1) / clip.fps : 0.0;
 }
 
+double per_frame(std::uint64_t bytes, long long frames) {
+  return frames > 0 ? static_cast<double>(bytes) / static_cast<double>(frames) : 0.0;
+}
+
+std::string fixed_1(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", value);
+  return text;
+}
+
+nlohmann::json sections_json(const MotionIndex& index, long long frames) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const IndexSectionInfo& section : index.sections()) {
+    out.push_back({{"name", section.name},
+                   {"offset", section.offset},
+                   {"bytes", section.size},
+                   {"bytes_per_frame", per_frame(section.size, frames)},
+                   {"checked_on_open", section.checked_on_open}});
+  }
+  return out;
+}
+
 void run_info(const InfoOptions& options) {
   const MotionIndex index = MotionIndex::open(options.library);
   if (options.verify) index.verify();
@@ -228,6 +251,7 @@ void run_info(const InfoOptions& options) {
         {"rig_count", rigs.size()},
         {"summaries_version", metadata.summaries_version},
         {"arrays", arrays},
+        {"sections", sections_json(index, frames)},
         {"clips", listing}};
     if (options.verify) out["verified"] = true;
     print_json(out);
@@ -265,6 +289,12 @@ void run_info(const InfoOptions& options) {
             << "  rigs       " << rigs.size() << "\n"
             << "  arrays     " << (array_lines.empty() ? "none" : joined(array_lines))
             << " (summaries " << metadata.summaries_version << ")\n";
+  for (const IndexSectionInfo& section : index.sections()) {
+    std::cout << "  section    " << section.name << ": " << format_bytes(section.size) << ", "
+              << fixed_1(per_frame(section.size, frames)) << " B/frame, "
+              << (section.checked_on_open ? "checked on open" : "checked per clip on first use")
+              << "\n";
+  }
   if (options.verify) std::cout << "  verified   every clip's checksum matches\n";
   if (options.clips) {
     // Aligned columns: index, name, frames, fps, duration, path.

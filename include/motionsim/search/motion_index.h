@@ -58,6 +58,14 @@ struct IndexArrayInfo {
   std::size_t width = 0;    // values per clip when contiguous, else 0
 };
 
+// One section of the file (docs/index-format.md), in table order.
+struct IndexSectionInfo {
+  std::string name;  // "metadata", "summaries", "clip data", ...
+  std::uint64_t offset = 0;
+  std::uint64_t size = 0;
+  bool checked_on_open = true;  // false: the clip data, checked clip by clip on first use
+};
+
 class MotionIndex {
  public:
   // Maps and checks `path`. Throws Error(kInvalidInput) naming `path` for a
@@ -97,6 +105,9 @@ class MotionIndex {
   // clip i's array of that name, empty when clip i has none. An array kept
   // beside the clip's features is verified with them (as clip(i)).
   const std::vector<IndexArrayInfo>& arrays() const;
+  // The file's sections: what opening reads and hashes, and what it leaves
+  // for first use (`index info` prints them).
+  const std::vector<IndexSectionInfo>& sections() const;
   std::optional<std::size_t> array_id(std::string_view name) const;
   std::span<const double> clip_array(std::size_t i, std::size_t array_id) const;
   std::span<const double> clip_array(std::size_t i, std::string_view name) const;
