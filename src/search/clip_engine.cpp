@@ -216,7 +216,7 @@ std::vector<double> ClipEngine::bounds(int c) {
   out.push_back(bound_of(work.column_bound));
   if (options_.by == DtwCost::kAngular) {
     cell_bound_minima(clip, g, work, nullptr);
-    out.push_back(bound_of(work.column_bound));
+    out.push_back(std::max(bound_of(work.column_bound), work.path_total * scale_));
     return out;
   }
   fill_cells(c, g, work, nullptr, nullptr);

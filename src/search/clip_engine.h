@@ -40,8 +40,9 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band);
 // Per-thread scratch, reused from candidate to candidate.
 struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
-      segments, segments_first, joint_best, u, block_best;
+      segments, segments_first, joint_best, u, block_best, row, path;
   std::vector<float> bound_values_f;
+  double path_total = 0.0;  // stage 5's monotone path bound (angular), in cost units
 };
 
 struct Ranked {

@@ -255,12 +255,29 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
   work.column_min.assign(n, kInf);
   work.suffix.assign(n + 1, 0.0);
   for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  work.row.assign(n, kInf);
+  work.path.assign(n, kInf);
   double closed = 0.0;
   int next_column = 0;
   for (int i = 0; i < clip.frame_count; ++i) {
+    const int lo = g.band.lo[i];
+    const int hi = g.band.hi[i];
+    std::fill(work.row.begin() + lo, work.row.begin() + hi + 1, kInf);
     angular_cell_bound_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
-                           prepared_.component_major.data(), prepared_.stride, joints, g.band.lo[i],
-                           g.band.hi[i], work.column_min.data());
+                           prepared_.component_major.data(), prepared_.stride, joints, lo, hi,
+                           work.row.data());
+    // Column minima, and the monotone path bound: path[j] = the least sum of
+    // cell bounds over columns 0..j along first frames i(0) = 0 <= i(1) <=
+    // ... <= i(j) <= i (each in its window), which i*(j) is (docs/search.md).
+    // A cell's bound is the larger of its own and its column's bound from
+    // the stages before.
+    for (int j = lo; j <= hi; ++j) {
+      const double cell = work.row[j];
+      work.column_min[j] = std::min(work.column_min[j], cell);
+      const double before_j = j == 0 ? (i == 0 ? 0.0 : kInf) : work.path[j - 1];
+      const double through = std::max(cell, work.column_bound[j]) + before_j;
+      work.path[j] = std::min(work.path[j], through);
+    }
     const int before = next_column;
     while (next_column < n && g.row_hi[next_column] <= i) {
       double& bound = work.column_bound[next_column];
@@ -273,7 +290,8 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
       return false;
     }
   }
-  return true;
+  work.path_total = work.path[n - 1];
+  return !top || work.path_total * scale_ <= top->threshold();
 }
 
 bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK* top,
