@@ -8,12 +8,14 @@
 //       [--rerank METRIC] [--band F] [-k K] [--threads T] [--repeat R]
 //       [--gaps] [--vary V [--write-index OUT.msidx]] [--class-field F]
 //
-// Per class: median and 95th percentile of the pruned query time (best of R
-// runs per query), the brute force's median, the speed-up of each query
-// (brute / pruned) at its median and minimum, the mean pruned count per
-// stage and DTWs computed. Every pruned result is compared with the brute
-// force's (clip, distance, score); any difference is reported and makes the
-// exit status 1.
+// Per class: median and 95th percentile of the pruned query's wall time
+// (best of R runs per query), the brute force's median, the speed-up of each
+// query (brute / pruned) at its median and minimum, the CPU time of the
+// process's threads per pruned query and the CPU speed-up (the comparison
+// that survives a loaded machine), DTWs computed and the mean pruned count
+// per stage. --pruned-only skips the brute force (for a profiler). Every pruned result is compared
+// with the brute force's (clip, distance, score); any difference is reported and makes the exit
+// status 1.
 //
 // --gaps: for each query also the true distance of every candidate and each
 // bound of the cascade (detail::clip_mode_bounds, unabandoned), reported as
