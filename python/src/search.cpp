@@ -431,6 +431,18 @@ py::dict index_info_binding(py::object index_path, bool verify) {
   out["rig_count"] = rigs.size();
   out["summaries_version"] = metadata.summaries_version;
   out["arrays"] = arrays;
+  py::list sections;  // as `motionsim index info --json`
+  for (const IndexSectionInfo& section : index.sections()) {
+    py::dict entry;
+    entry["name"] = section.name;
+    entry["offset"] = section.offset;
+    entry["bytes"] = section.size;
+    entry["bytes_per_frame"] =
+        frames > 0 ? static_cast<double>(section.size) / static_cast<double>(frames) : 0.0;
+    entry["checked_on_open"] = section.checked_on_open;
+    sections.append(entry);
+  }
+  out["sections"] = sections;
   out["clips"] = listing;
   if (verify) out["verified"] = true;
   return out;
