@@ -13,8 +13,8 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <array>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <optional>
