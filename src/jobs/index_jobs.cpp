@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -106,6 +107,7 @@ IndexInfo run_index_info(const IndexInfoRequest& request) {
   info.bytes = index.file_size();
   info.joint_count = index.joint_count();
   info.arrays = index.arrays();
+  info.sections = index.sections();
   std::set<double> rates;
   std::set<const std::string*> rigs;
   for (const ClipView& clip : index.clips_unverified()) {  // directory fields only
@@ -127,6 +129,14 @@ IndexInfo run_index_info(const IndexInfoRequest& request) {
   return info;
 }
 
+namespace {
+
+double bytes_per_frame(std::uint64_t bytes, long long frames) {
+  return frames > 0 ? static_cast<double>(bytes) / static_cast<double>(frames) : 0.0;
+}
+
+}  // namespace
+
 std::string index_info_json(const IndexInfo& info, int indent) {
   const IndexMetadata& metadata = info.metadata;
   nlohmann::json map = nlohmann::json::object();
@@ -137,6 +147,14 @@ std::string index_info_json(const IndexInfo& info, int indent) {
                       {"summary", array.summary},
                       {"contiguous", array.contiguous},
                       {"width", array.width}});
+  }
+  nlohmann::json sections = nlohmann::json::array();
+  for (const IndexSectionInfo& section : info.sections) {
+    sections.push_back({{"name", section.name},
+                        {"offset", section.offset},
+                        {"bytes", section.size},
+                        {"bytes_per_frame", bytes_per_frame(section.size, info.frames)},
+                        {"checked_on_open", section.checked_on_open}});
   }
   nlohmann::json listing = nlohmann::json::array();
   for (const IndexClipInfo& clip : info.clips) {
@@ -165,6 +183,7 @@ std::string index_info_json(const IndexInfo& info, int indent) {
       {"rig_count", info.rig_count},
       {"summaries_version", metadata.summaries_version},
       {"arrays", arrays},
+      {"sections", sections},
       {"clips", listing}};
   if (info.verified) out["verified"] = true;
   return out.dump(indent);
@@ -201,6 +220,13 @@ std::string index_info_text(const IndexInfo& info, bool clips) {
       << "  rigs       " << info.rig_count << "\n"
       << "  arrays     " << (array_lines.empty() ? "none" : joined(array_lines)) << " (summaries "
       << metadata.summaries_version << ")\n";
+  for (const IndexSectionInfo& section : info.sections) {
+    char per_frame[32];
+    std::snprintf(per_frame, sizeof per_frame, "%.1f", bytes_per_frame(section.size, info.frames));
+    out << "  section    " << section.name << ": " << format_byte_size(section.size) << ", "
+        << per_frame << " B/frame, "
+        << (section.checked_on_open ? "checked on open" : "checked per clip on first use") << "\n";
+  }
   if (info.verified) out << "  verified   every clip's checksum matches\n";
   if (clips) {
     // Aligned columns: index, name, frames, fps, duration, path.

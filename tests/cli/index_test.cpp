@@ -117,6 +117,22 @@ TEST_F(IndexCli, InfoDescribesTheLibrary) {
   // Frame Time 0.0083333333: 12 frame intervals of that length.
   EXPECT_DOUBLE_EQ(json["clips"][0]["fps"].get<double>(), 1.0 / 0.0083333333);
   EXPECT_NEAR(json["clips"][0]["duration_s"].get<double>(), 12 * 0.0083333333, 1e-12);
+
+  // The sections tile the file after the header: their bytes add up to less
+  // than the file, each has a bytes-per-frame figure over the 42 frames, and
+  // the clip data is the one checked per clip (the text says the same).
+  ASSERT_FALSE(json["sections"].empty());
+  std::uint64_t section_bytes = 0;
+  bool per_clip = false;
+  for (const nlohmann::json& section : json["sections"]) {
+    const std::uint64_t bytes = section["bytes"].get<std::uint64_t>();
+    section_bytes += bytes;
+    EXPECT_DOUBLE_EQ(section["bytes_per_frame"].get<double>(), static_cast<double>(bytes) / 42.0);
+    if (!section["checked_on_open"].get<bool>()) per_clip = true;
+  }
+  EXPECT_LE(section_bytes, fs::file_size(library));
+  EXPECT_TRUE(per_clip);
+  EXPECT_NE(text.out.find("B/frame, checked per clip on first use"), std::string::npos) << text.out;
 }
 
 TEST_F(IndexCli, AddAppendsInPlaceAndReportsDuplicates) {

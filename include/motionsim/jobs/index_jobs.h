@@ -77,6 +77,7 @@ struct IndexInfo {
   std::uint64_t bytes = 0;
   int joint_count = 0;
   std::vector<IndexArrayInfo> arrays;
+  std::vector<IndexSectionInfo> sections;  // what opening checks, what is checked per clip
   std::vector<IndexClipInfo> clips;
   long long frames = 0;
   double duration_s = 0.0;
