@@ -32,8 +32,8 @@ SearchResult search_library(const ClipView& query, const SearchLibrary& library,
     result = detail::search_subsequences(query, library, options);
   } else {
     if (options.rerank) detail::check_euler(query, *options.rerank);
-    const std::size_t capacity = static_cast<std::size_t>(
-        options.rerank ? (options.shortlist > 0 ? options.shortlist : 5 * options.k) : options.k);
+    const std::size_t capacity =
+        static_cast<std::size_t>(options.rerank ? shortlist_size(options) : options.k);
     std::optional<detail::clip_mode::ClipEngine> engine;
     std::vector<detail::clip_mode::Ranked> ranked;
     detail::run_in_arena(options.threads, [&] { engine.emplace(query, library, options); });
