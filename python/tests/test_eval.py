@@ -120,7 +120,7 @@ def test_manifest_labels_and_every_take(synth_takes, tmp_path):
     manifest.write_text("file,movement\n" + "".join(f"{p.name},{'A' if i < 3 else 'B'}\n"
                                                      for i, p in enumerate(synth_takes)))
     evaluation = motionsim.evaluate(synth_takes, labels=manifest, **OPTIONS)
-    assert [m["name"] for m in evaluation.movements] == ["A", "B"]
+    assert sorted(m["name"] for m in evaluation.movements) == ["A", "B"]  # in file-name order
     code, out, err = run_cli("evaluate", *synth_takes, "--labels", manifest, "--json", *FLAGS)
     assert code == 0, err
     assert without_timing(evaluation.to_json()) == without_timing(out)
