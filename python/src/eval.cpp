@@ -150,8 +150,7 @@ std::shared_ptr<PyEvaluation> evaluate(
     py::object paths, py::object metrics, std::optional<std::string> group, const std::string& utw,
     py::object joints, py::object joint_map, std::optional<double> band, int bootstrap,
     std::uint64_t seed, int threads, bool timing, std::optional<std::string> take,
-    py::object labels, const std::string& label_column, bool ignore_unlabelled,
-    int max_takes) {
+    py::object labels, const std::string& label_column, bool ignore_unlabelled, int max_takes) {
   EvaluateRequest request =
       to_request(metrics, utw, joints, joint_map, band, bootstrap, seed, timing);
   request.options.take = take.value_or("");
