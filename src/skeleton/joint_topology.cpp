@@ -206,27 +206,29 @@ class Topology {
     return true;
   }
 
-  // Left of the body in frame k: up x forward, forward from the feet.
+  // Left of the body in frame k: up x forward, forward from the feet (ankle
+  // to toe) and the knees' bend (knee ahead of the hip-ankle line), not
+  // normalized: a frame where a foot points down or a leg is straight says
+  // little and weighs little.
   std::optional<Eigen::Vector3d> left(int k) const {
     Eigen::Vector3d forward = Eigen::Vector3d::Zero();
     for (const Limb& l : leg_) {
-      forward +=
-          l.beyond >= 0
-              ? Eigen::Vector3d(pos(k, l.beyond) - pos(k, l.lower))
-              : Eigen::Vector3d(pos(k, l.middle) - 0.5 * (pos(k, l.upper) + pos(k, l.lower)));
+      if (l.beyond >= 0) forward += pos(k, l.beyond) - pos(k, l.lower);
+      forward += pos(k, l.middle) - 0.5 * (pos(k, l.upper) + pos(k, l.lower));
     }
     forward -= forward.dot(kUp) * kUp;
     if (!(forward.norm() > 1e-9)) return std::nullopt;
-    return kUp.cross(forward.normalized());
+    return kUp.cross(forward);
   }
 
-  // Mean lateral offset of a limb's three joints from its branch point.
+  // Lateral offset of a limb's proximal joint (hip, shoulder) from its
+  // branch point, summed over the frames (the knee, ankle and hand swing
+  // forward and back far more than they sit to one side).
   double lateral(const Limb& l, int from) const {
     double sum = 0.0;
     for (int k = 0; k < frames_; ++k) {
       const std::optional<Eigen::Vector3d> side = left(k);
-      if (!side) continue;
-      for (int j : {l.upper, l.middle, l.lower}) sum += (pos(k, j) - pos(k, from)).dot(*side);
+      if (side) sum += (pos(k, l.upper) - pos(k, from)).dot(*side);
     }
     return sum;
   }

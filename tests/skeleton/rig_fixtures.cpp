@@ -11,7 +11,7 @@ namespace {
 
 using R = Role;
 
-std::string apply(const std::string& pattern, const std::string& side) {
+std::string substitute(const std::string& pattern, const std::string& side) {
   std::string out;
   for (char c : pattern) {
     if (c == '%')
@@ -31,8 +31,8 @@ RoleTable sided(const std::map<std::string, Role>& none) {
 void add_sides(RoleTable& table, const std::string& left_pattern, const std::string& right_pattern,
                const std::vector<std::pair<std::string, Role>>& words) {
   for (const auto& [word, role] : words) {
-    table[apply(left_pattern, word)] = {role, 1};
-    table[apply(right_pattern, word)] = {role, 2};
+    table[substitute(left_pattern, word)] = {role, 1};
+    table[substitute(right_pattern, word)] = {role, 2};
   }
 }
 
@@ -268,9 +268,9 @@ Motion renamed_motion(const Motion& base, const RoleTable& roles, const Conventi
     }
     const SidedRole r = it->second;
     names.push_back(
-        apply(convention.patterns[static_cast<int>(r.role)], r.side == 1   ? convention.left
-                                                             : r.side == 2 ? convention.right
-                                                                           : std::string()));
+        substitute(convention.patterns[static_cast<int>(r.role)], r.side == 1   ? convention.left
+                                                                  : r.side == 2 ? convention.right
+                                                                                : std::string()));
   }
   return renamed_motion(base, names, max_frames);
 }
