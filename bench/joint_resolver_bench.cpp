@@ -8,7 +8,9 @@
 // Research Motion dataset, CC BY-NC 4.0), its numbered copy (topology
 // alone finds the joints) and a BCU take. BM_PairJointsPaper: pair_joints
 // with the paper's joints on two clips, as every pair scorer calls it.
-// BM_SamplePosedFrames: what a loader adds to attach the posed frames.
+// BM_SamplePosedFrames: what a loader adds to sample the posed frames, and
+// BM_ResolveJointsRunningTopology: resolve_joints with the topology rule run
+// (a loader runs it once and stores its result).
 // Rigs whose data folder is absent are not registered.
 
 #include <benchmark/benchmark.h>
@@ -84,7 +86,21 @@ void sample(benchmark::State& state, std::shared_ptr<const Motion> motion) {
   state.counters["frames"] = motion->frame_count();
 }
 
+// resolve_joints on a skeleton carrying posed frames but no stored topology
+// result: the topology rule runs every time (what a loader adds once).
+void resolve_with_topology(benchmark::State& state, std::shared_ptr<const Motion> motion) {
+  const motionsim::Skeleton& loaded = motion->skeleton();
+  const motionsim::Skeleton posed = loaded.with_posed_positions(std::vector<Eigen::Vector3d>(
+      loaded.posed_positions().begin(), loaded.posed_positions().end()));
+  for (auto _ : state) {
+    const motionsim::JointResolution resolution = motionsim::resolve_joints(posed);
+    benchmark::DoNotOptimize(resolution.joints.data());
+  }
+}
+
 void register_rig(const std::string& name, std::shared_ptr<const Motion> motion) {
+  benchmark::RegisterBenchmark(("BM_ResolveJointsRunningTopology/" + name).c_str(),
+                               resolve_with_topology, motion);
   benchmark::RegisterBenchmark(("BM_ResolveJoints/" + name).c_str(), resolve, motion);
   benchmark::RegisterBenchmark(("BM_PairJointsPaper/" + name).c_str(), pair_paper, motion);
   benchmark::RegisterBenchmark(("BM_SamplePosedFrames/" + name).c_str(), sample, motion);
