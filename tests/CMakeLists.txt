@@ -18,7 +18,7 @@ function(motionsim_add_test module)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS ${module})
 endfunction()
 
-foreach(module core io skeleton rotation correlation distance metrics warp eval synth view report search jobs cli fuzz_regressions browser)
+foreach(module core io skeleton rotation correlation distance metrics warp eval synth view report search jobs cli serve fuzz_regressions browser)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -5,7 +5,7 @@
 # playwright-core is missing outside CI; under CI=true that is a failure.
 find_program(MOTIONSIM_NODE NAMES node nodejs)
 set(browser_artefacts ${PROJECT_BINARY_DIR}/browser-artefacts)
-foreach(name viewer viewer_bcu report)
+foreach(name viewer viewer_bcu report library)
   set(test_name browser_${name})
   if(MOTIONSIM_NODE)
     add_test(NAME ${test_name}

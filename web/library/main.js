@@ -72,7 +72,7 @@ function openUpload(clip) {
   form.file.files = transfer.files;
   form.clip.value = String(clip);
   const options = readOptions($("search-form"));
-  form.options.value = JSON.stringify({ by: options.by, ...(options.band !== undefined ? { band: options.band } : {}) });
+  form.options.value = JSON.stringify(options.band !== undefined ? { band: options.band } : {});
   form.submit();
 }
 

@@ -32,7 +32,7 @@ export function renderResults(table, report, query, options, openUpload) {
     const viewCell = document.createElement("td");
     if (query.clip !== undefined) {
       const link = document.createElement("a");
-      const params = new URLSearchParams({ clip: r.index_clip, query: query.clip, by: options.by || "angular" });
+      const params = new URLSearchParams({ clip: r.index_clip, query: query.clip });
       if (options.band !== undefined) params.set("band", options.band);
       link.href = "/view?" + params;
       link.target = "_blank";

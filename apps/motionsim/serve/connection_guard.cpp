@@ -6,8 +6,10 @@
 #include <sys/socket.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <set>
+#include <vector>
 
 namespace motionsim::cli::serve {
 namespace {
@@ -76,7 +78,8 @@ std::uint64_t ConnectionGuard::cut() const {
 }
 
 void ConnectionGuard::watch() {
-  const auto interval = std::min<std::chrono::milliseconds>(limit_ / 4, std::chrono::milliseconds(250));
+  const auto interval =
+      std::min<std::chrono::milliseconds>(limit_ / 4, std::chrono::milliseconds(250));
   std::unique_lock lock(mutex_);
   while (!stop_) {
     lock.unlock();
@@ -105,6 +108,15 @@ void ConnectionGuard::sweep() {
     closedir(dir);
   }
   std::lock_guard lock(mutex_);
+  // The connections waiting for a worker: the youngest ones not answered.
+  std::vector<Connection*> idle;
+  for (auto& [fd, c] : connections_) {
+    if (open.count(fd) && !answering_.count(c.peer) && !c.cut) idle.push_back(&c);
+  }
+  std::sort(idle.begin(), idle.end(),
+            [](const Connection* a, const Connection* b) { return a->seen > b->seen; });
+  const std::size_t waiting = static_cast<std::size_t>(std::max(0L, waiting_.load()));
+  for (std::size_t i = 0; i < idle.size() && i < waiting; ++i) idle[i]->seen = now;
   for (auto it = connections_.begin(); it != connections_.end();) {
     if (!open.count(it->first)) {
       answered_.erase(it->second.peer);

@@ -10,8 +10,12 @@
 // socket to the application. The guard finds the server's connections
 // itself (the process's sockets whose local port is the server's and that
 // have a peer) and learns from the handlers, by peer address, which
-// connection is being answered (never cut: a search may take long).
+// connection is being answered (never cut: a search may take long). A
+// connection still waiting for a worker is not being read yet: its time
+// starts when a worker takes it (the youngest `queued()` connections are
+// the ones waiting, the queue being first in, first out).
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -45,6 +49,11 @@ class ConnectionGuard {
 
   std::uint64_t cut() const;  // connections shut down so far
 
+  // Counts connections accepted but not yet taken by a worker; the server's
+  // task queue calls these.
+  void queued() { ++waiting_; }
+  void taken() { --waiting_; }
+
  private:
   using Clock = std::chrono::steady_clock;
   struct Connection {
@@ -59,10 +68,11 @@ class ConnectionGuard {
   const int port_;
   const std::chrono::milliseconds limit_;
   mutable std::mutex mutex_;
-  std::map<std::string, int> answering_;                 // peer -> handlers running
-  std::map<std::string, Clock::time_point> answered_;    // peer -> when its last handler ended
-  std::map<int, Connection> connections_;                // by file descriptor (watch thread only)
+  std::map<std::string, int> answering_;               // peer -> handlers running
+  std::map<std::string, Clock::time_point> answered_;  // peer -> when its last handler ended
+  std::map<int, Connection> connections_;              // by file descriptor (watch thread only)
   std::uint64_t cut_ = 0;
+  std::atomic<long> waiting_{0};
   bool stop_ = false;
   std::condition_variable wake_;
   std::thread thread_;

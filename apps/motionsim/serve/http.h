@@ -3,6 +3,7 @@
 // macro `_res` (*__res_state()) breaks Eigen headers included after it.
 // Every file of the server includes httplib through here.
 
+#include <httplib.h>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <httplib.h>

@@ -18,7 +18,8 @@ void write_error(httplib::Response& res, int status, const std::string& message,
   body["error"] = message;
   if (!problems.empty()) {
     nlohmann::json list = nlohmann::json::array();
-    for (const FieldProblem& p : problems) list.push_back({{"field", p.field}, {"message", p.message}});
+    for (const FieldProblem& p : problems)
+      list.push_back({{"field", p.field}, {"message", p.message}});
     body["problems"] = list;
   }
   res.status = status;

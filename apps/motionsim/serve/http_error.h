@@ -3,11 +3,11 @@
 // MESSAGE[, "problems": [{"field": F, "message": M}, ...]]} with a status
 // code that fits, never a stack trace or a server path.
 
-#include "serve/http.h"
-
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "serve/http.h"
 
 namespace motionsim::cli::serve {
 

@@ -38,14 +38,15 @@ void add_page_routes(httplib::Server& server, ServeContext&) {
   server.Get("/", [](const httplib::Request&, httplib::Response& res) {
     send_asset(res, *find_asset("index.html"));
   });
-  server.Get(R"(/library/([A-Za-z0-9_.-]+))", [](const httplib::Request& req, httplib::Response& res) {
-    const page::WebAsset* asset = find_asset(req.matches[1].str());
-    if (!asset) {
-      write_error(res, 404, "no such page file");
-      return;
-    }
-    send_asset(res, *asset);
-  });
+  server.Get(R"(/library/([A-Za-z0-9_.-]+))",
+             [](const httplib::Request& req, httplib::Response& res) {
+               const page::WebAsset* asset = find_asset(req.matches[1].str());
+               if (!asset) {
+                 write_error(res, 404, "no such page file");
+                 return;
+               }
+               send_asset(res, *asset);
+             });
 }
 
 }  // namespace motionsim::cli::serve

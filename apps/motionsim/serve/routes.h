@@ -2,11 +2,10 @@
 // The server's routes, registered by area (each in its own file), sharing
 // one context.
 
-#include "serve/http.h"
-
 #include <string>
 
 #include "serve/connection_guard.h"
+#include "serve/http.h"
 #include "serve/serve_options.h"
 #include "serve/served_library.h"
 #include "serve/work_gate.h"

@@ -8,8 +8,8 @@
 namespace motionsim::cli::serve {
 namespace {
 
-const std::set<std::string, std::less<>> kFields = {"clip", "k", "by", "band", "rerank",
-                                                    "shortlist", "subsequence"};
+const std::set<std::string, std::less<>> kFields = {"clip",   "k",         "by",         "band",
+                                                    "rerank", "shortlist", "subsequence"};
 
 struct Reader {
   const nlohmann::json& body;
@@ -93,9 +93,9 @@ ApiSearch api_search(const nlohmann::json& body, bool clip_allowed, std::size_t 
   Reader read{body, {}};
   for (const auto& [key, value] : body.items()) {
     if (!kFields.count(key)) {
-      read.problems.push_back(
-          {key.substr(0, 40), "unknown field '" + key.substr(0, 40) + "' (expected clip, k, by, "
-                              "band, rerank, shortlist, subsequence)"});
+      read.problems.push_back({key.substr(0, 40), "unknown field '" + key.substr(0, 40) +
+                                                      "' (expected clip, k, by, "
+                                                      "band, rerank, shortlist, subsequence)"});
     }
   }
   ApiSearch out;
@@ -125,26 +125,26 @@ ApiSearch api_search(const nlohmann::json& body, bool clip_allowed, std::size_t 
   if (request.k > kMaxK)
     problems.push_back({"k", "k must be at most " + std::to_string(kMaxK) + " on this server"});
   if (request.shortlist && *request.shortlist > kMaxShortlist) {
-    problems.push_back({"shortlist", "shortlist must be at most " +
-                                         std::to_string(kMaxShortlist) + " on this server"});
+    problems.push_back({"shortlist", "shortlist must be at most " + std::to_string(kMaxShortlist) +
+                                         " on this server"});
   }
   throw_problems(problems);
   return out;
 }
 
-ViewerOptions viewer_options(const nlohmann::json& body) {
-  nlohmann::json alignment = nlohmann::json::object();
-  for (const char* name : {"by", "band"}) {
-    if (body.contains(name)) alignment[name] = body[name];
+ViewRequest view_request(const nlohmann::json& body) {
+  Reader read{body, {}};
+  for (const auto& [key, value] : body.items()) {
+    if (!kFields.count(key))
+      read.problems.push_back({key.substr(0, 40), "unknown field '" + key.substr(0, 40) + "'"});
   }
-  alignment["clip"] = 0;
-  const SearchOptions search = api_search(alignment, true, 1).request.options();
-  ViewerOptions options;
-  options.dtw.cost = search.by;
-  options.dtw.band = search.band;
-  // The server's bound on one page's DTW matrix (the CLI's is 2^28 cells).
-  options.dtw.max_cells = std::int64_t{1} << 24;
-  return options;
+  ViewRequest request;
+  read.number("band", request.band);
+  throw_problems(read.problems);
+  std::vector<FieldProblem> problems;
+  for (const RequestProblem& p : request.validate()) problems.push_back({p.field, p.message});
+  throw_problems(problems);
+  return request;
 }
 
 }  // namespace motionsim::cli::serve

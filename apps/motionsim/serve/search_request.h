@@ -14,7 +14,7 @@
 #include <string_view>
 
 #include "motionsim/jobs/search_job.h"
-#include "motionsim/view/viewer_data.h"
+#include "motionsim/jobs/view_job.h"
 
 namespace motionsim::cli::serve {
 
@@ -36,8 +36,10 @@ struct ApiSearch {
 // form (a multipart `options` part must not name a clip).
 ApiSearch api_search(const nlohmann::json& body, bool clip_allowed, std::size_t clip_count);
 
-// The viewer's alignment for a result: the search's "by" and "band" (other
-// search fields are accepted and ignored), checked as the search's.
-ViewerOptions viewer_options(const nlohmann::json& body);
+// The view job's request for a result beside its query: the search's
+// "band" (the other search fields are accepted and ignored, so the page can
+// send its search's options); HttpError 400 listing the problems of
+// ViewRequest::validate().
+ViewRequest view_request(const nlohmann::json& body);
 
 }  // namespace motionsim::cli::serve

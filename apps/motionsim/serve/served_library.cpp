@@ -22,25 +22,25 @@ std::string folded(std::string_view text) {
 
 }  // namespace
 
-ServedLibrary::ServedLibrary(const std::string& path) : index_(MotionIndex::open(path)) {
-  folded_names_.reserve(index_.clip_count());
-  for (std::size_t i = 0; i < index_.clip_count(); ++i)
-    folded_names_.push_back(folded(index_.clip_unverified(i).name));
+ServedLibrary::ServedLibrary(const std::string& path) : search_(path) {
+  folded_names_.reserve(size());
+  for (const ClipView& clip : search_.clips()) folded_names_.push_back(folded(clip.name));
 }
 
 std::size_t ServedLibrary::clip_id(std::string_view text) const {
   std::size_t id = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), id);
   if (text.empty() || error != std::errc() || end != text.data() + text.size() || id >= size()) {
-    throw HttpError(404, "no clip with id '" + std::string(text.substr(0, 40)) + "' (ids are 0 to " +
-                             std::to_string(size() == 0 ? 0 : size() - 1) + ")");
+    throw HttpError(404, "no clip with id '" + std::string(text.substr(0, 40)) +
+                             "' (ids are 0 to " + std::to_string(size() == 0 ? 0 : size() - 1) +
+                             ")");
   }
   return id;
 }
 
 nlohmann::json ServedLibrary::clip_json(std::size_t id, bool details) const {
   // Directory fields only: checked when the index was opened.
-  const ClipView clip = index_.clip_unverified(id);
+  const ClipView clip = index().clip_unverified(id);
   nlohmann::json out;
   out["id"] = id;
   out["name"] = std::string(clip.name);
@@ -71,9 +71,9 @@ std::vector<std::size_t> ServedLibrary::matching(std::string_view q) const {
 }
 
 Motion ServedLibrary::source_motion(std::size_t id) const {
-  const ClipView clip = index_.clip_unverified(id);
+  const ClipView clip = index().clip_unverified(id);
   try {
-    return load_motion(std::string(clip.source_path), LoadOptions{index_.metadata().take});
+    return load_motion(std::string(clip.source_path), LoadOptions{index().metadata().take});
   } catch (const Error& e) {
     // The path is the server's: logged, not sent.
     std::cerr << "motionsim serve: clip " << id << ": " << e.what() << "\n";
@@ -92,9 +92,18 @@ void ServedLibrary::check_query_length(const Motion& query) const {
 
 JointPairing ServedLibrary::pair(const Motion& a, const Motion& b, const std::string& name_a,
                                  const std::string& name_b) const {
-  const IndexMetadata& metadata = index_.metadata();
+  const IndexMetadata& metadata = index().metadata();
   return pair_joints(a.skeleton(), b.skeleton(), metadata.selection(), metadata.joint_map, name_a,
                      name_b);
+}
+
+ViewReport ServedLibrary::view(std::size_t clip, const Motion& query, const std::string& query_name,
+                               ViewRequest request) const {
+  const IndexMetadata& metadata = index().metadata();
+  request.joints = metadata.selection();
+  const Motion result = source_motion(clip);
+  return run_view(result, query, request, std::string(index().clip_unverified(clip).name),
+                  query_name, metadata.joint_map);
 }
 
 }  // namespace motionsim::cli::serve

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "motionsim/core/motion.h"
+#include "motionsim/jobs/search_job.h"
+#include "motionsim/jobs/view_job.h"
 #include "motionsim/search/motion_index.h"
 #include "motionsim/skeleton/joint_map.h"
 
@@ -23,8 +25,10 @@ class ServedLibrary {
  public:
   explicit ServedLibrary(const std::string& path);  // throws as MotionIndex::open
 
-  const MotionIndex& index() const { return index_; }
-  std::size_t size() const { return index_.clip_count(); }
+  // The library's search job over the index, opened once for every request.
+  const SearchIndex& search_index() const { return search_; }
+  const MotionIndex& index() const { return search_.index(); }
+  std::size_t size() const { return search_.size(); }
 
   // The clip of id text `text` (decimal, < size()); HttpError 404 otherwise.
   std::size_t clip_id(std::string_view text) const;
@@ -46,9 +50,13 @@ class ServedLibrary {
   // The measured joints of the index's selection on two loaded rigs.
   JointPairing pair(const Motion& a, const Motion& b, const std::string& name_a,
                     const std::string& name_b) const;
+  // The library's view job (motionsim view RESULT QUERY) on the index's
+  // joints and joint map: clip `clip` aligned onto `query`.
+  ViewReport view(std::size_t clip, const Motion& query, const std::string& query_name,
+                  ViewRequest request) const;
 
  private:
-  MotionIndex index_;
+  SearchIndex search_;
   std::vector<std::string> folded_names_;  // lower-case names, for matching
 };
 

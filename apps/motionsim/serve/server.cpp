@@ -1,7 +1,5 @@
 #include "serve/server.h"
 
-#include "serve/http.h"
-
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -9,6 +7,7 @@
 
 #include "motionsim/core/error.h"
 #include "serve/connection_guard.h"
+#include "serve/http.h"
 #include "serve/http_error.h"
 #include "serve/routes.h"
 #include "serve/served_library.h"
@@ -17,6 +16,25 @@
 
 namespace motionsim::cli::serve {
 namespace {
+
+// httplib's pool, telling the connection guard which connections still wait
+// for a worker.
+class GuardedPool : public httplib::TaskQueue {
+ public:
+  GuardedPool(std::size_t workers, ConnectionGuard& guard) : pool_(workers), guard_(guard) {}
+  void enqueue(std::function<void()> fn) override {
+    guard_.queued();
+    pool_.enqueue([this, fn = std::move(fn)] {
+      guard_.taken();
+      fn();
+    });
+  }
+  void shutdown() override { pool_.shutdown(); }
+
+ private:
+  httplib::ThreadPool pool_;
+  ConnectionGuard& guard_;
+};
 
 // Every API response says which connection it answered while its handler
 // runs (ConnectionGuard), and carries the headers every response should.
@@ -78,8 +96,6 @@ void run_server(const ServeOptions& options) {
   WorkGate gate(static_cast<std::size_t>(options.searches),
                 static_cast<std::size_t>(options.queue));
 
-  const std::size_t workers = static_cast<std::size_t>(options.workers);
-  server->new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
   const time_t timeout = options.request_timeout_s;
   server->set_read_timeout(std::min<time_t>(timeout, 5), 0);
   server->set_write_timeout(std::min<time_t>(timeout, 5), 0);
@@ -87,17 +103,24 @@ void run_server(const ServeOptions& options) {
   server->set_keep_alive_max_count(100);
   server->set_payload_max_length(static_cast<std::size_t>(options.max_upload_mb) << 20);
   add_common_handling(*server, options);
+  // SO_REUSEADDR only (a restart may bind at once), not httplib's default
+  // SO_REUSEPORT, which would let a second server share the port unnoticed.
+  server->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
 
-  const int port = options.port == 0 ? server->bind_to_any_port(options.host)
-                                     : (server->bind_to_port(options.host, options.port)
-                                            ? options.port
-                                            : -1);
+  const int port = options.port == 0
+                       ? server->bind_to_any_port(options.host)
+                       : (server->bind_to_port(options.host, options.port) ? options.port : -1);
   if (port < 0) {
     throw Error(ErrorCode::kUsage, "cannot listen on " + options.host + ":" +
                                        std::to_string(options.port) +
                                        " (in use, or not an address of this machine)");
   }
   ConnectionGuard guard(port, std::chrono::seconds(options.request_timeout_s));
+  const std::size_t workers = static_cast<std::size_t>(options.workers);
+  server->new_task_queue = [workers, &guard] { return new GuardedPool(workers, guard); };
   ServeContext context{options, library, gate, guard};
   add_clip_routes(*server, context);
   add_search_routes(*server, context);

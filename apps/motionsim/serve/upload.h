@@ -3,11 +3,10 @@
 // the same readers as files on disk (load_motion_from_bytes), never written
 // anywhere.
 
-#include "serve/http.h"
-
 #include <string>
 
 #include "motionsim/core/motion.h"
+#include "serve/http.h"
 
 namespace motionsim::cli::serve {
 
