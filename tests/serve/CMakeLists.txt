@@ -5,7 +5,7 @@
 # motionsim_serve_load (run by hand) the 60 s one of docs/serve.md.
 add_library(motionsim_serve_load_run STATIC load_run.cpp)
 target_include_directories(motionsim_serve_load_run PUBLIC ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(motionsim_serve_load_run PUBLIC httplib::httplib Eigen3::Eigen
+target_link_libraries(motionsim_serve_load_run PUBLIC httplib::httplib
                                                nlohmann_json::nlohmann_json motionsim_warnings)
 add_executable(motionsim_serve_load load_main.cpp)
 target_link_libraries(motionsim_serve_load PRIVATE motionsim_serve_load_run)

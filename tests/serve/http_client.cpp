@@ -3,7 +3,6 @@
 #include <httplib.h>
 #include <strings.h>
 
-#include <Eigen/Core>  // before httplib.h (its <resolv.h> defines _res)
 
 namespace motionsim::testing {
 namespace {

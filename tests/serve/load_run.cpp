@@ -2,7 +2,6 @@
 
 #include <httplib.h>
 
-#include <Eigen/Core>  // before httplib.h (its <resolv.h> defines _res)
 #include <algorithm>
 #include <atomic>
 #include <chrono>

@@ -3,7 +3,8 @@
 // macro `_res` (*__res_state()) breaks Eigen headers included after it.
 // Every file of the server includes httplib through here.
 
-#include <httplib.h>
-
+// clang-format off
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <httplib.h>
+// clang-format on

@@ -84,6 +84,10 @@ void run_server(const ServeOptions& options) {
   StopSignals signals([&server](int signal_number) {
     std::cerr << "motionsim serve: " << (signal_number == SIGINT ? "interrupted" : "terminated")
               << ", finishing the requests in flight\n";
+    // httplib's stop() does nothing before listen has begun: a signal that
+    // comes right after the URL is printed waits for it (at most 5 s).
+    for (int i = 0; i < 100 && !server->is_running(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     server->stop();
   });
 
