@@ -109,14 +109,17 @@ void ConnectionGuard::sweep() {
   }
   std::lock_guard lock(mutex_);
   // The connections waiting for a worker: the youngest ones not answered.
-  std::vector<Connection*> idle;
+  // Seen in the same sweep, the later accepted has the higher descriptor
+  // (a new descriptor is the lowest free one).
+  std::vector<std::pair<int, Connection*>> idle;
   for (auto& [fd, c] : connections_) {
-    if (open.count(fd) && !answering_.count(c.peer) && !c.cut) idle.push_back(&c);
+    if (open.count(fd) && !answering_.count(c.peer) && !c.cut) idle.emplace_back(fd, &c);
   }
-  std::sort(idle.begin(), idle.end(),
-            [](const Connection* a, const Connection* b) { return a->seen > b->seen; });
+  std::sort(idle.begin(), idle.end(), [](const auto& a, const auto& b) {
+    return a.second->seen != b.second->seen ? a.second->seen > b.second->seen : a.first > b.first;
+  });
   const std::size_t waiting = static_cast<std::size_t>(std::max(0L, waiting_.load()));
-  for (std::size_t i = 0; i < idle.size() && i < waiting; ++i) idle[i]->seen = now;
+  for (std::size_t i = 0; i < idle.size() && i < waiting; ++i) idle[i].second->seen = now;
   for (auto it = connections_.begin(); it != connections_.end();) {
     if (!open.count(it->first)) {
       answered_.erase(it->second.peer);
