@@ -3,7 +3,6 @@
 #include <httplib.h>
 #include <strings.h>
 
-
 namespace motionsim::testing {
 namespace {
 
