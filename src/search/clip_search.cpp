@@ -85,16 +85,20 @@ std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& libr
 }
 }  // namespace detail
 
+DtwResult detail::plain_clip_dtw(const ClipView& library_clip, const ClipView& query, DtwCost by,
+                                 std::optional<double> band) {
+  const DtwBand geometry =
+      make_dtw_band(library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
+  const DtwTargetColumns columns(by == DtwCost::kAngular ? query.rotations : query.positions,
+                                 query.frame_count, query.joint_count, by);
+  const std::vector<double> prepared = prepared_values(library_clip, by);
+  const std::vector<double> cells = band_cells(geometry, columns, prepared);
+  return run_dtw(geometry, BandCellCosts(geometry, cells.data()));
+}
+
 double clip_distance(const ClipView& library_clip, const ClipView& query, DtwCost by,
                      std::optional<double> band) {
-  const detail::DtwBand geometry = detail::make_dtw_band(
-      library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
-  const detail::DtwTargetColumns columns(
-      by == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count,
-      query.joint_count, by);
-  const std::vector<double> prepared = detail::prepared_values(library_clip, by);
-  const std::vector<double> cells = detail::band_cells(geometry, columns, prepared);
-  const DtwResult warp = detail::run_dtw(geometry, detail::BandCellCosts(geometry, cells.data()));
+  const DtwResult warp = detail::plain_clip_dtw(library_clip, query, by, band);
   return detail::aligned_distance(library_clip, query, warp.input_frame_of_target, by);
 }
 

@@ -8,9 +8,8 @@
 #include "motionsim/core/error.h"
 #include "motionsim/metrics/pair_scorer.h"
 #include "motionsim/search/search.h"
-#include "search/band_cell_costs.h"
 #include "search/search_bounds.h"
-#include "warp/dtw_kernel.h"
+#include "search/search_engine.h"
 
 namespace motionsim {
 namespace detail {
@@ -53,14 +52,7 @@ double rerank_score(const ClipView& library_clip, const ClipView& query, const M
   if (!metric.is_correlation())
     throw_usage("a rerank metric must be a correlation, got " + metric.name());
   detail::check_euler(query, metric);
-  const detail::DtwBand geometry = detail::make_dtw_band(
-      library_clip.frame_count, query.frame_count, band, DtwOptions{}.max_cells);
-  const detail::DtwTargetColumns columns(
-      by == DtwCost::kAngular ? query.rotations : query.positions, query.frame_count,
-      query.joint_count, by);
-  const std::vector<double> prepared = detail::prepared_values(library_clip, by);
-  const std::vector<double> cells = detail::band_cells(geometry, columns, prepared);
-  const DtwResult warp = detail::run_dtw(geometry, detail::BandCellCosts(geometry, cells.data()));
+  const DtwResult warp = detail::plain_clip_dtw(library_clip, query, by, band);
   const Motion query_motion = clip_motion(query);
   return detail::correlation_of(library_clip, warp.input_frame_of_target, query_motion, query,
                                 metric);

@@ -62,6 +62,12 @@ double clip_box_bound_total(const PreparedQuery& query, std::span<const double> 
 double aligned_distance(const ClipView& library_clip, const ClipView& query,
                         std::span<const int> input_frame_of_target, DtwCost cost);
 
+// The library clip aligned onto the query by DTW computed plainly (band,
+// the whole band's cells, the recursion): what clip_distance and
+// rerank_score both start from.
+DtwResult plain_clip_dtw(const ClipView& library_clip, const ClipView& query, DtwCost by,
+                         std::optional<double> band);
+
 // Checks shared by both modes (Error(kUsage) / Error(kIncompatible)).
 void check_search_inputs(const ClipView& query, std::span<const ClipView> library,
                          const SearchOptions& options);
