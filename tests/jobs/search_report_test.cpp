@@ -49,7 +49,7 @@ TEST(SearchReport, JsonIsTheCommandsDocument) {
     "band": 0.25, "rerank": null, "excluded": "Walk_01",
     "results": [
       {"rank": 1, "clip": "Walk_03", "path": "/d/Walk_03.bvh", "distance": 0.125, "score": null,
-       "start_frame": 0, "end_frame": 59, "start_s": 0.0, "end_s": 0.4916666666666667,
+       "start_frame": 0, "end_frame": 59, "start_s": 0.0, "end_s": 0.49166666666666664,
        "index_clip": 3},
       {"rank": 2, "clip": "Walk_02", "path": "/d/Walk_02.bvh", "distance": 0.5, "score": null,
        "start_frame": 0, "end_frame": 29, "start_s": 0.0, "end_s": 0.9666666666666667,

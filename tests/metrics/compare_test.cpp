@@ -144,11 +144,13 @@ TEST(Compare, NoWarpRefusesDifferentLengthsNamingBothClips) {
 }
 
 TEST(Compare, EachClipUsesItsOwnJointMap) {
-  // b's rig calls the right knee "Knee_R": only b's map knows it.
+  // b's rig calls the right knee "Q17", a name that says nothing (and a
+  // clip built in memory carries no posed frames for the topology rule):
+  // only b's map knows it.
   const Motion a = testing::walking_clip(20);
   std::vector<JointDesc> descs = a.skeleton().descs();
   for (JointDesc& desc : descs) {
-    if (desc.name == "RightLeg") desc.name = "Knee_R";
+    if (desc.name == "RightLeg") desc.name = "Q17";
   }
   Motion b(std::make_shared<const Skeleton>(std::move(descs)), a.fps(), a.frame_count(),
            a.has_euler());
@@ -162,10 +164,10 @@ TEST(Compare, EachClipUsesItsOwnJointMap) {
   CompareOptions options;
   options.metrics = select_metrics(std::vector<std::string>{"angular"});
   EXPECT_THROW(compare_motions(a, b, options, "a", "b"), Error);
-  options.joint_map_b = {{"rknee", "Knee_R"}};
+  options.joint_map_b = {{"rknee", "Q17"}};
   const CompareResult result = compare_motions(a, b, options, "a", "b");
   EXPECT_EQ(result.scores[0].score, 0.0);  // the same motion under another name
-  EXPECT_EQ(b.skeleton().name(result.joints.b[7]), "Knee_R");
+  EXPECT_EQ(b.skeleton().name(result.joints.b[7]), "Q17");
 }
 
 }  // namespace

@@ -142,10 +142,11 @@ TEST(Pairwise, RefusalsNameTheClip) {
   two.metrics = select_metrics(std::vector<std::string>{"angular", "position"});
   EXPECT_THROW(pairwise_matrix(clips, two), Error);
 
-  // A rig whose right knee has another name: refused by name, unless its own map resolves it.
+  // A rig whose right knee has a name that says nothing (and no posed
+  // frames for the topology rule): refused, unless its own map resolves it.
   std::vector<JointDesc> descs = motions[2].skeleton().descs();
   for (JointDesc& desc : descs) {
-    if (desc.name == "RightLeg") desc.name = "Knee_R";
+    if (desc.name == "RightLeg") desc.name = "Q17";
   }
   const Motion& source = motions[2];
   Motion renamed(std::make_shared<const Skeleton>(std::move(descs)), source.fps(),
@@ -173,7 +174,7 @@ TEST(Pairwise, RefusalsNameTheClip) {
     EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
     EXPECT_NE(std::string(e.what()).find("odd_rig.bvh"), std::string::npos) << e.what();
   }
-  clips[2].joint_map = {{"rknee", "Knee_R"}};
+  clips[2].joint_map = {{"rknee", "Q17"}};
   check_pairwise_clip(clips[2], options);
   const std::vector<double> scores = score_clip_pairs(clips, pairs, options);
   // The renamed rig carries clip 2's motion: the same scores as clip 2 itself.
