@@ -88,6 +88,20 @@ function checkAgainstCli(rows, query, flags) {
   });
 }
 
+// The rows a preview canvas draws on: the figure's height as a fraction of
+// the canvas (in place, so a take that travels stays as tall as one on the spot).
+const drawnHeight = (page, row) => page.evaluate((r) => {
+  const canvas = document.querySelectorAll("#results tbody tr")[r].querySelector("canvas");
+  const data = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
+  let top = canvas.height, bottom = -1;
+  for (let y = 0; y < canvas.height; ++y) {
+    for (let x = 0; x < canvas.width; ++x) {
+      if (data[(y * canvas.width + x) * 4 + 3] > 0) { top = Math.min(top, y); bottom = y; }
+    }
+  }
+  return bottom < 0 ? 0 : (bottom - top + 1) / canvas.height;
+}, row);
+
 // Pixels of a preview canvas that are not its background.
 const drawnPixels = (page, row) => page.evaluate((r) => {
   const canvas = document.querySelectorAll("#results tbody tr")[r].querySelector("canvas");
@@ -96,6 +110,48 @@ const drawnPixels = (page, row) => page.evaluate((r) => {
   for (let i = 3; i < data.length; i += 4) if (data[i] > 0) ++n;
   return n;
 }, row);
+
+test("a preview draws a travelling take in place and leaves out a still ground root", async () => {
+  const { context, page, errors } = await openLibrary();
+  // A two-joint figure (hips over a foot, 1 m tall) walking 10 m along x, 5 m
+  // away in z from a ground root that stays at the origin (as a Bandai take
+  // walks away from its joint_Root): drawn from the whole take's bounds it
+  // would be a sliver, and with the root counted the 5 m would look like
+  // the vertical; in place it fills the canvas, and no bone joins it to the
+  // still root.
+  const result = await page.evaluate(async () => {
+    const { Preview } = await import("/library/preview.js");
+    const frames = 50;
+    const joints = 3;  // 0: still ground root, 1: hips, 2: foot
+    const positions = new Float32Array(frames * joints * 3);
+    for (let f = 0; f < frames; ++f) {
+      const x = (10 * f) / (frames - 1);
+      positions.set([0, 0, 0, x, 1, 5, x + 0.1 * Math.sin(f), 0, 5], f * joints * 3);
+    }
+    const bytes = new Uint8Array(positions.buffer);
+    let text = "";
+    for (const b of bytes) text += String.fromCharCode(b);
+    const clip = { joints: ["joint_Root", "Hips", "Foot"], parents: [-1, 0, 1], root: 1,
+                   staticRoots: [0], frames, fps: 30, positions: btoa(text) };
+    const canvas = document.createElement("canvas");
+    canvas.width = 96; canvas.height = 72;
+    const preview = new Preview(canvas, clip);
+    preview.draw(preview.start);
+    const data = canvas.getContext("2d").getImageData(0, 0, 96, 72).data;
+    let top = 72, bottom = -1, left = 96, right = -1;
+    for (let y = 0; y < 72; ++y) for (let x = 0; x < 96; ++x) {
+      if (data[(y * 96 + x) * 4 + 3] > 0) {
+        top = Math.min(top, y); bottom = y; left = Math.min(left, x); right = Math.max(right, x);
+      }
+    }
+    return { bones: preview.bones, height: (bottom - top + 1) / 72, left, right };
+  });
+  assert.deepEqual(result.bones, [[1, 2]], "only the hips-foot bone is drawn");
+  assert.ok(result.height > 0.8, `the walking figure fills its canvas height: ${JSON.stringify(result)}`);
+  assert.ok(result.left > 10 && result.right < 86, `and stays near the middle: ${result.left}-${result.right}`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
 
 test("lists and filters the library by name and by the labels in the names", async () => {
   const { context, page, errors, blocked } = await openLibrary();
@@ -129,6 +185,18 @@ test("clicking a clip searches with it, as motionsim search does; previews move;
   await page.waitForTimeout(400);
   const first = await page.evaluate(() => document.querySelector("#results canvas").toDataURL());
   assert.ok(await drawnPixels(page, 0) > 50, "the first preview draws a figure");
+  // At any one frame a figure may crouch or leap below its whole-take
+  // bounds; most stand near their full height.
+  await page.waitForFunction(() => [...document.querySelectorAll("#results canvas")].every((c) => {
+    const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    for (let i = 3; i < d.length; i += 4) if (d[i] > 0) return true;
+    return false;
+  }));
+  const heights = [];
+  for (let r = 0; r < 10; ++r) heights.push(await drawnHeight(page, r));
+  heights.sort((a, b) => a - b);
+  assert.ok(heights[0] > 0.3, `every preview fills a third of its canvas: ${heights}`);
+  assert.ok(heights[5] > 0.6, `the median preview fills most of its canvas: ${heights}`);
   await page.waitForTimeout(300);
   const later = await page.evaluate(() => document.querySelector("#results canvas").toDataURL());
   assert.notEqual(first, later, "the preview is animated");

@@ -57,6 +57,7 @@ std::string LoadReport::json() const {
   out["requests"] = requests;
   out["searches"] = searches;
   out["errors"] = errors;
+  out["retried"] = retried;
   nlohmann::json by_status = nlohmann::json::object();
   for (const auto& [status, count] : statuses) by_status[std::to_string(status)] = count;
   out["statuses"] = by_status;
@@ -106,16 +107,28 @@ LoadReport run_load(const LoadPlan& plan) {
       client.set_read_timeout(120, 0);
       std::vector<double> mine, my_searches;
       std::map<int, std::int64_t> statuses;
+      std::int64_t my_retries = 0;
       std::string first_error;
       while (Clock::now() < end) {
         const unsigned kind = rng() % 10;
         const Clock::time_point t0 = Clock::now();
-        const httplib::Result result =
-            kind < 8
-                ? client.Post("/api/search", search_body(rng, plan.clip_count), "application/json")
-            : kind == 8
-                ? client.Get("/api/clips?limit=50&q=" + std::to_string(rng() % 10))
-                : client.Get("/api/clips/" + std::to_string(rng() % plan.clip_count) + "/motion");
+        const std::string body = search_body(rng, plan.clip_count);
+        const std::string get =
+            kind == 8 ? "/api/clips?limit=50&q=" + std::to_string(rng() % 10)
+                      : "/api/clips/" + std::to_string(rng() % plan.clip_count) + "/motion";
+        const auto send = [&] {
+          return kind < 8 ? client.Post("/api/search", body, "application/json") : client.Get(get);
+        };
+        httplib::Result result = send();
+        // A reused keep-alive connection that the server closed as the
+        // request went out gives no reply at all; browsers send such a
+        // request again on a new connection, and so does this client, once,
+        // counting it (httplib 0.11's server closes connections so now and
+        // then: 0-7 of 2,500 requests in the CI run).
+        if (!result) {
+          ++my_retries;
+          result = send();
+        }
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         const int status = result ? result->status : -1;
         ++statuses[status];
@@ -133,6 +146,7 @@ LoadReport run_load(const LoadPlan& plan) {
         report.statuses[status] += count;
         if (status != 200) report.errors += count;
       }
+      report.retried += my_retries;
       if (report.first_error.empty()) report.first_error = first_error;
     });
   }

@@ -26,7 +26,8 @@ struct LoadPlan {
 struct LoadReport {
   std::int64_t requests = 0;
   std::int64_t searches = 0;
-  std::int64_t errors = 0;               // no reply, or a status other than 200
+  std::int64_t errors = 0;   // no reply, or a status other than 200
+  std::int64_t retried = 0;  // requests sent again after no reply on a reused connection
   std::map<int, std::int64_t> statuses;  // -1: no reply
   double seconds = 0.0;
   double per_second = 0.0;

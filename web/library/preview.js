@@ -1,8 +1,10 @@
 // A small animated stick figure of a clip (GET /api/clips/{id}/motion: the
-// viewer's clip data), drawn on a canvas from the front, fitted to the
-// clip's bounds over the whole take. Joints that never move and have no
-// parent (a static ground root, such as Bandai's joint_Root) are not drawn
-// as bones.
+// viewer's clip data), drawn on a canvas from the front and in place: the
+// root's horizontal travel is taken out of every frame, so a walk across a
+// room stays as large in its thumbnail as a wave on the spot. The figure is
+// fitted to its in-place bounds over the whole take. Joints the library
+// marks as still roots (clip.staticRoots, such as Bandai's joint_Root) are
+// not drawn, nor their bones.
 
 function decodeF32(base64) {
   const text = atob(base64);
@@ -11,28 +13,13 @@ function decodeF32(base64) {
   return new Float32Array(bytes.buffer);
 }
 
-function staticRoots(clip, positions) {
-  const joints = clip.joints.length;
-  const still = new Set();
-  for (let j = 0; j < joints; ++j) {
-    if (clip.parents[j] !== -1) continue;
-    let moves = false;
-    for (let f = 1; f < clip.frames && !moves; ++f) {
-      for (let c = 0; c < 3; ++c) {
-        if (positions[(f * joints + j) * 3 + c] !== positions[j * 3 + c]) { moves = true; break; }
-      }
-    }
-    if (!moves) still.add(j);
-  }
-  return still;
-}
-
-// The vertical axis: the one along which the figure is tallest on frame 0.
-function upAxis(clip, positions) {
-  const joints = clip.joints.length;
+// The vertical axis: the one along which the drawn joints (still roots left
+// out: a ground node at the origin, metres from a figure that walked away,
+// would make the walk's axis look tallest) spread most on frame 0.
+function upAxis(clip, positions, drawn) {
   const extent = [0, 1, 2].map((c) => {
     let lo = Infinity, hi = -Infinity;
-    for (let j = 0; j < joints; ++j) {
+    for (const j of drawn) {
       const v = positions[j * 3 + c];
       lo = Math.min(lo, v); hi = Math.max(hi, v);
     }
@@ -46,14 +33,21 @@ export class Preview {
     this.canvas = canvas;
     this.clip = clip;
     this.positions = decodeF32(clip.positions);
-    const still = staticRoots(clip, this.positions);
+    const still = new Set(clip.staticRoots || []);
     this.bones = [];
     clip.parents.forEach((p, j) => { if (p >= 0 && !still.has(p)) this.bones.push([p, j]); });
-    this.up = upAxis(clip, this.positions);
+    this.up = upAxis(clip, this.positions, new Set(this.bones.flat()));
     this.side = this.up === 0 ? 2 : 0;
     this.fit();
     this.frame = 0;
     this.start = performance.now();
+  }
+
+  // Joint k's horizontal coordinate at frame f, relative to the root's.
+  sideAt(f, k) {
+    const joints = this.clip.joints.length;
+    const p = this.positions;
+    return p[(f * joints + k) * 3 + this.side] - p[(f * joints + this.clip.root) * 3 + this.side];
   }
 
   fit() {
@@ -61,9 +55,11 @@ export class Preview {
     const joints = clip.joints.length;
     let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
     for (let f = 0; f < clip.frames; ++f) {
-      for (const [, j] of this.bones) {
-        const x = positions[(f * joints + j) * 3 + this.side], y = positions[(f * joints + j) * 3 + this.up];
-        x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+      for (const bone of this.bones) {
+        for (const j of bone) {  // both ends: a bone's parent may be no bone's child
+          const x = this.sideAt(f, j), y = positions[(f * joints + j) * 3 + this.up];
+          x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+        }
       }
     }
     this.bounds = { x0, x1, y0, y1 };
@@ -84,7 +80,7 @@ export class Preview {
     ctx.lineCap = "round";
     ctx.beginPath();
     for (const [p, j] of this.bones) {
-      const at = (k) => [w / 2 + (positions[(f * joints + k) * 3 + this.side] - cx) * scale,
+      const at = (k) => [w / 2 + (this.sideAt(f, k) - cx) * scale,
                          h / 2 - (positions[(f * joints + k) * 3 + this.up] - cy) * scale];
       const [ax, ay] = at(p), [bx, by] = at(j);
       ctx.moveTo(ax, ay);
