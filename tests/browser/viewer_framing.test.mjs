@@ -149,8 +149,7 @@ test("a synthetic pair under a still ground root: root not drawn, whole take fra
   await opened.context.close();
 });
 
-// For now with the joint map the resolver will make unnecessary
-// (/work/bandai_joint_map.csv, or MOTIONSIM_BANDAI_JOINT_MAP).
+// No joint map: the resolver reads the Bandai rig's names.
 test("a Bandai Namco pair (CC BY-NC 4.0): joint_Root not drawn, framed, 30 fps", async (t) => {
   const dir = join(shared, "bandai-namco", "dataset-2");
   const A = join(dir, "dataset-2_walk_normal_001.bvh"), B = join(dir, "dataset-2_walk_normal_002.bvh");
@@ -159,9 +158,8 @@ test("a Bandai Namco pair (CC BY-NC 4.0): joint_Root not drawn, framed, 30 fps",
     t.skip("the Bandai Namco takes are not in " + dir);
     return;
   }
-  const map = process.env.MOTIONSIM_BANDAI_JOINT_MAP || "/work/bandai_joint_map.csv";
   const file = join(out, "bandai-walk.html");
-  runCliOk(["view", A, B, "-o", file, ...(existsSync(map) ? ["--joint-map", map] : [])]);
+  runCliOk(["view", A, B, "-o", file]);
   const opened = await openViewer(file);
   const { page } = opened;
   const data = await page.evaluate(() => {

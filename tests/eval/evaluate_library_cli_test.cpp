@@ -185,12 +185,8 @@ TEST(EvaluateBandai, ManifestFromFileNamesOnTwoContents) {
   }
   ASSERT_EQ(per_class.size(), 4u);
   testing::write_text_file(dir.file("labels.csv"), text);
-  // Until the joint resolver lands, the rig's map (not committed) is passed
-  // when it is there.
-  std::string map;
-  if (fs::exists("/work/bandai_joint_map.csv")) map = " --joint-map /work/bandai_joint_map.csv";
   const std::string common = "evaluate" + inputs + " --labels '" + dir.file("labels.csv") + "'" +
-                             map + " --metric angular --bootstrap 20 --json --no-timing";
+                             " --metric angular --bootstrap 20 --json --no-timing";
   const testing::CliResult styles = testing::run_cli(common + " --label-column content_style");
   ASSERT_EQ(styles.exit_code, 0) << styles.err;
   const nlohmann::json a = nlohmann::json::parse(styles.out);

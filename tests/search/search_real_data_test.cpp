@@ -8,15 +8,11 @@
 // candidates many: the case the generated libraries of search_test.cpp do
 // not reach.
 //
-// Joint map: until the joint resolver lands the Bandai rig needs one; the
-// test reads MOTIONSIM_BANDAI_JOINT_MAP or ../bandai_joint_map.csv next to
-// the project when present, and otherwise indexes without a map (which works
-// once the resolver knows the rig).
+// No joint map: the resolver reads the Bandai rig's names.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -38,15 +34,6 @@ fs::path bandai_dir() {
       testing::source_dir().parent_path() / "shared" / "data" / "bandai-namco" / "dataset-2";
   std::error_code ec;
   return fs::is_directory(dir, ec) ? dir : fs::path();
-}
-
-JointMapOverrides bandai_joint_map() {
-  fs::path map;
-  if (const char* env = std::getenv("MOTIONSIM_BANDAI_JOINT_MAP")) map = env;
-  if (map.empty()) map = testing::source_dir().parent_path() / "bandai_joint_map.csv";
-  std::error_code ec;
-  if (!fs::is_regular_file(map, ec)) return {};
-  return load_joint_map_csv(map.string());
 }
 
 // `dataset-2_{content}_{style}_NNN`: the content.
@@ -81,7 +68,6 @@ TEST(SearchRealData, BandaiPrunedEqualsBruteForceForEveryClass) {
   for (std::size_t f = 0; f < files.size(); f += 3) taken.push_back(files[f]);
   testing::TempDir tmp;
   IndexBuildOptions build;
-  build.joint_map = bandai_joint_map();
   const IndexBuildReport report = build_index(taken, tmp.file("bandai.msidx"), build);
   ASSERT_TRUE(report.skipped.empty()) << report.skipped.front().error;
   const MotionIndex index = MotionIndex::open(tmp.file("bandai.msidx"));

@@ -104,9 +104,4 @@ std::string bandai_dataset_dir() {
   return std::filesystem::is_directory(dir) ? dir.string() : std::string();
 }
 
-std::string bandai_joint_map() {
-  const auto map = source_dir().parent_path() / "bandai_joint_map.csv";
-  return std::filesystem::is_regular_file(map) ? map.string() : std::string();
-}
-
 }  // namespace motionsim::testing

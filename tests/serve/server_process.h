@@ -38,10 +38,8 @@ class ServerProcess {
   std::string stderr_path_;
 };
 
-// The Bandai Namco subset (dataset-2) next to the project, or empty; the
-// joint map while the joint resolver has not landed (empty when absent).
+// The Bandai Namco subset (dataset-2) next to the project, or empty.
 std::string bandai_dataset_dir();
-std::string bandai_joint_map();
 
 }  // namespace motionsim::testing
 
