@@ -81,13 +81,18 @@ paper: build
 # results. BANDAI_JOINT_MAP=FILE adds --joint-map FILE for the rig.
 BANDAI ?= ../shared/data/bandai-namco/dataset-2
 BANDAI_OUT ?= $(BUILD)/bandai
+# Point values by default, as docs/evaluation.md gives them: the bootstrap
+# MAP of pools this size (15-22 k scores) costs seconds per resample, so
+# 1000 resamples take hours (docs/evaluation.md, "Libraries of hundreds or
+# thousands of takes"); BANDAI_BOOTSTRAP=1000 asks for the intervals anyway.
+BANDAI_BOOTSTRAP ?= 0
 BANDAI_JOINT_MAP ?=
 bandai: build
 	mkdir -p $(BANDAI_OUT)
 	python3 scripts/bandai_labels.py $(BANDAI) $(BANDAI_OUT)/labels.csv
 	for column in content_style content; do \
 	  $(BUILD)/motionsim evaluate $(BANDAI) --labels $(BANDAI_OUT)/labels.csv --label-column $$column \
-	    $(if $(BANDAI_JOINT_MAP),--joint-map $(BANDAI_JOINT_MAP)) \
+	    $(if $(BANDAI_JOINT_MAP),--joint-map $(BANDAI_JOINT_MAP)) --bootstrap $(BANDAI_BOOTSTRAP) \
 	    --report $(BANDAI_OUT)/$$column > $(BANDAI_OUT)/$$column.md || exit 1; \
 	done
 	@echo "Reports: $(BANDAI_OUT)/content_style/report.html, $(BANDAI_OUT)/content/report.html"
