@@ -11,8 +11,7 @@ namespace motionsim {
 
 std::vector<RequestProblem> AlignRequest::validate() const {
   std::vector<RequestProblem> problems;
-  if (!parse_dtw_cost(cost))
-    problems.push_back({"cost", "unknown cost '" + cost + "' (expected angular or position)"});
+  check_dtw_cost("cost", cost, problems);
   check_band(band, problems);
   return problems;
 }

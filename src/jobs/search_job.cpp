@@ -16,8 +16,7 @@ namespace motionsim {
 std::vector<RequestProblem> SearchRequest::validate() const {
   std::vector<RequestProblem> problems;
   if (k < 1) problems.push_back({"k", "k must be at least 1, got " + std::to_string(k)});
-  if (!parse_dtw_cost(by))
-    problems.push_back({"by", "unknown by '" + by + "' (expected angular or position)"});
+  check_dtw_cost("by", by, problems);
   check_band(band, problems);
   if (rerank) {
     const std::optional<Metric> metric = Metric::parse(*rerank);

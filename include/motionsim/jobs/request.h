@@ -31,6 +31,10 @@ void throw_if_invalid(std::span<const RequestProblem> problems);
 void check_band(const std::optional<double>& band, std::vector<RequestProblem>& problems);
 // utw: a uniform time warping mode, slerp or euler.
 void check_utw(const std::string& utw, std::vector<RequestProblem>& problems);
+// A DTW cost (angular or position) in the field `field` ("by" for search,
+// "cost" for align).
+void check_dtw_cost(const std::string& field, const std::string& value,
+                    std::vector<RequestProblem>& problems);
 // threads: 0 (all cores) or more.
 void check_threads(int threads, std::vector<RequestProblem>& problems);
 
