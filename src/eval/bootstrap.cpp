@@ -69,28 +69,74 @@ void replicate_weights(const BootstrapPool& pool, std::span<const int> counts,
   }
 }
 
+BootstrapPool thin_bootstrap_pool(const BootstrapPool& pool, std::size_t limit) {
+  const std::size_t size = pool.values.size();
+  if (size <= limit) return pool;
+  // Pool positions ordered by (set, movements, value); the pool is sorted by
+  // value, so a stable sort on the first three keeps value order within each.
+  std::vector<std::size_t> order(size);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    if (pool.in_a[x] != pool.in_a[y]) return pool.in_a[x] > pool.in_a[y];
+    if (pool.movement_a[x] != pool.movement_a[y]) return pool.movement_a[x] < pool.movement_a[y];
+    return pool.movement_b[x] < pool.movement_b[y];
+  });
+  // Systematic sampling: keep the k-th of the order when floor(k * f + 1/2)
+  // steps up, f = limit / size. Integer arithmetic, so the choice is the
+  // same on every platform.
+  std::vector<std::uint8_t> keep(size, 0);
+  for (std::size_t k = 0; k < size; ++k) {
+    const std::size_t before = (2 * k * limit + size) / (2 * size);
+    const std::size_t after = (2 * (k + 1) * limit + size) / (2 * size);
+    if (after > before) keep[order[k]] = 1;
+  }
+  BootstrapPool thinned;
+  for (std::size_t k = 0; k < size; ++k) {
+    if (!keep[k]) continue;
+    thinned.values.push_back(pool.values[k]);
+    thinned.in_a.push_back(pool.in_a[k]);
+    thinned.movement_a.push_back(pool.movement_a[k]);
+    thinned.movement_b.push_back(pool.movement_b[k]);
+  }
+  return thinned;
+}
+
 BootstrapReplicates bootstrap_statistics(const BootstrapPool& pool,
-                                         const std::vector<std::vector<int>>& counts) {
+                                         const std::vector<std::vector<int>>& counts,
+                                         double pool_map, std::size_t map_pool_limit) {
   BootstrapReplicates result;
   result.overlap.resize(counts.size());
   result.map.resize(counts.size());
   if (counts.empty()) return result;
+  const bool thin = pool.values.size() > map_pool_limit;
+  const BootstrapPool thinned = thin ? thin_bootstrap_pool(pool, map_pool_limit) : BootstrapPool{};
+  const BootstrapPool& map_pool = thin ? thinned : pool;
+  result.map_pool_size = map_pool.values.size();
+  // The thinned pool's MAP differs a little from the whole pool's: its
+  // replicates are moved by the difference (0 without thinning).
+  double map_shift = 0.0;
+  if (thin) {
+    const std::vector<int> ones(map_pool.values.size(), 1);
+    map_shift = pool_map - mean_average_precision_sorted(map_pool.values, map_pool.in_a, ones);
+  }
   // The pool's walk blocks, once for all replicates: each replicate's MAP is
   // then mean_average_precision_sorted's, bit for bit, in a fraction of its time.
-  const detail::MapWalkPlan map_plan(pool.values, pool.in_a);
+  const detail::MapWalkPlan map_plan(map_pool.values, map_pool.in_a);
   // Each replicate writes only its own slot: the result does not depend on
   // the thread count or scheduling.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, counts.size()),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      std::vector<int> weights;
-                      detail::MapWorkspace workspace;
-                      for (std::size_t r = range.begin(); r != range.end(); ++r) {
-                        replicate_weights(pool, counts[r], weights);
-                        result.overlap[r] =
-                            overlap_probability_sorted(pool.values, pool.in_a, weights);
-                        result.map[r] = map_plan.mean_average_precision(weights, workspace);
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, counts.size()),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        std::vector<int> weights, map_weights;
+        detail::MapWorkspace workspace;
+        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+          replicate_weights(pool, counts[r], weights);
+          result.overlap[r] = overlap_probability_sorted(pool.values, pool.in_a, weights);
+          if (thin) replicate_weights(map_pool, counts[r], map_weights);
+          result.map[r] = map_plan.mean_average_precision(thin ? map_weights : weights, workspace);
+          if (thin) result.map[r] += map_shift;
+        }
+      });
   return result;
 }
 

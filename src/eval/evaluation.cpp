@@ -132,7 +132,7 @@ MetricResult test_metric(const Metric& metric, const PairSets& sets, std::span<c
       const auto a_movements = movements_of(first_members);
       const auto b_movements = movements_of(second_members);
       const BootstrapPool pool = make_bootstrap_pool(a, a_movements, b, b_movements);
-      BootstrapReplicates replicates = bootstrap_statistics(pool, bootstrap_counts);
+      BootstrapReplicates replicates = bootstrap_statistics(pool, bootstrap_counts, out.map.value);
       out.overlap.ci = percentile_interval(replicates.overlap);
       out.map.ci = percentile_interval(replicates.map);
       out.overlap_replicates = std::move(replicates.overlap);

@@ -283,6 +283,7 @@ nlohmann::json evaluation_document(const EvaluationResult& result) {
   json["settings"] = {{"utw", std::string(utw_mode_name(result.utw))},
                       {"bootstrap", result.bootstrap},
                       {"seed", result.seed},
+                      {"bootstrap_map_pool_limit", kBootstrapMapPoolLimit},
                       {"joints", result.joint_names}};
   nlohmann::json movements = nlohmann::json::array();
   for (const Movement& m : result.movements)

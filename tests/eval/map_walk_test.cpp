@@ -231,7 +231,10 @@ TEST(MapWalkPlan, BootstrapStatisticsUnchanged) {
     }
     const BootstrapPool pool = make_bootstrap_pool(a, am, b, bm);
     const auto counts = draw_movement_counts(movements, 150, 1000 + round);
-    const BootstrapReplicates replicates = bootstrap_statistics(pool, counts);
+    const BootstrapReplicates replicates =
+        bootstrap_statistics(pool, counts,
+                             mean_average_precision_sorted(
+                                 pool.values, pool.in_a, std::vector<int>(pool.values.size(), 1)));
     ASSERT_EQ(replicates.map.size(), counts.size());
     std::vector<int> weights;
     for (std::size_t r = 0; r < counts.size(); ++r) {
@@ -246,7 +249,7 @@ TEST(MapWalkPlan, BootstrapStatisticsUnchanged) {
   const BootstrapPool pool =
       make_bootstrap_pool(std::vector<double>{1.0}, std::vector<std::pair<int, int>>{{0, 0}},
                           std::vector<double>{}, std::vector<std::pair<int, int>>{});
-  const BootstrapReplicates none = bootstrap_statistics(pool, {});
+  const BootstrapReplicates none = bootstrap_statistics(pool, {}, 0.0);
   EXPECT_TRUE(none.map.empty());
   EXPECT_TRUE(none.overlap.empty());
 }

@@ -8,6 +8,7 @@
 // between movements i != j contributes c_i * c_j times. Scores are never
 // recomputed: each replicate only changes the weights of a pre-sorted pool.
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -38,12 +39,36 @@ BootstrapPool make_bootstrap_pool(std::span<const double> a,
 void replicate_weights(const BootstrapPool& pool, std::span<const int> counts,
                        std::vector<int>& out_weights);
 
+// The bootstrap MAP of a pool larger than this many scores is computed on a
+// thinned copy of it (thin_bootstrap_pool). The MAP walks each query's
+// neighbours (O(Q^2) per replicate when the two sets overlap), so 1000
+// replicates of a 22,000-score pool would take an hour; on this many scores
+// they take about 10 ms of CPU per replicate and pool. The paper's 48 takes
+// (pools of 240 and 1,056 scores) are far below it: their intervals are the
+// exact bootstrap's.
+inline constexpr std::size_t kBootstrapMapPoolLimit = 2000;
+
+// A copy of `pool` with about `limit` of its scores, chosen by systematic
+// sampling over the scores ordered by (set, movements, value): every set and
+// movement pair keeps its share of the scores, spread over its quantiles.
+// Returns the pool itself when it has at most `limit` scores. Deterministic.
+BootstrapPool thin_bootstrap_pool(const BootstrapPool& pool, std::size_t limit);
+
 struct BootstrapReplicates {
   std::vector<double> overlap;  // one value per replicate (NaN when a set came out empty)
   std::vector<double> map;
+  std::size_t map_pool_size = 0;  // scores the MAP replicates were computed on
 };
+// Overlap replicates on the whole pool (linear per replicate). MAP
+// replicates on the pool, or on its thinned copy when it has more than
+// `map_pool_limit` scores: each is then moved by pool_map - MAP(thinned), so
+// that the replicates lie around the whole pool's value as they would
+// without thinning. `pool_map` is the MAP of the whole pool (the point
+// value, mean_average_precision on the same scores).
 BootstrapReplicates bootstrap_statistics(const BootstrapPool& pool,
-                                         const std::vector<std::vector<int>>& counts);
+                                         const std::vector<std::vector<int>>& counts,
+                                         double pool_map,
+                                         std::size_t map_pool_limit = kBootstrapMapPoolLimit);
 
 struct ConfidenceInterval {
   double low = 0.0;
