@@ -81,11 +81,9 @@ paper: build
 # results. BANDAI_JOINT_MAP=FILE adds --joint-map FILE for the rig.
 BANDAI ?= ../shared/data/bandai-namco/dataset-2
 BANDAI_OUT ?= $(BUILD)/bandai
-# Point values by default, as docs/evaluation.md gives them: the bootstrap
-# MAP of pools this size (15-22 k scores) costs seconds per resample, so
-# 1000 resamples take hours (docs/evaluation.md, "Libraries of hundreds or
-# thousands of takes"); BANDAI_BOOTSTRAP=1000 asks for the intervals anyway.
-BANDAI_BOOTSTRAP ?= 0
+# 1000 resamples, as docs/evaluation.md gives them (about a minute per label
+# column on 2 cores); BANDAI_BOOTSTRAP=0 gives the point values alone.
+BANDAI_BOOTSTRAP ?= 1000
 BANDAI_JOINT_MAP ?=
 bandai: build
 	mkdir -p $(BANDAI_OUT)
