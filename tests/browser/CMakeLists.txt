@@ -20,6 +20,6 @@ foreach(name viewer viewer_bcu viewer_framing report library)
     LABELS browser
     SKIP_RETURN_CODE 77
     TIMEOUT 300
-    RUN_SERIAL TRUE  # the load-time checks want the machine to themselves
+    RUN_SERIAL TRUE  # the viewer's playback-rate check wants the machine to itself
     ENVIRONMENT "MOTIONSIM_CLI=$<TARGET_FILE:motionsim_cli>;MOTIONSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};MOTIONSIM_ARTEFACTS=${browser_artefacts}")
 endforeach()

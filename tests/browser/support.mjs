@@ -2,7 +2,7 @@
 // in headless Chromium with the network blocked and console errors recorded.
 import { spawnSync } from "node:child_process";
 import { mkdirSync, readFileSync } from "node:fs";
-import { availableParallelism, tmpdir } from "node:os";
+import { tmpdir } from "node:os";
 import { join } from "node:path";
 import { pathToFileURL } from "node:url";
 
@@ -98,10 +98,3 @@ export function firstInputFrames(pathCsv, targetFrames) {
 
 export const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 
-// The 1-minute load average when it exceeds the cores (other work competes
-// for the CPU, so wall-clock timings measure the machine), else 0.
-export function machineBusy() {
-  let one = 0;
-  try { one = Number(readFileSync("/proc/loadavg", "utf8").split(" ")[0]); } catch { return 0; }
-  return one > availableParallelism() ? one : 0;
-}
