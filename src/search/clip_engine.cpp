@@ -219,17 +219,13 @@ std::vector<double> ClipEngine::bounds(int c) {
     out.push_back(std::max(bound_of(work.column_bound), work.path_total * scale_));
     return out;
   }
-  fill_cells(c, g, work, nullptr, nullptr);
-  std::vector<double> column_min(query_.frame_count, kInf);
-  for (int i = 0; i < clip.frame_count; ++i) {
-    for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
-      column_min[j] = std::min(column_min[j], work.cells[g.band.offset[i] + (j - g.band.lo[i])]);
-    }
-  }
+  // The exact cells' column minima and monotone path (no threshold: `never`).
+  Stage stage = kColumnMinima;
+  fill_cells(c, g, work, &never, &stage);
   for (int j = 0; j < query_.frame_count; ++j) {
-    work.column_bound[j] = std::max(work.column_bound[j], column_min[j] - cell_slack_);
+    work.column_bound[j] = std::max(work.column_bound[j], work.column_min[j] - cell_slack_);
   }
-  out.push_back(bound_of(work.column_bound));
+  out.push_back(std::max(bound_of(work.column_bound), work.path_total * scale_));
   return out;
 }
 

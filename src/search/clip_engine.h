@@ -42,7 +42,7 @@ struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
       segments, segments_first, joint_best, u, block_best, row, path;
   std::vector<float> bound_values_f;
-  double path_total = 0.0;  // stage 5's monotone path bound (angular), in cost units
+  double path_total = 0.0;  // stage 5's monotone path bound, in cost units
 };
 
 struct Ranked {

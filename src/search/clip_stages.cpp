@@ -17,6 +17,31 @@
 
 namespace motionsim::detail::clip_mode {
 
+namespace {
+
+// One row i of the band, cells lo..hi (cell(j) = cells[j - lo]), taken into
+// the column minima and the monotone path bound: path[j] = the least sum of
+// cell bounds over columns 0..j along first frames i(0) = 0 <= i(1) <= ...
+// <= i(j) <= i (each in its window), which the DTW path's first frames i*(j)
+// are (docs/search.md, Lemma 3). A cell's bound is the larger of its own and
+// its column's bound from the stages before.
+inline void take_row(int i, int lo, int hi, const double* cells, const double* column_bound,
+                     double* column_min, double* path) {
+  for (int j = lo; j <= hi; ++j) {
+    const double cell = cells[j - lo];
+    column_min[j] = std::min(column_min[j], cell);
+    const double before_j = j == 0 ? (i == 0 ? 0.0 : kInf) : path[j - 1];
+    path[j] = std::min(path[j], std::max(cell, column_bound[j]) + before_j);
+  }
+}
+
+// The exact cells' path sum and the DTW's sum add the same kind of terms in
+// other orders; shrunk by this much the path bound stays below the DTW's
+// rounded total (n J terms, each rounding at most 2^-53 relative).
+constexpr double kExactPathShrink = 1.0 - 1e-9;
+
+}  // namespace
+
 double ClipEngine::segment_bound(int c, const BandGeometry& g, Workspace& work) {
   const int width = prepared_.width;
   const int joints = prepared_.joints;
@@ -266,18 +291,8 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
     angular_cell_bound_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
                            prepared_.component_major.data(), prepared_.stride, joints, lo, hi,
                            work.row.data());
-    // Column minima, and the monotone path bound: path[j] = the least sum of
-    // cell bounds over columns 0..j along first frames i(0) = 0 <= i(1) <=
-    // ... <= i(j) <= i (each in its window), which i*(j) is (docs/search.md).
-    // A cell's bound is the larger of its own and its column's bound from
-    // the stages before.
-    for (int j = lo; j <= hi; ++j) {
-      const double cell = work.row[j];
-      work.column_min[j] = std::min(work.column_min[j], cell);
-      const double before_j = j == 0 ? (i == 0 ? 0.0 : kInf) : work.path[j - 1];
-      const double through = std::max(cell, work.column_bound[j]) + before_j;
-      work.path[j] = std::min(work.path[j], through);
-    }
+    take_row(i, lo, hi, work.row.data() + lo, work.column_bound.data(), work.column_min.data(),
+             work.path.data());
     const int before = next_column;
     while (next_column < n && g.row_hi[next_column] <= i) {
       double& bound = work.column_bound[next_column];
@@ -303,6 +318,7 @@ bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK*
   work.cells.resize(static_cast<std::size_t>(g.band.cells));
   if (top) {
     work.column_min.assign(n, kInf);
+    work.path.assign(n, kInf);
     work.suffix.assign(n + 1, 0.0);
     for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
   }
@@ -313,9 +329,9 @@ bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK*
     prepared_.columns.fill_row(work.prepared.data() + static_cast<std::size_t>(i) * components,
                                g.band.lo[i], g.band.hi[i], row);
     if (!top) continue;
-    for (int j = g.band.lo[i]; j <= g.band.hi[i]; ++j) {
-      work.column_min[j] = std::min(work.column_min[j], row[j - g.band.lo[i]]);
-    }
+    // Exact cells (positions: cell_slack_ is 0), so the path needs no slack.
+    take_row(i, g.band.lo[i], g.band.hi[i], row, work.column_bound.data(), work.column_min.data(),
+             work.path.data());
     const int before = next_column;
     while (next_column < n && g.row_hi[next_column] <= i) {
       closed +=
@@ -326,6 +342,14 @@ bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK*
       *out_stage = kColumnMinima;
       return false;
     }
+  }
+  if (!top) return true;
+  // The monotone path bound over the exact cells: the DTW is skipped when
+  // even the cheapest monotone choice of one cell per column is too far.
+  work.path_total = work.path[n - 1] * kExactPathShrink;
+  if (work.path_total * scale_ > top->threshold()) {
+    *out_stage = kColumnMinima;
+    return false;
   }
   return true;
 }
