@@ -16,6 +16,7 @@ std::vector<RequestProblem> ViewRequest::validate() const {
     problems.push_back({"warp", "unknown warp '" + warp + "' (expected dtw, utw or none)"});
   check_utw(utw, problems);
   check_band(band, problems);
+  check_dtw_cost("cost", cost, problems);
   return problems;
 }
 
@@ -25,6 +26,7 @@ ViewerOptions ViewRequest::options() const {
   options.initial = *parse_view_warp(warp);
   options.utw = *parse_utw_mode(utw);
   options.dtw.band = band;
+  options.dtw.cost = *parse_dtw_cost(cost);
   return options;
 }
 
@@ -39,6 +41,7 @@ ViewReport run_view(const Motion& a, const Motion& b, const ViewRequest& request
   report.b = source_b;
   report.warp = request.warp;
   report.utw = request.utw;
+  report.cost = std::string(dtw_cost_name(options.dtw.cost));
   report.frames_a = a.frame_count();
   report.frames_b = b.frame_count();
   report.fps_b = b.fps();
@@ -63,6 +66,7 @@ std::string view_report_json(const ViewReport& report, const std::string& output
   out["warp"] = report.warp;
   out["utw"] = report.utw;
   out["joints"] = data.joint_labels;
+  out["dtw_cost_kind"] = report.cost;
   out["dtw_cost"] = data.dtw_total_cost;
   out["dtw_path_length"] = data.dtw_path.size();
   nlohmann::json scores = nullptr;

@@ -50,6 +50,30 @@ TEST(ViewCommand, WritesOnePageAndASummary) {
   EXPECT_EQ(files_in_dir, 3);
 }
 
+TEST(ViewCommand, TheDtwCostIsAlignsCost) {
+  // --cost position: the path and its total are align --cost position's.
+  const ViewFiles files(30, 45);
+  for (const std::string cost : {"angular", "position"}) {
+    const CliResult view = run_cli("view " + quote(files.a) + " " + quote(files.b) + " -o " +
+                                   quote(files.page) + " --cost " + cost + " --json");
+    ASSERT_EQ(view.exit_code, 0) << view.err;
+    const CliResult align =
+        run_cli("align " + quote(files.a) + " " + quote(files.b) + " -o " +
+                quote(files.dir.file("aligned.bvh")) + " --cost " + cost + " --json");
+    ASSERT_EQ(align.exit_code, 0) << align.err;
+    const nlohmann::json v = nlohmann::json::parse(view.out);
+    const nlohmann::json a = nlohmann::json::parse(align.out);
+    EXPECT_EQ(v["dtw_cost_kind"], cost);
+    EXPECT_EQ(a["cost_kind"], cost);
+    EXPECT_DOUBLE_EQ(v["dtw_cost"].get<double>(), a["cost"].get<double>());
+    EXPECT_EQ(v["dtw_path_length"], a["path_length"]);
+  }
+  const CliResult bad = run_cli("view " + quote(files.a) + " " + quote(files.b) + " -o " +
+                                quote(files.page) + " --cost euclid");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--cost"), std::string::npos) << bad.err;
+}
+
 TEST(ViewCommand, LockStepOfUnequalLengthsHasNoScores) {
   ViewFiles files(30, 45);
   const CliResult r = run_cli("view " + quote(files.a) + " " + quote(files.b) + " -o " +

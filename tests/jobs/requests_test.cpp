@@ -129,8 +129,12 @@ TEST(CompareAlignViewRequests, CheckTheirNamesAndBands) {
 
   ViewRequest view;
   EXPECT_EQ(view.options().initial, ViewWarp::kDtw);
+  EXPECT_EQ(view.options().dtw.cost, DtwCost::kAngular);
+  view.cost = "position";
+  EXPECT_EQ(view.options().dtw.cost, DtwCost::kPosition);
   view.warp = "utw2";
-  EXPECT_EQ(fields(view.validate()), std::vector<std::string>{"warp"});
+  view.cost = "euclid";
+  EXPECT_EQ(fields(view.validate()), (std::vector<std::string>{"warp", "cost"}));
 }
 
 TEST(SynthRequest, ModeFieldsBelongToTheirMode) {

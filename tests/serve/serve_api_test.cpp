@@ -317,6 +317,27 @@ TEST_F(ServeApi, ViewerPagesForAClipAndAnUpload) {
       {{"file", bytes, "query.bvh"}, {"clip", "1", ""}, {"options", R"({"band": 0.3})", ""}});
   ASSERT_EQ(uploaded.status, 200) << uploaded.body;
   EXPECT_TRUE(same_data(uploaded.body));
+  // by=position: the path position DTW finds, as `view --cost position` shows it.
+  const HttpReply by_position = c.get("/view?clip=1&query=4&band=0.3&by=position");
+  ASSERT_EQ(by_position.status, 200) << by_position.body;
+  EXPECT_FALSE(same_data(by_position.body));  // another path than the angular one
+  parse_ok(run_cli("view " + sh(take(clips[1]["name"])) + " " + sh(take(clips[4]["name"])) +
+                   " --band 0.3 --cost position -o " + sh(out.file("v.html")) + " --json"));
+  const std::string cli_position = read_text_file(out.file("v.html"));
+  const auto without_names = [&](const std::string& html) {
+    json d = json::parse(data_of(html));
+    d["a"].erase("name");
+    d["b"].erase("name");
+    return d;
+  };
+  EXPECT_EQ(without_names(by_position.body), without_names(cli_position));
+  const HttpReply uploaded_position =
+      c.post_multipart("/view", {{"file", bytes, "query.bvh"},
+                                 {"clip", "1", ""},
+                                 {"options", R"({"band": 0.3, "by": "position"})", ""}});
+  ASSERT_EQ(uploaded_position.status, 200) << uploaded_position.body;
+  EXPECT_EQ(without_names(uploaded_position.body), without_names(cli_position));
+  expect_error(c.get("/view?clip=1&query=4&by=euclid"), 400, "by");
   expect_error(c.get("/view?clip=1"), 400);
   expect_error(c.get("/view?clip=1&query=99"), 404);
   expect_error(c.get("/view?clip=1&query=2&band=-1"), 400, "band");

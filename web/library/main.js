@@ -72,7 +72,10 @@ function openUpload(clip) {
   form.file.files = transfer.files;
   form.clip.value = String(clip);
   const options = readOptions($("search-form"));
-  form.options.value = JSON.stringify(options.band !== undefined ? { band: options.band } : {});
+  const alignment = {};
+  if (options.band !== undefined) alignment.band = options.band;
+  if (options.by !== undefined) alignment.by = options.by;
+  form.options.value = JSON.stringify(alignment);
   form.submit();
 }
 

@@ -34,6 +34,7 @@ export function renderResults(table, report, query, options, openUpload) {
       const link = document.createElement("a");
       const params = new URLSearchParams({ clip: r.index_clip, query: query.clip });
       if (options.band !== undefined) params.set("band", options.band);
+      if (options.by !== undefined) params.set("by", options.by);
       link.href = "/view?" + params;
       link.target = "_blank";
       link.rel = "noopener";

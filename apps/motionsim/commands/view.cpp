@@ -68,6 +68,10 @@ void add_view_command(CLI::App& app) {
   command->add_option(
       "--band", options->request.band,
       "Sakoe-Chiba band of the DTW path, as a fraction of the longer clip (default: none)");
+  command
+      ->add_option("--cost", options->request.cost,
+                   "Frame cost of the DTW path: angular (eq. 1) or position (root-relative)")
+      ->capture_default_str();
   add_joint_options(*command, options->joints);
   command->add_flag("--json", options->json,
                     "Print a JSON summary (page size, frames, scores shown first)");

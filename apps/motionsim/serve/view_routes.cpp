@@ -1,8 +1,9 @@
 // The existing viewer page (web/viewer/, motionsim::viewer_html) for one
 // result beside its query: the result clip is A, DTW-aligned onto the
-// query B (the page's timeline), with the search's band: the library's view
-// job, as `motionsim view RESULT QUERY --band F` shows it (DTW on the
-// angular cost, as the viewer always aligns).
+// query B (the page's timeline), with the search's band and cost: the
+// library's view job, as `motionsim view RESULT QUERY --band F --cost BY`
+// shows it, so a position search's result is shown on the path that
+// position DTW found.
 
 #include <nlohmann/json.hpp>
 
@@ -26,7 +27,7 @@ void send_viewer(httplib::Response& res, const ViewReport& report) {
 }  // namespace
 
 void add_view_routes(httplib::Server& server, ServeContext& context) {
-  // GET /view?clip=ID&query=ID[&band=F]
+  // GET /view?clip=ID&query=ID[&band=F][&by=angular|position]
   server.Get(
       "/view", guarded(context, [&context](const httplib::Request& req, httplib::Response& res) {
         answer(res, [&] {
@@ -46,6 +47,7 @@ void add_view_routes(httplib::Server& server, ServeContext& context) {
                               {{"band", "not a number"}});
             }
           }
+          if (req.has_param("by")) alignment["by"] = req.get_param_value("by").substr(0, 40);
           const ViewRequest request = view_request(alignment);
           const WorkGate::Ticket ticket(context.gate);
           require_admitted(ticket);

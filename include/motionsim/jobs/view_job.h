@@ -15,10 +15,11 @@
 namespace motionsim {
 
 struct ViewRequest {
-  std::string warp = "dtw";    // the alignment shown first: dtw, utw or none
-  std::string utw = "slerp";   // the resampling behind the UTW scores: slerp or euler
-  std::optional<double> band;  // Sakoe-Chiba band of the DTW path, > 0
-  JointSelection joints;       // default: the paper's eight
+  std::string warp = "dtw";      // the alignment shown first: dtw, utw or none
+  std::string utw = "slerp";     // the resampling behind the UTW scores: slerp or euler
+  std::optional<double> band;    // Sakoe-Chiba band of the DTW path, > 0
+  std::string cost = "angular";  // the DTW path's frame cost: angular or position
+  JointSelection joints;         // default: the paper's eight
 
   std::vector<RequestProblem> validate() const;
   // The viewer's options; throws Error(kUsage) listing every problem.
@@ -30,6 +31,7 @@ struct ViewReport {
   std::string b;
   std::string warp;
   std::string utw;
+  std::string cost;  // the DTW path's frame cost
   int frames_a = 0;
   int frames_b = 0;
   double fps_b = 0.0;
