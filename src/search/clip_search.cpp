@@ -53,14 +53,7 @@ SearchResult search_library(const ClipView& query, const SearchLibrary& library,
         });
       });
       for (std::size_t r = 0; r < scores.size(); ++r) result.matches[r].score = scores[r];
-      // Higher correlation first; NaN last; ties keep the distance order.
-      std::stable_sort(result.matches.begin(), result.matches.end(),
-                       [](const SearchMatch& a, const SearchMatch& b) {
-                         const double x = *a.score;
-                         const double y = *b.score;
-                         if (std::isnan(y)) return !std::isnan(x);
-                         return x > y;
-                       });
+      detail::sort_by_rerank_score(result.matches);
     }
     if (result.matches.size() > static_cast<std::size_t>(options.k))
       result.matches.resize(options.k);

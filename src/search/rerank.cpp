@@ -3,6 +3,8 @@
 
 #include "search/rerank.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "motionsim/core/error.h"
@@ -39,10 +41,28 @@ void check_euler(const ClipView& clip, const Metric& metric) {
 
 double correlation_of(const ClipView& library_clip, std::span<const int> alignment,
                       const Motion& query_motion, const ClipView& query, const Metric& metric) {
-  check_euler(library_clip, metric);
+  return correlations_of(library_clip, alignment, query_motion, query, {&metric, 1}).front();
+}
+
+std::vector<double> correlations_of(const ClipView& library_clip, std::span<const int> alignment,
+                                    const Motion& query_motion, const ClipView& query,
+                                    std::span<const Metric> metrics) {
+  for (const Metric& metric : metrics) check_euler(library_clip, metric);
   const Motion aligned = aligned_clip_motion(library_clip, alignment, query.fps);
   PairScorer scorer(aligned, query_motion, flat_pairing(query));
-  return scorer.score(metric).score;
+  std::vector<double> scores;
+  scores.reserve(metrics.size());
+  for (const Metric& metric : metrics) scores.push_back(scorer.score(metric).score);
+  return scores;
+}
+
+void sort_by_rerank_score(std::vector<SearchMatch>& matches) {
+  std::stable_sort(matches.begin(), matches.end(), [](const SearchMatch& a, const SearchMatch& b) {
+    const double x = *a.score;
+    const double y = *b.score;
+    if (std::isnan(y)) return !std::isnan(x);
+    return x > y;
+  });
 }
 
 }  // namespace detail

@@ -2,10 +2,12 @@
 // The rerank stage's pieces that search_library calls (rerank.cpp).
 
 #include <span>
+#include <vector>
 
 #include "motionsim/core/motion.h"
 #include "motionsim/metrics/metric.h"
 #include "motionsim/search/clip_features.h"
+#include "motionsim/search/search.h"
 
 namespace motionsim::detail {
 
@@ -17,5 +19,14 @@ void check_euler(const ClipView& clip, const Metric& metric);
 // (first library frame per query frame) and the query.
 double correlation_of(const ClipView& library_clip, std::span<const int> alignment,
                       const Motion& query_motion, const ClipView& query, const Metric& metric);
+// The same for several metrics at once: the aligned clip built and its
+// intermediates computed once (one PairScorer), one score per metric.
+std::vector<double> correlations_of(const ClipView& library_clip, std::span<const int> alignment,
+                                    const Motion& query_motion, const ClipView& query,
+                                    std::span<const Metric> metrics);
+
+// The rerank order of a shortlist whose matches all have a score: higher
+// correlation first, NaN last, ties keep the given (distance) order.
+void sort_by_rerank_score(std::vector<SearchMatch>& matches);
 
 }  // namespace motionsim::detail

@@ -12,6 +12,8 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/clip_stages.cpp
   src/search/prepared_query.cpp
   src/search/rerank.cpp
+  src/search/search_reranks.cpp
+  src/search/retrieval_metrics.cpp
   src/search/search_inputs.cpp
   src/search/clip_motion.cpp
   src/search/subsequence_search.cpp
