@@ -5,6 +5,8 @@ list(APPEND MOTIONSIM_SOURCES
   src/jobs/number_text.cpp
   src/jobs/search_job.cpp
   src/jobs/search_report.cpp
+  src/jobs/retrieval_job.cpp
+  src/jobs/retrieval_report.cpp
   src/jobs/index_jobs.cpp
   src/jobs/compare_job.cpp
   src/jobs/align_job.cpp

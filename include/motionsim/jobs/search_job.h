@@ -113,6 +113,9 @@ class SearchIndex {
   const MotionIndex& index() const { return *index_; }
   std::span<const ClipView> clips() const { return clips_; }
   std::size_t size() const { return clips_.size(); }
+  // The engine's view of the index (for engines beyond search_library, e.g.
+  // search_library_reranks).
+  const SearchLibrary& library() const { return *library_; }
 
   // A loaded motion named `source` (its path): throws Error(kIncompatible)
   // naming it when its joints are not the index's.
