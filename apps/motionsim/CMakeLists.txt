@@ -12,6 +12,7 @@ add_executable(motionsim_cli
   commands/evaluate.cpp
   commands/view.cpp
   commands/index.cpp
+  commands/index_evaluate.cpp
   commands/search.cpp
   commands/measure.cpp
   commands/serve.cpp

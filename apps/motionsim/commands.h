@@ -15,6 +15,8 @@ void add_evaluate_command(CLI::App& app);
 void add_measure_command(CLI::App& app);
 void add_view_command(CLI::App& app);
 void add_index_command(CLI::App& app);
+// `index evaluate` (commands/index_evaluate.cpp), added by add_index_command.
+void add_index_evaluate_command(CLI::App& index);
 void add_search_command(CLI::App& app);
 void add_serve_command(CLI::App& app);
 

@@ -5,6 +5,7 @@
 //               [--recursive] [--threads N] [--json]
 //   index add LIBRARY.msidx PATH... [-o OUT.msidx] [--recursive] [--threads N] [--json]
 //   index info LIBRARY.msidx [--clips] [--verify] [--json]
+//   index evaluate LIBRARY.msidx --labels FILE.csv ... (commands/index_evaluate.cpp)
 //
 // build and add exit 0 when every file was indexed and 2 when some were
 // skipped (each named in a warning, then a summary line; the index is still
@@ -164,6 +165,8 @@ void add_index_command(CLI::App& app) {
                          "Check every clip's data checksum (reads the whole file)");
   info_command->add_flag("--json", info->json, "Print JSON (clips always listed)");
   info_command->callback([info] { run_info(*info); });
+
+  add_index_evaluate_command(*index);
 }
 
 }  // namespace motionsim::cli
