@@ -46,14 +46,21 @@ double correlation_of(const ClipView& library_clip, std::span<const int> alignme
 
 std::vector<double> correlations_of(const ClipView& library_clip, std::span<const int> alignment,
                                     const Motion& query_motion, const ClipView& query,
-                                    std::span<const Metric> metrics) {
+                                    std::span<const Metric> metrics,
+                                    const ScoringClip* query_scoring) {
   for (const Metric& metric : metrics) check_euler(library_clip, metric);
   const Motion aligned = aligned_clip_motion(library_clip, alignment, query.fps);
-  PairScorer scorer(aligned, query_motion, flat_pairing(query));
+  PairScorer scorer(aligned, query_motion, flat_pairing(query), nullptr, query_scoring);
   std::vector<double> scores;
   scores.reserve(metrics.size());
   for (const Metric& metric : metrics) scores.push_back(scorer.score(metric).score);
   return scores;
+}
+
+std::unique_ptr<ScoringClip> query_scoring_clip(const Motion& query_motion, const ClipView& query,
+                                                std::span<const Metric> metrics) {
+  const JointPairing pairing = flat_pairing(query);
+  return std::make_unique<ScoringClip>(query_motion, pairing.b, pairing.root_b, metrics);
 }
 
 void sort_by_rerank_score(std::vector<SearchMatch>& matches) {
