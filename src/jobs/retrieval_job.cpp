@@ -218,6 +218,7 @@ RetrievalResult run_retrieval(const RetrievalRequest& request, const RetrievalPr
   const std::vector<int> queries = choose_queries(eligible, classes, request.queries, request.seed);
   result.queries = queries.size();
   result.sampled = queries.size() < eligible.size();
+  for (int clip : queries) result.query_clips.emplace_back(index.clips()[clip].name);
 
   const std::vector<Metric> metrics = rerank_metrics(index, classes, result.warnings);
   std::vector<std::string> names = {"angular", "position"};

@@ -66,6 +66,7 @@ std::string retrieval_json(const RetrievalResult& r, int indent) {
   out["queries"] = r.queries;
   out["sampled"] = r.sampled;
   out["classes"] = r.classes;
+  out["query_clips"] = r.query_clips;
   out["bootstrap"] = r.bootstrap;
   out["seed"] = r.seed;
   out["map_definition"] =

@@ -212,6 +212,12 @@ TEST_F(RetrievalJob, StratifiedSampleIsSeeded) {
   EXPECT_EQ(a.queries, 6u);
   EXPECT_TRUE(a.sampled);
   for (const ClassRetrieval& c : a.rankings[0].classes) EXPECT_EQ(c.queries, 2) << c.label;
+  // The queries named: two takes of each movement.
+  ASSERT_EQ(a.query_clips.size(), 6u);
+  std::map<std::string, int> per_movement;
+  for (const std::string& name : a.query_clips) ++per_movement[movement_of(name)];
+  for (const auto& [movement, count] : per_movement) EXPECT_EQ(count, 2) << movement;
+  EXPECT_EQ(per_movement.size(), 3u);
   RetrievalResult again = run_retrieval(r);
   RetrievalResult first = a;
   first.seconds = again.seconds = 0.0;

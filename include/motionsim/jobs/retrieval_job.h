@@ -76,11 +76,12 @@ struct RetrievalResult {
   int k = 0;
   int shortlist = 0;
   std::optional<double> band;
-  std::size_t clips = 0;     // clips of the index
-  std::size_t labelled = 0;  // of them labelled (the candidates)
-  std::size_t queries = 0;   // asked
-  std::size_t classes = 0;   // labels with at least one query
-  bool sampled = false;      // queries is a sample
+  std::size_t clips = 0;                 // clips of the index
+  std::size_t labelled = 0;              // of them labelled (the candidates)
+  std::size_t queries = 0;               // asked
+  std::size_t classes = 0;               // labels with at least one query
+  bool sampled = false;                  // queries is a sample
+  std::vector<std::string> query_clips;  // the queries\' clip names, in index order
   int bootstrap = 0;
   std::uint64_t seed = 0;
   std::vector<RankingRetrieval>
