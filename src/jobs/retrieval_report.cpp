@@ -185,7 +185,7 @@ std::string retrieval_html(const RetrievalResult& r) {
 }
 
 void write_retrieval_report(const RetrievalResult& result, const std::string& dir) {
-  ensure_output_folder(dir, "report: not a folder", "the report folder");
+  ensure_output_folder(dir, "not a folder", "the report folder");
   const std::filesystem::path base(dir);
   const std::vector<std::string> inputs = {result.index, result.labels};
   for (const char* name : {"retrieval.json", "retrieval.txt", "report.html"})
