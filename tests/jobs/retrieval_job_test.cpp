@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -305,6 +306,26 @@ TEST_F(RetrievalJob, UnlabelledClipsAreRefusedOrLeftOut) {
       }
     }
   }
+}
+
+TEST_F(RetrievalJob, AClassOfOneClipIsNoQueryButStaysACandidate) {
+  std::string text = "file,movement\n" + files_[0] + ",Solo\n";
+  for (std::size_t i = 1; i < files_.size(); ++i)
+    text += files_[i] + "," + movement_of(files_[i]) + "\n";
+  write_text_file(dir_->file("solo.csv"), text);
+  RetrievalRequest r = request();
+  r.labels = dir_->file("solo.csv");
+  r.bootstrap = 0;
+  const RetrievalResult result = run_retrieval(r);
+  EXPECT_EQ(result.labelled, 12u);
+  EXPECT_EQ(result.queries, 11u);
+  EXPECT_EQ(result.classes, 3u);
+  ASSERT_EQ(result.warnings.size(), 1u);
+  EXPECT_EQ(result.warnings[0].kind, "single-clip-class");
+  EXPECT_EQ(result.warnings[0].names, std::vector<std::string>{"Solo"});
+  EXPECT_EQ(std::count(result.query_clips.begin(), result.query_clips.end(),
+                       std::filesystem::path(files_[0]).stem().string()),
+            0);
 }
 
 TEST_F(RetrievalJob, DocumentsCarryEveryRanking) {
