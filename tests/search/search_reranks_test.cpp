@@ -26,8 +26,9 @@ void expect_same(const std::vector<SearchMatch>& a, const std::vector<SearchMatc
     EXPECT_EQ(a[i].clip, b[i].clip) << "rank " << i + 1;
     EXPECT_EQ(a[i].distance, b[i].distance) << "rank " << i + 1;
     EXPECT_EQ(a[i].score.has_value(), b[i].score.has_value());
-    if (a[i].score && b[i].score && !std::isnan(*a[i].score))
+    if (a[i].score && b[i].score && !std::isnan(*a[i].score)) {
       EXPECT_EQ(*a[i].score, *b[i].score) << "rank " << i + 1;
+    }
   }
 }
 
