@@ -1,17 +1,13 @@
 // Clip mode's entry points: search_library (both modes start here), the
 // plain distance of one clip, and the cascade's bounds for the tests.
 
-#include <tbb/parallel_for.h>
-
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <optional>
 
 #include "motionsim/search/search.h"
+#include "motionsim/search/search_reranks.h"
 #include "search/band_cell_costs.h"
 #include "search/clip_engine.h"
-#include "search/rerank.h"
 #include "search/search_bounds.h"
 #include "search/search_engine.h"
 #include "warp/dtw_kernel.h"
@@ -30,33 +26,22 @@ SearchResult search_library(const ClipView& query, const SearchLibrary& library,
   SearchResult result;
   if (options.mode == SearchMode::kSubsequence) {
     result = detail::search_subsequences(query, library, options);
+  } else if (options.rerank) {
+    // The two-stage ranking is search_library_reranks' with one metric: one
+    // path for the CLI's --rerank and the retrieval benchmark's 15.
+    SearchOptions distance_stage = options;
+    distance_stage.rerank.reset();
+    RerankedSearch reranked =
+        search_library_reranks(query, library, distance_stage, {&*options.rerank, 1});
+    result.matches = std::move(reranked.reranked.front());
+    result.stats = reranked.stats;
   } else {
-    if (options.rerank) detail::check_euler(query, *options.rerank);
-    const std::size_t capacity =
-        static_cast<std::size_t>(options.rerank ? shortlist_size(options) : options.k);
     std::optional<detail::clip_mode::ClipEngine> engine;
-    std::vector<detail::clip_mode::Ranked> ranked;
     detail::run_in_arena(options.threads, [&] { engine.emplace(query, library, options); });
-    ranked = engine->run(capacity, result.stats);
-    for (const detail::clip_mode::Ranked& r : ranked) {
+    for (const detail::clip_mode::Ranked& r : engine->run(options.k, result.stats)) {
       result.matches.push_back(
           {r.clip, 0, library.clip(r.clip).frame_count - 1, r.distance, std::nullopt});
     }
-    if (options.rerank) {
-      const Motion query_motion = clip_motion(query);
-      std::vector<double> scores(result.matches.size());
-      detail::run_in_arena(options.threads, [&] {
-        tbb::parallel_for(std::size_t{0}, result.matches.size(), [&](std::size_t r) {
-          const int c = result.matches[r].clip;
-          scores[r] = detail::correlation_of(library.features(c), engine->alignment(c),
-                                             query_motion, query, *options.rerank);
-        });
-      });
-      for (std::size_t r = 0; r < scores.size(); ++r) result.matches[r].score = scores[r];
-      detail::sort_by_rerank_score(result.matches);
-    }
-    if (result.matches.size() > static_cast<std::size_t>(options.k))
-      result.matches.resize(options.k);
   }
   result.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
