@@ -36,19 +36,61 @@ void print_json(const nlohmann::json& value) {
   std::cout << value.dump(2) << '\n';
 }
 
-void refuse_problems(const std::vector<RequestProblem>& problems,
-                     const std::vector<std::pair<std::string, std::string>>& flags) {
-  std::vector<RequestProblem> worded;
-  for (const RequestProblem& problem : problems) {
-    std::string flag = "--" + problem.field;
-    std::replace(flag.begin(), flag.end(), '_', '-');
-    for (const auto& [field, name] : flags) {
-      if (field == problem.field) flag = name;
-    }
-    worded.push_back(
-        {problem.field, flag.empty() ? problem.message : flag + ": " + problem.message});
+namespace {
+
+// Request fields whose flag is not "--" + the field with '-' for '_'. An
+// empty command applies to every command; a command's own entry wins.
+struct FieldFlag {
+  std::string_view command;
+  std::string_view field;
+  std::string_view flag;
+};
+constexpr FieldFlag kFieldFlags[] = {
+    {"", "k", "-k"},
+    {"", "queries", "QUERY"},
+    {"", "paths", "PATH"},
+    {"", "library", "LIBRARY"},
+    {"index info", "index", "LIBRARY"},
+    {"", "out_dir", "--out"},
+    {"", "sequence_frames", "--sequence"},
+    {"", "transition_s", "--transition"},
+    {"", "utw_modes", "--utw"},
+    {"synth", "synth", ""},      // the synthetic data set's options as a whole
+    {"compare", "metrics", ""},  // the message lists the valid metric names
+    {"evaluate", "metrics", "--metric"},
+};
+
+}  // namespace
+
+std::string flag_for(std::string_view command, std::string_view field) {
+  const FieldFlag* found = nullptr;
+  for (const FieldFlag& entry : kFieldFlags) {
+    if (entry.field != field) continue;
+    if (entry.command == command) return std::string(entry.flag);
+    if (entry.command.empty()) found = &entry;
   }
-  throw_if_invalid(worded);
+  if (found != nullptr) return std::string(found->flag);
+  std::string flag = "--" + std::string(field);
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
+}
+
+void refuse_problems(std::string_view command, const std::vector<RequestProblem>& problems) {
+  if (problems.empty()) return;
+  std::string message;
+  for (const RequestProblem& problem : problems) {
+    const std::string flag = flag_for(command, problem.field);
+    message += (message.empty() ? "" : "; ") +
+               (flag.empty() ? problem.message : flag + ": " + problem.message);
+  }
+  // No field: the flags are in the message already.
+  throw Error(ErrorKind::kInvalidArgument, message);
+}
+
+std::string error_line(std::string_view command, const Error& error) {
+  if (error.field().empty()) return error.what();
+  const std::string flag = flag_for(command, error.field());
+  return flag.empty() ? error.what() : flag + ": " + error.what();
 }
 
 bool stderr_is_terminal() { return isatty(fileno(stderr)) != 0; }

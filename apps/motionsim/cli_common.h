@@ -5,8 +5,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "motionsim/core/error.h"
 #include "motionsim/core/motion.h"
 #include "motionsim/jobs/number_text.h"
 #include "motionsim/jobs/request.h"
@@ -40,13 +42,21 @@ void print_json(const nlohmann::json& value);
 // A number for people (the library's, so every front end prints the same).
 using ::motionsim::format_number;
 
-// Refuses a request the library found problems with (Error(kUsage), exit
-// 1): each problem prefixed by the flag of its field ("--band: band must
-// ..."): "--" and the field with '-' for '_', or `flags`' entry for it
-// (an empty entry: the message as it is, for modules that already name the
-// flag).
-void refuse_problems(const std::vector<RequestProblem>& problems,
-                     const std::vector<std::pair<std::string, std::string>>& flags = {});
+// The flag (or argument name) that gives a request field on `command`'s
+// line ("search", "index info"): the one table of the CLI (cli_common.cpp)
+// where it is not "--" and the field with '-' for '_'; "" for a field whose
+// messages need no flag.
+std::string flag_for(std::string_view command, std::string_view field);
+
+// Refuses a request the library found problems with (Error(kInvalidArgument),
+// exit 1): each problem prefixed by the flag of its field ("--band: band
+// must ...").
+void refuse_problems(std::string_view command, const std::vector<RequestProblem>& problems);
+
+// The error line for a library Error raised while running `command`: its
+// what(), prefixed by the flag of its field when it names one
+// ("-k: k must be at least 1, got 0").
+std::string error_line(std::string_view command, const Error& error);
 
 bool stderr_is_terminal();
 

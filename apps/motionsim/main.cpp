@@ -1,8 +1,11 @@
 // motionsim: measure alignment and similarity of human motions.
 //
-// Exit codes: 0 success, 1 usage error, 2 unreadable or invalid input,
-// 3 incompatible inputs, 4 output that cannot be written. Errors are one
-// line on stderr beginning "motionsim: error:".
+// Exit codes: 0 success, then by the library error's kind (exit_code in
+// motionsim/core/error.h): 1 invalid argument (usage), 2 unreadable or
+// invalid input (not found, unsupported, corrupt, over a limit; also an
+// internal error), 3 incompatible inputs, 4 output that cannot be written.
+// Errors are one line on stderr beginning "motionsim: error:", the flag of
+// the request field at fault first when the error names one.
 
 #include <CLI/CLI.hpp>
 #include <exception>
@@ -14,6 +17,23 @@
 #include "malloc_tuning.h"
 #include "motionsim/core/error.h"
 #include "motionsim/version.h"
+
+namespace {
+
+// The subcommand being run ("search", "index info"), for wording errors.
+std::string command_name(const CLI::App& app) {
+  std::string name;
+  const CLI::App* at = &app;
+  while (true) {
+    const auto parsed = at->get_subcommands();
+    if (parsed.empty()) break;
+    at = parsed.front();
+    name += (name.empty() ? "" : " ") + at->get_name();
+  }
+  return name;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   motionsim::cli::keep_freed_memory_for_reuse();
@@ -44,18 +64,18 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     motionsim::cli::print_error(e.what() + std::string(" (see motionsim --help)"));
-    return static_cast<int>(motionsim::ErrorCode::kUsage);
+    return motionsim::exit_code(motionsim::ErrorKind::kInvalidArgument);
   } catch (const motionsim::cli::ExitStatus& status) {
     return status.code;
   } catch (const motionsim::Error& e) {
-    motionsim::cli::print_error(e.what());
-    return static_cast<int>(e.code());
+    motionsim::cli::print_error(motionsim::cli::error_line(command_name(app), e));
+    return motionsim::exit_code(e.kind());
   } catch (const std::bad_alloc&) {
     motionsim::cli::print_error("out of memory");
-    return static_cast<int>(motionsim::ErrorCode::kInvalidInput);
+    return motionsim::exit_code(motionsim::ErrorKind::kResourceLimit);
   } catch (const std::exception& e) {
     motionsim::cli::print_error(e.what());
-    return static_cast<int>(motionsim::ErrorCode::kInvalidInput);
+    return motionsim::exit_code(motionsim::ErrorKind::kInternal);
   }
   return 0;
 }

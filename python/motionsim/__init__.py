@@ -29,9 +29,12 @@ Library index and search
     SearchResults of SearchHit (.to_dict() as ``motionsim search --json``,
     .to_frame() with pandas); search(query, index, ...) -> dict in one call.
 Errors
-    Error, with UsageError, InvalidInputError, IncompatibleError (also
-    ValueError) and OutputError (also OSError); str(error) is the command
-    line's one-line message.
+    Error, one class per kind: InvalidArgumentError (= UsageError, a
+    ValueError), NotFoundError (a FileNotFoundError), FormatError,
+    UnsupportedError, ResourceLimitError (ValueErrors, all four
+    InvalidInputError), IncompatibleError (a ValueError), OutputError (an
+    OSError), InternalError (a RuntimeError); str(error) is the command
+    line's one-line message (docs/python.md).
 
 Long calls release the GIL, so threads run them in parallel.
 """
@@ -42,14 +45,20 @@ from ._core import (
     DtwResult,
     Error,
     Evaluation,
+    FormatError,
     IncompatibleError,
     Index,
     IndexClip,
+    InternalError,
+    InvalidArgumentError,
     InvalidInputError,
     Motion,
+    NotFoundError,
     OutputError,
+    ResourceLimitError,
     SearchHit,
     SearchResults,
+    UnsupportedError,
     UsageError,
     __version__,
     add_to_index,
@@ -80,14 +89,20 @@ __all__ = [
     "DtwResult",
     "Error",
     "Evaluation",
+    "FormatError",
     "IncompatibleError",
     "Index",
     "IndexClip",
+    "InternalError",
+    "InvalidArgumentError",
     "InvalidInputError",
     "Motion",
+    "NotFoundError",
     "OutputError",
+    "ResourceLimitError",
     "SearchHit",
     "SearchResults",
+    "UnsupportedError",
     "UsageError",
     "__version__",
     "add_to_index",

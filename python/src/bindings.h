@@ -50,10 +50,10 @@ py::array make_readonly(py::array array);
 // not real numbers (strings, objects, complex, booleans). `what` names the
 // argument in the Error(code) raised, prefixed by `source` when given.
 py::array_t<double, py::array::c_style> to_float_array(py::handle value, const std::string& what,
-                                                       const std::string& source, ErrorCode code);
+                                                       const std::string& source, ErrorKind code);
 // The same for integers (parent indices).
 py::array_t<int, py::array::c_style> to_int_array(py::handle value, const std::string& what,
-                                                  const std::string& source, ErrorCode code);
+                                                  const std::string& source, ErrorKind code);
 
 // A JSON document the library wrote, as Python values (json.loads).
 py::object json_value(const std::string& text);

@@ -8,7 +8,7 @@
 namespace motionsim::python {
 namespace {
 
-[[noreturn]] void fail(ErrorCode code, const std::string& source, const std::string& message) {
+[[noreturn]] void fail(ErrorKind code, const std::string& source, const std::string& message) {
   throw Error(code, message, source);
 }
 
@@ -36,7 +36,7 @@ std::string shape_string(const py::array& array) {
 }
 
 py::array_t<double, py::array::c_style> to_float_array(py::handle value, const std::string& what,
-                                                       const std::string& source, ErrorCode code) {
+                                                       const std::string& source, ErrorKind code) {
   py::array array;
   try {
     array = as_numpy(value);
@@ -52,7 +52,7 @@ py::array_t<double, py::array::c_style> to_float_array(py::handle value, const s
 }
 
 py::array_t<int, py::array::c_style> to_int_array(py::handle value, const std::string& what,
-                                                  const std::string& source, ErrorCode code) {
+                                                  const std::string& source, ErrorKind code) {
   py::array array;
   try {
     array = as_numpy(value);
@@ -137,7 +137,8 @@ JointMapOverrides to_joint_map(py::handle value) {
       for (int i = 0; i < kPaperJointCount; ++i) {
         names += (i ? ", " : "") + std::string(paper_joint_name(static_cast<PaperJoint>(i)));
       }
-      throw_usage("joint_map: unknown paper joint '" + paper + "' (expected " + names + ")");
+      throw_invalid_argument("joint_map: unknown paper joint '" + paper + "' (expected " + names +
+                             ")");
     }
     out[std::string(paper_joint_name(*parse_paper_joint(paper)))] = pair[1].cast<std::string>();
   }
@@ -150,10 +151,10 @@ JointSelection to_joint_selection(py::handle value) {
   std::string spec;
   for (const std::string& name : to_strings(value, "joints")) {
     if (name.find(',') != std::string::npos)
-      throw_usage("joints: a joint name cannot hold a comma: '" + name + "'");
+      throw_invalid_argument("joints: a joint name cannot hold a comma: '" + name + "'");
     spec += (spec.empty() ? "" : ",") + name;
   }
-  if (spec.empty()) throw_usage("joints: empty joint selection");
+  if (spec.empty()) throw_invalid_argument("joints: empty joint selection");
   return JointSelection{spec};
 }
 

@@ -24,10 +24,15 @@ static_assert(sizeof(EulerAngles) == 3 * sizeof(double) && std::is_standard_layo
 // The exception classes, created once and kept for the life of the process.
 struct ErrorClasses {
   PyObject* base = nullptr;
-  PyObject* usage = nullptr;
-  PyObject* invalid_input = nullptr;
+  PyObject* invalid_argument = nullptr;
+  PyObject* invalid_input = nullptr;  // the base of the four below
+  PyObject* not_found = nullptr;
+  PyObject* unsupported = nullptr;
+  PyObject* format = nullptr;
+  PyObject* resource_limit = nullptr;
   PyObject* incompatible = nullptr;
   PyObject* output = nullptr;
+  PyObject* internal = nullptr;
 };
 ErrorClasses error_classes;
 
@@ -49,23 +54,41 @@ std::string one_line(std::string text) {
 }
 
 void raise_error(const Error& e) {
-  PyObject* type = error_classes.base;
-  switch (e.code()) {
-    case ErrorCode::kUsage:
-      type = error_classes.usage;
+  // The one table from a kind to its class.
+  PyObject* type = error_classes.internal;
+  switch (e.kind()) {
+    case ErrorKind::kInvalidArgument:
+      type = error_classes.invalid_argument;
       break;
-    case ErrorCode::kInvalidInput:
-      type = error_classes.invalid_input;
+    case ErrorKind::kNotFound:
+      type = error_classes.not_found;
       break;
-    case ErrorCode::kIncompatible:
+    case ErrorKind::kUnsupported:
+      type = error_classes.unsupported;
+      break;
+    case ErrorKind::kCorruptInput:
+      type = error_classes.format;
+      break;
+    case ErrorKind::kResourceLimit:
+      type = error_classes.resource_limit;
+      break;
+    case ErrorKind::kIncompatible:
       type = error_classes.incompatible;
       break;
-    case ErrorCode::kOutput:
+    case ErrorKind::kOutputNotWritable:
       type = error_classes.output;
+      break;
+    case ErrorKind::kInternal:
+      type = error_classes.internal;
       break;
   }
   py::object instance = py::reinterpret_borrow<py::object>(type)(one_line(e.what()));
-  instance.attr("code") = static_cast<int>(e.code());
+  instance.attr("kind") = std::string(error_kind_name(e.kind()));
+  instance.attr("code") = exit_code(e.kind());
+  instance.attr("field") =
+      e.field().empty() ? py::object(py::none()) : py::object(py::str(e.field()));
+  if (e.kind() == ErrorKind::kNotFound && !e.path().empty())
+    instance.attr("filename") = e.path();  // as FileNotFoundError carries it
   instance.attr("path") = e.path().empty() ? py::object(py::none()) : py::object(py::str(e.path()));
   instance.attr("line") = e.line() > 0 ? py::object(py::int_(e.line())) : py::object(py::none());
   instance.attr("reason") = one_line(e.message());
@@ -80,7 +103,7 @@ std::vector<EulerOrder> to_euler_orders(py::object value, std::size_t joints,
   for (const std::string& name : names) {
     const std::optional<EulerOrder> order = parse_euler_order(name);
     if (!order) {
-      throw Error(ErrorCode::kInvalidInput,
+      throw Error(ErrorKind::kCorruptInput,
                   "euler_orders: unknown rotation order '" + name +
                       "' (expected XYZ, XZY, YXZ, YZX, ZXY or ZYX)",
                   source);
@@ -106,7 +129,7 @@ void check_shape(const py::array& array, const std::string& what, const std::str
       want +=
           (i ? ", " : "") + (expected[i] < 0 ? std::string("frames") : std::to_string(expected[i]));
     }
-    throw Error(ErrorCode::kInvalidInput,
+    throw Error(ErrorKind::kCorruptInput,
                 what + " must have shape " + layout + " = " + want +
                     (expected.size() == 1 ? ",)" : ")") + ", got " + shape_string(array),
                 source);
@@ -125,7 +148,7 @@ std::shared_ptr<PyMotion> from_arrays(py::object joint_names, py::object parents
                                       py::object euler_orders, py::object translations,
                                       py::object euler, py::object joint_map,
                                       const std::string& name) {
-  const ErrorCode bad = ErrorCode::kInvalidInput;
+  const ErrorKind bad = ErrorKind::kCorruptInput;
   MotionArrays arrays;
   if (py::isinstance<py::str>(joint_names)) {
     throw Error(bad, "joint_names must be a sequence of names, not one string", name);
@@ -209,37 +232,73 @@ py::array rotations_wxyz(const Motion& motion) {
 }  // namespace
 
 void bind_errors(py::module_& module) {
-  py::handle exception(PyExc_Exception), value_error(PyExc_ValueError), os_error(PyExc_OSError);
+  py::handle exception(PyExc_Exception), value_error(PyExc_ValueError), os_error(PyExc_OSError),
+      not_found_error(PyExc_FileNotFoundError), runtime_error(PyExc_RuntimeError);
   error_classes.base = new_error_class(
       module, "Error",
-      "Base class of motionsim's errors.\n\n"
+      "Base class of motionsim's errors; the class says the kind of error.\n\n"
       "str(error) is the one-line message the command line prints after 'motionsim: error: '.\n\n"
       "Attributes\n----------\n"
-      "code : int\n    The command line's exit code (1 usage, 2 invalid input, 3 incompatible "
-      "inputs, 4 output).\n"
+      "kind : str\n    invalid_argument, not_found, unsupported, corrupt_input, resource_limit, "
+      "incompatible, output_not_writable or internal.\n"
+      "code : int\n    The command line's exit code for the kind (1 invalid argument; 2 not "
+      "found, unsupported, corrupt input, resource limit, internal; 3 incompatible inputs; 4 "
+      "output).\n"
+      "field : str or None\n    The argument at fault (or that would resolve it), when there is "
+      "one.\n"
       "path : str or None\n    The file (or source) at fault, when there is one.\n"
       "line : int or None\n    The 1-based line, for text formats.\n"
       "reason : str\n    The message without path and line.",
       py::make_tuple(exception));
   py::handle base(error_classes.base);
-  error_classes.usage = new_error_class(
-      module, "UsageError", "A parameter the caller got wrong (exit code 1). Also a ValueError.",
+  error_classes.invalid_argument = new_error_class(
+      module, "InvalidArgumentError",
+      "An argument the caller got wrong (kind invalid_argument, exit code 1). Also a ValueError; "
+      "UsageError is the same class.",
       py::make_tuple(base, value_error));
-  error_classes.invalid_input = new_error_class(module, "InvalidInputError",
-                                                "A file that cannot be read or does not parse, or "
-                                                "arrays that do not make a motion (exit code 2). "
-                                                "Also a ValueError.",
-                                                py::make_tuple(base, value_error));
+  module.add_object("UsageError", py::handle(error_classes.invalid_argument));
+  error_classes.invalid_input = new_error_class(
+      module, "InvalidInputError",
+      "An input that cannot be used (exit code 2): the base of NotFoundError, UnsupportedError, "
+      "FormatError and ResourceLimitError. Also a ValueError.",
+      py::make_tuple(base, value_error));
+  py::handle invalid_input(error_classes.invalid_input);
+  error_classes.not_found =
+      new_error_class(module, "NotFoundError",
+                      "A file, folder, take or clip that does not exist (kind not_found). Also a "
+                      "FileNotFoundError (filename: the path).",
+                      py::make_tuple(invalid_input, not_found_error));
+  error_classes.unsupported = new_error_class(
+      module, "UnsupportedError",
+      "An input that uses what motionsim does not read: a file type, an FBX version, a rotation "
+      "order (kind unsupported). A ValueError like the other input errors (not a "
+      "NotImplementedError: the input is refused, no method is missing).",
+      py::make_tuple(invalid_input));
+  error_classes.format = new_error_class(
+      module, "FormatError",
+      "A file or array that does not parse or is inconsistent: malformed, truncated, corrupted "
+      "(kind corrupt_input). A ValueError.",
+      py::make_tuple(invalid_input));
+  error_classes.resource_limit = new_error_class(
+      module, "ResourceLimitError",
+      "An input larger than motionsim's limits (a file, a clip's samples, a joint map; kind "
+      "resource_limit). A ValueError, not a MemoryError: the size is refused before any "
+      "allocation fails.",
+      py::make_tuple(invalid_input));
   error_classes.incompatible =
       new_error_class(module, "IncompatibleError",
                       "Inputs that are each valid but cannot be used together, e.g. a rig without "
-                      "a paper joint (exit code 3). "
-                      "Also a ValueError.",
+                      "a paper joint (kind incompatible, exit code 3). Also a ValueError.",
                       py::make_tuple(base, value_error));
-  error_classes.output =
-      new_error_class(module, "OutputError",
-                      "An output file that cannot be written (exit code 4). Also an OSError.",
-                      py::make_tuple(base, os_error));
+  error_classes.output = new_error_class(
+      module, "OutputError",
+      "An output that cannot be written (kind output_not_writable, exit code 4). Also an OSError.",
+      py::make_tuple(base, os_error));
+  error_classes.internal = new_error_class(
+      module, "InternalError",
+      "A broken internal contract: a bug in motionsim, please report it (kind internal). Also a "
+      "RuntimeError.",
+      py::make_tuple(base, runtime_error));
   py::register_exception_translator([](std::exception_ptr pointer) {
     try {
       if (pointer) std::rethrow_exception(pointer);

@@ -9,12 +9,12 @@ namespace motionsim::python {
 namespace {
 
 py::object correlate(CorrelationMethod method, py::object x, py::object y) {
-  const auto a = to_float_array(x, "x", {}, ErrorCode::kUsage);
-  const auto b = to_float_array(y, "y", {}, ErrorCode::kUsage);
+  const auto a = to_float_array(x, "x", {}, ErrorKind::kInvalidArgument);
+  const auto b = to_float_array(y, "y", {}, ErrorKind::kInvalidArgument);
   if (a.ndim() != b.ndim() || a.ndim() < 1 || a.ndim() > 2 ||
       !std::equal(a.shape(), a.shape() + a.ndim(), b.shape())) {
-    throw_usage("x and y must be 1-D or 2-D arrays of the same shape, got " + shape_string(a) +
-                " and " + shape_string(b));
+    throw_invalid_argument("x and y must be 1-D or 2-D arrays of the same shape, got " +
+                           shape_string(a) + " and " + shape_string(b));
   }
   const std::size_t rows = a.ndim() == 1 ? 1 : static_cast<std::size_t>(a.shape(0));
   const std::size_t columns = static_cast<std::size_t>(a.shape(a.ndim() - 1));

@@ -1,12 +1,11 @@
 // eval: the paper's evaluation on takes (motionsim/eval/evaluation.h, takes.h).
 
-#include <tbb/global_control.h>
-
 #include <chrono>
 #include <cmath>
 
 #include "bindings.h"
 #include "eval_result.h"
+#include "motionsim/core/thread_limit.h"
 #include "motionsim/eval/claims.h"
 #include "motionsim/eval/duplicates.h"
 #include "motionsim/eval/evaluate_request.h"
@@ -124,7 +123,8 @@ EvaluateRequest to_request(py::object metrics, const std::string& utw, py::objec
   EvaluationOptions& options = request.options;
   if (!metrics.is_none()) options.metrics = select_metrics(to_strings(metrics, "metrics"));
   const std::optional<std::vector<UtwMode>> modes = parse_utw_modes(utw);
-  if (!modes) throw_usage("utw: unknown mode '" + utw + "' (expected slerp, euler or both)");
+  if (!modes)
+    throw_invalid_argument("utw: unknown mode '" + utw + "' (expected slerp, euler or both)");
   request.utw_modes = *modes;
   options.utw = modes->front();
   options.joints = to_joint_selection(joints);
@@ -158,16 +158,12 @@ std::shared_ptr<PyEvaluation> evaluate(
   fill_selection(request.takes, std::move(group),
                  labels.is_none() ? std::nullopt : std::optional<std::string>(to_path(labels)),
                  label_column, ignore_unlabelled, max_takes);
-  if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
   check_request(request);
+  const ThreadLimit limit(threads);
   auto out = std::make_shared<PyEvaluation>();
   out->inputs = request.takes.paths;
   {
     py::gil_scoped_release release;
-    std::optional<tbb::global_control> limit;
-    if (threads > 0)
-      limit.emplace(tbb::global_control::max_allowed_parallelism,
-                    static_cast<std::size_t>(threads));
     out->runs = std::make_shared<const std::vector<EvaluationResult>>(run_evaluation(request));
   }
   out->options = std::move(request.options);
@@ -244,12 +240,13 @@ std::shared_ptr<PyEvaluationSetup> make_setup(py::dict grouping, py::object metr
 }
 
 std::vector<int> to_pair_list(py::handle pairs, std::size_t pair_count) {
-  const auto array = to_int_array(pairs, "pairs", {}, ErrorCode::kUsage);
-  if (array.ndim() != 1) throw_usage("pairs must be 1-D, got shape " + shape_string(array));
+  const auto array = to_int_array(pairs, "pairs", {}, ErrorKind::kInvalidArgument);
+  if (array.ndim() != 1)
+    throw_invalid_argument("pairs must be 1-D, got shape " + shape_string(array));
   std::vector<int> out(array.data(), array.data() + array.size());
   for (int p : out) {
     if (p < 0 || static_cast<std::size_t>(p) >= pair_count)
-      throw_usage("pair " + std::to_string(p) + " out of range");
+      throw_invalid_argument("pair " + std::to_string(p) + " out of range");
   }
   return out;
 }
@@ -262,7 +259,7 @@ std::vector<std::shared_ptr<const Motion>> to_takes(const PyEvaluationSetup& set
   for (auto [key, value] : takes) {
     const int take = key.cast<int>();
     if (take < 0 || take >= setup.plan.take_count())
-      throw_usage("take " + std::to_string(take) + " out of range");
+      throw_invalid_argument("take " + std::to_string(take) + " out of range");
     out[take] = value.cast<const PyMotion&>().motion;
   }
   return out;
@@ -270,7 +267,7 @@ std::vector<std::shared_ptr<const Motion>> to_takes(const PyEvaluationSetup& set
 
 TakeSource take_source(const std::vector<std::shared_ptr<const Motion>>& takes) {
   return [&takes](int take) -> const Motion& {
-    if (!takes[take]) throw_usage("take " + std::to_string(take) + " was not given");
+    if (!takes[take]) throw_invalid_argument("take " + std::to_string(take) + " was not given");
     return *takes[take];
   };
 }
@@ -285,15 +282,11 @@ py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object 
                      int threads) {
   const std::vector<int> batch = to_pair_list(pairs, setup.plan.sets.pairs.size());
   const auto held = to_takes(setup, takes);
-  if (threads < 0) throw_usage("threads must be 0 (all cores) or more");
+  const ThreadLimit limit(threads);
   std::vector<PairScores> scores;
   double align_seconds = 0.0, score_seconds = 0.0;
   {
     py::gil_scoped_release release;
-    std::optional<tbb::global_control> limit;
-    if (threads > 0)
-      limit.emplace(tbb::global_control::max_allowed_parallelism,
-                    static_cast<std::size_t>(threads));
     // The takes as evaluate_takes scores them (measured_take).
     std::vector<std::shared_ptr<const Motion>> measured(held.size());
     for (std::size_t t = 0; t < held.size(); ++t) {
@@ -328,7 +321,7 @@ py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object 
       py::array_t<double> values({n, joints});
       for (py::ssize_t i = 0; i < n; ++i) {
         if (static_cast<py::ssize_t>(s.per_joint[k][i].size()) != joints)
-          throw_usage("per-joint sizes differ");
+          throw_invalid_argument("per-joint sizes differ");
         std::copy(s.per_joint[k][i].begin(), s.per_joint[k][i].end(), values.mutable_data(i, 0));
       }
       per_joint.append(values);
@@ -348,7 +341,7 @@ py::dict score_batch(const PyEvaluationSetup& setup, py::dict takes, py::object 
 // Tables 2-3 under one mode: {"metrics": [(name, mean_us, min_us)], "frames", "seconds"}.
 py::dict time_batch(const PyEvaluationSetup& setup, py::dict takes, const std::string& mode) {
   const std::optional<UtwMode> utw = parse_utw_mode(mode);
-  if (!utw) throw_usage("unknown utw mode '" + mode + "'");
+  if (!utw) throw_invalid_argument("unknown utw mode '" + mode + "'");
   const auto held = to_takes(setup, takes);
   EvaluationResult result;
   result.utw = *utw;
@@ -373,25 +366,27 @@ std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::
                                      std::vector<std::pair<std::string, double>> stage_seconds,
                                      double seconds, py::object timing, py::object inputs) {
   const std::optional<UtwMode> utw = parse_utw_mode(mode);
-  if (!utw) throw_usage("unknown utw mode '" + mode + "'");
+  if (!utw) throw_invalid_argument("unknown utw mode '" + mode + "'");
   const std::size_t pair_count = setup.plan.sets.pairs.size();
   const std::size_t metric_count = setup.plan.metrics.size();
-  const auto raw_array = to_float_array(raw, "raw", {}, ErrorCode::kUsage);
+  const auto raw_array = to_float_array(raw, "raw", {}, ErrorKind::kInvalidArgument);
   if (raw_array.ndim() != 2 || static_cast<std::size_t>(raw_array.shape(0)) != metric_count ||
       static_cast<std::size_t>(raw_array.shape(1)) != pair_count) {
-    throw_usage("raw must have shape (" + std::to_string(metric_count) + ", " +
-                std::to_string(pair_count) + "), got " + shape_string(raw_array));
+    throw_invalid_argument("raw must have shape (" + std::to_string(metric_count) + ", " +
+                           std::to_string(pair_count) + "), got " + shape_string(raw_array));
   }
-  if (per_joint.size() != metric_count) throw_usage("per_joint needs one entry per metric");
+  if (per_joint.size() != metric_count)
+    throw_invalid_argument("per_joint needs one entry per metric");
   PairScores scores;
   scores.raw.resize(metric_count);
   scores.per_joint.resize(metric_count);
   for (std::size_t k = 0; k < metric_count; ++k) {
     scores.raw[k].assign(raw_array.data(k, 0), raw_array.data(k, 0) + pair_count);
     if (per_joint[k].is_none()) continue;
-    const auto values = to_float_array(per_joint[k], "per_joint", {}, ErrorCode::kUsage);
+    const auto values = to_float_array(per_joint[k], "per_joint", {}, ErrorKind::kInvalidArgument);
     if (values.ndim() != 2 || static_cast<std::size_t>(values.shape(0)) != pair_count) {
-      throw_usage("per_joint entries must have shape (pairs, joints), got " + shape_string(values));
+      throw_invalid_argument("per_joint entries must have shape (pairs, joints), got " +
+                             shape_string(values));
     }
     const auto joints = static_cast<std::size_t>(values.shape(1));
     scores.per_joint[k].resize(pair_count);
@@ -406,7 +401,7 @@ std::shared_ptr<PyEvaluation> finish(const PyEvaluationSetup& setup, const std::
     for (py::handle item : t["metrics"]) {
       const py::tuple row = py::reinterpret_borrow<py::tuple>(item);
       const std::optional<Metric> metric = Metric::parse(row[0].cast<std::string>());
-      if (!metric) throw_usage("timing: unknown metric");
+      if (!metric) throw_invalid_argument("timing: unknown metric");
       metric_timing.push_back({*metric, row[1].cast<double>(), row[2].cast<double>()});
     }
     timing_frames = t["frames"].cast<int>();
@@ -455,7 +450,7 @@ std::vector<EvaluationResult> to_runs(py::handle evaluations) {
     const PyEvaluation& e = item.cast<const PyEvaluation&>();
     runs.insert(runs.end(), e.runs->begin(), e.runs->end());
   }
-  if (runs.empty()) throw_usage("no evaluation given");
+  if (runs.empty()) throw_invalid_argument("no evaluation given");
   return runs;
 }
 
@@ -529,7 +524,8 @@ Private: motionsim.distributed uses it.
           [](const PyEvaluationSetup& s) { return timing_takes(s.plan, s.options); })
       .def("take_path",
            [](const PyEvaluationSetup& s, int take) {
-             if (take < 0 || take >= s.plan.take_count()) throw_usage("take out of range");
+             if (take < 0 || take >= s.plan.take_count())
+               throw_invalid_argument("take out of range");
              return s.plan.take_path(take);
            })
       .def("pairs", &pair_table,
@@ -540,7 +536,8 @@ Private: motionsim.distributed uses it.
            })
       .def("check_take",
            [](const PyEvaluationSetup& s, const PyMotion& take, int number) {
-             if (number < 0 || number >= s.plan.take_count()) throw_usage("take out of range");
+             if (number < 0 || number >= s.plan.take_count())
+               throw_invalid_argument("take out of range");
              return check_take(*take.motion, s.options, s.plan.take_path(number));
            })
       .def("duplicate_warnings",
@@ -564,8 +561,7 @@ Private: motionsim.distributed uses it.
         selection.paths = files;
         fill_selection(selection, std::move(group), std::move(labels), label_column,
                        ignore_unlabelled, max_takes);
-        const std::vector<std::string> problems = selection.validate();
-        if (!problems.empty()) throw_usage(problems.front());
+        throw_if_invalid(selection.validate());
         TakeGrouping grouping;
         {
           py::gil_scoped_release release;

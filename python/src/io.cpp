@@ -26,7 +26,7 @@ std::shared_ptr<PyMotion> load(py::object path, std::optional<std::string> take,
 std::shared_ptr<PyMotion> load_bytes(py::bytes data, const std::string& name, py::object take,
                                      py::object joint_map) {
   if (!take.is_none()) {
-    throw_usage(
+    throw_invalid_argument(
         "take: this build reads the first take of a file only (load_motion has no take selection "
         "yet)");
   }
@@ -97,10 +97,16 @@ Motion
 
 Raises
 ------
-InvalidInputError
-    The file is missing, unreadable, malformed, truncated or too large, or
-    has no take of that name (the message names the file, and the line for
-    BVH).
+NotFoundError (a FileNotFoundError)
+    The file is missing or has no take of that name.
+FormatError
+    The file is malformed, truncated or corrupted (the message names the
+    file, and the line for BVH).
+UnsupportedError
+    Not a .bvh or .fbx file, or an FBX version or rotation order not read.
+ResourceLimitError
+    The file or the clip is over motionsim's limits.
+    (All four are InvalidInputError, a ValueError.)
 UsageError
     An unknown paper joint in joint_map.
 )doc");
@@ -128,8 +134,9 @@ Motion
 Raises
 ------
 InvalidInputError
-    Malformed, truncated or oversized data, or an unknown extension (the
-    message names ``name``, and the line for BVH).
+    FormatError for malformed or truncated data, ResourceLimitError for
+    oversized data, UnsupportedError for an unknown extension (the message
+    names ``name``, and the line for BVH).
 )doc");
   module.def("list_takes", &list_takes_of, py::arg("path"), R"doc(
 The takes (FBX animation stacks) of a motion file, in file order, as

@@ -86,9 +86,10 @@ py::array score_pairs(py::object motions, py::object pairs, py::object metrics,
   const CompareOptions options = compare_options(metrics, warp, utw, joints, band);
   const std::vector<PairwiseClip> clips = pairwise_clips(motions, "motions");
   const auto held = hold(motions);
-  const auto index = to_int_array(pairs, "pairs", {}, ErrorCode::kUsage);
+  const auto index = to_int_array(pairs, "pairs", {}, ErrorKind::kInvalidArgument);
   if (!(index.ndim() == 2 && index.shape(1) == 2) && !(index.ndim() == 1 && index.shape(0) == 0)) {
-    throw_usage("pairs must have shape (n, 2) (clip a, clip b), got " + shape_string(index));
+    throw_invalid_argument("pairs must have shape (n, 2) (clip a, clip b), got " +
+                           shape_string(index));
   }
   std::vector<ClipPairIndex> list(index.ndim() == 2 ? static_cast<std::size_t>(index.shape(0)) : 0);
   for (std::size_t p = 0; p < list.size(); ++p) list[p] = {index.at(p, 0), index.at(p, 1)};

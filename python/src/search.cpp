@@ -30,7 +30,7 @@ py::array_t<T> array_of(const std::vector<T>& values) {
 }
 
 std::vector<double> doubles_of(py::handle value) {
-  const auto array = to_float_array(value, "features", {}, ErrorCode::kUsage);
+  const auto array = to_float_array(value, "features", {}, ErrorKind::kInvalidArgument);
   return {array.data(), array.data() + array.size()};
 }
 
@@ -39,8 +39,9 @@ std::vector<double> doubles_of(py::handle value) {
 py::dict indexed_dict(const IndexedFile& file) {
   py::dict out;
   if (file.failure) {
-    out["failure"] = py::make_tuple(file.failure->path, static_cast<int>(file.failure->code),
-                                    file.failure->error);
+    // By exit code, as the distributed layer carries every failure.
+    out["failure"] =
+        py::make_tuple(file.failure->path, exit_code(file.failure->kind), file.failure->error);
     return out;
   }
   const ClipFeatures& f = *file.features;
@@ -65,12 +66,27 @@ py::dict indexed_dict(const IndexedFile& file) {
   return out;
 }
 
+// A kind that has `code` as its exit code (the distributed layer carries
+// failures by exit code; only the code of a skipped file is reported).
+ErrorKind kind_of_exit_code(int code) {
+  switch (code) {
+    case 1:
+      return ErrorKind::kInvalidArgument;
+    case 3:
+      return ErrorKind::kIncompatible;
+    case 4:
+      return ErrorKind::kOutputNotWritable;
+    default:
+      return ErrorKind::kCorruptInput;
+  }
+}
+
 IndexedFile indexed_from_dict(py::dict value) {
   IndexedFile file;
   if (value.contains("failure")) {
     const py::tuple failure = value["failure"].cast<py::tuple>();
     file.failure =
-        SkippedFile{failure[0].cast<std::string>(), static_cast<ErrorCode>(failure[1].cast<int>()),
+        SkippedFile{failure[0].cast<std::string>(), kind_of_exit_code(failure[1].cast<int>()),
                     failure[2].cast<std::string>()};
     return file;
   }
@@ -154,7 +170,7 @@ SearchRequest search_request(const py::dict& options) {
     } else if (name == "brute_force") {
       request.brute_force = value.cast<bool>();
     } else {
-      throw_usage("unknown search option '" + name + "'");
+      throw_invalid_argument("unknown search option '" + name + "'");
     }
   }
   return request;
@@ -212,7 +228,7 @@ struct PyIndex {
   std::shared_ptr<const SearchIndex> index;  // null once closed
 
   std::shared_ptr<const SearchIndex> open() const {
-    if (!index) throw_usage("the index is closed");
+    if (!index) throw_invalid_argument("the index is closed");
     return index;
   }
 };
@@ -693,10 +709,10 @@ Releases the GIL; safe to call from several threads at once.
           [](const PyIndex& self, py::object pairs, const std::string& metric,
              std::optional<double> band, int threads) {
             const std::optional<Metric> parsed = Metric::parse(metric);
-            if (!parsed) throw_usage("unknown metric '" + metric + "'");
-            const auto table = to_int_array(pairs, "pairs", {}, ErrorCode::kUsage);
+            if (!parsed) throw_invalid_argument("unknown metric '" + metric + "'");
+            const auto table = to_int_array(pairs, "pairs", {}, ErrorKind::kInvalidArgument);
             if (!(table.ndim() == 2 && table.shape(1) == 2) && table.size() != 0)
-              throw_usage("pairs must have shape (n, 2), got " + shape_string(table));
+              throw_invalid_argument("pairs must have shape (n, 2), got " + shape_string(table));
             std::vector<std::pair<int, int>> list(
                 table.ndim() == 2 ? static_cast<std::size_t>(table.shape(0)) : 0);
             for (std::size_t p = 0; p < list.size(); ++p)

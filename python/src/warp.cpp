@@ -14,7 +14,7 @@ namespace {
 
 DtwCost to_cost(const std::string& name) {
   const std::optional<DtwCost> cost = parse_dtw_cost(name);
-  if (!cost) throw_usage("unknown cost '" + name + "' (expected angular or position)");
+  if (!cost) throw_invalid_argument("unknown cost '" + name + "' (expected angular or position)");
   return *cost;
 }
 
@@ -55,10 +55,10 @@ py::tuple align(const PyMotion& input, const PyMotion& target, std::optional<dou
 }
 
 DtwResult dtw(py::object cost_matrix, std::optional<double> band, std::int64_t max_cells) {
-  const auto cost = to_float_array(cost_matrix, "cost_matrix", {}, ErrorCode::kUsage);
+  const auto cost = to_float_array(cost_matrix, "cost_matrix", {}, ErrorKind::kInvalidArgument);
   if (cost.ndim() != 2)
-    throw_usage("cost_matrix must be 2-D (input frames x target frames), got shape " +
-                shape_string(cost));
+    throw_invalid_argument("cost_matrix must be 2-D (input frames x target frames), got shape " +
+                           shape_string(cost));
   DtwOptions options;
   options.band = band;
   options.max_cells = max_cells;
@@ -87,7 +87,7 @@ py::array lockstep_costs(const PyMotion& a, const PyMotion& b, const std::string
 std::shared_ptr<PyMotion> resample(const PyMotion& motion, int frame_count,
                                    const std::string& utw) {
   const std::optional<UtwMode> mode = parse_utw_mode(utw);
-  if (!mode) throw_usage("unknown utw mode '" + utw + "' (expected slerp or euler)");
+  if (!mode) throw_invalid_argument("unknown utw mode '" + utw + "' (expected slerp or euler)");
   std::optional<Motion> out;
   {
     py::gil_scoped_release release;

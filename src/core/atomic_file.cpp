@@ -27,7 +27,7 @@ fs::path temporary_sibling(const fs::path& target) {
 }
 
 [[noreturn]] void throw_output(const std::string& path, const std::string& reason) {
-  throw Error(ErrorCode::kOutput, "cannot write output: " + reason, path);
+  throw Error(ErrorKind::kOutputNotWritable, "cannot write output: " + reason, path);
 }
 
 }  // namespace
@@ -78,7 +78,7 @@ void refuse_overwriting_inputs(const std::string& output, const std::vector<std:
     const bool same_file =
         fs::exists(output, exists_ec) && fs::equivalent(output, input, exists_ec) && !exists_ec;
     if (same_name || same_file) {
-      throw Error(ErrorCode::kUsage,
+      throw Error(ErrorKind::kInvalidArgument,
                   "refusing to overwrite input file " + input + " with an output");
     }
   }
@@ -88,10 +88,10 @@ void ensure_output_folder(const std::string& dir, std::string_view not_a_folder,
                           std::string_view folder_name) {
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
-    throw Error(ErrorCode::kOutput, std::string(not_a_folder), dir);
+    throw Error(ErrorKind::kOutputNotWritable, std::string(not_a_folder), dir);
   fs::create_directories(dir, ec);
   if (ec)
-    throw Error(ErrorCode::kOutput,
+    throw Error(ErrorKind::kOutputNotWritable,
                 "cannot create " + std::string(folder_name) + ": " + ec.message(), dir);
 }
 

@@ -10,13 +10,12 @@ namespace motionsim {
 
 void check_motion_size(std::int64_t frame_count, std::int64_t joint_count,
                        const std::string& path) {
-  if (frame_count <= 0) throw_invalid_input(path, 0, "motion has no frames");
-  if (joint_count <= 0) throw_invalid_input(path, 0, "motion has no joints");
+  if (frame_count <= 0) throw_corrupt_input(path, 0, "motion has no frames");
+  if (joint_count <= 0) throw_corrupt_input(path, 0, "motion has no joints");
   if (frame_count > kMaxMotionSamples / joint_count) {
-    throw_invalid_input(path, 0,
-                        "motion of " + std::to_string(frame_count) + " frames x " +
-                            std::to_string(joint_count) + " joints exceeds the limit of " +
-                            std::to_string(kMaxMotionSamples) + " joint samples");
+    throw_resource_limit(path, "motion of " + std::to_string(frame_count) + " frames x " +
+                                   std::to_string(joint_count) + " joints exceeds the limit of " +
+                                   std::to_string(kMaxMotionSamples) + " joint samples");
   }
 }
 
@@ -27,7 +26,7 @@ Motion::Motion(std::shared_ptr<const Skeleton> skeleton, double fps, int frame_c
   joint_count_ = skeleton_->joint_count();
   check_motion_size(frame_count_, joint_count_, {});
   if (!(fps > 0.0) || !std::isfinite(fps))
-    throw_invalid_input({}, 0, "frame rate must be positive");
+    throw_corrupt_input({}, 0, "frame rate must be positive");
   const std::size_t samples = index(frame_count_, 0);
   rotations_.assign(samples, Eigen::Quaterniond::Identity());
   translations_.resize(samples);
@@ -49,7 +48,7 @@ void Motion::replace_skeleton(std::shared_ptr<const Skeleton> skeleton) {
       std::equal(skeleton->names().begin(), skeleton->names().end(), skeleton_->names().begin()) &&
       std::equal(skeleton->parents().begin(), skeleton->parents().end(),
                  skeleton_->parents().begin());
-  if (!same) throw_usage("replace_skeleton: not the motion's rig");
+  if (!same) throw_invalid_argument("replace_skeleton: not the motion's rig");
   skeleton_ = std::move(skeleton);
 }
 

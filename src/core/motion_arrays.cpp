@@ -15,7 +15,7 @@ struct Checker {
   const std::string& source;
 
   [[noreturn]] void fail(const std::string& message) const {
-    throw_invalid_input(source, 0, message);
+    throw_corrupt_input(source, 0, message);
   }
 
   std::string joint_label(int joint) const {

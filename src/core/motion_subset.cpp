@@ -15,8 +15,8 @@ Motion keep_joint_chains(const Motion& motion, std::span<const int> joints,
   keep[0] = 1;  // the root
   for (int joint : joints) {
     if (joint < 0 || joint >= count) {
-      throw_usage("joint index " + std::to_string(joint) + " out of range (" +
-                  std::to_string(count) + " joints)");
+      throw_invalid_argument("joint index " + std::to_string(joint) + " out of range (" +
+                             std::to_string(count) + " joints)");
     }
     for (int j = joint; j >= 0 && !keep[j]; j = skeleton.parent(j)) keep[j] = 1;
   }

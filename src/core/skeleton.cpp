@@ -7,25 +7,25 @@
 namespace motionsim {
 
 Skeleton::Skeleton(std::vector<JointDesc> joints, const std::string& source) {
-  if (joints.empty()) throw_invalid_input(source, 0, "skeleton has no joints");
+  if (joints.empty()) throw_corrupt_input(source, 0, "skeleton has no joints");
   std::unordered_set<std::string> seen;
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const JointDesc& joint = joints[i];
     if (joint.name.empty())
-      throw_invalid_input(source, 0, "joint " + std::to_string(i) + " has no name");
+      throw_corrupt_input(source, 0, "joint " + std::to_string(i) + " has no name");
     if (!seen.insert(joint.name).second) {
-      throw_invalid_input(source, 0, "joint name '" + joint.name + "' is used twice");
+      throw_corrupt_input(source, 0, "joint name '" + joint.name + "' is used twice");
     }
     if (i == 0 && joint.parent != -1)
-      throw_invalid_input(source, 0, "first joint must be the root");
+      throw_corrupt_input(source, 0, "first joint must be the root");
     if (i > 0 && (joint.parent < 0 || joint.parent >= static_cast<int>(i))) {
-      throw_invalid_input(source, 0,
+      throw_corrupt_input(source, 0,
                           "joint '" + joint.name + "' has no valid parent (one root only)");
     }
     if (!joint.rest_offset.allFinite() || !joint.pre_rotation.coeffs().allFinite() ||
         !joint.post_rotation.coeffs().allFinite() || !(joint.pre_rotation.norm() > 0.0) ||
         !(joint.post_rotation.norm() > 0.0) || (joint.end_site && !joint.end_site->allFinite())) {
-      throw_invalid_input(source, 0,
+      throw_corrupt_input(source, 0,
                           "joint '" + joint.name + "' has a non-finite offset or rotation");
     }
   }
@@ -53,13 +53,13 @@ Skeleton::Skeleton(std::vector<JointDesc> joints, const std::string& source) {
 Skeleton Skeleton::with_posed_positions(std::vector<Eigen::Vector3d> positions,
                                         std::optional<TopologyJoints> topology) const {
   if (positions.size() % names_.size() != 0)
-    throw_invalid_input({}, 0, "posed positions are not a whole number of frames");
+    throw_corrupt_input({}, 0, "posed positions are not a whole number of frames");
   for (const Eigen::Vector3d& p : positions) {
-    if (!p.allFinite()) throw_invalid_input({}, 0, "posed positions are not finite");
+    if (!p.allFinite()) throw_corrupt_input({}, 0, "posed positions are not finite");
   }
   if (topology) {
     for (int j : topology->index) {
-      if (j < -1 || j >= joint_count()) throw_invalid_input({}, 0, "topology joint out of range");
+      if (j < -1 || j >= joint_count()) throw_corrupt_input({}, 0, "topology joint out of range");
     }
   }
   Skeleton out = *this;

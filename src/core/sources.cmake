@@ -1,5 +1,6 @@
 list(APPEND MOTIONSIM_SOURCES
   src/core/error.cpp
+  src/core/request_problem.cpp
   src/core/skeleton.cpp
   src/core/motion.cpp
   src/core/atomic_file.cpp

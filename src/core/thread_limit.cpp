@@ -15,8 +15,8 @@ struct ThreadLimit::Impl {
 
 ThreadLimit::ThreadLimit(int threads) : impl_(std::make_unique<Impl>()) {
   if (threads < 0) {
-    throw Error(ErrorCode::kUsage,
-                "threads must be 0 (all cores) or more, got " + std::to_string(threads));
+    throw_invalid_field("threads",
+                        "threads must be 0 (all cores) or more, got " + std::to_string(threads));
   }
   if (threads > 0) {
     impl_->control.emplace(tbb::global_control::max_allowed_parallelism,

@@ -19,8 +19,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void check_same_length(std::span<const double> a, std::span<const double> b) {
   if (a.size() != b.size()) {
-    throw_usage("correlation of series of different lengths (" + std::to_string(a.size()) +
-                " and " + std::to_string(b.size()) + " samples)");
+    throw_invalid_argument("correlation of series of different lengths (" +
+                           std::to_string(a.size()) + " and " + std::to_string(b.size()) +
+                           " samples)");
   }
 }
 
@@ -274,11 +275,11 @@ detail::ValueRange range_of(const RankedSeries& series) {
 
 void check_ranked(std::span<const double> values, const RankedSeries& ranked, bool needs_order) {
   if (!ranked.order.empty() && ranked.order.size() != values.size()) {
-    throw_usage("a ranked series of " + std::to_string(ranked.order.size()) +
-                " samples given for a series of " + std::to_string(values.size()));
+    throw_invalid_argument("a ranked series of " + std::to_string(ranked.order.size()) +
+                           " samples given for a series of " + std::to_string(values.size()));
   }
   if (needs_order && ranked.order.empty())
-    throw_usage("a rank correlation needs the series' order (rank_series)");
+    throw_invalid_argument("a rank correlation needs the series' order (rank_series)");
 }
 
 }  // namespace
@@ -374,17 +375,17 @@ double correlate(CorrelationMethod method, std::span<const double> a, std::span<
     case CorrelationMethod::kKendall:
       return kendall_tau_b(a, b, workspace);
   }
-  throw_usage("unknown correlation method " + std::to_string(static_cast<int>(method)));
+  throw_internal("unknown correlation method " + std::to_string(static_cast<int>(method)));
 }
 
 void correlate_rows(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
                     std::size_t columns, std::span<double> out) {
   const std::size_t rows = out.size();
   if (a.size() != rows * columns || b.size() != rows * columns) {
-    throw_usage("row-wise correlation of " + std::to_string(rows) + " rows of " +
-                std::to_string(columns) + " samples needs " + std::to_string(rows * columns) +
-                " values in each array, got " + std::to_string(a.size()) + " and " +
-                std::to_string(b.size()));
+    throw_invalid_argument("row-wise correlation of " + std::to_string(rows) + " rows of " +
+                           std::to_string(columns) + " samples needs " +
+                           std::to_string(rows * columns) + " values in each array, got " +
+                           std::to_string(a.size()) + " and " + std::to_string(b.size()));
   }
   CorrelationWorkspace workspace;
   for (std::size_t r = 0; r < rows; ++r) {
@@ -396,7 +397,7 @@ void correlate_rows(CorrelationMethod method, std::span<const double> a, std::sp
 double series_score(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
                     CorrelationWorkspace& workspace) {
   check_same_length(a, b);
-  if (a.empty()) throw_usage("cannot score empty series");
+  if (a.empty()) throw_invalid_argument("cannot score empty series");
   // One pass per series finds the range for the flat test, the NaN check and
   // the bounds the sorts need.
   const detail::ValueRange range_a = detail::value_range(a);
@@ -410,13 +411,13 @@ double series_score(CorrelationMethod method, std::span<const double> a, std::sp
     case CorrelationMethod::kKendall:
       return kendall_of(a, b, range_a, range_b, workspace);
   }
-  throw_usage("unknown correlation method " + std::to_string(static_cast<int>(method)));
+  throw_internal("unknown correlation method " + std::to_string(static_cast<int>(method)));
 }
 
 RankScores rank_series_scores(std::span<const double> a, std::span<const double> b,
                               CorrelationWorkspace& workspace) {
   check_same_length(a, b);
-  if (a.empty()) throw_usage("cannot score empty series");
+  if (a.empty()) throw_invalid_argument("cannot score empty series");
   const detail::ValueRange range_a = detail::value_range(a);
   const detail::ValueRange range_b = detail::value_range(b);
   if (const std::optional<double> early = score_from_ranges(range_a, range_b))
@@ -430,7 +431,7 @@ RankScores rank_series_scores(std::span<const double> a, std::span<const double>
 }
 
 RankedSeries rank_series(std::span<const double> values, bool with_order) {
-  if (values.empty()) throw_usage("cannot rank an empty series");
+  if (values.empty()) throw_invalid_argument("cannot rank an empty series");
   const detail::ValueRange range = detail::value_range(values);
   RankedSeries out{range.min, range.max, range.has_nan, false, {}};
   // The orders series_score would sort: only of a NaN-free series that is not flat.
@@ -447,7 +448,7 @@ double series_score(CorrelationMethod method, std::span<const double> a, std::sp
                     const RankedSeries& ranked_a, const RankedSeries& ranked_b,
                     CorrelationWorkspace& workspace) {
   check_same_length(a, b);
-  if (a.empty()) throw_usage("cannot score empty series");
+  if (a.empty()) throw_invalid_argument("cannot score empty series");
   const bool needs_order = method != CorrelationMethod::kPearson;
   check_ranked(a, ranked_a, false);
   check_ranked(b, ranked_b, false);
@@ -462,7 +463,7 @@ RankScores rank_series_scores(std::span<const double> a, std::span<const double>
                               const RankedSeries& ranked_a, const RankedSeries& ranked_b,
                               CorrelationWorkspace& workspace) {
   check_same_length(a, b);
-  if (a.empty()) throw_usage("cannot score empty series");
+  if (a.empty()) throw_invalid_argument("cannot score empty series");
   check_ranked(a, ranked_a, false);
   check_ranked(b, ranked_b, false);
   if (const std::optional<double> early =

@@ -69,8 +69,8 @@ double point_cloud_distance_total(std::span<const Eigen::Vector3d> a,
                                                  "point cloud distance");
   // The bound keeps f + half_window far from int overflow.
   if (!(half_window >= 0 && half_window <= (1 << 20))) {
-    throw_usage("point cloud distance: window half-width " + std::to_string(half_window) +
-                " outside [0, 2^20]");
+    throw_invalid_argument("point cloud distance: window half-width " +
+                           std::to_string(half_window) + " outside [0, 2^20]");
   }
   const auto joints = static_cast<std::size_t>(joint_count);
   double total = 0.0;

@@ -4,29 +4,32 @@
 
 namespace motionsim {
 
-std::vector<std::string> TakeSelection::validate() const {
-  std::vector<std::string> problems;
-  if (paths.empty()) problems.push_back("paths: no file or folder given");
-  if (group && !labels.empty())
-    problems.push_back("group and labels: give one (a file name pattern or a manifest)");
-  if (group && group->empty()) problems.push_back("group: empty regular expression");
-  if (label_column.empty()) problems.push_back("label_column: empty column name");
+std::vector<RequestProblem> TakeSelection::validate() const {
+  std::vector<RequestProblem> problems;
+  if (paths.empty()) problems.push_back({"paths", "paths holds no file or folder"});
+  if (group && !labels.empty()) {
+    problems.push_back({"group", "group and labels: give one (a file name pattern or a manifest)"});
+  }
+  if (group && group->empty())
+    problems.push_back({"group", "group is an empty regular expression"});
+  if (label_column.empty())
+    problems.push_back({"label_column", "label_column is an empty column name"});
   if (max_takes < 0 || max_takes == 1 || max_takes == 2) {
-    problems.push_back("max_takes: must be 0 (every take) or at least 3, got " +
-                       std::to_string(max_takes));
+    problems.push_back({"max_takes", "max_takes must be 0 (every take) or at least 3, got " +
+                                         std::to_string(max_takes)});
   }
   return problems;
 }
 
-std::vector<std::string> EvaluateRequest::validate() const {
-  std::vector<std::string> problems = takes.validate();
-  for (std::string& p : options.validate()) problems.push_back(std::move(p));
-  if (utw_modes.empty()) problems.push_back("utw_modes: no UTW mode given");
+std::vector<RequestProblem> EvaluateRequest::validate() const {
+  std::vector<RequestProblem> problems = takes.validate();
+  for (RequestProblem& p : options.validate()) problems.push_back(std::move(p));
+  if (utw_modes.empty()) problems.push_back({"utw_modes", "utw_modes holds no UTW mode"});
   for (std::size_t i = 0; i < utw_modes.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (utw_modes[i] == utw_modes[j]) {
-        problems.push_back("utw_modes: " + std::string(utw_mode_name(utw_modes[i])) +
-                           " given twice");
+        problems.push_back({"utw_modes", "utw_modes gives " +
+                                             std::string(utw_mode_name(utw_modes[i])) + " twice"});
       }
     }
   }
@@ -40,13 +43,7 @@ std::optional<std::vector<UtwMode>> parse_utw_modes(const std::string& text) {
   return std::vector<UtwMode>{*mode};
 }
 
-void check_request(const EvaluateRequest& request) {
-  const std::vector<std::string> problems = request.validate();
-  if (problems.empty()) return;
-  std::string message;
-  for (const std::string& p : problems) message += (message.empty() ? "" : "; ") + p;
-  throw_usage(message);
-}
+void check_request(const EvaluateRequest& request) { throw_if_invalid(request.validate()); }
 
 TakeGrouping select_takes(const TakeSelection& selection, std::uint64_t seed) {
   return group_selected_files(selection, collect_take_files(selection.paths), seed);

@@ -30,18 +30,25 @@ NormalityOfSet normality_of(std::span<const double> scores) {
 
 }  // namespace
 
-std::vector<std::string> EvaluationOptions::validate() const {
-  std::vector<std::string> problems;
-  if (bootstrap < 0)
-    problems.push_back("bootstrap: must be 0 or more, got " + std::to_string(bootstrap));
-  if (dtw.band && !(*dtw.band > 0.0 && std::isfinite(*dtw.band)))
-    problems.push_back("dtw.band: must be a positive fraction of the longer clip");
-  if (timing_pairs < 0) problems.push_back("timing_pairs: must be 0 or more");
-  if (timing_repeat < 1) problems.push_back("timing_repeat: must be 1 or more");
+std::vector<RequestProblem> EvaluationOptions::validate() const {
+  std::vector<RequestProblem> problems;
+  if (bootstrap < 0) {
+    problems.push_back(
+        {"bootstrap", "bootstrap must be 0 or more, got " + std::to_string(bootstrap)});
+  }
+  check_band(dtw.band, problems);
+  if (timing_pairs < 0) {
+    problems.push_back(
+        {"timing_pairs", "timing_pairs must be 0 or more, got " + std::to_string(timing_pairs)});
+  }
+  if (timing_repeat < 1) {
+    problems.push_back(
+        {"timing_repeat", "timing_repeat must be 1 or more, got " + std::to_string(timing_repeat)});
+  }
   for (std::size_t i = 0; i < metrics.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (metrics[i] == metrics[j])
-        problems.push_back("metrics: " + metrics[i].name() + " given twice");
+        problems.push_back({"metrics", "metrics gives " + metrics[i].name() + " twice"});
     }
   }
   return problems;
@@ -153,7 +160,7 @@ std::vector<EvaluationResult> evaluate_takes_each_utw(const TakeGrouping& groupi
                                                       std::span<const UtwMode> modes,
                                                       EvaluationProgress* progress) {
   const auto start = std::chrono::steady_clock::now();
-  if (modes.empty()) throw_usage("evaluate: no UTW mode given");
+  if (modes.empty()) throw_invalid_argument("evaluate: no UTW mode given");
   // The steps of evaluation_steps.h, in one process. What every mode shares
   // (takes, aligned clips, warnings, the loading and DTW stages) is done once.
   const EvaluationPlan plan = plan_evaluation(grouping, options);

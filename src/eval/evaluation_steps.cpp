@@ -40,12 +40,7 @@ std::pair<int, int> EvaluationPlan::aligned_takes(const ClipRef& clip) const {
 }
 
 EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOptions& options) {
-  const std::vector<std::string> problems = options.validate();
-  if (!problems.empty()) {
-    std::string message;
-    for (const std::string& p : problems) message += (message.empty() ? "" : "; ") + p;
-    throw_usage(message);
-  }
+  throw_if_invalid(options.validate());
   EvaluationPlan plan;
   plan.movements = grouping.movements;
   plan.skipped_movements = grouping.skipped_movements;
@@ -62,8 +57,9 @@ EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOpt
   for (int m = 0; m < movement_count; ++m) {
     const Movement& movement = plan.movements[m];
     if (movement.takes.size() < kTakesPerTriplet) {
-      throw_usage("movement " + movement.name + " has " + std::to_string(movement.takes.size()) +
-                  " takes; an evaluation needs at least three per movement");
+      throw_invalid_argument("movement " + movement.name + " has " +
+                             std::to_string(movement.takes.size()) +
+                             " takes; an evaluation needs at least three per movement");
     }
     const int first = plan.take_count();
     plan.take_paths.insert(plan.take_paths.end(), movement.takes.begin(), movement.takes.end());
@@ -161,7 +157,7 @@ void EvaluationClips::align(std::span<const int> aligned, const std::function<vo
   std::vector<int> missing;
   for (int index : aligned) {
     if (index < 0 || index >= static_cast<int>(aligned_.size())) {
-      throw_usage("aligned clip " + std::to_string(index) + " out of range");
+      throw_invalid_argument("aligned clip " + std::to_string(index) + " out of range");
     }
     if (!aligned_[index]) missing.push_back(index);
   }
@@ -194,8 +190,8 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
   const std::size_t metric_count = plan.metrics.size();
   for (int p : pairs) {
     if (p < 0 || static_cast<std::size_t>(p) >= plan.sets.pairs.size()) {
-      throw_usage("pair " + std::to_string(p) + " out of range (" +
-                  std::to_string(plan.sets.pairs.size()) + " pairs)");
+      throw_invalid_argument("pair " + std::to_string(p) + " out of range (" +
+                             std::to_string(plan.sets.pairs.size()) + " pairs)");
     }
   }
   PairScores out;
@@ -292,9 +288,9 @@ EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationO
               scores.per_joint[k].size() == (plan.metrics[k].is_distance() ? pair_count : 0);
   }
   if (!matches) {
-    throw_usage("finish_evaluation: the scores do not cover the plan's " +
-                std::to_string(metric_count) + " metrics x " + std::to_string(pair_count) +
-                " pairs");
+    throw_invalid_argument("finish_evaluation: the scores do not cover the plan's " +
+                           std::to_string(metric_count) + " metrics x " +
+                           std::to_string(pair_count) + " pairs");
   }
   EvaluationResult result;
   result.movements = plan.movements;

@@ -65,7 +65,7 @@ std::vector<std::string> read_record(std::string_view text, std::size_t& pos, in
       field += c;
     }
   }
-  if (quoted) throw_invalid_input(path, first_line, "unterminated quoted field");
+  if (quoted) throw_corrupt_input(path, first_line, "unterminated quoted field");
   fields.push_back(was_quoted ? field : trim(field));
   return fields;
 }
@@ -91,7 +91,7 @@ bool is_path(std::string_view file) { return file.find_first_of("/\\") != std::s
 LabelManifest parse_label_manifest(std::string_view text, const std::string& path,
                                    std::string_view column) {
   if (text.find('\0') != std::string_view::npos)
-    throw_invalid_input(path, 0, "labels manifest is not text");
+    throw_corrupt_input(path, 0, "labels manifest is not text");
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
   LabelManifest manifest;
   manifest.path = path;
@@ -106,13 +106,13 @@ LabelManifest parse_label_manifest(std::string_view text, const std::string& pat
     std::vector<std::string> record = read_record(text, pos, line, path);
     if (!(record.size() == 1 && record[0].empty())) header = std::move(record);
   }
-  if (header.empty()) throw_invalid_input(path, 0, "labels manifest is empty");
+  if (header.empty()) throw_corrupt_input(path, 0, "labels manifest is empty");
   const auto column_of = [&](std::string_view name) -> std::optional<std::size_t> {
     std::optional<std::size_t> found;
     for (std::size_t i = 0; i < header.size(); ++i) {
       if (header[i] != name) continue;
       if (found)
-        throw_invalid_input(path, header_line,
+        throw_corrupt_input(path, header_line,
                             "column '" + std::string(name) + "' appears twice in the header");
       found = i;
     }
@@ -122,12 +122,12 @@ LabelManifest parse_label_manifest(std::string_view text, const std::string& pat
   for (const std::string& h : header) columns += (columns.empty() ? "" : ", ") + h;
   const std::optional<std::size_t> file_column = column_of("file");
   if (!file_column) {
-    throw_invalid_input(path, header_line,
+    throw_corrupt_input(path, header_line,
                         "the header has no 'file' column (columns: " + columns + ")");
   }
   const std::optional<std::size_t> label_column = column_of(column);
   if (!label_column) {
-    throw_invalid_input(
+    throw_corrupt_input(
         path, header_line,
         "the header has no '" + std::string(column) + "' column (columns: " + columns + ")");
   }
@@ -137,30 +137,30 @@ LabelManifest parse_label_manifest(std::string_view text, const std::string& pat
     const std::vector<std::string> record = read_record(text, pos, line, path);
     if (record.size() == 1 && record[0].empty()) continue;  // a blank line
     if (record.size() < needed) {
-      throw_invalid_input(path, row_line,
+      throw_corrupt_input(path, row_line,
                           "row has " + std::to_string(record.size()) + " fields, the header " +
                               std::to_string(header.size()));
     }
     LabelRow row{record[*file_column], trim(record[*label_column]), row_line};
-    if (row.file.empty()) throw_invalid_input(path, row_line, "empty 'file' cell");
+    if (row.file.empty()) throw_corrupt_input(path, row_line, "empty 'file' cell");
     if (row.label.empty()) {
-      throw_invalid_input(path, row_line,
+      throw_corrupt_input(path, row_line,
                           "empty '" + std::string(column) + "' cell for " + row.file);
     }
     manifest.rows.push_back(std::move(row));
   }
-  if (manifest.rows.empty()) throw_invalid_input(path, 0, "labels manifest lists no file");
+  if (manifest.rows.empty()) throw_corrupt_input(path, 0, "labels manifest lists no file");
   return manifest;
 }
 
 LabelManifest load_label_manifest(const std::string& path, std::string_view column) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw_invalid_input(path, 0, "labels manifest is a folder");
+  if (fs::is_directory(path, ec)) throw_unsupported(path, "labels manifest is a folder");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw_invalid_input(path, 0, "cannot open labels manifest");
+  if (!in) throw_not_found(path, "cannot open labels manifest");
   const auto size = fs::file_size(path, ec);
   if (!ec && size > kMaxManifestBytes)
-    throw_invalid_input(path, 0, "labels manifest is larger than 64 MiB");
+    throw_resource_limit(path, "labels manifest is larger than 64 MiB");
   std::ostringstream buffer;
   buffer << in.rdbuf();
   return parse_label_manifest(buffer.str(), path, column);
@@ -189,7 +189,7 @@ LabelledTakes label_takes(const LabelManifest& manifest, const std::vector<std::
       const auto it = by_name.find(row.file);
       if (it != by_name.end()) {
         if (it->second.size() > 1) {
-          throw_invalid_input(manifest.path, row.line,
+          throw_corrupt_input(manifest.path, row.line,
                               "file name " + row.file + " matches " +
                                   std::to_string(it->second.size()) +
                                   " inputs: give its path relative to the manifest");
@@ -241,10 +241,12 @@ LabelledTakes label_takes(const LabelManifest& manifest, const std::vector<std::
     }
   }
   if (!problems.empty()) {
-    throw_invalid_input(manifest.path, 0,
-                        problems + " (ignore_unlabelled turns these into warnings)");
+    // The field that would turn these into warnings: a front end names it.
+    throw Error(ErrorKind::kCorruptInput,
+                problems + " (ignoring unlabelled inputs turns these into warnings)", manifest.path,
+                0, "ignore_unlabelled");
   }
-  if (out.takes.empty()) throw_invalid_input(manifest.path, 0, "no input is labelled");
+  if (out.takes.empty()) throw_corrupt_input(manifest.path, 0, "no input is labelled");
   return out;
 }
 

@@ -36,23 +36,22 @@ std::vector<std::string> collect_take_files(const std::vector<std::string>& path
   for (const std::string& path : paths) {
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
-    if (ec || !fs::exists(status)) throw_invalid_input(path, 0, "no such file or folder");
+    if (ec || !fs::exists(status)) throw_not_found(path, "no such file or folder");
     if (fs::is_directory(status)) {
       const std::size_t before = files.size();
       for (const fs::directory_entry& entry : fs::directory_iterator(path, ec)) {
         if (entry.is_regular_file(ec) && is_motion_file(entry.path()))
           files.push_back(entry.path());
       }
-      if (ec) throw_invalid_input(path, 0, "cannot list folder: " + ec.message());
+      if (ec) throw_not_found(path, "cannot list folder: " + ec.message());
       // A folder named on the command line that holds no take is a mistake
       // worth stopping for (a typo, or a file path that is really a folder).
-      if (files.size() == before)
-        throw_invalid_input(path, 0, "folder holds no .bvh or .fbx takes");
+      if (files.size() == before) throw_not_found(path, "folder holds no .bvh or .fbx takes");
     } else if (fs::is_regular_file(status)) {
-      if (!is_motion_file(path)) throw_invalid_input(path, 0, "not a .bvh or .fbx file");
+      if (!is_motion_file(path)) throw_unsupported(path, "not a .bvh or .fbx file");
       files.emplace_back(path);
     } else {
-      throw_invalid_input(path, 0, "neither a file nor a folder");
+      throw_unsupported(path, "neither a file nor a folder");
     }
   }
   std::sort(files.begin(), files.end(), [](const fs::path& x, const fs::path& y) {
@@ -87,17 +86,17 @@ std::string movement_of(std::string_view path, const std::string& group_regex) {
   try {
     pattern = std::regex(group_regex, std::regex::ECMAScript);
   } catch (const std::regex_error& e) {
-    throw_usage("group: invalid regular expression '" + group_regex + "': " + e.what());
+    throw_invalid_argument("group: invalid regular expression '" + group_regex + "': " + e.what());
   }
   const std::string stem = stem_of(path);
   std::smatch match;
   if (!std::regex_search(stem, match, pattern)) {
-    throw_invalid_input(std::string(path), 0,
+    throw_corrupt_input(std::string(path), 0,
                         "file name does not match group '" + group_regex + "'");
   }
   std::string movement = match.size() > 1 ? match[1].str() : match[0].str();
   if (movement.empty()) {
-    throw_invalid_input(std::string(path), 0,
+    throw_corrupt_input(std::string(path), 0,
                         "group '" + group_regex + "' matched an empty movement name");
   }
   return movement;
@@ -153,8 +152,8 @@ std::vector<std::array<int, kTakesPerTriplet>> movement_triplets(int take_count)
 TakeGrouping group_named_takes(const std::vector<std::pair<std::string, std::string>>& takes,
                                const TakeDesign& design) {
   if (design.max_takes != 0 && design.max_takes < kTakesPerTriplet)
-    throw_usage("max_takes must be 0 (every take) or at least 3, got " +
-                std::to_string(design.max_takes));
+    throw_invalid_argument("max_takes must be 0 (every take) or at least 3, got " +
+                           std::to_string(design.max_takes));
   std::vector<std::string> order;
   std::map<std::string, std::vector<std::string>> by_movement;
   for (const auto& [file, movement] : takes) {

@@ -111,13 +111,13 @@ std::optional<std::vector<double>> read_ground_truth(const std::string& take_pat
   const nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
   if (json.is_discarded() || !json.contains("canonical_time") ||
       !json["canonical_time"].is_array()) {
-    throw_invalid_input(path.string(), 0,
+    throw_corrupt_input(path.string(), 0,
                         "not a motionsim ground-truth file (no canonical_time array)");
   }
   std::vector<double> times;
   for (const auto& value : json["canonical_time"]) {
     if (!value.is_number())
-      throw_invalid_input(path.string(), 0, "canonical_time holds a non-number");
+      throw_corrupt_input(path.string(), 0, "canonical_time holds a non-number");
     times.push_back(value.get<double>());
   }
   if (static_cast<int>(times.size()) != frame_count) {
@@ -126,7 +126,7 @@ std::optional<std::vector<double>> read_ground_truth(const std::string& take_pat
   }
   for (std::size_t i = 1; i < times.size(); ++i) {
     if (!(times[i] > times[i - 1]))
-      throw_invalid_input(path.string(), 0, "canonical_time is not strictly increasing");
+      throw_corrupt_input(path.string(), 0, "canonical_time is not strictly increasing");
   }
   return times;
 }

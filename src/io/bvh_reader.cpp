@@ -158,7 +158,7 @@ class Parser {
   enum class Pending { kNone, kJoint, kEndSite };
 
   [[noreturn]] void fail(const std::string& message) const {
-    throw_invalid_input(path_, lines_.line(), message);
+    throw_corrupt_input(path_, lines_.line(), message);
   }
 
   std::string joint_label(int joint) const { return "joint '" + joints_[joint].name + "'"; }
@@ -187,7 +187,7 @@ class Parser {
         if (handle_token(*token, tokens)) return;  // MOTION reached
       }
     }
-    if (!seen_hierarchy_) throw_invalid_input(path_, 0, "file is empty");
+    if (!seen_hierarchy_) throw_corrupt_input(path_, 0, "file is empty");
     if (pending_ != Pending::kNone) fail("file ends where '{' was expected");
     if (!stack_.empty()) {
       fail("file ends inside " + joint_label(stack_.back().joint) + " (missing '}')");
@@ -415,14 +415,14 @@ class Parser {
     const std::int64_t bytes_per_frame = 2 * static_cast<std::int64_t>(total_channels);
     const auto remaining = static_cast<std::int64_t>(lines_.remaining_bytes());
     if (frame_count > (remaining + 1) / bytes_per_frame) {
-      throw_invalid_input(path_, frames_line_number,
+      throw_corrupt_input(path_, frames_line_number,
                           "file announces " + std::to_string(frame_count) + " frames of " +
                               std::to_string(total_channels) + " values but only " +
                               std::to_string(remaining) + " bytes follow, too few to hold them");
     }
     const auto joint_count = static_cast<std::int64_t>(joints_.size());
     if (frame_count * joint_count > kMaxSamplesPerByte * remaining + (std::int64_t{1} << 16)) {
-      throw_invalid_input(path_, frames_line_number,
+      throw_corrupt_input(path_, frames_line_number,
                           "file announces " + std::to_string(frame_count) + " frames of " +
                               std::to_string(joint_count) + " joints, more than " +
                               std::to_string(remaining) +
@@ -523,21 +523,21 @@ Motion parse_bvh(std::string_view text, const std::string& path_for_errors) {
 Motion read_bvh_file(const std::string& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw_invalid_input(path, 0, "cannot open: no such file");
-  if (fs::is_directory(status)) throw_invalid_input(path, 0, "cannot open: is a directory");
-  if (!fs::is_regular_file(status)) throw_invalid_input(path, 0, "cannot open: not a regular file");
+  if (ec || !fs::exists(status)) throw_not_found(path, "cannot open: no such file");
+  if (fs::is_directory(status)) throw_unsupported(path, "cannot open: is a directory");
+  if (!fs::is_regular_file(status)) throw_unsupported(path, "cannot open: not a regular file");
   const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) throw_invalid_input(path, 0, "cannot open: " + ec.message());
+  if (ec) throw_not_found(path, "cannot open: " + ec.message());
   if (size > kMaxFileBytes) {
-    throw_invalid_input(
-        path, 0, "file of " + std::to_string(size) + " bytes is larger than the 2 GiB limit");
+    throw_resource_limit(
+        path, "file of " + std::to_string(size) + " bytes is larger than the 2 GiB limit");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw_invalid_input(path, 0, std::string("cannot open: ") + std::strerror(errno));
+  if (!in) throw_not_found(path, std::string("cannot open: ") + std::strerror(errno));
   std::string text(static_cast<std::size_t>(size), '\0');
   in.read(text.data(), static_cast<std::streamsize>(size));
   if (in.gcount() != static_cast<std::streamsize>(size))
-    throw_invalid_input(path, 0, "read failed");
+    throw_corrupt_input(path, 0, "read failed");
   return parse_bvh(text, path);
 }
 

@@ -57,7 +57,7 @@ void append_number(std::string& out, double value) {
 }
 
 [[noreturn]] void refuse(const std::string& message) {
-  throw Error(ErrorCode::kOutput, "cannot write BVH: " + message);
+  throw Error(ErrorKind::kOutputNotWritable, "cannot write BVH: " + message);
 }
 
 // What one joint contributes to each frame line.
@@ -304,7 +304,7 @@ void write_bvh_file(const Motion& motion, const std::string& path) {
     write_file_atomic(path, [&motion](std::ostream& out) { write_bvh(motion, out); });
   } catch (const Error& error) {
     if (!error.path().empty()) throw;
-    throw Error(error.code(), error.message(), path);
+    throw Error(error.kind(), error.message(), path);
   }
 }
 

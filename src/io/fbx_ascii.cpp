@@ -25,7 +25,7 @@ class AsciiParser {
   FbxDocument run() {
     if (static_cast<std::int64_t>(text_.size()) > kMaxFbxFileBytes)
       fail("FBX file larger than 1 GiB");
-    if (text_.empty()) throw_invalid_input(path_, 0, "empty FBX file");
+    if (text_.empty()) throw_corrupt_input(path_, 0, "empty FBX file");
     doc_.ascii = true;
     for (const char c : text_) check_char(c);
     std::vector<int> open;  // records whose '{' block is being read
@@ -52,7 +52,7 @@ class AsciiParser {
 
  private:
   [[noreturn]] void fail(const std::string& reason) const {
-    throw_invalid_input(path_, line_, reason);
+    throw_corrupt_input(path_, line_, reason);
   }
 
   void check_char(char c) const {
@@ -270,9 +270,8 @@ class AsciiParser {
     const std::int64_t value = doc_.records[version].properties[0].integer;
     doc_.version = value > 0 && value < 100000 ? static_cast<std::uint32_t>(value) : 0;
     if (value < 7000 || value >= 8000) {
-      throw_invalid_input(
-          path_, 0,
-          "ASCII FBX version " + std::to_string(value) + " is not supported (expected 7.x)");
+      throw_unsupported(
+          path_, "ASCII FBX version " + std::to_string(value) + " is not supported (expected 7.x)");
     }
   }
 

@@ -22,7 +22,7 @@
 
 namespace motionsim::detail {
 
-// Throws Error(kInvalidInput) naming `path` and the line on malformed text.
+// Throws Error(kCorruptInput) naming `path` and the line on malformed text.
 FbxDocument parse_ascii_fbx(std::span<const std::uint8_t> text, const std::string& path);
 
 }  // namespace motionsim::detail

@@ -37,7 +37,7 @@ struct Timeline {
 double file_fps(const FbxScene& scene, const std::string& path) {
   const double fps = fbx_time_mode_fps(scene.settings.time_mode, scene.settings.custom_frame_rate);
   if (!(fps > 0.0) || !std::isfinite(fps) || fps > 1e6) {
-    throw_invalid_input(path, 0,
+    throw_corrupt_input(path, 0,
                         "FBX file declares no usable frame rate (GlobalSettings TimeMode " +
                             std::to_string(scene.settings.time_mode) + ")");
   }
@@ -79,13 +79,13 @@ Timeline timeline(FbxScene& scene, const FbxStack& stack, const std::string& pat
   const double span_frames = (static_cast<double>(t.stop) - static_cast<double>(t.start)) * t.fps /
                              static_cast<double>(kFbxTicksPerSecond);
   if (!(span_frames >= 0.0) || !(span_frames < 1e9)) {
-    throw_invalid_input(path, 0, "FBX take '" + stack.name + "' has an invalid time span");
+    throw_corrupt_input(path, 0, "FBX take '" + stack.name + "' has an invalid time span");
   }
   const double last_key_s =
       keys ? static_cast<double>(keys->second) / static_cast<double>(kFbxTicksPerSecond) : 0.0;
   const double stop_s = static_cast<double>(t.stop) / static_cast<double>(kFbxTicksPerSecond);
   if (stop_s > std::max(last_key_s, 0.0) + kMaxSpanBeyondKeys_s) {
-    throw_invalid_input(path, 0,
+    throw_corrupt_input(path, 0,
                         "FBX take '" + stack.name + "' span of " +
                             std::to_string(static_cast<std::int64_t>(span_frames) + 1) +
                             " frames extends far beyond its last key");
@@ -114,9 +114,9 @@ Eigen::Quaterniond axis_conversion(const FbxSettings& s) {
 EulerOrder order_of(const FbxModel& model, const std::string& path) {
   const std::optional<EulerOrder> order = euler_order_from_fbx(model.rotation_order);
   if (!order) {
-    throw_invalid_input(path, 0,
-                        "node '" + model.name + "' uses an unsupported rotation order (FBX enum " +
-                            std::to_string(model.rotation_order) + ")");
+    throw_unsupported(path, "node '" + model.name +
+                                "' uses an unsupported rotation order (FBX enum " +
+                                std::to_string(model.rotation_order) + ")");
   }
   return *order;
 }
@@ -308,8 +308,8 @@ class Builder {
       int parent_for_children = visit.parent_candidate;
       if (candidate[visit.model]) {
         if (candidate_model.size() >= static_cast<std::size_t>(kMaxJoints)) {
-          throw_invalid_input(
-              path_, 0, "FBX file has more than " + std::to_string(kMaxJoints) + " skeleton nodes");
+          throw_resource_limit(
+              path_, "FBX file has more than " + std::to_string(kMaxJoints) + " skeleton nodes");
         }
         candidate_model.push_back(visit.model);
         candidate_parent.push_back(visit.parent_candidate);
@@ -320,7 +320,7 @@ class Builder {
         stack.push_back({children[c], parent_for_children});
     }
     if (candidate_model.empty()) {
-      throw_invalid_input(path_, 0, "FBX file has no skeleton (no LimbNode and no animated node)");
+      throw_corrupt_input(path_, 0, "FBX file has no skeleton (no LimbNode and no animated node)");
     }
     std::vector<int> subtree(candidate_model.size(), 1);
     for (std::size_t i = candidate_model.size(); i-- > 0;) {
@@ -449,14 +449,14 @@ class Builder {
 
 int find_fbx_stack(const FbxScene& scene, const std::string& take, const std::string& path) {
   if (scene.stacks.empty())
-    throw_invalid_input(path, 0, "FBX file has no animation (no AnimationStack)");
+    throw_corrupt_input(path, 0, "FBX file has no animation (no AnimationStack)");
   if (take.empty()) return 0;
   std::string names;
   for (std::size_t s = 0; s < scene.stacks.size(); ++s) {
     if (scene.stacks[s].name == take) return static_cast<int>(s);
     names += (s > 0 ? ", '" : "'") + scene.stacks[s].name + "'";
   }
-  throw_invalid_input(path, 0, "FBX file has no take named '" + take + "' (takes: " + names + ")");
+  throw_not_found(path, "FBX file has no take named '" + take + "' (takes: " + names + ")");
 }
 
 std::vector<TakeInfo> fbx_takes(FbxScene& scene, const std::string& path) {

@@ -49,7 +49,7 @@
 namespace motionsim::detail {
 
 // The stack named `take` (first stack when empty). Throws
-// Error(kInvalidInput) naming `path` when there is none.
+// Error(kCorruptInput) naming `path` when there is none.
 int find_fbx_stack(const FbxScene& scene, const std::string& take, const std::string& path);
 
 std::vector<TakeInfo> fbx_takes(FbxScene& scene, const std::string& path);

@@ -28,7 +28,7 @@ Motion read_fbx_memory(std::span<const std::uint8_t> bytes, const std::string& p
     FbxScene scene = read_fbx_scene_from_memory(bytes, path);
     return build_fbx_motion(scene, find_fbx_stack(scene, options.take, path), path);
   } catch (const std::bad_alloc&) {
-    throw_invalid_input(path, 0, "FBX file too large to read into memory");
+    throw_resource_limit(path, "FBX file too large to read into memory");
   }
 }
 
@@ -48,7 +48,7 @@ std::vector<TakeInfo> read_fbx_takes(const std::string& path) {
 Motion parse_fbx(std::span<const std::uint8_t> bytes, const std::string& path,
                  const FbxReadOptions& options) {
   if (bytes.size() > static_cast<std::size_t>(detail::kMaxFbxFileBytes)) {
-    throw_invalid_input(path, 0, "FBX file larger than 1 GiB");
+    throw_resource_limit(path, "FBX file larger than 1 GiB");
   }
   return detail::read_fbx_memory(bytes, path, options);
 }

@@ -100,7 +100,7 @@ const FbxProperty* array_of(const FbxDocument& doc_, int record, const char* nam
 
 [[noreturn]] void fail_curve(const std::string& path_, const FbxRecord& record,
                              const std::string& reason) {
-  throw_invalid_input(path_, 0,
+  throw_corrupt_input(path_, 0,
                       "FBX AnimationCurve " + std::to_string(object_id(record)) + ": " + reason);
 }
 
@@ -477,14 +477,14 @@ void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t>
   if (property.encoding == kInlineArray) {
     if (property.data_offset < 0 ||
         property.data_offset >= static_cast<std::int64_t>(document.inline_arrays.size())) {
-      throw_invalid_input(path, 0, "FBX array reference out of range");
+      throw_corrupt_input(path, 0, "FBX array reference out of range");
     }
     out_values = document.inline_arrays[static_cast<std::size_t>(property.data_offset)];
     return;
   }
   const int element_size = fbx_array_element_size(property.type);
   if (element_size == 0) {
-    throw_invalid_input(path, 0,
+    throw_corrupt_input(path, 0,
                         std::string("FBX array of element type '") + property.type +
                             "' where numbers are expected");
   }
@@ -521,7 +521,7 @@ void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t>
                              static_cast<uLong>(property.stored_bytes)) == Z_OK;
 #endif
   if (!ok || inflated_size != inflated.size()) {
-    throw_invalid_input(path, 0,
+    throw_corrupt_input(path, 0,
                         "corrupted binary FBX at byte " + std::to_string(property.offset) +
                             ": compressed array does not inflate to its " +
                             std::to_string(property.array_length) + " elements");

@@ -131,12 +131,12 @@ struct FbxScene {
 
 // Builds the graph. `bytes` is the binary file the document was walked
 // from (unused for ASCII); it must outlive the scene, which keeps the
-// document. Throws Error(kInvalidInput) naming `path`.
+// document. Throws Error(kCorruptInput) naming `path`.
 FbxScene read_fbx_scene(FbxDocument document, std::span<const std::uint8_t> bytes,
                         const std::string& path);
 
 // Decodes curve `index` (keys; key attributes too when `with_attributes`)
-// unless done already. Throws Error(kInvalidInput) naming `path` for a
+// unless done already. Throws Error(kCorruptInput) naming `path` for a
 // malformed curve.
 void load_fbx_curve(FbxScene& scene, int index, bool with_attributes, const std::string& path);
 
@@ -146,7 +146,7 @@ void load_fbx_curve(FbxScene& scene, int index, bool with_attributes, const std:
 double fbx_time_mode_fps(int time_mode, double custom_frame_rate);
 
 // Decodes any numeric array property (raw, zlib or ASCII inline) to doubles.
-// Throws Error(kInvalidInput) naming `path` when it cannot.
+// Throws Error(kCorruptInput) naming `path` when it cannot.
 void fbx_array_values(const FbxDocument& document, std::span<const std::uint8_t> bytes,
                       const FbxProperty& property, const std::string& path,
                       std::vector<double>& out_values);

@@ -18,7 +18,7 @@ constexpr std::uint32_t kMaxVersion = 7700;
 constexpr std::uint32_t kFirstWideVersion = 7500;  // 64-bit record offsets from here on
 
 [[noreturn]] void fail_at(const std::string& path, std::int64_t offset, const std::string& reason) {
-  throw_invalid_input(path, 0,
+  throw_corrupt_input(path, 0,
                       "corrupted binary FBX at byte " + std::to_string(offset) + ": " + reason);
 }
 
@@ -43,14 +43,13 @@ class BinaryWalker {
 
   FbxDocument run() {
     const auto size = static_cast<std::int64_t>(bytes_.size());
-    if (size > kMaxFbxFileBytes) fail_at(path_, 0, "file larger than 1 GiB");
+    if (size > kMaxFbxFileBytes) throw_resource_limit(path_, "FBX file larger than 1 GiB");
     if (size < kHeaderBytes || !is_binary_fbx(bytes_))
       fail_at(path_, 0, "missing 'Kaydara FBX Binary' header");
     doc_.version = load<std::uint32_t>(bytes_, 23);
     if (doc_.version < kMinVersion || doc_.version > kMaxVersion) {
-      fail_at(
-          path_, 23,
-          "unsupported FBX version " + std::to_string(doc_.version) + " (expected 7100 to 7700)");
+      throw_unsupported(path_, "unsupported FBX version " + std::to_string(doc_.version) +
+                                   " (expected 7100 to 7700)");
     }
     wide_ = doc_.version >= kFirstWideVersion;
     record_header_ = wide_ ? 25 : 13;
@@ -288,14 +287,14 @@ FbxDocument parse_binary_fbx(std::span<const std::uint8_t> bytes, const std::str
 
 std::vector<std::uint8_t> read_fbx_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw_invalid_input(path, 0, "cannot open file");
+  if (!in) throw_not_found(path, "cannot open file");
   const std::streamoff size = in.tellg();
-  if (size < 0) throw_invalid_input(path, 0, "cannot determine the file size");
-  if (size > kMaxFbxFileBytes) throw_invalid_input(path, 0, "FBX file larger than 1 GiB");
+  if (size < 0) throw_corrupt_input(path, 0, "cannot determine the file size");
+  if (size > kMaxFbxFileBytes) throw_resource_limit(path, "FBX file larger than 1 GiB");
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
   if (!in.read(reinterpret_cast<char*>(bytes.data()), size))
-    throw_invalid_input(path, 0, "cannot read file");
+    throw_corrupt_input(path, 0, "cannot read file");
   return bytes;
 }
 

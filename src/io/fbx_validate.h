@@ -4,7 +4,7 @@
 //
 // parse_binary_fbx() walks the whole record structure of a binary FBX once,
 // iteratively and in O(file size), trusting nothing the file claims (record
-// end offsets, array lengths, nesting), and throws Error(kInvalidInput)
+// end offsets, array lengths, nesting), and throws Error(kCorruptInput)
 // naming the file and the byte offset of the first inconsistency. The ASCII
 // parser (fbx_ascii.h) builds the same FbxDocument from text. The object
 // graph (fbx_scene.h) is read from the document; the tests' reference reader
@@ -76,12 +76,12 @@ struct FbxDocument {
 bool is_binary_fbx(std::span<const std::uint8_t> bytes);
 
 // Validates a binary FBX and returns its record tree. Throws
-// Error(kInvalidInput) naming `path` and the byte offset on any structural
+// Error(kCorruptInput) naming `path` and the byte offset on any structural
 // problem. Array payloads are checked for size only, not decoded.
 FbxDocument parse_binary_fbx(std::span<const std::uint8_t> bytes, const std::string& path);
 
 // Reads the whole file, refusing files over kMaxFbxFileBytes before reading.
-// Throws Error(kInvalidInput) naming `path`.
+// Throws Error(kCorruptInput) naming `path`.
 std::vector<std::uint8_t> read_fbx_bytes(const std::string& path);
 
 // Decodes a raw (encoding 0) numeric array into doubles; returns false for a

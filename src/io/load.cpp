@@ -13,9 +13,9 @@ namespace {
 
 void check_file(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw_invalid_input(path, 0, "no such file");
+  if (!std::filesystem::exists(path, ec)) throw_not_found(path, "no such file");
   if (std::filesystem::is_directory(path, ec))
-    throw_invalid_input(path, 0, "is a directory, not a motion file");
+    throw_unsupported(path, "is a directory, not a motion file");
 }
 
 }  // namespace
@@ -30,7 +30,7 @@ MotionFormat motion_format_of(const std::string& path) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (extension == ".bvh") return MotionFormat::kBvh;
   if (extension == ".fbx") return MotionFormat::kFbx;
-  throw_invalid_input(path, 0, "unsupported file type '" + extension + "' (expected .bvh or .fbx)");
+  throw_unsupported(path, "unsupported file type '" + extension + "' (expected .bvh or .fbx)");
 }
 
 Motion load_motion(const std::string& path) { return load_motion(path, LoadOptions{}); }
@@ -40,7 +40,7 @@ Motion load_motion(const std::string& path, const LoadOptions& options) {
   check_file(path);
   if (format == MotionFormat::kBvh) {
     if (!options.take.empty())
-      throw_invalid_input(path, 0, "BVH files have no takes (--take '" + options.take + "')");
+      throw_not_found(path, "BVH files have no takes (take '" + options.take + "' asked for)");
     return read_bvh_file(path);
   }
   return read_fbx_file(path, FbxReadOptions{options.take});
@@ -58,7 +58,7 @@ Motion load_motion_from_bytes(std::span<const std::uint8_t> bytes, const std::st
   const MotionFormat format = motion_format_of(name);
   if (format == MotionFormat::kBvh) {
     if (!options.take.empty())
-      throw_invalid_input(name, 0, "BVH files have no takes (--take '" + options.take + "')");
+      throw_not_found(name, "BVH files have no takes (take '" + options.take + "' asked for)");
     return parse_bvh(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
                      name);
   }

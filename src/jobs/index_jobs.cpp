@@ -64,8 +64,7 @@ IndexBuildReport run_index_add(const IndexAddRequest& request) {
 std::string index_build_report_json(const IndexBuildReport& report, int indent) {
   nlohmann::json skipped = nlohmann::json::array();
   for (const SkippedFile& file : report.skipped) {
-    skipped.push_back(
-        {{"path", file.path}, {"code", static_cast<int>(file.code)}, {"error", file.error}});
+    skipped.push_back({{"path", file.path}, {"code", exit_code(file.kind)}, {"error", file.error}});
   }
   const nlohmann::json out = {
       {"index", report.output},          {"files", report.files},

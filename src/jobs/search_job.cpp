@@ -87,8 +87,8 @@ SearchQuery SearchIndex::query_file(const std::string& path) const {
 
 SearchQuery SearchIndex::query_clip(std::size_t clip) const {
   if (clip >= clips_.size()) {
-    throw_usage("clip " + std::to_string(clip) + " is not in " + path_ + " (" +
-                std::to_string(clips_.size()) + " clips)");
+    throw_invalid_argument("clip " + std::to_string(clip) + " is not in " + path_ + " (" +
+                           std::to_string(clips_.size()) + " clips)");
   }
   index_->verify_clip(clip);
   SearchQuery out;
@@ -107,10 +107,10 @@ std::size_t SearchIndex::clip_named(std::string_view name) const {
       ++count;
     }
   }
-  if (!found) throw_usage("no clip named '" + std::string(name) + "' in " + path_);
+  if (!found) throw_invalid_argument("no clip named '" + std::string(name) + "' in " + path_);
   if (count > 1) {
-    throw_usage(std::to_string(count) + " clips of " + path_ + " are named '" + std::string(name) +
-                "'; name the query by its path");
+    throw_invalid_argument(std::to_string(count) + " clips of " + path_ + " are named '" +
+                           std::string(name) + "'; name the query by its path");
   }
   return *found;
 }

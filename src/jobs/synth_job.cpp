@@ -44,7 +44,7 @@ std::vector<RequestProblem> SynthRequest::validate() const {
     try {
       validate_synth_sequence_options(sequence_options(*this));
     } catch (const Error& e) {
-      problems.push_back({"sequence_frames", e.message()});
+      problems.push_back({e.field().empty() ? "sequence_frames" : e.field(), e.message()});
     }
     if (sequences && (*sequences < 1 || *sequences > kMaxSyntheticSequences)) {
       problems.push_back({"sequences", "sequences must be 1.." +
@@ -57,7 +57,7 @@ std::vector<RequestProblem> SynthRequest::validate() const {
     try {
       validate_synth_options(takes_options(*this));
     } catch (const Error& e) {
-      problems.push_back({"synth", e.message()});
+      problems.push_back({e.field().empty() ? "synth" : e.field(), e.message()});
     }
   }
   check_threads(threads, problems);

@@ -63,7 +63,8 @@ std::vector<Metric> select_metrics(std::span<const std::string> names) {
   for (const std::string& name : names) {
     const std::optional<Metric> metric = Metric::parse(name);
     if (!metric)
-      throw_usage("unknown metric '" + name + "'; valid metrics: " + valid_metric_names());
+      throw_invalid_argument("unknown metric '" + name +
+                             "'; valid metrics: " + valid_metric_names());
     wanted.push_back(*metric);
   }
   std::vector<Metric> out;

@@ -30,8 +30,8 @@ void check_joint_indices(const std::vector<int>& joints, int root, const Motion&
 void check_shared(const ScoringClip* shared, const Motion& motion, const std::vector<int>& joints,
                   int root, const char* which) {
   if (shared && !shared->describes(motion, joints, root)) {
-    throw_usage(std::string("the ScoringClip of clip ") + which +
-                " is not of that clip and its joints");
+    throw_invalid_argument(std::string("the ScoringClip of clip ") + which +
+                           " is not of that clip and its joints");
   }
 }
 

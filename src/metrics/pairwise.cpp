@@ -15,8 +15,8 @@ std::size_t metric_count(const CompareOptions& options) {
 
 void require_one_metric(const CompareOptions& options) {
   if (options.metrics.size() != 1) {
-    throw_usage("a pairwise matrix takes exactly one metric, got " +
-                std::to_string(options.metrics.size()));
+    throw_invalid_argument("a pairwise matrix takes exactly one metric, got " +
+                           std::to_string(options.metrics.size()));
   }
 }
 
@@ -32,8 +32,9 @@ std::vector<double> score_clip_pairs(std::span<const PairwiseClip> clips,
   const auto count = static_cast<int>(clips.size());
   for (const ClipPairIndex& pair : pairs) {
     if (pair.a < 0 || pair.a >= count || pair.b < 0 || pair.b >= count) {
-      throw_usage("pair (" + std::to_string(pair.a) + ", " + std::to_string(pair.b) +
-                  ") refers to a clip out of range (" + std::to_string(count) + " clips)");
+      throw_invalid_argument("pair (" + std::to_string(pair.a) + ", " + std::to_string(pair.b) +
+                             ") refers to a clip out of range (" + std::to_string(count) +
+                             " clips)");
     }
   }
   const std::size_t metrics = metric_count(options);
@@ -60,7 +61,7 @@ std::vector<double> score_clip_pairs(std::span<const PairwiseClip> clips,
 }
 
 std::vector<ClipPairIndex> matrix_pairs(int n, bool symmetric) {
-  if (n < 0) throw_usage("a matrix needs a clip count of 0 or more");
+  if (n < 0) throw_invalid_argument("a matrix needs a clip count of 0 or more");
   std::vector<ClipPairIndex> pairs;
   const auto size = static_cast<std::size_t>(n);
   pairs.reserve(symmetric ? size * (size + 1) / 2 : size * size);

@@ -27,7 +27,7 @@ double time_once_us(const Motion& a, const Motion& b, const JointPairing& joints
 std::vector<MetricTiming> time_metrics(const Motion& a, const Motion& b, const JointPairing& joints,
                                        std::span<const Metric> metrics, int repeat) {
   if (!(repeat >= 1))
-    throw_usage("the repeat count must be at least 1, got " + std::to_string(repeat));
+    throw_invalid_argument("the repeat count must be at least 1, got " + std::to_string(repeat));
   // Checks the pair once, before any timing.
   const PairScorer check(a, b, joints);
   const double frames = check.frame_count();

@@ -463,9 +463,9 @@ void write_report_dir(std::span<const EvaluationResult> runs, const std::string&
     std::error_code input_ec;
     const fs::path in = fs::weakly_canonical(fs::absolute(input), input_ec);
     if (!ec && !input_ec && in == target)
-      throw_usage("--report: refusing to write the report into input " + input);
+      throw_invalid_argument("refusing to write the report into input " + input);
   }
-  ensure_output_folder(dir, "--report: not a folder", "report folder");
+  ensure_output_folder(dir, "the report folder is not a folder", "report folder");
   const fs::path base(dir);
   std::vector<std::string> all_inputs = inputs;
   all_inputs.insert(all_inputs.end(), result.take_paths.begin(), result.take_paths.end());

@@ -218,7 +218,8 @@ std::vector<ViewerPageLink> write_viewer_pages(const EvaluationResult& result,
   std::vector<ViewerPageLink> links = choose_viewer_pairs(result);
   if (links.empty()) return links;
   const fs::path folder = fs::path(dir) / "viewers";
-  ensure_output_folder(folder.string(), "--report: not a folder", "the viewer pages' folder");
+  ensure_output_folder(folder.string(), "the viewer pages' folder is not a folder",
+                       "the viewer pages' folder");
   std::vector<std::string> all_inputs = inputs;
   all_inputs.insert(all_inputs.end(), result.take_paths.begin(), result.take_paths.end());
   for (const ViewerPageLink& link : links)

@@ -18,8 +18,9 @@ constexpr std::array<std::string_view, 9> kMatrixAxes = {"m00", "m01", "m02", "m
 void check_joints(const Motion& motion, std::span<const int> joints, const char* which) {
   for (int joint : joints) {
     if (joint < 0 || joint >= motion.joint_count()) {
-      throw_usage(std::string("joint index ") + std::to_string(joint) + " out of range for " +
-                  which + " (" + std::to_string(motion.joint_count()) + " joints)");
+      throw_invalid_argument(std::string("joint index ") + std::to_string(joint) +
+                             " out of range for " + which + " (" +
+                             std::to_string(motion.joint_count()) + " joints)");
     }
   }
 }
@@ -111,7 +112,7 @@ void write_joint(const Motion& motion, int joint, Parameterisation p, const Eige
 
 void check_known(Parameterisation p) {
   if (static_cast<unsigned>(p) > static_cast<unsigned>(Parameterisation::kLogmap)) {
-    throw_usage("unknown parameterisation " + std::to_string(static_cast<int>(p)));
+    throw_internal("unknown parameterisation " + std::to_string(static_cast<int>(p)));
   }
 }
 
@@ -182,8 +183,8 @@ std::vector<Eigen::Vector4d> hemisphere_axes(const Motion& motion, std::span<con
 std::vector<Eigen::Vector4d> pair_hemisphere_axes(const Motion& a, std::span<const int> joints_a,
                                                   const Motion& b, std::span<const int> joints_b) {
   if (joints_a.size() != joints_b.size()) {
-    throw_usage("joint lists of different lengths (" + std::to_string(joints_a.size()) + " and " +
-                std::to_string(joints_b.size()) + ")");
+    throw_invalid_argument("joint lists of different lengths (" + std::to_string(joints_a.size()) +
+                           " and " + std::to_string(joints_b.size()) + ")");
   }
   check_joints(a, joints_a, "the first motion");
   check_joints(b, joints_b, "the second motion");
@@ -206,7 +207,7 @@ void write_joint_series(const Motion& motion, int joint, Parameterisation p,
   check_parameterisation(motion, p, "the motion");
   if (out.rows() != motion.frame_count() || column < 0 ||
       column + parameterisation_dims(p) > out.cols()) {
-    throw_usage(
+    throw_invalid_argument(
         "series matrix of " + std::to_string(out.rows()) + " x " + std::to_string(out.cols()) +
         " cannot hold " + std::to_string(parameterisation_dims(p)) + " columns from " +
         std::to_string(column) + " for " + std::to_string(motion.frame_count()) + " frames");
@@ -245,8 +246,8 @@ void extract_pair_series(const Motion& a, std::span<const int> joints_a, const M
                          Eigen::MatrixXd& out_b) {
   check_known(p);
   if (joints_a.size() != joints_b.size()) {
-    throw_usage("joint lists of different lengths (" + std::to_string(joints_a.size()) + " and " +
-                std::to_string(joints_b.size()) + ")");
+    throw_invalid_argument("joint lists of different lengths (" + std::to_string(joints_a.size()) +
+                           " and " + std::to_string(joints_b.size()) + ")");
   }
   check_joints(a, joints_a, "the first motion");
   check_joints(b, joints_b, "the second motion");

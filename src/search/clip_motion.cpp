@@ -57,7 +57,7 @@ Motion aligned_clip_motion(const ClipView& library_clip, std::span<const int> in
   for (std::size_t j = 0; j < input_frame_of_target.size(); ++j) {
     const int i = input_frame_of_target[j];
     if (i < 0 || i >= library_clip.frame_count)
-      throw_usage("alignment refers to a frame the clip does not have");
+      throw_invalid_argument("alignment refers to a frame the clip does not have");
     copy_frame(library_clip, i, motion, static_cast<int>(j));
   }
   return motion;

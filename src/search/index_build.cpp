@@ -92,7 +92,7 @@ void index_files(IndexWriter& writer, const std::vector<std::string>& files,
 
 [[noreturn]] void throw_nothing_indexed(const IndexBuildReport& report) {
   const SkippedFile& first = report.skipped.front();
-  throw Error(first.code, "no clip could be indexed: all " + std::to_string(report.skipped.size()) +
+  throw Error(first.kind, "no clip could be indexed: all " + std::to_string(report.skipped.size()) +
                               " files were skipped (first: " + first.error + ")");
 }
 
@@ -110,14 +110,14 @@ IndexedFile index_motion(const Motion& motion, const std::string& path,
     out.arrays = search_summaries(out.features->view());
   } catch (const Error& e) {
     out.features.reset();
-    out.failure = SkippedFile{path, e.code(), e.what()};
+    out.failure = SkippedFile{path, e.kind(), e.what()};
   } catch (const std::bad_alloc&) {
     out.features.reset();
     out.failure =
-        SkippedFile{path, ErrorCode::kInvalidInput, path + ": out of memory while loading"};
+        SkippedFile{path, ErrorKind::kResourceLimit, path + ": out of memory while loading"};
   } catch (const std::exception& e) {
     out.features.reset();
-    out.failure = SkippedFile{path, ErrorCode::kInvalidInput, path + ": " + e.what()};
+    out.failure = SkippedFile{path, ErrorKind::kInternal, path + ": " + e.what()};
   }
   return out;
 }
@@ -127,13 +127,13 @@ IndexedFile index_file(const std::string& path, const JointSelection& selection,
   try {
     return index_motion(load_motion(path), path, selection, overrides);
   } catch (const Error& e) {
-    return {std::nullopt, {}, SkippedFile{path, e.code(), e.what()}};
+    return {std::nullopt, {}, SkippedFile{path, e.kind(), e.what()}};
   } catch (const std::bad_alloc&) {
     return {std::nullopt,
             {},
-            SkippedFile{path, ErrorCode::kInvalidInput, path + ": out of memory while loading"}};
+            SkippedFile{path, ErrorKind::kResourceLimit, path + ": out of memory while loading"}};
   } catch (const std::exception& e) {
-    return {std::nullopt, {}, SkippedFile{path, ErrorCode::kInvalidInput, path + ": " + e.what()}};
+    return {std::nullopt, {}, SkippedFile{path, ErrorKind::kInternal, path + ": " + e.what()}};
   }
 }
 
@@ -146,8 +146,8 @@ void add_indexed_file(IndexWriter& writer, IndexedFile& loaded, IndexBuildReport
     } catch (const Error& e) {
       // A clip that cannot join this library (other joints, bad sizes);
       // write errors end the build.
-      if (e.code() != ErrorCode::kIncompatible && e.code() != ErrorCode::kInvalidInput) throw;
-      loaded.failure = SkippedFile{std::string(loaded.features->source_path), e.code(), e.what()};
+      if (e.kind() != ErrorKind::kIncompatible && e.kind() != ErrorKind::kCorruptInput) throw;
+      loaded.failure = SkippedFile{std::string(loaded.features->source_path), e.kind(), e.what()};
     }
   }
   if (loaded.failure) {
@@ -170,7 +170,7 @@ std::vector<std::string> collect_motion_files(const std::vector<std::string>& pa
   for (const std::string& path : paths) {
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
-    if (ec || !fs::exists(status)) throw_invalid_input(path, 0, "no such file or folder");
+    if (ec || !fs::exists(status)) throw_not_found(path, "no such file or folder");
     if (fs::is_directory(status)) {
       const std::size_t before = files.size();
       bool has_subfolders = false;
@@ -192,19 +192,18 @@ std::vector<std::string> collect_motion_files(const std::vector<std::string>& pa
         for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec))
           visit(*it);
       }
-      if (ec) throw_invalid_input(path, 0, "cannot list folder: " + ec.message());
+      if (ec) throw_not_found(path, "cannot list folder: " + ec.message());
       if (files.size() == before) {
-        throw_invalid_input(
-            path, 0,
-            std::string("folder holds no .bvh or .fbx files") +
-                (!recursive && has_subfolders ? " (its subfolders are read with --recursive)"
-                                              : ""));
+        throw_not_found(path, std::string("folder holds no .bvh or .fbx files") +
+                                  (!recursive && has_subfolders
+                                       ? " (its subfolders are read only when recursive)"
+                                       : ""));
       }
     } else if (fs::is_regular_file(status)) {
-      if (!is_motion_file(path)) throw_invalid_input(path, 0, "not a .bvh or .fbx file");
+      if (!is_motion_file(path)) throw_unsupported(path, "not a .bvh or .fbx file");
       files.emplace_back(absolute_normal(path), path);
     } else {
-      throw_invalid_input(path, 0, "neither a file nor a folder");
+      throw_unsupported(path, "neither a file nor a folder");
     }
   }
   // By path; of two spellings of one file, the first given is kept.

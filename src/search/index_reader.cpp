@@ -157,7 +157,7 @@ struct MotionIndex::Impl {
   }
 
   [[noreturn]] void fail(const std::string& message) const {
-    throw Error(ErrorCode::kInvalidInput, message, path);
+    throw Error(ErrorKind::kCorruptInput, message, path);
   }
   [[noreturn]] void corrupted(const std::string& what) const {
     fail("corrupted motionsim index: " + what);
@@ -196,7 +196,7 @@ void MotionIndex::Impl::open_file() {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) fail("no such file");
+  if (ec || !fs::exists(status)) throw_not_found(path, "no such file");
   if (fs::is_directory(status)) fail("is a directory, not a motionsim index");
   // Before opening: opening a FIFO would block until someone writes to it.
   if (!fs::is_regular_file(status)) fail("not a regular file, not a motionsim index");
@@ -237,15 +237,18 @@ void MotionIndex::Impl::check_header_and_sections() {
   }
   const auto byte_order = load_le<std::uint32_t>(bytes + kHeaderByteOrder);
   if (byte_order == 0x04030201u) {
-    fail("motionsim index in big-endian byte order; this build reads little-endian indexes only");
+    throw_unsupported(
+        path,
+        "motionsim index in big-endian byte order; this build reads little-endian indexes only");
   }
   if (byte_order != kByteOrderMark)
     corrupted("byte-order mark is " + hex64(byte_order) + ", not 0x01020304");
   const auto version = load_le<std::uint32_t>(bytes + kHeaderVersion);
   if (version > kIndexFormatVersion) {
-    fail("motionsim index format version " + std::to_string(version) +
-         "; this build reads version " + std::to_string(kIndexFormatVersion) +
-         " (a newer motionsim wrote it)");
+    throw_unsupported(path, "motionsim index format version " + std::to_string(version) +
+                                "; this build reads version " +
+                                std::to_string(kIndexFormatVersion) +
+                                " (a newer motionsim wrote it)");
   }
   if (version == 0) corrupted("format version 0");
   metadata.format_version = version;

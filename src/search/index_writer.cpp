@@ -71,8 +71,8 @@ class StringTable {
   // Returns the 8-byte reference (offset, length).
   std::pair<std::uint32_t, std::uint32_t> add(std::string_view text, const std::string& path) {
     if (text.size() > 0xffffffffULL || bytes_.size() + text.size() > 0xffffffffULL) {
-      throw Error(ErrorCode::kOutput, "cannot write output: the string table would exceed 4 GiB",
-                  path);
+      throw Error(ErrorKind::kOutputNotWritable,
+                  "cannot write output: the string table would exceed 4 GiB", path);
     }
     const auto found = offsets_.find(std::string(text));
     if (found != offsets_.end()) return {found->second, static_cast<std::uint32_t>(text.size())};
@@ -144,7 +144,7 @@ struct IndexWriter::Impl {
   }
 
   [[noreturn]] void output_error(const std::string& reason) const {
-    throw Error(ErrorCode::kOutput, "cannot write output: " + reason, path);
+    throw Error(ErrorKind::kOutputNotWritable, "cannot write output: " + reason, path);
   }
 
   void write_all(const void* data, std::size_t size) {
@@ -211,7 +211,7 @@ struct IndexWriter::Impl {
 void IndexWriter::Impl::validate(const ClipView& clip, std::span<const NamedArray> named) const {
   const std::string source(clip.source_path);
   const auto invalid = [&](const std::string& why) {
-    throw Error(ErrorCode::kInvalidInput, why, source);
+    throw Error(ErrorKind::kCorruptInput, why, source);
   };
   const std::size_t joints = static_cast<std::size_t>(std::max(clip.joint_count, 0));
   if (clip.joint_count <= 0 || joints > kMaxJointCount)
@@ -226,7 +226,7 @@ void IndexWriter::Impl::validate(const ClipView& clip, std::span<const NamedArra
     std::string have, want;
     for (const std::string& label : clip.joint_labels) have += (have.empty() ? "" : ",") + label;
     for (const std::string& label : labels) want += (want.empty() ? "" : ",") + label;
-    throw Error(ErrorCode::kIncompatible,
+    throw Error(ErrorKind::kIncompatible,
                 "its joints (" + have + ") differ from the library's (" + want + ")", source);
   }
   if (clip.frame_count <= 0) invalid("cannot index a clip without frames");
@@ -243,16 +243,17 @@ void IndexWriter::Impl::validate(const ClipView& clip, std::span<const NamedArra
   for (std::size_t a = 0; a < named.size(); ++a) {
     const std::string& name = named[a].name;
     if (name.empty() || name.size() > kMaxArrayNameBytes) {
-      throw Error(ErrorCode::kUsage,
+      throw Error(ErrorKind::kInvalidArgument,
                   "auxiliary array names must have 1 to 255 bytes, got '" + name + "'", source);
     }
     for (std::size_t b = 0; b < a; ++b) {
       if (named[b].name == name)
-        throw Error(ErrorCode::kUsage, "auxiliary array '" + name + "' given twice", source);
+        throw Error(ErrorKind::kInvalidArgument, "auxiliary array '" + name + "' given twice",
+                    source);
     }
     const auto found = array_ids.find(name);
     if (found != array_ids.end() && arrays[found->second].summary != named[a].summary) {
-      throw Error(ErrorCode::kUsage,
+      throw Error(ErrorKind::kInvalidArgument,
                   "auxiliary array '" + name + "' is a summary for some clips and not for others",
                   source);
     }
@@ -511,7 +512,7 @@ IndexWriter::IndexWriter(std::string path, IndexMetadata metadata)
     } catch (const Error&) {
     }
     if (!round_trips)
-      throw Error(ErrorCode::kUsage,
+      throw Error(ErrorKind::kInvalidArgument,
                   "the joint map cannot be stored in an index (names must be CSV-safe)", impl.path);
   }
 

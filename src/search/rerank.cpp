@@ -31,9 +31,11 @@ JointPairing flat_pairing(const ClipView& clip) {
 
 void check_euler(const ClipView& clip, const Metric& metric) {
   if (metric.parameterisation() == Parameterisation::kEuler && !clip.has_euler()) {
-    throw_incompatible(std::string(clip.source_path.empty() ? clip.name : clip.source_path) +
-                       ": --rerank " + metric.name() +
-                       " needs authored Euler angles, which this clip does not have");
+    throw Error(ErrorKind::kIncompatible,
+                std::string(clip.source_path.empty() ? clip.name : clip.source_path) +
+                    ": the rerank metric " + metric.name() +
+                    " needs authored Euler angles, which this clip does not have",
+                {}, 0, "rerank");
   }
 }
 
@@ -50,7 +52,7 @@ double correlation_of(const ClipView& library_clip, std::span<const int> alignme
 double rerank_score(const ClipView& library_clip, const ClipView& query, const Metric& metric,
                     DtwCost by, std::optional<double> band) {
   if (!metric.is_correlation())
-    throw_usage("a rerank metric must be a correlation, got " + metric.name());
+    throw_invalid_argument("a rerank metric must be a correlation, got " + metric.name());
   detail::check_euler(query, metric);
   const DtwResult warp = detail::plain_clip_dtw(library_clip, query, by, band);
   const Motion query_motion = clip_motion(query);

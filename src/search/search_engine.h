@@ -68,7 +68,7 @@ double aligned_distance(const ClipView& library_clip, const ClipView& query,
 DtwResult plain_clip_dtw(const ClipView& library_clip, const ClipView& query, DtwCost by,
                          std::optional<double> band);
 
-// Checks shared by both modes (Error(kUsage) / Error(kIncompatible)).
+// Checks shared by both modes (Error(kInvalidArgument) / Error(kIncompatible)).
 void check_search_inputs(const ClipView& query, std::span<const ClipView> library,
                          const SearchOptions& options);
 

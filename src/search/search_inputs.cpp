@@ -14,31 +14,35 @@ namespace detail {
 
 void check_search_inputs(const ClipView& query, std::span<const ClipView> library,
                          const SearchOptions& options) {
-  if (options.k < 1) throw_usage("-k must be at least 1, got " + std::to_string(options.k));
+  if (options.k < 1)
+    throw_invalid_field("k", "k must be at least 1, got " + std::to_string(options.k));
   if (options.shortlist < 0)
-    throw_usage("--shortlist must be at least 1, got " + std::to_string(options.shortlist));
+    throw_invalid_field("shortlist",
+                        "shortlist must be at least 1, got " + std::to_string(options.shortlist));
   if (options.threads < 0)
-    throw_usage("--threads must be at least 1, got " + std::to_string(options.threads));
+    throw_invalid_field(
+        "threads", "threads must be 0 (all cores) or more, got " + std::to_string(options.threads));
   if (options.band && !(*options.band > 0.0)) {
-    throw_usage("--band must be a positive fraction of the longer clip, got " +
-                std::to_string(*options.band));
+    throw_invalid_field("band", "band must be a positive fraction of the longer clip, got " +
+                                    std::to_string(*options.band));
   }
   if (options.rerank && !options.rerank->is_correlation()) {
-    throw_usage("--rerank needs a correlation metric (e.g. kendall-displacement), got " +
-                options.rerank->name());
+    throw_invalid_field("rerank",
+                        "rerank needs a correlation metric (e.g. kendall-displacement), got " +
+                            options.rerank->name());
   }
   if (options.mode == SearchMode::kSubsequence && options.band) {
-    throw_usage("--band applies to clip mode only, not to --subsequence");
+    throw_invalid_field("band", "band applies to clip mode only, not to subsequence mode");
   }
   if (options.mode == SearchMode::kSubsequence && options.rerank) {
-    throw_usage("--rerank applies to clip mode only, not to --subsequence");
+    throw_invalid_field("rerank", "rerank applies to clip mode only, not to subsequence mode");
   }
   if (query.frame_count < 1)
     throw_incompatible("the query " + std::string(query.source_path) + " has no frames");
   if (query.joint_count < 1) throw_incompatible("the query has no joints to compare");
   const std::size_t samples = static_cast<std::size_t>(query.frame_count) * query.joint_count;
   if (query.rotations.size() != samples * 4 || query.positions.size() != samples * 3) {
-    throw_usage("the query's feature arrays do not match its frame and joint counts");
+    throw_invalid_argument("the query's feature arrays do not match its frame and joint counts");
   }
   for (std::size_t c = 0; c < library.size(); ++c) {
     const ClipView& clip = library[c];
@@ -59,8 +63,8 @@ void check_search_inputs(const ClipView& query, std::span<const ClipView> librar
     const std::size_t clip_samples = static_cast<std::size_t>(clip.frame_count) * clip.joint_count;
     if (clip.frame_count < 1 || clip.rotations.size() != clip_samples * 4 ||
         clip.positions.size() != clip_samples * 3) {
-      throw_usage("library clip " + std::string(clip.name) +
-                  " has feature arrays of the wrong size");
+      throw_invalid_argument("library clip " + std::string(clip.name) +
+                             " has feature arrays of the wrong size");
     }
   }
 }

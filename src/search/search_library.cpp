@@ -25,8 +25,9 @@ SearchLibrary::SearchLibrary(std::span<const ClipView> clips,
                              std::span<const ClipSummaries> summaries)
     : clips_(clips), summaries_(summaries) {
   if (!summaries.empty() && summaries.size() != clips.size()) {
-    throw_usage("a search library needs one summaries entry per clip, got " +
-                std::to_string(summaries.size()) + " for " + std::to_string(clips.size()));
+    throw_invalid_argument("a search library needs one summaries entry per clip, got " +
+                           std::to_string(summaries.size()) + " for " +
+                           std::to_string(clips.size()));
   }
 }
 
@@ -71,8 +72,8 @@ void SearchLibrary::verify(std::size_t i) const {
 
 SearchLibrary SearchLibrary::slice(std::size_t begin, std::size_t end) const {
   if (begin > end || end > size()) {
-    throw_usage("shard [" + std::to_string(begin) + ", " + std::to_string(end) +
-                ") is not within the library's " + std::to_string(size()) + " clips");
+    throw_invalid_argument("shard [" + std::to_string(begin) + ", " + std::to_string(end) +
+                           ") is not within the library's " + std::to_string(size()) + " clips");
   }
   SearchLibrary out;
   out.owned_ = owned_;

@@ -60,8 +60,9 @@ SearchResult search_library_shard(const ClipView& query, const SearchLibrary& wh
   const auto start = std::chrono::steady_clock::now();
   const std::span<const ClipView> library = whole.clips();
   if (begin > end || end > library.size()) {
-    throw_usage("shard [" + std::to_string(begin) + ", " + std::to_string(end) +
-                ") is not within the library's " + std::to_string(library.size()) + " clips");
+    throw_invalid_argument("shard [" + std::to_string(begin) + ", " + std::to_string(end) +
+                           ") is not within the library's " + std::to_string(library.size()) +
+                           " clips");
   }
   detail::check_search_inputs(query, library, options);
   const SearchLibrary shard_library = whole.slice(begin, end);
@@ -134,7 +135,8 @@ SearchResult merge_search_shards(std::span<const SearchResult> shards,
       if (out.matches.size() > rerank_capacity(options))
         out.matches.resize(rerank_capacity(options));
       for (const SearchMatch& match : out.matches) {
-        if (!match.score) throw_usage("merge_search_shards: a reranked shard match has no score");
+        if (!match.score)
+          throw_invalid_argument("merge_search_shards: a reranked shard match has no score");
       }
       sort_by_score(out.matches);
     }
@@ -149,15 +151,16 @@ std::vector<double> index_pair_scores(std::span<const ClipView> clips,
   const bool angular = metric == Metric::distance(DistanceKind::kAngular);
   const bool position = metric == Metric::distance(DistanceKind::kPosition);
   if (!angular && !position && !metric.is_correlation()) {
-    throw_usage(
+    throw_invalid_argument(
         "index clips are scored by angular or position distance or a correlation metric, not " +
         metric.name());
   }
   const auto count = static_cast<int>(clips.size());
   for (const auto& [a, b] : pairs) {
     if (a < 0 || a >= count || b < 0 || b >= count) {
-      throw_usage("pair (" + std::to_string(a) + ", " + std::to_string(b) +
-                  ") refers to a clip out of range (" + std::to_string(count) + " clips)");
+      throw_invalid_argument("pair (" + std::to_string(a) + ", " + std::to_string(b) +
+                             ") refers to a clip out of range (" + std::to_string(count) +
+                             " clips)");
     }
   }
   std::vector<double> scores(pairs.size(), 0.0);

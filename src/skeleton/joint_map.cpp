@@ -113,22 +113,22 @@ JointMapOverrides parse_joint_map_csv(std::string_view text, const std::string& 
     if (line.empty() || line[0] == '#') continue;
     const std::size_t comma = line.find(',');
     if (comma == std::string::npos || line.find(',', comma + 1) != std::string::npos) {
-      throw_invalid_input(path, line_number,
+      throw_corrupt_input(path, line_number,
                           "expected 'paper_joint,rig_joint', got '" + line + "'");
     }
     const std::string paper = lowercase(trim(line.substr(0, comma)));
     const std::string rig = trim(line.substr(comma + 1));
     if (line_number == 1 && paper == "paper_joint") continue;  // header
     if (!parse_paper_joint(paper)) {
-      throw_invalid_input(
+      throw_corrupt_input(
           path, line_number,
           "unknown paper joint '" + paper +
               "' (expected root, lshoulder, lelbow, lhip, lknee, rshoulder, relbow, rhip, rknee)");
     }
     if (rig.empty())
-      throw_invalid_input(path, line_number, "empty rig joint name for '" + paper + "'");
+      throw_corrupt_input(path, line_number, "empty rig joint name for '" + paper + "'");
     if (!out.emplace(paper, rig).second) {
-      throw_invalid_input(path, line_number, "paper joint '" + paper + "' is mapped twice");
+      throw_corrupt_input(path, line_number, "paper joint '" + paper + "' is mapped twice");
     }
   }
   return out;
@@ -136,13 +136,13 @@ JointMapOverrides parse_joint_map_csv(std::string_view text, const std::string& 
 
 JointMapOverrides load_joint_map_csv(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw_invalid_input(path, 0, "cannot open joint map file");
+  if (!in) throw_not_found(path, "cannot open joint map file");
   std::ostringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
-  if (text.size() > (1u << 20)) throw_invalid_input(path, 0, "joint map file is larger than 1 MiB");
+  if (text.size() > (1u << 20)) throw_resource_limit(path, "joint map file is larger than 1 MiB");
   if (text.find('\0') != std::string::npos)
-    throw_invalid_input(path, 0, "joint map file is not text");
+    throw_corrupt_input(path, 0, "joint map file is not text");
   return parse_joint_map_csv(text, path);
 }
 
@@ -155,7 +155,7 @@ JointSubset select_joints(const Skeleton& skeleton, const JointSelection& select
                           const JointMapOverrides& overrides, const std::string& source) {
   JointSubset out;
   const std::string spec = lowercase(trim(selection.spec));
-  if (spec.empty()) throw_usage("empty joint selection");
+  if (spec.empty()) throw_invalid_argument("empty joint selection");
   if (spec == "paper") {
     const JointMap map = resolve_joint_map(skeleton, overrides, source);
     out.root = map.root();
@@ -185,14 +185,14 @@ JointSubset select_joints(const Skeleton& skeleton, const JointSelection& select
       joint = find_rig_joint(skeleton, item);
     }
     if (!joint) {
-      throw Error(ErrorCode::kIncompatible,
+      throw Error(ErrorKind::kIncompatible,
                   "no joint '" + item + "' on this rig; it has: " + list_joint_names(skeleton),
                   source);
     }
     out.names.push_back(item);
     out.index.push_back(*joint);
   }
-  if (out.index.empty()) throw_usage("empty joint selection '" + selection.spec + "'");
+  if (out.index.empty()) throw_invalid_argument("empty joint selection '" + selection.spec + "'");
   return out;
 }
 

@@ -116,7 +116,8 @@ std::string_view joint_rule_name(JointRule rule) {
 }
 
 JointMap JointResolution::map(const std::string& source) const {
-  if (!complete()) throw Error(ErrorCode::kIncompatible, problem, source);
+  // The joint map is what resolves it: a front end names its argument.
+  if (!complete()) throw Error(ErrorKind::kIncompatible, problem, source, 0, "joint_map");
   JointMap out;
   for (int i = 0; i < kPaperJointCount; ++i) out.index[i] = joints[i].index;
   return out;
@@ -188,7 +189,7 @@ JointResolution resolve_joints(const Skeleton& skeleton, const JointMapOverrides
     out.problem = "cannot find paper joint(s) " + missing +
                   " on this rig (by name: " + describe_found(skeleton, out) +
                   "; by topology: " + why + "); it has: " + detail::list_joint_names(skeleton) +
-                  " (use --joint-map FILE with paper_joint,rig_joint lines" +
+                  " (give a joint map of paper_joint,rig_joint lines" +
                   (lines.empty() ? std::string() : ", e.g." + lines) + ")";
   }
   return out;

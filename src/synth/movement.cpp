@@ -194,8 +194,8 @@ void add_posture(SynthPose& pose, int base) {
 
 std::string synthetic_movement_name(int movement) {
   if (movement < 0 || movement >= kMaxSyntheticMovements) {
-    throw_usage("synthetic movement index " + std::to_string(movement) + " outside 0.." +
-                std::to_string(kMaxSyntheticMovements - 1));
+    throw_invalid_argument("synthetic movement index " + std::to_string(movement) + " outside 0.." +
+                           std::to_string(kMaxSyntheticMovements - 1));
   }
   return std::string(kMovements[movement].name);
 }

@@ -96,7 +96,7 @@ Json warp_json(const SynthTake& take, const SynthOptions& options) {
 
 SynthDatasetSummary write_synthetic_dataset(const SynthOptions& options,
                                             const std::string& out_dir) {
-  if (out_dir.empty()) throw_usage("no output folder given");
+  if (out_dir.empty()) throw_invalid_argument("no output folder given");
   const SynthTakeGenerator generator(options);  // validates the options
   ensure_output_folder(out_dir, "cannot write output: not a folder", "output folder");
   const fs::path dir(out_dir);

@@ -166,7 +166,7 @@ class SequenceBuilder {
     if (done_ > 0) {
       for (int j = 0; j < kHumanJointCount; ++j) {
         if ((rounded.euler_deg[j] - last_written_.euler_deg[j]).cwiseAbs().maxCoeff() >= 180.0) {
-          throw Error(ErrorCode::kOutput,
+          throw Error(ErrorKind::kOutputNotWritable,
                       "synthetic sequence: an Euler curve jumps by 180 degrees at frame " +
                           std::to_string(done_));
         }
@@ -378,12 +378,13 @@ int transition_frames(const SynthSequenceOptions& options) {
 void validate_synth_sequence_options(const SynthSequenceOptions& options) {
   validate_synth_options(options.takes);
   if (options.frames < 10 || options.frames > kMaxSyntheticSequenceFrames) {
-    throw_usage("--sequence must be 10.." + std::to_string(kMaxSyntheticSequenceFrames) +
-                " frames, got " + std::to_string(options.frames));
+    throw_invalid_field("sequence_frames", "sequence_frames must be 10.." +
+                                               std::to_string(kMaxSyntheticSequenceFrames) +
+                                               " frames, got " + std::to_string(options.frames));
   }
   if (!(options.transition_s >= 0.0 && options.transition_s <= 10.0)) {
-    throw_usage("--transition must be in [0, 10] seconds, got " +
-                std::to_string(options.transition_s));
+    throw_invalid_field("transition_s", "transition_s must be in [0, 10] seconds, got " +
+                                            std::to_string(options.transition_s));
   }
 }
 
@@ -393,7 +394,8 @@ std::string SynthSequence::file_stem() const {
 
 SynthSequence generate_synthetic_sequence(const SynthSequenceOptions& options, int index) {
   validate_synth_sequence_options(options);
-  if (index < 1 || index > kMaxSyntheticSequences) throw_usage("sequence number out of range");
+  if (index < 1 || index > kMaxSyntheticSequences)
+    throw_invalid_argument("sequence number out of range");
   SynthSequence sequence{index,
                          takes_seed(options, index),
                          Motion(make_human_skeleton(), options.takes.fps, options.frames, true),
@@ -418,11 +420,12 @@ SynthSequence generate_synthetic_sequence(const SynthSequenceOptions& options, i
 
 SynthSequenceSummary write_synthetic_sequences(const SynthSequenceOptions& options, int count,
                                                const std::string& out_dir) {
-  if (out_dir.empty()) throw_usage("no output folder given");
+  if (out_dir.empty()) throw_invalid_argument("no output folder given");
   validate_synth_sequence_options(options);
   if (count < 1 || count > kMaxSyntheticSequences) {
-    throw_usage("--sequences must be 1.." + std::to_string(kMaxSyntheticSequences) + ", got " +
-                std::to_string(count));
+    throw_invalid_field("sequences", "sequences must be 1.." +
+                                         std::to_string(kMaxSyntheticSequences) + ", got " +
+                                         std::to_string(count));
   }
   ensure_output_folder(out_dir, "cannot write output: not a folder", "output folder");
   const fs::path dir(out_dir);

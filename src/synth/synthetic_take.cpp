@@ -110,8 +110,8 @@ bool in_range(double value, double lo, double hi) {
 
 void check_range(double value, double lo, double hi, const std::string& what) {
   if (!in_range(value, lo, hi)) {
-    throw_usage(what + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                "], got " + std::to_string(value));
+    throw_invalid_argument(what + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                           "], got " + std::to_string(value));
   }
 }
 
@@ -243,18 +243,19 @@ SynthVariation SynthVariation::none() {
 
 void validate_synth_options(const SynthOptions& o) {
   if (o.movements < 1 || o.movements > kMaxSyntheticMovements) {
-    throw_usage("--movements must be 1.." + std::to_string(kMaxSyntheticMovements) + ", got " +
-                std::to_string(o.movements));
+    throw_invalid_field("movements", "movements must be 1.." +
+                                         std::to_string(kMaxSyntheticMovements) + ", got " +
+                                         std::to_string(o.movements));
   }
   if (o.takes < 1 || o.takes > kMaxSyntheticTakes) {
-    throw_usage("--takes must be 1.." + std::to_string(kMaxSyntheticTakes) + ", got " +
-                std::to_string(o.takes));
+    throw_invalid_field("takes", "takes must be 1.." + std::to_string(kMaxSyntheticTakes) +
+                                     ", got " + std::to_string(o.takes));
   }
   if (o.frames < 10 || o.frames > 100000) {
-    throw_usage("--frames must be 10..100000, got " + std::to_string(o.frames));
+    throw_invalid_field("frames", "frames must be 10..100000, got " + std::to_string(o.frames));
   }
   if (!(o.fps > 0.0 && o.fps <= 1000.0))
-    throw_usage("--fps must be in (0, 1000], got " + std::to_string(o.fps));
+    throw_invalid_field("fps", "fps must be in (0, 1000], got " + std::to_string(o.fps));
   const SynthVariation& v = o.variation;
   check_range(v.length_jitter, 0.0, 0.5, "length jitter");
   check_range(v.time_warp, 0.0, 2.0, "time warp scale");  // sum of bounds 0.35 x 2 < 1 keeps c' > 0
@@ -273,8 +274,9 @@ std::string SynthTake::file_stem() const {
 
 SynthTake generate_synthetic_take(const SynthOptions& options, int movement, int take) {
   validate_synth_options(options);
-  if (movement < 0 || movement >= options.movements) throw_usage("movement index out of range");
-  if (take < 1 || take > options.takes) throw_usage("take number out of range");
+  if (movement < 0 || movement >= options.movements)
+    throw_invalid_argument("movement index out of range");
+  if (take < 1 || take > options.takes) throw_invalid_argument("take number out of range");
   return make_take(options, movement, take, curve_stats(movement));
 }
 
@@ -310,8 +312,8 @@ const SynthOptions& SynthTakeGenerator::options() const { return impl_->options;
 
 SynthTake SynthTakeGenerator::take(int movement, int take) const {
   if (movement < 0 || movement >= impl_->options.movements)
-    throw_usage("movement index out of range");
-  if (take < 1) throw_usage("take number out of range");
+    throw_invalid_argument("movement index out of range");
+  if (take < 1) throw_invalid_argument("take number out of range");
   return make_take(impl_->options, movement, take, impl_->stats[movement]);
 }
 

@@ -145,7 +145,7 @@ std::optional<ViewWarp> parse_view_warp(std::string_view name) {
 
 std::vector<int> uniform_frame_map(int input_frames, int target_frames) {
   if (input_frames < 1 || target_frames < 1)
-    throw_usage("a frame map needs at least one frame in each clip");
+    throw_invalid_argument("a frame map needs at least one frame in each clip");
   std::vector<int> map(static_cast<std::size_t>(target_frames), 0);
   if (target_frames == 1) return map;
   // Nearest of j (m - 1) / (n - 1), rounded half up, in exact integer
@@ -160,7 +160,7 @@ std::vector<int> uniform_frame_map(int input_frames, int target_frames) {
 
 std::vector<int> lockstep_frame_map(int input_frames, int target_frames) {
   if (input_frames < 1 || target_frames < 1)
-    throw_usage("a frame map needs at least one frame in each clip");
+    throw_invalid_argument("a frame map needs at least one frame in each clip");
   std::vector<int> map(static_cast<std::size_t>(target_frames));
   for (int j = 0; j < target_frames; ++j) map[j] = std::min(j, input_frames - 1);
   return map;
@@ -169,13 +169,14 @@ std::vector<int> lockstep_frame_map(int input_frames, int target_frames) {
 CostImage downsampled_cost_matrix(const Motion& input, const Motion& target,
                                   const JointPairing& joints, DtwCost cost, int max_rows,
                                   int max_cols) {
-  if (max_rows < 1 || max_cols < 1) throw_usage("a cost image needs at least one cell per side");
+  if (max_rows < 1 || max_cols < 1)
+    throw_invalid_argument("a cost image needs at least one cell per side");
   const detail::DtwCostTable table(input, target, joints, cost);
   CostImage image;
   image.input_frames = table.input_frames();
   image.target_frames = table.target_frames();
   if (image.input_frames < 1 || image.target_frames < 1)
-    throw_usage("a cost image needs frames in both clips");
+    throw_invalid_argument("a cost image needs frames in both clips");
   image.rows = std::min(image.input_frames, max_rows);
   image.cols = std::min(image.target_frames, max_cols);
   const int m = image.input_frames, n = image.target_frames;

@@ -9,14 +9,15 @@ namespace motionsim {
 
 Motion apply_time_warp(const Motion& input, const DtwResult& warp, double target_fps) {
   const auto& source = warp.input_frame_of_target;
-  if (source.empty()) throw_usage("time warp has no target frames");
+  if (source.empty()) throw_invalid_argument("time warp has no target frames");
   if (source.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-    throw_usage("time warp is too long");
+    throw_resource_limit({}, "time warp is too long");
   for (std::size_t j = 0; j < source.size(); ++j) {
     if (source[j] < 0 || source[j] >= input.frame_count()) {
-      throw_usage("time warp maps target frame " + std::to_string(j) + " to input frame " +
-                  std::to_string(source[j]) + ", but the input has " +
-                  std::to_string(input.frame_count()) + " frames");
+      throw_invalid_argument("time warp maps target frame " + std::to_string(j) +
+                             " to input frame " + std::to_string(source[j]) +
+                             ", but the input has " + std::to_string(input.frame_count()) +
+                             " frames");
     }
   }
   const int frames = static_cast<int>(source.size());

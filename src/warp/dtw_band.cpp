@@ -86,7 +86,7 @@ std::string format_bytes(double bytes) {
 }
 
 DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64_t max_cells) {
-  if (rows < 1 || cols < 1) throw_usage("DTW needs at least one frame in each clip");
+  if (rows < 1 || cols < 1) throw_invalid_argument("DTW needs at least one frame in each clip");
   DtwBand out;
   out.rows = rows;
   out.cols = cols;
@@ -94,8 +94,8 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
   std::int64_t w = longer;  // covers everything
   if (band) {
     if (!(*band > 0.0) || std::isnan(*band)) {
-      throw_usage("the DTW band must be a positive fraction of the longer clip, got " +
-                  std::to_string(*band));
+      throw_invalid_argument("the DTW band must be a positive fraction of the longer clip, got " +
+                             std::to_string(*band));
     }
     const double cells = std::ceil(*band * static_cast<double>(longer));
     w = cells >= static_cast<double>(longer) ? longer : static_cast<std::int64_t>(cells);
@@ -104,10 +104,11 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
   const bool whole = rows == 1 || cols == 1;
   if (!whole && band && !band_connects(rows, cols, w)) {
     const std::int64_t need = minimal_connecting_width(rows, cols);
-    throw_usage("DTW band " + suggest_fraction(*band, false) + " (half-width " + std::to_string(w) +
-                " frames) is too narrow to connect the first and last frames of clips of " +
-                dims(rows, cols) + "; use --band " +
-                suggest_fraction(static_cast<double>(need) / longer, true) + " or wider");
+    throw_invalid_field(
+        "band", "DTW band " + suggest_fraction(*band, false) + " (half-width " + std::to_string(w) +
+                    " frames) is too narrow to connect the first and last frames of clips of " +
+                    dims(rows, cols) + "; use a band of " +
+                    suggest_fraction(static_cast<double>(need) / longer, true) + " or wider");
   }
   out.lo.resize(static_cast<std::size_t>(rows));
   out.hi.resize(static_cast<std::size_t>(rows));
@@ -131,16 +132,18 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
     const double fit = fit_w / longer;
     const bool fit_connects =
         fit_w >= 1.0 && band_connects(rows, cols, static_cast<std::int64_t>(fit_w));
-    std::string advice = fit_connects ? "--band " + suggest_fraction(fit, false) + " or narrower"
+    std::string advice = fit_connects ? "a band of " + suggest_fraction(fit, false) + " or narrower"
                                       : "shorter clips (no band connecting their ends fits)";
     if (band) {
-      throw_usage("DTW of " + dims(rows, cols) + " with band " + suggest_fraction(*band, false) +
-                  " needs " + need + " (" + std::to_string(total) + " cells, over the limit of " +
-                  std::to_string(max_cells) + "); use " + advice);
+      throw_invalid_field("band", "DTW of " + dims(rows, cols) + " with band " +
+                                      suggest_fraction(*band, false) + " needs " + need + " (" +
+                                      std::to_string(total) + " cells, over the limit of " +
+                                      std::to_string(max_cells) + "); use " + advice);
     }
-    throw_usage("DTW of " + dims(rows, cols) + " without a band needs " + need + " (" +
-                std::to_string(total) + " cells, over the limit of " + std::to_string(max_cells) +
-                "); use " + advice + " to store only a band around the diagonal");
+    throw_invalid_field("band", "DTW of " + dims(rows, cols) + " without a band needs " + need +
+                                    " (" + std::to_string(total) + " cells, over the limit of " +
+                                    std::to_string(max_cells) + "); use " + advice +
+                                    " to store only a band around the diagonal");
   }
   return out;
 }

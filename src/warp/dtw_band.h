@@ -23,7 +23,7 @@ struct DtwBand {
 
 // Without `band`: every cell. With it: |j - i (n-1)/(m-1)| <= w, w =
 // ceil(band * max(m, n)). A single row or column has only one path and is
-// kept whole. Throws Error(kUsage) for a band that is not a positive number,
+// kept whole. Throws Error(kInvalidArgument) for a band that is not a positive number,
 // one too narrow to connect (0, 0) with (m-1, n-1), or more cells than
 // max_cells (saying the memory that would take).
 DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64_t max_cells);

@@ -309,18 +309,20 @@ void check_joints(const Motion& motion, std::span<const int> joints, int root, c
   const int count = motion.joint_count();
   auto bad = [count](int j) { return j < 0 || j >= count; };
   if (bad(root))
-    throw_usage(std::string("DTW root joint index out of range for the ") + which + " clip");
+    throw_invalid_argument(std::string("DTW root joint index out of range for the ") + which +
+                           " clip");
   for (int j : joints) {
     if (bad(j)) {
-      throw_usage(std::string("DTW joint index ") + std::to_string(j) + " out of range for the " +
-                  which + " clip (" + std::to_string(count) + " joints)");
+      throw_invalid_argument(std::string("DTW joint index ") + std::to_string(j) +
+                             " out of range for the " + which + " clip (" + std::to_string(count) +
+                             " joints)");
     }
   }
 }
 
 [[noreturn]] void throw_not_finite(const char* what, const char* which, int frame,
                                    const Motion& motion, int joint) {
-  throw Error(ErrorCode::kInvalidInput, std::string("DTW: ") + what + " of joint '" +
+  throw Error(ErrorKind::kCorruptInput, std::string("DTW: ") + what + " of joint '" +
                                             motion.skeleton().name(joint) + "' is not finite in " +
                                             which + " frame " + std::to_string(frame));
 }
@@ -356,9 +358,9 @@ DtwCostTable::DtwCostTable(const Motion& input, const Motion& target, const Join
                            DtwCost cost, DtwIsa isa)
     : cost_(cost), isa_(isa), m_(input.frame_count()), n_(target.frame_count()), k_(joints.size()) {
   if (k_ == 0 || joints.b.size() != joints.a.size())
-    throw_usage("DTW needs at least one pair of joints");
+    throw_invalid_argument("DTW needs at least one pair of joints");
   if (!dtw_isa_available(isa))
-    throw_usage("DTW: the requested instruction set is not available on this CPU");
+    throw_unsupported({}, "DTW: the requested instruction set is not available on this CPU");
   check_joints(input, joints.a, joints.root_a, "input");
   check_joints(target, joints.b, joints.root_b, "target");
   width_ = cost == DtwCost::kAngular ? 4 : 3;
@@ -472,9 +474,9 @@ DtwTargetColumns::DtwTargetColumns(std::span<const double> values, int frames, i
       n_(frames),
       k_(joints),
       width_(cost == DtwCost::kAngular ? 4 : 3) {
-  if (k_ < 1 || n_ < 1) throw_usage("DTW needs at least one joint and one frame");
+  if (k_ < 1 || n_ < 1) throw_invalid_argument("DTW needs at least one joint and one frame");
   if (values.size() != static_cast<std::size_t>(n_) * k_ * width_)
-    throw_usage("DTW feature array of the wrong size");
+    throw_invalid_argument("DTW feature array of the wrong size");
   // The target laid out as DtwCostTable lays out its own (component-major,
   // reversed, padded), so that the same row kernels read it.
   stride_ = static_cast<std::size_t>(n_) + 2 * DtwCostTable::kTargetPad;

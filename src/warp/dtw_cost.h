@@ -49,8 +49,8 @@ class DtwCostTable final : public DtwCostSource {
  public:
   // Copies what the cost needs once: normalized quaternions (kAngular) or
   // root-relative positions (kPosition) of the selected joints. Throws
-  // Error(kUsage) for an empty pairing or joint indices outside the rigs,
-  // and Error(kInvalidInput) for a rotation or position that is not finite
+  // Error(kInvalidArgument) for an empty pairing or joint indices outside the rigs,
+  // and Error(kCorruptInput) for a rotation or position that is not finite
   // (naming the clip and frame).
   DtwCostTable(const Motion& input, const Motion& target, const JointPairing& joints, DtwCost cost,
                DtwIsa isa = best_dtw_isa());

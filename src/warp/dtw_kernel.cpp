@@ -138,7 +138,7 @@ StripLayout strip_layout(const DtwBand& band) {
 }
 
 [[noreturn]] void throw_not_finite(int row) {
-  throw Error(ErrorCode::kInvalidInput, "DTW cost is not finite for input frame " +
+  throw Error(ErrorKind::kCorruptInput, "DTW cost is not finite for input frame " +
                                             std::to_string(row) +
                                             " (a rotation or position is NaN or infinite)");
 }

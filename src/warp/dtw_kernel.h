@@ -42,7 +42,7 @@ struct DtwRunStats {
   bool rerun = false;               // the fallback without pruning ran
 };
 
-// Throws Error(kInvalidInput) when a cost inside the band is not finite.
+// Throws Error(kCorruptInput) when a cost inside the band is not finite.
 // `prune` false: every band cell is computed (the tests compare both).
 // `guide`: another complete path (from (0, 0) to (m-1, n-1), monotone, one
 // cell per step, inside the band) whose cost may bound the best path more

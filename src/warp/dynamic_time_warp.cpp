@@ -69,12 +69,12 @@ DtwResult dynamic_time_warp(const Motion& input, const Motion& target, const Joi
 }
 
 DtwResult dtw_from_cost_matrix(const Eigen::MatrixXd& cost, const DtwOptions& options) {
-  if (cost.rows() < 1 || cost.cols() < 1) throw_usage("DTW cost matrix is empty");
+  if (cost.rows() < 1 || cost.cols() < 1) throw_invalid_argument("DTW cost matrix is empty");
   if (cost.rows() > std::numeric_limits<int>::max() ||
       cost.cols() > std::numeric_limits<int>::max()) {
-    throw_usage("DTW cost matrix is too large");
+    throw_resource_limit({}, "DTW cost matrix is too large");
   }
-  if (!cost.allFinite()) throw_usage("DTW cost matrix has a NaN or infinite entry");
+  if (!cost.allFinite()) throw_invalid_argument("DTW cost matrix has a NaN or infinite entry");
   const detail::DtwBand band =
       detail::make_dtw_band(static_cast<int>(cost.rows()), static_cast<int>(cost.cols()),
                             options.band, options.max_cells);

@@ -26,7 +26,8 @@ std::optional<UtwMode> parse_utw_mode(std::string_view name) {
 
 Motion resample_uniform(const Motion& motion, int frame_count, UtwMode mode) {
   if (frame_count < 1)
-    throw_usage("resampling needs at least one frame, got " + std::to_string(frame_count));
+    throw_invalid_argument("resampling needs at least one frame, got " +
+                           std::to_string(frame_count));
   if (mode == UtwMode::kEuler && !motion.has_euler()) {
     throw_incompatible("Euler resampling needs authored Euler channels, and this motion has none");
   }

@@ -129,6 +129,9 @@ TEST(ExitCodes, CompareWithARigLackingAPaperJointIsIncompatible) {
   expect_clean_failure(result, "no_left_elbow.bvh", 3);
   EXPECT_NE(result.err.find("lelbow"), std::string::npos)
       << "must say which paper joint is missing: " << result.err;
+  // The library's error names the field that resolves it (joint_map); the
+  // CLI words it as its flag, first.
+  EXPECT_NE(result.err.find("motionsim: error: --joint-map: "), std::string::npos) << result.err;
 }
 
 // ---- 4: output that cannot be written --------------------------------------
@@ -152,6 +155,37 @@ TEST(ExitCodes, AlignIntoAMissingDirectoryIsAnOutputError) {
   const std::string out = dir.file("no_such_dir/aligned.bvh");
   const CliResult result = run_cli("align " + quote(a) + " " + quote(b) + " -o " + quote(out));
   expect_clean_failure(result, "aligned.bvh", 4);
+}
+
+// ---- The flag of the field at fault ----------------------------------------
+// The library speaks of request fields (k, band, threads, movements); the CLI
+// puts the field's flag first, from its one field-to-flag table.
+
+TEST(ExitCodes, ALibraryErrorAboutAFieldIsPrefixedByItsFlag) {
+  TempDir dir;
+  const std::string a = dir.file("a.bvh");
+  const std::string b = dir.file("b.bvh");
+  write_text_file(a, cli::paper_rig_bvh(12));
+  write_text_file(b, cli::paper_rig_bvh(40, "LeftForeArm", 0.5));
+  // A band too narrow to connect 12 and 40 frames: the DTW's own refusal.
+  const CliResult narrow = run_cli("align " + quote(a) + " " + quote(b) + " --band 0.01");
+  expect_clean_failure(narrow, "--band: DTW band ", 1);
+  EXPECT_NE(narrow.err.find("use a band of"), std::string::npos) << narrow.err;
+  // The thread limit's refusal, before any work.
+  const CliResult threads = run_cli("evaluate " + quote(dir.path().string()) + " --threads -1");
+  expect_clean_failure(threads, "--threads: threads must be 0 (all cores) or more, got -1", 1);
+}
+
+TEST(ExitCodes, RequestProblemsArePrefixedByTheirFlags) {
+  TempDir dir;
+  // The synth module's checks speak of fields; the CLI names the flags.
+  const CliResult movements = run_cli("synth --out " + quote(dir.file("out")) + " --movements 0");
+  expect_clean_failure(movements, "--movements: movements must be 1..", 1);
+  const CliResult sequence = run_cli("synth --out " + quote(dir.file("out")) + " --sequence 5");
+  expect_clean_failure(sequence, "--sequence: sequence_frames must be 10..", 1);
+  // evaluate's own request: every problem with its flag.
+  const CliResult takes = run_cli("evaluate " + quote(dir.path().string()) + " --max-takes 2");
+  expect_clean_failure(takes, "--max-takes: max_takes must be 0 (every take) or at least 3", 1);
 }
 
 }  // namespace

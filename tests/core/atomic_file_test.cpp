@@ -46,7 +46,7 @@ TEST(AtomicFile, MissingFolderIsAnOutputError) {
     write_file_atomic(dir.file("no/such/dir/out.txt"), "x");
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kOutput);
+    EXPECT_EQ(e.kind(), ErrorKind::kOutputNotWritable);
     EXPECT_NE(std::string(e.what()).find("out.txt"), std::string::npos);
   }
 }

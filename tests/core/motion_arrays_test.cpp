@@ -149,7 +149,7 @@ TEST_P(MotionFromArraysRefuses, WithAnErrorNamingTheSourceAndTheElement) {
     motion_from_arrays(arrays, "my arrays");
     FAIL() << "accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
     EXPECT_EQ(e.path(), "my arrays");
     EXPECT_NE(std::string(e.what()).find(GetParam().expected), std::string::npos) << e.what();
   }

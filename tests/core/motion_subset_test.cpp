@@ -110,7 +110,7 @@ TEST(KeepJointChains, AJointOutOfRangeIsAUsageError) {
     keep_joint_chains(full, std::vector<int>{2, 9});
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
   }
 }
 

@@ -323,7 +323,7 @@ TEST(CorrelationTest, DifferentLengthsAreAUsageError) {
       correlate(method, three, four, workspace);
       FAIL() << "expected Error";
     } catch (const Error& error) {
-      EXPECT_EQ(error.code(), ErrorCode::kUsage);
+      EXPECT_EQ(error.kind(), ErrorKind::kInvalidArgument);
     }
   }
   EXPECT_THROW(kendall_tau_b_naive(three, four), Error);
@@ -409,7 +409,7 @@ TEST(CorrelationTest, RowsOfWrongSizeAreAUsageError) {
       correlate_rows(method, a, b, 4, out);
       FAIL();
     } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::kUsage);
+      EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
       EXPECT_NE(std::string(e.what()).find("3 rows of 4 samples"), std::string::npos) << e.what();
     }
   }
@@ -587,20 +587,20 @@ TEST(SeriesScoreTest, RankedSeriesThatDoNotFitAreAUsageError) {
   const Series a = wiggle(50), b = wiggle(50), shorter = wiggle(40);
   const RankedSeries ra = rank_series(a, true), rb = rank_series(b, true);
   const RankedSeries without_order = rank_series(b, false);
-  const auto code = [](auto&& call) -> std::optional<ErrorCode> {
+  const auto code = [](auto&& call) -> std::optional<ErrorKind> {
     try {
       call();
     } catch (const Error& e) {
-      return e.code();
+      return e.kind();
     }
     return std::nullopt;
   };
   EXPECT_EQ(
       code([&] { series_score(CorrelationMethod::kKendall, a, b, ra, without_order, workspace); }),
-      ErrorCode::kUsage);
+      ErrorKind::kInvalidArgument);
   EXPECT_EQ(code([&] { rank_series_scores(a, b, ra, rank_series(shorter, true), workspace); }),
-            ErrorCode::kUsage);
-  EXPECT_EQ(code([&] { rank_series(Series{}, true); }), ErrorCode::kUsage);
+            ErrorKind::kInvalidArgument);
+  EXPECT_EQ(code([&] { rank_series(Series{}, true); }), ErrorKind::kInvalidArgument);
   // Pearson needs no order.
   EXPECT_EQ(
       code([&] { series_score(CorrelationMethod::kPearson, a, b, ra, without_order, workspace); }),

@@ -197,24 +197,24 @@ TEST(Distances, SymmetricInTheirArguments) {
 TEST(Distances, MismatchedArraysAreIncompatible) {
   const std::vector<Vector3d> three(3), four(4);
   // The code of the Error thrown, or nothing when the call returns.
-  const auto code_of = [](auto&& call) -> std::optional<ErrorCode> {
+  const auto code_of = [](auto&& call) -> std::optional<ErrorKind> {
     try {
       call();
     } catch (const Error& e) {
-      return e.code();
+      return e.kind();
     }
     return std::nullopt;
   };
-  EXPECT_EQ(code_of([&] { position_distance_total(three, four, 1); }), ErrorCode::kIncompatible);
+  EXPECT_EQ(code_of([&] { position_distance_total(three, four, 1); }), ErrorKind::kIncompatible);
   // 3 samples are not whole frames of 2 joints.
-  EXPECT_EQ(code_of([&] { velocity_distance_total(three, three, 2); }), ErrorCode::kIncompatible);
+  EXPECT_EQ(code_of([&] { velocity_distance_total(three, three, 2); }), ErrorKind::kIncompatible);
   EXPECT_EQ(code_of([&] { point_cloud_distance_total(three, three, 0); }),
-            ErrorCode::kIncompatible);
+            ErrorKind::kIncompatible);
   std::vector<double> wrong_size(2);
   EXPECT_EQ(code_of([&] { position_distance_total(three, three, 1, wrong_size); }),
-            ErrorCode::kIncompatible);
+            ErrorKind::kIncompatible);
   EXPECT_EQ(code_of([&] { point_cloud_distance_total(three, three, 1, {}, -1); }),
-            ErrorCode::kUsage);
+            ErrorKind::kInvalidArgument);
 }
 
 }  // namespace

@@ -140,6 +140,8 @@ TEST_F(EvaluateLibrary, ManifestRefusals) {
             std::string::npos)
       << run.err;
   EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << run.err;  // one line
+  // The library names the field (ignore_unlabelled); the CLI its flag.
+  EXPECT_NE(run.err.find("motionsim: error: --ignore-unlabelled: "), std::string::npos) << run.err;
   // --labels with --group, a missing column, max_takes 2: usage errors.
   const testing::CliResult both =
       testing::run_cli("evaluate " + takes() + " --labels '" + labels + "' --group '(.*)'");

@@ -212,7 +212,7 @@ TEST(EvaluationStepsUnits, CheckTakeNamesTheFile) {
     check_take(take, EvaluationOptions{}, "two_bone_zxy.bvh");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
     EXPECT_NE(std::string(e.what()).find("two_bone_zxy.bvh"), std::string::npos) << e.what();
   }
 }

@@ -19,7 +19,7 @@ Error error_of(F&& f) {
     return e;
   }
   ADD_FAILURE() << "no Error thrown";
-  return Error(ErrorCode::kUsage, "none");
+  return Error(ErrorKind::kInvalidArgument, "none");
 }
 
 TEST(LabelManifest, ParsesHeaderQuotesAndColumns) {
@@ -62,7 +62,7 @@ TEST(LabelManifest, RefusesMalformedManifestsNamingFileAndLine) {
   };
   for (const Case& c : cases) {
     const Error e = error_of([&] { parse_label_manifest(c.text, "dir/labels.csv"); });
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput) << c.words;
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput) << c.words;
     EXPECT_EQ(e.path(), "dir/labels.csv") << c.words;
     EXPECT_EQ(e.line(), c.line) << c.words;
     EXPECT_NE(e.message().find(c.words), std::string::npos) << e.message();
@@ -93,7 +93,7 @@ TEST(LabelTakes, MismatchesAreErrorsWithCountsOrWarnings) {
       "gone4.bvh,A\n",
       "/m/labels.csv");
   const Error e = error_of([&] { label_takes(manifest, files); });
-  EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+  EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
   EXPECT_EQ(e.path(), "/m/labels.csv");
   const std::string& m = e.message();
   EXPECT_NE(m.find("4 files listed in the labels match no input: gone1.bvh, gone2.bvh, gone3.bvh "
@@ -105,6 +105,8 @@ TEST(LabelTakes, MismatchesAreErrorsWithCountsOrWarnings) {
       << m;
   EXPECT_NE(m.find("1 file is listed twice in the labels: t1.bvh (line 4)"), std::string::npos)
       << m;
+  // The field that turns these into warnings, for a front end to name.
+  EXPECT_EQ(e.field(), "ignore_unlabelled");
 
   const LabelledTakes lenient = label_takes(manifest, files, true);
   ASSERT_EQ(lenient.takes.size(), 2u);

@@ -30,7 +30,7 @@ TEST(MovementOf, GroupRegexOverrides) {
     movement_of("dir/x.bvh", "^y");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
     EXPECT_EQ(e.path(), "dir/x.bvh");
   }
 }

@@ -136,7 +136,7 @@ TEST(MeasureVariation, NeedsAMovement) {
     measure_variation(TakeGrouping{});
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
   }
 }
 

@@ -60,7 +60,7 @@ void expect_parse_error(const std::string& text, int line, const std::string& re
     parse_bvh(text, "case.bvh");
     ADD_FAILURE() << "parsed without error; expected: " << reason;
   } catch (const Error& error) {
-    EXPECT_EQ(error.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(error.kind(), ErrorKind::kCorruptInput);
     EXPECT_EQ(error.path(), "case.bvh");
     EXPECT_EQ(error.line(), line) << error.what();
     EXPECT_NE(error.message().find(reason), std::string::npos) << "message: " << error.what();
@@ -314,7 +314,7 @@ TEST(BvhMalformed, BrokenFilesOnDisk) {
       read_bvh_file(path);
       ADD_FAILURE() << "no error";
     } catch (const Error& error) {
-      EXPECT_EQ(error.code(), ErrorCode::kInvalidInput);
+      EXPECT_EQ(error.kind(), ErrorKind::kCorruptInput);
       EXPECT_EQ(error.path(), path);
       EXPECT_EQ(error.line(), c.line) << error.what();
       EXPECT_NE(error.message().find(c.reason), std::string::npos) << error.what();
@@ -458,7 +458,7 @@ TEST(BvhReadFile, MissingDirectoryAndOversizedFiles) {
     read_bvh_file(dir.file("absent.bvh"));
     ADD_FAILURE() << "no error";
   } catch (const Error& error) {
-    EXPECT_EQ(error.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(error.kind(), ErrorKind::kNotFound);
     EXPECT_EQ(error.path(), dir.file("absent.bvh"));
     EXPECT_NE(error.message().find("no such file"), std::string::npos) << error.what();
   }
@@ -466,6 +466,7 @@ TEST(BvhReadFile, MissingDirectoryAndOversizedFiles) {
     read_bvh_file(dir.path().string());
     ADD_FAILURE() << "no error";
   } catch (const Error& error) {
+    EXPECT_EQ(error.kind(), ErrorKind::kUnsupported);
     EXPECT_NE(error.message().find("is a directory"), std::string::npos) << error.what();
   }
   // A sparse file just over 2 GiB: refused from its size, without reading it.
@@ -476,7 +477,7 @@ TEST(BvhReadFile, MissingDirectoryAndOversizedFiles) {
     read_bvh_file(huge);
     ADD_FAILURE() << "no error";
   } catch (const Error& error) {
-    EXPECT_EQ(error.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(error.kind(), ErrorKind::kResourceLimit);
     EXPECT_NE(error.message().find("larger than the 2 GiB limit"), std::string::npos)
         << error.what();
   }
@@ -765,7 +766,7 @@ TEST(BvhWrite, NonFiniteValueIsAnOutputErrorAndLeavesNoFile) {
     write_bvh_file(motion, path);
     ADD_FAILURE() << "no error";
   } catch (const Error& error) {
-    EXPECT_EQ(error.code(), ErrorCode::kOutput);
+    EXPECT_EQ(error.kind(), ErrorKind::kOutputNotWritable);
     EXPECT_EQ(error.path(), path);
     EXPECT_NE(error.message().find("non-finite value for joint 'Root' at frame 1"),
               std::string::npos)

@@ -393,7 +393,7 @@ TEST(FbxAsciiRead, AFileWithNoAnimatedTransformIsStillRefused) {
     read_fbx_file(path);
     FAIL() << "expected a refusal";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
     EXPECT_NE(std::string(e.what()).find("still.fbx"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("no LimbNode and no animated node"), std::string::npos);
   }
@@ -437,7 +437,7 @@ TEST(FbxAsciiRead, TwoTakesAreListedAndEachLoadsByName) {
     load_motion(path, LoadOptions{"Swim"});
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kNotFound);
     EXPECT_NE(std::string(e.what()).find("no take named 'Swim' (takes: 'Walk', 'Run')"),
               std::string::npos)
         << e.what();
@@ -496,7 +496,7 @@ TEST(FbxAsciiRead, MalformedTextIsOneLineErrorWithItsLine) {
     read_fbx_file(path);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
     EXPECT_EQ(e.line(), 5);
     EXPECT_NE(std::string(e.what()).find("expected ','"), std::string::npos) << e.what();
   }

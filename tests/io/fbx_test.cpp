@@ -564,14 +564,15 @@ TEST(FbxRead, AnimatedTranslationIsUsedWhereItDiffersFromTheDefault) {
 
 // --- Errors and corrupted files -------------------------------------------------
 
-// Expects read_fbx_file to throw Error(kInvalidInput) whose text names the
-// file and contains `fragment`.
-void expect_rejected(const std::string& path, const std::string& fragment) {
+// Expects read_fbx_file to throw Error(kind) whose text names the file and
+// contains `fragment`.
+void expect_rejected(const std::string& path, const std::string& fragment,
+                     ErrorKind kind = ErrorKind::kCorruptInput) {
   try {
     read_fbx_file(path);
     ADD_FAILURE() << "no error for " << path;
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), kind) << e.what();
     EXPECT_EQ(e.path(), path);
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
   }
@@ -644,17 +645,19 @@ TEST(FbxValidate, WellFormedRecordTreeParses) {
 TEST(FbxValidate, StructurallyBrokenFilesAreRejectedWithTheirOffset) {
   TempDir dir;
   auto check = [&](const std::string& name, std::vector<std::uint8_t> bytes,
-                   const std::string& fragment) {
+                   const std::string& fragment, ErrorKind kind = ErrorKind::kCorruptInput) {
     const std::string path = dir.file(name);
     write_bytes(path, bytes);
-    expect_rejected(path, fragment);
+    expect_rejected(path, fragment, kind);
   };
   {  // version out of range: the version field is at byte 23
     BinaryFbxBuilder fbx;
     fbx.bytes()[23] = 0x58;  // 7000 = 0x1B58
     fbx.bytes()[24] = 0x1B;
     fbx.null_record();
-    check("version.fbx", fbx.bytes(), "byte 23: unsupported FBX version 7000");
+    // A well-formed file of a version the reader does not read: unsupported.
+    check("version.fbx", fbx.bytes(), "unsupported FBX version 7000 (expected 7100 to 7700)",
+          ErrorKind::kUnsupported);
   }
   {  // record end offset past the end of the file (record at byte 27)
     BinaryFbxBuilder fbx;
@@ -738,7 +741,7 @@ TEST(FbxValidate, ArraysOfUnknownElementTypesAreSkipped) {
 
 TEST(FbxValidate, MissingFileIsAnError) {
   TempDir dir;
-  expect_rejected(dir.file("absent.fbx"), "cannot open file");
+  expect_rejected(dir.file("absent.fbx"), "cannot open file", ErrorKind::kNotFound);
 }
 
 // Loads `bytes` from a temporary file: it must succeed or throw motionsim::Error.
@@ -752,7 +755,11 @@ bool loads_or_throws_error(const TempDir& dir, const std::vector<std::uint8_t>& 
     EXPECT_GT(motion.frame_count(), 0) << label;
     return true;
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput) << label;
+    // A byte-flipped file may also declare a version or a rotation order the
+    // reader does not read, or a size over its limits.
+    EXPECT_TRUE(e.kind() == ErrorKind::kCorruptInput || e.kind() == ErrorKind::kUnsupported ||
+                e.kind() == ErrorKind::kResourceLimit)
+        << label << ": " << e.what();
     return false;
   } catch (const std::exception& e) {
     ADD_FAILURE() << label << ": non-motionsim exception " << e.what();

@@ -41,11 +41,11 @@ void expect_same_motion(const Motion& a, const Motion& b) {
   }
 }
 
-std::string error_of(const std::function<void()>& load) {
+std::string error_of(const std::function<void()>& load, ErrorKind kind = ErrorKind::kCorruptInput) {
   try {
     load();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), kind) << e.what();
     return e.what();
   }
   ADD_FAILURE() << "no error";
@@ -69,7 +69,8 @@ TEST(LoadFromBytes, BrokenBytesGiveTheFilesMessage) {
   }
   // The name decides the format and names the file.
   const std::vector<std::uint8_t> bvh = file_bytes(testing::test_data("two_bone_zxy.bvh"));
-  EXPECT_NE(error_of([&] { load_motion_from_bytes(bvh, "take.txt"); }).find("take.txt"),
+  EXPECT_NE(error_of([&] { load_motion_from_bytes(bvh, "take.txt"); }, ErrorKind::kUnsupported)
+                .find("take.txt"),
             std::string::npos);
   EXPECT_NE(error_of([&] {
               load_motion_from_bytes(bvh, "s3://bucket/take.fbx");

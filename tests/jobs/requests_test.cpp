@@ -61,7 +61,7 @@ TEST(SearchRequest, EveryProblemIsNamedByItsFieldInOneRefusal) {
     (void)request.options();
     FAIL() << "options() accepted an invalid request";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     EXPECT_EQ(e.message().rfind("k must be at least 1, got 0; unknown by 'velocity'", 0), 0u)
         << e.message();
   }
@@ -104,7 +104,7 @@ TEST(IndexRequests, NameTheirMissingFieldsAndBadThreadCounts) {
     (void)run_index_build(IndexBuildRequest{});
     FAIL() << "run_index_build accepted an empty request";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     EXPECT_EQ(e.message(), "no motion file or folder given; no index file to write given");
   }
 }

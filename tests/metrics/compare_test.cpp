@@ -51,7 +51,7 @@ TEST(Compare, SelectMetricsKeepsTableOneOrderOnce) {
     select_metrics(bad);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     const std::string what = e.what();
     EXPECT_NE(what.find("unknown metric 'cosine'"), std::string::npos) << what;
     EXPECT_NE(what.find("kendall-logmap"), std::string::npos) << what;
@@ -135,7 +135,7 @@ TEST(Compare, NoWarpRefusesDifferentLengthsNamingBothClips) {
     compare_motions(a, b, options, "a.bvh", "b.bvh");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
     const std::string what = e.what();
     EXPECT_NE(what.find("different lengths (a.bvh: 30 frames, b.bvh: 31 frames)"),
               std::string::npos)

@@ -24,11 +24,11 @@ MetricScore score(const Motion& a, const Motion& b, const Metric& metric) {
   return scorer.score(metric);
 }
 
-std::optional<ErrorCode> construction_error(const Motion& a, const Motion& b, JointPairing joints) {
+std::optional<ErrorKind> construction_error(const Motion& a, const Motion& b, JointPairing joints) {
   try {
     PairScorer scorer(a, b, std::move(joints));
   } catch (const Error& e) {
-    return e.code();
+    return e.kind();
   }
   return std::nullopt;
 }
@@ -157,11 +157,11 @@ TEST(PairScorer, PointCloudKeepsATiltAboutX) {
 TEST(PairScorer, RefusesUnequalLengthsAndEmptyPairings) {
   const Motion a = testing::walking_clip(30);
   const Motion b = testing::walking_clip(31);
-  EXPECT_EQ(construction_error(a, b, paper_pairing(a, b)), ErrorCode::kIncompatible);
-  EXPECT_EQ(construction_error(a, a, JointPairing{}), ErrorCode::kIncompatible);
+  EXPECT_EQ(construction_error(a, b, paper_pairing(a, b)), ErrorKind::kIncompatible);
+  EXPECT_EQ(construction_error(a, a, JointPairing{}), ErrorKind::kIncompatible);
   JointPairing out_of_range = paper_pairing(a, a);
   out_of_range.b[0] = 99;
-  EXPECT_EQ(construction_error(a, a, out_of_range), ErrorCode::kIncompatible);
+  EXPECT_EQ(construction_error(a, a, out_of_range), ErrorKind::kIncompatible);
   EXPECT_EQ(construction_error(a, a, paper_pairing(a, a)), std::nullopt);
 }
 

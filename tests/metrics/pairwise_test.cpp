@@ -136,7 +136,7 @@ TEST(Pairwise, RefusalsNameTheClip) {
     score_clip_pairs(clips, out_of_range, options);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
   }
   CompareOptions two = options;
   two.metrics = select_metrics(std::vector<std::string>{"angular", "position"});
@@ -163,7 +163,7 @@ TEST(Pairwise, RefusalsNameTheClip) {
     check_pairwise_clip(clips[2], options);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
     EXPECT_NE(std::string(e.what()).find("odd_rig.bvh"), std::string::npos) << e.what();
   }
   const std::vector<ClipPairIndex> pairs = {{0, 1}, {2, 0}, {3, 2}};
@@ -171,7 +171,7 @@ TEST(Pairwise, RefusalsNameTheClip) {
     score_clip_pairs(clips, pairs, options);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
     EXPECT_NE(std::string(e.what()).find("odd_rig.bvh"), std::string::npos) << e.what();
   }
   clips[2].joint_map = {{"rknee", "Q17"}};

@@ -143,16 +143,16 @@ TEST(ScoringClip, OfAnotherClipOrOtherJointsIsAUsageError) {
   const JointPairing own = paper_pairing(a, a);
   const ScoringClip fewer_joints(a, std::vector<int>(own.a.begin(), own.a.begin() + 4), own.root_a,
                                  Metric::all());
-  const auto code = [&](const ScoringClip* shared) -> std::optional<ErrorCode> {
+  const auto code = [&](const ScoringClip* shared) -> std::optional<ErrorKind> {
     try {
       PairScorer scorer(a, b, paper_pairing(a, b), shared, nullptr);
     } catch (const Error& e) {
-      return e.code();
+      return e.kind();
     }
     return std::nullopt;
   };
-  EXPECT_EQ(code(&of_copy), ErrorCode::kUsage);
-  EXPECT_EQ(code(&fewer_joints), ErrorCode::kUsage);
+  EXPECT_EQ(code(&of_copy), ErrorKind::kInvalidArgument);
+  EXPECT_EQ(code(&fewer_joints), ErrorKind::kInvalidArgument);
   EXPECT_THROW(ScoringClip(a, {own.a[0], 999}, own.root_a, Metric::all()), Error);
 }
 

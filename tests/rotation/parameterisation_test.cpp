@@ -103,7 +103,7 @@ TEST(ParameterisationTest, EulerWithoutAuthoredAnglesIsIncompatible) {
     extract_series(motion, joints, Parameterisation::kEuler, out);
     FAIL() << "expected Error";
   } catch (const Error& error) {
-    EXPECT_EQ(error.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(error.kind(), ErrorKind::kIncompatible);
   }
   Eigen::MatrixXd out_b;
   const Motion with_euler = one_pose(deg(0, 0, 0));

@@ -124,11 +124,11 @@ TEST(BuildIndex, SkipsBadFilesByNameAndIndexesTheRest) {
   EXPECT_EQ(report.clip_count, 3u);
   ASSERT_EQ(report.skipped.size(), 2u);
   EXPECT_EQ(report.skipped[0].path, folder.path("a/Broken_01.bvh"));
-  EXPECT_EQ(report.skipped[0].code, ErrorCode::kInvalidInput);
+  EXPECT_EQ(report.skipped[0].kind, ErrorKind::kCorruptInput);
   EXPECT_NE(report.skipped[0].error.find("Broken_01.bvh"), std::string::npos)
       << report.skipped[0].error;
   EXPECT_EQ(report.skipped[1].path, folder.path("a/NoElbow_01.bvh"));
-  EXPECT_EQ(report.skipped[1].code, ErrorCode::kIncompatible);
+  EXPECT_EQ(report.skipped[1].kind, ErrorKind::kIncompatible);
   EXPECT_EQ(progress.skipped_paths,
             (std::vector<std::string>{report.skipped[0].path, report.skipped[1].path}));
   EXPECT_EQ(MotionIndex::open(output).clip_count(), 3u);
@@ -141,7 +141,7 @@ TEST(BuildIndex, NothingIndexableWritesNothing) {
     (void)build_index({dir.file("bad.bvh")}, dir.file("lib.msidx"));
     ADD_FAILURE() << "accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
     EXPECT_NE(std::string(e.what()).find("bad.bvh"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(dir.file("lib.msidx")));
@@ -256,7 +256,7 @@ TEST(AppendToIndex, UsesTheLibrarysJointSelection) {
   EXPECT_EQ(report.clips_added, 1u);
   ASSERT_EQ(report.skipped.size(), 1u);
   EXPECT_EQ(report.skipped[0].path, folder.path("b/Foo_01.bvh"));
-  EXPECT_EQ(report.skipped[0].code, ErrorCode::kIncompatible);
+  EXPECT_EQ(report.skipped[0].kind, ErrorKind::kIncompatible);
   const MotionIndex index = MotionIndex::open(library);
   EXPECT_EQ(index.metadata().joint_selection, "lshoulder,LeftForeArm,rknee");
   EXPECT_EQ(index.joint_count(), 3);

@@ -24,16 +24,16 @@ std::vector<std::string> entries(const fs::path& dir) {
   return names;
 }
 
-ErrorCode add_error(IndexWriter& writer, const ClipView& clip,
+ErrorKind add_error(IndexWriter& writer, const ClipView& clip,
                     std::span<const NamedArray> arrays = {}) {
   try {
     writer.add(clip, arrays);
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
-    return e.code();
+    return e.kind();
   }
   ADD_FAILURE() << "accepted";
-  return ErrorCode::kUsage;
+  return ErrorKind::kInvalidArgument;
 }
 
 TEST(IndexWriter, AWriterNotCommittedLeavesNothing) {
@@ -63,14 +63,14 @@ TEST(IndexWriter, UnwritablePlacesAreOutputErrors) {
     IndexWriter writer(dir.file("no/such/dir/lib.msidx"), {});
     ADD_FAILURE() << "accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kOutput);
+    EXPECT_EQ(e.kind(), ErrorKind::kOutputNotWritable);
     EXPECT_EQ(e.path(), dir.file("no/such/dir/lib.msidx"));
   }
   try {
     IndexWriter writer(dir.path().string(), {});
     ADD_FAILURE() << "accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kOutput);
+    EXPECT_EQ(e.kind(), ErrorKind::kOutputNotWritable);
   }
 }
 
@@ -80,7 +80,7 @@ TEST(IndexWriter, RefusesClipsWithOtherJoints) {
   writer.add(walking_features(10, 0.0, "/x/a.bvh").view());
   ClipFeatures other = walking_features(10, 0.0, "/x/b.bvh");
   other.joint_labels[3] = "spine";
-  EXPECT_EQ(add_error(writer, other.view()), ErrorCode::kIncompatible);
+  EXPECT_EQ(add_error(writer, other.view()), ErrorKind::kIncompatible);
   // The refused clip left no trace: the library still has one clip.
   EXPECT_EQ(writer.clip_count(), 1u);
   writer.add(walking_features(11, 0.2, "/x/c.bvh").view());
@@ -97,17 +97,17 @@ TEST(IndexWriter, RefusesInconsistentSizes) {
   {
     ClipFeatures bad = good;
     bad.rotations.pop_back();
-    EXPECT_EQ(add_error(writer, bad.view()), ErrorCode::kInvalidInput);
+    EXPECT_EQ(add_error(writer, bad.view()), ErrorKind::kCorruptInput);
   }
   {
     ClipFeatures bad = good;
     bad.euler_deg.resize(3);
-    EXPECT_EQ(add_error(writer, bad.view()), ErrorCode::kInvalidInput);
+    EXPECT_EQ(add_error(writer, bad.view()), ErrorKind::kCorruptInput);
   }
   {
     ClipFeatures bad = good;
     bad.fps = std::nan("");
-    EXPECT_EQ(add_error(writer, bad.view()), ErrorCode::kInvalidInput);
+    EXPECT_EQ(add_error(writer, bad.view()), ErrorKind::kCorruptInput);
   }
   {
     ClipFeatures bad = good;
@@ -115,21 +115,21 @@ TEST(IndexWriter, RefusesInconsistentSizes) {
     bad.rotations.clear();
     bad.euler_deg.clear();
     bad.positions.clear();
-    EXPECT_EQ(add_error(writer, bad.view()), ErrorCode::kInvalidInput);
+    EXPECT_EQ(add_error(writer, bad.view()), ErrorKind::kCorruptInput);
   }
   {
     ClipFeatures bad = good;
     bad.rig_joint_names.pop_back();
-    EXPECT_EQ(add_error(writer, bad.view()), ErrorCode::kInvalidInput);
+    EXPECT_EQ(add_error(writer, bad.view()), ErrorKind::kCorruptInput);
   }
   const std::vector<NamedArray> unnamed = {{"", {1.0}, false}};
-  EXPECT_EQ(add_error(writer, good.view(), unnamed), ErrorCode::kUsage);
+  EXPECT_EQ(add_error(writer, good.view(), unnamed), ErrorKind::kInvalidArgument);
   const std::vector<NamedArray> twice = {{"a", {1.0}, false}, {"a", {2.0}, false}};
-  EXPECT_EQ(add_error(writer, good.view(), twice), ErrorCode::kUsage);
+  EXPECT_EQ(add_error(writer, good.view(), twice), ErrorKind::kInvalidArgument);
   const std::vector<NamedArray> summary = {{"a", {1.0}, true}};
   writer.add(good.view(), summary);
   const std::vector<NamedArray> not_summary = {{"a", {1.0}, false}};
-  EXPECT_EQ(add_error(writer, good.view(), not_summary), ErrorCode::kUsage);
+  EXPECT_EQ(add_error(writer, good.view(), not_summary), ErrorKind::kInvalidArgument);
   EXPECT_EQ(writer.clip_count(), 1u);
 }
 
@@ -160,7 +160,7 @@ TEST(IndexWriter, RefusesAJointMapItCannotStore) {
       IndexWriter writer(dir.file("lib.msidx"), metadata);
       ADD_FAILURE() << "accepted " << map.begin()->second;
     } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::kUsage);
+      EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     }
   }
   EXPECT_TRUE(entries(dir.path()).empty());

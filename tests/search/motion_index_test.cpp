@@ -45,12 +45,13 @@ Error open_error(const std::string& path, bool verify = true) {
     return e;
   }
   ADD_FAILURE() << path << " was accepted";
-  return Error(ErrorCode::kUsage, "accepted");
+  return Error(ErrorKind::kInvalidArgument, "accepted");
 }
 
-void expect_refused(const std::string& path, const std::string& must_contain, bool verify = true) {
+void expect_refused(const std::string& path, const std::string& must_contain, bool verify = true,
+                    ErrorKind kind = ErrorKind::kCorruptInput) {
   const Error e = open_error(path, verify);
-  EXPECT_EQ(e.code(), ErrorCode::kInvalidInput) << e.what();
+  EXPECT_EQ(e.kind(), kind) << e.what();
   EXPECT_EQ(e.path(), path) << e.what();
   EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
   EXPECT_NE(std::string(e.what()).find(must_contain), std::string::npos)
@@ -277,7 +278,7 @@ TEST_F(MotionIndexTest, RefusesEveryByteFlip) {
     copy[at] = static_cast<char>(copy[at] ^ 0x5a);
     write_bytes(flipped, copy);
     const Error e = open_error(flipped);
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
     EXPECT_EQ(e.path(), flipped);
   }
 }
@@ -291,7 +292,8 @@ TEST_F(MotionIndexTest, RefusesAFutureVersionNamingBothVersions) {
   std::string bytes = read_bytes(path_);
   bytes[detail::kHeaderVersion] = 2;
   write_bytes(path_, bytes);
-  expect_refused(path_, "format version 2; this build reads version 1");
+  expect_refused(path_, "format version 2; this build reads version 1", true,
+                 ErrorKind::kUnsupported);
 }
 
 TEST_F(MotionIndexTest, RefusesBigEndianFiles) {
@@ -299,12 +301,12 @@ TEST_F(MotionIndexTest, RefusesBigEndianFiles) {
   const char big[4] = {1, 2, 3, 4};
   std::memcpy(bytes.data() + detail::kHeaderByteOrder, big, 4);
   write_bytes(path_, bytes);
-  expect_refused(path_, "big-endian");
+  expect_refused(path_, "big-endian", true, ErrorKind::kUnsupported);
 }
 
 TEST(MotionIndexRefusals, MissingEmptyDirectoryAndForeignFiles) {
   TempDir dir;
-  expect_refused(dir.file("missing.msidx"), "no such file");
+  expect_refused(dir.file("missing.msidx"), "no such file", true, ErrorKind::kNotFound);
   expect_refused(dir.path().string(), "is a directory");
   write_bytes(dir.file("empty.msidx"), "");
   expect_refused(dir.file("empty.msidx"), "empty file");

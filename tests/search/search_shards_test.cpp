@@ -136,7 +136,7 @@ TEST(SearchShards, SubsequenceMergesKeptMatchesAcrossShards) {
     search_library_shard(longest.view(), SearchLibrary(library), 0, 1, options);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
     EXPECT_NE(std::string(e.what()).find("longer than every library clip"), std::string::npos);
   }
   EXPECT_THROW(search_library_shard(query.view(), SearchLibrary(library), 5, 10, options), Error);

@@ -801,7 +801,7 @@ TEST(SearchRefusals, BadOptionsAndInputs) {
     try {
       search_library(q, lib, options);
     } catch (const Error& error) {
-      return static_cast<int>(error.code());
+      return exit_code(error.kind());
     }
     return 0;
   };

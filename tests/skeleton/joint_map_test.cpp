@@ -55,7 +55,7 @@ TEST(JointMap, MissingJointListsWhatTheRigHas) {
     resolve_joint_map(skeleton, {}, "odd.bvh");
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
     const std::string what = e.what();
     EXPECT_NE(what.find("odd.bvh"), std::string::npos);
     EXPECT_NE(what.find("lshoulder"), std::string::npos);
@@ -131,7 +131,7 @@ TEST(JointMap, PairsWithOneMapPerRig) {
     pair_joints(a, b, JointSelection{"paper"}, map_a, map_a, "a.bvh", "b.bvh");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
     EXPECT_EQ(e.path(), "b.bvh");
   }
   // The one-map form is the two-map form with the same map twice.

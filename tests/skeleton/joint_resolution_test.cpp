@@ -158,12 +158,13 @@ TEST(JointResolution, AQuadrupedIsRefusedSayingWhatWasFoundAndTheLinesToWrite) {
   ASSERT_FALSE(resolution.complete());
   EXPECT_NE(resolution.problem.find("quadruped"), std::string::npos) << resolution.problem;
   EXPECT_NE(resolution.problem.find("'lshoulder,<rig joint>'"), std::string::npos);
-  EXPECT_NE(resolution.problem.find("--joint-map"), std::string::npos);
+  EXPECT_NE(resolution.problem.find("give a joint map"), std::string::npos);
   try {
     resolve_joint_map(skeleton, {}, "dog.bvh");
     FAIL() << "expected a refusal";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
+    EXPECT_EQ(e.field(), "joint_map");  // what resolves it, for a front end to name
     EXPECT_NE(std::string(e.what()).find("dog.bvh"), std::string::npos);
   }
 }

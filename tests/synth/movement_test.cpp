@@ -27,7 +27,7 @@ TEST(SyntheticMovement, IndexOutsideRangeIsAUsageError) {
       evaluate_synthetic_movement(bad, 0.5);
       FAIL() << "no error for movement " << bad;
     } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::kUsage);
+      EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     }
   }
 }

@@ -207,7 +207,7 @@ TEST(SyntheticDataset, BadOptionsAreUsageErrors) {
       ADD_FAILURE() << "accepted movements " << options.movements << " takes " << options.takes
                     << " frames " << options.frames << " fps " << options.fps;
     } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::kUsage);
+      EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     }
   }
   SynthOptions edge;

@@ -132,7 +132,7 @@ TEST(SyntheticDatasetWriter, AFileInPlaceOfTheFolderIsAnOutputError) {
     write_synthetic_dataset(small_options(), (dir.path() / "file").string());
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kOutput);
+    EXPECT_EQ(e.kind(), ErrorKind::kOutputNotWritable);
   }
 }
 

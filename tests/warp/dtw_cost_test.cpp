@@ -326,7 +326,7 @@ TEST(DtwCostTable, RefusesNonFiniteInputNamingClipAndFrame) {
     DtwCostTable(a, b, p, DtwCost::kAngular);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
     EXPECT_NE(std::string(e.what()).find("'Joint2' is not finite in target frame 4"),
               std::string::npos)
         << e.what();

@@ -207,7 +207,7 @@ TEST(DtwKernel, RefusesBadBands) {
     dtw_from_cost_matrix(c, options);
     FAIL() << "expected a refusal";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("too narrow"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("--band"), std::string::npos) << e.what();
   }
@@ -233,7 +233,7 @@ TEST(DtwKernel, RefusesTooManyCells) {
     dtw_from_cost_matrix(Eigen::MatrixXd::Zero(20, 20), options);
     FAIL() << "expected a refusal";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("400 cells"), std::string::npos) << e.what();
   }
 }

@@ -194,7 +194,7 @@ TEST(DynamicTimeWarp, RefusesAnUnbandedMatrixThatDoesNotFit) {
     dynamic_time_warp(a, b, pair_all(*skeleton));
     FAIL() << "expected a refusal";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     const std::string message = e.what();
     EXPECT_NE(message.find("GiB"), std::string::npos) << message;
     EXPECT_NE(message.find("--band"), std::string::npos) << message;
@@ -221,7 +221,7 @@ TEST(DynamicTimeWarp, ReportsNonFiniteRotations) {
     dynamic_time_warp(a, b, pair_all(a.skeleton()));
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
   }
 }
 

@@ -129,13 +129,13 @@ TEST(UniformTimeWarp, Errors) {
     resample_uniform(m, 4, UtwMode::kEuler);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kIncompatible);
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
   }
   try {
     resample_uniform(m, 0);
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
   }
 }
 

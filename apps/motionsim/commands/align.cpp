@@ -30,7 +30,7 @@ struct AlignOptions {
 void run_align_command(AlignOptions& options) {
   AlignRequest& request = options.request;
   request.joints = options.joints.selection();
-  refuse_problems(request.validate());
+  refuse_problems("align", request.validate());
   std::vector<std::string> inputs = {options.input, options.target};
   if (!options.joints.joint_map_path.empty()) inputs.push_back(options.joints.joint_map_path);
   refuse_overwriting_inputs(options.output, inputs);

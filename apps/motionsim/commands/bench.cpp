@@ -67,7 +67,7 @@ void print_tables(const BenchOptions& options, int frames,
 }
 
 void run_bench(const BenchOptions& options) {
-  if (!(options.repeat >= 1)) throw_usage("--repeat must be at least 1");
+  if (!(options.repeat >= 1)) throw_invalid_argument("--repeat must be at least 1");
   const Motion a = load_motion(options.path_a, LoadOptions{options.take});
   const Motion b = load_motion(options.path_b, LoadOptions{options.take});
   const JointPairing joints =

@@ -34,7 +34,7 @@ void run_compare_command(CompareFlags& options) {
   if (options.all) request.metrics.clear();
   request.joints = options.joints.selection();
   // The metric names are the message's own (as Python words it).
-  refuse_problems(request.validate(), {{"metrics", ""}});
+  refuse_problems("compare", request.validate());
   const JointMapOverrides joint_map = options.joints.overrides();
   const Motion a = load_motion(options.path_a, LoadOptions{options.take});
   const Motion b = load_motion(options.path_b, LoadOptions{options.take});

@@ -4,8 +4,6 @@
 // the paper's evaluation (Table 1, Tables 2 and 3) on a library of takes.
 // The flags fill an EvaluateRequest (motionsim/eval/evaluate_request.h):
 // its checks, defaults and JSON are the library's.
-#include <tbb/global_control.h>
-
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -15,6 +13,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "motionsim/core/error.h"
+#include "motionsim/core/thread_limit.h"
 #include "motionsim/eval/evaluate_request.h"
 #include "motionsim/report/html_report.h"
 #include "motionsim/report/table1.h"
@@ -53,28 +52,24 @@ class BarProgress : public EvaluationProgress {
 };
 
 void run_evaluate(EvaluateFlags& flags) {
-  std::optional<tbb::global_control> thread_limit;
-  if (flags.threads < 0) throw_usage("--threads must be 0 (all cores) or more");
-  if (flags.threads > 0) {
-    thread_limit.emplace(tbb::global_control::max_allowed_parallelism,
-                         static_cast<std::size_t>(flags.threads));
-  }
+  const ThreadLimit thread_limit(flags.threads);
   EvaluateRequest& request = flags.request;
   for (const std::string& name : flags.metrics) {
     const std::optional<Metric> metric = Metric::parse(name);
     if (!metric)
-      throw_usage("--metric: unknown metric '" + name + "' (see motionsim evaluate --help)");
+      throw_invalid_argument("--metric: unknown metric '" + name +
+                             "' (see motionsim evaluate --help)");
     request.options.metrics.push_back(*metric);
   }
   const std::optional<std::vector<UtwMode>> modes = parse_utw_modes(flags.utw);
-  if (!modes) throw_usage("--utw must be slerp, euler or both, got '" + flags.utw + "'");
+  if (!modes) throw_invalid_argument("--utw must be slerp, euler or both, got '" + flags.utw + "'");
   request.utw_modes = *modes;
   request.options.utw = modes->front();
   request.options.dtw.band = flags.band;
   request.options.measure_timing = !flags.no_timing;
   request.options.joints = flags.joints.selection();
   request.options.joint_overrides = flags.joints.overrides();
-  check_request(request);
+  refuse_problems("evaluate", request.validate());
 
   const TakeGrouping grouping = select_takes(request.takes, request.options.seed);
   if (!flags.report_dir.empty()) {
@@ -82,13 +77,13 @@ void run_evaluate(EvaluateFlags& flags) {
     for (const std::string& path : request.takes.paths) {
       std::error_code ec;
       if (std::filesystem::equivalent(path, flags.report_dir, ec)) {
-        throw_usage("--report: refusing to write the report into input " + path);
+        throw_invalid_argument("--report: refusing to write the report into input " + path);
       }
     }
     std::error_code ec;
     if (std::filesystem::exists(flags.report_dir, ec) &&
         !std::filesystem::is_directory(flags.report_dir, ec)) {
-      throw Error(ErrorCode::kOutput, "--report: not a folder", flags.report_dir);
+      throw Error(ErrorKind::kOutputNotWritable, "--report: not a folder", flags.report_dir);
     }
   }
   for (const EvaluationWarning& warning : grouping.warnings)

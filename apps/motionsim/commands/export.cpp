@@ -98,8 +98,8 @@ void run_export(const ExportOptions& options) {
   }
   const bool is_position = options.param == "position" || options.param == "global-position";
   if (!rotation_param && !is_position) {
-    throw_usage("unknown --param '" + options.param + "' (expected one of " + std::string(kParams) +
-                ")");
+    throw_invalid_argument("unknown --param '" + options.param + "' (expected one of " +
+                           std::string(kParams) + ")");
   }
   if (!options.output.empty())
     refuse_overwriting_inputs(options.output, {options.file, options.joints.joint_map_path});

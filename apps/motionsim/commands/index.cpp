@@ -60,7 +60,7 @@ void finish_report(const IndexBuildReport& report, bool json) {
   if (!report.skipped.empty()) {
     std::cerr << "motionsim: warning: " << report.skipped.size() << " of " << report.files
               << " files skipped (see above); the index holds the others\n";
-    throw ExitStatus{static_cast<int>(ErrorCode::kInvalidInput)};
+    throw ExitStatus{exit_code(ErrorKind::kCorruptInput)};
   }
 }
 
@@ -74,7 +74,7 @@ struct BuildOptions {
 
 void run_build(BuildOptions& options) {
   IndexBuildRequest& request = options.request;
-  refuse_problems(request.validate(), {{"paths", "PATH"}});
+  refuse_problems("index build", request.validate());
   IndexBarProgress progress("indexing");
   request.joints = options.joints.selection();
   request.joint_map = options.joints.overrides();
@@ -92,7 +92,7 @@ struct AddOptions {
 void run_add(AddOptions& options) {
   IndexBarProgress progress("indexing");
   options.request.progress = &progress;
-  refuse_problems(options.request.validate(), {{"paths", "PATH"}, {"library", "LIBRARY"}});
+  refuse_problems("index add", options.request.validate());
   finish_report(run_index_add(options.request), options.json);
 }
 
@@ -105,7 +105,7 @@ struct InfoOptions {
 };
 
 void run_info(const InfoOptions& options) {
-  refuse_problems(options.request.validate(), {{"index", "LIBRARY"}});
+  refuse_problems("index info", options.request.validate());
   const IndexInfo info = run_index_info(options.request);
   std::cout << (options.json ? index_info_json(info) + "\n" : index_info_text(info, options.clips));
 }

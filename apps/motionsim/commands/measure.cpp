@@ -133,7 +133,7 @@ void print_text(const VariationReport& report) {
 void run_measure(const MeasureOptions& options) {
   VariationOptions variation;
   if (options.band && !(*options.band > 0.0 && std::isfinite(*options.band))) {
-    throw_usage("--band must be a positive fraction of the longer clip");
+    throw_invalid_argument("--band must be a positive fraction of the longer clip");
   }
   variation.dtw.band = options.band;
   variation.joints = options.joints.selection();

@@ -30,12 +30,11 @@ struct SearchCommandOptions {
 
 void run_search_command(SearchCommandOptions& cli) {
   if (cli.exclude_self && cli.include_self)
-    throw_usage("--exclude-self and --include-self contradict each other");
+    throw_invalid_argument("--exclude-self and --include-self contradict each other");
   SearchJob& job = cli.job;
   job.request.exclude_self = !cli.include_self;
   if (!cli.rerank.empty()) job.request.rerank = cli.rerank;
-  refuse_problems(job.validate(),
-                  {{"k", "-k"}, {"queries", "QUERY"}, {"brute_force", "--brute-force"}});
+  refuse_problems("search", job.validate());
   // One query file: the document as it always was; several queries (or a
   // folder, or the index's own clips): one document per line.
   const bool lines = job.queries_from_index || job.queries.size() != 1 ||

@@ -26,11 +26,7 @@ struct SynthCommandOptions {
 };
 
 void run_synth_command(SynthCommandOptions& options) {
-  // The synth module's own checks already name their flags.
-  refuse_problems(options.request.validate(), {{"sequence_frames", ""},
-                                               {"transition_s", "--transition"},
-                                               {"out_dir", "--out"},
-                                               {"synth", ""}});
+  refuse_problems("synth", options.request.validate());
   const SynthReport report = run_synth(options.request);
   std::cout << (options.json ? synth_report_json(report) + "\n" : synth_report_text(report));
 }

@@ -27,7 +27,7 @@ struct ViewOptions {
 void run_view_command(ViewOptions& options) {
   ViewRequest& request = options.request;
   request.joints = options.joints.selection();
-  refuse_problems(request.validate());
+  refuse_problems("view", request.validate());
   std::vector<std::string> inputs = {options.path_a, options.path_b};
   if (!options.joints.joint_map_path.empty()) inputs.push_back(options.joints.joint_map_path);
   refuse_overwriting_inputs(options.output, inputs);

@@ -42,7 +42,7 @@ void answer_current_exception(httplib::Response& res, const std::string& upload_
       write_error(res, 500, "the server could not read its library for this request");
       return;
     }
-    const int status = e.code() == ErrorCode::kUsage ? 400 : 422;
+    const int status = e.kind() == ErrorKind::kInvalidArgument ? 400 : 422;
     write_error(res, status, e.what());
   } catch (const std::bad_alloc&) {
     std::cerr << "motionsim serve: out of memory in a request\n";

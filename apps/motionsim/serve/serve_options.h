@@ -19,7 +19,7 @@ struct ServeOptions {
   std::string cors_origin;         // empty: no CORS headers at all
 };
 
-// Throws Error(kUsage) for a value out of range (flag names: it is the
+// Throws Error(kInvalidArgument) for a value out of range (flag names: it is the
 // CLI's own input).
 void check_serve_options(const ServeOptions& options);
 

@@ -118,9 +118,9 @@ void run_server(const ServeOptions& options) {
                        ? server->bind_to_any_port(options.host)
                        : (server->bind_to_port(options.host, options.port) ? options.port : -1);
   if (port < 0) {
-    throw Error(ErrorCode::kUsage, "cannot listen on " + options.host + ":" +
-                                       std::to_string(options.port) +
-                                       " (in use, or not an address of this machine)");
+    throw Error(ErrorKind::kInvalidArgument, "cannot listen on " + options.host + ":" +
+                                                 std::to_string(options.port) +
+                                                 " (in use, or not an address of this machine)");
   }
   ConnectionGuard guard(port, std::chrono::seconds(options.request_timeout_s));
   const std::size_t workers = static_cast<std::size_t>(options.workers);

@@ -20,7 +20,7 @@ struct Upload {
 std::string upload_name(const httplib::Request& req);
 
 // HttpError 400 without a `file` part, 415 for a name that is not .bvh or
-// .fbx; what the readers throw (Error(kInvalidInput), named `name`) for
+// .fbx; what the readers throw (Error(kCorruptInput), named `name`) for
 // unreadable bytes.
 Upload read_upload(const httplib::Request& req);
 

@@ -36,8 +36,9 @@ namespace motionsim {
 // Loaders check what a file claims against it before allocating.
 inline constexpr std::int64_t kMaxMotionSamples = std::int64_t{1} << 26;
 
-// Throws Error(kInvalidInput) naming `path` when a clip of this size cannot
-// or should not be held in memory.
+// Throws Error(kCorruptInput) naming `path` for no frames or no joints and
+// Error(kResourceLimit) when a clip of this size should not be held in
+// memory.
 void check_motion_size(std::int64_t frame_count, std::int64_t joint_count, const std::string& path);
 
 class Motion {
@@ -99,7 +100,7 @@ class Motion {
 
   // Replaces the skeleton by `skeleton`, the same rig (joint names and
   // parents) carrying more (Skeleton::with_posed_positions); other motions
-  // sharing the old skeleton are unaffected. Throws Error(kUsage) for
+  // sharing the old skeleton are unaffected. Throws Error(kInvalidArgument) for
   // another rig.
   void replace_skeleton(std::shared_ptr<const Skeleton> skeleton);
 

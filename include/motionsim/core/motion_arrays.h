@@ -49,7 +49,7 @@ struct MotionArrays {
 };
 
 // Checks every array against the others and against the values a Motion
-// can hold, then builds it. Throws Error(kInvalidInput) naming `source` and
+// can hold, then builds it. Throws Error(kCorruptInput) naming `source` and
 // the first offending element (array name, frame, joint) for: wrong sizes,
 // a parent index out of range, parents forming a cycle, a joint listed before
 // its parent, no root or a root other than joint 0, duplicate or empty names,

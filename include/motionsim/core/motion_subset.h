@@ -13,7 +13,7 @@ namespace motionsim {
 // values unchanged: forward kinematics, warps and every metric on those
 // joints give the same numbers, bit for bit, on less data. `out_old_index`,
 // when given, receives each kept joint's index in `motion`. Throws
-// Error(kUsage) for a joint index out of range.
+// Error(kInvalidArgument) for a joint index out of range.
 Motion keep_joint_chains(const Motion& motion, std::span<const int> joints,
                          std::vector<int>* out_old_index = nullptr);
 

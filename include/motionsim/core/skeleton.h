@@ -63,7 +63,7 @@ class Skeleton {
  public:
   // Validates (non-empty, exactly one root at index 0, parents before
   // children, unique non-empty names, finite offsets) and throws
-  // Error(kInvalidInput) naming `source` otherwise.
+  // Error(kCorruptInput) naming `source` otherwise.
   explicit Skeleton(std::vector<JointDesc> joints, const std::string& source = {});
 
   int joint_count() const { return static_cast<int>(names_.size()); }
@@ -106,7 +106,7 @@ class Skeleton {
   // loader (skeleton/joint_map.h reads it); nullptr when not computed.
   const TopologyJoints* topology_joints() const { return topology_ ? &*topology_ : nullptr; }
   // A copy carrying `positions` (a whole number of frames, finite; throws
-  // Error(kInvalidInput) otherwise) and, optionally, the topology rule's
+  // Error(kCorruptInput) otherwise) and, optionally, the topology rule's
   // result on them (joint indices in range or -1).
   Skeleton with_posed_positions(std::vector<Eigen::Vector3d> positions,
                                 std::optional<TopologyJoints> topology = std::nullopt) const;

@@ -10,7 +10,7 @@ namespace motionsim {
 
 class ThreadLimit {
  public:
-  // Throws Error(kUsage) for threads < 0 ("threads must be 0 (all cores) or
+  // Throws Error(kInvalidArgument) for threads < 0 ("threads must be 0 (all cores) or
   // more, got N").
   explicit ThreadLimit(int threads);
   ~ThreadLimit();

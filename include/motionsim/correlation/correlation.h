@@ -43,7 +43,7 @@ double correlate(CorrelationMethod method, std::span<const double> a, std::span<
 // Row by row: out[r] = correlate(method, row r of a, row r of b) for
 // out.size() rows of `columns` samples each, stored row-major (a[r * columns
 // + c]). A row holding a NaN gives NaN, as do rows of zero variance and rows
-// of fewer than two samples. Throws Error(kUsage) unless a and b both hold
+// of fewer than two samples. Throws Error(kInvalidArgument) unless a and b both hold
 // out.size() * columns values. One workspace for all rows.
 void correlate_rows(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
                     std::size_t columns, std::span<double> out);
@@ -82,7 +82,7 @@ RankedSeries rank_series(std::span<const double> values, bool with_order);
 
 // series_score and rank_series_scores with each series' RankedSeries given
 // (rank_series of that very series): equal to them bit for bit, without
-// their range passes and sorts. Throws Error(kUsage) when an order a rank
+// their range passes and sorts. Throws Error(kInvalidArgument) when an order a rank
 // score needs was not computed or a RankedSeries does not fit its series.
 double series_score(CorrelationMethod method, std::span<const double> a, std::span<const double> b,
                     const RankedSeries& ranked_a, const RankedSeries& ranked_b,

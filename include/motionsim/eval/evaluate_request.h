@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "motionsim/core/request_problem.h"
 #include "motionsim/eval/evaluation.h"
 #include "motionsim/eval/labels.h"
 #include "motionsim/eval/takes.h"
@@ -24,7 +25,7 @@ struct TakeSelection {
   bool ignore_unlabelled = false;  // manifest mismatches as warnings, not errors
   int max_takes = 0;               // takes kept per movement (seeded choice); 0: every take
 
-  std::vector<std::string> validate() const;
+  std::vector<RequestProblem> validate() const;
 };
 
 struct EvaluateRequest {
@@ -35,14 +36,14 @@ struct EvaluateRequest {
 
   // Every problem of the request, in its own terms (field names), takes'
   // and options' alike; empty when valid.
-  std::vector<std::string> validate() const;
+  std::vector<RequestProblem> validate() const;
 };
 
 // "both" -> slerp and euler; "slerp" / "euler" -> one; nullopt otherwise.
 std::optional<std::vector<UtwMode>> parse_utw_modes(const std::string& text);
 
-// Throws Error(kUsage) listing every problem of `request` ("; " joined) when
-// validate() finds any.
+// throw_if_invalid(request.validate()): Error(kInvalidArgument) listing
+// every problem ("; " joined) when validate() finds any.
 void check_request(const EvaluateRequest& request);
 
 // The takes of a selection grouped into movements (collect_take_files, then

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "motionsim/core/request_problem.h"
 #include "motionsim/eval/bootstrap.h"
 #include "motionsim/eval/pair_sets.h"
 #include "motionsim/eval/statistics.h"
@@ -47,7 +48,7 @@ struct EvaluationOptions {
 
   // Every problem of these options, in their own terms (field names and
   // values); empty when they are valid.
-  std::vector<std::string> validate() const;
+  std::vector<RequestProblem> validate() const;
 };
 
 // Stage reports for a progress display: begin(stage, total) then advance().

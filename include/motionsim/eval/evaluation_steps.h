@@ -59,7 +59,7 @@ struct EvaluationPlan {
 };
 
 // Checks the options (EvaluationOptions::validate) and the grouping:
-// Error(kUsage) for invalid options, Error(kIncompatible) with fewer than two
+// Error(kInvalidArgument) for invalid options, Error(kIncompatible) with fewer than two
 // movements.
 EvaluationPlan plan_evaluation(const TakeGrouping& grouping, const EvaluationOptions& options);
 
@@ -138,7 +138,7 @@ PairScores score_evaluation_pairs(const EvaluationPlan& plan, const EvaluationOp
 // from the scores of every pair of plan.sets.pairs, in that order. Fills the
 // result but for what the other steps measure: warnings beyond the plan's,
 // joint_names and joint_count (set here from `joint_names`), timing, and
-// the seconds. Throws Error(kUsage) when the scores do not match the plan.
+// the seconds. Throws Error(kInvalidArgument) when the scores do not match the plan.
 EvaluationResult finish_evaluation(const EvaluationPlan& plan, const EvaluationOptions& options,
                                    UtwMode mode, const PairScores& scores,
                                    const std::vector<std::string>& joint_names,

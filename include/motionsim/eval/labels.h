@@ -35,7 +35,7 @@ struct LabelManifest {
 };
 
 // Parses manifest text (RFC 4180 CSV: comma separated, fields may be quoted
-// with "", a quote doubled inside). Throws Error(kInvalidInput) naming `path`
+// with "", a quote doubled inside). Throws Error(kCorruptInput) naming `path`
 // and the line for a missing header column, a row with too few fields, an
 // empty file or label cell, an unterminated quote, and for text that is not
 // text (NUL bytes) or that holds no row.
@@ -52,7 +52,7 @@ struct LabelledTakes {
 };
 
 // Labels each input file from the manifest (see the top of this file).
-// Throws Error(kInvalidInput) naming the manifest for each kind of mismatch
+// Throws Error(kCorruptInput) naming the manifest for each kind of mismatch
 // unless `ignore_unlabelled`, and for a bare file name that two inputs share.
 LabelledTakes label_takes(const LabelManifest& manifest, const std::vector<std::string>& files,
                           bool ignore_unlabelled = false);

@@ -19,8 +19,9 @@ namespace motionsim {
 // Expands files and folders into the motion files to evaluate: a folder
 // contributes its .bvh and .fbx files (case-insensitive, not recursive); the
 // list is sorted by file name (then by full path), duplicates removed. Throws
-// Error(kInvalidInput) for a path that does not exist or is neither a file
-// nor a folder, and for a named file that is not .bvh/.fbx.
+// Error(kNotFound) for a path that does not exist or a folder without takes,
+// Error(kUnsupported) for one that is neither a file nor a folder and for a
+// named file that is not .bvh/.fbx.
 std::vector<std::string> collect_take_files(const std::vector<std::string>& paths);
 
 // A take's movement: the file name without extension and without a trailing
@@ -30,7 +31,7 @@ std::string movement_of(std::string_view path);
 
 // With `group_regex` (ECMAScript syntax, searched in the file name without
 // extension): the first capture group, or the whole match without groups.
-// Throws Error(kUsage) for a malformed regex and Error(kInvalidInput) naming
+// Throws Error(kInvalidArgument) for a malformed regex and Error(kCorruptInput) naming
 // the file when it does not match.
 std::string movement_of(std::string_view path, const std::string& group_regex);
 
@@ -73,7 +74,7 @@ struct TakeGrouping {
 // Groups (file, movement) pairs, in that order, into movements: movements
 // with fewer than three takes are skipped with a warning; of more than
 // three, every take is used in a seeded order, at most design.max_takes of
-// them (the rest skipped with a warning). Throws Error(kUsage) for a
+// them (the rest skipped with a warning). Throws Error(kInvalidArgument) for a
 // max_takes of 1 or 2 or below 0.
 TakeGrouping group_named_takes(const std::vector<std::pair<std::string, std::string>>& takes,
                                const TakeDesign& design = {});

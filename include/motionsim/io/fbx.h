@@ -33,8 +33,10 @@ struct TakeInfo {
   int frames = 0;  // at the file's frame rate, both ends included
 };
 
-// Throws Error(kInvalidInput) naming `path` for unreadable, corrupted or
-// unsupported files and for a take the file does not have.
+// Throws Error naming `path`: kNotFound for a file that cannot be opened or
+// a take it does not have, kCorruptInput for a corrupted file, kUnsupported
+// for an FBX version or rotation order it does not read, kResourceLimit
+// for a file over 1 GiB or more skeleton nodes than it holds.
 Motion read_fbx_file(const std::string& path, const FbxReadOptions& options = {});
 
 // The file's takes, in file order.

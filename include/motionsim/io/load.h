@@ -16,7 +16,7 @@ enum class MotionFormat { kBvh, kFbx };
 
 std::string_view motion_format_name(MotionFormat format);  // "bvh" / "fbx"
 
-// By extension (case-insensitive); throws Error(kInvalidInput) for others.
+// By extension (case-insensitive); throws Error(kUnsupported) for others.
 MotionFormat motion_format_of(const std::string& path);
 
 struct LoadOptions {

@@ -21,7 +21,7 @@ struct AlignRequest {
   JointSelection joints;         // default: the paper's eight
 
   std::vector<RequestProblem> validate() const;
-  // The DTW options; throws Error(kUsage) listing every problem.
+  // The DTW options; throws Error(kInvalidArgument) listing every problem.
   DtwOptions options() const;
 };
 

@@ -22,7 +22,7 @@ struct CompareRequest {
   JointSelection joints;             // default: the paper's eight
 
   std::vector<RequestProblem> validate() const;
-  // The scoring options (joint maps left empty); throws Error(kUsage)
+  // The scoring options (joint maps left empty); throws Error(kInvalidArgument)
   // listing every problem.
   CompareOptions options() const;
 };

@@ -28,7 +28,7 @@ struct IndexBuildRequest {
 
   std::vector<RequestProblem> validate() const;
 };
-// Throws Error(kUsage) listing the request's problems, else as build_index.
+// Throws Error(kInvalidArgument) listing the request's problems, else as build_index.
 IndexBuildReport run_index_build(const IndexBuildRequest& request);
 
 // ---- index add
@@ -43,7 +43,7 @@ struct IndexAddRequest {
 
   std::vector<RequestProblem> validate() const;
 };
-// Throws Error(kUsage) listing the request's problems, else as append_to_index.
+// Throws Error(kInvalidArgument) listing the request's problems, else as append_to_index.
 IndexBuildReport run_index_add(const IndexAddRequest& request);
 
 // `index build|add --json`'s document, indented by `indent` spaces.

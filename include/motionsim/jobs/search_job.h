@@ -45,7 +45,7 @@ struct SearchRequest {
 
   // Every problem of the request, in field order (empty: valid).
   std::vector<RequestProblem> validate() const;
-  // The engine's options; throws Error(kUsage) listing every problem.
+  // The engine's options; throws Error(kInvalidArgument) listing every problem.
   SearchOptions options() const;
 };
 
@@ -121,7 +121,7 @@ class SearchIndex {
   SearchQuery query_file(const std::string& path) const;
   // Clip `clip` of the index (its features verified).
   SearchQuery query_clip(std::size_t clip) const;
-  // The clip named `name`; throws Error(kUsage) when no clip or several have it.
+  // The clip named `name`; throws Error(kInvalidArgument) when no clip or several have it.
   std::size_t clip_named(std::string_view name) const;
 
   // The whole index searched for one query; `request` validated first.

@@ -38,7 +38,7 @@ struct SynthReport {
   std::optional<SynthSequenceSummary> sequences;
 };
 
-// Throws Error(kUsage) listing the request's problems, else writes.
+// Throws Error(kInvalidArgument) listing the request's problems, else writes.
 SynthReport run_synth(const SynthRequest& request);
 
 // `motionsim synth --json`'s document, indented by `indent` spaces.

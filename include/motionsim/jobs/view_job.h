@@ -21,7 +21,7 @@ struct ViewRequest {
   JointSelection joints;       // default: the paper's eight
 
   std::vector<RequestProblem> validate() const;
-  // The viewer's options; throws Error(kUsage) listing every problem.
+  // The viewer's options; throws Error(kInvalidArgument) listing every problem.
   ViewerOptions options() const;
 };
 

@@ -28,7 +28,7 @@ std::string_view warp_mode_name(WarpMode mode);  // "utw" / "none" / "dtw"
 std::optional<WarpMode> parse_warp_mode(std::string_view name);
 
 // The metrics named, in Table 1 order, each once; all 19 when `names` is
-// empty. Throws Error(kUsage) for an unknown name, listing the valid ones.
+// empty. Throws Error(kInvalidArgument) for an unknown name, listing the valid ones.
 std::vector<Metric> select_metrics(std::span<const std::string> names);
 
 struct CompareOptions {

@@ -32,7 +32,7 @@ class PairScorer {
   // The same scores, reading a clip's own intermediates from its ScoringClip
   // instead of computing them (either may be null). A ScoringClip must be of
   // that very Motion (same object) and of the pairing's joints and root of
-  // its side (Error(kUsage) otherwise), and must outlive the scorer.
+  // its side (Error(kInvalidArgument) otherwise), and must outlive the scorer.
   PairScorer(const Motion& a, const Motion& b, JointPairing joints, const ScoringClip* shared_a,
              const ScoringClip* shared_b);
   ~PairScorer();

@@ -34,7 +34,7 @@ struct ClipPairIndex {
 };
 
 // Throws Error(kIncompatible) naming the clip when it lacks a joint that
-// `options.joints` selects (and Error(kUsage) for an empty selection): the
+// `options.joints` selects (and Error(kInvalidArgument) for an empty selection): the
 // check a batch can make on each clip once, before scoring its pairs.
 void check_pairwise_clip(const PairwiseClip& clip, const CompareOptions& options);
 
@@ -42,7 +42,7 @@ void check_pairwise_clip(const PairwiseClip& clip, const CompareOptions& options
 // compare_motions(clips[a], clips[b], options).scores[k].score, M the number
 // of metrics (options.metrics, or all 19). The pairs run in parallel on
 // oneTBB (the caller's tbb::global_control limits the threads). Throws
-// Error(kUsage) for a clip index out of range, and otherwise what
+// Error(kInvalidArgument) for a clip index out of range, and otherwise what
 // compare_motions throws, for the first failing pair in pair order.
 std::vector<double> score_clip_pairs(std::span<const PairwiseClip> clips,
                                      std::span<const ClipPairIndex> pairs,

@@ -22,7 +22,7 @@ struct MetricTiming {
 // builds a fresh PairScorer and scores that one metric, so the cost of the
 // parameterisation / forward kinematics is included, as in the paper. One
 // untimed warm-up run per metric precedes `repeat` timed ones. Runs on the
-// calling thread. Throws Error(kUsage) for repeat < 1 and what PairScorer
+// calling thread. Throws Error(kInvalidArgument) for repeat < 1 and what PairScorer
 // throws for an incompatible pair.
 std::vector<MetricTiming> time_metrics(const Motion& a, const Motion& b, const JointPairing& joints,
                                        std::span<const Metric> metrics, int repeat);

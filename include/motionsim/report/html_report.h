@@ -24,8 +24,8 @@ std::string html_report(std::span<const EvaluationResult> runs,
 // Writes table1.md (evaluation_markdown), table1.json (evaluation_json),
 // scores.csv and report.html into `dir` (created if missing), each
 // atomically. With several runs the scores go to scores-<mode>.csv, one file
-// per UTW mode, and there is no scores.csv. Throws Error(kUsage) when `dir`
-// is one of `inputs` or an input file, and Error(kOutput) when it cannot be
+// per UTW mode, and there is no scores.csv. Throws Error(kInvalidArgument) when `dir`
+// is one of `inputs` or an input file, and Error(kOutputNotWritable) when it cannot be
 // written.
 void write_report_dir(const EvaluationResult& result, const std::string& dir,
                       const std::vector<std::string>& inputs,

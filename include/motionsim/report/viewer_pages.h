@@ -42,8 +42,8 @@ std::vector<ViewerPageLink> choose_viewer_pairs(const EvaluationResult& result);
 // Loads the takes the chosen pairs need (with the evaluation's options:
 // joints, DTW band, UTW mode), rebuilds their clips as the evaluation did
 // (aligned clips by DTW) and writes one page per pair into `dir`/viewers/,
-// atomically. Throws Error(kOutput) when the folder cannot be written and
-// Error(kUsage) when a page would overwrite one of `inputs` or the takes.
+// atomically. Throws Error(kOutputNotWritable) when the folder cannot be written and
+// Error(kInvalidArgument) when a page would overwrite one of `inputs` or the takes.
 std::vector<ViewerPageLink> write_viewer_pages(const EvaluationResult& result,
                                                const EvaluationOptions& options,
                                                const std::string& dir,

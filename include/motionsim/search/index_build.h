@@ -25,15 +25,15 @@ namespace motionsim {
 // Expands files and folders into the motion files to index: a folder
 // contributes its .bvh and .fbx files (case-insensitive), and with
 // `recursive` those of its subfolders too. Sorted by path, duplicates (same
-// absolute, lexically normal path) removed. Throws Error(kInvalidInput) for a
-// path that does not exist, a named file that is not .bvh/.fbx, or a folder
-// holding no motion file.
+// absolute, lexically normal path) removed. Throws Error(kNotFound) for a
+// path that does not exist or a folder holding no motion file, and
+// Error(kUnsupported) for a named file that is not .bvh/.fbx.
 std::vector<std::string> collect_motion_files(const std::vector<std::string>& paths,
                                               bool recursive = false);
 
 struct SkippedFile {
   std::string path;
-  ErrorCode code = ErrorCode::kInvalidInput;
+  ErrorKind kind = ErrorKind::kCorruptInput;
   std::string error;  // the one-line error (Error::what(): names the file, and the line for text)
 };
 
@@ -69,7 +69,7 @@ struct IndexBuildReport {
 };
 
 // Indexes `paths` (files and folders, see collect_motion_files) into
-// `output`, written atomically. Throws Error(kUsage) when `output` is one of
+// `output`, written atomically. Throws Error(kInvalidArgument) when `output` is one of
 // the inputs, and an Error when no file could be indexed (the code of the
 // first failure; nothing is written).
 IndexBuildReport build_index(const std::vector<std::string>& paths, const std::string& output,
@@ -118,7 +118,7 @@ struct IndexAppendOptions {
 // When there is nothing new and `output` is `library`, the library is left
 // as it is. Throws, writing nothing, when there were files to add and none
 // could be (the code of the first failure), when the library cannot be read
-// or one of its clips is corrupted, and Error(kUsage) when `output` is one
+// or one of its clips is corrupted, and Error(kInvalidArgument) when `output` is one
 // of the motion files.
 IndexBuildReport append_to_index(const std::string& library, const std::vector<std::string>& paths,
                                  const std::string& output, const IndexAppendOptions& options = {});

@@ -23,7 +23,7 @@ class IndexWriter {
   // Starts an index at `path` with `metadata` (format_version, created_by,
   // created_at and summaries_version are filled in by the writer; when
   // joint_labels is empty the first clip's labels are taken). Throws
-  // Error(kOutput) naming `path` when the temporary file cannot be created.
+  // Error(kOutputNotWritable) naming `path` when the temporary file cannot be created.
   IndexWriter(std::string path, IndexMetadata metadata);
   IndexWriter(IndexWriter&&) noexcept;
   IndexWriter& operator=(IndexWriter&&) noexcept;
@@ -33,10 +33,10 @@ class IndexWriter {
   void add(const ClipView& clip);
   // Appends a clip with the given auxiliary arrays. Throws
   // Error(kIncompatible) naming the clip's source path when its joint labels
-  // differ from the library's, Error(kInvalidInput) when its arrays do not
+  // differ from the library's, Error(kCorruptInput) when its arrays do not
   // have the sizes its frame and joint counts imply (or it has no frames, or
-  // a non-positive frame rate), Error(kUsage) for an empty, overlong or
-  // repeated array name, and Error(kOutput) when writing fails.
+  // a non-positive frame rate), Error(kInvalidArgument) for an empty, overlong or
+  // repeated array name, and Error(kOutputNotWritable) when writing fails.
   void add(const ClipView& clip, std::span<const NamedArray> arrays);
 
   std::size_t clip_count() const;

@@ -11,7 +11,7 @@
 // access, once: opening a library of 10,000 clips reads a few megabytes, not
 // the whole file, and a search that prunes a clip never reads its data.
 //
-// Every failure is an Error(kInvalidInput) whose path is the index file and
+// Every failure is an Error(kCorruptInput) whose path is the index file and
 // whose message is one line (for a bad clip: which clip).
 
 #include <cstddef>
@@ -68,7 +68,7 @@ struct IndexSectionInfo {
 
 class MotionIndex {
  public:
-  // Maps and checks `path`. Throws Error(kInvalidInput) naming `path` for a
+  // Maps and checks `path`. Throws Error(kCorruptInput) naming `path` for a
   // missing, empty, truncated, corrupted, foreign or future-version file.
   static MotionIndex open(const std::string& path);
 
@@ -85,7 +85,7 @@ class MotionIndex {
   // Clip `i` (< clip_count()), its spans pointing into the mapping and valid
   // while this index lives. Verifies the clip's data checksum on the first
   // access to this clip (thread-safe; later calls do not re-hash); throws
-  // Error(kInvalidInput) naming the file and the clip when it does not match.
+  // Error(kCorruptInput) naming the file and the clip when it does not match.
   ClipView clip(std::size_t i) const;
 
   // The same view without verifying the clip's data: the directory fields

@@ -98,7 +98,7 @@ struct SearchResult {
   SearchStats stats;
 };
 
-// Throws Error(kUsage) for bad options (k < 1, band not positive, a rerank
+// Throws Error(kInvalidArgument) for bad options (k < 1, band not positive, a rerank
 // metric that is not a correlation, band or rerank in subsequence mode),
 // Error(kIncompatible) when the query's joints differ from the library's (by
 // rig joint name and count) or, in subsequence mode, when the query is longer
@@ -138,7 +138,7 @@ SearchResult merge_search_shards(std::span<const SearchResult> shards,
 // against a query: pair (a, b) is clip a aligned onto clip b by DTW (cost
 // `by`, optional band), then `metric`: the distance `by` (angular or
 // position, clip_distance) or a correlation metric (rerank_score). In
-// parallel; throws Error(kUsage) for another metric, a band that cannot
+// parallel; throws Error(kInvalidArgument) for another metric, a band that cannot
 // connect two clips' ends, or an index out of range.
 std::vector<double> index_pair_scores(std::span<const ClipView> clips,
                                       std::span<const std::pair<int, int>> pairs,
@@ -147,7 +147,7 @@ std::vector<double> index_pair_scores(std::span<const ClipView> clips,
 
 // Clip mode's distance of one library clip (d above), computed plainly:
 // band, DTW over the whole cost matrix, the aligned frames, the distance.
-// Throws Error(kUsage) when the band cannot connect the clips' ends.
+// Throws Error(kInvalidArgument) when the band cannot connect the clips' ends.
 double clip_distance(const ClipView& library_clip, const ClipView& query, DtwCost by,
                      std::optional<double> band = std::nullopt);
 

@@ -45,7 +45,7 @@ class SearchLibrary {
   const ClipView& clip(std::size_t i) const { return clips_[i]; }
   // Clip i's summaries (all empty when the library has none).
   const ClipSummaries& summaries(std::size_t i) const;
-  // Clip i with its feature data checked; throws Error(kInvalidInput) naming
+  // Clip i with its feature data checked; throws Error(kCorruptInput) naming
   // the index and the clip when its checksum does not match.
   const ClipView& features(std::size_t i) const;
 

@@ -54,7 +54,7 @@ std::optional<PaperJoint> parse_paper_joint(std::string_view name);
 using JointMapOverrides = std::map<std::string, std::string>;
 
 // Parses a CSV map file. Accepts an optional header line `paper_joint,rig_joint`,
-// blank lines and `#` comments. Throws Error(kInvalidInput) naming the file
+// blank lines and `#` comments. Throws Error(kCorruptInput) naming the file
 // and line on an unknown paper joint, a duplicate, or a malformed line.
 JointMapOverrides load_joint_map_csv(const std::string& path);
 JointMapOverrides parse_joint_map_csv(std::string_view text, const std::string& path_for_errors);
@@ -124,7 +124,7 @@ struct JointPairing {
 };
 
 // Throws Error(kIncompatible) when a requested joint is missing in either rig
-// and Error(kUsage) on an empty selection.
+// and Error(kInvalidArgument) on an empty selection.
 // `source_a` and `source_b` name the clips in error messages (their paths).
 JointPairing pair_joints(const Skeleton& a, const Skeleton& b, const JointSelection& selection,
                          const JointMapOverrides& overrides = {},

@@ -32,7 +32,7 @@ struct SynthPose {
   Eigen::Vector3d root_cm = Eigen::Vector3d::Zero();
 };
 
-// Throws Error(kUsage) unless 0 <= movement < kMaxSyntheticMovements.
+// Throws Error(kInvalidArgument) unless 0 <= movement < kMaxSyntheticMovements.
 std::string synthetic_movement_name(int movement);
 
 // How repeatably a movement is performed: factors on the time-warp bounds

@@ -67,7 +67,7 @@ struct SynthOptions {
   SynthVariation variation;
 };
 
-// Throws Error(kUsage) naming the offending option.
+// Throws Error(kInvalidArgument) naming the offending option.
 void validate_synth_options(const SynthOptions& options);
 
 // What was drawn for one take: enough to reproduce it and to know what the
@@ -111,7 +111,7 @@ SynthTake generate_synthetic_take(const SynthOptions& options, int movement, int
 // sequences use take numbers of their own, see synthetic_sequence.h).
 class SynthTakeGenerator {
  public:
-  // Throws Error(kUsage) for bad options.
+  // Throws Error(kInvalidArgument) for bad options.
   explicit SynthTakeGenerator(const SynthOptions& options);
   const SynthOptions& options() const;
   // 0 <= movement < options().movements, take >= 1.
@@ -139,8 +139,8 @@ struct SynthDatasetSummary {
 // Writes <Movement>_<NN>.bvh, <Movement>_<NN>.warp.json per take and
 // manifest.json into `out_dir`, creating it when missing. Only files of
 // these names are (over)written; nothing else in the folder is touched or
-// removed. Every file is written atomically. Throws Error(kUsage) for bad
-// options and Error(kOutput) when the folder cannot be created or written.
+// removed. Every file is written atomically. Throws Error(kInvalidArgument) for bad
+// options and Error(kOutputNotWritable) when the folder cannot be created or written.
 SynthDatasetSummary write_synthetic_dataset(const SynthOptions& options,
                                             const std::string& out_dir);
 

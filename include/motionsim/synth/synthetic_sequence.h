@@ -50,7 +50,7 @@ struct SynthSequenceOptions {
   double transition_s = 0.5;  // between two performances, [0, 10]
 };
 
-// Throws Error(kUsage) naming the offending option.
+// Throws Error(kInvalidArgument) naming the offending option.
 void validate_synth_sequence_options(const SynthSequenceOptions& options);
 
 // One performance within a sequence.
@@ -100,8 +100,8 @@ struct SynthSequenceSummary {
 // `out_dir` (created when missing; other files are left alone). The BVH is
 // written as it is generated, never held whole, through a temporary file
 // renamed into place; byte for byte what write_bvh_file writes for
-// generate_synthetic_sequence's motion. Throws Error(kUsage) for bad options
-// and Error(kOutput) when the folder cannot be created or written.
+// generate_synthetic_sequence's motion. Throws Error(kInvalidArgument) for bad options
+// and Error(kOutputNotWritable) when the folder cannot be created or written.
 SynthSequenceSummary write_synthetic_sequences(const SynthSequenceOptions& options, int count,
                                                const std::string& out_dir);
 

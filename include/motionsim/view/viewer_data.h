@@ -58,7 +58,7 @@ struct CostImage {
   double min = 0.0;           // of `values`
   double max = 0.0;
 };
-// Throws Error(kUsage) for max_rows or max_cols < 1 and what DtwCost throws.
+// Throws Error(kInvalidArgument) for max_rows or max_cols < 1 and what DtwCost throws.
 CostImage downsampled_cost_matrix(const Motion& input, const Motion& target,
                                   const JointPairing& joints, DtwCost cost, int max_rows,
                                   int max_cols);

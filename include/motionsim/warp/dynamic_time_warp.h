@@ -37,7 +37,7 @@ struct DtwOptions {
   DtwCost cost = DtwCost::kAngular;
   // Sakoe-Chiba band half-width as a fraction of the longer length; none by default.
   std::optional<double> band;
-  // Refuse (Error(kUsage), saying the memory needed and suggesting a band)
+  // Refuse (Error(kInvalidArgument), saying the memory needed and suggesting a band)
   // when the cells to store exceed this.
   std::int64_t max_cells = std::int64_t{1} << 28;
 };
@@ -63,7 +63,7 @@ DtwResult dynamic_time_warp(const Motion& input, const Motion& target, const Joi
                             const DtwOptions& options = {});
 
 // The same recursion on a caller's cost matrix (rows: input frames, columns:
-// target frames); options.cost is ignored. Throws Error(kUsage) for an empty
+// target frames); options.cost is ignored. Throws Error(kInvalidArgument) for an empty
 // or non-finite matrix, a bad band, or more cells than options.max_cells.
 DtwResult dtw_from_cost_matrix(const Eigen::MatrixXd& cost, const DtwOptions& options = {});
 
@@ -71,7 +71,7 @@ DtwResult dtw_from_cost_matrix(const Eigen::MatrixXd& cost, const DtwOptions& op
 // input_frame_of_target[j] (where several input frames match one target
 // frame, the first of them); every joint's rotation, translation (the root's
 // included) and Euler values are copied from that input frame. Input's
-// skeleton, frame rate of the target. Throws Error(kUsage) when the warp
+// skeleton, frame rate of the target. Throws Error(kInvalidArgument) when the warp
 // refers to frames the input does not have.
 Motion apply_time_warp(const Motion& input, const DtwResult& warp, double target_fps);
 

@@ -21,7 +21,7 @@ std::optional<UtwMode> parse_utw_mode(std::string_view name);
 
 // Frame i of the result samples the input at time i * (n_in - 1) / (n_out - 1)
 // (first and last frames coincide). The frame rate is scaled so the duration
-// is kept. Throws Error(kUsage) for frame_count < 1 and Error(kIncompatible)
+// is kept. Throws Error(kInvalidArgument) for frame_count < 1 and Error(kIncompatible)
 // for kEuler on a motion without Euler channels.
 Motion resample_uniform(const Motion& motion, int frame_count, UtwMode mode = UtwMode::kSlerp);
 
