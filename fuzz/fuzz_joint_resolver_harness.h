@@ -47,7 +47,7 @@ void check_joint_resolution(std::string_view text, Fail fail) {
     if (pairing.size() != 8) fail("pair_joints did not pair eight joints");
   } catch (const Error& e) {
     if (resolution.complete()) fail("a complete resolution threw");
-    if (e.code() != ErrorCode::kIncompatible) fail("refusal with the wrong error code");
+    if (e.kind() != ErrorKind::kIncompatible) fail("refusal with the wrong error kind");
   }
 }
 

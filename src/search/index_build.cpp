@@ -194,10 +194,13 @@ std::vector<std::string> collect_motion_files(const std::vector<std::string>& pa
       }
       if (ec) throw_not_found(path, "cannot list folder: " + ec.message());
       if (files.size() == before) {
-        throw_not_found(path, std::string("folder holds no .bvh or .fbx files") +
-                                  (!recursive && has_subfolders
-                                       ? " (its subfolders are read only when recursive)"
-                                       : ""));
+        // Subfolders to read: `recursive` is what resolves it, for a
+        // front end to name.
+        const bool hint = !recursive && has_subfolders;
+        throw Error(ErrorKind::kNotFound,
+                    std::string("folder holds no .bvh or .fbx files") +
+                        (hint ? " (its subfolders are read only when recursive)" : ""),
+                    path, 0, hint ? "recursive" : "");
       }
     } else if (fs::is_regular_file(status)) {
       if (!is_motion_file(path)) throw_unsupported(path, "not a .bvh or .fbx file");

@@ -94,8 +94,9 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
   std::int64_t w = longer;  // covers everything
   if (band) {
     if (!(*band > 0.0) || std::isnan(*band)) {
-      throw_invalid_argument("the DTW band must be a positive fraction of the longer clip, got " +
-                             std::to_string(*band));
+      throw_invalid_field("band",
+                          "the DTW band must be a positive fraction of the longer clip, got " +
+                              std::to_string(*band));
     }
     const double cells = std::ceil(*band * static_cast<double>(longer));
     w = cells >= static_cast<double>(longer) ? longer : static_cast<std::int64_t>(cells);

@@ -70,7 +70,10 @@ TEST(CollectMotionFiles, FoldersRecursionAndDuplicates) {
     (void)collect_motion_files({folder.root.string()});
     ADD_FAILURE() << "a folder of folders was accepted without --recursive";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--recursive"), std::string::npos) << e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::kNotFound);
+    EXPECT_NE(std::string(e.what()).find("read only when recursive"), std::string::npos)
+        << e.what();
+    EXPECT_EQ(e.field(), "recursive");  // the CLI names --recursive
   }
   EXPECT_THROW((void)collect_motion_files({folder.path("b/notes.txt")}), Error);
   EXPECT_THROW((void)collect_motion_files({folder.path("missing")}), Error);

@@ -278,7 +278,13 @@ TEST_F(MotionIndexTest, RefusesEveryByteFlip) {
     copy[at] = static_cast<char>(copy[at] ^ 0x5a);
     write_bytes(flipped, copy);
     const Error e = open_error(flipped);
-    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
+    // A flip in the byte-order mark or the version may read as a format
+    // this build does not read (big-endian, a newer version): unsupported.
+    const bool format_field =
+        (at >= detail::kHeaderByteOrder && at < detail::kHeaderByteOrder + 4) ||
+        (at >= detail::kHeaderVersion && at < detail::kHeaderVersion + 4);
+    if (format_field && e.kind() == ErrorKind::kUnsupported) continue;
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput) << e.what();
     EXPECT_EQ(e.path(), flipped);
   }
 }

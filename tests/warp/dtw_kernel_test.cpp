@@ -209,7 +209,9 @@ TEST(DtwKernel, RefusesBadBands) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("too narrow"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--band"), std::string::npos) << e.what();
+    // The field, not a flag: front ends word it (the CLI as --band).
+    EXPECT_NE(std::string(e.what()).find("use a band of"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "band");
   }
   for (double bad : {0.0, -0.5, std::numeric_limits<double>::quiet_NaN()}) {
     options.band = bad;

@@ -197,7 +197,9 @@ TEST(DynamicTimeWarp, RefusesAnUnbandedMatrixThatDoesNotFit) {
     EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     const std::string message = e.what();
     EXPECT_NE(message.find("GiB"), std::string::npos) << message;
-    EXPECT_NE(message.find("--band"), std::string::npos) << message;
+    EXPECT_NE(message.find("use a band of"), std::string::npos) << message;
+    EXPECT_EQ(message.find("--"), std::string::npos) << message;  // no CLI flag
+    EXPECT_EQ(e.field(), "band");
     EXPECT_NE(message.find("72000 x 72000"), std::string::npos) << message;
   }
 }

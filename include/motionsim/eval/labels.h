@@ -41,7 +41,8 @@ struct LabelManifest {
 // text (NUL bytes) or that holds no row.
 LabelManifest parse_label_manifest(std::string_view text, const std::string& path,
                                    std::string_view column = kDefaultLabelColumn);
-// Reads and parses a manifest file (at most 64 MiB).
+// Reads and parses a manifest file: Error(kNotFound) when it cannot be
+// opened, Error(kUnsupported) for a folder, Error(kResourceLimit) over 64 MiB.
 LabelManifest load_label_manifest(const std::string& path,
                                   std::string_view column = kDefaultLabelColumn);
 
@@ -53,7 +54,8 @@ struct LabelledTakes {
 
 // Labels each input file from the manifest (see the top of this file).
 // Throws Error(kCorruptInput) naming the manifest for each kind of mismatch
-// unless `ignore_unlabelled`, and for a bare file name that two inputs share.
+// unless `ignore_unlabelled` (its field() is "ignore_unlabelled", the switch
+// that makes them warnings), and for a bare file name that two inputs share.
 LabelledTakes label_takes(const LabelManifest& manifest, const std::vector<std::string>& files,
                           bool ignore_unlabelled = false);
 

@@ -55,7 +55,9 @@ using JointMapOverrides = std::map<std::string, std::string>;
 
 // Parses a CSV map file. Accepts an optional header line `paper_joint,rig_joint`,
 // blank lines and `#` comments. Throws Error(kCorruptInput) naming the file
-// and line on an unknown paper joint, a duplicate, or a malformed line.
+// and line on an unknown paper joint, a duplicate, or a malformed line;
+// load_joint_map_csv also Error(kNotFound) for a file it cannot open and
+// Error(kResourceLimit) for one over 1 MiB.
 JointMapOverrides load_joint_map_csv(const std::string& path);
 JointMapOverrides parse_joint_map_csv(std::string_view text, const std::string& path_for_errors);
 
