@@ -36,9 +36,10 @@ struct ErrorClasses {
 };
 ErrorClasses error_classes;
 
-PyObject* new_error_class(py::module_& module, const char* name, const char* doc, py::tuple bases) {
+PyObject* new_error_class(py::module_& module, const char* name, const char* doc, py::tuple bases,
+                          py::dict dict = py::dict()) {
   const std::string qualified = std::string("motionsim.") + name;
-  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases.ptr(), nullptr);
+  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases.ptr(), dict.ptr());
   if (type == nullptr) throw py::error_already_set();
   module.add_object(name,
                     py::handle(type));  // the module holds a reference too; ours is never released
@@ -263,11 +264,15 @@ void bind_errors(py::module_& module) {
       "FormatError and ResourceLimitError. Also a ValueError.",
       py::make_tuple(base, value_error));
   py::handle invalid_input(error_classes.invalid_input);
+  // str() stays the CLI's line: OSError's own __str__ would print
+  // "[Errno None] None: 'path'" once filename is set.
+  py::dict plain_str;
+  plain_str["__str__"] = py::handle(PyExc_BaseException).attr("__str__");
   error_classes.not_found =
       new_error_class(module, "NotFoundError",
                       "A file, folder, take or clip that does not exist (kind not_found). Also a "
                       "FileNotFoundError (filename: the path).",
-                      py::make_tuple(invalid_input, not_found_error));
+                      py::make_tuple(invalid_input, not_found_error), plain_str);
   error_classes.unsupported = new_error_class(
       module, "UnsupportedError",
       "An input that uses what motionsim does not read: a file type, an FBX version, a rotation "

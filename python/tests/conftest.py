@@ -54,6 +54,17 @@ def cli_json(*args):
     return json.loads(out)
 
 
+def same_error_line(error, cli_message):
+    """Whether the CLI's error line (without 'motionsim: error: ') is Python's
+    str(error): the same, or with the flag of the error's field first (the
+    CLI words a field as its flag, Python keeps the library's message)."""
+    text = str(error)
+    if cli_message == text:
+        return True
+    flag, _, rest = cli_message.partition(": ")
+    return error.field is not None and (flag.startswith("-") or flag.isupper()) and rest == text
+
+
 def cli_error(*args):
     """The exit code and the message of a failing command (without 'motionsim: error: ')."""
     code, _, err = run_cli(*args)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import motionsim
-from conftest import TEST_DATA, bcu_takes, cli_error, cli_json
+from conftest import TEST_DATA, bcu_takes, cli_error, cli_json, same_error_line
 
 MIXED = TEST_DATA / "mixed_orders.bvh"
 TWO_BONE = TEST_DATA / "two_bone_zxy.bvh"
@@ -136,7 +136,7 @@ def test_errors_are_the_cli_messages(synth_takes):
         code, message = cli_error("compare", a, b, *flags)
         with pytest.raises(error) as info:
             motionsim.compare(motionsim.load(a), motionsim.load(b), **options)
-        assert str(info.value) == message
+        assert same_error_line(info.value, message), (str(info.value), message)
         assert info.value.code == code
 
 

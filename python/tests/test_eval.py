@@ -7,7 +7,7 @@ import math
 import pytest
 
 import motionsim
-from conftest import bcu_takes, cli_error, run_cli
+from conftest import bcu_takes, cli_error, run_cli, same_error_line
 
 OPTIONS = dict(metrics=["pearson-euler", "kendall-displacement", "angular", "pointcloud"], bootstrap=40, seed=3,
                timing=False)
@@ -233,7 +233,7 @@ def test_errors_are_the_cli_messages(synth_takes, tmp_path):
         code, message = cli_error("evaluate", *paths, "--no-timing", *flags)
         with pytest.raises(error) as info:
             motionsim.evaluate(paths, timing=False, **options)
-        assert str(info.value) == message and info.value.code == code
+        assert same_error_line(info.value, message) and info.value.code == code, (info.value, message)
     with pytest.raises(motionsim.UsageError, match="unknown metric 'cosine'"):
         motionsim.evaluate(synth_takes, metrics="cosine")
     with pytest.raises(motionsim.UsageError, match="threads"):

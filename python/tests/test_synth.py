@@ -4,7 +4,7 @@ import json
 import pytest
 
 import motionsim
-from conftest import cli_error, run_cli
+from conftest import cli_error, run_cli, same_error_line
 
 
 def test_synth_files_equal_the_cli(tmp_path):
@@ -38,7 +38,8 @@ def test_bad_options_are_the_cli_messages(tmp_path, options, flags):
     code, message = cli_error("synth", "--out", tmp_path / "x", *flags)
     with pytest.raises(motionsim.UsageError) as info:
         motionsim.synth(tmp_path / "x", **options)
-    assert str(info.value) == message and info.value.code == code == 1
+    assert same_error_line(info.value, message) and info.value.code == code == 1
+    assert info.value.field == flags[0][2:]  # the CLI words the field as its flag
     assert not (tmp_path / "x").exists()
 
 
