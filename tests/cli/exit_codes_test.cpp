@@ -168,7 +168,8 @@ TEST(ExitCodes, ALibraryErrorAboutAFieldIsPrefixedByItsFlag) {
   write_text_file(a, cli::paper_rig_bvh(12));
   write_text_file(b, cli::paper_rig_bvh(40, "LeftForeArm", 0.5));
   // A band too narrow to connect 12 and 40 frames: the DTW's own refusal.
-  const CliResult narrow = run_cli("align " + quote(a) + " " + quote(b) + " --band 0.01");
+  const CliResult narrow = run_cli("align " + quote(a) + " " + quote(b) + " -o " +
+                                   quote(dir.file("out.bvh")) + " --band 0.01");
   expect_clean_failure(narrow, "--band: DTW band ", 1);
   EXPECT_NE(narrow.err.find("use a band of"), std::string::npos) << narrow.err;
   // The thread limit's refusal, before any work.
