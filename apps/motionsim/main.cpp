@@ -1,11 +1,9 @@
 // motionsim: measure alignment and similarity of human motions.
 //
-// Exit codes: 0 success, then by the library error's kind (exit_code in
-// motionsim/core/error.h): 1 invalid argument (usage), 2 unreadable or
-// invalid input (not found, unsupported, corrupt, over a limit; also an
-// internal error), 3 incompatible inputs, 4 output that cannot be written.
-// Errors are one line on stderr beginning "motionsim: error:", the flag of
-// the request field at fault first when the error names one.
+// Exit codes: 0 success, else the library error kind's (exit_code in
+// motionsim/core/error.h; README.md documents them). Errors are one line on
+// stderr beginning "motionsim: error:", the flag of the request field at
+// fault first when the error names one.
 
 #include <CLI/CLI.hpp>
 #include <exception>
