@@ -207,9 +207,11 @@ TEST(DtwKernel, RefusesBadBands) {
     dtw_from_cost_matrix(c, options);
     FAIL() << "expected a refusal";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("too narrow"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--band"), std::string::npos) << e.what();
+    // The field, not a flag: front ends word it (the CLI as --band).
+    EXPECT_NE(std::string(e.what()).find("use a band of"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "band");
   }
   for (double bad : {0.0, -0.5, std::numeric_limits<double>::quiet_NaN()}) {
     options.band = bad;
@@ -233,7 +235,7 @@ TEST(DtwKernel, RefusesTooManyCells) {
     dtw_from_cost_matrix(Eigen::MatrixXd::Zero(20, 20), options);
     FAIL() << "expected a refusal";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("400 cells"), std::string::npos) << e.what();
   }
 }

@@ -194,10 +194,12 @@ TEST(DynamicTimeWarp, RefusesAnUnbandedMatrixThatDoesNotFit) {
     dynamic_time_warp(a, b, pair_all(*skeleton));
     FAIL() << "expected a refusal";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kUsage);
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     const std::string message = e.what();
     EXPECT_NE(message.find("GiB"), std::string::npos) << message;
-    EXPECT_NE(message.find("--band"), std::string::npos) << message;
+    EXPECT_NE(message.find("use a band of"), std::string::npos) << message;
+    EXPECT_EQ(message.find("--"), std::string::npos) << message;  // no CLI flag
+    EXPECT_EQ(e.field(), "band");
     EXPECT_NE(message.find("72000 x 72000"), std::string::npos) << message;
   }
 }
@@ -221,7 +223,7 @@ TEST(DynamicTimeWarp, ReportsNonFiniteRotations) {
     dynamic_time_warp(a, b, pair_all(a.skeleton()));
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
   }
 }
 

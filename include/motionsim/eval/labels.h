@@ -35,13 +35,14 @@ struct LabelManifest {
 };
 
 // Parses manifest text (RFC 4180 CSV: comma separated, fields may be quoted
-// with "", a quote doubled inside). Throws Error(kInvalidInput) naming `path`
+// with "", a quote doubled inside). Throws Error(kCorruptInput) naming `path`
 // and the line for a missing header column, a row with too few fields, an
 // empty file or label cell, an unterminated quote, and for text that is not
 // text (NUL bytes) or that holds no row.
 LabelManifest parse_label_manifest(std::string_view text, const std::string& path,
                                    std::string_view column = kDefaultLabelColumn);
-// Reads and parses a manifest file (at most 64 MiB).
+// Reads and parses a manifest file: Error(kNotFound) when it cannot be
+// opened, Error(kUnsupported) for a folder, Error(kResourceLimit) over 64 MiB.
 LabelManifest load_label_manifest(const std::string& path,
                                   std::string_view column = kDefaultLabelColumn);
 
@@ -52,8 +53,9 @@ struct LabelledTakes {
 };
 
 // Labels each input file from the manifest (see the top of this file).
-// Throws Error(kInvalidInput) naming the manifest for each kind of mismatch
-// unless `ignore_unlabelled`, and for a bare file name that two inputs share.
+// Throws Error(kCorruptInput) naming the manifest for each kind of mismatch
+// unless `ignore_unlabelled` (its field() is "ignore_unlabelled", the switch
+// that makes them warnings), and for a bare file name that two inputs share.
 LabelledTakes label_takes(const LabelManifest& manifest, const std::vector<std::string>& files,
                           bool ignore_unlabelled = false);
 
