@@ -51,6 +51,8 @@ constexpr FieldFlag kFieldFlags[] = {
     {"", "paths", "PATH"},
     {"", "library", "LIBRARY"},
     {"index info", "index", "LIBRARY"},
+    {"index evaluate", "index", "LIBRARY"},
+    {"index evaluate", "queries", "--queries"},
     {"", "out_dir", "--out"},
     {"", "sequence_frames", "--sequence"},
     {"", "transition_s", "--transition"},

@@ -48,10 +48,10 @@ py::dict compare(const PyMotion& a, const PyMotion& b, py::object metrics, const
   for (const Metric& metric : report->result.metrics) {
     const py::str name(metric.name());
     scores[name] = document["scores"][name];
-    py::dict joints;
+    py::dict per_joint_of_metric;
     for (const std::string& joint : report->result.joints.names)
-      joints[py::str(joint)] = document["per_joint"][name][py::str(joint)];
-    per_joint[name] = joints;
+      per_joint_of_metric[py::str(joint)] = document["per_joint"][name][py::str(joint)];
+    per_joint[name] = per_joint_of_metric;
   }
   document["scores"] = scores;
   document["per_joint"] = per_joint;

@@ -211,7 +211,7 @@ RetrievalResult run_retrieval(const RetrievalRequest& request, const RetrievalPr
     }
   }
   if (eligible.empty()) {
-    throw Error(ErrorCode::kInvalidInput,
+    throw Error(ErrorKind::kCorruptInput,
                 "no class has two labelled clips in the index, so no query has a relevant clip",
                 request.labels);
   }

@@ -12,10 +12,11 @@ namespace motionsim {
 RetrievalScores retrieval_scores(std::span<const std::uint8_t> relevant, int relevant_total,
                                  int cutoff) {
   if (cutoff < 1)
-    throw_usage("retrieval_scores: cutoff must be at least 1, got " + std::to_string(cutoff));
+    throw_invalid_argument("retrieval_scores: cutoff must be at least 1, got " +
+                           std::to_string(cutoff));
   if (relevant_total < 1) {
-    throw_usage("retrieval_scores: a query needs at least one relevant clip, got " +
-                std::to_string(relevant_total));
+    throw_invalid_argument("retrieval_scores: a query needs at least one relevant clip, got " +
+                           std::to_string(relevant_total));
   }
   RetrievalScores out;
   double precision_sum = 0.0;

@@ -20,11 +20,12 @@ RerankedSearch search_library_reranks(const ClipView& query, const SearchLibrary
                                       std::span<const Metric> metrics) {
   const auto start = std::chrono::steady_clock::now();
   if (options.mode != SearchMode::kClip)
-    throw_usage("search_library_reranks: clip mode only, not subsequence");
-  if (options.rerank) throw_usage("search_library_reranks: give the metrics, not options.rerank");
+    throw_invalid_argument("search_library_reranks: clip mode only, not subsequence");
+  if (options.rerank)
+    throw_invalid_argument("search_library_reranks: give the metrics, not options.rerank");
   for (const Metric& metric : metrics) {
     if (!metric.is_correlation())
-      throw_usage("a rerank metric must be a correlation, got " + metric.name());
+      throw_invalid_argument("a rerank metric must be a correlation, got " + metric.name());
   }
   detail::check_search_inputs(query, library.clips(), options);
   for (const Metric& metric : metrics) detail::check_euler(query, metric);

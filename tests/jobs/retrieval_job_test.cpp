@@ -269,7 +269,7 @@ TEST_F(RetrievalJob, RefusesABadColumnNamingTheManifest) {
     run_retrieval(r);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
     EXPECT_NE(std::string(e.what()).find("nope"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("labels.csv"), std::string::npos) << e.what();
   }
@@ -289,7 +289,7 @@ TEST_F(RetrievalJob, UnlabelledClipsAreRefusedOrLeftOut) {
     run_retrieval(r);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidInput);
+    EXPECT_EQ(e.kind(), ErrorKind::kCorruptInput);
     EXPECT_NE(std::string(e.what()).find(files_[0]), std::string::npos) << e.what();
   }
   r.ignore_unlabelled = true;

@@ -23,7 +23,7 @@ struct EvaluateIndexOptions {
 };
 
 void run_index_evaluate(const EvaluateIndexOptions& options) {
-  refuse_problems(options.request.validate(), {{"index", "LIBRARY"}, {"k", "-k"}});
+  refuse_problems("index evaluate", options.request.validate());
   std::unique_ptr<ProgressBar> bar;
   RetrievalProgress progress;
   progress.begin = [&](std::size_t total) {
