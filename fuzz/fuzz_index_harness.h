@@ -8,6 +8,7 @@
 // (header, sections, clip blocks, as far as its own table can be followed),
 // so that the structural checks behind the checksums get fuzzed too.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -44,12 +45,57 @@ inline void repair_index_checksums(std::string& bytes) {
     const auto offset = load_le<std::uint64_t>(entry + kSectionOffset);
     const auto length = load_le<std::uint64_t>(entry + kSectionSize);
     if (!inside(offset, length)) continue;
+    const auto joints = load_le<std::uint32_t>(p + kHeaderJointCount);
     for (std::uint64_t r = 0; r + kClipRecordSize <= length; r += kClipRecordSize) {
       unsigned char* record = p + offset + r;
       const auto data_offset = load_le<std::uint64_t>(record + kClipDataOffset);
       const auto data_size = load_le<std::uint64_t>(record + kClipDataSize);
-      if (inside(data_offset, data_size)) {
-        store_le<std::uint64_t>(record + kClipDataChecksum, xxhash64(p + data_offset, data_size));
+      const auto frames = load_le<std::uint32_t>(record + kClipFrameCount);
+      const bool euler = (load_le<std::uint32_t>(record + kClipFlags) & kClipHasEuler) != 0;
+      if (joints > kMaxJointCount || frames > kMaxFrameCount || !inside(data_offset, data_size))
+        continue;
+      const ClipBlockLayout layout = clip_block_layout(std::uint64_t{frames} * joints, euler);
+      if (align_up(layout.end) > data_size) continue;
+      for (int part = 0; part < kClipParts; ++part) {
+        const ClipPartRange range = clip_part_range(layout, data_size, part);
+        store_le<std::uint64_t>(record + kClipPartChecksums + 8 * part,
+                                xxhash64(p + data_offset + range.at, range.size));
+      }
+    }
+  }
+  // Summary arrays: the array table holds the checksum of each one's extent
+  // (from its clips' auxiliary entries).
+  const auto section_of = [&](SectionKind kind, std::uint64_t& offset, std::uint64_t& length) {
+    for (std::uint32_t s = 0; s < sections; ++s) {
+      const unsigned char* entry = p + kHeaderSize + s * kSectionEntrySize;
+      if (load_le<std::uint32_t>(entry + kSectionKind) != static_cast<std::uint32_t>(kind))
+        continue;
+      offset = load_le<std::uint64_t>(entry + kSectionOffset);
+      length = load_le<std::uint64_t>(entry + kSectionSize);
+      return inside(offset, length);
+    }
+    return false;
+  };
+  std::uint64_t arrays_at = 0, arrays_size = 0, aux_at = 0, aux_size = 0;
+  if (section_of(SectionKind::kArrays, arrays_at, arrays_size) && arrays_size >= 8 &&
+      section_of(SectionKind::kAux, aux_at, aux_size)) {
+    const auto count = load_le<std::uint64_t>(p + arrays_at);
+    const auto clip_count = load_le<std::uint64_t>(p + kHeaderClipCount);
+    if (count <= (arrays_size - 8) / kArrayRecordSize && count > 0 &&
+        clip_count <= aux_size / kAuxEntrySize / count) {
+      for (std::uint64_t a = 0; a < count; ++a) {
+        unsigned char* record = p + arrays_at + 8 + a * kArrayRecordSize;
+        if ((load_le<std::uint32_t>(record + kArrayFlags) & kArraySummary) == 0) continue;
+        std::uint64_t lo = 0, hi = 0;
+        for (std::uint64_t i = 0; i < clip_count; ++i) {
+          const unsigned char* entry = p + aux_at + (i * count + a) * kAuxEntrySize;
+          const auto at = load_le<std::uint64_t>(entry);
+          const auto values = load_le<std::uint64_t>(entry + 8);
+          if (values == 0 || values > size / 8 || !inside(at, values * 8)) continue;
+          if (hi == 0 || at < lo) lo = at;
+          hi = std::max(hi, at + values * 8);
+        }
+        store_le<std::uint64_t>(record + kArrayChecksum, xxhash64(p + lo, hi - lo));
       }
     }
   }
@@ -57,8 +103,9 @@ inline void repair_index_checksums(std::string& bytes) {
     unsigned char* entry = p + kHeaderSize + s * kSectionEntrySize;
     const auto offset = load_le<std::uint64_t>(entry + kSectionOffset);
     const auto length = load_le<std::uint64_t>(entry + kSectionSize);
-    if (load_le<std::uint32_t>(entry + kSectionKind) ==
-        static_cast<std::uint32_t>(SectionKind::kData)) {
+    const auto kind = load_le<std::uint32_t>(entry + kSectionKind);
+    if (kind == static_cast<std::uint32_t>(SectionKind::kData) ||
+        kind == static_cast<std::uint32_t>(SectionKind::kSummaries)) {
       store_le<std::uint64_t>(entry + kSectionChecksum, 0);
     } else if (inside(offset, length)) {
       store_le<std::uint64_t>(entry + kSectionChecksum, xxhash64(p + offset, length));

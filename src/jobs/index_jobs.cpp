@@ -154,7 +154,8 @@ std::string index_info_json(const IndexInfo& info, int indent) {
                         {"offset", section.offset},
                         {"bytes", section.size},
                         {"bytes_per_frame", bytes_per_frame(section.size, info.frames)},
-                        {"checked_on_open", section.checked_on_open}});
+                        {"checked_on_open", section.checked_on_open},
+                        {"checked", section.checked}});
   }
   nlohmann::json listing = nlohmann::json::array();
   for (const IndexClipInfo& clip : info.clips) {
@@ -225,7 +226,7 @@ std::string index_info_text(const IndexInfo& info, bool clips) {
     std::snprintf(per_frame, sizeof per_frame, "%.1f", bytes_per_frame(section.size, info.frames));
     out << "  section    " << section.name << ": " << format_byte_size(section.size) << ", "
         << per_frame << " B/frame, "
-        << (section.checked_on_open ? "checked on open" : "checked per clip on first use") << "\n";
+        << "checked " << section.checked << "\n";
   }
   if (info.verified) out << "  verified   every clip's checksum matches\n";
   if (clips) {

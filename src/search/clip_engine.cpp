@@ -108,8 +108,9 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
         const int c = candidates[k];
         thread_local std::vector<double> scratch;
         first_bound[k] =
-            clip_box_bound_total(prepared_, clip_box(library_.clip(c), library_.summaries(c),
-                                                     options_.by, scratch)) *
+            clip_box_bound_total(prepared_,
+                                 clip_box(library_.clip(c), library_.summaries(c, options_.by),
+                                          options_.by, scratch)) *
             scale_;
         order_key[k] = ordering_key(c, workspaces.local());
       });
@@ -204,8 +205,9 @@ std::vector<double> ClipEngine::bounds(int c) {
   const ClipView& clip = library_.clip(c);
   const BandGeometry& g = geometry_.at(clip.frame_count);
   std::vector<double> out;
-  out.push_back(
-      clip_box_bound_total(prepared_, clip_box(clip, library_.summaries(c), options_.by)) * scale_);
+  out.push_back(clip_box_bound_total(
+                    prepared_, clip_box(clip, library_.summaries(c, options_.by), options_.by)) *
+                scale_);
   out.push_back(segment_bound(c, g, work));
   envelope_bound(c, g, work, nullptr);
   out.push_back(bound_of(work.column_bound));
@@ -234,7 +236,7 @@ std::vector<double> ClipEngine::bounds(int c) {
 }
 
 std::vector<int> ClipEngine::alignment(int c) {
-  library_.features(c);  // verified before its data is read
+  library_.features(c, options_.by);  // what the DTW reads, verified before it is read
   Workspace work;
   const BandGeometry& g = geometry_.at(library_.clip(c).frame_count);
   fill_cells(c, g, work, nullptr, nullptr);
@@ -244,7 +246,7 @@ std::vector<int> ClipEngine::alignment(int c) {
 double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage, bool probe) {
   const ClipView& clip = library_.clip(c);
   const BandGeometry& g = geometry_.at(clip.frame_count);
-  library_.features(c);  // verified before its data is read
+  library_.features(c, options_.by);  // what the DTW reads, verified before it is read
   double envelope = -1.0;
   if (options_.prune) {
     if (segment_bound(c, g, work) > top.threshold()) {

@@ -135,8 +135,8 @@ std::span<const double> ClipEngine::library_segments(int c, Workspace& work) {
   const std::size_t per_segment = 2 * static_cast<std::size_t>(width) * joints;
   const int segments = segment_count(clip.frame_count);
   std::span<const double> stored =
-      stored_summary(options_.by == DtwCost::kAngular ? library_.summaries(c).rot_seg
-                                                      : library_.summaries(c).pos_seg,
+      stored_summary(options_.by == DtwCost::kAngular ? library_.summaries(c, options_.by).rot_seg
+                                                      : library_.summaries(c, options_.by).pos_seg,
                      per_segment * segments);
   if (!stored.empty()) return stored;
   const std::vector<double> prepared = prepared_values(clip, options_.by);

@@ -1,5 +1,5 @@
 #pragma once
-// The byte layout of a `.msidx` file, version 1 (docs/index-format.md is the
+// The byte layout of a `.msidx` file, version 2 (docs/index-format.md is the
 // specification; this header is its transcription). Every integer and double
 // is little-endian; every offset is from the start of the file.
 
@@ -60,8 +60,9 @@ inline constexpr std::size_t kSectionChecksum = 24;
 // A string reference: u32 offset into the STRINGS section, u32 length.
 inline constexpr std::size_t kStringRefSize = 8;
 
-// Clip directory record.
-inline constexpr std::size_t kClipRecordSize = 64;
+// Clip directory record (version 2: one checksum per part of the clip's
+// data block, so that a reader hashes only the parts it reads).
+inline constexpr std::size_t kClipRecordSize = 96;
 inline constexpr std::size_t kClipName = 0;
 inline constexpr std::size_t kClipSourcePath = 8;
 inline constexpr std::size_t kClipFps = 16;
@@ -71,15 +72,18 @@ inline constexpr std::size_t kClipFlags = 32;
 inline constexpr std::size_t kClipReserved = 36;
 inline constexpr std::size_t kClipDataOffset = 40;
 inline constexpr std::size_t kClipDataSize = 48;
-inline constexpr std::size_t kClipDataChecksum = 56;
+inline constexpr std::size_t kClipPartChecksums = 56;  // kClipParts u64, in ClipPart order
+inline constexpr std::size_t kClipReserved2 = 88;      // u64, 0
 inline constexpr std::uint32_t kClipHasEuler = 1;
 
-// Array table record.
-inline constexpr std::size_t kArrayRecordSize = 24;
+// Array table record (version 2: with the checksum of a summary array's
+// values, so that each summary is hashed when first read, not on open).
+inline constexpr std::size_t kArrayRecordSize = 32;
 inline constexpr std::size_t kArrayName = 0;
 inline constexpr std::size_t kArrayFlags = 8;
 inline constexpr std::size_t kArrayReserved = 12;
 inline constexpr std::size_t kArrayWidth = 16;
+inline constexpr std::size_t kArrayChecksum = 24;  // summary: XXH64 of its extent; else 0
 inline constexpr std::uint32_t kArraySummary = 1;
 inline constexpr std::uint32_t kArrayContiguous = 2;
 inline constexpr std::size_t kMaxArrayNameBytes = 255;
@@ -129,6 +133,24 @@ constexpr ClipBlockLayout clip_block_layout(std::uint64_t samples, bool has_eule
   layout.positions_bytes = samples * 3 * sizeof(double);
   layout.end = layout.positions_at + layout.positions_bytes;
   return layout;
+}
+
+// The parts of a clip block, each with its own checksum in the clip record
+// (offsets from the block start, each part's alignment padding included):
+// rotations [0, euler_at), Euler [euler_at, positions_at), positions
+// [positions_at, align_up(end)), arrays [align_up(end), data_size): the
+// clip's per-clip auxiliary arrays and the block's final padding. A part may
+// be empty (Euler without Euler angles, arrays without per-clip arrays).
+inline constexpr int kClipParts = 4;
+struct ClipPartRange {
+  std::uint64_t at = 0;
+  std::uint64_t size = 0;
+};
+constexpr ClipPartRange clip_part_range(const ClipBlockLayout& layout, std::uint64_t data_size,
+                                        int part) {
+  const std::uint64_t bounds[kClipParts + 1] = {0, layout.euler_at, layout.positions_at,
+                                                align_up(layout.end), data_size};
+  return {bounds[part], bounds[part + 1] - bounds[part]};
 }
 
 // Little-endian loads and stores at a byte position (the reader refuses

@@ -110,10 +110,14 @@ struct ClipEntry {
   bool has_euler = false;
   std::uint64_t data_offset = 0;
   std::uint64_t data_size = 0;
-  std::uint64_t data_checksum = 0;
+  std::uint64_t part_checksums[kClipParts] = {};
+  ClipPartRange parts[kClipParts];     // relative to data_offset
   std::uint64_t euler_offset = 0;      // absolute
   std::uint64_t positions_offset = 0;  // absolute
 };
+
+const char* const kClipPartNames[kClipParts] = {"rotations", "Euler angles", "positions",
+                                                "auxiliary arrays"};
 
 }  // namespace
 
@@ -132,8 +136,14 @@ struct MotionIndex::Impl {
   std::vector<IndexArrayInfo> arrays;
   std::vector<IndexSectionInfo> sections;
   std::vector<ClipEntry> clips;
-  // 0: not verified yet, 1: verified, 2: checksum mismatch.
+  // Per clip, bit p: part p verified; bit 4 + p: part p's checksum mismatches.
   std::unique_ptr<std::atomic<std::uint8_t>[]> clip_state;
+  // Per summary array: where its values lie in SUMMARIES (from its first to
+  // the end of its last clip's), their checksum, and 0 unverified / 1
+  // verified / 2 mismatch.
+  std::vector<Range> array_extents;
+  std::vector<std::uint64_t> array_checksums;
+  std::unique_ptr<std::atomic<std::uint8_t>[]> array_state;
   mutable std::once_flag sources_once;
   mutable std::unordered_map<std::string_view, std::size_t> sources;
 
@@ -185,8 +195,12 @@ struct MotionIndex::Impl {
   void read_arrays(Range section);
   void read_clips(Range section);
   void check_aux();
-  bool clip_data_matches(std::size_t i) const;
-  void verify_clip(std::size_t i) const;
+  // Hashes the parts of clip i not yet hashed (of `parts`) and records the
+  // answers; returns the parts known to mismatch.
+  ClipParts check_parts(std::size_t i, ClipParts parts) const;
+  void verify_clip(std::size_t i, ClipParts parts) const;
+  bool array_matches(std::size_t a) const;
+  void verify_array(std::size_t a) const;
   std::string clip_label(std::size_t i) const {
     return "clip " + std::to_string(i) + " '" + std::string(clips[i].name) + "'";
   }
@@ -248,6 +262,12 @@ void MotionIndex::Impl::check_header_and_sections() {
          " (a newer motionsim wrote it)");
   }
   if (version == 0) corrupted("format version 0");
+  if (version < kIndexFormatVersion) {
+    fail("motionsim index format version " + std::to_string(version) +
+         ", which this build no longer reads (it reads version " +
+         std::to_string(kIndexFormatVersion) +
+         "); rebuild it from its source files with `motionsim index build`");
+  }
   metadata.format_version = version;
   const auto declared_size = load_le<std::uint64_t>(bytes + kHeaderFileSize);
   const auto truncated = [&] {
@@ -312,13 +332,20 @@ void MotionIndex::Impl::check_header_and_sections() {
       known[kind] = range;
     }
     all.push_back(range);
-    sections.push_back(
-        {name, range.offset, range.size, static_cast<SectionKind>(kind) != SectionKind::kData});
-    if (static_cast<SectionKind>(kind) == SectionKind::kData) {
-      // Clip blocks carry their own checksums (verified on first access).
-      if (checksum != 0) corrupted("clip data section checksum field is not zero");
-    } else if (xxhash64(at(range.offset), range.size) != checksum) {
-      corrupted(name + " section checksum mismatch");
+    const bool lazy = static_cast<SectionKind>(kind) == SectionKind::kData ||
+                      static_cast<SectionKind>(kind) == SectionKind::kSummaries;
+    sections.push_back({name, range.offset, range.size, !lazy,
+                        static_cast<SectionKind>(kind) == SectionKind::kData
+                            ? "per clip part on first use"
+                            : (lazy ? "per array on first use" : "on open")});
+    if (lazy) {
+      // Clip blocks carry their own checksums in the clip directory, summary
+      // arrays theirs in the array table (verified on first access).
+      if (checksum != 0) corrupted(name + " section checksum field is not zero");
+    } else {
+      prefault(range.offset, range.size);  // one call, not a fault per page
+      if (xxhash64(at(range.offset), range.size) != checksum)
+        corrupted(name + " section checksum mismatch");
     }
   }
   std::sort(all.begin(), all.end(),
@@ -456,6 +483,10 @@ void MotionIndex::Impl::read_arrays(Range section) {
     if (width > summaries.size / sizeof(double))
       corrupted("array '" + info.name + "' is wider than the summaries");
     info.width = static_cast<std::size_t>(width);
+    const auto checksum = load_le<std::uint64_t>(record + kArrayChecksum);
+    if (!info.summary && checksum != 0)
+      corrupted("array '" + info.name + "' is not a summary but has a checksum");
+    array_checksums.push_back(checksum);
     arrays.push_back(std::move(info));
   }
 }
@@ -478,7 +509,9 @@ void MotionIndex::Impl::read_clips(Range section) {
     const auto flags = load_le<std::uint32_t>(record + kClipFlags);
     clip.data_offset = load_le<std::uint64_t>(record + kClipDataOffset);
     clip.data_size = load_le<std::uint64_t>(record + kClipDataSize);
-    clip.data_checksum = load_le<std::uint64_t>(record + kClipDataChecksum);
+    for (int p = 0; p < kClipParts; ++p) {
+      clip.part_checksums[p] = load_le<std::uint64_t>(record + kClipPartChecksums + 8 * p);
+    }
     if (!(std::isfinite(clip.fps) && clip.fps > 0.0))
       corrupted(which() + " frame rate is not a positive number");
     if (clip.frame_count == 0 || clip.frame_count > kMaxFrameCount) {
@@ -490,7 +523,8 @@ void MotionIndex::Impl::read_clips(Range section) {
     if (clip.rig >= rigs.size())
       corrupted(which() + " names rig " + std::to_string(clip.rig) + " of " +
                 std::to_string(rigs.size()));
-    if ((flags & ~kClipHasEuler) != 0 || load_le<std::uint32_t>(record + kClipReserved) != 0) {
+    if ((flags & ~kClipHasEuler) != 0 || load_le<std::uint32_t>(record + kClipReserved) != 0 ||
+        load_le<std::uint64_t>(record + kClipReserved2) != 0) {
       corrupted(which() + " has unknown flags");
     }
     clip.has_euler = (flags & kClipHasEuler) != 0;
@@ -500,6 +534,9 @@ void MotionIndex::Impl::read_clips(Range section) {
     const ClipBlockLayout layout = clip_block_layout(samples, clip.has_euler);
     if (clip.data_size < layout.end)
       corrupted(which() + " data block is smaller than its features");
+    if (clip.data_size % kAlignment != 0)
+      corrupted(which() + " data block size is not a multiple of 64");
+    for (int p = 0; p < kClipParts; ++p) clip.parts[p] = clip_part_range(layout, clip.data_size, p);
     clip.euler_offset = clip.data_offset + layout.euler_at;
     clip.positions_offset = clip.data_offset + layout.positions_at;
   }
@@ -513,6 +550,8 @@ void MotionIndex::Impl::check_aux() {
   if (aux.size != clip_count * array_count * kAuxEntrySize)
     corrupted("auxiliary directory size does not match clips x arrays");
   std::vector<std::uint64_t> base(arrays.size(), 0);
+  array_extents.assign(arrays.size(), Range{});
+  std::vector<std::uint64_t> extent_end(arrays.size(), 0);
   for (std::uint64_t i = 0; i < clip_count; ++i) {
     const ClipEntry& clip = clips[static_cast<std::size_t>(i)];
     for (std::uint64_t a = 0; a < array_count; ++a) {
@@ -528,10 +567,19 @@ void MotionIndex::Impl::check_aux() {
       }
       if (offset % sizeof(double) != 0) corrupted(which() + " is not 8-byte aligned");
       if (count > file_size / sizeof(double)) corrupted(which() + " is larger than the file");
-      const Range& home = info.summary ? summaries : Range{clip.data_offset, clip.data_size};
+      // A per-clip array lies in the block's arrays part, whose checksum covers it.
+      const ClipPartRange& part = clip.parts[3];
+      const Range home = info.summary ? summaries : Range{clip.data_offset + part.at, part.size};
       if (!home.contains(offset, count * sizeof(double))) {
         corrupted(which() + " lies outside " +
-                  (info.summary ? "the summaries section" : "the clip's data"));
+                  (info.summary ? "the summaries section" : "the clip's auxiliary arrays"));
+      }
+      if (info.summary) {
+        Range& extent = array_extents[static_cast<std::size_t>(a)];
+        std::uint64_t& end = extent_end[static_cast<std::size_t>(a)];
+        if (end == 0 || offset < extent.offset) extent.offset = offset;
+        end = std::max(end, offset + count * sizeof(double));
+        extent.size = end - extent.offset;
       }
       if (info.contiguous) {
         if (i == 0) base[a] = offset;
@@ -541,24 +589,87 @@ void MotionIndex::Impl::check_aux() {
       }
     }
   }
+  // Summary arrays do not overlap, and every byte of SUMMARIES outside them
+  // (alignment padding) is zero: then each byte is covered by an array's
+  // checksum or by this check.
+  std::vector<Range> extents;
+  for (std::size_t a = 0; a < arrays.size(); ++a) {
+    if (arrays[a].summary && array_extents[a].size > 0) extents.push_back(array_extents[a]);
+  }
+  std::sort(extents.begin(), extents.end(),
+            [](const Range& x, const Range& y) { return x.offset < y.offset; });
+  std::uint64_t covered = summaries.offset;
+  const auto check_zero = [&](std::uint64_t from, std::uint64_t to) {
+    for (std::uint64_t b = from; b < to; ++b) {
+      if (*at(b) != 0)
+        corrupted("non-zero byte at offset " + std::to_string(b) + " between summary arrays");
+    }
+  };
+  for (const Range& extent : extents) {
+    if (extent.offset < covered) corrupted("summary arrays overlap");
+    check_zero(covered, extent.offset);
+    covered = extent.offset + extent.size;
+  }
+  check_zero(covered, summaries.offset + summaries.size);
+  array_state = std::make_unique<std::atomic<std::uint8_t>[]>(arrays.size());
+  for (std::size_t a = 0; a < arrays.size(); ++a)
+    array_state[a].store(0, std::memory_order_relaxed);
 }
 
-bool MotionIndex::Impl::clip_data_matches(std::size_t i) const {
-  const ClipEntry& clip = clips[i];
-  prefault(clip.data_offset, clip.data_size);
-  return xxhash64(at(clip.data_offset), static_cast<std::size_t>(clip.data_size)) ==
-         clip.data_checksum;
+bool MotionIndex::Impl::array_matches(std::size_t a) const {
+  const Range& extent = array_extents[a];
+  prefault(extent.offset, extent.size);
+  return xxhash64(at(extent.offset), static_cast<std::size_t>(extent.size)) == array_checksums[a];
 }
 
-void MotionIndex::Impl::verify_clip(std::size_t i) const {
-  std::atomic<std::uint8_t>& state = clip_state[i];
+void MotionIndex::Impl::verify_array(std::size_t a) const {
+  std::atomic<std::uint8_t>& state = array_state[a];
   std::uint8_t known = state.load(std::memory_order_acquire);
   if (known == 0) {
-    // Two threads may hash the same clip at once; both store the same answer.
-    known = clip_data_matches(i) ? 1 : 2;
+    // Two threads may hash the same array at once; both store the same answer.
+    known = array_matches(a) ? 1 : 2;
     state.store(known, std::memory_order_release);
   }
-  if (known == 2) corrupted(clip_label(i) + " data checksum mismatch");
+  if (known == 2) corrupted("summary array '" + arrays[a].name + "' checksum mismatch");
+}
+
+ClipParts MotionIndex::Impl::check_parts(std::size_t i, ClipParts parts) const {
+  const ClipEntry& clip = clips[i];
+  std::atomic<std::uint8_t>& state = clip_state[i];
+  std::uint8_t known = state.load(std::memory_order_acquire);
+  const ClipParts todo = parts & ~(known | (known >> 4)) & kAllClipParts;
+  if (todo != 0) {
+    // Adjacent parts are mapped in one call (prefault), then hashed one by one.
+    std::uint64_t first = clip.data_size, last = 0;
+    for (int p = 0; p < kClipParts; ++p) {
+      if ((todo & (1u << p)) == 0 || clip.parts[p].size == 0) continue;
+      first = std::min(first, clip.parts[p].at);
+      last = std::max(last, clip.parts[p].at + clip.parts[p].size);
+    }
+    if (first < last) prefault(clip.data_offset + first, last - first);
+    std::uint8_t answers = 0;
+    for (int p = 0; p < kClipParts; ++p) {
+      if ((todo & (1u << p)) == 0) continue;
+      const ClipPartRange& part = clip.parts[p];
+      const bool matches = xxhash64(at(clip.data_offset + part.at),
+                                    static_cast<std::size_t>(part.size)) == clip.part_checksums[p];
+      answers |= static_cast<std::uint8_t>(matches ? 1u << p : 1u << (4 + p));
+    }
+    // Two threads may hash the same part at once; both record the same answer.
+    known = state.fetch_or(answers, std::memory_order_acq_rel) | answers;
+  }
+  return (known >> 4) & parts;
+}
+
+void MotionIndex::Impl::verify_clip(std::size_t i, ClipParts parts) const {
+  const ClipParts bad = check_parts(i, parts);
+  if (bad == 0) return;
+  std::string which;
+  for (int p = 0; p < kClipParts; ++p) {
+    if ((bad & (1u << p)) != 0)
+      which += (which.empty() ? "" : ", ") + std::string(kClipPartNames[p]);
+  }
+  corrupted(clip_label(i) + " data checksum mismatch (" + which + ")");
 }
 
 // ---- MotionIndex ----------------------------------------------------------------
@@ -617,32 +728,29 @@ std::vector<ClipView> MotionIndex::clips_unverified() const {
 
 ClipView MotionIndex::clip(std::size_t i) const {
   ClipView view = clip_unverified(i);  // bounds-checks i
-  impl_->verify_clip(i);
+  impl_->verify_clip(i, kAllClipParts);
   return view;
 }
 
-void MotionIndex::verify_clip(std::size_t i) const {
+void MotionIndex::verify_clip(std::size_t i, ClipParts parts) const {
   (void)impl_->clips.at(i);
-  impl_->verify_clip(i);
+  impl_->verify_clip(i, parts);
 }
 
 void MotionIndex::verify() const {
+  for (std::size_t a = 0; a < impl_->arrays.size(); ++a) {
+    if (impl_->arrays[a].summary) impl_->verify_array(a);
+  }
   const std::size_t count = clip_count();
   std::atomic<std::size_t> first_bad{count};
   tbb::parallel_for(std::size_t{0}, count, [&](std::size_t i) {
-    std::atomic<std::uint8_t>& state = impl_->clip_state[i];
-    std::uint8_t known = state.load(std::memory_order_acquire);
-    if (known == 0) {
-      known = impl_->clip_data_matches(i) ? 1 : 2;
-      state.store(known, std::memory_order_release);
-    }
-    if (known == 2) {
+    if (impl_->check_parts(i, kAllClipParts) != 0) {
       std::size_t seen = first_bad.load();
       while (i < seen && !first_bad.compare_exchange_weak(seen, i)) {
       }
     }
   });
-  if (first_bad.load() < count) impl_->verify_clip(first_bad.load());
+  if (first_bad.load() < count) impl_->verify_clip(first_bad.load(), kAllClipParts);
 }
 
 const std::vector<IndexArrayInfo>& MotionIndex::arrays() const { return impl_->arrays; }
@@ -658,8 +766,17 @@ std::optional<std::size_t> MotionIndex::array_id(std::string_view name) const {
 
 std::span<const double> MotionIndex::clip_array(std::size_t i, std::size_t array_id) const {
   const std::span<const double> values = clip_array_unverified(i, array_id);
-  if (!values.empty() && !impl_->arrays[array_id].summary) impl_->verify_clip(i);
+  if (values.empty()) return values;
+  if (impl_->arrays[array_id].summary) {
+    impl_->verify_array(array_id);
+  } else {
+    impl_->verify_clip(i, kClipArrays);
+  }
   return values;
+}
+
+void MotionIndex::verify_summary(std::size_t array_id) const {
+  if (impl_->arrays.at(array_id).summary) impl_->verify_array(array_id);
 }
 
 std::span<const double> MotionIndex::clip_array_unverified(std::size_t i,

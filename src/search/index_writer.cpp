@@ -103,7 +103,7 @@ struct ClipRecord {
   std::uint32_t flags = 0;
   std::uint64_t data_offset = 0;
   std::uint64_t data_size = 0;
-  std::uint64_t data_checksum = 0;
+  std::uint64_t part_checksums[kClipParts] = {};
 };
 
 struct ArrayState {
@@ -298,7 +298,11 @@ void IndexWriter::Impl::add(const ClipView& clip, std::span<const NamedArray> na
   record.flags = has_euler ? kClipHasEuler : 0;
   record.data_offset = position;
   record.data_size = size;
-  record.data_checksum = xxhash64(block.data(), block.size());
+  for (int p = 0; p < kClipParts; ++p) {
+    const ClipPartRange part = clip_part_range(layout, size, p);
+    record.part_checksums[p] =
+        xxhash64(block.data() + part.at, static_cast<std::size_t>(part.size));
+  }
   try {
     write_all(block.data(), block.size());
   } catch (...) {
@@ -339,6 +343,7 @@ std::uint64_t IndexWriter::Impl::commit() {
   std::vector<std::uint64_t> aux_entries(static_cast<std::size_t>(clip_count * array_count * 2), 0);
   std::vector<std::uint32_t> array_flags(arrays.size(), 0);
   std::vector<std::uint64_t> array_widths(arrays.size(), 0);
+  std::vector<std::uint64_t> array_checksums(arrays.size(), 0);
   {
     std::vector<unsigned char> summary_bytes;
     const std::uint64_t summaries_at = align_up(position);
@@ -360,6 +365,7 @@ std::uint64_t IndexWriter::Impl::commit() {
       array_flags[a] = kArraySummary | (contiguous ? kArrayContiguous : 0);
       array_widths[a] = contiguous ? width : 0;
       summary_bytes.resize(static_cast<std::size_t>(align_up(summary_bytes.size())), 0);
+      const std::size_t extent_at = summary_bytes.size();  // the array's values, clip after clip
       for (std::uint64_t i = 0; i < clip_count; ++i) {
         const std::vector<double>& values = state.summary_values[i];
         if (values.empty()) continue;
@@ -369,10 +375,14 @@ std::uint64_t IndexWriter::Impl::commit() {
         aux_entries[(i * array_count + a) * 2] = summaries_at + at;
         aux_entries[(i * array_count + a) * 2 + 1] = values.size();
       }
+      array_checksums[a] =
+          xxhash64(summary_bytes.data() + extent_at, summary_bytes.size() - extent_at);
       std::vector<std::vector<double>>().swap(state.summary_values);
     }
+    // Checked array by array (the array table holds the checksums).
     sections.push_back(
         write_section(SectionKind::kSummaries, summary_bytes.data(), summary_bytes.size()));
+    sections.back().checksum = 0;
   }
   sections.push_back(write_section(SectionKind::kAux, aux_entries.data(),
                                    aux_entries.size() * sizeof(std::uint64_t)));
@@ -420,6 +430,7 @@ std::uint64_t IndexWriter::Impl::commit() {
       store_le<std::uint32_t>(record + kArrayName + 4, ref.second);
       store_le<std::uint32_t>(record + kArrayFlags, array_flags[a]);
       store_le<std::uint64_t>(record + kArrayWidth, array_widths[a]);
+      store_le<std::uint64_t>(record + kArrayChecksum, array_checksums[a]);
     }
     sections.push_back(write_section(SectionKind::kArrays, bytes.data(), bytes.size()));
   }
@@ -438,7 +449,8 @@ std::uint64_t IndexWriter::Impl::commit() {
       store_le<std::uint32_t>(record + kClipFlags, clip.flags);
       store_le<std::uint64_t>(record + kClipDataOffset, clip.data_offset);
       store_le<std::uint64_t>(record + kClipDataSize, clip.data_size);
-      store_le<std::uint64_t>(record + kClipDataChecksum, clip.data_checksum);
+      for (int p = 0; p < kClipParts; ++p)
+        store_le<std::uint64_t>(record + kClipPartChecksums + 8 * p, clip.part_checksums[p]);
     }
     sections.push_back(write_section(SectionKind::kClips, bytes.data(), bytes.size()));
   }

@@ -40,6 +40,7 @@ SearchLibrary::SearchLibrary(const MotionIndex& index) : index_(&index) {
     ids[a] = index.array_id(names[a]);
     // Arrays kept beside a clip's features are verified with them.
     if (ids[a] && !index.arrays()[*ids[a]].summary) summaries_need_verify_ = true;
+    if (ids[a]) array_ids_[a] = static_cast<long>(*ids[a]);
   }
   views->summaries.resize(views->clips.size());
   for (std::size_t i = 0; i < views->clips.size(); ++i) {
@@ -56,17 +57,46 @@ SearchLibrary::SearchLibrary(const MotionIndex& index) : index_(&index) {
 
 const ClipSummaries& SearchLibrary::summaries(std::size_t i) const {
   if (summaries_.empty()) return kNoSummaries;
-  if (summaries_need_verify_) verify(i);
+  if (index_) {
+    for (long id : array_ids_) {
+      if (id >= 0) index_->verify_summary(static_cast<std::size_t>(id));
+    }
+  }
+  if (summaries_need_verify_) verify(i, kClipArrays);
+  return summaries_[i];
+}
+
+const ClipSummaries& SearchLibrary::summaries(std::size_t i, DtwCost cost) const {
+  if (summaries_.empty()) return kNoSummaries;
+  if (index_) {
+    // rot_box and rot_seg, or pos_box and pos_seg (the order of array_ids_).
+    const int first = cost == DtwCost::kAngular ? 0 : 1;
+    bool computed = false;  // a box the engine computes from the clip's features
+    for (int a : {first, first + 2}) {
+      if (array_ids_[a] >= 0) {
+        index_->verify_summary(static_cast<std::size_t>(array_ids_[a]));
+      } else {
+        computed = true;
+      }
+    }
+    if (computed) verify(i, cost == DtwCost::kAngular ? kClipRotations : kClipPositions);
+  }
+  if (summaries_need_verify_) verify(i, kClipArrays);
   return summaries_[i];
 }
 
 const ClipView& SearchLibrary::features(std::size_t i) const {
-  verify(i);
+  verify(i, kAllClipParts);
   return clips_[i];
 }
 
-void SearchLibrary::verify(std::size_t i) const {
-  if (index_) index_->verify_clip(offset_ + i);
+const ClipView& SearchLibrary::features(std::size_t i, DtwCost cost) const {
+  verify(i, cost == DtwCost::kAngular ? kClipRotations : kClipPositions);
+  return clips_[i];
+}
+
+void SearchLibrary::verify(std::size_t i, unsigned parts) const {
+  if (index_) index_->verify_clip(offset_ + i, parts);
 }
 
 SearchLibrary SearchLibrary::slice(std::size_t begin, std::size_t end) const {

@@ -121,8 +121,9 @@ class SubsequenceEngine {
         tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
           const int c = candidates[k];
           first_bound[k] =
-              clip_box_bound_total(prepared_,
-                                   clip_box(library_.clip(c), library_.summaries(c), options_.by)) *
+              clip_box_bound_total(
+                  prepared_,
+                  clip_box(library_.clip(c), library_.summaries(c, options_.by), options_.by)) *
               bound_scale_;
         });
       }
@@ -141,7 +142,7 @@ class SubsequenceEngine {
                 ++pruned;
                 continue;
               }
-              library_.features(c);  // verified before its data is read
+              library_.features(c, options_.by);  // verified before it is read
               std::int64_t computed_cells = 0;
               kept[c] = clip_matches(c, cutoff, computed_cells);
               cells += computed_cells;
@@ -294,7 +295,7 @@ class SubsequenceEngine {
         (options_.by == DtwCost::kAngular ? clip.rotations : clip.positions).data();
     // remaining[j]: a lower bound of the cost of query frames j+1 .. n-1,
     // each of which some cell of the path still has to cover.
-    const std::vector<double> box = clip_box(clip, library_.summaries(c), options_.by);
+    const std::vector<double> box = clip_box(clip, library_.summaries(c, options_.by), options_.by);
     std::vector<double> remaining(n, 0.0);
     const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
     for (int j = n - 1; j > 0; --j) {

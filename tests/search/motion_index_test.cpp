@@ -11,11 +11,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include "index_test_support.h"
 #include "motionsim/core/error.h"
 #include "motionsim/search/index_writer.h"
+#include "motionsim/search/search_library.h"
 #include "search/index_format.h"
 #include "search/index_hash.h"
 #include "support/test_data.h"
@@ -214,10 +216,216 @@ TEST_F(MotionIndexTest, ACorruptedClipIsFoundOnFirstAccessAndNamed) {
       EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
     }
   }
-  EXPECT_THROW((void)index.clip_array(1, "envelope"), Error);
+  // The other parts of clip 1 have checksums of their own.
+  EXPECT_NO_THROW((void)index.clip_array(1, "envelope"));
+  EXPECT_NO_THROW(index.verify_clip(1, kClipPositions | kClipEuler | kClipArrays));
   EXPECT_NO_THROW((void)index.clip_array(1, "extremes"));  // summaries were verified on open
   EXPECT_NO_THROW((void)index.clip(2));
-  expect_refused(path_, "clip 1 'Walk_02'");
+  expect_refused(path_, "clip 1 'Walk_02' data checksum mismatch (rotations)");
+}
+
+// Where part `part` (ClipPart order) of clip i's block lies in the file.
+std::pair<std::uint64_t, std::uint64_t> clip_part_in_file(const std::string& path, std::size_t i,
+                                                          int part) {
+  const std::string bytes = read_bytes(path);
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  const MotionIndex index = MotionIndex::open(path);
+  const ClipView view = index.clip_unverified(i);
+  const auto sections = detail::load_le<std::uint32_t>(p + detail::kHeaderSectionCount);
+  std::uint64_t data_size = 0;
+  for (std::uint32_t s = 0; s < sections; ++s) {
+    const unsigned char* entry = p + detail::kHeaderSize + s * detail::kSectionEntrySize;
+    if (detail::load_le<std::uint32_t>(entry) ==
+        static_cast<std::uint32_t>(detail::SectionKind::kClips)) {
+      const auto offset = detail::load_le<std::uint64_t>(entry + detail::kSectionOffset);
+      data_size = detail::load_le<std::uint64_t>(p + offset + i * detail::kClipRecordSize +
+                                                 detail::kClipDataSize);
+    }
+  }
+  const detail::ClipBlockLayout layout = detail::clip_block_layout(
+      static_cast<std::uint64_t>(view.frame_count) * view.joint_count, view.has_euler());
+  const detail::ClipPartRange range = detail::clip_part_range(layout, data_size, part);
+  return {clip_data_offset(bytes, i) + range.at, range.size};
+}
+
+TEST_F(MotionIndexTest, EachPartOfAClipIsCheckedOnItsOwnWhenFirstRead) {
+  // A flipped byte in one part (rotations, Euler angles, positions, per-clip
+  // arrays) of clip 1: the index opens, the other parts read, that part and
+  // everything that reads it is refused, naming the clip and the part.
+  const std::string original = read_bytes(path_);
+  const ClipParts bits[] = {kClipRotations, kClipEuler, kClipPositions, kClipArrays};
+  const char* names[] = {"(rotations)", "(Euler angles)", "(positions)", "(auxiliary arrays)"};
+  for (int part = 0; part < detail::kClipParts; ++part) {
+    SCOPED_TRACE(names[part]);
+    write_bytes(path_, original);
+    const auto [at, size] = clip_part_in_file(path_, 1, part);
+    ASSERT_GT(size, 16u);
+    std::string bytes = original;
+    bytes[at + size / 2] ^= 0x20;
+    write_bytes(path_, bytes);
+    const MotionIndex index = MotionIndex::open(path_);
+    EXPECT_NO_THROW(index.verify_clip(1, kAllClipParts & ~bits[part]));
+    EXPECT_NO_THROW((void)index.clip(0));
+    try {
+      index.verify_clip(1, bits[part]);
+      ADD_FAILURE() << "corrupted part accepted";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("clip 1 'Walk_02' data checksum mismatch " + std::string(names[part])),
+                std::string::npos)
+          << what;
+    }
+    EXPECT_THROW((void)index.clip(1), Error);
+    EXPECT_EQ(part == 3, [&] {
+      try {
+        (void)index.clip_array(1, "envelope");
+      } catch (const Error&) {
+        return true;
+      }
+      return false;
+    }());
+    // A search reads (and so checks) what its DTW cost reads: rotations for
+    // angular, positions for position; the rerank's metrics read everything.
+    const SearchLibrary library(index);
+    EXPECT_EQ(part == 0, [&] {
+      try {
+        (void)library.features(1, DtwCost::kAngular);
+      } catch (const Error&) {
+        return true;
+      }
+      return false;
+    }());
+    EXPECT_EQ(part == 2, [&] {
+      try {
+        (void)library.features(1, DtwCost::kPosition);
+      } catch (const Error&) {
+        return true;
+      }
+      return false;
+    }());
+    EXPECT_THROW((void)library.features(1), Error);
+    expect_refused(path_, "clip 1 'Walk_02' data checksum mismatch " + std::string(names[part]));
+  }
+}
+
+TEST_F(MotionIndexTest, EverySectionButTheClipDataIsCheckedOnOpen) {
+  const std::string original = read_bytes(path_);
+  const MotionIndex index = MotionIndex::open(path_);
+  int flipped = 0;
+  for (const IndexSectionInfo& section : index.sections()) {
+    if (!section.checked_on_open || section.size == 0) continue;
+    SCOPED_TRACE(section.name);
+    std::string bytes = original;
+    bytes[section.offset + section.size / 2] ^= 0x01;
+    write_bytes(path_, bytes);
+    expect_refused(path_, section.name + " section checksum mismatch", /*verify=*/false);
+    ++flipped;
+  }
+  EXPECT_EQ(flipped, 6);  // metadata, rigs, arrays, clips, strings, aux (summaries: per array)
+}
+
+// Offset of the first section of `kind` in `bytes`.
+std::uint64_t section_offset(const std::string& bytes, detail::SectionKind kind) {
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  const auto sections = detail::load_le<std::uint32_t>(p + detail::kHeaderSectionCount);
+  for (std::uint32_t s = 0; s < sections; ++s) {
+    const unsigned char* entry = p + detail::kHeaderSize + s * detail::kSectionEntrySize;
+    if (detail::load_le<std::uint32_t>(entry) == static_cast<std::uint32_t>(kind))
+      return detail::load_le<std::uint64_t>(entry + detail::kSectionOffset);
+  }
+  ADD_FAILURE() << "no section of kind " << static_cast<int>(kind);
+  return 0;
+}
+
+bool throws_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error&) {
+    return true;
+  }
+  return false;
+}
+
+TEST(MotionIndexSummaries, EachSummaryArrayIsCheckedOnItsOwnWhenFirstRead) {
+  // The search's own arrays (rot/pos boxes and segment boxes, all summaries):
+  // a flipped value in one of them is refused when that array is first read
+  // (by an angular search for rot_*, a position search for pos_*), not on open.
+  TempDir dir;
+  const std::string path = dir.file("lib.msidx");
+  const SmallLibrary small = small_library(40);
+  {
+    IndexWriter writer(path, small_library_metadata());
+    for (const ClipFeatures& clip : small.clips) writer.add(clip.view());
+    writer.commit();
+  }
+  const std::string original = read_bytes(path);
+  const char* names[] = {"search.v1.rot_box", "search.v1.pos_box", "search.v1.rot_seg",
+                         "search.v1.pos_seg"};
+  for (const char* name : names) {
+    SCOPED_TRACE(name);
+    std::size_t id = 0, arrays = 0;
+    {
+      const MotionIndex index = MotionIndex::open(path);
+      ASSERT_TRUE(index.array_id(name).has_value());
+      id = *index.array_id(name);
+      arrays = index.arrays().size();
+      ASSERT_TRUE(index.arrays()[id].summary);
+    }
+    // Clip 2's values of the array, from its auxiliary entry.
+    const std::uint64_t entry = section_offset(original, detail::SectionKind::kAux) +
+                                (2 * arrays + id) * detail::kAuxEntrySize;
+    const auto* p = reinterpret_cast<const unsigned char*>(original.data());
+    const auto at = detail::load_le<std::uint64_t>(p + entry);
+    std::string bytes = original;
+    bytes[at + 3] ^= 0x08;
+    write_bytes(path, bytes);
+    const MotionIndex index = MotionIndex::open(path);  // not read on open
+    const bool angular = std::string(name).find(".rot_") != std::string::npos;
+    const SearchLibrary library(index);
+    EXPECT_EQ(throws_error([&] { (void)library.summaries(0, DtwCost::kAngular); }), angular);
+    EXPECT_EQ(throws_error([&] { (void)library.summaries(0, DtwCost::kPosition); }), !angular);
+    EXPECT_TRUE(throws_error([&] { (void)library.summaries(0); }));
+    EXPECT_TRUE(throws_error([&] { (void)index.clip_array(0, id); }));
+    EXPECT_NO_THROW((void)index.clip(2));  // the clip's own data is intact
+    expect_refused(path, "summary array '" + std::string(name) + "' checksum mismatch");
+  }
+}
+
+TEST_F(MotionIndexTest, ThePaddingBetweenSummaryArraysMustBeZero) {
+  // Three clips: "extremes" holds 6 values per clip, 144 bytes, then 48 bytes
+  // of padding before "first_last" (each array starts at a multiple of 64).
+  SmallLibrary three = library_;
+  three.clips.resize(3);
+  three.arrays.resize(3);
+  write_small_library(path_, three);
+  const std::string original = read_bytes(path_);
+  std::size_t id = 0, arrays = 0;
+  {
+    const MotionIndex index = MotionIndex::open(path_);
+    id = *index.array_id("extremes");
+    arrays = index.arrays().size();
+  }
+  const auto* p = reinterpret_cast<const unsigned char*>(original.data());
+  const std::uint64_t entry = section_offset(original, detail::SectionKind::kAux) +
+                              (2 * arrays + id) * detail::kAuxEntrySize;
+  const std::uint64_t end = detail::load_le<std::uint64_t>(p + entry) +
+                            detail::load_le<std::uint64_t>(p + entry + 8) * sizeof(double);
+  ASSERT_NE(end % 64, 0u);
+  std::string bytes = original;
+  ASSERT_EQ(bytes[end], '\0');
+  bytes[end] = 1;
+  write_bytes(path_, bytes);
+  expect_refused(path_, "between summary arrays", /*verify=*/false);
+}
+
+TEST_F(MotionIndexTest, RefusesAVersion1FileSayingHowToRebuildIt) {
+  std::string bytes = read_bytes(path_);
+  bytes[detail::kHeaderVersion] = 1;
+  write_bytes(path_, bytes);
+  expect_refused(path_,
+                 "motionsim index format version 1, which this build no longer reads (it reads "
+                 "version 2); rebuild it from its source files with `motionsim index build`",
+                 /*verify=*/false);
 }
 
 TEST_F(MotionIndexTest, VerificationFromManyThreadsAgrees) {
@@ -289,9 +497,9 @@ TEST_F(MotionIndexTest, RefusesTrailingBytes) {
 
 TEST_F(MotionIndexTest, RefusesAFutureVersionNamingBothVersions) {
   std::string bytes = read_bytes(path_);
-  bytes[detail::kHeaderVersion] = 2;
+  bytes[detail::kHeaderVersion] = 3;
   write_bytes(path_, bytes);
-  expect_refused(path_, "format version 2; this build reads version 1");
+  expect_refused(path_, "format version 3; this build reads version 2");
 }
 
 TEST_F(MotionIndexTest, RefusesBigEndianFiles) {
@@ -327,7 +535,7 @@ TEST(MotionIndexRefusals, RefusesAHeaderWithAValidChecksumButImpossibleSections)
   auto* p = reinterpret_cast<unsigned char*>(bytes.data());
   std::memcpy(p, detail::kIndexMagic, 8);
   detail::store_le<std::uint32_t>(p + detail::kHeaderByteOrder, detail::kByteOrderMark);
-  detail::store_le<std::uint32_t>(p + detail::kHeaderVersion, 1);
+  detail::store_le<std::uint32_t>(p + detail::kHeaderVersion, kIndexFormatVersion);
   detail::store_le<std::uint32_t>(p + detail::kHeaderHeaderSize, 64);
   detail::store_le<std::uint32_t>(p + detail::kHeaderSectionCount, 1);
   detail::store_le<std::uint64_t>(p + detail::kHeaderFileSize, bytes.size());

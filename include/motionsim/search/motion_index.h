@@ -6,10 +6,12 @@
 // size) and the checksums of the small sections (metadata, rigs, array
 // table, clip directory, strings, auxiliary directory, summaries), and
 // validates every directory entry against the file, so nothing a clip view
-// points to can lie outside the mapping. A clip's data (its features and its
-// per-clip auxiliary arrays) is verified against its own checksum on first
-// access, once: opening a library of 10,000 clips reads a few megabytes, not
-// the whole file, and a search that prunes a clip never reads its data.
+// points to can lie outside the mapping. A clip's data is verified part by
+// part (rotations, Euler angles, positions, per-clip auxiliary arrays: each
+// has its own checksum) on first access, once: opening a library of 10,000
+// clips reads a few megabytes, not the whole file, a search that prunes a
+// clip never reads its data, and an angular search hashes the rotations of
+// the clips it reads, not their positions or Euler angles.
 //
 // Every failure is an Error(kInvalidInput) whose path is the index file and
 // whose message is one line (for a bad clip: which clip).
@@ -30,7 +32,17 @@
 namespace motionsim {
 
 // The format version this build writes and the newest it reads.
-inline constexpr std::uint32_t kIndexFormatVersion = 1;
+// (Version 2: a checksum per part of each clip's data; version 1 files are
+// refused with a line saying to rebuild them.)
+inline constexpr std::uint32_t kIndexFormatVersion = 2;
+
+// The parts of a clip's data, each verified on its own: a set of these bits.
+using ClipParts = unsigned;
+inline constexpr ClipParts kClipRotations = 1u << 0;
+inline constexpr ClipParts kClipEuler = 1u << 1;
+inline constexpr ClipParts kClipPositions = 1u << 2;
+inline constexpr ClipParts kClipArrays = 1u << 3;  // the clip's non-summary auxiliary arrays
+inline constexpr ClipParts kAllClipParts = 0xfu;
 
 // What a library was built with, stored once per index.
 struct IndexMetadata {
@@ -63,7 +75,8 @@ struct IndexSectionInfo {
   std::string name;  // "metadata", "summaries", "clip data", ...
   std::uint64_t offset = 0;
   std::uint64_t size = 0;
-  bool checked_on_open = true;  // false: the clip data, checked clip by clip on first use
+  bool checked_on_open = true;      // false: checked piece by piece when first read
+  std::string checked = "on open";  // or "per clip part on first use", "per array on first use"
 };
 
 class MotionIndex {
@@ -96,24 +109,28 @@ class MotionIndex {
   ClipView clip_unverified(std::size_t i) const;
   std::vector<ClipView> clips_unverified() const;
 
-  // Verifies clip i's data once (no-op when already verified). Throws as clip().
-  void verify_clip(std::size_t i) const;
+  // Verifies the given parts of clip i's data, each once (no-op for a part
+  // already verified). Throws as clip(), naming the part.
+  void verify_clip(std::size_t i, ClipParts parts = kAllClipParts) const;
   // Verifies every clip (in parallel); throws for the lowest-numbered bad one.
   void verify() const;
 
   // Auxiliary arrays (search_summaries): the names the index holds, and
   // clip i's array of that name, empty when clip i has none. An array kept
-  // beside the clip's features is verified with them (as clip(i)).
+  // beside the clip's features is verified with the clip's other such
+  // arrays (the kClipArrays part).
   const std::vector<IndexArrayInfo>& arrays() const;
   // The file's sections: what opening reads and hashes, and what it leaves
   // for first use (`index info` prints them).
   const std::vector<IndexSectionInfo>& sections() const;
   std::optional<std::size_t> array_id(std::string_view name) const;
   std::span<const double> clip_array(std::size_t i, std::size_t array_id) const;
+  // Verifies a summary array (all clips' values) once; no-op for other
+  // arrays. Throws Error(kInvalidInput) naming the file and the array.
+  void verify_summary(std::size_t array_id) const;
   std::span<const double> clip_array(std::size_t i, std::string_view name) const;
-  // The same span without verifying clip i's data (in bounds, values not yet
-  // checked when the array is kept beside the features): SearchLibrary
-  // verifies before it reads.
+  // The same span without verifying it (in bounds, values not yet checked):
+  // SearchLibrary verifies before it reads.
   std::span<const double> clip_array_unverified(std::size_t i, std::size_t array_id) const;
   // A contiguous summary: clip_count() * width values, clip i's at
   // [i * width, (i + 1) * width). Empty when `name` is not contiguous.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "motionsim/search/clip_features.h"
+#include "motionsim/warp/dynamic_time_warp.h"
 
 namespace motionsim {
 
@@ -32,9 +33,10 @@ class SearchLibrary {
   // per clip, or none). The spans must outlive the library.
   SearchLibrary(std::span<const ClipView> clips, std::span<const ClipSummaries> summaries = {});
   // The clips of an open index, its stored summaries by array id (looked up
-  // once), each clip's data verified against its checksum the first time
+  // once), each summary array verified against its checksum the first time
+  // summaries(i) asks for it, each part of a clip's data the first time
   // features(i) (or, for an index that keeps segment boxes beside the clip
-  // data, summaries(i)) is asked for it. `index` must outlive the library.
+  // data, summaries(i)) asks for it. `index` must outlive the library.
   explicit SearchLibrary(const MotionIndex& index);
 
   std::size_t size() const { return clips_.size(); }
@@ -43,18 +45,24 @@ class SearchLibrary {
   // joints) are safe to read; an index's feature values are not verified.
   std::span<const ClipView> clips() const { return clips_; }
   const ClipView& clip(std::size_t i) const { return clips_[i]; }
-  // Clip i's summaries (all empty when the library has none).
+  // Clip i's summaries (all empty when the library has none), all verified.
   const ClipSummaries& summaries(std::size_t i) const;
+  // The same, with only what a search under `cost` reads verified: the
+  // rotation boxes (angular) or the position boxes (position).
+  const ClipSummaries& summaries(std::size_t i, DtwCost cost) const;
   // Clip i with its feature data checked; throws Error(kInvalidInput) naming
   // the index and the clip when its checksum does not match.
   const ClipView& features(std::size_t i) const;
+  // Clip i with only what a DTW under `cost` reads checked: its rotations
+  // (angular) or positions (position). Its other arrays are not to be read.
+  const ClipView& features(std::size_t i, DtwCost cost) const;
 
   // Clips [begin, end) as a library of their own (clip 0 is clip `begin`).
   SearchLibrary slice(std::size_t begin, std::size_t end) const;
 
  private:
   SearchLibrary() = default;
-  void verify(std::size_t i) const;
+  void verify(std::size_t i, unsigned parts) const;
 
   std::shared_ptr<const void> owned_;  // an index's views and summaries
   std::span<const ClipView> clips_;
@@ -62,6 +70,8 @@ class SearchLibrary {
   const MotionIndex* index_ = nullptr;
   std::size_t offset_ = 0;              // index clip number of clip 0
   bool summaries_need_verify_ = false;  // segment boxes stored in the clip data
+  // The index's array ids of rot_box, pos_box, rot_seg, pos_seg (-1: absent).
+  long array_ids_[4] = {-1, -1, -1, -1};
 };
 
 }  // namespace motionsim
