@@ -103,7 +103,7 @@ TEST_F(IndexCli, InfoDescribesTheLibrary) {
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const nlohmann::json json = nlohmann::json::parse(result.out);
   EXPECT_EQ(json["index"], library);
-  EXPECT_EQ(json["format_version"], 1);
+  EXPECT_EQ(json["format_version"], 2);
   EXPECT_EQ(json["clip_count"], 3);
   EXPECT_EQ(json["frames"], 13 + 14 + 15);
   EXPECT_EQ(json["joint_count"], 8);
@@ -132,7 +132,11 @@ TEST_F(IndexCli, InfoDescribesTheLibrary) {
   }
   EXPECT_LE(section_bytes, fs::file_size(library));
   EXPECT_TRUE(per_clip);
-  EXPECT_NE(text.out.find("B/frame, checked per clip on first use"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("clip data: "), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("B/frame, checked per clip part on first use"), std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("B/frame, checked per array on first use"), std::string::npos)
+      << text.out;
 }
 
 TEST_F(IndexCli, AddAppendsInPlaceAndReportsDuplicates) {
@@ -280,7 +284,10 @@ const BadLibrary kBadLibraries[] = {
      },
      "clip 0 'Walk_01'"},
     {"future.msidx", [](const std::string& v) { return set_u32(v, 12, 7); },
-     "format version 7; this build reads version 1"},
+     "format version 7; this build reads version 2"},
+    {"version_1.msidx", [](const std::string& v) { return set_u32(v, 12, 1); },
+     "format version 1, which this build no longer reads (it reads version 2); rebuild it from "
+     "its source files with `motionsim index build`"},
     {"big_endian.msidx", [](const std::string& v) { return set_u32(v, 8, 0x04030201); },
      "big-endian"},
     {"foreign.msidx", [](const std::string&) { return cli::paper_rig_bvh(3); },

@@ -1,5 +1,7 @@
 #include "serve/server.h"
 
+#include <malloc.h>
+
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -16,6 +18,14 @@
 
 namespace motionsim::cli::serve {
 namespace {
+
+// glibc gives each thread that allocates its own malloc arena, up to 8 per
+// core: with --workers 32 and the search threads, a server's freed memory
+// stayed spread over ~16 arenas and its anonymous memory grew for minutes
+// under load (23 -> 108 MB over 180 s of the docs/serve.md load test, still
+// rising), with 2 arenas it levels off at about 33 MB after 20 s at the same
+// throughput (docs/serve.md, "Under load"). Set before any thread starts.
+constexpr int kMallocArenas = 2;
 
 // httplib's pool, telling the connection guard which connections still wait
 // for a worker.
@@ -79,6 +89,9 @@ void add_common_handling(httplib::Server& server, const ServeOptions& options) {
 void run_server(const ServeOptions& options) {
   check_serve_options(options);
   const auto started = std::chrono::steady_clock::now();
+#ifdef M_ARENA_MAX
+  (void)mallopt(M_ARENA_MAX, kMallocArenas);
+#endif
   // Before any thread exists, so every thread inherits the blocked signals.
   std::unique_ptr<httplib::Server> server = std::make_unique<httplib::Server>();
   StopSignals signals([&server](int signal_number) {
