@@ -144,6 +144,9 @@ struct MotionIndex::Impl {
   std::vector<Range> array_extents;
   std::vector<std::uint64_t> array_checksums;
   std::unique_ptr<std::atomic<std::uint8_t>[]> array_state;
+  // One hash per array: the threads of a search all ask for the same arrays
+  // at once, and the later ones wait for the first one's answer.
+  std::unique_ptr<std::once_flag[]> array_once;
   mutable std::once_flag sources_once;
   mutable std::unordered_map<std::string_view, std::size_t> sources;
 
@@ -614,6 +617,7 @@ void MotionIndex::Impl::check_aux() {
   array_state = std::make_unique<std::atomic<std::uint8_t>[]>(arrays.size());
   for (std::size_t a = 0; a < arrays.size(); ++a)
     array_state[a].store(0, std::memory_order_relaxed);
+  array_once = std::make_unique<std::once_flag[]>(arrays.size());
 }
 
 bool MotionIndex::Impl::array_matches(std::size_t a) const {
@@ -626,9 +630,9 @@ void MotionIndex::Impl::verify_array(std::size_t a) const {
   std::atomic<std::uint8_t>& state = array_state[a];
   std::uint8_t known = state.load(std::memory_order_acquire);
   if (known == 0) {
-    // Two threads may hash the same array at once; both store the same answer.
-    known = array_matches(a) ? 1 : 2;
-    state.store(known, std::memory_order_release);
+    std::call_once(array_once[a],
+                   [&] { state.store(array_matches(a) ? 1 : 2, std::memory_order_release); });
+    known = state.load(std::memory_order_acquire);
   }
   if (known == 2) corrupted("summary array '" + arrays[a].name + "' checksum mismatch");
 }

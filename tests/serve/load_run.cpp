@@ -58,6 +58,7 @@ std::string LoadReport::json() const {
   out["searches"] = searches;
   out["errors"] = errors;
   out["retried"] = retried;
+  out["retry_details"] = retry_details;
   nlohmann::json by_status = nlohmann::json::object();
   for (const auto& [status, count] : statuses) by_status[std::to_string(status)] = count;
   out["statuses"] = by_status;
@@ -108,6 +109,9 @@ LoadReport run_load(const LoadPlan& plan) {
       std::vector<double> mine, my_searches;
       std::map<int, std::int64_t> statuses;
       std::int64_t my_retries = 0;
+      std::vector<std::string> my_details;
+      int on_connection = 0;  // replies on the current connection
+      Clock::time_point last_reply = Clock::now();
       std::string first_error;
       while (Clock::now() < end) {
         const unsigned kind = rng() % 10;
@@ -119,16 +123,26 @@ LoadReport run_load(const LoadPlan& plan) {
         const auto send = [&] {
           return kind < 8 ? client.Post("/api/search", body, "application/json") : client.Get(get);
         };
+        const double idle_ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - last_reply).count();
         httplib::Result result = send();
-        // A reused keep-alive connection that the server closed as the
-        // request went out gives no reply at all; browsers send such a
-        // request again on a new connection, and so does this client, once,
-        // counting it (httplib 0.11's server closes connections so now and
-        // then: 0-7 of 2,500 requests in the CI run).
+        // A request that gets no reply at all is sent again once on a new
+        // connection, as browsers do, and counted with what httplib said
+        // and where it happened (retry_details). The drops seen before were
+        // first requests on fresh connections whose handshake had overflowed
+        // httplib's listen backlog of 5 (docs/serve.md); the server now
+        // widens it.
         if (!result) {
           ++my_retries;
+          my_details.push_back(httplib::to_string(result.error()) + " after " +
+                               std::to_string(on_connection) + " replies, idle " +
+                               std::to_string(static_cast<int>(idle_ms)) + " ms");
+          on_connection = 0;
           result = send();
         }
+        last_reply = Clock::now();
+        ++on_connection;
+        if (result && result->get_header_value("Connection") == "close") on_connection = 0;
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         const int status = result ? result->status : -1;
         ++statuses[status];
@@ -147,6 +161,7 @@ LoadReport run_load(const LoadPlan& plan) {
         if (status != 200) report.errors += count;
       }
       report.retried += my_retries;
+      report.retry_details.insert(report.retry_details.end(), my_details.begin(), my_details.end());
       if (report.first_error.empty()) report.first_error = first_error;
     });
   }

@@ -28,6 +28,10 @@ struct LoadReport {
   std::int64_t searches = 0;
   std::int64_t errors = 0;   // no reply, or a status other than 200
   std::int64_t retried = 0;  // requests sent again after no reply on a reused connection
+  // For each retried request: httplib's error, the requests answered on the
+  // connection before it, and how long the client had left the connection
+  // idle since the last reply (ms): what tells a server-side close apart.
+  std::vector<std::string> retry_details;
   std::map<int, std::int64_t> statuses;  // -1: no reply
   double seconds = 0.0;
   double per_second = 0.0;

@@ -36,8 +36,9 @@ TEST(ServeLoad, ThirtyTwoClientsOfMixedSearchesWithoutErrors) {
   const LoadReport report = run_load(plan);
   std::cout << report.json() << "\n";
   EXPECT_EQ(report.errors, 0) << report.first_error;
-  // Requests sent again after a dropped keep-alive connection: rare (a few
-  // in thousands), never more than 1 %.
+  // Requests sent again after getting no reply: none expected since the
+  // server widened its listen backlog (docs/serve.md); a machine's own
+  // network hiccup may still cost one, never more than 1 %.
   EXPECT_LT(report.retried * 100, report.requests) << report.json();
   EXPECT_GT(report.searches, 32);
   EXPECT_EQ(report.statuses.count(-1), 0u);

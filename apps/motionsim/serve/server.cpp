@@ -122,9 +122,13 @@ void run_server(const ServeOptions& options) {
   add_common_handling(*server, options);
   // SO_REUSEADDR only (a restart may bind at once), not httplib's default
   // SO_REUSEPORT, which would let a second server share the port unnoticed.
-  server->set_socket_options([](socket_t sock) {
+  // The callback sees the listening socket (httplib calls it for that one
+  // only), kept to widen its backlog below.
+  socket_t listening = INVALID_SOCKET;
+  server->set_socket_options([&listening](socket_t sock) {
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    listening = sock;
   });
 
   const int port = options.port == 0
@@ -135,6 +139,13 @@ void run_server(const ServeOptions& options) {
                                        std::to_string(options.port) +
                                        " (in use, or not an address of this machine)");
   }
+  // httplib 0.11 listens with a backlog of 5 (CPPHTTPLIB_LISTEN_BACKLOG,
+  // compiled into Debian's library): 32 clients connecting at once overflowed
+  // it (the kernel's ListenOverflows counter rose by 6 at the start of every
+  // load run), and a connection whose handshake the kernel had dropped now
+  // and then lost its first request (the load test's "no reply" on a fresh
+  // connection). listen() again on a listening socket only resizes its queue.
+  if (listening != INVALID_SOCKET) (void)::listen(listening, SOMAXCONN);
   ConnectionGuard guard(port, std::chrono::seconds(options.request_timeout_s));
   const std::size_t workers = static_cast<std::size_t>(options.workers);
   server->new_task_queue = [workers, &guard] { return new GuardedPool(workers, guard); };

@@ -4,9 +4,10 @@
 //
 // Opening checks the header (magic, byte order, format version, declared
 // size) and the checksums of the small sections (metadata, rigs, array
-// table, clip directory, strings, auxiliary directory, summaries), and
-// validates every directory entry against the file, so nothing a clip view
-// points to can lie outside the mapping. A clip's data is verified part by
+// table, clip directory, strings, auxiliary directory), and validates every
+// directory entry against the file, so nothing a clip view points to can lie
+// outside the mapping. Each summary array is verified (all clips' values at
+// once) when first read. A clip's data is verified part by
 // part (rotations, Euler angles, positions, per-clip auxiliary arrays: each
 // has its own checksum) on first access, once: opening a library of 10,000
 // clips reads a few megabytes, not the whole file, a search that prunes a
@@ -64,7 +65,7 @@ struct IndexMetadata {
 // Where an auxiliary array name is stored.
 struct IndexArrayInfo {
   std::string name;
-  bool summary = false;     // in the summaries section (verified on open)
+  bool summary = false;     // in the summaries section (verified per array on first read)
   bool contiguous = false;  // summary held by every clip with the same width,
                             // laid out clip after clip (MotionIndex::summary)
   std::size_t width = 0;    // values per clip when contiguous, else 0

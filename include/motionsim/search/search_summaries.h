@@ -29,12 +29,12 @@ namespace motionsim {
 struct NamedArray {
   std::string name;  // non-empty, at most 255 bytes, unique per clip
   std::vector<double> values;
-  // true: the index stores this array in its summaries section, which is
-  // verified when the index is opened and, when every clip has the array
-  // with the same length, laid out contiguously across clips
-  // (MotionIndex::summary). Meant for small per-clip values a first cheap
-  // bound reads for every clip. false: stored beside the clip's features,
-  // verified with them on first access.
+  // true: the index stores this array in its summaries section, all clips'
+  // values together, verified as a whole when first read and, when every
+  // clip has the array with the same length, laid out contiguously across
+  // clips (MotionIndex::summary). Meant for small per-clip values a first
+  // cheap bound reads for every clip. false: stored beside the clip's
+  // features (the block's auxiliary-arrays part), verified on first access.
   bool summary = false;
 };
 
