@@ -53,7 +53,7 @@ void expect_same_rotation(const Eigen::Quaterniond& actual, const Eigen::Quatern
       << "actual " << actual.coeffs().transpose() << ", expected " << expected.coeffs().transpose();
 }
 
-// Parsing `text` must fail with kInvalidInput naming the file and `line`,
+// Parsing `text` must fail with kCorruptInput naming the file and `line`,
 // with `reason` in the message.
 void expect_parse_error(const std::string& text, int line, const std::string& reason) {
   try {

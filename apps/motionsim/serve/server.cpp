@@ -1,5 +1,7 @@
 #include "serve/server.h"
 
+#include <malloc.h>
+
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -16,6 +18,14 @@
 
 namespace motionsim::cli::serve {
 namespace {
+
+// glibc gives each thread that allocates its own malloc arena, up to 8 per
+// core: with --workers 32 and the search threads, a server's freed memory
+// stayed spread over ~16 arenas and its anonymous memory grew for minutes
+// under load (23 -> 108 MB over 180 s of the docs/serve.md load test, still
+// rising), with 2 arenas it levels off at about 33 MB after 20 s at the same
+// throughput (docs/serve.md, "Under load"). Set before any thread starts.
+constexpr int kMallocArenas = 2;
 
 // httplib's pool, telling the connection guard which connections still wait
 // for a worker.
@@ -79,6 +89,9 @@ void add_common_handling(httplib::Server& server, const ServeOptions& options) {
 void run_server(const ServeOptions& options) {
   check_serve_options(options);
   const auto started = std::chrono::steady_clock::now();
+#ifdef M_ARENA_MAX
+  (void)mallopt(M_ARENA_MAX, kMallocArenas);
+#endif
   // Before any thread exists, so every thread inherits the blocked signals.
   std::unique_ptr<httplib::Server> server = std::make_unique<httplib::Server>();
   StopSignals signals([&server](int signal_number) {
@@ -109,9 +122,13 @@ void run_server(const ServeOptions& options) {
   add_common_handling(*server, options);
   // SO_REUSEADDR only (a restart may bind at once), not httplib's default
   // SO_REUSEPORT, which would let a second server share the port unnoticed.
-  server->set_socket_options([](socket_t sock) {
+  // The callback sees the listening socket (httplib calls it for that one
+  // only), kept to widen its backlog below.
+  socket_t listening = INVALID_SOCKET;
+  server->set_socket_options([&listening](socket_t sock) {
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    listening = sock;
   });
 
   const int port = options.port == 0
@@ -122,6 +139,13 @@ void run_server(const ServeOptions& options) {
                                                  std::to_string(options.port) +
                                                  " (in use, or not an address of this machine)");
   }
+  // httplib 0.11 listens with a backlog of 5 (CPPHTTPLIB_LISTEN_BACKLOG,
+  // compiled into Debian's library): 32 clients connecting at once overflowed
+  // it (the kernel's ListenOverflows counter rose by 6 at the start of every
+  // load run), and a connection whose handshake the kernel had dropped now
+  // and then lost its first request (the load test's "no reply" on a fresh
+  // connection). listen() again on a listening socket only resizes its queue.
+  if (listening != INVALID_SOCKET) (void)::listen(listening, SOMAXCONN);
   ConnectionGuard guard(port, std::chrono::seconds(options.request_timeout_s));
   const std::size_t workers = static_cast<std::size_t>(options.workers);
   server->new_task_queue = [workers, &guard] { return new GuardedPool(workers, guard); };

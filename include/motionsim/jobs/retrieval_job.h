@@ -97,9 +97,9 @@ struct RetrievalProgress {
   std::function<void(std::size_t)> advance;
 };
 
-// Throws Error(kUsage) listing every problem of the request, the manifest
+// Throws Error(kInvalidArgument) listing every problem of the request, the manifest
 // reader's and label_takes' errors (naming the manifest), MotionIndex::open's,
-// and Error(kInvalidInput) when no class has two labelled clips.
+// and Error(kCorruptInput) when no class has two labelled clips.
 RetrievalResult run_retrieval(const RetrievalRequest& request,
                               const RetrievalProgress* progress = nullptr);
 

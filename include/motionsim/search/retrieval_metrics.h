@@ -32,7 +32,7 @@ struct RetrievalScores {
 
 // `relevant[i]`: whether the list's entry of rank i + 1 is relevant (entries
 // past `cutoff` are ignored; a list shorter than `cutoff` counts its missing
-// entries as not relevant). Throws Error(kUsage) for cutoff < 1 or
+// entries as not relevant). Throws Error(kInvalidArgument) for cutoff < 1 or
 // relevant_total < 1.
 RetrievalScores retrieval_scores(std::span<const std::uint8_t> relevant, int relevant_total,
                                  int cutoff);

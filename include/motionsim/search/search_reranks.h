@@ -27,7 +27,7 @@ struct RerankedSearch {
 };
 
 // Clip mode only; options.rerank must be empty (the metrics are given
-// here) and every metric a correlation (Error(kUsage) otherwise); throws as
+// here) and every metric a correlation (Error(kInvalidArgument) otherwise); throws as
 // search_library does, and Error(kIncompatible) when a metric needs Euler
 // angles that the query or a shortlisted clip lacks.
 RerankedSearch search_library_reranks(const ClipView& query, const SearchLibrary& library,
