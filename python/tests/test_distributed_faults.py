@@ -45,7 +45,7 @@ def traced_cluster(tmp_path, monkeypatch, request):
 
 def kill_one_worker_mid_task(client, trace, run):
     """Runs run() in a thread and SIGKILLs one of the two worker processes
-    while it runs a task, once it has delivered two. Returns (the run's
+    while it runs a task, once it has computed two. Returns (the run's
     result, the victim's pid, the key of the task in flight)."""
     pids = client.run(os.getpid)
     victim = sorted(pids.values())[0]
@@ -59,7 +59,7 @@ def kill_one_worker_mid_task(client, trace, run):
 
     runner = threading.Thread(target=target, daemon=True)
     runner.start()
-    # Wait until the victim has delivered work and is running another task.
+    # Wait until the victim has computed work and is running another task.
     deadline = time.monotonic() + TIMEOUT
     while True:
         assert time.monotonic() < deadline, "the victim never started a second task"
@@ -92,8 +92,11 @@ def check_only_unfinished_tasks_reran(trace, victim, in_flight, stats):
     for key in reran:
         assert key in started_on_victim and delivered_by[key] != victim, key
         assert starts[key] == 2, key
+    # What the victim delivered ran once. (It may have delivered nothing: its
+    # trace's "end" means computed, and results it held when it was killed
+    # are computed again elsewhere, as the reran check above allows.)
     by_victim = {key for key, pid in delivered_by.items() if pid == victim}
-    assert len(by_victim) >= 1 and all(starts[key] == 1 for key in by_victim)
+    assert all(starts[key] == 1 for key in by_victim)
     # At most the task in flight and results finished but not yet collected
     # at the moment of the kill: a small part of the run.
     assert len(reran) <= 3 < stats.tasks

@@ -231,7 +231,13 @@ std::vector<double> ClipEngine::bounds(int c) {
   return out;
 }
 
+void ClipEngine::keep_alignments() {
+  keep_alignments_ = true;
+  kept_alignments_.assign(library_.clips().size(), {});
+}
+
 std::vector<int> ClipEngine::alignment(int c) {
+  if (keep_alignments_ && !kept_alignments_[c].empty()) return kept_alignments_[c];
   library_.features(c, options_.by);  // what the DTW reads, verified before it is read
   Workspace work;
   const BandGeometry& g = geometry_.at(library_.clip(c).frame_count);
@@ -284,6 +290,7 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
   }
   const DtwResult warp = run_dtw_on_cells(g, work);
   const double distance = aligned_distance(clip, query_, warp.input_frame_of_target, options_.by);
+  if (keep_alignments_) kept_alignments_[c] = warp.input_frame_of_target;
   if (probe && envelope >= 0.0) probe_.record(envelope, distance);
   return distance;
 }

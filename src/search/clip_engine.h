@@ -132,6 +132,12 @@ class ClipEngine {
   // The first library frame matched to each query frame (full DTW of one clip).
   std::vector<int> alignment(int c);
 
+  // From now on run() keeps the alignment of every clip whose DTW it
+  // computes, and alignment(c) returns it instead of running that DTW again
+  // (the same cells, so the same path): a rerank aligns its shortlist, every
+  // clip of which run() has just aligned. Each kept path is n ints.
+  void keep_alignments();
+
  private:
   // The distance of clip c, or +inf with `out_stage` set to the bound that pruned it.
   // `probe`: one of the first candidates met; its envelope bound is
@@ -204,6 +210,10 @@ class ClipEngine {
   double scale_ = 0.0;
   double cell_slack_ = 0.0;
   EnvelopeProbe probe_;
+  // keep_alignments: per clip, its path once its DTW was computed (each
+  // clip is evaluated by one thread, once, so its slot needs no lock).
+  bool keep_alignments_ = false;
+  std::vector<std::vector<int>> kept_alignments_;
 };
 
 }  // namespace motionsim::detail::clip_mode

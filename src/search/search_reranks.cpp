@@ -34,6 +34,7 @@ RerankedSearch search_library_reranks(const ClipView& query, const SearchLibrary
   const std::size_t capacity = static_cast<std::size_t>(shortlist_size(options));
   std::optional<detail::clip_mode::ClipEngine> engine;
   detail::run_in_arena(options.threads, [&] { engine.emplace(query, library, options); });
+  engine->keep_alignments();  // the shortlist's paths, for its scoring below
   for (const detail::clip_mode::Ranked& r : engine->run(capacity, out.stats)) {
     out.shortlist.push_back(
         {r.clip, 0, library.clip(r.clip).frame_count - 1, r.distance, std::nullopt});

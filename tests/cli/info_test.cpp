@@ -44,7 +44,7 @@ class InfoCli : public ::testing::Test {
     std::smatch m;
     while (std::getline(lines, line)) {
       if (std::regex_match(line, m, joint_line)) {
-        char name[16];
+        char name[24];  // "joint_" and any int
         std::snprintf(name, sizeof name, "joint_%02d", next++);
         line = m[1].str() + m[2].str() + " " + name;
       }
