@@ -7,6 +7,8 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/index_reader.cpp
   src/search/index_verify.cpp
   src/search/index_writer.cpp
+  src/search/index_add.cpp
+  src/search/index_commit.cpp
   src/search/search_library.cpp
   src/search/search_summaries.cpp
   src/search/search_bounds.cpp
