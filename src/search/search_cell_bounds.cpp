@@ -1,0 +1,229 @@
+// The per-cell and per-joint kernels of the search's lower bounds: the
+// angular cell bound rows of stage 5 and the per-joint best-match blocks of
+// stage 4, each with a portable build and an AVX-512 one chosen at run time
+// (docs/search.md, "Clip mode: the lower bounds").
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "search/search_bounds.h"
+#include "warp/dtw_cost.h"
+
+namespace motionsim::detail {
+
+namespace {
+
+constexpr double kCellBoundScale = (4.0 / std::numbers::pi) * (1.0 - kCellBoundShrink);
+
+// The portable row: exact square roots (the compiler vectorizes the loop
+// over columns for each build of target_clones).
+__attribute__((target_clones("avx2", "default"))) void angular_cell_bound_row_generic(
+    const double* input, const double* columns, std::size_t stride, int joints, int lo, int hi,
+    double* column_min, double* sum) {
+  const int count = hi - lo + 1;
+  for (int k = 0; k < count; ++k) sum[k] = 0.0;
+  for (int q = 0; q < joints; ++q) {
+    const double a0 = input[4 * q], a1 = input[4 * q + 1], a2 = input[4 * q + 2],
+                 a3 = input[4 * q + 3];
+    const double* b0 = columns + (static_cast<std::size_t>(q) * 4 + 0) * stride + lo;
+    const double* b1 = columns + (static_cast<std::size_t>(q) * 4 + 1) * stride + lo;
+    const double* b2 = columns + (static_cast<std::size_t>(q) * 4 + 2) * stride + lo;
+    const double* b3 = columns + (static_cast<std::size_t>(q) * 4 + 3) * stride + lo;
+    for (int k = 0; k < count; ++k) {
+      const double x = std::fabs(a0 * b0[k] + a1 * b1[k] + a2 * b2[k] + a3 * b3[k]) + kDotSlack;
+      const double z = 0.5 - 0.5 * (x < 1.0 ? x : 1.0);
+      sum[k] += std::sqrt(z) * (1.0 + z * (1.0 / 6.0 + z * (3.0 / 40.0)));
+    }
+  }
+  for (int k = 0; k < count; ++k) {
+    const double v = sum[k] * kCellBoundScale;
+    column_min[lo + k] = column_min[lo + k] < v ? column_min[lo + k] : v;
+  }
+}
+
+#if defined(__x86_64__)
+// AVX-512: eight columns at a time, sqrt(z) as z * rsqrt14(z) (relative
+// error below 2^-14 = 6.1e-5, inside kCellBoundShrink); z = 0 gives 0 (the
+// estimate is taken of max(z, 1e-300), finite).
+__attribute__((target("avx512f"))) void angular_cell_bound_row_avx512(const double* input,
+                                                                      const double* columns,
+                                                                      std::size_t stride,
+                                                                      int joints, int lo, int hi,
+                                                                      double* column_min) {
+  const int count = hi - lo + 1;
+  const __m512d one = _mm512_set1_pd(1.0);
+  const __m512d half = _mm512_set1_pd(0.5);
+  const __m512d slack = _mm512_set1_pd(kDotSlack);
+  const __m512d tiny = _mm512_set1_pd(1e-300);
+  const __m512d c1 = _mm512_set1_pd(1.0 / 6.0);
+  const __m512d c2 = _mm512_set1_pd(3.0 / 40.0);
+  const __m512d scale = _mm512_set1_pd(kCellBoundScale);
+  const __m512i abs_mask = _mm512_set1_epi64(0x7fffffffffffffffLL);
+  // The maskz_ forms with every lane set: the plain ones pass an undefined
+  // vector that GCC 12 warns about.
+  const __mmask8 all = 0xff;
+  for (int k = 0; k < count; k += 8) {
+    const __mmask8 mask = count - k >= 8 ? static_cast<__mmask8>(0xff)
+                                         : static_cast<__mmask8>((1u << (count - k)) - 1);
+    __m512d sum = _mm512_setzero_pd();
+    for (int q = 0; q < joints; ++q) {
+      const double* b = columns + static_cast<std::size_t>(q) * 4 * stride + lo + k;
+      __m512d dot = _mm512_mul_pd(_mm512_set1_pd(input[4 * q]), _mm512_maskz_loadu_pd(mask, b));
+      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 1]),
+                            _mm512_maskz_loadu_pd(mask, b + stride), dot);
+      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 2]),
+                            _mm512_maskz_loadu_pd(mask, b + 2 * stride), dot);
+      dot = _mm512_fmadd_pd(_mm512_set1_pd(input[4 * q + 3]),
+                            _mm512_maskz_loadu_pd(mask, b + 3 * stride), dot);
+      const __m512d x = _mm512_maskz_min_pd(
+          all,
+          _mm512_add_pd(_mm512_castsi512_pd(_mm512_and_si512(_mm512_castpd_si512(dot), abs_mask)),
+                        slack),
+          one);
+      const __m512d z = _mm512_fnmadd_pd(half, x, half);
+      const __m512d s =
+          _mm512_mul_pd(z, _mm512_maskz_rsqrt14_pd(all, _mm512_maskz_max_pd(all, z, tiny)));
+      const __m512d p = _mm512_fmadd_pd(z, _mm512_fmadd_pd(z, c2, c1), one);
+      sum = _mm512_fmadd_pd(s, p, sum);
+    }
+    const __m512d v = _mm512_mul_pd(sum, scale);
+    const __m512d old = _mm512_maskz_loadu_pd(mask, column_min + lo + k);
+    _mm512_mask_storeu_pd(column_min + lo + k, mask, _mm512_maskz_min_pd(all, old, v));
+  }
+}
+#endif
+
+// Lanes of the block that row i's band covers.
+inline unsigned block_mask(int j0, int count, int lo, int hi) {
+  const int first = std::max(0, lo - j0);
+  const int last = std::min(count - 1, hi - j0);
+  if (last < first) return 0;
+  return ((2u << last) - 1u) & ~((1u << first) - 1u);
+}
+
+void joint_best_block_generic(const float* input, int joints, const float* columns,
+                              std::size_t stride, int j0, int count, int r0, int r1,
+                              const int* band_lo, const int* band_hi, double* best) {
+  for (int q = 0; q < joints; ++q) {
+    for (int l = 0; l < count; ++l) {
+      const int j = j0 + l;
+      float b = 0.0f;
+      for (int i = r0; i <= r1; ++i) {
+        if (j < band_lo[i] || j > band_hi[i]) continue;
+        const float* p = input + (static_cast<std::size_t>(i) * joints + q) * 4;
+        const float* r = columns + static_cast<std::size_t>(q) * 4 * stride + j;
+        const float dot =
+            std::fabs(p[0] * r[0] + p[1] * r[stride] + p[2] * r[2 * stride] + p[3] * r[3 * stride]);
+        b = b > dot ? b : dot;
+      }
+      best[q * kJointBlock + l] = b;
+    }
+  }
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx512f"))) void joint_best_block_avx512(
+    const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
+    int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
+  thread_local std::vector<__mmask16> masks;
+  masks.resize(static_cast<std::size_t>(r1 - r0 + 1));
+  for (int i = r0; i <= r1; ++i)
+    masks[i - r0] = static_cast<__mmask16>(block_mask(j0, count, band_lo[i], band_hi[i]));
+  const __mmask16 valid = static_cast<__mmask16>(block_mask(j0, count, j0, j0 + count - 1));
+  const __m512i abs_mask = _mm512_set1_epi32(0x7fffffff);
+  for (int q = 0; q < joints; ++q) {
+    const float* r = columns + static_cast<std::size_t>(q) * 4 * stride + j0;
+    const __m512 b0 = _mm512_maskz_loadu_ps(valid, r);
+    const __m512 b1 = _mm512_maskz_loadu_ps(valid, r + stride);
+    const __m512 b2 = _mm512_maskz_loadu_ps(valid, r + 2 * stride);
+    const __m512 b3 = _mm512_maskz_loadu_ps(valid, r + 3 * stride);
+    __m512 acc = _mm512_setzero_ps();
+    const float* p = input + (static_cast<std::size_t>(r0) * joints + q) * 4;
+    const std::size_t step = static_cast<std::size_t>(joints) * 4;
+    for (int i = r0; i <= r1; ++i, p += step) {
+      __m512 dot = _mm512_mul_ps(_mm512_set1_ps(p[0]), b0);
+      dot = _mm512_fmadd_ps(_mm512_set1_ps(p[1]), b1, dot);
+      dot = _mm512_fmadd_ps(_mm512_set1_ps(p[2]), b2, dot);
+      dot = _mm512_fmadd_ps(_mm512_set1_ps(p[3]), b3, dot);
+      const __m512 a = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(dot), abs_mask));
+      acc = _mm512_mask_max_ps(acc, masks[i - r0], acc, a);
+    }
+    alignas(64) float lanes[kJointBlock];
+    _mm512_store_ps(lanes, acc);
+    for (int l = 0; l < kJointBlock; ++l) best[q * kJointBlock + l] = lanes[l];
+  }
+}
+#endif
+
+}  // namespace
+
+void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride,
+                      int j0, int count, int r0, int r1, const int* band_lo, const int* band_hi,
+                      double* best) {
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512)
+    return joint_best_block_avx512(input, joints, columns, stride, j0, count, r0, r1, band_lo,
+                                   band_hi, best);
+#endif
+  joint_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi,
+                           best);
+}
+
+void joint_best_block_portable(const float* input, int joints, const float* columns,
+                               std::size_t stride, int j0, int count, int r0, int r1,
+                               const int* band_lo, const int* band_hi, double* best) {
+  joint_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi,
+                           best);
+}
+
+double angle_lower_bound(double abs_dot) {
+  const double x = std::min(1.0, abs_dot + kDotSlack);
+  const double z = 0.5 - 0.5 * x;
+  return std::sqrt(z) * (1.0 + z * (1.0 / 6.0 + z * (3.0 / 40.0))) * kCellBoundScale;
+}
+
+void angular_cell_bound_row(const double* input, const double* columns, std::size_t stride,
+                            int joints, int lo, int hi, double* column_min) {
+  if (hi < lo) return;
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512)
+    return angular_cell_bound_row_avx512(input, columns, stride, joints, lo, hi, column_min);
+#endif
+  angular_cell_bound_row_portable(input, columns, stride, joints, lo, hi, column_min);
+}
+
+void angular_cell_bound_row_portable(const double* input, const double* columns, std::size_t stride,
+                                     int joints, int lo, int hi, double* column_min) {
+  if (hi < lo) return;
+  thread_local std::vector<double> sum;
+  sum.resize(static_cast<std::size_t>(hi - lo + 1));
+  angular_cell_bound_row_generic(input, columns, stride, joints, lo, hi, column_min, sum.data());
+}
+
+double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost) {
+  constexpr int kMaxBatch = 64;
+  double u[kMaxBatch];
+  double a[kMaxBatch];
+  double sum = 0.0;
+  for (int first = 0; first < joints; first += kMaxBatch) {
+    const int count = std::min(kMaxBatch, joints - first);
+    for (int k = 0; k < count; ++k) u[k] = best[static_cast<std::size_t>(first + k) * stride];
+    if (cost == DtwCost::kAngular) {
+      angle_bounds(u, count, a);
+      for (int k = 0; k < count; ++k) sum += a[k];
+    } else {
+      for (int k = 0; k < count; ++k) sum += std::sqrt(u[k]);
+    }
+  }
+  return sum;
+}
+
+}  // namespace motionsim::detail
