@@ -7,16 +7,9 @@
 
 #include "motionsim/core/error.h"
 #include "motionsim/jobs/number_text.h"
+#include "motionsim/jobs/text_table.h"
 
 namespace motionsim {
-namespace {
-
-std::string pad(const std::string& text, std::size_t width) {
-  return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
-}
-
-}  // namespace
-
 std::vector<RequestProblem> CompareRequest::validate() const {
   std::vector<RequestProblem> problems;
   try {
@@ -116,7 +109,8 @@ std::string compare_report_text(const CompareReport& report) {
     }
     out << "\n";
   }
-  if (!joint_columns) out << "\n(" << joints.size() << " joints: per-joint values with --json)\n";
+  if (!joint_columns)
+    out << "\n(" << joints.size() << " joints: per-joint values in the JSON document)\n";
   return out.str();
 }
 

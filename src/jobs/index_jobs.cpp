@@ -214,7 +214,7 @@ std::string index_info_text(const IndexInfo& info, bool clips) {
       << "  duration   " << format_number(info.duration_s) << " s\n"
       << "  fps        " << (rate_lines.empty() ? "-" : joined(rate_lines)) << "\n"
       << "  joints     " << info.joint_count << ": " << joined(metadata.joint_labels) << "\n"
-      << "  selection  --joints " << metadata.joint_selection << "\n"
+      << "  selection  " << metadata.joint_selection << "\n"
       << "  joint map  " << (map_lines.empty() ? "built-in names" : joined(map_lines)) << "\n"
       << "  take       " << (metadata.take.empty() ? "first of each file" : metadata.take) << "\n"
       << "  rigs       " << info.rig_count << "\n"

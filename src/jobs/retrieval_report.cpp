@@ -9,6 +9,7 @@
 #include "motionsim/core/atomic_file.h"
 #include "motionsim/jobs/number_text.h"
 #include "motionsim/jobs/retrieval_job.h"
+#include "motionsim/jobs/text_table.h"
 #include "report/claims_parts.h"
 
 namespace motionsim {
@@ -20,10 +21,6 @@ nlohmann::json number(double v) {
 
 nlohmann::json value_json(const RetrievalValue& v) {
   return {{"value", number(v.value)}, {"low", number(v.ci.low)}, {"high", number(v.ci.high)}};
-}
-
-std::string pad(const std::string& text, std::size_t width) {
-  return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
 }
 
 std::string fixed3(double v) { return std::isfinite(v) ? format_fixed_decimals(v, 3) : "-"; }
@@ -126,7 +123,7 @@ std::string retrieval_text(const RetrievalResult& r) {
     for (std::size_t i : shown) out << pad(fixed3(r.rankings[i].classes[c].map), 28);
     out << '\n';
   }
-  out << "(every ranking by class: --json or --report)\n";
+  out << "(every ranking by class: in the JSON document and the HTML report)\n";
   return out.str();
 }
 

@@ -6,16 +6,9 @@
 
 #include "motionsim/jobs/number_text.h"
 #include "motionsim/jobs/search_job.h"
+#include "motionsim/jobs/text_table.h"
 
 namespace motionsim {
-namespace {
-
-std::string pad(const std::string& text, std::size_t width) {
-  return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
-}
-
-}  // namespace
-
 SearchReport make_search_report(std::string query, std::string index, std::size_t clip_count,
                                 const SearchOptions& options, std::optional<std::size_t> excluded,
                                 const SearchResult& result,
@@ -94,17 +87,21 @@ std::string search_report_text(const SearchReport& report) {
   if (report.excluded) out << "  (the query itself, clip " << *report.excluded + 1 << ", excluded)";
   out << "\n\n";
   const bool scored = options.rerank.has_value();
-  out << pad("rank", 6) << pad("clip", 28) << pad("distance", 12)
-      << (scored ? pad("score", 12) : "") << pad("frames", 18) << pad("seconds", 20) << "path\n";
+  std::vector<std::vector<std::string>> rows;
+  rows.push_back({"rank", "clip", "distance"});
+  if (scored) rows.back().push_back("score");
+  rows.back().insert(rows.back().end(), {"frames", "seconds", "path"});
   for (const SearchHit& hit : report.results) {
-    out << pad(std::to_string(hit.rank), 6) << pad(hit.clip, 28)
-        << pad(format_number(hit.distance), 12)
-        << (scored ? pad(hit.score ? format_number(*hit.score) : "-", 12) : "")
-        << pad(std::to_string(hit.start_frame) + "-" + std::to_string(hit.end_frame), 18)
-        << pad(format_fixed_decimals(hit.start_s, 3) + "-" + format_fixed_decimals(hit.end_s, 3),
-               20)
-        << hit.path << "\n";
+    std::vector<std::string> row = {std::to_string(hit.rank), hit.clip,
+                                    format_number(hit.distance)};
+    if (scored) row.push_back(hit.score ? format_number(*hit.score) : "-");
+    row.push_back(std::to_string(hit.start_frame) + "-" + std::to_string(hit.end_frame));
+    row.push_back(format_fixed_decimals(hit.start_s, 3) + "-" +
+                  format_fixed_decimals(hit.end_s, 3));
+    row.push_back(hit.path);
+    rows.push_back(std::move(row));
   }
+  out << text_table(rows);
   if (report.results.empty()) out << "(no matches)\n";
   const SearchStats& s = report.stats;
   out << "\n" << s.candidates << " candidates, " << s.dtw_computed << " fully computed";

@@ -3,6 +3,7 @@
 list(APPEND MOTIONSIM_SOURCES
   src/jobs/request.cpp
   src/jobs/number_text.cpp
+  src/jobs/text_table.cpp
   src/jobs/search_job.cpp
   src/jobs/search_report.cpp
   src/jobs/retrieval_job.cpp

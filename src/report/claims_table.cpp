@@ -49,7 +49,7 @@ std::string settings_text(const EvaluationResult& result) {
     text +=
         ", " + std::to_string(result.bootstrap) + " resamples, seed " + std::to_string(result.seed);
   } else {
-    text += " off (--bootstrap 0): no intervals, no verdicts";
+    text += " off (0 resamples): no intervals, no verdicts";
   }
   return text;
 }

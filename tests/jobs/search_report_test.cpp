@@ -73,13 +73,30 @@ TEST(SearchReport, TextIsTheCommandsTable) {
   EXPECT_EQ(text.substr(0, text.find("\n\n")),
             "query: q.bvh\nindex: lib.msidx (5 clips)\nmode: clip  by: angular  band: 0.25  "
             "rerank: kendall-displacement over the best 10  (the query itself, clip 1, excluded)");
-  EXPECT_NE(text.find("1     Walk_03                     0.125       0.75        0-59              "
-                      "0.000-0.492         /d/Walk_03.bvh\n"),
+  // Each column as wide as its widest cell plus two spaces.
+  EXPECT_NE(text.find("rank  clip     distance  score  frames  seconds      path\n"
+                      "1     Walk_03  0.125     0.75   0-59    0.000-0.492  /d/Walk_03.bvh\n"
+                      "2     Walk_02  0.5       0.5    0-29    0.000-0.967  /d/Walk_02.bvh\n"),
             std::string::npos)
       << text;
   EXPECT_NE(text.find("4 candidates, 2 fully computed, 2 pruned (clip_box 1, envelope 1); 0.001 s"),
             std::string::npos)
       << text;
+}
+
+TEST(SearchReport, ALongClipNameKeepsTheColumnsInLine) {
+  SearchReport report = example_report(false);
+  report.results[1].clip = std::string(40, 'x');
+  const std::string text = search_report_text(report);
+  const std::size_t header = text.find("rank");
+  const std::size_t first = text.find("\n", header) + 1;
+  const std::size_t second = text.find("\n", first) + 1;
+  const auto column = [&](std::size_t line, const std::string& cell) {
+    return text.find(cell, line) - line;
+  };
+  EXPECT_EQ(column(header, "distance"), column(first, "0.125")) << text;
+  EXPECT_EQ(column(header, "distance"), column(second, "0.5")) << text;
+  EXPECT_EQ(column(header, "path"), column(second, "/d/Walk_02.bvh")) << text;
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ TEST(ClaimsTable, MarkdownRowsOfTheTestableClaims) {
 TEST(ClaimsTable, WithoutBootstrapNoVerdict) {
   const EvaluationResult result = hand_built(0);
   const std::string md = claims_markdown(result);
-  EXPECT_NE(md.find("off (--bootstrap 0)"), std::string::npos);
+  EXPECT_NE(md.find("off (0 resamples)"), std::string::npos);
   EXPECT_NE(md.find("| +0.500 | "), std::string::npos);  // the difference, without interval
   EXPECT_NE(md.find("**untested**"), std::string::npos);
   EXPECT_EQ(md.find("holds |"), std::string::npos);

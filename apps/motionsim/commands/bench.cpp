@@ -17,6 +17,7 @@
 #include "commands.h"
 #include "motionsim/core/error.h"
 #include "motionsim/io/load.h"
+#include "motionsim/jobs/text_table.h"
 #include "motionsim/metrics/timing.h"
 #include "motionsim/warp/uniform_time_warp.h"
 
@@ -30,10 +31,6 @@ struct BenchOptions {
   JointOptions joints;
   bool json = false;
 };
-
-std::string pad(const std::string& text, std::size_t width) {
-  return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
-}
 
 // "0.4123 (36)": measured, then the paper's value.
 std::string cell(const MetricTiming& timing) {

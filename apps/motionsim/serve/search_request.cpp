@@ -140,15 +140,14 @@ ViewRequest view_request(const nlohmann::json& body) {
   }
   ViewRequest request;
   read.number("band", request.band);
-  // The search's cost, so that the result is shown aligned as it was found
-  // (the view job calls it `cost`: checked here under the search's name).
+  // The search's cost, so that the result is shown aligned as it was found.
+  // The view job calls it `cost` and checks it; its problems are reported
+  // under the name this route reads it by.
   read.text("by", request.cost);
-  std::vector<RequestProblem> named;
-  check_dtw_cost("by", request.cost, named);
-  for (const RequestProblem& p : named) read.problems.push_back({p.field, p.message});
   throw_problems(read.problems);
   std::vector<FieldProblem> problems;
-  for (const RequestProblem& p : request.validate()) problems.push_back({p.field, p.message});
+  for (const RequestProblem& p : request.validate())
+    problems.push_back({p.field == "cost" ? "by" : p.field, p.message});
   throw_problems(problems);
   return request;
 }
