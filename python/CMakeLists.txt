@@ -20,7 +20,8 @@ pybind11_add_module(motionsim_python MODULE NO_EXTRAS
   src/eval.cpp
   src/report.cpp
   src/synth.cpp
-  src/search.cpp)
+  src/search.cpp
+  src/retrieval.cpp)
 set_target_properties(motionsim_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${MOTIONSIM_PYTHON_PACKAGE_DIR})
@@ -44,7 +45,7 @@ if(MOTIONSIM_BUILD_TESTS)
     "MOTIONSIM_PYTHON=${Python3_EXECUTABLE}"
     "MOTIONSIM_CLI=$<TARGET_FILE:motionsim_cli>"
     "MOTIONSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  foreach(suite core io correlation compare pairwise warp eval synth errors threads stubs install search index version distributed distributed_faults)
+  foreach(suite core io correlation compare pairwise warp eval synth errors threads stubs install search index retrieval version distributed distributed_faults)
     add_test(NAME python.${suite}
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
               ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${suite}.py)

@@ -28,6 +28,8 @@ Library index and search
     (a context manager): len(), .clips, .search(query, k=10, ...) ->
     SearchResults of SearchHit (.to_dict() as ``motionsim search --json``,
     .to_frame() with pandas); search(query, index, ...) -> dict in one call.
+    evaluate_index(index, labels) -> Retrieval: the retrieval benchmark by
+    label, as ``motionsim index evaluate``.
 Errors
     Error, one class per kind: InvalidArgumentError (= UsageError, a
     ValueError), NotFoundError (a FileNotFoundError), FormatError,
@@ -56,6 +58,7 @@ from ._core import (
     NotFoundError,
     OutputError,
     ResourceLimitError,
+    Retrieval,
     SearchHit,
     SearchResults,
     UnsupportedError,
@@ -67,6 +70,7 @@ from ._core import (
     compare,
     dtw,
     evaluate,
+    evaluate_index,
     index_info,
     kendall,
     list_takes,
@@ -100,6 +104,7 @@ __all__ = [
     "NotFoundError",
     "OutputError",
     "ResourceLimitError",
+    "Retrieval",
     "SearchHit",
     "SearchResults",
     "UnsupportedError",
@@ -111,6 +116,7 @@ __all__ = [
     "compare",
     "dtw",
     "evaluate",
+    "evaluate_index",
     "index_info",
     "kendall",
     "list_takes",

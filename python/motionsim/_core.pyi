@@ -235,6 +235,30 @@ def search(
     threads: int = 0,
 ) -> dict[str, Any]: ...
 
+def evaluate_index(
+    index: _StrPath,
+    labels: _StrPath,
+    label_column: str = "movement",
+    ignore_unlabelled: bool = False,
+    k: int = 10,
+    shortlist: Optional[int] = None,
+    queries: Optional[int] = None,
+    seed: int = 1,
+    band: Optional[float] = None,
+    bootstrap: int = 1000,
+    threads: int = 0,
+) -> Retrieval: ...
+
+class Retrieval:
+    rankings: list[str]
+    queries: list[str]
+    seconds: float
+    def to_dict(self) -> dict[str, Any]: ...
+    def to_json(self, indent: int = 2) -> str: ...
+    def to_text(self) -> str: ...
+    def to_frame(self) -> Any: ...
+    def write_report(self, dir: _StrPath) -> None: ...
+
 class SearchHit:
     rank: int
     clip: str

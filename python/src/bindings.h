@@ -58,6 +58,10 @@ py::array_t<int, py::array::c_style> to_int_array(py::handle value, const std::s
 // A JSON document the library wrote, as Python values (json.loads).
 py::object json_value(const std::string& text);
 
+// pandas, for the results' to_frame(); ImportError naming the Debian
+// package when it is not installed.
+py::module_ import_pandas();
+
 // "(3, 4, 2)" for messages.
 std::string shape_string(const py::array& array);
 
@@ -85,5 +89,6 @@ void bind_eval(py::module_& module);
 void bind_report(py::module_& module);
 void bind_synth(py::module_& module);
 void bind_search(py::module_& module);
+void bind_retrieval(py::module_& module);
 
 }  // namespace motionsim::python

@@ -25,6 +25,14 @@ py::object json_value(const std::string& text) {
   return py::module_::import("json").attr("loads")(text);
 }
 
+py::module_ import_pandas() {
+  try {
+    return py::module_::import("pandas");
+  } catch (const py::error_already_set&) {
+    throw py::import_error("to_frame() needs pandas (apt install python3-pandas)");
+  }
+}
+
 std::string shape_string(const py::array& array) {
   std::string out = "(";
   for (py::ssize_t i = 0; i < array.ndim(); ++i) {

@@ -22,4 +22,5 @@ PYBIND11_MODULE(_core, m) {
   // The search module (issue 11: the library index and search), private
   // pieces for motionsim.distributed so far.
   python::bind_search(m);
+  python::bind_retrieval(m);
 }

@@ -313,12 +313,7 @@ py::dict hit_dict(const SearchHit& hit) {
 }
 
 py::object to_frame(const PySearchResults& results) {
-  py::module_ pandas;
-  try {
-    pandas = py::module_::import("pandas");
-  } catch (const py::error_already_set&) {
-    throw py::import_error("to_frame() needs pandas (apt install python3-pandas)");
-  }
+  const py::module_ pandas = import_pandas();
   py::list rows;
   for (const SearchHit& hit : results.report.results) rows.append(hit_dict(hit));
   const py::list columns =
