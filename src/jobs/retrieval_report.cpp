@@ -10,7 +10,7 @@
 #include "motionsim/jobs/number_text.h"
 #include "motionsim/jobs/retrieval_job.h"
 #include "motionsim/jobs/text_table.h"
-#include "report/claims_parts.h"
+#include "motionsim/view/html_text.h"
 
 namespace motionsim {
 namespace {
@@ -128,7 +128,6 @@ std::string retrieval_text(const RetrievalResult& r) {
 }
 
 std::string retrieval_html(const RetrievalResult& r) {
-  using detail::html_escape;
   const std::string k = std::to_string(r.k);
   std::ostringstream out;
   out << "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'>"

@@ -7,11 +7,9 @@
 
 #include "motionsim/eval/claims.h"
 #include "motionsim/eval/evaluation.h"
+#include "motionsim/view/html_text.h"
 
 namespace motionsim::detail {
-
-// HTML text with &, <, >, " escaped.
-std::string html_escape(const std::string& text);
 
 // The "claims" array of the JSON document (see docs/evaluation.md).
 nlohmann::json claims_json(std::span<const ClaimResult> claims);

@@ -19,8 +19,6 @@ namespace {
 
 constexpr const char* kColours[2] = {"#1f77b4", "#e6730f"};  // more similar set, other set
 
-std::string escape(const std::string& text) { return detail::html_escape(text); }
-
 std::string fixed(double value, int digits = 3) { return detail::format_fixed(value, digits); }
 
 // Green (best) to red (worst) along a column, as the paper's Table 1.
@@ -59,7 +57,7 @@ std::string histogram_svg(const std::vector<double>& first, const std::vector<do
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kWidth << "' height='" << kHeight
       << "' viewBox='0 0 " << kWidth << ' ' << kHeight << "' role='img'>";
-  svg << "<text x='6' y='16' class='t'>" << escape(title) << "</text>";
+  svg << "<text x='6' y='16' class='t'>" << html_escape(title) << "</text>";
   if (!std::isfinite(lo)) {
     svg << "<text x='" << kLeft << "' y='" << kHeight / 2 << "'>no scores</text></svg>";
     return svg.str();
@@ -127,7 +125,7 @@ std::string histogram_svg(const std::vector<double>& first, const std::vector<do
     const int x = kLeft + 8 + s * 170;
     svg << "<rect x='" << x << "' y='" << kHeight - 12 << "' width='10' height='10' fill='"
         << kColours[s] << "' fill-opacity='0.7'/><text x='" << x + 14 << "' y='" << kHeight - 3
-        << "'>" << escape(names[s]) << "</text>";
+        << "'>" << html_escape(names[s]) << "</text>";
   }
   svg << "</svg>";
   return svg.str();
@@ -164,7 +162,8 @@ void table1_html(const EvaluationResult& result, std::ostringstream& out) {
          "&darr;</th><th>MAP &uarr;</th>"
          "<th>Overlap &darr;</th><th>MAP &uarr;</th></tr></thead><tbody>";
   for (const Table1Row& row : rows) {
-    out << "<tr" << (row.is_mean ? " class='mean'" : "") << "><td>" << escape(row.label) << "</td>";
+    out << "<tr" << (row.is_mean ? " class='mean'" : "") << "><td>" << html_escape(row.label)
+        << "</td>";
     for (int c = 0; c < 4; ++c) {
       const StatisticWithCi s = value(row, c);
       const bool is_best = !row.is_mean && s.value == best[c];
@@ -196,7 +195,7 @@ void timing_html(const EvaluationResult& result, std::ostringstream& out) {
          "parameter</th><th>Pearson</th><th>Spearman</th><th>Kendall</th></tr>"
          "</thead><tbody>";
   for (Parameterisation p : kAllParameterisations) {
-    out << "<tr><td>" << escape(parameterisation_label(p)) << "</td>";
+    out << "<tr><td>" << html_escape(parameterisation_label(p)) << "</td>";
     for (CorrelationMethod m : kAllCorrelationMethods) {
       const Metric metric = Metric::correlation(m, p);
       out << "<td>" << us(metric) << " <span class='ci'>" << fixed(paper_us_per_frame(metric), 0)
@@ -210,7 +209,7 @@ void timing_html(const EvaluationResult& result, std::ostringstream& out) {
   for (DistanceKind kind : {DistanceKind::kAngular, DistanceKind::kPosition,
                             DistanceKind::kVelocity, DistanceKind::kPointCloud}) {
     const Metric metric = Metric::distance(kind);
-    out << "<tr><td>" << escape(metric_label(metric)) << "</td><td>" << us(metric)
+    out << "<tr><td>" << html_escape(metric_label(metric)) << "</td><td>" << us(metric)
         << " <span class='ci'>" << fixed(paper_us_per_frame(metric), 0) << "</span></td></tr>";
   }
   out << "</tbody></table></div><p class='note'>Mean over " << result.timing_frames
@@ -222,10 +221,10 @@ void timing_html(const EvaluationResult& result, std::ostringstream& out) {
 void normality_html(const EvaluationResult& result, std::ostringstream& out) {
   out << "<table><thead><tr><th>Metric</th>";
   for (PairSet set : kAllPairSets)
-    out << "<th>" << escape(std::string(pair_set_name(set))) << "</th>";
+    out << "<th>" << html_escape(std::string(pair_set_name(set))) << "</th>";
   out << "</tr></thead><tbody>";
   for (const MetricResult& m : result.metrics) {
-    out << "<tr><td>" << escape(metric_label(m.metric)) << "</td>";
+    out << "<tr><td>" << html_escape(metric_label(m.metric)) << "</td>";
     for (PairSet set : kAllPairSets) {
       const NormalityOfSet& n = m.normality[static_cast<int>(set)];
       auto mark = [](const NormalityResult& r) {
@@ -266,8 +265,8 @@ void distributions_html(std::span<const EvaluationResult> runs, std::ostringstre
         shown.push_back(&runs[r]);
       }
     }
-    out << "<div class='metric'><h3>" << escape(metric_label(m.metric)) << " <span class='ci'>("
-        << escape(m.metric.name());
+    out << "<div class='metric'><h3>" << html_escape(metric_label(m.metric))
+        << " <span class='ci'>(" << html_escape(m.metric.name());
     if (runs.size() > 1)
       out << (all_same ? "; the same under every UTW mode" : "; differs between UTW modes");
     out << ")</span></h3><div class='plots'>";
@@ -354,10 +353,10 @@ void library_html(const EvaluationResult& result, std::ostringstream& out) {
       << skipped << " skipped</summary><div class='wide tall'><table><thead><tr><th>Movement</th>"
       << "<th>Takes used</th><th>Triplets</th><th>Skipped</th></tr></thead><tbody>";
   const auto row = [&](const Movement& m, int count) {
-    out << "<tr><td>" << escape(m.name) << "</td><td>" << m.takes.size() << "</td><td>" << count
-        << "</td><td>";
+    out << "<tr><td>" << html_escape(m.name) << "</td><td>" << m.takes.size() << "</td><td>"
+        << count << "</td><td>";
     if (!m.skipped.empty()) {
-      out << m.skipped.size() << " (" << escape(m.skipped.front().reason) << ")";
+      out << m.skipped.size() << " (" << html_escape(m.skipped.front().reason) << ")";
     }
     out << "</td></tr>";
   };
@@ -385,7 +384,7 @@ std::string html_report(std::span<const EvaluationResult> runs,
   out << "<p>" << result.movements.size() << " movements, " << result.take_paths.size()
       << " takes in " << result.triplets.size() << " triplets; pairs: ";
   for (PairSet set : kAllPairSets) {
-    out << escape(std::string(pair_set_name(set))) << " " << result.sets.of(set).size()
+    out << html_escape(std::string(pair_set_name(set))) << " " << result.sets.of(set).size()
         << (set == PairSet::kDissimilar ? "" : ", ");
   }
   if (runs.size() == 1) {
@@ -405,7 +404,7 @@ std::string html_report(std::span<const EvaluationResult> runs,
   out << ".</p>";
   if (!result.warnings.empty()) {
     out << "<ul class='warn'>";
-    for (const std::string& w : result.warnings) out << "<li>" << escape(w) << "</li>";
+    for (const std::string& w : result.warnings) out << "<li>" << html_escape(w) << "</li>";
     out << "</ul>";
   }
   library_html(result, out);

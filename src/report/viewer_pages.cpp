@@ -13,6 +13,7 @@
 #include "motionsim/core/error.h"
 #include "motionsim/io/load.h"
 #include "motionsim/report/table1.h"
+#include "motionsim/view/html_text.h"
 #include "motionsim/view/viewer_data.h"
 #include "motionsim/view/viewer_page.h"
 #include "report/number_format.h"
@@ -70,32 +71,6 @@ std::vector<double> rank_fractions(const std::vector<double>& values) {
 
 std::string file_name(PairSet set, const std::string& kind) {
   return "viewers/" + std::string(pair_set_name(set)) + "-" + kind + ".html";
-}
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // The clips of the evaluation, rebuilt on demand: takes loaded once, aligned
@@ -271,15 +246,15 @@ std::string viewer_pages_html(const EvaluationResult& result,
                           ? "least similar by " + link.metric
                           : link.metric + " and " + link.second_metric + " disagree";
     constexpr const char* kLeft = "<td style='text-align:left'>";
-    out << "<tr><td>" << escape(std::string(pair_set_name(link.set))) << "</td>" << kLeft
-        << escape(why) << "</td>" << kLeft << escape(result.clip_name(pair.a)) << "</td>" << kLeft
-        << escape(result.clip_name(pair.b)) << "</td><td>" << escape(link.metric) << " "
-        << detail::format_fixed(link.score, 3);
+    out << "<tr><td>" << html_escape(std::string(pair_set_name(link.set))) << "</td>" << kLeft
+        << html_escape(why) << "</td>" << kLeft << html_escape(result.clip_name(pair.a)) << "</td>"
+        << kLeft << html_escape(result.clip_name(pair.b)) << "</td><td>" << html_escape(link.metric)
+        << " " << detail::format_fixed(link.score, 3);
     if (!link.second_metric.empty()) {
-      out << ", " << escape(link.second_metric) << " "
+      out << ", " << html_escape(link.second_metric) << " "
           << detail::format_fixed(link.second_score, 3);
     }
-    out << "</td><td><a href='" << escape(link.file) << "'>open viewer</a></td></tr>";
+    out << "</td><td><a href='" << html_escape(link.file) << "'>open viewer</a></td></tr>";
   }
   out << "</tbody></table>";
   return out.str();
