@@ -121,12 +121,8 @@ EvaluateRequest to_request(py::object metrics, const std::string& utw, py::objec
                            std::uint64_t seed, bool timing) {
   EvaluateRequest request;
   EvaluationOptions& options = request.options;
-  if (!metrics.is_none()) options.metrics = select_metrics(to_strings(metrics, "metrics"));
-  const std::optional<std::vector<UtwMode>> modes = parse_utw_modes(utw);
-  if (!modes)
-    throw_invalid_argument("utw: unknown mode '" + utw + "' (expected slerp, euler or both)");
-  request.utw_modes = *modes;
-  options.utw = modes->front();
+  if (!metrics.is_none()) options.metrics = parse_metrics(to_strings(metrics, "metrics"));
+  set_utw_modes(request, utw);
   options.joints = to_joint_selection(joints);
   options.joint_overrides = to_joint_map(joint_map);
   options.dtw.band = band;
@@ -741,7 +737,8 @@ Parameters
 paths : path or sequence of paths
     BVH/FBX files and folders of them (folders: not recursive).
 metrics : str, sequence of str or None
-    None: all 19.
+    None: all 19; otherwise in the order given, each once (as
+    ``motionsim evaluate --metric``).
 group : str or None
     Regex on the file name (no extension) giving the movement (first
     capture group, or the whole match); None: the name without its trailing

@@ -12,10 +12,19 @@
 namespace motionsim::python {
 namespace {
 
+// The library's checks of the requests' fields of these names.
 DtwCost to_cost(const std::string& name) {
-  const std::optional<DtwCost> cost = parse_dtw_cost(name);
-  if (!cost) throw_invalid_argument("unknown cost '" + name + "' (expected angular or position)");
-  return *cost;
+  std::vector<RequestProblem> problems;
+  check_dtw_cost("cost", name, problems);
+  throw_if_invalid(problems);
+  return *parse_dtw_cost(name);
+}
+
+UtwMode to_utw(const std::string& name) {
+  std::vector<RequestProblem> problems;
+  check_utw(name, problems);
+  throw_if_invalid(problems);
+  return *parse_utw_mode(name);
 }
 
 // (k, 2) int64: input frame, target frame per path cell.
@@ -86,12 +95,11 @@ py::array lockstep_costs(const PyMotion& a, const PyMotion& b, const std::string
 
 std::shared_ptr<PyMotion> resample(const PyMotion& motion, int frame_count,
                                    const std::string& utw) {
-  const std::optional<UtwMode> mode = parse_utw_mode(utw);
-  if (!mode) throw_invalid_argument("unknown utw mode '" + utw + "' (expected slerp or euler)");
+  const UtwMode mode = to_utw(utw);
   std::optional<Motion> out;
   {
     py::gil_scoped_release release;
-    out.emplace(resample_uniform(*motion.motion, frame_count, *mode));
+    out.emplace(resample_uniform(*motion.motion, frame_count, mode));
   }
   return wrap(std::move(*out), motion.source, motion.joint_map);
 }
@@ -183,7 +191,7 @@ DtwResult
     .band_half_width.
 )doc");
   module.def("lockstep_costs", &lockstep_costs, py::arg("a"), py::arg("b"),
-             py::arg("cost") = "angular", py::arg("joints") = py::none(), R"doc(
+             py::arg("cost") = AlignRequest{}.cost, py::arg("joints") = py::none(), R"doc(
 The per-frame cost of two motions of equal length, frame f against frame f:
 the DTW cell cost C[f][f] (cost="angular": eq. 1, (2/pi) acos|q_a . q_b|,
 summed over the joints; 0 where the clips agree).

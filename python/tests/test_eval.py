@@ -187,7 +187,8 @@ def test_both_utw_modes_equal_the_cli(synth_takes, tmp_path):
 
 def test_timing_tables(synth_takes):
     evaluation = motionsim.evaluate(synth_takes, metrics=["angular", "kendall-euler"], bootstrap=0)
-    assert [t["metric"] for t in evaluation.timing] == ["kendall-euler", "angular"]
+    # In the order given, as ``motionsim evaluate --metric angular --metric kendall-euler``.
+    assert [t["metric"] for t in evaluation.timing] == ["angular", "kendall-euler"]
     assert "Table 2" in evaluation.markdown() or "Table 3" in evaluation.markdown()
     assert all(t["mean_us_per_frame"] > 0 and t["paper_us_per_frame"] > 0 for t in evaluation.timing)
     assert math.isnan(evaluation.table1[0]["alignment_overlap_low"])  # no bootstrap, no interval

@@ -43,6 +43,17 @@ std::optional<std::vector<UtwMode>> parse_utw_modes(const std::string& text) {
   return std::vector<UtwMode>{*mode};
 }
 
+void set_utw_modes(EvaluateRequest& request, const std::string& text) {
+  const std::optional<std::vector<UtwMode>> modes = parse_utw_modes(text);
+  if (!modes) {
+    throw Error(ErrorKind::kInvalidArgument,
+                "unknown utw mode '" + text + "' (expected slerp, euler or both)", {}, 0,
+                "utw_modes");
+  }
+  request.utw_modes = *modes;
+  request.options.utw = modes->front();
+}
+
 void check_request(const EvaluateRequest& request) { throw_if_invalid(request.validate()); }
 
 TakeGrouping select_takes(const TakeSelection& selection, std::uint64_t seed) {

@@ -57,16 +57,23 @@ std::optional<WarpMode> parse_warp_mode(std::string_view name) {
   return std::nullopt;
 }
 
-std::vector<Metric> select_metrics(std::span<const std::string> names) {
-  if (names.empty()) return {Metric::all().begin(), Metric::all().end()};
-  std::vector<Metric> wanted;
+std::vector<Metric> parse_metrics(std::span<const std::string> names) {
+  std::vector<Metric> out;
   for (const std::string& name : names) {
     const std::optional<Metric> metric = Metric::parse(name);
-    if (!metric)
-      throw_invalid_argument("unknown metric '" + name +
-                             "'; valid metrics: " + valid_metric_names());
-    wanted.push_back(*metric);
+    if (!metric) {
+      throw Error(ErrorKind::kInvalidArgument,
+                  "unknown metric '" + name + "'; valid metrics: " + valid_metric_names(), {}, 0,
+                  "metrics");
+    }
+    out.push_back(*metric);
   }
+  return out;
+}
+
+std::vector<Metric> select_metrics(std::span<const std::string> names) {
+  if (names.empty()) return {Metric::all().begin(), Metric::all().end()};
+  const std::vector<Metric> wanted = parse_metrics(names);
   std::vector<Metric> out;
   for (const Metric& metric : Metric::all()) {
     if (std::find(wanted.begin(), wanted.end(), metric) != wanted.end()) out.push_back(metric);

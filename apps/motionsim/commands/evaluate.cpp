@@ -15,6 +15,7 @@
 #include "motionsim/core/error.h"
 #include "motionsim/core/thread_limit.h"
 #include "motionsim/eval/evaluate_request.h"
+#include "motionsim/metrics/compare.h"
 #include "motionsim/report/html_report.h"
 #include "motionsim/report/table1.h"
 #include "motionsim/report/viewer_pages.h"
@@ -54,17 +55,8 @@ class BarProgress : public EvaluationProgress {
 void run_evaluate(EvaluateFlags& flags) {
   const ThreadLimit thread_limit(flags.threads);
   EvaluateRequest& request = flags.request;
-  for (const std::string& name : flags.metrics) {
-    const std::optional<Metric> metric = Metric::parse(name);
-    if (!metric)
-      throw_invalid_argument("--metric: unknown metric '" + name +
-                             "' (see motionsim evaluate --help)");
-    request.options.metrics.push_back(*metric);
-  }
-  const std::optional<std::vector<UtwMode>> modes = parse_utw_modes(flags.utw);
-  if (!modes) throw_invalid_argument("--utw must be slerp, euler or both, got '" + flags.utw + "'");
-  request.utw_modes = *modes;
-  request.options.utw = modes->front();
+  request.options.metrics = parse_metrics(flags.metrics);
+  set_utw_modes(request, flags.utw);
   request.options.dtw.band = flags.band;
   request.options.measure_timing = !flags.no_timing;
   request.options.joints = flags.joints.selection();

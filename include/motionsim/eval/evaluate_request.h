@@ -41,6 +41,10 @@ struct EvaluateRequest {
 
 // "both" -> slerp and euler; "slerp" / "euler" -> one; nullopt otherwise.
 std::optional<std::vector<UtwMode>> parse_utw_modes(const std::string& text);
+// The request's UTW modes (and options.utw, the first) from their name, as
+// every front end gives it: "slerp", "euler" or "both". Throws
+// Error(kInvalidArgument) on the field "utw_modes" for another name.
+void set_utw_modes(EvaluateRequest& request, const std::string& text);
 
 // throw_if_invalid(request.validate()): Error(kInvalidArgument) listing
 // every problem ("; " joined) when validate() finds any.

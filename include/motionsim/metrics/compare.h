@@ -27,8 +27,12 @@ enum class WarpMode : unsigned char {
 std::string_view warp_mode_name(WarpMode mode);  // "utw" / "none" / "dtw"
 std::optional<WarpMode> parse_warp_mode(std::string_view name);
 
+// The metrics named, in the order given (repeats kept). Throws
+// Error(kInvalidArgument) on the field "metrics" for an unknown name,
+// listing the valid ones.
+std::vector<Metric> parse_metrics(std::span<const std::string> names);
 // The metrics named, in Table 1 order, each once; all 19 when `names` is
-// empty. Throws Error(kInvalidArgument) for an unknown name, listing the valid ones.
+// empty. Throws as parse_metrics.
 std::vector<Metric> select_metrics(std::span<const std::string> names);
 
 struct CompareOptions {
