@@ -297,25 +297,14 @@ SearchRequest request_of(int k, const std::string& by, std::optional<double> ban
   return request;
 }
 
-py::dict hit_dict(const SearchHit& hit) {
-  py::dict out;
-  out["rank"] = hit.rank;
-  out["clip"] = hit.clip;
-  out["path"] = hit.path;
-  out["distance"] = hit.distance;
-  out["score"] = hit.score ? py::object(py::float_(*hit.score)) : py::object(py::none());
-  out["start_frame"] = hit.start_frame;
-  out["end_frame"] = hit.end_frame;
-  out["start_s"] = hit.start_s;
-  out["end_s"] = hit.end_s;
-  out["index_clip"] = hit.index_clip;
-  return out;
-}
+// A row of the library's document.
+py::object hit_dict(const SearchHit& hit) { return json_value(search_hit_json(hit)); }
 
 py::object to_frame(const PySearchResults& results) {
   const py::module_ pandas = import_pandas();
   py::list rows;
   for (const SearchHit& hit : results.report.results) rows.append(hit_dict(hit));
+  // The document's keys (its JSON object sorts them), in the order of the table.
   const py::list columns =
       py::cast(std::vector<std::string>{"rank", "clip", "path", "distance", "score", "start_frame",
                                         "end_frame", "start_s", "end_s", "index_clip"});

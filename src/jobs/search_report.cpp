@@ -31,6 +31,25 @@ SearchReport make_search_report(std::string query, std::string index, std::size_
   return report;
 }
 
+namespace {
+
+nlohmann::json hit_json(const SearchHit& hit) {
+  return {{"rank", hit.rank},
+          {"clip", hit.clip},
+          {"path", hit.path},
+          {"distance", hit.distance},
+          {"score", hit.score ? nlohmann::json(*hit.score) : nlohmann::json(nullptr)},
+          {"start_frame", hit.start_frame},
+          {"end_frame", hit.end_frame},
+          {"start_s", hit.start_s},
+          {"end_s", hit.end_s},
+          {"index_clip", hit.index_clip}};
+}
+
+}  // namespace
+
+std::string search_hit_json(const SearchHit& hit) { return hit_json(hit).dump(); }
+
 std::string search_report_json(const SearchReport& report, int indent) {
   const SearchOptions& options = report.options;
   nlohmann::json out;
@@ -45,18 +64,7 @@ std::string search_report_json(const SearchReport& report, int indent) {
   out["excluded"] =
       report.excluded ? nlohmann::json(report.excluded_name) : nlohmann::json(nullptr);
   nlohmann::json results = nlohmann::json::array();
-  for (const SearchHit& hit : report.results) {
-    results.push_back({{"rank", hit.rank},
-                       {"clip", hit.clip},
-                       {"path", hit.path},
-                       {"distance", hit.distance},
-                       {"score", hit.score ? nlohmann::json(*hit.score) : nlohmann::json(nullptr)},
-                       {"start_frame", hit.start_frame},
-                       {"end_frame", hit.end_frame},
-                       {"start_s", hit.start_s},
-                       {"end_s", hit.end_s},
-                       {"index_clip", hit.index_clip}});
-  }
+  for (const SearchHit& hit : report.results) results.push_back(hit_json(hit));
   out["results"] = results;
   const SearchStats& s = report.stats;
   nlohmann::json stats;

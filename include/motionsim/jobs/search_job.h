@@ -78,6 +78,8 @@ struct SearchReport {
 // `motionsim search --json`'s document: indented by `indent` spaces, or on
 // one line with indent < 0 (one document per query per line).
 std::string search_report_json(const SearchReport& report, int indent = 2);
+// One result as the document's `results` hold it (compact JSON).
+std::string search_hit_json(const SearchHit& hit);
 // `motionsim search`'s table for people.
 std::string search_report_text(const SearchReport& report);
 
