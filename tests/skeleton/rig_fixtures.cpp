@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <sstream>
+#include <stdexcept>
 
 #include "motionsim/io/bvh.h"
 #include "motionsim/synth/synthetic_dataset.h"
 
 namespace motionsim::testing {
 namespace {
-
-using R = Role;
 
 std::string substitute(const std::string& pattern, const std::string& side) {
   std::string out;
@@ -20,20 +19,6 @@ std::string substitute(const std::string& pattern, const std::string& side) {
       out += c;
   }
   return out;
-}
-
-RoleTable sided(const std::map<std::string, Role>& none) {
-  RoleTable out;
-  for (const auto& [name, role] : none) out[name] = {role, 0};
-  return out;
-}
-
-void add_sides(RoleTable& table, const std::string& left_pattern, const std::string& right_pattern,
-               const std::vector<std::pair<std::string, Role>>& words) {
-  for (const auto& [word, role] : words) {
-    table[substitute(left_pattern, word)] = {role, 1};
-    table[substitute(right_pattern, word)] = {role, 2};
-  }
 }
 
 }  // namespace
@@ -140,71 +125,47 @@ const std::vector<Convention>& conventions() {
   return kAll;
 }
 
+namespace {
+
+const Convention& convention_named(const std::string& name) {
+  for (const Convention& c : conventions()) {
+    if (c.name == name) return c;
+  }
+  throw std::logic_error("no convention " + name);
+}
+
+// The roles of a rig named by `convention`: each pattern's name(s) with the
+// role of its position.
+RoleTable roles_of(const Convention& convention) {
+  RoleTable out;
+  for (int r = 0; r < static_cast<int>(Role::kCount); ++r) {
+    const std::string& pattern = convention.patterns[r];
+    if (pattern.find('%') == std::string::npos) {
+      out[pattern] = {static_cast<Role>(r), 0};
+    } else {
+      out[substitute(pattern, convention.left)] = {static_cast<Role>(r), 1};
+      out[substitute(pattern, convention.right)] = {static_cast<Role>(r), 2};
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// The synthetic human and the BCU takes (the README's table of the paper
+// joints) use the Vicon names; the Bandai rig is in
+// ../shared/data/bandai-namco/README.md.
 const RoleTable& synthetic_human_roles() {
-  static const RoleTable kTable = [] {
-    RoleTable t = sided({{"Hips", R::kHips},
-                         {"Spine", R::kSpine},
-                         {"Spine1", R::kChest},
-                         {"Neck", R::kNeck},
-                         {"Head", R::kHead}});
-    add_sides(t, "Left%", "Right%",
-              {{"Shoulder", R::kClavicle},
-               {"Arm", R::kUpperArm},
-               {"ForeArm", R::kForeArm},
-               {"Hand", R::kHand},
-               {"UpLeg", R::kThigh},
-               {"Leg", R::kCalf},
-               {"Foot", R::kFoot},
-               {"ToeBase", R::kToe}});
-    return t;
-  }();
+  static const RoleTable kTable = roles_of(convention_named("Vicon/MotionBuilder"));
   return kTable;
 }
 
 const RoleTable& bandai_roles() {
-  // The rig in ../shared/data/bandai-namco/README.md.
-  static const RoleTable kTable = [] {
-    RoleTable t = sided({{"joint_Root", R::kGround},
-                         {"Hips", R::kHips},
-                         {"Spine", R::kSpine},
-                         {"Chest", R::kChest},
-                         {"Neck", R::kNeck},
-                         {"Head", R::kHead}});
-    add_sides(t, "%_L", "%_R",
-              {{"Shoulder", R::kClavicle},
-               {"UpperArm", R::kUpperArm},
-               {"LowerArm", R::kForeArm},
-               {"Hand", R::kHand},
-               {"UpperLeg", R::kThigh},
-               {"LowerLeg", R::kCalf},
-               {"Foot", R::kFoot},
-               {"Toes", R::kToe}});
-    return t;
-  }();
+  static const RoleTable kTable = roles_of(convention_named("Bandai"));
   return kTable;
 }
 
-const RoleTable& bcu_roles() {
-  // The BCU takes' rig (Vicon names, the README's table of the paper joints).
-  static const RoleTable kTable = [] {
-    RoleTable t = sided({{"Hips", R::kHips},
-                         {"Spine", R::kSpine},
-                         {"Spine1", R::kChest},
-                         {"Neck", R::kNeck},
-                         {"Head", R::kHead}});
-    add_sides(t, "Left%", "Right%",
-              {{"Shoulder", R::kClavicle},
-               {"Arm", R::kUpperArm},
-               {"ForeArm", R::kForeArm},
-               {"Hand", R::kHand},
-               {"UpLeg", R::kThigh},
-               {"Leg", R::kCalf},
-               {"Foot", R::kFoot},
-               {"ToeBase", R::kToe}});
-    return t;
-  }();
-  return kTable;
-}
+const RoleTable& bcu_roles() { return synthetic_human_roles(); }
 
 std::array<int, kPaperJointCount> expected_joints(const Skeleton& base, const RoleTable& roles) {
   std::array<int, kPaperJointCount> out;
