@@ -155,6 +155,7 @@ std::uint64_t IndexWriter::Impl::commit() {
   }
   store_le<std::uint64_t>(preamble.data() + kHeaderChecksum,
                           xxhash64(preamble.data(), preamble.size()));
+  flush();
   std::size_t done = 0;
   while (done < preamble.size()) {
     const ssize_t written =

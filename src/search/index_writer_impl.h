@@ -124,7 +124,7 @@ struct IndexWriter::Impl {
   int fd = -1;
   bool finished = false;
   IndexMetadata metadata;
-  std::uint64_t position = 0;  // bytes written so far
+  std::uint64_t position = 0;  // bytes written so far (some held back: write_all)
   StringTable strings;
   std::map<std::string, std::uint32_t> rig_ids;  // serialized rig -> id
   std::vector<std::vector<unsigned char>> rig_records;
@@ -148,18 +148,39 @@ struct IndexWriter::Impl {
     throw Error(ErrorKind::kOutputNotWritable, "cannot write output: " + reason, path);
   }
 
+  // The file is written in pieces that start and end on 2 MiB of the file
+  // (the last one excepted): the page cache then holds it in large folios,
+  // which a reader's mapping maps 2 MiB at a time. Written a clip block (a
+  // few hundred kB) at a time, it sits in 4 kB pages, and a reader pays for
+  // each page it touches: on this project's VM about 0.5 ms per MB, most of
+  // the clip-reading cost of a one-shot search (docs/index-format.md).
+  static constexpr std::uint64_t kWritePiece = std::uint64_t{2} << 20;
+  std::vector<unsigned char> pending;  // bytes [flushed, position) of the file
+  std::uint64_t flushed = 0;
+
   void write_all(const void* data, std::size_t size) {
     const auto* p = static_cast<const unsigned char*>(data);
-    while (size > 0) {
-      const ssize_t written = ::write(fd, p, size);
-      if (written < 0) {
+    pending.insert(pending.end(), p, p + size);
+    position += size;
+    const std::uint64_t boundary = position / kWritePiece * kWritePiece;
+    if (boundary > flushed) write_out(static_cast<std::size_t>(boundary - flushed));
+  }
+
+  // Writes what write_all holds back (before the header is written in place).
+  void flush() { write_out(pending.size()); }
+
+  void write_out(std::size_t size) {
+    std::size_t done = 0;
+    while (done < size) {
+      const ssize_t n = ::write(fd, pending.data() + done, size - done);
+      if (n < 0) {
         if (errno == EINTR) continue;
         output_error(std::strerror(errno));
       }
-      p += written;
-      size -= static_cast<std::size_t>(written);
-      position += static_cast<std::uint64_t>(written);
+      done += static_cast<std::size_t>(n);
     }
+    pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(size));
+    flushed += size;
   }
 
   void pad_to(std::uint64_t offset) {
