@@ -1,15 +1,16 @@
 // `motionsim serve LIBRARY.msidx [--host 127.0.0.1] [--port 8080] ...`: the
 // library in the browser and as a JSON API (docs/serve.md). The flags are
-// translated into ServeOptions; the server is apps/motionsim/serve/.
+// translated into ServeOptions and handed to `run`: in motionsim it starts
+// motionsim-serve (serve_exec.cpp), in motionsim-serve it is the server
+// (apps/motionsim/serve/), so both parse the one definition below.
 
 #include <memory>
 
 #include "commands.h"
-#include "serve/server.h"
 
 namespace motionsim::cli {
 
-void add_serve_command(CLI::App& app) {
+void add_serve_command(CLI::App& app, ServeRunner run) {
   auto options = std::make_shared<serve::ServeOptions>();
   CLI::App* command = app.add_subcommand(
       "serve",
@@ -45,7 +46,7 @@ void add_serve_command(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--cors", options->cors_origin,
                       "Allow this origin to call the API from its pages (default: none)");
-  command->callback([options] { serve::run_server(*options); });
+  command->callback([options, run = std::move(run)] { run(*options); });
 }
 
 }  // namespace motionsim::cli
