@@ -71,6 +71,14 @@ class Mapping {
   void map(int fd, std::size_t size) {
     void* address = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
     if (address == MAP_FAILED) throw std::system_error(errno, std::generic_category());
+      // Advisory: pages not yet cached are read into the page cache 2 MiB at a
+      // time (large folios), which this and every later reader then map 2 MiB
+      // at a time, as the writer's 2 MiB pieces are (index_writer_impl.h).
+      // Mapped 4 kB page by page, clip data costs about 0.5 ms per MB touched on
+      // this project's VM (docs/index-format.md, "Reading cost").
+#ifdef MADV_HUGEPAGE
+    (void)::madvise(address, size, MADV_HUGEPAGE);
+#endif
     data_ = static_cast<const unsigned char*>(address);
     size_ = size;
   }
