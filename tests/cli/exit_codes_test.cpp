@@ -4,8 +4,10 @@
 // stderr line beginning `motionsim: error:`.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -187,6 +189,25 @@ TEST(ExitCodes, RequestProblemsArePrefixedByTheirFlags) {
   // evaluate's own request: every problem with its flag.
   const CliResult takes = run_cli("evaluate " + quote(dir.path().string()) + " --max-takes 2");
   expect_clean_failure(takes, "--max-takes: max_takes must be 0 (every take) or at least 3", 1);
+}
+
+// `motionsim serve` runs motionsim-serve from motionsim's own folder; a
+// motionsim without it beside says so in one line naming the missing file
+// (2: not found), before touching the index.
+TEST(ExitCodes, ServeWithoutItsServerExecutableNamesIt) {
+  TempDir dir;
+  const std::string lone = dir.file("motionsim");
+  std::filesystem::copy_file(cli_path(), lone);
+  ASSERT_TRUE(std::filesystem::exists(cli_path().parent_path() / "motionsim-serve"))
+      << "the build puts motionsim-serve beside motionsim";
+  const std::string err = dir.file("stderr");
+  const int status = std::system(("'" + lone + "' serve " + quote(dir.file("library.msidx")) +
+                                  " </dev/null >/dev/null 2>'" + err + "'")
+                                     .c_str());
+  CliResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.err = read_text_file(err);
+  expect_clean_failure(result, dir.file("motionsim-serve") + ": not found", 2);
 }
 
 }  // namespace
