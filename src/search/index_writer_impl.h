@@ -155,32 +155,47 @@ struct IndexWriter::Impl {
   // each page it touches: on this project's VM about 0.5 ms per MB, most of
   // the clip-reading cost of a one-shot search (docs/index-format.md).
   static constexpr std::uint64_t kWritePiece = std::uint64_t{2} << 20;
-  std::vector<unsigned char> pending;  // bytes [flushed, position) of the file
+  std::vector<unsigned char> pending;  // bytes [flushed, position), under one piece
   std::uint64_t flushed = 0;
 
   void write_all(const void* data, std::size_t size) {
     const auto* p = static_cast<const unsigned char*>(data);
+    const std::uint64_t end = position + size;
+    const std::uint64_t boundary = end / kWritePiece * kWritePiece;
+    if (boundary > flushed) {
+      // Up to the first boundary through `pending`, whole pieces straight from
+      // `data` (a large section is not copied), the rest held back.
+      const std::uint64_t first = (flushed / kWritePiece + 1) * kWritePiece;
+      const auto head = static_cast<std::size_t>(first - position);
+      pending.insert(pending.end(), p, p + head);
+      write_bytes(pending.data(), pending.size());
+      pending.clear();
+      write_bytes(p + head, static_cast<std::size_t>(boundary - first));
+      flushed = boundary;
+      p += head + static_cast<std::size_t>(boundary - first);
+      size -= head + static_cast<std::size_t>(boundary - first);
+    }
     pending.insert(pending.end(), p, p + size);
-    position += size;
-    const std::uint64_t boundary = position / kWritePiece * kWritePiece;
-    if (boundary > flushed) write_out(static_cast<std::size_t>(boundary - flushed));
+    position = end;
   }
 
   // Writes what write_all holds back (before the header is written in place).
-  void flush() { write_out(pending.size()); }
+  void flush() {
+    write_bytes(pending.data(), pending.size());
+    flushed += pending.size();
+    pending.clear();
+  }
 
-  void write_out(std::size_t size) {
-    std::size_t done = 0;
-    while (done < size) {
-      const ssize_t n = ::write(fd, pending.data() + done, size - done);
+  void write_bytes(const unsigned char* p, std::size_t size) {
+    while (size > 0) {
+      const ssize_t n = ::write(fd, p, size);
       if (n < 0) {
         if (errno == EINTR) continue;
         output_error(std::strerror(errno));
       }
-      done += static_cast<std::size_t>(n);
+      p += n;
+      size -= static_cast<std::size_t>(n);
     }
-    pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(size));
-    flushed += size;
   }
 
   void pad_to(std::uint64_t offset) {
