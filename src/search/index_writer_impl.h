@@ -124,7 +124,7 @@ struct IndexWriter::Impl {
   int fd = -1;
   bool finished = false;
   IndexMetadata metadata;
-  std::uint64_t position = 0;  // bytes written so far
+  std::uint64_t position = 0;  // bytes written so far (some held back: write_all)
   StringTable strings;
   std::map<std::string, std::uint32_t> rig_ids;  // serialized rig -> id
   std::vector<std::vector<unsigned char>> rig_records;
@@ -148,17 +148,53 @@ struct IndexWriter::Impl {
     throw Error(ErrorKind::kOutputNotWritable, "cannot write output: " + reason, path);
   }
 
+  // The file is written in pieces that start and end on 2 MiB of the file
+  // (the last one excepted): the page cache then holds it in large folios,
+  // which a reader's mapping maps 2 MiB at a time. Written a clip block (a
+  // few hundred kB) at a time, it sits in 4 kB pages, and a reader pays for
+  // each page it touches: on this project's VM about 0.5 ms per MB, most of
+  // the clip-reading cost of a one-shot search (docs/index-format.md).
+  static constexpr std::uint64_t kWritePiece = std::uint64_t{2} << 20;
+  std::vector<unsigned char> pending;  // bytes [flushed, position), under one piece
+  std::uint64_t flushed = 0;
+
   void write_all(const void* data, std::size_t size) {
     const auto* p = static_cast<const unsigned char*>(data);
+    const std::uint64_t end = position + size;
+    const std::uint64_t boundary = end / kWritePiece * kWritePiece;
+    if (boundary > flushed) {
+      // Up to the first boundary through `pending`, whole pieces straight from
+      // `data` (a large section is not copied), the rest held back.
+      const std::uint64_t first = (flushed / kWritePiece + 1) * kWritePiece;
+      const auto head = static_cast<std::size_t>(first - position);
+      pending.insert(pending.end(), p, p + head);
+      write_bytes(pending.data(), pending.size());
+      pending.clear();
+      write_bytes(p + head, static_cast<std::size_t>(boundary - first));
+      flushed = boundary;
+      p += head + static_cast<std::size_t>(boundary - first);
+      size -= head + static_cast<std::size_t>(boundary - first);
+    }
+    pending.insert(pending.end(), p, p + size);
+    position = end;
+  }
+
+  // Writes what write_all holds back (before the header is written in place).
+  void flush() {
+    write_bytes(pending.data(), pending.size());
+    flushed += pending.size();
+    pending.clear();
+  }
+
+  void write_bytes(const unsigned char* p, std::size_t size) {
     while (size > 0) {
-      const ssize_t written = ::write(fd, p, size);
-      if (written < 0) {
+      const ssize_t n = ::write(fd, p, size);
+      if (n < 0) {
         if (errno == EINTR) continue;
         output_error(std::strerror(errno));
       }
-      p += written;
-      size -= static_cast<std::size_t>(written);
-      position += static_cast<std::uint64_t>(written);
+      p += n;
+      size -= static_cast<std::size_t>(n);
     }
   }
 
