@@ -60,7 +60,6 @@ SearchOptions SearchRequest::options() const {
 
 SearchIndex::SearchIndex(const std::string& path)
     : path_(path), index_(std::make_shared<const MotionIndex>(MotionIndex::open(path))) {
-  clips_ = index_->clips_unverified();
   library_ = std::make_shared<const SearchLibrary>(*index_);
 }
 
@@ -86,13 +85,13 @@ SearchQuery SearchIndex::query_file(const std::string& path) const {
 }
 
 SearchQuery SearchIndex::query_clip(std::size_t clip) const {
-  if (clip >= clips_.size()) {
+  if (clip >= size()) {
     throw_invalid_argument("clip " + std::to_string(clip) + " is not in " + path_ + " (" +
-                           std::to_string(clips_.size()) + " clips)");
+                           std::to_string(size()) + " clips)");
   }
   index_->verify_clip(clip);
   SearchQuery out;
-  out.name = std::string(clips_[clip].source_path);
+  out.name = std::string(clips()[clip].source_path);
   out.index_clip = clip;
   out.own_clip = clip;
   return out;
@@ -101,8 +100,8 @@ SearchQuery SearchIndex::query_clip(std::size_t clip) const {
 std::size_t SearchIndex::clip_named(std::string_view name) const {
   std::optional<std::size_t> found;
   int count = 0;
-  for (std::size_t i = 0; i < clips_.size(); ++i) {
-    if (clips_[i].name == name) {
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (clips()[i].name == name) {
       if (!found) found = i;
       ++count;
     }
@@ -116,12 +115,12 @@ std::size_t SearchIndex::clip_named(std::string_view name) const {
 }
 
 ClipView SearchIndex::view(const SearchQuery& query) const {
-  return query.features ? query.features->view() : clips_[*query.index_clip];
+  return query.features ? query.features->view() : clips()[*query.index_clip];
 }
 
 SearchResult SearchIndex::search_shard(const ClipView& query, std::size_t begin, std::size_t end,
                                        const SearchOptions& options) const {
-  if (begin == 0 && end == clips_.size()) return search_library(query, *library_, options);
+  if (begin == 0 && end == size()) return search_library(query, *library_, options);
   return search_library_shard(query, *library_, begin, end, options);
 }
 
@@ -133,10 +132,10 @@ SearchReport SearchIndex::search(const SearchQuery& query, const SearchOptions& 
     excluded = query.own_clip;
     options.exclude.push_back(static_cast<int>(*excluded));
   }
-  const SearchResult result = search_shard(view(query), 0, clips_.size(), options);
+  const SearchResult result = search_shard(view(query), 0, size(), options);
   return make_search_report(
-      query.name, path_, clips_.size(), options, excluded, result, [&](std::size_t clip) {
-        const ClipView& c = clips_[clip];
+      query.name, path_, size(), options, excluded, result, [&](std::size_t clip) {
+        const ClipView& c = clips()[clip];
         return ClipLabel{std::string(c.name), std::string(c.source_path), c.fps};
       });
 }
@@ -150,11 +149,11 @@ std::vector<double> SearchIndex::pair_scores(std::span<const std::pair<int, int>
                                              std::optional<double> band) const {
   for (const auto& [a, b] : pairs) {
     for (int c : {a, b}) {
-      if (c >= 0 && c < static_cast<int>(clips_.size()))
+      if (c >= 0 && c < static_cast<int>(size()))
         index_->verify_clip(static_cast<std::size_t>(c));
     }
   }
-  return index_pair_scores(clips_, pairs, metric, band);
+  return index_pair_scores(clips(), pairs, metric, band);
 }
 
 // ---- The command's run.

@@ -113,8 +113,8 @@ class SearchIndex {
 
   const std::string& path() const { return path_; }
   const MotionIndex& index() const { return *index_; }
-  std::span<const ClipView> clips() const { return clips_; }
-  std::size_t size() const { return clips_.size(); }
+  std::span<const ClipView> clips() const { return library_->clips(); }
+  std::size_t size() const { return library_->clips().size(); }
   // The engine's view of the index (for engines beyond search_library, e.g.
   // search_library_reranks).
   const SearchLibrary& library() const { return *library_; }
@@ -145,7 +145,6 @@ class SearchIndex {
 
   std::string path_;
   std::shared_ptr<const MotionIndex> index_;
-  std::vector<ClipView> clips_;
   // The engine's typed view of the index (its summaries looked up once,
   // each clip verified on first use), built once.
   std::shared_ptr<const SearchLibrary> library_;
