@@ -42,6 +42,10 @@ struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
       segments, segments_first, joint_best, u, block_best, row, path;
   std::vector<float> bound_values_f;
+  // Angular: the library frames [0, bound_rows) of bound_values (and
+  // bound_values_f) are normalized; most candidates leave stage 4 after a
+  // block or two, having read only the rows of its first windows.
+  int bound_rows = 0;
   double path_total = 0.0;  // stage 5's monotone path bound, in cost units
 };
 
@@ -169,8 +173,12 @@ class ClipEngine {
   // The clip's stored 16-frame segment boxes, or computed into the workspace.
   std::span<const double> library_segments(int c, Workspace& work);
 
-  // The clip's values for the per-joint stage (fast normalization).
+  // The clip's values for the per-joint stage (fast normalization). Angular:
+  // only sized here, the rows normalized on demand by normalize_rows().
   void bound_values(const ClipView& clip, Workspace& work) const;
+  // Angular: library frames [0, rows) of work.bound_values normalized (and
+  // of work.bound_values_f when `as_float`).
+  void normalize_rows(const ClipView& clip, int rows, bool as_float, Workspace& work) const;
 
   // Stage 4: per joint, the best match within each query frame's window
   // (max |dot| or min squared distance over W(j), no acos per cell): each
@@ -183,9 +191,8 @@ class ClipEngine {
   // Stage 4, angular: the per-joint maxima of |dot| in single precision
   // (joint_best_block), a block of kJointBlock query columns at a time, each
   // raised by kFloatDotSlack before its angle; abandons after each block.
-  __attribute__((noinline)) bool joint_minima_angular(const ClipView& /*clip*/,
-                                                      const BandGeometry& g, Workspace& work,
-                                                      TopK* top);
+  __attribute__((noinline)) bool joint_minima_angular(const ClipView& clip, const BandGeometry& g,
+                                                      Workspace& work, TopK* top);
 
   // Stage 5, angular: per query frame, the minimum over its window of
   // angular_cell_bound_row's lower bound of the cell's score terms, closing

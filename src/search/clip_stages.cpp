@@ -35,6 +35,14 @@ inline void take_row(int i, int lo, int hi, const double* cells, const double* c
   }
 }
 
+// Abandoning on the path (docs/search.md, "Early abandoning"): once row
+// hi(j) is done, path[j] is the least sum over columns 0..j of every
+// monotone choice, and each column after j adds at least its bound from the
+// stages before, so path[j] + (those bounds) is at most the path bound P of
+// the whole band. It is at least the closed columns' minima (each term of a
+// choice is at least its column's minimum): on real walks, whose best rows
+// run backwards within the window, far higher.
+
 // The exact cells' path sum and the DTW's sum add the same kind of terms in
 // other orders; shrunk by this much the path bound stays below the DTW's
 // rounded total (n J terms, each rounding at most 2^-53 relative).
@@ -178,10 +186,30 @@ void ClipEngine::bound_values(const ClipView& clip, Workspace& work) const {
   const std::size_t samples = static_cast<std::size_t>(clip.frame_count) * clip.joint_count;
   if (options_.by == DtwCost::kAngular) {
     work.bound_values.resize(samples * 4);
-    normalize_for_bounds(clip.rotations.data(), samples, work.bound_values.data());
+    work.bound_values_f.resize(samples * 4);
+    work.bound_rows = 0;
   } else {
     work.bound_values.assign(clip.positions.begin(), clip.positions.end());
   }
+}
+
+void ClipEngine::normalize_rows(const ClipView& clip, int rows, bool as_float,
+                                Workspace& work) const {
+  if (rows <= work.bound_rows) return;
+  const std::size_t per_row = 4 * static_cast<std::size_t>(clip.joint_count);
+  const std::size_t first = per_row * work.bound_rows;
+  const std::size_t last = per_row * rows;
+  normalize_for_bounds(clip.rotations.data() + first, (last - first) / 4,
+                       work.bound_values.data() + first);
+  // Stage 5 reads only the double values, and only after stage 4 has
+  // converted every row it read; rows it normalizes beyond are not read in
+  // float again.
+  if (as_float) {
+    for (std::size_t k = first; k < last; ++k) {
+      work.bound_values_f[k] = static_cast<float>(work.bound_values[k]);
+    }
+  }
+  work.bound_rows = rows;
 }
 
 bool ClipEngine::joint_minima(const ClipView& clip, const BandGeometry& g, Workspace& work,
@@ -235,14 +263,10 @@ bool ClipEngine::joint_minima(const ClipView& clip, const BandGeometry& g, Works
   return true;
 }
 
-bool ClipEngine::joint_minima_angular(const ClipView& /*clip*/, const BandGeometry& g,
-                                      Workspace& work, TopK* top) {
+bool ClipEngine::joint_minima_angular(const ClipView& clip, const BandGeometry& g, Workspace& work,
+                                      TopK* top) {
   const int n = query_.frame_count;
   const int joints = prepared_.joints;
-  work.bound_values_f.resize(work.bound_values.size());
-  for (std::size_t k = 0; k < work.bound_values.size(); ++k) {
-    work.bound_values_f[k] = static_cast<float>(work.bound_values[k]);
-  }
   work.suffix.assign(n + 1, 0.0);
   for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
   work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
@@ -250,6 +274,7 @@ bool ClipEngine::joint_minima_angular(const ClipView& /*clip*/, const BandGeomet
   double closed = 0.0;
   for (int j0 = 0; j0 < n; j0 += kJointBlock) {
     const int count = std::min(kJointBlock, n - j0);
+    normalize_rows(clip, g.row_hi[j0 + count - 1] + 1, true, work);
     joint_best_block(work.bound_values_f.data(), joints, prepared_.component_major_f.data(),
                      prepared_.stride_f, j0, count, g.row_lo[j0], g.row_hi[j0 + count - 1],
                      g.band.lo.data(), g.band.hi.data(), work.block_best.data());
@@ -287,6 +312,7 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
   for (int i = 0; i < clip.frame_count; ++i) {
     const int lo = g.band.lo[i];
     const int hi = g.band.hi[i];
+    if (i >= work.bound_rows) normalize_rows(clip, std::min(clip.frame_count, i + 16), false, work);
     std::fill(work.row.begin() + lo, work.row.begin() + hi + 1, kInf);
     angular_cell_bound_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
                            prepared_.component_major.data(), prepared_.stride, joints, lo, hi,
@@ -301,7 +327,8 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
       ++next_column;
     }
     if (top && next_column != before &&
-        (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+        (std::max(closed, work.path[next_column - 1]) + work.suffix[next_column]) * scale_ >
+            top->threshold()) {
       return false;
     }
   }
@@ -338,7 +365,10 @@ bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK*
           std::max(work.column_bound[next_column], work.column_min[next_column] - cell_slack_);
       ++next_column;
     }
-    if (next_column != before && (closed + work.suffix[next_column]) * scale_ > top->threshold()) {
+    if (next_column != before && (std::max(closed, work.path[next_column - 1] * kExactPathShrink) +
+                                  work.suffix[next_column]) *
+                                         scale_ >
+                                     top->threshold()) {
       *out_stage = kColumnMinima;
       return false;
     }
