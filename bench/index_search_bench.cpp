@@ -416,9 +416,9 @@ int main(int argc, char** argv) try {
         near += r->near;
       }
       std::printf("%-22s %6.0f %6.0f %6.0f ", cls.c_str(), w11, w15, w2);
-      const char* names[] = {"clip_box", "segment_box", "envelope", "joint_minima",
-                             "column_minima"};
-      for (std::size_t s = 0; s < ratio.size() && s < 5; ++s)
+      const char* names[] = {"clip_box",    "segment_box",  "envelope",
+                             "joint_cones", "joint_minima", "column_minima"};
+      for (std::size_t s = 0; s < ratio.size() && s < 6; ++s)
         std::printf(" %s %.3f", names[s], near ? ratio[s] / near : 0.0);
       std::printf("\n");
     }

@@ -211,6 +211,10 @@ std::vector<double> ClipEngine::bounds(int c) {
   out.push_back(segment_bound(c, g, work));
   envelope_bound(c, g, work, nullptr);
   out.push_back(bound_of(work.column_bound));
+  if (options_.by == DtwCost::kAngular) {
+    joint_cones(clip, g, library_cones(c, work, true), work, nullptr);
+  }
+  out.push_back(bound_of(work.column_bound));  // positions: no cones, the envelope's
   work.prepared = prepared_values(clip, options_.by);
   bound_values(clip, work);
   TopK never(1);
@@ -248,7 +252,6 @@ std::vector<int> ClipEngine::alignment(int c) {
 double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage, bool probe) {
   const ClipView& clip = library_.clip(c);
   const BandGeometry& g = geometry_.at(clip.frame_count);
-  library_.features(c, options_.by);  // what the DTW reads, verified before it is read
   double envelope = -1.0;
   if (options_.prune) {
     if (segment_bound(c, g, work) > top.threshold()) {
@@ -266,6 +269,16 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
       out_stage = kEnvelope;
       return kInf;
     }
+    if (options_.by == DtwCost::kAngular) {
+      const std::span<const double> cones = library_cones(c, work, false);
+      if (!cones.empty() && !joint_cones(clip, g, cones, work, &top)) {
+        out_stage = kJointCones;
+        return kInf;
+      }
+    }
+    // The stages before read only summaries (or verified the clip's data
+    // where they computed one); from here on the clip's data is read.
+    library_.features(c, options_.by);
     bound_values(clip, work);
     if (!joint_minima(clip, g, work, &top)) {
       out_stage = kJointMinima;
@@ -285,6 +298,7 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
       if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
     }
   } else {
+    library_.features(c, options_.by);  // what the DTW reads, verified before it is read
     work.prepared = prepared_values(clip, options_.by);
     fill_cells(c, g, work, nullptr, nullptr);
   }

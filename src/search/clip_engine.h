@@ -40,8 +40,8 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band);
 // Per-thread scratch, reused from candidate to candidate.
 struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
-      segments, segments_first, joint_best, u, block_best, row, path;
-  std::vector<float> bound_values_f;
+      segments, segments_first, joint_best, u, block_best, row, path, cones;
+  std::vector<float> bound_values_f, cones_f;
   // Angular: the library frames [0, bound_rows) of bound_values (and
   // bound_values_f) are normalized; most candidates leave stage 4 after a
   // block or two, having read only the rows of its first windows.
@@ -109,9 +109,17 @@ class EnvelopeProbe {
   std::atomic<bool> use_{true};
 };
 
-enum Stage { kClipBox, kSegmentBox, kEnvelope, kJointMinima, kColumnMinima, kStageCount };
-inline constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope",
-                                                         "joint_minima", "column_minima"};
+enum Stage {
+  kClipBox,
+  kSegmentBox,
+  kEnvelope,
+  kJointCones,
+  kJointMinima,
+  kColumnMinima,
+  kStageCount
+};
+inline constexpr const char* kStageNames[kStageCount] = {
+    "clip_box", "segment_box", "envelope", "joint_cones", "joint_minima", "column_minima"};
 
 class ClipEngine {
  public:
@@ -172,6 +180,19 @@ class ClipEngine {
 
   // The clip's stored 16-frame segment boxes, or computed into the workspace.
   std::span<const double> library_segments(int c, Workspace& work);
+
+  // The clip's joint cones (angular): the stored ones, else (`compute`)
+  // computed into the workspace from its rotations, else empty.
+  std::span<const double> library_cones(int c, Workspace& work, bool compute);
+
+  // Stage "joint_cones" (angular), from the summaries only: per joint, the
+  // best |dot| a query frame can reach inside the cones of the library
+  // segments its window touches (cone_best_block), a block of kJointBlock
+  // columns at a time, abandoning like stage 4. A lower bound of stage 4's
+  // terms that needs no clip data: most far clips leave here.
+  __attribute__((noinline)) bool joint_cones(const ClipView& clip, const BandGeometry& g,
+                                             std::span<const double> cones, Workspace& work,
+                                             TopK* top);
 
   // The clip's values for the per-joint stage (fast normalization). Angular:
   // only sized here, the rows normalized on demand by normalize_rows().

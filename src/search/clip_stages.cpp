@@ -100,7 +100,7 @@ void ClipEngine::set_segment_columns(std::size_t s, double value, Workspace& wor
 }
 
 bool ClipEngine::envelope_bound(int c, const BandGeometry& g, Workspace& work, TopK* top) {
-  const ClipView& clip = library_.clip(c);
+  const ClipView& clip = library_.features(c, options_.by);  // its first frame is read
   const int width = prepared_.width;
   const int joints = prepared_.joints;
   const int n = query_.frame_count;
@@ -172,6 +172,7 @@ std::span<const double> ClipEngine::library_segments(int c, Workspace& work) {
                                                       : library_.summaries(c, options_.by).pos_seg,
                      per_segment * segments);
   if (!stored.empty()) return stored;
+  library_.features(c, options_.by);  // computed from the clip's data: verified first
   const std::vector<double> prepared = prepared_values(clip, options_.by);
   work.segments.clear();
   for (int s = 0; s < segments; ++s) {
@@ -180,6 +181,59 @@ std::span<const double> ClipEngine::library_segments(int c, Workspace& work) {
                joints, width, work.segments);
   }
   return work.segments;
+}
+
+std::span<const double> ClipEngine::library_cones(int c, Workspace& work, bool compute) {
+  const ClipView& clip = library_.clip(c);
+  const int length = cone_frames(clip.fps);
+  const std::size_t size = static_cast<std::size_t>(cone_count(clip.frame_count, length)) *
+                           prepared_.joints * kConeWidth;
+  const std::span<const double> stored =
+      stored_summary(library_.summaries(c, options_.by).rot_cone, size);
+  if (!stored.empty() || !compute) return stored;
+  library_.features(c, options_.by);  // computed from the clip's data: verified first
+  const std::vector<double> prepared = prepared_values(clip, DtwCost::kAngular);
+  work.cones.clear();
+  append_cones(prepared.data(), clip.frame_count, prepared_.joints, length, work.cones);
+  return work.cones;
+}
+
+bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
+                             std::span<const double> cones, Workspace& work, TopK* top) {
+  const int n = query_.frame_count;
+  const int joints = prepared_.joints;
+  const int length = cone_frames(clip.fps);
+  if (cone_blocks_in_float()) {
+    work.cones_f.resize(cones.size());
+    for (std::size_t k = 0; k < cones.size(); ++k) work.cones_f[k] = static_cast<float>(cones[k]);
+  }
+  work.suffix.assign(n + 1, 0.0);
+  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
+  work.u.resize(static_cast<std::size_t>(joints) * kJointBlock);
+  double closed = 0.0;
+  for (int j0 = 0; j0 < n; j0 += kJointBlock) {
+    const int count = std::min(kJointBlock, n - j0);
+    cone_best_block(cones.data(), work.cones_f.data(), joints, prepared_.component_major.data(),
+                    prepared_.stride, prepared_.component_major_f.data(), prepared_.stride_f, j0,
+                    count, g.row_lo.data(), g.row_hi.data(), length, work.block_best.data());
+    for (int k = 0; k < count; ++k) {
+      for (int q = 0; q < joints; ++q) {
+        work.u[static_cast<std::size_t>(k) * joints + q] =
+            work.block_best[static_cast<std::size_t>(q) * kJointBlock + k];
+      }
+    }
+    angle_bounds(work.u.data(), count * joints, work.u.data());
+    for (int k = 0; k < count; ++k) {
+      double t = 0.0;
+      for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
+      double& bound = work.column_bound[j0 + k];
+      bound = std::max(bound, t);
+      closed += bound;
+    }
+    if (top && (closed + work.suffix[j0 + count]) * scale_ > top->threshold()) return false;
+  }
+  return true;
 }
 
 void ClipEngine::bound_values(const ClipView& clip, Workspace& work) const {

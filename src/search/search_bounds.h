@@ -22,6 +22,21 @@ inline constexpr const char* kPosBoxName = "search.v1.pos_box";
 inline constexpr const char* kRotSegName = "search.v1.rot_seg";
 inline constexpr const char* kPosSegName = "search.v1.pos_seg";
 
+// Joint cones (docs/search.md, "joint_cones"): per library segment of
+// cone_frames(fps) frames (about kConeSeconds of motion whatever the frame
+// rate) and joint, the centre c (a unit quaternion, Eigen order) and cos and
+// sin of a radius rho with theta(c, p) <= rho for every frame's p of the
+// segment, theta(p, r) = acos|p.r|: kConeWidth values, segment-major.
+inline constexpr const char* kRotConeName = "search.v2.rot_cone";
+inline constexpr double kConeSeconds = 0.1;
+inline constexpr int kConeWidth = 6;
+int cone_frames(double fps);
+inline int cone_count(int frames, int length) { return (frames + length - 1) / length; }
+// The cones of `frames` prepared frames (angular), `length` frames each
+// (the last may be shorter), appended to `out`.
+void append_cones(const double* prepared, int frames, int joints, int length,
+                  std::vector<double>& out);
+
 inline int cost_width(DtwCost cost) { return cost == DtwCost::kAngular ? 4 : 3; }
 inline int segment_count(int frames) { return (frames + kSegmentFrames - 1) / kSegmentFrames; }
 
@@ -138,6 +153,30 @@ void joint_best_block(const float* input, int joints, const float* columns, std:
 void joint_best_block_portable(const float* input, int joints, const float* columns,
                                std::size_t stride, int j0, int count, int r0, int r1,
                                const int* band_lo, const int* band_hi, double* best);
+
+// The joint-cone stage over a block of up to kJointBlock query columns j0 ..
+// j0 + count - 1: best[q * kJointBlock + (j - j0)] = an upper bound of
+// |p.r_q(j)| for every library frame p of joint q in W(j) = [row_lo[j],
+// row_hi[j]], from the cones (`length` frames each) that W(j) touches: the
+// max over them of cos(max(0, theta(c, r) - rho)) (docs/search.md). The
+// query's prepared values component-major, in double (`columns`, row stride
+// `stride`: the portable build) and float (`columns_f`, `stride_f`, a
+// multiple of kJointBlock: the AVX-512 build). Each |dot| is raised by
+// kConeDotSlack (the float rounding of the query, the stored centre and
+// the dot) and each result by kConeRoundSlack (the float rounding of the
+// cosine formula); the stored centre and radius are floats.
+inline constexpr double kConeDotSlack = 1e-6;
+inline constexpr double kConeRoundSlack = 1e-6;
+// `cones_f`: the same cones as floats (exact: append_cones stores floats),
+// read instead of `cones` when cone_blocks_in_float().
+bool cone_blocks_in_float();
+void cone_best_block(const double* cones, const float* cones_f, int joints, const double* columns,
+                     std::size_t stride, const float* columns_f, std::size_t stride_f, int j0,
+                     int count, const int* row_lo, const int* row_hi, int length, double* best);
+// The portable build of cone_best_block (what runs without AVX-512), for the tests.
+void cone_best_block_portable(const double* cones, int joints, const double* columns,
+                              std::size_t stride, int j0, int count, const int* row_lo,
+                              const int* row_hi, int length, double* best);
 
 // The bound of one column from its per-joint bests (`best` strided by `stride`).
 double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost);

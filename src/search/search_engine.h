@@ -79,7 +79,7 @@ SearchResult search_subsequences(const ClipView& query, const SearchLibrary& lib
                                  const SearchOptions& options);
 
 // The cascade's bounds of one library clip (clip mode), in distance units and
-// cascade order: clip_box, segment_box, envelope, joint_minima, column_minima (each
+// cascade order: clip_box, segment_box, envelope, joint_cones, joint_minima, column_minima (each
 // including the ones before it where the engine does), without abandoning.
 // For the tests: each must be at most clip_distance.
 std::vector<double> clip_mode_bounds(const ClipView& query, const ClipView& library_clip,

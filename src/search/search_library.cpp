@@ -35,9 +35,9 @@ SearchLibrary::SearchLibrary(const MotionIndex& index) : index_(&index) {
   auto views = std::make_shared<IndexViews>();
   views->clips = index.clips_unverified();
   const char* names[] = {detail::kRotBoxName, detail::kPosBoxName, detail::kRotSegName,
-                         detail::kPosSegName};
-  std::optional<std::size_t> ids[4];
-  for (int a = 0; a < 4; ++a) {
+                         detail::kPosSegName, detail::kRotConeName};
+  std::optional<std::size_t> ids[kSummaryArrays];
+  for (int a = 0; a < kSummaryArrays; ++a) {
     ids[a] = index.array_id(names[a]);
     // Arrays kept beside a clip's features are verified with them.
     if (ids[a] && !index.arrays()[*ids[a]].summary) summaries_need_verify_ = true;
@@ -46,8 +46,9 @@ SearchLibrary::SearchLibrary(const MotionIndex& index) : index_(&index) {
   views->summaries.resize(views->clips.size());
   for (std::size_t i = 0; i < views->clips.size(); ++i) {
     ClipSummaries& s = views->summaries[i];
-    std::span<const double>* fields[] = {&s.rot_box, &s.pos_box, &s.rot_seg, &s.pos_seg};
-    for (int a = 0; a < 4; ++a) {
+    std::span<const double>* fields[] = {&s.rot_box, &s.pos_box, &s.rot_seg, &s.pos_seg,
+                                         &s.rot_cone};
+    for (int a = 0; a < kSummaryArrays; ++a) {
       if (ids[a]) *fields[a] = index.clip_array_unverified(i, *ids[a]);
     }
   }
@@ -80,6 +81,9 @@ const ClipSummaries& SearchLibrary::summaries(std::size_t i, DtwCost cost) const
         computed = true;
       }
     }
+    // The cones (angular) are optional: an index without them skips their stage.
+    if (cost == DtwCost::kAngular && array_ids_[4] >= 0)
+      index_->verify_summary(static_cast<std::size_t>(array_ids_[4]));
     if (computed) verify(i, cost == DtwCost::kAngular ? kClipRotations : kClipPositions);
   }
   if (summaries_need_verify_) verify(i, kClipArrays);

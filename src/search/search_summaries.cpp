@@ -36,6 +36,12 @@ std::vector<NamedArray> search_summaries(const ClipView& clip) {
   add_boxes(clip, DtwCost::kPosition, detail::kPosBoxName, detail::kPosSegName, out);
   // Whole-clip boxes first, then the segments.
   std::swap(out[1], out[2]);
+  // The joint cones: short segments chosen by time (docs/search.md).
+  NamedArray cones{detail::kRotConeName, {}, true};
+  const std::vector<double> prepared = detail::prepared_values(clip, DtwCost::kAngular);
+  detail::append_cones(prepared.data(), clip.frame_count, clip.joint_count,
+                       detail::cone_frames(clip.fps), cones.values);
+  out.push_back(std::move(cones));
   return out;
 }
 
@@ -46,12 +52,14 @@ ClipSummaries clip_summaries(std::span<const NamedArray> arrays) {
     if (a.name == detail::kPosBoxName) out.pos_box = a.values;
     if (a.name == detail::kRotSegName) out.rot_seg = a.values;
     if (a.name == detail::kPosSegName) out.pos_seg = a.values;
+    if (a.name == detail::kRotConeName) out.rot_cone = a.values;
   }
   return out;
 }
 
 std::string_view search_summaries_version() {
-  return "search.v1: rot/pos boxes, whole clip and 16-frame segments";
+  return "search.v2: rot/pos boxes, whole clip and 16-frame segments; rotation cones of "
+         "0.1 s segments";
 }
 
 }  // namespace motionsim

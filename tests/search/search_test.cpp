@@ -315,6 +315,9 @@ TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
       for (double& v : clip.rotations) v += noise(rng);
       for (double& v : clip.positions) v += noise(rng);
     }
+    // Joint cones of 1 to 12 frames (0.1 s at 10 to 120 fps).
+    const double rates[] = {120.0, 30.0, 10.0, 60.0};
+    clip.fps = rates[(trial / 3) % 4];
     const std::optional<double> bands[] = {std::nullopt, 0.1, 0.3};
     for (DtwCost cost : {DtwCost::kAngular, DtwCost::kPosition}) {
       const std::optional<double> band = bands[trial % 3];
@@ -326,7 +329,7 @@ TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
       }
       const std::vector<double> bounds =
           detail::clip_mode_bounds(query.view(), clip.view(), cost, band);
-      ASSERT_EQ(bounds.size(), 5u);
+      ASSERT_EQ(bounds.size(), 6u);
       for (std::size_t s = 0; s < bounds.size(); ++s) {
         ASSERT_LE(bounds[s], exact)
             << "trial " << trial << " bound " << s << " cost " << dtw_cost_name(cost);
@@ -336,6 +339,7 @@ TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
       EXPECT_LE(bounds[1], bounds[2] + 1e-15);
       EXPECT_LE(bounds[2], bounds[3] + 1e-15);
       EXPECT_LE(bounds[3], bounds[4] + 1e-15);
+      EXPECT_LE(bounds[4], bounds[5] + 1e-15);
       ++cases;
     }
   }
@@ -346,15 +350,19 @@ TEST(SearchBounds, StoredSummariesAreTheComputedOnes) {
   std::mt19937_64 rng(3);
   const ClipFeatures clip = random_clip(rng, 37, 3, "c");
   const std::vector<NamedArray> arrays = search_summaries(clip.view());
-  ASSERT_EQ(arrays.size(), 4u);
+  ASSERT_EQ(arrays.size(), 5u);
   EXPECT_TRUE(arrays[0].summary);
   EXPECT_TRUE(arrays[1].summary);
   EXPECT_TRUE(arrays[2].summary);  // segment boxes too: checked on open, not per clip
   EXPECT_TRUE(arrays[3].summary);
+  EXPECT_TRUE(arrays[4].summary);  // the joint cones
   EXPECT_EQ(arrays[0].values.size(), 3u * 8);
   EXPECT_EQ(arrays[1].values.size(), 3u * 6);
   EXPECT_EQ(arrays[2].values.size(), 3u * 3 * 8);  // ceil(37 / 16) = 3 segments
   EXPECT_EQ(arrays[3].values.size(), 3u * 3 * 6);
+  // Cones of round(0.1 s x 120 fps) = 12 frames: ceil(37 / 12) = 4.
+  EXPECT_EQ(arrays[4].name, "search.v2.rot_cone");
+  EXPECT_EQ(arrays[4].values.size(), 4u * 3 * 6);
   // Searching with the stored arrays or without them: the same result.
   std::vector<ClipFeatures> library;
   for (int c = 0; c < 12; ++c)

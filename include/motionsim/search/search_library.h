@@ -25,6 +25,8 @@ struct ClipSummaries {
   std::span<const double> pos_box;  // whole-clip box of the positions, 6 J values
   std::span<const double> rot_seg;  // per-segment boxes, segment-major, 8 J values each
   std::span<const double> pos_seg;  // per-segment boxes, 6 J values each
+  // Joint cones of about 0.1 s segments (detail::cone_frames), 6 J values each.
+  std::span<const double> rot_cone;
 };
 
 class SearchLibrary {
@@ -70,8 +72,9 @@ class SearchLibrary {
   const MotionIndex* index_ = nullptr;
   std::size_t offset_ = 0;              // index clip number of clip 0
   bool summaries_need_verify_ = false;  // segment boxes stored in the clip data
-  // The index's array ids of rot_box, pos_box, rot_seg, pos_seg (-1: absent).
-  long array_ids_[4] = {-1, -1, -1, -1};
+  // The index's array ids of rot_box, pos_box, rot_seg, pos_seg, rot_cone (-1: absent).
+  static constexpr int kSummaryArrays = 5;
+  long array_ids_[kSummaryArrays] = {-1, -1, -1, -1, -1};
 };
 
 }  // namespace motionsim

@@ -14,7 +14,11 @@
 //  - "search.v1.rot_seg" (summary): the same boxes per segment of 16 frames
 //    (the last segment may be shorter): ceil(frames / 16) * 8 J values,
 //    segment-major;
-//  - "search.v1.pos_seg" (summary): ceil(frames / 16) * 6 J values.
+//  - "search.v1.pos_seg" (summary): ceil(frames / 16) * 6 J values;
+//  - "search.v2.rot_cone" (summary): per segment of L = round(0.1 s x fps)
+//    frames (1 to 16; 4 without a frame rate) and joint, a centre quaternion
+//    (4 values) then cos and sin of the radius that holds the segment's
+//    frames: ceil(frames / L) * 6 J values, segment-major.
 
 #include <string>
 #include <string_view>
