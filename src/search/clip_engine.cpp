@@ -269,11 +269,15 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
       out_stage = kEnvelope;
       return kInf;
     }
-    if (options_.by == DtwCost::kAngular) {
+    if (options_.by == DtwCost::kAngular && cone_gate_.use_cones()) {
       const std::span<const double> cones = library_cones(c, work, false);
-      if (!cones.empty() && !joint_cones(clip, g, cones, work, &top)) {
-        out_stage = kJointCones;
-        return kInf;
+      if (!cones.empty()) {
+        const bool pruned = !joint_cones(clip, g, cones, work, &top);
+        cone_gate_.record(pruned);
+        if (pruned) {
+          out_stage = kJointCones;
+          return kInf;
+        }
       }
     }
     // The stages before read only summaries (or verified the clip's data

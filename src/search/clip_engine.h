@@ -109,6 +109,32 @@ class EnvelopeProbe {
   std::atomic<bool> use_{true};
 };
 
+// Whether the joint-cone stage pays, decided by the data: it reads only
+// summaries and, on real captures, leaves most far clips before their
+// rotations are read (stage 4 would then read them); where the stages before
+// it are tight (generated libraries of distinct movements: the envelope) the
+// clips that reach it are near ones that it rarely prunes, and it only adds
+// its cost. Once kConeSamples candidates have met it, it stays on when it
+// pruned at least kConeWorth of them. Only speed depends on this.
+inline constexpr std::int64_t kConeSamples = 64;
+inline constexpr double kConeWorth = 0.25;
+class ConeGate {
+ public:
+  bool use_cones() const { return use_.load(std::memory_order_relaxed); }
+  void record(bool pruned) {
+    const std::int64_t seen = seen_.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (pruned) pruned_.fetch_add(1, std::memory_order_relaxed);
+    if (seen == kConeSamples) {
+      use_.store(pruned_.load(std::memory_order_relaxed) >= kConeWorth * kConeSamples,
+                 std::memory_order_relaxed);
+    }
+  }
+
+ private:
+  std::atomic<std::int64_t> seen_{0}, pruned_{0};
+  std::atomic<bool> use_{true};
+};
+
 enum Stage {
   kClipBox,
   kSegmentBox,
@@ -238,6 +264,7 @@ class ClipEngine {
   double scale_ = 0.0;
   double cell_slack_ = 0.0;
   EnvelopeProbe probe_;
+  ConeGate cone_gate_;
   // keep_alignments: per clip, its path once its DTW was computed (each
   // clip is evaluated by one thread, once, so its slot needs no lock).
   bool keep_alignments_ = false;
