@@ -140,7 +140,7 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
           continue;
         }
         Stage stage = kStageCount;
-        const double distance = evaluate(c, top, work, stage, r < kProbes);
+        const double distance = evaluate(c, top, work, stage, r < kProbes, r >= kConeSkip);
         if (stage != kStageCount) {
           ++pruned[stage];
           continue;
@@ -249,7 +249,8 @@ std::vector<int> ClipEngine::alignment(int c) {
   return run_dtw_on_cells(g, work).input_frame_of_target;
 }
 
-double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage, bool probe) {
+double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage, bool probe,
+                            bool cone_sample) {
   const ClipView& clip = library_.clip(c);
   const BandGeometry& g = geometry_.at(clip.frame_count);
   double envelope = -1.0;
@@ -273,7 +274,7 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
       const std::span<const double> cones = library_cones(c, work, false);
       if (!cones.empty()) {
         const bool pruned = !joint_cones(clip, g, cones, work, &top);
-        cone_gate_.record(pruned);
+        if (cone_sample) cone_gate_.record(pruned);
         if (pruned) {
           out_stage = kJointCones;
           return kInf;

@@ -115,8 +115,12 @@ class EnvelopeProbe {
 // it are tight (generated libraries of distinct movements: the envelope) the
 // clips that reach it are near ones that it rarely prunes, and it only adds
 // its cost. Once kConeSamples candidates have met it, it stays on when it
-// pruned at least kConeWorth of them. Only speed depends on this.
+// pruned at least kConeWorth of them. The candidates met first are the
+// nearest by the ordering key (on a library with near copies, nearly all
+// pass), so the sample starts at rank kConeSkip of the order. Only speed
+// depends on this.
 inline constexpr std::int64_t kConeSamples = 64;
+inline constexpr std::size_t kConeSkip = 256;
 inline constexpr double kConeWorth = 0.25;
 class ConeGate {
  public:
@@ -180,8 +184,9 @@ class ClipEngine {
   // The distance of clip c, or +inf with `out_stage` set to the bound that pruned it.
   // `probe`: one of the first candidates met; its envelope bound is
   // computed whole and compared with its distance (see EnvelopeProbe).
+  // `cone_sample`: counted by the ConeGate (see kConeSkip).
   __attribute__((noinline)) double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
-                                            bool probe = false);
+                                            bool probe = false, bool cone_sample = false);
 
   double bound_of(const std::vector<double>& columns) const;
 
