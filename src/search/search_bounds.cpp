@@ -195,27 +195,16 @@ double joints_box_bound(const double* values, const double* boxes, int joints, D
     for (int q = 0; q < joints; ++q) sum += value_box_bound(values + 3 * q, boxes + 6 * q, cost);
     return sum;
   }
+  // The joints' |dot| bounds a batch at a time, their angles in one pass.
   constexpr int kMaxBatch = 64;
   double u[kMaxBatch];
-  double a[kMaxBatch];
   double sum = 0.0;
   for (int first = 0; first < joints; first += kMaxBatch) {
     const int count = std::min(kMaxBatch, joints - first);
-    for (int k = 0; k < count; ++k) {
-      const double* v = values + 4 * (first + k);
-      const double* box = boxes + 8 * (first + k);
-      double high = 0.0;
-      double low = 0.0;
-      for (int c = 0; c < 4; ++c) {
-        const double x = v[c] * box[c];
-        const double y = v[c] * box[4 + c];
-        high += std::max(x, y);
-        low += std::min(x, y);
-      }
-      u[k] = std::max(high, -low);
-    }
-    angle_bounds(u, count, a);
-    for (int k = 0; k < count; ++k) sum += a[k];
+    for (int k = 0; k < count; ++k)
+      u[k] = dot_box_bound(values + 4 * (first + k), boxes + 8 * (first + k));
+    angle_bounds(u, count, u);
+    for (int k = 0; k < count; ++k) sum += u[k];
   }
   return sum;
 }

@@ -178,7 +178,4 @@ void cone_best_block_portable(const double* cones, int joints, const double* col
                               std::size_t stride, int j0, int count, const int* row_lo,
                               const int* row_hi, int length, double* best);
 
-// The bound of one column from its per-joint bests (`best` strided by `stride`).
-double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost);
-
 }  // namespace motionsim::detail

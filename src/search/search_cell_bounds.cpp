@@ -208,22 +208,4 @@ void angular_cell_bound_row_portable(const double* input, const double* columns,
   angular_cell_bound_row_generic(input, columns, stride, joints, lo, hi, column_min, sum.data());
 }
 
-double joint_best_bound(const double* best, std::size_t stride, int joints, DtwCost cost) {
-  constexpr int kMaxBatch = 64;
-  double u[kMaxBatch];
-  double a[kMaxBatch];
-  double sum = 0.0;
-  for (int first = 0; first < joints; first += kMaxBatch) {
-    const int count = std::min(kMaxBatch, joints - first);
-    for (int k = 0; k < count; ++k) u[k] = best[static_cast<std::size_t>(first + k) * stride];
-    if (cost == DtwCost::kAngular) {
-      angle_bounds(u, count, a);
-      for (int k = 0; k < count; ++k) sum += a[k];
-    } else {
-      for (int k = 0; k < count; ++k) sum += std::sqrt(u[k]);
-    }
-  }
-  return sum;
-}
-
 }  // namespace motionsim::detail
