@@ -140,7 +140,7 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
           continue;
         }
         Stage stage = kStageCount;
-        const double distance = evaluate(c, top, work, stage, r < kProbes);
+        const double distance = evaluate(c, top, work, stage, r < kProbes, r >= kConeSkip);
         if (stage != kStageCount) {
           ++pruned[stage];
           continue;
@@ -211,6 +211,10 @@ std::vector<double> ClipEngine::bounds(int c) {
   out.push_back(segment_bound(c, g, work));
   envelope_bound(c, g, work, nullptr);
   out.push_back(bound_of(work.column_bound));
+  if (options_.by == DtwCost::kAngular) {
+    joint_cones(clip, g, library_cones(c, work, true), work, nullptr);
+  }
+  out.push_back(bound_of(work.column_bound));  // positions: no cones, the envelope's
   work.prepared = prepared_values(clip, options_.by);
   bound_values(clip, work);
   TopK never(1);
@@ -245,10 +249,10 @@ std::vector<int> ClipEngine::alignment(int c) {
   return run_dtw_on_cells(g, work).input_frame_of_target;
 }
 
-double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage, bool probe) {
+double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage, bool probe,
+                            bool cone_sample) {
   const ClipView& clip = library_.clip(c);
   const BandGeometry& g = geometry_.at(clip.frame_count);
-  library_.features(c, options_.by);  // what the DTW reads, verified before it is read
   double envelope = -1.0;
   if (options_.prune) {
     if (segment_bound(c, g, work) > top.threshold()) {
@@ -266,6 +270,20 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
       out_stage = kEnvelope;
       return kInf;
     }
+    if (options_.by == DtwCost::kAngular && cone_gate_.use_cones()) {
+      const std::span<const double> cones = library_cones(c, work, false);
+      if (!cones.empty()) {
+        const bool pruned = !joint_cones(clip, g, cones, work, &top);
+        if (cone_sample) cone_gate_.record(pruned);
+        if (pruned) {
+          out_stage = kJointCones;
+          return kInf;
+        }
+      }
+    }
+    // The stages before read only summaries (or verified the clip's data
+    // where they computed one); from here on the clip's data is read.
+    library_.features(c, options_.by);
     bound_values(clip, work);
     if (!joint_minima(clip, g, work, &top)) {
       out_stage = kJointMinima;
@@ -285,6 +303,7 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
       if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
     }
   } else {
+    library_.features(c, options_.by);  // what the DTW reads, verified before it is read
     work.prepared = prepared_values(clip, options_.by);
     fill_cells(c, g, work, nullptr, nullptr);
   }

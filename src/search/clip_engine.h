@@ -40,8 +40,12 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band);
 // Per-thread scratch, reused from candidate to candidate.
 struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
-      segments, segments_first, joint_best, u, block_best, row, path;
-  std::vector<float> bound_values_f;
+      segments, segments_first, joint_best, u, block_best, row, path, cones;
+  std::vector<float> bound_values_f, cones_f;
+  // Angular: the library frames [0, bound_rows) of bound_values (and
+  // bound_values_f) are normalized; most candidates leave stage 4 after a
+  // block or two, having read only the rows of its first windows.
+  int bound_rows = 0;
   double path_total = 0.0;  // stage 5's monotone path bound, in cost units
 };
 
@@ -105,9 +109,47 @@ class EnvelopeProbe {
   std::atomic<bool> use_{true};
 };
 
-enum Stage { kClipBox, kSegmentBox, kEnvelope, kJointMinima, kColumnMinima, kStageCount };
-inline constexpr const char* kStageNames[kStageCount] = {"clip_box", "segment_box", "envelope",
-                                                         "joint_minima", "column_minima"};
+// Whether the joint-cone stage pays, decided by the data: it reads only
+// summaries and, on real captures, leaves most far clips before their
+// rotations are read (stage 4 would then read them); where the stages before
+// it are tight (generated libraries of distinct movements: the envelope) the
+// clips that reach it are near ones that it rarely prunes, and it only adds
+// its cost. Once kConeSamples candidates have met it, it stays on when it
+// pruned at least kConeWorth of them. The candidates met first are the
+// nearest by the ordering key (on a library with near copies, nearly all
+// pass), so the sample starts at rank kConeSkip of the order. Only speed
+// depends on this.
+inline constexpr std::int64_t kConeSamples = 64;
+inline constexpr std::size_t kConeSkip = 256;
+inline constexpr double kConeWorth = 0.25;
+class ConeGate {
+ public:
+  bool use_cones() const { return use_.load(std::memory_order_relaxed); }
+  void record(bool pruned) {
+    const std::int64_t seen = seen_.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (pruned) pruned_.fetch_add(1, std::memory_order_relaxed);
+    if (seen == kConeSamples) {
+      use_.store(pruned_.load(std::memory_order_relaxed) >= kConeWorth * kConeSamples,
+                 std::memory_order_relaxed);
+    }
+  }
+
+ private:
+  std::atomic<std::int64_t> seen_{0}, pruned_{0};
+  std::atomic<bool> use_{true};
+};
+
+enum Stage {
+  kClipBox,
+  kSegmentBox,
+  kEnvelope,
+  kJointCones,
+  kJointMinima,
+  kColumnMinima,
+  kStageCount
+};
+inline constexpr const char* kStageNames[kStageCount] = {
+    "clip_box", "segment_box", "envelope", "joint_cones", "joint_minima", "column_minima"};
 
 class ClipEngine {
  public:
@@ -142,8 +184,9 @@ class ClipEngine {
   // The distance of clip c, or +inf with `out_stage` set to the bound that pruned it.
   // `probe`: one of the first candidates met; its envelope bound is
   // computed whole and compared with its distance (see EnvelopeProbe).
+  // `cone_sample`: counted by the ConeGate (see kConeSkip).
   __attribute__((noinline)) double evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
-                                            bool probe = false);
+                                            bool probe = false, bool cone_sample = false);
 
   double bound_of(const std::vector<double>& columns) const;
 
@@ -169,8 +212,25 @@ class ClipEngine {
   // The clip's stored 16-frame segment boxes, or computed into the workspace.
   std::span<const double> library_segments(int c, Workspace& work);
 
-  // The clip's values for the per-joint stage (fast normalization).
+  // The clip's joint cones (angular): the stored ones, else (`compute`)
+  // computed into the workspace from its rotations, else empty.
+  std::span<const double> library_cones(int c, Workspace& work, bool compute);
+
+  // Stage "joint_cones" (angular), from the summaries only: per joint, the
+  // best |dot| a query frame can reach inside the cones of the library
+  // segments its window touches (cone_best_block), a block of kJointBlock
+  // columns at a time, abandoning like stage 4. A lower bound of stage 4's
+  // terms that needs no clip data: most far clips leave here.
+  __attribute__((noinline)) bool joint_cones(const ClipView& clip, const BandGeometry& g,
+                                             std::span<const double> cones, Workspace& work,
+                                             TopK* top);
+
+  // The clip's values for the per-joint stage (fast normalization). Angular:
+  // only sized here, the rows normalized on demand by normalize_rows().
   void bound_values(const ClipView& clip, Workspace& work) const;
+  // Angular: library frames [0, rows) of work.bound_values normalized (and
+  // of work.bound_values_f when `as_float`).
+  void normalize_rows(const ClipView& clip, int rows, bool as_float, Workspace& work) const;
 
   // Stage 4: per joint, the best match within each query frame's window
   // (max |dot| or min squared distance over W(j), no acos per cell): each
@@ -183,9 +243,8 @@ class ClipEngine {
   // Stage 4, angular: the per-joint maxima of |dot| in single precision
   // (joint_best_block), a block of kJointBlock query columns at a time, each
   // raised by kFloatDotSlack before its angle; abandons after each block.
-  __attribute__((noinline)) bool joint_minima_angular(const ClipView& /*clip*/,
-                                                      const BandGeometry& g, Workspace& work,
-                                                      TopK* top);
+  __attribute__((noinline)) bool joint_minima_angular(const ClipView& clip, const BandGeometry& g,
+                                                      Workspace& work, TopK* top);
 
   // Stage 5, angular: per query frame, the minimum over its window of
   // angular_cell_bound_row's lower bound of the cell's score terms, closing
@@ -210,6 +269,7 @@ class ClipEngine {
   double scale_ = 0.0;
   double cell_slack_ = 0.0;
   EnvelopeProbe probe_;
+  ConeGate cone_gate_;
   // keep_alignments: per clip, its path once its DTW was computed (each
   // clip is evaluated by one thread, once, so its slot needs no lock).
   bool keep_alignments_ = false;
