@@ -146,8 +146,12 @@ ViewRequest view_request(const nlohmann::json& body) {
   read.text("by", request.cost);
   throw_problems(read.problems);
   std::vector<FieldProblem> problems;
-  for (const RequestProblem& p : request.validate())
-    problems.push_back({p.field == "cost" ? "by" : p.field, p.message});
+  for (const RequestProblem& p : request.validate()) {
+    if (p.field == "cost")
+      problems.push_back({"by", "by: " + p.message});  // as the CLI prefixes its flag
+    else
+      problems.push_back({p.field, p.message});
+  }
   throw_problems(problems);
   return request;
 }
