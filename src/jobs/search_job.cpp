@@ -149,8 +149,7 @@ std::vector<double> SearchIndex::pair_scores(std::span<const std::pair<int, int>
                                              std::optional<double> band) const {
   for (const auto& [a, b] : pairs) {
     for (int c : {a, b}) {
-      if (c >= 0 && c < static_cast<int>(size()))
-        index_->verify_clip(static_cast<std::size_t>(c));
+      if (c >= 0 && c < static_cast<int>(size())) index_->verify_clip(static_cast<std::size_t>(c));
     }
   }
   return index_pair_scores(clips(), pairs, metric, band);
