@@ -27,9 +27,16 @@ void check_joint_indices(const std::vector<int>& joints, int root, const Motion&
   }
 }
 
-void check_shared(const ScoringClip* shared, const Motion& motion, const std::vector<int>& joints,
-                  int root, const char* which) {
-  if (shared && !shared->describes(motion, joints, root)) {
+void check_lengths(int frames_a, int frames_b) {
+  if (frames_a != frames_b) {
+    throw_incompatible("the clips have different lengths (" + std::to_string(frames_a) + " and " +
+                       std::to_string(frames_b) + " frames); warp one onto the other first");
+  }
+  if (frames_a < 1) throw_incompatible("the clips have no frames");
+}
+
+void check_shared(const ScoringClip* shared, const PoseTrack& track, const char* which) {
+  if (shared && !shared->describes(track)) {
     throw_invalid_argument(std::string("the ScoringClip of clip ") + which +
                            " is not of that clip and its joints");
   }
@@ -60,13 +67,12 @@ const RankedSeries& ranked_column(const SideSeries& side, Eigen::Index c, bool w
 }  // namespace
 
 struct PairScorer::Cache {
-  Cache(const Motion& clip_a, const Motion& clip_b, JointPairing pairing,
-        const ScoringClip* a_shared, const ScoringClip* b_shared)
-      : a(clip_a), b(clip_b), joints(std::move(pairing)), shared_a(a_shared), shared_b(b_shared) {}
+  Cache(PoseTrack clip_a, PoseTrack clip_b, const ScoringClip* a_shared,
+        const ScoringClip* b_shared)
+      : a(std::move(clip_a)), b(std::move(clip_b)), shared_a(a_shared), shared_b(b_shared) {}
 
-  const Motion& a;
-  const Motion& b;
-  JointPairing joints;
+  PoseTrack a;
+  PoseTrack b;
   const ScoringClip* shared_a;
   const ScoringClip* shared_b;
   // Each intermediate is computed on first use and kept for every metric
@@ -87,15 +93,14 @@ struct PairScorer::Cache {
 
   void ensure_pair_axes() {
     if (!pair_axes.empty()) return;
-    pair_axes = pair_hemisphere_axes(a, joints.a, b, joints.b);
+    pair_axes = pair_hemisphere_axes(a, b);
     const ScoringClip* shared[2] = {shared_a, shared_b};
-    const Motion* clips[2] = {&a, &b};
-    const std::vector<int>* clip_joints[2] = {&joints.a, &joints.b};
+    const PoseTrack* clips[2] = {&a, &b};
     for (int side = 0; side < 2; ++side) {
       if (!shared[side] || shared[side]->own_hemisphere_axes().empty()) continue;
       std::vector<char>& keeps = keeps_own_hemisphere[static_cast<std::size_t>(side)];
       for (std::size_t i = 0; i < pair_axes.size(); ++i) {
-        keeps.push_back(same_hemisphere(*clips[side], (*clip_joints[side])[i],
+        keeps.push_back(same_hemisphere(*clips[side], static_cast<int>(i),
                                         shared[side]->own_hemisphere_axes()[i], pair_axes[i]));
       }
     }
@@ -104,23 +109,24 @@ struct PairScorer::Cache {
   bool uses_shared() const { return shared_a || shared_b; }
 
   std::size_t samples() const {
-    return static_cast<std::size_t>(a.frame_count()) * static_cast<std::size_t>(joints.size());
+    return static_cast<std::size_t>(a.frame_count()) * static_cast<std::size_t>(a.joint_count());
   }
 
   // Side `clip` of the pair for parameterisation p, from its ScoringClip
   // where that gives this pair's values, or computed with the pair's axes
   // (empty for a parameterisation without hemispheres; `keeps[i]`: joint i's
   // frames stay in the ScoringClip's own hemisphere).
-  static void fill_side(SideSeries& side, const Motion& clip, const std::vector<int>& clip_joints,
-                        const ScoringClip* shared, Parameterisation p,
-                        std::span<const Eigen::Vector4d> pair_axes, std::span<const char> keeps) {
+  static void fill_side(SideSeries& side, const PoseTrack& clip, const ScoringClip* shared,
+                        Parameterisation p, std::span<const Eigen::Vector4d> pair_axes,
+                        std::span<const char> keeps) {
     const int dims = parameterisation_dims(p);
+    const auto joints = static_cast<std::size_t>(clip.joint_count());
     const Eigen::MatrixXd* own = shared ? shared->series(p) : nullptr;
     if (!own) {
-      side.owned.resize(clip.frame_count(), static_cast<Eigen::Index>(clip_joints.size()) * dims);
-      for (std::size_t i = 0; i < clip_joints.size(); ++i) {
+      side.owned.resize(clip.frame_count(), static_cast<Eigen::Index>(joints) * dims);
+      for (std::size_t i = 0; i < joints; ++i) {
         const Eigen::Vector4d axis = pair_axes.empty() ? Eigen::Vector4d::Zero() : pair_axes[i];
-        write_joint_series(clip, clip_joints[i], p, axis, side.owned,
+        write_joint_series(clip, static_cast<int>(i), p, axis, side.owned,
                            static_cast<Eigen::Index>(i) * dims);
       }
       side.series = &side.owned;
@@ -130,7 +136,7 @@ struct PairScorer::Cache {
     side.shared_ranked.assign(ranked.size(), nullptr);
     side.shared_orders = shared->has_orders(p);
     side.series = own;
-    for (std::size_t i = 0; i < clip_joints.size(); ++i) {
+    for (std::size_t i = 0; i < joints; ++i) {
       if (!pair_axes.empty() && !keeps[i]) {
         // This joint's frames split differently between the hemispheres:
         // its columns are written again for the pair, and ranked again.
@@ -138,7 +144,7 @@ struct PairScorer::Cache {
           side.owned = *own;
           side.series = &side.owned;
         }
-        write_joint_series(clip, clip_joints[i], p, pair_axes[i], side.owned,
+        write_joint_series(clip, static_cast<int>(i), p, pair_axes[i], side.owned,
                            static_cast<Eigen::Index>(i) * dims);
         continue;
       }
@@ -155,7 +161,7 @@ struct PairScorer::Cache {
     slot.emplace();
     if (!uses_shared()) {
       // Both clips computed here: extract_pair_series.
-      extract_pair_series(a, joints.a, b, joints.b, p, (*slot)[0].owned, (*slot)[1].owned);
+      extract_pair_series(a, b, p, (*slot)[0].owned, (*slot)[1].owned);
       (*slot)[0].series = &(*slot)[0].owned;
       (*slot)[1].series = &(*slot)[1].owned;
       return *slot;
@@ -165,18 +171,16 @@ struct PairScorer::Cache {
       ensure_pair_axes();
       axes = pair_axes;
     }
-    fill_side((*slot)[0], a, joints.a, shared_a, p, axes, keeps_own_hemisphere[0]);
-    fill_side((*slot)[1], b, joints.b, shared_b, p, axes, keeps_own_hemisphere[1]);
+    fill_side((*slot)[0], a, shared_a, p, axes, keeps_own_hemisphere[0]);
+    fill_side((*slot)[1], b, shared_b, p, axes, keeps_own_hemisphere[1]);
     return *slot;
   }
 
   void ensure_rotations() {
     if (have_rotations) return;
     have_rotations = true;
-    if (!shared_a || shared_a->rotations().empty())
-      rotations_a = gather_unit_rotations(a, joints.a);
-    if (!shared_b || shared_b->rotations().empty())
-      rotations_b = gather_unit_rotations(b, joints.b);
+    if (!shared_a || shared_a->rotations().empty()) rotations_a = gather_unit_rotations(a);
+    if (!shared_b || shared_b->rotations().empty()) rotations_b = gather_unit_rotations(b);
   }
   const std::vector<Eigen::Quaterniond>& rotations(int side) const {
     const ScoringClip* shared = side == 0 ? shared_a : shared_b;
@@ -189,11 +193,11 @@ struct PairScorer::Cache {
     have_relative = true;
     if (!shared_a || shared_a->relative_positions().empty()) {
       relative_a.resize(samples());
-      compute_root_relative_positions(a, joints.root_a, joints.a, relative_a);
+      compute_root_relative_positions(*a.motion(), a.root(), a.motion_joints(), relative_a);
     }
     if (!shared_b || shared_b->relative_positions().empty()) {
       relative_b.resize(samples());
-      compute_root_relative_positions(b, joints.root_b, joints.b, relative_b);
+      compute_root_relative_positions(*b.motion(), b.root(), b.motion_joints(), relative_b);
     }
   }
   const std::vector<Eigen::Vector3d>& relative_positions(int side) const {
@@ -207,11 +211,11 @@ struct PairScorer::Cache {
     have_global = true;
     if (!shared_a || shared_a->global_positions().empty()) {
       global_a.resize(samples());
-      compute_global_joint_positions(a, joints.a, global_a);
+      compute_global_joint_positions(*a.motion(), a.motion_joints(), global_a);
     }
     if (!shared_b || shared_b->global_positions().empty()) {
       global_b.resize(samples());
-      compute_global_joint_positions(b, joints.b, global_b);
+      compute_global_joint_positions(*b.motion(), b.motion_joints(), global_b);
     }
   }
   const std::vector<Eigen::Vector3d>& global_positions(int side) const {
@@ -246,7 +250,7 @@ struct PairScorer::Cache {
     const Eigen::Index columns = pair[0].series->cols();
     const auto rows = static_cast<std::size_t>(pair[0].series->rows());
     MetricScore out;
-    out.per_joint.assign(static_cast<std::size_t>(joints.size()), 0.0);
+    out.per_joint.assign(static_cast<std::size_t>(a.joint_count()), 0.0);
     const std::vector<RankScores>* ranked = nullptr;
     if (method != CorrelationMethod::kPearson) {
       std::vector<RankScores>& slot = rank_scores[static_cast<std::size_t>(p)];
@@ -271,7 +275,10 @@ struct PairScorer::Cache {
   }
 
   MetricScore distance_score(DistanceKind kind) {
-    const int m = joints.size();
+    const int m = a.joint_count();
+    // The positions come from each side's Motion (forward kinematics).
+    check_positions(a, kind);
+    check_positions(b, kind);
     MetricScore out;
     out.per_joint.assign(static_cast<std::size_t>(m), 0.0);
     int terms = a.frame_count();  // distance terms per joint
@@ -311,20 +318,30 @@ PairScorer::PairScorer(const Motion& a, const Motion& b, JointPairing joints)
 
 PairScorer::PairScorer(const Motion& a, const Motion& b, JointPairing joints,
                        const ScoringClip* shared_a, const ScoringClip* shared_b) {
-  if (a.frame_count() != b.frame_count()) {
-    throw_incompatible("the clips have different lengths (" + std::to_string(a.frame_count()) +
-                       " and " + std::to_string(b.frame_count()) +
-                       " frames); warp one onto the other first");
-  }
-  if (a.frame_count() < 1) throw_incompatible("the clips have no frames");
+  check_lengths(a.frame_count(), b.frame_count());
   if (joints.a.empty() || joints.a.size() != joints.b.size()) {
     throw_incompatible("no joints to compare (the joint pairing is empty or unmatched)");
   }
   check_joint_indices(joints.a, joints.root_a, a, "A");
   check_joint_indices(joints.b, joints.root_b, b, "B");
-  check_shared(shared_a, a, joints.a, joints.root_a, "A");
-  check_shared(shared_b, b, joints.b, joints.root_b, "B");
-  cache_ = std::make_unique<Cache>(a, b, std::move(joints), shared_a, shared_b);
+  start(PoseTrack(a, std::move(joints.a), joints.root_a),
+        PoseTrack(b, std::move(joints.b), joints.root_b), shared_a, shared_b);
+}
+
+PairScorer::PairScorer(PoseTrack a, PoseTrack b, const ScoringClip* shared_a,
+                       const ScoringClip* shared_b) {
+  check_lengths(a.frame_count(), b.frame_count());
+  if (a.joint_count() < 1 || a.joint_count() != b.joint_count()) {
+    throw_incompatible("no joints to compare (the tracks have no joints or different joints)");
+  }
+  start(std::move(a), std::move(b), shared_a, shared_b);
+}
+
+void PairScorer::start(PoseTrack a, PoseTrack b, const ScoringClip* shared_a,
+                       const ScoringClip* shared_b) {
+  check_shared(shared_a, a, "A");
+  check_shared(shared_b, b, "B");
+  cache_ = std::make_unique<Cache>(std::move(a), std::move(b), shared_a, shared_b);
 }
 
 PairScorer::~PairScorer() = default;

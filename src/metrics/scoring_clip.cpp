@@ -8,27 +8,30 @@
 
 namespace motionsim {
 
-std::vector<Eigen::Quaterniond> gather_unit_rotations(const Motion& motion,
-                                                      std::span<const int> joints) {
+std::vector<Eigen::Quaterniond> gather_unit_rotations(const PoseTrack& track) {
   std::vector<Eigen::Quaterniond> out;
-  out.reserve(static_cast<std::size_t>(motion.frame_count()) * joints.size());
-  for (int f = 0; f < motion.frame_count(); ++f) {
-    for (int j : joints) out.push_back(motion.rotation(f, j).normalized());
+  out.reserve(static_cast<std::size_t>(track.frame_count()) *
+              static_cast<std::size_t>(track.joint_count()));
+  for (int f = 0; f < track.frame_count(); ++f) {
+    for (int i = 0; i < track.joint_count(); ++i) out.push_back(track.rotation(f, i).normalized());
   }
   return out;
 }
 
+void check_positions(const PoseTrack& track, DistanceKind kind) {
+  if (kind == DistanceKind::kAngular || track.motion()) return;
+  throw_incompatible("the " + Metric::distance(kind).name() +
+                     " distance needs joint positions (forward kinematics of a rig), which a "
+                     "clip of feature arrays does not have");
+}
+
 ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root,
                          std::span<const Metric> metrics)
-    : motion_(&motion), joints_(std::move(joints)), root_(root) {
-  const auto in_range = [&](int j) { return j >= 0 && j < motion.joint_count(); };
-  if (!in_range(root_)) throw_incompatible("root joint index out of range");
-  for (int j : joints_) {
-    if (!in_range(j)) {
-      throw_incompatible("joint index " + std::to_string(j) + " out of range (" +
-                         std::to_string(motion.joint_count()) + " joints)");
-    }
-  }
+    : ScoringClip(PoseTrack(motion, std::move(joints), root), metrics) {}
+
+ScoringClip::ScoringClip(PoseTrack track, std::span<const Metric> metrics)
+    : track_(std::move(track)) {
+  const auto joints = static_cast<std::size_t>(track_.joint_count());
   std::array<bool, 5> wants_orders{};
   bool angular = false, relative = false, global = false;
   for (const Metric& metric : metrics) {
@@ -38,6 +41,7 @@ ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root
         wants_orders[index(metric.parameterisation())] = true;
       continue;
     }
+    check_positions(track_, metric.distance_kind());
     switch (metric.distance_kind()) {
       case DistanceKind::kAngular:
         angular = true;
@@ -53,17 +57,17 @@ ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root
   }
   if (has_series_[index(Parameterisation::kQuaternion)] ||
       has_series_[index(Parameterisation::kLogmap)]) {
-    own_axes_ = hemisphere_axes(motion, joints_);
+    own_axes_ = hemisphere_axes(track_);
   }
   for (Parameterisation p : kAllParameterisations) {
     const std::size_t k = index(p);
     if (!has_series_[k]) continue;
     // extract_series, with the axes found once for both hemisphere parameterisations.
     const int dims = parameterisation_dims(p);
-    series_[k].resize(motion.frame_count(), static_cast<Eigen::Index>(joints_.size()) * dims);
-    for (std::size_t i = 0; i < joints_.size(); ++i) {
+    series_[k].resize(track_.frame_count(), static_cast<Eigen::Index>(joints) * dims);
+    for (std::size_t i = 0; i < joints; ++i) {
       const Eigen::Vector4d axis = own_axes_.empty() ? Eigen::Vector4d::Zero() : own_axes_[i];
-      write_joint_series(motion, joints_[i], p, axis, series_[k],
+      write_joint_series(track_, static_cast<int>(i), p, axis, series_[k],
                          static_cast<Eigen::Index>(i) * dims);
     }
     const auto rows = static_cast<std::size_t>(series_[k].rows());
@@ -73,21 +77,24 @@ ScoringClip::ScoringClip(const Motion& motion, std::vector<int> joints, int root
     }
     has_orders_[k] = wants_orders[k];
   }
-  const std::size_t samples = static_cast<std::size_t>(motion.frame_count()) * joints_.size();
-  if (angular) rotations_ = gather_unit_rotations(motion, joints_);
+  const std::size_t samples = static_cast<std::size_t>(track_.frame_count()) * joints;
+  if (angular) rotations_ = gather_unit_rotations(track_);
+  // check_positions above: a track that needs positions has its Motion.
   if (relative) {
     relative_.resize(samples);
-    compute_root_relative_positions(motion, root_, joints_, relative_);
+    compute_root_relative_positions(*track_.motion(), track_.root(), track_.motion_joints(),
+                                    relative_);
   }
   if (global) {
     global_.resize(samples);
-    compute_global_joint_positions(motion, joints_, global_);
+    compute_global_joint_positions(*track_.motion(), track_.motion_joints(), global_);
   }
 }
 
 bool ScoringClip::describes(const Motion& motion, std::span<const int> joints, int root) const {
-  return &motion == motion_ && root == root_ &&
-         std::equal(joints.begin(), joints.end(), joints_.begin(), joints_.end());
+  const std::span<const int> own = track_.motion_joints();
+  return &motion == track_.motion() && root == track_.root() &&
+         std::equal(joints.begin(), joints.end(), own.begin(), own.end());
 }
 
 const Eigen::MatrixXd* ScoringClip::series(Parameterisation p) const {

@@ -25,8 +25,22 @@ void check_joints(const Motion& motion, std::span<const int> joints, const char*
   }
 }
 
-void check_parameterisation(const Motion& motion, Parameterisation p, const char* which) {
-  if (p == Parameterisation::kEuler && !motion.has_euler()) {
+// The selected joints of `motion` as a track, after the range check this
+// module's Motion functions report (Error(kInvalidArgument)).
+PoseTrack motion_track(const Motion& motion, std::span<const int> joints, const char* which) {
+  check_joints(motion, joints, which);
+  return PoseTrack(motion, std::vector<int>(joints.begin(), joints.end()), 0);
+}
+
+void check_track_joint(const PoseTrack& track, int joint) {
+  if (joint < 0 || joint >= track.joint_count()) {
+    throw_invalid_argument("joint " + std::to_string(joint) + " out of range for the track (" +
+                           std::to_string(track.joint_count()) + " joints)");
+  }
+}
+
+void check_parameterisation(const PoseTrack& track, Parameterisation p, const char* which) {
+  if (p == Parameterisation::kEuler && !track.has_euler()) {
     throw_incompatible(std::string("Euler parameterisation needs authored Euler angles, which ") +
                        which + " does not have");
   }
@@ -35,9 +49,9 @@ void check_parameterisation(const Motion& motion, Parameterisation p, const char
 // Adds sum_f q_f q_f^T over one joint's rotations to `scatter`. The sum does
 // not change when any q_f is replaced by -q_f, so the mean taken from it is
 // independent of the signs the clip happens to store.
-void accumulate_scatter(const Motion& motion, int joint, Eigen::Matrix4d& scatter) {
-  for (int f = 0; f < motion.frame_count(); ++f) {
-    const Eigen::Vector4d q = motion.rotation(f, joint).coeffs();
+void accumulate_scatter(const PoseTrack& track, int joint, Eigen::Matrix4d& scatter) {
+  for (int f = 0; f < track.frame_count(); ++f) {
+    const Eigen::Vector4d q = track.rotation(f, joint).coeffs();
     scatter.noalias() += q * q.transpose();
   }
 }
@@ -67,19 +81,19 @@ Eigen::Vector3d log_map(const Eigen::Quaterniond& q) {
 }
 
 // Writes one joint's `dims` columns starting at `column`, frames down the rows.
-void write_joint(const Motion& motion, int joint, Parameterisation p, const Eigen::Vector4d* axis,
+void write_joint(const PoseTrack& track, int joint, Parameterisation p, const Eigen::Vector4d* axis,
                  Eigen::MatrixXd& out, Eigen::Index column) {
-  const int frames = motion.frame_count();
+  const int frames = track.frame_count();
   switch (p) {
     case Parameterisation::kEuler:
       for (int f = 0; f < frames; ++f) {
-        const Eigen::Vector3d& e = motion.euler(f, joint).xyz_deg;
+        const Eigen::Vector3d e = track.euler_deg(f, joint);
         for (int k = 0; k < 3; ++k) out(f, column + k) = e[k];
       }
       return;
     case Parameterisation::kQuaternion:
       for (int f = 0; f < frames; ++f) {
-        const Eigen::Quaterniond q = hemispherize(motion.rotation(f, joint), *axis);
+        const Eigen::Quaterniond q = hemispherize(track.rotation(f, joint), *axis);
         out(f, column + 0) = q.w();
         out(f, column + 1) = q.x();
         out(f, column + 2) = q.y();
@@ -88,7 +102,7 @@ void write_joint(const Motion& motion, int joint, Parameterisation p, const Eige
       return;
     case Parameterisation::kMatrix:
       for (int f = 0; f < frames; ++f) {
-        const Eigen::Matrix3d m = motion.rotation(f, joint).normalized().toRotationMatrix();
+        const Eigen::Matrix3d m = track.rotation(f, joint).normalized().toRotationMatrix();
         for (int r = 0; r < 3; ++r) {
           for (int c = 0; c < 3; ++c) out(f, column + 3 * r + c) = m(r, c);
         }
@@ -97,13 +111,13 @@ void write_joint(const Motion& motion, int joint, Parameterisation p, const Eige
     case Parameterisation::kDisplacement:
       for (int f = 0; f < frames; ++f) {
         // R * [0, 1, 0]: the direction the joint's local Y axis points in its parent's frame.
-        const Eigen::Vector3d d = motion.rotation(f, joint).normalized() * Eigen::Vector3d::UnitY();
+        const Eigen::Vector3d d = track.rotation(f, joint).normalized() * Eigen::Vector3d::UnitY();
         for (int k = 0; k < 3; ++k) out(f, column + k) = d[k];
       }
       return;
     case Parameterisation::kLogmap:
       for (int f = 0; f < frames; ++f) {
-        const Eigen::Vector3d l = log_map(hemispherize(motion.rotation(f, joint), *axis));
+        const Eigen::Vector3d l = log_map(hemispherize(track.rotation(f, joint), *axis));
         for (int k = 0; k < 3; ++k) out(f, column + k) = l[k];
       }
       return;
@@ -168,13 +182,42 @@ std::span<const std::string_view> parameterisation_axes(Parameterisation p) {
   return {};
 }
 
-std::vector<Eigen::Vector4d> hemisphere_axes(const Motion& motion, std::span<const int> joints) {
-  check_joints(motion, joints, "the motion");
+std::vector<Eigen::Vector4d> hemisphere_axes(const PoseTrack& track) {
   std::vector<Eigen::Vector4d> axes;
-  axes.reserve(joints.size());
-  for (int joint : joints) {
+  axes.reserve(static_cast<std::size_t>(track.joint_count()));
+  for (int i = 0; i < track.joint_count(); ++i) {
     Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
-    accumulate_scatter(motion, joint, scatter);
+    accumulate_scatter(track, i, scatter);
+    axes.push_back(detail::mean_rotation_axis(scatter));
+  }
+  return axes;
+}
+
+std::vector<Eigen::Vector4d> hemisphere_axes(const Motion& motion, std::span<const int> joints) {
+  return hemisphere_axes(motion_track(motion, joints, "the motion"));
+}
+
+namespace {
+
+void check_same_joint_count(std::size_t a, std::size_t b) {
+  if (a != b) {
+    throw_invalid_argument("joint lists of different lengths (" + std::to_string(a) + " and " +
+                           std::to_string(b) + ")");
+  }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector4d> pair_hemisphere_axes(const PoseTrack& a, const PoseTrack& b) {
+  check_same_joint_count(static_cast<std::size_t>(a.joint_count()),
+                         static_cast<std::size_t>(b.joint_count()));
+  std::vector<Eigen::Vector4d> axes;
+  axes.reserve(static_cast<std::size_t>(a.joint_count()));
+  for (int i = 0; i < a.joint_count(); ++i) {
+    // One mean over both clips, so a joint's quaternions in a and b share a hemisphere.
+    Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
+    accumulate_scatter(a, i, scatter);
+    accumulate_scatter(b, i, scatter);
     axes.push_back(detail::mean_rotation_axis(scatter));
   }
   return axes;
@@ -182,62 +225,77 @@ std::vector<Eigen::Vector4d> hemisphere_axes(const Motion& motion, std::span<con
 
 std::vector<Eigen::Vector4d> pair_hemisphere_axes(const Motion& a, std::span<const int> joints_a,
                                                   const Motion& b, std::span<const int> joints_b) {
-  if (joints_a.size() != joints_b.size()) {
-    throw_invalid_argument("joint lists of different lengths (" + std::to_string(joints_a.size()) +
-                           " and " + std::to_string(joints_b.size()) + ")");
-  }
-  check_joints(a, joints_a, "the first motion");
-  check_joints(b, joints_b, "the second motion");
-  std::vector<Eigen::Vector4d> axes;
-  axes.reserve(joints_a.size());
-  for (std::size_t i = 0; i < joints_a.size(); ++i) {
-    // One mean over both clips, so a joint's quaternions in a and b share a hemisphere.
-    Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
-    accumulate_scatter(a, joints_a[i], scatter);
-    accumulate_scatter(b, joints_b[i], scatter);
-    axes.push_back(detail::mean_rotation_axis(scatter));
-  }
-  return axes;
+  check_same_joint_count(joints_a.size(), joints_b.size());
+  return pair_hemisphere_axes(motion_track(a, joints_a, "the first motion"),
+                              motion_track(b, joints_b, "the second motion"));
 }
 
-void write_joint_series(const Motion& motion, int joint, Parameterisation p,
+void write_joint_series(const PoseTrack& track, int joint, Parameterisation p,
                         const Eigen::Vector4d& axis, Eigen::MatrixXd& out, Eigen::Index column) {
   check_known(p);
-  check_joints(motion, std::span<const int>(&joint, 1), "the motion");
-  check_parameterisation(motion, p, "the motion");
-  if (out.rows() != motion.frame_count() || column < 0 ||
+  check_track_joint(track, joint);
+  check_parameterisation(track, p, "the motion");
+  if (out.rows() != track.frame_count() || column < 0 ||
       column + parameterisation_dims(p) > out.cols()) {
     throw_invalid_argument(
         "series matrix of " + std::to_string(out.rows()) + " x " + std::to_string(out.cols()) +
         " cannot hold " + std::to_string(parameterisation_dims(p)) + " columns from " +
-        std::to_string(column) + " for " + std::to_string(motion.frame_count()) + " frames");
+        std::to_string(column) + " for " + std::to_string(track.frame_count()) + " frames");
   }
-  write_joint(motion, joint, p, &axis, out, column);
+  write_joint(track, joint, p, &axis, out, column);
 }
 
-bool same_hemisphere(const Motion& motion, int joint, const Eigen::Vector4d& axis1,
+bool same_hemisphere(const PoseTrack& track, int joint, const Eigen::Vector4d& axis1,
                      const Eigen::Vector4d& axis2) {
-  check_joints(motion, std::span<const int>(&joint, 1), "the motion");
+  check_track_joint(track, joint);
   if (axis1 == axis2) return true;
-  for (int f = 0; f < motion.frame_count(); ++f) {
-    const Eigen::Quaterniond q = motion.rotation(f, joint).normalized();
+  for (int f = 0; f < track.frame_count(); ++f) {
+    const Eigen::Quaterniond q = track.rotation(f, joint).normalized();
     if (outside_hemisphere(q, axis1) != outside_hemisphere(q, axis2)) return false;
   }
   return true;
 }
 
+void extract_series(const PoseTrack& track, Parameterisation p, Eigen::MatrixXd& out_series) {
+  check_known(p);
+  check_parameterisation(track, p, "the motion");
+  const int dims = parameterisation_dims(p);
+  const auto joints = static_cast<std::size_t>(track.joint_count());
+  out_series.resize(track.frame_count(), static_cast<Eigen::Index>(joints) * dims);
+  const std::vector<Eigen::Vector4d> axes =
+      needs_hemisphere(p) ? hemisphere_axes(track)
+                          : std::vector<Eigen::Vector4d>(joints, Eigen::Vector4d::Zero());
+  for (std::size_t i = 0; i < joints; ++i) {
+    write_joint(track, static_cast<int>(i), p, &axes[i], out_series,
+                static_cast<Eigen::Index>(i) * dims);
+  }
+}
+
 void extract_series(const Motion& motion, std::span<const int> joints, Parameterisation p,
                     Eigen::MatrixXd& out_series) {
   check_known(p);
-  check_joints(motion, joints, "the motion");
-  check_parameterisation(motion, p, "the motion");
+  extract_series(motion_track(motion, joints, "the motion"), p, out_series);
+}
+
+void extract_pair_series(const PoseTrack& a, const PoseTrack& b, Parameterisation p,
+                         Eigen::MatrixXd& out_a, Eigen::MatrixXd& out_b) {
+  check_known(p);
+  check_same_joint_count(static_cast<std::size_t>(a.joint_count()),
+                         static_cast<std::size_t>(b.joint_count()));
+  check_parameterisation(a, p, "the first motion");
+  check_parameterisation(b, p, "the second motion");
   const int dims = parameterisation_dims(p);
-  out_series.resize(motion.frame_count(), static_cast<Eigen::Index>(joints.size()) * dims);
+  const auto joints = static_cast<std::size_t>(a.joint_count());
+  const auto columns = static_cast<Eigen::Index>(joints) * dims;
+  out_a.resize(a.frame_count(), columns);
+  out_b.resize(b.frame_count(), columns);
   const std::vector<Eigen::Vector4d> axes =
-      needs_hemisphere(p) ? hemisphere_axes(motion, joints)
-                          : std::vector<Eigen::Vector4d>(joints.size(), Eigen::Vector4d::Zero());
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    write_joint(motion, joints[i], p, &axes[i], out_series, static_cast<Eigen::Index>(i) * dims);
+      needs_hemisphere(p) ? pair_hemisphere_axes(a, b)
+                          : std::vector<Eigen::Vector4d>(joints, Eigen::Vector4d::Zero());
+  for (std::size_t i = 0; i < joints; ++i) {
+    const auto column = static_cast<Eigen::Index>(i) * dims;
+    write_joint(a, static_cast<int>(i), p, &axes[i], out_a, column);
+    write_joint(b, static_cast<int>(i), p, &axes[i], out_b, column);
   }
 }
 
@@ -245,26 +303,9 @@ void extract_pair_series(const Motion& a, std::span<const int> joints_a, const M
                          std::span<const int> joints_b, Parameterisation p, Eigen::MatrixXd& out_a,
                          Eigen::MatrixXd& out_b) {
   check_known(p);
-  if (joints_a.size() != joints_b.size()) {
-    throw_invalid_argument("joint lists of different lengths (" + std::to_string(joints_a.size()) +
-                           " and " + std::to_string(joints_b.size()) + ")");
-  }
-  check_joints(a, joints_a, "the first motion");
-  check_joints(b, joints_b, "the second motion");
-  check_parameterisation(a, p, "the first motion");
-  check_parameterisation(b, p, "the second motion");
-  const int dims = parameterisation_dims(p);
-  const auto columns = static_cast<Eigen::Index>(joints_a.size()) * dims;
-  out_a.resize(a.frame_count(), columns);
-  out_b.resize(b.frame_count(), columns);
-  const std::vector<Eigen::Vector4d> axes =
-      needs_hemisphere(p) ? pair_hemisphere_axes(a, joints_a, b, joints_b)
-                          : std::vector<Eigen::Vector4d>(joints_a.size(), Eigen::Vector4d::Zero());
-  for (std::size_t i = 0; i < joints_a.size(); ++i) {
-    const auto column = static_cast<Eigen::Index>(i) * dims;
-    write_joint(a, joints_a[i], p, &axes[i], out_a, column);
-    write_joint(b, joints_b[i], p, &axes[i], out_b, column);
-  }
+  check_same_joint_count(joints_a.size(), joints_b.size());
+  extract_pair_series(motion_track(a, joints_a, "the first motion"),
+                      motion_track(b, joints_b, "the second motion"), p, out_a, out_b);
 }
 
 }  // namespace motionsim

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "motionsim/core/error.h"
 #include "motionsim/metrics/pair_scorer.h"
@@ -15,22 +16,6 @@
 
 namespace motionsim {
 namespace detail {
-namespace {
-
-JointPairing flat_pairing(const ClipView& clip) {
-  JointPairing pairing;
-  for (int q = 0; q < clip.joint_count; ++q) {
-    pairing.names.push_back(q < static_cast<int>(clip.joint_labels.size())
-                                ? clip.joint_labels[q]
-                                : "joint" + std::to_string(q));
-    pairing.a.push_back(q + 1);
-    pairing.b.push_back(q + 1);
-  }
-  return pairing;
-}
-
-}  // namespace
-
 void check_euler(const ClipView& clip, const Metric& metric) {
   if (metric.parameterisation() == Parameterisation::kEuler && !clip.has_euler()) {
     throw Error(ErrorKind::kIncompatible,
@@ -42,27 +27,20 @@ void check_euler(const ClipView& clip, const Metric& metric) {
 }
 
 double correlation_of(const ClipView& library_clip, std::span<const int> alignment,
-                      const Motion& query_motion, const ClipView& query, const Metric& metric) {
-  return correlations_of(library_clip, alignment, query_motion, query, {&metric, 1}).front();
+                      const PoseTrack& query_track, const Metric& metric) {
+  return correlations_of(library_clip, alignment, query_track, {&metric, 1}).front();
 }
 
 std::vector<double> correlations_of(const ClipView& library_clip, std::span<const int> alignment,
-                                    const Motion& query_motion, const ClipView& query,
-                                    std::span<const Metric> metrics,
+                                    const PoseTrack& query_track, std::span<const Metric> metrics,
                                     const ScoringClip* query_scoring) {
   for (const Metric& metric : metrics) check_euler(library_clip, metric);
-  const Motion aligned = aligned_clip_motion(library_clip, alignment, query.fps);
-  PairScorer scorer(aligned, query_motion, flat_pairing(query), nullptr, query_scoring);
+  PairScorer scorer(aligned_clip_track(library_clip, alignment, query_track.fps()), query_track,
+                    nullptr, query_scoring);
   std::vector<double> scores;
   scores.reserve(metrics.size());
   for (const Metric& metric : metrics) scores.push_back(scorer.score(metric).score);
   return scores;
-}
-
-std::unique_ptr<ScoringClip> query_scoring_clip(const Motion& query_motion, const ClipView& query,
-                                                std::span<const Metric> metrics) {
-  const JointPairing pairing = flat_pairing(query);
-  return std::make_unique<ScoringClip>(query_motion, pairing.b, pairing.root_b, metrics);
 }
 
 void sort_by_rerank_score(std::vector<SearchMatch>& matches) {
@@ -82,8 +60,7 @@ double rerank_score(const ClipView& library_clip, const ClipView& query, const M
     throw_invalid_argument("a rerank metric must be a correlation, got " + metric.name());
   detail::check_euler(query, metric);
   const DtwResult warp = detail::plain_clip_dtw(library_clip, query, by, band);
-  const Motion query_motion = clip_motion(query);
-  return detail::correlation_of(library_clip, warp.input_frame_of_target, query_motion, query,
+  return detail::correlation_of(library_clip, warp.input_frame_of_target, clip_track(query),
                                 metric);
 }
 

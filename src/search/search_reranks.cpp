@@ -41,16 +41,17 @@ RerankedSearch search_library_reranks(const ClipView& query, const SearchLibrary
   }
 
   // scores[r][m]: metric m of shortlisted clip r (each clip aligned once).
-  const Motion query_motion = clip_motion(query);
+  const PoseTrack query_track = clip_track(query);
   // The query's series and sort orders once, not once per shortlisted clip.
-  const std::unique_ptr<ScoringClip> query_scoring =
-      metrics.empty() ? nullptr : detail::query_scoring_clip(query_motion, query, metrics);
+  const std::optional<ScoringClip> query_scoring =
+      metrics.empty() ? std::nullopt
+                      : std::optional<ScoringClip>(std::in_place, query_track, metrics);
   std::vector<std::vector<double>> scores(out.shortlist.size());
   detail::run_in_arena(options.threads, [&] {
     tbb::parallel_for(std::size_t{0}, out.shortlist.size(), [&](std::size_t r) {
       const int c = out.shortlist[r].clip;
-      scores[r] = detail::correlations_of(library.features(c), engine->alignment(c), query_motion,
-                                          query, metrics, query_scoring.get());
+      scores[r] = detail::correlations_of(library.features(c), engine->alignment(c), query_track,
+                                          metrics, query_scoring ? &*query_scoring : nullptr);
     });
   });
   for (std::size_t m = 0; m < metrics.size(); ++m) {

@@ -21,7 +21,7 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/search_reranks.cpp
   src/search/retrieval_metrics.cpp
   src/search/search_inputs.cpp
-  src/search/clip_motion.cpp
+  src/search/clip_track.cpp
   src/search/subsequence_search.cpp
   src/search/search_shards.cpp)
 # The bound kernels call fast_acos in loops (see src/warp/sources.cmake).

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
 #include <numbers>
 #include <numeric>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "metrics/synthetic_clip.h"
 #include "motionsim/core/error.h"
@@ -170,6 +174,100 @@ TEST(PairScorer, VelocityNeedsTwoFrames) {
   PairScorer scorer(one, one, paper_pairing(one, one));
   EXPECT_EQ(scorer.score(Metric::distance(DistanceKind::kPosition)).score, 0.0);
   EXPECT_THROW(scorer.score(Metric::distance(DistanceKind::kVelocity)), Error);
+}
+
+// One side of a pair as a search clip holds it: the paired joints' rotations
+// (w, x, y, z) and Euler values in flat arrays, read by a track of arrays.
+struct ArraySide {
+  std::vector<double> rotations;
+  std::vector<double> euler;
+  PoseTrack track() const {
+    const auto joints = static_cast<int>(euler.size() / 3 / frames);
+    return PoseTrack::of_arrays(120.0, frames, joints, rotations, euler);
+  }
+  int frames = 0;
+};
+
+ArraySide array_side(const Motion& motion, const std::vector<int>& joints) {
+  ArraySide side;
+  side.frames = motion.frame_count();
+  for (int f = 0; f < motion.frame_count(); ++f) {
+    for (int j : joints) {
+      const Eigen::Quaterniond& q = motion.rotation(f, j);
+      side.rotations.insert(side.rotations.end(), {q.w(), q.x(), q.y(), q.z()});
+      const Vector3d& e = motion.euler(f, j).xyz_deg;
+      side.euler.insert(side.euler.end(), {e.x(), e.y(), e.z()});
+    }
+  }
+  return side;
+}
+
+TEST(PairScorer, TracksOfArraysScoreAsTheMotionsBitForBit) {
+  // The rerank's path (a search clip and the query, neither a Motion) against
+  // compare's (the Motions), every rotation-based metric, with and without a
+  // ScoringClip of the query side.
+  const Motion a = testing::walking_clip(50, 0.0);
+  const Motion b = testing::walking_clip(50, 1.3);
+  const JointPairing pairing = paper_pairing(a, b);
+  const ArraySide side_a = array_side(a, pairing.a), side_b = array_side(b, pairing.b);
+  PairScorer motions(a, b, pairing);
+  PairScorer tracks(side_a.track(), side_b.track());
+  std::vector<Metric> rotation_based;
+  for (const Metric& metric : Metric::all()) {
+    if (metric.is_correlation() || metric.distance_kind() == DistanceKind::kAngular)
+      rotation_based.push_back(metric);
+  }
+  ASSERT_EQ(rotation_based.size(), 16u);
+  const ScoringClip shared_b(side_b.track(), rotation_based);
+  PairScorer with_shared(side_a.track(), side_b.track(), nullptr, &shared_b);
+  for (const Metric& metric : rotation_based) {
+    const MetricScore expected = motions.score(metric);
+    for (PairScorer* scorer : {&tracks, &with_shared}) {
+      const MetricScore got = scorer->score(metric);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(got.score),
+                std::bit_cast<std::uint64_t>(expected.score))
+          << metric.name();
+      EXPECT_EQ(got.per_joint, expected.per_joint) << metric.name();
+    }
+  }
+}
+
+TEST(PairScorer, TracksWithoutARigRefuseThePositionDistances) {
+  const Motion a = testing::walking_clip(20);
+  const JointPairing pairing = paper_pairing(a, a);
+  const ArraySide side = array_side(a, pairing.a);
+  PairScorer scorer(side.track(), PoseTrack(a, pairing.a, pairing.root_a));
+  for (DistanceKind kind :
+       {DistanceKind::kPosition, DistanceKind::kVelocity, DistanceKind::kPointCloud}) {
+    try {
+      scorer.score(Metric::distance(kind));
+      ADD_FAILURE() << Metric::distance(kind).name() << " scored a track without positions";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
+      EXPECT_NE(std::string(e.what()).find(Metric::distance(kind).name()), std::string::npos)
+          << e.what();
+    }
+    const Metric metric = Metric::distance(kind);
+    EXPECT_THROW(ScoringClip(side.track(), {&metric, 1}), Error);
+  }
+  EXPECT_EQ(scorer.score(Metric::distance(DistanceKind::kAngular)).score, 0.0);
+}
+
+TEST(PairScorer, RefusesTracksOfUnequalLengthsOrJoints) {
+  const Motion a = testing::walking_clip(30);
+  const Motion b = testing::walking_clip(31);
+  const auto error = [](const PoseTrack& x, const PoseTrack& y) -> std::optional<ErrorKind> {
+    try {
+      PairScorer scorer(x, y);
+    } catch (const Error& e) {
+      return e.kind();
+    }
+    return std::nullopt;
+  };
+  EXPECT_EQ(error(PoseTrack(a, {1, 2}, 0), PoseTrack(b, {1, 2}, 0)), ErrorKind::kIncompatible);
+  EXPECT_EQ(error(PoseTrack(a, {1, 2}, 0), PoseTrack(a, {1}, 0)), ErrorKind::kIncompatible);
+  EXPECT_EQ(error(PoseTrack(a, {}, 0), PoseTrack(a, {}, 0)), ErrorKind::kIncompatible);
+  EXPECT_EQ(error(PoseTrack(a, {1, 2}, 0), PoseTrack(a, {3, 4}, 0)), std::nullopt);
 }
 
 }  // namespace

@@ -117,9 +117,9 @@ TEST(ScoringClip, JointsWhoseHemisphereDiffersInThePairAreRecomputed) {
   const JointPairing joints = paper_pairing(a, b);
   const std::vector<Eigen::Vector4d> pair_axes = pair_hemisphere_axes(a, joints.a, b, joints.b);
   int split = 0;
-  for (std::size_t i = 0; i < joints.a.size(); ++i) {
-    split += !same_hemisphere(a, joints.a[i], shared_a.own_hemisphere_axes()[i], pair_axes[i]);
-    split += !same_hemisphere(b, joints.b[i], shared_b.own_hemisphere_axes()[i], pair_axes[i]);
+  for (int i = 0; i < joints.size(); ++i) {
+    split += !same_hemisphere(shared_a.track(), i, shared_a.own_hemisphere_axes()[i], pair_axes[i]);
+    split += !same_hemisphere(shared_b.track(), i, shared_b.own_hemisphere_axes()[i], pair_axes[i]);
   }
   ASSERT_GT(split, 0) << "the test clips must exercise a hemisphere change";
   expect_same_scores(a, b, &shared_a, &shared_b, "both shared, split hemispheres");

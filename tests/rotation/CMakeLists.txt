@@ -1,1 +1,1 @@
-motionsim_add_test(rotation euler_test.cpp parameterisation_test.cpp)
+motionsim_add_test(rotation euler_test.cpp parameterisation_test.cpp pose_track_test.cpp)

@@ -529,6 +529,40 @@ TEST(ClipSearch, ExcludedClipsAndSkippedLengths) {
 // ---------------------------------------------------------------------------
 // Two-stage ranking.
 
+TEST(Rerank, TheClipsAreReadInPlaceThroughTheAlignment) {
+  const testing::SynthLibrary lib = testing::synth_library(2, 1, 40);
+  const ClipView clip = lib.features[1].view();
+  const int joints = clip.joint_count;
+  std::vector<int> alignment;
+  for (int t = 0; t < 55; ++t) alignment.push_back(t * (clip.frame_count - 1) / 54);
+  const PoseTrack track = aligned_clip_track(clip, alignment, 30.0);
+  ASSERT_EQ(track.frame_count(), 55);
+  ASSERT_EQ(track.joint_count(), joints);
+  EXPECT_EQ(track.motion(), nullptr);
+  for (int t = 0; t < 55; ++t) {
+    for (int i = 0; i < joints; ++i) {
+      const std::size_t sample = static_cast<std::size_t>(alignment[t]) * joints + i;
+      const Eigen::Quaterniond q = track.rotation(t, i);
+      EXPECT_EQ(q.w(), clip.rotations[sample * 4 + 0]);
+      EXPECT_EQ(q.x(), clip.rotations[sample * 4 + 1]);
+      EXPECT_EQ(q.y(), clip.rotations[sample * 4 + 2]);
+      EXPECT_EQ(q.z(), clip.rotations[sample * 4 + 3]);
+      EXPECT_EQ(track.euler_deg(t, i).x(), clip.euler_deg[sample * 3]);
+    }
+  }
+  const PoseTrack whole = clip_track(clip);
+  EXPECT_EQ(whole.frame_count(), clip.frame_count);
+  EXPECT_EQ(whole.rotation(clip.frame_count - 1, joints - 1).z(), clip.rotations.back());
+  alignment.back() = clip.frame_count;
+  try {
+    aligned_clip_track(clip, alignment, 30.0);
+    ADD_FAILURE() << "an alignment past the clip's last frame was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
+    EXPECT_STREQ(e.what(), "alignment refers to a frame the clip does not have");
+  }
+}
+
 TEST(Rerank, ScoreIsWhatCompareComputesAndOrdersTheShortlist) {
   const testing::SynthLibrary lib = testing::synth_library(4, 3, 60);
   const std::vector<ClipView> library = views(lib.features);

@@ -10,6 +10,7 @@
 #include "motionsim/core/motion.h"
 #include "motionsim/metrics/metric.h"
 #include "motionsim/metrics/scoring_clip.h"
+#include "motionsim/rotation/pose_track.h"
 #include "motionsim/skeleton/joint_map.h"
 
 namespace motionsim {
@@ -35,6 +36,14 @@ class PairScorer {
   // its side (Error(kInvalidArgument) otherwise), and must outlive the scorer.
   PairScorer(const Motion& a, const Motion& b, JointPairing joints, const ScoringClip* shared_a,
              const ScoringClip* shared_b);
+  // Any two tracks of equal length and joint count, joint i of `a` paired
+  // with joint i of `b` (what the rerank scores: an aligned search clip and
+  // the query, neither a Motion). A ScoringClip must be of its side's very
+  // samples (ScoringClip::describes). The tracks' owners must outlive the
+  // scorer. The position, velocity and point-cloud distances need each
+  // side's Motion: Error(kIncompatible) for a track of arrays.
+  PairScorer(PoseTrack a, PoseTrack b, const ScoringClip* shared_a = nullptr,
+             const ScoringClip* shared_b = nullptr);
   ~PairScorer();
   PairScorer(PairScorer&&) noexcept;
 
@@ -43,6 +52,7 @@ class PairScorer {
 
  private:
   struct Cache;
+  void start(PoseTrack a, PoseTrack b, const ScoringClip* shared_a, const ScoringClip* shared_b);
   std::unique_ptr<Cache> cache_;
 };
 

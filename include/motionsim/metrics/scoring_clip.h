@@ -22,6 +22,7 @@
 #include "motionsim/correlation/correlation.h"
 #include "motionsim/metrics/metric.h"
 #include "motionsim/rotation/parameterisation.h"
+#include "motionsim/rotation/pose_track.h"
 
 namespace motionsim {
 
@@ -34,12 +35,15 @@ class ScoringClip {
   // Euler metric) and Error(kIncompatible) for joints out of range.
   ScoringClip(const Motion& motion, std::vector<int> joints, int root,
               std::span<const Metric> metrics);
+  // The same from any track (its owner must outlive the ScoringClip). A
+  // track without a Motion has no positions: Error(kIncompatible) when
+  // `metrics` has a position, velocity or point-cloud distance.
+  ScoringClip(PoseTrack track, std::span<const Metric> metrics);
 
-  const Motion& motion() const { return *motion_; }
-  std::span<const int> joints() const { return joints_; }
-  int root() const { return root_; }
-  // Whether this is the ScoringClip of that very Motion (same object) with
-  // these joints and root: the condition for a pair to read it.
+  const PoseTrack& track() const { return track_; }
+  // Whether this is the ScoringClip of those very samples (same Motion or
+  // arrays, joints and root): the condition for a pair to read it.
+  bool describes(const PoseTrack& track) const { return track_.same_samples(track); }
   bool describes(const Motion& motion, std::span<const int> joints, int root) const;
 
   // extract_series of p (quaternion and log map in each joint's own
@@ -52,7 +56,7 @@ class ScoringClip {
   // log-map metric was asked for.
   std::span<const Eigen::Vector4d> own_hemisphere_axes() const { return own_axes_; }
 
-  // Frame-major, frame_count() x joints().size(); empty when not needed.
+  // Frame-major, frame_count() x the track's joints; empty when not needed.
   // Unit rotations (the angular distance), root-relative positions (position
   // and velocity), global positions (point cloud).
   const std::vector<Eigen::Quaterniond>& rotations() const { return rotations_; }
@@ -62,9 +66,7 @@ class ScoringClip {
  private:
   static std::size_t index(Parameterisation p) { return static_cast<std::size_t>(p); }
 
-  const Motion* motion_;
-  std::vector<int> joints_;
-  int root_;
+  PoseTrack track_;
   std::array<Eigen::MatrixXd, 5> series_;
   std::array<std::vector<RankedSeries>, 5> ranked_;
   std::array<bool, 5> has_series_{};
@@ -75,8 +77,11 @@ class ScoringClip {
   std::vector<Eigen::Vector3d> global_;
 };
 
-// Unit quaternions of `joints`, frame-major: what the angular distance compares.
-std::vector<Eigen::Quaterniond> gather_unit_rotations(const Motion& motion,
-                                                      std::span<const int> joints);
+// The track's rotations normalized, frame-major: what the angular distance compares.
+std::vector<Eigen::Quaterniond> gather_unit_rotations(const PoseTrack& track);
+
+// Throws Error(kIncompatible) naming `metric` when `track` has no Motion
+// (forward kinematics) for a distance that needs positions.
+void check_positions(const PoseTrack& track, DistanceKind kind);
 
 }  // namespace motionsim

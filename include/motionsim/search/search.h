@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "motionsim/metrics/metric.h"
+#include "motionsim/rotation/pose_track.h"
 #include "motionsim/search/clip_features.h"
 #include "motionsim/search/search_library.h"
 #include "motionsim/warp/dynamic_time_warp.h"
@@ -151,14 +152,17 @@ std::vector<double> index_pair_scores(std::span<const ClipView> clips,
 double clip_distance(const ClipView& library_clip, const ClipView& query, DtwCost by,
                      std::optional<double> band = std::nullopt);
 
-// The library clip aligned onto the query (first library frame per query
-// frame) as a Motion on a flat rig of the clip's joints, and the query as
-// the same kind of Motion, so PairScorer scores them exactly as `compare`
-// scores the loaded takes (every rotation-based metric; the positions in a
-// feature array are not those of a rig). Used for the rerank stage.
-Motion clip_motion(const ClipView& clip);
-Motion aligned_clip_motion(const ClipView& library_clip, std::span<const int> input_frame_of_target,
-                           double fps);
+// A clip's features as a track for PairScorer and ScoringClip
+// (rotation/pose_track.h), read in place: the query as it is, a library clip
+// aligned onto the query (first library frame per query frame; throws
+// Error(kInvalidArgument) for an index outside the clip). The scorer then
+// scores them exactly as `compare` scores the loaded takes, for every
+// rotation-based metric (the positions in a feature array are not those of
+// a rig). The clip's arrays and the alignment must outlive the track. Used
+// for the rerank stage.
+PoseTrack clip_track(const ClipView& clip);
+PoseTrack aligned_clip_track(const ClipView& library_clip,
+                             std::span<const int> input_frame_of_target, double fps);
 
 // The rerank score of one library clip: correlation `metric` between the
 // aligned clip and the query. Throws Error(kIncompatible) when the metric
