@@ -9,11 +9,12 @@
 namespace motionsim {
 
 std::vector<Eigen::Quaterniond> gather_unit_rotations(const PoseTrack& track) {
-  std::vector<Eigen::Quaterniond> out;
-  out.reserve(static_cast<std::size_t>(track.frame_count()) *
-              static_cast<std::size_t>(track.joint_count()));
-  for (int f = 0; f < track.frame_count(); ++f) {
-    for (int i = 0; i < track.joint_count(); ++i) out.push_back(track.rotation(f, i).normalized());
+  const auto joints = static_cast<std::size_t>(track.joint_count());
+  std::vector<Eigen::Quaterniond> out(static_cast<std::size_t>(track.frame_count()) * joints);
+  for (std::size_t i = 0; i < joints; ++i) {
+    track.for_each_rotation(static_cast<int>(i), [&](int f, const Eigen::Quaterniond& q) {
+      out[static_cast<std::size_t>(f) * joints + i] = q.normalized();
+    });
   }
   return out;
 }

@@ -50,10 +50,14 @@ void check_parameterisation(const PoseTrack& track, Parameterisation p, const ch
 // not change when any q_f is replaced by -q_f, so the mean taken from it is
 // independent of the signs the clip happens to store.
 void accumulate_scatter(const PoseTrack& track, int joint, Eigen::Matrix4d& scatter) {
-  for (int f = 0; f < track.frame_count(); ++f) {
-    const Eigen::Vector4d q = track.rotation(f, joint).coeffs();
-    scatter.noalias() += q * q.transpose();
-  }
+  // Summed in a local (the same additions in the same order), which the
+  // compiler keeps in registers instead of storing the caller's matrix per frame.
+  Eigen::Matrix4d sum = scatter;
+  track.for_each_rotation(joint, [&sum](int, const Eigen::Quaterniond& rotation) {
+    const Eigen::Vector4d q = rotation.coeffs();
+    sum.noalias() += q * q.transpose();
+  });
+  scatter = sum;
 }
 
 // Whether normalized q leaves the hemisphere of `axis` (unit, Eigen coefficient order).
@@ -92,34 +96,34 @@ void write_joint(const PoseTrack& track, int joint, Parameterisation p, const Ei
       }
       return;
     case Parameterisation::kQuaternion:
-      for (int f = 0; f < frames; ++f) {
-        const Eigen::Quaterniond q = hemispherize(track.rotation(f, joint), *axis);
+      track.for_each_rotation(joint, [&](int f, const Eigen::Quaterniond& r) {
+        const Eigen::Quaterniond q = hemispherize(r, *axis);
         out(f, column + 0) = q.w();
         out(f, column + 1) = q.x();
         out(f, column + 2) = q.y();
         out(f, column + 3) = q.z();
-      }
+      });
       return;
     case Parameterisation::kMatrix:
-      for (int f = 0; f < frames; ++f) {
-        const Eigen::Matrix3d m = track.rotation(f, joint).normalized().toRotationMatrix();
+      track.for_each_rotation(joint, [&](int f, const Eigen::Quaterniond& q) {
+        const Eigen::Matrix3d m = q.normalized().toRotationMatrix();
         for (int r = 0; r < 3; ++r) {
           for (int c = 0; c < 3; ++c) out(f, column + 3 * r + c) = m(r, c);
         }
-      }
+      });
       return;
     case Parameterisation::kDisplacement:
-      for (int f = 0; f < frames; ++f) {
+      track.for_each_rotation(joint, [&](int f, const Eigen::Quaterniond& q) {
         // R * [0, 1, 0]: the direction the joint's local Y axis points in its parent's frame.
-        const Eigen::Vector3d d = track.rotation(f, joint).normalized() * Eigen::Vector3d::UnitY();
+        const Eigen::Vector3d d = q.normalized() * Eigen::Vector3d::UnitY();
         for (int k = 0; k < 3; ++k) out(f, column + k) = d[k];
-      }
+      });
       return;
     case Parameterisation::kLogmap:
-      for (int f = 0; f < frames; ++f) {
-        const Eigen::Vector3d l = log_map(hemispherize(track.rotation(f, joint), *axis));
+      track.for_each_rotation(joint, [&](int f, const Eigen::Quaterniond& q) {
+        const Eigen::Vector3d l = log_map(hemispherize(q, *axis));
         for (int k = 0; k < 3; ++k) out(f, column + k) = l[k];
-      }
+      });
       return;
   }
 }
@@ -249,11 +253,12 @@ bool same_hemisphere(const PoseTrack& track, int joint, const Eigen::Vector4d& a
                      const Eigen::Vector4d& axis2) {
   check_track_joint(track, joint);
   if (axis1 == axis2) return true;
-  for (int f = 0; f < track.frame_count(); ++f) {
-    const Eigen::Quaterniond q = track.rotation(f, joint).normalized();
-    if (outside_hemisphere(q, axis1) != outside_hemisphere(q, axis2)) return false;
-  }
-  return true;
+  bool same = true;
+  track.for_each_rotation(joint, [&](int, const Eigen::Quaterniond& rotation) {
+    const Eigen::Quaterniond q = rotation.normalized();
+    same = same && outside_hemisphere(q, axis1) == outside_hemisphere(q, axis2);
+  });
+  return same;
 }
 
 void extract_series(const PoseTrack& track, Parameterisation p, Eigen::MatrixXd& out_series) {

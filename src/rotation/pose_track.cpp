@@ -6,10 +6,8 @@
 
 namespace motionsim {
 
-// A Motion's buffers are read as flat doubles: a quaternion is its four
-// coefficients (Eigen order x, y, z, w) and an EulerAngles its three values,
-// with nothing between consecutive elements.
-static_assert(sizeof(Eigen::Quaterniond) == 4 * sizeof(double));
+// A Motion's Euler buffer is read as flat doubles: an EulerAngles is its
+// three values, with nothing between consecutive elements.
 static_assert(sizeof(EulerAngles) == 3 * sizeof(double));
 
 PoseTrack::PoseTrack(const Motion& motion, std::vector<int> joints, int root)
@@ -24,10 +22,8 @@ PoseTrack::PoseTrack(const Motion& motion, std::vector<int> joints, int root)
   }
   fps_ = motion.fps();
   frame_count_ = motion.frame_count();
-  if (!motion.all_rotations().empty()) rotations_ = motion.all_rotations().data()->coeffs().data();
+  quaternions_ = motion.all_rotations().data();
   if (!motion.all_euler().empty()) euler_ = motion.all_euler().data()->xyz_deg.data();
-  w_ = 3;
-  xyz_ = 0;
   stride_ = static_cast<std::size_t>(motion.joint_count());
   columns_.assign(motion_joints_.begin(), motion_joints_.end());
 }
@@ -48,7 +44,7 @@ PoseTrack PoseTrack::of_arrays(double fps, int stored_frames, int joint_count,
   PoseTrack track;
   track.fps_ = fps;
   track.frame_count_ = stored_frames;
-  track.rotations_ = rotations.data();
+  track.wxyz_ = rotations.data();
   track.euler_ = euler_deg.empty() ? nullptr : euler_deg.data();
   track.stride_ = static_cast<std::size_t>(joint_count);
   track.columns_.resize(static_cast<std::size_t>(joint_count));
@@ -71,9 +67,9 @@ PoseTrack PoseTrack::of_mapped_arrays(double fps, int stored_frames, int joint_c
 }
 
 bool PoseTrack::same_samples(const PoseTrack& other) const {
-  return rotations_ == other.rotations_ && euler_ == other.euler_ && frames_ == other.frames_ &&
-         frame_count_ == other.frame_count_ && stride_ == other.stride_ &&
-         columns_ == other.columns_ && root_ == other.root_;
+  return quaternions_ == other.quaternions_ && wxyz_ == other.wxyz_ && euler_ == other.euler_ &&
+         frames_ == other.frames_ && frame_count_ == other.frame_count_ &&
+         stride_ == other.stride_ && columns_ == other.columns_ && root_ == other.root_;
 }
 
 }  // namespace motionsim

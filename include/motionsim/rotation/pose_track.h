@@ -51,13 +51,30 @@ class PoseTrack {
   // Selected joint i (0-based in the selection) at track frame f, as stored
   // (unit or not).
   Eigen::Quaterniond rotation(int frame, int joint) const {
-    const double* q = rotations_ + sample(frame, joint) * 4;
-    return Eigen::Quaterniond(q[w_], q[xyz_], q[xyz_ + 1], q[xyz_ + 2]);
+    const std::size_t s = sample(frame, joint);
+    if (quaternions_) return quaternions_[s];
+    const double* q = wxyz_ + s * 4;
+    return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
   }
   // The authored Euler values of that sample (degrees); has_euler() only.
   Eigen::Vector3d euler_deg(int frame, int joint) const {
     const double* e = euler_ + sample(frame, joint) * 3;
     return Eigen::Vector3d(e[0], e[1], e[2]);
+  }
+  // visit(f, q) for every track frame f of selected joint i, q its rotation
+  // as rotation(f, i) gives it: what the series loops walk. A Motion's
+  // quaternions are passed as they lie in its buffer. Arrays are converted a
+  // block of frames at a time into Eigen's coefficient order first: a
+  // quaternion built from four values and read at once as vectors would
+  // stall the processor's store forwarding on every sample.
+  template <class Visit>
+  void for_each_rotation(int joint, Visit&& visit) const {
+    if (!quaternions_) return for_each_array_rotation(joint, visit);
+    // A Motion's buffer, in frame order (a Motion track has no frame map).
+    const Eigen::Quaterniond* q = quaternions_ + columns_[static_cast<std::size_t>(joint)];
+    const int frames = frame_count_;
+    const std::size_t stride = stride_;
+    for (int f = 0; f < frames; ++f) visit(f, q[static_cast<std::size_t>(f) * stride]);
   }
 
   // The Motion and its joints and root, for forward kinematics; null and
@@ -72,11 +89,26 @@ class PoseTrack {
 
  private:
   PoseTrack() = default;
+  template <class Visit>
+  void for_each_array_rotation(int joint, Visit& visit) const {
+    const std::size_t column = columns_[static_cast<std::size_t>(joint)];
+    constexpr int kBlock = 64;
+    Eigen::Quaterniond block[kBlock];
+    for (int first = 0; first < frame_count_; first += kBlock) {
+      const int count = frame_count_ - first < kBlock ? frame_count_ - first : kBlock;
+      for (int k = 0; k < count; ++k) {
+        const double* q = wxyz_ + (stored_frame(first + k) * stride_ + column) * 4;
+        block[k] = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+      }
+      for (int k = 0; k < count; ++k) visit(first + k, block[k]);
+    }
+  }
   // Sample index in the owner's storage of selected joint i at track frame f.
+  std::size_t stored_frame(int frame) const {
+    return frames_ ? static_cast<std::size_t>(frames_[frame]) : static_cast<std::size_t>(frame);
+  }
   std::size_t sample(int frame, int joint) const {
-    const std::size_t stored =
-        frames_ ? static_cast<std::size_t>(frames_[frame]) : static_cast<std::size_t>(frame);
-    return stored * stride_ + columns_[static_cast<std::size_t>(joint)];
+    return stored_frame(frame) * stride_ + columns_[static_cast<std::size_t>(joint)];
   }
 
   const Motion* motion_ = nullptr;
@@ -84,13 +116,12 @@ class PoseTrack {
   int root_ = -1;
   double fps_ = 0.0;
   int frame_count_ = 0;
-  // Samples: sample s's rotation at rotations_[4 s] (w at offset w_, x, y, z
-  // from offset xyz_), its Euler values at euler_[3 s]; s = stored frame x
-  // stride_ + columns_[joint].
-  const double* rotations_ = nullptr;
+  // Samples: sample s's rotation is quaternions_[s] (a Motion's buffer) or
+  // wxyz_[4 s ...] (w, x, y, z arrays), its Euler values euler_[3 s ...];
+  // s = stored frame x stride_ + columns_[joint].
+  const Eigen::Quaterniond* quaternions_ = nullptr;
+  const double* wxyz_ = nullptr;
   const double* euler_ = nullptr;
-  int w_ = 0;
-  int xyz_ = 1;
   std::size_t stride_ = 0;
   std::vector<std::size_t> columns_;
   const int* frames_ = nullptr;
