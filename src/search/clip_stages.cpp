@@ -19,22 +19,6 @@ namespace motionsim::detail::clip_mode {
 
 namespace {
 
-// One row i of the band, cells lo..hi (cell(j) = cells[j - lo]), taken into
-// the column minima and the monotone path bound: path[j] = the least sum of
-// cell bounds over columns 0..j along first frames i(0) = 0 <= i(1) <= ...
-// <= i(j) <= i (each in its window), which the DTW path's first frames i*(j)
-// are (docs/search.md, Lemma 3). A cell's bound is the larger of its own and
-// its column's bound from the stages before.
-inline void take_row(int i, int lo, int hi, const double* cells, const double* column_bound,
-                     double* column_min, double* path) {
-  for (int j = lo; j <= hi; ++j) {
-    const double cell = cells[j - lo];
-    column_min[j] = std::min(column_min[j], cell);
-    const double before_j = j == 0 ? (i == 0 ? 0.0 : kInf) : path[j - 1];
-    path[j] = std::min(path[j], std::max(cell, column_bound[j]) + before_j);
-  }
-}
-
 // Abandoning on the path (docs/search.md, "Early abandoning"): once row
 // hi(j) is done, path[j] is the least sum over columns 0..j of every
 // monotone choice, and each column after j adds at least its bound from the
@@ -371,8 +355,8 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
     angular_cell_bound_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
                            prepared_.component_major.data(), prepared_.stride, joints, lo, hi,
                            work.row.data());
-    take_row(i, lo, hi, work.row.data() + lo, work.column_bound.data(), work.column_min.data(),
-             work.path.data());
+    take_band_row(i, lo, hi, work.row.data() + lo, work.column_bound.data(), work.column_min.data(),
+                  work.path.data());
     const int before = next_column;
     while (next_column < n && g.row_hi[next_column] <= i) {
       double& bound = work.column_bound[next_column];
@@ -411,8 +395,8 @@ bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK*
                                g.band.lo[i], g.band.hi[i], row);
     if (!top) continue;
     // Exact cells (positions: cell_slack_ is 0), so the path needs no slack.
-    take_row(i, g.band.lo[i], g.band.hi[i], row, work.column_bound.data(), work.column_min.data(),
-             work.path.data());
+    take_band_row(i, g.band.lo[i], g.band.hi[i], row, work.column_bound.data(),
+                  work.column_min.data(), work.path.data());
     const int before = next_column;
     while (next_column < n && g.row_hi[next_column] <= i) {
       closed +=

@@ -135,6 +135,19 @@ void angular_cell_bound_row(const double* input, const double* columns, std::siz
 void angular_cell_bound_row_portable(const double* input, const double* columns, std::size_t stride,
                                      int joints, int lo, int hi, double* column_min);
 
+// Stage 5's pass over one row i of the band, cells lo..hi (cell of column
+// j = cells[j - lo]): column_min[j] = min(column_min[j], cell) and the
+// monotone path bound path[j] = min(path[j], max(cell, column_bound[j]) +
+// path[j - 1]) (path[-1] = 0 at row 0, +inf after; docs/search.md, Lemma 3).
+// The AVX-512 build takes the recurrence eight columns at a time as a
+// (min, +) scan: the same sums of the same non-negative terms, associated
+// differently (inside the 1 - kRelativeSlack that covers summation order).
+void take_band_row(int i, int lo, int hi, const double* cells, const double* column_bound,
+                   double* column_min, double* path);
+// The portable build of take_band_row (the serial chain), for the tests.
+void take_band_row_portable(int i, int lo, int hi, const double* cells, const double* column_bound,
+                            double* column_min, double* path);
+
 // The per-joint stage (angular) in single precision, over a block of up to
 // kJointBlock consecutive query columns j0 .. j0 + count - 1: for each joint
 // q and column j of the block, best[q * kJointBlock + (j - j0)] = the

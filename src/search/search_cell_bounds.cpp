@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -161,6 +162,77 @@ __attribute__((target("avx512f"))) void joint_best_block_avx512(
 }
 #endif
 
+// The serial chain: one add and one min per cell, each waiting for the last.
+void take_band_row_generic(int i, int lo, int hi, const double* cells, const double* column_bound,
+                           double* column_min, double* path) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (int j = lo; j <= hi; ++j) {
+    const double cell = cells[j - lo];
+    column_min[j] = std::min(column_min[j], cell);
+    const double before_j = j == 0 ? (i == 0 ? 0.0 : inf) : path[j - 1];
+    path[j] = std::min(path[j], std::max(cell, column_bound[j]) + before_j);
+  }
+}
+
+#if defined(__x86_64__)
+// Lanes shifted up by S (lane l takes lane l - S), the low S lanes from `fill`.
+template <int S>
+__attribute__((target("avx512f"))) inline __m512d shift_up(__m512d v, __m512d fill) {
+  return _mm512_castsi512_pd(
+      _mm512_maskz_alignr_epi64(0xff, _mm512_castpd_si512(v), _mm512_castpd_si512(fill), 8 - S));
+}
+
+// One step of the (min, +) scan: lane l's map y -> min(a_l, b_l + y)
+// composed after lane (l - S)'s; the lanes below S compose with the
+// identity (a = inf, b = 0).
+template <int S>
+__attribute__((target("avx512f"))) inline void scan_step(__m512d& a, __m512d& b, __m512d inf,
+                                                         __m512d zero) {
+  a = _mm512_maskz_min_pd(0xff, a, _mm512_add_pd(b, shift_up<S>(a, inf)));
+  b = _mm512_add_pd(b, shift_up<S>(b, zero));
+}
+
+// Eight columns at a time: with b_j = max(cell, column_bound[j]) and a_j =
+// the old path[j], path[j] = min(a_j, b_j + path[j - 1]) is the map y ->
+// min(a_j, b_j + y) applied to path[j - 1]; maps of this form compose to
+// one of the same form ((a2, b2) after (a1, b1) = (min(a2, b2 + a1), b2 +
+// b1)), so three shift-and-combine steps give every lane the composition
+// of the lanes below it, independent of the carry, and the carry (the last
+// path value so far) costs one add and one min per eight columns. Only
+// adds of non-negative terms and mins: each value is a min of sums of the
+// same terms as the chain's, associated differently.
+__attribute__((target("avx512f"))) void take_band_row_avx512(int i, int lo, int hi,
+                                                             const double* cells,
+                                                             const double* column_bound,
+                                                             double* column_min, double* path) {
+  const int count = hi - lo + 1;
+  const __m512d inf = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512i last_lane = _mm512_set1_epi64(7);
+  const double first =
+      lo == 0 ? (i == 0 ? 0.0 : std::numeric_limits<double>::infinity()) : path[lo - 1];
+  __m512d carry = _mm512_set1_pd(first);
+  for (int k = 0; k < count; k += 8) {
+    const __mmask8 mask = count - k >= 8 ? static_cast<__mmask8>(0xff)
+                                         : static_cast<__mmask8>((1u << (count - k)) - 1);
+    const int j = lo + k;
+    // Lanes past hi: cell and bound 0, old path inf; they sit above the
+    // valid lanes, which the scan never reads from.
+    const __m512d cell = _mm512_maskz_loadu_pd(mask, cells + k);
+    const __m512d old_min = _mm512_mask_loadu_pd(inf, mask, column_min + j);
+    _mm512_mask_storeu_pd(column_min + j, mask, _mm512_maskz_min_pd(0xff, old_min, cell));
+    __m512d b = _mm512_maskz_max_pd(0xff, cell, _mm512_maskz_loadu_pd(mask, column_bound + j));
+    __m512d a = _mm512_mask_loadu_pd(inf, mask, path + j);
+    scan_step<1>(a, b, inf, zero);
+    scan_step<2>(a, b, inf, zero);
+    scan_step<4>(a, b, inf, zero);
+    const __m512d y = _mm512_maskz_min_pd(0xff, a, _mm512_add_pd(b, carry));
+    _mm512_mask_storeu_pd(path + j, mask, y);
+    carry = _mm512_maskz_permutexvar_pd(0xff, last_lane, y);
+  }
+}
+#endif
+
 }  // namespace
 
 void joint_best_block(const float* input, int joints, const float* columns, std::size_t stride,
@@ -206,6 +278,25 @@ void angular_cell_bound_row_portable(const double* input, const double* columns,
   thread_local std::vector<double> sum;
   sum.resize(static_cast<std::size_t>(hi - lo + 1));
   angular_cell_bound_row_generic(input, columns, stride, joints, lo, hi, column_min, sum.data());
+}
+
+}  // namespace motionsim::detail
+
+namespace motionsim::detail {
+
+void take_band_row(int i, int lo, int hi, const double* cells, const double* column_bound,
+                   double* column_min, double* path) {
+  if (hi < lo) return;
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) return take_band_row_avx512(i, lo, hi, cells, column_bound, column_min, path);
+#endif
+  take_band_row_generic(i, lo, hi, cells, column_bound, column_min, path);
+}
+
+void take_band_row_portable(int i, int lo, int hi, const double* cells, const double* column_bound,
+                            double* column_min, double* path) {
+  take_band_row_generic(i, lo, hi, cells, column_bound, column_min, path);
 }
 
 }  // namespace motionsim::detail

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include "motionsim/core/error.h"
@@ -296,6 +297,64 @@ TEST(SearchBounds, FloatJointBestIsWithinItsSlack) {
     }
   }
   EXPECT_GT(checked, 5000);
+}
+
+// Stage 5's row pass (both builds): the column minima exactly, and the
+// monotone path bound equal (up to summation order) to the least sum of
+// max(cell, column bound) over every monotone choice of one row per column,
+// computed column by column here (the kernel goes row by row).
+TEST(SearchBounds, BandRowPathIsTheLeastMonotoneSum) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> value(0.0, 3.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int m = 2 + trial % 37;
+    const int n = 2 + (trial * 7) % 41;
+    const std::optional<double> band =
+        trial % 3 == 0 ? std::nullopt : std::optional<double>(0.1 * (trial % 3));
+    detail::DtwBand b;
+    try {
+      b = detail::make_dtw_band(m, n, band, std::int64_t{1} << 30);
+    } catch (const Error&) {
+      continue;  // no path inside the band
+    }
+    std::vector<double> cells(static_cast<std::size_t>(b.cells)), column_bound(n);
+    for (double& c : cells) c = trial % 5 == 0 ? std::floor(value(rng)) : value(rng);
+    for (double& c : column_bound) c = value(rng) * 0.5;
+    std::vector<double> min_a(n, kInf), min_b(n, kInf), path_a(n, kInf), path_b(n, kInf);
+    for (int i = 0; i < m; ++i) {
+      const double* row = cells.data() + b.offset[i];
+      detail::take_band_row(i, b.lo[i], b.hi[i], row, column_bound.data(), min_a.data(),
+                            path_a.data());
+      detail::take_band_row_portable(i, b.lo[i], b.hi[i], row, column_bound.data(), min_b.data(),
+                                     path_b.data());
+    }
+    // Column by column: best[i] = the least sum over columns 0..j with i(j) = i.
+    auto cell = [&](int i, int j) {
+      return std::max(cells[b.offset[i] + (j - b.lo[i])], column_bound[j]);
+    };
+    std::vector<double> best(m, kInf), next(m, kInf);
+    best[0] = cell(0, 0);
+    for (int j = 1; j < n; ++j) {
+      double running = kInf;  // min of best[i'] over i' <= i
+      for (int i = 0; i < m; ++i) {
+        running = std::min(running, best[i]);
+        next[i] = j >= b.lo[i] && j <= b.hi[i] ? cell(i, j) + running : kInf;
+      }
+      std::swap(best, next);
+    }
+    for (int j = 0; j < n; ++j) {
+      double column = kInf;
+      for (int i = 0; i < m; ++i)
+        if (j >= b.lo[i] && j <= b.hi[i])
+          column = std::min(column, cells[b.offset[i] + j - b.lo[i]]);
+      ASSERT_EQ(min_a[j], column) << trial << " column " << j;
+      ASSERT_EQ(min_b[j], column) << trial << " column " << j;
+      ASSERT_NEAR(path_a[j], path_b[j], 1e-13 * path_b[j]) << trial << " column " << j;
+    }
+    const double least = *std::min_element(best.begin(), best.end());
+    ASSERT_NEAR(path_a[n - 1], least, 1e-13 * least) << trial;
+    ASSERT_NEAR(path_b[n - 1], least, 1e-13 * least) << trial;
+  }
 }
 
 TEST(SearchBounds, CascadeNeverExceedsTheDistance) {
