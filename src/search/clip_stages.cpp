@@ -187,10 +187,12 @@ bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
   const int n = query_.frame_count;
   const int joints = prepared_.joints;
   const int length = cone_frames(clip.fps);
-  if (cone_blocks_in_float()) {
-    work.cones_f.resize(cones.size());
-    for (std::size_t k = 0; k < cones.size(); ++k) work.cones_f[k] = static_cast<float>(cones[k]);
-  }
+  // The float copy of the cones, made a block at a time up to the last cone
+  // the block reads: most clips leave after a block or two.
+  const bool in_float = cone_blocks_in_float();
+  const std::size_t per_cone = static_cast<std::size_t>(joints) * kConeWidth;
+  std::size_t converted = 0;
+  if (in_float) work.cones_f.resize(cones.size());
   work.suffix.assign(n + 1, 0.0);
   for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
   work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
@@ -198,6 +200,12 @@ bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
   double closed = 0.0;
   for (int j0 = 0; j0 < n; j0 += kJointBlock) {
     const int count = std::min(kJointBlock, n - j0);
+    if (in_float) {
+      const std::size_t needed =
+          std::min(cones.size(), (g.row_hi[j0 + count - 1] / length + 1) * per_cone);
+      for (; converted < needed; ++converted)
+        work.cones_f[converted] = static_cast<float>(cones[converted]);
+    }
     cone_best_block(cones.data(), work.cones_f.data(), joints, prepared_.component_major.data(),
                     prepared_.stride, prepared_.component_major_f.data(), prepared_.stride_f, j0,
                     count, g.row_lo.data(), g.row_hi.data(), length, work.block_best.data());
