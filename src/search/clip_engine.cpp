@@ -78,22 +78,6 @@ ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
   const int joints = query.joint_count;
   scale_ = (1.0 - kRelativeSlack) / (static_cast<double>(joints) * query.frame_count);
   cell_slack_ = options.by == DtwCost::kAngular ? joints * kAngularCellSlack : 0.0;
-  if (options.by == DtwCost::kAngular) {
-    const std::size_t boxes = prepared_.segment_sizes.size() * joints;
-    order_centres_.assign(4 * boxes, 0.0);
-    for (std::size_t b = 0; b < boxes; ++b) {
-      const double* box = prepared_.segment_boxes.data() + 8 * b;
-      double x[4];
-      double norm = 0.0;
-      for (int v = 0; v < 4; ++v) {
-        x[v] = box[v] + box[4 + v];
-        norm += x[v] * x[v];
-      }
-      if (norm <= 0.0) continue;
-      const double inv = 1.0 / std::sqrt(norm);
-      for (int v = 0; v < 4; ++v) order_centres_[4 * b + v] = x[v] * inv;
-    }
-  }
 }
 
 std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
@@ -192,16 +176,16 @@ double ClipEngine::ordering_key(int c, Workspace& work) {
       const double* qa = a + per_joint * q;
       const double* qb = b + per_joint * q;
       if (angular) {
-        // The query's centre is unit (or zero) already: one square root
-        // per pair, for the library's.
-        const double* ca = order_centres_.data() + 4 * (s * joints + q);
-        double dot = 0.0, nb = 0.0;
+        double dot = 0.0, na = 0.0, nb = 0.0;
         for (int v = 0; v < 4; ++v) {
+          const double x = qa[v] + qa[4 + v];
           const double y = qb[v] + qb[4 + v];
-          dot += ca[v] * y;
+          dot += x * y;
+          na += x * x;
           nb += y * y;
         }
-        segment += nb > 0.0 ? 1.0 - std::abs(dot) / std::sqrt(nb) : 1.0;
+        const double norm = std::sqrt(na * nb);
+        segment += norm > 0.0 ? 1.0 - std::abs(dot) / norm : 1.0;
       } else {
         double sq = 0.0;
         for (int v = 0; v < 3; ++v) {

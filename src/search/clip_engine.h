@@ -268,9 +268,6 @@ class ClipEngine {
   std::map<int, BandGeometry> geometry_;
   double scale_ = 0.0;
   double cell_slack_ = 0.0;
-  // Angular: the unit centres of the query's segment boxes (4 per joint and
-  // segment, zero where the centre is), for ordering_key.
-  std::vector<double> order_centres_;
   EnvelopeProbe probe_;
   ConeGate cone_gate_;
   // keep_alignments: per clip, its path once its DTW was computed (each
