@@ -19,22 +19,6 @@ namespace motionsim::detail::clip_mode {
 
 namespace {
 
-// One row i of the band, cells lo..hi (cell(j) = cells[j - lo]), taken into
-// the column minima and the monotone path bound: path[j] = the least sum of
-// cell bounds over columns 0..j along first frames i(0) = 0 <= i(1) <= ...
-// <= i(j) <= i (each in its window), which the DTW path's first frames i*(j)
-// are (docs/search.md, Lemma 3). A cell's bound is the larger of its own and
-// its column's bound from the stages before.
-inline void take_row(int i, int lo, int hi, const double* cells, const double* column_bound,
-                     double* column_min, double* path) {
-  for (int j = lo; j <= hi; ++j) {
-    const double cell = cells[j - lo];
-    column_min[j] = std::min(column_min[j], cell);
-    const double before_j = j == 0 ? (i == 0 ? 0.0 : kInf) : path[j - 1];
-    path[j] = std::min(path[j], std::max(cell, column_bound[j]) + before_j);
-  }
-}
-
 // Abandoning on the path (docs/search.md, "Early abandoning"): once row
 // hi(j) is done, path[j] is the least sum over columns 0..j of every
 // monotone choice, and each column after j adds at least its bound from the
@@ -203,10 +187,12 @@ bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
   const int n = query_.frame_count;
   const int joints = prepared_.joints;
   const int length = cone_frames(clip.fps);
-  if (cone_blocks_in_float()) {
-    work.cones_f.resize(cones.size());
-    for (std::size_t k = 0; k < cones.size(); ++k) work.cones_f[k] = static_cast<float>(cones[k]);
-  }
+  // The float copy of the cones, made a block at a time up to the last cone
+  // the block reads: most clips leave after a block or two.
+  const bool in_float = cone_blocks_in_float();
+  const std::size_t per_cone = static_cast<std::size_t>(joints) * kConeWidth;
+  std::size_t converted = 0;
+  if (in_float) work.cones_f.resize(cones.size());
   work.suffix.assign(n + 1, 0.0);
   for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
   work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
@@ -214,6 +200,12 @@ bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
   double closed = 0.0;
   for (int j0 = 0; j0 < n; j0 += kJointBlock) {
     const int count = std::min(kJointBlock, n - j0);
+    if (in_float) {
+      const std::size_t needed =
+          std::min(cones.size(), (g.row_hi[j0 + count - 1] / length + 1) * per_cone);
+      for (; converted < needed; ++converted)
+        work.cones_f[converted] = static_cast<float>(cones[converted]);
+    }
     cone_best_block(cones.data(), work.cones_f.data(), joints, prepared_.component_major.data(),
                     prepared_.stride, prepared_.component_major_f.data(), prepared_.stride_f, j0,
                     count, g.row_lo.data(), g.row_hi.data(), length, work.block_best.data());
@@ -371,8 +363,8 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
     angular_cell_bound_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
                            prepared_.component_major.data(), prepared_.stride, joints, lo, hi,
                            work.row.data());
-    take_row(i, lo, hi, work.row.data() + lo, work.column_bound.data(), work.column_min.data(),
-             work.path.data());
+    take_band_row(i, lo, hi, work.row.data() + lo, work.column_bound.data(), work.column_min.data(),
+                  work.path.data());
     const int before = next_column;
     while (next_column < n && g.row_hi[next_column] <= i) {
       double& bound = work.column_bound[next_column];
@@ -411,8 +403,8 @@ bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK*
                                g.band.lo[i], g.band.hi[i], row);
     if (!top) continue;
     // Exact cells (positions: cell_slack_ is 0), so the path needs no slack.
-    take_row(i, g.band.lo[i], g.band.hi[i], row, work.column_bound.data(), work.column_min.data(),
-             work.path.data());
+    take_band_row(i, g.band.lo[i], g.band.hi[i], row, work.column_bound.data(),
+                  work.column_min.data(), work.path.data());
     const int before = next_column;
     while (next_column < n && g.row_hi[next_column] <= i) {
       closed +=
