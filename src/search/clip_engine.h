@@ -221,6 +221,8 @@ class ClipEngine {
   // segments its window touches (cone_best_block), a block of kJointBlock
   // columns at a time, abandoning like stage 4. A lower bound of stage 4's
   // terms that needs no clip data: most far clips leave here.
+  void close_angle_block(Workspace& work, int joints, int j0, int count, double slack,
+                         double& closed) const;
   __attribute__((noinline)) bool joint_cones(const ClipView& clip, const BandGeometry& g,
                                              std::span<const double> cones, Workspace& work,
                                              TopK* top);

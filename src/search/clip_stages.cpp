@@ -182,6 +182,28 @@ std::span<const double> ClipEngine::library_cones(int c, Workspace& work, bool c
   return work.cones;
 }
 
+// The end of a block of the per-joint stages (cones, stage 4): each column's
+// angle bound from its joints' best |dot| (block_best, joint-major, raised
+// by `slack`), kept in column_bound where larger and added to `closed` (the
+// closed columns' running sum, in column order).
+void ClipEngine::close_angle_block(Workspace& work, int joints, int j0, int count, double slack,
+                                   double& closed) const {
+  for (int k = 0; k < count; ++k) {
+    for (int q = 0; q < joints; ++q) {
+      work.u[static_cast<std::size_t>(k) * joints + q] =
+          work.block_best[static_cast<std::size_t>(q) * kJointBlock + k] + slack;
+    }
+  }
+  angle_bounds(work.u.data(), count * joints, work.u.data());
+  for (int k = 0; k < count; ++k) {
+    double t = 0.0;
+    for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
+    double& bound = work.column_bound[j0 + k];
+    bound = std::max(bound, t);
+    closed += bound;
+  }
+}
+
 bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
                              std::span<const double> cones, Workspace& work, TopK* top) {
   const int n = query_.frame_count;
@@ -209,20 +231,7 @@ bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
     cone_best_block(cones.data(), work.cones_f.data(), joints, prepared_.component_major.data(),
                     prepared_.stride, prepared_.component_major_f.data(), prepared_.stride_f, j0,
                     count, g.row_lo.data(), g.row_hi.data(), length, work.block_best.data());
-    for (int k = 0; k < count; ++k) {
-      for (int q = 0; q < joints; ++q) {
-        work.u[static_cast<std::size_t>(k) * joints + q] =
-            work.block_best[static_cast<std::size_t>(q) * kJointBlock + k];
-      }
-    }
-    angle_bounds(work.u.data(), count * joints, work.u.data());
-    for (int k = 0; k < count; ++k) {
-      double t = 0.0;
-      for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
-      double& bound = work.column_bound[j0 + k];
-      bound = std::max(bound, t);
-      closed += bound;
-    }
+    close_angle_block(work, joints, j0, count, 0.0, closed);
     if (top && (closed + work.suffix[j0 + count]) * scale_ > top->threshold()) return false;
   }
   return true;
@@ -324,20 +333,7 @@ bool ClipEngine::joint_minima_angular(const ClipView& clip, const BandGeometry& 
     joint_best_block(work.bound_values_f.data(), joints, prepared_.component_major_f.data(),
                      prepared_.stride_f, j0, count, g.row_lo[j0], g.row_hi[j0 + count - 1],
                      g.band.lo.data(), g.band.hi.data(), work.block_best.data());
-    for (int k = 0; k < count; ++k) {
-      for (int q = 0; q < joints; ++q) {
-        work.u[static_cast<std::size_t>(k) * joints + q] =
-            work.block_best[static_cast<std::size_t>(q) * kJointBlock + k] + kFloatDotSlack;
-      }
-    }
-    angle_bounds(work.u.data(), count * joints, work.u.data());
-    for (int k = 0; k < count; ++k) {
-      double t = 0.0;
-      for (int q = 0; q < joints; ++q) t += work.u[static_cast<std::size_t>(k) * joints + q];
-      double& bound = work.column_bound[j0 + k];
-      bound = std::max(bound, t);
-      closed += bound;
-    }
+    close_angle_block(work, joints, j0, count, kFloatDotSlack, closed);
     if (top && (closed + work.suffix[j0 + count]) * scale_ > top->threshold()) return false;
   }
   return true;
