@@ -32,6 +32,19 @@ namespace {
 // rounded total (n J terms, each rounding at most 2^-53 relative).
 constexpr double kExactPathShrink = 1.0 - 1e-9;
 
+// suffix[j]: the sum of the columns' bounds from the stages before, over
+// columns j..n-1 (the open columns' part of an abandoning test).
+void sum_open_columns(Workspace& work, int n) {
+  work.suffix.assign(n + 1, 0.0);
+  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+}
+
+// The per-block buffers of the per-joint stages (cones, stage 4).
+void size_joint_blocks(Workspace& work, int joints) {
+  work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
+  work.u.resize(static_cast<std::size_t>(joints) * kJointBlock);
+}
+
 }  // namespace
 
 double ClipEngine::segment_bound(int c, const BandGeometry& g, Workspace& work) {
@@ -103,8 +116,7 @@ bool ClipEngine::envelope_bound(int c, const BandGeometry& g, Workspace& work, T
   double cell = 0.0;
   prepared_.columns.fill_row(first.data(), 0, 0, &cell);
   const double cell0 = cell - cell_slack_;
-  work.suffix.assign(n + 1, 0.0);
-  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  sum_open_columns(work, n);
   double closed = 0.0;
   int last_lo = -1;
   int last_hi = -1;
@@ -215,10 +227,8 @@ bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
   const std::size_t per_cone = static_cast<std::size_t>(joints) * kConeWidth;
   std::size_t converted = 0;
   if (in_float) work.cones_f.resize(cones.size());
-  work.suffix.assign(n + 1, 0.0);
-  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
-  work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
-  work.u.resize(static_cast<std::size_t>(joints) * kJointBlock);
+  sum_open_columns(work, n);
+  size_joint_blocks(work, joints);
   double closed = 0.0;
   for (int j0 = 0; j0 < n; j0 += kJointBlock) {
     const int count = std::min(kJointBlock, n - j0);
@@ -276,8 +286,7 @@ bool ClipEngine::joint_minima(const ClipView& clip, const BandGeometry& g, Works
   const std::size_t stride = prepared_.stride;
   const double start = options_.by == DtwCost::kAngular ? 0.0 : kInf;
   work.joint_best.assign(stride * joints, start);
-  work.suffix.assign(n + 1, 0.0);
-  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  sum_open_columns(work, n);
   double closed = 0.0;
   int next_column = 0;  // first column not yet closed
   int pending = 0;      // first closed column not yet bounded
@@ -322,10 +331,8 @@ bool ClipEngine::joint_minima_angular(const ClipView& clip, const BandGeometry& 
                                       TopK* top) {
   const int n = query_.frame_count;
   const int joints = prepared_.joints;
-  work.suffix.assign(n + 1, 0.0);
-  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
-  work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
-  work.u.resize(static_cast<std::size_t>(joints) * kJointBlock);
+  sum_open_columns(work, n);
+  size_joint_blocks(work, joints);
   double closed = 0.0;
   for (int j0 = 0; j0 < n; j0 += kJointBlock) {
     const int count = std::min(kJointBlock, n - j0);
@@ -345,8 +352,7 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
   const int joints = prepared_.joints;
   const std::size_t components = static_cast<std::size_t>(prepared_.width) * joints;
   work.column_min.assign(n, kInf);
-  work.suffix.assign(n + 1, 0.0);
-  for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+  sum_open_columns(work, n);
   work.row.assign(n, kInf);
   work.path.assign(n, kInf);
   double closed = 0.0;
@@ -388,8 +394,7 @@ bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK*
   if (top) {
     work.column_min.assign(n, kInf);
     work.path.assign(n, kInf);
-    work.suffix.assign(n + 1, 0.0);
-    for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
+    sum_open_columns(work, n);
   }
   double closed = 0.0;  // sum of the final column terms so far
   int next_column = 0;  // first column not yet final
