@@ -13,9 +13,9 @@
 // query (brute / pruned) at its median and minimum, the CPU time of the
 // process's threads per pruned query and the CPU speed-up (the comparison
 // that survives a loaded machine), DTWs computed and the mean pruned count
-// per stage. --pruned-only skips the brute force (for a profiler). Every pruned result is compared
-// with the brute force's (clip, distance, score); any difference is reported and makes the exit
-// status 1.
+// per stage. --pruned-only skips the brute force (for a profiler); --only CLASS queries one
+// content class. Every pruned result is compared with the brute force's (clip, distance,
+// score); any difference is reported and makes the exit status 1.
 //
 // --gaps: for each query also the true distance of every candidate and each
 // bound of the cascade (detail::clip_mode_bounds, unabandoned), reported as
@@ -68,6 +68,7 @@ struct Args {
   int vary = 0;
   int class_field = -1;
   std::string write_index;
+  std::string only_class;    // for profiling one content class
   bool pruned_only = false;  // for profiling: no brute force, no comparison
 };
 
@@ -108,6 +109,8 @@ Args parse(int argc, char** argv) {
       a.pruned_only = true;
     } else if (s == "--write-index") {
       a.write_index = value();
+    } else if (s == "--only") {
+      a.only_class = value();
     } else if (s == "--class-field") {
       a.class_field = std::stoi(value());
     } else if (!s.empty() && s[0] != '-' && a.index.empty()) {
@@ -297,6 +300,7 @@ int main(int argc, char** argv) try {
   }
   std::vector<std::pair<std::string, int>> queries;
   for (const auto& [cls, members] : by_class) {
+    if (!args.only_class.empty() && cls != args.only_class) continue;
     for (int q = 0; q < args.per_class && q < static_cast<int>(members.size()); ++q) {
       queries.emplace_back(cls, members[(2 * q + 1) * members.size() / (2 * args.per_class)]);
     }
