@@ -47,6 +47,14 @@ struct Workspace {
   // block or two, having read only the rows of its first windows.
   int bound_rows = 0;
   double path_total = 0.0;  // stage 5's monotone path bound, in cost units
+  // Positions: the query's prepared values as float, component-major with
+  // row stride query_stride_f (a multiple of kJointBlock), made once per
+  // thread, and its largest |component|; the library clip's largest
+  // |component| over its rows [0, bound_rows) of bound_values_f.
+  std::vector<float> query_f;
+  std::size_t query_stride_f = 0;
+  double query_magnitude = 0.0;
+  double bound_magnitude = 0.0;
 };
 
 struct Ranked {

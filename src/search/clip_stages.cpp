@@ -45,6 +45,41 @@ void size_joint_blocks(Workspace& work, int joints) {
   work.u.resize(static_cast<std::size_t>(joints) * kJointBlock);
 }
 
+// Positions: the query's float copy for stage 4 (once per thread), from
+// the component-major doubles, and its largest |component|.
+void prepare_query_float(const PreparedQuery& prepared, Workspace& work) {
+  if (!work.query_f.empty()) return;
+  const std::size_t values = static_cast<std::size_t>(prepared.joints) * prepared.width;
+  const std::size_t stride =
+      (static_cast<std::size_t>(prepared.frames) + kJointBlock - 1) / kJointBlock * kJointBlock;
+  work.query_stride_f = stride;
+  work.query_f.assign(stride * values, 0.0f);
+  double magnitude = 0.0;
+  for (std::size_t v = 0; v < values; ++v) {
+    for (int j = 0; j < prepared.frames; ++j) {
+      const double x = prepared.component_major[v * prepared.stride + j];
+      work.query_f[v * stride + j] = static_cast<float>(x);
+      magnitude = std::max(magnitude, std::fabs(x));
+    }
+  }
+  work.query_magnitude = magnitude;
+}
+
+// Positions: library frames [0, rows) of the clip as float in
+// bound_values_f, and bound_magnitude their largest |component|.
+void position_rows(const ClipView& clip, int rows, Workspace& work) {
+  if (rows <= work.bound_rows) return;
+  const std::size_t per_row = 3 * static_cast<std::size_t>(clip.joint_count);
+  double magnitude = work.bound_magnitude;
+  for (std::size_t k = per_row * work.bound_rows; k < per_row * rows; ++k) {
+    const double x = clip.positions[k];
+    work.bound_values_f[k] = static_cast<float>(x);
+    magnitude = std::max(magnitude, std::fabs(x));
+  }
+  work.bound_magnitude = magnitude;
+  work.bound_rows = rows;
+}
+
 }  // namespace
 
 double ClipEngine::segment_bound(int c, const BandGeometry& g, Workspace& work) {
@@ -254,7 +289,10 @@ void ClipEngine::bound_values(const ClipView& clip, Workspace& work) const {
     work.bound_values_f.resize(samples * 4);
     work.bound_rows = 0;
   } else {
-    work.bound_values.assign(clip.positions.begin(), clip.positions.end());
+    // Converted to float on demand by stage 4 (position_rows).
+    work.bound_values_f.resize(samples * 3);
+    work.bound_rows = 0;
+    work.bound_magnitude = 0.0;
   }
 }
 
@@ -280,6 +318,38 @@ void ClipEngine::normalize_rows(const ClipView& clip, int rows, bool as_float,
 bool ClipEngine::joint_minima(const ClipView& clip, const BandGeometry& g, Workspace& work,
                               TopK* top) {
   if (options_.by == DtwCost::kAngular) return joint_minima_angular(clip, g, work, top);
+  // Positions: the per-joint minima of the squared distance in single
+  // precision (position_best_block), a block of kJointBlock query columns at
+  // a time, each lowered by the float copies' margin before it is summed;
+  // abandons after each block. Coordinates too large for float squares
+  // take the double rows below.
+  prepare_query_float(prepared_, work);
+  if (work.query_magnitude <= kFloatPositionLimit) {
+    const int n = query_.frame_count;
+    const int joints = prepared_.joints;
+    sum_open_columns(work, n);
+    size_joint_blocks(work, joints);
+    double sums[kJointBlock];
+    double closed = 0.0;
+    int j0 = 0;
+    for (; j0 < n; j0 += kJointBlock) {
+      const int count = std::min(kJointBlock, n - j0);
+      position_rows(clip, g.row_hi[j0 + count - 1] + 1, work);
+      if (work.bound_magnitude > kFloatPositionLimit) break;
+      position_best_block(work.bound_values_f.data(), joints, work.query_f.data(),
+                          work.query_stride_f, j0, count, g.row_lo[j0], g.row_hi[j0 + count - 1],
+                          g.band.lo.data(), g.band.hi.data(), work.block_best.data());
+      position_block_bounds(work.block_best.data(), joints,
+                            work.bound_magnitude + work.query_magnitude, sums);
+      for (int k = 0; k < count; ++k) {
+        double& bound = work.column_bound[j0 + k];
+        bound = std::max(bound, sums[k]);
+        closed += bound;
+      }
+      if (top && (closed + work.suffix[j0 + count]) * scale_ > top->threshold()) return false;
+    }
+    if (j0 >= n) return true;
+  }
   const int n = query_.frame_count;
   const int joints = prepared_.joints;
   const int components = prepared_.width * joints;
@@ -294,7 +364,7 @@ bool ClipEngine::joint_minima(const ClipView& clip, const BandGeometry& g, Works
   constexpr int kBatch = 16;  // columns bounded together (one vectorized acos pass)
   work.u.resize(static_cast<std::size_t>(kBatch + 1) * joints);
   for (int i = 0; i < clip.frame_count; ++i) {
-    joint_best_row(work.bound_values.data() + static_cast<std::size_t>(i) * components,
+    joint_best_row(clip.positions.data() + static_cast<std::size_t>(i) * components,
                    prepared_.component_major.data(), stride, joints, options_.by, g.band.lo[i],
                    g.band.hi[i], work.joint_best.data());
     while (next_column < n && g.row_hi[next_column] <= i) ++next_column;

@@ -167,6 +167,44 @@ void joint_best_block_portable(const float* input, int joints, const float* colu
                                std::size_t stride, int j0, int count, int r0, int r1,
                                const int* band_lo, const int* band_hi, double* best);
 
+// The per-joint stage (positions) in single precision, over a block of up
+// to kJointBlock consecutive query columns j0 .. j0 + count - 1: for each
+// joint q and column j of the block, best[q * kJointBlock + (j - j0)] = the
+// least computed squared distance |p_q(i) - r_q(j)|^2 over the rows i in
+// [r0, r1] whose band [band_lo[i], band_hi[i]] contains j (+inf when none,
+// and in the lanes past count). `input`: the clip's positions as float
+// (frame-major, 3 per joint); `columns`: the query's as float,
+// component-major with row stride `stride` (a multiple of kJointBlock). The
+// AVX-512 build computes in float, the portable one in double;
+// position_joint_lower_bound turns either into a bound of the exact
+// distance of the double values.
+void position_best_block(const float* input, int joints, const float* columns, std::size_t stride,
+                         int j0, int count, int r0, int r1, const int* band_lo, const int* band_hi,
+                         double* best);
+// The portable build of position_best_block (what runs without AVX-512), for the tests.
+void position_best_block_portable(const float* input, int joints, const float* columns,
+                                  std::size_t stride, int j0, int count, int r0, int r1,
+                                  const int* band_lo, const int* band_hi, double* best);
+// The margin of the float copies (docs/search.md, "Floating point"): with
+// `magnitude` at least the largest |component| of the library values plus
+// that of the query values, every exact distance |x - y| of the double
+// values is at least sqrt(s * kFloatSquareShrink) - (kFloatRoundDistance *
+// magnitude + kFloatRoundFloor), s the computed squared distance of their
+// float roundings (float arithmetic: relative error below 5 * 2^-24 of s;
+// rounding to float: each point moves by at most 2^-24 sqrt(3) times its
+// largest |component|, plus the subnormal floor). Clamped at 0.
+inline constexpr double kFloatSquareShrink = 1.0 - 16.0 / 16777216.0;
+inline constexpr double kFloatRoundDistance = 1.1e-7;
+inline constexpr double kFloatRoundFloor = 1e-20;
+// Above this magnitude (metres or centimetres: never, for a body) the float
+// squares could overflow; stage 4 then runs in double (joint_best_row).
+inline constexpr double kFloatPositionLimit = 1e15;
+double position_joint_lower_bound(double best_sq, double magnitude);
+// sums[l] = the sum over joints q of position_joint_lower_bound(best[q *
+// kJointBlock + l], magnitude), for every l < kJointBlock (a block's column
+// terms; the same values in every build, summed in joint order).
+void position_block_bounds(const double* best, int joints, double magnitude, double* sums);
+
 // The joint-cone stage over a block of up to kJointBlock query columns j0 ..
 // j0 + count - 1: best[q * kJointBlock + (j - j0)] = an upper bound of
 // |p.r_q(j)| for every library frame p of joint q in W(j) = [row_lo[j],

@@ -14,6 +14,7 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/search_bounds.cpp
   src/search/search_cell_bounds.cpp
   src/search/search_cones.cpp
+  src/search/search_position_bounds.cpp
   src/search/clip_search.cpp
   src/search/clip_engine.cpp
   src/search/clip_stages.cpp

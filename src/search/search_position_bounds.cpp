@@ -1,0 +1,163 @@
+// The per-joint kernel of stage 4 for positions (docs/search.md, "Clip mode:
+// the lower bounds", and "Floating point"): per joint, the least squared
+// distance between a query frame and the library frames of its window, a
+// block of kJointBlock query columns at a time from float copies of both
+// sides; a portable build (double arithmetic) and an AVX-512 one (single
+// precision, 16 lanes) chosen at run time.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "search/search_bounds.h"
+
+namespace motionsim::detail {
+
+namespace {
+
+// Lanes of the block that row i's band covers (as the angular block's).
+inline unsigned position_block_mask(int j0, int count, int lo, int hi) {
+  const int first = std::max(0, lo - j0);
+  const int last = std::min(count - 1, hi - j0);
+  if (last < first) return 0;
+  return ((2u << last) - 1u) & ~((1u << first) - 1u);
+}
+
+// Double arithmetic on the float values (exact conversions): its rounding
+// is far inside the single-precision margin position_joint_lower_bound takes.
+void position_best_block_generic(const float* input, int joints, const float* columns,
+                                 std::size_t stride, int j0, int count, int r0, int r1,
+                                 const int* band_lo, const int* band_hi, double* best) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (int q = 0; q < joints; ++q) {
+    const float* r = columns + static_cast<std::size_t>(q) * 3 * stride + j0;
+    for (int l = 0; l < count; ++l) {
+      const int j = j0 + l;
+      const double y0 = r[l], y1 = r[stride + l], y2 = r[2 * stride + l];
+      double b = inf;
+      for (int i = r0; i <= r1; ++i) {
+        if (j < band_lo[i] || j > band_hi[i]) continue;
+        const float* p = input + (static_cast<std::size_t>(i) * joints + q) * 3;
+        const double dx = static_cast<double>(p[0]) - y0;
+        const double dy = static_cast<double>(p[1]) - y1;
+        const double dz = static_cast<double>(p[2]) - y2;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        b = b < d2 ? b : d2;
+      }
+      best[q * kJointBlock + l] = b;
+    }
+    for (int l = count; l < kJointBlock; ++l) best[q * kJointBlock + l] = inf;
+  }
+}
+
+#if defined(__x86_64__)
+// The query's 16 columns of one joint stay in registers; each library row
+// is three broadcasts, three subtractions, a multiply, two FMAs and a masked
+// min (the band as the row's lane mask).
+__attribute__((target("avx512f"))) void position_best_block_avx512(
+    const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
+    int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
+  thread_local std::vector<__mmask16> masks;
+  masks.resize(static_cast<std::size_t>(r1 - r0 + 1));
+  for (int i = r0; i <= r1; ++i)
+    masks[i - r0] = static_cast<__mmask16>(position_block_mask(j0, count, band_lo[i], band_hi[i]));
+  const __mmask16 valid =
+      static_cast<__mmask16>(position_block_mask(j0, count, j0, j0 + count - 1));
+  const __m512 inf = _mm512_set1_ps(std::numeric_limits<float>::infinity());
+  const std::size_t step = static_cast<std::size_t>(joints) * 3;
+  for (int q = 0; q < joints; ++q) {
+    const float* r = columns + static_cast<std::size_t>(q) * 3 * stride + j0;
+    const __m512 b0 = _mm512_maskz_loadu_ps(valid, r);
+    const __m512 b1 = _mm512_maskz_loadu_ps(valid, r + stride);
+    const __m512 b2 = _mm512_maskz_loadu_ps(valid, r + 2 * stride);
+    __m512 acc = inf;
+    const float* p = input + (static_cast<std::size_t>(r0) * joints + q) * 3;
+    for (int i = r0; i <= r1; ++i, p += step) {
+      const __m512 dx = _mm512_sub_ps(_mm512_set1_ps(p[0]), b0);
+      const __m512 dy = _mm512_sub_ps(_mm512_set1_ps(p[1]), b1);
+      const __m512 dz = _mm512_sub_ps(_mm512_set1_ps(p[2]), b2);
+      __m512 d2 = _mm512_mul_ps(dx, dx);
+      d2 = _mm512_fmadd_ps(dy, dy, d2);
+      d2 = _mm512_fmadd_ps(dz, dz, d2);
+      acc = _mm512_mask_min_ps(acc, masks[i - r0], acc, d2);
+    }
+    alignas(64) float lanes[kJointBlock];
+    _mm512_store_ps(lanes, acc);
+    for (int l = 0; l < kJointBlock; ++l) best[q * kJointBlock + l] = lanes[l];
+  }
+}
+
+// Eight columns at a time: the square roots correctly rounded (vsqrtpd).
+__attribute__((target("avx512f"))) void position_block_bounds_avx512(const double* best, int joints,
+                                                                     double margin, double* sums) {
+  const __m512d shrink = _mm512_set1_pd(kFloatSquareShrink);
+  const __m512d lowered = _mm512_set1_pd(margin);
+  const __m512d zero = _mm512_setzero_pd();
+  __m512d lo = zero;
+  __m512d hi = zero;
+  const __mmask8 all = 0xff;
+  for (int q = 0; q < joints; ++q) {
+    const double* b = best + static_cast<std::size_t>(q) * kJointBlock;
+    const __m512d d0 = _mm512_sub_pd(
+        _mm512_maskz_sqrt_pd(all, _mm512_mul_pd(_mm512_loadu_pd(b), shrink)), lowered);
+    const __m512d d1 = _mm512_sub_pd(
+        _mm512_maskz_sqrt_pd(all, _mm512_mul_pd(_mm512_loadu_pd(b + 8), shrink)), lowered);
+    lo = _mm512_add_pd(lo, _mm512_maskz_max_pd(all, d0, zero));
+    hi = _mm512_add_pd(hi, _mm512_maskz_max_pd(all, d1, zero));
+  }
+  _mm512_storeu_pd(sums, lo);
+  _mm512_storeu_pd(sums + 8, hi);
+}
+#endif
+
+// The absolute part of the margin, computed here (a default-target function:
+// no FMA contraction) for every build alike.
+double position_margin(double magnitude) {
+  return kFloatRoundDistance * magnitude + kFloatRoundFloor;
+}
+
+}  // namespace
+
+void position_block_bounds(const double* best, int joints, double magnitude, double* sums) {
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) return position_block_bounds_avx512(best, joints, position_margin(magnitude), sums);
+#endif
+  for (int l = 0; l < kJointBlock; ++l) sums[l] = 0.0;
+  for (int q = 0; q < joints; ++q) {
+    for (int l = 0; l < kJointBlock; ++l)
+      sums[l] += position_joint_lower_bound(best[q * kJointBlock + l], magnitude);
+  }
+}
+
+void position_best_block(const float* input, int joints, const float* columns, std::size_t stride,
+                         int j0, int count, int r0, int r1, const int* band_lo, const int* band_hi,
+                         double* best) {
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512)
+    return position_best_block_avx512(input, joints, columns, stride, j0, count, r0, r1, band_lo,
+                                      band_hi, best);
+#endif
+  position_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi,
+                              best);
+}
+
+void position_best_block_portable(const float* input, int joints, const float* columns,
+                                  std::size_t stride, int j0, int count, int r0, int r1,
+                                  const int* band_lo, const int* band_hi, double* best) {
+  position_best_block_generic(input, joints, columns, stride, j0, count, r0, r1, band_lo, band_hi,
+                              best);
+}
+
+double position_joint_lower_bound(double best_sq, double magnitude) {
+  const double d = std::sqrt(best_sq * kFloatSquareShrink) - position_margin(magnitude);
+  return d > 0.0 ? d : 0.0;
+}
+
+}  // namespace motionsim::detail

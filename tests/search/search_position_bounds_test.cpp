@@ -1,0 +1,242 @@
+// Stage 4 for positions in single precision (search_position_bounds.cpp):
+// its bound never exceeds the exact per-joint minimum distance over each
+// window (computed here in long double from the double values), for the
+// build that runs here and the portable one; and the search with it returns
+// the brute force's top k, including coordinates too large for float squares.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+
+#include "motionsim/core/error.h"
+#include "motionsim/search/search.h"
+#include "search/search_bounds.h"
+#include "search/search_engine.h"
+#include "search_test_support.h"
+#include "warp/dtw_band.h"
+
+namespace motionsim {
+namespace {
+
+using testing::random_clip;
+using testing::views;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The query laid out as stage 4 reads it: float, component-major, row
+// stride a multiple of kJointBlock.
+std::vector<float> query_floats(const std::vector<double>& query, int n, int joints,
+                                std::size_t stride) {
+  std::vector<float> out(stride * joints * 3, 0.0f);
+  for (int j = 0; j < n; ++j) {
+    for (int v = 0; v < joints * 3; ++v)
+      out[v * stride + j] = static_cast<float>(query[static_cast<std::size_t>(j) * joints * 3 + v]);
+  }
+  return out;
+}
+
+double largest_component(const std::vector<double>& values) {
+  double m = 0.0;
+  for (double v : values) m = std::max(m, std::fabs(v));
+  return m;
+}
+
+TEST(PositionBounds, FloatBlockBoundNeverExceedsTheExactMinimumAndIsTight) {
+  std::mt19937_64 rng(41);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int checked = 0;
+  int near_zero = 0;  // exact minimum below 1e-6 of the magnitude: identical or near points
+  for (int trial = 0; trial < 240; ++trial) {
+    const int joints = 1 + trial % 9;
+    const int m = 3 + (trial * 5) % 70;
+    const int n = 2 + (trial * 7) % 75;
+    const std::optional<double> band =
+        trial % 3 == 0 ? std::nullopt : std::optional<double>(0.05 + 0.1 * (trial % 4));
+    detail::DtwBand geometry;
+    try {
+      geometry = detail::make_dtw_band(m, n, band, DtwOptions{}.max_cells);
+    } catch (const Error&) {
+      continue;
+    }
+    // Coordinates in metres, centimetres, far from the origin, tiny, or huge
+    // (but below kFloatPositionLimit).
+    const double scales[] = {1.0, 100.0, 1e-3, 1e4, 1e12};
+    const double offsets[] = {0.0, 0.0, 0.0, 1e5, -3e13};
+    const double scale = scales[trial % 5];
+    const double offset = offsets[trial % 5];
+    std::vector<double> query;
+    for (int k = 0; k < n * joints * 3; ++k) query.push_back(offset + scale * normal(rng));
+    // Library frames equal to a query frame, within 1e-7 of one, or anywhere.
+    std::vector<double> library;
+    for (int i = 0; i < m; ++i) {
+      for (int q = 0; q < joints; ++q) {
+        const std::size_t src = (static_cast<std::size_t>(std::min(i, n - 1)) * joints + q) * 3;
+        const int kind = (i + q + trial) % 3;
+        for (int c = 0; c < 3; ++c) {
+          const double x = kind == 0   ? query[src + c]
+                           : kind == 1 ? query[src + c] * (1.0 + 1e-7 * normal(rng))
+                                       : offset + scale * normal(rng);
+          library.push_back(x);
+        }
+      }
+    }
+    const std::size_t stride = (static_cast<std::size_t>(n) + detail::kJointBlock - 1) /
+                               detail::kJointBlock * detail::kJointBlock;
+    const std::vector<float> columns = query_floats(query, n, joints, stride);
+    const std::vector<float> library_f(library.begin(), library.end());
+    const double magnitude = largest_component(library) + largest_component(query);
+    std::vector<int> row_lo(n, m), row_hi(n, -1);
+    for (int i = 0; i < m; ++i) {
+      for (int j = geometry.lo[i]; j <= geometry.hi[i]; ++j) {
+        row_lo[j] = std::min(row_lo[j], i);
+        row_hi[j] = std::max(row_hi[j], i);
+      }
+    }
+    std::vector<double> fast(static_cast<std::size_t>(joints) * detail::kJointBlock);
+    std::vector<double> portable(fast.size());
+    double sums[detail::kJointBlock];
+    for (int j0 = 0; j0 < n; j0 += detail::kJointBlock) {
+      const int count = std::min(detail::kJointBlock, n - j0);
+      const int r0 = row_lo[j0];
+      const int r1 = row_hi[j0 + count - 1];
+      detail::position_best_block(library_f.data(), joints, columns.data(), stride, j0, count, r0,
+                                  r1, geometry.lo.data(), geometry.hi.data(), fast.data());
+      detail::position_best_block_portable(library_f.data(), joints, columns.data(), stride, j0,
+                                           count, r0, r1, geometry.lo.data(), geometry.hi.data(),
+                                           portable.data());
+      // The block's column terms are the per-joint bounds summed in joint order.
+      detail::position_block_bounds(fast.data(), joints, magnitude, sums);
+      for (int l = 0; l < count; ++l) {
+        double sum = 0.0;
+        for (int q = 0; q < joints; ++q) {
+          sum += detail::position_joint_lower_bound(fast[q * detail::kJointBlock + l], magnitude);
+        }
+        ASSERT_EQ(sums[l], sum) << trial << " " << j0 + l;
+      }
+      for (int l = 0; l < count; ++l) {
+        const int j = j0 + l;
+        for (int q = 0; q < joints; ++q) {
+          long double exact = kInf;  // the least distance over the band's rows of column j
+          for (int i = row_lo[j]; i <= row_hi[j]; ++i) {
+            if (j < geometry.lo[i] || j > geometry.hi[i]) continue;
+            const double* p = library.data() + (static_cast<std::size_t>(i) * joints + q) * 3;
+            const double* r = query.data() + (static_cast<std::size_t>(j) * joints + q) * 3;
+            long double s = 0.0L;
+            for (int c = 0; c < 3; ++c) {
+              const long double d = static_cast<long double>(p[c]) - r[c];
+              s += d * d;
+            }
+            exact = std::min(exact, std::sqrt(s));
+          }
+          const std::size_t at = static_cast<std::size_t>(q) * detail::kJointBlock + l;
+          const double lower_fast = detail::position_joint_lower_bound(fast[at], magnitude);
+          const double lower_portable = detail::position_joint_lower_bound(portable[at], magnitude);
+          ASSERT_LE(lower_fast, exact) << trial << " " << j << " " << q;
+          ASSERT_LE(lower_portable, exact) << trial << " " << j << " " << q;
+          ASSERT_GE(lower_fast, 0.0);
+          // Tight: within a few float roundings of the exact minimum.
+          const double tolerance = 1e-6 * static_cast<double>(exact) + 1e-6 * magnitude;
+          ASSERT_GE(lower_fast, exact - tolerance) << trial << " " << j << " " << q;
+          ASSERT_GE(lower_portable, exact - tolerance) << trial << " " << j << " " << q;
+          if (exact < 1e-6 * magnitude) ++near_zero;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 20000);
+  EXPECT_GT(near_zero, 1000);
+}
+
+TEST(PositionBounds, MarginHandValues) {
+  // sqrt(4 (1 - 2^-20)) - 1e-20 at magnitude 0, and nothing below zero.
+  EXPECT_DOUBLE_EQ(detail::position_joint_lower_bound(4.0, 0.0), 2.0 * std::sqrt(1.0 - 0x1p-20));
+  EXPECT_LT(detail::position_joint_lower_bound(4.0, 0.0), 2.0);
+  EXPECT_EQ(detail::position_joint_lower_bound(0.0, 100.0), 0.0);
+  EXPECT_EQ(detail::position_joint_lower_bound(1e-12, 100.0), 0.0);  // inside the rounding
+  // 1 m apart at 100 m from the origin: lowered by 1.1e-7 * 200 m.
+  EXPECT_NEAR(detail::position_joint_lower_bound(1.0, 200.0),
+              std::sqrt(1.0 - 0x1p-20) - 1.1e-7 * 200.0, 1e-15);
+  EXPECT_EQ(detail::position_joint_lower_bound(kInf, 1.0), kInf);
+}
+
+// The brute force in the test's own words: every clip's distance, sorted.
+std::vector<std::pair<double, int>> position_ranking(const std::vector<ClipView>& lib,
+                                                     const ClipView& query,
+                                                     std::optional<double> band) {
+  std::vector<std::pair<double, int>> out;
+  for (int c = 0; c < static_cast<int>(lib.size()); ++c) {
+    try {
+      out.push_back({clip_distance(lib[c], query, DtwCost::kPosition, band), c});
+    } catch (const Error&) {
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Far from the origin, huge (the double fallback, for the query or for some
+// library clips only), and near copies of the query: the top k is the brute
+// force's.
+TEST(PositionBounds, SearchIsTheBruteForceAtAnyCoordinateMagnitude) {
+  std::mt19937_64 rng(43);
+  std::uniform_int_distribution<int> length(20, 60);
+  int checked = 0;
+  for (const double offset : {0.0, 1e6, 1e17}) {
+    for (const bool huge_clips : {false, true}) {
+      std::vector<ClipFeatures> library;
+      for (int c = 0; c < 40; ++c)
+        library.push_back(random_clip(rng, length(rng), 3, "c" + std::to_string(c)));
+      for (int d = 0; d < 4; ++d) {
+        ClipFeatures copy = library[5];
+        copy.name = "dup" + std::to_string(d);
+        std::normal_distribution<double> noise(0.0, 0.01 * d);
+        for (double& v : copy.positions) v += noise(rng);
+        library.push_back(copy);
+      }
+      for (std::size_t c = 0; c < library.size(); ++c) {
+        const double shift = huge_clips && c % 4 == 1 ? 1e17 : offset;
+        for (double& v : library[c].positions) v += shift;
+      }
+      const std::vector<ClipView> lib = views(library);
+      const ClipView query = lib[5];
+      for (std::optional<double> band : {std::optional<double>{}, std::optional<double>{0.2}}) {
+        const auto expected = position_ranking(lib, query, band);
+        for (int k : {1, 5}) {
+          SearchOptions options;
+          options.k = k;
+          options.by = DtwCost::kPosition;
+          options.band = band;
+          options.threads = 1;
+          const SearchResult pruned = search_library(query, lib, options);
+          ASSERT_EQ(pruned.matches.size(), std::min<std::size_t>(k, expected.size()));
+          for (std::size_t r = 0; r < pruned.matches.size(); ++r) {
+            EXPECT_EQ(pruned.matches[r].clip, expected[r].second)
+                << offset << " " << huge_clips << " rank " << r << " k " << k;
+            EXPECT_EQ(pruned.matches[r].distance, expected[r].first);
+          }
+          ++checked;
+        }
+      }
+      // Each cascade bound of every clip is at most its distance.
+      for (int c = 0; c < static_cast<int>(lib.size()); c += 3) {
+        double exact = 0.0;
+        try {
+          exact = clip_distance(lib[c], query, DtwCost::kPosition, 0.2);
+        } catch (const Error&) {
+          continue;  // no path inside this band
+        }
+        for (double b : detail::clip_mode_bounds(query, lib[c], DtwCost::kPosition, 0.2))
+          ASSERT_LE(b, exact) << offset << " " << huge_clips << " clip " << c;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 3 * 2 * 2 * 2);
+}
+
+}  // namespace
+}  // namespace motionsim
