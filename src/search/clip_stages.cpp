@@ -80,6 +80,55 @@ void position_rows(const ClipView& clip, int rows, Workspace& work) {
   work.bound_rows = rows;
 }
 
+// Stage 5 for positions (docs/search.md, "column_minima"): per query frame,
+// the minimum over its window of position_cell_bound_row's lower bound of
+// the cells, and the monotone path over those bounds, closing columns and
+// abandoning as fill_cells does on the exact cells. kUnavailable when the
+// coordinates are too large for the float copies (the exact cells then).
+enum class CheapCells { kUnavailable, kPassed, kPruned };
+CheapCells position_cell_minima(const ClipView& clip, const BandGeometry& g,
+                                const PreparedQuery& prepared, double scale, const TopK& top,
+                                Workspace& work) {
+  prepare_query_float(prepared, work);
+  if (work.query_magnitude > kFloatPositionLimit) return CheapCells::kUnavailable;
+  const int n = prepared.frames;
+  const int joints = prepared.joints;
+  const std::size_t components = 3 * static_cast<std::size_t>(joints);
+  work.column_min.assign(n, kInf);
+  sum_open_columns(work, n);
+  work.row.resize(n);
+  work.path.assign(n, kInf);
+  double closed = 0.0;
+  int next_column = 0;
+  for (int i = 0; i < clip.frame_count; ++i) {
+    const int lo = g.band.lo[i];
+    const int hi = g.band.hi[i];
+    if (i >= work.bound_rows) {
+      position_rows(clip, std::min(clip.frame_count, i + 16), work);
+      if (work.bound_magnitude > kFloatPositionLimit) return CheapCells::kUnavailable;
+    }
+    position_cell_bound_row(work.bound_values_f.data() + static_cast<std::size_t>(i) * components,
+                            work.query_f.data(), work.query_stride_f, joints, lo, hi,
+                            work.bound_magnitude + work.query_magnitude, work.row.data());
+    take_band_row(i, lo, hi, work.row.data(), work.column_bound.data(), work.column_min.data(),
+                  work.path.data());
+    const int before = next_column;
+    while (next_column < n && g.row_hi[next_column] <= i) {
+      double& bound = work.column_bound[next_column];
+      bound = std::max(bound, work.column_min[next_column]);
+      closed += bound;
+      ++next_column;
+    }
+    if (next_column != before &&
+        (std::max(closed, work.path[next_column - 1]) + work.suffix[next_column]) * scale >
+            top.threshold()) {
+      return CheapCells::kPruned;
+    }
+  }
+  work.path_total = work.path[n - 1];
+  return work.path_total * scale > top.threshold() ? CheapCells::kPruned : CheapCells::kPassed;
+}
+
 }  // namespace
 
 double ClipEngine::segment_bound(int c, const BandGeometry& g, Workspace& work) {
@@ -460,6 +509,16 @@ bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK*
   const int n = query_.frame_count;
   const int components = prepared_.width * prepared_.joints;
   if (work.prepared.empty()) work.prepared = prepared_values(clip, options_.by);
+  if (top) {
+    // Stage 5 on the cheap lower bound of the cells where the float copies
+    // allow it; the exact cells then only for a clip that passed, for its DTW.
+    const CheapCells cheap = position_cell_minima(clip, g, prepared_, scale_, *top, work);
+    if (cheap == CheapCells::kPruned) {
+      *out_stage = kColumnMinima;
+      return false;
+    }
+    if (cheap == CheapCells::kPassed) top = nullptr;
+  }
   work.cells.resize(static_cast<std::size_t>(g.band.cells));
   if (top) {
     work.column_min.assign(n, kInf);

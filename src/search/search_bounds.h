@@ -205,6 +205,21 @@ double position_joint_lower_bound(double best_sq, double magnitude);
 // terms; the same values in every build, summed in joint order).
 void position_block_bounds(const double* best, int joints, double magnitude, double* sums);
 
+// The column-minima stage (positions): for one library frame (float, 3 per
+// joint) and the query columns lo..hi (float, component-major as
+// position_best_block reads them), out[j - lo] = a lower bound of the exact
+// cell cost sum_q |x_q - y_q| of the double values: the float squared
+// distance's square root through the 14-bit reciprocal square root estimate
+// (AVX-512; the portable build: double, exact roots), summed over joints in
+// float, times position_cell_shrink(joints), less joints times the margin of
+// position_joint_lower_bound (docs/search.md, "Floating point"), clamped at 0.
+double position_cell_shrink(int joints);
+void position_cell_bound_row(const float* input, const float* columns, std::size_t stride,
+                             int joints, int lo, int hi, double magnitude, double* out);
+// The portable build of position_cell_bound_row, for the tests.
+void position_cell_bound_row_portable(const float* input, const float* columns, std::size_t stride,
+                                      int joints, int lo, int hi, double magnitude, double* out);
+
 // The joint-cone stage over a block of up to kJointBlock query columns j0 ..
 // j0 + count - 1: best[q * kJointBlock + (j - j0)] = an upper bound of
 // |p.r_q(j)| for every library frame p of joint q in W(j) = [row_lo[j],

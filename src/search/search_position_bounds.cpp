@@ -115,6 +115,52 @@ __attribute__((target("avx512f"))) void position_block_bounds_avx512(const doubl
 }
 #endif
 
+#if defined(__x86_64__)
+// Sixteen columns at a time in float: sqrt(s) as s * rsqrt14(s) (relative
+// error below 2^-14), s = 0 giving 0 (the estimate is taken of max(s,
+// 1e-30), a normal float; below it the product is below sqrt(s)).
+__attribute__((target("avx512f"))) void position_cell_bound_row_avx512(
+    const float* input, const float* columns, std::size_t stride, int joints, int lo, int hi,
+    double shrink, double margin, double* out) {
+  const int count = hi - lo + 1;
+  const __m512 tiny = _mm512_set1_ps(1e-30f);
+  const __m512d scale = _mm512_set1_pd(shrink);
+  const __m512d lowered = _mm512_set1_pd(margin);
+  const __m512d zero = _mm512_setzero_pd();
+  const __mmask8 all8 = 0xff;
+  const __mmask16 all16 = 0xffff;
+  for (int k = 0; k < count; k += 16) {
+    const __mmask16 mask = count - k >= 16 ? static_cast<__mmask16>(0xffff)
+                                           : static_cast<__mmask16>((1u << (count - k)) - 1);
+    __m512 sum = _mm512_setzero_ps();
+    for (int q = 0; q < joints; ++q) {
+      const float* b = columns + static_cast<std::size_t>(q) * 3 * stride + lo + k;
+      const __m512 dx = _mm512_sub_ps(_mm512_set1_ps(input[3 * q]), _mm512_maskz_loadu_ps(mask, b));
+      const __m512 dy =
+          _mm512_sub_ps(_mm512_set1_ps(input[3 * q + 1]), _mm512_maskz_loadu_ps(mask, b + stride));
+      const __m512 dz = _mm512_sub_ps(_mm512_set1_ps(input[3 * q + 2]),
+                                      _mm512_maskz_loadu_ps(mask, b + 2 * stride));
+      __m512 d2 = _mm512_mul_ps(dx, dx);
+      d2 = _mm512_fmadd_ps(dy, dy, d2);
+      d2 = _mm512_fmadd_ps(dz, dz, d2);
+      const __m512 root =
+          _mm512_mul_ps(d2, _mm512_maskz_rsqrt14_ps(all16, _mm512_maskz_max_ps(all16, d2, tiny)));
+      sum = _mm512_add_ps(sum, root);
+    }
+    // Widened through memory and the maskz_ form with every lane set: the
+    // casts and the plain form pass an undefined vector that GCC 12 warns about.
+    alignas(64) float lanes[16];
+    _mm512_store_ps(lanes, sum);
+    const __m512d lo8 = _mm512_maskz_cvtps_pd(all8, _mm256_load_ps(lanes));
+    const __m512d hi8 = _mm512_maskz_cvtps_pd(all8, _mm256_load_ps(lanes + 8));
+    const __m512d v0 = _mm512_maskz_max_pd(all8, _mm512_fmsub_pd(lo8, scale, lowered), zero);
+    const __m512d v1 = _mm512_maskz_max_pd(all8, _mm512_fmsub_pd(hi8, scale, lowered), zero);
+    _mm512_mask_storeu_pd(out + k, static_cast<__mmask8>(mask & 0xff), v0);
+    _mm512_mask_storeu_pd(out + k + 8, static_cast<__mmask8>(mask >> 8), v1);
+  }
+}
+#endif
+
 // The absolute part of the margin, computed here (a default-target function:
 // no FMA contraction) for every build alike.
 double position_margin(double magnitude) {
@@ -158,6 +204,45 @@ void position_best_block_portable(const float* input, int joints, const float* c
 double position_joint_lower_bound(double best_sq, double magnitude) {
   const double d = std::sqrt(best_sq * kFloatSquareShrink) - position_margin(magnitude);
   return d > 0.0 ? d : 0.0;
+}
+
+double position_cell_shrink(int joints) { return 1.0 - 6.2e-5 - (joints + 10) * 6e-8; }
+
+void position_cell_bound_row(const float* input, const float* columns, std::size_t stride,
+                             int joints, int lo, int hi, double magnitude, double* out) {
+  if (hi < lo) return;
+  const double margin = joints * position_margin(magnitude);
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512)
+    return position_cell_bound_row_avx512(input, columns, stride, joints, lo, hi,
+                                          position_cell_shrink(joints), margin, out);
+#endif
+  position_cell_bound_row_portable(input, columns, stride, joints, lo, hi, magnitude, out);
+}
+
+// Double arithmetic and exact square roots on the float values: within the
+// same margin (its only rounding is far below the float one).
+void position_cell_bound_row_portable(const float* input, const float* columns, std::size_t stride,
+                                      int joints, int lo, int hi, double magnitude, double* out) {
+  const int count = hi - lo + 1;
+  const double shrink = position_cell_shrink(joints);
+  const double margin = joints * position_margin(magnitude);
+  for (int k = 0; k < count; ++k) out[k] = 0.0;
+  for (int q = 0; q < joints; ++q) {
+    const double a0 = input[3 * q], a1 = input[3 * q + 1], a2 = input[3 * q + 2];
+    const float* b0 = columns + static_cast<std::size_t>(q) * 3 * stride + lo;
+    const float* b1 = b0 + stride;
+    const float* b2 = b0 + 2 * stride;
+    for (int k = 0; k < count; ++k) {
+      const double dx = a0 - b0[k], dy = a1 - b1[k], dz = a2 - b2[k];
+      out[k] += std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+  }
+  for (int k = 0; k < count; ++k) {
+    const double v = out[k] * shrink - margin;
+    out[k] = v > 0.0 ? v : 0.0;
+  }
 }
 
 }  // namespace motionsim::detail

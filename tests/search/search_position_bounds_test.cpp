@@ -152,6 +152,83 @@ TEST(PositionBounds, FloatBlockBoundNeverExceedsTheExactMinimumAndIsTight) {
   EXPECT_GT(near_zero, 1000);
 }
 
+// Stage 5's cheap cells: at most the exact cell cost sum_q |x_q - y_q| of
+// the double values (long double here), within about 1e-4 of it, for the
+// build that runs here and the portable one; nothing outside lo..hi written.
+TEST(PositionBounds, CellBoundRowNeverExceedsTheExactCellAndIsTight) {
+  std::mt19937_64 rng(47);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_int_distribution<int> pick(0, 1 << 30);
+  int checked = 0;
+  int near_zero = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int joints = 1 + trial % 31;
+    const int n = 1 + pick(rng) % 90;
+    const double scales[] = {1.0, 100.0, 1e-3, 1e4, 1e12};
+    const double offsets[] = {0.0, 0.0, 0.0, 1e5, -3e13};
+    const double scale = scales[trial % 5];
+    const double offset = offsets[trial % 5];
+    std::vector<double> query;
+    for (int k = 0; k < n * joints * 3; ++k) query.push_back(offset + scale * normal(rng));
+    // The library frame: query frame `near`, within 1e-7 of it (per joint), or anywhere.
+    const int near = pick(rng) % n;
+    std::vector<double> frame;
+    for (int q = 0; q < joints; ++q) {
+      // Every joint equal, or near, in half the trials.
+      const int kind = trial % 4 < 2 ? trial % 4 : (q + trial) % 3;
+      for (int c = 0; c < 3; ++c) {
+        const double y = query[(static_cast<std::size_t>(near) * joints + q) * 3 + c];
+        frame.push_back(kind == 0   ? y
+                        : kind == 1 ? y * (1.0 + 1e-7 * normal(rng))
+                                    : offset + scale * normal(rng));
+      }
+    }
+    const std::size_t stride = (static_cast<std::size_t>(n) + detail::kJointBlock - 1) /
+                               detail::kJointBlock * detail::kJointBlock;
+    const std::vector<float> columns = query_floats(query, n, joints, stride);
+    const std::vector<float> frame_f(frame.begin(), frame.end());
+    const double magnitude = largest_component(frame) + largest_component(query);
+    const int lo = pick(rng) % (near + 1);
+    const int hi = trial % 2 ? n - 1 : lo + pick(rng) % (n - lo);
+    std::vector<double> fast(n + 2, -1.0), portable(n + 2, -1.0);
+    detail::position_cell_bound_row(frame_f.data(), columns.data(), stride, joints, lo, hi,
+                                    magnitude, fast.data() + 1);
+    detail::position_cell_bound_row_portable(frame_f.data(), columns.data(), stride, joints, lo, hi,
+                                             magnitude, portable.data() + 1);
+    for (int k = hi - lo + 1; k < n + 1; ++k) {
+      ASSERT_EQ(fast[k + 1], -1.0) << trial << " wrote past hi";
+      ASSERT_EQ(portable[k + 1], -1.0) << trial << " wrote past hi";
+    }
+    ASSERT_EQ(fast[0], -1.0);
+    for (int j = lo; j <= hi; ++j) {
+      long double exact = 0.0L;
+      long double largest = 0.0L;  // the largest joint term
+      for (int q = 0; q < joints; ++q) {
+        long double s = 0.0L;
+        for (int c = 0; c < 3; ++c) {
+          const long double d = static_cast<long double>(frame[q * 3 + c]) -
+                                query[(static_cast<std::size_t>(j) * joints + q) * 3 + c];
+          s += d * d;
+        }
+        exact += std::sqrt(s);
+        largest = std::max(largest, std::sqrt(s));
+      }
+      const double f = fast[j - lo + 1];
+      const double p = portable[j - lo + 1];
+      ASSERT_LE(f, exact) << trial << " column " << j;
+      ASSERT_LE(p, exact) << trial << " column " << j;
+      ASSERT_GE(f, 0.0);
+      const double tolerance = 1.2e-4 * static_cast<double>(exact) + 1e-6 * joints * magnitude;
+      ASSERT_GE(f, exact - tolerance) << trial << " column " << j;
+      ASSERT_GE(p, exact - tolerance) << trial << " column " << j;
+      if (exact < 1e-6 * magnitude) ++near_zero;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 5000);
+  EXPECT_GT(near_zero, 100);
+}
+
 TEST(PositionBounds, MarginHandValues) {
   // sqrt(4 (1 - 2^-20)) - 1e-20 at magnitude 0, and nothing below zero.
   EXPECT_DOUBLE_EQ(detail::position_joint_lower_bound(4.0, 0.0), 2.0 * std::sqrt(1.0 - 0x1p-20));
