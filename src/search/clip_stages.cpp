@@ -70,13 +70,11 @@ void prepare_query_float(const PreparedQuery& prepared, Workspace& work) {
 void position_rows(const ClipView& clip, int rows, Workspace& work) {
   if (rows <= work.bound_rows) return;
   const std::size_t per_row = 3 * static_cast<std::size_t>(clip.joint_count);
-  double magnitude = work.bound_magnitude;
-  for (std::size_t k = per_row * work.bound_rows; k < per_row * rows; ++k) {
-    const double x = clip.positions[k];
-    work.bound_values_f[k] = static_cast<float>(x);
-    magnitude = std::max(magnitude, std::fabs(x));
-  }
-  work.bound_magnitude = magnitude;
+  const std::size_t first = per_row * work.bound_rows;
+  work.bound_magnitude =
+      std::max(work.bound_magnitude,
+               positions_to_float(clip.positions.data() + first, per_row * rows - first,
+                                  work.bound_values_f.data() + first));
   work.bound_rows = rows;
 }
 

@@ -216,6 +216,9 @@ void position_block_bounds(const double* best, int joints, double magnitude, dou
 double position_cell_shrink(int joints);
 void position_cell_bound_row(const float* input, const float* columns, std::size_t stride,
                              int joints, int lo, int hi, double magnitude, double* out);
+// out[k] = values[k] rounded to float, for k < count; returns the largest
+// |values[k]| (0 when count is 0), the magnitude the margins read.
+double positions_to_float(const double* values, std::size_t count, float* out);
 // The portable build of position_cell_bound_row, for the tests.
 void position_cell_bound_row_portable(const float* input, const float* columns, std::size_t stride,
                                       int joints, int lo, int hi, double magnitude, double* out);

@@ -161,6 +161,33 @@ __attribute__((target("avx512f"))) void position_cell_bound_row_avx512(
 }
 #endif
 
+#if defined(__x86_64__)
+// Eight values at a time: the conversion and the running max of |x|.
+__attribute__((target("avx512f"))) double positions_to_float_avx512(const double* values,
+                                                                    std::size_t count, float* out) {
+  const __m512i abs_mask = _mm512_set1_epi64(0x7fffffffffffffffLL);
+  const __mmask8 all = 0xff;
+  __m512d largest = _mm512_setzero_pd();
+  std::size_t k = 0;
+  for (; k + 8 <= count; k += 8) {
+    const __m512d x = _mm512_loadu_pd(values + k);
+    _mm256_storeu_ps(out + k, _mm512_maskz_cvtpd_ps(all, x));
+    largest = _mm512_maskz_max_pd(
+        all, largest, _mm512_castsi512_pd(_mm512_and_si512(_mm512_castpd_si512(x), abs_mask)));
+  }
+  double tail = 0.0;
+  for (; k < count; ++k) {
+    out[k] = static_cast<float>(values[k]);
+    tail = std::max(tail, std::fabs(values[k]));
+  }
+  // Through memory: _mm512_reduce_max_pd passes an undefined vector GCC 12 warns about.
+  alignas(64) double lanes[8];
+  _mm512_store_pd(lanes, largest);
+  for (double v : lanes) tail = std::max(tail, v);
+  return tail;
+}
+#endif
+
 // The absolute part of the margin, computed here (a default-target function:
 // no FMA contraction) for every build alike.
 double position_margin(double magnitude) {
@@ -243,6 +270,19 @@ void position_cell_bound_row_portable(const float* input, const float* columns, 
     const double v = out[k] * shrink - margin;
     out[k] = v > 0.0 ? v : 0.0;
   }
+}
+
+double positions_to_float(const double* values, std::size_t count, float* out) {
+#if defined(__x86_64__)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) return positions_to_float_avx512(values, count, out);
+#endif
+  double largest = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    out[k] = static_cast<float>(values[k]);
+    largest = std::max(largest, std::fabs(values[k]));
+  }
+  return largest;
 }
 
 }  // namespace motionsim::detail

@@ -229,6 +229,23 @@ TEST(PositionBounds, CellBoundRowNeverExceedsTheExactCellAndIsTight) {
   EXPECT_GT(near_zero, 100);
 }
 
+// The library rows' float copy and their magnitude, at every length (the
+// AVX-512 build's eight-value chunks and its tail).
+TEST(PositionBounds, PositionsToFloatRoundsAndFindsTheLargestMagnitude) {
+  std::mt19937_64 rng(53);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (std::size_t count = 0; count < 40; ++count) {
+    std::vector<double> values;
+    for (std::size_t k = 0; k < count; ++k) values.push_back(100.0 * normal(rng));
+    if (count > 3) values[count / 2] = -1e6;  // the largest |x| is a negative value
+    std::vector<float> out(count + 1, -7.0f);
+    const double largest = detail::positions_to_float(values.data(), count, out.data());
+    EXPECT_EQ(largest, count > 3 ? 1e6 : largest_component(values)) << count;
+    for (std::size_t k = 0; k < count; ++k) EXPECT_EQ(out[k], static_cast<float>(values[k]));
+    EXPECT_EQ(out[count], -7.0f) << count << " wrote past the end";
+  }
+}
+
 TEST(PositionBounds, MarginHandValues) {
   // sqrt(4 (1 - 2^-20)) - 1e-20 at magnitude 0, and nothing below zero.
   EXPECT_DOUBLE_EQ(detail::position_joint_lower_bound(4.0, 0.0), 2.0 * std::sqrt(1.0 - 0x1p-20));
