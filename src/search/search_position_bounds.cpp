@@ -29,29 +29,35 @@ inline unsigned position_block_mask(int j0, int count, int lo, int hi) {
 }
 
 // Double arithmetic on the float values (exact conversions): its rounding
-// is far inside the single-precision margin position_joint_lower_bound takes.
-void position_best_block_generic(const float* input, int joints, const float* columns,
-                                 std::size_t stride, int j0, int count, int r0, int r1,
-                                 const int* band_lo, const int* band_hi, double* best) {
+// is far inside the single-precision margin position_joint_lower_bound
+// takes. Each row updates the contiguous lanes its band covers, a loop the
+// compiler vectorizes (AVX2 clone: four lanes).
+__attribute__((target_clones("avx2", "default"))) void position_best_block_generic(
+    const float* input, int joints, const float* columns, std::size_t stride, int j0, int count,
+    int r0, int r1, const int* band_lo, const int* band_hi, double* best) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   for (int q = 0; q < joints; ++q) {
     const float* r = columns + static_cast<std::size_t>(q) * 3 * stride + j0;
-    for (int l = 0; l < count; ++l) {
-      const int j = j0 + l;
-      const double y0 = r[l], y1 = r[stride + l], y2 = r[2 * stride + l];
-      double b = inf;
-      for (int i = r0; i <= r1; ++i) {
-        if (j < band_lo[i] || j > band_hi[i]) continue;
-        const float* p = input + (static_cast<std::size_t>(i) * joints + q) * 3;
-        const double dx = static_cast<double>(p[0]) - y0;
-        const double dy = static_cast<double>(p[1]) - y1;
-        const double dz = static_cast<double>(p[2]) - y2;
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        b = b < d2 ? b : d2;
-      }
-      best[q * kJointBlock + l] = b;
+    double y0[kJointBlock], y1[kJointBlock], y2[kJointBlock], b[kJointBlock];
+    for (int l = 0; l < kJointBlock; ++l) {
+      y0[l] = r[l];
+      y1[l] = r[stride + l];
+      y2[l] = r[2 * stride + l];
+      b[l] = inf;
     }
-    for (int l = count; l < kJointBlock; ++l) best[q * kJointBlock + l] = inf;
+    const float* p = input + (static_cast<std::size_t>(r0) * joints + q) * 3;
+    const std::size_t step = static_cast<std::size_t>(joints) * 3;
+    for (int i = r0; i <= r1; ++i, p += step) {
+      const int first = std::max(0, band_lo[i] - j0);
+      const int last = std::min(count - 1, band_hi[i] - j0);
+      const double x0 = p[0], x1 = p[1], x2 = p[2];
+      for (int l = first; l <= last; ++l) {
+        const double dx = x0 - y0[l], dy = x1 - y1[l], dz = x2 - y2[l];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        b[l] = b[l] < d2 ? b[l] : d2;
+      }
+    }
+    for (int l = 0; l < kJointBlock; ++l) best[q * kJointBlock + l] = l < count ? b[l] : inf;
   }
 }
 
@@ -250,8 +256,9 @@ void position_cell_bound_row(const float* input, const float* columns, std::size
 
 // Double arithmetic and exact square roots on the float values: within the
 // same margin (its only rounding is far below the float one).
-void position_cell_bound_row_portable(const float* input, const float* columns, std::size_t stride,
-                                      int joints, int lo, int hi, double magnitude, double* out) {
+__attribute__((target_clones("avx2", "default"))) void position_cell_bound_row_portable(
+    const float* input, const float* columns, std::size_t stride, int joints, int lo, int hi,
+    double magnitude, double* out) {
   const int count = hi - lo + 1;
   const double shrink = position_cell_shrink(joints);
   const double margin = joints * position_margin(magnitude);

@@ -28,3 +28,5 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/search_shards.cpp)
 # The bound kernels call fast_acos in loops (see src/warp/sources.cmake).
 set_source_files_properties(src/search/search_bounds.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The portable position kernels' square roots, vectorized likewise.
+set_source_files_properties(src/search/search_position_bounds.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
