@@ -88,7 +88,9 @@ CheapCells position_cell_minima(const ClipView& clip, const BandGeometry& g,
                                 const PreparedQuery& prepared, double scale, const TopK& top,
                                 Workspace& work) {
   prepare_query_float(prepared, work);
-  if (work.query_magnitude > kFloatPositionLimit) return CheapCells::kUnavailable;
+  // Rows stage 4 converted may already be too large (it then took the double rows).
+  if (work.query_magnitude > kFloatPositionLimit || work.bound_magnitude > kFloatPositionLimit)
+    return CheapCells::kUnavailable;
   const int n = prepared.frames;
   const int joints = prepared.joints;
   const std::size_t components = 3 * static_cast<std::size_t>(joints);

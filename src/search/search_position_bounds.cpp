@@ -62,6 +62,16 @@ __attribute__((target_clones("avx2", "default"))) void position_best_block_gener
 }
 
 #if defined(__x86_64__)
+// The float squared distance from library point x to the 16 query points (b0, b1, b2).
+__attribute__((target("avx512f"))) inline __m512 squared_distance(const float* x, __m512 b0,
+                                                                  __m512 b1, __m512 b2) {
+  const __m512 dx = _mm512_sub_ps(_mm512_set1_ps(x[0]), b0);
+  const __m512 dy = _mm512_sub_ps(_mm512_set1_ps(x[1]), b1);
+  const __m512 dz = _mm512_sub_ps(_mm512_set1_ps(x[2]), b2);
+  const __m512 d2 = _mm512_mul_ps(dx, dx);
+  return _mm512_fmadd_ps(dz, dz, _mm512_fmadd_ps(dy, dy, d2));
+}
+
 // The query's 16 columns of one joint stay in registers; each library row
 // is three broadcasts, three subtractions, a multiply, two FMAs and a masked
 // min (the band as the row's lane mask).
@@ -81,17 +91,19 @@ __attribute__((target("avx512f"))) void position_best_block_avx512(
     const __m512 b0 = _mm512_maskz_loadu_ps(valid, r);
     const __m512 b1 = _mm512_maskz_loadu_ps(valid, r + stride);
     const __m512 b2 = _mm512_maskz_loadu_ps(valid, r + 2 * stride);
+    // Two accumulators (even and odd rows): one min chain would wait on the
+    // min's latency each row. min is exact, so the result is the same.
     __m512 acc = inf;
+    __m512 acc_odd = inf;
     const float* p = input + (static_cast<std::size_t>(r0) * joints + q) * 3;
-    for (int i = r0; i <= r1; ++i, p += step) {
-      const __m512 dx = _mm512_sub_ps(_mm512_set1_ps(p[0]), b0);
-      const __m512 dy = _mm512_sub_ps(_mm512_set1_ps(p[1]), b1);
-      const __m512 dz = _mm512_sub_ps(_mm512_set1_ps(p[2]), b2);
-      __m512 d2 = _mm512_mul_ps(dx, dx);
-      d2 = _mm512_fmadd_ps(dy, dy, d2);
-      d2 = _mm512_fmadd_ps(dz, dz, d2);
-      acc = _mm512_mask_min_ps(acc, masks[i - r0], acc, d2);
+    int i = r0;
+    for (; i + 1 <= r1; i += 2, p += 2 * step) {
+      acc = _mm512_mask_min_ps(acc, masks[i - r0], acc, squared_distance(p, b0, b1, b2));
+      acc_odd = _mm512_mask_min_ps(acc_odd, masks[i + 1 - r0], acc_odd,
+                                   squared_distance(p + step, b0, b1, b2));
     }
+    if (i <= r1) acc = _mm512_mask_min_ps(acc, masks[i - r0], acc, squared_distance(p, b0, b1, b2));
+    acc = _mm512_maskz_min_ps(0xffff, acc, acc_odd);
     alignas(64) float lanes[kJointBlock];
     _mm512_store_ps(lanes, acc);
     for (int l = 0; l < kJointBlock; ++l) best[q * kJointBlock + l] = lanes[l];

@@ -293,7 +293,8 @@ TEST(PositionBounds, SearchIsTheBruteForceAtAnyCoordinateMagnitude) {
         library.push_back(copy);
       }
       for (std::size_t c = 0; c < library.size(); ++c) {
-        const double shift = huge_clips && c % 4 == 1 ? 1e17 : offset;
+        // Some clips (not the query, clip 5) so far out that float squares overflow.
+        const double shift = huge_clips && c % 4 == 2 ? 1e20 : offset;
         for (double& v : library[c].positions) v += shift;
       }
       const std::vector<ClipView> lib = views(library);
