@@ -11,7 +11,7 @@ void IndexWriter::Impl::validate(const ClipView& clip, std::span<const NamedArra
     throw Error(ErrorKind::kCorruptInput, why, source);
   };
   const std::size_t joints = static_cast<std::size_t>(std::max(clip.joint_count, 0));
-  if (clip.joint_count <= 0 || joints > kMaxJointCount)
+  if (clip.joint_count <= 0 || joints > detail::kMaxJointCount)
     invalid("cannot index a clip of " + std::to_string(clip.joint_count) + " joints");
   if (clip.joint_labels.size() != joints || clip.rig_joint_names.size() != joints ||
       clip.euler_orders.size() != joints) {
@@ -39,7 +39,7 @@ void IndexWriter::Impl::validate(const ClipView& clip, std::span<const NamedArra
   }
   for (std::size_t a = 0; a < named.size(); ++a) {
     const std::string& name = named[a].name;
-    if (name.empty() || name.size() > kMaxArrayNameBytes) {
+    if (name.empty() || name.size() > detail::kMaxArrayNameBytes) {
       throw Error(ErrorKind::kInvalidArgument,
                   "auxiliary array names must have 1 to 255 bytes, got '" + name + "'", source);
     }
@@ -66,18 +66,18 @@ void IndexWriter::Impl::add(const ClipView& clip, std::span<const NamedArray> na
   const std::size_t samples =
       static_cast<std::size_t>(clip.frame_count) * static_cast<std::size_t>(clip.joint_count);
   const bool has_euler = !clip.euler_deg.empty();
-  const ClipBlockLayout layout = clip_block_layout(samples, has_euler);
+  const detail::ClipBlockLayout layout = detail::clip_block_layout(samples, has_euler);
 
   // The block: features, then the clip's non-summary arrays, each 64-byte aligned.
   std::uint64_t size = layout.end;
   std::vector<std::pair<std::size_t, std::uint64_t>> placed;  // (named index, block offset)
   for (std::size_t a = 0; a < named.size(); ++a) {
     if (named[a].summary || named[a].values.empty()) continue;
-    size = align_up(size);
+    size = detail::align_up(size);
     placed.emplace_back(a, size);
     size += named[a].values.size() * sizeof(double);
   }
-  size = align_up(size);
+  size = detail::align_up(size);
   block.assign(static_cast<std::size_t>(size), 0);
   std::memcpy(block.data(), clip.rotations.data(), layout.rotations_bytes);
   if (has_euler)
@@ -87,19 +87,19 @@ void IndexWriter::Impl::add(const ClipView& clip, std::span<const NamedArray> na
     std::memcpy(block.data() + at, named[a].values.data(), named[a].values.size() * sizeof(double));
   }
 
-  ClipRecord record;
+  detail::index_file_writing::ClipRecord record;
   record.name = strings.add(clip.name, path);
   record.source_path = strings.add(clip.source_path, path);
   record.fps = clip.fps;
   record.frame_count = static_cast<std::uint32_t>(clip.frame_count);
   record.rig = rig_of(clip);
-  record.flags = has_euler ? kClipHasEuler : 0;
+  record.flags = has_euler ? detail::kClipHasEuler : 0;
   record.data_offset = position;
   record.data_size = size;
-  for (int p = 0; p < kClipParts; ++p) {
-    const ClipPartRange part = clip_part_range(layout, size, p);
+  for (int p = 0; p < detail::kClipParts; ++p) {
+    const detail::ClipPartRange part = detail::clip_part_range(layout, size, p);
     record.part_checksums[p] =
-        xxhash64(block.data() + part.at, static_cast<std::size_t>(part.size));
+        detail::xxhash64(block.data() + part.at, static_cast<std::size_t>(part.size));
   }
   try {
     write_all(block.data(), block.size());
@@ -111,8 +111,10 @@ void IndexWriter::Impl::add(const ClipView& clip, std::span<const NamedArray> na
   const std::size_t clip_index = clips.size();
   for (std::size_t a = 0; a < named.size(); ++a) {
     auto [found, inserted] = array_ids.emplace(named[a].name, arrays.size());
-    if (inserted) arrays.push_back(ArrayState{named[a].name, named[a].summary, {}, {}});
-    ArrayState& state = arrays[found->second];
+    if (inserted)
+      arrays.push_back(
+          detail::index_file_writing::ArrayState{named[a].name, named[a].summary, {}, {}});
+    detail::index_file_writing::ArrayState& state = arrays[found->second];
     if (state.summary) {
       state.summary_values.resize(clip_index + 1);
       state.summary_values[clip_index] = named[a].values;

@@ -14,7 +14,8 @@ std::uint64_t IndexWriter::Impl::commit() {
   const std::uint64_t array_count = arrays.size();
   const auto joints = static_cast<std::uint32_t>(metadata.joint_labels.size());
   std::vector<SectionEntry> sections;
-  sections.push_back({SectionKind::kData, kDataStart, position - kDataStart, 0});
+  sections.push_back({detail::SectionKind::kData, detail::index_file_writing::kDataStart,
+                      position - detail::index_file_writing::kDataStart, 0});
 
   // Summaries, and every clip's (offset, count) per array.
   std::vector<std::uint64_t> aux_entries(static_cast<std::size_t>(clip_count * array_count * 2), 0);
@@ -23,9 +24,9 @@ std::uint64_t IndexWriter::Impl::commit() {
   std::vector<std::uint64_t> array_checksums(arrays.size(), 0);
   {
     std::vector<unsigned char> summary_bytes;
-    const std::uint64_t summaries_at = align_up(position);
+    const std::uint64_t summaries_at = detail::align_up(position);
     for (std::size_t a = 0; a < arrays.size(); ++a) {
-      ArrayState& state = arrays[a];
+      detail::index_file_writing::ArrayState& state = arrays[a];
       if (!state.summary) {
         state.clip_entries.resize(static_cast<std::size_t>(clip_count), {0, 0});
         for (std::uint64_t i = 0; i < clip_count; ++i) {
@@ -39,9 +40,9 @@ std::uint64_t IndexWriter::Impl::commit() {
       bool contiguous = width > 0;
       for (const std::vector<double>& values : state.summary_values)
         contiguous = contiguous && values.size() == width;
-      array_flags[a] = kArraySummary | (contiguous ? kArrayContiguous : 0);
+      array_flags[a] = detail::kArraySummary | (contiguous ? detail::kArrayContiguous : 0);
       array_widths[a] = contiguous ? width : 0;
-      summary_bytes.resize(static_cast<std::size_t>(align_up(summary_bytes.size())), 0);
+      summary_bytes.resize(static_cast<std::size_t>(detail::align_up(summary_bytes.size())), 0);
       const std::size_t extent_at = summary_bytes.size();  // the array's values, clip after clip
       for (std::uint64_t i = 0; i < clip_count; ++i) {
         const std::vector<double>& values = state.summary_values[i];
@@ -53,108 +54,119 @@ std::uint64_t IndexWriter::Impl::commit() {
         aux_entries[(i * array_count + a) * 2 + 1] = values.size();
       }
       array_checksums[a] =
-          xxhash64(summary_bytes.data() + extent_at, summary_bytes.size() - extent_at);
+          detail::xxhash64(summary_bytes.data() + extent_at, summary_bytes.size() - extent_at);
       std::vector<std::vector<double>>().swap(state.summary_values);
     }
     // Checked array by array (the array table holds the checksums).
     sections.push_back(
-        write_section(SectionKind::kSummaries, summary_bytes.data(), summary_bytes.size()));
+        write_section(detail::SectionKind::kSummaries, summary_bytes.data(), summary_bytes.size()));
     sections.back().checksum = 0;
   }
-  sections.push_back(write_section(SectionKind::kAux, aux_entries.data(),
+  sections.push_back(write_section(detail::SectionKind::kAux, aux_entries.data(),
                                    aux_entries.size() * sizeof(std::uint64_t)));
 
   // Metadata: known keys first, then the extra ones, sorted.
   {
     std::vector<std::pair<std::string, std::string>> entries;
-    entries.emplace_back(kMetaJointSelection, metadata.joint_selection);
+    entries.emplace_back(detail::kMetaJointSelection, metadata.joint_selection);
     if (!metadata.joint_map.empty())
-      entries.emplace_back(kMetaJointMap, joint_map_csv(metadata.joint_map));
-    if (!metadata.take.empty()) entries.emplace_back(kMetaTake, metadata.take);
-    entries.emplace_back(kMetaCreatedBy, metadata.created_by);
-    entries.emplace_back(kMetaCreatedAt, metadata.created_at);
-    entries.emplace_back(kMetaSummariesVersion, metadata.summaries_version);
+      entries.emplace_back(detail::kMetaJointMap,
+                           detail::index_file_writing::joint_map_csv(metadata.joint_map));
+    if (!metadata.take.empty()) entries.emplace_back(detail::kMetaTake, metadata.take);
+    entries.emplace_back(detail::kMetaCreatedBy, metadata.created_by);
+    entries.emplace_back(detail::kMetaCreatedAt, metadata.created_at);
+    entries.emplace_back(detail::kMetaSummariesVersion, metadata.summaries_version);
     for (const auto& [key, value] : metadata.extra) {
-      if (!is_known_meta_key(key)) entries.emplace_back(key, value);
+      if (!detail::index_file_writing::is_known_meta_key(key)) entries.emplace_back(key, value);
     }
-    std::vector<unsigned char> bytes(8 + entries.size() * 2 * kStringRefSize, 0);
-    store_le<std::uint64_t>(bytes.data(), entries.size());
+    std::vector<unsigned char> bytes(8 + entries.size() * 2 * detail::kStringRefSize, 0);
+    detail::store_le<std::uint64_t>(bytes.data(), entries.size());
     for (std::size_t e = 0; e < entries.size(); ++e) {
-      put_ref(bytes, 8 + e * 2 * kStringRefSize, strings.add(entries[e].first, path));
-      put_ref(bytes, 8 + e * 2 * kStringRefSize + kStringRefSize,
-              strings.add(entries[e].second, path));
+      detail::index_file_writing::put_ref(bytes, 8 + e * 2 * detail::kStringRefSize,
+                                          strings.add(entries[e].first, path));
+      detail::index_file_writing::put_ref(
+          bytes, 8 + e * 2 * detail::kStringRefSize + detail::kStringRefSize,
+          strings.add(entries[e].second, path));
     }
-    sections.push_back(write_section(SectionKind::kMeta, bytes.data(), bytes.size()));
+    sections.push_back(write_section(detail::SectionKind::kMeta, bytes.data(), bytes.size()));
   }
   // Rigs: the joint labels, then each distinct rig.
   {
-    std::vector<unsigned char> bytes(std::size_t{joints} * kStringRefSize + 8, 0);
+    std::vector<unsigned char> bytes(std::size_t{joints} * detail::kStringRefSize + 8, 0);
     for (std::uint32_t j = 0; j < joints; ++j)
-      put_ref(bytes, j * kStringRefSize, strings.add(metadata.joint_labels[j], path));
-    store_le<std::uint64_t>(bytes.data() + std::size_t{joints} * kStringRefSize,
-                            rig_records.size());
+      detail::index_file_writing::put_ref(bytes, j * detail::kStringRefSize,
+                                          strings.add(metadata.joint_labels[j], path));
+    detail::store_le<std::uint64_t>(bytes.data() + std::size_t{joints} * detail::kStringRefSize,
+                                    rig_records.size());
     for (const std::vector<unsigned char>& record : rig_records)
       bytes.insert(bytes.end(), record.begin(), record.end());
-    sections.push_back(write_section(SectionKind::kRigs, bytes.data(), bytes.size()));
+    sections.push_back(write_section(detail::SectionKind::kRigs, bytes.data(), bytes.size()));
   }
   {
-    std::vector<unsigned char> bytes(8 + arrays.size() * kArrayRecordSize, 0);
-    store_le<std::uint64_t>(bytes.data(), arrays.size());
+    std::vector<unsigned char> bytes(8 + arrays.size() * detail::kArrayRecordSize, 0);
+    detail::store_le<std::uint64_t>(bytes.data(), arrays.size());
     for (std::size_t a = 0; a < arrays.size(); ++a) {
-      unsigned char* record = bytes.data() + 8 + a * kArrayRecordSize;
+      unsigned char* record = bytes.data() + 8 + a * detail::kArrayRecordSize;
       const auto ref = strings.add(arrays[a].name, path);
-      store_le<std::uint32_t>(record + kArrayName, ref.first);
-      store_le<std::uint32_t>(record + kArrayName + 4, ref.second);
-      store_le<std::uint32_t>(record + kArrayFlags, array_flags[a]);
-      store_le<std::uint64_t>(record + kArrayWidth, array_widths[a]);
-      store_le<std::uint64_t>(record + kArrayChecksum, array_checksums[a]);
+      detail::store_le<std::uint32_t>(record + detail::kArrayName, ref.first);
+      detail::store_le<std::uint32_t>(record + detail::kArrayName + 4, ref.second);
+      detail::store_le<std::uint32_t>(record + detail::kArrayFlags, array_flags[a]);
+      detail::store_le<std::uint64_t>(record + detail::kArrayWidth, array_widths[a]);
+      detail::store_le<std::uint64_t>(record + detail::kArrayChecksum, array_checksums[a]);
     }
-    sections.push_back(write_section(SectionKind::kArrays, bytes.data(), bytes.size()));
+    sections.push_back(write_section(detail::SectionKind::kArrays, bytes.data(), bytes.size()));
   }
   {
-    std::vector<unsigned char> bytes(static_cast<std::size_t>(clip_count * kClipRecordSize), 0);
+    std::vector<unsigned char> bytes(static_cast<std::size_t>(clip_count * detail::kClipRecordSize),
+                                     0);
     for (std::size_t i = 0; i < clips.size(); ++i) {
-      unsigned char* record = bytes.data() + i * kClipRecordSize;
-      const ClipRecord& clip = clips[i];
-      store_le<std::uint32_t>(record + kClipName, clip.name.first);
-      store_le<std::uint32_t>(record + kClipName + 4, clip.name.second);
-      store_le<std::uint32_t>(record + kClipSourcePath, clip.source_path.first);
-      store_le<std::uint32_t>(record + kClipSourcePath + 4, clip.source_path.second);
-      store_le<double>(record + kClipFps, clip.fps);
-      store_le<std::uint32_t>(record + kClipFrameCount, clip.frame_count);
-      store_le<std::uint32_t>(record + kClipRig, clip.rig);
-      store_le<std::uint32_t>(record + kClipFlags, clip.flags);
-      store_le<std::uint64_t>(record + kClipDataOffset, clip.data_offset);
-      store_le<std::uint64_t>(record + kClipDataSize, clip.data_size);
-      for (int p = 0; p < kClipParts; ++p)
-        store_le<std::uint64_t>(record + kClipPartChecksums + 8 * p, clip.part_checksums[p]);
+      unsigned char* record = bytes.data() + i * detail::kClipRecordSize;
+      const detail::index_file_writing::ClipRecord& clip = clips[i];
+      detail::store_le<std::uint32_t>(record + detail::kClipName, clip.name.first);
+      detail::store_le<std::uint32_t>(record + detail::kClipName + 4, clip.name.second);
+      detail::store_le<std::uint32_t>(record + detail::kClipSourcePath, clip.source_path.first);
+      detail::store_le<std::uint32_t>(record + detail::kClipSourcePath + 4,
+                                      clip.source_path.second);
+      detail::store_le<double>(record + detail::kClipFps, clip.fps);
+      detail::store_le<std::uint32_t>(record + detail::kClipFrameCount, clip.frame_count);
+      detail::store_le<std::uint32_t>(record + detail::kClipRig, clip.rig);
+      detail::store_le<std::uint32_t>(record + detail::kClipFlags, clip.flags);
+      detail::store_le<std::uint64_t>(record + detail::kClipDataOffset, clip.data_offset);
+      detail::store_le<std::uint64_t>(record + detail::kClipDataSize, clip.data_size);
+      for (int p = 0; p < detail::kClipParts; ++p)
+        detail::store_le<std::uint64_t>(record + detail::kClipPartChecksums + 8 * p,
+                                        clip.part_checksums[p]);
     }
-    sections.push_back(write_section(SectionKind::kClips, bytes.data(), bytes.size()));
+    sections.push_back(write_section(detail::SectionKind::kClips, bytes.data(), bytes.size()));
   }
   sections.push_back(
-      write_section(SectionKind::kStrings, strings.bytes().data(), strings.bytes().size()));
+      write_section(detail::SectionKind::kStrings, strings.bytes().data(), strings.bytes().size()));
   const std::uint64_t file_size = position;
 
   // The header and section table, written last at offset 0.
-  std::vector<unsigned char> preamble(kHeaderSize + sections.size() * kSectionEntrySize, 0);
-  std::memcpy(preamble.data() + kHeaderMagic, kIndexMagic, sizeof kIndexMagic);
-  store_le<std::uint32_t>(preamble.data() + kHeaderByteOrder, kByteOrderMark);
-  store_le<std::uint32_t>(preamble.data() + kHeaderVersion, kIndexFormatVersion);
-  store_le<std::uint32_t>(preamble.data() + kHeaderHeaderSize, kHeaderSize);
-  store_le<std::uint32_t>(preamble.data() + kHeaderSectionCount,
-                          static_cast<std::uint32_t>(sections.size()));
-  store_le<std::uint64_t>(preamble.data() + kHeaderFileSize, file_size);
-  store_le<std::uint64_t>(preamble.data() + kHeaderClipCount, clip_count);
-  store_le<std::uint32_t>(preamble.data() + kHeaderJointCount, joints);
+  std::vector<unsigned char> preamble(
+      detail::kHeaderSize + sections.size() * detail::kSectionEntrySize, 0);
+  std::memcpy(preamble.data() + detail::kHeaderMagic, detail::kIndexMagic,
+              sizeof detail::kIndexMagic);
+  detail::store_le<std::uint32_t>(preamble.data() + detail::kHeaderByteOrder,
+                                  detail::kByteOrderMark);
+  detail::store_le<std::uint32_t>(preamble.data() + detail::kHeaderVersion, kIndexFormatVersion);
+  detail::store_le<std::uint32_t>(preamble.data() + detail::kHeaderHeaderSize, detail::kHeaderSize);
+  detail::store_le<std::uint32_t>(preamble.data() + detail::kHeaderSectionCount,
+                                  static_cast<std::uint32_t>(sections.size()));
+  detail::store_le<std::uint64_t>(preamble.data() + detail::kHeaderFileSize, file_size);
+  detail::store_le<std::uint64_t>(preamble.data() + detail::kHeaderClipCount, clip_count);
+  detail::store_le<std::uint32_t>(preamble.data() + detail::kHeaderJointCount, joints);
   for (std::size_t s = 0; s < sections.size(); ++s) {
-    unsigned char* entry = preamble.data() + kHeaderSize + s * kSectionEntrySize;
-    store_le<std::uint32_t>(entry + kSectionKind, static_cast<std::uint32_t>(sections[s].kind));
-    store_le<std::uint64_t>(entry + kSectionOffset, sections[s].offset);
-    store_le<std::uint64_t>(entry + kSectionSize, sections[s].size);
-    store_le<std::uint64_t>(entry + kSectionChecksum, sections[s].checksum);
+    unsigned char* entry = preamble.data() + detail::kHeaderSize + s * detail::kSectionEntrySize;
+    detail::store_le<std::uint32_t>(entry + detail::kSectionKind,
+                                    static_cast<std::uint32_t>(sections[s].kind));
+    detail::store_le<std::uint64_t>(entry + detail::kSectionOffset, sections[s].offset);
+    detail::store_le<std::uint64_t>(entry + detail::kSectionSize, sections[s].size);
+    detail::store_le<std::uint64_t>(entry + detail::kSectionChecksum, sections[s].checksum);
   }
-  store_le<std::uint64_t>(preamble.data() + kHeaderChecksum,
-                          xxhash64(preamble.data(), preamble.size()));
+  detail::store_le<std::uint64_t>(preamble.data() + detail::kHeaderChecksum,
+                                  detail::xxhash64(preamble.data(), preamble.size()));
   flush();
   std::size_t done = 0;
   while (done < preamble.size()) {
@@ -172,7 +184,7 @@ std::uint64_t IndexWriter::Impl::commit() {
   }
   fd = -1;
   std::error_code ec;
-  fs::rename(temporary, path, ec);
+  std::filesystem::rename(temporary, path, ec);
   if (ec) output_error(ec.message());
   finished = true;
   return file_size;

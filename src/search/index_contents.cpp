@@ -5,38 +5,38 @@
 
 namespace motionsim {
 
-void MotionIndex::Impl::read_metadata(Range section) {
+void MotionIndex::Impl::read_metadata(detail::index_file::Range section) {
   if (section.size < 8) corrupted("metadata section too short");
   const unsigned char* p = at(section.offset);
-  const auto count = load_le<std::uint64_t>(p);
-  if (count > (section.size - 8) / (2 * kStringRefSize))
+  const auto count = detail::load_le<std::uint64_t>(p);
+  if (count > (section.size - 8) / (2 * detail::kStringRefSize))
     corrupted("metadata entry count exceeds its section");
-  if (section.size != 8 + count * 2 * kStringRefSize)
+  if (section.size != 8 + count * 2 * detail::kStringRefSize)
     corrupted("metadata section size does not match its entries");
   std::unordered_set<std::string_view> keys;
   bool has_selection = false;
   for (std::uint64_t e = 0; e < count; ++e) {
-    const unsigned char* entry = p + 8 + e * 2 * kStringRefSize;
+    const unsigned char* entry = p + 8 + e * 2 * detail::kStringRefSize;
     const std::string_view key = string_at(entry, "a metadata key");
-    const std::string_view value = string_at(entry + kStringRefSize, "a metadata value");
+    const std::string_view value = string_at(entry + detail::kStringRefSize, "a metadata value");
     if (!keys.insert(key).second)
       corrupted("metadata key '" + std::string(key) + "' appears twice");
-    if (key == kMetaJointSelection) {
+    if (key == detail::kMetaJointSelection) {
       metadata.joint_selection = value;
       has_selection = !value.empty();
-    } else if (key == kMetaJointMap) {
+    } else if (key == detail::kMetaJointMap) {
       try {
         metadata.joint_map = parse_joint_map_csv(value, "joint_map");
       } catch (const Error& error) {
         corrupted("metadata joint_map does not parse (" + std::string(error.what()) + ")");
       }
-    } else if (key == kMetaTake) {
+    } else if (key == detail::kMetaTake) {
       metadata.take = value;
-    } else if (key == kMetaCreatedBy) {
+    } else if (key == detail::kMetaCreatedBy) {
       metadata.created_by = value;
-    } else if (key == kMetaCreatedAt) {
+    } else if (key == detail::kMetaCreatedAt) {
       metadata.created_at = value;
-    } else if (key == kMetaSummariesVersion) {
+    } else if (key == detail::kMetaSummariesVersion) {
       metadata.summaries_version = value;
     } else {
       metadata.extra.emplace(std::string(key), std::string(value));
@@ -45,61 +45,62 @@ void MotionIndex::Impl::read_metadata(Range section) {
   if (!has_selection) corrupted("metadata has no joint_selection");
 }
 
-void MotionIndex::Impl::read_rigs(Range section) {
-  const std::uint64_t labels_bytes = std::uint64_t{joint_count} * kStringRefSize;
+void MotionIndex::Impl::read_rigs(detail::index_file::Range section) {
+  const std::uint64_t labels_bytes = std::uint64_t{joint_count} * detail::kStringRefSize;
   if (section.size < labels_bytes + 8)
     corrupted("rigs section too short for " + std::to_string(joint_count) + " joints");
   const unsigned char* p = at(section.offset);
   for (std::uint32_t j = 0; j < joint_count; ++j) {
     metadata.joint_labels.emplace_back(
-        string_at(p + std::size_t{j} * kStringRefSize, "a joint label"));
+        string_at(p + std::size_t{j} * detail::kStringRefSize, "a joint label"));
   }
-  const auto rig_count = load_le<std::uint64_t>(p + labels_bytes);
-  const std::uint64_t record = labels_bytes + align_up(joint_count, 8);
+  const auto rig_count = detail::load_le<std::uint64_t>(p + labels_bytes);
+  const std::uint64_t record = labels_bytes + detail::align_up(joint_count, 8);
   const std::uint64_t room = section.size - labels_bytes - 8;
   if (rig_count > room / record || room != rig_count * record)
     corrupted("rigs section size does not match its rigs");
   rigs.resize(static_cast<std::size_t>(rig_count));
   for (std::uint64_t r = 0; r < rig_count; ++r) {
     const unsigned char* rig = p + labels_bytes + 8 + r * record;
-    Rig& out = rigs[static_cast<std::size_t>(r)];
+    detail::index_file::Rig& out = rigs[static_cast<std::size_t>(r)];
     out.names.reserve(joint_count);
     out.orders.reserve(joint_count);
     for (std::uint32_t j = 0; j < joint_count; ++j) {
-      out.names.emplace_back(string_at(rig + std::size_t{j} * kStringRefSize, "a rig joint name"));
+      out.names.emplace_back(
+          string_at(rig + std::size_t{j} * detail::kStringRefSize, "a rig joint name"));
       const std::uint8_t code = rig[labels_bytes + j];
-      if (code >= kEulerOrderCodes)
+      if (code >= detail::kEulerOrderCodes)
         corrupted("rig " + std::to_string(r) + " has Euler order code " + std::to_string(code));
       out.orders.push_back(static_cast<EulerOrder>(code));
     }
   }
 }
 
-void MotionIndex::Impl::read_arrays(Range section) {
+void MotionIndex::Impl::read_arrays(detail::index_file::Range section) {
   if (section.size < 8) corrupted("array table too short");
   const unsigned char* p = at(section.offset);
-  const auto count = load_le<std::uint64_t>(p);
-  if (count > (section.size - 8) / kArrayRecordSize ||
-      section.size != 8 + count * kArrayRecordSize) {
+  const auto count = detail::load_le<std::uint64_t>(p);
+  if (count > (section.size - 8) / detail::kArrayRecordSize ||
+      section.size != 8 + count * detail::kArrayRecordSize) {
     corrupted("array table size does not match its entries");
   }
   std::unordered_set<std::string_view> names;
   for (std::uint64_t a = 0; a < count; ++a) {
-    const unsigned char* record = p + 8 + a * kArrayRecordSize;
-    const std::string_view name = string_at(record + kArrayName, "an array name");
-    const auto flags = load_le<std::uint32_t>(record + kArrayFlags);
-    const auto width = load_le<std::uint64_t>(record + kArrayWidth);
-    if (name.empty() || name.size() > kMaxArrayNameBytes)
+    const unsigned char* record = p + 8 + a * detail::kArrayRecordSize;
+    const std::string_view name = string_at(record + detail::kArrayName, "an array name");
+    const auto flags = detail::load_le<std::uint32_t>(record + detail::kArrayFlags);
+    const auto width = detail::load_le<std::uint64_t>(record + detail::kArrayWidth);
+    if (name.empty() || name.size() > detail::kMaxArrayNameBytes)
       corrupted("array name of " + std::to_string(name.size()) + " bytes");
     if (!names.insert(name).second) corrupted("array '" + std::string(name) + "' listed twice");
-    if ((flags & ~(kArraySummary | kArrayContiguous)) != 0 ||
-        load_le<std::uint32_t>(record + kArrayReserved) != 0) {
+    if ((flags & ~(detail::kArraySummary | detail::kArrayContiguous)) != 0 ||
+        detail::load_le<std::uint32_t>(record + detail::kArrayReserved) != 0) {
       corrupted("array '" + std::string(name) + "' has unknown flags");
     }
     IndexArrayInfo info;
     info.name = name;
-    info.summary = (flags & kArraySummary) != 0;
-    info.contiguous = (flags & kArrayContiguous) != 0;
+    info.summary = (flags & detail::kArraySummary) != 0;
+    info.contiguous = (flags & detail::kArrayContiguous) != 0;
     if (info.contiguous && !info.summary)
       corrupted("array '" + info.name + "' is contiguous but not a summary");
     if (info.contiguous != (width != 0))
@@ -107,7 +108,7 @@ void MotionIndex::Impl::read_arrays(Range section) {
     if (width > summaries.size / sizeof(double))
       corrupted("array '" + info.name + "' is wider than the summaries");
     info.width = static_cast<std::size_t>(width);
-    const auto checksum = load_le<std::uint64_t>(record + kArrayChecksum);
+    const auto checksum = detail::load_le<std::uint64_t>(record + detail::kArrayChecksum);
     if (!info.summary && checksum != 0)
       corrupted("array '" + info.name + "' is not a summary but has a checksum");
     array_checksums.push_back(checksum);
@@ -115,30 +116,32 @@ void MotionIndex::Impl::read_arrays(Range section) {
   }
 }
 
-void MotionIndex::Impl::read_clips(Range section) {
-  if (clip_count > section.size / kClipRecordSize || section.size != clip_count * kClipRecordSize) {
+void MotionIndex::Impl::read_clips(detail::index_file::Range section) {
+  if (clip_count > section.size / detail::kClipRecordSize ||
+      section.size != clip_count * detail::kClipRecordSize) {
     corrupted("clip directory size does not match the clip count " + std::to_string(clip_count));
   }
   clips.resize(static_cast<std::size_t>(clip_count));
   for (std::uint64_t i = 0; i < clip_count; ++i) {
-    const unsigned char* record = at(section.offset + i * kClipRecordSize);
-    ClipEntry& clip = clips[static_cast<std::size_t>(i)];
+    const unsigned char* record = at(section.offset + i * detail::kClipRecordSize);
+    detail::index_file::ClipEntry& clip = clips[static_cast<std::size_t>(i)];
     // Messages are built only on failure: this loop runs once per clip on every open.
     const auto which = [i] { return "clip " + std::to_string(i); };
-    clip.name = string_at(record + kClipName, "name", i);
-    clip.source_path = string_at(record + kClipSourcePath, "path", i);
-    clip.fps = load_le<double>(record + kClipFps);
-    clip.frame_count = load_le<std::uint32_t>(record + kClipFrameCount);
-    clip.rig = load_le<std::uint32_t>(record + kClipRig);
-    const auto flags = load_le<std::uint32_t>(record + kClipFlags);
-    clip.data_offset = load_le<std::uint64_t>(record + kClipDataOffset);
-    clip.data_size = load_le<std::uint64_t>(record + kClipDataSize);
-    for (int p = 0; p < kClipParts; ++p) {
-      clip.part_checksums[p] = load_le<std::uint64_t>(record + kClipPartChecksums + 8 * p);
+    clip.name = string_at(record + detail::kClipName, "name", i);
+    clip.source_path = string_at(record + detail::kClipSourcePath, "path", i);
+    clip.fps = detail::load_le<double>(record + detail::kClipFps);
+    clip.frame_count = detail::load_le<std::uint32_t>(record + detail::kClipFrameCount);
+    clip.rig = detail::load_le<std::uint32_t>(record + detail::kClipRig);
+    const auto flags = detail::load_le<std::uint32_t>(record + detail::kClipFlags);
+    clip.data_offset = detail::load_le<std::uint64_t>(record + detail::kClipDataOffset);
+    clip.data_size = detail::load_le<std::uint64_t>(record + detail::kClipDataSize);
+    for (int p = 0; p < detail::kClipParts; ++p) {
+      clip.part_checksums[p] =
+          detail::load_le<std::uint64_t>(record + detail::kClipPartChecksums + 8 * p);
     }
     if (!(std::isfinite(clip.fps) && clip.fps > 0.0))
       corrupted(which() + " frame rate is not a positive number");
-    if (clip.frame_count == 0 || clip.frame_count > kMaxFrameCount) {
+    if (clip.frame_count == 0 || clip.frame_count > detail::kMaxFrameCount) {
       corrupted(which() + " frame count " + std::to_string(clip.frame_count));
     }
     const std::uint64_t samples = std::uint64_t{clip.frame_count} * joint_count;
@@ -147,20 +150,23 @@ void MotionIndex::Impl::read_clips(Range section) {
     if (clip.rig >= rigs.size())
       corrupted(which() + " names rig " + std::to_string(clip.rig) + " of " +
                 std::to_string(rigs.size()));
-    if ((flags & ~kClipHasEuler) != 0 || load_le<std::uint32_t>(record + kClipReserved) != 0 ||
-        load_le<std::uint64_t>(record + kClipReserved2) != 0) {
+    if ((flags & ~detail::kClipHasEuler) != 0 ||
+        detail::load_le<std::uint32_t>(record + detail::kClipReserved) != 0 ||
+        detail::load_le<std::uint64_t>(record + detail::kClipReserved2) != 0) {
       corrupted(which() + " has unknown flags");
     }
-    clip.has_euler = (flags & kClipHasEuler) != 0;
-    if (clip.data_offset % kAlignment != 0) corrupted(which() + " data is not 64-byte aligned");
+    clip.has_euler = (flags & detail::kClipHasEuler) != 0;
+    if (clip.data_offset % detail::kAlignment != 0)
+      corrupted(which() + " data is not 64-byte aligned");
     if (!data.contains(clip.data_offset, clip.data_size))
       corrupted(which() + " data lies outside the clip data section");
-    const ClipBlockLayout layout = clip_block_layout(samples, clip.has_euler);
+    const detail::ClipBlockLayout layout = detail::clip_block_layout(samples, clip.has_euler);
     if (clip.data_size < layout.end)
       corrupted(which() + " data block is smaller than its features");
-    if (clip.data_size % kAlignment != 0)
+    if (clip.data_size % detail::kAlignment != 0)
       corrupted(which() + " data block size is not a multiple of 64");
-    for (int p = 0; p < kClipParts; ++p) clip.parts[p] = clip_part_range(layout, clip.data_size, p);
+    for (int p = 0; p < detail::kClipParts; ++p)
+      clip.parts[p] = detail::clip_part_range(layout, clip.data_size, p);
     clip.euler_offset = clip.data_offset + layout.euler_at;
     clip.positions_offset = clip.data_offset + layout.positions_at;
   }
@@ -168,20 +174,20 @@ void MotionIndex::Impl::read_clips(Range section) {
 
 void MotionIndex::Impl::check_aux() {
   const std::uint64_t array_count = arrays.size();
-  if (array_count != 0 && clip_count > aux.size / (array_count * kAuxEntrySize)) {
+  if (array_count != 0 && clip_count > aux.size / (array_count * detail::kAuxEntrySize)) {
     corrupted("auxiliary directory smaller than clips x arrays");
   }
-  if (aux.size != clip_count * array_count * kAuxEntrySize)
+  if (aux.size != clip_count * array_count * detail::kAuxEntrySize)
     corrupted("auxiliary directory size does not match clips x arrays");
   std::vector<std::uint64_t> base(arrays.size(), 0);
-  array_extents.assign(arrays.size(), Range{});
+  array_extents.assign(arrays.size(), detail::index_file::Range{});
   std::vector<std::uint64_t> extent_end(arrays.size(), 0);
   for (std::uint64_t i = 0; i < clip_count; ++i) {
-    const ClipEntry& clip = clips[static_cast<std::size_t>(i)];
+    const detail::index_file::ClipEntry& clip = clips[static_cast<std::size_t>(i)];
     for (std::uint64_t a = 0; a < array_count; ++a) {
-      const unsigned char* entry = at(aux.offset + (i * array_count + a) * kAuxEntrySize);
-      const auto offset = load_le<std::uint64_t>(entry);
-      const auto count = load_le<std::uint64_t>(entry + 8);
+      const unsigned char* entry = at(aux.offset + (i * array_count + a) * detail::kAuxEntrySize);
+      const auto offset = detail::load_le<std::uint64_t>(entry);
+      const auto count = detail::load_le<std::uint64_t>(entry + 8);
       const IndexArrayInfo& info = arrays[static_cast<std::size_t>(a)];
       const auto which = [&] { return "clip " + std::to_string(i) + " array '" + info.name + "'"; };
       if (count == 0) {
@@ -192,14 +198,16 @@ void MotionIndex::Impl::check_aux() {
       if (offset % sizeof(double) != 0) corrupted(which() + " is not 8-byte aligned");
       if (count > file_size / sizeof(double)) corrupted(which() + " is larger than the file");
       // A per-clip array lies in the block's arrays part, whose checksum covers it.
-      const ClipPartRange& part = clip.parts[3];
-      const Range home = info.summary ? summaries : Range{clip.data_offset + part.at, part.size};
+      const detail::ClipPartRange& part = clip.parts[3];
+      const detail::index_file::Range home =
+          info.summary ? summaries
+                       : detail::index_file::Range{clip.data_offset + part.at, part.size};
       if (!home.contains(offset, count * sizeof(double))) {
         corrupted(which() + " lies outside " +
                   (info.summary ? "the summaries section" : "the clip's auxiliary arrays"));
       }
       if (info.summary) {
-        Range& extent = array_extents[static_cast<std::size_t>(a)];
+        detail::index_file::Range& extent = array_extents[static_cast<std::size_t>(a)];
         std::uint64_t& end = extent_end[static_cast<std::size_t>(a)];
         if (end == 0 || offset < extent.offset) extent.offset = offset;
         end = std::max(end, offset + count * sizeof(double));
@@ -216,12 +224,14 @@ void MotionIndex::Impl::check_aux() {
   // Summary arrays do not overlap, and every byte of SUMMARIES outside them
   // (alignment padding) is zero: then each byte is covered by an array's
   // checksum or by this check.
-  std::vector<Range> extents;
+  std::vector<detail::index_file::Range> extents;
   for (std::size_t a = 0; a < arrays.size(); ++a) {
     if (arrays[a].summary && array_extents[a].size > 0) extents.push_back(array_extents[a]);
   }
   std::sort(extents.begin(), extents.end(),
-            [](const Range& x, const Range& y) { return x.offset < y.offset; });
+            [](const detail::index_file::Range& x, const detail::index_file::Range& y) {
+              return x.offset < y.offset;
+            });
   std::uint64_t covered = summaries.offset;
   const auto check_zero = [&](std::uint64_t from, std::uint64_t to) {
     for (std::uint64_t b = from; b < to; ++b) {
@@ -229,7 +239,7 @@ void MotionIndex::Impl::check_aux() {
         corrupted("non-zero byte at offset " + std::to_string(b) + " between summary arrays");
     }
   };
-  for (const Range& extent : extents) {
+  for (const detail::index_file::Range& extent : extents) {
     if (extent.offset < covered) corrupted("summary arrays overlap");
     check_zero(covered, extent.offset);
     covered = extent.offset + extent.size;

@@ -41,28 +41,28 @@ void MotionIndex::Impl::open_file() {
 }
 
 void MotionIndex::Impl::check_header_and_sections() {
-  if constexpr (!kHostIsLittleEndian) {
+  if constexpr (!detail::kHostIsLittleEndian) {
     fail(
         "this build runs on a big-endian machine; motionsim indexes are little-endian and read by "
         "mapping");
   }
   const unsigned char* bytes = mapping.data();
-  const std::size_t magic_seen = std::min<std::uint64_t>(file_size, sizeof kIndexMagic);
-  if (std::memcmp(bytes, kIndexMagic, magic_seen) != 0)
+  const std::size_t magic_seen = std::min<std::uint64_t>(file_size, sizeof detail::kIndexMagic);
+  if (std::memcmp(bytes, detail::kIndexMagic, magic_seen) != 0)
     fail("not a motionsim index (no .msidx signature)");
-  if (file_size < kHeaderSize) {
+  if (file_size < detail::kHeaderSize) {
     fail("truncated motionsim index: " + std::to_string(file_size) +
-         " bytes, the header alone needs " + std::to_string(kHeaderSize));
+         " bytes, the header alone needs " + std::to_string(detail::kHeaderSize));
   }
-  const auto byte_order = load_le<std::uint32_t>(bytes + kHeaderByteOrder);
+  const auto byte_order = detail::load_le<std::uint32_t>(bytes + detail::kHeaderByteOrder);
   if (byte_order == 0x04030201u) {
     throw_unsupported(
         path,
         "motionsim index in big-endian byte order; this build reads little-endian indexes only");
   }
-  if (byte_order != kByteOrderMark)
-    corrupted("byte-order mark is " + hex64(byte_order) + ", not 0x01020304");
-  const auto version = load_le<std::uint32_t>(bytes + kHeaderVersion);
+  if (byte_order != detail::kByteOrderMark)
+    corrupted("byte-order mark is " + detail::index_file::hex64(byte_order) + ", not 0x01020304");
+  const auto version = detail::load_le<std::uint32_t>(bytes + detail::kHeaderVersion);
   if (version > kIndexFormatVersion) {
     throw_unsupported(path, "motionsim index format version " + std::to_string(version) +
                                 "; this build reads version " +
@@ -77,19 +77,20 @@ void MotionIndex::Impl::check_header_and_sections() {
          "); rebuild it from its source files with `motionsim index build`");
   }
   metadata.format_version = version;
-  const auto declared_size = load_le<std::uint64_t>(bytes + kHeaderFileSize);
+  const auto declared_size = detail::load_le<std::uint64_t>(bytes + detail::kHeaderFileSize);
   const auto truncated = [&] {
     fail("truncated motionsim index: " + std::to_string(file_size) + " bytes of the " +
          std::to_string(declared_size) + " its header declares");
   };
-  const auto header_size = load_le<std::uint32_t>(bytes + kHeaderHeaderSize);
-  const auto section_count = load_le<std::uint32_t>(bytes + kHeaderSectionCount);
-  if (header_size != kHeaderSize)
+  const auto header_size = detail::load_le<std::uint32_t>(bytes + detail::kHeaderHeaderSize);
+  const auto section_count = detail::load_le<std::uint32_t>(bytes + detail::kHeaderSectionCount);
+  if (header_size != detail::kHeaderSize)
     corrupted("header size " + std::to_string(header_size) + ", expected 64");
-  if (section_count == 0 || section_count > kMaxSections) {
+  if (section_count == 0 || section_count > detail::kMaxSections) {
     corrupted("section count " + std::to_string(section_count) + " (1 to 64 allowed)");
   }
-  const std::uint64_t table_end = kHeaderSize + std::uint64_t{section_count} * kSectionEntrySize;
+  const std::uint64_t table_end =
+      detail::kHeaderSize + std::uint64_t{section_count} * detail::kSectionEntrySize;
   if (table_end > file_size) {
     if (declared_size > file_size) truncated();
     corrupted("section table runs past the end of the file");
@@ -98,9 +99,9 @@ void MotionIndex::Impl::check_header_and_sections() {
     // The header checksum covers header and section table, its own field
     // read as zero.
     std::vector<unsigned char> preamble(bytes, bytes + table_end);
-    std::memset(preamble.data() + kHeaderChecksum, 0, 8);
-    const std::uint64_t expected = load_le<std::uint64_t>(bytes + kHeaderChecksum);
-    if (xxhash64(preamble.data(), preamble.size()) != expected)
+    std::memset(preamble.data() + detail::kHeaderChecksum, 0, 8);
+    const std::uint64_t expected = detail::load_le<std::uint64_t>(bytes + detail::kHeaderChecksum);
+    if (detail::xxhash64(preamble.data(), preamble.size()) != expected)
       corrupted("header checksum mismatch");
   }
   if (declared_size > file_size) truncated();
@@ -108,42 +109,45 @@ void MotionIndex::Impl::check_header_and_sections() {
     corrupted(std::to_string(file_size) + " bytes, but its header declares " +
               std::to_string(declared_size));
   }
-  if (load_le<std::uint32_t>(bytes + kHeaderFlags) != 0 ||
-      load_le<std::uint64_t>(bytes + kHeaderReserved) != 0) {
+  if (detail::load_le<std::uint32_t>(bytes + detail::kHeaderFlags) != 0 ||
+      detail::load_le<std::uint64_t>(bytes + detail::kHeaderReserved) != 0) {
     corrupted("reserved header fields are not zero");
   }
-  clip_count = load_le<std::uint64_t>(bytes + kHeaderClipCount);
-  joint_count = load_le<std::uint32_t>(bytes + kHeaderJointCount);
-  if (joint_count == 0 || joint_count > kMaxJointCount)
+  clip_count = detail::load_le<std::uint64_t>(bytes + detail::kHeaderClipCount);
+  joint_count = detail::load_le<std::uint32_t>(bytes + detail::kHeaderJointCount);
+  if (joint_count == 0 || joint_count > detail::kMaxJointCount)
     corrupted("joint count " + std::to_string(joint_count));
 
-  Range known[kKnownSectionKinds + 1];
-  bool seen[kKnownSectionKinds + 1] = {};
-  std::vector<Range> all;
+  detail::index_file::Range known[detail::kKnownSectionKinds + 1];
+  bool seen[detail::kKnownSectionKinds + 1] = {};
+  std::vector<detail::index_file::Range> all;
   for (std::uint32_t s = 0; s < section_count; ++s) {
-    const unsigned char* entry = bytes + kHeaderSize + std::size_t{s} * kSectionEntrySize;
-    const auto kind = load_le<std::uint32_t>(entry + kSectionKind);
-    const Range range{load_le<std::uint64_t>(entry + kSectionOffset),
-                      load_le<std::uint64_t>(entry + kSectionSize)};
-    const auto checksum = load_le<std::uint64_t>(entry + kSectionChecksum);
-    const std::string name = section_name(kind);
+    const unsigned char* entry =
+        bytes + detail::kHeaderSize + std::size_t{s} * detail::kSectionEntrySize;
+    const auto kind = detail::load_le<std::uint32_t>(entry + detail::kSectionKind);
+    const detail::index_file::Range range{
+        detail::load_le<std::uint64_t>(entry + detail::kSectionOffset),
+        detail::load_le<std::uint64_t>(entry + detail::kSectionSize)};
+    const auto checksum = detail::load_le<std::uint64_t>(entry + detail::kSectionChecksum);
+    const std::string name = detail::index_file::section_name(kind);
     if (kind == 0) corrupted("section kind 0");
-    if (load_le<std::uint32_t>(entry + kSectionFlags) != 0)
+    if (detail::load_le<std::uint32_t>(entry + detail::kSectionFlags) != 0)
       corrupted(name + " section has non-zero flags");
-    if (range.offset % kAlignment != 0) corrupted(name + " section is not 64-byte aligned");
-    if (range.offset < table_end || !Range{0, file_size}.contains(range.offset, range.size)) {
+    if (range.offset % detail::kAlignment != 0) corrupted(name + " section is not 64-byte aligned");
+    if (range.offset < table_end ||
+        !detail::index_file::Range{0, file_size}.contains(range.offset, range.size)) {
       corrupted(name + " section lies outside the file");
     }
-    if (kind <= kKnownSectionKinds) {
+    if (kind <= detail::kKnownSectionKinds) {
       if (seen[kind]) corrupted("two " + name + " sections");
       seen[kind] = true;
       known[kind] = range;
     }
     all.push_back(range);
-    const bool lazy = static_cast<SectionKind>(kind) == SectionKind::kData ||
-                      static_cast<SectionKind>(kind) == SectionKind::kSummaries;
+    const bool lazy = static_cast<detail::SectionKind>(kind) == detail::SectionKind::kData ||
+                      static_cast<detail::SectionKind>(kind) == detail::SectionKind::kSummaries;
     sections.push_back({name, range.offset, range.size, !lazy,
-                        static_cast<SectionKind>(kind) == SectionKind::kData
+                        static_cast<detail::SectionKind>(kind) == detail::SectionKind::kData
                             ? "per clip part on first use"
                             : (lazy ? "per array on first use" : "on open")});
     if (lazy) {
@@ -152,12 +156,14 @@ void MotionIndex::Impl::check_header_and_sections() {
       if (checksum != 0) corrupted(name + " section checksum field is not zero");
     } else {
       prefault(range.offset, range.size);  // one call, not a fault per page
-      if (xxhash64(at(range.offset), range.size) != checksum)
+      if (detail::xxhash64(at(range.offset), range.size) != checksum)
         corrupted(name + " section checksum mismatch");
     }
   }
   std::sort(all.begin(), all.end(),
-            [](const Range& a, const Range& b) { return a.offset < b.offset; });
+            [](const detail::index_file::Range& a, const detail::index_file::Range& b) {
+              return a.offset < b.offset;
+            });
   // Sections must not overlap, and the bytes between them (alignment
   // padding) must be zero: then every byte of the file is covered by a
   // checksum or by this check.
@@ -168,24 +174,24 @@ void MotionIndex::Impl::check_header_and_sections() {
         corrupted("non-zero byte at offset " + std::to_string(b) + " between sections");
     }
   };
-  for (const Range& range : all) {
+  for (const detail::index_file::Range& range : all) {
     if (range.offset < covered_to) corrupted("sections overlap");
     check_gap(covered_to, range.offset);
     covered_to = range.offset + range.size;
   }
   check_gap(covered_to, file_size);
-  for (std::uint32_t kind = 1; kind <= kKnownSectionKinds; ++kind) {
-    if (!seen[kind]) corrupted("no " + section_name(kind) + " section");
+  for (std::uint32_t kind = 1; kind <= detail::kKnownSectionKinds; ++kind) {
+    if (!seen[kind]) corrupted("no " + detail::index_file::section_name(kind) + " section");
   }
-  strings = known[static_cast<int>(SectionKind::kStrings)];
+  strings = known[static_cast<int>(detail::SectionKind::kStrings)];
   if (strings.size > 0xffffffffULL) corrupted("string table larger than 4 GiB");
-  summaries = known[static_cast<int>(SectionKind::kSummaries)];
-  data = known[static_cast<int>(SectionKind::kData)];
-  aux = known[static_cast<int>(SectionKind::kAux)];
-  read_metadata(known[static_cast<int>(SectionKind::kMeta)]);
-  read_rigs(known[static_cast<int>(SectionKind::kRigs)]);
-  read_arrays(known[static_cast<int>(SectionKind::kArrays)]);
-  read_clips(known[static_cast<int>(SectionKind::kClips)]);
+  summaries = known[static_cast<int>(detail::SectionKind::kSummaries)];
+  data = known[static_cast<int>(detail::SectionKind::kData)];
+  aux = known[static_cast<int>(detail::SectionKind::kAux)];
+  read_metadata(known[static_cast<int>(detail::SectionKind::kMeta)]);
+  read_rigs(known[static_cast<int>(detail::SectionKind::kRigs)]);
+  read_arrays(known[static_cast<int>(detail::SectionKind::kArrays)]);
+  read_clips(known[static_cast<int>(detail::SectionKind::kClips)]);
   check_aux();
 }
 

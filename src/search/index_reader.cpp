@@ -32,8 +32,8 @@ int MotionIndex::joint_count() const { return static_cast<int>(impl_->joint_coun
 
 ClipView MotionIndex::clip_unverified(std::size_t i) const {
   const Impl& impl = *impl_;
-  const ClipEntry& clip = impl.clips.at(i);
-  const Rig& rig = impl.rigs[clip.rig];
+  const detail::index_file::ClipEntry& clip = impl.clips.at(i);
+  const detail::index_file::Rig& rig = impl.rigs[clip.rig];
   const std::size_t samples = std::size_t{clip.frame_count} * impl.joint_count;
   auto doubles = [&](std::uint64_t offset) {
     return reinterpret_cast<const double*>(impl.at(offset));
@@ -119,9 +119,9 @@ std::span<const double> MotionIndex::clip_array_unverified(std::size_t i,
   (void)impl.clips.at(i);
   (void)impl.arrays.at(array_id);
   const unsigned char* entry =
-      impl.at(impl.aux.offset + (i * impl.arrays.size() + array_id) * kAuxEntrySize);
-  const auto offset = load_le<std::uint64_t>(entry);
-  const auto count = load_le<std::uint64_t>(entry + 8);
+      impl.at(impl.aux.offset + (i * impl.arrays.size() + array_id) * detail::kAuxEntrySize);
+  const auto offset = detail::load_le<std::uint64_t>(entry);
+  const auto count = detail::load_le<std::uint64_t>(entry + 8);
   if (count == 0) return {};
   return {reinterpret_cast<const double*>(impl.at(offset)), static_cast<std::size_t>(count)};
 }

@@ -124,32 +124,27 @@ inline const char* const kClipPartNames[kClipParts] = {"rotations", "Euler angle
 
 }  // namespace detail::index_file
 
-// A private header of the reader's four files, which all read the format's
-// names unqualified.
-using namespace detail;
-using namespace detail::index_file;
-
 struct MotionIndex::Impl {
   std::string path;
-  Mapping mapping;
+  detail::index_file::Mapping mapping;
   std::uint64_t file_size = 0;
   IndexMetadata metadata;
   std::uint64_t clip_count = 0;
   std::uint32_t joint_count = 0;
-  Range strings;
-  Range summaries;
-  Range data;
-  Range aux;
-  std::vector<Rig> rigs;
+  detail::index_file::Range strings;
+  detail::index_file::Range summaries;
+  detail::index_file::Range data;
+  detail::index_file::Range aux;
+  std::vector<detail::index_file::Rig> rigs;
   std::vector<IndexArrayInfo> arrays;
   std::vector<IndexSectionInfo> sections;
-  std::vector<ClipEntry> clips;
+  std::vector<detail::index_file::ClipEntry> clips;
   // Per clip, bit p: part p verified; bit 4 + p: part p's checksum mismatches.
   std::unique_ptr<std::atomic<std::uint8_t>[]> clip_state;
   // Per summary array: where its values lie in SUMMARIES (from its first to
   // the end of its last clip's), their checksum, and 0 unverified / 1
   // verified / 2 mismatch.
-  std::vector<Range> array_extents;
+  std::vector<detail::index_file::Range> array_extents;
   std::vector<std::uint64_t> array_checksums;
   std::unique_ptr<std::atomic<std::uint8_t>[]> array_state;
   // One hash per array: the threads of a search all ask for the same arrays
@@ -188,9 +183,9 @@ struct MotionIndex::Impl {
   // `clip`: "clip 7 name").
   std::string_view string_at(const unsigned char* ref, const char* what,
                              std::uint64_t clip = std::numeric_limits<std::uint64_t>::max()) const {
-    const auto offset = load_le<std::uint32_t>(ref);
-    const auto length = load_le<std::uint32_t>(ref + 4);
-    if (!Range{0, strings.size}.contains(offset, length)) {
+    const auto offset = detail::load_le<std::uint32_t>(ref);
+    const auto length = detail::load_le<std::uint32_t>(ref + 4);
+    if (!detail::index_file::Range{0, strings.size}.contains(offset, length)) {
       const std::string owner = clip == std::numeric_limits<std::uint64_t>::max()
                                     ? ""
                                     : "clip " + std::to_string(clip) + " ";
@@ -201,10 +196,10 @@ struct MotionIndex::Impl {
 
   void open_file();
   void check_header_and_sections();
-  void read_metadata(Range section);
-  void read_rigs(Range section);
-  void read_arrays(Range section);
-  void read_clips(Range section);
+  void read_metadata(detail::index_file::Range section);
+  void read_rigs(detail::index_file::Range section);
+  void read_arrays(detail::index_file::Range section);
+  void read_clips(detail::index_file::Range section);
   void check_aux();
   // Hashes the parts of clip i not yet hashed (of `parts`) and records the
   // answers; returns the parts known to mismatch.

@@ -20,7 +20,7 @@ IndexWriter::IndexWriter(std::string path, IndexMetadata metadata)
   impl.metadata = std::move(metadata);
   impl.metadata.format_version = kIndexFormatVersion;
   impl.metadata.created_by = "motionsim " + std::string(kVersion);
-  impl.metadata.created_at = creation_time();
+  impl.metadata.created_at = detail::index_file_writing::creation_time();
   impl.metadata.summaries_version = std::string(search_summaries_version());
   if (impl.metadata.joint_selection.empty()) impl.metadata.joint_selection = "paper";
   if (!impl.metadata.joint_map.empty()) {
@@ -29,8 +29,9 @@ IndexWriter::IndexWriter(std::string path, IndexMetadata metadata)
     // either end, an unknown paper joint).
     bool round_trips = false;
     try {
-      round_trips = parse_joint_map_csv(joint_map_csv(impl.metadata.joint_map), "joint map") ==
-                    impl.metadata.joint_map;
+      round_trips =
+          parse_joint_map_csv(detail::index_file_writing::joint_map_csv(impl.metadata.joint_map),
+                              "joint map") == impl.metadata.joint_map;
     } catch (const Error&) {
     }
     if (!round_trips)
@@ -38,6 +39,7 @@ IndexWriter::IndexWriter(std::string path, IndexMetadata metadata)
                   "the joint map cannot be stored in an index (names must be CSV-safe)", impl.path);
   }
 
+  namespace fs = std::filesystem;
   const fs::path target(impl.path);
   std::error_code ec;
   if (fs::is_directory(target, ec)) impl.output_error("it is a directory");
@@ -51,7 +53,7 @@ IndexWriter::IndexWriter(std::string path, IndexMetadata metadata)
     impl.temporary.clear();
     impl.output_error(reason);
   }
-  impl.pad_to(kDataStart);  // the header is written on commit
+  impl.pad_to(detail::index_file_writing::kDataStart);  // the header is written on commit
 }
 
 IndexWriter::IndexWriter(IndexWriter&&) noexcept = default;

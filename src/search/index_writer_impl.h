@@ -113,23 +113,18 @@ struct ArrayState {
 
 }  // namespace detail::index_file_writing
 
-// A private header of the writer's three files, which all use the format's
-// names unqualified.
-using namespace detail;
-using namespace detail::index_file_writing;
-
 struct IndexWriter::Impl {
   std::string path;
-  fs::path temporary;
+  std::filesystem::path temporary;
   int fd = -1;
   bool finished = false;
   IndexMetadata metadata;
   std::uint64_t position = 0;  // bytes written so far (some held back: write_all)
-  StringTable strings;
+  detail::index_file_writing::StringTable strings;
   std::map<std::string, std::uint32_t> rig_ids;  // serialized rig -> id
   std::vector<std::vector<unsigned char>> rig_records;
-  std::vector<ClipRecord> clips;
-  std::vector<ArrayState> arrays;
+  std::vector<detail::index_file_writing::ClipRecord> clips;
+  std::vector<detail::index_file_writing::ArrayState> arrays;
   std::unordered_map<std::string, std::size_t> array_ids;
   std::vector<unsigned char> block;  // reused per clip
 
@@ -140,7 +135,7 @@ struct IndexWriter::Impl {
     fd = -1;
     if (!finished && !temporary.empty()) {
       std::error_code ec;
-      fs::remove(temporary, ec);
+      std::filesystem::remove(temporary, ec);
     }
   }
 
@@ -199,22 +194,22 @@ struct IndexWriter::Impl {
   }
 
   void pad_to(std::uint64_t offset) {
-    static const unsigned char zeros[kAlignment] = {};
+    static const unsigned char zeros[detail::kAlignment] = {};
     while (position < offset)
-      write_all(zeros,
-                static_cast<std::size_t>(std::min<std::uint64_t>(offset - position, kAlignment)));
+      write_all(zeros, static_cast<std::size_t>(
+                           std::min<std::uint64_t>(offset - position, detail::kAlignment)));
   }
 
   // Writes one small section at the next aligned position; returns its table entry values.
   struct SectionEntry {
-    SectionKind kind;
+    detail::SectionKind kind;
     std::uint64_t offset = 0;
     std::uint64_t size = 0;
     std::uint64_t checksum = 0;
   };
-  SectionEntry write_section(SectionKind kind, const void* data, std::size_t size) {
-    pad_to(align_up(position));
-    SectionEntry entry{kind, position, size, xxhash64(data, size)};
+  SectionEntry write_section(detail::SectionKind kind, const void* data, std::size_t size) {
+    pad_to(detail::align_up(position));
+    SectionEntry entry{kind, position, size, detail::xxhash64(data, size)};
     write_all(data, size);
     return entry;
   }
@@ -229,10 +224,13 @@ struct IndexWriter::Impl {
     const auto found = rig_ids.find(key);
     if (found != rig_ids.end()) return found->second;
     const std::size_t joints = clip.rig_joint_names.size();
-    std::vector<unsigned char> record(joints * kStringRefSize + align_up(joints, 8), 0);
+    std::vector<unsigned char> record(joints * detail::kStringRefSize + detail::align_up(joints, 8),
+                                      0);
     for (std::size_t j = 0; j < joints; ++j) {
-      put_ref(record, j * kStringRefSize, strings.add(clip.rig_joint_names[j], path));
-      record[joints * kStringRefSize + j] = static_cast<unsigned char>(clip.euler_orders[j]);
+      detail::index_file_writing::put_ref(record, j * detail::kStringRefSize,
+                                          strings.add(clip.rig_joint_names[j], path));
+      record[joints * detail::kStringRefSize + j] =
+          static_cast<unsigned char>(clip.euler_orders[j]);
     }
     const auto id = static_cast<std::uint32_t>(rig_records.size());
     rig_records.push_back(std::move(record));
