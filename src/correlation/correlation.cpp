@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <utility>
@@ -117,31 +118,70 @@ double spearman_of(std::span<const double> a, std::span<const double> b,
       centred_a);
 }
 
+// b's own sorted order, whether it may hold ties, and (when a RankedSeries
+// kept them) its runs: what Kendall needs of b when b was sorted already.
+struct KnownOrder {
+  std::span<const int> order;
+  bool ties = true;
+  std::span<const int> run_start;  // empty: counted here
+  std::int64_t tied_pairs = 0;
+};
+
+KnownOrder known_order(const RankedSeries& ranked) {
+  return {ranked.order, ranked.may_have_ties, ranked.run_start, ranked.tied_pairs};
+}
+
+// Per sample of b, the sorted position of the first sample of its run of
+// equal values (`order_b`: b's sorted order), into `run_start`; returns the
+// number of tied pairs.
+std::int64_t count_runs(std::span<const double> b, std::span<const int> order_b,
+                        std::span<int> run_start) {
+  const std::size_t n = b.size();
+  std::int64_t tied = 0;
+  for (std::size_t start = 0; start < n;) {
+    std::size_t end = start + 1;
+    while (end < n && b[order_b[end]] == b[order_b[start]]) ++end;
+    tied += tied_pairs(static_cast<std::int64_t>(end - start));
+    for (std::size_t k = start; k < end; ++k) run_start[order_b[k]] = static_cast<int>(start);
+    start = end;
+  }
+  return tied;
+}
+
 // Knight (1966). Notation: n0 all pairs, n1 pairs tied in a, n2 pairs tied
 // in b, n3 pairs tied in both; swaps = discordant pairs left after sorting
 // by (a, b). concordant - discordant = n0 - n1 - n2 + n3 - 2 * swaps.
 //
-// order_a: a's sorted order (sort_order), reordered here within runs of
-// equal a. known_order_b: b's own sorted order, or empty to sort b in a's
+// order_a: a's sorted order (sort_order); when a may hold ties, copied into
+// the workspace (unless it is the workspace's) and reordered there within
+// runs of equal a. known_b: b's own sorted order, or null to sort b in a's
 // order here; with it (and n within the bitset limit) b's ranks in a's order
 // are counted from it: the rank of b at a-position i is the number of b
 // values below it plus the number of equal ones at earlier a-positions,
 // which is the permutation the sort of b in a's order gives.
 double kendall_from_order_a(std::span<const double> a, std::span<const double> b,
-                            const detail::ValueRange& range_b, std::span<int> order_a, bool ties_a,
-                            std::span<const int> known_order_b, CorrelationWorkspace& workspace) {
+                            const detail::ValueRange& range_b, std::span<const int> order_a,
+                            bool ties_a, const KnownOrder* known_b,
+                            CorrelationWorkspace& workspace) {
   const std::size_t n = a.size();
   const std::span<int> scratch = take(workspace.scratch, n);
 
   // Sort by b within each run of equal a (runs are rare in captured motion).
   std::int64_t n1 = 0;
   std::int64_t n3 = 0;
+  std::span<int> own_order;  // a's order, reordered within its ties
+  if (ties_a) {
+    own_order = take(workspace.order, n);
+    if (own_order.data() != order_a.data())
+      std::copy(order_a.begin(), order_a.end(), own_order.begin());
+    order_a = own_order;
+  }
   for (std::size_t start = 0; ties_a && start < n;) {
     std::size_t end = start + 1;
     while (end < n && a[order_a[end]] == a[order_a[start]]) ++end;
     if (end - start > 1) {
-      std::sort(order_a.begin() + static_cast<std::ptrdiff_t>(start),
-                order_a.begin() + static_cast<std::ptrdiff_t>(end),
+      std::sort(own_order.begin() + static_cast<std::ptrdiff_t>(start),
+                own_order.begin() + static_cast<std::ptrdiff_t>(end),
                 [b](int i, int j) { return b[i] < b[j]; });
       n1 += tied_pairs(static_cast<std::int64_t>(end - start));
       // Within an a-tie the b values are sorted, so joint ties are runs too.
@@ -156,27 +196,31 @@ double kendall_from_order_a(std::span<const double> a, std::span<const double> b
   }
 
   // b in (a, b) order: its inversions are the discordant pairs.
-  const std::span<double> b_in_a_order = take(workspace.buffer_b, n);
-  for (std::size_t i = 0; i < n; ++i) b_in_a_order[i] = b[order_a[i]];
   std::int64_t swaps = 0;
   std::int64_t n2 = 0;
-  if (n <= detail::kMaxBitsetInversionLength && !known_order_b.empty()) {
-    // First rank of each run of equal b (as an index into known_order_b),
-    // kept per sample of b, then handed out in a's order.
-    const std::span<int> next_rank = take(workspace.runs, n);
-    const std::span<int> run_of = scratch;  // sample of b -> first position of its run
-    for (std::size_t start = 0; start < n;) {
-      std::size_t end = start + 1;
-      while (end < n && b[known_order_b[end]] == b[known_order_b[start]]) ++end;
-      n2 += tied_pairs(static_cast<std::int64_t>(end - start));
-      for (std::size_t k = start; k < end; ++k) run_of[known_order_b[k]] = static_cast<int>(start);
-      next_rank[start] = static_cast<int>(start);
-      start = end;
+  if (n <= detail::kMaxBitsetInversionLength && known_b) {
+    // The first rank of each run of equal b (a position in b's order),
+    // kept per sample of b, then handed out in a's order: a sample without
+    // an equal one gets its own position.
+    std::span<const int> run_of = known_b->run_start;  // sample of b -> first position of its run
+    if (run_of.empty()) {
+      n2 = count_runs(b, known_b->order, scratch);
+      run_of = scratch;
+    } else {
+      n2 = known_b->tied_pairs;
     }
     const std::span<int> rank = take(workspace.ranks, n);
-    for (std::size_t i = 0; i < n; ++i) rank[i] = next_rank[run_of[order_a[i]]]++;
+    if (!known_b->ties) {
+      for (std::size_t i = 0; i < n; ++i) rank[i] = run_of[order_a[i]];
+    } else {
+      const std::span<int> next_rank = take(workspace.runs, n);  // read at run starts only
+      std::iota(next_rank.begin(), next_rank.end(), 0);
+      for (std::size_t i = 0; i < n; ++i) rank[i] = next_rank[run_of[order_a[i]]]++;
+    }
     swaps = detail::count_permutation_inversions(rank);
   } else if (n <= detail::kMaxBitsetInversionLength) {
+    const std::span<double> b_in_a_order = take(workspace.buffer_b, n);
+    for (std::size_t i = 0; i < n; ++i) b_in_a_order[i] = b[order_a[i]];
     // Replace the values by their ranks, equal values ranked by position so
     // that ties are no inversions, and count the inversions of that
     // permutation. b_in_a_order holds b's values, so it has b's range.
@@ -198,6 +242,8 @@ double kendall_from_order_a(std::span<const double> a, std::span<const double> b
     }
     swaps = detail::count_permutation_inversions(rank);
   } else {
+    const std::span<double> b_in_a_order = take(workspace.buffer_b, n);
+    for (std::size_t i = 0; i < n; ++i) b_in_a_order[i] = b[order_a[i]];
     swaps = detail::merge_sort_count_inversions(b_in_a_order, take(workspace.buffer_a, n));
     for (std::size_t start = 0; start < n;) {
       std::size_t end = start + 1;
@@ -221,7 +267,7 @@ double kendall_of(std::span<const double> a, std::span<const double> b,
   const std::size_t n = a.size();
   const std::span<int> order_a = take(workspace.order, n);
   const bool ties_a = detail::sort_order(a, range_a, order_a, take(workspace.scratch, n));
-  return kendall_from_order_a(a, b, range_b, order_a, ties_a, {}, workspace);
+  return kendall_from_order_a(a, b, range_b, order_a, ties_a, nullptr, workspace);
 }
 
 // The ranges of a pair of equal-length series of at least two samples, or
@@ -254,18 +300,25 @@ std::optional<double> score_from_ranges(const detail::ValueRange& a, const detai
   return std::nullopt;  // (a single sample is flat, so both series have at least two here)
 }
 
-// Spearman and Kendall from both sorted orders. order_a is reordered (Kendall
-// sorts it within its ties), so callers pass a copy they own.
+// Spearman of a and b from both sorted orders.
+double spearman_from_known(std::span<const double> a, std::span<const double> b,
+                           std::span<const int> order_a, bool ties_a, const KnownOrder& known_b,
+                           CorrelationWorkspace& workspace) {
+  return spearman_from_orders(
+      a, b, order_a, ties_a,
+      [&] { return std::pair<std::span<const int>, bool>(known_b.order, known_b.ties); },
+      take(workspace.buffer_a, a.size()));
+}
+
+// Spearman and Kendall from both sorted orders. Spearman first: Kendall
+// reorders a's order within its ties when order_a is the workspace's.
 RankScores rank_scores_from_orders(std::span<const double> a, std::span<const double> b,
-                                   const detail::ValueRange& range_b, std::span<int> order_a,
-                                   bool ties_a, std::span<const int> order_b, bool ties_b,
+                                   const detail::ValueRange& range_b, std::span<const int> order_a,
+                                   bool ties_a, const KnownOrder& known_b,
                                    CorrelationWorkspace& workspace) {
   RankScores out;
-  // Spearman first: Kendall reorders a's order within its ties.
-  out.spearman = spearman_from_orders(
-      a, b, order_a, ties_a, [&] { return std::pair<std::span<const int>, bool>(order_b, ties_b); },
-      take(workspace.buffer_a, a.size()));
-  out.kendall = kendall_from_order_a(a, b, range_b, order_a, ties_a, order_b, workspace);
+  out.spearman = spearman_from_known(a, b, order_a, ties_a, known_b, workspace);
+  out.kendall = kendall_from_order_a(a, b, range_b, order_a, ties_a, &known_b, workspace);
   return out;
 }
 
@@ -274,8 +327,10 @@ detail::ValueRange range_of(const RankedSeries& series) {
 }
 
 void check_ranked(std::span<const double> values, const RankedSeries& ranked, bool needs_order) {
-  if (!ranked.order.empty() && ranked.order.size() != values.size()) {
-    throw_invalid_argument("a ranked series of " + std::to_string(ranked.order.size()) +
+  if ((!ranked.order.empty() && ranked.order.size() != values.size()) ||
+      (!ranked.run_start.empty() && ranked.run_start.size() != values.size())) {
+    throw_invalid_argument("a ranked series of " +
+                           std::to_string(std::max(ranked.order.size(), ranked.run_start.size())) +
                            " samples given for a series of " + std::to_string(values.size()));
   }
   if (needs_order && ranked.order.empty())
@@ -427,19 +482,24 @@ RankScores rank_series_scores(std::span<const double> a, std::span<const double>
   const std::span<int> order_b = take(workspace.order_b, n);
   const bool ties_a = detail::sort_order(a, range_a, order_a, take(workspace.scratch, n));
   const bool ties_b = detail::sort_order(b, range_b, order_b, take(workspace.scratch, n));
-  return rank_scores_from_orders(a, b, range_b, order_a, ties_a, order_b, ties_b, workspace);
+  const KnownOrder known_b{order_b, ties_b, {}, 0};
+  return rank_scores_from_orders(a, b, range_b, order_a, ties_a, known_b, workspace);
 }
 
-RankedSeries rank_series(std::span<const double> values, bool with_order) {
+RankedSeries rank_series(std::span<const double> values, bool with_order, bool with_runs) {
   if (values.empty()) throw_invalid_argument("cannot rank an empty series");
   const detail::ValueRange range = detail::value_range(values);
-  RankedSeries out{range.min, range.max, range.has_nan, false, {}};
+  RankedSeries out{range.min, range.max, range.has_nan, false, {}, {}, 0};
   // The orders series_score would sort: only of a NaN-free series that is not flat.
   const double spread = range.max - range.min;
   if (with_order && !range.has_nan && !std::isnan(spread) && !(spread < kFlatSeriesRange)) {
     out.order.resize(values.size());
     std::vector<int> scratch(values.size());
     out.may_have_ties = detail::sort_order(values, range, out.order, scratch);
+    if (with_runs) {
+      out.run_start.resize(values.size());
+      out.tied_pairs = count_runs(values, out.order, out.run_start);
+    }
   }
   return out;
 }
@@ -455,8 +515,14 @@ double series_score(CorrelationMethod method, std::span<const double> a, std::sp
   if (const std::optional<double> early = score_from_ranges(range_of(ranked_a), range_of(ranked_b)))
     return *early;
   if (!needs_order) return pearson(a, b);
-  const RankScores both = rank_series_scores(a, b, ranked_a, ranked_b, workspace);
-  return method == CorrelationMethod::kSpearman ? both.spearman : both.kendall;
+  // Only the method asked for (rank_series_scores computes both).
+  check_ranked(a, ranked_a, true);
+  check_ranked(b, ranked_b, true);
+  const KnownOrder known_b = known_order(ranked_b);
+  if (method == CorrelationMethod::kSpearman)
+    return spearman_from_known(a, b, ranked_a.order, ranked_a.may_have_ties, known_b, workspace);
+  return kendall_from_order_a(a, b, range_of(ranked_b), ranked_a.order, ranked_a.may_have_ties,
+                              &known_b, workspace);
 }
 
 RankScores rank_series_scores(std::span<const double> a, std::span<const double> b,
@@ -472,10 +538,8 @@ RankScores rank_series_scores(std::span<const double> a, std::span<const double>
   }
   check_ranked(a, ranked_a, true);
   check_ranked(b, ranked_b, true);
-  const std::span<int> order_a = take(workspace.order, a.size());
-  std::copy(ranked_a.order.begin(), ranked_a.order.end(), order_a.begin());
-  return rank_scores_from_orders(a, b, range_of(ranked_b), order_a, ranked_a.may_have_ties,
-                                 ranked_b.order, ranked_b.may_have_ties, workspace);
+  return rank_scores_from_orders(a, b, range_of(ranked_b), ranked_a.order, ranked_a.may_have_ties,
+                                 known_order(ranked_b), workspace);
 }
 
 }  // namespace motionsim

@@ -51,17 +51,30 @@ struct SideSeries {
   // Per column, the ScoringClip's ranks when they fit this pair's series.
   std::vector<const RankedSeries*> shared_ranked;
   bool shared_orders = false;
+  // Per column without shared ranks, its own rank_series, computed on first
+  // use and kept for the other metrics of the parameterisation (Pearson
+  // reads the range, Spearman and Kendall the same order); own_state[c]: 0
+  // not computed, 1 range only, 2 with the order.
+  std::vector<RankedSeries> own_ranked;
+  std::vector<unsigned char> own_state;
 };
 
-// The rank_series of column c for the pair: the shared one, or computed into `storage`.
-const RankedSeries& ranked_column(const SideSeries& side, Eigen::Index c, bool with_order,
-                                  RankedSeries& storage) {
-  const RankedSeries* shared =
-      side.shared_ranked.empty() ? nullptr : side.shared_ranked[static_cast<std::size_t>(c)];
+// The rank_series of column c for the pair: the shared one, or its own.
+const RankedSeries& ranked_column(SideSeries& side, Eigen::Index c, bool with_order) {
+  const auto k = static_cast<std::size_t>(c);
+  const RankedSeries* shared = side.shared_ranked.empty() ? nullptr : side.shared_ranked[k];
   if (shared && (!with_order || side.shared_orders)) return *shared;
-  storage = rank_series({side.series->col(c).data(), static_cast<std::size_t>(side.series->rows())},
-                        with_order);
-  return storage;
+  if (side.own_state.empty()) {
+    side.own_ranked.resize(static_cast<std::size_t>(side.series->cols()));
+    side.own_state.assign(side.own_ranked.size(), 0);
+  }
+  const unsigned char wanted = with_order ? 2 : 1;
+  if (side.own_state[k] < wanted) {
+    side.own_ranked[k] = rank_series(
+        {side.series->col(c).data(), static_cast<std::size_t>(side.series->rows())}, with_order);
+    side.own_state[k] = wanted;
+  }
+  return side.own_ranked[k];
 }
 
 }  // namespace
@@ -76,11 +89,9 @@ struct PairScorer::Cache {
   const ScoringClip* shared_a;
   const ScoringClip* shared_b;
   // Each intermediate is computed on first use and kept for every metric
-  // that needs it (the three methods share one parameterisation's series).
+  // that needs it (the three methods share one parameterisation's series,
+  // and its columns' ranges and orders).
   std::array<std::optional<std::array<SideSeries, 2>>, 5> series;
-  // Spearman and Kendall of every column, computed together on the first
-  // request for either (they share the range checks and sorts).
-  std::array<std::vector<RankScores>, 5> rank_scores;
   std::vector<Eigen::Quaterniond> rotations_a, rotations_b;
   std::vector<Eigen::Vector3d> relative_a, relative_b;
   std::vector<Eigen::Vector3d> global_a, global_b;
@@ -155,7 +166,7 @@ struct PairScorer::Cache {
     }
   }
 
-  const std::array<SideSeries, 2>& series_of(Parameterisation p) {
+  std::array<SideSeries, 2>& series_of(Parameterisation p) {
     std::optional<std::array<SideSeries, 2>>& slot = series[static_cast<std::size_t>(p)];
     if (slot) return *slot;
     slot.emplace();
@@ -224,49 +235,26 @@ struct PairScorer::Cache {
     return own.empty() && shared ? shared->global_positions() : own;
   }
 
-  // Spearman and Kendall of column c.
-  RankScores rank_column(const std::array<SideSeries, 2>& pair, Eigen::Index c, std::size_t rows) {
-    const std::span<const double> col_a{pair[0].series->col(c).data(), rows};
-    const std::span<const double> col_b{pair[1].series->col(c).data(), rows};
-    if (!uses_shared()) return rank_series_scores(col_a, col_b, workspace);
-    RankedSeries storage_a, storage_b;
-    return rank_series_scores(col_a, col_b, ranked_column(pair[0], c, true, storage_a),
-                              ranked_column(pair[1], c, true, storage_b), workspace);
-  }
-
-  double pearson_column(const std::array<SideSeries, 2>& pair, Eigen::Index c, std::size_t rows) {
-    const std::span<const double> col_a{pair[0].series->col(c).data(), rows};
-    const std::span<const double> col_b{pair[1].series->col(c).data(), rows};
-    if (!uses_shared()) return series_score(CorrelationMethod::kPearson, col_a, col_b, workspace);
-    RankedSeries storage_a, storage_b;
-    return series_score(CorrelationMethod::kPearson, col_a, col_b,
-                        ranked_column(pair[0], c, false, storage_a),
-                        ranked_column(pair[1], c, false, storage_b), workspace);
+  // series_score of column c, from both sides' ranges (and orders): the
+  // ScoringClip's or the pair's own, each computed once for all three methods.
+  double column_score(CorrelationMethod method, std::array<SideSeries, 2>& pair, Eigen::Index c,
+                      std::size_t rows) {
+    const bool with_order = method != CorrelationMethod::kPearson;
+    return series_score(
+        method, {pair[0].series->col(c).data(), rows}, {pair[1].series->col(c).data(), rows},
+        ranked_column(pair[0], c, with_order), ranked_column(pair[1], c, with_order), workspace);
   }
 
   MetricScore correlation_score(CorrelationMethod method, Parameterisation p) {
-    const std::array<SideSeries, 2>& pair = series_of(p);
+    std::array<SideSeries, 2>& pair = series_of(p);
     const int dims = parameterisation_dims(p);
     const Eigen::Index columns = pair[0].series->cols();
     const auto rows = static_cast<std::size_t>(pair[0].series->rows());
     MetricScore out;
     out.per_joint.assign(static_cast<std::size_t>(a.joint_count()), 0.0);
-    const std::vector<RankScores>* ranked = nullptr;
-    if (method != CorrelationMethod::kPearson) {
-      std::vector<RankScores>& slot = rank_scores[static_cast<std::size_t>(p)];
-      if (slot.empty()) {
-        slot.resize(static_cast<std::size_t>(columns));
-        for (Eigen::Index c = 0; c < columns; ++c)
-          slot[static_cast<std::size_t>(c)] = rank_column(pair, c, rows);
-      }
-      ranked = &slot;
-    }
     double total = 0.0;
     for (Eigen::Index c = 0; c < columns; ++c) {
-      const RankScores* r = ranked ? &(*ranked)[static_cast<std::size_t>(c)] : nullptr;
-      const double s = !r                                       ? pearson_column(pair, c, rows)
-                       : method == CorrelationMethod::kSpearman ? r->spearman
-                                                                : r->kendall;
+      const double s = column_score(method, pair, c, rows);
       total += s;
       out.per_joint[static_cast<std::size_t>(c / dims)] += s / dims;
     }

@@ -34,12 +34,15 @@ ScoringClip::ScoringClip(PoseTrack track, std::span<const Metric> metrics)
     : track_(std::move(track)) {
   const auto joints = static_cast<std::size_t>(track_.joint_count());
   std::array<bool, 5> wants_orders{};
+  std::array<bool, 5> wants_runs{};  // Kendall: the runs of ties too
   bool angular = false, relative = false, global = false;
   for (const Metric& metric : metrics) {
     if (metric.is_correlation()) {
       has_series_[index(metric.parameterisation())] = true;
       if (metric.method() != CorrelationMethod::kPearson)
         wants_orders[index(metric.parameterisation())] = true;
+      if (metric.method() == CorrelationMethod::kKendall)
+        wants_runs[index(metric.parameterisation())] = true;
       continue;
     }
     check_positions(track_, metric.distance_kind());
@@ -74,7 +77,8 @@ ScoringClip::ScoringClip(PoseTrack track, std::span<const Metric> metrics)
     const auto rows = static_cast<std::size_t>(series_[k].rows());
     ranked_[k].reserve(static_cast<std::size_t>(series_[k].cols()));
     for (Eigen::Index c = 0; c < series_[k].cols(); ++c) {
-      ranked_[k].push_back(rank_series({series_[k].col(c).data(), rows}, wants_orders[k]));
+      ranked_[k].push_back(
+          rank_series({series_[k].col(c).data(), rows}, wants_orders[k], wants_runs[k]));
     }
     has_orders_[k] = wants_orders[k];
   }

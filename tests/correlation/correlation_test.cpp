@@ -532,6 +532,34 @@ TEST(SeriesScoreTest, RankedSeriesGiveTheSameScoresBitForBit) {
     const RankScores reference = rank_series_scores(a, b, plain);
     EXPECT_EQ(bits(together.spearman), bits(reference.spearman)) << what;
     EXPECT_EQ(bits(together.kendall), bits(reference.kendall)) << what;
+    // With b's runs kept (what a ScoringClip keeps for Kendall), the same.
+    const RankedSeries rb_runs = rank_series(b, true, true);
+    EXPECT_EQ(rb_runs.order, rb.order) << what;
+    for (CorrelationMethod method : kAllCorrelationMethods) {
+      EXPECT_EQ(bits(series_score(method, a, b, ra, rb_runs, ranked_workspace)),
+                bits(series_score(method, a, b, plain)))
+          << what << " runs " << correlation_method_name(method);
+    }
+    const RankScores with_runs = rank_series_scores(a, b, ra, rb_runs, ranked_workspace);
+    EXPECT_EQ(bits(with_runs.kendall), bits(reference.kendall)) << what;
+    // The runs by their definition: per sample, the first sorted position
+    // holding its value; the tied pairs counted pair by pair (small n).
+    if (!rb_runs.order.empty()) {
+      ASSERT_EQ(rb_runs.run_start.size(), b.size()) << what;
+      for (std::size_t k = 0; k < b.size(); ++k) {
+        std::size_t first = k;
+        while (first > 0 && b[rb_runs.order[first - 1]] == b[rb_runs.order[k]]) --first;
+        ASSERT_EQ(rb_runs.run_start[rb_runs.order[k]], static_cast<int>(first)) << what;
+      }
+      if (b.size() <= 1000) {
+        std::int64_t tied = 0;
+        for (std::size_t i = 0; i < b.size(); ++i)
+          for (std::size_t j = i + 1; j < b.size(); ++j) tied += b[i] == b[j];
+        EXPECT_EQ(rb_runs.tied_pairs, tied) << what;
+      }
+    } else {
+      EXPECT_TRUE(rb_runs.run_start.empty()) << what;
+    }
     // The order is the one series_score sorts by: by value, equal samples
     // in index order (the radix sort puts -0.0 just before +0.0).
     for (std::size_t k = 1; k < ra.order.size(); ++k) {

@@ -127,6 +127,29 @@ TEST(ScoringClip, JointsWhoseHemisphereDiffersInThePairAreRecomputed) {
   expect_same_scores(a, b, nullptr, &shared_b, "b shared, split hemispheres");
 }
 
+TEST(ScoringClip, EachMetricAloneOrInAnyOrderScoresTheSame) {
+  // A scorer keeps each column's range and order for the next metric (a
+  // Pearson's range is extended with the order a Kendall asks for later):
+  // one metric alone, all in order and all in reverse give the same bits.
+  const Motion a = testing::walking_clip(100, 0.4);
+  const Motion b = testing::walking_clip(100, 2.1);
+  const ScoringClip shared_b = shared_clip(b);
+  const std::span<const Metric> all = Metric::all();
+  for (const ScoringClip* shared : {static_cast<const ScoringClip*>(nullptr), &shared_b}) {
+    PairScorer forward(a, b, paper_pairing(a, b), nullptr, shared);
+    PairScorer backward(a, b, paper_pairing(a, b), nullptr, shared);
+    std::vector<double> reverse(all.size());
+    for (std::size_t m = all.size(); m-- > 0;) reverse[m] = backward.score(all[m]).score;
+    for (std::size_t m = 0; m < all.size(); ++m) {
+      PairScorer alone(a, b, paper_pairing(a, b), nullptr, shared);
+      const double expected = alone.score(all[m]).score;
+      const std::string what = all[m].name() + (shared ? " shared" : " plain");
+      EXPECT_EQ(bits(forward.score(all[m]).score), bits(expected)) << what;
+      EXPECT_EQ(bits(reverse[m]), bits(expected)) << what;
+    }
+  }
+}
+
 TEST(ScoringClip, APartlyPreparedClipStillGivesEveryScore) {
   const Motion a = testing::walking_clip(80, 0.2);
   const Motion b = testing::walking_clip(80, 2.0);

@@ -2,6 +2,7 @@
 // Pearson, Spearman and Kendall tau-b correlation of two equal-length series,
 // and the per-series scoring rule of section 4.5 of the paper.
 
+#include <cstdint>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -75,10 +76,18 @@ struct RankedSeries {
   bool has_nan = false;
   bool may_have_ties = false;  // false: no two samples are equal
   std::vector<int> order;      // sample indices by (value, index); empty when not computed
+  // What Kendall reads of the series it ranks in the other one's order
+  // (the second of a pair), kept for a series ranked in many pairs: per
+  // sample, the sorted position of the first sample equal to it (its own
+  // position when it has no equal), and the number of tied pairs. Empty
+  // (and 0) when not computed; Kendall then counts them itself.
+  std::vector<int> run_start;
+  std::int64_t tied_pairs = 0;
 };
 // The range always; the order when `with_order` and a rank score can need
-// it (not for a flat series or one holding a NaN, which no rank score sorts).
-RankedSeries rank_series(std::span<const double> values, bool with_order);
+// it (not for a flat series or one holding a NaN, which no rank score sorts),
+// and with it the runs when `with_runs`.
+RankedSeries rank_series(std::span<const double> values, bool with_order, bool with_runs = false);
 
 // series_score and rank_series_scores with each series' RankedSeries given
 // (rank_series of that very series): equal to them bit for bit, without

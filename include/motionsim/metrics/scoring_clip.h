@@ -48,7 +48,8 @@ class ScoringClip {
 
   // extract_series of p (quaternion and log map in each joint's own
   // hemisphere), and rank_series of each of its columns, with orders when a
-  // Spearman or Kendall metric of p was asked for. Null when no metric of p was.
+  // Spearman or Kendall metric of p was asked for (and runs for Kendall).
+  // Null when no metric of p was.
   const Eigen::MatrixXd* series(Parameterisation p) const;
   const std::vector<RankedSeries>* ranked(Parameterisation p) const;
   bool has_orders(Parameterisation p) const { return has_orders_[index(p)]; }
