@@ -64,6 +64,59 @@ void sort_group(std::span<const double> values, std::uint32_t* first, std::uint3
   }
 }
 
+// Sorts the runs of equal keys of the sorted items src[0, n) by exact value
+// (only they can hold equal values) and writes the indices to out_order
+// (which may be src's own storage); returns whether two values are equal.
+bool finish_quantised_sort(std::span<const double> values, std::uint32_t* src,
+                           std::span<int> out_order) {
+  const std::size_t n = values.size();
+  constexpr std::uint32_t kIndexMask = 0xffff;
+  bool ties = false;
+  for (std::size_t i = 1; i < n; ++i) {
+    if ((src[i] ^ src[i - 1]) >> 16 != 0) continue;
+    const std::size_t start = i - 1;
+    std::size_t end = i + 1;
+    while (end < n && (src[end] ^ src[start]) >> 16 == 0) ++end;
+    sort_group(values, src + start, src + end);
+    for (std::size_t k = start + 1; k < end; ++k) {
+      ties |= values[src[k] & kIndexMask] == values[src[k - 1] & kIndexMask];
+    }
+    i = end - 1;
+  }
+  for (std::size_t i = 0; i < n; ++i) out_order[i] = static_cast<int>(src[i] & kIndexMask);
+  return ties;
+}
+
+// quantised_sort_order of a short series: an 8-bit key and one counting
+// pass. Two 8-bit passes over 256 buckets each cost more than the few
+// hundred samples of a short clip; with 256 keys its runs of equal keys stay
+// short (about n / 256 samples, a few more at the turning points).
+bool one_pass_sort_order(std::span<const double> values, const ValueRange& range,
+                         std::span<int> out_order, std::span<int> scratch) {
+  const std::size_t n = values.size();
+  constexpr std::uint32_t kMaxKey = 0xff;
+  const double lo = range.min;
+  const double scale = static_cast<double>(kMaxKey) / (range.max - range.min);
+  auto* items = reinterpret_cast<std::uint32_t*>(scratch.data());
+  auto* sorted = reinterpret_cast<std::uint32_t*>(out_order.data());
+  // Neighbouring samples of a smooth series share a key: two tables, as in
+  // quantised_sort_order's high byte.
+  std::array<Histogram, 2> histograms{};
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto key = std::min(static_cast<std::uint32_t>((values[i] - lo) * scale), kMaxKey);
+    items[i] = key << 16 | static_cast<std::uint32_t>(i);
+    ++histograms[i & 1][key];
+  }
+  Histogram& offsets = histograms[0];
+  for (int bucket = 0; bucket < kBuckets; ++bucket) offsets[bucket] += histograms[1][bucket];
+  counts_to_offsets(offsets);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t item = items[i];
+    sorted[offsets[item >> 16]++] = item;
+  }
+  return finish_quantised_sort(values, sorted, out_order);
+}
+
 }  // namespace
 
 ValueRange value_range(std::span<const double> values) {
@@ -107,6 +160,7 @@ bool sort_order(std::span<const double> values, const ValueRange& range, std::sp
 bool quantised_sort_order(std::span<const double> values, const ValueRange& range,
                           std::span<int> out_order, std::span<int> scratch) {
   const std::size_t n = values.size();
+  if (n <= kOnePassSortLength) return one_pass_sort_order(values, range, out_order, scratch);
   constexpr std::uint32_t kMaxKey = 0xffff;
   const double lo = range.min;
   const double scale = static_cast<double>(kMaxKey) / (range.max - range.min);
@@ -142,23 +196,8 @@ bool quantised_sort_order(std::span<const double> values, const ValueRange& rang
 
   // Runs of equal keys (a few per 1,000 samples, at the turning points of
   // the curve, where samples bunch up) are sorted by exact value; only they
-  // can hold equal values.
-  constexpr std::uint32_t kIndexMask = 0xffff;
-  bool ties = false;
-  for (std::size_t i = 1; i < n; ++i) {
-    if ((src[i] ^ src[i - 1]) >> 16 != 0) continue;
-    const std::size_t start = i - 1;
-    std::size_t end = i + 1;
-    while (end < n && (src[end] ^ src[start]) >> 16 == 0) ++end;
-    sort_group(values, src + start, src + end);
-    for (std::size_t k = start + 1; k < end; ++k) {
-      ties |= values[src[k] & kIndexMask] == values[src[k - 1] & kIndexMask];
-    }
-    i = end - 1;
-  }
-  // src may be out_order's own storage: in place is fine.
-  for (std::size_t i = 0; i < n; ++i) out_order[i] = static_cast<int>(src[i] & kIndexMask);
-  return ties;
+  // can hold equal values. src may be out_order's own storage.
+  return finish_quantised_sort(values, src, out_order);
 }
 
 // A stable LSD radix sort on the 8 bytes of sort_key(), skipping bytes every

@@ -31,6 +31,10 @@ bool sort_order(std::span<const double> values, const ValueRange& range, std::sp
 inline constexpr std::size_t kMaxQuantisedSortLength = std::size_t{1} << 16;
 bool quantised_sort_applies(std::size_t n, const ValueRange& range);
 
+// Up to this many samples the quantised sort uses an 8-bit key and one
+// counting pass instead of a 16-bit key and two (the same order).
+inline constexpr std::size_t kOnePassSortLength = 512;
+
 // The two sorts behind sort_order(), exposed for differential tests. The
 // quantised one returns exactly whether two values are equal.
 bool quantised_sort_order(std::span<const double> values, const ValueRange& range,

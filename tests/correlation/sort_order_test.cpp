@@ -146,6 +146,16 @@ TEST(SortOrderTest, AnOutlierSqueezesEverythingIntoOneKey) {
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i % 5);
   x[17] = 1e9;
   expect_sorted_like_stable_sort(x, "outlier with ties");
+  // The one-pass 8-bit sort of short series (up to kOnePassSortLength) and
+  // the two-pass one just above it, squeezed the same way.
+  for (const std::size_t n : {std::size_t{300}, kOnePassSortLength, kOnePassSortLength + 1}) {
+    Series y(n);
+    for (double& v : y) v = noise(rng);
+    y[n / 3] = 1e7;
+    expect_sorted_like_stable_sort(y, "short, outlier");
+    for (std::size_t i = 0; i < n; ++i) y[i] = std::sin(0.05 * static_cast<double>(i));
+    expect_sorted_like_stable_sort(y, "short, smooth");
+  }
 }
 
 TEST(SortOrderTest, SignedZerosAndExtremes) {
