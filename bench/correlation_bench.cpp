@@ -64,11 +64,11 @@ BENCHMARK(bench_kendall_random);
 // replaced: sorting one smooth series (quantised 16-bit keys vs the 64-bit
 // radix sort) and counting the inversions of a random permutation (bitset vs
 // merge sort).
-void bench_sort(benchmark::State& state, bool quantised) {
-  const std::vector<double> x = smooth_series(kSamples, 1);
+void bench_sort(benchmark::State& state, bool quantised, int n = kSamples) {
+  const std::vector<double> x = smooth_series(n, 1);
   const detail::ValueRange range = detail::value_range(x);
-  std::vector<int> order(kSamples);
-  std::vector<int> scratch(kSamples);
+  std::vector<int> order(n);
+  std::vector<int> scratch(n);
   for (auto _ : state) {
     if (quantised) {
       detail::quantised_sort_order(x, range, order, scratch);
@@ -80,6 +80,9 @@ void bench_sort(benchmark::State& state, bool quantised) {
 }
 BENCHMARK_CAPTURE(bench_sort, quantised, true);
 BENCHMARK_CAPTURE(bench_sort, radix, false);
+// A short clip's series (150 frames, a Bandai take at 30 fps): the
+// quantised sort's one-pass 8-bit form (detail::kOnePassSortLength).
+BENCHMARK_CAPTURE(bench_sort, quantised_150, true, 150);
 
 void bench_inversions(benchmark::State& state, bool bitset) {
   std::vector<int> permutation(kSamples);

@@ -67,8 +67,9 @@ void sort_group(std::span<const double> values, std::uint32_t* first, std::uint3
 // Sorts the runs of equal keys of the sorted items src[0, n) by exact value
 // (only they can hold equal values) and writes the indices to out_order
 // (which may be src's own storage); returns whether two values are equal.
-bool finish_quantised_sort(std::span<const double> values, std::uint32_t* src,
-                           std::span<int> out_order) {
+__attribute__((always_inline)) inline bool finish_quantised_sort(std::span<const double> values,
+                                                                 std::uint32_t* src,
+                                                                 std::span<int> out_order) {
   const std::size_t n = values.size();
   constexpr std::uint32_t kIndexMask = 0xffff;
   bool ties = false;

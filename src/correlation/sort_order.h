@@ -32,8 +32,9 @@ inline constexpr std::size_t kMaxQuantisedSortLength = std::size_t{1} << 16;
 bool quantised_sort_applies(std::size_t n, const ValueRange& range);
 
 // Up to this many samples the quantised sort uses an 8-bit key and one
-// counting pass instead of a 16-bit key and two (the same order).
-inline constexpr std::size_t kOnePassSortLength = 512;
+// counting pass instead of a 16-bit key and two (the same order): 26% less
+// time at 150 samples, 6% at 350, 2% more at 512 (smooth series, GCC 12 -O3).
+inline constexpr std::size_t kOnePassSortLength = 384;
 
 // The two sorts behind sort_order(), exposed for differential tests. The
 // quantised one returns exactly whether two values are equal.
