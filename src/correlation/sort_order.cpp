@@ -92,8 +92,10 @@ __attribute__((always_inline)) inline bool finish_quantised_sort(std::span<const
 // pass. Two 8-bit passes over 256 buckets each cost more than the few
 // hundred samples of a short clip; with 256 keys its runs of equal keys stay
 // short (about n / 256 samples, a few more at the turning points).
-bool one_pass_sort_order(std::span<const double> values, const ValueRange& range,
-                         std::span<int> out_order, std::span<int> scratch) {
+__attribute__((noinline)) bool one_pass_sort_order(std::span<const double> values,
+                                                   const ValueRange& range,
+                                                   std::span<int> out_order,
+                                                   std::span<int> scratch) {
   const std::size_t n = values.size();
   constexpr std::uint32_t kMaxKey = 0xff;
   const double lo = range.min;
