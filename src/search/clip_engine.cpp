@@ -76,6 +76,28 @@ ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
   for (std::size_t l = 0; l < lengths.size(); ++l)
     geometry_.emplace(lengths[l], std::move(built[l]));
   const int joints = query.joint_count;
+  if (options.by == DtwCost::kAngular) {
+    query_normalized_ = normalized_rotations(query);
+    // ordering_key's query side, the same sums in the same order once per
+    // query instead of once per candidate: per segment and joint, the box
+    // centre (lo + hi, unnormalized) and its squared norm.
+    const std::size_t per_joint = 2 * static_cast<std::size_t>(prepared_.width);
+    const std::size_t segments = prepared_.segment_sizes.size();
+    order_centres_.resize(segments * joints * kCentreWidth);
+    for (std::size_t s = 0; s < segments; ++s) {
+      for (int q = 0; q < joints; ++q) {
+        const double* qa = prepared_.segment_boxes.data() + per_joint * (s * joints + q);
+        double* out = order_centres_.data() + (s * joints + q) * kCentreWidth;
+        double na = 0.0;
+        for (int v = 0; v < 4; ++v) {
+          const double x = qa[v] + qa[4 + v];
+          out[v] = x;
+          na += x * x;
+        }
+        out[4] = na;
+      }
+    }
+  }
   scale_ = (1.0 - kRelativeSlack) / (static_cast<double>(joints) * query.frame_count);
   cell_slack_ = options.by == DtwCost::kAngular ? joints * kAngularCellSlack : 0.0;
 }
@@ -176,15 +198,14 @@ double ClipEngine::ordering_key(int c, Workspace& work) {
       const double* qa = a + per_joint * q;
       const double* qb = b + per_joint * q;
       if (angular) {
-        double dot = 0.0, na = 0.0, nb = 0.0;
+        const double* xa = order_centres_.data() + (s * joints + q) * kCentreWidth;
+        double dot = 0.0, nb = 0.0;
         for (int v = 0; v < 4; ++v) {
-          const double x = qa[v] + qa[4 + v];
           const double y = qb[v] + qb[4 + v];
-          dot += x * y;
-          na += x * x;
+          dot += xa[v] * y;
           nb += y * y;
         }
-        const double norm = std::sqrt(na * nb);
+        const double norm = std::sqrt(xa[4] * nb);
         segment += norm > 0.0 ? 1.0 - std::abs(dot) / norm : 1.0;
       } else {
         double sq = 0.0;
@@ -215,7 +236,7 @@ std::vector<double> ClipEngine::bounds(int c) {
     joint_cones(clip, g, library_cones(c, work, true), work, nullptr);
   }
   out.push_back(bound_of(work.column_bound));  // positions: no cones, the envelope's
-  work.prepared = prepared_values(clip, options_.by);
+  prepared_values(clip, options_.by, work.prepared);
   bound_values(clip, work);
   TopK never(1);
   joint_minima(clip, g, work, &never);
@@ -296,19 +317,23 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
         out_stage = kColumnMinima;
         return kInf;
       }
-      work.prepared = prepared_values(clip, options_.by);
+      prepared_values(clip, options_.by, work.prepared);
       fill_cells(c, g, work, nullptr, nullptr);
     } else {
-      work.prepared = prepared_values(clip, options_.by);
+      prepared_values(clip, options_.by, work.prepared);
       if (!fill_cells(c, g, work, &top, &out_stage)) return kInf;
     }
   } else {
     library_.features(c, options_.by);  // what the DTW reads, verified before it is read
-    work.prepared = prepared_values(clip, options_.by);
+    prepared_values(clip, options_.by, work.prepared);
     fill_cells(c, g, work, nullptr, nullptr);
   }
   const DtwResult warp = run_dtw_on_cells(g, work);
-  const double distance = aligned_distance(clip, query_, warp.input_frame_of_target, options_.by);
+  const double distance =
+      options_.by == DtwCost::kAngular
+          ? aligned_angular_distance(clip, query_normalized_, warp.input_frame_of_target,
+                                     work.aligned)
+          : aligned_distance(clip, query_, warp.input_frame_of_target, options_.by);
   if (keep_alignments_) kept_alignments_[c] = warp.input_frame_of_target;
   if (probe && envelope >= 0.0) probe_.record(envelope, distance);
   return distance;

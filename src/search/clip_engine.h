@@ -42,6 +42,7 @@ struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
       segments, segments_first, joint_best, u, block_best, row, path, cones;
   std::vector<float> bound_values_f, cones_f;
+  std::vector<Eigen::Quaterniond> aligned;  // the DTW's library side of aligned_distance
   // Angular: the library frames [0, bound_rows) of bound_values (and
   // bound_values_f) are normalized; most candidates leave stage 4 after a
   // block or two, having read only the rows of its first windows.
@@ -267,6 +268,11 @@ class ClipEngine {
   const SearchLibrary& library_;
   const SearchOptions& options_;
   PreparedQuery prepared_;
+  // Angular: ordering_key's query centres, kCentreWidth values per segment
+  // and joint (the box's lo + hi, then its squared norm).
+  static constexpr std::size_t kCentreWidth = 5;
+  std::vector<double> order_centres_;
+  std::vector<Eigen::Quaterniond> query_normalized_;  // angular: normalized_rotations(query)
   std::map<int, BandGeometry> geometry_;
   double scale_ = 0.0;
   double cell_slack_ = 0.0;

@@ -24,6 +24,15 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
     append_box(prepared.data(), first, last, joints, width, segment_boxes);
     segment_sizes.push_back(last - first + 1);
   }
+  if (c == DtwCost::kAngular) {
+    const std::size_t segments = segment_sizes.size();
+    segment_stride = (segments + 7) / 8 * 8;
+    segment_boxes_t.assign(segment_stride * joints * 8, 0.0);
+    for (std::size_t s = 0; s < segments; ++s) {
+      for (std::size_t v = 0; v < static_cast<std::size_t>(joints) * 8; ++v)
+        segment_boxes_t[v * segment_stride + s] = segment_boxes[s * joints * 8 + v];
+    }
+  }
   stride = (static_cast<std::size_t>(frames) + 7) / 8 * 8;
   component_major.assign(stride * joints * width, 0.0);
   for (int j = 0; j < frames; ++j) {
@@ -74,19 +83,20 @@ double clip_box_bound_total(const PreparedQuery& query, std::span<const double> 
     // Every segment's and joint's |dot| bound, then their angles in one pass.
     const std::size_t segments = query.segment_sizes.size();
     const std::size_t joints = static_cast<std::size_t>(query.joints);
-    scratch.resize(segments * joints);
-    for (std::size_t s = 0; s < segments; ++s) {
-      for (std::size_t q = 0; q < joints; ++q) {
-        scratch[s * joints + q] =
-            box_box_dot(query.segment_boxes.data() + per_segment * s + per_joint * q,
-                        box.data() + per_joint * q);
-      }
+    // Joint-major (the box is the same for every segment, so each joint's
+    // dots are one pass across the segments); summed in the same order.
+    const std::size_t stride = query.segment_stride;
+    scratch.resize(stride * joints);
+    for (std::size_t q = 0; q < joints; ++q) {
+      box_dots_across(query.segment_boxes_t.data() + q * 8 * stride, stride,
+                      static_cast<int>(segments), box.data() + per_joint * q,
+                      scratch.data() + q * stride);
     }
-    angle_bounds(scratch.data(), static_cast<int>(segments * joints), scratch.data());
+    angle_bounds(scratch.data(), static_cast<int>(stride * joints), scratch.data());
     double total = 0.0;
     for (std::size_t s = 0; s < segments; ++s) {
       double segment = 0.0;
-      for (std::size_t q = 0; q < joints; ++q) segment += scratch[s * joints + q];
+      for (std::size_t q = 0; q < joints; ++q) segment += scratch[q * stride + s];
       total += segment * query.segment_sizes[s];
     }
     return total;
@@ -102,27 +112,45 @@ double clip_box_bound_total(const PreparedQuery& query, std::span<const double> 
   return total;
 }
 
+std::vector<Eigen::Quaterniond> normalized_rotations(const ClipView& clip) {
+  // As PairScorer: Motion::rotation(f, j).normalized().
+  std::vector<Eigen::Quaterniond> out(static_cast<std::size_t>(clip.frame_count) *
+                                      clip.joint_count);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double* t = &clip.rotations[k * 4];
+    out[k] = Eigen::Quaterniond(t[0], t[1], t[2], t[3]).normalized();
+  }
+  return out;
+}
+
+double aligned_angular_distance(const ClipView& library_clip,
+                                std::span<const Eigen::Quaterniond> query_normalized,
+                                std::span<const int> input_frame_of_target,
+                                std::vector<Eigen::Quaterniond>& scratch) {
+  const int n = static_cast<int>(input_frame_of_target.size());
+  const int joints = library_clip.joint_count;
+  scratch.resize(static_cast<std::size_t>(n) * joints);
+  for (int j = 0; j < n; ++j) {
+    const int i = input_frame_of_target[j];
+    for (int q = 0; q < joints; ++q) {
+      const double* r = &library_clip.rotations[(static_cast<std::size_t>(i) * joints + q) * 4];
+      scratch[static_cast<std::size_t>(j) * joints + q] =
+          Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
+    }
+  }
+  return angular_distance_total(scratch, query_normalized, joints) /
+         (static_cast<double>(joints) * n);
+}
+
 double aligned_distance(const ClipView& library_clip, const ClipView& query,
                         std::span<const int> input_frame_of_target, DtwCost cost) {
   const int n = query.frame_count;
   const int joints = query.joint_count;
   const auto samples = static_cast<std::size_t>(n) * joints;
   if (cost == DtwCost::kAngular) {
-    // As PairScorer: Motion::rotation(f, j).normalized() of both clips.
-    std::vector<Eigen::Quaterniond> a(samples);
-    std::vector<Eigen::Quaterniond> b(samples);
-    for (int j = 0; j < n; ++j) {
-      const int i = input_frame_of_target[j];
-      for (int q = 0; q < joints; ++q) {
-        const double* r = &library_clip.rotations[(static_cast<std::size_t>(i) * joints + q) * 4];
-        const double* t = &query.rotations[(static_cast<std::size_t>(j) * joints + q) * 4];
-        a[static_cast<std::size_t>(j) * joints + q] =
-            Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
-        b[static_cast<std::size_t>(j) * joints + q] =
-            Eigen::Quaterniond(t[0], t[1], t[2], t[3]).normalized();
-      }
-    }
-    return angular_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
+    std::vector<Eigen::Quaterniond> scratch;
+    return aligned_angular_distance(library_clip, normalized_rotations(query),
+                                    input_frame_of_target, scratch);
   }
   std::vector<Eigen::Vector3d> a(samples);
   std::vector<Eigen::Vector3d> b(samples);

@@ -32,15 +32,26 @@ double angle_bound(double u) {
 
 }  // namespace
 
-std::vector<double> prepared_values(std::span<const double> values, int frames, int joints,
-                                    DtwCost cost) {
+void prepared_values(std::span<const double> values, int frames, int joints, DtwCost cost,
+                     std::vector<double>& out) {
   const int width = cost_width(cost);
-  std::vector<double> out(static_cast<std::size_t>(frames) * joints * width);
+  out.resize(static_cast<std::size_t>(frames) * joints * width);
   for (int f = 0; f < frames; ++f) {
     prepare_cost_input(values.data() + static_cast<std::size_t>(f) * joints * width, joints, cost,
                        out.data() + static_cast<std::size_t>(f) * joints * width);
   }
+}
+
+std::vector<double> prepared_values(std::span<const double> values, int frames, int joints,
+                                    DtwCost cost) {
+  std::vector<double> out;
+  prepared_values(values, frames, joints, cost, out);
   return out;
+}
+
+void prepared_values(const ClipView& clip, DtwCost cost, std::vector<double>& out) {
+  prepared_values(cost == DtwCost::kAngular ? clip.rotations : clip.positions, clip.frame_count,
+                  clip.joint_count, cost, out);
 }
 
 std::vector<double> prepared_values(const ClipView& clip, DtwCost cost) {
@@ -165,6 +176,29 @@ double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std
   double sum = 0.0;
   for (int k = 0; k < count; ++k) sum += scratch[k];
   return sum;
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void box_dots_across(
+    const double* a, std::size_t stride, int count, const double* b, double* out) {
+  for (int s = 0; s < count; ++s) {
+    double high = 0.0;
+    double low = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      const double lo = a[c * stride + s];
+      const double hi = a[(4 + c) * stride + s];
+      const double p0 = lo * b[c];
+      const double p1 = lo * b[4 + c];
+      const double p2 = hi * b[c];
+      const double p3 = hi * b[4 + c];
+      const double x = p0 > p1 ? p0 : p1;
+      const double y = p2 > p3 ? p2 : p3;
+      const double v = p0 < p1 ? p0 : p1;
+      const double w = p2 < p3 ? p2 : p3;
+      high += x > y ? x : y;
+      low += v < w ? v : w;
+    }
+    out[s] = high > -low ? high : -low;
+  }
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void angle_bounds(const double* u,

@@ -44,6 +44,10 @@ inline int segment_count(int frames) { return (frames + kSegmentFrames - 1) / kS
 std::vector<double> prepared_values(const ClipView& clip, DtwCost cost);
 std::vector<double> prepared_values(std::span<const double> values, int frames, int joints,
                                     DtwCost cost);
+// The same into `out` (resized; its memory reused from clip to clip).
+void prepared_values(const ClipView& clip, DtwCost cost, std::vector<double>& out);
+void prepared_values(std::span<const double> values, int frames, int joints, DtwCost cost,
+                     std::vector<double>& out);
 
 // Boxes of frames [first, last] of prepared values, appended to `out`.
 void append_box(const double* prepared, int first, int last, int joints, int width,
@@ -85,6 +89,11 @@ inline double box_box_dot(const double* a, const double* b) {
   }
   return high > -low ? high : -low;
 }
+
+// out[s] = box_box_dot(box s of a, b) for s < count, box s of `a` stored
+// transposed (value r of its lo[4], hi[4] at a[r * stride + s]): the same
+// products, maxima and sums in the same order, vectorized across boxes.
+void box_dots_across(const double* a, std::size_t stride, int count, const double* b, double* out);
 
 // Sum over k < count of box_box_bound(a + k a_step, b + k b_step, cost),
 // the angles in one vectorized pass (angle_bounds); `scratch` holds count

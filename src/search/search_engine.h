@@ -1,6 +1,7 @@
 #pragma once
 // Shared pieces of the clip and subsequence engines.
 
+#include <Eigen/Geometry>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -27,6 +28,11 @@ struct PreparedQuery {
   // Boxes of the query's 16-frame segments, and each segment's frame count.
   std::vector<double> segment_boxes;
   std::vector<int> segment_sizes;
+  // Angular: the segment boxes transposed, value r (lo[4] then hi[4]) of
+  // joint q at segment_boxes_t[(q * 8 + r) * segment_stride + s], for the
+  // clip box bound taken across segments (box_dots_across).
+  std::vector<double> segment_boxes_t;
+  std::size_t segment_stride = 0;
   // The prepared values component-major (value c of joint q at frame j at
   // component_major[(q * width + c) * stride + j]), for the per-joint stage.
   std::vector<double> component_major;
@@ -61,6 +67,16 @@ double clip_box_bound_total(const PreparedQuery& query, std::span<const double> 
 // position_distance_total over normalized quaternions / positions).
 double aligned_distance(const ClipView& library_clip, const ClipView& query,
                         std::span<const int> input_frame_of_target, DtwCost cost);
+
+// The clip's rotations normalized as PairScorer normalizes them, frame-major.
+std::vector<Eigen::Quaterniond> normalized_rotations(const ClipView& clip);
+// aligned_distance (angular) from the query's normalized_rotations (one
+// query frame per entry of input_frame_of_target), the library side built
+// in `scratch` (a search reuses both from clip to clip): the same values.
+double aligned_angular_distance(const ClipView& library_clip,
+                                std::span<const Eigen::Quaterniond> query_normalized,
+                                std::span<const int> input_frame_of_target,
+                                std::vector<Eigen::Quaterniond>& scratch);
 
 // The library clip aligned onto the query by DTW computed plainly (band,
 // the whole band's cells, the recursion): what clip_distance and
