@@ -185,36 +185,58 @@ double ClipEngine::ordering_key(int c, Workspace& work) {
   const std::span<const double> stored = library_segments(c, work);
   const auto library_segments_n = static_cast<std::ptrdiff_t>(stored.size() / per_segment);
   const std::size_t query_segments = prepared_.segment_sizes.size();
-  const bool angular = options_.by == DtwCost::kAngular;
-  double key = 0.0;
-  for (std::size_t s = 0; s < query_segments; ++s) {
+  const auto matched = [&](std::size_t s) {
     const auto t = std::min<std::ptrdiff_t>(
         library_segments_n - 1,
         static_cast<std::ptrdiff_t>((2 * s + 1) * library_segments_n / (2 * query_segments)));
-    const double* a = prepared_.segment_boxes.data() + per_segment * s;
-    const double* b = stored.data() + per_segment * static_cast<std::size_t>(t);
-    double segment = 0.0;
-    for (int q = 0; q < joints; ++q) {
-      const double* qa = a + per_joint * q;
-      const double* qb = b + per_joint * q;
-      if (angular) {
-        const double* xa = order_centres_.data() + (s * joints + q) * kCentreWidth;
+    return stored.data() + per_segment * static_cast<std::size_t>(t);
+  };
+  double key = 0.0;
+  if (options_.by == DtwCost::kAngular) {
+    // Every segment's and joint's dot and squared norms first, then their
+    // square roots and quotients in one vectorized pass (the scalar loop
+    // waited on each one's sqrt and division), summed in the same order.
+    const std::size_t count = query_segments * joints;
+    work.key_dot.resize(count);
+    work.key_norm.resize(count);
+    for (std::size_t s = 0; s < query_segments; ++s) {
+      const double* b = matched(s);
+      for (int q = 0; q < joints; ++q) {
+        const double* qb = b + per_joint * q;
+        const std::size_t k = s * joints + q;
+        const double* xa = order_centres_.data() + k * kCentreWidth;
         double dot = 0.0, nb = 0.0;
         for (int v = 0; v < 4; ++v) {
           const double y = qb[v] + qb[4 + v];
           dot += xa[v] * y;
           nb += y * y;
         }
-        const double norm = std::sqrt(xa[4] * nb);
-        segment += norm > 0.0 ? 1.0 - std::abs(dot) / norm : 1.0;
-      } else {
-        double sq = 0.0;
-        for (int v = 0; v < 3; ++v) {
-          const double x = 0.5 * (qa[v] + qa[3 + v] - qb[v] - qb[3 + v]);
-          sq += x * x;
-        }
-        segment += std::sqrt(sq);
+        work.key_dot[k] = dot;
+        work.key_norm[k] = xa[4] * nb;
       }
+    }
+    centre_distances(work.key_dot.data(), work.key_norm.data(), static_cast<int>(count),
+                     work.key_dot.data());
+    for (std::size_t s = 0; s < query_segments; ++s) {
+      double segment = 0.0;
+      for (int q = 0; q < joints; ++q) segment += work.key_dot[s * joints + q];
+      key += segment * prepared_.segment_sizes[s];
+    }
+    return key;
+  }
+  for (std::size_t s = 0; s < query_segments; ++s) {
+    const double* a = prepared_.segment_boxes.data() + per_segment * s;
+    const double* b = matched(s);
+    double segment = 0.0;
+    for (int q = 0; q < joints; ++q) {
+      const double* qa = a + per_joint * q;
+      const double* qb = b + per_joint * q;
+      double sq = 0.0;
+      for (int v = 0; v < 3; ++v) {
+        const double x = 0.5 * (qa[v] + qa[3 + v] - qb[v] - qb[3 + v]);
+        sq += x * x;
+      }
+      segment += std::sqrt(sq);
     }
     key += segment * prepared_.segment_sizes[s];
   }

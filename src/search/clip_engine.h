@@ -42,6 +42,7 @@ struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
       segments, segments_first, joint_best, u, block_best, row, path, cones;
   std::vector<float> bound_values_f, cones_f;
+  std::vector<double> key_dot, key_norm;    // ordering_key's per segment and joint
   std::vector<Eigen::Quaterniond> aligned;  // the DTW's library side of aligned_distance
   // Angular: the library frames [0, bound_rows) of bound_values (and
   // bound_values_f) are normalized; most candidates leave stage 4 after a

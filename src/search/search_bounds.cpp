@@ -88,8 +88,21 @@ namespace {
 template <int W>
 void merge_boxes_fixed(const double* boxes, int s0, int s1, int joints, double* out) {
   const std::size_t per = static_cast<std::size_t>(joints) * 2 * W;
-  std::copy(boxes + per * s0, boxes + per * (s0 + 1), out);
-  for (int s = s0 + 1; s <= s1; ++s) {
+  if (s1 <= s0) {
+    std::copy(boxes + per * s0, boxes + per * (s0 + 1), out);
+    return;
+  }
+  // The first two boxes merged straight into out (no copy of the first),
+  // the same operands in the same order as merging into a copy of it.
+  const double* first = boxes + per * s0;
+  const double* second = first + per;
+  for (std::size_t k = 0; k < per; k += 2 * W) {
+    for (int c = 0; c < W; ++c) {
+      out[k + c] = first[k + c] < second[k + c] ? first[k + c] : second[k + c];
+      out[k + W + c] = first[k + W + c] > second[k + W + c] ? first[k + W + c] : second[k + W + c];
+    }
+  }
+  for (int s = s0 + 2; s <= s1; ++s) {
     const double* b = boxes + per * s;
     for (int q = 0; q < joints; ++q) {
       double* o = out + static_cast<std::size_t>(q) * 2 * W;
@@ -198,6 +211,17 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void box_dots_acros
       low += v < w ? v : w;
     }
     out[s] = high > -low ? high : -low;
+  }
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void centre_distances(
+    const double* dot, const double* norm_sq, int count, double* out) {
+  for (int k = 0; k < count; ++k) {
+    const double norm = std::sqrt(norm_sq[k]);
+    // The quotient taken unconditionally (a select, not a branch, so that
+    // the loop vectorizes); where norm is 0 it is discarded.
+    const double term = 1.0 - std::fabs(dot[k]) / norm;
+    out[k] = norm > 0.0 ? term : 1.0;
   }
 }
 

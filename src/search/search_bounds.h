@@ -95,6 +95,11 @@ inline double box_box_dot(const double* a, const double* b) {
 // products, maxima and sums in the same order, vectorized across boxes.
 void box_dots_across(const double* a, std::size_t stride, int count, const double* b, double* out);
 
+// out[k] = norm_sq[k] > 0 ? 1 - |dot[k]| / sqrt(norm_sq[k]) : 1 (ordering_key's
+// centre distance), vectorized; correctly rounded as the scalar expression.
+// out may be dot.
+void centre_distances(const double* dot, const double* norm_sq, int count, double* out);
+
 // Sum over k < count of box_box_bound(a + k a_step, b + k b_step, cost),
 // the angles in one vectorized pass (angle_bounds); `scratch` holds count
 // doubles.
