@@ -64,8 +64,11 @@ double ClipEngine::segment_bound(int c, const BandGeometry& g, Workspace& work) 
     work.u.resize(segments * joints);
     for (std::size_t s = 0; s < segments; ++s) {
       merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
-      box_dots_joints(prepared_.segment_boxes.data() + per_segment * s, work.box.data(), joints,
-                      work.u.data() + s * joints);
+      for (int q = 0; q < joints; ++q) {
+        work.u[s * joints + q] =
+            box_box_dot(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
+                        work.box.data() + per_joint * q);
+      }
     }
     angle_bounds(work.u.data(), static_cast<int>(segments * joints), work.u.data());
     for (std::size_t s = 0; s < segments; ++s) {

@@ -86,8 +86,7 @@ namespace {
 // merge_boxes with the width known at compile time, so that each joint's lo
 // and hi halves are one vector min and one vector max.
 template <int W>
-__attribute__((always_inline)) inline void merge_boxes_fixed(const double* boxes, int s0, int s1,
-                                                             int joints, double* out) {
+void merge_boxes_fixed(const double* boxes, int s0, int s1, int joints, double* out) {
   const std::size_t per = static_cast<std::size_t>(joints) * 2 * W;
   if (s1 <= s0) {
     std::copy(boxes + per * s0, boxes + per * (s0 + 1), out);
@@ -118,13 +117,7 @@ __attribute__((always_inline)) inline void merge_boxes_fixed(const double* boxes
 
 }  // namespace
 
-// Cloned per instruction set: the minima and maxima are exact, so every
-// build gives the same boxes; the wide ones take a joint's box in one or
-// two registers.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void merge_boxes(const double* boxes,
-                                                                              int s0, int s1,
-                                                                              int joints, int width,
-                                                                              double* out) {
+void merge_boxes(const double* boxes, int s0, int s1, int joints, int width, double* out) {
   if (width == 4) return merge_boxes_fixed<4>(boxes, s0, s1, joints, out);
   if (width == 3) return merge_boxes_fixed<3>(boxes, s0, s1, joints, out);
   const std::size_t per = static_cast<std::size_t>(joints) * 2 * width;
@@ -196,13 +189,6 @@ double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std
   double sum = 0.0;
   for (int k = 0; k < count; ++k) sum += scratch[k];
   return sum;
-}
-
-__attribute__((target_clones("avx512f", "avx2", "default"))) void box_dots_joints(const double* a,
-                                                                                  const double* b,
-                                                                                  int joints,
-                                                                                  double* out) {
-  for (int q = 0; q < joints; ++q) out[q] = box_box_dot(a + 8 * q, b + 8 * q);
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void box_dots_across(

@@ -90,10 +90,6 @@ inline double box_box_dot(const double* a, const double* b) {
   return high > -low ? high : -low;
 }
 
-// out[q] = box_box_dot(a + 8 q, b + 8 q) for q < joints (cloned per
-// instruction set; the same values).
-void box_dots_joints(const double* a, const double* b, int joints, double* out);
-
 // out[s] = box_box_dot(box s of a, b) for s < count, box s of `a` stored
 // transposed (value r of its lo[4], hi[4] at a[r * stride + s]): the same
 // products, maxima and sums in the same order, vectorized across boxes.

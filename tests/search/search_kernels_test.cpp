@@ -84,18 +84,6 @@ TEST(SearchKernels, DotsAcrossSegmentsAreTheBoxBoxDots) {
   }
 }
 
-TEST(SearchKernels, DotsAcrossJointsAreTheBoxBoxDots) {
-  std::mt19937_64 rng(10);
-  for (const int joints : {1, 5, 8, 19}) {
-    const std::vector<double> a = random_segment_boxes(rng, 1, joints, 4);
-    const std::vector<double> b = random_segment_boxes(rng, 1, joints, 4);
-    std::vector<double> out(joints, -1.0);
-    detail::box_dots_joints(a.data(), b.data(), joints, out.data());
-    for (int q = 0; q < joints; ++q)
-      ASSERT_EQ(out[q], detail::box_box_dot(a.data() + 8 * q, b.data() + 8 * q)) << joints << q;
-  }
-}
-
 TEST(SearchKernels, ClipBoxBoundIsTheSumOfItsAngles) {
   std::mt19937_64 rng(7);
   for (const int frames : {5, 16, 17, 100, 161}) {
