@@ -39,6 +39,24 @@ void sum_open_columns(Workspace& work, int n) {
   for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
 }
 
+// The columns whose last band row is i close: each keeps the larger of the
+// stages' bound before and this pass's column minimum, added to `closed`.
+// Returns the abandoning bound after row i (the closed columns or the
+// monotone path through them, whichever is larger, plus the open columns'
+// suffix), or -1 when no column closed at this row.
+double close_row_columns(const BandGeometry& g, int i, int n, int& next_column, double& closed,
+                         Workspace& work) {
+  const int before = next_column;
+  while (next_column < n && g.row_hi[next_column] <= i) {
+    double& bound = work.column_bound[next_column];
+    bound = std::max(bound, work.column_min[next_column]);
+    closed += bound;
+    ++next_column;
+  }
+  if (next_column == before) return -1.0;
+  return std::max(closed, work.path[next_column - 1]) + work.suffix[next_column];
+}
+
 // The per-block buffers of the per-joint stages (cones, stage 4).
 void size_joint_blocks(Workspace& work, int joints) {
   work.block_best.resize(static_cast<std::size_t>(joints) * kJointBlock);
@@ -112,18 +130,8 @@ CheapCells position_cell_minima(const ClipView& clip, const BandGeometry& g,
                             work.bound_magnitude + work.query_magnitude, work.row.data());
     take_band_row(i, lo, hi, work.row.data(), work.column_bound.data(), work.column_min.data(),
                   work.path.data());
-    const int before = next_column;
-    while (next_column < n && g.row_hi[next_column] <= i) {
-      double& bound = work.column_bound[next_column];
-      bound = std::max(bound, work.column_min[next_column]);
-      closed += bound;
-      ++next_column;
-    }
-    if (next_column != before &&
-        (std::max(closed, work.path[next_column - 1]) + work.suffix[next_column]) * scale >
-            top.threshold()) {
-      return CheapCells::kPruned;
-    }
+    const double partial = close_row_columns(g, i, n, next_column, closed, work);
+    if (partial >= 0.0 && partial * scale > top.threshold()) return CheapCells::kPruned;
   }
   work.path_total = work.path[n - 1];
   return work.path_total * scale > top.threshold() ? CheapCells::kPruned : CheapCells::kPassed;
@@ -486,18 +494,8 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
                            work.row.data());
     take_band_row(i, lo, hi, work.row.data() + lo, work.column_bound.data(), work.column_min.data(),
                   work.path.data());
-    const int before = next_column;
-    while (next_column < n && g.row_hi[next_column] <= i) {
-      double& bound = work.column_bound[next_column];
-      bound = std::max(bound, work.column_min[next_column]);
-      closed += bound;
-      ++next_column;
-    }
-    if (top && next_column != before &&
-        (std::max(closed, work.path[next_column - 1]) + work.suffix[next_column]) * scale_ >
-            top->threshold()) {
-      return false;
-    }
+    const double partial = close_row_columns(g, i, n, next_column, closed, work);
+    if (top && partial >= 0.0 && partial * scale_ > top->threshold()) return false;
   }
   work.path_total = work.path[n - 1];
   return !top || work.path_total * scale_ <= top->threshold();

@@ -197,18 +197,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void box_dots_acros
     double high = 0.0;
     double low = 0.0;
     for (int c = 0; c < 4; ++c) {
-      const double lo = a[c * stride + s];
-      const double hi = a[(4 + c) * stride + s];
-      const double p0 = lo * b[c];
-      const double p1 = lo * b[4 + c];
-      const double p2 = hi * b[c];
-      const double p3 = hi * b[4 + c];
-      const double x = p0 > p1 ? p0 : p1;
-      const double y = p2 > p3 ? p2 : p3;
-      const double v = p0 < p1 ? p0 : p1;
-      const double w = p2 < p3 ? p2 : p3;
-      high += x > y ? x : y;
-      low += v < w ? v : w;
+      add_interval_product(a[c * stride + s], a[(4 + c) * stride + s], b[c], b[4 + c], high, low);
     }
     out[s] = high > -low ? high : -low;
   }

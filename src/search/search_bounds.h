@@ -72,21 +72,27 @@ double box_box_bound(const double* a, const double* b, DtwCost cost);
 
 // The |dot| bound u of box_box_bound (angular), before the angle: for every
 // p in box a and r in box b (lo[4] then hi[4] each), |p.r| <= u.
+// Adds to [low, high] the range of x y over x in [a_lo, a_hi], y in [b_lo,
+// b_hi] (the least and largest of the four corner products). Selects, not
+// std::min/max, so that loops over it vectorize.
+inline void add_interval_product(double a_lo, double a_hi, double b_lo, double b_hi, double& high,
+                                 double& low) {
+  const double p0 = a_lo * b_lo;
+  const double p1 = a_lo * b_hi;
+  const double p2 = a_hi * b_lo;
+  const double p3 = a_hi * b_hi;
+  const double x = p0 > p1 ? p0 : p1;
+  const double y = p2 > p3 ? p2 : p3;
+  const double v = p0 < p1 ? p0 : p1;
+  const double w = p2 < p3 ? p2 : p3;
+  high += x > y ? x : y;
+  low += v < w ? v : w;
+}
+
 inline double box_box_dot(const double* a, const double* b) {
   double high = 0.0;
   double low = 0.0;
-  for (int c = 0; c < 4; ++c) {
-    const double p0 = a[c] * b[c];
-    const double p1 = a[c] * b[4 + c];
-    const double p2 = a[4 + c] * b[c];
-    const double p3 = a[4 + c] * b[4 + c];
-    const double x = p0 > p1 ? p0 : p1;
-    const double y = p2 > p3 ? p2 : p3;
-    const double v = p0 < p1 ? p0 : p1;
-    const double w = p2 < p3 ? p2 : p3;
-    high += x > y ? x : y;
-    low += v < w ? v : w;
-  }
+  for (int c = 0; c < 4; ++c) add_interval_product(a[c], a[4 + c], b[c], b[4 + c], high, low);
   return high > -low ? high : -low;
 }
 

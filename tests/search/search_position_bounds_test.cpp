@@ -12,6 +12,7 @@
 #include <optional>
 #include <random>
 
+#include "band_columns.h"
 #include "motionsim/core/error.h"
 #include "motionsim/search/search.h"
 #include "search/search_bounds.h"
@@ -89,13 +90,7 @@ TEST(PositionBounds, FloatBlockBoundNeverExceedsTheExactMinimumAndIsTight) {
     const std::vector<float> columns = query_floats(query, n, joints, stride);
     const std::vector<float> library_f(library.begin(), library.end());
     const double magnitude = largest_component(library) + largest_component(query);
-    std::vector<int> row_lo(n, m), row_hi(n, -1);
-    for (int i = 0; i < m; ++i) {
-      for (int j = geometry.lo[i]; j <= geometry.hi[i]; ++j) {
-        row_lo[j] = std::min(row_lo[j], i);
-        row_hi[j] = std::max(row_hi[j], i);
-      }
-    }
+    const auto [row_lo, row_hi] = testing::band_columns(geometry, m, n);
     std::vector<double> fast(static_cast<std::size_t>(joints) * detail::kJointBlock);
     std::vector<double> portable(fast.size());
     double sums[detail::kJointBlock];

@@ -9,6 +9,7 @@
 #include <optional>
 #include <random>
 
+#include "band_columns.h"
 #include "motionsim/core/error.h"
 #include "motionsim/distance/distance.h"
 #include "motionsim/metrics/pair_scorer.h"
@@ -256,13 +257,7 @@ TEST(SearchBounds, FloatJointBestIsWithinItsSlack) {
     view.positions = positions;
     const detail::PreparedQuery prepared(view, DtwCost::kAngular);
     std::vector<float> library_f(library.begin(), library.end());
-    std::vector<int> row_lo(n, m), row_hi(n, -1);
-    for (int i = 0; i < m; ++i) {
-      for (int j = geometry.lo[i]; j <= geometry.hi[i]; ++j) {
-        row_lo[j] = std::min(row_lo[j], i);
-        row_hi[j] = std::max(row_hi[j], i);
-      }
-    }
+    const auto [row_lo, row_hi] = testing::band_columns(geometry, m, n);
     std::vector<double> fast(static_cast<std::size_t>(joints) * detail::kJointBlock);
     std::vector<double> portable(fast.size());
     for (int j0 = 0; j0 < n; j0 += detail::kJointBlock) {
