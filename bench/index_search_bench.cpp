@@ -396,10 +396,16 @@ int main(int argc, char** argv) try {
       for (std::size_t s = 0; s < stage.size(); ++s)
         stage[s] += static_cast<double>(r->stats.pruned[s].count) / rs.size();
     }
-    std::printf("%-20s %3zu %7.2f %7.2f %8.1f %6.1f %6.1f %7.2f %6.1f %5.0f ", cls.c_str(),
-                rs.size(), quantile(t, 0.5), quantile(t, 0.95), quantile(b, 0.5), quantile(x, 0.5),
-                *std::min_element(x.begin(), x.end()), quantile(cpu, 0.5), quantile(xcpu, 0.5),
-                quantile(dtw, 0.5));
+    if (args.pruned_only) {  // no brute force: its columns and the speed-ups left blank
+      std::printf("%-20s %3zu %7.2f %7.2f %8s %6s %6s %7.2f %6s %5.0f ", cls.c_str(), rs.size(),
+                  quantile(t, 0.5), quantile(t, 0.95), "-", "-", "-", quantile(cpu, 0.5), "-",
+                  quantile(dtw, 0.5));
+    } else {
+      std::printf("%-20s %3zu %7.2f %7.2f %8.1f %6.1f %6.1f %7.2f %6.1f %5.0f ", cls.c_str(),
+                  rs.size(), quantile(t, 0.5), quantile(t, 0.95), quantile(b, 0.5),
+                  quantile(x, 0.5), *std::min_element(x.begin(), x.end()), quantile(cpu, 0.5),
+                  quantile(xcpu, 0.5), quantile(dtw, 0.5));
+    }
     for (std::size_t s = 0; s < stage.size(); ++s)
       std::printf(" %s %.0f", rs.front()->stats.pruned[s].bound.c_str(), stage[s]);
     std::printf("\n");
@@ -427,7 +433,10 @@ int main(int argc, char** argv) try {
       std::printf("\n");
     }
   }
-  std::printf("\nresults identical to the brute force: %s\n", all_identical ? "yes" : "NO");
+  std::printf("\nresults identical to the brute force: %s\n", args.pruned_only
+                                                                  ? "not compared (--pruned-only)"
+                                                              : all_identical ? "yes"
+                                                                              : "NO");
   return all_identical ? 0 : 1;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "index_search_bench: %s\n", e.what());
