@@ -237,8 +237,9 @@ class ClipEngine {
                                              std::span<const double> cones, Workspace& work,
                                              TopK* top);
 
-  // The clip's values for the per-joint stage (fast normalization). Angular:
-  // only sized here, the rows normalized on demand by normalize_rows().
+  // The clip's values for the per-joint stages, only sized here: filled on
+  // demand, a few rows ahead of the stage that reads them (angular:
+  // normalize_rows(); positions: their float copy).
   void bound_values(const ClipView& clip, Workspace& work) const;
   // Angular: library frames [0, rows) of work.bound_values normalized (and
   // of work.bound_values_f when `as_float`).
