@@ -2,7 +2,6 @@
 
 #include "search/clip_engine.h"
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -58,6 +57,11 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band) {
     g.qseg_hi.push_back(hi);
   }
   return g;
+}
+
+Workspace& thread_workspace() {
+  thread_local Workspace work;
+  return work;
 }
 
 ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
@@ -121,7 +125,6 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
   std::vector<double> first_bound(candidates.size(), 0.0);
   std::atomic<std::int64_t> pruned[kStageCount] = {};
   std::atomic<std::int64_t> computed{0};
-  tbb::enumerable_thread_specific<Workspace> workspaces;
 
   std::vector<double> order_key(candidates.size(), 0.0);
   run_in_arena(options_.threads, [&] {
@@ -134,7 +137,7 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
                                  clip_box(library_.clip(c), library_.summaries(c, options_.by),
                                           options_.by, scratch)) *
             scale_;
-        order_key[k] = ordering_key(c, workspaces.local());
+        order_key[k] = ordering_key(c, thread_workspace());
       });
     }
     // Candidates in order of a cheap estimate of their distance (ties:
@@ -151,7 +154,7 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
     std::atomic<std::size_t> next{0};
     const int workers = tbb::this_task_arena::max_concurrency();
     tbb::parallel_for(0, workers, [&](int) {
-      Workspace& work = workspaces.local();
+      Workspace& work = thread_workspace();
       for (;;) {
         const std::size_t r = next.fetch_add(1, std::memory_order_relaxed);
         if (r >= order.size()) break;

@@ -37,7 +37,9 @@ struct BandGeometry {
 // (usable = false when no path fits the band).
 BandGeometry make_geometry(int m, int n, std::optional<double> band);
 
-// Per-thread scratch, reused from candidate to candidate.
+// Per-thread scratch, reused from candidate to candidate and from query to
+// query (thread_workspace): nothing in it belongs to one query, each stage
+// sizes or resets what it reads.
 struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
       segments, segments_first, joint_best, u, block_best, row, path, cones;
@@ -49,15 +51,16 @@ struct Workspace {
   // block or two, having read only the rows of its first windows.
   int bound_rows = 0;
   double path_total = 0.0;  // stage 5's monotone path bound, in cost units
-  // Positions: the query's prepared values as float, component-major with
-  // row stride query_stride_f (a multiple of kJointBlock), made once per
-  // thread, and its largest |component|; the library clip's largest
-  // |component| over its rows [0, bound_rows) of bound_values_f.
-  std::vector<float> query_f;
-  std::size_t query_stride_f = 0;
-  double query_magnitude = 0.0;
+  // Positions: the library clip's largest |component| over its rows
+  // [0, bound_rows) of bound_values_f (the query's is PreparedQuery's).
   double bound_magnitude = 0.0;
 };
+
+// The calling thread's workspace. It outlives the query, so that a process
+// answering many queries (the server, a Python Index, --queries-from-index)
+// does not fault in fresh buffers for every one: it keeps the largest
+// buffers a query of this thread has needed.
+Workspace& thread_workspace();
 
 struct Ranked {
   double distance;

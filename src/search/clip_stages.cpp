@@ -1,7 +1,6 @@
 // The stages of clip mode's cascade (docs/search.md, "Clip mode: the lower
 // bounds"), each on one candidate.
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -63,26 +62,6 @@ void size_joint_blocks(Workspace& work, int joints) {
   work.u.resize(static_cast<std::size_t>(joints) * kJointBlock);
 }
 
-// Positions: the query's float copy for stage 4 (once per thread), from
-// the component-major doubles, and its largest |component|.
-void prepare_query_float(const PreparedQuery& prepared, Workspace& work) {
-  if (!work.query_f.empty()) return;
-  const std::size_t values = static_cast<std::size_t>(prepared.joints) * prepared.width;
-  const std::size_t stride =
-      (static_cast<std::size_t>(prepared.frames) + kJointBlock - 1) / kJointBlock * kJointBlock;
-  work.query_stride_f = stride;
-  work.query_f.assign(stride * values, 0.0f);
-  double magnitude = 0.0;
-  for (std::size_t v = 0; v < values; ++v) {
-    for (int j = 0; j < prepared.frames; ++j) {
-      const double x = prepared.component_major[v * prepared.stride + j];
-      work.query_f[v * stride + j] = static_cast<float>(x);
-      magnitude = std::max(magnitude, std::fabs(x));
-    }
-  }
-  work.query_magnitude = magnitude;
-}
-
 // Positions: library frames [0, rows) of the clip as float in
 // bound_values_f, and bound_magnitude their largest |component|.
 void position_rows(const ClipView& clip, int rows, Workspace& work) {
@@ -105,9 +84,8 @@ enum class CheapCells { kUnavailable, kPassed, kPruned };
 CheapCells position_cell_minima(const ClipView& clip, const BandGeometry& g,
                                 const PreparedQuery& prepared, double scale, const TopK& top,
                                 Workspace& work) {
-  prepare_query_float(prepared, work);
   // Rows stage 4 converted may already be too large (it then took the double rows).
-  if (work.query_magnitude > kFloatPositionLimit || work.bound_magnitude > kFloatPositionLimit)
+  if (prepared.magnitude > kFloatPositionLimit || work.bound_magnitude > kFloatPositionLimit)
     return CheapCells::kUnavailable;
   const int n = prepared.frames;
   const int joints = prepared.joints;
@@ -126,8 +104,8 @@ CheapCells position_cell_minima(const ClipView& clip, const BandGeometry& g,
       if (work.bound_magnitude > kFloatPositionLimit) return CheapCells::kUnavailable;
     }
     position_cell_bound_row(work.bound_values_f.data() + static_cast<std::size_t>(i) * components,
-                            work.query_f.data(), work.query_stride_f, joints, lo, hi,
-                            work.bound_magnitude + work.query_magnitude, work.row.data());
+                            prepared.component_major_f.data(), prepared.stride_f, joints, lo, hi,
+                            work.bound_magnitude + prepared.magnitude, work.row.data());
     take_band_row(i, lo, hi, work.row.data(), work.column_bound.data(), work.column_min.data(),
                   work.path.data());
     const double partial = close_row_columns(g, i, n, next_column, closed, work);
@@ -380,8 +358,7 @@ bool ClipEngine::joint_minima(const ClipView& clip, const BandGeometry& g, Works
   // a time, each lowered by the float copies' margin before it is summed;
   // abandons after each block. Coordinates too large for float squares
   // take the double rows below.
-  prepare_query_float(prepared_, work);
-  if (work.query_magnitude <= kFloatPositionLimit) {
+  if (prepared_.magnitude <= kFloatPositionLimit) {
     const int n = query_.frame_count;
     const int joints = prepared_.joints;
     sum_open_columns(work, n);
@@ -393,11 +370,11 @@ bool ClipEngine::joint_minima(const ClipView& clip, const BandGeometry& g, Works
       const int count = std::min(kJointBlock, n - j0);
       position_rows(clip, g.row_hi[j0 + count - 1] + 1, work);
       if (work.bound_magnitude > kFloatPositionLimit) break;
-      position_best_block(work.bound_values_f.data(), joints, work.query_f.data(),
-                          work.query_stride_f, j0, count, g.row_lo[j0], g.row_hi[j0 + count - 1],
+      position_best_block(work.bound_values_f.data(), joints, prepared_.component_major_f.data(),
+                          prepared_.stride_f, j0, count, g.row_lo[j0], g.row_hi[j0 + count - 1],
                           g.band.lo.data(), g.band.hi.data(), work.block_best.data());
       position_block_bounds(work.block_best.data(), joints,
-                            work.bound_magnitude + work.query_magnitude, sums);
+                            work.bound_magnitude + prepared_.magnitude, sums);
       for (int k = 0; k < count; ++k) {
         double& bound = work.column_bound[j0 + k];
         bound = std::max(bound, sums[k]);

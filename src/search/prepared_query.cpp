@@ -41,14 +41,13 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
           prepared[static_cast<std::size_t>(j) * joints * width + v];
     }
   }
-  if (c == DtwCost::kAngular) {
-    stride_f = (static_cast<std::size_t>(frames) + kJointBlock - 1) / kJointBlock * kJointBlock;
-    component_major_f.assign(stride_f * joints * width, 0.0f);
-    for (int v = 0; v < joints * width; ++v) {
-      for (int j = 0; j < frames; ++j) {
-        component_major_f[static_cast<std::size_t>(v) * stride_f + j] =
-            static_cast<float>(component_major[static_cast<std::size_t>(v) * stride + j]);
-      }
+  stride_f = (static_cast<std::size_t>(frames) + kJointBlock - 1) / kJointBlock * kJointBlock;
+  component_major_f.assign(stride_f * joints * width, 0.0f);
+  for (int v = 0; v < joints * width; ++v) {
+    for (int j = 0; j < frames; ++j) {
+      const double x = component_major[static_cast<std::size_t>(v) * stride + j];
+      component_major_f[static_cast<std::size_t>(v) * stride_f + j] = static_cast<float>(x);
+      magnitude = std::max(magnitude, std::fabs(x));
     }
   }
 }

@@ -37,10 +37,12 @@ struct PreparedQuery {
   // component_major[(q * width + c) * stride + j]), for the per-joint stage.
   std::vector<double> component_major;
   std::size_t stride = 0;
-  // The same as float (angular only), row stride stride_f, for the
-  // single-precision per-joint stage.
+  // The same as float, row stride stride_f (a multiple of kJointBlock,
+  // zero-padded), for the single-precision stages, and the largest
+  // |component| (the float copies' margin for positions).
   std::vector<float> component_major_f;
   std::size_t stride_f = 0;
+  double magnitude = 0.0;
 };
 
 // A stored summary when it has the expected size, else nothing (the caller
