@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <type_traits>
 
 #include "motionsim/core/error.h"
 #include "search/band_cell_costs.h"
@@ -62,6 +63,25 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band) {
 Workspace& thread_workspace() {
   thread_local Workspace work;
   return work;
+}
+
+void release_large_buffers(Workspace& work) {
+  // Kept between queries only up to this size each: a query of long clips
+  // without a band can need gigabytes of cells, which a server must not
+  // hold while idle; buffers this large cost far more to fill than to map.
+  constexpr std::size_t kKeptBytes = std::size_t{16} << 20;
+  const auto release = [](auto& buffer) {
+    if (buffer.capacity() * sizeof(buffer[0]) > kKeptBytes)
+      std::decay_t<decltype(buffer)>().swap(buffer);
+  };
+  for (auto* b :
+       {&work.prepared, &work.bound_values, &work.cells, &work.column_min, &work.column_bound,
+        &work.suffix, &work.box, &work.segments, &work.segments_first, &work.joint_best, &work.u,
+        &work.block_best, &work.row, &work.path, &work.cones, &work.key_dot, &work.key_norm})
+    release(*b);
+  release(work.bound_values_f);
+  release(work.cones_f);
+  release(work.aligned);
 }
 
 ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
@@ -173,6 +193,7 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
         ++computed;
         top.offer(distance, c);
       }
+      release_large_buffers(work);
     });
   });
   for (int s = 0; s < kStageCount; ++s) stats.pruned.push_back({kStageNames[s], pruned[s].load()});

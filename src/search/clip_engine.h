@@ -61,6 +61,8 @@ struct Workspace {
 // does not fault in fresh buffers for every one: it keeps the largest
 // buffers a query of this thread has needed.
 Workspace& thread_workspace();
+// Frees the workspace's buffers above 16 MB (each worker, after a query).
+void release_large_buffers(Workspace& work);
 
 struct Ranked {
   double distance;
