@@ -65,23 +65,18 @@ Workspace& thread_workspace() {
   return work;
 }
 
-void release_large_buffers(Workspace& work) {
-  // Kept between queries only up to this size each: a query of long clips
-  // without a band can need gigabytes of cells, which a server must not
-  // hold while idle; buffers this large cost far more to fill than to map.
-  constexpr std::size_t kKeptBytes = std::size_t{16} << 20;
-  const auto release = [](auto& buffer) {
-    if (buffer.capacity() * sizeof(buffer[0]) > kKeptBytes)
+void Workspace::release_buffers_above(std::size_t bytes) {
+  const auto release = [bytes](auto& buffer) {
+    if (buffer.capacity() * sizeof(buffer[0]) > bytes)
       std::decay_t<decltype(buffer)>().swap(buffer);
   };
   for (auto* b :
-       {&work.prepared, &work.bound_values, &work.cells, &work.column_min, &work.column_bound,
-        &work.suffix, &work.box, &work.segments, &work.segments_first, &work.joint_best, &work.u,
-        &work.block_best, &work.row, &work.path, &work.cones, &work.key_dot, &work.key_norm})
+       {&prepared, &bound_values, &cells, &column_min, &column_bound, &suffix, &box, &segments,
+        &segments_first, &joint_best, &u, &block_best, &row, &path, &cones, &key_dot, &key_norm})
     release(*b);
-  release(work.bound_values_f);
-  release(work.cones_f);
-  release(work.aligned);
+  release(bound_values_f);
+  release(cones_f);
+  release(aligned);
 }
 
 ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
@@ -193,7 +188,9 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
         ++computed;
         top.offer(distance, c);
       }
-      release_large_buffers(work);
+      // Kept between queries only up to 16 MB each; buffers this large cost
+      // far more to fill than to map.
+      work.release_buffers_above(std::size_t{16} << 20);
     });
   });
   for (int s = 0; s < kStageCount; ++s) stats.pruned.push_back({kStageNames[s], pruned[s].load()});

@@ -54,6 +54,11 @@ struct Workspace {
   // Positions: the library clip's largest |component| over its rows
   // [0, bound_rows) of bound_values_f (the query's is PreparedQuery's).
   double bound_magnitude = 0.0;
+
+  // Frees every buffer above `bytes` (each worker, after a query: a query of
+  // long clips without a band can need gigabytes of cells, which a server
+  // must not hold while idle). A new buffer above goes in its list too.
+  void release_buffers_above(std::size_t bytes);
 };
 
 // The calling thread's workspace. It outlives the query, so that a process
@@ -61,8 +66,6 @@ struct Workspace {
 // does not fault in fresh buffers for every one: it keeps the largest
 // buffers a query of this thread has needed.
 Workspace& thread_workspace();
-// Frees the workspace's buffers above 16 MB (each worker, after a query).
-void release_large_buffers(Workspace& work);
 
 struct Ranked {
   double distance;

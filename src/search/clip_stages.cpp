@@ -38,6 +38,14 @@ void sum_open_columns(Workspace& work, int n) {
   for (int j = n - 1; j >= 0; --j) work.suffix[j] = work.suffix[j + 1] + work.column_bound[j];
 }
 
+// A pass over the band's rows (stage 5): every column's minimum and the
+// monotone path start at +inf, the open columns' suffix from the stages before.
+void start_row_pass(Workspace& work, int n) {
+  work.column_min.assign(n, kInf);
+  work.path.assign(n, kInf);
+  sum_open_columns(work, n);
+}
+
 // The columns whose last band row is i close: each keeps the larger of the
 // stages' bound before and this pass's column minimum, added to `closed`.
 // Returns the abandoning bound after row i (the closed columns or the
@@ -90,10 +98,8 @@ CheapCells position_cell_minima(const ClipView& clip, const BandGeometry& g,
   const int n = prepared.frames;
   const int joints = prepared.joints;
   const std::size_t components = 3 * static_cast<std::size_t>(joints);
-  work.column_min.assign(n, kInf);
-  sum_open_columns(work, n);
+  start_row_pass(work, n);
   work.row.resize(n);
-  work.path.assign(n, kInf);
   double closed = 0.0;
   int next_column = 0;
   for (int i = 0; i < clip.frame_count; ++i) {
@@ -455,10 +461,8 @@ bool ClipEngine::cell_bound_minima(const ClipView& clip, const BandGeometry& g, 
   const int n = query_.frame_count;
   const int joints = prepared_.joints;
   const std::size_t components = static_cast<std::size_t>(prepared_.width) * joints;
-  work.column_min.assign(n, kInf);
-  sum_open_columns(work, n);
+  start_row_pass(work, n);
   work.row.assign(n, kInf);
-  work.path.assign(n, kInf);
   double closed = 0.0;
   int next_column = 0;
   for (int i = 0; i < clip.frame_count; ++i) {
@@ -495,11 +499,7 @@ bool ClipEngine::fill_cells(int c, const BandGeometry& g, Workspace& work, TopK*
     if (cheap == CheapCells::kPassed) top = nullptr;
   }
   work.cells.resize(static_cast<std::size_t>(g.band.cells));
-  if (top) {
-    work.column_min.assign(n, kInf);
-    work.path.assign(n, kInf);
-    sum_open_columns(work, n);
-  }
+  if (top) start_row_pass(work, n);
   double closed = 0.0;  // sum of the final column terms so far
   int next_column = 0;  // first column not yet final
   for (int i = 0; i < clip.frame_count; ++i) {
