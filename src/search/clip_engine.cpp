@@ -136,6 +136,10 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
     candidates.push_back(c);
   }
   stats.candidates = static_cast<std::int64_t>(candidates.size());
+  // The threshold stays +inf until `capacity` distances are known, so when
+  // every candidate is kept (a shortlist as large as the library) no bound
+  // can prune and computing them would only cost.
+  prune_ = options_.prune && capacity < candidates.size();
   TopK top(capacity);
   std::vector<double> first_bound(candidates.size(), 0.0);
   std::atomic<std::int64_t> pruned[kStageCount] = {};
@@ -143,7 +147,7 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
 
   std::vector<double> order_key(candidates.size(), 0.0);
   run_in_arena(options_.threads, [&] {
-    if (options_.prune) {
+    if (prune_) {
       tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
         const int c = candidates[k];
         thread_local std::vector<double> scratch;
@@ -175,7 +179,7 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
         if (r >= order.size()) break;
         const std::size_t k = order[r];
         const int c = candidates[k];
-        if (options_.prune && first_bound[k] > top.threshold()) {
+        if (prune_ && first_bound[k] > top.threshold()) {
           ++pruned[kClipBox];
           continue;
         }
@@ -318,7 +322,7 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
   const ClipView& clip = library_.clip(c);
   const BandGeometry& g = geometry_.at(clip.frame_count);
   double envelope = -1.0;
-  if (options_.prune) {
+  if (prune_) {
     if (segment_bound(c, g, work) > top.threshold()) {
       out_stage = kSegmentBox;
       return kInf;

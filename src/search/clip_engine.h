@@ -299,6 +299,7 @@ class ClipEngine {
   // keep_alignments: per clip, its path once its DTW was computed (each
   // clip is evaluated by one thread, once, so its slot needs no lock).
   bool keep_alignments_ = false;
+  bool prune_ = true;  // options.prune, unless no bound can prune (run)
   std::vector<std::vector<int>> kept_alignments_;
 };
 
