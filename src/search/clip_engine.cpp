@@ -249,10 +249,12 @@ double ClipEngine::ordering_key(int c, Workspace& work) {
     }
     return key;
   }
+  // The centres' squared distances first, their roots in one pass.
+  const std::size_t count = query_segments * joints;
+  work.key_dot.resize(count);
   for (std::size_t s = 0; s < query_segments; ++s) {
     const double* a = prepared_.segment_boxes.data() + per_segment * s;
     const double* b = matched(s);
-    double segment = 0.0;
     for (int q = 0; q < joints; ++q) {
       const double* qa = a + per_joint * q;
       const double* qb = b + per_joint * q;
@@ -261,8 +263,13 @@ double ClipEngine::ordering_key(int c, Workspace& work) {
         const double x = 0.5 * (qa[v] + qa[3 + v] - qb[v] - qb[3 + v]);
         sq += x * x;
       }
-      segment += std::sqrt(sq);
+      work.key_dot[s * joints + q] = sq;
     }
+  }
+  square_roots(work.key_dot.data(), static_cast<int>(count), work.key_dot.data());
+  for (std::size_t s = 0; s < query_segments; ++s) {
+    double segment = 0.0;
+    for (int q = 0; q < joints; ++q) segment += work.key_dot[s * joints + q];
     key += segment * prepared_.segment_sizes[s];
   }
   return key;

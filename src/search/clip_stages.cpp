@@ -155,11 +155,21 @@ double ClipEngine::segment_bound(int c, const BandGeometry& g, Workspace& work) 
     }
     return total * scale_;
   }
+  // Every segment's and joint's squared gap, then their roots in one pass
+  // (box_pairs_bound per segment: the same sums in the same order).
+  work.u.resize(segments * joints);
   for (std::size_t s = 0; s < segments; ++s) {
     merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
-    const double segment =
-        box_pairs_bound(prepared_.segment_boxes.data() + per_segment * s, per_joint,
-                        work.box.data(), per_joint, joints, options_.by, work.u.data());
+    for (int q = 0; q < joints; ++q) {
+      work.u[s * joints + q] =
+          box_gap_sq(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
+                     work.box.data() + per_joint * q);
+    }
+  }
+  square_roots(work.u.data(), static_cast<int>(segments * joints), work.u.data());
+  for (std::size_t s = 0; s < segments; ++s) {
+    double segment = 0.0;
+    for (int q = 0; q < joints; ++q) segment += work.u[s * joints + q];
     set_segment_columns(s, segment, work);
     total += segment * prepared_.segment_sizes[s];
   }
@@ -183,7 +193,7 @@ bool ClipEngine::envelope_bound(int c, const BandGeometry& g, Workspace& work, T
   work.box.resize(per_segment);
   const bool angular = options_.by == DtwCost::kAngular;
   constexpr int kBlock = 32;
-  if (angular) work.u.resize(static_cast<std::size_t>(kBlock) * joints);
+  work.u.resize(static_cast<std::size_t>(kBlock) * joints);
   // Column 0's exact cell first.
   std::vector<double>& first = work.segments_first;
   first.resize(static_cast<std::size_t>(width) * joints);
@@ -205,26 +215,30 @@ bool ClipEngine::envelope_bound(int c, const BandGeometry& g, Workspace& work, T
         last_hi = g.seg_hi[j];
         merge_boxes(stored.data(), last_lo, last_hi, joints, width, work.box.data());
       }
+      // Each joint's |dot| bound (angular) or squared gap (positions);
+      // their angles or roots for the whole block in one pass below.
       const double* value =
           prepared_.prepared.data() + static_cast<std::size_t>(j) * joints * width;
-      if (!angular) {
-        double& bound = work.column_bound[j];
-        bound = std::max(bound, joints_box_bound(value, work.box.data(), joints, options_.by));
-        continue;
-      }
-      for (int q = 0; q < joints; ++q) {
-        work.u[static_cast<std::size_t>(k) * joints + q] =
-            dot_box_bound(value + 4 * q, work.box.data() + 8 * q);
+      double* u = work.u.data() + static_cast<std::size_t>(k) * joints;
+      if (angular) {
+        for (int q = 0; q < joints; ++q)
+          u[q] = dot_box_bound(value + 4 * q, work.box.data() + 8 * q);
+      } else {
+        for (int q = 0; q < joints; ++q)
+          u[q] = value_gap_sq(value + 3 * q, work.box.data() + 6 * q);
       }
     }
     if (angular) {
       angle_bounds(work.u.data(), count * joints, work.u.data());
-      for (int k = 0; k < count; ++k) {
-        double sum = 0.0;
-        for (int q = 0; q < joints; ++q) sum += work.u[static_cast<std::size_t>(k) * joints + q];
-        double& bound = work.column_bound[j0 + k];
-        bound = std::max(bound, sum);
-      }
+    } else {
+      square_roots(work.u.data(), count * joints, work.u.data());
+    }
+    // Summed in joint order, as joints_box_bound.
+    for (int k = 0; k < count; ++k) {
+      double sum = 0.0;
+      for (int q = 0; q < joints; ++q) sum += work.u[static_cast<std::size_t>(k) * joints + q];
+      double& bound = work.column_bound[j0 + k];
+      bound = std::max(bound, sum);
     }
     if (j0 == 0) work.column_bound[0] = std::max(work.column_bound[0], cell0);
     for (int k = 0; k < count; ++k) closed += work.column_bound[j0 + k];

@@ -100,12 +100,22 @@ double clip_box_bound_total(const PreparedQuery& query, std::span<const double> 
     }
     return total;
   }
-  scratch.resize(static_cast<std::size_t>(query.joints));
+  // Every segment's and joint's squared gap, then their roots in one pass
+  // (box_pairs_bound per segment: the same sums in the same order).
+  const std::size_t segments = query.segment_sizes.size();
+  const std::size_t joints = static_cast<std::size_t>(query.joints);
+  scratch.resize(segments * joints);
+  for (std::size_t s = 0; s < segments; ++s) {
+    for (std::size_t q = 0; q < joints; ++q) {
+      scratch[s * joints + q] = box_gap_sq(
+          query.segment_boxes.data() + per_segment * s + per_joint * q, box.data() + per_joint * q);
+    }
+  }
+  square_roots(scratch.data(), static_cast<int>(segments * joints), scratch.data());
   double total = 0.0;
-  for (std::size_t s = 0; s < query.segment_sizes.size(); ++s) {
-    const double segment =
-        box_pairs_bound(query.segment_boxes.data() + per_segment * s, per_joint, box.data(),
-                        per_joint, query.joints, query.cost, scratch.data());
+  for (std::size_t s = 0; s < segments; ++s) {
+    double segment = 0.0;
+    for (std::size_t q = 0; q < joints; ++q) segment += scratch[s * joints + q];
     total += segment * query.segment_sizes[s];
   }
   return total;

@@ -159,29 +159,21 @@ double value_box_bound(const double* value, const double* box, DtwCost cost) {
     }
     return angle_bound(std::max(high, -low));
   }
-  double sum = 0.0;
-  for (int c = 0; c < 3; ++c) {
-    const double gap = std::max({0.0, box[c] - value[c], value[c] - box[3 + c]});
-    sum += gap * gap;
-  }
-  return std::sqrt(sum);
+  return std::sqrt(value_gap_sq(value, box));
 }
 
 double box_box_bound(const double* a, const double* b, DtwCost cost) {
   if (cost == DtwCost::kAngular) return angle_bound(box_box_dot(a, b));
-  double sum = 0.0;
-  for (int c = 0; c < 3; ++c) {
-    const double gap = std::max({0.0, a[c] - b[3 + c], b[c] - a[3 + c]});
-    sum += gap * gap;
-  }
-  return std::sqrt(sum);
+  return std::sqrt(box_gap_sq(a, b));
 }
 
 double box_pairs_bound(const double* a, std::size_t a_step, const double* b, std::size_t b_step,
                        int count, DtwCost cost, double* scratch) {
   if (cost != DtwCost::kAngular) {
+    for (int k = 0; k < count; ++k) scratch[k] = box_gap_sq(a + a_step * k, b + b_step * k);
+    square_roots(scratch, count, scratch);
     double sum = 0.0;
-    for (int k = 0; k < count; ++k) sum += box_box_bound(a + a_step * k, b + b_step * k, cost);
+    for (int k = 0; k < count; ++k) sum += scratch[k];
     return sum;
   }
   for (int k = 0; k < count; ++k) scratch[k] = box_box_dot(a + a_step * k, b + b_step * k);
@@ -201,6 +193,12 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void box_dots_acros
     }
     out[s] = high > -low ? high : -low;
   }
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void square_roots(const double* in,
+                                                                               int count,
+                                                                               double* out) {
+  for (int i = 0; i < count; ++i) out[i] = std::sqrt(in[i]);
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void centre_distances(
@@ -237,20 +235,25 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void normalize_for_
 }
 
 double joints_box_bound(const double* values, const double* boxes, int joints, DtwCost cost) {
-  if (cost == DtwCost::kPosition) {
-    double sum = 0.0;
-    for (int q = 0; q < joints; ++q) sum += value_box_bound(values + 3 * q, boxes + 6 * q, cost);
-    return sum;
-  }
-  // The joints' |dot| bounds a batch at a time, their angles in one pass.
+  // The joints' bounds a batch at a time: the |dot| bounds (angular) or
+  // squared gaps (positions), then their angles or roots in one pass.
   constexpr int kMaxBatch = 64;
   double u[kMaxBatch];
   double sum = 0.0;
+  const bool angular = cost == DtwCost::kAngular;
+  const int width = angular ? 4 : 3;
   for (int first = 0; first < joints; first += kMaxBatch) {
     const int count = std::min(kMaxBatch, joints - first);
-    for (int k = 0; k < count; ++k)
-      u[k] = dot_box_bound(values + 4 * (first + k), boxes + 8 * (first + k));
-    angle_bounds(u, count, u);
+    for (int k = 0; k < count; ++k) {
+      const double* value = values + static_cast<std::size_t>(width) * (first + k);
+      const double* box = boxes + static_cast<std::size_t>(2 * width) * (first + k);
+      u[k] = angular ? dot_box_bound(value, box) : value_gap_sq(value, box);
+    }
+    if (angular) {
+      angle_bounds(u, count, u);
+    } else {
+      square_roots(u, count, u);
+    }
     for (int k = 0; k < count; ++k) sum += u[k];
   }
   return sum;

@@ -6,9 +6,14 @@
 // cost reads (prepare_cost_input): 2 * width doubles per joint, width 4
 // (normalized quaternion, Eigen order) or 3 (root-relative position).
 
+#include <algorithm>
 #include <span>
 #include <string>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "motionsim/search/clip_features.h"
 #include "motionsim/warp/dynamic_time_warp.h"
@@ -69,6 +74,45 @@ inline constexpr double kRelativeSlack = 1e-12;
 double value_box_bound(const double* value, const double* box, DtwCost cost);
 // Lower bound of one joint's term for any value of box `a` against any of box `b`.
 double box_box_bound(const double* a, const double* b, DtwCost cost);
+
+// max(below, above, 0) (0 also for a NaN), without a branch: written as
+// comparisons, the compiler makes the zero a branch, which the position
+// bounds mispredict about every other time.
+inline double gap_of(double below, double above) {
+#if defined(__SSE2__)
+  const __m128d larger = _mm_max_sd(_mm_set_sd(below), _mm_set_sd(above));
+  return _mm_cvtsd_f64(_mm_max_sd(larger, _mm_setzero_pd()));
+#else
+  return std::max({0.0, below, above});
+#endif
+}
+
+// Positions: the squared least distance between box a and box b (lo[3] then
+// hi[3] each), sum over c of max(0, a_lo - b_hi, b_lo - a_hi)^2 in c order:
+// box_box_bound is its square root.
+inline double box_gap_sq(const double* a, const double* b) {
+  double sum = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const double gap = gap_of(a[c] - b[3 + c], b[c] - a[3 + c]);
+    sum += gap * gap;
+  }
+  return sum;
+}
+// Positions: the squared distance from a value to a box (lo[3], hi[3]):
+// value_box_bound is its square root.
+inline double value_gap_sq(const double* value, const double* box) {
+  double sum = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const double gap = gap_of(box[c] - value[c], value[c] - box[3 + c]);
+    sum += gap * gap;
+  }
+  return sum;
+}
+// out[i] = std::sqrt(in[i]) for i < count, vectorized (correctly rounded,
+// so the same values); out may be in. The position bounds take their
+// squared sums first and their roots in one pass: a root per joint, each
+// waited on, cost more than the sums.
+void square_roots(const double* in, int count, double* out);
 
 // The |dot| bound u of box_box_bound (angular), before the angle: for every
 // p in box a and r in box b (lo[4] then hi[4] each), |p.r| <= u.

@@ -13,28 +13,61 @@ namespace {
 // (two bits: the outcomes of the two comparisons, see dtw_kernel.h).
 constexpr double kBytesPerCell = 0.25;
 
-std::int64_t floor_div(std::int64_t a, std::int64_t b) {  // b > 0
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
-std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
+// The column ranges of rows 0, 1, ... for half-width w: row i keeps
+// [ceil(c_i) - w, floor(c_i) + w] clamped to the matrix, c_i = i (n-1) /
+// (m-1) the rescaled diagonal, by exact integer arithmetic so that rows
+// agree on every machine. The quotient and remainder of c_i advance by
+// those of (n-1) / (m-1), so that a row costs no division (make_dtw_band
+// runs once per library length and query).
+class RowRanges {
+ public:
+  RowRanges(int rows, int cols, std::int64_t w)
+      : den_(rows - 1),
+        cols_(cols),
+        w_(w),
+        step_q_((cols - 1) / den_),
+        step_r_((cols - 1) % den_) {}
+  // The range of the current row, then on to the next.
+  void next(int& out_lo, int& out_hi) {
+    const std::int64_t ceil = q_ + (r_ != 0 ? 1 : 0);
+    out_lo = static_cast<int>(std::max<std::int64_t>(0, ceil - w_));
+    out_hi = static_cast<int>(std::min<std::int64_t>(cols_ - 1, q_ + w_));
+    q_ += step_q_;
+    r_ += step_r_;
+    if (r_ >= den_) {
+      r_ -= den_;
+      ++q_;
+    }
+  }
 
-// Column range of row i for half-width w, by exact integer arithmetic on the
-// rescaled diagonal i * (n-1) / (m-1) so rows agree on every machine.
-void row_range(int i, int rows, int cols, std::int64_t w, int& out_lo, int& out_hi) {
-  const std::int64_t den = rows - 1;
-  const std::int64_t centre = static_cast<std::int64_t>(i) * (cols - 1);
-  out_lo = static_cast<int>(std::max<std::int64_t>(0, ceil_div(centre - w * den, den)));
-  out_hi = static_cast<int>(std::min<std::int64_t>(cols - 1, floor_div(centre + w * den, den)));
-}
+ private:
+  std::int64_t den_;
+  std::int64_t cols_;
+  std::int64_t w_;
+  std::int64_t step_q_;
+  std::int64_t step_r_;
+  std::int64_t q_ = 0;
+  std::int64_t r_ = 0;
+};
 
 // A monotone path can step from row i-1 to row i only if row i starts at
 // most one column after row i-1 ends.
+bool rows_connect(const int* lo, const int* hi, int rows) {
+  for (int i = 0; i < rows; ++i) {
+    if (lo[i] > hi[i]) return false;
+    if (i > 0 && lo[i] > hi[i - 1] + 1) return false;
+  }
+  return true;
+}
+
 bool band_connects(int rows, int cols, std::int64_t w) {
+  if (rows == 1 || cols == 1) return true;  // kept whole
+  RowRanges ranges(rows, cols, w);
   int prev_hi = 0;
   for (int i = 0; i < rows; ++i) {
     int lo = 0;
     int hi = 0;
-    row_range(i, rows, cols, w, lo, hi);
+    ranges.next(lo, hi);
     if (lo > hi) return false;
     if (i > 0 && lo > prev_hi + 1) return false;
     prev_hi = hi;
@@ -103,7 +136,16 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
     out.half_width = static_cast<int>(w);
   }
   const bool whole = rows == 1 || cols == 1;
-  if (!whole && band && !band_connects(rows, cols, w)) {
+  out.lo.resize(static_cast<std::size_t>(rows));
+  out.hi.resize(static_cast<std::size_t>(rows));
+  if (whole || w >= longer) {
+    std::fill(out.lo.begin(), out.lo.end(), 0);
+    std::fill(out.hi.begin(), out.hi.end(), cols - 1);
+  } else {
+    RowRanges ranges(rows, cols, w);
+    for (int i = 0; i < rows; ++i) ranges.next(out.lo[i], out.hi[i]);
+  }
+  if (!whole && band && !rows_connect(out.lo.data(), out.hi.data(), rows)) {
     const std::int64_t need = minimal_connecting_width(rows, cols);
     throw_invalid_field(
         "band", "DTW band " + suggest_fraction(*band, false) + " (half-width " + std::to_string(w) +
@@ -111,17 +153,9 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
                     dims(rows, cols) + "; use a band of " +
                     suggest_fraction(static_cast<double>(need) / longer, true) + " or wider");
   }
-  out.lo.resize(static_cast<std::size_t>(rows));
-  out.hi.resize(static_cast<std::size_t>(rows));
   out.offset.resize(static_cast<std::size_t>(rows));
   std::int64_t total = 0;
   for (int i = 0; i < rows; ++i) {
-    if (whole || w >= longer) {
-      out.lo[i] = 0;
-      out.hi[i] = cols - 1;
-    } else {
-      row_range(i, rows, cols, w, out.lo[i], out.hi[i]);
-    }
     out.offset[i] = total;
     total += out.hi[i] - out.lo[i] + 1;
   }

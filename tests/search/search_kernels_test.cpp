@@ -114,6 +114,101 @@ TEST(SearchKernels, ClipBoxBoundIsTheSumOfItsAngles) {
   }
 }
 
+// The position box bounds as session 4 computed them: per joint, the gaps
+// max(0, ...) of the three coordinates squared and summed in order, then
+// the square root (the plain formula, written out here).
+double plain_box_box(const double* a, const double* b) {
+  double sum = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const double gap = std::max({0.0, a[c] - b[3 + c], b[c] - a[3 + c]});
+    sum += gap * gap;
+  }
+  return std::sqrt(sum);
+}
+double plain_value_box(const double* v, const double* box) {
+  double sum = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const double gap = std::max({0.0, box[c] - v[c], v[c] - box[3 + c]});
+    sum += gap * gap;
+  }
+  return std::sqrt(sum);
+}
+
+TEST(SearchKernels, PositionBoxBoundsAreThePlainFormula) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (const int joints : {1, 3, 8, 13, 70}) {
+    // Boxes that overlap in some coordinates and not in others (so that
+    // both the zero and the gap of every coordinate occur), and values
+    // inside, on and outside them.
+    std::vector<double> a(6 * joints), b(6 * joints), v(3 * joints);
+    for (int q = 0; q < joints; ++q) {
+      for (int c = 0; c < 3; ++c) {
+        const double a_lo = normal(rng), b_lo = normal(rng);
+        a[6 * q + c] = a_lo;
+        a[6 * q + 3 + c] = a_lo + std::abs(normal(rng));
+        b[6 * q + c] = b_lo;
+        b[6 * q + 3 + c] = q % 4 == 0 ? b_lo : b_lo + std::abs(normal(rng));
+        v[3 * q + c] = q % 5 == 0 ? a_lo : normal(rng);
+      }
+    }
+    double pairs = 0.0;
+    double values = 0.0;
+    for (int q = 0; q < joints; ++q) {
+      const double expected = plain_box_box(&a[6 * q], &b[6 * q]);
+      ASSERT_EQ(detail::box_box_bound(&a[6 * q], &b[6 * q], DtwCost::kPosition), expected);
+      ASSERT_EQ(std::sqrt(detail::box_gap_sq(&a[6 * q], &b[6 * q])), expected);
+      const double to_value = plain_value_box(&v[3 * q], &a[6 * q]);
+      ASSERT_EQ(detail::value_box_bound(&v[3 * q], &a[6 * q], DtwCost::kPosition), to_value);
+      pairs += expected;
+      values += to_value;
+    }
+    std::vector<double> scratch(joints);
+    EXPECT_EQ(detail::box_pairs_bound(a.data(), 6, b.data(), 6, joints, DtwCost::kPosition,
+                                      scratch.data()),
+              pairs)
+        << joints;
+    EXPECT_EQ(detail::joints_box_bound(v.data(), a.data(), joints, DtwCost::kPosition), values)
+        << joints;
+    EXPECT_GT(pairs, 0.0);
+  }
+}
+
+TEST(SearchKernels, SquareRootsAreStdSqrt) {
+  std::mt19937_64 rng(12);
+  std::exponential_distribution<double> positive(1.0);
+  for (const int count : {1, 7, 8, 9, 64, 1001}) {
+    std::vector<double> in(count), out(count);
+    for (int k = 0; k < count; ++k)
+      in[k] = k % 7 == 0 ? 0.0 : positive(rng) * std::pow(10.0, k % 13 - 6);
+    detail::square_roots(in.data(), count, out.data());
+    for (int k = 0; k < count; ++k) ASSERT_EQ(out[k], std::sqrt(in[k])) << count << " " << k;
+    detail::square_roots(in.data(), count, in.data());  // in place
+    EXPECT_EQ(in, out);
+  }
+}
+
+TEST(SearchKernels, PositionClipBoxBoundIsTheSumOfItsJoints) {
+  std::mt19937_64 rng(13);
+  for (const int frames : {5, 16, 17, 100, 161}) {
+    const int joints = 5;
+    const ClipFeatures query = random_clip(rng, frames, joints, "q");
+    const ClipFeatures clip = random_clip(rng, 50, joints, "c", 0.2);
+    const detail::PreparedQuery prepared(query.view(), DtwCost::kPosition);
+    const std::vector<double> box =
+        detail::clip_box(clip.view(), ClipSummaries{}, DtwCost::kPosition);
+    double expected = 0.0;
+    for (std::size_t s = 0; s < prepared.segment_sizes.size(); ++s) {
+      double segment = 0.0;
+      for (int q = 0; q < joints; ++q)
+        segment +=
+            plain_box_box(prepared.segment_boxes.data() + (s * joints + q) * 6, box.data() + 6 * q);
+      expected += segment * prepared.segment_sizes[s];
+    }
+    EXPECT_EQ(detail::clip_box_bound_total(prepared, box), expected) << frames;
+  }
+}
+
 TEST(SearchKernels, CentreDistancesAreTheScalarFormula) {
   std::mt19937_64 rng(8);
   std::normal_distribution<double> normal(0.0, 1.0);

@@ -3,6 +3,7 @@ motionsim_add_test(warp
   dtw_kernel_test.cpp
   dtw_strip_kernel_test.cpp
   dtw_cost_test.cpp
+  dtw_band_test.cpp
   dynamic_time_warp_test.cpp
   apply_time_warp_test.cpp
   uniform_time_warp_test.cpp
