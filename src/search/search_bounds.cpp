@@ -15,20 +15,29 @@
 
 #include "motionsim/core/error.h"
 #include "warp/dtw_cost.h"
-#include "warp/fast_acos.h"
 
 namespace motionsim::detail {
 namespace {
 
-constexpr double kAngularScale = 2.0 / std::numbers::pi;
+// (4/pi) shrunk by kBoxAngleShrink, which covers the few roundings of
+// box_angle_bound (each below 2^-53 relative).
+constexpr double kBoxAngleScale = (4.0 / std::numbers::pi) * (1.0 - kBoxAngleShrink);
 
-// (2/pi) acos(min(1, u + slack)), lowered by the acos error: never above the
-// angle of any pair whose |dot| is at most u (docs/search.md).
-double angle_bound(double u) {
-  const double x = std::min(1.0, u + kDotSlack);
-  const double angle = kAngularScale * fast_acos_unit(x) - 4e-15;
-  return angle > 0.0 ? angle : 0.0;
+// A lower bound of (2/pi) acos(min(1, u + slack)), so never above the angle
+// of any pair whose |dot| is at most u: with z = (1 - x) / 2, (2/pi) acos x =
+// (4/pi) asin(sqrt z) >= (4/pi) sqrt(z) (1 + z/6 + 3 z^2/40), asin's Taylor
+// series truncated (it has no negative term; docs/search.md, column_minima).
+// A square root and three multiply-adds where acos takes a degree-11
+// polynomial and two branches' selects; at most 0.8% below the angle (at
+// |dot| = 0), far less at the small angles that decide a search.
+inline double box_angle_bound(double u) {
+  const double sum = u + kDotSlack;
+  const double x = sum > 1.0 ? 1.0 : sum;
+  const double z = 0.5 - 0.5 * x;
+  return kBoxAngleScale * std::sqrt(z) * (1.0 + z * (1.0 / 6.0 + z * (3.0 / 40.0)));
 }
+
+double angle_bound(double u) { return box_angle_bound(u); }
 
 }  // namespace
 
@@ -215,11 +224,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void centre_distanc
 __attribute__((target_clones("avx512f", "avx2", "default"))) void angle_bounds(const double* u,
                                                                                int count,
                                                                                double* out) {
-  for (int i = 0; i < count; ++i) {
-    const double x = u[i] + kDotSlack;
-    const double angle = kAngularScale * fast_acos_unit(x > 1.0 ? 1.0 : x) - 4e-15;
-    out[i] = angle > 0.0 ? angle : 0.0;
-  }
+  for (int i = 0; i < count; ++i) out[i] = box_angle_bound(u[i]);
 }
 
 __attribute__((target_clones("avx512f", "avx2", "default"))) void normalize_for_bounds(

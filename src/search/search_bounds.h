@@ -66,6 +66,9 @@ inline constexpr double kDotSlack = 1e-14;
 // What a computed fast_acos cell cost may exceed a true angle term by, per
 // joint, in eq. 1 units: (2 / pi) sqrt(2 kDotSlack) and the acos error.
 inline constexpr double kAngularCellSlack = 1e-7;
+// What the box stages' angle bound (angle_bounds) is shrunk by: its
+// roundings, relative (docs/search.md, "Floating point").
+inline constexpr double kBoxAngleShrink = 1e-12;
 // Final relative shrink of every bound (summation order of both sides).
 inline constexpr double kRelativeSlack = 1e-12;
 
@@ -167,7 +170,9 @@ void normalize_for_bounds(const double* wxyz, std::size_t count, double* out);
 // Sum over `joints` of value_box_bound(values + q * width, boxes + q * 2 * width).
 double joints_box_bound(const double* values, const double* boxes, int joints, DtwCost cost);
 
-// out[i] = the angular bound of |dot| <= u[i] (as value_box_bound), vectorized.
+// out[i] = the angular bound of |dot| <= u[i] (as value_box_bound: a lower
+// bound of (2/pi) acos(min(1, u[i] + kDotSlack)) by asin's truncated series),
+// vectorized.
 void angle_bounds(const double* u, int count, double* out);
 
 // The per-joint stage: for one prepared library frame and query columns

@@ -209,6 +209,43 @@ TEST(SearchKernels, PositionClipBoxBoundIsTheSumOfItsJoints) {
   }
 }
 
+// The box stages' angle bound (asin's truncated series) against acos in
+// long double: never above (2/pi) acos(min(1, u + kDotSlack)), within 0.8%
+// of it at |dot| = 0 and within 1e-4 of it (relative) below 60 degrees of
+// rotation, and the same value in the vectorized pass and the scalar one.
+TEST(SearchKernels, BoxAngleBoundIsBelowTheAngleAndClose) {
+  std::vector<double> u;
+  for (int k = 0; k <= 20000; ++k) u.push_back(k / 20000.0);
+  for (int k = 1; k <= 200; ++k) u.push_back(1.0 - std::ldexp(1.0, -k / 4));  // near 1
+  u.push_back(1.0 - 1e-14);
+  u.push_back(1.0 + 1e-9);  // rounded above 1: clamped
+  std::vector<double> bounds(u.size());
+  detail::angle_bounds(u.data(), static_cast<int>(u.size()), bounds.data());
+  const long double two_over_pi = 2.0L / 3.141592653589793238462643383279503L;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    // x as the bound computes it, u + kDotSlack rounded to double (that
+    // rounding, below 2^-53, is inside the slack's margin over the dots'
+    // few-ulp errors).
+    const long double x = std::min(1.0, u[k] + detail::kDotSlack);
+    const long double angle = two_over_pi * std::acos(x);
+    ASSERT_LE(static_cast<long double>(bounds[k]), angle) << u[k];
+    ASSERT_GE(bounds[k], 0.0);
+    ASSERT_GE(static_cast<long double>(bounds[k]), angle * (1.0L - 0.008L)) << u[k];
+    // Within 1e-4 where the angle of the quaternions' dot is below 60
+    // degrees of rotation (|dot| above cos 30 degrees).
+    if (x > 0.8660254L) {
+      ASSERT_GE(static_cast<long double>(bounds[k]), angle * (1.0L - 1e-4L)) << u[k];
+    }
+    // The scalar bound (value_box_bound's) agrees to an ulp or two (the
+    // vectorized build may fuse multiply-adds).
+    const double value[4] = {1.0, 0.0, 0.0, 0.0};
+    const double box[8] = {u[k], 0.0, 0.0, 0.0, u[k], 0.0, 0.0, 0.0};
+    if (u[k] <= 1.0) {
+      ASSERT_NEAR(detail::value_box_bound(value, box, DtwCost::kAngular), bounds[k], 1e-15) << u[k];
+    }
+  }
+}
+
 TEST(SearchKernels, CentreDistancesAreTheScalarFormula) {
   std::mt19937_64 rng(8);
   std::normal_distribution<double> normal(0.0, 1.0);
