@@ -17,48 +17,13 @@
 
 namespace motionsim::detail::clip_mode {
 
-BandGeometry make_geometry(int m, int n, std::optional<double> band) {
-  BandGeometry g;
-  try {
-    g.band = make_dtw_band(m, n, band, DtwOptions{}.max_cells);
-  } catch (const Error&) {
-    return g;  // no path inside the band, or too many cells: the clip is skipped
-  }
-  g.usable = true;
-  // The band's row ends never decrease and every column is in some row (the
-  // band connects (0, 0) to (m-1, n-1)), so column j's rows are an interval:
-  // from the first row whose hi reaches j to the last row whose lo is at
-  // most j. Two pointers, O(m + n) instead of a pass over every cell.
-  g.row_lo.assign(n, m);
-  g.row_hi.assign(n, -1);
-  int first_row = 0;
-  int last_row = 0;
-  for (int j = 0; j < n; ++j) {
-    while (first_row < m && g.band.hi[first_row] < j) ++first_row;
-    while (last_row + 1 < m && g.band.lo[last_row + 1] <= j) ++last_row;
-    g.row_lo[j] = first_row;
-    g.row_hi[j] = last_row;
-  }
-  g.seg_lo.resize(n);
-  g.seg_hi.resize(n);
-  for (int j = 0; j < n; ++j) {
-    g.seg_lo[j] = g.row_lo[j] / kSegmentFrames;
-    g.seg_hi[j] = g.row_hi[j] / kSegmentFrames;
-  }
-  for (int s = 0; s < segment_count(n); ++s) {
-    const int first = s * kSegmentFrames;
-    const int last = std::min(n, first + kSegmentFrames) - 1;
-    int lo = m;
-    int hi = 0;
-    for (int j = first; j <= last; ++j) {
-      lo = std::min(lo, g.seg_lo[j]);
-      hi = std::max(hi, g.seg_hi[j]);
-    }
-    g.qseg_lo.push_back(lo);
-    g.qseg_hi.push_back(hi);
-  }
-  return g;
+namespace {
+std::vector<int> clip_lengths(const SearchLibrary& library) {
+  std::vector<int> lengths;
+  for (const ClipView& clip : library.clips()) lengths.push_back(clip.frame_count);
+  return lengths;
 }
+}  // namespace
 
 Workspace& thread_workspace() {
   thread_local Workspace work;
@@ -81,19 +46,11 @@ void Workspace::release_buffers_above(std::size_t bytes) {
 
 ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
                        const SearchOptions& options)
-    : query_(query), library_(library), options_(options), prepared_(query, options.by) {
-  // One band geometry per distinct library length (real libraries have
-  // hundreds), built in parallel in the caller's arena.
-  std::vector<int> lengths;
-  for (const ClipView& clip : library.clips()) lengths.push_back(clip.frame_count);
-  std::sort(lengths.begin(), lengths.end());
-  lengths.erase(std::unique(lengths.begin(), lengths.end()), lengths.end());
-  std::vector<BandGeometry> built(lengths.size());
-  tbb::parallel_for(std::size_t{0}, lengths.size(), [&](std::size_t l) {
-    built[l] = make_geometry(lengths[l], query.frame_count, options.band);
-  });
-  for (std::size_t l = 0; l < lengths.size(); ++l)
-    geometry_.emplace(lengths[l], std::move(built[l]));
+    : query_(query),
+      library_(library),
+      options_(options),
+      prepared_(query, options.by),
+      geometries_(clip_lengths(library), query.frame_count, options.band) {
   const int joints = query.joint_count;
   if (options.by == DtwCost::kAngular) {
     query_normalized_ = normalized_rotations(query);
@@ -129,7 +86,7 @@ std::vector<Ranked> ClipEngine::run(std::size_t capacity, SearchStats& stats) {
   }
   for (int c = 0; c < static_cast<int>(library_.size()); ++c) {
     if (excluded[c]) continue;
-    if (!geometry_.at(library_.clip(c).frame_count).usable) {
+    if (!geometries_.usable(library_.clip(c).frame_count)) {
       ++stats.skipped;
       continue;
     }
@@ -278,7 +235,7 @@ double ClipEngine::ordering_key(int c, Workspace& work) {
 std::vector<double> ClipEngine::bounds(int c) {
   Workspace work;
   const ClipView& clip = library_.clip(c);
-  const BandGeometry& g = geometry_.at(clip.frame_count);
+  const BandGeometry& g = geometries_.at(clip.frame_count);
   std::vector<double> out;
   out.push_back(clip_box_bound_total(
                     prepared_, clip_box(clip, library_.summaries(c, options_.by), options_.by)) *
@@ -319,7 +276,7 @@ std::vector<int> ClipEngine::alignment(int c) {
   if (keep_alignments_ && !kept_alignments_[c].empty()) return kept_alignments_[c];
   library_.features(c, options_.by);  // what the DTW reads, verified before it is read
   Workspace work;
-  const BandGeometry& g = geometry_.at(library_.clip(c).frame_count);
+  const BandGeometry& g = geometries_.at(library_.clip(c).frame_count);
   fill_cells(c, g, work, nullptr, nullptr);
   return run_dtw_on_cells(g, work).input_frame_of_target;
 }
@@ -327,7 +284,7 @@ std::vector<int> ClipEngine::alignment(int c) {
 double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage, bool probe,
                             bool cone_sample) {
   const ClipView& clip = library_.clip(c);
-  const BandGeometry& g = geometry_.at(clip.frame_count);
+  const BandGeometry& g = geometries_.at(clip.frame_count);
   double envelope = -1.0;
   if (prune_) {
     if (segment_bound(c, g, work) > top.threshold()) {

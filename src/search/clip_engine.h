@@ -13,29 +13,13 @@
 
 #include "motionsim/search/search.h"
 #include "motionsim/search/search_library.h"
+#include "search/band_geometries.h"
 #include "search/search_engine.h"
 #include "warp/dtw_band.h"
 
 namespace motionsim::detail::clip_mode {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Where the band lets each query frame meet the library clip, for one
-// library length: rows W(j) = [row_lo[j], row_hi[j]].
-struct BandGeometry {
-  bool usable = false;
-  DtwBand band;
-  std::vector<int> row_lo, row_hi;
-  // Library segments covering W(j), and groups of consecutive query frames
-  // with the same segment range.
-  std::vector<int> seg_lo, seg_hi;
-  // Library segments covering the windows of each query segment's frames.
-  std::vector<int> qseg_lo, qseg_hi;
-};
-
-// The geometry of a library clip of m frames against a query of n frames
-// (usable = false when no path fits the band).
-BandGeometry make_geometry(int m, int n, std::optional<double> band);
 
 // Per-thread scratch, reused from candidate to candidate and from query to
 // query (thread_workspace): nothing in it belongs to one query, each stage
@@ -291,7 +275,7 @@ class ClipEngine {
   static constexpr std::size_t kCentreWidth = 5;
   std::vector<double> order_centres_;
   std::vector<Eigen::Quaterniond> query_normalized_;  // angular: normalized_rotations(query)
-  std::map<int, BandGeometry> geometry_;
+  BandGeometries geometries_;
   double scale_ = 0.0;
   double cell_slack_ = 0.0;
   EnvelopeProbe probe_;

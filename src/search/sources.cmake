@@ -16,6 +16,7 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/search_cones.cpp
   src/search/search_position_bounds.cpp
   src/search/clip_search.cpp
+  src/search/band_geometries.cpp
   src/search/clip_engine.cpp
   src/search/clip_stages.cpp
   src/search/prepared_query.cpp
