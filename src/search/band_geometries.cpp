@@ -85,6 +85,14 @@ BandGeometries::BandGeometries(std::vector<int> lengths, int query_frames,
   std::sort(lengths_.begin(), lengths_.end());
   lengths_.erase(std::unique(lengths_.begin(), lengths_.end()), lengths_.end());
   slots_ = std::make_unique<Slot[]>(lengths_.size());
+  // A direct table from length to slot unless the lengths span more than
+  // 2^24 frames (a clip that long is over the cell limit anyway): then a
+  // binary search.
+  if (!lengths_.empty() && lengths_.back() - lengths_.front() < (1 << 24)) {
+    slot_by_length_.assign(static_cast<std::size_t>(lengths_.back() - lengths_.front()) + 1, -1);
+    for (std::size_t l = 0; l < lengths_.size(); ++l)
+      slot_by_length_[lengths_[l] - lengths_.front()] = static_cast<int>(l);
+  }
   for (std::size_t l = 0; l < lengths_.size(); ++l) {
     if (certainly_usable(lengths_[l], query_frames_, band_)) {
       slots_[l].usable = true;
@@ -95,16 +103,21 @@ BandGeometries::BandGeometries(std::vector<int> lengths, int query_frames,
 }
 
 std::size_t BandGeometries::slot_of(int length) const {
-  const auto it = std::lower_bound(lengths_.begin(), lengths_.end(), length);
-  if (it == lengths_.end() || *it != length)
-    throw_invalid_argument("search: no band geometry for a clip of " + std::to_string(length) +
-                           " frames");
-  return static_cast<std::size_t>(it - lengths_.begin());
+  if (!slot_by_length_.empty())
+    return static_cast<std::size_t>(slot_by_length_[length - lengths_.front()]);
+  return static_cast<std::size_t>(std::lower_bound(lengths_.begin(), lengths_.end(), length) -
+                                  lengths_.begin());
 }
 
 const BandGeometry& BandGeometries::at(int length) {
   Slot& slot = slots_[slot_of(length)];
-  std::call_once(slot.built, [&] { slot.geometry = make_geometry(length, query_frames_, band_); });
+  if (!slot.ready.load(std::memory_order_acquire)) {
+    const std::lock_guard<std::mutex> lock(slot.building);
+    if (!slot.ready.load(std::memory_order_relaxed)) {
+      slot.geometry = make_geometry(length, query_frames_, band_);
+      slot.ready.store(true, std::memory_order_release);
+    }
+  }
   return slot.geometry;
 }
 

@@ -4,6 +4,7 @@
 // length first needs one: a real library has hundreds of lengths, and most
 // belong only to clips the first bound prunes (docs/search.md, "Clip mode").
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -40,7 +41,8 @@ class BandGeometries {
   // `lengths`: the library's clip lengths, in any order, repeats allowed.
   BandGeometries(std::vector<int> lengths, int query_frames, std::optional<double> band);
 
-  // Whether a clip of `length` frames (one of the lengths) has a path
+  // Whether a clip of `length` frames (one of the lengths: any other is a
+  // caller's error, not checked here) has a path
   // inside the band; its geometry was built here only when the half-width
   // alone could not tell.
   bool usable(int length) const { return slots_[slot_of(length)].usable; }
@@ -50,14 +52,18 @@ class BandGeometries {
   const BandGeometry& at(int length);
 
  private:
+  // Built once under its mutex; `ready` (acquire) says it may be read
+  // without it.
   struct Slot {
-    std::once_flag built;
+    std::atomic<bool> ready{false};
+    std::mutex building;
     bool usable = false;
     BandGeometry geometry;
   };
   std::size_t slot_of(int length) const;
 
-  std::vector<int> lengths_;  // sorted, distinct
+  std::vector<int> lengths_;         // sorted, distinct
+  std::vector<int> slot_by_length_;  // length - shortest -> slot (-1: no clip has it)
   std::unique_ptr<Slot[]> slots_;
   int query_frames_;
   std::optional<double> band_;
