@@ -53,6 +53,7 @@ ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
       geometries_(clip_lengths(library), query.frame_count, options.band) {
   const int joints = query.joint_count;
   if (options.by == DtwCost::kAngular) {
+    keep_float_cones_ = cone_blocks_in_float() && library.count_search();
     query_normalized_ = normalized_rotations(query);
     // ordering_key's query side, the same sums in the same order once per
     // query instead of once per candidate: per segment and joint, the box
@@ -244,7 +245,7 @@ std::vector<double> ClipEngine::bounds(int c) {
   envelope_bound(c, g, work, nullptr);
   out.push_back(bound_of(work.column_bound));
   if (options_.by == DtwCost::kAngular) {
-    joint_cones(clip, g, library_cones(c, work, true), work, nullptr);
+    joint_cones(clip, g, library_cones(c, work, true), {}, work, nullptr);
   }
   out.push_back(bound_of(work.column_bound));  // positions: no cones, the envelope's
   prepared_values(clip, options_.by, work.prepared);
@@ -305,7 +306,10 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
     if (options_.by == DtwCost::kAngular && cone_gate_.use_cones()) {
       const std::span<const double> cones = library_cones(c, work, false);
       if (!cones.empty()) {
-        const bool pruned = !joint_cones(clip, g, cones, work, &top);
+        const std::span<const float> kept =
+            keep_float_cones_ ? library_.cones_as_floats(static_cast<std::size_t>(c))
+                              : std::span<const float>();
+        const bool pruned = !joint_cones(clip, g, cones, kept, work, &top);
         if (cone_sample) cone_gate_.record(pruned);
         if (pruned) {
           out_stage = kJointCones;

@@ -225,8 +225,10 @@ class ClipEngine {
   // terms that needs no clip data: most far clips leave here.
   void close_angle_block(Workspace& work, int joints, int j0, int count, double slack,
                          double& closed) const;
+  // `kept`: the library's float copy of `cones` (cones_as_floats), or empty.
   __attribute__((noinline)) bool joint_cones(const ClipView& clip, const BandGeometry& g,
-                                             std::span<const double> cones, Workspace& work,
+                                             std::span<const double> cones,
+                                             std::span<const float> kept, Workspace& work,
                                              TopK* top);
 
   // The clip's values for the per-joint stages, only sized here: filled on
@@ -284,6 +286,9 @@ class ClipEngine {
   // clip is evaluated by one thread, once, so its slot needs no lock).
   bool keep_alignments_ = false;
   bool prune_ = true;  // options.prune, unless no bound can prune (run)
+  // The cone stage reads the library's float copy of the cones (not on a
+  // library's first search, nor without AVX-512).
+  bool keep_float_cones_ = false;
   std::vector<std::vector<int>> kept_alignments_;
 };
 

@@ -307,7 +307,8 @@ void ClipEngine::close_angle_block(Workspace& work, int joints, int j0, int coun
 }
 
 bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
-                             std::span<const double> cones, Workspace& work, TopK* top) {
+                             std::span<const double> cones, std::span<const float> kept,
+                             Workspace& work, TopK* top) {
   const int n = query_.frame_count;
   const int joints = prepared_.joints;
   const int length = cone_frames(clip.fps);
@@ -316,7 +317,14 @@ bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
   const bool in_float = cone_blocks_in_float();
   const std::size_t per_cone = static_cast<std::size_t>(joints) * kConeWidth;
   std::size_t converted = 0;
-  if (in_float) work.cones_f.resize(cones.size());
+  // The library's float copy (kept from query to query), else one made here.
+  const bool have_kept = in_float && !kept.empty() && kept.size() == cones.size();
+  if (have_kept) {
+    converted = cones.size();
+  } else if (in_float) {
+    work.cones_f.resize(cones.size());
+  }
+  const float* cones_f = have_kept ? kept.data() : work.cones_f.data();
   sum_open_columns(work, n);
   size_joint_blocks(work, joints);
   double closed = 0.0;
@@ -328,7 +336,7 @@ bool ClipEngine::joint_cones(const ClipView& clip, const BandGeometry& g,
       for (; converted < needed; ++converted)
         work.cones_f[converted] = static_cast<float>(cones[converted]);
     }
-    cone_best_block(cones.data(), work.cones_f.data(), joints, prepared_.component_major.data(),
+    cone_best_block(cones.data(), cones_f, joints, prepared_.component_major.data(),
                     prepared_.stride, prepared_.component_major_f.data(), prepared_.stride_f, j0,
                     count, g.row_lo.data(), g.row_hi.data(), length, work.block_best.data());
     close_angle_block(work, joints, j0, count, 0.0, closed);

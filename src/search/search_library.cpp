@@ -7,6 +7,7 @@
 
 #include "motionsim/core/error.h"
 #include "motionsim/search/motion_index.h"
+#include "search/float_cone_cache.h"
 #include "search/search_bounds.h"
 
 namespace motionsim {
@@ -29,6 +30,7 @@ SearchLibrary::SearchLibrary(std::span<const ClipView> clips,
                            std::to_string(summaries.size()) + " for " +
                            std::to_string(clips.size()));
   }
+  cone_cache_ = std::make_shared<detail::FloatConeCache>(clips_);
 }
 
 SearchLibrary::SearchLibrary(const MotionIndex& index) : index_(&index) {
@@ -55,6 +57,7 @@ SearchLibrary::SearchLibrary(const MotionIndex& index) : index_(&index) {
   clips_ = views->clips;
   summaries_ = views->summaries;
   owned_ = std::move(views);
+  cone_cache_ = std::make_shared<detail::FloatConeCache>(clips_);
 }
 
 const ClipSummaries& SearchLibrary::summaries(std::size_t i) const {
@@ -104,6 +107,14 @@ void SearchLibrary::verify(std::size_t i, unsigned parts) const {
   if (index_) index_->verify_clip(offset_ + i, parts);
 }
 
+std::span<const float> SearchLibrary::cones_as_floats(std::size_t i) const {
+  const std::span<const double> cones = summaries(i, DtwCost::kAngular).rot_cone;
+  if (cones.empty()) return {};
+  return cone_cache_->get(offset_ + i, cones);
+}
+
+bool SearchLibrary::count_search() const { return cone_cache_->count_search(); }
+
 SearchLibrary SearchLibrary::slice(std::size_t begin, std::size_t end) const {
   if (begin > end || end > size()) {
     throw_invalid_argument("shard [" + std::to_string(begin) + ", " + std::to_string(end) +
@@ -111,6 +122,7 @@ SearchLibrary SearchLibrary::slice(std::size_t begin, std::size_t end) const {
   }
   SearchLibrary out;
   out.owned_ = owned_;
+  out.cone_cache_ = cone_cache_;
   out.clips_ = clips_.subspan(begin, end - begin);
   if (!summaries_.empty()) out.summaries_ = summaries_.subspan(begin, end - begin);
   out.index_ = index_;

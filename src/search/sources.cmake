@@ -10,6 +10,7 @@ list(APPEND MOTIONSIM_SOURCES
   src/search/index_add.cpp
   src/search/index_commit.cpp
   src/search/search_library.cpp
+  src/search/float_cone_cache.cpp
   src/search/search_summaries.cpp
   src/search/search_bounds.cpp
   src/search/search_cell_bounds.cpp

@@ -16,6 +16,9 @@
 namespace motionsim {
 
 class MotionIndex;
+namespace detail {
+class FloatConeCache;
+}
 
 // The search summaries of one clip (search_summaries, docs/search.md
 // "Summaries"); an empty span means absent: the engine computes it from the
@@ -59,6 +62,16 @@ class SearchLibrary {
   // (angular) or positions (position). Its other arrays are not to be read.
   const ClipView& features(std::size_t i, DtwCost cost) const;
 
+  // Clip i's joint cones (summaries(i, angular).rot_cone) as floats, which
+  // they are: converted the first time and kept while this library (or a
+  // slice of it) lives, for the single-precision cone stage. Empty when the
+  // clip has no stored cones, or while another thread converts them.
+  std::span<const float> cones_as_floats(std::size_t i) const;
+  // Counts an angular search of this library (or a slice of it) and says
+  // whether it is not the first: the engine reads cones_as_floats only then
+  // (a single query would pay for a copy it never reads again).
+  bool count_search() const;
+
   // Clips [begin, end) as a library of their own (clip 0 is clip `begin`).
   SearchLibrary slice(std::size_t begin, std::size_t end) const;
 
@@ -67,6 +80,8 @@ class SearchLibrary {
   void verify(std::size_t i, unsigned parts) const;
 
   std::shared_ptr<const void> owned_;  // an index's views and summaries
+  // The cones as floats, by clip number of the library this one is a slice of.
+  std::shared_ptr<detail::FloatConeCache> cone_cache_;
   std::span<const ClipView> clips_;
   std::span<const ClipSummaries> summaries_;
   const MotionIndex* index_ = nullptr;
