@@ -42,6 +42,7 @@ void Workspace::release_buffers_above(std::size_t bytes) {
   release(bound_values_f);
   release(cones_f);
   release(aligned);
+  release(aligned_positions);
 }
 
 ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
@@ -52,29 +53,8 @@ ClipEngine::ClipEngine(const ClipView& query, const SearchLibrary& library,
       prepared_(query, options.by),
       geometries_(clip_lengths(library), query.frame_count, options.band) {
   const int joints = query.joint_count;
-  if (options.by == DtwCost::kAngular) {
+  if (options.by == DtwCost::kAngular)
     keep_float_cones_ = cone_blocks_in_float() && library.count_search();
-    query_normalized_ = normalized_rotations(query);
-    // ordering_key's query side, the same sums in the same order once per
-    // query instead of once per candidate: per segment and joint, the box
-    // centre (lo + hi, unnormalized) and its squared norm.
-    const std::size_t per_joint = 2 * static_cast<std::size_t>(prepared_.width);
-    const std::size_t segments = prepared_.segment_sizes.size();
-    order_centres_.resize(segments * joints * kCentreWidth);
-    for (std::size_t s = 0; s < segments; ++s) {
-      for (int q = 0; q < joints; ++q) {
-        const double* qa = prepared_.segment_boxes.data() + per_joint * (s * joints + q);
-        double* out = order_centres_.data() + (s * joints + q) * kCentreWidth;
-        double na = 0.0;
-        for (int v = 0; v < 4; ++v) {
-          const double x = qa[v] + qa[4 + v];
-          out[v] = x;
-          na += x * x;
-        }
-        out[4] = na;
-      }
-    }
-  }
   scale_ = (1.0 - kRelativeSlack) / (static_cast<double>(joints) * query.frame_count);
   cell_slack_ = options.by == DtwCost::kAngular ? joints * kAngularCellSlack : 0.0;
 }
@@ -187,7 +167,7 @@ double ClipEngine::ordering_key(int c, Workspace& work) {
       for (int q = 0; q < joints; ++q) {
         const double* qb = b + per_joint * q;
         const std::size_t k = s * joints + q;
-        const double* xa = order_centres_.data() + k * kCentreWidth;
+        const double* xa = prepared_.order_centres.data() + k * PreparedQuery::kCentreWidth;
         double dot = 0.0, nb = 0.0;
         for (int v = 0; v < 4; ++v) {
           const double y = qb[v] + qb[4 + v];
@@ -346,9 +326,10 @@ double ClipEngine::evaluate(int c, TopK& top, Workspace& work, Stage& out_stage,
   const DtwResult warp = run_dtw_on_cells(g, work);
   const double distance =
       options_.by == DtwCost::kAngular
-          ? aligned_angular_distance(clip, query_normalized_, warp.input_frame_of_target,
+          ? aligned_angular_distance(clip, prepared_.normalized, warp.input_frame_of_target,
                                      work.aligned)
-          : aligned_distance(clip, query_, warp.input_frame_of_target, options_.by);
+          : aligned_position_distance(clip, prepared_.positions, warp.input_frame_of_target,
+                                      work.aligned_positions);
   if (keep_alignments_) kept_alignments_[c] = warp.input_frame_of_target;
   if (probe && envelope >= 0.0) probe_.record(envelope, distance);
   return distance;

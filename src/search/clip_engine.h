@@ -28,8 +28,9 @@ struct Workspace {
   std::vector<double> prepared, bound_values, cells, column_min, column_bound, suffix, box,
       segments, segments_first, joint_best, u, block_best, row, path, cones;
   std::vector<float> bound_values_f, cones_f;
-  std::vector<double> key_dot, key_norm;    // ordering_key's per segment and joint
-  std::vector<Eigen::Quaterniond> aligned;  // the DTW's library side of aligned_distance
+  std::vector<double> key_dot, key_norm;           // ordering_key's per segment and joint
+  std::vector<Eigen::Quaterniond> aligned;         // the DTW's library side of aligned_distance
+  std::vector<Eigen::Vector3d> aligned_positions;  // the same, positions
   // Angular: the library frames [0, bound_rows) of bound_values (and
   // bound_values_f) are normalized; most candidates leave stage 4 after a
   // block or two, having read only the rows of its first windows.
@@ -272,11 +273,6 @@ class ClipEngine {
   const SearchLibrary& library_;
   const SearchOptions& options_;
   PreparedQuery prepared_;
-  // Angular: ordering_key's query centres, kCentreWidth values per segment
-  // and joint (the box's lo + hi, then its squared norm).
-  static constexpr std::size_t kCentreWidth = 5;
-  std::vector<double> order_centres_;
-  std::vector<Eigen::Quaterniond> query_normalized_;  // angular: normalized_rotations(query)
   BandGeometries geometries_;
   double scale_ = 0.0;
   double cell_slack_ = 0.0;

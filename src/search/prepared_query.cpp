@@ -33,6 +33,31 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
         segment_boxes_t[v * segment_stride + s] = segment_boxes[s * joints * 8 + v];
     }
   }
+  if (c == DtwCost::kAngular) {
+    normalized = normalized_rotations(query);
+    const std::size_t per_joint = 2 * static_cast<std::size_t>(width);
+    const std::size_t segments = segment_sizes.size();
+    order_centres.resize(segments * joints * kCentreWidth);
+    for (std::size_t s = 0; s < segments; ++s) {
+      for (int q = 0; q < joints; ++q) {
+        const double* qa = segment_boxes.data() + per_joint * (s * joints + q);
+        double* out = order_centres.data() + (s * joints + q) * kCentreWidth;
+        double na = 0.0;
+        for (int v = 0; v < 4; ++v) {
+          const double x = qa[v] + qa[4 + v];
+          out[v] = x;
+          na += x * x;
+        }
+        out[4] = na;
+      }
+    }
+  } else {
+    positions.resize(static_cast<std::size_t>(frames) * joints);
+    for (std::size_t k = 0; k < positions.size(); ++k) {
+      const double* t = &query.positions[k * 3];
+      positions[k] = Eigen::Vector3d(t[0], t[1], t[2]);
+    }
+  }
   stride = (static_cast<std::size_t>(frames) + 7) / 8 * 8;
   component_major.assign(stride * joints * width, 0.0);
   for (int j = 0; j < frames; ++j) {
@@ -151,28 +176,39 @@ double aligned_angular_distance(const ClipView& library_clip,
          (static_cast<double>(joints) * n);
 }
 
+double aligned_position_distance(const ClipView& library_clip,
+                                 std::span<const Eigen::Vector3d> query_positions,
+                                 std::span<const int> input_frame_of_target,
+                                 std::vector<Eigen::Vector3d>& scratch) {
+  const int n = static_cast<int>(input_frame_of_target.size());
+  const int joints = library_clip.joint_count;
+  scratch.resize(static_cast<std::size_t>(n) * joints);
+  for (int j = 0; j < n; ++j) {
+    const int i = input_frame_of_target[j];
+    for (int q = 0; q < joints; ++q) {
+      const double* p = &library_clip.positions[(static_cast<std::size_t>(i) * joints + q) * 3];
+      scratch[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(p[0], p[1], p[2]);
+    }
+  }
+  return position_distance_total(scratch, query_positions, joints) /
+         (static_cast<double>(joints) * n);
+}
+
 double aligned_distance(const ClipView& library_clip, const ClipView& query,
                         std::span<const int> input_frame_of_target, DtwCost cost) {
-  const int n = query.frame_count;
-  const int joints = query.joint_count;
-  const auto samples = static_cast<std::size_t>(n) * joints;
   if (cost == DtwCost::kAngular) {
     std::vector<Eigen::Quaterniond> scratch;
     return aligned_angular_distance(library_clip, normalized_rotations(query),
                                     input_frame_of_target, scratch);
   }
-  std::vector<Eigen::Vector3d> a(samples);
-  std::vector<Eigen::Vector3d> b(samples);
-  for (int j = 0; j < n; ++j) {
-    const int i = input_frame_of_target[j];
-    for (int q = 0; q < joints; ++q) {
-      const double* p = &library_clip.positions[(static_cast<std::size_t>(i) * joints + q) * 3];
-      const double* t = &query.positions[(static_cast<std::size_t>(j) * joints + q) * 3];
-      a[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(p[0], p[1], p[2]);
-      b[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(t[0], t[1], t[2]);
-    }
+  std::vector<Eigen::Vector3d> query_positions(static_cast<std::size_t>(query.frame_count) *
+                                               query.joint_count);
+  for (std::size_t k = 0; k < query_positions.size(); ++k) {
+    const double* t = &query.positions[k * 3];
+    query_positions[k] = Eigen::Vector3d(t[0], t[1], t[2]);
   }
-  return position_distance_total(a, b, joints) / (static_cast<double>(joints) * n);
+  std::vector<Eigen::Vector3d> scratch;
+  return aligned_position_distance(library_clip, query_positions, input_frame_of_target, scratch);
 }
 
 }  // namespace motionsim::detail

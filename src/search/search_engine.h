@@ -43,6 +43,15 @@ struct PreparedQuery {
   std::vector<float> component_major_f;
   std::size_t stride_f = 0;
   double magnitude = 0.0;
+  // Angular: clip mode's ordering_key's query side, kCentreWidth values per
+  // segment and joint (the segment box's centre lo + hi, unnormalized, then
+  // its squared norm), the same sums in the same order once per query.
+  static constexpr std::size_t kCentreWidth = 5;
+  std::vector<double> order_centres;
+  // The query side of the aligned distance (as PairScorer reads it): the
+  // normalized rotations (angular) or the positions (position), frame-major.
+  std::vector<Eigen::Quaterniond> normalized;
+  std::vector<Eigen::Vector3d> positions;
 };
 
 // A stored summary when it has the expected size, else nothing (the caller
@@ -72,6 +81,13 @@ double aligned_distance(const ClipView& library_clip, const ClipView& query,
 
 // The clip's rotations normalized as PairScorer normalizes them, frame-major.
 std::vector<Eigen::Quaterniond> normalized_rotations(const ClipView& clip);
+// aligned_distance (positions) from the query's positions as vectors
+// (PreparedQuery::positions), the library side built in `scratch`: the same
+// values.
+double aligned_position_distance(const ClipView& library_clip,
+                                 std::span<const Eigen::Vector3d> query_positions,
+                                 std::span<const int> input_frame_of_target,
+                                 std::vector<Eigen::Vector3d>& scratch);
 // aligned_distance (angular) from the query's normalized_rotations (one
 // query frame per entry of input_frame_of_target), the library side built
 // in `scratch` (a search reuses both from clip to clip): the same values.
