@@ -13,6 +13,7 @@
 #include <immintrin.h>
 #endif
 
+#include "search/search_blocks.h"
 #include "search/search_bounds.h"
 #include "warp/dtw_cost.h"
 
@@ -100,14 +101,6 @@ __attribute__((target("avx512f"))) void angular_cell_bound_row_avx512(const doub
 }
 #endif
 
-// Lanes of the block that row i's band covers.
-inline unsigned block_mask(int j0, int count, int lo, int hi) {
-  const int first = std::max(0, lo - j0);
-  const int last = std::min(count - 1, hi - j0);
-  if (last < first) return 0;
-  return ((2u << last) - 1u) & ~((1u << first) - 1u);
-}
-
 void joint_best_block_generic(const float* input, int joints, const float* columns,
                               std::size_t stride, int j0, int count, int r0, int r1,
                               const int* band_lo, const int* band_hi, double* best) {
@@ -136,14 +129,11 @@ __attribute__((target("avx512f"))) void joint_best_block_avx512(
   masks.resize(static_cast<std::size_t>(r1 - r0 + 1));
   for (int i = r0; i <= r1; ++i)
     masks[i - r0] = static_cast<__mmask16>(block_mask(j0, count, band_lo[i], band_hi[i]));
-  const __mmask16 valid = static_cast<__mmask16>(block_mask(j0, count, j0, j0 + count - 1));
   const __m512i abs_mask = _mm512_set1_epi32(0x7fffffff);
   for (int q = 0; q < joints; ++q) {
-    const float* r = columns + static_cast<std::size_t>(q) * 4 * stride + j0;
-    const __m512 b0 = _mm512_maskz_loadu_ps(valid, r);
-    const __m512 b1 = _mm512_maskz_loadu_ps(valid, r + stride);
-    const __m512 b2 = _mm512_maskz_loadu_ps(valid, r + 2 * stride);
-    const __m512 b3 = _mm512_maskz_loadu_ps(valid, r + 3 * stride);
+    __m512 b[4];
+    load_block_columns(columns + static_cast<std::size_t>(q) * 4 * stride + j0, stride, count, b);
+    const __m512 b0 = b[0], b1 = b[1], b2 = b[2], b3 = b[3];
     __m512 acc = _mm512_setzero_ps();
     const float* p = input + (static_cast<std::size_t>(r0) * joints + q) * 4;
     const std::size_t step = static_cast<std::size_t>(joints) * 4;

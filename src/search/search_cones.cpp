@@ -13,6 +13,7 @@
 #include <immintrin.h>
 #endif
 
+#include "search/search_blocks.h"
 #include "search/search_bounds.h"
 
 namespace motionsim::detail {
@@ -122,16 +123,13 @@ __attribute__((target("avx512f"))) void cone_best_block_avx512(const float* cone
   masks.resize(static_cast<std::size_t>(s1 - s0 + 1));
   for (int s = s0; s <= s1; ++s)
     masks[s - s0] = static_cast<__mmask16>(cone_mask(lo, hi, count, s));
-  const __mmask16 valid = static_cast<__mmask16>((1u << count) - 1u);
   const __m512i abs_mask = _mm512_set1_epi32(0x7fffffff);
   const __m512 one = _mm512_set1_ps(1.0f);
   const __m512 slack = _mm512_set1_ps(static_cast<float>(kConeDotSlack));
   for (int q = 0; q < joints; ++q) {
-    const float* r = columns + static_cast<std::size_t>(q) * 4 * stride + j0;
-    const __m512 r0 = _mm512_maskz_loadu_ps(valid, r);
-    const __m512 r1 = _mm512_maskz_loadu_ps(valid, r + stride);
-    const __m512 r2 = _mm512_maskz_loadu_ps(valid, r + 2 * stride);
-    const __m512 r3 = _mm512_maskz_loadu_ps(valid, r + 3 * stride);
+    __m512 r[4];
+    load_block_columns(columns + static_cast<std::size_t>(q) * 4 * stride + j0, stride, count, r);
+    const __m512 r0 = r[0], r1 = r[1], r2 = r[2], r3 = r[3];
     __m512 acc = _mm512_setzero_ps();
     for (int s = s0; s <= s1; ++s) {
       const float* c = cones + (static_cast<std::size_t>(s) * joints + q) * kConeWidth;

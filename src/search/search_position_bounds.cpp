@@ -14,19 +14,12 @@
 #include <immintrin.h>
 #endif
 
+#include "search/search_blocks.h"
 #include "search/search_bounds.h"
 
 namespace motionsim::detail {
 
 namespace {
-
-// Lanes of the block that row i's band covers (as the angular block's).
-inline unsigned position_block_mask(int j0, int count, int lo, int hi) {
-  const int first = std::max(0, lo - j0);
-  const int last = std::min(count - 1, hi - j0);
-  if (last < first) return 0;
-  return ((2u << last) - 1u) & ~((1u << first) - 1u);
-}
 
 // Double arithmetic on the float values (exact conversions): its rounding
 // is far inside the single-precision margin position_joint_lower_bound
@@ -81,16 +74,13 @@ __attribute__((target("avx512f"))) void position_best_block_avx512(
   thread_local std::vector<__mmask16> masks;
   masks.resize(static_cast<std::size_t>(r1 - r0 + 1));
   for (int i = r0; i <= r1; ++i)
-    masks[i - r0] = static_cast<__mmask16>(position_block_mask(j0, count, band_lo[i], band_hi[i]));
-  const __mmask16 valid =
-      static_cast<__mmask16>(position_block_mask(j0, count, j0, j0 + count - 1));
+    masks[i - r0] = static_cast<__mmask16>(block_mask(j0, count, band_lo[i], band_hi[i]));
   const __m512 inf = _mm512_set1_ps(std::numeric_limits<float>::infinity());
   const std::size_t step = static_cast<std::size_t>(joints) * 3;
   for (int q = 0; q < joints; ++q) {
-    const float* r = columns + static_cast<std::size_t>(q) * 3 * stride + j0;
-    const __m512 b0 = _mm512_maskz_loadu_ps(valid, r);
-    const __m512 b1 = _mm512_maskz_loadu_ps(valid, r + stride);
-    const __m512 b2 = _mm512_maskz_loadu_ps(valid, r + 2 * stride);
+    __m512 b[3];
+    load_block_columns(columns + static_cast<std::size_t>(q) * 3 * stride + j0, stride, count, b);
+    const __m512 b0 = b[0], b1 = b[1], b2 = b[2];
     // Two accumulators (even and odd rows): one min chain would wait on the
     // min's latency each row. min is exact, so the result is the same.
     __m512 acc = inf;
