@@ -57,14 +57,12 @@ BandGeometry make_geometry(int m, int n, std::optional<double> band) {
 
 bool certainly_usable(int m, int n, std::optional<double> band) {
   if (m < 1 || n < 1) return false;
-  // make_dtw_band's half-width: w = ceil(band * max(m, n)), all of it when
-  // that reaches the longer clip or there is no band.
+  // make_dtw_band's half-width, all of the longer clip without a band.
   const std::int64_t longer = std::max(m, n);
   std::int64_t w = longer;
   if (band) {
     if (!(*band > 0.0) || std::isnan(*band)) return false;
-    const double cells = std::ceil(*band * static_cast<double>(longer));
-    w = cells >= static_cast<double>(longer) ? longer : static_cast<std::int64_t>(cells);
+    w = dtw_half_width(m, n, *band);
   }
   const bool whole = m == 1 || n == 1 || w >= longer;
   // Every row keeps at most min(n, 2 w + 1) columns.

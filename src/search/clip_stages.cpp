@@ -131,42 +131,28 @@ double ClipEngine::segment_bound(int c, const BandGeometry& g, Workspace& work) 
   const std::span<const double> stored = library_segments(c, work);
   work.column_bound.assign(query_.frame_count, 0.0);
   work.box.resize(per_segment);
-  if (work.u.size() < static_cast<std::size_t>(joints))
-    work.u.resize(static_cast<std::size_t>(joints));
-  double total = 0.0;
+  // Every segment's and joint's |dot| bound (angular) or squared gap
+  // (positions), then their angles or roots in one pass, summed per segment
+  // in joint order.
   const std::size_t segments = prepared_.segment_sizes.size();
-  if (options_.by == DtwCost::kAngular) {
-    // Every segment's and joint's |dot| bound, then their angles in one pass.
-    work.u.resize(segments * joints);
-    for (std::size_t s = 0; s < segments; ++s) {
-      merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
-      for (int q = 0; q < joints; ++q) {
-        work.u[s * joints + q] =
-            box_box_dot(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
-                        work.box.data() + per_joint * q);
-      }
-    }
-    angle_bounds(work.u.data(), static_cast<int>(segments * joints), work.u.data());
-    for (std::size_t s = 0; s < segments; ++s) {
-      double segment = 0.0;
-      for (int q = 0; q < joints; ++q) segment += work.u[s * joints + q];
-      set_segment_columns(s, segment, work);
-      total += segment * prepared_.segment_sizes[s];
-    }
-    return total * scale_;
-  }
-  // Every segment's and joint's squared gap, then their roots in one pass
-  // (box_pairs_bound per segment: the same sums in the same order).
+  const bool angular = options_.by == DtwCost::kAngular;
   work.u.resize(segments * joints);
   for (std::size_t s = 0; s < segments; ++s) {
     merge_boxes(stored.data(), g.qseg_lo[s], g.qseg_hi[s], joints, width, work.box.data());
     for (int q = 0; q < joints; ++q) {
+      const double* query_box = prepared_.segment_boxes.data() + per_segment * s + per_joint * q;
+      const double* library_box = work.box.data() + per_joint * q;
       work.u[s * joints + q] =
-          box_gap_sq(prepared_.segment_boxes.data() + per_segment * s + per_joint * q,
-                     work.box.data() + per_joint * q);
+          angular ? box_box_dot(query_box, library_box) : box_gap_sq(query_box, library_box);
     }
   }
-  square_roots(work.u.data(), static_cast<int>(segments * joints), work.u.data());
+  const int count = static_cast<int>(segments * joints);
+  if (angular) {
+    angle_bounds(work.u.data(), count, work.u.data());
+  } else {
+    square_roots(work.u.data(), count, work.u.data());
+  }
+  double total = 0.0;
   for (std::size_t s = 0; s < segments; ++s) {
     double segment = 0.0;
     for (int q = 0; q < joints; ++q) segment += work.u[s * joints + q];

@@ -52,11 +52,7 @@ PreparedQuery::PreparedQuery(const ClipView& query, DtwCost c)
       }
     }
   } else {
-    positions.resize(static_cast<std::size_t>(frames) * joints);
-    for (std::size_t k = 0; k < positions.size(); ++k) {
-      const double* t = &query.positions[k * 3];
-      positions[k] = Eigen::Vector3d(t[0], t[1], t[2]);
-    }
+    positions = position_vectors(query);
   }
   stride = (static_cast<std::size_t>(frames) + 7) / 8 * 8;
   component_major.assign(stride * joints * width, 0.0);
@@ -157,41 +153,53 @@ std::vector<Eigen::Quaterniond> normalized_rotations(const ClipView& clip) {
   return out;
 }
 
+std::vector<Eigen::Vector3d> position_vectors(const ClipView& clip) {
+  std::vector<Eigen::Vector3d> out(static_cast<std::size_t>(clip.frame_count) * clip.joint_count);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double* t = &clip.positions[k * 3];
+    out[k] = Eigen::Vector3d(t[0], t[1], t[2]);
+  }
+  return out;
+}
+
+namespace {
+
+// The library clip's values at the frame aligned to each query frame, per
+// joint (`width` stored values each), made into `out` by `make`.
+template <class T, class Make>
+void gather_aligned(std::span<const double> values, int width, int joints,
+                    std::span<const int> input_frame_of_target, std::vector<T>& out, Make make) {
+  const std::size_t n = input_frame_of_target.size();
+  out.resize(n * joints);
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto i = static_cast<std::size_t>(input_frame_of_target[j]);
+    for (int q = 0; q < joints; ++q) out[j * joints + q] = make(&values[(i * joints + q) * width]);
+  }
+}
+
+}  // namespace
+
 double aligned_angular_distance(const ClipView& library_clip,
                                 std::span<const Eigen::Quaterniond> query_normalized,
                                 std::span<const int> input_frame_of_target,
                                 std::vector<Eigen::Quaterniond>& scratch) {
-  const int n = static_cast<int>(input_frame_of_target.size());
   const int joints = library_clip.joint_count;
-  scratch.resize(static_cast<std::size_t>(n) * joints);
-  for (int j = 0; j < n; ++j) {
-    const int i = input_frame_of_target[j];
-    for (int q = 0; q < joints; ++q) {
-      const double* r = &library_clip.rotations[(static_cast<std::size_t>(i) * joints + q) * 4];
-      scratch[static_cast<std::size_t>(j) * joints + q] =
-          Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized();
-    }
-  }
+  gather_aligned(
+      library_clip.rotations, 4, joints, input_frame_of_target, scratch,
+      [](const double* r) { return Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized(); });
   return angular_distance_total(scratch, query_normalized, joints) /
-         (static_cast<double>(joints) * n);
+         (static_cast<double>(joints) * static_cast<double>(input_frame_of_target.size()));
 }
 
 double aligned_position_distance(const ClipView& library_clip,
                                  std::span<const Eigen::Vector3d> query_positions,
                                  std::span<const int> input_frame_of_target,
                                  std::vector<Eigen::Vector3d>& scratch) {
-  const int n = static_cast<int>(input_frame_of_target.size());
   const int joints = library_clip.joint_count;
-  scratch.resize(static_cast<std::size_t>(n) * joints);
-  for (int j = 0; j < n; ++j) {
-    const int i = input_frame_of_target[j];
-    for (int q = 0; q < joints; ++q) {
-      const double* p = &library_clip.positions[(static_cast<std::size_t>(i) * joints + q) * 3];
-      scratch[static_cast<std::size_t>(j) * joints + q] = Eigen::Vector3d(p[0], p[1], p[2]);
-    }
-  }
+  gather_aligned(library_clip.positions, 3, joints, input_frame_of_target, scratch,
+                 [](const double* p) { return Eigen::Vector3d(p[0], p[1], p[2]); });
   return position_distance_total(scratch, query_positions, joints) /
-         (static_cast<double>(joints) * n);
+         (static_cast<double>(joints) * static_cast<double>(input_frame_of_target.size()));
 }
 
 double aligned_distance(const ClipView& library_clip, const ClipView& query,
@@ -201,14 +209,9 @@ double aligned_distance(const ClipView& library_clip, const ClipView& query,
     return aligned_angular_distance(library_clip, normalized_rotations(query),
                                     input_frame_of_target, scratch);
   }
-  std::vector<Eigen::Vector3d> query_positions(static_cast<std::size_t>(query.frame_count) *
-                                               query.joint_count);
-  for (std::size_t k = 0; k < query_positions.size(); ++k) {
-    const double* t = &query.positions[k * 3];
-    query_positions[k] = Eigen::Vector3d(t[0], t[1], t[2]);
-  }
   std::vector<Eigen::Vector3d> scratch;
-  return aligned_position_distance(library_clip, query_positions, input_frame_of_target, scratch);
+  return aligned_position_distance(library_clip, position_vectors(query), input_frame_of_target,
+                                   scratch);
 }
 
 }  // namespace motionsim::detail

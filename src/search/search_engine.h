@@ -81,6 +81,8 @@ double aligned_distance(const ClipView& library_clip, const ClipView& query,
 
 // The clip's rotations normalized as PairScorer normalizes them, frame-major.
 std::vector<Eigen::Quaterniond> normalized_rotations(const ClipView& clip);
+// The clip's positions as vectors, frame-major.
+std::vector<Eigen::Vector3d> position_vectors(const ClipView& clip);
 // aligned_distance (positions) from the query's positions as vectors
 // (PreparedQuery::positions), the library side built in `scratch`: the same
 // values.

@@ -50,12 +50,15 @@ class RowRanges {
   std::int64_t r_ = 0;
 };
 
-// A monotone path can step from row i-1 to row i only if row i starts at
-// most one column after row i-1 ends.
+// A monotone path can step from row i-1 to row i only if row i is
+// nonempty and starts at most one column after row i-1 ends.
+bool row_meets_previous(int i, int lo, int hi, int previous_hi) {
+  return lo <= hi && (i == 0 || lo <= previous_hi + 1);
+}
+
 bool rows_connect(const int* lo, const int* hi, int rows) {
   for (int i = 0; i < rows; ++i) {
-    if (lo[i] > hi[i]) return false;
-    if (i > 0 && lo[i] > hi[i - 1] + 1) return false;
+    if (!row_meets_previous(i, lo[i], hi[i], i > 0 ? hi[i - 1] : 0)) return false;
   }
   return true;
 }
@@ -63,14 +66,13 @@ bool rows_connect(const int* lo, const int* hi, int rows) {
 bool band_connects(int rows, int cols, std::int64_t w) {
   if (rows == 1 || cols == 1) return true;  // kept whole
   RowRanges ranges(rows, cols, w);
-  int prev_hi = 0;
+  int previous_hi = 0;
   for (int i = 0; i < rows; ++i) {
     int lo = 0;
     int hi = 0;
     ranges.next(lo, hi);
-    if (lo > hi) return false;
-    if (i > 0 && lo > prev_hi + 1) return false;
-    prev_hi = hi;
+    if (!row_meets_previous(i, lo, hi, previous_hi)) return false;
+    previous_hi = hi;
   }
   return true;
 }
@@ -118,6 +120,12 @@ std::string format_bytes(double bytes) {
   return text;
 }
 
+std::int64_t dtw_half_width(int rows, int cols, double band) {
+  const std::int64_t longer = std::max(rows, cols);
+  const double cells = std::ceil(band * static_cast<double>(longer));
+  return cells >= static_cast<double>(longer) ? longer : static_cast<std::int64_t>(cells);
+}
+
 DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64_t max_cells) {
   if (rows < 1 || cols < 1) throw_invalid_argument("DTW needs at least one frame in each clip");
   DtwBand out;
@@ -131,8 +139,7 @@ DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64
                           "the DTW band must be a positive fraction of the longer clip, got " +
                               std::to_string(*band));
     }
-    const double cells = std::ceil(*band * static_cast<double>(longer));
-    w = cells >= static_cast<double>(longer) ? longer : static_cast<std::int64_t>(cells);
+    w = dtw_half_width(rows, cols, *band);
     out.half_width = static_cast<int>(w);
   }
   const bool whole = rows == 1 || cols == 1;

@@ -28,6 +28,10 @@ struct DtwBand {
 // max_cells (saying the memory that would take).
 DtwBand make_dtw_band(int rows, int cols, std::optional<double> band, std::int64_t max_cells);
 
+// The band's half-width w = ceil(band * max(rows, cols)), at most the longer
+// clip (which keeps every cell), for a positive band.
+std::int64_t dtw_half_width(int rows, int cols, double band);
+
 // "512.0 MiB", "4.8 GiB".
 std::string format_bytes(double bytes);
 
