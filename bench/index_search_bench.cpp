@@ -5,7 +5,7 @@
 // `dataset-2_{content}_{style}_NNN` gives the content at field 1).
 //
 //   motionsim_index_search_bench LIB.msidx [--per-class N] [--by angular|position]
-//       [--rerank METRIC] [--band F] [-k K] [--threads T] [--repeat R]
+//       [--rerank METRIC [--shortlist N]] [--band F] [-k K] [--threads T] [--repeat R]
 //       [--gaps] [--vary V [--write-index OUT.msidx]] [--class-field F]
 //
 // Per class: median and 95th percentile of the pruned query's wall time
@@ -60,6 +60,7 @@ struct Args {
   int per_class = 2;
   DtwCost by = DtwCost::kAngular;
   std::optional<Metric> rerank;
+  int shortlist = 0;  // 0: search.h's default
   double band = 0.1;
   int k = 10;
   int threads = 2;
@@ -93,6 +94,9 @@ Args parse(int argc, char** argv) {
     } else if (s == "--rerank") {
       a.rerank = Metric::parse(value());
       if (!a.rerank) usage("unknown metric " + s);
+    } else if (s == "--shortlist") {
+      a.shortlist = std::stoi(value());
+      if (a.shortlist < 1) usage("--shortlist must be at least 1");
     } else if (s == "--band") {
       a.band = std::stod(value());
     } else if (s == "-k") {
@@ -311,12 +315,15 @@ int main(int argc, char** argv) try {
   options.by = args.by;
   options.band = args.band;
   options.rerank = args.rerank;
+  options.shortlist = args.shortlist;
   options.threads = args.threads;
-  std::printf("library %s: %zu clips%s, %zu queries, k %d, band %.3g, by %s%s%s, %d threads\n",
+  const std::string rerank = args.rerank ? ", rerank " + args.rerank->name() + " over " +
+                                               std::to_string(shortlist_size(options))
+                                         : std::string();
+  std::printf("library %s: %zu clips%s, %zu queries, k %d, band %.3g, by %s%s, %d threads\n",
               args.index.c_str(), views.size(), args.vary ? " (varied in memory)" : "",
               queries.size(), args.k, args.band,
-              args.by == DtwCost::kAngular ? "angular" : "position", args.rerank ? ", rerank " : "",
-              args.rerank ? args.rerank->name().c_str() : "", args.threads);
+              args.by == DtwCost::kAngular ? "angular" : "position", rerank.c_str(), args.threads);
 
   std::vector<QueryRecord> records;
   bool all_identical = true;
