@@ -72,6 +72,10 @@ std::vector<std::string> to_paths(py::handle paths);
 // A string, or a sequence of strings (joined with `separator` if requested).
 std::vector<std::string> to_strings(py::handle value, const std::string& what);
 
+// `doc` with every "{shortlist_default}" replaced by the library's default
+// rerank shortlist ("5 x k"), so that a docstring never restates it.
+std::string with_shortlist_default(std::string doc);
+
 // None: {}; a str or os.PathLike: the CSV file (load_joint_map_csv); a
 // mapping of paper joint -> rig joint names (keys checked).
 JointMapOverrides to_joint_map(py::handle value);

@@ -1,9 +1,11 @@
 // NumPy and Python argument conversions shared by the binding files.
 
 #include <string>
+#include <string_view>
 
 #include "bindings.h"
 #include "motionsim/core/error.h"
+#include "motionsim/search/search.h"
 
 namespace motionsim::python {
 namespace {
@@ -120,6 +122,15 @@ std::vector<std::string> to_strings(py::handle value, const std::string& what) {
     out.push_back(item.cast<std::string>());
   }
   return out;
+}
+
+std::string with_shortlist_default(std::string doc) {
+  static constexpr std::string_view kPlaceholder = "{shortlist_default}";
+  const std::string value = shortlist_default_text();
+  for (std::size_t at = doc.find(kPlaceholder); at != std::string::npos;
+       at = doc.find(kPlaceholder, at + value.size()))
+    doc.replace(at, kPlaceholder.size(), value);
+  return doc;
 }
 
 JointMapOverrides to_joint_map(py::handle value) {

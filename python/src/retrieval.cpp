@@ -139,7 +139,8 @@ MAP@k over all queries with bootstrap intervals, and per class.
              py::arg("ignore_unlabelled") = d.ignore_unlabelled, py::arg("k") = d.k,
              py::arg("shortlist") = d.shortlist, py::arg("queries") = d.queries,
              py::arg("seed") = d.seed, py::arg("band") = d.band, py::arg("bootstrap") = d.bootstrap,
-             py::arg("threads") = d.threads, R"doc(
+             py::arg("threads") = d.threads,
+             with_shortlist_default(R"doc(
 The retrieval benchmark by label, as ``motionsim index evaluate INDEX
 --labels LABELS`` runs it (docs/search.md, "Retrieval benchmark by label"):
 every labelled clip (or a seeded, class-stratified sample of ``queries``)
@@ -161,7 +162,7 @@ ignore_unlabelled : bool
 k : int
     List length of precision@k, recall@k and MAP@k.
 shortlist : int or None
-    Rerank shortlist (default 5 x k), at least k.
+    Rerank shortlist (default {shortlist_default}), at least k.
 queries : int or None
     A class-stratified sample of this many queries (default: every clip).
 seed : int
@@ -189,7 +190,8 @@ NotFoundError, FormatError
 Notes
 -----
 Releases the GIL.
-)doc");
+)doc")
+                 .c_str());
 }
 
 }  // namespace motionsim::python

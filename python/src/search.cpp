@@ -437,6 +437,16 @@ Notes
 -----
 Releases the GIL.
 )doc");
+  module.def(
+      "_search_defaults",
+      [] {
+        py::dict out;
+        out["k"] = kSearchDefaults.k;
+        out["by"] = kSearchDefaults.by;
+        out["shortlist"] = shortlist_default_text();
+        return out;
+      },
+      "The search request's defaults (motionsim/jobs/search_job.h, search.h), for front ends.");
   module.def("index_info", &index_info_binding, py::arg("index"), py::arg("verify") = false, R"doc(
 What a library index holds, as ``motionsim index info INDEX --json``.
 
@@ -597,7 +607,8 @@ searched from several threads at once.
           py::arg("query"), py::arg("k") = d.k, py::arg("by") = d.by, py::arg("band") = d.band,
           py::arg("rerank") = d.rerank, py::arg("shortlist") = d.shortlist,
           py::arg("subsequence") = d.subsequence, py::arg("exclude_self") = d.exclude_self,
-          py::arg("threads") = d.threads, R"doc(
+          py::arg("threads") = d.threads,
+          with_shortlist_default(R"doc(
 The index clips (or, with subsequence, segments of them) nearest to a query
 under DTW, as ``motionsim search QUERY --index PATH`` finds them
 (definitions: docs/search.md).
@@ -617,7 +628,7 @@ rerank : str or None
     Order the distance stage's shortlist by this correlation metric
     (e.g. 'kendall-displacement'), the paper's two-stage ranking.
 shortlist : int or None
-    Shortlist size for rerank (default 5 x k).
+    Shortlist size for rerank (default {shortlist_default}).
 subsequence : bool
     Find segments of index clips matching the whole query.
 exclude_self : bool
@@ -648,6 +659,7 @@ Notes
 -----
 Releases the GIL; safe to call from several threads at once.
 )doc")
+              .c_str())
       // The distributed search's steps (workers and client).
       .def(
           "_find_source",

@@ -188,3 +188,25 @@ def test_index_and_search_release_the_gil(clips, tmp_path):
     }
     for name, call in calls.items():
         assert releases_the_gil(call), name
+
+
+def test_every_front_end_takes_the_librarys_search_defaults():
+    # One set of defaults (search_job.h, search.h): the Index method's and the
+    # distributed search's signatures and the help texts print the same ones.
+    import inspect
+
+    import motionsim.distributed as distributed
+    from motionsim import _core
+    from motionsim.distributed import _cli
+
+    defaults = _core._search_defaults()
+    assert defaults["shortlist"] == "5 x k"
+    signature = inspect.signature(distributed.search)
+    assert signature.parameters["k"].default == defaults["k"]
+    assert signature.parameters["by"].default == defaults["by"]
+    assert "(default 5 x k)" in motionsim.Index.search.__doc__
+    assert "(default 5 x k)" in _core.evaluate_index.__doc__
+    help_text = _cli.build_parser()._subparsers._group_actions[0].choices["search"].format_help()
+    assert "[10]" in help_text and "(default 5 x k)" in help_text
+    code, out, _ = run_cli("search", "--help")
+    assert code == 0 and "(default 5 x k)" in out

@@ -7,10 +7,12 @@
 
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "cli_common.h"
 #include "commands.h"
 #include "motionsim/jobs/retrieval_job.h"
+#include "motionsim/search/search.h"
 #include "progress.h"
 
 namespace motionsim::cli {
@@ -65,7 +67,8 @@ void add_index_evaluate_command(CLI::App& index) {
                     "candidates");
   command->add_option("-k", request.k, "List length of every ranking")->capture_default_str();
   command->add_option("--shortlist", request.shortlist,
-                      "Angular shortlist reranked by each metric (default 5 x k)");
+                      "Angular shortlist reranked by each metric (default " +
+                          std::to_string(kShortlistPerResult) + " x k)");
   command->add_option("--queries", request.queries,
                       "A seeded, class-stratified sample of this many queries (default: all)");
   command->add_option("--seed", request.seed, "Seed of the sample and the bootstrap")

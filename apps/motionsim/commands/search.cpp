@@ -77,8 +77,9 @@ void add_search_command(CLI::App& app) {
   command->add_option("--rerank", options->rerank,
                       "Order the distance stage's shortlist by this correlation metric (e.g. "
                       "kendall-displacement)");
-  command->add_option("--shortlist", request.shortlist,
-                      "Shortlist size for --rerank (default 5 x k)");
+  command->add_option(
+      "--shortlist", request.shortlist,
+      "Shortlist size for --rerank (default " + std::to_string(kShortlistPerResult) + " x k)");
   command->add_flag("--subsequence", request.subsequence,
                     "Find segments of library clips matching the whole query (subsequence DTW)");
   command->add_flag("--exclude-self", options->exclude_self,

@@ -62,11 +62,17 @@ struct SearchOptions {
   bool prune = true;               // false: the brute-force scan (every candidate fully computed)
 };
 
-// The distance-stage shortlist of a rerank: `shortlist`, or 5 x k when it
-// is 0 (the one place this default is defined).
+// The distance-stage shortlist of a rerank: `shortlist`, or
+// kShortlistPerResult x k when it is 0 (the one place this default is
+// defined; front ends' help texts print the constant). Five per result: on
+// the Bandai takes the rerank's precision@10 rises up to a shortlist of 50
+// and no further (docs/search.md, "Two-stage ranking").
+inline constexpr int kShortlistPerResult = 5;
 inline int shortlist_size(const SearchOptions& options) {
-  return options.shortlist > 0 ? options.shortlist : 5 * options.k;
+  return options.shortlist > 0 ? options.shortlist : kShortlistPerResult * options.k;
 }
+// "5 x k", as help texts say it.
+inline std::string shortlist_default_text() { return std::to_string(kShortlistPerResult) + " x k"; }
 
 struct SearchMatch {
   int clip = 0;         // index into the library

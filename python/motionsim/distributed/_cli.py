@@ -115,13 +115,16 @@ def build_parser():
     _cluster_options(ev)
 
     se = commands.add_parser("search", help="many queries against a library index, as motionsim search")
+    search_defaults = _core._search_defaults()  # the library's request defaults, not copies
     se.add_argument("queries", nargs="+", metavar="QUERY", help="query clips (BVH or FBX)")
     se.add_argument("--index", required=True, help="library index (.msidx, from motionsim index build)")
-    se.add_argument("-k", type=int, default=10, help="number of results [10]")
-    se.add_argument("--by", default="angular", help="DTW cost and distance: angular or position [angular]")
+    se.add_argument("-k", type=int, default=search_defaults["k"],
+                    help=f"number of results [{search_defaults['k']}]")
+    se.add_argument("--by", default=search_defaults["by"],
+                    help=f"DTW cost and distance: angular or position [{search_defaults['by']}]")
     se.add_argument("--band", type=_band, metavar="F", help="Sakoe-Chiba band (clip mode)")
     se.add_argument("--rerank", metavar="METRIC", help="order the shortlist by this correlation metric")
-    se.add_argument("--shortlist", type=int, metavar="N", help="shortlist size for --rerank (default 5 x k)")
+    se.add_argument("--shortlist", type=int, metavar="N", help=f"shortlist size for --rerank (default {search_defaults['shortlist']})")
     se.add_argument("--subsequence", action="store_true", help="find segments of library clips matching the query")
     se.add_argument("--exclude-self", action="store_true", help="leave out the query's own clip (the default)")
     se.add_argument("--include-self", action="store_true", help="keep the query's own clip among the candidates")

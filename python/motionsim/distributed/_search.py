@@ -223,8 +223,11 @@ def _info(client, source):
     return collected[0], stats
 
 
-def search(queries, index, client=None, *, k=10, by="angular", band=None, rerank=None, shortlist=None,
-           subsequence=False, exclude_self=True, shard_size=None, ship="auto", scheduler=None, workers=None,
+_DEFAULTS = _core._search_defaults()  # the library's request defaults, not copies
+
+
+def search(queries, index, client=None, *, k=_DEFAULTS["k"], by=_DEFAULTS["by"], band=None, rerank=None,
+           shortlist=None, subsequence=False, exclude_self=True, shard_size=None, ship="auto", scheduler=None, workers=None,
            progress=None, timeout=None, threads_per_task=1, report=None, _as_results=False):
     """Many queries against a library index at once, on a Dask cluster: for
     each query exactly the results ``motionsim search QUERY --index INDEX
@@ -239,7 +242,8 @@ def search(queries, index, client=None, *, k=10, by="angular", band=None, rerank
         shipped to them as bytes (``ship``).
     k, by, band, rerank, shortlist, subsequence
         As for ``motionsim search`` (--by angular|position, --rerank a
-        correlation metric over a shortlist of 5 k by default).
+        correlation metric over a shortlist, by default the library's:
+        ``motionsim search --help``).
     exclude_self : bool
         Leave out a query's own clip when its path is in the index (the
         command line's default; --include-self turns it off).
