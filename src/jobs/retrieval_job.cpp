@@ -19,6 +19,7 @@
 #include "motionsim/metrics/metric.h"
 #include "motionsim/search/retrieval_metrics.h"
 #include "motionsim/search/search_reranks.h"
+#include "search/index_hash.h"
 #include "synth/random.h"
 
 namespace motionsim {
@@ -149,9 +150,6 @@ std::vector<Metric> rerank_metrics(const SearchIndex& index, const ClipClasses& 
   return out;
 }
 
-// One query's scores, per ranking.
-using QueryScores = std::vector<RetrievalScores>;
-
 RetrievalValue bootstrapped(const std::vector<double>& sums, const std::vector<int>& queries,
                             const std::vector<std::vector<int>>& counts) {
   RetrievalValue out;
@@ -175,13 +173,22 @@ RetrievalValue bootstrapped(const std::vector<double>& sums, const std::vector<i
 
 }  // namespace
 
-RetrievalResult run_retrieval(const RetrievalRequest& request, const RetrievalProgress* progress) {
-  const auto start = std::chrono::steady_clock::now();
+std::uint64_t retrieval_clip_digest(const SearchIndex& index) {
+  std::string key;
+  for (const ClipView& clip : index.clips()) {
+    key.append(clip.name).push_back('\0');
+    key.append(clip.source_path).push_back('\0');
+    key.append(std::to_string(clip.frame_count)).push_back('\n');
+  }
+  return detail::xxhash64(key.data(), key.size());
+}
+
+RetrievalPlan plan_retrieval(const RetrievalRequest& request, const SearchIndex& index) {
   throw_if_invalid(request.validate());
   const LabelManifest manifest = load_label_manifest(request.labels, request.label_column);
-  const SearchIndex index(request.index);
 
-  RetrievalResult result;
+  RetrievalPlan plan;
+  RetrievalResult& result = plan.result;
   result.index = request.index;
   result.labels = request.labels;
   result.label_column = request.label_column;
@@ -191,15 +198,11 @@ RetrievalResult run_retrieval(const RetrievalRequest& request, const RetrievalPr
   result.bootstrap = request.bootstrap;
   result.seed = request.seed;
 
-  const ClipClasses classes = classify(index, manifest, request.ignore_unlabelled, result.warnings);
+  ClipClasses classes = classify(index, manifest, request.ignore_unlabelled, result.warnings);
   std::vector<int> eligible;
-  std::vector<int> excluded;  // unlabelled clips are never candidates
   for (std::size_t i = 0; i < index.size(); ++i) {
     const int c = classes.of_clip[i];
-    if (c < 0) {
-      excluded.push_back(static_cast<int>(i));
-      continue;
-    }
+    if (c < 0) continue;
     ++result.labelled;
     if (classes.size[c] >= 2) {
       eligible.push_back(static_cast<int>(i));
@@ -215,70 +218,132 @@ RetrievalResult run_retrieval(const RetrievalRequest& request, const RetrievalPr
                 "no class has two labelled clips in the index, so no query has a relevant clip",
                 request.labels);
   }
-  const std::vector<int> queries = choose_queries(eligible, classes, request.queries, request.seed);
-  result.queries = queries.size();
-  result.sampled = queries.size() < eligible.size();
-  for (int clip : queries) result.query_clips.emplace_back(index.clips()[clip].name);
+  RetrievalWork& work = plan.work;
+  work.queries = choose_queries(eligible, classes, request.queries, request.seed);
+  result.queries = work.queries.size();
+  result.sampled = work.queries.size() < eligible.size();
+  for (int clip : work.queries) result.query_clips.emplace_back(index.clips()[clip].name);
+  for (const Metric& m : rerank_metrics(index, classes, result.warnings))
+    work.metrics.push_back(m.name());
 
-  const std::vector<Metric> metrics = rerank_metrics(index, classes, result.warnings);
-  std::vector<std::string> names = {"angular", "position"};
-  for (const Metric& m : metrics) names.push_back("rerank:" + m.name());
+  work.clips = index.size();
+  work.clip_digest = retrieval_clip_digest(index);
+  work.k = request.k;
+  work.band = request.band;
+  SearchOptions sized;
+  sized.k = request.k;
+  sized.shortlist = request.shortlist.value_or(0);
+  work.shortlist = shortlist_size(sized);
+  result.shortlist = work.shortlist;
+  work.cutoff = std::min<int>(request.k, static_cast<int>(result.labelled) - 1);
+  work.class_of_clip = std::move(classes.of_clip);
+  work.class_size = std::move(classes.size);
+  plan.class_labels = std::move(classes.labels);
+  return plan;
+}
 
+std::vector<QueryRetrieval> score_retrieval_queries(const RetrievalWork& work,
+                                                    const SearchIndex& index, std::size_t begin,
+                                                    std::size_t end, int threads,
+                                                    const RetrievalProgress* progress) {
+  if (work.clips != index.size() || work.class_of_clip.size() != index.size()) {
+    throw Error(ErrorKind::kIncompatible,
+                "the retrieval work was planned on an index of " + std::to_string(work.clips) +
+                    " clips, this one has " + std::to_string(index.size()),
+                index.path());
+  }
+  if (work.clip_digest != retrieval_clip_digest(index)) {
+    throw Error(ErrorKind::kIncompatible,
+                "the retrieval work was planned on another index of " + std::to_string(work.clips) +
+                    " clips (their names, paths or lengths differ)",
+                index.path());
+  }
+  if (begin > end || end > work.queries.size()) {
+    throw_invalid_argument("queries [" + std::to_string(begin) + ", " + std::to_string(end) +
+                           ") outside the plan's " + std::to_string(work.queries.size()));
+  }
+  std::vector<Metric> metrics;
+  for (const std::string& name : work.metrics) {
+    const std::optional<Metric> metric = Metric::parse(name);
+    if (!metric || !metric->is_correlation())
+      throw_invalid_argument("the retrieval work names an unknown rerank metric " + name);
+    metrics.push_back(*metric);
+  }
   SearchOptions angular;
-  angular.k = request.k;
-  angular.band = request.band;
-  angular.shortlist = request.shortlist.value_or(0);
+  angular.k = work.k;
+  angular.band = work.band;
+  angular.shortlist = work.shortlist;
   angular.threads = 1;  // the queries run in parallel instead
-  angular.exclude = excluded;
-  result.shortlist = shortlist_size(angular);
+  for (std::size_t i = 0; i < work.class_of_clip.size(); ++i) {
+    if (work.class_of_clip[i] < 0)
+      angular.exclude.push_back(static_cast<int>(i));  // never candidates
+  }
   SearchOptions position = angular;
   position.by = DtwCost::kPosition;
   position.shortlist = 0;
 
-  const int cutoff = std::min<int>(request.k, static_cast<int>(result.labelled) - 1);
-  std::vector<QueryScores> scores(queries.size());
-  if (progress && progress->begin) progress->begin(queries.size());
-  {
-    const int cores = tbb::info::default_concurrency();
-    tbb::task_arena arena(request.threads > 0 ? std::min(request.threads, cores)
-                                              : tbb::task_arena::automatic);
-    arena.execute([&] {
-      tbb::parallel_for(std::size_t{0}, queries.size(), [&](std::size_t q) {
-        const int clip = queries[q];
-        const int label = classes.of_clip[clip];
-        index.query_clip(static_cast<std::size_t>(clip));  // verified before it is read
-        const ClipView& view = index.clips()[clip];
-        SearchOptions a = angular;
-        a.exclude.push_back(clip);
-        SearchOptions p = position;
-        p.exclude.push_back(clip);
-        const RerankedSearch reranked = search_library_reranks(view, index.library(), a, metrics);
-        const SearchResult by_position = index.search_shard(view, 0, index.size(), p);
-        auto score = [&](std::span<const SearchMatch> list) {
-          std::vector<std::uint8_t> relevant;
-          for (const SearchMatch& m : list) relevant.push_back(classes.of_clip[m.clip] == label);
-          return retrieval_scores(relevant, classes.size[label] - 1, cutoff);
-        };
-        QueryScores& out = scores[q];
-        const std::size_t first_k =
-            std::min(reranked.shortlist.size(), static_cast<std::size_t>(request.k));
-        out.push_back(score(std::span(reranked.shortlist).first(first_k)));
-        out.push_back(score(by_position.matches));
-        for (const std::vector<SearchMatch>& list : reranked.reranked) out.push_back(score(list));
-        if (progress && progress->advance) progress->advance(1);
-      });
+  std::vector<QueryRetrieval> scores(end - begin);
+  if (progress && progress->begin) progress->begin(scores.size());
+  const int cores = tbb::info::default_concurrency();
+  tbb::task_arena arena(threads > 0 ? std::min(threads, cores) : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(begin, end, [&](std::size_t q) {
+      const int clip = work.queries[q];
+      const int label = work.class_of_clip[clip];
+      index.query_clip(static_cast<std::size_t>(clip));  // verified before it is read
+      const ClipView& view = index.clips()[clip];
+      SearchOptions a = angular;
+      a.exclude.push_back(clip);
+      SearchOptions p = position;
+      p.exclude.push_back(clip);
+      const RerankedSearch reranked = search_library_reranks(view, index.library(), a, metrics);
+      const SearchResult by_position = index.search_shard(view, 0, index.size(), p);
+      auto score = [&](std::span<const SearchMatch> list) {
+        std::vector<std::uint8_t> relevant;
+        for (const SearchMatch& m : list) relevant.push_back(work.class_of_clip[m.clip] == label);
+        return retrieval_scores(relevant, work.class_size[label] - 1, work.cutoff);
+      };
+      QueryRetrieval& out = scores[q - begin];
+      const std::size_t first_k =
+          std::min(reranked.shortlist.size(), static_cast<std::size_t>(work.k));
+      out.push_back(score(std::span(reranked.shortlist).first(first_k)));
+      out.push_back(score(by_position.matches));
+      for (const std::vector<SearchMatch>& list : reranked.reranked) out.push_back(score(list));
+      if (progress && progress->advance) progress->advance(1);
     });
+  });
+  return scores;
+}
+
+RetrievalResult finish_retrieval(const RetrievalPlan& plan,
+                                 std::span<const QueryRetrieval> scores) {
+  const RetrievalWork& work = plan.work;
+  const std::vector<int>& queries = work.queries;
+  std::vector<std::string> names = {"angular", "position"};
+  for (const std::string& m : work.metrics) names.push_back("rerank:" + m);
+  if (scores.size() != queries.size()) {
+    throw_invalid_argument("finish_retrieval: " + std::to_string(scores.size()) +
+                           " queries scored, the plan has " + std::to_string(queries.size()));
   }
+  for (const QueryRetrieval& query : scores) {
+    if (query.size() != names.size()) {
+      throw_invalid_argument("finish_retrieval: a query scored for " +
+                             std::to_string(query.size()) + " rankings, the plan has " +
+                             std::to_string(names.size()));
+    }
+  }
+  RetrievalResult result = plan.result;
+  const std::vector<int>& class_of = work.class_of_clip;
 
   // Per class sums, in label order; the classes with queries are the
   // bootstrap's units.
   std::vector<int> class_of_unit;
-  std::vector<int> unit_of_class(classes.labels.size(), -1);
+  std::vector<int> unit_of_class(plan.class_labels.size(), -1);
   for (int clip : queries) {
-    const int c = classes.of_clip[clip];
+    const int c = class_of[clip];
     if (unit_of_class[c] < 0) unit_of_class[c] = 0;
   }
-  for (std::size_t c = 0; c < classes.labels.size(); ++c) {
+  for (std::size_t c = 0; c < plan.class_labels.size(); ++c) {
     if (unit_of_class[c] >= 0) {
       unit_of_class[c] = static_cast<int>(class_of_unit.size());
       class_of_unit.push_back(static_cast<int>(c));
@@ -286,16 +351,16 @@ RetrievalResult run_retrieval(const RetrievalRequest& request, const RetrievalPr
   }
   result.classes = class_of_unit.size();
   std::vector<int> unit_queries(class_of_unit.size(), 0);
-  for (int clip : queries) ++unit_queries[unit_of_class[classes.of_clip[clip]]];
+  for (int clip : queries) ++unit_queries[unit_of_class[class_of[clip]]];
   const std::vector<std::vector<int>> counts =
-      draw_movement_counts(static_cast<int>(class_of_unit.size()), request.bootstrap, request.seed);
+      draw_movement_counts(static_cast<int>(class_of_unit.size()), result.bootstrap, result.seed);
 
   for (std::size_t r = 0; r < names.size(); ++r) {
     std::vector<double> precision(class_of_unit.size(), 0.0);
     std::vector<double> recall(class_of_unit.size(), 0.0);
     std::vector<double> ap(class_of_unit.size(), 0.0);
     for (std::size_t q = 0; q < queries.size(); ++q) {
-      const int u = unit_of_class[classes.of_clip[queries[q]]];
+      const int u = unit_of_class[class_of[queries[q]]];
       precision[u] += scores[q][r].precision;
       recall[u] += scores[q][r].recall;
       ap[u] += scores[q][r].average_precision;
@@ -308,11 +373,22 @@ RetrievalResult run_retrieval(const RetrievalRequest& request, const RetrievalPr
     for (std::size_t u = 0; u < class_of_unit.size(); ++u) {
       const int c = class_of_unit[u];
       const double n = unit_queries[u];
-      ranking.classes.push_back({classes.labels[c], classes.size[c], unit_queries[u],
+      ranking.classes.push_back({plan.class_labels[c], work.class_size[c], unit_queries[u],
                                  precision[u] / n, recall[u] / n, ap[u] / n});
     }
     result.rankings.push_back(std::move(ranking));
   }
+  return result;
+}
+
+RetrievalResult run_retrieval(const RetrievalRequest& request, const RetrievalProgress* progress) {
+  const auto start = std::chrono::steady_clock::now();
+  throw_if_invalid(request.validate());
+  const SearchIndex index(request.index);
+  const RetrievalPlan plan = plan_retrieval(request, index);
+  const std::vector<QueryRetrieval> scores = score_retrieval_queries(
+      plan.work, index, 0, plan.work.queries.size(), request.threads, progress);
+  RetrievalResult result = finish_retrieval(plan, scores);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

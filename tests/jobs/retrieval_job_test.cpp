@@ -344,5 +344,64 @@ TEST_F(RetrievalJob, DocumentsCarryEveryRanking) {
     EXPECT_TRUE(std::filesystem::exists(dir_->path() / "report" / name)) << name;
 }
 
+// The three steps the distributed run takes: the queries scored in ranges,
+// in any order and on their own index, then finished, give run_retrieval's
+// result (its document without the run's seconds).
+TEST_F(RetrievalJob, PlanScoreInRangesAndFinishIsTheRun) {
+  RetrievalRequest r = request();
+  r.label_column = "mixed";  // rankings between 0 and 1, so that the order matters
+  r.queries = 9;
+  RetrievalResult whole = run_retrieval(r);
+  const SearchIndex index(r.index);
+  const RetrievalPlan plan = plan_retrieval(r, index);
+  ASSERT_EQ(plan.work.queries.size(), 9u);
+  std::vector<QueryRetrieval> scores(9);
+  for (std::size_t begin : {6u, 0u, 4u}) {  // [6, 9), [0, 4), [4, 6), each on an index of its own
+    const std::size_t end = begin == 6 ? 9 : begin == 0 ? 4 : 6;
+    const SearchIndex own(r.index);
+    const std::vector<QueryRetrieval> part = score_retrieval_queries(plan.work, own, begin, end, 1);
+    ASSERT_EQ(part.size(), end - begin);
+    std::copy(part.begin(), part.end(), scores.begin() + static_cast<std::ptrdiff_t>(begin));
+  }
+  RetrievalResult finished = finish_retrieval(plan, scores);
+  finished.seconds = whole.seconds = 0.0;
+  EXPECT_EQ(retrieval_json(finished), retrieval_json(whole));
+}
+
+TEST_F(RetrievalJob, ScoringRefusesARangeOrAnIndexNotOfThePlan) {
+  const SearchIndex index(index_path());
+  const RetrievalPlan plan = plan_retrieval(request(), index);
+  EXPECT_THROW(score_retrieval_queries(plan.work, index, 3, 13, 1), Error);
+  EXPECT_THROW(score_retrieval_queries(plan.work, index, 5, 4, 1), Error);
+  // Another index of the same size: its clips' paths differ.
+  SynthRequest synth;
+  synth.out_dir = dir_->file("other_takes");
+  synth.synth.movements = 3;
+  synth.synth.frames = 60;
+  synth.takes = 4;
+  run_synth(synth);
+  IndexBuildRequest build;
+  build.paths = {dir_->file("other_takes")};
+  build.output = dir_->file("other.msidx");
+  run_index_build(build);
+  const SearchIndex other(dir_->file("other.msidx"));
+  ASSERT_EQ(other.size(), index.size());
+  try {
+    score_retrieval_queries(plan.work, other, 0, 1, 1);
+    ADD_FAILURE() << "work of another index accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
+    EXPECT_NE(std::string(e.what()).find("another index"), std::string::npos) << e.what();
+  }
+  // Finishing needs every query with every ranking.
+  std::vector<QueryRetrieval> scores =
+      score_retrieval_queries(plan.work, index, 0, plan.work.queries.size(), 1);
+  EXPECT_NO_THROW(finish_retrieval(plan, scores));
+  scores.back().pop_back();
+  EXPECT_THROW(finish_retrieval(plan, scores), Error);
+  scores.pop_back();
+  EXPECT_THROW(finish_retrieval(plan, scores), Error);
+}
+
 }  // namespace
 }  // namespace motionsim::testing

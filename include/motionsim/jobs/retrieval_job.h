@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,11 @@
 #include "motionsim/eval/labels.h"
 #include "motionsim/eval/warnings.h"
 #include "motionsim/jobs/request.h"
+#include "motionsim/search/retrieval_metrics.h"
 
 namespace motionsim {
+
+class SearchIndex;  // motionsim/jobs/search_job.h
 
 struct RetrievalRequest {
   std::string index;   // the library index (.msidx)
@@ -102,6 +106,62 @@ struct RetrievalProgress {
 // and Error(kCorruptInput) when no class has two labelled clips.
 RetrievalResult run_retrieval(const RetrievalRequest& request,
                               const RetrievalProgress* progress = nullptr);
+
+// The same run in three steps, for a front end that spreads the queries
+// over machines (the distributed `index evaluate`): plan once, score any
+// range of the plan's queries wherever the index is (each query on one
+// thread, so the scores do not depend on where or in which order they were
+// computed), finish from every query's scores in plan order. run_retrieval
+// is these three steps.
+
+// What scoring a query needs besides the index: what a worker is given.
+struct RetrievalWork {
+  std::size_t clips = 0;             // clips of the index it was planned on
+  std::uint64_t clip_digest = 0;     // of their names and frame counts (retrieval_clip_digest)
+  int k = 10;                        // list length
+  int shortlist = 0;                 // the rerank shortlist
+  std::optional<double> band;        // every ranking's DTW band
+  int cutoff = 0;                    // entries scored per list: min(k, labelled - 1)
+  std::vector<std::string> metrics;  // rerank metrics, in ranking order
+  std::vector<int> class_of_clip;    // per index clip; -1: unlabelled (never a candidate)
+  std::vector<int> class_size;       // labelled clips per class
+  std::vector<int> queries;          // the query clips, in index order
+};
+
+// A planned run: its work and its result as far as it is known before any
+// query is scored (request, counts, query names, warnings; no rankings).
+struct RetrievalPlan {
+  RetrievalWork work;
+  RetrievalResult result;
+  std::vector<std::string> class_labels;  // per class, sorted
+};
+
+// A digest of the index's clips (names, source paths, frame counts): the
+// index a work was planned on, checked by score_retrieval_queries.
+std::uint64_t retrieval_clip_digest(const SearchIndex& index);
+
+// One query's scores per ranking: angular, position, then the reranks in
+// RetrievalWork::metrics order.
+using QueryRetrieval = std::vector<RetrievalScores>;
+
+// The request checked, the manifest read and matched to the index's clips,
+// the queries chosen: run_retrieval's errors.
+RetrievalPlan plan_retrieval(const RetrievalRequest& request, const SearchIndex& index);
+
+// The scores of queries [begin, end) of `work` (positions in work.queries),
+// `threads` at a time (0: all cores). Throws Error(kInvalidArgument) for a
+// range outside the plan's queries and Error(kIncompatible) for work
+// planned on another index (other clips, or the same clips in another order).
+std::vector<QueryRetrieval> score_retrieval_queries(const RetrievalWork& work,
+                                                    const SearchIndex& index, std::size_t begin,
+                                                    std::size_t end, int threads,
+                                                    const RetrievalProgress* progress = nullptr);
+
+// The result from every query's scores, in plan order (per class, overall,
+// bootstrapped). Throws Error(kInvalidArgument) when `scores` does not hold
+// one entry per query with one score per ranking. `seconds` is left to the
+// caller.
+RetrievalResult finish_retrieval(const RetrievalPlan& plan, std::span<const QueryRetrieval> scores);
 
 std::string retrieval_json(const RetrievalResult& result, int indent = 2);
 std::string retrieval_text(const RetrievalResult& result);
