@@ -30,7 +30,7 @@ target_link_libraries(motionsim_python PRIVATE motionsim TBB::tbb motionsim_warn
 set(MOTIONSIM_PYTHON_FILES __init__.py _core.pyi py.typed
   distributed/__init__.py distributed/__main__.py distributed/_cli.py distributed/_clips.py
   distributed/_cluster.py distributed/_evaluate.py distributed/_pairwise.py distributed/_run.py
-  distributed/_sources.py distributed/_errors.py distributed/_search.py)
+  distributed/_sources.py distributed/_errors.py distributed/_search.py distributed/_retrieval.py)
 foreach(file ${MOTIONSIM_PYTHON_FILES})
   configure_file(motionsim/${file} ${MOTIONSIM_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()

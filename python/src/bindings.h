@@ -14,6 +14,7 @@
 
 #include "motionsim/core/error.h"
 #include "motionsim/core/motion.h"
+#include "motionsim/jobs/retrieval_job.h"
 #include "motionsim/skeleton/joint_map.h"
 
 namespace motionsim::python {
@@ -75,6 +76,11 @@ std::vector<std::string> to_strings(py::handle value, const std::string& what);
 // `doc` with every "{shortlist_default}" replaced by the library's default
 // rerank shortlist ("5 x k"), so that a docstring never restates it.
 std::string with_shortlist_default(std::string doc);
+
+// Retrieval scores (motionsim/jobs/retrieval_job.h) as an array (queries,
+// rankings, 4): hits, precision, recall, average precision; and back.
+py::array_t<double> retrieval_scores_array(const std::vector<QueryRetrieval>& scores);
+std::vector<QueryRetrieval> retrieval_scores_of(py::handle array);
 
 // None: {}; a str or os.PathLike: the CSV file (load_joint_map_csv); a
 // mapping of paper joint -> rig joint names (keys checked).

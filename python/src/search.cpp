@@ -14,6 +14,7 @@
 #include "motionsim/core/thread_limit.h"
 #include "motionsim/io/load.h"
 #include "motionsim/jobs/index_jobs.h"
+#include "motionsim/jobs/retrieval_job.h"
 #include "motionsim/jobs/search_job.h"
 #include "motionsim/search/index_writer.h"
 
@@ -723,7 +724,23 @@ Releases the GIL; safe to call from several threads at once.
             return array_of(scores);
           },
           py::arg("pairs"), py::arg("metric") = "angular", py::arg("band") = py::none(),
-          py::arg("threads") = 0);
+          py::arg("threads") = 0)
+      .def(
+          "_retrieval_scores",
+          [](const PyIndex& self, const RetrievalWork& work, std::size_t begin, std::size_t end,
+             int threads) {
+            const std::shared_ptr<const SearchIndex> index = self.open();
+            std::vector<QueryRetrieval> scores;
+            {
+              py::gil_scoped_release release;
+              scores = score_retrieval_queries(work, *index, begin, end, threads);
+            }
+            return retrieval_scores_array(scores);
+          },
+          py::arg("work"), py::arg("begin"), py::arg("end"), py::arg("threads") = 1,
+          "Queries [begin, end) of a retrieval plan's work scored on this index: an array "
+          "(queries, rankings, 4) of hits, precision, recall and average precision (the "
+          "distributed index evaluate's tasks).");
 
   module.def(
       "search",

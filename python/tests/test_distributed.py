@@ -497,3 +497,85 @@ def test_cli_search_and_index(shared_client, search_library, tmp_path):
                                       "--scheduler", address(shared_client))
     assert code == 0, err
     assert text.splitlines()[0] == f"query: {queries[0]}" and "rank  clip" in text
+
+
+# ---- Retrieval benchmark by label (index evaluate) ---------------------------
+
+@pytest.fixture(scope="module")
+def retrieval_library(search_library, tmp_path_factory):
+    """search_library's 20 clips with two manifests: by movement, and a mixed
+    label dealt round the clips (so the rankings score between 0 and 1 and
+    every query's lists matter)."""
+    out = tmp_path_factory.mktemp("retrieval")
+    rows = ["file,movement,mixed"]
+    for number, path in enumerate(search_library["clips"]):
+        rows.append(f"{path.name},{path.stem.rsplit('_', 1)[0]},{'ABC'[number % 3]}")
+    labels = out / "labels.csv"
+    labels.write_text("\n".join(rows) + "\n")
+    return {"index": search_library["index"], "labels": labels}
+
+
+def without_seconds(document):
+    return {k: v for k, v in document.items() if k != "seconds"}
+
+
+@pytest.mark.parametrize("queries_per_task", [None, 1, 7])
+@pytest.mark.parametrize("options", [{}, {"label_column": "mixed", "queries": 11, "band": 0.3, "k": 4}],
+                         ids=["movement", "mixed-sample-band"])
+def test_evaluate_index_is_motionsim_index_evaluate(client, retrieval_library, queries_per_task, options):
+    expected = motionsim.evaluate_index(retrieval_library["index"], retrieval_library["labels"], **options)
+    result = distributed.evaluate_index(retrieval_library["index"], retrieval_library["labels"], client=client,
+                                        queries_per_task=queries_per_task, timeout=TIMEOUT, **options)
+    assert without_seconds(result.to_dict()) == without_seconds(expected.to_dict())
+    assert result.to_text().splitlines()[1:] == expected.to_text().splitlines()[1:]
+
+
+def test_evaluate_index_with_the_index_shipped_as_bytes(shared_client, retrieval_library):
+    expected = motionsim.evaluate_index(retrieval_library["index"], retrieval_library["labels"], queries=6)
+    report = distributed.RunReport()
+    result = distributed.evaluate_index(retrieval_library["index"], retrieval_library["labels"],
+                                        client=shared_client, queries=6, ship="bytes", queries_per_task=2,
+                                        report=report, timeout=TIMEOUT)
+    assert without_seconds(result.to_dict()) == without_seconds(expected.to_dict())
+    assert report.stats.tasks == 3 and report.stats.units == 6
+
+
+def test_evaluate_index_refusals_are_the_librarys_before_any_task(shared_client, retrieval_library, tmp_path):
+    index, labels = retrieval_library["index"], retrieval_library["labels"]
+    with pytest.raises(motionsim.InvalidArgumentError, match="k must be at least 1"):
+        distributed.evaluate_index(index, labels, client=shared_client, k=0)
+    with pytest.raises(motionsim.Error, match="no 'nope' column"):
+        distributed.evaluate_index(index, labels, client=shared_client, label_column="nope")
+    with pytest.raises(motionsim.Error, match="none.msidx"):
+        distributed.evaluate_index(tmp_path / "none.msidx", labels, client=shared_client)
+    with pytest.raises(motionsim.Error, match="queries_per_task"):
+        distributed.evaluate_index(index, labels, client=shared_client, queries_per_task=0)
+    # What a worker is given pickles, and scores ranges of the plan's queries.
+    import pickle  # noqa: PLC0415
+
+    plan = motionsim._core._retrieval_plan(index, labels)
+    work = pickle.loads(pickle.dumps(plan.work))
+    with motionsim.Index(index) as opened:
+        assert opened._retrieval_scores(work, 0, 2).shape == (2, 17, 4)
+        with pytest.raises(motionsim.InvalidArgumentError, match="outside the plan"):
+            opened._retrieval_scores(work, 0, work.queries + 1)
+
+
+def test_cli_index_evaluate_json_text_and_report(shared_client, retrieval_library, tmp_path):
+    index, labels = retrieval_library["index"], retrieval_library["labels"]
+    code, out, err = run_distributed("index-evaluate", index, "--labels", labels, "--label-column", "mixed",
+                                     "-k", "3", "--json", "--scheduler", address(shared_client))
+    assert code == 0, err
+    expected = cli_json_of("index", "evaluate", index, "--labels", labels, "--label-column", "mixed", "-k", "3",
+                           "--json")
+    assert without_seconds(json.loads(out)) == without_seconds(expected)
+    code, text, err = run_distributed("index-evaluate", index, "--labels", labels, "--report", tmp_path / "report",
+                                      "--scheduler", address(shared_client))
+    assert code == 0, err
+    assert "angular" in text and "rerank:kendall-displacement" in text
+    for name in ("retrieval.json", "retrieval.txt", "report.html"):
+        assert (tmp_path / "report" / name).exists()
+    code, _, err = run_distributed("index-evaluate", index, "--labels", tmp_path / "none.csv",
+                                   "--scheduler", address(shared_client))
+    assert code == 2 and err.strip().splitlines()[-1].startswith("motionsim.distributed: error: ")
+    assert "none.csv" in err

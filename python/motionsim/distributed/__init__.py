@@ -19,7 +19,9 @@ Functions
     build_index(paths, out, client=None, ...) -> IndexBuildReport
         the index `motionsim index build` writes;
     search(queries, index, client=None, ...) -> [dict, ...]
-        per query the document of `motionsim search --json`.
+        per query the document of `motionsim search --json`;
+    evaluate_index(index, labels, client=None, ...) -> motionsim.Retrieval
+        exactly motionsim.evaluate_index's result (`motionsim index evaluate`).
 
 ``client=None`` starts a LocalCluster of worker processes on 127.0.0.1 (one
 per core, no dashboard) for the call and shuts it down after; otherwise the
@@ -28,8 +30,8 @@ given ``distributed.Client`` is used (a LocalCluster, ``dask-scheduler`` /
 
 How the work is split: tasks of about ``batch_size`` pairs (pairwise: tiles
 of sqrt(batch_size) x sqrt(batch_size) clips), one movement (evaluate), a
-few files (build_index) or one shard of the index for one query (search,
-merged exactly), each run by the C++ core with the GIL released. Every number is computed by
+few files (build_index), one shard of the index for one query (search,
+merged exactly) or a range of queries (evaluate_index), each run by the C++ core with the GIL released. Every number is computed by
 the library; results are written by pair index, so they depend neither on
 the worker count nor on the task size.
 
@@ -46,12 +48,13 @@ fails to load is reported by name (``.failed``; for evaluate its movement is
 left out with a warning) and the rest of the work completes.
 
 The same from a shell: ``python3 -m motionsim.distributed
-pairwise|evaluate|search|index ... [--scheduler ADDRESS] [--workers N]``
+pairwise|evaluate|search|index|index-evaluate ... [--scheduler ADDRESS] [--workers N]``
 (see docs/distributed.md).
 """
 from ._cluster import start_local_cluster
 from ._evaluate import evaluate
 from ._pairwise import PairwiseResult, pairwise
+from ._retrieval import evaluate_index
 from ._run import Failure, RunReport, RunStats, TaskRecord
 from ._search import IndexBuildReport, build_index, search
 
@@ -64,6 +67,7 @@ __all__ = [
     "TaskRecord",
     "build_index",
     "evaluate",
+    "evaluate_index",
     "pairwise",
     "search",
     "start_local_cluster",

@@ -132,6 +132,33 @@ def build_parser():
     se.add_argument("--json", action="store_true", help="print a list of motionsim search --json documents")
     _cluster_options(se)
 
+    re_ = commands.add_parser("index-evaluate",
+                              help="the retrieval benchmark by label, as motionsim index evaluate")
+    retrieval_defaults = _core._retrieval_defaults()  # the library's request defaults, not copies
+    re_.add_argument("index", help="library index (.msidx)")
+    re_.add_argument("--labels", required=True, metavar="FILE.csv",
+                     help="CSV manifest with a header row, a 'file' column and a label column")
+    re_.add_argument("--label-column", default=retrieval_defaults["label_column"], metavar="NAME",
+                     help=f"the manifest's label column [{retrieval_defaults['label_column']}]")
+    re_.add_argument("--ignore-unlabelled", action="store_true",
+                     help="manifest mismatches as warnings: unlisted clips are neither queries nor candidates")
+    re_.add_argument("-k", type=int, default=retrieval_defaults["k"],
+                     help=f"list length of every ranking [{retrieval_defaults['k']}]")
+    re_.add_argument("--shortlist", type=int, metavar="N",
+                     help=f"angular shortlist reranked by each metric (default {retrieval_defaults['shortlist']})")
+    re_.add_argument("--queries", type=int, metavar="N",
+                     help="a seeded, class-stratified sample of this many queries (default: all)")
+    re_.add_argument("--seed", type=int, default=retrieval_defaults["seed"], metavar="S",
+                     help=f"seed of the sample and the bootstrap [{retrieval_defaults['seed']}]")
+    re_.add_argument("--band", type=_band, metavar="F", help="Sakoe-Chiba band of every DTW (fraction)")
+    re_.add_argument("--bootstrap", type=int, default=retrieval_defaults["bootstrap"], metavar="N",
+                     help=f"resamples of the classes (0: no intervals) [{retrieval_defaults['bootstrap']}]")
+    re_.add_argument("--queries-per-task", type=int, metavar="N",
+                     help="queries scored per task (default: about 4 tasks per worker thread, at most 64)")
+    re_.add_argument("--json", action="store_true", help="print JSON (as motionsim index evaluate --json)")
+    re_.add_argument("--report", metavar="DIR", help="write retrieval.json, retrieval.txt and report.html here")
+    _cluster_options(re_)
+
     ix = commands.add_parser("index", help="build a library index on the cluster, as motionsim index build")
     ix.add_argument("paths", nargs="+", help="BVH/FBX files and folders of them")
     ix.add_argument("-o", "--output", required=True, metavar="LIBRARY.msidx", help="the index to write")
@@ -308,6 +335,26 @@ def run_search(args):
     return report.failed[0].code if report.failed else 0
 
 
+def run_index_evaluate(args):
+    from . import RunReport, evaluate_index  # noqa: PLC0415
+
+    report = RunReport()
+    result = evaluate_index(args.index, args.labels, label_column=args.label_column,
+                            ignore_unlabelled=args.ignore_unlabelled, k=args.k, shortlist=args.shortlist,
+                            queries=args.queries, seed=args.seed, band=args.band, bootstrap=args.bootstrap,
+                            queries_per_task=args.queries_per_task, ship=args.ship, scheduler=args.scheduler,
+                            workers=args.workers, threads_per_task=args.threads, report=report)
+    for line in result.warnings:
+        warn(line)
+    print(f"{PROGRAM}: {len(result.queries)} queries x {len(result.rankings)} rankings in {report.stats.tasks} "
+          f"tasks on {report.stats.workers} worker threads; {result.seconds:.4g} s", file=sys.stderr)
+    sys.stdout.write(result.to_json() + "\n" if args.json else result.to_text())
+    if args.report:
+        result.write_report(args.report)
+        print(f"{PROGRAM}: wrote {args.report}/{{retrieval.json,retrieval.txt,report.html}}", file=sys.stderr)
+    return 0
+
+
 def run_index(args):
     from . import build_index  # noqa: PLC0415
 
@@ -333,7 +380,8 @@ def main(argv=None):
             raise _errors.usage("--workers must be 1 or more")
         if args.threads < 0:
             raise _errors.usage("--threads must be 0 (all cores) or more")
-        runners = {"pairwise": run_pairwise, "evaluate": run_evaluate, "search": run_search, "index": run_index}
+        runners = {"pairwise": run_pairwise, "evaluate": run_evaluate, "search": run_search, "index": run_index,
+                   "index-evaluate": run_index_evaluate}
         return runners[args.command](args)
     except UsageExit as error:
         print(f"{PROGRAM}: error: {error}", file=sys.stderr)
