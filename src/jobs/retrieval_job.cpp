@@ -258,6 +258,19 @@ std::vector<QueryRetrieval> score_retrieval_queries(const RetrievalWork& work,
                     " clips (their names, paths or lengths differ)",
                 index.path());
   }
+  // The work may come from another process (the distributed run): what
+  // would index out of the index or its classes is refused, not read.
+  const auto classes = static_cast<int>(work.class_size.size());
+  const bool classes_valid = std::all_of(work.class_of_clip.begin(), work.class_of_clip.end(),
+                                         [&](int c) { return c >= -1 && c < classes; });
+  const bool queries_valid = std::all_of(work.queries.begin(), work.queries.end(), [&](int q) {
+    return q >= 0 && static_cast<std::size_t>(q) < work.class_of_clip.size() &&
+           work.class_of_clip[q] >= 0;
+  });
+  if (work.k < 1 || work.shortlist < work.k || work.cutoff < 0 || work.cutoff > work.k ||
+      !classes_valid || !queries_valid) {
+    throw_invalid_argument("the retrieval work is not one plan_retrieval makes");
+  }
   if (begin > end || end > work.queries.size()) {
     throw_invalid_argument("queries [" + std::to_string(begin) + ", " + std::to_string(end) +
                            ") outside the plan's " + std::to_string(work.queries.size()));

@@ -393,6 +393,17 @@ TEST_F(RetrievalJob, ScoringRefusesARangeOrAnIndexNotOfThePlan) {
     EXPECT_EQ(e.kind(), ErrorKind::kIncompatible);
     EXPECT_NE(std::string(e.what()).find("another index"), std::string::npos) << e.what();
   }
+  // Work that would read outside the index or its classes (it may come
+  // from another process).
+  RetrievalWork bad = plan.work;
+  bad.queries.back() = 12;
+  EXPECT_THROW(score_retrieval_queries(bad, index, 0, 1, 1), Error);
+  bad = plan.work;
+  bad.class_of_clip[0] = 3;
+  EXPECT_THROW(score_retrieval_queries(bad, index, 0, 1, 1), Error);
+  bad = plan.work;
+  bad.shortlist = 1;
+  EXPECT_THROW(score_retrieval_queries(bad, index, 0, 1, 1), Error);
   // Finishing needs every query with every ranking.
   std::vector<QueryRetrieval> scores =
       score_retrieval_queries(plan.work, index, 0, plan.work.queries.size(), 1);
