@@ -67,6 +67,8 @@ def evaluate_index(index, labels, client=None, *, label_column=_DEFAULTS["label_
     from ._cluster import connected, total_threads  # noqa: PLC0415
 
     start = time.perf_counter()
+    if queries_per_task is not None and queries_per_task < 1:
+        raise _errors.usage("queries_per_task must be 1 or more")
     plan = _core._retrieval_plan(index, labels, label_column=label_column, ignore_unlabelled=ignore_unlabelled,
                                  k=k, shortlist=shortlist, queries=queries, seed=seed, band=band,
                                  bootstrap=bootstrap)
@@ -75,8 +77,6 @@ def evaluate_index(index, labels, client=None, *, label_column=_DEFAULTS["label_
     with connected(client, scheduler, workers) as active:
         if queries_per_task is None:
             queries_per_task = max(1, min(64, math.ceil(count / (4 * total_threads(active)))))
-        if queries_per_task < 1:
-            raise _errors.usage("queries_per_task must be 1 or more")
         source = _index_source(active, index, ship)
         [shipped_work] = active.scatter([work], broadcast=True, hash=False)
         parts = {}
