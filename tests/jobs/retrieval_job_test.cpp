@@ -26,18 +26,22 @@ namespace {
 
 class RetrievalJob : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir();
+  // 3 generated movements x 4 takes into `folder`, indexed into `index`.
+  static void build_takes_index(const std::string& folder, const std::string& index) {
     SynthRequest synth;
-    synth.out_dir = dir_->file("takes");
+    synth.out_dir = folder;
     synth.synth.movements = 3;
     synth.synth.frames = 60;
     synth.takes = 4;
     run_synth(synth);
     IndexBuildRequest build;
-    build.paths = {dir_->file("takes")};
-    build.output = index_path();
+    build.paths = {folder};
+    build.output = index;
     run_index_build(build);
+  }
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    build_takes_index(dir_->file("takes"), index_path());
     for (const auto& entry : std::filesystem::directory_iterator(dir_->file("takes"))) {
       if (entry.path().extension() == ".bvh") files_.push_back(entry.path().filename().string());
     }
@@ -374,16 +378,7 @@ TEST_F(RetrievalJob, ScoringRefusesARangeOrAnIndexNotOfThePlan) {
   EXPECT_THROW(score_retrieval_queries(plan.work, index, 3, 13, 1), Error);
   EXPECT_THROW(score_retrieval_queries(plan.work, index, 5, 4, 1), Error);
   // Another index of the same size: its clips' paths differ.
-  SynthRequest synth;
-  synth.out_dir = dir_->file("other_takes");
-  synth.synth.movements = 3;
-  synth.synth.frames = 60;
-  synth.takes = 4;
-  run_synth(synth);
-  IndexBuildRequest build;
-  build.paths = {dir_->file("other_takes")};
-  build.output = dir_->file("other.msidx");
-  run_index_build(build);
+  build_takes_index(dir_->file("other_takes"), dir_->file("other.msidx"));
   const SearchIndex other(dir_->file("other.msidx"));
   ASSERT_EQ(other.size(), index.size());
   try {

@@ -92,7 +92,7 @@ def evaluate_index(index, labels, client=None, *, label_column=_DEFAULTS["label_
 
         stats = _run.run_tasks(active, tasks(), on_result, label="queries", total_units=count, progress=progress,
                                timeout=timeout)
-    scores = np.concatenate([parts[b] for b in sorted(parts)]) if parts else np.zeros((0, 0, 4))
+    scores = np.concatenate([parts[b] for b in sorted(parts)])  # a plan has at least one query
     result = _core._retrieval_finish(plan, scores, time.perf_counter() - start)
     if report is not None:
         report.stats.merge(stats)
