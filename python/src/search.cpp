@@ -629,7 +629,7 @@ rerank : str or None
     Order the distance stage's shortlist by this correlation metric
     (e.g. 'kendall-displacement'), the paper's two-stage ranking.
 shortlist : int or None
-    Shortlist size for rerank (default {shortlist_default}).
+    Shortlist size for rerank, at least k (default {shortlist_default}).
 subsequence : bool
     Find segments of index clips matching the whole query.
 exclude_self : bool

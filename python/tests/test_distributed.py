@@ -424,8 +424,8 @@ def test_build_index_writes_what_motionsim_index_build_writes(shared_client, sea
     ([], {}),
     (["--band", "0.1", "-k", "4"], {"band": 0.1, "k": 4}),
     (["--rerank", "kendall-displacement", "-k", "3"], {"rerank": "kendall-displacement", "k": 3}),
-    (["--rerank", "pearson-quaternion", "--shortlist", "6", "--by", "position"],
-     {"rerank": "pearson-quaternion", "shortlist": 6, "by": "position"}),
+    (["--rerank", "pearson-quaternion", "--shortlist", "6", "--by", "position", "-k", "4"],
+     {"rerank": "pearson-quaternion", "shortlist": 6, "by": "position", "k": 4}),
     (["--include-self", "-k", "25"], {"exclude_self": False, "k": 25}),
 ], ids=["clip", "band", "rerank", "rerank-position", "include-self"])
 def test_search_is_motionsim_search(shared_client, search_library, flags, options, shard_size):

@@ -103,7 +103,8 @@ def test_add_to_index_is_motionsim_index_add(clips, index, tmp_path):
     (["-k", "3", "--band", "0.1"], {"k": 3, "band": 0.1}),
     (["--by", "position", "-k", "5"], {"by": "position", "k": 5}),
     (["--rerank", "kendall-displacement", "-k", "4"], {"rerank": "kendall-displacement", "k": 4}),
-    (["--rerank", "pearson-quaternion", "--shortlist", "6"], {"rerank": "pearson-quaternion", "shortlist": 6}),
+    (["--rerank", "pearson-quaternion", "--shortlist", "6", "-k", "4"],
+     {"rerank": "pearson-quaternion", "shortlist": 6, "k": 4}),
     (["--include-self", "-k", "20"], {"exclude_self": False, "k": 20}),
     (["--exclude-self", "-k", "2"], {"exclude_self": True, "k": 2}),
 ], ids=["clip", "band", "position", "rerank", "shortlist", "include-self", "exclude-self"])
@@ -142,7 +143,9 @@ def test_search_errors_are_the_command_lines(clips, index, tmp_path):
     with pytest.raises(motionsim.UsageError, match="needs a correlation metric name"):
         motionsim.search(clips["files"][0], index, rerank="angular")
     with pytest.raises(motionsim.UsageError, match="shortlist needs rerank"):
-        motionsim.search(clips["files"][0], index, shortlist=3)
+        motionsim.search(clips["files"][0], index, shortlist=12)
+    with pytest.raises(motionsim.UsageError, match=r"shortlist must be at least k \(10\), got 3"):
+        motionsim.search(clips["files"][0], index, rerank="kendall-displacement", shortlist=3)
     with pytest.raises(motionsim.UsageError, match="clip mode only"):
         motionsim.search(clips["short"], index, subsequence=True, band=0.1)
     with pytest.raises(motionsim.UsageError, match="unknown by 'euler'"):
@@ -207,6 +210,7 @@ def test_every_front_end_takes_the_librarys_search_defaults():
     assert "(default 5 x k)" in motionsim.Index.search.__doc__
     assert "(default 5 x k)" in _core.evaluate_index.__doc__
     help_text = _cli.build_parser()._subparsers._group_actions[0].choices["search"].format_help()
+    help_text = " ".join(help_text.split())  # argparse wraps the help to the terminal's width
     assert "[10]" in help_text and "(default 5 x k)" in help_text
     code, out, _ = run_cli("search", "--help")
     assert code == 0 and "(default 5 x k)" in out

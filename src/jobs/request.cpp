@@ -1,5 +1,7 @@
 #include "motionsim/jobs/request.h"
 
+#include <algorithm>
+
 #include "motionsim/core/error.h"
 #include "motionsim/warp/dynamic_time_warp.h"
 #include "motionsim/warp/uniform_time_warp.h"
@@ -16,6 +18,15 @@ void check_dtw_cost(const std::string& field, const std::string& value,
   if (!parse_dtw_cost(value)) {
     problems.push_back(
         {field, "unknown " + field + " '" + value + "' (expected angular or position)"});
+  }
+}
+
+void check_shortlist(const std::optional<int>& shortlist, int k,
+                     std::vector<RequestProblem>& problems) {
+  const int least = std::max(k, 1);  // an invalid k has its own problem
+  if (shortlist && *shortlist < least) {
+    problems.push_back({"shortlist", "shortlist must be at least k (" + std::to_string(least) +
+                                         "), got " + std::to_string(*shortlist)});
   }
 }
 

@@ -30,10 +30,7 @@ std::vector<RequestProblem> RetrievalRequest::validate() const {
   if (labels.empty()) problems.push_back({"labels", "no label manifest given"});
   if (label_column.empty()) problems.push_back({"label_column", "label_column is empty"});
   if (k < 1) problems.push_back({"k", "k must be at least 1, got " + std::to_string(k)});
-  if (shortlist && *shortlist < k) {
-    problems.push_back({"shortlist", "shortlist must be at least k (" + std::to_string(k) +
-                                         "), got " + std::to_string(*shortlist)});
-  }
+  check_shortlist(shortlist, k, problems);
   if (queries && *queries < 1)
     problems.push_back({"queries", "queries must be at least 1, got " + std::to_string(*queries)});
   check_band(band, problems);

@@ -27,13 +27,8 @@ std::vector<RequestProblem> SearchRequest::validate() const {
                               *rerank + "'"});
     }
   }
-  if (shortlist) {
-    if (*shortlist < 1) {
-      problems.push_back(
-          {"shortlist", "shortlist must be at least 1, got " + std::to_string(*shortlist)});
-    }
-    if (!rerank) problems.push_back({"shortlist", "shortlist needs rerank"});
-  }
+  check_shortlist(shortlist, k, problems);
+  if (shortlist && !rerank) problems.push_back({"shortlist", "shortlist needs rerank"});
   if (subsequence && band)
     problems.push_back({"band", "band applies to clip mode only, not to subsequence"});
   if (subsequence && rerank)

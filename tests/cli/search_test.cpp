@@ -261,6 +261,8 @@ TEST_F(SearchCli, RefusalsAreOneLineErrorsWithDocumentedCodes) {
       {search(query, "--rerank nonsense"), 1, "--rerank"},
       {search(query, "--shortlist 5"), 1, "--shortlist"},
       {search(query, "--rerank kendall-euler --shortlist 0"), 1, "--shortlist"},
+      {search(query, "-k 4 --rerank kendall-euler --shortlist 3"), 1,
+       "--shortlist: shortlist must be at least k (4), got 3"},
       {search(query, "--subsequence --band 0.1"), 1, "--band"},
       {search(query, "--subsequence --rerank kendall-euler"), 1, "--rerank"},
       {search(query, "--exclude-self --include-self"), 1, "contradict"},

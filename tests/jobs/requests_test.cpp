@@ -55,6 +55,7 @@ TEST(SearchRequest, EveryProblemIsNamedByItsFieldInOneRefusal) {
                                                         "band", "rerank", "threads"}));
   EXPECT_EQ(problems[0].message, "k must be at least 1, got 0");
   EXPECT_EQ(problems[2].message, "band must be a positive fraction of the longer clip, got -0.5");
+  EXPECT_EQ(problems[4].message, "shortlist must be at least k (1), got 0");  // k 0: its own
   EXPECT_EQ(problems[7].message, "threads must be 0 (all cores) or more, got -2");
   for (const RequestProblem& p : problems) EXPECT_EQ(p.message.find("--"), std::string::npos);
   try {
@@ -66,7 +67,7 @@ TEST(SearchRequest, EveryProblemIsNamedByItsFieldInOneRefusal) {
         << e.message();
   }
   SearchRequest shortlist_alone;
-  shortlist_alone.shortlist = 3;
+  shortlist_alone.shortlist = 12;
   EXPECT_EQ(fields(shortlist_alone.validate()), std::vector<std::string>{"shortlist"});
   EXPECT_EQ(shortlist_alone.validate()[0].message, "shortlist needs rerank");
   SearchRequest rerank;
@@ -75,6 +76,13 @@ TEST(SearchRequest, EveryProblemIsNamedByItsFieldInOneRefusal) {
   EXPECT_TRUE(rerank.validate().empty());
   EXPECT_EQ(rerank.options().rerank->name(), "kendall-displacement");
   EXPECT_EQ(shortlist_size(rerank.options()), 12);
+  // A shortlist shorter than k could not fill the list: refused, as index
+  // evaluate refuses it; one as long as k is the shortest accepted.
+  rerank.shortlist = 9;
+  ASSERT_EQ(fields(rerank.validate()), std::vector<std::string>{"shortlist"});
+  EXPECT_EQ(rerank.validate()[0].message, "shortlist must be at least k (10), got 9");
+  rerank.shortlist = 10;
+  EXPECT_TRUE(rerank.validate().empty());
 }
 
 TEST(SearchJob, NeedsQueriesOrTheIndexsOwnClipsButNotBoth) {

@@ -67,8 +67,8 @@ void add_index_evaluate_command(CLI::App& index) {
                     "candidates");
   command->add_option("-k", request.k, "List length of every ranking")->capture_default_str();
   command->add_option("--shortlist", request.shortlist,
-                      "Angular shortlist reranked by each metric (default " +
-                          std::to_string(kShortlistPerResult) + " x k)");
+                      "Angular shortlist reranked by each metric, at least k (default " +
+                          shortlist_default_text() + ")");
   command->add_option("--queries", request.queries,
                       "A seeded, class-stratified sample of this many queries (default: all)");
   command->add_option("--seed", request.seed, "Seed of the sample and the bootstrap")

@@ -79,7 +79,7 @@ void add_search_command(CLI::App& app) {
                       "kendall-displacement)");
   command->add_option(
       "--shortlist", request.shortlist,
-      "Shortlist size for --rerank (default " + std::to_string(kShortlistPerResult) + " x k)");
+      "Shortlist size for --rerank, at least k (default " + shortlist_default_text() + ")");
   command->add_flag("--subsequence", request.subsequence,
                     "Find segments of library clips matching the whole query (subsequence DTW)");
   command->add_flag("--exclude-self", options->exclude_self,

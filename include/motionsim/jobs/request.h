@@ -28,5 +28,9 @@ void check_utw(const std::string& utw, std::vector<RequestProblem>& problems);
 // "cost" for align).
 void check_dtw_cost(const std::string& field, const std::string& value,
                     std::vector<RequestProblem>& problems);
+// A rerank shortlist, when given, at least k: a shortlist shorter than the
+// list asked for could not fill it (search and index evaluate alike).
+void check_shortlist(const std::optional<int>& shortlist, int k,
+                     std::vector<RequestProblem>& problems);
 
 }  // namespace motionsim

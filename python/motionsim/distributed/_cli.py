@@ -124,7 +124,8 @@ def build_parser():
                     help=f"DTW cost and distance: angular or position [{search_defaults['by']}]")
     se.add_argument("--band", type=_band, metavar="F", help="Sakoe-Chiba band (clip mode)")
     se.add_argument("--rerank", metavar="METRIC", help="order the shortlist by this correlation metric")
-    se.add_argument("--shortlist", type=int, metavar="N", help=f"shortlist size for --rerank (default {search_defaults['shortlist']})")
+    se.add_argument("--shortlist", type=int, metavar="N",
+                    help=f"shortlist size for --rerank, at least k (default {search_defaults['shortlist']})")
     se.add_argument("--subsequence", action="store_true", help="find segments of library clips matching the query")
     se.add_argument("--exclude-self", action="store_true", help="leave out the query's own clip (the default)")
     se.add_argument("--include-self", action="store_true", help="keep the query's own clip among the candidates")
@@ -145,7 +146,7 @@ def build_parser():
     re_.add_argument("-k", type=int, default=retrieval_defaults["k"],
                      help=f"list length of every ranking [{retrieval_defaults['k']}]")
     re_.add_argument("--shortlist", type=int, metavar="N",
-                     help=f"angular shortlist reranked by each metric (default {retrieval_defaults['shortlist']})")
+                     help=f"angular shortlist reranked by each metric, at least k (default {retrieval_defaults['shortlist']})")
     re_.add_argument("--queries", type=int, metavar="N",
                      help="a seeded, class-stratified sample of this many queries (default: all)")
     re_.add_argument("--seed", type=int, default=retrieval_defaults["seed"], metavar="S",
